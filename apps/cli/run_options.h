@@ -1,0 +1,17 @@
+#pragma once
+
+#include <filesystem>
+
+namespace derrick::app {
+
+/// The options every subcommand takes (DESIGN.md §6).
+struct RunOptions {
+  std::filesystem::path out_dir;  ///< empty: out/<job name>/
+  int threads = 1;
+  bool quiet = false;
+};
+
+/// Exit codes of the CLI: 0 ok, 1 job failed, 2 bad input.
+enum ExitCode : int { kExitOk = 0, kExitJobFailed = 1, kExitBadInput = 2 };
+
+}  // namespace derrick::app

@@ -1,0 +1,330 @@
+#include "job/job_table.h"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#define TOML_HEADER_ONLY 0
+#include <toml++/toml.h>
+
+#include "derrick/input_error.h"
+#include "derrick/units/units.h"
+
+namespace derrick::app {
+
+struct JobContext {
+  std::filesystem::path file;
+  std::string text;
+  toml::table root;
+  std::map<const toml::table*, std::set<std::string, std::less<>>> used;
+};
+
+namespace {
+
+const toml::table* AsTable(const void* p) { return static_cast<const toml::table*>(p); }
+const toml::node* AsNode(const void* p) { return static_cast<const toml::node*>(p); }
+
+std::string Location(const JobContext& c, const toml::source_region& r) {
+  std::ostringstream os;
+  os << c.file.string() << ":" << r.begin.line << ":" << r.begin.column;
+  return os.str();
+}
+
+std::string Dotted(const std::string& path, std::string_view key) {
+  if (path.empty()) return std::string(key);
+  if (key.empty()) return path;
+  return path + "." + std::string(key);
+}
+
+std::string TypeName(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "table";
+    case toml::node_type::array: return "array";
+    case toml::node_type::string: return "string";
+    case toml::node_type::integer:
+    case toml::node_type::floating_point: return "number";
+    case toml::node_type::boolean: return "bool";
+    default: return "date/time";
+  }
+}
+
+std::optional<double> NumberOf(const toml::node& n) {
+  if (auto i = n.as_integer()) return static_cast<double>(i->get());
+  if (auto f = n.as_floating_point()) return f->get();
+  return std::nullopt;
+}
+
+}  // namespace
+
+JobTable::JobTable(const void* table, std::string path, std::shared_ptr<JobContext> context)
+    : table_(table), path_(std::move(path)), context_(std::move(context)) {
+  context_->used[AsTable(table_)];  // mark the table as visited
+}
+
+const std::filesystem::path& JobTable::file() const { return context_->file; }
+
+bool JobTable::Has(std::string_view key) const { return AsTable(table_)->contains(key); }
+
+std::string JobTable::TypeOf(std::string_view key) const {
+  const toml::node* n = AsNode(Get(key));
+  return n ? TypeName(*n) : std::string();
+}
+
+std::string JobTable::Where(std::string_view key) const {
+  const toml::node* n = key.empty() ? nullptr : AsTable(table_)->get(key);
+  const toml::source_region& r = n ? n->source() : AsTable(table_)->source();
+  return Location(*context_, r) + ": [" + Dotted(path_, key) + "]";
+}
+
+void JobTable::Fail(std::string_view key, const std::string& message) const {
+  throw InputError(Where(key) + " " + message);
+}
+
+const void* JobTable::Get(std::string_view key) const {
+  const toml::node* n = AsTable(table_)->get(key);
+  if (n) context_->used[AsTable(table_)].emplace(key);
+  return n;
+}
+
+const void* JobTable::Require(std::string_view key) const {
+  const void* n = Get(key);
+  if (!n) Fail({}, "missing required key '" + std::string(key) + "'");
+  return n;
+}
+
+double JobTable::Number(std::string_view key) const {
+  const toml::node& n = *AsNode(Require(key));
+  const auto v = NumberOf(n);
+  if (!v) Fail(key, "expected a number, got a " + TypeName(n));
+  if (!std::isfinite(*v)) Fail(key, "expected a finite number");
+  return *v;
+}
+
+double JobTable::Number(std::string_view key, double fallback) const {
+  return Has(key) ? Number(key) : fallback;
+}
+
+double JobTable::Positive(std::string_view key, std::optional<double> fallback, bool allow_zero) const {
+  if (!Has(key)) {
+    if (fallback) return *fallback;
+    Require(key);
+  }
+  const double v = Number(key);
+  if (v < 0.0 || (!allow_zero && v == 0.0)) {
+    std::ostringstream os;
+    os << "expected a number " << (allow_zero ? ">= 0" : "> 0") << ", got " << v;
+    Fail(key, os.str());
+  }
+  return v;
+}
+
+int64_t JobTable::Integer(std::string_view key) const {
+  const toml::node& n = *AsNode(Require(key));
+  if (auto i = n.as_integer()) return i->get();
+  Fail(key, "expected an integer, got a " + TypeName(n));
+}
+
+int64_t JobTable::Integer(std::string_view key, int64_t fallback) const {
+  return Has(key) ? Integer(key) : fallback;
+}
+
+bool JobTable::Bool(std::string_view key, bool fallback) const {
+  if (!Has(key)) return fallback;
+  const toml::node& n = *AsNode(Require(key));
+  if (auto b = n.as_boolean()) return b->get();
+  Fail(key, "expected true or false, got a " + TypeName(n));
+}
+
+std::string JobTable::String(std::string_view key) const {
+  const toml::node& n = *AsNode(Require(key));
+  if (auto s = n.as_string()) return s->get();
+  Fail(key, "expected a string, got a " + TypeName(n));
+}
+
+std::string JobTable::String(std::string_view key, std::string_view fallback) const {
+  return Has(key) ? String(key) : std::string(fallback);
+}
+
+std::string JobTable::Choice(std::string_view key, const std::vector<std::string>& allowed,
+                             std::string_view fallback) const {
+  const std::string v = String(key, fallback);
+  for (const auto& a : allowed) {
+    if (a == v) return v;
+  }
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "\"" : ", \"") + a + "\"";
+  Fail(key, "unknown value \"" + v + "\": expected one of " + list);
+}
+
+double JobTable::Quantity(std::string_view key, std::string_view si_unit) const {
+  const toml::node& n = *AsNode(Require(key));
+  double value = 0;
+  std::string unit;
+  if (const auto v = NumberOf(n)) {
+    value = *v;
+    unit = std::string(si_unit);
+  } else if (auto s = n.as_string()) {
+    // "3 ft/min": a number, then the unit.
+    std::istringstream is(s->get());
+    if (!(is >> value)) Fail(key, "expected a number with a unit such as \"3 ft/min\", got \"" + s->get() + "\"");
+    std::getline(is, unit);
+    const auto first = unit.find_first_not_of(' ');
+    unit = first == std::string::npos ? std::string() : unit.substr(first);
+    if (unit.empty()) unit = std::string(si_unit);
+  } else if (auto t = n.as_table()) {
+    const JobTable sub(t, Dotted(path_, key), context_);
+    value = sub.Number("value");
+    unit = sub.String("unit", si_unit);
+  } else {
+    Fail(key, "expected a number (SI), a string \"value unit\" or {value, unit}, got a " + TypeName(n));
+  }
+  if (!std::isfinite(value)) Fail(key, "expected a finite value");
+  try {
+    units::CheckSameDimension(unit, si_unit, Where(key));
+    return units::ToSi(value, unit);
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    if (what.find(Where(key)) != std::string::npos) throw;
+    Fail(key, what);
+  }
+}
+
+double JobTable::Quantity(std::string_view key, std::string_view si_unit, double fallback) const {
+  return Has(key) ? Quantity(key, si_unit) : fallback;
+}
+
+std::vector<double> JobTable::Numbers(std::string_view key) const {
+  const toml::node& n = *AsNode(Require(key));
+  const toml::array* a = n.as_array();
+  if (!a) Fail(key, "expected an array of numbers, got a " + TypeName(n));
+  std::vector<double> out;
+  for (size_t i = 0; i < a->size(); ++i) {
+    const auto v = NumberOf(*a->get(i));
+    if (!v || !std::isfinite(*v)) Fail(key, "element " + std::to_string(i) + " is not a finite number");
+    out.push_back(*v);
+  }
+  return out;
+}
+
+std::vector<int64_t> JobTable::Integers(std::string_view key) const {
+  const toml::node& n = *AsNode(Require(key));
+  const toml::array* a = n.as_array();
+  if (!a) Fail(key, "expected an array of integers, got a " + TypeName(n));
+  std::vector<int64_t> out;
+  for (size_t i = 0; i < a->size(); ++i) {
+    auto v = a->get(i)->as_integer();
+    if (!v) Fail(key, "element " + std::to_string(i) + " is not an integer");
+    out.push_back(v->get());
+  }
+  return out;
+}
+
+std::vector<int64_t> JobTable::IntegerOrIntegers(std::string_view key, int64_t fallback) const {
+  if (!Has(key)) return {fallback};
+  if (TypeOf(key) == "array") return Integers(key);
+  return {Integer(key)};
+}
+
+std::vector<std::string> JobTable::Strings(std::string_view key) const {
+  const toml::node& n = *AsNode(Require(key));
+  const toml::array* a = n.as_array();
+  if (!a) Fail(key, "expected an array of strings, got a " + TypeName(n));
+  std::vector<std::string> out;
+  for (size_t i = 0; i < a->size(); ++i) {
+    auto v = a->get(i)->as_string();
+    if (!v) Fail(key, "element " + std::to_string(i) + " is not a string");
+    out.push_back(v->get());
+  }
+  return out;
+}
+
+JobTable JobTable::Table(std::string_view key) const {
+  const toml::node& n = *AsNode(Require(key));
+  const toml::table* t = n.as_table();
+  if (!t) Fail(key, "expected a table, got a " + TypeName(n));
+  return JobTable(t, Dotted(path_, key), context_);
+}
+
+std::optional<JobTable> JobTable::OptionalTable(std::string_view key) const {
+  if (!Has(key)) return std::nullopt;
+  return Table(key);
+}
+
+std::vector<JobTable> JobTable::TableArray(std::string_view key) const {
+  std::vector<JobTable> out;
+  if (!Has(key)) return out;
+  const toml::node& n = *AsNode(Require(key));
+  const toml::array* a = n.as_array();
+  if (!a) Fail(key, "expected an array of tables ([[" + Dotted(path_, key) + "]]), got a " + TypeName(n));
+  for (size_t i = 0; i < a->size(); ++i) {
+    const toml::table* t = a->get(i)->as_table();
+    if (!t) Fail(key, "element " + std::to_string(i) + " is not a table");
+    out.emplace_back(t, Dotted(path_, key) + "[" + std::to_string(i) + "]", context_);
+  }
+  return out;
+}
+
+std::vector<std::string> JobTable::Keys() const {
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : *AsTable(table_)) keys.emplace_back(k.str());
+  return keys;
+}
+
+namespace {
+
+// Walks the document: a key of a visited table that nothing read is an error; so is a subtable
+// that was never visited although its parent was.
+void CheckTable(const JobContext& c, const toml::table& t, const std::string& path) {
+  const auto it = c.used.find(&t);
+  if (it == c.used.end()) return;
+  for (const auto& [k, v] : t) {
+    const std::string key(k.str());
+    if (!it->second.count(key)) {
+      throw InputError(Location(c, v.source()) + ": [" + Dotted(path, key) +
+                       "] unknown key (see `derrick <subcommand> --help` for the keys this job accepts)");
+    }
+    if (const toml::table* sub = v.as_table()) CheckTable(c, *sub, Dotted(path, key));
+    if (const toml::array* arr = v.as_array()) {
+      for (size_t i = 0; i < arr->size(); ++i) {
+        if (const toml::table* sub = arr->get(i)->as_table()) {
+          CheckTable(c, *sub, Dotted(path, key) + "[" + std::to_string(i) + "]");
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+JobFile JobFile::Parse(std::string_view text, const std::filesystem::path& virtual_path) {
+  JobFile f;
+  f.context_ = std::make_shared<JobContext>();
+  f.context_->file = virtual_path;
+  f.context_->text = std::string(text);
+  try {
+    f.context_->root = toml::parse(f.context_->text, virtual_path.string());
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << virtual_path.string() << ":" << e.source().begin.line << ":" << e.source().begin.column
+       << ": not valid TOML: " << e.description();
+    throw InputError(os.str());
+  }
+  return f;
+}
+
+JobFile JobFile::Load(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot open the job file (missing or unreadable)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return Parse(ss.str(), path);
+}
+
+JobTable JobFile::root() const { return JobTable(&context_->root, "", context_); }
+void JobFile::CheckAllKeysUsed() const { CheckTable(*context_, context_->root, ""); }
+const std::filesystem::path& JobFile::path() const { return context_->file; }
+const std::string& JobFile::text() const { return context_->text; }
+
+}  // namespace derrick::app

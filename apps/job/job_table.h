@@ -1,0 +1,92 @@
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace derrick::app {
+
+struct JobContext;
+
+/// One table of a TOML job file, read strictly.
+///
+/// Every accessor records the key as used. After the job is read, JobFile::CheckAllKeysUsed()
+/// reports the first key that nothing read, with its line and column, so a typo in a job file is
+/// an error (exit 2) and never silently ignored. Every error names the file, the line, the column
+/// and the dotted key, and says what was expected (DESIGN.md §5).
+///
+/// Quantities: a number is taken as SI; a string "3 ft/min" or a table {value = 3, unit = "ft/min"}
+/// is converted to SI at this boundary, after its unit is checked against the expected SI unit.
+class JobTable final {
+ public:
+  /// `table` is a toml::table*; it is opaque here so that only job_table.cc compiles toml++.
+  JobTable(const void* table, std::string path, std::shared_ptr<JobContext> context);
+
+  bool Has(std::string_view key) const;
+  /// "file:line:column: [path.key]" for messages.
+  std::string Where(std::string_view key = {}) const;
+  const std::string& path() const { return path_; }
+  const std::filesystem::path& file() const;
+
+  double Number(std::string_view key) const;
+  double Number(std::string_view key, double fallback) const;
+  /// A number > 0 (or ≥ 0 with allow_zero).
+  double Positive(std::string_view key, std::optional<double> fallback = std::nullopt, bool allow_zero = false) const;
+  int64_t Integer(std::string_view key) const;
+  int64_t Integer(std::string_view key, int64_t fallback) const;
+  bool Bool(std::string_view key, bool fallback) const;
+  std::string String(std::string_view key) const;
+  std::string String(std::string_view key, std::string_view fallback) const;
+  /// A string that must be one of `allowed`.
+  std::string Choice(std::string_view key, const std::vector<std::string>& allowed, std::string_view fallback) const;
+  /// A physical quantity in SI; `si_unit` is the expected dimension (e.g. "m/s").
+  double Quantity(std::string_view key, std::string_view si_unit) const;
+  double Quantity(std::string_view key, std::string_view si_unit, double fallback) const;
+  std::vector<double> Numbers(std::string_view key) const;
+  std::vector<int64_t> Integers(std::string_view key) const;
+  std::vector<std::string> Strings(std::string_view key) const;
+  /// Either a single integer or an array of integers.
+  std::vector<int64_t> IntegerOrIntegers(std::string_view key, int64_t fallback) const;
+
+  JobTable Table(std::string_view key) const;
+  std::optional<JobTable> OptionalTable(std::string_view key) const;
+  std::vector<JobTable> TableArray(std::string_view key) const;
+  /// The keys of this table, in file order (for tables whose keys are names, like [rig.override]).
+  std::vector<std::string> Keys() const;
+  /// The TOML type of the value at `key`: "number", "string", "table", "array", "bool", or "" if absent.
+  std::string TypeOf(std::string_view key) const;
+
+  /// Throws InputError "<where>: <message>" for this key.
+  [[noreturn]] void Fail(std::string_view key, const std::string& message) const;
+
+ private:
+  const void* Get(std::string_view key) const;      // toml::node*
+  const void* Require(std::string_view key) const;  // toml::node*, or Fail
+  const void* table_;                                // toml::table*
+  std::string path_;
+  std::shared_ptr<JobContext> context_;
+};
+
+/// A parsed job file. Parse errors are InputErrors with the file, line and column.
+class JobFile final {
+ public:
+  /// Reads `path`; throws InputError if it is missing or not valid TOML.
+  static JobFile Load(const std::filesystem::path& path);
+  /// Parses `text` as if it were the file `virtual_path` (the demo's embedded job).
+  static JobFile Parse(std::string_view text, const std::filesystem::path& virtual_path);
+
+  JobTable root() const;
+  /// Throws InputError naming the first key nothing has read.
+  void CheckAllKeysUsed() const;
+  const std::filesystem::path& path() const;
+  /// The bytes of the job file, for its hash in summary.json.
+  const std::string& text() const;
+
+ private:
+  std::shared_ptr<JobContext> context_;
+};
+
+}  // namespace derrick::app

@@ -1,0 +1,54 @@
+#include "job/rig_spec.h"
+
+#include <sstream>
+
+namespace derrick::app {
+
+RigSpec ReadRigSpec(const JobTable& root) {
+  RigSpec spec;
+  const auto rig = root.OptionalTable("rig");
+  if (!rig) return spec;
+  spec.params = model::RigPreset(rig->Choice("preset", {"field", "prototype"}, "field"));
+  spec.pipes = rig->Positive("pipes", 100.0, true);
+  spec.convention = rig->Choice("convention", {"thesis", "physical"}, "thesis") == "thesis"
+                        ? model::StringConvention::kThesis
+                        : model::StringConvention::kPhysical;
+  spec.split = rig->Choice("inertia_split", {"equal", "thirds"}, "equal") == "equal" ? model::InertiaSplit::kEqual
+                                                                                    : model::InertiaSplit::kThirds;
+  if (const auto over = rig->OptionalTable("override")) {
+    for (const std::string& key : over->Keys()) {
+      const model::RigParamEntry* entry = nullptr;
+      for (const auto& e : model::RigParamTable()) {
+        if (e.key == key) entry = &e;
+      }
+      if (!entry) {
+        // SetRigParam lists the known keys.
+        model::SetRigParam(spec.params, key, 0.0, over->Where(key));
+      }
+      model::SetRigParam(spec.params, key, over->Quantity(key, entry->unit), over->Where(key));
+    }
+  }
+  model::ValidateRigParams(spec.params, rig->Where());
+  return spec;
+}
+
+std::string ConventionName(model::StringConvention c) {
+  return c == model::StringConvention::kThesis ? "thesis" : "physical";
+}
+
+std::string RigHelp() {
+  std::ostringstream os;
+  os << "[rig]\n"
+        "  preset = \"field\" | \"prototype\"   Appendix A parameter set (default field)\n"
+        "  pipes = 100                       drill pipes on the string / hook\n"
+        "  convention = \"thesis\" | \"physical\"  C = G.JP/L as damping and k = 0.473 as stiffness (thesis),\n"
+        "                                    or K = G.JP/L and C = 0.473 (physical); see docs/models.md\n"
+        "  inertia_split = \"equal\" | \"thirds\"  (3.40)-(3.42) or (3.53)-(3.54)\n"
+        "[rig.override]  any of these keys, in SI or as \"value unit\":\n";
+  for (const auto& e : model::RigParamTable()) {
+    os << "  " << e.key << " [" << e.unit << "]  " << e.meaning << "\n";
+  }
+  return os.str();
+}
+
+}  // namespace derrick::app

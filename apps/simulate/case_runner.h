@@ -1,0 +1,214 @@
+#pragma once
+
+// Runs one case of a simulate job on one plant type: scenario channels → plant inputs, the PI
+// loops at the sample time, latched switches, logging, and the loop metrics (5.83)–(5.87).
+
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "derrick/control/pi_controller.h"
+#include "derrick/metrics/performance.h"
+#include "derrick/sim/scenario.h"
+#include "derrick/sim/signal_log.h"
+#include "derrick/sim/simulator.h"
+#include "simulate/plant_traits.h"
+#include "simulate/simulate_spec.h"
+
+namespace derrick::app {
+
+/// Time in each branch of (3.57), and the size of the bit-speed oscillation, over the analysis window.
+struct StickSlipStats {
+  double stick_s = 0, transient_s = 0, slip_s = 0;
+  int stick_events = 0;        ///< entries into the stick phase
+  double first_stick_s = NAN;  ///< time of the first entry
+  double max_bit_speed = 0;    ///< rad/s
+  double min_bit_speed = INFINITY, mean_bit_speed = 0;  ///< rad/s
+  double severity = 0;         ///< (max − min)/(2·mean) of the bit speed
+  double reference = 0;        ///< rotary reference at the end, rad/s
+};
+
+struct CaseResult {
+  int sections = 0;
+  sim::SignalLog log;
+  bool has_rotary = false, has_hoist = false;
+  metrics::Performance rotary, hoist;
+  bool has_string = false;
+  StickSlipStats stick_slip;
+  std::vector<double> switch_times;
+  double wall_s = 0;
+  int64_t steps = 0;
+};
+
+template <class Plant>
+class CaseLoop final {
+ public:
+  using Traits = PlantTraits<Plant>;
+  using State = typename Plant::State;
+  using Input = typename Plant::Input;
+
+  CaseLoop(const Plant& plant, const SimulateSpec& spec, const std::vector<std::string>& watch_names,
+           double top_torque_max, double draw_torque_max, CaseResult& result)
+      : plant_(plant),
+        spec_(spec),
+        player_(spec.scenario, watch_names),
+        result_(result),
+        h_(spec.clock.dt * spec.clock.control_every) {
+    for (int c = 0; c < kChannelCount; ++c) channel_index_[c] = spec.scenario.Index(std::string(kChannels[c].name));
+    channels_.fill(0.0);
+    channels_[kOnBottom] = 1.0;
+    if (spec.top_drive.enabled) {
+      const double max = spec.top_drive.torque_max > 0 ? spec.top_drive.torque_max : top_torque_max;
+      top_pi_.emplace(control::PiGains<double>{spec.top_drive.kp, spec.top_drive.ki, max}, h_);
+    }
+    if (spec.drawworks.enabled) {
+      const double max = spec.drawworks.torque_max > 0 ? spec.drawworks.torque_max : draw_torque_max;
+      draw_pi_.emplace(control::PiGains<double>{spec.drawworks.kp, spec.drawworks.ki, max}, h_);
+    }
+    for (size_t i = 0; i < Plant::kSignalNames.size(); ++i) {
+      if (std::string_view(Plant::kSignalNames[i]) == "friction_phase") phase_index_ = static_cast<int>(i);
+    }
+    // Log columns: the plant's signals, then the scenario channels, then the controller commands.
+    std::vector<std::string> names, units;
+    for (size_t i = 0; i < Plant::kSignalNames.size(); ++i) {
+      names.emplace_back(Plant::kSignalNames[i]);
+      units.emplace_back(Plant::kSignalUnits[i]);
+    }
+    for (int c = 0; c < kChannelCount; ++c) {
+      if (channel_index_[c] < 0) continue;
+      names.emplace_back(kChannels[c].name);
+      units.emplace_back(kChannels[c].unit);
+      logged_channels_.push_back(c);
+    }
+    if (top_pi_) names.emplace_back("top_drive_command"), units.emplace_back("N.m");
+    if (draw_pi_) names.emplace_back("drawworks_command"), units.emplace_back("N.m");
+    row_.assign(names.size(), 0.0);
+    watched_.assign(Plant::kSignalNames.size(), 0.0);
+    result_.log.Reset(std::move(names), std::move(units), spec.clock.LoggedRows());
+  }
+
+  void Exogenous(int64_t, double t, Input& u) {
+    player_.Evaluate(t);
+    for (int c = 0; c < kChannelCount; ++c) {
+      if (channel_index_[c] >= 0) channels_[c] = player_.value(channel_index_[c]);
+    }
+    Traits::Apply(channels_.data(), !top_pi_.has_value(), !draw_pi_.has_value(), u);
+  }
+
+  void Sample(int64_t, double t, const State& x, Input& u) {
+    plant_.EvaluateSignals(x, u, watched_.data());
+    if (player_.Watch(t, watched_.data())) {
+      // A latched switch takes effect at this sample.
+      Exogenous(0, t, u);
+    }
+    if constexpr (Traits::kHasString) {
+      if (top_pi_) {
+        const double e = channels_[kRotaryReference] - x[Traits::TopDriveSpeedIndex(plant_)];
+        top_command_ = top_pi_->Update(e);
+        Traits::TopCommand(u) = top_command_;
+        rotary_.Add(t, e, top_command_, h_);
+      }
+      if (t >= spec_.analysis_from) AccumulateStickSlip(t, x);
+    }
+    if constexpr (Traits::kHasHoist) {
+      if (draw_pi_) {
+        const int iv = Traits::HookSpeedIndex(plant_);
+        const double e = channels_[kHookSpeedReference] - x[iv];
+        double bias = 0;
+        if (spec_.drawworks.feedforward) {
+          // Gravity compensation: the static torque of (3.19) at the current hook position.
+          if constexpr (std::is_same_v<Plant, model::HoistPlant<double>>) {
+            bias = plant_.StaticMotorTorque(x[2], 0.0);
+          } else {
+            bias = plant_.hoist().StaticMotorTorque(x[2], 0.0);
+          }
+        }
+        draw_command_ = bias + draw_pi_->Update(e);
+        *Traits::DrawworksCommand(u) = draw_command_;
+        hoist_.Add(t, e, draw_command_, h_);
+      }
+    }
+  }
+
+  void Log(int64_t, double t, const State& x, const Input& u) {
+    plant_.EvaluateSignals(x, u, row_.data());
+    size_t k = Plant::kSignalNames.size();
+    for (int c : logged_channels_) row_[k++] = channels_[c];
+    if (top_pi_) row_[k++] = top_command_;
+    if (draw_pi_) row_[k++] = draw_command_;
+    result_.log.Append(t, row_.data());
+  }
+
+  void Finish() {
+    result_.has_rotary = top_pi_.has_value();
+    result_.has_hoist = draw_pi_.has_value();
+    result_.rotary = rotary_.Result();
+    result_.hoist = hoist_.Result();
+    result_.has_string = Traits::kHasString;
+    result_.switch_times = player_.switch_times();
+    StickSlipStats& s = result_.stick_slip;
+    if (samples_ > 0) {
+      s.mean_bit_speed = bit_sum_ / samples_;
+      s.severity = s.mean_bit_speed != 0 ? (s.max_bit_speed - s.min_bit_speed) / (2.0 * s.mean_bit_speed) : 0.0;
+    }
+    s.reference = channels_[kRotaryReference];
+  }
+
+ private:
+  void AccumulateStickSlip(double t, const State& x) {
+    StickSlipStats& s = result_.stick_slip;
+    const int phase = phase_index_ >= 0 ? static_cast<int>(watched_[phase_index_]) : 2;
+    if (phase == 0) {
+      s.stick_s += h_;
+      if (last_phase_ != 0) {
+        ++s.stick_events;
+        if (std::isnan(s.first_stick_s)) s.first_stick_s = t;
+      }
+    } else if (phase == 1) {
+      s.transient_s += h_;
+    } else {
+      s.slip_s += h_;
+    }
+    last_phase_ = phase;
+    const double wb = x[Traits::BitSpeedIndex(plant_)];
+    s.max_bit_speed = std::max(s.max_bit_speed, wb);
+    s.min_bit_speed = std::min(s.min_bit_speed, wb);
+    bit_sum_ += wb;
+    ++samples_;
+  }
+
+  const Plant& plant_;
+  const SimulateSpec& spec_;
+  sim::ScenarioPlayer player_;
+  CaseResult& result_;
+  double h_;
+  std::array<int, kChannelCount> channel_index_{};
+  std::array<double, kChannelCount> channels_{};
+  std::optional<control::PiController<double>> top_pi_, draw_pi_;
+  metrics::PerformanceAccumulator rotary_, hoist_;
+  std::vector<int> logged_channels_;
+  std::vector<double> row_, watched_;
+  int phase_index_ = -1, last_phase_ = -1;
+  double top_command_ = 0, draw_command_ = 0;  // held controller outputs, N.m
+  double bit_sum_ = 0;
+  int64_t samples_ = 0;
+};
+
+/// Runs one case; throws DivergenceError if the simulation diverges.
+template <class Plant>
+void RunCase(const Plant& plant, typename Plant::State x0, const SimulateSpec& spec, double top_torque_max,
+             double draw_torque_max, CaseResult& result) {
+  std::vector<std::string> watch;
+  for (const char* n : Plant::kSignalNames) watch.emplace_back(n);
+  CaseLoop<Plant> loop(plant, spec, watch, top_torque_max, draw_torque_max, result);
+  typename Plant::Input u{};
+  if constexpr (PlantTraits<Plant>::kHasString) u.contact = model::BitContact::kOnBottom;
+  const auto start = std::chrono::steady_clock::now();
+  sim::Simulate(plant, spec.clock, loop, x0, u, spec.state_bound);
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.steps = spec.clock.steps;
+  loop.Finish();
+}
+
+}  // namespace derrick::app

@@ -1,0 +1,116 @@
+#pragma once
+
+// How the simulate job drives each plant: which scenario channels it reads, where its controlled
+// speeds are in the state, and how channel values become plant inputs. One traits class per plant,
+// so the case runner is written once for all of them.
+
+#include <array>
+#include <string_view>
+
+#include "derrick/model/drilling_plant.h"
+#include "derrick/model/hoist_plant.h"
+#include "derrick/model/torsional_plant.h"
+
+namespace derrick::app {
+
+/// A scenario channel: its job-file key under [scenario] and its SI unit.
+struct ChannelSpec {
+  std::string_view name;
+  std::string_view unit;
+  std::string_view meaning;
+};
+
+/// Indices of the channels every plant knows (absent ones read as 0 unless stated).
+enum Channel : int {
+  kRotaryReference = 0,  // rad/s, top-drive PI target
+  kTopDriveTorque,       // N.m, open-loop top-drive command
+  kHookSpeed,            // m/s, prescribed hook speed (torsional plant)
+  kRockStiffness,        // Pa
+  kRotationalDisturbance,  // N.m
+  kOnBottom,             // 1 = drilling, 0 = off bottom (default 1 on the torsional and drilling plants)
+  kHookSpeedReference,   // m/s, drawworks PI target
+  kDrawworksTorque,      // N.m, open-loop drawworks command
+  kWob,                  // N, external weight on bit (hoist plant)
+  kVerticalDisturbance,  // N
+  kChannelCount
+};
+
+inline constexpr std::array<ChannelSpec, kChannelCount> kChannels = {{
+    {"rotary_speed_reference", "rad/s", "top-drive speed reference for the top-drive PI"},
+    {"top_drive_torque", "N.m", "open-loop top-drive torque command (when there is no top-drive controller)"},
+    {"hook_speed", "m/s", "prescribed hook speed, positive down (torsional plant: sets the depth of cut)"},
+    {"rock_stiffness", "Pa", "intrinsic specific energy eps of the rock (3.22)"},
+    {"rotational_disturbance", "N.m", "external torque Dr on the top drive"},
+    {"on_bottom", "1", "1 while the bit drills, 0 off bottom (W = T = 0); default 1"},
+    {"hook_speed_reference", "m/s", "hook speed reference for the drawworks PI, positive down"},
+    {"drawworks_torque", "N.m", "open-loop drawworks motor torque (when there is no drawworks controller)"},
+    {"wob", "N", "external weight on bit (hoist plant)"},
+    {"vertical_disturbance", "N", "external vertical force Dv, positive down"},
+}};
+
+template <class Plant>
+struct PlantTraits;
+
+template <>
+struct PlantTraits<model::TorsionalPlant<double>> {
+  using Plant = model::TorsionalPlant<double>;
+  static constexpr std::string_view kName = "torsional";
+  static constexpr bool kHasHoist = false, kHasString = true;
+  static constexpr std::array<Channel, 6> kAccepts = {kRotaryReference, kTopDriveTorque, kHookSpeed,
+                                                      kRockStiffness, kRotationalDisturbance, kOnBottom};
+  static int TopDriveSpeedIndex(const Plant&) { return 3; }
+  static int BitSpeedIndex(const Plant& p) { return p.num_states() - 1; }
+  static int HookSpeedIndex(const Plant&) { return -1; }
+  static void Apply(const double* ch, bool top_open_loop, bool, Plant::Input& u) {
+    if (top_open_loop) u.motor_command = ch[kTopDriveTorque];
+    u.hook_speed = ch[kHookSpeed];
+    u.rock_stiffness = ch[kRockStiffness];
+    u.disturbance = ch[kRotationalDisturbance];
+    u.contact = ch[kOnBottom] > 0.5 ? model::BitContact::kOnBottom : model::BitContact::kOffBottom;
+  }
+  static double& TopCommand(Plant::Input& u) { return u.motor_command; }
+  static double* DrawworksCommand(Plant::Input&) { return nullptr; }
+};
+
+template <>
+struct PlantTraits<model::HoistPlant<double>> {
+  using Plant = model::HoistPlant<double>;
+  static constexpr std::string_view kName = "hoist";
+  static constexpr bool kHasHoist = true, kHasString = false;
+  static constexpr std::array<Channel, 4> kAccepts = {kHookSpeedReference, kDrawworksTorque, kWob,
+                                                      kVerticalDisturbance};
+  static int TopDriveSpeedIndex(const Plant&) { return -1; }
+  static int BitSpeedIndex(const Plant&) { return -1; }
+  static int HookSpeedIndex(const Plant&) { return 3; }
+  static void Apply(const double* ch, bool, bool draw_open_loop, Plant::Input& u) {
+    if (draw_open_loop) u.motor_command = ch[kDrawworksTorque];
+    u.wob = ch[kWob];
+    u.disturbance = ch[kVerticalDisturbance];
+  }
+  static double* DrawworksCommand(Plant::Input& u) { return &u.motor_command; }
+};
+
+template <>
+struct PlantTraits<model::DrillingPlant<double>> {
+  using Plant = model::DrillingPlant<double>;
+  static constexpr std::string_view kName = "drilling";
+  static constexpr bool kHasHoist = true, kHasString = true;
+  static constexpr std::array<Channel, 8> kAccepts = {kRotaryReference,     kTopDriveTorque,     kRockStiffness,
+                                                      kRotationalDisturbance, kOnBottom,         kHookSpeedReference,
+                                                      kDrawworksTorque,     kVerticalDisturbance};
+  static int TopDriveSpeedIndex(const Plant&) { return 7; }
+  static int BitSpeedIndex(const Plant& p) { return p.num_states() - 1; }
+  static int HookSpeedIndex(const Plant&) { return 3; }
+  static void Apply(const double* ch, bool top_open_loop, bool draw_open_loop, Plant::Input& u) {
+    if (top_open_loop) u.top_drive_command = ch[kTopDriveTorque];
+    if (draw_open_loop) u.drawworks_command = ch[kDrawworksTorque];
+    u.rock_stiffness = ch[kRockStiffness];
+    u.rotational_disturbance = ch[kRotationalDisturbance];
+    u.vertical_disturbance = ch[kVerticalDisturbance];
+    u.contact = ch[kOnBottom] > 0.5 ? model::BitContact::kOnBottom : model::BitContact::kOffBottom;
+  }
+  static double& TopCommand(Plant::Input& u) { return u.top_drive_command; }
+  static double* DrawworksCommand(Plant::Input& u) { return &u.drawworks_command; }
+};
+
+}  // namespace derrick::app

@@ -1,0 +1,264 @@
+#include "simulate/simulate_job.h"
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+
+#include "derrick/input_error.h"
+#include "derrick/model/drilling_plant.h"
+#include "derrick/units/units.h"
+#include "simulate/case_runner.h"
+#include "simulate/simulate_spec.h"
+#include "support/csv_writer.h"
+#include "support/number_format.h"
+#include "support/output_directory.h"
+#include "support/plot.h"
+#include "support/report.h"
+#include "support/summary.h"
+
+namespace derrick::app {
+namespace {
+
+model::StringOptions StringOptionsFor(const SimulateSpec& s, int sections) {
+  model::StringOptions o;
+  o.pipes = std::max(1.0, s.rig.pipes);
+  o.elements = sections - 1;
+  o.convention = s.rig.convention;
+  o.split = s.rig.split;
+  return o;
+}
+
+// Every lump spinning at the initial speed, the string untwisted.
+template <class State>
+void SpinString(State& x, int offset, double speed) {
+  for (int i = offset + 1; i < x.size(); i += 2) x[i] = speed;
+}
+
+CaseResult RunOneCase(const SimulateSpec& s, int sections) {
+  CaseResult r;
+  r.sections = sections;
+  const model::RigParams& p = s.rig.params;
+  if (s.plant == "torsional") {
+    const auto plant = model::MakeTorsionalPlant<double>(p, StringOptionsFor(s, sections), s.bit, s.ideal_actuators);
+    auto x = sim::ZeroState<model::TorsionalPlant<double>::State>(plant.num_states());
+    SpinString(x, 2, s.initial_rotary_speed);
+    RunCase(plant, x, s, p.top_drive_torque_max, 0.0, r);
+  } else if (s.plant == "hoist") {
+    const auto plant = model::MakeHoistPlant<double>(p, s.rig.pipes, s.ideal_actuators);
+    RunCase(plant, plant.RestingState(s.initial_hook_position, 0.0), s, 0.0, p.drawworks_torque_max, r);
+  } else {
+    const auto plant = model::MakeDrillingPlant<double>(p, StringOptionsFor(s, sections), s.bit, s.ideal_actuators);
+    auto x = sim::ZeroState<model::DrillingPlant<double>::State>(plant.num_states());
+    x.head<4>() = plant.hoist().RestingState(s.initial_hook_position, 0.0);
+    SpinString(x, 6, s.initial_rotary_speed);
+    RunCase(plant, x, s, p.top_drive_torque_max, p.drawworks_torque_max, r);
+  }
+  return r;
+}
+
+std::string CaseLabel(const SimulateSpec& s, const CaseResult& r) {
+  return s.plant == "hoist" ? "hoist" : std::to_string(r.sections) + " sections";
+}
+std::string CaseSuffix(const SimulateSpec& s, const CaseResult& r) {
+  if (s.sections.size() < 2 || s.plant == "hoist") return "";
+  std::string suffix = "_";  // appended, not "_" + ..., which trips a false GCC 12 -Wrestrict
+  suffix += std::to_string(r.sections);
+  suffix += "sections";
+  return suffix;
+}
+
+nlohmann::json PerformanceJson(const metrics::Performance& m, const std::string& e_unit) {
+  nlohmann::json j;
+  j["ise"] = m.ise;
+  j["iae"] = m.iae;
+  j["itae"] = m.itae;
+  j["rmse"] = m.rmse;
+  j["rms_effort"] = m.rms_effort;
+  j["window_s"] = m.duration;
+  j["units"] = {{"ise", "(" + e_unit + ")^2.s"}, {"iae", e_unit + ".s"}, {"itae", e_unit + ".s^2"},
+                {"rmse", e_unit}, {"rms_effort", "N.m"}};
+  return j;
+}
+
+nlohmann::json StickSlipJson(const StickSlipStats& s) {
+  nlohmann::json j;
+  j["stick_time_s"] = s.stick_s;
+  j["stick_slip_transient_time_s"] = s.transient_s;
+  j["slip_time_s"] = s.slip_s;
+  j["stick_events"] = s.stick_events;
+  j["first_stick_s"] = std::isnan(s.first_stick_s) ? nlohmann::json() : nlohmann::json(s.first_stick_s);
+  j["max_bit_speed_rpm"] = s.max_bit_speed / units::kRpm;
+  j["min_bit_speed_rpm"] = s.min_bit_speed / units::kRpm;
+  j["mean_bit_speed_rpm"] = s.mean_bit_speed / units::kRpm;
+  j["reference_rpm"] = s.reference / units::kRpm;
+  if (s.reference != 0) j["max_bit_speed_over_reference"] = s.max_bit_speed / s.reference;
+  j["severity_index"] = s.severity;
+  j["severity_index_definition"] = "(max - min)/(2 mean) of the bit speed over the analysis window";
+  return j;
+}
+
+std::vector<PlotRequest> DefaultPlots(const SimulateSpec& s) {
+  std::vector<PlotRequest> plots;
+  if (s.plant != "hoist") {
+    std::vector<std::string> speeds = {"top_drive_speed", "bit_speed"};
+    if (s.scenario.Has("rotary_speed_reference")) speeds.insert(speeds.begin(), "rotary_speed_reference");
+    plots.push_back({"rotary_speeds", "Rotational speeds", speeds, "rpm", false});
+    plots.push_back({"bit_speed_cases", "Bit speed", {"bit_speed"}, "rpm", true});
+  }
+  if (s.plant != "torsional") {
+    std::vector<std::string> v = {"hook_speed"};
+    if (s.scenario.Has("hook_speed_reference")) v.insert(v.begin(), "hook_speed_reference");
+    plots.push_back({"hook_speed", "Hook speed", v, "ft/min", false});
+    plots.push_back({"hook_position", "Hook position", {"hook_position"}, "m", false});
+  }
+  return plots;
+}
+
+// Series of one logged signal in a display unit.
+PlotSeries SeriesOf(const sim::SignalLog& log, const std::string& signal, const std::string& unit,
+                    const std::string& label) {
+  const std::vector<double>& y = log.Column(signal);
+  PlotSeries ps;
+  ps.label = label;
+  ps.x = log.time();
+  ps.y.reserve(y.size());
+  const std::string& si = log.unit(log.Find(signal));
+  if (!unit.empty()) units::CheckSameDimension(unit, si, "plot of '" + signal + "'");
+  for (double v : y) ps.y.push_back(unit.empty() ? v : units::FromSi(v, unit));
+  ps.dashed = signal.find("reference") != std::string::npos;
+  return ps;
+}
+
+}  // namespace
+
+int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+  const SimulateSpec spec = ReadSimulateSpec(job.root());
+  job.CheckAllKeysUsed();
+  std::vector<PlotRequest> plots = spec.plots.empty() ? DefaultPlots(spec) : spec.plots;
+  const std::vector<int> sections = spec.plant == "hoist" ? std::vector<int>{2} : spec.sections;
+
+  // The output folder is checked before the run (a bad --out fails fast) and filled only at the end.
+  const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / spec.name : options.out_dir;
+  OutputDirectory dir(out, {job.path()});
+
+  std::vector<CaseResult> results;
+  for (int n : sections) {
+    try {
+      results.push_back(RunOneCase(spec, n));
+    } catch (const DivergenceError& e) {
+      std::cerr << "derrick simulate: job '" << spec.name << "' failed (" << n << " sections): " << e.what() << "\n";
+      return kExitJobFailed;
+    }
+  }
+  // Check every plot against the logged signals before anything is written.
+  for (const PlotRequest& p : plots) {
+    for (const std::string& sig : p.signals) results.front().log.Column(sig);
+  }
+
+
+  nlohmann::json summary = NewSummary(spec.name, "simulate", job.path(), job.text());
+  summary["description"] = spec.description;
+  summary["rig"] = {{"preset", spec.rig.params.name},
+                    {"pipes", spec.rig.pipes},
+                    {"convention", ConventionName(spec.rig.convention)},
+                    {"inertia_split", spec.rig.split == model::InertiaSplit::kEqual ? "equal" : "thirds"}};
+  summary["plant"] = spec.plant;
+  summary["simulation"] = {{"dt_s", spec.clock.dt},
+                           {"duration_s", spec.clock.duration},
+                           {"sample_time_s", spec.clock.dt * spec.clock.control_every},
+                           {"log_interval_s", spec.clock.dt * spec.clock.log_every},
+                           {"steps", spec.clock.steps},
+                           {"integrator", "RK4, fixed step"}};
+  ReportBuilder report;
+  report.Heading(1, "simulate: " + spec.name);
+  if (!spec.description.empty()) report.Paragraph(spec.description);
+  report.KeyValue({{"rig", spec.rig.params.name + ", " + FormatNumber(spec.rig.pipes, 6) + " pipes, " +
+                               ConventionName(spec.rig.convention) + " C/K convention"},
+                   {"plant", spec.plant},
+                   {"dt", FormatNumber(spec.clock.dt, 6) + " s, " + std::to_string(spec.clock.steps) + " RK4 steps"}});
+
+  std::vector<std::vector<std::string>> rows;
+  nlohmann::json cases = nlohmann::json::array();
+  for (const CaseResult& r : results) {
+    nlohmann::json c;
+    if (spec.plant != "hoist") c["sections"] = r.sections, c["states"] = 2 * r.sections + (spec.plant == "drilling" ? 6 : 2);
+    c["wall_time_s"] = r.wall_s;
+    c["steps_per_second"] = r.wall_s > 0 ? r.steps / r.wall_s : 0.0;
+    if (r.has_rotary) c["rotary_loop"] = PerformanceJson(r.rotary, "rad/s");
+    if (r.has_hoist) c["hoist_loop"] = PerformanceJson(r.hoist, "m/s");
+    if (r.has_string) c["stick_slip"] = StickSlipJson(r.stick_slip);
+    nlohmann::json sw = nlohmann::json::array();
+    for (double t : r.switch_times) sw.push_back(std::isnan(t) ? nlohmann::json() : nlohmann::json(t));
+    if (!sw.empty()) c["switch_times_s"] = sw;
+    nlohmann::json final_values;
+    for (size_t i = 0; i < r.log.columns(); ++i) {
+      final_values[r.log.name(i) + " [" + r.log.unit(i) + "]"] = r.log.column(i).back();
+    }
+    c["final_values"] = final_values;
+    const std::string csv = "timeseries" + CaseSuffix(spec, r) + ".csv";
+    std::vector<Column> columns{{"time", "s", r.log.time()}};
+    for (size_t i = 0; i < r.log.columns(); ++i) columns.push_back({r.log.name(i), r.log.unit(i), r.log.column(i)});
+    WriteCsv(dir.PathFor(csv), columns);
+    c["timeseries_csv"] = csv;
+    cases.push_back(c);
+
+    std::vector<std::string> row = {CaseLabel(spec, r), FormatNumber(r.wall_s, 3)};
+    if (r.has_rotary) row.push_back(FormatNumber(r.rotary.ise, 4));
+    if (r.has_hoist) row.push_back(FormatNumber(r.hoist.ise, 4));
+    if (r.has_string) {
+      row.push_back(FormatNumber(r.stick_slip.stick_s, 4));
+      row.push_back(FormatNumber(r.stick_slip.slip_s, 4));
+      row.push_back(FormatNumber(r.stick_slip.max_bit_speed / units::kRpm, 4));
+    }
+    rows.push_back(row);
+  }
+  summary["cases"] = cases;
+
+  std::vector<std::string> headers = {"case", "wall time [s]"};
+  if (results.front().has_rotary) headers.push_back("rotary ISE [(rad/s)^2.s]");
+  if (results.front().has_hoist) headers.push_back("hoist ISE [(m/s)^2.s]");
+  if (results.front().has_string) {
+    headers.insert(headers.end(), {"stick [s]", "slip [s]", "max bit speed [rpm]"});
+  }
+  report.Heading(2, "Cases").Table(headers, rows);
+
+  // Plots: per case, or one overlay across cases.
+  nlohmann::json plot_files = nlohmann::json::array();
+  report.Heading(2, "Plots");
+  for (const PlotRequest& p : plots) {
+    auto render = [&](const std::string& base, PlotSpec ps) {
+      RenderPlot(ps, dir.PathFor(base + ".png"), dir.PathFor(base + ".svg"));
+      plot_files.push_back(base + ".png");
+      report.Image(ps.title, base + ".png");
+    };
+    const std::string unit_label = p.unit.empty() ? results.front().log.unit(results.front().log.Find(p.signals[0])) : p.unit;
+    if (p.overlay_cases) {
+      if (results.size() < 2) continue;
+      PlotSpec ps{p.title, "time [s]", p.signals[0] + " [" + unit_label + "]", "", {}};
+      for (const CaseResult& r : results) ps.series.push_back(SeriesOf(r.log, p.signals[0], p.unit, CaseLabel(spec, r)));
+      render(p.file, ps);
+      continue;
+    }
+    for (const CaseResult& r : results) {
+      PlotSpec ps{p.title + (results.size() > 1 ? " (" + CaseLabel(spec, r) + ")" : ""), "time [s]",
+                  "[" + unit_label + "]", "", {}};
+      for (const std::string& sig : p.signals) ps.series.push_back(SeriesOf(r.log, sig, p.unit, sig));
+      render(p.file + CaseSuffix(spec, r), ps);
+    }
+  }
+  summary["plots"] = plot_files;
+  if (!spec.reference_notes.empty()) {
+    report.Heading(2, "Notes");
+    for (const std::string& n : spec.reference_notes) report.Paragraph(n);
+  }
+  WriteJson(summary, dir.PathFor("summary.json"));
+  WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
+  dir.Commit();
+  if (!options.quiet) {
+    std::cout << "derrick simulate: " << spec.name << " -> " << out.string() << "\n";
+  }
+  if (summary_out) *summary_out = summary;
+  return kExitOk;
+}
+
+}  // namespace derrick::app

@@ -1,0 +1,179 @@
+#include "simulate/simulate_spec.h"
+
+#include <regex>
+#include <sstream>
+
+#include "derrick/units/units.h"
+#include "job/signal_spec.h"
+#include "simulate/plant_traits.h"
+
+namespace derrick::app {
+namespace {
+
+template <class Traits>
+bool Accepts(Channel c) {
+  for (Channel a : Traits::kAccepts) {
+    if (a == c) return true;
+  }
+  return false;
+}
+
+bool PlantAccepts(const std::string& plant, Channel c) {
+  if (plant == "torsional") return Accepts<PlantTraits<model::TorsionalPlant<double>>>(c);
+  if (plant == "hoist") return Accepts<PlantTraits<model::HoistPlant<double>>>(c);
+  return Accepts<PlantTraits<model::DrillingPlant<double>>>(c);
+}
+
+PiSpec ReadPi(const JobTable& t) {
+  PiSpec pi;
+  pi.enabled = t.Choice("type", {"pi", "none"}, "pi") == "pi";
+  if (!pi.enabled) return pi;
+  pi.kp = t.Number("kp");
+  pi.ki = t.Number("ki", 0.0);
+  pi.torque_max = t.Positive("torque_max", 0.0, true);
+  pi.feedforward = t.Bool("feedforward", true);
+  return pi;
+}
+
+}  // namespace
+
+SimulateSpec ReadSimulateSpec(const JobTable& root) {
+  SimulateSpec s;
+  s.name = root.String("name");
+  if (!std::regex_match(s.name, std::regex("[A-Za-z0-9_.-]+"))) {
+    root.Fail("name", "must be letters, digits, '_', '-' or '.', as it names the output folder");
+  }
+  s.description = root.String("description", "");
+  s.rig = ReadRigSpec(root);
+
+  const JobTable plant = root.Table("plant");
+  s.plant = plant.Choice("type", {"torsional", "hoist", "drilling"}, "torsional");
+  for (int64_t n : plant.IntegerOrIntegers("sections", 2)) {
+    if (n < 2 || n > 100001) plant.Fail("sections", "each entry must be an integer >= 2 (top drive + BHA)");
+    s.sections.push_back(static_cast<int>(n));
+  }
+  if (s.plant == "hoist" && plant.Has("sections")) plant.Fail("sections", "the hoist plant has no drill string");
+  s.ideal_actuators = plant.Bool("ideal_actuators", false);
+  s.bit.cutting_torque = plant.Bool("cutting_torque", false);
+  s.bit.absorber = plant.Bool("absorber", false);
+  s.bit.absorber_reaction_on_top = plant.Bool("absorber_reaction_on_top", false);
+  s.bit.force_model = plant.Choice("bit_force_model", {"cutting", "cutting_and_friction"}, "cutting") == "cutting"
+                          ? model::BitForceModel::kCutting
+                          : model::BitForceModel::kCuttingAndFriction;
+  s.initial_hook_position = plant.Quantity("initial_hook_position", "m", 0.0);
+  s.initial_rotary_speed = plant.Quantity("initial_rotary_speed", "rad/s", 0.0);
+
+  const JobTable simulation = root.Table("simulation");
+  const double dt = simulation.Number("dt");
+  s.clock = sim::MakeClock(dt, simulation.Number("duration"), simulation.Number("sample_time", 1e-3),
+                           simulation.Number("log_interval", 1e-3), simulation.Where());
+  s.state_bound = simulation.Positive("state_bound", 1e12);
+
+  if (const auto scenario = root.OptionalTable("scenario")) {
+    for (int c = 0; c < kChannelCount; ++c) {
+      const std::string name(kChannels[c].name);
+      if (!scenario->Has(name)) continue;
+      if (!PlantAccepts(s.plant, static_cast<Channel>(c))) {
+        scenario->Fail(name, "is not an input of the " + s.plant + " plant");
+      }
+      s.scenario.Set(name, ReadSignal(*scenario, name, kChannels[c].unit));
+    }
+    for (const JobTable& sw : scenario->TableArray("switch")) {
+      sim::LatchedSwitch l;
+      l.channel = sw.String("channel");
+      int c = -1;
+      for (int i = 0; i < kChannelCount; ++i) {
+        if (kChannels[i].name == l.channel) c = i;
+      }
+      if (c < 0 || !s.scenario.Has(l.channel)) sw.Fail("channel", "must name a channel set in [scenario]");
+      l.watch = sw.String("watch");
+      const bool above = sw.Has("above");
+      if (above == sw.Has("below")) sw.Fail({}, "give exactly one of 'above' or 'below'");
+      l.rising = above;
+      // The threshold is in SI, or "3 rpm" with the unit of the watched plant signal.
+      const std::string key = above ? "above" : "below";
+      if (sw.TypeOf(key) == "number") {
+        l.threshold = sw.Number(key);
+      } else {
+        std::istringstream is(sw.String(key));
+        std::string unit;
+        if (!(is >> l.threshold)) sw.Fail(key, "expected a number or \"value unit\"");
+        std::getline(is, unit);
+        unit.erase(0, unit.find_first_not_of(' '));
+        if (!unit.empty()) l.threshold = units::ToSi(l.threshold, unit);
+      }
+      l.then = ReadSignal(sw, "then", kChannels[c].unit);
+      s.scenario.AddSwitch(std::move(l));
+    }
+  }
+
+  if (const auto controller = root.OptionalTable("controller")) {
+    if (const auto t = controller->OptionalTable("top_drive")) {
+      if (s.plant == "hoist") t->Fail({}, "the hoist plant has no top drive");
+      s.top_drive = ReadPi(*t);
+    }
+    if (const auto t = controller->OptionalTable("drawworks")) {
+      if (s.plant == "torsional") t->Fail({}, "the torsional plant has no drawworks (its hook speed is prescribed)");
+      s.drawworks = ReadPi(*t);
+    }
+  }
+  if (s.top_drive.enabled && !s.scenario.Has("rotary_speed_reference")) {
+    root.Fail("controller", "the top-drive PI needs [scenario] rotary_speed_reference");
+  }
+  if (s.drawworks.enabled && !s.scenario.Has("hook_speed_reference")) {
+    root.Fail("controller", "the drawworks PI needs [scenario] hook_speed_reference");
+  }
+
+  if (const auto output = root.OptionalTable("output")) {
+    for (const JobTable& p : output->TableArray("plot")) {
+      PlotRequest r;
+      r.file = p.String("file");
+      if (!std::regex_match(r.file, std::regex("[A-Za-z0-9_-]+"))) p.Fail("file", "must be a plain base name");
+      r.title = p.String("title", r.file);
+      r.signals = p.Strings("signals");
+      r.unit = p.String("unit", "");
+      if (!r.unit.empty()) units::LookupUnit(r.unit);
+      r.overlay_cases = p.Bool("overlay_cases", false);
+      s.plots.push_back(std::move(r));
+    }
+  }
+  if (const auto analysis = root.OptionalTable("analysis")) {
+    s.analysis_from = analysis->Positive("from", 0.0, true);
+  }
+  if (root.Has("notes")) s.reference_notes = root.Strings("notes");
+  return s;
+}
+
+std::string SimulateHelp() {
+  std::ostringstream os;
+  os << "derrick simulate JOB.toml [--out DIR] [--quiet]\n\n"
+        "Simulates a plant of thesis chapter 3 with fixed-step RK4 and writes summary.json, timeseries CSV,\n"
+        "PNG/SVG plots and report.md to DIR (default out/<name>/). Job-file keys:\n\n"
+        "name = \"...\"   (required; names the output folder)   description = \"...\"   notes = [\"...\"]\n"
+     << RigHelp()
+     << "[plant]\n"
+        "  type = \"torsional\" | \"hoist\" | \"drilling\"   torsional: top drive + string + bit, hook speed prescribed;\n"
+        "                                   hoist: drawworks + drum + hook; drilling: both, coupled at the bit\n"
+        "  sections = 2 or [2, 3, 4]          lumped sections n + 1 (3.43); a list runs one case each\n"
+        "  ideal_actuators = false            bypass the (3.1) actuator dynamics (saturation stays)\n"
+        "  cutting_torque = false             add the cutting torque (3.34) to the bit load\n"
+        "  bit_force_model = \"cutting\" | \"cutting_and_friction\"   (3.33) or (3.24)-(3.26)\n"
+        "  absorber = false, absorber_reaction_on_top = false      shock sub (5.80)-(5.82)\n"
+        "  initial_hook_position = 0 (m), initial_rotary_speed = 0 (rad/s)\n"
+        "[simulation]\n"
+        "  dt (s, required), duration (s, required), sample_time = 1e-3 (s, multiple of dt),\n"
+        "  log_interval = 1e-3 (s, multiple of dt), state_bound = 1e12 (divergence bound on |state|)\n"
+        "[scenario]   channels (each a signal, see below):\n";
+  for (const auto& c : kChannels) os << "  " << c.name << " [" << c.unit << "]  " << c.meaning << "\n";
+  os << "  [[scenario.switch]] channel = \"hook_speed\", watch = \"bit_speed\", above = \"3 rpm\" (or below),\n"
+        "                      then = <signal>   latched replacement of a channel's signal (9.1.2)\n"
+        "[controller.top_drive] / [controller.drawworks]\n"
+        "  type = \"pi\" | \"none\", kp, ki = 0, torque_max = 0 (0: the rig's actuator limit),\n"
+        "  feedforward = true (drawworks: add the static holding torque)\n"
+        "[[output.plot]] file, title, signals = [...], unit = \"rpm\" (display unit), overlay_cases = false\n"
+        "[analysis] from = 0 (s): start of the window for the stick-slip statistics\n\n"
+     << SignalHelp() << "\n";
+  return os.str();
+}
+
+}  // namespace derrick::app

@@ -1,0 +1,52 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "derrick/sim/scenario.h"
+#include "derrick/sim/simulation_clock.h"
+#include "job/job_table.h"
+#include "job/rig_spec.h"
+
+namespace derrick::app {
+
+/// A PI speed loop of the simulate job ([controller.top_drive] or [controller.drawworks]).
+struct PiSpec {
+  bool enabled = false;
+  double kp = 0, ki = 0;   ///< N.m per rad/s and per rad (top drive); N.m per m/s and per m (drawworks)
+  double torque_max = 0;   ///< N.m, 0 = the rig's actuator limit
+  bool feedforward = true; ///< drawworks: add the static holding torque of (3.19) to the PI output
+};
+
+/// One plot of the job: signals against time, in a display unit.
+struct PlotRequest {
+  std::string file;    ///< base name: writes <file>.png and <file>.svg
+  std::string title;
+  std::vector<std::string> signals;
+  std::string unit;    ///< display unit of all signals ("" = SI as logged)
+  bool overlay_cases = false;  ///< one series per case (e.g. per section count), Fig. 9.6
+};
+
+/// Everything `derrick simulate JOB.toml` reads (see SimulateHelp()).
+struct SimulateSpec {
+  std::string name, description;
+  RigSpec rig;
+  std::string plant;            ///< "torsional" | "hoist" | "drilling"
+  std::vector<int> sections;    ///< lumped sections = n + 1, one case each
+  bool ideal_actuators = false;
+  model::BitEndOptions bit;
+  double initial_hook_position = 0;  ///< m
+  double initial_rotary_speed = 0;   ///< rad/s, every lump
+  sim::SimulationClock clock;
+  double state_bound = 1e12;
+  sim::Scenario scenario;
+  PiSpec top_drive, drawworks;
+  std::vector<PlotRequest> plots;
+  double analysis_from = 0;     ///< s, start of the window for the stick-slip statistics
+  std::vector<std::string> reference_notes;  ///< [notes] lines, echoed into report.md
+};
+
+SimulateSpec ReadSimulateSpec(const JobTable& root);
+std::string SimulateHelp();
+
+}  // namespace derrick::app

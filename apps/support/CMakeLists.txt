@@ -1,0 +1,18 @@
+# derrick_app_support: the output side of the `derrick` program (DESIGN.md §5, §6): the all-or-nothing
+# output directory, CSV time series, gnuplot figures, summary.json, report.md, progress and timing.
+# No modelling code. Code includes it as "support/<file>.h".
+add_library(derrick_app_support STATIC
+  csv_writer.cc
+  number_format.cc
+  output_directory.cc
+  plot.cc
+  progress.cc
+  report.cc
+  sha256.cc
+  summary.cc)
+target_include_directories(derrick_app_support PUBLIC ${PROJECT_SOURCE_DIR}/apps)
+target_link_libraries(derrick_app_support PUBLIC derrick_core nlohmann_json::nlohmann_json)
+target_compile_features(derrick_app_support PUBLIC cxx_std_20)
+target_compile_options(derrick_app_support PRIVATE -Wall -Wextra)
+# The version written into every summary.json.
+target_compile_definitions(derrick_app_support PRIVATE DERRICK_VERSION="${PROJECT_VERSION}")

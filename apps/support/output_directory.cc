@@ -1,0 +1,209 @@
+#include "support/output_directory.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <utility>
+
+#include "derrick/input_error.h"
+
+namespace derrick::app {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Resolves symlinks and "..", so that `out/../examples` and `examples` compare equal. Components
+// that do not exist yet are kept lexically.
+fs::path ComparablePath(const fs::path& p) {
+  std::error_code ec;
+  fs::path canonical = fs::weakly_canonical(fs::absolute(p), ec);
+  return ec ? fs::absolute(p).lexically_normal() : canonical;
+}
+
+// True if `inner` is `outer` or lies below it, compared component by component so that
+// "out/job.toml" is not mistaken to be inside "out/job".
+bool IsSameOrInside(const fs::path& outer, const fs::path& inner) {
+  auto [outer_end, inner_it] = std::mismatch(outer.begin(), outer.end(), inner.begin(), inner.end());
+  // A trailing empty component ("dir/") matches anything.
+  return outer_end == outer.end() || (std::next(outer_end) == outer.end() && outer_end->empty());
+}
+
+}  // namespace
+
+fs::path UniqueSiblingPath(const fs::path& path, std::string_view tag) {
+  // The pid separates concurrent processes, the counter separates objects of one process.
+  static std::atomic<unsigned long> counter{0};
+  const unsigned long n = counter.fetch_add(1);
+  // Appended piece by piece: `"." + std::string(...)` trips GCC 12's false -Wrestrict at -O3.
+  std::string name = path.filename().string();
+  name += '.';
+  name += tag;
+  name += '-';
+  name += std::to_string(::getpid());
+  name += '-';
+  name += std::to_string(n);
+  return path.parent_path() / name;
+}
+
+OutputDirectory::OutputDirectory(fs::path final_dir, std::vector<fs::path> input_paths)
+    : input_paths_(std::move(input_paths)) {
+  if (final_dir.empty()) throw InputError("output directory: the path is empty");
+  final_dir_ = fs::absolute(final_dir).lexically_normal();
+  // "out/job/" has an empty file name; its staging sibling must be "out/job.partial-...".
+  if (!final_dir_.has_filename()) final_dir_ = final_dir_.parent_path();
+  if (final_dir_ == final_dir_.root_path()) {
+    throw InputError("output directory '" + final_dir.string() + "': refusing to use a filesystem root");
+  }
+  // Checked before the job runs, so a bad --out fails in milliseconds rather than after the job.
+  CheckFinalDirectory();
+
+  fs::create_directories(final_dir_.parent_path());
+  staging_dir_ = UniqueSiblingPath(final_dir_, "partial");
+  // A leftover with our own pid belongs to a dead process (pids are reused), so it is garbage.
+  std::error_code ignored;
+  fs::remove_all(staging_dir_, ignored);
+  fs::create_directory(staging_dir_);
+  try {
+    WriteTextFileAtomically(staging_dir_ / kMarkerFileName,
+                            "Written by derrick. A later run may replace this directory.\n");
+  } catch (...) {
+    RemoveStaging();
+    throw;
+  }
+}
+
+OutputDirectory::~OutputDirectory() {
+  if (!committed_) RemoveStaging();
+}
+
+OutputDirectory::OutputDirectory(OutputDirectory&& other) noexcept
+    : final_dir_(std::move(other.final_dir_)),
+      staging_dir_(std::exchange(other.staging_dir_, {})),
+      input_paths_(std::move(other.input_paths_)),
+      committed_(std::exchange(other.committed_, true)) {}
+
+OutputDirectory& OutputDirectory::operator=(OutputDirectory&& other) noexcept {
+  if (this != &other) {
+    if (!committed_) RemoveStaging();
+    final_dir_ = std::move(other.final_dir_);
+    staging_dir_ = std::exchange(other.staging_dir_, {});
+    input_paths_ = std::move(other.input_paths_);
+    committed_ = std::exchange(other.committed_, true);
+  }
+  return *this;
+}
+
+void OutputDirectory::RemoveStaging() noexcept {
+  if (staging_dir_.empty()) return;
+  std::error_code ignored;  // Cleanup runs during unwinding; it must not throw.
+  fs::remove_all(staging_dir_, ignored);
+}
+
+void OutputDirectory::CheckFinalDirectory() const {
+  const fs::path final_comparable = ComparablePath(final_dir_);
+  for (const fs::path& input : input_paths_) {
+    if (input.empty()) continue;
+    if (IsSameOrInside(final_comparable, ComparablePath(input))) {
+      throw InputError("output directory '" + final_dir_.string() + "' contains the input '" +
+                       input.string() + "'; writing it would destroy the input. Choose another --out.");
+    }
+  }
+  std::error_code ec;
+  const fs::file_status status = fs::status(final_dir_, ec);
+  if (!fs::exists(status)) return;
+  if (!fs::is_directory(status)) {
+    throw InputError("output directory '" + final_dir_.string() +
+                     "' exists and is not a directory. Choose another --out.");
+  }
+  const bool empty = fs::is_empty(final_dir_, ec) && !ec;
+  if (!empty && !fs::exists(final_dir_ / kMarkerFileName)) {
+    throw InputError("output directory '" + final_dir_.string() +
+                     "' exists, is not empty and was not written by derrick (no " +
+                     std::string(kMarkerFileName) +
+                     "); refusing to replace it. Remove it or choose another --out.");
+  }
+}
+
+fs::path OutputDirectory::PathFor(std::string_view file_name) const {
+  if (committed_) throw std::logic_error("OutputDirectory::PathFor called after Commit()");
+  const bool bad = file_name.empty() || file_name == "." || file_name == kMarkerFileName ||
+                   file_name.find_first_of(std::string_view("/\\\0", 3)) != std::string_view::npos ||
+                   file_name.find("..") != std::string_view::npos;
+  if (bad) {
+    throw InputError("output file name '" + std::string(file_name) +
+                     "' is not a plain file name (no '/', '\\', '..')");
+  }
+  return staging_dir_ / fs::path(file_name);
+}
+
+void OutputDirectory::Commit() {
+  if (committed_) throw std::logic_error("OutputDirectory::Commit called twice");
+  // Again, because the directory may have appeared or changed while the job ran.
+  CheckFinalDirectory();
+
+  if (!fs::exists(fs::symlink_status(final_dir_))) {
+    fs::rename(staging_dir_, final_dir_);
+    committed_ = true;
+    return;
+  }
+#if defined(RENAME_EXCHANGE)
+  // Linux: swap the two directories in one step, so the final path never disappears.
+  if (::renameat2(AT_FDCWD, staging_dir_.c_str(), AT_FDCWD, final_dir_.c_str(), RENAME_EXCHANGE) == 0) {
+    committed_ = true;
+    RemoveStaging();  // Now holds the previous output.
+    return;
+  }
+  if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP) {
+    throw fs::filesystem_error("cannot replace output directory", staging_dir_, final_dir_,
+                               std::error_code(errno, std::generic_category()));
+  }
+#endif
+  // Portable fallback (or a filesystem without RENAME_EXCHANGE): move the old directory aside,
+  // move the new one in, and put the old one back if that fails.
+  const fs::path old_dir = UniqueSiblingPath(final_dir_, "old");
+  fs::rename(final_dir_, old_dir);
+  try {
+    fs::rename(staging_dir_, final_dir_);
+  } catch (...) {
+    std::error_code ignored;
+    fs::rename(old_dir, final_dir_, ignored);
+    throw;
+  }
+  committed_ = true;
+  std::error_code ignored;  // The new output is in place; a leftover old copy is only clutter.
+  fs::remove_all(old_dir, ignored);
+}
+
+void WriteFileAtomically(const fs::path& path, const std::function<void(std::ostream&)>& write) {
+  const fs::path temp = UniqueSiblingPath(path, "tmp");
+  try {
+    std::ofstream stream(temp, std::ios::binary | std::ios::trunc);
+    if (!stream) throw std::runtime_error("cannot create '" + temp.string() + "'");
+    write(stream);
+    stream.flush();
+    if (!stream) throw std::runtime_error("I/O error while writing '" + temp.string() + "'");
+    stream.close();
+    if (!stream) throw std::runtime_error("I/O error while closing '" + temp.string() + "'");
+    fs::rename(temp, path);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(temp, ignored);
+    throw;
+  }
+}
+
+void WriteTextFileAtomically(const fs::path& path, std::string_view contents) {
+  WriteFileAtomically(path, [contents](std::ostream& out) {
+    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+  });
+}
+
+}  // namespace derrick::app

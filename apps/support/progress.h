@@ -1,0 +1,71 @@
+#pragma once
+
+#include <cstdio>
+#include <mutex>
+#include <string>
+#include <string_view>
+
+#include "support/timer.h"
+
+namespace derrick::app {
+
+/// Options of ProgressPrinter. (At namespace scope rather than nested: a nested struct with default
+/// member initialisers cannot be a defaulted constructor argument of its enclosing class.)
+struct ProgressOptions {
+  bool quiet = false;           ///< --quiet: print nothing.
+  bool force = false;           ///< Print even when the stream is not a terminal.
+  double min_interval_s = 0.1;  ///< Throttle: at most one line per this many seconds.
+};
+
+/// The progress line of a long job on stderr (DESIGN.md §6): "tune: iteration 12  cost 3.2e-04
+/// [14.2 s]", redrawn in place.
+///
+/// It prints only when the stream is a terminal, so logs, pipes and CI output stay clean; `force`
+/// prints anyway (one line per update instead of redrawing, since a file cannot redraw), `quiet`
+/// (--quiet) silences it whatever else is set. Updates are throttled to at most one line per
+/// `min_interval_s` (0.1 s, i.e. ≤ 10 Hz): a solver callback may call Update() thousands of times a
+/// second, and writing each would slow the job and flood the terminal. The first update and
+/// Finish() are never throttled.
+///
+///   ProgressPrinter progress("tune", {.quiet = options.quiet});
+///   ... in the iteration callback:  progress.Iteration(summary.iteration, summary.cost);
+///   progress.Finish("converged");
+///
+/// Update() is thread-safe (solvers may report from worker threads). Nothing goes to stdout.
+class ProgressPrinter final {
+ public:
+  /// `stream` defaults to stderr; tests pass a temporary file together with `force`.
+  explicit ProgressPrinter(std::string label, ProgressOptions options = {}, std::FILE* stream = stderr);
+  /// Ends the progress line with a newline if anything was printed (Finish() without a message).
+  ~ProgressPrinter();
+
+  ProgressPrinter(const ProgressPrinter&) = delete;
+  ProgressPrinter& operator=(const ProgressPrinter&) = delete;
+
+  /// Shows "label: message [elapsed s]" unless throttled or disabled.
+  void Update(std::string_view message);
+  /// Update("iteration N  cost C").
+  void Iteration(long iteration, double cost);
+  /// Shows the final message (never throttled) and ends the line. Later updates are ignored.
+  void Finish(std::string_view message = {});
+
+  /// False when quiet, or when not forced and the stream is not a terminal.
+  bool enabled() const { return enabled_; }
+  const Stopwatch& stopwatch() const { return stopwatch_; }
+
+ private:
+  void Print(std::string_view message, bool final_line);
+
+  std::string label_;
+  ProgressOptions options_;
+  std::FILE* stream_;
+  bool enabled_;
+  bool redraw_;  // Terminal: redraw one line with '\r'. Otherwise one line per update.
+  bool printed_ = false;
+  bool finished_ = false;
+  double last_print_s_ = 0.0;
+  Stopwatch stopwatch_;
+  std::mutex mutex_;
+};
+
+}  // namespace derrick::app

@@ -1,0 +1,50 @@
+#pragma once
+
+#include <Eigen/Core>
+
+namespace derrick::sim {
+
+/// A zero state of the plant's state type: fixed-size states ignore `n`.
+template <class State>
+State ZeroState(int n) {
+  if constexpr (State::RowsAtCompileTime == Eigen::Dynamic) {
+    return State::Zero(n);
+  } else {
+    return State::Zero();
+  }
+}
+
+/// Classic fixed-step fourth-order Runge–Kutta on a plant (DESIGN.md §4).
+///
+/// Plant concept: `using State`, `using Input`, `int num_states() const` and
+/// `void CalcDerivatives(const State& x, const Input& u, State& xdot) const`. The input is held over
+/// the step (zero-order hold of the controller output and of the exogenous signals at dt).
+/// The four stage buffers are allocated once here, so Step() never allocates, also for dynamic-size
+/// states. An Rk4 object is not shared between threads; make one per simulation.
+template <class Plant>
+class Rk4 final {
+ public:
+  using State = typename Plant::State;
+  using Input = typename Plant::Input;
+  using Scalar = typename State::Scalar;
+
+  explicit Rk4(int num_states)
+      : k1_(ZeroState<State>(num_states)), k2_(k1_), k3_(k1_), k4_(k1_), stage_(k1_) {}
+
+  void Step(const Plant& plant, const Input& u, double dt, State& x) {
+    const Scalar h(dt), half(0.5 * dt), sixth(dt / 6.0);
+    plant.CalcDerivatives(x, u, k1_);
+    stage_ = x + half * k1_;
+    plant.CalcDerivatives(stage_, u, k2_);
+    stage_ = x + half * k2_;
+    plant.CalcDerivatives(stage_, u, k3_);
+    stage_ = x + h * k3_;
+    plant.CalcDerivatives(stage_, u, k4_);
+    x += sixth * (k1_ + Scalar(2.0) * (k2_ + k3_) + k4_);
+  }
+
+ private:
+  State k1_, k2_, k3_, k4_, stage_;
+};
+
+}  // namespace derrick::sim

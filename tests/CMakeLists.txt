@@ -1,0 +1,24 @@
+# One Catch2 executable holds every *_test.cc under tests/, mirroring the source folders.
+# Tests that need ../shared/data skip cleanly when the folder is absent (tests/support/shared_data.h).
+include(Catch)
+file(GLOB_RECURSE DERRICK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+if(NOT TARGET derrick_app)
+  # Without the apps (DERRICK_BUILD_APPS=OFF) the tests of apps/ cannot link; leave them out.
+  list(FILTER DERRICK_TEST_SOURCES EXCLUDE REGEX "/tests/apps/")
+endif()
+add_executable(derrick_tests catch_main.cc ${DERRICK_TEST_SOURCES})
+target_include_directories(derrick_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/apps)
+target_link_libraries(derrick_tests PRIVATE derrick::core Ceres::ceres Catch2::Catch2)
+if(TARGET derrick_app)
+  target_link_libraries(derrick_tests PRIVATE derrick_app)
+endif()
+target_compile_definitions(derrick_tests PRIVATE
+  DERRICK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DERRICK_BINARY_DIR="${PROJECT_BINARY_DIR}")
+catch_discover_tests(derrick_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# CLI tests and the install/consumer test are added by their own CMake files.
+file(GLOB DERRICK_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/tests.cmake)
+foreach(f ${DERRICK_TEST_CMAKE})
+  include(${f})
+endforeach()
