@@ -33,22 +33,29 @@ model::StringOptions TwoSections() {
   return o;
 }
 
-// A drilling state in the slip phase: hoist holding, hook moving down slowly, string turning.
+// The operating point: the hoist holds the hook 1 m above x = 0 while it moves down at 3 ft/min,
+// and the string turns at 6 rpm in the slip phase with the top drive balancing its friction. The
+// inputs hold this point for the whole run, so the timing is of a realistic state (a hook that
+// drifted kilometres away would time the drum-layer search instead).
+constexpr double kTopTorque = 0.65;  // N.m: cr·ω + Tcr + cb·ω + bit friction at 6 rpm
+double HoldingTorque() {
+  return model::MakeHoistPlant<double>(model::FieldRig(), 100).StaticMotorTorque(-1.0, 0.0);
+}
 template <class State>
 void DrillingState(State& x) {
   x.setZero();
-  x[0] = 3.0e4;
+  x[0] = HoldingTorque();
   x[2] = -1.0;
   x[3] = 3 * 0.3048 / 60;
-  x[4] = 500;
+  x[4] = kTopTorque;
   x[7] = 0.63;
-  x[9] = 0.6;
+  x[9] = 0.63;
 }
 
 void BM_Hoist(benchmark::State& state) {
   const auto plant = model::MakeHoistPlant<double>(model::FieldRig(), 100);
   auto x = plant.RestingState(-1.0, 0.0);
-  const model::HoistInput<double> u{x[0] + 10.0, 0.0, 0.0};
+  const model::HoistInput<double> u{x[0], 0.0, 0.0};
   sim::Rk4<model::HoistPlant<double>> rk4(4);
   for (auto _ : state) {
     rk4.Step(plant, u, kDt, x);
@@ -62,7 +69,7 @@ void BM_DrillingPlant(benchmark::State& state) {
   using P = std::decay_t<decltype(plant)>;
   P::State x;
   DrillingState(x);
-  const P::Input u{3.0e4, 600.0, 150.0, 0.0, 0.0, model::BitContact::kOnBottom};
+  const P::Input u{HoldingTorque(), kTopTorque, 150.0, 0.0, 0.0, model::BitContact::kOnBottom};
   sim::Rk4<P> rk4(plant.num_states());
   for (auto _ : state) {
     rk4.Step(plant, u, kDt, x);
@@ -76,8 +83,8 @@ PlainDrilling MakePlain() {
   const model::StringCoefficients c = model::ComputeStringCoefficients(p, 100, 1, model::StringConvention::kPhysical,
                                                                        model::InertiaSplit::kEqual);
   PlainDrilling q = PlainDrilling::Make(p, 100, c.ir, c.ib, c.stiffness, c.damping);
-  q.u_draw = 3.0e4;
-  q.u_top = 600.0;
+  q.u_draw = HoldingTorque();
+  q.u_top = kTopTorque;
   q.eps = 150.0;
   return q;
 }
@@ -99,8 +106,9 @@ void BM_TorsionalString(benchmark::State& state) {
   const auto plant = model::MakeTorsionalPlant<double>(model::FieldRig(), o, {});
   using P = std::decay_t<decltype(plant)>;
   P::State x = P::State::Zero(plant.num_states());
-  for (int i = 3; i < x.size(); i += 2) x[i] = 0.6;
-  const P::Input u{600.0, 3 * 0.3048 / 60, 150.0, 0.0, model::BitContact::kOnBottom};
+  for (int i = 3; i < x.size(); i += 2) x[i] = 0.63;
+  x[0] = kTopTorque;
+  const P::Input u{kTopTorque, 3 * 0.3048 / 60, 150.0, 0.0, model::BitContact::kOnBottom};
   sim::Rk4<P> rk4(plant.num_states());
   for (auto _ : state) {
     rk4.Step(plant, u, kDt, x);
@@ -117,7 +125,7 @@ double PlainVersusModelDifference() {
   P::State x;
   DrillingState(x);
   Eigen::Matrix<double, 10, 1> y = x;
-  const P::Input u{3.0e4, 600.0, 150.0, 0.0, 0.0, model::BitContact::kOnBottom};
+  const P::Input u{HoldingTorque(), kTopTorque, 150.0, 0.0, 0.0, model::BitContact::kOnBottom};
   const PlainDrilling q = MakePlain();
   sim::Rk4<P> rk4(10);
   for (int k = 0; k < 100000; ++k) {
@@ -127,11 +135,27 @@ double PlainVersusModelDifference() {
   return ((x - y).cwiseAbs().array() / (1.0 + x.cwiseAbs().array())).maxCoeff();
 }
 
+// State after the benchmark, to show the operating point held (printed, not asserted).
+double HookDriftAfter(int steps) {
+  const auto plant = model::MakeDrillingPlant<double, 1>(model::FieldRig(), TwoSections(), {});
+  using P = std::decay_t<decltype(plant)>;
+  P::State x;
+  DrillingState(x);
+  const P::Input u{HoldingTorque(), kTopTorque, 150.0, 0.0, 0.0, model::BitContact::kOnBottom};
+  sim::Rk4<P> rk4(10);
+  for (int k = 0; k < steps; ++k) rk4.Step(plant, u, kDt, x);
+  return x[2] + 1.0;
+}
+
 // Collects each benchmark's real time per iteration while printing as usual.
 class RecordingReporter final : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) ns_[r.benchmark_name()] = r.GetAdjustedRealTime();  // ns (default unit)
+    // The mean of repetitions when there are any, else the single run (ns, the default unit).
+    for (const Run& r : runs) {
+      if (r.run_type == Run::RT_Iteration && !ns_.count(r.run_name.str())) ns_[r.run_name.str()] = r.GetAdjustedRealTime();
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "mean") ns_[r.run_name.str()] = r.GetAdjustedRealTime();
+    }
     ConsoleReporter::ReportRuns(runs);
   }
   std::map<std::string, double> ns_;
@@ -165,6 +189,7 @@ int main(int argc, char** argv) {
   std::printf("\n(b) drilling plant / plain loop = %.3f  (target <= 1.3)\n", model / plain);
   std::printf("(b) drilling plant: %.3g RK4 steps per second on one core (target >= 5e6)\n", 1e9 / model);
   std::printf("    plain loop and model agree to %.2e (max relative state difference after 1 s)\n", diff);
+  std::printf("    hook drift over 1e6 steps (10 s): %.3g m\n", derrick::bench::HookDriftAfter(1000000));
   std::ofstream(json_path) << j.dump(2) << "\n";
   std::printf("wrote %s\n", json_path.c_str());
   return 0;

@@ -18,7 +18,7 @@ target_compile_definitions(derrick_tests PRIVATE
 catch_discover_tests(derrick_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # CLI tests and the install/consumer test are added by their own CMake files.
-file(GLOB DERRICK_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/tests.cmake)
+file(GLOB_RECURSE DERRICK_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests.cmake)
 foreach(f ${DERRICK_TEST_CMAKE})
   include(${f})
 endforeach()

@@ -3,6 +3,7 @@
 // Runs one case of a simulate job on one plant type: scenario channels → plant inputs, the PI
 // loops at the sample time, latched switches, logging, and the loop metrics (5.83)–(5.87).
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -81,6 +82,16 @@ class CaseLoop final {
       units.emplace_back(kChannels[c].unit);
       logged_channels_.push_back(c);
     }
+    if (spec.log_states) {
+      // Every state not already logged as a plant signal (e.g. section1_speed, bit_angle).
+      for (int i = 0; i < plant.num_states(); ++i) {
+        const std::string n = plant.StateName(i);
+        if (std::find(names.begin(), names.end(), n) != names.end()) continue;
+        names.push_back(n);
+        units.emplace_back(plant.StateUnit(i));
+        logged_states_.push_back(i);
+      }
+    }
     if (top_pi_) names.emplace_back("top_drive_command"), units.emplace_back("N.m");
     if (draw_pi_) names.emplace_back("drawworks_command"), units.emplace_back("N.m");
     row_.assign(names.size(), 0.0);
@@ -135,6 +146,7 @@ class CaseLoop final {
     plant_.EvaluateSignals(x, u, row_.data());
     size_t k = Plant::kSignalNames.size();
     for (int c : logged_channels_) row_[k++] = channels_[c];
+    for (int i : logged_states_) row_[k++] = x[i];
     if (top_pi_) row_[k++] = top_command_;
     if (draw_pi_) row_[k++] = draw_command_;
     result_.log.Append(t, row_.data());
@@ -187,7 +199,7 @@ class CaseLoop final {
   std::array<double, kChannelCount> channels_{};
   std::optional<control::PiController<double>> top_pi_, draw_pi_;
   metrics::PerformanceAccumulator rotary_, hoist_;
-  std::vector<int> logged_channels_;
+  std::vector<int> logged_channels_, logged_states_;
   std::vector<double> row_, watched_;
   int phase_index_ = -1, last_phase_ = -1;
   double top_command_ = 0, draw_command_ = 0;  // held controller outputs, N.m

@@ -150,9 +150,14 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
       return kExitJobFailed;
     }
   }
-  // Check every plot against the logged signals before anything is written.
+  // Check every plot against the logged signals before anything is written. A signal may be absent
+  // from some cases (section2_speed exists only with 4 or more sections), but not from all.
   for (const PlotRequest& p : plots) {
-    for (const std::string& sig : p.signals) results.front().log.Column(sig);
+    for (const std::string& sig : p.signals) {
+      bool found = false;
+      for (const CaseResult& r : results) found = found || r.log.Find(sig) >= 0;
+      if (!found) results.front().log.Column(sig);  // throws InputError listing the logged signals
+    }
   }
 
 
@@ -231,7 +236,10 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
       plot_files.push_back(base + ".png");
       report.Image(ps.title, base + ".png");
     };
-    const std::string unit_label = p.unit.empty() ? results.front().log.unit(results.front().log.Find(p.signals[0])) : p.unit;
+    const sim::SignalLog& first = results.front().log;
+    const std::string unit_label = !p.unit.empty()              ? p.unit
+                                   : first.Find(p.signals[0]) >= 0 ? first.unit(first.Find(p.signals[0]))
+                                                                   : "";
     if (p.overlay_cases) {
       if (results.size() < 2) continue;
       PlotSpec ps{p.title, "time [s]", p.signals[0] + " [" + unit_label + "]", "", {}};
@@ -242,7 +250,9 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
     for (const CaseResult& r : results) {
       PlotSpec ps{p.title + (results.size() > 1 ? " (" + CaseLabel(spec, r) + ")" : ""), "time [s]",
                   "[" + unit_label + "]", "", {}};
-      for (const std::string& sig : p.signals) ps.series.push_back(SeriesOf(r.log, sig, p.unit, sig));
+      for (const std::string& sig : p.signals) {
+        if (r.log.Find(sig) >= 0) ps.series.push_back(SeriesOf(r.log, sig, p.unit, sig));
+      }
       render(p.file + CaseSuffix(spec, r), ps);
     }
   }

@@ -1,8 +1,10 @@
 #include "simulate/simulate_spec.h"
 
+#include <algorithm>
 #include <regex>
 #include <sstream>
 
+#include "derrick/input_error.h"
 #include "derrick/units/units.h"
 #include "job/signal_spec.h"
 #include "simulate/plant_traits.h"
@@ -22,6 +24,79 @@ bool PlantAccepts(const std::string& plant, Channel c) {
   if (plant == "torsional") return Accepts<PlantTraits<model::TorsionalPlant<double>>>(c);
   if (plant == "hoist") return Accepts<PlantTraits<model::HoistPlant<double>>>(c);
   return Accepts<PlantTraits<model::DrillingPlant<double>>>(c);
+}
+
+using NamedUnits = std::vector<std::pair<std::string, std::string>>;
+
+template <class Plant>
+NamedUnits SignalsOf() {
+  NamedUnits out;
+  for (size_t i = 0; i < Plant::kSignalNames.size(); ++i) out.emplace_back(Plant::kSignalNames[i], Plant::kSignalUnits[i]);
+  return out;
+}
+
+// The plant outputs a switch may watch, with their SI units.
+NamedUnits PlantSignals(const std::string& plant) {
+  if (plant == "torsional") return SignalsOf<model::TorsionalPlant<double>>();
+  if (plant == "hoist") return SignalsOf<model::HoistPlant<double>>();
+  return SignalsOf<model::DrillingPlant<double>>();
+}
+
+// Every column the run will log (plant outputs, channels, states, commands), as the case runner
+// builds them; plots are checked against this list before anything runs.
+NamedUnits LoggedSignals(const SimulateSpec& s) {
+  NamedUnits out = PlantSignals(s.plant);
+  auto add = [&](const std::string& name, const std::string& unit) {
+    for (const auto& [n, u] : out) {
+      if (n == name) return;
+    }
+    out.emplace_back(name, unit);
+  };
+  for (const auto& c : kChannels) {
+    if (s.scenario.Has(std::string(c.name))) add(std::string(c.name), std::string(c.unit));
+  }
+  if (s.log_states) {
+    const int sections = *std::max_element(s.sections.begin(), s.sections.end());
+    model::StringOptions o;
+    o.elements = sections - 1;
+    const model::RigParams p = model::FieldRig();
+    if (s.plant == "torsional") {
+      const auto plant = model::MakeTorsionalPlant<double>(p, o, {});
+      for (int i = 0; i < plant.num_states(); ++i) add(plant.StateName(i), plant.StateUnit(i));
+    } else if (s.plant == "hoist") {
+      for (int i = 0; i < 4; ++i) add(model::HoistPlant<double>::StateName(i), model::HoistPlant<double>::StateUnit(i));
+    } else {
+      const auto plant = model::MakeDrillingPlant<double>(p, o, {});
+      for (int i = 0; i < plant.num_states(); ++i) add(plant.StateName(i), plant.StateUnit(i));
+    }
+  }
+  if (s.top_drive.enabled) add("top_drive_command", "N.m");
+  if (s.drawworks.enabled) add("drawworks_command", "N.m");
+  return out;
+}
+
+std::string NamesOf(const NamedUnits& list) {
+  std::string names;
+  for (const auto& [n, u] : list) names += (names.empty() ? "" : ", ") + n;
+  return names;
+}
+
+const std::string* UnitOf(const NamedUnits& list, const std::string& name) {
+  for (const auto& [n, u] : list) {
+    if (n == name) return &u;
+  }
+  return nullptr;
+}
+
+// A unit given in the job for a quantity whose SI unit is `si`: known, and of the same dimension.
+void CheckUnitAt(const JobTable& t, const std::string& key, const std::string& unit, const std::string& si) {
+  try {
+    units::CheckSameDimension(unit, si, t.Where(key));
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    if (what.find(t.Where(key)) != std::string::npos) throw;
+    t.Fail(key, what);
+  }
 }
 
 PiSpec ReadPi(const JobTable& t) {
@@ -64,9 +139,14 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   s.initial_rotary_speed = plant.Quantity("initial_rotary_speed", "rad/s", 0.0);
 
   const JobTable simulation = root.Table("simulation");
-  const double dt = simulation.Number("dt");
-  s.clock = sim::MakeClock(dt, simulation.Number("duration"), simulation.Number("sample_time", 1e-3),
-                           simulation.Number("log_interval", 1e-3), simulation.Where());
+  // Each key is checked where it is written, so the message points at its own line.
+  const double dt = simulation.Positive("dt");
+  const double duration = simulation.Positive("duration");
+  const double sample_time = simulation.Number("sample_time", 1e-3);
+  const double log_interval = simulation.Number("log_interval", 1e-3);
+  sim::MultipleOfDt(sample_time, dt, "sample_time", simulation.Where("sample_time"));
+  sim::MultipleOfDt(log_interval, dt, "log_interval", simulation.Where("log_interval"));
+  s.clock = sim::MakeClock(dt, duration, sample_time, log_interval, simulation.Where());
   s.state_bound = simulation.Positive("state_bound", 1e12);
 
   if (const auto scenario = root.OptionalTable("scenario")) {
@@ -87,6 +167,9 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
       }
       if (c < 0 || !s.scenario.Has(l.channel)) sw.Fail("channel", "must name a channel set in [scenario]");
       l.watch = sw.String("watch");
+      const NamedUnits watchable = PlantSignals(s.plant);
+      const std::string* watch_unit = UnitOf(watchable, l.watch);
+      if (!watch_unit) sw.Fail("watch", "unknown signal '" + l.watch + "' (the " + s.plant + " plant has: " + NamesOf(watchable) + ")");
       const bool above = sw.Has("above");
       if (above == sw.Has("below")) sw.Fail({}, "give exactly one of 'above' or 'below'");
       l.rising = above;
@@ -100,7 +183,10 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
         if (!(is >> l.threshold)) sw.Fail(key, "expected a number or \"value unit\"");
         std::getline(is, unit);
         unit.erase(0, unit.find_first_not_of(' '));
-        if (!unit.empty()) l.threshold = units::ToSi(l.threshold, unit);
+        if (!unit.empty()) {
+          CheckUnitAt(sw, key, unit, *watch_unit);
+          l.threshold = units::ToSi(l.threshold, unit);
+        }
       }
       l.then = ReadSignal(sw, "then", kChannels[c].unit);
       s.scenario.AddSwitch(std::move(l));
@@ -124,7 +210,9 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     root.Fail("controller", "the drawworks PI needs [scenario] hook_speed_reference");
   }
 
+  std::vector<JobTable> plot_tables;
   if (const auto output = root.OptionalTable("output")) {
+    s.log_states = output->Bool("states", false);
     for (const JobTable& p : output->TableArray("plot")) {
       PlotRequest r;
       r.file = p.String("file");
@@ -132,9 +220,22 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
       r.title = p.String("title", r.file);
       r.signals = p.Strings("signals");
       r.unit = p.String("unit", "");
-      if (!r.unit.empty()) units::LookupUnit(r.unit);
       r.overlay_cases = p.Bool("overlay_cases", false);
+      plot_tables.push_back(p);
       s.plots.push_back(std::move(r));
+    }
+  }
+  // Every plotted signal must be logged, in a unit of its dimension.
+  const NamedUnits logged = LoggedSignals(s);
+  for (size_t i = 0; i < s.plots.size(); ++i) {
+    const PlotRequest& r = s.plots[i];
+    const JobTable& p = plot_tables[i];
+    if (r.signals.empty()) p.Fail("signals", "must name at least one signal");
+    if (r.overlay_cases && r.signals.size() != 1) p.Fail("signals", "an overlay_cases plot takes exactly one signal");
+    for (const std::string& sig : r.signals) {
+      const std::string* unit = UnitOf(logged, sig);
+      if (!unit) p.Fail("signals", "unknown signal '" + sig + "' (this job logs: " + NamesOf(logged) + ")");
+      if (!r.unit.empty()) CheckUnitAt(p, "unit", r.unit, *unit);
     }
   }
   if (const auto analysis = root.OptionalTable("analysis")) {
@@ -170,6 +271,7 @@ std::string SimulateHelp() {
         "[controller.top_drive] / [controller.drawworks]\n"
         "  type = \"pi\" | \"none\", kp, ki = 0, torque_max = 0 (0: the rig's actuator limit),\n"
         "  feedforward = true (drawworks: add the static holding torque)\n"
+        "[output] states = false              also log every plant state (names as in the CSV header)\n"
         "[[output.plot]] file, title, signals = [...], unit = \"rpm\" (display unit), overlay_cases = false\n"
         "[analysis] from = 0 (s): start of the window for the stick-slip statistics\n\n"
      << SignalHelp() << "\n";

@@ -42,6 +42,7 @@ struct SimulateSpec {
   sim::Scenario scenario;
   PiSpec top_drive, drawworks;
   std::vector<PlotRequest> plots;
+  bool log_states = false;      ///< also log every state (e.g. the intermediate lumps of Fig. 9.3–9.5)
   double analysis_from = 0;     ///< s, start of the window for the stick-slip statistics
   std::vector<std::string> reference_notes;  ///< [notes] lines, echoed into report.md
 };

@@ -54,6 +54,12 @@ class DrillingPlant final {
     return "section" + std::to_string(lump) + "_" + what;
   }
 
+  std::string StateUnit(int i) const {
+    if (i < 4) return HoistPlant<T>::StateUnit(i);
+    if (i < 6) return i == 4 ? "N.m" : "N.m/s";
+    return (i - 6) % 2 == 0 ? "rad" : "rad/s";
+  }
+
   void CalcDerivatives(const State& x, const Input& u, State& xdot) const {
     const T* s = x.data() + 6;
     const BitEndState<T> b = bit_end_.Evaluate(string_, s, x[3], u.rock_stiffness, u.contact);

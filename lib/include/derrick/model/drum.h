@@ -52,14 +52,18 @@ struct DrumState {
 template <typename T>
 class Drum final {
  public:
-  explicit Drum(const DrumParams<T>& p) : p_(p) {}
+  explicit Drum(const DrumParams<T>& p)
+      : p_(p),
+        two_pi_i_over_n_(2.0 * M_PI * ValueOf(p.rows) / ValueOf(p.lines)),
+        r1_(ValueOf(p.r1)),
+        d_(2.0 * ValueOf(p.r_cable)) {}
 
   /// Active layer at hook position x (a discrete choice, so it uses the value of x only).
+  /// The search walks the layers from x = 0, a few steps for a rig's travel of tens of metres.
   int LayerAt(const T& x) const {
     if (p_.constant_radius) return p_.layers0;
     const double xv = ValueOf(x);
-    const double two_pi_i_over_n = 2.0 * M_PI * ValueOf(p_.rows) / ValueOf(p_.lines);
-    const double r1 = ValueOf(p_.r1), d = 2.0 * ValueOf(p_.r_cable);
+    const double two_pi_i_over_n = two_pi_i_over_n_, r1 = r1_, d = d_;
     int layer = p_.layers0;
     if (xv <= 0.0) {
       // Hoisting winds on: the boundary below layer ℓ (going up) is at −Σ_{k=j}^{ℓ} Lk.
@@ -100,6 +104,8 @@ class Drum final {
 
  private:
   DrumParams<T> p_;
+  // Layer geometry in double, computed once: LayerAt runs four times per RK4 step.
+  double two_pi_i_over_n_, r1_, d_;
 };
 
 }  // namespace derrick::model

@@ -41,6 +41,10 @@ class HoistPlant final {
     static const char* names[] = {"drawworks_torque", "drawworks_torque_rate", "hook_position", "hook_speed"};
     return names[i];
   }
+  static const char* StateUnit(int i) {
+    static const char* units[] = {"N.m", "N.m/s", "m", "m/s"};
+    return units[i];
+  }
 
   void CalcDerivatives(const State& x, const Input& u, State& xdot) const {
     actuator_.CalcDerivatives(x[0], x[1], u.motor_command, xdot.data());

@@ -48,6 +48,11 @@ class BitEnd final {
   /// x points at the string state [φr ωr … φb ωb] of `string`.
   BitEndState<T> Evaluate(const TorsionalString<T>& string, const T* x, const T& hook_speed, const T& rock_stiffness,
                           BitContact contact) const {
+    return Evaluate(string, x, string.TorqueOnBit(x), hook_speed, rock_stiffness, contact);
+  }
+  /// The same, with the string's torque on the bit already computed (the plants compute it once).
+  BitEndState<T> Evaluate(const TorsionalString<T>& string, const T* x, const T& string_torque, const T& hook_speed,
+                          const T& rock_stiffness, BitContact contact) const {
     const int n = string.elements();
     const T& omega_b = x[2 * n + 1];
     BitEndState<T> s;
@@ -55,7 +60,7 @@ class BitEnd final {
     s.absorber = options_.absorber ? AbsorberTorque(x[0], x[1], x[2 * n], omega_b, ka_, ca_) : T(0.0);
     const T load = options_.cutting_torque ? s.forces.torque : T(0.0);
     // Teb (3.58): everything on the bit lump except its own friction Tfb.
-    s.applied = string.TorqueOnBit(x) - friction_.params().c_bit * omega_b - load + s.absorber;
+    s.applied = string_torque - friction_.params().c_bit * omega_b - load + s.absorber;
     s.friction = friction_.Evaluate(omega_b, s.applied, s.forces.wob);
     s.external = -s.friction.total - load + s.absorber;
     return s;
@@ -120,6 +125,11 @@ class TorsionalPlant final {
     if (lump == 0) return "top_drive_" + what;
     if (lump == n) return "bit_" + what;
     return "section" + std::to_string(lump) + "_" + what;
+  }
+
+  std::string StateUnit(int i) const {
+    if (i < 2) return i == 0 ? "N.m" : "N.m/s";
+    return (i - 2) % 2 == 0 ? "rad" : "rad/s";
   }
 
   void CalcDerivatives(const State& x, const Input& u, State& xdot) const {

@@ -31,19 +31,32 @@ class Rk4 final {
   explicit Rk4(int num_states)
       : k1_(ZeroState<State>(num_states)), k2_(k1_), k3_(k1_), k4_(k1_), stage_(k1_) {}
 
-  void Step(const Plant& plant, const Input& u, double dt, State& x) {
-    const Scalar h(dt), half(0.5 * dt), sixth(dt / 6.0);
-    plant.CalcDerivatives(x, u, k1_);
-    stage_ = x + half * k1_;
-    plant.CalcDerivatives(stage_, u, k2_);
-    stage_ = x + half * k2_;
-    plant.CalcDerivatives(stage_, u, k3_);
-    stage_ = x + h * k3_;
-    plant.CalcDerivatives(stage_, u, k4_);
-    x += sixth * (k1_ + Scalar(2.0) * (k2_ + k3_) + k4_);
+  // flatten: the four derivative evaluations are inlined into one function, so the compiler can
+  // schedule across them. Fixed-size states use stage buffers on the stack, which the compiler
+  // knows alias nothing else; dynamic-size states use the buffers allocated once above.
+  [[gnu::flatten]] void Step(const Plant& plant, const Input& u, double dt, State& x) {
+    if constexpr (State::RowsAtCompileTime == Eigen::Dynamic) {
+      StepWith(plant, u, dt, x, k1_, k2_, k3_, k4_, stage_);
+    } else {
+      State k1, k2, k3, k4, stage;
+      StepWith(plant, u, dt, x, k1, k2, k3, k4, stage);
+    }
   }
 
  private:
+  static void StepWith(const Plant& plant, const Input& u, double dt, State& x, State& k1, State& k2, State& k3,
+                       State& k4, State& stage) {
+    const Scalar h(dt), half(0.5 * dt), sixth(dt / 6.0);
+    plant.CalcDerivatives(x, u, k1);
+    stage = x + half * k1;
+    plant.CalcDerivatives(stage, u, k2);
+    stage = x + half * k2;
+    plant.CalcDerivatives(stage, u, k3);
+    stage = x + h * k3;
+    plant.CalcDerivatives(stage, u, k4);
+    x += sixth * (k1 + Scalar(2.0) * (k2 + k3) + k4);
+  }
+
   State k1_, k2_, k3_, k4_, stage_;
 };
 

@@ -1,0 +1,75 @@
+# cli.*: the real `derrick` program, run by tests/apps/cli/expect_exit.cmake. They check what a user
+# sees (DESIGN.md §5-§6): the exit code (0 ok, 2 bad input), that the error on stderr names the file,
+# line and key, and that a bad job writes nothing at all (no output folder, no staging folder).
+# The bad job files are tests/apps/cli/fixtures/*.toml, each minimal.toml with one mistake.
+if(TARGET derrick_cli)
+  set(DERRICK_CLI_FIXTURES ${CMAKE_CURRENT_LIST_DIR}/fixtures)
+
+  # derrick_cli_test(<name> EXIT <n> ARGS <arg>... [STDOUT <text>...] [STDERR <text>...]
+  #                  [FILES <file>...] [NOTHING_WRITTEN])
+  function(derrick_cli_test name)
+    cmake_parse_arguments(T "NOTHING_WRITTEN" "EXIT" "ARGS;STDOUT;STDERR;FILES" ${ARGN})
+    list(JOIN T_ARGS "|" args)
+    list(JOIN T_STDOUT "|" stdout)
+    list(JOIN T_STDERR "|" stderr)
+    list(JOIN T_FILES "|" files)
+    set(nothing OFF)
+    if(T_NOTHING_WRITTEN)
+      set(nothing ON)
+    endif()
+    add_test(NAME cli.${name}
+      COMMAND ${CMAKE_COMMAND}
+        -DEXE=$<TARGET_FILE:derrick_cli>
+        "-DARGS=${args}"
+        -DWORK=${PROJECT_BINARY_DIR}/tests/cli_work/${name}
+        -DEXPECT_EXIT=${T_EXIT}
+        "-DEXPECT_STDOUT=${stdout}"
+        "-DEXPECT_STDERR=${stderr}"
+        "-DEXPECT_FILES=${files}"
+        -DEXPECT_NOTHING_WRITTEN=${nothing}
+        -P ${CMAKE_CURRENT_LIST_DIR}/expect_exit.cmake)
+    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 120)
+  endfunction()
+
+  # Bad job files: exit 2, the error names the file:line and the key, nothing is written. The
+  # first ones run without --out, so the default out/<job name>/ is checked too (the program runs
+  # in an empty scratch folder).
+  derrick_cli_test(simulate_unknown_key_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/unknown_key.toml
+    STDERR "unknown_key.toml:16:" "[simulation.durration] unknown key")
+  derrick_cli_test(simulate_wrong_type_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/wrong_type.toml
+    STDERR "wrong_type.toml:14:" "[simulation.dt] expected a number")
+  derrick_cli_test(simulate_negative_mass_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/negative_mass.toml
+    STDERR "negative_mass.toml:10:" "[rig.override.m_top]")
+  derrick_cli_test(simulate_zero_dt_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/zero_dt.toml --out out/zero_dt
+    STDERR "zero_dt.toml:14:" "[simulation.dt]" "> 0")
+  derrick_cli_test(simulate_sample_time_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/sample_time.toml --out out/sample_time
+    STDERR "sample_time.toml:16:" "[simulation.sample_time]" "not an integer multiple of dt")
+  derrick_cli_test(simulate_unknown_unit_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/unknown_unit.toml --out out/unknown_unit
+    STDERR "unknown_unit.toml:20:" "[scenario.rotary_speed_reference]" "unknown unit 'rpn'")
+  derrick_cli_test(simulate_malformed_toml_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/malformed.toml --out out/malformed
+    STDERR "malformed.toml:6:9: not valid TOML")
+  derrick_cli_test(simulate_missing_file_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/no_such_job.toml --out out/missing
+    STDERR "no_such_job.toml: cannot open the job file")
+  derrick_cli_test(simulate_without_job_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS simulate)
+
+  # Good runs: the fixtures' common base, --help, and the demo.
+  derrick_cli_test(simulate_minimal_ok EXIT 0
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/minimal.toml
+    FILES out/cli_minimal/summary.json out/cli_minimal/report.md out/cli_minimal/timeseries.csv)
+  derrick_cli_test(simulate_help_exit0 EXIT 0 NOTHING_WRITTEN
+    ARGS simulate --help
+    STDOUT "rotary_speed_reference" "[simulation]" "sample_time" "[[scenario.switch]]")
+  derrick_cli_test(demo_exit0 EXIT 0
+    ARGS demo --out demo_out
+    STDOUT "thesis 9.1.2"
+    FILES demo_out/summary.json demo_out/report.md demo_out/timeseries.csv)
+endif()
