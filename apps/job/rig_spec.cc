@@ -9,7 +9,8 @@ RigSpec ReadRigSpec(const JobTable& root) {
   const auto rig = root.OptionalTable("rig");
   if (!rig) return spec;
   spec.params = model::RigPreset(rig->Choice("preset", {"field", "prototype"}, "field"));
-  spec.pipes = rig->Positive("pipes", 100.0, true);
+  // The laboratory prototype carries no drill pipes; the field rig's default is 100 (1000 m).
+  spec.pipes = rig->Positive("pipes", spec.params.name == "prototype" ? 0.0 : 100.0, true);
   spec.convention = rig->Choice("convention", {"thesis", "physical"}, "thesis") == "thesis"
                         ? model::StringConvention::kThesis
                         : model::StringConvention::kPhysical;
@@ -40,7 +41,7 @@ std::string RigHelp() {
   std::ostringstream os;
   os << "[rig]\n"
         "  preset = \"field\" | \"prototype\"   Appendix A parameter set (default field)\n"
-        "  pipes = 100                       drill pipes on the string / hook\n"
+        "  pipes = 100 (field), 0 (prototype)  drill pipes on the string / hook\n"
         "  convention = \"thesis\" | \"physical\"  C = G.JP/L as damping and k = 0.473 as stiffness (thesis),\n"
         "                                    or K = G.JP/L and C = 0.473 (physical); see docs/models.md\n"
         "  inertia_split = \"equal\" | \"thirds\"  (3.40)-(3.42) or (3.53)-(3.54)\n"

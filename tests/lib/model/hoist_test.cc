@@ -16,7 +16,8 @@ namespace derrick::model {
 namespace {
 
 TEST_CASE("(3.10) hoisting efficiency E = 0.8736 for K = 0.9615, n = 6", "[model][hoist]") {
-  // The thesis rounds the same formula to 0.874 in (3.10) and uses 0.873 in the power example.
+  // The formula gives 0.873571; the thesis rounds it to 0.874 in (3.10) and uses 0.873 in the
+  // power example. 0.8736 is the issue's four-digit value.
   CHECK(HoistingEfficiency(0.9615, 6) == Approx(0.8736).epsilon(5e-5));
   CHECK(HoistingEfficiency(1.0, 2) == 1.0);
 }
@@ -24,8 +25,8 @@ TEST_CASE("(3.10) hoisting efficiency E = 0.8736 for K = 0.9615, n = 6", "[model
 TEST_CASE("(3.12) input power for 1 ft/s with Ws = 3e6 N is 1404.6 hp", "[model][hoist]") {
   const double e = HoistingEfficiency(0.9615, 6);
   const double p = RequiredInputPower(1.0 * units::kFoot, e, 3e6) / units::kHorsepower;
-  // The thesis computes 1404.6 hp with E rounded to 0.873; the unrounded E = 0.87355 gives
-  // 1403.7 hp, 0.066 % lower, so 0.1 % bounds the rounding of E and nothing else.
+  // The thesis computes 1404.6 hp with E rounded to 0.873; the unrounded E = 0.873571 gives
+  // 1403.7 hp, 0.064 % lower, so 0.1 % bounds the rounding of E and nothing else.
   CHECK(p == Approx(1404.6).epsilon(1e-3));
   CHECK(RequiredInputPower(1.0 * units::kFoot, 0.873, 3e6) / units::kHorsepower == Approx(1404.6).epsilon(1e-4));
   CHECK(MaxHoistingSpeed(p * units::kHorsepower, e, 3e6) == Approx(units::kFoot).epsilon(1e-12));

@@ -24,7 +24,8 @@ struct DrillingInput {
 ///
 /// The bit's weight W (3.33) from the hook speed and the bit speed pushes back on the hook (3.35)
 /// and sets the bit friction (3.59)–(3.60) of the string. State
-/// x = [τD, τ̇D, x, v | τT, τ̇T, φr, ωr, …, φb, ωb] (2n + 8 values).
+/// x = [τA, τ̇A, x, v | τT, τ̇T, φr, ωr, …, φb, ωb] (2n + 8 values): the drawworks motor torque and
+/// its rate, the hook, the top-drive motor torque and its rate, and the string.
 template <typename T, int kElements = Eigen::Dynamic>
 class DrillingPlant final {
  public:

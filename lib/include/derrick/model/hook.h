@@ -93,14 +93,17 @@ T HookPositionFromMotorAngle(const T& motor_angle, const T& radius, const T& lin
   return -radius * motor_angle / (lines * gear_ratio);
 }
 
-/// (3.17) submerged weight from the deadline load cell: Ws = Fd·(1 + 1/E).
+/// (3.17) as printed: Ws = Ff + Fd = Fd·(1 + 1/E) with Ff = Fd/E, the balance of a two-line reeving
+/// (n = 2, the prototype). For n lines use the off-bottom form of (3.16) instead: Ws = (n/E)·Fd.
 template <typename T>
 T SubmergedWeightFromDeadline(const T& deadline_force, const T& efficiency) {
   return deadline_force * (T(1.0) + T(1.0) / efficiency);
 }
 
 /// (3.16) weight on bit from the deadline load cell: W = Ws − (n/E)·Fd − Kf·v.
-/// Ws is the off-bottom submerged weight (3.17), recorded before the bit touches bottom.
+/// Ws is the off-bottom submerged weight. Warning: (3.17) as printed, Ws = Fd·(1 + 1/E), holds for
+/// two lines (n = 2, the prototype) only; with n lines the off-bottom balance of (3.16) is
+/// Ws = (n/E)·Fd. Do not feed SubmergedWeightFromDeadline into this function for n ≠ 2.
 template <typename T>
 T WobFromDeadline(const T& submerged_weight, const T& deadline_force, const T& efficiency, const T& lines,
                   const T& mud_friction, const T& v) {

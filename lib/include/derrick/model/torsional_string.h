@@ -60,8 +60,8 @@ TorsionalParams<T> MakeTorsionalParams(const StringCoefficients& s, const RigPar
 ///   string.CalcDerivatives(x, motor_torque, bit_torque, xdot);   // x, xdot: 2n + 2 values
 /// `bit_torque` is the total external torque on the BHA lump (e.g. −Tb + TVA); the top-drive
 /// friction Tr (3.55) and the intermediate damping Tk = ck·ωk are applied here. The loop uses the
-/// chain structure directly (O(n), no matrix), and allocates nothing. LinearModel() returns the
-/// sparse A, B, E of (3.46)–(3.47) for analysis and observers.
+/// chain structure directly (O(n), no matrix), and allocates nothing. MakeTorsionalLinearModel()
+/// returns the sparse A and the input columns of (3.46)–(3.47) for analysis and observers.
 template <typename T>
 class TorsionalString final {
  public:
@@ -112,10 +112,11 @@ class TorsionalString final {
   int n_;
 };
 
-/// (3.46)–(3.47): ẋ = A·x + B·Tm + E·Tbit for the linear part. With include_viscous = false, A
-/// holds only K and C, exactly as (3.47) and, for n = 1, (3.48); the friction terms Tr, Tk, Tb stay
-/// in the E vector as the thesis writes it. With include_viscous = true the viscous parts cr, ck
-/// (and `c_bit`) are moved into A, which is the linear model observers need.
+/// (3.46)–(3.47): ẋ = A·x + B·Tm + e_bit·Tbit for the linear part. With include_viscous = false, A
+/// holds only K and C, exactly as (3.47) and, for n = 1, (3.48); the thesis's E vector of friction
+/// torques is then the caller's: Tbit enters through e_bit, and Tr, Tk are not represented. With
+/// include_viscous = true the viscous parts cr, ck (and `c_bit`) are moved into A, which is the
+/// linear model observers need; the Coulomb part Tcr·sign(ωr) of (3.55) is never in this model.
 struct TorsionalLinearModel {
   Eigen::SparseMatrix<double> a;
   Eigen::VectorXd b;      ///< input column of Tm
