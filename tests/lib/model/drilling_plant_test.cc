@@ -94,6 +94,13 @@ TEST_CASE("(3.36) rigid rotational motion balances at the steady state", "[model
   const double tm = r.damping * omega + bit - dr;
   CHECK(RotationalAcceleration(r, 0.0, omega, tm, bit, dr) == Approx(0.0).margin(1e-12));
   CHECK(RotationalAcceleration(r, 0.0, omega, tm + 500.0, bit, dr) == Approx(1.0));
+  // And with Jets, against central differences, over the state, the torques and the parameters.
+  auto f = [](const auto& in) {
+    using S = typename std::decay_t<decltype(in)>::value_type;
+    const RotationalMotionParams<S> q{in[5], in[6], S(0.473)};
+    return std::vector<S>{RotationalAcceleration(q, in[0], in[1], in[2], in[3], in[4])};
+  };
+  testing::CheckJetAgainstCentralDifferences<7>(f, {0.3, 3.0, 900.0, 100.0, -40.0, 500.0, 20.0});
 }
 
 }  // namespace

@@ -48,17 +48,13 @@ class DrillingPlant final {
     if (i < 4) return HoistPlant<T>::StateName(i);
     if (i == 4) return "top_drive_torque";
     if (i == 5) return "top_drive_torque_rate";
-    const int j = i - 6, lump = j / 2, n = string_.elements();
-    const std::string what = j % 2 == 0 ? "angle" : "speed";
-    if (lump == 0) return "top_drive_" + what;
-    if (lump == n) return "bit_" + what;
-    return "section" + std::to_string(lump) + "_" + what;
+    return string_.StateName(i - 6);
   }
 
   std::string StateUnit(int i) const {
     if (i < 4) return HoistPlant<T>::StateUnit(i);
     if (i < 6) return i == 4 ? "N.m" : "N.m/s";
-    return (i - 6) % 2 == 0 ? "rad" : "rad/s";
+    return TorsionalString<T>::StateUnit(i - 6);
   }
 
   void CalcDerivatives(const State& x, const Input& u, State& xdot) const {

@@ -120,16 +120,12 @@ class TorsionalPlant final {
   std::string StateName(int i) const {
     if (i == 0) return "top_drive_torque";
     if (i == 1) return "top_drive_torque_rate";
-    const int j = i - 2, lump = j / 2, n = string_.elements();
-    const std::string what = j % 2 == 0 ? "angle" : "speed";
-    if (lump == 0) return "top_drive_" + what;
-    if (lump == n) return "bit_" + what;
-    return "section" + std::to_string(lump) + "_" + what;
+    return string_.StateName(i - 2);
   }
 
   std::string StateUnit(int i) const {
     if (i < 2) return i == 0 ? "N.m" : "N.m/s";
-    return (i - 2) % 2 == 0 ? "rad" : "rad/s";
+    return TorsionalString<T>::StateUnit(i - 2);
   }
 
   void CalcDerivatives(const State& x, const Input& u, State& xdot) const {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <string>
+
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
@@ -71,6 +73,16 @@ class TorsionalString final {
 
   int elements() const { return n_; }
   int num_states() const { return 2 * n_ + 2; }
+
+  /// Name of string state j (0-based in [φr ωr … φb ωb]): top_drive_angle, section1_speed, bit_speed, …
+  std::string StateName(int j) const {
+    const int lump = j / 2;
+    const std::string what = j % 2 == 0 ? "angle" : "speed";
+    if (lump == 0) return "top_drive_" + what;
+    if (lump == n_) return "bit_" + what;
+    return "section" + std::to_string(lump) + "_" + what;
+  }
+  static const char* StateUnit(int j) { return j % 2 == 0 ? "rad" : "rad/s"; }
 
   /// Torque of element e (0-based, between lumps e and e + 1) on lump e + 1.
   T ElementTorque(const T* x, int e) const {
