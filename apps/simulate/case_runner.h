@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "derrick/control/pi_controller.h"
 #include "derrick/metrics/performance.h"
 #include "derrick/sim/scenario.h"
 #include "derrick/sim/signal_log.h"
 #include "derrick/sim/simulator.h"
+#include "simulate/controller_spec.h"
 #include "simulate/plant_traits.h"
 #include "simulate/simulate_spec.h"
 
@@ -32,6 +32,8 @@ struct StickSlipStats {
 
 struct CaseResult {
   int sections = 0;
+  std::string label, file_suffix;
+  std::string top_drive_controller, drawworks_controller;  ///< labels, "" when the loop is open
   sim::SignalLog log;
   bool has_rotary = false, has_hoist = false;
   metrics::Performance rotary, hoist;
@@ -49,26 +51,32 @@ class CaseLoop final {
   using State = typename Plant::State;
   using Input = typename Plant::Input;
 
-  CaseLoop(const Plant& plant, const SimulateSpec& spec, const std::vector<std::string>& watch_names,
+  CaseLoop(const Plant& plant, const SimulateSpec& spec, const CaseSpec& c, const std::vector<std::string>& watch_names,
            double top_torque_max, double draw_torque_max, CaseResult& result)
       : plant_(plant),
         spec_(spec),
         player_(spec.scenario, watch_names),
         result_(result),
         h_(spec.clock.dt * spec.clock.control_every) {
-    for (int c = 0; c < kChannelCount; ++c) channel_index_[c] = spec.scenario.Index(std::string(kChannels[c].name));
+    for (int i = 0; i < kChannelCount; ++i) channel_index_[i] = spec.scenario.Index(std::string(kChannels[i].name));
     channels_.fill(0.0);
     channels_[kOnBottom] = 1.0;
-    if (spec.top_drive.enabled) {
-      const double max = spec.top_drive.torque_max > 0 ? spec.top_drive.torque_max : top_torque_max;
-      top_pi_.emplace(control::PiGains<double>{spec.top_drive.kp, spec.top_drive.ki, max}, h_);
-    }
-    if (spec.drawworks.enabled) {
-      const double max = spec.drawworks.torque_max > 0 ? spec.drawworks.torque_max : draw_torque_max;
-      draw_pi_.emplace(control::PiGains<double>{spec.drawworks.kp, spec.drawworks.ki, max}, h_);
-    }
+    auto make = [&](const ControllerSpec* s, LoopKind kind, double rig_max) {
+      if (!s) return AnyLoopController();
+      const double max = s->torque_max > 0 ? s->torque_max : rig_max;
+      return MakeLoopController(*s, LoopContext{kind, h_, max, &spec.rig});
+    };
+    top_ctl_ = make(c.top_drive, LoopKind::kRotational, top_torque_max);
+    draw_ctl_ = make(c.drawworks, LoopKind::kVertical, draw_torque_max);
+    draw_feedforward_ = c.drawworks && c.drawworks->feedforward;
     for (size_t i = 0; i < Plant::kSignalNames.size(); ++i) {
-      if (std::string_view(Plant::kSignalNames[i]) == "friction_phase") phase_index_ = static_cast<int>(i);
+      const std::string_view n = Plant::kSignalNames[i];
+      if (n == "friction_phase") phase_index_ = static_cast<int>(i);
+      // The measured motor torques that cascaded inner loops and anti-windup see.
+      if (n == (Traits::kHasHoist && Traits::kHasString ? "top_drive_torque" : "motor_torque")) {
+        top_torque_index_ = static_cast<int>(i);
+      }
+      if (n == (Traits::kHasString ? "drawworks_torque" : "motor_torque")) draw_torque_index_ = static_cast<int>(i);
     }
     // Log columns: the plant's signals, then the scenario channels, then the controller commands.
     std::vector<std::string> names, units;
@@ -92,8 +100,8 @@ class CaseLoop final {
         logged_states_.push_back(i);
       }
     }
-    if (top_pi_) names.emplace_back("top_drive_command"), units.emplace_back("N.m");
-    if (draw_pi_) names.emplace_back("drawworks_command"), units.emplace_back("N.m");
+    if (top_ctl_) names.emplace_back("top_drive_command"), units.emplace_back("N.m");
+    if (draw_ctl_) names.emplace_back("drawworks_command"), units.emplace_back("N.m");
     row_.assign(names.size(), 0.0);
     watched_.assign(Plant::kSignalNames.size(), 0.0);
     result_.log.Reset(std::move(names), std::move(units), spec.clock.LoggedRows());
@@ -104,7 +112,7 @@ class CaseLoop final {
     for (int c = 0; c < kChannelCount; ++c) {
       if (channel_index_[c] >= 0) channels_[c] = player_.value(channel_index_[c]);
     }
-    Traits::Apply(channels_.data(), !top_pi_.has_value(), !draw_pi_.has_value(), u);
+    Traits::Apply(channels_.data(), !top_ctl_, !draw_ctl_, u);
   }
 
   void Sample(int64_t, double t, const State& x, Input& u) {
@@ -114,20 +122,21 @@ class CaseLoop final {
       Exogenous(0, t, u);
     }
     if constexpr (Traits::kHasString) {
-      if (top_pi_) {
-        const double e = channels_[kRotaryReference] - x[Traits::TopDriveSpeedIndex(plant_)];
-        top_command_ = top_pi_->Update(e);
+      if (top_ctl_) {
+        const double r = channels_[kRotaryReference], y = x[Traits::TopDriveSpeedIndex(plant_)];
+        const control::LoopInput<double> in{r, y, (r - last_top_reference_) / h_, watched_[top_torque_index_]};
+        last_top_reference_ = r;
+        top_command_ = top_ctl_.Update(in);
         Traits::TopCommand(u) = top_command_;
-        rotary_.Add(t, e, top_command_, h_);
+        rotary_.Add(t, r - y, top_command_, h_);
       }
       if (t >= spec_.analysis_from) AccumulateStickSlip(t, x);
     }
     if constexpr (Traits::kHasHoist) {
-      if (draw_pi_) {
-        const int iv = Traits::HookSpeedIndex(plant_);
-        const double e = channels_[kHookSpeedReference] - x[iv];
+      if (draw_ctl_) {
+        const double r = channels_[kHookSpeedReference], y = x[Traits::HookSpeedIndex(plant_)];
         double bias = 0;
-        if (spec_.drawworks.feedforward) {
+        if (draw_feedforward_) {
           // Gravity compensation: the static torque of (3.19) at the current hook position.
           if constexpr (std::is_same_v<Plant, model::HoistPlant<double>>) {
             bias = plant_.StaticMotorTorque(x[2], 0.0);
@@ -135,9 +144,11 @@ class CaseLoop final {
             bias = plant_.hoist().StaticMotorTorque(x[2], 0.0);
           }
         }
-        draw_command_ = bias + draw_pi_->Update(e);
+        const control::LoopInput<double> in{r, y, (r - last_draw_reference_) / h_, watched_[draw_torque_index_]};
+        last_draw_reference_ = r;
+        draw_command_ = bias + draw_ctl_.Update(in);
         *Traits::DrawworksCommand(u) = draw_command_;
-        hoist_.Add(t, e, draw_command_, h_);
+        hoist_.Add(t, r - y, draw_command_, h_);
       }
     }
   }
@@ -147,14 +158,16 @@ class CaseLoop final {
     size_t k = Plant::kSignalNames.size();
     for (int c : logged_channels_) row_[k++] = channels_[c];
     for (int i : logged_states_) row_[k++] = x[i];
-    if (top_pi_) row_[k++] = top_command_;
-    if (draw_pi_) row_[k++] = draw_command_;
+    if (top_ctl_) row_[k++] = top_command_;
+    if (draw_ctl_) row_[k++] = draw_command_;
     result_.log.Append(t, row_.data());
   }
 
   void Finish() {
-    result_.has_rotary = top_pi_.has_value();
-    result_.has_hoist = draw_pi_.has_value();
+    result_.has_rotary = static_cast<bool>(top_ctl_);
+    result_.has_hoist = static_cast<bool>(draw_ctl_);
+    result_.top_drive_controller = top_ctl_ ? top_ctl_.name() : "";
+    result_.drawworks_controller = draw_ctl_ ? draw_ctl_.name() : "";
     result_.rotary = rotary_.Result();
     result_.hoist = hoist_.Result();
     result_.has_string = Traits::kHasString;
@@ -197,7 +210,10 @@ class CaseLoop final {
   double h_;
   std::array<int, kChannelCount> channel_index_{};
   std::array<double, kChannelCount> channels_{};
-  std::optional<control::PiController<double>> top_pi_, draw_pi_;
+  AnyLoopController top_ctl_, draw_ctl_;
+  bool draw_feedforward_ = false;
+  int top_torque_index_ = 0, draw_torque_index_ = 0;
+  double last_top_reference_ = 0, last_draw_reference_ = 0;
   metrics::PerformanceAccumulator rotary_, hoist_;
   std::vector<int> logged_channels_, logged_states_;
   std::vector<double> row_, watched_;
@@ -209,11 +225,11 @@ class CaseLoop final {
 
 /// Runs one case; throws DivergenceError if the simulation diverges.
 template <class Plant>
-void RunCase(const Plant& plant, typename Plant::State x0, const SimulateSpec& spec, double top_torque_max,
-             double draw_torque_max, CaseResult& result) {
+void RunCase(const Plant& plant, typename Plant::State x0, const SimulateSpec& spec, const CaseSpec& c,
+             double top_torque_max, double draw_torque_max, CaseResult& result) {
   std::vector<std::string> watch;
   for (const char* n : Plant::kSignalNames) watch.emplace_back(n);
-  CaseLoop<Plant> loop(plant, spec, watch, top_torque_max, draw_torque_max, result);
+  CaseLoop<Plant> loop(plant, spec, c, watch, top_torque_max, draw_torque_max, result);
   typename Plant::Input u{};
   if constexpr (PlantTraits<Plant>::kHasString) u.contact = model::BitContact::kOnBottom;
   const auto start = std::chrono::steady_clock::now();

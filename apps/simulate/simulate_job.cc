@@ -34,37 +34,29 @@ void SpinString(State& x, int offset, double speed) {
   for (int i = offset + 1; i < x.size(); i += 2) x[i] = speed;
 }
 
-CaseResult RunOneCase(const SimulateSpec& s, int sections) {
+CaseResult RunOneCase(const SimulateSpec& s, const CaseSpec& c) {
   CaseResult r;
+  const int sections = c.sections;
   r.sections = sections;
+  r.label = c.label;
+  r.file_suffix = c.file_suffix;
   const model::RigParams& p = s.rig.params;
   if (s.plant == "torsional") {
     const auto plant = model::MakeTorsionalPlant<double>(p, StringOptionsFor(s, sections), s.bit, s.ideal_actuators);
     auto x = sim::ZeroState<model::TorsionalPlant<double>::State>(plant.num_states());
     SpinString(x, 2, s.initial_rotary_speed);
-    RunCase(plant, x, s, p.top_drive_torque_max, 0.0, r);
+    RunCase(plant, x, s, c, p.top_drive_torque_max, 0.0, r);
   } else if (s.plant == "hoist") {
     const auto plant = model::MakeHoistPlant<double>(p, s.rig.pipes, s.ideal_actuators);
-    RunCase(plant, plant.RestingState(s.initial_hook_position, 0.0), s, 0.0, p.drawworks_torque_max, r);
+    RunCase(plant, plant.RestingState(s.initial_hook_position, 0.0), s, c, 0.0, p.drawworks_torque_max, r);
   } else {
     const auto plant = model::MakeDrillingPlant<double>(p, StringOptionsFor(s, sections), s.bit, s.ideal_actuators);
     auto x = sim::ZeroState<model::DrillingPlant<double>::State>(plant.num_states());
     x.head<4>() = plant.hoist().RestingState(s.initial_hook_position, 0.0);
     SpinString(x, 6, s.initial_rotary_speed);
-    RunCase(plant, x, s, p.top_drive_torque_max, p.drawworks_torque_max, r);
+    RunCase(plant, x, s, c, p.top_drive_torque_max, p.drawworks_torque_max, r);
   }
   return r;
-}
-
-std::string CaseLabel(const SimulateSpec& s, const CaseResult& r) {
-  return s.plant == "hoist" ? "hoist" : std::to_string(r.sections) + " sections";
-}
-std::string CaseSuffix(const SimulateSpec& s, const CaseResult& r) {
-  if (s.sections.size() < 2 || s.plant == "hoist") return "";
-  std::string suffix = "_";  // appended, not "_" + ..., which trips a false GCC 12 -Wrestrict
-  suffix += std::to_string(r.sections);
-  suffix += "sections";
-  return suffix;
 }
 
 nlohmann::json PerformanceJson(const metrics::Performance& m, const std::string& e_unit) {
@@ -135,18 +127,18 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   const SimulateSpec spec = ReadSimulateSpec(job.root());
   job.CheckAllKeysUsed();
   std::vector<PlotRequest> plots = spec.plots.empty() ? DefaultPlots(spec) : spec.plots;
-  const std::vector<int> sections = spec.plant == "hoist" ? std::vector<int>{2} : spec.sections;
+  const std::vector<CaseSpec> case_specs = EnumerateCases(spec);
 
   // The output folder is checked before the run (a bad --out fails fast) and filled only at the end.
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / spec.name : options.out_dir;
   OutputDirectory dir(out, {job.path()});
 
   std::vector<CaseResult> results;
-  for (int n : sections) {
+  for (const CaseSpec& c : case_specs) {
     try {
-      results.push_back(RunOneCase(spec, n));
+      results.push_back(RunOneCase(spec, c));
     } catch (const DivergenceError& e) {
-      std::cerr << "derrick simulate: job '" << spec.name << "' failed (" << n << " sections): " << e.what() << "\n";
+      std::cerr << "derrick simulate: job '" << spec.name << "' failed (" << c.label << "): " << e.what() << "\n";
       return kExitJobFailed;
     }
   }
@@ -186,7 +178,10 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   nlohmann::json cases = nlohmann::json::array();
   for (const CaseResult& r : results) {
     nlohmann::json c;
+    c["label"] = r.label;
     if (spec.plant != "hoist") c["sections"] = r.sections, c["states"] = 2 * r.sections + (spec.plant == "drilling" ? 6 : 2);
+    if (!r.top_drive_controller.empty()) c["top_drive_controller"] = r.top_drive_controller;
+    if (!r.drawworks_controller.empty()) c["drawworks_controller"] = r.drawworks_controller;
     c["wall_time_s"] = r.wall_s;
     c["steps_per_second"] = r.wall_s > 0 ? r.steps / r.wall_s : 0.0;
     if (r.has_rotary) c["rotary_loop"] = PerformanceJson(r.rotary, "rad/s");
@@ -200,16 +195,14 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
       final_values[r.log.name(i) + " [" + r.log.unit(i) + "]"] = r.log.column(i).back();
     }
     c["final_values"] = final_values;
-    const std::string csv = "timeseries" + CaseSuffix(spec, r) + ".csv";
+    const std::string csv = "timeseries" + r.file_suffix + ".csv";
     std::vector<Column> columns{{"time", "s", r.log.time()}};
     for (size_t i = 0; i < r.log.columns(); ++i) columns.push_back({r.log.name(i), r.log.unit(i), r.log.column(i)});
     WriteCsv(dir.PathFor(csv), columns);
     c["timeseries_csv"] = csv;
     cases.push_back(c);
 
-    std::vector<std::string> row = {CaseLabel(spec, r), FormatNumber(r.wall_s, 3)};
-    if (r.has_rotary) row.push_back(FormatNumber(r.rotary.ise, 4));
-    if (r.has_hoist) row.push_back(FormatNumber(r.hoist.ise, 4));
+    std::vector<std::string> row = {r.label, FormatNumber(r.wall_s, 3)};
     if (r.has_string) {
       row.push_back(FormatNumber(r.stick_slip.stick_s, 4));
       row.push_back(FormatNumber(r.stick_slip.slip_s, 4));
@@ -220,12 +213,27 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   summary["cases"] = cases;
 
   std::vector<std::string> headers = {"case", "wall time [s]"};
-  if (results.front().has_rotary) headers.push_back("rotary ISE [(rad/s)^2.s]");
-  if (results.front().has_hoist) headers.push_back("hoist ISE [(m/s)^2.s]");
   if (results.front().has_string) {
     headers.insert(headers.end(), {"stick [s]", "slip [s]", "max bit speed [rpm]"});
   }
   report.Heading(2, "Cases").Table(headers, rows);
+  // The layout of Tables 9.1–9.3: one row per case, the measures (5.83)–(5.87) of each closed loop.
+  auto loop_table = [&](const char* title, bool CaseResult::*has, metrics::Performance CaseResult::*m,
+                        const std::string& e_unit) {
+    if (!(results.front().*has)) return;
+    std::vector<std::vector<std::string>> t;
+    for (const CaseResult& r : results) {
+      const metrics::Performance& q = r.*m;
+      t.push_back({r.label, FormatNumber(q.ise, 5), FormatNumber(q.iae, 5), FormatNumber(q.itae, 5),
+                   FormatNumber(q.rmse, 5), FormatNumber(q.rms_effort, 5)});
+    }
+    report.Heading(2, title).Table({"case", "ISE [(" + e_unit + ")^2.s]", "IAE [" + e_unit + ".s]",
+                                    "ITAE [" + e_unit + ".s^2]", "RMSE [" + e_unit + "]", "RMS effort [N.m]"},
+                                   t);
+  };
+  loop_table("Vertical loop: hook speed error (5.83)-(5.87)", &CaseResult::has_hoist, &CaseResult::hoist, "m/s");
+  loop_table("Rotational loop: top-drive speed error (5.83)-(5.87)", &CaseResult::has_rotary, &CaseResult::rotary,
+             "rad/s");
 
   // Plots: per case, or one overlay across cases.
   nlohmann::json plot_files = nlohmann::json::array();
@@ -243,17 +251,17 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
     if (p.overlay_cases) {
       if (results.size() < 2) continue;
       PlotSpec ps{p.title, "time [s]", p.signals[0] + " [" + unit_label + "]", "", {}};
-      for (const CaseResult& r : results) ps.series.push_back(SeriesOf(r.log, p.signals[0], p.unit, CaseLabel(spec, r)));
+      for (const CaseResult& r : results) ps.series.push_back(SeriesOf(r.log, p.signals[0], p.unit, r.label));
       render(p.file, ps);
       continue;
     }
     for (const CaseResult& r : results) {
-      PlotSpec ps{p.title + (results.size() > 1 ? " (" + CaseLabel(spec, r) + ")" : ""), "time [s]",
+      PlotSpec ps{p.title + (results.size() > 1 ? " (" + r.label + ")" : ""), "time [s]",
                   "[" + unit_label + "]", "", {}};
       for (const std::string& sig : p.signals) {
         if (r.log.Find(sig) >= 0) ps.series.push_back(SeriesOf(r.log, sig, p.unit, sig));
       }
-      render(p.file + CaseSuffix(spec, r), ps);
+      render(p.file + r.file_suffix, ps);
     }
   }
   summary["plots"] = plot_files;

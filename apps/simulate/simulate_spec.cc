@@ -1,6 +1,7 @@
 #include "simulate/simulate_spec.h"
 
 #include <algorithm>
+#include <cctype>
 #include <regex>
 #include <sstream>
 
@@ -70,8 +71,8 @@ NamedUnits LoggedSignals(const SimulateSpec& s) {
       for (int i = 0; i < plant.num_states(); ++i) add(plant.StateName(i), plant.StateUnit(i));
     }
   }
-  if (s.top_drive.enabled) add("top_drive_command", "N.m");
-  if (s.drawworks.enabled) add("drawworks_command", "N.m");
+  if (!s.top_drive.empty()) add("top_drive_command", "N.m");
+  if (!s.drawworks.empty()) add("drawworks_command", "N.m");
   return out;
 }
 
@@ -97,17 +98,6 @@ void CheckUnitAt(const JobTable& t, const std::string& key, const std::string& u
     if (what.find(t.Where(key)) != std::string::npos) throw;
     t.Fail(key, what);
   }
-}
-
-PiSpec ReadPi(const JobTable& t) {
-  PiSpec pi;
-  pi.enabled = t.Choice("type", {"pi", "none"}, "pi") == "pi";
-  if (!pi.enabled) return pi;
-  pi.kp = t.Number("kp");
-  pi.ki = t.Number("ki", 0.0);
-  pi.torque_max = t.Positive("torque_max", 0.0, true);
-  pi.feedforward = t.Bool("feedforward", true);
-  return pi;
 }
 
 }  // namespace
@@ -193,21 +183,32 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     }
   }
 
-  if (const auto controller = root.OptionalTable("controller")) {
-    if (const auto t = controller->OptionalTable("top_drive")) {
-      if (s.plant == "hoist") t->Fail({}, "the hoist plant has no top drive");
-      s.top_drive = ReadPi(*t);
+  // [controller.X] is one controller; [[compare.X]] replaces it by one case per entry.
+  const auto controller = root.OptionalTable("controller");
+  const auto compare = root.OptionalTable("compare");
+  auto read_loop = [&](const std::string& loop, LoopKind kind, std::vector<ControllerSpec>& out) {
+    if (controller) {
+      if (const auto t = controller->OptionalTable(loop)) out.push_back(ReadControllerSpec(*t, kind));
     }
-    if (const auto t = controller->OptionalTable("drawworks")) {
-      if (s.plant == "torsional") t->Fail({}, "the torsional plant has no drawworks (its hook speed is prescribed)");
-      s.drawworks = ReadPi(*t);
+    if (compare && compare->Has(loop)) {
+      out.clear();
+      for (const JobTable& t : compare->TableArray(loop)) out.push_back(ReadControllerSpec(t, kind));
+      if (out.empty()) compare->Fail(loop, "needs at least one [[compare." + loop + "]] entry");
     }
+    out.erase(std::remove_if(out.begin(), out.end(), [](const ControllerSpec& c) { return c.type == "none"; }),
+              out.end());
+  };
+  read_loop("top_drive", LoopKind::kRotational, s.top_drive);
+  read_loop("drawworks", LoopKind::kVertical, s.drawworks);
+  if (!s.top_drive.empty() && s.plant == "hoist") root.Fail("controller", "the hoist plant has no top drive");
+  if (!s.drawworks.empty() && s.plant == "torsional") {
+    root.Fail("controller", "the torsional plant has no drawworks (its hook speed is prescribed)");
   }
-  if (s.top_drive.enabled && !s.scenario.Has("rotary_speed_reference")) {
-    root.Fail("controller", "the top-drive PI needs [scenario] rotary_speed_reference");
+  if (!s.top_drive.empty() && !s.scenario.Has("rotary_speed_reference")) {
+    root.Fail("controller", "a top-drive controller needs [scenario] rotary_speed_reference");
   }
-  if (s.drawworks.enabled && !s.scenario.Has("hook_speed_reference")) {
-    root.Fail("controller", "the drawworks PI needs [scenario] hook_speed_reference");
+  if (!s.drawworks.empty() && !s.scenario.Has("hook_speed_reference")) {
+    root.Fail("controller", "a drawworks controller needs [scenario] hook_speed_reference");
   }
 
   std::vector<JobTable> plot_tables;
@@ -245,6 +246,40 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   return s;
 }
 
+std::vector<CaseSpec> EnumerateCases(const SimulateSpec& s) {
+  std::vector<CaseSpec> cases;
+  const std::vector<int> sections = s.plant == "hoist" ? std::vector<int>{2} : s.sections;
+  const size_t nt = std::max<size_t>(1, s.top_drive.size()), nd = std::max<size_t>(1, s.drawworks.size());
+  const size_t count = sections.size() * nt * nd;
+  for (int n : sections) {
+    for (size_t i = 0; i < nt; ++i) {
+      for (size_t j = 0; j < nd; ++j) {
+        CaseSpec c;
+        c.sections = n;
+        c.top_drive = s.top_drive.empty() ? nullptr : &s.top_drive[i];
+        c.drawworks = s.drawworks.empty() ? nullptr : &s.drawworks[j];
+        std::vector<std::string> parts, files;
+        if (sections.size() > 1) {
+          parts.push_back(std::to_string(n) + " sections");
+          files.push_back(std::to_string(n) + "sections");
+        }
+        if (s.top_drive.size() > 1) parts.push_back(c.top_drive->label), files.push_back(c.top_drive->label);
+        if (s.drawworks.size() > 1) parts.push_back(c.drawworks->label), files.push_back(c.drawworks->label);
+        for (const auto& p : parts) c.label += (c.label.empty() ? "" : ", ") + p;
+        if (c.label.empty()) c.label = s.plant == "hoist" ? "hoist" : std::to_string(n) + " sections";
+        if (count > 1) {
+          for (const auto& f : files) {
+            c.file_suffix += '_';
+            for (char ch : f) c.file_suffix += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+          }
+        }
+        cases.push_back(std::move(c));
+      }
+    }
+  }
+  return cases;
+}
+
 std::string SimulateHelp() {
   std::ostringstream os;
   os << "derrick simulate JOB.toml [--out DIR] [--quiet]\n\n"
@@ -268,9 +303,9 @@ std::string SimulateHelp() {
   for (const auto& c : kChannels) os << "  " << c.name << " [" << c.unit << "]  " << c.meaning << "\n";
   os << "  [[scenario.switch]] channel = \"hook_speed\", watch = \"bit_speed\", above = \"3 rpm\" (or below),\n"
         "                      then = <signal>   latched replacement of a channel's signal (9.1.2)\n"
-        "[controller.top_drive] / [controller.drawworks]\n"
-        "  type = \"pi\" | \"none\", kp, ki = 0, torque_max = 0 (0: the rig's actuator limit),\n"
-        "  feedforward = true (drawworks: add the static holding torque)\n"
+        "[controller.top_drive] / [controller.drawworks]   one controller per loop:\n"
+     << ControllerHelp()
+     << "[[compare.top_drive]] / [[compare.drawworks]]   the same keys; one case per entry, compared in one table\n"
         "[output] states = false              also log every plant state (names as in the CSV header)\n"
         "[[output.plot]] file, title, signals = [...], unit = \"rpm\" (display unit), overlay_cases = false\n"
         "[analysis] from = 0 (s): start of the window for the stick-slip statistics\n\n"

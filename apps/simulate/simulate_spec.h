@@ -7,16 +7,10 @@
 #include "derrick/sim/simulation_clock.h"
 #include "job/job_table.h"
 #include "job/rig_spec.h"
+#include "simulate/controller_spec.h"
 
 namespace derrick::app {
 
-/// A PI speed loop of the simulate job ([controller.top_drive] or [controller.drawworks]).
-struct PiSpec {
-  bool enabled = false;
-  double kp = 0, ki = 0;   ///< N.m per rad/s and per rad (top drive); N.m per m/s and per m (drawworks)
-  double torque_max = 0;   ///< N.m, 0 = the rig's actuator limit
-  bool feedforward = true; ///< drawworks: add the static holding torque of (3.19) to the PI output
-};
 
 /// One plot of the job: signals against time, in a display unit.
 struct PlotRequest {
@@ -40,14 +34,27 @@ struct SimulateSpec {
   sim::SimulationClock clock;
   double state_bound = 1e12;
   sim::Scenario scenario;
-  PiSpec top_drive, drawworks;
+  /// The controllers of each loop: none, the one of [controller.*], or one case each for the
+  /// entries of [[compare.*]] (the layout of Tables 9.1–9.3).
+  std::vector<ControllerSpec> top_drive, drawworks;
   std::vector<PlotRequest> plots;
   bool log_states = false;      ///< also log every state (e.g. the intermediate lumps of Fig. 9.3–9.5)
   double analysis_from = 0;     ///< s, start of the window for the stick-slip statistics
   std::vector<std::string> reference_notes;  ///< [notes] lines, echoed into report.md
 };
 
+/// One run of a job: a section count and one controller per loop (null = none).
+struct CaseSpec {
+  int sections = 2;
+  const ControllerSpec* top_drive = nullptr;
+  const ControllerSpec* drawworks = nullptr;
+  std::string label;
+  std::string file_suffix;  ///< "" for a single case
+};
+
 SimulateSpec ReadSimulateSpec(const JobTable& root);
+/// Every combination of section count and compared controllers, in job order.
+std::vector<CaseSpec> EnumerateCases(const SimulateSpec& spec);
 std::string SimulateHelp();
 
 }  // namespace derrick::app

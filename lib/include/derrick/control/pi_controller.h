@@ -1,5 +1,6 @@
 #pragma once
 
+#include "derrick/control/loop_input.h"
 #include "derrick/scalar.h"
 
 namespace derrick::control {
@@ -34,6 +35,8 @@ class PiController final {
     if (!saturating) integral_ = candidate;
     return Clamp(T(g_.u_bias + g_.kp * error + g_.ki * integral_), T(-g_.u_max), g_.u_max);
   }
+  /// The loop interface of control/loop_input.h: e = reference − measurement.
+  T Update(const LoopInput<T>& in) { return Update(T(in.reference - in.measurement)); }
   void Reset(const T& integral = T(0.0)) { integral_ = integral; }
   const T& integral() const { return integral_; }
 
