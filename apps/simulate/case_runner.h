@@ -15,6 +15,7 @@
 #include "derrick/sim/simulator.h"
 #include "simulate/controller_spec.h"
 #include "simulate/plant_traits.h"
+#include "simulate/supervision.h"
 #include "simulate/simulate_spec.h"
 
 namespace derrick::app {
@@ -42,6 +43,7 @@ struct CaseResult {
   std::vector<double> switch_times;
   double wall_s = 0;
   int64_t steps = 0;
+  nlohmann::json transitions;  ///< the supervisor's state-machine transitions, if it ran
 };
 
 template <class Plant>
@@ -69,6 +71,12 @@ class CaseLoop final {
     top_ctl_ = make(c.top_drive, LoopKind::kRotational, top_torque_max);
     draw_ctl_ = make(c.drawworks, LoopKind::kVertical, draw_torque_max);
     draw_feedforward_ = c.drawworks && c.drawworks->feedforward;
+    if (spec.supervision.enabled) {
+      supervision_ = std::make_unique<Supervision>(spec.supervision, spec.rig, spec.initial_hook_position, h_);
+      channels_[kDeadMan] = 1.0;
+      // The supervisor owns these channels; they are logged like scenario channels.
+      for (Channel ch : kSupervisedChannels) supervised_[ch] = true;
+    }
     for (size_t i = 0; i < Plant::kSignalNames.size(); ++i) {
       const std::string_view n = Plant::kSignalNames[i];
       if (n == "friction_phase") phase_index_ = static_cast<int>(i);
@@ -77,6 +85,10 @@ class CaseLoop final {
         top_torque_index_ = static_cast<int>(i);
       }
       if (n == (Traits::kHasString ? "drawworks_torque" : "motor_torque")) draw_torque_index_ = static_cast<int>(i);
+      if (n == "hook_position") position_index_ = static_cast<int>(i);
+      if (n == "hook_speed") hook_speed_index_ = static_cast<int>(i);
+      if (n == "wob") wob_index_ = static_cast<int>(i);
+      if (n == "top_drive_speed") rotary_index_ = static_cast<int>(i);
     }
     // Log columns: the plant's signals, then the scenario channels, then the controller commands.
     std::vector<std::string> names, units;
@@ -85,7 +97,7 @@ class CaseLoop final {
       units.emplace_back(Plant::kSignalUnits[i]);
     }
     for (int c = 0; c < kChannelCount; ++c) {
-      if (channel_index_[c] < 0) continue;
+      if (channel_index_[c] < 0 && !supervised_[c]) continue;
       names.emplace_back(kChannels[c].name);
       units.emplace_back(kChannels[c].unit);
       logged_channels_.push_back(c);
@@ -121,10 +133,29 @@ class CaseLoop final {
       // A latched switch takes effect at this sample.
       Exogenous(0, t, u);
     }
+    double top_rate = NAN, draw_rate = NAN;
+    if (supervision_) {
+      const OperatorInputs op{channels_[kJoystick],           channels_[kDeadMan],      channels_[kOverride],
+                              channels_[kPositionReference], channels_[kRopReference], channels_[kRpmReference]};
+      SupervisionMeasurements m;
+      m.hook_position = position_index_ >= 0 ? watched_[position_index_] : 0.0;
+      m.hook_speed = hook_speed_index_ >= 0 ? watched_[hook_speed_index_] : 0.0;
+      m.wob = wob_index_ >= 0 ? watched_[wob_index_] : 0.0;
+      m.rotary_speed = rotary_index_ >= 0 ? watched_[rotary_index_] : 0.0;
+      m.rock_stiffness = channels_[kRockStiffness];
+      const SupervisionCommands cmd = supervision_->Step(t, op, m);
+      channels_[kHookSpeedReference] = cmd.hook_speed_reference;
+      channels_[kRotaryReference] = cmd.rotary_speed_reference;
+      channels_[kOnBottom] = cmd.on_bottom ? 1.0 : 0.0;
+      draw_rate = cmd.hook_speed_rate;
+      top_rate = cmd.rotary_speed_rate;
+      Traits::Apply(channels_.data(), !top_ctl_, !draw_ctl_, u);
+    }
     if constexpr (Traits::kHasString) {
       if (top_ctl_) {
         const double r = channels_[kRotaryReference], y = x[Traits::TopDriveSpeedIndex(plant_)];
-        const control::LoopInput<double> in{r, y, (r - last_top_reference_) / h_, watched_[top_torque_index_]};
+        const double rate = std::isnan(top_rate) ? (r - last_top_reference_) / h_ : top_rate;
+        const control::LoopInput<double> in{r, y, rate, watched_[top_torque_index_]};
         last_top_reference_ = r;
         top_command_ = top_ctl_.Update(in);
         Traits::TopCommand(u) = top_command_;
@@ -144,7 +175,8 @@ class CaseLoop final {
             bias = plant_.hoist().StaticMotorTorque(x[2], 0.0);
           }
         }
-        const control::LoopInput<double> in{r, y, (r - last_draw_reference_) / h_, watched_[draw_torque_index_]};
+        const double rate = std::isnan(draw_rate) ? (r - last_draw_reference_) / h_ : draw_rate;
+        const control::LoopInput<double> in{r, y, rate, watched_[draw_torque_index_]};
         last_draw_reference_ = r;
         draw_command_ = bias + draw_ctl_.Update(in);
         *Traits::DrawworksCommand(u) = draw_command_;
@@ -178,6 +210,7 @@ class CaseLoop final {
       s.severity = s.mean_bit_speed != 0 ? (s.max_bit_speed - s.min_bit_speed) / (2.0 * s.mean_bit_speed) : 0.0;
     }
     s.reference = channels_[kRotaryReference];
+    if (supervision_) result_.transitions = supervision_->TransitionsJson();
   }
 
  private:
@@ -211,6 +244,9 @@ class CaseLoop final {
   std::array<int, kChannelCount> channel_index_{};
   std::array<double, kChannelCount> channels_{};
   AnyLoopController top_ctl_, draw_ctl_;
+  std::unique_ptr<Supervision> supervision_;
+  std::array<bool, kChannelCount> supervised_{};
+  int position_index_ = -1, hook_speed_index_ = -1, wob_index_ = -1, rotary_index_ = -1;
   bool draw_feedforward_ = false;
   int top_torque_index_ = 0, draw_torque_index_ = 0;
   double last_top_reference_ = 0, last_draw_reference_ = 0;

@@ -32,6 +32,13 @@ enum Channel : int {
   kDrawworksTorque,      // N.m, open-loop drawworks command
   kWob,                  // N, external weight on bit (hoist plant)
   kVerticalDisturbance,  // N
+  // Operator inputs of the [supervisor] chain (hoist and drilling plants), not plant inputs.
+  kJoystick,             // RJS ∈ [−1, 1]
+  kDeadMan,              // 1 = pressed (default)
+  kOverride,             // 1 = held
+  kPositionReference,    // m, TPC target
+  kRopReference,         // m/s
+  kRpmReference,         // rad/s
   kChannelCount
 };
 
@@ -46,7 +53,19 @@ inline constexpr std::array<ChannelSpec, kChannelCount> kChannels = {{
     {"drawworks_torque", "N.m", "open-loop drawworks motor torque (when there is no drawworks controller)"},
     {"wob", "N", "external weight on bit (hoist plant)"},
     {"vertical_disturbance", "N", "external vertical force Dv, positive down"},
+    {"joystick", "1", "[supervisor] joystick ratio RJS in [-1, 1] (positive lowers unless forward_hoists)"},
+    {"dead_man", "1", "[supervisor] dead-man button, 1 = pressed (default 1)"},
+    {"override", "1", "[supervisor] travel-limit override button, 1 = held"},
+    {"position_reference", "m", "[supervisor] TPC target position, positive down"},
+    {"rop_reference", "m/s", "[supervisor] rate of penetration for DVC"},
+    {"rpm_reference", "rad/s", "[supervisor] top-drive speed for DVC, RVC and BRVC"},
 }};
+
+/// The operator channels a [supervisor] reads.
+inline constexpr std::array<Channel, 6> kOperatorChannels = {kJoystick, kDeadMan, kOverride,
+                                                             kPositionReference, kRopReference, kRpmReference};
+/// The channels a [supervisor] writes, which a job must then not set in [scenario].
+inline constexpr std::array<Channel, 3> kSupervisedChannels = {kHookSpeedReference, kRotaryReference, kOnBottom};
 
 template <class Plant>
 struct PlantTraits;
@@ -77,8 +96,10 @@ struct PlantTraits<model::HoistPlant<double>> {
   using Plant = model::HoistPlant<double>;
   static constexpr std::string_view kName = "hoist";
   static constexpr bool kHasHoist = true, kHasString = false;
-  static constexpr std::array<Channel, 4> kAccepts = {kHookSpeedReference, kDrawworksTorque, kWob,
-                                                      kVerticalDisturbance};
+  static constexpr std::array<Channel, 10> kAccepts = {kHookSpeedReference, kDrawworksTorque, kWob,
+                                                       kVerticalDisturbance, kJoystick, kDeadMan,
+                                                       kOverride, kPositionReference, kRopReference,
+                                                       kRpmReference};
   static int TopDriveSpeedIndex(const Plant&) { return -1; }
   static int BitSpeedIndex(const Plant&) { return -1; }
   static int HookSpeedIndex(const Plant&) { return 3; }
@@ -95,9 +116,10 @@ struct PlantTraits<model::DrillingPlant<double>> {
   using Plant = model::DrillingPlant<double>;
   static constexpr std::string_view kName = "drilling";
   static constexpr bool kHasHoist = true, kHasString = true;
-  static constexpr std::array<Channel, 8> kAccepts = {kRotaryReference,     kTopDriveTorque,     kRockStiffness,
-                                                      kRotationalDisturbance, kOnBottom,         kHookSpeedReference,
-                                                      kDrawworksTorque,     kVerticalDisturbance};
+  static constexpr std::array<Channel, 14> kAccepts = {
+      kRotaryReference, kTopDriveTorque, kRockStiffness, kRotationalDisturbance, kOnBottom,
+      kHookSpeedReference, kDrawworksTorque, kVerticalDisturbance, kJoystick, kDeadMan,
+      kOverride, kPositionReference, kRopReference, kRpmReference};
   static int TopDriveSpeedIndex(const Plant&) { return 7; }
   static int BitSpeedIndex(const Plant& p) { return p.num_states() - 1; }
   static int HookSpeedIndex(const Plant&) { return 3; }

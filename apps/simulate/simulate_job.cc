@@ -190,6 +190,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
     nlohmann::json sw = nlohmann::json::array();
     for (double t : r.switch_times) sw.push_back(std::isnan(t) ? nlohmann::json() : nlohmann::json(t));
     if (!sw.empty()) c["switch_times_s"] = sw;
+    if (!r.transitions.is_null()) c["transitions"] = r.transitions;
     nlohmann::json final_values;
     for (size_t i = 0; i < r.log.columns(); ++i) {
       final_values[r.log.name(i) + " [" + r.log.unit(i) + "]"] = r.log.column(i).back();

@@ -56,6 +56,9 @@ NamedUnits LoggedSignals(const SimulateSpec& s) {
   for (const auto& c : kChannels) {
     if (s.scenario.Has(std::string(c.name))) add(std::string(c.name), std::string(c.unit));
   }
+  if (s.supervision.enabled) {
+    for (Channel c : kSupervisedChannels) add(std::string(kChannels[c].name), std::string(kChannels[c].unit));
+  }
   if (s.log_states) {
     const int sections = *std::max_element(s.sections.begin(), s.sections.end());
     model::StringOptions o;
@@ -183,6 +186,21 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     }
   }
 
+  s.supervision = ReadSupervisionSpec(root, s.rig.params.name == "prototype");
+  if (s.supervision.enabled) {
+    if (s.plant == "torsional") root.Fail("supervisor", "the supervisor drives the drawworks: use the hoist or drilling plant");
+    for (Channel c : kSupervisedChannels) {
+      if (s.scenario.Has(std::string(kChannels[c].name))) {
+        root.Fail("scenario", "'" + std::string(kChannels[c].name) + "' is set by the [supervisor]; remove it from [scenario]");
+      }
+    }
+  } else {
+    for (Channel c : kOperatorChannels) {
+      if (s.scenario.Has(std::string(kChannels[c].name))) {
+        root.Fail("scenario", "'" + std::string(kChannels[c].name) + "' is an operator input of [supervisor], which this job lacks");
+      }
+    }
+  }
   // [controller.X] is one controller; [[compare.X]] replaces it by one case per entry.
   const auto controller = root.OptionalTable("controller");
   const auto compare = root.OptionalTable("compare");
@@ -204,10 +222,10 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   if (!s.drawworks.empty() && s.plant == "torsional") {
     root.Fail("controller", "the torsional plant has no drawworks (its hook speed is prescribed)");
   }
-  if (!s.top_drive.empty() && !s.scenario.Has("rotary_speed_reference")) {
+  if (!s.top_drive.empty() && !s.scenario.Has("rotary_speed_reference") && !s.supervision.enabled) {
     root.Fail("controller", "a top-drive controller needs [scenario] rotary_speed_reference");
   }
-  if (!s.drawworks.empty() && !s.scenario.Has("hook_speed_reference")) {
+  if (!s.drawworks.empty() && !s.scenario.Has("hook_speed_reference") && !s.supervision.enabled) {
     root.Fail("controller", "a drawworks controller needs [scenario] hook_speed_reference");
   }
 
@@ -307,7 +325,8 @@ std::string SimulateHelp() {
      << ControllerHelp()
      << "[[compare.top_drive]] / [[compare.drawworks]]   the same keys; one case per entry, compared in one table\n"
         "[output] states = false              also log every plant state (names as in the CSV header)\n"
-        "[[output.plot]] file, title, signals = [...], unit = \"rpm\" (display unit), overlay_cases = false\n"
+     << SupervisionHelp()
+     << "[[output.plot]] file, title, signals = [...], unit = \"rpm\" (display unit), overlay_cases = false\n"
         "[analysis] from = 0 (s): start of the window for the stick-slip statistics\n\n"
      << SignalHelp() << "\n";
   return os.str();

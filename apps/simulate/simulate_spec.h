@@ -8,6 +8,7 @@
 #include "job/job_table.h"
 #include "job/rig_spec.h"
 #include "simulate/controller_spec.h"
+#include "simulate/supervision.h"
 
 namespace derrick::app {
 
@@ -37,6 +38,7 @@ struct SimulateSpec {
   /// The controllers of each loop: none, the one of [controller.*], or one case each for the
   /// entries of [[compare.*]] (the layout of Tables 9.1–9.3).
   std::vector<ControllerSpec> top_drive, drawworks;
+  SupervisionSpec supervision;  ///< [supervisor]: joystick, stations, modes, shaping, WOB limiting
   std::vector<PlotRequest> plots;
   bool log_states = false;      ///< also log every state (e.g. the intermediate lumps of Fig. 9.3–9.5)
   double analysis_from = 0;     ///< s, start of the window for the stick-slip statistics

@@ -46,6 +46,10 @@ std::string_view Inconsistency(const JoystickInputs& in, double tol) {
   return {};
 }
 
+// Sample times are sums of a sample period, so a delay of n periods may come out a rounding error
+// short; this much slack keeps such a delay at n samples.
+constexpr double kTimeSlack = 1e-9;
+
 }  // namespace
 
 Joystick::Joystick(const JoystickParams& p, std::size_t log_capacity) : p_(p), log_(log_capacity) { p_.Validate(); }
@@ -63,7 +67,7 @@ JoystickOutputs Joystick::Step(const JoystickInputs& in, double t) {
       inconsistent_ = true;
       inconsistent_since_ = t;
     }
-    if (state_ != JoystickState::kFault && t - inconsistent_since_ >= p_.fault_delay) {
+    if (state_ != JoystickState::kFault && t - inconsistent_since_ >= p_.fault_delay - kTimeSlack) {
       Enter(JoystickState::kFault, t, problem);
     }
   } else {
