@@ -66,7 +66,7 @@ class CaseLoop final {
     auto make = [&](const ControllerSpec* s, LoopKind kind, double rig_max) {
       if (!s) return AnyLoopController();
       const double max = s->torque_max > 0 ? s->torque_max : rig_max;
-      return MakeLoopController(*s, LoopContext{kind, h_, max, &spec.rig});
+      return MakeLoopController(*s, LoopContext{kind, h_, max, &spec.rig, c.sections});
     };
     top_ctl_ = make(c.top_drive, LoopKind::kRotational, top_torque_max);
     draw_ctl_ = make(c.drawworks, LoopKind::kVertical, draw_torque_max);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -14,15 +15,17 @@ namespace derrick::app {
 enum class LoopKind { kVertical, kRotational };
 
 /// One controller of a job, as read from [controller.drawworks], [controller.top_drive] or a
-/// [[compare.*]] entry. Its type-specific gains are read and checked when the job is read, so a
-/// typo fails before anything runs; MakeLoopController builds it for a case.
+/// [[compare.*]] entry. Its keys are read and checked when the job is read, so a typo fails before
+/// anything runs; MakeLoopController builds the controller for a case.
 struct ControllerSpec {
-  std::string type = "none";  ///< none | pi (more types: see ControllerHelp())
+  std::string type = "none";  ///< none | pi | cpid | adrc | lsc | fel1 | fel2 | smc | soft_torque
   std::string label;          ///< legend and table label (default: the type, upper case)
+  std::string preset;         ///< named gains of parameters.md, see ControllerHelp()
   double torque_max = 0;      ///< N.m; 0 = the rig's actuator limit
   bool feedforward = true;    ///< drawworks: add the static holding torque of (3.19)
-  std::vector<double> gains;  ///< in the order of the type's keys (GainKeys(type))
-  std::vector<std::string> gain_keys;
+  LoopKind kind = LoopKind::kVertical;
+  std::map<std::string, double> numbers;        ///< gain overrides and options given in the job
+  std::map<std::string, std::string> strings;   ///< anti_windup, plant, ...
 };
 
 /// What a controller needs to know about the loop it closes.
@@ -31,9 +34,11 @@ struct LoopContext {
   double sample_time;  ///< s
   double torque_max;   ///< N.m, the resolved limit
   const RigSpec* rig;
+  int sections = 2;    ///< of the plant the case runs (string design quantities)
 };
 
 ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind);
+/// Throws InputError if the controller cannot be built (e.g. an unstable design).
 AnyLoopController MakeLoopController(const ControllerSpec& spec, const LoopContext& context);
 std::string ControllerHelp();
 

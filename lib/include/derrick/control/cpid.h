@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -66,10 +67,12 @@ T DefaultTrackingGain(const PidGains<T>& g) {
 /// - derivative: backward Euler of D·N·s/(s + N), d[k] = (d[k−1] + D·N·(e[k] − e[k−1]))/(1 + N·h).
 ///   Backward Euler is stable for every N·h. The thesis's filters are fast (Ni = 23788 rad/s, so
 ///   N·h = 24 at h = 1 ms), where Tustin's pole (1 − N·h/2)/(1 + N·h/2) → −1 would ring.
-/// - back-calculation: the tracking term is integrated implicitly,
-///   xI[k+1] = (xI[k] + h·(I·e + Kt·(sat(u) − P·e − d)))/(1 + h·Kt),
-///   which is unconditionally stable and for h·Kt → ∞ leaves the output exactly at the limit.
-///   (Forward Euler of the same term diverges for h·Kt > 2; the thesis's inner loop has Kt ≈ 6000/s.)
+/// - back-calculation: xI[k+1] = xI[k] + h·I·e + γ·(sat(u) − u) with γ = h·Kt/(1 + h·Kt), i.e. the
+///   tracking term ẋI = Kt·(sat(u) − u) by backward Euler (while saturated, u is affine in xI), the
+///   integral by forward Euler. Unconditionally stable, exactly the plain integrator while
+///   unsaturated, and for h·Kt → ∞ it puts the output back on the limit in one sample. (Forward
+///   Euler of the tracking term, γ = h·Kt, diverges for h·Kt > 2; the thesis's inner loop has
+///   Kt ≈ 6000/s, so h·Kt = 6 at h = 1 ms.)
 /// - clamping: xI freezes while u is outside the limits and I·e has the sign of the excess.
 ///
 /// The first sample after construction or Reset() takes e[−1] = e[0], so there is no derivative
@@ -104,7 +107,14 @@ class FilteredPid final {
 
   /// One sample where the derivative acts on `derivative_input` instead of the error, e.g. −y for
   /// derivative on the measurement (no derivative kick on reference steps).
-  T Update(const T& error, const T& derivative_input) {
+  T Update(const T& error, const T& derivative_input) { return Update(error, derivative_input, 0); }
+
+  /// The same, where a downstream stage reports that it is saturated: downstream_saturation = +1
+  /// (or −1) when an increase (decrease) of this stage's output cannot act because the stage it
+  /// feeds is at its limit. The integrator then also stops integrating in that direction (in either
+  /// anti-windup mode, not in kNone). This is how the outer loop of a cascade does not wind up while
+  /// the inner loop saturates.
+  T Update(const T& error, const T& derivative_input, int downstream_saturation) {
     if (!primed_) {
       last_derivative_input_ = derivative_input;
       primed_ = true;
@@ -120,13 +130,14 @@ class FilteredPid final {
         integral_ += h * g_.i * error;
         break;
       case AntiWindupMode::kBackCalculation:
-        integral_ = (integral_ + h * (g_.i * error + kt_ * (output - p_plus_d))) / (T(1.0) + h * kt_);
+        if (Pushes(error, downstream_saturation)) break;
+        integral_ += h * g_.i * error + h * kt_ / (T(1.0) + h * kt_) * (output - unsaturated_);
         break;
       case AntiWindupMode::kClamping: {
         const double push = ValueOf(g_.i) * ValueOf(error);
         const double u = ValueOf(unsaturated_), lim = ValueOf(limit_);
         const bool saturating = (u > lim && push > 0.0) || (u < -lim && push < 0.0);
-        if (!saturating) integral_ += h * g_.i * error;
+        if (!saturating && !Pushes(error, downstream_saturation)) integral_ += h * g_.i * error;
         break;
       }
     }
@@ -168,6 +179,11 @@ class FilteredPid final {
   const T& unsaturated_output() const { return unsaturated_; }
 
  private:
+  // True when I·e drives the output further in the direction in which the downstream stage is stuck.
+  bool Pushes(const T& error, int downstream_saturation) const {
+    return downstream_saturation != 0 && ValueOf(g_.i) * ValueOf(error) * downstream_saturation > 0.0;
+  }
+
   PidGains<T> g_;
   double h_;
   T limit_;
@@ -179,6 +195,155 @@ class FilteredPid final {
   T unsaturated_ = T(0.0);
   T last_derivative_input_ = T(0.0);
   bool primed_ = false;
+};
+
+/// What the inner loop of the cascade measures.
+enum class CpidInnerLoop {
+  /// The rate of the measured speed, (y[k] − y[k−1])/h, times the plant's gain sign, so that a
+  /// positive torque raises it (for the drawworks: the hoisting acceleration −v̇). The outer PID sets
+  /// an acceleration set-point in m/s² (rad/s²). This is the thesis's reading (5.1.1): the inner PID
+  /// "rejects disturbance, which is a kind of vertical or rotational acceleration, locally". It is the
+  /// default, and the reading under which the Appendix B gains give a stable loop (see Cpid).
+  kAcceleration,
+  /// The measured motor torque LoopInput::actuator_torque; the outer PID sets a torque set-point in
+  /// N·m, the classic drive cascade (speed loop over a torque loop). Needs an actuator with lag
+  /// between command and measured torque: with an instantaneous actuator the sampled loop has its
+  /// pole at z = −Pi, so it is stable only for |Pi| < 1.
+  kActuatorTorque,
+};
+
+/// Gains of the cascade, outer (speed error → inner set-point) and inner (inner error → torque).
+template <typename T>
+struct CpidGains {
+  PidGains<T> outer;
+  PidGains<T> inner;
+};
+
+template <typename T>
+struct CpidOptions {
+  CpidInnerLoop inner_loop = CpidInnerLoop::kAcceleration;
+  /// Sign of the plant gain from motor torque to speed: −1 for the drawworks (GPv = −1/(Ms + Kf),
+  /// (5.31)), +1 for the top drive (5.35). Used only by kAcceleration.
+  double plant_sign = 1.0;
+  /// |inner set-point| ≤ setpoint_limit (m/s² or N·m): the outer PID's output limit. Unlimited by
+  /// default; its anti-windup then acts only through the inner loop's saturation.
+  T setpoint_limit = T(std::numeric_limits<double>::infinity());
+  AntiWindupMode anti_windup = AntiWindupMode::kClamping;
+  std::optional<T> outer_tracking_gain;  ///< Kt of the outer PID; unset = DefaultTrackingGain
+  std::optional<T> inner_tracking_gain;  ///< Kt of the inner PID; unset = DefaultTrackingGain
+};
+
+/// 5.1.1 cascade PID (CPID), Fig. 5.3: the outer PID on the speed error e = r − y sets the set-point
+/// of an inner PID, which must be much faster, and whose output is the motor torque command.
+///
+///   w = Co(s)·(r − y),   u = sat(Ci(s)·(w − m)),   C(s) = P + I/s + D·N·s/(s + N),
+///
+/// with m the inner measurement (CpidInnerLoop) and |u| ≤ u_max, each PID a FilteredPid (forward
+/// Euler integral, backward-Euler derivative filter). Anti-windup (10.4.4.1) acts in both loops:
+/// the inner by its own saturation; the outer by its set-point limit and, since the outer cannot see
+/// the torque limit, also by freezing its integrator while the inner loop is saturated in the
+/// direction it pushes (so the outer integral does not wind up behind a saturated inner loop).
+///
+/// Which inner measurement the thesis's gains imply: Appendix B has a negative outer loop
+/// (Po = −667795, the negative plant) and a positive inner loop (Pi = 107, Ii = 641860). A positive
+/// inner loop needs an inner variable that a positive torque raises; with Pi = 107 on a unit-gain
+/// torque measurement, the sampled inner loop is unstable. Measured as the hoisting acceleration
+/// −v̇ (m/s²), the inner plant gain is n·RG/(M·r) ≈ 5.4e-4 (100 pipes), the inner loop closes at
+/// about 340 rad/s, and the cascade tracks a speed ramp with 0.001 % overshoot on the field hoist
+/// with an ideal actuator at the thesis's sample time h = 1e-5 s (tests/lib/control/cpid_test.cc).
+/// Warning: the resulting loop is very stiff. It needs h ≤ 1e-5 s, and it is unstable with the
+/// derrick default field actuator (ωn = 200 rad/s, a derrick choice, docs/models.md D16); the thesis
+/// gains presume an actuator much faster than the speed loop.
+///
+/// Update() is allocation-free. Bumpless transfer: Initialize(in, u) before the first Update after
+/// a switch (manual → automatic, or from another controller) makes that Update return u.
+template <typename T>
+class Cpid final {
+ public:
+  /// Throws InputError for h ≤ 0, u_max ≤ 0, a zero plant sign, or a PID with D ≠ 0 and N ≤ 0.
+  Cpid(const CpidGains<T>& gains, double sample_time, const T& torque_limit, const CpidOptions<T>& options = {})
+      : options_(options),
+        h_(sample_time),
+        outer_(gains.outer, sample_time, options.setpoint_limit,
+               AntiWindup<T>{options.anti_windup, options.outer_tracking_gain}),
+        inner_(gains.inner, sample_time, torque_limit, AntiWindup<T>{options.anti_windup, options.inner_tracking_gain}) {
+    if (options.plant_sign == 0.0) throw InputError("Cpid: plant_sign must be +1 or -1");
+  }
+
+  /// One sample: returns the motor torque command, |u| ≤ u_max.
+  T Update(const LoopInput<T>& in) {
+    const T m = InnerMeasurement(in);
+    // The inner loop's saturation in the previous sample tells the outer integrator which way it
+    // must not integrate; ∂u/∂w has the sign of the inner gain.
+    setpoint_ = outer_.Update(in.reference - in.measurement, in.reference - in.measurement, inner_saturation_);
+    const T u = inner_.Update(setpoint_ - m);
+    const double excess = ValueOf(inner_.unsaturated_output()) - ValueOf(u);
+    const double inner_sign = InnerGainSign();
+    inner_saturation_ = excess == 0.0 ? 0 : ((excess > 0.0) == (inner_sign > 0.0) ? 1 : -1);
+    inner_measurement_ = m;
+    return u;
+  }
+
+  /// Back to the initial state.
+  void Reset() {
+    outer_.Reset();
+    inner_.Reset();
+    primed_ = false;
+    inner_saturation_ = 0;
+    setpoint_ = T(0.0);
+    inner_measurement_ = T(0.0);
+    last_measurement_ = T(0.0);
+  }
+
+  /// Bumpless transfer: the next Update(in) returns `current_output` (clamped to ±u_max), assuming
+  /// the loop is quasi-static at the switch (zero acceleration; for kActuatorTorque the inner
+  /// set-point starts at the measured torque).
+  void Initialize(const LoopInput<T>& in, const T& current_output) {
+    last_measurement_ = in.measurement;
+    primed_ = true;
+    const T m = options_.inner_loop == CpidInnerLoop::kAcceleration ? T(0.0) : in.actuator_torque;
+    const T e = in.reference - in.measurement;
+    outer_.Initialize(e, m);
+    inner_.Initialize(T(0.0), current_output);
+    inner_saturation_ = 0;
+    setpoint_ = m;
+    inner_measurement_ = m;
+  }
+
+  const FilteredPid<T>& outer() const { return outer_; }
+  const FilteredPid<T>& inner() const { return inner_; }
+  const CpidOptions<T>& options() const { return options_; }
+  double sample_time() const { return h_; }
+  /// The inner set-point w and the inner measurement m of the last sample.
+  const T& inner_setpoint() const { return setpoint_; }
+  const T& inner_measurement() const { return inner_measurement_; }
+
+ private:
+  T InnerMeasurement(const LoopInput<T>& in) {
+    if (options_.inner_loop == CpidInnerLoop::kActuatorTorque) return in.actuator_torque;
+    if (!primed_) {
+      last_measurement_ = in.measurement;
+      primed_ = true;
+    }
+    const T rate = (in.measurement - last_measurement_) / T(h_);
+    last_measurement_ = in.measurement;
+    return T(options_.plant_sign > 0.0 ? rate : T(-rate));
+  }
+
+  double InnerGainSign() const {
+    const double p = ValueOf(inner_.gains().p), i = ValueOf(inner_.gains().i);
+    return p != 0.0 ? (p > 0.0 ? 1.0 : -1.0) : (i >= 0.0 ? 1.0 : -1.0);
+  }
+
+  CpidOptions<T> options_;
+  double h_;
+  FilteredPid<T> outer_;
+  FilteredPid<T> inner_;
+  T setpoint_ = T(0.0);
+  T inner_measurement_ = T(0.0);
+  T last_measurement_ = T(0.0);
+  bool primed_ = false;
+  int inner_saturation_ = 0;
 };
 
 }  // namespace derrick::control
