@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "derrick/control/stick_slip_mitigation.h"
 #include "derrick/metrics/performance.h"
 #include "derrick/sim/scenario.h"
 #include "derrick/sim/signal_log.h"
@@ -72,7 +73,9 @@ class CaseLoop final {
     draw_ctl_ = make(c.drawworks, LoopKind::kVertical, draw_torque_max);
     draw_feedforward_ = c.drawworks && c.drawworks->feedforward;
     if (spec.supervision.enabled) {
-      supervision_ = std::make_unique<Supervision>(spec.supervision, spec.rig, spec.initial_hook_position, h_);
+      supervision_spec_ = spec.supervision;
+      if (c.shaping_wn > 0) supervision_spec_.shaper_wn = c.shaping_wn;
+      supervision_ = std::make_unique<Supervision>(supervision_spec_, spec.rig, spec.initial_hook_position, h_);
       channels_[kDeadMan] = 1.0;
       // The supervisor owns these channels; they are logged like scenario channels.
       for (Channel ch : kSupervisedChannels) supervised_[ch] = true;
@@ -125,6 +128,9 @@ class CaseLoop final {
       if (channel_index_[c] >= 0) channels_[c] = player_.value(channel_index_[c]);
     }
     Traits::Apply(channels_.data(), !top_ctl_, !draw_ctl_, u);
+    if constexpr (std::is_same_v<Plant, model::TorsionalPlant<double>>) {
+      if (!std::isnan(manipulated_hook_speed_)) u.hook_speed = manipulated_hook_speed_;  // held between samples
+    }
   }
 
   void Sample(int64_t, double t, const State& x, Input& u) {
@@ -150,6 +156,19 @@ class CaseLoop final {
       draw_rate = cmd.hook_speed_rate;
       top_rate = cmd.rotary_speed_rate;
       Traits::Apply(channels_.data(), !top_ctl_, !draw_ctl_, u);
+    }
+    if constexpr (std::is_same_v<Plant, model::TorsionalPlant<double>>) {
+      if (spec_.wob_manipulation_p > 0 && channels_[kRotaryReference] > 0 && channels_[kRockStiffness] > 0) {
+        // (5.76)–(5.79): the WOB follows the bit speed, W = KW·|ωb| + W0, through the hook speed that
+        // makes (3.33) give it; the scenario's hook speed is the nominal vref.
+        const model::RigParams& p = spec_.rig.params;
+        const control::WobManipulation<double> wm(control::WobManipulationParams<double>{
+            p.bit_radius, channels_[kRockStiffness], p.xi, channels_[kHookSpeed], channels_[kRotaryReference],
+            spec_.wob_manipulation_p});
+        const double wb = x[Traits::BitSpeedIndex(plant_)];
+        manipulated_hook_speed_ = wm.HookSpeedFor(wm.Evaluate(wb), wb, p.omega_guard);
+        u.hook_speed = manipulated_hook_speed_;
+      }
     }
     if constexpr (Traits::kHasString) {
       if (top_ctl_) {
@@ -244,6 +263,7 @@ class CaseLoop final {
   std::array<int, kChannelCount> channel_index_{};
   std::array<double, kChannelCount> channels_{};
   AnyLoopController top_ctl_, draw_ctl_;
+  SupervisionSpec supervision_spec_;  // this case's copy (the shaping sweep changes ωn)
   std::unique_ptr<Supervision> supervision_;
   std::array<bool, kChannelCount> supervised_{};
   int position_index_ = -1, hook_speed_index_ = -1, wob_index_ = -1, rotary_index_ = -1;
@@ -255,6 +275,7 @@ class CaseLoop final {
   std::vector<double> row_, watched_;
   int phase_index_ = -1, last_phase_ = -1;
   double top_command_ = 0, draw_command_ = 0;  // held controller outputs, N.m
+  double manipulated_hook_speed_ = NAN;         // m/s, while WOB manipulation acts
   double bit_sum_ = 0;
   int64_t samples_ = 0;
 };

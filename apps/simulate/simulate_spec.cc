@@ -130,6 +130,11 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
                           : model::BitForceModel::kCuttingAndFriction;
   s.initial_hook_position = plant.Quantity("initial_hook_position", "m", 0.0);
   s.initial_rotary_speed = plant.Quantity("initial_rotary_speed", "rad/s", 0.0);
+  s.wob_manipulation_p = plant.Positive("wob_manipulation_p", 0.0, true);
+  if (s.wob_manipulation_p > 0 && s.plant != "torsional") {
+    plant.Fail("wob_manipulation_p", "WOB manipulation sets the prescribed hook speed of the torsional plant");
+  }
+  if (s.wob_manipulation_p > 0 && s.wob_manipulation_p < 1) plant.Fail("wob_manipulation_p", "P must be >= 1 (5.77)");
 
   const JobTable simulation = root.Table("simulation");
   // Each key is checked where it is written, so the message points at its own line.
@@ -218,6 +223,16 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   };
   read_loop("top_drive", LoopKind::kRotational, s.top_drive);
   read_loop("drawworks", LoopKind::kVertical, s.drawworks);
+  if (compare && compare->Has("top_drive") && compare->Has("drawworks") && s.top_drive.size() != s.drawworks.size()) {
+    compare->Fail("top_drive", "when both loops are compared, their entries pair up by index: give as many of each");
+  }
+  if (compare && compare->Has("shaping_wn")) {
+    if (!s.supervision.enabled) compare->Fail("shaping_wn", "the shaping sweep needs a [supervisor]");
+    s.shaping_sweep = compare->Numbers("shaping_wn");
+    for (double w : s.shaping_sweep) {
+      if (!(w > 0)) compare->Fail("shaping_wn", "every wn must be > 0");
+    }
+  }
   if (!s.top_drive.empty() && s.plant == "hoist") root.Fail("controller", "the hoist plant has no top drive");
   if (!s.drawworks.empty() && s.plant == "torsional") {
     root.Fail("controller", "the torsional plant has no drawworks (its hook speed is prescribed)");
@@ -267,28 +282,48 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
 std::vector<CaseSpec> EnumerateCases(const SimulateSpec& s) {
   std::vector<CaseSpec> cases;
   const std::vector<int> sections = s.plant == "hoist" ? std::vector<int>{2} : s.sections;
+  // Compared controllers: both loops compared pair up by index (Tables 9.2-9.3 put one controller
+  // type on both loops); one loop compared varies alone.
+  std::vector<std::pair<const ControllerSpec*, const ControllerSpec*>> pairs;
+  const bool both = s.top_drive.size() > 1 && s.drawworks.size() > 1;
   const size_t nt = std::max<size_t>(1, s.top_drive.size()), nd = std::max<size_t>(1, s.drawworks.size());
-  const size_t count = sections.size() * nt * nd;
+  for (size_t i = 0; i < nt; ++i) {
+    for (size_t j = 0; j < nd; ++j) {
+      if (both && i != j) continue;
+      pairs.emplace_back(s.top_drive.empty() ? nullptr : &s.top_drive[i], s.drawworks.empty() ? nullptr : &s.drawworks[j]);
+    }
+  }
+  const std::vector<double> sweep = s.shaping_sweep.empty() ? std::vector<double>{0.0} : s.shaping_sweep;
+  const size_t count = sections.size() * pairs.size() * sweep.size();
   for (int n : sections) {
-    for (size_t i = 0; i < nt; ++i) {
-      for (size_t j = 0; j < nd; ++j) {
+    for (const auto& [top, draw] : pairs) {
+      for (double wn : sweep) {
         CaseSpec c;
         c.sections = n;
-        c.top_drive = s.top_drive.empty() ? nullptr : &s.top_drive[i];
-        c.drawworks = s.drawworks.empty() ? nullptr : &s.drawworks[j];
-        std::vector<std::string> parts, files;
-        if (sections.size() > 1) {
-          parts.push_back(std::to_string(n) + " sections");
-          files.push_back(std::to_string(n) + "sections");
+        c.top_drive = top;
+        c.drawworks = draw;
+        c.shaping_wn = wn;
+        std::vector<std::string> parts;
+        if (sections.size() > 1) parts.push_back(std::to_string(n) + " sections");
+        if (both) {
+          parts.push_back(top->label);
+        } else {
+          if (s.top_drive.size() > 1) parts.push_back(top->label);
+          if (s.drawworks.size() > 1) parts.push_back(draw->label);
         }
-        if (s.top_drive.size() > 1) parts.push_back(c.top_drive->label), files.push_back(c.top_drive->label);
-        if (s.drawworks.size() > 1) parts.push_back(c.drawworks->label), files.push_back(c.drawworks->label);
+        if (wn > 0) {
+          std::ostringstream os;
+          os << "wn " << wn;
+          parts.push_back(os.str());
+        }
         for (const auto& p : parts) c.label += (c.label.empty() ? "" : ", ") + p;
         if (c.label.empty()) c.label = s.plant == "hoist" ? "hoist" : std::to_string(n) + " sections";
         if (count > 1) {
-          for (const auto& f : files) {
+          for (const auto& p : parts) {
             c.file_suffix += '_';
-            for (char ch : f) c.file_suffix += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
+            for (char ch : p) {
+              if (std::isalnum(static_cast<unsigned char>(ch)) || ch == '.') c.file_suffix += ch;
+            }
           }
         }
         cases.push_back(std::move(c));
@@ -323,7 +358,10 @@ std::string SimulateHelp() {
         "                      then = <signal>   latched replacement of a channel's signal (9.1.2)\n"
         "[controller.top_drive] / [controller.drawworks]   one controller per loop:\n"
      << ControllerHelp()
-     << "[[compare.top_drive]] / [[compare.drawworks]]   the same keys; one case per entry, compared in one table\n"
+     << "[[compare.top_drive]] / [[compare.drawworks]]   the same keys; one case per entry, compared in one table;\n"
+        "                          with both, entries pair up by index (one controller type on both loops)\n"
+        "[compare] shaping_wn = [1, 2, 5]      one case per [supervisor] shaping wn (10.6.3)\n"
+        "[plant] wob_manipulation_p = 0        > 0: WOB manipulation (5.76)-(5.79) with this P sets the hook speed\n"
         "[output] states = false              also log every plant state (names as in the CSV header)\n"
      << SupervisionHelp()
      << "[[output.plot]] file, title, signals = [...], unit = \"rpm\" (display unit), overlay_cases = false\n"

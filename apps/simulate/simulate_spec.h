@@ -39,6 +39,8 @@ struct SimulateSpec {
   /// entries of [[compare.*]] (the layout of Tables 9.1–9.3).
   std::vector<ControllerSpec> top_drive, drawworks;
   SupervisionSpec supervision;  ///< [supervisor]: joystick, stations, modes, shaping, WOB limiting
+  std::vector<double> shaping_sweep;  ///< [compare] shaping_wn = [...]: one case per ωn (10.6.3)
+  double wob_manipulation_p = 0;      ///< [plant] wob_manipulation_p > 0: (5.76)–(5.79) sets the hook speed
   std::vector<PlotRequest> plots;
   bool log_states = false;      ///< also log every state (e.g. the intermediate lumps of Fig. 9.3–9.5)
   double analysis_from = 0;     ///< s, start of the window for the stick-slip statistics
@@ -50,6 +52,7 @@ struct CaseSpec {
   int sections = 2;
   const ControllerSpec* top_drive = nullptr;
   const ControllerSpec* drawworks = nullptr;
+  double shaping_wn = 0;     ///< > 0: this case's [supervisor] shaping ωn (the 10.6.3 sweep)
   std::string label;
   std::string file_suffix;  ///< "" for a single case
 };

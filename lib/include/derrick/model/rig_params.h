@@ -85,7 +85,11 @@ struct RigParams {
   double c_absorber = 4e-4;  ///< ca, N·m·s/rad
 
   // Actuators (3.1) and limits.
-  double actuator_wn = 200;     ///< ωn of the second-order actuator, rad/s
+  /// ωn of the second-order actuator (3.1), rad/s. The thesis gives no value. The thesis's own
+  /// controller gains (Appendices B, C) need an actuator far faster than this: with 200 rad/s the
+  /// vertical CPID limit-cycles, from about 1e4 rad/s on it tracks as with an ideal actuator, so
+  /// the chapter-9 comparison jobs override it (docs/controllers.md).
+  double actuator_wn = 200;
   double actuator_zeta = 1;     ///< ζ of the actuator
   double drawworks_torque_max = 1e5;  ///< motor torque saturation of the drawworks, N·m
   double top_drive_torque_max = 1e5;  ///< motor torque saturation of the top drive, N·m
