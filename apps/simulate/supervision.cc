@@ -65,6 +65,9 @@ SupervisionSpec ReadSupervisionSpec(const JobTable& root, bool prototype) {
   s.wob_limiter = t->Choice("wob_limiter", {"none", "rop", "rpm", "rpm_then_rop"}, "none");
   s.wob_max = t->Quantity("wob_max", "N", s.wob_max);
   s.omega_max = t->Quantity("omega_max", "rad/s", s.omega_max);
+  s.wob_limiter_gain = t->Positive("wob_limiter_gain", 1.0);
+  if (s.wob_limiter_gain >= 2.0) t->Fail("wob_limiter_gain", "must be in (0, 2)");
+  s.wob_limiter_as_printed = t->Bool("wob_limiter_as_printed", false);
   s.autonomous = t->Choice("autonomous", {"none", "rop", "wob1", "wob2"}, "none");
   s.wob_setpoint = t->Quantity("wob_setpoint", "N", s.wob_setpoint);
   if (s.autonomous != "none" && s.wob_limiter != "none") {
@@ -82,7 +85,8 @@ std::string SupervisionHelp() {
          "  dwt = 0.1 s (prototype 0.02 s)                drawworks wait time at drilling initiation\n"
          "  forward_hoists = false                        joystick direction\n"
          "  [[supervisor.mode]] time = 0, mode = \"TVC\"    operator's mode requests: idle TPC TVC DVC RVC BRVC\n"
-         "  wob_limiter = \"none\" | \"rop\" | \"rpm\" | \"rpm_then_rop\", wob_max = \"650 lbf\", omega_max = \"220 rpm\"\n"
+         "  wob_limiter = \"none\" | \"rop\" | \"rpm\" | \"rpm_then_rop\", wob_max = \"650 lbf\", omega_max = \"220 rpm\",\n"
+         "    wob_limiter_gain = 1 (incremental form; about h/tau when W lags), wob_limiter_as_printed = false\n"
          "  autonomous = \"none\" | \"rop\" | \"wob1\" | \"wob2\", wob_setpoint = \"50 lbf\"   (8.1), (8.2)\n"
          "  operator channels in [scenario]: joystick [1], dead_man [1], override [1], position_reference [m],\n"
          "  rop_reference [m/s], rpm_reference [rad/s]\n";
@@ -114,6 +118,8 @@ struct Supervision::Impl {
     control::WobLimiterOptions o;
     o.wob_max = s.wob_max;
     o.omega_max = s.omega_max;
+    o.gain = s.wob_limiter_gain;
+    o.form = s.wob_limiter_as_printed ? control::WobLimitForm::kAsPrinted : control::WobLimitForm::kIncremental;
     return o;
   }
 

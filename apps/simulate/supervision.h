@@ -35,6 +35,8 @@ struct SupervisionSpec {
   std::string wob_limiter = "none";    ///< none | rop | rpm | rpm_then_rop (5.73)–(5.75)
   double wob_max = 650 * 4.4482216152605;  ///< N
   double omega_max = 220 * 0.10471975511965977;  ///< rad/s
+  double wob_limiter_gain = 1.0;       ///< g of the incremental limiter; ≈ h/τ when W lags the commands
+  bool wob_limiter_as_printed = false; ///< (5.73)–(5.75) applied to the references as printed
   std::string autonomous = "none";     ///< none | rop | wob1 | wob2 (8.1, 8.2)
   double wob_setpoint = 50 * 4.4482216152605;  ///< N, 9.4.2 holds 50 lb
 };
