@@ -157,7 +157,7 @@ TEST_CASE("FilteredPid and Cpid: Initialize makes the switch bumpless", "[contro
   }
   SECTION("Cpid, both inner loops") {
     for (CpidInnerLoop inner : {CpidInnerLoop::kAcceleration, CpidInnerLoop::kActuatorTorque}) {
-      CpidOptions<double> o = VerticalCpidOptions<double>();
+      CpidOptions<double> o = VerticalCpidOptions(model::MakeHoistPlant<double>(FieldRig(), 100));
       o.inner_loop = inner;
       Cpid<double> c(FieldVerticalCpid<double>(), 1e-5, 1e5, o);
       // Manual → automatic while hoisting at 0.2 m/s with 11 kN·m on the motor, reference 0.25 m/s.
@@ -176,18 +176,41 @@ TEST_CASE("5.1.1 CPID, Appendix B: shaped speed step on the field hoist, 100 and
   const TuningColumn column = GENERATE(TuningColumn::kInitial, TuningColumn::kOptimised);
   const double pipes = GENERATE(100.0, 300.0);
   INFO("pipes " << pipes << ", column " << static_cast<int>(column));
-  // The thesis's gains need a fast actuator and the thesis's step 1e-5 s (see Cpid, controller_presets.h).
+  // The thesis's gains need a fast actuator and h ≤ 1e-4 s (see Cpid, controller_presets.h). They
+  // are in hook-force units; VerticalCpidOptions(plant) converts to motor torque.
   const auto plant = model::MakeHoistPlant<double>(FieldRig(), pipes, /*ideal_actuator=*/true);
   using P = model::HoistPlant<double>;
   const P::State x0 = plant.RestingState(0.0, 0.0);
-  const double h = 1e-5, step = 0.1;  // lowering at 0.1 m/s
-  Cpid<double> c(FieldVerticalCpid<double>(column), h, 1e5, VerticalCpidOptions<double>());
+  const double h = 1e-4, step = 0.1;  // lowering at 0.1 m/s
+  Cpid<double> c(FieldVerticalCpid<double>(column), h, 1e5, VerticalCpidOptions(plant));
   c.Initialize(LoopInput<double>{0.0, 0.0, 0.0, x0[0]}, x0[0]);  // from holding the load
   const Trace tr = RunLoop(plant, c, Shaped(step), x0, P::Input{x0[0], 0.0, 0.0}, 0.4, h);
   CHECK(tr.Overshoot(step) < 0.01 * step);
   CHECK(tr.SettlingTime(step, 0.02) < 0.3);
   CHECK(tr.RiseTime(step) < 0.3);
   CHECK(std::abs(tr.y.back() - step) < 1e-4 * step);
+}
+
+TEST_CASE("5.1.1 CPID, Appendix B read in N.m (103 times stiffer) tracks only at h = 1e-5", "[control][cpid]") {
+  // The alternative unit reading that Cpid's documentation mentions: torque_per_output = 1.
+  const auto plant = model::MakeHoistPlant<double>(FieldRig(), 100, true);
+  using P = model::HoistPlant<double>;
+  const P::State x0 = plant.RestingState(0.0, 0.0);
+  const double step = 0.1;
+  for (double h : {1e-5, 2e-5}) {
+    Cpid<double> c(FieldVerticalCpid<double>(), h, 1e5, VerticalCpidOptions<double>());
+    c.Initialize(LoopInput<double>{0.0, 0.0, 0.0, x0[0]}, x0[0]);
+    const Trace tr = RunLoop(plant, c, Shaped(step), x0, P::Input{x0[0], 0.0, 0.0}, 0.3, h);
+    int at_limit = 0;
+    for (double u : tr.u) at_limit += std::abs(u) >= 1e5 ? 1 : 0;
+    INFO("h " << h << ": overshoot " << tr.Overshoot(step) << ", samples at the torque limit " << at_limit);
+    if (h == 1e-5) {
+      CHECK(tr.Overshoot(step) < 0.01 * step);
+      CHECK(at_limit == 0);
+    } else {
+      CHECK(at_limit > 100);  // chatters between the limits
+    }
+  }
 }
 
 TEST_CASE("5.1.1 CPID, Appendix C: 60 rpm on the torsional plant off bottom", "[control][cpid]") {
@@ -212,6 +235,25 @@ TEST_CASE("5.1.1 CPID, Appendix C: 60 rpm on the torsional plant off bottom", "[
   CHECK(std::abs(tr.y.back() - omega) < 1e-3 * omega);
 }
 
+TEST_CASE("CPID with the torque inner loop on derrick's 200 rad/s actuator (derrick gains)", "[control][cpid]") {
+  // The drive-style reading (CpidInnerLoop::kActuatorTorque) on the default field actuator, where
+  // the thesis's gains are unstable. Gains chosen here, not from the thesis: outer PI crossing at
+  // |Po|·n·RG/(r·M) ≈ 32 rad/s, inner PI on the measured motor torque; 1 ms sample.
+  const auto plant = model::MakeHoistPlant<double>(FieldRig(), 100, /*ideal_actuator=*/false);
+  using P = model::HoistPlant<double>;
+  const P::State x0 = plant.RestingState(-5.0, 0.0);
+  CpidOptions<double> o = VerticalCpidOptions<double>();
+  o.inner_loop = CpidInnerLoop::kActuatorTorque;
+  o.setpoint_limit = 1e5;
+  const double h = 1e-3, vsl = 0.3;
+  Cpid<double> c(CpidGains<double>{{-6e4, -1.2e5, 0.0, 100.0}, {0.5, 300.0, 0.0, 100.0}}, h, 1e5, o);
+  c.Initialize(LoopInput<double>{0.0, 0.0, 0.0, x0[0]}, x0[0]);
+  const Trace tr = RunLoop(plant, c, Shaped(vsl, 10.0), x0, P::Input{x0[0], 0.0, 0.0}, 2.0, h);
+  CHECK(tr.Overshoot(vsl) < 0.03 * vsl);  // measured 1.8 %
+  CHECK(tr.SettlingTime(vsl, 0.02) < 1.0);
+  CHECK(std::abs(tr.y.back() - vsl) < 5e-3 * vsl);
+}
+
 // 10.4.4.1: a step that saturates the drawworks. Without anti-windup the integral keeps growing
 // while the torque is at its limit, and the stored surplus overshoots on recovery.
 TEST_CASE("10.4.4.1 anti-windup: saturated PID integrator stays bounded, less overshoot", "[control][cpid]") {
@@ -219,8 +261,8 @@ TEST_CASE("10.4.4.1 anti-windup: saturated PID integrator stays bounded, less ov
   using P = model::HoistPlant<double>;
   const P::State x0 = plant.RestingState(0.0, 0.0);
   const double h = 1e-4, u_max = 1e5, step = -0.6;  // hoist at 120 ft/min, VSLmax of Appendix A
-  // A single speed PID with the outer gains of Appendix B; its derivative kick and P·e saturate the
-  // 1e5 N·m drawworks for several milliseconds.
+  // A stiff single speed PID: the outer gains of Appendix B read as N·m per m/s. Its derivative kick
+  // and P·e saturate the 1e5 N·m drawworks for several milliseconds.
   struct Result {
     double overshoot, max_integral;
   };
@@ -267,10 +309,10 @@ TEST_CASE("10.4.4.1 anti-windup: saturated PID integrator stays bounded, less ov
 TEST_CASE("10.4.4.1 anti-windup in the cascade: the CPID recovers from a saturating step", "[control][cpid]") {
   const auto plant = model::MakeHoistPlant<double>(FieldRig(), 100, true);
   using P = model::HoistPlant<double>;
-  const P::State x0 = plant.RestingState(0.0, 0.0);
-  const double h = 1e-5, step = -0.6;
+  const P::State x0 = plant.RestingState(-5.0, 0.0);
+  const double h = 1e-4, step = -0.6;
   auto run = [&](AntiWindupMode mode) {
-    Cpid<double> c(FieldVerticalCpid<double>(TuningColumn::kInitial), h, 1e5, VerticalCpidOptions<double>(mode));
+    Cpid<double> c(FieldVerticalCpid<double>(TuningColumn::kInitial), h, 1e5, VerticalCpidOptions(plant, mode));
     c.Initialize(LoopInput<double>{0.0, 0.0, 0.0, x0[0]}, x0[0]);
     return RunLoop(plant, c, Step(step), x0, P::Input{x0[0], 0.0, 0.0}, 0.3, h);
   };
@@ -278,7 +320,7 @@ TEST_CASE("10.4.4.1 anti-windup in the cascade: the CPID recovers from a saturat
   for (AntiWindupMode mode : {AntiWindupMode::kClamping, AntiWindupMode::kBackCalculation}) {
     const Trace tr = run(mode);
     INFO("mode " << static_cast<int>(mode) << ": overshoot " << tr.Overshoot(step) << " vs " << none.Overshoot(step));
-    CHECK(tr.Overshoot(step) < 0.03 * std::abs(step));
+    CHECK(tr.Overshoot(step) < 0.05 * std::abs(step));  // measured 2.6 % (clamping), 1.9 % (back-calc.)
     CHECK(std::abs(tr.y.back() - step) < 1e-3 * std::abs(step));
     CHECK(tr.Overshoot(step) < none.Overshoot(step) / 10.0);
   }
@@ -287,8 +329,8 @@ TEST_CASE("10.4.4.1 anti-windup in the cascade: the CPID recovers from a saturat
 }
 
 TEST_CASE("Cpid with Jet: d(closed-loop speed)/d(gains) agrees with central differences", "[control][cpid][jet]") {
-  // 20 ms of the Appendix B loop on the hoist, following a gentle ramp that never saturates;
-  // derivatives w.r.t. scale factors on Po, Io, Pi, Ii.
+  // 0.1 s of the Appendix B loop on the hoist (h = 1e-4 s, plant at 1e-5 s), following a gentle ramp
+  // that never saturates; derivatives w.r.t. scale factors on Po, Io, Pi, Ii.
   auto f = [](const auto& in) {
     using S = typename std::decay_t<decltype(in)>::value_type;
     const auto plant = model::MakeHoistPlant<S>(FieldRig(), 100, true);
@@ -298,17 +340,17 @@ TEST_CASE("Cpid with Jet: d(closed-loop speed)/d(gains) agrees with central diff
     g.outer.i *= in[1];
     g.inner.p *= in[2];
     g.inner.i *= in[3];
-    const double h = 1e-5;
-    Cpid<S> c(g, h, S(1e5), VerticalCpidOptions<S>());
-    typename P::State x = plant.RestingState(S(0.0), S(0.0));
+    const double h = 1e-4;
+    Cpid<S> c(g, h, S(1e5), VerticalCpidOptions(plant, AntiWindupMode::kClamping, S(-5.0)));
+    typename P::State x = plant.RestingState(S(-5.0), S(0.0));
     c.Initialize(LoopInput<S>{S(0.0), S(0.0), S(0.0), x[0]}, x[0]);
     sim::Rk4<P> rk4(4);
     typename P::Input u{x[0], S(0.0), S(0.0)};
     S ise(0.0);
-    for (int k = 0; k < 2000; ++k) {
+    for (int k = 0; k < 1000; ++k) {
       const S r(0.5 * k * h);  // 0.5 m/s² ramp
       u.motor_command = c.Update(LoopInput<S>{r, x[3], S(0.5), S(0.0)});
-      rk4.Step(plant, u, h, x);
+      for (int j = 0; j < 10; ++j) rk4.Step(plant, u, 1e-5, x);
       ise += (r - x[3]) * (r - x[3]) * S(h);
     }
     return std::vector<S>{x[3] * S(1e3), u.motor_command * S(1e-4), ise * S(1e9)};

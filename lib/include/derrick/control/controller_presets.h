@@ -4,16 +4,18 @@
 // Appendix B (field rig, vertical), Appendix C (field rig, rotational), Table 10.2 (prototype, tuned
 // in simulation) and Table 10.3 (prototype, as run on the rig), and the λ, η of 5.1.5.
 //
-//   const auto g = control::FieldVerticalCpid<double>(control::TuningColumn::kInitial);
-//   control::Cpid<double> cpid(g, 1e-5, 1e5, control::VerticalCpidOptions<double>());
+//   const auto hoist = model::MakeHoistPlant<double>(model::FieldRig(), 100);
+//   control::Cpid<double> cpid(control::FieldVerticalCpid<double>(), 1e-4, 1e5,
+//                              control::VerticalCpidOptions(hoist));
 //
 // Warning, read before use: the thesis tuned these in Simulink with an actuator it does not specify
 // and a 1e-5 s step. derrick's tests find them stable on derrick's field plants only with an ideal
-// actuator (HoistPlant/TorsionalPlant with ideal_actuator = true) and short sample times:
-//   - vertical CPID: h ≤ 1e-5 s; vertical ADRC: h < 2/(N·(|D| − 1)) = 6.6e-6 s (initial) and
-//     4.7e-6 s (optimised), the limit of its filtered derivative loop through the cancelled plant
-//     (tested at 5e-6 and 2e-6 s);
-//   - rotational CPID and ADRC: h ≤ 1e-4 s.
+// actuator (HoistPlant/TorsionalPlant with ideal_actuator = true; about 1e4 rad/s behaves alike)
+// and short sample times:
+//   - vertical CPID (hook-force units): h ≤ 1e-4 s;
+//   - vertical ADRC: h < 2/(N·(|D| − 1)) = 6.6e-6 s (initial) and 4.7e-6 s (optimised), the limit
+//     of its filtered derivative loop through the cancelled plant (tested at 5e-6 and 2e-6 s);
+//   - rotational CPID and ADRC: h ≤ 1e-4 s; rotational SMC: λr·h ≪ 1, h ≤ 1e-5 s.
 // With derrick's default field actuator (ωn = 200 rad/s, docs/models.md D16) they limit-cycle at
 // the torque limits. See the tests in tests/lib/control/ for the exact conditions checked.
 
@@ -37,8 +39,9 @@ enum class PrototypeTuning {
 
 // ---- CPID (5.1.1) ----------------------------------------------------------------------------
 
-/// Appendix B, CPID. Outer (Po, Io, Do, No) and inner (Pi, Ii, Di, Ni). Use with
-/// VerticalCpidOptions(): the inner loop measures the hoisting acceleration (see Cpid).
+/// Appendix B, CPID. Outer (Po, Io, Do, No) and inner (Pi, Ii, Di, Ni), in hook-force units (the
+/// inner PID outputs newtons). Use with VerticalCpidOptions(plant), which converts to motor torque;
+/// the inner loop measures the hoisting acceleration (see Cpid).
 /// The optimised Io is printed −85473000, the initial −85473222; the bounds are decoded in parameters.md.
 template <typename T>
 CpidGains<T> FieldVerticalCpid(TuningColumn column = TuningColumn::kOptimised) {
@@ -70,13 +73,25 @@ CpidGains<T> PrototypeCpid(PrototypeTuning tuning = PrototypeTuning::kTable10_3)
   return {{T(-3730.0), T(-30.0), T(-3.0), T(1.0)}, {T(1.0), T(0.5), T(0.01), T(1.0)}};
 }
 
-/// CpidOptions for the drawworks: plant sign −1 (5.31), acceleration inner loop.
+/// CpidOptions for the drawworks: plant sign −1 (5.31), acceleration inner loop, output in the
+/// units of the gains (torque_per_output = 1), for a caller that converts the hook force itself.
 template <typename T>
 CpidOptions<T> VerticalCpidOptions(AntiWindupMode anti_windup = AntiWindupMode::kClamping) {
   CpidOptions<T> o;
   o.inner_loop = CpidInnerLoop::kAcceleration;
   o.plant_sign = -1.0;
   o.anti_windup = anti_windup;
+  return o;
+}
+
+/// The same with the hook-force units of Appendix B converted to motor torque at hook position x:
+/// torque_per_output = r(x)/(n·RG) (3.2), (3.19). The drum radius changes by one cable layer
+/// (3.4 %) over a trip; the conversion is fixed at x, as the thesis fixes its plant.
+template <typename T>
+CpidOptions<T> VerticalCpidOptions(const model::HoistPlant<T>& plant,
+                                   AntiWindupMode anti_windup = AntiWindupMode::kClamping, const T& x = T(0.0)) {
+  CpidOptions<T> o = VerticalCpidOptions<T>(anti_windup);
+  o.torque_per_output = plant.motion().LoadAt(x).drum.radius / (plant.motion().hook().lines * plant.gear_ratio());
   return o;
 }
 

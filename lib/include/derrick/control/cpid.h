@@ -50,7 +50,6 @@ struct AntiWindup {
 /// there is then no integrator to discharge, and |I| when P = 0 = D (a pure integrator, Ti := 1 s).
 template <typename T>
 T DefaultTrackingGain(const PidGains<T>& g) {
-  using std::abs;
   using std::sqrt;
   if (ValueOf(g.i) == 0.0) return T(0.0);
   const T ti_td = g.d / g.i;
@@ -59,11 +58,12 @@ T DefaultTrackingGain(const PidGains<T>& g) {
   return Abs(g.i);
 }
 
-/// One discrete PID sample by sample at the period h, with its output clamped to [−limit, limit].
+/// A discrete PID updated once per sample period h, its output clamped to [−limit, limit]. It is
+/// the building block of the CPID's two loops and of the ADRC's PD.
 ///
 /// Discretisation (stated, since tuned gains depend on it):
 /// - integral: forward Euler, xI[k+1] = xI[k] + h·I·e[k] (the Simulink discrete PID default), with
-///   the integrator state xI kept in output units, so a gain change does not bump the output;
+///   the integrator state xI kept in output units (Initialize sets it from an output directly);
 /// - derivative: backward Euler of D·N·s/(s + N), d[k] = (d[k−1] + D·N·(e[k] − e[k−1]))/(1 + N·h).
 ///   Backward Euler is stable for every N·h. The thesis's filters are fast (Ni = 23788 rad/s, so
 ///   N·h = 24 at h = 1 ms), where Tustin's pole (1 − N·h/2)/(1 + N·h/2) → −1 would ring.
@@ -231,6 +231,11 @@ struct CpidOptions {
   AntiWindupMode anti_windup = AntiWindupMode::kClamping;
   std::optional<T> outer_tracking_gain;  ///< Kt of the outer PID; unset = DefaultTrackingGain
   std::optional<T> inner_tracking_gain;  ///< Kt of the inner PID; unset = DefaultTrackingGain
+  /// Motor torque per unit of the inner PID's output. 1 when the gains produce N·m (Appendix C, the
+  /// top drive). The thesis's vertical loop acts on the hook force uv = (n/r)·τD of (5.30)–(5.31),
+  /// (5.41), so Appendix B's gains produce newtons: pass r/(n·RG) (VerticalCpidOptions(plant) does).
+  /// The torque limit, LoopInput::actuator_torque and Initialize's output stay in N·m; Cpid converts.
+  T torque_per_output = T(1.0);
 };
 
 /// 5.1.1 cascade PID (CPID), Fig. 5.3: the outer PID on the speed error e = r − y sets the set-point
@@ -244,31 +249,36 @@ struct CpidOptions {
 /// the torque limit, also by freezing its integrator while the inner loop is saturated in the
 /// direction it pushes (so the outer integral does not wind up behind a saturated inner loop).
 ///
+/// Units: the inner PID's output is in the units of its gains, times CpidOptions::torque_per_output
+/// to give the motor torque. Appendix B's vertical gains are in newtons at the hook (uv of (5.31),
+/// (5.41)), Appendix C's in N·m.
+///
 /// Which inner measurement the thesis's gains imply: Appendix B has a negative outer loop
 /// (Po = −667795, the negative plant) and a positive inner loop (Pi = 107, Ii = 641860). A positive
 /// inner loop needs an inner variable that a positive torque raises; with Pi = 107 on a unit-gain
-/// torque measurement, the sampled inner loop is unstable. Measured as the hoisting acceleration
-/// −v̇ (m/s²), the inner plant gain is n·RG/(M·r) ≈ 5.4e-4 (100 pipes), the inner loop closes at
-/// about 340 rad/s, and the cascade tracks a speed ramp with 0.001 % overshoot on the field hoist
-/// with an ideal actuator at the thesis's sample time h = 1e-5 s (tests/lib/control/cpid_test.cc).
-/// Warning: the resulting loop is very stiff. It needs h ≤ 1e-5 s, and it is unstable with the
-/// derrick default field actuator (ωn = 200 rad/s, a derrick choice, docs/models.md D16); the thesis
-/// gains presume an actuator much faster than the speed loop.
+/// torque (or force) measurement, the sampled inner loop is unstable (pole at z ≈ −Pi). Measured
+/// as the hoisting acceleration −v̇ (m/s²), in hook-force units, the cascade follows a shaped 0.1 m/s
+/// step on the field hoist (100 and 300 pipes) without overshoot, settled to 2 % in 0.06 s, with an
+/// ideal actuator at h = 1e-4 s (tests/lib/control/cpid_test.cc). The same gains read as N·m
+/// (torque_per_output = 1, 103 times stiffer) also work, but only for h ≤ 1e-5 s.
+/// Warning: the loop is stiff. With the hook-force units it needs h ≤ 1e-4 s and an actuator of
+/// about 1e4 rad/s or faster; it limit-cycles at the torque limits with derrick's default field
+/// actuator (ωn = 200 rad/s, docs/models.md D16) and at h = 1e-3 s.
 ///
 /// Update() is allocation-free. Bumpless transfer: Initialize(in, u) before the first Update after
 /// a switch (manual → automatic, or from another controller) makes that Update return u.
 template <typename T>
 class Cpid final {
  public:
-  /// Throws InputError for h ≤ 0, u_max ≤ 0, a zero plant sign, or a PID with D ≠ 0 and N ≤ 0.
+  /// Throws InputError for h ≤ 0, u_max ≤ 0, torque_per_output ≤ 0, a zero plant sign, or a PID
+  /// with D ≠ 0 and N ≤ 0.
   Cpid(const CpidGains<T>& gains, double sample_time, const T& torque_limit, const CpidOptions<T>& options = {})
-      : options_(options),
+      : options_(CheckedOptions(options)),
         h_(sample_time),
         outer_(gains.outer, sample_time, options.setpoint_limit,
                AntiWindup<T>{options.anti_windup, options.outer_tracking_gain}),
-        inner_(gains.inner, sample_time, torque_limit, AntiWindup<T>{options.anti_windup, options.inner_tracking_gain}) {
-    if (options.plant_sign == 0.0) throw InputError("Cpid: plant_sign must be +1 or -1");
-  }
+        inner_(gains.inner, sample_time, T(torque_limit / options.torque_per_output),
+               AntiWindup<T>{options.anti_windup, options.inner_tracking_gain}) {}
 
   /// One sample: returns the motor torque command, |u| ≤ u_max.
   T Update(const LoopInput<T>& in) {
@@ -281,7 +291,7 @@ class Cpid final {
     const double inner_sign = InnerGainSign();
     inner_saturation_ = excess == 0.0 ? 0 : ((excess > 0.0) == (inner_sign > 0.0) ? 1 : -1);
     inner_measurement_ = m;
-    return u;
+    return options_.torque_per_output * u;
   }
 
   /// Back to the initial state.
@@ -301,10 +311,11 @@ class Cpid final {
   void Initialize(const LoopInput<T>& in, const T& current_output) {
     last_measurement_ = in.measurement;
     primed_ = true;
-    const T m = options_.inner_loop == CpidInnerLoop::kAcceleration ? T(0.0) : in.actuator_torque;
+    const T m = options_.inner_loop == CpidInnerLoop::kAcceleration ? T(0.0)
+                                                                     : T(in.actuator_torque / options_.torque_per_output);
     const T e = in.reference - in.measurement;
     outer_.Initialize(e, m);
-    inner_.Initialize(T(0.0), current_output);
+    inner_.Initialize(T(0.0), T(current_output / options_.torque_per_output));
     inner_saturation_ = 0;
     setpoint_ = m;
     inner_measurement_ = m;
@@ -319,8 +330,14 @@ class Cpid final {
   const T& inner_measurement() const { return inner_measurement_; }
 
  private:
+  static const CpidOptions<T>& CheckedOptions(const CpidOptions<T>& o) {
+    if (o.plant_sign == 0.0) throw InputError("Cpid: plant_sign must be +1 or -1");
+    if (!(ValueOf(o.torque_per_output) > 0.0)) throw InputError("Cpid: torque_per_output must be > 0");
+    return o;
+  }
+
   T InnerMeasurement(const LoopInput<T>& in) {
-    if (options_.inner_loop == CpidInnerLoop::kActuatorTorque) return in.actuator_torque;
+    if (options_.inner_loop == CpidInnerLoop::kActuatorTorque) return in.actuator_torque / options_.torque_per_output;
     if (!primed_) {
       last_measurement_ = in.measurement;
       primed_ = true;
