@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 
 #include "derrick/control/adrc.h"
 #include "derrick/control/controller_presets.h"
@@ -167,6 +168,40 @@ control::MlpOptions MlpOptionsOf(const ControllerSpec& s, double torque_max) {
   return m;
 }
 
+control::LoopShapingController<double> MakeLoopShaping(const ControllerSpec& s, const LoopContext& c) {
+  control::LoopShapingParams<double> p =
+      s.preset == "prototype"        ? control::PrototypeLoopShaping()
+      : s.preset == "prototype_10_2" ? control::PrototypeSimulatedLoopShaping()
+      : c.kind == LoopKind::kVertical ? control::FieldVerticalLoopShaping()
+                                      : control::FieldRotationalLoopShaping();
+  p.wc = Num(s, "wc", p.wc);
+  p.m = static_cast<int>(Num(s, "m", p.m));
+  p.n = static_cast<int>(Num(s, "n", p.n));
+  p.k1 = Num(s, "k1", p.k1);
+  p.k2 = Num(s, "k2", p.k2);
+  p.u_max = c.torque_max;
+  const std::string plant = Str(s, "plant", "design");
+  lti::TransferFunction g = plant == "stf1_c1" ? control::PrototypeStf1C1()
+                            : plant == "stf1_c2" ? control::PrototypeStf1C2()
+                                                 : lti::TransferFunction(lti::Coefficients({1.0}), lti::Coefficients({1.0}));
+  if (plant == "design") {
+    // The first-principles design plant of (5.31) or (5.35), from the rig model, per N.m of motor
+    // torque (the thesis's are per newton at the hook and per N.m at the top drive).
+    if (c.kind == LoopKind::kVertical) {
+      const auto hoist = DesignHoist(c);
+      const model::HookLoad<double> l = hoist.motion().LoadAt(0.0);
+      const double per_torque = hoist.motion().hook().lines * hoist.gear_ratio() / l.drum.radius;
+      g = lti::TransferFunction(lti::Coefficients({-per_torque}),
+                                lti::Coefficients({l.equivalent_mass, c.rig->params.mud_friction}));
+    } else {
+      const auto string = DesignString(c);
+      g = control::RotationalDesignPlant(string.params().ir + string.params().ib, c.rig->params.c_top,
+                                         0.0);
+    }
+  }
+  return control::LoopShapingController<double>(p, g, c.sample_time);
+}
+
 }  // namespace
 
 ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind) {
@@ -217,39 +252,7 @@ AnyLoopController MakeLoopController(const ControllerSpec& s, const LoopContext&
     }
     return AnyLoopController(s.label, control::FeedbackErrorLearning<control::Adrc<double>, double>(MakeAdrc(s, c), m, f));
   }
-  if (s.type == "lsc") {
-    control::LoopShapingParams<double> p =
-        s.preset == "prototype"        ? control::PrototypeLoopShaping()
-        : s.preset == "prototype_10_2" ? control::PrototypeSimulatedLoopShaping()
-        : c.kind == LoopKind::kVertical ? control::FieldVerticalLoopShaping()
-                                        : control::FieldRotationalLoopShaping();
-    p.wc = Num(s, "wc", p.wc);
-    p.m = static_cast<int>(Num(s, "m", p.m));
-    p.n = static_cast<int>(Num(s, "n", p.n));
-    p.k1 = Num(s, "k1", p.k1);
-    p.k2 = Num(s, "k2", p.k2);
-    p.u_max = u;
-    const std::string plant = Str(s, "plant", "design");
-    lti::TransferFunction g = plant == "stf1_c1" ? control::PrototypeStf1C1()
-                              : plant == "stf1_c2" ? control::PrototypeStf1C2()
-                                                   : lti::TransferFunction(lti::Coefficients({1.0}), lti::Coefficients({1.0}));
-    if (plant == "design") {
-      // The first-principles design plant of (5.31) or (5.35), from the rig model, per N.m of motor
-      // torque (the thesis's are per newton at the hook and per N.m at the top drive).
-      if (c.kind == LoopKind::kVertical) {
-        const auto hoist = DesignHoist(c);
-        const model::HookLoad<double> l = hoist.motion().LoadAt(0.0);
-        const double per_torque = hoist.motion().hook().lines * hoist.gear_ratio() / l.drum.radius;
-        g = lti::TransferFunction(lti::Coefficients({-per_torque}),
-                                  lti::Coefficients({l.equivalent_mass, c.rig->params.mud_friction}));
-      } else {
-        const auto string = DesignString(c);
-        g = control::RotationalDesignPlant(string.params().ir + string.params().ib, c.rig->params.c_top,
-                                           0.0);
-      }
-    }
-    return AnyLoopController(s.label, control::LoopShapingController<double>(p, g, h));
-  }
+  if (s.type == "lsc") return AnyLoopController(s.label, MakeLoopShaping(s, c));
   if (s.type == "smc") {
     const std::string p = s.preset.empty() ? "field" : s.preset;
     const double boundary = Num(s, "boundary_layer", 0.0);
@@ -280,15 +283,35 @@ AnyLoopController MakeLoopController(const ControllerSpec& s, const LoopContext&
     const auto string = DesignString(c);
     const double k = string.params().k, ib = string.params().ib;
     control::SoftTorqueGains<double> g;
-    g.kp = Num(s, "kp", 2e4);
-    g.ki = Num(s, "ki", 2e5);
-    g.torque_gain = Num(s, "torque_gain", control::SoftTorqueGain(k, ib, 0.7));
-    g.high_pass = Num(s, "high_pass", std::sqrt(k / ib) / 10.0);
+    // The tuning rule of control/soft_torque.h: a stiff PI (kp/Ir = 10·ω0, ki = kp·ω0/10), the
+    // torque gain that damps the BHA mode with ζ = 1, and the high-pass corner at ω0/10.
+    const double w0 = std::sqrt(k / ib);
+    g.kp = Num(s, "kp", 10.0 * w0 * string.params().ir);
+    g.ki = Num(s, "ki", g.kp * w0 / 10.0);
+    g.torque_gain = Num(s, "torque_gain", control::SoftTorqueGain(k, ib, 1.0));
+    g.high_pass = Num(s, "high_pass", w0 / 10.0);
     g.top_drive_inertia = string.params().ir;
     g.u_max = u;
     return AnyLoopController(s.label, control::SoftTorqueController<double>(g, h));
   }
   return AnyLoopController();
+}
+
+nlohmann::json DesignReport(const ControllerSpec& s, const LoopContext& c) {
+  if (s.type != "lsc") return nullptr;
+  const control::LoopShapingController<double> lsc = MakeLoopShaping(s, c);
+  auto json = [](const lti::StabilityMargins& m) {
+    auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(std::isinf(v) ? "inf" : "none"); };
+    return nlohmann::json{{"gain_margin_db", num(m.gain_margin_db)},
+                          {"phase_crossover_rad_per_s", num(m.phase_crossover)},
+                          {"phase_margin_deg", num(m.phase_margin_deg)},
+                          {"gain_crossover_rad_per_s", num(m.gain_crossover)}};
+  };
+  return {{"controller", s.label},
+          {"loop", c.kind == LoopKind::kVertical ? "vertical" : "rotational"},
+          {"continuous", json(lsc.Margins())},
+          {"sampled", json(lsc.SampledMargins())},
+          {"thesis_5_1_3", c.kind == LoopKind::kVertical ? "about 70 dB / 85 deg" : "about 120 dB / 88 deg"}};
 }
 
 std::string ControllerHelp() {
@@ -306,7 +329,8 @@ std::string ControllerHelp() {
          "        plant = \"design\" (from the rig model) | \"stf1_c1\" | \"stf1_c2\" (10.5)-(10.6)\n"
          "  smc: preset = \"field\" ((5.53)/(5.65)) | \"field_appendix_b\" | \"prototype\"; lambda eta boundary_layer;\n"
          "        pipes_min = 0, pipes_max = 300 (the parameter range that gives f-hat and F)\n"
-         "  soft_torque (top drive): kp = 2e4, ki = 2e5, torque_gain (default 2*0.7/sqrt(K.Ib)), high_pass\n";
+         "  soft_torque (top drive): kp = 10.w0.Ir, ki = kp.w0/10, torque_gain = 2/sqrt(K.Ib), high_pass = w0/10\n"
+         "        (w0 = sqrt(K/Ib), the BHA mode; the rule of control/soft_torque.h)\n";
 }
 
 }  // namespace derrick::app

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "job/job_table.h"
 #include "job/rig_spec.h"
 #include "simulate/loop_controller.h"
@@ -40,6 +42,10 @@ struct LoopContext {
 ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind);
 /// Throws InputError if the controller cannot be built (e.g. an unstable design).
 AnyLoopController MakeLoopController(const ControllerSpec& spec, const LoopContext& context);
+/// What the design of a controller says about its loop, for summary.json: for LSC the gain and
+/// phase margins and crossovers of the continuous loop K·G and of the sampled loop (5.1.3); null
+/// for controllers without a linear design model.
+nlohmann::json DesignReport(const ControllerSpec& spec, const LoopContext& context);
 std::string ControllerHelp();
 
 }  // namespace derrick::app

@@ -212,6 +212,31 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
     rows.push_back(row);
   }
   summary["cases"] = cases;
+  // Design margins of the linear designs (LSC, 5.1.3), at the first case's section count.
+  nlohmann::json designs = nlohmann::json::array();
+  auto design = [&](const std::vector<ControllerSpec>& specs, LoopKind kind, double rig_max) {
+    for (const ControllerSpec& c : specs) {
+      const double max = c.torque_max > 0 ? c.torque_max : rig_max;
+      nlohmann::json d = DesignReport(c, LoopContext{kind, spec.clock.dt * spec.clock.control_every, max, &spec.rig,
+                                                      case_specs.front().sections});
+      if (!d.is_null()) designs.push_back(d);
+    }
+  };
+  design(spec.drawworks, LoopKind::kVertical, spec.rig.params.drawworks_torque_max);
+  design(spec.top_drive, LoopKind::kRotational, spec.rig.params.top_drive_torque_max);
+  if (!designs.empty()) {
+    summary["design_margins"] = designs;
+    std::vector<std::vector<std::string>> t;
+    for (const auto& d : designs) {
+      auto cell = [](const nlohmann::json& v) { return v.is_number() ? FormatNumber(v.get<double>(), 4) : v.get<std::string>(); };
+      t.push_back({d["controller"].get<std::string>() + " (" + d["loop"].get<std::string>() + ")",
+                   cell(d["continuous"]["gain_margin_db"]), cell(d["continuous"]["phase_margin_deg"]),
+                   cell(d["continuous"]["gain_crossover_rad_per_s"]), cell(d["sampled"]["gain_margin_db"]),
+                   cell(d["sampled"]["phase_margin_deg"])});
+    }
+    report.Heading(2, "Loop-shaping design margins (5.1.3)")
+        .Table({"controller", "GM [dB]", "PM [deg]", "crossover [rad/s]", "sampled GM [dB]", "sampled PM [deg]"}, t);
+  }
 
   std::vector<std::string> headers = {"case", "wall time [s]"};
   if (results.front().has_string) {
