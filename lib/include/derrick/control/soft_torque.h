@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "derrick/control/loop_input.h"
+#include "derrick/control/pi_controller.h"
 #include "derrick/input_error.h"
 #include "derrick/scalar.h"
 
@@ -72,7 +73,8 @@ T SoftTorqueGain(const T& stiffness, const T& bha_inertia, const T& damping_rati
 template <typename T>
 class SoftTorqueController final {
  public:
-  SoftTorqueController(const SoftTorqueGains<T>& g, double sample_time) : g_(g), h_(sample_time) {
+  SoftTorqueController(const SoftTorqueGains<T>& g, double sample_time)
+      : g_(g), h_(sample_time), pi_(PiGains<T>{g.kp, g.ki, g.u_max, g.u_bias}, sample_time) {
     if (!(sample_time > 0.0)) throw InputError("soft torque: sample_time must be > 0");
     if (!(ValueOf(g.high_pass) >= 0.0) || !(ValueOf(g.torque_gain) >= 0.0) || !(ValueOf(g.top_drive_inertia) >= 0.0)) {
       throw InputError("soft torque: high_pass, torque_gain and top_drive_inertia must be >= 0");
@@ -95,21 +97,15 @@ class SoftTorqueController final {
     omega_prev_ = in.measurement;
 
     command_ = in.reference - g_.torque_gain * filtered_;
-    const T error = command_ - in.measurement;
-    const T candidate = integral_ + T(h_) * error;
-    const T unclamped = g_.u_bias + g_.kp * error + g_.ki * candidate;
-    const double push = ValueOf(g_.ki) * ValueOf(error);
-    const bool saturating = (ValueOf(unclamped) > ValueOf(g_.u_max) && push > 0.0) ||
-                            (ValueOf(unclamped) < -ValueOf(g_.u_max) && push < 0.0);
-    if (!saturating) integral_ = candidate;
-    return Clamp(T(g_.u_bias + g_.kp * error + g_.ki * integral_), T(-g_.u_max), g_.u_max);
+    // The speed loop on the yielded command is the plain PI, with its conditional integration.
+    return pi_.Update(T(command_ - in.measurement));
   }
 
   /// Back to the initial state; `integral` presets ∫e (e.g. holding torque / ki for a bumpless start).
   void Reset(const T& integral = T(0.0)) {
     started_ = false;
     filtered_ = command_ = string_torque_ = torque_prev_ = omega_prev_ = T(0.0);
-    integral_ = integral;
+    pi_.Reset(integral);
   }
 
   /// ωcmd of the last Update(), rad/s.
@@ -124,7 +120,8 @@ class SoftTorqueController final {
   SoftTorqueGains<T> g_;
   double h_;
   bool started_ = false;
-  T integral_ = T(0.0), filtered_ = T(0.0), command_ = T(0.0);
+  PiController<T> pi_;
+  T filtered_ = T(0.0), command_ = T(0.0);
   T string_torque_ = T(0.0), torque_prev_ = T(0.0), omega_prev_ = T(0.0);
 };
 
