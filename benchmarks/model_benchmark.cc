@@ -8,7 +8,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <map>
 #include <string>
 
 #include <benchmark/benchmark.h>
@@ -18,39 +17,12 @@
 #include "derrick/model/hoist_plant.h"
 #include "derrick/model/torsional_plant.h"
 #include "derrick/sim/rk4.h"
+#include "drilling_operating_point.h"
 #include "plain_drilling_step.h"
+#include "recording_reporter.h"
 
 namespace derrick::bench {
 namespace {
-
-constexpr double kDt = 1e-5;
-
-model::StringOptions TwoSections() {
-  model::StringOptions o;
-  o.pipes = 100;
-  o.elements = 1;
-  o.convention = model::StringConvention::kPhysical;
-  return o;
-}
-
-// The operating point: the hoist holds the hook 1 m above x = 0 while it moves down at 3 ft/min,
-// and the string turns at 6 rpm in the slip phase with the top drive balancing its friction. The
-// inputs hold this point for the whole run, so the timing is of a realistic state (a hook that
-// drifted kilometres away would time the drum-layer search instead).
-constexpr double kTopTorque = 0.65;  // N.m: cr·ω + Tcr + cb·ω + bit friction at 6 rpm
-double HoldingTorque() {
-  return model::MakeHoistPlant<double>(model::FieldRig(), 100).StaticMotorTorque(-1.0, 0.0);
-}
-template <class State>
-void DrillingState(State& x) {
-  x.setZero();
-  x[0] = HoldingTorque();
-  x[2] = -1.0;
-  x[3] = 3 * 0.3048 / 60;
-  x[4] = kTopTorque;
-  x[7] = 0.63;
-  x[9] = 0.63;
-}
 
 void BM_Hoist(benchmark::State& state) {
   const auto plant = model::MakeHoistPlant<double>(model::FieldRig(), 100);
@@ -146,20 +118,6 @@ double HookDriftAfter(int steps) {
   for (int k = 0; k < steps; ++k) rk4.Step(plant, u, kDt, x);
   return x[2] + 1.0;
 }
-
-// Collects each benchmark's real time per iteration while printing as usual.
-class RecordingReporter final : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    // The mean of repetitions when there are any, else the single run (ns, the default unit).
-    for (const Run& r : runs) {
-      if (r.run_type == Run::RT_Iteration && !ns_.count(r.run_name.str())) ns_[r.run_name.str()] = r.GetAdjustedRealTime();
-      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "mean") ns_[r.run_name.str()] = r.GetAdjustedRealTime();
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-  std::map<std::string, double> ns_;
-};
 
 }  // namespace
 }  // namespace derrick::bench
