@@ -138,9 +138,9 @@ model::TorsionalString<double> DesignString(const LoopContext& c) {
 
 control::Adrc<double> MakeAdrc(const ControllerSpec& s, const LoopContext& c) {
   const std::string p = s.preset.empty() ? "field" : s.preset;
-  // b0 of (5.2)/(5.18) follows the rig model at its pipe count, unless the job gives it.
-  const double b0 = Num(s, "b0", c.kind == LoopKind::kVertical ? control::VerticalInputGain(DesignHoist(c))
-                                                               : control::RotationalInputGain(DesignString(c)));
+  // b0: vertical from the rig model at its pipe count, −n·RG/(r·M) of (5.2); rotational 1 as the
+  // preset has it, because Appendix C's gains are torque-scale and limit-cycle with b0 = 1/Ir (5.18).
+  const double b0 = Num(s, "b0", c.kind == LoopKind::kVertical ? control::VerticalInputGain(DesignHoist(c)) : 1.0);
   control::AdrcGains<double> g;
   if (p == "prototype") g = control::PrototypeAdrc<double>(b0);
   else if (p == "prototype_10_2") g = control::PrototypeAdrc<double>(b0, control::PrototypeTuning::kTable10_2Optimised);
@@ -163,8 +163,10 @@ control::MlpOptions MlpOptionsOf(const ControllerSpec& s, double torque_max) {
   m.momentum = Num(s, "momentum", m.momentum);
   m.hidden = static_cast<int>(Num(s, "hidden", m.hidden));
   m.seed = static_cast<std::uint32_t>(Num(s, "seed", m.seed));
-  // The network learns the feedback torque; scale its output to the actuator's range.
-  m.output_scale = Num(s, "output_scale", torque_max);
+  // The network learns the feedback output, normalised by output_scale. At the full actuator range
+  // the untrained network (weights ±0.1) would already command about 6 % of it; 1 % of the range
+  // starts it near zero (0.06 % of the limit) and still lets it learn the holding torques.
+  m.output_scale = Num(s, "output_scale", 0.01 * torque_max);
   return m;
 }
 
@@ -322,9 +324,9 @@ std::string ControllerHelp() {
          "  cpid / fel1: preset = \"field\" (Appendix B/C optimised) | \"field_initial\" | \"prototype\" (Table 10.3)\n"
          "        | \"prototype_10_2\"; po io do no (outer) pi ii di ni (inner); anti_windup = \"clamping\" |\n"
          "        \"back_calculation\" | \"none\"\n"
-         "  adrc / fel2: preset as cpid; p i d n omega0; b0 (default from the rig model: -n.RG/(r.M), 1/Ir);\n"
+         "  adrc / fel2: preset as cpid; p i d n omega0; b0 (default: -n.RG/(r.M) from the rig model; 1 rotational);\n"
          "        order = 2 (ESO order 2..8, Tables 9.4-9.5)\n"
-         "  fel1 / fel2: learning_rate = 0.5, momentum = 1e-4, hidden = 8, seed = 1, output_scale (N.m)\n"
+         "  fel1 / fel2: learning_rate = 0.5, momentum = 1e-4, hidden = 8, seed = 1, output_scale = 1 % of the limit\n"
          "  lsc: preset = \"field\" | \"prototype\" | \"prototype_10_2\"; wc m n k1 k2;\n"
          "        plant = \"design\" (from the rig model) | \"stf1_c1\" | \"stf1_c2\" (10.5)-(10.6)\n"
          "  smc: preset = \"field\" ((5.53)/(5.65)) | \"field_appendix_b\" | \"prototype\"; lambda eta boundary_layer;\n"
