@@ -12,64 +12,16 @@
 #include "derrick/model/torsional_plant.h"
 #include "derrick/sim/simulator.h"
 #include "support/jet_check.h"
+#include "support/speed_loop.h"
 
 namespace derrick::control {
 namespace {
 
 using model::FieldRig;
 
-struct Trace {
-  std::vector<double> t, y, u;
-  double Overshoot(double final) const {
-    double worst = 0.0;
-    for (double v : y) worst = std::max(worst, final > 0 ? v - final : final - v);
-    return worst;
-  }
-  double SettlingTime(double final, double band) const {  // last time outside ±band·|final|
-    double ts = 0.0;
-    for (size_t i = 0; i < y.size(); ++i) {
-      if (std::abs(y[i] - final) > band * std::abs(final)) ts = t[i];
-    }
-    return ts;
-  }
-};
-
-// The reference shaping of 5.3 and 9.5: VSL·ωn²/(s² + 2ωn·s + ωn²), ξ = 1.
-struct Shaped {
-  double vsl, wn;
-  void operator()(double t, double& r, double& rate) const {
-    const double e = std::exp(-wn * t);
-    r = vsl * (1.0 - (1.0 + wn * t) * e);
-    rate = vsl * wn * wn * t * e;
-  }
-};
-
-template <class Plant, class Controller>
-Trace RunLoop(const Plant& plant, Controller& c, const Shaped& reference, typename Plant::State x,
-              typename Plant::Input u, double duration, double h) {
-  struct Loop {
-    Controller* c;
-    const Plant* plant;
-    Shaped reference;
-    Trace trace;
-    int64_t every;
-    void Exogenous(int64_t, double, typename Plant::Input&) {}
-    void Sample(int64_t k, double t, const typename Plant::State& x, typename Plant::Input& u) {
-      double r = 0, rate = 0;
-      reference(t, r, rate);
-      const double torque = plant->actuator().Output(x[0], u.motor_command);
-      u.motor_command = c->Update(LoopInput<double>{r, x[3], rate, torque});
-      if (k % every == 0) {  // keep every 0.1 ms
-        trace.t.push_back(t);
-        trace.y.push_back(x[3]);
-        trace.u.push_back(u.motor_command);
-      }
-    }
-    void Log(int64_t, double, const typename Plant::State&, const typename Plant::Input&) {}
-  } loop{&c, &plant, reference, {}, std::max<int64_t>(1, std::llround(1e-4 / h))};
-  sim::Simulate(plant, sim::MakeClock(std::min(h, 1e-5), duration, h, h, "test"), loop, x, u, 1e9);
-  return loop.trace;
-}
+using testing::RunSpeedLoop;
+using testing::ShapedReference;
+using testing::Trace;
 
 TEST_CASE("(5.2), (3.19): VerticalInputGain = -n*RG/(r*M) is the plant's dv/dtau", "[control][adrc]") {
   const auto plant = model::MakeHoistPlant<double>(FieldRig(), 100, true);
@@ -105,7 +57,7 @@ TEST_CASE("5.1.2 ADRC, Appendix B: shaped speed step on the field hoist, observe
   Adrc<double> adrc(FieldVerticalAdrc<double>(VerticalInputGain(plant), c.column), c.h, 1e5, o);
   adrc.Initialize(LoopInput<double>{0.0, 0.0, 0.0, x0[0]}, x0[0]);
   const double step = 0.1;
-  const Trace tr = RunLoop(plant, adrc, Shaped{step, 100.0}, x0, P::Input{x0[0], 0.0, 0.0}, 1.0, c.h);
+  const Trace tr = RunSpeedLoop(plant, adrc, ShapedReference(step, 100.0), x0, P::Input{x0[0], 0.0, 0.0}, 1.0, c.h, 1e-4);
   CHECK(tr.Overshoot(step) < 0.01 * step);
   CHECK(tr.SettlingTime(step, 0.02) < 1.0);
   CHECK(std::abs(tr.y.back() - step) < 1e-3 * step);
@@ -116,11 +68,7 @@ TEST_CASE("5.1.2 ADRC, Appendix B: shaped speed step on the field hoist, observe
 }
 
 TEST_CASE("5.1.2 ADRC, Appendix C with b0 = 1: 60 rpm on the torsional plant off bottom", "[control][adrc]") {
-  model::StringOptions so;
-  so.pipes = 100;
-  so.elements = 1;
-  so.split = model::InertiaSplit::kThirds;
-  const auto plant = model::MakeTorsionalPlant<double>(FieldRig(), so, model::BitEndOptions{}, true);
+  const auto plant = testing::FieldTorsionalTestPlant();
   using P = std::decay_t<decltype(plant)>;
   const double h = 1e-4, omega = 2.0 * M_PI;
   const int order = GENERATE(2, 3, 4);
@@ -130,8 +78,8 @@ TEST_CASE("5.1.2 ADRC, Appendix C with b0 = 1: 60 rpm on the torsional plant off
   Adrc<double> adrc(FieldRotationalAdrc<double>(), h, 1e5, o);
   // The rotational requirements of section 5.2: rise < 0.2 s, settling < 0.6 s, overshoot < 1 %.
   // Reference shaped with ωn = 30 rad/s (10–90 % rise 0.11 s).
-  const Trace tr = RunLoop(plant, adrc, Shaped{omega, 30.0}, P::State::Zero(plant.num_states()),
-                           P::Input{0.0, 0.0, 0.0, 0.0, model::BitContact::kOffBottom}, 1.5, h);
+  const Trace tr = RunSpeedLoop(plant, adrc, ShapedReference(omega, 30.0), P::State::Zero(plant.num_states()),
+                                P::Input{0.0, 0.0, 0.0, 0.0, model::BitContact::kOffBottom}, 1.5, h, 1e-4);
   CHECK(tr.Overshoot(omega) < 0.01 * omega);
   CHECK(tr.SettlingTime(omega, 0.02) < 0.6);
   CHECK(std::abs(tr.y.back() - omega) < 1e-3 * omega);
@@ -186,7 +134,7 @@ TEST_CASE("Adrc with Jet: d(closed loop)/d(P, D, w0, b0) agrees with central dif
     c.Initialize(LoopInput<S>{S(0.0), S(0.0), S(0.0), x[0]}, x[0]);
     sim::Rk4<P> rk4(4);
     typename P::Input u{x[0], S(0.0), S(0.0)};
-    const Shaped ref{0.01, 100.0};
+    const auto ref = ShapedReference(0.01, 100.0);
     for (int k = 0; k < 400; ++k) {
       double r = 0, rate = 0;
       ref(k * h, r, rate);

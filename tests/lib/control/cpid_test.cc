@@ -12,83 +12,17 @@
 #include "derrick/model/torsional_plant.h"
 #include "derrick/sim/simulator.h"
 #include "support/jet_check.h"
+#include "support/speed_loop.h"
 
 namespace derrick::control {
 namespace {
 
 using model::BitContact;
 using model::FieldRig;
-
-// A speed loop on a plant with a controller and a reference r(t) (with its rate); the controller
-// runs every `sample_time`, the plant at dt = min(sample_time, 1e-5). Records y, u and the reference
-// at every sample. Works for the hoist (speed = x[3]) and the torsional plant (top-drive speed x[3]).
-struct Trace {
-  std::vector<double> t, y, u, r;
-  double Overshoot(double final) const {  // largest excursion beyond `final`, in the step's direction
-    double worst = 0.0;
-    for (double v : y) worst = std::max(worst, final > 0 ? v - final : final - v);
-    return worst;
-  }
-  // Settling time: the last time |y − final| exceeds band·|final|.
-  double SettlingTime(double final, double band) const {
-    double ts = 0.0;
-    for (size_t i = 0; i < y.size(); ++i) {
-      if (std::abs(y[i] - final) > band * std::abs(final)) ts = t[i];
-    }
-    return ts;
-  }
-  double RiseTime(double final) const {  // 10 % → 90 % of final
-    double t10 = -1, t90 = -1;
-    for (size_t i = 0; i < y.size(); ++i) {
-      if (t10 < 0 && y[i] / final >= 0.1) t10 = t[i];
-      if (t90 < 0 && y[i] / final >= 0.9) t90 = t[i];
-    }
-    return t90 - t10;
-  }
-};
-
-template <class Plant, class Controller, class Reference>
-Trace RunLoop(const Plant& plant, Controller& c, Reference reference, typename Plant::State x,
-              typename Plant::Input u, double duration, double sample_time) {
-  struct Loop {
-    Controller* c;
-    const Plant* plant;
-    Reference reference;
-    Trace trace;
-    void Exogenous(int64_t, double, typename Plant::Input&) {}
-    void Sample(int64_t, double t, const typename Plant::State& x, typename Plant::Input& u) {
-      double r = 0, rate = 0;
-      reference(t, r, rate);
-      const double torque = ValueOf(plant->actuator().Output(x[0], u.motor_command));
-      u.motor_command = c->Update(LoopInput<double>{r, x[3], rate, torque});
-      trace.t.push_back(t);
-      trace.y.push_back(x[3]);
-      trace.u.push_back(u.motor_command);
-      trace.r.push_back(r);
-    }
-    void Log(int64_t, double, const typename Plant::State&, const typename Plant::Input&) {}
-  } loop{&c, &plant, reference, {}};
-  const double dt = std::min(sample_time, 1e-5);
-  sim::Simulate(plant, sim::MakeClock(dt, duration, sample_time, sample_time, "test"), loop, x, u, 1e9);
-  return loop.trace;
-}
-
-// The reference shaping of 5.3 and 9.5, VSL·ωn²/(s² + 2ωn·s + ωn²) with ωn = 100 rad/s, ξ = 1:
-// r(t) = VSL·(1 − (1 + ωn·t)·e^(−ωn·t)), ṙ = VSL·ωn²·t·e^(−ωn·t).
-auto Shaped(double vsl, double wn = 100.0) {
-  return [=](double t, double& r, double& rate) {
-    const double e = std::exp(-wn * t);
-    r = vsl * (1.0 - (1.0 + wn * t) * e);
-    rate = vsl * wn * wn * t * e;
-  };
-}
-
-auto Step(double value, double at = 0.0) {
-  return [=](double t, double& r, double& rate) {
-    r = t >= at ? value : 0.0;
-    rate = 0.0;
-  };
-}
+using testing::RunSpeedLoop;
+using testing::ShapedReference;
+using testing::StepReference;
+using testing::Trace;
 
 TEST_CASE("10.4.4.1 back-calculation gain Kt = 1/sqrt(Ti*Td), 1/Ti for PI", "[control][cpid]") {
   // Appendix B outer loop: Ti·Td = D/I = 1074/85473222 s², so Kt = 282.10 /s.
@@ -184,7 +118,7 @@ TEST_CASE("5.1.1 CPID, Appendix B: shaped speed step on the field hoist, 100 and
   const double h = 1e-4, step = 0.1;  // lowering at 0.1 m/s
   Cpid<double> c(FieldVerticalCpid<double>(column), h, 1e5, VerticalCpidOptions(plant));
   c.Initialize(LoopInput<double>{0.0, 0.0, 0.0, x0[0]}, x0[0]);  // from holding the load
-  const Trace tr = RunLoop(plant, c, Shaped(step), x0, P::Input{x0[0], 0.0, 0.0}, 0.4, h);
+  const Trace tr = RunSpeedLoop(plant, c, ShapedReference(step), x0, P::Input{x0[0], 0.0, 0.0}, 0.4, h);
   CHECK(tr.Overshoot(step) < 0.01 * step);
   CHECK(tr.SettlingTime(step, 0.02) < 0.3);
   CHECK(tr.RiseTime(step) < 0.3);
@@ -200,7 +134,7 @@ TEST_CASE("5.1.1 CPID, Appendix B read in N.m (103 times stiffer) tracks only at
   for (double h : {1e-5, 2e-5}) {
     Cpid<double> c(FieldVerticalCpid<double>(), h, 1e5, VerticalCpidOptions<double>());
     c.Initialize(LoopInput<double>{0.0, 0.0, 0.0, x0[0]}, x0[0]);
-    const Trace tr = RunLoop(plant, c, Shaped(step), x0, P::Input{x0[0], 0.0, 0.0}, 0.3, h);
+    const Trace tr = RunSpeedLoop(plant, c, ShapedReference(step), x0, P::Input{x0[0], 0.0, 0.0}, 0.3, h);
     int at_limit = 0;
     for (double u : tr.u) at_limit += std::abs(u) >= 1e5 ? 1 : 0;
     INFO("h " << h << ": overshoot " << tr.Overshoot(step) << ", samples at the torque limit " << at_limit);
@@ -214,11 +148,7 @@ TEST_CASE("5.1.1 CPID, Appendix B read in N.m (103 times stiffer) tracks only at
 }
 
 TEST_CASE("5.1.1 CPID, Appendix C: 60 rpm on the torsional plant off bottom", "[control][cpid]") {
-  model::StringOptions so;
-  so.pipes = 100;
-  so.elements = 1;
-  so.split = model::InertiaSplit::kThirds;
-  const auto plant = model::MakeTorsionalPlant<double>(FieldRig(), so, model::BitEndOptions{}, true);
+  const auto plant = testing::FieldTorsionalTestPlant();
   using P = std::decay_t<decltype(plant)>;
   const double h = 1e-4, omega = 2.0 * M_PI;  // 60 rpm
   Cpid<double> c(FieldRotationalCpid<double>(), h, 1e5, RotationalCpidOptions<double>());
@@ -228,7 +158,7 @@ TEST_CASE("5.1.1 CPID, Appendix C: 60 rpm on the torsional plant off bottom", "[
     r = std::min(t / 0.2, 1.0) * omega;
     rate = t < 0.2 ? omega / 0.2 : 0.0;
   };
-  const Trace tr = RunLoop(plant, c, ramp, P::State::Zero(plant.num_states()),
+  const Trace tr = RunSpeedLoop(plant, c, ramp, P::State::Zero(plant.num_states()),
                            P::Input{0.0, 0.0, 0.0, 0.0, BitContact::kOffBottom}, 1.5, h);
   CHECK(tr.Overshoot(omega) < 0.01 * omega);
   CHECK(tr.SettlingTime(omega, 0.02) < 0.6);
@@ -248,7 +178,7 @@ TEST_CASE("CPID with the torque inner loop on derrick's 200 rad/s actuator (derr
   const double h = 1e-3, vsl = 0.3;
   Cpid<double> c(CpidGains<double>{{-6e4, -1.2e5, 0.0, 100.0}, {0.5, 300.0, 0.0, 100.0}}, h, 1e5, o);
   c.Initialize(LoopInput<double>{0.0, 0.0, 0.0, x0[0]}, x0[0]);
-  const Trace tr = RunLoop(plant, c, Shaped(vsl, 10.0), x0, P::Input{x0[0], 0.0, 0.0}, 2.0, h);
+  const Trace tr = RunSpeedLoop(plant, c, ShapedReference(vsl, 10.0), x0, P::Input{x0[0], 0.0, 0.0}, 2.0, h);
   CHECK(tr.Overshoot(vsl) < 0.03 * vsl);  // measured 1.8 %
   CHECK(tr.SettlingTime(vsl, 0.02) < 1.0);
   CHECK(std::abs(tr.y.back() - vsl) < 5e-3 * vsl);
@@ -314,7 +244,7 @@ TEST_CASE("10.4.4.1 anti-windup in the cascade: the CPID recovers from a saturat
   auto run = [&](AntiWindupMode mode) {
     Cpid<double> c(FieldVerticalCpid<double>(TuningColumn::kInitial), h, 1e5, VerticalCpidOptions(plant, mode));
     c.Initialize(LoopInput<double>{0.0, 0.0, 0.0, x0[0]}, x0[0]);
-    return RunLoop(plant, c, Step(step), x0, P::Input{x0[0], 0.0, 0.0}, 0.3, h);
+    return RunSpeedLoop(plant, c, StepReference(step), x0, P::Input{x0[0], 0.0, 0.0}, 0.3, h);
   };
   const Trace none = run(AntiWindupMode::kNone);
   for (AntiWindupMode mode : {AntiWindupMode::kClamping, AntiWindupMode::kBackCalculation}) {

@@ -13,6 +13,7 @@
 #include "derrick/model/torsional_plant.h"
 #include "derrick/sim/simulator.h"
 #include "support/jet_check.h"
+#include "support/speed_loop.h"
 
 namespace derrick::control {
 namespace {
@@ -187,11 +188,7 @@ TEST_CASE("(5.53) without the weight term: the speed error settles at (duv - K)/
 }
 
 TEST_CASE("(5.60)-(5.65) rotational SMC: 60 rpm on the torsional plant off bottom", "[control][smc]") {
-  model::StringOptions so;
-  so.pipes = 100;
-  so.elements = 1;
-  so.split = model::InertiaSplit::kThirds;
-  const auto plant = model::MakeTorsionalPlant<double>(FieldRig(), so, model::BitEndOptions{}, true);
+  const auto plant = testing::FieldTorsionalTestPlant();
   using P = std::decay_t<decltype(plant)>;
   const SmcUncertainty<double> unc = RotationalSmcUncertainty({19.2359, 494.4692}, {3.007e-4, 3.5e-3});
   const double h = 1e-5, omega = 2.0 * M_PI, ramp = 0.2;  // λr·h = 0.3
