@@ -4,17 +4,18 @@ add_subdirectory(support)
 # Job-file reading and the subcommands, as a library so the tests can run jobs end to end.
 file(GLOB DERRICK_APP_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/job/*.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/simulate/*.cc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/simulate/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/tune/*.cc)
 add_library(derrick_app STATIC ${DERRICK_APP_SOURCES})
 target_include_directories(derrick_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(derrick_app PUBLIC derrick_core derrick_app_support nlohmann_json::nlohmann_json)
+target_link_libraries(derrick_app PUBLIC derrick_core derrick_solvers derrick_app_support nlohmann_json::nlohmann_json)
 # toml++ ships header-only in Debian 12; job/toml_implementation.cc compiles it once.
 target_compile_definitions(derrick_app PRIVATE TOML_HEADER_ONLY=0)
 target_compile_options(derrick_app PRIVATE -Wall -Wextra)
 
-# `derrick demo` runs examples/stick_slip_open_loop.toml, embedded at build time so that the demo
+# `derrick demo` runs examples/tune_vertical_cpid.toml (the main job: tuning), embedded at build time so that the demo
 # needs no file on disk and stays identical to the example.
-set(DERRICK_DEMO_JOB ${PROJECT_SOURCE_DIR}/examples/stick_slip_open_loop.toml)
+set(DERRICK_DEMO_JOB ${PROJECT_SOURCE_DIR}/examples/tune_vertical_cpid.toml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DERRICK_DEMO_JOB})
 file(READ ${DERRICK_DEMO_JOB} DERRICK_DEMO_TEXT)
 configure_file(cli/demo_job.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_job.h @ONLY)

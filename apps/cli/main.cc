@@ -1,6 +1,7 @@
 // The `derrick` command-line program: job files (TOML) → library calls → outputs (DESIGN.md §6).
 // No modelling code here. Exit codes: 0 ok, 1 job failed, 2 bad input.
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -13,6 +14,8 @@
 #include "job/job_table.h"
 #include "simulate/simulate_job.h"
 #include "simulate/simulate_spec.h"
+#include "tune/tune_job.h"
+#include "tune/tune_spec.h"
 #include "demo_job.h"  // generated: the embedded default job of `derrick demo`
 
 namespace derrick::app {
@@ -24,25 +27,32 @@ void AddCommonOptions(CLI::App* cmd, RunOptions& options) {
   cmd->add_flag("--quiet", options.quiet, "no progress or summary on the terminal");
 }
 
+// The before/after table of the demo: the tuned vertical CPID on the tripping scenario.
 void PrintDemoFigures(const nlohmann::json& s, const RunOptions& options) {
-  const nlohmann::json& c = s["cases"][0];
-  const nlohmann::json& ss = c["stick_slip"];
-  std::printf("derrick demo: thesis 9.1.2 stick-slip (field rig, 100 pipes, 2 sections)\n");
-  std::printf("  reference                %8.2f rpm\n", ss["reference_rpm"].get<double>());
-  std::printf("  hook-speed jump at        %8.3f s (bit speed reached 3 rpm)\n", c["switch_times_s"][0].get<double>());
-  std::printf("  first stick at            %8.3f s\n", ss["first_stick_s"].get<double>());
-  std::printf("  stick / transient / slip  %8.3f / %.3f / %.3f s, %d stick events\n", ss["stick_time_s"].get<double>(),
-              ss["stick_slip_transient_time_s"].get<double>(), ss["slip_time_s"].get<double>(),
-              ss["stick_events"].get<int>());
-  std::printf("  max bit speed             %8.2f rpm = %.2f x reference (thesis: > 2.5 x)\n",
-              ss["max_bit_speed_rpm"].get<double>(), ss["max_bit_speed_over_reference"].get<double>());
-  std::printf("  rotary loop ISE           %8.4g (rad/s)^2.s\n", c["rotary_loop"]["ise"].get<double>());
-  std::printf("  simulated %lld RK4 steps in %.3f s (%.3g steps/s)\n",
-              static_cast<long long>(s["simulation"]["steps"].get<int64_t>()), c["wall_time_s"].get<double>(),
-              c["steps_per_second"].get<double>());
-  std::printf("  outputs: %s\n", (options.out_dir.empty() ? std::string("out/") + s["job_name"].get<std::string>()
-                                                          : options.out_dir.string())
-                                     .c_str());
+  const nlohmann::json& solver = s["solver"];
+  std::printf("derrick demo: tune the vertical CPID (Appendix B, 8 gains) on the field-rig tripping scenario\n");
+  std::printf("  Ceres Levenberg-Marquardt, %s derivatives through %s RK4 steps per simulation\n",
+              solver["derivatives"].get<std::string>().c_str(),
+              std::to_string(static_cast<long long>(std::llround(s["scenarios"][0]["duration_s"].get<double>() / 1e-5))).c_str());
+  std::printf("  %s after %d iterations in %.2f s: %s\n", solver["status"].get<std::string>().c_str(),
+              solver["iterations"].get<int>(), solver["wall_time_s"].get<double>(),
+              solver["termination"].get<std::string>().c_str());
+  std::printf("\n  %-6s %16s %16s %16s %16s\n", "gain", "initial", "tuned", "lower", "upper");
+  for (const nlohmann::json& p : s["gain_sets"][0]["parameters"]) {
+    std::printf("  %-6s %16.8g %16.8g %16.8g %16.8g%s\n", p["name"].get<std::string>().c_str(), p["initial"].get<double>(),
+                p["final"].get<double>(), p["lower"].get<double>(), p["upper"].get<double>(),
+                p["at_bound"].get<bool>() ? "  (at bound)" : "");
+  }
+  std::printf("\n  %-24s %14s %14s\n", "tripping_up", "before", "after");
+  const nlohmann::json& sc = s["scenarios"][0];
+  for (const auto& [key, label] : std::vector<std::pair<std::string, std::string>>{
+           {"ise_(m/s)^2.s", "ISE [(m/s)^2.s]"}, {"iae_m/s.s", "IAE [m/s.s]"}, {"itae_m/s.s^2", "ITAE [m/s.s^2]"},
+           {"rmse_m/s", "RMSE [m/s]"}, {"rms_effort_N.m", "RMS effort [N.m]"}}) {
+    std::printf("  %-24s %14.6g %14.6g\n", label.c_str(), sc["before"][key].get<double>(), sc["after"][key].get<double>());
+  }
+  std::printf("\n  outputs: %s\n", (options.out_dir.empty() ? std::string("out/") + s["job_name"].get<std::string>()
+                                                            : options.out_dir.string())
+                                       .c_str());
 }
 
 int Main(int argc, char** argv) {
@@ -50,7 +60,7 @@ int Main(int argc, char** argv) {
   app.require_subcommand(1);
   RunOptions options;
 
-  CLI::App* demo = app.add_subcommand("demo", "run the main job on its embedded defaults (thesis 9.1.2 stick-slip)");
+  CLI::App* demo = app.add_subcommand("demo", "run the main job on its embedded defaults (tune the vertical CPID)");
   AddCommonOptions(demo, options);
 
   std::string job_path;
@@ -58,6 +68,11 @@ int Main(int argc, char** argv) {
   simulate->add_option("job", job_path, "job file (TOML)")->required();
   AddCommonOptions(simulate, options);
   simulate->footer(SimulateHelp());
+
+  CLI::App* tune = app.add_subcommand("tune", "tune a controller offline against the rig model");
+  tune->add_option("job", job_path, "job file (TOML)")->required();
+  AddCommonOptions(tune, options);
+  tune->footer(TuneHelp());
 
   try {
     app.parse(argc, argv);
@@ -70,13 +85,12 @@ int Main(int argc, char** argv) {
     if (demo->parsed()) {
       const JobFile job = JobFile::Parse(kDemoJobText, kDemoJobName);
       nlohmann::json summary;
-      RunOptions quiet = options;
-      quiet.quiet = true;
-      const int code = RunSimulateJob(job, quiet, &summary);
-      if (code == kExitOk) PrintDemoFigures(summary, options);
+      const int code = RunTuneJob(job, options, &summary);
+      if (!summary.is_null()) PrintDemoFigures(summary, options);
       return code;
     }
     if (simulate->parsed()) return RunSimulateJob(JobFile::Load(job_path), options);
+    if (tune->parsed()) return RunTuneJob(JobFile::Load(job_path), options);
   } catch (const InputError& e) {
     std::cerr << "derrick: error: " << e.what() << "\n";
     return kExitBadInput;

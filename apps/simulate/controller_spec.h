@@ -8,6 +8,7 @@
 
 #include "job/job_table.h"
 #include "job/rig_spec.h"
+#include "derrick/lti/transfer_function.h"
 #include "simulate/loop_controller.h"
 
 namespace derrick::app {
@@ -46,6 +47,9 @@ AnyLoopController MakeLoopController(const ControllerSpec& spec, const LoopConte
 /// phase margins and crossovers of the continuous loop K·G and of the sampled loop (5.1.3); null
 /// for controllers without a linear design model.
 nlohmann::json DesignReport(const ControllerSpec& spec, const LoopContext& context);
+/// The numeric keys of a controller type that `derrick tune` may tune (its gains; not its orders,
+/// network size or seeds).
+std::vector<std::string> TunableKeys(const std::string& type);
 std::string ControllerHelp();
 
 }  // namespace derrick::app

@@ -70,6 +70,30 @@ if(TARGET derrick_cli)
     STDOUT "rotary_speed_reference" "[simulation]" "sample_time" "[[scenario.switch]]")
   derrick_cli_test(demo_exit0 EXIT 0
     ARGS demo --out demo_out
-    STDOUT "thesis 9.1.2"
-    FILES demo_out/summary.json demo_out/report.md demo_out/timeseries.csv)
+    STDOUT "tune the vertical CPID" "ISE [(m/s)^2.s]" "tuned"
+    FILES demo_out/summary.json demo_out/report.md demo_out/tuned.toml demo_out/responses_tripping_up.csv
+          demo_out/cost.png)
+
+  # tune: a small good job, its help, and bad jobs that must write nothing.
+  derrick_cli_test(tune_minimal_ok EXIT 0
+    ARGS tune ${DERRICK_CLI_FIXTURES}/tune_minimal.toml
+    FILES out/cli_tune_minimal/summary.json out/cli_tune_minimal/tuned.toml out/cli_tune_minimal/report.md
+          out/cli_tune_minimal/responses_spin_up.csv out/cli_tune_minimal/cost.png)
+  derrick_cli_test(tune_help_exit0 EXIT 0 NOTHING_WRITTEN
+    ARGS tune --help
+    STDOUT "[[parameter]]" "relative_range" "[schedule]" "[requirements]" "appendix_b")
+  derrick_cli_test(tune_without_job_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS tune)
+  derrick_cli_test(tune_unknown_key_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS tune ${DERRICK_CLI_FIXTURES}/tune_unknown_key.toml
+    STDERR "tune_unknown_key.toml:" "max_iteration")
+  derrick_cli_test(tune_not_a_gain_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS tune ${DERRICK_CLI_FIXTURES}/tune_not_a_gain.toml
+    STDERR "'omega0' is not a tunable gain of a pi controller")
+  derrick_cli_test(tune_outside_bounds_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS tune ${DERRICK_CLI_FIXTURES}/tune_outside_bounds.toml
+    STDERR "outside its bounds")
+  derrick_cli_test(tune_rejected_start_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS tune ${DERRICK_CLI_FIXTURES}/tune_rejected_start.toml
+    STDERR "scenario 'spin_up' cannot be simulated with the initial gains" "wc")
 endif()

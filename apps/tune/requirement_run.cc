@@ -1,0 +1,128 @@
+#include "tune/requirement_run.h"
+
+#include <cmath>
+#include <iostream>
+
+#include "derrick/input_error.h"
+#include "derrick/solvers/requirement_tuner.h"
+#include "derrick/solvers/step_info.h"
+#include "support/number_format.h"
+#include "support/progress.h"
+#include "support/report.h"
+#include "support/summary.h"
+#include "tune/tune_outputs.h"
+
+namespace derrick::app {
+namespace {
+
+nlohmann::json StepInfoJson(const solvers::StepInfo& s) {
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json("inf"); };
+  return {{"rise_time_s", num(s.rise_time)},
+          {"settling_time_s", num(s.settling_time)},
+          {"overshoot_fraction", s.overshoot},
+          {"steady_state_error_fraction", s.steady_state_error},
+          {"peak", s.peak},
+          {"final_value", s.final_value}};
+}
+
+solvers::StepRequirements RequirementsOf(const RequirementSpec& r) {
+  solvers::StepRequirements q;
+  q.rise_time = r.rise_time;
+  q.settling_time = r.settling_time;
+  q.overshoot = r.overshoot;
+  q.steady_state_error = r.steady_state_error;
+  q.band = r.band;
+  return q;
+}
+
+}  // namespace
+
+int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOptions& options,
+                         const std::filesystem::path& out, nlohmann::json* summary_out) {
+  const TuningScenario& scenario = spec.scenarios.front();
+  CheckInitialGains(spec, scenario);
+  const std::unique_ptr<solvers::ResidualModel> response = MakeResponseModel(spec.setup, scenario);
+  solvers::RequirementProblem problem;
+  problem.parameters = spec.parameters;
+  problem.response = response.get();
+  problem.sample_time = scenario.sample_time;
+  problem.step_time = spec.requirements.step_time;
+  // The step the requirements are about: from the reference before the step to its final value.
+  problem.target = scenario.reference(scenario.duration) - scenario.reference(0.0);
+  if (problem.target == 0.0) throw InputError("scenario '" + scenario.name + "': requirement tuning needs a step reference");
+  problem.requirements = RequirementsOf(spec.requirements);
+  solvers::ValidateStepRequirements(problem.requirements, "[requirements]");
+  OutputDirectory dir(out, {job.path()});
+
+  solvers::RequirementOptions o;
+  o.method = solvers::ParseRequirementMethod(spec.requirements.algorithm);
+  o.max_evaluations = spec.requirements.max_evaluations;
+  o.seed = static_cast<unsigned>(spec.requirements.seed);
+  o.threads = options.threads;
+  ProgressPrinter progress("tune " + spec.name, ProgressOptions{options.quiet});
+  o.on_evaluation = [&](int evaluation, double objective, double violation) {
+    progress.Update("evaluation " + std::to_string(evaluation) + "  ISE/ISE0 " + FormatNumber(objective, 4) +
+                    "  worst violation " + FormatNumber(violation, 3));
+  };
+  const solvers::RequirementResult result = solvers::SolveRequirements(problem, o);
+  progress.Finish(result.status);
+
+  nlohmann::json summary = NewSummary(spec.name, "tune", job.path(), job.text());
+  summary["description"] = spec.description;
+  summary["loop"] = spec.setup.kind == LoopKind::kVertical ? "vertical" : "rotational";
+  summary["controller"] = {{"type", spec.setup.controller.type}, {"preset", spec.setup.controller.preset}};
+  summary["method"] = "requirements";
+  summary["parameter_table"] = spec.parameter_table;
+  summary["solver"] = {{"algorithm", solvers::ToString(o.method)},
+                       {"status", result.status},
+                       {"termination", result.message},
+                       {"evaluations", result.evaluations},
+                       {"wall_time_s", result.wall_s},
+                       {"initial_cost", result.objective_initial},
+                       {"final_cost", result.objective_final}};
+  nlohmann::json checks = nlohmann::json::array();
+  std::vector<std::vector<std::string>> rows;
+  for (const solvers::RequirementCheck& c : result.checks) {
+    checks.push_back({{"name", c.name}, {"value", c.value}, {"bound", c.bound}, {"met", c.met}});
+    rows.push_back({c.name, FormatNumber(c.value, 5), FormatNumber(c.bound, 5), c.met ? "met" : "NOT met"});
+  }
+  summary["requirements"] = {{"met", result.met},
+                             {"checks", checks},
+                             {"step_info_before", StepInfoJson(result.initial)},
+                             {"step_info_after", StepInfoJson(result.final)},
+                             {"target_step", problem.target},
+                             {"step_time_s", problem.step_time}};
+  summary["gain_sets"] = nlohmann::json::array(
+      {{{"name", "gains"}, {"parameters", ParametersJson(spec.parameters, result.parameters)}}});
+
+  ReportBuilder report;
+  report.Heading(1, "tune: " + spec.name);
+  if (!spec.description.empty()) report.Paragraph(spec.description);
+  report.KeyValue({{"controller", spec.setup.controller.label + " (" + spec.setup.controller.type + "), " +
+                                      std::to_string(spec.parameters.size()) + " parameters"},
+                   {"method", "step-response requirements, " + solvers::ToString(o.method)},
+                   {"result", result.status + " (" + result.message + ")"},
+                   {"evaluations", std::to_string(result.evaluations) + " in " + FormatNumber(result.wall_s, 4) + " s"}});
+  report.Heading(2, "Requirements (checked on a separate simulation)").Table({"requirement", "value", "bound", ""}, rows);
+  std::vector<std::vector<std::string>> prow;
+  for (size_t i = 0; i < spec.parameters.size(); ++i) {
+    const auto& p = spec.parameters[i];
+    prow.push_back({p.name, FormatNumber(p.initial, 8), FormatNumber(result.parameters[i], 8), FormatNumber(p.lower, 8),
+                    FormatNumber(p.upper, 8)});
+  }
+  report.Heading(2, "Parameters").Table({"name", "initial", "tuned", "lower", "upper"}, prow);
+
+  const std::vector<TuningScenario> scenarios = {scenario};
+  const std::vector<BeforeAfter> runs = SimulateBeforeAfter(spec, scenarios, {0}, {solvers::InitialValues(spec.parameters)},
+                                                            {result.parameters});
+  WriteBeforeAfter(spec, runs, dir, summary, report);
+  WriteTextFileAtomically(dir.PathFor("tuned.toml"), TunedToml(spec, {"gains"}, {result.parameters}));
+  WriteJson(summary, dir.PathFor("summary.json"));
+  WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
+  dir.Commit();
+  if (!options.quiet) std::cout << "derrick tune: " << spec.name << " -> " << dir.final_dir().string() << "\n";
+  if (summary_out) *summary_out = summary;
+  return result.met ? kExitOk : kExitJobFailed;
+}
+
+}  // namespace derrick::app

@@ -1,0 +1,197 @@
+#include "tune/tune_job.h"
+
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "derrick/input_error.h"
+#include "derrick/solvers/least_squares_tuner.h"
+#include "support/number_format.h"
+#include "support/output_directory.h"
+#include "support/plot.h"
+#include "support/progress.h"
+#include "support/report.h"
+#include "support/summary.h"
+#include "tune/requirement_run.h"
+#include "tune/tune_outputs.h"
+#include "tune/tune_spec.h"
+
+namespace derrick::app {
+namespace {
+
+std::string PipesTag(double pipes) {
+  std::ostringstream os;
+  os << "p" << pipes;
+  return os.str();
+}
+
+// The start must simulate: a controller the initial gains cannot build, or a loop that diverges
+// with them, is a bad job (exit 2), reported with its cause before any optimiser runs.
+// The least-squares problem of the job: one gain set, or one per scheduled pipe count with every
+// scenario repeated at each, plus the neighbour links.
+struct BuiltProblem {
+  std::vector<TuningScenario> scenarios;  // one per residual block
+  std::vector<int> gain_set_of;
+  std::vector<std::unique_ptr<solvers::ResidualModel>> models;
+  solvers::LeastSquaresProblem problem;
+};
+
+BuiltProblem BuildProblem(const TuneSpec& spec) {
+  BuiltProblem b;
+  const bool scheduled = !spec.schedule_pipes.empty();
+  const int sets = scheduled ? static_cast<int>(spec.schedule_pipes.size()) : 1;
+  for (int g = 0; g < sets; ++g) {
+    b.problem.gain_sets.push_back({scheduled ? PipesTag(spec.schedule_pipes[g]) : std::string("gains"), spec.parameters});
+    for (const TuningScenario& base : spec.scenarios) {
+      TuningScenario s = base;
+      if (scheduled) {
+        s.pipes = spec.schedule_pipes[g];
+        s.name += "_" + PipesTag(s.pipes);
+      }
+      b.scenarios.push_back(s);
+      b.gain_set_of.push_back(g);
+    }
+    if (g > 0) b.problem.links.push_back({g - 1, g, spec.smoothness});
+  }
+  for (size_t i = 0; i < b.scenarios.size(); ++i) {
+    CheckInitialGains(spec, b.scenarios[i]);
+    b.models.push_back(MakeTuningModel(spec.setup, b.scenarios[i]));
+    b.problem.blocks.push_back({b.scenarios[i].name, b.models.back().get(), b.gain_set_of[i], b.scenarios[i].weight});
+  }
+  return b;
+}
+
+nlohmann::json RunJson(const solvers::LeastSquaresResult& r, const solvers::LeastSquaresOptions& o) {
+  return {{"status", solvers::ToString(r.status)},
+          {"termination", r.termination},
+          {"derivatives", solvers::ToString(o.derivatives)},
+          {"linear_solver", solvers::ToString(o.linear_solver)},
+          {"threads", o.threads},
+          {"initial_cost", r.initial_cost},
+          {"final_cost", r.final_cost},
+          {"iterations", r.iterations},
+          {"successful_steps", r.successful_steps},
+          {"unsuccessful_steps", r.unsuccessful_steps},
+          {"jacobian_evaluations", r.jacobian_evaluations},
+          {"wall_time_s", r.wall_s},
+          {"linear_solver_time_s", r.linear_solver_s},
+          {"evaluation_time_s", r.evaluation_s}};
+}
+
+int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& options,
+                    const std::filesystem::path& out, nlohmann::json* summary_out) {
+  BuiltProblem built = BuildProblem(spec);
+  // Created only once the problem is known to be good, so a bad job leaves nothing behind.
+  OutputDirectory dir(out, {job.path()});
+  solvers::LeastSquaresOptions o = spec.options;
+  o.threads = options.threads;
+  ProgressPrinter progress("tune " + spec.name, ProgressOptions{options.quiet});
+  o.on_iteration = [&](const solvers::IterationReport& r) { progress.Iteration(r.iteration, r.cost); };
+  const solvers::LeastSquaresResult result = solvers::SolveLeastSquares(built.problem, o);
+  progress.Finish(solvers::ToString(result.status) + ", cost " + FormatNumber(result.initial_cost, 4) + " -> " +
+                  FormatNumber(result.final_cost, 4));
+
+  nlohmann::json summary = NewSummary(spec.name, "tune", job.path(), job.text());
+  summary["description"] = spec.description;
+  summary["loop"] = spec.setup.kind == LoopKind::kVertical ? "vertical" : "rotational";
+  summary["controller"] = {{"type", spec.setup.controller.type}, {"preset", spec.setup.controller.preset}};
+  summary["method"] = "least_squares";
+  summary["objective"] = "sum over scenarios of weight * (ISE of the speed error + effort_weight * integral (u/u_max)^2 dt)";
+  summary["parameter_table"] = spec.parameter_table;
+  summary["solver"] = RunJson(result, o);
+  nlohmann::json history = nlohmann::json::array();
+  for (const auto& h : result.history) {
+    history.push_back({{"iteration", h.iteration}, {"cost", h.cost}, {"elapsed_s", h.elapsed_s}, {"accepted", h.step_accepted}});
+  }
+  summary["cost_history"] = history;
+
+  std::vector<std::vector<double>> initial;
+  std::vector<std::string> names;
+  nlohmann::json gain_sets = nlohmann::json::array();
+  for (size_t g = 0; g < built.problem.gain_sets.size(); ++g) {
+    initial.push_back(solvers::InitialValues(built.problem.gain_sets[g].parameters));
+    names.push_back(built.problem.gain_sets[g].name);
+    nlohmann::json set = {{"name", names.back()},
+                          {"parameters", ParametersJson(built.problem.gain_sets[g].parameters, result.parameters[g])}};
+    if (!spec.schedule_pipes.empty()) set["pipes"] = spec.schedule_pipes[g];
+    gain_sets.push_back(set);
+  }
+  summary["gain_sets"] = gain_sets;
+
+  // The scheduled problem is the sparse one: time it against the other linear solver on the same
+  // problem, from the same start (the table in the README).
+  if (spec.compare_linear_solvers) {
+    solvers::LeastSquaresOptions other = o;
+    other.on_iteration = nullptr;
+    other.linear_solver = o.linear_solver == solvers::LinearSolver::kSparseNormalCholesky
+                              ? solvers::LinearSolver::kDenseQr
+                              : solvers::LinearSolver::kSparseNormalCholesky;
+    const solvers::LeastSquaresResult r2 = solvers::SolveLeastSquares(built.problem, other);
+    summary["linear_solver_comparison"] = {RunJson(result, o), RunJson(r2, other)};
+  }
+
+  ReportBuilder report;
+  report.Heading(1, "tune: " + spec.name);
+  if (!spec.description.empty()) report.Paragraph(spec.description);
+  report.KeyValue({{"controller", spec.setup.controller.label + " (" + spec.setup.controller.type + "), " +
+                                      std::to_string(spec.parameters.size()) + " parameters" +
+                                      (spec.parameter_table.empty() ? "" : ", rows of " + spec.parameter_table)},
+                   {"scenarios", std::to_string(built.scenarios.size()) + " residual blocks, " +
+                                     std::to_string(built.problem.gain_sets.size()) + " gain set(s)"},
+                   {"solver", "Ceres Levenberg-Marquardt, " + solvers::ToString(o.derivatives) + ", " +
+                                  solvers::ToString(o.linear_solver) + ", " + std::to_string(o.threads) + " thread(s)"},
+                   {"result", solvers::ToString(result.status) + " after " + std::to_string(result.iterations) +
+                                  " iterations (" + result.termination + ")"},
+                   {"cost", FormatNumber(result.initial_cost, 6) + " -> " + FormatNumber(result.final_cost, 6)},
+                   {"wall time", FormatNumber(result.wall_s, 4) + " s"}});
+  std::vector<std::vector<std::string>> prow;
+  for (size_t g = 0; g < built.problem.gain_sets.size(); ++g) {
+    const auto& ps = built.problem.gain_sets[g].parameters;
+    for (size_t i = 0; i < ps.size(); ++i) {
+      prow.push_back({names[g], ps[i].name, FormatNumber(ps[i].initial, 8), FormatNumber(result.parameters[g][i], 8),
+                      FormatNumber(ps[i].lower, 8), FormatNumber(ps[i].upper, 8), FormatNumber(ps[i].scale, 4)});
+    }
+  }
+  report.Heading(2, "Parameters").Table({"gain set", "name", "initial", "tuned", "lower", "upper", "scale"}, prow);
+
+  const std::vector<BeforeAfter> runs =
+      SimulateBeforeAfter(spec, built.scenarios, built.gain_set_of, initial, result.parameters);
+  WriteBeforeAfter(spec, runs, dir, summary, report);
+
+  PlotSpec cost;
+  cost.title = "Cost against iteration (" + spec.name + ")";
+  cost.x_label = "iteration";
+  cost.y_label = "cost = weighted ISE";
+  cost.log_y = true;
+  PlotSeries series{"accepted iterates", {}, {}, "linespoints"};
+  for (const auto& h : result.history) {
+    if (!h.step_accepted) continue;
+    series.x.push_back(h.iteration);
+    series.y.push_back(h.cost);
+  }
+  cost.series.push_back(series);
+  RenderPlot(cost, dir.PathFor("cost.png"), dir.PathFor("cost.svg"));
+  summary["plots"].push_back("cost.png");
+  report.Heading(2, "Convergence").Image(cost.title, "cost.png");
+
+  WriteTextFileAtomically(dir.PathFor("tuned.toml"), TunedToml(spec, names, result.parameters));
+  WriteJson(summary, dir.PathFor("summary.json"));
+  WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
+  dir.Commit();
+  if (!options.quiet) std::cout << "derrick tune: " << spec.name << " -> " << dir.final_dir().string() << "\n";
+  if (summary_out) *summary_out = summary;
+  return result.status == solvers::TuningStatus::kConverged ? kExitOk : kExitJobFailed;
+}
+
+}  // namespace
+
+int RunTuneJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary) {
+  const TuneSpec spec = ReadTuneSpec(job.root());
+  job.CheckAllKeysUsed();
+  const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / spec.name : options.out_dir;
+  if (spec.requirements.enabled) return RunRequirementTuning(spec, job, options, out, summary);
+  return RunLeastSquares(spec, job, options, out, summary);
+}
+
+}  // namespace derrick::app

@@ -1,0 +1,188 @@
+#include "tune/tune_outputs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "derrick/input_error.h"
+#include "derrick/units/units.h"
+#include "support/csv_writer.h"
+#include "support/number_format.h"
+#include "support/plot.h"
+#include "support/summary.h"
+
+namespace derrick::app {
+namespace {
+
+nlohmann::json MetricsJson(const metrics::Performance& p, const std::string& unit) {
+  return {{"ise_(" + unit + ")^2.s", p.ise},
+          {"iae_" + unit + ".s", p.iae},
+          {"itae_" + unit + ".s^2", p.itae},
+          {"rmse_" + unit, p.rmse},
+          {"rms_effort_N.m", p.rms_effort}};
+}
+
+}  // namespace
+
+void CheckInitialGains(const TuneSpec& spec, const TuningScenario& s) {
+  try {
+    SimulateTuningResponse(spec.setup, s, solvers::InitialValues(spec.parameters));
+  } catch (const InputError& e) {
+    throw InputError("scenario '" + s.name + "' cannot be simulated with the initial gains: " + e.what());
+  } catch (const DivergenceError& e) {
+    throw InputError("scenario '" + s.name + "' cannot be simulated with the initial gains: " + e.what() +
+                     "; start from a stabilising gain set");
+  }
+}
+
+std::string SpeedUnit(LoopKind kind) { return kind == LoopKind::kVertical ? "m/s" : "rad/s"; }
+
+std::vector<BeforeAfter> SimulateBeforeAfter(const TuneSpec& spec, const std::vector<TuningScenario>& scenarios,
+                                             const std::vector<int>& gain_set_of,
+                                             const std::vector<std::vector<double>>& initial,
+                                             const std::vector<std::vector<double>>& tuned) {
+  std::vector<BeforeAfter> runs;
+  for (size_t i = 0; i < scenarios.size(); ++i) {
+    BeforeAfter r;
+    r.scenario = &scenarios[i];
+    r.before = SimulateTuningResponse(spec.setup, scenarios[i], initial[gain_set_of[i]]);
+    r.after = SimulateTuningResponse(spec.setup, scenarios[i], tuned[gain_set_of[i]]);
+    runs.push_back(std::move(r));
+  }
+  return runs;
+}
+
+void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs, OutputDirectory& dir,
+                      nlohmann::json& summary, ReportBuilder& report, int max_plots) {
+  const std::string unit = SpeedUnit(spec.setup.kind);
+  nlohmann::json scenarios = nlohmann::json::array();
+  std::vector<std::vector<std::string>> rows;
+  size_t worst = 0;
+  double worst_before = 0, worst_after = 0;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const BeforeAfter& r = runs[i];
+    const std::string csv = "responses_" + r.scenario->name + ".csv";
+    WriteCsv(dir.PathFor(csv), {{"time", "s", r.after.t},
+                                {"reference", unit, r.after.reference},
+                                {"measurement_before", unit, r.before.measurement},
+                                {"measurement_after", unit, r.after.measurement},
+                                {"command_before", "N.m", r.before.command},
+                                {"command_after", "N.m", r.after.command}});
+    scenarios.push_back({{"name", r.scenario->name},
+                         {"pipes", r.scenario->pipes},
+                         {"mass_factor", r.scenario->mass_factor},
+                         {"friction_factor", r.scenario->friction_factor},
+                         {"duration_s", r.scenario->duration},
+                         {"weight", r.scenario->weight},
+                         {"before", MetricsJson(r.before.performance, unit)},
+                         {"after", MetricsJson(r.after.performance, unit)},
+                         {"responses_csv", csv}});
+    rows.push_back({r.scenario->name, FormatNumber(r.before.performance.ise, 5), FormatNumber(r.after.performance.ise, 5),
+                    FormatNumber(r.before.performance.iae, 5), FormatNumber(r.after.performance.iae, 5),
+                    FormatNumber(r.before.performance.rms_effort, 5), FormatNumber(r.after.performance.rms_effort, 5)});
+    worst_before = std::max(worst_before, r.before.performance.ise);
+    if (r.after.performance.ise >= worst_after) worst_after = r.after.performance.ise, worst = i;
+  }
+  summary["scenarios"] = scenarios;
+  summary["worst_case_ise"] = {{"before_(" + unit + ")^2.s", worst_before},
+                               {"after_(" + unit + ")^2.s", worst_after},
+                               {"scenario_after", runs[worst].scenario->name}};
+  report.Heading(2, "Scenarios before and after tuning (5.83)-(5.87)")
+      .Table({"scenario", "ISE before [(" + unit + ")^2.s]", "ISE after", "IAE before [" + unit + ".s]", "IAE after",
+              "RMS effort before [N.m]", "RMS effort after"},
+             rows);
+
+  // Plots: the first few scenarios and the worst one after tuning.
+  std::vector<size_t> plotted;
+  for (size_t i = 0; i < runs.size() && static_cast<int>(i) < max_plots; ++i) plotted.push_back(i);
+  if (std::find(plotted.begin(), plotted.end(), worst) == plotted.end()) plotted.push_back(worst);
+  const bool vertical = spec.setup.kind == LoopKind::kVertical;
+  // Field engineers read hook speed in ft/min and rotary speed in rpm; the CSV stays SI.
+  const double to_display = vertical ? 60.0 / 0.3048 : 1.0 / units::kRpm;
+  const std::string display = vertical ? "ft/min" : "rpm";
+  nlohmann::json plots = summary.contains("plots") ? summary["plots"] : nlohmann::json::array();
+  report.Heading(2, "Responses");
+  for (size_t i : plotted) {
+    const BeforeAfter& r = runs[i];
+    auto scaled = [&](const std::vector<double>& v) {
+      std::vector<double> out(v);
+      for (double& x : out) x *= to_display;
+      return out;
+    };
+    PlotSpec ps;
+    ps.title = "Scenario " + r.scenario->name + ": " + (vertical ? "hook speed" : "top-drive speed") +
+               " before and after tuning (" + spec.setup.controller.label + ")";
+    ps.x_label = "time [s]";
+    ps.y_label = (vertical ? "hook speed [" : "top-drive speed [") + display + "]";
+    PlotSeries ref{r.scenario->has_target ? "target" : "reference", r.after.t, scaled(r.after.reference)};
+    ref.dashed = true;
+    ps.series.push_back(ref);
+    ps.series.push_back({"before (initial gains)", r.before.t, scaled(r.before.measurement)});
+    ps.series.push_back({"after (tuned gains)", r.after.t, scaled(r.after.measurement)});
+    const std::string base = "response_" + r.scenario->name;
+    RenderPlot(ps, dir.PathFor(base + ".png"), dir.PathFor(base + ".svg"));
+    plots.push_back(base + ".png");
+    report.Image(ps.title, base + ".png");
+    // A well-tuned loop lies on its reference at the scale of the response: the error shows the change.
+    auto error = [&](const TuningResponse& x) {
+      std::vector<double> e(x.t.size());
+      for (size_t k = 0; k < e.size(); ++k) e[k] = (x.reference[k] - x.measurement[k]) * to_display;
+      return e;
+    };
+    PlotSpec es;
+    es.title = "Scenario " + r.scenario->name + ": tracking error before and after tuning (" +
+               spec.setup.controller.label + ")";
+    es.x_label = "time [s]";
+    es.y_label = "error " + std::string(r.scenario->has_target ? "target" : "reference") + " - measurement [" +
+                 display + "]";
+    es.series.push_back({"before (initial gains)", r.before.t, error(r.before)});
+    es.series.push_back({"after (tuned gains)", r.after.t, error(r.after)});
+    const std::string ebase = "error_" + r.scenario->name;
+    RenderPlot(es, dir.PathFor(ebase + ".png"), dir.PathFor(ebase + ".svg"));
+    plots.push_back(ebase + ".png");
+    report.Image(es.title, ebase + ".png");
+  }
+  summary["plots"] = plots;
+}
+
+std::string TunedToml(const TuneSpec& spec, const std::vector<std::string>& gain_set_names,
+                      const std::vector<std::vector<double>>& values) {
+  std::ostringstream os;
+  os << "# Tuned by `derrick tune` (job '" << spec.name << "'). Paste into a simulate job.\n";
+  const char* section = spec.setup.kind == LoopKind::kVertical ? "controller.drawworks" : "controller.top_drive";
+  for (size_t g = 0; g < values.size(); ++g) {
+    if (values.size() > 1) os << "\n# operating point " << gain_set_names[g] << "\n";
+    os << "[" << section << "]\n";
+    os << "type = \"" << spec.setup.controller.type << "\"\n";
+    if (!spec.setup.controller.preset.empty()) os << "preset = \"" << spec.setup.controller.preset << "\"\n";
+    // The job's own fixed keys stay as they were, so the pasted section builds the same controller.
+    for (const auto& [k, v] : spec.setup.controller.numbers) {
+      if (std::find(spec.setup.tuned.begin(), spec.setup.tuned.end(), k) == spec.setup.tuned.end()) {
+        os << k << " = " << FormatNumber(v, 17) << "\n";
+      }
+    }
+    for (const auto& [k, v] : spec.setup.controller.strings) os << k << " = \"" << v << "\"\n";
+    for (size_t i = 0; i < spec.setup.tuned.size(); ++i) {
+      os << spec.setup.tuned[i] << " = " << FormatNumber(values[g][i], 17) << "\n";
+    }
+  }
+  return os.str();
+}
+
+nlohmann::json ParametersJson(const std::vector<solvers::TuningParameter>& parameters, const std::vector<double>& values) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (size_t i = 0; i < parameters.size(); ++i) {
+    const auto& p = parameters[i];
+    const double tol = 1e-9 * std::max(1.0, std::abs(p.upper - p.lower));
+    rows.push_back({{"name", p.name},
+                    {"initial", p.initial},
+                    {"final", values[i]},
+                    {"lower", p.lower},
+                    {"upper", p.upper},
+                    {"scale", p.scale},
+                    {"at_bound", std::abs(values[i] - p.lower) <= tol || std::abs(values[i] - p.upper) <= tol}});
+  }
+  return rows;
+}
+
+}  // namespace derrick::app

@@ -1,0 +1,51 @@
+#pragma once
+
+// The outputs every tune method writes: responses before and after per scenario (CSV, plots,
+// metrics), the tuned gains as TOML, and the metrics as JSON.
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "derrick/solvers/tuning_parameter.h"
+#include "support/output_directory.h"
+#include "support/report.h"
+#include "tune/tune_spec.h"
+#include "tune/tuning_scenario.h"
+
+namespace derrick::app {
+
+/// One scenario simulated with the initial and with the tuned gains.
+struct BeforeAfter {
+  const TuningScenario* scenario = nullptr;
+  TuningResponse before, after;
+};
+
+/// Throws InputError naming the scenario and the cause when the initial gains cannot build the
+/// controller or make the loop diverge: a bad job (exit 2), caught before any optimiser runs.
+void CheckInitialGains(const TuneSpec& spec, const TuningScenario& scenario);
+
+/// Simulates each scenario with both gain sets (gain_set_of[i] picks the set of scenario i).
+std::vector<BeforeAfter> SimulateBeforeAfter(const TuneSpec& spec, const std::vector<TuningScenario>& scenarios,
+                                             const std::vector<int>& gain_set_of,
+                                             const std::vector<std::vector<double>>& initial,
+                                             const std::vector<std::vector<double>>& tuned);
+
+/// Writes responses_<scenario>.csv and, for the first `max_plots` scenarios and the worst one
+/// after tuning, response_<scenario>.png/.svg; adds the per-scenario metrics to the summary and
+/// the before/after table to the report.
+void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs, OutputDirectory& dir,
+                      nlohmann::json& summary, ReportBuilder& report, int max_plots = 6);
+
+/// tuned.toml: the controller section of a simulate job with the tuned gains, one per gain set.
+std::string TunedToml(const TuneSpec& spec, const std::vector<std::string>& gain_set_names,
+                      const std::vector<std::vector<double>>& values);
+
+/// The parameters as JSON rows: name, initial, final, lower, upper, scale, at_bound.
+nlohmann::json ParametersJson(const std::vector<solvers::TuningParameter>& parameters, const std::vector<double>& values);
+
+/// The unit of the loop's speed error: "m/s" or "rad/s".
+std::string SpeedUnit(LoopKind kind);
+
+}  // namespace derrick::app

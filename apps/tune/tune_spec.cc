@@ -1,0 +1,286 @@
+#include "tune/tune_spec.h"
+
+#include <algorithm>
+#include <regex>
+#include <sstream>
+
+#include "derrick/input_error.h"
+#include "derrick/sim/simulation_clock.h"
+#include "derrick/solvers/thesis_tuning_tables.h"
+#include "job/rig_spec.h"
+#include "job/signal_spec.h"
+#include "support/number_format.h"
+
+namespace derrick::app {
+namespace {
+
+std::vector<solvers::TuningParameter> ReadParameters(const JobTable& root, const TuneSpec& spec, const JobTable& tune) {
+  std::vector<solvers::TuningParameter> rows;
+  if (!spec.parameter_table.empty()) {
+    try {
+      rows = solvers::ThesisTuningTable(spec.parameter_table, spec.setup.controller.type);
+    } catch (const InputError& e) {
+      tune.Fail("table", e.what());
+    }
+  }
+  const std::vector<std::string> tunable = TunableKeys(spec.setup.controller.type);
+  for (const JobTable& p : root.TableArray("parameter")) {
+    const std::string name = p.String("name");
+    if (std::find(tunable.begin(), tunable.end(), name) == tunable.end()) {
+      std::string list;
+      for (const std::string& k : tunable) list += (list.empty() ? "" : ", ") + k;
+      p.Fail("name", "'" + name + "' is not a tunable gain of a " + spec.setup.controller.type + " controller (" +
+                         list + ")");
+    }
+    auto it = std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r.name == name; });
+    if (it == rows.end()) {
+      // The start: the value given here, else the one in [controller].
+      const auto given = spec.setup.controller.numbers.find(name);
+      if (!p.Has("initial") && given == spec.setup.controller.numbers.end()) {
+        p.Fail({}, "parameter '" + name + "' needs an initial value (here or in [controller]; it is in no [tune] table)");
+      }
+      rows.push_back({name, given != spec.setup.controller.numbers.end() ? given->second : 0.0, -1e300, 1e300, 1.0});
+      it = rows.end() - 1;
+    }
+    it->initial = p.Number("initial", it->initial);
+    it->lower = p.Number("lower", it->lower);
+    it->upper = p.Number("upper", it->upper);
+    it->scale = p.Number("scale", it->scale);
+    // A relative range "±50 % of the initial value", for widening the thesis's narrow bounds.
+    if (p.Has("relative_range")) {
+      const double f = p.Positive("relative_range");
+      if (p.Has("lower") || p.Has("upper")) p.Fail("relative_range", "give either relative_range or lower/upper");
+      const double a = it->initial * (1.0 - f), b = it->initial * (1.0 + f);
+      it->lower = std::min(a, b);
+      it->upper = std::max(a, b);
+    }
+    solvers::ValidateTuningParameters({*it}, p.Where());
+  }
+  if (rows.empty()) root.Fail({}, "nothing to tune: give [tune] table = \"appendix_b\" or [[parameter]] entries");
+  solvers::ValidateTuningParameters(rows, tune.Where());
+  return rows;
+}
+
+TuningScenario ReadScenario(const JobTable& t, const TuneSpec& spec, double dt, double sample_time) {
+  const bool vertical = spec.setup.kind == LoopKind::kVertical;
+  TuningScenario s;
+  s.name = t.String("name");
+  if (!std::regex_match(s.name, std::regex("[A-Za-z0-9_.-]+"))) {
+    t.Fail("name", "must be letters, digits, '_', '-' or '.', as it names output files");
+  }
+  s.dt = dt;
+  s.sample_time = sample_time;
+  s.duration = t.Positive("duration");
+  s.analysis_from = t.Positive("analysis_from", 0.0, true);
+  if (s.analysis_from >= s.duration) t.Fail("analysis_from", "must be before the end of the scenario");
+  s.pipes = t.Positive("pipes", spec.setup.rig.pipes, true);
+  s.mass_factor = t.Positive("mass_factor", 1.0);
+  s.friction_factor = t.Positive("friction_factor", 1.0, true);
+  s.weight = t.Positive("weight", 1.0);
+  const char* speed = vertical ? "m/s" : "rad/s";
+  s.reference = ReadSignal(t, "reference", speed);
+  if (t.Has("target")) {
+    s.has_target = true;
+    s.target = ReadSignal(t, "target", speed);
+  }
+  if (t.Has("disturbance")) s.disturbance = ReadSignal(t, "disturbance", vertical ? "N" : "N.m");
+  if (vertical) {
+    s.initial_position = t.Quantity("initial_hook_position", "m", 0.0);
+  } else {
+    s.on_bottom = t.Bool("on_bottom", false);
+    if (t.Has("hook_speed")) s.hook_speed = ReadSignal(t, "hook_speed", "m/s");
+    if (t.Has("rock_stiffness")) s.rock_stiffness = ReadSignal(t, "rock_stiffness", "Pa");
+    if (s.on_bottom && !t.Has("rock_stiffness")) t.Fail("on_bottom", "a bit on bottom needs rock_stiffness");
+  }
+  if (s.mass_factor != 1.0 || s.friction_factor != 1.0) {
+    if (!vertical) t.Fail("mass_factor", "uncertainty factors apply to the vertical loop only");
+  }
+  return s;
+}
+
+std::string Tag(const std::string& prefix, double v) {
+  std::ostringstream os;
+  os << prefix << v;
+  return os.str();
+}
+
+// [robust]: every scenario at every pipe count × uncertainty factor × disturbance realisation.
+std::vector<TuningScenario> ExpandRobust(const JobTable& root, const std::vector<TuningScenario>& base, bool vertical) {
+  const auto robust = root.OptionalTable("robust");
+  if (!robust) return base;
+  const std::vector<double> pipes = robust->Has("pipes") ? robust->Numbers("pipes") : std::vector<double>{};
+  const std::vector<double> masses = robust->Has("mass_factors") ? robust->Numbers("mass_factors") : std::vector<double>{};
+  const std::vector<double> frictions =
+      robust->Has("friction_factors") ? robust->Numbers("friction_factors") : std::vector<double>{};
+  std::vector<sim::Signal> disturbances;
+  const int n_dist = robust->Has("disturbances") ? static_cast<int>(robust->TableArray("disturbances").size()) : 0;
+  for (int i = 0; i < n_dist; ++i) {
+    const JobTable d = robust->TableArray("disturbances")[i];
+    disturbances.push_back(ReadSignal(d, "signal", vertical ? "N" : "N.m"));
+  }
+  for (double p : pipes) {
+    if (p < 0 || p > 1000) robust->Fail("pipes", "pipe counts must lie in 0..1000");
+  }
+  for (double m : masses) {
+    if (!(m > 0)) robust->Fail("mass_factors", "factors must be > 0");
+  }
+  for (double f : frictions) {
+    if (!(f >= 0)) robust->Fail("friction_factors", "factors must be >= 0");
+  }
+  if (!vertical && (!masses.empty() || !frictions.empty())) {
+    robust->Fail("mass_factors", "uncertainty factors apply to the vertical loop only");
+  }
+  auto or_one = [](const std::vector<double>& v, double fallback) { return v.empty() ? std::vector<double>{fallback} : v; };
+  std::vector<TuningScenario> out;
+  for (const TuningScenario& b : base) {
+    for (double p : or_one(pipes, b.pipes)) {
+      for (double m : or_one(masses, b.mass_factor)) {
+        for (double f : or_one(frictions, b.friction_factor)) {
+          for (int d = 0; d < std::max(1, n_dist); ++d) {
+            TuningScenario s = b;
+            s.pipes = p;
+            s.mass_factor = m;
+            s.friction_factor = f;
+            s.name = b.name;
+            if (!pipes.empty()) s.name += "_" + Tag("p", p);
+            if (!masses.empty()) s.name += "_" + Tag("m", m);
+            if (!frictions.empty()) s.name += "_" + Tag("f", f);
+            if (n_dist > 0) {
+              s.disturbance = disturbances[d];
+              s.name += "_" + Tag("d", d + 1);
+            }
+            out.push_back(s);
+          }
+        }
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TuneSpec ReadTuneSpec(const JobTable& root) {
+  TuneSpec s;
+  s.name = root.String("name");
+  if (!std::regex_match(s.name, std::regex("[A-Za-z0-9_.-]+"))) {
+    root.Fail("name", "must be letters, digits, '_', '-' or '.', as it names the output folder");
+  }
+  s.description = root.String("description", "");
+  s.setup.rig = ReadRigSpec(root);
+
+  const JobTable tune = root.Table("tune");
+  s.setup.kind = tune.Choice("loop", {"vertical", "rotational"}, "vertical") == "vertical" ? LoopKind::kVertical
+                                                                                            : LoopKind::kRotational;
+  s.setup.ideal_actuator = tune.Bool("ideal_actuator", false);
+  const std::string method = tune.Choice("method", {"least_squares", "requirements"}, "least_squares");
+  s.options.derivatives = tune.Choice("derivatives", {"autodiff", "central_differences"}, "autodiff") == "autodiff"
+                              ? solvers::Derivatives::kAutomatic
+                              : solvers::Derivatives::kCentralDifferences;
+  const std::string solver =
+      tune.Choice("linear_solver", {"dense_qr", "dense_normal_cholesky", "sparse_normal_cholesky"}, "dense_qr");
+  s.options.linear_solver = solver == "dense_qr"                ? solvers::LinearSolver::kDenseQr
+                            : solver == "dense_normal_cholesky" ? solvers::LinearSolver::kDenseNormalCholesky
+                                                                : solvers::LinearSolver::kSparseNormalCholesky;
+  s.options.max_iterations = static_cast<int>(tune.Integer("max_iterations", 50));
+  if (s.options.max_iterations < 1 || s.options.max_iterations > 10000) {
+    tune.Fail("max_iterations", "must be an integer in 1..10000");
+  }
+  s.options.function_tolerance = tune.Positive("function_tolerance", 1e-6);
+  const double dt = tune.Positive("dt", 1e-5);
+  const double sample_time = tune.Positive("sample_time", 1e-4);
+  sim::MultipleOfDt(sample_time, dt, "sample_time", tune.Where("sample_time"));
+  const double effort_weight = tune.Positive("effort_weight", 0.0, true);
+  s.parameter_table = tune.Has("table") ? tune.Choice("table", {"appendix_b", "appendix_c", "table_10_2"}, "") : "";
+
+  const LoopKind kind = s.setup.kind;
+  s.setup.controller = ReadControllerSpec(root.Table("controller"), kind);
+  if (s.setup.controller.type == "none") root.Table("controller").Fail("type", "'none' has nothing to tune");
+  const double rig_max = kind == LoopKind::kVertical ? s.setup.rig.params.drawworks_torque_max
+                                                     : s.setup.rig.params.top_drive_torque_max;
+  s.setup.torque_max = s.setup.controller.torque_max > 0 ? s.setup.controller.torque_max : rig_max;
+  s.parameters = ReadParameters(root, s, tune);
+  for (const auto& p : s.parameters) s.setup.tuned.push_back(p.name);
+
+  std::vector<TuningScenario> base;
+  for (const JobTable& t : root.TableArray("scenario")) {
+    base.push_back(ReadScenario(t, s, dt, sample_time));
+    base.back().effort_weight = effort_weight;
+  }
+  if (base.empty()) root.Fail({}, "a tune job needs at least one [[scenario]]");
+  s.scenarios = ExpandRobust(root, base, kind == LoopKind::kVertical);
+  for (size_t i = 0; i < s.scenarios.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (s.scenarios[i].name == s.scenarios[j].name) root.Fail("scenario", "two scenarios are named '" + s.scenarios[i].name + "'");
+    }
+  }
+
+  if (const auto schedule = root.OptionalTable("schedule")) {
+    if (root.OptionalTable("robust")) schedule->Fail({}, "[schedule] and [robust] cannot be combined");
+    s.schedule_pipes = schedule->Numbers("pipes");
+    if (s.schedule_pipes.size() < 2) schedule->Fail("pipes", "a schedule needs at least two operating points");
+    for (size_t i = 1; i < s.schedule_pipes.size(); ++i) {
+      if (!(s.schedule_pipes[i] > s.schedule_pipes[i - 1])) schedule->Fail("pipes", "must be strictly increasing");
+    }
+    if (s.schedule_pipes.front() < 0) schedule->Fail("pipes", "pipe counts must be >= 0");
+    s.smoothness = schedule->Positive("smoothness", 1.0, true);
+    s.compare_linear_solvers = schedule->Bool("compare_linear_solvers", false);
+  }
+
+  if (method == "requirements") {
+    const JobTable r = root.Table("requirements");
+    RequirementSpec& q = s.requirements;
+    q.enabled = true;
+    q.rise_time = r.Positive("rise_time", INFINITY);
+    q.settling_time = r.Positive("settling_time", INFINITY);
+    q.overshoot = r.Positive("overshoot", INFINITY, true);
+    q.steady_state_error = r.Positive("steady_state_error", INFINITY, true);
+    q.band = r.Positive("settling_band", 0.02);
+    q.step_time = r.Positive("step_time", 0.0, true);
+    q.algorithm = r.Choice("algorithm", {"cobyla", "bobyqa", "isres", "crs2", "ipopt"}, "cobyla");
+    q.max_evaluations = static_cast<int>(r.Integer("max_evaluations", 400));
+    if (q.max_evaluations < 1) r.Fail("max_evaluations", "must be >= 1");
+    q.seed = static_cast<int>(r.Integer("seed", 1));
+    if (s.scenarios.size() != 1) root.Fail("scenario", "requirement tuning takes exactly one step scenario");
+    if (!s.schedule_pipes.empty()) root.Fail("schedule", "requirement tuning does not schedule gains");
+  } else if (root.OptionalTable("requirements")) {
+    root.Table("requirements").Fail({}, "[requirements] needs [tune] method = \"requirements\"");
+  }
+  return s;
+}
+
+std::string TuneHelp() {
+  return std::string(
+             "Job file keys of `derrick tune JOB.toml` (SI numbers, or strings with units such as \"40 ft/min\"):\n"
+             "  name, description\n"
+             "[rig]: preset, pipes, convention, inertia_split, [rig.override] (as simulate)\n"
+             "[tune]\n"
+             "  loop = \"vertical\" (drawworks on the hoist) | \"rotational\" (top drive on a 2-lump string)\n"
+             "  method = \"least_squares\" (Ceres Levenberg-Marquardt on the ISE) | \"requirements\" (step-response bounds)\n"
+             "  table = \"appendix_b\" | \"appendix_c\" | \"table_10_2\": initial values, bounds and scales of the thesis\n"
+             "  derivatives = \"autodiff\" | \"central_differences\"; linear_solver = \"dense_qr\" |\n"
+             "    \"dense_normal_cholesky\" | \"sparse_normal_cholesky\" (CHOLMOD)\n"
+             "  max_iterations = 50; function_tolerance = 1e-6; dt = 1e-5; sample_time = 1e-4 (s);\n"
+             "  effort_weight = 0 (rho of rho.integral (u/u_max)^2 dt added to the ISE); ideal_actuator = false\n"
+             "[controller]: as simulate's [controller.*] (type, preset, gains that are not tuned)\n") +
+         ControllerHelp() +
+         "[[parameter]] name (a gain key of the controller), initial (default: its value in [controller]), lower,\n"
+         "  upper, scale (> 0; the optimiser"
+         " works on p/scale), or relative_range = 0.5 for bounds initial.(1 -/+ 0.5). Overrides a table row.\n"
+         "[[scenario]] name, duration, analysis_from = 0, pipes (= rig.pipes), weight = 1,\n"
+         "  reference (signal: hook speed m/s positive down, or top-drive speed rad/s), target (signal: the\n"
+         "  response to track instead of the reference), disturbance (N at the hook or N.m on the top drive),\n"
+         "  vertical: initial_hook_position, mass_factor = 1, friction_factor = 1 (plant-only, robust tuning);\n"
+         "  rotational: on_bottom = false, hook_speed, rock_stiffness (signals)\n"
+         "[robust] pipes = [...], mass_factors = [...], friction_factors = [...],\n"
+         "  [[robust.disturbances]] signal = {...}: every scenario at every combination, one gain set\n"
+         "[schedule] pipes = [...] (one gain set per pipe count), smoothness = 1 (weight of\n"
+         "  sum ((z_i - z_i+1))^2 on the scaled gains), compare_linear_solvers = false\n"
+         "[requirements] (method = \"requirements\", one step scenario): step_time = 0, rise_time, settling_time (s),\n"
+         "  overshoot, steady_state_error (fractions), settling_band = 0.02, algorithm = \"cobyla\" | \"bobyqa\" |\n"
+         "  \"isres\" | \"crs2\" | \"ipopt\" (smooth envelope), max_evaluations = 400, seed = 1\n"
+         "Signals:\n" +
+         std::string(SignalHelp());
+}
+
+}  // namespace derrick::app

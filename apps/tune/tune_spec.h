@@ -1,0 +1,40 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "derrick/solvers/least_squares_tuner.h"
+#include "job/job_table.h"
+#include "tune/tuning_scenario.h"
+
+namespace derrick::app {
+
+/// Step-response requirements of [requirements] (5.2, 10.4.3): bounds, and the optimiser that meets them.
+struct RequirementSpec {
+  bool enabled = false;
+  double rise_time = INFINITY, settling_time = INFINITY, overshoot = INFINITY, steady_state_error = INFINITY;
+  double band = 0.02;
+  double step_time = 0.0;  ///< s, when the reference steps
+  std::string algorithm = "cobyla";  ///< cobyla | bobyqa | isres | crs2 | ipopt
+  int max_evaluations = 400;
+  int seed = 1;
+};
+
+/// A `derrick tune` job, read and checked.
+struct TuneSpec {
+  std::string name, description;
+  TuningLoopSetup setup;
+  std::vector<solvers::TuningParameter> parameters;
+  std::string parameter_table;             ///< "" or the thesis table the rows came from
+  std::vector<TuningScenario> scenarios;   ///< after the [robust] expansion
+  std::vector<double> schedule_pipes;      ///< [schedule]: one gain set per pipe count; empty: one gain set
+  double smoothness = 0.0;                 ///< [schedule] weight of the neighbour penalty
+  bool compare_linear_solvers = false;     ///< [schedule] also solve with the other solver, for the timing table
+  solvers::LeastSquaresOptions options;    ///< derivatives, linear solver, iterations (threads from the CLI)
+  RequirementSpec requirements;
+};
+
+TuneSpec ReadTuneSpec(const JobTable& root);
+std::string TuneHelp();
+
+}  // namespace derrick::app

@@ -1,0 +1,229 @@
+// The closed speed loop of a tuning scenario, templated on the scalar so that Ceres differentiates
+// the whole simulation with respect to the gains (DESIGN.md §3–4). This translation unit holds the
+// Jet instantiation of every controller and both plants; keep it the only one.
+
+#include <cmath>
+#include <type_traits>
+
+#include "derrick/input_error.h"
+#include "derrick/model/hoist_plant.h"
+#include "derrick/model/torsional_plant.h"
+#include "derrick/sim/simulator.h"
+#include "simulate/controller_factory.h"
+#include "tune/tuning_scenario.h"
+
+namespace derrick::app {
+namespace {
+
+// Divergence guard for the state vector: far above any physical torque (1e5 N·m), speed or position.
+constexpr double kStateBound = 1e9;
+// Elements of the rotational tuning plant: 2 lumps (top drive + BHA), the chapter-9 controller model.
+constexpr int kRotationalElements = 1;
+
+sim::SimulationClock ClockOf(const TuningScenario& s) {
+  return sim::MakeClock(s.dt, s.duration, s.sample_time, s.sample_time, "scenario '" + s.name + "'");
+}
+
+// Controller samples at which residuals are written: k·h ≥ analysis_from, k·ce < steps.
+int ErrorResiduals(const TuningScenario& s) {
+  const sim::SimulationClock c = ClockOf(s);
+  int n = 0;
+  for (int64_t k = 0; k < c.steps; k += c.control_every) {
+    if (c.TimeAt(k) >= s.analysis_from) ++n;
+  }
+  return n;
+}
+
+model::RigParams PlantParams(const TuningLoopSetup& setup, const TuningScenario& s) {
+  model::RigParams p = setup.rig.params;
+  p.pipe_mass *= s.mass_factor;
+  p.m_top *= s.mass_factor;
+  p.mud_friction *= s.friction_factor;
+  return p;
+}
+
+template <typename T>
+using RotationalPlant = model::TorsionalPlant<T, kRotationalElements>;
+
+template <typename T>
+RotationalPlant<T> MakeRotationalPlant(const TuningLoopSetup& setup, const TuningScenario& s) {
+  model::StringOptions o;
+  o.pipes = std::max(1.0, s.pipes);
+  o.elements = kRotationalElements;
+  o.convention = setup.rig.convention;
+  o.split = setup.rig.split;
+  return model::MakeTorsionalPlant<T, kRotationalElements>(setup.rig.params, o, model::BitEndOptions{},
+                                                           setup.ideal_actuator);
+}
+
+LoopContext ContextOf(const TuningLoopSetup& setup, const TuningScenario& s, const RigSpec& design_rig) {
+  return LoopContext{setup.kind, s.sample_time, setup.torque_max, &design_rig, kRotationalElements + 1};
+}
+
+// Runs the loop; writes residuals (if not null) and the response (if not null).
+template <typename T, class Plant>
+class TuningLoop final {
+ public:
+  using State = typename Plant::State;
+  using Input = typename Plant::Input;
+
+  TuningLoop(const Plant& plant, BasicLoopController<T> controller, const TuningScenario& s, double torque_max,
+             const model::HoistPlant<T>* feedforward, T* residuals, int error_residuals, TuningResponse* response,
+             bool write_measurement)
+      : plant_(plant),
+        controller_(std::move(controller)),
+        s_(s),
+        h_(s.sample_time),
+        sqrt_h_(std::sqrt(s.sample_time)),
+        sqrt_effort_(std::sqrt(s.effort_weight * s.sample_time) / torque_max),
+        feedforward_(feedforward),
+        residuals_(residuals),
+        error_residuals_(error_residuals),
+        response_(response),
+        write_measurement_(write_measurement) {}
+
+  void Exogenous(int64_t, double t, Input& u) {
+    u.disturbance = T(s_.disturbance(t));
+    if constexpr (!std::is_same_v<Plant, model::HoistPlant<T>>) {
+      u.hook_speed = T(s_.hook_speed(t));
+      u.rock_stiffness = T(s_.rock_stiffness(t));
+    }
+  }
+
+  void Sample(int64_t k, double t, const State& x, Input& u) {
+    const double r = s_.reference(t);
+    const double rate = k == 0 ? 0.0 : (r - last_reference_) / h_;
+    last_reference_ = r;
+    const T& y = x[3];  // hook speed [τA τ̇A x v], top-drive speed [τA τ̇A φr ωr …]
+    const T torque = plant_.actuator().Output(x[0], u.motor_command);
+    const T command = controller_.Update(control::LoopInput<T>{T(r), y, T(rate), torque});
+    // Gravity compensation from the design model, not the true plant: under robust tuning the mass
+    // error shows up as a load the loop must reject, as it would on the rig.
+    const T bias = feedforward_ ? feedforward_->StaticMotorTorque(x[2], T(0.0)) : T(0.0);
+    u.motor_command = bias + command;
+    if (t >= s_.analysis_from) {
+      if (residuals_ && write_measurement_) {
+        residuals_[index_] = y;
+      } else if (residuals_) {
+        residuals_[index_] = T(sqrt_h_) * (T(Tracked(r, t)) - y);
+        if (s_.effort_weight > 0.0) residuals_[error_residuals_ + index_] = T(sqrt_effort_) * command;
+      }
+      ++index_;
+      if (response_) accumulator_.Add(t, Tracked(r, t) - ValueOf(y), ValueOf(command), h_);
+    }
+    if (response_) {
+      response_->t.push_back(t);
+      response_->reference.push_back(Tracked(r, t));
+      response_->measurement.push_back(ValueOf(y));
+      response_->command.push_back(ValueOf(u.motor_command));
+    }
+  }
+
+  void Log(int64_t, double, const State&, const Input&) {}
+
+  // What y should follow: the reference, or the target response when the scenario has one.
+  double Tracked(double r, double t) const { return s_.has_target ? s_.target(t) : r; }
+
+  void Finish() {
+    if (response_) response_->performance = accumulator_.Result();
+  }
+
+ private:
+  const Plant& plant_;
+  BasicLoopController<T> controller_;
+  const TuningScenario& s_;
+  double h_, sqrt_h_, sqrt_effort_;
+  const model::HoistPlant<T>* feedforward_;
+  T* residuals_;
+  int error_residuals_;
+  TuningResponse* response_;
+  bool write_measurement_;
+  int index_ = 0;
+  double last_reference_ = 0.0;
+  metrics::PerformanceAccumulator accumulator_;
+};
+
+template <typename T>
+void RunScenario(const TuningLoopSetup& setup, const TuningScenario& s, const T* tuned, T* residuals,
+                 TuningResponse* response, bool write_measurement = false) {
+  // The controller is designed on the nominal rig at this scenario's pipe count.
+  RigSpec design_rig = setup.rig;
+  design_rig.pipes = s.pipes;
+  const LoopContext context = ContextOf(setup, s, design_rig);
+  const GainValues<T> gains(setup.controller, setup.tuned, tuned);
+  BasicLoopController<T> controller = MakeController(gains, context);
+  if (!controller) throw InputError("tune: the controller type 'none' has nothing to tune");
+  const sim::SimulationClock clock = ClockOf(s);
+  const int errors = ErrorResiduals(s);
+  if (setup.kind == LoopKind::kVertical) {
+    const auto plant = model::MakeHoistPlant<T>(PlantParams(setup, s), s.pipes, setup.ideal_actuator);
+    const auto design = model::MakeHoistPlant<T>(setup.rig.params, s.pipes, setup.ideal_actuator);
+    using Plant = model::HoistPlant<T>;
+    TuningLoop<T, Plant> loop(plant, std::move(controller), s, setup.torque_max,
+                              setup.controller.feedforward ? &design : nullptr, residuals, errors, response,
+                              write_measurement);
+    typename Plant::State x = plant.RestingState(T(s.initial_position), T(0.0));
+    typename Plant::Input u{design.StaticMotorTorque(T(s.initial_position), T(0.0)), T(0.0), T(0.0)};
+    sim::Simulate(plant, clock, loop, x, u, kStateBound);
+    loop.Finish();
+  } else {
+    const auto plant = MakeRotationalPlant<T>(setup, s);
+    using Plant = RotationalPlant<T>;
+    TuningLoop<T, Plant> loop(plant, std::move(controller), s, setup.torque_max, nullptr, residuals, errors, response,
+                              write_measurement);
+    typename Plant::State x = Plant::State::Zero();
+    typename Plant::Input u{T(0.0), T(0.0), T(0.0), T(0.0),
+                            s.on_bottom ? model::BitContact::kOnBottom : model::BitContact::kOffBottom};
+    sim::Simulate(plant, clock, loop, x, u, kStateBound);
+    loop.Finish();
+  }
+}
+
+// The functor behind the residual model: copies of the setup and scenario, so the model owns its data.
+struct ScenarioResiduals {
+  TuningLoopSetup setup;
+  TuningScenario scenario;
+  bool measurement = false;  // write y_k (the sampled response) instead of √h·e_k
+  template <typename T>
+  bool operator()(const T* tuned, T* residuals) const {
+    RunScenario<T>(setup, scenario, tuned, residuals, nullptr, measurement);
+    return true;
+  }
+};
+
+}  // namespace
+
+int NumTuningResiduals(const TuningScenario& s) {
+  const int errors = ErrorResiduals(s);
+  return s.effort_weight > 0.0 ? 2 * errors : errors;
+}
+
+std::unique_ptr<solvers::ResidualModel> MakeTuningModel(const TuningLoopSetup& setup, const TuningScenario& scenario) {
+  if (setup.kind == LoopKind::kRotational && (scenario.mass_factor != 1.0 || scenario.friction_factor != 1.0)) {
+    throw InputError("scenario '" + scenario.name +
+                     "': mass/friction uncertainty factors apply to the vertical loop only");
+  }
+  const int residuals = NumTuningResiduals(scenario);
+  if (residuals <= 0) throw InputError("scenario '" + scenario.name + "': analysis_from leaves no sample to tune on");
+  ClockOf(scenario);
+  return std::make_unique<solvers::ResidualModelOf<ScenarioResiduals>>(ScenarioResiduals{setup, scenario},
+                                                                      static_cast<int>(setup.tuned.size()), residuals);
+}
+
+std::unique_ptr<solvers::ResidualModel> MakeResponseModel(const TuningLoopSetup& setup, const TuningScenario& scenario) {
+  TuningScenario s = scenario;
+  s.analysis_from = 0.0;
+  s.effort_weight = 0.0;
+  return std::make_unique<solvers::ResidualModelOf<ScenarioResiduals>>(ScenarioResiduals{setup, s, true},
+                                                                      static_cast<int>(setup.tuned.size()),
+                                                                      ErrorResiduals(s));
+}
+
+TuningResponse SimulateTuningResponse(const TuningLoopSetup& setup, const TuningScenario& scenario,
+                                      const std::vector<double>& tuned_values) {
+  TuningResponse response;
+  RunScenario<double>(setup, scenario, tuned_values.data(), nullptr, &response);
+  return response;
+}
+
+}  // namespace derrick::app

@@ -1,0 +1,74 @@
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "derrick/metrics/performance.h"
+#include "derrick/sim/signal.h"
+#include "derrick/solvers/residual_model.h"
+#include "job/rig_spec.h"
+#include "simulate/controller_spec.h"
+
+namespace derrick::app {
+
+/// One operating point of a tuning job: a closed speed loop (the drawworks on the hoist, or the top
+/// drive on the torsional string) driven by a reference and a disturbance, as data.
+struct TuningScenario {
+  std::string name;
+  double duration = 2.0;      ///< s
+  double dt = 1e-5;           ///< plant step, s
+  double sample_time = 1e-4;  ///< controller sample time, s (a multiple of dt)
+  double analysis_from = 0.0; ///< residuals from this time on, s
+  double pipes = 100;         ///< on the hook (vertical) / in the string (rotational)
+  /// Plant-only factors for robust tuning: the true hook mass (mpipes + mT) or string inertias, and
+  /// the true mud friction or viscous damping, relative to the model the controller was designed on.
+  double mass_factor = 1.0, friction_factor = 1.0;
+  sim::Signal reference;      ///< hook speed (m/s, positive down) or top-drive speed (rad/s)
+  /// The response the loop should have (model-reference tuning, Simulink Design Optimization's
+  /// "track reference signal"): when set, the tuned error is target − y instead of reference − y.
+  bool has_target = false;
+  sim::Signal target;
+  sim::Signal disturbance;    ///< Dv (N, positive down) or Dr (N·m on the top drive)
+  sim::Signal hook_speed;     ///< rotational: v (m/s), sets the depth of cut
+  sim::Signal rock_stiffness; ///< rotational: ε (Pa); 0 with off_bottom
+  bool on_bottom = false;     ///< rotational: the bit touches the rock
+  double initial_position = 0.0;  ///< vertical: hook position x(0), m
+  double weight = 1.0;        ///< of this scenario's ISE in the total cost
+  double effort_weight = 0.0; ///< ρ of ρ·∫(u/u_max)² dt added to the cost, (m/s)² or (rad/s)²
+};
+
+/// What every scenario of a job shares: the loop, the rig, the controller and which of its keys are tuned.
+struct TuningLoopSetup {
+  LoopKind kind = LoopKind::kVertical;
+  RigSpec rig;
+  bool ideal_actuator = false;
+  ControllerSpec controller;
+  std::vector<std::string> tuned;  ///< controller keys, in parameter-vector order
+  double torque_max = 0;           ///< N.m, resolved
+};
+
+/// A simulated response, for plots and the before/after metrics.
+struct TuningResponse {
+  std::vector<double> t, reference, measurement, command;
+  metrics::Performance performance;  ///< (5.83)–(5.87) of e = r − y and u from analysis_from
+};
+
+/// The residuals of one scenario: r_k = √h·e_k at every controller sample from analysis_from
+/// (so Σr² is the sampled ISE (5.66)–(5.67)), then √(ρ·h)·u_k/u_max when the effort weight ρ > 0.
+int NumTuningResiduals(const TuningScenario& s);
+
+/// The scenario as a residual model over the tuned keys (double and Jet). Throws InputError for a
+/// scenario that cannot be built (sample time not a multiple of dt, a controller the design rejects).
+std::unique_ptr<solvers::ResidualModel> MakeTuningModel(const TuningLoopSetup& setup, const TuningScenario& scenario);
+
+/// The scenario's sampled response y_k at every controller sample t_k = k·h from t = 0 (for the
+/// step-response requirement tuners, which take the response, not residuals).
+std::unique_ptr<solvers::ResidualModel> MakeResponseModel(const TuningLoopSetup& setup, const TuningScenario& scenario);
+
+/// Simulates the scenario in double with the given tuned values and records the response.
+/// Throws DivergenceError if it diverges.
+TuningResponse SimulateTuningResponse(const TuningLoopSetup& setup, const TuningScenario& scenario,
+                                      const std::vector<double>& tuned_values);
+
+}  // namespace derrick::app

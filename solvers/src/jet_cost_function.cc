@@ -1,0 +1,96 @@
+#include "derrick/solvers/jet_cost_function.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+#include <ceres/dynamic_numeric_diff_cost_function.h>
+
+namespace derrick::solvers {
+
+JetCostFunction::JetCostFunction(const ResidualModel& model, std::vector<double> scales, double weight, int threads)
+    : model_(model), scales_(std::move(scales)), sqrt_weight_(std::sqrt(weight)), threads_(std::max(1, threads)) {
+  if (static_cast<int>(scales_.size()) != model.num_parameters()) {
+    throw InputError("JetCostFunction: one scale per parameter is needed");
+  }
+  if (!(weight > 0.0)) throw InputError("JetCostFunction: the weight must be > 0");
+  set_num_residuals(model.num_residuals());
+  mutable_parameter_block_sizes()->push_back(model.num_parameters());
+}
+
+bool JetCostFunction::EvaluatePass(const double* z, int first, double* residuals, double* jacobian) const {
+  constexpr int kStride = TuningJet::DIMENSION;
+  const int n = model_.num_parameters(), m = model_.num_residuals();
+  std::vector<TuningJet> p(n), r(m);
+  for (int j = 0; j < n; ++j) {
+    p[j] = TuningJet(scales_[j] * z[j]);
+    // ∂p/∂z = scale: the seed carries the chain rule into the scaled variable.
+    if (j >= first && j < first + kStride) p[j].v[j - first] = scales_[j];
+  }
+  if (!model_.Evaluate(p.data(), r.data())) return false;
+  const int width = std::min(kStride, n - first);
+  for (int i = 0; i < m; ++i) {
+    if (residuals) residuals[i] = sqrt_weight_ * r[i].a;
+    for (int k = 0; k < width; ++k) jacobian[static_cast<size_t>(i) * n + first + k] = sqrt_weight_ * r[i].v[k];
+  }
+  return true;
+}
+
+bool JetCostFunction::Evaluate(double const* const* parameters, double* residuals, double** jacobians) const {
+  const double* z = parameters[0];
+  const int n = model_.num_parameters(), m = model_.num_residuals();
+  if (jacobians == nullptr || jacobians[0] == nullptr) {
+    std::vector<double> p(n);
+    for (int j = 0; j < n; ++j) p[j] = scales_[j] * z[j];
+    if (!model_.Evaluate(p.data(), residuals)) return false;
+    for (int i = 0; i < m; ++i) residuals[i] *= sqrt_weight_;
+    return true;
+  }
+  constexpr int kStride = TuningJet::DIMENSION;
+  const int passes = (n + kStride - 1) / kStride;
+  const int workers = std::min(threads_, passes);
+  // Passes are handed out in order; each writes its own Jacobian columns, the first also the residuals.
+  std::atomic<int> next{0};
+  std::atomic<bool> ok{true};
+  auto work = [&] {
+    for (int pass = next++; pass < passes && ok; pass = next++) {
+      if (!EvaluatePass(z, pass * kStride, pass == 0 ? residuals : nullptr, jacobians[0])) ok = false;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  return ok;
+}
+
+namespace {
+
+// Ceres's numeric differentiation calls this with z; it evaluates the model at p = scale ⊙ z.
+struct ScaledDoubleFunctor {
+  const ResidualModel* model;
+  std::vector<double> scales;
+  double sqrt_weight;
+  bool operator()(double const* const* parameters, double* residuals) const {
+    const int n = model->num_parameters();
+    std::vector<double> p(n);
+    for (int j = 0; j < n; ++j) p[j] = scales[j] * parameters[0][j];
+    if (!model->Evaluate(p.data(), residuals)) return false;
+    for (int i = 0; i < model->num_residuals(); ++i) residuals[i] *= sqrt_weight;
+    return true;
+  }
+};
+
+}  // namespace
+
+ceres::CostFunction* NewCentralDifferenceCostFunction(const ResidualModel& model, const std::vector<double>& scales,
+                                                      double weight) {
+  auto* f = new ceres::DynamicNumericDiffCostFunction<ScaledDoubleFunctor, ceres::CENTRAL>(
+      new ScaledDoubleFunctor{&model, scales, std::sqrt(weight)});
+  f->AddParameterBlock(model.num_parameters());
+  f->SetNumResiduals(model.num_residuals());
+  return f;
+}
+
+}  // namespace derrick::solvers

@@ -1,0 +1,193 @@
+// The closed-loop tuning problem of `derrick tune`: derivatives through the whole simulation,
+// recovery of known gains, and robust against nominal tuning (issue 4's tests).
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "derrick/solvers/jet_cost_function.h"
+#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/thesis_tuning_tables.h"
+#include "derrick/units/units.h"
+#include "tune/tuning_scenario.h"
+
+#include <catch2/catch.hpp>
+
+namespace derrick::app {
+namespace {
+
+TuningLoopSetup VerticalCpidSetup() {
+  TuningLoopSetup s;
+  s.kind = LoopKind::kVertical;
+  s.rig.params = model::FieldRig();
+  s.rig.params.actuator_wn = 1e4;  // the thesis's gains need a fast actuator (docs/controllers.md)
+  s.rig.pipes = 100;
+  s.controller.type = "cpid";
+  s.controller.label = "CPID";
+  s.controller.preset = "field_initial";
+  s.torque_max = s.rig.params.drawworks_torque_max;
+  return s;
+}
+
+// Hoisting at 40.5 ft/min, ramped in from 0.05 s over 0.1 s, against a 1 Hz disturbance.
+TuningScenario TrippingScenario(double duration, double pipes = 100) {
+  TuningScenario s;
+  s.name = "trip";
+  s.duration = duration;
+  s.pipes = pipes;
+  const double v = -40.5 * units::kFoot / 60.0;
+  s.reference = sim::Signal::Table({0.0, 0.05, 0.15}, {0.0, 0.0, v});
+  s.disturbance = sim::Signal::Sine(2e4, 1.0, 0.0, 0.0);
+  return s;
+}
+
+std::vector<double> Scales(const std::vector<solvers::TuningParameter>& p) {
+  std::vector<double> s;
+  for (const auto& q : p) s.push_back(q.scale);
+  return s;
+}
+
+TEST_CASE("The autodiff Jacobian of the closed-loop CPID residual agrees with central differences",
+          "[tune][autodiff]") {
+  TuningLoopSetup setup = VerticalCpidSetup();
+  const auto table = solvers::ThesisTuningTable("appendix_b", "cpid");
+  for (const auto& p : table) setup.tuned.push_back(p.name);
+  const TuningScenario scenario = TrippingScenario(0.3);
+  const auto model = MakeTuningModel(setup, scenario);
+  const int n = 8, m = model->num_residuals();
+  REQUIRE(m == 3000);  // one residual per 1e-4 s controller sample
+  const std::vector<double> scales = Scales(table);
+  std::vector<double> z(n);
+  for (int j = 0; j < n; ++j) z[j] = table[j].initial / scales[j];
+
+  const solvers::JetCostFunction f(*model, scales, 1.0, 2);
+  std::vector<double> r(m), jac(static_cast<size_t>(m) * n);
+  const double* zp = z.data();
+  double* jp = jac.data();
+  REQUIRE(f.Evaluate(&zp, r.data(), &jp));
+  for (int j = 0; j < n; ++j) {
+    // Central difference with a step of 1e-6 of the gain (at least 1e-3 scale units): the gains
+    // differ by eleven orders of magnitude, and a fixed step drowns the small ones in the
+    // simulation's rounding. The residual is smooth there (no saturation).
+    const double h = std::max(1e-3, 1e-6 * std::abs(z[j]));
+    std::vector<double> zp1 = z, zm1 = z, rp(m), rm(m);
+    zp1[j] += h;
+    zm1[j] -= h;
+    const double* a = zp1.data();
+    const double* b = zm1.data();
+    REQUIRE(f.Evaluate(&a, rp.data(), nullptr));
+    REQUIRE(f.Evaluate(&b, rm.data(), nullptr));
+    double diff = 0, norm = 0;
+    for (int i = 0; i < m; ++i) {
+      const double fd = (rp[i] - rm[i]) / (2 * h);
+      diff += std::pow(fd - jac[static_cast<size_t>(i) * n + j], 2);
+      norm += std::pow(jac[static_cast<size_t>(i) * n + j], 2);
+    }
+    INFO("parameter " << table[j].name << ": |J| = " << std::sqrt(norm));
+    REQUIRE(norm > 0.0);
+    // Truncation error O(h²) relative to the column; 1e-4 leaves room for rounding in the difference.
+    CHECK(std::sqrt(diff / norm) < 1e-4);
+  }
+}
+
+TEST_CASE("LM recovers known top-drive PI gains from a start 30 % off (model-reference target)", "[tune][lm]") {
+  TuningLoopSetup setup;
+  setup.kind = LoopKind::kRotational;
+  setup.rig.params = model::FieldRig();
+  setup.rig.pipes = 100;
+  setup.ideal_actuator = true;
+  setup.controller.type = "pi";
+  setup.controller.label = "PI";
+  setup.tuned = {"kp", "ki"};
+  setup.torque_max = setup.rig.params.top_drive_torque_max;
+  TuningScenario s;
+  s.name = "spin_up";
+  s.duration = 3.0;
+  s.dt = 1e-4;
+  s.sample_time = 1e-3;
+  s.pipes = 100;
+  s.reference = sim::Signal::Table({0.0, 0.1, 0.6}, {0.0, 0.0, 60.0 * units::kRpm});
+  // The target is the response of the loop with the true gains, sampled at the controller's instants.
+  const std::vector<double> truth = {2e4, 2e5};
+  const TuningResponse reference = SimulateTuningResponse(setup, s, truth);
+  s.has_target = true;
+  s.target = sim::Signal::Table(reference.t, reference.measurement);
+  const auto model = MakeTuningModel(setup, s);
+
+  solvers::LeastSquaresProblem problem;
+  problem.gain_sets.push_back({"gains", {{"kp", 1.3 * truth[0], 1e3, 1e5, 1e3}, {"ki", 0.7 * truth[1], 1e4, 1e6, 1e4}}});
+  problem.blocks.push_back({s.name, model.get(), 0, 1.0});
+  solvers::LeastSquaresOptions o;
+  o.function_tolerance = 1e-14;
+  o.parameter_tolerance = 1e-10;
+  const solvers::LeastSquaresResult r = solvers::SolveLeastSquares(problem, o);
+  INFO(r.termination);
+  CHECK(r.status == solvers::TuningStatus::kConverged);
+  // The target is exact at the truth (zero residual); 1e-6 relative is far below the 30 % start.
+  CHECK(r.parameters[0][0] == Approx(truth[0]).epsilon(1e-6));
+  CHECK(r.parameters[0][1] == Approx(truth[1]).epsilon(1e-6));
+  CHECK(r.final_cost < 1e-12 * r.initial_cost);
+}
+
+TEST_CASE("Robust tuning gives a lower worst-case ISE over the operating points than nominal tuning",
+          "[tune][robust]") {
+  TuningLoopSetup setup = VerticalCpidSetup();
+  // The inner loop's gains, with room to move (the Appendix B bounds are ±0.02 %), from a start that
+  // is stable at every operating point (Appendix B's Pi = 107 limit-cycles with an empty hook).
+  setup.tuned = {"pi", "di"};
+  const std::vector<solvers::TuningParameter> params = {{"pi", 200, 20, 400, 1}, {"di", 0.0, -0.1, 0.05, 0.01}};
+  std::vector<TuningScenario> envelope;
+  for (double pipes : {0.0, 300.0}) {
+    for (double mass : {0.8, 1.2}) {
+      TuningScenario s = TrippingScenario(0.4, pipes);
+      s.mass_factor = mass;
+      s.name = "p" + std::to_string(static_cast<int>(pipes)) + "_m" + std::to_string(mass);
+      envelope.push_back(s);
+    }
+  }
+  std::vector<std::unique_ptr<solvers::ResidualModel>> models;
+  for (const auto& s : envelope) models.push_back(MakeTuningModel(setup, s));
+  const auto nominal_model = MakeTuningModel(setup, TrippingScenario(0.4, 100));
+
+  solvers::LeastSquaresProblem nominal, robust;
+  nominal.gain_sets.push_back({"gains", params});
+  nominal.blocks.push_back({"nominal", nominal_model.get(), 0, 1.0});
+  robust.gain_sets.push_back({"gains", params});
+  for (size_t i = 0; i < envelope.size(); ++i) robust.blocks.push_back({envelope[i].name, models[i].get(), 0, 1.0});
+  solvers::LeastSquaresOptions o;
+  o.threads = 2;
+  const auto rn = solvers::SolveLeastSquares(nominal, o);
+  const auto rr = solvers::SolveLeastSquares(robust, o);
+
+  // Worst case over the envelope, each evaluated by a separate double simulation.
+  auto worst = [&](const std::vector<double>& gains) {
+    double w = 0;
+    for (const auto& s : envelope) w = std::max(w, SimulateTuningResponse(setup, s, gains).performance.ise);
+    return w;
+  };
+  const double worst_nominal = worst(rn.parameters[0]);
+  const double worst_robust = worst(rr.parameters[0]);
+  INFO("nominal gains " << rn.parameters[0][0] << ", " << rn.parameters[0][1] << " worst ISE " << worst_nominal);
+  INFO("nominal: " << rn.termination << "; robust: " << rr.termination << " after " << rr.iterations);
+  INFO("robust gains " << rr.parameters[0][0] << ", " << rr.parameters[0][1] << " worst ISE " << worst_robust);
+  CHECK(worst_robust < worst_nominal);
+  CHECK(worst_robust < worst({200, 0.0}));
+}
+
+TEST_CASE("Tuning scenarios reject what they cannot simulate", "[tune][errors]") {
+  TuningLoopSetup setup = VerticalCpidSetup();
+  setup.tuned = {"pi"};
+  TuningScenario s = TrippingScenario(0.2);
+  s.sample_time = 1.5e-5;  // not a multiple of dt = 1e-5
+  CHECK_THROWS_AS(MakeTuningModel(setup, s), InputError);
+  s = TrippingScenario(0.2);
+  s.analysis_from = 0.3;
+  CHECK_THROWS_AS(MakeTuningModel(setup, s), InputError);
+  setup.kind = LoopKind::kRotational;
+  s = TrippingScenario(0.2);
+  s.mass_factor = 1.2;
+  CHECK_THROWS_AS(MakeTuningModel(setup, s), InputError);
+}
+
+}  // namespace
+}  // namespace derrick::app
