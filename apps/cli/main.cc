@@ -11,6 +11,7 @@
 
 #include "cli/run_options.h"
 #include "derrick/input_error.h"
+#include "derrick/solvers/solver_logging.h"
 #include "job/job_table.h"
 #include "simulate/simulate_job.h"
 #include "simulate/simulate_spec.h"
@@ -104,4 +105,7 @@ int Main(int argc, char** argv) {
 }  // namespace
 }  // namespace derrick::app
 
-int main(int argc, char** argv) { return derrick::app::Main(argc, argv); }
+int main(int argc, char** argv) {
+  derrick::solvers::QuietSolverLogging(argv[0]);
+  return derrick::app::Main(argc, argv);
+}

@@ -170,6 +170,12 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
     series.x.push_back(h.iteration);
     series.y.push_back(h.cost);
   }
+  if (series.x.empty()) {
+    // Ceres calls back only after a successful first evaluation; a run that failed there still
+    // has its start.
+    series.x.push_back(0);
+    series.y.push_back(result.initial_cost > 0 ? result.initial_cost : result.block_costs_initial.front());
+  }
   cost.series.push_back(series);
   RenderPlot(cost, dir.PathFor("cost.png"), dir.PathFor("cost.svg"));
   summary["plots"].push_back("cost.png");

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <thread>
 
-#include <ceres/dynamic_numeric_diff_cost_function.h>
 
 namespace derrick::solvers {
 
@@ -67,30 +66,64 @@ bool JetCostFunction::Evaluate(double const* const* parameters, double* residual
 
 namespace {
 
-// Ceres's numeric differentiation calls this with z; it evaluates the model at p = scale ⊙ z.
-struct ScaledDoubleFunctor {
-  const ResidualModel* model;
-  std::vector<double> scales;
-  double sqrt_weight;
-  bool operator()(double const* const* parameters, double* residuals) const {
-    const int n = model->num_parameters();
+// ∂r/∂z by central differences, 2n + 1 evaluations, the columns on up to `threads` threads (Ceres's
+// DynamicNumericDiffCostFunction evaluates them one after the other). The step is Ceres's default,
+// 1e-6·|z_j| (1e-6 at z_j = 0).
+class CentralDifferenceCostFunction final : public ceres::CostFunction {
+ public:
+  CentralDifferenceCostFunction(const ResidualModel& model, std::vector<double> scales, double weight, int threads)
+      : model_(model), scales_(std::move(scales)), sqrt_weight_(std::sqrt(weight)), threads_(std::max(1, threads)) {
+    set_num_residuals(model.num_residuals());
+    mutable_parameter_block_sizes()->push_back(model.num_parameters());
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const double* z = parameters[0];
+    const int n = model_.num_parameters(), m = model_.num_residuals();
+    if (!At(z, -1, 0.0, residuals)) return false;
+    if (jacobians == nullptr || jacobians[0] == nullptr) return true;
+    std::atomic<int> next{0};
+    std::atomic<bool> ok{true};
+    auto work = [&] {
+      std::vector<double> plus(m), minus(m);
+      for (int j = next++; j < n && ok; j = next++) {
+        const double h = z[j] == 0.0 ? 1e-6 : 1e-6 * std::abs(z[j]);
+        if (!At(z, j, h, plus.data()) || !At(z, j, -h, minus.data())) {
+          ok = false;
+          return;
+        }
+        for (int i = 0; i < m; ++i) jacobians[0][static_cast<size_t>(i) * n + j] = (plus[i] - minus[i]) / (2.0 * h);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int w = 1; w < std::min(threads_, n); ++w) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+    return ok;
+  }
+
+ private:
+  // √w·r at z with z_j shifted by `step` (j < 0: no shift).
+  bool At(const double* z, int j, double step, double* r) const {
+    const int n = model_.num_parameters();
     std::vector<double> p(n);
-    for (int j = 0; j < n; ++j) p[j] = scales[j] * parameters[0][j];
-    if (!model->Evaluate(p.data(), residuals)) return false;
-    for (int i = 0; i < model->num_residuals(); ++i) residuals[i] *= sqrt_weight;
+    for (int k = 0; k < n; ++k) p[k] = scales_[k] * (z[k] + (k == j ? step : 0.0));
+    if (!model_.Evaluate(p.data(), r)) return false;
+    for (int i = 0; i < model_.num_residuals(); ++i) r[i] *= sqrt_weight_;
     return true;
   }
+
+  const ResidualModel& model_;
+  std::vector<double> scales_;
+  double sqrt_weight_;
+  int threads_;
 };
 
 }  // namespace
 
 ceres::CostFunction* NewCentralDifferenceCostFunction(const ResidualModel& model, const std::vector<double>& scales,
-                                                      double weight) {
-  auto* f = new ceres::DynamicNumericDiffCostFunction<ScaledDoubleFunctor, ceres::CENTRAL>(
-      new ScaledDoubleFunctor{&model, scales, std::sqrt(weight)});
-  f->AddParameterBlock(model.num_parameters());
-  f->SetNumResiduals(model.num_residuals());
-  return f;
+                                                      double weight, int threads) {
+  return new CentralDifferenceCostFunction(model, scales, weight, threads);
 }
 
 }  // namespace derrick::solvers

@@ -152,7 +152,7 @@ LeastSquaresResult SolveLeastSquares(const LeastSquaresProblem& problem, const L
     ceres::CostFunction* cost = options.derivatives == Derivatives::kAutomatic
                                     ? static_cast<ceres::CostFunction*>(
                                           new JetCostFunction(*b.model, Scales(g), b.weight, passes_threads))
-                                    : NewCentralDifferenceCostFunction(*b.model, Scales(g), b.weight);
+                                    : NewCentralDifferenceCostFunction(*b.model, Scales(g), b.weight, passes_threads);
     ceres_problem.AddResidualBlock(cost, nullptr, z[b.gain_set].data());
   }
   for (const SmoothnessLink& l : problem.links) {
@@ -218,6 +218,11 @@ LeastSquaresResult SolveLeastSquares(const LeastSquaresProblem& problem, const L
   result.evaluation_s = summary.residual_evaluation_time_in_seconds + summary.jacobian_evaluation_time_in_seconds;
   for (size_t g = 0; g < z.size(); ++g) result.parameters.push_back(ToParameters(problem.gain_sets[g], z[g]));
   for (const ResidualBlock& b : problem.blocks) result.block_costs_final.push_back(BlockCost(b, result.parameters[b.gain_set]));
+  if (summary.initial_cost < 0.0) {
+    // Ceres failed before its first iterate (e.g. the Jacobian at the start is not finite): the
+    // costs are those of the start, without the smoothness penalty (the gain sets did not move).
+    result.initial_cost = result.final_cost = initial_cost;
+  }
   return result;
 }
 

@@ -22,7 +22,12 @@ Rows AppendixB(const std::string& c) {
     return r;
   }
   if (c == "lsc") return {{"wc", 800, 200, 1600, 10}};
-  if (c == "fel1") return {{"po", -67032425, -67032500, -67032400, 2}, {"do", 0, -0.1, 0, 0.01}, {"no", 100, 50, 150, 2}};
+  if (c == "fel1") {
+    // The CPID base's outer rows (see the header): the printed FEL1 P = −67032425 is a single PID's,
+    // 100 times the CPID's Po, and it saturates the CPID-based FEL1 from the first sample.
+    Rows cpid = AppendixB("cpid");
+    return {cpid[0], cpid[2], cpid[3]};
+  }
   if (c == "smc") return {{"lambda", 2500, 2000, 4000, 200}, {"eta", 2.5, 2, 4, 0.04}};
   return {};
 }

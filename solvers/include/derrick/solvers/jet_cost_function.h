@@ -36,10 +36,11 @@ class JetCostFunction final : public ceres::CostFunction {
   int threads_;
 };
 
-/// The same residual model differentiated by central differences (Ceres's
-/// DynamicNumericDiffCostFunction, relative step 1e-6 on z): 2n + 1 evaluations per Jacobian. The
-/// selectable fallback for models that are not templated on the scalar. Caller owns the result.
+/// The same residual model differentiated by central differences, with the step of Ceres's
+/// DynamicNumericDiffCostFunction (1e-6·|z|) and 2n + 1 evaluations per Jacobian, the columns on up
+/// to `threads` threads. The selectable fallback for models that are not templated on the scalar,
+/// and the baseline the benchmark compares autodiff with. Caller owns the result.
 ceres::CostFunction* NewCentralDifferenceCostFunction(const ResidualModel& model, const std::vector<double>& scales,
-                                                      double weight);
+                                                      double weight, int threads = 1);
 
 }  // namespace derrick::solvers

@@ -18,8 +18,10 @@ namespace derrick::solvers {
 /// digit), and Table 10.2's optimised Do lies outside its printed bounds (only the optimised column
 /// is affected, which this table does not carry).
 /// FEL1's rows (P, D, N vertically; P, I, D, N on the prototype) describe a single PID under the
-/// network; derrick's FEL1 puts the network over the CPID (5.1.4), so its rows map to the CPID's
-/// outer loop (po, io, do, no).
+/// network; derrick's FEL1 puts the network over the CPID (5.1.4). On the prototype its rows map to
+/// the CPID's outer loop (po, io, do, no), whose scale they share; vertically the printed P =
+/// −67032425 is 100 times the CPID's Po and saturates from the first sample, so "appendix_b" gives
+/// FEL1 the CPID's own outer rows (po, do, no).
 /// Throws InputError for an unknown table or a controller the table does not list.
 std::vector<TuningParameter> ThesisTuningTable(const std::string& table, const std::string& controller);
 
