@@ -34,7 +34,7 @@ void PrintDemoFigures(const nlohmann::json& s, const RunOptions& options) {
   std::printf("derrick demo: tune the vertical CPID (Appendix B, 8 gains) on the field-rig tripping scenario\n");
   std::printf("  Ceres Levenberg-Marquardt, %s derivatives through %s RK4 steps per simulation\n",
               solver["derivatives"].get<std::string>().c_str(),
-              std::to_string(static_cast<long long>(std::llround(s["scenarios"][0]["duration_s"].get<double>() / 1e-5))).c_str());
+              std::to_string(s["simulation"]["steps_per_simulation"].get<long long>()).c_str());
   std::printf("  %s after %d iterations in %.2f s: %s\n", solver["status"].get<std::string>().c_str(),
               solver["iterations"].get<int>(), solver["wall_time_s"].get<double>(),
               solver["termination"].get<std::string>().c_str());
@@ -44,8 +44,8 @@ void PrintDemoFigures(const nlohmann::json& s, const RunOptions& options) {
                 p["final"].get<double>(), p["lower"].get<double>(), p["upper"].get<double>(),
                 p["at_bound"].get<bool>() ? "  (at bound)" : "");
   }
-  std::printf("\n  %-24s %14s %14s\n", "tripping_up", "before", "after");
   const nlohmann::json& sc = s["scenarios"][0];
+  std::printf("\n  %-24s %14s %14s\n", sc["name"].get<std::string>().c_str(), "before", "after");
   for (const auto& [key, label] : std::vector<std::pair<std::string, std::string>>{
            {"ise_(m/s)^2.s", "ISE [(m/s)^2.s]"}, {"iae_m/s.s", "IAE [m/s.s]"}, {"itae_m/s.s^2", "ITAE [m/s.s^2]"},
            {"rmse_m/s", "RMSE [m/s]"}, {"rms_effort_N.m", "RMS effort [N.m]"}}) {

@@ -84,6 +84,11 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
     if (r.after.performance.ise >= worst_after) worst_after = r.after.performance.ise, worst = i;
   }
   summary["scenarios"] = scenarios;
+  const TuningScenario& first = *runs.front().scenario;
+  summary["simulation"] = {{"dt_s", first.dt},
+                           {"sample_time_s", first.sample_time},
+                           {"steps_per_simulation", static_cast<long long>(std::llround(first.duration / first.dt))},
+                           {"integrator", "RK4, fixed step"}};
   summary["worst_case_ise"] = {{"before_(" + unit + ")^2.s", worst_before},
                                {"after_(" + unit + ")^2.s", worst_after},
                                {"scenario_after", runs[worst].scenario->name}};

@@ -1,0 +1,114 @@
+// `derrick tune` end to end through RunTuneJob, on the shipped job files: requirement tuning on
+// the prototype checked by an independent simulation, the tuned gains pasted into a simulate job,
+// and the outputs a tune writes.
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/support/temp_dir.h"
+#include "cli/run_options.h"
+#include "derrick/solvers/step_info.h"
+#include "job/job_table.h"
+#include "simulate/simulate_job.h"
+#include "tune/tune_job.h"
+#include "tune/tune_spec.h"
+
+#include <catch2/catch.hpp>
+
+namespace derrick::app {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ReadFile;
+using testing::TempDir;
+
+const fs::path kExamples = fs::path(DERRICK_SOURCE_DIR) / "examples";
+
+std::vector<double> TunedValues(const nlohmann::json& summary) {
+  std::vector<double> v;
+  for (const auto& p : summary["gain_sets"][0]["parameters"]) v.push_back(p["final"].get<double>());
+  return v;
+}
+
+TEST_CASE("Table 10.2 requirement tuning on the prototype meets its bounds, checked on a separate simulation",
+          "[tune][requirements]") {
+  TempDir tmp;
+  const fs::path job_path = kExamples / "tune_prototype_requirements.toml";
+  RunOptions o;
+  o.quiet = true;
+  o.out_dir = tmp.path() / "out";
+  nlohmann::json summary;
+  CHECK(RunTuneJob(JobFile::Load(job_path), o, &summary) == kExitOk);
+
+  // The check: read the job again, simulate its scenario with the tuned gains, and compute the step
+  // figures from that response alone.
+  const JobFile job = JobFile::Load(job_path);
+  const TuneSpec spec = ReadTuneSpec(job.root());
+  const std::vector<double> gains = TunedValues(summary);
+  for (size_t i = 0; i < gains.size(); ++i) {
+    CHECK(gains[i] >= spec.parameters[i].lower);
+    CHECK(gains[i] <= spec.parameters[i].upper);
+  }
+  const TuningScenario& s = spec.scenarios.front();
+  const TuningResponse r = SimulateTuningResponse(spec.setup, s, gains);
+  const double target = s.reference(s.duration) - s.reference(0.0);
+  const solvers::StepInfo info =
+      solvers::ComputeStepInfo(r.t, r.measurement, target, spec.requirements.step_time, spec.requirements.band);
+  // 10.4.3: rise time < 0.15 s, settling time < 0.3 s, overshoot < 1 %.
+  CHECK(info.rise_time < 0.15);
+  CHECK(info.settling_time < 0.3);
+  CHECK(info.overshoot <= 0.01 + 1e-9);  // the envelope's edge: met with at most rounding to spare
+  // The start did not meet them (the test would be empty otherwise).
+  const TuningResponse r0 = SimulateTuningResponse(spec.setup, s, solvers::InitialValues(spec.parameters));
+  CHECK(solvers::ComputeStepInfo(r0.t, r0.measurement, target, spec.requirements.step_time).overshoot > 0.1);
+  CHECK(summary["requirements"]["met"].get<bool>());
+}
+
+TEST_CASE("tune writes tuned.toml that a simulate job accepts as its controller", "[tune][app]") {
+  TempDir tmp;
+  RunOptions o;
+  o.quiet = true;
+  o.out_dir = tmp.path() / "tune";
+  nlohmann::json summary;
+  const fs::path fixture = fs::path(DERRICK_SOURCE_DIR) / "tests/apps/cli/fixtures/tune_minimal.toml";
+  REQUIRE(RunTuneJob(JobFile::Load(fixture), o, &summary) == kExitOk);
+  for (const char* f : {"summary.json", "tuned.toml", "report.md", "responses_spin_up.csv", "response_spin_up.png",
+                        "error_spin_up.png", "cost.png", "cost.svg"}) {
+    CHECK(fs::exists(o.out_dir / f));
+  }
+  CHECK(summary["solver"]["final_cost"].get<double>() <= summary["solver"]["initial_cost"].get<double>());
+  CHECK(summary["scenarios"][0]["after"]["ise_(rad/s)^2.s"].get<double>() <=
+        summary["scenarios"][0]["before"]["ise_(rad/s)^2.s"].get<double>());
+  CHECK(summary["cost_history"].size() == static_cast<size_t>(summary["solver"]["iterations"].get<int>() + 1));
+
+  // Paste it under a simulate job's plant and scenario.
+  const std::string tuned = ReadFile(o.out_dir / "tuned.toml");
+  const std::string job = "name = \"pasted\"\n[rig]\npreset = \"field\"\npipes = 100\n"
+                          "[plant]\ntype = \"torsional\"\nsections = 2\nideal_actuators = true\n"
+                          "[simulation]\ndt = 1e-4\nduration = 0.3\nsample_time = 1e-3\n"
+                          "[scenario]\nrotary_speed_reference = \"16 rpm\"\n" + tuned;
+  RunOptions so;
+  so.quiet = true;
+  so.out_dir = tmp.path() / "simulate";
+  nlohmann::json sim;
+  CHECK(RunSimulateJob(JobFile::Parse(job, tmp.path() / "pasted.toml"), so, &sim) == kExitOk);
+  CHECK(sim["cases"][0]["top_drive_controller"] == "PI");
+}
+
+TEST_CASE("tune: a requirements section without method = requirements is bad input", "[tune][errors]") {
+  TempDir tmp;
+  const fs::path fixture = fs::path(DERRICK_SOURCE_DIR) / "tests/apps/cli/fixtures/tune_minimal.toml";
+  const std::string text = ReadFile(fixture) + "\n[requirements]\nrise_time = 0.1\n";
+  RunOptions o;
+  o.quiet = true;
+  o.out_dir = tmp.path() / "out";
+  CHECK_THROWS_AS(RunTuneJob(JobFile::Parse(text, tmp.path() / "bad.toml"), o), InputError);
+  CHECK_FALSE(fs::exists(o.out_dir));
+}
+
+}  // namespace
+}  // namespace derrick::app
