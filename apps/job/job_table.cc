@@ -1,5 +1,7 @@
 #include "job/job_table.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -326,5 +328,16 @@ JobTable JobFile::root() const { return JobTable(&context_->root, "", context_);
 void JobFile::CheckAllKeysUsed() const { CheckTable(*context_, context_->root, ""); }
 const std::filesystem::path& JobFile::path() const { return context_->file; }
 const std::string& JobFile::text() const { return context_->text; }
+
+std::string ReadFileSafeName(const JobTable& table, std::string_view key) {
+  std::string name = table.String(key);
+  const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '_' || c == '-' || c == '.';
+  });
+  if (!ok || name == "." || name == "..") {
+    table.Fail(key, "must be letters, digits, '_', '-' or '.', as it names an output file or folder");
+  }
+  return name;
+}
 
 }  // namespace derrick::app

@@ -70,6 +70,10 @@ class JobTable final {
   std::shared_ptr<JobContext> context_;
 };
 
+/// A string at `key` that names an output file or folder: letters, digits, '_', '-' or '.'.
+/// Throws InputError at the key otherwise.
+std::string ReadFileSafeName(const JobTable& table, std::string_view key);
+
 /// A parsed job file. Parse errors are InputErrors with the file, line and column.
 class JobFile final {
  public:

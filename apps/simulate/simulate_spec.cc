@@ -107,10 +107,7 @@ void CheckUnitAt(const JobTable& t, const std::string& key, const std::string& u
 
 SimulateSpec ReadSimulateSpec(const JobTable& root) {
   SimulateSpec s;
-  s.name = root.String("name");
-  if (!std::regex_match(s.name, std::regex("[A-Za-z0-9_.-]+"))) {
-    root.Fail("name", "must be letters, digits, '_', '-' or '.', as it names the output folder");
-  }
+  s.name = ReadFileSafeName(root, "name");
   s.description = root.String("description", "");
   s.rig = ReadRigSpec(root);
 

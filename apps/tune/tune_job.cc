@@ -1,5 +1,6 @@
 #include "tune/tune_job.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -162,8 +163,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   PlotSpec cost;
   cost.title = "Cost against iteration (" + spec.name + ")";
   cost.x_label = "iteration";
-  cost.y_label = "cost = weighted ISE";
-  cost.log_y = true;
+  cost.y_label = "cost = weighted ISE [(" + SpeedUnit(spec.setup.kind) + ")^2.s]";
   PlotSeries series{"accepted iterates", {}, {}, "linespoints"};
   for (const auto& h : result.history) {
     if (!h.step_accepted) continue;
@@ -176,6 +176,9 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
     series.x.push_back(0);
     series.y.push_back(result.initial_cost > 0 ? result.initial_cost : result.block_costs_initial.front());
   }
+  // A log axis only when the cost falls by more than a decade; a few per cent would be a flat line.
+  const auto [lo, hi] = std::minmax_element(series.y.begin(), series.y.end());
+  cost.log_y = *lo > 0 && *hi / *lo > 10.0;
   cost.series.push_back(series);
   RenderPlot(cost, dir.PathFor("cost.png"), dir.PathFor("cost.svg"));
   summary["plots"].push_back("cost.png");

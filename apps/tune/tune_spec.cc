@@ -1,7 +1,6 @@
 #include "tune/tune_spec.h"
 
 #include <algorithm>
-#include <regex>
 #include <sstream>
 
 #include "derrick/input_error.h"
@@ -64,10 +63,7 @@ std::vector<solvers::TuningParameter> ReadParameters(const JobTable& root, const
 TuningScenario ReadScenario(const JobTable& t, const TuneSpec& spec, double dt, double sample_time) {
   const bool vertical = spec.setup.kind == LoopKind::kVertical;
   TuningScenario s;
-  s.name = t.String("name");
-  if (!std::regex_match(s.name, std::regex("[A-Za-z0-9_.-]+"))) {
-    t.Fail("name", "must be letters, digits, '_', '-' or '.', as it names output files");
-  }
+  s.name = ReadFileSafeName(t, "name");
   s.dt = dt;
   s.sample_time = sample_time;
   s.duration = t.Positive("duration");
@@ -162,10 +158,7 @@ std::vector<TuningScenario> ExpandRobust(const JobTable& root, const std::vector
 
 TuneSpec ReadTuneSpec(const JobTable& root) {
   TuneSpec s;
-  s.name = root.String("name");
-  if (!std::regex_match(s.name, std::regex("[A-Za-z0-9_.-]+"))) {
-    root.Fail("name", "must be letters, digits, '_', '-' or '.', as it names the output folder");
-  }
+  s.name = ReadFileSafeName(root, "name");
   s.description = root.String("description", "");
   s.setup.rig = ReadRigSpec(root);
 
