@@ -5,10 +5,11 @@ add_subdirectory(support)
 file(GLOB DERRICK_APP_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/job/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/simulate/*.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/tune/*.cc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/tune/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/identify/*.cc)
 add_library(derrick_app STATIC ${DERRICK_APP_SOURCES})
 target_include_directories(derrick_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(derrick_app PUBLIC derrick_core derrick_solvers derrick_app_support nlohmann_json::nlohmann_json)
+target_link_libraries(derrick_app PUBLIC derrick_core derrick_solvers derrick_identification derrick_app_support nlohmann_json::nlohmann_json)
 # toml++ ships header-only in Debian 12; job/toml_implementation.cc compiles it once.
 target_compile_definitions(derrick_app PRIVATE TOML_HEADER_ONLY=0)
 target_compile_options(derrick_app PRIVATE -Wall -Wextra)
@@ -18,6 +19,9 @@ target_compile_options(derrick_app PRIVATE -Wall -Wextra)
 set(DERRICK_DEMO_JOB ${PROJECT_SOURCE_DIR}/examples/tune_vertical_cpid.toml)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DERRICK_DEMO_JOB})
 file(READ ${DERRICK_DEMO_JOB} DERRICK_DEMO_TEXT)
+set(DERRICK_IDENTIFY_JOB ${PROJECT_SOURCE_DIR}/examples/identify_prototype.toml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${DERRICK_IDENTIFY_JOB})
+file(READ ${DERRICK_IDENTIFY_JOB} DERRICK_IDENTIFY_TEXT)
 configure_file(cli/demo_job.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/demo_job.h @ONLY)
 
 add_executable(derrick_cli cli/main.cc)

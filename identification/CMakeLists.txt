@@ -1,7 +1,9 @@
-# derrick::identification — filled by its own issue (see issues). Until then an interface target that carries
-# its dependencies, so that dependents can already link it.
-add_library(derrick_identification INTERFACE)
+# derrick::identification: datasets → output-error (transfer-function), Hammerstein–Wiener and
+# Wiener–Hammerstein models, fitted on simulation error with Ceres (through derrick::solvers'
+# least-squares adapters) and validated as MATLAB's compare does. Build tree only, like solvers.
+file(GLOB_RECURSE DERRICK_IDENTIFICATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+add_library(derrick_identification STATIC ${DERRICK_IDENTIFICATION_SOURCES})
 add_library(derrick::identification ALIAS derrick_identification)
-set_target_properties(derrick_identification PROPERTIES EXPORT_NAME identification)
-target_link_libraries(derrick_identification INTERFACE derrick_core)
-install(TARGETS derrick_identification EXPORT derrickTargets)
+target_include_directories(derrick_identification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(derrick_identification PUBLIC derrick_core derrick_solvers)
+target_compile_options(derrick_identification PRIVATE -Wall -Wextra)

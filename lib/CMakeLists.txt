@@ -12,6 +12,11 @@ target_compile_features(derrick_core PUBLIC cxx_std_20)
 target_compile_options(derrick_core PRIVATE -Wall -Wextra)
 # The CSV reader behind the `csv` scenario signal and the datasets (fast-cpp-csv-parser, header-only).
 target_include_directories(derrick_core SYSTEM PRIVATE /usr/include/libfccp)
+# The dataset importers of lib/io: MATLAB .mat files (matio) and WITSML XML (pugixml). Private: the
+# public interface stays Eigen only.
+find_library(MATIO_LIBRARY matio REQUIRED)
+find_package(pugixml REQUIRED)
+target_link_libraries(derrick_core PRIVATE ${MATIO_LIBRARY} pugixml::pugixml)
 
 install(TARGETS derrick_core EXPORT derrickTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

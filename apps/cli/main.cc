@@ -15,6 +15,7 @@
 #include "job/job_table.h"
 #include "simulate/simulate_job.h"
 #include "simulate/simulate_spec.h"
+#include "identify/identify_job.h"
 #include "tune/tune_job.h"
 #include "tune/tune_spec.h"
 #include "demo_job.h"  // generated: the embedded default job of `derrick demo`
@@ -70,6 +71,12 @@ int Main(int argc, char** argv) {
   AddCommonOptions(simulate, options);
   simulate->footer(SimulateHelp());
 
+  CLI::App* identify = app.add_subcommand(
+      "identify", "fit transfer-function and block-oriented models to logs (default: the prototype logs of 10.4.2)");
+  identify->add_option("job", job_path, "job file (TOML); none: the embedded prototype job");
+  AddCommonOptions(identify, options);
+  identify->footer(IdentifyHelp());
+
   CLI::App* tune = app.add_subcommand("tune", "tune a controller offline against the rig model");
   tune->add_option("job", job_path, "job file (TOML)")->required();
   AddCommonOptions(tune, options);
@@ -92,6 +99,10 @@ int Main(int argc, char** argv) {
     }
     if (simulate->parsed()) return RunSimulateJob(JobFile::Load(job_path), options);
     if (tune->parsed()) return RunTuneJob(JobFile::Load(job_path), options);
+    if (identify->parsed()) {
+      return RunIdentifyJob(job_path.empty() ? JobFile::Parse(kIdentifyJobText, kIdentifyJobName) : JobFile::Load(job_path),
+                            options);
+    }
   } catch (const InputError& e) {
     std::cerr << "derrick: error: " << e.what() << "\n";
     return kExitBadInput;

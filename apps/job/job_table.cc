@@ -330,7 +330,12 @@ const std::filesystem::path& JobFile::path() const { return context_->file; }
 const std::string& JobFile::text() const { return context_->text; }
 
 std::string ReadFileSafeName(const JobTable& table, std::string_view key) {
-  std::string name = table.String(key);
+  table.String(key);  // required: throws naming the key when it is absent
+  return ReadFileSafeName(table, key, "");
+}
+
+std::string ReadFileSafeName(const JobTable& table, std::string_view key, std::string_view fallback) {
+  std::string name = table.String(key, fallback);
   const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
     return std::isalnum(c) || c == '_' || c == '-' || c == '.';
   });

@@ -73,6 +73,7 @@ class JobTable final {
 /// A string at `key` that names an output file or folder: letters, digits, '_', '-' or '.'.
 /// Throws InputError at the key otherwise.
 std::string ReadFileSafeName(const JobTable& table, std::string_view key);
+std::string ReadFileSafeName(const JobTable& table, std::string_view key, std::string_view fallback);
 
 /// A parsed job file. Parse errors are InputErrors with the file, line and column.
 class JobFile final {

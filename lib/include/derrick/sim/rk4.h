@@ -2,6 +2,16 @@
 
 #include <Eigen/Core>
 
+// [[gnu::flatten]] inlines every call below Rk4::Step into it. That is what makes the fixed-size
+// plants fast (benchmarks/model_benchmark), but under AddressSanitizer the instrumented, flattened
+// Jet instantiations of the tuning loop take GCC tens of minutes to compile, so sanitizer builds
+// (which measure correctness, not speed) leave the inlining to the compiler.
+#if defined(__SANITIZE_ADDRESS__)
+#define DERRICK_FLATTEN
+#else
+#define DERRICK_FLATTEN [[gnu::flatten]]
+#endif
+
 namespace derrick::sim {
 
 /// A zero state of the plant's state type: fixed-size states ignore `n`.
@@ -34,7 +44,7 @@ class Rk4 final {
   // flatten: the four derivative evaluations are inlined into one function, so the compiler can
   // schedule across them. Fixed-size states use stage buffers on the stack, which the compiler
   // knows alias nothing else; dynamic-size states use the buffers allocated once above.
-  [[gnu::flatten]] void Step(const Plant& plant, const Input& u, double dt, State& x) {
+  DERRICK_FLATTEN void Step(const Plant& plant, const Input& u, double dt, State& x) {
     if constexpr (State::RowsAtCompileTime == Eigen::Dynamic) {
       StepWith(plant, u, dt, x, k1_, k2_, k3_, k4_, stage_);
     } else {

@@ -1,0 +1,130 @@
+#include "identify/experiment_spec.h"
+
+#include <algorithm>
+
+#include "derrick/input_error.h"
+#include "derrick/io/csv_dataset.h"
+#include "derrick/io/las_reader.h"
+#include "derrick/io/mat_reader.h"
+#include "derrick/io/preprocessing.h"
+#include "derrick/io/witsml_reader.h"
+#include "identify/prototype_logs.h"
+
+namespace derrick::app {
+namespace {
+
+std::string FormatOf(const JobTable& t, const std::filesystem::path& file) {
+  const std::string format = t.Choice("format", {"auto", "csv", "las", "witsml", "mat"}, "auto");
+  if (format != "auto") return format;
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".csv" || ext == ".txt") return "csv";
+  if (ext == ".las") return "las";
+  if (ext == ".xml" || ext == ".witsml") return "witsml";
+  if (ext == ".mat") return "mat";
+  t.Fail("file", "cannot tell the format from the extension '" + ext + "': give format = \"csv\" | \"las\" | \"witsml\" | \"mat\"");
+  return "";
+}
+
+io::Dataset Load(const JobTable& t) {
+  if (t.Has("generate")) {
+    if (t.Has("file")) t.Fail("generate", "give either generate or file");
+    const std::string what = t.Choice("generate", {"prototype_case1", "prototype_case2"}, "prototype_case1");
+    PrototypeLogSpec s;
+    s.experiment_case = what == "prototype_case1" ? 1 : 2;
+    s.duration = t.Positive("duration", s.duration);
+    s.log_interval = t.Positive("log_interval", s.log_interval);
+    s.load_mass = t.Positive("load_mass", s.load_mass);
+    s.seed = static_cast<uint32_t>(t.Integer("seed", s.seed));
+    return GeneratePrototypeLog(s);
+  }
+  const std::filesystem::path file = t.file().parent_path() / t.String("file");
+  const std::string format = FormatOf(t, file);
+  if (format == "csv") {
+    io::CsvOptions o;
+    o.index_column = t.String("index_column", "");
+    o.sample_time = t.Positive("sample_time", 0.0, true);
+    return io::ReadCsvDataset(file, o);
+  }
+  if (format == "las") return io::ReadLas(file);
+  if (format == "mat") {
+    io::MatOptions o;
+    o.index_variable = t.String("index_column", "");
+    o.sample_time = t.Positive("sample_time", 0.0, true);
+    return io::ReadMatDataset(file, o);
+  }
+  std::vector<io::Dataset> logs = io::ReadWitsmlLogs(file);
+  if (!t.Has("log")) {
+    if (logs.size() == 1) return logs.front();
+    t.Fail("file", "holds " + std::to_string(logs.size()) + " logs: choose one with log = \"name\"");
+  }
+  const std::string name = t.String("log");
+  for (io::Dataset& d : logs) {
+    if (d.name == name) return d;
+  }
+  t.Fail("log", "no log named '" + name + "' in the file");
+  return {};
+}
+
+}  // namespace
+
+std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
+  std::vector<ExperimentSpec> out;
+  for (const JobTable& t : root.TableArray("experiment")) {
+    ExperimentSpec e;
+    e.name = ReadFileSafeName(t, "name");
+    e.role = t.Choice("role", {"estimation", "validation"}, "estimation");
+    e.group = ReadFileSafeName(t, "group", "data");
+    io::Dataset d = Load(t);
+    e.input = t.String("input", d.channels.size() == 2 ? d.channels[0].name : "");
+    e.output = t.String("output", d.channels.size() == 2 ? d.channels[1].name : "");
+    if (e.input.empty() || e.output.empty()) t.Fail({}, "give input and output (channel names of the data)");
+    for (const std::string& c : {e.input, e.output}) {
+      if (d.IndexOf(c) < 0) {
+        try {
+          d.Find(c);
+        } catch (const InputError& err) {
+          t.Fail(c == e.input ? "input" : "output", err.what());
+        }
+      }
+    }
+    if (t.Has("segment")) {
+      const std::vector<double> seg = t.Numbers("segment");
+      if (seg.size() != 2 || !(seg[1] > seg[0])) t.Fail("segment", "must be [from, to] with to > from");
+      d = io::SelectSegment(d, seg[0], seg[1]);
+    }
+    const std::string nulls = t.Choice("nulls", {"interpolate", "remove", "fail"}, "fail");
+    d = io::HandleNulls(d,
+                        nulls == "interpolate" ? io::NullPolicy::kInterpolate
+                        : nulls == "remove"    ? io::NullPolicy::kRemoveRows
+                                               : io::NullPolicy::kFail,
+                        {e.input, e.output});
+    if (t.Has("resample")) d = io::Resample(d, t.Positive("resample"));
+    if (d.sample_time <= 0.0) {
+      const double ts = t.Positive("sample_time", 0.0, true);
+      if (ts <= 0.0) t.Fail({}, "the data have no uniform time step: give sample_time (s) or resample");
+      d.sample_time = ts;
+    }
+    const std::string detrend = t.Choice("detrend", {"none", "mean", "linear"}, "none");
+    if (detrend != "none") {
+      d = io::Detrend(d, {e.input, e.output}, detrend == "mean" ? io::DetrendMode::kMean : io::DetrendMode::kLinear);
+    }
+    if (d.rows() < 10) t.Fail({}, "fewer than 10 samples after preprocessing");
+    e.data = std::move(d);
+    out.push_back(std::move(e));
+  }
+  if (out.empty()) root.Fail({}, "an identify job needs at least one [[experiment]]");
+  return out;
+}
+
+std::string ExperimentHelp() {
+  return "[[experiment]] name, role = \"estimation\" | \"validation\", group = \"data\" (every model is fitted on the\n"
+         "  estimation experiments of each group and validated on that group's experiments)\n"
+         "  generate = \"prototype_case1\" | \"prototype_case2\" (derrick's prototype model, 10.4.2; duration = 100,\n"
+         "    log_interval = 0.02, load_mass = 100, seed = 1), or file = \"...\" (relative to the job file) with\n"
+         "    format = \"auto\" | \"csv\" | \"las\" | \"witsml\" | \"mat\", log = \"name\" (WITSML), index_column, sample_time\n"
+         "  input, output (channel names); segment = [from, to] (index, SI); nulls = \"fail\" | \"interpolate\" |\n"
+         "  \"remove\"; resample = dt (s); detrend = \"none\" | \"mean\" | \"linear\"\n";
+}
+
+}  // namespace derrick::app

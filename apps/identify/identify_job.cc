@@ -1,0 +1,373 @@
+#include "identify/identify_job.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <variant>
+
+#include "derrick/identification/continuous_model.h"
+#include "derrick/identification/hammerstein_wiener.h"
+#include "derrick/identification/nonlinear_fit.h"
+#include "derrick/identification/oe_fit.h"
+#include "derrick/identification/validation.h"
+#include "derrick/identification/wiener_hammerstein.h"
+#include "derrick/input_error.h"
+#include "identify/experiment_spec.h"
+#include "identify/model_spec.h"
+#include "support/csv_writer.h"
+#include "support/number_format.h"
+#include "support/output_directory.h"
+#include "support/plot.h"
+#include "support/progress.h"
+#include "support/report.h"
+#include "support/summary.h"
+
+namespace derrick::app {
+namespace {
+
+namespace id = identification;
+
+struct IdentifySettings {
+  int init_samples = 0, fit_skip = 0, starts = 3, max_iterations = 100;
+  unsigned seed = 1;
+  std::string continuous = "zoh";
+};
+
+IdentifySettings ReadSettings(const JobTable& root) {
+  IdentifySettings s;
+  if (const auto t = root.OptionalTable("identify")) {
+    s.init_samples = static_cast<int>(t->Integer("init_samples", 0));
+    s.fit_skip = static_cast<int>(t->Integer("fit_skip", s.init_samples));
+    s.starts = static_cast<int>(t->Integer("starts", 3));
+    s.max_iterations = static_cast<int>(t->Integer("max_iterations", 100));
+    s.seed = static_cast<unsigned>(t->Integer("seed", 1));
+    s.continuous = t->Choice("continuous", {"zoh", "tustin", "none"}, "zoh");
+    if (s.init_samples < 0) t->Fail("init_samples", "must be >= 0");
+    if (s.fit_skip < 0) t->Fail("fit_skip", "must be >= 0");
+    if (s.starts < 1 || s.starts > 100) t->Fail("starts", "must be in 1..100");
+    if (s.max_iterations < 1) t->Fail("max_iterations", "must be >= 1");
+  }
+  return s;
+}
+
+using FittedModel = std::variant<id::OeModel, id::HammersteinWienerModel, id::WienerHammersteinModel>;
+
+std::vector<double> SimulateFitted(const FittedModel& m, const std::vector<double>& u) {
+  if (const auto* oe = std::get_if<id::OeModel>(&m)) return id::SimulateModel(*oe, u);
+  if (const auto* hw = std::get_if<id::HammersteinWienerModel>(&m)) return id::Simulate(*hw, u);
+  return id::Simulate(std::get<id::WienerHammersteinModel>(m), u);
+}
+
+nlohmann::json NonlinearityJson(const id::Nonlinearity& n, const std::vector<double>& params) {
+  return {{"kind", id::ToString(n.spec())},
+          {"breakpoints", n.breakpoints()},
+          {"range", {n.range_lo(), n.range_hi()}},
+          {"parameters", params}};
+}
+
+nlohmann::json OeJson(const id::OeOrders& o, const std::vector<double>& theta) {
+  return {{"nb", o.nb},
+          {"nf", o.nf},
+          {"nk", o.nk},
+          {"b", std::vector<double>(theta.begin(), theta.begin() + o.nb)},
+          {"f", std::vector<double>(theta.begin() + o.nb, theta.end())}};
+}
+
+nlohmann::json ModelJson(const ModelSpec& spec, const FittedModel& m, const IdentifySettings& s) {
+  nlohmann::json j = {{"name", spec.name}, {"type", spec.type}};
+  if (const auto* oe = std::get_if<id::OeModel>(&m)) {
+    j["sample_time_s"] = oe->sample_time;
+    j["discrete"] = OeJson(oe->orders, oe->Parameters());
+    j["discrete"]["form"] = "y(t) = B(q)/F(q) u(t - nk), B = b1 + b2 q^-1 + ..., F = 1 + f1 q^-1 + ...";
+    if (s.continuous != "none") {
+      const id::Method method = s.continuous == "zoh" ? id::Method::kZoh : id::Method::kTustin;
+      try {
+        const lti::TransferFunction c = id::ToContinuous(*oe, method);
+        j["continuous"] = {{"method", s.continuous},
+                           {"numerator", std::vector<double>(c.numerator().data(), c.numerator().data() + c.numerator().size())},
+                           {"denominator",
+                            std::vector<double>(c.denominator().data(), c.denominator().data() + c.denominator().size())},
+                           {"dead_time_s", id::ContinuousDeadTime(*oe, method)},
+                           {"form", "N(s)/D(s), highest power first"}};
+      } catch (const InputError& e) {
+        j["continuous"] = {{"error", e.what()}};
+      }
+    }
+  } else if (const auto* hw = std::get_if<id::HammersteinWienerModel>(&m)) {
+    j["sample_time_s"] = hw->sample_time;
+    j["input_nonlinearity"] = NonlinearityJson(hw->input, hw->input_params);
+    j["linear"] = OeJson(hw->orders, hw->oe_params);
+    j["output_nonlinearity"] = NonlinearityJson(hw->output, hw->output_params);
+  } else {
+    const auto& wh = std::get<id::WienerHammersteinModel>(m);
+    j["sample_time_s"] = wh.sample_time;
+    j["first_linear"] = OeJson(wh.first_orders, wh.first_params);
+    j["nonlinearity"] = NonlinearityJson(wh.nonlinearity, wh.nonlinearity_params);
+    j["second_linear"] = OeJson(wh.second_orders, wh.second_params);
+  }
+  return j;
+}
+
+std::string Describe(const ModelSpec& m) {
+  auto orders = [](const id::OeOrders& o) {
+    return "nb=" + std::to_string(o.nb) + " nf=" + std::to_string(o.nf) + " nk=" + std::to_string(o.nk);
+  };
+  if (m.type == "oe") return "OE " + orders(m.orders);
+  if (m.type == "hw") return "HW " + id::ToString(m.input) + " | " + orders(m.orders) + " | " + id::ToString(m.output);
+  return "WH " + orders(m.orders) + " | " + id::ToString(m.middle) + " | " + orders(m.second);
+}
+
+struct FitOutcome {
+  FittedModel model;
+  std::string status, termination;
+  int iterations = 0;
+  double cost = 0, wall_s = 0;
+};
+
+FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, double ts, const IdentifySettings& s,
+               int threads) {
+  const auto start = std::chrono::steady_clock::now();
+  FitOutcome out;
+  std::vector<std::vector<double>> us, ys;
+  for (const auto& e : est) us.push_back(e.u), ys.push_back(e.y);
+  if (spec.type == "oe") {
+    id::OeFitOptions o;
+    o.init_samples = s.init_samples;
+    o.max_iterations = s.max_iterations;
+    o.starts = s.starts;
+    o.seed = s.seed;
+    o.threads = threads;
+    const id::OeFitResult r = id::FitOe(spec.orders, est, ts, o);
+    out.model = r.model;
+    out.status = r.stable ? "fitted" : "unstable";
+    out.termination = r.termination;
+    out.iterations = r.iterations;
+    out.cost = r.cost;
+  } else {
+    id::NonlinearFitOptions o;
+    o.init_samples = s.init_samples;
+    o.max_iterations = s.max_iterations;
+    o.starts = s.starts;
+    o.seed = s.seed;
+    o.threads = threads;
+    if (spec.type == "hw") {
+      id::HammersteinWienerSpec hs;
+      hs.input = spec.input;
+      hs.output = spec.output;
+      hs.orders = spec.orders;
+      hs.sample_time = ts;
+      const id::HammersteinWienerFit r = id::FitHammersteinWiener(hs, us, ys, o);
+      out.model = r.model;
+      out.status = id::ToString(r.status);
+      out.termination = r.termination;
+      out.iterations = r.iterations;
+      out.cost = r.cost;
+    } else {
+      id::WienerHammersteinSpec ws;
+      ws.first_orders = spec.orders;
+      ws.nonlinearity = spec.middle;
+      ws.second_orders = spec.second;
+      ws.sample_time = ts;
+      const id::WienerHammersteinFit r = id::FitWienerHammerstein(ws, us, ys, o);
+      out.model = r.model;
+      out.status = id::ToString(r.status);
+      out.termination = r.termination;
+      out.iterations = r.iterations;
+      out.cost = r.cost;
+    }
+  }
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+nlohmann::json CorrelationJson(const id::CorrelationTest& c) {
+  return {{"max_lag_samples", c.lags.empty() ? 0.0 : c.lags.back()},
+          {"bound_99_percent", c.bound},
+          {"lags_outside", c.outside},
+          {"lags", c.lags.size()}};
+}
+
+}  // namespace
+
+int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+  const JobTable root = job.root();
+  const std::string name = ReadFileSafeName(root, "name");
+  const std::string description = root.String("description", "");
+  const IdentifySettings settings = ReadSettings(root);
+  const std::vector<ExperimentSpec> experiments = ReadExperiments(root);
+  const std::vector<ModelSpec> models = ReadModels(root);
+  job.CheckAllKeysUsed();
+
+  double ts = 0;
+  std::vector<std::string> groups;
+  for (const ExperimentSpec& e : experiments) {
+    if (ts == 0) ts = e.data.sample_time;
+    if (std::abs(e.data.sample_time - ts) > 1e-9 * ts) {
+      throw InputError("experiment '" + e.name + "': sample time " + FormatNumber(e.data.sample_time, 6) +
+                       " s differs from the first experiment's " + FormatNumber(ts, 6) + " s (resample one of them)");
+    }
+    if (std::find(groups.begin(), groups.end(), e.group) == groups.end()) groups.push_back(e.group);
+  }
+  // Each group's estimation data, checked before anything is written.
+  std::vector<std::vector<id::Experiment>> estimation(groups.size());
+  for (const ExperimentSpec& e : experiments) {
+    if (e.role != "estimation") continue;
+    const size_t g = std::find(groups.begin(), groups.end(), e.group) - groups.begin();
+    estimation[g].push_back({e.data.Find(e.input).values, e.data.Find(e.output).values});
+    if (settings.init_samples >= static_cast<int>(e.data.rows()) - 2 || settings.fit_skip >= static_cast<int>(e.data.rows()) - 2) {
+      throw InputError("[identify]: init_samples / fit_skip leave fewer than 2 samples of '" + e.name + "' to fit");
+    }
+  }
+  for (size_t g = 0; g < groups.size(); ++g) {
+    if (estimation[g].empty()) throw InputError("group '" + groups[g] + "' has no experiment with role = \"estimation\"");
+  }
+  const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
+  OutputDirectory dir(out, {job.path()});
+
+  nlohmann::json summary = NewSummary(name, "identify", job.path(), job.text());
+  summary["description"] = description;
+  nlohmann::json exp_json = nlohmann::json::array();
+  for (const ExperimentSpec& e : experiments) {
+    exp_json.push_back({{"name", e.name},
+                        {"role", e.role},
+                        {"group", e.group},
+                        {"source", e.data.source},
+                        {"samples", e.data.rows()},
+                        {"sample_time_s", e.data.sample_time},
+                        {"input", e.input + " [" + e.data.Find(e.input).unit + "]"},
+                        {"output", e.output + " [" + e.data.Find(e.output).unit + "]"}});
+    // The data as fitted, so that a result can be checked (and generated logs reused) elsewhere.
+    WriteCsv(dir.PathFor("data_" + e.name + ".csv"),
+             {{"time", "s", e.data.index},
+              {e.input, e.data.Find(e.input).unit, e.data.Find(e.input).values},
+              {e.output, e.data.Find(e.output).unit, e.data.Find(e.output).values}});
+  }
+  summary["experiments"] = exp_json;
+  summary["settings"] = {{"init_samples", settings.init_samples},
+                         {"fit_skip", settings.fit_skip},
+                         {"starts", settings.starts},
+                         {"max_iterations", settings.max_iterations},
+                         {"continuous", settings.continuous},
+                         {"fit_percent", "100 (1 - |y - yhat| / |y - mean y|), free-run simulation from rest"}};
+
+  ReportBuilder report;
+  report.Heading(1, "identify: " + name);
+  if (!description.empty()) report.Paragraph(description);
+  std::vector<std::string> headers = {"model", "structure"};
+  for (const ExperimentSpec& e : experiments) headers.push_back("fit % " + e.name + " (" + e.role + ")");
+  for (const ExperimentSpec& e : experiments) headers.push_back("RMS " + e.name);
+  std::vector<std::vector<std::string>> rows(models.size());
+  for (size_t mi = 0; mi < models.size(); ++mi) rows[mi] = {models[mi].name, Describe(models[mi])};
+  std::vector<std::vector<std::string>> rms_cells(models.size());
+  nlohmann::json models_json = nlohmann::json::array(), results = nlohmann::json::array();
+  ProgressPrinter progress("identify " + name, ProgressOptions{options.quiet});
+  bool all_ok = true;
+  nlohmann::json plots = nlohmann::json::array();
+  for (size_t g = 0; g < groups.size(); ++g) {
+    // Compare plots and residual tests on the group's first validation experiment (else its first).
+    const ExperimentSpec* plot_exp = nullptr;
+    for (const ExperimentSpec& e : experiments) {
+      if (e.group != groups[g]) continue;
+      if (!plot_exp || (plot_exp->role != "validation" && e.role == "validation")) plot_exp = &e;
+    }
+    for (size_t mi = 0; mi < models.size(); ++mi) {
+      const ModelSpec& spec = models[mi];
+      const std::string label = groups.size() > 1 ? spec.name + "_" + groups[g] : spec.name;
+      progress.Update("group " + groups[g] + ", model " + std::to_string(mi + 1) + "/" + std::to_string(models.size()) +
+                      " " + spec.name);
+      const FitOutcome fit = Fit(spec, estimation[g], ts, settings, options.threads);
+      all_ok = all_ok && fit.status != "failed";
+      nlohmann::json r = {{"name", label},
+                          {"model", spec.name},
+                          {"group", groups[g]},
+                          {"structure", Describe(spec)},
+                          {"status", fit.status},
+                          {"termination", fit.termination},
+                          {"iterations", fit.iterations},
+                          {"cost_sum_squared_error", fit.cost},
+                          {"wall_time_s", fit.wall_s}};
+      nlohmann::json per = nlohmann::json::array();
+      for (const ExperimentSpec& e : experiments) {
+        if (e.group != groups[g]) continue;
+        const std::vector<double>& u = e.data.Find(e.input).values;
+        const std::vector<double>& y = e.data.Find(e.output).values;
+        const std::vector<double> yhat = SimulateFitted(fit.model, u);
+        const double fitp = id::FitPercent(y, yhat, settings.fit_skip);
+        const double rms = id::RmsError(y, yhat, settings.fit_skip);
+        nlohmann::json pe = {{"experiment", e.name}, {"role", e.role}, {"fit_percent", fitp},
+                             {"rms_error", rms}, {"rms_error_unit", e.data.Find(e.output).unit}};
+        if (&e == plot_exp) {
+          std::vector<double> res(y.size());
+          for (size_t k = 0; k < y.size(); ++k) res[k] = y[k] - yhat[k];
+          const std::vector<double> tail_res(res.begin() + settings.fit_skip, res.end());
+          const std::vector<double> tail_u(u.begin() + settings.fit_skip, u.end());
+          pe["residual_autocorrelation"] = CorrelationJson(id::ResidualAutocorrelation(tail_res));
+          pe["input_residual_cross_correlation"] = CorrelationJson(id::InputResidualCrossCorrelation(tail_u, tail_res));
+          PlotSpec ps;
+          ps.title = "Model " + label + " (" + Describe(spec) + ") on " + e.name + ": fit " + FormatNumber(fitp, 4) + " %";
+          ps.x_label = "time [s]";
+          ps.y_label = e.output + " [" + e.data.Find(e.output).unit + "]";
+          ps.series.push_back({"measured", e.data.index, y});
+          ps.series.push_back({"simulated (free run)", e.data.index, yhat});
+          const std::string base = "compare_" + label;
+          RenderPlot(ps, dir.PathFor(base + ".png"), dir.PathFor(base + ".svg"));
+          plots.push_back(base + ".png");
+          WriteCsv(dir.PathFor(base + ".csv"), {{"time", "s", e.data.index},
+                                                {"measured_" + e.output, e.data.Find(e.output).unit, y},
+                                                {"simulated_" + e.output, e.data.Find(e.output).unit, yhat}});
+        }
+        per.push_back(pe);
+        rows[mi].push_back(FormatNumber(fitp, 4));
+        rms_cells[mi].push_back(FormatNumber(rms, 4));
+      }
+      r["experiments"] = per;
+      results.push_back(r);
+      nlohmann::json mj = ModelJson(spec, fit.model, settings);
+      mj["name"] = label;
+      models_json.push_back(mj);
+    }
+  }
+  for (size_t mi = 0; mi < models.size(); ++mi) rows[mi].insert(rows[mi].end(), rms_cells[mi].begin(), rms_cells[mi].end());
+  // Experiments are listed in file order in the headers; rows were filled group by group.
+  std::vector<std::string> ordered = {"model", "structure"};
+  for (const std::string& gname : groups) {
+    for (const ExperimentSpec& e : experiments) {
+      if (e.group == gname) ordered.push_back("fit % " + e.name + " (" + e.role + ")");
+    }
+  }
+  for (const std::string& gname : groups) {
+    for (const ExperimentSpec& e : experiments) {
+      if (e.group == gname) ordered.push_back("RMS " + e.name);
+    }
+  }
+  headers = ordered;
+  progress.Finish(std::to_string(models.size() * groups.size()) + " fits");
+  summary["models"] = results;
+  summary["plots"] = plots;
+  report.Heading(2, "Fit % and RMS error by free-run simulation (the layout of Table 10.1)").Table(headers, rows);
+  report.Heading(2, "Measured against simulated");
+  for (const auto& p : plots) report.Image(p.get<std::string>(), p.get<std::string>());
+
+  WriteJson({{"derrick_models", models_json}, {"job_name", name}}, dir.PathFor("models.json"));
+  WriteJson(summary, dir.PathFor("summary.json"));
+  WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
+  dir.Commit();
+  if (!options.quiet) std::cout << "derrick identify: " << name << " -> " << dir.final_dir().string() << "\n";
+  if (summary_out) *summary_out = summary;
+  return all_ok ? kExitOk : kExitJobFailed;
+}
+
+std::string IdentifyHelp() {
+  return "Job file keys of `derrick identify JOB.toml`:\n"
+         "  name, description\n"
+         "[identify] init_samples = 0 (simulated, not fitted: the initialisation window), fit_skip = init_samples\n"
+         "  (samples left out of fit % and RMS), starts = 3 (multi-start), max_iterations = 100, seed = 1,\n"
+         "  continuous = \"zoh\" | \"tustin\" | \"none\" (the continuous form of OE models in models.json)\n" +
+         ExperimentHelp() +
+         "[[model]] name, type = \"oe\" | \"hw\" | \"wh\"; nb = 2, nf = 2, nk = 1;\n"
+         "  hw: input = \"pwlinear(10)\", output = \"unitgain\" (pwlinear(N), sigmoid(N), saturation, deadzone,\n"
+         "  poly(N), unitgain); wh: nonlinearity = \"pwlinear(10)\", nb2 nf2 nk2 (the second linear block)\n";
+}
+
+}  // namespace derrick::app

@@ -1,0 +1,23 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "derrick/identification/nonlinearity.h"
+#include "derrick/identification/oe_model.h"
+#include "job/job_table.h"
+
+namespace derrick::app {
+
+/// One [[model]] of an identify job.
+///   type = "oe" (transfer function B/F, nb nf nk), "hw" (Hammerstein–Wiener: input = "pwlinear(10)",
+///   output = "unitgain", nb nf nk), "wh" (Wiener–Hammerstein: nb nf nk, nonlinearity, nb2 nf2 nk2)
+struct ModelSpec {
+  std::string name, type;
+  identification::OeOrders orders, second;
+  identification::NonlinearitySpec input, output, middle;
+};
+
+std::vector<ModelSpec> ReadModels(const JobTable& root);
+
+}  // namespace derrick::app

@@ -1,0 +1,340 @@
+#include "derrick/identification/oe_fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <memory>
+#include <random>
+#include <string>
+#include <utility>
+
+#include <Eigen/QR>
+
+#include "derrick/identification/arx.h"
+#include "derrick/input_error.h"
+#include "derrick/lti/polynomial.h"
+#include "derrick/scalar.h"
+#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/residual_model.h"
+
+namespace derrick::identification {
+namespace {
+
+constexpr int kMaxOrder = 50;  // ValidateOeOrders' bound; sizes the stack buffers below
+// Starts are pulled this far inside the unit circle, so the first evaluation passes the strict
+// stability test of the residual.
+constexpr double kStartRadius = 1.0 - 1e-9;
+
+bool SchurStable(const double* f, int nf) {
+  // Step-down recursion: with a = [1 f1 … f_m], k = a_m must satisfy |k| < 1 and
+  // a_i ← (a_i − k·a_{m−i})/(1 − k²) gives the next lower order.
+  double a[kMaxOrder + 1];
+  a[0] = 1.0;
+  for (int i = 1; i <= nf; ++i) a[i] = f[i - 1];
+  for (int m = nf; m >= 1; --m) {
+    const double k = a[m];
+    if (!(std::abs(k) < 1.0)) return false;  // also rejects NaN
+    const double d = 1.0 - k * k;
+    double next[kMaxOrder + 1];
+    for (int i = 0; i < m; ++i) next[i] = (a[i] - k * a[m - i]) / d;
+    for (int i = 0; i < m; ++i) a[i] = next[i];
+  }
+  return true;
+}
+
+// Rebuilds a monic real polynomial (without its leading 1) from roots: a real factor per root with
+// |Im| below `tol`, a quadratic per root with Im > tol; roots with Im < −tol are the conjugates
+// already counted. The real EigenSolver returns exact conjugate pairs, so this is consistent.
+std::vector<double> FromRoots(const Eigen::VectorXcd& roots) {
+  Eigen::VectorXd p = Eigen::VectorXd::Ones(1);
+  for (Eigen::Index k = 0; k < roots.size(); ++k) {
+    const std::complex<double> r = roots(k);
+    const double tol = 1e-12 * std::max(1.0, std::abs(r));
+    if (std::abs(r.imag()) <= tol) {
+      p = lti::PolyMultiply<double>(p, lti::PolyLinear<double>(-r.real()));
+    } else if (r.imag() > 0.0) {
+      Eigen::VectorXd q(3);
+      q << 1.0, -2.0 * r.real(), std::norm(r);
+      p = lti::PolyMultiply<double>(p, q);
+    }
+  }
+  return std::vector<double>(p.data() + 1, p.data() + p.size());
+}
+
+// Applies `move` to every pole (the conjugate of an upper-half-plane pole follows it).
+template <class Move>
+std::vector<double> MovePoles(const std::vector<double>& f, Move move) {
+  if (f.empty()) return f;
+  Eigen::VectorXcd roots = OePoles(f);
+  for (Eigen::Index k = 0; k < roots.size(); ++k) roots(k) = move(roots(k));
+  std::vector<double> out = FromRoots(roots);
+  out.resize(f.size(), 0.0);  // a root moved to exactly 0 keeps the order
+  return out;
+}
+
+std::vector<double> StabilizeStart(const std::vector<double>& f) {
+  if (IsStableDenominator(f) && (f.empty() || OePoles(f).cwiseAbs().maxCoeff() <= kStartRadius)) return f;
+  return MovePoles(ReflectUnstablePoles(f), [](std::complex<double> p) {
+    const double r = std::abs(p);
+    return r > kStartRadius ? p * (kStartRadius / r) : p;
+  });
+}
+
+// ŷ = B/F·u from rest for one experiment.
+std::vector<double> Simulate(const OeOrders& o, const std::vector<double>& theta, const std::vector<double>& u) {
+  std::vector<double> y(u.size());
+  SimulateOe<double, double>(o, theta.data(), u.data(), static_cast<int>(u.size()), y.data());
+  return y;
+}
+
+double Cost(const OeModel& m, const std::vector<Experiment>& experiments, int skip) {
+  const std::vector<double> theta = m.Parameters();
+  double sum = 0.0;
+  for (const Experiment& e : experiments) {
+    const std::vector<double> yhat = Simulate(m.orders, theta, e.u);
+    for (size_t t = static_cast<size_t>(skip); t < e.y.size(); ++t) sum += (e.y[t] - yhat[t]) * (e.y[t] - yhat[t]);
+  }
+  return sum;
+}
+
+// The least-squares B for a fixed F: ŷ = B·(u/F) because the operators commute from rest, so B is
+// linear regression on the filtered input u_f = u/F (itself simulated from rest).
+std::vector<double> FitNumerator(const OeOrders& o, const std::vector<double>& f,
+                                 const std::vector<Experiment>& experiments, int skip) {
+  const OeOrders filter{1, o.nf, 0};
+  std::vector<double> theta_f{1.0};
+  theta_f.insert(theta_f.end(), f.begin(), f.end());
+  int rows = 0;
+  for (const Experiment& e : experiments) rows += static_cast<int>(e.u.size()) - skip;
+  Eigen::MatrixXd phi = Eigen::MatrixXd::Zero(rows, o.nb);
+  Eigen::VectorXd target(rows);
+  int row = 0;
+  for (const Experiment& e : experiments) {
+    const std::vector<double> uf = Simulate(filter, theta_f, e.u);
+    for (int t = skip; t < static_cast<int>(e.u.size()); ++t, ++row) {
+      for (int j = 0; j < o.nb; ++j) {
+        const int k = t - o.nk - j;
+        if (k >= 0) phi(row, j) = uf[k];
+      }
+      target(row) = e.y[t];
+    }
+  }
+  Eigen::VectorXd s = phi.colwise().norm().transpose();
+  for (Eigen::Index j = 0; j < s.size(); ++j) {
+    if (!(s(j) > 0.0)) s(j) = 1.0;
+  }
+  const Eigen::VectorXd b =
+      Eigen::MatrixXd(phi * s.cwiseInverse().asDiagonal()).colPivHouseholderQr().solve(target).cwiseQuotient(s);
+  return std::vector<double>(b.data(), b.data() + b.size());
+}
+
+struct Start {
+  std::string name;
+  OeModel model;
+  double cost = 0.0;
+};
+
+// Residual r_t = y(t) − ŷ(t) for t ≥ skip of one experiment, and `false` for an unstable F so
+// that the optimiser rejects the step (stability is a discrete decision on the value of θ).
+struct SimulationError {
+  OeOrders orders;
+  const Experiment* experiment;
+  int skip;
+
+  template <typename T>
+  bool operator()(const T* theta, T* r) const {
+    double f[kMaxOrder];
+    for (int i = 0; i < orders.nf; ++i) f[i] = ValueOf(theta[orders.nb + i]);
+    if (!SchurStable(f, orders.nf)) return false;
+    const int n = static_cast<int>(experiment->u.size());
+    std::vector<T> yhat(static_cast<size_t>(n));
+    SimulateOe<T, double>(orders, theta, experiment->u.data(), n, yhat.data());
+    for (int t = skip; t < n; ++t) r[t - skip] = T(experiment->y[t]) - yhat[t];
+    return true;
+  }
+};
+
+struct Refined {
+  OeModel model;
+  double cost = 0.0;
+  int iterations = 0;
+  std::string termination;
+};
+
+Refined Refine(const Start& start, const std::vector<Experiment>& experiments, const OeFitOptions& options) {
+  const OeOrders& o = start.model.orders;
+  std::vector<std::unique_ptr<solvers::ResidualModelOf<SimulationError>>> models;
+  solvers::LeastSquaresProblem problem;
+  solvers::GainSet set{"oe", {}};
+  // Scale b by its largest magnitude in the start (the prototype's b are ~1e-6): the optimiser's
+  // step tolerance is in scale units. f are O(1) by construction (monic F, poles within the circle).
+  double b_scale = 0.0;
+  for (double b : start.model.b) b_scale = std::max(b_scale, std::abs(b));
+  if (!(b_scale > 0.0)) b_scale = 1.0;
+  for (int j = 0; j < o.nb; ++j) {
+    set.parameters.push_back({"b" + std::to_string(j + 1), start.model.b[j], -1e300, 1e300, b_scale});
+  }
+  for (int i = 0; i < o.nf; ++i) {
+    set.parameters.push_back({"f" + std::to_string(i + 1), start.model.f[i], -1e300, 1e300, 1.0});
+  }
+  problem.gain_sets.push_back(std::move(set));
+  for (size_t e = 0; e < experiments.size(); ++e) {
+    const int n = static_cast<int>(experiments[e].u.size()) - options.init_samples;
+    models.push_back(std::make_unique<solvers::ResidualModelOf<SimulationError>>(
+        SimulationError{o, &experiments[e], options.init_samples}, o.num_parameters(), n));
+    problem.blocks.push_back({"experiment " + std::to_string(e), models.back().get(), 0, 1.0});
+  }
+  solvers::LeastSquaresOptions lm;
+  lm.threads = options.threads;
+  lm.max_iterations = options.max_iterations;
+  // Tight: the poles of slow plants live in the 7th digit of f (see the header).
+  lm.function_tolerance = 1e-12;
+  lm.parameter_tolerance = 1e-12;
+  lm.gradient_tolerance = 1e-14;
+  const solvers::LeastSquaresResult r = solvers::SolveLeastSquares(problem, lm);
+  Refined out;
+  out.model = start.model;
+  const std::vector<double>& theta = r.parameters[0];
+  out.model.b.assign(theta.begin(), theta.begin() + o.nb);
+  out.model.f.assign(theta.begin() + o.nb, theta.end());
+  out.cost = r.final_cost;
+  out.iterations = r.iterations;
+  out.termination = solvers::ToString(r.status) + ": " + r.termination;
+  return out;
+}
+
+void ValidateOptions(const OeFitOptions& o, const OeOrders& orders, double sample_time) {
+  const std::string where = "OE fit options";
+  if (o.init_samples < 0) {
+    throw InputError(where + ": init_samples must be >= 0, got " + std::to_string(o.init_samples));
+  }
+  if (o.max_iterations < 1) {
+    throw InputError(where + ": max_iterations must be >= 1, got " + std::to_string(o.max_iterations));
+  }
+  if (o.starts < 1) throw InputError(where + ": starts must be >= 1, got " + std::to_string(o.starts));
+  if (o.threads < 1) throw InputError(where + ": threads must be >= 1, got " + std::to_string(o.threads));
+  if (o.initial_model) {
+    const OeModel& m = *o.initial_model;
+    if (m.orders.nb != orders.nb || m.orders.nf != orders.nf || m.orders.nk != orders.nk ||
+        static_cast<int>(m.b.size()) != orders.nb || static_cast<int>(m.f.size()) != orders.nf) {
+      throw InputError(where + ": initial_model has other orders than the fit");
+    }
+    if (m.sample_time != sample_time) throw InputError(where + ": initial_model has another sample time than the fit");
+    for (double v : m.Parameters()) {
+      if (!std::isfinite(v)) throw InputError(where + ": initial_model has a non-finite coefficient");
+    }
+  }
+}
+
+}  // namespace
+
+Eigen::VectorXcd OePoles(const std::vector<double>& f) {
+  Eigen::VectorXd p(static_cast<Eigen::Index>(f.size()) + 1);
+  p(0) = 1.0;
+  for (size_t i = 0; i < f.size(); ++i) p(static_cast<Eigen::Index>(i) + 1) = f[i];
+  return lti::PolyRoots(p);
+}
+
+bool IsStableDenominator(const std::vector<double>& f) {
+  if (f.size() > static_cast<size_t>(kMaxOrder)) {
+    throw InputError("stability test: nf above " + std::to_string(kMaxOrder));
+  }
+  return SchurStable(f.data(), static_cast<int>(f.size()));
+}
+
+std::vector<double> ReflectUnstablePoles(const std::vector<double>& f) {
+  if (f.empty() || IsStableDenominator(f)) return f;
+  return MovePoles(f, [](std::complex<double> p) { return std::abs(p) > 1.0 ? 1.0 / std::conj(p) : p; });
+}
+
+OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experiments, double sample_time,
+                  const OeFitOptions& options) {
+  ValidateOeOrders(orders, "OE fit");
+  if (!(sample_time > 0.0) || !std::isfinite(sample_time)) {
+    throw InputError("OE fit: sample time " + std::to_string(sample_time) + " s, expected a positive time");
+  }
+  ValidateOptions(options, orders, sample_time);
+  const int first_row = std::max(orders.nf, orders.nk + orders.nb - 1);
+  ValidateExperiments(experiments, std::max(first_row, options.init_samples) + 1, "OE fit");
+  const int skip = options.init_samples;
+
+  // The starts, each stabilised and with B refitted to its (possibly moved) F.
+  const auto make_start = [&](std::string name, OeModel m) {
+    const std::vector<double> f = StabilizeStart(m.f);
+    if (f != m.f) {
+      m.f = f;
+      m.b = FitNumerator(orders, m.f, experiments, skip);
+    }
+    Start s{std::move(name), std::move(m), 0.0};
+    s.cost = Cost(s.model, experiments, skip);
+    return s;
+  };
+  std::vector<Start> linear;
+  linear.push_back(make_start("arx", FitArx(orders, experiments, sample_time)));
+  try {
+    linear.push_back(make_start("iv", FitInstrumentalVariables(orders, experiments, sample_time)));
+  } catch (const InputError&) {
+    // ζᵀφ singular while the ARX regression is not: the IV start is missing, ARX remains.
+  }
+  std::stable_sort(linear.begin(), linear.end(), [](const Start& a, const Start& b) { return a.cost < b.cost; });
+  std::vector<Start> starts;
+  if (options.initial_model) starts.push_back(make_start("initial", *options.initial_model));
+  starts.insert(starts.end(), linear.begin(), linear.end());
+  std::mt19937 rng(options.seed);
+  std::uniform_real_distribution<double> xi(-1.0, 1.0);
+  for (int k = 1; static_cast<int>(starts.size()) < options.starts; ++k) {
+    OeModel m = linear.front().model;
+    m.f = MovePoles(m.f, [&](std::complex<double> p) {
+      const double a = 1.0 + 0.3 * xi(rng), phase = 1.0 + 0.3 * xi(rng);
+      if (std::abs(p.imag()) <= 1e-12 * std::max(1.0, std::abs(p))) {
+        return std::complex<double>(std::copysign(std::pow(std::abs(p.real()), a), p.real()), 0.0);
+      }
+      return std::polar(std::pow(std::abs(p), a), std::arg(p) * phase);
+    });
+    m.b = FitNumerator(orders, m.f, experiments, skip);
+    starts.push_back(make_start("perturbed " + std::to_string(k), std::move(m)));
+  }
+  starts.resize(static_cast<size_t>(options.starts) < starts.size() ? static_cast<size_t>(options.starts)
+                                                                    : starts.size());
+
+  OeFitResult best;
+  bool have = false;
+  std::string failures;
+  for (const Start& s : starts) {
+    Refined r;
+    try {
+      r = Refine(s, experiments, options);
+    } catch (const InputError& e) {
+      failures += "; start '" + s.name + "' could not be refined: " + e.what();
+      continue;
+    }
+    if (!IsStableDenominator(r.model.f)) {
+      // Only reachable on the boundary (the residual rejects unstable steps): reflect, refit B.
+      r.model.f = ReflectUnstablePoles(r.model.f);
+      r.model.b = FitNumerator(orders, r.model.f, experiments, skip);
+      r.cost = Cost(r.model, experiments, skip);
+      r.termination += "; unstable poles reflected after the fit and B refitted";
+    }
+    if (!have || r.cost < best.cost) {
+      have = true;
+      best.model = r.model;
+      best.cost = r.cost;
+      best.iterations = r.iterations;
+      best.termination = r.termination;
+      best.start = s.name;
+    }
+  }
+  if (!have) {
+    // Every refinement failed: the best start is the answer, and the message says why.
+    best.model = starts.front().model;
+    best.cost = starts.front().cost;
+    best.start = starts.front().name;
+    best.termination = "failed: no start could be refined" + failures;
+  } else {
+    best.termination += failures;
+  }
+  best.stable = IsStableDenominator(best.model.f);
+  return best;
+}
+
+}  // namespace derrick::identification

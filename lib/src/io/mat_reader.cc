@@ -1,0 +1,337 @@
+#include "derrick/io/mat_reader.h"
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <set>
+#include <system_error>
+
+#include <matio.h>
+
+#include "derrick/input_error.h"
+#include "derrick/units/units.h"
+
+namespace derrick::io {
+namespace {
+
+struct MatCloser {
+  void operator()(mat_t* mat) const { Mat_Close(mat); }
+};
+struct VarFreer {
+  void operator()(matvar_t* var) const { Mat_VarFree(var); }
+};
+using MatPtr = std::unique_ptr<mat_t, MatCloser>;
+using VarPtr = std::unique_ptr<matvar_t, VarFreer>;
+
+bool IsNumericClass(matio_classes c) {
+  switch (c) {
+    case MAT_C_DOUBLE:
+    case MAT_C_SINGLE:
+    case MAT_C_INT8:
+    case MAT_C_UINT8:
+    case MAT_C_INT16:
+    case MAT_C_UINT16:
+    case MAT_C_INT32:
+    case MAT_C_UINT32:
+    case MAT_C_INT64:
+    case MAT_C_UINT64:
+      return true;
+    default:
+      return false;
+  }
+}
+
+size_t Numel(const matvar_t* var) {
+  size_t n = 1;
+  for (int i = 0; i < var->rank; ++i) n *= var->dims[i];
+  return n;
+}
+
+std::string Shape(const matvar_t* var) {
+  std::string out;
+  for (int i = 0; i < var->rank; ++i) out += (i ? "x" : "") + std::to_string(var->dims[i]);
+  return out;
+}
+
+// Why `var` cannot be a channel, or "" if it can (a real, non-sparse, non-empty numeric array of
+// two dimensions).
+std::string WhyNotSignal(const matvar_t* var) {
+  switch (var->class_type) {
+    case MAT_C_SPARSE:
+      return "a sparse matrix";
+    case MAT_C_CELL:
+      return "a cell array";
+    case MAT_C_STRUCT:
+      return "a struct";
+    case MAT_C_CHAR:
+      return "a char array";
+    default:
+      break;
+  }
+  if (!IsNumericClass(var->class_type)) return "not a numeric array (an object or function handle)";
+  if (var->isComplex) return "complex (" + Shape(var) + ")";
+  if (var->rank != 2) return "a " + Shape(var) + " array of " + std::to_string(var->rank) + " dimensions";
+  if (Numel(var) == 0) return "empty (" + Shape(var) + ")";
+  return "";
+}
+
+bool IsVector(const matvar_t* var) { return var->rank == 2 && (var->dims[0] == 1 || var->dims[1] == 1); }
+
+// Rows of a signal: the length of a vector, the row count of a matrix (its columns are channels).
+size_t Rows(const matvar_t* var) { return IsVector(var) ? Numel(var) : var->dims[0]; }
+size_t Columns(const matvar_t* var) { return IsVector(var) ? 1 : var->dims[1]; }
+
+template <typename T>
+void CopyColumn(const void* data, size_t first, size_t count, std::vector<double>& out) {
+  const T* p = static_cast<const T*>(data) + first;
+  out.reserve(count);
+  for (size_t i = 0; i < count; ++i) out.push_back(static_cast<double>(p[i]));
+}
+
+// Column `column` of a numeric array read with Mat_VarRead, which stores the elements column-major
+// in the C type of the array's class (matio converts whatever type the file used on disk).
+std::vector<double> ReadColumn(const matvar_t* var, size_t column) {
+  const size_t rows = Rows(var);
+  const size_t first = column * rows;
+  std::vector<double> out;
+  switch (var->class_type) {
+    case MAT_C_DOUBLE: CopyColumn<double>(var->data, first, rows, out); break;
+    case MAT_C_SINGLE: CopyColumn<float>(var->data, first, rows, out); break;
+    case MAT_C_INT8: CopyColumn<int8_t>(var->data, first, rows, out); break;
+    case MAT_C_UINT8: CopyColumn<uint8_t>(var->data, first, rows, out); break;
+    case MAT_C_INT16: CopyColumn<int16_t>(var->data, first, rows, out); break;
+    case MAT_C_UINT16: CopyColumn<uint16_t>(var->data, first, rows, out); break;
+    case MAT_C_INT32: CopyColumn<int32_t>(var->data, first, rows, out); break;
+    case MAT_C_UINT32: CopyColumn<uint32_t>(var->data, first, rows, out); break;
+    case MAT_C_INT64: CopyColumn<int64_t>(var->data, first, rows, out); break;
+    case MAT_C_UINT64: CopyColumn<uint64_t>(var->data, first, rows, out); break;
+    default: break;  // excluded by WhyNotSignal
+  }
+  return out;
+}
+
+// One variable to read: a top-level one, or a field of a 1x1 struct ("name.field").
+struct Signal {
+  std::string name;  // as the user sees it: "wob" or "s.x"
+  const matvar_t* var = nullptr;
+};
+
+class MatFile final {
+ public:
+  explicit MatFile(const std::filesystem::path& path) : path_(path.string()) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) Fail("no such file; expected a MATLAB .mat file");
+    if (std::filesystem::is_directory(path, ec)) Fail("is a directory; expected a MATLAB .mat file");
+    mat_.reset(Mat_Open(path_.c_str(), MAT_ACC_RDONLY));
+    if (!mat_) Fail("not a MATLAB .mat file (v4, v5 or v7.3), or it cannot be read");
+    // matio opens an empty or unrecognised file as a (headerless) v4 file with no variables.
+    while (matvar_t* info = Mat_VarReadNextInfo(mat_.get())) {
+      infos_.emplace_back(info);
+      names_ += (names_.empty() ? "" : ", ") + std::string(info->name ? info->name : "");
+    }
+    if (infos_.empty()) {
+      Fail("holds no variables (or is not a MAT file); expected at least one numeric vector");
+    }
+  }
+
+  [[noreturn]] void Fail(const std::string& what) const { throw InputError(path_ + ": " + what); }
+
+  const std::vector<VarPtr>& infos() const { return infos_; }
+  const std::string& names() const { return names_; }
+
+  // The variable with its data, read once.
+  const matvar_t* Read(const std::string& name) {
+    auto it = read_.find(name);
+    if (it != read_.end()) return it->second.get();
+    matvar_t* var = Mat_VarRead(mat_.get(), name.c_str());
+    if (!var) Fail("cannot read the variable '" + name + "'; the file may be damaged");
+    return read_.emplace(name, VarPtr(var)).first->second.get();
+  }
+
+  const matvar_t* Info(const std::string& name) const {
+    for (const VarPtr& v : infos_) {
+      if (v->name && name == v->name) return v.get();
+    }
+    return nullptr;
+  }
+
+  // "name" or "struct.field", with data; nullptr if there is no such variable or field.
+  Signal Resolve(const std::string& name) {
+    if (Info(name)) return {name, Read(name)};
+    const size_t dot = name.find('.');
+    if (dot == std::string::npos) return {name, nullptr};
+    const std::string parent = name.substr(0, dot);
+    const matvar_t* info = Info(parent);
+    if (!info || info->class_type != MAT_C_STRUCT) return {name, nullptr};
+    const matvar_t* s = Read(parent);
+    if (Numel(s) != 1) {
+      Fail("'" + parent + "' is a " + Shape(s) + " struct array; expected a 1x1 struct to read '" +
+           name + "' from");
+    }
+    matvar_t* field = Mat_VarGetStructFieldByName(const_cast<matvar_t*>(s), name.c_str() + dot + 1, 0);
+    return {name, field};
+  }
+
+  // Every field of the 1x1 struct `name` that can be a channel.
+  std::vector<Signal> SignalFields(const std::string& name) {
+    const matvar_t* s = Read(name);
+    std::vector<Signal> out;
+    if (Numel(s) != 1) return out;
+    const unsigned count = Mat_VarGetNumberOfFields(const_cast<matvar_t*>(s));
+    char* const* fields = Mat_VarGetStructFieldnames(s);
+    for (unsigned i = 0; i < count && fields; ++i) {
+      if (!fields[i]) continue;
+      const matvar_t* f = Mat_VarGetStructFieldByName(const_cast<matvar_t*>(s), fields[i], 0);
+      if (f && WhyNotSignal(f).empty() && Numel(f) > 1) out.push_back({name + "." + fields[i], f});
+    }
+    return out;
+  }
+
+ private:
+  std::string path_;
+  MatPtr mat_;
+  std::vector<VarPtr> infos_;
+  std::string names_;
+  std::map<std::string, VarPtr> read_;
+};
+
+}  // namespace
+
+Dataset ReadMatDataset(const std::filesystem::path& path, const MatOptions& options) {
+  MatFile file(path);
+  if (!(options.sample_time >= 0.0) || !std::isfinite(options.sample_time)) {
+    file.Fail("MatOptions::sample_time is " + std::to_string(options.sample_time) +
+              "; expected >= 0 (0 = unknown)");
+  }
+  auto require = [&](const std::string& name, const char* role) {
+    const Signal s = file.Resolve(name);
+    if (!s.var) {
+      file.Fail(std::string("no variable '") + name + "' (" + role + "); the file holds: " + file.names());
+    }
+    const std::string why = WhyNotSignal(s.var);
+    if (!why.empty()) {
+      file.Fail("the variable '" + name + "' (" + role + ") is " + why +
+                "; expected a real, non-sparse numeric vector or matrix");
+    }
+    return s;
+  };
+
+  std::vector<Signal> signals;
+  if (!options.variables.empty()) {
+    for (const std::string& name : options.variables) {
+      if (name == options.index_variable) continue;
+      signals.push_back(require(name, "requested in MatOptions::variables"));
+    }
+  } else {
+    for (const VarPtr& info : file.infos()) {
+      const std::string name = info->name ? info->name : "";
+      if (name.empty() || name == options.index_variable) continue;
+      if (info->class_type == MAT_C_STRUCT) {
+        for (const Signal& s : file.SignalFields(name)) {
+          if (s.name != options.index_variable) signals.push_back(s);
+        }
+      } else if (WhyNotSignal(info.get()).empty() && Numel(info.get()) > 1) {
+        signals.push_back({name, file.Read(name)});
+      }
+    }
+  }
+
+  Dataset ds;
+  ds.name = path.stem().string();
+  ds.source = path.string();
+  std::set<std::string> used_units;
+  // The unit entry for `channel` (or, failing that, its variable), converted to a units::Unit.
+  auto unit_of = [&](const std::string& channel, const std::string& variable) -> const units::Unit* {
+    auto it = options.units.find(channel);
+    if (it == options.units.end()) it = options.units.find(variable);
+    if (it == options.units.end()) return nullptr;
+    used_units.insert(it->first);
+    try {
+      return &units::LookupUnit(it->second);
+    } catch (const InputError&) {
+      file.Fail("the unit '" + it->second + "' given for '" + it->first +
+                "' in MatOptions::units is unknown; expected a spelling of derrick/units/units.h");
+    }
+  };
+
+  std::string reference;  // the variable whose row count every other must match
+  size_t rows = 0;
+  if (!options.index_variable.empty()) {
+    const Signal index = require(options.index_variable, "MatOptions::index_variable");
+    if (!IsVector(index.var)) {
+      file.Fail("the index variable '" + index.name + "' is " + Shape(index.var) +
+                "; expected a vector");
+    }
+    reference = index.name;
+    rows = Rows(index.var);
+    ds.index = ReadColumn(index.var, 0);
+    ds.index_name = index.name;
+    ds.index_kind = IndexKind::kTime;
+    ds.index_unit = "s";
+    if (const units::Unit* unit = unit_of(index.name, index.name)) {
+      if (unit->si != "s" && unit->si != "m") {
+        file.Fail("the index variable '" + index.name + "' has the unit '" +
+                  options.units.at(index.name) + "'; expected a time (s) or a length (m)");
+      }
+      ds.index_kind = unit->si == "s" ? IndexKind::kTime : IndexKind::kDepth;
+      ds.index_unit = std::string(unit->si);
+      for (double& v : ds.index) v = v * unit->scale + unit->offset;
+    }
+  }
+
+  for (const Signal& s : signals) {
+    if (reference.empty()) {
+      reference = s.name;
+      rows = Rows(s.var);
+    } else if (Rows(s.var) != rows) {
+      file.Fail("the variable '" + s.name + "' has " + std::to_string(Rows(s.var)) + " rows (" +
+                Shape(s.var) + "); expected " + std::to_string(rows) + " like '" + reference +
+                "', one value per row of the dataset");
+    }
+    const size_t columns = Columns(s.var);
+    for (size_t c = 0; c < columns; ++c) {
+      Channel channel;
+      channel.name = columns == 1 ? s.name : s.name + "_" + std::to_string(c + 1);
+      channel.values = ReadColumn(s.var, c);
+      if (const units::Unit* unit = unit_of(channel.name, s.name)) {
+        channel.unit = std::string(unit->si);
+        channel.source_unit = options.units.count(channel.name) ? options.units.at(channel.name)
+                                                                : options.units.at(s.name);
+        for (double& v : channel.values) v = v * unit->scale + unit->offset;
+      }
+      ds.channels.push_back(std::move(channel));
+    }
+  }
+  if (ds.channels.empty()) {
+    file.Fail("holds no real numeric vector or matrix to read as a channel; the file holds: " +
+              file.names());
+  }
+  for (const auto& [key, unit] : options.units) {
+    if (!used_units.count(key)) {
+      file.Fail("MatOptions::units gives a unit for '" + key +
+                "', which is not read; expected the name of a variable or channel that is read");
+    }
+  }
+
+  if (options.index_variable.empty()) {
+    ds.index_kind = IndexKind::kSample;
+    ds.index_name = "sample";
+    ds.index_unit = "1";
+    ds.index.resize(rows);
+    for (size_t i = 0; i < rows; ++i) ds.index[i] = static_cast<double>(i);
+    ds.sample_time = options.sample_time;
+  } else if (options.sample_time > 0.0) {
+    ds.sample_time = options.sample_time;
+  } else if (ds.index_kind == IndexKind::kTime && rows >= 2) {
+    const double step = (ds.index.back() - ds.index.front()) / static_cast<double>(rows - 1);
+    bool uniform = std::isfinite(step) && step > 0.0;
+    for (size_t i = 1; i < rows && uniform; ++i) {
+      uniform = std::abs((ds.index[i] - ds.index[i - 1]) - step) <= 1e-6 * step;
+    }
+    if (uniform) ds.sample_time = step;
+  }
+  ds.Validate();
+  return ds;
+}
+
+}  // namespace derrick::io

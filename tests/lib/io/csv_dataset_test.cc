@@ -1,0 +1,321 @@
+#include "derrick/io/csv_dataset.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "derrick/input_error.h"
+
+namespace derrick::io {
+namespace {
+
+using Catch::Matchers::Contains;
+
+// Conversion factors written out here, independently of units.h, so that a wrong factor there
+// fails these tests: 1 ft = 0.3048 m (exact), 1 lbf = 4.4482216152605 N (exact), 1 rpm = 2π/60.
+constexpr double kFt = 0.3048;
+constexpr double kKlb = 4448.2216152605;
+constexpr double kRpm = 2.0 * std::numbers::pi / 60.0;
+// Exact conversions of short decimals: one rounding in the product, one in the parse.
+constexpr double kRel = 1e-14;
+
+std::string SharedData() { return DERRICK_SOURCE_DIR "/../shared/data"; }
+
+TEST_CASE("CSV header units in [], (), () without space and none, converted to SI", "[io][csv]") {
+  const std::string text =
+      "\"Depth (ft)\",WOB [klb],RPM(rpm),Note\n"
+      "100,25,120,1\n"
+      "101,,60,2\n"
+      "102,-999.25,90,NaN\n";
+  CsvOptions options;
+  options.index_column = "Depth";
+  const Dataset d = ParseCsvDataset(text, "fixture.csv", options);
+
+  CHECK(d.source == "fixture.csv");
+  CHECK(d.name == "fixture");
+  CHECK(d.index_kind == IndexKind::kDepth);  // auto, from "ft"
+  CHECK(d.index_name == "Depth");
+  CHECK(d.index_unit == "m");
+  REQUIRE(d.rows() == 3);
+  CHECK(d.index[0] == Approx(100 * kFt).epsilon(kRel));
+  CHECK(d.index[2] == Approx(102 * kFt).epsilon(kRel));
+  CHECK(d.sample_time == 0.0);
+
+  REQUIRE(d.channels.size() == 3);  // the index column is not a channel
+  const Channel& wob = d.Find("WOB");
+  CHECK(wob.unit == "N");
+  CHECK(wob.source_unit == "klb");
+  CHECK(wob.values[0] == Approx(25 * kKlb).epsilon(kRel));
+  CHECK(std::isnan(wob.values[1]));  // empty cell
+  CHECK(std::isnan(wob.values[2]));  // -999.25
+  const Channel& rpm = d.Find("RPM");
+  CHECK(rpm.unit == "rad/s");
+  CHECK(rpm.values[0] == Approx(120 * kRpm).epsilon(kRel));
+  const Channel& note = d.Find("Note");
+  CHECK(note.unit.empty());
+  CHECK(note.source_unit.empty());
+  CHECK(note.values[1] == 2.0);
+  CHECK(std::isnan(note.values[2]));  // "NaN"
+}
+
+TEST_CASE("CSV without an index column: rows are samples with the given sample time", "[io][csv]") {
+  CsvOptions options;
+  options.sample_time = 4.0;
+  const Dataset d = ParseCsvDataset("u,y\n1,2\n3,4\n5,6\n", "s", options);
+  CHECK(d.index_kind == IndexKind::kSample);
+  CHECK(d.index == std::vector<double>{0, 1, 2});
+  CHECK(d.sample_time == 4.0);
+  CHECK(d.channels.size() == 2);
+  CHECK(d.Find("y").values == std::vector<double>{2, 4, 6});
+}
+
+TEST_CASE("CSV time index: kind from the unit, sample time found from uniform rows", "[io][csv]") {
+  CsvOptions options;
+  options.index_column = "t";
+  const Dataset d = ParseCsvDataset("t (ms),x\n0,1\n10,2\n20,3\n", "t", options);
+  CHECK(d.index_kind == IndexKind::kTime);
+  CHECK(d.index_unit == "s");
+  CHECK(d.index[2] == Approx(0.020).epsilon(kRel));
+  CHECK(d.sample_time == Approx(0.010).epsilon(1e-12));
+
+  const Dataset uneven = ParseCsvDataset("t (s),x\n0,1\n1,2\n3,3\n", "t", options);
+  CHECK(uneven.sample_time == 0.0);
+
+  options.index_column = "";
+  options.index_kind = "time";
+  options.sample_time = 0.5;
+  const Dataset implicit = ParseCsvDataset("x\n1\n2\n3\n", "t", options);
+  CHECK(implicit.index_kind == IndexKind::kTime);
+  CHECK(implicit.index == std::vector<double>{0.0, 0.5, 1.0});
+}
+
+TEST_CASE("CSV delimiters", "[io][csv]") {
+  SECTION("semicolon") {
+    const Dataset d = ParseCsvDataset("a;b (psi)\n1;2\n3;4\n", "x");
+    CHECK(d.Find("b").values[1] == Approx(4 * 6894.757293168).epsilon(kRel));
+  }
+  SECTION("tab") {
+    const Dataset d = ParseCsvDataset("a\tb\n1\t2\n", "x");
+    CHECK(d.Find("b").values[0] == 2.0);
+  }
+  SECTION("runs of spaces") {
+    const Dataset d = ParseCsvDataset("  a   b    c\n  1   2    3\n 4 5   6\n", "x");
+    REQUIRE(d.channels.size() == 3);
+    CHECK(d.Find("c").values == std::vector<double>{3, 6});
+  }
+  SECTION("single column, comma header with spaces") {
+    const Dataset d = ParseCsvDataset("Hook load (klb)\n1\n2\n", "x");
+    REQUIRE(d.channels.size() == 1);
+    CHECK(d.channels[0].name == "Hook load");
+  }
+  SECTION("given explicitly") {
+    CsvOptions options;
+    options.delimiter = ';';
+    const Dataset d = ParseCsvDataset("a,b;c\n1;2\n", "x", options);
+    CHECK(d.channels[0].name == "a,b");
+  }
+  SECTION("unsupported") {
+    CsvOptions options;
+    options.delimiter = '|';
+    CHECK_THROWS_WITH(ParseCsvDataset("a|b\n1|2\n", "x", options), Contains("delimiter"));
+  }
+}
+
+TEST_CASE("CSV quoting, CRLF line ends, blank lines and a leading plus", "[io][csv]") {
+  const Dataset d = ParseCsvDataset("\"a, quoted\",\"b \"\"x\"\"\"\r\n\r\n\"+1.5\",-2e3\r\n   \r\n3,4\r\n", "x");
+  REQUIRE(d.rows() == 2);
+  CHECK(d.channels[0].name == "a, quoted");
+  CHECK(d.channels[1].name == "b \"x\"");
+  CHECK(d.channels[0].values[0] == 1.5);
+  CHECK(d.channels[1].values[0] == -2000.0);
+}
+
+TEST_CASE("CSV with a UTF-8 byte order mark", "[io][csv]") {
+  const Dataset d = ParseCsvDataset("\xEF\xBB\xBF" "a,b\n1,2\n", "x");
+  CHECK(d.channels[0].name == "a");
+}
+
+TEST_CASE("CSV columns logged twice in two units get the unit in their name", "[io][csv]") {
+  const Dataset d = ParseCsvDataset("Depth(ft),Depth(m),WOB (klb),WOB (kN)\n100,30.48,1,4.448\n", "x");
+  REQUIRE(d.channels.size() == 4);
+  CHECK(d.channels[0].name == "Depth");
+  CHECK(d.channels[1].name == "Depth [m]");
+  CHECK(d.channels[2].name == "WOB");
+  CHECK(d.channels[3].name == "WOB [kN]");
+  // Both columns measure the same depth: equal in SI to the file's rounding.
+  CHECK(d.channels[0].values[0] == Approx(d.channels[1].values[0]).epsilon(kRel));
+  CHECK_THROWS_WITH(ParseCsvDataset("a,a\n1,2\n", "x"), Contains("columns 1 and 2"));
+}
+
+TEST_CASE("CSV column_units overrides a header's unit; to_si = false keeps the file's values", "[io][csv]") {
+  CsvOptions options;
+  options.column_units = {{"ROP(1 ft)", "ft/h"}};
+  const Dataset d = ParseCsvDataset("ROP(1 ft),x\n36,1\n", "x", options);
+  CHECK(d.Find("ROP").unit == "m/s");
+  CHECK(d.Find("ROP").values[0] == Approx(36 * kFt / 3600).epsilon(kRel));
+
+  options.column_units = {{"nope", "m"}};
+  CHECK_THROWS_WITH(ParseCsvDataset("a,b\n1,2\n", "x", options), Contains("'nope'"));
+
+  CsvOptions raw;
+  raw.to_si = false;
+  const Dataset r = ParseCsvDataset("ROP(1 ft),w (klb)\n36,25\n", "x", raw);
+  CHECK(r.Find("w").values[0] == 25.0);
+  CHECK(r.Find("w").unit == "klb");
+  CHECK(r.Find("ROP").unit == "1 ft");
+}
+
+TEST_CASE("CSV trailing delimiter: an unnamed empty column is dropped", "[io][csv]") {
+  const Dataset d = ParseCsvDataset("\"a\",\"b\",\n1,2,\n3,,\n", "x");
+  REQUIRE(d.channels.size() == 2);
+  CHECK(std::isnan(d.Find("b").values[1]));
+  CHECK_THROWS_WITH(ParseCsvDataset("a,b,\n1,2,\n3,4,5\n", "x"),
+                    Contains("x:3:") && Contains("column 3 has no name"));
+}
+
+TEST_CASE("CSV errors name the line, the column and what was expected", "[io][csv]") {
+  CsvOptions depth;
+  depth.index_column = "Depth";
+  SECTION("empty file") {
+    CHECK_THROWS_WITH(ParseCsvDataset("", "e.csv"), Contains("e.csv") && Contains("empty"));
+    CHECK_THROWS_WITH(ParseCsvDataset("\n  \n", "e.csv"), Contains("empty"));
+  }
+  SECTION("no data rows") {
+    CHECK_THROWS_WITH(ParseCsvDataset("a,b\n\n", "h.csv"), Contains("h.csv:1:") && Contains("no data rows"));
+  }
+  SECTION("wrong cell count") {
+    CHECK_THROWS_WITH(ParseCsvDataset("a,b,c\n1,2,3\n4,5\n", "w.csv"),
+                      Contains("w.csv:3:") && Contains("expected 3 cells") && Contains("found 2"));
+  }
+  SECTION("non-numeric cell") {
+    CHECK_THROWS_WITH(ParseCsvDataset("Depth (ft),WOB (klb)\n1,2\n2,abc\n", "n.csv", depth),
+                      Contains("n.csv:3:") && Contains("column 2 'WOB'") && Contains("'abc'"));
+    CHECK_THROWS_WITH(ParseCsvDataset("a\n1\ninf\n", "n.csv"), Contains("n.csv:3:") && Contains("finite"));
+    CHECK_THROWS_WITH(ParseCsvDataset("a\n1\n1e999\n", "n.csv"), Contains("n.csv:3:"));
+    CHECK_THROWS_WITH(ParseCsvDataset("a (klb)\n1\n1e306\n", "n.csv"),
+                      Contains("n.csv:3:") && Contains("out of range"));
+  }
+  SECTION("duplicate index") {
+    CHECK_THROWS_WITH(ParseCsvDataset("Depth (ft),x\n1,0\n2,0\n2,0\n", "d.csv", depth),
+                      Contains("d.csv:4:") && Contains("row 3") && Contains("duplicate or decreasing"));
+  }
+  SECTION("decreasing index") {
+    CHECK_THROWS_WITH(ParseCsvDataset("Depth (ft),x\n1,0\n3,0\n2,0\n", "d.csv", depth),
+                      Contains("d.csv:4:") && Contains("row 3") && Contains("not greater"));
+  }
+  SECTION("null index") {
+    CHECK_THROWS_WITH(ParseCsvDataset("Depth (ft),x\n1,0\n,0\n", "d.csv", depth),
+                      Contains("d.csv:3:") && Contains("null"));
+  }
+  SECTION("unknown unit, at line 1, naming the column") {
+    CHECK_THROWS_WITH(ParseCsvDataset("a,b (furlong)\n1,2\n", "u.csv"),
+                      Contains("u.csv:1:") && Contains("column 2 'b'") && Contains("furlong"));
+  }
+  SECTION("unclosed quote") {
+    CHECK_THROWS_WITH(ParseCsvDataset("a,b\n1,\"2\n", "q.csv"), Contains("q.csv:2:") && Contains("quote"));
+  }
+  SECTION("NUL byte") {
+    const std::string text("a,b\n1,2\n3,\0\n", 12);
+    CHECK_THROWS_WITH(ParseCsvDataset(text, "z.csv"), Contains("z.csv:3:") && Contains("NUL"));
+  }
+  SECTION("index kind that cannot be inferred, and options that make no sense") {
+    CsvOptions o;
+    o.index_column = "a";
+    CHECK_THROWS_WITH(ParseCsvDataset("a (psi),b\n1,2\n", "k.csv", o), Contains("index_kind"));
+    o.index_kind = "time";
+    CHECK_THROWS_WITH(ParseCsvDataset("a (ft),b\n1,2\n", "k.csv", o), Contains("not a unit of time"));
+    o.index_kind = "sideways";
+    CHECK_THROWS_WITH(ParseCsvDataset("a,b\n1,2\n", "k.csv", o), Contains("sideways"));
+    o.index_kind = "auto";
+    o.index_column = "zz";
+    CHECK_THROWS_WITH(ParseCsvDataset("a,b\n1,2\n", "k.csv", o), Contains("'zz'"));
+    depth.sample_time = 1.0;
+    CHECK_THROWS_WITH(ParseCsvDataset("Depth (ft),x\n1,0\n", "k.csv", depth), Contains("sample_time"));
+  }
+}
+
+TEST_CASE("CSV with a wide header and a short first row is a cell-count error", "[io][csv]") {
+  // Memory reserved for the rows must follow the data, not the header's width times the file size.
+  std::string text;
+  for (int j = 0; j < 20000; ++j) text += (j ? ",c" : "c") + std::to_string(j);
+  text += "\n1\n";
+  text += std::string(100000, '\n');
+  CHECK_THROWS_WITH(ParseCsvDataset(text, "wide.csv"), Contains("wide.csv:2:") && Contains("expected 20000 cells"));
+}
+
+TEST_CASE("ReadCsvDataset reads a file and names it; a missing file is an InputError", "[io][csv]") {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / "derrick_csv_dataset_test.csv";
+  {
+    std::ofstream out(path);
+    out << "t (s),x (ft)\n0,1\n1,2\n";
+  }
+  CsvOptions options;
+  options.index_column = "t";
+  const Dataset d = ReadCsvDataset(path, options);
+  std::filesystem::remove(path);
+  CHECK(d.name == "derrick_csv_dataset_test");
+  CHECK(d.sample_time == 1.0);
+  CHECK(d.Find("x").values[1] == Approx(2 * kFt).epsilon(kRel));
+  CHECK_THROWS_WITH(ReadCsvDataset("/nonexistent/derrick.csv"), Contains("/nonexistent/derrick.csv"));
+}
+
+TEST_CASE("CSV real data: Utah FORGE 58-32 rig log", "[io][csv][shared_data]") {
+  const std::filesystem::path path = SharedData() + "/utah_forge_58-32/Well_58-32.csv";
+  if (!std::filesystem::exists(path)) {
+    WARN("skipped: " << path << " is absent (shared data folder missing)");
+    return;
+  }
+  // "ROP(1 ft)" is ROP averaged over 1 ft, in ft/h (data README); "1 ft" is no unit.
+  CsvOptions options;
+  options.column_units = {{"ROP(1 ft)", "ft/h"}, {"ROP(1 m)", "m/h"}};
+  const Dataset d = ReadCsvDataset(path, options);
+  // 7312 lines: the header and 7311 rows (the data README says 7310; `wc -l` counts 7311 line
+  // breaks because the last row has none, and awk counts 7312 records of 27 fields).
+  CHECK(d.rows() == 7311);
+  CHECK(d.channels.size() == 27);
+  const Channel& depth = d.Find("Depth");
+  CHECK(depth.unit == "m");
+  CHECK(depth.values.front() == Approx(85.18 * kFt).epsilon(kRel));  // first row: 85.18 ft
+  CHECK(depth.values.back() == Approx(7536.25 * kFt).epsilon(kRel));
+  // Logged twice, in ft and in m rounded to 0.01 m: the two agree to the rounding.
+  CHECK(std::abs(d.Find("Depth [m]").values.front() - depth.values.front()) < 0.005 + 1e-12);
+  const Channel& wob = d.Find("weight on bit");
+  CHECK(wob.unit == "N");
+  CHECK(wob.source_unit == "k-lbs");
+  CHECK(d.Find("ROP").values.front() == Approx(56.8 * kFt / 3600).epsilon(kRel));
+  CHECK(d.Find("Temp Out").unit == "K");  // "Temp Out( degF)"
+  CHECK(d.Find("Temp Out").values.front() == Approx((93.49 - 32) * 5 / 9 + 273.15).epsilon(kRel));
+  CHECK(d.Find("Flow Out %").unit.empty());  // no bracket: not a unit
+
+  // The depth is not strictly increasing: line 1005 repeats line 1004 (1131.2 ft), so it cannot be
+  // the index as it stands.
+  options.index_column = "Depth";
+  CHECK_THROWS_WITH(ReadCsvDataset(path, options), Contains(":1005:") && Contains("row 1004"));
+}
+
+TEST_CASE("CSV real data: cascaded tanks benchmark", "[io][csv][shared_data]") {
+  const std::filesystem::path path = SharedData() + "/cascaded_tanks/dataBenchmark.csv";
+  if (!std::filesystem::exists(path)) {
+    WARN("skipped: " << path << " is absent (shared data folder missing)");
+    return;
+  }
+  CsvOptions options;
+  options.sample_time = 4.0;
+  const Dataset d = ReadCsvDataset(path, options);
+  CHECK(d.rows() == 1024);
+  REQUIRE(d.channels.size() == 5);  // the trailing comma's empty column is dropped
+  CHECK(d.channels[0].name == "uEst");
+  CHECK(d.channels[4].name == "Ts");
+  CHECK(d.Find("uEst").values[0] == 3.2567);
+  CHECK(d.Find("yVal").values[1] == 4.9722);
+  CHECK(d.Find("Ts").values[0] == 4.0);
+  CHECK(std::isnan(d.Find("Ts").values[1]));  // given on the first row only
+  CHECK(d.sample_time == 4.0);
+}
+
+}  // namespace
+}  // namespace derrick::io
