@@ -105,6 +105,13 @@ std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
       if (ts <= 0.0) t.Fail({}, "the data have no uniform time step: give sample_time (s) or resample");
       d.sample_time = ts;
     }
+    if (d.index_kind == io::IndexKind::kSample) {
+      // Row numbers with a sample time: time from the first row, for plots and the CSV outputs.
+      for (size_t k = 0; k < d.index.size(); ++k) d.index[k] = d.sample_time * static_cast<double>(k);
+      d.index_kind = io::IndexKind::kTime;
+      d.index_name = "time";
+      d.index_unit = "s";
+    }
     const std::string detrend = t.Choice("detrend", {"none", "mean", "linear"}, "none");
     if (detrend != "none") {
       d = io::Detrend(d, {e.input, e.output}, detrend == "mean" ? io::DetrendMode::kMean : io::DetrendMode::kLinear);

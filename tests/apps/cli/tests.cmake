@@ -96,4 +96,18 @@ if(TARGET derrick_cli)
   derrick_cli_test(tune_rejected_start_exit2 EXIT 2 NOTHING_WRITTEN
     ARGS tune ${DERRICK_CLI_FIXTURES}/tune_rejected_start.toml
     STDERR "scenario 'spin_up' cannot be simulated with the initial gains" "wc")
+  # identify: a small good job, its help, and bad jobs that write nothing.
+  derrick_cli_test(identify_minimal_ok EXIT 0
+    ARGS identify ${DERRICK_CLI_FIXTURES}/identify_minimal.toml
+    FILES out/cli_identify_minimal/summary.json out/cli_identify_minimal/models.json
+          out/cli_identify_minimal/report.md out/cli_identify_minimal/compare_oe22.png)
+  derrick_cli_test(identify_help_exit0 EXIT 0 NOTHING_WRITTEN
+    ARGS identify --help
+    STDOUT "[[experiment]]" "[[model]]" "pwlinear(N)" "witsml")
+  derrick_cli_test(identify_bad_model_type_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS identify ${DERRICK_CLI_FIXTURES}/identify_bad_model_type.toml
+    STDERR "identify_bad_model_type.toml:" "type")
+  derrick_cli_test(identify_missing_file_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS identify ${DERRICK_CLI_FIXTURES}/identify_missing_file.toml
+    STDERR "no_such_log.las")
 endif()
