@@ -59,6 +59,9 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
   o.max_evaluations = spec.requirements.max_evaluations;
   o.seed = static_cast<unsigned>(spec.requirements.seed);
   o.threads = options.threads;
+  // No wall-clock stop: it would make the result depend on the machine (a sanitizer build is 20
+  // times slower); max_evaluations bounds the run.
+  o.max_seconds = 1e9;
   ProgressPrinter progress("tune " + spec.name, ProgressOptions{options.quiet});
   o.on_evaluation = [&](int evaluation, double objective, double violation) {
     progress.Update("evaluation " + std::to_string(evaluation) + "  ISE/ISE0 " + FormatNumber(objective, 4) +
