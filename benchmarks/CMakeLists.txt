@@ -9,3 +9,6 @@ if(TARGET derrick_app)
   target_link_libraries(tuning_benchmark PRIVATE derrick_app nlohmann_json::nlohmann_json)
   target_compile_definitions(tuning_benchmark PRIVATE DERRICK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# Identification: Hammerstein–Wiener fit time and parser throughput (issue 5).
+add_executable(identification_benchmark identification_benchmark.cc)
+target_link_libraries(identification_benchmark PRIVATE derrick::identification nlohmann_json::nlohmann_json)
