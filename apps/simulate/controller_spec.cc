@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <fstream>
 
 #include "derrick/input_error.h"
 #include "simulate/controller_factory.h"
@@ -33,7 +34,9 @@ TypeKeys KeysOf(const std::string& type) {
   if (type == "adrc") return {kAdrcKeys, {}, {"field", "field_initial", "prototype", "prototype_10_2"}};
   if (type == "fel1") return {join(kCpidKeys, kMlpKeys), {"anti_windup"}, {"field", "field_initial", "prototype"}};
   if (type == "fel2") return {join(kAdrcKeys, kMlpKeys), {}, {"field", "field_initial", "prototype"}};
-  if (type == "lsc") return {{"wc", "m", "n", "k1", "k2"}, {"plant"}, {"field", "prototype", "prototype_10_2"}};
+  if (type == "lsc") {
+    return {{"wc", "m", "n", "k1", "k2"}, {"plant", "plant_file", "plant_model"}, {"field", "prototype", "prototype_10_2"}};
+  }
   if (type == "smc") {
     return {{"lambda", "eta", "boundary_layer", "pipes_min", "pipes_max"}, {}, {"field", "field_appendix_b", "prototype"}};
   }
@@ -60,7 +63,16 @@ ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind) {
   for (const std::string& k : keys.strings) {
     if (!t.Has(k)) continue;
     if (k == "anti_windup") s.strings[k] = t.Choice(k, {"clamping", "back_calculation", "none"}, "clamping");
-    if (k == "plant") s.strings[k] = t.Choice(k, {"design", "stf1_c1", "stf1_c2"}, "design");
+    if (k == "plant") s.strings[k] = t.Choice(k, {"design", "stf1_c1", "stf1_c2", "file"}, "design");
+    if (k == "plant_model") s.strings[k] = t.String(k);
+    if (k == "plant_file") s.strings[k] = (t.file().parent_path() / t.String(k)).string();
+  }
+  if (s.strings.count("plant") && s.strings["plant"] == "file") {
+    if (!s.strings.count("plant_file") || !s.strings.count("plant_model")) {
+      t.Fail("plant", "plant = \"file\" needs plant_file (a models.json of derrick identify) and plant_model");
+    }
+    // Load it now, so that a missing file or model fails when the job is read.
+    ContinuousModelFromFile(s.strings["plant_file"], s.strings["plant_model"]);
   }
   if (s.numbers.count("order") && (s.numbers["order"] < 2 || s.numbers["order"] > 8 ||
                                    s.numbers["order"] != static_cast<int>(s.numbers["order"]))) {
@@ -71,6 +83,34 @@ ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind) {
 
 AnyLoopController MakeLoopController(const ControllerSpec& s, const LoopContext& c) {
   return MakeController(GainValues<double>(s), c);
+}
+
+lti::TransferFunction ContinuousModelFromFile(const std::string& path, const std::string& model) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the models file");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": not valid JSON: " + e.what());
+  }
+  if (!j.contains("derrick_models") || !j["derrick_models"].is_array()) {
+    throw InputError(path + ": not a models.json of derrick identify (no \"derrick_models\" array)");
+  }
+  std::string names;
+  for (const nlohmann::json& m : j["derrick_models"]) {
+    const std::string name = m.value("name", "");
+    names += (names.empty() ? "" : ", ") + name;
+    if (name != model) continue;
+    if (!m.contains("continuous") || !m["continuous"].contains("numerator")) {
+      throw InputError(path + ": model '" + model + "' has no continuous transfer function (only OE models do, and only when its conversion succeeded)");
+    }
+    const std::vector<double> num = m["continuous"]["numerator"].get<std::vector<double>>();
+    const std::vector<double> den = m["continuous"]["denominator"].get<std::vector<double>>();
+    return lti::TransferFunction(Eigen::Map<const Eigen::VectorXd>(num.data(), static_cast<Eigen::Index>(num.size())),
+                                 Eigen::Map<const Eigen::VectorXd>(den.data(), static_cast<Eigen::Index>(den.size())));
+  }
+  throw InputError(path + ": no model named '" + model + "' (models: " + names + ")");
 }
 
 std::vector<std::string> TunableKeys(const std::string& type) {
@@ -90,6 +130,9 @@ lti::TransferFunction LoopShapingPlant(const ControllerSpec& s, const LoopContex
   const std::string plant = GainValues<double>(s).String("plant", "design");
   if (plant == "stf1_c1") return control::PrototypeStf1C1();
   if (plant == "stf1_c2") return control::PrototypeStf1C2();
+  if (plant == "file") {
+    return ContinuousModelFromFile(GainValues<double>(s).String("plant_file", ""), GainValues<double>(s).String("plant_model", ""));
+  }
   if (c.kind == LoopKind::kVertical) {
     const auto hoist = DesignHoist(c);
     const model::HookLoad<double> l = hoist.motion().LoadAt(0.0);
@@ -130,7 +173,8 @@ std::string ControllerHelp() {
          "        order = 2 (ESO order 2..8, Tables 9.4-9.5)\n"
          "  fel1 / fel2: learning_rate = 0.5, momentum = 1e-4, hidden = 8, seed = 1, output_scale = 1 % of the limit\n"
          "  lsc: preset = \"field\" | \"prototype\" | \"prototype_10_2\"; wc m n k1 k2;\n"
-         "        plant = \"design\" (from the rig model) | \"stf1_c1\" | \"stf1_c2\" (10.5)-(10.6)\n"
+         "        plant = \"design\" (from the rig model) | \"stf1_c1\" | \"stf1_c2\" (10.5)-(10.6) | \"file\" with\n"
+         "        plant_file (a models.json of derrick identify) and plant_model (its OE model's name)\n"
          "  smc: preset = \"field\" ((5.53)/(5.65)) | \"field_appendix_b\" | \"prototype\"; lambda eta boundary_layer;\n"
          "        pipes_min = 0, pipes_max = 300 (the parameter range that gives f-hat and F)\n"
          "  soft_torque (top drive): kp = 10.w0.Ir, ki = kp.w0/10, torque_gain = 2/sqrt(K.Ib), high_pass = w0/10\n"
