@@ -29,6 +29,8 @@
 #include "derrick/input_error.h"
 #include "derrick/units/units.h"
 
+#include "text_fields.h"
+
 namespace derrick::io {
 namespace {
 
@@ -51,33 +53,9 @@ bool IsBlank(const char* line) {
   return true;
 }
 
-// The whole text must be one number. std::from_chars rejects a leading '+', which spreadsheets
-// write, so it is skipped here (but not "+-1" or "+").
-std::optional<double> ParseNumber(std::string_view text) {
-  if (!text.empty() && text.front() == '+') {
-    text.remove_prefix(1);
-    if (text.empty() || text.front() == '-' || text.front() == '+') return std::nullopt;
-  }
-  double value = 0.0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end) return std::nullopt;
-  return value;
-}
-
-std::string FormatNumber(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.10g", value);
-  return buffer;
-}
-
-// A cell quoted in messages: long cells (a whole line read as one cell) are cut, so that the
-// message stays readable.
-std::string Shown(std::string_view cell) {
-  constexpr size_t kMax = 40;
-  if (cell.size() <= kMax) return "'" + std::string(cell) + "'";
-  return "'" + std::string(cell.substr(0, kMax)) + "...'";
-}
+using internal::FormatNumber;
+using internal::ParseNumber;
+using internal::Shown;
 
 std::string Where(const std::string& source, unsigned line) {
   return source + ":" + std::to_string(line) + ": ";

@@ -17,6 +17,8 @@
 #include "derrick/input_error.h"
 #include "derrick/units/units.h"
 
+#include "text_fields.h"
+
 namespace derrick::io {
 namespace {
 
@@ -42,31 +44,9 @@ std::string Upper(std::string_view text) {
   return out;
 }
 
-// The whole text must be one number; a leading '+' is accepted (std::from_chars rejects it).
-std::optional<double> ParseNumber(std::string_view text) {
-  if (!text.empty() && text.front() == '+') {
-    text.remove_prefix(1);
-    if (text.empty() || text.front() == '-' || text.front() == '+') return std::nullopt;
-  }
-  double value = 0.0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end) return std::nullopt;
-  return value;
-}
-
-std::string FormatNumber(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.10g", value);
-  return buffer;
-}
-
-// Tokens quoted in messages are cut, so that a line of garbage does not become the message.
-std::string Shown(std::string_view token) {
-  constexpr size_t kMax = 40;
-  if (token.size() <= kMax) return "'" + std::string(token) + "'";
-  return "'" + std::string(token.substr(0, kMax)) + "...'";
-}
+using internal::FormatNumber;
+using internal::ParseNumber;
+using internal::Shown;
 
 // One line of the file, without its line break.
 struct Line {
