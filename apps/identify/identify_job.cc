@@ -125,6 +125,16 @@ struct FitOutcome {
   double cost = 0, wall_s = 0;
 };
 
+// The block-oriented fits report alike (NonlinearFit<Model>).
+template <class Model>
+void Take(const id::NonlinearFit<Model>& r, FitOutcome& out) {
+  out.model = r.model;
+  out.status = id::ToString(r.status);
+  out.termination = r.termination;
+  out.iterations = r.iterations;
+  out.cost = r.cost;
+}
+
 FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, double ts, const IdentifySettings& s,
                int threads) {
   const auto start = std::chrono::steady_clock::now();
@@ -157,24 +167,14 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, do
       hs.output = spec.output;
       hs.orders = spec.orders;
       hs.sample_time = ts;
-      const id::HammersteinWienerFit r = id::FitHammersteinWiener(hs, us, ys, o);
-      out.model = r.model;
-      out.status = id::ToString(r.status);
-      out.termination = r.termination;
-      out.iterations = r.iterations;
-      out.cost = r.cost;
+      Take(id::FitHammersteinWiener(hs, us, ys, o), out);
     } else {
       id::WienerHammersteinSpec ws;
       ws.first_orders = spec.orders;
       ws.nonlinearity = spec.middle;
       ws.second_orders = spec.second;
       ws.sample_time = ts;
-      const id::WienerHammersteinFit r = id::FitWienerHammerstein(ws, us, ys, o);
-      out.model = r.model;
-      out.status = id::ToString(r.status);
-      out.termination = r.termination;
-      out.iterations = r.iterations;
-      out.cost = r.cost;
+      Take(id::FitWienerHammerstein(ws, us, ys, o), out);
     }
   }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
