@@ -28,7 +28,8 @@ if(TARGET derrick_cli)
         "-DEXPECT_FILES=${files}"
         -DEXPECT_NOTHING_WRITTEN=${nothing}
         -P ${CMAKE_CURRENT_LIST_DIR}/expect_exit.cmake)
-    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 120)
+    # The demo tunes through 200 000 RK4 steps per simulation: seconds in release, minutes under ASan.
+    set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 900)
   endfunction()
 
   # Bad job files: exit 2, the error names the file:line and the key, nothing is written. The
