@@ -20,13 +20,15 @@ string(REPLACE "|" ";" args "${ARGS}")
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 
+# Below the test's own TIMEOUT (900 s, tests.cmake), so that a hang is reported here with its output;
+# the demo tune takes about 100 s under ASan.
 execute_process(
   COMMAND "${EXE}" ${args}
   WORKING_DIRECTORY "${WORK}"
   RESULT_VARIABLE rc
   OUTPUT_VARIABLE out
   ERROR_VARIABLE err
-  TIMEOUT 120)
+  TIMEOUT 840)
 
 set(failures "")
 if(NOT "${rc}" STREQUAL "${EXPECT_EXIT}")
