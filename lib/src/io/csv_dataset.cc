@@ -518,17 +518,7 @@ Dataset ParseCsvDataset(std::string_view text, const std::string& source, const 
 
 Dataset ReadCsvDataset(const std::filesystem::path& path, const CsvOptions& options) {
   const std::string source = path.string();
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(source.c_str(), "rb"), &std::fclose);
-  if (!file) throw InputError(source + ": cannot open the file (" + std::strerror(errno) + ")");
-  std::string text;
-  // Reserving the file's size saves the reallocations of growing the string chunk by chunk.
-  std::error_code size_error;
-  const std::uintmax_t size = std::filesystem::file_size(path, size_error);
-  if (!size_error) text.reserve(static_cast<size_t>(size));
-  char buffer[1 << 16];
-  size_t n;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), file.get())) > 0) text.append(buffer, n);
-  if (std::ferror(file.get())) throw InputError(source + ": cannot read the file (" + std::strerror(errno) + ")");
+  const std::string text = internal::ReadWholeFile(path);
   return ParseCsvDataset(text, source, options);
 }
 
