@@ -48,11 +48,13 @@ void UnpackParameters(const std::vector<double>& theta, HammersteinWienerModel& 
   m.output_params.assign(b, theta.end());
 }
 
-std::vector<double> Simulate(const HammersteinWienerModel& m, const std::vector<double>& u) {
+std::vector<double> Simulate(const HammersteinWienerModel& m, const std::vector<double>& u,
+                             const std::vector<double>& initial_state) {
   ValidateHammersteinWienerModel(m, "Hammerstein-Wiener model");
+  const double* x0 = InitialStateOrRest(initial_state, InitialStateSize(m), "Hammerstein-Wiener model");
   const std::vector<double> theta = PackParameters(m);
   std::vector<double> y(u.size());
-  SimulateHammersteinWiener(m, theta.data(), u.data(), static_cast<int>(u.size()), y.data());
+  SimulateHammersteinWiener(m, theta.data(), u.data(), static_cast<int>(u.size()), y.data(), 0, x0);
   return y;
 }
 

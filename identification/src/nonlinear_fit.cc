@@ -445,19 +445,31 @@ void CheckStable(const OeOrders& o, const std::vector<double>& theta, const std:
 // ---------------------------------------------------------------------------------------------
 // The residual of one experiment, r = y − ŷ over t ≥ init, for double and Jet.
 
-void SimulateBlocks(const HammersteinWienerModel& m, const auto* theta, const double* u, int n, auto* y, int skip) {
-  SimulateHammersteinWiener(m, theta, u, n, y, skip);
+template <typename T>
+void SimulateBlocks(const HammersteinWienerModel& m, const T* theta, const double* u, int n, T* y, int skip,
+                    const T* state) {
+  SimulateHammersteinWiener(m, theta, u, n, y, skip, state);
 }
-void SimulateBlocks(const WienerHammersteinModel& m, const auto* theta, const double* u, int n, auto* y, int skip) {
-  SimulateWienerHammerstein(m, theta, u, n, y, skip);
+template <typename T>
+void SimulateBlocks(const WienerHammersteinModel& m, const T* theta, const double* u, int n, T* y, int skip,
+                    const T* state) {
+  SimulateWienerHammerstein(m, theta, u, n, y, skip, state);
 }
 
+// The optimiser's vector is [the free model parameters | each experiment's initial state…]; this
+// experiment's state starts at state_index (−1: from rest).
 template <class Model>
 class ExperimentResidual final {
  public:
   ExperimentResidual(const Model& structure, const Parameterization& param, const std::vector<double>& u,
-                     const std::vector<double>& y, int init)
-      : structure_(&structure), param_(&param), u_(u.data()), y_(y.data()), n_(static_cast<int>(u.size())), init_(init) {}
+                     const std::vector<double>& y, int init, int state_index)
+      : structure_(&structure),
+        param_(&param),
+        u_(u.data()),
+        y_(y.data()),
+        n_(static_cast<int>(u.size())),
+        init_(init),
+        state_index_(state_index) {}
 
   template <typename T>
   bool operator()(const T* free, T* r) const {
@@ -465,7 +477,7 @@ class ExperimentResidual final {
     if (!param_->Stable(free)) return false;
     std::vector<T> full(param_->num_full());
     param_->Expand(free, full.data());
-    SimulateBlocks(*structure_, full.data(), u_, n_, r, init_);
+    SimulateBlocks(*structure_, full.data(), u_, n_, r, init_, state_index_ >= 0 ? free + state_index_ : nullptr);
     for (int i = 0; i < n_ - init_; ++i) r[i] = y_[init_ + i] - r[i];
     return true;
   }
@@ -475,12 +487,13 @@ class ExperimentResidual final {
   const Parameterization* param_;
   const double* u_;
   const double* y_;
-  int n_, init_;
+  int n_, init_, state_index_;
 };
 
 template <class Model>
-double FitPercentOf(const Model& m, const std::vector<double>& u, const std::vector<double>& y, int init) {
-  const std::vector<double> y_hat = Simulate(m, u);
+double FitPercentOf(const Model& m, const std::vector<double>& u, const std::vector<double>& y, int init,
+                    const std::vector<double>& state) {
+  const std::vector<double> y_hat = Simulate(m, u, state);
   double mean = 0.0;
   for (size_t t = init; t < y.size(); ++t) mean += y[t];
   mean /= static_cast<double>(y.size() - init);
@@ -509,17 +522,32 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
   const auto clock_start = std::chrono::steady_clock::now();
   const int init = options.init_samples;
   using Residual = solvers::ResidualModelOf<ExperimentResidual<Model>>;
+  const int nx = options.estimate_initial_state ? InitialStateSize(start) : 0;
+  const int num_unknowns = param.num_free() + static_cast<int>(u.size()) * nx;
   std::vector<std::unique_ptr<Residual>> residuals;
   int total_residuals = 0;
   for (size_t e = 0; e < u.size(); ++e) {
     const int m = static_cast<int>(u[e].size()) - init;
-    residuals.push_back(std::make_unique<Residual>(ExperimentResidual<Model>(start, param, u[e], y[e], init),
-                                                   param.num_free(), m));
+    const int state_index = nx > 0 ? param.num_free() + static_cast<int>(e) * nx : -1;
+    residuals.push_back(std::make_unique<Residual>(
+        ExperimentResidual<Model>(start, param, u[e], y[e], init, state_index), num_unknowns, m));
     total_residuals += m;
   }
-  const std::vector<double> free0 = param.Compress(PackParameters(start));
-  const std::vector<double> scales = param.Compress(layout.scales);
-  const std::vector<double> lower = param.Compress(layout.lower), upper = param.Compress(layout.upper);
+  std::vector<double> free0 = param.Compress(PackParameters(start));
+  std::vector<double> scales = param.Compress(layout.scales);
+  std::vector<double> lower = param.Compress(layout.lower), upper = param.Compress(layout.upper);
+  // The states start at rest, scaled by the level of the output they explain (they enter the
+  // linear blocks, whose gains the gauge keeps near the output's scale).
+  for (size_t e = 0; e < u.size(); ++e) {
+    double level = 0.0;
+    for (double v : y[e]) level = std::max(level, std::abs(v));
+    for (int i = 0; i < nx; ++i) {
+      free0.push_back(0.0);
+      scales.push_back(level > 0.0 ? level : 1.0);
+      lower.push_back(-1e300);
+      upper.push_back(1e300);
+    }
+  }
   const auto clamp_to_bounds = [&](std::vector<double>& z) {
     for (size_t i = 0; i < z.size(); ++i) z[i] = std::clamp(z[i], lower[i], upper[i]);
   };
@@ -539,7 +567,7 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
   };
 
   // Nothing to estimate (unit gains around a frozen linear block): the start is the result.
-  const int starts = param.num_free() == 0 ? 0 : options.starts;
+  const int starts = num_unknowns == 0 ? 0 : options.starts;
   // One start, self-contained: its perturbation depends on (seed, s) only, so starts may run in
   // any order or at once and give the same results.
   struct Outcome {
@@ -573,7 +601,7 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
 
     solvers::LeastSquaresProblem problem;
     solvers::GainSet set{"theta", {}};
-    for (int i = 0; i < param.num_free(); ++i) {
+    for (int i = 0; i < num_unknowns; ++i) {
       set.parameters.push_back({"p" + std::to_string(i), z[i], lower[i], upper[i], scales[i]});
     }
     problem.gain_sets.push_back(std::move(set));
@@ -649,6 +677,11 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
   std::vector<double> full(param.num_full());
   param.Expand(best_free.data(), full.data());
   UnpackParameters(full, fit.model);
+  fit.initial_states.assign(u.size(), {});
+  for (size_t e = 0; e < u.size() && nx > 0; ++e) {
+    const auto begin = best_free.begin() + param.num_free() + static_cast<int>(e) * nx;
+    fit.initial_states[e].assign(begin, begin + nx);
+  }
   if (!std::isfinite(best_cost)) {
     fit.status = starts == 0 ? NonlinearFitStatus::kConverged : NonlinearFitStatus::kFailed;
     fit.termination = starts == 0 ? "no free parameters; the model is the start"
@@ -660,7 +693,9 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
     }
   }
   fit.cost = best_cost;
-  for (size_t e = 0; e < u.size(); ++e) fit.fit_percent.push_back(FitPercentOf(fit.model, u[e], y[e], init));
+  for (size_t e = 0; e < u.size(); ++e) {
+    fit.fit_percent.push_back(FitPercentOf(fit.model, u[e], y[e], init, fit.initial_states[e]));
+  }
   fit.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   return fit;
 }

@@ -87,26 +87,37 @@ std::vector<double> Simulate(const OeOrders& o, const std::vector<double>& theta
   return y;
 }
 
-double Cost(const OeModel& m, const std::vector<Experiment>& experiments, int skip) {
+// Σ (y − ŷ)² over the fitted samples, ŷ = B/F·u + offset from rest, or from `states` (one per
+// experiment) when given.
+double Cost(const OeModel& m, const std::vector<Experiment>& experiments, int skip,
+            const std::vector<std::vector<double>>* states = nullptr) {
   const std::vector<double> theta = m.Parameters();
   double sum = 0.0;
-  for (const Experiment& e : experiments) {
-    const std::vector<double> yhat = Simulate(m.orders, theta, e.u);
-    for (size_t t = static_cast<size_t>(skip); t < e.y.size(); ++t) sum += (e.y[t] - yhat[t]) * (e.y[t] - yhat[t]);
+  for (size_t e = 0; e < experiments.size(); ++e) {
+    const Experiment& x = experiments[e];
+    std::vector<double> yhat(x.u.size());
+    const double* d = states && !(*states)[e].empty() ? (*states)[e].data() : nullptr;
+    SimulateOe<double, double>(m.orders, theta.data(), x.u.data(), static_cast<int>(x.u.size()), yhat.data(), d);
+    for (size_t t = static_cast<size_t>(skip); t < x.y.size(); ++t) {
+      const double r = x.y[t] - yhat[t] - m.offset;
+      sum += r * r;
+    }
   }
   return sum;
 }
 
-// The least-squares B for a fixed F: ŷ = B·(u/F) because the operators commute from rest, so B is
-// linear regression on the filtered input u_f = u/F (itself simulated from rest).
-std::vector<double> FitNumerator(const OeOrders& o, const std::vector<double>& f,
-                                 const std::vector<Experiment>& experiments, int skip) {
+// The least-squares B (and offset, with_offset) for a fixed F: ŷ = B·(u/F) + c because the
+// operators commute from rest, so B is linear regression on the filtered input u_f = u/F (itself
+// simulated from rest), with a column of ones for c.
+void FitNumerator(OeModel& m, const std::vector<Experiment>& experiments, int skip, bool with_offset) {
+  const OeOrders& o = m.orders;
   const OeOrders filter{1, o.nf, 0};
   std::vector<double> theta_f{1.0};
-  theta_f.insert(theta_f.end(), f.begin(), f.end());
+  theta_f.insert(theta_f.end(), m.f.begin(), m.f.end());
   int rows = 0;
   for (const Experiment& e : experiments) rows += static_cast<int>(e.u.size()) - skip;
-  Eigen::MatrixXd phi = Eigen::MatrixXd::Zero(rows, o.nb);
+  const int cols = o.nb + (with_offset ? 1 : 0);
+  Eigen::MatrixXd phi = Eigen::MatrixXd::Zero(rows, cols);
   Eigen::VectorXd target(rows);
   int row = 0;
   for (const Experiment& e : experiments) {
@@ -116,6 +127,7 @@ std::vector<double> FitNumerator(const OeOrders& o, const std::vector<double>& f
         const int k = t - o.nk - j;
         if (k >= 0) phi(row, j) = uf[k];
       }
+      if (with_offset) phi(row, o.nb) = 1.0;
       target(row) = e.y[t];
     }
   }
@@ -123,9 +135,25 @@ std::vector<double> FitNumerator(const OeOrders& o, const std::vector<double>& f
   for (Eigen::Index j = 0; j < s.size(); ++j) {
     if (!(s(j) > 0.0)) s(j) = 1.0;
   }
-  const Eigen::VectorXd b =
+  const Eigen::VectorXd x =
       Eigen::MatrixXd(phi * s.cwiseInverse().asDiagonal()).colPivHouseholderQr().solve(target).cwiseQuotient(s);
-  return std::vector<double>(b.data(), b.data() + b.size());
+  m.b.assign(x.data(), x.data() + o.nb);
+  if (with_offset) m.offset = x(o.nb);
+}
+
+// The records minus their pooled means: what the linear starts (ARX, IV) are fitted to when the
+// model carries an offset, since their regressions have none.
+std::vector<Experiment> Demeaned(const std::vector<Experiment>& experiments) {
+  double su = 0.0, sy = 0.0, n = 0.0;
+  for (const Experiment& e : experiments) {
+    for (size_t t = 0; t < e.u.size(); ++t) su += e.u[t], sy += e.y[t], n += 1.0;
+  }
+  std::vector<Experiment> out = experiments;
+  for (Experiment& e : out) {
+    for (double& v : e.u) v -= su / n;
+    for (double& v : e.y) v -= sy / n;
+  }
+  return out;
 }
 
 struct Start {
@@ -136,10 +164,13 @@ struct Start {
 
 // Residual r_t = y(t) − ŷ(t) for t ≥ skip of one experiment, and `false` for an unstable F so
 // that the optimiser rejects the step (stability is a discrete decision on the value of θ).
+// θ = [b…, f…, offset (offset_index ≥ 0), each experiment's initial state…]; this experiment's
+// state starts at state_index (−1: from rest).
 struct SimulationError {
   OeOrders orders;
   const Experiment* experiment;
   int skip;
+  int offset_index = -1, state_index = -1;
 
   template <typename T>
   bool operator()(const T* theta, T* r) const {
@@ -148,18 +179,27 @@ struct SimulationError {
     if (!SchurStable(f, orders.nf)) return false;
     const int n = static_cast<int>(experiment->u.size());
     std::vector<T> yhat(static_cast<size_t>(n));
-    SimulateOe<T, double>(orders, theta, experiment->u.data(), n, yhat.data());
-    for (int t = skip; t < n; ++t) r[t - skip] = T(experiment->y[t]) - yhat[t];
+    SimulateOe<T, double>(orders, theta, experiment->u.data(), n, yhat.data(),
+                          state_index >= 0 ? theta + state_index : nullptr);
+    const T offset = offset_index >= 0 ? theta[offset_index] : T(0.0);
+    for (int t = skip; t < n; ++t) r[t - skip] = T(experiment->y[t]) - yhat[t] - offset;
     return true;
   }
 };
 
 struct Refined {
   OeModel model;
+  std::vector<std::vector<double>> states;  ///< per experiment; empty without the estimate
   double cost = 0.0;
   int iterations = 0;
   std::string termination;
 };
+
+double RmsOf(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x * x;
+  return v.empty() ? 0.0 : std::sqrt(s / static_cast<double>(v.size()));
+}
 
 Refined Refine(const Start& start, const std::vector<Experiment>& experiments, const OeFitOptions& options) {
   const OeOrders& o = start.model.orders;
@@ -177,11 +217,26 @@ Refined Refine(const Start& start, const std::vector<Experiment>& experiments, c
   for (int i = 0; i < o.nf; ++i) {
     set.parameters.push_back({"f" + std::to_string(i + 1), start.model.f[i], -1e300, 1e300, 1.0});
   }
+  // Offset and states are in y's units: scaled by the records' RMS level.
+  double y_scale = 0.0;
+  for (const Experiment& e : experiments) y_scale = std::max(y_scale, RmsOf(e.y));
+  if (!(y_scale > 0.0)) y_scale = 1.0;
+  const int offset_index = options.estimate_offset ? static_cast<int>(set.parameters.size()) : -1;
+  if (options.estimate_offset) set.parameters.push_back({"offset", start.model.offset, -1e300, 1e300, y_scale});
+  const int nx = options.estimate_initial_state ? InitialStateSize(o) : 0;
+  const int first_state = static_cast<int>(set.parameters.size());
+  for (size_t e = 0; e < experiments.size(); ++e) {
+    for (int i = 0; i < nx; ++i) {
+      set.parameters.push_back({"x0_" + std::to_string(e) + "_" + std::to_string(i), 0.0, -1e300, 1e300, y_scale});
+    }
+  }
+  const int num_parameters = static_cast<int>(set.parameters.size());
   problem.gain_sets.push_back(std::move(set));
   for (size_t e = 0; e < experiments.size(); ++e) {
     const int n = static_cast<int>(experiments[e].u.size()) - options.init_samples;
+    const int state_index = nx > 0 ? first_state + static_cast<int>(e) * nx : -1;
     models.push_back(std::make_unique<solvers::ResidualModelOf<SimulationError>>(
-        SimulationError{o, &experiments[e], options.init_samples}, o.num_parameters(), n));
+        SimulationError{o, &experiments[e], options.init_samples, offset_index, state_index}, num_parameters, n));
     problem.blocks.push_back({"experiment " + std::to_string(e), models.back().get(), 0, 1.0});
   }
   solvers::LeastSquaresOptions lm;
@@ -196,7 +251,13 @@ Refined Refine(const Start& start, const std::vector<Experiment>& experiments, c
   out.model = start.model;
   const std::vector<double>& theta = r.parameters[0];
   out.model.b.assign(theta.begin(), theta.begin() + o.nb);
-  out.model.f.assign(theta.begin() + o.nb, theta.end());
+  out.model.f.assign(theta.begin() + o.nb, theta.begin() + o.num_parameters());
+  if (offset_index >= 0) out.model.offset = theta[offset_index];
+  out.states.resize(experiments.size());
+  for (size_t e = 0; e < experiments.size() && nx > 0; ++e) {
+    const auto begin = theta.begin() + first_state + static_cast<int>(e) * nx;
+    out.states[e].assign(begin, begin + nx);
+  }
   out.cost = r.final_cost;
   out.iterations = r.iterations;
   out.termination = solvers::ToString(r.status) + ": " + r.termination;
@@ -258,21 +319,23 @@ OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experim
   ValidateExperiments(experiments, std::max(first_row, options.init_samples) + 1, "OE fit");
   const int skip = options.init_samples;
 
-  // The starts, each stabilised and with B refitted to its (possibly moved) F.
+  // The starts, each stabilised and with B (and the offset) refitted to its (possibly moved) F.
+  const bool offset = options.estimate_offset;
   const auto make_start = [&](std::string name, OeModel m) {
     const std::vector<double> f = StabilizeStart(m.f);
-    if (f != m.f) {
+    if (f != m.f || offset) {
       m.f = f;
-      m.b = FitNumerator(orders, m.f, experiments, skip);
+      FitNumerator(m, experiments, skip, offset);
     }
     Start s{std::move(name), std::move(m), 0.0};
     s.cost = Cost(s.model, experiments, skip);
     return s;
   };
+  const std::vector<Experiment> start_data = offset ? Demeaned(experiments) : experiments;
   std::vector<Start> linear;
-  linear.push_back(make_start("arx", FitArx(orders, experiments, sample_time)));
+  linear.push_back(make_start("arx", FitArx(orders, start_data, sample_time)));
   try {
-    linear.push_back(make_start("iv", FitInstrumentalVariables(orders, experiments, sample_time)));
+    linear.push_back(make_start("iv", FitInstrumentalVariables(orders, start_data, sample_time)));
   } catch (const InputError&) {
     // ζᵀφ singular while the ARX regression is not: the IV start is missing, ARX remains.
   }
@@ -291,7 +354,7 @@ OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experim
       }
       return std::polar(std::pow(std::abs(p), a), std::arg(p) * phase);
     });
-    m.b = FitNumerator(orders, m.f, experiments, skip);
+    FitNumerator(m, experiments, skip, offset);
     starts.push_back(make_start("perturbed " + std::to_string(k), std::move(m)));
   }
   starts.resize(static_cast<size_t>(options.starts) < starts.size() ? static_cast<size_t>(options.starts)
@@ -311,9 +374,10 @@ OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experim
     if (!IsStableDenominator(r.model.f)) {
       // Only reachable on the boundary (the residual rejects unstable steps): reflect, refit B.
       r.model.f = ReflectUnstablePoles(r.model.f);
-      r.model.b = FitNumerator(orders, r.model.f, experiments, skip);
+      FitNumerator(r.model, experiments, skip, offset);
+      r.states.assign(experiments.size(), {});
       r.cost = Cost(r.model, experiments, skip);
-      r.termination += "; unstable poles reflected after the fit and B refitted";
+      r.termination += "; unstable poles reflected after the fit and B refitted (from rest)";
     }
     if (!have || r.cost < best.cost) {
       have = true;
@@ -322,6 +386,7 @@ OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experim
       best.iterations = r.iterations;
       best.termination = r.termination;
       best.start = s.name;
+      best.initial_states = r.states;
     }
   }
   if (!have) {
@@ -330,6 +395,7 @@ OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experim
     best.cost = starts.front().cost;
     best.start = starts.front().name;
     best.termination = "failed: no start could be refined" + failures;
+    best.initial_states.assign(experiments.size(), {});
   } else {
     best.termination += failures;
   }

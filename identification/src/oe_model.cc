@@ -1,5 +1,7 @@
 #include "derrick/identification/oe_model.h"
 
+#include <cmath>
+
 namespace derrick::identification {
 
 void ValidateOeOrders(const OeOrders& o, const std::string& where) {
@@ -12,6 +14,18 @@ std::vector<double> OeModel::Parameters() const {
   std::vector<double> theta(b);
   theta.insert(theta.end(), f.begin(), f.end());
   return theta;
+}
+
+const double* InitialStateOrRest(const std::vector<double>& state, int expected, const std::string& where) {
+  if (state.empty()) return nullptr;
+  if (static_cast<int>(state.size()) != expected) {
+    throw InputError(where + ": initial state of " + std::to_string(state.size()) + " values, expected " +
+                     std::to_string(expected));
+  }
+  for (double v : state) {
+    if (!std::isfinite(v)) throw InputError(where + ": the initial state has a non-finite value");
+  }
+  return state.data();
 }
 
 }  // namespace derrick::identification

@@ -70,15 +70,19 @@ double RmsError(const std::vector<double>& y, const std::vector<double>& yhat, i
   return std::sqrt(err / static_cast<double>(y.size() - static_cast<size_t>(skip)));
 }
 
-std::vector<double> SimulateModel(const OeModel& model, const std::vector<double>& u) {
+std::vector<double> SimulateModel(const OeModel& model, const std::vector<double>& u,
+                                  const std::vector<double>& initial_state) {
   ValidateOeOrders(model.orders, "model simulation");
   if (static_cast<int>(model.b.size()) != model.orders.nb || static_cast<int>(model.f.size()) != model.orders.nf) {
     throw InputError("model simulation: the coefficient counts do not match the orders");
   }
+  if (!std::isfinite(model.offset)) throw InputError("model simulation: the offset is not finite");
   CheckFinite(u, "u", "model simulation");
+  const double* x0 = InitialStateOrRest(initial_state, InitialStateSize(model.orders), "model simulation");
   const std::vector<double> theta = model.Parameters();
   std::vector<double> y(u.size());
-  SimulateOe<double, double>(model.orders, theta.data(), u.data(), static_cast<int>(u.size()), y.data());
+  SimulateOe<double, double>(model.orders, theta.data(), u.data(), static_cast<int>(u.size()), y.data(), x0);
+  for (double& v : y) v += model.offset;
   return y;
 }
 

@@ -58,11 +58,13 @@ void UnpackParameters(const std::vector<double>& theta, WienerHammersteinModel& 
   m.second_params.assign(b, theta.end());
 }
 
-std::vector<double> Simulate(const WienerHammersteinModel& m, const std::vector<double>& u) {
+std::vector<double> Simulate(const WienerHammersteinModel& m, const std::vector<double>& u,
+                             const std::vector<double>& initial_state) {
   ValidateWienerHammersteinModel(m, "Wiener-Hammerstein model");
+  const double* x0 = InitialStateOrRest(initial_state, InitialStateSize(m), "Wiener-Hammerstein model");
   const std::vector<double> theta = PackParameters(m);
   std::vector<double> y(u.size());
-  SimulateWienerHammerstein(m, theta.data(), u.data(), static_cast<int>(u.size()), y.data());
+  SimulateWienerHammerstein(m, theta.data(), u.data(), static_cast<int>(u.size()), y.data(), 0, x0);
   return y;
 }
 

@@ -10,24 +10,15 @@
 #include "derrick/identification/validation.h"
 #include "derrick/input_error.h"
 
+#include "support/test_signals.h"
+
 #include <catch2/catch.hpp>
 
 namespace derrick::identification {
 namespace {
 
-// Gaussian samples by Box–Muller on std::mt19937's exactly specified output, so the asserted counts
-// do not depend on the standard library's normal_distribution.
-std::vector<double> GaussianNoise(size_t n, double sd, unsigned seed) {
-  std::mt19937 g(seed);
-  const auto uniform = [&g] { return (static_cast<double>(g()) + 0.5) / 4294967296.0; };
-  std::vector<double> e(n);
-  for (size_t t = 0; t < n; t += 2) {
-    const double r = sd * std::sqrt(-2.0 * std::log(uniform())), phi = 2.0 * M_PI * uniform();
-    e[t] = r * std::cos(phi);
-    if (t + 1 < n) e[t + 1] = r * std::sin(phi);
-  }
-  return e;
-}
+using testing::GaussianNoise;
+using testing::RandomBinary;
 
 std::vector<double> RandomSigns(int n, unsigned seed) {
   std::mt19937 g(seed);

@@ -10,7 +10,7 @@
 namespace derrick::identification {
 
 /// The linear block of a block-oriented model run one sample at a time: the recursion of SimulateOe
-/// (oe_model.h), x(t) = −Σ f_i·x(t−i) + Σ b_j·v(t−nk−j+1), from rest, with the history in fixed
+/// (oe_model.h), x(t) = −Σ f_i·x(t−i) + Σ b_j·v(t−nk−j+1) + d(t), with the history in fixed
 /// ring buffers instead of whole signals, so that a chain of blocks needs no intermediate arrays.
 /// T is the output's scalar, U the input's (double for measured data, T inside a model).
 ///
@@ -26,7 +26,14 @@ class OeStreamFilter final {
   // index a mask.
   static constexpr int kInputHistory = 128, kOutputHistory = 64;
 
-  OeStreamFilter(const OeOrders& orders, const T* theta) : orders_(orders), b_(theta), f_(theta + orders.nb) {
+  /// initial_state: the injection d of InitialStateSize(orders) values (oe_model.h), or nullptr
+  /// for a start from rest; like theta, it must outlive the filter.
+  OeStreamFilter(const OeOrders& orders, const T* theta, const T* initial_state = nullptr)
+      : orders_(orders),
+        b_(theta),
+        f_(theta + orders.nb),
+        initial_state_(initial_state),
+        initial_size_(initial_state ? InitialStateSize(orders) : 0) {
     in_.fill(U(0.0));
     out_.fill(T(0.0));
   }
@@ -37,6 +44,7 @@ class OeStreamFilter final {
     T acc(0.0);
     for (int j = 0; j < orders_.nb; ++j) acc += b_[j] * in_[(t_ - orders_.nk - j) & (kInputHistory - 1)];
     for (int i = 1; i <= orders_.nf; ++i) acc -= f_[i - 1] * out_[(t_ - i) & (kOutputHistory - 1)];
+    if (t_ < initial_size_) acc += initial_state_[t_];
     out_[t_ & (kOutputHistory - 1)] = acc;
     ++t_;
     return acc;
@@ -46,6 +54,8 @@ class OeStreamFilter final {
   OeOrders orders_;
   const T* b_;
   const T* f_;
+  const T* initial_state_;
+  int initial_size_;
   std::array<U, kInputHistory> in_;
   std::array<T, kOutputHistory> out_;
   int t_ = 0;
@@ -85,27 +95,33 @@ std::vector<double> PackParameters(const HammersteinWienerModel& model);
 /// The inverse of PackParameters; throws InputError when theta has the wrong size.
 void UnpackParameters(const std::vector<double>& theta, HammersteinWienerModel& model);
 
-/// Free-run simulation ŷ = g(B/F·f(u)) from rest, for t = 0 … n−1, writing ŷ(skip) … ŷ(n−1) to
+/// Free-run simulation ŷ = g(B/F·f(u)) for t = 0 … n−1, writing ŷ(skip) … ŷ(n−1) to
 /// y[0 … n−skip−1] (skip > 0 drops an initialisation window without storing it). The structure
 /// (kinds, breakpoints, orders) comes from `structure`; its parameter vectors are ignored and theta
-/// (NumParameters values, packed as above, T = double or a Jet) is used instead. Allocation-free,
-/// const and reentrant. An unstable F makes ŷ grow without bound; callers check finiteness.
+/// (NumParameters values, packed as above, T = double or a Jet) is used instead. initial_state: the
+/// linear block's injection (InitialStateSize values, oe_model.h), nullptr from rest.
+/// Allocation-free, const and reentrant. An unstable F makes ŷ grow without bound; callers check
+/// finiteness.
 template <typename T>
 void SimulateHammersteinWiener(const HammersteinWienerModel& structure, const T* theta, const double* u, int n, T* y,
-                               int skip = 0) {
+                               int skip = 0, const T* initial_state = nullptr) {
   const int n_input = structure.input.num_parameters();
   const T* f_params = theta;
   const T* oe = theta + n_input;
   const T* g_params = oe + structure.orders.num_parameters();
-  OeStreamFilter<T, T> linear(structure.orders, oe);
+  OeStreamFilter<T, T> linear(structure.orders, oe, initial_state);
   for (int t = 0; t < n; ++t) {
     const T x = linear.Step(structure.input.Evaluate(f_params, u[t]));
     if (t >= skip) y[t - skip] = structure.output.Evaluate(g_params, x);
   }
 }
 
-/// ŷ for the model's own parameters (double).
-std::vector<double> Simulate(const HammersteinWienerModel& model, const std::vector<double>& u);
+/// The size of the initial state the simulation takes: the linear block's.
+inline int InitialStateSize(const HammersteinWienerModel& model) { return InitialStateSize(model.orders); }
+
+/// ŷ for the model's own parameters (double), from rest or from an initial state (initial_state.h).
+std::vector<double> Simulate(const HammersteinWienerModel& model, const std::vector<double>& u,
+                             const std::vector<double>& initial_state = {});
 
 /// The equivalent-model freedoms of a Hammerstein–Wiener model and how the fit removes them.
 ///

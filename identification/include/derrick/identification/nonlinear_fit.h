@@ -13,9 +13,10 @@ namespace derrick::identification {
 
 /// Fitting block-oriented models (MATLAB's nlhw, and Wiener–Hammerstein) on simulation error:
 ///
-///   min over θ   Σ_e Σ_{t ≥ init_samples} (y_e(t) − ŷ_e(t; θ))²,
+///   min over θ (and d_e)   Σ_e Σ_{t ≥ init_samples} (y_e(t) − ŷ_e(t; θ, d_e))²,
 ///
-/// ŷ_e the free-run simulation of experiment e from rest. Each experiment is one residual block of
+/// ŷ_e the free-run simulation of experiment e from rest, or from its initial state d_e when
+/// estimate_initial_state is set. Each experiment is one residual block of
 /// derrick::solvers' Levenberg–Marquardt (Ceres), with exact Jacobians from ceres::Jet through the
 /// same templated simulation (SimulateHammersteinWiener / SimulateWienerHammerstein). `threads`
 /// run the multi-start's starts side by side (each start is independent, so the result does not
@@ -62,6 +63,9 @@ struct NonlinearFitOptions {
   unsigned seed = 1;
   int threads = 1;  ///< starts in parallel, then Jet passes within a start
   bool freeze_linear = false;  ///< use the given linear block(s) as is (spec.initial_* or the model's)
+  /// Estimate each experiment's initial state (the linear blocks' injections, oe_model.h) jointly
+  /// with the model, instead of starting every record from rest.
+  bool estimate_initial_state = false;
 };
 
 /// Throws InputError unless init_samples ≥ 0, max_iterations ≥ 1, starts ≥ 1 and threads ≥ 1.
@@ -110,6 +114,8 @@ struct NonlinearFit {
   double cost = 0.0;            ///< Σ_e Σ_{t ≥ init} (y − ŷ)²
   int iterations = 0;           ///< LM iterations of the best start
   std::vector<double> fit_percent;  ///< per experiment, 100·(1 − ‖y − ŷ‖/‖y − ȳ‖) over fitted samples
+  /// Per experiment, the estimated initial state (empty without estimate_initial_state).
+  std::vector<std::vector<double>> initial_states;
   int best_start = 0;
   std::vector<NonlinearFitStart> starts;
   double wall_s = 0.0;          ///< all starts

@@ -40,9 +40,12 @@
 //
 // Misuse and limits:
 // - init_samples discards the transient of a record that does not start at rest: those samples
-//   are simulated but not fitted. It does not estimate initial conditions (MATLAB's
-//   'InitialCondition','estimate'); for records that start in motion use a window a few slowest
-//   time constants long, or detrend.
+//   are simulated but not fitted. estimate_initial_state estimates each experiment's initial state
+//   (the injection of oe_model.h, MATLAB's 'InitialCondition','estimate') jointly with B and F, so
+//   that a record that starts in motion needs no long window; estimate_offset adds the output
+//   offset of a record that was not detrended (its starts are then fitted to the records minus
+//   their mean). Validate such a model on other data with an initial state from that data's first
+//   samples (initial_state.h).
 // - The OE criterion has local minima. One start (the better of ARX and IV) is enough on data with
 //   a decent signal-to-noise ratio and a persistently exciting input; raise `starts` for low SNR,
 //   high orders or poorly damped poles.
@@ -81,6 +84,11 @@ struct OeFitOptions {
   /// An extra start tried first, e.g. the previous model of the same rig. Its orders and sample time
   /// must match the fit's; it is stabilised like every start.
   std::optional<OeModel> initial_model;
+  /// Estimate each experiment's initial state (InitialStateSize values) with B and F.
+  bool estimate_initial_state = false;
+  /// Estimate the output offset (OeModel::offset), one for all experiments; else it stays 0 (or the
+  /// initial model's).
+  bool estimate_offset = false;
 };
 
 struct OeFitResult {
@@ -96,6 +104,8 @@ struct OeFitResult {
   bool stable = false;
   /// The winning start: "initial", "arx", "iv" or "perturbed k" (k from 1).
   std::string start;
+  /// Per experiment, the estimated initial state (empty entries without estimate_initial_state).
+  std::vector<std::vector<double>> initial_states;
 };
 
 /// Fits B and F on simulation error; see the top of this header. Throws InputError for invalid

@@ -45,8 +45,10 @@ double FitPercent(const std::vector<double>& y, const std::vector<double>& yhat,
 /// √(mean((y − ŷ)²)) over samples skip … N−1, in y's units.
 double RmsError(const std::vector<double>& y, const std::vector<double>& yhat, int skip = 0);
 
-/// The model's free-run output from rest (SimulateOe), what compare plots against y.
-std::vector<double> SimulateModel(const OeModel& model, const std::vector<double>& u);
+/// The model's free-run output B/F·u + offset (SimulateOe), what compare plots against y: from
+/// rest, or from an initial state (InitialStateSize values, initial_state.h).
+std::vector<double> SimulateModel(const OeModel& model, const std::vector<double>& u,
+                                  const std::vector<double>& initial_state = {});
 
 struct CorrelationTest {
   std::vector<double> lags;    ///< in samples: 0 … max_lag, or −max_lag … max_lag

@@ -39,17 +39,20 @@ std::vector<double> PackParameters(const WienerHammersteinModel& model);
 /// The inverse of PackParameters; throws InputError when theta has the wrong size.
 void UnpackParameters(const std::vector<double>& theta, WienerHammersteinModel& model);
 
-/// Free-run simulation from rest, ŷ(skip) … ŷ(n−1) into y[0 … n−skip−1], with the structure of
-/// `structure` and the packed parameters theta (T = double or a Jet). Allocation-free, const and
-/// reentrant; an unstable F1 or F2 makes ŷ grow without bound, so callers check finiteness.
+/// Free-run simulation, ŷ(skip) … ŷ(n−1) into y[0 … n−skip−1], with the structure of `structure`
+/// and the packed parameters theta (T = double or a Jet). initial_state: nullptr (from rest) or
+/// both blocks' injections, [d1 (InitialStateSize(first_orders)) | d2 (… second_orders)].
+/// Allocation-free, const and reentrant; an unstable F1 or F2 makes ŷ grow without bound, so
+/// callers check finiteness.
 template <typename T>
 void SimulateWienerHammerstein(const WienerHammersteinModel& structure, const T* theta, const double* u, int n, T* y,
-                               int skip = 0) {
+                               int skip = 0, const T* initial_state = nullptr) {
   const T* first = theta;
   const T* h = first + structure.first_orders.num_parameters();
   const T* second = h + structure.nonlinearity.num_parameters();
-  OeStreamFilter<T, double> first_block(structure.first_orders, first);
-  OeStreamFilter<T, T> second_block(structure.second_orders, second);
+  const T* second_state = initial_state ? initial_state + InitialStateSize(structure.first_orders) : nullptr;
+  OeStreamFilter<T, double> first_block(structure.first_orders, first, initial_state);
+  OeStreamFilter<T, T> second_block(structure.second_orders, second, second_state);
   for (int t = 0; t < n; ++t) {
     const T v = structure.nonlinearity.Evaluate(h, first_block.Step(u[t]));
     const T out = second_block.Step(v);
@@ -57,8 +60,14 @@ void SimulateWienerHammerstein(const WienerHammersteinModel& structure, const T*
   }
 }
 
-/// ŷ for the model's own parameters (double).
-std::vector<double> Simulate(const WienerHammersteinModel& model, const std::vector<double>& u);
+/// Both blocks' initial-state sizes together.
+inline int InitialStateSize(const WienerHammersteinModel& model) {
+  return InitialStateSize(model.first_orders) + InitialStateSize(model.second_orders);
+}
+
+/// ŷ for the model's own parameters (double), from rest or from an initial state (initial_state.h).
+std::vector<double> Simulate(const WienerHammersteinModel& model, const std::vector<double>& u,
+                             const std::vector<double>& initial_state = {});
 
 /// The gain freedoms of a Wiener–Hammerstein model and how the fit removes them:
 /// - unit_first_gain: B1(1)/F1(1) = 1, whenever the gain k of the first block can be moved through
