@@ -44,6 +44,9 @@ io::Dataset Load(const JobTable& t) {
     io::CsvOptions o;
     o.index_column = t.String("index_column", "");
     o.sample_time = t.Positive("sample_time", 0.0, true);
+    if (const auto units = t.OptionalTable("units")) {
+      for (const std::string& column : units->Keys()) o.column_units[column] = units->String(column);
+    }
     return io::ReadCsvDataset(file, o);
   }
   if (format == "las") return io::ReadLas(file);
@@ -129,7 +132,8 @@ std::string ExperimentHelp() {
          "  estimation experiments of each group and validated on that group's experiments)\n"
          "  generate = \"prototype_case1\" | \"prototype_case2\" (derrick's prototype model, 10.4.2; duration = 100,\n"
          "    log_interval = 0.02, load_mass = 100, seed = 1), or file = \"...\" (relative to the job file) with\n"
-         "    format = \"auto\" | \"csv\" | \"las\" | \"witsml\" | \"mat\", log = \"name\" (WITSML), index_column, sample_time\n"
+         "    format = \"auto\" | \"csv\" | \"las\" | \"witsml\" | \"mat\", log = \"name\" (WITSML), index_column, sample_time,\n"
+         "    units = { column = \"unit\" } (CSV: units for headers that have none)\n"
          "  input, output (channel names); segment = [from, to] (index, SI); nulls = \"fail\" | \"interpolate\" |\n"
          "  \"remove\"; resample = dt (s); detrend = \"none\" | \"mean\" | \"linear\"\n";
 }

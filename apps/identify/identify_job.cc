@@ -8,6 +8,7 @@
 
 #include "derrick/identification/continuous_model.h"
 #include "derrick/identification/hammerstein_wiener.h"
+#include "derrick/identification/initial_state.h"
 #include "derrick/identification/nonlinear_fit.h"
 #include "derrick/identification/oe_fit.h"
 #include "derrick/identification/validation.h"
@@ -32,7 +33,14 @@ struct IdentifySettings {
   int init_samples = 0, fit_skip = 0, starts = 3, max_iterations = 100;
   unsigned seed = 1;
   std::string continuous = "zoh";
+  bool estimate_state = false;  ///< initial_state = "estimate"
+  bool offset = false;          ///< OE models carry an output offset
 };
+
+// The initial-state size of the model a spec describes (oe_model.h).
+int InitialStateSize(const ModelSpec& m) {
+  return id::InitialStateSize(m.orders) + (m.type == "wh" ? id::InitialStateSize(m.second) : 0);
+}
 
 IdentifySettings ReadSettings(const JobTable& root) {
   IdentifySettings s;
@@ -43,6 +51,8 @@ IdentifySettings ReadSettings(const JobTable& root) {
     s.max_iterations = static_cast<int>(t->Integer("max_iterations", 100));
     s.seed = static_cast<unsigned>(t->Integer("seed", 1));
     s.continuous = t->Choice("continuous", {"zoh", "tustin", "none"}, "zoh");
+    s.estimate_state = t->Choice("initial_state", {"zero", "estimate"}, "zero") == "estimate";
+    s.offset = t->Bool("offset", false);
     if (s.init_samples < 0) t->Fail("init_samples", "must be >= 0");
     if (s.fit_skip < 0) t->Fail("fit_skip", "must be >= 0");
     if (s.starts < 1 || s.starts > 100) t->Fail("starts", "must be in 1..100");
@@ -53,10 +63,16 @@ IdentifySettings ReadSettings(const JobTable& root) {
 
 using FittedModel = std::variant<id::OeModel, id::HammersteinWienerModel, id::WienerHammersteinModel>;
 
-std::vector<double> SimulateFitted(const FittedModel& m, const std::vector<double>& u) {
-  if (const auto* oe = std::get_if<id::OeModel>(&m)) return id::SimulateModel(*oe, u);
-  if (const auto* hw = std::get_if<id::HammersteinWienerModel>(&m)) return id::Simulate(*hw, u);
-  return id::Simulate(std::get<id::WienerHammersteinModel>(m), u);
+std::vector<double> SimulateFitted(const FittedModel& m, const std::vector<double>& u, const std::vector<double>& state) {
+  if (const auto* oe = std::get_if<id::OeModel>(&m)) return id::SimulateModel(*oe, u, state);
+  if (const auto* hw = std::get_if<id::HammersteinWienerModel>(&m)) return id::Simulate(*hw, u, state);
+  return id::Simulate(std::get<id::WienerHammersteinModel>(m), u, state);
+}
+
+// The state of a record from its first `window` samples, the model fixed (initial_state.h).
+std::vector<double> WindowState(const FittedModel& m, const std::vector<double>& u, const std::vector<double>& y,
+                                int window) {
+  return std::visit([&](const auto& model) { return id::EstimateInitialState(model, u, y, window); }, m);
 }
 
 nlohmann::json NonlinearityJson(const id::Nonlinearity& n, const std::vector<double>& params) {
@@ -79,7 +95,8 @@ nlohmann::json ModelJson(const ModelSpec& spec, const FittedModel& m, const Iden
   if (const auto* oe = std::get_if<id::OeModel>(&m)) {
     j["sample_time_s"] = oe->sample_time;
     j["discrete"] = OeJson(oe->orders, oe->Parameters());
-    j["discrete"]["form"] = "y(t) = B(q)/F(q) u(t - nk), B = b1 + b2 q^-1 + ..., F = 1 + f1 q^-1 + ...";
+    j["discrete"]["offset"] = oe->offset;
+    j["discrete"]["form"] = "y(t) = B(q)/F(q) u(t - nk) + offset, B = b1 + b2 q^-1 + ..., F = 1 + f1 q^-1 + ...";
     if (s.continuous != "none") {
       const id::Method method = s.continuous == "zoh" ? id::Method::kZoh : id::Method::kTustin;
       try {
@@ -148,6 +165,8 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, do
     o.starts = s.starts;
     o.seed = s.seed;
     o.threads = threads;
+    o.estimate_initial_state = s.estimate_state;
+    o.estimate_offset = s.offset;
     const id::OeFitResult r = id::FitOe(spec.orders, est, ts, o);
     out.model = r.model;
     out.status = r.stable ? "fitted" : "unstable";
@@ -161,6 +180,7 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, do
     o.starts = s.starts;
     o.seed = s.seed;
     o.threads = threads;
+    o.estimate_initial_state = s.estimate_state;
     if (spec.type == "hw") {
       id::HammersteinWienerSpec hs;
       hs.input = spec.input;
@@ -222,6 +242,16 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
   for (size_t g = 0; g < groups.size(); ++g) {
     if (estimation[g].empty()) throw InputError("group '" + groups[g] + "' has no experiment with role = \"estimation\"");
   }
+  if (settings.estimate_state) {
+    for (const ModelSpec& m : models) {
+      if (settings.init_samples < InitialStateSize(m)) {
+        throw InputError("[identify]: initial_state = \"estimate\" takes each record's state from its first init_samples = " +
+                         std::to_string(settings.init_samples) + " samples, fewer than the " +
+                         std::to_string(InitialStateSize(m)) + " values of model '" + m.name +
+                         "' (set init_samples >= " + std::to_string(InitialStateSize(m)) + ")");
+      }
+    }
+  }
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
   OutputDirectory dir(out, {job.path()});
 
@@ -249,7 +279,13 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
                          {"starts", settings.starts},
                          {"max_iterations", settings.max_iterations},
                          {"continuous", settings.continuous},
-                         {"fit_percent", "100 (1 - |y - yhat| / |y - mean y|), free-run simulation from rest"}};
+                         {"initial_state", settings.estimate_state ? "estimate" : "zero"},
+                         {"offset", settings.offset},
+                         {"fit_percent", settings.estimate_state
+                                             ? "100 (1 - |y - yhat| / |y - mean y|) after fit_skip samples, free-run "
+                                               "simulation from the state estimated on the first init_samples"
+                                             : "100 (1 - |y - yhat| / |y - mean y|) after fit_skip samples, free-run "
+                                               "simulation from rest"}};
 
   ReportBuilder report;
   report.Heading(1, "identify: " + name);
@@ -292,11 +328,14 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
         if (e.group != groups[g]) continue;
         const std::vector<double>& u = e.data.Find(e.input).values;
         const std::vector<double>& y = e.data.Find(e.output).values;
-        const std::vector<double> yhat = SimulateFitted(fit.model, u);
+        const std::vector<double> state =
+            settings.estimate_state ? WindowState(fit.model, u, y, settings.init_samples) : std::vector<double>{};
+        const std::vector<double> yhat = SimulateFitted(fit.model, u, state);
         const double fitp = id::FitPercent(y, yhat, settings.fit_skip);
         const double rms = id::RmsError(y, yhat, settings.fit_skip);
         nlohmann::json pe = {{"experiment", e.name}, {"role", e.role}, {"fit_percent", fitp},
                              {"rms_error", rms}, {"rms_error_unit", e.data.Find(e.output).unit}};
+        if (settings.estimate_state) pe["initial_state"] = state;
         if (&e == plot_exp) {
           std::vector<double> res(y.size());
           for (size_t k = 0; k < y.size(); ++k) res[k] = y[k] - yhat[k];
@@ -363,7 +402,9 @@ std::string IdentifyHelp() {
          "  name, description\n"
          "[identify] init_samples = 0 (simulated, not fitted: the initialisation window), fit_skip = init_samples\n"
          "  (samples left out of fit % and RMS), starts = 3 (multi-start), max_iterations = 100, seed = 1,\n"
-         "  continuous = \"zoh\" | \"tustin\" | \"none\" (the continuous form of OE models in models.json)\n" +
+         "  continuous = \"zoh\" | \"tustin\" | \"none\" (the continuous form of OE models in models.json),\n"
+         "  initial_state = \"zero\" | \"estimate\" (estimated with the fit, and for every record from its first\n"
+         "  init_samples samples), offset = false (OE models fit an output offset: records need no detrending)\n" +
          ExperimentHelp() +
          "[[model]] name, type = \"oe\" | \"hw\" | \"wh\"; nb = 2, nf = 2, nk = 1;\n"
          "  hw: input = \"pwlinear(10)\", output = \"unitgain\" (pwlinear(N), sigmoid(N), saturation, deadzone,\n"

@@ -186,6 +186,23 @@ constexpr std::array kSpellings = {
     Spelling{"kg.m2", {1.0, 0.0, "kg.m2"}},
     Spelling{"kg.m^2", {1.0, 0.0, "kg.m2"}},
     Spelling{"kg*m2", {1.0, 0.0, "kg.m2"}},
+    // Electrical: the sensors' and actuators' own signals (the cascaded-tanks rig logs volts), and
+    // the resistivity and energy curves of well logs.
+    Spelling{"V", {1.0, 0.0, "V"}},
+    Spelling{"mV", {1e-3, 0.0, "V"}, false},
+    Spelling{"A", {1.0, 0.0, "A"}, false},
+    Spelling{"mA", {1e-3, 0.0, "A"}, false},
+    Spelling{"ohm.m", {1.0, 0.0, "ohm.m"}},
+    Spelling{"ohmm", {1.0, 0.0, "ohm.m"}},
+    Spelling{"J", {1.0, 0.0, "J"}},
+    Spelling{"kJ", {1e3, 0.0, "J"}},
+    // Sonic slowness.
+    Spelling{"s/m", {1.0, 0.0, "s/m"}},
+    Spelling{"us/ft", {1e-6 / kFoot, 0.0, "s/m"}},
+    Spelling{"us/m", {1e-6, 0.0, "s/m"}},
+    // Gamma ray in API units: a count scale with no SI form, kept as is.
+    Spelling{"gAPI", {1.0, 0.0, "gAPI"}},
+    Spelling{"API", {1.0, 0.0, "gAPI"}},
 };
 
 std::string_view Trim(std::string_view text) {

@@ -1,6 +1,7 @@
 // `derrick identify` end to end: a transfer function fitted to a generated prototype log, written
 // to models.json, and loaded as the design plant of a loop-shaping controller in a simulate job.
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 
@@ -75,6 +76,40 @@ nk = 1
   CHECK(sj["design_margins"][0]["controller"] == "LSC");
   const std::string bad = sim.substr(0, sim.find("plant_model")) + "plant_model = \"nope\"\n";
   CHECK_THROWS_AS(RunSimulateJob(JobFile::Parse(bad, tmp.path() / "bad.toml"), so), InputError);
+}
+
+TEST_CASE("The cascaded-tanks example follows the benchmark protocol and beats the LTI reference",
+          "[identify][app][shared_data]") {
+  const fs::path example = fs::path(DERRICK_SOURCE_DIR) / "examples" / "cascaded_tanks.toml";
+  const fs::path data = fs::path(DERRICK_SOURCE_DIR) / ".." / "shared" / "data" / "cascaded_tanks" / "dataBenchmark.csv";
+  if (!fs::exists(data)) {
+    WARN("skipped: " << data << " is absent (shared data folder missing)");
+    return;
+  }
+  TempDir tmp;
+  RunOptions o;
+  o.quiet = true;
+  o.out_dir = tmp.path() / "tanks";
+  nlohmann::json summary;
+  REQUIRE(RunIdentifyJob(JobFile::Load(example), o, &summary) == kExitOk);
+  // The protocol: states from the first 5 validation samples, RMS after them, raw records.
+  CHECK(summary["settings"]["initial_state"] == "estimate");
+  CHECK(summary["settings"]["fit_skip"] == 5);
+  double best_linear = 1e9, best_nonlinear = 1e9;
+  for (const auto& m : summary["models"]) {
+    for (const auto& e : m["experiments"]) {
+      if (e["role"] != "validation") continue;
+      const double rms = e["rms_error"].get<double>();
+      CHECK(e["rms_error_unit"] == "V");
+      double& best = m["structure"].get<std::string>().rfind("OE", 0) == 0 ? best_linear : best_nonlinear;
+      best = std::min(best, rms);
+    }
+  }
+  INFO("test RMS: best OE " << best_linear << " V, best block-oriented " << best_nonlinear << " V");
+  // ../shared/data/README.md: LTI 0.588 V. The OE model is an LTI model too and lands on it (0.590
+  // measured); the nonlinear ones must beat it.
+  CHECK(best_linear < 0.60);
+  CHECK(best_nonlinear < 0.588);
 }
 
 }  // namespace

@@ -59,6 +59,14 @@ TEST_CASE("Known rig-unit conversions to SI", "[units]") {
   CHECK(ToSi(50.0, "%") == Rel(0.5));
   CHECK(ToSi(2.0, "") == Rel(2.0));
   CHECK(ToSi(2.0, "min") == Rel(120.0));
+  // Electrical signals and well-log curves.
+  CHECK(ToSi(5.0, "V") == Rel(5.0));
+  CHECK(ToSi(250.0, "mV") == Rel(0.25));
+  CHECK(ToSi(20.0, "mA") == Rel(0.02));
+  CHECK(ToSi(2.5, "OHMM") == Rel(2.5));
+  CHECK(ToSi(2.5, "ohm.m") == Rel(2.5));
+  CHECK(ToSi(100.0, "us/ft") == Rel(100e-6 / 0.3048));  // sonic slowness
+  CHECK(ToSi(80.0, "GAPI") == Rel(80.0));
 }
 
 TEST_CASE("Temperatures are affine", "[units]") {
@@ -107,6 +115,8 @@ TEST_CASE("Spellings are trimmed, and case is forgiven only where it cannot chan
   REQUIRE_THROWS_AS(LookupUnit("mpa"), InputError);
   REQUIRE_THROWS_WITH(LookupUnit("mpa"), Contains("did you mean 'MPa'"));
   REQUIRE_THROWS_AS(LookupUnit("nm"), InputError);
+  REQUIRE_THROWS_AS(LookupUnit("MV"), InputError);  // megavolt, not mV
+  REQUIRE_THROWS_AS(LookupUnit("ma"), InputError);
 }
 
 TEST_CASE("Unknown units throw InputError listing the known ones", "[units]") {
