@@ -15,6 +15,7 @@
 #include "derrick/identification/wiener_hammerstein.h"
 #include "derrick/input_error.h"
 #include "identify/experiment_spec.h"
+#include "identify/model_json.h"
 #include "identify/model_spec.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"
@@ -61,13 +62,7 @@ IdentifySettings ReadSettings(const JobTable& root) {
   return s;
 }
 
-using FittedModel = std::variant<id::OeModel, id::HammersteinWienerModel, id::WienerHammersteinModel>;
-
-std::vector<double> SimulateFitted(const FittedModel& m, const std::vector<double>& u, const std::vector<double>& state) {
-  if (const auto* oe = std::get_if<id::OeModel>(&m)) return id::SimulateModel(*oe, u, state);
-  if (const auto* hw = std::get_if<id::HammersteinWienerModel>(&m)) return id::Simulate(*hw, u, state);
-  return id::Simulate(std::get<id::WienerHammersteinModel>(m), u, state);
-}
+using FittedModel = IdentifiedModel;
 
 // The state of a record from its first `window` samples, the model fixed (initial_state.h).
 std::vector<double> WindowState(const FittedModel& m, const std::vector<double>& u, const std::vector<double>& y,
@@ -75,53 +70,23 @@ std::vector<double> WindowState(const FittedModel& m, const std::vector<double>&
   return std::visit([&](const auto& model) { return id::EstimateInitialState(model, u, y, window); }, m);
 }
 
-nlohmann::json NonlinearityJson(const id::Nonlinearity& n, const std::vector<double>& params) {
-  return {{"kind", id::ToString(n.spec())},
-          {"breakpoints", n.breakpoints()},
-          {"range", {n.range_lo(), n.range_hi()}},
-          {"parameters", params}};
-}
-
-nlohmann::json OeJson(const id::OeOrders& o, const std::vector<double>& theta) {
-  return {{"nb", o.nb},
-          {"nf", o.nf},
-          {"nk", o.nk},
-          {"b", std::vector<double>(theta.begin(), theta.begin() + o.nb)},
-          {"f", std::vector<double>(theta.begin() + o.nb, theta.end())}};
-}
-
-nlohmann::json ModelJson(const ModelSpec& spec, const FittedModel& m, const IdentifySettings& s) {
-  nlohmann::json j = {{"name", spec.name}, {"type", spec.type}};
-  if (const auto* oe = std::get_if<id::OeModel>(&m)) {
-    j["sample_time_s"] = oe->sample_time;
-    j["discrete"] = OeJson(oe->orders, oe->Parameters());
-    j["discrete"]["offset"] = oe->offset;
-    j["discrete"]["form"] = "y(t) = B(q)/F(q) u(t - nk) + offset, B = b1 + b2 q^-1 + ..., F = 1 + f1 q^-1 + ...";
-    if (s.continuous != "none") {
-      const id::Method method = s.continuous == "zoh" ? id::Method::kZoh : id::Method::kTustin;
-      try {
-        const lti::TransferFunction c = id::ToContinuous(*oe, method);
-        j["continuous"] = {{"method", s.continuous},
-                           {"numerator", std::vector<double>(c.numerator().data(), c.numerator().data() + c.numerator().size())},
-                           {"denominator",
-                            std::vector<double>(c.denominator().data(), c.denominator().data() + c.denominator().size())},
-                           {"dead_time_s", id::ContinuousDeadTime(*oe, method)},
-                           {"form", "N(s)/D(s), highest power first"}};
-      } catch (const InputError& e) {
-        j["continuous"] = {{"error", e.what()}};
-      }
+nlohmann::json ModelJson(const ModelSpec& spec, const FittedModel& m, const IdentifySettings& s, const ModelChannel& input,
+                         const ModelChannel& output) {
+  nlohmann::json j = ModelEntryJson({spec.name, m, input, output});
+  if (const auto* oe = std::get_if<id::OeModel>(&m); oe && s.continuous != "none") {
+    const id::Method method = s.continuous == "zoh" ? id::Method::kZoh : id::Method::kTustin;
+    try {
+      const lti::TransferFunction c = id::ToContinuous(*oe, method);
+      j["continuous"] = {{"method", s.continuous},
+                         {"numerator", std::vector<double>(c.numerator().data(), c.numerator().data() + c.numerator().size())},
+                         {"denominator",
+                          std::vector<double>(c.denominator().data(), c.denominator().data() + c.denominator().size())},
+                         {"dead_time_s", id::ContinuousDeadTime(*oe, method)},
+                         {"offset", oe->offset},
+                         {"form", "N(s)/D(s) + offset, highest power first"}};
+    } catch (const InputError& e) {
+      j["continuous"] = {{"error", e.what()}};
     }
-  } else if (const auto* hw = std::get_if<id::HammersteinWienerModel>(&m)) {
-    j["sample_time_s"] = hw->sample_time;
-    j["input_nonlinearity"] = NonlinearityJson(hw->input, hw->input_params);
-    j["linear"] = OeJson(hw->orders, hw->oe_params);
-    j["output_nonlinearity"] = NonlinearityJson(hw->output, hw->output_params);
-  } else {
-    const auto& wh = std::get<id::WienerHammersteinModel>(m);
-    j["sample_time_s"] = wh.sample_time;
-    j["first_linear"] = OeJson(wh.first_orders, wh.first_params);
-    j["nonlinearity"] = NonlinearityJson(wh.nonlinearity, wh.nonlinearity_params);
-    j["second_linear"] = OeJson(wh.second_orders, wh.second_params);
   }
   return j;
 }
@@ -330,7 +295,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
         const std::vector<double>& y = e.data.Find(e.output).values;
         const std::vector<double> state =
             settings.estimate_state ? WindowState(fit.model, u, y, settings.init_samples) : std::vector<double>{};
-        const std::vector<double> yhat = SimulateFitted(fit.model, u, state);
+        const std::vector<double> yhat = SimulateIdentified(fit.model, u, state);
         const double fitp = id::FitPercent(y, yhat, settings.fit_skip);
         const double rms = id::RmsError(y, yhat, settings.fit_skip);
         nlohmann::json pe = {{"experiment", e.name}, {"role", e.role}, {"fit_percent", fitp},
@@ -362,7 +327,12 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
       }
       r["experiments"] = per;
       results.push_back(r);
-      nlohmann::json mj = ModelJson(spec, fit.model, settings);
+      // The channels the model maps: those of the group's first estimation record.
+      const ExperimentSpec& source = *std::find_if(experiments.begin(), experiments.end(), [&](const ExperimentSpec& e) {
+        return e.group == groups[g] && e.role == "estimation";
+      });
+      nlohmann::json mj = ModelJson(spec, fit.model, settings, {source.input, source.data.Find(source.input).unit},
+                                    {source.output, source.data.Find(source.output).unit});
       mj["name"] = label;
       models_json.push_back(mj);
     }

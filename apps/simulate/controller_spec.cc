@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "derrick/input_error.h"
+#include "identify/model_json.h"
 #include "simulate/controller_factory.h"
 
 namespace derrick::app {
@@ -86,31 +87,15 @@ AnyLoopController MakeLoopController(const ControllerSpec& s, const LoopContext&
 }
 
 lti::TransferFunction ContinuousModelFromFile(const std::string& path, const std::string& model) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the models file");
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
+  const nlohmann::json m = FindModelJson(path, model);
+  if (!m.contains("continuous") || !m["continuous"].contains("numerator")) {
+    throw InputError(path + ": model '" + model +
+                     "' has no continuous transfer function (only OE models do, and only when its conversion succeeded)");
   }
-  if (!j.contains("derrick_models") || !j["derrick_models"].is_array()) {
-    throw InputError(path + ": not a models.json of derrick identify (no \"derrick_models\" array)");
-  }
-  std::string names;
-  for (const nlohmann::json& m : j["derrick_models"]) {
-    const std::string name = m.value("name", "");
-    names += (names.empty() ? "" : ", ") + name;
-    if (name != model) continue;
-    if (!m.contains("continuous") || !m["continuous"].contains("numerator")) {
-      throw InputError(path + ": model '" + model + "' has no continuous transfer function (only OE models do, and only when its conversion succeeded)");
-    }
-    const std::vector<double> num = m["continuous"]["numerator"].get<std::vector<double>>();
-    const std::vector<double> den = m["continuous"]["denominator"].get<std::vector<double>>();
-    return lti::TransferFunction(Eigen::Map<const Eigen::VectorXd>(num.data(), static_cast<Eigen::Index>(num.size())),
-                                 Eigen::Map<const Eigen::VectorXd>(den.data(), static_cast<Eigen::Index>(den.size())));
-  }
-  throw InputError(path + ": no model named '" + model + "' (models: " + names + ")");
+  const std::vector<double> num = m["continuous"]["numerator"].get<std::vector<double>>();
+  const std::vector<double> den = m["continuous"]["denominator"].get<std::vector<double>>();
+  return lti::TransferFunction(Eigen::Map<const Eigen::VectorXd>(num.data(), static_cast<Eigen::Index>(num.size())),
+                               Eigen::Map<const Eigen::VectorXd>(den.data(), static_cast<Eigen::Index>(den.size())));
 }
 
 std::vector<std::string> TunableKeys(const std::string& type) {

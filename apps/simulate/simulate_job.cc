@@ -8,6 +8,7 @@
 #include "derrick/model/drilling_plant.h"
 #include "derrick/units/units.h"
 #include "simulate/case_runner.h"
+#include "simulate/identified_model_job.h"
 #include "simulate/simulate_spec.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"
@@ -124,6 +125,7 @@ PlotSeries SeriesOf(const sim::SignalLog& log, const std::string& signal, const 
 }  // namespace
 
 int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+  if (IsIdentifiedPlantJob(job)) return RunIdentifiedModelJob(job, options, summary_out);
   const SimulateSpec spec = ReadSimulateSpec(job.root());
   job.CheckAllKeysUsed();
   std::vector<PlotRequest> plots = spec.plots.empty() ? DefaultPlots(spec) : spec.plots;

@@ -8,6 +8,7 @@
 #include "derrick/input_error.h"
 #include "derrick/units/units.h"
 #include "job/signal_spec.h"
+#include "simulate/identified_model_job.h"
 #include "simulate/plant_traits.h"
 
 namespace derrick::app {
@@ -363,6 +364,7 @@ std::string SimulateHelp() {
      << SupervisionHelp()
      << "[[output.plot]] file, title, signals = [...], unit = \"rpm\" (display unit), overlay_cases = false\n"
         "[analysis] from = 0 (s): start of the window for the stick-slip statistics\n\n"
+     << IdentifiedPlantHelp() << "\n"
      << SignalHelp() << "\n";
   return os.str();
 }

@@ -2,7 +2,9 @@
 // to models.json, and loaded as the design plant of a loop-shaping controller in a simulate job.
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +13,7 @@
 #include "cli/run_options.h"
 #include "derrick/input_error.h"
 #include "identify/identify_job.h"
+#include "identify/model_json.h"
 #include "job/job_table.h"
 #include "simulate/controller_spec.h"
 #include "simulate/simulate_job.h"
@@ -76,6 +79,77 @@ nk = 1
   CHECK(sj["design_margins"][0]["controller"] == "LSC");
   const std::string bad = sim.substr(0, sim.find("plant_model")) + "plant_model = \"nope\"\n";
   CHECK_THROWS_AS(RunSimulateJob(JobFile::Parse(bad, tmp.path() / "bad.toml"), so), InputError);
+
+  // The same model as the plant of a simulate job: its output must be the OE recursion of the
+  // coefficients in models.json, computed here independently.
+  const std::string plant_job = "name = \"oe_plant\"\n[plant]\ntype = \"identified\"\nmodel_file = \"id/models.json\"\n"
+                                "model = \"oe22\"\n[simulation]\nduration = 2.0\n[scenario]\n"
+                                "input = { type = \"step\", time = 0.1, after = 0.004 }\n";
+  so.out_dir = tmp.path() / "plant";
+  nlohmann::json pj;
+  REQUIRE(RunSimulateJob(JobFile::Parse(plant_job, tmp.path() / "plant.toml"), so, &pj) == kExitOk);
+  const nlohmann::json file = nlohmann::json::parse(std::ifstream(models));
+  const nlohmann::json& d = file["derrick_models"][0]["discrete"];
+  const std::vector<double> b = d["b"], f = d["f"];
+  const double ts = file["derrick_models"][0]["sample_time_s"], offset = d["offset"];
+  std::vector<double> x;
+  for (int k = 0; k * ts <= 2.0 + 1e-9; ++k) {
+    double v = 0.0;
+    for (int j = 0; j < 2; ++j) {
+      if (k - 1 - j >= 0 && (k - 1 - j) * ts >= 0.1 - 1e-12) v += b[j] * 0.004;  // nk = 1
+    }
+    for (int i = 1; i <= 2; ++i) {
+      if (k - i >= 0) v -= f[i - 1] * x[k - i];
+    }
+    x.push_back(v);
+  }
+  CHECK(pj["samples"].get<size_t>() == x.size());
+  CHECK(pj["output"]["final"].get<double>() == Approx(x.back() + offset).epsilon(1e-9));
+  CHECK(pj["output"]["unit"] == "m/s");
+  const std::string missing = plant_job.substr(0, plant_job.find("model = ")) + "model = \"nope\"\n" +
+                              plant_job.substr(plant_job.find("[simulation]"));
+  CHECK_THROWS_AS(RunSimulateJob(JobFile::Parse(missing, tmp.path() / "missing.toml"), so), InputError);
+  CHECK_FALSE(fs::exists(tmp.path() / "missing"));
+}
+
+TEST_CASE("Block-oriented models survive models.json: written, read back, simulated alike", "[identify][app]") {
+  namespace id = identification;
+  id::HammersteinWienerModel hw;
+  hw.input = id::Nonlinearity::PiecewiseLinear({-1.0, 0.0, 1.0});
+  hw.input_params = {-0.8, 0.1, 1.2};
+  hw.orders = {2, 2, 1};
+  hw.oe_params = {0.12, 0.08, -1.5, 0.7};
+  hw.output = id::Nonlinearity::SigmoidNetwork(2, -1.0, 1.0);
+  hw.output_params = {0.1, 0.9, 0.5, 2.0, 0.1, -0.3, 1.5, -0.2};
+  hw.sample_time = 0.02;
+  id::WienerHammersteinModel wh;
+  wh.first_orders = {1, 1, 1};
+  wh.first_params = {0.3, -0.7};
+  wh.nonlinearity = id::Nonlinearity::Saturation(-1.0, 1.0);
+  wh.nonlinearity_params = {-0.5, 0.6};
+  wh.second_orders = {2, 1, 0};
+  wh.second_params = {1.0, 0.6, -0.2};
+  wh.sample_time = 0.02;
+  TempDir tmp;
+  const fs::path file = tmp.path() / "models.json";
+  {
+    nlohmann::json all = nlohmann::json::array();
+    all.push_back(ModelEntryJson({"hw", hw, {"torque", "N.m"}, {"speed", "m/s"}}));
+    all.push_back(ModelEntryJson({"wh", wh, {"torque", "N.m"}, {"speed", "m/s"}}));
+    std::ofstream(file) << nlohmann::json{{"derrick_models", all}}.dump();
+  }
+  std::vector<double> u(300);
+  for (size_t t = 0; t < u.size(); ++t) u[t] = std::sin(0.05 * static_cast<double>(t)) * 1.3;
+  const IdentifiedModelEntry hw_back = ReadIdentifiedModel(file, "hw"), wh_back = ReadIdentifiedModel(file, "wh");
+  CHECK(hw_back.input.unit == "N.m");
+  CHECK(SimulateIdentified(hw_back.model, u) == SimulateIdentified(hw, u));
+  CHECK(SimulateIdentified(wh_back.model, u) == SimulateIdentified(wh, u));
+  CHECK_THROWS_AS(ReadIdentifiedModel(file, "nope"), InputError);
+  // A hand-edited entry with a parameter missing names the field.
+  nlohmann::json broken = nlohmann::json::parse(std::ifstream(file));
+  broken["derrick_models"][0]["linear"].erase("f");
+  std::ofstream(file) << broken.dump();
+  CHECK_THROWS_WITH(ReadIdentifiedModel(file, "hw"), Catch::Contains("linear") && Catch::Contains("\"f\""));
 }
 
 TEST_CASE("The cascaded-tanks example follows the benchmark protocol and beats the LTI reference",

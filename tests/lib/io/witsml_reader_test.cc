@@ -175,16 +175,16 @@ TEST_CASE("WITSML log recorded upwards is reversed; namespace prefixes are accep
 }
 
 TEST_CASE("WITSML unknown units: an error naming the curve, or kept unconverted", "[io][witsml]") {
-  std::string xml = Replace(kDepthLog, "<unit>c/s</unit>", "<unit>ohm.m</unit>");
-  xml = Replace(xml, "m,kN,c/s,unitless", "m,kN,ohm.m,unitless");
+  std::string xml = Replace(kDepthLog, "<unit>c/s</unit>", "<unit>furlong</unit>");
+  xml = Replace(xml, "m,kN,c/s,unitless", "m,kN,furlong,unitless");
   // <unitList> text starts at column 11 of line 16; "m,kN," is 5 bytes.
   CHECK_THAT(ParseError(xml), Contains("fixture.xml:16:16:") && Contains("'RPM'") &&
-                                  Contains("'ohm.m'") && Contains("skip_unknown_units"));
+                                  Contains("'furlong'") && Contains("skip_unknown_units"));
 
   const Dataset log = ParseWitsmlLogs(xml, "fixture.xml", {.skip_unknown_units = true}).at(0);
   const Channel& rpm = log.Find("RPM");
   CHECK(rpm.unit.empty());
-  CHECK(rpm.source_unit == "ohm.m");
+  CHECK(rpm.source_unit == "furlong");
   CHECK(rpm.values == std::vector<double>{2.0, 0.5, 1.5});
   CHECK(log.Find("WOB").unit == "N");  // known units are still converted
 }
@@ -318,12 +318,13 @@ TEST_CASE("WITSML Volve ReamData depth log", "[io][witsml][data]") {
     return;
   }
   const std::string raw = ReadText(path);
-  // By default an unknown unit is an error; MROUT (mud resistivity, ohm.m) is the first one in
-  // <unitList> order. The file is one line, so the column is the byte offset + 1.
+  // By default an unknown unit is an error; TOTGAS_AVG's 'Euc' (an "engineering unit count" of the
+  // gas detector, no physical unit) is the first one in <unitList> order. The file is one line, so
+  // the column is the byte offset + 1.
   const size_t list = raw.find("<unitList>");
-  const size_t ohm = raw.find(",ohm.m,", list) + 1;
-  CHECK_THROWS_WITH(ReadWitsmlLogs(path), Contains(":1:" + std::to_string(ohm + 1) + ":") &&
-                                              Contains("'MROUT'") && Contains("'ohm.m'"));
+  const size_t euc = raw.find(",Euc,", list) + 1;
+  CHECK_THROWS_WITH(ReadWitsmlLogs(path), Contains(":1:" + std::to_string(euc + 1) + ":") &&
+                                              Contains("'TOTGAS_AVG'") && Contains("'Euc'"));
 
   const std::vector<Dataset> logs = ReadWitsmlLogs(path, {.skip_unknown_units = true});
   REQUIRE(logs.size() == 1);
@@ -337,8 +338,9 @@ TEST_CASE("WITSML Volve ReamData depth log", "[io][witsml][data]") {
   CHECK_THAT(log.source, Contains("skipped non-numeric curves: Time"));
   CHECK(log.index.front() == 2292.0);
   CHECK(log.index.back() == 2373.0);
-  CHECK(log.Find("MROUT").unit.empty());
-  CHECK(log.Find("MROUT").source_unit == "ohm.m");
+  CHECK(log.Find("TOTGAS_AVG").unit.empty());
+  CHECK(log.Find("TOTGAS_AVG").source_unit == "Euc");
+  CHECK(log.Find("MROUT").unit == "ohm.m");  // mud resistivity, a known unit
   // c/s -> rad/s, and N stays N; the reference is the raw text times 2*pi.
   CHECK(log.Find("BIT_RPM_MAX").values[0] ==
         Approx(RawValue(raw, "BIT_RPM_MAX", 0) * kTwoPi).epsilon(1e-15));

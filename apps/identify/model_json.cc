@@ -1,0 +1,199 @@
+#include "identify/model_json.h"
+
+#include <cmath>
+#include <fstream>
+#include <tuple>
+
+#include "derrick/identification/validation.h"
+#include "derrick/input_error.h"
+
+namespace derrick::app {
+namespace {
+
+namespace id = identification;
+
+nlohmann::json NonlinearityJson(const id::Nonlinearity& n, const std::vector<double>& params) {
+  return {{"kind", id::ToString(n.spec())},
+          {"breakpoints", n.breakpoints()},
+          {"range", {n.range_lo(), n.range_hi()}},
+          {"parameters", params}};
+}
+
+nlohmann::json OeJson(const id::OeOrders& o, const std::vector<double>& theta) {
+  return {{"nb", o.nb},
+          {"nf", o.nf},
+          {"nk", o.nk},
+          {"b", std::vector<double>(theta.begin(), theta.begin() + o.nb)},
+          {"f", std::vector<double>(theta.begin() + o.nb, theta.end())}};
+}
+
+// Reading: every field is checked, so a hand-edited file fails with the field's name.
+class EntryReader final {
+ public:
+  explicit EntryReader(std::string where) : where_(std::move(where)) {}
+
+  const nlohmann::json& Field(const nlohmann::json& parent, const std::string& key, const std::string& at) const {
+    if (!parent.is_object() || !parent.contains(key)) throw InputError(where_ + ": " + at + " has no \"" + key + "\"");
+    return parent.at(key);
+  }
+  template <class T>
+  T Get(const nlohmann::json& parent, const std::string& key, const std::string& at) const {
+    try {
+      return Field(parent, key, at).get<T>();
+    } catch (const nlohmann::json::exception&) {
+      throw InputError(where_ + ": " + at + "." + key + " has the wrong type");
+    }
+  }
+
+  id::OeOrders Orders(const nlohmann::json& block, const std::string& at) const {
+    id::OeOrders o{Get<int>(block, "nb", at), Get<int>(block, "nf", at), Get<int>(block, "nk", at)};
+    id::ValidateOeOrders(o, where_ + ": " + at);
+    return o;
+  }
+  std::vector<double> Theta(const nlohmann::json& block, const std::string& at) const {
+    std::vector<double> theta = Get<std::vector<double>>(block, "b", at);
+    const std::vector<double> f = Get<std::vector<double>>(block, "f", at);
+    theta.insert(theta.end(), f.begin(), f.end());
+    return theta;
+  }
+  std::pair<id::Nonlinearity, std::vector<double>> Nonlinear(const nlohmann::json& block, const std::string& at) const {
+    const id::NonlinearitySpec spec = id::ParseNonlinearity(Get<std::string>(block, "kind", at), where_ + ": " + at);
+    const std::vector<double> range = Get<std::vector<double>>(block, "range", at);
+    if (range.size() != 2) throw InputError(where_ + ": " + at + ".range must be [lo, hi]");
+    id::Nonlinearity n;
+    switch (spec.kind) {
+      case id::NonlinearityKind::kUnitGain: break;
+      case id::NonlinearityKind::kPiecewiseLinear:
+        n = id::Nonlinearity::PiecewiseLinear(Get<std::vector<double>>(block, "breakpoints", at));
+        break;
+      case id::NonlinearityKind::kSigmoidNetwork: n = id::Nonlinearity::SigmoidNetwork(spec.size, range[0], range[1]); break;
+      case id::NonlinearityKind::kSaturation: n = id::Nonlinearity::Saturation(range[0], range[1]); break;
+      case id::NonlinearityKind::kDeadZone: n = id::Nonlinearity::DeadZone(range[0], range[1]); break;
+      case id::NonlinearityKind::kPolynomial: n = id::Nonlinearity::Polynomial(spec.size, range[0], range[1]); break;
+    }
+    std::vector<double> params = Get<std::vector<double>>(block, "parameters", at);
+    n.ValidateParameters(params, where_ + ": " + at);
+    return {n, params};
+  }
+
+ private:
+  std::string where_;
+};
+
+}  // namespace
+
+nlohmann::json ModelEntryJson(const IdentifiedModelEntry& e) {
+  nlohmann::json j = {{"name", e.name},
+                      {"input", {{"name", e.input.name}, {"unit", e.input.unit}}},
+                      {"output", {{"name", e.output.name}, {"unit", e.output.unit}}}};
+  if (const auto* oe = std::get_if<id::OeModel>(&e.model)) {
+    j["type"] = "oe";
+    j["sample_time_s"] = oe->sample_time;
+    j["discrete"] = OeJson(oe->orders, oe->Parameters());
+    j["discrete"]["offset"] = oe->offset;
+    j["discrete"]["form"] = "y(t) = B(q)/F(q) u(t - nk) + offset, B = b1 + b2 q^-1 + ..., F = 1 + f1 q^-1 + ...";
+  } else if (const auto* hw = std::get_if<id::HammersteinWienerModel>(&e.model)) {
+    j["type"] = "hw";
+    j["sample_time_s"] = hw->sample_time;
+    j["input_nonlinearity"] = NonlinearityJson(hw->input, hw->input_params);
+    j["linear"] = OeJson(hw->orders, hw->oe_params);
+    j["output_nonlinearity"] = NonlinearityJson(hw->output, hw->output_params);
+  } else {
+    const auto& wh = std::get<id::WienerHammersteinModel>(e.model);
+    j["type"] = "wh";
+    j["sample_time_s"] = wh.sample_time;
+    j["first_linear"] = OeJson(wh.first_orders, wh.first_params);
+    j["nonlinearity"] = NonlinearityJson(wh.nonlinearity, wh.nonlinearity_params);
+    j["second_linear"] = OeJson(wh.second_orders, wh.second_params);
+  }
+  return j;
+}
+
+nlohmann::json FindModelJson(const std::filesystem::path& path, const std::string& name) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path.string() + ": cannot open the models file");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path.string() + ": not valid JSON: " + e.what());
+  }
+  if (!j.contains("derrick_models") || !j["derrick_models"].is_array()) {
+    throw InputError(path.string() + ": not a models.json of derrick identify (no \"derrick_models\" array)");
+  }
+  std::string names;
+  for (const nlohmann::json& m : j["derrick_models"]) {
+    const std::string n = m.is_object() ? m.value("name", "") : "";
+    if (n == name) return m;
+    names += (names.empty() ? "" : ", ") + n;
+  }
+  throw InputError(path.string() + ": no model named '" + name + "' (models: " + names + ")");
+}
+
+IdentifiedModelEntry ReadIdentifiedModel(const std::filesystem::path& path, const std::string& name) {
+  const nlohmann::json j = FindModelJson(path, name);
+  const EntryReader r(path.string() + ", model '" + name + "'");
+  IdentifiedModelEntry e;
+  e.name = name;
+  for (auto [key, channel] : {std::pair{"input", &e.input}, std::pair{"output", &e.output}}) {
+    if (j.contains(key)) {
+      channel->name = r.Get<std::string>(j[key], "name", key);
+      channel->unit = r.Get<std::string>(j[key], "unit", key);
+    }
+  }
+  const std::string type = r.Get<std::string>(j, "type", "the entry");
+  const double ts = r.Get<double>(j, "sample_time_s", "the entry");
+  if (!(ts > 0.0) || !std::isfinite(ts)) {
+    throw InputError(path.string() + ", model '" + name + "': sample_time_s must be a positive time");
+  }
+  const std::string where = path.string() + ", model '" + name + "'";
+  if (type == "oe") {
+    id::OeModel m;
+    const nlohmann::json& d = r.Field(j, "discrete", "the entry");
+    m.orders = r.Orders(d, "discrete");
+    m.b = r.Get<std::vector<double>>(d, "b", "discrete");
+    m.f = r.Get<std::vector<double>>(d, "f", "discrete");
+    m.offset = d.contains("offset") ? r.Get<double>(d, "offset", "discrete") : 0.0;
+    m.sample_time = ts;
+    if (static_cast<int>(m.b.size()) != m.orders.nb || static_cast<int>(m.f.size()) != m.orders.nf) {
+      throw InputError(where + ": discrete.b and .f do not have nb and nf values");
+    }
+    e.model = m;
+  } else if (type == "hw") {
+    id::HammersteinWienerModel m;
+    std::tie(m.input, m.input_params) = r.Nonlinear(r.Field(j, "input_nonlinearity", "the entry"), "input_nonlinearity");
+    m.orders = r.Orders(r.Field(j, "linear", "the entry"), "linear");
+    m.oe_params = r.Theta(j["linear"], "linear");
+    std::tie(m.output, m.output_params) =
+        r.Nonlinear(r.Field(j, "output_nonlinearity", "the entry"), "output_nonlinearity");
+    m.sample_time = ts;
+    id::ValidateHammersteinWienerModel(m, where);
+    e.model = m;
+  } else if (type == "wh") {
+    id::WienerHammersteinModel m;
+    m.first_orders = r.Orders(r.Field(j, "first_linear", "the entry"), "first_linear");
+    m.first_params = r.Theta(j["first_linear"], "first_linear");
+    std::tie(m.nonlinearity, m.nonlinearity_params) = r.Nonlinear(r.Field(j, "nonlinearity", "the entry"), "nonlinearity");
+    m.second_orders = r.Orders(r.Field(j, "second_linear", "the entry"), "second_linear");
+    m.second_params = r.Theta(j["second_linear"], "second_linear");
+    m.sample_time = ts;
+    id::ValidateWienerHammersteinModel(m, where);
+    e.model = m;
+  } else {
+    throw InputError(where + ": type \"" + type + "\", expected \"oe\", \"hw\" or \"wh\"");
+  }
+  return e;
+}
+
+std::vector<double> SimulateIdentified(const IdentifiedModel& model, const std::vector<double>& u,
+                                       const std::vector<double>& initial_state) {
+  if (const auto* oe = std::get_if<id::OeModel>(&model)) return id::SimulateModel(*oe, u, initial_state);
+  if (const auto* hw = std::get_if<id::HammersteinWienerModel>(&model)) return id::Simulate(*hw, u, initial_state);
+  return id::Simulate(std::get<id::WienerHammersteinModel>(model), u, initial_state);
+}
+
+double SampleTimeOf(const IdentifiedModel& model) {
+  return std::visit([](const auto& m) { return m.sample_time; }, model);
+}
+
+}  // namespace derrick::app

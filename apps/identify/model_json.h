@@ -1,0 +1,58 @@
+#pragma once
+
+// The models.json format of `derrick identify`, written by the identify job and read back by
+// `derrick simulate` ([plant] type = "identified") and by the loop-shaping controller (plant =
+// "file"): one entry per fitted model, with its structure, its parameters, its sample time and the
+// names and SI units of the channels it maps.
+//
+//   { "derrick_models": [ { "name": "oe22", "type": "oe", "sample_time_s": 0.02,
+//                           "input": {"name": "torque", "unit": "N.m"}, "output": {...},
+//                           "discrete": {"nb", "nf", "nk", "b", "f", "offset"}, "continuous": {...} },
+//                         { "type": "hw", "input_nonlinearity": {...}, "linear": {...},
+//                           "output_nonlinearity": {...} },
+//                         { "type": "wh", "first_linear", "nonlinearity", "second_linear" } ] }
+
+#include <filesystem>
+#include <string>
+#include <variant>
+
+#include <nlohmann/json.hpp>
+
+#include "derrick/identification/hammerstein_wiener.h"
+#include "derrick/identification/oe_model.h"
+#include "derrick/identification/wiener_hammerstein.h"
+
+namespace derrick::app {
+
+using IdentifiedModel = std::variant<identification::OeModel, identification::HammersteinWienerModel,
+                                     identification::WienerHammersteinModel>;
+
+/// A channel a model maps: its name in the data and its SI unit.
+struct ModelChannel {
+  std::string name, unit;
+};
+
+struct IdentifiedModelEntry {
+  std::string name;
+  IdentifiedModel model;
+  ModelChannel input, output;
+};
+
+/// The entry's JSON (without the continuous form, which the identify job adds for OE models).
+nlohmann::json ModelEntryJson(const IdentifiedModelEntry& entry);
+
+/// The JSON object of model `name` in the models.json at `path`. InputError naming the file when it
+/// cannot be read, is not a derrick models file, or has no such model (the message lists them).
+nlohmann::json FindModelJson(const std::filesystem::path& path, const std::string& name);
+
+/// Model `name` of the file, rebuilt and validated; InputError for a malformed entry.
+IdentifiedModelEntry ReadIdentifiedModel(const std::filesystem::path& path, const std::string& name);
+
+/// ŷ of any identified model for the input u, from rest.
+std::vector<double> SimulateIdentified(const IdentifiedModel& model, const std::vector<double>& u,
+                                       const std::vector<double>& initial_state = {});
+
+/// The model's sample time in s.
+double SampleTimeOf(const IdentifiedModel& model);
+
+}  // namespace derrick::app

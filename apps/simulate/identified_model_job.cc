@@ -1,0 +1,118 @@
+#include "simulate/identified_model_job.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <limits>
+
+#include "derrick/input_error.h"
+#include "identify/model_json.h"
+#include "job/signal_spec.h"
+#include "support/csv_writer.h"
+#include "support/number_format.h"
+#include "support/output_directory.h"
+#include "support/plot.h"
+#include "support/report.h"
+#include "support/summary.h"
+
+namespace derrick::app {
+
+bool IsIdentifiedPlantJob(const JobFile& job) {
+  const auto plant = job.root().OptionalTable("plant");
+  return plant && plant->Has("type") && plant->String("type") == "identified";
+}
+
+int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+  const JobTable root = job.root();
+  const std::string name = ReadFileSafeName(root, "name");
+  const std::string description = root.String("description", "");
+  const JobTable plant = root.Table("plant");
+  plant.Choice("type", {"identified"}, "identified");
+  const std::filesystem::path model_file = job.path().parent_path() / plant.String("model_file");
+  const std::string model_name = plant.String("model");
+  const JobTable simulation = root.Table("simulation");
+  const double duration = simulation.Positive("duration");
+  const JobTable scenario = root.Table("scenario");
+  IdentifiedModelEntry entry;
+  try {
+    entry = ReadIdentifiedModel(model_file, model_name);
+  } catch (const InputError& e) {
+    plant.Fail("model_file", e.what());
+  }
+  const std::string in_unit = entry.input.unit.empty() ? "1" : entry.input.unit;
+  const sim::Signal input = ReadSignal(scenario, "input", in_unit);
+  job.CheckAllKeysUsed();
+
+  const double ts = SampleTimeOf(entry.model);
+  const double steps = std::floor(duration / ts + 1e-9) + 1.0;
+  if (steps > 1e8) {
+    simulation.Fail("duration", "is " + FormatNumber(steps, 4) + " samples of the model's " + FormatNumber(ts, 4) +
+                                    " s: at most 1e8");
+  }
+  const size_t n = static_cast<size_t>(steps);
+  std::vector<double> time(n), u(n);
+  for (size_t k = 0; k < n; ++k) {
+    time[k] = ts * static_cast<double>(k);
+    u[k] = input(time[k]);
+  }
+  const std::vector<double> y = SimulateIdentified(entry.model, u);
+  double y_min = std::numeric_limits<double>::infinity(), y_max = -y_min, y_sum = 0.0;
+  for (size_t k = 0; k < n; ++k) {
+    if (!std::isfinite(y[k])) {
+      throw InputError(model_file.string() + ", model '" + model_name + "': the output is not finite at t = " +
+                       FormatNumber(time[k], 6) + " s (an unstable model)");
+    }
+    y_min = std::min(y_min, y[k]);
+    y_max = std::max(y_max, y[k]);
+    y_sum += y[k];
+  }
+
+  const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
+  OutputDirectory dir(out, {job.path(), model_file});
+  const std::string in_name = entry.input.name.empty() ? "input" : entry.input.name;
+  const std::string out_name = entry.output.name.empty() ? "output" : entry.output.name;
+  const std::string out_unit = entry.output.unit.empty() ? "1" : entry.output.unit;
+  WriteCsv(dir.PathFor("timeseries.csv"), {{"time", "s", time}, {in_name, in_unit, u}, {out_name, out_unit, y}});
+  PlotSpec ps;
+  ps.title = "Identified model " + model_name + ": " + out_name + " for the scenario input";
+  ps.x_label = "time [s]";
+  ps.y_label = out_name + " [" + out_unit + "]";
+  ps.y2_label = in_name + " [" + in_unit + "]";
+  ps.series.push_back({out_name, time, y});
+  PlotSeries in_series{in_name, time, u};
+  in_series.axis = PlotAxis::kY2;
+  ps.series.push_back(in_series);
+  RenderPlot(ps, dir.PathFor("response.png"), dir.PathFor("response.svg"));
+
+  nlohmann::json summary = NewSummary(name, "simulate", job.path(), job.text());
+  summary["description"] = description;
+  summary["plant"] = {{"type", "identified"}, {"model_file", model_file.string()}, {"model", model_name},
+                      {"sample_time_s", ts}};
+  summary["samples"] = n;
+  summary["output"] = {{"name", out_name}, {"unit", out_unit}, {"min", y_min}, {"max", y_max},
+                       {"mean", y_sum / static_cast<double>(n)}, {"final", y.back()}};
+  summary["timeseries_csv"] = "timeseries.csv";
+  summary["plots"] = {"response.png"};
+  ReportBuilder report;
+  report.Heading(1, "simulate: " + name);
+  if (!description.empty()) report.Paragraph(description);
+  report.Paragraph("Identified model '" + model_name + "' from " + model_file.string() + ", sample time " +
+                   FormatNumber(ts, 6) + " s, free run from rest over " + FormatNumber(duration, 6) + " s.");
+  report.Table({"output", "min [" + out_unit + "]", "max [" + out_unit + "]", "final [" + out_unit + "]"},
+               {{out_name, FormatNumber(y_min, 5), FormatNumber(y_max, 5), FormatNumber(y.back(), 5)}});
+  report.Image("response", "response.png");
+  WriteJson(summary, dir.PathFor("summary.json"));
+  WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
+  dir.Commit();
+  if (!options.quiet) std::cout << "derrick simulate: " << name << " -> " << out.string() << "\n";
+  if (summary_out) *summary_out = summary;
+  return kExitOk;
+}
+
+std::string IdentifiedPlantHelp() {
+  return "[plant] type = \"identified\": run a model of `derrick identify` as the plant\n"
+         "  model_file = \"out/<job>/models.json\" (relative to the job file), model = \"<name>\"\n"
+         "  [simulation] duration (s); [scenario] input = <signal> in the model's input unit\n";
+}
+
+}  // namespace derrick::app

@@ -1,0 +1,35 @@
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "cli/run_options.h"
+#include "job/job_table.h"
+
+namespace derrick::app {
+
+/// True when the job's [plant] is type = "identified": a model of `derrick identify` run as the
+/// plant, instead of derrick's physical models.
+bool IsIdentifiedPlantJob(const JobFile& job);
+
+/// `derrick simulate` of an identified model (OE, Hammerstein–Wiener or Wiener–Hammerstein, from a
+/// models.json): the model runs free from rest at its own sample time, driven by the [scenario]
+/// input signal (sampled at the sample instants, held between them, as the logs it was fitted to
+/// were). Writes summary.json, timeseries.csv, response.png/.svg and report.md, all or nothing.
+///
+///   name = "prototype_model"
+///   [plant]
+///   type = "identified"
+///   model_file = "out/identify_prototype/models.json"   # relative to the job file
+///   model = "oe221_case1"
+///   [simulation]
+///   duration = 20.0                                      # s
+///   [scenario]
+///   input = { type = "sine", amplitude = 0.2, frequency = 0.2 }   # in the model's input unit
+///
+/// The model is open loop (its own input to its own output). A model identified in closed loop
+/// (the thesis's case 1: speed reference to speed) already includes its controller.
+int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary = nullptr);
+
+std::string IdentifiedPlantHelp();
+
+}  // namespace derrick::app
