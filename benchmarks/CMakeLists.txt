@@ -12,3 +12,6 @@ endif()
 # Identification: Hammerstein–Wiener fit time and parser throughput (issue 5).
 add_executable(identification_benchmark identification_benchmark.cc)
 target_link_libraries(identification_benchmark PRIVATE derrick::identification nlohmann_json::nlohmann_json)
+# Observers: synthesis time and step cost against order (issue 6).
+add_executable(observer_benchmark observer_benchmark.cc)
+target_link_libraries(observer_benchmark PRIVATE derrick::estimators nlohmann_json::nlohmann_json)
