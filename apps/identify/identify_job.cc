@@ -117,6 +117,19 @@ void Take(const id::NonlinearFit<Model>& r, FitOutcome& out) {
   out.cost = r.cost;
 }
 
+// The settings both kinds of fit share (OeFitOptions and NonlinearFitOptions name them alike).
+template <class Options>
+Options FitOptions(const IdentifySettings& s, int threads) {
+  Options o;
+  o.init_samples = s.init_samples;
+  o.max_iterations = s.max_iterations;
+  o.starts = s.starts;
+  o.seed = s.seed;
+  o.threads = threads;
+  o.estimate_initial_state = s.estimate_state;
+  return o;
+}
+
 FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, double ts, const IdentifySettings& s,
                int threads) {
   const auto start = std::chrono::steady_clock::now();
@@ -124,13 +137,7 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, do
   std::vector<std::vector<double>> us, ys;
   for (const auto& e : est) us.push_back(e.u), ys.push_back(e.y);
   if (spec.type == "oe") {
-    id::OeFitOptions o;
-    o.init_samples = s.init_samples;
-    o.max_iterations = s.max_iterations;
-    o.starts = s.starts;
-    o.seed = s.seed;
-    o.threads = threads;
-    o.estimate_initial_state = s.estimate_state;
+    id::OeFitOptions o = FitOptions<id::OeFitOptions>(s, threads);
     o.estimate_offset = s.offset;
     const id::OeFitResult r = id::FitOe(spec.orders, est, ts, o);
     out.model = r.model;
@@ -139,13 +146,7 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, do
     out.iterations = r.iterations;
     out.cost = r.cost;
   } else {
-    id::NonlinearFitOptions o;
-    o.init_samples = s.init_samples;
-    o.max_iterations = s.max_iterations;
-    o.starts = s.starts;
-    o.seed = s.seed;
-    o.threads = threads;
-    o.estimate_initial_state = s.estimate_state;
+    const id::NonlinearFitOptions o = FitOptions<id::NonlinearFitOptions>(s, threads);
     if (spec.type == "hw") {
       id::HammersteinWienerSpec hs;
       hs.input = spec.input;
