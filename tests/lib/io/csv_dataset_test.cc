@@ -6,6 +6,8 @@
 #include <numbers>
 #include <string>
 
+#include "support/unit_constants.h"
+
 #include <catch2/catch.hpp>
 
 #include "derrick/input_error.h"
@@ -15,13 +17,10 @@ namespace {
 
 using Catch::Matchers::Contains;
 
-// Conversion factors written out here, independently of units.h, so that a wrong factor there
-// fails these tests: 1 ft = 0.3048 m (exact), 1 lbf = 4.4482216152605 N (exact), 1 rpm = 2π/60.
-constexpr double kFt = 0.3048;
-constexpr double kKlb = 4448.2216152605;
-constexpr double kRpm = 2.0 * std::numbers::pi / 60.0;
-// Exact conversions of short decimals: one rounding in the product, one in the parse.
-constexpr double kRel = 1e-14;
+using testing::kFt;
+using testing::kKlb;
+using testing::kRel;
+using testing::kRpm;
 
 std::string SharedData() { return DERRICK_SOURCE_DIR "/../shared/data"; }
 

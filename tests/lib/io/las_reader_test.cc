@@ -7,6 +7,8 @@
 #include <numbers>
 #include <string>
 
+#include "support/unit_constants.h"
+
 #include <catch2/catch.hpp>
 
 #include "derrick/input_error.h"
@@ -16,13 +18,10 @@ namespace {
 
 using Catch::Matchers::Contains;
 
-// Written out independently of units.h: 1 ft = 0.3048 m, 1 klb = 1000 lbf = 4448.2216152605 N
-// (both exact by definition), 1 rpm = 2π/60 rad/s.
-constexpr double kFt = 0.3048;
-constexpr double kKlb = 4448.2216152605;
-constexpr double kRpm = 2.0 * std::numbers::pi / 60.0;
-// One rounding in the parse and one in the product.
-constexpr double kRel = 1e-14;
+using testing::kFt;
+using testing::kKlb;
+using testing::kRel;
+using testing::kRpm;
 
 // A complete LAS 2.0 depth log: all four required sections, ~P and ~O to be skipped, comments,
 // a NULL in a data row, units in ft, klb, rpm and one curve without a unit.
