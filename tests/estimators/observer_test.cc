@@ -12,6 +12,7 @@
 #include <Eigen/Dense>
 
 #include "derrick/control/eso_gains.h"
+#include "derrick/estimators/joint_bit_estimator.h"
 #include "derrick/estimators/luenberger_observer.h"
 #include "derrick/estimators/observer_gains.h"
 #include "derrick/estimators/observer_model.h"
@@ -211,6 +212,49 @@ TEST_CASE("Rock stiffness (7.13) converges after a step of eps, and (7.15) gives
   est.Step(1.0, 0.0, v, 0.0);
   CHECK(est.rock_stiffness() == held);
   CHECK_THROWS_AS(RockStiffnessEstimator(RockStiffnessParams{0.0, 0.1, 1.0, 0.1}, 1e8), InputError);
+}
+
+}  // namespace
+}  // namespace derrick::estimators
+
+namespace derrick::estimators {
+namespace {
+
+TEST_CASE("The joint EKF tracks bit speed and a step of rock stiffness on its own model", "[estimators][ekf]") {
+  const ObserverModel m = FieldString(2);  // order 6
+  const int ns = m.num_states();
+  RockStiffnessParams bit;
+  bit.bit_radius = 0.1;
+  bit.xi = 0.7;
+  const double v = 0.01, tm = 1.0e4;  // m/s, N·m
+  // The truth: the same augmented model, ε stepping 1e4 → 2e4 Pa at 10 s; the string spins at
+  // ~the speed where Tm balances the viscous and bit torques.
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(ns);
+  for (int i = 1; i < ns; i += 2) x(i) = 5.0;
+  double eps = 1e4;
+  const auto f = [&](const Eigen::VectorXd& s) -> Eigen::VectorXd {
+    return m.a * s + m.b * tm - m.e_bit * (std::numbers::pi * bit.bit_radius * bit.bit_radius * v * eps / s(ns - 1));
+  };
+  JointEstimatorNoise noise;
+  noise.stiffness_variance = 1e6;
+  noise.wob_measurement = 1.0;
+  JointBitEstimator ekf(m, bit, noise, Eigen::VectorXd::Constant(ns, 3.0), 5e3, 1e8);
+  const double dt = 1e-3;
+  double first_error = -1.0;
+  for (int k = 0; k < 20000; ++k) {
+    if (k == 10000) eps = 2e4;
+    const Eigen::VectorXd k1 = f(x), k2 = f(x + 0.5 * dt * k1), k3 = f(x + 0.5 * dt * k2), k4 = f(x + dt * k3);
+    x += dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+    const double wob = 2.0 * std::numbers::pi * bit.bit_radius * bit.xi * v * eps / x(ns - 1);
+    ekf.Step(dt, tm, v, x(0), x(1), wob);
+    if (k == 0) first_error = std::abs(ekf.bit_speed() - x(ns - 1));
+  }
+  INFO("bit speed " << x(ns - 1) << " estimated " << ekf.bit_speed() << "; eps 2e4 estimated " << ekf.rock_stiffness()
+                    << "; first bit-speed error " << first_error);
+  CHECK(ekf.rock_stiffness() == Approx(2e4).epsilon(1e-3));
+  CHECK(ekf.bit_speed() == Approx(x(ns - 1)).epsilon(1e-4));
+  const double wob = 2.0 * std::numbers::pi * bit.bit_radius * bit.xi * v * eps / x(ns - 1);
+  CHECK(ekf.TorqueOnBit(wob, v) == Approx(std::numbers::pi * 0.01 * v * 2e4 / x(ns - 1)).epsilon(2e-3));
 }
 
 }  // namespace

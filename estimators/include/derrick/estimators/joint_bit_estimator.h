@@ -1,0 +1,65 @@
+#pragma once
+
+// Beyond the thesis (issue 6, item 3): one extended Kalman filter that tracks the string's state
+// and the rock stiffness together from surface data, instead of (7.9) followed by (7.13).
+//
+// Augmented state z = [x (the 2n + 2 string states), ε]. The bit torque is not an unknown
+// disturbance here but the drag-bit model (3.25) of the state, Tb = ½·Rb²·d·ε with d = 2π·v/ωb,
+//
+//   ẋ = A·x + B·Tm − e_bit·π·Rb²·v·ε/ωb,    ε̇ = w_ε (a random walk),
+//   y = [φr, ωr, W],  W = Rb·ξ·ε·d = 2π·Rb·ξ·v·ε/ωb,
+//
+// with the measured weight on bit as the third output: the thesis's estimator (7.14) uses W too,
+// but only after the bit speed has been estimated without it. Each step: RK4 prediction of z and
+// of the transition matrix (the 4th-order Taylor polynomial of h·J, substeps keep h·|λ| < 2),
+// covariance P⁻ = Φ·P·Φᵀ + Q·h, then the update in Joseph form. While |ω̂b| < min_bit_speed or
+// v ≤ 0 (no cut) the bit term and the W measurement are dropped: ε is then unobservable and held.
+// Dense O((2n + 3)³) per step: meant for the orders of the thesis (4 … ~30), not for order 200.
+
+#include <Eigen/Dense>
+
+#include "derrick/estimators/observer_model.h"
+#include "derrick/estimators/rock_stiffness_estimator.h"
+
+namespace derrick::estimators {
+
+struct JointEstimatorNoise {
+  double torque_variance = 1e6;       ///< (N·m)² per s on each lump (TorqueProcessNoise's meaning)
+  double angle_variance = 1e-8;       ///< rad² per s on the angles
+  double stiffness_variance = 1e2;    ///< Pa² per s on ε (how fast the rock may change)
+  double angle_measurement = 1e-6;    ///< rad²
+  double speed_measurement = 1e-4;    ///< (rad/s)²
+  double wob_measurement = 1e6;       ///< N²
+};
+
+class JointBitEstimator final {
+ public:
+  /// bit: Rb, ξ and min_bit_speed (γ is not used: the filter's gain replaces it).
+  /// initial: the first estimate of x; initial_stiffness and its variance start ε.
+  JointBitEstimator(const ObserverModel& model, const RockStiffnessParams& bit, const JointEstimatorNoise& noise,
+                    Eigen::VectorXd initial, double initial_stiffness, double initial_stiffness_variance);
+
+  /// One step of dt with Tm, v (m/s) held and the measurements φr, ωr, W at the end of it.
+  void Step(double dt, double motor_torque, double rop, double phi_r, double omega_r, double wob);
+
+  double bit_speed() const { return z_(ns_ - 1); }
+  double rock_stiffness() const { return z_(ns_); }
+  /// T̂ = π·Rb²·v·ε̂/ω̂b (7.15) with the filter's own estimates (or Rb·W/(2ξ) while the bit sticks).
+  double TorqueOnBit(double wob, double rop) const;
+  const Eigen::MatrixXd& covariance() const { return p_; }
+
+ private:
+  bool Cutting(double rop, double bit_speed) const;
+  Eigen::VectorXd Derivative(const Eigen::VectorXd& z, double tm, double rop) const;
+  Eigen::MatrixXd Jacobian(const Eigen::VectorXd& z, double rop) const;
+
+  const ObserverModel* model_;
+  RockStiffnessParams bit_;
+  int ns_;
+  Eigen::VectorXd z_;
+  Eigen::MatrixXd p_, q_;
+  Eigen::Matrix3d r_;
+  double fastest_;  ///< |λ| bound of the linear part, for the substeps
+};
+
+}  // namespace derrick::estimators
