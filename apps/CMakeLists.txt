@@ -6,10 +6,11 @@ file(GLOB DERRICK_APP_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/job/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/simulate/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tune/*.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/identify/*.cc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/identify/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/observers/*.cc)
 add_library(derrick_app STATIC ${DERRICK_APP_SOURCES})
 target_include_directories(derrick_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(derrick_app PUBLIC derrick_core derrick_solvers derrick_identification derrick_app_support nlohmann_json::nlohmann_json)
+target_link_libraries(derrick_app PUBLIC derrick_core derrick_solvers derrick_identification derrick_estimators derrick_app_support nlohmann_json::nlohmann_json)
 # toml++ ships header-only in Debian 12; job/toml_implementation.cc compiles it once.
 target_compile_definitions(derrick_app PRIVATE TOML_HEADER_ONLY=0)
 target_compile_options(derrick_app PRIVATE -Wall -Wextra)

@@ -16,6 +16,7 @@
 #include "simulate/simulate_job.h"
 #include "simulate/simulate_spec.h"
 #include "identify/identify_job.h"
+#include "observers/observers_job.h"
 #include "tune/tune_job.h"
 #include "tune/tune_spec.h"
 #include "demo_job.h"  // generated: the embedded default job of `derrick demo`
@@ -77,6 +78,12 @@ int Main(int argc, char** argv) {
   AddCommonOptions(identify, options);
   identify->footer(IdentifyHelp());
 
+  CLI::App* observers = app.add_subcommand(
+      "observers", "benchmark bit-speed, rock-stiffness and torque-on-bit estimators against observer order (9.3)");
+  observers->add_option("job", job_path, "job file (TOML)")->required();
+  AddCommonOptions(observers, options);
+  observers->footer(ObserversHelp());
+
   CLI::App* tune = app.add_subcommand("tune", "tune a controller offline against the rig model");
   tune->add_option("job", job_path, "job file (TOML)")->required();
   AddCommonOptions(tune, options);
@@ -99,6 +106,7 @@ int Main(int argc, char** argv) {
     }
     if (simulate->parsed()) return RunSimulateJob(JobFile::Load(job_path), options);
     if (tune->parsed()) return RunTuneJob(JobFile::Load(job_path), options);
+    if (observers->parsed()) return RunObserversJob(JobFile::Load(job_path), options);
     if (identify->parsed()) {
       return RunIdentifyJob(job_path.empty() ? JobFile::Parse(kIdentifyJobText, kIdentifyJobName) : JobFile::Load(job_path),
                             options);

@@ -1,0 +1,43 @@
+#include "observers/observer_spec.h"
+
+namespace derrick::app {
+
+ObserverSpec ReadObserverSpec(const JobTable& root) {
+  const JobTable t = root.Table("observers");
+  ObserverSpec s;
+  s.methods = t.Has("methods") ? t.Strings("methods") : std::vector<std::string>{"thesis", "placement", "kalman", "joint_ekf"};
+  if (s.methods.empty()) t.Fail("methods", "give at least one of \"thesis\", \"placement\", \"kalman\", \"joint_ekf\"");
+  for (const std::string& m : s.methods) {
+    if (m != "thesis" && m != "placement" && m != "kalman" && m != "joint_ekf") {
+      t.Fail("methods", "unknown method '" + m + "': expected \"thesis\", \"placement\", \"kalman\" or \"joint_ekf\"");
+    }
+  }
+  s.omega1 = t.Positive("omega1", s.omega1);
+  s.omega2 = t.Positive("omega2", s.omega2);
+  s.placement_shift = t.Positive("placement_shift", s.placement_shift);
+  s.noise.torque_variance = t.Positive("torque_noise", s.noise.torque_variance);
+  s.noise.angle_variance = t.Positive("angle_noise", s.noise.angle_variance, true);
+  s.noise.stiffness_variance = t.Positive("stiffness_noise", s.noise.stiffness_variance);
+  s.noise.angle_measurement = t.Positive("angle_measurement_noise", s.noise.angle_measurement);
+  s.noise.speed_measurement = t.Positive("speed_measurement_noise", s.noise.speed_measurement);
+  s.noise.wob_measurement = t.Positive("wob_measurement_noise", s.noise.wob_measurement);
+  s.gamma = t.Positive("gamma", s.gamma);
+  s.initial_rock_stiffness = t.Number("initial_rock_stiffness", s.initial_rock_stiffness);
+  s.initial_stiffness_variance = t.Positive("initial_stiffness_variance", s.initial_stiffness_variance);
+  s.ekf_max_order = static_cast<int>(t.Integer("ekf_max_order", s.ekf_max_order));
+  if (s.ekf_max_order < 4) t.Fail("ekf_max_order", "must be >= 4");
+  return s;
+}
+
+std::string ObserverSpecHelp() {
+  return "[observers]\n"
+         "  methods = [\"thesis\", \"placement\", \"kalman\", \"joint_ekf\"]   (7.10) as printed; poles at the string's\n"
+         "    modes shifted left; steady-state Kalman; joint EKF on [state, rock stiffness] (beyond the thesis)\n"
+         "  omega1 = 2.3, omega2 = 1 (rad/s, (7.10)); placement_shift = 2 (1/s)\n"
+         "  torque_noise = 1e6 ((N.m)^2/s), angle_noise = 1e-8, angle_measurement_noise = 1e-6 (rad^2),\n"
+         "  speed_measurement_noise = 1e-4 ((rad/s)^2), wob_measurement_noise = 1e6 (N^2), stiffness_noise = 1e2 (Pa^2/s)\n"
+         "  gamma = 5e7 ((7.13)), initial_rock_stiffness = 0 (Pa), initial_stiffness_variance = 1e4 (Pa^2),\n"
+         "  ekf_max_order = 30 (the joint EKF is skipped above this order)\n";
+}
+
+}  // namespace derrick::app

@@ -1,0 +1,369 @@
+#include "observers/observers_job.h"
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <tuple>
+
+#include "derrick/estimators/joint_bit_estimator.h"
+#include "derrick/estimators/luenberger_observer.h"
+#include "derrick/estimators/observer_gains.h"
+#include "derrick/estimators/rock_stiffness_estimator.h"
+#include "derrick/input_error.h"
+#include "derrick/units/units.h"
+#include "observers/observer_spec.h"
+#include "simulate/run_case.h"
+#include "simulate/simulate_spec.h"
+#include "support/csv_writer.h"
+#include "support/number_format.h"
+#include "support/output_directory.h"
+#include "support/plot.h"
+#include "support/progress.h"
+#include "support/report.h"
+#include "support/summary.h"
+
+namespace derrick::app {
+namespace {
+
+namespace est = estimators;
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// The surface and downhole signals of one simulated case, as the estimators see them.
+struct CaseSignals {
+  const std::vector<double> *time, *tm, *phi, *omega, *wob, *rop, *bit_speed, *eps, *tob;
+};
+
+CaseSignals SignalsOf(const sim::SignalLog& log) {
+  const auto col = [&](const char* name) -> const std::vector<double>* {
+    if (log.Find(name) < 0) {
+      throw InputError(std::string("observers: the simulation logs no '") + name +
+                       "' (give [scenario] hook_speed and rock_stiffness, the inputs the estimators need)");
+    }
+    return &log.Column(name);
+  };
+  return {&log.time(),        col("motor_torque"), col("top_drive_angle"), col("top_drive_speed"), col("wob"),
+          col("hook_speed"),  col("bit_speed"),    col("rock_stiffness"),  col("bit_torque")};
+}
+
+// One method on one case: its gain's analysis (linear observers), estimates, ISEs and cost.
+struct MethodRun {
+  std::string method;
+  bool run = false;
+  std::string note;
+  bool linear = false;
+  est::ObserverAnalysis analysis;
+  double condition = std::numeric_limits<double>::quiet_NaN();  // pole placement's cond(X)
+  double synthesis_s = 0, step_ns = 0;
+  int substeps = 1;
+  double diverged_at = std::numeric_limits<double>::quiet_NaN();
+  double ise_bit_speed = 0, ise_rock_stiffness = 0, ise_torque_on_bit = 0;
+  std::vector<double> bit_speed, rock_stiffness, torque_on_bit;
+};
+
+// Runs `step(k)` (which advances the estimate to sample k + 1 and returns ω̂b, ε̂, T̂ there) over the
+// record, accumulating the ISEs by the rectangle rule and stopping at the first non-finite estimate.
+template <class Step>
+void Track(const CaseSignals& s, MethodRun& r, Step step) {
+  const size_t n = s.time->size();
+  r.bit_speed.assign(n, std::numeric_limits<double>::quiet_NaN());
+  r.rock_stiffness = r.bit_speed;
+  r.torque_on_bit = r.bit_speed;
+  const auto start = Clock::now();
+  size_t done = 0;
+  for (size_t k = 0; k + 1 < n; ++k, ++done) {
+    const double h = (*s.time)[k + 1] - (*s.time)[k];
+    const auto [wb, eps, tob] = step(k, h);
+    if (!std::isfinite(wb) || !std::isfinite(eps) || !std::isfinite(tob) || std::abs(wb) > 1e9) {
+      r.diverged_at = (*s.time)[k + 1];
+      break;
+    }
+    r.bit_speed[k + 1] = wb;
+    r.rock_stiffness[k + 1] = eps;
+    r.torque_on_bit[k + 1] = tob;
+    r.ise_bit_speed += h * std::pow((*s.bit_speed)[k + 1] - wb, 2);       // (7.11)
+    r.ise_rock_stiffness += h * std::pow((*s.eps)[k + 1] - eps, 2);      // (7.16)
+    r.ise_torque_on_bit += h * std::pow((*s.tob)[k + 1] - tob, 2);       // (7.17)
+  }
+  r.step_ns = done > 0 ? 1e9 * Since(start) / static_cast<double>(done * r.substeps) : 0.0;
+  r.run = true;
+}
+
+MethodRun RunLinear(const std::string& method, const est::ObserverModel& m, const ObserverSpec& o,
+                    const est::RockStiffnessParams& bit, const CaseSignals& s) {
+  MethodRun r;
+  r.method = method;
+  r.linear = true;
+  const auto t0 = Clock::now();
+  Eigen::MatrixXd l;
+  if (method == "thesis") {
+    l = est::ThesisBinomialGain(m.num_states(), o.omega1, o.omega2);
+  } else if (method == "placement") {
+    const est::PolePlacement p = est::PlaceObserverPoles(m, est::ShiftedPoles(m, o.placement_shift));
+    l = p.gain;
+    r.condition = p.condition;
+  } else {
+    const Eigen::Matrix2d rr = Eigen::Vector2d(o.noise.angle_measurement, o.noise.speed_measurement).asDiagonal();
+    l = est::SteadyStateKalmanGain(m, est::TorqueProcessNoise(m, o.noise.torque_variance, o.noise.angle_variance), rr)
+            .gain;
+  }
+  r.synthesis_s = Since(t0);
+  r.analysis = est::AnalyseObserver(m, l);
+  const double h = (*s.time)[1] - (*s.time)[0];
+  // RK4 is stable for h·|λ| < 2.78: substeps keep the integration from deciding stability.
+  r.substeps = std::max(1, static_cast<int>(std::ceil(h * r.analysis.max_magnitude / 2.0)));
+  if (r.substeps > 100000) {
+    r.note = "not run: its fastest pole needs " + std::to_string(r.substeps) + " substeps per sample";
+    return r;
+  }
+  est::LuenbergerObserver observer(m, l, Eigen::VectorXd::Zero(m.num_states()));
+  est::RockStiffnessParams p = bit;
+  p.gamma = o.gamma;
+  est::RockStiffnessEstimator rock(p, o.initial_rock_stiffness);
+  Track(s, r, [&](size_t k, double dt) {
+    for (int i = 0; i < r.substeps; ++i) observer.Step(dt / r.substeps, (*s.tm)[k], (*s.phi)[k], (*s.omega)[k]);
+    rock.Step(dt, (*s.wob)[k], (*s.rop)[k], observer.bit_speed());
+    return std::tuple{observer.bit_speed(), rock.rock_stiffness(),
+                      rock.TorqueOnBit((*s.wob)[k + 1], (*s.rop)[k + 1], observer.bit_speed())};
+  });
+  return r;
+}
+
+MethodRun RunJointEkf(const est::ObserverModel& m, const ObserverSpec& o, const est::RockStiffnessParams& bit,
+                      const CaseSignals& s) {
+  MethodRun r;
+  r.method = "joint_ekf";
+  if (m.num_states() > o.ekf_max_order) {
+    r.note = "not run: order " + std::to_string(m.num_states()) + " > ekf_max_order = " + std::to_string(o.ekf_max_order);
+    return r;
+  }
+  const auto t0 = Clock::now();
+  est::JointBitEstimator ekf(m, bit, o.noise, Eigen::VectorXd::Zero(m.num_states()), o.initial_rock_stiffness,
+                             o.initial_stiffness_variance);
+  r.synthesis_s = Since(t0);
+  Track(s, r, [&](size_t k, double dt) {
+    ekf.Step(dt, (*s.tm)[k], (*s.rop)[k], (*s.phi)[k + 1], (*s.omega)[k + 1], (*s.wob)[k + 1]);
+    return std::tuple{ekf.bit_speed(), ekf.rock_stiffness(), ekf.TorqueOnBit((*s.wob)[k + 1], (*s.rop)[k + 1])};
+  });
+  return r;
+}
+
+nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+}  // namespace
+
+int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+  const JobTable root = job.root();
+  SimulateSpec spec = ReadSimulateSpec(root);
+  const ObserverSpec obs = ReadObserverSpec(root);
+  job.CheckAllKeysUsed();
+  if (spec.plant != "torsional") {
+    root.Table("plant").Fail("type", "the observers job runs the torsional plant (type = \"torsional\")");
+  }
+  if (!spec.drawworks.empty() || spec.top_drive.size() > 1) {
+    root.Fail({}, "the observers job compares observers, not controllers: give one [controller.top_drive] at most");
+  }
+  spec.log_states = true;  // φr is a state, not a plant signal
+  const std::vector<CaseSpec> cases = EnumerateCases(spec);
+  const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / spec.name : options.out_dir;
+  OutputDirectory dir(out, {job.path()});
+  ProgressPrinter progress("observers " + spec.name, ProgressOptions{options.quiet});
+
+  est::RockStiffnessParams bit;
+  bit.bit_radius = spec.rig.params.bit_radius;
+  bit.xi = spec.rig.params.xi;
+  nlohmann::json case_json = nlohmann::json::array();
+  std::vector<std::vector<std::string>> rows;
+  // Per method: order and the three ISEs of the cases where it ran to the end, for the plots.
+  std::map<std::string, std::array<std::vector<double>, 4>> curves;
+  std::vector<double> eig_order, eig_method, eig_real, eig_imag;
+  // The designed gains at the largest order, and the thesis's gains at its own orders (≤ 8): at
+  // higher orders (7.10)'s eigenvalues reach 1e12 and would hide every other point.
+  std::vector<PlotSeries> eigen_series, thesis_eigen_series;
+  for (const CaseSpec& c : cases) {
+    progress.Update("simulating " + std::to_string(c.sections) + " sections");
+    CaseResult sim;
+    try {
+      sim = RunOneCase(spec, c);
+    } catch (const DivergenceError& e) {
+      std::cerr << "derrick observers: the simulation of " << c.label << " diverged: " << e.what() << "\n";
+      return kExitJobFailed;
+    }
+    const CaseSignals s = SignalsOf(sim.log);
+    if (s.time->size() < 3) throw InputError("observers: the simulation logged fewer than 3 samples");
+    const model::StringCoefficients coeff = model::ComputeStringCoefficients(
+        spec.rig.params, std::max(1.0, spec.rig.pipes), c.sections - 1, spec.rig.convention, spec.rig.split);
+    const est::ObserverModel m =
+        est::MakeObserverModel(model::MakeTorsionalParams<double>(coeff, spec.rig.params), c.sections - 1);
+    const int order = m.num_states();
+    nlohmann::json methods = nlohmann::json::array();
+    std::vector<std::string> est_names = {"bit_speed_simulated"};
+    std::vector<Column> est_columns = {{"time", "s", *s.time},
+                                       {"bit_speed_simulated", "rad/s", *s.bit_speed},
+                                       {"rock_stiffness_simulated", "Pa", *s.eps},
+                                       {"torque_on_bit_simulated", "N.m", *s.tob}};
+    PlotSpec speeds{"Bit speed, simulated and estimated: " + std::to_string(c.sections) + " sections (order " +
+                        std::to_string(order) + ")",
+                    "time [s]", "bit speed [rpm]", "", {}};
+    const auto rpm = [](const std::vector<double>& v) {
+      std::vector<double> out(v.size());
+      for (size_t i = 0; i < v.size(); ++i) out[i] = v[i] / units::kRpm;
+      return out;
+    };
+    speeds.series.push_back({"simulated", *s.time, rpm(*s.bit_speed)});
+    for (const std::string& method : obs.methods) {
+      progress.Update(std::to_string(c.sections) + " sections, " + method);
+      const MethodRun r = method == "joint_ekf" ? RunJointEkf(m, obs, bit, s) : RunLinear(method, m, obs, bit, s);
+      nlohmann::json j = {{"method", method}, {"run", r.run}, {"synthesis_s", r.synthesis_s}};
+      if (!r.note.empty()) j["note"] = r.note;
+      if (r.linear) {
+        j["eigenvalues"] = {{"max_real_part_per_s", r.analysis.max_real_part},
+                            {"stable", r.analysis.stable},
+                            {"fastest_rad_per_s", r.analysis.max_magnitude}};
+        if (std::isfinite(r.condition)) j["placement_condition"] = r.condition;
+        j["substeps_per_sample"] = r.substeps;
+        PlotSeries es{method + " (order " + std::to_string(order) + ")", {}, {}, "points"};
+        for (Eigen::Index i = 0; i < r.analysis.eigenvalues.size(); ++i) {
+          eig_order.push_back(order);
+          eig_method.push_back(method == "thesis" ? 1 : method == "placement" ? 2 : 3);
+          eig_real.push_back(r.analysis.eigenvalues(i).real());
+          eig_imag.push_back(r.analysis.eigenvalues(i).imag());
+          es.x.push_back(r.analysis.eigenvalues(i).real());
+          es.y.push_back(r.analysis.eigenvalues(i).imag());
+        }
+        if (method == "thesis") {
+          if (order <= 8) thesis_eigen_series.push_back(es);
+        } else if (&c == &cases.back()) {
+          eigen_series.push_back(es);
+        }
+      }
+      const bool ok = r.run && !std::isfinite(r.diverged_at);
+      if (r.run) {
+        j["diverged_at_s"] = Number(r.diverged_at);
+        j["ise_bit_speed_rad2_per_s"] = ok ? Number(r.ise_bit_speed) : nlohmann::json();  // (7.11)
+        j["ise_rock_stiffness_pa2_s"] = ok ? Number(r.ise_rock_stiffness) : nlohmann::json();  // (7.16)
+        j["ise_torque_on_bit_n2m2_s"] = ok ? Number(r.ise_torque_on_bit) : nlohmann::json();  // (7.17)
+        j["step_ns"] = r.step_ns;
+        est_columns.push_back({"bit_speed_" + method, "rad/s", r.bit_speed});
+        est_columns.push_back({"rock_stiffness_" + method, "Pa", r.rock_stiffness});
+        est_columns.push_back({"torque_on_bit_" + method, "N.m", r.torque_on_bit});
+        // A diverged estimate would set the plot's scale (1e9 rpm); the title names it instead.
+        if (std::isfinite(r.diverged_at)) {
+          speeds.title += "; " + method + " diverged at " + FormatNumber(r.diverged_at, 3) + " s (not shown)";
+        } else {
+          speeds.series.push_back({method, *s.time, rpm(r.bit_speed)});
+        }
+        auto& cv = curves[method];
+        if (ok) {
+          cv[0].push_back(order);
+          cv[1].push_back(r.ise_bit_speed);
+          cv[2].push_back(r.ise_rock_stiffness);
+          cv[3].push_back(r.ise_torque_on_bit);
+        }
+      }
+      methods.push_back(j);
+      const std::string status = !r.run ? r.note
+                                 : !ok   ? "diverged at " + FormatNumber(r.diverged_at, 4) + " s"
+                                         : "ok";
+      rows.push_back({std::to_string(order), method,
+                      r.linear ? (r.analysis.stable ? "stable" : "unstable") + std::string(" (max Re ") +
+                                     FormatNumber(r.analysis.max_real_part, 3) + ")"
+                               : "-",
+                      ok ? FormatNumber(r.ise_bit_speed, 4) : "-", ok ? FormatNumber(r.ise_rock_stiffness, 4) : "-",
+                      ok ? FormatNumber(r.ise_torque_on_bit, 4) : "-", r.run ? FormatNumber(r.step_ns, 4) : "-",
+                      FormatNumber(r.synthesis_s, 3), status});
+    }
+    const std::string base = "bit_speed_" + std::to_string(c.sections) + "_sections";
+    RenderPlot(speeds, dir.PathFor(base + ".png"), dir.PathFor(base + ".svg"));
+    WriteCsv(dir.PathFor("estimates_" + std::to_string(c.sections) + "_sections.csv"), est_columns);
+    case_json.push_back({{"sections", c.sections}, {"order", order}, {"methods", methods}, {"plot", base + ".png"}});
+  }
+  progress.Finish(std::to_string(cases.size()) + " cases");
+
+  // Plots against order, one series per method.
+  const auto against_order = [&](int which, const std::string& file, const std::string& title, const std::string& y) {
+    PlotSpec ps{title, "observer order 2n+2", y, "", {}};
+    ps.log_y = true;
+    for (const auto& [method, cv] : curves) {
+      if (!cv[0].empty()) ps.series.push_back({method, cv[0], cv[which], "linespoints"});
+    }
+    if (ps.series.empty()) return std::string();
+    RenderPlot(ps, dir.PathFor(file + ".png"), dir.PathFor(file + ".svg"));
+    return file + ".png";
+  };
+  nlohmann::json plots = nlohmann::json::array();
+  for (const std::string& p : {against_order(1, "ise_bit_speed", "ISE of the bit-speed estimate (7.11)", "ISE [(rad/s)^2.s]"),
+                               against_order(2, "ise_rock_stiffness", "ISE of the rock-stiffness estimate (7.16)", "ISE [Pa^2.s]"),
+                               against_order(3, "ise_torque_on_bit", "ISE of the torque-on-bit estimate (7.17)", "ISE [(N.m)^2.s]")}) {
+    if (!p.empty()) plots.push_back(p);
+  }
+  {
+    PlotSpec cost{"Cost of one observer step against order", "observer order 2n+2", "ns per step", "", {}};
+    cost.log_y = true;
+    std::map<std::string, PlotSeries> by_method;
+    for (const nlohmann::json& cj : case_json) {
+      for (const nlohmann::json& mj : cj["methods"]) {
+        if (!mj.contains("step_ns")) continue;
+        PlotSeries& ps = by_method[mj["method"]];
+        ps.label = mj["method"];
+        ps.style = "linespoints";
+        ps.x.push_back(cj["order"].get<double>());
+        ps.y.push_back(mj["step_ns"].get<double>());
+      }
+    }
+    for (auto& [name, ps] : by_method) cost.series.push_back(ps);
+    if (!cost.series.empty()) {
+      RenderPlot(cost, dir.PathFor("cost_per_step.png"), dir.PathFor("cost_per_step.svg"));
+      plots.push_back("cost_per_step.png");
+    }
+  }
+  const auto eigen_plot = [&](const std::string& file, const std::string& title, const std::vector<PlotSeries>& series) {
+    if (series.empty()) return;
+    RenderPlot(PlotSpec{title, "real part [1/s]", "imaginary part [rad/s]", "", series}, dir.PathFor(file + ".png"),
+               dir.PathFor(file + ".svg"));
+    plots.push_back(file + ".png");
+  };
+  eigen_plot("eigenvalues", "Eigenvalues of A - L C at the largest order", eigen_series);
+  eigen_plot("eigenvalues_thesis", "Eigenvalues of A - L C with the thesis's gains (7.10), orders up to 8",
+             thesis_eigen_series);
+  if (!eig_order.empty()) {
+    WriteCsv(dir.PathFor("eigenvalues.csv"),
+             {{"order", "1", eig_order}, {"method_1_thesis_2_placement_3_kalman", "1", eig_method},
+              {"real_part", "1/s", eig_real}, {"imaginary_part", "rad/s", eig_imag}});
+  }
+  for (const nlohmann::json& cj : case_json) plots.push_back(cj["plot"]);
+
+  nlohmann::json summary = NewSummary(spec.name, "observers", job.path(), job.text());
+  summary["description"] = spec.description;
+  summary["cases"] = case_json;
+  summary["plots"] = plots;
+  summary["ise_definitions"] = {{"bit_speed", "(7.11) integral of (wb - wb_hat)^2 dt"},
+                                {"rock_stiffness", "(7.16) integral of (eps - eps_hat)^2 dt"},
+                                {"torque_on_bit", "(7.17) integral of (T - T_hat)^2 dt, T the simulated bit torque"}};
+  ReportBuilder report;
+  report.Heading(1, "observers: " + spec.name);
+  if (!spec.description.empty()) report.Paragraph(spec.description);
+  report.Heading(2, "ISE of the estimates by order and method (9.3)")
+      .Table({"order", "method", "A - LC", "ISE bit speed [(rad/s)^2.s]", "ISE rock stiffness [Pa^2.s]",
+              "ISE torque on bit [(N.m)^2.s]", "step [ns]", "synthesis [s]", "status"},
+             rows);
+  for (const auto& p : plots) report.Image(p.get<std::string>(), p.get<std::string>());
+  WriteJson(summary, dir.PathFor("summary.json"));
+  WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
+  dir.Commit();
+  if (!options.quiet) std::cout << "derrick observers: " << spec.name << " -> " << dir.final_dir().string() << "\n";
+  if (summary_out) *summary_out = summary;
+  return kExitOk;
+}
+
+std::string ObserversHelp() {
+  return "Job file: a simulate job of the torsional plant ([rig], [plant] type = \"torsional\", sections = [2, 3, 4],\n"
+         "[simulation], [scenario] with rotary_speed_reference, hook_speed and rock_stiffness, [controller.top_drive]),\n"
+         "plus:\n" +
+         ObserverSpecHelp();
+}
+
+}  // namespace derrick::app
