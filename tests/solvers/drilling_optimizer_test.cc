@@ -1,0 +1,160 @@
+// WOB/RPM optimisation against (3.38), against NLopt's SLSQP, with the limits where they must bind,
+// and with infeasible limits. Hessians of the second-order jets against differences of first-order Jets.
+
+#include <cmath>
+#include <vector>
+
+// Ceres's headers bring glog, whose CHECK macro Catch's must replace: include Ceres first.
+#include <ceres/jet.h>
+
+#include "derrick/model/rop_model.h"
+#include "derrick/solvers/drilling_optimizer.h"
+#include "derrick/solvers/second_order_jet.h"
+#include "derrick/units/units.h"
+
+#include <catch2/catch.hpp>
+
+namespace derrick::solvers {
+namespace {
+
+DrillingProblem BitRunProblem() {
+  DrillingProblem p;
+  p.objective = DrillingObjective::kMinCostPerFoot;
+  DrillingInterval iv;
+  iv.coefficients.a = {1.2, 1e-4, 2e-4, 5e-5, 1.1, 0.6, 0.5, 0.4};
+  iv.conditions.bit_diameter = 8.5 * units::kInch;
+  iv.conditions.depth = 8000.0 * units::kFoot;
+  p.intervals = {iv};
+  p.normals.threshold_klb_in = 0.5;
+  p.limits.max_wob = 80.0 * units::kKiloPoundForce;  // loose: the optimum is interior
+  p.limits.max_rotary_speed = 400.0 * units::kRpm;
+  return p;
+}
+
+TEST_CASE("Second-order jets: the Hessian of the bit-run cost equals differences of its Jet gradient",
+          "[solvers][drilling][ad]") {
+  const DrillingProblem p = BitRunProblem();
+  const auto cost = [&](auto w, auto n) {
+    using T = decltype(w);
+    model::BitConditions<T> x{w, n};
+    x.bit_diameter = p.intervals[0].conditions.bit_diameter;
+    x.depth = p.intervals[0].conditions.depth;
+    return model::CostPerMetre(p.costs, model::BitRunAt(p.intervals[0].coefficients, p.normals, p.wear, x));
+  };
+  const double w0 = 30.0 * units::kKiloPoundForce, n0 = 90.0 * units::kRpm;
+  const auto h = cost(SecondOrderJet<2>::Variable(w0, 0), SecondOrderJet<2>::Variable(n0, 1));
+  using J = ceres::Jet<double, 2>;
+  const auto grad = [&](double w, double n) { return cost(J(w, 0), J(n, 1)).v; };
+  const double dw = 1e-4 * w0, dn = 1e-4 * n0;
+  const Eigen::Vector2d col_w = (grad(w0 + dw, n0) - grad(w0 - dw, n0)) / (2 * dw);
+  const Eigen::Vector2d col_n = (grad(w0, n0 + dn) - grad(w0, n0 - dn)) / (2 * dn);
+  CHECK(h.a == Approx(cost(w0, n0)).epsilon(1e-14));
+  CHECK(h.g(0) == Approx(grad(w0, n0)(0)).epsilon(1e-12));
+  CHECK(h.h(0, 0) == Approx(col_w(0)).epsilon(1e-6));
+  CHECK(h.h(1, 0) == Approx(col_w(1)).epsilon(1e-6));
+  CHECK(h.h(0, 1) == Approx(col_n(0)).epsilon(1e-6));
+  CHECK(h.h(1, 1) == Approx(col_n(1)).epsilon(1e-6));
+}
+
+TEST_CASE("Ipopt's minimum cost per foot puts W/d at (3.38), and SLSQP agrees", "[solvers][drilling]") {
+  const DrillingProblem p = BitRunProblem();
+  const DrillingSolution ipopt = OptimizeDrilling(p);
+  REQUIRE(ipopt.status == DrillingStatus::kOptimal);
+  const double wd = ipopt.intervals[0].wob / units::kKiloPoundForce / 8.5;
+  const double expected = model::OptimumWobPerDiameter(p.intervals[0].coefficients, p.wear.h1,
+                                                       p.wear.max_wob_per_diameter, p.normals.threshold_klb_in);
+  INFO("Ipopt: W/d = " << wd << " klb/in, N = " << ipopt.intervals[0].rotary_speed / units::kRpm << " rpm, "
+                       << ipopt.cost_per_metre * units::kFoot << " $/ft; (3.38): " << expected);
+  CHECK(wd == Approx(expected).epsilon(1e-7));
+  CHECK(ipopt.intervals[0].active.empty());  // interior
+  DrillingOptions slsqp;
+  slsqp.method = DrillingMethod::kSlsqp;
+  const DrillingSolution s = OptimizeDrilling(p, slsqp);
+  REQUIRE(s.status == DrillingStatus::kOptimal);
+  CHECK(s.intervals[0].wob == Approx(ipopt.intervals[0].wob).epsilon(1e-4));
+  CHECK(s.intervals[0].rotary_speed == Approx(ipopt.intervals[0].rotary_speed).epsilon(1e-4));
+  CHECK(s.cost_per_metre == Approx(ipopt.cost_per_metre).epsilon(1e-8));
+}
+
+TEST_CASE("Maximum ROP sits on the WOB and RPM limits, or on the torque limit when it binds", "[solvers][drilling]") {
+  DrillingProblem p = BitRunProblem();
+  p.objective = DrillingObjective::kMaxRop;
+  p.limits.max_wob = 650.0 * units::kPoundForce * 40.0;  // 26 klb
+  p.limits.max_rotary_speed = 220.0 * units::kRpm;
+  p.wear.abrasiveness_h = 1e6;  // teeth that do not wear in 100 ft: only the limits bind
+  const DrillingSolution free = OptimizeDrilling(p);
+  REQUIRE(free.status == DrillingStatus::kOptimal);
+  CHECK(free.intervals[0].wob == Approx(p.limits.max_wob).epsilon(1e-6));
+  CHECK(free.intervals[0].rotary_speed == Approx(p.limits.max_rotary_speed).epsilon(1e-6));
+  // A torque limit at 60 % of the unconstrained optimum's torque must bind.
+  p.intervals[0].rock_stiffness = 2e8;
+  const DrillingSolution unlimited = OptimizeDrilling(p);
+  p.limits.max_torque = 0.6 * unlimited.intervals[0].torque;
+  const DrillingSolution limited = OptimizeDrilling(p);
+  REQUIRE(limited.status == DrillingStatus::kOptimal);
+  INFO("torque " << limited.intervals[0].torque << " N.m, limit " << p.limits.max_torque);
+  CHECK(limited.intervals[0].torque == Approx(p.limits.max_torque).epsilon(1e-6));
+  CHECK(std::find(limited.intervals[0].active.begin(), limited.intervals[0].active.end(), "max_torque") !=
+        limited.intervals[0].active.end());
+  CHECK(limited.intervals[0].rop < unlimited.intervals[0].rop);
+  DrillingOptions slsqp;
+  slsqp.method = DrillingMethod::kSlsqp;
+  const DrillingSolution s = OptimizeDrilling(p, slsqp);
+  REQUIRE(s.status == DrillingStatus::kOptimal);
+  CHECK(s.intervals[0].rop == Approx(limited.intervals[0].rop).epsilon(1e-5));
+}
+
+TEST_CASE("A bit run over intervals: wear-limited schedule, Ipopt and SLSQP agree", "[solvers][drilling]") {
+  DrillingProblem p = BitRunProblem();
+  p.objective = DrillingObjective::kMaxRop;
+  p.limits.max_wob = 40.0 * units::kKiloPoundForce;
+  p.limits.max_rotary_speed = 220.0 * units::kRpm;
+  p.wear.abrasiveness_h = 8.0;  // a hard, abrasive formation: the teeth limit the run
+  p.intervals.assign(10, p.intervals[0]);
+  for (size_t i = 0; i < p.intervals.size(); ++i) {
+    p.intervals[i].footage = 30.0;
+    p.intervals[i].conditions.depth = (8000.0 + 100.0 * i) * units::kFoot;
+    p.intervals[i].coefficients.a[0] = 1.2 - 0.03 * i;  // harder with depth
+  }
+  const DrillingSolution ipopt = OptimizeDrilling(p);
+  REQUIRE(ipopt.status == DrillingStatus::kOptimal);
+  INFO(ipopt.message << "; final wear " << ipopt.intervals.back().wear_end);
+  CHECK(ipopt.intervals.back().wear_end == Approx(p.wear.final_wear).epsilon(1e-6));  // the bit is used up
+  // Without the wear limit the optimum would be the WOB and RPM limits: here they back off.
+  CHECK(ipopt.intervals.front().rotary_speed < p.limits.max_rotary_speed * (1 - 1e-3));
+  DrillingOptions slsqp;
+  slsqp.method = DrillingMethod::kSlsqp;
+  const DrillingSolution s = OptimizeDrilling(p, slsqp);
+  REQUIRE(s.status == DrillingStatus::kOptimal);
+  CHECK(s.objective == Approx(ipopt.objective).epsilon(1e-6));
+  for (size_t i = 0; i < p.intervals.size(); ++i) {
+    CHECK(s.intervals[i].wob == Approx(ipopt.intervals[i].wob).epsilon(1e-3));
+    CHECK(s.intervals[i].rotary_speed == Approx(ipopt.intervals[i].rotary_speed).epsilon(1e-3));
+  }
+}
+
+TEST_CASE("The stick-slip safe region binds where it should, and impossible limits are infeasible",
+          "[solvers][drilling]") {
+  DrillingProblem p = BitRunProblem();
+  const DrillingSolution free = OptimizeDrilling(p);
+  REQUIRE(free.status == DrillingStatus::kOptimal);
+  // Require 50 rpm more than the free optimum at every WOB.
+  const double need = free.intervals[0].rotary_speed + 50.0 * units::kRpm;
+  p.limits.stick_slip_wob = {0.0, 100.0 * units::kKiloPoundForce};
+  p.limits.stick_slip_min_speed = {need, need};
+  const DrillingSolution safe = OptimizeDrilling(p);
+  REQUIRE(safe.status == DrillingStatus::kOptimal);
+  CHECK(safe.intervals[0].rotary_speed == Approx(need).epsilon(1e-6));
+  CHECK(safe.cost_per_metre > free.cost_per_metre);
+  // A safe region above the RPM limit: no feasible point, reported as such.
+  p.limits.max_rotary_speed = need - 10.0 * units::kRpm;
+  const DrillingSolution none = OptimizeDrilling(p);
+  CHECK(none.status == DrillingStatus::kInfeasible);
+  // Crossed bounds are infeasible before any solver runs.
+  DrillingProblem crossed = BitRunProblem();
+  crossed.limits.min_wob = 2.0 * crossed.limits.max_wob;
+  CHECK(OptimizeDrilling(crossed).status == DrillingStatus::kInfeasible);
+}
+
+}  // namespace
+}  // namespace derrick::solvers
