@@ -7,7 +7,8 @@ file(GLOB DERRICK_APP_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/simulate/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tune/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/identify/*.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/observers/*.cc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/observers/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/rop/*.cc)
 add_library(derrick_app STATIC ${DERRICK_APP_SOURCES})
 target_include_directories(derrick_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(derrick_app PUBLIC derrick_core derrick_solvers derrick_identification derrick_estimators derrick_app_support nlohmann_json::nlohmann_json)

@@ -17,6 +17,7 @@
 #include "simulate/simulate_spec.h"
 #include "identify/identify_job.h"
 #include "observers/observers_job.h"
+#include "rop/fit_rop_job.h"
 #include "tune/tune_job.h"
 #include "tune/tune_spec.h"
 #include "demo_job.h"  // generated: the embedded default job of `derrick demo`
@@ -84,6 +85,11 @@ int Main(int argc, char** argv) {
   AddCommonOptions(observers, options);
   observers->footer(ObserversHelp());
 
+  CLI::App* fit_rop = app.add_subcommand("fit-rop", "fit Bourgoyne-Young, Bingham and Warren ROP models to a drilling log");
+  fit_rop->add_option("job", job_path, "job file (TOML)")->required();
+  AddCommonOptions(fit_rop, options);
+  fit_rop->footer(FitRopHelp());
+
   CLI::App* tune = app.add_subcommand("tune", "tune a controller offline against the rig model");
   tune->add_option("job", job_path, "job file (TOML)")->required();
   AddCommonOptions(tune, options);
@@ -107,6 +113,7 @@ int Main(int argc, char** argv) {
     if (simulate->parsed()) return RunSimulateJob(JobFile::Load(job_path), options);
     if (tune->parsed()) return RunTuneJob(JobFile::Load(job_path), options);
     if (observers->parsed()) return RunObserversJob(JobFile::Load(job_path), options);
+    if (fit_rop->parsed()) return RunFitRopJob(JobFile::Load(job_path), options);
     if (identify->parsed()) {
       return RunIdentifyJob(job_path.empty() ? JobFile::Parse(kIdentifyJobText, kIdentifyJobName) : JobFile::Load(job_path),
                             options);

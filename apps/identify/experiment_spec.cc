@@ -26,7 +26,10 @@ std::string FormatOf(const JobTable& t, const std::filesystem::path& file) {
   return "";
 }
 
-io::Dataset Load(const JobTable& t) {
+
+}  // namespace
+
+io::Dataset LoadDataset(const JobTable& t) {
   if (t.Has("generate")) {
     if (t.Has("file")) t.Fail("generate", "give either generate or file");
     const std::string what = t.Choice("generate", {"prototype_case1", "prototype_case2"}, "prototype_case1");
@@ -69,8 +72,6 @@ io::Dataset Load(const JobTable& t) {
   return {};
 }
 
-}  // namespace
-
 std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
   std::vector<ExperimentSpec> out;
   for (const JobTable& t : root.TableArray("experiment")) {
@@ -78,7 +79,7 @@ std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
     e.name = ReadFileSafeName(t, "name");
     e.role = t.Choice("role", {"estimation", "validation"}, "estimation");
     e.group = ReadFileSafeName(t, "group", "data");
-    io::Dataset d = Load(t);
+    io::Dataset d = LoadDataset(t);
     e.input = t.String("input", d.channels.size() == 2 ? d.channels[0].name : "");
     e.output = t.String("output", d.channels.size() == 2 ? d.channels[1].name : "");
     if (e.input.empty() || e.output.empty()) t.Fail({}, "give input and output (channel names of the data)");

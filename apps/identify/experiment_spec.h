@@ -31,6 +31,11 @@ struct ExperimentSpec {
 /// Throws InputError naming the key or the file and row.
 std::vector<ExperimentSpec> ReadExperiments(const JobTable& root);
 
+/// The dataset a job table names, without preprocessing: generate = "prototype_case1" | …, or file =
+/// (relative to the job file) with format, units = {column = "unit"} (CSV), index_column, sample_time,
+/// log (WITSML). Shared by the identify and fit-rop jobs.
+io::Dataset LoadDataset(const JobTable& t);
+
 /// The help text of [[experiment]].
 std::string ExperimentHelp();
 

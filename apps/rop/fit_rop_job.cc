@@ -1,0 +1,366 @@
+#include "rop/fit_rop_job.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <map>
+
+#include "derrick/identification/rop_fit.h"
+#include "derrick/input_error.h"
+#include "derrick/units/units.h"
+#include "identify/experiment_spec.h"
+#include "support/csv_writer.h"
+#include "support/number_format.h"
+#include "support/output_directory.h"
+#include "support/plot.h"
+#include "support/report.h"
+#include "support/summary.h"
+
+namespace derrick::app {
+namespace {
+
+namespace id = identification;
+
+struct OffBottomRule {
+  double min_wob = 2.0 * units::kKiloPoundForce;
+  double min_rotary_speed = 20.0 * units::kRpm;
+  double min_rop = 2.0 * units::kFeetPerHour, max_rop = 400.0 * units::kFeetPerHour;
+  double min_flow = 100.0 * 3.785411784e-3 / 60.0;  // m³/s (100 gpm)
+};
+
+struct FitSettings {
+  std::vector<id::RopModelKind> models;
+  double window = 1000.0 * units::kFoot, holdout = 0.25;
+  std::string holdout_mode = "deepest";  ///< or "blocks": every k-th block of block_length, k = 1/holdout
+  double block_length = 50.0 * units::kFoot;
+  int min_samples = 50;
+  id::RopFitOptions fit;
+  double mud_weight = 9.0 * 119.826427316897;  // kg/m³
+};
+
+// The textbook's jet impact force, Fj = 0.01823·Cd·q·√(ρ·Δp) lbf (q in gpm, ρ in lb/gal, Δp in psi),
+// Cd = 0.95, with the pump pressure standing in for the bit's pressure drop (the log has no nozzle
+// sizes): a proxy that moves with the hydraulics, which is what f8's exponent needs.
+double JetForceProxy(double flow, double pump_pressure, double mud_weight) {
+  const double q_gpm = flow / (3.785411784e-3 / 60.0), rho_ppg = mud_weight / 119.826427316897;
+  const double dp_psi = pump_pressure / 6894.757293168;
+  if (!(q_gpm > 0.0) || !(dp_psi > 0.0)) return NAN;
+  return 0.01823 * 0.95 * q_gpm * std::sqrt(rho_ppg * dp_psi) * units::kPoundForce;
+}
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const std::string& x : v) out += (out.empty() ? "" : " ") + x;
+  return out;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+  const JobTable root = job.root();
+  const std::string name = ReadFileSafeName(root, "name");
+  const std::string description = root.String("description", "");
+  const JobTable data_t = root.Table("data");
+  const io::Dataset data = LoadDataset(data_t);
+  const auto channel = [&](const char* key, bool required) -> const std::vector<double>* {
+    if (!required && !data_t.Has(key)) return nullptr;
+    const std::string c = data_t.String(key);
+    try {
+      return &data.Find(c).values;
+    } catch (const InputError& e) {
+      data_t.Fail(key, e.what());
+    }
+  };
+  const std::vector<double>* depth = channel("depth", true);
+  const std::vector<double>* wob = channel("wob", true);
+  const std::vector<double>* rpm = channel("rotary_speed", true);
+  const std::vector<double>* rop = channel("rop", true);
+  const std::vector<double>* flow = channel("flow", false);
+  const std::vector<double>* pump = channel("pump_pressure", false);
+  OffBottomRule rule;
+  if (const auto f = root.OptionalTable("filter")) {
+    rule.min_wob = f->Quantity("min_wob", "N", rule.min_wob);
+    rule.min_rotary_speed = f->Quantity("min_rotary_speed", "rad/s", rule.min_rotary_speed);
+    rule.min_rop = f->Quantity("min_rop", "m/s", rule.min_rop);
+    rule.max_rop = f->Quantity("max_rop", "m/s", rule.max_rop);
+    rule.min_flow = f->Quantity("min_flow", "m3/s", rule.min_flow);
+    if (!(rule.max_rop > rule.min_rop)) f->Fail("max_rop", "must be above min_rop");
+  }
+  FitSettings s;
+  const JobTable fit_t = root.Table("fit");
+  for (const std::string& m : fit_t.Has("models") ? fit_t.Strings("models") : std::vector<std::string>{"bourgoyne_young"}) {
+    try {
+      s.models.push_back(id::ParseRopModelKind(m));
+    } catch (const InputError& e) {
+      fit_t.Fail("models", e.what());
+    }
+  }
+  s.window = fit_t.Quantity("window", "m", s.window);
+  s.holdout = fit_t.Number("holdout", s.holdout);
+  if (!(s.holdout > 0.0 && s.holdout < 0.9)) fit_t.Fail("holdout", "must be a fraction in (0, 0.9)");
+  s.holdout_mode = fit_t.Choice("holdout_mode", {"deepest", "blocks"}, "deepest");
+  s.block_length = fit_t.Quantity("block_length", "m", s.block_length);
+  s.min_samples = static_cast<int>(fit_t.Integer("min_samples", s.min_samples));
+  if (s.min_samples < 10) fit_t.Fail("min_samples", "must be >= 10");
+  s.fit.loss = fit_t.Choice("loss", {"huber", "cauchy", "none"}, "cauchy");
+  s.fit.loss_scale = fit_t.Positive("loss_scale", s.fit.loss_scale);
+  s.fit.bit_diameter = fit_t.Quantity("bit_diameter", "m", s.fit.bit_diameter);
+  s.mud_weight = fit_t.Quantity("mud_weight", "kg/m3", s.mud_weight);
+  // [fit.bounds.<model>] name = [lower, upper]: replaces the literature defaults per coefficient.
+  std::map<id::RopModelKind, std::pair<std::vector<double>, std::vector<double>>> bounds;
+  if (const auto bt = fit_t.OptionalTable("bounds")) {
+    for (const std::string& model_name : bt->Keys()) {
+      id::RopModelKind kind;
+      try {
+        kind = id::ParseRopModelKind(model_name);
+      } catch (const InputError& e) {
+        bt->Fail(model_name, e.what());
+      }
+      const JobTable mt = bt->Table(model_name);
+      const id::RopCoefficientBounds d = id::DefaultBounds(kind);
+      std::vector<double> lo = d.lower, hi = d.upper;
+      for (const std::string& c : mt.Keys()) {
+        const auto it = std::find(d.names.begin(), d.names.end(), c);
+        if (it == d.names.end()) mt.Fail(c, "not a coefficient of " + model_name);
+        const std::vector<double> v = mt.Numbers(c);
+        if (v.size() != 2 || !(v[0] < v[1])) mt.Fail(c, "must be [lower, upper] with lower < upper");
+        lo[static_cast<size_t>(it - d.names.begin())] = v[0];
+        hi[static_cast<size_t>(it - d.names.begin())] = v[1];
+      }
+      bounds[kind] = {lo, hi};
+    }
+  }
+  job.CheckAllKeysUsed();
+
+  // The off-bottom rule, row by row; the counts say what it removed and why.
+  std::map<std::string, int> removed;
+  std::vector<id::RopSample> samples;
+  for (size_t k = 0; k < data.rows(); ++k) {
+    const double w = (*wob)[k], n = (*rpm)[k], r = (*rop)[k], d = (*depth)[k];
+    const double q = flow ? (*flow)[k] : NAN;
+    std::string why;
+    if (!std::isfinite(w) || !std::isfinite(n) || !std::isfinite(r) || !std::isfinite(d)) {
+      why = "null value";
+    } else if (w < rule.min_wob) {
+      why = "WOB below min_wob";
+    } else if (n < rule.min_rotary_speed) {
+      why = "rotary speed below min_rotary_speed";
+    } else if (r < rule.min_rop || r > rule.max_rop) {
+      why = "ROP outside [min_rop, max_rop]";
+    } else if (flow && !(q >= rule.min_flow)) {
+      why = "flow below min_flow";
+    } else if (!(w / units::kKiloPoundForce / (s.fit.bit_diameter / units::kInch) > s.fit.normals.threshold_klb_in)) {
+      why = "WOB per diameter below the threshold";
+    }
+    if (!why.empty()) {
+      ++removed[why];
+      continue;
+    }
+    id::RopSample x;
+    x.depth = d, x.wob = w, x.rotary_speed = n, x.rop = r;
+    if (flow && pump) x.jet_force = JetForceProxy(q, (*pump)[k], s.mud_weight);
+    if (flow && pump && !std::isfinite(x.jet_force)) {
+      ++removed["no jet-force proxy (flow or pump pressure not positive)"];
+      continue;
+    }
+    samples.push_back(x);
+  }
+  if (static_cast<int>(samples.size()) < s.min_samples) {
+    throw InputError("fit-rop: " + std::to_string(samples.size()) + " rows pass the off-bottom filter, fewer than min_samples = " +
+                     std::to_string(s.min_samples));
+  }
+  std::sort(samples.begin(), samples.end(), [](const id::RopSample& a, const id::RopSample& b) { return a.depth < b.depth; });
+
+  const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
+  OutputDirectory dir(out, {job.path(), data_t.file().parent_path() / data_t.String("file")});
+  nlohmann::json windows = nlohmann::json::array(), optimizer_windows = nlohmann::json::array();
+  std::vector<std::vector<std::string>> rows;
+  std::vector<double> csv_from, csv_to, csv_model, csv_r2, csv_r2_log, csv_rmse, csv_train, csv_test;
+  // Plot data: measured ROP and each model's prediction against depth; BY log residuals.
+  PlotSpec rop_plot{"ROP against depth: the log and each window's fits", "depth [ft]", "ROP [ft/h]", "", {}};
+  PlotSpec residual_plot{"Log residuals ln(ROP / ROP_model) of each window's fit (hold-out after the window's split)",
+                         "depth [ft]", "ln residual", "", {}};
+  PlotSpec r2_plot{"Hold-out R^2 (ROP, linear) of each window", "window centre depth [ft]", "R^2", "", {}};
+  {
+    PlotSeries measured{"log (filtered)", {}, {}, "dots"};
+    for (const id::RopSample& x : samples) {
+      measured.x.push_back(x.depth / units::kFoot);
+      measured.y.push_back(x.rop / units::kFeetPerHour);
+    }
+    rop_plot.series.push_back(measured);
+  }
+  std::map<id::RopModelKind, PlotSeries> prediction_series, residual_series, r2_series;
+  double total_fit_s = 0.0;
+  const double first = samples.front().depth, last = samples.back().depth;
+  for (double from = first; from <= last; from += s.window) {
+    const double to = from + s.window;
+    std::vector<id::RopSample> w;
+    for (const id::RopSample& x : samples) {
+      if (x.depth >= from && x.depth < to) w.push_back(x);
+    }
+    if (static_cast<int>(w.size()) < s.min_samples) continue;
+    // Hold-out: the deepest fraction (extrapolation downwards, the harder test), or every k-th
+    // block (interpolation between neighbouring rock).
+    std::vector<id::RopSample> train, test;
+    if (s.holdout_mode == "deepest") {
+      const size_t split = static_cast<size_t>(std::floor((1.0 - s.holdout) * w.size()));
+      train.assign(w.begin(), w.begin() + split);
+      test.assign(w.begin() + split, w.end());
+    } else {
+      const int every = std::max(2, static_cast<int>(std::lround(1.0 / s.holdout)));
+      for (const id::RopSample& x : w) {
+        const int block = static_cast<int>(std::floor((x.depth - from) / s.block_length));
+        (block % every == every - 1 ? test : train).push_back(x);
+      }
+    }
+    if (static_cast<int>(train.size()) < s.min_samples / 2 || test.size() < 2) continue;
+    nlohmann::json wj = {{"from_m", from}, {"to_m", to}, {"from_ft", from / units::kFoot}, {"to_ft", to / units::kFoot},
+                         {"train_samples", train.size()}, {"holdout_samples", test.size()},
+                         {"holdout", s.holdout_mode}};
+    nlohmann::json fits = nlohmann::json::array();
+    nlohmann::json opt_window;
+    for (id::RopModelKind kind : s.models) {
+      const auto t0 = std::chrono::steady_clock::now();
+      id::RopFitOptions fo = s.fit;
+      if (bounds.count(kind)) fo.lower = bounds[kind].first, fo.upper = bounds[kind].second;
+      const id::RopFitResult fit = id::FitRopModel(kind, train, fo);
+      total_fit_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const id::RopScore hold = id::ScoreRop(fit.model, test), seen = id::ScoreRop(fit.model, train);
+      nlohmann::json coeffs = nlohmann::json::object();
+      for (size_t i = 0; i < fit.model.names.size(); ++i) {
+        coeffs[fit.model.names[i]] = {{"value", fit.model.coefficients[i]}, {"estimated", bool(fit.model.estimated[i])}};
+      }
+      fits.push_back({{"model", id::ToString(kind)},
+                      {"coefficients", coeffs},
+                      {"held", fit.reduction},
+                      {"at_bound", fit.at_bound},
+                      {"iterations", fit.iterations},
+                      {"termination", fit.termination},
+                      {"holdout", {{"r2", hold.r2}, {"r2_log", hold.r2_log}, {"rmse_ft_per_h", hold.rmse / units::kFeetPerHour}}},
+                      {"training", {{"r2", seen.r2}, {"r2_log", seen.r2_log}, {"rmse_ft_per_h", seen.rmse / units::kFeetPerHour}}}});
+      rows.push_back({FormatNumber(from / units::kFoot, 5) + "-" + FormatNumber(to / units::kFoot, 5), id::ToString(kind),
+                      std::to_string(train.size()) + "/" + std::to_string(test.size()), FormatNumber(seen.r2, 3),
+                      FormatNumber(hold.r2, 3), FormatNumber(hold.r2_log, 3), FormatNumber(hold.rmse / units::kFeetPerHour, 4),
+                      fit.at_bound.empty() ? "-" : Join(fit.at_bound)});
+      csv_from.push_back(from), csv_to.push_back(to), csv_model.push_back(static_cast<double>(kind));
+      csv_r2.push_back(hold.r2), csv_r2_log.push_back(hold.r2_log), csv_rmse.push_back(hold.rmse);
+      csv_train.push_back(train.size()), csv_test.push_back(test.size());
+      PlotSeries& ps = prediction_series[kind];
+      ps.label = id::ToString(kind);
+      ps.style = "dots";
+      PlotSeries& rs = residual_series[kind];
+      rs.label = id::ToString(kind);
+      rs.style = "dots";
+      for (const id::RopSample& x : w) {
+        const double p = id::PredictRop(fit.model, x);
+        ps.x.push_back(x.depth / units::kFoot);
+        ps.y.push_back(p / units::kFeetPerHour);
+        rs.x.push_back(x.depth / units::kFoot);
+        rs.y.push_back(std::log(x.rop / p));
+      }
+      PlotSeries& r2s = r2_series[kind];
+      r2s.label = id::ToString(kind);
+      r2s.style = "linespoints";
+      r2s.x.push_back(0.5 * (from + to) / units::kFoot);
+      r2s.y.push_back(hold.r2);
+      if (kind == id::RopModelKind::kBourgoyneYoung) {
+        // What `derrick optimize` needs: the window's model and the logged operating point.
+        std::vector<double> ws, ns, rs2, fs, ds;
+        for (const id::RopSample& x : w) {
+          ws.push_back(x.wob), ns.push_back(x.rotary_speed), rs2.push_back(x.rop), ds.push_back(x.depth);
+          if (std::isfinite(x.jet_force)) fs.push_back(x.jet_force);
+        }
+        opt_window = {{"from_m", from},
+                      {"to_m", to},
+                      {"coefficients", fit.model.coefficients},
+                      {"holdout_r2", hold.r2},
+                      {"depth_m", Median(ds)},
+                      {"logged_median", {{"wob_n", Median(ws)}, {"rotary_speed_rad_per_s", Median(ns)}, {"rop_m_per_s", Median(rs2)},
+                                         {"jet_force_n", fs.empty() ? nlohmann::json() : nlohmann::json(Median(fs))}}}};
+      }
+    }
+    wj["fits"] = fits;
+    windows.push_back(wj);
+    if (!opt_window.is_null()) optimizer_windows.push_back(opt_window);
+  }
+  if (windows.empty()) {
+    throw InputError("fit-rop: no depth window has min_samples = " + std::to_string(s.min_samples) +
+                     " filtered rows; lower min_samples or widen the window");
+  }
+  for (auto& [kind, ps] : prediction_series) rop_plot.series.push_back(ps);
+  for (auto& [kind, rs] : residual_series) residual_plot.series.push_back(rs);
+  for (auto& [kind, r2s] : r2_series) r2_plot.series.push_back(r2s);
+  nlohmann::json plots = nlohmann::json::array();
+  for (auto [file, ps] : {std::pair{"rop_vs_depth", rop_plot}, std::pair{"residuals", residual_plot}, std::pair{"holdout_r2", r2_plot}}) {
+    RenderPlot(ps, dir.PathFor(std::string(file) + ".png"), dir.PathFor(std::string(file) + ".svg"));
+    plots.push_back(std::string(file) + ".png");
+  }
+  WriteCsv(dir.PathFor("fits.csv"), {{"window_from", "m", csv_from},
+                                     {"window_to", "m", csv_to},
+                                     {"model_0_by_1_bingham_2_warren", "1", csv_model},
+                                     {"holdout_r2", "1", csv_r2},
+                                     {"holdout_r2_log", "1", csv_r2_log},
+                                     {"holdout_rmse", "m/s", csv_rmse},
+                                     {"training_samples", "1", csv_train},
+                                     {"holdout_samples", "1", csv_test}});
+  WriteJson({{"derrick_rop_models", optimizer_windows},
+             {"bit_diameter_m", s.fit.bit_diameter},
+             {"normals", {{"normal_depth_ft", s.fit.normals.normal_depth_ft},
+                          {"threshold_klb_in", s.fit.normals.threshold_klb_in}}},
+             {"job_name", name}},
+            dir.PathFor("rop_models.json"));
+  nlohmann::json filter = {{"rows", data.rows()}, {"kept", samples.size()}, {"removed", removed},
+                           {"rule", {{"min_wob_n", rule.min_wob}, {"min_rotary_speed_rad_per_s", rule.min_rotary_speed},
+                                     {"min_rop_m_per_s", rule.min_rop}, {"max_rop_m_per_s", rule.max_rop},
+                                     {"min_flow_m3_per_s", flow ? nlohmann::json(rule.min_flow) : nlohmann::json()}}}};
+  nlohmann::json summary = NewSummary(name, "fit-rop", job.path(), job.text());
+  summary["description"] = description;
+  summary["filter"] = filter;
+  summary["windows"] = windows;
+  summary["fit_time_s"] = total_fit_s;
+  summary["plots"] = plots;
+  ReportBuilder report;
+  report.Heading(1, "fit-rop: " + name);
+  if (!description.empty()) report.Paragraph(description);
+  std::string removed_text;
+  for (const auto& [why, count] : removed) removed_text += (removed_text.empty() ? "" : ", ") + std::to_string(count) + " " + why;
+  report.Paragraph("Off-bottom filter: " + std::to_string(samples.size()) + " of " + std::to_string(data.rows()) +
+                   " rows kept (" + removed_text + ").");
+  report.Heading(2, "Fits by depth window (hold-out: " +
+                       (s.holdout_mode == "deepest" ? "the deepest " + FormatNumber(100 * s.holdout, 3) + " % of each"
+                                                    : "every " + std::to_string(std::max(2, static_cast<int>(std::lround(1.0 / s.holdout)))) +
+                                                          "th block of " + FormatNumber(s.block_length / units::kFoot, 3) + " ft") +
+                       ")")
+      .Table({"window [ft]", "model", "train/hold-out", "R^2 train", "R^2 hold-out", "R^2 hold-out (ln)",
+              "RMSE hold-out [ft/h]", "at bound"},
+             rows);
+  for (const auto& p : plots) report.Image(p.get<std::string>(), p.get<std::string>());
+  WriteJson(summary, dir.PathFor("summary.json"));
+  WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
+  dir.Commit();
+  if (!options.quiet) std::cout << "derrick fit-rop: " << name << " -> " << dir.final_dir().string() << "\n";
+  if (summary_out) *summary_out = summary;
+  return kExitOk;
+}
+
+std::string FitRopHelp() {
+  return "Job file keys of `derrick fit-rop JOB.toml`:\n"
+         "  name, description\n"
+         "[data] file = \"log.csv\" (relative to the job file; csv, las, witsml, mat), units = {column = \"unit\"},\n"
+         "  depth, wob, rotary_speed, rop (channel names), flow and pump_pressure (optional: f8's jet-force proxy)\n"
+         "[filter] min_wob = \"2 klb\", min_rotary_speed = \"20 rpm\", min_rop = \"2 ft/h\", max_rop = \"400 ft/h\",\n"
+         "  min_flow = \"100 gpm\" (rows failing any are off bottom, connections or spikes, and are not fitted)\n"
+         "[fit] models = [\"bourgoyne_young\", \"bingham\", \"warren\"], window = \"1000 ft\", holdout = 0.25,\n"
+         "  holdout_mode = \"deepest\" (that fraction at the bottom of each window) | \"blocks\" (every 1/holdout-th block of\n"
+         "  block_length = \"50 ft\"), min_samples = 50, loss = \"cauchy\" | \"huber\" | \"none\", loss_scale = 0.3 (ln ROP),\n"
+         "  bit_diameter = \"8.75 in\", mud_weight = \"9 ppg\"\n";
+}
+
+}  // namespace derrick::app
