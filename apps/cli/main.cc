@@ -18,6 +18,7 @@
 #include "identify/identify_job.h"
 #include "observers/observers_job.h"
 #include "rop/fit_rop_job.h"
+#include "rop/optimize_job.h"
 #include "tune/tune_job.h"
 #include "tune/tune_spec.h"
 #include "demo_job.h"  // generated: the embedded default job of `derrick demo`
@@ -90,6 +91,11 @@ int Main(int argc, char** argv) {
   AddCommonOptions(fit_rop, options);
   fit_rop->footer(FitRopHelp());
 
+  CLI::App* optimize = app.add_subcommand("optimize", "optimise WOB and rotary speed within the rig's limits (Ipopt)");
+  optimize->add_option("job", job_path, "job file (TOML)")->required();
+  AddCommonOptions(optimize, options);
+  optimize->footer(OptimizeHelp());
+
   CLI::App* tune = app.add_subcommand("tune", "tune a controller offline against the rig model");
   tune->add_option("job", job_path, "job file (TOML)")->required();
   AddCommonOptions(tune, options);
@@ -114,6 +120,7 @@ int Main(int argc, char** argv) {
     if (tune->parsed()) return RunTuneJob(JobFile::Load(job_path), options);
     if (observers->parsed()) return RunObserversJob(JobFile::Load(job_path), options);
     if (fit_rop->parsed()) return RunFitRopJob(JobFile::Load(job_path), options);
+    if (optimize->parsed()) return RunOptimizeJob(JobFile::Load(job_path), options);
     if (identify->parsed()) {
       return RunIdentifyJob(job_path.empty() ? JobFile::Parse(kIdentifyJobText, kIdentifyJobName) : JobFile::Load(job_path),
                             options);

@@ -197,6 +197,22 @@ double JobTable::Quantity(std::string_view key, std::string_view si_unit, double
   return Has(key) ? Quantity(key, si_unit) : fallback;
 }
 
+std::vector<double> JobTable::Quantities(std::string_view key, std::string_view si_unit) const {
+  if (TypeOf(key) != "table") return Numbers(key);
+  const JobTable sub = Table(key);
+  std::vector<double> values = sub.Numbers("values");
+  const std::string unit = sub.String("unit", si_unit);
+  try {
+    units::CheckSameDimension(unit, si_unit, sub.Where("unit"));
+    for (double& v : values) v = units::ToSi(v, unit);
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    if (what.find(sub.Where("unit")) != std::string::npos) throw;
+    sub.Fail("unit", what);
+  }
+  return values;
+}
+
 std::vector<double> JobTable::Numbers(std::string_view key) const {
   const toml::node& n = *AsNode(Require(key));
   const toml::array* a = n.as_array();

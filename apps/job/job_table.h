@@ -46,6 +46,8 @@ class JobTable final {
   double Quantity(std::string_view key, std::string_view si_unit) const;
   double Quantity(std::string_view key, std::string_view si_unit, double fallback) const;
   std::vector<double> Numbers(std::string_view key) const;
+  /// Physical quantities in SI: an array of numbers (SI), or {values = [...], unit = "klb"}.
+  std::vector<double> Quantities(std::string_view key, std::string_view si_unit) const;
   std::vector<int64_t> Integers(std::string_view key) const;
   std::vector<std::string> Strings(std::string_view key) const;
   /// Either a single integer or an array of integers.

@@ -1,0 +1,379 @@
+#include "rop/optimize_job.h"
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+
+#include "derrick/input_error.h"
+#include "derrick/solvers/drilling_optimizer.h"
+#include "derrick/units/units.h"
+#include "support/csv_writer.h"
+#include "support/number_format.h"
+#include "support/output_directory.h"
+#include "support/plot.h"
+#include "support/report.h"
+#include "support/summary.h"
+
+namespace derrick::app {
+namespace {
+
+namespace sv = solvers;
+
+constexpr double kPpg = 119.826427316897;  // kg/m³ per lb/gal
+
+struct OptimizeSettings {
+  sv::DrillingOptions options;
+  bool cross_check = true;
+  double bit_diameter = 8.5 * units::kInch;
+  double rock_stiffness = 0.0;
+};
+
+// Everything but the intervals: objective, limits, wear, costs, normalisations.
+sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
+  sv::DrillingProblem p;
+  if (const auto t = root.OptionalTable("optimize")) {
+    p.objective = t->Choice("objective", {"max_rop", "min_cost_per_foot"}, "max_rop") == "max_rop"
+                      ? sv::DrillingObjective::kMaxRop
+                      : sv::DrillingObjective::kMinCostPerFoot;
+    s.options.method = t->Choice("method", {"ipopt", "slsqp"}, "ipopt") == "ipopt" ? sv::DrillingMethod::kIpopt
+                                                                                   : sv::DrillingMethod::kSlsqp;
+    s.cross_check = t->Bool("cross_check", true);
+    p.initial_wear = t->Number("initial_wear", 0.0);
+  }
+  const JobTable l = root.Table("limits");
+  p.limits.min_wob = l.Quantity("min_wob", "N", 0.0);
+  p.limits.max_wob = l.Quantity("max_wob", "N");
+  p.limits.min_rotary_speed = l.Quantity("min_rotary_speed", "rad/s", 0.0);
+  p.limits.max_rotary_speed = l.Quantity("max_rotary_speed", "rad/s");
+  p.limits.max_torque = l.Quantity("max_torque", "N.m", 0.0);
+  p.limits.string_damping = l.Quantity("string_damping", "N.m.s/rad", 0.0);
+  p.limits.max_drawworks_power = l.Quantity("max_drawworks_power", "W", 0.0);
+  p.limits.hook_load = l.Quantity("hook_load", "N", 0.0);
+  if (const auto ss = l.OptionalTable("stick_slip")) {
+    p.limits.stick_slip_wob = ss->Quantities("wob", "N");
+    p.limits.stick_slip_min_speed = ss->Quantities("min_rotary_speed", "rad/s");
+  }
+  if (const auto w = root.OptionalTable("wear")) {
+    p.wear.abrasiveness_h = w->Quantity("abrasiveness", "s", p.wear.abrasiveness_h * units::kHour) / units::kHour;
+    p.wear.h1 = w->Positive("h1", p.wear.h1);
+    p.wear.h2 = w->Positive("h2", p.wear.h2, true);
+    p.wear.max_wob_per_diameter = w->Positive("max_wob_per_diameter_klb_per_in", p.wear.max_wob_per_diameter);
+    p.wear.final_wear = w->Positive("final_wear", p.wear.final_wear);
+  }
+  if (const auto c = root.OptionalTable("costs")) {
+    p.costs.bit_cost = c->Positive("bit_cost", p.costs.bit_cost, true);
+    p.costs.rig_rate = c->Positive("rig_rate_per_h", p.costs.rig_rate, true);
+    p.costs.trip_time_h = c->Quantity("trip_time", "s", p.costs.trip_time_h * units::kHour) / units::kHour;
+  }
+  if (const auto n = root.OptionalTable("normals")) {
+    p.normals.threshold_klb_in = n->Positive("threshold_klb_per_in", p.normals.threshold_klb_in, true);
+    p.normals.normal_depth_ft = n->Positive("normal_depth_ft", p.normals.normal_depth_ft);
+  }
+  if (const auto b = root.OptionalTable("bit")) {
+    s.bit_diameter = b->Quantity("diameter", "m", s.bit_diameter);
+    s.rock_stiffness = b->Quantity("rock_stiffness", "Pa", 0.0);
+  }
+  return p;
+}
+
+sv::DrillingInterval ReadInterval(const JobTable& t, const OptimizeSettings& s) {
+  sv::DrillingInterval iv;
+  iv.footage = t.Quantity("footage", "m", iv.footage);
+  iv.conditions.depth = t.Quantity("depth", "m");
+  iv.conditions.bit_diameter = s.bit_diameter;
+  iv.conditions.pore_gradient = t.Quantity("pore_gradient", "kg/m3", 9.0 * kPpg);
+  iv.conditions.ecd = t.Quantity("ecd", "kg/m3", iv.conditions.pore_gradient);
+  iv.conditions.jet_force = t.Quantity("jet_force", "N", 1000.0 * units::kPoundForce);
+  iv.rock_stiffness = t.Quantity("rock_stiffness", "Pa", s.rock_stiffness);
+  if (t.Has("a")) {
+    const std::vector<double> a = t.Numbers("a");
+    if (a.size() != 8) t.Fail("a", "give the eight Bourgoyne-Young coefficients a1 ... a8");
+    std::copy(a.begin(), a.end(), iv.coefficients.a.begin());
+  }
+  return iv;
+}
+
+// One problem, possibly with the logged operating point it is compared with.
+struct Case {
+  std::string label;
+  sv::DrillingProblem problem;
+  bool logged = false;
+  double logged_wob = 0, logged_speed = 0, logged_rop = 0;
+};
+
+nlohmann::json SolutionJson(const sv::DrillingSolution& s) {
+  nlohmann::json iv = nlohmann::json::array();
+  for (const sv::IntervalSolution& x : s.intervals) {
+    iv.push_back({{"wob_n", x.wob},
+                  {"wob_klb", x.wob / units::kKiloPoundForce},
+                  {"rotary_speed_rad_per_s", x.rotary_speed},
+                  {"rotary_speed_rpm", x.rotary_speed / units::kRpm},
+                  {"rop_m_per_s", x.rop},
+                  {"rop_ft_per_h", x.rop / units::kFeetPerHour},
+                  {"top_drive_torque_n_m", x.torque},
+                  {"drawworks_power_w", x.drawworks_power},
+                  {"wear_start", x.wear_start},
+                  {"wear_end", x.wear_end},
+                  {"time_s", x.time},
+                  {"active_limits", x.active}});
+  }
+  return {{"status", sv::ToString(s.status)},
+          {"message", s.message},
+          {"objective", s.objective},
+          {"cost_per_metre_usd", s.cost_per_metre},
+          {"cost_per_foot_usd", s.cost_per_metre * units::kFoot},
+          {"mean_rop_ft_per_h", s.mean_rop / units::kFeetPerHour},
+          {"footage_m", s.footage},
+          {"time_s", s.bit_life},
+          {"iterations", s.iterations},
+          {"solve_s", s.solve_s},
+          {"intervals", iv}};
+}
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const std::string& x : v) out += (out.empty() ? "" : ", ") + x;
+  return out.empty() ? "-" : out;
+}
+
+}  // namespace
+
+int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+  const JobTable root = job.root();
+  const std::string name = ReadFileSafeName(root, "name");
+  const std::string description = root.String("description", "");
+  OptimizeSettings settings;
+  const sv::DrillingProblem base = ReadProblem(root, settings);
+  std::vector<Case> cases;
+  std::vector<std::filesystem::path> inputs = {job.path()};
+  if (const auto from = root.OptionalTable("intervals")) {
+    // One problem per window of a `derrick fit-rop` result.
+    const std::filesystem::path file = job.path().parent_path() / from->String("from_fit");
+    const double footage = from->Quantity("footage", "m", 100.0 * units::kFoot);
+    std::ifstream in(file);
+    if (!in) from->Fail("from_fit", "cannot open " + file.string() + " (run `derrick fit-rop` first)");
+    nlohmann::json fits;
+    try {
+      in >> fits;
+    } catch (const nlohmann::json::exception& e) {
+      from->Fail("from_fit", file.string() + ": not valid JSON: " + e.what());
+    }
+    if (!fits.contains("derrick_rop_models")) from->Fail("from_fit", file.string() + " is not a rop_models.json of fit-rop");
+    inputs.push_back(file);
+    for (const nlohmann::json& w : fits["derrick_rop_models"]) {
+      Case c;
+      c.problem = base;
+      c.problem.normals.threshold_klb_in = fits["normals"]["threshold_klb_in"];
+      c.problem.normals.normal_depth_ft = fits["normals"]["normal_depth_ft"];
+      sv::DrillingInterval iv;
+      iv.footage = footage;
+      const std::vector<double> a = w["coefficients"];
+      std::copy(a.begin(), a.end(), iv.coefficients.a.begin());
+      iv.conditions.depth = w["depth_m"];
+      iv.conditions.bit_diameter = fits["bit_diameter_m"];
+      const nlohmann::json& jf = w["logged_median"]["jet_force_n"];
+      iv.conditions.jet_force = jf.is_number() ? jf.get<double>() : 1000.0 * units::kPoundForce;
+      iv.rock_stiffness = settings.rock_stiffness;
+      c.problem.intervals = {iv};
+      c.label = FormatNumber(w["from_m"].get<double>() / units::kFoot, 5) + "-" +
+                FormatNumber(w["to_m"].get<double>() / units::kFoot, 5) + " ft";
+      c.logged = true;
+      c.logged_wob = w["logged_median"]["wob_n"];
+      c.logged_speed = w["logged_median"]["rotary_speed_rad_per_s"];
+      c.logged_rop = w["logged_median"]["rop_m_per_s"];
+      cases.push_back(c);
+    }
+    if (cases.empty()) from->Fail("from_fit", file.string() + " has no window");
+  } else {
+    Case c;
+    c.problem = base;
+    c.label = "run";
+    for (const JobTable& t : root.TableArray("interval")) c.problem.intervals.push_back(ReadInterval(t, settings));
+    if (c.problem.intervals.empty()) root.Fail({}, "give [[interval]] tables, or [intervals] from_fit = \"rop_models.json\"");
+    cases.push_back(c);
+  }
+  job.CheckAllKeysUsed();
+
+  // Solve everything before writing anything.
+  std::vector<sv::DrillingSolution> solutions, checks;
+  for (const Case& c : cases) {
+    solutions.push_back(sv::OptimizeDrilling(c.problem, settings.options));
+    if (settings.cross_check) {
+      sv::DrillingOptions other = settings.options;
+      other.method = other.method == sv::DrillingMethod::kIpopt ? sv::DrillingMethod::kSlsqp : sv::DrillingMethod::kIpopt;
+      checks.push_back(sv::OptimizeDrilling(c.problem, other));
+    }
+  }
+  const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
+  OutputDirectory dir(out, inputs);
+  nlohmann::json results = nlohmann::json::array();
+  std::vector<std::vector<std::string>> rows;
+  std::vector<double> c_depth, c_footage, c_wob, c_speed, c_rop, c_torque, c_wear0, c_wear1, c_time, c_logged_wob,
+      c_logged_speed;
+  bool all_optimal = true;
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    const sv::DrillingSolution& s = solutions[k];
+    all_optimal = all_optimal && s.status == sv::DrillingStatus::kOptimal;
+    nlohmann::json r = {{"label", c.label}, {"solution", SolutionJson(s)}};
+    double difference = NAN;
+    if (settings.cross_check) {
+      r["cross_check"] = SolutionJson(checks[k]);
+      if (s.status == sv::DrillingStatus::kOptimal && checks[k].status == sv::DrillingStatus::kOptimal) {
+        difference = std::abs(checks[k].objective - s.objective) / std::max(std::abs(s.objective), 1e-300);
+        r["cross_check_relative_objective_difference"] = difference;
+      } else {
+        r["cross_check_agrees_on_status"] = checks[k].status == s.status;
+      }
+    }
+    if (c.logged && s.status == sv::DrillingStatus::kOptimal) {
+      // The model's ROP at the logged median WOB and RPM, against its optimum.
+      sv::DrillingInterval iv = c.problem.intervals[0];
+      model::BitConditions<double> x = iv.conditions;
+      x.wob = c.logged_wob, x.rotary_speed = c.logged_speed, x.tooth_wear = 0.0;
+      const double model_rop = model::BourgoyneYoungRop(iv.coefficients, c.problem.normals, x);
+      r["logged"] = {{"wob_klb", c.logged_wob / units::kKiloPoundForce},
+                     {"rotary_speed_rpm", c.logged_speed / units::kRpm},
+                     {"rop_ft_per_h", c.logged_rop / units::kFeetPerHour},
+                     {"model_rop_at_logged_ft_per_h", model_rop / units::kFeetPerHour},
+                     {"predicted_rop_gain", s.intervals[0].rop / model_rop - 1.0}};
+      if (c.problem.objective == sv::DrillingObjective::kMinCostPerFoot) {
+        // The same bit run at the logged WOB/RPM: what the optimum saves.
+        const double logged_cost = model::CostPerMetre(
+            c.problem.costs, model::BitRunAt(iv.coefficients, c.problem.normals, c.problem.wear, x));
+        r["logged"]["model_cost_per_foot_usd"] = logged_cost * units::kFoot;
+        r["logged"]["predicted_cost_saving"] = 1.0 - s.cost_per_metre / logged_cost;
+      }
+    }
+    results.push_back(r);
+    for (size_t i = 0; i < s.intervals.size(); ++i) {
+      const sv::IntervalSolution& x = s.intervals[i];
+      const sv::DrillingInterval& iv = c.problem.intervals[i];
+      std::vector<std::string> row = {c.label + (s.intervals.size() > 1 ? " #" + std::to_string(i + 1) : ""),
+                                      sv::ToString(s.status),
+                                      FormatNumber(iv.conditions.depth / units::kFoot, 5),
+                                      FormatNumber(x.wob / units::kKiloPoundForce, 4),
+                                      FormatNumber(x.rotary_speed / units::kRpm, 4),
+                                      FormatNumber(x.rop / units::kFeetPerHour, 4),
+                                      FormatNumber(x.torque, 4),
+                                      FormatNumber(x.wear_end, 3),
+                                      Join(x.active)};
+      if (c.logged) {
+        row.push_back(FormatNumber(c.logged_wob / units::kKiloPoundForce, 4) + " / " +
+                      FormatNumber(c.logged_speed / units::kRpm, 4));
+        row.push_back(FormatNumber(100.0 * r["logged"]["predicted_rop_gain"].get<double>(), 4));
+        row.push_back(r["logged"].contains("predicted_cost_saving")
+                          ? FormatNumber(100.0 * r["logged"]["predicted_cost_saving"].get<double>(), 4)
+                          : "-");
+      }
+      row.push_back(std::isfinite(difference) ? FormatNumber(difference, 2) : "-");
+      rows.push_back(row);
+      c_depth.push_back(iv.conditions.depth), c_footage.push_back(iv.footage), c_wob.push_back(x.wob);
+      c_speed.push_back(x.rotary_speed), c_rop.push_back(x.rop), c_torque.push_back(x.torque);
+      c_wear0.push_back(x.wear_start), c_wear1.push_back(x.wear_end), c_time.push_back(x.time);
+      c_logged_wob.push_back(c.logged ? c.logged_wob : NAN), c_logged_speed.push_back(c.logged ? c.logged_speed : NAN);
+    }
+    if (s.intervals.empty()) {
+      rows.push_back({c.label, sv::ToString(s.status), "-", "-", "-", "-", "-", "-", s.message});
+      if (c.logged) rows.back().insert(rows.back().end(), {"-", "-", "-"});
+      rows.back().push_back("-");
+    }
+  }
+  WriteCsv(dir.PathFor("schedule.csv"), {{"depth", "m", c_depth},
+                                         {"footage", "m", c_footage},
+                                         {"wob", "N", c_wob},
+                                         {"rotary_speed", "rad/s", c_speed},
+                                         {"rop", "m/s", c_rop},
+                                         {"top_drive_torque", "N.m", c_torque},
+                                         {"wear_start", "1", c_wear0},
+                                         {"wear_end", "1", c_wear1},
+                                         {"time", "s", c_time},
+                                         {"logged_wob", "N", c_logged_wob},
+                                         {"logged_rotary_speed", "rad/s", c_logged_speed}});
+  nlohmann::json plots = nlohmann::json::array();
+  if (!c_depth.empty()) {
+    const auto scaled = [](const std::vector<double>& v, double unit) {
+      std::vector<double> out(v.size());
+      for (size_t i = 0; i < v.size(); ++i) out[i] = v[i] / unit;
+      return out;
+    };
+    PlotSpec ps{"Optimum WOB and rotary speed against depth", "depth [ft]", "WOB [klb]", "rotary speed [rpm]", {}};
+    const std::vector<double> depth_ft = scaled(c_depth, units::kFoot);
+    ps.series.push_back({"optimum WOB", depth_ft, scaled(c_wob, units::kKiloPoundForce), "linespoints"});
+    PlotSeries speed{"optimum rotary speed", depth_ft, scaled(c_speed, units::kRpm), "linespoints", PlotAxis::kY2};
+    ps.series.push_back(speed);
+    if (cases.front().logged) {
+      PlotSeries lw{"logged WOB (median)", depth_ft, scaled(c_logged_wob, units::kKiloPoundForce), "linespoints"};
+      lw.dashed = true;
+      PlotSeries ls{"logged rotary speed (median)", depth_ft, scaled(c_logged_speed, units::kRpm), "linespoints", PlotAxis::kY2};
+      ls.dashed = true;
+      ps.series.push_back(lw);
+      ps.series.push_back(ls);
+    }
+    RenderPlot(ps, dir.PathFor("schedule.png"), dir.PathFor("schedule.svg"));
+    plots.push_back("schedule.png");
+  }
+  nlohmann::json summary = NewSummary(name, "optimize", job.path(), job.text());
+  summary["description"] = description;
+  summary["objective"] = base.objective == sv::DrillingObjective::kMaxRop ? "max_rop" : "min_cost_per_foot";
+  summary["method"] = settings.options.method == sv::DrillingMethod::kIpopt ? "ipopt" : "slsqp";
+  summary["problems"] = results;
+  summary["plots"] = plots;
+  ReportBuilder report;
+  report.Heading(1, "optimize: " + name);
+  if (!description.empty()) report.Paragraph(description);
+  std::vector<std::string> headers = {"problem", "status", "depth [ft]", "WOB [klb]", "rotary speed [rpm]", "ROP [ft/h]",
+                                      "top-drive torque [N.m]", "wear at end", "active limits"};
+  if (cases.front().logged) {
+    headers.insert(headers.end(), {"logged WOB [klb] / RPM", "ROP change [%]", "cost-per-foot saving [%]"});
+  }
+  headers.push_back("|Ipopt - SLSQP| / objective");
+  report.Heading(2, "Optimum").Table(headers, rows);
+  for (size_t k = 0; k < cases.size(); ++k) {
+    if (solutions[k].status != sv::DrillingStatus::kOptimal) report.Paragraph(cases[k].label + ": " + solutions[k].message);
+  }
+  for (const auto& p : plots) report.Image(p.get<std::string>(), p.get<std::string>());
+  WriteJson(summary, dir.PathFor("summary.json"));
+  WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
+  dir.Commit();
+  if (!options.quiet) {
+    for (size_t k = 0; k < cases.size(); ++k) {
+      const sv::DrillingSolution& s = solutions[k];
+      std::cout << cases[k].label << ": " << sv::ToString(s.status);
+      if (!s.intervals.empty()) {
+        std::cout << ", WOB " << FormatNumber(s.intervals[0].wob / units::kKiloPoundForce, 4) << " klb, "
+                  << FormatNumber(s.intervals[0].rotary_speed / units::kRpm, 4) << " rpm, ROP "
+                  << FormatNumber(s.intervals[0].rop / units::kFeetPerHour, 4) << " ft/h";
+        if (results[k].contains("logged")) {
+          const nlohmann::json& lg = results[k]["logged"];
+          std::cout << " (ROP " << FormatNumber(100.0 * lg["predicted_rop_gain"].get<double>(), 3) << " %";
+          if (lg.contains("predicted_cost_saving")) {
+            std::cout << ", cost per foot " << FormatNumber(-100.0 * lg["predicted_cost_saving"].get<double>(), 3) << " %";
+          }
+          std::cout << " against the logged WOB/RPM)";
+        }
+      }
+      std::cout << "\n";
+    }
+    std::cout << "derrick optimize: " << name << " -> " << dir.final_dir().string() << "\n";
+  }
+  if (summary_out) *summary_out = summary;
+  return all_optimal ? kExitOk : kExitJobFailed;
+}
+
+std::string OptimizeHelp() {
+  return "Job file keys of `derrick optimize JOB.toml` (quantities take units: \"650 lbf\", \"220 rpm\"):\n"
+         "[optimize] objective = \"max_rop\" | \"min_cost_per_foot\", method = \"ipopt\" | \"slsqp\", cross_check = true,\n"
+         "  initial_wear = 0\n"
+         "[limits] max_wob, max_rotary_speed (required), min_wob, min_rotary_speed, max_torque, string_damping,\n"
+         "  max_drawworks_power, hook_load; [limits.stick_slip] wob = {values = [...], unit = \"klb\"},\n"
+         "  min_rotary_speed = {values = [...], unit = \"rpm\"} (the safe region: N >= Nmin(W))\n"
+         "[wear] abrasiveness = \"20 h\", h1 = 1.84, h2 = 6.5, max_wob_per_diameter_klb_per_in = 7, final_wear = 1\n"
+         "[costs] bit_cost = 5000 ($), rig_rate_per_h = 1500 ($/h), trip_time = \"10 h\"\n"
+         "[normals] threshold_klb_per_in = 0, normal_depth_ft = 10000\n"
+         "[bit] diameter = \"8.5 in\", rock_stiffness (Pa, for the torque limit)\n"
+         "[[interval]] depth, footage = \"100 ft\", a = [a1 ... a8], pore_gradient = \"9 ppg\", ecd, jet_force = \"1000 lbf\",\n"
+         "  rock_stiffness; or [intervals] from_fit = \"out/<fit-rop job>/rop_models.json\", footage = \"100 ft\"\n";
+}
+
+}  // namespace derrick::app
