@@ -15,3 +15,7 @@ target_link_libraries(identification_benchmark PRIVATE derrick::identification n
 # Observers: synthesis time and step cost against order (issue 6).
 add_executable(observer_benchmark observer_benchmark.cc)
 target_link_libraries(observer_benchmark PRIVATE derrick::estimators nlohmann_json::nlohmann_json)
+# Drilling optimisation: Ipopt against the number of intervals, SLSQP beside it, and the FORGE ROP fit (issue 7).
+add_executable(drilling_optimization_benchmark drilling_optimization_benchmark.cc)
+target_link_libraries(drilling_optimization_benchmark PRIVATE derrick::identification derrick::solvers nlohmann_json::nlohmann_json)
+target_compile_definitions(drilling_optimization_benchmark PRIVATE DERRICK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
