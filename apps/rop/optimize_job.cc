@@ -7,6 +7,7 @@
 #include "derrick/input_error.h"
 #include "derrick/solvers/drilling_optimizer.h"
 #include "derrick/units/units.h"
+#include "rop/stick_slip_map.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"
 #include "support/output_directory.h"
@@ -23,6 +24,7 @@ constexpr double kPpg = 119.826427316897;  // kg/m³ per lb/gal
 
 struct OptimizeSettings {
   sv::DrillingOptions options;
+  nlohmann::json stick_slip_map;  ///< the simulated safe region, when the job asked for one
   bool cross_check = true;
   double bit_diameter = 8.5 * units::kInch;
   double rock_stiffness = 0.0;
@@ -50,8 +52,31 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
   p.limits.max_drawworks_power = l.Quantity("max_drawworks_power", "W", 0.0);
   p.limits.hook_load = l.Quantity("hook_load", "N", 0.0);
   if (const auto ss = l.OptionalTable("stick_slip")) {
-    p.limits.stick_slip_wob = ss->Quantities("wob", "N");
-    p.limits.stick_slip_min_speed = ss->Quantities("min_rotary_speed", "rad/s");
+    if (const auto sim = ss->OptionalTable("simulate")) {
+      // The safe region from torsional simulations (rop/stick_slip_map.h) instead of a table.
+      StickSlipMapSpec m;
+      m.rig_preset = sim->Choice("rig_preset", {"field", "prototype"}, m.rig_preset);
+      m.pipes = sim->Positive("pipes", m.pipes);
+      m.convention = sim->Choice("convention", {"thesis", "physical"}, m.convention);
+      m.rock_stiffness = sim->Quantity("rock_stiffness", "Pa", m.rock_stiffness);
+      m.hook_speeds = sim->Quantities("hook_speeds", "m/s");
+      m.min_speed = sim->Quantity("min_rotary_speed", "rad/s", m.min_speed);
+      m.max_speed = sim->Quantity("max_rotary_speed", "rad/s", m.max_speed);
+      m.duration = sim->Quantity("duration", "s", m.duration);
+      m.dt = sim->Quantity("dt", "s", m.dt);
+      m.kp = sim->Positive("kp", m.kp);
+      m.ki = sim->Positive("ki", m.ki, true);
+      m.bisections = static_cast<int>(sim->Integer("bisections", m.bisections));
+      const StickSlipMap map = ComputeStickSlipMap(m);
+      if (map.wob.size() < 2) sim->Fail("hook_speeds", "the map needs at least two distinct WOB points");
+      p.limits.stick_slip_wob = map.wob;
+      p.limits.stick_slip_min_speed = map.min_speed;
+      s.stick_slip_map = {{"wob_n", map.wob}, {"min_rotary_speed_rad_per_s", map.min_speed},
+                          {"simulations", map.simulations}, {"notes", map.notes}};
+    } else {
+      p.limits.stick_slip_wob = ss->Quantities("wob", "N");
+      p.limits.stick_slip_min_speed = ss->Quantities("min_rotary_speed", "rad/s");
+    }
   }
   if (const auto w = root.OptionalTable("wear")) {
     p.wear.abrasiveness_h = w->Quantity("abrasiveness", "s", p.wear.abrasiveness_h * units::kHour) / units::kHour;
@@ -318,6 +343,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   summary["objective"] = base.objective == sv::DrillingObjective::kMaxRop ? "max_rop" : "min_cost_per_foot";
   summary["method"] = settings.options.method == sv::DrillingMethod::kIpopt ? "ipopt" : "slsqp";
   summary["problems"] = results;
+  if (!settings.stick_slip_map.is_null()) summary["stick_slip_map"] = settings.stick_slip_map;
   summary["plots"] = plots;
   ReportBuilder report;
   report.Heading(1, "optimize: " + name);
@@ -367,7 +393,10 @@ std::string OptimizeHelp() {
          "  initial_wear = 0\n"
          "[limits] max_wob, max_rotary_speed (required), min_wob, min_rotary_speed, max_torque, string_damping,\n"
          "  max_drawworks_power, hook_load; [limits.stick_slip] wob = {values = [...], unit = \"klb\"},\n"
-         "  min_rotary_speed = {values = [...], unit = \"rpm\"} (the safe region: N >= Nmin(W))\n"
+         "  min_rotary_speed = {values = [...], unit = \"rpm\"} (the safe region: N >= Nmin(W)), or\n"
+         "  [limits.stick_slip.simulate] hook_speeds = {values = [...], unit = \"ft/min\"}, rock_stiffness, rig_preset,\n"
+         "  pipes, convention, min_rotary_speed, max_rotary_speed, duration, dt, kp, ki, bisections (the region\n"
+         "  computed by torsional simulation, 9.1.2)\n"
          "[wear] abrasiveness = \"20 h\", h1 = 1.84, h2 = 6.5, max_wob_per_diameter_klb_per_in = 7, final_wear = 1\n"
          "[costs] bit_cost = 5000 ($), rig_rate_per_h = 1500 ($/h), trip_time = \"10 h\"\n"
          "[normals] threshold_klb_per_in = 0, normal_depth_ft = 10000\n"

@@ -1,7 +1,9 @@
 // `derrick optimize` end to end: the same bit run written in oilfield units and in SI gives the same
 // optimum (and (3.38)); impossible limits end as "infeasible" with exit 1, never as an optimum.
 
+#include <algorithm>
 #include <filesystem>
+#include <vector>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -103,6 +105,43 @@ TEST_CASE("optimize: a stick-slip safe region above the RPM limit is infeasible,
   std::string from = kOilfield.substr(0, kOilfield.find("[[interval]]")) + "[intervals]\nfrom_fit = \"nope.json\"\n";
   CHECK_THROWS_AS(RunOptimizeJob(JobFile::Parse(from, tmp.path() / "f.toml"), o), InputError);
   CHECK_FALSE(fs::exists(o.out_dir));
+}
+
+TEST_CASE("optimize: the simulated stick-slip safe region binds the cost-per-foot optimum", "[optimize][app]") {
+  TempDir tmp;
+  const std::string job = std::string(R"(name = "safe"
+[optimize]
+objective = "min_cost_per_foot"
+[limits]
+min_wob = "110 N"
+max_wob = "135 N"
+max_rotary_speed = "220 rpm"
+[limits.stick_slip.simulate]
+hook_speeds = { values = [200, 500, 1000], unit = "ft/min" }
+rock_stiffness = "150 Pa"
+min_rotary_speed = "5 rpm"
+duration = "12 s"
+[bit]
+diameter = "8.5 in"
+[[interval]]
+depth = "8000 ft"
+a = [1.2, 1e-4, 2e-4, 5e-5, 1.1, 0.6, 0.5, 0.4]
+)");
+  const nlohmann::json s = Run(job, tmp.path() / "safe", kExitOk);
+  const nlohmann::json& map = s["stick_slip_map"];
+  REQUIRE(map["wob_n"].size() == 3);
+  const nlohmann::json& x = s["problems"][0]["solution"]["intervals"][0];
+  // Without the region the cost falls with RPM down to the bracket's 5 rpm; with it, N = Nmin(W).
+  const std::vector<std::string> active = x["active_limits"];
+  CHECK(std::find(active.begin(), active.end(), "stick_slip") != active.end());
+  const std::vector<double> w = map["wob_n"], n = map["min_rotary_speed_rad_per_s"];
+  const double wob = x["wob_n"], speed = x["rotary_speed_rad_per_s"];
+  double nmin = n.front();
+  for (size_t k = 1; k < w.size(); ++k) {
+    if (wob <= w[k] && wob >= w[k - 1]) nmin = n[k - 1] + (wob - w[k - 1]) * (n[k] - n[k - 1]) / (w[k] - w[k - 1]);
+  }
+  if (wob > w.back()) nmin = n.back();
+  CHECK(speed == Approx(nmin).epsilon(1e-6));
 }
 
 }  // namespace

@@ -1,0 +1,100 @@
+#include "rop/stick_slip_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "derrick/input_error.h"
+#include "job/job_table.h"
+#include "simulate/run_case.h"
+#include "simulate/simulate_spec.h"
+
+namespace derrick::app {
+namespace {
+
+struct Probe {
+  bool sticks = false;
+  double mean_wob = 0;  ///< N, over the analysis window
+};
+
+// One closed-loop simulation of the 9.1.2 scenario at reference speed `speed` and hook speed `v`,
+// written as a simulate job so that it runs exactly what `derrick simulate` would.
+Probe Simulate(const StickSlipMapSpec& s, double speed, double v) {
+  std::ostringstream job;
+  job.precision(17);
+  job << "name = \"stick_slip_map\"\n[rig]\npreset = \"" << s.rig_preset << "\"\npipes = " << s.pipes
+      << "\nconvention = \"" << s.convention << "\"\n[plant]\ntype = \"torsional\"\nsections = 2\n"
+      << "[simulation]\ndt = " << s.dt << "\nduration = " << s.duration << "\nsample_time = " << s.dt
+      << "\nlog_interval = " << 100 * s.dt << "\n[scenario]\nrotary_speed_reference = " << speed
+      << "\nhook_speed = " << v << "\nrock_stiffness = " << s.rock_stiffness
+      << "\n[controller.top_drive]\ntype = \"pi\"\nkp = " << s.kp << "\nki = " << s.ki << "\n[analysis]\nfrom = "
+      << 0.5 * s.duration << "\n";
+  const JobFile file = JobFile::Parse(job.str(), "stick_slip_map.toml");
+  const SimulateSpec spec = ReadSimulateSpec(file.root());
+  const std::vector<CaseSpec> cases = EnumerateCases(spec);
+  const CaseResult r = RunOneCase(spec, cases.front());
+  Probe p;
+  p.sticks = r.stick_slip.stick_events > 0;
+  const std::vector<double>& t = r.log.time();
+  const std::vector<double>& w = r.log.Column("wob");
+  double sum = 0;
+  int n = 0;
+  for (size_t k = 0; k < t.size(); ++k) {
+    if (t[k] >= 0.5 * s.duration) sum += w[k], ++n;
+  }
+  p.mean_wob = n > 0 ? sum / n : 0.0;
+  return p;
+}
+
+}  // namespace
+
+StickSlipMap ComputeStickSlipMap(const StickSlipMapSpec& s) {
+  if (s.hook_speeds.empty()) throw InputError("stick-slip map: give at least one hook speed");
+  if (!(s.min_speed > 0.0) || !(s.max_speed > s.min_speed) || !(s.duration > 0.0) || !(s.dt > 0.0) || s.bisections < 1) {
+    throw InputError("stick-slip map: needs 0 < min_speed < max_speed, a positive duration and dt, bisections >= 1");
+  }
+  StickSlipMap map;
+  std::vector<std::pair<double, double>> points;
+  for (double v : s.hook_speeds) {
+    if (!(v > 0.0)) throw InputError("stick-slip map: hook speeds must be positive (drilling down)");
+    Probe hi = Simulate(s, s.max_speed, v), lo = Simulate(s, s.min_speed, v);
+    map.simulations += 2;
+    double a = s.min_speed, b = s.max_speed, boundary;
+    Probe at;
+    if (hi.sticks) {
+      map.notes.push_back("hook speed " + std::to_string(v) + " m/s sticks even at max_speed: no safe speed in the bracket");
+      boundary = s.max_speed * 1.001;  // above the bracket: the optimiser's RPM limit makes this WOB infeasible
+      at = hi;
+    } else if (!lo.sticks) {
+      boundary = s.min_speed;
+      at = lo;
+    } else {
+      at = hi;
+      for (int i = 0; i < s.bisections; ++i) {
+        const double m = 0.5 * (a + b);
+        const Probe p = Simulate(s, m, v);
+        ++map.simulations;
+        if (p.sticks) {
+          a = m;
+        } else {
+          b = m;
+          at = p;
+        }
+      }
+      boundary = b;
+    }
+    points.push_back({at.mean_wob, boundary});
+  }
+  std::sort(points.begin(), points.end());
+  for (const auto& [w, n] : points) {
+    if (!map.wob.empty() && !(w > map.wob.back())) {
+      map.notes.push_back("two hook speeds gave the same WOB; the second point is dropped");
+      continue;
+    }
+    map.wob.push_back(w);
+    map.min_speed.push_back(n);
+  }
+  return map;
+}
+
+}  // namespace derrick::app
