@@ -185,7 +185,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
   std::vector<double> csv_from, csv_to, csv_model, csv_r2, csv_r2_log, csv_rmse, csv_train, csv_test;
   // Plot data: measured ROP and each model's prediction against depth; BY log residuals.
   PlotSpec rop_plot{"ROP against depth: the log and each window's fits", "depth [ft]", "ROP [ft/h]", "", {}};
-  PlotSpec residual_plot{"Log residuals ln(ROP / ROP_model) of each window's fit (hold-out after the window's split)",
+  PlotSpec residual_plot{"Log residuals ln(ROP / ROP_model) of each window's fit, training and hold-out rows",
                          "depth [ft]", "ln residual", "", {}};
   PlotSpec r2_plot{"Hold-out R^2 (ROP, linear) of each window", "window centre depth [ft]", "R^2", "", {}};
   {
