@@ -21,7 +21,12 @@ JetCostFunction::JetCostFunction(const ResidualModel& model, std::vector<double>
 bool JetCostFunction::EvaluatePass(const double* z, int first, double* residuals, double* jacobian) const {
   constexpr int kStride = TuningJet::DIMENSION;
   const int n = model_.num_parameters(), m = model_.num_residuals();
-  std::vector<TuningJet> p(n), r(m);
+  // Per-thread buffers, kept between passes: a pass over 1e5 residuals would otherwise allocate and
+  // zero 4 MB each time (about 15 % of a Hammerstein-Wiener fit). Every entry is written below or
+  // by the model before it is read.
+  thread_local std::vector<TuningJet> p, r;
+  p.resize(static_cast<size_t>(n));
+  r.resize(static_cast<size_t>(m));
   for (int j = 0; j < n; ++j) {
     p[j] = TuningJet(scales_[j] * z[j]);
     // ∂p/∂z = scale: the seed carries the chain rule into the scaled variable.
