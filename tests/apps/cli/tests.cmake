@@ -111,4 +111,27 @@ if(TARGET derrick_cli)
   derrick_cli_test(identify_missing_file_exit2 EXIT 2 NOTHING_WRITTEN
     ARGS identify ${DERRICK_CLI_FIXTURES}/identify_missing_file.toml
     STDERR "no_such_log.las")
+
+  # optimize, fit-rop and observers: a good optimisation, an infeasible one (exit 1, reported),
+  # bad units and a missing channel (exit 2, nothing written), and the help texts.
+  derrick_cli_test(optimize_bit_run_ok EXIT 0
+    ARGS optimize ${PROJECT_SOURCE_DIR}/examples/optimize_bit_run.toml --out out/bit_run
+    STDOUT "optimal"
+    FILES out/bit_run/summary.json out/bit_run/schedule.csv out/bit_run/report.md)
+  derrick_cli_test(optimize_infeasible_exit1 EXIT 1
+    ARGS optimize ${DERRICK_CLI_FIXTURES}/optimize_crossed_limits.toml
+    STDOUT "infeasible"
+    FILES out/cli_optimize_crossed/summary.json)
+  derrick_cli_test(optimize_bad_unit_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS optimize ${DERRICK_CLI_FIXTURES}/optimize_bad_unit.toml
+    STDERR "optimize_bad_unit.toml:" "max_wob")
+  derrick_cli_test(fit_rop_missing_channel_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS fit-rop ${DERRICK_CLI_FIXTURES}/fit_rop_missing_channel.toml
+    STDERR "fit_rop_missing_channel.toml:" "Penetration")
+  derrick_cli_test(observers_help_exit0 EXIT 0 NOTHING_WRITTEN
+    ARGS observers --help
+    STDOUT "[observers]" "joint_ekf")
+  derrick_cli_test(optimize_help_exit0 EXIT 0 NOTHING_WRITTEN
+    ARGS optimize --help
+    STDOUT "[limits]" "stick_slip")
 endif()
