@@ -36,12 +36,13 @@ void AddCommonOptions(CLI::App* cmd, RunOptions& options) {
 void PrintDemoFigures(const nlohmann::json& s, const RunOptions& options) {
   const nlohmann::json& solver = s["solver"];
   std::printf("derrick demo: tune the vertical CPID (Appendix B, 8 gains) on the field-rig tripping scenario\n");
-  std::printf("  Ceres Levenberg-Marquardt, %s derivatives through %s RK4 steps per simulation\n",
-              solver["derivatives"].get<std::string>().c_str(),
+  std::printf("  least squares by %s, %s derivatives through %s RK4 steps per simulation\n",
+              solver["method"].get<std::string>().c_str(), solver["derivatives"].get<std::string>().c_str(),
               std::to_string(s["simulation"]["steps_per_simulation"].get<long long>()).c_str());
-  std::printf("  %s after %d iterations in %.2f s: %s\n", solver["status"].get<std::string>().c_str(),
-              solver["iterations"].get<int>(), solver["wall_time_s"].get<double>(),
-              solver["termination"].get<std::string>().c_str());
+  std::printf("  %s after %d iterations in %.2f s: %s; %zu of the gains on a bound\n",
+              solver["status"].get<std::string>().c_str(), solver["iterations"].get<int>(),
+              solver["wall_time_s"].get<double>(), solver["termination"].get<std::string>().c_str(),
+              solver["active_bounds"].size());
   std::printf("\n  %-6s %16s %16s %16s %16s\n", "gain", "initial", "tuned", "lower", "upper");
   for (const nlohmann::json& p : s["gain_sets"][0]["parameters"]) {
     std::printf("  %-6s %16.8g %16.8g %16.8g %16.8g%s\n", p["name"].get<std::string>().c_str(), p["initial"].get<double>(),

@@ -64,8 +64,21 @@ BuiltProblem BuildProblem(const TuneSpec& spec) {
 }
 
 nlohmann::json RunJson(const solvers::LeastSquaresResult& r, const solvers::LeastSquaresOptions& o) {
-  return {{"status", solvers::ToString(r.status)},
+  nlohmann::json bounds = nlohmann::json::array();
+  for (const solvers::ActiveBound& b : r.active_bounds) {
+    bounds.push_back({{"gain_set", b.gain_set},
+                      {"parameter", b.name},
+                      {"bound", b.upper ? "upper" : "lower"},
+                      {"multiplier_relative_per_scale", b.multiplier},
+                      {"multiplier_sign_consistent", b.consistent}});
+  }
+  return {{"method", r.method},
+          {"status", solvers::ToString(r.status)},
           {"termination", r.termination},
+          {"report", r.Report()},
+          {"optimality_relative_per_scale", r.optimality},
+          {"optimality_tolerance", r.optimality_tolerance},
+          {"active_bounds", bounds},
           {"derivatives", solvers::ToString(o.derivatives)},
           {"linear_solver", solvers::ToString(o.linear_solver)},
           {"threads", o.threads},
@@ -75,6 +88,7 @@ nlohmann::json RunJson(const solvers::LeastSquaresResult& r, const solvers::Leas
           {"successful_steps", r.successful_steps},
           {"unsuccessful_steps", r.unsuccessful_steps},
           {"jacobian_evaluations", r.jacobian_evaluations},
+          {"residual_evaluations", r.residual_evaluations},
           {"wall_time_s", r.wall_s},
           {"linear_solver_time_s", r.linear_solver_s},
           {"evaluation_time_s", r.evaluation_s}};
@@ -103,7 +117,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   summary["solver"] = RunJson(result, o);
   nlohmann::json history = nlohmann::json::array();
   for (const auto& h : result.history) {
-    history.push_back({{"iteration", h.iteration}, {"cost", h.cost}, {"elapsed_s", h.elapsed_s}, {"accepted", h.step_accepted}});
+    history.push_back({{"iteration", h.iteration}, {"cost", h.cost}, {"elapsed_s", h.elapsed_s}, {"accepted", h.step_accepted}, {"optimality", h.optimality}});
   }
   summary["cost_history"] = history;
 
@@ -140,10 +154,12 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
                                       (spec.parameter_table.empty() ? "" : ", rows of " + spec.parameter_table)},
                    {"scenarios", std::to_string(built.scenarios.size()) + " residual blocks, " +
                                      std::to_string(built.problem.gain_sets.size()) + " gain set(s)"},
-                   {"solver", "Ceres Levenberg-Marquardt, " + solvers::ToString(o.derivatives) + ", " +
+                   {"solver", solvers::ToString(o.method) + ", " + solvers::ToString(o.derivatives) + ", " +
                                   solvers::ToString(o.linear_solver) + ", " + std::to_string(o.threads) + " thread(s)"},
                    {"result", solvers::ToString(result.status) + " after " + std::to_string(result.iterations) +
                                   " iterations (" + result.termination + ")"},
+                   {"active bounds", std::to_string(result.active_bounds.size()) + " of " +
+                                         std::to_string(spec.parameters.size() * built.problem.gain_sets.size())},
                    {"cost", FormatNumber(result.initial_cost, 6) + " -> " + FormatNumber(result.final_cost, 6)},
                    {"wall time", FormatNumber(result.wall_s, 4) + " s"}});
   std::vector<std::vector<std::string>> prow;
@@ -190,7 +206,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   dir.Commit();
   if (!options.quiet) std::cout << "derrick tune: " << spec.name << " -> " << dir.final_dir().string() << "\n";
   if (summary_out) *summary_out = summary;
-  return result.status == solvers::TuningStatus::kConverged ? kExitOk : kExitJobFailed;
+  return result.status == solvers::SolverStatus::kConverged ? kExitOk : kExitJobFailed;
 }
 
 }  // namespace

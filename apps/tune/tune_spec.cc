@@ -8,6 +8,7 @@
 #include "derrick/solvers/thesis_tuning_tables.h"
 #include "job/rig_spec.h"
 #include "job/signal_spec.h"
+#include "job/solver_spec.h"
 #include "support/number_format.h"
 
 namespace derrick::app {
@@ -180,6 +181,7 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
     tune.Fail("max_iterations", "must be an integer in 1..10000");
   }
   s.options.function_tolerance = tune.Positive("function_tolerance", 1e-6);
+  ReadSolverOptions(root, &s.options);
   const double dt = tune.Positive("dt", 1e-5);
   const double sample_time = tune.Positive("sample_time", 1e-4);
   sim::MultipleOfDt(sample_time, dt, "sample_time", tune.Where("sample_time"));
@@ -249,13 +251,15 @@ std::string TuneHelp() {
              "[rig]: preset, pipes, convention, inertia_split, [rig.override] (as simulate)\n"
              "[tune]\n"
              "  loop = \"vertical\" (drawworks on the hoist) | \"rotational\" (top drive on a 2-lump string)\n"
-             "  method = \"least_squares\" (Ceres Levenberg-Marquardt on the ISE) | \"requirements\" (step-response bounds)\n"
+             "  method = \"least_squares\" (Levenberg-Marquardt on the ISE, see [solver]) | \"requirements\" (step-response bounds)\n"
              "  table = \"appendix_b\" | \"appendix_c\" | \"table_10_2\": initial values, bounds and scales of the thesis\n"
              "  derivatives = \"autodiff\" | \"central_differences\"; linear_solver = \"dense_qr\" |\n"
              "    \"dense_normal_cholesky\" | \"sparse_normal_cholesky\" (CHOLMOD)\n"
              "  max_iterations = 50; function_tolerance = 1e-6; dt = 1e-5; sample_time = 1e-4 (s);\n"
              "  effort_weight = 0 (rho of rho.integral (u/u_max)^2 dt added to the ISE); ideal_actuator = false\n"
+             "  (function_tolerance: 3 accepted steps in a row below it end the run as stalled, not converged)\n"
              "[controller]: as simulate's [controller.*] (type, preset, gains that are not tuned)\n") +
+         SolverHelp() +
          ControllerHelp() +
          "[[parameter]] name (a gain key of the controller), initial (default: its value in [controller]), lower,\n"
          "  upper, scale (> 0; the optimiser"

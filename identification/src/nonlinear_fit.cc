@@ -505,15 +505,6 @@ double FitPercentOf(const Model& m, const std::vector<double>& u, const std::vec
   return 100.0 * (1.0 - std::sqrt(err / std::max(var, 1e-300)));
 }
 
-NonlinearFitStatus StatusOf(solvers::TuningStatus s) {
-  switch (s) {
-    case solvers::TuningStatus::kConverged: return NonlinearFitStatus::kConverged;
-    case solvers::TuningStatus::kIterationLimit: return NonlinearFitStatus::kIterationLimit;
-    case solvers::TuningStatus::kFailed: return NonlinearFitStatus::kFailed;
-  }
-  return NonlinearFitStatus::kFailed;
-}
-
 // Multi-start LM from `start` (a model in the gauge `param` assumes; its parameters define the
 // start), over the free parameters of `param`.
 template <class Model>
@@ -623,7 +614,7 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
     out.record.initial_cost = r.initial_cost;
     out.record.final_cost = r.final_cost;
     out.record.iterations = r.iterations;
-    out.record.status = StatusOf(r.status);
+    out.record.status = r.status;
     out.record.termination = r.termination;
     out.record.wall_s = r.wall_s;
     out.record.evaluation_s = r.evaluation_s;
@@ -683,7 +674,7 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
     fit.initial_states[e].assign(begin, begin + nx);
   }
   if (!std::isfinite(best_cost)) {
-    fit.status = starts == 0 ? NonlinearFitStatus::kConverged : NonlinearFitStatus::kFailed;
+    fit.status = starts == 0 ? SolverStatus::kConverged : SolverStatus::kFailed;
     fit.termination = starts == 0 ? "no free parameters; the model is the start"
                                   : "every start failed or ended unstable; the model is the start";
     best_cost = 0.0;
@@ -740,15 +731,6 @@ Experiments MapEach(const Experiments& x, const auto& f) {
 }
 
 }  // namespace
-
-std::string ToString(NonlinearFitStatus status) {
-  switch (status) {
-    case NonlinearFitStatus::kConverged: return "converged";
-    case NonlinearFitStatus::kIterationLimit: return "iteration limit";
-    case NonlinearFitStatus::kFailed: return "failed";
-  }
-  return "failed";
-}
 
 void ValidateNonlinearFitOptions(const NonlinearFitOptions& o) {
   if (o.init_samples < 0) throw InputError("nonlinear fit: init_samples must be >= 0");

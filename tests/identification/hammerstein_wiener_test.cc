@@ -216,7 +216,7 @@ TEST_CASE("Hammerstein-Wiener fit recovers input saturation ±0.7, OE(2,2,1) and
   spec.sample_time = 0.1;
   const HammersteinWienerFit fit = FitHammersteinWiener(spec, {u}, {y}, NonlinearFitOptions{});
   INFO(fit.termination);
-  CHECK(fit.status == NonlinearFitStatus::kConverged);
+  CHECK(fit.status == SolverStatus::kConverged);
   const HammersteinWienerModel& m = fit.model;
   // The truth is already in the fit's gauge (unit static gain), so parameters compare directly.
   CHECK(m.input_params[0] == Approx(-0.7).margin(0.01));
@@ -319,7 +319,7 @@ TEST_CASE("freeze_linear keeps the given linear blocks exactly and fits the nonl
   oe_only.orders = given.orders;
   oe_only.oe_params = given.Parameters();
   const HammersteinWienerFit nothing = FitHammersteinWiener(oe_only, {u}, {y}, frozen);
-  CHECK(nothing.status == NonlinearFitStatus::kConverged);
+  CHECK(nothing.status == SolverStatus::kConverged);
   CHECK(nothing.model.oe_params == given.Parameters());
   CHECK(nothing.starts.empty());
 }

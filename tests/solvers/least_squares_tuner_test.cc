@@ -57,7 +57,7 @@ TEST_CASE("LM recovers known parameters from a start 30 % off, with autodiff and
     o.parameter_tolerance = 1e-12;
     const LeastSquaresResult r = SolveLeastSquares(OneBlock(model, DecayParameters(1.3)), o);
     INFO(ToString(d) << ": " << r.termination);
-    CHECK(r.status == TuningStatus::kConverged);
+    CHECK(r.status == SolverStatus::kConverged);
     // Zero-residual problem: the truth is the unique minimiser; 1e-7 is well above the solver's
     // parameter tolerance and far below a 30 % start error.
     CHECK(r.parameters[0][0] == Approx(DecayFit::kA).epsilon(1e-7));
@@ -83,13 +83,47 @@ struct RecordingFit {
   }
 };
 
-TEST_CASE("LM never evaluates outside the bounds and stops on an active bound", "[solvers][lm][bounds]") {
+// The constrained optimum of DecayFit in the box a ∈ [1, 1.9], b ∈ [1, 2.5], c ∈ [0, 0.4], by an
+// independent nested golden-section search: c sits on its upper bound (its gradient there points
+// out of the box at every (a, b) near the optimum), a and b are interior.
+struct BoxedDecayOptimum {
+  double a = 0, b = 0, cost = 0;
+  BoxedDecayOptimum() {
+    auto f = [](double a, double b) {
+      double sum = 0.0;
+      for (int k = 0; k < DecayFit::kSamples; ++k) {
+        const double t = 0.04 * k;
+        const double e = DecayFit::kA * std::exp(-DecayFit::kB * t) + DecayFit::kC * t - (a * std::exp(-b * t) + 0.4 * t);
+        sum += e * e;
+      }
+      return sum;
+    };
+    auto golden = [](auto g, double lo, double hi) {
+      const double k = (std::sqrt(5.0) - 1.0) / 2.0;
+      for (int i = 0; i < 80; ++i) {
+        const double x1 = hi - k * (hi - lo), x2 = lo + k * (hi - lo);
+        (g(x1) < g(x2) ? hi : lo) = g(x1) < g(x2) ? x2 : x1;
+      }
+      return 0.5 * (lo + hi);
+    };
+    auto best_b = [&](double a) { return golden([&](double b) { return f(a, b); }, 1.0, 2.5); };
+    a = golden([&](double a) { return f(a, best_b(a)); }, 1.0, 1.9);
+    b = best_b(a);
+    cost = f(a, b);
+  }
+};
+
+TEST_CASE("LM never evaluates outside the bounds and reaches the constrained optimum", "[solvers][lm][bounds]") {
   const ResidualModelOf<RecordingFit> model(RecordingFit{}, 3, DecayFit::kSamples);
-  // The optimum b = 3 lies above the upper bound 2.5, so the solution sits on that bound.
+  // The unconstrained optimum (2, 3, 0.5) lies outside the box in a, b and c.
   std::vector<TuningParameter> params = {{"a", 1.5, 1.0, 1.9, 0.5}, {"b", 2.0, 1.0, 2.5, 1.0}, {"c", 0.2, 0.0, 0.4, 0.1}};
+  const BoxedDecayOptimum optimum;
+  REQUIRE(optimum.a < 1.9 - 1e-3);  // the reference is interior in a and b, as the comment says
+  REQUIRE(optimum.b < 2.5 - 1e-3);
   LeastSquaresOptions o;
   o.threads = 2;
   const LeastSquaresResult r = SolveLeastSquares(OneBlock(model, params), o);
+  INFO(r.Report());
   REQUIRE(!model.functor().seen->empty());
   for (const auto& p : *model.functor().seen) {
     for (int i = 0; i < 3; ++i) {
@@ -97,8 +131,18 @@ TEST_CASE("LM never evaluates outside the bounds and stops on an active bound", 
       CHECK(p[i] <= params[i].upper);
     }
   }
-  CHECK(r.parameters[0][1] == Approx(2.5));
-  CHECK(r.final_cost < r.initial_cost);
+  CHECK(r.status == SolverStatus::kConverged);
+  CHECK(r.optimality <= o.optimality_tolerance);
+  // Golden section to 80 halvings of 0.618 is exact to ~1e-9 here; 1e-6 allows for the solver's
+  // optimality tolerance along the flat (a, b) valley.
+  CHECK(r.parameters[0][0] == Approx(optimum.a).epsilon(1e-6));
+  CHECK(r.parameters[0][1] == Approx(optimum.b).epsilon(1e-6));
+  CHECK(r.parameters[0][2] == 0.4);  // on the bound exactly, not next to it
+  CHECK(r.final_cost == Approx(optimum.cost).epsilon(1e-10));
+  REQUIRE(r.active_bounds.size() == 1);
+  CHECK(r.active_bounds[0].name == "c");
+  CHECK(r.active_bounds[0].upper);
+  CHECK(r.active_bounds[0].consistent);
 }
 
 // r = exp(p) − exp(2): from p = 0 the Gauss–Newton step goes to p ≈ 6.4, where this "simulation"
@@ -128,7 +172,7 @@ TEST_CASE("A diverging trial step makes the residual return false, and LM recove
   // The first Gauss–Newton step was tried and failed (Ceres counts an invalid step apart from its
   // unsuccessful ones, so the failure counter of the model is the evidence).
   CHECK(*model.functor().failures >= 1);
-  CHECK(result.status == TuningStatus::kConverged);
+  CHECK(result.status == SolverStatus::kConverged);
   CHECK(result.parameters[0][0] == Approx(2.0).epsilon(1e-8));
 }
 

@@ -122,7 +122,7 @@ TEST_CASE("LM recovers known top-drive PI gains from a start 30 % off (model-ref
   o.parameter_tolerance = 1e-10;
   const solvers::LeastSquaresResult r = solvers::SolveLeastSquares(problem, o);
   INFO(r.termination);
-  CHECK(r.status == solvers::TuningStatus::kConverged);
+  CHECK(r.status == solvers::SolverStatus::kConverged);
   // The target is exact at the truth (zero residual); 1e-6 relative is far below the 30 % start.
   CHECK(r.parameters[0][0] == Approx(truth[0]).epsilon(1e-6));
   CHECK(r.parameters[0][1] == Approx(truth[1]).epsilon(1e-6));

@@ -8,6 +8,7 @@
 #include "derrick/identification/nonlinearity.h"
 #include "derrick/identification/oe_model.h"
 #include "derrick/identification/wiener_hammerstein.h"
+#include "derrick/solvers/solver_status.h"
 
 namespace derrick::identification {
 
@@ -90,15 +91,16 @@ struct WienerHammersteinSpec {
   std::optional<OeModel> initial_first, initial_second;
 };
 
-enum class NonlinearFitStatus { kConverged, kIterationLimit, kFailed };
-std::string ToString(NonlinearFitStatus status);
+/// The least-squares engine's outcome vocabulary (converged only on the optimality measure).
+using solvers::SolverStatus;
+using solvers::ToString;
 
 /// One start of a multi-start fit.
 struct NonlinearFitStart {
   double initial_cost = 0.0, final_cost = 0.0;  ///< Σ (y − ŷ)² over fitted samples
   int iterations = 0;
   bool stable = true;  ///< false: ended with a root of F on or outside the unit circle; rejected
-  NonlinearFitStatus status = NonlinearFitStatus::kFailed;
+  SolverStatus status = SolverStatus::kFailed;
   std::string termination;
   double wall_s = 0.0;             ///< this start's solve
   double evaluation_s = 0.0;       ///< of which residuals and Jacobians (the simulations)
@@ -109,7 +111,7 @@ struct NonlinearFitStart {
 template <class Model>
 struct NonlinearFit {
   Model model;                  ///< the best start's, in the gauge of its structure
-  NonlinearFitStatus status = NonlinearFitStatus::kFailed;
+  SolverStatus status = SolverStatus::kFailed;
   std::string termination;      ///< Ceres's message for the best start
   double cost = 0.0;            ///< Σ_e Σ_{t ≥ init} (y − ŷ)²
   int iterations = 0;           ///< LM iterations of the best start

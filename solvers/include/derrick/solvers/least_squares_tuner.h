@@ -5,12 +5,13 @@
 #include <vector>
 
 #include "derrick/solvers/residual_model.h"
+#include "derrick/solvers/solver_status.h"
 #include "derrick/solvers/tuning_parameter.h"
 
 namespace derrick::solvers {
 
-/// A tuning problem for Levenberg–Marquardt (Ceres), in the form the thesis's lsqnonlin runs had,
-/// generalised to many scenarios and many gain sets:
+/// A bound-constrained nonlinear least-squares problem, in the form the thesis's lsqnonlin runs had,
+/// generalised to many scenarios and many gain sets (tuning, identification and the ROP fits all use it):
 ///
 ///   min over z   Σ_b w_b·‖r_b(p_{g(b)})‖²  +  Σ_l w_l·‖z_{a(l)} − z_{c(l)}‖²,   p = scale ⊙ z,
 ///   subject to   lower ≤ p ≤ upper,
@@ -48,49 +49,91 @@ struct LeastSquaresProblem {
 enum class Derivatives { kAutomatic, kCentralDifferences };
 enum class LinearSolver { kDenseQr, kDenseNormalCholesky, kSparseNormalCholesky };
 
+/// The minimiser.
+/// - kBoundedLevenbergMarquardt (the default): derrick's own projected Levenberg–Marquardt with
+///   active-set identification (bounded_levenberg_marquardt.h). Variables on a bound whose gradient
+///   pushes outward are held there and the Gauss–Newton step is taken on the free ones, so an
+///   optimum on the bounds is reached in a few iterations instead of being crept up to.
+/// - kCeresLevenbergMarquardt: Ceres's LM, which handles bounds only by projecting its steps. Kept
+///   for unbounded fits and as the comparison; its end point is checked with the same optimality
+///   measure, so a creep that Ceres calls "function tolerance reached" is reported as stalled.
+enum class LeastSquaresMethod { kBoundedLevenbergMarquardt, kCeresLevenbergMarquardt };
+
 struct IterationReport {
   int iteration = 0;
   double cost = 0.0;          ///< Σ w·r²
   double elapsed_s = 0.0;
   bool step_accepted = true;  ///< false when the trial step diverged or raised the cost
+  double optimality = -1.0;   ///< the optimality measure at this iterate (< 0: not computed)
 };
 
 struct LeastSquaresOptions {
+  LeastSquaresMethod method = LeastSquaresMethod::kBoundedLevenbergMarquardt;
   Derivatives derivatives = Derivatives::kAutomatic;
   LinearSolver linear_solver = LinearSolver::kDenseQr;
   int threads = 1;  ///< residual blocks in parallel, and Jet passes within a block when blocks < threads
   int max_iterations = 50;
-  double function_tolerance = 1e-6;   ///< relative change of the cost that ends the run
-  double gradient_tolerance = 1e-10;  ///< on the projected gradient, relative to the initial cost
-  double parameter_tolerance = 1e-6;  ///< a step ‖Δz‖ below this (in scale units) ends the run
+  /// The convergence test: the first-order optimality measure (LeastSquaresResult::optimality)
+  /// at most this. The only way a run is "converged".
+  double optimality_tolerance = 1e-8;
+  /// Stall detection: a run whose accepted steps lower the cost by less than this fraction three
+  /// times in a row (or move less than parameter_tolerance), without halving the best optimality
+  /// measure so far, while that measure is still above its tolerance, stops as kStalled.
+  /// (Ceres's method stops on one such step, and that is then reported as kStalled too.)
+  double function_tolerance = 1e-6;
+  double gradient_tolerance = 1e-10;  ///< Ceres's method only: its own gradient test, relative to the initial cost
+  double parameter_tolerance = 1e-6;  ///< a step ‖Δz‖∞ below this (in scale units) is no progress
   double max_seconds = 1e6;
   /// Called after every iteration (progress printing); may be empty.
   std::function<void(const IterationReport&)> on_iteration;
 };
 
-enum class TuningStatus { kConverged, kIterationLimit, kFailed };
+/// A variable that ends on one of its bounds.
+struct ActiveBound {
+  int gain_set = 0, index = 0;  ///< which parameter
+  std::string name;
+  bool upper = false;           ///< on the upper bound (else the lower)
+  /// The bound's Lagrange multiplier, scaled like the optimality measure: |∂f/∂z_i| / f. Its sign
+  /// is consistent (the bound holds the optimum back) when the gradient points out of the box;
+  /// `consistent` false means the variable would rather move inward (not a stationary point).
+  double multiplier = 0.0;
+  bool consistent = true;
+};
 
 /// The outcome of a run, a value (DESIGN.md §5): a run that does not converge is a status here, not
 /// an exception. Only malformed problems throw (InputError).
+///
+/// The optimality measure is the scaled projected gradient of f(z) = Σ w·r² at the end point,
+///   optimality = max_i |P_i(∂f/∂z_i)| / max(f, √ε·f_0),
+/// with P_i zeroing a component that pushes a variable out through the bound it sits on, z = p/scale
+/// (so it reads "the relative change of the cost for a step of one scale unit in the best free
+/// direction"), and the floor √ε·f_0 (ε the machine epsilon) taking over only when a fit reaches
+/// zero residual.
 struct LeastSquaresResult {
-  TuningStatus status = TuningStatus::kFailed;
-  std::string termination;  ///< Ceres's termination message
+  SolverStatus status = SolverStatus::kFailed;
+  std::string termination;  ///< why the run stopped, in words
+  std::string method;       ///< "bounded_lm" or "ceres_lm"
   double initial_cost = 0.0, final_cost = 0.0;
+  double optimality = -1.0, optimality_tolerance = 0.0;  ///< at the end point (< 0: could not be computed)
   int iterations = 0, successful_steps = 0, unsuccessful_steps = 0;
   int jacobian_evaluations = 0, residual_evaluations = 0;
   double wall_s = 0.0, linear_solver_s = 0.0, evaluation_s = 0.0;
   std::vector<std::vector<double>> parameters;  ///< per gain set, in p units
+  std::vector<ActiveBound> active_bounds;       ///< the variables that end on a bound
   std::vector<IterationReport> history;         ///< iteration 0 is the initial point
   std::vector<double> block_costs_initial, block_costs_final;  ///< w·‖r‖² per residual block
+
+  /// One line: status, iterations, cost before → after, optimality against its tolerance, bounds.
+  std::string Report() const;
 };
 
-/// Solves the problem with Ceres's Levenberg–Marquardt trust region, bounds as box constraints.
-/// Throws InputError for an inconsistent problem (sizes, bounds, links between unlike gain sets, or
-/// a start at which a scenario cannot be simulated).
+/// Solves the problem with the method of `options` (the bounded LM by default). Throws InputError
+/// for an inconsistent problem (sizes, bounds, a start outside the bounds, links between unlike gain
+/// sets, or a start at which a scenario cannot be simulated).
 LeastSquaresResult SolveLeastSquares(const LeastSquaresProblem& problem, const LeastSquaresOptions& options);
 
-std::string ToString(TuningStatus status);
 std::string ToString(LinearSolver solver);
 std::string ToString(Derivatives derivatives);
+std::string ToString(LeastSquaresMethod method);
 
 }  // namespace derrick::solvers

@@ -1,0 +1,216 @@
+#include "bounded_levenberg_marquardt.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "derrick/input_error.h"
+#include "box_constrained_step.h"
+#include "gauss_newton_model.h"
+#include "least_squares_evaluator.h"
+
+namespace derrick::solvers {
+namespace {
+
+constexpr double kInitialMu = 1e-4;    // relative to diag(JᵀJ): a Gauss–Newton step, barely damped
+constexpr double kMaxMu = 1e30;        // beyond this the step is below round-off: the region collapsed
+constexpr double kAcceptRatio = 1e-4;  // of the predicted reduction
+// Nielsen's rule lowers μ by at most 3× per step; a model that predicts well (ρ ≈ 1) along a flat,
+// ill-conditioned valley (gains whose effects nearly cancel) then needs many steps of growing
+// length to cross it. Marquardt's own factor of 10 lets a good model take its full Newton step soon.
+constexpr double kMinDecrease = 0.1;
+// Ceres's min_lm_diagonal (1e-6 on unit-scaled columns), made relative to the largest column.
+constexpr double kMinRelativeDamping = 1e-6;
+constexpr int kStallSteps = 3;         // accepted steps without progress in a row before stopping
+// Near a minimum with non-zero residuals the cost falls by far less than function_tolerance per
+// step while Gauss–Newton still converges (linearly): the optimality measure keeps shrinking. Only
+// a step that also fails to halve the best optimality so far counts as no progress: a creep.
+constexpr double kProgressFactor = 0.5;
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+std::string Format(double v) {
+  std::ostringstream os;
+  os.precision(3);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+LeastSquaresResult SolveWithBoundedLevenbergMarquardt(const LeastSquaresProblem& problem,
+                                                      const LeastSquaresOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const ProblemLayout layout(problem);
+  ProblemEvaluator evaluator(problem, layout, options);
+  auto model = MakeGaussNewtonModel(options.linear_solver, problem, layout);
+  const int n = layout.num_variables;
+
+  LeastSquaresResult result;
+  result.method = ToString(LeastSquaresMethod::kBoundedLevenbergMarquardt);
+  result.optimality_tolerance = options.optimality_tolerance;
+  Evaluation current, trial;
+  // The start is simulated once: its Jacobian pass gives the residuals too.
+  if (!evaluator.Evaluate(layout.initial, true, &current)) {
+    const int failed = evaluator.failed_block();
+    if (!evaluator.Evaluate(layout.initial, false, &current)) {
+      const ResidualBlock& b = problem.blocks[evaluator.failed_block()];
+      throw InputError("scenario '" + b.name + "' cannot be simulated with the initial values of '" +
+                       problem.gain_sets[b.gain_set].name + "' (it diverges); start from a stabilising set");
+    }
+    result.status = SolverStatus::kFailed;
+    result.termination = "the derivatives of '" + problem.blocks[failed].name + "' are not finite at the start";
+    result.initial_cost = result.final_cost = current.cost;
+    result.block_costs_initial = result.block_costs_final = current.block_costs;
+    result.parameters = layout.ToParameters(current.z);
+    result.wall_s = Seconds(start);
+    return result;
+  }
+  result.initial_cost = current.cost;
+  result.block_costs_initial = current.block_costs;
+  const double f0 = current.cost;
+
+  double linear_s = 0.0;
+  auto timed = [&](auto&& f) {
+    const auto t = std::chrono::steady_clock::now();
+    f();
+    linear_s += Seconds(t);
+  };
+  Eigen::VectorXd gradient = Gradient(problem, layout, current);
+  timed([&] { model->Build(current); });
+  Eigen::VectorXd damping = model->diagonal();
+  double mu = kInitialMu, nu = 2.0;
+  bool speculate = true;
+  int no_progress = 0;
+  bool failed = false;
+  double best_optimality = 0.0;
+
+  auto report = [&](int iteration, bool accepted, double optimality) {
+    IterationReport r{iteration, current.cost, Seconds(start), accepted, optimality};
+    result.history.push_back(r);
+    if (options.on_iteration) options.on_iteration(r);
+  };
+  double optimality = Optimality(layout, current.z, gradient, current.cost, f0);
+  best_optimality = optimality;
+  report(0, true, optimality);
+
+  int iteration = 0;
+  for (;;) {
+    if (optimality <= options.optimality_tolerance) {
+      result.status = SolverStatus::kConverged;
+      result.termination = "optimality " + Format(optimality) + " <= " + Format(options.optimality_tolerance);
+      break;
+    }
+    if (iteration >= options.max_iterations) {
+      result.status = SolverStatus::kIterationLimit;
+      result.termination = "iteration limit (" + std::to_string(options.max_iterations) + ") with optimality " +
+                           Format(optimality) + " > " + Format(options.optimality_tolerance);
+      break;
+    }
+    if (Seconds(start) > options.max_seconds) {
+      result.status = SolverStatus::kTimeLimit;
+      result.termination = "time limit with optimality " + Format(optimality);
+      break;
+    }
+    ++iteration;
+    // Marquardt's scaling, kept at its running maximum (Moré 1978) so the region cannot grow back
+    // in a direction whose curvature vanished once. A column with (almost) no curvature, such as a
+    // saturation limit the data never reach, is damped as if it had kMinRelativeDamping of the
+    // largest: otherwise its step, gradient over nothing, throws it to a bound at any μ.
+    const double largest = std::max(damping.maxCoeff(), model->diagonal().maxCoeff());
+    const double floor = largest > 0.0 ? kMinRelativeDamping * largest : 1.0;
+    for (int i = 0; i < n; ++i) damping[i] = std::max({damping[i], model->diagonal()[i], floor});
+
+    const Eigen::VectorXd lo = layout.lower - current.z, hi = layout.upper - current.z;
+    bool accepted = false;
+    while (!accepted) {
+      if (mu > kMaxMu) break;
+      Eigen::VectorXd s;
+      std::vector<StepBound> bound;
+      bool solved = false;
+      timed([&] { solved = SolveBoxConstrainedStep(*model, mu, damping, gradient, lo, hi, s, bound); });
+      if (!solved) {
+        mu *= nu, nu *= 2.0;
+        ++result.unsuccessful_steps;
+        continue;
+      }
+      // On the bound exactly (z + (l − z) need not round to l), inside the box always.
+      Eigen::VectorXd z = current.z + s;
+      for (int i = 0; i < n; ++i) {
+        z[i] = bound[i] == StepBound::kLower   ? layout.lower[i]
+               : bound[i] == StepBound::kUpper ? layout.upper[i]
+                                               : std::clamp(z[i], layout.lower[i], layout.upper[i]);
+      }
+      const Eigen::VectorXd step = z - current.z;
+      // Predicted fall of Σr² = 2·(½‖r‖² − ½‖r + J·step‖²) for the step actually taken.
+      const double predicted = -(2.0 * gradient.dot(step) + model->Curvature(step));
+      if (!(predicted > 0.0) || step.lpNorm<Eigen::Infinity>() == 0.0) {
+        mu *= nu, nu *= 2.0;
+        ++result.unsuccessful_steps;
+        continue;
+      }
+      const bool ok = evaluator.Evaluate(z, speculate, &trial);
+      const double rho = ok ? (current.cost - trial.cost) / predicted : -1.0;
+      if (!ok || !(rho > kAcceptRatio)) {
+        mu *= nu, nu *= 2.0;
+        speculate = false;
+        ++result.unsuccessful_steps;
+        result.history.push_back({iteration, ok ? trial.cost : current.cost, Seconds(start), false, -1.0});
+        continue;
+      }
+      accepted = true;
+      ++result.successful_steps;
+      mu *= std::max(kMinDecrease, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+      nu = 2.0;
+      const double fall = (current.cost - trial.cost) / std::max(current.cost, 1e-300);
+      const bool small = fall < options.function_tolerance || step.lpNorm<Eigen::Infinity>() < options.parameter_tolerance;
+      if (!trial.has_jacobian && !evaluator.Evaluate(trial.z, true, &trial)) {
+        result.status = SolverStatus::kFailed;
+        result.termination = "the derivatives are not finite at an accepted point";
+        failed = true;
+        break;
+      }
+      std::swap(current, trial);
+      speculate = true;
+      gradient = Gradient(problem, layout, current);
+      timed([&] { model->Build(current); });
+      optimality = Optimality(layout, current.z, gradient, current.cost, f0);
+      const bool converging = optimality < kProgressFactor * best_optimality;
+      best_optimality = std::min(best_optimality, optimality);
+      no_progress = small && !converging ? no_progress + 1 : 0;
+      report(iteration, true, optimality);
+    }
+    if (failed) break;
+    if (!accepted) {
+      result.status = SolverStatus::kStalled;
+      result.termination = "no step lowers the cost (trust region collapsed) with optimality " + Format(optimality) +
+                           " > " + Format(options.optimality_tolerance);
+      break;
+    }
+    if (no_progress >= kStallSteps && optimality > options.optimality_tolerance) {
+      result.status = SolverStatus::kStalled;
+      result.termination = std::to_string(kStallSteps) +
+                           " steps in a row below the function or parameter tolerance with optimality " +
+                           Format(optimality) + " > " + Format(options.optimality_tolerance);
+      break;
+    }
+  }
+
+  result.final_cost = current.cost;
+  result.block_costs_final = current.block_costs;
+  result.optimality = optimality;
+  result.iterations = iteration;
+  result.parameters = layout.ToParameters(current.z);
+  result.active_bounds = ActiveBounds(layout, current.z, gradient, current.cost, f0);
+  result.jacobian_evaluations = evaluator.jacobian_evaluations();
+  result.residual_evaluations = evaluator.residual_evaluations();
+  result.evaluation_s = evaluator.seconds();
+  result.linear_solver_s = linear_s;
+  result.wall_s = Seconds(start);
+  return result;
+}
+
+}  // namespace derrick::solvers

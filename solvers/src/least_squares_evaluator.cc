@@ -1,0 +1,181 @@
+#include "least_squares_evaluator.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "derrick/solvers/jet_cost_function.h"
+
+namespace derrick::solvers {
+
+ProblemLayout::ProblemLayout(const LeastSquaresProblem& problem) {
+  for (size_t g = 0; g < problem.gain_sets.size(); ++g) {
+    offset.push_back(num_variables);
+    size.push_back(static_cast<int>(problem.gain_sets[g].parameters.size()));
+    num_variables += size.back();
+  }
+  lower.resize(num_variables);
+  upper.resize(num_variables);
+  scale.resize(num_variables);
+  initial.resize(num_variables);
+  for (size_t g = 0; g < problem.gain_sets.size(); ++g) {
+    const auto& params = problem.gain_sets[g].parameters;
+    for (size_t i = 0; i < params.size(); ++i) {
+      const int j = offset[g] + static_cast<int>(i);
+      scale[j] = params[i].scale;
+      lower[j] = params[i].lower / params[i].scale;
+      upper[j] = params[i].upper / params[i].scale;
+      // The start exactly on a bound stays exactly on it in z, so the active set sees it there.
+      initial[j] = params[i].initial == params[i].lower   ? lower[j]
+                   : params[i].initial == params[i].upper ? upper[j]
+                                                          : std::clamp(params[i].initial / params[i].scale, lower[j], upper[j]);
+      names.push_back(params[i].name);
+      gain_set_of.push_back(static_cast<int>(g));
+    }
+  }
+}
+
+std::vector<std::vector<double>> ProblemLayout::ToParameters(const Eigen::VectorXd& z) const {
+  std::vector<std::vector<double>> p(offset.size());
+  for (size_t g = 0; g < offset.size(); ++g) {
+    for (int i = 0; i < size[g]; ++i) {
+      const int j = offset[g] + i;
+      const double lo = lower[j] * scale[j], hi = upper[j] * scale[j];
+      // z on a bound maps to the bound exactly, whatever scale·(bound/scale) rounds to.
+      p[g].push_back(z[j] <= lower[j] ? std::min(lo, hi) : z[j] >= upper[j] ? std::max(lo, hi)
+                                                                            : std::clamp(scale[j] * z[j], lo, hi));
+    }
+  }
+  return p;
+}
+
+ProblemEvaluator::ProblemEvaluator(const LeastSquaresProblem& problem, const ProblemLayout& layout,
+                                   const LeastSquaresOptions& options)
+    : problem_(problem), layout_(layout), threads_(std::max(1, options.threads)) {
+  const int blocks = static_cast<int>(problem.blocks.size());
+  // Threads beyond one per block go to the Jet passes (or difference columns) within each block.
+  const int inner = std::max(1, threads_ / blocks);
+  for (const ResidualBlock& b : problem.blocks) {
+    const int g = b.gain_set;
+    std::vector<double> scales(layout.scale.data() + layout.offset[g],
+                               layout.scale.data() + layout.offset[g] + layout.size[g]);
+    if (options.derivatives == Derivatives::kAutomatic) {
+      costs_.emplace_back(new JetCostFunction(*b.model, scales, b.weight, inner));
+    } else {
+      costs_.emplace_back(NewCentralDifferenceCostFunction(*b.model, scales, b.weight, inner));
+    }
+  }
+}
+
+ProblemEvaluator::~ProblemEvaluator() = default;
+
+bool ProblemEvaluator::Evaluate(const Eigen::VectorXd& z, bool with_jacobian, Evaluation* out) {
+  const auto start = std::chrono::steady_clock::now();
+  const int blocks = static_cast<int>(problem_.blocks.size());
+  out->z = z;
+  out->residuals.resize(blocks);
+  out->block_costs.assign(blocks, 0.0);
+  if (with_jacobian) out->jacobians.resize(blocks);
+  std::vector<char> ok(blocks, 1);
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int b = next++; b < blocks; b = next++) {
+      const ResidualBlock& block = problem_.blocks[b];
+      const int g = block.gain_set;
+      out->residuals[b].resize(block.model->num_residuals());
+      const double* parameters[] = {z.data() + layout_.offset[g]};
+      double* jacobian[] = {nullptr};
+      if (with_jacobian) {
+        out->jacobians[b].resize(block.model->num_residuals(), layout_.size[g]);
+        jacobian[0] = out->jacobians[b].data();
+      }
+      ok[b] = costs_[b]->Evaluate(parameters, out->residuals[b].data(), with_jacobian ? jacobian : nullptr);
+      if (ok[b]) out->block_costs[b] = out->residuals[b].squaredNorm();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < std::min(threads_, blocks); ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  (with_jacobian ? jacobian_evaluations_ : residual_evaluations_)++;
+  failed_block_ = -1;
+  for (int b = 0; b < blocks; ++b) {
+    if (!ok[b]) {
+      failed_block_ = b;
+      return false;
+    }
+  }
+  out->has_jacobian = with_jacobian;
+  double cost = 0.0;
+  for (double c : out->block_costs) cost += c;
+  for (const SmoothnessLink& l : problem_.links) {
+    const int n = layout_.size[l.first];
+    cost += l.weight * (z.segment(layout_.offset[l.first], n) - z.segment(layout_.offset[l.second], n)).squaredNorm();
+  }
+  out->cost = cost;
+  return std::isfinite(cost);
+}
+
+Eigen::VectorXd Gradient(const LeastSquaresProblem& problem, const ProblemLayout& layout, const Evaluation& e) {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(layout.num_variables);
+  for (size_t b = 0; b < problem.blocks.size(); ++b) {
+    const int set = problem.blocks[b].gain_set;
+    g.segment(layout.offset[set], layout.size[set]).noalias() += e.jacobians[b].transpose() * e.residuals[b];
+  }
+  for (const SmoothnessLink& l : problem.links) {
+    const int n = layout.size[l.first];
+    const Eigen::VectorXd d = l.weight * (e.z.segment(layout.offset[l.first], n) - e.z.segment(layout.offset[l.second], n));
+    g.segment(layout.offset[l.first], n) += d;
+    g.segment(layout.offset[l.second], n) -= d;
+  }
+  return g;
+}
+
+namespace {
+
+// A component of ∂f/∂z that a bound stops: at the lower bound a positive one (the cost would fall
+// only by leaving the box downward), at the upper bound a negative one.
+bool HeldByBound(const ProblemLayout& layout, const Eigen::VectorXd& z, const Eigen::VectorXd& gradient, int i) {
+  return (z[i] <= layout.lower[i] && gradient[i] > 0.0) || (z[i] >= layout.upper[i] && gradient[i] < 0.0);
+}
+
+double CostScale(double cost, double initial_cost) {
+  const double floor = std::sqrt(std::numeric_limits<double>::epsilon()) * initial_cost;
+  return std::max({cost, floor, std::numeric_limits<double>::min()});
+}
+
+}  // namespace
+
+double Optimality(const ProblemLayout& layout, const Eigen::VectorXd& z, const Eigen::VectorXd& gradient, double cost,
+                  double initial_cost) {
+  double worst = 0.0;
+  for (int i = 0; i < layout.num_variables; ++i) {
+    if (layout.lower[i] == layout.upper[i] || HeldByBound(layout, z, gradient, i)) continue;
+    worst = std::max(worst, std::abs(gradient[i]));
+  }
+  return 2.0 * worst / CostScale(cost, initial_cost);
+}
+
+std::vector<ActiveBound> ActiveBounds(const ProblemLayout& layout, const Eigen::VectorXd& z,
+                                      const Eigen::VectorXd& gradient, double cost, double initial_cost) {
+  std::vector<ActiveBound> out;
+  for (int i = 0; i < layout.num_variables; ++i) {
+    const bool at_lower = z[i] <= layout.lower[i], at_upper = z[i] >= layout.upper[i];
+    if (!at_lower && !at_upper) continue;
+    ActiveBound a;
+    a.gain_set = layout.gain_set_of[i];
+    a.index = i - layout.offset[a.gain_set];
+    a.name = layout.names[i];
+    a.upper = at_upper && !at_lower;
+    a.multiplier = 2.0 * std::abs(gradient[i]) / CostScale(cost, initial_cost);
+    a.consistent = layout.lower[i] == layout.upper[i] || gradient[i] == 0.0 || HeldByBound(layout, z, gradient, i);
+    out.push_back(a);
+  }
+  return out;
+}
+
+}  // namespace derrick::solvers

@@ -1,0 +1,80 @@
+#pragma once
+
+// Internal to derrick::solvers: a LeastSquaresProblem evaluated at a point of the stacked scaled
+// variable z (every gain set's z = p/scale, one after the other), block by block, with the blocks on
+// separate threads. Both minimisers (bounded LM and the Ceres check of its end point) use it.
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <ceres/cost_function.h>
+
+#include "derrick/solvers/least_squares_tuner.h"
+
+namespace derrick::solvers {
+
+using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// Where each gain set sits in the stacked z, and the box in z units.
+struct ProblemLayout {
+  std::vector<int> offset;  ///< per gain set
+  std::vector<int> size;    ///< per gain set
+  int num_variables = 0;
+  Eigen::VectorXd lower, upper, scale, initial;  ///< z = p/scale; initial in z units
+  std::vector<std::string> names;                ///< per variable
+  std::vector<int> gain_set_of;                  ///< per variable
+
+  explicit ProblemLayout(const LeastSquaresProblem& problem);
+  /// z → p per gain set, clamped onto the bounds (round-off of scale·(bound/scale)).
+  std::vector<std::vector<double>> ToParameters(const Eigen::VectorXd& z) const;
+};
+
+/// The residuals (√w applied) and, when asked, the Jacobians of every block at one z.
+struct Evaluation {
+  Eigen::VectorXd z;
+  std::vector<Eigen::VectorXd> residuals;  ///< per block
+  std::vector<RowMajorMatrix> jacobians;   ///< per block: ∂r_b/∂z of its gain set (m_b × n_g)
+  bool has_jacobian = false;
+  std::vector<double> block_costs;         ///< w·‖r_b‖²
+  double cost = 0.0;                       ///< Σ w·‖r_b‖² + Σ smoothness penalties
+};
+
+class ProblemEvaluator final {
+ public:
+  /// `problem` must outlive this object.
+  ProblemEvaluator(const LeastSquaresProblem& problem, const ProblemLayout& layout, const LeastSquaresOptions& options);
+  ~ProblemEvaluator();
+
+  /// Fills `out` at z. False when some block cannot be evaluated there (a simulation diverged, a
+  /// gain set the controller rejects); failed_block() then names the first such block.
+  bool Evaluate(const Eigen::VectorXd& z, bool with_jacobian, Evaluation* out);
+  int failed_block() const { return failed_block_; }
+
+  int residual_evaluations() const { return residual_evaluations_; }
+  int jacobian_evaluations() const { return jacobian_evaluations_; }
+  double seconds() const { return seconds_; }
+
+ private:
+  const LeastSquaresProblem& problem_;
+  const ProblemLayout& layout_;
+  int threads_;
+  std::vector<std::unique_ptr<ceres::CostFunction>> costs_;  ///< one per block
+  int failed_block_ = -1;
+  int residual_evaluations_ = 0, jacobian_evaluations_ = 0;
+  double seconds_ = 0.0;
+};
+
+/// ∇(½Σr²) = Jᵀr over the stacked z, smoothness links included.
+Eigen::VectorXd Gradient(const LeastSquaresProblem& problem, const ProblemLayout& layout, const Evaluation& e);
+
+/// The optimality measure of LeastSquaresResult: max_i |P_i(∂f/∂z_i)| / max(f, √ε·f0), with
+/// f = Σr² (so ∂f/∂z = 2·gradient), P_i zeroing a component that pushes a variable on a bound outward.
+double Optimality(const ProblemLayout& layout, const Eigen::VectorXd& z, const Eigen::VectorXd& gradient, double cost,
+                  double initial_cost);
+
+/// The variables of z that sit on a bound, with their scaled multipliers (see ActiveBound).
+std::vector<ActiveBound> ActiveBounds(const ProblemLayout& layout, const Eigen::VectorXd& z,
+                                      const Eigen::VectorXd& gradient, double cost, double initial_cost);
+
+}  // namespace derrick::solvers
