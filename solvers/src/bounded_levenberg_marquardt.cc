@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "derrick/input_error.h"
@@ -27,6 +28,10 @@ constexpr int kStallSteps = 3;         // accepted steps without progress in a r
 // step while Gauss–Newton still converges (linearly): the optimality measure keeps shrinking. Only
 // a step that also fails to halve the best optimality so far counts as no progress: a creep.
 constexpr double kProgressFactor = 0.5;
+// A step whose predicted fall of the cost is below the round-off of the cost itself cannot be
+// judged by comparing costs: ρ is noise. Such a step is taken if the cost does not rise by more
+// than that round-off; the optimality measure at the new point then says whether it helped.
+constexpr double kRoundOffFactor = 100.0 * std::numeric_limits<double>::epsilon();
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -154,7 +159,9 @@ LeastSquaresResult SolveWithBoundedLevenbergMarquardt(const LeastSquaresProblem&
       }
       const bool ok = evaluator.Evaluate(z, speculate, &trial);
       const double rho = ok ? (current.cost - trial.cost) / predicted : -1.0;
-      if (!ok || !(rho > kAcceptRatio)) {
+      const double round_off = kRoundOffFactor * current.cost;
+      const bool below_round_off = ok && predicted <= round_off && trial.cost <= current.cost + round_off;
+      if (!ok || !(rho > kAcceptRatio || below_round_off)) {
         mu *= nu, nu *= 2.0;
         speculate = false;
         ++result.unsuccessful_steps;
@@ -163,7 +170,7 @@ LeastSquaresResult SolveWithBoundedLevenbergMarquardt(const LeastSquaresProblem&
       }
       accepted = true;
       ++result.successful_steps;
-      mu *= std::max(kMinDecrease, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+      if (rho > kAcceptRatio) mu *= std::max(kMinDecrease, 1.0 - std::pow(2.0 * rho - 1.0, 3));
       nu = 2.0;
       const double fall = (current.cost - trial.cost) / std::max(current.cost, 1e-300);
       const bool small = fall < options.function_tolerance || step.lpNorm<Eigen::Infinity>() < options.parameter_tolerance;
