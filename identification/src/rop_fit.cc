@@ -4,9 +4,10 @@
 #include <cmath>
 #include <memory>
 
-#include <ceres/ceres.h>
 
 #include "derrick/input_error.h"
+#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/residual_model.h"
 #include "derrick/units/units.h"
 
 namespace derrick::identification {
@@ -46,15 +47,36 @@ T LogRop(RopModelKind kind, const T* c, const RopSample& s, double bit_diameter,
   return T(0.0);
 }
 
-struct LogResidual {
+// r_i = √w_i·(ln ROP_i − ln ROP_model) over the estimated coefficients; w_i are the robust loss's
+// weights of the current reweighting (shared with the loop that updates them).
+struct WeightedLogResidual {
   RopModelKind kind;
-  RopSample sample;
+  const std::vector<RopSample>* samples;
   double bit_diameter;
   model::BourgoyneYoungNormals normals;
+  std::vector<double> held;  ///< every coefficient; the free ones are overwritten per evaluation
+  std::vector<int> free;
+  std::shared_ptr<std::vector<double>> weights;
+
   template <typename T>
-  bool operator()(const T* c, T* r) const {
-    r[0] = T(std::log(sample.rop / units::kFeetPerHour)) - LogRop(kind, c, sample, bit_diameter, normals);
+  bool operator()(const T* p, T* r) const {
+    T c[kMaxCoefficients];
+    for (size_t i = 0; i < held.size(); ++i) c[i] = T(held[i]);
+    for (size_t k = 0; k < free.size(); ++k) c[free[k]] = p[k];
+    for (size_t i = 0; i < samples->size(); ++i) {
+      const RopSample& s = (*samples)[i];
+      r[i] = std::sqrt((*weights)[i]) *
+             (T(std::log(s.rop / units::kFeetPerHour)) - LogRop(kind, c, s, bit_diameter, normals));
+    }
     return true;
+  }
+  std::vector<double> Full(const double* p) const {
+    std::vector<double> c = held;
+    for (size_t k = 0; k < free.size(); ++k) c[free[k]] = p[k];
+    return c;
+  }
+  double Unweighted(const double* c, const RopSample& s) const {
+    return std::log(s.rop / units::kFeetPerHour) - LogRop(kind, c, s, bit_diameter, normals);
   }
 };
 
@@ -154,51 +176,75 @@ RopFitResult FitRopModel(RopModelKind kind, const std::vector<RopSample>& sample
                      " coefficients of " + ToString(kind));
   }
 
-  double c[kMaxCoefficients];
-  std::copy(m.coefficients.begin(), m.coefficients.end(), c);
-  ceres::Problem problem;
-  for (const RopSample& s : samples) {
-    ceres::CostFunction* cost = nullptr;
-    const LogResidual r{kind, s, o.bit_diameter, o.normals};
-    switch (nc) {
-      case 2: cost = new ceres::AutoDiffCostFunction<LogResidual, 1, 2>(new LogResidual(r)); break;
-      case 3: cost = new ceres::AutoDiffCostFunction<LogResidual, 1, 3>(new LogResidual(r)); break;
-      default: cost = new ceres::AutoDiffCostFunction<LogResidual, 1, 8>(new LogResidual(r)); break;
+  // Only the estimated coefficients are variables; the held ones stay at their value in `held`.
+  auto weights = std::make_shared<std::vector<double>>(samples.size(), 1.0);
+  WeightedLogResidual residual{kind, &samples, o.bit_diameter, o.normals, m.coefficients, {}, weights};
+  std::vector<solvers::TuningParameter> parameters;
+  for (size_t i = 0; i < nc; ++i) {
+    if (!m.estimated[i]) continue;
+    residual.free.push_back(static_cast<int>(i));
+    // Scale = the box's width: the optimality measure reads "relative change of the cost for a step
+    // across the whole literature range", the same for a1 (~1) and a2 (~1e-4).
+    parameters.push_back({m.names[i], m.coefficients[i], b.lower[i], b.upper[i], b.upper[i] - b.lower[i]});
+  }
+  const solvers::ResidualModelOf<WeightedLogResidual> model(residual, static_cast<int>(residual.free.size()),
+                                                           static_cast<int>(samples.size()));
+  const WeightedLogResidual& f = model.functor();
+  // A robust loss by iteratively reweighted least squares: ρ is concave in s = r², so the weighted
+  // problem with w_i = ρ'(r_i²) at the current point majorises Σρ and each solve lowers it (an MM
+  // iteration); at a fixed point the weighted gradient is the robust gradient, so the engine's
+  // optimality measure at the start of a solve is the robust problem's (relative to the weighted
+  // cost rather than to ½Σρ, the same up to that constant). The loop ends when a solve
+  // finds nothing to do there.
+  solvers::LeastSquaresOptions lo;
+  lo.max_iterations = o.max_iterations;
+  const auto loss_weight = [&](double res) {
+    const double s2 = res * res, a = o.loss_scale;
+    if (o.loss == "huber") return s2 <= a * a ? 1.0 : a / std::sqrt(s2);
+    if (o.loss == "cauchy") return 1.0 / (1.0 + s2 / (a * a));
+    return 1.0;
+  };
+  const auto robust_cost = [&](const std::vector<double>& full) {
+    double sum = 0.0;
+    for (const RopSample& x : samples) {
+      const double res = f.Unweighted(full.data(), x), s2 = res * res, a = o.loss_scale;
+      sum += o.loss == "huber"    ? (s2 <= a * a ? s2 : 2.0 * a * std::sqrt(s2) - a * a)
+             : o.loss == "cauchy" ? a * a * std::log1p(s2 / (a * a))
+                                  : s2;
     }
-    ceres::LossFunction* loss = o.loss == "huber"    ? static_cast<ceres::LossFunction*>(new ceres::HuberLoss(o.loss_scale))
-                                : o.loss == "cauchy" ? new ceres::CauchyLoss(o.loss_scale)
-                                                     : nullptr;
-    problem.AddResidualBlock(cost, loss, c);
+    return 0.5 * sum;  // Ceres's convention, ½Σρ(r²), as this result has always reported
+  };
+  constexpr int kMaxReweightings = 100;
+  solvers::LeastSquaresResult solve;
+  int iterations = 0, reweightings = 0;
+  for (;;) {
+    solvers::LeastSquaresProblem problem;
+    problem.gain_sets.push_back({"coefficients", parameters});
+    problem.blocks.push_back({"log ROP", &model, 0, 1.0});
+    solve = solvers::SolveLeastSquares(problem, lo);
+    iterations += solve.iterations;
+    for (size_t k = 0; k < f.free.size(); ++k) parameters[k].initial = solve.parameters[0][k];
+    // Converged at the weights of its own start without a step: a fixed point of the reweighting.
+    const bool fixed_point = reweightings > 0 && solve.iterations == 0;
+    if (o.loss == "none" || solve.status != solvers::SolverStatus::kConverged || fixed_point) break;
+    if (reweightings == kMaxReweightings) {
+      solve.status = solvers::SolverStatus::kIterationLimit;  // the weights were still moving
+      break;
+    }
+    const std::vector<double> full = f.Full(solve.parameters[0].data());
+    for (size_t i = 0; i < samples.size(); ++i) (*weights)[i] = loss_weight(f.Unweighted(full.data(), samples[i]));
+    ++reweightings;
   }
-  std::vector<int> held;
-  for (size_t i = 0; i < nc; ++i) {
-    if (!m.estimated[i]) held.push_back(static_cast<int>(i));
-  }
-  if (!held.empty()) problem.SetManifold(c, new ceres::SubsetManifold(static_cast<int>(nc), held));
-  for (size_t i = 0; i < nc; ++i) {
-    if (!m.estimated[i]) continue;
-    problem.SetParameterLowerBound(c, static_cast<int>(i), b.lower[i]);
-    problem.SetParameterUpperBound(c, static_cast<int>(i), b.upper[i]);
-  }
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_QR;
-  so.max_num_iterations = o.max_iterations;
-  so.function_tolerance = 1e-12;
-  so.parameter_tolerance = 1e-12;
-  so.gradient_tolerance = 1e-14;
-  so.logging_type = ceres::SILENT;
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  m.coefficients.assign(c, c + nc);
+  m.coefficients = f.Full(solve.parameters[0].data());
   out.samples = static_cast<int>(samples.size());
-  out.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  out.cost = summary.final_cost;
-  out.termination = summary.BriefReport();
-  for (size_t i = 0; i < nc; ++i) {
-    if (!m.estimated[i]) continue;
-    const double tol = 1e-9 * std::max(1.0, std::abs(b.upper[i] - b.lower[i]));
-    if (c[i] - b.lower[i] < tol || b.upper[i] - c[i] < tol) out.at_bound.push_back(m.names[i]);
-  }
+  out.iterations = iterations;
+  out.reweightings = reweightings;
+  out.cost = robust_cost(m.coefficients);
+  out.status = solve.status;
+  out.optimality = solve.optimality;
+  out.termination = solve.Report() + (o.loss == "none" ? "" : ", after " + std::to_string(reweightings) +
+                                                                   " reweightings (" + o.loss + " loss)");
+  for (const solvers::ActiveBound& a : solve.active_bounds) out.at_bound.push_back(a.name);
   return out;
 }
 

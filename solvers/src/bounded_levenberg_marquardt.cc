@@ -24,6 +24,14 @@ constexpr double kMinDecrease = 0.1;
 // Ceres's min_lm_diagonal (1e-6 on unit-scaled columns), made relative to the largest column.
 constexpr double kMinRelativeDamping = 1e-6;
 constexpr int kStallSteps = 3;         // accepted steps without progress in a row before stopping
+// ρ well above 1 means the cost fell much more than the model said: along this step JᵀJ overstates
+// the true curvature (large residuals, or residual curvature cancelling JᵀJ, as in a
+// Hammerstein–Wiener fit or a robust tuning whose disturbances the loop cannot reject), and the
+// step is too short by about the same factor; Gauss–Newton then converges linearly with rate
+// 1 − 1/factor. Doubling the step along its projected path while the cost keeps falling recovers
+// the length at one residual evaluation per doubling.
+constexpr double kExtrapolateAbove = 1.5;
+constexpr int kMaxDoublings = 3;
 // Near a minimum with non-zero residuals the cost falls by far less than function_tolerance per
 // step while Gauss–Newton still converges (linearly): the optimality measure keeps shrinking. Only
 // a step that also fails to halve the best optimality so far counts as no progress: a creep.
@@ -170,10 +178,22 @@ LeastSquaresResult SolveWithBoundedLevenbergMarquardt(const LeastSquaresProblem&
       }
       accepted = true;
       ++result.successful_steps;
+      if (rho > kExtrapolateAbove) {
+        Evaluation longer;
+        double t = 1.0;
+        for (int d = 0; d < kMaxDoublings; ++d) {
+          t *= 2.0;
+          const Eigen::VectorXd zz = (current.z + t * step).cwiseMax(layout.lower).cwiseMin(layout.upper);
+          if (!evaluator.Evaluate(zz, false, &longer) || !(longer.cost < trial.cost)) break;
+          std::swap(trial, longer);
+          ++result.extrapolations;
+        }
+      }
       if (rho > kAcceptRatio) mu *= std::max(kMinDecrease, 1.0 - std::pow(2.0 * rho - 1.0, 3));
       nu = 2.0;
       const double fall = (current.cost - trial.cost) / std::max(current.cost, 1e-300);
-      const bool small = fall < options.function_tolerance || step.lpNorm<Eigen::Infinity>() < options.parameter_tolerance;
+      const bool small = fall < options.function_tolerance ||
+                         (trial.z - current.z).lpNorm<Eigen::Infinity>() < options.parameter_tolerance;
       if (!trial.has_jacobian && !evaluator.Evaluate(trial.z, true, &trial)) {
         result.status = SolverStatus::kFailed;
         result.termination = "the derivatives are not finite at an accepted point";

@@ -1,8 +1,9 @@
 #pragma once
 
 // Fitting rate-of-penetration models to logged drilling data (`derrick fit-rop`): least squares in
-// log space, r = ln ROP_measured − ln ROP_model, with Ceres, a robust loss against outliers (a log's
-// connections, spikes and stalls), and bounds on every coefficient.
+// log space, r = ln ROP_measured − ln ROP_model, on derrick's bounded least-squares engine, a robust
+// loss against outliers (a log's connections, spikes and stalls) by iterative reweighting, and
+// bounds on every coefficient.
 //
 // Models (oilfield units inside, SI at the interface, as lib/model/rop_model.h):
 // - Bourgoyne–Young (3.37): a1 … a8. A coefficient whose input the log lacks is held at 0 and
@@ -20,6 +21,7 @@
 #include <vector>
 
 #include "derrick/model/rop_model.h"
+#include "derrick/solvers/solver_status.h"
 
 namespace derrick::identification {
 
@@ -68,8 +70,14 @@ struct RopFitOptions {
 
 struct RopFitResult {
   RopModel model;
-  int samples = 0, iterations = 0;
-  double cost = 0;                  ///< Ceres's final cost (robustified, ½Σρ(r²))
+  int samples = 0;
+  int iterations = 0;               ///< least-squares iterations, over all reweightings
+  int reweightings = 0;             ///< robust-loss weight updates (0 for loss "none")
+  double cost = 0;                  ///< the robustified cost ½Σρ(r²) at the end
+  /// kConverged only when the robust problem's optimality measure (projected gradient, relative
+  /// to the cost, per box width of each coefficient) holds at fixed weights.
+  solvers::SolverStatus status = solvers::SolverStatus::kFailed;
+  double optimality = -1.0;
   std::string termination;
   std::vector<std::string> at_bound;  ///< estimated coefficients that ended on a bound
   std::string reduction;            ///< which Bourgoyne–Young coefficients were held, and why

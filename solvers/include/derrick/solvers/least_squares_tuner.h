@@ -116,6 +116,7 @@ struct LeastSquaresResult {
   double initial_cost = 0.0, final_cost = 0.0;
   double optimality = -1.0, optimality_tolerance = 0.0;  ///< at the end point (< 0: could not be computed)
   int iterations = 0, successful_steps = 0, unsuccessful_steps = 0;
+  int extrapolations = 0;  ///< bounded_lm: accepted steps doubled along their path (model curvature too high)
   int jacobian_evaluations = 0, residual_evaluations = 0;
   double wall_s = 0.0, linear_solver_s = 0.0, evaluation_s = 0.0;
   std::vector<std::vector<double>> parameters;  ///< per gain set, in p units
