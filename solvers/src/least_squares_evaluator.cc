@@ -21,11 +21,15 @@ ProblemLayout::ProblemLayout(const LeastSquaresProblem& problem) {
   upper.resize(num_variables);
   scale.resize(num_variables);
   initial.resize(num_variables);
+  lower_p.resize(num_variables);
+  upper_p.resize(num_variables);
   for (size_t g = 0; g < problem.gain_sets.size(); ++g) {
     const auto& params = problem.gain_sets[g].parameters;
     for (size_t i = 0; i < params.size(); ++i) {
       const int j = offset[g] + static_cast<int>(i);
       scale[j] = params[i].scale;
+      lower_p[j] = params[i].lower;
+      upper_p[j] = params[i].upper;
       lower[j] = params[i].lower / params[i].scale;
       upper[j] = params[i].upper / params[i].scale;
       // The start exactly on a bound stays exactly on it in z, so the active set sees it there.
@@ -43,10 +47,10 @@ std::vector<std::vector<double>> ProblemLayout::ToParameters(const Eigen::Vector
   for (size_t g = 0; g < offset.size(); ++g) {
     for (int i = 0; i < size[g]; ++i) {
       const int j = offset[g] + i;
-      const double lo = lower[j] * scale[j], hi = upper[j] * scale[j];
-      // z on a bound maps to the bound exactly, whatever scale·(bound/scale) rounds to.
-      p[g].push_back(z[j] <= lower[j] ? std::min(lo, hi) : z[j] >= upper[j] ? std::max(lo, hi)
-                                                                            : std::clamp(scale[j] * z[j], lo, hi));
+      // z on a bound maps to the bound as given, whatever scale·(bound/scale) rounds to, and a
+      // value next to it cannot round past it.
+      p[g].push_back(z[j] <= lower[j] ? lower_p[j] : z[j] >= upper[j] ? upper_p[j]
+                                                                      : std::clamp(scale[j] * z[j], lower_p[j], upper_p[j]));
     }
   }
   return p;

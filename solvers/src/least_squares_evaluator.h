@@ -22,6 +22,7 @@ struct ProblemLayout {
   std::vector<int> size;    ///< per gain set
   int num_variables = 0;
   Eigen::VectorXd lower, upper, scale, initial;  ///< z = p/scale; initial in z units
+  Eigen::VectorXd lower_p, upper_p;               ///< the bounds as given, in p units
   std::vector<std::string> names;                ///< per variable
   std::vector<int> gain_set_of;                  ///< per variable
 
