@@ -19,3 +19,9 @@ target_link_libraries(observer_benchmark PRIVATE derrick::estimators nlohmann_js
 add_executable(drilling_optimization_benchmark drilling_optimization_benchmark.cc)
 target_link_libraries(drilling_optimization_benchmark PRIVATE derrick::identification derrick::solvers nlohmann_json::nlohmann_json)
 target_compile_definitions(drilling_optimization_benchmark PRIVATE DERRICK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# derrick's residuals of the demo tune job, for the SciPy side-by-side of benchmarks/scipy_demo (issue 12).
+if(TARGET derrick_app)
+  add_executable(demo_residuals demo_residuals.cc)
+  target_link_libraries(demo_residuals PRIVATE derrick_app nlohmann_json::nlohmann_json)
+  target_compile_definitions(demo_residuals PRIVATE DERRICK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

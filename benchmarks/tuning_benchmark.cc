@@ -4,9 +4,10 @@
 //
 //   CPID tune: the vertical CPID (8 gains) on the 2-s tripping scenario (200 000 RK4 steps per
 //   simulation), examples/tune_vertical_cpid.toml, with automatic differentiation and with central
-//   differences, on 1 and on 2 threads.
-//   Scheduled tune: examples/tune_scheduled_cpid.toml (16 operating points x 8 gains), with Ceres's
-//   sparse normal Cholesky (SuiteSparse CHOLMOD) and with dense QR on the same problem.
+//   differences, on 1 and on 2 threads, with the default bounded LM; and with Ceres's LM
+//   ([solver] method = "ceres_lm", the method before issue 12) for comparison.
+//   Scheduled tune: examples/tune_scheduled_cpid.toml (16 operating points x 8 gains), with sparse
+//   normal Cholesky (SuiteSparse CHOLMOD) and with dense QR on the same problem.
 //
 // Run: build/release/benchmarks/tuning_benchmark [--json tuning_benchmark.json] [--skip-schedule]
 // It prints a table and writes JSON; it asserts nothing (DESIGN.md §7). Ratios are against the
@@ -87,15 +88,22 @@ int main(int argc, char** argv) {
   runs.push_back(Tune("cpid_autodiff_2_threads", cpid, cpid_path, 2, scratch));
   runs.push_back(Tune("cpid_central_differences_1_thread", numeric, cpid_path, 1, scratch));
   runs.push_back(Tune("cpid_central_differences_2_threads", numeric, cpid_path, 2, scratch));
+  // The method before issue 12, on the same job: Ceres's LM with its steps projected on the box.
+  const std::string ceres = cpid + "\n[solver]\nmethod = \"ceres_lm\"\n";
+  runs.push_back(Tune("cpid_ceres_lm_autodiff_1_thread", ceres, cpid_path, 1, scratch));
+  runs.push_back(Tune("cpid_ceres_lm_autodiff_2_threads", ceres, cpid_path, 2, scratch));
 
   nlohmann::json out;
   out["benchmark"] = "tuning_benchmark";
   const double base = runs.front().solver["wall_time_s"].get<double>();
-  std::printf("%-38s %10s %6s %10s %12s %14s\n", "run", "wall [s]", "iter", "ratio", "cost before", "cost after");
+  std::printf("%-38s %10s %6s %10s %12s %14s %10s %10s\n", "run", "wall [s]", "iter", "ratio", "cost before",
+              "cost after", "status", "optimality");
   auto print = [&](const Run& r, double reference) {
     const double w = r.solver["wall_time_s"].get<double>();
-    std::printf("%-38s %10.3f %6d %10.2f %12.5g %14.5g\n", r.name.c_str(), w, r.solver["iterations"].get<int>(),
-                w / reference, r.solver["initial_cost"].get<double>(), r.solver["final_cost"].get<double>());
+    std::printf("%-38s %10.3f %6d %10.2f %12.5g %14.10g %10s %10.3g\n", r.name.c_str(), w,
+                r.solver["iterations"].get<int>(), w / reference, r.solver["initial_cost"].get<double>(),
+                r.solver["final_cost"].get<double>(), r.solver["status"].get<std::string>().c_str(),
+                r.solver["optimality_relative_per_scale"].get<double>());
     out["runs"].push_back({{"name", r.name}, {"ratio_to_reference", w / reference}, {"solver", r.solver}});
   };
   for (const Run& r : runs) print(r, base);
