@@ -30,6 +30,17 @@ void AddCommonOptions(CLI::App* cmd, RunOptions& options) {
   cmd->add_option("--out", options.out_dir, "output folder (default out/<job name>/)");
   cmd->add_option("--threads", options.threads, "worker threads")->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", options.quiet, "no progress or summary on the terminal");
+  cmd->add_option_function<std::string>(
+         "--plots", [&options](const std::string& value) { options.plots = *ParsePlotFormats(value); },
+         "image files of every figure: png (default), svg, all (png and svg) or none (no figures, no gnuplot "
+         "run; summary.json and report.md then name no image)")
+      ->type_name("png|svg|all|none")
+      ->check(CLI::Validator(
+          [](std::string& value) {
+            return ParsePlotFormats(value) ? std::string()
+                                           : "'" + value + "' is not one of png, svg, all, none";
+          },
+          "", "plot formats"));
 }
 
 // The before/after table of the demo: the tuned vertical CPID on the tripping scenario.

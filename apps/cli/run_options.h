@@ -2,6 +2,8 @@
 
 #include <filesystem>
 
+#include "support/plot.h"
+
 namespace derrick::app {
 
 /// The options every subcommand takes (DESIGN.md §6).
@@ -9,6 +11,8 @@ struct RunOptions {
   std::filesystem::path out_dir;  ///< empty: out/<job name>/
   int threads = 1;
   bool quiet = false;
+  /// --plots: the image files of every figure (OutputDirectory::Plot).
+  PlotFormats plots = PlotFormats::kPng;
 };
 
 /// Exit codes of the CLI: 0 ok, 1 job failed, 2 bad input.

@@ -219,7 +219,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
     }
   }
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
-  OutputDirectory dir(out, {job.path()});
+  OutputDirectory dir(out, {job.path()}, options.plots);
 
   nlohmann::json summary = NewSummary(name, "identify", job.path(), job.text());
   summary["description"] = description;
@@ -265,7 +265,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
   nlohmann::json models_json = nlohmann::json::array(), results = nlohmann::json::array();
   ProgressPrinter progress("identify " + name, ProgressOptions{options.quiet});
   bool all_ok = true;
-  nlohmann::json plots = nlohmann::json::array();
+  std::vector<PlotFiles> plots;
   for (size_t g = 0; g < groups.size(); ++g) {
     // Compare plots and residual tests on the group's first validation experiment (else its first).
     const ExperimentSpec* plot_exp = nullptr;
@@ -316,8 +316,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
           ps.series.push_back({"measured", e.data.index, y});
           ps.series.push_back({"simulated (free run)", e.data.index, yhat});
           const std::string base = "compare_" + label;
-          RenderPlot(ps, dir.PathFor(base + ".png"), dir.PathFor(base + ".svg"));
-          plots.push_back(base + ".png");
+          plots.push_back(dir.Plot(ps, base));
           WriteCsv(dir.PathFor(base + ".csv"), {{"time", "s", e.data.index},
                                                 {"measured_" + e.output, e.data.Find(e.output).unit, y},
                                                 {"simulated_" + e.output, e.data.Find(e.output).unit, yhat}});
@@ -354,10 +353,10 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
   headers = ordered;
   progress.Finish(std::to_string(models.size() * groups.size()) + " fits");
   summary["models"] = results;
-  summary["plots"] = plots;
+  summary["plots"] = dir.plot_files();
   report.Heading(2, "Fit % and RMS error by free-run simulation (the layout of Table 10.1)").Table(headers, rows);
-  report.Heading(2, "Measured against simulated");
-  for (const auto& p : plots) report.Image(p.get<std::string>(), p.get<std::string>());
+  if (!dir.plot_files().empty()) report.Heading(2, "Measured against simulated");
+  for (const PlotFiles& p : plots) report.Image(p.image(), p);
 
   WriteJson({{"derrick_models", models_json}, {"job_name", name}}, dir.PathFor("models.json"));
   WriteJson(summary, dir.PathFor("summary.json"));

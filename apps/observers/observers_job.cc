@@ -169,13 +169,14 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
   spec.log_states = true;  // φr is a state, not a plant signal
   const std::vector<CaseSpec> cases = EnumerateCases(spec);
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / spec.name : options.out_dir;
-  OutputDirectory dir(out, {job.path()});
+  OutputDirectory dir(out, {job.path()}, options.plots);
   ProgressPrinter progress("observers " + spec.name, ProgressOptions{options.quiet});
 
   est::RockStiffnessParams bit;
   bit.bit_radius = spec.rig.params.bit_radius;
   bit.xi = spec.rig.params.xi;
   nlohmann::json case_json = nlohmann::json::array();
+  std::vector<PlotFiles> case_plots;  // one bit-speed figure per case, listed after the figures against order
   std::vector<std::vector<std::string>> rows;
   // Per method: order and the three ISEs of the cases where it ran to the end, for the plots.
   std::map<std::string, std::array<std::vector<double>, 4>> curves;
@@ -277,9 +278,10 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
                       FormatNumber(r.synthesis_s, 3), status});
     }
     const std::string base = "bit_speed_" + std::to_string(c.sections) + "_sections";
-    RenderPlot(speeds, dir.PathFor(base + ".png"), dir.PathFor(base + ".svg"));
+    const PlotFiles speed_plot = dir.Plot(speeds, base);
     WriteCsv(dir.PathFor("estimates_" + std::to_string(c.sections) + "_sections.csv"), est_columns);
-    case_json.push_back({{"sections", c.sections}, {"order", order}, {"methods", methods}, {"plot", base + ".png"}});
+    case_json.push_back({{"sections", c.sections}, {"order", order}, {"methods", methods}, {"plot", speed_plot.files.empty() ? nlohmann::json() : nlohmann::json(speed_plot.image())}});
+    case_plots.push_back(speed_plot);
   }
   progress.Finish(std::to_string(cases.size()) + " cases");
 
@@ -290,15 +292,14 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
     for (const auto& [method, cv] : curves) {
       if (!cv[0].empty()) ps.series.push_back({method, cv[0], cv[which], "linespoints"});
     }
-    if (ps.series.empty()) return std::string();
-    RenderPlot(ps, dir.PathFor(file + ".png"), dir.PathFor(file + ".svg"));
-    return file + ".png";
+    if (ps.series.empty()) return PlotFiles{};
+    return dir.Plot(ps, file);
   };
-  nlohmann::json plots = nlohmann::json::array();
-  for (const std::string& p : {against_order(1, "ise_bit_speed", "ISE of the bit-speed estimate (7.11)", "ISE [(rad/s)^2.s]"),
+  std::vector<PlotFiles> plots;
+  for (const PlotFiles& p : {against_order(1, "ise_bit_speed", "ISE of the bit-speed estimate (7.11)", "ISE [(rad/s)^2.s]"),
                                against_order(2, "ise_rock_stiffness", "ISE of the rock-stiffness estimate (7.16)", "ISE [Pa^2.s]"),
                                against_order(3, "ise_torque_on_bit", "ISE of the torque-on-bit estimate (7.17)", "ISE [(N.m)^2.s]")}) {
-    if (!p.empty()) plots.push_back(p);
+    if (!p.files.empty()) plots.push_back(p);
   }
   {
     PlotSpec cost{"Cost of one observer step against order", "observer order 2n+2", "ns per step", "", {}};
@@ -316,15 +317,12 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
     }
     for (auto& [name, ps] : by_method) cost.series.push_back(ps);
     if (!cost.series.empty()) {
-      RenderPlot(cost, dir.PathFor("cost_per_step.png"), dir.PathFor("cost_per_step.svg"));
-      plots.push_back("cost_per_step.png");
+      plots.push_back(dir.Plot(cost, "cost_per_step"));
     }
   }
   const auto eigen_plot = [&](const std::string& file, const std::string& title, const std::vector<PlotSeries>& series) {
     if (series.empty()) return;
-    RenderPlot(PlotSpec{title, "real part [1/s]", "imaginary part [rad/s]", "", series}, dir.PathFor(file + ".png"),
-               dir.PathFor(file + ".svg"));
-    plots.push_back(file + ".png");
+    plots.push_back(dir.Plot(PlotSpec{title, "real part [1/s]", "imaginary part [rad/s]", "", series}, file));
   };
   eigen_plot("eigenvalues", "Eigenvalues of A - L C at the largest order", eigen_series);
   eigen_plot("eigenvalues_thesis", "Eigenvalues of A - L C with the thesis's gains (7.10), orders up to 8",
@@ -334,12 +332,16 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
              {{"order", "1", eig_order}, {"method_1_thesis_2_placement_3_kalman", "1", eig_method},
               {"real_part", "1/s", eig_real}, {"imaginary_part", "rad/s", eig_imag}});
   }
-  for (const nlohmann::json& cj : case_json) plots.push_back(cj["plot"]);
+  plots.insert(plots.end(), case_plots.begin(), case_plots.end());
+  nlohmann::json plot_files = nlohmann::json::array();
+  for (const PlotFiles& p : plots) {
+    for (const std::string& f : p.files) plot_files.push_back(f);
+  }
 
   nlohmann::json summary = NewSummary(spec.name, "observers", job.path(), job.text());
   summary["description"] = spec.description;
   summary["cases"] = case_json;
-  summary["plots"] = plots;
+  summary["plots"] = plot_files;
   summary["ise_definitions"] = {{"bit_speed", "(7.11) integral of (wb - wb_hat)^2 dt"},
                                 {"rock_stiffness", "(7.16) integral of (eps - eps_hat)^2 dt"},
                                 {"torque_on_bit", "(7.17) integral of (T - T_hat)^2 dt, T the simulated bit torque"}};
@@ -350,7 +352,7 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
       .Table({"order", "method", "A - LC", "ISE bit speed [(rad/s)^2.s]", "ISE rock stiffness [Pa^2.s]",
               "ISE torque on bit [(N.m)^2.s]", "step [ns]", "synthesis [s]", "status"},
              rows);
-  for (const auto& p : plots) report.Image(p.get<std::string>(), p.get<std::string>());
+  for (const PlotFiles& p : plots) report.Image(p.image(), p);
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();

@@ -179,7 +179,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
   std::sort(samples.begin(), samples.end(), [](const id::RopSample& a, const id::RopSample& b) { return a.depth < b.depth; });
 
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
-  OutputDirectory dir(out, {job.path(), data_t.file().parent_path() / data_t.String("file")});
+  OutputDirectory dir(out, {job.path(), data_t.file().parent_path() / data_t.String("file")}, options.plots);
   nlohmann::json windows = nlohmann::json::array(), optimizer_windows = nlohmann::json::array();
   std::vector<std::vector<std::string>> rows;
   std::vector<double> csv_from, csv_to, csv_model, csv_r2, csv_r2_log, csv_rmse, csv_train, csv_test;
@@ -301,10 +301,9 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
   for (auto& [kind, ps] : prediction_series) rop_plot.series.push_back(ps);
   for (auto& [kind, rs] : residual_series) residual_plot.series.push_back(rs);
   for (auto& [kind, r2s] : r2_series) r2_plot.series.push_back(r2s);
-  nlohmann::json plots = nlohmann::json::array();
+  std::vector<PlotFiles> plots;
   for (auto [file, ps] : {std::pair{"rop_vs_depth", rop_plot}, std::pair{"residuals", residual_plot}, std::pair{"holdout_r2", r2_plot}}) {
-    RenderPlot(ps, dir.PathFor(std::string(file) + ".png"), dir.PathFor(std::string(file) + ".svg"));
-    plots.push_back(std::string(file) + ".png");
+    plots.push_back(dir.Plot(ps, file));
   }
   WriteCsv(dir.PathFor("fits.csv"), {{"window_from", "m", csv_from},
                                      {"window_to", "m", csv_to},
@@ -329,7 +328,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
   summary["filter"] = filter;
   summary["windows"] = windows;
   summary["fit_time_s"] = total_fit_s;
-  summary["plots"] = plots;
+  summary["plots"] = dir.plot_files();
   ReportBuilder report;
   report.Heading(1, "fit-rop: " + name);
   if (!description.empty()) report.Paragraph(description);
@@ -345,7 +344,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
       .Table({"window [ft]", "model", "train/hold-out", "R^2 train", "R^2 hold-out", "R^2 hold-out (ln)",
               "RMSE hold-out [ft/h]", "at bound"},
              rows);
-  for (const auto& p : plots) report.Image(p.get<std::string>(), p.get<std::string>());
+  for (const PlotFiles& p : plots) report.Image(p.image(), p);
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();

@@ -230,7 +230,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     }
   }
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
-  OutputDirectory dir(out, inputs);
+  OutputDirectory dir(out, inputs, options.plots);
   nlohmann::json results = nlohmann::json::array();
   std::vector<std::vector<std::string>> rows;
   std::vector<double> c_depth, c_footage, c_wob, c_speed, c_rop, c_torque, c_wear0, c_wear1, c_time, c_logged_wob,
@@ -315,7 +315,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
                                          {"time", "s", c_time},
                                          {"logged_wob", "N", c_logged_wob},
                                          {"logged_rotary_speed", "rad/s", c_logged_speed}});
-  nlohmann::json plots = nlohmann::json::array();
+  PlotFiles schedule_plot;
   if (!c_depth.empty()) {
     const auto scaled = [](const std::vector<double>& v, double unit) {
       std::vector<double> out(v.size());
@@ -335,8 +335,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       ps.series.push_back(lw);
       ps.series.push_back(ls);
     }
-    RenderPlot(ps, dir.PathFor("schedule.png"), dir.PathFor("schedule.svg"));
-    plots.push_back("schedule.png");
+    schedule_plot = dir.Plot(ps, "schedule");
   }
   nlohmann::json summary = NewSummary(name, "optimize", job.path(), job.text());
   summary["description"] = description;
@@ -344,7 +343,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   summary["method"] = settings.options.method == sv::DrillingMethod::kIpopt ? "ipopt" : "slsqp";
   summary["problems"] = results;
   if (!settings.stick_slip_map.is_null()) summary["stick_slip_map"] = settings.stick_slip_map;
-  summary["plots"] = plots;
+  summary["plots"] = dir.plot_files();
   ReportBuilder report;
   report.Heading(1, "optimize: " + name);
   if (!description.empty()) report.Paragraph(description);
@@ -358,7 +357,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   for (size_t k = 0; k < cases.size(); ++k) {
     if (solutions[k].status != sv::DrillingStatus::kOptimal) report.Paragraph(cases[k].label + ": " + solutions[k].message);
   }
-  for (const auto& p : plots) report.Image(p.get<std::string>(), p.get<std::string>());
+  report.Image(schedule_plot.image(), schedule_plot);
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();

@@ -68,7 +68,7 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
   }
 
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
-  OutputDirectory dir(out, {job.path(), model_file});
+  OutputDirectory dir(out, {job.path(), model_file}, options.plots);
   const std::string in_name = entry.input.name.empty() ? "input" : entry.input.name;
   const std::string out_name = entry.output.name.empty() ? "output" : entry.output.name;
   const std::string out_unit = entry.output.unit.empty() ? "1" : entry.output.unit;
@@ -82,7 +82,7 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
   PlotSeries in_series{in_name, time, u};
   in_series.axis = PlotAxis::kY2;
   ps.series.push_back(in_series);
-  RenderPlot(ps, dir.PathFor("response.png"), dir.PathFor("response.svg"));
+  const PlotFiles response = dir.Plot(ps, "response");
 
   nlohmann::json summary = NewSummary(name, "simulate", job.path(), job.text());
   summary["description"] = description;
@@ -92,7 +92,7 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
   summary["output"] = {{"name", out_name}, {"unit", out_unit}, {"min", y_min}, {"max", y_max},
                        {"mean", y_sum / static_cast<double>(n)}, {"final", y.back()}};
   summary["timeseries_csv"] = "timeseries.csv";
-  summary["plots"] = {"response.png"};
+  summary["plots"] = dir.plot_files();
   ReportBuilder report;
   report.Heading(1, "simulate: " + name);
   if (!description.empty()) report.Paragraph(description);
@@ -100,7 +100,7 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
                    FormatNumber(ts, 6) + " s, free run from rest over " + FormatNumber(duration, 6) + " s.");
   report.Table({"output", "min [" + out_unit + "]", "max [" + out_unit + "]", "final [" + out_unit + "]"},
                {{out_name, FormatNumber(y_min, 5), FormatNumber(y_max, 5), FormatNumber(y.back(), 5)}});
-  report.Image("response", "response.png");
+  report.Image("response", response);
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();

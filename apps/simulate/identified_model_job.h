@@ -14,7 +14,7 @@ bool IsIdentifiedPlantJob(const JobFile& job);
 /// `derrick simulate` of an identified model (OE, Hammerstein–Wiener or Wiener–Hammerstein, from a
 /// models.json): the model runs free from rest at its own sample time, driven by the [scenario]
 /// input signal (sampled at the sample instants, held between them, as the logs it was fitted to
-/// were). Writes summary.json, timeseries.csv, response.png/.svg and report.md, all or nothing.
+/// were). Writes summary.json, timeseries.csv, the response figure (--plots) and report.md, all or nothing.
 ///
 ///   name = "prototype_model"
 ///   [plant]

@@ -3,6 +3,9 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "derrick/input_error.h"
 #include "derrick/model/drilling_plant.h"
@@ -94,7 +97,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
 
   // The output folder is checked before the run (a bad --out fails fast) and filled only at the end.
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / spec.name : options.out_dir;
-  OutputDirectory dir(out, {job.path()});
+  OutputDirectory dir(out, {job.path()}, options.plots);
 
   std::vector<CaseResult> results;
   for (const CaseSpec& c : case_specs) {
@@ -115,6 +118,33 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
     }
   }
 
+  // Plots: per case, or one overlay across cases. Started first, so that gnuplot renders while the
+  // CSVs are written; linked in the report further down.
+  std::vector<std::pair<std::string, PlotFiles>> figures;
+  for (const PlotRequest& p : plots) {
+    auto render = [&](const std::string& base, PlotSpec ps) {
+      figures.emplace_back(ps.title, dir.Plot(ps, base));
+    };
+    const sim::SignalLog& first = results.front().log;
+    const std::string unit_label = !p.unit.empty()              ? p.unit
+                                   : first.Find(p.signals[0]) >= 0 ? first.unit(first.Find(p.signals[0]))
+                                                                   : "";
+    if (p.overlay_cases) {
+      if (results.size() < 2) continue;
+      PlotSpec ps{p.title, "time [s]", p.signals[0] + " [" + unit_label + "]", "", {}};
+      for (const CaseResult& r : results) ps.series.push_back(SeriesOf(r.log, p.signals[0], p.unit, r.label));
+      render(p.file, ps);
+      continue;
+    }
+    for (const CaseResult& r : results) {
+      PlotSpec ps{p.title + (results.size() > 1 ? " (" + r.label + ")" : ""), "time [s]",
+                  "[" + unit_label + "]", "", {}};
+      for (const std::string& sig : p.signals) {
+        if (r.log.Find(sig) >= 0) ps.series.push_back(SeriesOf(r.log, sig, p.unit, sig));
+      }
+      render(p.file + r.file_suffix, ps);
+    }
+  }
 
   nlohmann::json summary = NewSummary(spec.name, "simulate", job.path(), job.text());
   summary["description"] = spec.description;
@@ -224,36 +254,9 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   loop_table("Rotational loop: top-drive speed error (5.83)-(5.87)", &CaseResult::has_rotary, &CaseResult::rotary,
              "rad/s");
 
-  // Plots: per case, or one overlay across cases.
-  nlohmann::json plot_files = nlohmann::json::array();
-  report.Heading(2, "Plots");
-  for (const PlotRequest& p : plots) {
-    auto render = [&](const std::string& base, PlotSpec ps) {
-      RenderPlot(ps, dir.PathFor(base + ".png"), dir.PathFor(base + ".svg"));
-      plot_files.push_back(base + ".png");
-      report.Image(ps.title, base + ".png");
-    };
-    const sim::SignalLog& first = results.front().log;
-    const std::string unit_label = !p.unit.empty()              ? p.unit
-                                   : first.Find(p.signals[0]) >= 0 ? first.unit(first.Find(p.signals[0]))
-                                                                   : "";
-    if (p.overlay_cases) {
-      if (results.size() < 2) continue;
-      PlotSpec ps{p.title, "time [s]", p.signals[0] + " [" + unit_label + "]", "", {}};
-      for (const CaseResult& r : results) ps.series.push_back(SeriesOf(r.log, p.signals[0], p.unit, r.label));
-      render(p.file, ps);
-      continue;
-    }
-    for (const CaseResult& r : results) {
-      PlotSpec ps{p.title + (results.size() > 1 ? " (" + r.label + ")" : ""), "time [s]",
-                  "[" + unit_label + "]", "", {}};
-      for (const std::string& sig : p.signals) {
-        if (r.log.Find(sig) >= 0) ps.series.push_back(SeriesOf(r.log, sig, p.unit, sig));
-      }
-      render(p.file + r.file_suffix, ps);
-    }
-  }
-  summary["plots"] = plot_files;
+  if (options.plots != PlotFormats::kNone) report.Heading(2, "Plots");
+  for (const auto& [title, files] : figures) report.Image(title, files);
+  summary["plots"] = dir.plot_files();
   if (!spec.reference_notes.empty()) {
     report.Heading(2, "Notes");
     for (const std::string& n : spec.reference_notes) report.Paragraph(n);

@@ -333,9 +333,9 @@ std::vector<CaseSpec> EnumerateCases(const SimulateSpec& s) {
 
 std::string SimulateHelp() {
   std::ostringstream os;
-  os << "derrick simulate JOB.toml [--out DIR] [--quiet]\n\n"
+  os << "derrick simulate JOB.toml [--out DIR] [--quiet] [--plots png|svg|all|none]\n\n"
         "Simulates a plant of thesis chapter 3 with fixed-step RK4 and writes summary.json, timeseries CSV,\n"
-        "PNG/SVG plots and report.md to DIR (default out/<name>/). Job-file keys:\n\n"
+        "plots (PNG by default, see --plots) and report.md to DIR (default out/<name>/). Job-file keys:\n\n"
         "name = \"...\"   (required; names the output folder)   description = \"...\"   notes = [\"...\"]\n"
      << RigHelp()
      << "[plant]\n"

@@ -15,7 +15,7 @@ namespace derrick::app {
 
 /// One plot of the job: signals against time, in a display unit.
 struct PlotRequest {
-  std::string file;    ///< base name: writes <file>.png and <file>.svg
+  std::string file;    ///< base name: writes <file>.png and/or <file>.svg (--plots)
   std::string title;
   std::vector<std::string> signals;
   std::string unit;    ///< display unit of all signals ("" = SI as logged)

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <utility>
 
 #include "derrick/input_error.h"
@@ -53,8 +54,8 @@ fs::path UniqueSiblingPath(const fs::path& path, std::string_view tag) {
   return path.parent_path() / name;
 }
 
-OutputDirectory::OutputDirectory(fs::path final_dir, std::vector<fs::path> input_paths)
-    : input_paths_(std::move(input_paths)) {
+OutputDirectory::OutputDirectory(fs::path final_dir, std::vector<fs::path> input_paths, PlotFormats plot_formats)
+    : input_paths_(std::move(input_paths)), plot_formats_(plot_formats) {
   if (final_dir.empty()) throw InputError("output directory: the path is empty");
   final_dir_ = fs::absolute(final_dir).lexically_normal();
   // "out/job/" has an empty file name; its staging sibling must be "out/job.partial-...".
@@ -81,6 +82,7 @@ OutputDirectory::OutputDirectory(fs::path final_dir, std::vector<fs::path> input
 }
 
 OutputDirectory::~OutputDirectory() {
+  pending_plots_.clear();  // Kills the renders still running, before their directory goes.
   if (!committed_) RemoveStaging();
 }
 
@@ -88,17 +90,61 @@ OutputDirectory::OutputDirectory(OutputDirectory&& other) noexcept
     : final_dir_(std::move(other.final_dir_)),
       staging_dir_(std::exchange(other.staging_dir_, {})),
       input_paths_(std::move(other.input_paths_)),
-      committed_(std::exchange(other.committed_, true)) {}
+      committed_(std::exchange(other.committed_, true)),
+      plot_formats_(other.plot_formats_),
+      pending_plots_(std::move(other.pending_plots_)),
+      plot_files_(std::move(other.plot_files_)) {
+  other.pending_plots_.clear();
+}
 
 OutputDirectory& OutputDirectory::operator=(OutputDirectory&& other) noexcept {
   if (this != &other) {
+    pending_plots_.clear();
     if (!committed_) RemoveStaging();
     final_dir_ = std::move(other.final_dir_);
     staging_dir_ = std::exchange(other.staging_dir_, {});
     input_paths_ = std::move(other.input_paths_);
     committed_ = std::exchange(other.committed_, true);
+    plot_formats_ = other.plot_formats_;
+    pending_plots_ = std::move(other.pending_plots_);
+    other.pending_plots_.clear();
+    plot_files_ = std::move(other.plot_files_);
   }
   return *this;
+}
+
+PlotFiles OutputDirectory::Plot(const PlotSpec& spec, std::string_view base) {
+  const std::string name(base);
+  // PathFor checks the name (the extension cannot make a bad name good).
+  const fs::path png = PathFor(name + ".png");
+  const fs::path svg = PathFor(name + ".svg");
+  ValidatePlotSpec(spec);
+  PlotFiles files;
+  if (WritesPng(plot_formats_)) files.files.push_back(name + ".png");
+  if (WritesSvg(plot_formats_)) files.files.push_back(name + ".svg");
+  if (files.files.empty()) return files;
+
+  // gnuplot is single-threaded and CPU-bound: more renders than cores would only share them.
+  const std::size_t max_in_flight = std::max(2u, std::thread::hardware_concurrency());
+  while (pending_plots_.size() >= max_in_flight) {
+    PendingPlot oldest = std::move(pending_plots_.front());
+    pending_plots_.erase(pending_plots_.begin());
+    oldest.Wait();
+  }
+  pending_plots_.push_back(StartPlot(spec, WritesPng(plot_formats_) ? png : fs::path(),
+                                     WritesSvg(plot_formats_) ? svg : fs::path()));
+  plot_files_.insert(plot_files_.end(), files.files.begin(), files.files.end());
+  return files;
+}
+
+void OutputDirectory::WaitForPlots() {
+  try {
+    for (PendingPlot& plot : pending_plots_) plot.Wait();
+  } catch (...) {
+    pending_plots_.clear();
+    throw;
+  }
+  pending_plots_.clear();
 }
 
 void OutputDirectory::RemoveStaging() noexcept {
@@ -146,6 +192,7 @@ fs::path OutputDirectory::PathFor(std::string_view file_name) const {
 
 void OutputDirectory::Commit() {
   if (committed_) throw std::logic_error("OutputDirectory::Commit called twice");
+  WaitForPlots();
   // Again, because the directory may have appeared or changed while the job ran.
   CheckFinalDirectory();
 

@@ -3,8 +3,11 @@
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
+#include <string>
 #include <string_view>
 #include <vector>
+
+#include "support/plot.h"
 
 namespace derrick::app {
 
@@ -18,11 +21,21 @@ namespace derrick::app {
 ///
 /// Typical use in a subcommand:
 ///
-///   OutputDirectory out(options.out_dir, {options.job_file});   // throws InputError early
+///   OutputDirectory out(options.out_dir, {options.job_file}, options.plots);  // throws InputError early
 ///   WriteCsv(out.PathFor("response.csv"), columns);
-///   RenderPlot(spec, out.PathFor("response.png"), out.PathFor("response.svg"));
+///   const PlotFiles response = out.Plot(spec, "response");  // starts gnuplot, returns at once
+///   report.Image(spec.title, response);                      // links nothing under --plots none
+///   summary["plots"] = out.plot_files();                     // the image files, as written
 ///   WriteJson(summary, out.PathFor("summary.json"));
-///   out.Commit();                                                // last statement of the job
+///   out.Commit();                                            // waits for the figures; last statement
+///
+/// Figures. Plot() writes a figure in the formats given to the constructor (`--plots png|svg|all|
+/// none`) and returns the file names it will write, so summary.json and report.md can name them
+/// before the images exist. The rendering runs in gnuplot child processes while the job goes on
+/// (a few at a time: Plot() waits for the oldest one when as many as the machine has cores are
+/// running). Commit() first waits for every figure; if one fails, Commit() throws and the job
+/// leaves nothing, as for any other failure. Destroying the object without Commit() kills the
+/// renders still running.
 ///
 /// Replacing an existing directory. If the final directory exists, Commit() replaces it (the old
 /// one is swapped out atomically and then removed). Because that deletes a whole directory tree,
@@ -47,8 +60,10 @@ class OutputDirectory final {
   /// Creates the staging directory. Throws InputError if `final_dir` exists and is not a
   /// directory, would contain an input file, or exists and may not be replaced; throws
   /// std::filesystem::filesystem_error if the staging directory cannot be created.
+  /// `plot_formats` is what Plot() writes (the --plots option).
   explicit OutputDirectory(std::filesystem::path final_dir,
-                           std::vector<std::filesystem::path> input_paths = {});
+                           std::vector<std::filesystem::path> input_paths = {},
+                           PlotFormats plot_formats = PlotFormats::kPng);
   ~OutputDirectory();
 
   OutputDirectory(const OutputDirectory&) = delete;
@@ -62,8 +77,25 @@ class OutputDirectory final {
   /// std::logic_error after Commit().
   std::filesystem::path PathFor(std::string_view file_name) const;
 
-  /// Moves the staging directory to the final directory, replacing an existing one (see the class
-  /// comment). Throws InputError if the final directory would contain an input file or may not be
+  /// Starts rendering `spec` as "<base>.png" and/or "<base>.svg" in the staging directory, as the
+  /// plot formats say, and returns their names (none under kNone, where no gnuplot runs). `base` is
+  /// a plain file name without extension (InputError otherwise, as PathFor). Throws
+  /// std::invalid_argument for a malformed spec (under every format, see ValidatePlotSpec),
+  /// std::runtime_error if gnuplot cannot be started, or if an earlier figure that Plot() had to
+  /// wait for failed. A later figure with the same `base` replaces the earlier one.
+  PlotFiles Plot(const PlotSpec& spec, std::string_view base);
+
+  /// Waits for every figure started by Plot(). Throws the first failure (std::runtime_error, with
+  /// gnuplot's message); the remaining renders are then killed and their files removed. Commit()
+  /// calls it; a job may call it earlier.
+  void WaitForPlots();
+
+  /// Every image file Plot() has written or is writing, in call order: summary.json's "plots".
+  const std::vector<std::string>& plot_files() const { return plot_files_; }
+  PlotFormats plot_formats() const { return plot_formats_; }
+
+  /// Waits for the figures (WaitForPlots), then moves the staging directory to the final
+  /// directory, replacing an existing one (see the class comment). Throws InputError if the final directory would contain an input file or may not be
   /// replaced, std::filesystem::filesystem_error if a rename fails (the staging directory is then
   /// still removed by the destructor), std::logic_error if called twice.
   void Commit();
@@ -82,6 +114,9 @@ class OutputDirectory final {
   std::filesystem::path staging_dir_;
   std::vector<std::filesystem::path> input_paths_;
   bool committed_ = false;
+  PlotFormats plot_formats_ = PlotFormats::kPng;
+  std::vector<PendingPlot> pending_plots_;  ///< Oldest first.
+  std::vector<std::string> plot_files_;
 };
 
 /// Writes `contents` to `path` atomically: into a temporary file in the same directory

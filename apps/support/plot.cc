@@ -11,13 +11,12 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <memory>
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
+#include <utility>
 
 #include "support/number_format.h"
 #include "support/output_directory.h"
@@ -39,7 +38,9 @@ bool Plottable(double x, double y, const PlotSpec& spec) {
   return std::isfinite(x) && std::isfinite(y) && (!spec.log_x || x > 0) && (!spec.log_y || y > 0);
 }
 
-void Validate(const PlotSpec& spec) {
+}  // namespace
+
+void ValidatePlotSpec(const PlotSpec& spec) {
   if (spec.series.empty()) throw std::invalid_argument("plot '" + spec.title + "': no series");
   bool any_point = false;
   for (const PlotSeries& s : spec.series) {
@@ -60,6 +61,8 @@ void Validate(const PlotSpec& spec) {
                                 std::string(spec.log_x || spec.log_y ? ", positive (log axis)" : "") + " point");
   }
 }
+
+namespace {
 
 void AppendPlotNumber(std::string& out, double value) {
   if (std::isfinite(value)) {
@@ -84,96 +87,69 @@ std::string PlotCommand(const PlotSpec& spec) {
   return command + "\n";
 }
 
-struct ChildResult {
-  std::string status;  // "exit status 1", "killed by signal 9"; empty if it exited with 0.
-  std::string stderr_text;
+// A file descriptor closed on scope exit.
+class UniqueFd final {
+ public:
+  explicit UniqueFd(int fd = -1) : fd_(fd) {}
+  ~UniqueFd() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  UniqueFd(const UniqueFd&) = delete;
+  UniqueFd& operator=(const UniqueFd&) = delete;
+  int get() const { return fd_; }
+  int release() { return std::exchange(fd_, -1); }
+
+ private:
+  int fd_;
 };
 
-// Writes all of `data` to `fd`. SIGPIPE is blocked meanwhile, so a gnuplot that dies early makes
-// write() fail with EPIPE instead of killing derrick; a SIGPIPE raised here is consumed again.
-bool WriteAllWithoutSigpipe(int fd, std::string_view data) {
-  sigset_t sigpipe_set, old_set, pending;
-  sigemptyset(&sigpipe_set);
-  sigaddset(&sigpipe_set, SIGPIPE);
-  pthread_sigmask(SIG_BLOCK, &sigpipe_set, &old_set);
-  sigpending(&pending);
-  const bool was_pending = sigismember(&pending, SIGPIPE) == 1;
+// An unlinked temporary file, open for reading and writing, not inherited by other children
+// (O_CLOEXEC: several gnuplots run at once, and each must see only its own files).
+UniqueFd AnonymousTempFile() {
+  std::error_code ec;
+  fs::path dir = fs::temp_directory_path(ec);
+  if (ec) dir = "/tmp";
+  std::string name = (dir / "derrick-gnuplot-XXXXXX").string();
+  const int fd = ::mkostemp(name.data(), O_CLOEXEC);
+  if (fd < 0) {
+    throw std::runtime_error("gnuplot: cannot create a temporary file in '" + dir.string() + "': " + std::strerror(errno));
+  }
+  ::unlink(name.c_str());
+  return UniqueFd(fd);
+}
 
-  bool ok = true;
-  bool got_epipe = false;
+void WriteAll(int fd, std::string_view data) {
   while (!data.empty()) {
     const ssize_t n = ::write(fd, data.data(), data.size());
     if (n < 0) {
       if (errno == EINTR) continue;
-      got_epipe = errno == EPIPE;
-      ok = false;
-      break;
+      throw std::runtime_error(std::string("gnuplot: cannot write its script: ") + std::strerror(errno));
     }
     data.remove_prefix(static_cast<std::size_t>(n));
   }
-  if (got_epipe && !was_pending) {
-    const timespec zero{};
-    sigtimedwait(&sigpipe_set, nullptr, &zero);
-  }
-  pthread_sigmask(SIG_SETMASK, &old_set, nullptr);
-  return ok;
 }
 
-std::string ReadAll(std::FILE* file) {
-  std::rewind(file);
+std::string ReadAllFrom(int fd) {
   std::string text;
   char buffer[4096];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof(buffer), file)) > 0) text.append(buffer, n);
+  off_t offset = 0;
+  while (true) {
+    const ssize_t n = ::pread(fd, buffer, sizeof(buffer), offset);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    text.append(buffer, static_cast<std::size_t>(n));
+    offset += n;
+  }
   return text;
 }
 
-// Runs `gnuplot -d` (-d: ignore the user's ~/.gnuplot, so output does not depend on who runs it)
-// with `script` on its stdin, stdout discarded and stderr captured. posix_spawnp rather than
-// popen: no shell to quote for, and stderr can be captured for the error message.
-ChildResult RunGnuplot(const std::string& script) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> stderr_file(std::tmpfile(), &std::fclose);
-  if (!stderr_file) throw std::runtime_error(std::string("gnuplot: cannot create a temporary file: ") + std::strerror(errno));
-  int pipe_fds[2];
-  if (::pipe2(pipe_fds, O_CLOEXEC) != 0) {
-    throw std::runtime_error(std::string("gnuplot: pipe failed: ") + std::strerror(errno));
-  }
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, pipe_fds[0], STDIN_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, ::fileno(stderr_file.get()), STDERR_FILENO);
-  char arg0[] = "gnuplot";
-  char arg1[] = "-d";
-  char* argv[] = {arg0, arg1, nullptr};
-  pid_t pid = 0;
-  const int spawn_error = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&actions);
-  ::close(pipe_fds[0]);
-  if (spawn_error != 0) {
-    ::close(pipe_fds[1]);
-    if (spawn_error == ENOENT) {
-      throw std::runtime_error("gnuplot: not found on PATH (install the gnuplot-nox package)");
-    }
-    throw std::runtime_error(std::string("gnuplot: cannot start: ") + std::strerror(spawn_error));
-  }
-  const bool written = WriteAllWithoutSigpipe(pipe_fds[1], script);
-  ::close(pipe_fds[1]);  // EOF makes gnuplot finish and exit.
-
+// Blocks until `pid` exits; returns its wait status.
+int WaitFor(pid_t pid) {
   int wait_status = 0;
   while (::waitpid(pid, &wait_status, 0) < 0) {
     if (errno != EINTR) throw std::runtime_error(std::string("gnuplot: waitpid failed: ") + std::strerror(errno));
   }
-  ChildResult result;
-  result.stderr_text = ReadAll(stderr_file.get());
-  if (WIFEXITED(wait_status) && WEXITSTATUS(wait_status) != 0) {
-    result.status = "exit status " + std::to_string(WEXITSTATUS(wait_status));
-  } else if (WIFSIGNALED(wait_status)) {
-    result.status = "killed by signal " + std::to_string(WTERMSIG(wait_status));
-  } else if (!written) {
-    result.status = "closed its input early";
-  }
-  return result;
+  return wait_status;
 }
 
 bool NonEmptyFile(const fs::path& path) {
@@ -234,14 +210,14 @@ std::vector<std::size_t> DecimationIndices(const std::vector<double>& y, std::si
 }
 
 std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::path& svg) {
-  Validate(spec);
+  ValidatePlotSpec(spec);
   std::string script;
   script.reserve(64 * 1024);
   script += "set encoding utf8\n";
   for (std::size_t i = 0; i < spec.series.size(); ++i) {
     const PlotSeries& s = spec.series[i];
     script += "$D" + std::to_string(i) + " << EOD\n";
-    for (std::size_t k : DecimationIndices(s.y, kMaxPlotPoints)) {
+    for (std::size_t k : DecimationIndices(s.y, PlotPointBudget(s))) {
       AppendPlotNumber(script, s.x[k]);
       script += ' ';
       AppendPlotNumber(script, s.y[k]);
@@ -273,48 +249,163 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
   script += "set border lw 1\n";
 
   const std::string plot = PlotCommand(spec);
+  const std::string size = std::to_string(kPlotWidthPx) + "," + std::to_string(kPlotHeightPx);
   if (!png.empty()) {
-    script += "set terminal pngcairo size 1200,700 font 'Sans,10' noenhanced background '#ffffff'\n";
+    script += "set terminal pngcairo size " + size + " font 'Sans,10' noenhanced background '#ffffff'\n";
     script += "set output " + GnuplotQuote(png.string()) + "\n" + plot;
   }
   if (!svg.empty()) {
-    script += "set terminal svg size 1200,700 fixed font 'Sans,10' noenhanced background '#ffffff'\n";
+    script += "set terminal svg size " + size + " fixed font 'Sans,10' noenhanced background '#ffffff'\n";
     script += "set output " + GnuplotQuote(svg.string()) + "\n" + plot;
   }
   script += "unset output\n";  // Closes (flushes) the last file before gnuplot exits.
   return script;
 }
 
-void RenderPlot(const PlotSpec& spec, const fs::path& png, const fs::path& svg) {
-  if (png.empty() && svg.empty()) throw std::invalid_argument("RenderPlot: no output path");
-  const fs::path png_temp = png.empty() ? fs::path() : UniqueSiblingPath(png, "tmp");
-  const fs::path svg_temp = svg.empty() ? fs::path() : UniqueSiblingPath(svg, "tmp");
-  const std::string script = GnuplotScript(spec, png_temp, svg_temp);
-  auto remove_temps = [&] {
-    std::error_code ignored;
-    if (!png_temp.empty()) fs::remove(png_temp, ignored);
-    if (!svg_temp.empty()) fs::remove(svg_temp, ignored);
-  };
+PendingPlot StartPlot(const PlotSpec& spec, const fs::path& png, const fs::path& svg) {
+  if (png.empty() && svg.empty()) throw std::invalid_argument("StartPlot: no output path");
+  PendingPlot plot;
+  plot.title_ = spec.title;
+  plot.png_ = png;
+  plot.svg_ = svg;
+  plot.png_temp_ = png.empty() ? fs::path() : UniqueSiblingPath(png, "tmp");
+  plot.svg_temp_ = svg.empty() ? fs::path() : UniqueSiblingPath(svg, "tmp");
+  const std::string script = GnuplotScript(spec, plot.png_temp_, plot.svg_temp_);
+
+  // The script goes into a file rather than a pipe: the child reads it at its own pace, and
+  // StartPlot returns as soon as the child exists.
+  UniqueFd script_fd = AnonymousTempFile();
+  WriteAll(script_fd.get(), script);
+  if (::lseek(script_fd.get(), 0, SEEK_SET) != 0) {
+    throw std::runtime_error(std::string("gnuplot: cannot rewind its script: ") + std::strerror(errno));
+  }
+  UniqueFd stderr_fd = AnonymousTempFile();
+
+  // `gnuplot -d`: ignore the user's ~/.gnuplot, so output does not depend on who runs it.
+  // `/dev/stdin` as the script file rather than plain stdin: gnuplot reads an interactive stdin one
+  // byte per read() call (120 000 system calls for a figure of three 2400-point lines, 0.26 s),
+  // a script file through stdio (0.07 s); the file is the same, opened again.
+  // posix_spawnp rather than popen: no shell to quote for, and stderr can be captured.
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, script_fd.get(), STDIN_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, stderr_fd.get(), STDERR_FILENO);
+  char arg0[] = "gnuplot";
+  char arg1[] = "-d";
+  char arg2[] = "/dev/stdin";
+  char* argv[] = {arg0, arg1, arg2, nullptr};
+  pid_t pid = 0;
+  const int spawn_error = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawn_error != 0) {
+    if (spawn_error == ENOENT) {
+      throw std::runtime_error("gnuplot: not found on PATH (install the gnuplot-nox package, or use --plots none)");
+    }
+    throw std::runtime_error(std::string("gnuplot: cannot start: ") + std::strerror(spawn_error));
+  }
+  plot.pid_ = pid;
+  plot.stderr_fd_ = stderr_fd.release();
+  return plot;
+}
+
+PendingPlot::~PendingPlot() { Abandon(); }
+
+PendingPlot::PendingPlot(PendingPlot&& other) noexcept
+    : pid_(std::exchange(other.pid_, -1)),
+      stderr_fd_(std::exchange(other.stderr_fd_, -1)),
+      title_(std::move(other.title_)),
+      png_(std::move(other.png_)),
+      svg_(std::move(other.svg_)),
+      png_temp_(std::move(other.png_temp_)),
+      svg_temp_(std::move(other.svg_temp_)) {}
+
+PendingPlot& PendingPlot::operator=(PendingPlot&& other) noexcept {
+  if (this != &other) {
+    Abandon();
+    pid_ = std::exchange(other.pid_, -1);
+    stderr_fd_ = std::exchange(other.stderr_fd_, -1);
+    title_ = std::move(other.title_);
+    png_ = std::move(other.png_);
+    svg_ = std::move(other.svg_);
+    png_temp_ = std::move(other.png_temp_);
+    svg_temp_ = std::move(other.svg_temp_);
+  }
+  return *this;
+}
+
+void PendingPlot::Abandon() noexcept {
+  if (pid_ > 0) {
+    ::kill(pid_, SIGKILL);
+    int ignored_status = 0;
+    while (::waitpid(pid_, &ignored_status, 0) < 0 && errno == EINTR) {
+    }
+    pid_ = -1;
+  }
+  if (stderr_fd_ >= 0) ::close(std::exchange(stderr_fd_, -1));
+  std::error_code ignored;
+  if (!png_temp_.empty()) fs::remove(png_temp_, ignored);
+  if (!svg_temp_.empty()) fs::remove(svg_temp_, ignored);
+  png_temp_.clear();
+  svg_temp_.clear();
+}
+
+void PendingPlot::Wait() {
+  if (pid_ <= 0) return;
   try {
-    const ChildResult result = RunGnuplot(script);
-    std::string problem = result.status;
-    if (problem.empty() && ((!png_temp.empty() && !NonEmptyFile(png_temp)) ||
-                            (!svg_temp.empty() && !NonEmptyFile(svg_temp)))) {
+    const int wait_status = WaitFor(pid_);
+    pid_ = -1;
+    const UniqueFd stderr_fd(std::exchange(stderr_fd_, -1));
+    std::string problem;
+    if (WIFEXITED(wait_status) && WEXITSTATUS(wait_status) != 0) {
+      problem = "exit status " + std::to_string(WEXITSTATUS(wait_status));
+    } else if (WIFSIGNALED(wait_status)) {
+      problem = "killed by signal " + std::to_string(WTERMSIG(wait_status));
+    } else if ((!png_temp_.empty() && !NonEmptyFile(png_temp_)) || (!svg_temp_.empty() && !NonEmptyFile(svg_temp_))) {
       problem = "exit status 0 but an output file is missing or empty";
     }
     if (!problem.empty()) {
-      std::string text = result.stderr_text;
+      std::string text = ReadAllFrom(stderr_fd.get());
       constexpr std::size_t kMaxText = 4000;  // The tail holds the error; the head may be data echo.
       if (text.size() > kMaxText) text = "..." + text.substr(text.size() - kMaxText);
-      throw std::runtime_error("gnuplot failed to render '" + spec.title + "' (" + problem + ")" +
+      throw std::runtime_error("gnuplot failed to render '" + title_ + "' (" + problem + ")" +
                                (text.empty() ? std::string() : ":\n" + text));
     }
-    if (!png.empty()) fs::rename(png_temp, png);
-    if (!svg.empty()) fs::rename(svg_temp, svg);
+    if (!png_.empty()) fs::rename(png_temp_, png_);
+    png_temp_.clear();
+    if (!svg_.empty()) fs::rename(svg_temp_, svg_);
+    svg_temp_.clear();
   } catch (...) {
-    remove_temps();
+    // All or nothing: an image already renamed goes too.
+    std::error_code ignored;
+    if (png_temp_.empty() && !png_.empty()) fs::remove(png_, ignored);
+    Abandon();
     throw;
   }
+}
+
+void RenderPlot(const PlotSpec& spec, const fs::path& png, const fs::path& svg) { StartPlot(spec, png, svg).Wait(); }
+
+std::size_t PlotPointBudget(const PlotSeries& s, int width_px) {
+  if (s.style == "points" || s.style == "dots") return kMaxScatterPoints;
+  return MaxLinePoints(width_px);
+}
+
+std::string ToString(PlotFormats formats) {
+  switch (formats) {
+    case PlotFormats::kPng: return "png";
+    case PlotFormats::kSvg: return "svg";
+    case PlotFormats::kAll: return "all";
+    case PlotFormats::kNone: return "none";
+  }
+  return "?";
+}
+
+std::optional<PlotFormats> ParsePlotFormats(std::string_view text) {
+  for (PlotFormats f : {PlotFormats::kPng, PlotFormats::kSvg, PlotFormats::kAll, PlotFormats::kNone}) {
+    if (text == ToString(f)) return f;
+  }
+  return std::nullopt;
 }
 
 bool IsGnuplotAvailable() {

@@ -2,7 +2,9 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace derrick::app {
@@ -37,25 +39,110 @@ struct PlotSpec {
   bool steps = false;
 };
 
-/// Longest series passed to gnuplot; longer ones are decimated (see DecimationIndices).
-inline constexpr std::size_t kMaxPlotPoints = 20000;
+/// Size of every figure in pixels (the PNG; the SVG has the same size in its own units).
+inline constexpr int kPlotWidthPx = 1200;
+inline constexpr int kPlotHeightPx = 700;
 
-/// Renders `spec` with gnuplot into a PNG (pngcairo, 1200x700 px) and an SVG (1200x700) of the same
-/// figure, with grid, legend and labels. Either path may be empty to skip that format.
+/// Most points of one line series that are worth drawing in a figure `width_px` wide: a minimum and
+/// a maximum for each pixel column, plus the two end points (2402 for 1200 px). A line drawn
+/// through the per-column minimum and maximum covers exactly the pixels the full series would, so
+/// more points only cost time (gnuplot's, and the SVG's size). See DecimationIndices.
+constexpr std::size_t MaxLinePoints(int width_px) { return 2 * static_cast<std::size_t>(width_px) + 2; }
+
+/// Most points of a "points" or "dots" series (a scatter). Its density is what a scatter shows,
+/// and a per-column envelope would draw only the edges of the cloud, so scatters keep more.
+inline constexpr std::size_t kMaxScatterPoints = 20000;
+
+/// The point budget of series `s` in a figure `width_px` wide: kMaxScatterPoints for the styles
+/// "points" and "dots", MaxLinePoints(width_px) for the others.
+std::size_t PlotPointBudget(const PlotSeries& s, int width_px = kPlotWidthPx);
+
+/// Which image files a figure is written as: the `--plots png|svg|all|none` option of every
+/// subcommand (DESIGN.md §6). kAll writes both; kNone writes no image (and starts no gnuplot).
+enum class PlotFormats { kPng, kSvg, kAll, kNone };
+
+/// "png", "svg", "all", "none".
+std::string ToString(PlotFormats formats);
+/// The inverse of ToString; std::nullopt for anything else (the caller names the option in its error).
+std::optional<PlotFormats> ParsePlotFormats(std::string_view text);
+inline bool WritesPng(PlotFormats f) { return f == PlotFormats::kPng || f == PlotFormats::kAll; }
+inline bool WritesSvg(PlotFormats f) { return f == PlotFormats::kSvg || f == PlotFormats::kAll; }
+
+/// The image files of one figure, as OutputDirectory::Plot writes them under --plots.
+struct PlotFiles {
+  /// File names, "<base>.png" and/or "<base>.svg" (in that order); empty under PlotFormats::kNone.
+  /// What summary.json's "plots" lists.
+  std::vector<std::string> files;
+  /// The one file report.md links: the PNG if written, else the SVG; empty if no image was written.
+  std::string image() const { return files.empty() ? std::string() : files.front(); }
+};
+
+/// Throws std::invalid_argument if `spec` cannot be plotted: no series, a length mismatch, an
+/// unknown style, or no finite (positive, on a log axis) point at all. StartPlot calls it first;
+/// OutputDirectory::Plot calls it under --plots none too, so a job's figures are checked either way.
+void ValidatePlotSpec(const PlotSpec& spec);
+
+/// A figure being rendered by a gnuplot child process, as started by StartPlot.
 ///
-/// gnuplot runs as a child process (no shell) fed through a pipe; the data travel inline as
-/// datablocks, so no data files are created. Series longer than kMaxPlotPoints are decimated by
-/// min/max buckets first, so that a 10^6-sample log plots in well under a second and one-sample
-/// spikes remain visible. Labels are passed literally: "bit_speed" is not turned into a subscript
-/// (gnuplot's enhanced-text mode is off), quotes are escaped. Text is UTF-8, so "ω [rad/s]" works.
+///   PendingPlot a = StartPlot(response, dir / "response.png", "");  // returns at once
+///   PendingPlot b = StartPlot(error, dir / "error.png", "");        // both render meanwhile
+///   ... other work ...
+///   a.Wait();  // throws if gnuplot failed; the image is then in place
+///   b.Wait();
 ///
-/// Each image is written to a temporary name and renamed into place, so a failed render leaves no
-/// file. Throws std::invalid_argument for a malformed spec (no series, no finite point at all,
-/// unknown style, length mismatch), std::runtime_error if gnuplot is not on PATH, exits with a
-/// non-zero status (the message holds the status and gnuplot's stderr) or produces an empty file.
+/// Wait() must be called for the image to appear: the child writes a temporary name, which Wait()
+/// renames into place after checking the result. Destroying a PendingPlot that was not waited for
+/// (an exception unwinds the job) kills the child, reaps it and removes its temporary files, so an
+/// abandoned render leaves neither a file nor a zombie. Move-only; not thread-safe.
+class PendingPlot final {
+ public:
+  PendingPlot() = default;
+  ~PendingPlot();
+  PendingPlot(PendingPlot&& other) noexcept;
+  PendingPlot& operator=(PendingPlot&& other) noexcept;
+  PendingPlot(const PendingPlot&) = delete;
+  PendingPlot& operator=(const PendingPlot&) = delete;
+
+  /// Blocks until gnuplot exits, then moves the image(s) into place. Throws std::runtime_error (with
+  /// gnuplot's status and stderr) if gnuplot failed or wrote an empty file; the temporary files are
+  /// removed then. Calling it again, or on a default-constructed object, does nothing.
+  void Wait();
+  /// True until Wait() has run (or the render was abandoned).
+  bool pending() const { return pid_ > 0; }
+
+ private:
+  friend PendingPlot StartPlot(const PlotSpec&, const std::filesystem::path&, const std::filesystem::path&);
+  void Abandon() noexcept;
+
+  int pid_ = -1;
+  int stderr_fd_ = -1;  ///< An unlinked temporary file that holds gnuplot's stderr.
+  std::string title_;
+  std::filesystem::path png_, svg_, png_temp_, svg_temp_;
+};
+
+/// Starts rendering `spec` with gnuplot into a PNG (pngcairo) and/or an SVG, kPlotWidthPx x
+/// kPlotHeightPx, with grid, legend and labels, and returns without waiting (see PendingPlot).
+/// Either path may be empty to skip that format, not both.
+///
+/// gnuplot runs as a child process (no shell) that reads its script from an unlinked temporary
+/// file, so nothing blocks on a pipe while it renders; the data travel inline as datablocks, so no
+/// data files are created. Series are decimated first to their PlotPointBudget (min/max per pixel
+/// column, see DecimationIndices), so that a 10^6-sample log plots in a fraction of a second and
+/// one-sample spikes remain visible. Labels are passed literally: "bit_speed" is not turned into a
+/// subscript (gnuplot's enhanced-text mode is off), quotes are escaped. Text is UTF-8, so
+/// "ω [rad/s]" works.
+///
+/// Throws std::invalid_argument for a malformed spec (no series, no finite point at all, unknown
+/// style, length mismatch) and std::runtime_error if gnuplot is not on PATH or cannot be started,
+/// all before anything is written. Failures of gnuplot itself are reported by Wait().
+PendingPlot StartPlot(const PlotSpec& spec, const std::filesystem::path& png, const std::filesystem::path& svg);
+
+/// StartPlot(spec, png, svg).Wait(): renders and returns once the image(s) are in place. Each image
+/// is written to a temporary name and renamed into place, so a failed render leaves no file.
+/// Jobs use OutputDirectory::Plot instead, which honours --plots and overlaps the rendering.
 void RenderPlot(const PlotSpec& spec, const std::filesystem::path& png, const std::filesystem::path& svg);
 
-/// The gnuplot script RenderPlot would run (for debugging and tests).
+/// The gnuplot script StartPlot would run (for debugging and tests).
 std::string GnuplotScript(const PlotSpec& spec, const std::filesystem::path& png,
                           const std::filesystem::path& svg);
 
@@ -66,9 +153,11 @@ bool IsGnuplotAvailable();
 /// indices if y.size() ≤ max_points. Otherwise the samples are cut into (max_points - 2) / 2
 /// buckets of consecutive indices, and each bucket contributes its minimum and its maximum, in
 /// index order, so the envelope of the signal, including single-sample spikes, is what gets drawn.
-/// The first and last samples are always kept. A bucket with no finite value contributes one
-/// non-finite sample, so the gap stays visible. Buckets are by index, which assumes roughly
-/// uniform sampling (a logged time series). The result is strictly increasing.
+/// With max_points = MaxLinePoints(width) a bucket is at most one pixel column wide. The first and
+/// last samples are always kept. A bucket with no finite value contributes one non-finite sample,
+/// so a gap at least two buckets wide stays visible (a narrower one is below a pixel column). Buckets
+/// are by index, which assumes roughly uniform sampling (a logged time series). The result is
+/// strictly increasing.
 std::vector<std::size_t> DecimationIndices(const std::vector<double>& y, std::size_t max_points);
 
 /// `text` as a single-quoted gnuplot string literal: ' doubled, line breaks replaced by spaces.

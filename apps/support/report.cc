@@ -110,6 +110,11 @@ ReportBuilder& ReportBuilder::Image(std::string_view alt, std::string_view relat
   return *this;
 }
 
+ReportBuilder& ReportBuilder::Image(std::string_view alt, const PlotFiles& plot) {
+  const std::string image = plot.image();
+  return image.empty() ? *this : Image(alt, image);
+}
+
 ReportBuilder& ReportBuilder::KeyValue(const std::vector<std::pair<std::string, std::string>>& items) {
   if (items.empty()) return *this;
   BeginBlock();

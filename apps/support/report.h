@@ -5,6 +5,8 @@
 #include <utility>
 #include <vector>
 
+#include "support/plot.h"
+
 namespace derrick::app {
 
 /// Builds report.md, the short human summary of a job that links its plots (DESIGN.md §6).
@@ -14,7 +16,7 @@ namespace derrick::app {
 ///       .Paragraph("ADRC keeps the bit speed within 5 % of the reference after 8 s.")
 ///       .KeyValue({{"ISE", FormatNumber(ise, 4)}, {"job file", job_file}})
 ///       .Table({"controller", "ISE", "IAE"}, {{"PI", "0.12", "0.8"}, {"ADRC", "0.03", "0.2"}})
-///       .Image("bit speed against reference", "bit_speed.png");
+///       .Image("bit speed against reference", out.Plot(spec, "bit_speed"));
 ///   WriteTextFileAtomically(out.PathFor("report.md"), report.str());
 ///
 /// Blocks are separated by one blank line. Text passed to Heading and Paragraph is Markdown and is
@@ -34,6 +36,10 @@ class ReportBuilder final {
                        const std::vector<std::vector<std::string>>& rows);
   /// `![alt](relative_file)`. std::invalid_argument if `relative_file` is empty or absolute.
   ReportBuilder& Image(std::string_view alt, std::string_view relative_file);
+  /// Links the image of a figure written by OutputDirectory::Plot (`plot.image()`: the PNG, else
+  /// the SVG). Adds nothing when no image was written (--plots none), so the report never links
+  /// a file that does not exist.
+  ReportBuilder& Image(std::string_view alt, const PlotFiles& plot);
   /// A bullet list "- **key**: value", in the given order.
   ReportBuilder& KeyValue(const std::vector<std::pair<std::string, std::string>>& items);
 

@@ -98,7 +98,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
                     const std::filesystem::path& out, nlohmann::json* summary_out) {
   BuiltProblem built = BuildProblem(spec);
   // Created only once the problem is known to be good, so a bad job leaves nothing behind.
-  OutputDirectory dir(out, {job.path()});
+  OutputDirectory dir(out, {job.path()}, options.plots);
   solvers::LeastSquaresOptions o = spec.options;
   o.threads = options.threads;
   ProgressPrinter progress("tune " + spec.name, ProgressOptions{options.quiet});
@@ -196,9 +196,9 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   const auto [lo, hi] = std::minmax_element(series.y.begin(), series.y.end());
   cost.log_y = *lo > 0 && *hi / *lo > 10.0;
   cost.series.push_back(series);
-  RenderPlot(cost, dir.PathFor("cost.png"), dir.PathFor("cost.svg"));
-  summary["plots"].push_back("cost.png");
-  report.Heading(2, "Convergence").Image(cost.title, "cost.png");
+  const PlotFiles cost_plot = dir.Plot(cost, "cost");
+  summary["plots"] = dir.plot_files();
+  if (!cost_plot.files.empty()) report.Heading(2, "Convergence").Image(cost.title, cost_plot);
 
   WriteTextFileAtomically(dir.PathFor("tuned.toml"), TunedToml(spec, names, result.parameters));
   WriteJson(summary, dir.PathFor("summary.json"));

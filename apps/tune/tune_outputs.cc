@@ -62,12 +62,6 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
   for (size_t i = 0; i < runs.size(); ++i) {
     const BeforeAfter& r = runs[i];
     const std::string csv = "responses_" + r.scenario->name + ".csv";
-    WriteCsv(dir.PathFor(csv), {{"time", "s", r.after.t},
-                                {"reference", unit, r.after.reference},
-                                {"measurement_before", unit, r.before.measurement},
-                                {"measurement_after", unit, r.after.measurement},
-                                {"command_before", "N.m", r.before.command},
-                                {"command_after", "N.m", r.after.command}});
     scenarios.push_back({{"name", r.scenario->name},
                          {"pipes", r.scenario->pipes},
                          {"mass_factor", r.scenario->mass_factor},
@@ -105,8 +99,7 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
   // Field engineers read hook speed in ft/min and rotary speed in rpm; the CSV stays SI.
   const double to_display = vertical ? 60.0 / 0.3048 : 1.0 / units::kRpm;
   const std::string display = vertical ? "ft/min" : "rpm";
-  nlohmann::json plots = summary.contains("plots") ? summary["plots"] : nlohmann::json::array();
-  report.Heading(2, "Responses");
+  if (dir.plot_formats() != PlotFormats::kNone) report.Heading(2, "Responses");
   for (size_t i : plotted) {
     const BeforeAfter& r = runs[i];
     auto scaled = [&](const std::vector<double>& v) {
@@ -125,9 +118,7 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
     ps.series.push_back({"before (initial gains)", r.before.t, scaled(r.before.measurement)});
     ps.series.push_back({"after (tuned gains)", r.after.t, scaled(r.after.measurement)});
     const std::string base = "response_" + r.scenario->name;
-    RenderPlot(ps, dir.PathFor(base + ".png"), dir.PathFor(base + ".svg"));
-    plots.push_back(base + ".png");
-    report.Image(ps.title, base + ".png");
+    report.Image(ps.title, dir.Plot(ps, base));
     // A well-tuned loop lies on its reference at the scale of the response: the error shows the change.
     auto error = [&](const TuningResponse& x) {
       std::vector<double> e(x.t.size());
@@ -143,11 +134,19 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
     es.series.push_back({"before (initial gains)", r.before.t, error(r.before)});
     es.series.push_back({"after (tuned gains)", r.after.t, error(r.after)});
     const std::string ebase = "error_" + r.scenario->name;
-    RenderPlot(es, dir.PathFor(ebase + ".png"), dir.PathFor(ebase + ".svg"));
-    plots.push_back(ebase + ".png");
-    report.Image(es.title, ebase + ".png");
+    report.Image(es.title, dir.Plot(es, ebase));
   }
-  summary["plots"] = plots;
+  summary["plots"] = dir.plot_files();
+
+  // Written while the figures render (the CSVs of a long scenario are megabytes).
+  for (const BeforeAfter& r : runs) {
+    WriteCsv(dir.PathFor("responses_" + r.scenario->name + ".csv"), {{"time", "s", r.after.t},
+                                                                     {"reference", unit, r.after.reference},
+                                                                     {"measurement_before", unit, r.before.measurement},
+                                                                     {"measurement_after", unit, r.after.measurement},
+                                                                     {"command_before", "N.m", r.before.command},
+                                                                     {"command_after", "N.m", r.after.command}});
+  }
 }
 
 std::string TunedToml(const TuneSpec& spec, const std::vector<std::string>& gain_set_names,

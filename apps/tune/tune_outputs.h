@@ -32,9 +32,11 @@ std::vector<BeforeAfter> SimulateBeforeAfter(const TuneSpec& spec, const std::ve
                                              const std::vector<std::vector<double>>& initial,
                                              const std::vector<std::vector<double>>& tuned);
 
-/// Writes responses_<scenario>.csv and, for the first `max_plots` scenarios and the worst one
-/// after tuning, response_<scenario>.png/.svg; adds the per-scenario metrics to the summary and
-/// the before/after table to the report.
+/// Starts the figures response_<scenario> and error_<scenario> (OutputDirectory::Plot, in the
+/// formats of --plots) for the first `max_plots` scenarios and the worst one after tuning, then
+/// writes responses_<scenario>.csv of every scenario while they render; sets summary["plots"] to
+/// the directory's plot files, adds the per-scenario metrics to the summary and the before/after
+/// table and the figures to the report.
 void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs, OutputDirectory& dir,
                       nlohmann::json& summary, ReportBuilder& report, int max_plots = 6);
 

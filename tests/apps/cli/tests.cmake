@@ -6,13 +6,14 @@ if(TARGET derrick_cli)
   set(DERRICK_CLI_FIXTURES ${CMAKE_CURRENT_LIST_DIR}/fixtures)
 
   # derrick_cli_test(<name> EXIT <n> ARGS <arg>... [STDOUT <text>...] [STDERR <text>...]
-  #                  [FILES <file>...] [NOTHING_WRITTEN])
+  #                  [FILES <file>...] [NO_FILES <glob>...] [NOTHING_WRITTEN])
   function(derrick_cli_test name)
-    cmake_parse_arguments(T "NOTHING_WRITTEN" "EXIT" "ARGS;STDOUT;STDERR;FILES" ${ARGN})
+    cmake_parse_arguments(T "NOTHING_WRITTEN" "EXIT" "ARGS;STDOUT;STDERR;FILES;NO_FILES" ${ARGN})
     list(JOIN T_ARGS "|" args)
     list(JOIN T_STDOUT "|" stdout)
     list(JOIN T_STDERR "|" stderr)
     list(JOIN T_FILES "|" files)
+    list(JOIN T_NO_FILES "|" no_files)
     set(nothing OFF)
     if(T_NOTHING_WRITTEN)
       set(nothing ON)
@@ -26,6 +27,7 @@ if(TARGET derrick_cli)
         "-DEXPECT_STDOUT=${stdout}"
         "-DEXPECT_STDERR=${stderr}"
         "-DEXPECT_FILES=${files}"
+        "-DEXPECT_NO_FILES=${no_files}"
         -DEXPECT_NOTHING_WRITTEN=${nothing}
         -P ${CMAKE_CURRENT_LIST_DIR}/expect_exit.cmake)
     # The demo tunes through 200 000 RK4 steps per simulation: seconds in release, minutes under ASan.
@@ -134,4 +136,40 @@ if(TARGET derrick_cli)
   derrick_cli_test(optimize_help_exit0 EXIT 0 NOTHING_WRITTEN
     ARGS optimize --help
     STDOUT "[limits]" "stick_slip")
+  # --plots png|svg|all|none on every subcommand: the images written, and a bad value (exit 2,
+  # the option and the allowed values named, nothing written).
+  derrick_cli_test(simulate_plots_default_png EXIT 0
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/minimal.toml
+    FILES out/cli_minimal/rotary_speeds.png
+    NO_FILES out/cli_minimal/*.svg)
+  derrick_cli_test(simulate_plots_svg EXIT 0
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/minimal.toml --plots svg
+    FILES out/cli_minimal/rotary_speeds.svg
+    NO_FILES out/cli_minimal/*.png)
+  derrick_cli_test(simulate_plots_all EXIT 0
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/minimal.toml --plots all
+    FILES out/cli_minimal/rotary_speeds.png out/cli_minimal/rotary_speeds.svg)
+  derrick_cli_test(simulate_plots_none EXIT 0
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/minimal.toml --plots none
+    FILES out/cli_minimal/summary.json out/cli_minimal/report.md out/cli_minimal/timeseries.csv
+    NO_FILES out/cli_minimal/*.png out/cli_minimal/*.svg)
+  derrick_cli_test(tune_plots_none EXIT 0
+    ARGS tune ${DERRICK_CLI_FIXTURES}/tune_minimal.toml --plots none
+    FILES out/cli_tune_minimal/summary.json out/cli_tune_minimal/report.md out/cli_tune_minimal/tuned.toml
+    NO_FILES out/cli_tune_minimal/*.png out/cli_tune_minimal/*.svg)
+  derrick_cli_test(tune_plots_svg EXIT 0
+    ARGS tune ${DERRICK_CLI_FIXTURES}/tune_minimal.toml --plots svg
+    FILES out/cli_tune_minimal/cost.svg out/cli_tune_minimal/response_spin_up.svg
+    NO_FILES out/cli_tune_minimal/*.png)
+  derrick_cli_test(simulate_plots_bad_value_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/minimal.toml --plots jpg
+    STDERR "--plots" "'jpg' is not one of png, svg, all, none")
+  derrick_cli_test(tune_plots_bad_value_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS tune ${DERRICK_CLI_FIXTURES}/tune_minimal.toml --plots=PNG
+    STDERR "--plots" "'PNG' is not one of png, svg, all, none")
+  foreach(sub demo simulate tune identify observers fit-rop optimize)
+    derrick_cli_test(${sub}_help_documents_plots EXIT 0 NOTHING_WRITTEN
+      ARGS ${sub} --help
+      STDOUT "--plots" "png|svg|all|none" "none (no figures")
+  endforeach()
 endif()

@@ -80,6 +80,9 @@ TEST_CASE("fit-rop recovers a known Bourgoyne-Young model from a log, and filter
   }
   CHECK(fs::exists(o.out_dir / "rop_models.json"));
   CHECK(fs::exists(o.out_dir / "rop_vs_depth.png"));
+  // --plots png (the default): the three figures once each, as PNG, and the summary names them.
+  CHECK(summary["plots"] == nlohmann::json({"rop_vs_depth.png", "residuals.png", "holdout_r2.png"}));
+  CHECK_FALSE(fs::exists(o.out_dir / "rop_vs_depth.svg"));
   // A channel the log does not have: exit 2, nothing written.
   std::string bad = kJob;
   bad.replace(bad.find("rop = \"ROP\""), 11, "rop = \"Speed\"");

@@ -1,5 +1,6 @@
 #include "simulate/simulate_job.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "apps/support/temp_dir.h"
 #include "derrick/input_error.h"
 #include "job/job_table.h"
+#include "support/plot.h"
 
 // `derrick simulate` end to end through RunSimulateJob: the thesis 9.1.2 stick-slip job, and the
 // bad job files of DESIGN.md §5 (InputError naming the key and the file:line, nothing written).
@@ -201,9 +203,8 @@ TEST_CASE("9.1.2 stick-slip: simulate examples/stick_slip_open_loop.toml sticks 
     CHECK_THAT(name, !Contains(".partial-") && !Contains(".tmp-"));
   }
   CHECK(png >= 1);
-  CHECK(svg >= 1);
+  CHECK(svg == 0);  // --plots png, the default: each figure once, as PNG.
   CHECK(fs::is_regular_file(out / "speeds.png"));
-  CHECK(fs::is_regular_file(out / "speeds.svg"));
   CHECK_THAT(ReadFile(out / "report.md"), Contains("(speeds.png)"));
   // Nothing but the job and the committed folder next to it.
   CHECK(Entries(tmp.path()) == std::vector<std::string>{"out", "stick_slip_open_loop.toml"});
@@ -226,6 +227,54 @@ TEST_CASE("simulate: the minimal valid torsional job succeeds and writes its out
     CHECK(fs::is_regular_file(out / "report.md"));
     CHECK(fs::is_regular_file(out / "timeseries.csv"));
   }
+}
+
+TEST_CASE("simulate --plots: the images written are the ones summary.json and report.md name", "[app][simulate]") {
+  const PlotFormats formats = GENERATE(PlotFormats::kPng, PlotFormats::kSvg, PlotFormats::kAll, PlotFormats::kNone);
+  INFO("--plots " << ToString(formats));
+  if (formats != PlotFormats::kNone && !IsGnuplotAvailable()) {
+    WARN("gnuplot is not on PATH; skipping");
+    return;
+  }
+  TempDir tmp;
+  WriteFile(tmp.path() / "job.toml", kMinimalJob + kPlotTable);
+  const fs::path out = tmp.path() / "out";
+  RunOptions options = QuietTo(out);
+  options.plots = formats;
+  nlohmann::json summary;
+  REQUIRE(RunSimulateJob(JobFile::Load(tmp.path() / "job.toml"), options, &summary) == kExitOk);
+
+  std::vector<std::string> images;  // On disk.
+  for (const std::string& name : Entries(out)) {
+    const std::string ext = fs::path(name).extension().string();
+    if (ext == ".png" || ext == ".svg") images.push_back(name);
+  }
+  std::vector<std::string> listed = summary["plots"].get<std::vector<std::string>>();
+  std::sort(listed.begin(), listed.end());
+  CHECK(listed == images);
+  const std::string report = ReadFile(out / "report.md");
+  switch (formats) {
+    case PlotFormats::kPng:
+      CHECK(images == std::vector<std::string>{"speeds.png"});
+      CHECK_THAT(report, Contains("](speeds.png)"));
+      break;
+    case PlotFormats::kSvg:
+      CHECK(images == std::vector<std::string>{"speeds.svg"});
+      CHECK_THAT(report, Contains("](speeds.svg)"));
+      break;
+    case PlotFormats::kAll:
+      CHECK(images == std::vector<std::string>{"speeds.png", "speeds.svg"});
+      CHECK_THAT(report, Contains("](speeds.png)"));  // One link per figure.
+      CHECK_THAT(report, !Contains("](speeds.svg)"));
+      break;
+    case PlotFormats::kNone:
+      CHECK(images.empty());
+      CHECK(summary["plots"].empty());
+      CHECK_THAT(report, !Contains("!["));
+      break;
+  }
+  // What the summary on disk says, too.
+  CHECK(nlohmann::json::parse(ReadFile(out / "summary.json"))["plots"] == summary["plots"]);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,12 +1,20 @@
 #include "support/output_directory.h"
 
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
 #include <stdexcept>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <catch2/catch.hpp>
 
 #include "derrick/input_error.h"
+#include "support/report.h"
 #include "temp_dir.h"
 
 namespace derrick::app {
@@ -17,6 +25,7 @@ using testing::Entries;
 using testing::ReadFile;
 using testing::TempDir;
 using testing::WriteFile;
+using testing::ScopedPath;
 
 const std::string kMarker(OutputDirectory::kMarkerFileName);
 
@@ -186,6 +195,152 @@ TEST_CASE("WriteTextFileAtomically replaces a file and leaves no temporary", "[a
   CHECK(Entries(tmp.path()) == std::vector<std::string>{"report.md"});
 
   CHECK_THROWS(WriteTextFileAtomically(tmp.path() / "missing_dir" / "x.txt", "x"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Figures: OutputDirectory::Plot under --plots, overlapped rendering, failure, abandonment.
+
+PlotSpec SmallSpec() {
+  PlotSpec spec;
+  spec.title = "bit speed";
+  spec.x_label = "time [s]";
+  spec.y_label = "bit speed [rad/s]";
+  PlotSeries s{"bit_speed", {}, {}};
+  for (int i = 0; i <= 100; ++i) {
+    s.x.push_back(0.01 * i);
+    s.y.push_back(std::sin(0.1 * i));
+  }
+  spec.series = {s};
+  return spec;
+}
+
+// A stand-in "gnuplot" in `dir`, first on PATH while the returned object lives: it reads the
+// script, runs `before_writing` (shell), then writes a few bytes to every "set output" file,
+// then runs `after_writing`. Deterministic control over when and how a render ends.
+std::unique_ptr<ScopedPath> FakeGnuplot(const fs::path& dir, const std::string& before_writing,
+                                        const std::string& after_writing = "exit 0") {
+  fs::create_directories(dir);
+  const fs::path exe = dir / "gnuplot";
+  WriteFile(exe, "#!/bin/sh\nscript=$(cat)\n" + before_writing + "\n" +
+                     "printf '%s\\n' \"$script\" | sed -n \"s/^set output '\\(.*\\)'$/\\1/p\" |\n"
+                     "  while IFS= read -r f; do printf 'fake image\\n' > \"$f\"; done\n" +
+                     after_writing + "\n");
+  fs::permissions(exe, fs::perms::owner_all);
+  return std::make_unique<ScopedPath>(dir.string() + ":/usr/bin:/bin");
+}
+
+TEST_CASE("OutputDirectory::Plot writes exactly the formats of --plots and names them", "[app]") {
+  const PlotFormats formats = GENERATE(PlotFormats::kPng, PlotFormats::kSvg, PlotFormats::kAll, PlotFormats::kNone);
+  INFO("--plots " << ToString(formats));
+  if (formats != PlotFormats::kNone && !IsGnuplotAvailable()) {
+    WARN("gnuplot is not on PATH; skipping the rendering test");
+    return;
+  }
+  TempDir tmp;
+  const fs::path final_dir = tmp.path() / "job";
+  OutputDirectory out(final_dir, {}, formats);
+  CHECK(out.plot_formats() == formats);
+  const PlotFiles files = out.Plot(SmallSpec(), "bit_speed");
+  ReportBuilder report;
+  report.Image("bit speed", files);
+  out.Commit();
+
+  std::vector<std::string> expected;
+  if (formats == PlotFormats::kPng || formats == PlotFormats::kAll) expected.push_back("bit_speed.png");
+  if (formats == PlotFormats::kSvg || formats == PlotFormats::kAll) expected.push_back("bit_speed.svg");
+  CHECK(files.files == expected);
+  CHECK(out.plot_files() == expected);
+  std::vector<std::string> entries = expected;
+  entries.insert(entries.begin(), kMarker);
+  CHECK(Entries(final_dir) == entries);  // No other image, no temporary file.
+  if (formats == PlotFormats::kNone) {
+    CHECK(files.image().empty());
+    CHECK(report.str().empty());  // No link to a file that does not exist.
+  } else {
+    CHECK(files.image() == expected.front());  // The PNG if there is one, else the SVG.
+    CHECK(report.str() == "![bit speed](" + expected.front() + ")\n");
+  }
+  if (formats == PlotFormats::kPng || formats == PlotFormats::kAll) {
+    CHECK(ReadFile(final_dir / "bit_speed.png").substr(1, 3) == "PNG");
+  }
+  if (formats == PlotFormats::kSvg || formats == PlotFormats::kAll) {
+    CHECK(ReadFile(final_dir / "bit_speed.svg").find("<svg") != std::string::npos);
+  }
+}
+
+TEST_CASE("OutputDirectory::Plot checks the name and the figure under every format", "[app]") {
+  TempDir tmp;
+  const ScopedPath no_gnuplot(tmp.path().string());  // --plots none needs no gnuplot.
+  OutputDirectory out(tmp.path() / "job", {}, PlotFormats::kNone);
+  CHECK(out.Plot(SmallSpec(), "fine").files.empty());
+  CHECK_THROWS_AS(out.Plot(SmallSpec(), "../escape"), InputError);
+  PlotSpec bad = SmallSpec();
+  bad.series[0].y.pop_back();
+  CHECK_THROWS_AS(out.Plot(bad, "bad"), std::invalid_argument);
+  CHECK(out.plot_files().empty());
+  out.Commit();
+  CHECK(Entries(tmp.path() / "job") == std::vector<std::string>{kMarker});
+}
+
+TEST_CASE("OutputDirectory::Plot returns while gnuplot renders; Commit waits for it", "[app]") {
+  TempDir tmp;
+  const fs::path gate = tmp.path() / "gate";
+  // The stand-in writes nothing until the test creates the gate file (at most 20 s, then it fails).
+  const auto path = FakeGnuplot(tmp.path() / "bin", "n=0; while [ ! -e '" + gate.string() +
+                                                        "' ]; do n=$((n+1)); [ $n -gt 2000 ] && exit 9; sleep 0.01; done");
+  const fs::path final_dir = tmp.path() / "out" / "job";
+  OutputDirectory out(final_dir, {}, PlotFormats::kAll);
+  const PlotFiles a = out.Plot(SmallSpec(), "a");
+  const PlotFiles b = out.Plot(SmallSpec(), "b");
+  WriteTextFileAtomically(out.PathFor("summary.json"), "{}\n");  // Other work while both render.
+  // Plot() has returned, and the renders are still held at the gate: no image yet.
+  CHECK(Entries(out.staging_dir()) == std::vector<std::string>{kMarker, "summary.json"});
+  CHECK(out.plot_files() == std::vector<std::string>{"a.png", "a.svg", "b.png", "b.svg"});
+  WriteFile(gate, "go");
+  out.Commit();
+  CHECK(Entries(final_dir) == std::vector<std::string>{kMarker, "a.png", "a.svg", "b.png", "b.svg", "summary.json"});
+  CHECK(ReadFile(final_dir / "a.png") == "fake image\n");
+}
+
+TEST_CASE("OutputDirectory: a failed render makes Commit throw and the job leave nothing", "[app]") {
+  TempDir tmp;
+  const auto path = FakeGnuplot(tmp.path() / "bin", "", "echo 'fake gnuplot: no font' >&2; exit 3");
+  const fs::path final_dir = tmp.path() / "out" / "job";
+  try {
+    OutputDirectory out(final_dir, {}, PlotFormats::kPng);
+    WriteTextFileAtomically(out.PathFor("summary.json"), "{}\n");
+    out.Plot(SmallSpec(), "a");
+    out.Commit();
+    FAIL("Commit did not throw");
+  } catch (const std::runtime_error& e) {
+    const std::string message = e.what();
+    CHECK_THAT(message, Catch::Contains("'bit speed'") && Catch::Contains("exit status 3") &&
+                            Catch::Contains("fake gnuplot: no font"));
+  }
+  CHECK(Entries(tmp.path() / "out").empty());  // No final directory, no staging directory.
+  CHECK(::waitpid(-1, nullptr, WNOHANG) == -1);
+  CHECK(errno == ECHILD);
+}
+
+TEST_CASE("OutputDirectory: a job that fails while figures render kills them and leaves nothing", "[app]") {
+  TempDir tmp;
+  // A render that would take a minute; `exec` so that the killed process is the sleeping one.
+  const auto path = FakeGnuplot(tmp.path() / "bin", "exec sleep 60");
+  const fs::path final_dir = tmp.path() / "out" / "job";
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    OutputDirectory out(final_dir, {}, PlotFormats::kAll);
+    out.Plot(SmallSpec(), "a");
+    out.Plot(SmallSpec(), "b");
+    throw std::runtime_error("the solver failed");
+  } catch (const std::runtime_error& e) {
+    CHECK(std::string(e.what()) == "the solver failed");
+  }
+  // Not a timing test: a minute would mean the children were waited for instead of killed.
+  CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(30));
+  CHECK(Entries(tmp.path() / "out").empty());
+  CHECK(::waitpid(-1, nullptr, WNOHANG) == -1);
+  CHECK(errno == ECHILD);
 }
 
 }  // namespace

@@ -1,9 +1,13 @@
 #include "support/plot.h"
 
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
-#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -42,24 +46,7 @@ PlotSpec ResponseSpec() {
   return spec;
 }
 
-// Sets PATH for one scope and restores it.
-class ScopedPath final {
- public:
-  explicit ScopedPath(const std::string& value) {
-    if (const char* old = std::getenv("PATH")) old_ = old;
-    setenv("PATH", value.c_str(), 1);
-  }
-  ~ScopedPath() {
-    if (old_) {
-      setenv("PATH", old_->c_str(), 1);
-    } else {
-      unsetenv("PATH");
-    }
-  }
-
- private:
-  std::optional<std::string> old_;
-};
+using testing::ScopedPath;
 
 TEST_CASE("RenderPlot writes a PNG and an SVG with the labels", "[app]") {
   if (!IsGnuplotAvailable()) {
@@ -177,29 +164,168 @@ TEST_CASE("GnuplotScript: escaping, second axis, log scale and step style", "[ap
 }
 
 TEST_CASE("DecimationIndices keeps the envelope, the spikes and the end points", "[app]") {
+  const std::size_t budget = MaxLinePoints(kPlotWidthPx);
+  CHECK(budget == 2402);  // 1200 px: a minimum and a maximum per pixel column, and the two ends.
   const std::size_t n = 1000000;
   std::vector<double> y(n);
   for (std::size_t i = 0; i < n; ++i) y[i] = std::sin(1e-4 * static_cast<double>(i));
   const std::size_t up = 123457, down = 876543;
-  y[up] = 50.0;    // One-sample spikes, narrower than any bucket.
+  y[up] = 50.0;    // One-sample spikes, far narrower than a bucket (~833 samples).
   y[down] = -50.0;
-  for (std::size_t i = 500000; i < 500200; ++i) y[i] = std::numeric_limits<double>::quiet_NaN();
+  // A gap of three buckets: at least one whole bucket has no finite value and keeps a NaN.
+  for (std::size_t i = 500000; i < 502500; ++i) y[i] = std::numeric_limits<double>::quiet_NaN();
 
-  const std::vector<std::size_t> kept = DecimationIndices(y, kMaxPlotPoints);
-  CHECK(kept.size() <= kMaxPlotPoints);
-  CHECK(kept.size() > kMaxPlotPoints / 2);
+  const std::vector<std::size_t> kept = DecimationIndices(y, budget);
+  CHECK(kept.size() <= budget);
+  CHECK(kept.size() > budget / 2);
   CHECK(kept.front() == 0);
   CHECK(kept.back() == n - 1);
   CHECK(std::is_sorted(kept.begin(), kept.end()));
   CHECK(std::adjacent_find(kept.begin(), kept.end()) == kept.end());  // Strictly increasing.
   CHECK(std::find(kept.begin(), kept.end(), up) != kept.end());
   CHECK(std::find(kept.begin(), kept.end(), down) != kept.end());
-  // The 200-sample gap spans at least one whole bucket (~100 samples), which keeps a NaN.
   CHECK(std::any_of(kept.begin(), kept.end(), [&](std::size_t i) { return std::isnan(y[i]); }));
 
   // Short series are passed through unchanged.
   const std::vector<double> short_series = {3.0, 1.0, 2.0};
-  CHECK(DecimationIndices(short_series, kMaxPlotPoints) == std::vector<std::size_t>{0, 1, 2});
+  CHECK(DecimationIndices(short_series, budget) == std::vector<std::size_t>{0, 1, 2});
+  CHECK(DecimationIndices(std::vector<double>(budget, 1.0), budget).size() == budget);
+  CHECK_THROWS_AS(DecimationIndices(std::vector<double>(10, 1.0), 3), std::invalid_argument);
+}
+
+TEST_CASE("DecimationIndices keeps a one-sample spike at every length and position", "[app]") {
+  const std::size_t budget = MaxLinePoints(kPlotWidthPx);
+  const std::size_t n = GENERATE(2403, 2404, 4801, 10007, 99991, 1000003);
+  const int sign = GENERATE(1, -1);
+  // Near both ends, at bucket-sized strides and at odd places in between.
+  for (std::size_t at : {std::size_t{1}, std::size_t{2}, n / 3, n / 2, n / 2 + 1, (7 * n) / 9, n - 3, n - 2}) {
+    // A noisy signal, so that every bucket has its own extremes the spike must beat.
+    std::vector<double> y(n);
+    for (std::size_t i = 0; i < n; ++i) y[i] = std::sin(0.01 * static_cast<double>(i)) + 0.1 * std::sin(7.3 * i);
+    y[at] = sign * 3.0;
+    const std::vector<std::size_t> kept = DecimationIndices(y, budget);
+    INFO("n = " << n << ", spike at " << at);
+    CHECK(kept.size() <= budget);
+    CHECK(std::find(kept.begin(), kept.end(), at) != kept.end());
+  }
+}
+
+TEST_CASE("DecimationIndices: every pixel column's extremes are drawn within one column", "[app]") {
+  // The property the budget is chosen for, checked against the pixel grid rather than against
+  // the buckets: map sample i to column floor(i W / n); the kept samples of columns c-1..c+1 reach
+  // the minimum and the maximum of all samples of column c.
+  const int width = GENERATE(300, kPlotWidthPx);
+  const std::size_t n = GENERATE(5000, 123457);
+  std::vector<double> y(n);
+  std::uint32_t state = 12345;
+  for (double& v : y) {  // A deterministic random walk: extremes anywhere.
+    state = state * 1664525u + 1013904223u;
+    v = (state >> 8) * (1.0 / 16777216.0) - 0.5;
+  }
+  const std::vector<std::size_t> kept = DecimationIndices(y, MaxLinePoints(width));
+  REQUIRE(kept.size() <= MaxLinePoints(width));
+  const auto column = [&](std::size_t i) { return static_cast<int>(i * static_cast<std::size_t>(width) / n); };
+  std::vector<double> all_lo(width, 1e9), all_hi(width, -1e9), kept_lo(width, 1e9), kept_hi(width, -1e9);
+  for (std::size_t i = 0; i < n; ++i) {
+    all_lo[column(i)] = std::min(all_lo[column(i)], y[i]);
+    all_hi[column(i)] = std::max(all_hi[column(i)], y[i]);
+  }
+  for (std::size_t i : kept) {
+    kept_lo[column(i)] = std::min(kept_lo[column(i)], y[i]);
+    kept_hi[column(i)] = std::max(kept_hi[column(i)], y[i]);
+  }
+  int misses = 0;
+  for (int c = 0; c < width; ++c) {
+    double lo = kept_lo[c], hi = kept_hi[c];
+    if (c > 0) lo = std::min(lo, kept_lo[c - 1]), hi = std::max(hi, kept_hi[c - 1]);
+    if (c + 1 < width) lo = std::min(lo, kept_lo[c + 1]), hi = std::max(hi, kept_hi[c + 1]);
+    misses += lo > all_lo[c] || hi < all_hi[c];
+  }
+  CHECK(misses == 0);
+}
+
+TEST_CASE("GnuplotScript sends a line series at most 2 points per pixel column, a scatter more", "[app]") {
+  PlotSpec spec;
+  spec.title = "long";
+  PlotSeries line{"line", {}, {}};
+  PlotSeries scatter{"scatter", {}, {}, "dots"};
+  for (int i = 0; i < 200000; ++i) {
+    line.x.push_back(i);
+    line.y.push_back(std::sin(0.001 * i));
+    scatter.x.push_back(i);
+    scatter.y.push_back(std::cos(0.001 * i));
+  }
+  spec.series = {line, scatter};
+  const std::string script = GnuplotScript(spec, "a.png", "");
+  const auto rows = [&](const std::string& block) {
+    const std::size_t begin = script.find(block + " << EOD\n");
+    REQUIRE(begin != std::string::npos);
+    const std::size_t end = script.find("EOD\n", begin + block.size() + 8);
+    return static_cast<std::size_t>(std::count(script.begin() + begin, script.begin() + end, '\n')) - 1;
+  };
+  CHECK(rows("$D0") <= MaxLinePoints(kPlotWidthPx));
+  CHECK(rows("$D0") > kPlotWidthPx);
+  CHECK(PlotPointBudget(spec.series[1]) == kMaxScatterPoints);
+  CHECK(rows("$D1") <= kMaxScatterPoints);
+  CHECK(rows("$D1") > kMaxScatterPoints / 2);
+  CHECK(script.find("size 1200,700") != std::string::npos);
+  CHECK(script.find("set terminal svg") == std::string::npos);  // Only the format asked for.
+}
+
+TEST_CASE("PlotFormats: the --plots values round-trip, anything else is refused", "[app]") {
+  for (PlotFormats f : {PlotFormats::kPng, PlotFormats::kSvg, PlotFormats::kAll, PlotFormats::kNone}) {
+    CHECK(ParsePlotFormats(ToString(f)) == f);
+  }
+  CHECK(ToString(PlotFormats::kAll) == "all");
+  CHECK_FALSE(ParsePlotFormats("jpg").has_value());
+  CHECK_FALSE(ParsePlotFormats("PNG").has_value());
+  CHECK_FALSE(ParsePlotFormats("").has_value());
+  CHECK(WritesPng(PlotFormats::kAll));
+  CHECK(WritesSvg(PlotFormats::kAll));
+  CHECK_FALSE(WritesSvg(PlotFormats::kPng));
+  CHECK_FALSE(WritesPng(PlotFormats::kSvg));
+  CHECK_FALSE(WritesPng(PlotFormats::kNone));
+  CHECK_FALSE(WritesSvg(PlotFormats::kNone));
+}
+
+TEST_CASE("StartPlot renders several figures at once; Wait puts each in place", "[app]") {
+  if (!IsGnuplotAvailable()) {
+    WARN("gnuplot is not on PATH; skipping the rendering test");
+    return;
+  }
+  testing::TempDir tmp;
+  std::vector<PendingPlot> plots;
+  for (int i = 0; i < 3; ++i) {
+    plots.push_back(StartPlot(ResponseSpec(), tmp.path() / ("f" + std::to_string(i) + ".png"), ""));
+    CHECK(plots.back().pending());
+  }
+  for (PendingPlot& p : plots) {
+    p.Wait();
+    CHECK_FALSE(p.pending());
+    p.Wait();  // A second Wait does nothing.
+  }
+  CHECK(testing::Entries(tmp.path()) == std::vector<std::string>{"f0.png", "f1.png", "f2.png"});
+  for (const char* f : {"f0.png", "f1.png", "f2.png"}) {
+    CHECK(testing::ReadFile(tmp.path() / f).substr(1, 3) == "PNG");
+  }
+}
+
+TEST_CASE("A PendingPlot dropped without Wait leaves no file and no child process", "[app]") {
+  if (!IsGnuplotAvailable()) {
+    WARN("gnuplot is not on PATH; skipping the rendering test");
+    return;
+  }
+  testing::TempDir tmp;
+  {
+    PendingPlot p = StartPlot(ResponseSpec(), tmp.path() / "a.png", tmp.path() / "a.svg");
+    PendingPlot moved = std::move(p);
+    CHECK_FALSE(p.pending());
+    CHECK(moved.pending());
+  }
+  CHECK(testing::Entries(tmp.path()).empty());
+  // The child was reaped: this process has no child left (not even a zombie).
+  CHECK(::waitpid(-1, nullptr, WNOHANG) == -1);
+  CHECK(errno == ECHILD);
 }
 
 }  // namespace

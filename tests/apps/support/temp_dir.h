@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <random>
 #include <string>
 #include <system_error>
@@ -55,5 +57,26 @@ inline std::vector<std::string> Entries(const std::filesystem::path& dir) {
   std::sort(names.begin(), names.end());
   return names;
 }
+
+/// Sets PATH for one scope and restores it (e.g. to hide gnuplot, or to put a stand-in first).
+class ScopedPath final {
+ public:
+  explicit ScopedPath(const std::string& value) {
+    if (const char* old = std::getenv("PATH")) old_ = old;
+    setenv("PATH", value.c_str(), 1);
+  }
+  ~ScopedPath() {
+    if (old_) {
+      setenv("PATH", old_->c_str(), 1);
+    } else {
+      unsetenv("PATH");
+    }
+  }
+  ScopedPath(const ScopedPath&) = delete;
+  ScopedPath& operator=(const ScopedPath&) = delete;
+
+ private:
+  std::optional<std::string> old_;
+};
 
 }  // namespace derrick::app::testing

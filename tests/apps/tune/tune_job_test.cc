@@ -2,6 +2,7 @@
 // the prototype checked by an independent simulation, the tuned gains pasted into a simulate job,
 // and the outputs a tune writes.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -68,6 +69,36 @@ TEST_CASE("Table 10.2 requirement tuning on the prototype meets its bounds, chec
   CHECK(summary["requirements"]["met"].get<bool>());
 }
 
+TEST_CASE("tune --plots svg / none: summary.json and report.md name only the images written", "[tune][app]") {
+  const PlotFormats formats = GENERATE(PlotFormats::kSvg, PlotFormats::kNone);
+  INFO("--plots " << ToString(formats));
+  TempDir tmp;
+  RunOptions o;
+  o.quiet = true;
+  o.out_dir = tmp.path() / "tune";
+  o.plots = formats;
+  nlohmann::json summary;
+  const fs::path fixture = fs::path(DERRICK_SOURCE_DIR) / "tests/apps/cli/fixtures/tune_minimal.toml";
+  REQUIRE(RunTuneJob(JobFile::Load(fixture), o, &summary) == kExitOk);
+  std::vector<std::string> images;
+  for (const auto& e : fs::directory_iterator(o.out_dir)) {
+    const std::string ext = e.path().extension().string();
+    if (ext == ".png" || ext == ".svg") images.push_back(e.path().filename().string());
+  }
+  std::sort(images.begin(), images.end());
+  const std::string report = ReadFile(o.out_dir / "report.md");
+  if (formats == PlotFormats::kSvg) {
+    CHECK(images == std::vector<std::string>{"cost.svg", "error_spin_up.svg", "response_spin_up.svg"});
+    CHECK(summary["plots"] == nlohmann::json({"response_spin_up.svg", "error_spin_up.svg", "cost.svg"}));
+    CHECK(report.find("](cost.svg)") != std::string::npos);
+    CHECK(report.find(".png") == std::string::npos);
+  } else {
+    CHECK(images.empty());
+    CHECK(summary["plots"].empty());
+    CHECK(report.find("![") == std::string::npos);
+  }
+}
+
 TEST_CASE("tune writes tuned.toml that a simulate job accepts as its controller", "[tune][app]") {
   TempDir tmp;
   RunOptions o;
@@ -77,9 +108,12 @@ TEST_CASE("tune writes tuned.toml that a simulate job accepts as its controller"
   const fs::path fixture = fs::path(DERRICK_SOURCE_DIR) / "tests/apps/cli/fixtures/tune_minimal.toml";
   REQUIRE(RunTuneJob(JobFile::Load(fixture), o, &summary) == kExitOk);
   for (const char* f : {"summary.json", "tuned.toml", "report.md", "responses_spin_up.csv", "response_spin_up.png",
-                        "error_spin_up.png", "cost.png", "cost.svg"}) {
+                        "error_spin_up.png", "cost.png"}) {
     CHECK(fs::exists(o.out_dir / f));
   }
+  // --plots png, the default: each figure once, and summary.json names exactly those.
+  CHECK(summary["plots"] == nlohmann::json({"response_spin_up.png", "error_spin_up.png", "cost.png"}));
+  CHECK_FALSE(fs::exists(o.out_dir / "cost.svg"));
   CHECK(summary["solver"]["final_cost"].get<double>() <= summary["solver"]["initial_cost"].get<double>());
   CHECK(summary["scenarios"][0]["after"]["ise_(rad/s)^2.s"].get<double>() <=
         summary["scenarios"][0]["before"]["ise_(rad/s)^2.s"].get<double>());
