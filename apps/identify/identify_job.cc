@@ -17,6 +17,7 @@
 #include "identify/experiment_spec.h"
 #include "identify/model_json.h"
 #include "identify/model_spec.h"
+#include "job/solver_spec.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"
 #include "support/output_directory.h"
@@ -36,6 +37,7 @@ struct IdentifySettings {
   std::string continuous = "zoh";
   bool estimate_state = false;  ///< initial_state = "estimate"
   bool offset = false;          ///< OE models carry an output offset
+  solvers::LeastSquaresOptions solver;  ///< only [solver]'s method and optimality_tolerance are read
 };
 
 // The initial-state size of the model a spec describes (oe_model.h).
@@ -59,6 +61,7 @@ IdentifySettings ReadSettings(const JobTable& root) {
     if (s.starts < 1 || s.starts > 100) t->Fail("starts", "must be in 1..100");
     if (s.max_iterations < 1) t->Fail("max_iterations", "must be >= 1");
   }
+  ReadSolverOptions(root, &s.solver);
   return s;
 }
 
@@ -127,6 +130,8 @@ Options FitOptions(const IdentifySettings& s, int threads) {
   o.seed = s.seed;
   o.threads = threads;
   o.estimate_initial_state = s.estimate_state;
+  o.method = s.solver.method;
+  o.optimality_tolerance = s.solver.optimality_tolerance;
   return o;
 }
 
@@ -375,7 +380,7 @@ std::string IdentifyHelp() {
          "  continuous = \"zoh\" | \"tustin\" | \"none\" (the continuous form of OE models in models.json),\n"
          "  initial_state = \"zero\" | \"estimate\" (estimated with the fit, and for every record from its first\n"
          "  init_samples samples), offset = false (OE models fit an output offset: records need no detrending)\n" +
-         ExperimentHelp() +
+         SolverHelp() + ExperimentHelp() +
          "[[model]] name, type = \"oe\" | \"hw\" | \"wh\"; nb = 2, nf = 2, nk = 1;\n"
          "  hw: input = \"pwlinear(10)\", output = \"unitgain\" (pwlinear(N), sigmoid(N), saturation, deadzone,\n"
          "  poly(N), unitgain); wh: nonlinearity = \"pwlinear(10)\", nb2 nf2 nk2 (the second linear block)\n";

@@ -602,6 +602,8 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
     solvers::LeastSquaresOptions o;
     o.threads = threads;
     o.max_iterations = options.max_iterations;
+    o.method = options.method;
+    o.optimality_tolerance = options.optimality_tolerance;
     // Tighter than the tuner's defaults: the cost of a fit sits on a noise floor, and the last
     // relative decreases of 1e-6 … 1e-8 still move weakly identified parameters (offsets) visibly.
     o.function_tolerance = 1e-8;

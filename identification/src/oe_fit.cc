@@ -242,6 +242,8 @@ Refined Refine(const Start& start, const std::vector<Experiment>& experiments, c
   solvers::LeastSquaresOptions lm;
   lm.threads = options.threads;
   lm.max_iterations = options.max_iterations;
+  lm.method = options.method;
+  lm.optimality_tolerance = options.optimality_tolerance;
   // Tight: the poles of slow plants live in the 7th digit of f (see the header).
   lm.function_tolerance = 1e-12;
   lm.parameter_tolerance = 1e-12;

@@ -7,6 +7,7 @@
 #include "derrick/identification/hammerstein_wiener.h"
 #include "derrick/identification/nonlinearity.h"
 #include "derrick/identification/oe_model.h"
+#include "derrick/solvers/least_squares_tuner.h"
 #include "derrick/identification/wiener_hammerstein.h"
 #include "derrick/solvers/solver_status.h"
 
@@ -63,6 +64,9 @@ struct NonlinearFitOptions {
   int starts = 3;            ///< multi-start with seeded perturbations; keep the best
   unsigned seed = 1;
   int threads = 1;  ///< starts in parallel, then Jet passes within a start
+  /// The least-squares method and its convergence test ([solver] of an identify job).
+  solvers::LeastSquaresMethod method = solvers::LeastSquaresMethod::kBoundedLevenbergMarquardt;
+  double optimality_tolerance = 1e-8;
   bool freeze_linear = false;  ///< use the given linear block(s) as is (spec.initial_* or the model's)
   /// Estimate each experiment's initial state (the linear blocks' injections, oe_model.h) jointly
   /// with the model, instead of starting every record from rest.

@@ -65,6 +65,7 @@
 
 #include "derrick/identification/experiment.h"
 #include "derrick/identification/oe_model.h"
+#include "derrick/solvers/least_squares_tuner.h"
 
 namespace derrick::identification {
 
@@ -81,6 +82,9 @@ struct OeFitOptions {
   unsigned seed = 1;
   /// Experiments (residual blocks) evaluated in parallel, and Jet passes within one. ≥ 1.
   int threads = 1;
+  /// The least-squares method and its convergence test ([solver] of an identify job).
+  solvers::LeastSquaresMethod method = solvers::LeastSquaresMethod::kBoundedLevenbergMarquardt;
+  double optimality_tolerance = 1e-8;
   /// An extra start tried first, e.g. the previous model of the same rig. Its orders and sample time
   /// must match the fit's; it is stabilised like every start.
   std::optional<OeModel> initial_model;
