@@ -110,6 +110,9 @@ if(TARGET derrick_cli)
   derrick_cli_test(identify_bad_model_type_exit2 EXIT 2 NOTHING_WRITTEN
     ARGS identify ${DERRICK_CLI_FIXTURES}/identify_bad_model_type.toml
     STDERR "identify_bad_model_type.toml:" "type")
+  derrick_cli_test(identify_bad_solver_method_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS identify ${DERRICK_CLI_FIXTURES}/identify_bad_solver_method.toml
+    STDERR "method" "bounded_lm")
   derrick_cli_test(identify_missing_file_exit2 EXIT 2 NOTHING_WRITTEN
     ARGS identify ${DERRICK_CLI_FIXTURES}/identify_missing_file.toml
     STDERR "no_such_log.las")
