@@ -40,7 +40,7 @@ solvers::StepRequirements RequirementsOf(const RequirementSpec& r) {
 int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOptions& options,
                          const std::filesystem::path& out, nlohmann::json* summary_out) {
   const TuningScenario& scenario = spec.scenarios.front();
-  CheckInitialGains(spec, scenario);
+  TuningResponse before = SimulateInitialGains(spec, scenario);
   const std::unique_ptr<solvers::ResidualModel> response = MakeResponseModel(spec.setup, scenario);
   solvers::RequirementProblem problem;
   problem.parameters = spec.parameters;
@@ -116,8 +116,9 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
   report.Heading(2, "Parameters").Table({"name", "initial", "tuned", "lower", "upper"}, prow);
 
   const std::vector<TuningScenario> scenarios = {scenario};
-  const std::vector<BeforeAfter> runs = SimulateBeforeAfter(spec, scenarios, {0}, {solvers::InitialValues(spec.parameters)},
-                                                            {result.parameters});
+  std::vector<TuningResponse> start;
+  start.push_back(std::move(before));
+  const std::vector<BeforeAfter> runs = SimulateAfter(spec, scenarios, {0}, std::move(start), {result.parameters});
   WriteBeforeAfter(spec, runs, dir, summary, report);
   WriteTextFileAtomically(dir.PathFor("tuned.toml"), TunedToml(spec, {"gains"}, {result.parameters}));
   WriteJson(summary, dir.PathFor("summary.json"));

@@ -27,13 +27,14 @@ std::string PipesTag(double pipes) {
   return os.str();
 }
 
-// The start must simulate: a controller the initial gains cannot build, or a loop that diverges
-// with them, is a bad job (exit 2), reported with its cause before any optimiser runs.
 // The least-squares problem of the job: one gain set, or one per scheduled pipe count with every
-// scenario repeated at each, plus the neighbour links.
+// scenario repeated at each, plus the neighbour links. The start must simulate: a controller the
+// initial gains cannot build, or a loop that diverges with them, is a bad job (exit 2), reported
+// with its cause before any optimiser runs; that simulation is kept as the outputs' "before" run.
 struct BuiltProblem {
   std::vector<TuningScenario> scenarios;  // one per residual block
   std::vector<int> gain_set_of;
+  std::vector<TuningResponse> initial_responses;  // the start, simulated once for the outputs
   std::vector<std::unique_ptr<solvers::ResidualModel>> models;
   solvers::LeastSquaresProblem problem;
 };
@@ -56,7 +57,7 @@ BuiltProblem BuildProblem(const TuneSpec& spec) {
     if (g > 0) b.problem.links.push_back({g - 1, g, spec.smoothness});
   }
   for (size_t i = 0; i < b.scenarios.size(); ++i) {
-    CheckInitialGains(spec, b.scenarios[i]);
+    b.initial_responses.push_back(SimulateInitialGains(spec, b.scenarios[i]));
     b.models.push_back(MakeTuningModel(spec.setup, b.scenarios[i]));
     b.problem.blocks.push_back({b.scenarios[i].name, b.models.back().get(), b.gain_set_of[i], b.scenarios[i].weight});
   }
@@ -121,11 +122,9 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   }
   summary["cost_history"] = history;
 
-  std::vector<std::vector<double>> initial;
   std::vector<std::string> names;
   nlohmann::json gain_sets = nlohmann::json::array();
   for (size_t g = 0; g < built.problem.gain_sets.size(); ++g) {
-    initial.push_back(solvers::InitialValues(built.problem.gain_sets[g].parameters));
     names.push_back(built.problem.gain_sets[g].name);
     nlohmann::json set = {{"name", names.back()},
                           {"parameters", ParametersJson(built.problem.gain_sets[g].parameters, result.parameters[g])}};
@@ -173,7 +172,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   report.Heading(2, "Parameters").Table({"gain set", "name", "initial", "tuned", "lower", "upper", "scale"}, prow);
 
   const std::vector<BeforeAfter> runs =
-      SimulateBeforeAfter(spec, built.scenarios, built.gain_set_of, initial, result.parameters);
+      SimulateAfter(spec, built.scenarios, built.gain_set_of, std::move(built.initial_responses), result.parameters);
   WriteBeforeAfter(spec, runs, dir, summary, report);
 
   PlotSpec cost;

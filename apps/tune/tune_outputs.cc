@@ -24,9 +24,9 @@ nlohmann::json MetricsJson(const metrics::Performance& p, const std::string& uni
 
 }  // namespace
 
-void CheckInitialGains(const TuneSpec& spec, const TuningScenario& s) {
+TuningResponse SimulateInitialGains(const TuneSpec& spec, const TuningScenario& s) {
   try {
-    SimulateTuningResponse(spec.setup, s, solvers::InitialValues(spec.parameters));
+    return SimulateTuningResponse(spec.setup, s, solvers::InitialValues(spec.parameters));
   } catch (const InputError& e) {
     throw InputError("scenario '" + s.name + "' cannot be simulated with the initial gains: " + e.what());
   } catch (const DivergenceError& e) {
@@ -37,15 +37,14 @@ void CheckInitialGains(const TuneSpec& spec, const TuningScenario& s) {
 
 std::string SpeedUnit(LoopKind kind) { return kind == LoopKind::kVertical ? "m/s" : "rad/s"; }
 
-std::vector<BeforeAfter> SimulateBeforeAfter(const TuneSpec& spec, const std::vector<TuningScenario>& scenarios,
-                                             const std::vector<int>& gain_set_of,
-                                             const std::vector<std::vector<double>>& initial,
-                                             const std::vector<std::vector<double>>& tuned) {
+std::vector<BeforeAfter> SimulateAfter(const TuneSpec& spec, const std::vector<TuningScenario>& scenarios,
+                                       const std::vector<int>& gain_set_of, std::vector<TuningResponse> before,
+                                       const std::vector<std::vector<double>>& tuned) {
   std::vector<BeforeAfter> runs;
   for (size_t i = 0; i < scenarios.size(); ++i) {
     BeforeAfter r;
     r.scenario = &scenarios[i];
-    r.before = SimulateTuningResponse(spec.setup, scenarios[i], initial[gain_set_of[i]]);
+    r.before = std::move(before[i]);
     r.after = SimulateTuningResponse(spec.setup, scenarios[i], tuned[gain_set_of[i]]);
     runs.push_back(std::move(r));
   }

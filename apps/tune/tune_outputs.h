@@ -22,15 +22,17 @@ struct BeforeAfter {
   TuningResponse before, after;
 };
 
-/// Throws InputError naming the scenario and the cause when the initial gains cannot build the
-/// controller or make the loop diverge: a bad job (exit 2), caught before any optimiser runs.
-void CheckInitialGains(const TuneSpec& spec, const TuningScenario& scenario);
+/// The scenario's response with the initial gains: the start check of a tune job, and its "before"
+/// run, so the start is simulated for the outputs only once. Throws InputError naming the scenario
+/// and the cause when the initial gains cannot build the controller or make the loop diverge: a
+/// bad job (exit 2), caught before any optimiser runs.
+TuningResponse SimulateInitialGains(const TuneSpec& spec, const TuningScenario& scenario);
 
-/// Simulates each scenario with both gain sets (gain_set_of[i] picks the set of scenario i).
-std::vector<BeforeAfter> SimulateBeforeAfter(const TuneSpec& spec, const std::vector<TuningScenario>& scenarios,
-                                             const std::vector<int>& gain_set_of,
-                                             const std::vector<std::vector<double>>& initial,
-                                             const std::vector<std::vector<double>>& tuned);
+/// Pairs each scenario's response at the start (`before[i]`, from SimulateInitialGains) with its
+/// simulation at the tuned gains (gain_set_of[i] picks the set of scenario i).
+std::vector<BeforeAfter> SimulateAfter(const TuneSpec& spec, const std::vector<TuningScenario>& scenarios,
+                                       const std::vector<int>& gain_set_of, std::vector<TuningResponse> before,
+                                       const std::vector<std::vector<double>>& tuned);
 
 /// Starts the figures response_<scenario> and error_<scenario> (OutputDirectory::Plot, in the
 /// formats of --plots) for the first `max_plots` scenarios and the worst one after tuning, then
