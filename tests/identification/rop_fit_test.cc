@@ -50,6 +50,8 @@ TEST_CASE("Bourgoyne-Young: the Huber fit recovers a1, a2, a5, a6, a8 and report
   o.loss = "cauchy";  // redescending: a ×5 outlier (ln 5 = 1.6) weighs ~(0.3/1.6)² of an inlier
   const RopFitResult fit = FitRopModel(RopModelKind::kBourgoyneYoung, s, o);
   INFO(fit.termination << "; " << fit.reduction);
+  CHECK(fit.status == solvers::SolverStatus::kConverged);
+  CHECK(fit.reweightings > 0);  // the Cauchy loss reweighted the outliers
   const auto& c = fit.model.coefficients;
   // 2000 samples at σ = 0.1 in ln ROP: standard errors ~ 0.1/√2000/spread, well below these.
   CHECK(c[0] == Approx(1.3).margin(0.02));
@@ -93,6 +95,11 @@ TEST_CASE("Bingham and Warren fits: exact without noise, and accurate prediction
     std::vector<RopSample> noisy = clean;
     Measure(truth, noisy, 5);
     const RopFitResult fit = FitRopModel(kind, noisy, o);
+    // Converged means the robust problem's optimality measure holds at fixed weights.
+    INFO(ToString(kind) << " with noise: " << fit.termination);
+    CHECK(fit.status == solvers::SolverStatus::kConverged);
+    CHECK(fit.optimality <= 1e-8);
+    CHECK(fit.reweightings > 0);
     double sum = 0.0;
     const std::vector<RopSample> fresh = Inputs(500, 9);
     for (const RopSample& x : fresh) sum += std::pow(PredictRop(fit.model, x) / PredictRop(truth, x) - 1.0, 2);
