@@ -10,6 +10,7 @@
 #include "derrick/input_error.h"
 #include "derrick/units/units.h"
 #include "identify/experiment_spec.h"
+#include "job/solver_spec.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"
 #include "support/output_directory.h"
@@ -113,6 +114,10 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
   s.fit.loss_scale = fit_t.Positive("loss_scale", s.fit.loss_scale);
   s.fit.bit_diameter = fit_t.Quantity("bit_diameter", "m", s.fit.bit_diameter);
   s.mud_weight = fit_t.Quantity("mud_weight", "kg/m3", s.mud_weight);
+  solvers::LeastSquaresOptions solver;
+  ReadSolverOptions(root, &solver);
+  s.fit.method = solver.method;
+  s.fit.optimality_tolerance = solver.optimality_tolerance;
   // [fit.bounds.<model>] name = [lower, upper]: replaces the literature defaults per coefficient.
   std::map<id::RopModelKind, std::pair<std::vector<double>, std::vector<double>>> bounds;
   if (const auto bt = fit_t.OptionalTable("bounds")) {
@@ -363,7 +368,8 @@ std::string FitRopHelp() {
          "[fit] models = [\"bourgoyne_young\", \"bingham\", \"warren\"], window = \"1000 ft\", holdout = 0.25,\n"
          "  holdout_mode = \"deepest\" (that fraction at the bottom of each window) | \"blocks\" (every 1/holdout-th block of\n"
          "  block_length = \"50 ft\"), min_samples = 50, loss = \"cauchy\" | \"huber\" | \"none\", loss_scale = 0.3 (ln ROP),\n"
-         "  bit_diameter = \"8.75 in\", mud_weight = \"9 ppg\"\n";
+         "  bit_diameter = \"8.75 in\", mud_weight = \"9 ppg\"\n" +
+         SolverHelp();
 }
 
 }  // namespace derrick::app

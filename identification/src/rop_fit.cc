@@ -198,6 +198,8 @@ RopFitResult FitRopModel(RopModelKind kind, const std::vector<RopSample>& sample
   // finds nothing to do there.
   solvers::LeastSquaresOptions lo;
   lo.max_iterations = o.max_iterations;
+  lo.method = o.method;
+  lo.optimality_tolerance = o.optimality_tolerance;
   const auto loss_weight = [&](double res) {
     const double s2 = res * res, a = o.loss_scale;
     if (o.loss == "huber") return s2 <= a * a ? 1.0 : a / std::sqrt(s2);

@@ -130,6 +130,9 @@ if(TARGET derrick_cli)
   derrick_cli_test(optimize_bad_unit_exit2 EXIT 2 NOTHING_WRITTEN
     ARGS optimize ${DERRICK_CLI_FIXTURES}/optimize_bad_unit.toml
     STDERR "optimize_bad_unit.toml:" "max_wob")
+  derrick_cli_test(fit_rop_bad_solver_tolerance_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS fit-rop ${DERRICK_CLI_FIXTURES}/fit_rop_bad_solver_tolerance.toml
+    STDERR "optimality_tolerance" "> 0")
   derrick_cli_test(fit_rop_missing_channel_exit2 EXIT 2 NOTHING_WRITTEN
     ARGS fit-rop ${DERRICK_CLI_FIXTURES}/fit_rop_missing_channel.toml
     STDERR "fit_rop_missing_channel.toml:" "Penetration")

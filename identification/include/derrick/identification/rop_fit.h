@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "derrick/model/rop_model.h"
-#include "derrick/solvers/solver_status.h"
+#include "derrick/solvers/least_squares_tuner.h"
 
 namespace derrick::identification {
 
@@ -63,7 +63,10 @@ struct RopFitOptions {
   model::BourgoyneYoungNormals normals;
   std::string loss = "huber";       ///< "huber", "cauchy" or "none"
   double loss_scale = 0.3;          ///< in ln(ROP): residuals beyond it count less than squared
-  int max_iterations = 200;
+  int max_iterations = 200;         ///< least-squares iterations per reweighting
+  /// The least-squares method and its convergence test ([solver] of a fit-rop job).
+  solvers::LeastSquaresMethod method = solvers::LeastSquaresMethod::kBoundedLevenbergMarquardt;
+  double optimality_tolerance = 1e-8;
   /// Replace the default bounds (same sizes as DefaultBounds(kind)); empty: the defaults.
   std::vector<double> lower, upper;
 };
