@@ -217,6 +217,7 @@ RopFitResult FitRopModel(RopModelKind kind, const std::vector<RopSample>& sample
     return 0.5 * sum;  // Ceres's convention, ½Σρ(r²), as this result has always reported
   };
   constexpr int kMaxReweightings = 100;
+  constexpr double kWeightsUnchanged = 1e-14;  // weights are in (0, 1]: a few ulps
   solvers::LeastSquaresResult solve;
   int iterations = 0, reweightings = 0;
   for (;;) {
@@ -234,7 +235,15 @@ RopFitResult FitRopModel(RopModelKind kind, const std::vector<RopSample>& sample
       break;
     }
     const std::vector<double> full = f.Full(solve.parameters[0].data());
-    for (size_t i = 0; i < samples.size(); ++i) (*weights)[i] = loss_weight(f.Unweighted(full.data(), samples[i]));
+    double moved = 0.0;
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const double w = loss_weight(f.Unweighted(full.data(), samples[i]));
+      moved = std::max(moved, std::abs(w - (*weights)[i]));
+      (*weights)[i] = w;
+    }
+    // The weights the converged solve used are the weights at its end: that solve was the robust
+    // problem's (and a restart there could not tell; at zero residual it would only see round-off).
+    if (moved <= kWeightsUnchanged) break;
     ++reweightings;
   }
   m.coefficients = f.Full(solve.parameters[0].data());

@@ -93,6 +93,7 @@ LeastSquaresResult SolveWithBoundedLevenbergMarquardt(const LeastSquaresProblem&
     linear_s += Seconds(t);
   };
   Eigen::VectorXd gradient = Gradient(problem, layout, current);
+  const double cost_floor = CostFloor(f0, gradient);
   timed([&] { model->Build(current); });
   Eigen::VectorXd damping = model->diagonal();
   double mu = kInitialMu, nu = 2.0;
@@ -106,7 +107,7 @@ LeastSquaresResult SolveWithBoundedLevenbergMarquardt(const LeastSquaresProblem&
     result.history.push_back(r);
     if (options.on_iteration) options.on_iteration(r);
   };
-  double optimality = Optimality(layout, current.z, gradient, current.cost, f0);
+  double optimality = Optimality(layout, current.z, gradient, current.cost, cost_floor);
   best_optimality = optimality;
   report(0, true, optimality);
 
@@ -204,7 +205,7 @@ LeastSquaresResult SolveWithBoundedLevenbergMarquardt(const LeastSquaresProblem&
       speculate = true;
       gradient = Gradient(problem, layout, current);
       timed([&] { model->Build(current); });
-      optimality = Optimality(layout, current.z, gradient, current.cost, f0);
+      optimality = Optimality(layout, current.z, gradient, current.cost, cost_floor);
       const bool converging = optimality < kProgressFactor * best_optimality;
       best_optimality = std::min(best_optimality, optimality);
       no_progress = small && !converging ? no_progress + 1 : 0;
@@ -231,7 +232,7 @@ LeastSquaresResult SolveWithBoundedLevenbergMarquardt(const LeastSquaresProblem&
   result.optimality = optimality;
   result.iterations = iteration;
   result.parameters = layout.ToParameters(current.z);
-  result.active_bounds = ActiveBounds(layout, current.z, gradient, current.cost, f0);
+  result.active_bounds = ActiveBounds(layout, current.z, gradient, current.cost, cost_floor);
   result.jacobian_evaluations = evaluator.jacobian_evaluations();
   result.residual_evaluations = evaluator.residual_evaluations();
   result.evaluation_s = evaluator.seconds();

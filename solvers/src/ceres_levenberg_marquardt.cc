@@ -189,7 +189,7 @@ LeastSquaresResult SolveWithCeresLevenbergMarquardt(const LeastSquaresProblem& p
   }
   // Ceres's own tests (function, parameter, gradient tolerance) are not the optimality measure, so
   // its end point is measured here with the same one as the bounded method's, and only that decides
-  // "converged". One Jacobian evaluation more.
+  // "converged". Two Jacobian evaluations more.
   const ProblemLayout layout(problem);
   ProblemEvaluator evaluator(problem, layout, options);
   Eigen::VectorXd end(layout.num_variables);
@@ -197,12 +197,14 @@ LeastSquaresResult SolveWithCeresLevenbergMarquardt(const LeastSquaresProblem& p
     for (size_t i = 0; i < z[g].size(); ++i) end[layout.offset[g] + static_cast<int>(i)] = z[g][i];
   }
   for (int i = 0; i < end.size(); ++i) end[i] = std::clamp(end[i], layout.lower[i], layout.upper[i]);
-  Evaluation e;
-  const bool measured = evaluator.Evaluate(end, true, &e);
+  // The measure's floor needs the start's gradient too: one Jacobian evaluation there.
+  Evaluation s, e;
+  const bool measured = evaluator.Evaluate(layout.initial, true, &s) && evaluator.Evaluate(end, true, &e);
   if (measured) {
+    const double cost_floor = CostFloor(s.cost, Gradient(problem, layout, s));
     const Eigen::VectorXd g = Gradient(problem, layout, e);
-    result.optimality = Optimality(layout, end, g, e.cost, result.initial_cost);
-    result.active_bounds = ActiveBounds(layout, end, g, e.cost, result.initial_cost);
+    result.optimality = Optimality(layout, end, g, e.cost, cost_floor);
+    result.active_bounds = ActiveBounds(layout, end, g, e.cost, cost_floor);
   }
   const bool optimal = measured && result.optimality <= options.optimality_tolerance;
   switch (summary.termination_type) {

@@ -147,25 +147,29 @@ bool HeldByBound(const ProblemLayout& layout, const Eigen::VectorXd& z, const Ei
   return (z[i] <= layout.lower[i] && gradient[i] > 0.0) || (z[i] >= layout.upper[i] && gradient[i] < 0.0);
 }
 
-double CostScale(double cost, double initial_cost) {
-  const double floor = std::sqrt(std::numeric_limits<double>::epsilon()) * initial_cost;
-  return std::max({cost, floor, std::numeric_limits<double>::min()});
+double CostScale(double cost, double cost_floor) {
+  return std::max({cost, cost_floor, std::numeric_limits<double>::min()});
 }
 
 }  // namespace
 
+double CostFloor(double initial_cost, const Eigen::VectorXd& initial_gradient) {
+  const double g0 = initial_gradient.size() > 0 ? 2.0 * initial_gradient.lpNorm<Eigen::Infinity>() : 0.0;
+  return std::sqrt(std::numeric_limits<double>::epsilon()) * std::max(initial_cost, g0);
+}
+
 double Optimality(const ProblemLayout& layout, const Eigen::VectorXd& z, const Eigen::VectorXd& gradient, double cost,
-                  double initial_cost) {
+                  double cost_floor) {
   double worst = 0.0;
   for (int i = 0; i < layout.num_variables; ++i) {
     if (layout.lower[i] == layout.upper[i] || HeldByBound(layout, z, gradient, i)) continue;
     worst = std::max(worst, std::abs(gradient[i]));
   }
-  return 2.0 * worst / CostScale(cost, initial_cost);
+  return 2.0 * worst / CostScale(cost, cost_floor);
 }
 
 std::vector<ActiveBound> ActiveBounds(const ProblemLayout& layout, const Eigen::VectorXd& z,
-                                      const Eigen::VectorXd& gradient, double cost, double initial_cost) {
+                                      const Eigen::VectorXd& gradient, double cost, double cost_floor) {
   std::vector<ActiveBound> out;
   for (int i = 0; i < layout.num_variables; ++i) {
     const bool at_lower = z[i] <= layout.lower[i], at_upper = z[i] >= layout.upper[i];
@@ -175,7 +179,7 @@ std::vector<ActiveBound> ActiveBounds(const ProblemLayout& layout, const Eigen::
     a.index = i - layout.offset[a.gain_set];
     a.name = layout.names[i];
     a.upper = at_upper && !at_lower;
-    a.multiplier = 2.0 * std::abs(gradient[i]) / CostScale(cost, initial_cost);
+    a.multiplier = 2.0 * std::abs(gradient[i]) / CostScale(cost, cost_floor);
     a.consistent = layout.lower[i] == layout.upper[i] || gradient[i] == 0.0 || HeldByBound(layout, z, gradient, i);
     out.push_back(a);
   }

@@ -69,13 +69,20 @@ class ProblemEvaluator final {
 /// ∇(½Σr²) = Jᵀr over the stacked z, smoothness links included.
 Eigen::VectorXd Gradient(const LeastSquaresProblem& problem, const ProblemLayout& layout, const Evaluation& e);
 
-/// The optimality measure of LeastSquaresResult: max_i |P_i(∂f/∂z_i)| / max(f, √ε·f0), with
+/// The floor of the optimality measure's denominator, fixed at the start: √ε·max(f0, ‖∂f/∂z‖∞ at
+/// the start). It takes over only when a fit reaches zero residual, where the gradient cannot fall
+/// below the round-off of its own start: relative to the start's cost or to the start's gradient,
+/// whichever is larger (with large scales the gradient is the larger, and a cost-only floor would
+/// ask for a gradient below machine precision).
+double CostFloor(double initial_cost, const Eigen::VectorXd& initial_gradient);
+
+/// The optimality measure of LeastSquaresResult: max_i |P_i(∂f/∂z_i)| / max(f, cost_floor), with
 /// f = Σr² (so ∂f/∂z = 2·gradient), P_i zeroing a component that pushes a variable on a bound outward.
 double Optimality(const ProblemLayout& layout, const Eigen::VectorXd& z, const Eigen::VectorXd& gradient, double cost,
-                  double initial_cost);
+                  double cost_floor);
 
 /// The variables of z that sit on a bound, with their scaled multipliers (see ActiveBound).
 std::vector<ActiveBound> ActiveBounds(const ProblemLayout& layout, const Eigen::VectorXd& z,
-                                      const Eigen::VectorXd& gradient, double cost, double initial_cost);
+                                      const Eigen::VectorXd& gradient, double cost, double cost_floor);
 
 }  // namespace derrick::solvers

@@ -86,6 +86,10 @@ TEST_CASE("Bingham and Warren fits: exact without noise, and accurate prediction
     for (RopSample& x : clean) x.rop = PredictRop(truth, x);
     const RopFitResult exact = FitRopModel(kind, clean, o);
     INFO(ToString(kind) << ": " << exact.termination);
+    // A zero-residual fit ends at the round-off of its residuals; Warren's ln a spans a box 60
+    // wide, so only a floor that follows the start's gradient lets the measure say converged.
+    CHECK(exact.status == solvers::SolverStatus::kConverged);
+    CHECK(exact.optimality <= 1e-8);
     for (size_t i = 0; i < truth.coefficients.size(); ++i) {
       CHECK(exact.model.coefficients[i] == Approx(truth.coefficients[i]).margin(1e-6));
     }

@@ -104,11 +104,11 @@ struct ActiveBound {
 /// an exception. Only malformed problems throw (InputError).
 ///
 /// The optimality measure is the scaled projected gradient of f(z) = Σ w·r² at the end point,
-///   optimality = max_i |P_i(∂f/∂z_i)| / max(f, √ε·f_0),
+///   optimality = max_i |P_i(∂f/∂z_i)| / max(f, √ε·max(f_0, ‖∂f/∂z‖∞ at the start)),
 /// with P_i zeroing a component that pushes a variable out through the bound it sits on, z = p/scale
 /// (so it reads "the relative change of the cost for a step of one scale unit in the best free
-/// direction"), and the floor √ε·f_0 (ε the machine epsilon) taking over only when a fit reaches
-/// zero residual.
+/// direction"), and the floor (ε the machine epsilon) taking over only when a fit reaches zero
+/// residual, where the gradient cannot fall below the round-off of its start.
 struct LeastSquaresResult {
   SolverStatus status = SolverStatus::kFailed;
   std::string termination;  ///< why the run stopped, in words
