@@ -202,6 +202,11 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
     rop_plot.series.push_back(measured);
   }
   std::map<id::RopModelKind, PlotSeries> prediction_series, residual_series, r2_series;
+  struct Tally {
+    int fits = 0, converged = 0;
+    std::vector<double> holdout_r2;
+  };
+  std::map<id::RopModelKind, Tally> tally;  // the headline printed at the end
   double total_fit_s = 0.0;
   const double first = samples.front().depth, last = samples.back().depth;
   for (double from = first; from <= last; from += s.window) {
@@ -257,7 +262,11 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
       rows.push_back({FormatNumber(from / units::kFoot, 5) + "-" + FormatNumber(to / units::kFoot, 5), id::ToString(kind),
                       std::to_string(train.size()) + "/" + std::to_string(test.size()), FormatNumber(seen.r2, 3),
                       FormatNumber(hold.r2, 3), FormatNumber(hold.r2_log, 3), FormatNumber(hold.rmse / units::kFeetPerHour, 4),
-                      fit.at_bound.empty() ? "-" : Join(fit.at_bound)});
+                      fit.at_bound.empty() ? "-" : Join(fit.at_bound), solvers::ToString(fit.status)});
+      Tally& t = tally[kind];
+      ++t.fits;
+      t.converged += fit.status == solvers::SolverStatus::kConverged;
+      t.holdout_r2.push_back(hold.r2);
       csv_from.push_back(from), csv_to.push_back(to), csv_model.push_back(static_cast<double>(kind));
       csv_r2.push_back(hold.r2), csv_r2_log.push_back(hold.r2_log), csv_rmse.push_back(hold.rmse);
       csv_train.push_back(train.size()), csv_test.push_back(test.size());
@@ -347,13 +356,22 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
                                                           "th block of " + FormatNumber(s.block_length / units::kFoot, 3) + " ft") +
                        ")")
       .Table({"window [ft]", "model", "train/hold-out", "R^2 train", "R^2 hold-out", "R^2 hold-out (ln)",
-              "RMSE hold-out [ft/h]", "at bound"},
+              "RMSE hold-out [ft/h]", "at bound", "solver"},
              rows);
   for (const PlotFiles& p : plots) report.Image(p.image(), p);
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();
-  if (!options.quiet) std::cout << "derrick fit-rop: " << name << " -> " << dir.final_dir().string() << "\n";
+  if (!options.quiet) {
+    std::cout << "derrick fit-rop: " << name << " -> " << dir.final_dir().string() << "\n";
+    for (auto& [kind, t] : tally) {
+      std::sort(t.holdout_r2.begin(), t.holdout_r2.end());
+      std::cout << "  " << id::ToString(kind) << ": " << t.fits << " window(s), " << t.converged
+                << " converged, hold-out R^2 median " << FormatNumber(t.holdout_r2[t.holdout_r2.size() / 2], 3)
+                << " (worst " << FormatNumber(t.holdout_r2.front(), 3) << ", best "
+                << FormatNumber(t.holdout_r2.back(), 3) << ")\n";
+    }
+  }
   if (summary_out) *summary_out = summary;
   return kExitOk;
 }
