@@ -365,6 +365,35 @@ TEST_CASE("Bounded LM agrees with Ipopt on a non-zero-residual fit with an activ
   CHECK(r.active_bounds[0].name == "a");
 }
 
+// r = (cos p, sin p, ε·(p − 1)): J'J = 1 + ε² but the true curvature of ½Σr² is only ε², the
+// large-residual case where each Gauss–Newton step is (1 + ε²)/ε² = 5 times too short and plain
+// Gauss–Newton converges with rate 0.8 (about 60 iterations to optimality 1e-6 from p = 0). The
+// step doubling must take it there well within 25.
+struct CurvatureOverstated {
+  static constexpr double kEps = 0.5;
+  template <typename T>
+  bool operator()(const T* p, T* r) const {
+    r[0] = cos(p[0]);
+    r[1] = sin(p[0]);
+    r[2] = kEps * (p[0] - 1.0);
+    return true;
+  }
+};
+
+TEST_CASE("Bounded LM doubles a step whose model overstates the curvature, and converges fast", "[solvers][lm]") {
+  const ResidualModelOf<CurvatureOverstated> model(CurvatureOverstated{}, 1, 3);
+  LeastSquaresOptions o;
+  o.optimality_tolerance = 1e-6;
+  o.max_iterations = 25;
+  const LeastSquaresResult r = SolveLeastSquares(OneBlock(model, {{"p", 0.0, -10.0, 10.0, 1.0}}), o);
+  INFO(r.Report());
+  CheckHonestStatus(r);
+  CHECK(r.status == SolverStatus::kConverged);
+  CHECK(r.extrapolations > 0);
+  // Σr² = 1 + ε²(p − 1)²: the minimiser is p = 1; optimality 1e-6 means |2ε²(p − 1)| ≤ 1e-6·f.
+  CHECK(r.parameters[0][0] == Approx(1.0).margin(4e-6));
+}
+
 TEST_CASE("Either method: 'converged' only with the optimality measure within its tolerance; bounded LM never ends above Ceres",
           "[solvers][lm][bounds]") {
   const ResidualModelOf<NoisyDecay> decay(NoisyDecay{}, 3, NoisyDecay::kSamples);
