@@ -54,17 +54,25 @@ fs::path UniqueSiblingPath(const fs::path& path, std::string_view tag) {
   return path.parent_path() / name;
 }
 
-OutputDirectory::OutputDirectory(fs::path final_dir, std::vector<fs::path> input_paths, PlotFormats plot_formats)
-    : input_paths_(std::move(input_paths)), plot_formats_(plot_formats) {
+fs::path OutputDirectory::Normalised(const fs::path& final_dir) {
   if (final_dir.empty()) throw InputError("output directory: the path is empty");
-  final_dir_ = fs::absolute(final_dir).lexically_normal();
+  fs::path normal = fs::absolute(final_dir).lexically_normal();
   // "out/job/" has an empty file name; its staging sibling must be "out/job.partial-...".
-  if (!final_dir_.has_filename()) final_dir_ = final_dir_.parent_path();
-  if (final_dir_ == final_dir_.root_path()) {
+  if (!normal.has_filename()) normal = normal.parent_path();
+  if (normal == normal.root_path()) {
     throw InputError("output directory '" + final_dir.string() + "': refusing to use a filesystem root");
   }
+  return normal;
+}
+
+void OutputDirectory::Check(const fs::path& final_dir, const std::vector<fs::path>& input_paths) {
+  CheckFinalDirectory(Normalised(final_dir), input_paths);
+}
+
+OutputDirectory::OutputDirectory(fs::path final_dir, std::vector<fs::path> input_paths, PlotFormats plot_formats)
+    : final_dir_(Normalised(final_dir)), input_paths_(std::move(input_paths)), plot_formats_(plot_formats) {
   // Checked before the job runs, so a bad --out fails in milliseconds rather than after the job.
-  CheckFinalDirectory();
+  CheckFinalDirectory(final_dir_, input_paths_);
 
   fs::create_directories(final_dir_.parent_path());
   staging_dir_ = UniqueSiblingPath(final_dir_, "partial");
@@ -153,25 +161,25 @@ void OutputDirectory::RemoveStaging() noexcept {
   fs::remove_all(staging_dir_, ignored);
 }
 
-void OutputDirectory::CheckFinalDirectory() const {
-  const fs::path final_comparable = ComparablePath(final_dir_);
-  for (const fs::path& input : input_paths_) {
+void OutputDirectory::CheckFinalDirectory(const fs::path& final_dir, const std::vector<fs::path>& input_paths) {
+  const fs::path final_comparable = ComparablePath(final_dir);
+  for (const fs::path& input : input_paths) {
     if (input.empty()) continue;
     if (IsSameOrInside(final_comparable, ComparablePath(input))) {
-      throw InputError("output directory '" + final_dir_.string() + "' contains the input '" +
+      throw InputError("output directory '" + final_dir.string() + "' contains the input '" +
                        input.string() + "'; writing it would destroy the input. Choose another --out.");
     }
   }
   std::error_code ec;
-  const fs::file_status status = fs::status(final_dir_, ec);
+  const fs::file_status status = fs::status(final_dir, ec);
   if (!fs::exists(status)) return;
   if (!fs::is_directory(status)) {
-    throw InputError("output directory '" + final_dir_.string() +
+    throw InputError("output directory '" + final_dir.string() +
                      "' exists and is not a directory. Choose another --out.");
   }
-  const bool empty = fs::is_empty(final_dir_, ec) && !ec;
-  if (!empty && !fs::exists(final_dir_ / kMarkerFileName)) {
-    throw InputError("output directory '" + final_dir_.string() +
+  const bool empty = fs::is_empty(final_dir, ec) && !ec;
+  if (!empty && !fs::exists(final_dir / kMarkerFileName)) {
+    throw InputError("output directory '" + final_dir.string() +
                      "' exists, is not empty and was not written by derrick (no " +
                      std::string(kMarkerFileName) +
                      "); refusing to replace it. Remove it or choose another --out.");
@@ -194,7 +202,7 @@ void OutputDirectory::Commit() {
   if (committed_) throw std::logic_error("OutputDirectory::Commit called twice");
   WaitForPlots();
   // Again, because the directory may have appeared or changed while the job ran.
-  CheckFinalDirectory();
+  CheckFinalDirectory(final_dir_, input_paths_);
 
   if (!fs::exists(fs::symlink_status(final_dir_))) {
     fs::rename(staging_dir_, final_dir_);

@@ -106,8 +106,14 @@ class OutputDirectory final {
   /// Where files are written before Commit().
   const std::filesystem::path& staging_dir() const { return staging_dir_; }
 
+ /// The constructor's checks of `final_dir` (InputError as above) without creating anything: for
+  /// a job that must run before it knows it will write, and should still refuse a bad --out first.
+  static void Check(const std::filesystem::path& final_dir, const std::vector<std::filesystem::path>& input_paths);
+
  private:
-  void CheckFinalDirectory() const;
+  static std::filesystem::path Normalised(const std::filesystem::path& final_dir);
+  static void CheckFinalDirectory(const std::filesystem::path& final_dir,
+                                  const std::vector<std::filesystem::path>& input_paths);
   void RemoveStaging() noexcept;
 
   std::filesystem::path final_dir_;

@@ -28,13 +28,13 @@ std::string PipesTag(double pipes) {
 }
 
 // The least-squares problem of the job: one gain set, or one per scheduled pipe count with every
-// scenario repeated at each, plus the neighbour links. The start must simulate: a controller the
-// initial gains cannot build, or a loop that diverges with them, is a bad job (exit 2), reported
-// with its cause before any optimiser runs; that simulation is kept as the outputs' "before" run.
+// scenario repeated at each, plus the neighbour links. Each scenario's model records its Jacobian
+// passes in a memo, so the outputs' "before" and "after" runs are the solver's own simulations of
+// the start and the end point (each simulated once).
 struct BuiltProblem {
   std::vector<TuningScenario> scenarios;  // one per residual block
   std::vector<int> gain_set_of;
-  std::vector<TuningResponse> initial_responses;  // the start, simulated once for the outputs
+  std::vector<std::shared_ptr<ResponseMemo>> memos;
   std::vector<std::unique_ptr<solvers::ResidualModel>> models;
   solvers::LeastSquaresProblem problem;
 };
@@ -57,11 +57,43 @@ BuiltProblem BuildProblem(const TuneSpec& spec) {
     if (g > 0) b.problem.links.push_back({g - 1, g, spec.smoothness});
   }
   for (size_t i = 0; i < b.scenarios.size(); ++i) {
-    b.initial_responses.push_back(SimulateInitialGains(spec, b.scenarios[i]));
-    b.models.push_back(MakeTuningModel(spec.setup, b.scenarios[i]));
+    b.memos.push_back(std::make_shared<ResponseMemo>());
+    b.models.push_back(MakeTuningModel(spec.setup, b.scenarios[i], b.memos.back()));
     b.problem.blocks.push_back({b.scenarios[i].name, b.models.back().get(), b.gain_set_of[i], b.scenarios[i].weight});
   }
   return b;
+}
+
+// The start must simulate: a controller the initial gains cannot build, or a loop that diverges
+// with them, is a bad job (exit 2). The solver refuses such a start before its first step; the
+// double simulation then says which scenario and why.
+solvers::LeastSquaresResult Solve(const TuneSpec& spec, const BuiltProblem& built, const solvers::LeastSquaresOptions& o) {
+  try {
+    return solvers::SolveLeastSquares(built.problem, o);
+  } catch (const InputError&) {
+    for (const TuningScenario& s : built.scenarios) SimulateInitialGains(spec, s);
+    throw;
+  }
+}
+
+// Each scenario at the start and at the tuned values: the solver's recorded simulations where it
+// made them, a double simulation otherwise (a start whose Jacobian could not be formed).
+std::vector<BeforeAfter> ResponsesBeforeAfter(const TuneSpec& spec, const BuiltProblem& built,
+                                              const solvers::LeastSquaresResult& result, int* reused) {
+  const std::vector<double> initial = solvers::InitialValues(spec.parameters);
+  std::vector<BeforeAfter> runs;
+  *reused = 0;
+  for (size_t i = 0; i < built.scenarios.size(); ++i) {
+    BeforeAfter r;
+    r.scenario = &built.scenarios[i];
+    const std::vector<double>& tuned = result.parameters[built.gain_set_of[i]];
+    std::optional<TuningResponse> before = built.memos[i]->Find(initial), after = built.memos[i]->Find(tuned);
+    *reused += before.has_value() + after.has_value();
+    r.before = before ? std::move(*before) : SimulateInitialGains(spec, built.scenarios[i]);
+    r.after = after ? std::move(*after) : SimulateTuningResponse(spec.setup, built.scenarios[i], tuned);
+    runs.push_back(std::move(r));
+  }
+  return runs;
 }
 
 nlohmann::json RunJson(const solvers::LeastSquaresResult& r, const solvers::LeastSquaresOptions& o) {
@@ -98,13 +130,18 @@ nlohmann::json RunJson(const solvers::LeastSquaresResult& r, const solvers::Leas
 int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& options,
                     const std::filesystem::path& out, nlohmann::json* summary_out) {
   BuiltProblem built = BuildProblem(spec);
-  // Created only once the problem is known to be good, so a bad job leaves nothing behind.
-  OutputDirectory dir(out, {job.path()}, options.plots);
+  // A bad --out is refused now; the directory is made only once the solver has accepted the start,
+  // so a bad job leaves nothing behind (not even the parent folder).
+  OutputDirectory::Check(out, {job.path()});
   solvers::LeastSquaresOptions o = spec.options;
   o.threads = options.threads;
   ProgressPrinter progress("tune " + spec.name, ProgressOptions{options.quiet});
   o.on_iteration = [&](const solvers::IterationReport& r) { progress.Iteration(r.iteration, r.cost); };
-  const solvers::LeastSquaresResult result = solvers::SolveLeastSquares(built.problem, o);
+  const solvers::LeastSquaresResult result = Solve(spec, built, o);
+  // Taken now: the linear-solver comparison below records into the same memos.
+  int reused = 0;
+  const std::vector<BeforeAfter> runs = ResponsesBeforeAfter(spec, built, result, &reused);
+  OutputDirectory dir(out, {job.path()}, options.plots);
   progress.Finish(solvers::ToString(result.status) + ", cost " + FormatNumber(result.initial_cost, 4) + " -> " +
                   FormatNumber(result.final_cost, 4));
 
@@ -171,8 +208,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   }
   report.Heading(2, "Parameters").Table({"gain set", "name", "initial", "tuned", "lower", "upper", "scale"}, prow);
 
-  const std::vector<BeforeAfter> runs =
-      SimulateAfter(spec, built.scenarios, built.gain_set_of, std::move(built.initial_responses), result.parameters);
+  summary["solver"]["responses_reused_of"] = {reused, 2 * static_cast<int>(runs.size())};
   WriteBeforeAfter(spec, runs, dir, summary, report);
 
   PlotSpec cost;

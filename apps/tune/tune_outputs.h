@@ -22,8 +22,8 @@ struct BeforeAfter {
   TuningResponse before, after;
 };
 
-/// The scenario's response with the initial gains: the start check of a tune job, and its "before"
-/// run, so the start is simulated for the outputs only once. Throws InputError naming the scenario
+/// The scenario's response with the initial gains: the start check and "before" run of a
+/// requirement tune, and the cause of a start the least-squares solver refused. Throws InputError naming the scenario
 /// and the cause when the initial gains cannot build the controller or make the loop diverge: a
 /// bad job (exit 2), caught before any optimiser runs.
 TuningResponse SimulateInitialGains(const TuneSpec& spec, const TuningScenario& scenario);

@@ -2,7 +2,9 @@
 // the whole simulation with respect to the gains (DESIGN.md §3–4). This translation unit holds the
 // Jet instantiation of every controller and both plants; keep it the only one.
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 
 #include "derrick/input_error.h"
@@ -184,9 +186,22 @@ struct ScenarioResiduals {
   TuningLoopSetup setup;
   TuningScenario scenario;
   bool measurement = false;  // write y_k (the sampled response) instead of √h·e_k
+  std::shared_ptr<ResponseMemo> memo;
   template <typename T>
   bool operator()(const T* tuned, T* residuals) const {
-    RunScenario<T>(setup, scenario, tuned, residuals, nullptr, measurement);
+    // Jacobian passes only: of the ⌈n/4⌉ passes of one evaluation, the one seeding the first
+    // parameter. Residual-only trials are mostly rejected steps, which the outputs never need.
+    bool record = false;
+    if constexpr (!std::is_same_v<T, double>) record = memo && tuned[0].v.any();
+    if (!record) {
+      RunScenario<T>(setup, scenario, tuned, residuals, nullptr, measurement);
+      return true;
+    }
+    TuningResponse response;
+    RunScenario<T>(setup, scenario, tuned, residuals, &response, measurement);
+    std::vector<double> values;
+    for (size_t i = 0; i < setup.tuned.size(); ++i) values.push_back(ValueOf(tuned[i]));
+    memo->Record(std::move(values), std::move(response));
     return true;
   }
 };
@@ -198,7 +213,42 @@ int NumTuningResiduals(const TuningScenario& s) {
   return s.effort_weight > 0.0 ? 2 * errors : errors;
 }
 
-std::unique_ptr<solvers::ResidualModel> MakeTuningModel(const TuningLoopSetup& setup, const TuningScenario& scenario) {
+void ResponseMemo::Record(std::vector<double> tuned, TuningResponse response) {
+  std::lock_guard lock(mutex_);
+  Entry e{std::move(tuned), std::move(response)};
+  if (!first_) {
+    first_ = std::move(e);
+    return;
+  }
+  latest_.push_back(std::move(e));
+  if (latest_.size() > kLatest) latest_.pop_front();
+}
+
+namespace {
+// The solver works on p/scale and evaluates at (p/scale)·scale, which may differ from the job's p by
+// an ulp: such a point is the same start.
+bool SameValues(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i) {
+    if (std::abs(a[i] - b[i]) > 4.0 * std::numeric_limits<double>::epsilon() * std::max(std::abs(a[i]), std::abs(b[i]))) {
+      return false;
+    }
+  }
+  return true;
+}
+}  // namespace
+
+std::optional<TuningResponse> ResponseMemo::Find(const std::vector<double>& tuned) const {
+  std::lock_guard lock(mutex_);
+  for (auto it = latest_.rbegin(); it != latest_.rend(); ++it) {
+    if (SameValues(it->tuned, tuned)) return it->response;
+  }
+  if (first_ && SameValues(first_->tuned, tuned)) return first_->response;
+  return std::nullopt;
+}
+
+std::unique_ptr<solvers::ResidualModel> MakeTuningModel(const TuningLoopSetup& setup, const TuningScenario& scenario,
+                                                        std::shared_ptr<ResponseMemo> memo) {
   if (setup.kind == LoopKind::kRotational && (scenario.mass_factor != 1.0 || scenario.friction_factor != 1.0)) {
     throw InputError("scenario '" + scenario.name +
                      "': mass/friction uncertainty factors apply to the vertical loop only");
@@ -206,15 +256,15 @@ std::unique_ptr<solvers::ResidualModel> MakeTuningModel(const TuningLoopSetup& s
   const int residuals = NumTuningResiduals(scenario);
   if (residuals <= 0) throw InputError("scenario '" + scenario.name + "': analysis_from leaves no sample to tune on");
   ClockOf(scenario);
-  return std::make_unique<solvers::ResidualModelOf<ScenarioResiduals>>(ScenarioResiduals{setup, scenario},
-                                                                      static_cast<int>(setup.tuned.size()), residuals);
+  return std::make_unique<solvers::ResidualModelOf<ScenarioResiduals>>(
+      ScenarioResiduals{setup, scenario, false, std::move(memo)}, static_cast<int>(setup.tuned.size()), residuals);
 }
 
 std::unique_ptr<solvers::ResidualModel> MakeResponseModel(const TuningLoopSetup& setup, const TuningScenario& scenario) {
   TuningScenario s = scenario;
   s.analysis_from = 0.0;
   s.effort_weight = 0.0;
-  return std::make_unique<solvers::ResidualModelOf<ScenarioResiduals>>(ScenarioResiduals{setup, s, true},
+  return std::make_unique<solvers::ResidualModelOf<ScenarioResiduals>>(ScenarioResiduals{setup, s, true, nullptr},
                                                                       static_cast<int>(setup.tuned.size()),
                                                                       ErrorResiduals(s));
 }

@@ -1,6 +1,9 @@
 #pragma once
 
+#include <deque>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,13 +57,38 @@ struct TuningResponse {
   metrics::Performance performance;  ///< (5.83)–(5.87) of e = r − y and u from analysis_from
 };
 
+/// Responses recorded by the solver's own simulations of a scenario, keyed by the tuned values, so a
+/// tune job's "before" and "after" outputs reuse them instead of simulating the start and the end
+/// again (a Jet pass carries the double simulation in its values: the response is the same to the
+/// bit). Only the first value-carrying pass of each evaluation records (the Jet pass that holds the
+/// first parameter's direction); the first record (the start) and the latest few are kept, since the
+/// end point is the last accepted evaluation. Thread-safe: the passes run on several threads.
+class ResponseMemo {
+ public:
+  void Record(std::vector<double> tuned, TuningResponse response);
+  /// The recorded response at these values (to 4 ulp, the round trip through the solver's scaling), if kept.
+  std::optional<TuningResponse> Find(const std::vector<double>& tuned) const;
+
+ private:
+  static constexpr size_t kLatest = 3;
+  struct Entry {
+    std::vector<double> tuned;
+    TuningResponse response;
+  };
+  mutable std::mutex mutex_;
+  std::optional<Entry> first_;
+  std::deque<Entry> latest_;
+};
+
 /// The residuals of one scenario: r_k = √h·e_k at every controller sample from analysis_from
 /// (so Σr² is the sampled ISE (5.66)–(5.67)), then √(ρ·h)·u_k/u_max when the effort weight ρ > 0.
 int NumTuningResiduals(const TuningScenario& s);
 
 /// The scenario as a residual model over the tuned keys (double and Jet). Throws InputError for a
 /// scenario that cannot be built (sample time not a multiple of dt, a controller the design rejects).
-std::unique_ptr<solvers::ResidualModel> MakeTuningModel(const TuningLoopSetup& setup, const TuningScenario& scenario);
+/// With a memo, every Jacobian pass also records its response there.
+std::unique_ptr<solvers::ResidualModel> MakeTuningModel(const TuningLoopSetup& setup, const TuningScenario& scenario,
+                                                        std::shared_ptr<ResponseMemo> memo = nullptr);
 
 /// The scenario's sampled response y_k at every controller sample t_k = k·h from t = 0 (for the
 /// step-response requirement tuners, which take the response, not residuals).

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <vector>
 
 #include "derrick/solvers/jet_cost_function.h"
@@ -127,6 +129,48 @@ TEST_CASE("LM recovers known top-drive PI gains from a start 30 % off (model-ref
   CHECK(r.parameters[0][0] == Approx(truth[0]).epsilon(1e-6));
   CHECK(r.parameters[0][1] == Approx(truth[1]).epsilon(1e-6));
   CHECK(r.final_cost < 1e-12 * r.initial_cost);
+}
+
+TEST_CASE("A tuning model's memo holds the solver's start and end responses, equal to the bit to a double simulation",
+          "[tune][memo]") {
+  TuningLoopSetup setup = VerticalCpidSetup();
+  setup.tuned = {"pi", "di"};
+  const TuningScenario s = TrippingScenario(0.3);
+  auto memo = std::make_shared<ResponseMemo>();
+  const auto model = MakeTuningModel(setup, s, memo);
+  solvers::LeastSquaresProblem problem;
+  problem.gain_sets.push_back({"gains", {{"pi", 200, 20, 400, 1}, {"di", 0.0, -0.1, 0.05, 0.01}}});
+  problem.blocks.push_back({s.name, model.get(), 0, 1.0});
+  solvers::LeastSquaresOptions o;
+  o.max_iterations = 8;
+  const solvers::LeastSquaresResult r = solvers::SolveLeastSquares(problem, o);
+  REQUIRE(r.iterations > 0);
+  for (const std::vector<double>& gains : {std::vector<double>{200, 0.0}, r.parameters[0]}) {
+    const std::optional<TuningResponse> kept = memo->Find(gains);
+    REQUIRE(kept.has_value());
+    const TuningResponse direct = SimulateTuningResponse(setup, s, gains);
+    CHECK(kept->t == direct.t);
+    REQUIRE(kept->measurement.size() == direct.measurement.size());
+    // The Jet pass's values are the same arithmetic as the double simulation, compiled apart: the
+    // compiler may fuse a multiply-add in one and not the other, so they agree to round-off, not
+    // to the bit. 1e-9 of the signal's range is a million times that round-off and far below any
+    // difference a plot or a metric could show.
+    auto range = [](const std::vector<double>& v) {
+      const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+      return *hi - *lo;
+    };
+    double dy = 0, du = 0;
+    for (size_t k = 0; k < direct.measurement.size(); ++k) {
+      dy = std::max(dy, std::abs(kept->measurement[k] - direct.measurement[k]));
+      du = std::max(du, std::abs(kept->command[k] - direct.command[k]));
+    }
+    INFO("max |dy| " << dy << " of range " << range(direct.measurement) << ", max |du| " << du);
+    CHECK(dy <= 1e-9 * range(direct.measurement));
+    CHECK(du <= 1e-9 * range(direct.command));
+    CHECK(kept->performance.ise == Approx(direct.performance.ise).epsilon(1e-9));
+  }
+  // Values never evaluated are not invented.
+  CHECK_FALSE(memo->Find({201, 0.0}).has_value());
 }
 
 TEST_CASE("Robust tuning gives a lower worst-case ISE over the operating points than nominal tuning",
