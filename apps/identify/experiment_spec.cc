@@ -41,7 +41,7 @@ io::Dataset LoadDataset(const JobTable& t) {
     s.seed = static_cast<uint32_t>(t.Integer("seed", s.seed));
     return GeneratePrototypeLog(s);
   }
-  const std::filesystem::path file = t.file().parent_path() / t.String("file");
+  const std::filesystem::path file = t.InputFile("file");
   const std::string format = FormatOf(t, file);
   if (format == "csv") {
     io::CsvOptions o;

@@ -224,7 +224,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
     }
   }
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
-  OutputDirectory dir(out, {job.path()}, options.plots);
+  OutputDirectory dir(out, job.inputs(), options.plots);
 
   nlohmann::json summary = NewSummary(name, "identify", job.path(), job.text());
   summary["description"] = description;

@@ -21,6 +21,7 @@ struct JobContext {
   std::string text;
   toml::table root;
   std::map<const toml::table*, std::set<std::string, std::less<>>> used;
+  std::vector<std::filesystem::path> inputs;
 };
 
 namespace {
@@ -147,6 +148,15 @@ std::string JobTable::String(std::string_view key) const {
 
 std::string JobTable::String(std::string_view key, std::string_view fallback) const {
   return Has(key) ? String(key) : std::string(fallback);
+}
+
+std::filesystem::path JobTable::InputFile(std::string_view key) const {
+  const std::string name = String(key);
+  if (name.empty()) Fail(key, "expected a file name, got an empty string");
+  std::filesystem::path file(name);
+  if (file.is_relative()) file = context_->file.parent_path() / file;
+  context_->inputs.push_back(file);
+  return file;
 }
 
 std::string JobTable::Choice(std::string_view key, const std::vector<std::string>& allowed,
@@ -344,6 +354,11 @@ JobTable JobFile::root() const { return JobTable(&context_->root, "", context_);
 void JobFile::CheckAllKeysUsed() const { CheckTable(*context_, context_->root, ""); }
 const std::filesystem::path& JobFile::path() const { return context_->file; }
 const std::string& JobFile::text() const { return context_->text; }
+std::vector<std::filesystem::path> JobFile::inputs() const {
+  std::vector<std::filesystem::path> all{context_->file};
+  all.insert(all.end(), context_->inputs.begin(), context_->inputs.end());
+  return all;
+}
 
 std::string ReadFileSafeName(const JobTable& table, std::string_view key) {
   table.String(key);  // required: throws naming the key when it is absent

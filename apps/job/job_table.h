@@ -40,6 +40,9 @@ class JobTable final {
   bool Bool(std::string_view key, bool fallback) const;
   std::string String(std::string_view key) const;
   std::string String(std::string_view key, std::string_view fallback) const;
+  /// A string naming an input file, resolved against the job file's folder (an absolute path is
+  /// kept) and recorded as an input of the job (JobFile::inputs), so that no output may replace it.
+  std::filesystem::path InputFile(std::string_view key) const;
   /// A string that must be one of `allowed`.
   std::string Choice(std::string_view key, const std::vector<std::string>& allowed, std::string_view fallback) const;
   /// A physical quantity in SI; `si_unit` is the expected dimension (e.g. "m/s").
@@ -91,6 +94,9 @@ class JobFile final {
   const std::filesystem::path& path() const;
   /// The bytes of the job file, for its hash in summary.json.
   const std::string& text() const;
+  /// The job file and every file it named through JobTable::InputFile so far: what an output
+  /// folder must never contain (OutputDirectory's input_paths).
+  std::vector<std::filesystem::path> inputs() const;
 
  private:
   std::shared_ptr<JobContext> context_;

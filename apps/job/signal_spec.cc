@@ -53,8 +53,7 @@ sim::Signal ReadSignal(const JobTable& parent, std::string_view key, std::string
                                static_cast<int>(t.Integer("bits", 10)), static_cast<uint32_t>(seed));
     }
     // csv
-    std::filesystem::path file = t.String("file");
-    if (file.is_relative()) file = t.file().parent_path() / file;
+    const std::filesystem::path file = t.InputFile("file");
     return sim::Signal::FromCsvColumn(file.string(), t.String("time_column"), t.String("value_column"), scale, offset);
   } catch (const InputError& e) {
     const std::string what = e.what();

@@ -169,7 +169,7 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
   spec.log_states = true;  // φr is a state, not a plant signal
   const std::vector<CaseSpec> cases = EnumerateCases(spec);
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / spec.name : options.out_dir;
-  OutputDirectory dir(out, {job.path()}, options.plots);
+  OutputDirectory dir(out, job.inputs(), options.plots);
   ProgressPrinter progress("observers " + spec.name, ProgressOptions{options.quiet});
 
   est::RockStiffnessParams bit;

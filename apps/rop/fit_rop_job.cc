@@ -184,7 +184,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
   std::sort(samples.begin(), samples.end(), [](const id::RopSample& a, const id::RopSample& b) { return a.depth < b.depth; });
 
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
-  OutputDirectory dir(out, {job.path(), data_t.file().parent_path() / data_t.String("file")}, options.plots);
+  OutputDirectory dir(out, job.inputs(), options.plots);
   nlohmann::json windows = nlohmann::json::array(), optimizer_windows = nlohmann::json::array();
   std::vector<std::vector<std::string>> rows;
   std::vector<double> csv_from, csv_to, csv_model, csv_r2, csv_r2_log, csv_rmse, csv_train, csv_test;

@@ -170,10 +170,9 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   OptimizeSettings settings;
   const sv::DrillingProblem base = ReadProblem(root, settings);
   std::vector<Case> cases;
-  std::vector<std::filesystem::path> inputs = {job.path()};
   if (const auto from = root.OptionalTable("intervals")) {
     // One problem per window of a `derrick fit-rop` result.
-    const std::filesystem::path file = job.path().parent_path() / from->String("from_fit");
+    const std::filesystem::path file = from->InputFile("from_fit");
     const double footage = from->Quantity("footage", "m", 100.0 * units::kFoot);
     std::ifstream in(file);
     if (!in) from->Fail("from_fit", "cannot open " + file.string() + " (run `derrick fit-rop` first)");
@@ -184,7 +183,6 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       from->Fail("from_fit", file.string() + ": not valid JSON: " + e.what());
     }
     if (!fits.contains("derrick_rop_models")) from->Fail("from_fit", file.string() + " is not a rop_models.json of fit-rop");
-    inputs.push_back(file);
     for (const nlohmann::json& w : fits["derrick_rop_models"]) {
       Case c;
       c.problem = base;
@@ -230,7 +228,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     }
   }
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
-  OutputDirectory dir(out, inputs, options.plots);
+  OutputDirectory dir(out, job.inputs(), options.plots);
   nlohmann::json results = nlohmann::json::array();
   std::vector<std::vector<std::string>> rows;
   std::vector<double> c_depth, c_footage, c_wob, c_speed, c_rop, c_torque, c_wear0, c_wear1, c_time, c_logged_wob,

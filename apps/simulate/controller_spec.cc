@@ -66,7 +66,7 @@ ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind) {
     if (k == "anti_windup") s.strings[k] = t.Choice(k, {"clamping", "back_calculation", "none"}, "clamping");
     if (k == "plant") s.strings[k] = t.Choice(k, {"design", "stf1_c1", "stf1_c2", "file"}, "design");
     if (k == "plant_model") s.strings[k] = t.String(k);
-    if (k == "plant_file") s.strings[k] = (t.file().parent_path() / t.String(k)).string();
+    if (k == "plant_file") s.strings[k] = t.InputFile(k).string();
   }
   if (s.strings.count("plant") && s.strings["plant"] == "file") {
     if (!s.strings.count("plant_file") || !s.strings.count("plant_model")) {

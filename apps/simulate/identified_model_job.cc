@@ -28,7 +28,7 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
   const std::string description = root.String("description", "");
   const JobTable plant = root.Table("plant");
   plant.Choice("type", {"identified"}, "identified");
-  const std::filesystem::path model_file = job.path().parent_path() / plant.String("model_file");
+  const std::filesystem::path model_file = plant.InputFile("model_file");
   const std::string model_name = plant.String("model");
   const JobTable simulation = root.Table("simulation");
   const double duration = simulation.Positive("duration");
@@ -68,7 +68,7 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
   }
 
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
-  OutputDirectory dir(out, {job.path(), model_file}, options.plots);
+  OutputDirectory dir(out, job.inputs(), options.plots);
   const std::string in_name = entry.input.name.empty() ? "input" : entry.input.name;
   const std::string out_name = entry.output.name.empty() ? "output" : entry.output.name;
   const std::string out_unit = entry.output.unit.empty() ? "1" : entry.output.unit;

@@ -97,7 +97,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
 
   // The output folder is checked before the run (a bad --out fails fast) and filled only at the end.
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / spec.name : options.out_dir;
-  OutputDirectory dir(out, {job.path()}, options.plots);
+  OutputDirectory dir(out, job.inputs(), options.plots);
 
   std::vector<CaseResult> results;
   for (const CaseSpec& c : case_specs) {

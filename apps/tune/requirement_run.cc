@@ -52,7 +52,7 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
   if (problem.target == 0.0) throw InputError("scenario '" + scenario.name + "': requirement tuning needs a step reference");
   problem.requirements = RequirementsOf(spec.requirements);
   solvers::ValidateStepRequirements(problem.requirements, "[requirements]");
-  OutputDirectory dir(out, {job.path()}, options.plots);
+  OutputDirectory dir(out, job.inputs(), options.plots);
 
   solvers::RequirementOptions o;
   o.method = solvers::ParseRequirementMethod(spec.requirements.algorithm);

@@ -132,7 +132,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   BuiltProblem built = BuildProblem(spec);
   // A bad --out is refused now; the directory is made only once the solver has accepted the start,
   // so a bad job leaves nothing behind (not even the parent folder).
-  OutputDirectory::Check(out, {job.path()});
+  OutputDirectory::Check(out, job.inputs());
   solvers::LeastSquaresOptions o = spec.options;
   o.threads = options.threads;
   ProgressPrinter progress("tune " + spec.name, ProgressOptions{options.quiet});
@@ -141,7 +141,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   // Taken now: the linear-solver comparison below records into the same memos.
   int reused = 0;
   const std::vector<BeforeAfter> runs = ResponsesBeforeAfter(spec, built, result, &reused);
-  OutputDirectory dir(out, {job.path()}, options.plots);
+  OutputDirectory dir(out, job.inputs(), options.plots);
   progress.Finish(solvers::ToString(result.status) + ", cost " + FormatNumber(result.initial_cost, 4) + " -> " +
                   FormatNumber(result.final_cost, 4));
 
