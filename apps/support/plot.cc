@@ -161,18 +161,21 @@ bool NonEmptyFile(const fs::path& path) {
 }  // namespace
 
 std::string GnuplotQuote(const std::string& text) {
-  // In single-quoted gnuplot strings backslashes are literal and only ' needs escaping (as '').
-  std::string quoted = "'";
+  // Double-quoted: gnuplot reads \\ and \" there reliably, and nothing else of ours is special (no
+  // macro expansion inside quotes). Single quotes doubled ('') are not: gnuplot 5.4 misparses two
+  // of them in a row, so a name such as q''x broke the script (issue 13, item 9).
+  std::string quoted = "\"";
   for (char c : text) {
-    if (c == '\'') {
-      quoted += "''";
+    if (c == '\\' || c == '"') {
+      quoted += '\\';
+      quoted += c;
     } else if (c == '\n' || c == '\r') {
       quoted += ' ';  // A line break would end the gnuplot command.
     } else {
       quoted += c;
     }
   }
-  return quoted + "'";
+  return quoted + "\"";
 }
 
 std::vector<std::size_t> DecimationIndices(const std::vector<double>& y, std::size_t max_points) {
@@ -252,11 +255,12 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
   const std::string size = std::to_string(kPlotWidthPx) + "," + std::to_string(kPlotHeightPx);
   if (!png.empty()) {
     script += "set terminal pngcairo size " + size + " font 'Sans,10' noenhanced background '#ffffff'\n";
-    script += "set output " + GnuplotQuote(png.string()) + "\n" + plot;
+    // The file names are gnuplot's arguments (-c), never text in the script: any name is safe.
+    script += "set output ARG1\n" + plot;
   }
   if (!svg.empty()) {
     script += "set terminal svg size " + size + " fixed font 'Sans,10' noenhanced background '#ffffff'\n";
-    script += "set output " + GnuplotQuote(svg.string()) + "\n" + plot;
+    script += "set output ARG2\n" + plot;
   }
   script += "unset output\n";  // Closes (flushes) the last file before gnuplot exits.
   return script;
@@ -293,8 +297,10 @@ PendingPlot StartPlot(const PlotSpec& spec, const fs::path& png, const fs::path&
   posix_spawn_file_actions_adddup2(&actions, stderr_fd.get(), STDERR_FILENO);
   char arg0[] = "gnuplot";
   char arg1[] = "-d";
-  char arg2[] = "/dev/stdin";
-  char* argv[] = {arg0, arg1, arg2, nullptr};
+  char arg2[] = "-c";
+  char arg3[] = "/dev/stdin";
+  std::string png_arg = plot.png_temp_.string(), svg_arg = plot.svg_temp_.string();
+  char* argv[] = {arg0, arg1, arg2, arg3, png_arg.data(), svg_arg.data(), nullptr};
   pid_t pid = 0;
   const int spawn_error = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
   posix_spawn_file_actions_destroy(&actions);

@@ -142,7 +142,9 @@ PendingPlot StartPlot(const PlotSpec& spec, const std::filesystem::path& png, co
 /// Jobs use OutputDirectory::Plot instead, which honours --plots and overlaps the rendering.
 void RenderPlot(const PlotSpec& spec, const std::filesystem::path& png, const std::filesystem::path& svg);
 
-/// The gnuplot script StartPlot would run (for debugging and tests).
+/// The gnuplot script StartPlot would run (for debugging and tests). The image paths are not in it:
+/// StartPlot passes them as gnuplot's arguments (`gnuplot -c script png svg`, ARG1 and ARG2), so
+/// no file name needs quoting; `png` and `svg` say only which formats the script writes.
 std::string GnuplotScript(const PlotSpec& spec, const std::filesystem::path& png,
                           const std::filesystem::path& svg);
 
@@ -160,7 +162,7 @@ bool IsGnuplotAvailable();
 /// strictly increasing.
 std::vector<std::size_t> DecimationIndices(const std::vector<double>& y, std::size_t max_points);
 
-/// `text` as a single-quoted gnuplot string literal: ' doubled, line breaks replaced by spaces.
+/// `text` as a double-quoted gnuplot string literal: \\ and " escaped, line breaks replaced by spaces.
 std::string GnuplotQuote(const std::string& text);
 
 }  // namespace derrick::app

@@ -173,6 +173,11 @@ if(TARGET derrick_cli)
   derrick_cli_test(tune_plots_bad_value_exit2 EXIT 2 NOTHING_WRITTEN
     ARGS tune ${DERRICK_CLI_FIXTURES}/tune_minimal.toml --plots=PNG
     STDERR "--plots" "'PNG' is not one of png, svg, all, none")
+  # Issue 13, item 9: quotes in --out reached gnuplot's script; the file names are now arguments.
+  derrick_cli_test(tune_out_path_with_quotes EXIT 0
+    ARGS tune ${DERRICK_CLI_FIXTURES}/tune_minimal.toml --out "q''x" --plots all
+    FILES "q''x/summary.json" "q''x/cost.png" "q''x/cost.svg"
+    NO_FILES "q'" "q'.svg" "q'.png")
   foreach(sub demo simulate tune identify observers fit-rop optimize)
     derrick_cli_test(${sub}_help_documents_plots EXIT 0 NOTHING_WRITTEN
       ARGS ${sub} --help

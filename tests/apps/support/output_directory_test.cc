@@ -221,9 +221,9 @@ std::unique_ptr<ScopedPath> FakeGnuplot(const fs::path& dir, const std::string& 
                                         const std::string& after_writing = "exit 0") {
   fs::create_directories(dir);
   const fs::path exe = dir / "gnuplot";
+  // Called as `gnuplot -d -c /dev/stdin <png> <svg>` (either may be empty): it writes both.
   WriteFile(exe, "#!/bin/sh\nscript=$(cat)\n" + before_writing + "\n" +
-                     "printf '%s\\n' \"$script\" | sed -n \"s/^set output '\\(.*\\)'$/\\1/p\" |\n"
-                     "  while IFS= read -r f; do printf 'fake image\\n' > \"$f\"; done\n" +
+                     "for f in \"$4\" \"$5\"; do [ -n \"$f\" ] && printf 'fake image\\n' > \"$f\"; done\n" +
                      after_writing + "\n");
   fs::permissions(exe, fs::perms::owner_all);
   return std::make_unique<ScopedPath>(dir.string() + ":/usr/bin:/bin");

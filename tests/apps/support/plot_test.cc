@@ -148,19 +148,20 @@ TEST_CASE("RenderPlot rejects malformed specifications before running gnuplot", 
 }
 
 TEST_CASE("GnuplotScript: escaping, second axis, log scale and step style", "[app]") {
-  CHECK(GnuplotQuote("driller's \"setpoint\"\nline") == "'driller''s \"setpoint\" line'");
+  CHECK(GnuplotQuote("driller's \"setpoint\"\nline \\ q''x") == "\"driller's \\\"setpoint\\\" line \\\\ q''x\"");
   PlotSpec spec = ResponseSpec();
   spec.log_y = true;
   spec.steps = true;
   const std::string script = GnuplotScript(spec, "a.png", "a.svg");
-  CHECK(script.find("set title 'Bit speed: the driller''s setpoint'") != std::string::npos);
+  CHECK(script.find("set title \"Bit speed: the driller's setpoint\"") != std::string::npos);
   CHECK(script.find("axes x1y2") != std::string::npos);
-  CHECK(script.find("set y2label 'motor torque [kN m]'") != std::string::npos);
+  CHECK(script.find("set y2label \"motor torque [kN m]\"") != std::string::npos);
   CHECK(script.find("set logscale y\n") != std::string::npos);
   CHECK(script.find("$D0 using 1:2 with steps") != std::string::npos);  // "lines" drawn as steps.
   CHECK(script.find("noenhanced") != std::string::npos);
-  CHECK(script.find("set output 'a.png'") != std::string::npos);
-  CHECK(script.find("set output 'a.svg'") != std::string::npos);
+  CHECK(script.find("set output ARG1") != std::string::npos);  // The paths are arguments, not script text.
+  CHECK(script.find("set output ARG2") != std::string::npos);
+  CHECK(script.find("a.png") == std::string::npos);
 }
 
 TEST_CASE("DecimationIndices keeps the envelope, the spikes and the end points", "[app]") {
