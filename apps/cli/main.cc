@@ -13,6 +13,7 @@
 #include "derrick/input_error.h"
 #include "derrick/solvers/solver_logging.h"
 #include "job/job_table.h"
+#include "support/interrupt_cleanup.h"
 #include "simulate/simulate_job.h"
 #include "simulate/simulate_spec.h"
 #include "identify/identify_job.h"
@@ -151,6 +152,7 @@ int Main(int argc, char** argv) {
 }  // namespace derrick::app
 
 int main(int argc, char** argv) {
+  derrick::app::InstallInterruptCleanup();  // first: every later thread inherits its signal mask
   derrick::solvers::QuietSolverLogging(argv[0]);
   return derrick::app::Main(argc, argv);
 }

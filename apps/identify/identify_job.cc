@@ -270,6 +270,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
   nlohmann::json models_json = nlohmann::json::array(), results = nlohmann::json::array();
   ProgressPrinter progress("identify " + name, ProgressOptions{options.quiet});
   bool all_ok = true;
+  std::vector<std::string> failed_fits;
   std::vector<PlotFiles> plots;
   for (size_t g = 0; g < groups.size(); ++g) {
     // Compare plots and residual tests on the group's first validation experiment (else its first).
@@ -285,6 +286,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
                       " " + spec.name);
       const FitOutcome fit = Fit(spec, estimation[g], ts, settings, options.threads);
       all_ok = all_ok && fit.status != "failed";
+      if (fit.status == "failed") failed_fits.push_back(label);
       nlohmann::json r = {{"name", label},
                           {"model", spec.name},
                           {"group", groups[g]},
@@ -369,6 +371,13 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
   dir.Commit();
   if (!options.quiet) std::cout << "derrick identify: " << name << " -> " << dir.final_dir().string() << "\n";
   if (summary_out) *summary_out = summary;
+  if (!all_ok) {
+    // Exit 1 always says why on stderr, --quiet or not (issue 13, item 7).
+    std::string names;
+    for (const std::string& f : failed_fits) names += (names.empty() ? "" : ", ") + f;
+    std::cerr << "derrick identify: " << name << ": " << failed_fits.size() << " fit(s) failed (" << names
+              << "); every model's status is in " << (dir.final_dir() / "summary.json").string() << "\n";
+  }
   return all_ok ? kExitOk : kExitJobFailed;
 }
 

@@ -207,6 +207,31 @@ double JobTable::Quantity(std::string_view key, std::string_view si_unit, double
   return Has(key) ? Quantity(key, si_unit) : fallback;
 }
 
+double JobTable::PositiveQuantity(std::string_view key, std::string_view si_unit, std::optional<double> fallback,
+                                  bool allow_zero) const {
+  if (!Has(key)) {
+    if (fallback) return *fallback;
+    Require(key);
+  }
+  const double v = Quantity(key, si_unit);
+  if (v < 0.0 || (!allow_zero && v == 0.0)) {
+    std::ostringstream os;
+    os << "expected a quantity " << (allow_zero ? ">= 0" : "> 0") << ", got " << v << " " << si_unit;
+    Fail(key, os.str());
+  }
+  return v;
+}
+
+void JobTable::RequireOrdered(std::string_view lower_key, double lower, std::string_view upper_key, double upper,
+                              std::string_view si_unit) const {
+  if (lower <= upper) return;
+  std::ostringstream os;
+  os << "is " << lower << " " << si_unit << ", above " << upper_key << " = " << upper << " " << si_unit
+     << (Has(upper_key) ? " (" + Where(upper_key) + ")" : std::string(" (its default)"))
+     << "; the lower limit must not exceed the upper one";
+  Fail(Has(lower_key) ? lower_key : upper_key, os.str());
+}
+
 std::vector<double> JobTable::Quantities(std::string_view key, std::string_view si_unit) const {
   if (TypeOf(key) != "table") return Numbers(key);
   const JobTable sub = Table(key);

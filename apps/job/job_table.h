@@ -48,6 +48,12 @@ class JobTable final {
   /// A physical quantity in SI; `si_unit` is the expected dimension (e.g. "m/s").
   double Quantity(std::string_view key, std::string_view si_unit) const;
   double Quantity(std::string_view key, std::string_view si_unit, double fallback) const;
+  /// A physical quantity in SI that must be > 0 (or ≥ 0 with allow_zero).
+  double PositiveQuantity(std::string_view key, std::string_view si_unit, std::optional<double> fallback = std::nullopt,
+                          bool allow_zero = false) const;
+  /// Fails at `lower_key` when lower > upper: crossed limits are bad input, not an infeasible problem.
+  void RequireOrdered(std::string_view lower_key, double lower, std::string_view upper_key, double upper,
+                      std::string_view si_unit) const;
   std::vector<double> Numbers(std::string_view key) const;
   /// Physical quantities in SI: an array of numbers (SI), or {values = [...], unit = "klb"}.
   std::vector<double> Quantities(std::string_view key, std::string_view si_unit) const;

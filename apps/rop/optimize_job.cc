@@ -43,14 +43,17 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
     p.initial_wear = t->Number("initial_wear", 0.0);
   }
   const JobTable l = root.Table("limits");
-  p.limits.min_wob = l.Quantity("min_wob", "N", 0.0);
-  p.limits.max_wob = l.Quantity("max_wob", "N");
-  p.limits.min_rotary_speed = l.Quantity("min_rotary_speed", "rad/s", 0.0);
-  p.limits.max_rotary_speed = l.Quantity("max_rotary_speed", "rad/s");
-  p.limits.max_torque = l.Quantity("max_torque", "N.m", 0.0);
-  p.limits.string_damping = l.Quantity("string_damping", "N.m.s/rad", 0.0);
-  p.limits.max_drawworks_power = l.Quantity("max_drawworks_power", "W", 0.0);
-  p.limits.hook_load = l.Quantity("hook_load", "N", 0.0);
+  // Crossed or negative limits are bad input (exit 2, nothing written), not an infeasible problem.
+  p.limits.min_wob = l.PositiveQuantity("min_wob", "N", 0.0, true);
+  p.limits.max_wob = l.PositiveQuantity("max_wob", "N");
+  l.RequireOrdered("min_wob", p.limits.min_wob, "max_wob", p.limits.max_wob, "N");
+  p.limits.min_rotary_speed = l.PositiveQuantity("min_rotary_speed", "rad/s", 0.0, true);
+  p.limits.max_rotary_speed = l.PositiveQuantity("max_rotary_speed", "rad/s");
+  l.RequireOrdered("min_rotary_speed", p.limits.min_rotary_speed, "max_rotary_speed", p.limits.max_rotary_speed, "rad/s");
+  p.limits.max_torque = l.PositiveQuantity("max_torque", "N.m", 0.0, true);
+  p.limits.string_damping = l.PositiveQuantity("string_damping", "N.m.s/rad", 0.0, true);
+  p.limits.max_drawworks_power = l.PositiveQuantity("max_drawworks_power", "W", 0.0, true);
+  p.limits.hook_load = l.PositiveQuantity("hook_load", "N", 0.0, true);
   if (const auto ss = l.OptionalTable("stick_slip")) {
     if (const auto sim = ss->OptionalTable("simulate")) {
       // The safe region from torsional simulations (rop/stick_slip_map.h) instead of a table.
@@ -60,13 +63,17 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
       m.convention = sim->Choice("convention", {"thesis", "physical"}, m.convention);
       m.rock_stiffness = sim->Quantity("rock_stiffness", "Pa", m.rock_stiffness);
       m.hook_speeds = sim->Quantities("hook_speeds", "m/s");
-      m.min_speed = sim->Quantity("min_rotary_speed", "rad/s", m.min_speed);
-      m.max_speed = sim->Quantity("max_rotary_speed", "rad/s", m.max_speed);
-      m.duration = sim->Quantity("duration", "s", m.duration);
-      m.dt = sim->Quantity("dt", "s", m.dt);
+      m.min_speed = sim->PositiveQuantity("min_rotary_speed", "rad/s", m.min_speed);
+      m.max_speed = sim->PositiveQuantity("max_rotary_speed", "rad/s", m.max_speed);
+      sim->RequireOrdered("min_rotary_speed", m.min_speed, "max_rotary_speed", m.max_speed, "rad/s");
+      m.duration = sim->PositiveQuantity("duration", "s", m.duration);
+      m.dt = sim->PositiveQuantity("dt", "s", m.dt);
+      if (m.dt >= m.duration) sim->Fail("dt", "must be below duration (" + sim->Where("duration") + ")");
       m.kp = sim->Positive("kp", m.kp);
       m.ki = sim->Positive("ki", m.ki, true);
-      m.bisections = static_cast<int>(sim->Integer("bisections", m.bisections));
+      const int64_t bisections = sim->Integer("bisections", m.bisections);
+      if (bisections < 1 || bisections > 50) sim->Fail("bisections", "expected an integer in 1 .. 50");
+      m.bisections = static_cast<int>(bisections);
       const StickSlipMap map = ComputeStickSlipMap(m);
       if (map.wob.size() < 2) sim->Fail("hook_speeds", "the map needs at least two distinct WOB points");
       p.limits.stick_slip_wob = map.wob;
@@ -381,6 +388,16 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     std::cout << "derrick optimize: " << name << " -> " << dir.final_dir().string() << "\n";
   }
   if (summary_out) *summary_out = summary;
+  if (!all_optimal) {
+    std::string labels;
+    for (size_t k = 0; k < cases.size(); ++k) {
+      if (solutions[k].status != sv::DrillingStatus::kOptimal) {
+        labels += (labels.empty() ? "" : ", ") + cases[k].label + " (" + sv::ToString(solutions[k].status) + ")";
+      }
+    }
+    std::cerr << "derrick optimize: " << name << ": not optimal: " << labels << "; see "
+              << (dir.final_dir() / "report.md").string() << "\n";
+  }
   return all_optimal ? kExitOk : kExitJobFailed;
 }
 

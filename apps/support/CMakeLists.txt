@@ -4,14 +4,17 @@
 add_library(derrick_app_support STATIC
   csv_writer.cc
   number_format.cc
+  interrupt_cleanup.cc
   output_directory.cc
+  output_manifest.cc
   plot.cc
   progress.cc
   report.cc
   sha256.cc
   summary.cc)
 target_include_directories(derrick_app_support PUBLIC ${PROJECT_SOURCE_DIR}/apps)
-target_link_libraries(derrick_app_support PUBLIC derrick_core nlohmann_json::nlohmann_json)
+find_package(Threads REQUIRED)
+target_link_libraries(derrick_app_support PUBLIC derrick_core nlohmann_json::nlohmann_json Threads::Threads)
 target_compile_features(derrick_app_support PUBLIC cxx_std_20)
 target_compile_options(derrick_app_support PRIVATE -Wall -Wextra)
 # The version written into every summary.json.

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <fstream>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -15,6 +16,8 @@
 #include <utility>
 
 #include "derrick/input_error.h"
+#include "support/interrupt_cleanup.h"
+#include "support/output_manifest.h"
 
 namespace derrick::app {
 namespace fs = std::filesystem;
@@ -74,18 +77,24 @@ OutputDirectory::OutputDirectory(fs::path final_dir, std::vector<fs::path> input
   // Checked before the job runs, so a bad --out fails in milliseconds rather than after the job.
   CheckFinalDirectory(final_dir_, input_paths_);
 
-  fs::create_directories(final_dir_.parent_path());
   staging_dir_ = UniqueSiblingPath(final_dir_, "partial");
-  // A leftover with our own pid belongs to a dead process (pids are reused), so it is garbage.
-  std::error_code ignored;
-  fs::remove_all(staging_dir_, ignored);
-  fs::create_directory(staging_dir_);
+  RegisterForCleanup(staging_dir_);  // before it exists: a signal from here on removes it
   try {
-    WriteTextFileAtomically(staging_dir_ / kMarkerFileName,
-                            "Written by derrick. A later run may replace this directory.\n");
-  } catch (...) {
+    fs::create_directories(final_dir_.parent_path());
+    RemoveStaleSiblings(final_dir_, std::string(kMarkerFileName).c_str());
+    // A leftover with our own pid belongs to a dead process (pids are reused), so it is garbage.
+    std::error_code ignored;
+    fs::remove_all(staging_dir_, ignored);
+    fs::create_directory(staging_dir_);
+    WriteOutputManifest(staging_dir_, std::string(kMarkerFileName), {});
+  } catch (const std::exception& e) {
+    // A read-only folder, /proc, a full disk: the user's --out cannot be written, which is bad
+    // input (exit 2), said with the path the user gave rather than the staging folder's.
     RemoveStaging();
-    throw;
+    std::string cause = e.what();
+    if (const auto* fe = dynamic_cast<const fs::filesystem_error*>(&e)) cause = fe->code().message();
+    throw InputError("output directory '" + final_dir.string() + "' cannot be written (" + cause +
+                     "); choose a writable --out");
   }
 }
 
@@ -159,6 +168,7 @@ void OutputDirectory::RemoveStaging() noexcept {
   if (staging_dir_.empty()) return;
   std::error_code ignored;  // Cleanup runs during unwinding; it must not throw.
   fs::remove_all(staging_dir_, ignored);
+  UnregisterForCleanup(staging_dir_);
 }
 
 void OutputDirectory::CheckFinalDirectory(const fs::path& final_dir, const std::vector<fs::path>& input_paths) {
@@ -203,11 +213,28 @@ void OutputDirectory::Commit() {
   WaitForPlots();
   // Again, because the directory may have appeared or changed while the job ran.
   CheckFinalDirectory(final_dir_, input_paths_);
+  const std::string marker(kMarkerFileName);
+  const std::set<std::string> written = EntryNames(staging_dir_, marker);
+  WriteOutputManifest(staging_dir_, marker, written);
 
   if (!fs::exists(fs::symlink_status(final_dir_))) {
     fs::rename(staging_dir_, final_dir_);
     committed_ = true;
+    UnregisterForCleanup(staging_dir_);
     return;
+  }
+  // Only what derrick wrote may be replaced: everything else in the folder (a user's notes, an
+  // older run's extra files that this run does not write are derrick's and go) is carried into the
+  // new folder by hard links before the swap, so the old folder keeps it until the swap is done.
+  const std::set<std::string> derricks = ReadOutputManifest(final_dir_, marker).value_or(std::set<std::string>{});
+  for (const std::string& name : EntryNames(final_dir_, marker)) {
+    if (derricks.count(name)) continue;
+    if (written.count(name)) {
+      throw InputError("output directory '" + final_dir_.string() + "' holds '" + name +
+                       "', which derrick did not write (it is not in " + marker +
+                       "), and this run would replace it. Move it or choose another --out.");
+    }
+    LinkTree(final_dir_ / name, staging_dir_ / name);
   }
 #if defined(RENAME_EXCHANGE)
   // Linux: swap the two directories in one step, so the final path never disappears.
@@ -224,17 +251,21 @@ void OutputDirectory::Commit() {
   // Portable fallback (or a filesystem without RENAME_EXCHANGE): move the old directory aside,
   // move the new one in, and put the old one back if that fails.
   const fs::path old_dir = UniqueSiblingPath(final_dir_, "old");
+  RegisterForCleanup(old_dir);
   fs::rename(final_dir_, old_dir);
   try {
     fs::rename(staging_dir_, final_dir_);
   } catch (...) {
     std::error_code ignored;
     fs::rename(old_dir, final_dir_, ignored);
+    UnregisterForCleanup(old_dir);
     throw;
   }
   committed_ = true;
+  UnregisterForCleanup(staging_dir_);
   std::error_code ignored;  // The new output is in place; a leftover old copy is only clutter.
   fs::remove_all(old_dir, ignored);
+  UnregisterForCleanup(old_dir);
 }
 
 void WriteFileAtomically(const fs::path& path, const std::function<void(std::ostream&)>& write) {

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -19,6 +20,7 @@
 #include <utility>
 
 #include "support/number_format.h"
+#include "support/interrupt_cleanup.h"
 #include "support/output_directory.h"
 
 extern char** environ;
@@ -301,9 +303,18 @@ PendingPlot StartPlot(const PlotSpec& spec, const fs::path& png, const fs::path&
   char arg3[] = "/dev/stdin";
   std::string png_arg = plot.png_temp_.string(), svg_arg = plot.svg_temp_.string();
   char* argv[] = {arg0, arg1, arg2, arg3, png_arg.data(), svg_arg.data(), nullptr};
+  // derrick blocks SIGINT/SIGTERM/SIGHUP for its cleanup thread (interrupt_cleanup.h); gnuplot
+  // must not inherit that mask.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attributes, &none);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = 0;
-  const int spawn_error = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+  const int spawn_error = posix_spawnp(&pid, "gnuplot", &actions, &attributes, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
   if (spawn_error != 0) {
     if (spawn_error == ENOENT) {
       throw std::runtime_error("gnuplot: not found on PATH (install the gnuplot-nox package, or use --plots none)");
@@ -311,6 +322,7 @@ PendingPlot StartPlot(const PlotSpec& spec, const fs::path& png, const fs::path&
     throw std::runtime_error(std::string("gnuplot: cannot start: ") + std::strerror(spawn_error));
   }
   plot.pid_ = pid;
+  RegisterChildForCleanup(pid);
   plot.stderr_fd_ = stderr_fd.release();
   return plot;
 }
@@ -346,6 +358,7 @@ void PendingPlot::Abandon() noexcept {
     int ignored_status = 0;
     while (::waitpid(pid_, &ignored_status, 0) < 0 && errno == EINTR) {
     }
+    UnregisterChildForCleanup(pid_);
     pid_ = -1;
   }
   if (stderr_fd_ >= 0) ::close(std::exchange(stderr_fd_, -1));
@@ -360,6 +373,7 @@ void PendingPlot::Wait() {
   if (pid_ <= 0) return;
   try {
     const int wait_status = WaitFor(pid_);
+    UnregisterChildForCleanup(pid_);
     pid_ = -1;
     const UniqueFd stderr_fd(std::exchange(stderr_fd_, -1));
     std::string problem;

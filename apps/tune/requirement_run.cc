@@ -126,6 +126,10 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
   dir.Commit();
   if (!options.quiet) std::cout << "derrick tune: " << spec.name << " -> " << dir.final_dir().string() << "\n";
   if (summary_out) *summary_out = summary;
+  if (!result.met) {
+    std::cerr << "derrick tune: " << spec.name << ": requirements not met (" << result.status << ": " << result.message
+              << "); see " << (dir.final_dir() / "report.md").string() << "\n";
+  }
   return result.met ? kExitOk : kExitJobFailed;
 }
 

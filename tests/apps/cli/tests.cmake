@@ -123,10 +123,19 @@ if(TARGET derrick_cli)
     ARGS optimize ${PROJECT_SOURCE_DIR}/examples/optimize_bit_run.toml --out out/bit_run
     STDOUT "optimal"
     FILES out/bit_run/summary.json out/bit_run/schedule.csv out/bit_run/report.md)
-  derrick_cli_test(optimize_infeasible_exit1 EXIT 1
+  derrick_cli_test(tune_iteration_limit_exit1 EXIT 1
+    ARGS tune ${DERRICK_CLI_FIXTURES}/tune_iteration_limit.toml --quiet
+    STDERR "derrick tune: cli_tune_iteration_limit: iteration limit" "not converged" "tuned.toml"
+    FILES out/cli_tune_iteration_limit/summary.json out/cli_tune_iteration_limit/tuned.toml)
+  # Issue 13, item 6: crossed limits are bad input; a sound but infeasible problem is a job that failed.
+  derrick_cli_test(optimize_crossed_limits_exit2 EXIT 2 NOTHING_WRITTEN
     ARGS optimize ${DERRICK_CLI_FIXTURES}/optimize_crossed_limits.toml
+    STDERR "optimize_crossed_limits.toml:5:" "[limits.min_wob]" "above max_wob")
+  derrick_cli_test(optimize_infeasible_exit1 EXIT 1
+    ARGS optimize ${DERRICK_CLI_FIXTURES}/optimize_infeasible.toml
     STDOUT "infeasible"
-    FILES out/cli_optimize_crossed/summary.json)
+    STDERR "not optimal" "run (infeasible)"
+    FILES out/cli_optimize_infeasible/summary.json out/cli_optimize_infeasible/report.md)
   derrick_cli_test(optimize_bad_unit_exit2 EXIT 2 NOTHING_WRITTEN
     ARGS optimize ${DERRICK_CLI_FIXTURES}/optimize_bad_unit.toml
     STDERR "optimize_bad_unit.toml:" "max_wob")

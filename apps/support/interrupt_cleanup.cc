@@ -1,0 +1,124 @@
+#include "support/interrupt_cleanup.h"
+
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <mutex>
+#include <set>
+#include <string>
+#include <system_error>
+#include <thread>
+
+namespace derrick::app {
+namespace fs = std::filesystem;
+namespace {
+
+struct Registry {
+  std::mutex mutex;
+  std::set<fs::path> folders;
+  std::set<pid_t> children;
+};
+
+Registry& TheRegistry() {
+  static Registry* registry = new Registry;  // Never destroyed: the signal thread may outlive main's statics.
+  return *registry;
+}
+
+sigset_t StopSignals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  return set;
+}
+
+[[noreturn]] void CleanUpAndDie(int signal_number) {
+  {
+    Registry& r = TheRegistry();
+    std::lock_guard lock(r.mutex);
+    for (pid_t pid : r.children) ::kill(pid, SIGKILL);
+    for (const fs::path& folder : r.folders) {
+      std::error_code ignored;
+      fs::remove_all(folder, ignored);
+    }
+  }
+  std::fprintf(stderr, "derrick: stopped by %s; nothing written\n", ::strsignal(signal_number));
+  std::fflush(stderr);
+  // Die of the signal itself, as a process without the handler would.
+  ::signal(signal_number, SIG_DFL);
+  sigset_t set = StopSignals();
+  ::pthread_sigmask(SIG_UNBLOCK, &set, nullptr);
+  ::raise(signal_number);
+  ::_exit(128 + signal_number);
+}
+
+}  // namespace
+
+void InstallInterruptCleanup() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    const sigset_t set = StopSignals();
+    ::pthread_sigmask(SIG_BLOCK, &set, nullptr);
+    std::thread([set] {
+      int signal_number = 0;
+      while (::sigwait(&set, &signal_number) != 0) {
+      }
+      CleanUpAndDie(signal_number);
+    }).detach();
+  });
+}
+
+void RegisterForCleanup(const fs::path& folder) {
+  Registry& r = TheRegistry();
+  std::lock_guard lock(r.mutex);
+  r.folders.insert(folder);
+}
+
+void UnregisterForCleanup(const fs::path& folder) {
+  Registry& r = TheRegistry();
+  std::lock_guard lock(r.mutex);
+  r.folders.erase(folder);
+}
+
+void RegisterChildForCleanup(pid_t pid) {
+  Registry& r = TheRegistry();
+  std::lock_guard lock(r.mutex);
+  r.children.insert(pid);
+}
+
+void UnregisterChildForCleanup(pid_t pid) {
+  Registry& r = TheRegistry();
+  std::lock_guard lock(r.mutex);
+  r.children.erase(pid);
+}
+
+void RemoveStaleSiblings(const fs::path& final_dir, const char* marker_file_name) {
+  std::error_code ec;
+  const std::string name = final_dir.filename().string();
+  for (const auto& entry : fs::directory_iterator(final_dir.parent_path(), ec)) {
+    const std::string sibling = entry.path().filename().string();
+    for (const char* tag : {".partial-", ".old-"}) {
+      const std::string prefix = name + tag;
+      if (sibling.rfind(prefix, 0) != 0) continue;
+      // <prefix><pid>-<n>
+      const std::string rest = sibling.substr(prefix.size());
+      const size_t dash = rest.find('-');
+      if (dash == std::string::npos || dash == 0) continue;
+      if (rest.find_first_not_of("0123456789-") != std::string::npos) continue;
+      const long pid = std::strtol(rest.substr(0, dash).c_str(), nullptr, 10);
+      if (pid <= 0 || pid == static_cast<long>(::getpid())) continue;
+      if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or not ours to judge
+      std::error_code e;
+      if (!fs::is_directory(entry.symlink_status(e))) continue;
+      const bool ours = fs::exists(entry.path() / marker_file_name, e) || fs::is_empty(entry.path(), e);
+      if (ours) fs::remove_all(entry.path(), e);
+    }
+  }
+}
+
+}  // namespace derrick::app

@@ -1,0 +1,32 @@
+#pragma once
+
+// What a job leaves when it is stopped: nothing. SIGINT, SIGTERM and SIGHUP are taken by one
+// thread (sigwait), which kills the gnuplot renders still running, removes every staging folder
+// of this process, says so on stderr and then dies of the same signal (so a shell sees "killed by
+// SIGINT", exit status 130). Without this a stopped job left `<out>.partial-<pid>-0` (issue 13,
+// item 3). SIGKILL cannot be caught: the next run into the same place removes what a dead process
+// left (RemoveStaleSiblings).
+
+#include <sys/types.h>
+
+#include <filesystem>
+
+namespace derrick::app {
+
+/// Blocks the three signals in the calling thread and starts the thread that waits for them. Call
+/// it first in main(), before any other thread exists, so that every thread inherits the mask.
+/// Without it (the tests) nothing is caught and the registrations below only cost a lock.
+void InstallInterruptCleanup();
+
+/// A folder to remove, and a child process to kill, if the process is stopped.
+void RegisterForCleanup(const std::filesystem::path& folder);
+void UnregisterForCleanup(const std::filesystem::path& folder);
+void RegisterChildForCleanup(pid_t pid);
+void UnregisterChildForCleanup(pid_t pid);
+
+/// Removes what dead derrick processes left next to `final_dir`: `<name>.partial-<pid>-<n>` and
+/// `<name>.old-<pid>-<n>` folders whose pid is not a running process and which hold derrick's
+/// marker file (or nothing). A live process's folders, and anything else, are left alone.
+void RemoveStaleSiblings(const std::filesystem::path& final_dir, const char* marker_file_name);
+
+}  // namespace derrick::app
