@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -88,6 +89,107 @@ TEST_CASE("OutputDirectory: Commit replaces a previous output completely", "[app
   CHECK(Entries(final_dir) == std::vector<std::string>{kMarker, "summary.json"});  // old.csv is gone.
   CHECK(ReadFile(final_dir / "summary.json") == "2\n");
   CHECK(Entries(tmp.path()) == std::vector<std::string>{"job"});  // No ".old" or ".partial" left.
+}
+
+TEST_CASE("OutputDirectory: a rerun replaces only what derrick wrote and keeps the user's files", "[app]") {
+  // Issue 13, item 2: notes.txt next to summary.json used to vanish with the rerun.
+  TempDir tmp;
+  const fs::path final_dir = tmp.path() / "job";
+  {
+    OutputDirectory first(final_dir);
+    WriteTextFileAtomically(first.PathFor("old.csv"), "old\n");
+    WriteTextFileAtomically(first.PathFor("summary.json"), "1\n");
+    first.Commit();
+  }
+  CHECK(ReadFile(final_dir / kMarker).find("\nold.csv\nsummary.json\n") != std::string::npos);
+  WriteFile(final_dir / "notes.txt", "my notes\n");
+  fs::create_directories(final_dir / "mine" / "deeper");
+  WriteFile(final_dir / "mine" / "deeper" / "a.txt", "a\n");
+  {
+    OutputDirectory second(final_dir);
+    WriteTextFileAtomically(second.PathFor("summary.json"), "2\n");
+    second.Commit();
+  }
+  // derrick's old.csv is gone (this run did not write it); the user's entries are all there.
+  CHECK(Entries(final_dir) == std::vector<std::string>{kMarker, "mine", "notes.txt", "summary.json"});
+  CHECK(ReadFile(final_dir / "summary.json") == "2\n");
+  CHECK(ReadFile(final_dir / "notes.txt") == "my notes\n");
+  CHECK(ReadFile(final_dir / "mine" / "deeper" / "a.txt") == "a\n");
+  // The manifest lists only derrick's files, so a third run keeps the user's files again.
+  const std::string manifest = ReadFile(final_dir / kMarker);
+  CHECK(manifest.find("\nsummary.json\n") != std::string::npos);
+  CHECK(manifest.find("notes.txt") == std::string::npos);
+  CHECK(Entries(tmp.path()) == std::vector<std::string>{"job"});
+}
+
+TEST_CASE("OutputDirectory: a user's file that the new run would overwrite is refused, nothing changes", "[app]") {
+  TempDir tmp;
+  const fs::path final_dir = tmp.path() / "job";
+  const bool legacy = GENERATE(false, true);
+  INFO((legacy ? "a marker of an older derrick (no list)" : "a manifest that does not list the file"));
+  {
+    OutputDirectory first(final_dir);
+    WriteTextFileAtomically(first.PathFor("summary.json"), "1\n");
+    first.Commit();
+  }
+  WriteFile(final_dir / "report.md", "the user's own report\n");
+  if (legacy) WriteFile(final_dir / kMarker, "Written by derrick. A later run may replace this directory.\n");
+  OutputDirectory second(final_dir);
+  WriteTextFileAtomically(second.PathFor("report.md"), "derrick's report\n");
+  WriteTextFileAtomically(second.PathFor("summary.json"), "2\n");
+  try {
+    second.Commit();
+    FAIL("Commit replaced a file derrick did not write");
+  } catch (const InputError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("'report.md', which derrick did not write"));
+  }
+  CHECK(ReadFile(final_dir / "report.md") == "the user's own report\n");
+  CHECK(ReadFile(final_dir / "summary.json") == "1\n");
+}
+
+TEST_CASE("OutputDirectory: staging folders of dead processes are removed, a live one's and strangers' kept", "[app]") {
+  // Issue 13, item 3: a process killed with SIGKILL leaves <out>.partial-<pid>-<n>.
+  TempDir tmp;
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  REQUIRE(::waitpid(child, &status, 0) == child);  // `child` is now a pid of no process
+  const fs::path parent = tmp.path();
+  const std::string dead = std::to_string(child), live = std::to_string(::getppid());
+  for (const std::string& name : {"job.partial-" + dead + "-0", "job.old-" + dead + "-3", "job.partial-" + live + "-0"}) {
+    fs::create_directories(parent / name);
+    WriteFile(parent / name / kMarker, "Written by derrick.\n");
+    WriteFile(parent / name / "summary.json", "{}\n");
+  }
+  fs::create_directories(parent / ("job.partial-" + dead + "-1"));  // empty: died before its marker
+  fs::create_directories(parent / ("job.partial-" + dead + "-2"));  // not derrick's: no marker, not empty
+  WriteFile(parent / ("job.partial-" + dead + "-2") / "data.csv", "1\n");
+  fs::create_directories(parent / ("other.partial-" + dead + "-0"));  // another output's leftovers
+  WriteFile(parent / ("other.partial-" + dead + "-0") / kMarker, "Written by derrick.\n");
+  {
+    OutputDirectory out(parent / "job");
+    WriteTextFileAtomically(out.PathFor("summary.json"), "{}\n");
+    out.Commit();
+  }
+  std::vector<std::string> kept = {"job", "job.partial-" + dead + "-2", "job.partial-" + live + "-0",
+                                   "other.partial-" + dead + "-0"};
+  std::sort(kept.begin(), kept.end());
+  CHECK(Entries(parent) == kept);
+}
+
+TEST_CASE("OutputDirectory: an --out that cannot be created is bad input naming the user's path", "[app]") {
+  // Issue 13, item 8 (a file where a folder must be: fails for root too, unlike permissions).
+  TempDir tmp;
+  WriteFile(tmp.path() / "a_file", "x\n");
+  const fs::path given = tmp.path() / "a_file" / "job";
+  try {
+    OutputDirectory out(given);
+    FAIL("no error");
+  } catch (const InputError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("output directory '" + given.string() + "' cannot be written"));
+    CHECK_THAT(e.what(), !Catch::Contains("partial"));
+  }
+  CHECK(Entries(tmp.path()) == std::vector<std::string>{"a_file"});
 }
 
 TEST_CASE("OutputDirectory: an empty existing directory is replaced", "[app]") {
