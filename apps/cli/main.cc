@@ -114,6 +114,20 @@ int Main(int argc, char** argv) {
   AddCommonOptions(tune, options);
   tune->footer(TuneHelp());
 
+  // CLI11 answers an unknown first word with "A subcommand is required": say what was wrong.
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    bool known = false;
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      known = known || sub->get_name() == word;
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "derrick: error: unknown subcommand '" << word << "'; expected one of " << names << "\n";
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,15 +6,18 @@ namespace derrick::app {
 namespace {
 
 identification::OeOrders ReadOrders(const JobTable& t, const std::string& suffix) {
+  // Each order checked at its own key (ValidateOeOrders's ranges), so the message points at the
+  // line that is wrong and names the place once.
+  auto order = [&](const std::string& key, int fallback, int lowest) {
+    const int64_t v = t.Integer(key, fallback);
+    if (v < lowest || v > 50) t.Fail(key, "expected an integer in " + std::to_string(lowest) + "..50, got " + std::to_string(v));
+    return static_cast<int>(v);
+  };
   identification::OeOrders o;
-  o.nb = static_cast<int>(t.Integer("nb" + suffix, 2));
-  o.nf = static_cast<int>(t.Integer("nf" + suffix, 2));
-  o.nk = static_cast<int>(t.Integer("nk" + suffix, 1));
-  try {
-    identification::ValidateOeOrders(o, t.Where("nb" + suffix));
-  } catch (const InputError& e) {
-    t.Fail("nb" + suffix, e.what());
-  }
+  o.nb = order("nb" + suffix, 2, 1);
+  o.nf = order("nf" + suffix, 2, 0);
+  o.nk = order("nk" + suffix, 1, 0);
+  identification::ValidateOeOrders(o, t.Where());
   return o;
 }
 

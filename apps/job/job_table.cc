@@ -368,6 +368,21 @@ JobFile JobFile::Parse(std::string_view text, const std::filesystem::path& virtu
 }
 
 JobFile JobFile::Load(const std::filesystem::path& path) {
+  // A folder, a device or a FIFO would read as an empty job ("missing required key 'name'") or
+  // never end (/dev/zero); a job file is a small text file.
+  constexpr std::uintmax_t kMaxJobBytes = 16u << 20;
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (std::filesystem::is_directory(status)) {
+    throw InputError(path.string() + ": is a folder; expected a job file (TOML)");
+  }
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    throw InputError(path.string() + ": is not a regular file; expected a job file (TOML)");
+  }
+  if (std::filesystem::exists(status) && std::filesystem::file_size(path, ec) > kMaxJobBytes) {
+    throw InputError(path.string() + ": is " + std::to_string(std::filesystem::file_size(path, ec)) +
+                     " bytes; a job file (TOML) is at most 16 MiB (data go in the files it names)");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open the job file (missing or unreadable)");
   std::stringstream ss;

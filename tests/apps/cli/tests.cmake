@@ -107,6 +107,16 @@ if(TARGET derrick_cli)
   derrick_cli_test(identify_help_exit0 EXIT 0 NOTHING_WRITTEN
     ARGS identify --help
     STDOUT "[[experiment]]" "[[model]]" "pwlinear(N)" "witsml")
+  derrick_cli_test(identify_bad_nf_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS identify ${DERRICK_CLI_FIXTURES}/identify_bad_nf.toml
+    STDERR "identify_bad_nf.toml:19:" "[model[0].nf] expected an integer in 0..50, got 99")
+  # Issue 13, item 10: a folder as the job, an unknown subcommand.
+  derrick_cli_test(job_path_is_a_folder_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS simulate ${DERRICK_CLI_FIXTURES}
+    STDERR "fixtures: is a folder; expected a job file")
+  derrick_cli_test(unknown_subcommand_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS simulat ${DERRICK_CLI_FIXTURES}/minimal.toml
+    STDERR "unknown subcommand 'simulat'; expected one of demo, simulate")
   derrick_cli_test(identify_bad_model_type_exit2 EXIT 2 NOTHING_WRITTEN
     ARGS identify ${DERRICK_CLI_FIXTURES}/identify_bad_model_type.toml
     STDERR "identify_bad_model_type.toml:" "type")
