@@ -1,0 +1,178 @@
+#!/usr/bin/env python3
+"""Writes the corpus's data fixtures, tests/job_corpus/data/ (committed; rerun only to change them).
+
+Small, deterministic files, most of them with one defect each, for the jobs of the corpus to point
+at. No third-party module: the MAT files are written by hand in the MAT v5 layout.
+"""
+import math
+import os
+import random
+import struct
+
+HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
+
+
+def write(name, text, mode="w"):
+    with open(os.path.join(HERE, name), mode, newline="" if mode == "w" else None) as f:
+        f.write(text)
+
+
+# --- drilling logs (fit-rop): depth, WOB, RPM, ROP --------------------------------------------
+def rop_rows(n=200):
+    rng = random.Random(13)
+    rows = []
+    for k in range(n):
+        depth = 5000.0 + k
+        wob = 10.0 + 20.0 * ((k * 7) % 23) / 22.0          # klb
+        rpm = 60.0 + 60.0 * ((k * 5) % 17) / 16.0           # rpm
+        rop = 25.0 * (wob / 20.0) ** 0.8 * (rpm / 90.0) ** 0.6 * math.exp(rng.gauss(0.0, 0.05))
+        rows.append((depth, wob, rpm, rop))
+    return rows
+
+
+ROP_HEADER = "Depth (ft),WOB (klb),RPM (rpm),ROP (ft/h)\n"
+
+
+def rop_csv(rows):
+    return ROP_HEADER + "".join("%.1f,%.3f,%.3f,%.3f\n" % r for r in rows)
+
+
+def identify_rows(n=300, ts=0.02):
+    """A first-order plant y+ = 0.9 y + 0.1 u under a PRBS input: u (N.m) to y (m/s)."""
+    rng = random.Random(7)
+    u, y, rows = 1.0, 0.0, []
+    for k in range(n):
+        if k % 10 == 0:
+            u = 1.0 if rng.random() > 0.5 else -1.0
+        rows.append((k * ts, u, y + rng.gauss(0.0, 1e-3)))
+        y = 0.9 * y + 0.1 * u
+    return rows
+
+
+ID_HEADER = "time [s],torque [N.m],speed [m/s]\n"
+
+
+def id_csv(rows):
+    return ID_HEADER + "".join("%.2f,%.6f,%.6f\n" % r for r in rows)
+
+
+def mat_v5(variables):
+    """A MAT v5 file (little-endian) holding real double column vectors {name: [values]}."""
+    header = b"MATLAB 5.0 MAT-file, written by tests/job_corpus/make_data.py".ljust(116, b" ")
+    out = header + b"\0" * 8 + struct.pack("<H", 0x0100) + b"IM"
+    for name, values in variables.items():
+        def element(kind, payload):
+            pad = (-len(payload)) % 8
+            return struct.pack("<II", kind, len(payload)) + payload + b"\0" * pad
+        body = element(6, struct.pack("<II", 6, 0))                    # array flags: mxDOUBLE_CLASS
+        body += element(5, struct.pack("<ii", len(values), 1))          # dimensions N x 1
+        body += element(1, name.encode())                               # name
+        body += element(9, struct.pack("<%dd" % len(values), *values))  # real part
+        out += struct.pack("<II", 14, len(body)) + body                 # miMATRIX
+    return out
+
+
+def las(rows, version="2.0", curve_lines=None):
+    curves = curve_lines or ["DEPT.F      : measured depth", "WOB .KLB    : weight on bit",
+                             "RPM .RPM    : rotary speed", "ROP .FT/HR  : rate of penetration"]
+    text = "~Version information\n VERS. %s : CWLS LAS version\n WRAP. NO : one line per depth step\n" % version
+    text += "~Well information\n WELL. CORPUS-1 : well\n NULL. -999.25 : null value\n"
+    text += "~Curve information\n" + "".join(" %s\n" % c for c in curves)
+    text += "~A  DEPT  WOB  RPM  ROP\n" + "".join("%.1f %.3f %.3f %.3f\n" % r for r in rows)
+    return text
+
+
+def witsml(rows, rop_unit="ft/h", extra_unit="Euc"):
+    """A WITSML 1.4.1.1 depth log: DEPT (ft), WOB (klbf), RPM (rpm), ROP, and an unused curve GAS."""
+    curves = [("DEPT", "ft"), ("WOB", "klbf"), ("RPM", "rpm"), ("ROP", rop_unit), ("GAS", extra_unit)]
+    info = "".join(
+        "<logCurveInfo uid=\"%s\"><mnemonic>%s</mnemonic><unit>%s</unit><typeLogData>double</typeLogData>"
+        "</logCurveInfo>\n" % (m, m, u) for m, u in curves)
+    data = "".join("<data>%.1f,%.3f,%.3f,%.3f,%.4f</data>\n" % (r + (0.5,)) for r in rows)
+    return ("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+            "<logs xmlns=\"http://www.witsml.org/schemas/1series\" version=\"1.4.1.1\">\n"
+            "<log uidWell=\"w\" uidWellbore=\"wb\" uid=\"l\"><nameWell>CORPUS-1</nameWell><name>depth_log</name>\n"
+            "<indexType>measured depth</indexType><direction>increasing</direction><indexCurve>DEPT</indexCurve>\n"
+            "<nullValue>-999.25</nullValue>\n" + info +
+            "<logData><mnemonicList>%s</mnemonicList><unitList>%s</unitList>\n" % (
+                ",".join(m for m, _ in curves), ",".join(u for _, u in curves)) +
+            data + "</logData></log></logs>\n")
+
+
+def main():
+    os.makedirs(HERE, exist_ok=True)
+    rows = rop_rows()
+    write("rop_log.csv", rop_csv(rows))
+    write("rop_one_row.csv", rop_csv(rows[:1]))
+    write("rop_header_only.csv", ROP_HEADER)
+    write("empty.csv", "")
+    bad = rop_csv(rows[:40]).splitlines(keepends=True)
+    bad[6] = "5005.0,15.000,65.000\n"                                   # line 7: three cells of four
+    write("rop_wrong_columns.csv", "".join(bad))
+    bad = rop_csv(rows[:40]).splitlines(keepends=True)
+    bad[9] = bad[9].replace(bad[9].split(",")[1], "twelve", 1)         # line 10: text in WOB
+    write("rop_text_in_number.csv", "".join(bad))
+    write("rop_nan.csv", ROP_HEADER + "".join("%.1f,%.3f,%.3f,NaN\n" % r[:3] for r in rows))  # ROP all NaN
+    bad = rop_csv(rows[:40]).splitlines(keepends=True)
+    bad[12] = "5011.0,inf,61.000,22.000\n"                              # line 13: an infinite WOB
+    write("rop_inf.csv", "".join(bad))
+    bad = rop_csv(rows[:40]).splitlines(keepends=True)
+    bad[20] = "5019.0,1e308,61.000,22.000\n"                            # line 21: 1e308 klb overflows in N
+    write("rop_overflow.csv", "".join(bad))
+    write("rop_unknown_unit.csv", ROP_HEADER.replace("(klb)", "(klbz)") + rop_csv(rows)[len(ROP_HEADER):])
+    write("rop_log.las", las(rows))
+    write("rop_bad_header.las", las(rows, version="3.0"))               # VERS 3.0: not LAS 2.0
+    write("rop_no_dot.las", las(rows, curve_lines=["DEPT F : measured depth", "WOB .KLB : weight on bit",
+                                                   "RPM .RPM : rotary speed", "ROP .FT/HR : rate of penetration"]))
+    write("rop_log.xml", witsml(rows, extra_unit="Pa"))                  # every unit known
+    write("rop_unused_unknown_unit.xml", witsml(rows))                  # GAS in 'Euc', not used
+    write("rop_used_unknown_unit.xml", witsml(rows, rop_unit="Euc"))    # ROP itself in 'Euc'
+    full = witsml(rows[:30])
+    write("rop_truncated.xml", full[: len(full) // 2])
+
+    ident = identify_rows()
+    write("identify_log.csv", id_csv(ident))
+    write("identify_one_row.csv", id_csv(ident[:1]))
+    bad = id_csv(ident).splitlines(keepends=True)
+    bad[51] = "%.2f,NaN,%.6f\n" % (ident[50][0], ident[50][2])          # line 52: a null torque
+    write("identify_nan.csv", "".join(bad))
+    write("identify_irregular.csv", ID_HEADER + "".join(
+        "%.3f,%.6f,%.6f\n" % (r[0] + (0.007 if k % 3 == 0 and k > 0 else 0.0), r[1], r[2]) for k, r in enumerate(ident)))
+    mat = mat_v5({"t": [r[0] for r in ident], "u": [r[1] for r in ident], "y": [r[2] for r in ident]})
+    write("identify_log.mat", mat, "wb")
+    write("identify_truncated.mat", mat[: len(mat) // 3], "wb")
+    write("identify_not_a_mat.mat", "this is a text file, not a MAT file\n")
+
+    # A signal for simulate's { type = "csv" } input, and one with text where a number belongs.
+    sig = "time [s],rpm [rpm]\n" + "".join("%.3f,%.3f\n" % (0.01 * k, 6.0 * min(1.0, k / 3.0)) for k in range(6))
+    write("signal_rpm.csv", sig)
+    write("signal_text.csv", sig.replace("6.000\n", "six\n", 1))
+
+    # Fit results for optimize's [intervals] from_fit, broken in three ways.
+    write("rop_models_not_json.json", "{ \"derrick_rop_models\": [ {\"from_m\": 1524.0, \n")
+    write("rop_models_wrong_type.json",
+          "{\"derrick_rop_models\": [{\"from_m\": \"deep\", \"to_m\": 1554.0, \"depth_m\": 1539.0,"
+          " \"coefficients\": [1.2, 1e-4, 2e-4, 5e-5, 1.1, 0.6, 0.5, 0.4],"
+          " \"logged_median\": {\"wob_n\": 8e4, \"rotary_speed_rad_per_s\": 9.4, \"rop_m_per_s\": 0.002}}],"
+          " \"normals\": {\"threshold_klb_in\": 0.5, \"normal_depth_ft\": 10000}, \"bit_diameter_m\": 0.2159}\n")
+    write("rop_models_nine_coefficients.json",
+          "{\"derrick_rop_models\": [{\"from_m\": 1524.0, \"to_m\": 1554.0, \"depth_m\": 1539.0,"
+          " \"coefficients\": [1.2, 1e-4, 2e-4, 5e-5, 1.1, 0.6, 0.5, 0.4, 9.9],"
+          " \"logged_median\": {\"wob_n\": 8e4, \"rotary_speed_rad_per_s\": 9.4, \"rop_m_per_s\": 0.002}}],"
+          " \"normals\": {\"threshold_klb_in\": 0.5, \"normal_depth_ft\": 10000}, \"bit_diameter_m\": 0.2159}\n")
+    write("rop_models.json",
+          "{\"derrick_rop_models\": [{\"from_m\": 1524.0, \"to_m\": 1554.48, \"depth_m\": 1539.24,"
+          " \"coefficients\": [1.57, 1.13e-05, 0.0, 0.0, 0.82, 0.58, 0.0, 0.0],"
+          " \"logged_median\": {\"jet_force_n\": null, \"wob_n\": 88964.4, \"rotary_speed_rad_per_s\": 9.42,"
+          " \"rop_m_per_s\": 0.00211}}],"
+          " \"normals\": {\"threshold_klb_in\": 0.0, \"normal_depth_ft\": 10000.0}, \"bit_diameter_m\": 0.22225}\n")
+    # Identified models for simulate's [plant] type = "identified": a good OE(1,1,1), and one that is not JSON.
+    write("models_oe11.json",
+          "{\"derrick_models\": [{\"name\": \"oe11\", \"type\": \"oe\", \"sample_time_s\": 0.02,"
+          " \"input\": {\"name\": \"torque\", \"unit\": \"N.m\"}, \"output\": {\"name\": \"speed\", \"unit\": \"m/s\"},"
+          " \"discrete\": {\"nb\": 1, \"nf\": 1, \"nk\": 1, \"b\": [0.1], \"f\": [-0.9], \"offset\": 0.0}}]}\n")
+    write("models_not_json.json", "derrick_models = oe22\n")
+
+
+if __name__ == "__main__":
+    main()
