@@ -148,6 +148,7 @@ struct Column {
   double scale = 1.0;
   double offset = 0.0;
   bool unnamed = false;     // empty header cell: every cell below must be empty too
+  std::string unknown_unit_message;  // LookupUnit's, when the unit is unknown and kept unconverted
   std::vector<double> values;
 };
 
@@ -164,6 +165,12 @@ long FindColumn(const std::vector<Column>& columns, const std::string& key) {
     if (!columns[j].unnamed && columns[j].header == key) return static_cast<long>(j);
   }
   return -1;
+}
+
+std::string UnknownUnitMessage(const std::vector<Column>& columns, size_t j, const std::string& lookup_error) {
+  return ColumnLabel(columns, j) + ": " + lookup_error +
+         "; fix the header, or give the column's unit in the units map (CsvOptions::column_units; a job's units = "
+         "{\"" + columns[j].name + "\" = \"...\"})";
 }
 
 std::string ColumnList(const std::vector<Column>& columns) {
@@ -218,13 +225,15 @@ Kind ParseKind(const std::string& text, const std::string& source) {
                    "' (expected 'time', 'depth', 'sample' or 'auto')");
 }
 
-// Sets the unit fields of every named column; throws naming the column for an unknown unit.
+// Sets the unit fields of every named column. An unknown unit throws naming the column, or, with
+// skip_unknown_units, leaves the column unconverted (unit "", unit_unknown); the index is checked
+// later, since its unit must always be known.
 void ResolveUnits(std::vector<Column>* columns, const CsvOptions& options, const std::string& where) {
   for (const auto& [key, unit] : options.column_units) {
     const long j = FindColumn(*columns, key);
     if (j < 0) {
-      throw InputError(where + "CsvOptions::column_units names the column '" + key +
-                       "', which the header does not have (columns: " + ColumnList(*columns) + ")");
+      throw InputError(where + "the units map (CsvOptions::column_units; a job's units = {...}) names the column '" +
+                       key + "', which the header does not have (columns: " + ColumnList(*columns) + ")");
     }
     (*columns)[j].unit_text = std::string(Trim(unit));
   }
@@ -241,8 +250,11 @@ void ResolveUnits(std::vector<Column>* columns, const CsvOptions& options, const
       c.scale = u.scale;
       c.offset = u.offset;
     } catch (const InputError& e) {
-      throw InputError(where + ColumnLabel(*columns, j) + ": " + e.what() +
-                       "; fix the header, set CsvOptions::column_units, or read with to_si = false");
+      if (options.skip_unknown_units) {
+        c.unknown_unit_message = e.what();
+        continue;
+      }
+      throw InputError(where + UnknownUnitMessage(*columns, j, e.what()));
     }
   }
 }
@@ -358,6 +370,9 @@ Dataset ParseCsvDataset(std::string_view text, const std::string& source, const 
                        "' for CsvOptions::index_column (columns: " + ColumnList(columns) + ")");
     }
     const Column& c = columns[index_column];
+    if (!c.unknown_unit_message.empty()) {
+      throw InputError(header_where + "the index " + UnknownUnitMessage(columns, index_column, c.unknown_unit_message));
+    }
     const units::Unit* unit = nullptr;
     if (!c.unit_text.empty()) {
       try {
@@ -376,7 +391,7 @@ Dataset ParseCsvDataset(std::string_view text, const std::string& source, const 
         const std::string what =
             c.unit_text.empty() ? std::string("a column without a unit") : "its unit '" + c.unit_text + "'";
         throw InputError(header_where + "cannot tell the index kind of " + label + " from " + what +
-                         " (expected a unit of time or length; or set CsvOptions::index_kind)");
+                         " (expected a unit of time or length; or set the index kind, CsvOptions::index_kind)");
       }
     }
     if (unit != nullptr && ((kind == Kind::kTime && unit->si != "s") || (kind == Kind::kDepth && unit->si != "m"))) {
@@ -385,6 +400,7 @@ Dataset ParseCsvDataset(std::string_view text, const std::string& source, const 
                        "' expects");
     }
     data.index_name = c.name;
+    data.index_source_unit = c.unit_text;
     if (kind == Kind::kSample) {
       data.index_unit = "1";
     } else if (options.to_si || c.unit_text.empty()) {

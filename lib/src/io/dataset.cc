@@ -13,12 +13,34 @@ int Dataset::IndexOf(const std::string& n) const {
   return -1;
 }
 
+namespace {
+
+// `index_allowed`: the caller (Column) accepts the index by its name, so it is listed with the
+// channels; Find does not, and says so when it is asked for the index.
+[[noreturn]] void NoChannel(const Dataset& d, const std::string& n, bool index_allowed) {
+  std::string names;
+  for (const Channel& c : d.channels) names += (names.empty() ? "" : ", ") + c.name;
+  const bool has_index = d.index_kind != IndexKind::kSample;
+  if (has_index && !index_allowed && n == d.index_name) {
+    throw InputError(d.source + ": '" + n + "' is the index of the log, not a channel (channels: " + names + ")");
+  }
+  const std::string index = has_index && index_allowed ? "; index: " + d.index_name : std::string();
+  throw InputError(d.source + ": no channel '" + n + "' (channels: " + names + index + ")");
+}
+
+}  // namespace
+
 const Channel& Dataset::Find(const std::string& n) const {
   const int i = IndexOf(n);
   if (i >= 0) return channels[i];
-  std::string names;
-  for (const Channel& c : channels) names += (names.empty() ? "" : ", ") + c.name;
-  throw InputError(source + ": no channel '" + n + "' (channels: " + names + ")");
+  NoChannel(*this, n, false);
+}
+
+Channel Dataset::Column(const std::string& n) const {
+  const int i = IndexOf(n);
+  if (i >= 0) return channels[i];
+  if (index_kind != IndexKind::kSample && n == index_name) return Channel{index_name, index_unit, index_source_unit, index};
+  NoChannel(*this, n, true);
 }
 
 Channel& Dataset::Find(const std::string& n) {

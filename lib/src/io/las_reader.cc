@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -102,7 +103,8 @@ struct HeaderField {
 
 class LasParser {
  public:
-  LasParser(std::string_view text, const std::string& source) : cursor_(text), source_(source) {}
+  LasParser(std::string_view text, const std::string& source, const LasOptions& options)
+      : cursor_(text), source_(source), options_(options) {}
 
   Dataset Parse() {
     Line line;
@@ -135,7 +137,7 @@ class LasParser {
   struct Curve {
     std::string mnemonic;
     std::string unit_text;
-    std::string si;  // "" for a curve without a unit
+    std::string si;  // "" for a curve without a unit, or one kept unconverted (skip_unknown_units)
     double scale = 1.0;
     double offset = 0.0;
     std::vector<double> values;
@@ -240,6 +242,10 @@ class LasParser {
       }
     }
     const bool is_index = curves_.empty();
+    if (const auto given = options_.units.find(curve.mnemonic); given != options_.units.end()) {
+      curve.unit_text = given->second;  // the units map replaces what ~C says
+      used_units_.insert(given->first);
+    }
     if (!curve.unit_text.empty()) {
       std::string unit = curve.unit_text;
       // LAS writes feet as "F"; only on the index is that unambiguous (a TEMP.F curve is degF).
@@ -250,7 +256,11 @@ class LasParser {
         curve.scale = u.scale;
         curve.offset = u.offset;
       } catch (const InputError& e) {
-        throw InputError(At(line, f.unit_column) + "curve '" + curve.mnemonic + "': " + e.what());
+        if (is_index || !options_.skip_unknown_units) {
+          throw InputError(At(line, f.unit_column) + "curve '" + curve.mnemonic + "': " + e.what() +
+                           "; fix ~C, or give the curve's unit in the units map (LasOptions::units; a job's "
+                           "units = {" + curve.mnemonic + " = \"...\"})");
+        }
       }
     }
     if (is_index) {
@@ -270,6 +280,12 @@ class LasParser {
   }
 
   void CheckHeaderComplete(const Line& a_line) const {
+    for (const auto& [key, unit] : options_.units) {
+      if (!used_units_.count(key)) {
+        throw InputError(At(a_line) + "the units map (LasOptions::units; a job's units = {...}) names the curve '" +
+                         key + "', which ~C does not list (curves: " + CurveNames(0) + ")");
+      }
+    }
     if (!seen_v_) {
       throw InputError(At(a_line) + "~A before any ~V section (expected ~V with VERS. 2.0 and WRAP. NO first)");
     }
@@ -394,6 +410,7 @@ class LasParser {
     data.index_kind = index_kind_;
     data.index_name = curves_[0].mnemonic;
     data.index_unit = index_kind_ == IndexKind::kDepth ? "m" : "s";
+    data.index_source_unit = curves_[0].unit_text;
     if (reverse) {
       for (Curve& c : curves_) std::reverse(c.values.begin(), c.values.end());
     }
@@ -417,6 +434,8 @@ class LasParser {
 
   LineCursor cursor_;
   const std::string& source_;
+  const LasOptions& options_;
+  std::set<std::string> used_units_;  // keys of options_.units that named a curve
   char section_ = 0;
   size_t section_line_ = 0;
   size_t c_section_line_ = 0;
@@ -430,12 +449,14 @@ class LasParser {
 
 }  // namespace
 
-Dataset ParseLas(std::string_view text, const std::string& source) { return LasParser(text, source).Parse(); }
+Dataset ParseLas(std::string_view text, const std::string& source, const LasOptions& options) {
+  return LasParser(text, source, options).Parse();
+}
 
-Dataset ReadLas(const std::filesystem::path& path) {
+Dataset ReadLas(const std::filesystem::path& path, const LasOptions& options) {
   const std::string source = path.string();
   const std::string text = internal::ReadWholeFile(path);
-  return ParseLas(text, source);
+  return ParseLas(text, source, options);
 }
 
 }  // namespace derrick::io

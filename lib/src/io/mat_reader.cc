@@ -1,8 +1,12 @@
 #include "derrick/io/mat_reader.h"
 
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <fstream>
 #include <memory>
+#include <optional>
 #include <set>
 #include <system_error>
 
@@ -110,6 +114,106 @@ std::vector<double> ReadColumn(const matvar_t* var, size_t column) {
   return out;
 }
 
+// matio reads a truncated file without a word: the variable that was cut comes back with its
+// missing bytes never read (or not at all), and the variables after it are silently absent. Both
+// containers that matio reads element by element give every top-level element's size in its
+// header, so walking those headers finds a cut (or a corrupt size) before any value is used.
+// v7.3 files are HDF5, which checks its own structure (Mat_Open fails on a cut one).
+class ContainerCheck final {
+ public:
+  explicit ContainerCheck(const std::filesystem::path& path) : in_(path, std::ios::binary) {
+    std::error_code ec;
+    size_ = std::filesystem::file_size(path, ec);
+    if (ec) size_ = 0;
+  }
+
+  uintmax_t size() const { return size_; }
+
+  // The first bytes of the file (fewer if it is shorter).
+  std::string Head(size_t n) {
+    std::string out(n, '\0');
+    in_.clear();
+    in_.seekg(0);
+    in_.read(out.data(), static_cast<std::streamsize>(n));
+    out.resize(static_cast<size_t>(in_.gcount()));
+    return out;
+  }
+
+  // v5: a 128-byte header (text, subsystem offset, version, endian indicator "IM" or "MI"), then
+  // elements, each an 8-byte tag (type, byte count) and its data, padded to 8 bytes unless
+  // compressed. "" when every element ends within the file.
+  std::string V5Problem() {
+    const std::string header = Head(128);
+    if (header.size() < 128) return "its 128-byte MAT v5 header is cut short";
+    const bool swap = header[126] == 'M' && header[127] == 'I';
+    uintmax_t at = 128;
+    for (int element = 1; at < size_; ++element) {
+      if (size_ - at < 8) return Cut(element, at, 8, size_ - at);
+      const std::optional<std::array<uint32_t, 2>> tag = Words<2>(at, swap);
+      if (!tag) return "it cannot be read at byte " + std::to_string(at);
+      uint32_t type = (*tag)[0];
+      uint64_t bytes = (*tag)[1];
+      if ((type >> 16) != 0) {  // small data element: the byte count is in the tag's upper half
+        bytes = 0;
+        type &= 0xffff;
+      }
+      uintmax_t end = at + 8 + bytes;
+      if (end > size_) return Cut(element, at, 8 + bytes, size_ - at);
+      constexpr uint32_t kMiCompressed = 15;
+      if (type != kMiCompressed) end = std::min<uintmax_t>((end + 7) / 8 * 8, size_);
+      at = end;
+    }
+    return "";
+  }
+
+  // v4: no file header; each variable is a 20-byte header (type MOPT, rows, columns, imaginary
+  // flag, name length), its name, then rows x columns values (twice for complex ones).
+  std::string V4Problem() {
+    uintmax_t at = 0;
+    for (int element = 1; at < size_; ++element) {
+      if (size_ - at < 20) return Cut(element, at, 20, size_ - at);
+      std::optional<std::array<uint32_t, 5>> h = Words<5>(at, false);
+      if (!h) return "it cannot be read at byte " + std::to_string(at);
+      if ((*h)[0] / 1000 == 1 || (*h)[0] > 9999) h = Words<5>(at, true);  // M = 1: big-endian
+      static constexpr std::array<uint64_t, 6> kSize = {8, 4, 4, 2, 2, 1};  // P: precision
+      const uint32_t precision = ((*h)[0] / 10) % 10;
+      if ((*h)[0] > 9999 || precision >= kSize.size() || (*h)[3] > 1) {
+        return "variable " + std::to_string(element) + " (at byte " + std::to_string(at) +
+               ") has a header that is not MAT v4";
+      }
+      const uint64_t bytes = 20 + uint64_t{(*h)[4]} +
+                             uint64_t{(*h)[1]} * uint64_t{(*h)[2]} * kSize[precision] * ((*h)[3] ? 2 : 1);
+      if (at + bytes > size_) return Cut(element, at, bytes, size_ - at);
+      at += bytes;
+    }
+    return "";
+  }
+
+ private:
+  template <size_t N>
+  std::optional<std::array<uint32_t, N>> Words(uintmax_t at, bool swap) {
+    std::array<unsigned char, 4 * N> raw;
+    in_.clear();
+    in_.seekg(static_cast<std::streamoff>(at));
+    if (!in_.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(raw.size()))) return std::nullopt;
+    std::array<uint32_t, N> out;
+    for (size_t i = 0; i < N; ++i) {
+      const unsigned char* b = raw.data() + 4 * i;
+      out[i] = swap ? (uint32_t{b[0]} << 24 | uint32_t{b[1]} << 16 | uint32_t{b[2]} << 8 | b[3])
+                    : (uint32_t{b[3]} << 24 | uint32_t{b[2]} << 16 | uint32_t{b[1]} << 8 | b[0]);
+    }
+    return out;
+  }
+
+  static std::string Cut(int element, uintmax_t at, uint64_t needs, uintmax_t has) {
+    return "variable " + std::to_string(element) + " starts at byte " + std::to_string(at) + " and needs " +
+           std::to_string(needs) + " bytes, but the file ends " + std::to_string(has) + " bytes into it";
+  }
+
+  std::ifstream in_;
+  uintmax_t size_ = 0;
+};
+
 // One variable to read: a top-level one, or a field of a 1x1 struct ("name.field").
 struct Signal {
   std::string name;  // as the user sees it: "wob" or "s.x"
@@ -122,15 +226,34 @@ class MatFile final {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) Fail("no such file; expected a MATLAB .mat file");
     if (std::filesystem::is_directory(path, ec)) Fail("is a directory; expected a MATLAB .mat file");
+    ContainerCheck check(path);
+    if (check.size() == 0) Fail("the file is empty (0 bytes); expected a MATLAB .mat file");
+    const bool v5_header = check.Head(6) == "MATLAB";  // v5 and v7.3 files start with their text header
     mat_.reset(Mat_Open(path_.c_str(), MAT_ACC_RDONLY));
-    if (!mat_) Fail("not a MATLAB .mat file (v4, v5 or v7.3), or it cannot be read");
-    // matio opens an empty or unrecognised file as a (headerless) v4 file with no variables.
+    if (!mat_) {
+      if (v5_header) {
+        Fail("the file is truncated or corrupt: it starts like a MAT file, but matio cannot open it (" +
+             std::to_string(check.size()) + " bytes); expected a complete MATLAB .mat file");
+      }
+      Fail("not a MATLAB .mat file (v4, v5 or v7.3), or it cannot be read");
+    }
+    const enum mat_ft version = Mat_GetVersion(mat_.get());
+    const std::string problem = version == MAT_FT_MAT5 ? check.V5Problem()
+                                : version == MAT_FT_MAT4 ? check.V4Problem()
+                                                         : std::string();
+    if (!problem.empty()) {
+      Fail("the file is truncated or corrupt: " + problem + " (" + std::to_string(check.size()) +
+           " bytes in all); expected a complete MATLAB .mat file");
+    }
     while (matvar_t* info = Mat_VarReadNextInfo(mat_.get())) {
       infos_.emplace_back(info);
       names_ += (names_.empty() ? "" : ", ") + std::string(info->name ? info->name : "");
     }
     if (infos_.empty()) {
-      Fail("holds no variables (or is not a MAT file); expected at least one numeric vector");
+      Fail(version == MAT_FT_MAT5 && check.size() <= 128
+               ? "holds only a MAT v5 header and no variables: the file is truncated, or saved empty; "
+                 "expected at least one numeric vector"
+               : "holds no variables (or is not a MAT file); expected at least one numeric vector");
     }
   }
 
@@ -195,6 +318,12 @@ class MatFile final {
   std::map<std::string, VarPtr> read_;
 };
 
+std::string ReadNames(const Dataset& ds) {
+  std::string out = ds.index_kind == IndexKind::kSample ? std::string() : ds.index_name;
+  for (const Channel& c : ds.channels) out += (out.empty() ? "" : ", ") + c.name;
+  return out;
+}
+
 }  // namespace
 
 Dataset ReadMatDataset(const std::filesystem::path& path, const MatOptions& options) {
@@ -250,7 +379,8 @@ Dataset ReadMatDataset(const std::filesystem::path& path, const MatOptions& opti
       return &units::LookupUnit(it->second);
     } catch (const InputError&) {
       file.Fail("the unit '" + it->second + "' given for '" + it->first +
-                "' in MatOptions::units is unknown; expected a spelling of derrick/units/units.h");
+                "' in the units map (MatOptions::units; a job's units = {...}) is unknown; expected a "
+                "spelling of derrick/units/units.h");
     }
   };
 
@@ -275,6 +405,7 @@ Dataset ReadMatDataset(const std::filesystem::path& path, const MatOptions& opti
       }
       ds.index_kind = unit->si == "s" ? IndexKind::kTime : IndexKind::kDepth;
       ds.index_unit = std::string(unit->si);
+      ds.index_source_unit = options.units.at(index.name);
       for (double& v : ds.index) v = v * unit->scale + unit->offset;
     }
   }
@@ -308,8 +439,9 @@ Dataset ReadMatDataset(const std::filesystem::path& path, const MatOptions& opti
   }
   for (const auto& [key, unit] : options.units) {
     if (!used_units.count(key)) {
-      file.Fail("MatOptions::units gives a unit for '" + key +
-                "', which is not read; expected the name of a variable or channel that is read");
+      file.Fail("the units map (MatOptions::units; a job's units = {...}) gives a unit for '" + key +
+                "', which is not read; expected the name of a variable or channel that is read (read: " +
+                ReadNames(ds) + ")");
     }
   }
 

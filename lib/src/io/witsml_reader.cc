@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <set>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -260,8 +261,8 @@ struct IndexSpec {
 class LogParser final {
  public:
   LogParser(pugi::xml_node log, int number, const Locator& locator, const std::string& source,
-            const WitsmlOptions& options)
-      : log_(log), number_(number), loc_(locator), source_(source), options_(options) {}
+            const WitsmlOptions& options, std::set<std::string>* used_units)
+      : log_(log), number_(number), loc_(locator), source_(source), options_(options), used_units_(used_units) {}
 
   Dataset Parse() {
     ReadName();
@@ -398,6 +399,12 @@ class LogParser final {
       } else if (info != infos_.end()) {
         unit_offsets_[i] = OffsetOf(info->second.node);
       }
+      // The units map replaces the file's unit (after the consistency check above, which is about
+      // the file itself); messages still point at where the file gives the unit.
+      if (const auto given = options_.units.find(names_[i]); given != options_.units.end()) {
+        units_[i] = given->second;
+        used_units_->insert(given->first);
+      }
     }
   }
 
@@ -444,7 +451,9 @@ class LogParser final {
       Fail(unit_offsets_[index_column_], "the index curve " + Quote(name) + " has the unit " +
                                              Quote(units_[index_column_]) +
                                              ", which derrick does not know; expected a unit of "
-                                             "length (m, ft) or time (s, ms)");
+                                             "length (m, ft) or time (s, ms), or the curve's unit in "
+                                             "the units map (WitsmlOptions::units; a job's units = "
+                                             "{" + name + " = \"...\"})");
     }
     if (expected_si.empty()) {  // no <indexType>: the unit says what the index measures
       if (unit->si != "m" && unit->si != "s") {
@@ -493,8 +502,10 @@ class LogParser final {
         if (!options_.skip_unknown_units) {
           Fail(unit_offsets_[i], "curve " + Quote(col.name) + " has the unit " + Quote(units_[i]) +
                                      ", which derrick does not know (derrick/units/units.h); "
-                                     "expected a known unit, or "
-                                     "WitsmlOptions::skip_unknown_units to keep it unconverted");
+                                     "expected a known unit, or the curve's unit in the units "
+                                     "map (WitsmlOptions::units; a job's units = {" + col.name +
+                                     " = \"...\"}), or WitsmlOptions::skip_unknown_units to "
+                                     "keep it unconverted");
         }
       }
       const pugi::xml_node null_node =
@@ -638,6 +649,8 @@ class LogParser final {
     ds_.index_kind = index_.kind;
     ds_.index_name = names_[index_column_];
     ds_.index_unit = index_.si;
+    // A date-time index is written as stamps, so it has no unit of its own to keep.
+    ds_.index_source_unit = index_.date_time ? std::string() : units_[index_column_];
     const size_t n = ds_.index.size();
     if (index_.kind == IndexKind::kTime && n >= 2) {
       const double step = (ds_.index.back() - ds_.index.front()) / static_cast<double>(n - 1);
@@ -664,6 +677,7 @@ class LogParser final {
   const Locator& loc_;
   const std::string& source_;
   const WitsmlOptions& options_;
+  std::set<std::string>* used_units_;  // keys of options_.units that named a curve, over all logs
 
   Dataset ds_;
   std::unordered_map<std::string, CurveInfo> infos_;
@@ -719,8 +733,15 @@ std::vector<Dataset> ParseWitsmlLogs(std::string_view xml, const std::string& so
   }
   std::vector<Dataset> out;
   out.reserve(logs.size());
+  std::set<std::string> used_units;
   for (size_t i = 0; i < logs.size(); ++i) {
-    out.push_back(LogParser(logs[i], static_cast<int>(i + 1), loc, source, options).Parse());
+    out.push_back(LogParser(logs[i], static_cast<int>(i + 1), loc, source, options, &used_units).Parse());
+  }
+  for (const auto& [key, unit] : options.units) {
+    if (!used_units.count(key)) {
+      throw InputError(source + ": the units map (WitsmlOptions::units; a job's units = {...}) names the curve '" +
+                       key + "', which no log of the document has");
+    }
   }
   return out;
 }

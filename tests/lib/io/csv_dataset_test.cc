@@ -5,6 +5,7 @@
 #include <fstream>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "support/unit_constants.h"
 
@@ -166,6 +167,72 @@ TEST_CASE("CSV column_units overrides a header's unit; to_si = false keeps the f
   CHECK(r.Find("w").values[0] == 25.0);
   CHECK(r.Find("w").unit == "klb");
   CHECK(r.Find("ROP").unit == "1 ft");
+}
+
+TEST_CASE("CSV field-export headers: a space inside the brackets, quoted cells, units read, never guessed",
+          "[io][csv]") {
+  // The forms of the Utah FORGE 58-32 export ("Depth(ft)", "weight on bit (k-lbs)", "Temp Out( degF)",
+  // "Flow Out %"), written here so that the test runs without ../shared/data.
+  const std::string text =
+      "Depth(ft),\"weight on bit (k-lbs)\",Temp Out( degF),Rotary Speed [ rpm ],Flow Out %,WOB\n"
+      "100,25,212,120,50,7\n"
+      "101,30,32,60,51,8\n";
+  CsvOptions options;
+  options.index_column = "Depth";
+  const Dataset d = ParseCsvDataset(text, "forge_like.csv", options);
+  CHECK(d.index_source_unit == "ft");
+  CHECK(d.index[1] == Approx(101 * kFt).epsilon(kRel));
+  CHECK(d.Find("weight on bit").unit == "N");
+  CHECK(d.Find("weight on bit").source_unit == "k-lbs");
+  CHECK(d.Find("weight on bit").values[1] == Approx(30 * kKlb).epsilon(kRel));
+  CHECK(d.Find("Temp Out").unit == "K");
+  CHECK(d.Find("Temp Out").values[0] == Approx(373.15).epsilon(kRel));  // 212 degF boils water
+  CHECK(d.Find("Temp Out").values[1] == Approx(273.15).epsilon(kRel));  // 32 degF freezes it
+  CHECK(d.Find("Rotary Speed").values[0] == Approx(120 * kRpm).epsilon(kRel));
+  // No brackets, no unit: neither "%" at the end of a name nor a bare "WOB" is taken as a unit.
+  CHECK(d.Find("Flow Out %").unit.empty());
+  CHECK(d.Find("Flow Out %").values[0] == 50.0);
+  CHECK(d.Find("WOB").unit.empty());
+  CHECK(d.Find("WOB").values[0] == 7.0);
+  // The index is a column by its name too, with its unit (Dataset::Column), but not a channel.
+  const Channel depth = d.Column("Depth");
+  CHECK(depth.unit == "m");
+  CHECK(depth.source_unit == "ft");
+  CHECK(depth.values == d.index);
+  CHECK_THROWS_WITH(d.Find("Depth"), Contains("forge_like.csv") && Contains("'Depth' is the index"));
+  CHECK_THROWS_WITH(d.Column("Depht"), Contains("no channel 'Depht'") && Contains("index: Depth"));
+}
+
+TEST_CASE("CSV skip_unknown_units keeps a column whose unit is unknown unconverted; never the index",
+          "[io][csv]") {
+  const std::string text = "Depth (ft),ROP(1 ft),Total Gas (Euc),WOB (klb)\n100,36,0.5,25\n101,40,0.7,30\n";
+  CsvOptions options;
+  options.index_column = "Depth";
+  // By default the whole file is refused, naming the first such column.
+  CHECK_THROWS_WITH(ParseCsvDataset(text, "g.csv", options),
+                    Contains("g.csv:1:") && Contains("column 2 'ROP'") && Contains("'1 ft'") &&
+                        Contains("units = {\"ROP\""));
+  options.skip_unknown_units = true;
+  const Dataset d = ParseCsvDataset(text, "g.csv", options);
+  const Channel& gas = d.Find("Total Gas");
+  CHECK(gas.unit_unknown());
+  CHECK(gas.unit.empty());
+  CHECK(gas.source_unit == "Euc");
+  CHECK(gas.values == std::vector<double>{0.5, 0.7});  // as written
+  CHECK(d.Find("ROP").unit_unknown());
+  CHECK_FALSE(d.Find("WOB").unit_unknown());
+  CHECK(d.Find("WOB").values[0] == Approx(25 * kKlb).epsilon(kRel));
+  // The units map still gives such a column its unit, and then it is converted.
+  options.column_units = {{"ROP(1 ft)", "ft/h"}};
+  const Dataset given = ParseCsvDataset(text, "g.csv", options);
+  CHECK_FALSE(given.Find("ROP").unit_unknown());
+  CHECK(given.Find("ROP").values[0] == Approx(36 * kFt / 3600).epsilon(kRel));
+  // The index must always be in a known unit: the rows are placed by it.
+  CsvOptions index;
+  index.index_column = "Depth";
+  index.skip_unknown_units = true;
+  CHECK_THROWS_WITH(ParseCsvDataset("Depth (furlong),x\n1,2\n", "i.csv", index),
+                    Contains("i.csv:1:") && Contains("the index column 1 'Depth'") && Contains("'furlong'"));
 }
 
 TEST_CASE("CSV trailing delimiter: an unnamed empty column is dropped", "[io][csv]") {

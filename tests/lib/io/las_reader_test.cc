@@ -110,6 +110,50 @@ TEST_CASE("LAS 2.0 depth log: sections, NULL, units to SI", "[io][las]") {
   CHECK(std::isnan(gr.values[2]));  // -999.2500 equals NULL as a number
 }
 
+TEST_CASE("LAS index curve as a column: DEPT by its name, with its unit", "[io][las]") {
+  const Dataset d = ParseLas(kLog, "t.las");
+  CHECK(d.index_source_unit == "FT");
+  const Channel dept = d.Column("DEPT");
+  CHECK(dept.name == "DEPT");
+  CHECK(dept.unit == "m");
+  CHECK(dept.source_unit == "FT");
+  CHECK(dept.values == d.index);
+  CHECK(d.Column("RPM").values == d.Find("RPM").values);  // a channel is itself (RPM: no NaN to compare)
+  // Find is for channels: it says where DEPT went instead of "no channel".
+  CHECK_THROWS_WITH(d.Find("DEPT"), Contains("t.las") && Contains("'DEPT' is the index"));
+  CHECK_THROWS_WITH(d.Column("DEPTH"), Contains("no channel 'DEPTH'") && Contains("index: DEPT"));
+}
+
+TEST_CASE("LAS units map and unknown units: replaced, kept unconverted, or an error naming the curve",
+          "[io][las]") {
+  const std::string gas = Edited(" GR  .                   : 4  NO UNIT", " GR  .EUC                : 4  GAS COUNTS");
+  // By default an unknown unit is an error at the unit, naming the curve and how to give one.
+  CHECK_THROWS_WITH(ParseLas(gas, "t.las"), Contains(AtPos(gas, "EUC")) && Contains("curve 'GR'") &&
+                                               Contains("'EUC'") && Contains("units = {GR"));
+  // Kept unconverted: values as written, the file's spelling recorded.
+  const Dataset kept = ParseLas(gas, "t.las", {.skip_unknown_units = true});
+  CHECK(kept.Find("GR").unit_unknown());
+  CHECK(kept.Find("GR").source_unit == "EUC");
+  CHECK(kept.Find("GR").values[0] == 1.5);
+  CHECK(kept.Find("WOB").values[0] == Approx(25.0 * kKlb).epsilon(kRel));
+  // Given a unit, the curve is converted from it; a known unit can be replaced too (WOB logged in
+  // kN although ~C says KLB), and so can the index's.
+  const Dataset given = ParseLas(gas, "t.las", {.units = {{"GR", "%"}, {"WOB", "kN"}, {"DEPT", "m"}}});
+  CHECK(given.Find("GR").unit == "1");
+  CHECK(given.Find("GR").values[0] == Approx(0.015).epsilon(kRel));
+  CHECK(given.Find("WOB").source_unit == "kN");
+  CHECK(given.Find("WOB").values[0] == Approx(25.0e3).epsilon(kRel));
+  CHECK(given.index[0] == 1000.0);
+  // A key that names no curve, and an index that is still no length or time.
+  CHECK_THROWS_WITH(ParseLas(kLog, "t.las", {.units = {{"ROP", "ft/h"}}}),
+                    Contains(At(LineOf(kLog, "~A"))) && Contains("'ROP'") && Contains("DEPT"));
+  CHECK_THROWS_WITH(ParseLas(kLog, "t.las", {.units = {{"DEPT", "klb"}}}), Contains("'DEPT' is the index"));
+  // The index's unit must be known even when the others may be kept unconverted.
+  const std::string odd_index = Edited(" DEPT.FT ", " DEPT.XX ");
+  CHECK_THROWS_WITH(ParseLas(odd_index, "t.las", {.skip_unknown_units = true}),
+                    Contains(AtPos(odd_index, "XX")) && Contains("'XX'"));
+}
+
 TEST_CASE("LAS time log: TIME in s gives kTime with its sample time; ETIM in min", "[io][las]") {
   const std::string time_log = Edited(" DEPT.FT ", " TIME.S  ");
   const Dataset t = ParseLas(time_log, "t.las");

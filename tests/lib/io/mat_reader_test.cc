@@ -6,9 +6,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <numbers>
+#include <set>
+#include <iterator>
 #include <string>
+#include <string_view>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -49,8 +53,9 @@ class TempDir final {
 // Writes variables with matio itself, so that the files are what MATLAB-compatible tools write.
 class MatWriter final {
  public:
-  explicit MatWriter(const std::filesystem::path& path, mat_ft version = MAT_FT_MAT5)
-      : mat_(Mat_CreateVer(path.c_str(), nullptr, version)) {}
+  explicit MatWriter(const std::filesystem::path& path, mat_ft version = MAT_FT_MAT5,
+                     matio_compression compression = MAT_COMPRESSION_NONE)
+      : mat_(Mat_CreateVer(path.c_str(), nullptr, version)), compression_(compression) {}
   ~MatWriter() {
     if (mat_) Mat_Close(mat_);
   }
@@ -130,11 +135,12 @@ class MatWriter final {
   }
   void Put(matvar_t* var) {
     REQUIRE(var != nullptr);
-    REQUIRE(Mat_VarWrite(mat_, var, MAT_COMPRESSION_NONE) == 0);
+    REQUIRE(Mat_VarWrite(mat_, var, compression_) == 0);
     Mat_VarFree(var);
   }
 
   mat_t* mat_;
+  matio_compression compression_;
 };
 
 // Signals of five rows, plus what a real log file also holds: a scalar parameter, a complex
@@ -331,7 +337,7 @@ TEST_CASE("MAT errors name the file and the variable", "[io][mat]") {
     CHECK_THAT(ReadError(text), Contains(text.string()) && Contains("not a MATLAB .mat file"));
     const auto empty = dir / "empty.mat";
     std::ofstream{empty};
-    CHECK_THAT(ReadError(empty), Contains(empty.string()) && Contains("no variables"));
+    CHECK_THAT(ReadError(empty), Contains(empty.string()) && Contains("the file is empty"));
     CHECK_THAT(ReadError(dir / "missing.mat"), Contains("missing.mat") && Contains("no such file"));
   }
   SECTION("nothing that can be a channel") {
@@ -342,6 +348,107 @@ TEST_CASE("MAT errors name the file and the variable", "[io][mat]") {
       w.Write<double>("Ts", 1, 1, {0.1});
     }
     CHECK_THAT(ReadError(only), Contains("no real numeric vector"));
+  }
+}
+
+std::string Bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+void WriteBytes(const std::filesystem::path& path, std::string_view bytes) {
+  std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+using VariableWriter = std::function<void(MatWriter&)>;
+
+// Every prefix of a good file, as an interrupted copy or download leaves it, must be refused: matio
+// itself reads the variables before the cut, returns the cut one with bytes it never read, and
+// drops the rest, so without the reader's own check a cut file yields wrong data or a "missing
+// variable" far from the cause. The one exception is a cut right after a variable: that prefix is
+// a complete file with fewer variables, byte for byte what writing only those gives; the sizes of
+// such files, written here with matio, are those boundaries.
+void CheckEveryCut(const TempDir& dir, mat_ft version, matio_compression compression,
+                   const std::vector<VariableWriter>& variables) {
+  std::set<size_t> boundaries;
+  size_t header_only = 0;  // the size of a file without variables (v5: its 128-byte header)
+  std::string bytes;
+  for (size_t k = 0; k <= variables.size(); ++k) {
+    const auto path = dir / ("first_" + std::to_string(k) + ".mat");
+    {
+      MatWriter w(path, version, compression);
+      REQUIRE(w.ok());
+      for (size_t i = 0; i < k; ++i) variables[i](w);
+    }
+    bytes = Bytes(path);
+    boundaries.insert(bytes.size());
+    if (k == 0) header_only = bytes.size();
+  }
+  REQUIRE(bytes.size() > 128);
+  REQUIRE_NOTHROW(ReadMatDataset(dir / ("first_" + std::to_string(variables.size()) + ".mat")));
+  const auto cut = dir / "cut.mat";
+  for (size_t n = 1; n < bytes.size(); ++n) {
+    WriteBytes(cut, std::string_view(bytes).substr(0, n));
+    INFO("cut after " << n << " of " << bytes.size() << " bytes");
+    if (n == header_only) {
+      // No variable at all: a header saved alone cannot be told from a cut one, and the message says both.
+      CHECK_THAT(ReadError(cut), Contains("no variables") && Contains("truncated, or saved empty"));
+      continue;
+    }
+    if (boundaries.count(n)) {
+      // A complete shorter file: it may still be refused for what it holds (no channel), but it is not cut.
+      try {
+        ReadMatDataset(cut);
+      } catch (const InputError& e) {
+        CHECK_THAT(e.what(), !Contains("truncated"));
+      }
+      continue;
+    }
+    const std::string error = ReadError(cut);
+    INFO(error);
+    CHECK_THAT(error, Contains(cut.string()));
+    // v5 files start with the text "MATLAB": from there on the message says what happened. Shorter
+    // cuts, and cuts of a v4 file (which has no file header), are at least refused.
+    if (version == MAT_FT_MAT5 && n >= 6) CHECK_THAT(error, Contains("truncated"));
+  }
+}
+
+const std::vector<VariableWriter> kThreeSignals = {
+    [](MatWriter& w) { w.Write<double>("t", 5, 1, {0, 10, 20, 30, 40}); },
+    [](MatWriter& w) { w.Write<double>("wob", 5, 1, {10, 20, kNaN, 40, 50}); },
+    [](MatWriter& w) { w.Write<double>("m", 5, 2, {1, 2, 3, 4, 5, 0.1, 0.2, 0.3, 0.4, 0.5}); },
+};
+
+TEST_CASE("MAT truncated files are refused at every cut, naming the file", "[io][mat]") {
+  TempDir dir;
+  SECTION("v5, uncompressed, with every kind of variable") {
+    CheckEveryCut(dir, MAT_FT_MAT5, MAT_COMPRESSION_NONE,
+                  {[](MatWriter& w) { w.Write<double>("t", 1, 5, {0, 10, 20, 30, 40}); },
+                   [](MatWriter& w) { w.Write<float>("rpm", 5, 1, {60, 120, 0, 30, 90}); },
+                   [](MatWriter& w) { w.Write<int32_t>("count", 5, 1, {-2, -1, 0, 1, 2}); },
+                   [](MatWriter& w) { w.Write<double>("Ts", 1, 1, {0.01}); },
+                   [](MatWriter& w) { w.WriteComplex("z", {1, 2, 3, 4, 5}, {1, 1, 1, 1, 1}); },
+                   [](MatWriter& w) { w.WriteCell("c", {1, 2, 3, 4, 5}); },
+                   [](MatWriter& w) { w.WriteText("label", "step test"); },
+                   [](MatWriter& w) { w.WriteSparse("sp"); },
+                   [](MatWriter& w) { w.WriteStruct("s", {5, 4, 3, 2, 1}); }});
+  }
+  SECTION("v5, compressed") { CheckEveryCut(dir, MAT_FT_MAT5, MAT_COMPRESSION_ZLIB, kThreeSignals); }
+  SECTION("v4") { CheckEveryCut(dir, MAT_FT_MAT4, MAT_COMPRESSION_NONE, kThreeSignals); }
+  SECTION("a v5 element whose size runs past the end is corrupt; the message says where") {
+    const auto path = dir / "log.mat";
+    {
+      MatWriter w(path);
+      WriteSignals(w);
+    }
+    std::string bytes = Bytes(path);
+    // The first element's tag is at byte 128 (after the header): type, then its byte count, both
+    // little-endian 32-bit; make the count claim a gigabyte.
+    bytes[132] = 0, bytes[133] = 0, bytes[134] = 0, bytes[135] = 0x40;
+    const auto bad = dir / "corrupt.mat";
+    WriteBytes(bad, bytes);
+    CHECK_THAT(ReadError(bad), Contains(bad.string()) && Contains("truncated or corrupt") &&
+                                   Contains("variable 1 starts at byte 128"));
   }
 }
 

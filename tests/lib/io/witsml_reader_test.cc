@@ -189,6 +189,28 @@ TEST_CASE("WITSML unknown units: an error naming the curve, or kept unconverted"
   CHECK(log.Find("WOB").unit == "N");  // known units are still converted
 }
 
+TEST_CASE("WITSML units map: a curve's unit replaced or given; the index is a column by its name",
+          "[io][witsml]") {
+  std::string xml = Replace(kDepthLog, "<unit>c/s</unit>", "<unit>Euc</unit>");
+  xml = Replace(xml, "m,kN,c/s,unitless", "m,kN,Euc,unitless");
+  // Given a unit, the curve is converted from it (RPM is in c/s, whatever the file says).
+  const Dataset log = ParseWitsmlLogs(xml, "fixture.xml", {.units = {{"RPM", "c/s"}}}).at(0);
+  CHECK(log.Find("RPM").unit == "rad/s");
+  CHECK(log.Find("RPM").values[0] == Approx(2.0 * kTwoPi).epsilon(1e-15));
+  // A known unit can be replaced too, here WOB's kN by klb.
+  const Dataset klb = ParseWitsmlLogs(kDepthLog, "fixture.xml", {.units = {{"WOB", "klb"}}}).at(0);
+  CHECK(klb.Find("WOB").values[0] == Approx(12.5e3 * kLbf).epsilon(1e-12));
+  // A key that no log has is an error naming it.
+  CHECK_THAT(ParseError(kDepthLog, {.units = {{"ROP", "m/h"}}}), Contains("fixture.xml") && Contains("'ROP'"));
+  // The index curve by its mnemonic, in metres, with the file's unit.
+  const Dataset plain = ParseWitsmlLogs(kDepthLog, "fixture.xml").at(0);
+  CHECK(plain.index_source_unit == "m");
+  const Channel depth = plain.Column("DEPTH");
+  CHECK(depth.unit == "m");
+  CHECK(depth.values == std::vector<double>{1000.0, 1000.5, 1001.25});
+  CHECK_THROWS_WITH(plain.Find("DEPTH"), Contains("'DEPTH' is the index"));
+}
+
 TEST_CASE("WITSML malformed documents: InputError with line:column and what was expected",
           "[io][witsml]") {
   SECTION("not XML") {
@@ -340,6 +362,13 @@ TEST_CASE("WITSML Volve ReamData depth log", "[io][witsml][data]") {
   CHECK(log.index.back() == 2373.0);
   CHECK(log.Find("TOTGAS_AVG").unit.empty());
   CHECK(log.Find("TOTGAS_AVG").source_unit == "Euc");
+  CHECK(log.Find("TOTGAS_AVG").unit_unknown());
+  // The three curves in 'Euc' are the only ones kept unconverted; every other unit is known.
+  int unknown = 0;
+  for (const Channel& c : log.channels) unknown += c.unit_unknown();
+  CHECK(unknown == 3);
+  CHECK(log.Column("Depth").values == log.index);  // the depth index by its mnemonic
+  CHECK(log.Column("Depth").unit == "m");
   CHECK(log.Find("MROUT").unit == "ohm.m");  // mud resistivity, a known unit
   // c/s -> rad/s, and N stays N; the reference is the raw text times 2*pi.
   CHECK(log.Find("BIT_RPM_MAX").values[0] ==

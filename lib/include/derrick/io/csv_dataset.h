@@ -22,7 +22,9 @@
 // trailing bracket is read as a unit: "Flow Out %" is a column called "Flow Out %" with no unit.
 // Units go through units::LookupUnit, so "k-lbs", "KPa", "gal/min", "bbls" and "degF" all work;
 // Channel::unit is the SI unit and Channel::source_unit the spelling in the file. A column without
-// a unit keeps its values as written, with unit "" (unknown or unitless).
+// a unit keeps its values as written, with unit "" (unknown or unitless). A unit LookupUnit does
+// not know is an InputError unless CsvOptions::skip_unknown_units keeps the column unconverted.
+// Units are never guessed from a bare name: "Flow Out %" and "WOB" have no unit.
 //
 // Column names. A column is called by its name without the unit. Files that log a quantity twice,
 // in two units ("Depth(ft)" and "Depth(m)"), would then have two columns called "Depth": the first
@@ -62,7 +64,8 @@
 // saying what was expected: an empty file or no data rows, a row with the wrong number of cells, a
 // cell that is neither a number nor a null value (or overflows in SI, like 1e308 klb), an index
 // that is null, duplicate or decreasing,
-// an unknown unit (at line 1), an unclosed quote, an option that makes no sense.
+// an unknown unit (at line 1; with skip_unknown_units only on the index column), an unclosed quote,
+// an option that makes no sense.
 //
 // The file is read into memory once; lines are split by fast-cpp-csv-parser's io::LineReader and
 // its quote policy (DESIGN.md §2: no hand-written CSV reader). A line longer than 16 MiB is an
@@ -94,6 +97,12 @@ struct CsvOptions {
   /// SI, and index_unit is the file's spelling); unknown units are then accepted. The index kind
   /// is still inferred from a known unit.
   bool to_si = true;
+  /// With to_si: false makes a unit units::LookupUnit does not know an InputError naming the
+  /// column; true keeps such a column with its values as written, unit "" and source_unit the
+  /// header's spelling (Channel::unit_unknown), so that one odd column ("ROP(1 ft)") does not make
+  /// the whole file unreadable for a program that never uses it. The index column's unit must
+  /// always be known.
+  bool skip_unknown_units = false;
   /// Cell texts (after trimming and unquoting) read as a missing sample, NaN.
   std::vector<std::string> null_values = {"", "NaN", "nan", "-999.25"};
   /// Unit to use for a column instead of its header's, keyed by the whole header cell or the

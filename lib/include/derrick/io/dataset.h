@@ -10,11 +10,20 @@ namespace derrick::io {
 /// (`unit` is then the SI unit, e.g. "N" for a column logged in klb); `source_unit` keeps the
 /// spelling the file used. A missing sample (a LAS/WITSML null value, an empty CSV cell) is NaN
 /// until preprocessing removes or interpolates it.
+///
+/// A unit the importer does not know (WITSML's "Euc", a CSV header's "(1 ft)") is an error by
+/// default; an importer told to skip unknown units (CsvOptions, LasOptions and WitsmlOptions::
+/// skip_unknown_units) keeps such a channel with its values as written, `unit` "" and
+/// `source_unit` the file's spelling: unit_unknown() is then true, and a program must not use the
+/// channel as a physical quantity (apps/identify/experiment_spec.h: UseChannel refuses it).
 struct Channel {
   std::string name;
   std::string unit;         ///< SI unit of `values` ("1" dimensionless, "" unknown/unitless)
   std::string source_unit;  ///< as written in the file
   std::vector<double> values;
+
+  /// The file gave a unit that was not converted because derrick does not know it.
+  bool unit_unknown() const { return unit.empty() && !source_unit.empty(); }
 };
 
 /// What the rows of a dataset are indexed by.
@@ -36,6 +45,7 @@ struct Dataset {
   IndexKind index_kind = IndexKind::kSample;
   std::string index_name = "sample";
   std::string index_unit = "1";     ///< SI: "s", "m" or "1"
+  std::string index_source_unit;    ///< the index's unit as the file wrote it ("FT", "ms"); "" if none
   std::vector<double> index;        ///< one entry per row
   double sample_time = 0.0;         ///< s, > 0 when the rows are uniform in time; 0 = not uniform / unknown
   std::vector<Channel> channels;
@@ -46,6 +56,12 @@ struct Dataset {
   Channel& Find(const std::string& name);
   /// Its position, or -1.
   int IndexOf(const std::string& name) const;
+  /// A column by the name the file gives it: a channel, or the index itself when `name` is
+  /// index_name (a LAS log's DEPT, a WITSML <indexCurve>, a CSV index_column), returned as a
+  /// Channel with unit index_unit and source_unit index_source_unit, so that a job can name the
+  /// depth of a depth log like any curve. A copy: use Find for a channel in a loop. Throws
+  /// InputError like Find, listing the index too.
+  Channel Column(const std::string& name) const;
   /// Throws InputError (naming `source`) if an invariant does not hold.
   void Validate() const;
 };

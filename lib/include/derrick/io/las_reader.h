@@ -28,7 +28,12 @@
 //        TIME or ETIM in a unit of time gives kTime in seconds; any other first mnemonic is
 //        read by its unit (length or time). For the index curve only, "F" and "FEET" mean feet, as
 //        North American LAS files write it ("DEPT.F"); elsewhere "F" stays unknown, since "TEMP.F"
-//        is Fahrenheit. Every other curve becomes a Channel named by its mnemonic.
+//        is Fahrenheit. Every other curve becomes a Channel named by its mnemonic. LasOptions::
+//        units replaces a curve's unit (and is the way to give one to a curve ~C leaves without);
+//        a unit LookupUnit does not know is an InputError unless LasOptions::skip_unknown_units
+//        keeps the curve unconverted (never for the index). Dataset::index_name is the index
+//        curve's mnemonic and index_source_unit its unit as written; Dataset::Column finds the
+//        index by that name like any curve ("DEPT").
 //   ~P, ~O, and any other section are skipped.
 //   ~A   The data, last in the file: one row per line, as many space- or tab-separated numbers as
 //        ~C has curves. A value equal to NULL becomes NaN (compared as numbers, so -999.2500
@@ -48,7 +53,8 @@
 // (1-based; the column counts bytes) or, for what is missing from the whole file,
 // "<source>:<line>: " at the line where it was needed. The message names the curve where there is
 // one and says what was expected: a missing ~V, ~C or ~A section (or VERS, WRAP), a version other
-// than 2.0, WRAP YES, a header line without a '.', a duplicate curve mnemonic, an unknown unit, an
+// than 2.0, WRAP YES, a header line without a '.', a duplicate curve mnemonic, an unknown unit, a
+// LasOptions::units key that names no curve, an
 // index curve that is neither depth nor time, an ~A line with the wrong number of values (naming
 // the curves that have no data on it), a truncated last line, a non-numeric or non-finite value
 // (or one that overflows in SI),
@@ -58,6 +64,7 @@
 // commas. The whole file is held in memory.
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <string_view>
 
@@ -65,13 +72,26 @@
 
 namespace derrick::io {
 
+struct LasOptions {
+  /// Curve mnemonic (as ~C spells it, case-sensitive) -> unit spelling of derrick/units/units.h,
+  /// replacing the unit ~C gives: for a curve whose unit is missing, wrong or unknown ("GAS.EUC").
+  /// The values are converted from this unit. The index curve may be given one too (it must still
+  /// be a length or a time). A key that names no curve of ~C is an InputError, so that a typo
+  /// does not go unnoticed.
+  std::map<std::string, std::string> units;
+  /// false: a curve whose unit units::LookupUnit does not know is an InputError naming it. true:
+  /// such a curve is kept with its values as written, unit "" and source_unit the file's spelling
+  /// (Channel::unit_unknown). The index curve's unit must always be known.
+  bool skip_unknown_units = false;
+};
+
 /// Reads the LAS 2.0 file at `path` (see the file comment). `source` in messages and in
 /// Dataset::source is `path`. Throws InputError if the file cannot be read or is not a valid
 /// unwrapped LAS 2.0 log.
-Dataset ReadLas(const std::filesystem::path& path);
+Dataset ReadLas(const std::filesystem::path& path, const LasOptions& options = {});
 
 /// The same, from text already in memory. `source` names the text in messages and in
 /// Dataset::source (a path, "stdin", a test fixture's name). Never reads or writes files.
-Dataset ParseLas(std::string_view text, const std::string& source);
+Dataset ParseLas(std::string_view text, const std::string& source, const LasOptions& options = {});
 
 }  // namespace derrick::io

@@ -42,9 +42,14 @@
 // an entry for a variable that is not read, is an InputError: a typo in a unit map should not go
 // unnoticed.
 //
-// Errors: a missing file, a file that is not a MAT file or holds no variables, and every problem
-// above throw derrick::InputError naming the file and the variable. Dataset::name is the file's
-// stem and Dataset::source its path.
+// Errors: a missing or empty file, a file that is not a MAT file or holds no variables, and every
+// problem above throw derrick::InputError naming the file and the variable. A truncated or
+// corrupt file is refused before anything is read, with "the file is truncated or corrupt" and
+// where it ends: matio itself reads a cut v4 or v5 file without complaint, returning the cut
+// variable with bytes it never read and dropping the ones after it, so the reader first walks the
+// file's element headers (v4, v5; a v7.3 file is HDF5, which checks its own structure).
+// Dataset::name is the file's stem and Dataset::source its path; Dataset::index_source_unit is the
+// index variable's entry in `units` ("" without one).
 
 #include <filesystem>
 #include <map>

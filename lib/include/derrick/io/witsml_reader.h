@@ -54,13 +54,16 @@
 // "Euc", "A", "J" and "s/m", for example) is an InputError naming the curve, because silently
 // mixing converted and unconverted curves is how a psi column ends up read as Pa. Set
 // WitsmlOptions::skip_unknown_units to keep such curves with their values as written, unit ""
-// and source_unit the file's spelling. The index curve's unit must always be known.
+// and source_unit the file's spelling (Channel::unit_unknown), or WitsmlOptions::units to give
+// the curve a unit. The index curve's unit must always be known. Dataset::index_source_unit is the
+// index curve's unit as written, and Dataset::Column finds the index by its mnemonic.
 //
 // The whole document is held in memory (pugixml DOM); a 20 MB export needs about 3x that. Time
 // stamps are read as UTC when they carry no offset; the index is relative, so only a log mixing
 // stamps with and without offsets would be affected.
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -71,8 +74,14 @@ namespace derrick::io {
 
 struct WitsmlOptions {
   /// false: a curve with a unit units::LookupUnit does not know is an InputError naming the curve.
-  /// true: such a curve is kept unconverted, with unit "" and source_unit as written in the file.
+  /// true: such a curve is kept unconverted, with unit "" and source_unit as written in the file
+  /// (Channel::unit_unknown).
   bool skip_unknown_units = false;
+  /// Curve mnemonic -> unit spelling of derrick/units/units.h, replacing the unit the file gives
+  /// (<unitList> / <logCurveInfo>), in every log of the document that has the curve; the values
+  /// are converted from this unit. For a curve whose unit the file gets wrong or derrick does not
+  /// know. A key that no log has is an InputError, so that a typo does not go unnoticed.
+  std::map<std::string, std::string> units;
 };
 
 /// Reads every <log> of the WITSML 1.4.1.x document at `path`, in document order. Throws
