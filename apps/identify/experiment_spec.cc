@@ -1,6 +1,7 @@
 #include "identify/experiment_spec.h"
 
 #include <algorithm>
+#include <map>
 
 #include "derrick/input_error.h"
 #include "derrick/io/csv_dataset.h"
@@ -8,6 +9,7 @@
 #include "derrick/io/mat_reader.h"
 #include "derrick/io/preprocessing.h"
 #include "derrick/io/witsml_reader.h"
+#include "derrick/units/units.h"
 #include "identify/prototype_logs.h"
 
 namespace derrick::app {
@@ -43,33 +45,78 @@ io::Dataset LoadDataset(const JobTable& t) {
   }
   const std::filesystem::path file = t.InputFile("file");
   const std::string format = FormatOf(t, file);
+  // units = {column = "unit"}: every format. Each spelling is checked here, at its line in the job;
+  // a key that names no column of the file is the reader's error (it knows the columns).
+  std::map<std::string, std::string> units;
+  if (const auto u = t.OptionalTable("units")) {
+    for (const std::string& column : u->Keys()) {
+      const std::string unit = u->String(column);
+      try {
+        units::LookupUnit(unit);
+      } catch (const InputError& e) {
+        u->Fail(column, e.what());
+      }
+      units[column] = unit;
+    }
+  }
+  // Curves whose unit derrick does not know are kept unconverted (Channel::unit_unknown): only the
+  // columns a job uses must have a known unit, and UseChannel checks those.
+  io::Dataset d;
   if (format == "csv") {
     io::CsvOptions o;
     o.index_column = t.String("index_column", "");
     o.sample_time = t.Positive("sample_time", 0.0, true);
-    if (const auto units = t.OptionalTable("units")) {
-      for (const std::string& column : units->Keys()) o.column_units[column] = units->String(column);
-    }
-    return io::ReadCsvDataset(file, o);
-  }
-  if (format == "las") return io::ReadLas(file);
-  if (format == "mat") {
+    o.column_units = units;
+    o.skip_unknown_units = true;
+    d = io::ReadCsvDataset(file, o);
+  } else if (format == "las") {
+    d = io::ReadLas(file, {.units = units, .skip_unknown_units = true});
+  } else if (format == "mat") {
     io::MatOptions o;
     o.index_variable = t.String("index_column", "");
     o.sample_time = t.Positive("sample_time", 0.0, true);
-    return io::ReadMatDataset(file, o);
+    o.units = units;
+    d = io::ReadMatDataset(file, o);
+  } else {
+    std::vector<io::Dataset> logs = io::ReadWitsmlLogs(file, {.skip_unknown_units = true, .units = units});
+    if (!t.Has("log")) {
+      if (logs.size() != 1) t.Fail("file", "holds " + std::to_string(logs.size()) + " logs: choose one with log = \"name\"");
+      d = std::move(logs.front());
+    } else {
+      const std::string name = t.String("log");
+      const auto it = std::find_if(logs.begin(), logs.end(), [&](const io::Dataset& l) { return l.name == name; });
+      if (it == logs.end()) t.Fail("log", "no log named '" + name + "' in the file");
+      d = std::move(*it);
+    }
   }
-  std::vector<io::Dataset> logs = io::ReadWitsmlLogs(file);
-  if (!t.Has("log")) {
-    if (logs.size() == 1) return logs.front();
-    t.Fail("file", "holds " + std::to_string(logs.size()) + " logs: choose one with log = \"name\"");
+  // Every use of a log (a time step, a depth interval, a fit) needs two rows; one row would
+  // otherwise surface later as a vaguer "no uniform time step" or "too few samples".
+  if (d.rows() < 2) {
+    t.Fail("file", d.source + ": holds only " + std::to_string(d.rows()) + (d.rows() == 1 ? " data row" : " data rows") +
+                       "; expected at least 2 rows (a time step or a depth interval needs two)");
   }
-  const std::string name = t.String("log");
-  for (io::Dataset& d : logs) {
-    if (d.name == name) return d;
+  return d;
+}
+
+io::Channel UseChannel(const JobTable& t, std::string_view key, const std::string& name, const io::Dataset& data,
+                       std::string_view expected_si, bool allow_index) {
+  io::Channel c;
+  try {
+    c = allow_index ? data.Column(name) : data.Find(name);
+  } catch (const InputError& e) {
+    t.Fail(key, e.what());
   }
-  t.Fail("log", "no log named '" + name + "' in the file");
-  return {};
+  if (c.unit_unknown()) {
+    t.Fail(key, data.source + ": the column '" + name + "' has the unit '" + c.source_unit +
+                    "', which derrick does not know (derrick/units/units.h), so its values cannot be used; "
+                    "give its unit in the same table: units = {\"" + name + "\" = \"...\"}");
+  }
+  if (!expected_si.empty() && !c.unit.empty() && c.unit != expected_si) {
+    t.Fail(key, data.source + ": the column '" + name + "' is in '" + c.source_unit + "' (SI: " + c.unit +
+                    "); expected a unit of " + std::string(expected_si) +
+                    " here (or give the column's true unit in units = {...})");
+  }
+  return c;
 }
 
 std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
@@ -83,15 +130,8 @@ std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
     e.input = t.String("input", d.channels.size() == 2 ? d.channels[0].name : "");
     e.output = t.String("output", d.channels.size() == 2 ? d.channels[1].name : "");
     if (e.input.empty() || e.output.empty()) t.Fail({}, "give input and output (channel names of the data)");
-    for (const std::string& c : {e.input, e.output}) {
-      if (d.IndexOf(c) < 0) {
-        try {
-          d.Find(c);
-        } catch (const InputError& err) {
-          t.Fail(c == e.input ? "input" : "output", err.what());
-        }
-      }
-    }
+    UseChannel(t, "input", e.input, d);
+    UseChannel(t, "output", e.output, d);
     if (t.Has("segment")) {
       const std::vector<double> seg = t.Numbers("segment");
       if (seg.size() != 2 || !(seg[1] > seg[0])) t.Fail("segment", "must be [from, to] with to > from");
@@ -134,7 +174,8 @@ std::string ExperimentHelp() {
          "  generate = \"prototype_case1\" | \"prototype_case2\" (derrick's prototype model, 10.4.2; duration = 100,\n"
          "    log_interval = 0.02, load_mass = 100, seed = 1), or file = \"...\" (relative to the job file) with\n"
          "    format = \"auto\" | \"csv\" | \"las\" | \"witsml\" | \"mat\", log = \"name\" (WITSML), index_column, sample_time,\n"
-         "    units = { column = \"unit\" } (CSV: units for headers that have none)\n"
+         "    units = { column = \"unit\" } (every format: the unit of a column, LAS/WITSML curve or MAT variable,\n"
+         "    replacing the file's; a column whose unit derrick does not know can be used only with one)\n"
          "  input, output (channel names); segment = [from, to] (index, SI); nulls = \"fail\" | \"interpolate\" |\n"
          "  \"remove\"; resample = dt (s); detrend = \"none\" | \"mean\" | \"linear\"\n";
 }

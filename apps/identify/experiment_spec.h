@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "derrick/io/dataset.h"
@@ -15,7 +16,8 @@ namespace derrick::app {
 ///   name = "case1"; role = "estimation" | "validation"; group = "case1" (models are fitted per group)
 ///   generate = "prototype_case1" | "prototype_case2"    # derrick's prototype model (10.4.2), or
 ///   file = "log.csv"; format = "auto" | "csv" | "las" | "witsml" | "mat"; log = "GenTime" (WITSML)
-///   index_column = "time" (CSV); sample_time = 0.02 (s, when the file has no time index)
+///   index_column = "time" (CSV, MAT); sample_time = 0.02 (s, when the file has no time index)
+///   units = {u = "V", "ROP(1 ft)" = "ft/h"} (any format: a column's unit, replacing the file's)
 ///   input = "motor_torque_reference"; output = "hook_speed"
 ///   segment = [from, to] (index units, SI); nulls = "interpolate" | "remove" | "fail";
 ///   resample = 0.02 (s); detrend = "none" | "mean" | "linear"
@@ -32,9 +34,23 @@ struct ExperimentSpec {
 std::vector<ExperimentSpec> ReadExperiments(const JobTable& root);
 
 /// The dataset a job table names, without preprocessing: generate = "prototype_case1" | …, or file =
-/// (relative to the job file) with format, units = {column = "unit"} (CSV), index_column, sample_time,
-/// log (WITSML). Shared by the identify and fit-rop jobs.
+/// (relative to the job file) with format, units = {column = "unit"} (every format: a CSV column, a
+/// LAS or WITSML curve mnemonic or a MAT variable, and the unit replaces the file's), index_column
+/// and sample_time (CSV, MAT), log (WITSML). Shared by the identify and fit-rop jobs.
+///
+/// A column whose unit derrick does not know (WITSML "Euc", a CSV "ROP(1 ft)") does not stop the
+/// file from being read: it is kept unconverted (io::Channel::unit_unknown), and only a job that
+/// uses it fails, in UseChannel. A file with fewer than 2 rows is an InputError at `file`.
 io::Dataset LoadDataset(const JobTable& t);
+
+/// The column `name` of `data`, which the job key `key` of `t` names, checked for use as a signal:
+/// a channel, or with `allow_index` the log's index by its name (io::Dataset::Column: a LAS DEPT,
+/// a WITSML index curve). Throws InputError at the key, naming the file, when there is no such
+/// column, when derrick does not know its unit (naming the curve and the unit, and saying how to
+/// give one with units = {...}), or, with `expected_si`, when its unit measures another quantity
+/// ("kg" where "N" is expected). A column without any unit is taken to be in SI already.
+io::Channel UseChannel(const JobTable& t, std::string_view key, const std::string& name, const io::Dataset& data,
+                       std::string_view expected_si = {}, bool allow_index = false);
 
 /// The help text of [[experiment]].
 std::string ExperimentHelp();

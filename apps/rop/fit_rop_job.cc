@@ -23,28 +23,14 @@ namespace {
 
 namespace id = identification;
 
-struct OffBottomRule {
-  double min_wob = 2.0 * units::kKiloPoundForce;
-  double min_rotary_speed = 20.0 * units::kRpm;
-  double min_rop = 2.0 * units::kFeetPerHour, max_rop = 400.0 * units::kFeetPerHour;
-  double min_flow = 100.0 * 3.785411784e-3 / 60.0;  // m³/s (100 gpm)
-};
-
-struct FitSettings {
-  std::vector<id::RopModelKind> models;
-  double window = 1000.0 * units::kFoot, holdout = 0.25;
-  std::string holdout_mode = "deepest";  ///< or "blocks": every k-th block of block_length, k = 1/holdout
-  double block_length = 50.0 * units::kFoot;
-  int min_samples = 50;
-  id::RopFitOptions fit;
-  double mud_weight = 9.0 * 119.826427316897;  // kg/m³
-};
+constexpr double kGallonPerMinute = 3.785411784e-3 / 60.0;  // m³/s
+constexpr double kPoundPerGallon = 119.826427316897;        // kg/m³
 
 // The textbook's jet impact force, Fj = 0.01823·Cd·q·√(ρ·Δp) lbf (q in gpm, ρ in lb/gal, Δp in psi),
 // Cd = 0.95, with the pump pressure standing in for the bit's pressure drop (the log has no nozzle
 // sizes): a proxy that moves with the hydraulics, which is what f8's exponent needs.
 double JetForceProxy(double flow, double pump_pressure, double mud_weight) {
-  const double q_gpm = flow / (3.785411784e-3 / 60.0), rho_ppg = mud_weight / 119.826427316897;
+  const double q_gpm = flow / kGallonPerMinute, rho_ppg = mud_weight / kPoundPerGallon;
   const double dp_psi = pump_pressure / 6894.757293168;
   if (!(q_gpm > 0.0) || !(dp_psi > 0.0)) return NAN;
   return 0.01823 * 0.95 * q_gpm * std::sqrt(rho_ppg * dp_psi) * units::kPoundForce;
@@ -64,37 +50,35 @@ double Median(std::vector<double> v) {
 
 }  // namespace
 
-int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+FitRopSpec ReadFitRopSpec(const JobFile& job) {
   const JobTable root = job.root();
-  const std::string name = ReadFileSafeName(root, "name");
-  const std::string description = root.String("description", "");
+  FitRopSpec s;
+  s.name = ReadFileSafeName(root, "name");
+  s.description = root.String("description", "");
   const JobTable data_t = root.Table("data");
-  const io::Dataset data = LoadDataset(data_t);
-  const auto channel = [&](const char* key, bool required) -> const std::vector<double>* {
-    if (!required && !data_t.Has(key)) return nullptr;
-    const std::string c = data_t.String(key);
-    try {
-      return &data.Find(c).values;
-    } catch (const InputError& e) {
-      data_t.Fail(key, e.what());
-    }
+  s.data = LoadDataset(data_t);
+  // Each column in the quantity the models take; the log's index (a LAS DEPT, a WITSML depth
+  // curve) is a column like any other.
+  const auto column = [&](const char* key, const char* si, bool required) -> std::vector<double> {
+    if (!required && !data_t.Has(key)) return {};
+    return UseChannel(data_t, key, data_t.String(key), s.data, si, /*allow_index=*/true).values;
   };
-  const std::vector<double>* depth = channel("depth", true);
-  const std::vector<double>* wob = channel("wob", true);
-  const std::vector<double>* rpm = channel("rotary_speed", true);
-  const std::vector<double>* rop = channel("rop", true);
-  const std::vector<double>* flow = channel("flow", false);
-  const std::vector<double>* pump = channel("pump_pressure", false);
-  OffBottomRule rule;
+  s.depth = column("depth", "m", true);
+  s.wob = column("wob", "N", true);
+  s.rotary_speed = column("rotary_speed", "rad/s", true);
+  s.rop = column("rop", "m/s", true);
+  s.flow = column("flow", "m3/s", false);
+  s.pump_pressure = column("pump_pressure", "Pa", false);
+  s.rule = {2.0 * units::kKiloPoundForce, 20.0 * units::kRpm, 2.0 * units::kFeetPerHour, 400.0 * units::kFeetPerHour,
+            100.0 * kGallonPerMinute};
   if (const auto f = root.OptionalTable("filter")) {
-    rule.min_wob = f->Quantity("min_wob", "N", rule.min_wob);
-    rule.min_rotary_speed = f->Quantity("min_rotary_speed", "rad/s", rule.min_rotary_speed);
-    rule.min_rop = f->Quantity("min_rop", "m/s", rule.min_rop);
-    rule.max_rop = f->Quantity("max_rop", "m/s", rule.max_rop);
-    rule.min_flow = f->Quantity("min_flow", "m3/s", rule.min_flow);
-    if (!(rule.max_rop > rule.min_rop)) f->Fail("max_rop", "must be above min_rop");
+    s.rule.min_wob = f->Quantity("min_wob", "N", s.rule.min_wob);
+    s.rule.min_rotary_speed = f->Quantity("min_rotary_speed", "rad/s", s.rule.min_rotary_speed);
+    s.rule.min_rop = f->Quantity("min_rop", "m/s", s.rule.min_rop);
+    s.rule.max_rop = f->Quantity("max_rop", "m/s", s.rule.max_rop);
+    s.rule.min_flow = f->Quantity("min_flow", "m3/s", s.rule.min_flow);
+    if (!(s.rule.max_rop > s.rule.min_rop)) f->Fail("max_rop", "must be above min_rop");
   }
-  FitSettings s;
   const JobTable fit_t = root.Table("fit");
   for (const std::string& m : fit_t.Has("models") ? fit_t.Strings("models") : std::vector<std::string>{"bourgoyne_young"}) {
     try {
@@ -103,23 +87,71 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
       fit_t.Fail("models", e.what());
     }
   }
-  s.window = fit_t.Quantity("window", "m", s.window);
-  s.holdout = fit_t.Number("holdout", s.holdout);
+  // A positive, finite length; 0, a negative or an infinite window would never advance the
+  // window loop (the loop is also counted, but a window must mean something first).
+  const auto length = [&](const char* key, double fallback) {
+    const double v = fit_t.Quantity(key, "m", fallback);
+    if (!(v > 0.0) || !std::isfinite(v)) fit_t.Fail(key, "must be a positive, finite length (e.g. \"1000 ft\")");
+    return v;
+  };
+  s.window = length("window", 1000.0 * units::kFoot);
+  s.holdout = fit_t.Number("holdout", 0.25);
   if (!(s.holdout > 0.0 && s.holdout < 0.9)) fit_t.Fail("holdout", "must be a fraction in (0, 0.9)");
   s.holdout_mode = fit_t.Choice("holdout_mode", {"deepest", "blocks"}, "deepest");
-  s.block_length = fit_t.Quantity("block_length", "m", s.block_length);
-  s.min_samples = static_cast<int>(fit_t.Integer("min_samples", s.min_samples));
+  s.block_length = length("block_length", 50.0 * units::kFoot);
+  s.min_samples = static_cast<int>(fit_t.Integer("min_samples", 50));
   if (s.min_samples < 10) fit_t.Fail("min_samples", "must be >= 10");
+  s.min_samples_where = fit_t.Where("min_samples");
   s.fit.loss = fit_t.Choice("loss", {"huber", "cauchy", "none"}, "cauchy");
   s.fit.loss_scale = fit_t.Positive("loss_scale", s.fit.loss_scale);
   s.fit.bit_diameter = fit_t.Quantity("bit_diameter", "m", s.fit.bit_diameter);
-  s.mud_weight = fit_t.Quantity("mud_weight", "kg/m3", s.mud_weight);
+  if (!(s.fit.bit_diameter > 0.0) || !std::isfinite(s.fit.bit_diameter)) {
+    fit_t.Fail("bit_diameter", "must be a positive, finite length (e.g. \"8.75 in\"): the models take WOB per bit diameter");
+  }
+  s.mud_weight = fit_t.Quantity("mud_weight", "kg/m3", 9.0 * kPoundPerGallon);
+  if (!(s.mud_weight > 0.0) || !std::isfinite(s.mud_weight)) {
+    fit_t.Fail("mud_weight", "must be a positive, finite density (e.g. \"9 ppg\")");
+  }
+
+  // The windows the log can fill. The windows tile the depth span of the log, so a window below
+  // the log's mean depth spacing (span / rows) means more windows than rows, nearly all empty,
+  // and a tiny one (1e-20 m) a count that the loop would take forever over.
+  double shallowest = INFINITY, deepest = -INFINITY;
+  for (const double d : s.depth) {
+    if (std::isfinite(d)) shallowest = std::min(shallowest, d), deepest = std::max(deepest, d);
+  }
+  const double span = deepest > shallowest ? deepest - shallowest : 0.0;
+  const double rows = static_cast<double>(s.data.rows());
+  if (!(span / s.window <= rows)) {
+    fit_t.Fail("window", "is " + FormatNumber(s.window / units::kFoot, 4) + " ft, smaller than the log's mean depth spacing (" +
+                             FormatNumber(span / rows / units::kFoot, 4) + " ft: " + FormatNumber(span / units::kFoot, 6) +
+                             " ft of depth in " + std::to_string(s.data.rows()) + " rows of " + s.data.source +
+                             "): it would make " + FormatNumber(span / s.window, 3) +
+                             " windows, more than the log has rows; expected a window that holds min_samples = " +
+                             std::to_string(s.min_samples) + " rows, about " +
+                             FormatNumber(s.min_samples * span / rows / units::kFoot, 4) + " ft or more");
+  }
+  if (s.holdout_mode == "blocks") {
+    const int every = std::max(2, static_cast<int>(std::lround(1.0 / s.holdout)));
+    if (!(s.window / s.block_length >= every)) {
+      fit_t.Fail("block_length", "is " + FormatNumber(s.block_length / units::kFoot, 4) + " ft: a " +
+                                     FormatNumber(s.window / units::kFoot, 4) + "-ft window holds " +
+                                     FormatNumber(s.window / s.block_length, 3) + " blocks and holdout = " +
+                                     FormatNumber(s.holdout, 3) + " holds out every " + std::to_string(every) +
+                                     "th, so no block would be held out; expected block_length <= window / " +
+                                     std::to_string(every));
+    }
+    if (!(s.window / s.block_length <= rows)) {
+      fit_t.Fail("block_length", "is " + FormatNumber(s.block_length / units::kFoot, 4) +
+                                     " ft: more blocks per window than the log has rows; expected a block that "
+                                     "holds rows of the log");
+    }
+  }
   solvers::LeastSquaresOptions solver;
   ReadSolverOptions(root, &solver);
   s.fit.method = solver.method;
   s.fit.optimality_tolerance = solver.optimality_tolerance;
   // [fit.bounds.<model>] name = [lower, upper]: replaces the literature defaults per coefficient.
-  std::map<id::RopModelKind, std::pair<std::vector<double>, std::vector<double>>> bounds;
   if (const auto bt = fit_t.OptionalTable("bounds")) {
     for (const std::string& model_name : bt->Keys()) {
       id::RopModelKind kind;
@@ -139,10 +171,26 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
         lo[static_cast<size_t>(it - d.names.begin())] = v[0];
         hi[static_cast<size_t>(it - d.names.begin())] = v[1];
       }
-      bounds[kind] = {lo, hi};
+      s.bounds[kind] = {lo, hi};
     }
   }
   job.CheckAllKeysUsed();
+  return s;
+}
+
+int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+  FitRopSpec s = ReadFitRopSpec(job);
+  const std::string& name = s.name;
+  const std::string& description = s.description;
+  const io::Dataset& data = s.data;
+  const OffBottomRule& rule = s.rule;
+  const std::vector<double>* depth = &s.depth;
+  const std::vector<double>* wob = &s.wob;
+  const std::vector<double>* rpm = &s.rotary_speed;
+  const std::vector<double>* rop = &s.rop;
+  const std::vector<double>* flow = s.flow.empty() ? nullptr : &s.flow;
+  const std::vector<double>* pump = s.pump_pressure.empty() ? nullptr : &s.pump_pressure;
+  auto& bounds = s.bounds;
 
   // The off-bottom rule, row by row; the counts say what it removed and why.
   std::map<std::string, int> removed;
@@ -178,7 +226,8 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
     samples.push_back(x);
   }
   if (static_cast<int>(samples.size()) < s.min_samples) {
-    throw InputError("fit-rop: " + std::to_string(samples.size()) + " rows pass the off-bottom filter, fewer than min_samples = " +
+    throw InputError(s.min_samples_where + " " + data.source + ": " + std::to_string(samples.size()) + " of its " +
+                     std::to_string(data.rows()) + " rows pass the off-bottom filter ([filter]), fewer than min_samples = " +
                      std::to_string(s.min_samples));
   }
   std::sort(samples.begin(), samples.end(), [](const id::RopSample& a, const id::RopSample& b) { return a.depth < b.depth; });
@@ -209,7 +258,11 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
   std::map<id::RopModelKind, Tally> tally;  // the headline printed at the end
   double total_fit_s = 0.0;
   const double first = samples.front().depth, last = samples.back().depth;
-  for (double from = first; from <= last; from += s.window) {
+  // Counted, not accumulated: ReadFitRopSpec bounds the count by the log's rows, and `from` is
+  // first + i·window, so a window small against the depth cannot stall the loop.
+  const size_t window_count = static_cast<size_t>(std::floor((last - first) / s.window)) + 1;
+  for (size_t i = 0; i < window_count; ++i) {
+    const double from = first + static_cast<double>(i) * s.window;
     const double to = from + s.window;
     std::vector<id::RopSample> w;
     for (const id::RopSample& x : samples) {
@@ -309,8 +362,8 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
     if (!opt_window.is_null()) optimizer_windows.push_back(opt_window);
   }
   if (windows.empty()) {
-    throw InputError("fit-rop: no depth window has min_samples = " + std::to_string(s.min_samples) +
-                     " filtered rows; lower min_samples or widen the window");
+    throw InputError(s.min_samples_where + " " + data.source + ": no depth window has min_samples = " +
+                     std::to_string(s.min_samples) + " filtered rows; lower min_samples or widen the window");
   }
   for (auto& [kind, ps] : prediction_series) rop_plot.series.push_back(ps);
   for (auto& [kind, rs] : residual_series) residual_plot.series.push_back(rs);
@@ -379,14 +432,17 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
 std::string FitRopHelp() {
   return "Job file keys of `derrick fit-rop JOB.toml`:\n"
          "  name, description\n"
-         "[data] file = \"log.csv\" (relative to the job file; csv, las, witsml, mat), units = {column = \"unit\"},\n"
-         "  depth, wob, rotary_speed, rop (channel names), flow and pump_pressure (optional: f8's jet-force proxy)\n"
+         "[data] file = \"log.csv\" (relative to the job file; csv, las, witsml, mat), units = {column = \"unit\"}\n"
+         "  (a column's unit, replacing the file's: needed for a column whose unit derrick does not know),\n"
+         "  depth, wob, rotary_speed, rop (column names; the log's index too, e.g. depth = \"DEPT\" in a LAS file),\n"
+         "  flow and pump_pressure (optional: f8's jet-force proxy)\n"
          "[filter] min_wob = \"2 klb\", min_rotary_speed = \"20 rpm\", min_rop = \"2 ft/h\", max_rop = \"400 ft/h\",\n"
          "  min_flow = \"100 gpm\" (rows failing any are off bottom, connections or spikes, and are not fitted)\n"
          "[fit] models = [\"bourgoyne_young\", \"bingham\", \"warren\"], window = \"1000 ft\", holdout = 0.25,\n"
          "  holdout_mode = \"deepest\" (that fraction at the bottom of each window) | \"blocks\" (every 1/holdout-th block of\n"
          "  block_length = \"50 ft\"), min_samples = 50, loss = \"cauchy\" | \"huber\" | \"none\", loss_scale = 0.3 (ln ROP),\n"
-         "  bit_diameter = \"8.75 in\", mud_weight = \"9 ppg\"\n" +
+         "  bit_diameter = \"8.75 in\", mud_weight = \"9 ppg\" (window, block_length, bit_diameter and mud_weight > 0;\n"
+         "  a window must not be below the log's mean depth spacing, and in blocks mode hold 1/holdout blocks)\n" +
          SolverHelp();
 }
 
