@@ -118,7 +118,8 @@ std::vector<double> ReadColumn(const matvar_t* var, size_t column) {
 // missing bytes never read (or not at all), and the variables after it are silently absent. Both
 // containers that matio reads element by element give every top-level element's size in its
 // header, so walking those headers finds a cut (or a corrupt size) before any value is used.
-// v7.3 files are HDF5, which checks its own structure (Mat_Open fails on a cut one).
+// v7.3 files are HDF5: matio opens a cut one and then finds no variables (HDF5 refuses it), so its
+// superblock's end-of-file address is compared with the file's size, as HDF5 itself does.
 class ContainerCheck final {
  public:
   explicit ContainerCheck(const std::filesystem::path& path) : in_(path, std::ios::binary) {
@@ -164,6 +165,25 @@ class ContainerCheck final {
       at = end;
     }
     return "";
+  }
+
+  // v7.3: a 512-byte MAT header (the HDF5 user block), then the HDF5 superblock: its signature,
+  // its version, the size of an address (O), and, after the base address, the end-of-file
+  // address: at byte 24 + 2·O of the superblock in versions 0, 28 + 2·O in 1, 12 + 2·O in 2 and 3.
+  std::string V73Problem() {
+    const std::string head = Head(512 + 64);
+    if (head.size() < 512 + 64) return "the file ends before its HDF5 (v7.3) superblock";
+    if (head.compare(512, 8, "\x89HDF\r\n\x1a\n") != 0) return "";  // not where matio and MATLAB put it: HDF5's to judge
+    const auto byte = [&](size_t i) { return static_cast<unsigned char>(head[512 + i]); };
+    const unsigned version = byte(8);
+    const unsigned size_of_offsets = version <= 1 ? byte(13) : byte(9);
+    if (size_of_offsets != 4 && size_of_offsets != 8) return "";
+    const size_t at = (version == 0 ? 24 : version == 1 ? 28 : 12) + 2 * size_of_offsets;
+    uint64_t end = 0;
+    for (unsigned i = 0; i < size_of_offsets; ++i) end |= uint64_t{byte(at + i)} << (8 * i);
+    if (end <= size_) return "";
+    return "its HDF5 (v7.3) structure ends at byte " + std::to_string(end) + ", but the file ends at byte " +
+           std::to_string(size_);
   }
 
   // v4: no file header; each variable is a 20-byte header (type MOPT, rows, columns, imaginary
@@ -228,7 +248,15 @@ class MatFile final {
     if (std::filesystem::is_directory(path, ec)) Fail("is a directory; expected a MATLAB .mat file");
     ContainerCheck check(path);
     if (check.size() == 0) Fail("the file is empty (0 bytes); expected a MATLAB .mat file");
-    const bool v5_header = check.Head(6) == "MATLAB";  // v5 and v7.3 files start with their text header
+    const std::string header = check.Head(128);
+    const bool v5_header = header.compare(0, 6, "MATLAB") == 0;  // v5 and v7.3 files start with their text header
+    if (v5_header && header.size() == 128) {
+      // A v7.3 file is checked before matio opens it: on a cut one HDF5 prints pages of diagnostics.
+      const auto b = [&](size_t i) { return static_cast<unsigned>(static_cast<unsigned char>(header[i])); };
+      const bool swapped = header[126] == 'M' && header[127] == 'I';
+      const unsigned header_version = swapped ? (b(124) << 8 | b(125)) : (b(125) << 8 | b(124));
+      if (header_version == MAT_FT_MAT73) FailIfCut(check.V73Problem(), check.size());
+    }
     mat_.reset(Mat_Open(path_.c_str(), MAT_ACC_RDONLY));
     if (!mat_) {
       if (v5_header) {
@@ -238,13 +266,8 @@ class MatFile final {
       Fail("not a MATLAB .mat file (v4, v5 or v7.3), or it cannot be read");
     }
     const enum mat_ft version = Mat_GetVersion(mat_.get());
-    const std::string problem = version == MAT_FT_MAT5 ? check.V5Problem()
-                                : version == MAT_FT_MAT4 ? check.V4Problem()
-                                                         : std::string();
-    if (!problem.empty()) {
-      Fail("the file is truncated or corrupt: " + problem + " (" + std::to_string(check.size()) +
-           " bytes in all); expected a complete MATLAB .mat file");
-    }
+    if (version == MAT_FT_MAT5) FailIfCut(check.V5Problem(), check.size());
+    if (version == MAT_FT_MAT4) FailIfCut(check.V4Problem(), check.size());
     while (matvar_t* info = Mat_VarReadNextInfo(mat_.get())) {
       infos_.emplace_back(info);
       names_ += (names_.empty() ? "" : ", ") + std::string(info->name ? info->name : "");
@@ -258,6 +281,11 @@ class MatFile final {
   }
 
   [[noreturn]] void Fail(const std::string& what) const { throw InputError(path_ + ": " + what); }
+  void FailIfCut(const std::string& problem, uintmax_t size) const {
+    if (problem.empty()) return;
+    Fail("the file is truncated or corrupt: " + problem + " (" + std::to_string(size) +
+         " bytes in all); expected a complete MATLAB .mat file");
+  }
 
   const std::vector<VarPtr>& infos() const { return infos_; }
   const std::string& names() const { return names_; }

@@ -387,7 +387,16 @@ void CheckEveryCut(const TempDir& dir, mat_ft version, matio_compression compres
   REQUIRE(bytes.size() > 128);
   REQUIRE_NOTHROW(ReadMatDataset(dir / ("first_" + std::to_string(variables.size()) + ".mat")));
   const auto cut = dir / "cut.mat";
+  // A v7.3 file is HDF5, not a sequence of variables: no prefix of it is a complete file.
+  const bool hdf5 = version == MAT_FT_MAT73;
+  if (hdf5) boundaries.clear(), header_only = 0;
+  // Each cut costs a file write and open, so the cuts are every 3rd byte (every 31st for the
+  // kilobytes of a v7.3 file; both prime to the 8-byte alignment of MAT elements, so every offset
+  // within a tag or a padded value is hit somewhere), every byte next to a variable boundary, the
+  // first 200 bytes, and the last byte.
+  const auto near_boundary = [&](size_t n) { return boundaries.count(n) || boundaries.count(n - 1) || boundaries.count(n + 1); };
   for (size_t n = 1; n < bytes.size(); ++n) {
+    if (n % (hdf5 ? 31 : 3) != 1 && n > 200 && !near_boundary(n) && n + 1 != bytes.size()) continue;
     WriteBytes(cut, std::string_view(bytes).substr(0, n));
     INFO("cut after " << n << " of " << bytes.size() << " bytes");
     if (n == header_only) {
@@ -407,9 +416,9 @@ void CheckEveryCut(const TempDir& dir, mat_ft version, matio_compression compres
     const std::string error = ReadError(cut);
     INFO(error);
     CHECK_THAT(error, Contains(cut.string()));
-    // v5 files start with the text "MATLAB": from there on the message says what happened. Shorter
+    // v5 and v7.3 files start with the text "MATLAB": from there on the message says what happened. Shorter
     // cuts, and cuts of a v4 file (which has no file header), are at least refused.
-    if (version == MAT_FT_MAT5 && n >= 6) CHECK_THAT(error, Contains("truncated"));
+    if (version != MAT_FT_MAT4 && n >= 6) CHECK_THAT(error, Contains("truncated"));
   }
 }
 
@@ -435,6 +444,13 @@ TEST_CASE("MAT truncated files are refused at every cut, naming the file", "[io]
   }
   SECTION("v5, compressed") { CheckEveryCut(dir, MAT_FT_MAT5, MAT_COMPRESSION_ZLIB, kThreeSignals); }
   SECTION("v4") { CheckEveryCut(dir, MAT_FT_MAT4, MAT_COMPRESSION_NONE, kThreeSignals); }
+  SECTION("v7.3 (HDF5)") {
+    if (!MatWriter(dir / "probe.mat", MAT_FT_MAT73).ok()) {
+      WARN("skipped: this matio is built without HDF5, so it cannot write v7.3 files");
+      return;
+    }
+    CheckEveryCut(dir, MAT_FT_MAT73, MAT_COMPRESSION_NONE, kThreeSignals);
+  }
   SECTION("a v5 element whose size runs past the end is corrupt; the message says where") {
     const auto path = dir / "log.mat";
     {

@@ -47,7 +47,9 @@
 // corrupt file is refused before anything is read, with "the file is truncated or corrupt" and
 // where it ends: matio itself reads a cut v4 or v5 file without complaint, returning the cut
 // variable with bytes it never read and dropping the ones after it, so the reader first walks the
-// file's element headers (v4, v5; a v7.3 file is HDF5, which checks its own structure).
+// file's element headers (v4, v5), or compares a v7.3 (HDF5) file's recorded end with its size. A
+// cut that falls exactly between two variables of a v4 or v5 file leaves a complete, smaller file,
+// which cannot be told from one saved with fewer variables.
 // Dataset::name is the file's stem and Dataset::source its path; Dataset::index_source_unit is the
 // index variable's entry in `units` ("" without one).
 
