@@ -13,6 +13,7 @@
 #include "derrick/input_error.h"
 #include "derrick/solvers/solver_logging.h"
 #include "job/job_table.h"
+#include "job/resource_estimate.h"
 #include "support/interrupt_cleanup.h"
 #include "simulate/simulate_job.h"
 #include "simulate/simulate_spec.h"
@@ -31,6 +32,15 @@ void AddCommonOptions(CLI::App* cmd, RunOptions& options) {
   cmd->add_option("--out", options.out_dir, "output folder (default out/<job name>/)");
   cmd->add_option("--threads", options.threads, "worker threads")->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", options.quiet, "no progress or summary on the terminal");
+  cmd->add_option_function<std::string>(
+         "--max-memory", [&options](const std::string& value) { options.max_memory_bytes = ParseMemorySize(value, "--max-memory"); },
+         "refuse the job (exit 2) if its estimated memory exceeds this, e.g. 16GiB (default: the job's [resources] "
+         "max_memory, else 8GiB)")
+      ->type_name("SIZE");
+  cmd->add_option("--max-steps", options.max_steps,
+                  "refuse the job (exit 2) if its estimated integration steps exceed this (default: the job's "
+                  "[resources] max_steps, else 1e11)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option_function<std::string>(
          "--plots", [&options](const std::string& value) { options.plots = *ParsePlotFormats(value); },
          "image files of every figure: png (default), svg, all (png and svg) or none (no figures, no gnuplot "
@@ -133,6 +143,9 @@ int Main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
+  } catch (const InputError& e) {  // an option's own parser (--max-memory)
+    std::cerr << "derrick: error: " << e.what() << "\n";
+    return kExitBadInput;
   }
 
   try {

@@ -13,6 +13,10 @@ struct RunOptions {
   bool quiet = false;
   /// --plots: the image files of every figure (OutputDirectory::Plot).
   PlotFormats plots = PlotFormats::kPng;
+  /// --max-memory, --max-steps: the run's resource limits (job/resource_estimate.h); 0 = the job's
+  /// [resources] or the defaults.
+  double max_memory_bytes = 0;
+  double max_steps = 0;
 };
 
 /// Exit codes of the CLI: 0 ok, 1 job failed, 2 bad input.

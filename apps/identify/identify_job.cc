@@ -17,6 +17,8 @@
 #include "identify/experiment_spec.h"
 #include "identify/model_json.h"
 #include "identify/model_spec.h"
+#include "identify/prototype_logs.h"
+#include "job/resource_estimate.h"
 #include "job/solver_spec.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"
@@ -179,6 +181,43 @@ nlohmann::json CorrelationJson(const id::CorrelationTest& c) {
           {"lags", c.lags.size()}};
 }
 
+// A generated log is simulated while the job is read: its size is known from its keys alone, and
+// is checked before it is made (a 1e9-s log would otherwise run into std::bad_alloc).
+ResourceEstimate EstimateGeneratedLogs(const JobTable& root) {
+  ResourceEstimate e;
+  for (const JobTable& t : root.TableArray("experiment")) {
+    if (!t.Has("generate")) continue;
+    const double duration = t.Positive("duration", PrototypeLogSpec{}.duration);
+    const double interval = t.Positive("log_interval", PrototypeLogSpec{}.log_interval);
+    // The prototype loop at 1e-4 s, logged at its 1 kHz controller, then resampled to the interval.
+    e.steps += duration / 1e-4;
+    e.steps_where = t.Where("duration");
+    e.Add("generated log of '" + t.String("name", "experiment") + "'", (duration / 1e-3 + duration / interval) * 6.0 * 8.0,
+          t.Where(t.Has("log_interval") && duration / interval > duration / 1e-3 ? "log_interval" : "duration"));
+  }
+  return e;
+}
+
+// The fits: each model's Jacobian over every estimation sample (dense, as the OE and block-oriented
+// fits form it), for its parameters and the initial state, times the parallel starts.
+void AddFitResources(const std::vector<ExperimentSpec>& experiments, const std::vector<ModelSpec>& models,
+                     const IdentifySettings& settings, ResourceEstimate& e) {
+  double samples = 0, data = 0;
+  for (const ExperimentSpec& x : experiments) {
+    data += static_cast<double>(x.data.rows()) * x.data.channels.size() * 8.0;
+    if (x.role == "estimation") samples += static_cast<double>(x.data.rows());
+  }
+  e.Add("experiment data", data);
+  double largest = 0;
+  for (const ModelSpec& m : models) {
+    // Breakpoints, units or degrees each carry at most two parameters; 8 more for offsets and gains.
+    const double parameters = m.orders.nb + m.orders.nf + m.second.nb + m.second.nf +
+                              2.0 * (m.input.size + m.output.size + m.middle.size) + 8.0 + InitialStateSize(m);
+    largest = std::max(largest, samples * parameters * 8.0);
+  }
+  e.Add("Jacobian of the largest model", largest * (settings.starts > 1 ? 2.0 : 1.0));
+}
+
 }  // namespace
 
 int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
@@ -186,9 +225,14 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
   const std::string name = ReadFileSafeName(root, "name");
   const std::string description = root.String("description", "");
   const IdentifySettings settings = ReadSettings(root);
+  const ResourceLimits limits = ReadResourceLimits(root, options);
+  ResourceEstimate estimate = EstimateGeneratedLogs(root);
+  CheckResources(estimate, limits, job.path().string());
   const std::vector<ExperimentSpec> experiments = ReadExperiments(root);
   const std::vector<ModelSpec> models = ReadModels(root);
   job.CheckAllKeysUsed();
+  AddFitResources(experiments, models, settings, estimate);
+  CheckResources(estimate, limits, job.path().string());
 
   double ts = 0;
   std::vector<std::string> groups;
@@ -228,6 +272,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
 
   nlohmann::json summary = NewSummary(name, "identify", job.path(), job.text());
   summary["description"] = description;
+  summary["resources"] = ResourceJson(estimate, limits);
   nlohmann::json exp_json = nlohmann::json::array();
   for (const ExperimentSpec& e : experiments) {
     exp_json.push_back({{"name", e.name},

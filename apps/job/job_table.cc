@@ -21,7 +21,7 @@ struct JobContext {
   std::string text;
   toml::table root;
   std::map<const toml::table*, std::set<std::string, std::less<>>> used;
-  std::vector<std::filesystem::path> inputs;
+  std::vector<NamedInput> inputs;
 };
 
 namespace {
@@ -155,7 +155,7 @@ std::filesystem::path JobTable::InputFile(std::string_view key) const {
   if (name.empty()) Fail(key, "expected a file name, got an empty string");
   std::filesystem::path file(name);
   if (file.is_relative()) file = context_->file.parent_path() / file;
-  context_->inputs.push_back(file);
+  context_->inputs.push_back({file, Where(key)});
   return file;
 }
 
@@ -394,8 +394,8 @@ JobTable JobFile::root() const { return JobTable(&context_->root, "", context_);
 void JobFile::CheckAllKeysUsed() const { CheckTable(*context_, context_->root, ""); }
 const std::filesystem::path& JobFile::path() const { return context_->file; }
 const std::string& JobFile::text() const { return context_->text; }
-std::vector<std::filesystem::path> JobFile::inputs() const {
-  std::vector<std::filesystem::path> all{context_->file};
+std::vector<NamedInput> JobFile::inputs() const {
+  std::vector<NamedInput> all{NamedInput(context_->file)};
   all.insert(all.end(), context_->inputs.begin(), context_->inputs.end());
   return all;
 }

@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "support/output_directory.h"
+
 namespace derrick::app {
 
 struct JobContext;
@@ -102,7 +104,7 @@ class JobFile final {
   const std::string& text() const;
   /// The job file and every file it named through JobTable::InputFile so far: what an output
   /// folder must never contain (OutputDirectory's input_paths).
-  std::vector<std::filesystem::path> inputs() const;
+  std::vector<NamedInput> inputs() const;
 
  private:
   std::shared_ptr<JobContext> context_;

@@ -1,8 +1,43 @@
 #include "job/rig_spec.h"
 
+#include <cmath>
 #include <sstream>
 
+#include "derrick/model/hoist_plant.h"
+
 namespace derrick::app {
+
+double MaxHoldablePipes(const model::RigParams& params) {
+  auto holds = [&](double pipes) {
+    const double torque = model::MakeHoistPlant<double>(params, pipes).StaticMotorTorque(0.0, 0.0);
+    return std::isfinite(torque) && std::abs(torque) <= params.drawworks_torque_max;
+  };
+  if (!holds(0.0)) return -1.0;
+  double lo = 0.0, hi = 1.0;
+  while (holds(hi) && hi < 1e7) lo = hi, hi *= 2.0;
+  if (hi >= 1e7) return hi;
+  while (hi - lo > 1.0) {
+    const double mid = std::floor(0.5 * (lo + hi));
+    (holds(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+double ReadPipeCount(const JobTable& t, std::string_view key, double value, const model::RigParams& params) {
+  if (value != std::floor(value)) {
+    std::ostringstream os;
+    os << "expected a whole number of drill pipes, got " << value;
+    t.Fail(key, os.str());
+  }
+  const double most = MaxHoldablePipes(params);
+  if (value > most) {
+    std::ostringstream os;
+    os << value << " pipes are more than the " << params.name << " rig's drawworks can hold at rest (at most " << most
+       << " with drawworks_torque_max = " << params.drawworks_torque_max << " N.m)";
+    t.Fail(key, os.str());
+  }
+  return value;
+}
 
 RigSpec ReadRigSpec(const JobTable& root) {
   RigSpec spec;
@@ -30,6 +65,8 @@ RigSpec ReadRigSpec(const JobTable& root) {
     }
   }
   model::ValidateRigParams(spec.params, rig->Where());
+  // After the overrides: the drawworks' torque and the pipe mass set how many the rig can hold.
+  ReadPipeCount(*rig, "pipes", spec.pipes, spec.params);
   return spec;
 }
 

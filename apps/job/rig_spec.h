@@ -19,6 +19,12 @@ struct RigSpec {
 };
 
 RigSpec ReadRigSpec(const JobTable& root);
+
+/// The most drill pipes whose weight the drawworks holds at rest with its maximum motor torque.
+double MaxHoldablePipes(const model::RigParams& params);
+/// Checks a pipe count read at `key` of `t`: a whole number, 0 up to MaxHoldablePipes (issue 13,
+/// item 14: 2.5 and 100 000 pipes were accepted). Returns it.
+double ReadPipeCount(const JobTable& t, std::string_view key, double value, const model::RigParams& params);
 std::string ConventionName(model::StringConvention c);
 std::string RigHelp();
 

@@ -14,7 +14,9 @@
 #include "derrick/input_error.h"
 #include "derrick/units/units.h"
 #include "observers/observer_spec.h"
+#include "job/resource_estimate.h"
 #include "simulate/run_case.h"
+#include "simulate/simulate_job.h"
 #include "simulate/simulate_spec.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"
@@ -155,10 +157,38 @@ nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : 
 
 }  // namespace
 
+ResourceEstimate EstimateObserversResources(const SimulateSpec& spec, const ObserverSpec& obs,
+                                            const std::vector<CaseSpec>& cases, const JobTable& root) {
+  ResourceEstimate e = EstimateSimulateResources(spec, cases, root);
+  const std::optional<JobTable> plant = root.OptionalTable("plant");
+  const std::string sections = plant ? plant->Where("sections") : root.Where();
+  e.flops_where = sections;
+  const double steps = static_cast<double>(spec.clock.steps);
+  const double samples = steps / static_cast<double>(spec.clock.control_every);
+  double matrices = 0;
+  for (const CaseSpec& c : cases) {
+    const double n = 2.0 * (c.sections + 1);  // the string's states: every lump's angle and speed
+    for (const std::string& m : obs.methods) {
+      // Synthesis: eigenvalues or placement, O(N³) with a constant of tens; the Kalman gain's
+      // matrix-sign iteration on the 2N Hamiltonian, up to 100 iterations of an LU and an
+      // inverse (≈ 21·N³ each). Then N² a sample to run the observer, N³ for the joint EKF's covariance.
+      const bool ekf = m == "joint_ekf";
+      if (ekf && n > obs.ekf_max_order) continue;  // skipped, as the job does
+      e.flops += (m == "kalman" ? 2200.0 : 30.0) * n * n * n;
+      e.flops += samples * (ekf ? 4.0 * n * n * n : 2.0 * n * n);
+      matrices = std::max(matrices, 20.0 * n * n * 8.0);
+    }
+    e.Add("estimates of " + std::to_string(c.sections) + " sections", samples * 4.0 * 8.0 * obs.methods.size());
+  }
+  e.Add("observer matrices", matrices, sections);
+  return e;
+}
+
 int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
   const JobTable root = job.root();
   SimulateSpec spec = ReadSimulateSpec(root);
   const ObserverSpec obs = ReadObserverSpec(root);
+  const ResourceLimits limits = ReadResourceLimits(root, options);
   job.CheckAllKeysUsed();
   if (spec.plant != "torsional") {
     root.Table("plant").Fail("type", "the observers job runs the torsional plant (type = \"torsional\")");
@@ -168,6 +198,8 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
   }
   spec.log_states = true;  // φr is a state, not a plant signal
   const std::vector<CaseSpec> cases = EnumerateCases(spec);
+  const ResourceEstimate estimate = EstimateObserversResources(spec, obs, cases, root);
+  CheckResources(estimate, limits, job.path().string());
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / spec.name : options.out_dir;
   OutputDirectory dir(out, job.inputs(), options.plots);
   ProgressPrinter progress("observers " + spec.name, ProgressOptions{options.quiet});
@@ -339,6 +371,7 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
   }
 
   nlohmann::json summary = NewSummary(spec.name, "observers", job.path(), job.text());
+  summary["resources"] = ResourceJson(estimate, limits);
   summary["description"] = spec.description;
   summary["cases"] = case_json;
   summary["plots"] = plot_files;

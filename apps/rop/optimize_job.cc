@@ -7,6 +7,8 @@
 #include "derrick/input_error.h"
 #include "derrick/solvers/drilling_optimizer.h"
 #include "derrick/units/units.h"
+#include "job/resource_estimate.h"
+#include "job/rig_spec.h"
 #include "rop/stick_slip_map.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"
@@ -28,6 +30,9 @@ struct OptimizeSettings {
   bool cross_check = true;
   double bit_diameter = 8.5 * units::kInch;
   double rock_stiffness = 0.0;
+  ResourceLimits limits;
+  ResourceEstimate estimate;  ///< the stick-slip map's simulations; the NLPs are small
+  std::string job_path;
 };
 
 // Everything but the intervals: objective, limits, wear, costs, normalisations.
@@ -59,7 +64,7 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
       // The safe region from torsional simulations (rop/stick_slip_map.h) instead of a table.
       StickSlipMapSpec m;
       m.rig_preset = sim->Choice("rig_preset", {"field", "prototype"}, m.rig_preset);
-      m.pipes = sim->Positive("pipes", m.pipes);
+      m.pipes = ReadPipeCount(*sim, "pipes", sim->Positive("pipes", m.pipes), model::RigPreset(m.rig_preset));
       m.convention = sim->Choice("convention", {"thesis", "physical"}, m.convention);
       m.rock_stiffness = sim->Quantity("rock_stiffness", "Pa", m.rock_stiffness);
       m.hook_speeds = sim->Quantities("hook_speeds", "m/s");
@@ -74,6 +79,10 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
       const int64_t bisections = sim->Integer("bisections", m.bisections);
       if (bisections < 1 || bisections > 50) sim->Fail("bisections", "expected an integer in 1 .. 50");
       m.bisections = static_cast<int>(bisections);
+      // Checked before the map is simulated: (2 + bisections) runs per hook speed.
+      s.estimate.steps += static_cast<double>(m.hook_speeds.size()) * (2.0 + m.bisections) * (m.duration / m.dt);
+      s.estimate.steps_where = sim->Where(sim->Has("dt") ? "dt" : sim->Has("duration") ? "duration" : "hook_speeds");
+      CheckResources(s.estimate, s.limits, s.job_path);
       const StickSlipMap map = ComputeStickSlipMap(m);
       if (map.wob.size() < 2) sim->Fail("hook_speeds", "the map needs at least two distinct WOB points");
       p.limits.stick_slip_wob = map.wob;
@@ -175,6 +184,8 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   const std::string name = ReadFileSafeName(root, "name");
   const std::string description = root.String("description", "");
   OptimizeSettings settings;
+  settings.limits = ReadResourceLimits(root, options);
+  settings.job_path = job.path().string();
   const sv::DrillingProblem base = ReadProblem(root, settings);
   std::vector<Case> cases;
   if (const auto from = root.OptionalTable("intervals")) {
@@ -343,6 +354,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     schedule_plot = dir.Plot(ps, "schedule");
   }
   nlohmann::json summary = NewSummary(name, "optimize", job.path(), job.text());
+  summary["resources"] = ResourceJson(settings.estimate, settings.limits);
   summary["description"] = description;
   summary["objective"] = base.objective == sv::DrillingObjective::kMaxRop ? "max_rop" : "min_cost_per_foot";
   summary["method"] = settings.options.method == sv::DrillingMethod::kIpopt ? "ipopt" : "slsqp";

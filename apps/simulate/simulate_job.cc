@@ -1,5 +1,7 @@
 #include "simulate/simulate_job.h"
 
+#include "job/resource_estimate.h"
+
 #include <cstdio>
 #include <iostream>
 #include <map>
@@ -88,12 +90,35 @@ PlotSeries SeriesOf(const sim::SignalLog& log, const std::string& signal, const 
 
 }  // namespace
 
+ResourceEstimate EstimateSimulateResources(const SimulateSpec& spec, const std::vector<CaseSpec>& cases,
+                                           const JobTable& root) {
+  ResourceEstimate e;
+  const std::optional<JobTable> simulation = root.OptionalTable("simulation");
+  const std::string where = simulation ? simulation->Where(simulation->Has("log_interval") ? "log_interval" : "duration")
+                                       : root.Where();
+  e.steps_where = simulation ? simulation->Where(simulation->Has("dt") ? "dt" : "duration") : root.Where();
+  double logged = 0;
+  for (const CaseSpec& c : cases) {
+    // About 20 signals a row (speeds, torques, forces, references, supervisor state; 13 to 19 in
+    // the examples), and every lump's two states with log_states. Every case's log is kept for
+    // the overlay plots.
+    const double channels = 24.0 + (spec.log_states ? 2.0 * (c.sections + 1) + 4.0 : 0.0);
+    logged += static_cast<double>(spec.clock.LoggedRows()) * channels * 8.0;
+    e.steps += static_cast<double>(spec.clock.steps);
+  }
+  e.Add("logged signals (duration / log_interval rows)", logged, where);
+  return e;
+}
+
 int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
   if (IsIdentifiedPlantJob(job)) return RunIdentifiedModelJob(job, options, summary_out);
   const SimulateSpec spec = ReadSimulateSpec(job.root());
+  const ResourceLimits limits = ReadResourceLimits(job.root(), options);
   job.CheckAllKeysUsed();
   std::vector<PlotRequest> plots = spec.plots.empty() ? DefaultPlots(spec) : spec.plots;
   const std::vector<CaseSpec> case_specs = EnumerateCases(spec);
+  const ResourceEstimate estimate = EstimateSimulateResources(spec, case_specs, job.root());
+  CheckResources(estimate, limits, job.path().string());
 
   // The output folder is checked before the run (a bad --out fails fast) and filled only at the end.
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / spec.name : options.out_dir;
@@ -148,6 +173,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
 
   nlohmann::json summary = NewSummary(spec.name, "simulate", job.path(), job.text());
   summary["description"] = spec.description;
+  summary["resources"] = ResourceJson(estimate, limits);
   summary["rig"] = {{"preset", spec.rig.params.name},
                     {"pipes", spec.rig.pipes},
                     {"convention", ConventionName(spec.rig.convention)},

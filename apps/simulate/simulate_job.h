@@ -4,6 +4,8 @@
 
 #include "cli/run_options.h"
 #include "job/job_table.h"
+#include "job/resource_estimate.h"
+#include "simulate/simulate_spec.h"
 
 namespace derrick::app {
 
@@ -12,5 +14,9 @@ namespace derrick::app {
 /// when the simulation diverged); throws InputError for bad input (exit 2). `summary` receives
 /// the summary that was written, for callers such as the demo and the tests.
 int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary = nullptr);
+
+/// The job's steps and logged memory, checked against the limits before anything runs.
+ResourceEstimate EstimateSimulateResources(const SimulateSpec& spec, const std::vector<CaseSpec>& cases,
+                                           const JobTable& root);
 
 }  // namespace derrick::app

@@ -68,11 +68,11 @@ fs::path OutputDirectory::Normalised(const fs::path& final_dir) {
   return normal;
 }
 
-void OutputDirectory::Check(const fs::path& final_dir, const std::vector<fs::path>& input_paths) {
+void OutputDirectory::Check(const fs::path& final_dir, const std::vector<NamedInput>& input_paths) {
   CheckFinalDirectory(Normalised(final_dir), input_paths);
 }
 
-OutputDirectory::OutputDirectory(fs::path final_dir, std::vector<fs::path> input_paths, PlotFormats plot_formats)
+OutputDirectory::OutputDirectory(fs::path final_dir, std::vector<NamedInput> input_paths, PlotFormats plot_formats)
     : final_dir_(Normalised(final_dir)), input_paths_(std::move(input_paths)), plot_formats_(plot_formats) {
   // Checked before the job runs, so a bad --out fails in milliseconds rather than after the job.
   CheckFinalDirectory(final_dir_, input_paths_);
@@ -171,13 +171,14 @@ void OutputDirectory::RemoveStaging() noexcept {
   UnregisterForCleanup(staging_dir_);
 }
 
-void OutputDirectory::CheckFinalDirectory(const fs::path& final_dir, const std::vector<fs::path>& input_paths) {
+void OutputDirectory::CheckFinalDirectory(const fs::path& final_dir, const std::vector<NamedInput>& input_paths) {
   const fs::path final_comparable = ComparablePath(final_dir);
-  for (const fs::path& input : input_paths) {
-    if (input.empty()) continue;
-    if (IsSameOrInside(final_comparable, ComparablePath(input))) {
-      throw InputError("output directory '" + final_dir.string() + "' contains the input '" +
-                       input.string() + "'; writing it would destroy the input. Choose another --out.");
+  for (const NamedInput& input : input_paths) {
+    if (input.path.empty()) continue;
+    if (IsSameOrInside(final_comparable, ComparablePath(input.path))) {
+      throw InputError((input.where.empty() ? std::string() : input.where + ": ") + "the input '" + input.path.string() +
+                       "' lies inside the output directory '" + final_dir.string() +
+                       "'; writing it would destroy the input. Choose another --out.");
     }
   }
   std::error_code ec;

@@ -11,6 +11,14 @@
 
 namespace derrick::app {
 
+/// A file a job reads, and where the job named it ("file:line:col: [table.key]", or empty for the
+/// job file itself), so that refusing an --out that contains it can point at the key.
+struct NamedInput {
+  NamedInput(std::filesystem::path p, std::string w = {}) : path(std::move(p)), where(std::move(w)) {}  // NOLINT
+  std::filesystem::path path;
+  std::string where;
+};
+
 /// The output directory of one job, written all-or-nothing (DESIGN.md §5: "writes nothing partial").
 ///
 /// Every file of a job is written into a staging directory next to the final one,
@@ -62,7 +70,7 @@ class OutputDirectory final {
   /// std::filesystem::filesystem_error if the staging directory cannot be created.
   /// `plot_formats` is what Plot() writes (the --plots option).
   explicit OutputDirectory(std::filesystem::path final_dir,
-                           std::vector<std::filesystem::path> input_paths = {},
+                           std::vector<NamedInput> input_paths = {},
                            PlotFormats plot_formats = PlotFormats::kPng);
   ~OutputDirectory();
 
@@ -108,17 +116,17 @@ class OutputDirectory final {
 
  /// The constructor's checks of `final_dir` (InputError as above) without creating anything: for
   /// a job that must run before it knows it will write, and should still refuse a bad --out first.
-  static void Check(const std::filesystem::path& final_dir, const std::vector<std::filesystem::path>& input_paths);
+  static void Check(const std::filesystem::path& final_dir, const std::vector<NamedInput>& input_paths);
 
  private:
   static std::filesystem::path Normalised(const std::filesystem::path& final_dir);
   static void CheckFinalDirectory(const std::filesystem::path& final_dir,
-                                  const std::vector<std::filesystem::path>& input_paths);
+                                  const std::vector<NamedInput>& input_paths);
   void RemoveStaging() noexcept;
 
   std::filesystem::path final_dir_;
   std::filesystem::path staging_dir_;
-  std::vector<std::filesystem::path> input_paths_;
+  std::vector<NamedInput> input_paths_;
   bool committed_ = false;
   PlotFormats plot_formats_ = PlotFormats::kPng;
   std::vector<PendingPlot> pending_plots_;  ///< Oldest first.

@@ -38,7 +38,7 @@ solvers::StepRequirements RequirementsOf(const RequirementSpec& r) {
 }  // namespace
 
 int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOptions& options,
-                         const std::filesystem::path& out, nlohmann::json* summary_out) {
+                         const std::filesystem::path& out, const nlohmann::json& resources, nlohmann::json* summary_out) {
   const TuningScenario& scenario = spec.scenarios.front();
   TuningResponse before = SimulateInitialGains(spec, scenario);
   const std::unique_ptr<solvers::ResidualModel> response = MakeResponseModel(spec.setup, scenario);
@@ -71,6 +71,7 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
   progress.Finish(result.status);
 
   nlohmann::json summary = NewSummary(spec.name, "tune", job.path(), job.text());
+  summary["resources"] = resources;
   summary["description"] = spec.description;
   summary["loop"] = spec.setup.kind == LoopKind::kVertical ? "vertical" : "rotational";
   summary["controller"] = {{"type", spec.setup.controller.type}, {"preset", spec.setup.controller.preset}};

@@ -14,6 +14,6 @@ namespace derrick::app {
 /// outputs as the least-squares method plus the requirement table; returns 0 when every
 /// requirement is met (checked on a fresh simulation), 1 otherwise.
 int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOptions& options,
-                         const std::filesystem::path& out, nlohmann::json* summary_out);
+                         const std::filesystem::path& out, const nlohmann::json& resources, nlohmann::json* summary_out);
 
 }  // namespace derrick::app

@@ -17,6 +17,7 @@
 #include "tune/requirement_run.h"
 #include "tune/tune_outputs.h"
 #include "tune/tune_spec.h"
+#include "job/resource_estimate.h"
 
 namespace derrick::app {
 namespace {
@@ -128,7 +129,7 @@ nlohmann::json RunJson(const solvers::LeastSquaresResult& r, const solvers::Leas
 }
 
 int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& options,
-                    const std::filesystem::path& out, nlohmann::json* summary_out) {
+                    const std::filesystem::path& out, const nlohmann::json& resources, nlohmann::json* summary_out) {
   BuiltProblem built = BuildProblem(spec);
   // A bad --out is refused now; the directory is made only once the solver has accepted the start,
   // so a bad job leaves nothing behind (not even the parent folder).
@@ -153,6 +154,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   summary["objective"] = "sum over scenarios of weight * (ISE of the speed error + effort_weight * integral (u/u_max)^2 dt)";
   summary["parameter_table"] = spec.parameter_table;
   summary["solver"] = RunJson(result, o);
+  summary["resources"] = resources;
   nlohmann::json history = nlohmann::json::array();
   for (const auto& h : result.history) {
     history.push_back({{"iteration", h.iteration}, {"cost", h.cost}, {"elapsed_s", h.elapsed_s}, {"accepted", h.step_accepted}, {"optimality", h.optimality}});
@@ -251,12 +253,46 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
 
 }  // namespace
 
+ResourceEstimate EstimateTuneResources(const TuneSpec& spec, int threads, const std::string& where) {
+  ResourceEstimate e;
+  e.steps_where = where;
+  const double n = static_cast<double>(spec.parameters.size());
+  const double sets = spec.schedule_pipes.empty() ? 1.0 : static_cast<double>(spec.schedule_pipes.size());
+  const double passes = std::ceil(n / 4.0);  // Jet<4> passes of one Jacobian
+  double residuals = 0, samples = 0, steps_per_evaluation = 0;
+  for (const TuningScenario& s : spec.scenarios) {
+    const double steps = s.duration / s.dt, rows = s.duration / s.sample_time + 1.0;
+    residuals += sets * rows * (s.effort_weight > 0.0 ? 2.0 : 1.0);
+    samples += sets * rows;
+    steps_per_evaluation += sets * steps;
+  }
+  // Worst case: every iteration forms a Jacobian and tries a few steps (rejections, doublings).
+  const double evaluations = (passes + 4.0) * (spec.options.max_iterations + 1.0);
+  e.steps = steps_per_evaluation * evaluations * (spec.compare_linear_solvers ? 2.0 : 1.0);
+  const bool dense = spec.options.linear_solver != solvers::LinearSolver::kSparseNormalCholesky || spec.compare_linear_solvers;
+  e.Add("Jacobian", residuals * n * (dense ? sets : 1.0) * 8.0, where);
+  e.Add("residuals and Jet passes", residuals * 8.0 * (1.0 + 5.0 * std::min<double>(threads, passes)), where);
+  // Before/after responses (4 signals) and the solver's recorded ones (the start and 3 latest).
+  e.Add("responses", samples * 4.0 * 8.0 * (2.0 + 4.0), where);
+  return e;
+}
+
 int RunTuneJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary) {
   const TuneSpec spec = ReadTuneSpec(job.root());
+  const ResourceLimits limits = ReadResourceLimits(job.root(), options);
   job.CheckAllKeysUsed();
+  // The scenarios' durations (over dt and sample_time) set the size: point at the longest one.
+  std::string where = job.path().string();
+  double longest = 0;
+  for (const JobTable& s : job.root().TableArray("scenario")) {
+    if (s.Has("duration") && s.Number("duration") > longest) longest = s.Number("duration"), where = s.Where("duration");
+  }
+  const ResourceEstimate estimate = EstimateTuneResources(spec, options.threads, where);
+  CheckResources(estimate, limits, job.path().string());
+  const nlohmann::json resources = ResourceJson(estimate, limits);
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / spec.name : options.out_dir;
-  if (spec.requirements.enabled) return RunRequirementTuning(spec, job, options, out, summary);
-  return RunLeastSquares(spec, job, options, out, summary);
+  if (spec.requirements.enabled) return RunRequirementTuning(spec, job, options, out, resources, summary);
+  return RunLeastSquares(spec, job, options, out, resources, summary);
 }
 
 }  // namespace derrick::app

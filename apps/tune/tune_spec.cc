@@ -70,7 +70,7 @@ TuningScenario ReadScenario(const JobTable& t, const TuneSpec& spec, double dt, 
   s.duration = t.Positive("duration");
   s.analysis_from = t.Positive("analysis_from", 0.0, true);
   if (s.analysis_from >= s.duration) t.Fail("analysis_from", "must be before the end of the scenario");
-  s.pipes = t.Positive("pipes", spec.setup.rig.pipes, true);
+  s.pipes = ReadPipeCount(t, "pipes", t.Positive("pipes", spec.setup.rig.pipes, true), spec.setup.rig.params);
   s.mass_factor = t.Positive("mass_factor", 1.0);
   s.friction_factor = t.Positive("friction_factor", 1.0, true);
   s.weight = t.Positive("weight", 1.0);
@@ -102,7 +102,8 @@ std::string Tag(const std::string& prefix, double v) {
 }
 
 // [robust]: every scenario at every pipe count × uncertainty factor × disturbance realisation.
-std::vector<TuningScenario> ExpandRobust(const JobTable& root, const std::vector<TuningScenario>& base, bool vertical) {
+std::vector<TuningScenario> ExpandRobust(const JobTable& root, const std::vector<TuningScenario>& base, bool vertical,
+                                         const model::RigParams& rig) {
   const auto robust = root.OptionalTable("robust");
   if (!robust) return base;
   const std::vector<double> pipes = robust->Has("pipes") ? robust->Numbers("pipes") : std::vector<double>{};
@@ -116,7 +117,8 @@ std::vector<TuningScenario> ExpandRobust(const JobTable& root, const std::vector
     disturbances.push_back(ReadSignal(d, "signal", vertical ? "N" : "N.m"));
   }
   for (double p : pipes) {
-    if (p < 0 || p > 1000) robust->Fail("pipes", "pipe counts must lie in 0..1000");
+    if (p < 0) robust->Fail("pipes", "pipe counts must be >= 0");
+    ReadPipeCount(*robust, "pipes", p, rig);
   }
   for (double m : masses) {
     if (!(m > 0)) robust->Fail("mass_factors", "factors must be > 0");
@@ -203,7 +205,7 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
     base.back().effort_weight = effort_weight;
   }
   if (base.empty()) root.Fail({}, "a tune job needs at least one [[scenario]]");
-  s.scenarios = ExpandRobust(root, base, kind == LoopKind::kVertical);
+  s.scenarios = ExpandRobust(root, base, kind == LoopKind::kVertical, s.setup.rig.params);
   for (size_t i = 0; i < s.scenarios.size(); ++i) {
     for (size_t j = 0; j < i; ++j) {
       if (s.scenarios[i].name == s.scenarios[j].name) root.Fail("scenario", "two scenarios are named '" + s.scenarios[i].name + "'");
@@ -218,6 +220,7 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
       if (!(s.schedule_pipes[i] > s.schedule_pipes[i - 1])) schedule->Fail("pipes", "must be strictly increasing");
     }
     if (s.schedule_pipes.front() < 0) schedule->Fail("pipes", "pipe counts must be >= 0");
+    for (double p : s.schedule_pipes) ReadPipeCount(*schedule, "pipes", p, s.setup.rig.params);
     s.smoothness = schedule->Positive("smoothness", 1.0, true);
     s.compare_linear_solvers = schedule->Bool("compare_linear_solvers", false);
   }
