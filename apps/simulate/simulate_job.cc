@@ -1,6 +1,7 @@
 #include "simulate/simulate_job.h"
 
 #include "job/resource_estimate.h"
+#include "simulate/envelope_check.h"
 
 #include <cstdio>
 #include <iostream>
@@ -192,6 +193,21 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
                                ConventionName(spec.rig.convention) + " C/K convention"},
                    {"plant", spec.plant},
                    {"dt", FormatNumber(spec.clock.dt, 6) + " s, " + std::to_string(spec.clock.steps) + " RK4 steps"}});
+
+  // Outside the rig's envelope: said on stderr, in the summary and at the top of the report.
+  std::vector<std::string> envelope;
+  for (const CaseResult& r : results) {
+    for (std::string& w : EnvelopeWarnings(r.log, spec.rig.params, r.label)) envelope.push_back(std::move(w));
+  }
+  summary["envelope_warnings"] = envelope;
+  if (!envelope.empty()) {
+    std::string text = "The run left the rig's physical envelope:";
+    for (const std::string& w : envelope) {
+      std::cerr << "derrick simulate: warning: " << w << "\n";
+      text += "\n- " + w;
+    }
+    report.Heading(2, "Warning: outside the rig's envelope").Paragraph(text);
+  }
 
   std::vector<std::vector<std::string>> rows;
   nlohmann::json cases = nlohmann::json::array();

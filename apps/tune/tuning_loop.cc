@@ -12,6 +12,7 @@
 #include "derrick/model/torsional_plant.h"
 #include "derrick/sim/simulator.h"
 #include "simulate/controller_factory.h"
+#include "simulate/envelope_check.h"
 #include "tune/tuning_scenario.h"
 
 namespace derrick::app {
@@ -71,8 +72,11 @@ class TuningLoop final {
 
   TuningLoop(const Plant& plant, BasicLoopController<T> controller, const TuningScenario& s, double torque_max,
              const model::HoistPlant<T>* feedforward, T* residuals, int error_residuals, TuningResponse* response,
-             bool write_measurement)
+             bool write_measurement, const model::RigParams& envelope)
       : plant_(plant),
+        max_speed_(kRunawayFactor * (std::is_same_v<Plant, model::HoistPlant<T>> ? envelope.max_hook_speed
+                                                                                     : envelope.max_rotary_speed)),
+        top_travel_limit_(envelope.top_travel_limit),
         controller_(std::move(controller)),
         s_(s),
         h_(s.sample_time),
@@ -97,6 +101,18 @@ class TuningLoop final {
     const double rate = k == 0 ? 0.0 : (r - last_reference_) / h_;
     last_reference_ = r;
     const T& y = x[3];  // hook speed [τA τ̇A x v], top-drive speed [τA τ̇A φr ωr …]
+    // Outside the rig's envelope (issue 13, item 14) the gains are no candidate, however low the
+    // ISE: the step that led here is rejected (a DivergenceError is a failed evaluation).
+    if (std::abs(ValueOf(y)) > max_speed_) {
+      throw DivergenceError("the speed reached " + std::to_string(ValueOf(y)) + ", beyond the rig's maximum " +
+                                std::to_string(max_speed_) + " (envelope)",
+                            t, "speed");
+    }
+    if constexpr (std::is_same_v<Plant, model::HoistPlant<T>>) {
+      if (ValueOf(x[2]) < top_travel_limit_) {
+        throw DivergenceError("the hook rose above the top travel limit (envelope)", t, "hook_position");
+      }
+    }
     const T torque = plant_.actuator().Output(x[0], u.motor_command);
     const T command = controller_.Update(control::LoopInput<T>{T(r), y, T(rate), torque});
     // Gravity compensation from the design model, not the true plant: under robust tuning the mass
@@ -132,6 +148,7 @@ class TuningLoop final {
 
  private:
   const Plant& plant_;
+  double max_speed_, top_travel_limit_;
   BasicLoopController<T> controller_;
   const TuningScenario& s_;
   double h_, sqrt_h_, sqrt_effort_;
@@ -163,7 +180,7 @@ void RunScenario(const TuningLoopSetup& setup, const TuningScenario& s, const T*
     using Plant = model::HoistPlant<T>;
     TuningLoop<T, Plant> loop(plant, std::move(controller), s, setup.torque_max,
                               setup.controller.feedforward ? &design : nullptr, residuals, errors, response,
-                              write_measurement);
+                              write_measurement, setup.rig.params);
     typename Plant::State x = plant.RestingState(T(s.initial_position), T(0.0));
     typename Plant::Input u{design.StaticMotorTorque(T(s.initial_position), T(0.0)), T(0.0), T(0.0)};
     sim::Simulate(plant, clock, loop, x, u, kStateBound);
@@ -172,7 +189,7 @@ void RunScenario(const TuningLoopSetup& setup, const TuningScenario& s, const T*
     const auto plant = MakeRotationalPlant<T>(setup, s);
     using Plant = RotationalPlant<T>;
     TuningLoop<T, Plant> loop(plant, std::move(controller), s, setup.torque_max, nullptr, residuals, errors, response,
-                              write_measurement);
+                              write_measurement, setup.rig.params);
     typename Plant::State x = Plant::State::Zero();
     typename Plant::Input u{T(0.0), T(0.0), T(0.0), T(0.0),
                             s.on_bottom ? model::BitContact::kOnBottom : model::BitContact::kOffBottom};

@@ -33,6 +33,9 @@ RigParams PrototypeRig() {
   // The prototype motor: 0.75 kW, 5.1 N·m nominal (10.1); its drive limits torque at about 3× nominal.
   p.drawworks_torque_max = 15;
   p.actuator_wn = 300;
+  // Its envelope (parameters.md): VSLmax 8 ft/min, TTL −7 ft; the thesis gives no ωmax for it.
+  p.max_hook_speed = 8 * 0.3048 / 60;
+  p.top_travel_limit = -7 * 0.3048;
   return p;
 }
 
@@ -95,6 +98,8 @@ const std::vector<RigParamEntry>& RigParamTable() {
       {"actuator_zeta", "1", "actuator damping ratio (3.1)", &P::actuator_zeta, true},
       {"drawworks_torque_max", "N.m", "drawworks motor torque saturation (3.1)", &P::drawworks_torque_max, true},
       {"top_drive_torque_max", "N.m", "top-drive motor torque saturation (3.1)", &P::top_drive_torque_max, true},
+      {"max_hook_speed", "m/s", "envelope: the drawworks' maximum hook speed VSLmax", &P::max_hook_speed, true},
+      {"max_rotary_speed", "rad/s", "envelope: the top drive's maximum speed omega_max", &P::max_rotary_speed, true},
   };
   return table;
 }

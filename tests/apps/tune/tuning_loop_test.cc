@@ -218,6 +218,26 @@ TEST_CASE("Robust tuning gives a lower worst-case ISE over the operating points 
   CHECK(worst_robust < worst({200, 0.0}));
 }
 
+TEST_CASE("A tuning evaluation that runs the rig beyond its envelope fails, so the step is rejected",
+          "[tune][envelope]") {
+  // Issue 13, item 14: a gain set whose response the rig could not follow is no candidate.
+  TuningLoopSetup setup = VerticalCpidSetup();
+  setup.tuned = {"pi"};
+  const TuningScenario s = TrippingScenario(0.3);  // hoists at 40.5 ft/min = 0.206 m/s
+  const double pi = 200;
+  std::vector<double> r;
+  {
+    const auto model = MakeTuningModel(setup, s);
+    r.resize(model->num_residuals());
+    CHECK(model->Evaluate(&pi, r.data()));
+  }
+  // The same loop on a rig whose drawworks is rated for 0.05 m/s: 0.206 m/s is beyond twice that.
+  setup.rig.params.max_hook_speed = 0.05;
+  const auto model = MakeTuningModel(setup, s);
+  CHECK_FALSE(model->Evaluate(&pi, r.data()));
+  CHECK_THROWS_WITH(SimulateTuningResponse(setup, s, {pi}), Catch::Contains("beyond the rig's maximum"));
+}
+
 TEST_CASE("Tuning scenarios reject what they cannot simulate", "[tune][errors]") {
   TuningLoopSetup setup = VerticalCpidSetup();
   setup.tuned = {"pi"};

@@ -94,6 +94,12 @@ struct RigParams {
   double drawworks_torque_max = 1e5;  ///< motor torque saturation of the drawworks, N·m
   double top_drive_torque_max = 1e5;  ///< motor torque saturation of the top drive, N·m
 
+  // The rig's physical envelope (parameters.md, Table 9.x): a simulated run beyond it is reported
+  // (apps/simulate/envelope_check.h) and a tuning step into it rejected.
+  double max_hook_speed = 120 * 0.3048 / 60;  ///< VSLmax, the drawworks' speed with no pipes, m/s (120 ft/min)
+  double max_rotary_speed = 220 * 0.10471975511965977;  ///< ωmax, the top drive's speed limit, rad/s (220 rpm)
+  double top_travel_limit = -99.5 * 0.3048;  ///< TTL, the highest hook position (x is positive down), m
+
   std::string name = "field";   ///< preset name, echoed into outputs
 };
 
