@@ -62,6 +62,9 @@ io::Dataset LoadDataset(const JobTable& t) {
   // Curves whose unit derrick does not know are kept unconverted (Channel::unit_unknown): only the
   // columns a job uses must have a known unit, and UseChannel checks those.
   io::Dataset d;
+  // The readers name the data file and its line; the job's key that named the file goes first, so
+  // the user sees which experiment (or [data]) it was.
+  try {
   if (format == "csv") {
     io::CsvOptions o;
     o.index_column = t.String("index_column", "");
@@ -89,6 +92,13 @@ io::Dataset LoadDataset(const JobTable& t) {
       d = std::move(*it);
     }
   }
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    if (what.find(t.file().string() + ":") != std::string::npos) throw;  // already at a job key
+    // A units-map key that names no column: the reader knows the columns, the job knows the line.
+    if (t.Has("units") && what.find("the units map") != std::string::npos) t.Fail("units", what);
+    t.Fail("file", what);
+  }
   // Every use of a log (a time step, a depth interval, a fit) needs two rows; one row would
   // otherwise surface later as a vaguer "no uniform time step" or "too few samples".
   if (d.rows() < 2) {
@@ -107,7 +117,7 @@ io::Channel UseChannel(const JobTable& t, std::string_view key, const std::strin
     t.Fail(key, e.what());
   }
   if (c.unit_unknown()) {
-    t.Fail(key, data.source + ": the column '" + name + "' has the unit '" + c.source_unit +
+    t.Fail(key, (data.header_where.empty() ? data.source : data.header_where) + ": the column '" + name + "' has the unit '" + c.source_unit +
                     "', which derrick does not know (derrick/units/units.h), so its values cannot be used; "
                     "give its unit in the same table: units = {\"" + name + "\" = \"...\"}");
   }
@@ -135,7 +145,11 @@ std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
     if (t.Has("segment")) {
       const std::vector<double> seg = t.Numbers("segment");
       if (seg.size() != 2 || !(seg[1] > seg[0])) t.Fail("segment", "must be [from, to] with to > from");
-      d = io::SelectSegment(d, seg[0], seg[1]);
+      try {
+        d = io::SelectSegment(d, seg[0], seg[1]);
+      } catch (const InputError& e) {
+        t.Fail("segment", e.what());
+      }
     }
     const std::string nulls = t.Choice("nulls", {"interpolate", "remove", "fail"}, "fail");
     d = io::HandleNulls(d,

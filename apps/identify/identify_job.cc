@@ -50,18 +50,23 @@ int InitialStateSize(const ModelSpec& m) {
 IdentifySettings ReadSettings(const JobTable& root) {
   IdentifySettings s;
   if (const auto t = root.OptionalTable("identify")) {
-    s.init_samples = static_cast<int>(t->Integer("init_samples", 0));
-    s.fit_skip = static_cast<int>(t->Integer("fit_skip", s.init_samples));
-    s.starts = static_cast<int>(t->Integer("starts", 3));
-    s.max_iterations = static_cast<int>(t->Integer("max_iterations", 100));
-    s.seed = static_cast<unsigned>(t->Integer("seed", 1));
+    // Read as 64-bit and checked before narrowing: 2^32 must not turn into 0.
+    auto count = [&](const char* key, int64_t fallback, int64_t lowest, int64_t highest) {
+      const int64_t v = t->Integer(key, fallback);
+      if (v < lowest || v > highest) {
+        t->Fail(key, "expected an integer in " + std::to_string(lowest) + ".." + std::to_string(highest) + ", got " +
+                         std::to_string(v));
+      }
+      return static_cast<int>(v);
+    };
+    s.init_samples = count("init_samples", 0, 0, 1'000'000'000);
+    s.fit_skip = count("fit_skip", s.init_samples, 0, 1'000'000'000);
+    s.starts = count("starts", 3, 1, 100);
+    s.max_iterations = count("max_iterations", 100, 1, 1'000'000);
+    s.seed = static_cast<unsigned>(count("seed", 1, 0, 0xffffffffLL));
     s.continuous = t->Choice("continuous", {"zoh", "tustin", "none"}, "zoh");
     s.estimate_state = t->Choice("initial_state", {"zero", "estimate"}, "zero") == "estimate";
     s.offset = t->Bool("offset", false);
-    if (s.init_samples < 0) t->Fail("init_samples", "must be >= 0");
-    if (s.fit_skip < 0) t->Fail("fit_skip", "must be >= 0");
-    if (s.starts < 1 || s.starts > 100) t->Fail("starts", "must be in 1..100");
-    if (s.max_iterations < 1) t->Fail("max_iterations", "must be >= 1");
   }
   ReadSolverOptions(root, &s.solver);
   return s;
@@ -251,11 +256,25 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
     const size_t g = std::find(groups.begin(), groups.end(), e.group) - groups.begin();
     estimation[g].push_back({e.data.Find(e.input).values, e.data.Find(e.output).values});
     if (settings.init_samples >= static_cast<int>(e.data.rows()) - 2 || settings.fit_skip >= static_cast<int>(e.data.rows()) - 2) {
-      throw InputError("[identify]: init_samples / fit_skip leave fewer than 2 samples of '" + e.name + "' to fit");
+      const std::string what = "init_samples / fit_skip leave fewer than 2 of the " + std::to_string(e.data.rows()) +
+                               " samples of '" + e.name + "' to fit";
+      if (const auto identify = root.OptionalTable("identify")) {
+        identify->Fail(settings.init_samples >= static_cast<int>(e.data.rows()) - 2 ? "init_samples" : "fit_skip", what);
+      }
+      throw InputError(job.path().string() + ": " + what);
     }
   }
   for (size_t g = 0; g < groups.size(); ++g) {
-    if (estimation[g].empty()) throw InputError("group '" + groups[g] + "' has no experiment with role = \"estimation\"");
+    if (estimation[g].empty()) {
+      // Point at the group's first experiment: its role is what the user must change.
+      const std::vector<JobTable> tables = root.TableArray("experiment");
+      for (size_t i = 0; i < experiments.size(); ++i) {
+        if (experiments[i].group == groups[g]) {
+          tables[i].Fail("role", "group '" + groups[g] + "' has no experiment with role = \"estimation\"");
+        }
+      }
+      throw InputError("group '" + groups[g] + "' has no experiment with role = \"estimation\"");
+    }
   }
   if (settings.estimate_state) {
     for (const ModelSpec& m : models) {

@@ -82,7 +82,16 @@ std::string JobTable::Where(std::string_view key) const {
 }
 
 void JobTable::Fail(std::string_view key, const std::string& message) const {
-  throw InputError(Where(key) + " " + message);
+  // A message from a reader that already names this place (it was given Where(key)) names it once.
+  const std::string where = Where(key);
+  std::string text = message;
+  for (const std::string& prefix : {where + ": ", where + " ", where}) {
+    if (const size_t at = text.find(prefix); at != std::string::npos) {
+      text.erase(at, prefix.size());
+      break;
+    }
+  }
+  throw InputError(where + " " + text);
 }
 
 const void* JobTable::Get(std::string_view key) const {

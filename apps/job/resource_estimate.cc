@@ -80,7 +80,8 @@ void CheckResources(const ResourceEstimate& e, const ResourceLimits& limits, con
   }
   if (e.flops > limits.max_flops) {
     if (where.empty()) where = e.flops_where;
-    problems.push_back(FormatNumber(e.flops, 3) + " floating-point operations of dense algebra, above the limit of " +
+    problems.push_back(FormatNumber(e.flops, 3) + " floating-point operations of dense algebra" +
+                       (e.flops_what.empty() ? std::string() : " (" + e.flops_what + ")") + ", above the limit of " +
                        FormatNumber(limits.max_flops, 3) + " (raise it with [resources] max_flops)");
   }
   if (problems.empty()) return;

@@ -26,6 +26,7 @@ struct ResourceEstimate {
   double steps = 0;                     ///< plant integration steps of the whole job, worst case
   double flops = 0;                     ///< dense linear algebra (factorisations, Riccati), operations
   std::string steps_where, flops_where; ///< the keys that set them, as `where` above
+  std::string flops_what;               ///< what the dense algebra is, for the message
 
   void Add(std::string what, double bytes, std::string where = {}) {
     allocations.push_back({std::move(what), bytes, std::move(where)});

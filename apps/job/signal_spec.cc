@@ -57,7 +57,7 @@ sim::Signal ReadSignal(const JobTable& parent, std::string_view key, std::string
     return sim::Signal::FromCsvColumn(file.string(), t.String("time_column"), t.String("value_column"), scale, offset);
   } catch (const InputError& e) {
     const std::string what = e.what();
-    if (what.find(t.Where()) == 0) throw;
+    if (what.find(t.Where()) == 0 || what.rfind(t.file().string() + ":", 0) == 0) throw;  // already placed
     t.Fail({}, what);
   }
 }

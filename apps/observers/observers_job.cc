@@ -168,6 +168,7 @@ ResourceEstimate EstimateObserversResources(const SimulateSpec& spec, const Obse
   double matrices = 0;
   for (const CaseSpec& c : cases) {
     const double n = 2.0 * (c.sections + 1);  // the string's states: every lump's angle and speed
+    e.flops_what = "observers of order up to " + FormatNumber(n, 6);
     for (const std::string& m : obs.methods) {
       // Synthesis: eigenvalues or placement, O(N³) with a constant of tens; the Kalman gain's
       // matrix-sign iteration on the 2N Hamiltonian, up to 100 iterations of an LU and an

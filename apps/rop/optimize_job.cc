@@ -92,40 +92,51 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
     } else {
       p.limits.stick_slip_wob = ss->Quantities("wob", "N");
       p.limits.stick_slip_min_speed = ss->Quantities("min_rotary_speed", "rad/s");
+      if (p.limits.stick_slip_wob.size() != p.limits.stick_slip_min_speed.size()) {
+        ss->Fail("min_rotary_speed", "gives " + std::to_string(p.limits.stick_slip_min_speed.size()) + " speeds for " +
+                                         std::to_string(p.limits.stick_slip_wob.size()) + " WOB points (" + ss->Where("wob") +
+                                         "); one each");
+      }
     }
   }
   if (const auto w = root.OptionalTable("wear")) {
-    p.wear.abrasiveness_h = w->Quantity("abrasiveness", "s", p.wear.abrasiveness_h * units::kHour) / units::kHour;
+    p.wear.abrasiveness_h = w->PositiveQuantity("abrasiveness", "s", p.wear.abrasiveness_h * units::kHour) / units::kHour;
     p.wear.h1 = w->Positive("h1", p.wear.h1);
     p.wear.h2 = w->Positive("h2", p.wear.h2, true);
     p.wear.max_wob_per_diameter = w->Positive("max_wob_per_diameter_klb_per_in", p.wear.max_wob_per_diameter);
     p.wear.final_wear = w->Positive("final_wear", p.wear.final_wear);
+    if (p.wear.final_wear > 1.0) w->Fail("final_wear", "is a fraction of the tooth height: expected a number in (0, 1]");
+  }
+  if (p.initial_wear < 0.0 || p.initial_wear >= p.wear.final_wear) {
+    // [optimize] initial_wear was read above; the final wear may come from [wear] or its default.
+    root.Table("optimize").Fail("initial_wear", "must lie in [0, final_wear = " + FormatNumber(p.wear.final_wear, 4) +
+                                                    "): a bit worn beyond its final wear cannot drill");
   }
   if (const auto c = root.OptionalTable("costs")) {
     p.costs.bit_cost = c->Positive("bit_cost", p.costs.bit_cost, true);
     p.costs.rig_rate = c->Positive("rig_rate_per_h", p.costs.rig_rate, true);
-    p.costs.trip_time_h = c->Quantity("trip_time", "s", p.costs.trip_time_h * units::kHour) / units::kHour;
+    p.costs.trip_time_h = c->PositiveQuantity("trip_time", "s", p.costs.trip_time_h * units::kHour, true) / units::kHour;
   }
   if (const auto n = root.OptionalTable("normals")) {
     p.normals.threshold_klb_in = n->Positive("threshold_klb_per_in", p.normals.threshold_klb_in, true);
     p.normals.normal_depth_ft = n->Positive("normal_depth_ft", p.normals.normal_depth_ft);
   }
   if (const auto b = root.OptionalTable("bit")) {
-    s.bit_diameter = b->Quantity("diameter", "m", s.bit_diameter);
-    s.rock_stiffness = b->Quantity("rock_stiffness", "Pa", 0.0);
+    s.bit_diameter = b->PositiveQuantity("diameter", "m", s.bit_diameter);
+    s.rock_stiffness = b->PositiveQuantity("rock_stiffness", "Pa", 0.0, true);
   }
   return p;
 }
 
 sv::DrillingInterval ReadInterval(const JobTable& t, const OptimizeSettings& s) {
   sv::DrillingInterval iv;
-  iv.footage = t.Quantity("footage", "m", iv.footage);
-  iv.conditions.depth = t.Quantity("depth", "m");
+  iv.footage = t.PositiveQuantity("footage", "m", iv.footage);
+  iv.conditions.depth = t.PositiveQuantity("depth", "m");
   iv.conditions.bit_diameter = s.bit_diameter;
   iv.conditions.pore_gradient = t.Quantity("pore_gradient", "kg/m3", 9.0 * kPpg);
   iv.conditions.ecd = t.Quantity("ecd", "kg/m3", iv.conditions.pore_gradient);
   iv.conditions.jet_force = t.Quantity("jet_force", "N", 1000.0 * units::kPoundForce);
-  iv.rock_stiffness = t.Quantity("rock_stiffness", "Pa", s.rock_stiffness);
+  iv.rock_stiffness = t.PositiveQuantity("rock_stiffness", "Pa", s.rock_stiffness, true);
   if (t.Has("a")) {
     const std::vector<double> a = t.Numbers("a");
     if (a.size() != 8) t.Fail("a", "give the eight Bourgoyne-Young coefficients a1 ... a8");
@@ -201,17 +212,23 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       from->Fail("from_fit", file.string() + ": not valid JSON: " + e.what());
     }
     if (!fits.contains("derrick_rop_models")) from->Fail("from_fit", file.string() + " is not a rop_models.json of fit-rop");
-    for (const nlohmann::json& w : fits["derrick_rop_models"]) {
+    // A hand-edited or damaged file: every field checked, and a wrong one named with the file.
+    try {
+    for (const nlohmann::json& w : fits.at("derrick_rop_models")) {
       Case c;
       c.problem = base;
       c.problem.normals.threshold_klb_in = fits["normals"]["threshold_klb_in"];
       c.problem.normals.normal_depth_ft = fits["normals"]["normal_depth_ft"];
       sv::DrillingInterval iv;
       iv.footage = footage;
-      const std::vector<double> a = w["coefficients"];
+      const std::vector<double> a = w.at("coefficients");
+      if (a.size() != iv.coefficients.a.size()) {
+        from->Fail("from_fit", file.string() + ": a window has " + std::to_string(a.size()) +
+                                   " coefficients, expected the eight Bourgoyne-Young a1 ... a8");
+      }
       std::copy(a.begin(), a.end(), iv.coefficients.a.begin());
-      iv.conditions.depth = w["depth_m"];
-      iv.conditions.bit_diameter = fits["bit_diameter_m"];
+      iv.conditions.depth = w.at("depth_m");
+      iv.conditions.bit_diameter = fits.at("bit_diameter_m");
       const nlohmann::json& jf = w["logged_median"]["jet_force_n"];
       iv.conditions.jet_force = jf.is_number() ? jf.get<double>() : 1000.0 * units::kPoundForce;
       iv.rock_stiffness = settings.rock_stiffness;
@@ -223,6 +240,9 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       c.logged_speed = w["logged_median"]["rotary_speed_rad_per_s"];
       c.logged_rop = w["logged_median"]["rop_m_per_s"];
       cases.push_back(c);
+    }
+    } catch (const nlohmann::json::exception& e) {
+      from->Fail("from_fit", file.string() + ": not a rop_models.json of fit-rop (" + e.what() + ")");
     }
     if (cases.empty()) from->Fail("from_fit", file.string() + " has no window");
   } else {
@@ -355,6 +375,18 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   }
   nlohmann::json summary = NewSummary(name, "optimize", job.path(), job.text());
   summary["resources"] = ResourceJson(settings.estimate, settings.limits);
+  // An optimum no bit has drilled: the model's coefficients, not the rig, set it (issue 13, item 14).
+  constexpr double kMaxPlausibleRop = 1000.0 * units::kFoot / units::kHour;  // 1000 ft/h, beyond field records
+  std::vector<std::string> implausible;
+  for (size_t k = 0; k < cases.size(); ++k) {
+    if (solutions[k].mean_rop > kMaxPlausibleRop) {
+      implausible.push_back(cases[k].label + ": the optimal rate of penetration " +
+                            FormatNumber(solutions[k].mean_rop / (units::kFoot / units::kHour), 4) +
+                            " ft/h is beyond any drilled in practice (1000 ft/h); check the ROP model's coefficients");
+      std::cerr << "derrick optimize: warning: " << implausible.back() << "\n";
+    }
+  }
+  summary["envelope_warnings"] = implausible;
   summary["description"] = description;
   summary["objective"] = base.objective == sv::DrillingObjective::kMaxRop ? "max_rop" : "min_cost_per_foot";
   summary["method"] = settings.options.method == sv::DrillingMethod::kIpopt ? "ipopt" : "slsqp";
@@ -364,6 +396,11 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   ReportBuilder report;
   report.Heading(1, "optimize: " + name);
   if (!description.empty()) report.Paragraph(description);
+  if (!implausible.empty()) {
+    std::string text;
+    for (const std::string& w : implausible) text += (text.empty() ? "- " : "\n- ") + w;
+    report.Heading(2, "Warning: an optimum beyond reason").Paragraph(text);
+  }
   std::vector<std::string> headers = {"problem", "status", "depth [ft]", "WOB [klb]", "rotary speed [rpm]", "ROP [ft/h]",
                                       "top-drive torque [N.m]", "wear at end", "active limits"};
   if (cases.front().logged) {

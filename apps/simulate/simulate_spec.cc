@@ -1,6 +1,7 @@
 #include "simulate/simulate_spec.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 #include <regex>
 #include <sstream>
@@ -144,6 +145,23 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   sim::MultipleOfDt(log_interval, dt, "log_interval", simulation.Where("log_interval"));
   s.clock = sim::MakeClock(dt, duration, sample_time, log_interval, simulation.Where());
   s.state_bound = simulation.Positive("state_bound", 1e12);
+  if (s.plant != "hoist") {
+    // The stiffest torsional mode of a string lumped into N sections is ω ≈ 2·N·√(G/ρ)/L (a wave
+    // crossing one section); RK4 is stable for ω·dt < 2.78. Beyond it the run diverges within
+    // milliseconds (10 000 sections at dt = 1e-4 s on 100 pipes): an unstable configuration,
+    // refused here with what would work.
+    const double length = std::max(1.0, s.rig.pipes) * s.rig.params.pipe_length + s.rig.params.bha_length;
+    const double wave_speed = std::sqrt(s.rig.params.shear_modulus / s.rig.params.steel_density);
+    const int most = *std::max_element(s.sections.begin(), s.sections.end());
+    const double omega = 2.0 * most * wave_speed / length;
+    if (omega * dt > 2.78) {
+      std::ostringstream os;
+      os << most << " sections (" << 2 * most + 2 << " states, a model of order " << 2 * most + 2 << ") of a " << length << " m string have a torsional mode at about " << omega
+         << " rad/s, too fast for RK4 at dt = " << dt << " s (stable below omega*dt = 2.78): use at most "
+         << static_cast<int>(2.78 / dt * length / (2.0 * wave_speed)) << " sections, or dt below " << 2.78 / omega << " s";
+      plant.Fail("sections", os.str());
+    }
+  }
 
   if (const auto scenario = root.OptionalTable("scenario")) {
     for (int c = 0; c < kChannelCount; ++c) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <sstream>
 
 #include "derrick/input_error.h"
@@ -10,6 +11,7 @@
 #include "support/number_format.h"
 #include "support/plot.h"
 #include "support/summary.h"
+#include "simulate/envelope_check.h"
 
 namespace derrick::app {
 namespace {
@@ -20,6 +22,19 @@ nlohmann::json MetricsJson(const metrics::Performance& p, const std::string& uni
           {"itae_" + unit + ".s^2", p.itae},
           {"rmse_" + unit, p.rmse},
           {"rms_effort_N.m", p.rms_effort}};
+}
+
+// The tuned response as the signals EnvelopeWarnings reads: the loop's speed and its motor command.
+sim::SignalLog EnvelopeLog(const TuneSpec& spec, const TuningResponse& r) {
+  const bool vertical = spec.setup.kind == LoopKind::kVertical;
+  sim::SignalLog log;
+  log.Reset({vertical ? "hook_speed" : "top_drive_speed", vertical ? "drawworks_command" : "top_drive_command"},
+            {vertical ? "m/s" : "rad/s", "N.m"}, static_cast<int64_t>(r.t.size()));
+  for (size_t k = 0; k < r.t.size(); ++k) {
+    const double row[] = {r.measurement[k], r.command[k]};
+    log.Append(r.t[k], row);
+  }
+  return log;
 }
 
 }  // namespace
@@ -77,6 +92,25 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
     if (r.after.performance.ise >= worst_after) worst_after = r.after.performance.ise, worst = i;
   }
   summary["scenarios"] = scenarios;
+  // The tuned loop inside the rig's envelope? Speeds far beyond it were rejected while tuning; a
+  // command pinned at its limit, or an overspeed short of that, is said here (issue 13, item 14).
+  std::vector<std::string> envelope;
+  model::RigParams rig = spec.setup.rig.params;
+  (spec.setup.kind == LoopKind::kVertical ? rig.drawworks_torque_max : rig.top_drive_torque_max) = spec.setup.torque_max;
+  for (const BeforeAfter& r : runs) {
+    for (const auto& [response, which] : {std::pair{&r.before, " (initial gains)"}, std::pair{&r.after, " (tuned)"}}) {
+      for (std::string& w : EnvelopeWarnings(EnvelopeLog(spec, *response), rig, r.scenario->name + which)) {
+        std::cerr << "derrick tune: warning: " << w << "\n";
+        envelope.push_back(std::move(w));
+      }
+    }
+  }
+  summary["envelope_warnings"] = envelope;
+  if (!envelope.empty()) {
+    std::string text;
+    for (const std::string& w : envelope) text += (text.empty() ? "- " : "\n- ") + w;
+    report.Heading(2, "Warning: the tuned loop leaves the rig's envelope").Paragraph(text);
+  }
   const TuningScenario& first = *runs.front().scenario;
   summary["simulation"] = {{"dt_s", first.dt},
                            {"sample_time_s", first.sample_time},

@@ -169,8 +169,7 @@ long FindColumn(const std::vector<Column>& columns, const std::string& key) {
 
 std::string UnknownUnitMessage(const std::vector<Column>& columns, size_t j, const std::string& lookup_error) {
   return ColumnLabel(columns, j) + ": " + lookup_error +
-         "; fix the header, or give the column's unit in the units map (CsvOptions::column_units; a job's units = "
-         "{\"" + columns[j].name + "\" = \"...\"})";
+         "; fix the header, or give the column's unit in the job: units = {\"" + columns[j].name + "\" = \"...\"}";
 }
 
 std::string ColumnList(const std::vector<Column>& columns) {
@@ -232,7 +231,7 @@ void ResolveUnits(std::vector<Column>* columns, const CsvOptions& options, const
   for (const auto& [key, unit] : options.column_units) {
     const long j = FindColumn(*columns, key);
     if (j < 0) {
-      throw InputError(where + "the units map (CsvOptions::column_units; a job's units = {...}) names the column '" +
+      throw InputError(where + "the units map (units = {...}) names the column '" +
                        key + "', which the header does not have (columns: " + ColumnList(*columns) + ")");
     }
     (*columns)[j].unit_text = std::string(Trim(unit));
@@ -363,11 +362,12 @@ Dataset ParseCsvDataset(std::string_view text, const std::string& source, const 
   Kind kind = kind_option;
   double index_scale = 1.0, index_offset = 0.0;
   Dataset data;
+  data.header_where = source + ":" + std::to_string(header_line);
   if (!options.index_column.empty()) {
     index_column = FindColumn(columns, options.index_column);
     if (index_column < 0) {
       throw InputError(header_where + "no column '" + options.index_column +
-                       "' for CsvOptions::index_column (columns: " + ColumnList(columns) + ")");
+                       "' for the index column (index_column; columns: " + ColumnList(columns) + ")");
     }
     const Column& c = columns[index_column];
     if (!c.unknown_unit_message.empty()) {
@@ -391,7 +391,7 @@ Dataset ParseCsvDataset(std::string_view text, const std::string& source, const 
         const std::string what =
             c.unit_text.empty() ? std::string("a column without a unit") : "its unit '" + c.unit_text + "'";
         throw InputError(header_where + "cannot tell the index kind of " + label + " from " + what +
-                         " (expected a unit of time or length; or set the index kind, CsvOptions::index_kind)");
+                         " (expected a unit of time or length in its header)");
       }
     }
     if (unit != nullptr && ((kind == Kind::kTime && unit->si != "s") || (kind == Kind::kDepth && unit->si != "m"))) {

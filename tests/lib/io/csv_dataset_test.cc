@@ -291,7 +291,7 @@ TEST_CASE("CSV errors name the line, the column and what was expected", "[io][cs
   SECTION("index kind that cannot be inferred, and options that make no sense") {
     CsvOptions o;
     o.index_column = "a";
-    CHECK_THROWS_WITH(ParseCsvDataset("a (psi),b\n1,2\n", "k.csv", o), Contains("index_kind"));
+    CHECK_THROWS_WITH(ParseCsvDataset("a (psi),b\n1,2\n", "k.csv", o), Contains("cannot tell the index kind") && Contains("expected a unit of time or length"));
     o.index_kind = "time";
     CHECK_THROWS_WITH(ParseCsvDataset("a (ft),b\n1,2\n", "k.csv", o), Contains("not a unit of time"));
     o.index_kind = "sideways";
