@@ -14,6 +14,9 @@ target_include_directories(derrick_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(derrick_app PUBLIC derrick_core derrick_solvers derrick_identification derrick_estimators derrick_app_support nlohmann_json::nlohmann_json)
 # toml++ ships header-only in Debian 12; job/toml_implementation.cc compiles it once.
 target_compile_definitions(derrick_app PRIVATE TOML_HEADER_ONLY=0)
+# The patched copy of toml++ (top-level CMakeLists.txt), for the only two files that include it.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/job/job_table.cc ${CMAKE_CURRENT_SOURCE_DIR}/job/toml_implementation.cc
+                            PROPERTIES INCLUDE_DIRECTORIES ${DERRICK_TOMLPP_PATCHED})
 target_compile_options(derrick_app PRIVATE -Wall -Wextra)
 
 # `derrick demo` runs examples/tune_vertical_cpid.toml (the main job: tuning), embedded at build time so that the demo
