@@ -1,10 +1,11 @@
 // libFuzzer target: a `derrick identify` job file, read as RunIdentifyJob reads it before it fits
 // anything (fuzz/job_fuzz.h): the [identify] settings, ReadExperiments (which loads or generates
 // and preprocesses each dataset), ReadModels, CheckAllKeysUsed, and the checks RunIdentifyJob makes
-// before its output folder (one sample time, enough samples after init_samples, an estimation
-// experiment per group, init_samples for an estimated initial state). No model is fitted.
+// before its output folder (the resource estimate, one sample time, enough samples after
+// init_samples, an estimation experiment per group, init_samples for an estimated initial state).
+// No model is fitted.
 //
-// The settings reader is file-local in identify_job.cc; that file is compiled into this target
+// The settings reader and the estimates are file-local in identify_job.cc; that file is compiled into this target
 // (its two external functions renamed, so they cannot clash with derrick_app's) so that the
 // fuzzer reads [identify] with the very code the subcommand runs. The checks after
 // CheckAllKeysUsed are inline in RunIdentifyJob and are mirrored below.
@@ -20,14 +21,21 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace derrick::app;
   return derrick::fuzz::FuzzJob(data, size, [](const JobFile& job) {
+    // RunIdentifyJob's reading, in its order.
     const JobTable root = job.root();
     ReadFileSafeName(root, "name");
     root.String("description", "");
     const IdentifySettings settings = ReadSettings(root);
+    const ResourceLimits limits = ReadResourceLimits(root, RunOptions{});
+    ResourceEstimate estimate = EstimateGeneratedLogs(root);
+    CheckResources(estimate, limits, job.path().string());
     const std::vector<ExperimentSpec> experiments = ReadExperiments(root);
     const std::vector<ModelSpec> models = ReadModels(root);
     job.CheckAllKeysUsed();
+    AddFitResources(experiments, models, settings, estimate);
+    CheckResources(estimate, limits, job.path().string());
 
+    // Its checks before the output folder (the messages are RunIdentifyJob's business).
     double ts = 0;
     std::vector<std::string> groups;
     for (const ExperimentSpec& e : experiments) {

@@ -57,16 +57,20 @@ StickSlipMap FuzzCheckStickSlipMap(const StickSlipMapSpec& s) {
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace derrick::app;
+  namespace units = derrick::units;
   return derrick::fuzz::FuzzJob(data, size, [](const JobFile& job) {
+    // RunOptimizeJob's reading, in its order.
     const JobTable root = job.root();
     ReadFileSafeName(root, "name");
     root.String("description", "");
     OptimizeSettings settings;
-    ReadProblem(root, settings);
+    settings.limits = ReadResourceLimits(root, RunOptions{});
+    settings.job_path = job.path().string();
+    const sv::DrillingProblem base = ReadProblem(root, settings);
     if (const auto from = root.OptionalTable("intervals")) {
-      // As RunOptimizeJob: the windows of a fit-rop result.
+      // The windows of a fit-rop result, every field checked as RunOptimizeJob checks it.
       const std::filesystem::path file = from->InputFile("from_fit");
-      from->Quantity("footage", "m", 100.0 * derrick::units::kFoot);
+      from->Quantity("footage", "m", 100.0 * units::kFoot);
       std::ifstream in(file);
       if (!in) from->Fail("from_fit", "cannot open " + file.string());
       nlohmann::json fits;
@@ -76,25 +80,34 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         from->Fail("from_fit", file.string() + ": not valid JSON: " + e.what());
       }
       if (!fits.contains("derrick_rop_models")) from->Fail("from_fit", file.string() + " is not a rop_models.json");
-      // RunOptimizeJob reads each window with nlohmann's get<>, which throws json::type_error on a
-      // malformed file: reached here too, and reported by the fuzzer as the bug it is.
-      for (const nlohmann::json& w : fits["derrick_rop_models"]) {
-        const double threshold = fits["normals"]["threshold_klb_in"];
-        const double normal_depth = fits["normals"]["normal_depth_ft"];
-        const std::vector<double> a = w["coefficients"];
-        const double depth = w["depth_m"], diameter = fits["bit_diameter_m"];
-        const double from_m = w["from_m"], to_m = w["to_m"];
-        const double wob = w["logged_median"]["wob_n"], speed = w["logged_median"]["rotary_speed_rad_per_s"],
-                     rop = w["logged_median"]["rop_m_per_s"];
-        (void)threshold, (void)normal_depth, (void)depth, (void)diameter, (void)from_m, (void)to_m, (void)wob,
-            (void)speed, (void)rop;
-        if (a.size() > 8) throw std::out_of_range("more than 8 coefficients would overrun a[8]");
+      int windows = 0;
+      try {
+        for (const nlohmann::json& w : fits.at("derrick_rop_models")) {
+          sv::DrillingInterval iv;
+          const double threshold = fits["normals"]["threshold_klb_in"], normal_depth = fits["normals"]["normal_depth_ft"];
+          const std::vector<double> a = w.at("coefficients");
+          if (a.size() != iv.coefficients.a.size()) from->Fail("from_fit", "not eight coefficients");
+          std::copy(a.begin(), a.end(), iv.coefficients.a.begin());
+          iv.conditions.depth = w.at("depth_m");
+          iv.conditions.bit_diameter = fits.at("bit_diameter_m");
+          const nlohmann::json& jf = w["logged_median"]["jet_force_n"];
+          iv.conditions.jet_force = jf.is_number() ? jf.get<double>() : 1000.0 * units::kPoundForce;
+          const double from_m = w["from_m"].get<double>(), to_m = w["to_m"].get<double>();
+          const double wob = w["logged_median"]["wob_n"], speed = w["logged_median"]["rotary_speed_rad_per_s"],
+                       rop = w["logged_median"]["rop_m_per_s"];
+          (void)threshold, (void)normal_depth, (void)from_m, (void)to_m, (void)wob, (void)speed, (void)rop;
+          ++windows;
+        }
+      } catch (const nlohmann::json::exception& e) {
+        from->Fail("from_fit", file.string() + ": not a rop_models.json of fit-rop (" + e.what() + ")");
       }
+      if (windows == 0) from->Fail("from_fit", file.string() + " has no window");
     } else {
       int intervals = 0;
       for (const JobTable& t : root.TableArray("interval")) ReadInterval(t, settings), ++intervals;
       if (intervals == 0) root.Fail({}, "give [[interval]] tables, or [intervals] from_fit");
     }
+    (void)base;
     job.CheckAllKeysUsed();
   });
 }

@@ -1,14 +1,17 @@
 // libFuzzer target: a `derrick simulate` job file, read as RunSimulateJob reads it before it runs
-// (fuzz/job_fuzz.h). Physical plants: ReadSimulateSpec, CheckAllKeysUsed, EnumerateCases. An
-// identified plant ([plant] type = "identified"): the reading of RunIdentifiedModelJob (the model
-// file, the input signal, the sample count it refuses), mirrored here because it is inline there.
+// (fuzz/job_fuzz.h). Physical plants: ReadSimulateSpec, ReadResourceLimits, CheckAllKeysUsed,
+// EnumerateCases and the resource check. An identified plant ([plant] type = "identified"): the
+// reading of RunIdentifiedModelJob (the model file, the input signal, the sample count it refuses),
+// mirrored here because it is inline there.
 
 #include <cmath>
 
 #include "fuzz/job_fuzz.h"
 #include "identify/model_json.h"
+#include "job/resource_estimate.h"
 #include "job/signal_spec.h"
 #include "simulate/identified_model_job.h"
+#include "simulate/simulate_job.h"
 #include "simulate/simulate_spec.h"
 
 namespace {
@@ -45,7 +48,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   return derrick::fuzz::FuzzJob(data, size, [](const JobFile& job) {
     if (IsIdentifiedPlantJob(job)) return ReadIdentifiedPlantJob(job);
     const SimulateSpec spec = ReadSimulateSpec(job.root());
+    const ResourceLimits limits = ReadResourceLimits(job.root(), RunOptions{});
     job.CheckAllKeysUsed();
-    EnumerateCases(spec);
+    const std::vector<CaseSpec> cases = EnumerateCases(spec);
+    CheckResources(EstimateSimulateResources(spec, cases, job.root()), limits, job.path().string());
   });
 }
