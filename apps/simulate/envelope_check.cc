@@ -36,7 +36,8 @@ std::vector<std::string> EnvelopeWarnings(const sim::SignalLog& log, const model
                                     std::pair<std::string, double>{"top_drive_command", rig.top_drive_torque_max}}) {
     if (log.Find(name) < 0) continue;
     const std::vector<double>& u = log.Column(name);
-    const auto saturated = std::count_if(u.begin(), u.end(), [&](double v) { return std::abs(v) >= 0.999 * limit; });
+    const double at_limit = 0.999 * limit;  // a copy: clang 14 cannot capture a structured binding
+    const auto saturated = std::count_if(u.begin(), u.end(), [at_limit](double v) { return std::abs(v) >= at_limit; });
     const double fraction = u.empty() ? 0.0 : static_cast<double>(saturated) / static_cast<double>(u.size());
     if (fraction > 0.5) {
       warnings.push_back(label + ": " + name + " sat at its limit " + FormatNumber(limit, 4) + " N.m for " +
