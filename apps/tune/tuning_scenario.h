@@ -59,8 +59,8 @@ struct TuningResponse {
 
 /// Responses recorded by the solver's own simulations of a scenario, keyed by the tuned values, so a
 /// tune job's "before" and "after" outputs reuse them instead of simulating the start and the end
-/// again (a Jet pass carries the double simulation in its values: the response is the same to the
-/// bit). Only the first value-carrying pass of each evaluation records (the Jet pass that holds the
+/// again (a Jet pass carries the double simulation in its values: the same arithmetic, equal to
+/// round-off, as the compiler may fuse multiply-adds differently). Only the first value-carrying pass of each evaluation records (the Jet pass that holds the
 /// first parameter's direction); the first record (the start) and the latest few are kept, since the
 /// end point is the last accepted evaluation. Thread-safe: the passes run on several threads.
 class ResponseMemo {

@@ -131,7 +131,7 @@ TEST_CASE("LM recovers known top-drive PI gains from a start 30 % off (model-ref
   CHECK(r.final_cost < 1e-12 * r.initial_cost);
 }
 
-TEST_CASE("A tuning model's memo holds the solver's start and end responses, equal to the bit to a double simulation",
+TEST_CASE("A tuning model's memo holds the solver's start and end responses, equal to a double simulation to round-off",
           "[tune][memo]") {
   TuningLoopSetup setup = VerticalCpidSetup();
   setup.tuned = {"pi", "di"};
