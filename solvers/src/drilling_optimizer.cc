@@ -10,6 +10,8 @@
 
 #include <ceres/jet.h>
 #include <IpIpoptApplication.hpp>
+
+#include "ipopt_application.h"
 #include <IpTNLP.hpp>
 #include <nlopt.hpp>
 
@@ -394,13 +396,10 @@ class DrillingNlp final : public Ipopt::TNLP {
 DrillingStatus RunIpopt(const Formulation& f, const Evaluator& e, const DrillingOptions& o, std::vector<double>& x,
                         int& iterations, std::string& message) {
   Ipopt::SmartPtr<DrillingNlp> nlp = new DrillingNlp(f, e);
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetIntegerValue("print_level", 0);
-  app->Options()->SetStringValue("sb", "yes");
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = MakeIpoptApplication();
   app->Options()->SetNumericValue("tol", o.tolerance);
   app->Options()->SetIntegerValue("max_iter", o.max_iterations);
   app->Options()->SetStringValue("hessian_approximation", "exact");
-  if (app->Initialize() != Ipopt::Solve_Succeeded) throw InputError("drilling optimisation: Ipopt failed to initialise");
   const Ipopt::ApplicationReturnStatus s = app->OptimizeTNLP(nlp);
   x = nlp->x;
   iterations = nlp->iterations;

@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include <IpIpoptApplication.hpp>
+
+#include "ipopt_application.h"
 #include <IpTNLP.hpp>
 #include <nlopt.hpp>
 
@@ -492,41 +494,21 @@ class EnvelopeNlp final : public Ipopt::TNLP {
   std::vector<double> solution_;
 };
 
-std::string Describe(Ipopt::ApplicationReturnStatus status) {
-  switch (status) {
-    case Ipopt::Solve_Succeeded: return "solved";
-    case Ipopt::Solved_To_Acceptable_Level: return "solved to an acceptable level";
-    case Ipopt::Infeasible_Problem_Detected: return "the envelope is locally infeasible";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "search direction became too small";
-    case Ipopt::Diverging_Iterates: return "iterates diverge";
-    case Ipopt::User_Requested_Stop: return "evaluation or time limit reached";
-    case Ipopt::Feasible_Point_Found: return "feasible point found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "iteration limit reached";
-    case Ipopt::Restoration_Failed: return "restoration phase failed";
-    case Ipopt::Error_In_Step_Computation: return "error in step computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "CPU time limit reached";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "not enough degrees of freedom";
-    case Ipopt::Invalid_Problem_Definition: return "invalid problem definition";
-    case Ipopt::Invalid_Option: return "invalid option";
-    case Ipopt::Invalid_Number_Detected: return "invalid number detected";
-    default: return "internal error";
-  }
-}
-
 RunOutcome RunIpopt(Evaluator& evaluator, const RequirementOptions& options) {
   Ipopt::SmartPtr<EnvelopeNlp> nlp = new EnvelopeNlp(evaluator, options.threads);
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetStringValue("sb", "yes");  // no banner on stdout
-  app->Options()->SetIntegerValue("print_level", 0);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  try {
+    app = MakeIpoptApplication();
+  } catch (const std::exception& e) {
+    return {e.what(), true};
+  }
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
   // The simulation budget bounds the iterations too (each takes at least one simulation).
   app->Options()->SetIntegerValue("max_iter", std::max(1, options.max_evaluations));
   // Ipopt would otherwise relax the bounds by 1e-8 and simulate just outside them.
   app->Options()->SetNumericValue("bound_relax_factor", 0.0);
   app->Options()->SetNumericValue("tol", 1e-6);
-  // An empty file name: do not read a stray ipopt.opt from the working directory.
-  Ipopt::ApplicationReturnStatus status = app->Initialize("");
-  if (status != Ipopt::Solve_Succeeded) return {"Ipopt: " + Describe(status), true};
+  Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   try {
     status = app->OptimizeTNLP(Ipopt::GetRawPtr(nlp));
   } catch (const std::exception& e) {
@@ -536,7 +518,7 @@ RunOutcome RunIpopt(Evaluator& evaluator, const RequirementOptions& options) {
   const bool failed = status == Ipopt::Invalid_Problem_Definition || status == Ipopt::Invalid_Option ||
                       status == Ipopt::Unrecoverable_Exception || status == Ipopt::NonIpopt_Exception_Thrown ||
                       status == Ipopt::Insufficient_Memory || status == Ipopt::Internal_Error;
-  return {"Ipopt: " + Describe(status), failed};
+  return {"Ipopt: " + DescribeIpoptStatus(status), failed};
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,7 +1,12 @@
 // WOB/RPM optimisation against (3.38), against NLopt's SLSQP, with the limits where they must bind,
 // and with infeasible limits. Hessians of the second-order jets against differences of first-order Jets.
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
 #include <vector>
 
 // Ceres's headers bring glog, whose CHECK macro Catch's must replace: include Ceres first.
@@ -54,6 +59,30 @@ TEST_CASE("Second-order jets: the Hessian of the bit-run cost equals differences
   CHECK(h.h(1, 0) == Approx(col_w(1)).epsilon(1e-6));
   CHECK(h.h(0, 1) == Approx(col_n(0)).epsilon(1e-6));
   CHECK(h.h(1, 1) == Approx(col_n(1)).epsilon(1e-6));
+}
+
+TEST_CASE("A stray ipopt.opt in the working directory does not change an optimisation", "[solvers][drilling]") {
+  // Ipopt's Initialize() reads ./ipopt.opt; derrick's setup reads no options file (issue 14).
+  const DrillingProblem p = BitRunProblem();
+  const DrillingSolution clean = OptimizeDrilling(p);
+  REQUIRE(clean.status == DrillingStatus::kOptimal);
+  const std::filesystem::path here = std::filesystem::current_path();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("derrick_ipopt_opt_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "ipopt.opt") << "max_iter 0\n";  // would stop every solve at its start
+  std::filesystem::current_path(dir);
+  DrillingSolution stray;
+  try {
+    stray = OptimizeDrilling(p);
+  } catch (...) {
+    std::filesystem::current_path(here);
+    throw;
+  }
+  std::filesystem::current_path(here);
+  std::filesystem::remove_all(dir);
+  CHECK(stray.status == DrillingStatus::kOptimal);
+  CHECK(stray.cost_per_metre == clean.cost_per_metre);
+  CHECK(stray.iterations == clean.iterations);
 }
 
 TEST_CASE("Ipopt's minimum cost per foot puts W/d at (3.38), and SLSQP agrees", "[solvers][drilling]") {

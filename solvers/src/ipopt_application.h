@@ -1,0 +1,21 @@
+#pragma once
+
+// The one Ipopt setup of derrick's solvers (the requirement tuner's and the drilling optimiser's).
+// Two setups had drifted apart: one called Initialize(), which reads an ipopt.opt from the working
+// directory, so a stray file there changed the drilling optimum (issue 14).
+
+#include <string>
+
+#include <IpIpoptApplication.hpp>
+
+namespace derrick::solvers {
+
+/// An initialised IpoptApplication that prints nothing (no banner, print_level 0) and reads no
+/// options file. Callers set their own options on it afterwards. Throws std::runtime_error if Ipopt
+/// cannot initialise.
+Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeIpoptApplication();
+
+/// Ipopt's return status in words ("solved", "iteration limit reached", ...).
+std::string DescribeIpoptStatus(Ipopt::ApplicationReturnStatus status);
+
+}  // namespace derrick::solvers
