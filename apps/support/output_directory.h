@@ -46,18 +46,21 @@ struct NamedInput {
 /// renders still running.
 ///
 /// Replacing an existing directory. If the final directory exists, Commit() replaces it (the old
-/// one is swapped out atomically and then removed). Because that deletes a whole directory tree,
-/// it is only done when the existing directory is empty or was itself written by OutputDirectory:
-/// each committed directory holds a marker file `.derrick-output`. `--out ~` or `--out .` by
-/// mistake is refused with InputError instead of deleting the user's files.
+/// one is swapped out atomically and then removed), but only when it is empty or was itself
+/// written by OutputDirectory: each committed directory holds a marker file `.derrick-output`
+/// that lists the files derrick wrote there (the manifest, output_manifest.h). Only those are
+/// replaced: every other entry (a user's notes, a folder of their own) is carried into the new
+/// directory by hard links before the swap, and a new file whose name is one of them makes Commit()
+/// throw InputError. `--out ~` or `--out .` by mistake is refused with InputError.
 ///
 /// Input files are never overwritten: the constructor and Commit() throw InputError when the final
 /// directory equals one of `input_paths` or contains one of them (e.g. `--out examples` for
 /// `examples/job.toml`), since replacing the directory would delete the input.
 ///
-/// The parent of the final directory is created if missing (it is not removed again). A process
-/// killed with SIGKILL cannot run the destructor and leaves its `*.partial-<pid>-<n>` directory
-/// behind; it never leaves a half-written final directory.
+/// The parent of the final directory is created if missing (it is not removed again). The staging
+/// directory is registered for removal on SIGINT/SIGTERM/SIGHUP (interrupt_cleanup.h). A process
+/// killed with SIGKILL leaves its `*.partial-<pid>-<n>` directory behind, never a half-written final
+/// one; the next OutputDirectory for the same place removes it once that pid is dead.
 ///
 /// Not thread-safe; one object per job. Movable, not copyable.
 class OutputDirectory final {
