@@ -33,4 +33,6 @@ add_executable(derrick_cli cli/main.cc)
 target_include_directories(derrick_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(derrick_cli PRIVATE derrick_app CLI11::CLI11)
 set_target_properties(derrick_cli PROPERTIES OUTPUT_NAME derrick_cli)
-install(TARGETS derrick_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Installed as the command its users type, `derrick` (issue 14: it installed as bin/derrick_cli);
+# in the build tree it stays derrick_cli, beside the ./derrick script that builds and runs it.
+install(PROGRAMS $<TARGET_FILE:derrick_cli> DESTINATION ${CMAKE_INSTALL_BINDIR} RENAME derrick)

@@ -27,6 +27,13 @@ function(step name)
 endfunction()
 
 step("cmake --install" ${CMAKE_COMMAND} --install "${BIN}" --prefix "${prefix}")
+# The program installs as `derrick` (not the build tree's derrick_cli), and runs from the prefix.
+if(EXISTS "${BIN}/apps/derrick_cli")
+  if(EXISTS "${prefix}/bin/derrick_cli" OR NOT EXISTS "${prefix}/bin/derrick")
+    message(FATAL_ERROR "install test: the program must install as bin/derrick")
+  endif()
+  step("run the installed program" "${prefix}/bin/derrick" --help)
+endif()
 
 set(configure_args
   -S "${SRC}/consumer" -B "${consumer_bin}" -G "${GENERATOR}"
