@@ -50,7 +50,7 @@ double Median(std::vector<double> v) {
 
 }  // namespace
 
-FitRopSpec ReadFitRopSpec(const JobFile& job) {
+FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
   const JobTable root = job.root();
   FitRopSpec s;
   s.name = ReadFileSafeName(root, "name");
@@ -174,12 +174,18 @@ FitRopSpec ReadFitRopSpec(const JobFile& job) {
       s.bounds[kind] = {lo, hi};
     }
   }
+  s.limits = ReadResourceLimits(job.root(), options);
   job.CheckAllKeysUsed();
+  // The log is read already (its file bounds it); what the fits add is one Jacobian per window, of
+  // at most all rows by the largest model's coefficients (Bourgoyne-Young: 8), per model at a time.
+  s.estimate.Add("the log", static_cast<double>(s.data.rows()) * (s.data.channels.size() + 1) * 8.0);
+  s.estimate.Add("a fit's Jacobian", static_cast<double>(s.data.rows()) * 8.0 * 8.0);
+  CheckResources(s.estimate, s.limits, job.path().string());
   return s;
 }
 
 int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
-  FitRopSpec s = ReadFitRopSpec(job);
+  FitRopSpec s = ReadFitRopSpec(job, options);
   const std::string& name = s.name;
   const std::string& description = s.description;
   const io::Dataset& data = s.data;
@@ -391,6 +397,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
                                      {"min_rop_m_per_s", rule.min_rop}, {"max_rop_m_per_s", rule.max_rop},
                                      {"min_flow_m3_per_s", flow ? nlohmann::json(rule.min_flow) : nlohmann::json()}}}};
   nlohmann::json summary = NewSummary(name, "fit-rop", job.path(), job.text());
+  summary["resources"] = ResourceJson(s.estimate, s.limits);
   summary["description"] = description;
   summary["filter"] = filter;
   summary["windows"] = windows;

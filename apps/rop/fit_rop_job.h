@@ -11,6 +11,7 @@
 #include "derrick/identification/rop_fit.h"
 #include "derrick/io/dataset.h"
 #include "job/job_table.h"
+#include "job/resource_estimate.h"
 
 namespace derrick::app {
 
@@ -60,10 +61,12 @@ struct FitRopSpec {
   std::map<identification::RopModelKind, std::pair<std::vector<double>, std::vector<double>>> bounds;
   /// "file:line:column: [fit.min_samples]", for the errors that only the filtered log can reveal.
   std::string min_samples_where;
+  ResourceLimits limits;      ///< [resources] and the command line
+  ResourceEstimate estimate;  ///< the log held in memory and the fits' Jacobians (checked when read)
 };
 
 /// Reads and checks a fit-rop job (see FitRopSpec), including CheckAllKeysUsed. Throws InputError.
-FitRopSpec ReadFitRopSpec(const JobFile& job);
+FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options = {});
 
 std::string FitRopHelp();
 

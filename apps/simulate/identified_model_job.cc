@@ -7,6 +7,7 @@
 
 #include "derrick/input_error.h"
 #include "identify/model_json.h"
+#include "job/resource_estimate.h"
 #include "job/signal_spec.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"
@@ -41,6 +42,7 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
   }
   const std::string in_unit = entry.input.unit.empty() ? "1" : entry.input.unit;
   const sim::Signal input = ReadSignal(scenario, "input", in_unit);
+  const ResourceLimits limits = ReadResourceLimits(root, options);
   job.CheckAllKeysUsed();
 
   const double ts = SampleTimeOf(entry.model);
@@ -49,6 +51,11 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
     simulation.Fail("duration", "is " + FormatNumber(steps, 4) + " samples of the model's " + FormatNumber(ts, 4) +
                                     " s: at most 1e8");
   }
+  ResourceEstimate estimate;
+  estimate.steps = steps;
+  estimate.steps_where = simulation.Where("duration");
+  estimate.Add("time, input and output", steps * 3.0 * 8.0, simulation.Where("duration"));
+  CheckResources(estimate, limits, job.path().string());
   const size_t n = static_cast<size_t>(steps);
   std::vector<double> time(n), u(n);
   for (size_t k = 0; k < n; ++k) {
@@ -85,6 +92,7 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
   const PlotFiles response = dir.Plot(ps, "response");
 
   nlohmann::json summary = NewSummary(name, "simulate", job.path(), job.text());
+  summary["resources"] = ResourceJson(estimate, limits);
   summary["description"] = description;
   summary["plant"] = {{"type", "identified"}, {"model_file", model_file.string()}, {"model", model_name},
                       {"sample_time_s", ts}};
