@@ -40,7 +40,17 @@ void AddCommonOptions(CLI::App* cmd, RunOptions& options) {
   cmd->add_option("--max-steps", options.max_steps,
                   "refuse the job (exit 2) if its estimated integration steps exceed this (default: the job's "
                   "[resources] max_steps, else 1e11)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](std::string& value) {
+            // CLI::PositiveNumber's own message prints the whole double range.
+            try {
+              const double v = std::stod(value);
+              return v > 0 && std::isfinite(v) ? std::string() : "'" + value + "' is not a positive number of steps";
+            } catch (const std::exception&) {
+              return "'" + value + "' is not a number";
+            }
+          },
+          "", "steps"));
   cmd->add_option_function<std::string>(
          "--plots", [&options](const std::string& value) { options.plots = *ParsePlotFormats(value); },
          "image files of every figure: png (default), svg, all (png and svg) or none (no figures, no gnuplot "

@@ -214,7 +214,12 @@ struct ScenarioResiduals {
       RunScenario<T>(setup, scenario, tuned, residuals, nullptr, measurement);
       return true;
     }
+    // Reserved: the step loop then appends without reallocating.
+    const size_t rows = static_cast<size_t>(std::llround(scenario.duration / scenario.sample_time)) + 1;
     TuningResponse response;
+    for (std::vector<double>* v : {&response.t, &response.reference, &response.measurement, &response.command}) {
+      v->reserve(rows);
+    }
     RunScenario<T>(setup, scenario, tuned, residuals, &response, measurement);
     std::vector<double> values;
     for (size_t i = 0; i < setup.tuned.size(); ++i) values.push_back(ValueOf(tuned[i]));
