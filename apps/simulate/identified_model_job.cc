@@ -23,39 +23,53 @@ bool IsIdentifiedPlantJob(const JobFile& job) {
   return plant && plant->Has("type") && plant->String("type") == "identified";
 }
 
-int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+IdentifiedModelJobSpec ReadIdentifiedModelJob(const JobFile& job, const RunOptions& options) {
+  IdentifiedModelJobSpec s;
   const JobTable root = job.root();
-  const std::string name = ReadFileSafeName(root, "name");
-  const std::string description = root.String("description", "");
+  s.name = ReadFileSafeName(root, "name");
+  s.description = root.String("description", "");
   const JobTable plant = root.Table("plant");
   plant.Choice("type", {"identified"}, "identified");
-  const std::filesystem::path model_file = plant.InputFile("model_file");
-  const std::string model_name = plant.String("model");
+  s.model_file = plant.InputFile("model_file");
+  s.model_name = plant.String("model");
   const JobTable simulation = root.Table("simulation");
-  const double duration = simulation.Positive("duration");
+  s.duration = simulation.Positive("duration");
   const JobTable scenario = root.Table("scenario");
-  IdentifiedModelEntry entry;
   try {
-    entry = ReadIdentifiedModel(model_file, model_name);
+    s.entry = ReadIdentifiedModel(s.model_file, s.model_name);
   } catch (const InputError& e) {
     plant.Fail("model_file", e.what());
   }
-  const std::string in_unit = entry.input.unit.empty() ? "1" : entry.input.unit;
-  const sim::Signal input = ReadSignal(scenario, "input", in_unit);
-  const ResourceLimits limits = ReadResourceLimits(root, options);
+  s.input_unit = s.entry.input.unit.empty() ? "1" : s.entry.input.unit;
+  s.input = ReadSignal(scenario, "input", s.input_unit);
+  s.limits = ReadResourceLimits(root, options);
   job.CheckAllKeysUsed();
 
-  const double ts = SampleTimeOf(entry.model);
-  const double steps = std::floor(duration / ts + 1e-9) + 1.0;
-  if (steps > 1e8) {
-    simulation.Fail("duration", "is " + FormatNumber(steps, 4) + " samples of the model's " + FormatNumber(ts, 4) +
-                                    " s: at most 1e8");
+  s.sample_time = SampleTimeOf(s.entry.model);
+  s.samples = std::floor(s.duration / s.sample_time + 1e-9) + 1.0;
+  if (s.samples > 1e8) {
+    simulation.Fail("duration", "is " + FormatNumber(s.samples, 4) + " samples of the model's " +
+                                    FormatNumber(s.sample_time, 4) + " s: at most 1e8");
   }
-  ResourceEstimate estimate;
-  estimate.steps = steps;
-  estimate.steps_where = simulation.Where("duration");
-  estimate.Add("time, input and output", steps * 3.0 * 8.0, simulation.Where("duration"));
-  CheckResources(estimate, limits, job.path().string());
+  s.estimate.steps = s.samples;
+  s.estimate.steps_where = simulation.Where("duration");
+  s.estimate.Add("time, input and output", s.samples * 3.0 * 8.0, simulation.Where("duration"));
+  CheckResources(s.estimate, s.limits, job.path().string());
+  return s;
+}
+
+int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+  const IdentifiedModelJobSpec spec = ReadIdentifiedModelJob(job, options);
+  const std::string& name = spec.name;
+  const std::string& description = spec.description;
+  const std::filesystem::path& model_file = spec.model_file;
+  const std::string& model_name = spec.model_name;
+  const IdentifiedModelEntry& entry = spec.entry;
+  const std::string& in_unit = spec.input_unit;
+  const sim::Signal& input = spec.input;
+  const double duration = spec.duration, ts = spec.sample_time, steps = spec.samples;
+  const ResourceEstimate& estimate = spec.estimate;
+  const ResourceLimits& limits = spec.limits;
   const size_t n = static_cast<size_t>(steps);
   std::vector<double> time(n), u(n);
   for (size_t k = 0; k < n; ++k) {

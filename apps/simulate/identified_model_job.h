@@ -2,8 +2,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+#include <string>
+
 #include "cli/run_options.h"
+#include "derrick/sim/signal.h"
+#include "identify/model_json.h"
 #include "job/job_table.h"
+#include "job/resource_estimate.h"
 
 namespace derrick::app {
 
@@ -29,6 +35,21 @@ bool IsIdentifiedPlantJob(const JobFile& job);
 /// The model is open loop (its own input to its own output). A model identified in closed loop
 /// (the thesis's case 1: speed reference to speed) already includes its controller.
 int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary = nullptr);
+
+/// What RunIdentifiedModelJob reads and checks before it runs (the model, the input signal, the
+/// sample count and the resource check), for the job and for the job-file fuzzer. Throws InputError.
+struct IdentifiedModelJobSpec {
+  std::string name, description;
+  std::filesystem::path model_file;
+  std::string model_name;
+  IdentifiedModelEntry entry;
+  std::string input_unit;  ///< the model's input unit ("1" when it has none)
+  sim::Signal input;
+  double duration = 0, sample_time = 0, samples = 0;  ///< s, s, count
+  ResourceLimits limits;
+  ResourceEstimate estimate;
+};
+IdentifiedModelJobSpec ReadIdentifiedModelJob(const JobFile& job, const RunOptions& options = {});
 
 std::string IdentifiedPlantHelp();
 
