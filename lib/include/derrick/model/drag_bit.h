@@ -26,8 +26,8 @@ struct DragBitParams {
   T omega_guard;  ///< ε0 of (3.32), rad/s
 };
 
-template <typename T>
-DragBitParams<T> MakeDragBitParams(const RigParams& p) {
+template <typename T, typename P>
+DragBitParams<T> MakeDragBitParams(const BasicRigParams<P>& p) {
   return DragBitParams<T>{T(p.bit_radius), T(p.xi), T(p.mu_rock), T(p.gamma_wear),
                           T(p.blades), T(p.wear_flat), T(p.omega_guard)};
 }

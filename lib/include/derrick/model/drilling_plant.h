@@ -103,8 +103,8 @@ class DrillingPlant final {
   BitEnd<T> bit_end_;
 };
 
-template <typename T, int kElements = Eigen::Dynamic>
-DrillingPlant<T, kElements> MakeDrillingPlant(const RigParams& p, const StringOptions& o, const BitEndOptions& b,
+template <typename T, int kElements = Eigen::Dynamic, typename P = double>
+DrillingPlant<T, kElements> MakeDrillingPlant(const BasicRigParams<P>& p, const StringOptions& o, const BitEndOptions& b,
                                               bool ideal_actuators = false) {
   return DrillingPlant<T, kElements>(MakeHoistPlant<T>(p, o.pipes, ideal_actuators),
                                      Actuator<T>(MakeTopDriveActuator<T>(p, ideal_actuators)),

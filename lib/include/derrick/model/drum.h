@@ -23,10 +23,10 @@ struct DrumParams {
   bool constant_radius = false;  ///< freeze r at its x = 0 value (a smooth variant for solvers)
 };
 
-template <typename T>
-DrumParams<T> MakeDrumParams(const RigParams& p) {
+template <typename T, typename P>
+DrumParams<T> MakeDrumParams(const BasicRigParams<P>& p) {
   return DrumParams<T>{T(p.r1),     T(p.r2),     T(p.r_cable),       T(p.rows),
-                       static_cast<int>(p.layers), T(p.lines), T(p.m_cable0), T(p.m_cyl0),
+                       static_cast<int>(ValueOf(p.layers)), T(p.lines), T(p.m_cable0), T(p.m_cyl0),
                        T(p.m_cable_per_m), T(p.m_disk * p.r_disk * p.r_disk)};
 }
 

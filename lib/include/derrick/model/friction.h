@@ -26,8 +26,8 @@ struct BitFrictionParams {
   T c_bit;         ///< cb, N·m·s/rad
 };
 
-template <typename T>
-BitFrictionParams<T> MakeBitFrictionParams(const RigParams& p) {
+template <typename T, typename P>
+BitFrictionParams<T> MakeBitFrictionParams(const BasicRigParams<P>& p) {
   return BitFrictionParams<T>{T(p.bit_radius),     T(p.mu_static_bit), T(p.mu_coulomb_bit),
                               T(p.stribeck_decay), T(p.stick_band),    T(p.c_bit)};
 }

@@ -87,18 +87,18 @@ class HoistPlant final {
   T gear_ratio_;
 };
 
-template <typename T>
-ActuatorParams<T> MakeDrawworksActuator(const RigParams& p, bool ideal = false) {
+template <typename T, typename P>
+ActuatorParams<T> MakeDrawworksActuator(const BasicRigParams<P>& p, bool ideal = false) {
   return ActuatorParams<T>{T(p.actuator_wn), T(p.actuator_zeta), T(p.drawworks_torque_max), ideal};
 }
-template <typename T>
-ActuatorParams<T> MakeTopDriveActuator(const RigParams& p, bool ideal = false) {
+template <typename T, typename P>
+ActuatorParams<T> MakeTopDriveActuator(const BasicRigParams<P>& p, bool ideal = false) {
   return ActuatorParams<T>{T(p.actuator_wn), T(p.actuator_zeta), T(p.top_drive_torque_max), ideal};
 }
 
 /// The hoist of a rig preset with `pipes` pipes on the hook.
-template <typename T>
-HoistPlant<T> MakeHoistPlant(const RigParams& p, double pipes, bool ideal_actuator = false) {
+template <typename T, typename P>
+HoistPlant<T> MakeHoistPlant(const BasicRigParams<P>& p, double pipes, bool ideal_actuator = false) {
   return HoistPlant<T>(MakeDrawworksActuator<T>(p, ideal_actuator), MakeHookParams<T>(p, pipes), MakeDrumParams<T>(p),
                        T(p.rg));
 }

@@ -7,7 +7,10 @@
 namespace derrick::model {
 
 /// (3.13) buoyancy factor BF = 1 − MD/HD.
-inline double BuoyancyFactor(double mud_density, double hook_density) { return 1.0 - mud_density / hook_density; }
+template <typename T>
+T BuoyancyFactor(const T& mud_density, const T& hook_density) {
+  return T(1.0) - mud_density / hook_density;
+}
 
 /// Parameters of the hook and its load, (3.5) and (3.13)–(3.20).
 template <typename T>
@@ -20,9 +23,10 @@ struct HookParams {
   T lines;         ///< n
 };
 
-template <typename T>
-HookParams<T> MakeHookParams(const RigParams& p, double pipes) {
-  const double bf = p.mud_density > 0.0 ? BuoyancyFactor(p.mud_density, p.hook_density) : 1.0;
+/// The hook of rig `p` (any scalar P: a Jet there carries derivatives with respect to MP, mT, Kf, …).
+template <typename T, typename P>
+HookParams<T> MakeHookParams(const BasicRigParams<P>& p, double pipes) {
+  const P bf = ValueOf(p.mud_density) > 0.0 ? BuoyancyFactor(p.mud_density, p.hook_density) : P(1.0);
   return HookParams<T>{T(pipes * p.pipe_mass), T(p.m_top), T(bf), T(p.mud_friction), T(p.g), T(p.lines)};
 }
 

@@ -2,9 +2,22 @@
 
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
+#include "derrick/scalar.h"
+
 namespace derrick::model {
+
+/// A scalar converted to U: a Jet keeps only its value when U is double.
+template <typename U, typename T>
+U ScalarCast(const T& x) {
+  if constexpr (std::is_same_v<U, double>) {
+    return ValueOf(x);
+  } else {
+    return U(x);
+  }
+}
 
 /// Which coefficient of the torsional string is called stiffness and which damping.
 ///
@@ -27,81 +40,156 @@ enum class InertiaSplit { kEqual, kThirds };
 /// of keys with their units. Derived quantities (masses, inertias, string coefficients) are
 /// computed by the models from these, so an override of, e.g., rpo changes JP and C consistently.
 ///
-/// The struct is double-only on purpose: rig constants are data. Models that are differentiated
-/// (tuning, identification) take their differentiable parameters as T separately.
-struct RigParams {
+/// The scalar T is double for a rig's constants as data (RigParams) and a ceres::Jet where a
+/// simulation is differentiated with respect to a plant parameter (a grey-box fit of the string
+/// stiffness, a friction coefficient or the hook mass): every Make*Params factory of lib/model
+/// takes BasicRigParams of any scalar, so each constant can be a free parameter. cast<U>()
+/// converts between scalars, as Drake's systems do; RigParams is the double instantiation.
+template <typename T>
+struct BasicRigParams {
   // Hoisting system (3.2)–(3.20).
-  double g = 9.81;          ///< gravity, m/s²
-  double rg = 10;           ///< gearbox ratio RG (3.2)–(3.3)
-  double lines = 6;         ///< n, number of cable lines through the sheaves
-  double sheave_efficiency = 0.9615;  ///< K in (3.10), efficiency between sheave and cable
-  double r1 = 0.381;        ///< R1, drum cylinder radius (bare), m
-  double r2 = 0.32;         ///< R2, cylinder radius used in the drum inertia (3.8), m
-  double m_disk = 200;      ///< mass of each drum disc, kg
-  double r_disk = 1.2;      ///< radius of each disc, m
-  double m_cable0 = 1000;   ///< mca0, cable mass at x = 0, kg
-  double m_cyl0 = 500;      ///< mcyl0, drum cylinder mass at x = 0, kg
-  double r_cable = 0.01;    ///< rc, cable radius, m
-  double m_cable_per_m = 1; ///< mca1, cable mass per metre, kg/m
-  double m_top = 50000;     ///< mT, top-drive (hook) mass, kg
-  double rows = 20;         ///< i, turns of cable per layer on the drum
-  double layers = 10;       ///< j, layers of cable wound on the drum at x = 0
-  double hook_density = 7500;  ///< HD, density of the hook load, kg/m³
-  double pipe_mass = 1000;  ///< MP, mass of one drill pipe, kg
-  double mud_density = 1400;   ///< MD, kg/m³
-  double mud_friction = 20;    ///< Kf, viscous mud friction on the hook load, N·s/m
+  T g = T(9.81);          ///< gravity, m/s²
+  T rg = T(10);           ///< gearbox ratio RG (3.2)–(3.3)
+  T lines = T(6);         ///< n, number of cable lines through the sheaves
+  T sheave_efficiency = T(0.9615);  ///< K in (3.10), efficiency between sheave and cable
+  T r1 = T(0.381);        ///< R1, drum cylinder radius (bare), m
+  T r2 = T(0.32);         ///< R2, cylinder radius used in the drum inertia (3.8), m
+  T m_disk = T(200);      ///< mass of each drum disc, kg
+  T r_disk = T(1.2);      ///< radius of each disc, m
+  T m_cable0 = T(1000);   ///< mca0, cable mass at x = 0, kg
+  T m_cyl0 = T(500);      ///< mcyl0, drum cylinder mass at x = 0, kg
+  T r_cable = T(0.01);    ///< rc, cable radius, m
+  T m_cable_per_m = T(1); ///< mca1, cable mass per metre, kg/m
+  T m_top = T(50000);     ///< mT, top-drive (hook) mass, kg
+  T rows = T(20);         ///< i, turns of cable per layer on the drum
+  T layers = T(10);       ///< j, layers of cable wound on the drum at x = 0
+  T hook_density = T(7500);  ///< HD, density of the hook load, kg/m³
+  T pipe_mass = T(1000);  ///< MP, mass of one drill pipe, kg
+  T mud_density = T(1400);   ///< MD, kg/m³
+  T mud_friction = T(20);    ///< Kf, viscous mud friction on the hook load, N·s/m
 
   // Drill string and BHA (3.39)–(3.54).
-  double steel_density = 7850;  ///< ρ, kg/m³
-  double r_pipe_in = 0.11;  ///< rpi, m
-  double r_pipe_out = 0.12; ///< rpo, m
-  double r_bha_in = 0.1;    ///< rbi, m
-  double r_bha_out = 0.2;   ///< rbo, m
-  double pipe_length = 10;  ///< LP, m
-  double bha_length = 1;    ///< Lb, m
-  double shear_modulus = 78e9;  ///< G, Pa
-  double i_top_drive = 130; ///< Irc, top-drive inertia, kg·m²
-  double k_table = 0.473;   ///< the table's "k" (see StringConvention), N·m/rad or N·m·s/rad
-  double c_top = 0.18;      ///< cr, top-drive viscous damping (3.55), N·m·s/rad
-  double c_bit = 0.03;      ///< cb, bit viscous damping (3.56), N·m·s/rad
-  double c_section = 0.01;  ///< ck, viscous damping of intermediate lumps (3.43), N·m·s/rad
-  double t_coulomb_top = 0.5;  ///< Tcr, top-drive Coulomb friction (3.55), N·m
-  double stick_band = 0.1 * 0.10471975511965977;  ///< Dw (3.57), rad/s; 9.1.2 uses 0.1 rpm
-  double stribeck_decay = 0.9;  ///< γb (3.61), s/rad
-  double mu_static_bit = 0.2;   ///< μsb (3.59)
-  double mu_coulomb_bit = 0.1;  ///< μcb (3.62)
-  double bit_radius = 0.3;      ///< Rb, m
+  T steel_density = T(7850);  ///< ρ, kg/m³
+  T r_pipe_in = T(0.11);  ///< rpi, m
+  T r_pipe_out = T(0.12); ///< rpo, m
+  T r_bha_in = T(0.1);    ///< rbi, m
+  T r_bha_out = T(0.2);   ///< rbo, m
+  T pipe_length = T(10);  ///< LP, m
+  T bha_length = T(1);    ///< Lb, m
+  T shear_modulus = T(78e9);  ///< G, Pa
+  T i_top_drive = T(130); ///< Irc, top-drive inertia, kg·m²
+  T k_table = T(0.473);   ///< the table's "k" (see StringConvention), N·m/rad or N·m·s/rad
+  T c_top = T(0.18);      ///< cr, top-drive viscous damping (3.55), N·m·s/rad
+  T c_bit = T(0.03);      ///< cb, bit viscous damping (3.56), N·m·s/rad
+  T c_section = T(0.01);  ///< ck, viscous damping of intermediate lumps (3.43), N·m·s/rad
+  T t_coulomb_top = T(0.5);  ///< Tcr, top-drive Coulomb friction (3.55), N·m
+  T stick_band = T(0.1 * 0.10471975511965977);  ///< Dw (3.57), rad/s; 9.1.2 uses 0.1 rpm
+  T stribeck_decay = T(0.9);  ///< γb (3.61), s/rad
+  T mu_static_bit = T(0.2);   ///< μsb (3.59)
+  T mu_coulomb_bit = T(0.1);  ///< μcb (3.62)
+  T bit_radius = T(0.3);      ///< Rb, m
 
   // Drag bit (3.21)–(3.34).
-  double blades = 8;        ///< nb
-  double wear_flat = 0.02;  ///< ln, wear-flat width, m
-  double xi = 0.6;          ///< ξ, vertical/horizontal force ratio rock–cutter
-  double mu_rock = 0.6;     ///< μ, rate-independent friction steel on rock
-  double gamma_wear = 1.2;  ///< γ, orientation/distribution of the wear flats
-  double omega_guard = 0.1 * 0.10471975511965977;  ///< ε0 in (3.32): ω floor in d = 2πv/max(ω, ε0), rad/s
+  T blades = T(8);        ///< nb
+  T wear_flat = T(0.02);  ///< ln, wear-flat width, m
+  T xi = T(0.6);          ///< ξ, vertical/horizontal force ratio rock–cutter
+  T mu_rock = T(0.6);     ///< μ, rate-independent friction steel on rock
+  T gamma_wear = T(1.2);  ///< γ, orientation/distribution of the wear flats
+  T omega_guard = T(0.1 * 0.10471975511965977);  ///< ε0 in (3.32): ω floor in d = 2πv/max(ω, ε0), rad/s
 
   // Vibration absorber / shock sub (5.80).
-  double k_absorber = 1e-4;  ///< ka, N·m/rad
-  double c_absorber = 4e-4;  ///< ca, N·m·s/rad
+  T k_absorber = T(1e-4);  ///< ka, N·m/rad
+  T c_absorber = T(4e-4);  ///< ca, N·m·s/rad
 
   // Actuators (3.1) and limits.
   /// ωn of the second-order actuator (3.1), rad/s. The thesis gives no value. The thesis's own
   /// controller gains (Appendices B, C) need an actuator far faster than this: with 200 rad/s the
   /// vertical CPID limit-cycles, from about 1e4 rad/s on it tracks as with an ideal actuator, so
   /// the chapter-9 comparison jobs override it (docs/controllers.md).
-  double actuator_wn = 200;
-  double actuator_zeta = 1;     ///< ζ of the actuator
-  double drawworks_torque_max = 1e5;  ///< motor torque saturation of the drawworks, N·m
-  double top_drive_torque_max = 1e5;  ///< motor torque saturation of the top drive, N·m
+  T actuator_wn = T(200);
+  T actuator_zeta = T(1);     ///< ζ of the actuator
+  T drawworks_torque_max = T(1e5);  ///< motor torque saturation of the drawworks, N·m
+  T top_drive_torque_max = T(1e5);  ///< motor torque saturation of the top drive, N·m
 
   // The rig's physical envelope (parameters.md, Table 9.x): a simulated run beyond it is reported
   // (apps/simulate/envelope_check.h) and a tuning step into it rejected.
-  double max_hook_speed = 120 * 0.3048 / 60;  ///< VSLmax, the drawworks' speed with no pipes, m/s (120 ft/min)
-  double max_rotary_speed = 220 * 0.10471975511965977;  ///< ωmax, the top drive's speed limit, rad/s (220 rpm)
-  double top_travel_limit = -99.5 * 0.3048;  ///< TTL, the highest hook position (x is positive down), m
+  T max_hook_speed = T(120 * 0.3048 / 60);  ///< VSLmax, the drawworks' speed with no pipes, m/s (120 ft/min)
+  T max_rotary_speed = T(220 * 0.10471975511965977);  ///< ωmax, the top drive's speed limit, rad/s (220 rpm)
+  T top_travel_limit = T(-99.5 * 0.3048);  ///< TTL, the highest hook position (x is positive down), m
 
   std::string name = "field";   ///< preset name, echoed into outputs
+
+  /// The same rig in scalar U (double → Jet seeds no derivative; Jet → double keeps the values).
+  template <typename U>
+  BasicRigParams<U> cast() const {
+    BasicRigParams<U> out;
+    out.name = name;
+    ZipRigFields(*this, out, [](const auto& from, auto& to) { to = ScalarCast<U>(from); });
+    return out;
+  }
 };
+
+using RigParams = BasicRigParams<double>;
+
+/// Every numeric field of two rig parameter sets, in declaration order: f(a.field, b.field). The one
+/// list behind cast<U>(); tests/lib/model/rig_params_scalar_test.cc checks it against RigParamTable().
+template <class A, class B, class F>
+void ZipRigFields(A& a, B& b, F&& f) {
+  f(a.g, b.g);
+  f(a.rg, b.rg);
+  f(a.lines, b.lines);
+  f(a.sheave_efficiency, b.sheave_efficiency);
+  f(a.r1, b.r1);
+  f(a.r2, b.r2);
+  f(a.m_disk, b.m_disk);
+  f(a.r_disk, b.r_disk);
+  f(a.m_cable0, b.m_cable0);
+  f(a.m_cyl0, b.m_cyl0);
+  f(a.r_cable, b.r_cable);
+  f(a.m_cable_per_m, b.m_cable_per_m);
+  f(a.m_top, b.m_top);
+  f(a.rows, b.rows);
+  f(a.layers, b.layers);
+  f(a.hook_density, b.hook_density);
+  f(a.pipe_mass, b.pipe_mass);
+  f(a.mud_density, b.mud_density);
+  f(a.mud_friction, b.mud_friction);
+  f(a.steel_density, b.steel_density);
+  f(a.r_pipe_in, b.r_pipe_in);
+  f(a.r_pipe_out, b.r_pipe_out);
+  f(a.r_bha_in, b.r_bha_in);
+  f(a.r_bha_out, b.r_bha_out);
+  f(a.pipe_length, b.pipe_length);
+  f(a.bha_length, b.bha_length);
+  f(a.shear_modulus, b.shear_modulus);
+  f(a.i_top_drive, b.i_top_drive);
+  f(a.k_table, b.k_table);
+  f(a.c_top, b.c_top);
+  f(a.c_bit, b.c_bit);
+  f(a.c_section, b.c_section);
+  f(a.t_coulomb_top, b.t_coulomb_top);
+  f(a.stick_band, b.stick_band);
+  f(a.stribeck_decay, b.stribeck_decay);
+  f(a.mu_static_bit, b.mu_static_bit);
+  f(a.mu_coulomb_bit, b.mu_coulomb_bit);
+  f(a.bit_radius, b.bit_radius);
+  f(a.blades, b.blades);
+  f(a.wear_flat, b.wear_flat);
+  f(a.xi, b.xi);
+  f(a.mu_rock, b.mu_rock);
+  f(a.gamma_wear, b.gamma_wear);
+  f(a.omega_guard, b.omega_guard);
+  f(a.k_absorber, b.k_absorber);
+  f(a.c_absorber, b.c_absorber);
+  f(a.actuator_wn, b.actuator_wn);
+  f(a.actuator_zeta, b.actuator_zeta);
+  f(a.drawworks_torque_max, b.drawworks_torque_max);
+  f(a.top_drive_torque_max, b.top_drive_torque_max);
+  f(a.max_hook_speed, b.max_hook_speed);
+  f(a.max_rotary_speed, b.max_rotary_speed);
+  f(a.top_travel_limit, b.top_travel_limit);
+}
+
 
 /// Appendix A, Simulink (field rig) column.
 RigParams FieldRig();

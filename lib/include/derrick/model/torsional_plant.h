@@ -80,8 +80,8 @@ class BitEnd final {
   BitEndOptions options_;
 };
 
-template <typename T>
-BitEnd<T> MakeBitEnd(const RigParams& p, const BitEndOptions& options) {
+template <typename T, typename P>
+BitEnd<T> MakeBitEnd(const BasicRigParams<P>& p, const BitEndOptions& options) {
   return BitEnd<T>(MakeDragBitParams<T>(p), MakeBitFrictionParams<T>(p), T(p.k_absorber), T(p.c_absorber), options);
 }
 
@@ -179,14 +179,16 @@ struct StringOptions {
   InertiaSplit split = InertiaSplit::kEqual;
 };
 
-template <typename T>
-TorsionalString<T> MakeTorsionalString(const RigParams& p, const StringOptions& o) {
-  const StringCoefficients c = ComputeStringCoefficients(p, o.pipes, o.elements, o.convention, o.split);
+template <typename T, typename P>
+TorsionalString<T> MakeTorsionalString(const BasicRigParams<P>& p, const StringOptions& o) {
+  const BasicStringCoefficients<P> c = ComputeStringCoefficients(p, o.pipes, o.elements, o.convention, o.split);
   return TorsionalString<T>(MakeTorsionalParams<T>(c, p), o.elements);
 }
 
-template <typename T, int kElements = Eigen::Dynamic>
-TorsionalPlant<T, kElements> MakeTorsionalPlant(const RigParams& p, const StringOptions& o, const BitEndOptions& b,
+/// The torsional plant of rig `p`, whose scalar P may differ from the plant's T (a double rig for a
+/// Jet simulation over the gains; a Jet rig for derivatives with respect to the rig's constants).
+template <typename T, int kElements = Eigen::Dynamic, typename P = double>
+TorsionalPlant<T, kElements> MakeTorsionalPlant(const BasicRigParams<P>& p, const StringOptions& o, const BitEndOptions& b,
                                                 bool ideal_actuator = false) {
   return TorsionalPlant<T, kElements>(MakeTopDriveActuator<T>(p, ideal_actuator), MakeTorsionalString<T>(p, o),
                                       MakeBitEnd<T>(p, b));

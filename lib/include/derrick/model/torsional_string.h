@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <string>
 
 #include <Eigen/Core>
@@ -29,15 +30,18 @@ struct TorsionalParams {
   T t_coulomb_top;  ///< Tcr (3.55)
 };
 
-/// The derived string quantities of (3.39)–(3.42) in double, for reports and tests.
-struct StringCoefficients {
-  double jp;  ///< polar moment of the pipe JP, m⁴ (3.39)
-  double jb;  ///< polar moment of the BHA Jb, m⁴ (3.39)
-  double pipe_inertia;  ///< ρ·JP·NP·LP, kg·m²
-  double stiffness;     ///< K used by every element
-  double damping;       ///< C used by every element
-  double ir, ik, ib;    ///< lump inertias
+/// The derived string quantities of (3.39)–(3.42), in the rig's scalar (double for reports and
+/// tests; a Jet when a simulation is differentiated with respect to G, rpo, k, …).
+template <typename T>
+struct BasicStringCoefficients {
+  T jp;  ///< polar moment of the pipe JP, m⁴ (3.39)
+  T jb;  ///< polar moment of the BHA Jb, m⁴ (3.39)
+  T pipe_inertia;  ///< ρ·JP·NP·LP, kg·m²
+  T stiffness;     ///< K used by every element
+  T damping;       ///< C used by every element
+  T ir, ik, ib;    ///< lump inertias
 };
+using StringCoefficients = BasicStringCoefficients<double>;
 
 /// (3.39)–(3.42) or (3.53)–(3.54) for `pipes` pipes and `elements` = n ≥ 1 elements.
 ///
@@ -46,11 +50,49 @@ struct StringCoefficients {
 /// springs in series, so each element has n·G·JP/(NP·LP), and each element's damping is
 /// n·k_table; at n = 1 both conventions are the 2-lump model (3.48)–(3.50).
 /// Throws InputError for pipes < 1, elements < 1, or kThirds with n ≠ 1.
-StringCoefficients ComputeStringCoefficients(const RigParams& p, double pipes, int elements,
-                                             StringConvention convention, InertiaSplit split);
-
 template <typename T>
-TorsionalParams<T> MakeTorsionalParams(const StringCoefficients& s, const RigParams& p) {
+BasicStringCoefficients<T> ComputeStringCoefficients(const BasicRigParams<T>& p, double pipes, int elements,
+                                                     StringConvention convention, InertiaSplit split) {
+  if (!(pipes >= 1.0)) throw InputError("torsional string: pipes must be >= 1 (C = G·JP/(NP·LP), 3.39)");
+  if (elements < 1) throw InputError("torsional string: elements must be >= 1");
+  if (split == InertiaSplit::kThirds && elements != 1) {
+    throw InputError("torsional string: inertia_split = \"thirds\" (3.53)-(3.54) is defined for 2 sections only");
+  }
+  // pow as before for double (std::pow, correctly rounded); a Jet's pow is found by ADL.
+  using std::pow;
+  auto fourth = [](const T& r) { return pow(r, 4.0); };
+  BasicStringCoefficients<T> s{};
+  s.jp = T(M_PI / 2.0) * (fourth(p.r_pipe_out) - fourth(p.r_pipe_in));  // (3.39)
+  s.jb = T(M_PI / 2.0) * (fourth(p.r_bha_out) - fourth(p.r_bha_in));
+  const T length = pipes * p.pipe_length;
+  s.pipe_inertia = p.steel_density * s.jp * length;
+  const T g_jp_over_l = p.shear_modulus * s.jp / length;
+  const double n = elements;
+  if (convention == StringConvention::kThesis) {
+    s.damping = g_jp_over_l;  // (3.39) as the thesis names it
+    s.stiffness = p.k_table;
+  } else {
+    s.stiffness = n * g_jp_over_l;
+    s.damping = n * p.k_table;
+  }
+  const T bha = p.steel_density * s.jb * p.bha_length;
+  if (split == InertiaSplit::kEqual) {
+    const T share = s.pipe_inertia / (n + 1.0);
+    s.ir = p.i_top_drive + share;  // (3.40)
+    s.ik = share;                  // (3.41)
+    s.ib = bha + share;            // (3.42)
+  } else {
+    s.ir = p.i_top_drive + 2.0 / 3.0 * s.pipe_inertia;  // (3.53)
+    s.ik = T(0.0);
+    s.ib = bha + 1.0 / 3.0 * s.pipe_inertia;            // (3.54)
+  }
+  return s;
+}
+extern template StringCoefficients ComputeStringCoefficients(const RigParams&, double, int, StringConvention,
+                                                             InertiaSplit);
+
+template <typename T, typename P>
+TorsionalParams<T> MakeTorsionalParams(const BasicStringCoefficients<P>& s, const BasicRigParams<P>& p) {
   return TorsionalParams<T>{T(s.ir), T(s.ik), T(s.ib), T(s.stiffness), T(s.damping),
                             T(p.c_top), T(p.c_section), T(p.t_coulomb_top)};
 }
