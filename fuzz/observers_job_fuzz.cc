@@ -6,7 +6,7 @@
 #include "fuzz/job_fuzz.h"
 #include "job/resource_estimate.h"
 #include "observers/observer_spec.h"
-#include "simulate/simulate_spec.h"
+#include "job/simulate_spec.h"
 
 namespace derrick::app {
 // Defined in observers_job.cc, which has no header for it.

@@ -22,7 +22,7 @@
 #include <sstream>
 
 #include "fuzz/job_fuzz.h"
-#include "simulate/simulate_spec.h"
+#include "job/simulate_spec.h"
 
 namespace derrick::app {
 

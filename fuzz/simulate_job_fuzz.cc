@@ -8,7 +8,7 @@
 #include "job/resource_estimate.h"
 #include "simulate/identified_model_job.h"
 #include "simulate/simulate_job.h"
-#include "simulate/simulate_spec.h"
+#include "job/simulate_spec.h"
 
 using namespace derrick::app;
 

@@ -16,7 +16,7 @@
 #include "job/resource_estimate.h"
 #include "support/interrupt_cleanup.h"
 #include "simulate/simulate_job.h"
-#include "simulate/simulate_spec.h"
+#include "job/simulate_spec.h"
 #include "identify/identify_job.h"
 #include "observers/observers_job.h"
 #include "rop/fit_rop_job.h"

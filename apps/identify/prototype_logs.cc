@@ -10,9 +10,15 @@
 #include "derrick/model/rig_params.h"
 #include "derrick/sim/excitation.h"
 #include "derrick/sim/simulator.h"
-#include "simulate/controller_factory.h"
+#include "derrick/loop/controller_factory.h"
+#include "job/controller_spec.h"
+#include "job/rig_spec.h"
 
 namespace derrick::app {
+using loop::BasicLoopController;
+using loop::GainValues;
+using loop::MakeController;
+
 namespace {
 
 // The plant step: the prototype's actuator (300 rad/s) and the sampled CPID need ≤ 1e-4 s.

@@ -1,4 +1,4 @@
-#include "identify/experiment_spec.h"
+#include "job/experiment_spec.h"
 
 #include <algorithm>
 #include <map>

@@ -1,4 +1,4 @@
-#include "identify/model_json.h"
+#include "job/model_json.h"
 
 #include <cmath>
 #include <fstream>

@@ -15,9 +15,8 @@
 #include "derrick/units/units.h"
 #include "observers/observer_spec.h"
 #include "job/resource_estimate.h"
-#include "simulate/run_case.h"
-#include "simulate/simulate_job.h"
-#include "simulate/simulate_spec.h"
+#include "derrick/loop/run_case.h"
+#include "job/simulate_spec.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"
 #include "support/output_directory.h"
@@ -27,6 +26,9 @@
 #include "support/summary.h"
 
 namespace derrick::app {
+using loop::CaseResult;
+using loop::RunOneCase;
+
 namespace {
 
 namespace est = estimators;

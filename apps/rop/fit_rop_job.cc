@@ -9,7 +9,7 @@
 #include "derrick/identification/rop_fit.h"
 #include "derrick/input_error.h"
 #include "derrick/units/units.h"
-#include "identify/experiment_spec.h"
+#include "job/experiment_spec.h"
 #include "job/solver_spec.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"

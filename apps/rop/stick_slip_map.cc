@@ -6,10 +6,13 @@
 
 #include "derrick/input_error.h"
 #include "job/job_table.h"
-#include "simulate/run_case.h"
-#include "simulate/simulate_spec.h"
+#include "derrick/loop/run_case.h"
+#include "job/simulate_spec.h"
 
 namespace derrick::app {
+using loop::CaseResult;
+using loop::RunOneCase;
+
 namespace {
 
 struct Probe {

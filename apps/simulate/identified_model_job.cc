@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "derrick/input_error.h"
-#include "identify/model_json.h"
+#include "job/model_json.h"
 #include "job/resource_estimate.h"
 #include "job/signal_spec.h"
 #include "support/csv_writer.h"

@@ -7,7 +7,7 @@
 
 #include "cli/run_options.h"
 #include "derrick/sim/signal.h"
-#include "identify/model_json.h"
+#include "job/model_json.h"
 #include "job/job_table.h"
 #include "job/resource_estimate.h"
 

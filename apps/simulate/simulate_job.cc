@@ -1,7 +1,7 @@
 #include "simulate/simulate_job.h"
 
 #include "job/resource_estimate.h"
-#include "simulate/envelope_check.h"
+#include "derrick/loop/envelope_check.h"
 
 #include <cstdio>
 #include <iostream>
@@ -13,10 +13,11 @@
 #include "derrick/input_error.h"
 #include "derrick/model/drilling_plant.h"
 #include "derrick/units/units.h"
-#include "simulate/case_runner.h"
-#include "simulate/run_case.h"
+#include "derrick/loop/case_loop.h"
+#include "derrick/loop/run_case.h"
+#include "job/signal_spec.h"
 #include "simulate/identified_model_job.h"
-#include "simulate/simulate_spec.h"
+#include "job/simulate_spec.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"
 #include "support/output_directory.h"
@@ -25,6 +26,12 @@
 #include "support/summary.h"
 
 namespace derrick::app {
+using loop::CaseResult;
+using loop::EnvelopeWarnings;
+using loop::RunOneCase;
+using loop::StickSlipStats;
+using loop::kChannels;
+
 namespace {
 
 nlohmann::json PerformanceJson(const metrics::Performance& m, const std::string& e_unit) {
@@ -91,25 +98,6 @@ PlotSeries SeriesOf(const sim::SignalLog& log, const std::string& signal, const 
 
 }  // namespace
 
-ResourceEstimate EstimateSimulateResources(const SimulateSpec& spec, const std::vector<CaseSpec>& cases,
-                                           const JobTable& root) {
-  ResourceEstimate e;
-  const std::optional<JobTable> simulation = root.OptionalTable("simulation");
-  const std::string where = simulation ? simulation->Where(simulation->Has("log_interval") ? "log_interval" : "duration")
-                                       : root.Where();
-  e.steps_where = simulation ? simulation->Where(simulation->Has("dt") ? "dt" : "duration") : root.Where();
-  double logged = 0;
-  for (const CaseSpec& c : cases) {
-    // About 20 signals a row (speeds, torques, forces, references, supervisor state; 13 to 19 in
-    // the examples), and every lump's two states with log_states. Every case's log is kept for
-    // the overlay plots.
-    const double channels = 24.0 + (spec.log_states ? 2.0 * (c.sections + 1) + 4.0 : 0.0);
-    logged += static_cast<double>(spec.clock.LoggedRows()) * channels * 8.0;
-    e.steps += static_cast<double>(spec.clock.steps);
-  }
-  e.Add("logged signals (duration / log_interval rows)", logged, where);
-  return e;
-}
 
 int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
   if (IsIdentifiedPlantJob(job)) return RunIdentifiedModelJob(job, options, summary_out);
@@ -225,7 +213,13 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
     nlohmann::json sw = nlohmann::json::array();
     for (double t : r.switch_times) sw.push_back(std::isnan(t) ? nlohmann::json() : nlohmann::json(t));
     if (!sw.empty()) c["switch_times_s"] = sw;
-    if (!r.transitions.is_null()) c["transitions"] = r.transitions;
+    if (r.has_supervision) {
+      nlohmann::json& transitions = c["transitions"] = nlohmann::json::array();
+      for (const supervisor::TransitionRecord& e : r.transitions) {
+        transitions.push_back(
+            {{"machine", e.machine}, {"time_s", e.time_s}, {"from", e.from}, {"to", e.to}, {"cause", e.cause}});
+      }
+    }
     nlohmann::json final_values;
     for (size_t i = 0; i < r.log.columns(); ++i) {
       final_values[r.log.name(i) + " [" + r.log.unit(i) + "]"] = r.log.column(i).back();
@@ -311,6 +305,44 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   }
   if (summary_out) *summary_out = summary;
   return kExitOk;
+}
+
+std::string SimulateHelp() {
+  std::ostringstream os;
+  os << "derrick simulate JOB.toml [--out DIR] [--quiet] [--plots png|svg|all|none]\n\n"
+        "Simulates a plant of thesis chapter 3 with fixed-step RK4 and writes summary.json, timeseries CSV,\n"
+        "plots (PNG by default, see --plots) and report.md to DIR (default out/<name>/). Job-file keys:\n\n"
+        "name = \"...\"   (required; names the output folder)   description = \"...\"   notes = [\"...\"]\n"
+     << RigHelp()
+     << "[plant]\n"
+        "  type = \"torsional\" | \"hoist\" | \"drilling\"   torsional: top drive + string + bit, hook speed prescribed;\n"
+        "                                   hoist: drawworks + drum + hook; drilling: both, coupled at the bit\n"
+        "  sections = 2 or [2, 3, 4]          lumped sections n + 1 (3.43); a list runs one case each\n"
+        "  ideal_actuators = false            bypass the (3.1) actuator dynamics (saturation stays)\n"
+        "  cutting_torque = false             add the cutting torque (3.34) to the bit load\n"
+        "  bit_force_model = \"cutting\" | \"cutting_and_friction\"   (3.33) or (3.24)-(3.26)\n"
+        "  absorber = false, absorber_reaction_on_top = false      shock sub (5.80)-(5.82)\n"
+        "  initial_hook_position = 0 (m), initial_rotary_speed = 0 (rad/s)\n"
+        "[simulation]\n"
+        "  dt (s, required), duration (s, required), sample_time = 1e-3 (s, multiple of dt),\n"
+        "  log_interval = 1e-3 (s, multiple of dt), state_bound = 1e12 (divergence bound on |state|)\n"
+        "[scenario]   channels (each a signal, see below):\n";
+  for (const auto& c : kChannels) os << "  " << c.name << " [" << c.unit << "]  " << c.meaning << "\n";
+  os << "  [[scenario.switch]] channel = \"hook_speed\", watch = \"bit_speed\", above = \"3 rpm\" (or below),\n"
+        "                      then = <signal>   latched replacement of a channel's signal (9.1.2)\n"
+        "[controller.top_drive] / [controller.drawworks]   one controller per loop:\n"
+     << ControllerHelp()
+     << "[[compare.top_drive]] / [[compare.drawworks]]   the same keys; one case per entry, compared in one table;\n"
+        "                          with both, entries pair up by index (one controller type on both loops)\n"
+        "[compare] shaping_wn = [1, 2, 5]      one case per [supervisor] shaping wn (10.6.3)\n"
+        "[plant] wob_manipulation_p = 0        > 0: WOB manipulation (5.76)-(5.79) with this P sets the hook speed\n"
+        "[output] states = false              also log every plant state (names as in the CSV header)\n"
+     << SupervisionHelp()
+     << "[[output.plot]] file, title, signals = [...], unit = \"rpm\" (display unit), overlay_cases = false\n"
+        "[analysis] from = 0 (s): start of the window for the stick-slip statistics\n\n"
+     << IdentifiedPlantHelp() << "\n"
+     << SignalHelp() << "\n";
+  return os.str();
 }
 
 }  // namespace derrick::app

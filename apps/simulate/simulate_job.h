@@ -5,7 +5,7 @@
 #include "cli/run_options.h"
 #include "job/job_table.h"
 #include "job/resource_estimate.h"
-#include "simulate/simulate_spec.h"
+#include "job/simulate_spec.h"
 
 namespace derrick::app {
 
@@ -15,8 +15,8 @@ namespace derrick::app {
 /// the summary that was written, for callers such as the demo and the tests.
 int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary = nullptr);
 
-/// The job's steps and logged memory, checked against the limits before anything runs.
-ResourceEstimate EstimateSimulateResources(const SimulateSpec& spec, const std::vector<CaseSpec>& cases,
-                                           const JobTable& root);
+
+/// The job-file keys of `derrick simulate`, for --help.
+std::string SimulateHelp();
 
 }  // namespace derrick::app

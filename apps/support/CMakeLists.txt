@@ -3,7 +3,6 @@
 # No modelling code. Code includes it as "support/<file>.h".
 add_library(derrick_app_support STATIC
   csv_writer.cc
-  number_format.cc
   interrupt_cleanup.cc
   output_directory.cc
   output_manifest.cc

@@ -11,7 +11,7 @@
 #include "support/number_format.h"
 #include "support/plot.h"
 #include "support/summary.h"
-#include "simulate/envelope_check.h"
+#include "derrick/loop/envelope_check.h"
 
 namespace derrick::app {
 namespace {
@@ -99,7 +99,7 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
   (spec.setup.kind == LoopKind::kVertical ? rig.drawworks_torque_max : rig.top_drive_torque_max) = spec.setup.torque_max;
   for (const BeforeAfter& r : runs) {
     for (const auto& [response, which] : {std::pair{&r.before, " (initial gains)"}, std::pair{&r.after, " (tuned)"}}) {
-      for (std::string& w : EnvelopeWarnings(EnvelopeLog(spec, *response), rig, r.scenario->name + which)) {
+      for (std::string& w : loop::EnvelopeWarnings(EnvelopeLog(spec, *response), rig, r.scenario->name + which)) {
         std::cerr << "derrick tune: warning: " << w << "\n";
         envelope.push_back(std::move(w));
       }

@@ -11,12 +11,17 @@
 #include "derrick/model/hoist_plant.h"
 #include "derrick/model/torsional_plant.h"
 #include "derrick/sim/simulator.h"
-#include "simulate/controller_factory.h"
-#include "simulate/envelope_check.h"
+#include "derrick/loop/controller_factory.h"
+#include "derrick/loop/envelope_check.h"
 #include "tune/tuning_scenario.h"
 
 namespace derrick::app {
 namespace {
+
+using loop::BasicLoopController;
+using loop::GainValues;
+using loop::kRunawayFactor;
+using loop::MakeController;
 
 // Divergence guard for the state vector: far above any physical torque (1e5 N·m), speed or position.
 constexpr double kStateBound = 1e9;

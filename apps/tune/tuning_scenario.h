@@ -11,7 +11,7 @@
 #include "derrick/sim/signal.h"
 #include "derrick/solvers/residual_model.h"
 #include "job/rig_spec.h"
-#include "simulate/controller_spec.h"
+#include "job/controller_spec.h"
 
 namespace derrick::app {
 

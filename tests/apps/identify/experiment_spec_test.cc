@@ -2,7 +2,7 @@
 // units map on every format (MAT files carry no units at all), columns whose unit derrick does not
 // know kept until a job uses one, the index of a log as a column, and logs too short to use.
 
-#include "identify/experiment_spec.h"
+#include "job/experiment_spec.h"
 
 #include <filesystem>
 #include <fstream>

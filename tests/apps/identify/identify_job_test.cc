@@ -13,9 +13,9 @@
 #include "cli/run_options.h"
 #include "derrick/input_error.h"
 #include "identify/identify_job.h"
-#include "identify/model_json.h"
+#include "job/model_json.h"
 #include "job/job_table.h"
-#include "simulate/controller_spec.h"
+#include "job/controller_spec.h"
 #include "simulate/simulate_job.h"
 
 #include <catch2/catch.hpp>

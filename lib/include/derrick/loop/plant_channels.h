@@ -11,7 +11,7 @@
 #include "derrick/model/hoist_plant.h"
 #include "derrick/model/torsional_plant.h"
 
-namespace derrick::app {
+namespace derrick::loop {
 
 /// A scenario channel: its job-file key under [scenario] and its SI unit.
 struct ChannelSpec {
@@ -135,4 +135,4 @@ struct PlantTraits<model::DrillingPlant<double>> {
   static double* DrawworksCommand(Plant::Input& u) { return &u.drawworks_command; }
 };
 
-}  // namespace derrick::app
+}  // namespace derrick::loop

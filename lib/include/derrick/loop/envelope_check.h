@@ -12,7 +12,7 @@
 #include "derrick/model/rig_params.h"
 #include "derrick/sim/signal_log.h"
 
-namespace derrick::app {
+namespace derrick::loop {
 
 /// A speed counts as beyond its maximum above this factor of it: drives trip on overspeed at 110 to
 /// 120 % of their rating, and a well-tuned step overshoots its set-point by a few per cent.
@@ -27,4 +27,4 @@ constexpr double kRunawayFactor = 2.0;
 /// its torque limit for more than half of the run. Speeds count beyond kOverspeedFactor × maximum.
 std::vector<std::string> EnvelopeWarnings(const sim::SignalLog& log, const model::RigParams& rig, const std::string& label);
 
-}  // namespace derrick::app
+}  // namespace derrick::loop

@@ -6,7 +6,7 @@
 
 #include "derrick/control/loop_input.h"
 
-namespace derrick::app {
+namespace derrick::loop {
 
 /// A speed-loop controller of any type behind one interface, for jobs that choose the controller
 /// at run time (CPID, ADRC, LSC, FEL1, FEL2, SMC, PI, soft torque). One virtual call per controller
@@ -45,4 +45,4 @@ class BasicLoopController final {
 
 using AnyLoopController = BasicLoopController<double>;
 
-}  // namespace derrick::app
+}  // namespace derrick::loop

@@ -1,7 +1,7 @@
 // The rig's envelope after a simulation (issue 13, item 14): what leaves it is said, what stays
 // inside is not.
 
-#include "simulate/envelope_check.h"
+#include "derrick/loop/envelope_check.h"
 
 #include <string>
 #include <vector>
@@ -10,7 +10,7 @@
 
 #include "derrick/model/rig_params.h"
 
-namespace derrick::app {
+namespace derrick::loop {
 namespace {
 
 sim::SignalLog Log(double top_drive_speed, double hook_speed, double hook_position, double command, int saturated_rows) {
@@ -39,4 +39,4 @@ TEST_CASE("EnvelopeWarnings names each way out of the rig's envelope, and nothin
 }
 
 }  // namespace
-}  // namespace derrick::app
+}  // namespace derrick::loop

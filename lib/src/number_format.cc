@@ -1,11 +1,11 @@
-#include "support/number_format.h"
+#include "derrick/number_format.h"
 
 #include <charconv>
 #include <cmath>
 #include <stdexcept>
 #include <system_error>
 
-namespace derrick::app {
+namespace derrick {
 
 void AppendNumber(std::string& out, double value, int significant_digits) {
   if (std::isnan(value)) {
@@ -33,4 +33,4 @@ std::string FormatNumber(double value, int significant_digits) {
   return out;
 }
 
-}  // namespace derrick::app
+}  // namespace derrick

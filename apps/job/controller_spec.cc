@@ -1,4 +1,4 @@
-#include "simulate/controller_spec.h"
+#include "job/controller_spec.h"
 
 #include <algorithm>
 #include <cctype>
@@ -6,8 +6,8 @@
 #include <fstream>
 
 #include "derrick/input_error.h"
-#include "identify/model_json.h"
-#include "simulate/controller_factory.h"
+#include "job/model_json.h"
+#include "derrick/loop/controller_factory.h"
 
 namespace derrick::app {
 namespace {
@@ -73,17 +73,13 @@ ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind) {
       t.Fail("plant", "plant = \"file\" needs plant_file (a models.json of derrick identify) and plant_model");
     }
     // Load it now, so that a missing file or model fails when the job is read.
-    ContinuousModelFromFile(s.strings["plant_file"], s.strings["plant_model"]);
+    s.design_plant = ContinuousModelFromFile(s.strings["plant_file"], s.strings["plant_model"]);
   }
   if (s.numbers.count("order") && (s.numbers["order"] < 2 || s.numbers["order"] > 8 ||
                                    s.numbers["order"] != static_cast<int>(s.numbers["order"]))) {
     t.Fail("order", "the observer order must be an integer in 2..8");
   }
   return s;
-}
-
-AnyLoopController MakeLoopController(const ControllerSpec& s, const LoopContext& c) {
-  return MakeController(GainValues<double>(s), c);
 }
 
 lti::TransferFunction ContinuousModelFromFile(const std::string& path, const std::string& model) {
@@ -111,27 +107,9 @@ std::vector<std::string> TunableKeys(const std::string& type) {
   return keys;
 }
 
-lti::TransferFunction LoopShapingPlant(const ControllerSpec& s, const LoopContext& c) {
-  const std::string plant = GainValues<double>(s).String("plant", "design");
-  if (plant == "stf1_c1") return control::PrototypeStf1C1();
-  if (plant == "stf1_c2") return control::PrototypeStf1C2();
-  if (plant == "file") {
-    return ContinuousModelFromFile(GainValues<double>(s).String("plant_file", ""), GainValues<double>(s).String("plant_model", ""));
-  }
-  if (c.kind == LoopKind::kVertical) {
-    const auto hoist = DesignHoist(c);
-    const model::HookLoad<double> l = hoist.motion().LoadAt(0.0);
-    const double per_torque = hoist.motion().hook().lines * hoist.gear_ratio() / l.drum.radius;
-    return lti::TransferFunction(lti::Coefficients({-per_torque}),
-                                 lti::Coefficients({l.equivalent_mass, c.rig->params.mud_friction}));
-  }
-  const auto string = DesignString(c);
-  return control::RotationalDesignPlant(string.params().ir + string.params().ib, c.rig->params.c_top, 0.0);
-}
-
 nlohmann::json DesignReport(const ControllerSpec& s, const LoopContext& c) {
   if (s.type != "lsc") return nullptr;
-  const control::LoopShapingController<double> lsc = MakeLoopShaping(GainValues<double>(s), c);
+  const control::LoopShapingController<double> lsc = loop::MakeLoopShaping(loop::GainValues<double>(s), c);
   auto json = [](const lti::StabilityMargins& m) {
     auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(std::isinf(v) ? "inf" : "none"); };
     return nlohmann::json{{"gain_margin_db", num(m.gain_margin_db)},

@@ -1,11 +1,11 @@
-#include "simulate/envelope_check.h"
+#include "derrick/loop/envelope_check.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "support/number_format.h"
+#include "derrick/number_format.h"
 
-namespace derrick::app {
+namespace derrick::loop {
 
 std::vector<std::string> EnvelopeWarnings(const sim::SignalLog& log, const model::RigParams& rig, const std::string& label) {
   std::vector<std::string> warnings;
@@ -47,4 +47,4 @@ std::vector<std::string> EnvelopeWarnings(const sim::SignalLog& log, const model
   return warnings;
 }
 
-}  // namespace derrick::app
+}  // namespace derrick::loop

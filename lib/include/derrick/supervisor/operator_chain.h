@@ -1,25 +1,21 @@
 #pragma once
 
-// [supervisor] of a simulate job: the operator chain of thesis chapters 4–6 in front of the speed
-// loops. Each controller sample:
+// The operator chain of thesis chapters 4–6 in front of the speed loops. Each controller sample:
 //   joystick (6.1, 10.2.1) → VSL (5.68) → travel stations (6.2, 10.2.2) → operation modes with
 //   drilling initiation and DWT (6.3, 5.4) → [autonomous drilling (ch. 8) or WOB limiter (5.6)] →
 //   second-order reference shaping (5.69)–(5.72) → hook-speed and top-drive-speed references.
-// The state machines are the library's (lib/supervisor); this file only wires them to the plant's
-// measurements and logs their transitions.
+// The state machines are this folder's; the chain wires them to the plant's measurements and
+// keeps their transitions. A job's [supervisor] table is read into SupervisionConfig by apps/job.
 
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "derrick/model/rig_config.h"
 
-#include "job/job_table.h"
-#include "job/rig_spec.h"
+namespace derrick::supervisor {
 
-namespace derrick::app {
-
-struct SupervisionSpec {
+struct SupervisionConfig {
   bool enabled = false;
   std::string stations = "field";      ///< "field" | "prototype" | "none": TTL/TTS/DTS/DTL of parameters.md
   double vsl_max = 0.6096;             ///< m/s (field 120 ft/min; prototype 8 ft/min)
@@ -41,9 +37,6 @@ struct SupervisionSpec {
   double wob_setpoint = 50 * 4.4482216152605;  ///< N, 9.4.2 holds 50 lb
 };
 
-/// Reads [supervisor] (absent: disabled). `prototype` picks the prototype's defaults.
-SupervisionSpec ReadSupervisionSpec(const JobTable& root, bool prototype);
-std::string SupervisionHelp();
 
 /// What the chain measures each sample (SI).
 struct SupervisionMeasurements {
@@ -65,17 +58,26 @@ struct OperatorInputs {
   double rpm_reference = 0;       ///< rad/s (DVC, RVC, BRVC)
 };
 
+/// One transition of one of the chain's machines, for reports: the states by name.
+struct TransitionRecord {
+  std::string machine;  ///< joystick | travel_stations | operation_modes
+  double time_s;
+  std::string from, to, cause;
+};
+
+/// The chain. `config` must outlive it (its mode list is read as time passes).
 class Supervision final {
  public:
-  Supervision(const SupervisionSpec& spec, const RigSpec& rig, double initial_position, double sample_time);
+  Supervision(const SupervisionConfig& config, const model::RigConfig& rig, double initial_position,
+              double sample_time);
   ~Supervision();
   SupervisionCommands Step(double t, const OperatorInputs& op, const SupervisionMeasurements& m);
-  /// Every transition of every machine, with its time and cause, for summary.json.
-  nlohmann::json TransitionsJson() const;
+  /// Every transition of every machine, with its time and cause, machine by machine.
+  std::vector<TransitionRecord> Transitions() const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace derrick::app
+}  // namespace derrick::supervisor

@@ -1,8 +1,9 @@
 #pragma once
 
-// Builds the speed-loop controller of a ControllerSpec in any scalar: double for simulate, a Jet
-// for tune. One code path, so a tuned gain set means in `derrick tune` exactly what it means when
-// pasted into a simulate job. The heavy Jet instantiation happens only in apps/tune.
+// Builds the speed-loop controller of a ControllerConfig in any scalar: double for simulation, a
+// Jet for tuning. One code path, so a tuned gain set means in `derrick tune` exactly what it means
+// when pasted into a simulate job. The double instantiation is compiled once in lib/src/loop; the
+// Jet one only where a closed loop is differentiated (the tuning residual of derrick::solvers).
 
 #include <algorithm>
 #include <cmath>
@@ -19,17 +20,19 @@
 #include "derrick/control/soft_torque.h"
 #include "derrick/model/hoist_plant.h"
 #include "derrick/model/torsional_string.h"
-#include "simulate/controller_spec.h"
+#include "derrick/loop/controller_config.h"
+#include "derrick/loop/loop_controller.h"
+#include "derrick/model/rig_config.h"
 
-namespace derrick::app {
+namespace derrick::loop {
 
 /// Where a controller's numbers come from: the job's keys and the preset, with the tuned keys
 /// replaced by the optimiser's current values (in T, so the simulation carries their derivatives).
 template <typename T>
 class GainValues final {
  public:
-  explicit GainValues(const ControllerSpec& spec) : spec_(spec) {}
-  GainValues(const ControllerSpec& spec, const std::vector<std::string>& tuned_names, const T* tuned_values)
+  explicit GainValues(const ControllerConfig& spec) : spec_(spec) {}
+  GainValues(const ControllerConfig& spec, const std::vector<std::string>& tuned_names, const T* tuned_values)
       : spec_(spec), names_(&tuned_names), values_(tuned_values) {}
 
   /// A tunable number: the tuned value, else the job's, else `fallback` (the preset's).
@@ -49,10 +52,10 @@ class GainValues final {
     const auto it = spec_.strings.find(key);
     return it == spec_.strings.end() ? fallback : it->second;
   }
-  const ControllerSpec& spec() const { return spec_; }
+  const ControllerConfig& spec() const { return spec_; }
 
  private:
-  const ControllerSpec& spec_;
+  const ControllerConfig& spec_;
   const std::vector<std::string>* names_ = nullptr;
   const T* values_ = nullptr;
 };
@@ -91,12 +94,7 @@ inline double LoopLimit(const LoopContext& c) {
 }
 
 inline model::TorsionalString<double> DesignString(const LoopContext& c) {
-  model::StringOptions o;
-  o.pipes = std::max(1.0, c.rig->pipes);
-  o.elements = std::max(1, c.sections - 1);
-  o.convention = c.rig->convention;
-  o.split = c.rig->split;
-  return model::MakeTorsionalString<double>(c.rig->params, o);
+  return model::MakeTorsionalString<double>(c.rig->params, model::StringOptionsFor(*c.rig, std::max(2, c.sections)));
 }
 
 inline control::AntiWindupMode AntiWindupOf(const std::string& a) {
@@ -162,7 +160,7 @@ control::Adrc<T> MakeAdrc(const GainValues<T>& v, const LoopContext& c) {
   return control::Adrc<T>(gt, c.sample_time, T(c.torque_max), o);
 }
 
-inline control::MlpOptions MlpOptionsOf(const ControllerSpec& s, double torque_max) {
+inline control::MlpOptions MlpOptionsOf(const ControllerConfig& s, double torque_max) {
   const GainValues<double> v(s);
   control::MlpOptions m;
   m.learning_rate = v.Fixed("learning_rate", m.learning_rate);
@@ -179,7 +177,7 @@ inline control::MlpOptions MlpOptionsOf(const ControllerSpec& s, double torque_m
 /// The design plant of the loop-shaping controller: the identified prototype models (10.5)–(10.6),
 /// or the first-principles plant of (5.31) or (5.35) from the rig model, per N·m of motor torque
 /// (the thesis's are per newton at the hook and per N·m at the top drive).
-lti::TransferFunction LoopShapingPlant(const ControllerSpec& s, const LoopContext& c);
+lti::TransferFunction LoopShapingPlant(const ControllerConfig& s, const LoopContext& c);
 
 template <typename T>
 control::LoopShapingController<T> MakeLoopShaping(const GainValues<T>& v, const LoopContext& c) {
@@ -222,12 +220,8 @@ control::Smc<T> MakeSmc(const GainValues<T>& v, const LoopContext& c) {
   const control::RotationalSmcRanges r = control::RotationalRangesFromRig(
       c.rig->params, std::max(1.0, pmin), std::max(1.0, pmax), c.rig->convention, control::RangePairing::kThesis);
   const control::SmcUncertainty<double> unc = control::RotationalSmcUncertainty(r.a, r.b);
-  model::StringOptions o;
-  o.pipes = std::max(1.0, c.rig->pipes);
-  o.elements = std::max(1, c.sections - 1);
-  o.convention = c.rig->convention;
-  o.split = c.rig->split;
-  const auto string = model::MakeTorsionalString<T>(c.rig->params, o);
+  const auto string =
+      model::MakeTorsionalString<T>(c.rig->params, model::StringOptionsFor(*c.rig, std::max(2, c.sections)));
   return control::Smc<T>(control::RotationalSmcParams(string, tune, control::CastUncertainty<T>(unc), boundary),
                          c.sample_time, T(c.torque_max));
 }
@@ -253,7 +247,7 @@ control::SoftTorqueController<T> MakeSoftTorque(const GainValues<T>& v, const Lo
 /// type "none". Throws InputError if it cannot be built (e.g. an unstable design).
 template <typename T>
 BasicLoopController<T> MakeController(const GainValues<T>& v, const LoopContext& c) {
-  const ControllerSpec& s = v.spec();
+  const ControllerConfig& s = v.spec();
   const double h = c.sample_time, u = c.torque_max;
   if (s.type == "pi") return BasicLoopController<T>(s.label, control::PiController<T>({v("kp", 0), v("ki", 0), T(u)}, h));
   if (s.type == "cpid") return InLoopUnits<T>(s.label, MakeCpid(v, c), c);
@@ -278,4 +272,6 @@ BasicLoopController<T> MakeController(const GainValues<T>& v, const LoopContext&
   return BasicLoopController<T>();
 }
 
-}  // namespace derrick::app
+extern template BasicLoopController<double> MakeController(const GainValues<double>&, const LoopContext&);
+
+}  // namespace derrick::loop

@@ -1,9 +1,9 @@
-#include "simulate/run_case.h"
+#include "derrick/loop/run_case.h"
 
 #include "derrick/model/drilling_plant.h"
 #include "derrick/model/hoist_plant.h"
 
-namespace derrick::app {
+namespace derrick::loop {
 namespace {
 
 // Every lump spinning at the initial speed, the string untwisted.
@@ -14,16 +14,7 @@ void SpinString(State& x, int offset, double speed) {
 
 }  // namespace
 
-model::StringOptions StringOptionsFor(const SimulateSpec& s, int sections) {
-  model::StringOptions o;
-  o.pipes = std::max(1.0, s.rig.pipes);
-  o.elements = sections - 1;
-  o.convention = s.rig.convention;
-  o.split = s.rig.split;
-  return o;
-}
-
-CaseResult RunOneCase(const SimulateSpec& s, const CaseSpec& c) {
+CaseResult RunOneCase(const SimulationSetup& s, const CaseConfig& c) {
   CaseResult r;
   const int sections = c.sections;
   r.sections = sections;
@@ -31,7 +22,7 @@ CaseResult RunOneCase(const SimulateSpec& s, const CaseSpec& c) {
   r.file_suffix = c.file_suffix;
   const model::RigParams& p = s.rig.params;
   if (s.plant == "torsional") {
-    const auto plant = model::MakeTorsionalPlant<double>(p, StringOptionsFor(s, sections), s.bit, s.ideal_actuators);
+    const auto plant = model::MakeTorsionalPlant<double>(p, model::StringOptionsFor(s.rig, sections), s.bit, s.ideal_actuators);
     auto x = sim::ZeroState<model::TorsionalPlant<double>::State>(plant.num_states());
     SpinString(x, 2, s.initial_rotary_speed);
     RunCase(plant, x, s, c, p.top_drive_torque_max, 0.0, r);
@@ -39,7 +30,7 @@ CaseResult RunOneCase(const SimulateSpec& s, const CaseSpec& c) {
     const auto plant = model::MakeHoistPlant<double>(p, s.rig.pipes, s.ideal_actuators);
     RunCase(plant, plant.RestingState(s.initial_hook_position, 0.0), s, c, 0.0, p.drawworks_torque_max, r);
   } else {
-    const auto plant = model::MakeDrillingPlant<double>(p, StringOptionsFor(s, sections), s.bit, s.ideal_actuators);
+    const auto plant = model::MakeDrillingPlant<double>(p, model::StringOptionsFor(s.rig, sections), s.bit, s.ideal_actuators);
     auto x = sim::ZeroState<model::DrillingPlant<double>::State>(plant.num_states());
     x.head<4>() = plant.hoist().RestingState(s.initial_hook_position, 0.0);
     SpinString(x, 6, s.initial_rotary_speed);
@@ -48,4 +39,4 @@ CaseResult RunOneCase(const SimulateSpec& s, const CaseSpec& c) {
   return r;
 }
 
-}  // namespace derrick::app
+}  // namespace derrick::loop

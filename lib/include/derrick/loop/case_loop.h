@@ -1,7 +1,8 @@
 #pragma once
 
-// Runs one case of a simulate job on one plant type: scenario channels → plant inputs, the PI
-// loops at the sample time, latched switches, logging, and the loop metrics (5.83)–(5.87).
+// Runs one case of a closed-loop simulation on one plant type: scenario channels → plant inputs,
+// the operator chain and the speed loops at the sample time, latched switches, logging, and the
+// loop metrics (5.83)–(5.87).
 
 #include <algorithm>
 #include <chrono>
@@ -14,12 +15,12 @@
 #include "derrick/sim/scenario.h"
 #include "derrick/sim/signal_log.h"
 #include "derrick/sim/simulator.h"
-#include "simulate/controller_spec.h"
-#include "simulate/plant_traits.h"
-#include "simulate/supervision.h"
-#include "simulate/simulate_spec.h"
+#include "derrick/loop/controller_config.h"
+#include "derrick/loop/plant_channels.h"
+#include "derrick/loop/simulation_setup.h"
+#include "derrick/supervisor/operator_chain.h"
 
-namespace derrick::app {
+namespace derrick::loop {
 
 /// Time in each branch of (3.57), and the size of the bit-speed oscillation, over the analysis window.
 struct StickSlipStats {
@@ -44,7 +45,8 @@ struct CaseResult {
   std::vector<double> switch_times;
   double wall_s = 0;
   int64_t steps = 0;
-  nlohmann::json transitions;  ///< the supervisor's state-machine transitions, if it ran
+  bool has_supervision = false;  ///< the operator chain ran
+  std::vector<supervisor::TransitionRecord> transitions;  ///< the operator chain's, if it ran
 };
 
 template <class Plant>
@@ -54,7 +56,7 @@ class CaseLoop final {
   using State = typename Plant::State;
   using Input = typename Plant::Input;
 
-  CaseLoop(const Plant& plant, const SimulateSpec& spec, const CaseSpec& c, const std::vector<std::string>& watch_names,
+  CaseLoop(const Plant& plant, const SimulationSetup& spec, const CaseConfig& c, const std::vector<std::string>& watch_names,
            double top_torque_max, double draw_torque_max, CaseResult& result)
       : plant_(plant),
         spec_(spec),
@@ -64,7 +66,7 @@ class CaseLoop final {
     for (int i = 0; i < kChannelCount; ++i) channel_index_[i] = spec.scenario.Index(std::string(kChannels[i].name));
     channels_.fill(0.0);
     channels_[kOnBottom] = 1.0;
-    auto make = [&](const ControllerSpec* s, LoopKind kind, double rig_max) {
+    auto make = [&](const ControllerConfig* s, LoopKind kind, double rig_max) {
       if (!s) return AnyLoopController();
       const double max = s->torque_max > 0 ? s->torque_max : rig_max;
       return MakeLoopController(*s, LoopContext{kind, h_, max, &spec.rig, c.sections});
@@ -75,7 +77,7 @@ class CaseLoop final {
     if (spec.supervision.enabled) {
       supervision_spec_ = spec.supervision;
       if (c.shaping_wn > 0) supervision_spec_.shaper_wn = c.shaping_wn;
-      supervision_ = std::make_unique<Supervision>(supervision_spec_, spec.rig, spec.initial_hook_position, h_);
+      supervision_ = std::make_unique<supervisor::Supervision>(supervision_spec_, spec.rig, spec.initial_hook_position, h_);
       channels_[kDeadMan] = 1.0;
       // The supervisor owns these channels; they are logged like scenario channels.
       for (Channel ch : kSupervisedChannels) supervised_[ch] = true;
@@ -141,15 +143,15 @@ class CaseLoop final {
     }
     double top_rate = NAN, draw_rate = NAN;
     if (supervision_) {
-      const OperatorInputs op{channels_[kJoystick],           channels_[kDeadMan],      channels_[kOverride],
+      const supervisor::OperatorInputs op{channels_[kJoystick],           channels_[kDeadMan],      channels_[kOverride],
                               channels_[kPositionReference], channels_[kRopReference], channels_[kRpmReference]};
-      SupervisionMeasurements m;
+      supervisor::SupervisionMeasurements m;
       m.hook_position = position_index_ >= 0 ? watched_[position_index_] : 0.0;
       m.hook_speed = hook_speed_index_ >= 0 ? watched_[hook_speed_index_] : 0.0;
       m.wob = wob_index_ >= 0 ? watched_[wob_index_] : 0.0;
       m.rotary_speed = rotary_index_ >= 0 ? watched_[rotary_index_] : 0.0;
       m.rock_stiffness = channels_[kRockStiffness];
-      const SupervisionCommands cmd = supervision_->Step(t, op, m);
+      const supervisor::SupervisionCommands cmd = supervision_->Step(t, op, m);
       channels_[kHookSpeedReference] = cmd.hook_speed_reference;
       channels_[kRotaryReference] = cmd.rotary_speed_reference;
       channels_[kOnBottom] = cmd.on_bottom ? 1.0 : 0.0;
@@ -229,7 +231,8 @@ class CaseLoop final {
       s.severity = s.mean_bit_speed != 0 ? (s.max_bit_speed - s.min_bit_speed) / (2.0 * s.mean_bit_speed) : 0.0;
     }
     s.reference = channels_[kRotaryReference];
-    if (supervision_) result_.transitions = supervision_->TransitionsJson();
+    result_.has_supervision = supervision_ != nullptr;
+    if (supervision_) result_.transitions = supervision_->Transitions();
   }
 
  private:
@@ -256,15 +259,15 @@ class CaseLoop final {
   }
 
   const Plant& plant_;
-  const SimulateSpec& spec_;
+  const SimulationSetup& spec_;
   sim::ScenarioPlayer player_;
   CaseResult& result_;
   double h_;
   std::array<int, kChannelCount> channel_index_{};
   std::array<double, kChannelCount> channels_{};
   AnyLoopController top_ctl_, draw_ctl_;
-  SupervisionSpec supervision_spec_;  // this case's copy (the shaping sweep changes ωn)
-  std::unique_ptr<Supervision> supervision_;
+  supervisor::SupervisionConfig supervision_spec_;  // this case's copy (the shaping sweep changes ωn)
+  std::unique_ptr<supervisor::Supervision> supervision_;
   std::array<bool, kChannelCount> supervised_{};
   int position_index_ = -1, hook_speed_index_ = -1, wob_index_ = -1, rotary_index_ = -1;
   bool draw_feedforward_ = false;
@@ -282,7 +285,7 @@ class CaseLoop final {
 
 /// Runs one case; throws DivergenceError if the simulation diverges.
 template <class Plant>
-void RunCase(const Plant& plant, typename Plant::State x0, const SimulateSpec& spec, const CaseSpec& c,
+void RunCase(const Plant& plant, typename Plant::State x0, const SimulationSetup& spec, const CaseConfig& c,
              double top_torque_max, double draw_torque_max, CaseResult& result) {
   std::vector<std::string> watch;
   for (const char* n : Plant::kSignalNames) watch.emplace_back(n);
@@ -296,4 +299,4 @@ void RunCase(const Plant& plant, typename Plant::State x0, const SimulateSpec& s
   loop.Finish();
 }
 
-}  // namespace derrick::app
+}  // namespace derrick::loop

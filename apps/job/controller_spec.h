@@ -1,0 +1,36 @@
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "job/job_table.h"
+#include "job/rig_spec.h"
+#include "derrick/lti/transfer_function.h"
+#include "derrick/loop/controller_config.h"
+
+namespace derrick::app {
+
+// The controller's data lives in the library (lib/loop), which builds it; this layer reads it from
+// the job file and checks every key when the job is read, so a typo fails before anything runs.
+using loop::ControllerConfig;
+using loop::LoopContext;
+using loop::LoopKind;
+using ControllerSpec = loop::ControllerConfig;
+
+ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind);
+/// What the design of a controller says about its loop, for summary.json: for LSC the gain and
+/// phase margins and crossovers of the continuous loop K·G and of the sampled loop (5.1.3); null
+/// for controllers without a linear design model.
+nlohmann::json DesignReport(const ControllerSpec& spec, const LoopContext& context);
+/// The numeric keys of a controller type that `derrick tune` may tune (its gains; not its orders,
+/// network size or seeds).
+std::vector<std::string> TunableKeys(const std::string& type);
+std::string ControllerHelp();
+/// The continuous transfer function of model `model` in a models.json written by `derrick
+/// identify` (the design plant of plant = "file"). Throws InputError naming the file and the model.
+lti::TransferFunction ContinuousModelFromFile(const std::string& path, const std::string& model);
+
+}  // namespace derrick::app

@@ -1,0 +1,59 @@
+#include "job/supervision_spec.h"
+
+#include "derrick/supervisor/operation_modes.h"
+#include "derrick/units/units.h"
+
+namespace derrick::app {
+
+SupervisionSpec ReadSupervisionSpec(const JobTable& root, bool prototype) {
+  SupervisionSpec s;
+  const auto t = root.OptionalTable("supervisor");
+  if (!t) return s;
+  s.enabled = true;
+  s.stations = t->Choice("stations", {"field", "prototype", "none"}, prototype ? "prototype" : "field");
+  s.vsl_max = t->Quantity("vsl_max", "m/s", (prototype ? 8.0 : 120.0) * units::kFeetPerMinute);
+  s.shaper_wn = t->Positive("shaping_wn", 100.0);
+  s.shaper_zeta = t->Positive("shaping_zeta", 1.0);
+  s.rotary_shaper_wn = t->Positive("rotary_shaping_wn", 20.0, true);
+  s.dwt = t->Quantity("dwt", "s", prototype ? supervisor::kPrototypeDrawworksWaitTime
+                                            : supervisor::kFieldDrawworksWaitTime);
+  if (s.dwt < 0) t->Fail("dwt", "must be >= 0");
+  s.forward_hoists = t->Bool("forward_hoists", false);
+  for (const JobTable& m : t->TableArray("mode")) {
+    SupervisionSpec::ModeChange c{m.Positive("time", std::nullopt, true),
+                                  m.Choice("mode", {"idle", "TPC", "TVC", "DVC", "RVC", "BRVC"}, "TVC")};
+    if (!s.modes.empty() && c.time < s.modes.back().time) m.Fail("time", "mode changes must be in time order");
+    s.modes.push_back(c);
+  }
+  if (s.modes.empty()) s.modes.push_back({0.0, "TVC"});
+  s.wob_limiter = t->Choice("wob_limiter", {"none", "rop", "rpm", "rpm_then_rop"}, "none");
+  s.wob_max = t->Quantity("wob_max", "N", s.wob_max);
+  s.omega_max = t->Quantity("omega_max", "rad/s", s.omega_max);
+  s.wob_limiter_gain = t->Positive("wob_limiter_gain", 1.0);
+  if (s.wob_limiter_gain >= 2.0) t->Fail("wob_limiter_gain", "must be in (0, 2)");
+  s.wob_limiter_as_printed = t->Bool("wob_limiter_as_printed", false);
+  s.autonomous = t->Choice("autonomous", {"none", "rop", "wob1", "wob2"}, "none");
+  s.wob_setpoint = t->Quantity("wob_setpoint", "N", s.wob_setpoint);
+  if (s.autonomous != "none" && s.wob_limiter != "none") {
+    t->Fail("autonomous", "choose either an autonomous mode or a WOB limiter");
+  }
+  return s;
+}
+
+std::string SupervisionHelp() {
+  return "[supervisor]   the operator chain of chapters 4-6 in front of the speed loops (hoist and drilling plants)\n"
+         "  stations = \"field\" | \"prototype\" | \"none\"   TTL/TTS/DTS/DTL of parameters.md\n"
+         "  vsl_max = \"120 ft/min\" (prototype 8 ft/min)   (5.68), scaled by Ws0/Ws\n"
+         "  shaping_wn = 100, shaping_zeta = 1            (5.69)-(5.72) hook-speed profile\n"
+         "  rotary_shaping_wn = 20 (0 = none)             top-drive reference shaping\n"
+         "  dwt = 0.1 s (prototype 0.02 s)                drawworks wait time at drilling initiation\n"
+         "  forward_hoists = false                        joystick direction\n"
+         "  [[supervisor.mode]] time = 0, mode = \"TVC\"    operator's mode requests: idle TPC TVC DVC RVC BRVC\n"
+         "  wob_limiter = \"none\" | \"rop\" | \"rpm\" | \"rpm_then_rop\", wob_max = \"650 lbf\", omega_max = \"220 rpm\",\n"
+         "    wob_limiter_gain = 1 (incremental form; about h/tau when W lags), wob_limiter_as_printed = false\n"
+         "  autonomous = \"none\" | \"rop\" | \"wob1\" | \"wob2\", wob_setpoint = \"50 lbf\"   (8.1), (8.2)\n"
+         "  operator channels in [scenario]: joystick [1], dead_man [1], override [1], position_reference [m],\n"
+         "  rop_reference [m/s], rpm_reference [rad/s]\n";
+}
+
+}  // namespace derrick::app
