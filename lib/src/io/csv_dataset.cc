@@ -27,35 +27,24 @@
 #endif
 
 #include "derrick/input_error.h"
+#include "derrick/io/text.h"
+#include "derrick/io/uniform_step.h"
 #include "derrick/units/units.h"
 
-#include "text_fields.h"
+#include "whole_file.h"
 
 namespace derrick::io {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// Rows count as uniform in time when every step is within this fraction of the mean step; the
-// WITSML reader uses the same threshold, so both importers agree on what "uniform" means.
-constexpr double kUniformTolerance = 1e-6;
 
-std::string_view Trim(std::string_view text) {
-  constexpr std::string_view kSpace = " \t\r\n";
-  const size_t first = text.find_first_not_of(kSpace);
-  if (first == std::string_view::npos) return {};
-  return text.substr(first, text.find_last_not_of(kSpace) - first + 1);
-}
-
-bool IsBlank(const char* line) {
+// A line of spaces only, or one whose first other character is `comment` (0: no comments).
+bool IsSkipped(const char* line, char comment) {
   for (; *line != '\0'; ++line) {
-    if (*line != ' ' && *line != '\t' && *line != '\r') return false;
+    if (*line != ' ' && *line != '\t' && *line != '\r') return comment != '\0' && *line == comment;
   }
   return true;
 }
-
-using internal::FormatNumber;
-using internal::ParseNumber;
-using internal::Shown;
 
 std::string Where(const std::string& source, unsigned line) {
   return source + ":" + std::to_string(line) + ": ";
@@ -148,6 +137,7 @@ struct Column {
   double scale = 1.0;
   double offset = 0.0;
   bool unnamed = false;     // empty header cell: every cell below must be empty too
+  bool read = true;         // false: not in CsvOptions::columns, its cells are not parsed
   std::string unknown_unit_message;  // LookupUnit's, when the unit is unknown and kept unconverted
   std::vector<double> values;
 };
@@ -213,6 +203,23 @@ std::vector<Column> ParseHeader(const std::vector<std::string_view>& cells, cons
   return columns;
 }
 
+// With CsvOptions::columns, marks every other column as not read; the index column is read
+// whether the list names it or not.
+void SelectColumns(std::vector<Column>* columns, const CsvOptions& options, const std::string& where) {
+  if (options.columns.empty()) return;
+  for (Column& c : *columns) c.read = false;
+  for (const std::string& key : options.columns) {
+    const long j = FindColumn(*columns, key);
+    if (j < 0) {
+      throw InputError(where + "no column '" + key + "' to read (CsvOptions::columns; columns: " +
+                       ColumnList(*columns) + ")");
+    }
+    (*columns)[j].read = true;
+  }
+  // Not found, the index is reported below with its own message.
+  if (const long j = FindColumn(*columns, options.index_column); j >= 0) (*columns)[j].read = true;
+}
+
 enum class Kind { kAuto, kTime, kDepth, kSample };
 
 Kind ParseKind(const std::string& text, const std::string& source) {
@@ -238,7 +245,7 @@ void ResolveUnits(std::vector<Column>* columns, const CsvOptions& options, const
   }
   for (size_t j = 0; j < columns->size(); ++j) {
     Column& c = (*columns)[j];
-    if (c.unnamed || c.unit_text.empty()) continue;
+    if (c.unnamed || !c.read || c.unit_text.empty()) continue;
     if (!options.to_si) {
       c.unit = c.unit_text;
       continue;
@@ -258,16 +265,6 @@ void ResolveUnits(std::vector<Column>* columns, const CsvOptions& options, const
   }
 }
 
-double UniformStep(const std::vector<double>& index) {
-  if (index.size() < 2) return 0.0;
-  const double mean = (index.back() - index.front()) / static_cast<double>(index.size() - 1);
-  if (!(mean > 0.0) || !std::isfinite(mean)) return 0.0;
-  for (size_t i = 1; i < index.size(); ++i) {
-    if (std::abs((index[i] - index[i - 1]) - mean) > kUniformTolerance * mean) return 0.0;
-  }
-  return mean;
-}
-
 class NullMatcher {
  public:
   explicit NullMatcher(const std::vector<std::string>& nulls) {
@@ -283,6 +280,7 @@ class NullMatcher {
     }
     return false;
   }
+  bool empty() const { return texts_.empty(); }
   bool MatchesNumber(double value) const {
     for (const double n : numbers_) {
       if (value == n) return true;
@@ -321,7 +319,7 @@ Dataset ParseCsvDataset(std::string_view text, const std::string& source, const 
   auto next_line = [&]() -> char* {
     try {
       char* line;
-      while ((line = reader.next_line()) != nullptr && IsBlank(line)) {
+      while ((line = reader.next_line()) != nullptr && IsSkipped(line, options.comment)) {
       }
       return line;
     } catch (const ::io::error::base& e) {
@@ -355,6 +353,7 @@ Dataset ParseCsvDataset(std::string_view text, const std::string& source, const 
     throw InputError(header_where + "a quoted header cell is not closed (expected a closing '\"')");
   }
   std::vector<Column> columns = ParseHeader(cells, header_where);
+  SelectColumns(&columns, options, header_where);
   ResolveUnits(&columns, options, header_where);
 
   // The index.
@@ -447,6 +446,7 @@ Dataset ParseCsvDataset(std::string_view text, const std::string& source, const 
     }
     for (size_t j = 0; j < columns.size(); ++j) {
       Column& c = columns[j];
+      if (!c.read) continue;
       const std::string_view cell = cells[j];
       if (c.unnamed) {
         if (!cell.empty()) {
@@ -460,8 +460,8 @@ Dataset ParseCsvDataset(std::string_view text, const std::string& source, const 
       if (number && std::isfinite(*number)) {
         if (!nulls.MatchesNumber(*number)) value = *number;
       } else if (!nulls.MatchesText(cell)) {
-        throw InputError(where() + ColumnLabel(columns, j) + ": expected a finite number or a null value, found " +
-                         Shown(cell));
+        throw InputError(where() + ColumnLabel(columns, j) + ": expected a finite number" +
+                         (nulls.empty() ? "" : " or a null value") + ", found " + Shown(cell));
       }
       if (static_cast<long>(j) == index_column) {
         if (std::isnan(value)) {
@@ -494,7 +494,7 @@ Dataset ParseCsvDataset(std::string_view text, const std::string& source, const 
       // the reservation stays within a few times the text's size however wide the header is.
       const size_t rows_hint = text.size() / (first_row_length + 1) + 1;
       for (Column& c : columns) {
-        if (!c.unnamed) c.values.reserve(rows_hint);
+        if (!c.unnamed && c.read) c.values.reserve(rows_hint);
       }
       if (index_column >= 0) data.index.reserve(rows_hint);
     }
@@ -524,7 +524,7 @@ Dataset ParseCsvDataset(std::string_view text, const std::string& source, const 
       break;
   }
   for (size_t j = 0; j < columns.size(); ++j) {
-    if (columns[j].unnamed || static_cast<long>(j) == index_column) continue;
+    if (columns[j].unnamed || !columns[j].read || static_cast<long>(j) == index_column) continue;
     data.channels.push_back(Channel{std::move(columns[j].name), std::move(columns[j].unit),
                                     std::move(columns[j].unit_text), std::move(columns[j].values)});
   }

@@ -16,39 +16,16 @@
 #include <vector>
 
 #include "derrick/input_error.h"
+#include "derrick/io/text.h"
+#include "derrick/io/uniform_step.h"
 #include "derrick/units/units.h"
 
-#include "text_fields.h"
+#include "whole_file.h"
 
 namespace derrick::io {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// Same threshold as the CSV and WITSML readers, so that all importers agree on "uniform".
-constexpr double kUniformTolerance = 1e-6;
-
-bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-
-std::string_view Trim(std::string_view text) {
-  size_t first = 0;
-  while (first < text.size() && IsSpace(text[first])) ++first;
-  size_t last = text.size();
-  while (last > first && IsSpace(text[last - 1])) --last;
-  return text.substr(first, last - first);
-}
-
-std::string Upper(std::string_view text) {
-  std::string out(text);
-  for (char& c : out) {
-    if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
-  }
-  return out;
-}
-
-using internal::FormatNumber;
-using internal::ParseNumber;
-using internal::Shown;
-
 // One line of the file, without its line break.
 struct Line {
   std::string_view text;
@@ -152,10 +129,10 @@ class LasParser {
   }
 
   void StartSection(const Line& line, std::string_view t) {
-    if (t.size() < 2 || IsSpace(t[1])) {
+    if (t.size() < 2 || IsWhiteSpace(t[1])) {
       throw InputError(At(line, Column(line, t)) + "'~' without a section letter (expected ~V, ~W, ~C, ~P, ~O or ~A)");
     }
-    const char letter = Upper(t.substr(1, 1))[0];
+    const char letter = ToUpper(t[1]);
     if (letter == 'V' || letter == 'W' || letter == 'C') {
       bool& seen = letter == 'V' ? seen_v_ : letter == 'W' ? seen_w_ : seen_c_;
       if (seen) {
@@ -196,7 +173,7 @@ class LasParser {
 
   void VersionLine(const Line& line) {
     const HeaderField f = SplitHeaderLine(line);
-    const std::string mnemonic = Upper(f.mnemonic);
+    const std::string mnemonic = ToUpper(f.mnemonic);
     if (mnemonic == "VERS") {
       const std::optional<double> v = ParseNumber(f.value);
       if (!v || *v != 2.0) {
@@ -205,7 +182,7 @@ class LasParser {
       }
       version_line_ = line.number;
     } else if (mnemonic == "WRAP") {
-      const std::string value = Upper(f.value);
+      const std::string value = ToUpper(f.value);
       if (value == "YES") {
         throw InputError(At(line, f.value_column) +
                          "wrapped LAS files are not supported (expected WRAP. NO: one row per line)");
@@ -217,7 +194,7 @@ class LasParser {
 
   void WellLine(const Line& line) {
     const HeaderField f = SplitHeaderLine(line);
-    const std::string mnemonic = Upper(f.mnemonic);
+    const std::string mnemonic = ToUpper(f.mnemonic);
     if (mnemonic == "NULL") {
       const std::optional<double> v = ParseNumber(f.value);
       if (!v || !std::isfinite(*v)) {
@@ -249,7 +226,7 @@ class LasParser {
     if (!curve.unit_text.empty()) {
       std::string unit = curve.unit_text;
       // LAS writes feet as "F"; only on the index is that unambiguous (a TEMP.F curve is degF).
-      if (is_index && (Upper(unit) == "F" || Upper(unit) == "FEET")) unit = "ft";
+      if (is_index && (ToUpper(unit) == "F" || ToUpper(unit) == "FEET")) unit = "ft";
       try {
         const units::Unit& u = units::LookupUnit(unit);
         curve.si = std::string(u.si);
@@ -264,7 +241,7 @@ class LasParser {
       }
     }
     if (is_index) {
-      const std::string m = Upper(curve.mnemonic);
+      const std::string m = ToUpper(curve.mnemonic);
       const bool named_depth = m == "DEPT" || m == "DEPTH";
       const bool named_time = m == "TIME" || m == "ETIM";
       const bool length = curve.si == "m", time = curve.si == "s";
@@ -330,10 +307,10 @@ class LasParser {
       const char* const end = p + line.text.size();
       size_t k = 0;
       while (true) {
-        while (p != end && IsSpace(*p)) ++p;
+        while (p != end && IsWhiteSpace(*p)) ++p;
         if (p == end) break;
         const char* begin = p;
-        while (p != end && !IsSpace(*p)) ++p;
+        while (p != end && !IsWhiteSpace(*p)) ++p;
         const std::string_view token(begin, static_cast<size_t>(p - begin));
         const size_t column = static_cast<size_t>(begin - line.text.data()) + 1;
         if (k == n) {
@@ -420,14 +397,7 @@ class LasParser {
       data.channels.push_back(Channel{std::move(c.mnemonic), std::move(c.si), std::move(c.unit_text),
                                       std::move(c.values)});
     }
-    if (index_kind_ == IndexKind::kTime && data.index.size() >= 2) {
-      const double mean = (data.index.back() - data.index.front()) / static_cast<double>(data.index.size() - 1);
-      bool uniform = mean > 0.0 && std::isfinite(mean);
-      for (size_t i = 1; uniform && i < data.index.size(); ++i) {
-        uniform = std::abs((data.index[i] - data.index[i - 1]) - mean) <= kUniformTolerance * mean;
-      }
-      if (uniform) data.sample_time = mean;
-    }
+    if (index_kind_ == IndexKind::kTime) data.sample_time = UniformStep(data.index);
     data.Validate();
     return data;
   }

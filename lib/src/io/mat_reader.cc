@@ -13,6 +13,7 @@
 #include <matio.h>
 
 #include "derrick/input_error.h"
+#include "derrick/io/uniform_step.h"
 #include "derrick/units/units.h"
 
 namespace derrick::io {
@@ -482,13 +483,8 @@ Dataset ReadMatDataset(const std::filesystem::path& path, const MatOptions& opti
     ds.sample_time = options.sample_time;
   } else if (options.sample_time > 0.0) {
     ds.sample_time = options.sample_time;
-  } else if (ds.index_kind == IndexKind::kTime && rows >= 2) {
-    const double step = (ds.index.back() - ds.index.front()) / static_cast<double>(rows - 1);
-    bool uniform = std::isfinite(step) && step > 0.0;
-    for (size_t i = 1; i < rows && uniform; ++i) {
-      uniform = std::abs((ds.index[i] - ds.index[i - 1]) - step) <= 1e-6 * step;
-    }
-    if (uniform) ds.sample_time = step;
+  } else if (ds.index_kind == IndexKind::kTime) {
+    ds.sample_time = UniformStep(ds.index);
   }
   ds.Validate();
   return ds;

@@ -1,7 +1,6 @@
 #include "derrick/io/witsml_reader.h"
 
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -15,35 +14,14 @@
 #include <pugixml.hpp>
 
 #include "derrick/input_error.h"
+#include "derrick/io/text.h"
+#include "derrick/io/uniform_step.h"
 #include "derrick/units/units.h"
 
 namespace derrick::io {
 namespace {
 
-constexpr std::string_view kSpace = " \t\r\n";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string_view Trim(std::string_view s) {
-  const size_t first = s.find_first_not_of(kSpace);
-  if (first == std::string_view::npos) return {};
-  return s.substr(first, s.find_last_not_of(kSpace) - first + 1);
-}
-
-std::string ToLower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) {
-    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
-  }
-  return out;
-}
-
-// Values quoted in messages come from the file; a fuzzed or corrupt file can put megabytes in one
-// field, which would make the message useless.
-std::string Quote(std::string_view s) {
-  constexpr size_t kMax = 40;
-  if (s.size() <= kMax) return "'" + std::string(s) + "'";
-  return "'" + std::string(s.substr(0, kMax)) + "...'";
-}
 
 // pugixml reports byte offsets; users need the line and column their editor shows.
 class Locator final {
@@ -115,9 +93,9 @@ struct Field {
 };
 
 Field TrimField(std::string_view raw, size_t raw_pos) {
-  const size_t first = raw.find_first_not_of(kSpace);
-  if (first == std::string_view::npos) return {{}, raw_pos};
-  return {raw.substr(first, raw.find_last_not_of(kSpace) - first + 1), raw_pos + first};
+  const std::string_view text = Trim(raw);
+  if (text.empty()) return {{}, raw_pos};
+  return {text, raw_pos + static_cast<size_t>(text.data() - raw.data())};
 }
 
 std::vector<Field> SplitList(std::string_view text) {
@@ -131,17 +109,6 @@ std::vector<Field> SplitList(std::string_view text) {
     start = comma + 1;
   }
   return fields;
-}
-
-// True when all of `s` is one number. from_chars is locale-independent and exact, unlike strtod.
-bool ParseNumber(std::string_view s, double& out) {
-  if (!s.empty() && s.front() == '+') {
-    s.remove_prefix(1);  // from_chars rejects the '+' that some exporters write
-    if (!s.empty() && s.front() == '-') return false;
-  }
-  if (s.empty()) return false;
-  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-  return ec == std::errc() && end == s.data() + s.size();
 }
 
 // UTC seconds since 1970 split into whole seconds and a fraction, so that differences between
@@ -303,7 +270,7 @@ class LogParser final {
       CurveInfo info{c, Child(c, "unit"), Child(c, "nullValue"),
                      ToLower(Trim(Child(c, "typeLogData").child_value()))};
       if (!infos_.emplace(mnemonic, info).second) {
-        Fail(OffsetOf(c), "two <logCurveInfo> describe the curve " + Quote(mnemonic) +
+        Fail(OffsetOf(c), "two <logCurveInfo> describe the curve " + Shown(mnemonic) +
                               "; expected one per curve");
       }
       info_order_.push_back(mnemonic);
@@ -354,7 +321,7 @@ class LogParser final {
     std::unordered_set<std::string> seen;
     for (size_t i = 0; i < names_.size(); ++i) {
       if (!seen.insert(names_[i]).second) {
-        Fail(name_offsets_[i], "the curve " + Quote(names_[i]) +
+        Fail(name_offsets_[i], "the curve " + Shown(names_[i]) +
                                    " appears twice in the curve list; expected unique mnemonics");
       }
     }
@@ -389,9 +356,9 @@ class LogParser final {
         units_[i] = listed[i].text;
         unit_offsets_[i] = Plus(base, listed[i].pos);
         if (has_info_unit && info_unit != listed[i].text) {
-          Fail(unit_offsets_[i], "curve " + Quote(names_[i]) + ": <unitList> gives the unit " +
-                                     Quote(listed[i].text) + " but its <logCurveInfo> says " +
-                                     Quote(info_unit) + "; expected the same unit in both");
+          Fail(unit_offsets_[i], "curve " + Shown(names_[i]) + ": <unitList> gives the unit " +
+                                     Shown(listed[i].text) + " but its <logCurveInfo> says " +
+                                     Shown(info_unit) + "; expected the same unit in both");
         }
       } else if (has_info_unit) {
         units_[i] = info_unit;
@@ -416,7 +383,7 @@ class LogParser final {
     } else {
       const auto it = std::find(names_.begin(), names_.end(), wanted);
       if (it == names_.end()) {
-        Fail(OffsetOf(index_curve), "the index curve " + Quote(wanted) +
+        Fail(OffsetOf(index_curve), "the index curve " + Shown(wanted) +
                                         " is not in the curve list; expected one of the "
                                         "mnemonics of <mnemonicList>");
       }
@@ -440,7 +407,7 @@ class LogParser final {
     } else if (type == "measured depth" || type == "vertical depth" || type == "length") {
       expected_si = "m";
     } else if (!type.empty()) {
-      Fail(OffsetOf(type_node), "indexType " + Quote(type) +
+      Fail(OffsetOf(type_node), "indexType " + Shown(type) +
                                     " is not supported; expected measured depth, vertical depth, "
                                     "length, date time or elapsed time");
     }
@@ -448,8 +415,8 @@ class LogParser final {
     try {
       unit = &units::LookupUnit(units_[index_column_]);
     } catch (const InputError&) {
-      Fail(unit_offsets_[index_column_], "the index curve " + Quote(name) + " has the unit " +
-                                             Quote(units_[index_column_]) +
+      Fail(unit_offsets_[index_column_], "the index curve " + Shown(name) + " has the unit " +
+                                             Shown(units_[index_column_]) +
                                              ", which derrick does not know; expected a unit of "
                                              "length (m, ft) or time (s, ms), or the curve's unit in "
                                              "the units map (WitsmlOptions::units; a job's units = "
@@ -457,8 +424,8 @@ class LogParser final {
     }
     if (expected_si.empty()) {  // no <indexType>: the unit says what the index measures
       if (unit->si != "m" && unit->si != "s") {
-        Fail(unit_offsets_[index_column_], "without <indexType>, the index curve " + Quote(name) +
-                                               " with unit " + Quote(units_[index_column_]) +
+        Fail(unit_offsets_[index_column_], "without <indexType>, the index curve " + Shown(name) +
+                                               " with unit " + Shown(units_[index_column_]) +
                                                " is neither a depth nor a time; expected a unit "
                                                "of length (m, ft) or time (s)");
       }
@@ -466,9 +433,9 @@ class LogParser final {
     }
     if (unit->si != expected_si) {
       Fail(unit_offsets_[index_column_],
-           "the index curve " + Quote(name) + " has the unit " + Quote(units_[index_column_]) +
+           "the index curve " + Shown(name) + " has the unit " + Shown(units_[index_column_]) +
                "; expected a unit of " + (expected_si == "m" ? "length (m, ft)" : "time (s, ms)") +
-               " for indexType " + Quote(type));
+               " for indexType " + Shown(type));
     }
     index_.kind = expected_si == "m" ? IndexKind::kDepth : IndexKind::kTime;
     index_.scale = unit->scale;
@@ -500,7 +467,7 @@ class LogParser final {
         channel.unit = unit.si;
       } catch (const InputError&) {
         if (!options_.skip_unknown_units) {
-          Fail(unit_offsets_[i], "curve " + Quote(col.name) + " has the unit " + Quote(units_[i]) +
+          Fail(unit_offsets_[i], "curve " + Shown(col.name) + " has the unit " + Shown(units_[i]) +
                                      ", which derrick does not know (derrick/units/units.h); "
                                      "expected a known unit, or the curve's unit in the units "
                                      "map (WitsmlOptions::units; a job's units = {" + col.name +
@@ -512,11 +479,13 @@ class LogParser final {
           (info != infos_.end() && info->second.null_value) ? info->second.null_value : log_null;
       const std::string_view null_text = Trim(null_node.child_value());
       if (!null_text.empty()) {
-        if (!ParseNumber(null_text, col.null_value)) {
-          Fail(TextOffset(null_node), "the null value " + Quote(null_text) + " of curve " +
-                                          Quote(col.name) + " is not a number; expected e.g. "
+        const std::optional<double> null_value = ParseNumber(null_text);
+        if (!null_value) {
+          Fail(TextOffset(null_node), "the null value " + Shown(null_text) + " of curve " +
+                                          Shown(col.name) + " is not a number; expected e.g. "
                                                             "-999.25");
         }
+        col.null_value = *null_value;
         col.has_null = true;
         col.null_text = null_text;
       }
@@ -564,13 +533,13 @@ class LogParser final {
           if (col.role == Role::kIndex) {
             double value = 0.0;
             if (field.text.empty()) {
-              Fail(at, row_name + ": the index " + Quote(col.name) +
+              Fail(at, row_name + ": the index " + Shown(col.name) +
                            " is empty; expected a value in every row");
             }
             if (index_.date_time) {
               const std::optional<Stamp> stamp = ParseIsoTime(field.text);
               if (!stamp) {
-                Fail(at, row_name + ": " + Quote(field.text) + " in the index " + Quote(col.name) +
+                Fail(at, row_name + ": " + Shown(field.text) + " in the index " + Shown(col.name) +
                              " is not an ISO 8601 date-time; expected e.g. "
                              "2016-01-03T10:00:00.000Z or 2016-01-03T11:00:00+01:00");
               }
@@ -578,26 +547,28 @@ class LogParser final {
               value = static_cast<double>(stamp->seconds - first_stamp.seconds) +
                       (stamp->fraction - first_stamp.fraction);
             } else {
-              if (!ParseNumber(field.text, value) || !std::isfinite(value)) {
-                Fail(at, row_name + ": " + Quote(field.text) + " in the index " + Quote(col.name) +
+              const std::optional<double> number = ParseNumber(field.text);
+              if (!number || !std::isfinite(*number)) {
+                Fail(at, row_name + ": " + Shown(field.text) + " in the index " + Shown(col.name) +
                              " is not a finite number; expected a number in every row");
               }
+              value = *number;
               if (col.has_null && value == col.null_value) {
-                Fail(at, row_name + ": the index " + Quote(col.name) + " is the null value " +
-                             Quote(col.null_text) + "; expected a value in every row");
+                Fail(at, row_name + ": the index " + Shown(col.name) + " is the null value " +
+                             Shown(col.null_text) + "; expected a value in every row");
               }
               value = value * index_.scale + index_.offset;
               if (!std::isfinite(value)) {
-                Fail(at, row_name + ": the index " + Quote(col.name) + " = " + Quote(field.text) +
+                Fail(at, row_name + ": the index " + Shown(col.name) + " = " + Shown(field.text) +
                              " overflows when converted to SI; expected a finite depth or time");
               }
             }
             if (!ds_.index.empty()) {
               const double prev = ds_.index.back();
               if (decreasing ? !(value < prev) : !(value > prev)) {
-                Fail(at, row_name + ": the index " + Quote(col.name) + " = " + Quote(field.text) +
+                Fail(at, row_name + ": the index " + Shown(col.name) + " = " + Shown(field.text) +
                              (decreasing ? " does not decrease" : " does not increase") +
-                             " from the previous row's " + Quote(previous_index_text) +
+                             " from the previous row's " + Shown(previous_index_text) +
                              (decreasing ? "; expected a strictly decreasing index, as the log "
                                            "declares <direction>decreasing</direction>"
                                          : "; expected a strictly increasing index without "
@@ -612,18 +583,20 @@ class LogParser final {
           }
           double value = kNaN;
           if (!field.text.empty()) {
-            if (!ParseNumber(field.text, value) || std::isinf(value)) {
-              Fail(at, row_name + ": " + Quote(field.text) + " in curve " + Quote(col.name) +
+            const std::optional<double> number = ParseNumber(field.text);
+            if (!number || std::isinf(*number)) {
+              Fail(at, row_name + ": " + Shown(field.text) + " in curve " + Shown(col.name) +
                            " is not a finite number; expected a number" +
                            (col.has_null ? ", an empty field or the null value " + col.null_text
                                          : std::string(" or an empty field")));
             }
+            value = *number;
             if ((col.has_null && value == col.null_value) || std::isnan(value)) {
               value = kNaN;
             } else {
               value = value * col.scale + col.offset;
               if (std::isinf(value)) {
-                Fail(at, row_name + ": " + Quote(field.text) + " in curve " + Quote(col.name) +
+                Fail(at, row_name + ": " + Shown(field.text) + " in curve " + Shown(col.name) +
                              " overflows when converted to SI; expected a value of a physical "
                              "magnitude");
               }
@@ -651,15 +624,7 @@ class LogParser final {
     ds_.index_unit = index_.si;
     // A date-time index is written as stamps, so it has no unit of its own to keep.
     ds_.index_source_unit = index_.date_time ? std::string() : units_[index_column_];
-    const size_t n = ds_.index.size();
-    if (index_.kind == IndexKind::kTime && n >= 2) {
-      const double step = (ds_.index.back() - ds_.index.front()) / static_cast<double>(n - 1);
-      bool uniform = true;
-      for (size_t i = 1; i < n && uniform; ++i) {
-        uniform = std::abs((ds_.index[i] - ds_.index[i - 1]) - step) <= 1e-6 * step;
-      }
-      if (uniform) ds_.sample_time = step;
-    }
+    if (index_.kind == IndexKind::kTime) ds_.sample_time = UniformStep(ds_.index);
     ds_.source = source_ + ":" + ds_.name;
     std::string notes;
     if (!first_time_.empty()) notes = "t = 0 at " + first_time_;
@@ -728,7 +693,7 @@ std::vector<Dataset> ParseWitsmlLogs(std::string_view xml, const std::string& so
       loc.Fail(OffsetOf(root), "<logs> contains no <log>; expected at least one WITSML log");
     }
   } else {
-    loc.Fail(OffsetOf(root), "the root element is " + Quote(root.name()) +
+    loc.Fail(OffsetOf(root), "the root element is " + Shown(root.name()) +
                                  "; expected <logs>, a WITSML 1.4.1 log export");
   }
   std::vector<Dataset> out;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "derrick/input_error.h"
+#include "derrick/io/text.h"
 
 namespace derrick::units {
 namespace {
@@ -205,23 +206,9 @@ constexpr std::array kSpellings = {
     Spelling{"API", {1.0, 0.0, "gAPI"}},
 };
 
-std::string_view Trim(std::string_view text) {
-  constexpr std::string_view kSpace = " \t\r\n";
-  const std::size_t first = text.find_first_not_of(kSpace);
-  if (first == std::string_view::npos) return {};
-  const std::size_t last = text.find_last_not_of(kSpace);
-  return text.substr(first, last - first + 1);
-}
-
-char AsciiLower(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
-
-bool EqualIgnoringCase(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (AsciiLower(a[i]) != AsciiLower(b[i])) return false;
-  }
-  return true;
-}
+using io::EqualsIgnoringCase;
+using io::Trim;
+using io::Shown;  // a unit's spelling comes from a file or a job: quoted and cut like any field
 
 // nullptr when unknown; never throws, so that callers can word their own error.
 const Spelling* FindSpelling(std::string_view text) {
@@ -230,12 +217,10 @@ const Spelling* FindSpelling(std::string_view text) {
     if (s.text == key) return &s;
   }
   for (const Spelling& s : kSpellings) {
-    if (s.any_case && EqualIgnoringCase(s.text, key)) return &s;
+    if (s.any_case && EqualsIgnoringCase(s.text, key)) return &s;
   }
   return nullptr;
 }
-
-std::string Quoted(std::string_view text) { return "'" + std::string(text) + "'"; }
 
 // "s, sec, ms, ..." for one SI unit, or every spelling grouped by SI unit ("...; m, mm, ...").
 std::string KnownSpellings(std::string_view only_si = {}) {
@@ -251,11 +236,11 @@ std::string KnownSpellings(std::string_view only_si = {}) {
 }
 
 std::string UnknownUnitMessage(std::string_view text, bool list_known) {
-  std::string message = "unknown unit " + Quoted(text);
+  std::string message = "unknown unit " + Shown(text);
   const std::string_view key = Trim(text);
   for (const Spelling& s : kSpellings) {
-    if (!s.any_case && EqualIgnoringCase(s.text, key)) {
-      message += " (did you mean " + Quoted(s.text) + "? its case matters)";
+    if (!s.any_case && EqualsIgnoringCase(s.text, key)) {
+      message += " (did you mean " + Shown(s.text) + "? its case matters)";
       break;
     }
   }
@@ -287,7 +272,7 @@ void CheckSameDimension(std::string_view unit, std::string_view expected_si,
                         std::string_view where) {
   const Spelling* expected = FindSpelling(expected_si);
   if (expected == nullptr || expected->text != expected_si || expected->unit.si != expected_si) {
-    throw std::invalid_argument("CheckSameDimension: " + Quoted(expected_si) +
+    throw std::invalid_argument("CheckSameDimension: " + Shown(expected_si) +
                                 " is not an SI unit string of derrick::units");
   }
   const std::string prefix = where.empty() ? std::string() : std::string(where) + ": ";
@@ -298,7 +283,7 @@ void CheckSameDimension(std::string_view unit, std::string_view expected_si,
                      KnownSpellings(expected_si) + ")");
   }
   if (given->unit.si != expected_si) {
-    throw InputError(prefix + "unit " + Quoted(unit) + " measures " + std::string(given->unit.si) +
+    throw InputError(prefix + "unit " + Shown(unit) + " measures " + std::string(given->unit.si) +
                      ", expected a unit of " + std::string(expected_si) + " (" +
                      KnownSpellings(expected_si) + ")");
   }

@@ -313,6 +313,68 @@ TEST_CASE("CSV with a wide header and a short first row is a cell-count error", 
   CHECK_THROWS_WITH(ParseCsvDataset(text, "wide.csv"), Contains("wide.csv:2:") && Contains("expected 20000 cells"));
 }
 
+TEST_CASE("CSV columns: only the named columns are parsed, the others may hold text", "[io][csv]") {
+  const std::string text =
+      "time [s],WOB [klb],note,RPM (rpm)\n"
+      "0,10,\"spud, first bit\",60\n"
+      "1,20,ok,90\n";
+  CsvOptions options;
+  options.index_column = "time";
+  options.columns = {"RPM (rpm)"};  // the whole header cell works as for index_column
+  const Dataset d = ParseCsvDataset(text, "some.csv", options);
+  REQUIRE(d.channels.size() == 1);  // the index is read although the list does not name it
+  CHECK(d.channels[0].name == "RPM");
+  CHECK(d.channels[0].values[1] == Approx(90 * kRpm).epsilon(kRel));
+  CHECK(d.index[1] == 1.0);
+
+  SECTION("a column not read may have an unknown unit or an empty header cell") {
+    CsvOptions o;
+    o.columns = {"x"};
+    const Dataset only_x = ParseCsvDataset("x,ROP(1 ft),\n1,fast,3\n2,slow,\n", "odd.csv", o);
+    REQUIRE(only_x.channels.size() == 1);
+    CHECK(only_x.channels[0].values == std::vector<double>{1.0, 2.0});
+  }
+  SECTION("the rows still need a cell per header cell") {
+    CsvOptions o = options;
+    o.columns = {"x"};
+    CHECK_THROWS_WITH(ParseCsvDataset("time [s],x,note\n0,1\n", "short.csv", o),
+                      Contains("short.csv:2: ") && Contains("expected 3 cells"));
+  }
+  SECTION("a name the header does not have is an error listing the columns") {
+    CsvOptions typo = options;
+    typo.columns = {"RMP"};
+    CHECK_THROWS_WITH(ParseCsvDataset(text, "some.csv", typo),
+                      Contains("some.csv:1: ") && Contains("'RMP'") && Contains("'RPM'"));
+  }
+}
+
+TEST_CASE("CSV comment lines are skipped anywhere when asked for, and only then", "[io][csv]") {
+  const std::string text =
+      "# exported by a rig logger\n"
+      "  # columns: time, x\n"
+      "t [s],x\n"
+      "0,1\n"
+      "#pause\n"
+      "1,2\n";
+  CsvOptions options;
+  options.index_column = "t";
+  options.comment = '#';
+  const Dataset d = ParseCsvDataset(text, "notes.csv", options);
+  CHECK(d.index == std::vector<double>{0.0, 1.0});
+  CHECK(d.header_where == "notes.csv:3");
+  // Without it a '#' line is the header.
+  CHECK_THROWS_AS(ParseCsvDataset(text, "notes.csv", CsvOptions{}), InputError);
+  // Only whole lines: a '#' in a cell is text.
+  CHECK_THROWS_WITH(ParseCsvDataset("t [s],x\n0,#1\n", "cell.csv", options), Contains("'#1'"));
+}
+
+TEST_CASE("CSV without null values: an empty cell is an error that does not offer a null", "[io][csv]") {
+  CsvOptions options;
+  options.null_values = {};
+  CHECK_THROWS_WITH(ParseCsvDataset("x,y\n1,\n", "strict.csv", options),
+                    Contains("strict.csv:2: column 2 'y': expected a finite number, found ''"));
+}
+
 TEST_CASE("ReadCsvDataset reads a file and names it; a missing file is an InputError", "[io][csv]") {
   const std::filesystem::path path = std::filesystem::temp_directory_path() / "derrick_csv_dataset_test.csv";
   {

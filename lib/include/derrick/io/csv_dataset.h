@@ -35,10 +35,11 @@
 //
 // The rows. Cells are numbers ("12.5", "-3e2", "+4") or one of CsvOptions::null_values, which
 // become NaN (a null value that is itself a number, like -999.25, also matches "-999.250"). Lines
-// that are empty or hold only spaces are skipped anywhere in the file (line ends may be LF or
-// CRLF; a leading UTF-8 byte order mark is ignored), so a single-column file
-// cannot use an empty line as a null: write "NaN". Every other line must have exactly as many cells
-// as the header.
+// that are empty or hold only spaces are skipped anywhere in the file, and so are comment lines
+// with CsvOptions::comment (line ends may be LF or CRLF; a leading UTF-8 byte order mark is
+// ignored). A single-column file therefore cannot use an empty line as a null: write "NaN".
+// Every other line must have exactly as many cells as the header. CsvOptions::columns reads only
+// some of the columns: the others may then hold anything.
 //
 // The index. Without CsvOptions::index_column the rows are samples (IndexKind::kSample, index 0,
 // 1, 2, ...) and every column is a channel. With it, that column becomes the index and is not a
@@ -49,7 +50,7 @@
 // With an explicit "time" or "depth" the column's unit must measure that quantity, and a column
 // without a unit is taken as already in s or m.
 //
-// sample_time: for a time index, the spacing of uniform rows (relative spread < 1e-6) is found
+// sample_time: for a time index, the spacing of uniform rows (io::UniformStep, uniform_step.h) is found
 // from the data unless CsvOptions::sample_time gives it; for sample rows it is CsvOptions::
 // sample_time (0 = unknown). index_kind "time" without an index column means rows every
 // sample_time seconds from 0. It must stay 0 for a depth index.
@@ -103,8 +104,19 @@ struct CsvOptions {
   /// the whole file unreadable for a program that never uses it. The index column's unit must
   /// always be known.
   bool skip_unknown_units = false;
-  /// Cell texts (after trimming and unquoting) read as a missing sample, NaN.
+  /// Cell texts (after trimming and unquoting) read as a missing sample, NaN. Empty: every cell
+  /// must be a number, an empty one too.
   std::vector<std::string> null_values = {"", "NaN", "nan", "-999.25"};
+  /// The columns to read, named as for index_column; empty = all. The cells of the other columns
+  /// are not parsed, so a text column (a note, a date) does not stop a program that never uses it,
+  /// and those columns are neither channels nor checked for units; every row must still have a
+  /// cell for each header cell. The index column is read whether it is named here or not. A name
+  /// the header does not have is an InputError.
+  std::vector<std::string> columns;
+  /// Lines whose first character other than space or tab is this one are skipped anywhere in the
+  /// file, like blank lines (the '#' notes some loggers write above the header); 0 = no comment
+  /// lines. Only whole lines: a comment character inside a row is a cell's text.
+  char comment = 0;
   /// Unit to use for a column instead of its header's, keyed by the whole header cell or the
   /// column name (as for index_column). For headers without a unit, or with one that is not a unit,
   /// e.g. Utah FORGE's "ROP(1 ft)" (ROP averaged over 1 ft, in ft/h): {{"ROP(1 ft)", "ft/h"}}.

@@ -46,7 +46,7 @@
 // as the standard says: mnemonic up to the first '.', unit up to the next space, value up to the
 // last ':', then the description.
 //
-// sample_time: for a time index whose rows are uniform (relative spread < 1e-6), that spacing;
+// sample_time: for a time index whose rows are uniform (io::UniformStep, uniform_step.h), that spacing;
 // otherwise 0.
 //
 // Errors: anything wrong throws derrick::InputError starting with "<source>:<line>:<column>: "

@@ -33,8 +33,9 @@
 // The index: with `index_variable`, that vector is the index. Its unit comes from `units` and must
 // be a time (-> IndexKind::kTime, in s) or a length (-> kDepth, in m); without a unit it is taken
 // to be seconds. It must be strictly increasing. `sample_time` (s) is stored when given (> 0),
-// otherwise inferred from a uniform time index. Without `index_variable` the index is the row
-// number 0, 1, 2, ... (IndexKind::kSample) and `sample_time` is stored as given (0 = unknown).
+// otherwise inferred from a uniform time index (io::UniformStep). Without `index_variable` the
+// index is the row number 0, 1, 2, ... (IndexKind::kSample) and `sample_time` is stored as given
+// (0 = unknown).
 //
 // Units: `units` maps a variable (or a channel name such as "m_2" or "s.x", which takes precedence)
 // to a spelling of derrick/units/units.h; the values are converted to SI and Channel::unit is the SI

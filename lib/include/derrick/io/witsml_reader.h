@@ -33,7 +33,7 @@
 //                       <logCurveInfo> but have no column in <logData> are ignored.
 //   null values         an empty field, or a field equal to the curve's <nullValue> (falling back
 //                       to the log's <nullValue>), becomes NaN. So does a literal "NaN".
-//   sample_time         for a time log whose rows are uniformly spaced (relative error < 1e-6),
+//   sample_time         for a time log whose rows are uniformly spaced (io::UniformStep),
 //                       that spacing; otherwise 0.
 //
 // Units: <unitList> gives the unit of each column; where it is absent the <logCurveInfo> <unit> is
