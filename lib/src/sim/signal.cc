@@ -5,21 +5,12 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
-#include <cstring>
 #include <numbers>
-#include <string_view>
-#include <system_error>
 #include <utility>
 
-// fast-cpp-csv-parser is not warning-clean under -Wall -Wextra, and the build includes it as a
-// normal (not system) header; its warnings are not ours to fix.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wparentheses"
-#pragma GCC diagnostic ignored "-Wstringop-truncation"
-#include <csv.h>
-#pragma GCC diagnostic pop
-
 #include "derrick/input_error.h"
+#include "derrick/io/csv_dataset.h"
+#include "derrick/io/dataset.h"
 #include "derrick/units/units.h"
 
 namespace derrick::sim {
@@ -125,110 +116,6 @@ std::uint64_t PowXMod(std::uint64_t k, std::uint64_t p, int n) {
     }
   }
   return r;
-}
-
-// ---------------------------------------------------------------------------------------------
-// CSV
-
-// Comma-separated, optional double quotes, spaces and tabs trimmed, '#' lines and blank lines
-// skipped: what spreadsheet and logger exports produce.
-using CsvReader = io::CSVReader<2, io::trim_chars<' ', '\t'>, io::double_quote_escape<',', '"'>,
-                                io::throw_on_overflow, io::single_and_empty_line_comment<'#'>>;
-
-struct HeaderCell {
-  std::string text;  // trimmed and unquoted, exactly as CSVReader::read_header compares it
-  std::string name;  // text without a trailing "[unit]" or "(unit)"
-  std::string unit;  // the unit inside the brackets, trimmed; empty if none
-};
-
-std::string_view TrimSpaces(std::string_view s) {
-  const std::size_t first = s.find_first_not_of(" \t");
-  if (first == std::string_view::npos) return {};
-  return s.substr(first, s.find_last_not_of(" \t") - first + 1);
-}
-
-HeaderCell SplitUnit(std::string text) {
-  HeaderCell cell{text, text, ""};
-  if (text.empty()) return cell;
-  const char close = text.back();
-  if (close != ']' && close != ')') return cell;
-  const std::size_t open = text.find_last_of(close == ']' ? '[' : '(');
-  if (open == std::string::npos) return cell;
-  cell.name = std::string(TrimSpaces(std::string_view(text).substr(0, open)));
-  cell.unit =
-      std::string(TrimSpaces(std::string_view(text).substr(open + 1, text.size() - open - 2)));
-  return cell;
-}
-
-// The header cells, split and unquoted by the same fast-cpp-csv-parser routines that
-// CSVReader::read_header applies, so that the text found here is the text read_header matches.
-// A first pass is needed because read_header takes exact names and a header may carry units.
-std::vector<HeaderCell> ReadHeaderCells(const std::string& path) {
-  CsvReader reader(path);
-  char* line = nullptr;
-  do {
-    line = reader.next_line();
-    if (line == nullptr) {
-      throw InputError(path + ": no header line, expected a header naming the columns");
-    }
-  } while (io::single_and_empty_line_comment<'#'>::is_comment(line));
-  std::vector<HeaderCell> cells;
-  while (line != nullptr) {
-    char* begin = nullptr;
-    char* end = nullptr;
-    io::detail::chop_next_column<io::double_quote_escape<',', '"'>>(line, begin, end);
-    io::trim_chars<' ', '\t'>::trim(begin, end);
-    io::double_quote_escape<',', '"'>::unescape(begin, end);
-    cells.push_back(SplitUnit(std::string(begin, end)));
-  }
-  return cells;
-}
-
-std::string ListHeader(const std::vector<HeaderCell>& cells) {
-  std::string out;
-  for (const HeaderCell& c : cells) {
-    if (!out.empty()) out += ", ";
-    out += "'" + c.text + "'";
-  }
-  return out;
-}
-
-const HeaderCell& FindColumn(const std::vector<HeaderCell>& cells, const std::string& wanted,
-                             const std::string& path, const char* role) {
-  for (const HeaderCell& c : cells) {
-    if (c.text == wanted) return c;
-  }
-  const HeaderCell* found = nullptr;
-  for (const HeaderCell& c : cells) {
-    if (c.name != wanted) continue;
-    if (found != nullptr) {
-      throw InputError(path + ": " + role + " column '" + wanted + "' is ambiguous: it fits '" +
-                       found->text + "' and '" + c.text + "'; give the full header text");
-    }
-    found = &c;
-  }
-  if (found == nullptr) {
-    throw InputError(path + ": no " + role + " column '" + wanted +
-                     "' in the header (columns: " + ListHeader(cells) +
-                     "); expected the full header text or the name before its [unit]");
-  }
-  return *found;
-}
-
-// A finite double, the whole cell. fast-cpp-csv-parser's own float parsing accepts an empty cell
-// as 0 and rounds by repeated multiplication, so cells are read as text and parsed here.
-double ParseCell(const char* cell, const std::string& path, unsigned line,
-                 const std::string& column) {
-  std::string_view text(cell);
-  const std::string_view digits = (!text.empty() && text.front() == '+') ? text.substr(1) : text;
-  double value = 0.0;
-  const auto result = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-  if (text.empty() || result.ec != std::errc() || result.ptr != digits.data() + digits.size() ||
-      !std::isfinite(value)) {
-    throw InputError(path + ":" + std::to_string(line) + ": column '" + column + "': '" +
-                     std::string(text) + "' is not a finite number");
-  }
-  return value;
 }
 
 }  // namespace
@@ -359,60 +246,46 @@ Signal Signal::FromCsvColumn(const std::string& path, const std::string& time_co
                              double value_offset) {
   RequireFinite("FromCsvColumn", "value_scale", value_scale);
   RequireFinite("FromCsvColumn", "value_offset", value_offset);
-  std::vector<double> times;
-  std::vector<double> values;
-  try {
-    const std::vector<HeaderCell> header = ReadHeaderCells(path);
-    const HeaderCell& time_cell = FindColumn(header, time_column, path, "time");
-    const HeaderCell& value_cell = FindColumn(header, value_column, path, "value");
-    if (&time_cell == &value_cell) {
-      throw InputError(path + ": time column '" + time_column + "' and value column '" +
-                       value_column + "' are the same column '" + time_cell.text +
-                       "', expected two different columns");
-    }
-    double time_scale = 1.0;
-    if (!time_cell.unit.empty()) {
-      units::CheckSameDimension(time_cell.unit, "s",
-                                path + ": unit of time column '" + time_cell.text + "'");
-      time_scale = units::LookupUnit(time_cell.unit).scale;
-    }
-
-    CsvReader reader(path);
-    reader.read_header(io::ignore_extra_column, time_cell.text, value_cell.text);
-    char* time_text = nullptr;
-    char* value_text = nullptr;
-    unsigned previous_line = 0;
-    while (reader.read_row(time_text, value_text)) {
-      const unsigned line = reader.get_file_line();
-      const double t = time_scale * ParseCell(time_text, path, line, time_cell.text);
-      const double v =
-          value_scale * ParseCell(value_text, path, line, value_cell.text) + value_offset;
-      if (!times.empty() && !(t > times.back())) {
-        throw InputError(path + ":" + std::to_string(line) + ": column '" + time_cell.text +
-                         "': time " + Num(t) + " s is not greater than " + Num(times.back()) +
-                         " s on line " + std::to_string(previous_line) +
-                         ", expected strictly increasing times");
-      }
-      if (!std::isfinite(v)) {
-        throw InputError(path + ":" + std::to_string(line) + ": column '" + value_cell.text +
-                         "': value_scale * value + value_offset overflows");
-      }
-      times.push_back(t);
-      values.push_back(v);
-      previous_line = line;
-    }
-  } catch (const io::error::can_not_open_file& e) {
-    throw InputError(
-        "cannot open CSV file '" + path + "'" +
-        (e.errno_value != 0 ? std::string(": ") + std::strerror(e.errno_value) : std::string()) +
-        ", expected a readable file with a header line");
-  } catch (const io::error::base& e) {
-    // fast-cpp-csv-parser's messages name the line and column (too few columns, duplicated
-    // header, unclosed quote); it truncates file names, so the full path is given in front.
-    throw InputError(path + ": " + e.what());
+  // The project's one CSV reader, so that this file means what it means to an identify or fit-rop
+  // job, and fails with the same located messages (derrick/io/csv_dataset.h).
+  io::CsvOptions options;
+  options.delimiter = ',';
+  options.comment = '#';
+  options.index_column = time_column;
+  options.index_kind = "time";  // a column without a unit is in seconds
+  options.to_si = false;        // values as written: value_scale and value_offset convert them
+  options.null_values = {};     // an empty cell is an error, never a missing sample or zero
+  options.columns = {value_column};
+  const io::Dataset data = io::ReadCsvDataset(path, options);
+  if (data.channels.empty()) {
+    throw InputError(data.header_where + ": the time column '" + time_column + "' and the value column '" +
+                     value_column + "' are the same column '" + data.index_name +
+                     "', expected two different columns");
   }
-  if (times.empty()) {
-    throw InputError(path + ": no data rows after the header, expected at least one row");
+  const io::Channel& column = data.channels.front();
+
+  // The reader has refused a known unit that is not one of time; one it does not know is refused
+  // here, since to_si = false lets it through.
+  double time_scale = 1.0;
+  if (!data.index_source_unit.empty()) {
+    units::CheckSameDimension(data.index_source_unit, "s",
+                              data.header_where + ": the time column '" + data.index_name + "'");
+    time_scale = units::LookupUnit(data.index_source_unit).scale;
+  }
+  std::vector<double> times(data.rows());
+  std::vector<double> values(data.rows());
+  for (std::size_t k = 0; k < data.rows(); ++k) {
+    times[k] = time_scale * data.index[k];
+    values[k] = value_scale * column.values[k] + value_offset;
+    // Rows rather than lines: the reader keeps no line numbers, and rows skip blank and '#' lines.
+    if (!std::isfinite(times[k])) {
+      throw InputError(path + ": data row " + std::to_string(k + 1) + ": the time column '" + data.index_name +
+                       "': " + Num(data.index[k]) + " " + data.index_source_unit + " overflows in seconds");
+    }
+    if (!std::isfinite(values[k])) {
+      throw InputError(path + ": data row " + std::to_string(k + 1) + ": the value column '" + column.name +
+                       "': value_scale * value + value_offset overflows");
+    }
   }
   return Table(std::move(times), std::move(values));
 }

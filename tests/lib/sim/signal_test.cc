@@ -343,7 +343,13 @@ TEST_CASE("FromCsvColumn converts a time column given in another time unit", "[s
 
   const std::string depth = dir.Write("depth.csv", "Depth(ft),ROP(ft/h)\n0,1\n1,2\n");
   REQUIRE_THROWS_WITH(Signal::FromCsvColumn(depth, "Depth", "ROP"),
-                      Contains(depth) && Contains("Depth(ft)") && Contains("expected a unit of s"));
+                      Contains(depth + ":1: ") && Contains("'Depth'") && Contains("'ft'") &&
+                          Contains("not a unit of time"));
+  // A unit the unit table does not know is refused too, naming the column.
+  const std::string odd = dir.Write("odd.csv", "t (fortnights),x\n0,1\n");
+  REQUIRE_THROWS_WITH(Signal::FromCsvColumn(odd, "t", "x"),
+                      Contains(odd + ":1: ") && Contains("'t'") && Contains("'fortnights'") &&
+                          Contains("expected a unit of s"));
 }
 
 TEST_CASE("FromCsvColumn errors name the file, line and column", "[signal][csv]") {
@@ -358,29 +364,47 @@ TEST_CASE("FromCsvColumn errors name the file, line and column", "[signal][csv]"
   SECTION("missing column") {
     const std::string p = dir.Write("a.csv", good_header + "0,1\n");
     REQUIRE_THROWS_WITH(Signal::FromCsvColumn(p, "time", "torque"),
-                        Contains(p) && Contains("'torque'") && Contains("'speed [rpm]'"));
+                        Contains(p + ":1: ") && Contains("'torque'") && Contains("'speed'"));
+    REQUIRE_THROWS_WITH(Signal::FromCsvColumn(p, "clock", "speed"),
+                        Contains(p + ":1: ") && Contains("'clock'") && Contains("'time'"));
   }
-  SECTION("ambiguous column") {
+  SECTION("a name in two units: the first keeps it, the second is called with its unit") {
+    // The CSV reader's rule (derrick/io/csv_dataset.h), the same for a job's index_column.
     const std::string p = dir.Write("b.csv", "time,depth [m],depth [ft]\n0,1,3.3\n");
-    REQUIRE_THROWS_WITH(Signal::FromCsvColumn(p, "time", "depth"), Contains("ambiguous") &&
-                                                                       Contains("'depth [m]'") &&
-                                                                       Contains("'depth [ft]'"));
+    CHECK(Signal::FromCsvColumn(p, "time", "depth")(0.0) == Near(1.0));
+    CHECK(Signal::FromCsvColumn(p, "time", "depth [m]")(0.0) == Near(1.0));
     CHECK(Signal::FromCsvColumn(p, "time", "depth [ft]")(0.0) == Near(3.3));
   }
   SECTION("non-numeric cell") {
     const std::string p = dir.Write("c.csv", good_header + "0,1\n1,fast\n2,3\n");
     REQUIRE_THROWS_WITH(Signal::FromCsvColumn(p, "time", "speed"),
-                        Contains(p + ":3") && Contains("'speed [rpm]'") && Contains("'fast'"));
+                        Contains(p + ":3: ") && Contains("column 2 'speed'") && Contains("'fast'"));
   }
   SECTION("empty cell is not zero") {
     const std::string p = dir.Write("d.csv", good_header + "0,1\n1, \n");
     REQUIRE_THROWS_WITH(Signal::FromCsvColumn(p, "time", "speed"),
-                        Contains(p + ":3") && Contains("'speed [rpm]'"));
+                        Contains(p + ":3: ") && Contains("column 2 'speed'") &&
+                            Contains("expected a finite number, found ''"));
+  }
+  SECTION("an empty or non-numeric time is located too") {
+    const std::string p = dir.Write("d2.csv", good_header + "0,1\n,2\n");
+    REQUIRE_THROWS_WITH(Signal::FromCsvColumn(p, "time", "speed"),
+                        Contains(p + ":3: ") && Contains("column 1 'time'"));
   }
   SECTION("non-increasing time") {
     const std::string p = dir.Write("e.csv", good_header + "0,1\n2,1\n2,1\n");
     REQUIRE_THROWS_WITH(Signal::FromCsvColumn(p, "time", "speed"),
-                        Contains(p + ":4") && Contains("'time [s]'") && Contains("increasing"));
+                        Contains(p + ":4: ") && Contains("row 3") && Contains("'time'") &&
+                            Contains("increasing"));
+  }
+  SECTION("lines are counted in the file, rows in the data") {
+    const std::string p = dir.Write("e2.csv", "# note\n" + good_header + "\n0,1\n# pause\n1,x\n");
+    REQUIRE_THROWS_WITH(Signal::FromCsvColumn(p, "time", "speed"), Contains(p + ":6: "));
+  }
+  SECTION("a value that overflows value_scale names its data row") {
+    const std::string p = dir.Write("o.csv", good_header + "0,1\n1,1e300\n");
+    REQUIRE_THROWS_WITH(Signal::FromCsvColumn(p, "time", "speed", 1e10),
+                        Contains(p + ": data row 2") && Contains("'speed'") && Contains("overflows"));
   }
   SECTION("no data rows") {
     const std::string p = dir.Write("f.csv", good_header);
@@ -394,11 +418,18 @@ TEST_CASE("FromCsvColumn errors name the file, line and column", "[signal][csv]"
   SECTION("short row") {
     const std::string p = dir.Write("h.csv", good_header + "0,1\n1\n");
     REQUIRE_THROWS_WITH(Signal::FromCsvColumn(p, "time", "speed"),
-                        Contains(p) && Contains("line 3"));
+                        Contains(p + ":3: ") && Contains("expected 2 cells"));
   }
   SECTION("same column twice") {
     const std::string p = dir.Write("i.csv", good_header + "0,1\n");
-    REQUIRE_THROWS_WITH(Signal::FromCsvColumn(p, "time", "time [s]"), Contains("same column"));
+    REQUIRE_THROWS_WITH(Signal::FromCsvColumn(p, "time", "time [s]"),
+                        Contains(p + ":1: ") && Contains("same column"));
+  }
+  SECTION("one data row is a constant") {
+    const std::string p = dir.Write("j.csv", good_header + "5,7\n");
+    const Signal s = Signal::FromCsvColumn(p, "time", "speed");
+    CHECK(s(0.0) == Near(7.0));
+    CHECK(s(9.0) == Near(7.0));
   }
 }
 

@@ -102,13 +102,18 @@ class Signal final {
   static Signal Prbs(double amplitude, double offset, double bit_period, int register_bits,
                      std::uint32_t seed);
 
-  /// A Table read from two named columns of a CSV file (comma-separated, header on the first line
-  /// that is not empty and not a '#' comment, optional double quotes, UTF-8 BOM and CRLF
-  /// accepted). Columns other than the two named ones are ignored.
+  /// A Table read from two named columns of a CSV file by the project's CSV reader
+  /// (io::ReadCsvDataset, derrick/io/csv_dataset.h), so the file follows its rules and its errors
+  /// read like every other CSV error: comma-separated, the header on the first line that is not
+  /// blank and not a '#' comment, blank and '#' lines skipped anywhere, optional double quotes,
+  /// UTF-8 BOM and CRLF accepted, and a cell for every header cell on every row. Only the two
+  /// named columns are parsed; the others may hold anything (a note, a date).
   ///
   /// A header cell may carry a unit after the name, in brackets or parentheses: "time [s]",
-  /// "Depth(ft)". A column is found by its exact full header text, or else by the name before the
-  /// unit ("time" finds "time [s]"); a name that fits two columns is an error.
+  /// "Depth(ft)". A column is named as CsvOptions::index_column names it: by the name before the
+  /// unit ("time" finds "time [s]"), or by the whole header cell ("Depth(ft)"). When two columns
+  /// share a name in different units, the first keeps the bare name and a later one is called
+  /// "name [unit]": in "depth [m],depth [ft]", "depth" is the metres and "depth [ft]" the feet.
   ///
   /// Time: if the time column's header has a unit, it must be a time unit and the times are
   /// converted to seconds ("t [min]" is multiplied by 60); with no unit they are taken as seconds.
@@ -118,8 +123,10 @@ class Signal final {
   /// value_scale = units::kKiloPoundForce for a "WOB [klb]" column.
   ///
   /// Every cell of the two columns must be a finite number (an empty cell is an error, not zero).
-  /// At least one data row is required. Errors (missing file, missing or ambiguous column, bad
-  /// cell, non-increasing time, no rows) throw InputError naming the file, the line and the column.
+  /// At least one data row is required. Errors (missing file, missing column, bad cell,
+  /// non-increasing time, no rows, the same column twice) throw InputError naming the file, then
+  /// the line ("path:3: ") and the column where there is one; an overflow of value_scale or of
+  /// the time unit names the data row instead, since the reader keeps no line numbers.
   static Signal FromCsvColumn(const std::string& path, const std::string& time_column,
                               const std::string& value_column, double value_scale = 1.0,
                               double value_offset = 0.0);
