@@ -1,5 +1,6 @@
 #include "derrick/estimators/joint_bit_estimator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -14,7 +15,7 @@ namespace derrick::estimators {
 JointBitEstimator::JointBitEstimator(const ObserverModel& model, const RockStiffnessParams& bit,
                                      const JointEstimatorNoise& noise, Eigen::VectorXd initial, double initial_stiffness,
                                      double initial_stiffness_variance)
-    : model_(&model), bit_(bit), ns_(model.num_states()) {
+    : f_{model, bit}, rk4_(model.num_states() + 1), ns_(model.num_states()) {
   if (initial.size() != ns_ || !initial.allFinite() || !std::isfinite(initial_stiffness) ||
       !(initial_stiffness_variance > 0.0)) {
     throw InputError("joint estimator: the initial state must have " + std::to_string(ns_) +
@@ -36,28 +37,30 @@ JointBitEstimator::JointBitEstimator(const ObserverModel& model, const RockStiff
   fastest_ = Eigen::EigenSolver<Eigen::MatrixXd>(Eigen::MatrixXd(model.a), false).eigenvalues().cwiseAbs().maxCoeff();
 }
 
-bool JointBitEstimator::Cutting(double rop, double wb) const { return rop > 0.0 && std::abs(wb) >= bit_.min_bit_speed; }
-
-Eigen::VectorXd JointBitEstimator::Derivative(const Eigen::VectorXd& z, double tm, double rop) const {
-  Eigen::VectorXd dz(ns_ + 1);
-  dz.head(ns_) = model_->a * z.head(ns_) + model_->b * tm;
-  const double wb = z(ns_ - 1);
-  if (Cutting(rop, wb)) {
-    dz.head(ns_) -= model_->e_bit * (std::numbers::pi * bit_.bit_radius * bit_.bit_radius * rop * z(ns_) / wb);
-  }
-  dz(ns_) = 0.0;
-  return dz;
+bool JointBitEstimator::Prediction::Cutting(double rop, double wb) const {
+  return rop > 0.0 && std::abs(wb) >= bit.min_bit_speed;
 }
 
-Eigen::MatrixXd JointBitEstimator::Jacobian(const Eigen::VectorXd& z, double rop) const {
-  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(ns_ + 1, ns_ + 1);
-  j.topLeftCorner(ns_, ns_) = Eigen::MatrixXd(model_->a);
-  const double wb = z(ns_ - 1);
+void JointBitEstimator::Prediction::CalcDerivatives(const State& z, const Input& u, State& dz) const {
+  const int ns = model.num_states();
+  dz.head(ns) = model.a * z.head(ns) + model.b * u.motor_torque;
+  const double wb = z(ns - 1);
+  if (Cutting(u.rop, wb)) {
+    dz.head(ns) -= model.e_bit * (std::numbers::pi * bit.bit_radius * bit.bit_radius * u.rop * z(ns) / wb);
+  }
+  dz(ns) = 0.0;
+}
+
+Eigen::MatrixXd JointBitEstimator::Prediction::Jacobian(const State& z, double rop) const {
+  const int ns = model.num_states();
+  Eigen::MatrixXd j = Eigen::MatrixXd::Zero(ns + 1, ns + 1);
+  j.topLeftCorner(ns, ns) = Eigen::MatrixXd(model.a);
+  const double wb = z(ns - 1);
   if (Cutting(rop, wb)) {
-    const double c = std::numbers::pi * bit_.bit_radius * bit_.bit_radius * rop;
+    const double c = std::numbers::pi * bit.bit_radius * bit.bit_radius * rop;
     // −e_bit·c·ε/ωb: ∂/∂ωb = +e_bit·c·ε/ωb², ∂/∂ε = −e_bit·c/ωb.
-    j.block(0, ns_ - 1, ns_, 1) += model_->e_bit * (c * z(ns_) / (wb * wb));
-    j.block(0, ns_, ns_, 1) = -model_->e_bit * (c / wb);
+    j.block(0, ns - 1, ns, 1) += model.e_bit * (c * z(ns) / (wb * wb));
+    j.block(0, ns, ns, 1) = -model.e_bit * (c / wb);
   }
   return j;
 }
@@ -68,20 +71,20 @@ void JointBitEstimator::Step(double dt, double tm, double rop, double phi, doubl
   const double h = dt / substeps;
   const int n = ns_ + 1;
   for (int s = 0; s < substeps; ++s) {
-    const Eigen::MatrixXd hj = h * Jacobian(z_, rop);
+    // Φ from the Jacobian at the start of the substep, before rk4_ moves z_.
+    const Eigen::MatrixXd hj = h * f_.Jacobian(z_, rop);
     Eigen::MatrixXd phi_t = Eigen::MatrixXd::Identity(n, n), term = Eigen::MatrixXd::Identity(n, n);
     for (int k = 1; k <= 4; ++k) {
       term = term * hj / static_cast<double>(k);
       phi_t += term;
     }
-    const Eigen::VectorXd k1 = Derivative(z_, tm, rop), k2 = Derivative(z_ + 0.5 * h * k1, tm, rop),
-                          k3 = Derivative(z_ + 0.5 * h * k2, tm, rop), k4 = Derivative(z_ + h * k3, tm, rop);
-    z_ += h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    rk4_.Step(f_, Prediction::Input{tm, rop}, h, z_);
     p_ = phi_t * p_ * phi_t.transpose() + q_ * h;
   }
   // Update with φr, ωr, and W while the bit cuts.
+  const RockStiffnessParams& bit = f_.bit;
   const double wb = z_(ns_ - 1);
-  const bool cutting = Cutting(rop, wb);
+  const bool cutting = f_.Cutting(rop, wb);
   const int m = cutting ? 3 : 2;
   Eigen::MatrixXd hm = Eigen::MatrixXd::Zero(m, n);
   Eigen::VectorXd innovation(m);
@@ -90,7 +93,7 @@ void JointBitEstimator::Step(double dt, double tm, double rop, double phi, doubl
   innovation(0) = phi - z_(0);
   innovation(1) = omega - z_(1);
   if (cutting) {
-    const double c = 2.0 * std::numbers::pi * bit_.bit_radius * bit_.xi * rop;
+    const double c = 2.0 * std::numbers::pi * bit.bit_radius * bit.xi * rop;
     hm(2, ns_ - 1) = -c * z_(ns_) / (wb * wb);
     hm(2, ns_) = c / wb;
     innovation(2) = wob - c * z_(ns_) / wb;
@@ -103,9 +106,10 @@ void JointBitEstimator::Step(double dt, double tm, double rop, double phi, doubl
 }
 
 double JointBitEstimator::TorqueOnBit(double wob, double rop) const {
+  const RockStiffnessParams& bit = f_.bit;
   const double wb = bit_speed();
-  if (!Cutting(rop, wb)) return bit_.bit_radius * wob / (2.0 * bit_.xi);
-  return std::numbers::pi * bit_.bit_radius * bit_.bit_radius * rop * rock_stiffness() / wb;
+  if (!f_.Cutting(rop, wb)) return bit.bit_radius * wob / (2.0 * bit.xi);
+  return std::numbers::pi * bit.bit_radius * bit.bit_radius * rop * rock_stiffness() / wb;
 }
 
 }  // namespace derrick::estimators

@@ -7,9 +7,11 @@
 #include <cmath>
 #include <complex>
 #include <numbers>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Dense>
+#include <ceres/jet.h>
 
 #include "derrick/control/eso_gains.h"
 #include "derrick/estimators/joint_bit_estimator.h"
@@ -184,6 +186,82 @@ TEST_CASE("An observer of order 200 builds and runs stably", "[estimators][order
   INFO("order-200 Kalman observer: bit-speed error " << e0 << " -> " << e);
   CHECK(std::isfinite(e));
   CHECK(e < e0);
+}
+
+TEST_CASE("One observer step is classical RK4 on the dense error dynamics, to round-off", "[estimators][observer]") {
+  // The reference is written out independently of sim::Rk4 and of the sparse products: the dense
+  // x̂' = (A − L·C)·x̂ + B·Tm + L·y of ObserverMatrix, with the textbook RK4 weights.
+  const ObserverModel m = FieldString(3);
+  const Eigen::MatrixXd l = PlaceObserverPoles(m, ShiftedPoles(m, 2.0)).gain;
+  const Eigen::MatrixXd alc = ObserverMatrix(m, l);
+  Eigen::VectorXd x0(m.num_states());
+  for (int i = 0; i < x0.size(); ++i) x0(i) = 0.3 * i - 1.0;
+  const double dt = 1e-3, tm = 1.5e4, phi = 0.2, omega = 6.0;
+  const Eigen::Vector2d y(phi, omega);
+  const auto f = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return alc * x + m.b * tm + l * y; };
+  const Eigen::VectorXd k1 = f(x0), k2 = f(x0 + 0.5 * dt * k1), k3 = f(x0 + 0.5 * dt * k2), k4 = f(x0 + dt * k3);
+  const Eigen::VectorXd expected = x0 + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+
+  LuenbergerObserver obs(m, l, x0);
+  obs.Step(dt, tm, phi, omega);
+  // The two differ in the order of additions only: a few ulps of the state and of the increment.
+  const double scale = x0.cwiseAbs().maxCoeff() + (expected - x0).cwiseAbs().maxCoeff();
+  INFO("largest difference " << (obs.state() - expected).cwiseAbs().maxCoeff() << ", scale " << scale);
+  CHECK((obs.state() - expected).cwiseAbs().maxCoeff() < 1e-14 * scale);
+}
+
+TEST_CASE("The estimators keep their own copy of the model", "[estimators][observer][ekf]") {
+  const ObserverModel m = FieldString(2);
+  const Eigen::MatrixXd l = PlaceObserverPoles(m, ShiftedPoles(m, 2.0)).gain;
+  const Eigen::VectorXd x0 = Eigen::VectorXd::Constant(m.num_states(), 1.0);
+  RockStiffnessParams bit;
+  ObserverModel scratch = m;
+  LuenbergerObserver kept(scratch, l, x0);
+  JointBitEstimator ekf_kept(scratch, bit, JointEstimatorNoise{}, x0, 1e4, 1e8);
+  scratch = ObserverModel{};  // the caller's model is gone: a held pointer would now read garbage
+  LuenbergerObserver fresh(m, l, x0);
+  JointBitEstimator ekf_fresh(m, bit, JointEstimatorNoise{}, x0, 1e4, 1e8);
+  for (int k = 0; k < 100; ++k) {
+    kept.Step(1e-3, 1e4, 0.0, 5.0);
+    fresh.Step(1e-3, 1e4, 0.0, 5.0);
+    ekf_kept.Step(1e-3, 1e4, 0.01, 0.0, 5.0, 1e5);
+    ekf_fresh.Step(1e-3, 1e4, 0.01, 0.0, 5.0, 1e5);
+  }
+  CHECK(kept.state() == fresh.state());
+  CHECK(ekf_kept.state() == ekf_fresh.state());
+}
+
+TEST_CASE("The observer in ceres::Jet: its derivative with respect to a gain is the finite difference's",
+          "[estimators][observer][jet]") {
+  using Jet = ceres::Jet<double, 1>;
+  const ObserverModel m = FieldString(1);  // order 4
+  const Eigen::MatrixXd l = PlaceObserverPoles(m, ShiftedPoles(m, 2.0)).gain;
+  const int ns = m.num_states();
+  const int row = ns - 1;  // the bit-speed row of the ωr column: the gain that moves ω̂b most directly
+  const auto run = [&](const auto& observer_gain, auto x) {
+    using T = typename std::decay_t<decltype(x)>::Scalar;
+    BasicLuenbergerObserver<T> obs(m, observer_gain, x);
+    for (int k = 0; k < 2000; ++k) {
+      const double t = 1e-3 * k;
+      obs.Step(1e-3, T(2e4 * (1.0 + std::sin(0.7 * t))), T(0.1 * t), T(6.0 + std::sin(3.0 * t)));
+    }
+    return obs.bit_speed();
+  };
+  Eigen::Matrix<Jet, Eigen::Dynamic, Eigen::Dynamic> lj = l.cast<Jet>();
+  lj(row, 1).v[0] = 1.0;
+  const Jet wb = run(lj, Eigen::Matrix<Jet, Eigen::Dynamic, 1>::Zero(ns).eval());
+
+  const double h = 1e-6 * std::abs(l(row, 1));
+  Eigen::MatrixXd up = l, down = l;
+  up(row, 1) += h;
+  down(row, 1) -= h;
+  const double plain = run(l, Eigen::VectorXd::Zero(ns).eval());
+  const double slope = (run(up, Eigen::VectorXd::Zero(ns).eval()) - run(down, Eigen::VectorXd::Zero(ns).eval())) / (2 * h);
+  INFO("d(bit speed)/dL = " << wb.v[0] << " (Jet), " << slope << " (central difference, h = " << h << ")");
+  CHECK(wb.a == Approx(plain).epsilon(1e-14));  // the value part is the double observer's arithmetic
+  // The central difference's truncation is O(h²) and its round-off ~1e-16·|ω̂b|/h: both far below 1e-6.
+  CHECK(wb.v[0] == Approx(slope).epsilon(1e-6));
+  CHECK(wb.v[0] != 0.0);
 }
 
 TEST_CASE("Rock stiffness (7.13) converges after a step of eps, and (7.15) gives the torque on bit", "[estimators][rock]") {

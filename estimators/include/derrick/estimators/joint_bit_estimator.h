@@ -10,16 +10,26 @@
 //   y = [φr, ωr, W],  W = Rb·ξ·ε·d = 2π·Rb·ξ·v·ε/ωb,
 //
 // with the measured weight on bit as the third output: the thesis's estimator (7.14) uses W too,
-// but only after the bit speed has been estimated without it. Each step: RK4 prediction of z and
-// of the transition matrix (the 4th-order Taylor polynomial of h·J, substeps keep h·|λ| < 2),
-// covariance P⁻ = Φ·P·Φᵀ + Q·h, then the update in Joseph form. While |ω̂b| < min_bit_speed or
-// v ≤ 0 (no cut) the bit term and the W measurement are dropped: ε is then unobservable and held.
+// but only after the bit speed has been estimated without it. Each step, in substeps that keep
+// h·|λ| < 2: the prediction of z by sim::Rk4 (the library's RK4) and of the transition matrix Φ
+// (the 4th-order Taylor polynomial of h·J, the same order), and P⁻ = Φ·P·Φᵀ + Q·h; then the
+// update in Joseph form. While |ω̂b| < min_bit_speed or v ≤ 0 (no cut) the bit term and the W
+// measurement are dropped: ε is then unobservable and held.
 // Dense O((2n + 3)³) per step: meant for the orders of the thesis (4 … ~30), not for order 200.
+//
+// Ownership: the estimator keeps its own copy of the ObserverModel, which may be destroyed or
+// changed after construction.
+//
+// Scalar: double only, unlike BasicLuenbergerObserver. A Jet version would carry its derivatives
+// through the covariance recursion (dense (2n + 3)³ products and an inverse per step, each N times
+// dearer with N derivatives), and no caller differentiates the filter: it is tuned by its noise
+// variances, by hand.
 
 #include <Eigen/Dense>
 
 #include "derrick/estimators/observer_model.h"
 #include "derrick/estimators/rock_stiffness_estimator.h"
+#include "derrick/sim/rk4.h"
 
 namespace derrick::estimators {
 
@@ -35,7 +45,8 @@ struct JointEstimatorNoise {
 class JointBitEstimator final {
  public:
   /// bit: Rb, ξ and min_bit_speed (γ is not used: the filter's gain replaces it).
-  /// initial: the first estimate of x; initial_stiffness and its variance start ε.
+  /// initial: the first estimate of x; initial_stiffness and its variance start ε. Throws
+  /// InputError for a wrong size, a value that is not finite or a variance that is not positive.
   JointBitEstimator(const ObserverModel& model, const RockStiffnessParams& bit, const JointEstimatorNoise& noise,
                     Eigen::VectorXd initial, double initial_stiffness, double initial_stiffness_variance);
 
@@ -44,17 +55,31 @@ class JointBitEstimator final {
 
   double bit_speed() const { return z_(ns_ - 1); }
   double rock_stiffness() const { return z_(ns_); }
+  /// The estimate z = [x, ε].
+  const Eigen::VectorXd& state() const { return z_; }
   /// T̂ = π·Rb²·v·ε̂/ω̂b (7.15) with the filter's own estimates (or Rb·W/(2ξ) while the bit sticks).
   double TorqueOnBit(double wob, double rop) const;
   const Eigen::MatrixXd& covariance() const { return p_; }
 
  private:
-  bool Cutting(double rop, double bit_speed) const;
-  Eigen::VectorXd Derivative(const Eigen::VectorXd& z, double tm, double rop) const;
-  Eigen::MatrixXd Jacobian(const Eigen::VectorXd& z, double rop) const;
+  // The augmented model ż = f(z, Tm, v) as a plant of sim::Rk4 (its Plant concept); it owns the
+  // string model.
+  struct Prediction {
+    using State = Eigen::VectorXd;
+    struct Input {
+      double motor_torque, rop;
+    };
+    ObserverModel model;
+    RockStiffnessParams bit;
 
-  const ObserverModel* model_;
-  RockStiffnessParams bit_;
+    int num_states() const { return model.num_states() + 1; }
+    bool Cutting(double rop, double bit_speed) const;
+    void CalcDerivatives(const State& z, const Input& u, State& dz) const;
+    Eigen::MatrixXd Jacobian(const State& z, double rop) const;
+  };
+
+  Prediction f_;
+  sim::Rk4<Prediction> rk4_;
   int ns_;
   Eigen::VectorXd z_;
   Eigen::MatrixXd p_, q_;
