@@ -4,9 +4,10 @@
 // The plant is the one model_benchmark times: DrillingPlant<double, 1> (field rig, 100 pipes,
 // 2 sections, physical convention), RK4 at dt = 1e-5 s, with the actuators' ωn at 1e4 rad/s (see
 // Rig() below). Each controller type closes both loops, one instance on the drawworks (hook speed,
-// negative plant gain) and one on the top drive (top-drive speed), built from the lib presets as
-// apps/simulate builds them (the thesis's CPID and FEL1 work in hook-force units on the drawworks,
-// through HookForceLoop below). The controllers are sampled
+// negative plant gain) and one on the top drive (top-drive speed), built by lib/loop's controller
+// factory from the field presets, as a simulate job builds them (the thesis's CPID and FEL1 work in
+// hook-force units on the drawworks, through loop::HookForceLoop), and sampled through
+// loop::SpeedLoop like every closed loop of derrick. The controllers are sampled
 //   - every step, sample_time = dt = 1e-5 s: the most expensive case, two controller calls per step;
 //   - at 1 kHz, sample_time = 1e-3 s: the controllers run every 100th step, the command is held.
 // One benchmark iteration is one plant step, with the controller calls when due. The baseline is
@@ -61,6 +62,8 @@
 #include "derrick/control/mlp.h"
 #include "derrick/control/pi_controller.h"
 #include "derrick/control/smc.h"
+#include "derrick/loop/controller_factory.h"
+#include "derrick/loop/speed_loop.h"
 #include "derrick/model/drilling_plant.h"
 #include "derrick/model/hoist_plant.h"
 #include "derrick/model/torsional_plant.h"
@@ -74,7 +77,6 @@ namespace {
 using Plant = model::DrillingPlant<double, 1>;
 using State = Plant::State;
 using Input = Plant::Input;
-using In = control::LoopInput<double>;
 
 constexpr double kRock = 150.0;  // Pa, as model_benchmark
 constexpr double kEverySample = kDt;
@@ -100,38 +102,30 @@ Input OpenLoopInput() {
   return Input{HoldingTorque(), kTopTorque, kRock, 0.0, 0.0, model::BitContact::kOnBottom};
 }
 
-// Design quantities, as apps/simulate/controller_spec.cc derives them for this rig and string.
-model::HoistPlant<double> DesignHoist() { return model::MakeHoistPlant<double>(Rig(), TwoSections().pipes); }
-model::TorsionalString<double> DesignString() { return model::MakeTorsionalString<double>(Rig(), TwoSections()); }
-double TorquePerHookForce() {
-  return control::SmcTorquePerHookForce(DesignHoist().motion().LoadAt(0.0).drum.radius, Rig().lines, Rig().rg);
+// The rig as lib/loop's controller factory sees it: this rig, 100 pipes, the string of TwoSections().
+const model::RigConfig& RigSetup() {
+  static const model::RigConfig rig{Rig(), TwoSections().pipes, TwoSections().convention, TwoSections().split};
+  return rig;
 }
 double DrawMax() { return Rig().drawworks_torque_max; }
 double TopMax() { return Rig().top_drive_torque_max; }
-double DrawMaxForce() { return DrawMax() / TorquePerHookForce(); }  // N at the hook
-
-// The thesis's vertical CPID acts on the hook force (5.41): the measured torque goes in as a force,
-// the force comes out as a motor torque (the adapter of apps/simulate/controller_spec.cc).
-template <class Controller>
-class HookForceLoop final {
- public:
-  HookForceLoop(Controller c, double torque_per_force) : c_(std::move(c)), k_(torque_per_force) {}
-  double Update(In in) {
-    in.actuator_torque /= k_;
-    return c_.Update(in) * k_;
-  }
-  void Reset() { c_.Reset(); }
-  const Controller& inner() const { return c_; }
-
- private:
-  Controller c_;
-  double k_;
-};
+loop::LoopContext Context(loop::LoopKind kind, double h) {
+  return loop::LoopContext{kind, h, kind == loop::LoopKind::kVertical ? DrawMax() : TopMax(), &RigSetup(),
+                           TwoSections().elements + 1};
+}
+// The field preset of a controller type, as a simulate job with `preset = "field"` builds it.
+loop::ControllerConfig Field(const std::string& type) {
+  loop::ControllerConfig c;
+  c.type = type;
+  c.preset = "field";
+  return c;
+}
+const loop::LoopContext kVertical1 = Context(loop::LoopKind::kVertical, 1.0);  // for design quantities only
 
 template <class C>
 struct IsHookForceLoop : std::false_type {};
 template <class C>
-struct IsHookForceLoop<HookForceLoop<C>> : std::true_type {};
+struct IsHookForceLoop<loop::HookForceLoop<C, double>> : std::true_type {};
 template <class C>
 struct IsFel : std::false_type {};
 template <class B>
@@ -151,88 +145,55 @@ std::optional<bool> TrainingSkipped(const C& c) {
   }
 }
 
-// ---- The controllers, one pair (drawworks, top drive) per type --------------------------------
+// ---- The controllers, one pair (drawworks, top drive) per type, from lib/loop's factory --------
+// The concrete types (not the type-erased loop::AnyLoopController) so that the benchmark times the
+// controller's own work and can look inside FEL. The thesis's CPID and FEL1 work in hook-force
+// units on the drawworks, through loop::HookForceLoop, as loop::MakeController wraps them.
 
 auto MakePi(double h) {
   // Drawworks: a 30 rad/s speed loop on −(n·RG/r)/(M·s + Kf), the integral zero at 3 rad/s. Top
   // drive: the examples' kp = 2e4, ki = 2e5 (examples/stick_slip_open_loop.toml).
-  const model::HookLoad<double> l = DesignHoist().motion().LoadAt(0.0);
+  const model::HookLoad<double> l = loop::DesignHoist(kVertical1).motion().LoadAt(0.0);
   const double per_torque = Rig().lines * Rig().rg / l.drum.radius;  // N at the hook per N.m
   const double kp = -30.0 * l.equivalent_mass / per_torque;
   return std::make_pair(control::PiController<double>({kp, 3.0 * kp, DrawMax()}, h),
                         control::PiController<double>({2e4, 2e5, TopMax()}, h));
 }
 
-control::Cpid<double> VerticalCpid(double h) {
-  return control::Cpid<double>(control::FieldVerticalCpid<double>(), h, DrawMaxForce(),
-                               control::VerticalCpidOptions<double>());
+// The drawworks' controller in hook-force units, wrapped into the motor-torque loop.
+template <class Controller>
+loop::HookForceLoop<Controller, double> InHookForce(Controller c) {
+  return loop::HookForceLoop<Controller, double>(std::move(c), loop::TorquePerHookForce(kVertical1));
 }
-control::Cpid<double> RotationalCpid(double h) {
-  return control::Cpid<double>(control::FieldRotationalCpid<double>(), h, TopMax(),
-                               control::RotationalCpidOptions<double>());
+
+// One type on both loops: make(values, context) for the drawworks and for the top drive.
+template <class Make>
+auto BothLoops(const std::string& type, double h, Make make) {
+  const loop::ControllerConfig config = Field(type);
+  const loop::GainValues<double> v(config);
+  return std::make_pair(make(v, Context(loop::LoopKind::kVertical, h)), make(v, Context(loop::LoopKind::kRotational, h)));
 }
+
 auto MakeCpid(double h) {
-  return std::make_pair(HookForceLoop<control::Cpid<double>>(VerticalCpid(h), TorquePerHookForce()),
-                        RotationalCpid(h));
+  const auto [draw, top] = BothLoops("cpid", h, [](const auto& v, const auto& c) { return loop::MakeCpid(v, c); });
+  return std::make_pair(InHookForce(draw), top);
 }
-
-control::Adrc<double> VerticalAdrc(double h) {
-  return control::Adrc<double>(control::FieldVerticalAdrc<double>(control::VerticalInputGain(DesignHoist())), h,
-                               DrawMax());
+auto MakeAdrc(double h) {
+  return BothLoops("adrc", h, [](const auto& v, const auto& c) { return loop::MakeAdrc(v, c); });
 }
-// The lib preset's b0 = 1 (controller_presets.h: with b0 = 1/Ir the Appendix C gains limit-cycle).
-control::Adrc<double> RotationalAdrc(double h) {
-  return control::Adrc<double>(control::FieldRotationalAdrc<double>(), h, TopMax());
-}
-auto MakeAdrc(double h) { return std::make_pair(VerticalAdrc(h), RotationalAdrc(h)); }
-
 auto MakeLsc(double h) {
-  // (5.33) and (5.37) on the first-principles design plants per N.m of motor torque.
-  const auto hoist = DesignHoist();
-  const model::HookLoad<double> l = hoist.motion().LoadAt(0.0);
-  const double per_torque = hoist.motion().hook().lines * hoist.gear_ratio() / l.drum.radius;
-  const lti::TransferFunction gv(lti::Coefficients({-per_torque}),
-                                 lti::Coefficients({l.equivalent_mass, Rig().mud_friction}));
-  const auto string = DesignString();
-  const lti::TransferFunction gr =
-      control::RotationalDesignPlant(string.params().ir + string.params().ib, Rig().c_top, 0.0);
-  control::LoopShapingParams<double> pv = control::FieldVerticalLoopShaping();
-  control::LoopShapingParams<double> pr = control::FieldRotationalLoopShaping();
-  pv.u_max = DrawMax();
-  pr.u_max = TopMax();
-  return std::make_pair(control::LoopShapingController<double>(pv, gv, h),
-                        control::LoopShapingController<double>(pr, gr, h));
-}
-
-// The thesis's network (8 sigmoids, η = 0.5, α = 1e-4, inputs e and r), its output scaled to the
-// loop's limit, as apps/simulate does.
-template <class Base>
-control::FeedbackErrorLearning<Base, double> Fel(Base base, double limit) {
-  control::MlpOptions m;
-  m.output_scale = limit;
-  control::FelOptions f;
-  f.u_max = limit;
-  return control::FeedbackErrorLearning<Base, double>(std::move(base), m, f);
+  return BothLoops("lsc", h, [](const auto& v, const auto& c) { return loop::MakeLoopShaping(v, c); });
 }
 auto MakeFel1(double h) {
-  using Fel1 = control::FeedbackErrorLearning<control::Cpid<double>, double>;
-  return std::make_pair(HookForceLoop<Fel1>(Fel(VerticalCpid(h), DrawMaxForce()), TorquePerHookForce()),
-                        Fel(RotationalCpid(h), TopMax()));
+  const auto [draw, top] = BothLoops("fel1", h, [](const auto& v, const auto& c) { return loop::MakeFel1(v, c); });
+  return std::make_pair(InHookForce(draw), top);
 }
-auto MakeFel2(double h) { return std::make_pair(Fel(VerticalAdrc(h), DrawMax()), Fel(RotationalAdrc(h), TopMax())); }
-
+auto MakeFel2(double h) {
+  return BothLoops("fel2", h, [](const auto& v, const auto& c) { return loop::MakeFel2(v, c); });
+}
 auto MakeSmc(double h) {
   // (5.53) and (5.65), f̂ and F from the parameter ranges over 0 (1) … 300 pipes, no boundary layer.
-  const control::SmcUncertainty<double> uv =
-      control::VerticalSmcUncertainty(control::EquivalentMassRange(Rig(), 0.0, 300.0), Rig().mud_friction);
-  const control::RotationalSmcRanges r = control::RotationalRangesFromRig(
-      Rig(), 1.0, 300.0, TwoSections().convention, control::RangePairing::kThesis);
-  const control::SmcUncertainty<double> ur = control::RotationalSmcUncertainty(r.a, r.b);
-  return std::make_pair(
-      control::Smc<double>(control::VerticalSmcParams(DesignHoist(), control::FieldVerticalSmc<double>(), uv), h,
-                           DrawMax()),
-      control::Smc<double>(control::RotationalSmcParams(DesignString(), control::FieldRotationalSmc<double>(), ur),
-                           h, TopMax()));
+  return BothLoops("smc", h, [](const auto& v, const auto& c) { return loop::MakeSmc(v, c); });
 }
 
 // ---- The loop --------------------------------------------------------------------------------
@@ -250,8 +211,8 @@ class ClosedLoop final {
       : plant_(MakePlant()),
         rk4_(plant_.num_states()),
         initial_(std::move(controllers)),
-        draw_(initial_.first),
-        top_(initial_.second),
+        draw_(initial_.first, sample_time),
+        top_(initial_.second, sample_time),
         every_(static_cast<int>(std::lround(sample_time / kDt))),
         feedforward_(HoldingTorque()) {
     Restart();
@@ -260,8 +221,8 @@ class ClosedLoop final {
   // Back to the operating point, with the controllers as built.
   void Restart() {
     DrillingState(x_);
-    draw_ = initial_.first;
-    top_ = initial_.second;
+    draw_ = loop::SpeedLoop<double, Draw>(initial_.first, draw_.sample_time());
+    top_ = loop::SpeedLoop<double, Top>(initial_.second, top_.sample_time());
     u_ = OpenLoopInput();
     countdown_ = 0;
   }
@@ -269,10 +230,9 @@ class ClosedLoop final {
   void Step() {
     if (countdown_ == 0) {
       // The measured motor torques: the actuator outputs, clamped as Actuator::Output clamps them.
-      const In vertical{kHookSpeed, x_[3], 0.0, std::clamp(x_[0], -draw_max_, draw_max_)};
-      const In rotational{kStringSpeed, x_[7], 0.0, std::clamp(x_[4], -top_max_, top_max_)};
-      u_.drawworks_command = feedforward_ + draw_.Update(vertical);
-      u_.top_drive_command = top_.Update(rotational);
+      // Constant references: ṙ = 0.
+      u_.drawworks_command = draw_.Sample(kHookSpeed, x_[3], std::clamp(x_[0], -draw_max_, draw_max_), feedforward_, 0.0);
+      u_.top_drive_command = top_.Sample(kStringSpeed, x_[7], std::clamp(x_[4], -top_max_, top_max_), 0.0, 0.0);
       countdown_ = every_;
     }
     --countdown_;
@@ -281,8 +241,8 @@ class ClosedLoop final {
 
   const State& x() const { return x_; }
   const Input& u() const { return u_; }
-  const Draw& draw() const { return draw_; }
-  const Top& top() const { return top_; }
+  const Draw& draw() const { return draw_.controller(); }
+  const Top& top() const { return top_.controller(); }
   bool sampled_last_step() const { return countdown_ == every_ - 1; }
   double draw_command() const { return u_.drawworks_command - feedforward_; }
 
@@ -290,8 +250,8 @@ class ClosedLoop final {
   Plant plant_;
   sim::Rk4<Plant> rk4_;
   std::pair<Draw, Top> initial_;
-  Draw draw_;
-  Top top_;
+  loop::SpeedLoop<double, Draw> draw_;
+  loop::SpeedLoop<double, Top> top_;
   int every_;
   int countdown_ = 0;
   double feedforward_;

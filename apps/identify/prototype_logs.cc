@@ -11,6 +11,7 @@
 #include "derrick/sim/excitation.h"
 #include "derrick/sim/simulator.h"
 #include "derrick/loop/controller_factory.h"
+#include "derrick/loop/speed_loop.h"
 #include "job/controller_spec.h"
 #include "job/rig_spec.h"
 
@@ -28,7 +29,7 @@ constexpr double kPeriod = 20.0;
 
 struct LogLoop {
   const model::HoistPlant<double>* plant;
-  BasicLoopController<double>* controller;  // null: open loop
+  loop::SpeedLoop<double, BasicLoopController<double>>* controller;  // null: open loop
   sim::Multisine excitation;
   double holding_torque;
   int64_t log_every;
@@ -39,7 +40,8 @@ struct LogLoop {
     if (controller) {
       const double r = excitation(time);
       const double measured = plant->actuator().Output(x[0], u.motor_command);
-      u.motor_command = holding_torque + controller->Update(control::LoopInput<double>{r, x[3], 0.0, measured});
+      // The rig's reference had no rate signal: the CPID saw ṙ = 0 (10.4.2).
+      u.motor_command = controller->Sample(r, x[3], measured, holding_torque, 0.0);
     } else {
       u.motor_command = holding_torque + excitation(time);
     }
@@ -74,7 +76,8 @@ io::Dataset GeneratePrototypeLog(const PrototypeLogSpec& s) {
   cpid.label = "CPID";
   cpid.preset = "prototype";
   const LoopContext context{LoopKind::kVertical, control_period, rig.params.drawworks_torque_max, &rig, 2};
-  BasicLoopController<double> controller = MakeController(GainValues<double>(cpid), context);
+  loop::SpeedLoop<double, BasicLoopController<double>> controller(MakeController(GainValues<double>(cpid), context),
+                                                                  control_period);
 
   LogLoop loop{&plant,
                s.experiment_case == 1 ? &controller : nullptr,

@@ -13,6 +13,7 @@
 #include "derrick/sim/simulator.h"
 #include "derrick/loop/controller_factory.h"
 #include "derrick/loop/envelope_check.h"
+#include "derrick/loop/speed_loop.h"
 #include "tune/tuning_scenario.h"
 
 namespace derrick::app {
@@ -82,7 +83,7 @@ class TuningLoop final {
         max_speed_(kRunawayFactor * (std::is_same_v<Plant, model::HoistPlant<T>> ? envelope.max_hook_speed
                                                                                      : envelope.max_rotary_speed)),
         top_travel_limit_(envelope.top_travel_limit),
-        controller_(std::move(controller)),
+        loop_(std::move(controller), s.sample_time),
         s_(s),
         h_(s.sample_time),
         sqrt_h_(std::sqrt(s.sample_time)),
@@ -101,10 +102,8 @@ class TuningLoop final {
     }
   }
 
-  void Sample(int64_t k, double t, const State& x, Input& u) {
+  void Sample(int64_t, double t, const State& x, Input& u) {
     const double r = s_.reference(t);
-    const double rate = k == 0 ? 0.0 : (r - last_reference_) / h_;
-    last_reference_ = r;
     const T& y = x[3];  // hook speed [τA τ̇A x v], top-drive speed [τA τ̇A φr ωr …]
     // Outside the rig's envelope (issue 13, item 14) the gains are no candidate, however low the
     // ISE: the step that led here is rejected (a DivergenceError is a failed evaluation).
@@ -119,11 +118,11 @@ class TuningLoop final {
       }
     }
     const T torque = plant_.actuator().Output(x[0], u.motor_command);
-    const T command = controller_.Update(control::LoopInput<T>{T(r), y, T(rate), torque});
     // Gravity compensation from the design model, not the true plant: under robust tuning the mass
     // error shows up as a load the loop must reject, as it would on the rig.
     const T bias = feedforward_ ? feedforward_->StaticMotorTorque(x[2], T(0.0)) : T(0.0);
-    u.motor_command = bias + command;
+    u.motor_command = loop_.Sample(r, y, torque, bias);
+    const T& command = loop_.output();
     if (t >= s_.analysis_from) {
       if (residuals_ && write_measurement_) {
         residuals_[index_] = y;
@@ -154,7 +153,7 @@ class TuningLoop final {
  private:
   const Plant& plant_;
   double max_speed_, top_travel_limit_;
-  BasicLoopController<T> controller_;
+  loop::SpeedLoop<T, BasicLoopController<T>> loop_;
   const TuningScenario& s_;
   double h_, sqrt_h_, sqrt_effort_;
   const model::HoistPlant<T>* feedforward_;
@@ -163,7 +162,6 @@ class TuningLoop final {
   TuningResponse* response_;
   bool write_measurement_;
   int index_ = 0;
-  double last_reference_ = 0.0;
   metrics::PerformanceAccumulator accumulator_;
 };
 

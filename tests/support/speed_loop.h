@@ -1,8 +1,9 @@
 #pragma once
 
 // One closed speed loop for the controller tests: a plant, a controller with the LoopInput
-// interface, a reference r(t) with its rate, and the step-response figures the thesis's
-// requirements use (5.2). Shared by the CPID, ADRC and SMC tests so that they measure alike.
+// interface sampled through the library's loop::SpeedLoop, a reference r(t) with its rate, and the
+// step-response figures the thesis's requirements use (5.2). Shared by the CPID, ADRC and SMC tests
+// so that they measure alike.
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "derrick/control/loop_input.h"
+#include "derrick/loop/speed_loop.h"
 #include "derrick/model/torsional_plant.h"
 #include "derrick/scalar.h"
 #include "derrick/sim/simulator.h"
@@ -65,7 +67,7 @@ template <class Plant, class Controller, class Reference>
 Trace RunSpeedLoop(const Plant& plant, Controller& c, Reference reference, typename Plant::State x,
                    typename Plant::Input u, double duration, double sample_time, double record_interval = 0.0) {
   struct Loop {
-    Controller* c;
+    loop::SpeedLoop<double, Controller&> speed;
     const Plant* plant;
     Reference reference;
     int64_t record_every;
@@ -76,7 +78,7 @@ Trace RunSpeedLoop(const Plant& plant, Controller& c, Reference reference, typen
       double r = 0, rate = 0;
       reference(t, r, rate);
       const double torque = ValueOf(plant->actuator().Output(x[0], u.motor_command));
-      u.motor_command = c->Update(control::LoopInput<double>{r, x[3], rate, torque});
+      u.motor_command = speed.Sample(r, x[3], torque, 0.0, rate);
       if (samples++ % record_every != 0) return;
       trace.t.push_back(t);
       trace.y.push_back(x[3]);
@@ -84,7 +86,7 @@ Trace RunSpeedLoop(const Plant& plant, Controller& c, Reference reference, typen
       trace.r.push_back(r);
     }
     void Log(int64_t, double, const typename Plant::State&, const typename Plant::Input&) {}
-  } loop{&c, &plant, reference,
+  } loop{loop::SpeedLoop<double, Controller&>(c, sample_time), &plant, reference,
          record_interval > 0 ? std::max<int64_t>(1, std::llround(record_interval / sample_time)) : 1};
   const double dt = std::min(sample_time, 1e-5);
   sim::Simulate(plant, sim::MakeClock(dt, duration, sample_time, sample_time, "test"), loop, x, u, 1e9);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@
 #include "derrick/loop/controller_config.h"
 #include "derrick/loop/plant_channels.h"
 #include "derrick/loop/simulation_setup.h"
+#include "derrick/loop/speed_loop.h"
 #include "derrick/supervisor/operator_chain.h"
 
 namespace derrick::loop {
@@ -66,13 +68,15 @@ class CaseLoop final {
     for (int i = 0; i < kChannelCount; ++i) channel_index_[i] = spec.scenario.Index(std::string(kChannels[i].name));
     channels_.fill(0.0);
     channels_[kOnBottom] = 1.0;
-    auto make = [&](const ControllerConfig* s, LoopKind kind, double rig_max) {
-      if (!s) return AnyLoopController();
+    auto make = [&](std::optional<SpeedLoop<double, AnyLoopController>>& loop, const ControllerConfig* s, LoopKind kind,
+                    double rig_max) {
+      if (!s) return;
       const double max = s->torque_max > 0 ? s->torque_max : rig_max;
-      return MakeLoopController(*s, LoopContext{kind, h_, max, &spec.rig, c.sections});
+      AnyLoopController controller = MakeLoopController(*s, LoopContext{kind, h_, max, &spec.rig, c.sections});
+      if (controller) loop.emplace(std::move(controller), h_);
     };
-    top_ctl_ = make(c.top_drive, LoopKind::kRotational, top_torque_max);
-    draw_ctl_ = make(c.drawworks, LoopKind::kVertical, draw_torque_max);
+    make(top_ctl_, c.top_drive, LoopKind::kRotational, top_torque_max);
+    make(draw_ctl_, c.drawworks, LoopKind::kVertical, draw_torque_max);
     draw_feedforward_ = c.drawworks && c.drawworks->feedforward;
     if (spec.supervision.enabled) {
       supervision_spec_ = spec.supervision;
@@ -175,10 +179,7 @@ class CaseLoop final {
     if constexpr (Traits::kHasString) {
       if (top_ctl_) {
         const double r = channels_[kRotaryReference], y = x[Traits::TopDriveSpeedIndex(plant_)];
-        const double rate = std::isnan(top_rate) ? (r - last_top_reference_) / h_ : top_rate;
-        const control::LoopInput<double> in{r, y, rate, watched_[top_torque_index_]};
-        last_top_reference_ = r;
-        top_command_ = top_ctl_.Update(in);
+        top_command_ = top_ctl_->Sample(r, y, watched_[top_torque_index_], 0.0, RateOf(top_rate));
         Traits::TopCommand(u) = top_command_;
         rotary_.Add(t, r - y, top_command_, h_);
       }
@@ -196,10 +197,7 @@ class CaseLoop final {
             bias = plant_.hoist().StaticMotorTorque(x[2], 0.0);
           }
         }
-        const double rate = std::isnan(draw_rate) ? (r - last_draw_reference_) / h_ : draw_rate;
-        const control::LoopInput<double> in{r, y, rate, watched_[draw_torque_index_]};
-        last_draw_reference_ = r;
-        draw_command_ = bias + draw_ctl_.Update(in);
+        draw_command_ = draw_ctl_->Sample(r, y, watched_[draw_torque_index_], bias, RateOf(draw_rate));
         *Traits::DrawworksCommand(u) = draw_command_;
         hoist_.Add(t, r - y, draw_command_, h_);
       }
@@ -217,10 +215,10 @@ class CaseLoop final {
   }
 
   void Finish() {
-    result_.has_rotary = static_cast<bool>(top_ctl_);
-    result_.has_hoist = static_cast<bool>(draw_ctl_);
-    result_.top_drive_controller = top_ctl_ ? top_ctl_.name() : "";
-    result_.drawworks_controller = draw_ctl_ ? draw_ctl_.name() : "";
+    result_.has_rotary = top_ctl_.has_value();
+    result_.has_hoist = draw_ctl_.has_value();
+    result_.top_drive_controller = top_ctl_ ? top_ctl_->controller().name() : "";
+    result_.drawworks_controller = draw_ctl_ ? draw_ctl_->controller().name() : "";
     result_.rotary = rotary_.Result();
     result_.hoist = hoist_.Result();
     result_.has_string = Traits::kHasString;
@@ -236,6 +234,11 @@ class CaseLoop final {
   }
 
  private:
+  // The operator chain's shaped references carry their own rate; NaN when it does not run.
+  static std::optional<double> RateOf(double chain_rate) {
+    return std::isnan(chain_rate) ? std::nullopt : std::optional<double>(chain_rate);
+  }
+
   void AccumulateStickSlip(double t, const State& x) {
     StickSlipStats& s = result_.stick_slip;
     const int phase = phase_index_ >= 0 ? static_cast<int>(watched_[phase_index_]) : 2;
@@ -265,14 +268,13 @@ class CaseLoop final {
   double h_;
   std::array<int, kChannelCount> channel_index_{};
   std::array<double, kChannelCount> channels_{};
-  AnyLoopController top_ctl_, draw_ctl_;
+  std::optional<SpeedLoop<double, AnyLoopController>> top_ctl_, draw_ctl_;
   supervisor::SupervisionConfig supervision_spec_;  // this case's copy (the shaping sweep changes ωn)
   std::unique_ptr<supervisor::Supervision> supervision_;
   std::array<bool, kChannelCount> supervised_{};
   int position_index_ = -1, hook_speed_index_ = -1, wob_index_ = -1, rotary_index_ = -1;
   bool draw_feedforward_ = false;
   int top_torque_index_ = 0, draw_torque_index_ = 0;
-  double last_top_reference_ = 0, last_draw_reference_ = 0;
   metrics::PerformanceAccumulator rotary_, hoist_;
   std::vector<int> logged_channels_, logged_states_;
   std::vector<double> row_, watched_;

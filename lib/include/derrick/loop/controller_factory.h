@@ -73,6 +73,7 @@ class HookForceLoop final {
     return c_.Update(in) * k_;
   }
   void Reset() { c_.Reset(); }
+  const Controller& inner() const { return c_; }
 
  private:
   Controller c_;
@@ -243,6 +244,22 @@ control::SoftTorqueController<T> MakeSoftTorque(const GainValues<T>& v, const Lo
   return control::SoftTorqueController<T>(g, c.sample_time);
 }
 
+/// FEL1 (5.1.5): the CPID plus the network, both in the CPID's units (hook force on the drawworks).
+template <typename T>
+control::FeedbackErrorLearning<control::Cpid<T>, T> MakeFel1(const GainValues<T>& v, const LoopContext& c) {
+  control::FelOptions f;
+  f.u_max = LoopLimit(c);
+  return control::FeedbackErrorLearning<control::Cpid<T>, T>(MakeCpid(v, c), MlpOptionsOf(v.spec(), LoopLimit(c)), f);
+}
+
+/// FEL2 (5.1.5): the ADRC plus the network, in motor torque.
+template <typename T>
+control::FeedbackErrorLearning<control::Adrc<T>, T> MakeFel2(const GainValues<T>& v, const LoopContext& c) {
+  control::FelOptions f;
+  f.u_max = c.torque_max;
+  return control::FeedbackErrorLearning<control::Adrc<T>, T>(MakeAdrc(v, c), MlpOptionsOf(v.spec(), c.torque_max), f);
+}
+
 /// The controller of `spec` for the loop `c`, with its numbers from `v`. An empty controller for
 /// type "none". Throws InputError if it cannot be built (e.g. an unstable design).
 template <typename T>
@@ -252,20 +269,8 @@ BasicLoopController<T> MakeController(const GainValues<T>& v, const LoopContext&
   if (s.type == "pi") return BasicLoopController<T>(s.label, control::PiController<T>({v("kp", 0), v("ki", 0), T(u)}, h));
   if (s.type == "cpid") return InLoopUnits<T>(s.label, MakeCpid(v, c), c);
   if (s.type == "adrc") return BasicLoopController<T>(s.label, MakeAdrc(v, c));
-  if (s.type == "fel1") {
-    // FEL1 is the CPID plus the network, both in the CPID's units.
-    control::FelOptions f;
-    f.u_max = LoopLimit(c);
-    return InLoopUnits<T>(s.label,
-                          control::FeedbackErrorLearning<control::Cpid<T>, T>(MakeCpid(v, c), MlpOptionsOf(s, LoopLimit(c)), f),
-                          c);
-  }
-  if (s.type == "fel2") {
-    control::FelOptions f;
-    f.u_max = u;
-    return BasicLoopController<T>(
-        s.label, control::FeedbackErrorLearning<control::Adrc<T>, T>(MakeAdrc(v, c), MlpOptionsOf(s, u), f));
-  }
+  if (s.type == "fel1") return InLoopUnits<T>(s.label, MakeFel1(v, c), c);
+  if (s.type == "fel2") return BasicLoopController<T>(s.label, MakeFel2(v, c));
   if (s.type == "lsc") return BasicLoopController<T>(s.label, MakeLoopShaping(v, c));
   if (s.type == "smc") return BasicLoopController<T>(s.label, MakeSmc(v, c));
   if (s.type == "soft_torque") return BasicLoopController<T>(s.label, MakeSoftTorque(v, c));
