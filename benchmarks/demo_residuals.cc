@@ -36,7 +36,7 @@
 #include "job/job_table.h"
 #include "tune/tune_outputs.h"
 #include "tune/tune_spec.h"
-#include "tune/tuning_scenario.h"
+#include "derrick/solvers/closed_loop_residual.h"
 
 namespace {
 

@@ -48,7 +48,8 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
   problem.sample_time = scenario.sample_time;
   problem.step_time = spec.requirements.step_time;
   // The step the requirements are about: from the reference before the step to its final value.
-  problem.target = scenario.reference(scenario.duration) - scenario.reference(0.0);
+  const sim::Signal& reference = solvers::ChannelOf(scenario, solvers::ReferenceChannel(spec.setup.kind));
+  problem.target = reference(scenario.duration) - reference(0.0);
   if (problem.target == 0.0) throw InputError("scenario '" + scenario.name + "': requirement tuning needs a step reference");
   problem.requirements = RequirementsOf(spec.requirements);
   solvers::ValidateStepRequirements(problem.requirements, "[requirements]");

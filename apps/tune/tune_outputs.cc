@@ -145,7 +145,7 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
                " before and after tuning (" + spec.setup.controller.label + ")";
     ps.x_label = "time [s]";
     ps.y_label = (vertical ? "hook speed [" : "top-drive speed [") + display + "]";
-    PlotSeries ref{r.scenario->has_target ? "target" : "reference", r.after.t, scaled(r.after.reference)};
+    PlotSeries ref{r.scenario->channels.Has(solvers::kTargetChannel) ? "target" : "reference", r.after.t, scaled(r.after.reference)};
     ref.dashed = true;
     ps.series.push_back(ref);
     ps.series.push_back({"before (initial gains)", r.before.t, scaled(r.before.measurement)});
@@ -162,7 +162,7 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
     es.title = "Scenario " + r.scenario->name + ": tracking error before and after tuning (" +
                spec.setup.controller.label + ")";
     es.x_label = "time [s]";
-    es.y_label = "error " + std::string(r.scenario->has_target ? "target" : "reference") + " - measurement [" +
+    es.y_label = "error " + std::string(r.scenario->channels.Has(solvers::kTargetChannel) ? "target" : "reference") + " - measurement [" +
                  display + "]";
     es.series.push_back({"before (initial gains)", r.before.t, error(r.before)});
     es.series.push_back({"after (tuned gains)", r.after.t, error(r.after)});

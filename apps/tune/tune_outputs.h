@@ -12,7 +12,6 @@
 #include "support/output_directory.h"
 #include "support/report.h"
 #include "tune/tune_spec.h"
-#include "tune/tuning_scenario.h"
 
 namespace derrick::app {
 

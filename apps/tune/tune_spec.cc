@@ -75,18 +75,19 @@ TuningScenario ReadScenario(const JobTable& t, const TuneSpec& spec, double dt, 
   s.friction_factor = t.Positive("friction_factor", 1.0, true);
   s.weight = t.Positive("weight", 1.0);
   const char* speed = vertical ? "m/s" : "rad/s";
-  s.reference = ReadSignal(t, "reference", speed);
-  if (t.Has("target")) {
-    s.has_target = true;
-    s.target = ReadSignal(t, "target", speed);
-  }
-  if (t.Has("disturbance")) s.disturbance = ReadSignal(t, "disturbance", vertical ? "N" : "N.m");
+  // The job's keys become the channels a simulate job would carry (closed_loop_residual.h).
+  auto set = [&](loop::Channel c, const std::string& key, const char* unit) {
+    s.channels.Set(std::string(loop::kChannels[c].name), ReadSignal(t, key, unit));
+  };
+  set(solvers::ReferenceChannel(spec.setup.kind), "reference", speed);
+  if (t.Has("target")) s.channels.Set(solvers::kTargetChannel, ReadSignal(t, "target", speed));
+  if (t.Has("disturbance")) set(solvers::DisturbanceChannel(spec.setup.kind), "disturbance", vertical ? "N" : "N.m");
   if (vertical) {
     s.initial_position = t.Quantity("initial_hook_position", "m", 0.0);
   } else {
     s.on_bottom = t.Bool("on_bottom", false);
-    if (t.Has("hook_speed")) s.hook_speed = ReadSignal(t, "hook_speed", "m/s");
-    if (t.Has("rock_stiffness")) s.rock_stiffness = ReadSignal(t, "rock_stiffness", "Pa");
+    if (t.Has("hook_speed")) set(loop::kHookSpeed, "hook_speed", "m/s");
+    if (t.Has("rock_stiffness")) set(loop::kRockStiffness, "rock_stiffness", "Pa");
     if (s.on_bottom && !t.Has("rock_stiffness")) t.Fail("on_bottom", "a bit on bottom needs rock_stiffness");
   }
   if (s.mass_factor != 1.0 || s.friction_factor != 1.0) {
@@ -145,7 +146,9 @@ std::vector<TuningScenario> ExpandRobust(const JobTable& root, const std::vector
             if (!masses.empty()) s.name += "_" + Tag("m", m);
             if (!frictions.empty()) s.name += "_" + Tag("f", f);
             if (n_dist > 0) {
-              s.disturbance = disturbances[d];
+              s.channels.Set(std::string(loop::kChannels[solvers::DisturbanceChannel(
+                                 vertical ? LoopKind::kVertical : LoopKind::kRotational)].name),
+                             disturbances[d]);
               s.name += "_" + Tag("d", d + 1);
             }
             out.push_back(s);

@@ -4,10 +4,23 @@
 #include <vector>
 
 #include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/closed_loop_residual.h"
+#include "job/controller_spec.h"
 #include "job/job_table.h"
-#include "tune/tuning_scenario.h"
+#include "job/rig_spec.h"
 
 namespace derrick::app {
+
+// The closed-loop residual of tuning is the solvers' (closed_loop_residual.h); a tune job reads its
+// scenarios into it.
+using solvers::MakeResponseModel;
+using solvers::MakeTuningModel;
+using solvers::NumTuningResiduals;
+using solvers::ResponseMemo;
+using solvers::SimulateTuningResponse;
+using solvers::TuningLoopSetup;
+using solvers::TuningResponse;
+using solvers::TuningScenario;
 
 /// Step-response requirements of [requirements] (5.2, 10.4.3): bounds, and the optimiser that meets them.
 struct RequirementSpec {

@@ -56,7 +56,8 @@ TEST_CASE("Table 10.2 requirement tuning on the prototype meets its bounds, chec
   }
   const TuningScenario& s = spec.scenarios.front();
   const TuningResponse r = SimulateTuningResponse(spec.setup, s, gains);
-  const double target = s.reference(s.duration) - s.reference(0.0);
+  const sim::Signal& reference = solvers::ChannelOf(s, solvers::ReferenceChannel(spec.setup.kind));
+  const double target = reference(s.duration) - reference(0.0);
   const solvers::StepInfo info =
       solvers::ComputeStepInfo(r.t, r.measurement, target, spec.requirements.step_time, spec.requirements.band);
   // 10.4.3: rise time < 0.15 s, settling time < 0.3 s, overshoot < 1 %.

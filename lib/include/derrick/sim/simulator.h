@@ -12,18 +12,36 @@
 
 namespace derrick::sim {
 
-/// Checks a state after a step: every entry finite (value and derivatives) and |value| ≤ bound.
-/// Throws DivergenceError naming the time and the state (plant.StateName(i)).
+/// How a simulation ended: it ran to the end, or it diverged at `time` in `state` (a state that is
+/// not finite or above the bound, or a loop that declared the run out of bounds by throwing
+/// DivergenceError from one of its hooks, e.g. tuning's envelope check).
+struct SimulationOutcome {
+  bool diverged = false;
+  double time = 0.0;      ///< s, when it diverged
+  std::string state;      ///< the state or signal that diverged
+  std::string message;    ///< one line: what diverged, when, and its value
+
+  explicit operator bool() const { return !diverged; }
+  /// Throws the divergence as a DivergenceError (for jobs, whose exit code it sets).
+  void ThrowIfDiverged() const {
+    if (diverged) throw DivergenceError(message, time, state);
+  }
+};
+
+/// The divergence of state x after a step, if any: an entry not finite (value or derivatives) or
+/// with |value| above `bound`, named by plant.StateName(i).
 template <class Plant>
-void CheckState(const Plant& plant, const typename Plant::State& x, double t, double bound) {
+bool DivergedState(const Plant& plant, const typename Plant::State& x, double t, double bound, SimulationOutcome& out) {
   for (int i = 0; i < x.size(); ++i) {
     const bool finite = IsFinite(x[i]);
     if (finite && std::abs(ValueOf(x[i])) <= bound) continue;
     std::ostringstream os;
     os << "simulation diverged at t = " << t << " s: state '" << plant.StateName(i) << "' = " << ValueOf(x[i]);
     if (finite) os << " exceeds the bound " << bound;
-    throw DivergenceError(os.str(), t, plant.StateName(i));
+    out = SimulationOutcome{true, t, plant.StateName(i), os.str()};
+    return true;
   }
+  return false;
 }
 
 /// The loop that a simulation runs: controllers and supervisors at their sample time, exogenous
@@ -34,24 +52,39 @@ void CheckState(const Plant& plant, const typename Plant::State& x, double t, do
 /// Sample() writes the controller outputs into u; they are then held (zero-order hold) until the
 /// next sample. The plant is stepped with RK4 at dt.
 ///
-/// Runs clock.steps steps from x (updated in place). Throws DivergenceError on a non-finite state
-/// or a state above `state_bound`; the logged rows up to then stay in the loop's log.
+/// Runs clock.steps steps from x (updated in place) and says how it ended: a divergence (a
+/// non-finite state, a state above `state_bound`, or a DivergenceError from the loop) is an
+/// outcome, not an exception, so a solver evaluating simulations rejects the point without an
+/// exception crossing it. The logged rows up to the divergence stay in the loop's log.
+template <class Plant, class Loop>
+SimulationOutcome TrySimulate(const Plant& plant, const SimulationClock& clock, Loop& loop, typename Plant::State& x,
+                              typename Plant::Input& u, double state_bound = 1e15) {
+  Rk4<Plant> rk4(plant.num_states());
+  SimulationOutcome outcome;
+  if (DivergedState(plant, x, 0.0, state_bound, outcome)) return outcome;
+  try {
+    for (int64_t k = 0; k < clock.steps; ++k) {
+      const double t = clock.TimeAt(k);
+      loop.Exogenous(k, t, u);
+      if (k % clock.control_every == 0) loop.Sample(k, t, x, u);
+      if (k % clock.log_every == 0) loop.Log(k, t, x, u);
+      rk4.Step(plant, u, clock.dt, x);
+      if (DivergedState(plant, x, clock.TimeAt(k + 1), state_bound, outcome)) return outcome;
+    }
+    const double t_end = clock.TimeAt(clock.steps);
+    loop.Exogenous(clock.steps, t_end, u);
+    if (clock.steps % clock.log_every == 0) loop.Log(clock.steps, t_end, x, u);
+  } catch (const DivergenceError& e) {
+    return SimulationOutcome{true, e.time(), e.signal(), e.what()};
+  }
+  return outcome;
+}
+
+/// TrySimulate for jobs: throws DivergenceError naming the time and the state when it diverges.
 template <class Plant, class Loop>
 void Simulate(const Plant& plant, const SimulationClock& clock, Loop& loop, typename Plant::State& x,
               typename Plant::Input& u, double state_bound = 1e15) {
-  Rk4<Plant> rk4(plant.num_states());
-  CheckState(plant, x, 0.0, state_bound);
-  for (int64_t k = 0; k < clock.steps; ++k) {
-    const double t = clock.TimeAt(k);
-    loop.Exogenous(k, t, u);
-    if (k % clock.control_every == 0) loop.Sample(k, t, x, u);
-    if (k % clock.log_every == 0) loop.Log(k, t, x, u);
-    rk4.Step(plant, u, clock.dt, x);
-    CheckState(plant, x, clock.TimeAt(k + 1), state_bound);
-  }
-  const double t_end = clock.TimeAt(clock.steps);
-  loop.Exogenous(clock.steps, t_end, u);
-  if (clock.steps % clock.log_every == 0) loop.Log(clock.steps, t_end, x, u);
+  TrySimulate(plant, clock, loop, x, u, state_bound).ThrowIfDiverged();
 }
 
 }  // namespace derrick::sim

@@ -1,5 +1,6 @@
-// The closed-loop tuning problem of `derrick tune`: derivatives through the whole simulation,
-// recovery of known gains, and robust against nominal tuning (issue 4's tests).
+// The closed-loop residual of tuning (solvers/closed_loop_residual.h), the problem of `derrick
+// tune`: derivatives through the whole simulation, recovery of known gains, and robust against
+// nominal tuning (issue 4's tests).
 
 #include <algorithm>
 #include <cmath>
@@ -11,12 +12,14 @@
 #include "derrick/solvers/least_squares_tuner.h"
 #include "derrick/solvers/thesis_tuning_tables.h"
 #include "derrick/units/units.h"
-#include "tune/tuning_scenario.h"
+#include "derrick/solvers/closed_loop_residual.h"
 
 #include <catch2/catch.hpp>
 
-namespace derrick::app {
+namespace derrick::solvers {
 namespace {
+
+using loop::LoopKind;
 
 TuningLoopSetup VerticalCpidSetup() {
   TuningLoopSetup s;
@@ -38,8 +41,8 @@ TuningScenario TrippingScenario(double duration, double pipes = 100) {
   s.duration = duration;
   s.pipes = pipes;
   const double v = -40.5 * units::kFoot / 60.0;
-  s.reference = sim::Signal::Table({0.0, 0.05, 0.15}, {0.0, 0.0, v});
-  s.disturbance = sim::Signal::Sine(2e4, 1.0, 0.0, 0.0);
+  s.channels.Set("hook_speed_reference", sim::Signal::Table({0.0, 0.05, 0.15}, {0.0, 0.0, v}));
+  s.channels.Set("vertical_disturbance", sim::Signal::Sine(2e4, 1.0, 0.0, 0.0));
   return s;
 }
 
@@ -108,12 +111,11 @@ TEST_CASE("LM recovers known top-drive PI gains from a start 30 % off (model-ref
   s.dt = 1e-4;
   s.sample_time = 1e-3;
   s.pipes = 100;
-  s.reference = sim::Signal::Table({0.0, 0.1, 0.6}, {0.0, 0.0, 60.0 * units::kRpm});
+  s.channels.Set("rotary_speed_reference", sim::Signal::Table({0.0, 0.1, 0.6}, {0.0, 0.0, 60.0 * units::kRpm}));
   // The target is the response of the loop with the true gains, sampled at the controller's instants.
   const std::vector<double> truth = {2e4, 2e5};
   const TuningResponse reference = SimulateTuningResponse(setup, s, truth);
-  s.has_target = true;
-  s.target = sim::Signal::Table(reference.t, reference.measurement);
+  s.channels.Set(kTargetChannel, sim::Signal::Table(reference.t, reference.measurement));
   const auto model = MakeTuningModel(setup, s);
 
   solvers::LeastSquaresProblem problem;
@@ -254,4 +256,4 @@ TEST_CASE("Tuning scenarios reject what they cannot simulate", "[tune][errors]")
 }
 
 }  // namespace
-}  // namespace derrick::app
+}  // namespace derrick::solvers

@@ -1,6 +1,6 @@
 // The closed speed loop of a tuning scenario, templated on the scalar so that Ceres differentiates
 // the whole simulation with respect to the gains (DESIGN.md §3–4). This translation unit holds the
-// Jet instantiation of every controller and both plants; keep it the only one.
+// Jet instantiation of every controller (lib/loop's factory) and both plants; keep it the only one.
 
 #include <algorithm>
 #include <cmath>
@@ -14,14 +14,16 @@
 #include "derrick/loop/controller_factory.h"
 #include "derrick/loop/envelope_check.h"
 #include "derrick/loop/speed_loop.h"
-#include "tune/tuning_scenario.h"
+#include "derrick/solvers/closed_loop_residual.h"
 
-namespace derrick::app {
+namespace derrick::solvers {
 namespace {
 
 using loop::BasicLoopController;
 using loop::GainValues;
 using loop::kRunawayFactor;
+using loop::LoopContext;
+using loop::LoopKind;
 using loop::MakeController;
 
 // Divergence guard for the state vector: far above any physical torque (1e5 N·m), speed or position.
@@ -65,7 +67,7 @@ RotationalPlant<T> MakeRotationalPlant(const TuningLoopSetup& setup, const Tunin
                                                            setup.ideal_actuator);
 }
 
-LoopContext ContextOf(const TuningLoopSetup& setup, const TuningScenario& s, const RigSpec& design_rig) {
+LoopContext ContextOf(const TuningLoopSetup& setup, const TuningScenario& s, const model::RigConfig& design_rig) {
   return LoopContext{setup.kind, s.sample_time, setup.torque_max, &design_rig, kRotationalElements + 1};
 }
 
@@ -85,6 +87,11 @@ class TuningLoop final {
         top_travel_limit_(envelope.top_travel_limit),
         loop_(std::move(controller), s.sample_time),
         s_(s),
+        reference_(ChannelOf(s, ReferenceChannel(kKind))),
+        disturbance_(ChannelOf(s, DisturbanceChannel(kKind))),
+        hook_speed_(ChannelOf(s, loop::kHookSpeed)),
+        rock_stiffness_(ChannelOf(s, loop::kRockStiffness)),
+        target_(s.channels.Has(kTargetChannel) ? &ChannelOf(s, kTargetChannel) : nullptr),
         h_(s.sample_time),
         sqrt_h_(std::sqrt(s.sample_time)),
         sqrt_effort_(std::sqrt(s.effort_weight * s.sample_time) / torque_max),
@@ -95,15 +102,15 @@ class TuningLoop final {
         write_measurement_(write_measurement) {}
 
   void Exogenous(int64_t, double t, Input& u) {
-    u.disturbance = T(s_.disturbance(t));
+    u.disturbance = T(disturbance_(t));
     if constexpr (!std::is_same_v<Plant, model::HoistPlant<T>>) {
-      u.hook_speed = T(s_.hook_speed(t));
-      u.rock_stiffness = T(s_.rock_stiffness(t));
+      u.hook_speed = T(hook_speed_(t));
+      u.rock_stiffness = T(rock_stiffness_(t));
     }
   }
 
   void Sample(int64_t, double t, const State& x, Input& u) {
-    const double r = s_.reference(t);
+    const double r = reference_(t);
     const T& y = x[3];  // hook speed [τA τ̇A x v], top-drive speed [τA τ̇A φr ωr …]
     // Outside the rig's envelope (issue 13, item 14) the gains are no candidate, however low the
     // ISE: the step that led here is rejected (a DivergenceError is a failed evaluation).
@@ -144,7 +151,7 @@ class TuningLoop final {
   void Log(int64_t, double, const State&, const Input&) {}
 
   // What y should follow: the reference, or the target response when the scenario has one.
-  double Tracked(double r, double t) const { return s_.has_target ? s_.target(t) : r; }
+  double Tracked(double r, double t) const { return target_ ? (*target_)(t) : r; }
 
   void Finish() {
     if (response_) response_->performance = accumulator_.Result();
@@ -154,7 +161,12 @@ class TuningLoop final {
   const Plant& plant_;
   double max_speed_, top_travel_limit_;
   loop::SpeedLoop<T, BasicLoopController<T>> loop_;
+  static constexpr LoopKind kKind =
+      std::is_same_v<Plant, model::HoistPlant<T>> ? LoopKind::kVertical : LoopKind::kRotational;
   const TuningScenario& s_;
+  // The channels, resolved once: Exogenous runs every plant step.
+  const sim::Signal &reference_, &disturbance_, &hook_speed_, &rock_stiffness_;
+  const sim::Signal* target_;
   double h_, sqrt_h_, sqrt_effort_;
   const model::HoistPlant<T>* feedforward_;
   T* residuals_;
@@ -165,11 +177,12 @@ class TuningLoop final {
   metrics::PerformanceAccumulator accumulator_;
 };
 
+// Runs the scenario's closed loop; a divergence (or a step out of the rig's envelope) is its outcome.
 template <typename T>
-void RunScenario(const TuningLoopSetup& setup, const TuningScenario& s, const T* tuned, T* residuals,
-                 TuningResponse* response, bool write_measurement = false) {
+sim::SimulationOutcome RunScenario(const TuningLoopSetup& setup, const TuningScenario& s, const T* tuned, T* residuals,
+                                   TuningResponse* response, bool write_measurement = false) {
   // The controller is designed on the nominal rig at this scenario's pipe count.
-  RigSpec design_rig = setup.rig;
+  model::RigConfig design_rig = setup.rig;
   design_rig.pipes = s.pipes;
   const LoopContext context = ContextOf(setup, s, design_rig);
   const GainValues<T> gains(setup.controller, setup.tuned, tuned);
@@ -186,8 +199,9 @@ void RunScenario(const TuningLoopSetup& setup, const TuningScenario& s, const T*
                               write_measurement, setup.rig.params);
     typename Plant::State x = plant.RestingState(T(s.initial_position), T(0.0));
     typename Plant::Input u{design.StaticMotorTorque(T(s.initial_position), T(0.0)), T(0.0), T(0.0)};
-    sim::Simulate(plant, clock, loop, x, u, kStateBound);
+    const sim::SimulationOutcome outcome = sim::TrySimulate(plant, clock, loop, x, u, kStateBound);
     loop.Finish();
+    return outcome;
   } else {
     const auto plant = MakeRotationalPlant<T>(setup, s);
     using Plant = RotationalPlant<T>;
@@ -196,8 +210,9 @@ void RunScenario(const TuningLoopSetup& setup, const TuningScenario& s, const T*
     typename Plant::State x = Plant::State::Zero();
     typename Plant::Input u{T(0.0), T(0.0), T(0.0), T(0.0),
                             s.on_bottom ? model::BitContact::kOnBottom : model::BitContact::kOffBottom};
-    sim::Simulate(plant, clock, loop, x, u, kStateBound);
+    const sim::SimulationOutcome outcome = sim::TrySimulate(plant, clock, loop, x, u, kStateBound);
     loop.Finish();
+    return outcome;
   }
 }
 
@@ -213,17 +228,15 @@ struct ScenarioResiduals {
     // parameter. Residual-only trials are mostly rejected steps, which the outputs never need.
     bool record = false;
     if constexpr (!std::is_same_v<T, double>) record = memo && tuned[0].v.any();
-    if (!record) {
-      RunScenario<T>(setup, scenario, tuned, residuals, nullptr, measurement);
-      return true;
-    }
+    // A diverged point is a failed evaluation: the solver rejects the step (residual_model.h).
+    if (!record) return static_cast<bool>(RunScenario<T>(setup, scenario, tuned, residuals, nullptr, measurement));
     // Reserved: the step loop then appends without reallocating.
     const size_t rows = static_cast<size_t>(std::llround(scenario.duration / scenario.sample_time)) + 1;
     TuningResponse response;
     for (std::vector<double>* v : {&response.t, &response.reference, &response.measurement, &response.command}) {
       v->reserve(rows);
     }
-    RunScenario<T>(setup, scenario, tuned, residuals, &response, measurement);
+    if (!RunScenario<T>(setup, scenario, tuned, residuals, &response, measurement)) return false;
     std::vector<double> values;
     for (size_t i = 0; i < setup.tuned.size(); ++i) values.push_back(ValueOf(tuned[i]));
     memo->Record(std::move(values), std::move(response));
@@ -232,6 +245,20 @@ struct ScenarioResiduals {
 };
 
 }  // namespace
+
+loop::Channel ReferenceChannel(LoopKind kind) {
+  return kind == LoopKind::kVertical ? loop::kHookSpeedReference : loop::kRotaryReference;
+}
+
+loop::Channel DisturbanceChannel(LoopKind kind) {
+  return kind == LoopKind::kVertical ? loop::kVerticalDisturbance : loop::kRotationalDisturbance;
+}
+
+const sim::Signal& ChannelOf(const TuningScenario& s, const std::string& name) {
+  static const sim::Signal kZero = sim::Signal::Constant(0.0);
+  const int i = s.channels.Index(name);
+  return i >= 0 ? s.channels.signals()[i] : kZero;
+}
 
 int NumTuningResiduals(const TuningScenario& s) {
   const int errors = ErrorResiduals(s);
@@ -272,7 +299,7 @@ std::optional<TuningResponse> ResponseMemo::Find(const std::vector<double>& tune
   return std::nullopt;
 }
 
-std::unique_ptr<solvers::ResidualModel> MakeTuningModel(const TuningLoopSetup& setup, const TuningScenario& scenario,
+std::unique_ptr<ResidualModel> MakeTuningModel(const TuningLoopSetup& setup, const TuningScenario& scenario,
                                                         std::shared_ptr<ResponseMemo> memo) {
   if (setup.kind == LoopKind::kRotational && (scenario.mass_factor != 1.0 || scenario.friction_factor != 1.0)) {
     throw InputError("scenario '" + scenario.name +
@@ -281,15 +308,15 @@ std::unique_ptr<solvers::ResidualModel> MakeTuningModel(const TuningLoopSetup& s
   const int residuals = NumTuningResiduals(scenario);
   if (residuals <= 0) throw InputError("scenario '" + scenario.name + "': analysis_from leaves no sample to tune on");
   ClockOf(scenario);
-  return std::make_unique<solvers::ResidualModelOf<ScenarioResiduals>>(
+  return std::make_unique<ResidualModelOf<ScenarioResiduals>>(
       ScenarioResiduals{setup, scenario, false, std::move(memo)}, static_cast<int>(setup.tuned.size()), residuals);
 }
 
-std::unique_ptr<solvers::ResidualModel> MakeResponseModel(const TuningLoopSetup& setup, const TuningScenario& scenario) {
+std::unique_ptr<ResidualModel> MakeResponseModel(const TuningLoopSetup& setup, const TuningScenario& scenario) {
   TuningScenario s = scenario;
   s.analysis_from = 0.0;
   s.effort_weight = 0.0;
-  return std::make_unique<solvers::ResidualModelOf<ScenarioResiduals>>(ScenarioResiduals{setup, s, true, nullptr},
+  return std::make_unique<ResidualModelOf<ScenarioResiduals>>(ScenarioResiduals{setup, s, true, nullptr},
                                                                       static_cast<int>(setup.tuned.size()),
                                                                       ErrorResiduals(s));
 }
@@ -297,8 +324,8 @@ std::unique_ptr<solvers::ResidualModel> MakeResponseModel(const TuningLoopSetup&
 TuningResponse SimulateTuningResponse(const TuningLoopSetup& setup, const TuningScenario& scenario,
                                       const std::vector<double>& tuned_values) {
   TuningResponse response;
-  RunScenario<double>(setup, scenario, tuned_values.data(), nullptr, &response);
+  RunScenario<double>(setup, scenario, tuned_values.data(), nullptr, &response).ThrowIfDiverged();
   return response;
 }
 
-}  // namespace derrick::app
+}  // namespace derrick::solvers

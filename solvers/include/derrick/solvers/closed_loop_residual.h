@@ -7,16 +7,24 @@
 #include <string>
 #include <vector>
 
+#include "derrick/loop/controller_config.h"
+#include "derrick/loop/plant_channels.h"
 #include "derrick/metrics/performance.h"
-#include "derrick/sim/signal.h"
+#include "derrick/model/rig_config.h"
+#include "derrick/sim/scenario.h"
 #include "derrick/solvers/residual_model.h"
-#include "job/rig_spec.h"
-#include "job/controller_spec.h"
 
-namespace derrick::app {
+// The closed speed loop of a tuning scenario as a residual model (DESIGN.md §3–4): the controller
+// of lib/loop's factory in the loop with the hoist or the torsional string, simulated in double
+// and in Jets, so the solver differentiates the whole simulation with respect to the gains.
+
+namespace derrick::solvers {
 
 /// One operating point of a tuning job: a closed speed loop (the drawworks on the hoist, or the top
-/// drive on the torsional string) driven by a reference and a disturbance, as data.
+/// drive on the torsional string) driven by the channels of a sim::Scenario, named as a simulate
+/// job names them (loop::kChannels): hook_speed_reference and vertical_disturbance for the vertical
+/// loop; rotary_speed_reference, rotational_disturbance, hook_speed and rock_stiffness for the
+/// rotational one. So the scenario a tune was tuned on is the [scenario] of a simulate job.
 struct TuningScenario {
   std::string name;
   double duration = 2.0;      ///< s
@@ -27,26 +35,35 @@ struct TuningScenario {
   /// Plant-only factors for robust tuning: the true hook mass (mpipes + mT) or string inertias, and
   /// the true mud friction or viscous damping, relative to the model the controller was designed on.
   double mass_factor = 1.0, friction_factor = 1.0;
-  sim::Signal reference;      ///< hook speed (m/s, positive down) or top-drive speed (rad/s)
-  /// The response the loop should have (model-reference tuning, Simulink Design Optimization's
-  /// "track reference signal"): when set, the tuned error is target − y instead of reference − y.
-  bool has_target = false;
-  sim::Signal target;
-  sim::Signal disturbance;    ///< Dv (N, positive down) or Dr (N·m on the top drive)
-  sim::Signal hook_speed;     ///< rotational: v (m/s), sets the depth of cut
-  sim::Signal rock_stiffness; ///< rotational: ε (Pa); 0 with off_bottom
+  /// The loop's channels; absent ones are 0. Besides the plant's, "target": the response the loop
+  /// should have (model-reference tuning, Simulink Design Optimization's "track reference
+  /// signal"): when set, the tuned error is target − y instead of reference − y.
+  sim::Scenario channels;
   bool on_bottom = false;     ///< rotational: the bit touches the rock
   double initial_position = 0.0;  ///< vertical: hook position x(0), m
   double weight = 1.0;        ///< of this scenario's ISE in the total cost
   double effort_weight = 0.0; ///< ρ of ρ·∫(u/u_max)² dt added to the cost, (m/s)² or (rad/s)²
 };
 
+/// The channel name of the model-reference target.
+inline constexpr const char* kTargetChannel = "target";
+
+/// The reference channel of a loop: hook_speed_reference or rotary_speed_reference.
+loop::Channel ReferenceChannel(loop::LoopKind kind);
+/// The disturbance channel of a loop: vertical_disturbance or rotational_disturbance.
+loop::Channel DisturbanceChannel(loop::LoopKind kind);
+/// The scenario's signal on `name`, or the zero signal when it has none.
+const sim::Signal& ChannelOf(const TuningScenario& s, const std::string& name);
+inline const sim::Signal& ChannelOf(const TuningScenario& s, loop::Channel c) {
+  return ChannelOf(s, std::string(loop::kChannels[c].name));
+}
+
 /// What every scenario of a job shares: the loop, the rig, the controller and which of its keys are tuned.
 struct TuningLoopSetup {
-  LoopKind kind = LoopKind::kVertical;
-  RigSpec rig;
+  loop::LoopKind kind = loop::LoopKind::kVertical;
+  model::RigConfig rig;
   bool ideal_actuator = false;
-  ControllerSpec controller;
+  loop::ControllerConfig controller;
   std::vector<std::string> tuned;  ///< controller keys, in parameter-vector order
   double torque_max = 0;           ///< N.m, resolved
 };
@@ -87,16 +104,16 @@ int NumTuningResiduals(const TuningScenario& s);
 /// The scenario as a residual model over the tuned keys (double and Jet). Throws InputError for a
 /// scenario that cannot be built (sample time not a multiple of dt, a controller the design rejects).
 /// With a memo, every Jacobian pass also records its response there.
-std::unique_ptr<solvers::ResidualModel> MakeTuningModel(const TuningLoopSetup& setup, const TuningScenario& scenario,
+std::unique_ptr<ResidualModel> MakeTuningModel(const TuningLoopSetup& setup, const TuningScenario& scenario,
                                                         std::shared_ptr<ResponseMemo> memo = nullptr);
 
 /// The scenario's sampled response y_k at every controller sample t_k = k·h from t = 0 (for the
 /// step-response requirement tuners, which take the response, not residuals).
-std::unique_ptr<solvers::ResidualModel> MakeResponseModel(const TuningLoopSetup& setup, const TuningScenario& scenario);
+std::unique_ptr<ResidualModel> MakeResponseModel(const TuningLoopSetup& setup, const TuningScenario& scenario);
 
 /// Simulates the scenario in double with the given tuned values and records the response.
 /// Throws DivergenceError if it diverges.
 TuningResponse SimulateTuningResponse(const TuningLoopSetup& setup, const TuningScenario& scenario,
                                       const std::vector<double>& tuned_values);
 
-}  // namespace derrick::app
+}  // namespace derrick::solvers
