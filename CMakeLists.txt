@@ -21,6 +21,10 @@ if(CCACHE_PROGRAM)
 endif()
 
 include(GNUInstallDirs)
+# Find modules for the dependencies without a CMake package (Ipopt, matio, CHOLMOD); they are
+# installed with the package too, so the build and every consumer resolve the same target names.
+list(PREPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(cmake/derrick_export_library.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Ceres is needed by the solvers and by the tests that differentiate through the models with ceres::Jet.
@@ -65,7 +69,9 @@ if(DERRICK_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# --- install and export a CMake package: find_package(derrick) then link derrick::core ---
+# --- install and export a CMake package: find_package(derrick), then link derrick::core,
+# derrick::solvers, derrick::identification or derrick::estimators (one export set, installed by the
+# library folders; cmake/derrickConfig.cmake.in finds their dependencies again) ---
 include(CMakePackageConfigHelpers)
 install(EXPORT derrickTargets NAMESPACE derrick:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/derrick)
 configure_package_config_file(cmake/derrickConfig.cmake.in
@@ -75,4 +81,9 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/derrickConfigVersio
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/derrickConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/derrickConfigVersion.cmake
+              cmake/FindIpopt.cmake cmake/FindMatio.cmake cmake/FindCHOLMOD.cmake
+              cmake/derrick_pkg_config_find.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/derrick)
+# The example job files, for users of the installed program. The few that name a data file by a
+# path relative to the job file (../../shared/data, ../out) run as they are only from a checkout.
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/derrick/examples)

@@ -1,9 +1,8 @@
 # derrick::estimators: observers of the torsional drill string (bit speed, 7.2.1), the rock-stiffness
 # and torque-on-bit estimators (7.2.2), and their gain syntheses (binomial, pole placement, Kalman).
-# Build tree only, like solvers and identification (dense and sparse Eigen; no other dependency).
+# Installed as derrick::estimators (dense and sparse Eigen; no other dependency).
 file(GLOB_RECURSE DERRICK_ESTIMATORS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 add_library(derrick_estimators STATIC ${DERRICK_ESTIMATORS_SOURCES})
-add_library(derrick::estimators ALIAS derrick_estimators)
-target_include_directories(derrick_estimators PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+derrick_export_library(derrick_estimators estimators)
 target_link_libraries(derrick_estimators PUBLIC derrick_core)
 target_compile_options(derrick_estimators PRIVATE -Wall -Wextra)

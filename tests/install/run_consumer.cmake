@@ -1,11 +1,13 @@
 # Run with cmake -P (see tests.cmake). Inputs:
 #   SRC   tests/install (holds consumer/)        BIN   the derrick build tree to install
-#   WORK  scratch directory (wiped first)        GENERATOR, MAKE_PROGRAM, CXX_COMPILER, BUILD_TYPE,
-#   CXX_FLAGS, EXE_LINKER_FLAGS: how the derrick tree was built   EXPECTED_VERSION: PROJECT_VERSION
+#   WORK  scratch directory (wiped first)        SOURCE_DIR   the derrick source tree
+#   GENERATOR, MAKE_PROGRAM, CXX_COMPILER, CXX_COMPILER_LAUNCHER, BUILD_TYPE, CXX_FLAGS,
+#   EXE_LINKER_FLAGS: how the derrick tree was built   EXPECTED_VERSION: PROJECT_VERSION
+#   BINDIR, LIBDIR, INCLUDEDIR, DATADIR: the tree's CMAKE_INSTALL_* directories, relative to the prefix
 # Every step must succeed; the first failure stops the test with its output.
 cmake_minimum_required(VERSION 3.20)
 
-foreach(var SRC BIN WORK GENERATOR CXX_COMPILER EXPECTED_VERSION)
+foreach(var SRC BIN WORK SOURCE_DIR GENERATOR CXX_COMPILER EXPECTED_VERSION BINDIR LIBDIR INCLUDEDIR DATADIR)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
     message(FATAL_ERROR "run_consumer.cmake: -D${var}=... is required")
   endif()
@@ -18,7 +20,7 @@ file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 
 function(step name)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+  execute_process(COMMAND ${ARGN} WORKING_DIRECTORY "${WORK}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
   if(NOT rc EQUAL 0)
     string(REPLACE ";" " " cmdline "${ARGN}")
     message(FATAL_ERROR "install test: ${name} failed (${rc})\n  ${cmdline}\n${out}")
@@ -26,14 +28,51 @@ function(step name)
   message(STATUS "install test: ${name} ok")
 endfunction()
 
+# Every file of `from` (relative paths matching `pattern`) must be under `to`.
+function(expect_copies what from to pattern)
+  file(GLOB_RECURSE files RELATIVE "${from}" "${from}/${pattern}")
+  if(NOT files)
+    message(FATAL_ERROR "install test: no ${what} found in ${from}")
+  endif()
+  foreach(f ${files})
+    if(NOT EXISTS "${to}/${f}")
+      message(FATAL_ERROR "install test: ${what} ${f} is not installed in ${to}")
+    endif()
+  endforeach()
+  list(LENGTH files n)
+  message(STATUS "install test: ${n} ${what} installed")
+endfunction()
+
 step("cmake --install" ${CMAKE_COMMAND} --install "${BIN}" --prefix "${prefix}")
 # The program installs as `derrick` (not the build tree's derrick_cli), and runs from the prefix.
 if(EXISTS "${BIN}/apps/derrick_cli")
-  if(EXISTS "${prefix}/bin/derrick_cli" OR NOT EXISTS "${prefix}/bin/derrick")
-    message(FATAL_ERROR "install test: the program must install as bin/derrick")
+  if(EXISTS "${prefix}/${BINDIR}/derrick_cli" OR NOT EXISTS "${prefix}/${BINDIR}/derrick")
+    message(FATAL_ERROR "install test: the program must install as ${BINDIR}/derrick")
   endif()
-  step("run the installed program" "${prefix}/bin/derrick" --help)
+  step("run the installed program" "${prefix}/${BINDIR}/derrick" --help)
 endif()
+expect_copies("example job files" "${SOURCE_DIR}/examples" "${prefix}/${DATADIR}/derrick/examples" "*")
+foreach(library lib solvers identification estimators)
+  expect_copies("${library} headers" "${SOURCE_DIR}/${library}/include" "${prefix}/${INCLUDEDIR}" "*.h")
+endforeach()
+
+# The exported targets must name their dependencies by target, for the package config to find on
+# the consumer's machine: an absolute path (a found library such as /usr/lib/.../libmatio.so, or
+# an include directory in the source tree) would tie the package to the machine that built it.
+file(GLOB exported "${prefix}/${LIBDIR}/cmake/derrick/derrickTargets*.cmake")
+if(NOT exported)
+  message(FATAL_ERROR "install test: no derrickTargets*.cmake under ${prefix}/${LIBDIR}/cmake/derrick")
+endif()
+foreach(f ${exported})
+  # A property value ("a;b;$<LINK_ONLY:c>") with an item that starts with '/'; read as one string,
+  # since a line split into a CMake list would lose the ';' before the item.
+  file(READ "${f}" text)
+  string(REGEX MATCH "  (INTERFACE|IMPORTED)_[A-Z_]+ \"([^\"\n]*[;:>])?/[^\"\n]*" absolute "${text}")
+  if(absolute)
+    message(FATAL_ERROR "install test: ${f} names an absolute path:\n${absolute}")
+  endif()
+endforeach()
+message(STATUS "install test: the exported targets name no absolute path")
 
 set(configure_args
   -S "${SRC}/consumer" -B "${consumer_bin}" -G "${GENERATOR}"
@@ -47,6 +86,9 @@ set(configure_args
 if(MAKE_PROGRAM)
   list(APPEND configure_args "-DCMAKE_MAKE_PROGRAM=${MAKE_PROGRAM}")
 endif()
+if(CXX_COMPILER_LAUNCHER)
+  list(APPEND configure_args "-DCMAKE_CXX_COMPILER_LAUNCHER=${CXX_COMPILER_LAUNCHER}")
+endif()
 if(BUILD_TYPE)
   list(APPEND configure_args "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}")
 endif()
@@ -58,4 +100,6 @@ if(EXE_LINKER_FLAGS)
 endif()
 step("configure consumer" ${CMAKE_COMMAND} ${configure_args})
 step("build consumer" ${CMAKE_COMMAND} --build "${consumer_bin}")
-step("run consumer" "${consumer_bin}/derrick_consumer")
+foreach(library core solvers identification estimators)
+  step("run ${library}_consumer" "${consumer_bin}/${library}_consumer")
+endforeach()

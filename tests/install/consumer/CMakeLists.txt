@@ -16,9 +16,12 @@ endif()
 if(DEFINED EXPECTED_VERSION AND NOT derrick_VERSION VERSION_EQUAL EXPECTED_VERSION)
   message(FATAL_ERROR "derrick_VERSION is '${derrick_VERSION}', expected ${EXPECTED_VERSION}")
 endif()
-if(NOT TARGET derrick::core)
-  message(FATAL_ERROR "find_package(derrick) did not define derrick::core")
-endif()
-
-add_executable(derrick_consumer main.cc)
-target_link_libraries(derrick_consumer PRIVATE derrick::core)
+foreach(library core solvers identification estimators)
+  if(NOT TARGET derrick::${library})
+    message(FATAL_ERROR "find_package(derrick) did not define derrick::${library}")
+  endif()
+  # One program per library, linked to that target alone: its link interface must bring in
+  # everything it needs (derrick::core for all of them, derrick::solvers for identification).
+  add_executable(${library}_consumer ${library}_consumer.cc)
+  target_link_libraries(${library}_consumer PRIVATE derrick::${library})
+endforeach()
