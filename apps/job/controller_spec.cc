@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "derrick/input_error.h"
+#include "derrick/number_format.h"
 #include "job/model_json.h"
 #include "derrick/loop/controller_factory.h"
 
@@ -45,9 +46,42 @@ TypeKeys KeysOf(const std::string& type) {
   return {};
 }
 
+// [...schedule]: the gains at the rig's pipe count, interpolated linearly between the operating
+// points a scheduled tune wrote (exact at each of them), and refused outside their range.
+void ReadSchedule(const JobTable& t, const std::vector<std::string>& tunable, const RigSpec* rig, ControllerSpec& s) {
+  const auto schedule = t.OptionalTable("schedule");
+  if (!schedule) return;
+  if (!rig) {
+    schedule->Fail({}, "a gain schedule is run by simulate at its rig's pipe count; a tune's [controller] takes gains");
+  }
+  const std::vector<double> pipes = schedule->Numbers("pipes");
+  if (pipes.size() < 2) schedule->Fail("pipes", "a schedule needs at least two operating points");
+  for (size_t i = 1; i < pipes.size(); ++i) {
+    if (!(pipes[i] > pipes[i - 1])) schedule->Fail("pipes", "must be strictly increasing");
+  }
+  const double p = rig->pipes;
+  if (p < pipes.front() || p > pipes.back()) {
+    schedule->Fail("pipes", "the rig's pipes = " + FormatNumber(p, 6) + " is outside the schedule's range [" +
+                                FormatNumber(pipes.front(), 6) + ", " + FormatNumber(pipes.back(), 6) + "]");
+  }
+  size_t i = 0;
+  while (i + 2 < pipes.size() && p > pipes[i + 1]) ++i;
+  const double w = (p - pipes[i]) / (pipes[i + 1] - pipes[i]);
+  for (const std::string& key : schedule->Keys()) {
+    if (key == "pipes") continue;
+    if (std::find(tunable.begin(), tunable.end(), key) == tunable.end()) {
+      schedule->Fail(key, "is not a gain of a '" + s.type + "' controller");
+    }
+    if (t.Has(key)) schedule->Fail(key, "is both a fixed gain of the controller and scheduled");
+    const std::vector<double> v = schedule->Numbers(key);
+    if (v.size() != pipes.size()) schedule->Fail(key, "needs one value per operating point in pipes");
+    s.numbers[key] = w == 0.0 ? v[i] : (w == 1.0 ? v[i + 1] : (1.0 - w) * v[i] + w * v[i + 1]);
+  }
+}
+
 }  // namespace
 
-ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind) {
+ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind, const RigSpec* scheduled_on) {
   ControllerSpec s;
   s.kind = kind;
   s.type = t.Choice("type", {"none", "pi", "cpid", "adrc", "lsc", "fel1", "fel2", "smc", "soft_torque"}, "pi");
@@ -60,7 +94,8 @@ ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind) {
   for (const std::string& k : keys.numbers) {
     if (t.Has(k)) s.numbers[k] = t.Number(k);
   }
-  if (s.type == "pi" && !t.Has("kp")) t.Fail({}, "missing required key 'kp'");
+  ReadSchedule(t, TunableKeys(s.type), scheduled_on, s);
+  if (s.type == "pi" && !s.numbers.count("kp")) t.Fail({}, "missing required key 'kp'");
   for (const std::string& k : keys.strings) {
     if (!t.Has(k)) continue;
     if (k == "anti_windup") s.strings[k] = t.Choice(k, {"clamping", "back_calculation", "none"}, "clamping");

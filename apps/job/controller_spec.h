@@ -20,7 +20,9 @@ using loop::LoopContext;
 using loop::LoopKind;
 using ControllerSpec = loop::ControllerConfig;
 
-ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind);
+/// Reads one controller table. With `scheduled_on` (simulate), a [<table>.schedule] of gains per
+/// pipe count (what a scheduled tune writes) is resolved at that rig's pipe count.
+ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind, const RigSpec* scheduled_on = nullptr);
 /// What the design of a controller says about its loop, for summary.json: for LSC the gain and
 /// phase margins and crossovers of the continuous loop K·G and of the sampled loop (5.1.3); null
 /// for controllers without a linear design model.

@@ -234,11 +234,11 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   const auto compare = root.OptionalTable("compare");
   auto read_loop = [&](const std::string& loop, LoopKind kind, std::vector<ControllerSpec>& out) {
     if (controller) {
-      if (const auto t = controller->OptionalTable(loop)) out.push_back(ReadControllerSpec(*t, kind));
+      if (const auto t = controller->OptionalTable(loop)) out.push_back(ReadControllerSpec(*t, kind, &s.rig));
     }
     if (compare && compare->Has(loop)) {
       out.clear();
-      for (const JobTable& t : compare->TableArray(loop)) out.push_back(ReadControllerSpec(t, kind));
+      for (const JobTable& t : compare->TableArray(loop)) out.push_back(ReadControllerSpec(t, kind, &s.rig));
       if (out.empty()) compare->Fail(loop, "needs at least one [[compare." + loop + "]] entry");
     }
     out.erase(std::remove_if(out.begin(), out.end(), [](const ControllerSpec& c) { return c.type == "none"; }),

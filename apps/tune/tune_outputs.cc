@@ -187,21 +187,35 @@ std::string TunedToml(const TuneSpec& spec, const std::vector<std::string>& gain
   std::ostringstream os;
   os << "# Tuned by `derrick tune` (job '" << spec.name << "'). Paste into a simulate job.\n";
   const char* section = spec.setup.kind == LoopKind::kVertical ? "controller.drawworks" : "controller.top_drive";
-  for (size_t g = 0; g < values.size(); ++g) {
-    if (values.size() > 1) os << "\n# operating point " << gain_set_names[g] << "\n";
-    os << "[" << section << "]\n";
-    os << "type = \"" << spec.setup.controller.type << "\"\n";
-    if (!spec.setup.controller.preset.empty()) os << "preset = \"" << spec.setup.controller.preset << "\"\n";
-    // The job's own fixed keys stay as they were, so the pasted section builds the same controller.
-    for (const auto& [k, v] : spec.setup.controller.numbers) {
-      if (std::find(spec.setup.tuned.begin(), spec.setup.tuned.end(), k) == spec.setup.tuned.end()) {
-        os << k << " = " << FormatNumber(v, 17) << "\n";
-      }
+  os << "[" << section << "]\n";
+  os << "type = \"" << spec.setup.controller.type << "\"\n";
+  if (!spec.setup.controller.preset.empty()) os << "preset = \"" << spec.setup.controller.preset << "\"\n";
+  // The job's own fixed keys stay as they were, so the pasted section builds the same controller.
+  for (const auto& [k, v] : spec.setup.controller.numbers) {
+    if (std::find(spec.setup.tuned.begin(), spec.setup.tuned.end(), k) == spec.setup.tuned.end()) {
+      os << k << " = " << FormatNumber(v, 17) << "\n";
     }
-    for (const auto& [k, v] : spec.setup.controller.strings) os << k << " = \"" << v << "\"\n";
+  }
+  for (const auto& [k, v] : spec.setup.controller.strings) os << k << " = \"" << v << "\"\n";
+  if (values.size() == 1) {
     for (size_t i = 0; i < spec.setup.tuned.size(); ++i) {
-      os << spec.setup.tuned[i] << " = " << FormatNumber(values[g][i], 17) << "\n";
+      os << spec.setup.tuned[i] << " = " << FormatNumber(values[0][i], 17) << "\n";
     }
+    return os.str();
+  }
+  // A gain schedule: one value per operating point, which simulate interpolates at its rig's pipe
+  // count (job/controller_spec.h), exact at each point.
+  auto list = [&](auto value_at) {
+    std::string out = "[";
+    for (size_t g = 0; g < values.size(); ++g) out += (g ? ", " : "") + FormatNumber(value_at(g), 17);
+    return out + "]";
+  };
+  os << "\n# The gain schedule of operating points " << gain_set_names.front() << " ... " << gain_set_names.back()
+     << ", interpolated linearly in the rig's pipes.\n";
+  os << "[" << section << ".schedule]\n";
+  os << "pipes = " << list([&](size_t g) { return spec.schedule_pipes[g]; }) << "\n";
+  for (size_t i = 0; i < spec.setup.tuned.size(); ++i) {
+    os << spec.setup.tuned[i] << " = " << list([&](size_t g) { return values[g][i]; }) << "\n";
   }
   return os.str();
 }

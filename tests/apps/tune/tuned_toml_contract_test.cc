@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -103,6 +104,82 @@ on_bottom = 0
   const Seam s = RunSeam("tune_rotational_cpid.toml", job, "rotary_loop", "ise_(rad/s)^2.s");
   INFO("tune " << s.tune_ise << ", solver " << s.tune_cost << ", simulate " << s.simulate_ise);
   CHECK(s.simulate_ise == Approx(s.tune_ise).epsilon(1e-12).margin(0));
+}
+
+TEST_CASE("the tuned.toml of a scheduled tune is one gain schedule that simulate runs at its rig's pipe count",
+          "[tune][simulate][contract][schedule]") {
+  // A small schedule (three operating points, two iterations): what matters is the seam, not the optimum.
+  const std::string tune_job = R"(name = "scheduled_seam"
+[rig]
+preset = "field"
+pipes = 100
+[rig.override]
+actuator_wn = 1.0e4
+[tune]
+loop = "vertical"
+table = "appendix_b"
+max_iterations = 2
+dt = 1e-5
+sample_time = 1e-4
+[controller]
+type = "cpid"
+preset = "field_initial"
+[[scenario]]
+name = "trip"
+duration = 0.2
+initial_hook_position = "-50 ft"
+reference = { type = "table", time = [0.0, 0.05, 0.15], value = [0, 0, -40.5], unit = "ft/min" }
+disturbance = { type = "sine", amplitude = 2.0e4, frequency = 1.0 }
+[schedule]
+pipes = [50, 100, 150]
+smoothness = 1e-12
+)";
+  TempDir tmp;
+  RunOptions o;
+  o.quiet = true;
+  o.plots = PlotFormats::kNone;
+  o.out_dir = tmp.path() / "tune";
+  nlohmann::json tuned;
+  const int tune_exit = RunTuneJob(JobFile::Parse(tune_job, tmp.path() / "scheduled.toml"), o, &tuned);
+  REQUIRE((tune_exit == kExitOk || tune_exit == kExitJobFailed));
+  const std::string pasted = ReadFile(o.out_dir / "tuned.toml");
+  // Valid TOML with one [controller.drawworks] (it held one table per operating point before).
+  CHECK(pasted.find("[controller.drawworks]") == pasted.rfind("[controller.drawworks]"));
+  CHECK(pasted.find("[controller.drawworks.schedule]") != std::string::npos);
+
+  auto simulate_at = [&](double pipes, nlohmann::json* summary) {
+    const std::string job = "name = \"scheduled_at\"\n[rig]\npreset = \"field\"\npipes = " + std::to_string(pipes) +
+                            R"(
+[rig.override]
+actuator_wn = 1.0e4
+[plant]
+type = "hoist"
+initial_hook_position = "-50 ft"
+[simulation]
+dt = 1e-5
+duration = 0.2
+sample_time = 1e-4
+[scenario]
+hook_speed_reference = { type = "table", time = [0.0, 0.05, 0.15], value = [0, 0, -40.5], unit = "ft/min" }
+vertical_disturbance = { type = "sine", amplitude = 2.0e4, frequency = 1.0 }
+)" + pasted;
+    RunOptions so = o;
+    so.out_dir = tmp.path() / ("simulate_" + std::to_string(static_cast<int>(pipes)));
+    return RunSimulateJob(JobFile::Parse(job, tmp.path() / "pasted.toml"), so, summary);
+  };
+  const std::vector<double> points = {50, 100, 150};
+  for (size_t g = 0; g < points.size(); ++g) {
+    nlohmann::json sim;
+    REQUIRE(simulate_at(points[g], &sim) == kExitOk);
+    const double tune_ise = tuned["scenarios"][g]["after"]["ise_(m/s)^2.s"].get<double>();
+    INFO("operating point " << points[g] << " pipes: tune " << tune_ise);
+    CHECK(tuned["scenarios"][g]["pipes"].get<double>() == points[g]);
+    CHECK(sim["cases"][0]["hoist_loop"]["ise"].get<double>() == Approx(tune_ise).epsilon(1e-12).margin(0));
+  }
+  // Between the points the gains are interpolated; outside them the schedule says where it ends.
+  nlohmann::json between;
+  CHECK(simulate_at(75, &between) == kExitOk);
+  CHECK_THROWS_WITH(simulate_at(200, nullptr), Catch::Contains("outside the schedule's range [50, 150]"));
 }
 
 }  // namespace
