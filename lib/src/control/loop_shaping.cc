@@ -85,6 +85,7 @@ lti::TransferFunction LoopShapingCompensator(const LoopShapingParams<double>& p,
   return lti::TransferFunction(num, den);
 }
 
+// The double instantiation of the header's extern template.
 template class LoopShapingController<double>;
 
 }  // namespace derrick::control

@@ -100,4 +100,7 @@ RotationalSmcRanges RotationalRangesFromRig(const model::RigParams& rig, double 
   return r;
 }
 
+// The double instantiation of the header's extern template.
+template class Smc<double>;
+
 }  // namespace derrick::control

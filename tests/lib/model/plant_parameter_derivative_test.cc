@@ -16,6 +16,11 @@ namespace derrick::model {
 namespace {
 
 // The plant's inputs held as set: the derivative is that of the plant alone, not of a controller.
+// The plant contract holds in the scalar the derivatives need, not only in double.
+static_assert(sim::ContinuousPlant<HoistPlant<ceres::Jet<double, 3>>>);
+static_assert(sim::ContinuousPlant<TorsionalPlant<ceres::Jet<double, 3>, 1>>);
+static_assert(!sim::ContinuousPlant<RigParams>);
+
 struct HeldInputs {
   template <class Input>
   void Exogenous(int64_t, double, Input&) {}

@@ -16,6 +16,7 @@ namespace {
 
 // ẋ = a·x: x(t) = x0·e^(a·t), so the time at which |x| crosses a bound is known analytically.
 struct Growth {
+  using Scalar = double;
   using State = Eigen::Matrix<double, 1, 1>;
   struct Input {};
   double a = 1.0;

@@ -16,6 +16,7 @@ namespace {
 
 // Damped oscillator ẍ + 2ζω ẋ + ω² x = 0 with a known closed-form solution.
 struct Oscillator {
+  using Scalar = double;
   using State = Eigen::Vector2d;
   using Input = double;  // an extra force, held
   double w = 3.0, zeta = 0.1;
@@ -92,6 +93,7 @@ TEST_CASE("bad clocks are InputErrors that name the key", "[sim][errors]") {
 
 // An unstable plant ẋ = x·λ: diverges, and the error names the time and the state.
 struct Unstable {
+  using Scalar = double;
   using State = Eigen::Matrix<double, 1, 1>;
   using Input = double;
   int num_states() const { return 1; }

@@ -193,4 +193,8 @@ T RotationalInputGain(const model::TorsionalString<T>& string) {
   return T(1.0) / string.params().ir;
 }
 
+static_assert(LoopController<Adrc<double>, double>, "Adrc implements the loop-controller contract (loop_input.h)");
+// The double instantiation is compiled once, in lib/src/control/adrc.cc.
+extern template class Adrc<double>;
+
 }  // namespace derrick::control

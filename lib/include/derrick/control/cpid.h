@@ -363,4 +363,8 @@ class Cpid final {
   int inner_saturation_ = 0;
 };
 
+static_assert(LoopController<Cpid<double>, double>, "Cpid implements the loop-controller contract (loop_input.h)");
+// The double instantiation is compiled once, in lib/src/control/cpid.cc.
+extern template class Cpid<double>;
+
 }  // namespace derrick::control

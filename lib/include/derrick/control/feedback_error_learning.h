@@ -15,14 +15,6 @@
 
 namespace derrick::control {
 
-/// A speed-loop controller in the sense of loop_input.h: `T Update(const LoopInput<T>&)` returns
-/// the motor torque command, `void Reset()` restores the initial internal state.
-template <class C, typename T>
-concept LoopController = requires(C c, const LoopInput<T>& in) {
-  { c.Update(in) } -> std::convertible_to<T>;
-  c.Reset();
-};
-
 /// The loop signals that can be fed to the network, in the order given by FelOptions::inputs.
 enum class FelSignal {
   kError,          ///< e = r − y (the thesis's first input)

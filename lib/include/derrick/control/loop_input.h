@@ -1,5 +1,7 @@
 #pragma once
 
+#include <concepts>
+
 namespace derrick::control {
 
 /// What a speed-loop controller sees at one sample, in SI. Every controller of chapter 5 (CPID,
@@ -17,6 +19,13 @@ struct LoopInput {
   T measurement;      ///< measured speed y, m/s or rad/s
   T reference_rate;   ///< ṙ, m/s² or rad/s², the shaped reference's derivative (0 if unknown)
   T actuator_torque;  ///< measured motor torque, N·m, for cascaded inner loops and anti-windup
+};
+
+/// The contract above as a concept, static_asserted beside each controller of this folder.
+template <class C, typename T>
+concept LoopController = requires(C controller, const LoopInput<T>& in) {
+  { controller.Update(in) } -> std::convertible_to<T>;
+  controller.Reset();
 };
 
 }  // namespace derrick::control

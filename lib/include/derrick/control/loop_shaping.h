@@ -320,4 +320,8 @@ class LoopShapingController final {
   double low_frequency_sign_ = 1.0;
 };
 
+static_assert(LoopController<LoopShapingController<double>, double>, "LoopShapingController implements the loop-controller contract (loop_input.h)");
+// The double instantiation is compiled once, in lib/src/control/loop_shaping.cc.
+extern template class LoopShapingController<double>;
+
 }  // namespace derrick::control

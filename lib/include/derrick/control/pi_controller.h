@@ -46,4 +46,8 @@ class PiController final {
   T integral_ = T(0.0);
 };
 
+static_assert(LoopController<PiController<double>, double>, "PiController implements the loop-controller contract (loop_input.h)");
+// The double instantiation is compiled once, in lib/src/control/pi_controller.cc.
+extern template class PiController<double>;
+
 }  // namespace derrick::control

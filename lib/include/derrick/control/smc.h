@@ -227,4 +227,8 @@ class Smc final {
   bool primed_ = false;
 };
 
+static_assert(LoopController<Smc<double>, double>, "Smc implements the loop-controller contract (loop_input.h)");
+// The double instantiation is compiled once, in lib/src/control/smc.cc.
+extern template class Smc<double>;
+
 }  // namespace derrick::control

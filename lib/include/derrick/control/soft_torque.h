@@ -125,4 +125,8 @@ class SoftTorqueController final {
   T string_torque_ = T(0.0), torque_prev_ = T(0.0), omega_prev_ = T(0.0);
 };
 
+static_assert(LoopController<SoftTorqueController<double>, double>, "SoftTorqueController implements the loop-controller contract (loop_input.h)");
+// The double instantiation is compiled once, in lib/src/control/soft_torque.cc.
+extern template class SoftTorqueController<double>;
+
 }  // namespace derrick::control

@@ -277,6 +277,11 @@ BasicLoopController<T> MakeController(const GainValues<T>& v, const LoopContext&
   return BasicLoopController<T>();
 }
 
+static_assert(control::LoopController<BasicLoopController<double>, double>);
+static_assert(control::LoopController<HookForceLoop<control::Cpid<double>, double>, double>);
+static_assert(control::LoopController<control::FeedbackErrorLearning<control::Cpid<double>, double>, double>);
+static_assert(control::LoopController<control::FeedbackErrorLearning<control::Adrc<double>, double>, double>);
+
 extern template BasicLoopController<double> MakeController(const GainValues<double>&, const LoopContext&);
 
 }  // namespace derrick::loop

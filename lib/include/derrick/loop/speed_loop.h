@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <optional>
+#include <type_traits>
 #include <utility>
 
 #include "derrick/control/loop_input.h"
@@ -19,6 +20,7 @@ namespace derrick::loop {
 /// the operator chain), else the backward difference (r_k − r_{k−1})/h, and 0 at the first sample,
 /// which has no history (a reference that starts away from zero is not a step at t = 0).
 template <typename T, class Controller>
+  requires control::LoopController<std::remove_reference_t<Controller>, T>
 class SpeedLoop final {
  public:
   SpeedLoop(Controller controller, double sample_time)

@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include "derrick/sim/plant_concept.h"
+
 #include "derrick/model/hoist_plant.h"
 #include "derrick/model/torsional_plant.h"
 
@@ -110,5 +112,10 @@ DrillingPlant<T, kElements> MakeDrillingPlant(const BasicRigParams<P>& p, const 
                                      Actuator<T>(MakeTopDriveActuator<T>(p, ideal_actuators)),
                                      MakeTorsionalString<T>(p, o), MakeBitEnd<T>(p, b));
 }
+
+static_assert(sim::LoggedPlant<DrillingPlant<double>>, "DrillingPlant implements the plant contract (sim/plant_concept.h)");
+static_assert(sim::LoggedPlant<DrillingPlant<double, 1>>);
+// The double instantiation (state size at run time) is compiled once, in lib/src/model/drilling_plant.cc.
+extern template class DrillingPlant<double>;
 
 }  // namespace derrick::model

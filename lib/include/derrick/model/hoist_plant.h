@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include "derrick/sim/plant_concept.h"
+
 #include "derrick/model/actuator.h"
 #include "derrick/model/gearbox.h"
 #include "derrick/model/hook.h"
@@ -102,5 +104,9 @@ HoistPlant<T> MakeHoistPlant(const BasicRigParams<P>& p, double pipes, bool idea
   return HoistPlant<T>(MakeDrawworksActuator<T>(p, ideal_actuator), MakeHookParams<T>(p, pipes), MakeDrumParams<T>(p),
                        T(p.rg));
 }
+
+static_assert(sim::LoggedPlant<HoistPlant<double>>, "HoistPlant implements the plant contract (sim/plant_concept.h)");
+// The double instantiation (state size at run time) is compiled once, in lib/src/model/hoist_plant.cc.
+extern template class HoistPlant<double>;
 
 }  // namespace derrick::model

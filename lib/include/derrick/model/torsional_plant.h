@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 
+#include "derrick/sim/plant_concept.h"
+
 #include "derrick/model/actuator.h"
 #include "derrick/model/drag_bit.h"
 #include "derrick/model/friction.h"
@@ -193,5 +195,10 @@ TorsionalPlant<T, kElements> MakeTorsionalPlant(const BasicRigParams<P>& p, cons
   return TorsionalPlant<T, kElements>(MakeTopDriveActuator<T>(p, ideal_actuator), MakeTorsionalString<T>(p, o),
                                       MakeBitEnd<T>(p, b));
 }
+
+static_assert(sim::LoggedPlant<TorsionalPlant<double>>, "TorsionalPlant implements the plant contract (sim/plant_concept.h)");
+static_assert(sim::LoggedPlant<TorsionalPlant<double, 1>>);
+// The double instantiation (state size at run time) is compiled once, in lib/src/model/torsional_plant.cc.
+extern template class TorsionalPlant<double>;
 
 }  // namespace derrick::model

@@ -7,6 +7,7 @@
 
 #include "derrick/input_error.h"
 #include "derrick/scalar.h"
+#include "derrick/sim/plant_concept.h"
 #include "derrick/sim/rk4.h"
 #include "derrick/sim/simulation_clock.h"
 
@@ -56,7 +57,7 @@ bool DivergedState(const Plant& plant, const typename Plant::State& x, double t,
 /// non-finite state, a state above `state_bound`, or a DivergenceError from the loop) is an
 /// outcome, not an exception, so a solver evaluating simulations rejects the point without an
 /// exception crossing it. The logged rows up to the divergence stay in the loop's log.
-template <class Plant, class Loop>
+template <ContinuousPlant Plant, class Loop>
 SimulationOutcome TrySimulate(const Plant& plant, const SimulationClock& clock, Loop& loop, typename Plant::State& x,
                               typename Plant::Input& u, double state_bound = 1e15) {
   Rk4<Plant> rk4(plant.num_states());
@@ -81,7 +82,7 @@ SimulationOutcome TrySimulate(const Plant& plant, const SimulationClock& clock, 
 }
 
 /// TrySimulate for jobs: throws DivergenceError naming the time and the state when it diverges.
-template <class Plant, class Loop>
+template <ContinuousPlant Plant, class Loop>
 void Simulate(const Plant& plant, const SimulationClock& clock, Loop& loop, typename Plant::State& x,
               typename Plant::Input& u, double state_bound = 1e15) {
   TrySimulate(plant, clock, loop, x, u, state_bound).ThrowIfDiverged();
