@@ -25,6 +25,17 @@ namespace fs = std::filesystem;
 using testing::ReadFile;
 using testing::TempDir;
 
+// The field rig of the tune examples (100 pipes, the fast actuator their gains need), as a job's
+// [rig] with `pipes` pipes.
+std::string FieldRig(double pipes = 100) {
+  return "[rig]\npreset = \"field\"\npipes = " + std::to_string(pipes) + "\n[rig.override]\nactuator_wn = 1.0e4\n";
+}
+
+// A [simulation] of the tune examples' clock: plant step 1e-5 s, controller at 1e-4 s.
+std::string Clock(double duration) {
+  return "[simulation]\ndt = 1e-5\nduration = " + std::to_string(duration) + "\nsample_time = 1e-4\n";
+}
+
 struct Seam {
   double tune_ise;      // summary.scenarios[0].after ISE
   double tune_cost;     // the solver's final Σr², the same quantity as the residuals see it
@@ -55,20 +66,9 @@ Seam RunSeam(const std::string& example, const std::string& simulate_job, const 
 TEST_CASE("tuned.toml of the vertical CPID tune, pasted into simulate, reproduces its ISE to 1e-12",
           "[tune][simulate][contract]") {
   // examples/tune_vertical_cpid.toml (the demo) restated as a simulate job.
-  const std::string job = R"(name = "pasted_vertical"
-[rig]
-preset = "field"
-pipes = 100
-[rig.override]
-actuator_wn = 1.0e4
-[plant]
+  const std::string job = "name = \"pasted_vertical\"\n" + FieldRig() + Clock(2.0) + R"([plant]
 type = "hoist"
 initial_hook_position = "-50 ft"
-[simulation]
-dt = 1e-5
-duration = 2.0
-sample_time = 1e-4
-log_interval = 1e-3
 [scenario]
 hook_speed_reference = { type = "table", time = [0.0, 0.1, 0.3, 1.2, 1.4], value = [0, 0, -40.5, -40.5, 0], unit = "ft/min" }
 vertical_disturbance = { type = "sine", amplitude = 2.0e4, frequency = 1.0 }
@@ -82,20 +82,9 @@ vertical_disturbance = { type = "sine", amplitude = 2.0e4, frequency = 1.0 }
 TEST_CASE("tuned.toml of the rotational CPID tune, pasted into simulate, reproduces its ISE to 1e-12",
           "[tune][simulate][contract]") {
   // examples/tune_rotational_cpid.toml: the top drive off bottom on the 2-lump string.
-  const std::string job = R"(name = "pasted_rotational"
-[rig]
-preset = "field"
-pipes = 100
-[rig.override]
-actuator_wn = 1.0e4
-[plant]
+  const std::string job = "name = \"pasted_rotational\"\n" + FieldRig() + Clock(2.0) + R"([plant]
 type = "torsional"
 sections = 2
-[simulation]
-dt = 1e-5
-duration = 2.0
-sample_time = 1e-4
-log_interval = 1e-3
 [scenario]
 rotary_speed_reference = { type = "table", time = [0.0, 0.1, 0.4], value = [0, 0, 120], unit = "rpm" }
 rotational_disturbance = { type = "sine", amplitude = 5.0e3, frequency = 2.0 }
@@ -109,13 +98,7 @@ on_bottom = 0
 TEST_CASE("the tuned.toml of a scheduled tune is one gain schedule that simulate runs at its rig's pipe count",
           "[tune][simulate][contract][schedule]") {
   // A small schedule (three operating points, two iterations): what matters is the seam, not the optimum.
-  const std::string tune_job = R"(name = "scheduled_seam"
-[rig]
-preset = "field"
-pipes = 100
-[rig.override]
-actuator_wn = 1.0e4
-[tune]
+  const std::string tune_job = "name = \"scheduled_seam\"\n" + FieldRig() + R"([tune]
 loop = "vertical"
 table = "appendix_b"
 max_iterations = 2
@@ -148,17 +131,9 @@ smoothness = 1e-12
   CHECK(pasted.find("[controller.drawworks.schedule]") != std::string::npos);
 
   auto simulate_at = [&](double pipes, nlohmann::json* summary) {
-    const std::string job = "name = \"scheduled_at\"\n[rig]\npreset = \"field\"\npipes = " + std::to_string(pipes) +
-                            R"(
-[rig.override]
-actuator_wn = 1.0e4
-[plant]
+    const std::string job = "name = \"scheduled_at\"\n" + FieldRig(pipes) + Clock(0.2) + R"([plant]
 type = "hoist"
 initial_hook_position = "-50 ft"
-[simulation]
-dt = 1e-5
-duration = 0.2
-sample_time = 1e-4
 [scenario]
 hook_speed_reference = { type = "table", time = [0.0, 0.05, 0.15], value = [0, 0, -40.5], unit = "ft/min" }
 vertical_disturbance = { type = "sine", amplitude = 2.0e4, frequency = 1.0 }
