@@ -176,7 +176,9 @@ std::string ControllerHelp() {
          "  smc: preset = \"field\" ((5.53)/(5.65)) | \"field_appendix_b\" | \"prototype\"; lambda eta boundary_layer;\n"
          "        pipes_min = 0, pipes_max = 300 (the parameter range that gives f-hat and F)\n"
          "  soft_torque (top drive): kp = 10.w0.Ir, ki = kp.w0/10, torque_gain = 2/sqrt(K.Ib), high_pass = w0/10\n"
-         "        (w0 = sqrt(K/Ib), the BHA mode; the rule of control/soft_torque.h)\n";
+         "        (w0 = sqrt(K/Ib), the BHA mode; the rule of control/soft_torque.h)\n"
+         "  [<controller>.schedule] pipes = [0, 100, 200], <gain> = [..] per point (simulate): a gain schedule, as a\n"
+         "        scheduled tune writes it, interpolated linearly at the rig's pipes (exact at each point)\n";
 }
 
 }  // namespace derrick::app

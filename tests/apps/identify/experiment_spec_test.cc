@@ -1,4 +1,4 @@
-// The data a job names (apps/identify/experiment_spec.h), as identify and fit-rop read it: the
+// The data a job names (apps/job/experiment_spec.h), as identify and fit-rop read it: the
 // units map on every format (MAT files carry no units at all), columns whose unit derrick does not
 // know kept until a job uses one, the index of a log as a column, and logs too short to use.
 

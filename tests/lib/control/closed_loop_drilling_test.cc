@@ -404,7 +404,7 @@ DrillingRun RunDrilling(const DrillingCase& c) {
         case Architecture::kCombined: ref = combined.Update(wob, driller); break;
       }
       // Drawworks: the static holding torque of (3.19) at W = 0 as feed-forward (as
-      // apps/simulate/case_runner.h does); the PI's integral takes up W.
+      // lib/loop/case_loop.h does); the PI's integral takes up W.
       u.drawworks_command = plant.hoist().StaticMotorTorque(x[2], 0.0) + hoist.Update(ref.hook_speed - x[3]);
       u.top_drive_command = c.top_drive == TopDrive::kPi
                                 ? top.Update(ref.rotary_speed - x[7])

@@ -15,7 +15,7 @@ namespace derrick::io {
 /// default; an importer told to skip unknown units (CsvOptions, LasOptions and WitsmlOptions::
 /// skip_unknown_units) keeps such a channel with its values as written, `unit` "" and
 /// `source_unit` the file's spelling: unit_unknown() is then true, and a program must not use the
-/// channel as a physical quantity (apps/identify/experiment_spec.h: UseChannel refuses it).
+/// channel as a physical quantity (apps/job/experiment_spec.h: UseChannel refuses it).
 struct Channel {
   std::string name;
   std::string unit;         ///< SI unit of `values` ("1" dimensionless, "" unknown/unitless)

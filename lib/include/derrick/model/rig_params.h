@@ -112,7 +112,7 @@ struct BasicRigParams {
   T top_drive_torque_max = T(1e5);  ///< motor torque saturation of the top drive, N·m
 
   // The rig's physical envelope (parameters.md, Table 9.x): a simulated run beyond it is reported
-  // (apps/simulate/envelope_check.h) and a tuning step into it rejected.
+  // (lib/loop/envelope_check.h) and a tuning step into it rejected.
   T max_hook_speed = T(120 * 0.3048 / 60);  ///< VSLmax, the drawworks' speed with no pipes, m/s (120 ft/min)
   T max_rotary_speed = T(220 * 0.10471975511965977);  ///< ωmax, the top drive's speed limit, rad/s (220 rpm)
   T top_travel_limit = T(-99.5 * 0.3048);  ///< TTL, the highest hook position (x is positive down), m
