@@ -7,50 +7,58 @@
 #include <Eigen/Core>
 #include <Eigen/QR>
 
-#include "derrick/identification/oe_fit.h"
+#include "derrick/identification/denominator.h"
 #include "derrick/input_error.h"
 
 namespace derrick::identification {
 namespace {
 
-int FirstRow(const OeOrders& o) { return std::max(o.nf, o.nk + o.nb - 1); }
+// The first regression row: every regressor a sample of the record, and none before first_sample.
+int FirstRow(const OeOrders& o, int first_sample = 0) { return std::max({first_sample, o.nf, o.nk + o.nb - 1}); }
 
 void ValidateInputs(const OeOrders& orders, const std::vector<Experiment>& experiments, double sample_time,
-                    const std::string& where) {
+                    const ArxOptions& options, const std::string& where) {
   ValidateOeOrders(orders, where);
   if (!(sample_time > 0.0) || !std::isfinite(sample_time)) {
     throw InputError(where + ": sample time " + std::to_string(sample_time) + " s, expected a positive time");
   }
-  ValidateExperiments(experiments, FirstRow(orders) + 1, where);
+  if (options.first_sample < 0) {
+    throw InputError(where + ": first_sample must be >= 0, got " + std::to_string(options.first_sample));
+  }
+  const int first = FirstRow(orders, options.first_sample);
+  ValidateExperiments(experiments, first + 1, where);
   int rows = 0;
-  for (const Experiment& e : experiments) rows += static_cast<int>(e.u.size()) - FirstRow(orders);
-  if (rows < orders.num_parameters()) {
-    throw InputError(where + ": " + std::to_string(rows) + " regression rows for " +
-                     std::to_string(orders.num_parameters()) + " parameters, expected more data");
+  for (const Experiment& e : experiments) rows += static_cast<int>(e.u.size()) - first;
+  const int unknowns = orders.num_parameters() + (options.constant ? 1 : 0);
+  if (rows < unknowns) {
+    throw InputError(where + ": " + std::to_string(rows) + " regression rows for " + std::to_string(unknowns) +
+                     " parameters, expected more data");
   }
 }
 
-// The regressor φ(t) = [u(t−nk) … u(t−nk−nb+1), −w(t−1) … −w(t−nf)] of every usable row of every
-// experiment, where w is y for the ARX regression and the simulated x̂ for the IV instruments.
+// The regressor φ(t) = [u(t−nk) … u(t−nk−nb+1), −w(t−1) … −w(t−nf) (, 1 with a constant)] of every
+// row from `first` on of every experiment, where w is y for the ARX regression and the simulated x̂
+// for the IV instruments.
 Eigen::MatrixXd Regressors(const OeOrders& o, const std::vector<Experiment>& experiments,
-                           const std::vector<std::vector<double>>& w) {
+                           const std::vector<std::vector<double>>& w, int first, bool constant) {
   int rows = 0;
-  for (const Experiment& e : experiments) rows += static_cast<int>(e.u.size()) - FirstRow(o);
-  Eigen::MatrixXd phi(rows, o.num_parameters());
+  for (const Experiment& e : experiments) rows += static_cast<int>(e.u.size()) - first;
+  Eigen::MatrixXd phi(rows, o.num_parameters() + (constant ? 1 : 0));
   int row = 0;
   for (size_t e = 0; e < experiments.size(); ++e) {
     const std::vector<double>& u = experiments[e].u;
-    for (int t = FirstRow(o); t < static_cast<int>(u.size()); ++t, ++row) {
+    for (int t = first; t < static_cast<int>(u.size()); ++t, ++row) {
       for (int j = 0; j < o.nb; ++j) phi(row, j) = u[t - o.nk - j];
       for (int i = 1; i <= o.nf; ++i) phi(row, o.nb + i - 1) = -w[e][t - i];
+      if (constant) phi(row, o.num_parameters()) = 1.0;
     }
   }
   return phi;
 }
 
-Eigen::VectorXd Targets(const OeOrders& o, const std::vector<Experiment>& experiments) {
+Eigen::VectorXd Targets(const std::vector<Experiment>& experiments, int first) {
   std::vector<double> y;
-  for (const Experiment& e : experiments) y.insert(y.end(), e.y.begin() + FirstRow(o), e.y.end());
+  for (const Experiment& e : experiments) y.insert(y.end(), e.y.begin() + first, e.y.end());
   return Eigen::Map<const Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
 }
 
@@ -87,17 +95,28 @@ OeModel ToModel(const OeOrders& o, const Eigen::VectorXd& theta, double sample_t
   return m;
 }
 
-OeModel Arx(const OeOrders& o, const std::vector<Experiment>& experiments, double sample_time) {
+OeModel Arx(const OeOrders& o, const std::vector<Experiment>& experiments, double sample_time,
+            const ArxOptions& options = {}) {
   std::vector<std::vector<double>> y;
   for (const Experiment& e : experiments) y.push_back(e.y);
-  return ToModel(o, SolveScaled(Regressors(o, experiments, y), Targets(o, experiments), "ARX fit"), sample_time);
+  const int first = FirstRow(o, options.first_sample);
+  // ToModel reads B and F only: the constant, if any, is the last unknown.
+  return ToModel(o,
+                 SolveScaled(Regressors(o, experiments, y, first, options.constant), Targets(experiments, first),
+                             "ARX fit"),
+                 sample_time);
 }
 
 }  // namespace
 
 OeModel FitArx(const OeOrders& orders, const std::vector<Experiment>& experiments, double sample_time) {
-  ValidateInputs(orders, experiments, sample_time, "ARX fit");
-  return Arx(orders, experiments, sample_time);
+  return FitArx(orders, experiments, sample_time, ArxOptions{});
+}
+
+OeModel FitArx(const OeOrders& orders, const std::vector<Experiment>& experiments, double sample_time,
+               const ArxOptions& options) {
+  ValidateInputs(orders, experiments, sample_time, options, "ARX fit");
+  return Arx(orders, experiments, sample_time, options);
 }
 
 OeModel FitArx(const OeOrders& orders, const std::vector<double>& u, const std::vector<double>& y, double sample_time) {
@@ -106,7 +125,7 @@ OeModel FitArx(const OeOrders& orders, const std::vector<double>& u, const std::
 
 OeModel FitInstrumentalVariables(const OeOrders& orders, const std::vector<Experiment>& experiments,
                                  double sample_time) {
-  ValidateInputs(orders, experiments, sample_time, "IV fit");
+  ValidateInputs(orders, experiments, sample_time, ArxOptions{}, "IV fit");
   OeModel arx = Arx(orders, experiments, sample_time);
   arx.f = ReflectUnstablePoles(arx.f);
   const std::vector<double> theta = arx.Parameters();
@@ -118,12 +137,12 @@ OeModel FitInstrumentalVariables(const OeOrders& orders, const std::vector<Exper
   }
   std::vector<std::vector<double>> y;
   for (const Experiment& e : experiments) y.push_back(e.y);
-  const Eigen::MatrixXd phi = Regressors(orders, experiments, y);
-  const Eigen::MatrixXd zeta = Regressors(orders, experiments, x);
+  const Eigen::MatrixXd phi = Regressors(orders, experiments, y, FirstRow(orders), false);
+  const Eigen::MatrixXd zeta = Regressors(orders, experiments, x, FirstRow(orders), false);
   // Scale ζ's columns too, so the normal-like matrix ζᵀφ is balanced on both sides.
   const Eigen::VectorXd sz = ColumnScales(zeta);
   const Eigen::MatrixXd zt = sz.cwiseInverse().asDiagonal() * zeta.transpose();
-  return ToModel(orders, SolveScaled(zt * phi, zt * Targets(orders, experiments), "IV fit"), sample_time);
+  return ToModel(orders, SolveScaled(zt * phi, zt * Targets(experiments, FirstRow(orders)), "IV fit"), sample_time);
 }
 
 OeModel FitInstrumentalVariables(const OeOrders& orders, const std::vector<double>& u, const std::vector<double>& y,

@@ -7,7 +7,7 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "derrick/identification/oe_fit.h"
+#include "derrick/identification/denominator.h"
 #include "derrick/input_error.h"
 #include "derrick/lti/discretization.h"
 #include "derrick/lti/polynomial.h"

@@ -11,8 +11,8 @@
 #include <Eigen/QR>
 
 #include "derrick/identification/arx.h"
+#include "derrick/identification/denominator.h"
 #include "derrick/input_error.h"
-#include "derrick/lti/polynomial.h"
 #include "derrick/scalar.h"
 #include "derrick/solvers/least_squares_tuner.h"
 #include "derrick/solvers/residual_model.h"
@@ -20,65 +20,10 @@
 namespace derrick::identification {
 namespace {
 
-constexpr int kMaxOrder = 50;  // ValidateOeOrders' bound; sizes the stack buffers below
+constexpr int kMaxOrder = 50;  // ValidateOeOrders' bound; sizes the stack buffer below
 // Starts are pulled this far inside the unit circle, so the first evaluation passes the strict
 // stability test of the residual.
 constexpr double kStartRadius = 1.0 - 1e-9;
-
-bool SchurStable(const double* f, int nf) {
-  // Step-down recursion: with a = [1 f1 … f_m], k = a_m must satisfy |k| < 1 and
-  // a_i ← (a_i − k·a_{m−i})/(1 − k²) gives the next lower order.
-  double a[kMaxOrder + 1];
-  a[0] = 1.0;
-  for (int i = 1; i <= nf; ++i) a[i] = f[i - 1];
-  for (int m = nf; m >= 1; --m) {
-    const double k = a[m];
-    if (!(std::abs(k) < 1.0)) return false;  // also rejects NaN
-    const double d = 1.0 - k * k;
-    double next[kMaxOrder + 1];
-    for (int i = 0; i < m; ++i) next[i] = (a[i] - k * a[m - i]) / d;
-    for (int i = 0; i < m; ++i) a[i] = next[i];
-  }
-  return true;
-}
-
-// Rebuilds a monic real polynomial (without its leading 1) from roots: a real factor per root with
-// |Im| below `tol`, a quadratic per root with Im > tol; roots with Im < −tol are the conjugates
-// already counted. The real EigenSolver returns exact conjugate pairs, so this is consistent.
-std::vector<double> FromRoots(const Eigen::VectorXcd& roots) {
-  Eigen::VectorXd p = Eigen::VectorXd::Ones(1);
-  for (Eigen::Index k = 0; k < roots.size(); ++k) {
-    const std::complex<double> r = roots(k);
-    const double tol = 1e-12 * std::max(1.0, std::abs(r));
-    if (std::abs(r.imag()) <= tol) {
-      p = lti::PolyMultiply<double>(p, lti::PolyLinear<double>(-r.real()));
-    } else if (r.imag() > 0.0) {
-      Eigen::VectorXd q(3);
-      q << 1.0, -2.0 * r.real(), std::norm(r);
-      p = lti::PolyMultiply<double>(p, q);
-    }
-  }
-  return std::vector<double>(p.data() + 1, p.data() + p.size());
-}
-
-// Applies `move` to every pole (the conjugate of an upper-half-plane pole follows it).
-template <class Move>
-std::vector<double> MovePoles(const std::vector<double>& f, Move move) {
-  if (f.empty()) return f;
-  Eigen::VectorXcd roots = OePoles(f);
-  for (Eigen::Index k = 0; k < roots.size(); ++k) roots(k) = move(roots(k));
-  std::vector<double> out = FromRoots(roots);
-  out.resize(f.size(), 0.0);  // a root moved to exactly 0 keeps the order
-  return out;
-}
-
-std::vector<double> StabilizeStart(const std::vector<double>& f) {
-  if (IsStableDenominator(f) && (f.empty() || OePoles(f).cwiseAbs().maxCoeff() <= kStartRadius)) return f;
-  return MovePoles(ReflectUnstablePoles(f), [](std::complex<double> p) {
-    const double r = std::abs(p);
-    return r > kStartRadius ? p * (kStartRadius / r) : p;
-  });
-}
 
 // ŷ = B/F·u from rest for one experiment.
 std::vector<double> Simulate(const OeOrders& o, const std::vector<double>& theta, const std::vector<double>& u) {
@@ -176,7 +121,7 @@ struct SimulationError {
   bool operator()(const T* theta, T* r) const {
     double f[kMaxOrder];
     for (int i = 0; i < orders.nf; ++i) f[i] = ValueOf(theta[orders.nb + i]);
-    if (!SchurStable(f, orders.nf)) return false;
+    if (!IsStableDenominator(f, orders.nf)) return false;
     const int n = static_cast<int>(experiment->u.size());
     std::vector<T> yhat(static_cast<size_t>(n));
     SimulateOe<T, double>(orders, theta, experiment->u.data(), n, yhat.data(),
@@ -291,25 +236,6 @@ void ValidateOptions(const OeFitOptions& o, const OeOrders& orders, double sampl
 
 }  // namespace
 
-Eigen::VectorXcd OePoles(const std::vector<double>& f) {
-  Eigen::VectorXd p(static_cast<Eigen::Index>(f.size()) + 1);
-  p(0) = 1.0;
-  for (size_t i = 0; i < f.size(); ++i) p(static_cast<Eigen::Index>(i) + 1) = f[i];
-  return lti::PolyRoots(p);
-}
-
-bool IsStableDenominator(const std::vector<double>& f) {
-  if (f.size() > static_cast<size_t>(kMaxOrder)) {
-    throw InputError("stability test: nf above " + std::to_string(kMaxOrder));
-  }
-  return SchurStable(f.data(), static_cast<int>(f.size()));
-}
-
-std::vector<double> ReflectUnstablePoles(const std::vector<double>& f) {
-  if (f.empty() || IsStableDenominator(f)) return f;
-  return MovePoles(f, [](std::complex<double> p) { return std::abs(p) > 1.0 ? 1.0 / std::conj(p) : p; });
-}
-
 OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experiments, double sample_time,
                   const OeFitOptions& options) {
   ValidateOeOrders(orders, "OE fit");
@@ -324,7 +250,7 @@ OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experim
   // The starts, each stabilised and with B (and the offset) refitted to its (possibly moved) F.
   const bool offset = options.estimate_offset;
   const auto make_start = [&](std::string name, OeModel m) {
-    const std::vector<double> f = StabilizeStart(m.f);
+    const std::vector<double> f = StabilizeDenominator(m.f, kStartRadius, kStartRadius);
     if (f != m.f || offset) {
       m.f = f;
       FitNumerator(m, experiments, skip, offset);

@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 
 #include "derrick/identification/continuous_model.h"
-#include "derrick/identification/oe_fit.h"
+#include "derrick/identification/denominator.h"
 #include "derrick/input_error.h"
 #include "derrick/lti/transfer_function.h"
 

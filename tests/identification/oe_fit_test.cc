@@ -24,6 +24,7 @@
 
 #include "derrick/identification/arx.h"
 #include "derrick/identification/continuous_model.h"
+#include "derrick/identification/denominator.h"
 #include "derrick/identification/oe_fit.h"
 #include "derrick/identification/validation.h"
 #include "derrick/input_error.h"
@@ -238,29 +239,6 @@ TEST_CASE("Data from an unstable plant: the fit stays in the stable set, its pol
   CHECK(fit.stable);
   CHECK(-fit.model.f[0] < 1.0);
   CHECK(-fit.model.f[0] > 1.0 - 1e-6);
-}
-
-TEST_CASE("Reflection z -> 1/conj(z) stabilises F and the Schur-Cohn test sees the unit circle exactly",
-          "[identification][stability]") {
-  // (z − 2)(z − 0.5) → (z − 0.5)²
-  const std::vector<double> reflected = ReflectUnstablePoles({-2.5, 1.0});
-  REQUIRE(reflected.size() == 2);
-  CHECK(reflected[0] == Approx(-1.0).margin(1e-12));
-  CHECK(reflected[1] == Approx(0.25).margin(1e-12));
-  // A pair 1.25·e^{±iπ/3} → 0.8·e^{±iπ/3}: z² − 2·0.8·cos(π/3)·z + 0.64.
-  const double r = 1.25, c = std::cos(M_PI / 3.0);
-  const std::vector<double> pair = ReflectUnstablePoles({-2.0 * r * c, r * r});
-  CHECK(pair[0] == Approx(-2.0 * 0.8 * c).margin(1e-12));
-  CHECK(pair[1] == Approx(0.64).margin(1e-12));
-  CHECK(IsStableDenominator(pair));
-  // Stable input comes back unchanged, bit for bit.
-  CHECK(ReflectUnstablePoles({-1.5, 0.7}) == std::vector<double>{-1.5, 0.7});
-  CHECK(IsStableDenominator({}));
-  CHECK(IsStableDenominator({-0.999999}));
-  CHECK_FALSE(IsStableDenominator({-1.0}));                 // z = 1, an integrator
-  CHECK_FALSE(IsStableDenominator({-2.0, 1.0}));            // a double pole at z = 1
-  CHECK(IsStableDenominator({-1.984285450, 0.984304479}));  // STF1-C1 at Ts = 10 s, poles at 0.9987 and 0.9856
-  CHECK_FALSE(IsStableDenominator({-1.984285450, 0.9843044790 + 0.0157}));  // pushed just outside
 }
 
 TEST_CASE("Multi-start keeps the best start and never does worse than one start", "[identification][oe]") {

@@ -45,8 +45,23 @@
 
 namespace derrick::identification {
 
+/// What the ARX regression fits besides B and F, and from which sample.
+struct ArxOptions {
+  /// The regression's rows start at max(first_sample, nf, nk + nb − 1): the samples before it are
+  /// only regressors (an initialisation window, as OeFitOptions::init_samples).
+  int first_sample = 0;
+  /// A constant term c on the right-hand side, y(t) + Σ f_i·y(t−i) = Σ b_j·u(t−nk−j+1) + c, so that
+  /// offsets in u and y (an operating point, a nonlinearity's output level) do not bias B and F. c is
+  /// a nuisance parameter of the regression and is not returned: the model's offset, an output level
+  /// c/F(1), does not exist for an integrating F, and it stays 0.
+  bool constant = false;
+};
+
 /// Least squares on the ARX regression (na = nf), all experiments' rows stacked.
 OeModel FitArx(const OeOrders& orders, const std::vector<Experiment>& experiments, double sample_time);
+/// The same with a window and a constant term (ArxOptions); the start of the block-oriented fits.
+OeModel FitArx(const OeOrders& orders, const std::vector<Experiment>& experiments, double sample_time,
+               const ArxOptions& options);
 OeModel FitArx(const OeOrders& orders, const std::vector<double>& u, const std::vector<double>& y, double sample_time);
 
 /// Instrumental variables with instruments from the simulated output of the ARX model (the first

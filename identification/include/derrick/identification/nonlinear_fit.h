@@ -34,8 +34,9 @@ namespace derrick::identification {
 /// How it works, and what to watch for:
 /// - The start. Nonlinearities start as the identity (InitialParameters) on the signal that enters
 ///   them; the linear block is spec.initial_linear or a least-squares ARX(nf, nb, nk) fit with an
-///   offset, its poles reflected into the unit circle if needed; the output's gain and offset are
-///   then fitted by linear least squares and given to a block that can take them. A Wiener–
+///   offset (FitArx with a constant term, arx.h), its poles reflected into the unit circle if needed;
+///   the output's gain and offset are then fitted by linear least squares and given to a block that
+///   can take them. A Wiener–
 ///   Hammerstein start puts the ARX fit in the first block (with both delays) and a pure delay in the
 ///   second. An ARX start carries little information when the best linear approximation of the
 ///   plant is near zero (an even nonlinearity, such as g(x) = 1 + 0.5·x², driven by a zero-mean
@@ -44,9 +45,10 @@ namespace derrick::identification {
 /// - The gauge (HammersteinWienerGauge, WienerHammersteinGauge): parameters that trade off without
 ///   changing ŷ are eliminated, so the returned model is in that gauge. Compare it with a reference
 ///   after ApplyGauge on the reference.
-/// - Stability. The residual returns false (Ceres rejects the step) whenever a denominator F has a
-///   root on or outside the unit circle (companion-matrix eigenvalues, Eigen), so LM never accepts an
-///   unstable model; starts are built stable, and a start that still ends unstable is rejected.
+/// - Stability. The residual returns false (the step is rejected) whenever a denominator F has a
+///   root on or outside the unit circle (the Schur–Cohn test of denominator.h, the OE fit's), so LM
+///   never accepts an unstable model; starts are built stable (StabilizeDenominator, reflected poles
+///   no farther out than 0.995), and a start that still ends unstable is rejected.
 /// - Saturation and dead-zone limits are bounded to their block's range (the 0.5 % … 99.5 %
 ///   quantiles of the signal entering it at the start, InitialParameters): a limit that no sample
 ///   reaches has a zero derivative and, once LM has pushed it there, never comes back. The price: a

@@ -25,17 +25,18 @@
 //    error is linear in B). The first `starts` of this list are refined.
 // 2. Stability. The simulation error of an unstable model grows without bound over a long record,
 //    and the OE criterion is not convex in F, so stability is enforced rather than hoped for
-//    (MATLAB's 'EnforceStability'): a start whose F has poles outside the unit circle gets them
-//    reflected, p → 1/p̄ (which keeps |F(e^{iω})| up to a constant), poles on or within 1e-9 of the
-//    circle are pulled inside it, and B is refitted. During the iterations, a step to an unstable
-//    F is rejected as a failed evaluation (the Schur–Cohn test on the value of θ; the derivatives
-//    are unaffected), so Levenberg–Marquardt shrinks its trust region and stays in the stable set.
+//    (MATLAB's 'EnforceStability'): a start whose F is not stable gets its poles on or outside the
+//    unit circle reflected, p → 1/p̄ (which keeps |F(e^{iω})| up to a constant), no closer than
+//    1e-9 to the circle (StabilizeDenominator, denominator.h), and B is refitted. During the
+//    iterations, a step to an unstable F is rejected as a failed evaluation (the Schur–Cohn test on
+//    the value of θ; the derivatives are unaffected), so Levenberg–Marquardt shrinks its trust
+//    region and stays in the stable set.
 //    When the data ask for an unstable model (an unstable or integrating plant, or a drift in the
 //    record), the fit therefore ends on the boundary, with a pole within rounding of |p| = 1 and
-//    `stable` true: look at OePoles(fit.model.f) before trusting such a model. Should the result
-//    have a pole on or outside the circle after all (the root finder and the Schur–Cohn test
-//    disagreeing in the last digit), it is reflected and B refitted once more, and `stable`
-//    reports what came out.
+//    `stable` true: look at OePoles(fit.model.f) (denominator.h) before trusting such a model.
+//    Should the result have a pole on or outside the circle after all (the root finder and the
+//    Schur–Cohn test disagreeing in the last digit), it is reflected and B refitted once more, and
+//    `stable` reports what came out.
 // 3. The start with the lowest cost wins; `start` names it.
 //
 // Misuse and limits:
@@ -60,8 +61,6 @@
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "derrick/identification/experiment.h"
 #include "derrick/identification/oe_model.h"
@@ -117,19 +116,5 @@ struct OeFitResult {
 /// max(nf, nk + nb − 1) + 1 samples) or options.
 OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experiments, double sample_time,
                   const OeFitOptions& options = {});
-
-/// The poles of B/F: the roots of z^nf + f1·z^(nf−1) + … + f_nf (companion-matrix eigenvalues).
-Eigen::VectorXcd OePoles(const std::vector<double>& f);
-
-/// True when every pole of F lies strictly inside the unit circle, by the Schur–Cohn (step-down)
-/// recursion on the coefficients: exact for poles near the circle where a root finder would
-/// round, and cheap enough to call on every evaluation.
-bool IsStableDenominator(const std::vector<double>& f);
-
-/// F with every pole outside the unit circle replaced by its reflection 1/p̄ (real poles stay real,
-/// conjugate pairs stay pairs); poles on the circle are left where they are. The result is monic
-/// like the argument, and F's frequency response changes only by a constant factor and a phase
-/// (an all-pass), which is why reflection is the standard way to stabilise an OE start.
-std::vector<double> ReflectUnstablePoles(const std::vector<double>& f);
 
 }  // namespace derrick::identification

@@ -1,0 +1,288 @@
+#include "multi_start.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "derrick/input_error.h"
+#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/residual_model.h"
+
+namespace derrick::identification::internal {
+namespace {
+
+// Perturbation of the multi-start, relative to each parameter's scale (and absolute on pole radii
+// and angles): large enough to leave a local minimum's basin, small enough to stay in the region
+// the data describe.
+constexpr double kPerturbation = 0.15;
+// Above this many Jacobian entries the normal equations replace the dense QR: at 100 000 × 22 the
+// QR took 4× as long per iteration (41 ms against 10 ms), and with Ceres's Jacobi scaling the
+// normal equations are accurate enough for the few tens of parameters these models have. Below
+// it, both are cheap and QR is the more accurate.
+constexpr double kNormalEquationsAbove = 2e5;
+
+// The residual of one experiment, r = y − ŷ over t ≥ init, for double and Jet.
+
+template <typename T>
+void SimulateBlocks(const HammersteinWienerModel& m, const T* theta, const double* u, int n, T* y, int skip,
+                    const T* state) {
+  SimulateHammersteinWiener(m, theta, u, n, y, skip, state);
+}
+template <typename T>
+void SimulateBlocks(const WienerHammersteinModel& m, const T* theta, const double* u, int n, T* y, int skip,
+                    const T* state) {
+  SimulateWienerHammerstein(m, theta, u, n, y, skip, state);
+}
+
+// The optimiser's vector is [the free model parameters | each experiment's initial state…]; this
+// experiment's state starts at state_index (−1: from rest).
+template <class Model>
+class ExperimentResidual final {
+ public:
+  ExperimentResidual(const Model& structure, const Parameterization& param, const std::vector<double>& u,
+                     const std::vector<double>& y, int init, int state_index)
+      : structure_(&structure),
+        param_(&param),
+        u_(u.data()),
+        y_(y.data()),
+        n_(static_cast<int>(u.size())),
+        init_(init),
+        state_index_(state_index) {}
+
+  template <typename T>
+  bool operator()(const T* free, T* r) const {
+    // An unstable denominator is not a model: Ceres rejects the step and shrinks the trust region.
+    if (!param_->Stable(free)) return false;
+    std::vector<T> full(param_->num_full());
+    param_->Expand(free, full.data());
+    SimulateBlocks(*structure_, full.data(), u_, n_, r, init_, state_index_ >= 0 ? free + state_index_ : nullptr);
+    for (int i = 0; i < n_ - init_; ++i) r[i] = y_[init_ + i] - r[i];
+    return true;
+  }
+
+ private:
+  const Model* structure_;
+  const Parameterization* param_;
+  const double* u_;
+  const double* y_;
+  int n_, init_, state_index_;
+};
+
+template <class Model>
+double FitPercentOf(const Model& m, const std::vector<double>& u, const std::vector<double>& y, int init,
+                    const std::vector<double>& state) {
+  const std::vector<double> y_hat = Simulate(m, u, state);
+  double mean = 0.0;
+  for (size_t t = init; t < y.size(); ++t) mean += y[t];
+  mean /= static_cast<double>(y.size() - init);
+  double err = 0.0, var = 0.0;
+  for (size_t t = init; t < y.size(); ++t) {
+    err += (y[t] - y_hat[t]) * (y[t] - y_hat[t]);
+    var += (y[t] - mean) * (y[t] - mean);
+  }
+  return 100.0 * (1.0 - std::sqrt(err / std::max(var, 1e-300)));
+}
+
+// Multi-start LM from `start` (a model in the gauge `param` assumes; its parameters define the
+// start), over the free parameters of `param`.
+
+}  // namespace
+
+template <class Model>
+NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param, const FullLayout& layout,
+                              const Experiments& u, const Experiments& y, const NonlinearFitOptions& options) {
+  const auto clock_start = std::chrono::steady_clock::now();
+  const int init = options.init_samples;
+  using Residual = solvers::ResidualModelOf<ExperimentResidual<Model>>;
+  const int nx = options.estimate_initial_state ? InitialStateSize(start) : 0;
+  const int num_unknowns = param.num_free() + static_cast<int>(u.size()) * nx;
+  std::vector<std::unique_ptr<Residual>> residuals;
+  int total_residuals = 0;
+  for (size_t e = 0; e < u.size(); ++e) {
+    const int m = static_cast<int>(u[e].size()) - init;
+    const int state_index = nx > 0 ? param.num_free() + static_cast<int>(e) * nx : -1;
+    residuals.push_back(std::make_unique<Residual>(
+        ExperimentResidual<Model>(start, param, u[e], y[e], init, state_index), num_unknowns, m));
+    total_residuals += m;
+  }
+  std::vector<double> free0 = param.Compress(PackParameters(start));
+  std::vector<double> scales = param.Compress(layout.scales);
+  std::vector<double> lower = param.Compress(layout.lower), upper = param.Compress(layout.upper);
+  // The states start at rest, scaled by the level of the output they explain (they enter the
+  // linear blocks, whose gains the gauge keeps near the output's scale).
+  for (size_t e = 0; e < u.size(); ++e) {
+    double level = 0.0;
+    for (double v : y[e]) level = std::max(level, std::abs(v));
+    for (int i = 0; i < nx; ++i) {
+      free0.push_back(0.0);
+      scales.push_back(level > 0.0 ? level : 1.0);
+      lower.push_back(-1e300);
+      upper.push_back(1e300);
+    }
+  }
+  const auto clamp_to_bounds = [&](std::vector<double>& z) {
+    for (size_t i = 0; i < z.size(); ++i) z[i] = std::clamp(z[i], lower[i], upper[i]);
+  };
+
+  NonlinearFit<Model> fit;
+  fit.model = start;
+  std::vector<double> best_free = free0;
+  double best_cost = std::numeric_limits<double>::infinity();
+
+  auto start_simulates = [&](const std::vector<double>& z) {
+    if (!param.Stable(z.data())) return false;
+    for (const auto& r : residuals) {
+      std::vector<double> out(r->num_residuals());
+      if (!r->Evaluate(z.data(), out.data())) return false;
+    }
+    return true;
+  };
+
+  // Nothing to estimate (unit gains around a frozen linear block): the start is the result.
+  const int starts = num_unknowns == 0 ? 0 : options.starts;
+  // One start, self-contained: its perturbation depends on (seed, s) only, so starts may run in
+  // any order or at once and give the same results.
+  struct Outcome {
+    NonlinearFitStart record;
+    std::vector<double> free;
+    bool solved = false;
+  };
+  const auto run_start = [&](int s, int threads) {
+    Outcome out;
+    std::vector<double> z = free0;
+    clamp_to_bounds(z);
+    if (s > 0) {
+      Uniform rng(options.seed, s);
+      // Halve the perturbation until the start can be simulated (a perturbed saturation or
+      // pwlinear block can make a marginal model blow up); give up on this start after 8 halvings.
+      double delta = kPerturbation;
+      bool ok = false;
+      for (int attempt = 0; attempt < 8 && !ok; ++attempt, delta *= 0.5) {
+        z = free0;
+        param.Perturb(z, scales, delta, rng);
+        clamp_to_bounds(z);
+        ok = start_simulates(z);
+      }
+      if (!ok) {
+        out.record.termination = "no simulable perturbation of the start";
+        return out;
+      }
+    } else if (!start_simulates(z)) {
+      throw InputError("nonlinear fit: the start cannot be simulated (non-finite output or unstable F)");
+    }
+
+    solvers::LeastSquaresProblem problem;
+    solvers::GainSet set{"theta", {}};
+    for (int i = 0; i < num_unknowns; ++i) {
+      set.parameters.push_back({"p" + std::to_string(i), z[i], lower[i], upper[i], scales[i]});
+    }
+    problem.gain_sets.push_back(std::move(set));
+    for (size_t e = 0; e < residuals.size(); ++e) {
+      problem.blocks.push_back({"experiment " + std::to_string(e), residuals[e].get(), 0, 1.0});
+    }
+    solvers::LeastSquaresOptions o;
+    o.threads = threads;
+    o.max_iterations = options.max_iterations;
+    o.method = options.method;
+    o.optimality_tolerance = options.optimality_tolerance;
+    // Tighter than the tuner's defaults: the cost of a fit sits on a noise floor, and the last
+    // relative decreases of 1e-6 … 1e-8 still move weakly identified parameters (offsets) visibly.
+    o.function_tolerance = 1e-8;
+    o.parameter_tolerance = 1e-8;
+    o.gradient_tolerance = 1e-12;
+    o.linear_solver = static_cast<double>(total_residuals) * param.num_free() > kNormalEquationsAbove
+                          ? solvers::LinearSolver::kDenseNormalCholesky
+                          : solvers::LinearSolver::kDenseQr;
+    const solvers::LeastSquaresResult r = solvers::SolveLeastSquares(problem, o);
+    out.record.initial_cost = r.initial_cost;
+    out.record.final_cost = r.final_cost;
+    out.record.iterations = r.iterations;
+    out.record.status = r.status;
+    out.record.termination = r.termination;
+    out.record.wall_s = r.wall_s;
+    out.record.evaluation_s = r.evaluation_s;
+    out.record.linear_solver_s = r.linear_solver_s;
+    // LM never accepts an unstable step (the residual refuses it), so this guards only against a
+    // solver that returns a point it did not evaluate.
+    out.record.stable = param.Stable(r.parameters[0].data());
+    out.free = r.parameters[0];
+    out.solved = true;
+    return out;
+  };
+
+  // Starts run side by side when there are threads for it: a start parallelises only its Jacobian's
+  // Jet passes, while its residual evaluations and linear solves are serial, so whole starts on
+  // separate threads scale better. Leftover threads go to the passes.
+  std::vector<Outcome> outcomes(starts);
+  const int concurrent = std::max(1, std::min(options.threads, starts));
+  const int threads_per_start = std::max(1, options.threads / concurrent);
+  std::atomic<int> next{0};
+  std::vector<std::exception_ptr> errors(concurrent);
+  const auto worker = [&](int w) {
+    try {
+      for (int s = next++; s < starts; s = next++) outcomes[s] = run_start(s, threads_per_start);
+    } catch (...) {
+      errors[w] = std::current_exception();
+      next = starts;  // stop handing out starts
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < concurrent; ++w) pool.emplace_back(worker, w);
+  worker(0);
+  for (std::thread& t : pool) t.join();
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+
+  for (int s = 0; s < starts; ++s) {
+    const Outcome& o = outcomes[s];
+    fit.starts.push_back(o.record);
+    // Strictly better only: ties keep the lower start, so the choice does not depend on timing.
+    if (o.solved && o.record.stable && std::isfinite(o.record.final_cost) && o.record.final_cost < best_cost) {
+      best_cost = o.record.final_cost;
+      best_free = o.free;
+      fit.best_start = s;
+      fit.status = o.record.status;
+      fit.termination = o.record.termination;
+      fit.iterations = o.record.iterations;
+    }
+  }
+
+  std::vector<double> full(param.num_full());
+  param.Expand(best_free.data(), full.data());
+  UnpackParameters(full, fit.model);
+  fit.initial_states.assign(u.size(), {});
+  for (size_t e = 0; e < u.size() && nx > 0; ++e) {
+    const auto begin = best_free.begin() + param.num_free() + static_cast<int>(e) * nx;
+    fit.initial_states[e].assign(begin, begin + nx);
+  }
+  if (!std::isfinite(best_cost)) {
+    fit.status = starts == 0 ? SolverStatus::kConverged : SolverStatus::kFailed;
+    fit.termination = starts == 0 ? "no free parameters; the model is the start"
+                                  : "every start failed or ended unstable; the model is the start";
+    best_cost = 0.0;
+    for (size_t e = 0; e < u.size(); ++e) {
+      const std::vector<double> y_hat = Simulate(fit.model, u[e]);
+      for (size_t t = init; t < y_hat.size(); ++t) best_cost += (y[e][t] - y_hat[t]) * (y[e][t] - y_hat[t]);
+    }
+  }
+  fit.cost = best_cost;
+  for (size_t e = 0; e < u.size(); ++e) {
+    fit.fit_percent.push_back(FitPercentOf(fit.model, u[e], y[e], init, fit.initial_states[e]));
+  }
+  fit.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  return fit;
+}
+
+template HammersteinWienerFit RunStarts(const HammersteinWienerModel&, const Parameterization&, const FullLayout&,
+                                        const Experiments&, const Experiments&, const NonlinearFitOptions&);
+template WienerHammersteinFit RunStarts(const WienerHammersteinModel&, const Parameterization&, const FullLayout&,
+                                        const Experiments&, const Experiments&, const NonlinearFitOptions&);
+
+}  // namespace derrick::identification::internal
