@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
     const sv::DrillingSolution s = sv::OptimizeDrilling(p);
     const double ipopt_s = Seconds(t);
     nlohmann::json row = {{"intervals", n}, {"ipopt_s", ipopt_s}, {"ipopt_iterations", s.iterations},
-                          {"status", sv::ToString(s.status)}, {"objective_s", s.objective}};
+                          {"status", sv::ToString(s.status)}, {"objective_s", s.final_cost}};
     double slsqp_s = -1, diff = -1;
     std::string slsqp_status = "-";
     if (n <= slsqp_up_to) {
@@ -80,7 +80,7 @@ int main(int argc, char** argv) {
       const auto t2 = Clock::now();
       const sv::DrillingSolution c = sv::OptimizeDrilling(p, o);
       slsqp_s = Seconds(t2);
-      diff = std::abs(c.objective - s.objective) / s.objective;
+      diff = std::abs(c.final_cost - s.final_cost) / s.final_cost;
       row["slsqp_s"] = slsqp_s;
       row["slsqp_status"] = slsqp_status = sv::ToString(c.status);
       row["relative_objective_difference"] = diff;

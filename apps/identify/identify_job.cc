@@ -124,7 +124,7 @@ void Take(const id::NonlinearFit<Model>& r, FitOutcome& out) {
   out.status = id::ToString(r.status);
   out.termination = r.termination;
   out.iterations = r.iterations;
-  out.cost = r.cost;
+  out.cost = r.final_cost;
 }
 
 // The settings both kinds of fit share (OeFitOptions and NonlinearFitOptions name them alike).
@@ -156,7 +156,7 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, do
     out.status = r.stable ? "fitted" : "unstable";
     out.termination = r.termination;
     out.iterations = r.iterations;
-    out.cost = r.cost;
+    out.cost = r.final_cost;
   } else {
     const id::NonlinearFitOptions o = FitOptions<id::NonlinearFitOptions>(s, threads);
     if (spec.type == "hw") {

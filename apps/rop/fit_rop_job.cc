@@ -314,7 +314,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
                       {"reweightings", fit.reweightings},
                       {"status", solvers::ToString(fit.status)},
                       {"optimality_relative_per_box_width", fit.optimality},
-                      {"robust_cost_half_sum_rho", fit.cost},
+                      {"robust_cost_half_sum_rho", fit.final_cost},
                       {"termination", fit.termination},
                       {"holdout", {{"r2", hold.r2}, {"r2_log", hold.r2_log}, {"rmse_ft_per_h", hold.rmse / units::kFeetPerHour}}},
                       {"training", {{"r2", seen.r2}, {"r2_log", seen.r2_log}, {"rmse_ft_per_h", seen.rmse / units::kFeetPerHour}}}});

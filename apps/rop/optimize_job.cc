@@ -170,8 +170,8 @@ nlohmann::json SolutionJson(const sv::DrillingSolution& s) {
                   {"active_limits", x.active}});
   }
   return {{"status", sv::ToString(s.status)},
-          {"message", s.message},
-          {"objective", s.objective},
+          {"message", s.termination},
+          {"objective", s.final_cost},
           {"cost_per_metre_usd", s.cost_per_metre},
           {"cost_per_foot_usd", s.cost_per_metre * units::kFoot},
           {"mean_rop_ft_per_h", s.mean_rop / units::kFeetPerHour},
@@ -275,19 +275,19 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   for (size_t k = 0; k < cases.size(); ++k) {
     const Case& c = cases[k];
     const sv::DrillingSolution& s = solutions[k];
-    all_optimal = all_optimal && s.status == sv::DrillingStatus::kOptimal;
+    all_optimal = all_optimal && s.status == sv::SolverStatus::kConverged;
     nlohmann::json r = {{"label", c.label}, {"solution", SolutionJson(s)}};
     double difference = NAN;
     if (settings.cross_check) {
       r["cross_check"] = SolutionJson(checks[k]);
-      if (s.status == sv::DrillingStatus::kOptimal && checks[k].status == sv::DrillingStatus::kOptimal) {
-        difference = std::abs(checks[k].objective - s.objective) / std::max(std::abs(s.objective), 1e-300);
+      if (s.status == sv::SolverStatus::kConverged && checks[k].status == sv::SolverStatus::kConverged) {
+        difference = std::abs(checks[k].final_cost - s.final_cost) / std::max(std::abs(s.final_cost), 1e-300);
         r["cross_check_relative_objective_difference"] = difference;
       } else {
         r["cross_check_agrees_on_status"] = checks[k].status == s.status;
       }
     }
-    if (c.logged && s.status == sv::DrillingStatus::kOptimal) {
+    if (c.logged && s.status == sv::SolverStatus::kConverged) {
       // The model's ROP at the logged median WOB and RPM, against its optimum.
       sv::DrillingInterval iv = c.problem.intervals[0];
       model::BitConditions<double> x = iv.conditions;
@@ -335,7 +335,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       c_logged_wob.push_back(c.logged ? c.logged_wob : NAN), c_logged_speed.push_back(c.logged ? c.logged_speed : NAN);
     }
     if (s.intervals.empty()) {
-      rows.push_back({c.label, sv::ToString(s.status), "-", "-", "-", "-", "-", "-", s.message});
+      rows.push_back({c.label, sv::ToString(s.status), "-", "-", "-", "-", "-", "-", s.termination});
       if (c.logged) rows.back().insert(rows.back().end(), {"-", "-", "-"});
       rows.back().push_back("-");
     }
@@ -409,7 +409,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   headers.push_back("|Ipopt - SLSQP| / objective");
   report.Heading(2, "Optimum").Table(headers, rows);
   for (size_t k = 0; k < cases.size(); ++k) {
-    if (solutions[k].status != sv::DrillingStatus::kOptimal) report.Paragraph(cases[k].label + ": " + solutions[k].message);
+    if (solutions[k].status != sv::SolverStatus::kConverged) report.Paragraph(cases[k].label + ": " + solutions[k].termination);
   }
   report.Image(schedule_plot.image(), schedule_plot);
   WriteJson(summary, dir.PathFor("summary.json"));
@@ -440,7 +440,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   if (!all_optimal) {
     std::string labels;
     for (size_t k = 0; k < cases.size(); ++k) {
-      if (solutions[k].status != sv::DrillingStatus::kOptimal) {
+      if (solutions[k].status != sv::SolverStatus::kConverged) {
         labels += (labels.empty() ? "" : ", ") + cases[k].label + " (" + sv::ToString(solutions[k].status) + ")";
       }
     }

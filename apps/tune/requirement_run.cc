@@ -69,7 +69,7 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
                     "  worst violation " + FormatNumber(violation, 3));
   };
   const solvers::RequirementResult result = solvers::SolveRequirements(problem, o);
-  progress.Finish(result.status);
+  progress.Finish(solvers::ToString(result.status));
 
   nlohmann::json summary = NewSummary(spec.name, "tune", job.path(), job.text());
   summary["resources"] = resources;
@@ -79,12 +79,12 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
   summary["method"] = "requirements";
   summary["parameter_table"] = spec.parameter_table;
   summary["solver"] = {{"algorithm", solvers::ToString(o.method)},
-                       {"status", result.status},
-                       {"termination", result.message},
+                       {"status", solvers::ToString(result.status)},
+                       {"termination", result.termination},
                        {"evaluations", result.evaluations},
                        {"wall_time_s", result.wall_s},
-                       {"initial_cost", result.objective_initial},
-                       {"final_cost", result.objective_final}};
+                       {"initial_cost", result.initial_cost},
+                       {"final_cost", result.final_cost}};
   nlohmann::json checks = nlohmann::json::array();
   std::vector<std::vector<std::string>> rows;
   for (const solvers::RequirementCheck& c : result.checks) {
@@ -106,7 +106,7 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
   report.KeyValue({{"controller", spec.setup.controller.label + " (" + spec.setup.controller.type + "), " +
                                       std::to_string(spec.parameters.size()) + " parameters"},
                    {"method", "step-response requirements, " + solvers::ToString(o.method)},
-                   {"result", result.status + " (" + result.message + ")"},
+                   {"result", solvers::ToString(result.status) + " (" + result.termination + ")"},
                    {"evaluations", std::to_string(result.evaluations) + " in " + FormatNumber(result.wall_s, 4) + " s"}});
   report.Heading(2, "Requirements (checked on a separate simulation)").Table({"requirement", "value", "bound", ""}, rows);
   std::vector<std::vector<std::string>> prow;
@@ -129,7 +129,7 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
   if (!options.quiet) std::cout << "derrick tune: " << spec.name << " -> " << dir.final_dir().string() << "\n";
   if (summary_out) *summary_out = summary;
   if (!result.met) {
-    std::cerr << "derrick tune: " << spec.name << ": requirements not met (" << result.status << ": " << result.message
+    std::cerr << "derrick tune: " << spec.name << ": requirements not met (" << solvers::ToString(result.status) << ": " << result.termination
               << "); see " << (dir.final_dir() / "report.md").string() << "\n";
   }
   return result.met ? kExitOk : kExitJobFailed;

@@ -109,7 +109,7 @@ nlohmann::json RunJson(const solvers::LeastSquaresResult& r, const solvers::Leas
   return {{"method", r.method},
           {"status", solvers::ToString(r.status)},
           {"termination", r.termination},
-          {"report", r.Report()},
+          {"report", r.OneLine()},
           {"optimality_relative_per_scale", r.optimality},
           {"optimality_tolerance", r.optimality_tolerance},
           {"active_bounds", bounds},

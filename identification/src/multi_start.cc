@@ -200,11 +200,8 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
                           ? solvers::LinearSolver::kDenseNormalCholesky
                           : solvers::LinearSolver::kDenseQr;
     const solvers::LeastSquaresResult r = solvers::SolveLeastSquares(problem, o);
+    static_cast<solvers::SolverOutcome&>(out.record) = r;  // status, termination, iterations, cost, optimality
     out.record.initial_cost = r.initial_cost;
-    out.record.final_cost = r.final_cost;
-    out.record.iterations = r.iterations;
-    out.record.status = r.status;
-    out.record.termination = r.termination;
     out.record.wall_s = r.wall_s;
     out.record.evaluation_s = r.evaluation_s;
     out.record.linear_solver_s = r.linear_solver_s;
@@ -248,9 +245,7 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
       best_cost = o.record.final_cost;
       best_free = o.free;
       fit.best_start = s;
-      fit.status = o.record.status;
-      fit.termination = o.record.termination;
-      fit.iterations = o.record.iterations;
+      static_cast<solvers::SolverOutcome&>(fit) = o.record;
     }
   }
 
@@ -272,7 +267,7 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
       for (size_t t = init; t < y_hat.size(); ++t) best_cost += (y[e][t] - y_hat[t]) * (y[e][t] - y_hat[t]);
     }
   }
-  fit.cost = best_cost;
+  fit.final_cost = best_cost;
   for (size_t e = 0; e < u.size(); ++e) {
     fit.fit_percent.push_back(FitPercentOf(fit.model, u[e], y[e], init, fit.initial_states[e]));
   }

@@ -132,12 +132,10 @@ struct SimulationError {
   }
 };
 
-struct Refined {
+// One start's refinement: LM's outcome (final_cost is V(θ) of `model`) and its end point.
+struct Refined : solvers::SolverOutcome {
   OeModel model;
   std::vector<std::vector<double>> states;  ///< per experiment; empty without the estimate
-  double cost = 0.0;
-  int iterations = 0;
-  std::string termination;
 };
 
 double RmsOf(const std::vector<double>& v) {
@@ -205,9 +203,7 @@ Refined Refine(const Start& start, const std::vector<Experiment>& experiments, c
     const auto begin = theta.begin() + first_state + static_cast<int>(e) * nx;
     out.states[e].assign(begin, begin + nx);
   }
-  out.cost = r.final_cost;
-  out.iterations = r.iterations;
-  out.termination = solvers::ToString(r.status) + ": " + r.termination;
+  static_cast<solvers::SolverOutcome&>(out) = r;
   return out;
 }
 
@@ -304,15 +300,13 @@ OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experim
       r.model.f = ReflectUnstablePoles(r.model.f);
       FitNumerator(r.model, experiments, skip, offset);
       r.states.assign(experiments.size(), {});
-      r.cost = Cost(r.model, experiments, skip);
+      r.final_cost = Cost(r.model, experiments, skip);
       r.termination += "; unstable poles reflected after the fit and B refitted (from rest)";
     }
-    if (!have || r.cost < best.cost) {
+    if (!have || r.final_cost < best.final_cost) {
       have = true;
+      static_cast<solvers::SolverOutcome&>(best) = r;
       best.model = r.model;
-      best.cost = r.cost;
-      best.iterations = r.iterations;
-      best.termination = r.termination;
       best.start = s.name;
       best.initial_states = r.states;
     }
@@ -320,9 +314,10 @@ OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experim
   if (!have) {
     // Every refinement failed: the best start is the answer, and the message says why.
     best.model = starts.front().model;
-    best.cost = starts.front().cost;
+    best.final_cost = starts.front().cost;
     best.start = starts.front().name;
-    best.termination = "failed: no start could be refined" + failures;
+    best.status = solvers::SolverStatus::kFailed;
+    best.termination = "no start could be refined" + failures;
     best.initial_states.assign(experiments.size(), {});
   } else {
     best.termination += failures;

@@ -231,7 +231,9 @@ RopFitResult FitRopModel(RopModelKind kind, const std::vector<RopSample>& sample
     const bool fixed_point = reweightings > 0 && solve.iterations == 0;
     if (o.loss == "none" || solve.status != solvers::SolverStatus::kConverged || fixed_point) break;
     if (reweightings == kMaxReweightings) {
-      solve.status = solvers::SolverStatus::kIterationLimit;  // the weights were still moving
+      solve.status = solvers::SolverStatus::kIterationLimit;
+      solve.termination = "the loss's weights still moved after " + std::to_string(kMaxReweightings) +
+                          " reweightings (last solve: " + solve.termination + ")";
       break;
     }
     const std::vector<double> full = f.Full(solve.parameters[0].data());
@@ -250,11 +252,12 @@ RopFitResult FitRopModel(RopModelKind kind, const std::vector<RopSample>& sample
   out.samples = static_cast<int>(samples.size());
   out.iterations = iterations;
   out.reweightings = reweightings;
-  out.cost = robust_cost(m.coefficients);
+  out.final_cost = robust_cost(m.coefficients);
   out.status = solve.status;
   out.optimality = solve.optimality;
-  out.termination = solve.Report() + (o.loss == "none" ? "" : ", after " + std::to_string(reweightings) +
-                                                                   " reweightings (" + o.loss + " loss)");
+  out.optimality_tolerance = solve.optimality_tolerance;
+  out.termination = solve.termination + (o.loss == "none" ? "" : ", after " + std::to_string(reweightings) +
+                                                                      " reweightings (" + o.loss + " loss)");
   for (const solvers::ActiveBound& a : solve.active_bounds) out.at_bound.push_back(a.name);
   return out;
 }

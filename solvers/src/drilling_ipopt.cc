@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <string>
 #include <vector>
 
 #include <IpIpoptApplication.hpp>
+#include <IpIpoptCalculatedQuantities.hpp>
 #include <IpTNLP.hpp>
 
 #include "ipopt_application.h"
@@ -22,6 +24,7 @@ class DrillingNlp final : public Ipopt::TNLP {
   }
   std::vector<double> x;  ///< the final iterate
   int iterations = 0;
+  double kkt_error = -1.0;  ///< Ipopt's overall (scaled) NLP error at x, what `tol` bounds
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -84,8 +87,9 @@ class DrillingNlp final : public Ipopt::TNLP {
   }
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* xs, const Ipopt::Number*,
                          const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
-                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities* ip_cq) override {
     x.assign(xs, xs + n);
+    if (ip_cq) kkt_error = ip_cq->curr_nlp_error();
   }
   bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
@@ -102,25 +106,53 @@ class DrillingNlp final : public Ipopt::TNLP {
 
 }  // namespace
 
-DrillingStatus RunIpopt(const Formulation& f, const Evaluator& e, const DrillingOptions& o, std::vector<double>& x,
-                        int& iterations, std::string& message) {
+SolverOutcome RunIpopt(const Formulation& f, const Evaluator& e, const DrillingOptions& o, std::vector<double>& x) {
+  SolverOutcome out;
   Ipopt::SmartPtr<DrillingNlp> nlp = new DrillingNlp(f, e);
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = MakeIpoptApplication();
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  try {
+    app = MakeIpoptApplication();
+  } catch (const std::exception& error) {
+    out.termination = error.what();
+    return out;
+  }
   app->Options()->SetNumericValue("tol", o.tolerance);
   app->Options()->SetIntegerValue("max_iter", o.max_iterations);
   app->Options()->SetStringValue("hessian_approximation", "exact");
   const Ipopt::ApplicationReturnStatus s = app->OptimizeTNLP(nlp);
   x = nlp->x;
-  iterations = nlp->iterations;
+  out.iterations = nlp->iterations;
+  out.optimality = nlp->kkt_error;
+  out.optimality_tolerance = o.tolerance;
+  const std::string kkt = DescribeKktError(nlp->kkt_error, o.tolerance);
   switch (s) {
-    case Ipopt::Solve_Succeeded:
-    case Ipopt::Solved_To_Acceptable_Level: message = "Ipopt: solved"; return DrillingStatus::kOptimal;
+    case Ipopt::Solve_Succeeded: out.status = SolverStatus::kConverged; out.termination = "Ipopt: solved" + kkt; break;
+    case Ipopt::Solved_To_Acceptable_Level:
+      out.status = SolverStatus::kStalled;
+      out.termination = "Ipopt: solved to an acceptable level only" + kkt;
+      break;
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      out.status = SolverStatus::kStalled;
+      out.termination = "Ipopt: search direction became too small" + kkt;
+      break;
     case Ipopt::Infeasible_Problem_Detected:
-      message = "Ipopt: the limits admit no feasible point (locally infeasible)";
-      return DrillingStatus::kInfeasible;
-    case Ipopt::Maximum_Iterations_Exceeded: message = "Ipopt: iteration limit"; return DrillingStatus::kIterationLimit;
-    default: message = "Ipopt: return status " + std::to_string(static_cast<int>(s)); return DrillingStatus::kFailed;
+      out.status = SolverStatus::kInfeasible;
+      out.termination = "Ipopt: the limits admit no feasible point (locally infeasible)";
+      break;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      out.status = SolverStatus::kIterationLimit;
+      out.termination = "Ipopt: iteration limit" + kkt;
+      break;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      out.status = SolverStatus::kTimeLimit;
+      out.termination = "Ipopt: CPU time limit" + kkt;
+      break;
+    default:
+      out.status = SolverStatus::kFailed;
+      out.termination = "Ipopt: " + DescribeIpoptStatus(s) + " (return status " + std::to_string(static_cast<int>(s)) + ")";
+      break;
   }
+  return out;
 }
 
 }  // namespace derrick::solvers::drilling

@@ -50,16 +50,6 @@ void Validate(const DrillingProblem& p) {
 
 }  // namespace
 
-std::string ToString(DrillingStatus s) {
-  switch (s) {
-    case DrillingStatus::kOptimal: return "optimal";
-    case DrillingStatus::kInfeasible: return "infeasible";
-    case DrillingStatus::kIterationLimit: return "iteration limit";
-    case DrillingStatus::kFailed: return "failed";
-  }
-  return "failed";
-}
-
 DrillingSolution OptimizeDrilling(const DrillingProblem& p, const DrillingOptions& o) {
   Validate(p);
   const auto start = std::chrono::steady_clock::now();
@@ -70,18 +60,18 @@ DrillingSolution OptimizeDrilling(const DrillingProblem& p, const DrillingOption
   f.Bounds(lo, hi);
   for (int k = 0; k < f.num_variables(); ++k) {
     if (lo[k] > hi[k]) {
-      out.status = DrillingStatus::kInfeasible;
-      out.message = "the bounds cross (e.g. the minimum WOB or RPM above the maximum, or the WOB limit below the "
+      out.status = SolverStatus::kInfeasible;
+      out.termination = "the bounds cross (e.g. the minimum WOB or RPM above the maximum, or the WOB limit below the "
                     "threshold weight): no feasible point";
       return out;
     }
   }
   std::vector<double> x;
-  out.status = o.method == DrillingMethod::kIpopt ? drilling::RunIpopt(f, e, o, x, out.iterations, out.message)
-                                                  : drilling::RunSlsqp(f, e, o, x, out.iterations, out.message);
+  static_cast<SolverOutcome&>(out) =
+      o.method == DrillingMethod::kIpopt ? drilling::RunIpopt(f, e, o, x) : drilling::RunSlsqp(f, e, o, x);
   out.solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (x.size() != static_cast<size_t>(f.num_variables())) return out;
-  out.objective = e.Objective(x.data());
+  out.final_cost = e.Objective(x.data());
   std::vector<double> g_lo, g_hi;
   f.ConstraintBounds(g_lo, g_hi);
   double time = 0.0, footage = 0.0;
@@ -113,7 +103,7 @@ DrillingSolution OptimizeDrilling(const DrillingProblem& p, const DrillingOption
       s.time = run.life;
       footage = run.footage;
       time = run.life;
-      out.cost_per_metre = out.objective;
+      out.cost_per_metre = out.final_cost;
     } else {
       s.wear_end = v[3];
       s.time = iv.footage / s.rop;

@@ -8,12 +8,14 @@
 
 #include <nlopt.hpp>
 
+#include "nlopt_result.h"
+
 
 namespace derrick::solvers::drilling {
 
 // NLopt's SLSQP on the same functions, for the cross-check.
-DrillingStatus RunSlsqp(const Formulation& f, const Evaluator& e, const DrillingOptions& o, std::vector<double>& x,
-                        int& iterations, std::string& message) {
+SolverOutcome RunSlsqp(const Formulation& f, const Evaluator& e, const DrillingOptions& o, std::vector<double>& x) {
+  SolverOutcome out;
   std::vector<double> lo, hi, g_lo, g_hi;
   f.Bounds(lo, hi);
   f.ConstraintBounds(g_lo, g_hi);
@@ -85,14 +87,15 @@ DrillingStatus RunSlsqp(const Formulation& f, const Evaluator& e, const Drilling
   x = StartingPoint(f, lo, hi);
   double value = 0.0;
   nlopt::result r = nlopt::FAILURE;
+  std::string failure;
   try {
     r = opt.optimize(x, value);
   } catch (const nlopt::roundoff_limited&) {
     r = nlopt::ROUNDOFF_LIMITED;
   } catch (const std::exception& ex) {
-    message = std::string("SLSQP: ") + ex.what();
+    failure = ex.what();
   }
-  iterations = ctx.evaluations;
+  out.iterations = ctx.evaluations;
   // SLSQP reports no infeasibility of its own: check the constraints at its answer.
   std::vector<double> g(static_cast<size_t>(m));
   e.Constraints(x.data(), g.data());
@@ -103,15 +106,14 @@ DrillingStatus RunSlsqp(const Formulation& f, const Evaluator& e, const Drilling
     violation = std::max(violation, std::max(g_lo[k] - g[k], g[k] - g_hi[k]) / scale);
   }
   if (violation > 1e-6) {
-    message = "SLSQP: ended with a constraint violated by " + std::to_string(violation) + " (relative): infeasible";
-    return DrillingStatus::kInfeasible;
+    out.status = SolverStatus::kInfeasible;
+    out.termination = "SLSQP: ended with a constraint violated by " + std::to_string(violation) + " (relative)";
+    return out;
   }
-  if (r > 0 || r == nlopt::ROUNDOFF_LIMITED) {
-    if (message.empty()) message = "SLSQP: converged (nlopt result " + std::to_string(static_cast<int>(r)) + ")";
-    return DrillingStatus::kOptimal;
-  }
-  if (message.empty()) message = "SLSQP: failed (nlopt result " + std::to_string(static_cast<int>(r)) + ")";
-  return DrillingStatus::kFailed;
+  out.status = failure.empty() ? NloptStatus(r) : SolverStatus::kFailed;
+  out.termination = "SLSQP: " + (failure.empty() ? DescribeNloptResult(r) : failure) + " (nlopt result " +
+                    std::to_string(static_cast<int>(r)) + ")";
+  return out;
 }
 
 }  // namespace derrick::solvers::drilling

@@ -1,5 +1,6 @@
 #include "ipopt_application.h"
 
+#include <sstream>
 #include <stdexcept>
 
 namespace derrick::solvers {
@@ -33,6 +34,14 @@ std::string DescribeIpoptStatus(Ipopt::ApplicationReturnStatus status) {
     case Ipopt::Invalid_Number_Detected: return "invalid number detected";
     default: return "internal error";
   }
+}
+
+std::string DescribeKktError(double error, double tol) {
+  if (!(error >= 0.0)) return "";
+  std::ostringstream os;
+  os.precision(3);
+  os << ", KKT error " << error << (error <= tol ? " <= " : " > ") << tol;
+  return os.str();
 }
 
 }  // namespace derrick::solvers

@@ -18,4 +18,8 @@ Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeIpoptApplication();
 /// Ipopt's return status in words ("solved", "iteration limit reached", ...).
 std::string DescribeIpoptStatus(Ipopt::ApplicationReturnStatus status);
 
+/// ", KKT error 3.2e-11 <= 1e-10" (or "> "): Ipopt's overall NLP error at its final iterate against
+/// `tol`, the measure SolverStatus::kConverged stands for; "" when the error is not known (< 0).
+std::string DescribeKktError(double error, double tol);
+
 }  // namespace derrick::solvers

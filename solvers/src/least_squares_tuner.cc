@@ -1,7 +1,6 @@
 #include "derrick/solvers/least_squares_tuner.h"
 
 #include <cmath>
-#include <sstream>
 
 #include "bounded_levenberg_marquardt.h"
 #include "derrick/input_error.h"
@@ -49,31 +48,6 @@ LeastSquaresResult SolveLeastSquares(const LeastSquaresProblem& problem, const L
   return options.method == LeastSquaresMethod::kCeresLevenbergMarquardt
              ? SolveWithCeresLevenbergMarquardt(problem, options)
              : SolveWithBoundedLevenbergMarquardt(problem, options);
-}
-
-std::string LeastSquaresResult::Report() const {
-  std::ostringstream os;
-  os.precision(4);
-  os << ToString(status) << " after " << iterations << " iterations (" << method << "): cost " << initial_cost
-     << " -> " << final_cost << ", optimality ";
-  if (optimality >= 0.0) {
-    os << optimality << (optimality <= optimality_tolerance ? " <= " : " > ") << optimality_tolerance;
-  } else {
-    os << "not measured";
-  }
-  os << ", " << active_bounds.size() << " on a bound";
-  return os.str();
-}
-
-std::string ToString(SolverStatus status) {
-  switch (status) {
-    case SolverStatus::kConverged: return "converged";
-    case SolverStatus::kIterationLimit: return "iteration limit";
-    case SolverStatus::kTimeLimit: return "time limit";
-    case SolverStatus::kStalled: return "stalled";
-    case SolverStatus::kFailed: return "failed";
-  }
-  return "failed";
 }
 
 std::string ToString(LinearSolver solver) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include <IpIpoptApplication.hpp>
+#include <IpIpoptCalculatedQuantities.hpp>
 #include <IpTNLP.hpp>
 
 #include "derrick/solvers/jet_cost_function.h"
@@ -64,8 +65,11 @@ class EnvelopeNlp final : public Ipopt::TNLP {
     }
   }
 
-  // Ipopt's final iterate (empty if it never reached finalize_solution).
+  // Ipopt's final iterate (empty if it never reached finalize_solution), its iterations and its
+  // overall NLP error there (< 0: unknown).
   const std::vector<double>& solution() const { return solution_; }
+  int iterations() const { return iterations_; }
+  double kkt_error() const { return kkt_error_; }
   int num_edges() const { return static_cast<int>(edges_.size()); }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g, Ipopt::Index& nnz_h_lag,
@@ -132,17 +136,19 @@ class EnvelopeNlp final : public Ipopt::TNLP {
     return true;
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number, Ipopt::Number, Ipopt::Number,
-                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
-                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iteration, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Index, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    iterations_ = iteration;
     // Ipopt 3.11 limits CPU time only; the options promise wall time and a simulation budget.
     return evaluator_.remaining_evaluations() > 0 && evaluator_.remaining_seconds() > 0.0;
   }
 
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
                          const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
-                         Ipopt::Number, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+                         Ipopt::Number, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities* ip_cq) override {
     solution_.assign(x, x + n);
+    if (ip_cq) kkt_error_ = ip_cq->curr_nlp_error();
   }
 
  private:
@@ -229,35 +235,59 @@ class EnvelopeNlp final : public Ipopt::TNLP {
   std::vector<double> x_, y_, dy_;
   bool have_values_ = false, have_derivatives_ = false, ok_ = false;
   std::vector<double> solution_;
+  int iterations_ = 0;
+  double kkt_error_ = -1.0;
 };
 
 }  // namespace
 
-RunOutcome RunRequirementIpopt(RequirementEvaluator& evaluator, const RequirementOptions& options) {
+SolverOutcome RunRequirementIpopt(RequirementEvaluator& evaluator, const RequirementOptions& options) {
+  // Ipopt's tol: the KKT error at which it stops; kConverged stands for it.
+  constexpr double kTolerance = 1e-6;
+  SolverOutcome out;
   Ipopt::SmartPtr<EnvelopeNlp> nlp = new EnvelopeNlp(evaluator, options.threads);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
   try {
     app = MakeIpoptApplication();
   } catch (const std::exception& e) {
-    return {e.what(), true};
+    out.termination = e.what();
+    return out;
   }
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
   // The simulation budget bounds the iterations too (each takes at least one simulation).
   app->Options()->SetIntegerValue("max_iter", std::max(1, options.max_evaluations));
   // Ipopt would otherwise relax the bounds by 1e-8 and simulate just outside them.
   app->Options()->SetNumericValue("bound_relax_factor", 0.0);
-  app->Options()->SetNumericValue("tol", 1e-6);
+  app->Options()->SetNumericValue("tol", kTolerance);
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   try {
     status = app->OptimizeTNLP(Ipopt::GetRawPtr(nlp));
   } catch (const std::exception& e) {
-    return {std::string("Ipopt: ") + e.what(), true};
+    out.termination = std::string("Ipopt: ") + e.what();
+    return out;
   }
+  const bool budget_left = evaluator.remaining_evaluations() > 0;  // before the final iterate's evaluation
   if (!nlp->solution().empty()) evaluator.At(nlp->solution().data());
-  const bool failed = status == Ipopt::Invalid_Problem_Definition || status == Ipopt::Invalid_Option ||
-                      status == Ipopt::Unrecoverable_Exception || status == Ipopt::NonIpopt_Exception_Thrown ||
-                      status == Ipopt::Insufficient_Memory || status == Ipopt::Internal_Error;
-  return {"Ipopt: " + DescribeIpoptStatus(status), failed};
+  out.iterations = nlp->iterations();
+  out.optimality = nlp->kkt_error();
+  out.optimality_tolerance = kTolerance;
+  out.termination = "Ipopt: " + DescribeIpoptStatus(status) + DescribeKktError(nlp->kkt_error(), kTolerance);
+  switch (status) {
+    case Ipopt::Solve_Succeeded: out.status = SolverStatus::kConverged; break;
+    case Ipopt::Maximum_Iterations_Exceeded: out.status = SolverStatus::kIterationLimit; break;
+    case Ipopt::Maximum_CpuTime_Exceeded: out.status = SolverStatus::kTimeLimit; break;
+    case Ipopt::User_Requested_Stop:  // intermediate_callback: the budget or the wall time ran out
+      out.status = budget_left ? SolverStatus::kTimeLimit : SolverStatus::kIterationLimit;
+      break;
+    case Ipopt::Invalid_Problem_Definition:
+    case Ipopt::Invalid_Option:
+    case Ipopt::Unrecoverable_Exception:
+    case Ipopt::NonIpopt_Exception_Thrown:
+    case Ipopt::Insufficient_Memory:
+    case Ipopt::Internal_Error: out.status = SolverStatus::kFailed; break;
+    default: out.status = SolverStatus::kStalled; break;
+  }
+  return out;
 }
 
 }  // namespace derrick::solvers

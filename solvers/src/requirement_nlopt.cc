@@ -8,6 +8,7 @@
 #include <nlopt.hpp>
 
 #include "derrick/check.h"
+#include "nlopt_result.h"
 
 namespace derrick::solvers {
 namespace {
@@ -25,24 +26,10 @@ void Constraints(unsigned m, double* result, unsigned, const double* z, double*,
   for (unsigned i = 0; i < m; ++i) result[i] = point.g[i];
 }
 
-std::string Describe(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS: return "success";
-    case nlopt::STOPVAL_REACHED: return "objective limit reached";
-    case nlopt::FTOL_REACHED: return "objective tolerance reached";
-    case nlopt::XTOL_REACHED: return "parameter tolerance reached";
-    case nlopt::MAXEVAL_REACHED: return "evaluation limit reached";
-    case nlopt::MAXTIME_REACHED: return "time limit reached";
-    case nlopt::ROUNDOFF_LIMITED: return "stopped by round-off";
-    case nlopt::FORCED_STOP: return "forced stop";
-    default: return "failure";
-  }
-}
-
 // One NLopt run from z (updated in place). Limits come from the evaluator's remaining budget, so
 // that the runs of kCrs2Local share one.
-RunOutcome RunNlopt(nlopt::algorithm algorithm, bool constrained, bool penalised, int max_evaluations,
-                    RequirementEvaluator& evaluator, std::vector<double>& z) {
+SolverOutcome RunNlopt(nlopt::algorithm algorithm, bool constrained, bool penalised, int max_evaluations,
+                       RequirementEvaluator& evaluator, std::vector<double>& z) {
   const int n = evaluator.num_parameters();
   nlopt::opt opt(algorithm, n);
   opt.set_lower_bounds(evaluator.lower());
@@ -67,22 +54,30 @@ RunOutcome RunNlopt(nlopt::algorithm algorithm, bool constrained, bool penalised
   // A ten-thousandth of a scale is below anything a step response resolves.
   opt.set_xtol_abs(std::vector<double>(n, 1e-4));
   const std::string name = opt.get_algorithm_name();
+  SolverOutcome out;
+  const auto end = [&](nlopt::result r) {
+    out.status = NloptStatus(r);
+    out.termination = name + ": " + DescribeNloptResult(r);
+  };
   double f = 0.0;
   try {
-    return {name + ": " + Describe(opt.optimize(z, f)), false};
+    end(opt.optimize(z, f));
   } catch (const nlopt::roundoff_limited&) {
-    return {name + ": " + Describe(nlopt::ROUNDOFF_LIMITED), false};
+    end(nlopt::ROUNDOFF_LIMITED);
   } catch (const nlopt::forced_stop&) {
-    return {name + ": " + Describe(nlopt::FORCED_STOP), false};
+    end(nlopt::FORCED_STOP);
   } catch (const std::exception& e) {
-    return {name + ": " + e.what(), true};
+    out.status = SolverStatus::kFailed;
+    out.termination = name + ": " + e.what();
   }
+  out.iterations = opt.get_numevals();
+  return out;
 }
 
 }  // namespace
 
-RunOutcome RunRequirementNlopt(RequirementMethod method, RequirementEvaluator& evaluator,
-                               const RequirementOptions& options) {
+SolverOutcome RunRequirementNlopt(RequirementMethod method, RequirementEvaluator& evaluator,
+                                  const RequirementOptions& options) {
   DERRICK_CHECK(method != RequirementMethod::kIpoptEnvelope, "the Ipopt method dispatched to NLopt");
   std::vector<double> z = evaluator.z0();
   switch (method) {
@@ -95,20 +90,23 @@ RunOutcome RunRequirementNlopt(RequirementMethod method, RequirementEvaluator& e
       return RunNlopt(nlopt::GN_ISRES, true, false, evaluator.remaining_evaluations(), evaluator, z);
     case RequirementMethod::kCrs2Local: {
       nlopt::srand(options.seed);
-      const RunOutcome global =
+      const SolverOutcome global =
           RunNlopt(nlopt::GN_CRS2_LM, false, true, evaluator.remaining_evaluations() / 2, evaluator, z);
-      if (global.failed || evaluator.remaining_evaluations() <= 0 || evaluator.remaining_seconds() <= 0.0) {
+      if (global.status == SolverStatus::kFailed || evaluator.remaining_evaluations() <= 0 ||
+          evaluator.remaining_seconds() <= 0.0) {
         return global;
       }
       // Refine from the best point of the global search, which may differ from CRS2's own
-      // answer when the penalty hid a feasible point.
+      // answer when the penalty hid a feasible point. The refinement's end is the run's.
       z = evaluator.best()->z;
-      const RunOutcome local = RunNlopt(nlopt::LN_COBYLA, true, false, evaluator.remaining_evaluations(), evaluator, z);
-      return {global.message + "; then " + local.message, local.failed};
+      SolverOutcome local = RunNlopt(nlopt::LN_COBYLA, true, false, evaluator.remaining_evaluations(), evaluator, z);
+      local.termination = global.termination + "; then " + local.termination;
+      local.iterations += global.iterations;
+      return local;
     }
     case RequirementMethod::kIpoptEnvelope: break;
   }
-  return {"NLopt: no method", true};
+  return {};
 }
 
 }  // namespace derrick::solvers

@@ -81,25 +81,26 @@ RequirementResult SolveRequirements(const RequirementProblem& problem, const Req
   RequirementResult result;
 
   result.parameters = InitialValues(problem.parameters);
-  result.objective_final = NAN;
+  result.final_cost = NAN;
   std::vector<double> y;
   if (!evaluator.Simulate(evaluator.z0().data(), y)) {
-    result.status = "failed: the response cannot be simulated at the initial parameters";
-    result.message = "not started";
-    result.objective_initial = NAN;
+    result.status = SolverStatus::kFailed;
+    result.termination = "the response cannot be simulated at the initial parameters";
+    result.initial_cost = NAN;
     result.evaluations = evaluator.evaluations();
     result.wall_s = evaluator.elapsed();
     return result;
   }
   // J₀ first, so that every recorded point, the start included, carries the same objective.
-  result.objective_initial = evaluator.Ise(y);
-  evaluator.SetInitialIse(result.objective_initial);
+  result.initial_cost = evaluator.Ise(y);
+  evaluator.SetInitialIse(result.initial_cost);
   result.initial = evaluator.Record(evaluator.z0().data(), &y).info;
 
-  const RunOutcome outcome = options.method == RequirementMethod::kIpoptEnvelope
-                                 ? RunRequirementIpopt(evaluator, options)
-                                 : RunRequirementNlopt(options.method, evaluator, options);
-  result.message = outcome.message;
+  // How the optimiser ended; the requirements, checked below, may overrule it.
+  static_cast<SolverOutcome&>(result) = options.method == RequirementMethod::kIpoptEnvelope
+                                            ? RunRequirementIpopt(evaluator, options)
+                                            : RunRequirementNlopt(options.method, evaluator, options);
+  result.final_cost = NAN;
 
   const RequirementPoint best = *evaluator.best();
   result.parameters = evaluator.ToParameters(best.z.data());
@@ -109,18 +110,18 @@ RequirementResult SolveRequirements(const RequirementProblem& problem, const Req
   if (ok) {
     result.final = ComputeStepInfo(evaluator.times(), y, problem.target, problem.step_time, problem.requirements.band);
     result.checks = CheckRequirements(result.final, problem.requirements);
-    result.objective_final = evaluator.Ise(y);
+    result.final_cost = evaluator.Ise(y);
     result.met =
         std::all_of(result.checks.begin(), result.checks.end(), [](const RequirementCheck& c) { return c.met; });
   }
   if (!ok) {
     result.met = false;
-    result.status = "failed: the response cannot be simulated again at the returned parameters";
-  } else if (outcome.failed) {
+    result.status = SolverStatus::kFailed;
+    result.termination += "; the response cannot be simulated again at the returned parameters";
+  } else if (result.status == SolverStatus::kFailed) {
     result.met = false;
-    result.status = "failed: " + outcome.message;
-  } else {
-    result.status = result.met ? "requirements met" : "requirements not met";
+  } else if (!result.met) {
+    result.status = SolverStatus::kInfeasible;
   }
   result.evaluations = evaluator.evaluations();
   result.wall_s = evaluator.elapsed();

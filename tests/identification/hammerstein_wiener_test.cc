@@ -230,7 +230,7 @@ TEST_CASE("Hammerstein-Wiener fit recovers input saturation ±0.7, OE(2,2,1) and
   CHECK(m.output_params[2] == Approx(0.5).margin(0.015));
   CHECK(m.sample_time == 0.1);
   // The residual is the noise: Σe² ≈ 2000·σ² = 0.2 (χ² with ~2000 d.o.f.: ±6 % at 2σ).
-  CHECK(fit.cost == Approx(0.2).epsilon(0.12));
+  CHECK(fit.final_cost == Approx(0.2).epsilon(0.12));
   CHECK(FitPercent(Simulate(truth, u_val), Simulate(m, u_val)) >= 98.0);
   CHECK(fit.fit_percent.size() == 1);
 }
@@ -292,14 +292,14 @@ TEST_CASE("freeze_linear keeps the given linear blocks exactly and fits the nonl
   options.freeze_linear = true;
   const HammersteinWienerFit fit = FitHammersteinWiener(spec, {u}, {y}, options);
   CHECK(fit.model.oe_params == given.Parameters());
-  CHECK(fit.cost < fit.starts[fit.best_start].initial_cost);
+  CHECK(fit.final_cost < fit.starts[fit.best_start].initial_cost);
   CHECK(fit.model.input_params[1] == Approx(0.7).margin(0.1));  // the limits still come out near the truth
 
   // Without freezing, the same start is free to move (and does).
   options.freeze_linear = false;
   const HammersteinWienerFit free_fit = FitHammersteinWiener(spec, {u}, {y}, options);
   CHECK(free_fit.model.oe_params != given.Parameters());
-  CHECK(free_fit.cost < fit.cost);
+  CHECK(free_fit.final_cost < fit.final_cost);
 
   // Wiener–Hammerstein: both blocks kept.
   WienerHammersteinModel wh = SandwichedSaturation();
@@ -340,7 +340,7 @@ TEST_CASE("multi-start is deterministic for a seed and any thread count; other s
   const HammersteinWienerFit b = FitHammersteinWiener(spec, {u}, {y}, options);
   REQUIRE(a.starts.size() == 3);
   CHECK(PackParameters(a.model) == PackParameters(b.model));
-  CHECK(a.cost == b.cost);
+  CHECK(a.final_cost == b.final_cost);
   CHECK(a.best_start == b.best_start);
   for (size_t s = 0; s < a.starts.size(); ++s) {
     CHECK(a.starts[s].initial_cost == b.starts[s].initial_cost);
@@ -350,14 +350,14 @@ TEST_CASE("multi-start is deterministic for a seed and any thread count; other s
   options.threads = 2;
   const HammersteinWienerFit parallel = FitHammersteinWiener(spec, {u}, {y}, options);
   CHECK(PackParameters(parallel.model) == PackParameters(a.model));
-  CHECK(parallel.cost == a.cost);
+  CHECK(parallel.final_cost == a.final_cost);
   options.threads = 1;
   options.seed = 43;
   const HammersteinWienerFit c = FitHammersteinWiener(spec, {u}, {y}, options);
   CHECK(c.starts[0].initial_cost == a.starts[0].initial_cost);  // start 0 is never perturbed
   CHECK(c.starts[1].initial_cost != a.starts[1].initial_cost);
   // The kept start is the best one.
-  for (const NonlinearFitStart& s : a.starts) CHECK(a.cost <= s.final_cost);
+  for (const NonlinearFitStart& s : a.starts) CHECK(a.final_cost <= s.final_cost);
 }
 
 TEST_CASE("init_samples are simulated but not fitted", "[identification][fit]") {
@@ -378,8 +378,8 @@ TEST_CASE("init_samples are simulated but not fitted", "[identification][fit]") 
   const HammersteinWienerFit clean = FitHammersteinWiener(spec, {u}, {y}, options);
   const HammersteinWienerFit corrupt = FitHammersteinWiener(spec, {u}, {y_corrupt}, options);
   CHECK(PackParameters(corrupt.model) == PackParameters(clean.model));
-  CHECK(corrupt.cost == clean.cost);
-  CHECK(clean.cost == Approx(1100 * 1e-4).epsilon(0.15));  // noise floor of the 1100 fitted samples
+  CHECK(corrupt.final_cost == clean.final_cost);
+  CHECK(clean.final_cost == Approx(1100 * 1e-4).epsilon(0.15));  // noise floor of the 1100 fitted samples
 }
 
 TEST_CASE("the fit never returns an unstable denominator, even for data from an unstable plant",

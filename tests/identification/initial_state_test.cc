@@ -86,7 +86,7 @@ TEST_CASE("OE fit with an estimated initial state and offset recovers a record t
   // Without the estimates the same record gives a visibly worse model.
   OeFitOptions plain;
   const OeFitResult rest = FitOe(truth.orders, {{u, y}}, 1.0, plain);
-  CHECK(rest.cost > 10.0 * fit.cost);
+  CHECK(rest.final_cost > 10.0 * fit.final_cost);
 }
 
 HammersteinWienerModel SaturationCubic() {
@@ -161,8 +161,8 @@ TEST_CASE("Hammerstein-Wiener fit with estimated initial states recovers the mod
   NonlinearFitOptions plain = options;
   plain.estimate_initial_state = false;
   const HammersteinWienerFit rest = FitHammersteinWiener(spec, us, ys, plain);
-  INFO("cost with states " << fit.cost << ", from rest " << rest.cost);
-  CHECK(rest.cost > 2.0 * fit.cost);
+  INFO("cost with states " << fit.final_cost << ", from rest " << rest.final_cost);
+  CHECK(rest.final_cost > 2.0 * fit.final_cost);
 }
 
 TEST_CASE("Initial-state misuse is an InputError", "[identification][initial_state]") {

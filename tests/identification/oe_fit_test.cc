@@ -116,7 +116,8 @@ TEST_CASE("OE(2,2,1) at 20 dB SNR: FitOe recovers b and f within 4 standard devi
   const NoisyRecord data = MakeRecord(truth, 2000, 1, 20.0, 1);
   const OeFitResult fit = FitOe(truth.orders, {{data.u, data.y}}, 1.0);
   INFO(fit.termination);
-  CHECK(fit.termination.rfind("converged", 0) == 0);
+  CHECK(fit.status == solvers::SolverStatus::kConverged);
+  CHECK(fit.optimality <= fit.optimality_tolerance);
   CHECK(fit.stable);
   const Eigen::MatrixXd cov = AsymptoticCovariance(truth, data.u, data.sigma);
   const std::vector<double> estimate = fit.model.Parameters(), exact = truth.Parameters();
@@ -249,7 +250,7 @@ TEST_CASE("Multi-start keeps the best start and never does worse than one start"
   four.seed = 42;
   const OeFitResult a = FitOe(truth.orders, {{data.u, data.y}}, 1.0, one);
   const OeFitResult b = FitOe(truth.orders, {{data.u, data.y}}, 1.0, four);
-  CHECK(b.cost <= a.cost * (1.0 + 1e-9));
+  CHECK(b.final_cost <= a.final_cost * (1.0 + 1e-9));
   CHECK((b.start == "arx" || b.start == "iv" || b.start.rfind("perturbed ", 0) == 0));
   CHECK(b.stable);
   // Same seed, same answer.

@@ -31,7 +31,7 @@ LeastSquaresProblem OneBlock(const ResidualModel& model, std::vector<TuningParam
 
 // The property every run must have, whatever the method: "converged" only with optimality held.
 void CheckHonestStatus(const LeastSquaresResult& r) {
-  INFO(r.Report());
+  INFO(r.OneLine());
   if (r.status == SolverStatus::kConverged) {
     CHECK(r.optimality >= 0.0);
     CHECK(r.optimality <= r.optimality_tolerance);
@@ -118,7 +118,7 @@ void CheckAgainstEnumeration(const std::array<double, 3>& lo, const std::array<d
   const BoxedLinearOptimum reference(lo, hi);
   REQUIRE(reference.active == expected_active);  // the box does what the test case says
   const LeastSquaresResult r = SolveLinear(lo, hi, start);
-  INFO(r.Report());
+  INFO(r.OneLine());
   CheckHonestStatus(r);
   CHECK(r.status == SolverStatus::kConverged);
   for (int j = 0; j < 3; ++j) CHECK(r.parameters[0][j] == Approx(reference.p(j)).margin(1e-9));
@@ -184,7 +184,7 @@ TEST_CASE("Bounded LM: Rosenbrock with bounds reaches (0.5, 0.25) with p0 on its
   LeastSquaresOptions o;
   o.max_iterations = 200;
   const LeastSquaresResult r = SolveLeastSquares(OneBlock(model, params), o);
-  INFO(r.Report());
+  INFO(r.OneLine());
   CheckHonestStatus(r);
   CHECK(r.status == SolverStatus::kConverged);
   CHECK(r.parameters[0][0] == 0.5);
@@ -201,12 +201,12 @@ TEST_CASE("Bounded LM: Rosenbrock with bounds reaches (0.5, 0.25) with p0 on its
     LeastSquaresOptions few = o;
     few.max_iterations = 2;
     const LeastSquaresResult s = SolveLeastSquares(OneBlock(model, params), few);
-    INFO(s.Report());
+    INFO(s.OneLine());
     CHECK(s.status == SolverStatus::kIterationLimit);
     CHECK(s.iterations == 2);
     CHECK(s.optimality > s.optimality_tolerance);
     CHECK(s.final_cost < s.initial_cost);
-    CHECK_THAT(s.Report(), Catch::Contains("iteration limit"));
+    CHECK_THAT(s.OneLine(), Catch::Contains("iteration limit"));
   }
 }
 
@@ -228,7 +228,7 @@ TEST_CASE("Bounded LM: an unconstrained optimum far outside the box ends on the 
   const ResidualModelOf<FarOutside> model(FarOutside{}, 2, FarOutside::kSamples);
   const std::vector<TuningParameter> params = {{"p0", 0.3, 0.0, 1.0, 1.0}, {"p1", 0.4, 0.0, 1.0, 1.0}};
   const LeastSquaresResult r = SolveLeastSquares(OneBlock(model, params), LeastSquaresOptions{});
-  INFO(r.Report());
+  INFO(r.OneLine());
   CheckHonestStatus(r);
   CHECK(r.status == SolverStatus::kConverged);
   // Every residual exp(p0·t) − 50t − p1 ≤ e^t − 50t < 0 wants larger p0 and smaller p1 at every
@@ -353,7 +353,7 @@ TEST_CASE("Bounded LM agrees with Ipopt on a non-zero-residual fit with an activ
   std::vector<TuningParameter> params;
   for (int i = 0; i < 3; ++i) params.push_back({std::string(1, "abc"[i]), x0[i], lo[i], hi[i], 1.0});
   const LeastSquaresResult r = SolveLeastSquares(OneBlock(model, params), LeastSquaresOptions{});
-  INFO(r.Report());
+  INFO(r.OneLine());
   CheckHonestStatus(r);
   CHECK(r.status == SolverStatus::kConverged);
   REQUIRE(nlp->x[0] > hi[0] - 1e-6);  // Ipopt too has a on its upper bound (to its barrier's offset)
@@ -386,7 +386,7 @@ TEST_CASE("Bounded LM doubles a step whose model overstates the curvature, and c
   o.optimality_tolerance = 1e-6;
   o.max_iterations = 25;
   const LeastSquaresResult r = SolveLeastSquares(OneBlock(model, {{"p", 0.0, -10.0, 10.0, 1.0}}), o);
-  INFO(r.Report());
+  INFO(r.OneLine());
   CheckHonestStatus(r);
   CHECK(r.status == SolverStatus::kConverged);
   CHECK(r.extrapolations > 0);

@@ -65,7 +65,7 @@ TEST_CASE("A stray ipopt.opt in the working directory does not change an optimis
   // Ipopt's Initialize() reads ./ipopt.opt; derrick's setup reads no options file (issue 14).
   const DrillingProblem p = BitRunProblem();
   const DrillingSolution clean = OptimizeDrilling(p);
-  REQUIRE(clean.status == DrillingStatus::kOptimal);
+  REQUIRE(clean.status == SolverStatus::kConverged);
   const std::filesystem::path here = std::filesystem::current_path();
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("derrick_ipopt_opt_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -80,7 +80,7 @@ TEST_CASE("A stray ipopt.opt in the working directory does not change an optimis
   }
   std::filesystem::current_path(here);
   std::filesystem::remove_all(dir);
-  CHECK(stray.status == DrillingStatus::kOptimal);
+  CHECK(stray.status == SolverStatus::kConverged);
   CHECK(stray.cost_per_metre == clean.cost_per_metre);
   CHECK(stray.iterations == clean.iterations);
 }
@@ -88,7 +88,7 @@ TEST_CASE("A stray ipopt.opt in the working directory does not change an optimis
 TEST_CASE("Ipopt's minimum cost per foot puts W/d at (3.38), and SLSQP agrees", "[solvers][drilling]") {
   const DrillingProblem p = BitRunProblem();
   const DrillingSolution ipopt = OptimizeDrilling(p);
-  REQUIRE(ipopt.status == DrillingStatus::kOptimal);
+  REQUIRE(ipopt.status == SolverStatus::kConverged);
   const double wd = ipopt.intervals[0].wob / units::kKiloPoundForce / 8.5;
   const double expected = model::OptimumWobPerDiameter(p.intervals[0].coefficients, p.wear.h1,
                                                        p.wear.max_wob_per_diameter, p.normals.threshold_klb_in);
@@ -99,7 +99,7 @@ TEST_CASE("Ipopt's minimum cost per foot puts W/d at (3.38), and SLSQP agrees", 
   DrillingOptions slsqp;
   slsqp.method = DrillingMethod::kSlsqp;
   const DrillingSolution s = OptimizeDrilling(p, slsqp);
-  REQUIRE(s.status == DrillingStatus::kOptimal);
+  REQUIRE(s.status == SolverStatus::kConverged);
   CHECK(s.intervals[0].wob == Approx(ipopt.intervals[0].wob).epsilon(1e-4));
   CHECK(s.intervals[0].rotary_speed == Approx(ipopt.intervals[0].rotary_speed).epsilon(1e-4));
   CHECK(s.cost_per_metre == Approx(ipopt.cost_per_metre).epsilon(1e-8));
@@ -112,7 +112,7 @@ TEST_CASE("Maximum ROP sits on the WOB and RPM limits, or on the torque limit wh
   p.limits.max_rotary_speed = 220.0 * units::kRpm;
   p.wear.abrasiveness_h = 1e6;  // teeth that do not wear in 100 ft: only the limits bind
   const DrillingSolution free = OptimizeDrilling(p);
-  REQUIRE(free.status == DrillingStatus::kOptimal);
+  REQUIRE(free.status == SolverStatus::kConverged);
   CHECK(free.intervals[0].wob == Approx(p.limits.max_wob).epsilon(1e-6));
   CHECK(free.intervals[0].rotary_speed == Approx(p.limits.max_rotary_speed).epsilon(1e-6));
   // A torque limit at 60 % of the unconstrained optimum's torque must bind.
@@ -120,7 +120,7 @@ TEST_CASE("Maximum ROP sits on the WOB and RPM limits, or on the torque limit wh
   const DrillingSolution unlimited = OptimizeDrilling(p);
   p.limits.max_torque = 0.6 * unlimited.intervals[0].torque;
   const DrillingSolution limited = OptimizeDrilling(p);
-  REQUIRE(limited.status == DrillingStatus::kOptimal);
+  REQUIRE(limited.status == SolverStatus::kConverged);
   INFO("torque " << limited.intervals[0].torque << " N.m, limit " << p.limits.max_torque);
   CHECK(limited.intervals[0].torque == Approx(p.limits.max_torque).epsilon(1e-6));
   CHECK(std::find(limited.intervals[0].active.begin(), limited.intervals[0].active.end(), "max_torque") !=
@@ -129,7 +129,7 @@ TEST_CASE("Maximum ROP sits on the WOB and RPM limits, or on the torque limit wh
   DrillingOptions slsqp;
   slsqp.method = DrillingMethod::kSlsqp;
   const DrillingSolution s = OptimizeDrilling(p, slsqp);
-  REQUIRE(s.status == DrillingStatus::kOptimal);
+  REQUIRE(s.status == SolverStatus::kConverged);
   CHECK(s.intervals[0].rop == Approx(limited.intervals[0].rop).epsilon(1e-5));
 }
 
@@ -146,16 +146,16 @@ TEST_CASE("A bit run over intervals: wear-limited schedule, Ipopt and SLSQP agre
     p.intervals[i].coefficients.a[0] = 1.2 - 0.03 * i;  // harder with depth
   }
   const DrillingSolution ipopt = OptimizeDrilling(p);
-  REQUIRE(ipopt.status == DrillingStatus::kOptimal);
-  INFO(ipopt.message << "; final wear " << ipopt.intervals.back().wear_end);
+  REQUIRE(ipopt.status == SolverStatus::kConverged);
+  INFO(ipopt.OneLine() << "; final wear " << ipopt.intervals.back().wear_end);
   CHECK(ipopt.intervals.back().wear_end == Approx(p.wear.final_wear).epsilon(1e-6));  // the bit is used up
   // Without the wear limit the optimum would be the WOB and RPM limits: here they back off.
   CHECK(ipopt.intervals.front().rotary_speed < p.limits.max_rotary_speed * (1 - 1e-3));
   DrillingOptions slsqp;
   slsqp.method = DrillingMethod::kSlsqp;
   const DrillingSolution s = OptimizeDrilling(p, slsqp);
-  REQUIRE(s.status == DrillingStatus::kOptimal);
-  CHECK(s.objective == Approx(ipopt.objective).epsilon(1e-6));
+  REQUIRE(s.status == SolverStatus::kConverged);
+  CHECK(s.final_cost == Approx(ipopt.final_cost).epsilon(1e-6));
   for (size_t i = 0; i < p.intervals.size(); ++i) {
     CHECK(s.intervals[i].wob == Approx(ipopt.intervals[i].wob).epsilon(1e-3));
     CHECK(s.intervals[i].rotary_speed == Approx(ipopt.intervals[i].rotary_speed).epsilon(1e-3));
@@ -166,23 +166,23 @@ TEST_CASE("The stick-slip safe region binds where it should, and impossible limi
           "[solvers][drilling]") {
   DrillingProblem p = BitRunProblem();
   const DrillingSolution free = OptimizeDrilling(p);
-  REQUIRE(free.status == DrillingStatus::kOptimal);
+  REQUIRE(free.status == SolverStatus::kConverged);
   // Require 50 rpm more than the free optimum at every WOB.
   const double need = free.intervals[0].rotary_speed + 50.0 * units::kRpm;
   p.limits.stick_slip_wob = {0.0, 100.0 * units::kKiloPoundForce};
   p.limits.stick_slip_min_speed = {need, need};
   const DrillingSolution safe = OptimizeDrilling(p);
-  REQUIRE(safe.status == DrillingStatus::kOptimal);
+  REQUIRE(safe.status == SolverStatus::kConverged);
   CHECK(safe.intervals[0].rotary_speed == Approx(need).epsilon(1e-6));
   CHECK(safe.cost_per_metre > free.cost_per_metre);
   // A safe region above the RPM limit: no feasible point, reported as such.
   p.limits.max_rotary_speed = need - 10.0 * units::kRpm;
   const DrillingSolution none = OptimizeDrilling(p);
-  CHECK(none.status == DrillingStatus::kInfeasible);
+  CHECK(none.status == SolverStatus::kInfeasible);
   // Crossed bounds are infeasible before any solver runs.
   DrillingProblem crossed = BitRunProblem();
   crossed.limits.min_wob = 2.0 * crossed.limits.max_wob;
-  CHECK(OptimizeDrilling(crossed).status == DrillingStatus::kInfeasible);
+  CHECK(OptimizeDrilling(crossed).status == SolverStatus::kInfeasible);
 }
 
 }  // namespace

@@ -123,7 +123,7 @@ TEST_CASE("LM never evaluates outside the bounds and reaches the constrained opt
   LeastSquaresOptions o;
   o.threads = 2;
   const LeastSquaresResult r = SolveLeastSquares(OneBlock(model, params), o);
-  INFO(r.Report());
+  INFO(r.OneLine());
   REQUIRE(!model.functor().seen->empty());
   for (const auto& p : *model.functor().seen) {
     for (int i = 0; i < 3; ++i) {

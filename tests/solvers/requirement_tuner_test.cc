@@ -157,7 +157,7 @@ TEST_CASE("every method tunes a PID from 23 % overshoot to meet Table 10.2's req
     ++reported;
   };
   const RequirementResult result = SolveRequirements(problem, options);
-  INFO(result.status << " / " << result.message);
+  INFO(result.OneLine());
 
   const StepInfo tuned = Simulate(loop, result.parameters);
   CHECK(tuned.rise_time <= 0.15);
@@ -166,7 +166,9 @@ TEST_CASE("every method tunes a PID from 23 % overshoot to meet Table 10.2's req
   CheckWithinBounds(problem.parameters, result.parameters);
 
   CHECK(result.met);
-  CHECK(result.status == "requirements met");
+  // Met: the status is how the optimiser ended, never "infeasible" or "failed".
+  CHECK(result.status != SolverStatus::kInfeasible);
+  CHECK(result.status != SolverStatus::kFailed);
   REQUIRE(result.checks.size() == 3);
   for (const RequirementCheck& c : result.checks) CHECK(c.met);
   // The report is a fresh simulation at the returned parameters: it equals the judge's.
@@ -174,14 +176,15 @@ TEST_CASE("every method tunes a PID from 23 % overshoot to meet Table 10.2's req
   CHECK(result.final.settling_time == Approx(tuned.settling_time).margin(1e-12));
   CHECK(result.final.overshoot == Approx(tuned.overshoot).margin(1e-12));
   CHECK(result.initial.overshoot == Approx(start.overshoot).margin(1e-12));
-  CHECK(result.objective_final < result.objective_initial);
+  CHECK(result.final_cost < result.initial_cost);
   CHECK(reported > 0);
   CHECK(sane);  // counts never go back, objectives are finite, violations ≥ 0
   // The budget: the start, the optimiser's share, and the final report; Ipopt may overrun by one
   // iteration's line search (a 3-parameter gradient is one Jet pass).
   CHECK(result.evaluations > 1);
   if (method == RequirementMethod::kIpoptEnvelope) {
-    CHECK(result.message.find("solved") != std::string::npos);
+    CHECK(result.status == SolverStatus::kConverged);  // Ipopt's KKT error below its tol
+    CHECK(result.optimality <= result.optimality_tolerance);
   } else {
     CHECK(result.evaluations <= options.max_evaluations + 1);
   }
@@ -209,7 +212,7 @@ TEST_CASE("a negative step is tuned as the mirrored positive one", "[solvers][re
   loop.target = -2.0;
   const ResidualModelOf<SpeedLoopStep> response(loop, 3, loop.samples);
   const RequirementResult result = SolveRequirements(Problem(response, loop), Options(method));
-  INFO(result.status << " / " << result.message);
+  INFO(result.OneLine());
   const StepInfo tuned = Simulate(loop, result.parameters);
   CHECK(tuned.rise_time <= 0.15);
   CHECK(tuned.settling_time <= 0.3);
@@ -228,7 +231,7 @@ TEST_CASE("simulations that fail in part of the box count as bad points, not as 
   const ResidualModelOf<FailingAboveKd> response(FailingAboveKd{loop, 0.35}, 3, loop.samples);
   RequirementProblem problem = Problem(response, loop);
   const RequirementResult result = SolveRequirements(problem, Options(method));
-  INFO(result.status << " / " << result.message);
+  INFO(result.OneLine());
   CHECK(result.parameters[2] <= 0.35);
   CheckWithinBounds(problem.parameters, result.parameters);
   const StepInfo tuned = Simulate(loop, result.parameters);
@@ -253,10 +256,33 @@ TEST_CASE("a response that never simulates gives a failed result, not a crash", 
   RequirementResult result;
   REQUIRE_NOTHROW(result = SolveRequirements(problem, Options(method)));
   CHECK_FALSE(result.met);
-  CHECK(result.status.rfind("failed", 0) == 0);
+  CHECK(result.status == SolverStatus::kFailed);
   CHECK(result.parameters == InitialValues(problem.parameters));
-  CHECK(std::isnan(result.objective_final));
+  CHECK(std::isnan(result.final_cost));
   CHECK(result.checks.empty());
+}
+
+TEST_CASE("requirements no gain in the box can meet end as infeasible, with the failing check named",
+          "[solvers][requirement_tuner]") {
+  const RequirementMethod method = GENERATE(RequirementMethod::kCobyla, RequirementMethod::kIpoptEnvelope);
+  INFO("method " << ToString(method));
+  const SpeedLoopStep loop;
+  const ResidualModelOf<SpeedLoopStep> response(loop, 3, loop.samples);
+  RequirementProblem problem = Problem(response, loop);
+  // A 10-90 % rise in 5 ms is out of reach: through the two lags the speed after t is at most
+  // K·u·t²/(2·τa·τm) = 8.3e-4·u at 5 ms, so 0.9 needs u ≈ 1100 for the whole 5 ms, while the largest
+  // command in the box, the derivative kick Kd/Tf plus Kp, is 50 + 6.
+  problem.requirements.rise_time = 0.005;
+  RequirementOptions options = Options(method);
+  options.max_evaluations = 100;
+  const RequirementResult result = SolveRequirements(problem, options);
+  INFO(result.OneLine());
+  CHECK_FALSE(result.met);
+  CHECK(result.status == SolverStatus::kInfeasible);
+  REQUIRE_FALSE(result.checks.empty());
+  CHECK(result.checks[0].name == "rise_time_s");
+  CHECK_FALSE(result.checks[0].met);
+  CHECK(std::isfinite(result.final_cost));
 }
 
 TEST_CASE("five parameters take two Jet passes for Ipopt's gradients", "[solvers][requirement_tuner]") {
@@ -269,7 +295,7 @@ TEST_CASE("five parameters take two Jet passes for Ipopt's gradients", "[solvers
   RequirementOptions options = Options(RequirementMethod::kIpoptEnvelope);
   options.threads = 2;
   const RequirementResult result = SolveRequirements(problem, options);
-  INFO(result.status << " / " << result.message);
+  INFO(result.OneLine());
   CheckWithinBounds(problem.parameters, result.parameters);
   std::vector<double> y(loop.samples), t(loop.samples);
   for (int k = 0; k < loop.samples; ++k) t[k] = k * loop.h;
@@ -279,7 +305,7 @@ TEST_CASE("five parameters take two Jet passes for Ipopt's gradients", "[solvers
   CHECK(tuned.settling_time <= 0.3);
   CHECK(tuned.overshoot <= 0.01);
   CHECK(result.met);
-  CHECK(result.message.find("solved") != std::string::npos);
+  CHECK(result.status == SolverStatus::kConverged);
 }
 
 TEST_CASE("malformed requirement problems throw InputError", "[solvers][requirement_tuner][errors]") {

@@ -131,7 +131,7 @@ if(TARGET derrick_cli)
   # bad units and a missing channel (exit 2, nothing written), and the help texts.
   derrick_cli_test(optimize_bit_run_ok EXIT 0
     ARGS optimize ${PROJECT_SOURCE_DIR}/examples/optimize_bit_run.toml --out out/bit_run
-    STDOUT "optimal"
+    STDOUT "converged"
     FILES out/bit_run/summary.json out/bit_run/schedule.csv out/bit_run/report.md)
   derrick_cli_test(tune_iteration_limit_exit1 EXIT 1
     ARGS tune ${DERRICK_CLI_FIXTURES}/tune_iteration_limit.toml --quiet

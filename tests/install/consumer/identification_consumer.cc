@@ -40,13 +40,13 @@ int main() {
   // asymptotic standard errors of b1 and f1 over 400 samples are about 6e-4 (σ²/(N·E[ψ²]), ψ the
   // output's sensitivities): 0.005 is eight of them, and far below the error of a wrong fit.
   const id::OeFitResult oe = id::FitOe(orders, {{u, noisy}}, 1.0);
-  std::printf("oe:  b1 = %.6f, f1 = %.6f, cost %.4g, %s\n", oe.model.b.at(0), oe.model.f.at(0), oe.cost,
+  std::printf("oe:  b1 = %.6f, f1 = %.6f, cost %.4g, %s\n", oe.model.b.at(0), oe.model.f.at(0), oe.final_cost,
               oe.termination.c_str());
-  Check(oe.termination.rfind("converged", 0) == 0, "OE fit converges");
+  Check(oe.status == derrick::solvers::SolverStatus::kConverged, "OE fit converges");
   Check(oe.stable, "OE model is stable");
   Check(std::abs(oe.model.b.at(0) - kB) < 0.005 && std::abs(oe.model.f.at(0) - kF) < 0.005, "OE recovers B and F to 0.005");
   // At the optimum the residual is the noise: a cost of 400·0.05²/3 = 0.333, whose sampling
   // standard deviation is 0.015 (uniform noise: var(n²) = a⁴·4/45).
-  Check(oe.cost > 0.28 && oe.cost < 0.39, "OE cost is the noise energy");
+  Check(oe.final_cost > 0.28 && oe.final_cost < 0.39, "OE cost is the noise energy");
   return consumer::Finish("identification_consumer");
 }

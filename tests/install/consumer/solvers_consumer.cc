@@ -49,7 +49,7 @@ int main() {
   // Inside the box: exact data, so the optimum is the generating point with zero cost; the
   // optimality tolerance 1e-8 bounds the parameter error far below 1e-6.
   const solvers::LeastSquaresResult free_fit = Fit(model, 5.0);
-  std::printf("free:    %s\n", free_fit.Report().c_str());
+  std::printf("free:    %s\n", free_fit.OneLine().c_str());
   Check(free_fit.status == solvers::SolverStatus::kConverged, "free fit converges");
   Check(free_fit.parameters.size() == 1 && free_fit.parameters[0].size() == 2, "free fit: one gain set of 2");
   if (free_fit.parameters.size() == 1 && free_fit.parameters[0].size() == 2) {
@@ -62,7 +62,7 @@ int main() {
   // b ≤ 0.3 excludes the optimum: the fit ends at b = 0.3, with a the linear least-squares
   // solution for that b, a = Σ y·e / Σ e², e = exp(−0.3·t).
   const solvers::LeastSquaresResult bounded = Fit(model, 0.3);
-  std::printf("bounded: %s\n", bounded.Report().c_str());
+  std::printf("bounded: %s\n", bounded.OneLine().c_str());
   double ye = 0.0, ee = 0.0;
   for (int i = 0; i < n; ++i) {
     const double e = std::exp(-0.3 * decay.t[i]);

@@ -7,8 +7,8 @@
 #include "derrick/identification/hammerstein_wiener.h"
 #include "derrick/identification/nonlinearity.h"
 #include "derrick/identification/oe_model.h"
-#include "derrick/solvers/least_squares_tuner.h"
 #include "derrick/identification/wiener_hammerstein.h"
+#include "derrick/solvers/least_squares_tuner.h"
 #include "derrick/solvers/solver_status.h"
 
 namespace derrick::identification {
@@ -101,26 +101,23 @@ struct WienerHammersteinSpec {
 using solvers::SolverStatus;
 using solvers::ToString;
 
-/// One start of a multi-start fit.
-struct NonlinearFitStart {
-  double initial_cost = 0.0, final_cost = 0.0;  ///< Σ (y − ŷ)² over fitted samples
-  int iterations = 0;
-  bool stable = true;  ///< false: ended with a root of F on or outside the unit circle; rejected
-  SolverStatus status = SolverStatus::kFailed;
-  std::string termination;
+/// One start of a multi-start fit. From solvers::SolverOutcome: the start's LM outcome, final_cost
+/// Σ (y − ŷ)² over fitted samples, its optimality measure.
+struct NonlinearFitStart : solvers::SolverOutcome {
+  double initial_cost = 0.0;       ///< Σ (y − ŷ)² over fitted samples at the (perturbed) start
+  bool stable = true;              ///< false: ended with a root of F on or outside the unit circle; rejected
   double wall_s = 0.0;             ///< this start's solve
   double evaluation_s = 0.0;       ///< of which residuals and Jacobians (the simulations)
   double linear_solver_s = 0.0;    ///< of which LM's linear solves
 };
 
-/// The outcome, a value (DESIGN.md §5): only malformed input throws.
+/// The outcome, a value (DESIGN.md §5): only malformed input throws. From solvers::SolverOutcome: the
+/// best start's status, termination, LM iterations and optimality, and final_cost
+/// Σ_e Σ_{t ≥ init} (y − ŷ)² of the returned model. kFailed when every start failed or ended
+/// unstable (the model is then the start); kConverged with 0 iterations when nothing was free.
 template <class Model>
-struct NonlinearFit {
+struct NonlinearFit : solvers::SolverOutcome {
   Model model;                  ///< the best start's, in the gauge of its structure
-  SolverStatus status = SolverStatus::kFailed;
-  std::string termination;      ///< Ceres's message for the best start
-  double cost = 0.0;            ///< Σ_e Σ_{t ≥ init} (y − ŷ)²
-  int iterations = 0;           ///< LM iterations of the best start
   std::vector<double> fit_percent;  ///< per experiment, 100·(1 − ‖y − ŷ‖/‖y − ȳ‖) over fitted samples
   /// Per experiment, the estimated initial state (empty without estimate_initial_state).
   std::vector<std::vector<double>> initial_states;

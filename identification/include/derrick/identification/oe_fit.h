@@ -56,7 +56,7 @@
 //   thousands: the thesis's STF1-C1 (time constants 690 s and 7560 s) is identified at Ts = 10 s;
 //   a log at 0.01 s would be decimated first (see tests/identification/oe_fit_test.cc).
 // - Input errors (orders, records, options) throw InputError; a run that stops at the iteration
-//   limit is a result (`termination` says so), never an exception (DESIGN.md §5).
+//   limit is a result (`status` says so), never an exception (DESIGN.md §5).
 
 #include <optional>
 #include <string>
@@ -94,15 +94,13 @@ struct OeFitOptions {
   bool estimate_offset = false;
 };
 
-struct OeFitResult {
+/// The outcome, a value (DESIGN.md §5). From solvers::SolverOutcome: the winning start's
+/// Levenberg–Marquardt status, iterations, optimality and termination (with any stabilisation
+/// applied to the result and the starts that could not be refined appended), and final_cost V(θ)
+/// above, the sum of squared simulation errors over the fitted samples of all experiments. kFailed
+/// when no start could be refined; the model is then the best start.
+struct OeFitResult : solvers::SolverOutcome {
   OeModel model;
-  /// V(θ) above: the sum of squared simulation errors over the fitted samples of all experiments.
-  double cost = 0.0;
-  /// Levenberg–Marquardt iterations of the winning start.
-  int iterations = 0;
-  /// "converged: …", "iteration limit: …" or "failed: …" with Ceres's message, and any
-  /// stabilisation applied to the result.
-  std::string termination;
   /// All poles of F strictly inside the unit circle.
   bool stable = false;
   /// The winning start: "initial", "arx", "iv" or "perturbed k" (k from 1).

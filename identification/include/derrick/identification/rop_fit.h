@@ -71,17 +71,15 @@ struct RopFitOptions {
   std::vector<double> lower, upper;
 };
 
-struct RopFitResult {
+/// The outcome, a value (DESIGN.md §5). From solvers::SolverOutcome: iterations are the least-squares
+/// iterations over all reweightings; final_cost is the robustified cost ½Σρ(r²) at the end; status is
+/// kConverged only when the robust problem's optimality measure (the engine's projected gradient,
+/// relative to the cost, per box width of each coefficient) holds at fixed weights, kIterationLimit
+/// also when the weights were still moving after 100 reweightings; `optimality` is that measure.
+struct RopFitResult : solvers::SolverOutcome {
   RopModel model;
   int samples = 0;
-  int iterations = 0;               ///< least-squares iterations, over all reweightings
   int reweightings = 0;             ///< robust-loss weight updates (0 for loss "none")
-  double cost = 0;                  ///< the robustified cost ½Σρ(r²) at the end
-  /// kConverged only when the robust problem's optimality measure (projected gradient, relative
-  /// to the cost, per box width of each coefficient) holds at fixed weights.
-  solvers::SolverStatus status = solvers::SolverStatus::kFailed;
-  double optimality = -1.0;
-  std::string termination;
   std::vector<std::string> at_bound;  ///< estimated coefficients that ended on a bound
   std::string reduction;            ///< which Bourgoyne–Young coefficients were held, and why
 };

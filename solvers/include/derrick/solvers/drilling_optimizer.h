@@ -22,11 +22,25 @@
 // with depth of cut d = 2π·ROP/N plus the string's viscous drag; drawworks power
 // (hook load − W)·ROP ≤ Pmax; and no stick-slip, N ≥ Nmin(W) from a table (the safe region a torsional
 // simulation maps). Infeasible limits come back as status kInfeasible, never as an optimum.
+//
+// The outcome (DrillingSolution, a solvers::SolverOutcome) in the common vocabulary:
+// - Ipopt: kConverged is Ipopt's Solve_Succeeded, its overall KKT error (the scaled NLP error, in
+//   `optimality`) at most DrillingOptions::tolerance; "solved to an acceptable level" (the error at
+//   most Ipopt's acceptable_tol for 15 iterations, not tol) and a search direction that became too
+//   small are kStalled; Ipopt's local infeasibility is kInfeasible, its iteration and CPU-time limits
+//   kIterationLimit and kTimeLimit, anything else kFailed. iterations are Ipopt's.
+// - SLSQP (the cross-check): no KKT error is measured. kConverged is NLopt's own stop on the x or
+//   f tolerance, with the constraints checked at the answer: any relative violation above 1e-6 is
+//   kInfeasible; the evaluation and time limits are kIterationLimit and kTimeLimit, round-off
+//   kStalled. iterations count objective evaluations.
+// - Crossed bounds are kInfeasible before any solver runs, a proof that no point exists.
+// final_cost is the objective: s (kMaxRop: Σ ti) or $/m (kMinCostPerFoot).
 
 #include <string>
 #include <vector>
 
 #include "derrick/model/rop_model.h"
+#include "derrick/solvers/solver_status.h"
 
 namespace derrick::solvers {
 
@@ -61,8 +75,6 @@ struct DrillingProblem {
 };
 
 enum class DrillingMethod { kIpopt, kSlsqp };
-enum class DrillingStatus { kOptimal, kInfeasible, kIterationLimit, kFailed };
-std::string ToString(DrillingStatus status);
 
 struct DrillingOptions {
   DrillingMethod method = DrillingMethod::kIpopt;
@@ -76,13 +88,10 @@ struct IntervalSolution {
   std::vector<std::string> active;  ///< the limits this interval sits on ("max_wob", "max_torque", …)
 };
 
-struct DrillingSolution {
-  DrillingStatus status = DrillingStatus::kFailed;
-  std::string message;   ///< the solver's own words
-  double objective = 0;  ///< s (kMaxRop: Σ ti) or $/m (kMinCostPerFoot)
+/// The optimum and its outcome (the top of this header); `termination` is the solver's own words.
+struct DrillingSolution : SolverOutcome {
   double cost_per_metre = 0, mean_rop = 0, footage = 0, bit_life = 0;  ///< $/m, m/s, m, s
   std::vector<IntervalSolution> intervals;
-  int iterations = 0;
   double solve_s = 0;
 };
 

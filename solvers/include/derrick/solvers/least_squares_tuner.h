@@ -73,7 +73,7 @@ struct LeastSquaresOptions {
   LinearSolver linear_solver = LinearSolver::kDenseQr;
   int threads = 1;  ///< residual blocks in parallel, and Jet passes within a block when blocks < threads
   int max_iterations = 50;
-  /// The convergence test: the first-order optimality measure (LeastSquaresResult::optimality)
+  /// The convergence test: the first-order optimality measure (LeastSquaresResult's optimality)
   /// at most this. The only way a run is "converged".
   double optimality_tolerance = 1e-8;
   /// Stall detection: a run whose accepted steps lower the cost by less than this fraction three
@@ -103,19 +103,20 @@ struct ActiveBound {
 /// The outcome of a run, a value (DESIGN.md §5): a run that does not converge is a status here, not
 /// an exception. Only malformed problems throw (InputError).
 ///
-/// The optimality measure is the scaled projected gradient of f(z) = Σ w·r² at the end point,
+/// From SolverOutcome: iterations are the minimiser's iterations (accepted or not), final_cost is
+/// Σ w·r² at the end point, and the optimality measure is the scaled projected gradient of
+/// f(z) = Σ w·r² there,
 ///   optimality = max_i |P_i(∂f/∂z_i)| / max(f, √ε·max(f_0, ‖∂f/∂z‖∞ at the start)),
 /// with P_i zeroing a component that pushes a variable out through the bound it sits on, z = p/scale
 /// (so it reads "the relative change of the cost for a step of one scale unit in the best free
 /// direction"), and the floor (ε the machine epsilon) taking over only when a fit reaches zero
-/// residual, where the gradient cannot fall below the round-off of its start.
-struct LeastSquaresResult {
-  SolverStatus status = SolverStatus::kFailed;
-  std::string termination;  ///< why the run stopped, in words
-  std::string method;       ///< "bounded_lm" or "ceres_lm"
-  double initial_cost = 0.0, final_cost = 0.0;
-  double optimality = -1.0, optimality_tolerance = 0.0;  ///< at the end point (< 0: could not be computed)
-  int iterations = 0, successful_steps = 0, unsuccessful_steps = 0;
+/// residual, where the gradient cannot fall below the round-off of its start. kConverged means
+/// optimality ≤ optimality_tolerance (optimality < 0: it could not be computed); `termination`
+/// states both.
+struct LeastSquaresResult : SolverOutcome {
+  std::string method;  ///< "bounded_lm" or "ceres_lm"
+  double initial_cost = 0.0;
+  int successful_steps = 0, unsuccessful_steps = 0;
   int extrapolations = 0;  ///< bounded_lm: accepted steps doubled along their path (model curvature too high)
   int jacobian_evaluations = 0, residual_evaluations = 0;
   double wall_s = 0.0, linear_solver_s = 0.0, evaluation_s = 0.0;
@@ -123,9 +124,6 @@ struct LeastSquaresResult {
   std::vector<ActiveBound> active_bounds;       ///< the variables that end on a bound
   std::vector<IterationReport> history;         ///< iteration 0 is the initial point
   std::vector<double> block_costs_initial, block_costs_final;  ///< w·‖r‖² per residual block
-
-  /// One line: status, iterations, cost before → after, optimality against its tolerance, bounds.
-  std::string Report() const;
 };
 
 /// Solves the problem with the method of `options` (the bounded LM by default). Throws InputError

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "derrick/solvers/residual_model.h"
+#include "derrick/solvers/solver_status.h"
 #include "derrick/solvers/step_info.h"
 #include "derrick/solvers/tuning_parameter.h"
 
@@ -29,7 +30,7 @@ namespace derrick::solvers {
 ///   problem.target = 1.0;
 ///   problem.requirements = {.rise_time = 0.3, .settling_time = 1.0, .overshoot = 0.01};
 ///   RequirementResult r = SolveRequirements(problem, {.method = RequirementMethod::kCobyla});
-///   if (!r.met) { /* r.checks says which requirement failed and by how much */ }
+///   if (!r.met) { /* r.checks says which requirement failed and by how much; r.status kInfeasible */ }
 ///
 /// Formulation. With z = p/scale (TuningParameter) inside the scaled bounds:
 ///
@@ -119,20 +120,31 @@ struct RequirementOptions {
 };
 
 /// The outcome of a run, a value (DESIGN.md §5). Only a malformed problem throws (InputError).
-struct RequirementResult {
-  bool met = false;  ///< every check met, at `parameters`
-  /// "requirements met", "requirements not met", or "failed: <why>" when the response could not be
-  /// simulated (at the start, or anywhere the optimiser went) or the optimiser itself failed.
-  std::string status;
-  std::string message;             ///< the optimiser's termination, in words
+///
+/// The job succeeded when `met`. `status` (solvers::SolverOutcome) says how the run ended:
+/// - kFailed: the response could not be simulated (at the start, or again at the returned
+///   parameters) or the optimiser failed as software; `met` is false;
+/// - kInfeasible: the optimiser ran, but no point it evaluated meets every requirement (not a proof
+///   that none exists: a global method or another start may find one);
+/// - otherwise, with every requirement met, the optimiser's own end: kConverged when its stopping
+///   test held (Ipopt: Solve_Succeeded, the KKT error of the envelope problem at most 1e-6, in
+///   `optimality`; the NLopt methods have no first-order measure: their x or f tolerance, COBYLA's
+///   and BOBYQA's trust region shrunk to 1e-4 scale units), kIterationLimit when the evaluation
+///   budget ran out first, kTimeLimit when max_seconds did, kStalled for every other end (round-off,
+///   Ipopt's acceptable level or a restoration failure).
+/// iterations are Ipopt's iterations, or the NLopt method's evaluations; final_cost is the ISE J
+/// (units of y² times s) at `parameters`, from the separate simulation (NaN where it could not be
+/// simulated); `termination` is the optimiser's own words.
+struct RequirementResult : SolverOutcome {
+  bool met = false;                ///< every check met, at `parameters`
   std::vector<double> parameters;  ///< p units, within the bounds
   /// Step characteristics at the initial and at the returned parameters. `final` and `checks` come
   /// from a separate double simulation at `parameters`, whichever method ran.
   StepInfo initial, final;
   std::vector<RequirementCheck> checks;
-  /// The ISE J (units of y² times s) at the start and at `parameters`; the optimiser minimised
-  /// their ratio. NaN where the response could not be simulated.
-  double objective_initial = 0.0, objective_final = 0.0;
+  /// The ISE J at the start (NaN where it could not be simulated); the optimiser minimised
+  /// final_cost/initial_cost.
+  double initial_cost = 0.0;
   int evaluations = 0;  ///< response simulations, double and TuningJet passes
   double wall_s = 0.0;
 };
@@ -144,7 +156,7 @@ struct RequirementResult {
 /// that meet every requirement the one with the smallest ISE, else the one with the smallest worst
 /// violation. Ipopt's final iterate is one of the candidates; it is usually the answer, but a trial
 /// point outside the (conservative) envelope that meets the requirements with a smaller ISE wins.
-/// A start at which the response cannot be simulated is a "failed" result, not an exception.
+/// A start at which the response cannot be simulated is a kFailed result, not an exception.
 ///
 /// Throws InputError for a malformed problem: invalid parameters (ValidateTuningParameters), no or
 /// a mismatched response model, fewer than 3 samples, a non-positive sample time, a zero target, a
