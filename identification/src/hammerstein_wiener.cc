@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "derrick/check.h"
+
 namespace derrick::identification {
 
 double OeStaticGain(const OeOrders& orders, const double* theta) {
@@ -37,10 +39,9 @@ std::vector<double> PackParameters(const HammersteinWienerModel& m) {
 }
 
 void UnpackParameters(const std::vector<double>& theta, HammersteinWienerModel& m) {
-  if (static_cast<int>(theta.size()) != NumParameters(m)) {
-    throw InputError("Hammerstein-Wiener model: " + std::to_string(NumParameters(m)) + " parameters expected, got " +
-                     std::to_string(theta.size()));
-  }
+  DERRICK_CHECK(static_cast<int>(theta.size()) == NumParameters(m),
+                "Hammerstein-Wiener model: " + std::to_string(NumParameters(m)) + " parameters expected, got " +
+                    std::to_string(theta.size()));
   const auto a = theta.begin() + m.input.num_parameters();
   const auto b = a + m.orders.num_parameters();
   m.input_params.assign(theta.begin(), a);

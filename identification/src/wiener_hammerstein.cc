@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "derrick/check.h"
+
 namespace derrick::identification {
 namespace {
 
@@ -47,10 +49,9 @@ std::vector<double> PackParameters(const WienerHammersteinModel& m) {
 }
 
 void UnpackParameters(const std::vector<double>& theta, WienerHammersteinModel& m) {
-  if (static_cast<int>(theta.size()) != NumParameters(m)) {
-    throw InputError("Wiener-Hammerstein model: " + std::to_string(NumParameters(m)) + " parameters expected, got " +
-                     std::to_string(theta.size()));
-  }
+  DERRICK_CHECK(static_cast<int>(theta.size()) == NumParameters(m),
+                "Wiener-Hammerstein model: " + std::to_string(NumParameters(m)) + " parameters expected, got " +
+                    std::to_string(theta.size()));
   const auto a = theta.begin() + m.first_orders.num_parameters();
   const auto b = a + m.nonlinearity.num_parameters();
   m.first_params.assign(theta.begin(), a);

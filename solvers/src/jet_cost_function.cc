@@ -3,17 +3,21 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <string>
 #include <thread>
 
+#include "derrick/check.h"
 
 namespace derrick::solvers {
 
 JetCostFunction::JetCostFunction(const ResidualModel& model, std::vector<double> scales, double weight, int threads)
     : model_(model), scales_(std::move(scales)), sqrt_weight_(std::sqrt(weight)), threads_(std::max(1, threads)) {
-  if (static_cast<int>(scales_.size()) != model.num_parameters()) {
-    throw InputError("JetCostFunction: one scale per parameter is needed");
-  }
-  if (!(weight > 0.0)) throw InputError("JetCostFunction: the weight must be > 0");
+  // Every caller builds the scales from validated TuningParameters of the model's own size, and the
+  // weights from validated blocks: a mismatch here is a bug, not bad input.
+  DERRICK_CHECK(static_cast<int>(scales_.size()) == model.num_parameters(),
+                std::to_string(scales_.size()) + " scales for " + std::to_string(model.num_parameters()) +
+                    " parameters");
+  DERRICK_CHECK(weight > 0.0, "the weight is " + std::to_string(weight));
   set_num_residuals(model.num_residuals());
   mutable_parameter_block_sizes()->push_back(model.num_parameters());
 }

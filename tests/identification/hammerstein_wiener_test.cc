@@ -12,6 +12,7 @@
 // Ceres's headers bring glog, whose CHECK macro Catch's must replace: include Ceres first.
 #include <ceres/jet.h>
 
+#include "derrick/check.h"
 #include "derrick/identification/hammerstein_wiener.h"
 #include "derrick/identification/nonlinear_fit.h"
 #include "derrick/identification/oe_model.h"
@@ -124,6 +125,14 @@ TEST_CASE("block simulations equal SimulateOe composed with the static maps", "[
 
   hw.oe_params.pop_back();
   CHECK_THROWS_AS(Simulate(hw, u), InputError);
+}
+
+TEST_CASE("a packed θ of another size is a caller's bug, not bad input", "[identification][hw]") {
+  HammersteinWienerModel hw = SaturationQuadratic();
+  std::vector<double> theta = PackParameters(hw);
+  REQUIRE_NOTHROW(UnpackParameters(theta, hw));
+  theta.pop_back();
+  CHECK_THROWS_AS(UnpackParameters(theta, hw), InternalError);
 }
 
 TEST_CASE("Jet derivatives of simulated outputs agree with central differences", "[identification][hw][jet]") {

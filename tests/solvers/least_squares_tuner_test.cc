@@ -10,6 +10,7 @@
 // Ceres's headers bring glog, whose CHECK macro Catch's must replace: include Ceres first.
 #include <ceres/dynamic_autodiff_cost_function.h>
 
+#include "derrick/check.h"
 #include "derrick/input_error.h"
 #include "derrick/solvers/jet_cost_function.h"
 #include "derrick/solvers/least_squares_tuner.h"
@@ -225,6 +226,10 @@ TEST_CASE("JetCostFunction gives DynamicAutoDiffCostFunction's Jacobian, on 1 an
     for (int i = 0; i < 120; ++i) CHECK(j[i] == Approx(j_ref[i]).epsilon(1e-15).margin(1e-15));
     for (int i = 0; i < 20; ++i) CHECK(r[i] == Approx(r_ref[i]).epsilon(1e-15));
   }
+  // A scale per parameter and a positive weight are the engine's to guarantee: a breach is a bug
+  // (InternalError), which no handler of bad input may swallow.
+  CHECK_THROWS_AS(JetCostFunction(model, {1.0, 1.0}, 1.0, 1), InternalError);
+  CHECK_THROWS_AS(JetCostFunction(model, scales, 0.0, 1), InternalError);
 }
 
 // A schedule of 6 operating points, each fitting its own (a, b, c) with a neighbour penalty: the

@@ -92,7 +92,8 @@ void ValidateHammersteinWienerModel(const HammersteinWienerModel& model, const s
 int NumParameters(const HammersteinWienerModel& model);
 /// θ = [input_params | oe_params | output_params].
 std::vector<double> PackParameters(const HammersteinWienerModel& model);
-/// The inverse of PackParameters; throws InputError when theta has the wrong size.
+/// The inverse of PackParameters. theta.size() == NumParameters(model), else InternalError (check.h):
+/// a θ of another layout is the caller's bug, not bad input.
 void UnpackParameters(const std::vector<double>& theta, HammersteinWienerModel& model);
 
 /// Free-run simulation ŷ = g(B/F·f(u)) for t = 0 … n−1, writing ŷ(skip) … ŷ(n−1) to

@@ -36,7 +36,8 @@ void ValidateWienerHammersteinModel(const WienerHammersteinModel& model, const s
 
 int NumParameters(const WienerHammersteinModel& model);
 std::vector<double> PackParameters(const WienerHammersteinModel& model);
-/// The inverse of PackParameters; throws InputError when theta has the wrong size.
+/// The inverse of PackParameters. theta.size() == NumParameters(model), else InternalError (check.h):
+/// a θ of another layout is the caller's bug, not bad input.
 void UnpackParameters(const std::vector<double>& theta, WienerHammersteinModel& model);
 
 /// Free-run simulation, ŷ(skip) … ŷ(n−1) into y[0 … n−skip−1], with the structure of `structure`

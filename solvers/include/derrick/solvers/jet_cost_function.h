@@ -21,7 +21,8 @@ namespace derrick::solvers {
 /// Evaluate returns false (never NaN) when the model does.
 class JetCostFunction final : public ceres::CostFunction {
  public:
-  /// `model` must outlive this object. scales.size() == model.num_parameters().
+  /// `model` must outlive this object. scales.size() == model.num_parameters() and weight > 0, else
+  /// InternalError (check.h): the least-squares engine validates both before it builds one.
   JetCostFunction(const ResidualModel& model, std::vector<double> scales, double weight, int threads);
 
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override;
