@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 #include "job/job_table.h"
 
 namespace derrick::app {

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "derrick/input_error.h"
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 #include "support/number_format.h"
 #include "support/output_directory.h"
 #include "support/plot.h"

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/closed_loop_residual.h"
 #include "job/controller_spec.h"
 #include "job/job_table.h"

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "derrick/input_error.h"
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/residual_model.h"
 
 namespace derrick::identification {

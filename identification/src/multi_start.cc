@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "derrick/input_error.h"
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/residual_model.h"
 
 namespace derrick::identification::internal {

@@ -14,7 +14,7 @@
 #include "derrick/identification/denominator.h"
 #include "derrick/input_error.h"
 #include "derrick/scalar.h"
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/residual_model.h"
 
 namespace derrick::identification {

@@ -6,7 +6,7 @@
 
 
 #include "derrick/input_error.h"
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/residual_model.h"
 #include "derrick/units/units.h"
 

@@ -1,9 +1,9 @@
 #pragma once
 
 // Internal to derrick::solvers: the two minimisers behind SolveLeastSquares. Both take a validated
-// problem and return a LeastSquaresResult with the optimality measure of least_squares_tuner.h.
+// problem and return a LeastSquaresResult with the optimality measure of least_squares.h.
 
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 
 namespace derrick::solvers {
 

@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 #include <ceres/cost_function.h>
 
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 
 namespace derrick::solvers {
 

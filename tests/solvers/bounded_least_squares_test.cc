@@ -14,7 +14,7 @@
 #include <IpTNLP.hpp>
 
 #include "derrick/input_error.h"
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/residual_model.h"
 
 #include <catch2/catch.hpp>

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "derrick/solvers/jet_cost_function.h"
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/thesis_tuning_tables.h"
 #include "derrick/units/units.h"
 #include "derrick/solvers/closed_loop_residual.h"

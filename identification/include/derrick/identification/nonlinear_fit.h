@@ -8,7 +8,7 @@
 #include "derrick/identification/nonlinearity.h"
 #include "derrick/identification/oe_model.h"
 #include "derrick/identification/wiener_hammerstein.h"
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/solver_status.h"
 
 namespace derrick::identification {

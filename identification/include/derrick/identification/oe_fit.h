@@ -64,7 +64,7 @@
 
 #include "derrick/identification/experiment.h"
 #include "derrick/identification/oe_model.h"
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 
 namespace derrick::identification {
 

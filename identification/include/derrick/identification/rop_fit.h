@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "derrick/model/rop_model.h"
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 
 namespace derrick::identification {
 

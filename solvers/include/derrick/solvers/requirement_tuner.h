@@ -17,7 +17,7 @@ namespace derrick::solvers {
 ///
 /// The response model is a closed-loop step simulation seen as a ResidualModel, but its
 /// "residuals" are the sampled response itself, y_k at t_k = k·sample_time (k = 0 … m−1), not
-/// errors: do not scale them by √dt as for the least-squares tuner. The step goes from 0 to
+/// errors: do not scale them by √dt as for least-squares tuning. The step goes from 0 to
 /// `target` at `step_time` (see ComputeStepInfo for how the record is read).
 ///
 /// Usage:

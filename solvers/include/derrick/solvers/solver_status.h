@@ -1,7 +1,7 @@
 #pragma once
 
 // How a solver run ended, in one vocabulary for every front door of derrick::solvers and
-// derrick::identification (DESIGN.md §5): the least-squares engine (least_squares_tuner.h), the
+// derrick::identification (DESIGN.md §5): the least-squares engine (least_squares.h), the
 // requirement tuner, the drilling optimiser, and the OE, Hammerstein–Wiener, Wiener–Hammerstein and
 // ROP fits. Each front door's result derives from SolverOutcome, so that
 //

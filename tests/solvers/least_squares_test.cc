@@ -13,7 +13,7 @@
 #include "derrick/check.h"
 #include "derrick/input_error.h"
 #include "derrick/solvers/jet_cost_function.h"
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 
 #include <catch2/catch.hpp>
 

@@ -1,4 +1,4 @@
-#include "derrick/solvers/least_squares_tuner.h"
+#include "derrick/solvers/least_squares.h"
 
 #include <cmath>
 
