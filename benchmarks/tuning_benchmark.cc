@@ -22,7 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/run_options.h"
+#include "job/run_options.h"
 #include "derrick/solvers/solver_logging.h"
 #include "job/job_table.h"
 #include "tune/tune_job.h"

@@ -9,7 +9,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "cli/run_options.h"
+#include "job/run_options.h"
+#include "derrick/check.h"
 #include "derrick/input_error.h"
 #include "derrick/solvers/solver_logging.h"
 #include "job/job_table.h"
@@ -178,6 +179,12 @@ int Main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::cerr << "derrick: error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const InternalError& e) {
+    // A broken contract between derrick's own parts (derrick/check.h): not the job's fault, so not
+    // exit 2, which tells the user to fix the input.
+    std::cerr << "derrick: " << e.what()
+              << "\nThis is a bug in derrick, not in the job; please report it with the job file.\n";
+    return kExitJobFailed;
   } catch (const std::exception& e) {
     std::cerr << "derrick: job failed: " << e.what() << "\n";
     return kExitJobFailed;

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <optional>
 #include <variant>
 
 #include "derrick/identification/continuous_model.h"
@@ -113,6 +114,7 @@ std::string Describe(const ModelSpec& m) {
 struct FitOutcome {
   FittedModel model;
   std::string status, termination;
+  std::optional<bool> stable;  ///< OE: whether the fitted denominator is stable
   int iterations = 0;
   double cost = 0, wall_s = 0;
 };
@@ -153,7 +155,10 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, do
     o.estimate_offset = s.offset;
     const id::OeFitResult r = id::FitOe(spec.orders, est, ts, o);
     out.model = r.model;
-    out.status = r.stable ? "fitted" : "unstable";
+    // The solver's word, as for the block-oriented fits; stability is its own field (an OE fit
+    // ends stable or reports why not), so a failed OE fit is "failed" and fails the job.
+    out.status = id::ToString(r.status);
+    out.stable = r.stable;
     out.termination = r.termination;
     out.iterations = r.iterations;
     out.cost = r.final_cost;
@@ -360,6 +365,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
                           {"iterations", fit.iterations},
                           {"cost_sum_squared_error", fit.cost},
                           {"wall_time_s", fit.wall_s}};
+      if (fit.stable) r["stable"] = *fit.stable;
       nlohmann::json per = nlohmann::json::array();
       for (const ExperimentSpec& e : experiments) {
         if (e.group != groups[g]) continue;

@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/run_options.h"
+#include "job/run_options.h"
 #include "job/job_table.h"
 
 namespace derrick::app {

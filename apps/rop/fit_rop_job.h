@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/run_options.h"
+#include "job/run_options.h"
 #include "derrick/identification/rop_fit.h"
 #include "derrick/io/dataset.h"
 #include "job/job_table.h"

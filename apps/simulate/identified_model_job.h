@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "cli/run_options.h"
+#include "job/run_options.h"
 #include "derrick/sim/signal.h"
 #include "job/model_json.h"
 #include "job/job_table.h"

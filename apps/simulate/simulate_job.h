@@ -2,7 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/run_options.h"
+#include "job/run_options.h"
 #include "job/job_table.h"
 #include "job/resource_estimate.h"
 #include "job/simulate_spec.h"

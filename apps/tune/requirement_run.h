@@ -2,7 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/run_options.h"
+#include "job/run_options.h"
 #include "job/job_table.h"
 #include "support/output_directory.h"
 #include "tune/tune_spec.h"

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/support/temp_dir.h"
-#include "cli/run_options.h"
+#include "job/run_options.h"
 #include "derrick/input_error.h"
 #include "identify/identify_job.h"
 #include "job/model_json.h"

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/support/temp_dir.h"
-#include "cli/run_options.h"
+#include "job/run_options.h"
 #include "derrick/input_error.h"
 #include "job/job_table.h"
 #include "observers/observers_job.h"

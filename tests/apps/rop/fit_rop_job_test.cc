@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/support/temp_dir.h"
-#include "cli/run_options.h"
+#include "job/run_options.h"
 #include "derrick/identification/rop_fit.h"
 #include "derrick/input_error.h"
 #include "derrick/units/units.h"

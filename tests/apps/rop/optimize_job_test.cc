@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/support/temp_dir.h"
-#include "cli/run_options.h"
+#include "job/run_options.h"
 #include "derrick/input_error.h"
 #include "derrick/model/rop_model.h"
 #include "derrick/units/units.h"

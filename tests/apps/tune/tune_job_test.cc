@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/support/temp_dir.h"
-#include "cli/run_options.h"
+#include "job/run_options.h"
 #include "derrick/solvers/step_info.h"
 #include "job/job_table.h"
 #include "simulate/simulate_job.h"
