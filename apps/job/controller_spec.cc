@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "derrick/input_error.h"
+#include "derrick/io/text.h"
 #include "derrick/number_format.h"
 #include "job/model_json.h"
 #include "derrick/loop/controller_factory.h"
@@ -13,10 +14,6 @@
 namespace derrick::app {
 namespace {
 
-std::string Upper(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
-  return s;
-}
 
 // The keys each type accepts besides the common ones, and their presets.
 struct TypeKeys {
@@ -85,7 +82,7 @@ ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind, const RigSpe
   ControllerSpec s;
   s.kind = kind;
   s.type = t.Choice("type", {"none", "pi", "cpid", "adrc", "lsc", "fel1", "fel2", "smc", "soft_torque"}, "pi");
-  s.label = t.String("label", Upper(s.type));
+  s.label = t.String("label", io::ToUpper(s.type));
   s.torque_max = t.Positive("torque_max", 0.0, true);
   s.feedforward = t.Bool("feedforward", true);
   if (s.type == "soft_torque" && kind == LoopKind::kVertical) t.Fail("type", "soft_torque is a top-drive controller");

@@ -4,6 +4,7 @@
 #include <map>
 
 #include "derrick/input_error.h"
+#include "derrick/io/text.h"
 #include "derrick/io/csv_dataset.h"
 #include "derrick/io/las_reader.h"
 #include "derrick/io/mat_reader.h"
@@ -18,8 +19,7 @@ namespace {
 std::string FormatOf(const JobTable& t, const std::filesystem::path& file) {
   const std::string format = t.Choice("format", {"auto", "csv", "las", "witsml", "mat"}, "auto");
   if (format != "auto") return format;
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string ext = io::ToLower(file.extension().string());
   if (ext == ".csv" || ext == ".txt") return "csv";
   if (ext == ".las") return "las";
   if (ext == ".xml" || ext == ".witsml") return "witsml";

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "derrick/input_error.h"
+#include "derrick/io/text.h"
 
 namespace derrick::io {
 namespace {
@@ -17,11 +18,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // exhaust memory before failing anywhere more helpful.
 constexpr double kMaxGridRows = 1e8;
 
-std::string FormatNumber(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.10g", value);
-  return buffer;
-}
 
 // Positions of the named channels (all when `names` is empty); Find throws for an unknown name.
 std::vector<size_t> Selected(const Dataset& data, const std::vector<std::string>& names) {

@@ -26,6 +26,8 @@
 #include <string_view>
 #include <system_error>
 
+#include "derrick/number_format.h"
+
 namespace derrick::io {
 
 /// The white space Trim removes: what the C locale's isspace() accepts.
@@ -84,12 +86,9 @@ inline std::optional<double> ParseNumber(std::string_view text) {
   return value;
 }
 
-/// A number for a message, with ten significant digits.
-inline std::string FormatNumber(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.10g", value);
-  return buffer;
-}
+/// A number for a message, with ten significant digits: derrick's one number spelling
+/// (derrick/number_format.h), locale-independent like the rest of this file.
+inline std::string FormatNumber(double value) { return derrick::FormatNumber(value, 10); }
 
 /// A field from a file, quoted for a message and cut after 40 characters, so that a corrupt or
 /// fuzzed file that puts megabytes in one field does not become the message.
