@@ -13,6 +13,7 @@
 #include "apps/support/temp_dir.h"
 #include "job/run_options.h"
 #include "job/job_table.h"
+#include "job/simulate_spec.h"
 #include "simulate/simulate_job.h"
 #include "tune/tune_job.h"
 
@@ -36,6 +37,15 @@ std::string Clock(double duration) {
   return "[simulation]\ndt = 1e-5\nduration = " + std::to_string(duration) + "\nsample_time = 1e-4\n";
 }
 
+// Quiet, no plots, into `out`: the seam is in the numbers.
+RunOptions QuietInto(const fs::path& out) {
+  RunOptions o;
+  o.quiet = true;
+  o.plots = PlotFormats::kNone;
+  o.out_dir = out;
+  return o;
+}
+
 struct Seam {
   double tune_ise;      // summary.scenarios[0].after ISE
   double tune_cost;     // the solver's final Σr², the same quantity as the residuals see it
@@ -46,17 +56,13 @@ struct Seam {
 Seam RunSeam(const std::string& example, const std::string& simulate_job, const std::string& loop_key,
              const std::string& tune_ise_key) {
   TempDir tmp;
-  RunOptions o;
-  o.quiet = true;
-  o.plots = PlotFormats::kNone;
-  o.out_dir = tmp.path() / "tune";
+  const RunOptions o = QuietInto(tmp.path() / "tune");
   nlohmann::json tuned_summary;
   // Exit 1 (stopped short of the optimality tolerance) still writes the best gains: the seam holds for them too.
   const int tune_exit = RunTuneJob(JobFile::Load(fs::path(DERRICK_SOURCE_DIR) / "examples" / example), o, &tuned_summary);
   REQUIRE((tune_exit == kExitOk || tune_exit == kExitJobFailed));
   const std::string job = simulate_job + ReadFile(o.out_dir / "tuned.toml");
-  RunOptions so = o;
-  so.out_dir = tmp.path() / "simulate";
+  const RunOptions so = QuietInto(tmp.path() / "simulate");
   nlohmann::json sim;
   REQUIRE(RunSimulateJob(JobFile::Parse(job, tmp.path() / "pasted.toml"), so, &sim) == kExitOk);
   return {tuned_summary["scenarios"][0]["after"][tune_ise_key].get<double>(),
@@ -118,10 +124,7 @@ pipes = [50, 100, 150]
 smoothness = 1e-12
 )";
   TempDir tmp;
-  RunOptions o;
-  o.quiet = true;
-  o.plots = PlotFormats::kNone;
-  o.out_dir = tmp.path() / "tune";
+  const RunOptions o = QuietInto(tmp.path() / "tune");
   nlohmann::json tuned;
   const int tune_exit = RunTuneJob(JobFile::Parse(tune_job, tmp.path() / "scheduled.toml"), o, &tuned);
   REQUIRE((tune_exit == kExitOk || tune_exit == kExitJobFailed));
@@ -130,17 +133,19 @@ smoothness = 1e-12
   CHECK(pasted.find("[controller.drawworks]") == pasted.rfind("[controller.drawworks]"));
   CHECK(pasted.find("[controller.drawworks.schedule]") != std::string::npos);
 
-  auto simulate_at = [&](double pipes, nlohmann::json* summary) {
-    const std::string job = "name = \"scheduled_at\"\n" + FieldRig(pipes) + Clock(0.2) + R"([plant]
+  auto job_at = [&](double pipes) {
+    return JobFile::Parse("name = \"scheduled_at\"\n" + FieldRig(pipes) + Clock(0.2) + R"([plant]
 type = "hoist"
 initial_hook_position = "-50 ft"
 [scenario]
 hook_speed_reference = { type = "table", time = [0.0, 0.05, 0.15], value = [0, 0, -40.5], unit = "ft/min" }
 vertical_disturbance = { type = "sine", amplitude = 2.0e4, frequency = 1.0 }
-)" + pasted;
-    RunOptions so = o;
-    so.out_dir = tmp.path() / ("simulate_" + std::to_string(static_cast<int>(pipes)));
-    return RunSimulateJob(JobFile::Parse(job, tmp.path() / "pasted.toml"), so, summary);
+)" + pasted,
+                          tmp.path() / "pasted.toml");
+  };
+  auto simulate_at = [&](double pipes, nlohmann::json* summary) {
+    return RunSimulateJob(job_at(pipes), QuietInto(tmp.path() / ("simulate_" + std::to_string(static_cast<int>(pipes)))),
+                          summary);
   };
   const std::vector<double> points = {50, 100, 150};
   for (size_t g = 0; g < points.size(); ++g) {
@@ -151,9 +156,25 @@ vertical_disturbance = { type = "sine", amplitude = 2.0e4, frequency = 1.0 }
     CHECK(tuned["scenarios"][g]["pipes"].get<double>() == points[g]);
     CHECK(sim["cases"][0]["hoist_loop"]["ise"].get<double>() == Approx(tune_ise).epsilon(1e-12).margin(0));
   }
-  // Between the points the gains are interpolated; outside them the schedule says where it ends.
-  nlohmann::json between;
-  CHECK(simulate_at(75, &between) == kExitOk);
+  // Between the points the gains are interpolated linearly (75 pipes: halfway from 50 to 100);
+  // outside them the schedule says where it ends.
+  const SimulateSpec between = ReadSimulateSpec(job_at(75).root());
+  REQUIRE(between.drawworks.size() == 1);
+  int differing = 0;  // gains that differ between the two points, which the check needs to mean anything
+  for (const auto& p : tuned["gain_sets"][0]["parameters"]) {
+    const std::string key = p["name"].get<std::string>();
+    const double at50 = p["final"].get<double>();
+    double at100 = 0;
+    for (const auto& q : tuned["gain_sets"][1]["parameters"]) {
+      if (q["name"] == key) at100 = q["final"].get<double>();
+    }
+    INFO(key);
+    CHECK(between.drawworks[0].numbers.at(key) == Approx(0.5 * (at50 + at100)).epsilon(1e-15));
+    differing += at50 != at100;
+  }
+  CHECK(differing > 0);
+  nlohmann::json halfway;
+  CHECK(simulate_at(75, &halfway) == kExitOk);
   CHECK_THROWS_WITH(simulate_at(200, nullptr), Catch::Contains("outside the schedule's range [50, 150]"));
 }
 
