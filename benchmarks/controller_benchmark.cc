@@ -62,6 +62,7 @@
 #include "derrick/control/mlp.h"
 #include "derrick/control/pi_controller.h"
 #include "derrick/control/smc.h"
+#include "derrick/loop/closed_loop.h"
 #include "derrick/loop/controller_factory.h"
 #include "derrick/loop/speed_loop.h"
 #include "derrick/model/drilling_plant.h"
@@ -203,36 +204,41 @@ bool Healthy(const State& x) {
   return std::abs(x[2] + 1.0) < 20.0 && std::abs(x[3]) < 2.0 && std::abs(x[7]) < 30.0 && std::abs(x[9]) < 30.0;
 }
 
-// The plant with both loops closed: Step() is one benchmark iteration.
+// The operating point's references: constant, so ṙ = 0.
+struct ConstantReferences {
+  void Exogenous(double, Input&) {}
+  void BeforeSample(double, const State&, Input&) {}
+  double Reference(loop::LoopKind kind) const { return kind == loop::LoopKind::kVertical ? kHookSpeed : kStringSpeed; }
+  std::optional<double> ReferenceRate(loop::LoopKind) const { return 0.0; }
+};
+
+// The plant with both loops closed (the library's loop::ClosedLoop, sampled as sim::Simulate
+// samples it): Step() is one benchmark iteration.
 template <class Draw, class Top>
-class ClosedLoop final {
+class BenchmarkRig final {
  public:
-  ClosedLoop(std::pair<Draw, Top> controllers, double sample_time)
+  BenchmarkRig(std::pair<Draw, Top> controllers, double sample_time)
       : plant_(MakePlant()),
         rk4_(plant_.num_states()),
         initial_(std::move(controllers)),
-        draw_(initial_.first, sample_time),
-        top_(initial_.second, sample_time),
+        sample_time_(sample_time),
         every_(static_cast<int>(std::lround(sample_time / kDt))),
-        feedforward_(HoldingTorque()) {
+        loop_(plant_, references_, std::nullopt, std::nullopt, loop::DrawworksBias<double>{nullptr, HoldingTorque()}) {
     Restart();
   }
 
   // Back to the operating point, with the controllers as built.
   void Restart() {
     DrillingState(x_);
-    draw_ = loop::SpeedLoop<double, Draw>(initial_.first, draw_.sample_time());
-    top_ = loop::SpeedLoop<double, Top>(initial_.second, top_.sample_time());
+    loop_.draw().emplace(initial_.first, sample_time_);
+    loop_.top().emplace(initial_.second, sample_time_);
     u_ = OpenLoopInput();
     countdown_ = 0;
   }
 
   void Step() {
     if (countdown_ == 0) {
-      // The measured motor torques: the actuator outputs, clamped as Actuator::Output clamps them.
-      // Constant references: ṙ = 0.
-      u_.drawworks_command = draw_.Sample(kHookSpeed, x_[3], std::clamp(x_[0], -draw_max_, draw_max_), feedforward_, 0.0);
-      u_.top_drive_command = top_.Sample(kStringSpeed, x_[7], std::clamp(x_[4], -top_max_, top_max_), 0.0, 0.0);
+      loop_.Sample(0, 0.0, x_, u_);
       countdown_ = every_;
     }
     --countdown_;
@@ -241,21 +247,20 @@ class ClosedLoop final {
 
   const State& x() const { return x_; }
   const Input& u() const { return u_; }
-  const Draw& draw() const { return draw_.controller(); }
-  const Top& top() const { return top_.controller(); }
+  const Draw& draw() const { return loop_.draw()->controller(); }
+  const Top& top() const { return loop_.top()->controller(); }
   bool sampled_last_step() const { return countdown_ == every_ - 1; }
-  double draw_command() const { return u_.drawworks_command - feedforward_; }
+  double draw_command() const { return loop_.draw()->output(); }
 
  private:
   Plant plant_;
   sim::Rk4<Plant> rk4_;
   std::pair<Draw, Top> initial_;
-  loop::SpeedLoop<double, Draw> draw_;
-  loop::SpeedLoop<double, Top> top_;
+  double sample_time_;
   int every_;
   int countdown_ = 0;
-  double feedforward_;
-  double draw_max_ = DrawMax(), top_max_ = TopMax();
+  ConstantReferences references_;
+  loop::ClosedLoop<double, Plant, Top, Draw, ConstantReferences> loop_;
   State x_;
   Input u_{};
 };
@@ -279,7 +284,7 @@ struct Health {
 
 template <class Draw, class Top>
 Health Check(std::pair<Draw, Top> controllers, double sample_time, std::int64_t steps) {
-  ClosedLoop<Draw, Top> loop(std::move(controllers), sample_time);
+  BenchmarkRig<Draw, Top> loop(std::move(controllers), sample_time);
   Health h;
   double sv = 0, sr = 0;
   std::int64_t n = 0, samples = 0, draw_limit = 0, top_limit = 0, draw_skip = 0, top_skip = 0;
@@ -343,7 +348,7 @@ void BM_OpenLoop(benchmark::State& state) {
 template <class Draw, class Top>
 void BM_ClosedLoop(benchmark::State& state, const std::function<std::pair<Draw, Top>(double)>& make,
                    double sample_time) {
-  ClosedLoop<Draw, Top> loop(make(sample_time), sample_time);
+  BenchmarkRig<Draw, Top> loop(make(sample_time), sample_time);
   std::int64_t k = 0, resets = 0;
   for (auto _ : state) {
     loop.Step();

@@ -1,7 +1,9 @@
 #include "identify/prototype_logs.h"
 
 #include <cmath>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "derrick/control/controller_presets.h"
 #include "derrick/control/cpid.h"
@@ -10,6 +12,7 @@
 #include "derrick/model/rig_params.h"
 #include "derrick/sim/excitation.h"
 #include "derrick/sim/simulator.h"
+#include "derrick/loop/closed_loop.h"
 #include "derrick/loop/controller_factory.h"
 #include "derrick/loop/speed_loop.h"
 #include "job/controller_spec.h"
@@ -27,31 +30,36 @@ constexpr double kDt = 1e-4;
 // The multisine's period: five periods in the default 100 s, components on multiples of 0.05 Hz.
 constexpr double kPeriod = 20.0;
 
-struct LogLoop {
-  const model::HoistPlant<double>* plant;
-  loop::SpeedLoop<double, BasicLoopController<double>>* controller;  // null: open loop
+using Plant = model::HoistPlant<double>;
+
+// The multisine: the CPID's speed reference (case 1), or the motor torque about the holding torque
+// when the loop is open (case 2), set at each controller sample and held.
+struct MultisineDriver {
   sim::Multisine excitation;
+  bool closed_loop;
   double holding_torque;
+  double reference = 0.0;
+  void Exogenous(double, model::HoistInput<double>&) {}
+  void BeforeSample(double t, const Plant::State&, model::HoistInput<double>& u) {
+    reference = excitation(t);
+    if (!closed_loop) u.motor_command = holding_torque + reference;
+  }
+  double Reference(LoopKind) const { return reference; }
+  // The rig's reference had no rate signal: the CPID saw ṙ = 0 (10.4.2).
+  std::optional<double> ReferenceRate(LoopKind) const { return 0.0; }
+};
+
+// Every log_every-th sample: the motor command and the hook speed.
+struct PrototypeLogSink : loop::NullSink {
   int64_t log_every;
   std::vector<double> t, torque, speed;
   int64_t samples = 0;
-  void Exogenous(int64_t, double, model::HoistInput<double>&) {}
-  void Sample(int64_t k, double time, const model::HoistPlant<double>::State& x, model::HoistInput<double>& u) {
-    if (controller) {
-      const double r = excitation(time);
-      const double measured = plant->actuator().Output(x[0], u.motor_command);
-      // The rig's reference had no rate signal: the CPID saw ṙ = 0 (10.4.2).
-      u.motor_command = controller->Sample(r, x[3], measured, holding_torque, 0.0);
-    } else {
-      u.motor_command = holding_torque + excitation(time);
-    }
-    (void)k;
+  void OnSample(double time, const Plant::State& x, const model::HoistInput<double>& u) {
     if (samples++ % log_every != 0) return;
     t.push_back(time);
     torque.push_back(u.motor_command);
     speed.push_back(x[3]);
   }
-  void Log(int64_t, double, const model::HoistPlant<double>::State&, const model::HoistInput<double>&) {}
 };
 
 }  // namespace
@@ -76,18 +84,20 @@ io::Dataset GeneratePrototypeLog(const PrototypeLogSpec& s) {
   cpid.label = "CPID";
   cpid.preset = "prototype";
   const LoopContext context{LoopKind::kVertical, control_period, rig.params.drawworks_torque_max, &rig, 2};
-  loop::SpeedLoop<double, BasicLoopController<double>> controller(MakeController(GainValues<double>(cpid), context),
-                                                                  control_period);
-
-  LogLoop loop{&plant,
-               s.experiment_case == 1 ? &controller : nullptr,
-               sim::SchroederMultisine(0.05, 0.5, 10, s.experiment_case == 1 ? s.speed_peak : s.torque_peak, kPeriod),
-               holding,
-               std::max<int64_t>(1, std::llround(s.log_interval / control_period)),
-               {}, {}, {}};
+  using Loop = loop::SpeedLoop<double, BasicLoopController<double>>;
+  std::optional<Loop> draw;
+  if (s.experiment_case == 1) draw.emplace(MakeController(GainValues<double>(cpid), context), control_period);
+  MultisineDriver driver{
+      sim::SchroederMultisine(0.05, 0.5, 10, s.experiment_case == 1 ? s.speed_peak : s.torque_peak, kPeriod),
+      s.experiment_case == 1, holding};
+  PrototypeLogSink log;
+  log.log_every = std::max<int64_t>(1, std::llround(s.log_interval / control_period));
+  loop::ClosedLoop<double, Plant, BasicLoopController<double>, BasicLoopController<double>, MultisineDriver,
+                   PrototypeLogSink>
+      closed_loop(plant, driver, std::nullopt, std::move(draw), loop::DrawworksBias<double>{nullptr, holding}, log);
   auto x = plant.RestingState(x0, 0.0);
   model::HoistInput<double> u{holding, 0.0, 0.0};
-  sim::Simulate(plant, clock, loop, x, u, 1e6);
+  sim::Simulate(plant, clock, closed_loop, x, u, 1e6);
 
   io::Dataset d;
   d.name = "prototype_case" + std::to_string(s.experiment_case);
@@ -99,11 +109,11 @@ io::Dataset GeneratePrototypeLog(const PrototypeLogSpec& s) {
   d.index_kind = io::IndexKind::kTime;
   d.index_name = "time";
   d.index_unit = "s";
-  d.index = loop.t;
-  d.sample_time = control_period * static_cast<double>(loop.log_every);
+  d.index = log.t;
+  d.sample_time = control_period * static_cast<double>(log.log_every);
   d.channels.push_back({"motor_torque_reference", "N.m", "N.m",
-                        sim::Measure(loop.torque, {0.0, s.torque_resolution, s.seed})});
-  d.channels.push_back({"hook_speed", "m/s", "m/s", sim::Measure(loop.speed, {s.speed_noise, s.speed_resolution, s.seed + 1})});
+                        sim::Measure(log.torque, {0.0, s.torque_resolution, s.seed})});
+  d.channels.push_back({"hook_speed", "m/s", "m/s", sim::Measure(log.speed, {s.speed_noise, s.speed_resolution, s.seed + 1})});
   d.Validate();
   return d;
 }

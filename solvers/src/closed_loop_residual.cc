@@ -12,7 +12,9 @@
 #include "derrick/model/torsional_plant.h"
 #include "derrick/sim/simulator.h"
 #include "derrick/loop/controller_factory.h"
+#include "derrick/loop/closed_loop.h"
 #include "derrick/loop/envelope_check.h"
+#include "derrick/loop/scenario_driver.h"
 #include "derrick/loop/speed_loop.h"
 #include "derrick/solvers/closed_loop_residual.h"
 
@@ -71,111 +73,139 @@ LoopContext ContextOf(const TuningLoopSetup& setup, const TuningScenario& s, con
   return LoopContext{setup.kind, s.sample_time, setup.torque_max, &design_rig, kRotationalElements + 1};
 }
 
-// Runs the loop; writes residuals (if not null) and the response (if not null).
+// The scenario's channels, and the rig's envelope before every sample: outside it (issue 13, item
+// 14) the gains are no candidate, however low the ISE, and the step that led there is rejected (a
+// DivergenceError is a failed evaluation).
 template <typename T, class Plant>
-class TuningLoop final {
+class TuningDriver final {
  public:
   using State = typename Plant::State;
   using Input = typename Plant::Input;
+  static constexpr bool kVertical = std::is_same_v<Plant, model::HoistPlant<T>>;
 
-  TuningLoop(const Plant& plant, BasicLoopController<T> controller, const TuningScenario& s, double torque_max,
-             const model::HoistPlant<T>* feedforward, T* residuals, int error_residuals, TuningResponse* response,
-             bool write_measurement, const model::RigParams& envelope)
-      : plant_(plant),
-        max_speed_(kRunawayFactor * (std::is_same_v<Plant, model::HoistPlant<T>> ? envelope.max_hook_speed
-                                                                                     : envelope.max_rotary_speed)),
-        top_travel_limit_(envelope.top_travel_limit),
-        loop_(std::move(controller), s.sample_time),
-        s_(s),
-        reference_(ChannelOf(s, ReferenceChannel(kKind))),
-        disturbance_(ChannelOf(s, DisturbanceChannel(kKind))),
-        hook_speed_(ChannelOf(s, loop::kHookSpeed)),
-        rock_stiffness_(ChannelOf(s, loop::kRockStiffness)),
-        target_(s.channels.Has(kTargetChannel) ? &ChannelOf(s, kTargetChannel) : nullptr),
-        h_(s.sample_time),
-        sqrt_h_(std::sqrt(s.sample_time)),
-        sqrt_effort_(std::sqrt(s.effort_weight * s.sample_time) / torque_max),
-        feedforward_(feedforward),
-        residuals_(residuals),
-        error_residuals_(error_residuals),
-        response_(response),
-        write_measurement_(write_measurement) {}
+  TuningDriver(const TuningScenario& s, const model::RigParams& envelope)
+      : channels_(s.channels, {}, false, false, s.on_bottom ? 1.0 : 0.0, /*references_every_step=*/false),
+        max_speed_(kRunawayFactor * (kVertical ? envelope.max_hook_speed : envelope.max_rotary_speed)),
+        top_travel_limit_(envelope.top_travel_limit) {}
 
-  void Exogenous(int64_t, double t, Input& u) {
-    u.disturbance = T(disturbance_(t));
-    if constexpr (!std::is_same_v<Plant, model::HoistPlant<T>>) {
-      u.hook_speed = T(hook_speed_(t));
-      u.rock_stiffness = T(rock_stiffness_(t));
-    }
-  }
-
-  void Sample(int64_t, double t, const State& x, Input& u) {
-    const double r = reference_(t);
-    const T& y = x[3];  // hook speed [τA τ̇A x v], top-drive speed [τA τ̇A φr ωr …]
-    // Outside the rig's envelope (issue 13, item 14) the gains are no candidate, however low the
-    // ISE: the step that led here is rejected (a DivergenceError is a failed evaluation).
-    if (std::abs(ValueOf(y)) > max_speed_) {
-      throw DivergenceError("the speed reached " + std::to_string(ValueOf(y)) + ", beyond the rig's maximum " +
+  void Exogenous(double t, Input& u) { channels_.Exogenous(t, u); }
+  void BeforeSample(double t, const State& x, Input& u) {
+    channels_.BeforeSample(t, x, u);
+    const double y = ValueOf(x[3]);  // hook speed [τA τ̇A x v], top-drive speed [τA τ̇A φr ωr …]
+    if (std::abs(y) > max_speed_) {
+      throw DivergenceError("the speed reached " + std::to_string(y) + ", beyond the rig's maximum " +
                                 std::to_string(max_speed_) + " (envelope)",
                             t, "speed");
     }
-    if constexpr (std::is_same_v<Plant, model::HoistPlant<T>>) {
+    if constexpr (kVertical) {
       if (ValueOf(x[2]) < top_travel_limit_) {
         throw DivergenceError("the hook rose above the top travel limit (envelope)", t, "hook_position");
       }
     }
-    const T torque = plant_.actuator().Output(x[0], u.motor_command);
-    // Gravity compensation from the design model, not the true plant: under robust tuning the mass
-    // error shows up as a load the loop must reject, as it would on the rig.
-    const T bias = feedforward_ ? feedforward_->StaticMotorTorque(x[2], T(0.0)) : T(0.0);
-    u.motor_command = loop_.Sample(r, y, torque, bias);
-    const T& command = loop_.output();
-    if (t >= s_.analysis_from) {
-      if (residuals_ && write_measurement_) {
-        residuals_[index_] = y;
-      } else if (residuals_) {
-        residuals_[index_] = T(sqrt_h_) * (T(Tracked(r, t)) - y);
-        if (s_.effort_weight > 0.0) residuals_[error_residuals_ + index_] = T(sqrt_effort_) * command;
-      }
-      ++index_;
-      if (response_) accumulator_.Add(t, Tracked(r, t) - ValueOf(y), ValueOf(command), h_);
-    }
-    if (response_) {
-      response_->t.push_back(t);
-      response_->reference.push_back(Tracked(r, t));
-      response_->measurement.push_back(ValueOf(y));
-      response_->command.push_back(ValueOf(u.motor_command));
-    }
   }
+  double Reference(LoopKind kind) const { return channels_.Reference(kind); }
+  std::optional<double> ReferenceRate(LoopKind kind) const { return channels_.ReferenceRate(kind); }
 
-  void Log(int64_t, double, const State&, const Input&) {}
+ private:
+  loop::ScenarioDriver<T, Plant> channels_;
+  double max_speed_, top_travel_limit_;
+};
 
-  // What y should follow: the reference, or the target response when the scenario has one.
-  double Tracked(double r, double t) const { return target_ ? (*target_)(t) : r; }
+// What y should follow: the reference, or the target response when the scenario has one.
+struct Tracked {
+  const sim::Signal* target;
+  double operator()(double r, double t) const { return target ? (*target)(t) : r; }
+};
 
-  void Finish() {
-    if (response_) response_->performance = accumulator_.Result();
+// The residuals r_k = √h·(tracked − y_k) from analysis_from, then √(ρ·h)·u_k/u_max; or y_k alone.
+template <typename T>
+class ResidualWriter final : public loop::NullSink {
+ public:
+  ResidualWriter(const TuningScenario& s, Tracked tracked, double torque_max, T* residuals, int error_residuals,
+                 bool write_measurement)
+      : s_(s),
+        tracked_(tracked),
+        sqrt_h_(std::sqrt(s.sample_time)),
+        sqrt_effort_(std::sqrt(s.effort_weight * s.sample_time) / torque_max),
+        residuals_(residuals),
+        error_residuals_(error_residuals),
+        write_measurement_(write_measurement) {}
+
+  void OnLoopSample(const loop::LoopSample<T>& v) {
+    if (v.t < s_.analysis_from) return;
+    if (write_measurement_) {
+      residuals_[index_] = v.measurement;
+    } else {
+      residuals_[index_] = T(sqrt_h_) * (T(tracked_(v.reference, v.t)) - v.measurement);
+      if (s_.effort_weight > 0.0) residuals_[error_residuals_ + index_] = T(sqrt_effort_) * v.output;
+    }
+    ++index_;
   }
 
  private:
-  const Plant& plant_;
-  double max_speed_, top_travel_limit_;
-  loop::SpeedLoop<T, BasicLoopController<T>> loop_;
-  static constexpr LoopKind kKind =
-      std::is_same_v<Plant, model::HoistPlant<T>> ? LoopKind::kVertical : LoopKind::kRotational;
   const TuningScenario& s_;
-  // The channels, resolved once: Exogenous runs every plant step.
-  const sim::Signal &reference_, &disturbance_, &hook_speed_, &rock_stiffness_;
-  const sim::Signal* target_;
-  double h_, sqrt_h_, sqrt_effort_;
-  const model::HoistPlant<T>* feedforward_;
+  Tracked tracked_;
+  double sqrt_h_, sqrt_effort_;
   T* residuals_;
   int error_residuals_;
-  TuningResponse* response_;
   bool write_measurement_;
   int index_ = 0;
+};
+
+// The response at every sample, and (5.83)–(5.87) of e and the controller's effort from analysis_from.
+class ResponseRecorder final : public loop::NullSink {
+ public:
+  ResponseRecorder(const TuningScenario& s, Tracked tracked, TuningResponse& response)
+      : s_(s), tracked_(tracked), response_(response) {}
+
+  template <typename T>
+  void OnLoopSample(const loop::LoopSample<T>& v) {
+    const double tracked = tracked_(v.reference, v.t);
+    if (v.t >= s_.analysis_from) {
+      accumulator_.Add(v.t, tracked - ValueOf(v.measurement), ValueOf(v.output), s_.sample_time);
+    }
+    response_.t.push_back(v.t);
+    response_.reference.push_back(tracked);
+    response_.measurement.push_back(ValueOf(v.measurement));
+    response_.command.push_back(ValueOf(v.command));
+  }
+  void Finish() { response_.performance = accumulator_.Result(); }
+
+ private:
+  const TuningScenario& s_;
+  Tracked tracked_;
+  TuningResponse& response_;
   metrics::PerformanceAccumulator accumulator_;
 };
+
+// One scenario's loop on one plant, with the residual writer and, when asked, the response recorder.
+template <typename T, class Plant>
+sim::SimulationOutcome RunLoop(const Plant& plant, BasicLoopController<T> controller, const TuningScenario& s,
+                               const TuningLoopSetup& setup, loop::DrawworksBias<T> bias, typename Plant::State x,
+                               typename Plant::Input u, T* residuals, TuningResponse* response,
+                               bool write_measurement) {
+  using Loop = loop::SpeedLoop<T, BasicLoopController<T>>;
+  constexpr bool kVertical = std::is_same_v<Plant, model::HoistPlant<T>>;
+  std::optional<Loop> top, draw;
+  (kVertical ? draw : top).emplace(std::move(controller), s.sample_time);
+  TuningDriver<T, Plant> driver(s, setup.rig.params);
+  const Tracked tracked{s.channels.Has(kTargetChannel) ? &ChannelOf(s, kTargetChannel) : nullptr};
+  ResidualWriter<T> writer(s, tracked, setup.torque_max, residuals, ErrorResiduals(s), write_measurement);
+  TuningResponse ignored;
+  ResponseRecorder recorder(s, tracked, response ? *response : ignored);
+  const sim::SimulationClock clock = ClockOf(s);
+  auto run = [&](auto&... sinks) {
+    loop::ClosedLoop<T, Plant, BasicLoopController<T>, BasicLoopController<T>, TuningDriver<T, Plant>,
+                     std::remove_reference_t<decltype(sinks)>...>
+        closed_loop(plant, driver, std::move(top), std::move(draw), bias, sinks...);
+    const sim::SimulationOutcome outcome = sim::TrySimulate(plant, clock, closed_loop, x, u, kStateBound);
+    closed_loop.Finish();
+    return outcome;
+  };
+  if (residuals && response) return run(writer, recorder);
+  if (residuals) return run(writer);
+  return run(recorder);
+}
 
 // Runs the scenario's closed loop; a divergence (or a step out of the rig's envelope) is its outcome.
 template <typename T>
@@ -188,32 +218,22 @@ sim::SimulationOutcome RunScenario(const TuningLoopSetup& setup, const TuningSce
   const GainValues<T> gains(setup.controller, setup.tuned, tuned);
   BasicLoopController<T> controller = MakeController(gains, context);
   if (!controller) throw InputError("tune: the controller type 'none' has nothing to tune");
-  const sim::SimulationClock clock = ClockOf(s);
-  const int errors = ErrorResiduals(s);
   if (setup.kind == LoopKind::kVertical) {
     const auto plant = model::MakeHoistPlant<T>(PlantParams(setup, s), s.pipes, setup.ideal_actuator);
     const auto design = model::MakeHoistPlant<T>(setup.rig.params, s.pipes, setup.ideal_actuator);
-    using Plant = model::HoistPlant<T>;
-    TuningLoop<T, Plant> loop(plant, std::move(controller), s, setup.torque_max,
-                              setup.controller.feedforward ? &design : nullptr, residuals, errors, response,
-                              write_measurement, setup.rig.params);
-    typename Plant::State x = plant.RestingState(T(s.initial_position), T(0.0));
-    typename Plant::Input u{design.StaticMotorTorque(T(s.initial_position), T(0.0)), T(0.0), T(0.0)};
-    const sim::SimulationOutcome outcome = sim::TrySimulate(plant, clock, loop, x, u, kStateBound);
-    loop.Finish();
-    return outcome;
-  } else {
-    const auto plant = MakeRotationalPlant<T>(setup, s);
-    using Plant = RotationalPlant<T>;
-    TuningLoop<T, Plant> loop(plant, std::move(controller), s, setup.torque_max, nullptr, residuals, errors, response,
-                              write_measurement, setup.rig.params);
-    typename Plant::State x = Plant::State::Zero();
-    typename Plant::Input u{T(0.0), T(0.0), T(0.0), T(0.0),
-                            s.on_bottom ? model::BitContact::kOnBottom : model::BitContact::kOffBottom};
-    const sim::SimulationOutcome outcome = sim::TrySimulate(plant, clock, loop, x, u, kStateBound);
-    loop.Finish();
-    return outcome;
+    // Gravity compensation from the design model, not the true plant: under robust tuning the mass
+    // error shows up as a load the loop must reject, as it would on the rig.
+    loop::DrawworksBias<T> bias;
+    if (setup.controller.feedforward) bias.model = &design;
+    typename model::HoistPlant<T>::Input u{design.StaticMotorTorque(T(s.initial_position), T(0.0)), T(0.0), T(0.0)};
+    return RunLoop<T>(plant, std::move(controller), s, setup, bias, plant.RestingState(T(s.initial_position), T(0.0)),
+                      u, residuals, response, write_measurement);
   }
+  const auto plant = MakeRotationalPlant<T>(setup, s);
+  typename RotationalPlant<T>::Input u{T(0.0), T(0.0), T(0.0), T(0.0),
+                                       s.on_bottom ? model::BitContact::kOnBottom : model::BitContact::kOffBottom};
+  return RunLoop<T>(plant, std::move(controller), s, setup, loop::DrawworksBias<T>{},
+                    RotationalPlant<T>::State::Zero(), u, residuals, response, write_measurement);
 }
 
 // The functor behind the residual model: copies of the setup and scenario, so the model owns its data.

@@ -8,9 +8,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "derrick/control/loop_input.h"
+#include "derrick/loop/closed_loop.h"
 #include "derrick/loop/speed_loop.h"
 #include "derrick/model/torsional_plant.h"
 #include "derrick/scalar.h"
@@ -63,34 +65,40 @@ inline auto StepReference(double value, double at = 0.0) {
 /// Runs the loop: the controller every `sample_time`, the plant at dt = min(sample_time, 1e-5).
 /// The speed is x[3] (the hoist's hook speed, the torsional plant's top-drive speed). Records y,
 /// u and r every `record_interval` (0: every sample).
-template <class Plant, class Controller, class Reference>
-Trace RunSpeedLoop(const Plant& plant, Controller& c, Reference reference, typename Plant::State x,
+template <class Plant, class Controller, class ReferenceFn>
+Trace RunSpeedLoop(const Plant& plant, Controller& c, ReferenceFn reference, typename Plant::State x,
                    typename Plant::Input u, double duration, double sample_time, double record_interval = 0.0) {
-  struct Loop {
-    loop::SpeedLoop<double, Controller&> speed;
-    const Plant* plant;
-    Reference reference;
+  // The plant's inputs stay as the test set them; only the reference moves.
+  struct Driver {
+    ReferenceFn reference;
+    double r = 0, rate = 0;
+    void Exogenous(double, typename Plant::Input&) {}
+    void BeforeSample(double t, const typename Plant::State&, typename Plant::Input&) { reference(t, r, rate); }
+    double Reference(loop::LoopKind) const { return r; }
+    std::optional<double> ReferenceRate(loop::LoopKind) const { return rate; }
+  } driver{reference};
+  struct Recorder : loop::NullSink {
     int64_t record_every;
     Trace trace;
     int64_t samples = 0;
-    void Exogenous(int64_t, double, typename Plant::Input&) {}
-    void Sample(int64_t, double t, const typename Plant::State& x, typename Plant::Input& u) {
-      double r = 0, rate = 0;
-      reference(t, r, rate);
-      const double torque = ValueOf(plant->actuator().Output(x[0], u.motor_command));
-      u.motor_command = speed.Sample(r, x[3], torque, 0.0, rate);
+    void OnLoopSample(const loop::LoopSample<double>& s) {
       if (samples++ % record_every != 0) return;
-      trace.t.push_back(t);
-      trace.y.push_back(x[3]);
-      trace.u.push_back(u.motor_command);
-      trace.r.push_back(r);
+      trace.t.push_back(s.t);
+      trace.y.push_back(s.measurement);
+      trace.u.push_back(s.command);
+      trace.r.push_back(s.reference);
     }
-    void Log(int64_t, double, const typename Plant::State&, const typename Plant::Input&) {}
-  } loop{loop::SpeedLoop<double, Controller&>(c, sample_time), &plant, reference,
-         record_interval > 0 ? std::max<int64_t>(1, std::llround(record_interval / sample_time)) : 1};
+  } recorder{{}, record_interval > 0 ? std::max<int64_t>(1, std::llround(record_interval / sample_time)) : 1};
+  // The speed is x[3]: the hoist's hook speed, the torsional plant's top-drive speed.
+  using Loop = loop::SpeedLoop<double, Controller&>;
+  constexpr bool kHoist = loop::PlantTraits<Plant>::kHasHoist;
+  std::optional<Loop> top, draw;
+  (kHoist ? draw : top).emplace(c, sample_time);
+  loop::ClosedLoop<double, Plant, Controller&, Controller&, Driver, Recorder> closed_loop(
+      plant, driver, std::move(top), std::move(draw), loop::DrawworksBias<double>{}, recorder);
   const double dt = std::min(sample_time, 1e-5);
-  sim::Simulate(plant, sim::MakeClock(dt, duration, sample_time, sample_time, "test"), loop, x, u, 1e9);
-  return loop.trace;
+  sim::Simulate(plant, sim::MakeClock(dt, duration, sample_time, sample_time, "test"), closed_loop, x, u, 1e9);
+  return recorder.trace;
 }
 
 /// The field string the rotational controller tests run on: 100 pipes, 2 sections with the thirds

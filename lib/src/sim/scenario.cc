@@ -47,9 +47,7 @@ ScenarioPlayer::ScenarioPlayer(const Scenario& scenario, const std::vector<std::
 }
 
 void ScenarioPlayer::Evaluate(double t) {
-  for (size_t c = 0; c < values_.size(); ++c) {
-    values_[c] = active_[c] < 0 ? scenario_.signals()[c](t) : scenario_.switches()[active_[c]].then(t);
-  }
+  for (size_t c = 0; c < values_.size(); ++c) values_[c] = ValueAt(static_cast<int>(c), t);
 }
 
 bool ScenarioPlayer::Watch(double t, const double* watched) {

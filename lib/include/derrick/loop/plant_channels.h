@@ -70,9 +70,14 @@ inline constexpr std::array<Channel, 3> kSupervisedChannels = {kHookSpeedReferen
 template <class Plant>
 struct PlantTraits;
 
-template <>
-struct PlantTraits<model::TorsionalPlant<double>> {
-  using Plant = model::TorsionalPlant<double>;
+// The traits hold for every scalar: the loop of a tune runs them on Jets, simulate's on double. The
+// measured motor torques are the actuators' outputs (3.1), as the plant's signals report them.
+
+template <typename T, int kElements>
+struct PlantTraits<model::TorsionalPlant<T, kElements>> {
+  using Plant = model::TorsionalPlant<T, kElements>;
+  using Input = typename Plant::Input;
+  using State = typename Plant::State;
   static constexpr std::string_view kName = "torsional";
   static constexpr bool kHasHoist = false, kHasString = true;
   static constexpr std::array<Channel, 6> kAccepts = {kRotaryReference, kTopDriveTorque, kHookSpeed,
@@ -80,20 +85,25 @@ struct PlantTraits<model::TorsionalPlant<double>> {
   static int TopDriveSpeedIndex(const Plant&) { return 3; }
   static int BitSpeedIndex(const Plant& p) { return p.num_states() - 1; }
   static int HookSpeedIndex(const Plant&) { return -1; }
-  static void Apply(const double* ch, bool top_open_loop, bool, Plant::Input& u) {
-    if (top_open_loop) u.motor_command = ch[kTopDriveTorque];
-    u.hook_speed = ch[kHookSpeed];
-    u.rock_stiffness = ch[kRockStiffness];
-    u.disturbance = ch[kRotationalDisturbance];
+  static void Apply(const double* ch, bool top_open_loop, bool, Input& u) {
+    if (top_open_loop) u.motor_command = T(ch[kTopDriveTorque]);
+    u.hook_speed = T(ch[kHookSpeed]);
+    u.rock_stiffness = T(ch[kRockStiffness]);
+    u.disturbance = T(ch[kRotationalDisturbance]);
     u.contact = ch[kOnBottom] > 0.5 ? model::BitContact::kOnBottom : model::BitContact::kOffBottom;
   }
-  static double& TopCommand(Plant::Input& u) { return u.motor_command; }
-  static double* DrawworksCommand(Plant::Input&) { return nullptr; }
+  static T TopTorque(const Plant& p, const State& x, const Input& u) { return p.actuator().Output(x[0], u.motor_command); }
+  static T& TopCommand(Input& u) { return u.motor_command; }
+  static T DrawTorque(const Plant&, const State&, const Input&) { return T(0.0); }
+  static T* DrawworksCommand(Input&) { return nullptr; }
+  static T HookPosition(const State&) { return T(0.0); }
 };
 
-template <>
-struct PlantTraits<model::HoistPlant<double>> {
-  using Plant = model::HoistPlant<double>;
+template <typename T>
+struct PlantTraits<model::HoistPlant<T>> {
+  using Plant = model::HoistPlant<T>;
+  using Input = typename Plant::Input;
+  using State = typename Plant::State;
   static constexpr std::string_view kName = "hoist";
   static constexpr bool kHasHoist = true, kHasString = false;
   static constexpr std::array<Channel, 10> kAccepts = {kHookSpeedReference, kDrawworksTorque, kWob,
@@ -103,17 +113,24 @@ struct PlantTraits<model::HoistPlant<double>> {
   static int TopDriveSpeedIndex(const Plant&) { return -1; }
   static int BitSpeedIndex(const Plant&) { return -1; }
   static int HookSpeedIndex(const Plant&) { return 3; }
-  static void Apply(const double* ch, bool, bool draw_open_loop, Plant::Input& u) {
-    if (draw_open_loop) u.motor_command = ch[kDrawworksTorque];
-    u.wob = ch[kWob];
-    u.disturbance = ch[kVerticalDisturbance];
+  static void Apply(const double* ch, bool, bool draw_open_loop, Input& u) {
+    if (draw_open_loop) u.motor_command = T(ch[kDrawworksTorque]);
+    u.wob = T(ch[kWob]);
+    u.disturbance = T(ch[kVerticalDisturbance]);
   }
-  static double* DrawworksCommand(Plant::Input& u) { return &u.motor_command; }
+  static T TopTorque(const Plant&, const State&, const Input&) { return T(0.0); }
+  static T& TopCommand(Input& u) { return u.motor_command; }
+  static T DrawTorque(const Plant& p, const State& x, const Input& u) { return p.actuator().Output(x[0], u.motor_command); }
+  static T* DrawworksCommand(Input& u) { return &u.motor_command; }
+  static const model::HoistPlant<T>& Hoist(const Plant& p) { return p; }
+  static const T& HookPosition(const State& x) { return x[2]; }
 };
 
-template <>
-struct PlantTraits<model::DrillingPlant<double>> {
-  using Plant = model::DrillingPlant<double>;
+template <typename T, int kElements>
+struct PlantTraits<model::DrillingPlant<T, kElements>> {
+  using Plant = model::DrillingPlant<T, kElements>;
+  using Input = typename Plant::Input;
+  using State = typename Plant::State;
   static constexpr std::string_view kName = "drilling";
   static constexpr bool kHasHoist = true, kHasString = true;
   static constexpr std::array<Channel, 14> kAccepts = {
@@ -123,16 +140,22 @@ struct PlantTraits<model::DrillingPlant<double>> {
   static int TopDriveSpeedIndex(const Plant&) { return 7; }
   static int BitSpeedIndex(const Plant& p) { return p.num_states() - 1; }
   static int HookSpeedIndex(const Plant&) { return 3; }
-  static void Apply(const double* ch, bool top_open_loop, bool draw_open_loop, Plant::Input& u) {
-    if (top_open_loop) u.top_drive_command = ch[kTopDriveTorque];
-    if (draw_open_loop) u.drawworks_command = ch[kDrawworksTorque];
-    u.rock_stiffness = ch[kRockStiffness];
-    u.rotational_disturbance = ch[kRotationalDisturbance];
-    u.vertical_disturbance = ch[kVerticalDisturbance];
+  static void Apply(const double* ch, bool top_open_loop, bool draw_open_loop, Input& u) {
+    if (top_open_loop) u.top_drive_command = T(ch[kTopDriveTorque]);
+    if (draw_open_loop) u.drawworks_command = T(ch[kDrawworksTorque]);
+    u.rock_stiffness = T(ch[kRockStiffness]);
+    u.rotational_disturbance = T(ch[kRotationalDisturbance]);
+    u.vertical_disturbance = T(ch[kVerticalDisturbance]);
     u.contact = ch[kOnBottom] > 0.5 ? model::BitContact::kOnBottom : model::BitContact::kOffBottom;
   }
-  static double& TopCommand(Plant::Input& u) { return u.top_drive_command; }
-  static double* DrawworksCommand(Plant::Input& u) { return &u.drawworks_command; }
+  static T TopTorque(const Plant& p, const State& x, const Input& u) { return p.top_drive().Output(x[4], u.top_drive_command); }
+  static T& TopCommand(Input& u) { return u.top_drive_command; }
+  static T DrawTorque(const Plant& p, const State& x, const Input& u) {
+    return p.hoist().actuator().Output(x[0], u.drawworks_command);
+  }
+  static T* DrawworksCommand(Input& u) { return &u.drawworks_command; }
+  static const model::HoistPlant<T>& Hoist(const Plant& p) { return p.hoist(); }
+  static const T& HookPosition(const State& x) { return x[2]; }
 };
 
 }  // namespace derrick::loop

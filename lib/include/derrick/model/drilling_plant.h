@@ -95,6 +95,7 @@ class DrillingPlant final {
   }
 
   const HoistPlant<T>& hoist() const { return hoist_; }
+  const Actuator<T>& top_drive() const { return top_drive_; }
   const TorsionalString<T>& string() const { return string_; }
   const BitEnd<T>& bit_end() const { return bit_end_; }
 

@@ -48,6 +48,10 @@ class ScenarioPlayer final {
 
   /// Updates every channel to time t.
   void Evaluate(double t);
+  /// One channel at time t (its own signal, or the switch that latched on it), without updating the others.
+  double ValueAt(int channel, double t) const {
+    return active_[channel] < 0 ? scenario_.signals()[channel](t) : scenario_.switches()[active_[channel]].then(t);
+  }
   /// Latches the switches whose watched value crossed; `watched` holds the values of watch_names.
   /// Returns true if a switch latched at this call. `t` is recorded as the switch time.
   bool Watch(double t, const double* watched);
