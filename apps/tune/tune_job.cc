@@ -45,7 +45,7 @@ BuiltProblem BuildProblem(const TuneSpec& spec) {
   const bool scheduled = !spec.schedule_pipes.empty();
   const int sets = scheduled ? static_cast<int>(spec.schedule_pipes.size()) : 1;
   for (int g = 0; g < sets; ++g) {
-    b.problem.gain_sets.push_back({scheduled ? PipesTag(spec.schedule_pipes[g]) : std::string("gains"), spec.parameters});
+    b.problem.parameter_sets.push_back({scheduled ? PipesTag(spec.schedule_pipes[g]) : std::string("gains"), spec.parameters});
     for (const TuningScenario& base : spec.scenarios) {
       TuningScenario s = base;
       if (scheduled) {
@@ -100,7 +100,7 @@ std::vector<BeforeAfter> ResponsesBeforeAfter(const TuneSpec& spec, const BuiltP
 nlohmann::json RunJson(const solvers::LeastSquaresResult& r, const solvers::LeastSquaresOptions& o) {
   nlohmann::json bounds = nlohmann::json::array();
   for (const solvers::ActiveBound& b : r.active_bounds) {
-    bounds.push_back({{"gain_set", b.gain_set},
+    bounds.push_back({{"gain_set", b.parameter_set},
                       {"parameter", b.name},
                       {"bound", b.upper ? "upper" : "lower"},
                       {"multiplier_relative_per_scale", b.multiplier},
@@ -162,15 +162,15 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   summary["cost_history"] = history;
 
   std::vector<std::string> names;
-  nlohmann::json gain_sets = nlohmann::json::array();
-  for (size_t g = 0; g < built.problem.gain_sets.size(); ++g) {
-    names.push_back(built.problem.gain_sets[g].name);
+  nlohmann::json parameter_sets = nlohmann::json::array();
+  for (size_t g = 0; g < built.problem.parameter_sets.size(); ++g) {
+    names.push_back(built.problem.parameter_sets[g].name);
     nlohmann::json set = {{"name", names.back()},
-                          {"parameters", ParametersJson(built.problem.gain_sets[g].parameters, result.parameters[g])}};
+                          {"parameters", ParametersJson(built.problem.parameter_sets[g].parameters, result.parameters[g])}};
     if (!spec.schedule_pipes.empty()) set["pipes"] = spec.schedule_pipes[g];
-    gain_sets.push_back(set);
+    parameter_sets.push_back(set);
   }
-  summary["gain_sets"] = gain_sets;
+  summary["gain_sets"] = parameter_sets;
 
   // The scheduled problem is the sparse one: time it against the other linear solver on the same
   // problem, from the same start (the table in the README).
@@ -191,18 +191,18 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
                                       std::to_string(spec.parameters.size()) + " parameters" +
                                       (spec.parameter_table.empty() ? "" : ", rows of " + spec.parameter_table)},
                    {"scenarios", std::to_string(built.scenarios.size()) + " residual blocks, " +
-                                     std::to_string(built.problem.gain_sets.size()) + " gain set(s)"},
+                                     std::to_string(built.problem.parameter_sets.size()) + " gain set(s)"},
                    {"solver", solvers::ToString(o.method) + ", " + solvers::ToString(o.derivatives) + ", " +
                                   solvers::ToString(o.linear_solver) + ", " + std::to_string(o.threads) + " thread(s)"},
                    {"result", solvers::ToString(result.status) + " after " + std::to_string(result.iterations) +
                                   " iterations (" + result.termination + ")"},
                    {"active bounds", std::to_string(result.active_bounds.size()) + " of " +
-                                         std::to_string(spec.parameters.size() * built.problem.gain_sets.size())},
+                                         std::to_string(spec.parameters.size() * built.problem.parameter_sets.size())},
                    {"cost", FormatNumber(result.initial_cost, 6) + " -> " + FormatNumber(result.final_cost, 6)},
                    {"wall time", FormatNumber(result.wall_s, 4) + " s"}});
   std::vector<std::vector<std::string>> prow;
-  for (size_t g = 0; g < built.problem.gain_sets.size(); ++g) {
-    const auto& ps = built.problem.gain_sets[g].parameters;
+  for (size_t g = 0; g < built.problem.parameter_sets.size(); ++g) {
+    const auto& ps = built.problem.parameter_sets[g].parameters;
     for (size_t i = 0; i < ps.size(); ++i) {
       prow.push_back({names[g], ps[i].name, FormatNumber(ps[i].initial, 8), FormatNumber(result.parameters[g][i], 8),
                       FormatNumber(ps[i].lower, 8), FormatNumber(ps[i].upper, 8), FormatNumber(ps[i].scale, 4)});

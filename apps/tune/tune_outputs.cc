@@ -220,7 +220,7 @@ std::string TunedToml(const TuneSpec& spec, const std::vector<std::string>& gain
   return os.str();
 }
 
-nlohmann::json ParametersJson(const std::vector<solvers::TuningParameter>& parameters, const std::vector<double>& values) {
+nlohmann::json ParametersJson(const std::vector<solvers::BoundedParameter>& parameters, const std::vector<double>& values) {
   nlohmann::json rows = nlohmann::json::array();
   for (size_t i = 0; i < parameters.size(); ++i) {
     const auto& p = parameters[i];

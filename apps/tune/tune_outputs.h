@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "derrick/solvers/tuning_parameter.h"
+#include "derrick/solvers/bounded_parameter.h"
 #include "support/output_directory.h"
 #include "support/report.h"
 #include "tune/tune_spec.h"
@@ -46,7 +46,7 @@ std::string TunedToml(const TuneSpec& spec, const std::vector<std::string>& gain
                       const std::vector<std::vector<double>>& values);
 
 /// The parameters as JSON rows: name, initial, final, lower, upper, scale, at_bound.
-nlohmann::json ParametersJson(const std::vector<solvers::TuningParameter>& parameters, const std::vector<double>& values);
+nlohmann::json ParametersJson(const std::vector<solvers::BoundedParameter>& parameters, const std::vector<double>& values);
 
 /// The unit of the loop's speed error: "m/s" or "rad/s".
 std::string SpeedUnit(LoopKind kind);

@@ -14,8 +14,8 @@
 namespace derrick::app {
 namespace {
 
-std::vector<solvers::TuningParameter> ReadParameters(const JobTable& root, const TuneSpec& spec, const JobTable& tune) {
-  std::vector<solvers::TuningParameter> rows;
+std::vector<solvers::BoundedParameter> ReadParameters(const JobTable& root, const TuneSpec& spec, const JobTable& tune) {
+  std::vector<solvers::BoundedParameter> rows;
   if (!spec.parameter_table.empty()) {
     try {
       rows = solvers::ThesisTuningTable(spec.parameter_table, spec.setup.controller.type);
@@ -54,10 +54,10 @@ std::vector<solvers::TuningParameter> ReadParameters(const JobTable& root, const
       it->lower = std::min(a, b);
       it->upper = std::max(a, b);
     }
-    solvers::ValidateTuningParameters({*it}, p.Where());
+    solvers::ValidateBoundedParameters({*it}, p.Where());
   }
   if (rows.empty()) root.Fail({}, "nothing to tune: give [tune] table = \"appendix_b\" or [[parameter]] entries");
-  solvers::ValidateTuningParameters(rows, tune.Where());
+  solvers::ValidateBoundedParameters(rows, tune.Where());
   return rows;
 }
 

@@ -37,7 +37,7 @@ struct RequirementSpec {
 struct TuneSpec {
   std::string name, description;
   TuningLoopSetup setup;
-  std::vector<solvers::TuningParameter> parameters;
+  std::vector<solvers::BoundedParameter> parameters;
   std::string parameter_table;             ///< "" or the thesis table the rows came from
   std::vector<TuningScenario> scenarios;   ///< after the [robust] expansion
   std::vector<double> schedule_pipes;      ///< [schedule]: one gain set per pipe count; empty: one gain set

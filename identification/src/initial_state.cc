@@ -76,11 +76,11 @@ std::vector<double> Estimate(const Model& model, const std::vector<double>& u, c
   const solvers::ResidualModelOf<WindowResidual<Model>> residual(
       WindowResidual<Model>{&model, Theta(model), u.data(), y.data(), window}, nx, window);
   solvers::LeastSquaresProblem problem;
-  solvers::GainSet set{"initial state", {}};
+  solvers::ParameterSet set{"initial state", {}};
   for (int i = 0; i < nx; ++i) {
     set.parameters.push_back({"d" + std::to_string(i), 0.0, -1e300, 1e300, scale > 0.0 ? scale : 1.0});
   }
-  problem.gain_sets.push_back(std::move(set));
+  problem.parameter_sets.push_back(std::move(set));
   problem.blocks.push_back({"window", &residual, 0, 1.0});
   solvers::LeastSquaresOptions options;
   options.max_iterations = 50;

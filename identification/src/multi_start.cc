@@ -178,11 +178,11 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
     }
 
     solvers::LeastSquaresProblem problem;
-    solvers::GainSet set{"theta", {}};
+    solvers::ParameterSet set{"theta", {}};
     for (int i = 0; i < num_unknowns; ++i) {
       set.parameters.push_back({"p" + std::to_string(i), z[i], lower[i], upper[i], scales[i]});
     }
-    problem.gain_sets.push_back(std::move(set));
+    problem.parameter_sets.push_back(std::move(set));
     for (size_t e = 0; e < residuals.size(); ++e) {
       problem.blocks.push_back({"experiment " + std::to_string(e), residuals[e].get(), 0, 1.0});
     }

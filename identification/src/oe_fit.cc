@@ -148,7 +148,7 @@ Refined Refine(const Start& start, const std::vector<Experiment>& experiments, c
   const OeOrders& o = start.model.orders;
   std::vector<std::unique_ptr<solvers::ResidualModelOf<SimulationError>>> models;
   solvers::LeastSquaresProblem problem;
-  solvers::GainSet set{"oe", {}};
+  solvers::ParameterSet set{"oe", {}};
   // Scale b by its largest magnitude in the start (the prototype's b are ~1e-6): the optimiser's
   // step tolerance is in scale units. f are O(1) by construction (monic F, poles within the circle).
   double b_scale = 0.0;
@@ -174,7 +174,7 @@ Refined Refine(const Start& start, const std::vector<Experiment>& experiments, c
     }
   }
   const int num_parameters = static_cast<int>(set.parameters.size());
-  problem.gain_sets.push_back(std::move(set));
+  problem.parameter_sets.push_back(std::move(set));
   for (size_t e = 0; e < experiments.size(); ++e) {
     const int n = static_cast<int>(experiments[e].u.size()) - options.init_samples;
     const int state_index = nx > 0 ? first_state + static_cast<int>(e) * nx : -1;

@@ -3,7 +3,7 @@
 // The optimiser's view of a block-oriented model's packed θ (nonlinear_fit.h): a scale and bounds
 // per entry, built block by block in the order of PackParameters. The scales are the typical
 // magnitudes of the parameters at the start: the least-squares engine's unit of a step
-// (TuningParameter::scale) and the size of a multi-start perturbation.
+// (BoundedParameter::scale) and the size of a multi-start perturbation.
 
 #include <vector>
 

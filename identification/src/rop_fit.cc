@@ -179,7 +179,7 @@ RopFitResult FitRopModel(RopModelKind kind, const std::vector<RopSample>& sample
   // Only the estimated coefficients are variables; the held ones stay at their value in `held`.
   auto weights = std::make_shared<std::vector<double>>(samples.size(), 1.0);
   WeightedLogResidual residual{kind, &samples, o.bit_diameter, o.normals, m.coefficients, {}, weights};
-  std::vector<solvers::TuningParameter> parameters;
+  std::vector<solvers::BoundedParameter> parameters;
   for (size_t i = 0; i < nc; ++i) {
     if (!m.estimated[i]) continue;
     residual.free.push_back(static_cast<int>(i));
@@ -222,7 +222,7 @@ RopFitResult FitRopModel(RopModelKind kind, const std::vector<RopSample>& sample
   int iterations = 0, reweightings = 0;
   for (;;) {
     solvers::LeastSquaresProblem problem;
-    problem.gain_sets.push_back({"coefficients", parameters});
+    problem.parameter_sets.push_back({"coefficients", parameters});
     problem.blocks.push_back({"log ROP", &model, 0, 1.0});
     solve = solvers::SolveLeastSquares(problem, lo);
     iterations += solve.iterations;

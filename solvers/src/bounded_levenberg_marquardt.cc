@@ -72,7 +72,7 @@ LeastSquaresResult SolveWithBoundedLevenbergMarquardt(const LeastSquaresProblem&
     if (!evaluator.Evaluate(layout.initial, false, &current)) {
       const ResidualBlock& b = problem.blocks[evaluator.failed_block()];
       throw InputError("scenario '" + b.name + "' cannot be simulated with the initial values of '" +
-                       problem.gain_sets[b.gain_set].name + "' (it diverges); start from a stabilising set");
+                       problem.parameter_sets[b.parameter_set].name + "' (it diverges); start from a stabilising set");
     }
     result.status = SolverStatus::kFailed;
     result.termination = "the derivatives of '" + problem.blocks[failed].name + "' are not finite at the start";

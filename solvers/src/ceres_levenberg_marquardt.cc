@@ -13,7 +13,7 @@
 namespace derrick::solvers {
 namespace {
 
-// √w·(z_a − z_b): the smoothness penalty between two gain sets of a schedule, linear, so its
+// √w·(z_a − z_b): the smoothness penalty between two parameter sets of a schedule, linear, so its
 // Jacobian is ±√w·I.
 class SmoothnessCost final : public ceres::CostFunction {
  public:
@@ -59,13 +59,13 @@ class ProgressCallback final : public ceres::IterationCallback {
   std::chrono::steady_clock::time_point start_;
 };
 
-std::vector<double> Scales(const GainSet& g) {
+std::vector<double> Scales(const ParameterSet& g) {
   std::vector<double> s;
-  for (const TuningParameter& p : g.parameters) s.push_back(p.scale);
+  for (const BoundedParameter& p : g.parameters) s.push_back(p.scale);
   return s;
 }
 
-std::vector<double> ToParameters(const GainSet& g, const std::vector<double>& z) {
+std::vector<double> ToParameters(const ParameterSet& g, const std::vector<double>& z) {
   std::vector<double> p(z.size());
   for (size_t i = 0; i < z.size(); ++i) {
     // Clamp the round-off of scale·(bound/scale) back onto the bound.
@@ -99,31 +99,31 @@ LeastSquaresResult SolveWithCeresLevenbergMarquardt(const LeastSquaresProblem& p
   LeastSquaresResult result;
   result.method = ToString(LeastSquaresMethod::kCeresLevenbergMarquardt);
   result.optimality_tolerance = options.optimality_tolerance;
-  // The start must simulate: a diverging initial gain set is a bad job, not a solver outcome.
+  // The start must simulate: a diverging initial parameter set is a bad job, not a solver outcome.
   for (const ResidualBlock& b : problem.blocks) {
-    const double c = BlockCost(b, InitialValues(problem.gain_sets[b.gain_set].parameters));
+    const double c = BlockCost(b, InitialValues(problem.parameter_sets[b.parameter_set].parameters));
     if (!std::isfinite(c)) {
       throw InputError("scenario '" + b.name + "' cannot be simulated with the initial gains of '" +
-                       problem.gain_sets[b.gain_set].name + "' (it diverges); start from a stabilising gain set");
+                       problem.parameter_sets[b.parameter_set].name + "' (it diverges); start from a stabilising parameter set");
     }
     result.block_costs_initial.push_back(c);
   }
 
-  std::vector<std::vector<double>> z(problem.gain_sets.size());
+  std::vector<std::vector<double>> z(problem.parameter_sets.size());
   for (size_t g = 0; g < z.size(); ++g) {
-    for (const TuningParameter& p : problem.gain_sets[g].parameters) z[g].push_back(p.initial / p.scale);
+    for (const BoundedParameter& p : problem.parameter_sets[g].parameters) z[g].push_back(p.initial / p.scale);
   }
   ceres::Problem::Options problem_options;
   ceres::Problem ceres_problem(problem_options);
   const int blocks = static_cast<int>(problem.blocks.size());
   const int passes_threads = std::max(1, options.threads / blocks);
   for (const ResidualBlock& b : problem.blocks) {
-    const GainSet& g = problem.gain_sets[b.gain_set];
+    const ParameterSet& g = problem.parameter_sets[b.parameter_set];
     ceres::CostFunction* cost = options.derivatives == Derivatives::kAutomatic
                                     ? static_cast<ceres::CostFunction*>(
                                           new JetCostFunction(*b.model, Scales(g), b.weight, passes_threads))
                                     : NewCentralDifferenceCostFunction(*b.model, Scales(g), b.weight, passes_threads);
-    ceres_problem.AddResidualBlock(cost, nullptr, z[b.gain_set].data());
+    ceres_problem.AddResidualBlock(cost, nullptr, z[b.parameter_set].data());
   }
   for (const SmoothnessLink& l : problem.links) {
     if (l.weight == 0.0) continue;
@@ -131,7 +131,7 @@ LeastSquaresResult SolveWithCeresLevenbergMarquardt(const LeastSquaresProblem& p
                                    z[l.first].data(), z[l.second].data());
   }
   for (size_t g = 0; g < z.size(); ++g) {
-    const auto& params = problem.gain_sets[g].parameters;
+    const auto& params = problem.parameter_sets[g].parameters;
     for (size_t i = 0; i < params.size(); ++i) {
       ceres_problem.SetParameterLowerBound(z[g].data(), static_cast<int>(i), params[i].lower / params[i].scale);
       ceres_problem.SetParameterUpperBound(z[g].data(), static_cast<int>(i), params[i].upper / params[i].scale);
@@ -180,11 +180,11 @@ LeastSquaresResult SolveWithCeresLevenbergMarquardt(const LeastSquaresProblem& p
   result.wall_s = summary.total_time_in_seconds;
   result.linear_solver_s = summary.linear_solver_time_in_seconds;
   result.evaluation_s = summary.residual_evaluation_time_in_seconds + summary.jacobian_evaluation_time_in_seconds;
-  for (size_t g = 0; g < z.size(); ++g) result.parameters.push_back(ToParameters(problem.gain_sets[g], z[g]));
-  for (const ResidualBlock& b : problem.blocks) result.block_costs_final.push_back(BlockCost(b, result.parameters[b.gain_set]));
+  for (size_t g = 0; g < z.size(); ++g) result.parameters.push_back(ToParameters(problem.parameter_sets[g], z[g]));
+  for (const ResidualBlock& b : problem.blocks) result.block_costs_final.push_back(BlockCost(b, result.parameters[b.parameter_set]));
   if (summary.initial_cost < 0.0) {
     // Ceres failed before its first iterate (e.g. the Jacobian at the start is not finite): the
-    // costs are those of the start, without the smoothness penalty (the gain sets did not move).
+    // costs are those of the start, without the smoothness penalty (the parameter sets did not move).
     result.initial_cost = result.final_cost = initial_cost;
   }
   // Ceres's own tests (function, parameter, gradient tolerance) are not the optimality measure, so

@@ -18,7 +18,7 @@ std::vector<int> Indices(const std::vector<bool>& free, bool wanted) {
   return out;
 }
 
-// Rows of the stacked Jacobian: every block's residuals at its gain set's columns, then each
+// Rows of the stacked Jacobian: every block's residuals at its parameter set's columns, then each
 // smoothness link's √w·(z_a − z_c).
 int StackedRows(const LeastSquaresProblem& problem, const ProblemLayout& layout) {
   int rows = 0;
@@ -38,7 +38,7 @@ class DenseQrModel final : public GaussNewtonModel {
     Eigen::VectorXd r(stacked_.rows());
     int row = 0;
     for (size_t b = 0; b < problem_.blocks.size(); ++b) {
-      const int g = problem_.blocks[b].gain_set;
+      const int g = problem_.blocks[b].parameter_set;
       const int m = static_cast<int>(e.residuals[b].size());
       stacked_.block(row, layout_.offset[g], m, layout_.size[g]) = e.jacobians[b];
       r.segment(row, m) = e.residuals[b];
@@ -92,13 +92,13 @@ class DenseQrModel final : public GaussNewtonModel {
   Eigen::VectorXd qtr_;
 };
 
-// JᵀJ block by block: each block's J_bᵀJ_b lands on its gain set's diagonal block, each link adds
-// w·[I −I; −I I] on its two gain sets.
+// JᵀJ block by block: each block's J_bᵀJ_b lands on its parameter set's diagonal block, each link adds
+// w·[I −I; −I I] on its two parameter sets.
 template <class AddEntry>
 void ForEachNormalEntry(const LeastSquaresProblem& problem, const ProblemLayout& layout, const Evaluation& e,
                         AddEntry add) {
   for (size_t b = 0; b < problem.blocks.size(); ++b) {
-    const int g = problem.blocks[b].gain_set, o = layout.offset[g];
+    const int g = problem.blocks[b].parameter_set, o = layout.offset[g];
     const Eigen::MatrixXd jtj = e.jacobians[b].transpose() * e.jacobians[b];
     for (int i = 0; i < jtj.rows(); ++i) {
       for (int j = 0; j < jtj.cols(); ++j) add(o + i, o + j, jtj(i, j));

@@ -8,7 +8,7 @@
 // - dense QR: J stacked (every block and link) and factored J = QR once per point; each damped
 //   solve is then a QR of the small [R_F; √(μD_F)], so no normal equations square cond(J);
 // - dense normal Cholesky: JᵀJ (n×n) summed block by block, LDLᵀ of its free part per solve;
-// - sparse normal Cholesky: JᵀJ in the block pattern of the gain sets and links (a schedule),
+// - sparse normal Cholesky: JᵀJ in the block pattern of the parameter sets and links (a schedule),
 //   factored by CHOLMOD (supernodal); the pattern is analysed once, fixed variables become identity
 //   rows so that it never changes.
 

@@ -12,7 +12,7 @@ namespace derrick::solvers {
 
 JetCostFunction::JetCostFunction(const ResidualModel& model, std::vector<double> scales, double weight, int threads)
     : model_(model), scales_(std::move(scales)), sqrt_weight_(std::sqrt(weight)), threads_(std::max(1, threads)) {
-  // Every caller builds the scales from validated TuningParameters of the model's own size, and the
+  // Every caller builds the scales from validated BoundedParameters of the model's own size, and the
   // weights from validated blocks: a mismatch here is a bug, not bad input.
   DERRICK_CHECK(static_cast<int>(scales_.size()) == model.num_parameters(),
                 std::to_string(scales_.size()) + " scales for " + std::to_string(model.num_parameters()) +

@@ -9,32 +9,32 @@ namespace derrick::solvers {
 namespace {
 
 void Validate(const LeastSquaresProblem& problem) {
-  if (problem.gain_sets.empty()) throw InputError("tuning problem: no gain set");
-  if (problem.blocks.empty()) throw InputError("tuning problem: no scenario");
-  for (const GainSet& g : problem.gain_sets) ValidateTuningParameters(g.parameters, "gain set '" + g.name + "'");
+  if (problem.parameter_sets.empty()) throw InputError("least-squares problem: no parameter set");
+  if (problem.blocks.empty()) throw InputError("least-squares problem: no scenario");
+  for (const ParameterSet& g : problem.parameter_sets) ValidateBoundedParameters(g.parameters, "parameter set '" + g.name + "'");
   for (const ResidualBlock& b : problem.blocks) {
     const std::string where = "scenario '" + b.name + "'";
     if (!b.model) throw InputError(where + ": no residual model");
-    if (b.gain_set < 0 || b.gain_set >= static_cast<int>(problem.gain_sets.size())) {
-      throw InputError(where + ": refers to a gain set that does not exist");
+    if (b.parameter_set < 0 || b.parameter_set >= static_cast<int>(problem.parameter_sets.size())) {
+      throw InputError(where + ": refers to a parameter set that does not exist");
     }
-    if (b.model->num_parameters() != static_cast<int>(problem.gain_sets[b.gain_set].parameters.size())) {
-      throw InputError(where + ": its model takes a different number of parameters than its gain set");
+    if (b.model->num_parameters() != static_cast<int>(problem.parameter_sets[b.parameter_set].parameters.size())) {
+      throw InputError(where + ": its model takes a different number of parameters than its parameter set");
     }
     if (b.model->num_residuals() <= 0) throw InputError(where + ": no residuals");
     if (!(b.weight > 0.0) || !std::isfinite(b.weight)) throw InputError(where + ": the weight must be > 0");
   }
-  const int sets = static_cast<int>(problem.gain_sets.size());
+  const int sets = static_cast<int>(problem.parameter_sets.size());
   for (const SmoothnessLink& l : problem.links) {
     if (l.first < 0 || l.second < 0 || l.first >= sets || l.second >= sets || l.first == l.second) {
-      throw InputError("tuning problem: a smoothness link joins gain sets that do not exist");
+      throw InputError("least-squares problem: a smoothness link joins parameter sets that do not exist");
     }
-    const auto& a = problem.gain_sets[l.first].parameters;
-    const auto& b = problem.gain_sets[l.second].parameters;
+    const auto& a = problem.parameter_sets[l.first].parameters;
+    const auto& b = problem.parameter_sets[l.second].parameters;
     bool alike = a.size() == b.size();
     for (size_t i = 0; alike && i < a.size(); ++i) alike = a[i].name == b[i].name && a[i].scale == b[i].scale;
-    if (!alike) throw InputError("tuning problem: a smoothness link joins gain sets of different layouts");
-    if (!(l.weight >= 0.0)) throw InputError("tuning problem: smoothness weights must be >= 0");
+    if (!alike) throw InputError("least-squares problem: a smoothness link joins parameter sets of different layouts");
+    if (!(l.weight >= 0.0)) throw InputError("least-squares problem: smoothness weights must be >= 0");
   }
 }
 

@@ -12,9 +12,9 @@
 namespace derrick::solvers {
 
 ProblemLayout::ProblemLayout(const LeastSquaresProblem& problem) {
-  for (size_t g = 0; g < problem.gain_sets.size(); ++g) {
+  for (size_t g = 0; g < problem.parameter_sets.size(); ++g) {
     offset.push_back(num_variables);
-    size.push_back(static_cast<int>(problem.gain_sets[g].parameters.size()));
+    size.push_back(static_cast<int>(problem.parameter_sets[g].parameters.size()));
     num_variables += size.back();
   }
   lower.resize(num_variables);
@@ -23,8 +23,8 @@ ProblemLayout::ProblemLayout(const LeastSquaresProblem& problem) {
   initial.resize(num_variables);
   lower_p.resize(num_variables);
   upper_p.resize(num_variables);
-  for (size_t g = 0; g < problem.gain_sets.size(); ++g) {
-    const auto& params = problem.gain_sets[g].parameters;
+  for (size_t g = 0; g < problem.parameter_sets.size(); ++g) {
+    const auto& params = problem.parameter_sets[g].parameters;
     for (size_t i = 0; i < params.size(); ++i) {
       const int j = offset[g] + static_cast<int>(i);
       scale[j] = params[i].scale;
@@ -63,7 +63,7 @@ ProblemEvaluator::ProblemEvaluator(const LeastSquaresProblem& problem, const Pro
   // Threads beyond one per block go to the Jet passes (or difference columns) within each block.
   const int inner = std::max(1, threads_ / blocks);
   for (const ResidualBlock& b : problem.blocks) {
-    const int g = b.gain_set;
+    const int g = b.parameter_set;
     std::vector<double> scales(layout.scale.data() + layout.offset[g],
                                layout.scale.data() + layout.offset[g] + layout.size[g]);
     if (options.derivatives == Derivatives::kAutomatic) {
@@ -88,7 +88,7 @@ bool ProblemEvaluator::Evaluate(const Eigen::VectorXd& z, bool with_jacobian, Ev
   auto work = [&] {
     for (int b = next++; b < blocks; b = next++) {
       const ResidualBlock& block = problem_.blocks[b];
-      const int g = block.gain_set;
+      const int g = block.parameter_set;
       out->residuals[b].resize(block.model->num_residuals());
       const double* parameters[] = {z.data() + layout_.offset[g]};
       double* jacobian[] = {nullptr};
@@ -127,7 +127,7 @@ bool ProblemEvaluator::Evaluate(const Eigen::VectorXd& z, bool with_jacobian, Ev
 Eigen::VectorXd Gradient(const LeastSquaresProblem& problem, const ProblemLayout& layout, const Evaluation& e) {
   Eigen::VectorXd g = Eigen::VectorXd::Zero(layout.num_variables);
   for (size_t b = 0; b < problem.blocks.size(); ++b) {
-    const int set = problem.blocks[b].gain_set;
+    const int set = problem.blocks[b].parameter_set;
     g.segment(layout.offset[set], layout.size[set]).noalias() += e.jacobians[b].transpose() * e.residuals[b];
   }
   for (const SmoothnessLink& l : problem.links) {
@@ -175,8 +175,8 @@ std::vector<ActiveBound> ActiveBounds(const ProblemLayout& layout, const Eigen::
     const bool at_lower = z[i] <= layout.lower[i], at_upper = z[i] >= layout.upper[i];
     if (!at_lower && !at_upper) continue;
     ActiveBound a;
-    a.gain_set = layout.gain_set_of[i];
-    a.index = i - layout.offset[a.gain_set];
+    a.parameter_set = layout.gain_set_of[i];
+    a.index = i - layout.offset[a.parameter_set];
     a.name = layout.names[i];
     a.upper = at_upper && !at_lower;
     a.multiplier = 2.0 * std::abs(gradient[i]) / CostScale(cost, cost_floor);

@@ -1,7 +1,7 @@
 #pragma once
 
 // Internal to derrick::solvers: a LeastSquaresProblem evaluated at a point of the stacked scaled
-// variable z (every gain set's z = p/scale, one after the other), block by block, with the blocks on
+// variable z (every parameter set's z = p/scale, one after the other), block by block, with the blocks on
 // separate threads. Both minimisers (bounded LM and the Ceres check of its end point) use it.
 
 #include <memory>
@@ -16,10 +16,10 @@ namespace derrick::solvers {
 
 using RowMajorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
-/// Where each gain set sits in the stacked z, and the box in z units.
+/// Where each parameter set sits in the stacked z, and the box in z units.
 struct ProblemLayout {
-  std::vector<int> offset;  ///< per gain set
-  std::vector<int> size;    ///< per gain set
+  std::vector<int> offset;  ///< per parameter set
+  std::vector<int> size;    ///< per parameter set
   int num_variables = 0;
   Eigen::VectorXd lower, upper, scale, initial;  ///< z = p/scale; initial in z units
   Eigen::VectorXd lower_p, upper_p;               ///< the bounds as given, in p units
@@ -27,7 +27,7 @@ struct ProblemLayout {
   std::vector<int> gain_set_of;                  ///< per variable
 
   explicit ProblemLayout(const LeastSquaresProblem& problem);
-  /// z → p per gain set, clamped onto the bounds (round-off of scale·(bound/scale)).
+  /// z → p per parameter set, clamped onto the bounds (round-off of scale·(bound/scale)).
   std::vector<std::vector<double>> ToParameters(const Eigen::VectorXd& z) const;
 };
 
@@ -35,7 +35,7 @@ struct ProblemLayout {
 struct Evaluation {
   Eigen::VectorXd z;
   std::vector<Eigen::VectorXd> residuals;  ///< per block
-  std::vector<RowMajorMatrix> jacobians;   ///< per block: ∂r_b/∂z of its gain set (m_b × n_g)
+  std::vector<RowMajorMatrix> jacobians;   ///< per block: ∂r_b/∂z of its parameter set (m_b × n_g)
   bool has_jacobian = false;
   std::vector<double> block_costs;         ///< w·‖r_b‖²
   double cost = 0.0;                       ///< Σ w·‖r_b‖² + Σ smoothness penalties
@@ -48,7 +48,7 @@ class ProblemEvaluator final {
   ~ProblemEvaluator();
 
   /// Fills `out` at z. False when some block cannot be evaluated there (a simulation diverged, a
-  /// gain set the controller rejects); failed_block() then names the first such block.
+  /// parameter set the controller rejects); failed_block() then names the first such block.
   bool Evaluate(const Eigen::VectorXd& z, bool with_jacobian, Evaluation* out);
   int failed_block() const { return failed_block_; }
 

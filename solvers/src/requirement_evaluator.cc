@@ -30,7 +30,7 @@ RequirementEvaluator::RequirementEvaluator(const RequirementProblem& problem, co
   if (std::isfinite(r.steady_state_error)) {
     requirements_.push_back({Characteristic::kSteadyStateError, r.steady_state_error});
   }
-  for (const TuningParameter& p : problem.parameters) {
+  for (const BoundedParameter& p : problem.parameters) {
     lower_.push_back(p.lower / p.scale);
     upper_.push_back(p.upper / p.scale);
     z0_.push_back(p.initial / p.scale);
@@ -40,7 +40,7 @@ RequirementEvaluator::RequirementEvaluator(const RequirementProblem& problem, co
 std::vector<double> RequirementEvaluator::ToParameters(const double* z) const {
   std::vector<double> p(z0_.size());
   for (size_t j = 0; j < p.size(); ++j) {
-    const TuningParameter& tp = problem_.parameters[j];
+    const BoundedParameter& tp = problem_.parameters[j];
     p[j] = std::clamp(tp.scale * z[j], tp.lower, tp.upper);
   }
   return p;

@@ -85,7 +85,7 @@ class EnvelopeNlp final : public Ipopt::TNLP {
   bool get_bounds_info(Ipopt::Index n, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index m, Ipopt::Number* g_l,
                        Ipopt::Number* g_u) override {
     for (int j = 0; j < n; ++j) {
-      // Ipopt reads |bound| ≥ 1e19 as none, which TuningParameter's ±1e300 becomes.
+      // Ipopt reads |bound| ≥ 1e19 as none, which BoundedParameter's ±1e300 becomes.
       x_l[j] = std::max(evaluator_.lower()[j], -1e20);
       x_u[j] = std::min(evaluator_.upper()[j], 1e20);
     }
@@ -159,7 +159,7 @@ class EnvelopeNlp final : public Ipopt::TNLP {
 
   static std::vector<double> Scales(const RequirementProblem& problem) {
     std::vector<double> s;
-    for (const TuningParameter& p : problem.parameters) s.push_back(p.scale);
+    for (const BoundedParameter& p : problem.parameters) s.push_back(p.scale);
     return s;
   }
 

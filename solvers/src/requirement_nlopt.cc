@@ -42,7 +42,7 @@ SolverOutcome RunNlopt(nlopt::algorithm algorithm, bool constrained, bool penali
   if (constrained) {
     opt.add_inequality_mconstraint(Constraints, &evaluator, std::vector<double>(evaluator.num_requirements(), 0.0));
   }
-  // A first step of one scale (what a scale means, TuningParameter), at most a quarter of the box.
+  // A first step of one scale (what a scale means, BoundedParameter), at most a quarter of the box.
   std::vector<double> step(n);
   for (int j = 0; j < n; ++j) {
     const double range = evaluator.upper()[j] - evaluator.lower()[j];

@@ -11,11 +11,11 @@
 namespace derrick::solvers {
 namespace {
 
-constexpr double kNoBound = 1e300;  // TuningParameter's "no bound"
+constexpr double kNoBound = 1e300;  // BoundedParameter's "no bound"
 
 void Validate(const RequirementProblem& problem, const RequirementOptions& options) {
   const std::string where = "requirement tuning";
-  ValidateTuningParameters(problem.parameters, where);
+  ValidateBoundedParameters(problem.parameters, where);
   if (!problem.response) throw InputError(where + ": no response model");
   if (problem.response->num_parameters() != static_cast<int>(problem.parameters.size())) {
     std::ostringstream os;
@@ -44,7 +44,7 @@ void Validate(const RequirementProblem& problem, const RequirementOptions& optio
   if (!(options.max_seconds > 0.0)) throw InputError(where + ": max_seconds must be > 0");
   if (options.threads < 1) throw InputError(where + ": threads must be >= 1");
   if (options.method == RequirementMethod::kIsres || options.method == RequirementMethod::kCrs2Local) {
-    for (const TuningParameter& p : problem.parameters) {
+    for (const BoundedParameter& p : problem.parameters) {
       if (p.lower <= -kNoBound || p.upper >= kNoBound) {
         throw InputError(where + ": the global method " + ToString(options.method) + " needs finite bounds, and '" +
                          p.name + "' has none");

@@ -7,7 +7,7 @@
 namespace derrick::solvers {
 namespace {
 
-using Rows = std::vector<TuningParameter>;
+using Rows = std::vector<BoundedParameter>;
 
 Rows AppendixB(const std::string& c) {
   if (c == "cpid") {
@@ -70,7 +70,7 @@ Rows Table10_2(const std::string& c) {
 
 }  // namespace
 
-std::vector<TuningParameter> ThesisTuningTable(const std::string& table, const std::string& controller) {
+std::vector<BoundedParameter> ThesisTuningTable(const std::string& table, const std::string& controller) {
   Rows rows;
   if (table == "appendix_b") rows = AppendixB(controller);
   else if (table == "appendix_c") rows = AppendixC(controller);

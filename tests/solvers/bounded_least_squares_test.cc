@@ -22,9 +22,9 @@
 namespace derrick::solvers {
 namespace {
 
-LeastSquaresProblem OneBlock(const ResidualModel& model, std::vector<TuningParameter> parameters) {
+LeastSquaresProblem OneBlock(const ResidualModel& model, std::vector<BoundedParameter> parameters) {
   LeastSquaresProblem p;
-  p.gain_sets.push_back({"gains", std::move(parameters)});
+  p.parameter_sets.push_back({"gains", std::move(parameters)});
   p.blocks.push_back({"block", &model, 0, 1.0});
   return p;
 }
@@ -106,7 +106,7 @@ Eigen::Vector3d UnconstrainedLinearOptimum() { return LinearA().colPivHouseholde
 LeastSquaresResult SolveLinear(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
                                const std::array<double, 3>& start) {
   static const ResidualModelOf<LinearFit> model(LinearFit{}, kCols, kRows);
-  std::vector<TuningParameter> params;
+  std::vector<BoundedParameter> params;
   for (int j = 0; j < 3; ++j) params.push_back({"p" + std::to_string(j), start[j], lo[j], hi[j], 1.0});
   LeastSquaresOptions o;
   o.optimality_tolerance = 1e-10;
@@ -154,7 +154,7 @@ TEST_CASE("Bounded LM: a linear fit's optimum in the interior, on a face and at 
 TEST_CASE("Bounded LM refuses a start outside the box, for either method", "[solvers][lm][bounds]") {
   const Eigen::Vector3d u = UnconstrainedLinearOptimum();
   const ResidualModelOf<LinearFit> model(LinearFit{}, kCols, kRows);
-  std::vector<TuningParameter> params = {
+  std::vector<BoundedParameter> params = {
       {"p0", u(0), u(0) - 1, u(0) + 1, 1.0}, {"p1", u(1) + 3, u(1) - 1, u(1) + 1, 1.0}, {"p2", u(2), u(2) - 1, u(2) + 1, 1.0}};
   for (LeastSquaresMethod m : {LeastSquaresMethod::kBoundedLevenbergMarquardt, LeastSquaresMethod::kCeresLevenbergMarquardt}) {
     LeastSquaresOptions o;
@@ -180,7 +180,7 @@ struct Rosenbrock {
 
 TEST_CASE("Bounded LM: Rosenbrock with bounds reaches (0.5, 0.25) with p0 on its upper bound", "[solvers][lm][bounds]") {
   const ResidualModelOf<Rosenbrock> model(Rosenbrock{}, 2, 2);
-  const std::vector<TuningParameter> params = {{"p0", -1.2, -1.5, 0.5, 1.0}, {"p1", 1.0, -0.5, 2.0, 1.0}};
+  const std::vector<BoundedParameter> params = {{"p0", -1.2, -1.5, 0.5, 1.0}, {"p1", 1.0, -0.5, 2.0, 1.0}};
   LeastSquaresOptions o;
   o.max_iterations = 200;
   const LeastSquaresResult r = SolveLeastSquares(OneBlock(model, params), o);
@@ -226,7 +226,7 @@ struct FarOutside {
 
 TEST_CASE("Bounded LM: an unconstrained optimum far outside the box ends on the right bounds", "[solvers][lm][bounds]") {
   const ResidualModelOf<FarOutside> model(FarOutside{}, 2, FarOutside::kSamples);
-  const std::vector<TuningParameter> params = {{"p0", 0.3, 0.0, 1.0, 1.0}, {"p1", 0.4, 0.0, 1.0, 1.0}};
+  const std::vector<BoundedParameter> params = {{"p0", 0.3, 0.0, 1.0, 1.0}, {"p1", 0.4, 0.0, 1.0, 1.0}};
   const LeastSquaresResult r = SolveLeastSquares(OneBlock(model, params), LeastSquaresOptions{});
   INFO(r.OneLine());
   CheckHonestStatus(r);
@@ -350,7 +350,7 @@ TEST_CASE("Bounded LM agrees with Ipopt on a non-zero-residual fit with an activ
   REQUIRE(app->OptimizeTNLP(nlp) == Ipopt::Solve_Succeeded);
 
   const ResidualModelOf<NoisyDecay> model(NoisyDecay{}, 3, NoisyDecay::kSamples);
-  std::vector<TuningParameter> params;
+  std::vector<BoundedParameter> params;
   for (int i = 0; i < 3; ++i) params.push_back({std::string(1, "abc"[i]), x0[i], lo[i], hi[i], 1.0});
   const LeastSquaresResult r = SolveLeastSquares(OneBlock(model, params), LeastSquaresOptions{});
   INFO(r.OneLine());

@@ -46,7 +46,7 @@ TuningScenario TrippingScenario(double duration, double pipes = 100) {
   return s;
 }
 
-std::vector<double> Scales(const std::vector<solvers::TuningParameter>& p) {
+std::vector<double> Scales(const std::vector<solvers::BoundedParameter>& p) {
   std::vector<double> s;
   for (const auto& q : p) s.push_back(q.scale);
   return s;
@@ -119,7 +119,7 @@ TEST_CASE("LM recovers known top-drive PI gains from a start 30 % off (model-ref
   const auto model = MakeTuningModel(setup, s);
 
   solvers::LeastSquaresProblem problem;
-  problem.gain_sets.push_back({"gains", {{"kp", 1.3 * truth[0], 1e3, 1e5, 1e3}, {"ki", 0.7 * truth[1], 1e4, 1e6, 1e4}}});
+  problem.parameter_sets.push_back({"gains", {{"kp", 1.3 * truth[0], 1e3, 1e5, 1e3}, {"ki", 0.7 * truth[1], 1e4, 1e6, 1e4}}});
   problem.blocks.push_back({s.name, model.get(), 0, 1.0});
   solvers::LeastSquaresOptions o;
   o.function_tolerance = 1e-14;
@@ -141,7 +141,7 @@ TEST_CASE("A tuning model's memo holds the solver's start and end responses, equ
   auto memo = std::make_shared<ResponseMemo>();
   const auto model = MakeTuningModel(setup, s, memo);
   solvers::LeastSquaresProblem problem;
-  problem.gain_sets.push_back({"gains", {{"pi", 200, 20, 400, 1}, {"di", 0.0, -0.1, 0.05, 0.01}}});
+  problem.parameter_sets.push_back({"gains", {{"pi", 200, 20, 400, 1}, {"di", 0.0, -0.1, 0.05, 0.01}}});
   problem.blocks.push_back({s.name, model.get(), 0, 1.0});
   solvers::LeastSquaresOptions o;
   o.max_iterations = 8;
@@ -181,7 +181,7 @@ TEST_CASE("Robust tuning gives a lower worst-case ISE over the operating points 
   // The inner loop's gains, with room to move (the Appendix B bounds are ±0.02 %), from a start that
   // is stable at every operating point (Appendix B's Pi = 107 limit-cycles with an empty hook).
   setup.tuned = {"pi", "di"};
-  const std::vector<solvers::TuningParameter> params = {{"pi", 200, 20, 400, 1}, {"di", 0.0, -0.1, 0.05, 0.01}};
+  const std::vector<solvers::BoundedParameter> params = {{"pi", 200, 20, 400, 1}, {"di", 0.0, -0.1, 0.05, 0.01}};
   std::vector<TuningScenario> envelope;
   for (double pipes : {0.0, 300.0}) {
     for (double mass : {0.8, 1.2}) {
@@ -196,9 +196,9 @@ TEST_CASE("Robust tuning gives a lower worst-case ISE over the operating points 
   const auto nominal_model = MakeTuningModel(setup, TrippingScenario(0.4, 100));
 
   solvers::LeastSquaresProblem nominal, robust;
-  nominal.gain_sets.push_back({"gains", params});
+  nominal.parameter_sets.push_back({"gains", params});
   nominal.blocks.push_back({"nominal", nominal_model.get(), 0, 1.0});
-  robust.gain_sets.push_back({"gains", params});
+  robust.parameter_sets.push_back({"gains", params});
   for (size_t i = 0; i < envelope.size(); ++i) robust.blocks.push_back({envelope[i].name, models[i].get(), 0, 1.0});
   solvers::LeastSquaresOptions o;
   o.threads = 2;

@@ -35,15 +35,15 @@ struct DecayFit {
   }
 };
 
-std::vector<TuningParameter> DecayParameters(double start_factor) {
+std::vector<BoundedParameter> DecayParameters(double start_factor) {
   return {{"a", DecayFit::kA * start_factor, 0.0, 10.0, 1.0},
           {"b", DecayFit::kB * start_factor, 0.1, 10.0, 1.0},
           {"c", DecayFit::kC * start_factor, -5.0, 5.0, 0.1}};
 }
 
-LeastSquaresProblem OneBlock(const ResidualModel& model, std::vector<TuningParameter> parameters) {
+LeastSquaresProblem OneBlock(const ResidualModel& model, std::vector<BoundedParameter> parameters) {
   LeastSquaresProblem p;
-  p.gain_sets.push_back({"gains", std::move(parameters)});
+  p.parameter_sets.push_back({"gains", std::move(parameters)});
   p.blocks.push_back({"block", &model, 0, 1.0});
   return p;
 }
@@ -117,7 +117,7 @@ struct BoxedDecayOptimum {
 TEST_CASE("LM never evaluates outside the bounds and reaches the constrained optimum", "[solvers][lm][bounds]") {
   const ResidualModelOf<RecordingFit> model(RecordingFit{}, 3, DecayFit::kSamples);
   // The unconstrained optimum (2, 3, 0.5) lies outside the box in a, b and c.
-  std::vector<TuningParameter> params = {{"a", 1.5, 1.0, 1.9, 0.5}, {"b", 2.0, 1.0, 2.5, 1.0}, {"c", 0.2, 0.0, 0.4, 0.1}};
+  std::vector<BoundedParameter> params = {{"a", 1.5, 1.0, 1.9, 0.5}, {"b", 2.0, 1.0, 2.5, 1.0}, {"c", 0.2, 0.0, 0.4, 0.1}};
   const BoxedDecayOptimum optimum;
   REQUIRE(optimum.a < 1.9 - 1e-3);  // the reference is interior in a and b, as the comment says
   REQUIRE(optimum.b < 2.5 - 1e-3);
@@ -251,7 +251,7 @@ TEST_CASE("Gain scheduling: sparse normal Cholesky and dense QR reach the same s
   LeastSquaresProblem problem;
   for (int g = 0; g < 6; ++g) {
     models.push_back(std::make_unique<ResidualModelOf<DecayAt>>(DecayAt{1.0 + 0.3 * g}, 3, DecayFit::kSamples));
-    problem.gain_sets.push_back({"op" + std::to_string(g), DecayParameters(1.3)});
+    problem.parameter_sets.push_back({"op" + std::to_string(g), DecayParameters(1.3)});
     problem.blocks.push_back({"op" + std::to_string(g), models.back().get(), g, 1.0});
     if (g > 0) problem.links.push_back({g - 1, g, 0.01});
   }
@@ -279,7 +279,7 @@ TEST_CASE("Links between gain sets of different layouts are rejected", "[solvers
   LeastSquaresProblem p = OneBlock(model, DecayParameters(1.0));
   auto other = DecayParameters(1.0);
   other[2].name = "d";
-  p.gain_sets.push_back({"other", other});
+  p.parameter_sets.push_back({"other", other});
   p.links.push_back({0, 1, 1.0});
   CHECK_THROWS_AS(SolveLeastSquares(p, {}), InputError);
 }

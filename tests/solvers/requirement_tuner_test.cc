@@ -96,7 +96,7 @@ StepRequirements Prototype() {
 
 // Kp = 3, Ki = 20, Kd = 0 overshoots by 23 %. The gain bounds keep the optimum where all three
 // requirements are (nearly) active, so none of them is met for free.
-std::vector<TuningParameter> Gains() {
+std::vector<BoundedParameter> Gains() {
   return {{"kp", 3.0, 0.0, 6.0, 1.0}, {"ki", 20.0, 0.0, 40.0, 5.0}, {"kd", 0.0, 0.0, 0.5, 0.1}};
 }
 
@@ -118,7 +118,7 @@ StepInfo Simulate(const SpeedLoopStep& loop, const std::vector<double>& p) {
   return ComputeStepInfo(t, y, loop.target);
 }
 
-void CheckWithinBounds(const std::vector<TuningParameter>& gains, const std::vector<double>& p) {
+void CheckWithinBounds(const std::vector<BoundedParameter>& gains, const std::vector<double>& p) {
   REQUIRE(p.size() == gains.size());
   for (size_t j = 0; j < p.size(); ++j) {
     INFO(gains[j].name << " = " << p[j]);

@@ -29,7 +29,7 @@ struct Decay {
 
 solvers::LeastSquaresResult Fit(const solvers::ResidualModel& model, double b_upper) {
   solvers::LeastSquaresProblem problem;
-  problem.gain_sets.push_back({"decay", {{"a", 1.0, 0.0, 10.0, 1.0}, {"b", 0.1, 0.0, b_upper, 0.1}}});
+  problem.parameter_sets.push_back({"decay", {{"a", 1.0, 0.0, 10.0, 1.0}, {"b", 0.1, 0.0, b_upper, 0.1}}});
   problem.blocks.push_back({"data", &model, 0, 1.0});
   return solvers::SolveLeastSquares(problem, {});
 }

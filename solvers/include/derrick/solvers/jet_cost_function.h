@@ -16,7 +16,7 @@ namespace derrick::solvers {
 /// single-scenario tune would otherwise use one core. (tests/solvers check that the Jacobian equals
 /// DynamicAutoDiffCostFunction's.)
 ///
-/// The optimiser's variable is z = p/scale (TuningParameter), so the cost function maps z → p and
+/// The optimiser's variable is z = p/scale (BoundedParameter), so the cost function maps z → p and
 /// scales the Jacobian columns by ∂p/∂z = scale. Residuals are multiplied by √weight.
 /// Evaluate returns false (never NaN) when the model does.
 class JetCostFunction final : public ceres::CostFunction {

@@ -6,42 +6,42 @@
 
 #include "derrick/solvers/residual_model.h"
 #include "derrick/solvers/solver_status.h"
-#include "derrick/solvers/tuning_parameter.h"
+#include "derrick/solvers/bounded_parameter.h"
 
 namespace derrick::solvers {
 
 /// A bound-constrained nonlinear least-squares problem, in the form the thesis's lsqnonlin runs had,
-/// generalised to many scenarios and many gain sets (tuning, identification and the ROP fits all use it):
+/// generalised to many scenarios and many parameter sets (tuning, identification and the ROP fits all use it):
 ///
 ///   min over z   Σ_b w_b·‖r_b(p_{g(b)})‖²  +  Σ_l w_l·‖z_{a(l)} − z_{c(l)}‖²,   p = scale ⊙ z,
 ///   subject to   lower ≤ p ≤ upper,
 ///
-/// - gain sets: one parameter vector each (a controller's gains). Nominal and robust tuning have
+/// - parameter sets: one parameter vector each (a controller's gains). Nominal and robust tuning have
 ///   one; gain scheduling has one per operating point;
-/// - residual blocks: one per scenario (a closed-loop simulation), each reading one gain set;
-/// - smoothness links: a penalty between two gain sets of the same layout (neighbouring operating
+/// - residual blocks: one per scenario (a closed-loop simulation), each reading one parameter set;
+/// - smoothness links: a penalty between two parameter sets of the same layout (neighbouring operating
 ///   points of a schedule), on the scaled variables, so that "a step of one scale" costs the same
 ///   for every gain.
 /// The cost reported is Σ w·r² (the weighted ISE when the residuals are √dt·e), twice Ceres's ½Σr².
-struct GainSet {
+struct ParameterSet {
   std::string name;
-  std::vector<TuningParameter> parameters;
+  std::vector<BoundedParameter> parameters;
 };
 
 struct ResidualBlock {
   std::string name;
-  const ResidualModel* model = nullptr;  ///< not owned; num_parameters() == the gain set's size
-  int gain_set = 0;
+  const ResidualModel* model = nullptr;  ///< not owned; num_parameters() == the parameter set's size
+  int parameter_set = 0;
   double weight = 1.0;
 };
 
 struct SmoothnessLink {
-  int first = 0, second = 1;  ///< gain sets with the same parameter names and scales
+  int first = 0, second = 1;  ///< parameter sets with the same parameter names and scales
   double weight = 1.0;
 };
 
 struct LeastSquaresProblem {
-  std::vector<GainSet> gain_sets;
+  std::vector<ParameterSet> parameter_sets;
   std::vector<ResidualBlock> blocks;
   std::vector<SmoothnessLink> links;
 };
@@ -90,7 +90,7 @@ struct LeastSquaresOptions {
 
 /// A variable that ends on one of its bounds.
 struct ActiveBound {
-  int gain_set = 0, index = 0;  ///< which parameter
+  int parameter_set = 0, index = 0;  ///< which parameter
   std::string name;
   bool upper = false;           ///< on the upper bound (else the lower)
   /// The bound's Lagrange multiplier, scaled like the optimality measure: |∂f/∂z_i| / f. Its sign
@@ -120,7 +120,7 @@ struct LeastSquaresResult : SolverOutcome {
   int extrapolations = 0;  ///< bounded_lm: accepted steps doubled along their path (model curvature too high)
   int jacobian_evaluations = 0, residual_evaluations = 0;
   double wall_s = 0.0, linear_solver_s = 0.0, evaluation_s = 0.0;
-  std::vector<std::vector<double>> parameters;  ///< per gain set, in p units
+  std::vector<std::vector<double>> parameters;  ///< per parameter set, in p units
   std::vector<ActiveBound> active_bounds;       ///< the variables that end on a bound
   std::vector<IterationReport> history;         ///< iteration 0 is the initial point
   std::vector<double> block_costs_initial, block_costs_final;  ///< w·‖r‖² per residual block

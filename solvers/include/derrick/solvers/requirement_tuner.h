@@ -7,7 +7,7 @@
 #include "derrick/solvers/residual_model.h"
 #include "derrick/solvers/solver_status.h"
 #include "derrick/solvers/step_info.h"
-#include "derrick/solvers/tuning_parameter.h"
+#include "derrick/solvers/bounded_parameter.h"
 
 namespace derrick::solvers {
 
@@ -32,7 +32,7 @@ namespace derrick::solvers {
 ///   RequirementResult r = SolveRequirements(problem, {.method = RequirementMethod::kCobyla});
 ///   if (!r.met) { /* r.checks says which requirement failed and by how much; r.status kInfeasible */ }
 ///
-/// Formulation. With z = p/scale (TuningParameter) inside the scaled bounds:
+/// Formulation. With z = p/scale (BoundedParameter) inside the scaled bounds:
 ///
 ///   min  J(p)/J(p₀),  J = Σ_k sample_time·(r_k − y_k)²   (the ISE; r_k = target from step_time on, 0 before)
 ///   s.t. g_i(p) = (value_i(p) − bound_i)/bound_i ≤ 0   for every finite requirement i,
@@ -93,7 +93,7 @@ std::string ToString(RequirementMethod method);
 RequirementMethod ParseRequirementMethod(const std::string& name);
 
 struct RequirementProblem {
-  std::vector<TuningParameter> parameters;
+  std::vector<BoundedParameter> parameters;
   /// Not owned. num_parameters() == parameters.size(); num_residuals() = m ≥ 3 samples of y.
   const ResidualModel* response = nullptr;
   double sample_time = 0.0;  ///< s, > 0: t_k = k·sample_time
@@ -158,7 +158,7 @@ struct RequirementResult : SolverOutcome {
 /// point outside the (conservative) envelope that meets the requirements with a smaller ISE wins.
 /// A start at which the response cannot be simulated is a kFailed result, not an exception.
 ///
-/// Throws InputError for a malformed problem: invalid parameters (ValidateTuningParameters), no or
+/// Throws InputError for a malformed problem: invalid parameters (ValidateBoundedParameters), no or
 /// a mismatched response model, fewer than 3 samples, a non-positive sample time, a zero target, a
 /// step time with fewer than 2 samples after it, invalid requirements or none finite, a global
 /// method with an infinite bound (|bound| ≥ 1e300), or max_evaluations < 1, max_seconds ≤ 0,

@@ -35,7 +35,7 @@ class ResidualModel {
 
 /// Adapts a functor with `template <typename T> bool operator()(const T* p, T* r) const` to a
 /// ResidualModel. A DivergenceError or an InputError from the functor (a diverged simulation, a
-/// gain set the controller rejects) and any non-finite residual become `false`. Instantiating this
+/// parameter set the controller rejects) and any non-finite residual become `false`. Instantiating this
 /// instantiates the functor with TuningJet: do it in one translation unit per functor.
 template <class Functor>
 class ResidualModelOf final : public ResidualModel {

@@ -3,11 +3,11 @@
 #include <string>
 #include <vector>
 
-#include "derrick/solvers/tuning_parameter.h"
+#include "derrick/solvers/bounded_parameter.h"
 
 namespace derrick::solvers {
 
-/// The thesis's tuning tables as TuningParameter rows (initial value, bounds, scale), named by the
+/// The thesis's tuning tables as BoundedParameter rows (initial value, bounds, scale), named by the
 /// controller keys of a job file (po io do no pi ii di ni; p i d n omega0; wc; lambda eta):
 ///   "appendix_b"  vertical, field rig: cpid, adrc, lsc, fel2, smc (and fel1, see below);
 ///   "appendix_c"  rotational, field rig: cpid, adrc (the text ends inside this table: the ADRC's
@@ -23,6 +23,6 @@ namespace derrick::solvers {
 /// −67032425 is 100 times the CPID's Po and saturates from the first sample, so "appendix_b" gives
 /// FEL1 the CPID's own outer rows (po, do, no).
 /// Throws InputError for an unknown table or a controller the table does not list.
-std::vector<TuningParameter> ThesisTuningTable(const std::string& table, const std::string& controller);
+std::vector<BoundedParameter> ThesisTuningTable(const std::string& table, const std::string& controller);
 
 }  // namespace derrick::solvers

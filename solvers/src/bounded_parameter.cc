@@ -1,4 +1,4 @@
-#include "derrick/solvers/tuning_parameter.h"
+#include "derrick/solvers/bounded_parameter.h"
 
 #include <cmath>
 #include <sstream>
@@ -7,9 +7,9 @@
 
 namespace derrick::solvers {
 
-void ValidateTuningParameters(const std::vector<TuningParameter>& parameters, const std::string& where) {
+void ValidateBoundedParameters(const std::vector<BoundedParameter>& parameters, const std::string& where) {
   if (parameters.empty()) throw InputError(where + ": no parameters to tune");
-  for (const TuningParameter& p : parameters) {
+  for (const BoundedParameter& p : parameters) {
     std::ostringstream os;
     os << where << ": parameter '" << p.name << "' ";
     if (!std::isfinite(p.initial) || !std::isfinite(p.lower) || !std::isfinite(p.upper) || !std::isfinite(p.scale)) {
@@ -30,10 +30,10 @@ void ValidateTuningParameters(const std::vector<TuningParameter>& parameters, co
   }
 }
 
-std::vector<double> InitialValues(const std::vector<TuningParameter>& parameters) {
+std::vector<double> InitialValues(const std::vector<BoundedParameter>& parameters) {
   std::vector<double> v;
   v.reserve(parameters.size());
-  for (const TuningParameter& p : parameters) v.push_back(p.initial);
+  for (const BoundedParameter& p : parameters) v.push_back(p.initial);
   return v;
 }
 

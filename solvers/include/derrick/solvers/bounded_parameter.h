@@ -12,7 +12,7 @@ namespace derrick::solvers {
 /// parameter (Simulink Design Optimization's "Scale"): Appendix B gives Po a scale of 2 around
 /// −667795 and Di a scale of 0.01 around −0.0014. Bounds are enforced on p (and so on z); the
 /// optimiser never evaluates a point outside them.
-struct TuningParameter {
+struct BoundedParameter {
   std::string name;
   double initial = 0.0;
   double lower = -1e300;
@@ -22,9 +22,9 @@ struct TuningParameter {
 
 /// Throws InputError naming the parameter when lower > upper, the initial value lies outside the
 /// bounds, the scale is not > 0, or any value is not finite (bounds may be ±1e300 for "none").
-void ValidateTuningParameters(const std::vector<TuningParameter>& parameters, const std::string& where);
+void ValidateBoundedParameters(const std::vector<BoundedParameter>& parameters, const std::string& where);
 
 /// The initial values.
-std::vector<double> InitialValues(const std::vector<TuningParameter>& parameters);
+std::vector<double> InitialValues(const std::vector<BoundedParameter>& parameters);
 
 }  // namespace derrick::solvers
