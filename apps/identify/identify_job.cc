@@ -228,24 +228,40 @@ void AddFitResources(const std::vector<ExperimentSpec>& experiments, const std::
   e.Add("Jacobian of the largest model", largest * (settings.starts > 1 ? 2.0 : 1.0));
 }
 
-}  // namespace
+// Everything RunIdentifyJob reads and checks before its output folder: the job as data.
+struct IdentifyJob {
+  std::string name, description;
+  IdentifySettings settings;
+  ResourceLimits limits;
+  ResourceEstimate estimate;
+  std::vector<ExperimentSpec> experiments;
+  std::vector<ModelSpec> models;
+  double sample_time = 0;                               ///< s, every experiment's
+  std::vector<std::string> groups;                       ///< experiment groups, in order of appearance
+  std::vector<std::vector<id::Experiment>> estimation;   ///< per group, its estimation records
+};
 
-int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+// Reads the job and makes every check that needs no fit (the fuzz target runs exactly this).
+IdentifyJob ReadIdentifyJob(const JobFile& job, const RunOptions& options) {
   const JobTable root = job.root();
-  const std::string name = ReadFileSafeName(root, "name");
-  const std::string description = root.String("description", "");
-  const IdentifySettings settings = ReadSettings(root);
-  const ResourceLimits limits = ReadResourceLimits(root, options);
-  ResourceEstimate estimate = EstimateGeneratedLogs(root);
-  CheckResources(estimate, limits, job.path().string());
-  const std::vector<ExperimentSpec> experiments = ReadExperiments(root);
-  const std::vector<ModelSpec> models = ReadModels(root);
+  IdentifyJob r;
+  r.name = ReadFileSafeName(root, "name");
+  r.description = root.String("description", "");
+  r.settings = ReadSettings(root);
+  r.limits = ReadResourceLimits(root, options);
+  r.estimate = EstimateGeneratedLogs(root);
+  CheckResources(r.estimate, r.limits, job.path().string());
+  r.experiments = ReadExperiments(root);
+  r.models = ReadModels(root);
   job.CheckAllKeysUsed();
-  AddFitResources(experiments, models, settings, estimate);
-  CheckResources(estimate, limits, job.path().string());
+  AddFitResources(r.experiments, r.models, r.settings, r.estimate);
+  CheckResources(r.estimate, r.limits, job.path().string());
+  const IdentifySettings& settings = r.settings;
+  const std::vector<ExperimentSpec>& experiments = r.experiments;
+  const std::vector<ModelSpec>& models = r.models;
+  double& ts = r.sample_time;
+  std::vector<std::string>& groups = r.groups;
 
-  double ts = 0;
-  std::vector<std::string> groups;
   for (const ExperimentSpec& e : experiments) {
     if (ts == 0) ts = e.data.sample_time;
     if (std::abs(e.data.sample_time - ts) > 1e-9 * ts) {
@@ -255,7 +271,8 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
     if (std::find(groups.begin(), groups.end(), e.group) == groups.end()) groups.push_back(e.group);
   }
   // Each group's estimation data, checked before anything is written.
-  std::vector<std::vector<id::Experiment>> estimation(groups.size());
+  r.estimation.resize(groups.size());
+  std::vector<std::vector<id::Experiment>>& estimation = r.estimation;
   for (const ExperimentSpec& e : experiments) {
     if (e.role != "estimation") continue;
     const size_t g = std::find(groups.begin(), groups.end(), e.group) - groups.begin();
@@ -291,6 +308,24 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
       }
     }
   }
+  return r;
+}
+
+}  // namespace
+
+int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+  const IdentifyJob input = ReadIdentifyJob(job, options);
+  const JobTable root = job.root();
+  const std::string& name = input.name;
+  const std::string& description = input.description;
+  const IdentifySettings& settings = input.settings;
+  const ResourceLimits& limits = input.limits;
+  const ResourceEstimate& estimate = input.estimate;
+  const std::vector<ExperimentSpec>& experiments = input.experiments;
+  const std::vector<ModelSpec>& models = input.models;
+  const double ts = input.sample_time;
+  const std::vector<std::string>& groups = input.groups;
+  const std::vector<std::vector<id::Experiment>>& estimation = input.estimation;
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
   OutputDirectory dir(out, job.inputs(), options.plots);
 
