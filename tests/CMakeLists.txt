@@ -7,10 +7,10 @@ if(NOT TARGET derrick_app)
   list(FILTER DERRICK_TEST_SOURCES EXCLUDE REGEX "/tests/apps/")
 endif()
 add_executable(derrick_tests catch_main.cc ${DERRICK_TEST_SOURCES})
-# Ipopt: the bounded least-squares tests cross-check derrick's method against it.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(IPOPT_FOR_TESTS REQUIRED IMPORTED_TARGET ipopt)
-target_link_libraries(derrick_tests PRIVATE PkgConfig::IPOPT_FOR_TESTS)
+# Ipopt: the bounded least-squares tests cross-check derrick's method against it (the target
+# solvers/ found with cmake/FindIpopt.cmake).
+find_package(Ipopt REQUIRED)
+target_link_libraries(derrick_tests PRIVATE Ipopt::Ipopt)
 target_include_directories(derrick_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/apps)
 target_link_libraries(derrick_tests PRIVATE derrick::core derrick::solvers derrick::identification derrick::estimators Ceres::ceres Catch2::Catch2)
 if(TARGET derrick_app)
