@@ -17,6 +17,7 @@
 #include "derrick/input_error.h"
 #include "job/experiment_spec.h"
 #include "job/model_json.h"
+#include "identify/greybox_job.h"
 #include "identify/model_spec.h"
 #include "identify/prototype_logs.h"
 #include "job/resource_estimate.h"
@@ -314,6 +315,7 @@ IdentifyJob ReadIdentifyJob(const JobFile& job, const RunOptions& options) {
 }  // namespace
 
 int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+  if (job.root().Has("greybox")) return RunGreyBoxJob(job, options, summary_out);
   const IdentifyJob input = ReadIdentifyJob(job, options);
   const JobTable root = job.root();
   const std::string& name = input.name;
@@ -497,7 +499,8 @@ std::string IdentifyHelp() {
          SolverHelp() + ExperimentHelp() +
          "[[model]] name, type = \"oe\" | \"hw\" | \"wh\"; nb = 2, nf = 2, nk = 1;\n"
          "  hw: input = \"pwlinear(10)\", output = \"unitgain\" (pwlinear(N), sigmoid(N), saturation, deadzone,\n"
-         "  poly(N), unitgain); wh: nonlinearity = \"pwlinear(10)\", nb2 nf2 nk2 (the second linear block)\n";
+         "  poly(N), unitgain); wh: nonlinearity = \"pwlinear(10)\", nb2 nf2 nk2 (the second linear block)\n" +
+         GreyBoxHelp();
 }
 
 }  // namespace derrick::app

@@ -9,6 +9,7 @@
 #include "derrick/io/las_reader.h"
 #include "derrick/io/mat_reader.h"
 #include "derrick/io/preprocessing.h"
+#include "derrick/io/spike_repair.h"
 #include "derrick/io/witsml_reader.h"
 #include "derrick/units/units.h"
 #include "identify/prototype_logs.h"
@@ -129,6 +130,61 @@ io::Channel UseChannel(const JobTable& t, std::string_view key, const std::strin
   return c;
 }
 
+std::vector<io::SpikeRepairReport> PrepareDataset(const JobTable& t, io::Dataset& d,
+                                                  const std::vector<std::string>& channels) {
+  // Spikes first, on the whole record: their repair keeps the integral, which needs the glitch's
+  // neighbours, and a segment boundary may cut through a glitch.
+  std::vector<io::SpikeRepairReport> spikes;
+  for (const JobTable& sp : t.TableArray("spikes")) {
+    const std::string channel = sp.String("channel");
+    UseChannel(sp, "channel", channel, d);
+    io::SpikeRepairOptions o;
+    o.below = sp.Number("below", o.below);
+    o.above = sp.Number("above", o.above);
+    o.threshold = sp.Number("threshold", 0.0);
+    o.window = static_cast<int>(sp.Integer("window", o.window));
+    o.max_spread = static_cast<int>(sp.Integer("max_spread", o.max_spread));
+    try {
+      spikes.push_back(io::RepairSpikes(d, channel, o));
+    } catch (const InputError& e) {
+      sp.Fail({}, e.what());
+    }
+  }
+  if (t.Has("segment")) {
+    const std::vector<double> seg = t.Numbers("segment");
+    if (seg.size() != 2 || !(seg[1] > seg[0])) t.Fail("segment", "must be [from, to] with to > from");
+    try {
+      d = io::SelectSegment(d, seg[0], seg[1]);
+    } catch (const InputError& e) {
+      t.Fail("segment", e.what());
+    }
+  }
+  const std::string nulls = t.Choice("nulls", {"interpolate", "remove", "fail"}, "fail");
+  d = io::HandleNulls(d,
+                      nulls == "interpolate" ? io::NullPolicy::kInterpolate
+                      : nulls == "remove"    ? io::NullPolicy::kRemoveRows
+                                             : io::NullPolicy::kFail,
+                      channels);
+  if (t.Has("resample")) d = io::Resample(d, t.Positive("resample"));
+  if (d.sample_time <= 0.0) {
+    const double ts = t.Positive("sample_time", 0.0, true);
+    if (ts <= 0.0) t.Fail({}, "the data have no uniform time step: give sample_time (s) or resample");
+    d.sample_time = ts;
+  }
+  if (d.index_kind == io::IndexKind::kSample) {
+    // Row numbers with a sample time: time from the first row, for plots and the CSV outputs.
+    for (size_t k = 0; k < d.index.size(); ++k) d.index[k] = d.sample_time * static_cast<double>(k);
+    d.index_kind = io::IndexKind::kTime;
+    d.index_name = "time";
+    d.index_unit = "s";
+  }
+  const std::string detrend = t.Choice("detrend", {"none", "mean", "linear"}, "none");
+  if (detrend != "none") {
+    d = io::Detrend(d, channels, detrend == "mean" ? io::DetrendMode::kMean : io::DetrendMode::kLinear);
+  }
+  return spikes;
+}
+
 std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
   std::vector<ExperimentSpec> out;
   for (const JobTable& t : root.TableArray("experiment")) {
@@ -142,38 +198,7 @@ std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
     if (e.input.empty() || e.output.empty()) t.Fail({}, "give input and output (channel names of the data)");
     UseChannel(t, "input", e.input, d);
     UseChannel(t, "output", e.output, d);
-    if (t.Has("segment")) {
-      const std::vector<double> seg = t.Numbers("segment");
-      if (seg.size() != 2 || !(seg[1] > seg[0])) t.Fail("segment", "must be [from, to] with to > from");
-      try {
-        d = io::SelectSegment(d, seg[0], seg[1]);
-      } catch (const InputError& e) {
-        t.Fail("segment", e.what());
-      }
-    }
-    const std::string nulls = t.Choice("nulls", {"interpolate", "remove", "fail"}, "fail");
-    d = io::HandleNulls(d,
-                        nulls == "interpolate" ? io::NullPolicy::kInterpolate
-                        : nulls == "remove"    ? io::NullPolicy::kRemoveRows
-                                               : io::NullPolicy::kFail,
-                        {e.input, e.output});
-    if (t.Has("resample")) d = io::Resample(d, t.Positive("resample"));
-    if (d.sample_time <= 0.0) {
-      const double ts = t.Positive("sample_time", 0.0, true);
-      if (ts <= 0.0) t.Fail({}, "the data have no uniform time step: give sample_time (s) or resample");
-      d.sample_time = ts;
-    }
-    if (d.index_kind == io::IndexKind::kSample) {
-      // Row numbers with a sample time: time from the first row, for plots and the CSV outputs.
-      for (size_t k = 0; k < d.index.size(); ++k) d.index[k] = d.sample_time * static_cast<double>(k);
-      d.index_kind = io::IndexKind::kTime;
-      d.index_name = "time";
-      d.index_unit = "s";
-    }
-    const std::string detrend = t.Choice("detrend", {"none", "mean", "linear"}, "none");
-    if (detrend != "none") {
-      d = io::Detrend(d, {e.input, e.output}, detrend == "mean" ? io::DetrendMode::kMean : io::DetrendMode::kLinear);
-    }
+    e.spikes = PrepareDataset(t, d, {e.input, e.output});
     if (d.rows() < 10) t.Fail({}, "fewer than 10 samples after preprocessing");
     e.data = std::move(d);
     out.push_back(std::move(e));
@@ -191,7 +216,10 @@ std::string ExperimentHelp() {
          "    units = { column = \"unit\" } (every format: the unit of a column, LAS/WITSML curve or MAT variable,\n"
          "    replacing the file's; a column whose unit derrick does not know can be used only with one)\n"
          "  input, output (channel names); segment = [from, to] (index, SI); nulls = \"fail\" | \"interpolate\" |\n"
-         "  \"remove\"; resample = dt (s); detrend = \"none\" | \"mean\" | \"linear\"\n";
+         "  \"remove\"; resample = dt (s); detrend = \"none\" | \"mean\" | \"linear\"\n"
+         "  [[experiment.spikes]] channel, below, above (the physical range, SI), threshold = 0 (Hampel, robust\n"
+         "    standard deviations; 0 = off), window = 25, max_spread = 2000: spikes repaired on the whole record\n"
+         "    before the segment, keeping the channel's integral (an encoder speed's angle)\n";
 }
 
 }  // namespace derrick::app

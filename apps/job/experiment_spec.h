@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "derrick/io/dataset.h"
+#include "derrick/io/spike_repair.h"
 #include "job/job_table.h"
 
 namespace derrick::app {
@@ -21,13 +22,21 @@ namespace derrick::app {
 ///   input = "motor_torque_reference"; output = "hook_speed"
 ///   segment = [from, to] (index units, SI); nulls = "interpolate" | "remove" | "fail";
 ///   resample = 0.02 (s); detrend = "none" | "mean" | "linear"
+///   [[experiment.spikes]] channel = "Input Speed"; below = 0.0 (the repair: io::RepairSpikes)
 struct ExperimentSpec {
   std::string name;
   std::string role = "estimation";
   std::string group = "data";  ///< models are fitted and validated per group (e.g. the two cases of 10.4.2)
   io::Dataset data;  ///< after preprocessing: uniform, no nulls in input and output
   std::string input, output;
+  std::vector<io::SpikeRepairReport> spikes;  ///< per [[experiment.spikes]]
 };
+
+/// The preprocessing of an experiment's table on a loaded dataset, on the channels a job uses:
+/// [[experiment.spikes]] (on the whole record, keeping the integral: io::RepairSpikes), segment,
+/// nulls, resample, sample_time, detrend. Returns the spike reports. Throws InputError at the key.
+std::vector<io::SpikeRepairReport> PrepareDataset(const JobTable& t, io::Dataset& d,
+                                                  const std::vector<std::string>& channels);
 
 /// Reads, loads and preprocesses every [[experiment]]. Files are relative to the job file.
 /// Throws InputError naming the key or the file and row.

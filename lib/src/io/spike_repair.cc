@@ -124,7 +124,7 @@ SpikeRepairReport RepairSpikes(std::vector<double>& x, const SpikeRepairOptions&
       fill = AreaPreservingFill(x, r.a, r.b);
     }
     if (!in_range(fill)) ++report.out_of_range;
-    SpikeSegment seg{r.a, r.b, r.first, r.last, 0.0};
+    SpikeSegment seg{r.a, r.b, r.first, r.last, 0.0, std::vector<double>(x.begin() + r.a, x.begin() + r.b + 1), {}};
     double worst = -1;
     for (int k = r.first; k <= r.last; ++k) {
       const double d = std::abs(x[k] - fill[k - r.a]);
@@ -146,6 +146,7 @@ SpikeRepairReport RepairSpikes(Dataset& data, const std::string& channel, const 
     throw InputError(data.source + ": channel '" + channel + "': " + e.what());
   }
   r.channel = channel;
+  for (SpikeSegment& s : r.segments) s.index.assign(data.index.begin() + s.first, data.index.begin() + s.last + 1);
   return r;
 }
 

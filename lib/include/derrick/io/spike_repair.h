@@ -41,6 +41,8 @@ struct SpikeSegment {
   int first = 0, last = 0;
   int run_first = 0, run_last = 0;
   double extreme = 0.0;  ///< the flagged value farthest from the fill, SI
+  std::vector<double> original;  ///< rows [first, last] before the repair
+  std::vector<double> index;     ///< their index values (the Dataset overload; empty otherwise)
 };
 
 struct SpikeRepairReport {

@@ -1,0 +1,625 @@
+#include "identify/greybox_job.h"
+
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "derrick/identification/greybox_fit.h"
+#include "derrick/identification/limit_cycle.h"
+#include "derrick/identification/torsional_rig_model.h"
+#include "derrick/identification/validation.h"
+#include "derrick/input_error.h"
+#include "job/experiment_spec.h"
+#include "support/csv_writer.h"
+#include "support/number_format.h"
+#include "support/output_directory.h"
+#include "support/plot.h"
+#include "support/progress.h"
+#include "support/report.h"
+#include "support/summary.h"
+
+namespace derrick::app {
+namespace {
+
+namespace id = identification;
+using solvers::BoundedParameter;
+
+struct OutputMap {
+  std::string channel;  ///< "" = not measured
+  double noise = 0;     ///< SI; 0 = from the data (1/std weighting)
+};
+
+struct StateSpec {
+  enum class How { kFit, kData, kValue } how = How::kFit;
+  double value = 0;
+  BoundedParameter bounds;  ///< for kFit
+};
+
+struct GreyBoxExperiment {
+  std::string name, role;
+  io::Dataset data;
+  std::vector<io::SpikeRepairReport> spikes;
+};
+
+struct LawSpec {
+  id::BitLaw law;
+  id::BitLawScaling scaling;
+  std::string label;  ///< "stribeck", "stribeck*wob"
+  std::unique_ptr<id::GreyBoxModel> model;
+  std::vector<BoundedParameter> parameters;
+  std::vector<bool> free;
+};
+
+struct GreyBoxJob {
+  std::string name, description;
+  int substeps = 1, skip = 0, init_samples = 0, starts = 1, max_iterations = 100;
+  std::uint64_t seed = 1;
+  double stick_threshold = 0;  ///< rad/s
+  double split = 0;            ///< s: estimation records fitted as windows of this length (0: whole)
+  std::vector<std::string> inputs;  ///< per model input: its channel ("" = zero)
+  std::vector<OutputMap> outputs;   ///< per model output
+  std::vector<StateSpec> states;    ///< per model state
+  std::vector<LawSpec> laws;
+  std::vector<GreyBoxExperiment> experiments;
+};
+
+// A parameter as the job gives it: a number or {value} (fixed), or {initial, lower, upper, scale}.
+std::pair<BoundedParameter, bool> ReadParameter(const JobTable& params, const id::GreyBoxQuantity& q) {
+  BoundedParameter b;
+  b.name = q.name;
+  if (params.TypeOf(q.name) == "number") {
+    b.initial = params.Number(q.name);
+    return {b, false};
+  }
+  const JobTable t = params.Table(q.name);
+  if (t.Has("value")) {
+    b.initial = t.Number("value");
+    return {b, false};
+  }
+  b.initial = t.Number("initial");
+  b.lower = t.Number("lower", -1e300);
+  b.upper = t.Number("upper", 1e300);
+  t.RequireOrdered("lower", b.lower, "upper", b.upper, q.unit);
+  if (b.initial < b.lower || b.initial > b.upper) t.Fail("initial", "must lie within [lower, upper]");
+  const double typical = std::max({std::abs(b.initial), b.lower > -1e299 ? std::abs(b.lower) : 0.0,
+                                   b.upper < 1e299 ? std::abs(b.upper) : 0.0});
+  b.scale = t.Positive("scale", std::max(std::abs(b.initial), 1e-3 * (typical > 0 ? typical : 1.0)));
+  return {b, true};
+}
+
+GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
+  const JobTable root = job.root();
+  GreyBoxJob g;
+  g.name = ReadFileSafeName(root, "name");
+  g.description = root.String("description", "");
+  const JobTable gb = root.Table("greybox");
+  gb.Choice("model", {"torsional_rig"}, "torsional_rig");
+  std::vector<std::string> scalings = gb.Has("scalings") ? gb.Strings("scalings") : std::vector<std::string>{"constant"};
+  if (scalings.empty()) gb.Fail("scalings", "name at least one: \"constant\", \"wob\"");
+  bool needs_wob = false;
+  for (const std::string& sc : scalings) {
+    if (sc != "constant" && sc != "wob") gb.Fail("scalings", "expected \"constant\" or \"wob\", got \"" + sc + "\"");
+    needs_wob = needs_wob || sc == "wob";
+  }
+  g.substeps = static_cast<int>(gb.Integer("substeps", 1));
+  g.skip = static_cast<int>(gb.Integer("skip", 0));
+  g.init_samples = static_cast<int>(gb.Integer("init_samples", 0));
+  g.starts = static_cast<int>(gb.Integer("starts", 1));
+  g.seed = static_cast<std::uint64_t>(gb.Integer("seed", 1));
+  g.max_iterations = static_cast<int>(gb.Integer("max_iterations", 100));
+  if (g.substeps < 1 || g.substeps > 1000) gb.Fail("substeps", "must be in 1 ... 1000");
+  if (g.skip < 0) gb.Fail("skip", "must be >= 0");
+  if (g.init_samples < 0) gb.Fail("init_samples", "must be >= 0");
+  if (g.starts < 1 || g.starts > 1000) gb.Fail("starts", "must be in 1 ... 1000");
+  if (g.max_iterations < 1) gb.Fail("max_iterations", "must be >= 1");
+  g.stick_threshold = gb.PositiveQuantity("stick_threshold", "rad/s", 0.1047, true);
+  g.split = gb.PositiveQuantity("split", "s", 0.0, true);
+
+  std::vector<std::string> law_names = gb.Strings("laws");
+  if (law_names.empty()) gb.Fail("laws", "name at least one bit law");
+  for (const std::string& sc : scalings) {
+    for (const std::string& n : law_names) {
+      LawSpec l;
+      try {
+        l.law = id::ParseBitLaw(n);
+      } catch (const InputError& e) {
+        gb.Fail("laws", e.what());
+      }
+      l.scaling = sc == "wob" ? id::BitLawScaling::kWob : id::BitLawScaling::kConstant;
+      l.label = n + (sc == "wob" ? "*wob" : "");
+      l.model = id::MakeTorsionalRigModel(l.law, l.scaling);
+      g.laws.push_back(std::move(l));
+    }
+  }
+  const id::GreyBoxSignature& sig = g.laws.front().model->signature();
+  const JobTable params = gb.Table("parameters");
+  for (LawSpec& l : g.laws) {
+    for (const id::GreyBoxQuantity& q : l.model->signature().parameters) {
+      if (!params.Has(q.name)) {
+        params.Fail({}, "the law '" + l.label + "' needs the parameter '" + q.name + "' [" + q.unit +
+                            "] (" + q.meaning + ")");
+      }
+      const auto [b, free] = ReadParameter(params, q);
+      l.parameters.push_back(b);
+      l.free.push_back(free);
+    }
+  }
+
+  const JobTable in = gb.Table("inputs");
+  for (const id::GreyBoxQuantity& q : sig.inputs) g.inputs.push_back(in.String(q.name, ""));
+  if (g.inputs[0].empty()) in.Fail("top_speed", "map the model's top_speed to a channel of the data");
+  if (needs_wob && g.inputs[1].empty()) in.Fail("wob", "the scaling \"wob\" needs the weight on bit: map it to a channel");
+  const JobTable out = gb.Table("outputs");
+  const std::optional<JobTable> noise = gb.OptionalTable("noise");
+  bool any_output = false;
+  for (const id::GreyBoxQuantity& q : sig.outputs) {
+    OutputMap m;
+    m.channel = out.String(q.name, "");
+    if (noise && noise->Has(q.name)) m.noise = noise->PositiveQuantity(q.name, q.unit);
+    any_output = any_output || !m.channel.empty();
+    g.outputs.push_back(m);
+  }
+  if (!any_output) out.Fail({}, "map at least one model output (bit_speed, bit_torque) to a measured channel");
+
+  const JobTable states = gb.Table("initial_state");
+  const std::optional<JobTable> bounds = gb.OptionalTable("initial_state_bounds");
+  for (const id::GreyBoxQuantity& q : sig.states) {
+    StateSpec s;
+    if (states.TypeOf(q.name) == "number") {
+      s.how = StateSpec::How::kValue;
+      s.value = states.Number(q.name);
+    } else {
+      const std::string how = states.Choice(q.name, {"fit", "data"}, "fit");
+      s.how = how == "fit" ? StateSpec::How::kFit : StateSpec::How::kData;
+      if (s.how == StateSpec::How::kData) {
+        const int o = id::GreyBoxSignature::IndexOf(sig.outputs, q.name);
+        if (o < 0 || g.outputs[o].channel.empty()) {
+          states.Fail(q.name, "\"data\" takes the state from the measured output of the same name, which is not mapped");
+        }
+      }
+      if (s.how == StateSpec::How::kFit) {
+        if (!bounds || !bounds->Has(q.name)) {
+          gb.Fail("initial_state_bounds", "a fitted initial state needs {initial, lower, upper} for '" + q.name + "'");
+        }
+        s.bounds = ReadParameter(*bounds, q).first;
+      }
+    }
+    g.states.push_back(s);
+  }
+
+  for (const JobTable& t : root.TableArray("experiment")) {
+    GreyBoxExperiment e;
+    e.name = ReadFileSafeName(t, "name");
+    e.role = t.Choice("role", {"estimation", "validation"}, "estimation");
+    e.data = LoadDataset(t);
+    std::vector<std::string> used;
+    for (size_t i = 0; i < g.inputs.size(); ++i) {
+      if (g.inputs[i].empty()) continue;
+      UseChannel(in, sig.inputs[i].name, g.inputs[i], e.data, sig.inputs[i].unit);
+      used.push_back(g.inputs[i]);
+    }
+    for (size_t j = 0; j < g.outputs.size(); ++j) {
+      if (g.outputs[j].channel.empty()) continue;
+      UseChannel(out, sig.outputs[j].name, g.outputs[j].channel, e.data, sig.outputs[j].unit);
+      used.push_back(g.outputs[j].channel);
+    }
+    e.spikes = PrepareDataset(t, e.data, used);
+    if (static_cast<int>(e.data.rows()) < std::max(g.skip, g.init_samples) + 10) {
+      t.Fail({}, "fewer than skip/init_samples + 10 samples after preprocessing");
+    }
+    g.experiments.push_back(std::move(e));
+  }
+  bool estimation = false;
+  for (const auto& e : g.experiments) estimation = estimation || e.role == "estimation";
+  if (!estimation) root.Fail("experiment", "a grey-box job needs an [[experiment]] with role = \"estimation\"");
+  for (const auto& e : g.experiments) {
+    if (std::abs(e.data.sample_time - g.experiments[0].data.sample_time) > 1e-9 * e.data.sample_time) {
+      root.Fail("experiment", "experiment '" + e.name + "' has another sample time than '" + g.experiments[0].name + "'");
+    }
+  }
+  return g;
+}
+
+id::GreyBoxRecord RecordOf(const GreyBoxJob& g, const GreyBoxExperiment& e) {
+  id::GreyBoxRecord r;
+  r.name = e.name;
+  r.sample_time = e.data.sample_time;
+  for (const std::string& c : g.inputs) {
+    r.inputs.push_back(c.empty() ? std::vector<double>(e.data.rows(), 0.0) : e.data.Find(c).values);
+  }
+  for (const OutputMap& m : g.outputs) {
+    r.outputs.push_back(m.channel.empty() ? std::vector<double>{} : e.data.Find(m.channel).values);
+  }
+  const id::GreyBoxSignature& sig = g.laws.front().model->signature();
+  for (size_t i = 0; i < g.states.size(); ++i) {
+    const StateSpec& s = g.states[i];
+    if (s.how == StateSpec::How::kValue) r.initial_state.push_back(s.value);
+    if (s.how == StateSpec::How::kFit) r.initial_state.push_back(NAN);
+    if (s.how == StateSpec::How::kData) {
+      r.initial_state.push_back(r.outputs[id::GreyBoxSignature::IndexOf(sig.outputs, sig.states[i].name)][0]);
+    }
+  }
+  return r;
+}
+
+// An estimation record cut into windows of `split` seconds, each with its own initial state
+// (multiple shooting): a limit cycle's phase drifts over a long free run, which makes the
+// simulation-error cost of one long window ragged; short windows keep its minimum where the
+// dynamics are right. The states "data" takes come from each window's first sample.
+std::vector<id::GreyBoxRecord> SplitRecord(const GreyBoxJob& g, const id::GreyBoxRecord& r) {
+  const int n = r.samples();
+  const int len = g.split > 0 ? static_cast<int>(std::lround(g.split / r.sample_time)) : n;
+  if (len >= n || len < g.skip + 10) return {r};
+  const id::GreyBoxSignature& sig = g.laws.front().model->signature();
+  std::vector<id::GreyBoxRecord> out;
+  for (int first = 0; first + len <= n; first += len) {
+    id::GreyBoxRecord w;
+    w.name = r.name + "#" + std::to_string(out.size() + 1);
+    w.sample_time = r.sample_time;
+    for (const auto& s : r.inputs) w.inputs.emplace_back(s.begin() + first, s.begin() + first + len);
+    for (const auto& s : r.outputs) {
+      w.outputs.push_back(s.empty() ? std::vector<double>{} : std::vector<double>(s.begin() + first, s.begin() + first + len));
+    }
+    w.initial_state = r.initial_state;
+    for (size_t i = 0; i < g.states.size(); ++i) {
+      if (g.states[i].how == StateSpec::How::kData) {
+        w.initial_state[i] = w.outputs[id::GreyBoxSignature::IndexOf(sig.outputs, sig.states[i].name)][0];
+      }
+    }
+    out.push_back(std::move(w));
+  }
+  return out;
+}
+
+// The fitted-kind initial states of a record the fit did not see, from its first init_samples
+// samples with the parameters fixed (MATLAB's compare with an estimated initial state).
+std::vector<double> WindowState(const LawSpec& l, const id::GreyBoxFit& fit, const GreyBoxJob& g,
+                                const id::GreyBoxRecord& record) {
+  std::vector<double> x0 = record.initial_state;
+  bool any = false;
+  for (double v : x0) any = any || std::isnan(v);
+  if (!any) return x0;
+  if (g.init_samples < 3) {
+    for (size_t i = 0; i < x0.size(); ++i) {
+      if (std::isnan(x0[i])) x0[i] = g.states[i].bounds.initial;
+    }
+    return x0;
+  }
+  id::GreyBoxRecord window = record;
+  for (auto& s : window.inputs) s.resize(g.init_samples);
+  for (auto& s : window.outputs) {
+    if (!s.empty()) s.resize(g.init_samples);
+  }
+  id::GreyBoxFitSpec spec;
+  spec.parameters = l.parameters;
+  for (size_t i = 0; i < spec.parameters.size(); ++i) spec.parameters[i].initial = fit.parameters[i];
+  spec.free.assign(spec.parameters.size(), false);
+  spec.output_weights = fit.output_weights;
+  for (const StateSpec& s : g.states) spec.initial_state_bounds.push_back(s.bounds);
+  spec.substeps = g.substeps;
+  spec.max_iterations = 50;
+  const id::GreyBoxFit w = id::FitGreyBox(*l.model, {window}, spec);
+  return w.initial_states[0];
+}
+
+nlohmann::json LimitCycleJson(const id::LimitCycleStats& s) {
+  return {{"cycles", s.cycles},
+          {"period_s", s.period_s},
+          {"stick_fraction", s.stick_fraction},
+          {"mean_peak_bit_speed_rad_per_s", s.mean_peak},
+          {"mean_peak_bit_speed_rpm", s.mean_peak * 30.0 / M_PI},
+          {"mean_bit_speed_rad_per_s", s.mean}};
+}
+
+std::string Rpm(double rad_per_s) { return FormatNumber(rad_per_s * 30.0 / M_PI, 4); }
+
+}  // namespace
+
+int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+  GreyBoxJob g = ReadGreyBoxJob(job);
+  job.CheckAllKeysUsed();
+  const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / g.name : options.out_dir;
+  OutputDirectory dir(out, job.inputs(), options.plots);
+  ProgressPrinter progress("identify " + g.name, ProgressOptions{options.quiet});
+  nlohmann::json summary = NewSummary(g.name, "identify", job.path(), job.text());
+  summary["description"] = g.description;
+  const id::GreyBoxSignature& sig = g.laws.front().model->signature();
+  const int bit_speed = id::GreyBoxSignature::IndexOf(sig.outputs, "bit_speed");
+  const int bit_torque = id::GreyBoxSignature::IndexOf(sig.outputs, "bit_torque");
+
+  nlohmann::json exp_json = nlohmann::json::array();
+  std::vector<id::GreyBoxRecord> records, estimation;
+  for (const GreyBoxExperiment& e : g.experiments) {
+    nlohmann::json spikes = nlohmann::json::array();
+    for (const io::SpikeRepairReport& s : e.spikes) {
+      spikes.push_back({{"channel", s.channel},
+                        {"flagged_samples", s.flagged_samples},
+                        {"repaired_samples", s.repaired_samples},
+                        {"segments", s.segments.size()},
+                        {"segments_out_of_range", s.out_of_range}});
+    }
+    exp_json.push_back({{"name", e.name}, {"role", e.role}, {"source", e.data.source}, {"samples", e.data.rows()},
+                        {"sample_time_s", e.data.sample_time}, {"from_s", e.data.index.front()},
+                        {"to_s", e.data.index.back()}, {"spike_repair", spikes}});
+    records.push_back(RecordOf(g, e));
+    if (e.role == "estimation") {
+      for (id::GreyBoxRecord& w : SplitRecord(g, records.back())) estimation.push_back(std::move(w));
+    }
+  }
+  summary["experiments"] = exp_json;
+
+  ReportBuilder report;
+  report.Heading(1, "Grey-box identification: " + g.name);
+  if (!g.description.empty()) report.Paragraph(g.description);
+  report.Paragraph("Model: " + sig.name.substr(0, sig.name.find('/')) +
+                   ", a torsional string driven by the measured top speed, with each bit law fitted on the "
+                   "estimation experiments by simulation error (free run, RK4 with " + std::to_string(g.substeps) +
+                   " steps per sample) and validated free-run on every experiment.");
+
+  nlohmann::json laws_json = nlohmann::json::array(), models_json = nlohmann::json::array();
+  std::vector<std::vector<std::string>> table, cycles_table, parameter_rows;
+  std::vector<std::string> headers = {"law", "free parameters", "cost", "AIC", "status"};
+  for (const GreyBoxExperiment& e : g.experiments) headers.push_back("bit-speed fit % " + e.name + " (" + e.role + ")");
+  for (const GreyBoxExperiment& e : g.experiments) headers.push_back("TOB RMS [N.m] " + e.name);
+  int best_law = -1;
+  double best_validation = -INFINITY;
+  std::vector<std::vector<std::vector<std::vector<double>>>> simulated(g.laws.size());  // [law][record][output][k]
+  std::vector<std::vector<std::vector<double>>> states(g.laws.size());
+  bool all_ok = true;
+  for (size_t li = 0; li < g.laws.size(); ++li) {
+    const LawSpec& l = g.laws[li];
+    const id::GreyBoxSignature& ls = l.model->signature();
+    progress.Update("fitting " + ls.name);
+    id::GreyBoxFitSpec spec;
+    spec.parameters = l.parameters;
+    spec.free = l.free;
+    for (const OutputMap& m : g.outputs) spec.output_weights.push_back(m.channel.empty() ? NAN : (m.noise > 0 ? 1.0 / m.noise : 0.0));
+    for (const StateSpec& s : g.states) spec.initial_state_bounds.push_back(s.bounds);
+    spec.substeps = g.substeps;
+    spec.skip = g.skip;
+    spec.starts = g.starts;
+    spec.seed = g.seed;
+    spec.max_iterations = g.max_iterations;
+    spec.threads = options.threads;
+    const id::GreyBoxFit fit = id::FitGreyBox(*l.model, estimation, spec);
+    all_ok = all_ok && fit.status != solvers::SolverStatus::kFailed;
+    int free = 0;
+    for (bool f : l.free) free += f ? 1 : 0;
+    const int n = fit.uncertainty.residuals;
+    const double aic = n * std::log(fit.final_cost / n) + 2.0 * fit.uncertainty.values.size();
+    std::vector<std::string> row = {l.label, std::to_string(free), FormatNumber(fit.final_cost, 5),
+                                    FormatNumber(aic, 6), ToString(fit.status)};
+    std::vector<std::string> tob_cells;
+    nlohmann::json per = nlohmann::json::array();
+    double validation_sum = 0;
+    int validation_count = 0;
+    size_t est_index = 0;
+    for (size_t r = 0; r < records.size(); ++r) {
+      const GreyBoxExperiment& e = g.experiments[r];
+      // A whole estimation record has its fitted initial state; a split one, and a validation
+      // record, have theirs estimated on the first init_samples.
+      const bool whole = e.role == "estimation" && SplitRecord(g, records[r]).size() == 1;
+      const std::vector<double> x0 = whole ? fit.initial_states[est_index] : WindowState(l, fit, g, records[r]);
+      if (e.role == "estimation") est_index += SplitRecord(g, records[r]).size();
+      states[li].push_back(x0);
+      std::vector<std::vector<double>> y;
+      nlohmann::json pe = {{"experiment", e.name}, {"role", e.role}, {"initial_state", x0}};
+      try {
+        y = id::SimulateGreyBox(*l.model, fit.parameters, records[r], x0, g.substeps);
+      } catch (const DivergenceError& d) {
+        pe["diverged"] = d.what();
+        row.push_back("diverged");
+        tob_cells.push_back("diverged");
+        per.push_back(pe);
+        simulated[li].push_back({});
+        continue;
+      }
+      const int skip = whole ? g.skip : g.init_samples;
+      nlohmann::json outputs = nlohmann::json::object();
+      for (size_t j = 0; j < g.outputs.size(); ++j) {
+        if (g.outputs[j].channel.empty()) continue;
+        const std::vector<double>& meas = records[r].outputs[j];
+        outputs[sig.outputs[j].name] = {{"fit_percent", id::FitPercent(meas, y[j], skip)},
+                                        {"rms_error", id::RmsError(meas, y[j], skip)},
+                                        {"unit", sig.outputs[j].unit}};
+      }
+      pe["outputs"] = outputs;
+      if (bit_speed >= 0 && !g.outputs[bit_speed].channel.empty()) {
+        const double f = id::FitPercent(records[r].outputs[bit_speed], y[bit_speed], skip);
+        row.push_back(FormatNumber(f, 4));
+        if (e.role == "validation") validation_sum += f, ++validation_count;
+        const id::LimitCycleStats m = id::MeasureLimitCycle(records[r].outputs[bit_speed], e.data.sample_time,
+                                                            g.stick_threshold, skip);
+        const id::LimitCycleStats s = id::MeasureLimitCycle(y[bit_speed], e.data.sample_time, g.stick_threshold, skip);
+        pe["limit_cycle_measured"] = LimitCycleJson(m);
+        pe["limit_cycle_model"] = LimitCycleJson(s);
+        cycles_table.push_back({l.label, e.name, FormatNumber(m.period_s, 4), FormatNumber(s.period_s, 4),
+                                FormatNumber(m.stick_fraction, 3), FormatNumber(s.stick_fraction, 3), Rpm(m.mean_peak),
+                                Rpm(s.mean_peak)});
+      } else {
+        row.push_back("-");
+      }
+      tob_cells.push_back(bit_torque >= 0 && !g.outputs[bit_torque].channel.empty()
+                              ? FormatNumber(id::RmsError(records[r].outputs[bit_torque], y[bit_torque], skip), 4)
+                              : "-");
+      per.push_back(pe);
+      simulated[li].push_back(std::move(y));
+    }
+    row.insert(row.end(), tob_cells.begin(), tob_cells.end());
+    table.push_back(row);
+    const double mean_validation = validation_count > 0 ? validation_sum / validation_count : -INFINITY;
+    if (mean_validation > best_validation || best_law < 0) best_validation = mean_validation, best_law = static_cast<int>(li);
+
+    nlohmann::json params = nlohmann::json::array();
+    const id::ParameterUncertainty& u = fit.uncertainty;
+    for (size_t i = 0; i < ls.parameters.size(); ++i) {
+      nlohmann::json pj = {{"name", ls.parameters[i].name}, {"unit", ls.parameters[i].unit},
+                           {"meaning", ls.parameters[i].meaning}, {"value", fit.parameters[i]}, {"free", l.free[i]}};
+      for (size_t k = 0; k < u.names.size(); ++k) {
+        if (u.names[k] != ls.parameters[i].name) continue;
+        pj["standard_deviation"] = u.standard_deviations[k];
+        pj["interval95"] = {u.lower95[k], u.upper95[k]};
+        parameter_rows.push_back({l.label, ls.parameters[i].name + " [" + ls.parameters[i].unit + "]",
+                                  FormatNumber(fit.parameters[i], 5), FormatNumber(u.standard_deviations[k], 3),
+                                  "[" + FormatNumber(u.lower95[k], 4) + ", " + FormatNumber(u.upper95[k], 4) + "]"});
+      }
+      params.push_back(pj);
+    }
+    nlohmann::json lj = {{"law", l.label},
+                         {"model", ls.name},
+                         {"status", ToString(fit.status)},
+                         {"termination", fit.termination},
+                         {"iterations", fit.iterations},
+                         {"cost_weighted_sum_squares", fit.final_cost},
+                         {"aic", aic},
+                         {"residuals", n},
+                         {"output_weights_per_si", fit.output_weights},
+                         {"wall_time_s", fit.wall_s},
+                         {"parameters", params},
+                         {"uncertainty",
+                          {{"names", u.names},
+                           {"correlation", u.correlation},
+                           {"covariance", u.covariance},
+                           {"rank", u.rank},
+                           {"condition", u.condition},
+                           {"residual_variance", u.residual_variance},
+                           {"warnings", u.warnings}}},
+                         {"starts", nlohmann::json::array()},
+                         {"experiments", per}};
+    for (const id::GreyBoxStart& s : fit.starts) lj["starts"].push_back({{"start", s.start}, {"final_cost", s.final_cost}, {"status", s.status}});
+    laws_json.push_back(lj);
+    nlohmann::json mj = {{"name", ls.name}, {"type", "greybox"}, {"model", "torsional_rig"}, {"law", id::ToString(l.law)},
+                         {"scaling", l.scaling == id::BitLawScaling::kWob ? "wob" : "constant"},
+                         {"parameters", params}};
+    models_json.push_back(mj);
+  }
+  progress.Finish(std::to_string(g.laws.size()) + " laws");
+  summary["laws"] = laws_json;
+  summary["best_law"] = g.laws[best_law].label;
+
+  report.Heading(2, "Every law, side by side (free run; best by mean validation fit: " +
+                        g.laws[best_law].label + ")")
+      .Table(headers, table);
+  report.Paragraph("Fit % is MATLAB compare's 100·(1 − ‖y − ŷ‖/‖y − ȳ‖) of the bit speed, after skip (estimation) or "
+                   "init_samples (validation, whose initial twist is estimated on them). AIC = N·ln(cost/N) + 2·p "
+                   "over the estimation residuals.");
+  report.Heading(2, "Parameters with their 95 % intervals (linearised: s²·(JᵀJ)⁻¹)")
+      .Table({"law", "parameter", "value", "standard deviation", "95 % interval"}, parameter_rows);
+  for (const nlohmann::json& lj : laws_json) {
+    for (const auto& w : lj["uncertainty"]["warnings"]) report.Paragraph("**" + lj["law"].get<std::string>() + "**: " + w.get<std::string>());
+  }
+  if (!cycles_table.empty()) {
+    report.Heading(2, "The stick-slip limit cycle, measured against model")
+        .Table({"law", "experiment", "period measured [s]", "period model [s]", "stick fraction measured",
+                "stick fraction model", "mean peak measured [rpm]", "mean peak model [rpm]"},
+               cycles_table);
+  }
+
+  // Plots of the best law: the free run per experiment with its error, the hysteresis, the spikes.
+  const size_t b = static_cast<size_t>(best_law);
+  const std::string best = g.laws[b].label;
+  std::vector<PlotFiles> plots;
+  for (size_t r = 0; r < records.size(); ++r) {
+    const GreyBoxExperiment& e = g.experiments[r];
+    std::vector<Column> columns = {{"time", "s", e.data.index}};
+    for (size_t li = 0; li < g.laws.size(); ++li) {
+      if (simulated[li][r].empty()) continue;
+      for (size_t j = 0; j < g.outputs.size(); ++j) {
+        columns.push_back({"simulated_" + sig.outputs[j].name + "_" + g.laws[li].label, sig.outputs[j].unit,
+                           simulated[li][r][j]});
+      }
+    }
+    for (size_t j = 0; j < g.outputs.size(); ++j) {
+      if (!g.outputs[j].channel.empty()) columns.push_back({"measured_" + sig.outputs[j].name, sig.outputs[j].unit, records[r].outputs[j]});
+    }
+    WriteCsv(dir.PathFor("greybox_" + e.name + ".csv"), columns);
+    if (simulated[b][r].empty() || bit_speed < 0 || g.outputs[bit_speed].channel.empty()) continue;
+    const std::vector<double>& meas = records[r].outputs[bit_speed];
+    const std::vector<double>& sim = simulated[b][r][bit_speed];
+    std::vector<double> tm(meas.size()), ms(meas.size()), ss(meas.size()), err(meas.size());
+    for (size_t k = 0; k < meas.size(); ++k) {
+      tm[k] = e.data.index[k];
+      ms[k] = meas[k] * 30.0 / M_PI;
+      ss[k] = sim[k] * 30.0 / M_PI;
+      err[k] = ms[k] - ss[k];
+    }
+    const int skip = e.role == "estimation" && SplitRecord(g, records[r]).size() == 1 ? g.skip : g.init_samples;
+    PlotSpec ps;
+    ps.title = "Bit speed on " + e.name + " (" + e.role + "), law " + best + ": fit " +
+               FormatNumber(id::FitPercent(meas, sim, skip), 4) + " %";
+    ps.x_label = "time [s]";
+    ps.y_label = "bit speed [rpm]";
+    ps.y2_label = "error, measured - model [rpm]";
+    ps.series.push_back({"measured", tm, ms});
+    ps.series.push_back({"model (free run)", tm, ss});
+    PlotSeries es{"error (right axis)", tm, err};
+    es.axis = PlotAxis::kY2;
+    es.dashed = true;
+    ps.series.push_back(es);
+    plots.push_back(dir.Plot(ps, "greybox_bit_speed_" + e.name));
+    if (bit_torque >= 0 && !g.outputs[bit_torque].channel.empty()) {
+      PlotSpec hs;
+      hs.title = "Torque on bit against bit speed on " + e.name + ": measured and law " + best;
+      hs.x_label = "bit speed [rpm]";
+      hs.y_label = "torque on bit [N.m]";
+      hs.series.push_back({"measured", ms, records[r].outputs[bit_torque], "dots"});
+      hs.series.push_back({"model", ss, simulated[b][r][bit_torque], "lines"});
+      plots.push_back(dir.Plot(hs, "greybox_hysteresis_" + e.name));
+    }
+    if (!e.spikes.empty() && !e.spikes[0].segments.empty()) {
+      const io::SpikeRepairReport& sr = e.spikes[0];
+      PlotSpec sp;
+      sp.title = "Spike repair of " + sr.channel + " on " + e.name + ": " + std::to_string(sr.flagged_samples) +
+                 " flagged, " + std::to_string(sr.repaired_samples) + " samples refilled in the whole record (area kept)";
+      sp.x_label = "time [s]";
+      sp.y_label = sr.channel + " [rpm]";
+      std::vector<double> rt, rv;
+      for (const io::SpikeSegment& s : sr.segments) {
+        for (size_t k = 0; k < s.index.size(); ++k) {
+          if (s.index[k] < e.data.index.front() || s.index[k] > e.data.index.back()) continue;
+          rt.push_back(s.index[k]);
+          rv.push_back(s.original[k] * 30.0 / M_PI);
+        }
+      }
+      const std::vector<double>& top = e.data.Find(g.inputs[0]).values;
+      std::vector<double> tv(top.size());
+      for (size_t k = 0; k < top.size(); ++k) tv[k] = top[k] * 30.0 / M_PI;
+      sp.series.push_back({"repaired", e.data.index, tv});
+      if (!rt.empty()) sp.series.push_back({"raw, where repaired", rt, rv, "points"});
+      plots.push_back(dir.Plot(sp, "spikes_" + e.name));
+    }
+  }
+  summary["plots"] = dir.plot_files();
+  if (!plots.empty()) report.Heading(2, "Measured against the model (law " + best + ")");
+  for (const PlotFiles& p : plots) report.Image(p.image(), p);
+  WriteJson({{"derrick_models", models_json}, {"job_name", g.name}}, dir.PathFor("models.json"));
+  WriteJson(summary, dir.PathFor("summary.json"));
+  WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
+  dir.Commit();
+  if (!options.quiet) std::cout << "derrick identify: " << g.name << " -> " << dir.final_dir().string() << "\n";
+  if (summary_out) *summary_out = summary;
+  if (!all_ok) std::cerr << "derrick identify: " << g.name << ": a grey-box fit failed; see summary.json\n";
+  return all_ok ? kExitOk : kExitJobFailed;
+}
+
+std::string GreyBoxHelp() {
+  return "[greybox] (a grey-box job: a physical model fitted on simulation error)\n"
+         "  model = \"torsional_rig\" (the string driven by the measured top speed; identification/torsional_rig_model.h)\n"
+         "  laws = [\"karnopp\", \"coulomb\", \"coulomb_viscous\", \"stribeck\"] (each fitted and compared)\n"
+         "  scalings = [\"constant\", \"wob\"] (the friction levels constant, or proportional to the weight on bit;\n"
+         "  every law is fitted with each)\n"
+         "  substeps = 1, skip = 0, init_samples = 0, starts = 1, seed = 1, max_iterations = 100,\n"
+         "  stick_threshold = 0.1047 (rad/s, for the stick fraction), split = 0 (s: estimation records fitted as\n"
+         "  windows of this length, each with its own fitted initial state; validation stays one free run)\n"
+         "  inputs = {top_speed = \"channel\", wob = \"channel\"}, outputs = {bit_speed = \"channel\", bit_torque = ...},\n"
+         "  noise = {bit_speed = 0.5, ...} (SI; default: each output weighted by 1/its standard deviation)\n"
+         "  initial_state = {twist = \"fit\", bit_speed = \"data\" | number}, initial_state_bounds = {twist = {...}}\n"
+         "  [greybox.parameters] name = value (fixed) | {value} | {initial, lower, upper, scale}: inertia, stiffness,\n"
+         "    damping, stick_band, static_excess, coulomb (N.m; with \"wob\": static_excess_per_wob, coulomb_per_wob, m),\n"
+         "    decay (karnopp), stribeck_speed (stribeck), viscous\n";
+}
+
+}  // namespace derrick::app

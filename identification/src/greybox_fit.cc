@@ -1,0 +1,344 @@
+#include "derrick/identification/greybox_fit.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "derrick/input_error.h"
+#include "derrick/number_format.h"
+#include "derrick/scalar.h"
+#include "derrick/solvers/least_squares.h"
+
+namespace derrick::identification {
+
+int GreyBoxSignature::IndexOf(const std::vector<GreyBoxQuantity>& list, const std::string& name) {
+  for (size_t i = 0; i < list.size(); ++i) {
+    if (list[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+namespace {
+
+using Jet = solvers::TuningJet;
+
+// The free run: the outputs at every sample to `on_sample(k, y)`; RK4 with `substeps` steps per
+// sample and the inputs linear between samples. False when a state stops being finite.
+template <typename T, class OnSample>
+bool Run(const GreyBoxModel& m, const T* p, std::vector<T> x, const GreyBoxRecord& r, int substeps,
+         OnSample on_sample) {
+  const int n = m.num_states(), ni = m.num_inputs();
+  const int samples = r.samples();
+  const double h = r.sample_time / substeps;
+  std::vector<double> u(ni), ua(ni), ub(ni), uc(ni);
+  std::vector<T> y(m.num_outputs()), k1(n), k2(n), k3(n), k4(n), xt(n);
+  auto at = [&](int k, double frac, std::vector<double>& out) {
+    for (int i = 0; i < ni; ++i) {
+      const std::vector<double>& s = r.inputs[i];
+      out[i] = frac == 0.0 ? s[k] : s[k] + frac * (s[k + 1] - s[k]);
+    }
+  };
+  for (int k = 0; k < samples; ++k) {
+    at(k, 0.0, u);
+    m.Outputs(x.data(), u.data(), p, y.data());
+    on_sample(k, y.data());
+    if (k + 1 == samples) break;
+    for (int s = 0; s < substeps; ++s) {
+      at(k, static_cast<double>(s) / substeps, ua);
+      at(k, (s + 0.5) / substeps, ub);
+      at(k, static_cast<double>(s + 1) / substeps, uc);
+      m.Derivatives(x.data(), ua.data(), p, k1.data());
+      for (int i = 0; i < n; ++i) xt[i] = x[i] + T(0.5 * h) * k1[i];
+      m.Derivatives(xt.data(), ub.data(), p, k2.data());
+      for (int i = 0; i < n; ++i) xt[i] = x[i] + T(0.5 * h) * k2[i];
+      m.Derivatives(xt.data(), ub.data(), p, k3.data());
+      for (int i = 0; i < n; ++i) xt[i] = x[i] + T(h) * k3[i];
+      m.Derivatives(xt.data(), uc.data(), p, k4.data());
+      for (int i = 0; i < n; ++i) x[i] += T(h / 6.0) * (k1[i] + T(2.0) * (k2[i] + k3[i]) + k4[i]);
+    }
+    for (int i = 0; i < n; ++i) {
+      if (!std::isfinite(ValueOf(x[i]))) return false;
+    }
+  }
+  return true;
+}
+
+// Where each entry of the packed vector z goes: a free model parameter, or a fitted initial state.
+struct Layout {
+  std::vector<int> free;                   // z index → model parameter
+  std::vector<std::vector<int>> state;     // [record][state] → z index, or −1 (from the record)
+  std::vector<double> values;              // every model parameter (the fixed ones' values)
+  std::vector<std::string> names;          // of z
+  std::vector<solvers::BoundedParameter> bounds;  // of z
+};
+
+struct RecordResiduals {
+  const GreyBoxModel* model;
+  const GreyBoxRecord* record;
+  const Layout* layout;
+  int record_index;
+  std::vector<double> weights;  // per output, 0 = not in the cost
+  int skip, substeps;
+
+  template <typename T>
+  bool operator()(const T* z, T* r) const {
+    const Layout& l = *layout;
+    std::vector<T> p(l.values.size());
+    for (size_t i = 0; i < p.size(); ++i) p[i] = T(l.values[i]);
+    for (size_t f = 0; f < l.free.size(); ++f) p[l.free[f]] = z[f];
+    std::vector<T> x0(model->num_states());
+    for (size_t i = 0; i < x0.size(); ++i) {
+      const int slot = l.state[record_index][i];
+      x0[i] = slot >= 0 ? z[slot] : T(record->initial_state[i]);
+    }
+    int index = 0;
+    return Run(*model, p.data(), std::move(x0), *record, substeps, [&](int k, const T* y) {
+      if (k < skip) return;
+      for (size_t j = 0; j < weights.size(); ++j) {
+        if (weights[j] > 0) r[index++] = T(weights[j]) * (T(record->outputs[j][k]) - y[j]);
+      }
+    });
+  }
+  int num_residuals() const {
+    int outputs = 0;
+    for (double w : weights) outputs += w > 0 ? 1 : 0;
+    return outputs * (record->samples() - skip);
+  }
+};
+
+void Validate(const GreyBoxModel& m, const std::vector<GreyBoxRecord>& records, const GreyBoxFitSpec& s) {
+  const std::string where = "grey-box model '" + m.signature().name + "'";
+  if (static_cast<int>(s.parameters.size()) != m.num_parameters() || static_cast<int>(s.free.size()) != m.num_parameters()) {
+    throw InputError(where + ": " + std::to_string(m.num_parameters()) + " parameters, the fit gives " +
+                     std::to_string(s.parameters.size()));
+  }
+  solvers::ValidateBoundedParameters(s.parameters, where);
+  if (static_cast<int>(s.output_weights.size()) != m.num_outputs()) {
+    throw InputError(where + ": one output weight per output (" + std::to_string(m.num_outputs()) + ")");
+  }
+  if (s.substeps < 1 || s.skip < 0 || s.starts < 1 || s.max_iterations < 1 || s.threads < 1) {
+    throw InputError(where + ": substeps, starts, max_iterations and threads must be >= 1 and skip >= 0");
+  }
+  if (records.empty()) throw InputError(where + ": no record to fit");
+  for (const GreyBoxRecord& r : records) {
+    const std::string rw = where + ", record '" + r.name + "'";
+    if (!(r.sample_time > 0)) throw InputError(rw + ": the sample time must be > 0");
+    if (static_cast<int>(r.inputs.size()) != m.num_inputs()) {
+      throw InputError(rw + ": " + std::to_string(r.inputs.size()) + " inputs for the model's " +
+                       std::to_string(m.num_inputs()));
+    }
+    if (static_cast<int>(r.outputs.size()) != m.num_outputs()) {
+      throw InputError(rw + ": one measured series (or an empty one) per model output");
+    }
+    if (static_cast<int>(r.initial_state.size()) != m.num_states()) {
+      throw InputError(rw + ": one initial state (or NaN: fitted) per model state");
+    }
+    if (r.samples() <= s.skip + 1) throw InputError(rw + ": fewer samples than skip + 2");
+    for (const auto& series : r.inputs) {
+      if (static_cast<int>(series.size()) != r.samples()) throw InputError(rw + ": inputs of different lengths");
+      for (double v : series) {
+        if (!std::isfinite(v)) throw InputError(rw + ": an input sample is not finite");
+      }
+    }
+    for (const auto& series : r.outputs) {
+      if (!series.empty() && static_cast<int>(series.size()) != r.samples()) {
+        throw InputError(rw + ": an output series differs in length from the inputs");
+      }
+      for (double v : series) {
+        if (!std::isfinite(v)) throw InputError(rw + ": an output sample is not finite");
+      }
+    }
+    for (size_t i = 0; i < r.initial_state.size(); ++i) {
+      if (std::isnan(r.initial_state[i]) && s.initial_state_bounds.size() != r.initial_state.size()) {
+        throw InputError(rw + ": the initial state '" + m.signature().states[i].name +
+                         "' is fitted, but the fit gives no bounds for it");
+      }
+    }
+  }
+}
+
+double Std(const std::vector<GreyBoxRecord>& records, int j) {
+  double sum = 0, sq = 0;
+  int n = 0;
+  for (const GreyBoxRecord& r : records) {
+    for (double v : r.outputs[j]) sum += v, sq += v * v, ++n;
+  }
+  if (n < 2) return 0;
+  const double mean = sum / n;
+  return std::sqrt(std::max(0.0, sq / n - mean * mean));
+}
+
+// A random start in the bounds: log-uniform for positive finite bounds, uniform for other finite
+// ones, the start ± its scale where a bound is open.
+std::vector<double> RandomStart(const std::vector<solvers::BoundedParameter>& b, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<double> z;
+  for (const solvers::BoundedParameter& p : b) {
+    const bool finite = p.lower > -1e299 && p.upper < 1e299;
+    double v;
+    if (finite && p.lower > 0) {
+      v = std::exp(std::log(p.lower) + unit(rng) * (std::log(p.upper) - std::log(p.lower)));
+    } else if (finite) {
+      v = p.lower + unit(rng) * (p.upper - p.lower);
+    } else {
+      v = std::clamp(p.initial + p.scale * (2.0 * unit(rng) - 1.0), p.lower, p.upper);
+    }
+    z.push_back(v);
+  }
+  return z;
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> SimulateGreyBox(const GreyBoxModel& model, const std::vector<double>& parameters,
+                                                 const GreyBoxRecord& record, const std::vector<double>& x0,
+                                                 int substeps) {
+  if (static_cast<int>(parameters.size()) != model.num_parameters() || static_cast<int>(x0.size()) != model.num_states() ||
+      static_cast<int>(record.inputs.size()) != model.num_inputs() || !(record.sample_time > 0) || substeps < 1) {
+    throw InputError("grey-box model '" + model.signature().name + "': record '" + record.name +
+                     "' does not fit the model (inputs, states, parameters, sample time or substeps)");
+  }
+  std::vector<std::vector<double>> out(model.num_outputs(), std::vector<double>(record.samples()));
+  const bool ok = Run(model, parameters.data(), x0, record, substeps, [&](int k, const double* y) {
+    for (size_t j = 0; j < out.size(); ++j) out[j][k] = y[j];
+  });
+  if (!ok) throw DivergenceError("grey-box model '" + model.signature().name + "' diverged on '" + record.name + "'", 0, "");
+  return out;
+}
+
+GreyBoxFit FitGreyBox(const GreyBoxModel& model, const std::vector<GreyBoxRecord>& records,
+                      const GreyBoxFitSpec& spec) {
+  Validate(model, records, spec);
+  const auto start_time = std::chrono::steady_clock::now();
+  const GreyBoxSignature& sig = model.signature();
+  Layout layout;
+  for (const auto& p : spec.parameters) layout.values.push_back(p.initial);
+  for (int i = 0; i < model.num_parameters(); ++i) {
+    if (!spec.free[i]) continue;
+    layout.free.push_back(i);
+    layout.names.push_back(sig.parameters[i].name);
+    layout.bounds.push_back(spec.parameters[i]);
+  }
+  layout.state.resize(records.size());
+  for (size_t r = 0; r < records.size(); ++r) {
+    for (int i = 0; i < model.num_states(); ++i) {
+      if (!std::isnan(records[r].initial_state[i])) {
+        layout.state[r].push_back(-1);
+        continue;
+      }
+      layout.state[r].push_back(static_cast<int>(layout.bounds.size()));
+      solvers::BoundedParameter b = spec.initial_state_bounds[i];
+      b.name = records[r].name + "." + sig.states[i].name + "(0)";
+      layout.names.push_back(b.name);
+      layout.bounds.push_back(b);
+    }
+  }
+  if (layout.bounds.empty()) throw InputError("grey-box model '" + sig.name + "': nothing to fit (no free parameter)");
+
+  GreyBoxFit fit;
+  for (int j = 0; j < model.num_outputs(); ++j) {
+    double w = spec.output_weights[j];
+    bool measured = true;
+    for (const GreyBoxRecord& r : records) measured = measured && !r.outputs[j].empty();
+    if (std::isnan(w) || !measured) {
+      w = 0;
+    } else if (w <= 0) {
+      const double sd = Std(records, j);
+      if (!(sd > 0)) throw InputError("grey-box fit: the measured '" + sig.outputs[j].name + "' is constant: give its weight");
+      w = 1.0 / sd;
+    }
+    fit.output_weights.push_back(w);
+  }
+  std::vector<std::unique_ptr<solvers::ResidualModelOf<RecordResiduals>>> blocks;
+  solvers::LeastSquaresProblem problem;
+  problem.parameter_sets.push_back({"grey-box", layout.bounds});
+  const int nz = static_cast<int>(layout.bounds.size());
+  for (size_t r = 0; r < records.size(); ++r) {
+    RecordResiduals f{&model, &records[r], &layout, static_cast<int>(r), fit.output_weights, spec.skip, spec.substeps};
+    const int m = f.num_residuals();
+    if (m == 0) throw InputError("grey-box fit: record '" + records[r].name + "' measures none of the fitted outputs");
+    blocks.push_back(std::make_unique<solvers::ResidualModelOf<RecordResiduals>>(f, nz, m));
+    problem.blocks.push_back({records[r].name, blocks.back().get(), 0, 1.0});
+  }
+  solvers::LeastSquaresOptions lm;
+  lm.max_iterations = spec.max_iterations;
+  lm.threads = spec.threads;
+
+  std::mt19937_64 rng(spec.seed);
+  solvers::LeastSquaresResult best;
+  bool have_best = false;
+  for (int s = 0; s < spec.starts; ++s) {
+    std::vector<double> z0;
+    for (const auto& b : layout.bounds) z0.push_back(b.initial);
+    if (s > 0) {
+      // Random model parameters; the fitted initial states start where the job starts them.
+      const std::vector<double> random = RandomStart(layout.bounds, rng);
+      for (size_t f = 0; f < layout.free.size(); ++f) z0[f] = random[f];
+    }
+    for (size_t i = 0; i < z0.size(); ++i) problem.parameter_sets[0].parameters[i].initial = z0[i];
+    GreyBoxStart report;
+    report.start.assign(z0.begin(), z0.begin() + layout.free.size());
+    try {
+      solvers::LeastSquaresResult r = solvers::SolveLeastSquares(problem, lm);
+      report.final_cost = r.final_cost;
+      report.status = ToString(r.status);
+      if (!have_best || r.final_cost < best.final_cost) best = std::move(r), have_best = true;
+    } catch (const InputError& e) {
+      if (s == 0) throw;  // the job's own start must simulate
+      report.final_cost = NAN;
+      report.status = std::string("not simulable: ") + e.what();
+    }
+    fit.starts.push_back(std::move(report));
+  }
+  static_cast<solvers::SolverOutcome&>(fit) = best;
+  const std::vector<double>& z = best.parameters[0];
+  fit.parameters = layout.values;
+  for (size_t f = 0; f < layout.free.size(); ++f) fit.parameters[layout.free[f]] = z[f];
+  fit.initial_states.resize(records.size());
+  for (size_t r = 0; r < records.size(); ++r) {
+    for (int i = 0; i < model.num_states(); ++i) {
+      const int slot = layout.state[r][i];
+      fit.initial_states[r].push_back(slot >= 0 ? z[slot] : records[r].initial_state[i]);
+    }
+  }
+
+  // The Jacobian at the optimum, 4 directions per pass, for the covariance.
+  std::vector<double> jacobian, residuals;
+  for (const auto& block : blocks) {
+    const int m = block->num_residuals();
+    std::vector<double> rows(static_cast<size_t>(m) * nz);
+    std::vector<Jet> zj(nz), rj(m);
+    for (int first = 0; first < nz; first += 4) {
+      for (int i = 0; i < nz; ++i) {
+        zj[i] = Jet(z[i]);
+        if (i >= first && i < first + 4) zj[i].v[i - first] = 1.0;
+      }
+      if (!block->Evaluate(zj.data(), rj.data())) {
+        throw InputError("grey-box fit: the optimum of '" + sig.name + "' cannot be simulated again");
+      }
+      for (int k = 0; k < m; ++k) {
+        for (int i = first; i < std::min(nz, first + 4); ++i) rows[static_cast<size_t>(k) * nz + i] = rj[k].v[i - first];
+      }
+      if (first == 0) {
+        for (int k = 0; k < m; ++k) residuals.push_back(rj[k].a);
+      }
+    }
+    jacobian.insert(jacobian.end(), rows.begin(), rows.end());
+  }
+  fit.uncertainty = EstimateUncertainty(layout.names, z, jacobian, residuals);
+  for (size_t i = 0; i < z.size(); ++i) {
+    const solvers::BoundedParameter& b = layout.bounds[i];
+    const double tol = 1e-9 * std::max(1.0, std::abs(z[i]));
+    if (z[i] - b.lower <= tol || b.upper - z[i] <= tol) {
+      fit.uncertainty.warnings.push_back("'" + layout.names[i] + "' ends on its " +
+                                         (z[i] - b.lower <= tol ? "lower" : "upper") + " bound (" +
+                                         FormatNumber(z[i], 6) + "): its interval is not a confidence interval");
+    }
+  }
+  fit.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  return fit;
+}
+
+}  // namespace derrick::identification
