@@ -117,6 +117,8 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
   if (g.max_iterations < 1) gb.Fail("max_iterations", "must be >= 1");
   g.stick_threshold = gb.PositiveQuantity("stick_threshold", "rad/s", 0.1047, true);
   g.split = gb.PositiveQuantity("split", "s", 0.0, true);
+  const id::StickModel stick =
+      gb.Choice("stick", {"switch", "smooth"}, "switch") == "smooth" ? id::StickModel::kSmooth : id::StickModel::kSwitch;
 
   std::vector<std::string> law_names = gb.Strings("laws");
   if (law_names.empty()) gb.Fail("laws", "name at least one bit law");
@@ -130,7 +132,7 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
       }
       l.scaling = sc == "wob" ? id::BitLawScaling::kWob : id::BitLawScaling::kConstant;
       l.label = n + (sc == "wob" ? "*wob" : "");
-      l.model = id::MakeTorsionalRigModel(l.law, l.scaling);
+      l.model = id::MakeTorsionalRigModel(l.law, l.scaling, stick);
       g.laws.push_back(std::move(l));
     }
   }
@@ -569,28 +571,32 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
       hs.series.push_back({"model", ss, simulated[b][r][bit_torque], "lines"});
       plots.push_back(dir.Plot(hs, "greybox_hysteresis_" + e.name));
     }
-    if (!e.spikes.empty() && !e.spikes[0].segments.empty()) {
-      const io::SpikeRepairReport& sr = e.spikes[0];
-      PlotSpec sp;
-      sp.title = "Spike repair of " + sr.channel + " on " + e.name + ": " + std::to_string(sr.flagged_samples) +
-                 " flagged, " + std::to_string(sr.repaired_samples) + " samples refilled in the whole record (area kept)";
-      sp.x_label = "time [s]";
-      sp.y_label = sr.channel + " [rpm]";
-      std::vector<double> rt, rv;
-      for (const io::SpikeSegment& s : sr.segments) {
-        for (size_t k = 0; k < s.index.size(); ++k) {
-          if (s.index[k] < e.data.index.front() || s.index[k] > e.data.index.back()) continue;
-          rt.push_back(s.index[k]);
-          rv.push_back(s.original[k] * 30.0 / M_PI);
-        }
-      }
-      const std::vector<double>& top = e.data.Find(g.inputs[0]).values;
-      std::vector<double> tv(top.size());
-      for (size_t k = 0; k < top.size(); ++k) tv[k] = top[k] * 30.0 / M_PI;
-      sp.series.push_back({"repaired", e.data.index, tv});
-      if (!rt.empty()) sp.series.push_back({"raw, where repaired", rt, rv, "points"});
-      plots.push_back(dir.Plot(sp, "spikes_" + e.name));
+  }
+  // The spike repair, once per record: the deepest glitch, raw against repaired (its area kept).
+  for (const GreyBoxExperiment& e : g.experiments) {
+    if (e.spikes.empty() || e.spikes[0].segments.empty()) continue;
+    const io::SpikeRepairReport& sr = e.spikes[0];
+    const io::SpikeSegment* deepest = &sr.segments[0];
+    for (const io::SpikeSegment& s : sr.segments) {
+      if (std::abs(s.extreme) > std::abs(deepest->extreme)) deepest = &s;
     }
+    PlotSpec sp;
+    sp.title = "Spike repair of " + sr.channel + ": " + std::to_string(sr.flagged_samples) + " samples in " +
+               std::to_string(sr.segments.size()) + " glitches, " + std::to_string(sr.repaired_samples) +
+               " refilled (area kept); the deepest";
+    sp.x_label = "time [s]";
+    sp.y_label = sr.channel + " [rpm]";
+    std::vector<double> raw(deepest->original.size()), fixed(deepest->repaired.size());
+    for (size_t k = 0; k < raw.size(); ++k) raw[k] = deepest->original[k] * 30.0 / M_PI;
+    for (size_t k = 0; k < fixed.size(); ++k) fixed[k] = deepest->repaired[k] * 30.0 / M_PI;
+    sp.series.push_back({"raw", deepest->index, raw, "linespoints"});
+    sp.series.push_back({"repaired (same area)", deepest->index, fixed, "linespoints"});
+    plots.push_back(dir.Plot(sp, "spike_repair"));
+    report.Paragraph("Spike repair of '" + sr.channel + "' on the whole record: " + std::to_string(sr.flagged_samples) +
+                     " samples outside the physical range in " + std::to_string(sr.segments.size()) + " glitches, " +
+                     std::to_string(sr.repaired_samples) + " samples refilled with their area kept (" +
+                     std::to_string(sr.out_of_range) + " refills could not be kept in range).");
+    break;
   }
   summary["plots"] = dir.plot_files();
   if (!plots.empty()) report.Heading(2, "Measured against the model (law " + best + ")");

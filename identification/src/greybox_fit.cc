@@ -208,6 +208,30 @@ std::vector<std::vector<double>> SimulateGreyBox(const GreyBoxModel& model, cons
   return out;
 }
 
+std::vector<std::vector<std::vector<double>>> GreyBoxSensitivities(const GreyBoxModel& model,
+                                                                   const std::vector<double>& parameters,
+                                                                   const GreyBoxRecord& record,
+                                                                   const std::vector<double>& x0, int substeps) {
+  SimulateGreyBox(model, parameters, record, x0, substeps);  // checks the sizes, throws on divergence
+  const int np = model.num_parameters();
+  std::vector<std::vector<std::vector<double>>> out(
+      model.num_outputs(), std::vector<std::vector<double>>(record.samples(), std::vector<double>(np)));
+  std::vector<Jet> p(np), x(x0.size());
+  for (int first = 0; first < np; first += 4) {
+    for (int i = 0; i < np; ++i) {
+      p[i] = Jet(parameters[i]);
+      if (i >= first && i < first + 4) p[i].v[i - first] = 1.0;
+    }
+    for (size_t i = 0; i < x0.size(); ++i) x[i] = Jet(x0[i]);
+    Run(model, p.data(), x, record, substeps, [&](int k, const Jet* y) {
+      for (size_t j = 0; j < out.size(); ++j) {
+        for (int i = first; i < std::min(np, first + 4); ++i) out[j][k][i] = y[j].v[i - first];
+      }
+    });
+  }
+  return out;
+}
+
 GreyBoxFit FitGreyBox(const GreyBoxModel& model, const std::vector<GreyBoxRecord>& records,
                       const GreyBoxFitSpec& spec) {
   Validate(model, records, spec);
@@ -265,6 +289,10 @@ GreyBoxFit FitGreyBox(const GreyBoxModel& model, const std::vector<GreyBoxRecord
   solvers::LeastSquaresOptions lm;
   lm.max_iterations = spec.max_iterations;
   lm.threads = spec.threads;
+  // Tight, as the OE fit's: a friction law's parameters lie along curved valleys (a static excess
+  // against its decay), where LM's steps lower the cost slowly but surely.
+  lm.function_tolerance = 1e-12;
+  lm.parameter_tolerance = 1e-12;
 
   std::mt19937_64 rng(spec.seed);
   solvers::LeastSquaresResult best;
@@ -293,6 +321,7 @@ GreyBoxFit FitGreyBox(const GreyBoxModel& model, const std::vector<GreyBoxRecord
     fit.starts.push_back(std::move(report));
   }
   static_cast<solvers::SolverOutcome&>(fit) = best;
+  fit.initial_cost = best.initial_cost;
   const std::vector<double>& z = best.parameters[0];
   fit.parameters = layout.values;
   for (size_t f = 0; f < layout.free.size(); ++f) fit.parameters[layout.free[f]] = z[f];

@@ -17,10 +17,12 @@ enum Common { kInertia = 0, kStiffness, kDamping, kStickBand, kLaw };
 struct TorsionalRig {
   BitLaw law;
   BitLawScaling scaling;
+  StickModel stick;
 
   GreyBoxSignature signature() const {
     GreyBoxSignature s;
-    s.name = "torsional_rig/" + ToString(law) + (scaling == BitLawScaling::kWob ? "*wob" : "");
+    s.name = "torsional_rig/" + ToString(law) + (scaling == BitLawScaling::kWob ? "*wob" : "") +
+             (stick == StickModel::kSmooth ? "~smooth" : "");
     s.states = {{"twist", "rad", "φ_top − φ_bit"}, {"bit_speed", "rad/s", "ω_b"}};
     s.inputs = {{"top_speed", "rad/s", "the measured top (motor-side) speed, prescribed"},
                 {"wob", "N", "the weight on bit (scales the friction levels with scaling = \"wob\")"}};
@@ -31,7 +33,9 @@ struct TorsionalRig {
     s.parameters = {{"inertia", "kg.m2", "J, the bit-end inertia"},
                     {"stiffness", "N.m/rad", "k, the string's torsional stiffness"},
                     {"damping", "N.m.s/rad", "c, the string's internal damping"},
-                    {"stick_band", "rad/s", "D_w, the stick band of (3.57)"}};
+                    {"stick_band", "rad/s",
+                     stick == StickModel::kSmooth ? "ε of the tanh(ω/ε) that replaces the stick"
+                                                  : "D_w, the stick band of (3.57)"}};
     if (law != BitLaw::kCoulombViscous) {
       s.parameters.push_back({"static_excess" + per, level,
                               wob ? "(μ_s − μ_c)·R_b: the static level's excess per newton of weight on bit"
@@ -63,7 +67,20 @@ struct TorsionalRig {
     const T stat = law == BitLaw::kCoulombViscous ? tc : ts;
     applied = p[kStiffness] * theta + p[kDamping] * (T(u[0]) - wb);
     T dry;
-    if (std::abs(ValueOf(wb)) < ValueOf(p[kStickBand])) {
+    if (stick == StickModel::kSmooth) {
+      // The sliding law through zero speed, tanh(ω/ε) for the sign: smooth, so the simulation's
+      // derivatives include what the switch's event times would carry.
+      using std::exp;
+      using std::tanh;
+      T level = tc;
+      if (law == BitLaw::kKarnopp) level = tc + (stat - tc) * exp(-shape_parameter * Abs(wb));
+      if (law == BitLaw::kStribeck) {
+        const T v = wb / shape_parameter;
+        level = tc + (stat - tc) * exp(-v * v);
+      }
+      if (law == BitLaw::kCoulomb) level = tc;  // no static excess without a stick phase to hold it
+      dry = level * tanh(wb / p[kStickBand]);
+    } else if (std::abs(ValueOf(wb)) < ValueOf(p[kStickBand])) {
       const T net = applied - cb * wb;  // (3.58): every torque on the bit but its own friction
       dry = std::abs(ValueOf(net)) <= ValueOf(stat) ? net : stat * Sign(net);
     } else {
@@ -116,8 +133,8 @@ std::string ToString(BitLaw law) {
   return "?";
 }
 
-std::unique_ptr<GreyBoxModel> MakeTorsionalRigModel(BitLaw law, BitLawScaling scaling) {
-  return std::make_unique<GreyBoxModelOf<TorsionalRig>>(TorsionalRig{law, scaling});
+std::unique_ptr<GreyBoxModel> MakeTorsionalRigModel(BitLaw law, BitLawScaling scaling, StickModel stick) {
+  return std::make_unique<GreyBoxModelOf<TorsionalRig>>(TorsionalRig{law, scaling, stick});
 }
 
 }  // namespace derrick::identification

@@ -106,33 +106,60 @@ SpikeRepairReport RepairSpikes(std::vector<double>& x, const SpikeRepairOptions&
       merged.push_back(r);
     }
   }
-  for (size_t s = 0; s < merged.size(); ++s) {
-    Run& r = merged[s];
-    // Widen symmetrically until the fill stays in range, never into a neighbour's segment.
-    const int floor_a = s > 0 ? merged[s - 1].b + 1 : 0;
-    const int ceil_b = s + 1 < merged.size() ? merged[s + 1].a - 1 : n - 1;
+  auto in_range = [&](const std::vector<double>& f) {
+    for (double v : f) {
+      if (v < o.below || v > o.above) return false;
+    }
+    return true;
+  };
+  // Widen each segment symmetrically until its fill stays in range; a segment that reaches its
+  // neighbour absorbs it (the neighbour's fill already has its area, so the union's sum is still
+  // the raw one).
+  const std::vector<double> raw = x;
+  std::vector<Run> done;
+  std::vector<bool> done_in_range;
+  for (size_t next = 0; next < merged.size();) {
+    Run r = merged[next++];
     std::vector<double> fill = AreaPreservingFill(x, r.a, r.b);
-    auto in_range = [&](const std::vector<double>& f) {
-      for (double v : f) {
-        if (v < o.below || v > o.above) return false;
+    while (!in_range(fill) && r.b - r.a + 1 < o.max_spread) {
+      const bool left = r.a > 0, right = r.b + 1 < n;
+      if (!left && !right) break;
+      if (left) {
+        --r.a;
+        if (!done.empty() && r.a <= done.back().b) {
+          r.a = done.back().a;
+          r.first = done.back().first;
+          done.pop_back();
+          done_in_range.pop_back();
+        }
       }
-      return true;
-    };
-    while (!in_range(fill) && r.b - r.a + 1 < o.max_spread && (r.a > floor_a || r.b < ceil_b)) {
-      if (r.a > floor_a) --r.a;
-      if (r.b < ceil_b) ++r.b;
+      if (right) {
+        ++r.b;
+        if (next < merged.size() && r.b >= merged[next].a) {
+          r.b = std::max(r.b, merged[next].b);
+          r.last = merged[next].last;
+          ++next;
+        }
+      }
       fill = AreaPreservingFill(x, r.a, r.b);
     }
-    if (!in_range(fill)) ++report.out_of_range;
-    SpikeSegment seg{r.a, r.b, r.first, r.last, 0.0, std::vector<double>(x.begin() + r.a, x.begin() + r.b + 1), {}};
+    std::copy(fill.begin(), fill.end(), x.begin() + r.a);
+    done.push_back(r);
+    done_in_range.push_back(in_range(fill));
+  }
+  for (size_t i = 0; i < done.size(); ++i) {
+    const Run& r = done[i];
+    SpikeSegment seg{r.a, r.b, r.first, r.last, 0.0,
+                     std::vector<double>(raw.begin() + r.a, raw.begin() + r.b + 1),
+                     std::vector<double>(x.begin() + r.a, x.begin() + r.b + 1), {}};
     double worst = -1;
     for (int k = r.first; k <= r.last; ++k) {
-      const double d = std::abs(x[k] - fill[k - r.a]);
-      if (d > worst) worst = d, seg.extreme = x[k];
+      const double d = std::abs(raw[k] - x[k]);
+      if (d > worst) worst = d, seg.extreme = raw[k];
     }
-    std::copy(fill.begin(), fill.end(), x.begin() + r.a);
     report.repaired_samples += r.b - r.a + 1;
-    report.segments.push_back(seg);
+    report.out_of_range += done_in_range[i] ? 0 : 1;
+    report.segments.push_back(std::move(seg));
   }
   return report;
 }

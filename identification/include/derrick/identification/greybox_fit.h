@@ -63,6 +63,7 @@ struct GreyBoxFit : solvers::SolverOutcome {
   ParameterUncertainty uncertainty;                 ///< of the free parameters (and fitted states)
   std::vector<GreyBoxStart> starts;
   std::vector<double> output_weights;               ///< as used, per output
+  double initial_cost = 0;                          ///< at the best start
   double wall_s = 0;
 };
 
@@ -72,6 +73,13 @@ struct GreyBoxFit : solvers::SolverOutcome {
 std::vector<std::vector<double>> SimulateGreyBox(const GreyBoxModel& model, const std::vector<double>& parameters,
                                                  const GreyBoxRecord& record, const std::vector<double>& x0,
                                                  int substeps);
+
+/// The sensitivities of the free run to the parameters, by Jets through the simulation:
+/// [output][sample][parameter] = ∂ŷ_j(k)/∂p_i (x0 held fixed).
+std::vector<std::vector<std::vector<double>>> GreyBoxSensitivities(const GreyBoxModel& model,
+                                                                   const std::vector<double>& parameters,
+                                                                   const GreyBoxRecord& record,
+                                                                   const std::vector<double>& x0, int substeps);
 
 /// Fits the free parameters (and the initial states the records leave NaN). Throws InputError for
 /// inconsistent sizes, bounds, or a start at which a record cannot be simulated.

@@ -34,12 +34,18 @@ namespace derrick::identification {
 
 enum class BitLaw { kKarnopp, kCoulomb, kCoulombViscous, kStribeck };
 enum class BitLawScaling { kConstant, kWob };
+/// kSwitch: Karnopp's stick band (3.57), as the thesis simulates it. kSmooth: no stick phase, the
+/// sliding level times tanh(ω_b/ε) with ε the stick_band parameter (a regularised law: its
+/// simulation is differentiable everywhere, which the switch's is not at its event times; it is
+/// stiff, ω-wise slope T_s/ε, and needs a small enough step).
+enum class StickModel { kSwitch, kSmooth };
 
 /// "karnopp", "coulomb", "coulomb_viscous", "stribeck"; throws InputError for another name.
 BitLaw ParseBitLaw(const std::string& name);
 std::string ToString(BitLaw law);
 
 /// The model with the given law and scaling of its levels.
-std::unique_ptr<GreyBoxModel> MakeTorsionalRigModel(BitLaw law, BitLawScaling scaling);
+std::unique_ptr<GreyBoxModel> MakeTorsionalRigModel(BitLaw law, BitLawScaling scaling,
+                                                     StickModel stick = StickModel::kSwitch);
 
 }  // namespace derrick::identification

@@ -42,6 +42,7 @@ struct SpikeSegment {
   int run_first = 0, run_last = 0;
   double extreme = 0.0;  ///< the flagged value farthest from the fill, SI
   std::vector<double> original;  ///< rows [first, last] before the repair
+  std::vector<double> repaired;  ///< and after it
   std::vector<double> index;     ///< their index values (the Dataset overload; empty otherwise)
 };
 
