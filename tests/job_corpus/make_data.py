@@ -17,6 +17,43 @@ def write(name, text, mode="w"):
         f.write(text)
 
 
+# --- a stick-slip rig record (identify's [greybox]): top speed, bit speed, torque on bit, WOB ---
+def rig_rows(n=1000, ts=1e-3):
+    """The torsional rig model with Karnopp's law (identification/torsional_rig_model.h), Euler at
+    ts/20, sampled every ts: J = 3e-3, k = 1, c = 1e-3, Ts = 2.5, Tc = 1.0, decay 0.3, band 0.05."""
+    J, k, c, ts_, tc, g, band = 3e-3, 1.0, 1e-3, 2.5, 1.0, 0.3, 0.05
+    theta, wb = 2.0, 6.0
+    h = ts / 20.0
+    rows = []
+    for i in range(n):
+        t = i * ts
+        top = 6.0 + 0.3 * math.sin(9.0 * t)
+        applied = k * theta + c * (top - wb)
+        if abs(wb) < band:
+            dry = applied if abs(applied) <= ts_ else math.copysign(ts_, applied)
+        else:
+            dry = (tc + (ts_ - tc) * math.exp(-g * abs(wb))) * math.copysign(1.0, wb)
+        rows.append((t, top, wb, dry, 500.0))
+        for _ in range(20):
+            tt = t
+            top = 6.0 + 0.3 * math.sin(9.0 * tt)
+            applied = k * theta + c * (top - wb)
+            if abs(wb) < band:
+                dry = applied if abs(applied) <= ts_ else math.copysign(ts_, applied)
+            else:
+                dry = (tc + (ts_ - tc) * math.exp(-g * abs(wb))) * math.copysign(1.0, wb)
+            theta += h * (top - wb)
+            wb += h * (applied - dry) / J
+    return rows
+
+
+RIG_HEADER = "time [s],top_speed [rad/s],bit_speed [rad/s],tob [N.m],wob [N]\n"
+
+
+def rig_csv(rows):
+    return RIG_HEADER + "".join("%.3f,%.6f,%.6f,%.6f,%.3f\n" % r for r in rows)
+
+
 # --- drilling logs (fit-rop): depth, WOB, RPM, ROP --------------------------------------------
 def rop_rows(n=200):
     rng = random.Random(13)
@@ -142,6 +179,9 @@ def main():
     write("identify_log.mat", mat, "wb")
     write("identify_truncated.mat", mat[: len(mat) // 3], "wb")
     write("identify_not_a_mat.mat", "this is a text file, not a MAT file\n")
+
+    rig = rig_rows()
+    write("greybox_rig.csv", rig_csv(rig))
 
     # A signal for simulate's { type = "csv" } input, and one with text where a number belongs.
     sig = "time [s],rpm [rpm]\n" + "".join("%.3f,%.3f\n" % (0.01 * k, 6.0 * min(1.0, k / 3.0)) for k in range(6))
