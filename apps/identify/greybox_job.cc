@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "derrick/identification/expression_model.h"
 #include "derrick/identification/greybox_fit.h"
 #include "derrick/identification/limit_cycle.h"
 #include "derrick/identification/torsional_rig_model.h"
@@ -40,13 +41,14 @@ struct StateSpec {
 
 struct GreyBoxExperiment {
   std::string name, role;
+  std::map<std::string, std::string> channels;  ///< this experiment's column for a model quantity
   io::Dataset data;
   std::vector<io::SpikeRepairReport> spikes;
 };
 
 struct LawSpec {
-  id::BitLaw law;
-  id::BitLawScaling scaling;
+  id::BitLaw law = id::BitLaw::kKarnopp;  ///< the torsional rig's (unused by an expression model)
+  id::BitLawScaling scaling = id::BitLawScaling::kConstant;
   std::string label;  ///< "stribeck", "stribeck*wob"
   std::unique_ptr<id::GreyBoxModel> model;
   std::vector<BoundedParameter> parameters;
@@ -90,36 +92,16 @@ std::pair<BoundedParameter, bool> ReadParameter(const JobTable& params, const id
   return {b, true};
 }
 
-GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
-  const JobTable root = job.root();
-  GreyBoxJob g;
-  g.name = ReadFileSafeName(root, "name");
-  g.description = root.String("description", "");
-  const JobTable gb = root.Table("greybox");
-  gb.Choice("model", {"torsional_rig"}, "torsional_rig");
-  std::vector<std::string> scalings = gb.Has("scalings") ? gb.Strings("scalings") : std::vector<std::string>{"constant"};
+// The torsional rig with every law of `laws` under every scaling of `scalings`.
+void ReadRigLaws(const JobTable& gb, GreyBoxJob& g) {
+  const std::vector<std::string> scalings =
+      gb.Has("scalings") ? gb.Strings("scalings") : std::vector<std::string>{"constant"};
   if (scalings.empty()) gb.Fail("scalings", "name at least one: \"constant\", \"wob\"");
-  bool needs_wob = false;
   for (const std::string& sc : scalings) {
     if (sc != "constant" && sc != "wob") gb.Fail("scalings", "expected \"constant\" or \"wob\", got \"" + sc + "\"");
-    needs_wob = needs_wob || sc == "wob";
   }
-  g.substeps = static_cast<int>(gb.Integer("substeps", 1));
-  g.skip = static_cast<int>(gb.Integer("skip", 0));
-  g.init_samples = static_cast<int>(gb.Integer("init_samples", 0));
-  g.starts = static_cast<int>(gb.Integer("starts", 1));
-  g.seed = static_cast<std::uint64_t>(gb.Integer("seed", 1));
-  g.max_iterations = static_cast<int>(gb.Integer("max_iterations", 100));
-  if (g.substeps < 1 || g.substeps > 1000) gb.Fail("substeps", "must be in 1 ... 1000");
-  if (g.skip < 0) gb.Fail("skip", "must be >= 0");
-  if (g.init_samples < 0) gb.Fail("init_samples", "must be >= 0");
-  if (g.starts < 1 || g.starts > 1000) gb.Fail("starts", "must be in 1 ... 1000");
-  if (g.max_iterations < 1) gb.Fail("max_iterations", "must be >= 1");
-  g.stick_threshold = gb.PositiveQuantity("stick_threshold", "rad/s", 0.1047, true);
-  g.split = gb.PositiveQuantity("split", "s", 0.0, true);
   const id::StickModel stick =
       gb.Choice("stick", {"switch", "smooth"}, "switch") == "smooth" ? id::StickModel::kSmooth : id::StickModel::kSwitch;
-
   std::vector<std::string> law_names = gb.Strings("laws");
   if (law_names.empty()) gb.Fail("laws", "name at least one bit law");
   for (const std::string& sc : scalings) {
@@ -135,6 +117,75 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
       l.model = id::MakeTorsionalRigModel(l.law, l.scaling, stick);
       g.laws.push_back(std::move(l));
     }
+  }
+}
+
+// A model written in the job: states are the keys of [greybox.equations] (their derivatives),
+// inputs and outputs the keys of inputs and outputs (mapped to channels), parameters the keys of
+// [greybox.parameters], in file order; [greybox.output_equations] gives each output; units = {...}.
+LawSpec ReadExpressionModel(const JobTable& gb) {
+  id::ExpressionModelSpec spec;
+  spec.name = "expression";
+  const JobTable eq = gb.Table("equations");
+  const JobTable out_eq = gb.Table("output_equations");
+  const std::optional<JobTable> units = gb.OptionalTable("units");
+  auto quantity = [&](const std::string& name, const std::string& meaning) {
+    return id::GreyBoxQuantity{name, units && units->Has(name) ? units->String(name) : "", meaning};
+  };
+  for (const std::string& k : eq.Keys()) {
+    spec.states.push_back(quantity(k, "state"));
+    spec.derivatives.push_back(eq.String(k));
+  }
+  for (const std::string& k : gb.Table("inputs").Keys()) spec.inputs.push_back(quantity(k, "input"));
+  for (const std::string& k : gb.Table("parameters").Keys()) spec.parameters.push_back(quantity(k, "parameter"));
+  for (const std::string& k : gb.Table("outputs").Keys()) {
+    spec.outputs.push_back(quantity(k, "output"));
+    if (!out_eq.Has(k)) out_eq.Fail({}, "give the expression of the output '" + k + "'");
+    spec.output_expressions.push_back(out_eq.String(k));
+  }
+  if (spec.states.empty()) eq.Fail({}, "declare at least one state: name = \"its derivative\"");
+  LawSpec l;
+  l.label = "expression";
+  try {
+    id::ExpressionSymbols(spec);
+  } catch (const id::ExpressionError& e) {
+    gb.Fail("parameters", e.what());
+  }
+  try {
+    l.model = id::MakeExpressionModel(spec);
+  } catch (const id::ExpressionModelError& e) {
+    const JobTable& t = e.output() ? out_eq : eq;
+    const std::string key = e.output() ? spec.outputs[e.index()].name : spec.states[e.index()].name;
+    const std::string& text = e.output() ? spec.output_expressions[e.index()] : spec.derivatives[e.index()];
+    t.Fail(key, "column " + std::to_string(e.column()) + " of \"" + text + "\": " + e.what());
+  }
+  return l;
+}
+
+GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
+  const JobTable root = job.root();
+  GreyBoxJob g;
+  g.name = ReadFileSafeName(root, "name");
+  g.description = root.String("description", "");
+  const JobTable gb = root.Table("greybox");
+  const bool expression = gb.Choice("model", {"torsional_rig", "expression"}, "torsional_rig") == "expression";
+  g.substeps = static_cast<int>(gb.Integer("substeps", 1));
+  g.skip = static_cast<int>(gb.Integer("skip", 0));
+  g.init_samples = static_cast<int>(gb.Integer("init_samples", 0));
+  g.starts = static_cast<int>(gb.Integer("starts", 1));
+  g.seed = static_cast<std::uint64_t>(gb.Integer("seed", 1));
+  g.max_iterations = static_cast<int>(gb.Integer("max_iterations", 100));
+  if (g.substeps < 1 || g.substeps > 1000) gb.Fail("substeps", "must be in 1 ... 1000");
+  if (g.skip < 0) gb.Fail("skip", "must be >= 0");
+  if (g.init_samples < 0) gb.Fail("init_samples", "must be >= 0");
+  if (g.starts < 1 || g.starts > 1000) gb.Fail("starts", "must be in 1 ... 1000");
+  if (g.max_iterations < 1) gb.Fail("max_iterations", "must be >= 1");
+  g.stick_threshold = gb.PositiveQuantity("stick_threshold", "rad/s", 0.1047, true);
+  g.split = gb.PositiveQuantity("split", "s", 0.0, true);
+  if (expression) {
+    g.laws.push_back(ReadExpressionModel(gb));
+  } else {
+    ReadRigLaws(gb, g);
   }
   const id::GreyBoxSignature& sig = g.laws.front().model->signature();
   const JobTable params = gb.Table("parameters");
@@ -152,7 +203,9 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
 
   const JobTable in = gb.Table("inputs");
   for (const id::GreyBoxQuantity& q : sig.inputs) g.inputs.push_back(in.String(q.name, ""));
-  if (g.inputs[0].empty()) in.Fail("top_speed", "map the model's top_speed to a channel of the data");
+  if (!expression && g.inputs[0].empty()) in.Fail("top_speed", "map the model's top_speed to a channel of the data");
+  bool needs_wob = false;
+  for (const LawSpec& l : g.laws) needs_wob = needs_wob || (!expression && l.scaling == id::BitLawScaling::kWob);
   if (needs_wob && g.inputs[1].empty()) in.Fail("wob", "the scaling \"wob\" needs the weight on bit: map it to a channel");
   const JobTable out = gb.Table("outputs");
   const std::optional<JobTable> noise = gb.OptionalTable("noise");
@@ -164,7 +217,7 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
     any_output = any_output || !m.channel.empty();
     g.outputs.push_back(m);
   }
-  if (!any_output) out.Fail({}, "map at least one model output (bit_speed, bit_torque) to a measured channel");
+  if (!any_output) out.Fail({}, "map at least one model output to a measured channel");
 
   const JobTable states = gb.Table("initial_state");
   const std::optional<JobTable> bounds = gb.OptionalTable("initial_state_bounds");
@@ -197,16 +250,29 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
     e.name = ReadFileSafeName(t, "name");
     e.role = t.Choice("role", {"estimation", "validation"}, "estimation");
     e.data = LoadDataset(t);
+    // channels = {u = "uVal"}: this record names a model quantity's column otherwise than the job's map.
+    const std::optional<JobTable> own = t.OptionalTable("channels");
+    if (own) {
+      for (const std::string& k : own->Keys()) {
+        if (id::GreyBoxSignature::IndexOf(sig.inputs, k) < 0 && id::GreyBoxSignature::IndexOf(sig.outputs, k) < 0) {
+          own->Fail(k, "is not an input or output of the model");
+        }
+        e.channels[k] = own->String(k);
+      }
+    }
     std::vector<std::string> used;
     for (size_t i = 0; i < g.inputs.size(); ++i) {
-      if (g.inputs[i].empty()) continue;
-      UseChannel(in, sig.inputs[i].name, g.inputs[i], e.data, sig.inputs[i].unit);
-      used.push_back(g.inputs[i]);
+      const std::string& c = e.channels.count(sig.inputs[i].name) ? e.channels[sig.inputs[i].name] : g.inputs[i];
+      if (c.empty()) continue;
+      UseChannel(own && e.channels.count(sig.inputs[i].name) ? *own : in, sig.inputs[i].name, c, e.data, sig.inputs[i].unit);
+      used.push_back(c);
     }
     for (size_t j = 0; j < g.outputs.size(); ++j) {
       if (g.outputs[j].channel.empty()) continue;
-      UseChannel(out, sig.outputs[j].name, g.outputs[j].channel, e.data, sig.outputs[j].unit);
-      used.push_back(g.outputs[j].channel);
+      const std::string& c = e.channels.count(sig.outputs[j].name) ? e.channels[sig.outputs[j].name] : g.outputs[j].channel;
+      UseChannel(own && e.channels.count(sig.outputs[j].name) ? *own : out, sig.outputs[j].name, c, e.data,
+                 sig.outputs[j].unit);
+      used.push_back(c);
     }
     e.spikes = PrepareDataset(t, e.data, used);
     if (static_cast<int>(e.data.rows()) < std::max(g.skip, g.init_samples) + 10) {
@@ -229,13 +295,19 @@ id::GreyBoxRecord RecordOf(const GreyBoxJob& g, const GreyBoxExperiment& e) {
   id::GreyBoxRecord r;
   r.name = e.name;
   r.sample_time = e.data.sample_time;
-  for (const std::string& c : g.inputs) {
+  const id::GreyBoxSignature& sig = g.laws.front().model->signature();
+  auto column = [&](const std::string& quantity, const std::string& mapped) {
+    const auto it = e.channels.find(quantity);
+    return it != e.channels.end() ? it->second : mapped;
+  };
+  for (size_t i = 0; i < g.inputs.size(); ++i) {
+    const std::string c = column(sig.inputs[i].name, g.inputs[i]);
     r.inputs.push_back(c.empty() ? std::vector<double>(e.data.rows(), 0.0) : e.data.Find(c).values);
   }
-  for (const OutputMap& m : g.outputs) {
-    r.outputs.push_back(m.channel.empty() ? std::vector<double>{} : e.data.Find(m.channel).values);
+  for (size_t j = 0; j < g.outputs.size(); ++j) {
+    r.outputs.push_back(g.outputs[j].channel.empty() ? std::vector<double>{}
+                                                     : e.data.Find(column(sig.outputs[j].name, g.outputs[j].channel)).values);
   }
-  const id::GreyBoxSignature& sig = g.laws.front().model->signature();
   for (size_t i = 0; i < g.states.size(); ++i) {
     const StateSpec& s = g.states[i];
     if (s.how == StateSpec::How::kValue) r.initial_state.push_back(s.value);
@@ -331,6 +403,15 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
   const id::GreyBoxSignature& sig = g.laws.front().model->signature();
   const int bit_speed = id::GreyBoxSignature::IndexOf(sig.outputs, "bit_speed");
   const int bit_torque = id::GreyBoxSignature::IndexOf(sig.outputs, "bit_torque");
+  // The measured outputs; the first is the one laws are ranked and plotted by.
+  std::vector<int> measured;
+  for (size_t j = 0; j < g.outputs.size(); ++j) {
+    if (!g.outputs[j].channel.empty()) measured.push_back(static_cast<int>(j));
+  }
+  const int lead = measured.front();
+  // Speeds are shown in rpm, as a drilling engineer reads them.
+  auto display = [&](int j) { return sig.outputs[j].unit == "rad/s" ? 30.0 / M_PI : 1.0; };
+  auto display_unit = [&](int j) { return sig.outputs[j].unit == "rad/s" ? std::string("rpm") : sig.outputs[j].unit; };
 
   nlohmann::json exp_json = nlohmann::json::array();
   std::vector<id::GreyBoxRecord> records, estimation;
@@ -356,16 +437,25 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
   ReportBuilder report;
   report.Heading(1, "Grey-box identification: " + g.name);
   if (!g.description.empty()) report.Paragraph(g.description);
-  report.Paragraph("Model: " + sig.name.substr(0, sig.name.find('/')) +
-                   ", a torsional string driven by the measured top speed, with each bit law fitted on the "
-                   "estimation experiments by simulation error (free run, RK4 with " + std::to_string(g.substeps) +
-                   " steps per sample) and validated free-run on every experiment.");
+  const bool rig = sig.name.rfind("torsional_rig", 0) == 0;
+  report.Paragraph(std::string(rig ? "Model: the torsional rig, a string driven by the measured top speed, with each bit law"
+                                   : "Model: the job's own equations") +
+                   " fitted on the estimation experiments by simulation error (free run, RK4 with " +
+                   std::to_string(g.substeps) + " steps per sample) and validated free-run on every experiment.");
 
   nlohmann::json laws_json = nlohmann::json::array(), models_json = nlohmann::json::array();
   std::vector<std::vector<std::string>> table, cycles_table, parameter_rows;
   std::vector<std::string> headers = {"law", "free parameters", "cost", "AIC", "status"};
-  for (const GreyBoxExperiment& e : g.experiments) headers.push_back("bit-speed fit % " + e.name + " (" + e.role + ")");
-  for (const GreyBoxExperiment& e : g.experiments) headers.push_back("TOB RMS [N.m] " + e.name);
+  for (int j : measured) {
+    for (const GreyBoxExperiment& e : g.experiments) {
+      headers.push_back(sig.outputs[j].name + " fit % " + e.name + " (" + e.role + ")");
+    }
+  }
+  for (int j : measured) {
+    for (const GreyBoxExperiment& e : g.experiments) {
+      headers.push_back(sig.outputs[j].name + " RMS [" + sig.outputs[j].unit + "] " + e.name);
+    }
+  }
   int best_law = -1;
   double best_validation = -INFINITY;
   std::vector<std::vector<std::vector<std::vector<double>>>> simulated(g.laws.size());  // [law][record][output][k]
@@ -394,7 +484,8 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
     const double aic = n * std::log(fit.final_cost / n) + 2.0 * fit.uncertainty.values.size();
     std::vector<std::string> row = {l.label, std::to_string(free), FormatNumber(fit.final_cost, 5),
                                     FormatNumber(aic, 6), ToString(fit.status)};
-    std::vector<std::string> tob_cells;
+    // [measured output][experiment] cells of the table.
+    std::vector<std::vector<std::string>> fit_cells(measured.size()), rms_cells(measured.size());
     nlohmann::json per = nlohmann::json::array();
     double validation_sum = 0;
     int validation_count = 0;
@@ -413,8 +504,7 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
         y = id::SimulateGreyBox(*l.model, fit.parameters, records[r], x0, g.substeps);
       } catch (const DivergenceError& d) {
         pe["diverged"] = d.what();
-        row.push_back("diverged");
-        tob_cells.push_back("diverged");
+        for (size_t m = 0; m < measured.size(); ++m) fit_cells[m].push_back("diverged"), rms_cells[m].push_back("diverged");
         per.push_back(pe);
         simulated[li].push_back({});
         continue;
@@ -429,10 +519,13 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
                                         {"unit", sig.outputs[j].unit}};
       }
       pe["outputs"] = outputs;
+      for (size_t m = 0; m < measured.size(); ++m) {
+        const int j = measured[m];
+        fit_cells[m].push_back(FormatNumber(id::FitPercent(records[r].outputs[j], y[j], skip), 4));
+        rms_cells[m].push_back(FormatNumber(id::RmsError(records[r].outputs[j], y[j], skip), 4));
+      }
+      if (e.role == "validation") validation_sum += id::FitPercent(records[r].outputs[lead], y[lead], skip), ++validation_count;
       if (bit_speed >= 0 && !g.outputs[bit_speed].channel.empty()) {
-        const double f = id::FitPercent(records[r].outputs[bit_speed], y[bit_speed], skip);
-        row.push_back(FormatNumber(f, 4));
-        if (e.role == "validation") validation_sum += f, ++validation_count;
         const id::LimitCycleStats m = id::MeasureLimitCycle(records[r].outputs[bit_speed], e.data.sample_time,
                                                             g.stick_threshold, skip);
         const id::LimitCycleStats s = id::MeasureLimitCycle(y[bit_speed], e.data.sample_time, g.stick_threshold, skip);
@@ -441,16 +534,12 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
         cycles_table.push_back({l.label, e.name, FormatNumber(m.period_s, 4), FormatNumber(s.period_s, 4),
                                 FormatNumber(m.stick_fraction, 3), FormatNumber(s.stick_fraction, 3), Rpm(m.mean_peak),
                                 Rpm(s.mean_peak)});
-      } else {
-        row.push_back("-");
       }
-      tob_cells.push_back(bit_torque >= 0 && !g.outputs[bit_torque].channel.empty()
-                              ? FormatNumber(id::RmsError(records[r].outputs[bit_torque], y[bit_torque], skip), 4)
-                              : "-");
       per.push_back(pe);
       simulated[li].push_back(std::move(y));
     }
-    row.insert(row.end(), tob_cells.begin(), tob_cells.end());
+    for (const auto& c : fit_cells) row.insert(row.end(), c.begin(), c.end());
+    for (const auto& c : rms_cells) row.insert(row.end(), c.begin(), c.end());
     table.push_back(row);
     const double mean_validation = validation_count > 0 ? validation_sum / validation_count : -INFINITY;
     if (mean_validation > best_validation || best_law < 0) best_validation = mean_validation, best_law = static_cast<int>(li);
@@ -493,9 +582,20 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
                          {"experiments", per}};
     for (const id::GreyBoxStart& s : fit.starts) lj["starts"].push_back({{"start", s.start}, {"final_cost", s.final_cost}, {"status", s.status}});
     laws_json.push_back(lj);
-    nlohmann::json mj = {{"name", ls.name}, {"type", "greybox"}, {"model", "torsional_rig"}, {"law", id::ToString(l.law)},
-                         {"scaling", l.scaling == id::BitLawScaling::kWob ? "wob" : "constant"},
-                         {"parameters", params}};
+    nlohmann::json mj = {{"name", ls.name}, {"type", "greybox"}, {"parameters", params}};
+    if (ls.name == "expression") {
+      mj["model"] = "expression";
+      const JobTable gb = job.root().Table("greybox");
+      nlohmann::json eq = nlohmann::json::object(), oeq = nlohmann::json::object();
+      for (const auto& q : ls.states) eq[q.name] = gb.Table("equations").String(q.name);
+      for (const auto& q : ls.outputs) oeq[q.name] = gb.Table("output_equations").String(q.name);
+      mj["equations"] = eq;
+      mj["output_equations"] = oeq;
+    } else {
+      mj["model"] = "torsional_rig";
+      mj["law"] = id::ToString(l.law);
+      mj["scaling"] = l.scaling == id::BitLawScaling::kWob ? "wob" : "constant";
+    }
     models_json.push_back(mj);
   }
   progress.Finish(std::to_string(g.laws.size()) + " laws");
@@ -505,9 +605,11 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
   report.Heading(2, "Every law, side by side (free run; best by mean validation fit: " +
                         g.laws[best_law].label + ")")
       .Table(headers, table);
-  report.Paragraph("Fit % is MATLAB compare's 100·(1 − ‖y − ŷ‖/‖y − ȳ‖) of the bit speed, after skip (estimation) or "
-                   "init_samples (validation, whose initial twist is estimated on them). AIC = N·ln(cost/N) + 2·p "
-                   "over the estimation residuals.");
+  report.Paragraph("Fit % is MATLAB compare's 100·(1 − ‖y − ŷ‖/‖y − ȳ‖), RMS the root-mean-square error, after skip "
+                   "(a whole estimation record, from its fitted initial state) or init_samples (a validation or split "
+                   "record, whose fitted-kind initial states are estimated on them). Laws are ranked by the mean "
+                   "validation fit of '" + sig.outputs[lead].name + "'. AIC = N·ln(cost/N) + 2·p over the estimation "
+                   "residuals (p: the free parameters and fitted initial states).");
   report.Heading(2, "Parameters with their 95 % intervals (linearised: s²·(JᵀJ)⁻¹)")
       .Table({"law", "parameter", "value", "standard deviation", "95 % interval"}, parameter_rows);
   for (const nlohmann::json& lj : laws_json) {
@@ -538,31 +640,33 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
       if (!g.outputs[j].channel.empty()) columns.push_back({"measured_" + sig.outputs[j].name, sig.outputs[j].unit, records[r].outputs[j]});
     }
     WriteCsv(dir.PathFor("greybox_" + e.name + ".csv"), columns);
-    if (simulated[b][r].empty() || bit_speed < 0 || g.outputs[bit_speed].channel.empty()) continue;
-    const std::vector<double>& meas = records[r].outputs[bit_speed];
-    const std::vector<double>& sim = simulated[b][r][bit_speed];
+    if (simulated[b][r].empty()) continue;
+    const std::vector<double>& meas = records[r].outputs[lead];
+    const std::vector<double>& sim = simulated[b][r][lead];
     std::vector<double> tm(meas.size()), ms(meas.size()), ss(meas.size()), err(meas.size());
     for (size_t k = 0; k < meas.size(); ++k) {
       tm[k] = e.data.index[k];
-      ms[k] = meas[k] * 30.0 / M_PI;
-      ss[k] = sim[k] * 30.0 / M_PI;
+      ms[k] = meas[k] * display(lead);
+      ss[k] = sim[k] * display(lead);
       err[k] = ms[k] - ss[k];
     }
     const int skip = e.role == "estimation" && SplitRecord(g, records[r]).size() == 1 ? g.skip : g.init_samples;
     PlotSpec ps;
-    ps.title = "Bit speed on " + e.name + " (" + e.role + "), law " + best + ": fit " +
-               FormatNumber(id::FitPercent(meas, sim, skip), 4) + " %";
+    const std::string unit = display_unit(lead);
+    ps.title = sig.outputs[lead].name + " on " + e.name + " (" + e.role + "), " + best + ": fit " +
+               FormatNumber(id::FitPercent(meas, sim, skip), 4) + " %, RMS " +
+               FormatNumber(id::RmsError(meas, sim, skip) * display(lead), 4) + " " + unit;
     ps.x_label = "time [s]";
-    ps.y_label = "bit speed [rpm]";
-    ps.y2_label = "error, measured - model [rpm]";
+    ps.y_label = sig.outputs[lead].name + " [" + unit + "]";
+    ps.y2_label = "error, measured - model [" + unit + "]";
     ps.series.push_back({"measured", tm, ms});
     ps.series.push_back({"model (free run)", tm, ss});
     PlotSeries es{"error (right axis)", tm, err};
     es.axis = PlotAxis::kY2;
     es.dashed = true;
     ps.series.push_back(es);
-    plots.push_back(dir.Plot(ps, "greybox_bit_speed_" + e.name));
-    if (bit_torque >= 0 && !g.outputs[bit_torque].channel.empty()) {
+    plots.push_back(dir.Plot(ps, "greybox_" + sig.outputs[lead].name + "_" + e.name));
+    if (lead == bit_speed && bit_torque >= 0 && !g.outputs[bit_torque].channel.empty()) {
       PlotSpec hs;
       hs.title = "Torque on bit against bit speed on " + e.name + ": measured and law " + best;
       hs.x_label = "bit speed [rpm]";

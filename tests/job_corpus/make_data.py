@@ -47,6 +47,21 @@ def rig_rows(n=1000, ts=1e-3):
     return rows
 
 
+def tanks_csv():
+    """Two tanks with Torricelli outflow (no overflow), Euler at 0.1 s, sampled every 4 s."""
+    rows = []
+    h1, h2 = 3.0, 3.0
+    for k in range(200):
+        u = 6.0 if (k // 25) % 2 else 3.0
+        rows.append((4.0 * k, u, h2))
+        for _ in range(40):
+            d1 = 0.05 * u - 0.05 * math.sqrt(max(h1, 1e-3))
+            d2 = 0.045 * math.sqrt(max(h1, 1e-3)) - 0.035 * math.sqrt(max(h2, 1e-3))
+            h1 += 0.1 * d1
+            h2 += 0.1 * d2
+    return "time [s],u [V],y [V]\n" + "".join("%.1f,%.6f,%.6f\n" % r for r in rows)
+
+
 RIG_HEADER = "time [s],top_speed [rad/s],bit_speed [rad/s],tob [N.m],wob [N]\n"
 
 
@@ -182,6 +197,7 @@ def main():
 
     rig = rig_rows()
     write("greybox_rig.csv", rig_csv(rig))
+    write("greybox_tanks.csv", tanks_csv())
 
     # A signal for simulate's { type = "csv" } input, and one with text where a number belongs.
     sig = "time [s],rpm [rpm]\n" + "".join("%.3f,%.3f\n" % (0.01 * k, 6.0 * min(1.0, k / 3.0)) for k in range(6))

@@ -1,0 +1,77 @@
+// The Jet instantiation of the expression model lives here (greybox_model.h: one translation unit
+// per model).
+
+#include "derrick/identification/expression_model.h"
+
+#include <stdexcept>
+
+namespace derrick::identification {
+namespace {
+
+struct ExpressionModel {
+  GreyBoxSignature sig;
+  std::vector<Expression> derivatives, outputs;
+
+  GreyBoxSignature signature() const { return sig; }
+  template <typename T>
+  void Derivatives(const T* x, const double* u, const T* p, T* xdot) const {
+    for (size_t i = 0; i < derivatives.size(); ++i) xdot[i] = derivatives[i].Evaluate(x, u, p);
+  }
+  template <typename T>
+  void Outputs(const T* x, const double* u, const T* p, T* y) const {
+    for (size_t i = 0; i < outputs.size(); ++i) y[i] = outputs[i].Evaluate(x, u, p);
+  }
+};
+
+constexpr const char* kReserved[] = {"sqrt", "exp", "log", "sin", "cos", "tanh", "abs", "sign", "min", "max", "if"};
+
+}  // namespace
+
+std::vector<std::pair<std::string, ExpressionSymbol>> ExpressionSymbols(const ExpressionModelSpec& spec) {
+  std::vector<std::pair<std::string, ExpressionSymbol>> out;
+  auto add = [&](const std::vector<GreyBoxQuantity>& list, ExpressionSymbol::Kind kind) {
+    for (size_t i = 0; i < list.size(); ++i) {
+      for (const auto& [n, s] : out) {
+        if (n == list[i].name) throw ExpressionError("the name '" + n + "' is declared twice", 0);
+      }
+      for (const char* r : kReserved) {
+        if (list[i].name == r) throw ExpressionError("'" + list[i].name + "' is a function, not a name", 0);
+      }
+      out.push_back({list[i].name, {kind, static_cast<int>(i)}});
+    }
+  };
+  add(spec.states, ExpressionSymbol::Kind::kState);
+  add(spec.inputs, ExpressionSymbol::Kind::kInput);
+  add(spec.parameters, ExpressionSymbol::Kind::kParameter);
+  return out;
+}
+
+std::unique_ptr<GreyBoxModel> MakeExpressionModel(const ExpressionModelSpec& spec) {
+  if (spec.derivatives.size() != spec.states.size() || spec.output_expressions.size() != spec.outputs.size()) {
+    throw std::invalid_argument("expression model: one derivative per state and one expression per output");
+  }
+  const auto symbols = ExpressionSymbols(spec);
+  ExpressionModel m;
+  m.sig.name = spec.name;
+  m.sig.states = spec.states;
+  m.sig.inputs = spec.inputs;
+  m.sig.parameters = spec.parameters;
+  m.sig.outputs = spec.outputs;
+  for (size_t i = 0; i < spec.derivatives.size(); ++i) {
+    try {
+      m.derivatives.push_back(Expression::Compile(spec.derivatives[i], symbols));
+    } catch (const ExpressionError& e) {
+      throw ExpressionModelError(e, false, static_cast<int>(i));
+    }
+  }
+  for (size_t i = 0; i < spec.output_expressions.size(); ++i) {
+    try {
+      m.outputs.push_back(Expression::Compile(spec.output_expressions[i], symbols));
+    } catch (const ExpressionError& e) {
+      throw ExpressionModelError(e, true, static_cast<int>(i));
+    }
+  }
+  return std::make_unique<GreyBoxModelOf<ExpressionModel>>(std::move(m));
+}
+
+}  // namespace derrick::identification

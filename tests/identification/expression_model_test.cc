@@ -1,0 +1,174 @@
+#include "derrick/identification/expression_model.h"
+
+#include <cmath>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "derrick/identification/greybox_fit.h"
+
+namespace derrick::identification {
+namespace {
+
+using Catch::Matchers::Contains;
+
+// The cascaded tanks with Torricelli outflow and the upper tank's overflow, in C++: the twin of
+// the expression model below (examples/identify_cascaded_tanks_greybox.toml).
+struct TanksInCpp {
+  GreyBoxSignature signature() const {
+    GreyBoxSignature s;
+    s.name = "tanks";
+    s.states = {{"h1", "V", ""}, {"h2", "V", ""}};
+    s.inputs = {{"u", "V", ""}};
+    s.parameters = {{"k1", "", ""}, {"k2", "", ""}, {"k3", "", ""}, {"k4", "", ""}, {"k5", "", ""}, {"hmax", "", ""}};
+    s.outputs = {{"y", "V", ""}, {"upper", "V", ""}};
+    return s;
+  }
+  template <typename T>
+  void Derivatives(const T* x, const double* u, const T* p, T* xdot) const {
+    using std::sqrt;
+    const T s1 = sqrt(ValueOf(x[0]) > 0.001 ? x[0] : T(0.001));
+    const T s2 = sqrt(ValueOf(x[1]) > 0.001 ? x[1] : T(0.001));
+    const T net = p[3] * T(u[0]) - p[0] * s1;
+    const bool full = !(ValueOf(x[0]) < ValueOf(p[5]));
+    xdot[0] = !full ? net : (ValueOf(net) < 0.0 ? net : T(0.0));
+    xdot[1] = p[1] * s1 - p[2] * s2 + (!full ? T(0.0) : p[4] * (ValueOf(net) > 0.0 ? net : T(0.0)));
+  }
+  template <typename T>
+  void Outputs(const T* x, const double*, const T*, T* y) const {
+    y[0] = x[1] * x[1] / T(10.0) + T(0.5) * x[1];  // a nonlinear sensor, to exercise the outputs
+    y[1] = x[0];
+  }
+};
+
+ExpressionModelSpec TanksSpec() {
+  ExpressionModelSpec s;
+  s.name = "tanks";
+  s.states = {{"h1", "V", ""}, {"h2", "V", ""}};
+  s.inputs = {{"u", "V", ""}};
+  s.parameters = {{"k1", "", ""}, {"k2", "", ""}, {"k3", "", ""}, {"k4", "", ""}, {"k5", "", ""}, {"hmax", "", ""}};
+  s.outputs = {{"y", "V", ""}, {"upper", "V", ""}};
+  s.derivatives = {"if(h1 < hmax, k4*u - k1*sqrt(max(h1, 0.001)), min(k4*u - k1*sqrt(max(h1, 0.001)), 0))",
+                   "k2*sqrt(max(h1, 0.001)) - k3*sqrt(max(h2, 0.001)) + if(h1 < hmax, 0, k5*max(k4*u - k1*sqrt(max(h1, 0.001)), 0))"};
+  s.output_expressions = {"h2^2/10 + 0.5*h2", "h1"};
+  return s;
+}
+
+GreyBoxRecord Steps() {
+  GreyBoxRecord r;
+  r.name = "steps";
+  r.sample_time = 4.0;
+  r.inputs.assign(1, std::vector<double>(400));
+  for (int k = 0; k < 400; ++k) r.inputs[0][k] = (k / 50) % 2 ? 9.0 : 3.0;  // drives the upper tank to overflow
+  r.outputs.assign(2, {});
+  r.initial_state = {2.0, 3.0};
+  return r;
+}
+
+const std::vector<double> kParameters = {0.05, 0.045, 0.035, 0.05, 0.6, 6.0};
+
+TEST_CASE("an expression model equals its C++ twin to 1e-12, overflow included") {
+  const auto expr = MakeExpressionModel(TanksSpec());
+  const GreyBoxModelOf<TanksInCpp> cpp(TanksInCpp{});
+  const GreyBoxRecord r = Steps();
+  const auto a = SimulateGreyBox(*expr, kParameters, r, r.initial_state, 4);
+  const auto b = SimulateGreyBox(cpp, kParameters, r, r.initial_state, 4);
+  for (int j = 0; j < 2; ++j) {
+    double worst = 0, top = 0;
+    for (size_t k = 0; k < a[j].size(); ++k) {
+      worst = std::max(worst, std::abs(a[j][k] - b[j][k]));
+      top = std::max(top, std::abs(b[j][k]));
+    }
+    CHECK(worst <= 1e-12 * top);
+  }
+  // The run reaches the overflow branch: the upper tank held at hmax (past it by the one RK4 step
+  // of 1 s that crosses it, at most the inflow's 0.45 V/s).
+  double highest = 0;
+  for (double v : b[1]) highest = std::max(highest, v);
+  CHECK(highest >= kParameters[5]);
+  CHECK(highest < kParameters[5] + 0.45);
+}
+
+TEST_CASE("an expression model's Jacobians equal its C++ twin's and central differences") {
+  const auto expr = MakeExpressionModel(TanksSpec());
+  const GreyBoxModelOf<TanksInCpp> cpp(TanksInCpp{});
+  GreyBoxRecord r = Steps();
+  r.inputs[0].assign(400, 4.0);  // no overflow: smooth, so central differences are meaningful
+  const auto se = GreyBoxSensitivities(*expr, kParameters, r, r.initial_state, 4);
+  const auto sc = GreyBoxSensitivities(cpp, kParameters, r, r.initial_state, 4);
+  for (size_t i = 0; i < kParameters.size(); ++i) {
+    double worst_twin = 0, worst_fd = 0, scale = 0;
+    const double h = 1e-6 * std::abs(kParameters[i]);
+    std::vector<double> up = kParameters, down = kParameters;
+    up[i] += h;
+    down[i] -= h;
+    const auto yu = SimulateGreyBox(*expr, up, r, r.initial_state, 4);
+    const auto yd = SimulateGreyBox(*expr, down, r, r.initial_state, 4);
+    for (size_t k = 0; k < se[0].size(); ++k) {
+      worst_twin = std::max(worst_twin, std::abs(se[0][k][i] - sc[0][k][i]) + std::abs(se[1][k][i] - sc[1][k][i]));
+      worst_fd = std::max(worst_fd, std::abs(se[0][k][i] - (yu[0][k] - yd[0][k]) / (2 * h)));
+      scale = std::max(scale, std::abs(sc[0][k][i]));
+    }
+    INFO("parameter " << i);
+    CHECK(worst_twin <= 1e-12 * std::max(scale, 1.0));
+    CHECK(worst_fd <= 1e-5 * std::max(scale, 1e-3));
+  }
+}
+
+TEST_CASE("expressions: precedence, functions and the conditional") {
+  ExpressionModelSpec s;
+  s.states = {{"x", "", ""}};
+  s.parameters = {{"a", "", ""}};
+  s.outputs = {{"y", "", ""}};
+  s.derivatives = {"0"};
+  const std::vector<std::pair<std::string, double>> cases = {
+      {"1 + 2*3", 7.0},         {"-2^2", -4.0},          {"2^3^2", 512.0},      {"(1 + 2)*3", 9.0},
+      {"8/4/2", 1.0},           {"a*x - 1", 5.0},        {"sqrt(16) + abs(-2)", 6.0},
+      {"min(3, a) + max(x, 1)", 5.0},                    {"if(x > 1, 10, 20)", 10.0},
+      {"if(x <= 1, 10, 20)", 20.0},                      {"sign(-3) + exp(0) + log(1)", 0.0},
+      {"tanh(0) + sin(0) + cos(0)", 1.0},                {"x == 2", 1.0},       {"x != 2", 0.0},
+      {"1.5e1 + .5", 15.5}};
+  const auto symbols = ExpressionSymbols(s);
+  for (const auto& [text, value] : cases) {
+    const Expression e = Expression::Compile(text, symbols);
+    const double x = 2.0, a = 3.0;
+    INFO(text);
+    CHECK(e.Evaluate(&x, nullptr, &a) == Approx(value).margin(1e-15));
+  }
+}
+
+TEST_CASE("expression errors name the column") {
+  ExpressionModelSpec s = TanksSpec();
+  const auto symbols = ExpressionSymbols(s);
+  const std::vector<std::tuple<std::string, int, std::string>> cases = {
+      {"k1*sqrt(h1", 11, "expected ')'"},
+      {"k1 * h9", 6, "unknown name 'h9'"},
+      {"k1 + ", 6, "expected a number"},
+      {"foo(h1)", 1, "unknown function 'foo'"},
+      {"max(h1)", 7, "max takes 2 arguments"},
+      {"h1 $ 2", 4, "unexpected '$'"}};
+  for (const auto& [text, column, message] : cases) {
+    INFO(text);
+    try {
+      Expression::Compile(text, symbols);
+      FAIL("no error");
+    } catch (const ExpressionError& e) {
+      CHECK(e.column() == column);
+      CHECK_THAT(e.what(), Contains(message));
+    }
+  }
+  s.derivatives[1] = "k2*sqrt(h1) - k3*";
+  try {
+    MakeExpressionModel(s);
+    FAIL("no error");
+  } catch (const ExpressionModelError& e) {
+    CHECK_FALSE(e.output());
+    CHECK(e.index() == 1);
+  }
+  s = TanksSpec();
+  s.parameters.push_back({"h1", "", ""});
+  CHECK_THROWS_AS(ExpressionSymbols(s), ExpressionError);
+}
+
+}  // namespace
+}  // namespace derrick::identification
