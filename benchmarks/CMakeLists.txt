@@ -25,3 +25,6 @@ if(TARGET derrick_app)
   target_link_libraries(demo_residuals PRIVATE derrick_app nlohmann_json::nlohmann_json)
   target_compile_definitions(demo_residuals PRIVATE DERRICK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# Grey-box models: the simulation cost per sample, expressions against C++ (issue 15).
+add_executable(greybox_benchmark greybox_benchmark.cc)
+target_link_libraries(greybox_benchmark PRIVATE derrick::identification nlohmann_json::nlohmann_json)

@@ -211,15 +211,11 @@ T Expression::Evaluate(const T* x, const double* u, const T* p) const {
   using std::sin;
   using std::sqrt;
   using std::tanh;
-  // A small fixed stack: expressions of a model are short (StackDepth checked at compile time).
-  constexpr int kInline = 32;
-  T inline_stack[kInline];
-  std::vector<T> heap;
-  T* st = inline_stack;
-  if (max_stack_ > kInline) {
-    heap.resize(max_stack_);
-    st = heap.data();
-  }
+  // The operand stack, one per thread and scalar, sized once: constructing it per call (a Jet
+  // zeroes its derivatives) would cost more than the expression.
+  static thread_local std::vector<T> stack;
+  if (static_cast<int>(stack.size()) < max_stack_) stack.resize(max_stack_);
+  T* st = stack.data();
   int top = 0;
   for (const Instruction& in : program_) {
     switch (in.op) {

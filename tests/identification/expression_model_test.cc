@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "derrick/identification/cascaded_tanks_model.h"
 #include "derrick/identification/greybox_fit.h"
 
 namespace derrick::identification {
@@ -12,90 +13,46 @@ namespace {
 
 using Catch::Matchers::Contains;
 
-// The cascaded tanks with Torricelli outflow and the upper tank's overflow, in C++: the twin of
-// the expression model below (examples/identify_cascaded_tanks_greybox.toml).
-struct TanksInCpp {
-  GreyBoxSignature signature() const {
-    GreyBoxSignature s;
-    s.name = "tanks";
-    s.states = {{"h1", "V", ""}, {"h2", "V", ""}};
-    s.inputs = {{"u", "V", ""}};
-    s.parameters = {{"k1", "", ""}, {"k2", "", ""}, {"k3", "", ""}, {"k4", "", ""}, {"k5", "", ""}, {"hmax", "", ""}};
-    s.outputs = {{"y", "V", ""}, {"upper", "V", ""}};
-    return s;
-  }
-  template <typename T>
-  void Derivatives(const T* x, const double* u, const T* p, T* xdot) const {
-    using std::sqrt;
-    const T s1 = sqrt(ValueOf(x[0]) > 0.001 ? x[0] : T(0.001));
-    const T s2 = sqrt(ValueOf(x[1]) > 0.001 ? x[1] : T(0.001));
-    const T net = p[3] * T(u[0]) - p[0] * s1;
-    const bool full = !(ValueOf(x[0]) < ValueOf(p[5]));
-    xdot[0] = !full ? net : (ValueOf(net) < 0.0 ? net : T(0.0));
-    xdot[1] = p[1] * s1 - p[2] * s2 + (!full ? T(0.0) : p[4] * (ValueOf(net) > 0.0 ? net : T(0.0)));
-  }
-  template <typename T>
-  void Outputs(const T* x, const double*, const T*, T* y) const {
-    y[0] = x[1] * x[1] / T(10.0) + T(0.5) * x[1];  // a nonlinear sensor, to exercise the outputs
-    y[1] = x[0];
-  }
-};
-
-ExpressionModelSpec TanksSpec() {
-  ExpressionModelSpec s;
-  s.name = "tanks";
-  s.states = {{"h1", "V", ""}, {"h2", "V", ""}};
-  s.inputs = {{"u", "V", ""}};
-  s.parameters = {{"k1", "", ""}, {"k2", "", ""}, {"k3", "", ""}, {"k4", "", ""}, {"k5", "", ""}, {"hmax", "", ""}};
-  s.outputs = {{"y", "V", ""}, {"upper", "V", ""}};
-  s.derivatives = {"if(h1 < hmax, k4*u - k1*sqrt(max(h1, 0.001)), min(k4*u - k1*sqrt(max(h1, 0.001)), 0))",
-                   "k2*sqrt(max(h1, 0.001)) - k3*sqrt(max(h2, 0.001)) + if(h1 < hmax, 0, k5*max(k4*u - k1*sqrt(max(h1, 0.001)), 0))"};
-  s.output_expressions = {"h2^2/10 + 0.5*h2", "h1"};
-  return s;
-}
-
 GreyBoxRecord Steps() {
   GreyBoxRecord r;
   r.name = "steps";
   r.sample_time = 4.0;
   r.inputs.assign(1, std::vector<double>(400));
   for (int k = 0; k < 400; ++k) r.inputs[0][k] = (k / 50) % 2 ? 9.0 : 3.0;  // drives the upper tank to overflow
-  r.outputs.assign(2, {});
+  r.outputs.assign(1, {});
   r.initial_state = {2.0, 3.0};
   return r;
 }
 
-const std::vector<double> kParameters = {0.05, 0.045, 0.035, 0.05, 0.6, 6.0};
+// k1 k2 k3 k4 k5 hmax ymax offset: both tanks overflow on the steps of 9 V.
+const std::vector<double> kParameters = {0.05, 0.045, 0.035, 0.05, 0.6, 6.0, 7.0, -0.5};
 
 TEST_CASE("an expression model equals its C++ twin to 1e-12, overflow included") {
-  const auto expr = MakeExpressionModel(TanksSpec());
-  const GreyBoxModelOf<TanksInCpp> cpp(TanksInCpp{});
+  const auto expr = MakeExpressionModel(CascadedTanksExpressions());
+  const auto cpp = MakeCascadedTanksModel();
   const GreyBoxRecord r = Steps();
   const auto a = SimulateGreyBox(*expr, kParameters, r, r.initial_state, 4);
-  const auto b = SimulateGreyBox(cpp, kParameters, r, r.initial_state, 4);
-  for (int j = 0; j < 2; ++j) {
-    double worst = 0, top = 0;
-    for (size_t k = 0; k < a[j].size(); ++k) {
-      worst = std::max(worst, std::abs(a[j][k] - b[j][k]));
-      top = std::max(top, std::abs(b[j][k]));
-    }
-    CHECK(worst <= 1e-12 * top);
+  const auto b = SimulateGreyBox(*cpp, kParameters, r, r.initial_state, 4);
+  double worst = 0, top = 0, highest = 0;
+  for (size_t k = 0; k < a[0].size(); ++k) {
+    worst = std::max(worst, std::abs(a[0][k] - b[0][k]));
+    top = std::max(top, std::abs(b[0][k]));
+    highest = std::max(highest, b[0][k]);
   }
-  // The run reaches the overflow branch: the upper tank held at hmax (past it by the one RK4 step
-  // of 1 s that crosses it, at most the inflow's 0.45 V/s).
-  double highest = 0;
-  for (double v : b[1]) highest = std::max(highest, v);
-  CHECK(highest >= kParameters[5]);
-  CHECK(highest < kParameters[5] + 0.45);
+  CHECK(worst <= 1e-12 * top);
+  // The run reaches the lower tank's overflow branch: the reading held at ymax (past it by the one
+  // RK4 step of 1 s that crosses it).
+  CHECK(highest >= kParameters[6]);
+  CHECK(highest < kParameters[6] + 0.5);
 }
 
 TEST_CASE("an expression model's Jacobians equal its C++ twin's and central differences") {
-  const auto expr = MakeExpressionModel(TanksSpec());
-  const GreyBoxModelOf<TanksInCpp> cpp(TanksInCpp{});
+  const auto expr = MakeExpressionModel(CascadedTanksExpressions());
+  const auto cpp = MakeCascadedTanksModel();
   GreyBoxRecord r = Steps();
-  r.inputs[0].assign(400, 4.0);  // no overflow: smooth, so central differences are meaningful
+  r.inputs[0].assign(400, 2.0);  // levels settle at h1 = 4 < hmax, y = 6.1 < ymax: smooth, no overflow
   const auto se = GreyBoxSensitivities(*expr, kParameters, r, r.initial_state, 4);
-  const auto sc = GreyBoxSensitivities(cpp, kParameters, r, r.initial_state, 4);
+  const auto sc = GreyBoxSensitivities(*cpp, kParameters, r, r.initial_state, 4);
   for (size_t i = 0; i < kParameters.size(); ++i) {
     double worst_twin = 0, worst_fd = 0, scale = 0;
     const double h = 1e-6 * std::abs(kParameters[i]);
@@ -105,7 +62,7 @@ TEST_CASE("an expression model's Jacobians equal its C++ twin's and central diff
     const auto yu = SimulateGreyBox(*expr, up, r, r.initial_state, 4);
     const auto yd = SimulateGreyBox(*expr, down, r, r.initial_state, 4);
     for (size_t k = 0; k < se[0].size(); ++k) {
-      worst_twin = std::max(worst_twin, std::abs(se[0][k][i] - sc[0][k][i]) + std::abs(se[1][k][i] - sc[1][k][i]));
+      worst_twin = std::max(worst_twin, std::abs(se[0][k][i] - sc[0][k][i]));
       worst_fd = std::max(worst_fd, std::abs(se[0][k][i] - (yu[0][k] - yd[0][k]) / (2 * h)));
       scale = std::max(scale, std::abs(sc[0][k][i]));
     }
@@ -138,7 +95,7 @@ TEST_CASE("expressions: precedence, functions and the conditional") {
 }
 
 TEST_CASE("expression errors name the column") {
-  ExpressionModelSpec s = TanksSpec();
+  ExpressionModelSpec s = CascadedTanksExpressions();
   const auto symbols = ExpressionSymbols(s);
   const std::vector<std::tuple<std::string, int, std::string>> cases = {
       {"k1*sqrt(h1", 11, "expected ')'"},
@@ -165,7 +122,7 @@ TEST_CASE("expression errors name the column") {
     CHECK_FALSE(e.output());
     CHECK(e.index() == 1);
   }
-  s = TanksSpec();
+  s = CascadedTanksExpressions();
   s.parameters.push_back({"h1", "", ""});
   CHECK_THROWS_AS(ExpressionSymbols(s), ExpressionError);
 }

@@ -18,6 +18,13 @@ def write(name, text, mode="w"):
 
 
 # --- a stick-slip rig record (identify's [greybox]): top speed, bit speed, torque on bit, WOB ---
+def karnopp_friction(wb, applied, ts_, tc, g, band):
+    """(3.57): stick inside the band while the applied torque is below the static level."""
+    if abs(wb) < band:
+        return applied if abs(applied) <= ts_ else math.copysign(ts_, applied)
+    return (tc + (ts_ - tc) * math.exp(-g * abs(wb))) * math.copysign(1.0, wb)
+
+
 def rig_rows(n=1000, ts=1e-3):
     """The torsional rig model with Karnopp's law (identification/torsional_rig_model.h), Euler at
     ts/20, sampled every ts: J = 3e-3, k = 1, c = 1e-3, Ts = 2.5, Tc = 1.0, decay 0.3, band 0.05."""
@@ -29,19 +36,10 @@ def rig_rows(n=1000, ts=1e-3):
         t = i * ts
         top = 6.0 + 0.3 * math.sin(9.0 * t)
         applied = k * theta + c * (top - wb)
-        if abs(wb) < band:
-            dry = applied if abs(applied) <= ts_ else math.copysign(ts_, applied)
-        else:
-            dry = (tc + (ts_ - tc) * math.exp(-g * abs(wb))) * math.copysign(1.0, wb)
-        rows.append((t, top, wb, dry, 500.0))
+        rows.append((t, top, wb, karnopp_friction(wb, applied, ts_, tc, g, band), 500.0))
         for _ in range(20):
-            tt = t
-            top = 6.0 + 0.3 * math.sin(9.0 * tt)
             applied = k * theta + c * (top - wb)
-            if abs(wb) < band:
-                dry = applied if abs(applied) <= ts_ else math.copysign(ts_, applied)
-            else:
-                dry = (tc + (ts_ - tc) * math.exp(-g * abs(wb))) * math.copysign(1.0, wb)
+            dry = karnopp_friction(wb, applied, ts_, tc, g, band)
             theta += h * (top - wb)
             wb += h * (applied - dry) / J
     return rows
