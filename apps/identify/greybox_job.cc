@@ -102,6 +102,8 @@ void ReadRigLaws(const JobTable& gb, GreyBoxJob& g) {
   }
   const id::StickModel stick =
       gb.Choice("stick", {"switch", "smooth"}, "switch") == "smooth" ? id::StickModel::kSmooth : id::StickModel::kSwitch;
+  const int elements = static_cast<int>(gb.Integer("elements", 1));
+  if (elements < 1 || elements > 100) gb.Fail("elements", "must be in 1 ... 100");
   std::vector<std::string> law_names = gb.Strings("laws");
   if (law_names.empty()) gb.Fail("laws", "name at least one bit law");
   for (const std::string& sc : scalings) {
@@ -114,7 +116,7 @@ void ReadRigLaws(const JobTable& gb, GreyBoxJob& g) {
       }
       l.scaling = sc == "wob" ? id::BitLawScaling::kWob : id::BitLawScaling::kConstant;
       l.label = n + (sc == "wob" ? "*wob" : "");
-      l.model = id::MakeTorsionalRigModel(l.law, l.scaling, stick);
+      l.model = id::MakeTorsionalRigModel(l.law, l.scaling, stick, elements);
       g.laws.push_back(std::move(l));
     }
   }
@@ -717,7 +719,8 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
 
 std::string GreyBoxHelp() {
   return "[greybox] (a grey-box job: a physical model fitted on simulation error)\n"
-         "  model = \"torsional_rig\" (the string driven by the measured top speed; identification/torsional_rig_model.h)\n"
+         "  model = \"torsional_rig\" (the string driven by the measured top speed; identification/torsional_rig_model.h),\n"
+         "  elements = 1 (string sections; > 1 adds string_inertia and the states twist1.., speed1..)\n"
          "  laws = [\"karnopp\", \"coulomb\", \"coulomb_viscous\", \"stribeck\"] (each fitted and compared)\n"
          "  scalings = [\"constant\", \"wob\"] (the friction levels constant, or proportional to the weight on bit;\n"
          "  every law is fitted with each)\n"

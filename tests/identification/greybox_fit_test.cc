@@ -104,36 +104,44 @@ TEST_CASE("grey-box: a smooth model's parameters are recovered within the predic
 
 TEST_CASE("grey-box: sensitivities by Jets through the simulation equal central differences") {
   // The rig model in slip (the top at 12 rad/s keeps the bit off the stick band): smooth there.
-  const auto model = MakeTorsionalRigModel(BitLaw::kStribeck, BitLawScaling::kConstant);
-  GreyBoxRecord r;
-  r.name = "slip";
-  r.sample_time = 1e-3;
-  const int n = 400;
-  r.inputs.assign(2, std::vector<double>(n, 500.0));
-  for (int k = 0; k < n; ++k) r.inputs[0][k] = 12.0 + 0.5 * std::sin(30.0 * k * 1e-3);
-  r.outputs.assign(2, {});
-  // Near its equilibrium (k·θ = the sliding friction at 12 rad/s) and well damped (ζ ≈ 0.4).
-  r.initial_state = {0.9, 12.0};
-  // inertia, stiffness, damping, stick_band, static_excess, coulomb, stribeck_speed, viscous
-  const std::vector<double> p = {3e-3, 1.2, 0.05, 0.05, 1.5, 1.0, 5.0, 2e-3};
-  const auto s = GreyBoxSensitivities(*model, p, r, r.initial_state, 2);
-  for (size_t i = 0; i < p.size(); ++i) {
-    if (i == 3) continue;  // the stick band: a switch, no derivative
-    const double h = 1e-6 * std::max(1.0, std::abs(p[i]));
-    std::vector<double> up = p, down = p;
-    up[i] += h;
-    down[i] -= h;
-    const auto yu = SimulateGreyBox(*model, up, r, r.initial_state, 2);
-    const auto yd = SimulateGreyBox(*model, down, r, r.initial_state, 2);
-    for (int j = 0; j < 2; ++j) {
-      double worst = 0, scale = 0;
-      for (int k = 0; k < n; ++k) {
-        const double fd = (yu[j][k] - yd[j][k]) / (2 * h);
-        worst = std::max(worst, std::abs(fd - s[j][k][i]));
-        scale = std::max(scale, std::abs(fd));
+  // One element, and three (the string's inertia on two inner nodes).
+  for (int elements : {1, 3}) {
+    const auto model = MakeTorsionalRigModel(BitLaw::kStribeck, BitLawScaling::kConstant, StickModel::kSwitch, elements);
+    GreyBoxRecord r;
+    r.name = "slip";
+    r.sample_time = 1e-3;
+    const int n = 400;
+    r.inputs.assign(2, std::vector<double>(n, 500.0));
+    for (int k = 0; k < n; ++k) r.inputs[0][k] = 12.0 + 0.5 * std::sin(30.0 * k * 1e-3);
+    r.outputs.assign(2, {});
+    // Near its equilibrium (k·θ = the sliding friction at 12 rad/s, θ shared by the sections) and
+    // well damped (ζ ≈ 0.4).
+    r.initial_state.clear();
+    for (int i = 0; i < elements; ++i) r.initial_state.push_back(0.9 / elements);
+    for (int i = 1; i < elements; ++i) r.initial_state.push_back(12.0);
+    r.initial_state.push_back(12.0);
+    // inertia, stiffness, damping, stick_band, static_excess, coulomb, stribeck_speed, viscous
+    std::vector<double> p = {3e-3, 1.2, 0.05, 0.05, 1.5, 1.0, 5.0, 2e-3};
+    if (elements > 1) p.push_back(2e-3);  // string_inertia
+    const auto s = GreyBoxSensitivities(*model, p, r, r.initial_state, 2);
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (i == 3) continue;  // the stick band: a switch, no derivative
+      const double h = 1e-6 * std::max(1.0, std::abs(p[i]));
+      std::vector<double> up = p, down = p;
+      up[i] += h;
+      down[i] -= h;
+      const auto yu = SimulateGreyBox(*model, up, r, r.initial_state, 2);
+      const auto yd = SimulateGreyBox(*model, down, r, r.initial_state, 2);
+      for (int j = 0; j < 2; ++j) {
+        double worst = 0, scale = 0;
+        for (int k = 0; k < n; ++k) {
+          const double fd = (yu[j][k] - yd[j][k]) / (2 * h);
+          worst = std::max(worst, std::abs(fd - s[j][k][i]));
+          scale = std::max(scale, std::abs(fd));
+        }
+        INFO(elements << " elements, parameter " << i << ", output " << j);
+        CHECK(worst <= 1e-5 * std::max(scale, 1e-6));
       }
-      INFO("parameter " << i << ", output " << j);
-      CHECK(worst <= 1e-5 * std::max(scale, 1e-6));
     }
   }
 }

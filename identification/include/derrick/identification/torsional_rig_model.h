@@ -45,7 +45,10 @@ BitLaw ParseBitLaw(const std::string& name);
 std::string ToString(BitLaw law);
 
 /// The model with the given law and scaling of its levels.
+/// `elements` > 1 cuts the string into that many equal sections in series (each n·k, n·c), with
+/// the parameter string_inertia lumped equally on the n − 1 inner nodes: the states are then
+/// twist1 … twistN, speed1 … speed(N−1), bit_speed (for one element: twist, bit_speed).
 std::unique_ptr<GreyBoxModel> MakeTorsionalRigModel(BitLaw law, BitLawScaling scaling,
-                                                     StickModel stick = StickModel::kSwitch);
+                                                     StickModel stick = StickModel::kSwitch, int elements = 1);
 
 }  // namespace derrick::identification
