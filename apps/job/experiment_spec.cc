@@ -72,6 +72,10 @@ io::Dataset LoadDataset(const JobTable& t) {
     o.sample_time = t.Positive("sample_time", 0.0, true);
     o.column_units = units;
     o.skip_unknown_units = true;
+    if (t.Has("header")) {
+      o.header = t.Strings("header");
+      if (o.header.empty()) t.Fail("header", "name the file's columns, \"name [unit]\" each");
+    }
     d = io::ReadCsvDataset(file, o);
   } else if (format == "las") {
     d = io::ReadLas(file, {.units = units, .skip_unknown_units = true});
@@ -213,6 +217,7 @@ std::string ExperimentHelp() {
          "  generate = \"prototype_case1\" | \"prototype_case2\" (derrick's prototype model, 10.4.2; duration = 100,\n"
          "    log_interval = 0.02, load_mass = 100, seed = 1), or file = \"...\" (relative to the job file) with\n"
          "    format = \"auto\" | \"csv\" | \"las\" | \"witsml\" | \"mat\", log = \"name\" (WITSML), index_column, sample_time,\n"
+         "    header = [\"time [s]\", ...] (CSV without a header line: its columns, and its first line is data),\n"
          "    units = { column = \"unit\" } (every format: the unit of a column, LAS/WITSML curve or MAT variable,\n"
          "    replacing the file's; a column whose unit derrick does not know can be used only with one)\n"
          "  input, output (channel names); segment = [from, to] (index, SI); nulls = \"fail\" | \"interpolate\" |\n"

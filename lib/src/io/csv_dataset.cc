@@ -329,20 +329,46 @@ Dataset ParseCsvDataset(std::string_view text, const std::string& source, const 
 
   // Both lines are copied: the delimiter is chosen from the two, and LineReader may reuse its
   // buffer on the next call.
-  const char* header = next_line();
-  if (header == nullptr) {
-    throw InputError(source + ": the file is empty (expected a header line naming the columns, then rows)");
+  std::string header_text, first_row;
+  unsigned header_line = 0, line_number = 0;
+  char delimiter = options.delimiter;
+  if (options.header.empty()) {
+    const char* header = next_line();
+    if (header == nullptr) {
+      throw InputError(source + ": the file is empty (expected a header line naming the columns, then rows)");
+    }
+    header_text = header;
+    header_line = reader.get_file_line();
+    const char* first = next_line();
+    if (first == nullptr) {
+      throw InputError(Where(source, header_line) + "no data rows after the header (expected rows of numbers)");
+    }
+    first_row = first;
+    line_number = reader.get_file_line();
+    if (delimiter == 0) delimiter = DetectDelimiter(header_text, first_row);
+  } else {
+    // The header the caller gives, joined with the delimiter that splits the first row into as
+    // many cells; "line 0" in messages about it.
+    const char* first = next_line();
+    if (first == nullptr) throw InputError(source + ": the file is empty (expected rows of numbers)");
+    first_row = first;
+    line_number = reader.get_file_line();
+    auto joined = [&](char d) {
+      std::string h;
+      for (size_t i = 0; i < options.header.size(); ++i) h += (i ? std::string(1, d) : std::string()) + options.header[i];
+      return h;
+    };
+    if (delimiter == 0) {
+      delimiter = ',';
+      for (const char candidate : {',', ';', '\t', ' '}) {
+        if (CountCells(first_row, candidate) == static_cast<long>(options.header.size())) {
+          delimiter = candidate;
+          break;
+        }
+      }
+    }
+    header_text = joined(delimiter);
   }
-  std::string header_text = header;
-  const unsigned header_line = reader.get_file_line();
-  const char* first = next_line();
-  if (first == nullptr) {
-    throw InputError(Where(source, header_line) + "no data rows after the header (expected rows of numbers)");
-  }
-  std::string first_row(first);
-  unsigned line_number = reader.get_file_line();
-
-  const char delimiter = options.delimiter != 0 ? options.delimiter : DetectDelimiter(header_text, first_row);
   const Splitter split = SplitterFor(delimiter);
   std::vector<std::string_view> cells;
 

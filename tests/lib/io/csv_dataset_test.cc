@@ -445,5 +445,20 @@ TEST_CASE("CSV real data: cascaded tanks benchmark", "[io][csv][shared_data]") {
   CHECK(d.sample_time == 4.0);
 }
 
+TEST_CASE("a CSV without a header line reads with the header the caller gives") {
+  // The DSATS surface data's layout: no header, the first line is data.
+  CsvOptions o;
+  o.header = {"time [s]", "block height [ft]", "hookload [klbf]"};
+  o.index_column = "time";
+  const Dataset d = ParseCsvDataset("0.97,44.34,34.8\n1.83,44.30,34.9\n2.54,44.20,35.2\n", "dsats.csv", o);
+  REQUIRE(d.rows() == 3);
+  CHECK(d.index[0] == Approx(0.97));
+  CHECK(d.Find("block height").values[1] == Approx(44.30 * 0.3048));
+  CHECK(d.Find("hookload").unit == "N");
+  // A row with another cell count names its line: the file's first line is line 1.
+  CHECK_THROWS_WITH(ParseCsvDataset("0.97,44.34,34.8\n1.83,44.30\n", "dsats.csv", o),
+                    Contains("dsats.csv:2"));
+}
+
 }  // namespace
 }  // namespace derrick::io

@@ -85,6 +85,10 @@ namespace derrick::io {
 struct CsvOptions {
   /// ',', ';', '\t' or ' '; 0 = detect (see the file comment). Any other character is an InputError.
   char delimiter = 0;
+  /// For a file without a header line (the DSATS surface data): its header cells, "name [unit]"
+  /// as a header line would hold them; the file's first line is then a data row. Empty: the file's
+  /// first line is its header.
+  std::vector<std::string> header;
   /// The column to index the rows by, as the header names it: the name without the unit, the
   /// disambiguated "name [unit]", or the whole header cell ("Depth(ft)"). "" = none: rows are
   /// samples 0, 1, 2, ...
