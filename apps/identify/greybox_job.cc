@@ -9,6 +9,7 @@
 
 #include "derrick/identification/expression_model.h"
 #include "derrick/identification/greybox_fit.h"
+#include "derrick/identification/hoist_greybox_model.h"
 #include "derrick/identification/limit_cycle.h"
 #include "derrick/identification/torsional_rig_model.h"
 #include "derrick/identification/validation.h"
@@ -122,6 +123,26 @@ void ReadRigLaws(const JobTable& gb, GreyBoxJob& g) {
   }
 }
 
+// derrick's hoist on a rig preset, the keys of [greybox.parameters] its free (or job-set) rig parameters.
+LawSpec ReadHoistModel(const JobTable& gb) {
+  model::RigParams rig;
+  try {
+    rig = model::RigPreset(gb.String("rig", "prototype"));
+  } catch (const InputError& e) {
+    gb.Fail("rig", e.what());
+  }
+  const double pipes = gb.Positive("pipes", 0.0, true);
+  const bool ideal = gb.Bool("ideal_actuator", false);
+  LawSpec l;
+  l.label = "hoist";
+  try {
+    l.model = id::MakeHoistGreyBoxModel(rig, pipes, ideal, gb.Table("parameters").Keys());
+  } catch (const InputError& e) {
+    gb.Fail("parameters", e.what());
+  }
+  return l;
+}
+
 // A model written in the job: states are the keys of [greybox.equations] (their derivatives),
 // inputs and outputs the keys of inputs and outputs (mapped to channels), parameters the keys of
 // [greybox.parameters], in file order; [greybox.output_equations] gives each output; units = {...}.
@@ -170,7 +191,8 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
   g.name = ReadFileSafeName(root, "name");
   g.description = root.String("description", "");
   const JobTable gb = root.Table("greybox");
-  const bool expression = gb.Choice("model", {"torsional_rig", "expression"}, "torsional_rig") == "expression";
+  const std::string model_kind = gb.Choice("model", {"torsional_rig", "expression", "hoist"}, "torsional_rig");
+  const bool expression = model_kind != "torsional_rig";  // a single model, no law family
   g.substeps = static_cast<int>(gb.Integer("substeps", 1));
   g.skip = static_cast<int>(gb.Integer("skip", 0));
   g.init_samples = static_cast<int>(gb.Integer("init_samples", 0));
@@ -184,7 +206,9 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
   if (g.max_iterations < 1) gb.Fail("max_iterations", "must be >= 1");
   g.stick_threshold = gb.PositiveQuantity("stick_threshold", "rad/s", 0.1047, true);
   g.split = gb.PositiveQuantity("split", "s", 0.0, true);
-  if (expression) {
+  if (model_kind == "hoist") {
+    g.laws.push_back(ReadHoistModel(gb));
+  } else if (expression) {
     g.laws.push_back(ReadExpressionModel(gb));
   } else {
     ReadRigLaws(gb, g);
@@ -585,7 +609,9 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
     for (const id::GreyBoxStart& s : fit.starts) lj["starts"].push_back({{"start", s.start}, {"final_cost", s.final_cost}, {"status", s.status}});
     laws_json.push_back(lj);
     nlohmann::json mj = {{"name", ls.name}, {"type", "greybox"}, {"parameters", params}};
-    if (ls.name == "expression") {
+    if (ls.name == "hoist") {
+      mj["model"] = "hoist";
+    } else if (ls.name == "expression") {
       mj["model"] = "expression";
       const JobTable gb = job.root().Table("greybox");
       nlohmann::json eq = nlohmann::json::object(), oeq = nlohmann::json::object();
@@ -720,6 +746,9 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
 std::string GreyBoxHelp() {
   return "[greybox] (a grey-box job: a physical model fitted on simulation error)\n"
          "  model = \"torsional_rig\" (the string driven by the measured top speed; identification/torsional_rig_model.h),\n"
+         "  | \"hoist\" (derrick's hoist, (3.1)-(3.19): rig = \"prototype\" | \"field\", pipes, ideal_actuator; the\n"
+         "    [greybox.parameters] keys are rig parameters, the rest at the preset) | \"expression\" ([greybox.equations],\n"
+         "    [greybox.output_equations], units = {...}: a model written in the job)\n"
          "  elements = 1 (string sections; > 1 adds string_inertia and the states twist1.., speed1..)\n"
          "  laws = [\"karnopp\", \"coulomb\", \"coulomb_viscous\", \"stribeck\"] (each fitted and compared)\n"
          "  scalings = [\"constant\", \"wob\"] (the friction levels constant, or proportional to the weight on bit;\n"
