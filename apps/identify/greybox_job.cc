@@ -418,6 +418,11 @@ std::string Rpm(double rad_per_s) { return FormatNumber(rad_per_s * 30.0 / M_PI,
 
 }  // namespace
 
+void CheckGreyBoxJob(const JobFile& job) {
+  ReadGreyBoxJob(job);
+  job.CheckAllKeysUsed();
+}
+
 int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
   GreyBoxJob g = ReadGreyBoxJob(job);
   job.CheckAllKeysUsed();

@@ -16,6 +16,10 @@ namespace derrick::app {
 /// statistics), models.json, the free-run and hysteresis plots and report.md. Returns the exit code.
 int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary = nullptr);
 
+/// Reads and checks a grey-box job as RunGreyBoxJob does before its output folder (the fuzz
+/// target's entry). Throws InputError.
+void CheckGreyBoxJob(const JobFile& job);
+
 std::string GreyBoxHelp();
 
 }  // namespace derrick::app
