@@ -24,39 +24,155 @@ namespace {
 
 using Jet = solvers::TuningJet;
 
-// The free run: the outputs at every sample to `on_sample(k, y)`; RK4 with `substeps` steps per
-// sample and the inputs linear between samples. False when a state stops being finite.
-template <typename T, class OnSample>
-bool Run(const GreyBoxModel& m, const T* p, std::vector<T> x, const GreyBoxRecord& r, int substeps,
-         OnSample on_sample) {
-  const int n = m.num_states(), ni = m.num_inputs();
-  const int samples = r.samples();
-  const double h = r.sample_time / substeps;
-  std::vector<double> u(ni), ua(ni), ub(ni), uc(ni);
-  std::vector<T> y(m.num_outputs()), k1(n), k2(n), k3(n), k4(n), xt(n);
-  auto at = [&](int k, double frac, std::vector<double>& out) {
+// One RK4 step of length h (a Jet where it ends on an event) from the fraction f0 of the sample
+// interval k to f0 + df, the inputs linear between samples (evaluated at value times).
+template <typename T>
+struct Stepper {
+  const GreyBoxModel& m;
+  const T* p;
+  const GreyBoxRecord& r;
+  int n, ni;
+  std::vector<double> ua, ub, uc;
+  std::vector<T> k1, k2, k3, k4, xt;
+
+  Stepper(const GreyBoxModel& model, const T* params, const GreyBoxRecord& record)
+      : m(model), p(params), r(record), n(model.num_states()), ni(model.num_inputs()), ua(ni), ub(ni), uc(ni),
+        k1(n), k2(n), k3(n), k4(n), xt(n) {}
+
+  void Inputs(int k, double frac, std::vector<double>& out) const {
     for (int i = 0; i < ni; ++i) {
       const std::vector<double>& s = r.inputs[i];
       out[i] = frac == 0.0 ? s[k] : s[k] + frac * (s[k + 1] - s[k]);
     }
+  }
+
+  void Step(const std::vector<T>& x, int k, double f0, double df, const T& h, std::vector<T>& out) {
+    Inputs(k, f0, ua);
+    Inputs(k, f0 + 0.5 * df, ub);
+    Inputs(k, f0 + df, uc);
+    const T half = T(0.5) * h;
+    m.Derivatives(x.data(), ua.data(), p, k1.data());
+    for (int i = 0; i < n; ++i) xt[i] = x[i] + half * k1[i];
+    m.Derivatives(xt.data(), ub.data(), p, k2.data());
+    for (int i = 0; i < n; ++i) xt[i] = x[i] + half * k2[i];
+    m.Derivatives(xt.data(), ub.data(), p, k3.data());
+    for (int i = 0; i < n; ++i) xt[i] = x[i] + h * k3[i];
+    m.Derivatives(xt.data(), uc.data(), p, k4.data());
+    out.resize(n);
+    for (int i = 0; i < n; ++i) out[i] = x[i] + h / T(6.0) * (k1[i] + T(2.0) * (k2[i] + k3[i]) + k4[i]);
+  }
+};
+
+// The free run: the outputs at every sample to `on_sample(k, y)`; RK4 with `substeps` steps per
+// sample and the inputs linear between samples. A model with events has each step that crosses a
+// switch cut there: the crossing fraction θ is found on values (regula falsi on the event
+// function), then taken in Jets from the bracket's ends, θ = g_a/(g_a − g_b), so that the step to
+// the switch (θ·h) and the rest after it ((1 − θ)·h) carry the switching time's derivative. False
+// when a state stops being finite.
+template <typename T, class OnSample>
+bool Run(const GreyBoxModel& m, const T* p, std::vector<T> x, const GreyBoxRecord& r, int substeps,
+         OnSample on_sample) {
+  const int n = m.num_states(), ne = m.num_events();
+  const int samples = r.samples();
+  const double h = r.sample_time / substeps;
+  const double df = 1.0 / substeps;
+  Stepper<T> stepper(m, p, r);
+  std::vector<double> u(m.num_inputs());
+  std::vector<T> y(m.num_outputs()), next(n), probe(n), g0(ne), g1(ne), gm(ne);
+  // Events are measured at a step's ends with the inputs there.
+  auto events = [&](const std::vector<T>& state, int k, double frac, std::vector<T>& g) {
+    stepper.Inputs(k, frac, u);
+    m.Events(state.data(), u.data(), p, g.data());
   };
   for (int k = 0; k < samples; ++k) {
-    at(k, 0.0, u);
+    stepper.Inputs(k, 0.0, u);
     m.Outputs(x.data(), u.data(), p, y.data());
     on_sample(k, y.data());
     if (k + 1 == samples) break;
     for (int s = 0; s < substeps; ++s) {
-      at(k, static_cast<double>(s) / substeps, ua);
-      at(k, (s + 0.5) / substeps, ub);
-      at(k, static_cast<double>(s + 1) / substeps, uc);
-      m.Derivatives(x.data(), ua.data(), p, k1.data());
-      for (int i = 0; i < n; ++i) xt[i] = x[i] + T(0.5 * h) * k1[i];
-      m.Derivatives(xt.data(), ub.data(), p, k2.data());
-      for (int i = 0; i < n; ++i) xt[i] = x[i] + T(0.5 * h) * k2[i];
-      m.Derivatives(xt.data(), ub.data(), p, k3.data());
-      for (int i = 0; i < n; ++i) xt[i] = x[i] + T(h) * k3[i];
-      m.Derivatives(xt.data(), uc.data(), p, k4.data());
-      for (int i = 0; i < n; ++i) x[i] += T(h / 6.0) * (k1[i] + T(2.0) * (k2[i] + k3[i]) + k4[i]);
+      // Where the step starts in the sample interval (a fraction, for the inputs), what remains
+      // of it (the same, and its length in seconds as a scalar: a Jet once a switch has cut it).
+      double f = s * df, left = df;
+      T rest = T(h);
+      for (int cut = 0; cut < 4 && left > 1e-12 * df; ++cut) {
+        stepper.Step(x, k, f, left, rest, next);
+        // The event that changes sign first over the step (by linear interpolation of each; two
+        // switches in one step, a stick's end and the band's exit, must be taken in their order).
+        int e = -1;
+        if (ne > 0) {
+          events(x, k, f, g0);
+          events(next, k, f + left, g1);
+          double first = 2.0;
+          for (int i = 0; i < ne; ++i) {
+            const double a0 = ValueOf(g0[i]), a1 = ValueOf(g1[i]);
+            if ((a0 < 0) == (a1 < 0) || a0 == 0.0) continue;
+            const double at = a0 / (a0 - a1);
+            if (at < first) first = at, e = i;
+          }
+        }
+        if (e < 0) {
+          x.swap(next);
+          left = 0.0;
+          break;
+        }
+        // The Illinois variant of regula falsi on values: the bracket [lo, hi] of fractions of what
+        // remains, narrowed to 1e-12 (a probe past the switch mixes the two sides in its last RK4
+        // stages; plain regula falsi would keep that stale end).
+        double lo = 0.0, hi = 1.0, glo = ValueOf(g0[e]), ghi = ValueOf(g1[e]);
+        T glo_jet = g0[e], ghi_jet = g1[e];
+        int side = 0;
+        for (int it = 0; it < 60 && hi - lo > 1e-12; ++it) {
+          const double c = std::clamp(lo + (hi - lo) * glo / (glo - ghi), lo + 1e-3 * (hi - lo), hi - 1e-3 * (hi - lo));
+          stepper.Step(x, k, f, c * left, rest * T(c), probe);
+          events(probe, k, f + c * left, gm);
+          const double gc = ValueOf(gm[e]);
+          if ((gc < 0) == (glo < 0)) {
+            lo = c, glo = gc, glo_jet = gm[e];
+            if (side == -1) ghi *= 0.5;
+            side = -1;
+          } else {
+            hi = c, ghi = gc, ghi_jet = gm[e];
+            if (side == 1) glo *= 0.5;
+            side = 1;
+          }
+        }
+        // The switching fraction in Jets by one Newton step from the near side, θ = lo − g(lo)/g'(lo)
+        // (g' on values, from a second near-side probe): beyond the switch a probe mixes the two
+        // sides in its last RK4 stages, so only the near side is smooth. The step goes to just before
+        // the switch (every RK4 stage on its near side), a micro-step crosses it, and the rest of the
+        // step is shortened by the Jet length of the first: that is the saltation of the
+        // sensitivities, (f⁻ − f⁺)·∂t_switch/∂p.
+        const double back = std::max(lo - 1e-6, 0.5 * lo);
+        double slope = 0.0;
+        if (back < lo) {
+          stepper.Step(x, k, f, back * left, rest * T(back), probe);
+          events(probe, k, f + back * left, gm);
+          slope = (glo - ValueOf(gm[e])) / (lo - back);
+        }
+        if (!(std::abs(slope) > 0.0) || lo == 0.0) {
+          slope = (ghi - glo) / (hi - lo);  // the switch at the very start: the bracket's secant
+          glo_jet = g0[e];
+        }
+        const T theta = (T(lo) - glo_jet / T(slope)) * T(1.0 - 1e-9);
+        const double theta_value = std::clamp(ValueOf(theta), 0.0, 1.0);
+        stepper.Step(x, k, f, theta_value * left, rest * theta, next);
+        x.swap(next);
+        f += theta_value * left;
+        left -= theta_value * left;
+        rest = rest - rest * theta;
+        // The micro-step across the switch: 2e-9 of the step, no event check.
+        const double micro = std::min(left, 2e-9 * df);
+        const T micro_length = T(h * micro / df);
+        stepper.Step(x, k, f, micro, micro_length, next);
+        x.swap(next);
+        f += micro;
+        left -= micro;
+        rest = rest - micro_length;
+      }
+      if (left > 1e-12 * df) {  // more than 4 switches in one step: finish it without cutting
+        stepper.Step(x, k, f, left, rest, next);
+        x.swap(next);
+      }
     }
     for (int i = 0; i < n; ++i) {
       if (!std::isfinite(ValueOf(x[i]))) return false;

@@ -128,6 +128,15 @@ struct TorsionalRig {
     bit = cb * wb + dry;
   }
 
+  // The switch's events (3.57), the bit entering or leaving the stick band and the torque on the
+  // bit reaching the static level, are not declared (no num_events()): with them located by the
+  // engine (greybox_fit.cc, which gets the switching time's derivative right on a model with one
+  // switch), the Jet sensitivities still differed from central differences by 10-20 % after the
+  // first stick on the model's own limit cycle, and depended on the width of the step past each
+  // switch. Karnopp's stick holds the bit at the band's edge, so a stick's end is followed at once
+  // by the band's exit, two switches microseconds apart. Until that is understood the fixed-step
+  // simulation is kept (docs/identification.md, "Known limits").
+
   template <typename T>
   void Derivatives(const T* x, const double* u, const T* p, T* xdot) const {
     T applied, bit;

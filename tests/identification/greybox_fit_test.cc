@@ -262,6 +262,51 @@ TEST_CASE("grey-box: an unidentifiable parameter pair is flagged at the optimum"
   CHECK(flagged);
 }
 
+// ẋ = a below 1, b above it: x(T) = 1 + b·(T − 1/a) once past the switch, so ∂x/∂a = b/a² carries
+// the switching time's dependence on a (1/a), which a Jet through a fixed step does not see.
+struct Switching {
+  GreyBoxSignature signature() const {
+    GreyBoxSignature s;
+    s.name = "switching";
+    s.states = {{"x", "", ""}};
+    s.inputs = {{"u", "", ""}};
+    s.parameters = {{"a", "", ""}, {"b", "", ""}};
+    s.outputs = {{"x", "", ""}};
+    return s;
+  }
+  int num_events() const { return 1; }
+  template <typename T>
+  void Events(const T* x, const double*, const T*, T* g) const {
+    g[0] = x[0] - T(1.0);
+  }
+  template <typename T>
+  void Derivatives(const T* x, const double*, const T* p, T* xdot) const {
+    xdot[0] = ValueOf(x[0]) < 1.0 ? p[0] : p[1];
+  }
+  template <typename T>
+  void Outputs(const T* x, const double*, const T*, T* y) const {
+    y[0] = x[0];
+  }
+};
+
+TEST_CASE("grey-box: a step cut at a model's event carries the switching time's derivative") {
+  const GreyBoxModelOf<Switching> m(Switching{});
+  GreyBoxRecord r;
+  r.name = "ramp";
+  r.sample_time = 0.3;  // the switch at t = 1/a = 0.8 falls inside a step
+  r.inputs.assign(1, std::vector<double>(8, 0.0));
+  r.outputs.assign(1, {});
+  r.initial_state = {0.0};
+  const double a = 1.25, b = 3.0;
+  const auto y = SimulateGreyBox(m, {a, b}, r, r.initial_state, 1);
+  const auto s = GreyBoxSensitivities(m, {a, b}, r, r.initial_state, 1);
+  const int k = 7;  // t = 2.1
+  const double t = k * r.sample_time;
+  CHECK(y[0][k] == Approx(1.0 + b * (t - 1.0 / a)).epsilon(1e-8));
+  CHECK(s[0][k][0] == Approx(b / (a * a)).epsilon(1e-6));
+  CHECK(s[0][k][1] == Approx(t - 1.0 / a).epsilon(1e-6));
+}
+
 TEST_CASE("grey-box: records that do not fit the model are bad input") {
   const GreyBoxModelOf<Oscillator> m(Oscillator{});
   GreyBoxRecord r = Excited(100, 0.01, 1.0);

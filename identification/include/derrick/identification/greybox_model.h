@@ -10,6 +10,7 @@
 // so they stay double; states, parameters and outputs carry derivatives.
 //
 //   struct Tank {                                   // a C++ model: the signature and two templates
+//     (optionally num_events() and template <T> Events(x, u, p, g): see GreyBoxModel::Events)
 //     GreyBoxSignature signature() const;
 //     template <typename T> void Derivatives(const T* x, const double* u, const T* p, T* xdot) const;
 //     template <typename T> void Outputs(const T* x, const double* u, const T* p, T* y) const;
@@ -50,6 +51,14 @@ class GreyBoxModel {
   virtual void Outputs(const double* x, const double* u, const double* p, double* y) const = 0;
   virtual void Outputs(const Jet* x, const double* u, const Jet* p, Jet* y) const = 0;
 
+  /// Event functions of a model whose right-hand side switches (a stick band, an overflow): g_i(x,
+  /// u, p), whose sign change marks a switch. The simulation ends its RK4 step on the switch, with
+  /// the step length a Jet, so the switching time's dependence on the parameters enters the
+  /// derivatives (the saltation of the sensitivities). None by default.
+  virtual int num_events() const { return 0; }
+  virtual void Events(const double*, const double*, const double*, double*) const {}
+  virtual void Events(const Jet*, const double*, const Jet*, Jet*) const {}
+
   int num_states() const { return static_cast<int>(signature().states.size()); }
   int num_inputs() const { return static_cast<int>(signature().inputs.size()); }
   int num_parameters() const { return static_cast<int>(signature().parameters.size()); }
@@ -73,9 +82,23 @@ class GreyBoxModelOf final : public GreyBoxModel {
     model_.Outputs(x, u, p, y);
   }
   void Outputs(const Jet* x, const double* u, const Jet* p, Jet* y) const override { model_.Outputs(x, u, p, y); }
+  int num_events() const override {
+    if constexpr (requires(const Model& m) { m.num_events(); }) {
+      return model_.num_events();
+    } else {
+      return 0;
+    }
+  }
+  void Events(const double* x, const double* u, const double* p, double* g) const override { EventsOf(x, u, p, g); }
+  void Events(const Jet* x, const double* u, const Jet* p, Jet* g) const override { EventsOf(x, u, p, g); }
   const Model& model() const { return model_; }
 
  private:
+  template <typename T>
+  void EventsOf(const T* x, const double* u, const T* p, T* g) const {
+    if constexpr (requires(const Model& m) { m.Events(x, u, p, g); }) model_.Events(x, u, p, g);
+  }
+
   Model model_;
   GreyBoxSignature signature_;
 };
