@@ -3,6 +3,7 @@
 #include <cmath>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -62,6 +63,7 @@ struct GreyBoxJob {
   std::uint64_t seed = 1;
   double stick_threshold = 0;  ///< rad/s
   double split = 0;            ///< s: estimation records fitted as windows of this length (0: whole)
+  int monte_carlo = 0;         ///< parametric-bootstrap refits per law (0: linearised intervals only)
   std::vector<std::string> inputs;  ///< per model input: its channel ("" = zero)
   std::vector<OutputMap> outputs;   ///< per model output
   std::vector<StateSpec> states;    ///< per model state
@@ -206,6 +208,10 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
   if (g.max_iterations < 1) gb.Fail("max_iterations", "must be >= 1");
   g.stick_threshold = gb.PositiveQuantity("stick_threshold", "rad/s", 0.1047, true);
   g.split = gb.PositiveQuantity("split", "s", 0.0, true);
+  g.monte_carlo = static_cast<int>(gb.Integer("monte_carlo", 0));
+  if (g.monte_carlo < 0 || g.monte_carlo == 1 || g.monte_carlo > 10000) {
+    gb.Fail("monte_carlo", "must be 0 (off) or 2 ... 10000 refits");
+  }
   if (model_kind == "hoist") {
     g.laws.push_back(ReadHoistModel(gb));
   } else if (expression) {
@@ -509,6 +515,11 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
     spec.threads = options.threads;
     const id::GreyBoxFit fit = id::FitGreyBox(*l.model, estimation, spec);
     all_ok = all_ok && fit.status != solvers::SolverStatus::kFailed;
+    std::optional<id::MonteCarloIntervals> mc;
+    if (g.monte_carlo > 0) {
+      progress.Update("Monte Carlo intervals of " + l.label);
+      mc = id::GreyBoxMonteCarlo(*l.model, estimation, spec, fit, g.monte_carlo, g.seed + 1);
+    }
     int free = 0;
     for (bool f : l.free) free += f ? 1 : 0;
     const int n = fit.uncertainty.residuals;
@@ -584,9 +595,18 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
         if (u.names[k] != ls.parameters[i].name) continue;
         pj["standard_deviation"] = u.standard_deviations[k];
         pj["interval95"] = {u.lower95[k], u.upper95[k]};
-        parameter_rows.push_back({l.label, ls.parameters[i].name + " [" + ls.parameters[i].unit + "]",
+        std::string mc_cell = "-";
+        if (mc) {
+          pj["monte_carlo"] = {{"standard_deviation", mc->standard_deviation[k]},
+                               {"interval95", {mc->lower95[k], mc->upper95[k]}},
+                               {"mean", mc->mean[k]}};
+          mc_cell = "[" + FormatNumber(mc->lower95[k], 4) + ", " + FormatNumber(mc->upper95[k], 4) + "]";
+        }
+        const std::string& unit = ls.parameters[i].unit;
+        parameter_rows.push_back({l.label, ls.parameters[i].name + (unit.empty() ? "" : " [" + unit + "]"),
                                   FormatNumber(fit.parameters[i], 5), FormatNumber(u.standard_deviations[k], 3),
-                                  "[" + FormatNumber(u.lower95[k], 4) + ", " + FormatNumber(u.upper95[k], 4) + "]"});
+                                  "[" + FormatNumber(u.lower95[k], 4) + ", " + FormatNumber(u.upper95[k], 4) + "]",
+                                  mc_cell});
       }
       params.push_back(pj);
     }
@@ -610,6 +630,8 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
                            {"residual_variance", u.residual_variance},
                            {"warnings", u.warnings}}},
                          {"starts", nlohmann::json::array()},
+                         {"monte_carlo_runs", mc ? mc->runs : 0},
+                         {"monte_carlo_failed", mc ? mc->failed : 0},
                          {"experiments", per}};
     for (const id::GreyBoxStart& s : fit.starts) lj["starts"].push_back({{"start", s.start}, {"final_cost", s.final_cost}, {"status", s.status}});
     laws_json.push_back(lj);
@@ -643,8 +665,9 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
                    "record, whose fitted-kind initial states are estimated on them). Laws are ranked by the mean "
                    "validation fit of '" + sig.outputs[lead].name + "'. AIC = N·ln(cost/N) + 2·p over the estimation "
                    "residuals (p: the free parameters and fitted initial states).");
-  report.Heading(2, "Parameters with their 95 % intervals (linearised: s²·(JᵀJ)⁻¹)")
-      .Table({"law", "parameter", "value", "standard deviation", "95 % interval"}, parameter_rows);
+  report.Heading(2, "Parameters with their 95 % intervals (linearised: s²·(JᵀJ)⁻¹; Monte Carlo: " +
+                        (g.monte_carlo > 0 ? std::to_string(g.monte_carlo) + " parametric-bootstrap refits)" : "not asked)"))
+      .Table({"law", "parameter", "value", "standard deviation", "95 % interval", "Monte Carlo 95 %"}, parameter_rows);
   for (const nlohmann::json& lj : laws_json) {
     for (const auto& w : lj["uncertainty"]["warnings"]) report.Paragraph("**" + lj["law"].get<std::string>() + "**: " + w.get<std::string>());
   }
@@ -759,6 +782,7 @@ std::string GreyBoxHelp() {
          "  scalings = [\"constant\", \"wob\"] (the friction levels constant, or proportional to the weight on bit;\n"
          "  every law is fitted with each)\n"
          "  substeps = 1, skip = 0, init_samples = 0, starts = 1, seed = 1, max_iterations = 100,\n"
+         "  monte_carlo = 0 (parametric-bootstrap refits per law: percentile intervals beside the linearised ones),\n"
          "  stick_threshold = 0.1047 (rad/s, for the stick fraction), split = 0 (s: estimation records fitted as\n"
          "  windows of this length, each with its own fitted initial state; validation stays one free run)\n"
          "  inputs = {top_speed = \"channel\", wob = \"channel\"}, outputs = {bit_speed = \"channel\", bit_torque = ...},\n"

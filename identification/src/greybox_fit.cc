@@ -324,6 +324,69 @@ std::vector<std::vector<double>> SimulateGreyBox(const GreyBoxModel& model, cons
   return out;
 }
 
+MonteCarloIntervals GreyBoxMonteCarlo(const GreyBoxModel& model, const std::vector<GreyBoxRecord>& records,
+                                      const GreyBoxFitSpec& spec, const GreyBoxFit& fit, int runs,
+                                      std::uint64_t seed) {
+  if (runs < 2) throw InputError("grey-box Monte Carlo: need at least 2 runs");
+  MonteCarloIntervals mc;
+  mc.names = fit.uncertainty.names;
+  const double s = std::sqrt(fit.uncertainty.residual_variance);
+  // The noise-free data: each record's free run at the fit.
+  std::vector<GreyBoxRecord> clean = records;
+  for (size_t r = 0; r < records.size(); ++r) {
+    const auto y = SimulateGreyBox(model, fit.parameters, records[r], fit.initial_states[r], spec.substeps);
+    for (size_t j = 0; j < y.size(); ++j) {
+      if (!clean[r].outputs[j].empty()) clean[r].outputs[j] = y[j];
+    }
+  }
+  // Refits from the fit's end point (its parameters and fitted states), one start each.
+  GreyBoxFitSpec refit = spec;
+  refit.starts = 1;
+  refit.output_weights = fit.output_weights;
+  for (size_t i = 0; i < refit.parameters.size(); ++i) refit.parameters[i].initial = fit.parameters[i];
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::vector<std::vector<double>> draws(mc.names.size());
+  for (int run = 0; run < runs; ++run) {
+    std::vector<GreyBoxRecord> noisy = clean;
+    for (auto& r : noisy) {
+      for (size_t j = 0; j < r.outputs.size(); ++j) {
+        if (fit.output_weights[j] <= 0) continue;
+        for (double& v : r.outputs[j]) v += s / fit.output_weights[j] * gauss(rng);
+      }
+    }
+    try {
+      const GreyBoxFit f = FitGreyBox(model, noisy, refit);
+      if (f.status == solvers::SolverStatus::kFailed) {
+        ++mc.failed;
+        continue;
+      }
+      for (size_t i = 0; i < draws.size() && i < f.uncertainty.values.size(); ++i) draws[i].push_back(f.uncertainty.values[i]);
+    } catch (const InputError&) {
+      ++mc.failed;
+    }
+  }
+  mc.runs = runs;
+  for (auto& d : draws) {
+    std::sort(d.begin(), d.end());
+    const size_t n = d.size();
+    double mean = 0, var = 0;
+    for (double v : d) mean += v / std::max<size_t>(n, 1);
+    for (double v : d) var += (v - mean) * (v - mean) / std::max<size_t>(n - 1, 1);
+    auto pct = [&](double q) -> double {
+      if (n == 0) return NAN;
+      const double at = q * (n - 1);
+      const size_t i = static_cast<size_t>(at);
+      return i + 1 < n ? d[i] + (at - i) * (d[i + 1] - d[i]) : d[n - 1];
+    };
+    mc.mean.push_back(n ? mean : NAN);
+    mc.standard_deviation.push_back(n > 1 ? std::sqrt(var) : NAN);
+    mc.lower95.push_back(pct(0.025));
+    mc.upper95.push_back(pct(0.975));
+  }
+  return mc;
+}
+
 std::vector<std::vector<std::vector<double>>> GreyBoxSensitivities(const GreyBoxModel& model,
                                                                    const std::vector<double>& parameters,
                                                                    const GreyBoxRecord& record,

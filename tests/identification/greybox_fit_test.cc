@@ -102,6 +102,29 @@ TEST_CASE("grey-box: a smooth model's parameters are recovered within the predic
   CHECK(covered >= 0.85 * 3 * runs);
 }
 
+TEST_CASE("grey-box: Monte Carlo intervals of a smooth model agree with the linearised ones") {
+  const GreyBoxModelOf<Oscillator> m(Oscillator{});
+  GreyBoxRecord r = Excited(800, 0.01, 1.0);
+  r.outputs[0] = SimulateGreyBox(m, {40.0, 3.0, 0.8}, r, r.initial_state, 2)[0];
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.02);
+  for (double& y : r.outputs[0]) y += noise(rng);
+  const GreyBoxFit fit = FitGreyBox(m, {r}, OscillatorSpec());
+  const MonteCarloIntervals mc = GreyBoxMonteCarlo(m, {r}, OscillatorSpec(), fit, 40, 11);
+  CHECK(mc.runs == 40);
+  CHECK(mc.failed == 0);
+  REQUIRE(mc.names == fit.uncertainty.names);
+  for (size_t i = 0; i < 3; ++i) {
+    INFO("parameter " << i);
+    const double linear = fit.uncertainty.standard_deviations[i];
+    CHECK(mc.standard_deviation[i] / linear > 0.6);
+    CHECK(mc.standard_deviation[i] / linear < 1.6);
+    CHECK(mc.lower95[i] < fit.parameters[i]);
+    CHECK(mc.upper95[i] > fit.parameters[i]);
+    CHECK(std::abs(mc.mean[i] - fit.parameters[i]) < 2.0 * linear);
+  }
+}
+
 TEST_CASE("grey-box: sensitivities by Jets through the simulation equal central differences") {
   // The rig model in slip (the top at 12 rad/s keeps the bit off the stick band): smooth there.
   // One element, and three (the string's inertia on two inner nodes).

@@ -74,6 +74,20 @@ std::vector<std::vector<double>> SimulateGreyBox(const GreyBoxModel& model, cons
                                                  const GreyBoxRecord& record, const std::vector<double>& x0,
                                                  int substeps);
 
+/// Monte Carlo (parametric bootstrap) intervals, for where the linearised ones are not to be
+/// trusted (a parameter near a bound, a strongly nonlinear model): `runs` synthetic data sets, each
+/// the fit's free run plus Gaussian noise of the fit's residual level (σ_j = s/w_j per output), are
+/// refitted from the fit's end point; the percentiles of the estimates are the intervals.
+struct MonteCarloIntervals {
+  std::vector<std::string> names;               ///< as ParameterUncertainty's (free parameters, fitted states)
+  std::vector<double> mean, standard_deviation, lower95, upper95;  ///< 2.5 and 97.5 percentiles
+  int runs = 0, failed = 0;                     ///< refits, and those that did not end in a usable point
+};
+
+MonteCarloIntervals GreyBoxMonteCarlo(const GreyBoxModel& model, const std::vector<GreyBoxRecord>& records,
+                                      const GreyBoxFitSpec& spec, const GreyBoxFit& fit, int runs,
+                                      std::uint64_t seed);
+
 /// The sensitivities of the free run to the parameters, by Jets through the simulation:
 /// [output][sample][parameter] = ∂ŷ_j(k)/∂p_i (x0 held fixed).
 std::vector<std::vector<std::vector<double>>> GreyBoxSensitivities(const GreyBoxModel& model,
