@@ -59,6 +59,8 @@ struct LawSpec {
 
 struct GreyBoxJob {
   std::string name, description;
+  std::string rig_preset;  ///< model = "hoist": the rig the free keys override
+  double pipes = 0;
   int substeps = 1, skip = 0, init_samples = 0, starts = 1, max_iterations = 100;
   std::uint64_t seed = 1;
   double stick_threshold = 0;  ///< rad/s
@@ -214,6 +216,8 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
   }
   if (model_kind == "hoist") {
     g.laws.push_back(ReadHoistModel(gb));
+    g.rig_preset = gb.String("rig", "prototype");
+    g.pipes = gb.Positive("pipes", 0.0, true);
   } else if (expression) {
     g.laws.push_back(ReadExpressionModel(gb));
   } else {
@@ -638,6 +642,19 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
     nlohmann::json mj = {{"name", ls.name}, {"type", "greybox"}, {"parameters", params}};
     if (ls.name == "hoist") {
       mj["model"] = "hoist";
+      // The fitted rig as a simulate or tune job reads it: paste rig_override.toml into the job.
+      nlohmann::json over = nlohmann::json::object();
+      std::string toml = "# The rig derrick identify fitted (" + g.name + ", the hoist grey-box model): paste into a\n"
+                         "# simulate or tune job, whose [rig] it replaces. Values in SI, to the last digit.\n"
+                         "[rig]\npreset = \"" + g.rig_preset + "\"\npipes = " + FormatNumber(g.pipes, 17) +
+                         "\n\n[rig.override]\n";
+      for (size_t i = 0; i < ls.parameters.size(); ++i) {
+        over[ls.parameters[i].name] = fit.parameters[i];
+        toml += ls.parameters[i].name + " = " + FormatNumber(fit.parameters[i], 17) + "  # " + ls.parameters[i].unit +
+                (l.free[i] ? ", fitted" : ", as the job set it") + "\n";
+      }
+      mj["rig"] = {{"preset", g.rig_preset}, {"pipes", g.pipes}, {"override", over}};
+      WriteTextFileAtomically(dir.PathFor("rig_override.toml"), toml);
     } else if (ls.name == "expression") {
       mj["model"] = "expression";
       const JobTable gb = job.root().Table("greybox");
@@ -685,6 +702,12 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
   for (size_t r = 0; r < records.size(); ++r) {
     const GreyBoxExperiment& e = g.experiments[r];
     std::vector<Column> columns = {{"time", "s", e.data.index}};
+    // The inputs as the model saw them (after preprocessing): what a simulate job replays.
+    for (size_t i = 0; i < sig.inputs.size(); ++i) {
+      if (!g.inputs[i].empty() || e.channels.count(sig.inputs[i].name)) {
+        columns.push_back({"input_" + sig.inputs[i].name, sig.inputs[i].unit, records[r].inputs[i]});
+      }
+    }
     for (size_t li = 0; li < g.laws.size(); ++li) {
       if (simulated[li][r].empty()) continue;
       for (size_t j = 0; j < g.outputs.size(); ++j) {
