@@ -15,6 +15,8 @@
 #include "derrick/identification/torsional_rig_model.h"
 #include "derrick/identification/validation.h"
 #include "derrick/input_error.h"
+#include "derrick/io/preprocessing.h"
+#include "derrick/io/state_segments.h"
 #include "job/experiment_spec.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"
@@ -310,11 +312,42 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
                  sig.outputs[j].unit);
       used.push_back(c);
     }
-    e.spikes = PrepareDataset(t, e.data, used);
-    if (static_cast<int>(e.data.rows()) < std::max(g.skip, g.init_samples) + 10) {
-      t.Fail({}, "fewer than skip/init_samples + 10 samples after preprocessing");
+    // states = {file, codes, min_samples}: every run of rows in one of those rig states is a record.
+    std::vector<io::Dataset> pieces;
+    if (const std::optional<JobTable> st = t.OptionalTable("states")) {
+      if (t.Has("segment")) t.Fail("segment", "give either segment or states, not both");
+      std::vector<long> codes;
+      try {
+        codes = io::ReadStateCodes(st->InputFile("file"));
+      } catch (const InputError& err) {
+        st->Fail("file", err.what());
+      }
+      if (codes.size() != e.data.rows()) {
+        st->Fail("file", "holds " + std::to_string(codes.size()) + " codes for the data's " +
+                             std::to_string(e.data.rows()) + " rows (expected one per row)");
+      }
+      std::vector<long> wanted;
+      for (int64_t c : st->Integers("codes")) wanted.push_back(static_cast<long>(c));
+      const int64_t min_samples = st->Integer("min_samples", 100);
+      if (min_samples < 2) st->Fail("min_samples", "must be >= 2");
+      const auto runs = io::StateRuns(codes, wanted, static_cast<std::size_t>(min_samples));
+      if (runs.empty()) st->Fail("codes", "no run of at least min_samples rows is in these rig states");
+      for (const auto& [first, last] : runs) pieces.push_back(io::SelectSegment(e.data, e.data.index[first], e.data.index[last]));
+    } else {
+      pieces.push_back(std::move(e.data));
     }
-    g.experiments.push_back(std::move(e));
+    for (size_t piece = 0; piece < pieces.size(); ++piece) {
+      GreyBoxExperiment one;
+      one.name = pieces.size() == 1 ? e.name : e.name + "_" + std::to_string(piece + 1);
+      one.role = e.role;
+      one.channels = e.channels;
+      one.data = std::move(pieces[piece]);
+      one.spikes = PrepareDataset(t, one.data, used);
+      if (static_cast<int>(one.data.rows()) < std::max(g.skip, g.init_samples) + 10) {
+        t.Fail({}, "fewer than skip/init_samples + 10 samples after preprocessing");
+      }
+      g.experiments.push_back(std::move(one));
+    }
   }
   bool estimation = false;
   for (const auto& e : g.experiments) estimation = estimation || e.role == "estimation";
@@ -811,6 +844,8 @@ std::string GreyBoxHelp() {
          "  inputs = {top_speed = \"channel\", wob = \"channel\"}, outputs = {bit_speed = \"channel\", bit_torque = ...},\n"
          "  noise = {bit_speed = 0.5, ...} (SI; default: each output weighted by 1/its standard deviation)\n"
          "  initial_state = {twist = \"fit\", bit_speed = \"data\" | number}, initial_state_bounds = {twist = {...}}\n"
+         "  [[experiment]] states = {file, codes = [8, 9], min_samples = 100}: each run of rows in those rig\n"
+         "    states (a code per row in file) is a record of its own (instead of segment)\n"
          "  [greybox.parameters] name = value (fixed) | {value} | {initial, lower, upper, scale}: inertia, stiffness,\n"
          "    damping, stick_band, static_excess, coulomb (N.m; with \"wob\": static_excess_per_wob, coulomb_per_wob, m),\n"
          "    decay (karnopp), stribeck_speed (stribeck), viscous\n";

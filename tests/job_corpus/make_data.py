@@ -196,6 +196,8 @@ def main():
     rig = rig_rows()
     write("greybox_rig.csv", rig_csv(rig))
     write("greybox_tanks.csv", tanks_csv())
+    write("greybox_rig_states.txt", "".join("%d\n" % (8 if 200 <= i < 700 else 0) for i in range(1000)))
+    write("greybox_rig_states_short.txt", "".join("8\n" for _ in range(999)))
 
     # A signal for simulate's { type = "csv" } input, and one with text where a number belongs.
     sig = "time [s],rpm [rpm]\n" + "".join("%.3f,%.3f\n" % (0.01 * k, 6.0 * min(1.0, k / 3.0)) for k in range(6))
