@@ -134,8 +134,11 @@ struct TorsionalRig {
   // switch), the Jet sensitivities still differed from central differences by 10-20 % after the
   // first stick on the model's own limit cycle, and depended on the width of the step past each
   // switch. Karnopp's stick holds the bit at the band's edge, so a stick's end is followed at once
-  // by the band's exit, two switches microseconds apart. Until that is understood the fixed-step
-  // simulation is kept (docs/identification.md, "Known limits").
+  // by the band's exit, two switches microseconds apart; and where the applied torque lies between
+  // the sliding level at the band's edge and the static level, the bit chatters on the edge (a
+  // sliding mode: slip decelerates it into the band, the breakaway transient pushes it out), more
+  // switches per step than the cuts follow, and the event-located simulation itself did not
+  // converge with the step. The fixed-step simulation is kept (docs/identification.md).
 
   template <typename T>
   void Derivatives(const T* x, const double* u, const T* p, T* xdot) const {
