@@ -1,0 +1,365 @@
+#include "identify/greybox_spec.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "derrick/identification/expression_model.h"
+#include "derrick/identification/hoist_greybox_model.h"
+#include "derrick/input_error.h"
+#include "derrick/io/preprocessing.h"
+#include "derrick/io/state_segments.h"
+#include "derrick/model/rig_params.h"
+#include "job/experiment_spec.h"
+
+namespace derrick::app {
+namespace {
+
+namespace id = identification;
+using solvers::BoundedParameter;
+
+// A parameter as the job gives it: a number or {value} (fixed), or {initial, lower, upper, scale}.
+std::pair<BoundedParameter, bool> ReadParameter(const JobTable& params, const id::GreyBoxQuantity& q) {
+  BoundedParameter b;
+  b.name = q.name;
+  if (params.TypeOf(q.name) == "number") {
+    b.initial = params.Number(q.name);
+    return {b, false};
+  }
+  const JobTable t = params.Table(q.name);
+  if (t.Has("value")) {
+    b.initial = t.Number("value");
+    return {b, false};
+  }
+  b.initial = t.Number("initial");
+  b.lower = t.Number("lower", -1e300);
+  b.upper = t.Number("upper", 1e300);
+  t.RequireOrdered("lower", b.lower, "upper", b.upper, q.unit);
+  if (b.initial < b.lower || b.initial > b.upper) t.Fail("initial", "must lie within [lower, upper]");
+  const double typical = std::max({std::abs(b.initial), b.lower > -1e299 ? std::abs(b.lower) : 0.0,
+                                   b.upper < 1e299 ? std::abs(b.upper) : 0.0});
+  b.scale = t.Positive("scale", std::max(std::abs(b.initial), 1e-3 * (typical > 0 ? typical : 1.0)));
+  return {b, true};
+}
+
+// The torsional rig with every law of `laws` under every scaling of `scalings`.
+void ReadRigLaws(const JobTable& gb, GreyBoxJob& g) {
+  const std::vector<std::string> scalings =
+      gb.Has("scalings") ? gb.Strings("scalings") : std::vector<std::string>{"constant"};
+  if (scalings.empty()) gb.Fail("scalings", "name at least one: \"constant\", \"wob\"");
+  for (const std::string& sc : scalings) {
+    if (sc != "constant" && sc != "wob") gb.Fail("scalings", "expected \"constant\" or \"wob\", got \"" + sc + "\"");
+  }
+  const id::StickModel stick =
+      gb.Choice("stick", {"switch", "smooth"}, "switch") == "smooth" ? id::StickModel::kSmooth : id::StickModel::kSwitch;
+  const int elements = static_cast<int>(gb.Integer("elements", 1));
+  if (elements < 1 || elements > 100) gb.Fail("elements", "must be in 1 ... 100");
+  std::vector<std::string> law_names = gb.Strings("laws");
+  if (law_names.empty()) gb.Fail("laws", "name at least one bit law");
+  for (const std::string& sc : scalings) {
+    for (const std::string& n : law_names) {
+      LawSpec l;
+      try {
+        l.law = id::ParseBitLaw(n);
+      } catch (const InputError& e) {
+        gb.Fail("laws", e.what());
+      }
+      l.scaling = sc == "wob" ? id::BitLawScaling::kWob : id::BitLawScaling::kConstant;
+      l.label = n + (sc == "wob" ? "*wob" : "");
+      l.model = id::MakeTorsionalRigModel(l.law, l.scaling, stick, elements);
+      g.laws.push_back(std::move(l));
+    }
+  }
+}
+
+// derrick's hoist on a rig preset, the keys of [greybox.parameters] its free (or job-set) rig parameters.
+LawSpec ReadHoistModel(const JobTable& gb) {
+  model::RigParams rig;
+  try {
+    rig = model::RigPreset(gb.String("rig", "prototype"));
+  } catch (const InputError& e) {
+    gb.Fail("rig", e.what());
+  }
+  const double pipes = gb.Positive("pipes", 0.0, true);
+  const bool ideal = gb.Bool("ideal_actuator", false);
+  LawSpec l;
+  l.label = "hoist";
+  try {
+    l.model = id::MakeHoistGreyBoxModel(rig, pipes, ideal, gb.Table("parameters").Keys());
+  } catch (const InputError& e) {
+    gb.Fail("parameters", e.what());
+  }
+  return l;
+}
+
+// A model written in the job: states are the keys of [greybox.equations] (their derivatives),
+// inputs and outputs the keys of inputs and outputs (mapped to channels), parameters the keys of
+// [greybox.parameters], in file order; [greybox.output_equations] gives each output; units = {...}.
+LawSpec ReadExpressionModel(const JobTable& gb) {
+  id::ExpressionModelSpec spec;
+  spec.name = "expression";
+  const JobTable eq = gb.Table("equations");
+  const JobTable out_eq = gb.Table("output_equations");
+  const std::optional<JobTable> units = gb.OptionalTable("units");
+  auto quantity = [&](const std::string& name, const std::string& meaning) {
+    return id::GreyBoxQuantity{name, units && units->Has(name) ? units->String(name) : "", meaning};
+  };
+  for (const std::string& k : eq.Keys()) {
+    spec.states.push_back(quantity(k, "state"));
+    spec.derivatives.push_back(eq.String(k));
+  }
+  for (const std::string& k : gb.Table("inputs").Keys()) spec.inputs.push_back(quantity(k, "input"));
+  for (const std::string& k : gb.Table("parameters").Keys()) spec.parameters.push_back(quantity(k, "parameter"));
+  for (const std::string& k : gb.Table("outputs").Keys()) {
+    spec.outputs.push_back(quantity(k, "output"));
+    if (!out_eq.Has(k)) out_eq.Fail({}, "give the expression of the output '" + k + "'");
+    spec.output_expressions.push_back(out_eq.String(k));
+  }
+  if (spec.states.empty()) eq.Fail({}, "declare at least one state: name = \"its derivative\"");
+  LawSpec l;
+  l.label = "expression";
+  try {
+    id::ExpressionSymbols(spec);
+  } catch (const id::ExpressionError& e) {
+    gb.Fail("parameters", e.what());
+  }
+  try {
+    l.model = id::MakeExpressionModel(spec);
+  } catch (const id::ExpressionModelError& e) {
+    const JobTable& t = e.output() ? out_eq : eq;
+    const std::string key = e.output() ? spec.outputs[e.index()].name : spec.states[e.index()].name;
+    const std::string& text = e.output() ? spec.output_expressions[e.index()] : spec.derivatives[e.index()];
+    t.Fail(key, "column " + std::to_string(e.column()) + " of \"" + text + "\": " + e.what());
+  }
+  return l;
+}
+
+}  // namespace
+
+GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
+  const JobTable root = job.root();
+  GreyBoxJob g;
+  g.name = ReadFileSafeName(root, "name");
+  g.description = root.String("description", "");
+  const JobTable gb = root.Table("greybox");
+  const std::string model_kind = gb.Choice("model", {"torsional_rig", "expression", "hoist"}, "torsional_rig");
+  const bool expression = model_kind != "torsional_rig";  // a single model, no law family
+  g.substeps = static_cast<int>(gb.Integer("substeps", 1));
+  g.skip = static_cast<int>(gb.Integer("skip", 0));
+  g.init_samples = static_cast<int>(gb.Integer("init_samples", 0));
+  g.starts = static_cast<int>(gb.Integer("starts", 1));
+  g.seed = static_cast<std::uint64_t>(gb.Integer("seed", 1));
+  g.max_iterations = static_cast<int>(gb.Integer("max_iterations", 100));
+  if (g.substeps < 1 || g.substeps > 1000) gb.Fail("substeps", "must be in 1 ... 1000");
+  if (g.skip < 0) gb.Fail("skip", "must be >= 0");
+  if (g.init_samples < 0) gb.Fail("init_samples", "must be >= 0");
+  if (g.starts < 1 || g.starts > 1000) gb.Fail("starts", "must be in 1 ... 1000");
+  if (g.max_iterations < 1) gb.Fail("max_iterations", "must be >= 1");
+  g.stick_threshold = gb.PositiveQuantity("stick_threshold", "rad/s", 0.1047, true);
+  g.split = gb.PositiveQuantity("split", "s", 0.0, true);
+  g.monte_carlo = static_cast<int>(gb.Integer("monte_carlo", 0));
+  if (g.monte_carlo < 0 || g.monte_carlo == 1 || g.monte_carlo > 10000) {
+    gb.Fail("monte_carlo", "must be 0 (off) or 2 ... 10000 refits");
+  }
+  if (model_kind == "hoist") {
+    g.laws.push_back(ReadHoistModel(gb));
+    g.rig_preset = gb.String("rig", "prototype");
+    g.pipes = gb.Positive("pipes", 0.0, true);
+  } else if (expression) {
+    g.laws.push_back(ReadExpressionModel(gb));
+  } else {
+    ReadRigLaws(gb, g);
+  }
+  const id::GreyBoxSignature& sig = g.laws.front().model->signature();
+  const JobTable params = gb.Table("parameters");
+  for (LawSpec& l : g.laws) {
+    for (const id::GreyBoxQuantity& q : l.model->signature().parameters) {
+      if (!params.Has(q.name)) {
+        params.Fail({}, "the law '" + l.label + "' needs the parameter '" + q.name + "' [" + q.unit +
+                            "] (" + q.meaning + ")");
+      }
+      const auto [b, free] = ReadParameter(params, q);
+      l.parameters.push_back(b);
+      l.free.push_back(free);
+    }
+  }
+
+  const JobTable in = gb.Table("inputs");
+  for (const id::GreyBoxQuantity& q : sig.inputs) g.inputs.push_back(in.String(q.name, ""));
+  if (!expression && g.inputs[0].empty()) in.Fail("top_speed", "map the model's top_speed to a channel of the data");
+  bool needs_wob = false;
+  for (const LawSpec& l : g.laws) needs_wob = needs_wob || (!expression && l.scaling == id::BitLawScaling::kWob);
+  if (needs_wob && g.inputs[1].empty()) in.Fail("wob", "the scaling \"wob\" needs the weight on bit: map it to a channel");
+  const JobTable out = gb.Table("outputs");
+  const std::optional<JobTable> noise = gb.OptionalTable("noise");
+  bool any_output = false;
+  for (const id::GreyBoxQuantity& q : sig.outputs) {
+    OutputMap m;
+    m.channel = out.String(q.name, "");
+    if (noise && noise->Has(q.name)) m.noise = noise->PositiveQuantity(q.name, q.unit);
+    any_output = any_output || !m.channel.empty();
+    g.outputs.push_back(m);
+  }
+  if (!any_output) out.Fail({}, "map at least one model output to a measured channel");
+
+  const JobTable states = gb.Table("initial_state");
+  const std::optional<JobTable> bounds = gb.OptionalTable("initial_state_bounds");
+  for (const id::GreyBoxQuantity& q : sig.states) {
+    StateSpec s;
+    if (states.TypeOf(q.name) == "number") {
+      s.how = StateSpec::How::kValue;
+      s.value = states.Number(q.name);
+    } else {
+      const std::string how = states.Choice(q.name, {"fit", "data"}, "fit");
+      s.how = how == "fit" ? StateSpec::How::kFit : StateSpec::How::kData;
+      if (s.how == StateSpec::How::kData) {
+        const int o = id::GreyBoxSignature::IndexOf(sig.outputs, q.name);
+        if (o < 0 || g.outputs[o].channel.empty()) {
+          states.Fail(q.name, "\"data\" takes the state from the measured output of the same name, which is not mapped");
+        }
+      }
+      if (s.how == StateSpec::How::kFit) {
+        if (!bounds || !bounds->Has(q.name)) {
+          gb.Fail("initial_state_bounds", "a fitted initial state needs {initial, lower, upper} for '" + q.name + "'");
+        }
+        s.bounds = ReadParameter(*bounds, q).first;
+      }
+    }
+    g.states.push_back(s);
+  }
+
+  for (const JobTable& t : root.TableArray("experiment")) {
+    GreyBoxExperiment e;
+    e.name = ReadFileSafeName(t, "name");
+    e.role = t.Choice("role", {"estimation", "validation"}, "estimation");
+    e.data = LoadDataset(t);
+    // channels = {u = "uVal"}: this record names a model quantity's column otherwise than the job's map.
+    const std::optional<JobTable> own = t.OptionalTable("channels");
+    if (own) {
+      for (const std::string& k : own->Keys()) {
+        if (id::GreyBoxSignature::IndexOf(sig.inputs, k) < 0 && id::GreyBoxSignature::IndexOf(sig.outputs, k) < 0) {
+          own->Fail(k, "is not an input or output of the model");
+        }
+        e.channels[k] = own->String(k);
+      }
+    }
+    std::vector<std::string> used;
+    for (size_t i = 0; i < g.inputs.size(); ++i) {
+      const std::string& c = e.channels.count(sig.inputs[i].name) ? e.channels[sig.inputs[i].name] : g.inputs[i];
+      if (c.empty()) continue;
+      UseChannel(own && e.channels.count(sig.inputs[i].name) ? *own : in, sig.inputs[i].name, c, e.data, sig.inputs[i].unit);
+      used.push_back(c);
+    }
+    for (size_t j = 0; j < g.outputs.size(); ++j) {
+      if (g.outputs[j].channel.empty()) continue;
+      const std::string& c = e.channels.count(sig.outputs[j].name) ? e.channels[sig.outputs[j].name] : g.outputs[j].channel;
+      UseChannel(own && e.channels.count(sig.outputs[j].name) ? *own : out, sig.outputs[j].name, c, e.data,
+                 sig.outputs[j].unit);
+      used.push_back(c);
+    }
+    // states = {file, codes, min_samples}: every run of rows in one of those rig states is a record.
+    std::vector<io::Dataset> pieces;
+    if (const std::optional<JobTable> st = t.OptionalTable("states")) {
+      if (t.Has("segment")) t.Fail("segment", "give either segment or states, not both");
+      std::vector<long> codes;
+      try {
+        codes = io::ReadStateCodes(st->InputFile("file"));
+      } catch (const InputError& err) {
+        st->Fail("file", err.what());
+      }
+      if (codes.size() != e.data.rows()) {
+        st->Fail("file", "holds " + std::to_string(codes.size()) + " codes for the data's " +
+                             std::to_string(e.data.rows()) + " rows (expected one per row)");
+      }
+      std::vector<long> wanted;
+      for (int64_t c : st->Integers("codes")) wanted.push_back(static_cast<long>(c));
+      const int64_t min_samples = st->Integer("min_samples", 100);
+      if (min_samples < 2) st->Fail("min_samples", "must be >= 2");
+      const auto runs = io::StateRuns(codes, wanted, static_cast<std::size_t>(min_samples));
+      if (runs.empty()) st->Fail("codes", "no run of at least min_samples rows is in these rig states");
+      for (const auto& [first, last] : runs) pieces.push_back(io::SelectSegment(e.data, e.data.index[first], e.data.index[last]));
+    } else {
+      pieces.push_back(std::move(e.data));
+    }
+    for (size_t piece = 0; piece < pieces.size(); ++piece) {
+      GreyBoxExperiment one;
+      one.name = pieces.size() == 1 ? e.name : e.name + "_" + std::to_string(piece + 1);
+      one.role = e.role;
+      one.channels = e.channels;
+      one.data = std::move(pieces[piece]);
+      one.spikes = PrepareDataset(t, one.data, used);
+      if (static_cast<int>(one.data.rows()) < std::max(g.skip, g.init_samples) + 10) {
+        t.Fail({}, "fewer than skip/init_samples + 10 samples after preprocessing");
+      }
+      g.experiments.push_back(std::move(one));
+    }
+  }
+  bool estimation = false;
+  for (const auto& e : g.experiments) estimation = estimation || e.role == "estimation";
+  if (!estimation) root.Fail("experiment", "a grey-box job needs an [[experiment]] with role = \"estimation\"");
+  for (const auto& e : g.experiments) {
+    if (std::abs(e.data.sample_time - g.experiments[0].data.sample_time) > 1e-9 * e.data.sample_time) {
+      root.Fail("experiment", "experiment '" + e.name + "' has another sample time than '" + g.experiments[0].name + "'");
+    }
+  }
+  return g;
+}
+
+id::GreyBoxRecord RecordOf(const GreyBoxJob& g, const GreyBoxExperiment& e) {
+  id::GreyBoxRecord r;
+  r.name = e.name;
+  r.sample_time = e.data.sample_time;
+  const id::GreyBoxSignature& sig = g.laws.front().model->signature();
+  auto column = [&](const std::string& quantity, const std::string& mapped) {
+    const auto it = e.channels.find(quantity);
+    return it != e.channels.end() ? it->second : mapped;
+  };
+  for (size_t i = 0; i < g.inputs.size(); ++i) {
+    const std::string c = column(sig.inputs[i].name, g.inputs[i]);
+    r.inputs.push_back(c.empty() ? std::vector<double>(e.data.rows(), 0.0) : e.data.Find(c).values);
+  }
+  for (size_t j = 0; j < g.outputs.size(); ++j) {
+    r.outputs.push_back(g.outputs[j].channel.empty() ? std::vector<double>{}
+                                                     : e.data.Find(column(sig.outputs[j].name, g.outputs[j].channel)).values);
+  }
+  for (size_t i = 0; i < g.states.size(); ++i) {
+    const StateSpec& s = g.states[i];
+    if (s.how == StateSpec::How::kValue) r.initial_state.push_back(s.value);
+    if (s.how == StateSpec::How::kFit) r.initial_state.push_back(NAN);
+    if (s.how == StateSpec::How::kData) {
+      r.initial_state.push_back(r.outputs[id::GreyBoxSignature::IndexOf(sig.outputs, sig.states[i].name)][0]);
+    }
+  }
+  return r;
+}
+
+// An estimation record cut into windows of `split` seconds, each with its own initial state
+// (multiple shooting): a limit cycle's phase drifts over a long free run, which makes the
+// simulation-error cost of one long window ragged; short windows keep its minimum where the
+// dynamics are right. The states "data" takes come from each window's first sample.
+std::vector<id::GreyBoxRecord> SplitRecord(const GreyBoxJob& g, const id::GreyBoxRecord& r) {
+  const int n = r.samples();
+  const int len = g.split > 0 ? static_cast<int>(std::lround(g.split / r.sample_time)) : n;
+  if (len >= n || len < g.skip + 10) return {r};
+  const id::GreyBoxSignature& sig = g.laws.front().model->signature();
+  std::vector<id::GreyBoxRecord> out;
+  for (int first = 0; first + len <= n; first += len) {
+    id::GreyBoxRecord w;
+    w.name = r.name + "#" + std::to_string(out.size() + 1);
+    w.sample_time = r.sample_time;
+    for (const auto& s : r.inputs) w.inputs.emplace_back(s.begin() + first, s.begin() + first + len);
+    for (const auto& s : r.outputs) {
+      w.outputs.push_back(s.empty() ? std::vector<double>{} : std::vector<double>(s.begin() + first, s.begin() + first + len));
+    }
+    w.initial_state = r.initial_state;
+    for (size_t i = 0; i < g.states.size(); ++i) {
+      if (g.states[i].how == StateSpec::How::kData) {
+        w.initial_state[i] = w.outputs[id::GreyBoxSignature::IndexOf(sig.outputs, sig.states[i].name)][0];
+      }
+    }
+    out.push_back(std::move(w));
+  }
+  return out;
+}
+
+}  // namespace derrick::app
