@@ -230,6 +230,29 @@ TEST_CASE("grey-box: a regularised (smooth) bit law is recovered exactly from it
   CHECK(fit.initial_states[0][0] == Approx(2.0).epsilon(1e-4));
 }
 
+TEST_CASE("grey-box: the rig model's parameters are recovered from its noisy limit cycle within 3 predicted sigmas") {
+  const auto model = MakeTorsionalRigModel(BitLaw::kKarnopp, BitLawScaling::kConstant, StickModel::kSmooth);
+  const std::vector<double> truth = {3e-3, 1.0, 1e-3, 0.5, 1.5, 1.0, 0.3, 1e-3};
+  std::vector<GreyBoxRecord> windows = StickSlipWindows(*model, truth, 2);
+  windows.resize(1);
+  // Sensor noise: 0.05 rad/s on the bit speed, 0.02 N.m on the torque on bit, weighted as such.
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (double& v : windows[0].outputs[0]) v += 0.05 * gauss(rng);
+  for (double& v : windows[0].outputs[1]) v += 0.02 * gauss(rng);
+  GreyBoxFitSpec spec = RigSpec(0.5);
+  spec.output_weights = {1.0 / 0.05, 1.0 / 0.02};
+  const GreyBoxFit fit = FitGreyBox(*model, windows, spec);
+  INFO(fit.OneLine());
+  const auto& u = fit.uncertainty;
+  const std::vector<int> free = {0, 1, 4, 5, 6};
+  for (size_t k = 0; k < free.size(); ++k) {
+    INFO(u.names[k] << ": " << fit.parameters[free[k]] << " +- " << u.standard_deviations[k] << " for " << truth[free[k]]);
+    CHECK(std::abs(fit.parameters[free[k]] - truth[free[k]]) <= 3.0 * u.standard_deviations[k]);
+  }
+  CHECK(u.residual_variance == Approx(1.0).epsilon(0.2));  // the weights were the true noise levels
+}
+
 TEST_CASE("grey-box: with Karnopp's switch the fit lowers the cost but its Jacobian misses the event times") {
   // A documented limit (docs/identification.md): Jets differentiate each branch, not the times at
   // which the bit enters or leaves the stick band, so LM stalls near, not at, the truth.
