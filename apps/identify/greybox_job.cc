@@ -306,6 +306,11 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
       for (const auto& q : ls.outputs) oeq[q.name] = gb.Table("output_equations").String(q.name);
       mj["equations"] = eq;
       mj["output_equations"] = oeq;
+      if (const auto defs = gb.OptionalTable("definitions")) {
+        nlohmann::json dj = nlohmann::json::object();
+        for (const std::string& k : defs->Keys()) dj[k] = defs->String(k);
+        mj["definitions"] = dj;
+      }
     } else {
       mj["model"] = "torsional_rig";
       mj["law"] = id::ToString(l.law);
@@ -442,7 +447,8 @@ std::string GreyBoxHelp() {
          "  model = \"torsional_rig\" (the string driven by the measured top speed; identification/torsional_rig_model.h),\n"
          "  | \"hoist\" (derrick's hoist, (3.1)-(3.19): rig = \"prototype\" | \"field\", pipes, ideal_actuator; the\n"
          "    [greybox.parameters] keys are rig parameters, the rest at the preset) | \"expression\" ([greybox.equations],\n"
-         "    [greybox.output_equations], units = {...}: a model written in the job)\n"
+         "    [greybox.output_equations], [greybox.definitions] (named intermediate expressions, in order),\n"
+         "    units = {...}: a model written in the job)\n"
          "  elements = 1 (string sections; > 1 adds string_inertia and the states twist1.., speed1..)\n"
          "  laws = [\"karnopp\", \"coulomb\", \"coulomb_viscous\", \"stribeck\"] (each fitted and compared)\n"
          "  scalings = [\"constant\", \"wob\"] (the friction levels constant, or proportional to the weight on bit;\n"

@@ -104,6 +104,10 @@ LawSpec ReadExpressionModel(const JobTable& gb) {
   auto quantity = [&](const std::string& name, const std::string& meaning) {
     return id::GreyBoxQuantity{name, units && units->Has(name) ? units->String(name) : "", meaning};
   };
+  const std::optional<JobTable> defs = gb.OptionalTable("definitions");
+  if (defs) {
+    for (const std::string& k : defs->Keys()) spec.definitions.emplace_back(k, defs->String(k));
+  }
   for (const std::string& k : eq.Keys()) {
     spec.states.push_back(quantity(k, "state"));
     spec.derivatives.push_back(eq.String(k));
@@ -126,9 +130,15 @@ LawSpec ReadExpressionModel(const JobTable& gb) {
   try {
     l.model = id::MakeExpressionModel(spec);
   } catch (const id::ExpressionModelError& e) {
-    const JobTable& t = e.output() ? out_eq : eq;
-    const std::string key = e.output() ? spec.outputs[e.index()].name : spec.states[e.index()].name;
-    const std::string& text = e.output() ? spec.output_expressions[e.index()] : spec.derivatives[e.index()];
+    using Part = id::ExpressionModelError::Part;
+    const int i = e.index();
+    const JobTable& t = e.part() == Part::kOutput ? out_eq : e.part() == Part::kDerivative ? eq : *defs;
+    const std::string key = e.part() == Part::kOutput       ? spec.outputs[i].name
+                            : e.part() == Part::kDerivative ? spec.states[i].name
+                                                            : spec.definitions[i].first;
+    const std::string& text = e.part() == Part::kOutput       ? spec.output_expressions[i]
+                              : e.part() == Part::kDerivative ? spec.derivatives[i]
+                                                              : spec.definitions[i].second;
     t.Fail(key, "column " + std::to_string(e.column()) + " of \"" + text + "\": " + e.what());
   }
   return l;

@@ -329,9 +329,17 @@ std::vector<JobTable> JobTable::TableArray(std::string_view key) const {
 }
 
 std::vector<std::string> JobTable::Keys() const {
-  std::vector<std::string> keys;
-  for (const auto& [k, v] : *AsTable(table_)) keys.emplace_back(k.str());
-  return keys;
+  // toml++ keeps a table's keys sorted; a job means them in the order it writes them (an expression
+  // model's definitions depend on the ones above), so sort back by where each key stands.
+  std::vector<std::pair<std::pair<uint32_t, uint32_t>, std::string>> keys;
+  for (const auto& [k, v] : *AsTable(table_)) {
+    const auto& at = k.source().begin;
+    keys.push_back({{at.line, at.column}, std::string(k.str())});
+  }
+  std::stable_sort(keys.begin(), keys.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::string> out;
+  for (auto& [pos, key] : keys) out.push_back(std::move(key));
+  return out;
 }
 
 namespace {

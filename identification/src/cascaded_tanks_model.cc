@@ -59,10 +59,10 @@ ExpressionModelSpec CascadedTanksExpressions() {
   s.inputs = {{"u", "V", ""}};
   for (const char* n : {"k1", "k2", "k3", "k4", "k5", "hmax", "ymax", "offset"}) s.parameters.push_back({n, "", ""});
   s.outputs = {{"y", "V", ""}};
-  const std::string inflow2 =
-      "k2*sqrt(max(h1, 0.001)) - k3*sqrt(max(h2, 0.001)) + if(h1 < hmax, 0, k5*max(k4*u - k1*sqrt(max(h1, 0.001)), 0))";
-  s.derivatives = {"if(h1 < hmax, k4*u - k1*sqrt(max(h1, 0.001)), min(k4*u - k1*sqrt(max(h1, 0.001)), 0))",
-                   "if(h2 + offset < ymax, " + inflow2 + ", min(" + inflow2 + ", 0))"};
+  s.definitions = {{"q1", "k1*sqrt(max(h1, 0.001))"},
+                   {"net1", "k4*u - q1"},
+                   {"net2", "k2*sqrt(max(h1, 0.001)) - k3*sqrt(max(h2, 0.001)) + if(h1 < hmax, 0, k5*max(net1, 0))"}};
+  s.derivatives = {"if(h1 < hmax, net1, min(net1, 0))", "if(h2 + offset < ymax, net2, min(net2, 0))"};
   s.output_expressions = {"h2 + offset"};
   return s;
 }

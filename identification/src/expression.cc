@@ -158,14 +158,15 @@ class Parser {
       }
       for (const auto& [n, symbol] : symbols_) {
         if (n != name) continue;
-        Emit(symbol.kind == ExpressionSymbol::Kind::kState   ? Op::kState
-             : symbol.kind == ExpressionSymbol::Kind::kInput ? Op::kInput
-                                                             : Op::kParameter,
+        Emit(symbol.kind == ExpressionSymbol::Kind::kState       ? Op::kState
+             : symbol.kind == ExpressionSymbol::Kind::kInput     ? Op::kInput
+             : symbol.kind == ExpressionSymbol::Kind::kParameter ? Op::kParameter
+                                                                 : Op::kDefinition,
              symbol.index);
         return;
       }
       i_ = start;
-      Fail("unknown name '" + name + "' (not a state, input or parameter of the model)");
+      Fail("unknown name '" + name + "' (not a state, input, parameter or earlier definition of the model)");
     }
     Fail("unexpected '" + std::string(1, c) + "'");
   }
@@ -180,7 +181,7 @@ int StackDepth(const std::vector<Instruction>& code) {
   int depth = 0, most = 0;
   for (const Instruction& in : code) {
     switch (in.op) {
-      case Op::kConstant: case Op::kState: case Op::kInput: case Op::kParameter: ++depth; break;
+      case Op::kConstant: case Op::kState: case Op::kInput: case Op::kParameter: case Op::kDefinition: ++depth; break;
       case Op::kNegate: case Op::kSqrt: case Op::kExp: case Op::kLog: case Op::kSin: case Op::kCos:
       case Op::kTanh: case Op::kAbs: case Op::kSign: case Op::kPowerConstant: break;
       case Op::kIf: depth -= 2; break;
@@ -203,7 +204,7 @@ Expression Expression::Compile(const std::string& text,
 }
 
 template <typename T>
-T Expression::Evaluate(const T* x, const double* u, const T* p) const {
+T Expression::Evaluate(const T* x, const double* u, const T* p, const T* d) const {
   using std::cos;
   using std::exp;
   using std::log;
@@ -223,6 +224,7 @@ T Expression::Evaluate(const T* x, const double* u, const T* p) const {
       case Op::kState: st[top++] = x[in.index]; break;
       case Op::kInput: st[top++] = T(u[in.index]); break;
       case Op::kParameter: st[top++] = p[in.index]; break;
+      case Op::kDefinition: st[top++] = d[in.index]; break;
       case Op::kNegate: st[top - 1] = -st[top - 1]; break;
       case Op::kPowerConstant:
         st[top - 1] = in.value == 2.0 ? st[top - 1] * st[top - 1] : pow(st[top - 1], in.value);
@@ -268,8 +270,9 @@ T Expression::Evaluate(const T* x, const double* u, const T* p) const {
   return st[0];
 }
 
-template double Expression::Evaluate<double>(const double*, const double*, const double*) const;
+template double Expression::Evaluate<double>(const double*, const double*, const double*, const double*) const;
 template solvers::TuningJet Expression::Evaluate<solvers::TuningJet>(const solvers::TuningJet*, const double*,
+                                                                     const solvers::TuningJet*,
                                                                      const solvers::TuningJet*) const;
 
 }  // namespace derrick::identification

@@ -127,5 +127,32 @@ TEST_CASE("expression errors name the column") {
   CHECK_THROWS_AS(ExpressionSymbols(s), ExpressionError);
 }
 
+TEST_CASE("expression definitions: in order, each may use the ones before it") {
+  ExpressionModelSpec s;
+  s.states = {{"x", "", ""}};
+  s.parameters = {{"a", "", ""}};
+  s.outputs = {{"y", "", ""}};
+  s.definitions = {{"twice", "2*x"}, {"more", "twice + a"}};
+  s.derivatives = {"-more"};
+  s.output_expressions = {"twice*more"};
+  const auto m = MakeExpressionModel(s);
+  const double x = 3.0, a = 1.0;
+  double xdot = 0, y = 0;
+  m->Derivatives(&x, nullptr, &a, &xdot);
+  m->Outputs(&x, nullptr, &a, &y);
+  CHECK(xdot == -7.0);
+  CHECK(y == 42.0);
+  // A definition cannot use a later one.
+  s.definitions = {{"more", "twice + a"}, {"twice", "2*x"}};
+  try {
+    MakeExpressionModel(s);
+    FAIL("no error");
+  } catch (const ExpressionModelError& e) {
+    CHECK(e.part() == ExpressionModelError::Part::kDefinition);
+    CHECK(e.index() == 0);
+    CHECK_THAT(e.what(), Contains("unknown name 'twice'"));
+  }
+}
+
 }  // namespace
 }  // namespace derrick::identification

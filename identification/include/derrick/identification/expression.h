@@ -14,7 +14,8 @@
 //   primary     := number | name | name "(" expression {"," expression} ")" | "(" expression ")"
 // Functions: sqrt exp log sin cos tanh abs sign (one argument), min max (two), if(c, a, b) (a where
 // c ≠ 0, else b; the condition is decided on values, each branch carries its derivatives).
-// Names are looked up in the symbol table the caller gives (a model's states, inputs, parameters).
+// Names are looked up in the symbol table the caller gives (a model's states, inputs, parameters,
+// and its definitions: named intermediate expressions, evaluated once per right-hand side).
 
 #include <cstdint>
 #include <utility>
@@ -26,7 +27,7 @@ namespace derrick::identification {
 
 /// Where a name lives when the program runs: which array, which index.
 struct ExpressionSymbol {
-  enum class Kind { kState, kInput, kParameter } kind;
+  enum class Kind { kState, kInput, kParameter, kDefinition } kind;
   int index;
 };
 
@@ -47,15 +48,16 @@ class Expression {
   static Expression Compile(const std::string& text,
                             const std::vector<std::pair<std::string, ExpressionSymbol>>& symbols);
 
-  /// The value at (x, u, p). Instantiated for double and solvers::TuningJet (expression.cc).
+  /// The value at (x, u, p), with `d` the values of the model's definitions (named intermediate
+  /// expressions) an expression may use. Instantiated for double and solvers::TuningJet.
   template <typename T>
-  T Evaluate(const T* x, const double* u, const T* p) const;
+  T Evaluate(const T* x, const double* u, const T* p, const T* d = nullptr) const;
 
   const std::string& text() const { return text_; }
 
   // The program: postfix instructions.
   enum class Op : std::uint8_t {
-    kConstant, kState, kInput, kParameter,
+    kConstant, kState, kInput, kParameter, kDefinition,
     kAdd, kSubtract, kMultiply, kDivide, kPower, kPowerConstant, kNegate,
     kLess, kLessEqual, kGreater, kGreaterEqual, kEqual, kNotEqual,
     kSqrt, kExp, kLog, kSin, kCos, kTanh, kAbs, kSign, kMin, kMax, kIf

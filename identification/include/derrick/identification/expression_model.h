@@ -25,26 +25,32 @@ namespace derrick::identification {
 struct ExpressionModelSpec {
   std::string name = "expression";
   std::vector<GreyBoxQuantity> states, inputs, parameters, outputs;
+  /// Named intermediate expressions (name, text), in order: each may use the states, inputs,
+  /// parameters and the definitions before it, and is evaluated once per right-hand side.
+  std::vector<std::pair<std::string, std::string>> definitions;
   std::vector<std::string> derivatives;         ///< per state: d(state)/dt
   std::vector<std::string> output_expressions;  ///< per output
 };
 
-/// A parse error in one of the model's expressions: which one (a state's derivative or an output),
-/// and where in it.
+/// A parse error in one of the model's expressions: which one (a definition, a state's derivative
+/// or an output), and where in it.
 class ExpressionModelError : public ExpressionError {
  public:
-  ExpressionModelError(const ExpressionError& e, bool output, int index)
-      : ExpressionError(e.what(), e.column()), output_(output), index_(index) {}
-  bool output() const { return output_; }  ///< an output's expression (else a state's derivative)
+  enum class Part { kDefinition, kDerivative, kOutput };
+  ExpressionModelError(const ExpressionError& e, Part part, int index)
+      : ExpressionError(e.what(), e.column()), part_(part), index_(index) {}
+  Part part() const { return part_; }
+  bool output() const { return part_ == Part::kOutput; }
   int index() const { return index_; }
 
  private:
-  bool output_;
+  Part part_;
   int index_;
 };
 
-/// The names a model's expressions may use, with where each lives. Throws ExpressionError (column
-/// 0) for a name declared twice or a name that is a function.
+/// The names a model's expressions may use (its states, inputs, parameters and definitions), with
+/// where each lives. Throws ExpressionError (column 0) for a name declared twice or a name that is a
+/// function.
 std::vector<std::pair<std::string, ExpressionSymbol>> ExpressionSymbols(const ExpressionModelSpec& spec);
 
 /// Compiles every expression. Throws ExpressionModelError for the first that does not parse, and
