@@ -9,6 +9,7 @@
 #include "derrick/input_error.h"
 #include "derrick/number_format.h"
 #include "derrick/scalar.h"
+#include "derrick/solvers/jet_cost_function.h"
 #include "derrick/solvers/least_squares.h"
 
 namespace derrick::identification {
@@ -224,6 +225,31 @@ struct RecordResiduals {
   }
 };
 
+// Residuals and their row-major Jacobian at p through the least-squares engine's own Jet passes.
+bool JacobianOf(const solvers::ResidualModel& model, const std::vector<double>& p, int threads, double* residuals,
+                double* jacobian) {
+  const solvers::JetCostFunction cost(model, std::vector<double>(p.size(), 1.0), 1.0, threads);
+  const double* blocks[] = {p.data()};
+  double* jacobians[] = {jacobian};
+  return cost.Evaluate(blocks, residuals, jacobians);
+}
+
+// The free run's outputs as the "residuals" of a model over the parameters.
+struct FreeRun {
+  const GreyBoxModel* model;
+  const GreyBoxRecord* record;
+  std::vector<double> x0;
+  int substeps;
+  template <typename T>
+  bool operator()(const T* p, T* y) const {
+    std::vector<T> x(x0.begin(), x0.end());
+    const int no = model->num_outputs();
+    return Run(*model, p, std::move(x), *record, substeps, [&](int k, const T* out) {
+      for (int j = 0; j < no; ++j) y[static_cast<size_t>(j) * record->samples() + k] = out[j];
+    });
+  }
+};
+
 void Validate(const GreyBoxModel& m, const std::vector<GreyBoxRecord>& records, const GreyBoxFitSpec& s) {
   const std::string where = "grey-box model '" + m.signature().name + "'";
   if (static_cast<int>(s.parameters.size()) != m.num_parameters() || static_cast<int>(s.free.size()) != m.num_parameters()) {
@@ -392,21 +418,18 @@ std::vector<std::vector<std::vector<double>>> GreyBoxSensitivities(const GreyBox
                                                                    const GreyBoxRecord& record,
                                                                    const std::vector<double>& x0, int substeps) {
   SimulateGreyBox(model, parameters, record, x0, substeps);  // checks the sizes, throws on divergence
-  const int np = model.num_parameters();
-  std::vector<std::vector<std::vector<double>>> out(
-      model.num_outputs(), std::vector<std::vector<double>>(record.samples(), std::vector<double>(np)));
-  std::vector<Jet> p(np), x(x0.size());
-  for (int first = 0; first < np; first += 4) {
-    for (int i = 0; i < np; ++i) {
-      p[i] = Jet(parameters[i]);
-      if (i >= first && i < first + 4) p[i].v[i - first] = 1.0;
+  const int np = model.num_parameters(), no = model.num_outputs(), n = record.samples();
+  const solvers::ResidualModelOf<FreeRun> run(FreeRun{&model, &record, x0, substeps}, np, no * n);
+  std::vector<double> y(static_cast<size_t>(no) * n), jacobian(y.size() * np);
+  if (!JacobianOf(run, parameters, 1, y.data(), jacobian.data())) {
+    throw DivergenceError("grey-box model '" + model.signature().name + "' diverged on '" + record.name + "'", 0, "");
+  }
+  std::vector<std::vector<std::vector<double>>> out(no, std::vector<std::vector<double>>(n, std::vector<double>(np)));
+  for (int j = 0; j < no; ++j) {
+    for (int k = 0; k < n; ++k) {
+      const double* row = jacobian.data() + (static_cast<size_t>(j) * n + k) * np;
+      out[j][k].assign(row, row + np);
     }
-    for (size_t i = 0; i < x0.size(); ++i) x[i] = Jet(x0[i]);
-    Run(model, p.data(), x, record, substeps, [&](int k, const Jet* y) {
-      for (size_t j = 0; j < out.size(); ++j) {
-        for (int i = first; i < std::min(np, first + 4); ++i) out[j][k][i] = y[j].v[i - first];
-      }
-    });
   }
   return out;
 }
@@ -512,27 +535,16 @@ GreyBoxFit FitGreyBox(const GreyBoxModel& model, const std::vector<GreyBoxRecord
     }
   }
 
-  // The Jacobian at the optimum, 4 directions per pass, for the covariance.
+  // The Jacobian at the optimum for the covariance: the engine's own Jet passes (JetCostFunction,
+  // unit scales and weights), block by block, stacked row-major.
   std::vector<double> jacobian, residuals;
   for (const auto& block : blocks) {
     const int m = block->num_residuals();
-    std::vector<double> rows(static_cast<size_t>(m) * nz);
-    std::vector<Jet> zj(nz), rj(m);
-    for (int first = 0; first < nz; first += 4) {
-      for (int i = 0; i < nz; ++i) {
-        zj[i] = Jet(z[i]);
-        if (i >= first && i < first + 4) zj[i].v[i - first] = 1.0;
-      }
-      if (!block->Evaluate(zj.data(), rj.data())) {
-        throw InputError("grey-box fit: the optimum of '" + sig.name + "' cannot be simulated again");
-      }
-      for (int k = 0; k < m; ++k) {
-        for (int i = first; i < std::min(nz, first + 4); ++i) rows[static_cast<size_t>(k) * nz + i] = rj[k].v[i - first];
-      }
-      if (first == 0) {
-        for (int k = 0; k < m; ++k) residuals.push_back(rj[k].a);
-      }
+    std::vector<double> r(m), rows(static_cast<size_t>(m) * nz);
+    if (!JacobianOf(*block, z, spec.threads, r.data(), rows.data())) {
+      throw InputError("grey-box fit: the optimum of '" + sig.name + "' cannot be simulated again");
     }
+    residuals.insert(residuals.end(), r.begin(), r.end());
     jacobian.insert(jacobian.end(), rows.begin(), rows.end());
   }
   fit.uncertainty = EstimateUncertainty(layout.names, z, jacobian, residuals);
