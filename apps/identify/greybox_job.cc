@@ -3,6 +3,7 @@
 #include "identify/greybox_spec.h"
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <optional>
 #include <memory>
@@ -99,6 +100,12 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
 
   nlohmann::json exp_json = nlohmann::json::array();
   std::vector<id::GreyBoxRecord> records, estimation;
+  std::vector<int> pieces;  // per experiment: the estimation records it gave (0: a validation one)
+  struct Headline {
+    std::string law, status;
+    double validation_fit, cost;
+  };
+  std::vector<Headline> headline;  // what the terminal shows
   for (const GreyBoxExperiment& e : g.experiments) {
     nlohmann::json spikes = nlohmann::json::array();
     for (const io::SpikeRepairReport& s : e.spikes) {
@@ -113,7 +120,11 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
                         {"to_s", e.data.index.back()}, {"spike_repair", spikes}});
     records.push_back(RecordOf(g, e));
     if (e.role == "estimation") {
-      for (id::GreyBoxRecord& w : SplitRecord(g, records.back())) estimation.push_back(std::move(w));
+      std::vector<id::GreyBoxRecord> windows = SplitRecord(g, records.back());
+      pieces.push_back(static_cast<int>(windows.size()));
+      for (id::GreyBoxRecord& w : windows) estimation.push_back(std::move(w));
+    } else {
+      pieces.push_back(0);
     }
   }
   summary["experiments"] = exp_json;
@@ -183,9 +194,9 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
       const GreyBoxExperiment& e = g.experiments[r];
       // A whole estimation record has its fitted initial state; a split one, and a validation
       // record, have theirs estimated on the first init_samples.
-      const bool whole = e.role == "estimation" && SplitRecord(g, records[r]).size() == 1;
+      const bool whole = pieces[r] == 1;
       const std::vector<double> x0 = whole ? fit.initial_states[est_index] : WindowState(l, fit, g, records[r]);
-      if (e.role == "estimation") est_index += SplitRecord(g, records[r]).size();
+      est_index += pieces[r];
       states[li].push_back(x0);
       std::vector<std::vector<double>> y;
       nlohmann::json pe = {{"experiment", e.name}, {"role", e.role}, {"initial_state", x0}};
@@ -231,6 +242,7 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
     for (const auto& c : rms_cells) row.insert(row.end(), c.begin(), c.end());
     table.push_back(row);
     const double mean_validation = validation_count > 0 ? validation_sum / validation_count : -INFINITY;
+    headline.push_back({l.label, ToString(fit.status), mean_validation, fit.final_cost});
     if (mean_validation > best_validation || best_law < 0) best_validation = mean_validation, best_law = static_cast<int>(li);
 
     nlohmann::json params = nlohmann::json::array();
@@ -377,7 +389,7 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
       ss[k] = sim[k] * display(lead);
       err[k] = ms[k] - ss[k];
     }
-    const int skip = e.role == "estimation" && SplitRecord(g, records[r]).size() == 1 ? g.skip : g.init_samples;
+    const int skip = pieces[r] == 1 ? g.skip : g.init_samples;
     PlotSpec ps;
     const std::string unit = display_unit(lead);
     ps.title = sig.outputs[lead].name + " on " + e.name + " (" + e.role + "), " + best + ": fit " +
@@ -436,7 +448,15 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();
-  if (!options.quiet) std::cout << "derrick identify: " << g.name << " -> " << dir.final_dir().string() << "\n";
+  if (!options.quiet) {
+    std::cout << "derrick identify: " << g.name << " -> " << dir.final_dir().string() << "\n";
+    std::printf("  %-22s %-16s %14s %28s\n", "law", "status", "cost", (sig.outputs[lead].name + " fit %, validation mean").c_str());
+    for (const Headline& h : headline) {
+      std::printf("  %-22s %-16s %14s %28s\n", h.law.c_str(), h.status.c_str(), FormatNumber(h.cost, 5).c_str(),
+                  std::isfinite(h.validation_fit) ? FormatNumber(h.validation_fit, 4).c_str() : "-");
+    }
+    std::cout << "  best by validation fit: " << g.laws[best_law].label << " (report.md)\n";
+  }
   if (summary_out) *summary_out = summary;
   if (!all_ok) std::cerr << "derrick identify: " << g.name << ": a grey-box fit failed; see summary.json\n";
   return all_ok ? kExitOk : kExitJobFailed;

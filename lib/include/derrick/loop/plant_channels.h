@@ -71,7 +71,9 @@ template <class Plant>
 struct PlantTraits;
 
 // The traits hold for every scalar: the loop of a tune runs them on Jets, simulate's on double. The
-// measured motor torques are the actuators' outputs (3.1), as the plant's signals report them.
+// measured motor torques are the actuators' outputs (3.1), as the plant's signals report them. A
+// plant has the top-drive members if kHasString, the drawworks ones if kHasHoist (ClosedLoop reads
+// them only under those flags).
 
 template <typename T, int kElements>
 struct PlantTraits<model::TorsionalPlant<T, kElements>> {
@@ -94,9 +96,6 @@ struct PlantTraits<model::TorsionalPlant<T, kElements>> {
   }
   static T TopTorque(const Plant& p, const State& x, const Input& u) { return p.actuator().Output(x[0], u.motor_command); }
   static T& TopCommand(Input& u) { return u.motor_command; }
-  static T DrawTorque(const Plant&, const State&, const Input&) { return T(0.0); }
-  static T* DrawworksCommand(Input&) { return nullptr; }
-  static T HookPosition(const State&) { return T(0.0); }
 };
 
 template <typename T>
@@ -118,8 +117,6 @@ struct PlantTraits<model::HoistPlant<T>> {
     u.wob = T(ch[kWob]);
     u.disturbance = T(ch[kVerticalDisturbance]);
   }
-  static T TopTorque(const Plant&, const State&, const Input&) { return T(0.0); }
-  static T& TopCommand(Input& u) { return u.motor_command; }
   static T DrawTorque(const Plant& p, const State& x, const Input& u) { return p.actuator().Output(x[0], u.motor_command); }
   static T* DrawworksCommand(Input& u) { return &u.motor_command; }
   static const model::HoistPlant<T>& Hoist(const Plant& p) { return p; }
