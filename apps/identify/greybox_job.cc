@@ -294,7 +294,24 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
                          {"experiments", per}};
     for (const id::GreyBoxStart& s : fit.starts) lj["starts"].push_back({{"start", s.start}, {"final_cost", s.final_cost}, {"status", s.status}});
     laws_json.push_back(lj);
-    nlohmann::json mj = {{"name", ls.name}, {"type", "greybox"}, {"parameters", params}};
+    nlohmann::json mj = {{"name", ls.name},     {"type", "greybox"},
+                         {"source", l.source},  {"parameters", params},
+                         {"substeps", g.substeps}, {"sample_time_s", records.front().sample_time},
+                         {"inputs", nlohmann::json::array()}, {"outputs", nlohmann::json::array()},
+                         {"initial_state", nlohmann::json::array()}};
+    for (size_t i = 0; i < ls.inputs.size(); ++i) {
+      mj["inputs"].push_back({{"name", ls.inputs[i].name}, {"unit", ls.inputs[i].unit}, {"channel", g.inputs[i]}});
+    }
+    for (size_t j = 0; j < ls.outputs.size(); ++j) {
+      mj["outputs"].push_back({{"name", ls.outputs[j].name}, {"unit", ls.outputs[j].unit}, {"channel", g.outputs[j].channel}});
+    }
+    // The first estimation record's initial state: where simulate starts the model by default.
+    size_t first_estimation = 0;
+    while (first_estimation + 1 < g.experiments.size() && g.experiments[first_estimation].role != "estimation") ++first_estimation;
+    for (size_t i = 0; i < ls.states.size(); ++i) {
+      mj["initial_state"].push_back({{"name", ls.states[i].name}, {"unit", ls.states[i].unit},
+                                     {"value", states[li][first_estimation][i]}});
+    }
     if (ls.name == "hoist") {
       mj["model"] = "hoist";
       // The fitted rig as a simulate or tune job reads it: paste rig_override.toml into the job.

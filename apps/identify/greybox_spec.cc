@@ -11,6 +11,7 @@
 #include "derrick/io/state_segments.h"
 #include "derrick/model/rig_params.h"
 #include "job/experiment_spec.h"
+#include "job/greybox_model_json.h"
 
 namespace derrick::app {
 namespace {
@@ -67,6 +68,7 @@ void ReadRigLaws(const JobTable& gb, GreyBoxJob& g) {
       l.scaling = sc == "wob" ? id::BitLawScaling::kWob : id::BitLawScaling::kConstant;
       l.label = n + (sc == "wob" ? "*wob" : "");
       l.model = id::MakeTorsionalRigModel(l.law, l.scaling, stick, elements);
+      l.source = TorsionalRigSource(l.law, l.scaling, stick, elements);
       g.laws.push_back(std::move(l));
     }
   }
@@ -86,6 +88,7 @@ LawSpec ReadHoistModel(const JobTable& gb) {
   l.label = "hoist";
   try {
     l.model = id::MakeHoistGreyBoxModel(rig, pipes, ideal, gb.Table("parameters").Keys());
+    l.source = HoistSource(gb.String("rig", "prototype"), pipes, ideal, gb.Table("parameters").Keys());
   } catch (const InputError& e) {
     gb.Fail("parameters", e.what());
   }
@@ -129,6 +132,7 @@ LawSpec ReadExpressionModel(const JobTable& gb) {
   }
   try {
     l.model = id::MakeExpressionModel(spec);
+    l.source = ExpressionSource(spec);
   } catch (const id::ExpressionModelError& e) {
     using Part = id::ExpressionModelError::Part;
     const int i = e.index();

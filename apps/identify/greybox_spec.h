@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "derrick/identification/greybox_fit.h"
 #include "derrick/identification/torsional_rig_model.h"
 #include "derrick/io/dataset.h"
@@ -43,6 +45,7 @@ struct LawSpec {
   identification::BitLawScaling scaling = identification::BitLawScaling::kConstant;
   std::string label;  ///< "stribeck", "stribeck*wob"
   std::unique_ptr<identification::GreyBoxModel> model;
+  nlohmann::json source;  ///< what rebuilds the model from models.json (greybox_model_json.h)
   std::vector<solvers::BoundedParameter> parameters;
   std::vector<bool> free;
 };

@@ -6,6 +6,7 @@
 
 #include "derrick/identification/validation.h"
 #include "derrick/input_error.h"
+#include "job/json_field_reader.h"
 
 namespace derrick::app {
 namespace {
@@ -28,26 +29,13 @@ nlohmann::json OeJson(const id::OeOrders& o, const std::vector<double>& theta) {
 }
 
 // Reading: every field is checked, so a hand-edited file fails with the field's name.
-class EntryReader final {
+class EntryReader final : public JsonFieldReader {
  public:
-  explicit EntryReader(std::string where) : where_(std::move(where)) {}
-
-  const nlohmann::json& Field(const nlohmann::json& parent, const std::string& key, const std::string& at) const {
-    if (!parent.is_object() || !parent.contains(key)) throw InputError(where_ + ": " + at + " has no \"" + key + "\"");
-    return parent.at(key);
-  }
-  template <class T>
-  T Get(const nlohmann::json& parent, const std::string& key, const std::string& at) const {
-    try {
-      return Field(parent, key, at).get<T>();
-    } catch (const nlohmann::json::exception&) {
-      throw InputError(where_ + ": " + at + "." + key + " has the wrong type");
-    }
-  }
+  using JsonFieldReader::JsonFieldReader;
 
   id::OeOrders Orders(const nlohmann::json& block, const std::string& at) const {
     id::OeOrders o{Get<int>(block, "nb", at), Get<int>(block, "nf", at), Get<int>(block, "nk", at)};
-    id::ValidateOeOrders(o, where_ + ": " + at);
+    id::ValidateOeOrders(o, where() + ": " + at);
     return o;
   }
   std::vector<double> Theta(const nlohmann::json& block, const std::string& at) const {
@@ -57,9 +45,9 @@ class EntryReader final {
     return theta;
   }
   std::pair<id::Nonlinearity, std::vector<double>> Nonlinear(const nlohmann::json& block, const std::string& at) const {
-    const id::NonlinearitySpec spec = id::ParseNonlinearity(Get<std::string>(block, "kind", at), where_ + ": " + at);
+    const id::NonlinearitySpec spec = id::ParseNonlinearity(Get<std::string>(block, "kind", at), where() + ": " + at);
     const std::vector<double> range = Get<std::vector<double>>(block, "range", at);
-    if (range.size() != 2) throw InputError(where_ + ": " + at + ".range must be [lo, hi]");
+    if (range.size() != 2) throw InputError(where() + ": " + at + ".range must be [lo, hi]");
     id::Nonlinearity n;
     switch (spec.kind) {
       case id::NonlinearityKind::kUnitGain: break;
@@ -72,12 +60,9 @@ class EntryReader final {
       case id::NonlinearityKind::kPolynomial: n = id::Nonlinearity::Polynomial(spec.size, range[0], range[1]); break;
     }
     std::vector<double> params = Get<std::vector<double>>(block, "parameters", at);
-    n.ValidateParameters(params, where_ + ": " + at);
+    n.ValidateParameters(params, where() + ": " + at);
     return {n, params};
   }
-
- private:
-  std::string where_;
 };
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "derrick/loop/case_loop.h"
 #include "derrick/loop/run_case.h"
 #include "job/signal_spec.h"
+#include "simulate/greybox_plant_job.h"
 #include "simulate/identified_model_job.h"
 #include "job/simulate_spec.h"
 #include "support/csv_writer.h"
@@ -100,6 +101,7 @@ PlotSeries SeriesOf(const sim::SignalLog& log, const std::string& signal, const 
 
 
 int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
+  if (IsGreyBoxPlantJob(job)) return RunGreyBoxPlantJob(job, options, summary_out);
   if (IsIdentifiedPlantJob(job)) return RunIdentifiedModelJob(job, options, summary_out);
   const SimulateSpec spec = ReadSimulateSpec(job.root());
   const ResourceLimits limits = ReadResourceLimits(job.root(), options);
@@ -341,6 +343,7 @@ std::string SimulateHelp() {
      << "[[output.plot]] file, title, signals = [...], unit = \"rpm\" (display unit), overlay_cases = false\n"
         "[analysis] from = 0 (s): start of the window for the stick-slip statistics\n\n"
      << IdentifiedPlantHelp() << "\n"
+     << GreyBoxPlantHelp() << "\n"
      << SignalHelp() << "\n";
   return os.str();
 }

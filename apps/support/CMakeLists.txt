@@ -10,7 +10,8 @@ add_library(derrick_app_support STATIC
   progress.cc
   report.cc
   sha256.cc
-  summary.cc)
+  summary.cc
+  terminal_table.cc)
 target_include_directories(derrick_app_support PUBLIC ${PROJECT_SOURCE_DIR}/apps)
 find_package(Threads REQUIRED)
 target_link_libraries(derrick_app_support PUBLIC derrick_core nlohmann_json::nlohmann_json Threads::Threads)

@@ -228,6 +228,16 @@ def main():
           " \"input\": {\"name\": \"torque\", \"unit\": \"N.m\"}, \"output\": {\"name\": \"speed\", \"unit\": \"m/s\"},"
           " \"discrete\": {\"nb\": 1, \"nf\": 1, \"nk\": 1, \"b\": [0.1], \"f\": [-0.9], \"offset\": 0.0}}]}\n")
     write("models_not_json.json", "derrick_models = oe22\n")
+    # A fitted grey-box model (the torsional rig, Karnopp law) for simulate's grey-box plant.
+    write("models_greybox_rig.json",
+          "{\"derrick_models\": [{\"name\": \"rig\", \"type\": \"greybox\", \"sample_time_s\": 0.001, \"substeps\": 2,"
+          " \"source\": {\"model\": \"torsional_rig\", \"law\": \"karnopp\", \"scaling\": \"constant\","
+          " \"stick\": \"switch\", \"elements\": 1},"
+          " \"parameters\": [{\"name\": \"inertia\", \"value\": 0.003}, {\"name\": \"stiffness\", \"value\": 1.0},"
+          " {\"name\": \"damping\", \"value\": 0.001}, {\"name\": \"stick_band\", \"value\": 0.05},"
+          " {\"name\": \"static_excess\", \"value\": 1.5}, {\"name\": \"coulomb\", \"value\": 1.0},"
+          " {\"name\": \"decay\", \"value\": 0.3}, {\"name\": \"viscous\", \"value\": 0.001}],"
+          " \"initial_state\": [{\"name\": \"twist\", \"value\": 0.0}, {\"name\": \"bit_speed\", \"value\": 0.0}]}]}\n")
 
 
 if __name__ == "__main__":

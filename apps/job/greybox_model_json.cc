@@ -1,0 +1,159 @@
+#include "job/greybox_model_json.h"
+
+#include <cmath>
+
+#include "derrick/identification/hoist_greybox_model.h"
+#include "derrick/input_error.h"
+#include "derrick/model/rig_params.h"
+#include "job/json_field_reader.h"
+
+namespace derrick::app {
+namespace {
+
+namespace id = identification;
+
+nlohmann::json QuantitiesJson(const std::vector<id::GreyBoxQuantity>& list) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const id::GreyBoxQuantity& q : list) a.push_back({{"name", q.name}, {"unit", q.unit}, {"meaning", q.meaning}});
+  return a;
+}
+
+std::vector<id::GreyBoxQuantity> QuantitiesOf(const JsonFieldReader& r, const nlohmann::json& source,
+                                              const std::string& key) {
+  const nlohmann::json& a = r.Field(source, key, "source");
+  if (!a.is_array()) r.Fail("source." + key + " must be an array");
+  std::vector<id::GreyBoxQuantity> out;
+  for (const nlohmann::json& q : a) {
+    out.push_back({r.Get<std::string>(q, "name", "source." + key), r.Get<std::string>(q, "unit", "source." + key),
+                   q.is_object() ? q.value("meaning", "") : ""});
+  }
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json TorsionalRigSource(id::BitLaw law, id::BitLawScaling scaling, id::StickModel stick, int elements) {
+  return {{"model", "torsional_rig"},
+          {"law", id::ToString(law)},
+          {"scaling", scaling == id::BitLawScaling::kWob ? "wob" : "constant"},
+          {"stick", stick == id::StickModel::kSmooth ? "smooth" : "switch"},
+          {"elements", elements}};
+}
+
+nlohmann::json HoistSource(const std::string& rig_preset, double pipes, bool ideal_actuator,
+                           const std::vector<std::string>& keys) {
+  return {{"model", "hoist"}, {"rig", rig_preset}, {"pipes", pipes}, {"ideal_actuator", ideal_actuator}, {"keys", keys}};
+}
+
+nlohmann::json ExpressionSource(const id::ExpressionModelSpec& spec) {
+  nlohmann::json defs = nlohmann::json::array();
+  for (const auto& [name, text] : spec.definitions) defs.push_back({name, text});
+  return {{"model", "expression"},
+          {"states", QuantitiesJson(spec.states)},
+          {"inputs", QuantitiesJson(spec.inputs)},
+          {"parameters", QuantitiesJson(spec.parameters)},
+          {"outputs", QuantitiesJson(spec.outputs)},
+          {"definitions", defs},
+          {"derivatives", spec.derivatives},
+          {"output_expressions", spec.output_expressions}};
+}
+
+std::unique_ptr<id::GreyBoxModel> MakeGreyBoxModel(const nlohmann::json& source) {
+  return MakeGreyBoxModel(source, JsonFieldReader("grey-box model source"));
+}
+
+std::unique_ptr<id::GreyBoxModel> MakeGreyBoxModel(const nlohmann::json& source, const JsonFieldReader& r) {
+  const std::string kind = r.Get<std::string>(source, "model", "source");
+  try {
+    if (kind == "torsional_rig") {
+      const std::string scaling = r.Get<std::string>(source, "scaling", "source");
+      const std::string stick = r.Get<std::string>(source, "stick", "source");
+      if (scaling != "constant" && scaling != "wob") r.Fail("source.scaling must be \"constant\" or \"wob\"");
+      if (stick != "switch" && stick != "smooth") r.Fail("source.stick must be \"switch\" or \"smooth\"");
+      return id::MakeTorsionalRigModel(id::ParseBitLaw(r.Get<std::string>(source, "law", "source")),
+                                       scaling == "wob" ? id::BitLawScaling::kWob : id::BitLawScaling::kConstant,
+                                       stick == "smooth" ? id::StickModel::kSmooth : id::StickModel::kSwitch,
+                                       r.Get<int>(source, "elements", "source"));
+    }
+    if (kind == "hoist") {
+      const double pipes = r.Get<double>(source, "pipes", "source");
+      if (!(pipes >= 0.0) || !std::isfinite(pipes)) r.Fail("source.pipes must be a count >= 0");
+      return id::MakeHoistGreyBoxModel(model::RigPreset(r.Get<std::string>(source, "rig", "source")), pipes,
+                                       r.Get<bool>(source, "ideal_actuator", "source"),
+                                       r.Get<std::vector<std::string>>(source, "keys", "source"));
+    }
+    if (kind == "expression") {
+      id::ExpressionModelSpec spec;
+      spec.states = QuantitiesOf(r, source, "states");
+      spec.inputs = QuantitiesOf(r, source, "inputs");
+      spec.parameters = QuantitiesOf(r, source, "parameters");
+      spec.outputs = QuantitiesOf(r, source, "outputs");
+      spec.derivatives = r.Get<std::vector<std::string>>(source, "derivatives", "source");
+      spec.output_expressions = r.Get<std::vector<std::string>>(source, "output_expressions", "source");
+      for (const auto& d : r.Get<std::vector<std::vector<std::string>>>(source, "definitions", "source")) {
+        if (d.size() != 2) r.Fail("source.definitions holds [name, expression] pairs");
+        spec.definitions.emplace_back(d[0], d[1]);
+      }
+      if (spec.derivatives.size() != spec.states.size() || spec.output_expressions.size() != spec.outputs.size()) {
+        r.Fail("source: one derivative per state and one expression per output");
+      }
+      return id::MakeExpressionModel(spec);
+    }
+  } catch (const id::ExpressionModelError&) {
+    throw;
+  } catch (const id::ExpressionError& e) {
+    r.Fail(std::string("source: ") + e.what());
+  } catch (const InputError& e) {
+    if (std::string(e.what()).rfind(r.where(), 0) == 0) throw;
+    r.Fail(std::string("source: ") + e.what());
+  }
+  r.Fail("source.model must be \"torsional_rig\", \"hoist\" or \"expression\", got \"" + kind + "\"");
+}
+
+bool IsGreyBoxEntry(const nlohmann::json& entry) {
+  return entry.is_object() && entry.contains("type") && entry["type"] == "greybox";
+}
+
+GreyBoxEntry ReadGreyBoxEntry(const nlohmann::json& j, const std::filesystem::path& file) {
+  GreyBoxEntry e;
+  e.name = j.value("name", "");
+  const JsonFieldReader r(file.string() + ", model '" + e.name + "'");
+  e.source = r.Field(j, "source", "the entry");
+  try {
+    e.model = MakeGreyBoxModel(e.source, r);
+  } catch (const id::ExpressionModelError& x) {
+    r.Fail(std::string("source: ") + x.what());
+  }
+  const id::GreyBoxSignature& sig = e.model->signature();
+  e.sample_time = r.Get<double>(j, "sample_time_s", "the entry");
+  if (!(e.sample_time > 0.0) || !std::isfinite(e.sample_time)) r.Fail("sample_time_s must be a positive time");
+  e.substeps = j.contains("substeps") ? r.Get<int>(j, "substeps", "the entry") : 1;
+  if (e.substeps < 1 || e.substeps > 1000) r.Fail("substeps must be in 1 ... 1000");
+  const nlohmann::json& params = r.Field(j, "parameters", "the entry");
+  if (!params.is_array() || params.size() != sig.parameters.size()) {
+    r.Fail("parameters must list the model's " + std::to_string(sig.parameters.size()) + " parameters");
+  }
+  for (size_t i = 0; i < sig.parameters.size(); ++i) {
+    const std::string at = "parameters[" + std::to_string(i) + "]";
+    if (r.Get<std::string>(params[i], "name", at) != sig.parameters[i].name) {
+      r.Fail(at + " must be the parameter '" + sig.parameters[i].name + "'");
+    }
+    const double v = r.Get<double>(params[i], "value", at);
+    if (!std::isfinite(v)) r.Fail(at + ".value must be finite");
+    e.parameters.push_back(v);
+  }
+  e.initial_state.assign(sig.states.size(), 0.0);
+  if (j.contains("initial_state")) {
+    const nlohmann::json& x0 = j["initial_state"];
+    if (!x0.is_array() || x0.size() != sig.states.size()) {
+      r.Fail("initial_state must list the model's " + std::to_string(sig.states.size()) + " states");
+    }
+    for (size_t i = 0; i < sig.states.size(); ++i) {
+      e.initial_state[i] = r.Get<double>(x0[i], "value", "initial_state[" + std::to_string(i) + "]");
+      if (!std::isfinite(e.initial_state[i])) r.Fail("initial_state[" + std::to_string(i) + "].value must be finite");
+    }
+  }
+  return e;
+}
+
+}  // namespace derrick::app
