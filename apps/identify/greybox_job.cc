@@ -312,11 +312,11 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
       mj["initial_state"].push_back({{"name", ls.states[i].name}, {"unit", ls.states[i].unit},
                                      {"value", states[li][first_estimation][i]}});
     }
-    if (ls.name == "hoist") {
-      mj["model"] = "hoist";
+    if (ls.name == "hoist" || ls.name == "torsional" || ls.name == "drilling") {
+      mj["model"] = ls.name;
       // The fitted rig as a simulate or tune job reads it: paste rig_override.toml into the job.
       nlohmann::json over = nlohmann::json::object();
-      std::string toml = "# The rig derrick identify fitted (" + g.name + ", the hoist grey-box model): paste into a\n"
+      std::string toml = "# The rig derrick identify fitted (" + g.name + ", the " + ls.name + " grey-box model): paste into a\n"
                          "# simulate or tune job, whose [rig] it replaces. Values in SI, to the last digit.\n"
                          "[rig]\npreset = \"" + g.rig_preset + "\"\npipes = " + FormatNumber(g.pipes, 17) +
                          "\n\n[rig.override]\n";
@@ -482,8 +482,11 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
 std::string GreyBoxHelp() {
   return "[greybox] (a grey-box job: a physical model fitted on simulation error)\n"
          "  model = \"torsional_rig\" (the string driven by the measured top speed; identification/torsional_rig_model.h),\n"
-         "  | \"hoist\" (derrick's hoist, (3.1)-(3.19): rig = \"prototype\" | \"field\", pipes, ideal_actuator; the\n"
-         "    [greybox.parameters] keys are rig parameters, the rest at the preset) | \"expression\" ([greybox.equations],\n"
+         "  | \"hoist\" (derrick's hoist, (3.1)-(3.19)) | \"torsional\" (top drive, n-element string and bit, the hook\n"
+         "    speed an input, (3.43)-(3.62)) | \"drilling\" (both joined at the bit, 3.5): rig = \"prototype\" | \"field\",\n"
+         "    pipes, elements (torsional, drilling), ideal_actuator; the [greybox.parameters] keys are rig parameters\n"
+         "    ([rig.override]'s), the rest at the preset; inputs, outputs and states in\n"
+         "    identification/rig_plant_greybox_model.h | \"expression\" ([greybox.equations],\n"
          "    [greybox.output_equations], [greybox.definitions] (named intermediate expressions, in order),\n"
          "    units = {...}: a model written in the job)\n"
          "  elements = 1 (string sections; > 1 adds string_inertia and the states twist1.., speed1..)\n"

@@ -5,7 +5,7 @@
 #include <optional>
 
 #include "derrick/identification/expression_model.h"
-#include "derrick/identification/hoist_greybox_model.h"
+#include "derrick/identification/rig_plant_greybox_model.h"
 #include "derrick/input_error.h"
 #include "derrick/io/preprocessing.h"
 #include "derrick/io/state_segments.h"
@@ -74,24 +74,32 @@ void ReadRigLaws(const JobTable& gb, GreyBoxJob& g) {
   }
 }
 
-// derrick's hoist on a rig preset, the keys of [greybox.parameters] its free (or job-set) rig parameters.
-LawSpec ReadHoistModel(const JobTable& gb) {
+// One of derrick's rig plants (hoist, torsional, drilling) on a rig preset, the keys of
+// [greybox.parameters] its free (or job-set) rig parameters.
+LawSpec ReadRigPlantModel(const JobTable& gb, id::RigPlantKind kind) {
   model::RigParams rig;
+  const std::string preset = gb.String("rig", "prototype");
   try {
-    rig = model::RigPreset(gb.String("rig", "prototype"));
+    rig = model::RigPreset(preset);
   } catch (const InputError& e) {
     gb.Fail("rig", e.what());
   }
-  const double pipes = gb.Positive("pipes", 0.0, true);
-  const bool ideal = gb.Bool("ideal_actuator", false);
+  id::RigPlantOptions o;
+  o.pipes = gb.Positive("pipes", 0.0, true);
+  o.ideal_actuators = gb.Bool("ideal_actuator", false);
+  if (kind != id::RigPlantKind::kHoist) {
+    o.elements = static_cast<int>(gb.Integer("elements", 1));
+    if (o.elements < 1 || o.elements > 100) gb.Fail("elements", "must be in 1 ... 100");
+  }
   LawSpec l;
-  l.label = "hoist";
+  l.label = id::ToString(kind);
+  const std::vector<std::string> keys = gb.Table("parameters").Keys();
   try {
-    l.model = id::MakeHoistGreyBoxModel(rig, pipes, ideal, gb.Table("parameters").Keys());
-    l.source = HoistSource(gb.String("rig", "prototype"), pipes, ideal, gb.Table("parameters").Keys());
+    l.model = id::MakeRigPlantGreyBoxModel(kind, rig, o, keys);
   } catch (const InputError& e) {
     gb.Fail("parameters", e.what());
   }
+  l.source = RigPlantSource(kind, preset, o, keys);
   return l;
 }
 
@@ -156,7 +164,8 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
   g.name = ReadFileSafeName(root, "name");
   g.description = root.String("description", "");
   const JobTable gb = root.Table("greybox");
-  const std::string model_kind = gb.Choice("model", {"torsional_rig", "expression", "hoist"}, "torsional_rig");
+  const std::string model_kind =
+      gb.Choice("model", {"torsional_rig", "expression", "hoist", "torsional", "drilling"}, "torsional_rig");
   const bool expression = model_kind != "torsional_rig";  // a single model, no law family
   g.substeps = static_cast<int>(gb.Integer("substeps", 1));
   g.skip = static_cast<int>(gb.Integer("skip", 0));
@@ -175,8 +184,8 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
   if (g.monte_carlo < 0 || g.monte_carlo == 1 || g.monte_carlo > 10000) {
     gb.Fail("monte_carlo", "must be 0 (off) or 2 ... 10000 refits");
   }
-  if (model_kind == "hoist") {
-    g.laws.push_back(ReadHoistModel(gb));
+  if (model_kind == "hoist" || model_kind == "torsional" || model_kind == "drilling") {
+    g.laws.push_back(ReadRigPlantModel(gb, id::ParseRigPlantKind(model_kind)));
     g.rig_preset = gb.String("rig", "prototype");
     g.pipes = gb.Positive("pipes", 0.0, true);
   } else if (expression) {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "derrick/identification/hoist_greybox_model.h"
+#include "derrick/identification/rig_plant_greybox_model.h"
 #include "derrick/input_error.h"
 #include "derrick/model/rig_params.h"
 #include "job/json_field_reader.h"
@@ -40,9 +40,10 @@ nlohmann::json TorsionalRigSource(id::BitLaw law, id::BitLawScaling scaling, id:
           {"elements", elements}};
 }
 
-nlohmann::json HoistSource(const std::string& rig_preset, double pipes, bool ideal_actuator,
-                           const std::vector<std::string>& keys) {
-  return {{"model", "hoist"}, {"rig", rig_preset}, {"pipes", pipes}, {"ideal_actuator", ideal_actuator}, {"keys", keys}};
+nlohmann::json RigPlantSource(id::RigPlantKind kind, const std::string& rig_preset, const id::RigPlantOptions& options,
+                              const std::vector<std::string>& keys) {
+  return {{"model", id::ToString(kind)}, {"rig", rig_preset}, {"pipes", options.pipes}, {"elements", options.elements},
+          {"ideal_actuator", options.ideal_actuators}, {"keys", keys}};
 }
 
 nlohmann::json ExpressionSource(const id::ExpressionModelSpec& spec) {
@@ -75,12 +76,14 @@ std::unique_ptr<id::GreyBoxModel> MakeGreyBoxModel(const nlohmann::json& source,
                                        stick == "smooth" ? id::StickModel::kSmooth : id::StickModel::kSwitch,
                                        r.Get<int>(source, "elements", "source"));
     }
-    if (kind == "hoist") {
-      const double pipes = r.Get<double>(source, "pipes", "source");
-      if (!(pipes >= 0.0) || !std::isfinite(pipes)) r.Fail("source.pipes must be a count >= 0");
-      return id::MakeHoistGreyBoxModel(model::RigPreset(r.Get<std::string>(source, "rig", "source")), pipes,
-                                       r.Get<bool>(source, "ideal_actuator", "source"),
-                                       r.Get<std::vector<std::string>>(source, "keys", "source"));
+    if (kind == "hoist" || kind == "torsional" || kind == "drilling") {
+      id::RigPlantOptions o;
+      o.pipes = r.Get<double>(source, "pipes", "source");
+      if (!(o.pipes >= 0.0) || !std::isfinite(o.pipes)) r.Fail("source.pipes must be a count >= 0");
+      o.elements = source.contains("elements") ? r.Get<int>(source, "elements", "source") : 1;
+      o.ideal_actuators = r.Get<bool>(source, "ideal_actuator", "source");
+      return id::MakeRigPlantGreyBoxModel(id::ParseRigPlantKind(kind), model::RigPreset(r.Get<std::string>(source, "rig", "source")),
+                                          o, r.Get<std::vector<std::string>>(source, "keys", "source"));
     }
     if (kind == "expression") {
       id::ExpressionModelSpec spec;
@@ -107,7 +110,8 @@ std::unique_ptr<id::GreyBoxModel> MakeGreyBoxModel(const nlohmann::json& source,
     if (std::string(e.what()).rfind(r.where(), 0) == 0) throw;
     r.Fail(std::string("source: ") + e.what());
   }
-  r.Fail("source.model must be \"torsional_rig\", \"hoist\" or \"expression\", got \"" + kind + "\"");
+  r.Fail("source.model must be \"torsional_rig\", \"hoist\", \"torsional\", \"drilling\" or \"expression\", got \"" +
+         kind + "\"");
 }
 
 bool IsGreyBoxEntry(const nlohmann::json& entry) {

@@ -6,7 +6,8 @@
 //
 //   { "name": "stribeck", "type": "greybox",
 //     "source": { "model": "torsional_rig", "law": "stribeck", "scaling": "constant", "stick": "switch", "elements": 1 }
-//            or { "model": "hoist", "rig": "prototype", "pipes": 0, "ideal_actuator": false, "keys": ["m_top"] }
+//            or { "model": "hoist" | "torsional" | "drilling", "rig": "prototype", "pipes": 0, "elements": 1,
+//                 "ideal_actuator": false, "keys": ["m_top"] }
 //            or { "model": "expression", "states": [{"name", "unit"}], "inputs": [...], "parameters": [...],
 //                 "outputs": [...], "definitions": [["name", "text"]], "derivatives": ["text"], "output_expressions": [...] },
 //     "parameters": [ {"name", "unit", "value", "free", "standard_deviation", "interval95", ...} ],
@@ -25,6 +26,7 @@
 
 #include "derrick/identification/expression_model.h"
 #include "derrick/identification/greybox_model.h"
+#include "derrick/identification/rig_plant_greybox_model.h"
 #include "derrick/identification/torsional_rig_model.h"
 #include "job/json_field_reader.h"
 
@@ -32,8 +34,8 @@ namespace derrick::app {
 
 nlohmann::json TorsionalRigSource(identification::BitLaw law, identification::BitLawScaling scaling,
                                   identification::StickModel stick, int elements);
-nlohmann::json HoistSource(const std::string& rig_preset, double pipes, bool ideal_actuator,
-                           const std::vector<std::string>& keys);
+nlohmann::json RigPlantSource(identification::RigPlantKind kind, const std::string& rig_preset,
+                              const identification::RigPlantOptions& options, const std::vector<std::string>& keys);
 nlohmann::json ExpressionSource(const identification::ExpressionModelSpec& spec);
 
 /// The model a source describes. InputError for a malformed source; an expression that does not
