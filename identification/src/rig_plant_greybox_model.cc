@@ -59,6 +59,16 @@ struct HoistGreyBox : RigFields {
   }
 };
 
+// ẋ of a plant with a dynamic-size Eigen state, from and into the grey-box model's arrays.
+template <class Plant, typename T>
+void PlantDerivatives(const Plant& plant, const T* x, const typename Plant::Input& in, T* xdot) {
+  const int n = plant.num_states();
+  typename Plant::State s(n), ds(n);
+  for (int i = 0; i < n; ++i) s[i] = x[i];
+  plant.CalcDerivatives(s, in, ds);
+  for (int i = 0; i < n; ++i) xdot[i] = ds[i];
+}
+
 struct TorsionalGreyBox : RigFields {
   GreyBoxSignature signature() const { return sig; }
   template <typename T>
@@ -71,12 +81,7 @@ struct TorsionalGreyBox : RigFields {
   }
   template <typename T>
   void Derivatives(const T* x, const double* u, const T* p, T* xdot) const {
-    const model::TorsionalPlant<T> plant = Plant(p);
-    const int n = plant.num_states();
-    typename model::TorsionalPlant<T>::State s(n), ds(n);
-    for (int i = 0; i < n; ++i) s[i] = x[i];
-    plant.CalcDerivatives(s, Input<T>(u), ds);
-    for (int i = 0; i < n; ++i) xdot[i] = ds[i];
+    PlantDerivatives(Plant(p), x, Input<T>(u), xdot);
   }
   template <typename T>
   void Outputs(const T* x, const double* u, const T* p, T* y) const {
@@ -107,12 +112,7 @@ struct DrillingGreyBox : RigFields {
   }
   template <typename T>
   void Derivatives(const T* x, const double* u, const T* p, T* xdot) const {
-    const model::DrillingPlant<T> plant = Plant(p);
-    const int n = plant.num_states();
-    typename model::DrillingPlant<T>::State s(n), ds(n);
-    for (int i = 0; i < n; ++i) s[i] = x[i];
-    plant.CalcDerivatives(s, Input<T>(u), ds);
-    for (int i = 0; i < n; ++i) xdot[i] = ds[i];
+    PlantDerivatives(Plant(p), x, Input<T>(u), xdot);
   }
   template <typename T>
   void Outputs(const T* x, const double* u, const T* p, T* y) const {
