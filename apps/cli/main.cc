@@ -6,6 +6,8 @@
 #include <exception>
 #include <iostream>
 #include <string>
+#include <thread>
+#include <algorithm>
 
 #include <CLI/CLI.hpp>
 
@@ -31,8 +33,15 @@ namespace {
 
 void AddCommonOptions(CLI::App* cmd, RunOptions& options) {
   cmd->add_option("--out", options.out_dir, "output folder (default out/<job name>/)");
-  cmd->add_option("--threads", options.threads, "worker threads")->check(CLI::Range(1, 256));
+  cmd->add_option("--threads", options.threads,
+                  "worker threads (default: the machine's cores, " + std::to_string(options.threads) +
+                      " here; results do not depend on it)")
+      ->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", options.quiet, "no progress or summary on the terminal");
+  cmd->add_option("--set", options.overrides,
+                  "override a job key: --set simulation.duration=20 --set 'scenario.input={type=\"step\", after=1}'; "
+                  "a value that is no TOML value is a string (a path, relative to where you type it); repeatable")
+      ->type_name("KEY=VALUE");
   cmd->add_option_function<std::string>(
          "--max-memory", [&options](const std::string& value) { options.max_memory_bytes = ParseMemorySize(value, "--max-memory"); },
          "refuse the job (exit 2) if its estimated memory exceeds this, e.g. 16GiB (default: the job's [resources] "
@@ -64,6 +73,13 @@ void AddCommonOptions(CLI::App* cmd, RunOptions& options) {
           },
           "", "plot formats"));
 }
+
+JobFile WithOverrides(JobFile job, const RunOptions& options) {
+  for (const std::string& s : options.overrides) job.Override(s);
+  return job;
+}
+
+JobFile LoadJob(const std::string& path, const RunOptions& options) { return WithOverrides(JobFile::Load(path), options); }
 
 // The before/after table of the demo: the tuned vertical CPID on the tripping scenario.
 void PrintDemoFigures(const nlohmann::json& s, const RunOptions& options) {
@@ -98,6 +114,9 @@ int Main(int argc, char** argv) {
   CLI::App app{"derrick: models, tuning, identification, estimation and optimisation for drilling rigs"};
   app.require_subcommand(1);
   RunOptions options;
+  // Every core by default: a user who asks for nothing gets the machine's speed (the library's
+  // RunOptions keep 1, for tests and embedders).
+  options.threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 256u));
 
   CLI::App* demo = app.add_subcommand("demo", "run the main job on its embedded defaults (tune the vertical CPID)");
   AddCommonOptions(demo, options);
@@ -161,19 +180,20 @@ int Main(int argc, char** argv) {
 
   try {
     if (demo->parsed()) {
-      const JobFile job = JobFile::Parse(kDemoJobText, kDemoJobName);
+      const JobFile job = WithOverrides(JobFile::Parse(kDemoJobText, kDemoJobName), options);
       nlohmann::json summary;
       const int code = RunTuneJob(job, options, &summary);
       if (!summary.is_null()) PrintDemoFigures(summary, options);
       return code;
     }
-    if (simulate->parsed()) return RunSimulateJob(JobFile::Load(job_path), options);
-    if (tune->parsed()) return RunTuneJob(JobFile::Load(job_path), options);
-    if (observers->parsed()) return RunObserversJob(JobFile::Load(job_path), options);
-    if (fit_rop->parsed()) return RunFitRopJob(JobFile::Load(job_path), options);
-    if (optimize->parsed()) return RunOptimizeJob(JobFile::Load(job_path), options);
+    if (simulate->parsed()) return RunSimulateJob(LoadJob(job_path, options), options);
+    if (tune->parsed()) return RunTuneJob(LoadJob(job_path, options), options);
+    if (observers->parsed()) return RunObserversJob(LoadJob(job_path, options), options);
+    if (fit_rop->parsed()) return RunFitRopJob(LoadJob(job_path, options), options);
+    if (optimize->parsed()) return RunOptimizeJob(LoadJob(job_path, options), options);
     if (identify->parsed()) {
-      return RunIdentifyJob(job_path.empty() ? JobFile::Parse(kIdentifyJobText, kIdentifyJobName) : JobFile::Load(job_path),
+      return RunIdentifyJob(job_path.empty() ? WithOverrides(JobFile::Parse(kIdentifyJobText, kIdentifyJobName), options)
+                                  : LoadJob(job_path, options),
                             options);
     }
   } catch (const InputError& e) {

@@ -21,6 +21,7 @@
 #include "support/plot.h"
 #include "support/progress.h"
 #include "support/report.h"
+#include "job/job_summary.h"
 #include "support/summary.h"
 
 namespace derrick::app {
@@ -83,7 +84,7 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / g.name : options.out_dir;
   OutputDirectory dir(out, job.inputs(), options.plots);
   ProgressPrinter progress("identify " + g.name, ProgressOptions{options.quiet});
-  nlohmann::json summary = NewSummary(g.name, "identify", job.path(), job.text());
+  nlohmann::json summary = NewJobSummary(g.name, "identify", job);
   summary["description"] = g.description;
   const id::GreyBoxSignature& sig = g.laws.front().model->signature();
   const int bit_speed = id::GreyBoxSignature::IndexOf(sig.outputs, "bit_speed");

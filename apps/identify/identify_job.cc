@@ -28,6 +28,7 @@
 #include "support/plot.h"
 #include "support/progress.h"
 #include "support/report.h"
+#include "job/job_summary.h"
 #include "support/summary.h"
 
 namespace derrick::app {
@@ -331,7 +332,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
   OutputDirectory dir(out, job.inputs(), options.plots);
 
-  nlohmann::json summary = NewSummary(name, "identify", job.path(), job.text());
+  nlohmann::json summary = NewJobSummary(name, "identify", job);
   summary["description"] = description;
   summary["resources"] = ResourceJson(estimate, limits);
   nlohmann::json exp_json = nlohmann::json::array();

@@ -22,6 +22,7 @@ struct JobContext {
   toml::table root;
   std::map<const toml::table*, std::set<std::string, std::less<>>> used;
   std::vector<NamedInput> inputs;
+  std::vector<std::string> overrides;
 };
 
 namespace {
@@ -29,7 +30,15 @@ namespace {
 const toml::table* AsTable(const void* p) { return static_cast<const toml::table*>(p); }
 const toml::node* AsNode(const void* p) { return static_cast<const toml::node*>(p); }
 
+// The prefix of the source path of a value set on the command line (JobFile::Override).
+constexpr std::string_view kOverrideSource = "--set ";
+
+bool FromOverride(const toml::source_region& r) {
+  return r.path && std::string_view(*r.path).substr(0, kOverrideSource.size()) == kOverrideSource;
+}
+
 std::string Location(const JobContext& c, const toml::source_region& r) {
+  if (FromOverride(r)) return "(" + *r.path + ")";
   std::ostringstream os;
   os << c.file.string() << ":" << r.begin.line << ":" << r.begin.column;
   return os.str();
@@ -163,7 +172,9 @@ std::filesystem::path JobTable::InputFile(std::string_view key) const {
   const std::string name = String(key);
   if (name.empty()) Fail(key, "expected a file name, got an empty string");
   std::filesystem::path file(name);
-  if (file.is_relative()) file = context_->file.parent_path() / file;
+  const toml::node* n = AsTable(table_)->get(key);
+  // Relative to the job file, except for a name typed on the command line (--set).
+  if (file.is_relative() && !(n && FromOverride(n->source()))) file = context_->file.parent_path() / file;
   context_->inputs.push_back({file, Where(key)});
   return file;
 }
@@ -407,10 +418,70 @@ JobFile JobFile::Load(const std::filesystem::path& path) {
   return Parse(ss.str(), path);
 }
 
+void JobFile::Override(const std::string& assignment) {
+  const std::string where = std::string(kOverrideSource) + assignment;
+  const size_t eq = assignment.find('=');
+  auto trim = [](std::string t) {
+    const size_t a = t.find_first_not_of(" \t"), b = t.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+  };
+  if (eq == std::string::npos) throw InputError(where + ": expected key=value");
+  const std::string key = trim(assignment.substr(0, eq)), value = trim(assignment.substr(eq + 1));
+  std::vector<std::string> segments;
+  for (size_t at = 0; at <= key.size();) {
+    const size_t dot = std::min(key.find('.', at), key.size());
+    segments.push_back(trim(key.substr(at, dot - at)));
+    if (segments.back().empty()) throw InputError(where + ": the key '" + key + "' has an empty part");
+    at = dot + 1;
+  }
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value, where);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{};
+  }
+  if (!parsed.contains("v") || parsed.size() != 1) {
+    // Not a TOML value (a path, a bare word): the text itself, as a string.
+    // Parsed again from its TOML spelling, so that the node carries the assignment as its source.
+    std::ostringstream quoted;
+    quoted << toml::value<std::string>(value);
+    parsed = toml::parse("v = " + quoted.str(), where);
+  }
+  toml::node* node = &context_->root;
+  for (size_t i = 0; i + 1 < segments.size(); ++i) {
+    const std::string& seg = segments[i];
+    if (toml::table* t = node->as_table()) {
+      toml::node* next = t->get(seg);
+      if (!next) next = &t->insert_or_assign(seg, toml::table{}).first->second;
+      node = next;
+    } else if (toml::array* a = node->as_array()) {
+      size_t index = 0;
+      try {
+        size_t used = 0;
+        index = std::stoul(seg, &used);
+        if (used != seg.size()) throw std::invalid_argument(seg);
+      } catch (const std::exception&) {
+        throw InputError(where + ": '" + seg + "' indexes an array: expected 0 ... " + std::to_string(a->size() - 1));
+      }
+      if (index >= a->size()) {
+        throw InputError(where + ": the array has " + std::to_string(a->size()) + " entries, no " + seg);
+      }
+      node = a->get(index);
+    } else {
+      throw InputError(where + ": '" + seg + "' is a " + TypeName(*node) + ", not a table");
+    }
+  }
+  toml::table* last = node->as_table();
+  if (!last) throw InputError(where + ": '" + segments[segments.size() - 2] + "' is a " + TypeName(*node) + ", not a table");
+  last->insert_or_assign(segments.back(), std::move(*parsed.get("v")));
+  context_->overrides.push_back(assignment);
+}
+
 JobTable JobFile::root() const { return JobTable(&context_->root, "", context_); }
 void JobFile::CheckAllKeysUsed() const { CheckTable(*context_, context_->root, ""); }
 const std::filesystem::path& JobFile::path() const { return context_->file; }
 const std::string& JobFile::text() const { return context_->text; }
+const std::vector<std::string>& JobFile::overrides() const { return context_->overrides; }
 std::vector<NamedInput> JobFile::inputs() const {
   std::vector<NamedInput> all{NamedInput(context_->file)};
   all.insert(all.end(), context_->inputs.begin(), context_->inputs.end());

@@ -97,6 +97,14 @@ class JobFile final {
   static JobFile Parse(std::string_view text, const std::filesystem::path& virtual_path);
 
   JobTable root() const;
+  /// `--set key=value`: sets the dotted key (tables on the way are created; an integer segment
+  /// indexes an array of tables: experiment.0.file) to the TOML value `value` (3, "text", [1, 2],
+  /// {a = 1}; text that is no TOML value is taken as a string, so paths need no quotes). An
+  /// InputError names the assignment. The assignment's own errors later name it instead of a line
+  /// of the file, and a file name it sets is relative to the working directory, where it was typed.
+  /// overrides() lists them, in order, for summary.json (NewJobSummary).
+  void Override(const std::string& assignment);
+  const std::vector<std::string>& overrides() const;
   /// Throws InputError naming the first key nothing has read.
   void CheckAllKeysUsed() const;
   const std::filesystem::path& path() const;

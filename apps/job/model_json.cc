@@ -96,7 +96,10 @@ nlohmann::json ModelEntryJson(const IdentifiedModelEntry& e) {
 
 nlohmann::json FindModelJson(const std::filesystem::path& path, const std::string& name) {
   std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": cannot open the models file");
+  if (!in) {
+    throw InputError(path.string() + ": cannot open the models file (run `derrick identify` first; if it wrote "
+                     "elsewhere, e.g. with --out or from another folder, give the file on the command line: --set <this key>=DIR/models.json)");
+  }
   nlohmann::json j;
   try {
     in >> j;

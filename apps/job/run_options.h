@@ -1,6 +1,8 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "support/plot.h"
 
@@ -17,6 +19,8 @@ struct RunOptions {
   /// [resources] or the defaults.
   double max_memory_bytes = 0;
   double max_steps = 0;
+  /// --set key=value, in order (JobFile::Override).
+  std::vector<std::string> overrides;
 };
 
 /// Exit codes of the CLI: 0 ok, 1 job failed, 2 bad input.

@@ -23,6 +23,7 @@
 #include "support/plot.h"
 #include "support/progress.h"
 #include "support/report.h"
+#include "job/job_summary.h"
 #include "support/summary.h"
 
 namespace derrick::app {
@@ -373,7 +374,7 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
     for (const std::string& f : p.files) plot_files.push_back(f);
   }
 
-  nlohmann::json summary = NewSummary(spec.name, "observers", job.path(), job.text());
+  nlohmann::json summary = NewJobSummary(spec.name, "observers", job);
   summary["resources"] = ResourceJson(estimate, limits);
   summary["description"] = spec.description;
   summary["cases"] = case_json;

@@ -16,6 +16,7 @@
 #include "support/output_directory.h"
 #include "support/plot.h"
 #include "support/report.h"
+#include "job/job_summary.h"
 #include "support/summary.h"
 
 namespace derrick::app {
@@ -396,7 +397,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
                            {"rule", {{"min_wob_n", rule.min_wob}, {"min_rotary_speed_rad_per_s", rule.min_rotary_speed},
                                      {"min_rop_m_per_s", rule.min_rop}, {"max_rop_m_per_s", rule.max_rop},
                                      {"min_flow_m3_per_s", flow ? nlohmann::json(rule.min_flow) : nlohmann::json()}}}};
-  nlohmann::json summary = NewSummary(name, "fit-rop", job.path(), job.text());
+  nlohmann::json summary = NewJobSummary(name, "fit-rop", job);
   summary["resources"] = ResourceJson(s.estimate, s.limits);
   summary["description"] = description;
   summary["filter"] = filter;

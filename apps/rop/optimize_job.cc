@@ -15,6 +15,7 @@
 #include "support/output_directory.h"
 #include "support/plot.h"
 #include "support/report.h"
+#include "job/job_summary.h"
 #include "support/summary.h"
 
 namespace derrick::app {
@@ -204,7 +205,11 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     const std::filesystem::path file = from->InputFile("from_fit");
     const double footage = from->Quantity("footage", "m", 100.0 * units::kFoot);
     std::ifstream in(file);
-    if (!in) from->Fail("from_fit", "cannot open " + file.string() + " (run `derrick fit-rop` first)");
+    if (!in) {
+      from->Fail("from_fit", "cannot open " + file.string() +
+                                 " (run `derrick fit-rop` first; if it wrote elsewhere, e.g. with --out or from another "
+                                 "folder, name its file: --set intervals.from_fit=DIR/rop_models.json)");
+    }
     nlohmann::json fits;
     try {
       in >> fits;
@@ -373,7 +378,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     }
     schedule_plot = dir.Plot(ps, "schedule");
   }
-  nlohmann::json summary = NewSummary(name, "optimize", job.path(), job.text());
+  nlohmann::json summary = NewJobSummary(name, "optimize", job);
   summary["resources"] = ResourceJson(settings.estimate, settings.limits);
   // An optimum no bit has drilled: the model's coefficients, not the rig, set it (issue 13, item 14).
   constexpr double kMaxPlausibleRop = 1000.0 * units::kFoot / units::kHour;  // 1000 ft/h, beyond field records

@@ -17,6 +17,7 @@
 #include "support/output_directory.h"
 #include "support/plot.h"
 #include "support/report.h"
+#include "job/job_summary.h"
 #include "support/summary.h"
 #include "support/terminal_table.h"
 
@@ -133,7 +134,7 @@ int RunGreyBoxPlantJob(const JobFile& job, const RunOptions& options, nlohmann::
   for (size_t j = 0; j < sig.outputs.size(); ++j) columns.push_back({sig.outputs[j].name, UnitOf(sig.outputs[j]), y[j]});
   WriteCsv(dir.PathFor("timeseries.csv"), columns);
 
-  nlohmann::json summary = NewSummary(name, "simulate", job.path(), job.text());
+  nlohmann::json summary = NewJobSummary(name, "simulate", job);
   summary["resources"] = ResourceJson(estimate, limits);
   summary["description"] = description;
   summary["plant"] = {{"type", "identified"}, {"kind", "greybox"}, {"model_file", model_file.string()},

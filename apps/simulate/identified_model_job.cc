@@ -14,6 +14,7 @@
 #include "support/output_directory.h"
 #include "support/plot.h"
 #include "support/report.h"
+#include "job/job_summary.h"
 #include "support/summary.h"
 
 namespace derrick::app {
@@ -105,7 +106,7 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
   ps.series.push_back(in_series);
   const PlotFiles response = dir.Plot(ps, "response");
 
-  nlohmann::json summary = NewSummary(name, "simulate", job.path(), job.text());
+  nlohmann::json summary = NewJobSummary(name, "simulate", job);
   summary["resources"] = ResourceJson(estimate, limits);
   summary["description"] = description;
   summary["plant"] = {{"type", "identified"}, {"model_file", model_file.string()}, {"model", model_name},

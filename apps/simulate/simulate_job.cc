@@ -24,6 +24,7 @@
 #include "support/output_directory.h"
 #include "support/plot.h"
 #include "support/report.h"
+#include "job/job_summary.h"
 #include "support/summary.h"
 
 namespace derrick::app {
@@ -162,7 +163,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
     }
   }
 
-  nlohmann::json summary = NewSummary(spec.name, "simulate", job.path(), job.text());
+  nlohmann::json summary = NewJobSummary(spec.name, "simulate", job);
   summary["description"] = spec.description;
   summary["resources"] = ResourceJson(estimate, limits);
   summary["rig"] = {{"preset", spec.rig.params.name},

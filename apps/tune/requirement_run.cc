@@ -9,6 +9,7 @@
 #include "support/number_format.h"
 #include "support/progress.h"
 #include "support/report.h"
+#include "job/job_summary.h"
 #include "support/summary.h"
 #include "tune/tune_outputs.h"
 
@@ -71,7 +72,7 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
   const solvers::RequirementResult result = solvers::SolveRequirements(problem, o);
   progress.Finish(solvers::ToString(result.status));
 
-  nlohmann::json summary = NewSummary(spec.name, "tune", job.path(), job.text());
+  nlohmann::json summary = NewJobSummary(spec.name, "tune", job);
   summary["resources"] = resources;
   summary["description"] = spec.description;
   summary["loop"] = spec.setup.kind == LoopKind::kVertical ? "vertical" : "rotational";

@@ -13,6 +13,7 @@
 #include "support/plot.h"
 #include "support/progress.h"
 #include "support/report.h"
+#include "job/job_summary.h"
 #include "support/summary.h"
 #include "tune/requirement_run.h"
 #include "tune/tune_outputs.h"
@@ -146,7 +147,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   progress.Finish(solvers::ToString(result.status) + ", cost " + FormatNumber(result.initial_cost, 4) + " -> " +
                   FormatNumber(result.final_cost, 4));
 
-  nlohmann::json summary = NewSummary(spec.name, "tune", job.path(), job.text());
+  nlohmann::json summary = NewJobSummary(spec.name, "tune", job);
   summary["description"] = spec.description;
   summary["loop"] = spec.setup.kind == LoopKind::kVertical ? "vertical" : "rotational";
   summary["controller"] = {{"type", spec.setup.controller.type}, {"preset", spec.setup.controller.preset}};

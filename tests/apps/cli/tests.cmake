@@ -68,6 +68,16 @@ if(TARGET derrick_cli)
   derrick_cli_test(simulate_minimal_ok EXIT 0
     ARGS simulate ${DERRICK_CLI_FIXTURES}/minimal.toml
     FILES out/cli_minimal/summary.json out/cli_minimal/report.md out/cli_minimal/timeseries.csv)
+  # --set: an override lands in the job (and in summary.json), and its bad value is named as typed.
+  derrick_cli_test(simulate_set_ok EXIT 0
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/minimal.toml --set simulation.duration=0.5 --set name=cli_set
+    FILES out/cli_set/summary.json)
+  derrick_cli_test(simulate_set_bad_value_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/minimal.toml --set simulation.duration=soon
+    STDERR "(--set simulation.duration=soon): [simulation.duration] expected a number")
+  derrick_cli_test(simulate_set_not_an_assignment_exit2 EXIT 2 NOTHING_WRITTEN
+    ARGS simulate ${DERRICK_CLI_FIXTURES}/minimal.toml --set duration
+    STDERR "--set duration: expected key=value")
   derrick_cli_test(simulate_help_exit0 EXIT 0 NOTHING_WRITTEN
     ARGS simulate --help
     STDOUT "rotary_speed_reference" "[simulation]" "sample_time" "[[scenario.switch]]")

@@ -1,0 +1,57 @@
+// `--set key=value` (JobFile::Override): the value lands where the key says, typed as TOML or as a
+// string, its errors name the assignment, and a file it names is relative to the working directory.
+
+#include <filesystem>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "derrick/input_error.h"
+#include "job/job_table.h"
+
+namespace derrick::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kJob = R"(name = "j"
+[simulation]
+duration = 10.0
+[[experiment]]
+file = "a.csv"
+[[experiment]]
+file = "b.csv"
+)";
+
+TEST_CASE("--set overrides a number, creates tables, indexes arrays of tables and takes a bare word as a string",
+          "[job][app]") {
+  JobFile job = JobFile::Parse(kJob, "/jobs/j.toml");
+  job.Override("simulation.duration=20");
+  job.Override("scenario.input = {type = \"step\", after = 1.5}");
+  job.Override("experiment.1.file=data/c.csv");
+  job.Override("name = \"renamed\"");
+  const JobTable root = job.root();
+  CHECK(root.Table("simulation").Number("duration") == 20.0);
+  CHECK(root.Table("scenario").Table("input").String("type") == "step");
+  CHECK(root.Table("scenario").Table("input").Number("after") == 1.5);
+  CHECK(root.String("name") == "renamed");
+  CHECK(job.overrides().size() == 4);
+  // The file the job names stays relative to the job; the one typed on the command line is taken
+  // as typed (relative to the working directory).
+  CHECK(root.TableArray("experiment")[0].InputFile("file") == fs::path("/jobs/a.csv"));
+  CHECK(root.TableArray("experiment")[1].InputFile("file") == fs::path("data/c.csv"));
+}
+
+TEST_CASE("--set errors name the assignment", "[job][app]") {
+  JobFile job = JobFile::Parse(kJob, "/jobs/j.toml");
+  CHECK_THROWS_WITH(job.Override("duration"), Catch::Contains("--set duration: expected key=value"));
+  CHECK_THROWS_WITH(job.Override("experiment.2.file=x"), Catch::Contains("the array has 2 entries"));
+  CHECK_THROWS_WITH(job.Override("simulation.duration.x=1"), Catch::Contains("is a number, not a table"));
+  CHECK_THROWS_WITH(job.Override("a..b=1"), Catch::Contains("has an empty part"));
+  job.Override("simulation.duration=abc");
+  CHECK_THROWS_WITH(job.root().Table("simulation").Number("duration"),
+                    Catch::Contains("(--set simulation.duration=abc): [simulation.duration] expected a number"));
+}
+
+}  // namespace
+}  // namespace derrick::app
