@@ -23,7 +23,7 @@ file = "a.csv"
 file = "b.csv"
 )";
 
-TEST_CASE("--set overrides a number, creates tables, indexes arrays of tables and takes a bare word as a string",
+TEST_CASE("an override (--set) sets a number, creates tables, indexes arrays of tables and takes a bare word as a string",
           "[job][app]") {
   JobFile job = JobFile::Parse(kJob, "/jobs/j.toml");
   job.Override("simulation.duration=20");
@@ -42,7 +42,7 @@ TEST_CASE("--set overrides a number, creates tables, indexes arrays of tables an
   CHECK(root.TableArray("experiment")[1].InputFile("file") == fs::path("data/c.csv"));
 }
 
-TEST_CASE("--set errors name the assignment", "[job][app]") {
+TEST_CASE("override (--set) errors name the assignment", "[job][app]") {
   JobFile job = JobFile::Parse(kJob, "/jobs/j.toml");
   CHECK_THROWS_WITH(job.Override("duration"), Catch::Contains("--set duration: expected key=value"));
   CHECK_THROWS_WITH(job.Override("experiment.2.file=x"), Catch::Contains("the array has 2 entries"));
