@@ -81,35 +81,6 @@ JobFile WithOverrides(JobFile job, const RunOptions& options) {
 
 JobFile LoadJob(const std::string& path, const RunOptions& options) { return WithOverrides(JobFile::Load(path), options); }
 
-// The before/after table of the demo: the tuned vertical CPID on the tripping scenario.
-void PrintDemoFigures(const nlohmann::json& s, const RunOptions& options) {
-  const nlohmann::json& solver = s["solver"];
-  std::printf("derrick demo: tune the vertical CPID (Appendix B, 8 gains) on the field-rig tripping scenario\n");
-  std::printf("  least squares by %s, %s derivatives through %s RK4 steps per simulation\n",
-              solver["method"].get<std::string>().c_str(), solver["derivatives"].get<std::string>().c_str(),
-              std::to_string(s["simulation"]["steps_per_simulation"].get<long long>()).c_str());
-  std::printf("  %s after %d iterations in %.2f s: %s; %zu of the gains on a bound\n",
-              solver["status"].get<std::string>().c_str(), solver["iterations"].get<int>(),
-              solver["wall_time_s"].get<double>(), solver["termination"].get<std::string>().c_str(),
-              solver["active_bounds"].size());
-  std::printf("\n  %-6s %16s %16s %16s %16s\n", "gain", "initial", "tuned", "lower", "upper");
-  for (const nlohmann::json& p : s["gain_sets"][0]["parameters"]) {
-    std::printf("  %-6s %16.8g %16.8g %16.8g %16.8g%s\n", p["name"].get<std::string>().c_str(), p["initial"].get<double>(),
-                p["final"].get<double>(), p["lower"].get<double>(), p["upper"].get<double>(),
-                p["at_bound"].get<bool>() ? "  (at bound)" : "");
-  }
-  const nlohmann::json& sc = s["scenarios"][0];
-  std::printf("\n  %-24s %14s %14s\n", sc["name"].get<std::string>().c_str(), "before", "after");
-  for (const auto& [key, label] : std::vector<std::pair<std::string, std::string>>{
-           {"ise_(m/s)^2.s", "ISE [(m/s)^2.s]"}, {"iae_m/s.s", "IAE [m/s.s]"}, {"itae_m/s.s^2", "ITAE [m/s.s^2]"},
-           {"rmse_m/s", "RMSE [m/s]"}, {"rms_effort_N.m", "RMS effort [N.m]"}}) {
-    std::printf("  %-24s %14.6g %14.6g\n", label.c_str(), sc["before"][key].get<double>(), sc["after"][key].get<double>());
-  }
-  std::printf("\n  outputs: %s\n", (options.out_dir.empty() ? std::string("out/") + s["job_name"].get<std::string>()
-                                                            : options.out_dir.string())
-                                       .c_str());
-}
-
 int Main(int argc, char** argv) {
   CLI::App app{"derrick: models, tuning, identification, estimation and optimisation for drilling rigs"};
   app.require_subcommand(1);
@@ -181,10 +152,12 @@ int Main(int argc, char** argv) {
   try {
     if (demo->parsed()) {
       const JobFile job = WithOverrides(JobFile::Parse(kDemoJobText, kDemoJobName), options);
-      nlohmann::json summary;
-      const int code = RunTuneJob(job, options, &summary);
-      if (!summary.is_null()) PrintDemoFigures(summary, options);
-      return code;
+      // The tune job's own headline follows: status, gains, the scenario's metrics before and after.
+      if (!options.quiet) {
+        std::printf("derrick demo: tune the vertical CPID (Appendix B, 8 gains) on the field-rig tripping scenario,\n"
+                    "  least squares with exact derivatives through the simulation (examples/tune_vertical_cpid.toml)\n");
+      }
+      return RunTuneJob(job, options);
     }
     if (simulate->parsed()) return RunSimulateJob(LoadJob(job_path, options), options);
     if (tune->parsed()) return RunTuneJob(LoadJob(job_path, options), options);

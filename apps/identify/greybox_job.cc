@@ -23,6 +23,7 @@
 #include "support/report.h"
 #include "job/job_summary.h"
 #include "support/summary.h"
+#include "support/terminal_table.h"
 
 namespace derrick::app {
 namespace {
@@ -468,11 +469,12 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
   dir.Commit();
   if (!options.quiet) {
     std::cout << "derrick identify: " << g.name << " -> " << dir.final_dir().string() << "\n";
-    std::printf("  %-22s %-16s %14s %28s\n", "law", "status", "cost", (sig.outputs[lead].name + " fit %, validation mean").c_str());
+    std::vector<std::vector<std::string>> rows;
     for (const Headline& h : headline) {
-      std::printf("  %-22s %-16s %14s %28s\n", h.law.c_str(), h.status.c_str(), FormatNumber(h.cost, 5).c_str(),
-                  std::isfinite(h.validation_fit) ? FormatNumber(h.validation_fit, 4).c_str() : "-");
+      rows.push_back({h.law, h.status, FormatNumber(h.cost, 5),
+                      std::isfinite(h.validation_fit) ? FormatNumber(h.validation_fit, 4) : "-"});
     }
+    std::cout << TerminalTable({"law", "status", "cost", sig.outputs[lead].name + " fit %, validation mean"}, rows);
     std::cout << "  best by validation fit: " << g.laws[best_law].label << " (report.md)\n";
   }
   if (summary_out) *summary_out = summary;

@@ -15,6 +15,7 @@
 #include "derrick/identification/validation.h"
 #include "derrick/identification/wiener_hammerstein.h"
 #include "derrick/input_error.h"
+#include "job/headline.h"
 #include "job/experiment_spec.h"
 #include "job/model_json.h"
 #include "identify/greybox_job.h"
@@ -477,7 +478,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();
-  if (!options.quiet) std::cout << "derrick identify: " << name << " -> " << dir.final_dir().string() << "\n";
+  if (!options.quiet) std::cout << "derrick identify: " << name << " -> " << dir.final_dir().string() << "\n" << IdentifyHeadline(summary);
   if (summary_out) *summary_out = summary;
   if (!all_ok) {
     // Exit 1 always says why on stderr, --quiet or not (issue 13, item 7).

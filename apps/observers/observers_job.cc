@@ -14,6 +14,7 @@
 #include "derrick/input_error.h"
 #include "derrick/units/units.h"
 #include "observers/observer_spec.h"
+#include "job/headline.h"
 #include "job/resource_estimate.h"
 #include "derrick/loop/run_case.h"
 #include "job/simulate_spec.h"
@@ -393,7 +394,10 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();
-  if (!options.quiet) std::cout << "derrick observers: " << spec.name << " -> " << dir.final_dir().string() << "\n";
+  if (!options.quiet) {
+    std::cout << "derrick observers: " << spec.name << " -> " << dir.final_dir().string() << "\n"
+              << ObserversHeadline(summary);
+  }
   if (summary_out) *summary_out = summary;
   return kExitOk;
 }

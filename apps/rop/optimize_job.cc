@@ -7,6 +7,7 @@
 #include "derrick/input_error.h"
 #include "derrick/solvers/drilling_optimizer.h"
 #include "derrick/units/units.h"
+#include "job/headline.h"
 #include "job/resource_estimate.h"
 #include "job/rig_spec.h"
 #include "rop/stick_slip_map.h"
@@ -421,25 +422,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();
   if (!options.quiet) {
-    for (size_t k = 0; k < cases.size(); ++k) {
-      const sv::DrillingSolution& s = solutions[k];
-      std::cout << cases[k].label << ": " << sv::ToString(s.status);
-      if (!s.intervals.empty()) {
-        std::cout << ", WOB " << FormatNumber(s.intervals[0].wob / units::kKiloPoundForce, 4) << " klb, "
-                  << FormatNumber(s.intervals[0].rotary_speed / units::kRpm, 4) << " rpm, ROP "
-                  << FormatNumber(s.intervals[0].rop / units::kFeetPerHour, 4) << " ft/h";
-        if (results[k].contains("logged")) {
-          const nlohmann::json& lg = results[k]["logged"];
-          std::cout << " (ROP " << FormatNumber(100.0 * lg["predicted_rop_gain"].get<double>(), 3) << " %";
-          if (lg.contains("predicted_cost_saving")) {
-            std::cout << ", cost per foot " << FormatNumber(-100.0 * lg["predicted_cost_saving"].get<double>(), 3) << " %";
-          }
-          std::cout << " against the logged WOB/RPM)";
-        }
-      }
-      std::cout << "\n";
-    }
-    std::cout << "derrick optimize: " << name << " -> " << dir.final_dir().string() << "\n";
+    std::cout << "derrick optimize: " << name << " -> " << dir.final_dir().string() << "\n" << OptimizeHeadline(summary);
   }
   if (summary_out) *summary_out = summary;
   if (!all_optimal) {

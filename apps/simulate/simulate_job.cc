@@ -1,5 +1,6 @@
 #include "simulate/simulate_job.h"
 
+#include "job/headline.h"
 #include "job/resource_estimate.h"
 #include "derrick/loop/envelope_check.h"
 
@@ -304,7 +305,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();
   if (!options.quiet) {
-    std::cout << "derrick simulate: " << spec.name << " -> " << out.string() << "\n";
+    std::cout << "derrick simulate: " << spec.name << " -> " << out.string() << "\n" << SimulateHeadline(summary);
   }
   if (summary_out) *summary_out = summary;
   return kExitOk;

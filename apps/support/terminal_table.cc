@@ -1,6 +1,7 @@
 #include "support/terminal_table.h"
 
 #include <algorithm>
+#include <cstdlib>
 
 namespace derrick::app {
 
@@ -10,7 +11,24 @@ size_t DisplayWidth(const std::string& text) {
   return n;
 }
 
+namespace {
+
+// A cell that reads as a number (or "-", the absent number): numbers line up on the right.
+bool Numeric(const std::string& cell) {
+  if (cell == "-") return true;
+  if (cell.empty()) return false;
+  char* end = nullptr;
+  std::strtod(cell.c_str(), &end);
+  return end && *end == '\0';
+}
+
+}  // namespace
+
 std::string TerminalTable(const std::vector<std::string>& headers, const std::vector<std::vector<std::string>>& rows) {
+  std::vector<bool> right(headers.size(), !rows.empty());
+  for (const auto& row : rows) {
+    for (size_t c = 0; c < right.size(); ++c) right[c] = right[c] && c < row.size() && Numeric(row[c]);
+  }
   std::vector<size_t> width(headers.size(), 0);
   for (size_t c = 0; c < headers.size(); ++c) width[c] = DisplayWidth(headers[c]);
   for (const auto& row : rows) {
@@ -21,9 +39,10 @@ std::string TerminalTable(const std::vector<std::string>& headers, const std::ve
     std::string l;
     for (size_t c = 0; c < width.size(); ++c) {
       const std::string cell = c < cells.size() ? cells[c] : "";
-      l += "  " + cell;
-      if (c + 1 < width.size()) l += std::string(width[c] - DisplayWidth(cell), ' ');
+      const std::string pad(width[c] - DisplayWidth(cell), ' ');
+      l += "  " + (right[c] ? pad + cell : cell + (c + 1 < width.size() ? pad : ""));
     }
+    while (!l.empty() && l.back() == ' ') l.pop_back();
     out += l + "\n";
   };
   line(headers);

@@ -9,6 +9,7 @@
 #include "support/number_format.h"
 #include "support/progress.h"
 #include "support/report.h"
+#include "job/headline.h"
 #include "job/job_summary.h"
 #include "support/summary.h"
 #include "tune/tune_outputs.h"
@@ -127,7 +128,9 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();
-  if (!options.quiet) std::cout << "derrick tune: " << spec.name << " -> " << dir.final_dir().string() << "\n";
+  if (!options.quiet) {
+    std::cout << "derrick tune: " << spec.name << " -> " << dir.final_dir().string() << "\n" << TuneHeadline(summary);
+  }
   if (summary_out) *summary_out = summary;
   if (!result.met) {
     std::cerr << "derrick tune: " << spec.name << ": requirements not met (" << solvers::ToString(result.status) << ": " << result.termination

@@ -13,6 +13,7 @@
 #include "support/plot.h"
 #include "support/progress.h"
 #include "support/report.h"
+#include "job/headline.h"
 #include "job/job_summary.h"
 #include "support/summary.h"
 #include "tune/requirement_run.h"
@@ -242,7 +243,9 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();
-  if (!options.quiet) std::cout << "derrick tune: " << spec.name << " -> " << dir.final_dir().string() << "\n";
+  if (!options.quiet) {
+    std::cout << "derrick tune: " << spec.name << " -> " << dir.final_dir().string() << "\n" << TuneHeadline(summary);
+  }
   if (summary_out) *summary_out = summary;
   if (result.status != solvers::SolverStatus::kConverged) {
     // Exit 1 always says why on stderr, --quiet or not (issue 13, item 7).
