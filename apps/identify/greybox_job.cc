@@ -161,7 +161,7 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
   for (size_t li = 0; li < g.laws.size(); ++li) {
     const LawSpec& l = g.laws[li];
     const id::GreyBoxSignature& ls = l.model->signature();
-    progress.Update("fitting " + ls.name);
+    progress.Fraction(static_cast<long>(li), static_cast<long>(g.laws.size()), "fitting " + ls.name);
     id::GreyBoxFitSpec spec;
     spec.parameters = l.parameters;
     spec.free = l.free;

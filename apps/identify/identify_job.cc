@@ -390,8 +390,8 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
     for (size_t mi = 0; mi < models.size(); ++mi) {
       const ModelSpec& spec = models[mi];
       const std::string label = groups.size() > 1 ? spec.name + "_" + groups[g] : spec.name;
-      progress.Update("group " + groups[g] + ", model " + std::to_string(mi + 1) + "/" + std::to_string(models.size()) +
-                      " " + spec.name);
+      progress.Fraction(static_cast<long>(g * models.size() + mi), static_cast<long>(groups.size() * models.size()),
+                        "group " + groups[g] + ", model " + spec.name);
       const FitOutcome fit = Fit(spec, estimation[g], ts, settings, options.threads);
       all_ok = all_ok && fit.status != "failed";
       if (fit.status == "failed") failed_fits.push_back(label);

@@ -15,6 +15,7 @@
 #include "support/number_format.h"
 #include "support/output_directory.h"
 #include "support/plot.h"
+#include "support/progress.h"
 #include "support/report.h"
 #include "job/job_summary.h"
 #include "support/summary.h"
@@ -268,7 +269,10 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
   // Counted, not accumulated: ReadFitRopSpec bounds the count by the log's rows, and `from` is
   // first + i·window, so a window small against the depth cannot stall the loop.
   const size_t window_count = static_cast<size_t>(std::floor((last - first) / s.window)) + 1;
+  ProgressPrinter progress("fit-rop " + s.name, ProgressOptions{options.quiet});
   for (size_t i = 0; i < window_count; ++i) {
+    progress.Fraction(static_cast<long>(i), static_cast<long>(window_count),
+                      "depth window " + std::to_string(i + 1) + "/" + std::to_string(window_count));
     const double from = first + static_cast<double>(i) * s.window;
     const double to = from + s.window;
     std::vector<id::RopSample> w;

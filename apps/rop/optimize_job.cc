@@ -15,6 +15,7 @@
 #include "support/number_format.h"
 #include "support/output_directory.h"
 #include "support/plot.h"
+#include "support/progress.h"
 #include "support/report.h"
 #include "job/job_summary.h"
 #include "support/summary.h"
@@ -263,7 +264,9 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
 
   // Solve everything before writing anything.
   std::vector<sv::DrillingSolution> solutions, checks;
+  ProgressPrinter progress("optimize " + name, ProgressOptions{options.quiet});
   for (const Case& c : cases) {
+    progress.Fraction(static_cast<long>(solutions.size()), static_cast<long>(cases.size()), "problem " + c.label);
     solutions.push_back(sv::OptimizeDrilling(c.problem, settings.options));
     if (settings.cross_check) {
       sv::DrillingOptions other = settings.options;

@@ -24,6 +24,7 @@
 #include "support/number_format.h"
 #include "support/output_directory.h"
 #include "support/plot.h"
+#include "support/progress.h"
 #include "support/report.h"
 #include "job/job_summary.h"
 #include "support/summary.h"
@@ -118,7 +119,9 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   OutputDirectory dir(out, job.inputs(), options.plots);
 
   std::vector<CaseResult> results;
+  ProgressPrinter progress("simulate " + spec.name, ProgressOptions{options.quiet});
   for (const CaseSpec& c : case_specs) {
+    progress.Fraction(static_cast<long>(results.size()), static_cast<long>(case_specs.size()), "case " + c.label);
     try {
       results.push_back(RunOneCase(spec, c));
     } catch (const DivergenceError& e) {

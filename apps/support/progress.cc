@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "support/number_format.h"
@@ -11,8 +13,9 @@ namespace derrick::app {
 ProgressPrinter::ProgressPrinter(std::string label, ProgressOptions options, std::FILE* stream)
     : label_(std::move(label)), options_(options), stream_(stream) {
   const bool terminal = stream_ != nullptr && ::isatty(::fileno(stream_)) == 1;
-  enabled_ = stream_ != nullptr && !options_.quiet && (terminal || options_.force);
+  enabled_ = stream_ != nullptr && !options_.quiet;
   redraw_ = terminal;
+  interval_s_ = terminal || options_.force ? options_.min_interval_s : options_.piped_interval_s;
 }
 
 ProgressPrinter::~ProgressPrinter() { Finish(); }
@@ -21,7 +24,7 @@ void ProgressPrinter::Update(std::string_view message) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!enabled_ || finished_) return;
   const double now = stopwatch_.ElapsedSeconds();
-  if (printed_ && now - last_print_s_ < options_.min_interval_s) return;
+  if (printed_ && now - last_print_s_ < interval_s_) return;
   last_print_s_ = now;
   Print(message, /*final_line=*/false);
 }
@@ -29,6 +32,22 @@ void ProgressPrinter::Update(std::string_view message) {
 void ProgressPrinter::Iteration(long iteration, double cost) {
   if (!enabled_) return;  // Skip the formatting in the common non-terminal case.
   Update("iteration " + std::to_string(iteration) + "  cost " + FormatNumber(cost, 6));
+}
+
+void ProgressPrinter::Fraction(long done, long total, std::string_view message) {
+  if (!enabled_ || total <= 0) return;
+  const double f = std::clamp(static_cast<double>(done) / static_cast<double>(total), 0.0, 1.0);
+  std::string text;
+  if (redraw_) {
+    constexpr int kWidth = 20;
+    const int filled = static_cast<int>(std::lround(f * kWidth));
+    text += '[';
+    text.append(static_cast<size_t>(filled), '#').append(static_cast<size_t>(kWidth - filled), '-').append("] ");
+  }
+  text += std::to_string(static_cast<int>(std::lround(100.0 * f))) + " %  " + std::string(message);
+  const double elapsed = stopwatch_.ElapsedSeconds();
+  if (done > 0 && done < total) text += "  ~" + FormatNumber(elapsed * (1.0 - f) / f, 2) + " s left";
+  Update(text);
 }
 
 void ProgressPrinter::Finish(std::string_view message) {

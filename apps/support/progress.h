@@ -14,18 +14,18 @@ namespace derrick::app {
 struct ProgressOptions {
   bool quiet = false;           ///< --quiet: print nothing.
   bool force = false;           ///< Print even when the stream is not a terminal.
-  double min_interval_s = 0.1;  ///< Throttle: at most one line per this many seconds.
+  double min_interval_s = 0.1;  ///< Throttle on a terminal: at most one redraw per this many seconds.
+  double piped_interval_s = 5.0;  ///< Throttle elsewhere (a pipe, a log file): one line per this many seconds.
 };
 
 /// The progress line of a long job on stderr (DESIGN.md §6): "tune: iteration 12  cost 3.2e-04
 /// [14.2 s]", redrawn in place.
 ///
-/// It prints only when the stream is a terminal, so logs, pipes and CI output stay clean; `force`
-/// prints anyway (one line per update instead of redrawing, since a file cannot redraw), `quiet`
-/// (--quiet) silences it whatever else is set. Updates are throttled to at most one line per
-/// `min_interval_s` (0.1 s, i.e. ≤ 10 Hz): a solver callback may call Update() thousands of times a
-/// second, and writing each would slow the job and flood the terminal. The first update and
-/// Finish() are never throttled.
+/// On a terminal the line is redrawn in place, at most every `min_interval_s` (0.1 s, ≤ 10 Hz: a
+/// solver callback may call Update() thousands of times a second). Anywhere else (a pipe, a log
+/// file, CI) whole lines are written, at most one per `piped_interval_s` (5 s), so that a long run
+/// shows it lives without flooding the log; `force` uses the terminal's interval there too (tests).
+/// `quiet` (--quiet) silences it. The first update and Finish() are never throttled.
 ///
 ///   ProgressPrinter progress("tune", {.quiet = options.quiet});
 ///   ... in the iteration callback:  progress.Iteration(summary.iteration, summary.cost);
@@ -46,10 +46,14 @@ class ProgressPrinter final {
   void Update(std::string_view message);
   /// Update("iteration N  cost C").
   void Iteration(long iteration, double cost);
+  /// Work of a known size: `done` of `total` items finished, then the message. On a terminal a bar
+  /// "[######----] 60 %", everywhere the estimate of the time left from the rate so far
+  /// ("~4.2 s left", once an item is done).
+  void Fraction(long done, long total, std::string_view message);
   /// Shows the final message (never throttled) and ends the line. Later updates are ignored.
   void Finish(std::string_view message = {});
 
-  /// False when quiet, or when not forced and the stream is not a terminal.
+  /// False when quiet (or without a stream).
   bool enabled() const { return enabled_; }
   const Stopwatch& stopwatch() const { return stopwatch_; }
 
@@ -61,6 +65,7 @@ class ProgressPrinter final {
   std::FILE* stream_;
   bool enabled_;
   bool redraw_;  // Terminal: redraw one line with '\r'. Otherwise one line per update.
+  double interval_s_;  // the throttle in force
   bool printed_ = false;
   bool finished_ = false;
   double last_print_s_ = 0.0;

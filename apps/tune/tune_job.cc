@@ -139,7 +139,14 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   solvers::LeastSquaresOptions o = spec.options;
   o.threads = options.threads;
   ProgressPrinter progress("tune " + spec.name, ProgressOptions{options.quiet});
-  o.on_iteration = [&](const solvers::IterationReport& r) { progress.Iteration(r.iteration, r.cost); };
+  // A rejected trial step leaves the iterate where it was: say so, with the cost that stands.
+  double standing = NAN;
+  o.on_iteration = [&](const solvers::IterationReport& r) {
+    if (!progress.enabled()) return;
+    if (r.step_accepted || !std::isfinite(standing)) standing = r.cost;
+    progress.Update("iteration " + std::to_string(r.iteration) + "  cost " + FormatNumber(standing, 6) +
+                    (r.step_accepted ? "" : "  (step rejected: trial cost " + FormatNumber(r.cost, 4) + ")"));
+  };
   const solvers::LeastSquaresResult result = Solve(spec, built, o);
   // Taken now: the linear-solver comparison below records into the same memos.
   int reused = 0;
@@ -177,6 +184,10 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   // The scheduled problem is the sparse one: time it against the other linear solver on the same
   // problem, from the same start (the table in the README).
   if (spec.compare_linear_solvers) {
+    {
+      ProgressPrinter cross("tune " + spec.name, ProgressOptions{options.quiet});
+      cross.Finish("cross-check: the same problem with the other linear solver (the README's sparse-vs-dense table)...");
+    }
     solvers::LeastSquaresOptions other = o;
     other.on_iteration = nullptr;
     other.linear_solver = o.linear_solver == solvers::LinearSolver::kSparseNormalCholesky

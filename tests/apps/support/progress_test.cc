@@ -31,16 +31,21 @@ int CountLines(const std::string& text) {
   return lines;
 }
 
-TEST_CASE("ProgressPrinter is silent when the stream is not a terminal, unless forced", "[app]") {
+TEST_CASE("ProgressPrinter writes whole lines to a file, at most one per piped interval", "[app]") {
   File file(std::tmpfile(), &std::fclose);
   REQUIRE(file);
   {
-    ProgressPrinter progress("tune", {}, file.get());
-    CHECK_FALSE(progress.enabled());
-    progress.Iteration(1, 0.5);
-    progress.Finish("done");
+    ProgressPrinter progress("tune", {.piped_interval_s = 60.0}, file.get());
+    CHECK(progress.enabled());
+    progress.Iteration(1, 0.5);   // the first: printed
+    progress.Iteration(2, 0.25);  // within the interval: dropped
+    progress.Finish("done");      // never throttled
   }
-  CHECK(Contents(file.get()).empty());
+  const std::string text = Contents(file.get());
+  CHECK(CountLines(text) == 2);
+  CHECK(text.rfind("tune: iteration 1  cost 0.5 [", 0) == 0);
+  CHECK(text.find("tune: done [") != std::string::npos);
+  CHECK(text.find('\r') == std::string::npos);
 }
 
 TEST_CASE("ProgressPrinter: quiet wins over force", "[app]") {
@@ -75,6 +80,20 @@ TEST_CASE("ProgressPrinter throttles updates to the minimum interval", "[app]") 
   CHECK(text.find("tune: iteration 1000 [") != std::string::npos);
   CHECK(text.find("tune: converged [") != std::string::npos);
   CHECK(text.find("ignored") == std::string::npos);
+}
+
+TEST_CASE("ProgressPrinter::Fraction gives the share done and, once an item is done, the time left", "[app]") {
+  File file(std::tmpfile(), &std::fclose);
+  REQUIRE(file);
+  ProgressPrinter progress("simulate", {.force = true, .min_interval_s = 0.0}, file.get());
+  progress.Fraction(0, 4, "case a");
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  progress.Fraction(1, 4, "case b");
+  const std::string text = Contents(file.get());
+  CHECK(text.find("simulate: 0 %  case a [") != std::string::npos);
+  CHECK(text.find("0 %  case a  ~") == std::string::npos);  // nothing done: no estimate
+  CHECK(text.find("simulate: 25 %  case b  ~") != std::string::npos);
+  CHECK(text.find(" s left [") != std::string::npos);
 }
 
 TEST_CASE("Stopwatch measures elapsed steady time", "[app]") {
