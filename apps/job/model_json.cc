@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <tuple>
+#include <variant>
 
 #include "derrick/identification/validation.h"
 #include "derrick/input_error.h"
@@ -182,6 +183,38 @@ std::vector<double> SimulateIdentified(const IdentifiedModel& model, const std::
 
 double SampleTimeOf(const IdentifiedModel& model) {
   return std::visit([](const auto& m) { return m.sample_time; }, model);
+}
+
+ContinuousTransferFunction ReadSpeedModel(const std::filesystem::path& path, const std::string& name) {
+  const IdentifiedModelEntry entry = ReadIdentifiedModel(path, name);  // validates the entry as a whole
+  const std::string where = path.string() + ", model '" + name + "'";
+  if (!std::holds_alternative<id::OeModel>(entry.model)) {
+    throw InputError(where + ": a controller is closed around a linear (OE) model; this one is block-oriented (HW or WH)");
+  }
+  if (entry.input.unit != "N.m" || entry.output.unit != "m/s") {
+    throw InputError(where + ": the vertical loop needs a model from a drawworks torque (N.m) to the hook speed (m/s); this one maps " +
+                     entry.input.name + " [" + entry.input.unit + "] to " + entry.output.name + " [" + entry.output.unit + "]");
+  }
+  const nlohmann::json j = FindModelJson(path, name);
+  const JsonFieldReader r(where);
+  if (!j.contains("continuous")) {
+    r.Fail("has no continuous form (identify it with [identify] continuous = \"zoh\" or \"tustin\")");
+  }
+  const nlohmann::json& c = j["continuous"];
+  if (c.contains("error")) r.Fail("identify could not convert it to continuous time: " + c.value("error", std::string()));
+  ContinuousTransferFunction tf;
+  tf.numerator = r.Get<std::vector<double>>(c, "numerator", "continuous");
+  tf.denominator = r.Get<std::vector<double>>(c, "denominator", "continuous");
+  tf.method = c.value("method", std::string());
+  if (c.contains("offset") && r.Get<double>(c, "offset", "continuous") != 0.0) {
+    r.Fail("has an output offset; the loop's model is in deviations from the operating point (fit it with offset = false)");
+  }
+  if (c.contains("dead_time_s") && r.Get<double>(c, "dead_time_s", "continuous") != 0.0) {
+    r.Fail("has a dead time (nk > 1); the loop's model takes none");
+  }
+  tf.input = entry.input;
+  tf.output = entry.output;
+  return tf;
 }
 
 }  // namespace derrick::app

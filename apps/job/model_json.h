@@ -55,4 +55,17 @@ std::vector<double> SimulateIdentified(const IdentifiedModel& model, const std::
 /// The model's sample time in s.
 double SampleTimeOf(const IdentifiedModel& model);
 
+/// The continuous transfer function of an OE entry (its "continuous" form, written by identify
+/// unless continuous = "none"), highest power first.
+struct ContinuousTransferFunction {
+  std::vector<double> numerator, denominator;
+  std::string method;  ///< "zoh" or "tustin": how identify converted the discrete model
+  ModelChannel input, output;
+};
+
+/// Model `name` of the file as the plant of the vertical loop: an OE model from a torque (N.m) to a
+/// speed (m/s), with a continuous form and no dead time. InputError naming the file and the model
+/// otherwise (a HW or WH model, another unit, a conversion identify could not make).
+ContinuousTransferFunction ReadSpeedModel(const std::filesystem::path& path, const std::string& name);
+
 }  // namespace derrick::app

@@ -1,5 +1,8 @@
 #include "job/simulate_spec.h"
 
+#include "job/model_json.h"
+#include "derrick/model/linear_speed_plant.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cctype>
@@ -11,6 +14,8 @@
 #include "derrick/units/units.h"
 #include "job/signal_spec.h"
 #include "derrick/loop/plant_channels.h"
+#include "derrick/model/linear_speed_plant.h"
+#include "job/model_json.h"
 
 namespace derrick::app {
 using loop::Channel;
@@ -33,6 +38,7 @@ bool Accepts(Channel c) {
 bool PlantAccepts(const std::string& plant, Channel c) {
   if (plant == "torsional") return Accepts<PlantTraits<model::TorsionalPlant<double>>>(c);
   if (plant == "hoist") return Accepts<PlantTraits<model::HoistPlant<double>>>(c);
+  if (plant == "identified") return Accepts<PlantTraits<model::LinearSpeedPlant<double>>>(c);
   return Accepts<PlantTraits<model::DrillingPlant<double>>>(c);
 }
 
@@ -49,6 +55,7 @@ NamedUnits SignalsOf() {
 NamedUnits PlantSignals(const std::string& plant) {
   if (plant == "torsional") return SignalsOf<model::TorsionalPlant<double>>();
   if (plant == "hoist") return SignalsOf<model::HoistPlant<double>>();
+  if (plant == "identified") return SignalsOf<model::LinearSpeedPlant<double>>();
   return SignalsOf<model::DrillingPlant<double>>();
 }
 
@@ -78,6 +85,9 @@ NamedUnits LoggedSignals(const SimulateSpec& s) {
       for (int i = 0; i < plant.num_states(); ++i) add(plant.StateName(i), plant.StateUnit(i));
     } else if (s.plant == "hoist") {
       for (int i = 0; i < 4; ++i) add(model::HoistPlant<double>::StateName(i), model::HoistPlant<double>::StateUnit(i));
+    } else if (s.plant == "identified") {
+      const model::LinearSpeedPlant<double> plant(s.identified_numerator, s.identified_denominator, s.identified_name);
+      for (int i = 0; i < plant.num_states(); ++i) add(plant.StateName(i), plant.StateUnit(i));
     } else {
       const auto plant = model::MakeDrillingPlant<double>(p, o, {});
       for (int i = 0; i < plant.num_states(); ++i) add(plant.StateName(i), plant.StateUnit(i));
@@ -121,12 +131,29 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   s.rig = ReadRigSpec(root);
 
   const JobTable plant = root.Table("plant");
-  s.plant = plant.Choice("type", {"torsional", "hoist", "drilling"}, "torsional");
+  s.plant = plant.Choice("type", {"torsional", "hoist", "drilling", "identified"}, "torsional");
+  if (s.plant == "identified") {
+    // A model of `derrick identify` with a controller closed around it (without [controller], the
+    // model runs open loop: identified_model_job.h).
+    const std::filesystem::path file = plant.InputFile("model_file");
+    s.identified_name = plant.String("model");
+    try {
+      const ContinuousTransferFunction tf = ReadSpeedModel(file, s.identified_name);
+      s.identified_numerator = tf.numerator;
+      s.identified_denominator = tf.denominator;
+      s.identified_name = file.string() + ", model '" + s.identified_name + "'";
+      model::LinearSpeedPlant<double>(tf.numerator, tf.denominator, s.identified_name);  // checks the form
+    } catch (const InputError& e) {
+      plant.Fail("model_file", e.what());
+    }
+  }
   for (int64_t n : plant.IntegerOrIntegers("sections", 2)) {
     if (n < 2 || n > 100001) plant.Fail("sections", "each entry must be an integer >= 2 (top drive + BHA)");
     s.sections.push_back(static_cast<int>(n));
   }
-  if (s.plant == "hoist" && plant.Has("sections")) plant.Fail("sections", "the hoist plant has no drill string");
+  if ((s.plant == "hoist" || s.plant == "identified") && plant.Has("sections")) {
+    plant.Fail("sections", "the " + s.plant + " plant has no drill string");
+  }
   s.ideal_actuators = plant.Bool("ideal_actuators", false);
   s.bit.cutting_torque = plant.Bool("cutting_torque", false);
   s.bit.absorber = plant.Bool("absorber", false);
@@ -152,7 +179,7 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   sim::MultipleOfDt(log_interval, dt, "log_interval", simulation.Where("log_interval"));
   s.clock = sim::MakeClock(dt, duration, sample_time, log_interval, simulation.Where());
   s.state_bound = simulation.Positive("state_bound", 1e12);
-  if (s.plant != "hoist") {
+  if (s.plant != "hoist" && s.plant != "identified") {
     // The stiffest torsional mode of a string lumped into N sections is ω ≈ 2·N·√(G/ρ)/L (a wave
     // crossing one section); RK4 is stable for ω·dt < 2.78. Beyond it the run diverges within
     // milliseconds (10 000 sections at dt = 1e-4 s on 100 pipes): an unstable configuration,
@@ -230,7 +257,24 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     }
   }
   // [controller.X] is one controller; [[compare.X]] replaces it by one case per entry.
-  const auto controller = root.OptionalTable("controller");
+  // [controller] from = "tuned.toml": the controllers of a file `derrick tune` wrote (its tuned
+  // gains, or its gain schedule), instead of tables written here; the file stays open while read.
+  std::optional<JobTable> controller = root.OptionalTable("controller");
+  std::optional<JobFile> gains_file;
+  if (controller && controller->Has("from")) {
+    if (controller->Keys().size() > 1) {
+      controller->Fail("from", "takes the controllers from a file: give either it or [controller.*] tables, not both");
+    }
+    const std::filesystem::path from = controller->InputFile("from");
+    try {
+      gains_file = JobFile::Load(from);
+    } catch (const InputError& e) {
+      controller->Fail("from", std::string(e.what()) + " (run `derrick tune` first; it writes tuned.toml)");
+    }
+    const JobTable at = *controller;
+    controller = gains_file->root().OptionalTable("controller");
+    if (!controller) at.Fail("from", from.string() + " has no [controller] table (expected a tuned.toml of derrick tune)");
+  }
   const auto compare = root.OptionalTable("compare");
   auto read_loop = [&](const std::string& loop, LoopKind kind, std::vector<ControllerSpec>& out) {
     if (controller) {
@@ -256,7 +300,12 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
       if (!(w > 0)) compare->Fail("shaping_wn", "every wn must be > 0");
     }
   }
-  if (!s.top_drive.empty() && s.plant == "hoist") root.Fail("controller", "the hoist plant has no top drive");
+  if (!s.top_drive.empty() && (s.plant == "hoist" || s.plant == "identified")) {
+    root.Fail("controller", "the " + s.plant + " plant has no top drive");
+  }
+  if (s.plant == "identified" && s.supervision.enabled) {
+    root.Fail("supervisor", "the operator chain drives derrick's hoist; an identified model has no stations or travel limits");
+  }
   if (!s.drawworks.empty() && s.plant == "torsional") {
     root.Fail("controller", "the torsional plant has no drawworks (its hook speed is prescribed)");
   }
@@ -304,7 +353,8 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
 
 std::vector<CaseSpec> EnumerateCases(const SimulateSpec& s) {
   std::vector<CaseSpec> cases;
-  const std::vector<int> sections = s.plant == "hoist" ? std::vector<int>{2} : s.sections;
+  const bool no_string = s.plant == "hoist" || s.plant == "identified";
+  const std::vector<int> sections = no_string ? std::vector<int>{2} : s.sections;
   // Compared controllers: both loops compared pair up by index (Tables 9.2-9.3 put one controller
   // type on both loops); one loop compared varies alone.
   std::vector<std::pair<const ControllerSpec*, const ControllerSpec*>> pairs;
@@ -340,7 +390,7 @@ std::vector<CaseSpec> EnumerateCases(const SimulateSpec& s) {
           parts.push_back(os.str());
         }
         for (const auto& p : parts) c.label += (c.label.empty() ? "" : ", ") + p;
-        if (c.label.empty()) c.label = s.plant == "hoist" ? "hoist" : std::to_string(n) + " sections";
+        if (c.label.empty()) c.label = no_string ? s.plant : std::to_string(n) + " sections";
         if (count > 1) {
           for (const auto& p : parts) {
             c.file_suffix += '_';

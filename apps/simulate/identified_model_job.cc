@@ -20,8 +20,11 @@
 namespace derrick::app {
 
 bool IsIdentifiedPlantJob(const JobFile& job) {
-  const auto plant = job.root().OptionalTable("plant");
-  return plant && plant->Has("type") && plant->String("type") == "identified";
+  // With a controller the model is a plant of the closed-loop simulation (simulate_spec.h).
+  const JobTable root = job.root();
+  const auto plant = root.OptionalTable("plant");
+  return plant && plant->Has("type") && plant->String("type") == "identified" && !root.Has("controller") &&
+         !root.Has("compare");
 }
 
 IdentifiedModelJobSpec ReadIdentifiedModelJob(const JobFile& job, const RunOptions& options) {
@@ -135,7 +138,13 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
 std::string IdentifiedPlantHelp() {
   return "[plant] type = \"identified\": run a model of `derrick identify` as the plant\n"
          "  model_file = \"out/<job>/models.json\" (relative to the job file), model = \"<name>\"\n"
-         "  [simulation] duration (s); [scenario] input = <signal> in the model's input unit\n";
+         "  [simulation] duration (s); [scenario] input = <signal> in the model's input unit: the model open loop.\n"
+         "  With [controller.drawworks] (or [controller] from = \"tuned.toml\"), an OE model from the drawworks\n"
+         "  torque (N.m) to the hook speed (m/s) is instead the plant of the closed loop, as type = \"hoist\" is\n"
+         "  (its continuous form; [simulation] dt, duration, sample_time; [scenario] hook_speed_reference,\n"
+         "  drawworks_torque; initial_hook_position), without gravity compensation (the model is in deviations)\n"
+         "[controller] from = \"out/<tune job>/tuned.toml\": the controllers (gains or gain schedule) a tune wrote,\n"
+         "  instead of [controller.*] tables here (relative to this file)\n";
 }
 
 }  // namespace derrick::app

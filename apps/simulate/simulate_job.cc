@@ -70,7 +70,7 @@ nlohmann::json StickSlipJson(const StickSlipStats& s) {
 
 std::vector<PlotRequest> DefaultPlots(const SimulateSpec& s) {
   std::vector<PlotRequest> plots;
-  if (s.plant != "hoist") {
+  if (s.plant != "hoist" && s.plant != "identified") {
     std::vector<std::string> speeds = {"top_drive_speed", "bit_speed"};
     if (s.scenario.Has("rotary_speed_reference")) speeds.insert(speeds.begin(), "rotary_speed_reference");
     plots.push_back({"rotary_speeds", "Rotational speeds", speeds, "rpm", false});
@@ -161,7 +161,21 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
       PlotSpec ps{p.title + (results.size() > 1 ? " (" + r.label + ")" : ""), "time [s]",
                   "[" + unit_label + "]", "", {}};
       for (const std::string& sig : p.signals) {
-        if (r.log.Find(sig) >= 0) ps.series.push_back(SeriesOf(r.log, sig, p.unit, sig));
+        if (r.log.Find(sig) < 0) continue;
+        ps.series.push_back(SeriesOf(r.log, sig, p.unit, sig));
+        // A reference is dashed, and where its measured signal is plotted too, the tracking error
+        // goes on the right axis: at the scale of the response the two lines cover each other.
+        const std::string suffix = "_reference";
+        if (sig.size() <= suffix.size() || sig.compare(sig.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+        const std::string measured = sig.substr(0, sig.size() - suffix.size());
+        if (std::find(p.signals.begin(), p.signals.end(), measured) == p.signals.end() || r.log.Find(measured) < 0) continue;
+        PlotSeries error = SeriesOf(r.log, sig, p.unit, "error " + sig + " - " + measured + " (right axis)");
+        const PlotSeries y = SeriesOf(r.log, measured, p.unit, "");
+        for (size_t k = 0; k < error.y.size(); ++k) error.y[k] -= y.y[k];
+        error.axis = PlotAxis::kY2;
+        error.dashed = false;
+        ps.y2_label = "error [" + unit_label + "]";
+        ps.series.push_back(std::move(error));
       }
       render(p.file + r.file_suffix, ps);
     }
@@ -175,6 +189,12 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
                     {"convention", ConventionName(spec.rig.convention)},
                     {"inertia_split", spec.rig.split == model::InertiaSplit::kEqual ? "equal" : "thirds"}};
   summary["plant"] = spec.plant;
+  if (spec.plant == "identified") {
+    summary["identified_model"] = {{"model", spec.identified_name},
+                                   {"numerator", spec.identified_numerator},
+                                   {"denominator", spec.identified_denominator},
+                                   {"form", "N(s)/D(s) from the drawworks torque command [N.m] to the hook speed [m/s]"}};
+  }
   summary["simulation"] = {{"dt_s", spec.clock.dt},
                            {"duration_s", spec.clock.duration},
                            {"sample_time_s", spec.clock.dt * spec.clock.control_every},
@@ -184,6 +204,11 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   ReportBuilder report;
   report.Heading(1, "simulate: " + spec.name);
   if (!spec.description.empty()) report.Paragraph(spec.description);
+  if (spec.plant == "identified") {
+    report.Paragraph("Plant: the identified model " + spec.identified_name +
+                     " (its continuous form), from the drawworks torque command to the hook speed, in deviations from "
+                     "the operating point it was identified around; no gravity compensation is added.");
+  }
   report.KeyValue({{"rig", spec.rig.params.name + ", " + FormatNumber(spec.rig.pipes, 6) + " pipes, " +
                                ConventionName(spec.rig.convention) + " C/K convention"},
                    {"plant", spec.plant},
@@ -209,7 +234,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   for (const CaseResult& r : results) {
     nlohmann::json c;
     c["label"] = r.label;
-    if (spec.plant != "hoist") c["sections"] = r.sections, c["states"] = 2 * r.sections + (spec.plant == "drilling" ? 6 : 2);
+    if (spec.plant != "hoist" && spec.plant != "identified") c["sections"] = r.sections, c["states"] = 2 * r.sections + (spec.plant == "drilling" ? 6 : 2);
     if (!r.top_drive_controller.empty()) c["top_drive_controller"] = r.top_drive_controller;
     if (!r.drawworks_controller.empty()) c["drawworks_controller"] = r.drawworks_controller;
     c["wall_time_s"] = r.wall_s;

@@ -12,6 +12,7 @@
 #include "job/headline.h"
 #include "job/job_summary.h"
 #include "support/summary.h"
+#include "tune/rig_check.h"
 #include "tune/tune_outputs.h"
 
 namespace derrick::app {
@@ -124,6 +125,7 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
   start.push_back(std::move(before));
   const std::vector<BeforeAfter> runs = SimulateAfter(spec, scenarios, {0}, std::move(start), {result.parameters});
   WriteBeforeAfter(spec, runs, dir, summary, report);
+  WriteRigCheck(spec, runs, result.parameters, dir, summary, report);
   WriteTextFileAtomically(dir.PathFor("tuned.toml"), TunedToml(spec, {"gains"}, {result.parameters}));
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());

@@ -17,6 +17,7 @@
 #include "job/job_summary.h"
 #include "support/summary.h"
 #include "tune/requirement_run.h"
+#include "tune/rig_check.h"
 #include "tune/tune_outputs.h"
 #include "tune/tune_spec.h"
 #include "job/resource_estimate.h"
@@ -225,6 +226,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
 
   summary["solver"]["responses_reused_of"] = {reused, 2 * static_cast<int>(runs.size())};
   WriteBeforeAfter(spec, runs, dir, summary, report);
+  WriteRigCheck(spec, runs, result.parameters.front(), dir, summary, report);
 
   PlotSpec cost;
   cost.title = "Cost against iteration (" + spec.name + ")";

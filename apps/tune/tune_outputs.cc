@@ -14,8 +14,6 @@
 #include "derrick/loop/envelope_check.h"
 
 namespace derrick::app {
-namespace {
-
 nlohmann::json MetricsJson(const metrics::Performance& p, const std::string& unit) {
   return {{"ise_(" + unit + ")^2.s", p.ise},
           {"iae_" + unit + ".s", p.iae},
@@ -23,6 +21,8 @@ nlohmann::json MetricsJson(const metrics::Performance& p, const std::string& uni
           {"rmse_" + unit, p.rmse},
           {"rms_effort_N.m", p.rms_effort}};
 }
+
+namespace {
 
 // The tuned response as the signals EnvelopeWarnings reads: the loop's speed and its motor command.
 sim::SignalLog EnvelopeLog(const TuneSpec& spec, const TuningResponse& r) {

@@ -48,6 +48,9 @@ std::string TunedToml(const TuneSpec& spec, const std::vector<std::string>& gain
 /// The parameters as JSON rows: name, initial, final, lower, upper, scale, at_bound.
 nlohmann::json ParametersJson(const std::vector<solvers::BoundedParameter>& parameters, const std::vector<double>& values);
 
+/// (5.83)-(5.87) as summary.json keys with their units ("ise_(m/s)^2.s", ...).
+nlohmann::json MetricsJson(const metrics::Performance& p, const std::string& unit);
+
 /// The unit of the loop's speed error: "m/s" or "rad/s".
 std::string SpeedUnit(LoopKind kind);
 

@@ -6,6 +6,8 @@
 #include "derrick/input_error.h"
 #include "derrick/sim/simulation_clock.h"
 #include "derrick/solvers/thesis_tuning_tables.h"
+#include "derrick/model/linear_speed_plant.h"
+#include "job/model_json.h"
 #include "job/rig_spec.h"
 #include "job/signal_spec.h"
 #include "job/solver_spec.h"
@@ -194,6 +196,26 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
   s.parameter_table = tune.Has("table") ? tune.Choice("table", {"appendix_b", "appendix_c", "table_10_2"}, "") : "";
 
   const LoopKind kind = s.setup.kind;
+  if (const auto plant = root.OptionalTable("plant")) {
+    // The chapter-10 workflow: the controller tuned on a model `derrick identify` fitted to logs.
+    if (plant->Choice("type", {"rig", "identified"}, "rig") == "identified") {
+      if (kind != LoopKind::kVertical) plant->Fail("type", "an identified model is a plant of the vertical loop");
+      if (root.OptionalTable("robust")) plant->Fail("type", "[robust] varies derrick's rig; an identified model has no rig parameters");
+      if (root.OptionalTable("schedule")) plant->Fail("type", "[schedule] varies the pipe count; an identified model has none");
+      const std::filesystem::path file = plant->InputFile("model_file");
+      const std::string model = plant->String("model");
+      try {
+        const ContinuousTransferFunction tf = ReadSpeedModel(file, model);
+        s.setup.identified_numerator = tf.numerator;
+        s.setup.identified_denominator = tf.denominator;
+        s.setup.identified_name = file.string() + ", model '" + model + "'";
+        model::LinearSpeedPlant<double>(tf.numerator, tf.denominator, s.setup.identified_name);  // checks the form
+      } catch (const InputError& e) {
+        plant->Fail("model_file", e.what());
+      }
+      s.check_on_rig = plant->Bool("check_on_rig", true);
+    }
+  }
   s.setup.controller = ReadControllerSpec(root.Table("controller"), kind);
   if (s.setup.controller.type == "none") root.Table("controller").Fail("type", "'none' has nothing to tune");
   const double rig_max = kind == LoopKind::kVertical ? s.setup.rig.params.drawworks_torque_max
@@ -275,6 +297,10 @@ std::string TuneHelp() {
          "  response to track instead of the reference), disturbance (N at the hook or N.m on the top drive),\n"
          "  vertical: initial_hook_position, mass_factor = 1, friction_factor = 1 (plant-only, robust tuning);\n"
          "  rotational: on_bottom = false, hook_speed, rock_stiffness (signals)\n"
+         "[plant] type = \"rig\" (default: derrick's model of the [rig]) | \"identified\": the vertical loop's plant is an\n"
+         "  OE model of `derrick identify` (model_file = \"out/<job>/models.json\", relative to this file; model = \"<name>\"),\n"
+         "  from the drawworks torque (N.m, deviation from the operating point) to the hook speed (m/s), in its continuous\n"
+         "  form; check_on_rig = true (also simulate the tuned gains on the [rig] model, with gravity compensation)\n"
          "[robust] pipes = [...], mass_factors = [...], friction_factors = [...],\n"
          "  [[robust.disturbances]] signal = {...}: every scenario at every combination, one gain set\n"
          "[schedule] pipes = [...] (one gain set per pipe count), smoothness = 1 (weight of\n"

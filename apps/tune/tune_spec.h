@@ -45,6 +45,7 @@ struct TuneSpec {
   bool compare_linear_solvers = false;     ///< [schedule] also solve with the other solver, for the timing table
   solvers::LeastSquaresOptions options;    ///< derivatives, linear solver, iterations (threads from the CLI)
   RequirementSpec requirements;
+  bool check_on_rig = false;               ///< [plant] identified: check the tuned gains on the [rig] (rig_check.h)
 };
 
 TuneSpec ReadTuneSpec(const JobTable& root);

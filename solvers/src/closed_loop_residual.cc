@@ -9,6 +9,7 @@
 
 #include "derrick/input_error.h"
 #include "derrick/model/hoist_plant.h"
+#include "derrick/model/linear_speed_plant.h"
 #include "derrick/model/torsional_plant.h"
 #include "derrick/sim/simulator.h"
 #include "derrick/loop/controller_factory.h"
@@ -81,24 +82,26 @@ class TuningDriver final {
  public:
   using State = typename Plant::State;
   using Input = typename Plant::Input;
-  static constexpr bool kVertical = std::is_same_v<Plant, model::HoistPlant<T>>;
+  using Traits = loop::PlantTraits<Plant>;
+  static constexpr bool kVertical = Traits::kHasHoist && !Traits::kHasString;
 
-  TuningDriver(const TuningScenario& s, const model::RigParams& envelope)
+  TuningDriver(const Plant& plant, const TuningScenario& s, const model::RigParams& envelope)
       : channels_(s.channels, {}, false, false, s.on_bottom ? 1.0 : 0.0, /*references_every_step=*/false),
+        speed_index_(kVertical ? Traits::HookSpeedIndex(plant) : Traits::TopDriveSpeedIndex(plant)),
         max_speed_(kRunawayFactor * (kVertical ? envelope.max_hook_speed : envelope.max_rotary_speed)),
         top_travel_limit_(envelope.top_travel_limit) {}
 
   void Exogenous(double t, Input& u) { channels_.Exogenous(t, u); }
   void BeforeSample(double t, const State& x, Input& u) {
     channels_.BeforeSample(t, x, u);
-    const double y = ValueOf(x[3]);  // hook speed [τA τ̇A x v], top-drive speed [τA τ̇A φr ωr …]
+    const double y = ValueOf(x[speed_index_]);
     if (std::abs(y) > max_speed_) {
       throw DivergenceError("the speed reached " + std::to_string(y) + ", beyond the rig's maximum " +
                                 std::to_string(max_speed_) + " (envelope)",
                             t, "speed");
     }
     if constexpr (kVertical) {
-      if (ValueOf(x[2]) < top_travel_limit_) {
+      if (ValueOf(Traits::HookPosition(x)) < top_travel_limit_) {
         throw DivergenceError("the hook rose above the top travel limit (envelope)", t, "hook_position");
       }
     }
@@ -108,6 +111,7 @@ class TuningDriver final {
 
  private:
   loop::ScenarioDriver<T, Plant> channels_;
+  int speed_index_;
   double max_speed_, top_travel_limit_;
 };
 
@@ -185,10 +189,10 @@ sim::SimulationOutcome RunLoop(const Plant& plant, BasicLoopController<T> contro
                                typename Plant::Input u, T* residuals, TuningResponse* response,
                                bool write_measurement) {
   using Loop = loop::SpeedLoop<T, BasicLoopController<T>>;
-  constexpr bool kVertical = std::is_same_v<Plant, model::HoistPlant<T>>;
+  constexpr bool kVertical = TuningDriver<T, Plant>::kVertical;
   std::optional<Loop> top, draw;
   (kVertical ? draw : top).emplace(std::move(controller), s.sample_time);
-  TuningDriver<T, Plant> driver(s, setup.rig.params);
+  TuningDriver<T, Plant> driver(plant, s, setup.rig.params);
   const Tracked tracked{s.channels.Has(kTargetChannel) ? &ChannelOf(s, kTargetChannel) : nullptr};
   ResidualWriter<T> writer(s, tracked, setup.torque_max, residuals, ErrorResiduals(s), write_measurement);
   TuningResponse ignored;
@@ -218,6 +222,14 @@ sim::SimulationOutcome RunScenario(const TuningLoopSetup& setup, const TuningSce
   const GainValues<T> gains(setup.controller, setup.tuned, tuned);
   BasicLoopController<T> controller = MakeController(gains, context);
   if (!controller) throw InputError("tune: the controller type 'none' has nothing to tune");
+  if (setup.kind == LoopKind::kVertical && !setup.identified_denominator.empty()) {
+    // The identified model, in deviations from its operating point: no gravity compensation.
+    const model::LinearSpeedPlant<T> plant(setup.identified_numerator, setup.identified_denominator,
+                                           setup.identified_name);
+    typename model::LinearSpeedPlant<T>::Input u{T(0.0), T(0.0), T(0.0)};
+    return RunLoop<T>(plant, std::move(controller), s, setup, loop::DrawworksBias<T>{},
+                      plant.RestingState(T(s.initial_position)), u, residuals, response, write_measurement);
+  }
   if (setup.kind == LoopKind::kVertical) {
     const auto plant = model::MakeHoistPlant<T>(PlantParams(setup, s), s.pipes, setup.ideal_actuator);
     const auto design = model::MakeHoistPlant<T>(setup.rig.params, s.pipes, setup.ideal_actuator);

@@ -228,6 +228,13 @@ def main():
           " \"input\": {\"name\": \"torque\", \"unit\": \"N.m\"}, \"output\": {\"name\": \"speed\", \"unit\": \"m/s\"},"
           " \"discrete\": {\"nb\": 1, \"nf\": 1, \"nk\": 1, \"b\": [0.1], \"f\": [-0.9], \"offset\": 0.0}}]}\n")
     write("models_not_json.json", "derrick_models = oe22\n")
+    # An OE(1,1,1) with its continuous form (as identify writes it), for a controller closed around it.
+    write("models_oe11_continuous.json",
+          "{\"derrick_models\": [{\"name\": \"oe11\", \"type\": \"oe\", \"sample_time_s\": 0.02,"
+          " \"input\": {\"name\": \"torque\", \"unit\": \"N.m\"}, \"output\": {\"name\": \"speed\", \"unit\": \"m/s\"},"
+          " \"discrete\": {\"nb\": 1, \"nf\": 1, \"nk\": 1, \"b\": [0.1], \"f\": [-0.9], \"offset\": 0.0},"
+          " \"continuous\": {\"method\": \"zoh\", \"numerator\": [5.268], \"denominator\": [1.0, 5.268],"
+          " \"dead_time_s\": 0.0, \"offset\": 0.0}}]}\n")
     # A fitted grey-box model (the torsional rig, Karnopp law) for simulate's grey-box plant.
     write("models_greybox_rig.json",
           "{\"derrick_models\": [{\"name\": \"rig\", \"type\": \"greybox\", \"sample_time_s\": 0.001, \"substeps\": 2,"

@@ -1,6 +1,7 @@
 // The identify → simulate chain of the examples, run as a user who is not in the repository root
 // and gives --out: the producer writes where it is told, and the consumer is told with --set.
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 
@@ -13,6 +14,7 @@
 #include "job/job_table.h"
 #include "job/run_options.h"
 #include "simulate/simulate_job.h"
+#include "tune/tune_job.h"
 
 namespace derrick::app {
 namespace {
@@ -42,6 +44,47 @@ TEST_CASE("examples/simulate_identified_prototype.toml chains to an identify run
   CHECK(summary["plant"]["model_file"] == (o.out_dir / "models.json").string());
   CHECK(summary["overrides"].size() == 1);
   CHECK(fs::exists(so.out_dir / "timeseries.csv"));
+}
+
+TEST_CASE("the chapter-10 chain: identify, tune on the identified model with the rig check, simulate the tuned loop on it",
+          "[simulate][tune][identify][app]") {
+  testing::TempDir tmp;
+  RunOptions o;
+  o.quiet = true;
+  o.plots = PlotFormats::kNone;
+  o.out_dir = tmp.path() / "id";
+  const fs::path examples = fs::path(DERRICK_SOURCE_DIR) / "examples";
+  REQUIRE(RunIdentifyJob(JobFile::Load(examples / "identify_prototype.toml"), o) == kExitOk);
+  const std::string models = (o.out_dir / "models.json").string();
+
+  JobFile tune = JobFile::Load(examples / "tune_prototype_on_identified.toml");
+  tune.Override("plant.model_file=" + models);
+  RunOptions to = o;
+  to.out_dir = tmp.path() / "tune";
+  nlohmann::json ts;
+  REQUIRE(RunTuneJob(tune, to, &ts) == kExitOk);
+  const nlohmann::json& sc = ts["scenarios"][0];
+  CHECK(sc["after"]["ise_(m/s)^2.s"].get<double>() < sc["before"]["ise_(m/s)^2.s"].get<double>());
+  // The same gains on derrick's prototype model: a different plant, so a different ISE, but the
+  // loop must hold (finite, the same order of magnitude: the identified model is a fair one).
+  const double on_model = ts["rig_check"]["scenarios"][0]["identified"]["ise_(m/s)^2.s"];
+  const double on_rig = ts["rig_check"]["scenarios"][0]["rig"]["ise_(m/s)^2.s"];
+  CHECK(on_model == Approx(sc["after"]["ise_(m/s)^2.s"].get<double>()).epsilon(1e-12));
+  CHECK(std::isfinite(on_rig));
+  CHECK(on_rig != on_model);
+  CHECK(on_rig < 10.0 * on_model);
+
+  JobFile sim = JobFile::Load(examples / "simulate_prototype_on_identified.toml");
+  sim.Override("plant.model_file=" + models);
+  sim.Override("controller.from=" + (to.out_dir / "tuned.toml").string());
+  RunOptions so = o;
+  so.out_dir = tmp.path() / "sim";
+  nlohmann::json ss;
+  REQUIRE(RunSimulateJob(sim, so, &ss) == kExitOk);
+  CHECK(ss["plant"] == "identified");
+  CHECK(ss["cases"][0]["drawworks_controller"] == "CPID");
+  // The tuned loop follows the ±8 ft/min programme: its RMS error is a small part of the speed.
+  CHECK(ss["cases"][0]["hoist_loop"]["rmse"].get<double>() < 0.05 * 8.0 * 0.3048 / 60.0);
 }
 
 }  // namespace

@@ -55,7 +55,10 @@ void RunCase(const Plant& plant, typename Plant::State x0, const SimulationSetup
   std::optional<Loop> draw = make(c.drawworks, LoopKind::kVertical, draw_torque_max);
   DrawworksBias<double> bias;
   if constexpr (Traits::kHasHoist) {
-    if (c.drawworks && c.drawworks->feedforward) bias.model = &Traits::Hoist(plant);
+    // A plant with a gravity model (derrick's own); an identified one has none, its logs were detrended.
+    if constexpr (requires { Traits::Hoist(plant); }) {
+      if (c.drawworks && c.drawworks->feedforward) bias.model = &Traits::Hoist(plant);
+    }
   }
 
   CaseDriver<Plant> driver(plant, spec, c.shaping_wn, !top, !draw);

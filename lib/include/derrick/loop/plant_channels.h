@@ -9,6 +9,7 @@
 
 #include "derrick/model/drilling_plant.h"
 #include "derrick/model/hoist_plant.h"
+#include "derrick/model/linear_speed_plant.h"
 #include "derrick/model/torsional_plant.h"
 
 namespace derrick::loop {
@@ -153,6 +154,27 @@ struct PlantTraits<model::DrillingPlant<T, kElements>> {
   static T* DrawworksCommand(Input& u) { return &u.drawworks_command; }
   static const model::HoistPlant<T>& Hoist(const Plant& p) { return p.hoist(); }
   static const T& HookPosition(const State& x) { return x[2]; }
+};
+
+// An identified model of the hoist (linear_speed_plant.h): the drawworks loop only, its motor
+// torque the command (the identified model includes the actuator), no gravity model (no Hoist()).
+template <typename T>
+struct PlantTraits<model::LinearSpeedPlant<T>> {
+  using Plant = model::LinearSpeedPlant<T>;
+  using Input = typename Plant::Input;
+  using State = typename Plant::State;
+  static constexpr std::string_view kName = "identified";
+  static constexpr bool kHasHoist = true, kHasString = false;
+  static constexpr std::array<Channel, 2> kAccepts = {kHookSpeedReference, kDrawworksTorque};
+  static int TopDriveSpeedIndex(const Plant&) { return -1; }
+  static int BitSpeedIndex(const Plant&) { return -1; }
+  static int HookSpeedIndex(const Plant&) { return 0; }
+  static void Apply(const double* ch, bool, bool draw_open_loop, Input& u) {
+    if (draw_open_loop) u.motor_command = T(ch[kDrawworksTorque]);
+  }
+  static T DrawTorque(const Plant&, const State&, const Input& u) { return u.motor_command; }
+  static T* DrawworksCommand(Input& u) { return &u.motor_command; }
+  static const T& HookPosition(const State& x) { return x[x.size() - 1]; }
 };
 
 }  // namespace derrick::loop

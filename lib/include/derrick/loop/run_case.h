@@ -6,7 +6,7 @@
 
 namespace derrick::loop {
 
-/// Builds the case's plant (torsional, hoist or drilling) from the setup and runs it to the end:
+/// Builds the case's plant (torsional, hoist, drilling, or an identified model of the hoist) from the setup and runs it to the end:
 /// the one simulation behind `derrick simulate` and every job that needs its logs (observers,
 /// the stick-slip map).
 /// Throws DivergenceError when the simulation diverges.

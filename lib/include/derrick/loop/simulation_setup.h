@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "derrick/loop/controller_config.h"
 #include "derrick/model/rig_config.h"
@@ -17,7 +18,11 @@ namespace derrick::loop {
 /// outputs); RunCase() runs one case of it.
 struct SimulationSetup {
   model::RigConfig rig;
-  std::string plant = "torsional";  ///< "torsional" | "hoist" | "drilling"
+  std::string plant = "torsional";  ///< "torsional" | "hoist" | "drilling" | "identified"
+  /// plant = "identified": the model's continuous transfer function (model::LinearSpeedPlant),
+  /// highest power first, and what it is called in messages.
+  std::vector<double> identified_numerator, identified_denominator;
+  std::string identified_name;
   bool ideal_actuators = false;
   model::BitEndOptions bit;
   double initial_hook_position = 0;  ///< m

@@ -66,6 +66,11 @@ struct TuningLoopSetup {
   loop::ControllerConfig controller;
   std::vector<std::string> tuned;  ///< controller keys, in parameter-vector order
   double torque_max = 0;           ///< N.m, resolved
+  /// Non-empty: the vertical loop's plant is this identified model (model::LinearSpeedPlant: its
+  /// continuous transfer function, highest power first) instead of derrick's hoist: the chapter-10
+  /// workflow. Robust factors, the actuator and gravity compensation do not apply to it.
+  std::vector<double> identified_numerator, identified_denominator;
+  std::string identified_name;
 };
 
 /// A simulated response, for plots and the before/after metrics.
