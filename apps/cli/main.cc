@@ -16,6 +16,7 @@
 #include "derrick/input_error.h"
 #include "derrick/solvers/solver_logging.h"
 #include "job/job_table.h"
+#include "job/sweep.h"
 #include "job/resource_estimate.h"
 #include "support/interrupt_cleanup.h"
 #include "simulate/simulate_job.h"
@@ -96,34 +97,34 @@ int Main(int argc, char** argv) {
   CLI::App* simulate = app.add_subcommand("simulate", "simulate a plant from a job file");
   simulate->add_option("job", job_path, "job file (TOML)")->required();
   AddCommonOptions(simulate, options);
-  simulate->footer(SimulateHelp());
+  simulate->footer(SimulateHelp() + "\n" + SweepHelp());
 
   CLI::App* identify = app.add_subcommand(
       "identify", "fit transfer-function and block-oriented models to logs (default: the prototype logs of 10.4.2)");
   identify->add_option("job", job_path, "job file (TOML); none: the embedded prototype job");
   AddCommonOptions(identify, options);
-  identify->footer(IdentifyHelp());
+  identify->footer(IdentifyHelp() + "\n" + SweepHelp());
 
   CLI::App* observers = app.add_subcommand(
       "observers", "benchmark bit-speed, rock-stiffness and torque-on-bit estimators against observer order (9.3)");
   observers->add_option("job", job_path, "job file (TOML)")->required();
   AddCommonOptions(observers, options);
-  observers->footer(ObserversHelp());
+  observers->footer(ObserversHelp() + "\n" + SweepHelp());
 
   CLI::App* fit_rop = app.add_subcommand("fit-rop", "fit Bourgoyne-Young, Bingham and Warren ROP models to a drilling log");
   fit_rop->add_option("job", job_path, "job file (TOML)")->required();
   AddCommonOptions(fit_rop, options);
-  fit_rop->footer(FitRopHelp());
+  fit_rop->footer(FitRopHelp() + "\n" + SweepHelp());
 
   CLI::App* optimize = app.add_subcommand("optimize", "optimise WOB and rotary speed within the rig's limits (Ipopt)");
   optimize->add_option("job", job_path, "job file (TOML)")->required();
   AddCommonOptions(optimize, options);
-  optimize->footer(OptimizeHelp());
+  optimize->footer(OptimizeHelp() + "\n" + SweepHelp());
 
   CLI::App* tune = app.add_subcommand("tune", "tune a controller offline against the rig model");
   tune->add_option("job", job_path, "job file (TOML)")->required();
   AddCommonOptions(tune, options);
-  tune->footer(TuneHelp());
+  tune->footer(TuneHelp() + "\n" + SweepHelp());
 
   // CLI11 answers an unknown first word with "A subcommand is required": say what was wrong.
   if (argc > 1 && argv[1][0] != '-') {
@@ -159,15 +160,19 @@ int Main(int argc, char** argv) {
       }
       return RunTuneJob(job, options);
     }
-    if (simulate->parsed()) return RunSimulateJob(LoadJob(job_path, options), options);
-    if (tune->parsed()) return RunTuneJob(LoadJob(job_path, options), options);
-    if (observers->parsed()) return RunObserversJob(LoadJob(job_path, options), options);
-    if (fit_rop->parsed()) return RunFitRopJob(LoadJob(job_path, options), options);
-    if (optimize->parsed()) return RunOptimizeJob(LoadJob(job_path, options), options);
+    // A job with [sweep] runs as many cases of its subcommand (job/sweep.h).
+    auto dispatch = [&](const char* name, const JobRunner& run, const JobFile& job) {
+      return HasSweep(job) ? RunSweep(job, name, run, options) : run(job, options, nullptr);
+    };
+    if (simulate->parsed()) return dispatch("simulate", RunSimulateJob, LoadJob(job_path, options));
+    if (tune->parsed()) return dispatch("tune", RunTuneJob, LoadJob(job_path, options));
+    if (observers->parsed()) return dispatch("observers", RunObserversJob, LoadJob(job_path, options));
+    if (fit_rop->parsed()) return dispatch("fit-rop", RunFitRopJob, LoadJob(job_path, options));
+    if (optimize->parsed()) return dispatch("optimize", RunOptimizeJob, LoadJob(job_path, options));
     if (identify->parsed()) {
-      return RunIdentifyJob(job_path.empty() ? WithOverrides(JobFile::Parse(kIdentifyJobText, kIdentifyJobName), options)
-                                  : LoadJob(job_path, options),
-                            options);
+      return dispatch("identify", RunIdentifyJob,
+                      job_path.empty() ? WithOverrides(JobFile::Parse(kIdentifyJobText, kIdentifyJobName), options)
+                                       : LoadJob(job_path, options));
     }
   } catch (const InputError& e) {
     std::cerr << "derrick: error: " << e.what() << "\n";

@@ -339,6 +339,28 @@ std::vector<JobTable> JobTable::TableArray(std::string_view key) const {
   return out;
 }
 
+std::vector<std::string> JobTable::ValuesAsToml(std::string_view key) const {
+  const toml::node& n = *AsNode(Require(key));
+  const toml::array* a = n.as_array();
+  if (!a) Fail(key, "expected an array of values, got a " + TypeName(n));
+  std::vector<std::string> out;
+  for (size_t i = 0; i < a->size(); ++i) {
+    const toml::node& e = *a->get(i);
+    if (e.is_table()) Fail(key, "element " + std::to_string(i) + " is a table: give numbers, strings, booleans or arrays");
+    toml::table wrapper;
+    wrapper.insert("v", e);
+    std::ostringstream os;
+    os << toml::toml_formatter(wrapper);
+    std::string text = os.str();
+    const size_t eq = text.find('=');
+    text = text.substr(eq + 1);
+    while (!text.empty() && (text.front() == ' ')) text.erase(text.begin());
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    out.push_back(text);
+  }
+  return out;
+}
+
 std::vector<std::string> JobTable::Keys() const {
   // toml++ keeps a table's keys sorted; a job means them in the order it writes them (an expression
   // model's definitions depend on the ones above), so sort back by where each key stands.
@@ -482,6 +504,12 @@ void JobFile::CheckAllKeysUsed() const { CheckTable(*context_, context_->root, "
 const std::filesystem::path& JobFile::path() const { return context_->file; }
 const std::string& JobFile::text() const { return context_->text; }
 const std::vector<std::string>& JobFile::overrides() const { return context_->overrides; }
+JobFile JobFile::Fresh() const {
+  JobFile f = Parse(context_->text, context_->file);
+  for (const std::string& o : context_->overrides) f.Override(o);
+  return f;
+}
+void JobFile::Erase(std::string_view key) { context_->root.erase(key); }
 std::vector<NamedInput> JobFile::inputs() const {
   std::vector<NamedInput> all{NamedInput(context_->file)};
   all.insert(all.end(), context_->inputs.begin(), context_->inputs.end());

@@ -69,6 +69,9 @@ class JobTable final {
   std::vector<JobTable> TableArray(std::string_view key) const;
   /// The keys of this table, in file order (for tables whose keys are names, like [rig.override]).
   std::vector<std::string> Keys() const;
+  /// The elements of the array at `key`, each as TOML text (what `--set key=...` takes): numbers,
+  /// strings, booleans and arrays; an InputError for a table element.
+  std::vector<std::string> ValuesAsToml(std::string_view key) const;
   /// The TOML type of the value at `key`: "number", "string", "table", "array", "bool", or "" if absent.
   std::string TypeOf(std::string_view key) const;
 
@@ -105,6 +108,11 @@ class JobFile final {
   /// overrides() lists them, in order, for summary.json (NewJobSummary).
   void Override(const std::string& assignment);
   const std::vector<std::string>& overrides() const;
+  /// A new, independent parse of the same text with the same overrides: what a sweep case starts
+  /// from (nothing read so far counts as used there).
+  JobFile Fresh() const;
+  /// Removes a top-level key or table (a sweep case drops [sweep]).
+  void Erase(std::string_view key);
   /// Throws InputError naming the first key nothing has read.
   void CheckAllKeysUsed() const;
   const std::filesystem::path& path() const;

@@ -1,0 +1,392 @@
+#include "job/sweep.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "derrick/input_error.h"
+#include "job/job_summary.h"
+#include "support/interrupt_cleanup.h"
+#include "support/number_format.h"
+#include "support/output_directory.h"
+#include "support/plot.h"
+#include "support/progress.h"
+#include "support/report.h"
+#include "support/summary.h"
+#include "support/terminal_table.h"
+
+namespace derrick::app {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+constexpr size_t kMaxCases = 10000;
+
+struct SweptKey {
+  std::string key;                  ///< dotted, as --set takes it
+  std::vector<std::string> values;  ///< TOML text
+};
+
+struct SweepCase {
+  std::vector<std::string> values;  ///< per swept key
+  int exit_code = 0;
+  std::string error;
+  json collected = json::object();
+};
+
+// The swept keys of a grid or list table: its leaves, a nested table giving a dotted key.
+void Leaves(const JobTable& t, const std::string& prefix, std::vector<SweptKey>& out) {
+  for (const std::string& k : t.Keys()) {
+    const std::string key = prefix.empty() ? k : prefix + "." + k;
+    if (t.TypeOf(k) == "table") {
+      Leaves(t.Table(k), key, out);
+      continue;
+    }
+    SweptKey s{key, t.ValuesAsToml(k)};
+    if (s.values.empty()) t.Fail(k, "give at least one value");
+    out.push_back(std::move(s));
+  }
+}
+
+// A summary value at a dotted path ("cases.0.hoist_loop.ise"), or null.
+const json* At(const json& root, const std::string& path) {
+  const json* node = &root;
+  size_t at = 0;
+  while (at <= path.size()) {
+    const size_t dot = std::min(path.find('.', at), path.size());
+    const std::string part = path.substr(at, dot - at);
+    if (node->is_array()) {
+      char* end = nullptr;
+      const unsigned long i = std::strtoul(part.c_str(), &end, 10);
+      if (part.empty() || *end != '\0' || i >= node->size()) return nullptr;
+      node = &(*node)[i];
+    } else if (node->is_object() && node->contains(part)) {
+      node = &(*node)[part];
+    } else {
+      return nullptr;
+    }
+    at = dot + 1;
+  }
+  return node;
+}
+
+// The unit of a collected value where the summary says it: a "units" object beside it (the loop
+// metrics), or "" (the key itself then usually carries it, as "ise_(m/s)^2.s" does).
+std::string UnitAt(const json& root, const std::string& path) {
+  const size_t dot = path.rfind('.');
+  if (dot == std::string::npos) return "";
+  const json* parent = At(root, path.substr(0, dot));
+  const std::string leaf = path.substr(dot + 1);
+  if (parent && parent->is_object() && parent->contains("units") && (*parent)["units"].contains(leaf)) {
+    return (*parent)["units"][leaf].get<std::string>();
+  }
+  return "";
+}
+
+std::string CsvCell(std::string text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string q = "\"";
+  for (char c : text) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string CellOf(const json& v) {
+  if (v.is_null()) return "-";
+  if (v.is_number()) return FormatNumber(v.get<double>(), 6);
+  if (v.is_string()) return v.get<std::string>();
+  return v.dump();
+}
+
+std::optional<double> NumberOf(const std::string& toml_text);
+
+// A swept value for people: a number with 10 digits (TOML writes -1.1 as -1.1000000000000001),
+// anything else as written.
+std::string Display(const std::string& toml_text) {
+  const std::optional<double> v = NumberOf(toml_text);
+  return v ? FormatNumber(*v, 10) : toml_text;
+}
+
+std::optional<double> NumberOf(const std::string& toml_text) {
+  char* end = nullptr;
+  const double v = std::strtod(toml_text.c_str(), &end);
+  if (end == toml_text.c_str() || *end != '\0' || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+bool HasSweep(const JobFile& job) { return job.root().Has("sweep"); }
+
+int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& run, const RunOptions& options,
+             json* summary_out) {
+  const JobTable root = job.root();
+  const std::string name = ReadFileSafeName(root, "name");
+  const JobTable sweep = root.Table("sweep");
+  const bool grid = sweep.Has("grid"), list = sweep.Has("list");
+  if (grid == list) sweep.Fail({}, "give exactly one of grid = {...} (every combination) or list = {...} (the i-th values together)");
+  std::vector<SweptKey> keys;
+  Leaves(sweep.Table(grid ? "grid" : "list"), "", keys);
+  if (keys.empty()) sweep.Fail(grid ? "grid" : "list", "name at least one key and its values");
+  const std::vector<std::string> collect = sweep.Strings("collect");
+  if (collect.empty()) sweep.Fail("collect", "name the summary.json numbers to collect, e.g. [\"cases.0.hoist_loop.ise\"]");
+  // The sweep's own keys; each case checks the rest of the job.
+  for (const std::string& k : sweep.Keys()) {
+    if (k != "grid" && k != "list" && k != "collect") sweep.Fail(k, "unknown key (a [sweep] has grid or list, and collect)");
+  }
+
+  std::vector<SweepCase> cases;
+  if (list) {
+    for (const SweptKey& k : keys) {
+      if (k.values.size() != keys.front().values.size()) {
+        sweep.Fail("list", "'" + k.key + "' has " + std::to_string(k.values.size()) + " values, '" + keys.front().key +
+                               "' " + std::to_string(keys.front().values.size()) + ": a list takes as many of each");
+      }
+    }
+    for (size_t i = 0; i < keys.front().values.size(); ++i) {
+      SweepCase c;
+      for (const SweptKey& k : keys) c.values.push_back(k.values[i]);
+      cases.push_back(std::move(c));
+    }
+  } else {
+    double total = 1;
+    for (const SweptKey& k : keys) total *= static_cast<double>(k.values.size());
+    if (total > kMaxCases) sweep.Fail("grid", "has " + FormatNumber(total, 6) + " combinations: at most 10000");
+    std::vector<size_t> index(keys.size(), 0);
+    for (size_t n = 0; n < static_cast<size_t>(total); ++n) {
+      SweepCase c;
+      for (size_t j = 0; j < keys.size(); ++j) c.values.push_back(keys[j].values[index[j]]);
+      cases.push_back(std::move(c));
+      for (size_t j = keys.size(); j-- > 0;) {  // the last key fastest
+        if (++index[j] < keys[j].values.size()) break;
+        index[j] = 0;
+      }
+    }
+  }
+  if (cases.size() > kMaxCases) sweep.Fail("list", "has " + std::to_string(cases.size()) + " cases: at most 10000");
+
+  const fs::path out = options.out_dir.empty() ? fs::path("out") / name : options.out_dir;
+  OutputDirectory::Check(out, job.inputs());
+  static std::atomic<int> serial{0};
+  const fs::path scratch = fs::temp_directory_path() /
+                           ("derrick-sweep-" + std::to_string(::getpid()) + "-" + std::to_string(serial++));
+  fs::create_directories(scratch);
+  RegisterForCleanup(scratch);
+  struct ScratchGuard {
+    fs::path p;
+    ~ScratchGuard() {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+      UnregisterForCleanup(p);
+    }
+  } guard{scratch};
+
+  ProgressPrinter progress("sweep " + name, ProgressOptions{options.quiet});
+  std::atomic<size_t> next{0}, done{0};
+  std::mutex progress_mutex;
+  auto worker = [&] {
+    for (size_t i = next++; i < cases.size(); i = next++) {
+      SweepCase& c = cases[i];
+      RunOptions o;
+      o.quiet = true;
+      o.plots = PlotFormats::kNone;
+      o.threads = 1;
+      o.max_memory_bytes = options.max_memory_bytes;
+      o.max_steps = options.max_steps;
+      o.out_dir = scratch / ("case_" + std::to_string(i));
+      json s;
+      try {
+        JobFile cj = job.Fresh();
+        cj.Erase("sweep");
+        for (size_t j = 0; j < keys.size(); ++j) cj.Override(keys[j].key + "=" + c.values[j]);
+        c.exit_code = run(cj, o, &s);
+      } catch (const InputError& e) {
+        c.exit_code = kExitBadInput;
+        c.error = e.what();
+      } catch (const std::exception& e) {
+        c.exit_code = kExitJobFailed;
+        c.error = e.what();
+      }
+      for (const std::string& path : collect) {
+        const json* v = At(s, path);
+        c.collected[path] = v ? *v : json();
+      }
+      if (c.collected.size() > 0 && !s.is_null()) {
+        for (const std::string& path : collect) {
+          const std::string unit = UnitAt(s, path);
+          if (!unit.empty()) c.collected["units"][path] = unit;
+        }
+      }
+      std::error_code ec;
+      fs::remove_all(o.out_dir, ec);
+      std::lock_guard lock(progress_mutex);
+      progress.Fraction(static_cast<long>(++done), static_cast<long>(cases.size()), "cases");
+    }
+  };
+  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(cases.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+  progress.Finish(std::to_string(cases.size()) + " cases");
+
+  // Bad input in a case is bad input of the sweep: the first one, by case order.
+  for (size_t i = 0; i < cases.size(); ++i) {
+    if (cases[i].exit_code != kExitBadInput) continue;
+    std::string label;
+    for (size_t j = 0; j < keys.size(); ++j) label += (j ? ", " : "") + keys[j].key + "=" + Display(cases[i].values[j]);
+    throw InputError(sweep.Where(grid ? "grid" : "list") + " case " + std::to_string(i) + " (" + label +
+                     "): " + (cases[i].error.empty() ? "bad input" : cases[i].error));
+  }
+
+  std::map<std::string, std::string> units;
+  for (const SweepCase& c : cases) {
+    if (c.collected.contains("units")) {
+      for (const auto& [k, v] : c.collected["units"].items()) units[k] = v.get<std::string>();
+    }
+  }
+  auto header_of = [&](const std::string& path) {
+    return path + (units.count(path) ? " [" + units[path] + "]" : "");
+  };
+
+  OutputDirectory dir(out, job.inputs(), options.plots);
+  // sweep.csv: one row per case, the swept values as the job reads them (its own units), then
+  // the collected numbers.
+  std::string csv = "case [1]";
+  for (const SweptKey& k : keys) csv += "," + CsvCell(k.key + " [as in the job]");
+  csv += ",exit_code [1]";
+  for (const std::string& path : collect) csv += "," + CsvCell(header_of(path));
+  csv += "\n";
+  std::vector<std::vector<std::string>> rows;
+  std::vector<std::string> headers = {"case"};
+  for (const SweptKey& k : keys) headers.push_back(k.key);
+  headers.push_back("exit");
+  for (const std::string& path : collect) headers.push_back(header_of(path));
+  json cases_json = json::array();
+  bool any_failed = false;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const SweepCase& c = cases[i];
+    any_failed = any_failed || c.exit_code != kExitOk;
+    csv += std::to_string(i);
+    std::vector<std::string> row = {std::to_string(i)};
+    json values = json::object();
+    for (size_t j = 0; j < keys.size(); ++j) {
+      csv += "," + CsvCell(c.values[j]);
+      row.push_back(Display(c.values[j]));
+      values[keys[j].key] = c.values[j];
+    }
+    csv += "," + std::to_string(c.exit_code);
+    row.push_back(std::to_string(c.exit_code));
+    json collected = json::object();
+    for (const std::string& path : collect) {
+      const json& v = c.collected[path];
+      csv += "," + CsvCell(v.is_number() ? FormatNumber(v.get<double>(), 17) : v.is_null() ? "nan" : CellOf(v));
+      row.push_back(CellOf(v));
+      collected[path] = v;
+    }
+    csv += "\n";
+    rows.push_back(std::move(row));
+    json cj = {{"case", i}, {"values", values}, {"exit_code", c.exit_code}, {"collected", collected}};
+    if (!c.error.empty()) cj["error"] = c.error;
+    cases_json.push_back(cj);
+  }
+  WriteTextFileAtomically(dir.PathFor("sweep.csv"), csv);
+
+  // A figure per collected number against the first numeric swept key, one line per combination
+  // of the others (a grid's small multiples in one frame); log axes where values span decades.
+  std::vector<std::pair<std::string, PlotFiles>> figures;
+  int x_key = -1;
+  for (size_t j = 0; j < keys.size() && x_key < 0; ++j) {
+    bool numeric = keys[j].values.size() > 1;
+    for (const std::string& v : keys[j].values) numeric = numeric && NumberOf(v).has_value();
+    if (numeric) x_key = static_cast<int>(j);
+  }
+  if (x_key >= 0) {
+    for (size_t m = 0; m < collect.size(); ++m) {
+      std::map<std::string, PlotSeries> lines;  // by the other keys' values
+      double lo = INFINITY, hi = 0, xlo = INFINITY, xhi = 0;
+      for (const SweepCase& c : cases) {
+        const json& v = c.collected[collect[m]];
+        if (!v.is_number()) continue;
+        std::string label;
+        for (size_t j = 0; j < keys.size(); ++j) {
+          if (static_cast<int>(j) != x_key) label += (label.empty() ? "" : ", ") + keys[j].key + "=" + Display(c.values[j]);
+        }
+        PlotSeries& s = lines[label];
+        s.label = label.empty() ? collect[m] : label;
+        s.style = "linespoints";
+        const double x = *NumberOf(c.values[x_key]), y = v.get<double>();
+        s.x.push_back(x);
+        s.y.push_back(y);
+        lo = std::min(lo, std::abs(y)), hi = std::max(hi, std::abs(y));
+        xlo = std::min(xlo, x), xhi = std::max(xhi, x);
+      }
+      if (lines.empty()) continue;
+      PlotSpec ps;
+      ps.title = name + ": " + collect[m] + " against " + keys[x_key].key;
+      ps.x_label = keys[x_key].key;
+      ps.y_label = header_of(collect[m]);
+      for (auto& [label, s] : lines) ps.series.push_back(std::move(s));
+      bool positive = true, x_positive = xlo > 0;
+      for (const PlotSeries& s : ps.series) {
+        for (double y : s.y) positive = positive && y > 0;
+      }
+      ps.log_y = positive && lo > 0 && hi / lo > 100.0;
+      ps.log_x = x_positive && xhi / xlo > 100.0;
+      figures.emplace_back(ps.title, dir.Plot(ps, "sweep_" + std::to_string(m)));
+    }
+  }
+
+  json summary = NewJobSummary(name, std::string(subcommand) + " (sweep)", job);
+  json keys_json = json::array();
+  for (const SweptKey& k : keys) keys_json.push_back({{"key", k.key}, {"values", k.values}});
+  summary["sweep"] = {{"mode", grid ? "grid" : "list"},
+                      {"keys", keys_json},
+                      {"collect", collect},
+                      {"units", units},
+                      {"cases", cases_json},
+                      {"threads", threads},
+                      {"sweep_csv", "sweep.csv"}};
+  summary["plots"] = dir.plot_files();
+  ReportBuilder report;
+  report.Heading(1, std::string(subcommand) + " sweep: " + name);
+  report.Paragraph(std::to_string(cases.size()) + " cases (" + (grid ? "every combination" : "the i-th values together") +
+                   ") of `derrick " + std::string(subcommand) + "`, " + std::to_string(threads) +
+                   " at a time. Swept values are as the job reads them (in its own units); '-' is a number the case's "
+                   "summary does not have.");
+  report.Table(headers, rows);
+  for (const auto& [title, files] : figures) report.Image(title, files);
+  WriteJson(summary, dir.PathFor("summary.json"));
+  WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
+  dir.Commit();
+  if (!options.quiet) {
+    std::cout << "derrick " << subcommand << " (sweep): " << name << " -> " << out.string() << "\n";
+    const size_t total = rows.size();
+    if (rows.size() > 24) rows.resize(24);
+    std::cout << TerminalTable(headers, rows)
+              << (total > rows.size() ? "  ... " + std::to_string(total - rows.size()) + " more cases in sweep.csv\n" : "");
+  }
+  if (any_failed && !options.quiet) {
+    std::cerr << "derrick " << subcommand << " (sweep): " << name << ": some cases failed (exit column; summary.json has why)\n";
+  }
+  if (summary_out) *summary_out = summary;
+  return any_failed ? kExitJobFailed : kExitOk;
+}
+
+std::string SweepHelp() {
+  return "[sweep] (any subcommand): run the job over values of any of its keys, cases in parallel (--threads)\n"
+         "  grid = { \"key.path\" = [v1, v2, ...], ... } (every combination) | list = { ... } (the i-th of each together)\n"
+         "  collect = [\"summary.json.path\", ...] (dots, array indices: \"cases.0.hoist_loop.ise\"), required\n"
+         "  writes sweep.csv, summary.json, a figure per collected number, report.md; at most 10000 cases\n";
+}
+
+}  // namespace derrick::app
