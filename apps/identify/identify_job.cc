@@ -120,6 +120,11 @@ struct FitOutcome {
   std::optional<bool> stable;  ///< OE: whether the fitted denominator is stable
   int iterations = 0;
   double cost = 0, wall_s = 0;
+  /// Per estimation record (in the group's order): the initial state fitted with the model, empty
+  /// where none was.
+  std::vector<std::vector<double>> initial_states;
+  /// Every start: its name, status, and initial and final cost.
+  nlohmann::json starts = nlohmann::json::array();
 };
 
 // The block-oriented fits report alike (NonlinearFit<Model>).
@@ -130,6 +135,15 @@ void Take(const id::NonlinearFit<Model>& r, FitOutcome& out) {
   out.termination = r.termination;
   out.iterations = r.iterations;
   out.cost = r.final_cost;
+  out.initial_states = r.initial_states;
+  for (size_t i = 0; i < r.starts.size(); ++i) {
+    const id::NonlinearFitStart& st = r.starts[i];
+    out.starts.push_back({{"start", i == 0 ? "base" : "perturbed " + std::to_string(i)},
+                          {"status", id::ToString(st.status)},
+                          {"initial_cost", st.initial_cost},
+                          {"final_cost", st.final_cost},
+                          {"stable", st.stable}});
+  }
 }
 
 // The settings both kinds of fit share (OeFitOptions and NonlinearFitOptions name them alike).
@@ -165,6 +179,13 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, do
     out.termination = r.termination;
     out.iterations = r.iterations;
     out.cost = r.final_cost;
+    out.initial_states = r.initial_states;
+    for (const id::OeFitStart& st : r.starts) {
+      out.starts.push_back({{"start", st.name},
+                            {"status", id::ToString(st.status)},
+                            {"initial_cost", st.initial_cost},
+                            {"final_cost", st.final_cost}});
+    }
   } else {
     const id::NonlinearFitOptions o = FitOptions<id::NonlinearFitOptions>(s, threads);
     if (spec.type == "hw") {
@@ -405,19 +426,48 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
                           {"cost_sum_squared_error", fit.cost},
                           {"wall_time_s", fit.wall_s}};
       if (fit.stable) r["stable"] = *fit.stable;
+      r["starts"] = fit.starts;
+      // The spread of the starts' final costs: several minima show as a spread, a bad one labelled
+      // "converged" would otherwise pass unseen.
+      double best_start = INFINITY, worst_start = 0;
+      for (const nlohmann::json& st : fit.starts) {
+        const double c = st["final_cost"].get<double>();
+        if (std::isfinite(c)) best_start = std::min(best_start, c), worst_start = std::max(worst_start, c);
+      }
+      if (fit.starts.size() > 1 && std::isfinite(best_start)) {
+        r["start_cost_spread"] = best_start > 0 ? worst_start / best_start - 1.0 : 0.0;
+      }
       nlohmann::json per = nlohmann::json::array();
+      size_t estimation_index = 0;
+      nlohmann::json fitted_states = nlohmann::json::array();
       for (const ExperimentSpec& e : experiments) {
         if (e.group != groups[g]) continue;
         const std::vector<double>& u = e.data.Find(e.input).values;
         const std::vector<double>& y = e.data.Find(e.output).values;
+        // An estimation record starts from the state fitted with the model (what the fit's cost
+        // was computed from); a validation record from one estimated on its first init_samples.
+        const std::vector<double>* own = nullptr;
+        if (e.role == "estimation") {
+          if (estimation_index < fit.initial_states.size() && !fit.initial_states[estimation_index].empty()) {
+            own = &fit.initial_states[estimation_index];
+            fitted_states.push_back({{"experiment", e.name}, {"state", *own}});
+          }
+          ++estimation_index;
+        }
         const std::vector<double> state =
-            settings.estimate_state ? WindowState(fit.model, u, y, settings.init_samples) : std::vector<double>{};
+            own ? *own
+                : settings.estimate_state ? WindowState(fit.model, u, y, settings.init_samples) : std::vector<double>{};
+        const std::string state_source = own ? "fitted with the model"
+                                         : settings.estimate_state
+                                             ? "estimated on the first " + std::to_string(settings.init_samples) + " samples"
+                                             : "rest";
         const std::vector<double> yhat = SimulateIdentified(fit.model, u, state);
         const double fitp = id::FitPercent(y, yhat, settings.fit_skip);
         const double rms = id::RmsError(y, yhat, settings.fit_skip);
         nlohmann::json pe = {{"experiment", e.name}, {"role", e.role}, {"fit_percent", fitp},
                              {"rms_error", rms}, {"rms_error_unit", e.data.Find(e.output).unit}};
         if (settings.estimate_state) pe["initial_state"] = state;
+        pe["initial_state_from"] = state_source;
         if (&e == plot_exp) {
           std::vector<double> res(y.size());
           for (size_t k = 0; k < y.size(); ++k) res[k] = y[k] - yhat[k];
@@ -450,6 +500,8 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
       nlohmann::json mj = ModelJson(spec, fit.model, settings, {source.input, source.data.Find(source.input).unit},
                                     {source.output, source.data.Find(source.output).unit});
       mj["name"] = label;
+      // The initial states fitted with the model, per estimation record: what reproduces its fit.
+      if (!fitted_states.empty()) mj["initial_states"] = fitted_states;
       models_json.push_back(mj);
     }
   }
@@ -458,12 +510,18 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
   std::vector<std::string> ordered = {"model", "structure"};
   for (const std::string& gname : groups) {
     for (const ExperimentSpec& e : experiments) {
-      if (e.group == gname) ordered.push_back("fit % " + e.name + " (" + e.role + ")");
+      if (e.group == gname) {
+        const std::string from = e.role == "estimation" && settings.estimate_state
+                                     ? "state fitted with the model"
+                                     : settings.estimate_state ? "state from its first " + std::to_string(settings.init_samples) + " samples"
+                                                               : "from rest";
+        ordered.push_back("fit % " + e.name + " (" + e.role + "; " + from + ")");
+      }
     }
   }
   for (const std::string& gname : groups) {
     for (const ExperimentSpec& e : experiments) {
-      if (e.group == gname) ordered.push_back("RMS " + e.name);
+      if (e.group == gname) ordered.push_back("RMS " + e.name + " [" + e.data.Find(e.output).unit + "]");
     }
   }
   headers = ordered;
@@ -471,6 +529,38 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
   summary["models"] = results;
   summary["plots"] = dir.plot_files();
   report.Heading(2, "Fit % and RMS error by free-run simulation (the layout of Table 10.1)").Table(headers, rows);
+  // Each fit's solver outcome and its starts, and the residual tests: a local minimum labelled
+  // "converged", or residuals that are not white, show here.
+  std::vector<std::vector<std::string>> solver_rows, whiteness_rows;
+  for (const nlohmann::json& r : results) {
+    std::string spread = "-";
+    if (r.contains("start_cost_spread")) spread = FormatNumber(100.0 * r["start_cost_spread"].get<double>(), 3) + " %";
+    solver_rows.push_back({r["name"].get<std::string>(), r["status"].get<std::string>(), std::to_string(r["iterations"].get<int>()),
+                           FormatNumber(r["cost_sum_squared_error"].get<double>(), 5), std::to_string(r["starts"].size()), spread,
+                           FormatNumber(r["wall_time_s"].get<double>(), 3)});
+    for (const nlohmann::json& e : r["experiments"]) {
+      if (!e.contains("residual_autocorrelation")) continue;
+      const nlohmann::json& a = e["residual_autocorrelation"];
+      const nlohmann::json& x = e["input_residual_cross_correlation"];
+      // A 99 % bound leaves about 1 % of the lags outside by chance.
+      auto verdict = [](const nlohmann::json& c) {
+        const double outside = c["lags_outside"].get<double>(), lags = c["lags"].get<double>();
+        return outside <= std::max(1.0, 0.05 * lags) ? std::string("passes") : std::string("FAILS");
+      };
+      whiteness_rows.push_back({r["name"].get<std::string>(), e["experiment"].get<std::string>(),
+                                std::to_string(a["lags_outside"].get<int>()) + " of " + std::to_string(a["lags"].get<int>()),
+                                verdict(a),
+                                std::to_string(x["lags_outside"].get<int>()) + " of " + std::to_string(x["lags"].get<int>()),
+                                verdict(x)});
+    }
+  }
+  report.Heading(2, "Solver outcome per fit").Table(
+      {"fit", "status", "iterations", "cost [sum of squared errors]", "starts", "spread of the starts' final costs", "wall [s]"},
+      solver_rows);
+  report.Heading(2, "Residual tests (99 % bounds; a model whose residuals are not white has left dynamics unexplained)")
+      .Table({"fit", "experiment", "autocorrelation: lags outside", "white?", "input cross-correlation: lags outside",
+              "independent of the input?"},
+             whiteness_rows);
   if (!dir.plot_files().empty()) report.Heading(2, "Measured against simulated");
   for (const PlotFiles& p : plots) report.Image(p.image(), p);
 

@@ -83,6 +83,8 @@ io::Dataset LoadDataset(const JobTable& t) {
     io::MatOptions o;
     o.index_variable = t.String("index_column", "");
     o.sample_time = t.Positive("sample_time", 0.0, true);
+    o.sample_time_variable = t.String("sample_time_variable", "");
+    o.sample_rate_variable = t.String("sample_rate_variable", "");
     o.units = units;
     d = io::ReadMatDataset(file, o);
   } else {
@@ -154,6 +156,28 @@ std::vector<io::SpikeRepairReport> PrepareDataset(const JobTable& t, io::Dataset
       sp.Fail({}, e.what());
     }
   }
+  // Row numbers with a known sample time are times from the file's first row before anything
+  // selects from them: `segment` is then in seconds, and a record keeps its original times in the
+  // outputs (it restarted at 0). Without a sample time the index stays the row number.
+  if (d.index_kind == io::IndexKind::kSample) {
+    const double ts = d.sample_time > 0.0 ? d.sample_time : t.Positive("sample_time", 0.0, true);
+    if (ts > 0.0) {
+      for (double& i : d.index) i *= ts;  // the row's number in the file (a piece keeps its own)
+      d.sample_time = ts;
+      d.index_kind = io::IndexKind::kTime;
+      d.index_name = "time";
+      d.index_unit = "s";
+    }
+  }
+  if (t.Has("rows")) {
+    // By row position (0 = the file's first data row), whatever the index.
+    if (t.Has("segment")) t.Fail("rows", "give either rows = [first, last] or segment = [from, to]");
+    const std::vector<int64_t> r = t.Integers("rows");
+    if (r.size() != 2 || r[0] < 0 || r[1] <= r[0] || r[1] >= static_cast<int64_t>(d.rows())) {
+      t.Fail("rows", "must be [first, last] with 0 <= first < last < " + std::to_string(d.rows()) + " (the file's rows)");
+    }
+    d = io::SelectSegment(d, d.index[static_cast<size_t>(r[0])], d.index[static_cast<size_t>(r[1])]);
+  }
   if (t.Has("segment")) {
     const std::vector<double> seg = t.Numbers("segment");
     if (seg.size() != 2 || !(seg[1] > seg[0])) t.Fail("segment", "must be [from, to] with to > from");
@@ -216,11 +240,13 @@ std::string ExperimentHelp() {
          "  estimation experiments of each group and validated on that group's experiments)\n"
          "  generate = \"prototype_case1\" | \"prototype_case2\" (derrick's prototype model, 10.4.2; duration = 100,\n"
          "    log_interval = 0.02, load_mass = 100, seed = 1), or file = \"...\" (relative to the job file) with\n"
-         "    format = \"auto\" | \"csv\" | \"las\" | \"witsml\" | \"mat\", log = \"name\" (WITSML), index_column, sample_time,\n"
+         "    format = \"auto\" | \"csv\" | \"las\" | \"witsml\" | \"mat\", log = \"name\" (WITSML), index_column, sample_time (s),\n"
+         "    sample_time_variable | sample_rate_variable (MAT: a 1x1 variable of the file that holds it, s or Hz),\n"
          "    header = [\"time [s]\", ...] (CSV without a header line: its columns, and its first line is data),\n"
          "    units = { column = \"unit\" } (every format: the unit of a column, LAS/WITSML curve or MAT variable,\n"
          "    replacing the file's; a column whose unit derrick does not know can be used only with one)\n"
-         "  input, output (channel names); segment = [from, to] (index, SI); nulls = \"fail\" | \"interpolate\" |\n"
+         "  input, output (channel names); segment = [from, to] (the index, SI: s, or m for a depth log; seconds from\n"
+         "    the first row when the file has no index column but a sample time), rows = [first, last] (row numbers); nulls = \"fail\" | \"interpolate\" |\n"
          "  \"remove\"; resample = dt (s); detrend = \"none\" | \"mean\" | \"linear\"\n"
          "  [[experiment.spikes]] channel, below, above (the physical range, SI), threshold = 0 (Hampel, robust\n"
          "    standard deviations; 0 = off), window = 25, max_spread = 2000: spikes repaired on the whole record\n"

@@ -289,10 +289,17 @@ OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experim
   std::string failures;
   for (const Start& s : starts) {
     Refined r;
+    OeFitStart record;
+    record.name = s.name;
+    record.initial_cost = s.cost;
     try {
       r = Refine(s, experiments, options);
     } catch (const InputError& e) {
       failures += "; start '" + s.name + "' could not be refined: " + e.what();
+      record.status = solvers::SolverStatus::kFailed;
+      record.final_cost = s.cost;
+      record.termination = e.what();
+      best.starts.push_back(std::move(record));
       continue;
     }
     if (!IsStableDenominator(r.model.f)) {
@@ -303,6 +310,8 @@ OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experim
       r.final_cost = Cost(r.model, experiments, skip);
       r.termination += "; unstable poles reflected after the fit and B refitted (from rest)";
     }
+    static_cast<solvers::SolverOutcome&>(record) = r;
+    best.starts.push_back(record);
     if (!have || r.final_cost < best.final_cost) {
       have = true;
       static_cast<solvers::SolverOutcome&>(best) = r;

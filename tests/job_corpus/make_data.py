@@ -191,6 +191,9 @@ def main():
     mat = mat_v5({"t": [r[0] for r in ident], "u": [r[1] for r in ident], "y": [r[2] for r in ident]})
     write("identify_log.mat", mat, "wb")
     write("identify_truncated.mat", mat[: len(mat) // 3], "wb")
+    # No time vector, but the logger's sample rate beside the signals (1x1, Hz), as fs.
+    ts_log = ident[1][0] - ident[0][0]
+    write("identify_rate.mat", mat_v5({"u": [r[1] for r in ident], "y": [r[2] for r in ident], "fs": [1.0 / ts_log]}), "wb")
     write("identify_not_a_mat.mat", "this is a text file, not a MAT file\n")
 
     rig = rig_rows()

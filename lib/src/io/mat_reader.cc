@@ -54,7 +54,10 @@ size_t Numel(const matvar_t* var) {
 
 std::string Shape(const matvar_t* var) {
   std::string out;
-  for (int i = 0; i < var->rank; ++i) out += (i ? "x" : "") + std::to_string(var->dims[i]);
+  for (int i = 0; i < var->rank; ++i) {
+    if (i) out += 'x';
+    out += std::to_string(var->dims[i]);  // appended, not concatenated: GCC 12 warns falsely (-Wrestrict)
+  }
   return out;
 }
 
@@ -474,15 +477,37 @@ Dataset ReadMatDataset(const std::filesystem::path& path, const MatOptions& opti
     }
   }
 
+  // A sample time saved in the file as a scalar (Ts, or a rate fs).
+  double sample_time = options.sample_time;
+  const std::string& scalar = options.sample_time_variable.empty() ? options.sample_rate_variable : options.sample_time_variable;
+  if (!scalar.empty()) {
+    if (!options.sample_time_variable.empty() && !options.sample_rate_variable.empty()) {
+      file.Fail("give the sample time or the sample rate variable, not both");
+    }
+    if (options.sample_time > 0.0) file.Fail("give a sample time or a variable that holds it, not both");
+    const Signal v = file.Resolve(scalar);
+    if (!v.var) file.Fail("no variable '" + scalar + "' (the sample " + (options.sample_time_variable.empty() ? "rate" : "time") +
+                          "); the file holds: " + file.names());
+    if (!IsNumericClass(v.var->class_type) || v.var->isComplex || Numel(v.var) != 1 || !v.var->data) {
+      file.Fail("the variable '" + scalar + "' is a " + Shape(v.var) + "; expected a real 1x1 number (the sample " +
+                (options.sample_time_variable.empty() ? "rate, Hz)" : "time, s)"));
+    }
+    const double x = ReadColumn(v.var, 0).front();
+    if (!(x > 0.0) || !std::isfinite(x)) {
+      file.Fail("the variable '" + scalar + "' is " + std::to_string(x) + "; a sample " +
+                (options.sample_time_variable.empty() ? "rate" : "time") + " must be > 0");
+    }
+    sample_time = options.sample_time_variable.empty() ? 1.0 / x : x;
+  }
   if (options.index_variable.empty()) {
     ds.index_kind = IndexKind::kSample;
     ds.index_name = "sample";
     ds.index_unit = "1";
     ds.index.resize(rows);
     for (size_t i = 0; i < rows; ++i) ds.index[i] = static_cast<double>(i);
-    ds.sample_time = options.sample_time;
-  } else if (options.sample_time > 0.0) {
-    ds.sample_time = options.sample_time;
+    ds.sample_time = sample_time;
+  } else if (sample_time > 0.0) {
+    ds.sample_time = sample_time;
   } else if (ds.index_kind == IndexKind::kTime) {
     ds.sample_time = UniformStep(ds.index);
   }

@@ -188,3 +188,58 @@ TEST_CASE("The cascaded-tanks example follows the benchmark protocol and beats t
 
 }  // namespace
 }  // namespace derrick::app
+
+namespace derrick::app {
+namespace {
+
+// Issue 16, item 7: the estimation record is re-simulated from the state fitted with the model, so
+// its reported RMS is the fit's own cost; models.json keeps that state; every start is listed.
+TEST_CASE("identify reports the estimation fit from the model's own fitted state, and every start",
+          "[identify][app]") {
+  testing::TempDir tmp;
+  const std::string data = (std::filesystem::path(DERRICK_SOURCE_DIR) / "tests/job_corpus/data/identify_log.csv").string();
+  const std::string job = R"job(name = "own_state"
+[identify]
+init_samples = 5
+fit_skip = 5
+initial_state = "estimate"
+starts = 3
+max_iterations = 50
+[[experiment]]
+name = "est"
+file = ")job" + data + R"job("
+index_column = "time"
+input = "torque"
+output = "speed"
+detrend = "mean"
+[[model]]
+name = "hw"
+type = "hw"
+input = "pwlinear(4)"
+output = "unitgain"
+nb = 2
+nf = 2
+nk = 1
+)job";
+  RunOptions o;
+  o.quiet = true;
+  o.plots = PlotFormats::kNone;
+  o.out_dir = tmp.path() / "out";
+  nlohmann::json s;
+  REQUIRE(RunIdentifyJob(JobFile::Parse(job, tmp.path() / "j.toml"), o, &s) != kExitBadInput);
+  const nlohmann::json& m = s["models"][0];
+  const nlohmann::json& e = m["experiments"][0];
+  CHECK(e["initial_state_from"] == "fitted with the model");
+  const double n = 300 - 5;  // the log's rows after fit_skip (= init_samples, where the fit's cost starts)
+  CHECK(e["rms_error"].get<double>() * e["rms_error"].get<double>() * n ==
+        Approx(m["cost_sum_squared_error"].get<double>()).epsilon(1e-9));
+  CHECK(m["starts"].size() == 3);
+  std::ifstream in(o.out_dir / "models.json");
+  nlohmann::json models;
+  in >> models;
+  REQUIRE(models["derrick_models"][0].contains("initial_states"));
+  CHECK(models["derrick_models"][0]["initial_states"][0]["state"] == e["initial_state"]);
+}
+
+}  // namespace
+}  // namespace derrick::app

@@ -99,6 +99,13 @@ struct OeFitOptions {
 /// applied to the result and the starts that could not be refined appended), and final_cost V(θ)
 /// above, the sum of squared simulation errors over the fitted samples of all experiments. kFailed
 /// when no start could be refined; the model is then the best start.
+/// One start of an OE fit and where its refinement ended (a start that could not be refined has
+/// status kFailed and its initial cost as final_cost).
+struct OeFitStart : solvers::SolverOutcome {
+  std::string name;  ///< "initial", "arx", "iv" or "perturbed k"
+  double initial_cost = 0.0;  ///< V at the start
+};
+
 struct OeFitResult : solvers::SolverOutcome {
   OeModel model;
   /// All poles of F strictly inside the unit circle.
@@ -107,6 +114,8 @@ struct OeFitResult : solvers::SolverOutcome {
   std::string start;
   /// Per experiment, the estimated initial state (empty entries without estimate_initial_state).
   std::vector<std::vector<double>> initial_states;
+  /// Every start, in the order tried: the spread of their final costs shows a cost with several minima.
+  std::vector<OeFitStart> starts;
 };
 
 /// Fits B and F on simulation error; see the top of this header. Throws InputError for invalid

@@ -73,6 +73,10 @@ struct MatOptions {
   double sample_time = 0;
   /// variable (or channel) -> unit spelling, since .mat files carry none.
   std::map<std::string, std::string> units;
+  /// A 1x1 numeric variable of the file that gives the sample time (s) or the sample rate (Hz), as
+  /// a logger saves `Ts` or `fs` beside its signals; at most one, and not together with
+  /// sample_time. "" = none.
+  std::string sample_time_variable, sample_rate_variable;
 };
 
 /// Reads the .mat file at `path` into a Dataset as described above. Throws InputError.
