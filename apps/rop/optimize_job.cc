@@ -445,8 +445,10 @@ std::string OptimizeHelp() {
   return "Job file keys of `derrick optimize JOB.toml` (quantities take units: \"650 lbf\", \"220 rpm\"):\n"
          "[optimize] objective = \"max_rop\" | \"min_cost_per_foot\", method = \"ipopt\" | \"slsqp\", cross_check = true,\n"
          "  initial_wear = 0\n"
-         "[limits] max_wob, max_rotary_speed (required), min_wob, min_rotary_speed, max_torque, string_damping,\n"
-         "  max_drawworks_power, hook_load; [limits.stick_slip] wob = {values = [...], unit = \"klb\"},\n"
+         "[limits] max_wob (N, required), max_rotary_speed (rad/s, required), min_wob = 0 (N), min_rotary_speed = 0\n"
+         "  (rad/s), max_torque = 0 (N.m, 0: no torque limit), string_damping = 0 (N.m.s/rad, the viscous torque of the\n"
+         "  string, with max_torque), max_drawworks_power = 0 (W, 0: none), hook_load = 0 (N, with the power limit);\n"
+         "  each takes a unit (\"45 klb\", \"180 rpm\"); [limits.stick_slip] wob = {values = [...], unit = \"klb\"},\n"
          "  min_rotary_speed = {values = [...], unit = \"rpm\"} (the safe region: N >= Nmin(W)), or\n"
          "  [limits.stick_slip.simulate] hook_speeds = {values = [...], unit = \"ft/min\"}, rock_stiffness, rig_preset,\n"
          "  pipes, convention, min_rotary_speed, max_rotary_speed, duration, dt, kp, ki, bisections (the region\n"
@@ -455,7 +457,10 @@ std::string OptimizeHelp() {
          "[costs] bit_cost = 5000 ($), rig_rate_per_h = 1500 ($/h), trip_time = \"10 h\"\n"
          "[normals] threshold_klb_per_in = 0, normal_depth_ft = 10000\n"
          "[bit] diameter = \"8.5 in\", rock_stiffness (Pa, for the torque limit)\n"
-         "[[interval]] depth, footage = \"100 ft\", a = [a1 ... a8], pore_gradient = \"9 ppg\", ecd, jet_force = \"1000 lbf\",\n"
+         "[[interval]] depth (m, or \"10000 ft\"), footage = \"100 ft\", a = [a1 ... a8] (the Bourgoyne-Young coefficients of\n"
+         "  (3.37), oilfield units as the thesis: a1 formation strength, a2 compaction, a3 pore pressure, a4 differential\n"
+         "  pressure, a5 WOB exponent, a6 rotary-speed exponent, a7 tooth wear, a8 jet impact; default Appendix A's),\n"
+         "  pore_gradient = \"9 ppg\", ecd (default the pore gradient), jet_force = \"1000 lbf\",\n"
          "  rock_stiffness; or [intervals] from_fit = \"out/<fit-rop job>/rop_models.json\", footage = \"100 ft\"\n";
 }
 
