@@ -150,6 +150,15 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
     ps.series.push_back(ref);
     ps.series.push_back({"before (initial gains)", r.before.t, scaled(r.before.measurement)});
     ps.series.push_back({"after (tuned gains)", r.after.t, scaled(r.after.measurement)});
+    // At the scale of the response the three lines merge: the change tuning made goes on the right axis.
+    const size_t common = std::min(r.before.measurement.size(), r.after.measurement.size());
+    std::vector<double> change(common);
+    for (size_t k = 0; k < common; ++k) change[k] = (r.after.measurement[k] - r.before.measurement[k]) * to_display;
+    PlotSeries change_series{"after - before (right axis)", std::vector<double>(r.after.t.begin(), r.after.t.begin() + common),
+                             change};
+    change_series.axis = PlotAxis::kY2;
+    ps.series.push_back(change_series);
+    ps.y2_label = "after - before [" + display + "]";
     const std::string base = "response_" + r.scenario->name;
     report.Image(ps.title, dir.Plot(ps, base));
     // A well-tuned loop lies on its reference at the scale of the response: the error shows the change.
@@ -165,9 +174,32 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
     es.y_label = "error " + std::string(r.scenario->channels.Has(solvers::kTargetChannel) ? "target" : "reference") + " - measurement [" +
                  display + "]";
     es.series.push_back({"before (initial gains)", r.before.t, error(r.before)});
-    es.series.push_back({"after (tuned gains)", r.after.t, error(r.after)});
+    PlotSeries after_error{"after (tuned gains)", r.after.t, error(r.after)};
+    after_error.dashed = true;  // drawn over "before": dashed, so that where they coincide both show
+    es.series.push_back(after_error);
     const std::string ebase = "error_" + r.scenario->name;
     report.Image(es.title, dir.Plot(es, ebase));
+    // A zoom on the largest error before tuning (a twentieth of the scenario around it): at the
+    // scale of the whole run the transients are spikes, and there the change shows.
+    const std::vector<double> eb = error(r.before);
+    size_t peak = 0;
+    for (size_t k = 0; k < eb.size(); ++k) {
+      if (std::abs(eb[k]) > std::abs(eb[peak])) peak = k;
+    }
+    if (!eb.empty() && eb[peak] != 0.0) {
+      const double w = r.scenario->duration / 20.0, from = r.before.t[peak] - 0.2 * w, to = r.before.t[peak] + 0.8 * w;
+      PlotSpec zs = es;
+      zs.title = "Scenario " + r.scenario->name + ": the tracking error around its largest value, before and after";
+      for (PlotSeries& z : zs.series) {
+        PlotSeries cut = z;
+        cut.x.clear(), cut.y.clear();
+        for (size_t k = 0; k < z.x.size(); ++k) {
+          if (z.x[k] >= from && z.x[k] <= to) cut.x.push_back(z.x[k]), cut.y.push_back(z.y[k]);
+        }
+        z = std::move(cut);
+      }
+      report.Image(zs.title, dir.Plot(zs, "error_zoom_" + r.scenario->name));
+    }
   }
   summary["plots"] = dir.plot_files();
 
