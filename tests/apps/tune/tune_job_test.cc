@@ -89,8 +89,8 @@ TEST_CASE("tune --plots svg / none: summary.json and report.md name only the ima
   std::sort(images.begin(), images.end());
   const std::string report = ReadFile(o.out_dir / "report.md");
   if (formats == PlotFormats::kSvg) {
-    CHECK(images == std::vector<std::string>{"cost.svg", "error_spin_up.svg", "response_spin_up.svg"});
-    CHECK(summary["plots"] == nlohmann::json({"response_spin_up.svg", "error_spin_up.svg", "cost.svg"}));
+    CHECK(images == std::vector<std::string>{"cost.svg", "error_spin_up.svg", "error_zoom_spin_up.svg", "response_spin_up.svg"});
+    CHECK(summary["plots"] == nlohmann::json({"response_spin_up.svg", "error_spin_up.svg", "error_zoom_spin_up.svg", "cost.svg"}));
     CHECK(report.find("](cost.svg)") != std::string::npos);
     CHECK(report.find(".png") == std::string::npos);
   } else {
@@ -113,7 +113,7 @@ TEST_CASE("tune writes tuned.toml that a simulate job accepts as its controller"
     CHECK(fs::exists(o.out_dir / f));
   }
   // --plots png, the default: each figure once, and summary.json names exactly those.
-  CHECK(summary["plots"] == nlohmann::json({"response_spin_up.png", "error_spin_up.png", "cost.png"}));
+  CHECK(summary["plots"] == nlohmann::json({"response_spin_up.png", "error_spin_up.png", "error_zoom_spin_up.png", "cost.png"}));
   CHECK_FALSE(fs::exists(o.out_dir / "cost.svg"));
   CHECK(summary["solver"]["final_cost"].get<double>() <= summary["solver"]["initial_cost"].get<double>());
   CHECK(summary["scenarios"][0]["after"]["ise_(rad/s)^2.s"].get<double>() <=
