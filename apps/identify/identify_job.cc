@@ -473,16 +473,49 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
           for (size_t k = 0; k < y.size(); ++k) res[k] = y[k] - yhat[k];
           const std::vector<double> tail_res(res.begin() + settings.fit_skip, res.end());
           const std::vector<double> tail_u(u.begin() + settings.fit_skip, u.end());
-          pe["residual_autocorrelation"] = CorrelationJson(id::ResidualAutocorrelation(tail_res));
-          pe["input_residual_cross_correlation"] = CorrelationJson(id::InputResidualCrossCorrelation(tail_u, tail_res));
+          const id::CorrelationTest auto_test = id::ResidualAutocorrelation(tail_res);
+          const id::CorrelationTest cross_test = id::InputResidualCrossCorrelation(tail_u, tail_res);
+          pe["residual_autocorrelation"] = CorrelationJson(auto_test);
+          pe["input_residual_cross_correlation"] = CorrelationJson(cross_test);
+          // MATLAB resid's two panels as two series against lag, with the 99 % band drawn.
+          PlotSpec rs;
+          rs.title = "Model " + label + " on " + e.name + ": residual tests (99 % bounds dashed)";
+          rs.x_label = "lag [samples]";
+          rs.y_label = "normalised correlation [1]";
+          rs.series.push_back({"autocorrelation of the residuals", auto_test.lags, auto_test.values, "linespoints"});
+          rs.series.push_back({"cross-correlation input-residuals", cross_test.lags, cross_test.values, "linespoints"});
+          const double lo = std::min(auto_test.lags.front(), cross_test.lags.front());
+          const double hi = std::max(auto_test.lags.back(), cross_test.lags.back());
+          for (double sign : {1.0, -1.0}) {
+            PlotSeries band{sign > 0 ? "99 % bound" : "", {lo, hi}, {sign * auto_test.bound, sign * auto_test.bound}};
+            band.dashed = true;
+            rs.series.push_back(band);
+          }
+          plots.push_back(dir.Plot(rs, "residuals_" + label));
           PlotSpec ps;
           ps.title = "Model " + label + " (" + Describe(spec) + ") on " + e.name + ": fit " + FormatNumber(fitp, 4) + " %";
           ps.x_label = "time [s]";
           ps.y_label = e.output + " [" + e.data.Find(e.output).unit + "]";
           ps.series.push_back({"measured", e.data.index, y});
           ps.series.push_back({"simulated (free run)", e.data.index, yhat});
+          // The two lines cover each other where the model is good: the error on the right axis.
+          PlotSeries err{"measured - simulated (right axis)", e.data.index, res};
+          err.axis = PlotAxis::kY2;
+          ps.series.push_back(err);
+          ps.y2_label = "error [" + e.data.Find(e.output).unit + "]";
           const std::string base = "compare_" + label;
           plots.push_back(dir.Plot(ps, base));
+          // A long record (a high-rate log) draws as a band: a zoom on 1000 samples from its middle.
+          if (y.size() > 5000) {
+            const size_t from = y.size() / 2, to = std::min(y.size(), from + 1000);
+            PlotSpec zs = ps;
+            zs.title = "Model " + label + " on " + e.name + ": 1000 samples from the middle of the record";
+            for (PlotSeries& z : zs.series) {
+              z.x.assign(z.x.begin() + from, z.x.begin() + to);
+              z.y.assign(z.y.begin() + from, z.y.begin() + to);
+            }
+            plots.push_back(dir.Plot(zs, base + "_zoom"));
+          }
           WriteCsv(dir.PathFor(base + ".csv"), {{"time", "s", e.data.index},
                                                 {"measured_" + e.output, e.data.Find(e.output).unit, y},
                                                 {"simulated_" + e.output, e.data.Find(e.output).unit, yhat}});

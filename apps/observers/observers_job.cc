@@ -293,6 +293,14 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
           speeds.title += "; " + method + " diverged at " + FormatNumber(r.diverged_at, 3) + " s (not shown)";
         } else {
           speeds.series.push_back({method, *s.time, rpm(r.bit_speed)});
+          // The estimates lie on the simulated speed at this scale: each one's error on the right axis.
+          std::vector<double> error = rpm(r.bit_speed), truth = rpm(*s.bit_speed);
+          for (size_t k = 0; k < error.size() && k < truth.size(); ++k) error[k] -= truth[k];
+          PlotSeries es{method + " - simulated (right axis)", *s.time, error};
+          es.axis = PlotAxis::kY2;
+          es.dashed = true;
+          speeds.series.push_back(es);
+          speeds.y2_label = "estimate - simulated [rpm]";
         }
         auto& cv = curves[method];
         if (ok) {
@@ -326,6 +334,7 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
   const auto against_order = [&](int which, const std::string& file, const std::string& title, const std::string& y) {
     PlotSpec ps{title, "observer order 2n+2", y, "", {}};
     ps.log_y = true;
+    ps.log_x = true;  // orders 4 ... 102: the low orders, where the methods differ, would crowd at the left
     for (const auto& [method, cv] : curves) {
       if (!cv[0].empty()) ps.series.push_back({method, cv[0], cv[which], "linespoints"});
     }
@@ -341,6 +350,7 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
   {
     PlotSpec cost{"Cost of one observer step against order", "observer order 2n+2", "ns per step", "", {}};
     cost.log_y = true;
+    cost.log_x = true;
     std::map<std::string, PlotSeries> by_method;
     for (const nlohmann::json& cj : case_json) {
       for (const nlohmann::json& mj : cj["methods"]) {

@@ -251,7 +251,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
                          "depth [ft]", "ln residual", "", {}};
   PlotSpec r2_plot{"Hold-out R^2 (ROP, linear) of each window", "window centre depth [ft]", "R^2", "", {}};
   {
-    PlotSeries measured{"log (filtered)", {}, {}, "dots"};
+    PlotSeries measured{"log (filtered)", {}, {}, "points"};  // points: a 1-px dot is invisible in the legend
     for (const id::RopSample& x : samples) {
       measured.x.push_back(x.depth / units::kFoot);
       measured.y.push_back(x.rop / units::kFeetPerHour);
@@ -336,10 +336,10 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
       csv_train.push_back(train.size()), csv_test.push_back(test.size());
       PlotSeries& ps = prediction_series[kind];
       ps.label = id::ToString(kind);
-      ps.style = "dots";
+      ps.style = "points";
       PlotSeries& rs = residual_series[kind];
       rs.label = id::ToString(kind);
-      rs.style = "dots";
+      rs.style = "points";
       for (const id::RopSample& x : w) {
         const double p = id::PredictRop(fit.model, x);
         ps.x.push_back(x.depth / units::kFoot);
