@@ -249,8 +249,28 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   cost.log_y = *lo > 0 && *hi / *lo > 10.0;
   cost.series.push_back(series);
   const PlotFiles cost_plot = dir.Plot(cost, "cost");
-  summary["plots"] = dir.plot_files();
   if (!cost_plot.files.empty()) report.Heading(2, "Convergence").Image(cost.title, cost_plot);
+  if (!spec.schedule_pipes.empty()) {
+    // The schedule itself: each tuned gain against the pipe count, as a ratio to its start so that
+    // gains of different units and magnitudes share one frame.
+    PlotSpec gs;
+    gs.title = "The gain schedule: each tuned gain over its initial value, against the pipe count";
+    gs.x_label = "pipes";
+    gs.y_label = "tuned / initial [1]";
+    const std::vector<solvers::BoundedParameter>& ps0 = built.problem.parameter_sets.front().parameters;
+    for (size_t i = 0; i < ps0.size(); ++i) {
+      PlotSeries line{ps0[i].name, {}, {}, "linespoints"};
+      for (size_t g = 0; g < result.parameters.size(); ++g) {
+        const double initial = built.problem.parameter_sets[g].parameters[i].initial;
+        line.x.push_back(spec.schedule_pipes[g]);
+        line.y.push_back(initial != 0.0 ? result.parameters[g][i] / initial : NAN);
+      }
+      gs.series.push_back(std::move(line));
+    }
+    const PlotFiles schedule_plot = dir.Plot(gs, "schedule_gains");
+    if (!schedule_plot.files.empty()) report.Heading(2, "Gain schedule").Image(gs.title, schedule_plot);
+  }
+  summary["plots"] = dir.plot_files();
 
   WriteTextFileAtomically(dir.PathFor("tuned.toml"), TunedToml(spec, names, result.parameters));
   WriteJson(summary, dir.PathFor("summary.json"));
