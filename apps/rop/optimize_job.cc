@@ -417,6 +417,19 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   }
   headers.push_back("|Ipopt - SLSQP| / objective");
   report.Heading(2, "Optimum").Table(headers, rows);
+  {
+    // The run as a whole: what a drilling engineer quotes (the cost per foot of a bit run).
+    std::vector<std::vector<std::string>> run_rows;
+    for (size_t k = 0; k < cases.size(); ++k) {
+      const sv::DrillingSolution& sol = solutions[k];
+      run_rows.push_back({cases[k].label, sv::ToString(sol.status),
+                          std::isfinite(sol.cost_per_metre) && sol.cost_per_metre > 0 ? FormatNumber(sol.cost_per_metre * units::kFoot, 5) : "-",
+                          FormatNumber(sol.footage / units::kFoot, 5), FormatNumber(sol.mean_rop / units::kFeetPerHour, 4),
+                          FormatNumber(sol.bit_life / 3600.0, 4)});
+    }
+    report.Heading(2, "The run as a whole")
+        .Table({"problem", "status", "cost per foot [$/ft]", "footage [ft]", "mean ROP [ft/h]", "time [h]"}, run_rows);
+  }
   for (size_t k = 0; k < cases.size(); ++k) {
     if (solutions[k].status != sv::SolverStatus::kConverged) report.Paragraph(cases[k].label + ": " + solutions[k].termination);
   }

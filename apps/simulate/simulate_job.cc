@@ -322,6 +322,21 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   loop_table("Rotational loop: top-drive speed error (5.83)-(5.87)", &CaseResult::has_rotary, &CaseResult::rotary,
              "rad/s");
 
+  // The supervisor's transitions, with their causes: the stations, limits and operator actions a
+  // run went through (the first 60 per case; summary.json has them all).
+  for (const CaseResult& r : results) {
+    if (!r.has_supervision || r.transitions.empty()) continue;
+    std::vector<supervisor::TransitionRecord> by_time = r.transitions;  // each machine lists its own; merge by time
+    std::stable_sort(by_time.begin(), by_time.end(), [](const auto& a, const auto& b) { return a.time_s < b.time_s; });
+    std::vector<std::vector<std::string>> trows;
+    for (size_t k = 0; k < by_time.size() && k < 60; ++k) {
+      const supervisor::TransitionRecord& e = by_time[k];
+      trows.push_back({FormatNumber(e.time_s, 6), e.machine, e.from + " -> " + e.to, e.cause});
+    }
+    report.Heading(2, "Supervisor transitions" + (results.size() > 1 ? " (" + r.label + ")" : "") + ": " +
+                          std::to_string(r.transitions.size()))
+        .Table({"time [s]", "machine", "transition", "cause"}, trows);
+  }
   if (options.plots != PlotFormats::kNone) report.Heading(2, "Plots");
   for (const auto& [title, files] : figures) report.Image(title, files);
   summary["plots"] = dir.plot_files();

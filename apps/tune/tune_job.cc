@@ -184,6 +184,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
 
   // The scheduled problem is the sparse one: time it against the other linear solver on the same
   // problem, from the same start (the table in the README).
+  std::vector<std::vector<std::string>> comparison_rows;
   if (spec.compare_linear_solvers) {
     {
       ProgressPrinter cross("tune " + spec.name, ProgressOptions{options.quiet});
@@ -196,6 +197,10 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
                               : solvers::LinearSolver::kSparseNormalCholesky;
     const solvers::LeastSquaresResult r2 = solvers::SolveLeastSquares(built.problem, other);
     summary["linear_solver_comparison"] = {RunJson(result, o), RunJson(r2, other)};
+    comparison_rows = {{solvers::ToString(o.linear_solver), std::to_string(result.iterations), FormatNumber(result.final_cost, 6),
+                        FormatNumber(result.linear_solver_s, 4), FormatNumber(result.wall_s, 4)},
+                       {solvers::ToString(other.linear_solver), std::to_string(r2.iterations), FormatNumber(r2.final_cost, 6),
+                        FormatNumber(r2.linear_solver_s, 4), FormatNumber(r2.wall_s, 4)}};
   }
 
   ReportBuilder report;
@@ -223,6 +228,10 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
     }
   }
   report.Heading(2, "Parameters").Table({"gain set", "name", "initial", "tuned", "lower", "upper", "scale"}, prow);
+  if (!comparison_rows.empty()) {
+    report.Heading(2, "The same problem with both linear solvers (the schedule's Jacobian is sparse)")
+        .Table({"linear solver", "iterations", "final cost", "linear solves [s]", "wall [s]"}, comparison_rows);
+  }
 
   summary["solver"]["responses_reused_of"] = {reused, 2 * static_cast<int>(runs.size())};
   WriteBeforeAfter(spec, runs, dir, summary, report);

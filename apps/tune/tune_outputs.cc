@@ -123,6 +123,11 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
       .Table({"scenario", "ISE before [(" + unit + ")^2.s]", "ISE after", "IAE before [" + unit + ".s]", "IAE after",
               "RMS effort before [N.m]", "RMS effort after"},
              rows);
+  if (runs.size() > 1) {
+    report.Paragraph("Worst case: the largest ISE after tuning is " + FormatNumber(worst_after, 4) + " (" + unit +
+                     ")^2.s, in scenario " + runs[worst].scenario->name + "; before tuning the largest was " +
+                     FormatNumber(worst_before, 4) + " (" + unit + ")^2.s.");
+  }
 
   // Plots: the first few scenarios and the worst one after tuning.
   std::vector<size_t> plotted;
