@@ -11,6 +11,7 @@
 #include "job/resource_estimate.h"
 #include "job/rig_spec.h"
 #include "rop/stick_slip_map.h"
+#include "rop/wob_rpm_map.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"
 #include "support/output_directory.h"
@@ -361,7 +362,8 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
                                          {"logged_wob", "N", c_logged_wob},
                                          {"logged_rotary_speed", "rad/s", c_logged_speed}});
   PlotFiles schedule_plot;
-  if (!c_depth.empty()) {
+  // Against depth only where there are depths to join (one interval drew two dots).
+  if (c_depth.size() > 1) {
     const auto scaled = [](const std::vector<double>& v, double unit) {
       std::vector<double> out(v.size());
       for (size_t i = 0; i < v.size(); ++i) out[i] = v[i] / unit;
@@ -369,13 +371,13 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     };
     PlotSpec ps{"Optimum WOB and rotary speed against depth", "depth [ft]", "WOB [klb]", "rotary speed [rpm]", {}};
     const std::vector<double> depth_ft = scaled(c_depth, units::kFoot);
-    ps.series.push_back({"optimum WOB", depth_ft, scaled(c_wob, units::kKiloPoundForce), "linespoints"});
-    PlotSeries speed{"optimum rotary speed", depth_ft, scaled(c_speed, units::kRpm), "linespoints", PlotAxis::kY2};
+    ps.series.push_back({"optimum WOB (left axis)", depth_ft, scaled(c_wob, units::kKiloPoundForce), "linespoints"});
+    PlotSeries speed{"optimum rotary speed (right axis)", depth_ft, scaled(c_speed, units::kRpm), "linespoints", PlotAxis::kY2};
     ps.series.push_back(speed);
     if (cases.front().logged) {
-      PlotSeries lw{"logged WOB (median)", depth_ft, scaled(c_logged_wob, units::kKiloPoundForce), "linespoints"};
+      PlotSeries lw{"logged WOB (median, left axis)", depth_ft, scaled(c_logged_wob, units::kKiloPoundForce), "linespoints"};
       lw.dashed = true;
-      PlotSeries ls{"logged rotary speed (median)", depth_ft, scaled(c_logged_speed, units::kRpm), "linespoints", PlotAxis::kY2};
+      PlotSeries ls{"logged rotary speed (median, right axis)", depth_ft, scaled(c_logged_speed, units::kRpm), "linespoints", PlotAxis::kY2};
       ls.dashed = true;
       ps.series.push_back(lw);
       ps.series.push_back(ls);
@@ -434,6 +436,23 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     if (solutions[k].status != sv::SolverStatus::kConverged) report.Paragraph(cases[k].label + ": " + solutions[k].termination);
   }
   report.Image(schedule_plot.image(), schedule_plot);
+  // The WOB-RPM map of the first problems: the optimum among its limits.
+  for (size_t k = 0; k < cases.size() && k < 4; ++k) {
+    const sv::DrillingSolution& sol = solutions[k];
+    if (sol.intervals.empty()) continue;
+    std::optional<std::pair<double, double>> logged;
+    if (cases[k].logged) logged = std::pair{cases[k].logged_wob, cases[k].logged_speed};
+    const PlotSpec map = WobRpmMap("WOB-RPM map of " + cases[k].label + ": " +
+                                       (cases[k].problem.objective == sv::DrillingObjective::kMinCostPerFoot &&
+                                                cases[k].problem.intervals.size() == 1
+                                            ? "cost-per-foot"
+                                            : "ROP") +
+                                       " contours, limits dashed, the optimum marked",
+                                   cases[k].problem, sol.intervals[0].wear_start,
+                                   {sol.intervals[0].wob, sol.intervals[0].rotary_speed}, logged);
+    report.Image(map.title, dir.Plot(map, "map_" + std::to_string(k)));
+  }
+  summary["plots"] = dir.plot_files();
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();

@@ -2,6 +2,7 @@
 # output directory, CSV time series, gnuplot figures, summary.json, report.md, progress and timing.
 # No modelling code. Code includes it as "support/<file>.h".
 add_library(derrick_app_support STATIC
+  contour.cc
   csv_writer.cc
   interrupt_cleanup.cc
   output_directory.cc

@@ -1,0 +1,132 @@
+#include "rop/wob_rpm_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "derrick/model/rop_model.h"
+#include "derrick/units/units.h"
+#include "support/contour.h"
+#include "support/number_format.h"
+
+namespace derrick::app {
+
+PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, double wear,
+                   std::pair<double, double> optimum, std::optional<std::pair<double, double>> logged) {
+  const solvers::DrillingInterval& iv = p.intervals.front();
+  const solvers::DrillingLimits& l = p.limits;
+  const double d_in = iv.conditions.bit_diameter / units::kInch;
+  // The box the optimiser searches, W above the bit's threshold (where f5 of (3.37) is defined).
+  const double w_lo = std::max(l.min_wob, (p.normals.threshold_klb_in + 1e-3) * d_in * units::kKiloPoundForce);
+  const double w_hi = l.max_wob, n_lo = std::max(l.min_rotary_speed, 0.02 * l.max_rotary_speed), n_hi = l.max_rotary_speed;
+  constexpr int kCells = 80;
+  // The view reaches 4 % beyond the box, so that an optimum on its edge shows (W stays above the
+  // threshold, N above zero).
+  const double threshold = (p.normals.threshold_klb_in + 1e-3) * d_in * units::kKiloPoundForce;
+  const double v_w_lo = std::max(threshold, w_lo - 0.04 * (w_hi - w_lo)), v_w_hi = w_hi + 0.04 * (w_hi - w_lo);
+  const double v_n_lo = std::max(0.01 * n_hi, n_lo - 0.04 * (n_hi - n_lo)), v_n_hi = n_hi + 0.04 * (n_hi - n_lo);
+  std::vector<double> w(kCells + 1), n(kCells + 1), w_klb(kCells + 1), n_rpm(kCells + 1);
+  for (int i = 0; i <= kCells; ++i) {
+    w[i] = v_w_lo + (v_w_hi - v_w_lo) * i / kCells, n[i] = v_n_lo + (v_n_hi - v_n_lo) * i / kCells;
+    w_klb[i] = w[i] / units::kKiloPoundForce, n_rpm[i] = n[i] / units::kRpm;
+  }
+  std::vector<std::vector<double>> rop(kCells + 1, std::vector<double>(kCells + 1)), torque = rop, power = rop, cost = rop;
+  // A bit run at minimum cost per foot is read off cost contours (its optimum trades ROP for wear).
+  const bool bit_run = p.objective == solvers::DrillingObjective::kMinCostPerFoot && p.intervals.size() == 1;
+  const double rb = 0.5 * iv.conditions.bit_diameter;
+  for (int i = 0; i <= kCells; ++i) {
+    for (int j = 0; j <= kCells; ++j) {
+      model::BitConditions<double> x = iv.conditions;
+      x.wob = w[i], x.rotary_speed = n[j], x.tooth_wear = wear;
+      const double r = model::BourgoyneYoungRop(iv.coefficients, p.normals, x);
+      rop[i][j] = r / units::kFeetPerHour;
+      // The optimiser's own limit functions (solvers/src/drilling_formulation.h).
+      torque[i][j] = std::numbers::pi * rb * rb * iv.rock_stiffness * r / n[j] + l.string_damping * n[j];
+      power[i][j] = (l.hook_load - w[i]) * r;
+      // The wear rate has a pole at (W/d)max: the bit run is defined below it only.
+      const double w_pole = 0.999 * p.wear.max_wob_per_diameter * d_in * units::kKiloPoundForce;
+      if (bit_run && w[i] < w_pole) {
+        const double per_metre = model::CostPerMetre(p.costs, model::BitRunAt(iv.coefficients, p.normals, p.wear, x));
+        cost[i][j] = std::isfinite(per_metre) && per_metre > 0 ? per_metre * units::kFoot : NAN;
+      } else {
+        cost[i][j] = NAN;
+      }
+    }
+  }
+  PlotSpec ps;
+  ps.title = title;
+  ps.x_label = "WOB [klb]";
+  ps.y_label = "rotary speed [rpm]";
+  if (bit_run) {
+    // Cost per foot climbs steeply towards the wear limit: levels up to three times the optimum's.
+    double best = INFINITY;  // inside the box
+    for (int i = 0; i <= kCells; ++i) {
+      for (int j = 0; j <= kCells; ++j) {
+        if (w[i] >= w_lo && w[i] <= w_hi && n[j] >= n_lo && n[j] <= n_hi && std::isfinite(cost[i][j])) {
+          best = std::min(best, cost[i][j]);
+        }
+      }
+    }
+    std::vector<std::vector<double>> clipped = cost;
+    for (auto& row : clipped) {
+      for (double& v : row) v = std::isfinite(v) ? std::min(v, 3.0 * best) : v;
+    }
+    for (double level : RoundLevels(clipped, 7)) {
+      PlotSeries c = ContourLine(w_klb, n_rpm, cost, level, "cost " + FormatNumber(level, 4) + " $/ft");
+      if (!c.x.empty()) ps.series.push_back(std::move(c));
+    }
+  } else {
+    for (double level : RoundLevels(rop, 7)) {
+      PlotSeries c = ContourLine(w_klb, n_rpm, rop, level, "ROP " + FormatNumber(level, 4) + " ft/h");
+      if (!c.x.empty()) ps.series.push_back(std::move(c));
+    }
+  }
+  auto limit = [&](PlotSeries s) {
+    if (s.x.empty()) return;
+    s.dashed = true;
+    ps.series.push_back(std::move(s));
+  };
+  {
+    // The box of WOB and rotary-speed limits.
+    const double a = w_lo / units::kKiloPoundForce, b = w_hi / units::kKiloPoundForce;
+    const double c = n_lo / units::kRpm, d = n_hi / units::kRpm;
+    limit({"WOB and rotary-speed limits", {a, b, b, a, a}, {c, c, d, d, c}});
+  }
+  if (l.max_torque > 0.0 && iv.rock_stiffness > 0.0) {
+    limit(ContourLine(w_klb, n_rpm, torque, l.max_torque,
+                      "top-drive torque limit " + FormatNumber(l.max_torque, 4) + " N.m (feasible below-left)"));
+  }
+  if (l.max_drawworks_power > 0.0) {
+    limit(ContourLine(w_klb, n_rpm, power, l.max_drawworks_power,
+                      "drawworks power limit " + FormatNumber(l.max_drawworks_power, 4) + " W"));
+  }
+  if (!l.stick_slip_wob.empty()) {
+    // N = Nmin(W), linear between the points and held beyond them, as the optimiser reads it.
+    PlotSeries s{"stick-slip boundary (the string stick-slips below it)", {}, {}};
+    for (int i = 0; i <= kCells; ++i) {
+      const std::vector<double>& xs = l.stick_slip_wob;
+      const std::vector<double>& ys = l.stick_slip_min_speed;
+      double v = ys.front();
+      if (w[i] >= xs.back()) {
+        v = ys.back();
+      } else {
+        for (size_t k = 1; k < xs.size(); ++k) {
+          if (w[i] <= xs[k]) {
+            v = w[i] <= xs[k - 1] ? ys[k - 1] : ys[k - 1] + (w[i] - xs[k - 1]) * (ys[k] - ys[k - 1]) / (xs[k] - xs[k - 1]);
+            break;
+          }
+        }
+      }
+      s.x.push_back(w_klb[i]), s.y.push_back(v / units::kRpm);
+    }
+    limit(std::move(s));
+  }
+  ps.series.push_back({"optimum", {optimum.first / units::kKiloPoundForce}, {optimum.second / units::kRpm}, "points"});
+  if (logged) {
+    ps.series.push_back({"logged (median)", {logged->first / units::kKiloPoundForce}, {logged->second / units::kRpm}, "points"});
+  }
+  return ps;
+}
+
+}  // namespace derrick::app
