@@ -153,8 +153,30 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
     if (p.overlay_cases) {
       if (results.size() < 2) continue;
       PlotSpec ps{p.title, "time [s]", p.signals[0] + " [" + unit_label + "]", "", {}};
+      // The reference every case follows, where the signal has one (the cases share it).
+      const std::string reference = p.signals[0] + "_reference";
+      if (first.Find(reference) >= 0) ps.series.push_back(SeriesOf(first, reference, p.unit, reference));
       for (const CaseResult& r : results) ps.series.push_back(SeriesOf(r.log, p.signals[0], p.unit, r.label));
       render(p.file, ps);
+      // Small multiples: one case that swings wide sets the overlay's scale and hides the others,
+      // so each case also gets its own figure with its reference and its error.
+      if (results.size() >= 3) {
+        for (const CaseResult& r : results) {
+          PlotSpec one{p.title + " (" + r.label + ")", "time [s]", "[" + unit_label + "]", "", {}};
+          if (r.log.Find(reference) >= 0) one.series.push_back(SeriesOf(r.log, reference, p.unit, reference));
+          one.series.push_back(SeriesOf(r.log, p.signals[0], p.unit, p.signals[0]));
+          if (r.log.Find(reference) >= 0) {
+            PlotSeries error = SeriesOf(r.log, reference, p.unit, "error " + reference + " - " + p.signals[0] + " (right axis)");
+            const PlotSeries y = SeriesOf(r.log, p.signals[0], p.unit, "");
+            for (size_t k = 0; k < error.y.size(); ++k) error.y[k] -= y.y[k];
+            error.axis = PlotAxis::kY2;
+            error.dashed = false;
+            one.y2_label = "error [" + unit_label + "]";
+            one.series.push_back(std::move(error));
+          }
+          render(p.file + r.file_suffix, one);
+        }
+      }
       continue;
     }
     for (const CaseResult& r : results) {
