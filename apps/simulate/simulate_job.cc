@@ -23,6 +23,7 @@
 #include "support/csv_writer.h"
 #include "support/number_format.h"
 #include "support/output_directory.h"
+#include "derrick/supervisor/travel_stations.h"
 #include "support/plot.h"
 #include "support/progress.h"
 #include "support/report.h"
@@ -198,6 +199,26 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
         error.dashed = false;
         ps.y2_label = "error [" + unit_label + "]";
         ps.series.push_back(std::move(error));
+      }
+      // The travel stations as lines on a hook-position figure: where TTS and TTL stop the hook.
+      if (spec.supervision.enabled && spec.supervision.stations != "none" &&
+          std::find(p.signals.begin(), p.signals.end(), "hook_position") != p.signals.end() && !r.log.time().empty()) {
+        const supervisor::TravelStationsParams st = spec.supervision.stations == "prototype"
+                                                        ? supervisor::PrototypeTravelStations()
+                                                        : supervisor::FieldTravelStations();
+        const double t0 = r.log.time().front(), t1 = r.log.time().back();
+        // Only the stations near the hook's travel: a far one would squash the figure's scale.
+        const std::vector<double>& x = r.log.Column("hook_position");
+        const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+        const double margin = std::max(0.3, 2.0 * (*hi - *lo));
+        for (const auto& [name, at] : std::vector<std::pair<std::string, double>>{
+                 {"TTL", st.ttl}, {"TTS", st.tts}, {"DTS", st.dts}, {"DTL", st.dtl}}) {
+          if (at < *lo - margin || at > *hi + margin) continue;
+          const double v = p.unit.empty() ? at : units::FromSi(at, p.unit);
+          PlotSeries line{name + " (station)", {t0, t1}, {v, v}};
+          line.dashed = true;
+          ps.series.push_back(line);
+        }
       }
       render(p.file + r.file_suffix, ps);
     }
