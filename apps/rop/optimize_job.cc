@@ -361,7 +361,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
                                          {"time", "s", c_time},
                                          {"logged_wob", "N", c_logged_wob},
                                          {"logged_rotary_speed", "rad/s", c_logged_speed}});
-  PlotFiles schedule_plot;
+  PlotFiles schedule_plot, schedule_speed_plot;
   // Against depth only where there are depths to join (one interval drew two dots).
   if (c_depth.size() > 1) {
     const auto scaled = [](const std::vector<double>& v, double unit) {
@@ -369,20 +369,30 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       for (size_t i = 0; i < v.size(); ++i) out[i] = v[i] / unit;
       return out;
     };
-    PlotSpec ps{"Optimum WOB and rotary speed against depth", "depth [ft]", "WOB [klb]", "rotary speed [rpm]", {}};
+    // WOB and rotary speed in two frames (they shared two axes with no cue, and an optimum on a
+    // bound sat on the frame), each with its limits drawn and the logged medians beside it.
     const std::vector<double> depth_ft = scaled(c_depth, units::kFoot);
-    ps.series.push_back({"optimum WOB (left axis)", depth_ft, scaled(c_wob, units::kKiloPoundForce), "linespoints"});
-    PlotSeries speed{"optimum rotary speed (right axis)", depth_ft, scaled(c_speed, units::kRpm), "linespoints", PlotAxis::kY2};
-    ps.series.push_back(speed);
-    if (cases.front().logged) {
-      PlotSeries lw{"logged WOB (median, left axis)", depth_ft, scaled(c_logged_wob, units::kKiloPoundForce), "linespoints"};
-      lw.dashed = true;
-      PlotSeries ls{"logged rotary speed (median, right axis)", depth_ft, scaled(c_logged_speed, units::kRpm), "linespoints", PlotAxis::kY2};
-      ls.dashed = true;
-      ps.series.push_back(lw);
-      ps.series.push_back(ls);
-    }
-    schedule_plot = dir.Plot(ps, "schedule");
+    const sv::DrillingLimits& lim = cases.front().problem.limits;
+    auto frame = [&](const std::string& what, const std::string& unit_label, const std::vector<double>& optimum,
+                     const std::vector<double>& logged, double lo, double hi, double unit, const std::string& file) {
+      PlotSpec ps{"Optimum " + what + " against depth, within the limits", "depth [ft]", what + " [" + unit_label + "]", "", {}};
+      ps.series.push_back({"optimum " + what, depth_ft, scaled(optimum, unit), "linespoints"});
+      if (cases.front().logged) {
+        PlotSeries lg{"logged " + what + " (median)", depth_ft, scaled(logged, unit), "linespoints"};
+        lg.dashed = true;
+        ps.series.push_back(lg);
+      }
+      for (const auto& [label, v] : {std::pair{"lower limit", lo}, std::pair{"upper limit", hi}}) {
+        if (!(v > 0.0) || !std::isfinite(v)) continue;
+        PlotSeries bound{std::string(label), {depth_ft.front(), depth_ft.back()}, {v / unit, v / unit}};
+        bound.dashed = true;
+        ps.series.push_back(bound);
+      }
+      return dir.Plot(ps, file);
+    };
+    schedule_plot = frame("WOB", "klb", c_wob, c_logged_wob, lim.min_wob, lim.max_wob, units::kKiloPoundForce, "schedule_wob");
+    schedule_speed_plot = frame("rotary speed", "rpm", c_speed, c_logged_speed, lim.min_rotary_speed, lim.max_rotary_speed,
+                                units::kRpm, "schedule_rotary_speed");
   }
   nlohmann::json summary = NewJobSummary(name, "optimize", job);
   summary["resources"] = ResourceJson(settings.estimate, settings.limits);
@@ -436,6 +446,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     if (solutions[k].status != sv::SolverStatus::kConverged) report.Paragraph(cases[k].label + ": " + solutions[k].termination);
   }
   report.Image(schedule_plot.image(), schedule_plot);
+  report.Image(schedule_speed_plot.image(), schedule_speed_plot);
   // The WOB-RPM map of the first problems: the optimum among its limits.
   for (size_t k = 0; k < cases.size() && k < 4; ++k) {
     const sv::DrillingSolution& sol = solutions[k];
