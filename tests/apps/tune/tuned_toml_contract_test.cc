@@ -156,6 +156,22 @@ vertical_disturbance = { type = "sine", amplitude = 2.0e4, frequency = 1.0 }
     CHECK(tuned["scenarios"][g]["pipes"].get<double>() == points[g]);
     CHECK(sim["cases"][0]["hoist_loop"]["ise"].get<double>() == Approx(tune_ise).epsilon(1e-12).margin(0));
   }
+  // The same schedule read from the tune's output by [controller] from = ..., without pasting.
+  {
+    const std::string job = "name = \"scheduled_from\"\n" + FieldRig(100) + Clock(0.2) + R"([plant]
+type = "hoist"
+initial_hook_position = "-50 ft"
+[scenario]
+hook_speed_reference = { type = "table", time = [0.0, 0.05, 0.15], value = [0, 0, -40.5], unit = "ft/min" }
+vertical_disturbance = { type = "sine", amplitude = 2.0e4, frequency = 1.0 }
+[controller]
+from = ")" + (o.out_dir / "tuned.toml").string() + "\"\n";
+    nlohmann::json sim;
+    REQUIRE(RunSimulateJob(JobFile::Parse(job, tmp.path() / "from.toml"), QuietInto(tmp.path() / "simulate_from"), &sim) ==
+            kExitOk);
+    CHECK(sim["cases"][0]["hoist_loop"]["ise"].get<double>() ==
+          Approx(tuned["scenarios"][1]["after"]["ise_(m/s)^2.s"].get<double>()).epsilon(1e-12).margin(0));
+  }
   // Between the points the gains are interpolated linearly (75 pipes: halfway from 50 to 100);
   // outside them the schedule says where it ends.
   const SimulateSpec between = ReadSimulateSpec(job_at(75).root());
