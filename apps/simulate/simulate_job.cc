@@ -101,6 +101,23 @@ PlotSeries SeriesOf(const sim::SignalLog& log, const std::string& signal, const 
   return ps;
 }
 
+// The reference a logged speed follows: the drawworks loop's for the hook speed, the top drive's
+// for the top-drive speed (its channel is rotary_speed_reference), else <signal>_reference.
+std::string ReferenceOf(const std::string& signal) {
+  if (signal == "top_drive_speed") return "rotary_speed_reference";
+  return signal + "_reference";
+}
+
+// The measured signal a reference channel is followed by (ReferenceOf's inverse), or "".
+std::string MeasuredOf(const std::string& reference) {
+  if (reference == "rotary_speed_reference") return "top_drive_speed";
+  const std::string suffix = "_reference";
+  if (reference.size() <= suffix.size() || reference.compare(reference.size() - suffix.size(), suffix.size(), suffix) != 0) {
+    return "";
+  }
+  return reference.substr(0, reference.size() - suffix.size());
+}
+
 }  // namespace
 
 
@@ -155,7 +172,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
       if (results.size() < 2) continue;
       PlotSpec ps{p.title, "time [s]", p.signals[0] + " [" + unit_label + "]", "", {}};
       // The reference every case follows, where the signal has one (the cases share it).
-      const std::string reference = p.signals[0] + "_reference";
+      const std::string reference = ReferenceOf(p.signals[0]);
       if (first.Find(reference) >= 0) ps.series.push_back(SeriesOf(first, reference, p.unit, reference));
       for (const CaseResult& r : results) ps.series.push_back(SeriesOf(r.log, p.signals[0], p.unit, r.label));
       render(p.file, ps);
@@ -173,7 +190,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
             error.axis = PlotAxis::kY2;
             error.dashed = false;
             one.y2_label = "error [" + unit_label + "]";
-            one.series.push_back(std::move(error));
+            one.series.insert(one.series.begin(), std::move(error));  // drawn first: underneath the response
           }
           render(p.file + r.file_suffix, one);
         }
@@ -188,9 +205,8 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
         ps.series.push_back(SeriesOf(r.log, sig, p.unit, sig));
         // A reference is dashed, and where its measured signal is plotted too, the tracking error
         // goes on the right axis: at the scale of the response the two lines cover each other.
-        const std::string suffix = "_reference";
-        if (sig.size() <= suffix.size() || sig.compare(sig.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
-        const std::string measured = sig.substr(0, sig.size() - suffix.size());
+        const std::string measured = MeasuredOf(sig);
+        if (measured.empty()) continue;
         if (std::find(p.signals.begin(), p.signals.end(), measured) == p.signals.end() || r.log.Find(measured) < 0) continue;
         PlotSeries error = SeriesOf(r.log, sig, p.unit, "error " + sig + " - " + measured + " (right axis)");
         const PlotSeries y = SeriesOf(r.log, measured, p.unit, "");
@@ -198,7 +214,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
         error.axis = PlotAxis::kY2;
         error.dashed = false;
         ps.y2_label = "error [" + unit_label + "]";
-        ps.series.push_back(std::move(error));
+        ps.series.insert(ps.series.begin(), std::move(error));  // drawn first: underneath the response
       }
       // The travel stations as lines on a hook-position figure: where TTS and TTL stop the hook.
       if (spec.supervision.enabled && spec.supervision.stations != "none" &&
