@@ -103,7 +103,7 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
   }
   if (!l.stick_slip_wob.empty()) {
     // N = Nmin(W), linear between the points and held beyond them, as the optimiser reads it.
-    PlotSeries s{"stick-slip boundary (the string stick-slips below it)", {}, {}};
+    PlotSeries s{"stick-slip boundary", {}, {}};
     for (int i = 0; i <= kCells; ++i) {
       const std::vector<double>& xs = l.stick_slip_wob;
       const std::vector<double>& ys = l.stick_slip_min_speed;
@@ -120,6 +120,10 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
       }
       s.x.push_back(w_klb[i]), s.y.push_back(v / units::kRpm);
     }
+    // The region below it shaded: where the string stick-slips.
+    PlotSeries region{"stick-slip region", s.x, s.y, "filledcurves"};
+    ps.series.insert(ps.series.begin(), std::move(region));
+    s.label = "stick-slip boundary";
     limit(std::move(s));
   }
   ps.series.push_back({"optimum", {optimum.first / units::kKiloPoundForce}, {optimum.second / units::kRpm}, "points"});

@@ -29,7 +29,8 @@ namespace derrick::app {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr std::array<std::string_view, 6> kStyles = {"lines", "steps", "points", "linespoints", "impulses", "dots"};
+constexpr std::array<std::string_view, 7> kStyles = {"lines", "steps", "points", "linespoints", "impulses", "dots",
+                                                     "filledcurves"};
 
 // A colour-blind-friendly cycle (Matplotlib's "tab10") instead of gnuplot's default, whose fifth
 // colour is a yellow that is unreadable on white.
@@ -80,7 +81,9 @@ std::string PlotCommand(const PlotSpec& spec) {
     const PlotSeries& s = spec.series[i];
     const std::string style = (spec.steps && s.style == "lines") ? "steps" : s.style;
     if (i > 0) command += ", \\\n     ";
-    command += "$D" + std::to_string(i) + " using 1:2 with " + style + " lt " + std::to_string(i % kColours.size() + 1);
+    // A region: filled down to the bottom of the frame, translucent, so that what lies in it shows.
+    const std::string drawn = style == "filledcurves" ? "filledcurves x1 fs transparent solid 0.15 noborder" : style;
+    command += "$D" + std::to_string(i) + " using 1:2 with " + drawn + " lt " + std::to_string(i % kColours.size() + 1);
     if (s.dashed) command += " dt 2";
     if (style == "points" || style == "linespoints") command += " pt 7 ps 0.6";
     command += s.axis == PlotAxis::kY2 ? " axes x1y2" : " axes x1y1";

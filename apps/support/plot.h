@@ -18,7 +18,8 @@ struct PlotSeries {
   std::string label;             ///< Legend entry; empty = not in the legend.
   std::vector<double> x, y;
   /// A gnuplot plotting style, one of: "lines", "steps" (zero-order hold: a sampled command),
-  /// "points", "linespoints", "impulses", "dots". Anything else is std::invalid_argument, because
+  /// "points", "linespoints", "impulses", "dots", "filledcurves" (the region below the curve,
+  /// translucent: a shaded area such as an unsafe region). Anything else is std::invalid_argument, because
   /// the style is pasted into the gnuplot script.
   std::string style = "lines";
   PlotAxis axis = PlotAxis::kY1;
