@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "apps/docs/doc_text.h"
 #include "apps/support/temp_dir.h"
 #include "job/job_table.h"
 #include "job/run_options.h"
@@ -20,26 +21,6 @@ namespace derrick::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-// 3 significant digits as the docs write them: 1.63e-5 (no leading zeros in the exponent).
-std::string Sci(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2e", x);
-  std::string t(buf);
-  const size_t e = t.find('e');
-  std::string mant = t.substr(0, e), exp = t.substr(e + 1);
-  const bool negative = exp[0] == '-';
-  exp = exp.substr(1);
-  while (exp.size() > 1 && exp[0] == '0') exp.erase(exp.begin());
-  return mant + "e" + (negative ? "-" : "") + exp;
-}
-
-std::string Read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST_CASE("docs/controllers.md quotes the ESO-order ISEs that examples/adrc_observer_orders.toml gives (Tables 9.4-9.5)",
           "[docs][app]") {
@@ -51,13 +32,13 @@ TEST_CASE("docs/controllers.md quotes the ESO-order ISEs that examples/adrc_obse
   nlohmann::json s;
   const fs::path root(DERRICK_SOURCE_DIR);
   REQUIRE(RunSimulateJob(JobFile::Load(root / "examples" / "adrc_observer_orders.toml"), o, &s) == kExitOk);
-  const std::string doc = Read(root / "docs" / "controllers.md");
+  const std::string doc = testing::RepositoryText("docs/controllers.md");
   const nlohmann::json& cases = s["cases"];
   REQUIRE(cases.size() == 3);  // ESO orders 2, 3, 4
   const char* names[] = {"2nd", "3rd", "4th"};
   for (int i = 0; i < 3; ++i) {
     for (const char* loop : {"hoist_loop", "rotary_loop"}) {
-      const std::string quoted = std::string(names[i]) + " " + Sci(cases[i][loop]["ise"].get<double>());
+      const std::string quoted = std::string(names[i]) + " " + testing::DocNumber(cases[i][loop]["ise"].get<double>());
       INFO(quoted);
       CHECK(doc.find(quoted) != std::string::npos);
     }

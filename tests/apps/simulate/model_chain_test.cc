@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include "apps/docs/doc_text.h"
 #include "apps/support/temp_dir.h"
 #include "derrick/input_error.h"
 #include "identify/identify_job.h"
@@ -73,6 +74,14 @@ TEST_CASE("the chapter-10 chain: identify, tune on the identified model with the
   CHECK(std::isfinite(on_rig));
   CHECK(on_rig != on_model);
   CHECK(on_rig < 10.0 * on_model);
+  // The README and docs/tuning.md quote these numbers.
+  for (const char* doc : {"README.md", "docs/tuning.md"}) {
+    const std::string text = testing::RepositoryText(doc);
+    for (double v : {sc["before"]["ise_(m/s)^2.s"].get<double>(), on_model, on_rig}) {
+      INFO(doc << ": " << testing::DocNumber(v));
+      CHECK(text.find(testing::DocNumber(v)) != std::string::npos);
+    }
+  }
 
   JobFile sim = JobFile::Load(examples / "simulate_prototype_on_identified.toml");
   sim.Override("plant.model_file=" + models);
