@@ -13,9 +13,11 @@
 
 #include "apps/docs/doc_text.h"
 #include "apps/support/temp_dir.h"
+#include "job/headline.h"
 #include "job/job_table.h"
 #include "job/run_options.h"
 #include "simulate/simulate_job.h"
+#include "tune/tune_job.h"
 
 namespace derrick::app {
 namespace {
@@ -48,6 +50,36 @@ TEST_CASE("docs/controllers.md quotes the ESO-order ISEs that examples/adrc_obse
   CHECK(cases[1]["rotary_loop"]["ise"] < cases[0]["rotary_loop"]["ise"]);
   CHECK(cases[1]["hoist_loop"]["ise"] <= cases[2]["hoist_loop"]["ise"]);
   CHECK(cases[2]["hoist_loop"]["ise"] <= cases[0]["hoist_loop"]["ise"]);
+}
+
+}  // namespace
+}  // namespace derrick::app
+
+namespace derrick::app {
+namespace {
+
+// The README shows the demo's terminal output verbatim: every line of the tune headline but the
+// one with the solver's wall time must be there as the demo prints it.
+TEST_CASE("README.md's demo output is what the demo's tune job prints", "[docs][app]") {
+  testing::TempDir tmp;
+  RunOptions o;
+  o.quiet = true;
+  o.plots = PlotFormats::kNone;
+  o.out_dir = tmp.path() / "demo";
+  nlohmann::json s;
+  const std::filesystem::path job = std::filesystem::path(DERRICK_SOURCE_DIR) / "examples" / "tune_vertical_cpid.toml";
+  REQUIRE(RunTuneJob(JobFile::Load(job), o, &s) == kExitOk);
+  const std::string readme = testing::RepositoryText("README.md");
+  std::istringstream lines(TuneHeadline(s));
+  std::string line;
+  int checked = 0;
+  while (std::getline(lines, line)) {
+    if (line.find(" s (") != std::string::npos) continue;  // "converged after 3 iterations in 0.15 s (...)": a timing
+    INFO(line);
+    CHECK(readme.find(line + "\n") != std::string::npos);
+    ++checked;
+  }
+  CHECK(checked >= 14);  // the cost line, 8 gains with their header, 5 metrics with theirs
 }
 
 }  // namespace
