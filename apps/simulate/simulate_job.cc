@@ -173,7 +173,12 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
       PlotSpec ps{p.title, "time [s]", p.signals[0] + " [" + unit_label + "]", "", {}};
       // The reference every case follows, where the signal has one (the cases share it).
       const std::string reference = ReferenceOf(p.signals[0]);
-      if (first.Find(reference) >= 0) ps.series.push_back(SeriesOf(first, reference, p.unit, reference));
+      // Only where it is the same in every case: a supervisor's shaped reference differs per case.
+      bool shared = first.Find(reference) >= 0;
+      for (const CaseResult& r : results) {
+        shared = shared && r.log.Find(reference) >= 0 && r.log.Column(reference) == first.Column(reference);
+      }
+      if (shared) ps.series.push_back(SeriesOf(first, reference, p.unit, reference));
       for (const CaseResult& r : results) ps.series.push_back(SeriesOf(r.log, p.signals[0], p.unit, r.label));
       render(p.file, ps);
       // Small multiples: one case that swings wide sets the overlay's scale and hides the others,
