@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "derrick/identification/validation.h"
+#include "derrick/model/linear_speed_plant.h"
 #include "derrick/input_error.h"
 #include "job/json_field_reader.h"
 
@@ -214,6 +215,7 @@ ContinuousTransferFunction ReadSpeedModel(const std::filesystem::path& path, con
   }
   tf.input = entry.input;
   tf.output = entry.output;
+  model::LinearSpeedPlant<double>(tf.numerator, tf.denominator, where);  // the loop's plant takes it (strictly proper, finite)
   return tf;
 }
 

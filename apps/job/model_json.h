@@ -64,7 +64,7 @@ struct ContinuousTransferFunction {
 };
 
 /// Model `name` of the file as the plant of the vertical loop: an OE model from a torque (N.m) to a
-/// speed (m/s), with a continuous form and no dead time. InputError naming the file and the model
+/// speed (m/s), with a continuous form that model::LinearSpeedPlant takes (strictly proper) and no dead time. InputError naming the file and the model
 /// otherwise (a HW or WH model, another unit, a conversion identify could not make).
 ContinuousTransferFunction ReadSpeedModel(const std::filesystem::path& path, const std::string& name);
 

@@ -142,7 +142,6 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
       s.identified_numerator = tf.numerator;
       s.identified_denominator = tf.denominator;
       s.identified_name = file.string() + ", model '" + s.identified_name + "'";
-      model::LinearSpeedPlant<double>(tf.numerator, tf.denominator, s.identified_name);  // checks the form
     } catch (const InputError& e) {
       plant.Fail("model_file", e.what());
     }

@@ -41,7 +41,8 @@ struct SweepCase {
   std::vector<std::string> values;  ///< per swept key
   int exit_code = 0;
   std::string error;
-  json collected = json::object();
+  json collected = json::object();           ///< per collect path: the case's value, or null
+  std::map<std::string, std::string> units;  ///< per collect path, where the summary states it
 };
 
 // The swept keys of a grid or list table: its leaves, a nested table giving a dotted key.
@@ -219,12 +220,8 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
       for (const std::string& path : collect) {
         const json* v = At(s, path);
         c.collected[path] = v ? *v : json();
-      }
-      if (c.collected.size() > 0 && !s.is_null()) {
-        for (const std::string& path : collect) {
-          const std::string unit = UnitAt(s, path);
-          if (!unit.empty()) c.collected["units"][path] = unit;
-        }
+        const std::string unit = UnitAt(s, path);
+        if (!unit.empty()) c.units[path] = unit;
       }
       std::error_code ec;
       fs::remove_all(o.out_dir, ec);
@@ -249,11 +246,7 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
   }
 
   std::map<std::string, std::string> units;
-  for (const SweepCase& c : cases) {
-    if (c.collected.contains("units")) {
-      for (const auto& [k, v] : c.collected["units"].items()) units[k] = v.get<std::string>();
-    }
-  }
+  for (const SweepCase& c : cases) units.insert(c.units.begin(), c.units.end());
   auto header_of = [&](const std::string& path) {
     return path + (units.count(path) ? " [" + units[path] + "]" : "");
   };

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <vector>
 
 #include "derrick/model/rop_model.h"
@@ -34,16 +33,15 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
   std::vector<std::vector<double>> rop(kCells + 1, std::vector<double>(kCells + 1)), torque = rop, power = rop, cost = rop;
   // A bit run at minimum cost per foot is read off cost contours (its optimum trades ROP for wear).
   const bool bit_run = p.objective == solvers::DrillingObjective::kMinCostPerFoot && p.intervals.size() == 1;
-  const double rb = 0.5 * iv.conditions.bit_diameter;
   for (int i = 0; i <= kCells; ++i) {
     for (int j = 0; j <= kCells; ++j) {
       model::BitConditions<double> x = iv.conditions;
       x.wob = w[i], x.rotary_speed = n[j], x.tooth_wear = wear;
       const double r = model::BourgoyneYoungRop(iv.coefficients, p.normals, x);
       rop[i][j] = r / units::kFeetPerHour;
-      // The optimiser's own limit functions (solvers/src/drilling_formulation.h).
-      torque[i][j] = std::numbers::pi * rb * rb * iv.rock_stiffness * r / n[j] + l.string_damping * n[j];
-      power[i][j] = (l.hook_load - w[i]) * r;
+      // The optimiser's own limit functions.
+      torque[i][j] = solvers::TopDriveTorque(iv, l, r, n[j]);
+      power[i][j] = solvers::DrawworksPower(l, w[i], r);
       // The wear rate has a pole at (W/d)max: the bit run is defined below it only.
       const double w_pole = 0.999 * p.wear.max_wob_per_diameter * d_in * units::kKiloPoundForce;
       if (bit_run && w[i] < w_pole) {
@@ -102,28 +100,15 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
                       "drawworks power limit " + FormatNumber(l.max_drawworks_power, 4) + " W"));
   }
   if (!l.stick_slip_wob.empty()) {
-    // N = Nmin(W), linear between the points and held beyond them, as the optimiser reads it.
+    // N = Nmin(W), as the optimiser reads it.
     PlotSeries s{"stick-slip boundary", {}, {}};
     for (int i = 0; i <= kCells; ++i) {
-      const std::vector<double>& xs = l.stick_slip_wob;
-      const std::vector<double>& ys = l.stick_slip_min_speed;
-      double v = ys.front();
-      if (w[i] >= xs.back()) {
-        v = ys.back();
-      } else {
-        for (size_t k = 1; k < xs.size(); ++k) {
-          if (w[i] <= xs[k]) {
-            v = w[i] <= xs[k - 1] ? ys[k - 1] : ys[k - 1] + (w[i] - xs[k - 1]) * (ys[k] - ys[k - 1]) / (xs[k] - xs[k - 1]);
-            break;
-          }
-        }
-      }
-      s.x.push_back(w_klb[i]), s.y.push_back(v / units::kRpm);
+      s.x.push_back(w_klb[i]);
+      s.y.push_back(solvers::StickSlipMinSpeed(l, w[i]) / units::kRpm);
     }
     // The region below it shaded: where the string stick-slips.
     PlotSeries region{"stick-slip region", s.x, s.y, "filledcurves"};
     ps.series.insert(ps.series.begin(), std::move(region));
-    s.label = "stick-slip boundary";
     limit(std::move(s));
   }
   ps.series.push_back({"optimum", {optimum.first / units::kKiloPoundForce}, {optimum.second / units::kRpm}, "points"});

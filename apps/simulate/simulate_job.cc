@@ -101,6 +101,19 @@ PlotSeries SeriesOf(const sim::SignalLog& log, const std::string& signal, const 
   return ps;
 }
 
+// reference − measured on the right axis, drawn first so that it lies underneath the response it
+// explains: at the scale of the response a reference and its signal cover each other.
+void AddTrackingError(const sim::SignalLog& log, const std::string& reference, const std::string& measured,
+                      const std::string& unit, const std::string& unit_label, PlotSpec& ps) {
+  PlotSeries error = SeriesOf(log, reference, unit, "error " + reference + " - " + measured + " (right axis)");
+  const PlotSeries y = SeriesOf(log, measured, unit, "");
+  for (size_t k = 0; k < error.y.size(); ++k) error.y[k] -= y.y[k];
+  error.axis = PlotAxis::kY2;
+  error.dashed = false;
+  ps.y2_label = "error [" + unit_label + "]";
+  ps.series.insert(ps.series.begin(), std::move(error));
+}
+
 // The reference a logged speed follows: the drawworks loop's for the hook speed, the top drive's
 // for the top-drive speed (its channel is rotary_speed_reference), else <signal>_reference.
 std::string ReferenceOf(const std::string& signal) {
@@ -188,15 +201,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
           PlotSpec one{p.title + " (" + r.label + ")", "time [s]", "[" + unit_label + "]", "", {}};
           if (r.log.Find(reference) >= 0) one.series.push_back(SeriesOf(r.log, reference, p.unit, reference));
           one.series.push_back(SeriesOf(r.log, p.signals[0], p.unit, p.signals[0]));
-          if (r.log.Find(reference) >= 0) {
-            PlotSeries error = SeriesOf(r.log, reference, p.unit, "error " + reference + " - " + p.signals[0] + " (right axis)");
-            const PlotSeries y = SeriesOf(r.log, p.signals[0], p.unit, "");
-            for (size_t k = 0; k < error.y.size(); ++k) error.y[k] -= y.y[k];
-            error.axis = PlotAxis::kY2;
-            error.dashed = false;
-            one.y2_label = "error [" + unit_label + "]";
-            one.series.insert(one.series.begin(), std::move(error));  // drawn first: underneath the response
-          }
+          if (r.log.Find(reference) >= 0) AddTrackingError(r.log, reference, p.signals[0], p.unit, unit_label, one);
           render(p.file + r.file_suffix, one);
         }
       }
@@ -213,13 +218,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
         const std::string measured = MeasuredOf(sig);
         if (measured.empty()) continue;
         if (std::find(p.signals.begin(), p.signals.end(), measured) == p.signals.end() || r.log.Find(measured) < 0) continue;
-        PlotSeries error = SeriesOf(r.log, sig, p.unit, "error " + sig + " - " + measured + " (right axis)");
-        const PlotSeries y = SeriesOf(r.log, measured, p.unit, "");
-        for (size_t k = 0; k < error.y.size(); ++k) error.y[k] -= y.y[k];
-        error.axis = PlotAxis::kY2;
-        error.dashed = false;
-        ps.y2_label = "error [" + unit_label + "]";
-        ps.series.insert(ps.series.begin(), std::move(error));  // drawn first: underneath the response
+        AddTrackingError(r.log, sig, measured, p.unit, unit_label, ps);
       }
       // The travel stations as lines on a hook-position figure: where TTS and TTL stop the hook.
       if (spec.supervision.enabled && spec.supervision.stations != "none" &&

@@ -6,7 +6,6 @@
 #include "derrick/input_error.h"
 #include "derrick/sim/simulation_clock.h"
 #include "derrick/solvers/thesis_tuning_tables.h"
-#include "derrick/model/linear_speed_plant.h"
 #include "job/model_json.h"
 #include "job/rig_spec.h"
 #include "job/signal_spec.h"
@@ -209,7 +208,6 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
         s.setup.identified_numerator = tf.numerator;
         s.setup.identified_denominator = tf.denominator;
         s.setup.identified_name = file.string() + ", model '" + model + "'";
-        model::LinearSpeedPlant<double>(tf.numerator, tf.denominator, s.setup.identified_name);  // checks the form
       } catch (const InputError& e) {
         plant->Fail("model_file", e.what());
       }

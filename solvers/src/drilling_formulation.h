@@ -30,17 +30,6 @@ enum Constraint { kWear = 0, kTorque, kPower, kStick, kConstraintCount };
 /// The limit's name as DrillingSolution reports it ("max_torque", …).
 const char* ConstraintName(int c);
 
-// Nmin(W) of the safe-region table, linear between points, held beyond them.
-template <typename T>
-T MinSpeed(const DrillingLimits& l, const T& w) {
-  const auto& x = l.stick_slip_wob;
-  const auto& y = l.stick_slip_min_speed;
-  if (w <= T(x.front())) return T(y.front());
-  for (size_t k = 1; k < x.size(); ++k) {
-    if (w <= T(x[k])) return T(y[k - 1]) + (w - x[k - 1]) * ((y[k] - y[k - 1]) / (x[k] - x[k - 1]));
-  }
-  return T(y.back());
-}
 
 // The formulation: which global variable each local slot of an interval reads.
 class Formulation final {
@@ -86,10 +75,9 @@ class Formulation final {
     x.ecd = iv.conditions.ecd;
     x.jet_force = iv.conditions.jet_force;
     const T rop = model::BourgoyneYoungRop(iv.coefficients, p_.normals, x);
-    const double rb = 0.5 * iv.conditions.bit_diameter;
-    g[kTorque] = std::numbers::pi * rb * rb * iv.rock_stiffness * rop / v[1] + p_.limits.string_damping * v[1];
-    g[kPower] = (p_.limits.hook_load - v[0]) * rop;
-    g[kStick] = enabled_[kStick] ? v[1] - MinSpeed(p_.limits, v[0]) : T(0.0);
+    g[kTorque] = TopDriveTorque(iv, p_.limits, rop, v[1]);
+    g[kPower] = DrawworksPower(p_.limits, v[0], rop);
+    g[kStick] = enabled_[kStick] ? v[1] - StickSlipMinSpeed(p_.limits, v[0]) : T(0.0);
     if (bit_run_) {
       *objective = model::CostPerMetre(p_.costs, model::BitRunAt(iv.coefficients, p_.normals, p_.wear, x));
       g[kWear] = T(0.0);

@@ -37,6 +37,7 @@
 // final_cost is the objective: s (kMaxRop: Σ ti) or $/m (kMinCostPerFoot).
 
 #include <string>
+#include <numbers>
 #include <vector>
 
 #include "derrick/model/rop_model.h"
@@ -61,6 +62,31 @@ struct DrillingLimits {
   /// The stick-slip safe region: N ≥ Nmin(W), linear between the points, held beyond them.
   std::vector<double> stick_slip_wob, stick_slip_min_speed;  ///< N, rad/s
 };
+
+/// The limit functions of an interval at (W, N) with rate of penetration `rop`, as the optimiser
+/// constrains them and a map of the problem draws them (any scalar, for the derivatives).
+/// Nmin(W) of the stick-slip safe region: linear between its points, held beyond them.
+template <typename T>
+T StickSlipMinSpeed(const DrillingLimits& l, const T& w) {
+  const auto& x = l.stick_slip_wob;
+  const auto& y = l.stick_slip_min_speed;
+  if (w <= T(x.front())) return T(y.front());
+  for (size_t k = 1; k < x.size(); ++k) {
+    if (w <= T(x[k])) return T(y[k - 1]) + (w - x[k - 1]) * ((y[k] - y[k - 1]) / (x[k] - x[k - 1]));
+  }
+  return T(y.back());
+}
+/// The top-drive torque: the bit's cutting torque (3.34) plus the string's viscous torque, N·m.
+template <typename T>
+T TopDriveTorque(const DrillingInterval& iv, const DrillingLimits& l, const T& rop, const T& n) {
+  const double rb = 0.5 * iv.conditions.bit_diameter;
+  return std::numbers::pi * rb * rb * iv.rock_stiffness * rop / n + l.string_damping * n;
+}
+/// The drawworks power that lowers the string at the rate of penetration, W.
+template <typename T>
+T DrawworksPower(const DrillingLimits& l, const T& w, const T& rop) {
+  return (l.hook_load - w) * rop;
+}
 
 enum class DrillingObjective { kMaxRop, kMinCostPerFoot };
 
