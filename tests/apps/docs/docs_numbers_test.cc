@@ -84,3 +84,43 @@ TEST_CASE("README.md's demo output is what the demo's tune job prints", "[docs][
 
 }  // namespace
 }  // namespace derrick::app
+
+namespace derrick::app {
+namespace {
+
+// The row of docs/tuning.md's per-job table that names `job`.
+std::string TuningTableRow(const std::string& doc, const std::string& job) {
+  const size_t at = doc.find("| `" + job + "`");
+  if (at == std::string::npos) return "";
+  return doc.substr(at, doc.find('\n', at) - at);
+}
+
+// The fast rows of docs/tuning.md's per-job table (under a second each): the cost before and after
+// and the iterations as the bounded method gives them today. The slow rows (ADRC, FEL2, the
+// rotational CPID, robust, scheduled: 2-17 s each) are covered by the benchmark README's figures.
+TEST_CASE("docs/tuning.md's per-job table quotes what the fast tune examples give", "[docs][app]") {
+  const std::string doc = testing::RepositoryText("docs/tuning.md");
+  for (const char* job : {"tune_vertical_lsc.toml", "tune_vertical_fel1.toml", "tune_vertical_smc.toml",
+                          "tune_rotational_adrc.toml"}) {
+    testing::TempDir tmp;
+    RunOptions o;
+    o.quiet = true;
+    o.plots = PlotFormats::kNone;
+    o.out_dir = tmp.path() / "out";
+    nlohmann::json s;
+    REQUIRE(RunTuneJob(JobFile::Load(std::filesystem::path(DERRICK_SOURCE_DIR) / "examples" / job), o, &s) ==
+            kExitOk);
+    const nlohmann::json& solver = s["solver"];
+    const std::string row = TuningTableRow(doc, job);
+    const int iterations = solver["iterations"].get<int>();
+    const std::string quoted = testing::DocNumber(solver["initial_cost"].get<double>()) + " → " +
+                               testing::DocNumber(solver["final_cost"].get<double>()) + ", converged in " +
+                               std::to_string(iterations) + (iterations == 1 ? " iteration" : " iterations");
+    INFO(job << ": " << quoted << "\nrow: " << row);
+    CHECK(solver["status"] == "converged");
+    CHECK(row.find(quoted) != std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace derrick::app

@@ -1,7 +1,9 @@
 // The identify → simulate chain of the examples, run as a user who is not in the repository root
 // and gives --out: the producer writes where it is told, and the consumer is told with --set.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -55,8 +57,32 @@ TEST_CASE("the chapter-10 chain: identify, tune on the identified model with the
   o.plots = PlotFormats::kNone;
   o.out_dir = tmp.path() / "id";
   const fs::path examples = fs::path(DERRICK_SOURCE_DIR) / "examples";
-  REQUIRE(RunIdentifyJob(JobFile::Load(examples / "identify_prototype.toml"), o) == kExitOk);
+  nlohmann::json is;
+  REQUIRE(RunIdentifyJob(JobFile::Load(examples / "identify_prototype.toml"), o, &is) == kExitOk);
   const std::string models = (o.out_dir / "models.json").string();
+  // docs/identification.md quotes the ranges of the validation fits, per model family and case.
+  {
+    const std::string doc = testing::RepositoryText("docs/identification.md");
+    auto range = [&](const std::string& family, const std::string& group, const std::string& role) {
+      double lo = 1e300, hi = -1e300;
+      for (const nlohmann::json& m : is["models"]) {
+        if (m["group"] != group || m["model"].get<std::string>().rfind(family, 0) != 0) continue;
+        for (const nlohmann::json& e : m["experiments"]) {
+          if (e["role"] != role) continue;
+          lo = std::min(lo, e["fit_percent"].get<double>());
+          hi = std::max(hi, e["fit_percent"].get<double>());
+        }
+      }
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.1f–%.1f %%", lo, hi);
+      return std::string(buf);
+    };
+    for (const std::string& quoted : {range("STF", "case1", "validation"), range("SHW", "case1", "validation"),
+                                      range("SHW", "case1", "estimation")}) {
+      INFO("docs/identification.md: " << quoted);
+      CHECK(doc.find(quoted) != std::string::npos);
+    }
+  }
 
   JobFile tune = JobFile::Load(examples / "tune_prototype_on_identified.toml");
   tune.Override("plant.model_file=" + models);
