@@ -18,6 +18,13 @@ void Parameterization::AddNonlinear(const Nonlinearity& n, bool unit_slope) {
   Add(b);
 }
 
+void Parameterization::AddPlain(int n) {
+  Block b;
+  b.full_size = n;
+  b.free_size = n;
+  Add(b);
+}
+
 void Parameterization::AddLinear(const OeOrders& o, bool unit_gain, bool frozen, const std::vector<double>& theta) {
   // Every front door validates the orders; Stable's buffer relies on it.
   DERRICK_CHECK(o.nf >= 0 && o.nf <= kMaxOrder, "a linear block with nf = " + std::to_string(o.nf));

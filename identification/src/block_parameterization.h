@@ -29,6 +29,9 @@ class Parameterization final {
   /// held by deriving b_nb, or entirely free. nf ≤ 50 (ValidateOeOrders).
   void AddLinear(const OeOrders& o, bool unit_gain, bool frozen, const std::vector<double>& theta);
 
+  /// n coefficients without structure (a NARX model's terms): copied, perturbed by their scales.
+  void AddPlain(int n);
+
   int num_free() const { return num_free_; }
   int num_full() const { return num_full_; }
 
@@ -40,7 +43,7 @@ class Parameterization final {
       T* out = full + b.full_offset;
       if (b.linear) {
         ExpandLinear(b, in, out);
-      } else if (!b.unit_slope) {
+      } else if (!b.nonlinearity || !b.unit_slope) {
         std::copy(in, in + b.full_size, out);
       } else {
         ExpandUnitSlope(*b.nonlinearity, in, out);

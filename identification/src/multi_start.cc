@@ -10,6 +10,7 @@
 #include <string>
 #include <thread>
 
+#include "derrick/identification/narx_model.h"
 #include "derrick/input_error.h"
 #include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/residual_model.h"
@@ -38,6 +39,23 @@ template <typename T>
 void SimulateBlocks(const WienerHammersteinModel& m, const T* theta, const double* u, int n, T* y, int skip,
                     const T* state) {
   SimulateWienerHammerstein(m, theta, u, n, y, skip, state);
+}
+template <typename T>
+void SimulateBlocks(const NarxModel& m, const T* theta, const double* u, int n, T* y, int skip, const T* state) {
+  SimulateNarx(m, theta, u, n, y, skip, state);
+}
+
+// Where an estimated initial state starts. A block model's state is an injection into its linear
+// blocks: zero is rest. A NARX model's state is its output over the first max_lag samples, so the
+// measured outputs there are the natural start (zero would be a jump from rest to the record).
+std::vector<double> StateStart(const HammersteinWienerModel&, const std::vector<double>&, int nx) {
+  return std::vector<double>(nx, 0.0);
+}
+std::vector<double> StateStart(const WienerHammersteinModel&, const std::vector<double>&, int nx) {
+  return std::vector<double>(nx, 0.0);
+}
+std::vector<double> StateStart(const NarxModel&, const std::vector<double>& y, int nx) {
+  return std::vector<double>(y.begin(), y.begin() + std::min<size_t>(nx, y.size()));
 }
 
 // The optimiser's vector is [the free model parameters | each experiment's initial state…]; this
@@ -119,8 +137,9 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
   for (size_t e = 0; e < u.size(); ++e) {
     double level = 0.0;
     for (double v : y[e]) level = std::max(level, std::abs(v));
+    const std::vector<double> state0 = StateStart(start, y[e], nx);
     for (int i = 0; i < nx; ++i) {
-      free0.push_back(0.0);
+      free0.push_back(state0[i]);
       scales.push_back(level > 0.0 ? level : 1.0);
       lower.push_back(-1e300);
       upper.push_back(1e300);
@@ -277,6 +296,8 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
 
 template HammersteinWienerFit RunStarts(const HammersteinWienerModel&, const Parameterization&, const FullLayout&,
                                         const Experiments&, const Experiments&, const NonlinearFitOptions&);
+template NonlinearFit<NarxModel> RunStarts(const NarxModel&, const Parameterization&, const FullLayout&,
+                                           const Experiments&, const Experiments&, const NonlinearFitOptions&);
 template WienerHammersteinFit RunStarts(const WienerHammersteinModel&, const Parameterization&, const FullLayout&,
                                         const Experiments&, const Experiments&, const NonlinearFitOptions&);
 

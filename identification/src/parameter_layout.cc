@@ -70,4 +70,12 @@ void FullLayout::AppendNonlinear(const Nonlinearity& n, const std::vector<double
   Append(NonlinearScales(n, p), lo, hi);
 }
 
+void FullLayout::AppendPlain(const std::vector<double>& p) {
+  double largest = 0.0;
+  for (double v : p) largest = std::max(largest, std::abs(v));
+  std::vector<double> s(p.size());
+  for (size_t i = 0; i < p.size(); ++i) s[i] = p[i] != 0.0 ? std::abs(p[i]) : (largest > 0.0 ? 1e-3 * largest : 1.0);
+  Append(s, std::vector<double>(p.size(), -1e300), std::vector<double>(p.size(), 1e300));
+}
+
 }  // namespace derrick::identification::internal

@@ -21,6 +21,9 @@ struct FullLayout {
   /// a zero derivative (no sample reaches it), so a limit that strays there is lost for good: their
   /// limits are bounded to the block's range (the signal's quantiles at the start).
   void AppendNonlinear(const Nonlinearity& n, const std::vector<double>& p);
+  /// Coefficients without structure (a NARX model's): unbounded, each scaled by its own magnitude
+  /// (the largest's 1e-3 where it is zero).
+  void AppendPlain(const std::vector<double>& p);
 
  private:
   void Append(const std::vector<double>& s, const std::vector<double>& lo, const std::vector<double>& hi);

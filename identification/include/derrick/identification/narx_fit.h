@@ -1,0 +1,84 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "derrick/identification/narx_model.h"
+#include "derrick/identification/nonlinear_fit.h"
+
+namespace derrick::identification {
+
+/// How term selection decides how many terms to keep.
+enum class TermCriterion {
+  kAic,  ///< N·ln(σ²_k) + 2k: Akaike
+  kBic,  ///< N·ln(σ²_k) + k·ln N: Schwarz, the stricter (the default)
+  kErr,  ///< stop once the unexplained part 1 − Σ ERR falls below err_tolerance
+};
+
+/// What to fit: the lags, the polynomial degree of the candidate terms, and the selection rule.
+struct NarxSpec {
+  NarxOrders orders;
+  int degree = 2;          ///< candidates: every monomial of degree 0 … degree (CandidateTerms)
+  int max_terms = 20;      ///< selection stops at this many terms whatever the criterion says
+  TermCriterion criterion = TermCriterion::kBic;
+  double err_tolerance = 1e-4;  ///< for kErr
+  double sample_time = 1.0;     ///< s, copied into the model
+};
+
+/// Throws InputError unless the orders are valid, 1 ≤ degree ≤ 5, 1 ≤ max_terms ≤ the number of
+/// candidates, the candidates number at most 5000, and 0 < err_tolerance < 1.
+void ValidateNarxSpec(const NarxSpec& spec, const std::string& where);
+
+/// One step of forward-regression orthogonal least squares.
+struct SelectedTerm {
+  NarxTerm term;
+  double err = 0.0;        ///< error-reduction ratio: the share of Σy² this term explains (after the earlier ones)
+  double criterion = 0.0;  ///< the information criterion with the terms so far (NaN for kErr)
+};
+
+/// The outcome of term selection.
+struct TermSelection {
+  std::vector<SelectedTerm> steps;  ///< every term tried, in the order chosen (up to max_terms)
+  int kept = 0;                     ///< the first `kept` steps make the model
+  int candidates = 0;
+  int rows = 0;                     ///< regression rows: Σ_e (n_e − max(max_lag, init))
+  NarxModel model;                  ///< the kept terms, their coefficients by least squares (one step ahead)
+};
+
+/// FROLS (Billings, Korenberg and Chen 1989; sysidentpy's FROLS): the candidate terms evaluated on the
+/// measured data (one step ahead), chosen one at a time by the largest error-reduction ratio
+///
+///   ERR_j = (w_jᵀy)² / ((w_jᵀw_j)(yᵀy)),   w_j the candidate orthogonalised against the chosen ones,
+///
+/// (modified Gram–Schmidt, kept up to date after each choice), and the number of terms chosen by the
+/// criterion's minimum over 1 … max_terms (or its ERR threshold). The kept terms' coefficients are
+/// then the least-squares solution on the original (not orthogonalised) regressors. A candidate
+/// whose orthogonal part is below 1e-10 of its norm is collinear with the chosen ones and skipped.
+/// Rows start at max(max_lag, init_samples) in each experiment. Throws InputError for bad data or
+/// spec, or when there are fewer rows than 2 × max_terms.
+TermSelection SelectNarxTerms(const NarxSpec& spec, const std::vector<std::vector<double>>& u_experiments,
+                              const std::vector<std::vector<double>>& y_experiments, int init_samples);
+
+/// The NARX fit: the selection's result refined on the simulation error (free run) by the
+/// least-squares engine with exact Jacobians (Jets through SimulateNarx), as the block-oriented
+/// fits are (nonlinear_fit.h: multi-start, threads, initial states). Each record starts from rest
+/// (ŷ = 0 over the first max_lag() samples) unless options.estimate_initial_state fits its initial
+/// state with the model, starting from its first max_lag() measured outputs. `final_cost` and
+/// `fit_percent` are the simulation error's: what is reported.
+struct NarxFit : NonlinearFit<NarxModel> {
+  TermSelection selection;
+  /// Σ (y − ŷ)² in free run of the selection's model (the one-step fit), before refinement; +inf
+  /// when it diverges in free run.
+  double selection_free_run_cost = 0.0;
+};
+
+/// Refines a given model (its terms are kept, its coefficients are the start) on the simulation error;
+/// the selection is left empty. Throws InputError for a malformed model or one that diverges in free
+/// run on the data.
+NarxFit FitNarx(const NarxModel& initial, const std::vector<std::vector<double>>& u_experiments,
+                const std::vector<std::vector<double>>& y_experiments, const NonlinearFitOptions& options);
+
+NarxFit FitNarx(const NarxSpec& spec, const std::vector<std::vector<double>>& u_experiments,
+                const std::vector<std::vector<double>>& y_experiments, const NonlinearFitOptions& options);
+
+}  // namespace derrick::identification

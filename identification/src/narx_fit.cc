@@ -1,0 +1,213 @@
+// NARX identification (narx_fit.h): FROLS term selection on the one-step-ahead regression, then the
+// multi-start (multi_start.h) on the simulation error.
+
+#include "derrick/identification/narx_fit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/QR>
+
+#include "block_parameterization.h"
+#include "derrick/input_error.h"
+#include "multi_start.h"
+#include "nonlinear_fit_inputs.h"
+#include "parameter_layout.h"
+
+namespace derrick::identification {
+namespace {
+
+using internal::Experiments;
+
+constexpr int kMaxCandidates = 5000;
+// A candidate whose part orthogonal to the chosen terms is this small against its own norm adds
+// nothing but round-off: it is collinear with them (a constant among offsets, y(t−1)·1 and y(t−1)).
+constexpr double kCollinear = 1e-10;
+
+// The regression rows of every experiment, t ≥ max(max_lag, init): the candidates' values (one
+// column each, evaluated on the measured outputs) and the target y(t).
+struct Regression {
+  Eigen::MatrixXd candidates;
+  Eigen::VectorXd target;
+};
+
+Regression BuildRegression(const NarxOrders& o, const std::vector<NarxTerm>& terms, const Experiments& u,
+                           const Experiments& y, int init) {
+  const int first = std::max(o.max_lag(), init);
+  int rows = 0;
+  for (const auto& e : u) rows += std::max(0, static_cast<int>(e.size()) - first);
+  Regression r{Eigen::MatrixXd(rows, static_cast<int>(terms.size())), Eigen::VectorXd(rows)};
+  double phi[32];
+  int row = 0;
+  for (size_t e = 0; e < u.size(); ++e) {
+    const std::vector<double>& ye = y[e];
+    for (int t = first; t < static_cast<int>(ye.size()); ++t, ++row) {
+      FillRegressors(o, [&](int s) { return ye[s]; }, u[e].data(), t, phi);
+      for (size_t j = 0; j < terms.size(); ++j) {
+        double v = 1.0;
+        for (int k : terms[j]) v *= phi[k];
+        r.candidates(row, static_cast<int>(j)) = v;
+      }
+      r.target(row) = ye[t];
+    }
+  }
+  return r;
+}
+
+double Criterion(TermCriterion c, double rss, int rows, int terms) {
+  const double sigma2 = std::max(rss / rows, 1e-300);
+  switch (c) {
+    case TermCriterion::kAic:
+      return rows * std::log(sigma2) + 2.0 * terms;
+    case TermCriterion::kBic:
+      return rows * std::log(sigma2) + terms * std::log(static_cast<double>(rows));
+    case TermCriterion::kErr:
+      break;
+  }
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+void ValidateNarxSpec(const NarxSpec& s, const std::string& where) {
+  ValidateNarxOrders(s.orders, where);
+  if (s.degree < 1 || s.degree > 5) throw InputError(where + ": degree = " + std::to_string(s.degree) + ", expected 1..5");
+  const size_t candidates = CandidateTerms(s.orders, s.degree).size();
+  if (candidates > static_cast<size_t>(kMaxCandidates)) {
+    throw InputError(where + ": " + std::to_string(candidates) + " candidate terms (ny + nu = " +
+                     std::to_string(s.orders.num_regressors()) + ", degree " + std::to_string(s.degree) + "), at most " +
+                     std::to_string(kMaxCandidates) + ": lower the lags or the degree");
+  }
+  if (s.max_terms < 1 || s.max_terms > static_cast<int>(candidates)) {
+    throw InputError(where + ": max_terms = " + std::to_string(s.max_terms) + ", expected 1.." + std::to_string(candidates) +
+                     " (the candidate terms)");
+  }
+  if (!(s.err_tolerance > 0.0 && s.err_tolerance < 1.0)) throw InputError(where + ": err_tolerance must be in (0, 1)");
+  if (!(s.sample_time > 0.0) || !std::isfinite(s.sample_time)) throw InputError(where + ": sample_time must be > 0");
+}
+
+TermSelection SelectNarxTerms(const NarxSpec& spec, const Experiments& u, const Experiments& y, int init) {
+  ValidateNarxSpec(spec, "NARX term selection");
+  internal::ValidateData(u, y, init);
+  const std::vector<NarxTerm> candidates = CandidateTerms(spec.orders, spec.degree);
+  const Regression reg = BuildRegression(spec.orders, candidates, u, y, init);
+  const int rows = static_cast<int>(reg.target.size());
+  if (rows < 2 * spec.max_terms) {
+    throw InputError("NARX term selection: " + std::to_string(rows) + " regression rows for up to " +
+                     std::to_string(spec.max_terms) + " terms, expected at least twice as many rows");
+  }
+  TermSelection out;
+  out.candidates = static_cast<int>(candidates.size());
+  out.rows = rows;
+  const double yy = reg.target.squaredNorm();
+  if (!(yy > 0.0)) throw InputError("NARX term selection: the output is zero throughout");
+
+  // Modified Gram–Schmidt, kept current: w holds each candidate's part orthogonal to the chosen ones.
+  Eigen::MatrixXd w = reg.candidates;
+  const Eigen::VectorXd norms = reg.candidates.colwise().squaredNorm().transpose();
+  std::vector<bool> chosen(candidates.size(), false);
+  std::vector<int> order;
+  double explained = 0.0;
+  double best_criterion = std::numeric_limits<double>::infinity();
+  int best_count = 0;
+  for (int k = 0; k < spec.max_terms; ++k) {
+    int pick = -1;
+    double pick_err = -1.0;
+    for (int j = 0; j < w.cols(); ++j) {
+      if (chosen[j]) continue;
+      const double ww = w.col(j).squaredNorm();
+      if (ww <= kCollinear * norms(j) || ww <= 0.0) continue;
+      const double wy = w.col(j).dot(reg.target);
+      const double err = wy * wy / (ww * yy);
+      if (err > pick_err) pick_err = err, pick = j;
+    }
+    if (pick < 0) break;  // every candidate left is collinear with the chosen ones
+    chosen[pick] = true;
+    order.push_back(pick);
+    explained += pick_err;
+    const Eigen::VectorXd q = w.col(pick);
+    const double qq = q.squaredNorm();
+    for (int j = 0; j < w.cols(); ++j) {
+      if (!chosen[j]) w.col(j) -= (q.dot(w.col(j)) / qq) * q;
+    }
+    const double rss = std::max(0.0, 1.0 - explained) * yy;
+    SelectedTerm st{candidates[pick], pick_err, Criterion(spec.criterion, rss, rows, k + 1)};
+    out.steps.push_back(st);
+    if (spec.criterion == TermCriterion::kErr) {
+      best_count = k + 1;
+      if (1.0 - explained < spec.err_tolerance) break;
+    } else if (st.criterion < best_criterion) {
+      best_criterion = st.criterion;
+      best_count = k + 1;
+    }
+  }
+  if (best_count == 0) throw InputError("NARX term selection: no candidate term is independent of the others");
+  out.kept = best_count;
+
+  // The kept terms' coefficients on the original regressors (the orthogonal ones' back-substitution
+  // would give the same in exact arithmetic; the QR is the better-conditioned way).
+  Eigen::MatrixXd a(rows, best_count);
+  for (int k = 0; k < best_count; ++k) a.col(k) = reg.candidates.col(order[k]);
+  const Eigen::VectorXd theta = a.colPivHouseholderQr().solve(reg.target);
+  out.model.orders = spec.orders;
+  out.model.sample_time = spec.sample_time;
+  for (int k = 0; k < best_count; ++k) {
+    out.model.terms.push_back(candidates[order[k]]);
+    out.model.theta.push_back(theta(k));
+  }
+  ValidateNarxModel(out.model, "NARX term selection");
+  return out;
+}
+
+namespace {
+
+// The multi-start on the simulation error from `fit.selection.model`-like start `start`.
+void Refine(const NarxModel& start, const Experiments& u, const Experiments& y, const NonlinearFitOptions& options,
+            NarxFit& fit) {
+  // The start's own free-run cost, the reference the refinement must beat.
+  fit.selection_free_run_cost = 0.0;
+  for (size_t e = 0; e < u.size(); ++e) {
+    const std::vector<double> state =
+        options.estimate_initial_state ? std::vector<double>(y[e].begin(), y[e].begin() + InitialStateSize(start))
+                                       : std::vector<double>{};
+    const std::vector<double> y_hat = Simulate(start, u[e], state);
+    for (size_t t = options.init_samples; t < y_hat.size(); ++t) {
+      fit.selection_free_run_cost += (y[e][t] - y_hat[t]) * (y[e][t] - y_hat[t]);
+    }
+  }
+  if (!std::isfinite(fit.selection_free_run_cost)) {
+    throw InputError("NARX fit: the " + std::to_string(start.terms.size()) +
+                     " terms of the start (the one-step-ahead fit) diverge in free run, so there is no start to "
+                     "refine; lower the degree or max_terms, or use the stricter criterion (bic)");
+  }
+  internal::Parameterization param;
+  param.AddPlain(NumParameters(start));
+  internal::FullLayout layout;
+  layout.AppendPlain(start.theta);
+  static_cast<NonlinearFit<NarxModel>&>(fit) = internal::RunStarts(start, param, layout, u, y, options);
+}
+
+}  // namespace
+
+NarxFit FitNarx(const NarxModel& initial, const Experiments& u, const Experiments& y, const NonlinearFitOptions& options) {
+  ValidateNonlinearFitOptions(options);
+  internal::ValidateData(u, y, options.init_samples);
+  ValidateNarxModel(initial, "NARX fit: initial model");
+  NarxFit fit;
+  Refine(initial, u, y, options, fit);
+  return fit;
+}
+
+NarxFit FitNarx(const NarxSpec& spec, const Experiments& u, const Experiments& y, const NonlinearFitOptions& options) {
+  ValidateNonlinearFitOptions(options);
+  NarxFit fit;
+  fit.selection = SelectNarxTerms(spec, u, y, options.init_samples);
+  Refine(fit.selection.model, u, y, options, fit);
+  return fit;
+}
+
+}  // namespace derrick::identification
