@@ -28,3 +28,6 @@ endif()
 # Grey-box models: the simulation cost per sample, expressions against C++ (issue 15).
 add_executable(greybox_benchmark greybox_benchmark.cc)
 target_link_libraries(greybox_benchmark PRIVATE derrick::identification nlohmann_json::nlohmann_json)
+# NARX against block-oriented models on a Duffing oscillator: error and time per fit (issue 17).
+add_executable(narx_benchmark narx_benchmark.cc)
+target_link_libraries(narx_benchmark PRIVATE derrick::identification nlohmann_json::nlohmann_json)

@@ -10,6 +10,7 @@
 #include "derrick/identification/continuous_model.h"
 #include "derrick/identification/hammerstein_wiener.h"
 #include "derrick/identification/initial_state.h"
+#include "derrick/identification/narx_fit.h"
 #include "derrick/identification/nonlinear_fit.h"
 #include "derrick/identification/oe_fit.h"
 #include "derrick/identification/validation.h"
@@ -48,6 +49,7 @@ struct IdentifySettings {
 
 // The initial-state size of the model a spec describes (oe_model.h).
 int InitialStateSize(const ModelSpec& m) {
+  if (m.type == "narx") return m.narx.orders.max_lag();
   return id::InitialStateSize(m.orders) + (m.type == "wh" ? id::InitialStateSize(m.second) : 0);
 }
 
@@ -110,6 +112,11 @@ std::string Describe(const ModelSpec& m) {
     return "nb=" + std::to_string(o.nb) + " nf=" + std::to_string(o.nf) + " nk=" + std::to_string(o.nk);
   };
   if (m.type == "oe") return "OE " + orders(m.orders);
+  if (m.type == "narx") {
+    const id::NarxSpec& s = m.narx;
+    return "NARX ny=" + std::to_string(s.orders.ny) + " nu=" + std::to_string(s.orders.nu) + " nk=" +
+           std::to_string(s.orders.nk) + " degree " + std::to_string(s.degree);
+  }
   if (m.type == "hw") return "HW " + id::ToString(m.input) + " | " + orders(m.orders) + " | " + id::ToString(m.output);
   return "WH " + orders(m.orders) + " | " + id::ToString(m.middle) + " | " + orders(m.second);
 }
@@ -125,7 +132,37 @@ struct FitOutcome {
   std::vector<std::vector<double>> initial_states;
   /// Every start: its name, status, and initial and final cost.
   nlohmann::json starts = nlohmann::json::array();
+  /// A NARX fit's term selection (FROLS): each step's term, ERR and criterion, the kept count.
+  nlohmann::json term_selection;
 };
+
+// The selection as summary.json carries it (narx_fit.h's TermSelection).
+nlohmann::json TermSelectionJson(const id::NarxFit& r) {
+  const id::TermSelection& s = r.selection;
+  nlohmann::json steps = nlohmann::json::array();
+  for (size_t k = 0; k < s.steps.size(); ++k) {
+    const id::SelectedTerm& step = s.steps[k];
+    const bool in_model = std::find(s.model.terms.begin(), s.model.terms.end(), step.term) != s.model.terms.end();
+    nlohmann::json st = {{"term", id::ToString(step.term, s.model.orders)}, {"in_model", in_model}};
+    if (std::isfinite(step.err)) st["error_reduction_ratio"] = step.err;
+    if (std::isfinite(step.criterion)) st["criterion"] = step.criterion;
+    if (r.selection_method == id::TermSelectionMethod::kSimulationError) {
+      st["free_run_cost"] = step.free_run_cost;
+      nlohmann::json pruned = nlohmann::json::array();
+      for (const id::NarxTerm& p : step.pruned) pruned.push_back(id::ToString(p, s.model.orders));
+      st["pruned"] = pruned;
+    }
+    steps.push_back(st);
+  }
+  return {{"method", r.selection_method == id::TermSelectionMethod::kFrols
+                        ? "FROLS (forward-regression orthogonal least squares, one step ahead)"
+                        : "simulation error with pruning (SEMP: each candidate scored by its free run)"},
+          {"candidates", s.candidates},
+          {"regression_rows", s.rows},
+          {"kept_terms", s.kept},
+          {"steps", steps},
+          {"free_run_cost_before_refinement", r.selection_free_run_cost}};
+}
 
 // The block-oriented fits report alike (NonlinearFit<Model>).
 template <class Model>
@@ -188,7 +225,13 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, do
     }
   } else {
     const id::NonlinearFitOptions o = FitOptions<id::NonlinearFitOptions>(s, threads);
-    if (spec.type == "hw") {
+    if (spec.type == "narx") {
+      id::NarxSpec ns = spec.narx;
+      ns.sample_time = ts;
+      const id::NarxFit r = id::FitNarx(ns, us, ys, o);
+      Take(r, out);
+      out.term_selection = TermSelectionJson(r);
+    } else if (spec.type == "hw") {
       id::HammersteinWienerSpec hs;
       hs.input = spec.input;
       hs.output = spec.output;
@@ -245,8 +288,14 @@ void AddFitResources(const std::vector<ExperimentSpec>& experiments, const std::
   double largest = 0;
   for (const ModelSpec& m : models) {
     // Breakpoints, units or degrees each carry at most two parameters; 8 more for offsets and gains.
-    const double parameters = m.orders.nb + m.orders.nf + m.second.nb + m.second.nf +
-                              2.0 * (m.input.size + m.output.size + m.middle.size) + 8.0 + InitialStateSize(m);
+    double parameters = m.orders.nb + m.orders.nf + m.second.nb + m.second.nf +
+                        2.0 * (m.input.size + m.output.size + m.middle.size) + 8.0 + InitialStateSize(m);
+    // NARX: term selection holds the candidates' regression twice (the values and their orthogonal
+    // parts); the refinement's Jacobian has max_terms columns.
+    if (m.type == "narx") {
+      parameters = std::max<double>(2.0 * id::CandidateTerms(m.narx.orders, m.narx.degree).size(),
+                                    m.narx.max_terms + InitialStateSize(m));
+    }
     largest = std::max(largest, samples * parameters * 8.0);
   }
   e.Add("Jacobian of the largest model", largest * (settings.starts > 1 ? 2.0 : 1.0));
@@ -427,6 +476,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
                           {"wall_time_s", fit.wall_s}};
       if (fit.stable) r["stable"] = *fit.stable;
       r["starts"] = fit.starts;
+      if (!fit.term_selection.is_null()) r["term_selection"] = fit.term_selection;
       // The spread of the starts' final costs: several minima show as a spread, a bad one labelled
       // "converged" would otherwise pass unseen.
       double best_start = INFINITY, worst_start = 0;
@@ -461,14 +511,27 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
                                          : settings.estimate_state
                                              ? "estimated on the first " + std::to_string(settings.init_samples) + " samples"
                                              : "rest";
-        const std::vector<double> yhat = SimulateIdentified(fit.model, u, state);
-        const double fitp = id::FitPercent(y, yhat, settings.fit_skip);
-        const double rms = id::RmsError(y, yhat, settings.fit_skip);
+        std::vector<double> yhat = SimulateIdentified(fit.model, u, state);
+        // A NARX model can be unstable in free run on a record it was not fitted on: that is a
+        // result (it diverges), reported as such, not bad input.
+        size_t diverged_at = yhat.size();
+        for (size_t k = 0; k < yhat.size() && diverged_at == yhat.size(); ++k) {
+          if (!std::isfinite(yhat[k])) diverged_at = k;
+        }
+        const bool diverged = diverged_at < yhat.size();
+        for (size_t k = diverged_at; k < yhat.size(); ++k) yhat[k] = NAN;
+        const double fitp = diverged ? NAN : id::FitPercent(y, yhat, settings.fit_skip);
+        const double rms = diverged ? NAN : id::RmsError(y, yhat, settings.fit_skip);
         nlohmann::json pe = {{"experiment", e.name}, {"role", e.role}, {"fit_percent", fitp},
                              {"rms_error", rms}, {"rms_error_unit", e.data.Find(e.output).unit}};
+        if (diverged) {
+          pe["diverged_at_s"] = e.data.index[diverged_at];
+          pe["fit_percent"] = nullptr;
+          pe["rms_error"] = nullptr;
+        }
         if (settings.estimate_state) pe["initial_state"] = state;
         pe["initial_state_from"] = state_source;
-        if (&e == plot_exp) {
+        if (&e == plot_exp && !diverged) {
           std::vector<double> res(y.size());
           for (size_t k = 0; k < y.size(); ++k) res[k] = y[k] - yhat[k];
           const std::vector<double> tail_res(res.begin() + settings.fit_skip, res.end());
@@ -521,8 +584,9 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
                                                 {"simulated_" + e.output, e.data.Find(e.output).unit, yhat}});
         }
         per.push_back(pe);
-        rows[mi].push_back(FormatNumber(fitp, 4));
-        rms_cells[mi].push_back(FormatNumber(rms, 4));
+        const std::string diverges = diverged ? "diverges at " + FormatNumber(e.data.index[diverged_at], 4) + " s" : "";
+        rows[mi].push_back(diverged ? diverges : FormatNumber(fitp, 4));
+        rms_cells[mi].push_back(diverged ? diverges : FormatNumber(rms, 4));
       }
       r["experiments"] = per;
       results.push_back(r);
@@ -622,9 +686,13 @@ std::string IdentifyHelp() {
          "  initial_state = \"zero\" | \"estimate\" (estimated with the fit, and for every record from its first\n"
          "  init_samples samples), offset = false (OE models fit an output offset: records need no detrending)\n" +
          SolverHelp() + ExperimentHelp() +
-         "[[model]] name, type = \"oe\" | \"hw\" | \"wh\"; nb = 2, nf = 2, nk = 1;\n"
+         "[[model]] name, type = \"oe\" | \"hw\" | \"wh\" | \"narx\"; nb = 2, nf = 2, nk = 1 (samples);\n"
          "  hw: input = \"pwlinear(10)\", output = \"unitgain\" (pwlinear(N), sigmoid(N), saturation, deadzone,\n"
-         "  poly(N), unitgain); wh: nonlinearity = \"pwlinear(10)\", nb2 nf2 nk2 (the second linear block)\n" +
+         "  poly(N), unitgain); wh: nonlinearity = \"pwlinear(10)\", nb2 nf2 nk2 (the second linear block)\n"
+         "  narx (polynomial NARX, terms chosen by FROLS one step ahead, then fitted in free run): ny = 2 past\n"
+         "  outputs, nu = 2 past inputs from the delay nk = 1 [samples], degree = 2 (every monomial up to it is a\n"
+         "  candidate), max_terms = min(20, candidates), criterion = \"bic\" | \"aic\" | \"err\" (how many terms to\n"
+         "  keep: the information criterion's minimum, or until 1 - sum ERR < err_tolerance = 1e-4 [1])\n" +
          GreyBoxHelp();
 }
 

@@ -1,5 +1,7 @@
 #include "identify/model_spec.h"
 
+#include <algorithm>
+
 #include "derrick/input_error.h"
 
 namespace derrick::app {
@@ -31,6 +33,38 @@ identification::NonlinearitySpec ReadNonlinearity(const JobTable& t, const std::
   return {};
 }
 
+// A NARX model's keys, each checked at its own line.
+identification::NarxSpec ReadNarx(const JobTable& t) {
+  auto integer = [&](const std::string& key, int fallback, int lowest, int highest) {
+    const int64_t v = t.Integer(key, fallback);
+    if (v < lowest || v > highest) {
+      t.Fail(key, "expected an integer in " + std::to_string(lowest) + ".." + std::to_string(highest) + ", got " + std::to_string(v));
+    }
+    return static_cast<int>(v);
+  };
+  identification::NarxSpec s;
+  s.orders.ny = integer("ny", 2, 0, 16);
+  s.orders.nu = integer("nu", 2, 1, 16);
+  s.orders.nk = integer("nk", 1, 0, 16);
+  s.degree = integer("degree", 2, 1, 5);
+  const int candidates = static_cast<int>(identification::CandidateTerms(s.orders, s.degree).size());
+  if (candidates > 5000) {
+    t.Fail("degree", std::to_string(candidates) + " candidate terms for ny + nu = " + std::to_string(s.orders.num_regressors()) +
+                         " and degree " + std::to_string(s.degree) + ", at most 5000: lower the lags or the degree");
+  }
+  s.max_terms = integer("max_terms", std::min(20, candidates), 1, candidates);
+  const std::string c = t.Choice("criterion", {"bic", "aic", "err"}, "bic");
+  s.criterion = c == "aic" ? identification::TermCriterion::kAic
+                : c == "err" ? identification::TermCriterion::kErr
+                             : identification::TermCriterion::kBic;
+  s.selection = t.Choice("selection", {"frols", "simulation"}, "frols") == "frols"
+                    ? identification::TermSelectionMethod::kFrols
+                    : identification::TermSelectionMethod::kSimulationError;
+  s.err_tolerance = t.Number("err_tolerance", 1e-4);
+  if (!(s.err_tolerance > 0.0 && s.err_tolerance < 1.0)) t.Fail("err_tolerance", "expected a number in (0, 1)");
+  return s;
+}
+
 }  // namespace
 
 std::vector<ModelSpec> ReadModels(const JobTable& root) {
@@ -38,8 +72,12 @@ std::vector<ModelSpec> ReadModels(const JobTable& root) {
   for (const JobTable& t : root.TableArray("model")) {
     ModelSpec m;
     m.name = ReadFileSafeName(t, "name");
-    m.type = t.Choice("type", {"oe", "hw", "wh"}, "oe");
-    m.orders = ReadOrders(t, "");
+    m.type = t.Choice("type", {"oe", "hw", "wh", "narx"}, "oe");
+    if (m.type == "narx") {
+      m.narx = ReadNarx(t);
+    } else {
+      m.orders = ReadOrders(t, "");
+    }
     if (m.type == "hw") {
       m.input = ReadNonlinearity(t, "input", "pwlinear(10)");
       m.output = ReadNonlinearity(t, "output", "unitgain");

@@ -172,7 +172,8 @@ std::string IdentifyHeadline(const json& s) {
     std::string fits;
     if (m.contains("experiments")) {
       for (const json& e : m["experiments"]) {
-        fits += (fits.empty() ? "" : ", ") + Str(e, "experiment") + " " + Num(e, "fit_percent", 3);
+        fits += (fits.empty() ? "" : ", ") + Str(e, "experiment") + " " +
+                (e.contains("diverged_at_s") ? "diverges at " + Num(e, "diverged_at_s", 4) + " s" : Num(e, "fit_percent", 3));
       }
     }
     rows.push_back({Str(m, "name"), Str(m, "structure"), Str(m, "status"), fits});

@@ -85,6 +85,19 @@ nlohmann::json ModelEntryJson(const IdentifiedModelEntry& e) {
     j["input_nonlinearity"] = NonlinearityJson(hw->input, hw->input_params);
     j["linear"] = OeJson(hw->orders, hw->oe_params);
     j["output_nonlinearity"] = NonlinearityJson(hw->output, hw->output_params);
+  } else if (const auto* narx = std::get_if<id::NarxModel>(&e.model)) {
+    j["type"] = "narx";
+    j["sample_time_s"] = narx->sample_time;
+    j["orders"] = {{"ny", narx->orders.ny}, {"nu", narx->orders.nu}, {"nk", narx->orders.nk}};
+    nlohmann::json terms = nlohmann::json::array();
+    for (size_t i = 0; i < narx->terms.size(); ++i) {
+      terms.push_back({{"term", id::ToString(narx->terms[i], narx->orders)},
+                       {"regressors", narx->terms[i]},
+                       {"coefficient", narx->theta[i]}});
+    }
+    j["terms"] = terms;
+    j["form"] = "y(t) = sum of coefficient * product of the regressors phi = [y(t-1) ... y(t-ny), u(t-nk) ... "
+                "u(t-nk-nu+1)], indices from 0; run in free run on its own past outputs";
   } else {
     const auto& wh = std::get<id::WienerHammersteinModel>(e.model);
     j["type"] = "wh";
@@ -169,8 +182,22 @@ IdentifiedModelEntry ReadIdentifiedModel(const std::filesystem::path& path, cons
     m.sample_time = ts;
     id::ValidateWienerHammersteinModel(m, where);
     e.model = m;
+  } else if (type == "narx") {
+    id::NarxModel m;
+    const nlohmann::json& o = r.Field(j, "orders", "the entry");
+    m.orders = {r.Get<int>(o, "ny", "orders"), r.Get<int>(o, "nu", "orders"), r.Get<int>(o, "nk", "orders")};
+    const nlohmann::json& terms = r.Field(j, "terms", "the entry");
+    if (!terms.is_array()) throw InputError(where + ": terms must be an array");
+    for (size_t i = 0; i < terms.size(); ++i) {
+      const std::string at = "terms[" + std::to_string(i) + "]";
+      m.terms.push_back(r.Get<std::vector<int>>(terms[i], "regressors", at));
+      m.theta.push_back(r.Get<double>(terms[i], "coefficient", at));
+    }
+    m.sample_time = ts;
+    id::ValidateNarxModel(m, where);
+    e.model = m;
   } else {
-    throw InputError(where + ": type \"" + type + "\", expected \"oe\", \"hw\" or \"wh\"");
+    throw InputError(where + ": type \"" + type + "\", expected \"oe\", \"hw\", \"wh\" or \"narx\"");
   }
   return e;
 }
@@ -179,6 +206,7 @@ std::vector<double> SimulateIdentified(const IdentifiedModel& model, const std::
                                        const std::vector<double>& initial_state) {
   if (const auto* oe = std::get_if<id::OeModel>(&model)) return id::SimulateModel(*oe, u, initial_state);
   if (const auto* hw = std::get_if<id::HammersteinWienerModel>(&model)) return id::Simulate(*hw, u, initial_state);
+  if (const auto* narx = std::get_if<id::NarxModel>(&model)) return id::Simulate(*narx, u, initial_state);
   return id::Simulate(std::get<id::WienerHammersteinModel>(model), u, initial_state);
 }
 
@@ -190,7 +218,7 @@ ContinuousTransferFunction ReadSpeedModel(const std::filesystem::path& path, con
   const IdentifiedModelEntry entry = ReadIdentifiedModel(path, name);  // validates the entry as a whole
   const std::string where = path.string() + ", model '" + name + "'";
   if (!std::holds_alternative<id::OeModel>(entry.model)) {
-    throw InputError(where + ": a controller is closed around a linear (OE) model; this one is block-oriented (HW or WH)");
+    throw InputError(where + ": a controller is closed around a linear (OE) model; this one is nonlinear (HW, WH or NARX)");
   }
   if (entry.input.unit != "N.m" || entry.output.unit != "m/s") {
     throw InputError(where + ": the vertical loop needs a model from a drawworks torque (N.m) to the hook speed (m/s); this one maps " +

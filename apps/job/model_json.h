@@ -10,7 +10,9 @@
 //                           "discrete": {"nb", "nf", "nk", "b", "f", "offset"}, "continuous": {...} },
 //                         { "type": "hw", "input_nonlinearity": {...}, "linear": {...},
 //                           "output_nonlinearity": {...} },
-//                         { "type": "wh", "first_linear", "nonlinearity", "second_linear" } ] }
+//                         { "type": "wh", "first_linear", "nonlinearity", "second_linear" },
+//                         { "type": "narx", "orders": {"ny", "nu", "nk"},
+//                           "terms": [ {"term": "y(t-1)*u(t-1)", "regressors": [0, 2], "coefficient"} ] } ] }
 
 #include <filesystem>
 #include <string>
@@ -19,13 +21,14 @@
 #include <nlohmann/json.hpp>
 
 #include "derrick/identification/hammerstein_wiener.h"
+#include "derrick/identification/narx_model.h"
 #include "derrick/identification/oe_model.h"
 #include "derrick/identification/wiener_hammerstein.h"
 
 namespace derrick::app {
 
 using IdentifiedModel = std::variant<identification::OeModel, identification::HammersteinWienerModel,
-                                     identification::WienerHammersteinModel>;
+                                     identification::WienerHammersteinModel, identification::NarxModel>;
 
 /// A channel a model maps: its name in the data and its SI unit.
 struct ModelChannel {

@@ -26,7 +26,20 @@ void SimulateWithState(const WienerHammersteinModel& m, const T* theta, const do
   SimulateWienerHammerstein(m, theta, u, n, y, 0, d);
 }
 
+template <typename T>
+void SimulateWithState(const NarxModel& m, const T* theta, const double* u, int n, T* y, const T* d) {
+  SimulateNarx(m, theta, u, n, y, 0, d);
+}
+
+// Where LM starts: rest for a block model's injection; a NARX model's state is its output over the
+// first max_lag samples, so the measured outputs there (exact when the window is that long).
+double StateStart(const OeModel&, const std::vector<double>&, int) { return 0.0; }
+double StateStart(const HammersteinWienerModel&, const std::vector<double>&, int) { return 0.0; }
+double StateStart(const WienerHammersteinModel&, const std::vector<double>&, int) { return 0.0; }
+double StateStart(const NarxModel&, const std::vector<double>& y, int i) { return y[i]; }
+
 std::vector<double> Theta(const OeModel& m) { return m.Parameters(); }
+std::vector<double> Theta(const NarxModel& m) { return m.theta; }
 std::vector<double> Theta(const HammersteinWienerModel& m) { return PackParameters(m); }
 std::vector<double> Theta(const WienerHammersteinModel& m) { return PackParameters(m); }
 
@@ -78,7 +91,7 @@ std::vector<double> Estimate(const Model& model, const std::vector<double>& u, c
   solvers::LeastSquaresProblem problem;
   solvers::ParameterSet set{"initial state", {}};
   for (int i = 0; i < nx; ++i) {
-    set.parameters.push_back({"d" + std::to_string(i), 0.0, -1e300, 1e300, scale > 0.0 ? scale : 1.0});
+    set.parameters.push_back({"d" + std::to_string(i), StateStart(model, y, i), -1e300, 1e300, scale > 0.0 ? scale : 1.0});
   }
   problem.parameter_sets.push_back(std::move(set));
   problem.blocks.push_back({"window", &residual, 0, 1.0});
@@ -111,6 +124,12 @@ std::vector<double> EstimateInitialState(const HammersteinWienerModel& model, co
 std::vector<double> EstimateInitialState(const WienerHammersteinModel& model, const std::vector<double>& u,
                                          const std::vector<double>& y, int window) {
   ValidateWienerHammersteinModel(model, "initial state");
+  return Estimate(model, u, y, window);
+}
+
+std::vector<double> EstimateInitialState(const NarxModel& model, const std::vector<double>& u,
+                                         const std::vector<double>& y, int window) {
+  ValidateNarxModel(model, "initial state");
   return Estimate(model, u, y, window);
 }
 

@@ -90,22 +90,30 @@ void ValidateNarxSpec(const NarxSpec& s, const std::string& where) {
   if (!(s.sample_time > 0.0) || !std::isfinite(s.sample_time)) throw InputError(where + ": sample_time must be > 0");
 }
 
-TermSelection SelectNarxTerms(const NarxSpec& spec, const Experiments& u, const Experiments& y, int init) {
-  ValidateNarxSpec(spec, "NARX term selection");
-  internal::ValidateData(u, y, init);
-  const std::vector<NarxTerm> candidates = CandidateTerms(spec.orders, spec.degree);
-  const Regression reg = BuildRegression(spec.orders, candidates, u, y, init);
-  const int rows = static_cast<int>(reg.target.size());
-  if (rows < 2 * spec.max_terms) {
-    throw InputError("NARX term selection: " + std::to_string(rows) + " regression rows for up to " +
-                     std::to_string(spec.max_terms) + " terms, expected at least twice as many rows");
-  }
-  TermSelection out;
-  out.candidates = static_cast<int>(candidates.size());
-  out.rows = rows;
-  const double yy = reg.target.squaredNorm();
-  if (!(yy > 0.0)) throw InputError("NARX term selection: the output is zero throughout");
+namespace {
 
+// The selection's model: the chosen terms, their coefficients by least squares on the original (not
+// orthogonalised) regressors (better conditioned than back-substituting the orthogonal ones).
+NarxModel LeastSquaresModel(const NarxSpec& spec, const std::vector<NarxTerm>& candidates, const Regression& reg,
+                            const std::vector<int>& chosen) {
+  Eigen::MatrixXd a(reg.target.size(), static_cast<int>(chosen.size()));
+  for (size_t k = 0; k < chosen.size(); ++k) a.col(static_cast<int>(k)) = reg.candidates.col(chosen[k]);
+  const Eigen::VectorXd theta = a.colPivHouseholderQr().solve(reg.target);
+  NarxModel m;
+  m.orders = spec.orders;
+  m.sample_time = spec.sample_time;
+  for (size_t k = 0; k < chosen.size(); ++k) {
+    m.terms.push_back(candidates[chosen[k]]);
+    m.theta.push_back(theta(static_cast<int>(k)));
+  }
+  ValidateNarxModel(m, "NARX term selection");
+  return m;
+}
+
+void Frols(const NarxSpec& spec, const std::vector<NarxTerm>& candidates, const Regression& reg, TermSelection& out,
+           std::vector<int>& kept) {
+  const int rows = static_cast<int>(reg.target.size());
+  const double yy = reg.target.squaredNorm();
   // Modified Gram–Schmidt, kept current: w holds each candidate's part orthogonal to the chosen ones.
   Eigen::MatrixXd w = reg.candidates;
   const Eigen::VectorXd norms = reg.candidates.colwise().squaredNorm().transpose();
@@ -135,7 +143,8 @@ TermSelection SelectNarxTerms(const NarxSpec& spec, const Experiments& u, const 
       if (!chosen[j]) w.col(j) -= (q.dot(w.col(j)) / qq) * q;
     }
     const double rss = std::max(0.0, 1.0 - explained) * yy;
-    SelectedTerm st{candidates[pick], pick_err, Criterion(spec.criterion, rss, rows, k + 1)};
+    SelectedTerm st{candidates[pick], pick_err, Criterion(spec.criterion, rss, rows, k + 1),
+                    std::numeric_limits<double>::quiet_NaN(), {}};
     out.steps.push_back(st);
     if (spec.criterion == TermCriterion::kErr) {
       best_count = k + 1;
@@ -147,19 +156,149 @@ TermSelection SelectNarxTerms(const NarxSpec& spec, const Experiments& u, const 
   }
   if (best_count == 0) throw InputError("NARX term selection: no candidate term is independent of the others");
   out.kept = best_count;
+  kept.assign(order.begin(), order.begin() + best_count);
+}
 
-  // The kept terms' coefficients on the original regressors (the orthogonal ones' back-substitution
-  // would give the same in exact arithmetic; the QR is the better-conditioned way).
-  Eigen::MatrixXd a(rows, best_count);
-  for (int k = 0; k < best_count; ++k) a.col(k) = reg.candidates.col(order[k]);
-  const Eigen::VectorXd theta = a.colPivHouseholderQr().solve(reg.target);
-  out.model.orders = spec.orders;
-  out.model.sample_time = spec.sample_time;
-  for (int k = 0; k < best_count; ++k) {
-    out.model.terms.push_back(candidates[order[k]]);
-    out.model.theta.push_back(theta(k));
+// Scores term sets by their free-run error: the one-step coefficients from the Gram matrix of the
+// column-scaled candidates (a k × k solve per set), then a simulation of every record.
+class FreeRunScorer final {
+ public:
+  FreeRunScorer(const NarxSpec& spec, const std::vector<NarxTerm>& candidates, const Regression& reg,
+                const Experiments& u, const Experiments& y, int init, bool from_rest)
+      : spec_(spec), candidates_(candidates), u_(u), y_(y), init_(init), from_rest_(from_rest) {
+    scale_ = reg.candidates.colwise().norm().transpose();
+    for (int j = 0; j < scale_.size(); ++j) scale_(j) = scale_(j) > 0.0 ? scale_(j) : 1.0;
+    const Eigen::MatrixXd scaled = reg.candidates * scale_.cwiseInverse().asDiagonal();
+    gram_ = scaled.transpose() * scaled;
+    moment_ = scaled.transpose() * reg.target;
   }
-  ValidateNarxModel(out.model, "NARX term selection");
+
+  /// Σ (y − ŷ)² over t ≥ init of every record; +inf when the set is rank deficient or diverges.
+  double Cost(const std::vector<int>& set) const {
+    const int k = static_cast<int>(set.size());
+    Eigen::MatrixXd g(k, k);
+    Eigen::VectorXd b(k);
+    for (int i = 0; i < k; ++i) {
+      b(i) = moment_(set[i]);
+      for (int j = 0; j < k; ++j) g(i, j) = gram_(set[i], set[j]);
+    }
+    Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(g);
+    // Unit-norm columns: a pivot this small is a candidate collinear with the others.
+    qr.setThreshold(1e-12);
+    if (qr.rank() < k) return std::numeric_limits<double>::infinity();
+    const Eigen::VectorXd theta = qr.solve(b);
+    NarxModel m;
+    m.orders = spec_.orders;
+    for (int i = 0; i < k; ++i) {
+      m.terms.push_back(candidates_[set[i]]);
+      m.theta.push_back(theta(i) / scale_(set[i]));
+    }
+    double cost = 0.0;
+    for (size_t e = 0; e < u_.size(); ++e) {
+      const int lag = m.orders.max_lag();
+      const std::vector<double> state =
+          from_rest_ ? std::vector<double>{} : std::vector<double>(y_[e].begin(), y_[e].begin() + lag);
+      const std::vector<double> y_hat = Simulate(m, u_[e], state);
+      for (size_t t = init_; t < y_hat.size(); ++t) cost += (y_[e][t] - y_hat[t]) * (y_[e][t] - y_hat[t]);
+      if (!std::isfinite(cost)) return std::numeric_limits<double>::infinity();
+    }
+    return cost;
+  }
+
+ private:
+  const NarxSpec& spec_;
+  const std::vector<NarxTerm>& candidates_;
+  const Experiments& u_;
+  const Experiments& y_;
+  int init_;
+  bool from_rest_;
+  Eigen::VectorXd scale_;
+  Eigen::MatrixXd gram_;
+  Eigen::VectorXd moment_;
+};
+
+// Simulation-error selection with pruning (SEMP).
+void SelectBySimulation(const NarxSpec& spec, const std::vector<NarxTerm>& candidates, const FreeRunScorer& scorer,
+                        int samples, TermSelection& out, std::vector<int>& kept) {
+  std::vector<int> chosen;
+  double cost = std::numeric_limits<double>::infinity();
+  double best_criterion = std::numeric_limits<double>::infinity();
+  // Additions are capped: a pruned term may come back, and each round must end.
+  for (int round = 0; round < 3 * spec.max_terms && static_cast<int>(chosen.size()) < spec.max_terms; ++round) {
+    int pick = -1;
+    double pick_cost = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < static_cast<int>(candidates.size()); ++j) {
+      if (std::find(chosen.begin(), chosen.end(), j) != chosen.end()) continue;
+      std::vector<int> trial = chosen;
+      trial.push_back(j);
+      const double c = scorer.Cost(trial);
+      if (c < pick_cost) pick_cost = c, pick = j;
+    }
+    if (pick < 0 || !(pick_cost < cost)) break;  // nothing simulates better than what is chosen
+    const double previous = cost;
+    chosen.push_back(pick);
+    cost = pick_cost;
+    SelectedTerm st{candidates[pick], std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0, {}};
+    // Pruning: drop the term whose removal lowers the free-run error most, while one does.
+    for (bool pruned = true; pruned && chosen.size() > 1;) {
+      pruned = false;
+      int drop = -1;
+      double drop_cost = cost;
+      for (size_t i = 0; i + 1 < chosen.size(); ++i) {  // not the term just added
+        std::vector<int> trial = chosen;
+        trial.erase(trial.begin() + static_cast<long>(i));
+        const double c = scorer.Cost(trial);
+        if (c < drop_cost) drop_cost = c, drop = static_cast<int>(i);
+      }
+      if (drop >= 0) {
+        st.pruned.push_back(candidates[chosen[drop]]);
+        chosen.erase(chosen.begin() + drop);
+        cost = drop_cost;
+        pruned = true;
+      }
+    }
+    st.free_run_cost = cost;
+    st.criterion = Criterion(spec.criterion, cost, samples, static_cast<int>(chosen.size()));
+    out.steps.push_back(st);
+    if (spec.criterion == TermCriterion::kErr) {
+      kept = chosen;
+      if (std::isfinite(previous) && previous - cost < spec.err_tolerance * previous) break;
+    } else if (st.criterion < best_criterion) {
+      best_criterion = st.criterion;
+      kept = chosen;
+      out.kept = static_cast<int>(out.steps.size());
+    }
+  }
+  if (kept.empty()) throw InputError("NARX term selection: no set of candidate terms simulates the data in free run");
+  if (spec.criterion == TermCriterion::kErr) out.kept = static_cast<int>(out.steps.size());
+}
+
+}  // namespace
+
+TermSelection SelectNarxTerms(const NarxSpec& spec, const Experiments& u, const Experiments& y, int init,
+                              bool from_rest) {
+  ValidateNarxSpec(spec, "NARX term selection");
+  internal::ValidateData(u, y, init);
+  const std::vector<NarxTerm> candidates = CandidateTerms(spec.orders, spec.degree);
+  const Regression reg = BuildRegression(spec.orders, candidates, u, y, init);
+  const int rows = static_cast<int>(reg.target.size());
+  if (rows < 2 * spec.max_terms) {
+    throw InputError("NARX term selection: " + std::to_string(rows) + " regression rows for up to " +
+                     std::to_string(spec.max_terms) + " terms, expected at least twice as many rows");
+  }
+  TermSelection out;
+  out.candidates = static_cast<int>(candidates.size());
+  out.rows = rows;
+  if (!(reg.target.squaredNorm() > 0.0)) throw InputError("NARX term selection: the output is zero throughout");
+  std::vector<int> kept;
+  if (spec.selection == TermSelectionMethod::kFrols) {
+    Frols(spec, candidates, reg, out, kept);
+  } else {
+    int samples = 0;
+    for (const auto& e : y) samples += static_cast<int>(e.size()) - init;
+    SelectBySimulation(spec, candidates, FreeRunScorer(spec, candidates, reg, u, y, init, from_rest), samples, out, kept);
+  }
+  out.model = LeastSquaresModel(spec, candidates, reg, kept);
   return out;
 }
 
@@ -205,7 +344,8 @@ NarxFit FitNarx(const NarxModel& initial, const Experiments& u, const Experiment
 NarxFit FitNarx(const NarxSpec& spec, const Experiments& u, const Experiments& y, const NonlinearFitOptions& options) {
   ValidateNonlinearFitOptions(options);
   NarxFit fit;
-  fit.selection = SelectNarxTerms(spec, u, y, options.init_samples);
+  fit.selection_method = spec.selection;
+  fit.selection = SelectNarxTerms(spec, u, y, options.init_samples, !options.estimate_initial_state);
   Refine(fit.selection.model, u, y, options, fit);
   return fit;
 }

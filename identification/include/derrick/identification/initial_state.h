@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "derrick/identification/hammerstein_wiener.h"
+#include "derrick/identification/narx_model.h"
 #include "derrick/identification/oe_model.h"
 #include "derrick/identification/wiener_hammerstein.h"
 
@@ -38,6 +39,10 @@ std::vector<double> EstimateInitialState(const OeModel& model, const std::vector
 std::vector<double> EstimateInitialState(const HammersteinWienerModel& model, const std::vector<double>& u,
                                          const std::vector<double>& y, int window);
 std::vector<double> EstimateInitialState(const WienerHammersteinModel& model, const std::vector<double>& u,
+                                         const std::vector<double>& y, int window);
+/// A NARX model's state is its output over the first max_lag() samples (narx_model.h); LM starts
+/// from the measured outputs there, which a window of exactly max_lag() samples returns as they are.
+std::vector<double> EstimateInitialState(const NarxModel& model, const std::vector<double>& u,
                                          const std::vector<double>& y, int window);
 
 }  // namespace derrick::identification

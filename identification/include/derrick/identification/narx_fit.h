@@ -15,6 +15,16 @@ enum class TermCriterion {
   kErr,  ///< stop once the unexplained part 1 − Σ ERR falls below err_tolerance
 };
 
+/// How terms are chosen.
+enum class TermSelectionMethod {
+  /// FROLS: by the error-reduction ratio of the one-step-ahead regression (fast; the classic).
+  kFrols,
+  /// By the free-run (simulation) error, with pruning (Piroddi and Spinelli 2003, "SEMP"): slower,
+  /// and the remedy where one-step selection keeps terms that fit the next sample but make the
+  /// model drift or diverge in simulation.
+  kSimulationError,
+};
+
 /// What to fit: the lags, the polynomial degree of the candidate terms, and the selection rule.
 struct NarxSpec {
   NarxOrders orders;
@@ -22,6 +32,7 @@ struct NarxSpec {
   int max_terms = 20;      ///< selection stops at this many terms whatever the criterion says
   TermCriterion criterion = TermCriterion::kBic;
   double err_tolerance = 1e-4;  ///< for kErr
+  TermSelectionMethod selection = TermSelectionMethod::kFrols;
   double sample_time = 1.0;     ///< s, copied into the model
 };
 
@@ -34,6 +45,10 @@ struct SelectedTerm {
   NarxTerm term;
   double err = 0.0;        ///< error-reduction ratio: the share of Σy² this term explains (after the earlier ones)
   double criterion = 0.0;  ///< the information criterion with the terms so far (NaN for kErr)
+  /// kSimulationError: Σ (y − ŷ)² in free run with the terms so far (their one-step coefficients),
+  /// and the terms pruned after this one was added. NaN / empty for FROLS.
+  double free_run_cost = 0.0;
+  std::vector<NarxTerm> pruned;
 };
 
 /// The outcome of term selection.
@@ -56,8 +71,16 @@ struct TermSelection {
 /// whose orthogonal part is below 1e-10 of its norm is collinear with the chosen ones and skipped.
 /// Rows start at max(max_lag, init_samples) in each experiment. Throws InputError for bad data or
 /// spec, or when there are fewer rows than 2 × max_terms.
+///
+/// With kSimulationError each candidate is scored instead by the free-run error Σ (y − ŷ)² of the
+/// chosen terms plus it, all with their one-step least-squares coefficients (from the Gram matrix
+/// of the candidates, so a score costs one small solve and one simulation), from each record's first
+/// max_lag() measured outputs (or rest, with from_rest); after each addition a term whose removal
+/// lowers that error is pruned. The criterion is then on the free-run error (kErr: stop when the
+/// free-run cost falls by less than err_tolerance of itself).
 TermSelection SelectNarxTerms(const NarxSpec& spec, const std::vector<std::vector<double>>& u_experiments,
-                              const std::vector<std::vector<double>>& y_experiments, int init_samples);
+                              const std::vector<std::vector<double>>& y_experiments, int init_samples,
+                              bool from_rest = false);
 
 /// The NARX fit: the selection's result refined on the simulation error (free run) by the
 /// least-squares engine with exact Jacobians (Jets through SimulateNarx), as the block-oriented
@@ -67,6 +90,7 @@ TermSelection SelectNarxTerms(const NarxSpec& spec, const std::vector<std::vecto
 /// `fit_percent` are the simulation error's: what is reported.
 struct NarxFit : NonlinearFit<NarxModel> {
   TermSelection selection;
+  TermSelectionMethod selection_method = TermSelectionMethod::kFrols;
   /// Σ (y − ŷ)² in free run of the selection's model (the one-step fit), before refinement; +inf
   /// when it diverges in free run.
   double selection_free_run_cost = 0.0;
