@@ -134,7 +134,27 @@ struct FitOutcome {
   nlohmann::json starts = nlohmann::json::array();
   /// A NARX fit's term selection (FROLS): each step's term, ERR and criterion, the kept count.
   nlohmann::json term_selection;
+  /// The linearised parameter uncertainty at the optimum (null where none was formed).
+  nlohmann::json uncertainty;
 };
+
+nlohmann::json UncertaintyJson(const id::ParameterUncertainty& u) {
+  if (u.names.empty()) return nullptr;
+  nlohmann::json params = nlohmann::json::array();
+  for (size_t i = 0; i < u.names.size(); ++i) {
+    params.push_back({{"name", u.names[i]},
+                      {"value", u.values[i]},
+                      {"standard_deviation", u.standard_deviations[i]},
+                      {"lower_95", u.lower95[i]},
+                      {"upper_95", u.upper95[i]}});
+  }
+  return {{"method", "linearised: s^2 (J^T J)^-1 at the optimum, s^2 = sum r^2 / (m - p); 95 % = value -/+ 1.96 sigma"},
+          {"parameters", params},
+          {"residual_variance", u.residual_variance},
+          {"rank", u.rank},
+          {"condition", u.condition},
+          {"warnings", u.warnings}};
+}
 
 // The selection as summary.json carries it (narx_fit.h's TermSelection).
 nlohmann::json TermSelectionJson(const id::NarxFit& r) {
@@ -173,6 +193,7 @@ void Take(const id::NonlinearFit<Model>& r, FitOutcome& out) {
   out.iterations = r.iterations;
   out.cost = r.final_cost;
   out.initial_states = r.initial_states;
+  out.uncertainty = UncertaintyJson(r.uncertainty);
   for (size_t i = 0; i < r.starts.size(); ++i) {
     const id::NonlinearFitStart& st = r.starts[i];
     out.starts.push_back({{"start", i == 0 ? "base" : "perturbed " + std::to_string(i)},
@@ -477,6 +498,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
       if (fit.stable) r["stable"] = *fit.stable;
       r["starts"] = fit.starts;
       if (!fit.term_selection.is_null()) r["term_selection"] = fit.term_selection;
+      if (!fit.uncertainty.is_null()) r["uncertainty"] = fit.uncertainty;
       // The spread of the starts' final costs: several minima show as a spread, a bad one labelled
       // "converged" would otherwise pass unseen.
       double best_start = INFINITY, worst_start = 0;
@@ -599,6 +621,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
       mj["name"] = label;
       // The initial states fitted with the model, per estimation record: what reproduces its fit.
       if (!fitted_states.empty()) mj["initial_states"] = fitted_states;
+      if (!fit.uncertainty.is_null()) mj["uncertainty"] = fit.uncertainty;
       models_json.push_back(mj);
     }
   }
@@ -658,6 +681,22 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
       .Table({"fit", "experiment", "autocorrelation: lags outside", "white?", "input cross-correlation: lags outside",
               "independent of the input?"},
              whiteness_rows);
+  // A NARX model's coefficients are its terms': each with its standard deviation and interval.
+  std::vector<std::vector<std::string>> term_rows;
+  for (const nlohmann::json& r : results) {
+    if (!r.contains("term_selection") || !r.contains("uncertainty")) continue;
+    for (const nlohmann::json& p : r["uncertainty"]["parameters"]) {
+      const std::string name = p["name"].get<std::string>();
+      if (name.rfind("state ", 0) == 0) continue;
+      term_rows.push_back({r["name"].get<std::string>(), name, FormatNumber(p["value"].get<double>(), 5),
+                           FormatNumber(p["standard_deviation"].get<double>(), 3),
+                           "[" + FormatNumber(p["lower_95"].get<double>(), 4) + ", " + FormatNumber(p["upper_95"].get<double>(), 4) + "]"});
+    }
+  }
+  if (!term_rows.empty()) {
+    report.Heading(2, "NARX terms: coefficients with their linearised standard deviations (output unit over the term's)")
+        .Table({"fit", "term", "coefficient", "standard deviation", "95 % interval"}, term_rows);
+  }
   if (!dir.plot_files().empty()) report.Heading(2, "Measured against simulated");
   for (const PlotFiles& p : plots) report.Image(p.image(), p);
 

@@ -12,6 +12,7 @@
 
 #include "derrick/identification/narx_model.h"
 #include "derrick/input_error.h"
+#include "derrick/solvers/jet_cost_function.h"
 #include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/residual_model.h"
 
@@ -107,6 +108,34 @@ double FitPercentOf(const Model& m, const std::vector<double>& u, const std::vec
   return 100.0 * (1.0 - std::sqrt(err / std::max(var, 1e-300)));
 }
 
+// The covariance at the optimum z: the residuals and their Jacobian block by block through the
+// engine's own Jet passes (unit scales), stacked row-major. Empty where it cannot be formed (no
+// degree of freedom left, the optimum not simulable again).
+template <class Residual>
+ParameterUncertainty UncertaintyAt(const std::vector<double>& z, const std::vector<std::unique_ptr<Residual>>& blocks,
+                                   int num_free, int nx, int threads, const std::vector<std::string>& free_names) {
+  std::vector<std::string> names;
+  for (int i = 0; i < num_free; ++i) {
+    names.push_back(static_cast<int>(free_names.size()) == num_free ? free_names[i] : "p" + std::to_string(i));
+  }
+  for (size_t i = num_free; i < z.size(); ++i) {
+    names.push_back("state " + std::to_string((i - num_free) / nx) + "." + std::to_string((i - num_free) % nx));
+  }
+  std::vector<double> jacobian, residuals;
+  for (const auto& block : blocks) {
+    const int m = block->num_residuals();
+    std::vector<double> r(m), rows(static_cast<size_t>(m) * z.size());
+    const solvers::JetCostFunction cost(*block, std::vector<double>(z.size(), 1.0), 1.0, threads);
+    const double* parameters[] = {z.data()};
+    double* jacobians[] = {rows.data()};
+    if (!cost.Evaluate(parameters, r.data(), jacobians)) return {};
+    residuals.insert(residuals.end(), r.begin(), r.end());
+    jacobian.insert(jacobian.end(), rows.begin(), rows.end());
+  }
+  if (residuals.size() <= z.size()) return {};
+  return EstimateUncertainty(names, z, jacobian, residuals);
+}
+
 // Multi-start LM from `start` (a model in the gauge `param` assumes; its parameters define the
 // start), over the free parameters of `param`.
 
@@ -114,7 +143,8 @@ double FitPercentOf(const Model& m, const std::vector<double>& u, const std::vec
 
 template <class Model>
 NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param, const FullLayout& layout,
-                              const Experiments& u, const Experiments& y, const NonlinearFitOptions& options) {
+                              const Experiments& u, const Experiments& y, const NonlinearFitOptions& options,
+                              const std::vector<std::string>& free_names) {
   const auto clock_start = std::chrono::steady_clock::now();
   const int init = options.init_samples;
   using Residual = solvers::ResidualModelOf<ExperimentResidual<Model>>;
@@ -287,6 +317,9 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
     }
   }
   fit.final_cost = best_cost;
+  if (std::isfinite(best_cost) && fit.status != SolverStatus::kFailed && starts > 0) {
+    fit.uncertainty = UncertaintyAt(best_free, residuals, param.num_free(), nx, options.threads, free_names);
+  }
   for (size_t e = 0; e < u.size(); ++e) {
     fit.fit_percent.push_back(FitPercentOf(fit.model, u[e], y[e], init, fit.initial_states[e]));
   }
@@ -295,10 +328,13 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
 }
 
 template HammersteinWienerFit RunStarts(const HammersteinWienerModel&, const Parameterization&, const FullLayout&,
-                                        const Experiments&, const Experiments&, const NonlinearFitOptions&);
+                                        const Experiments&, const Experiments&, const NonlinearFitOptions&,
+                                        const std::vector<std::string>&);
 template NonlinearFit<NarxModel> RunStarts(const NarxModel&, const Parameterization&, const FullLayout&,
-                                           const Experiments&, const Experiments&, const NonlinearFitOptions&);
+                                           const Experiments&, const Experiments&, const NonlinearFitOptions&,
+                                        const std::vector<std::string>&);
 template WienerHammersteinFit RunStarts(const WienerHammersteinModel&, const Parameterization&, const FullLayout&,
-                                        const Experiments&, const Experiments&, const NonlinearFitOptions&);
+                                        const Experiments&, const Experiments&, const NonlinearFitOptions&,
+                                        const std::vector<std::string>&);
 
 }  // namespace derrick::identification::internal

@@ -5,6 +5,9 @@
 // best stable end the result. FitHammersteinWiener and FitWienerHammerstein build the start, its
 // Parameterization and its FullLayout, and hand them here.
 
+#include <string>
+#include <vector>
+
 #include "block_parameterization.h"
 #include "derrick/identification/nonlinear_fit.h"
 #include "nonlinear_fit_start.h"
@@ -20,7 +23,9 @@ namespace derrick::identification::internal {
 /// the stable ends wins (ties: the lower start). Throws InputError when start 0 cannot be simulated.
 /// Instantiated for HammersteinWienerModel and WienerHammersteinModel.
 template <class Model>
+/// `names`: the free parameters' names for the uncertainty (empty: "p0", "p1", …).
 NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param, const FullLayout& layout,
-                              const Experiments& u, const Experiments& y, const NonlinearFitOptions& options);
+                              const Experiments& u, const Experiments& y, const NonlinearFitOptions& options,
+                              const std::vector<std::string>& names = {});
 
 }  // namespace derrick::identification::internal

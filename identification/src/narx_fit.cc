@@ -327,7 +327,10 @@ void Refine(const NarxModel& start, const Experiments& u, const Experiments& y, 
   param.AddPlain(NumParameters(start));
   internal::FullLayout layout;
   layout.AppendPlain(start.theta);
-  static_cast<NonlinearFit<NarxModel>&>(fit) = internal::RunStarts(start, param, layout, u, y, options);
+  // Every coefficient is free: named by its term.
+  std::vector<std::string> names;
+  for (const NarxTerm& term : start.terms) names.push_back(ToString(term, start.orders));
+  static_cast<NonlinearFit<NarxModel>&>(fit) = internal::RunStarts(start, param, layout, u, y, options, names);
 }
 
 }  // namespace

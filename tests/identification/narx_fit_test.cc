@@ -9,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "derrick/identification/duffing_oscillator.h"
 #include "derrick/identification/narx_fit.h"
 #include "derrick/identification/validation.h"
 #include "derrick/input_error.h"
@@ -177,6 +178,104 @@ TEST_CASE("NARX specs and models out of range are refused with the place named",
   m = TrueModel();
   m.theta.pop_back();
   CHECK_THROWS_WITH(ValidateNarxModel(m, "model"), Catch::Contains("5 coefficients for 6 terms"));
+}
+
+}  // namespace
+}  // namespace derrick::identification
+
+namespace derrick::identification {
+namespace {
+
+double ErrorPercentOfRms(const std::vector<double>& y_hat, const std::vector<double>& y) {
+  double e = 0.0, p = 0.0;
+  for (size_t t = 0; t < y.size(); ++t) e += (y_hat[t] - y[t]) * (y_hat[t] - y[t]), p += y[t] * y[t];
+  return 100.0 * std::sqrt(e / p);
+}
+
+// The Duffing case, shortened (3000 samples instead of the benchmark's 100 000): the cubic
+// spring sits inside the oscillator's feedback loop, so the NARX model, whose past outputs enter its
+// polynomial, reproduces the validation record (other multisine phases) in free run; a Hammerstein–
+// Wiener model, whose nonlinearities act on the input or the output only, cannot.
+TEST_CASE("A NARX model reproduces a Duffing oscillator in free run, a Hammerstein-Wiener model does not",
+          "[identification][narx]") {
+  DuffingSpec spec;
+  spec.samples = 3000;
+  spec.noise = 0.01;
+  spec.seed = 1;
+  const DuffingRecord est = SimulateDuffing(spec);
+  spec.seed = 2;
+  const DuffingRecord val = SimulateDuffing(spec);
+  NarxSpec ns;
+  ns.orders = {2, 2, 1};
+  ns.degree = 3;
+  ns.max_terms = 20;
+  ns.sample_time = spec.sample_time;
+  NonlinearFitOptions o;
+  o.starts = 1;
+  const NarxFit narx = FitNarx(ns, {est.u}, {est.y}, o);
+  const double narx_error = ErrorPercentOfRms(Simulate(narx.model, val.u), val.y_clean);
+  // A cubic term of the past output is what carries k3·x³.
+  bool cubic_in_y = false;
+  for (const NarxTerm& t : narx.model.terms) cubic_in_y = cubic_in_y || t == NarxTerm{0, 0, 0};
+  CHECK(cubic_in_y);
+  HammersteinWienerSpec hs;
+  hs.input = ParseNonlinearity("poly(3)");
+  hs.output = ParseNonlinearity("poly(3)");
+  hs.orders = {2, 2, 1};
+  hs.sample_time = spec.sample_time;
+  o.starts = 2;
+  const HammersteinWienerFit hw = FitHammersteinWiener(hs, {est.u}, {est.y}, o);
+  const double hw_error = ErrorPercentOfRms(Simulate(hw.model, val.u), val.y_clean);
+  INFO("NARX " << narx_error << " %, HW " << hw_error << " % of the output RMS");
+  CHECK(narx_error < 2.0);
+  CHECK(hw_error > 10.0 * narx_error);
+}
+
+TEST_CASE("The Duffing generator refuses a band beyond Nyquist and non-positive parameters", "[identification][narx]") {
+  DuffingSpec s;
+  s.f_high = 6.0;  // Nyquist is 5 Hz at 0.1 s
+  CHECK_THROWS_WITH(SimulateDuffing(s), Catch::Contains("Nyquist"));
+  s = DuffingSpec{};
+  s.mass = 0.0;
+  CHECK_THROWS_WITH(SimulateDuffing(s), Catch::Contains("mass must be > 0"));
+}
+
+}  // namespace
+}  // namespace derrick::identification
+
+namespace derrick::identification {
+namespace {
+
+// The linearised standard deviations s·√((JᵀJ)⁻¹)_ii of a NARX fit against the spread of the
+// estimates over 40 noise realisations (the grey-box fit's check, greybox_fit_test.cc).
+TEST_CASE("NARX coefficient standard deviations match the Monte-Carlo spread of repeated noisy fits",
+          "[identification][narx]") {
+  const NarxModel truth = TrueModel();
+  const std::vector<double> u = UniformInput(1000, 5);
+  const std::vector<double> clean = SimulateWithEquationNoise(truth, u, 0.0, 1);
+  NonlinearFitOptions o;
+  o.starts = 1;
+  const int runs = 40;
+  std::vector<std::vector<double>> estimates(truth.terms.size());
+  std::vector<double> predicted(truth.terms.size(), 0.0);
+  for (int r = 0; r < runs; ++r) {
+    const std::vector<double> y = WithOutputNoise(clean, 0.02, 100 + r);
+    const NarxFit fit = FitNarx(truth, {u}, {y}, o);
+    REQUIRE(fit.uncertainty.standard_deviations.size() == truth.terms.size());
+    CHECK(fit.uncertainty.names[4] == "y(t-1)*u(t-1)");
+    for (size_t i = 0; i < truth.terms.size(); ++i) {
+      estimates[i].push_back(fit.model.theta[i]);
+      predicted[i] += fit.uncertainty.standard_deviations[i] / runs;
+    }
+  }
+  for (size_t i = 0; i < truth.terms.size(); ++i) {
+    double mean = 0.0, var = 0.0;
+    for (double v : estimates[i]) mean += v / runs;
+    for (double v : estimates[i]) var += (v - mean) * (v - mean) / (runs - 1);
+    INFO(ToString(truth.terms[i], truth.orders) << ": spread " << std::sqrt(var) << ", linearised " << predicted[i]);
+    CHECK(std::sqrt(var) / predicted[i] > 0.6);
+    CHECK(std::sqrt(var) / predicted[i] < 1.6);
+  }
 }
 
 }  // namespace

@@ -6,12 +6,14 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <variant>
 
 #include <nlohmann/json.hpp>
 
 #include "apps/support/temp_dir.h"
 #include "job/run_options.h"
 #include "derrick/input_error.h"
+#include "derrick/identification/duffing_oscillator.h"
 #include "identify/identify_job.h"
 #include "job/model_json.h"
 #include "job/job_table.h"
@@ -172,7 +174,7 @@ TEST_CASE("The cascaded-tanks example follows the benchmark protocol and beats t
   double best_linear = 1e9, best_nonlinear = 1e9;
   for (const auto& m : summary["models"]) {
     for (const auto& e : m["experiments"]) {
-      if (e["role"] != "validation") continue;
+      if (e["role"] != "validation" || e.contains("diverged_at_s")) continue;
       const double rms = e["rms_error"].get<double>();
       CHECK(e["rms_error_unit"] == "V");
       double& best = m["structure"].get<std::string>().rfind("OE", 0) == 0 ? best_linear : best_nonlinear;
@@ -239,6 +241,87 @@ nk = 1
   in >> models;
   REQUIRE(models["derrick_models"][0].contains("initial_states"));
   CHECK(models["derrick_models"][0]["initial_states"][0]["state"] == e["initial_state"]);
+}
+
+}  // namespace
+}  // namespace derrick::app
+
+namespace derrick::app {
+namespace {
+
+// A NARX model end to end: identify picks its terms and fits it on a Duffing record, reports the
+// selection, writes models.json; the entry read back simulates exactly as the fit did, and a
+// simulate job runs it as a plant.
+TEST_CASE("identify fits a NARX model, models.json carries its terms, and simulate runs it", "[identify][app][narx]") {
+  namespace id = identification;
+  testing::TempDir tmp;
+  id::DuffingSpec spec;
+  spec.samples = 1500;
+  spec.noise = 0.005;
+  const id::DuffingRecord rec = id::SimulateDuffing(spec);
+  {
+    std::ofstream csv(tmp.path() / "duffing.csv");
+    csv << "force,x\n";
+    csv.precision(17);
+    for (int t = 0; t < spec.samples; ++t) csv << rec.u[t] << "," << rec.y[t] << "\n";
+  }
+  const fs::path job = tmp.path() / "narx.toml";
+  std::ofstream(job) << R"(name = "duffing_narx"
+[identify]
+starts = 1
+[[experiment]]
+name = "est"
+role = "estimation"
+file = "duffing.csv"
+sample_time = 0.1
+input = "force"
+output = "x"
+units = { force = "N", x = "m" }
+[[model]]
+name = "narx"
+type = "narx"
+ny = 2
+nu = 2
+nk = 1
+degree = 3
+max_terms = 12
+)";
+  RunOptions o;
+  o.quiet = true;
+  o.plots = PlotFormats::kNone;
+  o.out_dir = tmp.path() / "id";
+  nlohmann::json s;
+  REQUIRE(RunIdentifyJob(JobFile::Load(job), o, &s) == kExitOk);
+  const nlohmann::json& m = s["models"][0];
+  CHECK(m["structure"] == "NARX ny=2 nu=2 nk=1 degree 3");
+  const nlohmann::json& sel = m["term_selection"];
+  CHECK(sel["candidates"] == 35);
+  CHECK(sel["kept_terms"].get<int>() >= 3);
+  CHECK(sel["steps"][0].contains("error_reduction_ratio"));
+  CHECK(m["experiments"][0]["fit_percent"].get<double>() > 95.0);
+
+  const IdentifiedModelEntry back = ReadIdentifiedModel(o.out_dir / "models.json", "narx");
+  REQUIRE(std::holds_alternative<id::NarxModel>(back.model));
+  CHECK(back.input.unit == "N");
+  CHECK(std::get<id::NarxModel>(back.model).terms.size() == sel["kept_terms"].get<size_t>());
+  // The fit's own cost, reproduced from the file (the fit runs from rest: initial_state = "zero").
+  const std::vector<double> y_hat = SimulateIdentified(back.model, rec.u);
+  double cost = 0.0;
+  for (int t = 0; t < spec.samples; ++t) cost += (rec.y[t] - y_hat[t]) * (rec.y[t] - y_hat[t]);
+  CHECK(cost == Approx(m["cost_sum_squared_error"].get<double>()).epsilon(1e-9));
+
+  const fs::path sim = tmp.path() / "sim.toml";
+  std::ofstream(sim) << "name = \"narx_plant\"\n[plant]\ntype = \"identified\"\nmodel_file = \"id/models.json\"\nmodel = \"narx\"\n"
+                        "[simulation]\nduration = 20.0\n[scenario]\ninput = { type = \"sine\", amplitude = 1.0, frequency = 0.2, unit = \"N\" }\n";
+  RunOptions so = o;
+  so.out_dir = tmp.path() / "sim";
+  nlohmann::json ss;
+  REQUIRE(RunSimulateJob(JobFile::Load(sim), so, &ss) == kExitOk);
+  CHECK(fs::exists(so.out_dir / "summary.json"));
+
+  // A NARX key out of range names its line.
+  std::ofstream(job, std::ios::app) << "err_tolerance = 2.0\n";
+  CHECK_THROWS_WITH(RunIdentifyJob(JobFile::Load(job), o), Catch::Contains("err_tolerance") && Catch::Contains("(0, 1)"));
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "derrick/identification/hammerstein_wiener.h"
 #include "derrick/identification/nonlinearity.h"
 #include "derrick/identification/oe_model.h"
+#include "derrick/identification/parameter_uncertainty.h"
 #include "derrick/identification/wiener_hammerstein.h"
 #include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/solver_status.h"
@@ -124,6 +125,11 @@ struct NonlinearFit : solvers::SolverOutcome {
   int best_start = 0;
   std::vector<NonlinearFitStart> starts;
   double wall_s = 0.0;          ///< all starts
+  /// The linearised covariance s²(JᵀJ)⁻¹ of the free parameters (the gauge's derived ones left out)
+  /// and the estimated initial states at the optimum (parameter_uncertainty.h), named "p0", "p1", …
+  /// in the order of the free vector (a NARX fit names them by their terms) and "state e.i". Empty
+  /// when the fit failed or left no degree of freedom.
+  ParameterUncertainty uncertainty;
 };
 using HammersteinWienerFit = NonlinearFit<HammersteinWienerModel>;
 using WienerHammersteinFit = NonlinearFit<WienerHammersteinModel>;
