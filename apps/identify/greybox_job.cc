@@ -416,12 +416,11 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
                FormatNumber(id::RmsError(meas, sim, skip) * display(lead), 4) + " " + unit;
     ps.x_label = "time [s]";
     ps.y_label = sig.outputs[lead].name + " [" + unit + "]";
-    ps.y2_label = "error, measured - model [" + unit + "]";
+    ps.lower_label = "measured - model [" + unit + "]";
     ps.series.push_back({"measured", tm, ms});
     ps.series.push_back({"model (free run)", tm, ss});
-    PlotSeries es{"error (right axis)", tm, err};
-    es.axis = PlotAxis::kY2;
-    es.dashed = true;
+    PlotSeries es{"error", tm, err};
+    es.axis = PlotAxis::kLower;
     ps.series.push_back(es);
     plots.push_back(dir.Plot(ps, "greybox_" + sig.outputs[lead].name + "_" + e.name));
     if (lead == bit_speed && bit_torque >= 0 && !g.outputs[bit_torque].channel.empty()) {

@@ -571,11 +571,11 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
           rs.series.push_back({"cross-correlation input-residuals", cross_test.lags, cross_test.values, "linespoints"});
           const double lo = std::min(auto_test.lags.front(), cross_test.lags.front());
           const double hi = std::max(auto_test.lags.back(), cross_test.lags.back());
-          for (double sign : {1.0, -1.0}) {
-            PlotSeries band{sign > 0 ? "99 % bound" : "", {lo, hi}, {sign * auto_test.bound, sign * auto_test.bound}};
-            band.dashed = true;
-            rs.series.push_back(band);
-          }
+          // Both bounds as one series (a NaN breaks the line between them): one colour, one legend entry.
+          const double b = auto_test.bound;
+          PlotSeries band{"99 % bounds", {lo, hi, NAN, lo, hi}, {b, b, NAN, -b, -b}};
+          band.dashed = true;
+          rs.series.push_back(band);
           plots.push_back(dir.Plot(rs, "residuals_" + label));
           PlotSpec ps;
           ps.title = "Model " + label + " (" + Describe(spec) + ") on " + e.name + ": fit " + FormatNumber(fitp, 4) + " %";
@@ -583,11 +583,11 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
           ps.y_label = e.output + " [" + e.data.Find(e.output).unit + "]";
           ps.series.push_back({"measured", e.data.index, y});
           ps.series.push_back({"simulated (free run)", e.data.index, yhat});
-          // The two lines cover each other where the model is good: the error on the right axis.
-          PlotSeries err{"measured - simulated (right axis)", e.data.index, res};
-          err.axis = PlotAxis::kY2;
+          // The two lines cover each other where the model is good: the error in a panel of its own.
+          PlotSeries err{"measured - simulated", e.data.index, res};
+          err.axis = PlotAxis::kLower;
           ps.series.push_back(err);
-          ps.y2_label = "error [" + e.data.Find(e.output).unit + "]";
+          ps.lower_label = "error [" + e.data.Find(e.output).unit + "]";
           const std::string base = "compare_" + label;
           plots.push_back(dir.Plot(ps, base));
           // A long record (a high-rate log) draws as a band: a zoom on 1000 samples from its middle.

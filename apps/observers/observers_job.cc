@@ -293,14 +293,14 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
           speeds.title += "; " + method + " diverged at " + FormatNumber(r.diverged_at, 3) + " s (not shown)";
         } else {
           speeds.series.push_back({method, *s.time, rpm(r.bit_speed)});
-          // The estimates lie on the simulated speed at this scale: each one's error on the right axis.
+          // The estimates lie on the simulated speed at this scale: each one's error in the lower panel.
           std::vector<double> error = rpm(r.bit_speed), truth = rpm(*s.bit_speed);
           for (size_t k = 0; k < error.size() && k < truth.size(); ++k) error[k] -= truth[k];
-          PlotSeries es{method + " - simulated (right axis)", *s.time, error};
-          es.axis = PlotAxis::kY2;
+          PlotSeries es{method + " - simulated", *s.time, error};
+          es.axis = PlotAxis::kLower;
           es.dashed = true;
           speeds.series.push_back(es);
-          speeds.y2_label = "estimate - simulated [rpm]";
+          speeds.lower_label = "estimate - simulated [rpm]";
         }
         auto& cv = curves[method];
         if (ok) {

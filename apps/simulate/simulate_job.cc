@@ -101,16 +101,16 @@ PlotSeries SeriesOf(const sim::SignalLog& log, const std::string& signal, const 
   return ps;
 }
 
-// reference − measured on the right axis, drawn first so that it lies underneath the response it
-// explains: at the scale of the response a reference and its signal cover each other.
+// reference − measured in a panel under the response it explains (kLower): at the scale of the
+// response a reference and its signal cover each other.
 void AddTrackingError(const sim::SignalLog& log, const std::string& reference, const std::string& measured,
                       const std::string& unit, const std::string& unit_label, PlotSpec& ps) {
-  PlotSeries error = SeriesOf(log, reference, unit, "error " + reference + " - " + measured + " (right axis)");
+  PlotSeries error = SeriesOf(log, reference, unit, "error " + reference + " - " + measured);
   const PlotSeries y = SeriesOf(log, measured, unit, "");
   for (size_t k = 0; k < error.y.size(); ++k) error.y[k] -= y.y[k];
-  error.axis = PlotAxis::kY2;
+  error.axis = PlotAxis::kLower;
   error.dashed = false;
-  ps.y2_label = "error [" + unit_label + "]";
+  ps.lower_label = "error [" + unit_label + "]";
   ps.series.insert(ps.series.begin(), std::move(error));
 }
 
@@ -214,7 +214,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
         if (r.log.Find(sig) < 0) continue;
         ps.series.push_back(SeriesOf(r.log, sig, p.unit, sig));
         // A reference is dashed, and where its measured signal is plotted too, the tracking error
-        // goes on the right axis: at the scale of the response the two lines cover each other.
+        // goes in the lower panel: at the scale of the response the two lines cover each other.
         const std::string measured = MeasuredOf(sig);
         if (measured.empty()) continue;
         if (std::find(p.signals.begin(), p.signals.end(), measured) == p.signals.end() || r.log.Find(measured) < 0) continue;

@@ -75,18 +75,32 @@ void AppendPlotNumber(std::string& out, double value) {
   }
 }
 
-std::string PlotCommand(const PlotSpec& spec) {
+// The plot command of one panel: the series on its axes (lower: PlotAxis::kLower only; else the
+// others). Each series keeps its linetype by its index in the whole figure, so its colour is the
+// same in both panels.
+std::string PlotCommand(const PlotSpec& spec, bool lower) {
   std::string command = "plot ";
-  for (std::size_t i = 0; i < spec.series.size(); ++i) {
+  bool first = true;
+  // Dashed series (references, bounds, limits) are drawn last, on top: a response that follows its
+  // reference would otherwise cover it.
+  std::vector<std::size_t> order;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t i = 0; i < spec.series.size(); ++i) {
+      if (spec.series[i].dashed == (pass == 1)) order.push_back(i);
+    }
+  }
+  for (std::size_t i : order) {
     const PlotSeries& s = spec.series[i];
+    if ((s.axis == PlotAxis::kLower) != lower) continue;
     const std::string style = (spec.steps && s.style == "lines") ? "steps" : s.style;
-    if (i > 0) command += ", \\\n     ";
+    if (!first) command += ", \\\n     ";
+    first = false;
     // A region: filled down to the bottom of the frame, translucent, so that what lies in it shows.
     const std::string drawn = style == "filledcurves" ? "filledcurves x1 fs transparent solid 0.15 noborder" : style;
     command += "$D" + std::to_string(i) + " using 1:2 with " + drawn + " lt " + std::to_string(i % kColours.size() + 1);
     if (s.dashed) command += " dt 2";
     if (style == "points" || style == "linespoints") command += " pt 7 ps 0.6";
-    command += s.axis == PlotAxis::kY2 ? " axes x1y2" : " axes x1y1";
+    command += s.axis == PlotAxis::kY2 ? " axes x1y2" : " axes x1y1";  // the lower panel's own y1
     command += s.label.empty() ? " notitle" : " title " + GnuplotQuote(s.label);
   }
   return command + "\n";
@@ -217,6 +231,30 @@ std::vector<std::size_t> DecimationIndices(const std::vector<double>& y, std::si
   return kept;
 }
 
+namespace {
+
+// The tick format of one y axis: gnuplot's default ("% h", about 6 significant digits) unless the
+// span of the values is so small against their size that neighbouring ticks would print alike
+// (0.648744 on every tick); then as many digits as the span needs. Linear axes only.
+std::string YFormat(const PlotSpec& spec, PlotAxis axis, const std::string& name) {
+  if (spec.log_y && axis != PlotAxis::kLower) return "";
+  double lo = INFINITY, hi = -INFINITY;
+  for (const PlotSeries& s : spec.series) {
+    if (s.axis != axis) continue;
+    for (double v : s.y) {
+      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+  }
+  if (!(hi > lo)) return "set format " + name + " '% h'\n";
+  const double size = std::max(std::abs(lo), std::abs(hi));
+  // About 5 ticks over the span: a tick step of span/5 must show in the last digit printed.
+  const int digits = static_cast<int>(std::ceil(std::log10(size / ((hi - lo) / 5.0)))) + 1;
+  if (digits <= 5) return "set format " + name + " '% h'\n";
+  return "set format " + name + " '%." + std::to_string(std::min(digits, 15)) + "g'\n";
+}
+
+}  // namespace
+
 std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::path& svg) {
   ValidatePlotSpec(spec);
   std::string script;
@@ -253,10 +291,28 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
   script += "set grid xtics ytics mxtics mytics lt 1 lc rgb '#c8c8c8' lw 1, lt 1 lc rgb '#ececec' lw 1\n";
   // Time series start and end at the data; y keeps gnuplot's margin to the next tic.
   script += "set autoscale xfix\n";
+  // y padded by 5 % of the span each way: a curve or a limit at the data's extreme stays off the frame.
+  script += "set offsets 0, 0, graph 0.05, graph 0.05\n";
   script += "set key outside below center horizontal Left reverse samplen 3 width 2 height 1.5\n";
   script += "set border lw 1\n";
 
-  const std::string plot = PlotCommand(spec);
+  const bool uses_lower = std::any_of(spec.series.begin(), spec.series.end(),
+                                      [](const PlotSeries& s) { return s.axis == PlotAxis::kLower; });
+  std::string plot;
+  if (!uses_lower) {
+    plot = YFormat(spec, PlotAxis::kY1, "y") + (uses_y2 ? YFormat(spec, PlotAxis::kY2, "y2") : "") + PlotCommand(spec, false);
+  } else {
+    // Two panels with the same left and right margins, so that their x axes line up; the x label
+    // and the x tick labels only under the lower one.
+    plot = "set multiplot\nset lmargin at screen 0.09\nset rmargin at screen " + std::string(uses_y2 ? "0.91" : "0.97") +
+           "\nset origin 0,0.34\nset size 1,0.66\nunset xlabel\nset format x ''\nset bmargin 1\n"
+           "set key outside top center horizontal\n" +
+           YFormat(spec, PlotAxis::kY1, "y") + (uses_y2 ? YFormat(spec, PlotAxis::kY2, "y2") : "") + PlotCommand(spec, false) +
+           "set origin 0,0\nset size 1,0.34\nunset title\nset tmargin 0.5\nset bmargin 5\nset format x '% h'\nset xlabel " +
+           GnuplotQuote(spec.x_label) + "\nset ylabel " + GnuplotQuote(spec.lower_label) +
+           "\nunset y2label\nunset y2tics\nset ytics mirror\nunset logscale y\n" + YFormat(spec, PlotAxis::kLower, "y") +
+           "set key inside top right vertical opaque\n" + PlotCommand(spec, true) + "unset multiplot\n";
+  }
   const std::string size = std::to_string(kPlotWidthPx) + "," + std::to_string(kPlotHeightPx);
   if (!png.empty()) {
     script += "set terminal pngcairo size " + size + " font 'Sans,10' noenhanced background '#ffffff'\n";

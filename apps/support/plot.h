@@ -9,8 +9,10 @@
 
 namespace derrick::app {
 
-/// Which y axis a series is drawn against.
-enum class PlotAxis { kY1, kY2 };
+/// Which y axis a series is drawn against. kLower: a panel of its own under the main one, sharing
+/// its x axis (a third of the height): for an error or a difference trace, which on a right axis of
+/// the same panel would be drawn across the curves it explains.
+enum class PlotAxis { kY1, kY2, kLower };
 
 /// One curve of a plot. `x` and `y` have the same length (std::invalid_argument otherwise).
 /// Non-finite values are gaps: the line is broken there.
@@ -26,7 +28,9 @@ struct PlotSeries {
   bool dashed = false;           ///< E.g. for the reference a response is plotted against.
 };
 
-/// A whole figure: one panel, up to two y axes.
+/// A whole figure: one panel with up to two y axes, and optionally a lower panel (PlotAxis::kLower).
+/// Every y range is padded by 5 % of its span, so a limit drawn at the data's extreme is not hidden
+/// by the frame, and its tick labels carry as many digits as the span needs to tell them apart.
 struct PlotSpec {
   std::string title;
   std::string x_label;           ///< With the unit, e.g. "time [s]".
@@ -38,6 +42,7 @@ struct PlotSpec {
   /// Draw every "lines" series as "steps": for signals that are piecewise constant between
   /// samples (controller outputs, supervisor states), so the plot shows the hold, not a ramp.
   bool steps = false;
+  std::string lower_label;       ///< The lower panel's y label, used only if a series is on PlotAxis::kLower.
 };
 
 /// Size of every figure in pixels (the PNG; the SVG has the same size in its own units).

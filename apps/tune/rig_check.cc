@@ -45,8 +45,8 @@ void WriteRigCheck(const TuneSpec& spec, const std::vector<BeforeAfter>& runs, c
     // Both runs sample at the scenario's controller instants, so they align sample by sample.
     std::vector<double> diff(std::min(on_rig.measurement.size(), r.after.measurement.size()));
     for (size_t k = 0; k < diff.size(); ++k) diff[k] = (on_rig.measurement[k] - r.after.measurement[k]) * to_display;
-    PlotSeries d{"difference (right axis)", std::vector<double>(r.after.t.begin(), r.after.t.begin() + diff.size()), diff};
-    d.axis = PlotAxis::kY2;
+    PlotSeries d{"rig - identified", std::vector<double>(r.after.t.begin(), r.after.t.begin() + diff.size()), diff};
+    d.axis = PlotAxis::kLower;
     ps.series.push_back(d);
     figures.emplace_back(ps.title, dir.Plot(ps, "response_on_rig_" + r.scenario->name));
   }

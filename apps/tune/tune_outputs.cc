@@ -155,15 +155,15 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
     ps.series.push_back(ref);
     ps.series.push_back({"before (initial gains)", r.before.t, scaled(r.before.measurement)});
     ps.series.push_back({"after (tuned gains)", r.after.t, scaled(r.after.measurement)});
-    // At the scale of the response the three lines merge: the change tuning made goes on the right axis.
+    // At the scale of the response the three lines merge: the change tuning made goes in a panel of its own.
     const size_t common = std::min(r.before.measurement.size(), r.after.measurement.size());
     std::vector<double> change(common);
     for (size_t k = 0; k < common; ++k) change[k] = (r.after.measurement[k] - r.before.measurement[k]) * to_display;
-    PlotSeries change_series{"after - before (right axis)", std::vector<double>(r.after.t.begin(), r.after.t.begin() + common),
+    PlotSeries change_series{"after - before", std::vector<double>(r.after.t.begin(), r.after.t.begin() + common),
                              change};
-    change_series.axis = PlotAxis::kY2;
+    change_series.axis = PlotAxis::kLower;
     ps.series.push_back(change_series);
-    ps.y2_label = "after - before [" + display + "]";
+    ps.lower_label = "after - before [" + display + "]";
     const std::string base = "response_" + r.scenario->name;
     report.Image(ps.title, dir.Plot(ps, base));
     // A well-tuned loop lies on its reference at the scale of the response: the error shows the change.

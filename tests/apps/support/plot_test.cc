@@ -331,3 +331,43 @@ TEST_CASE("A PendingPlot dropped without Wait leaves no file and no child proces
 
 }  // namespace
 }  // namespace derrick::app
+
+namespace derrick::app {
+namespace {
+
+TEST_CASE("GnuplotScript: an error trace in the lower panel, references on top, ticks that tell a small span apart",
+          "[app]") {
+  PlotSpec spec;
+  spec.title = "response";
+  spec.x_label = "time [s]";
+  spec.y_label = "speed [m/s]";
+  spec.lower_label = "error [m/s]";
+  PlotSeries ref{"reference", {0, 1, 2}, {0.648744, 0.648745, 0.648746}};
+  ref.dashed = true;
+  spec.series.push_back(ref);
+  spec.series.push_back({"measured", {0, 1, 2}, {0.648744, 0.6487445, 0.648746}});
+  PlotSeries err{"error", {0, 1, 2}, {0.0, 5e-7, 0.0}};
+  err.axis = PlotAxis::kLower;
+  spec.series.push_back(err);
+  const std::string script = GnuplotScript(spec, "a.png", "");
+  // Two panels, the lower with its own label, the x label under it only.
+  CHECK(script.find("set multiplot") != std::string::npos);
+  CHECK(script.find("unset multiplot") != std::string::npos);
+  CHECK(script.find("\"error [m/s]\"") != std::string::npos);
+  const size_t lower = script.find("set origin 0,0\n");
+  REQUIRE(lower != std::string::npos);
+  CHECK(script.find("$D2 using", lower) != std::string::npos);  // the error is plotted in the lower panel
+  CHECK(script.find("$D2 using") > lower);
+  // The reference ($D0, dashed) is drawn after the measured signal ($D1), on top of it.
+  CHECK(script.find("$D0 using") > script.find("$D1 using"));
+  // Span 2e-6 at 0.65: default ticks would all print 0.648744; enough digits are asked for.
+  CHECK(script.find("set format y '%.8g'") != std::string::npos);
+  // A render succeeds (gnuplot accepts the script).
+  if (!IsGnuplotAvailable()) return;
+  testing::TempDir tmp;
+  RenderPlot(spec, tmp.path() / "two_panels.png", "");
+  CHECK(std::filesystem::file_size(tmp.path() / "two_panels.png") > 1000);
+}
+
+}  // namespace
+}  // namespace derrick::app
