@@ -1,8 +1,8 @@
 // NARX identification (issue 17): a Duffing oscillator (a cubic spring inside its own feedback
 // loop, identification/duffing_oscillator.h) identified from a noisy multisine record and checked
 // in free run on a second record with other phases, by polynomial NARX (FROLS and simulation-error
-// selection, each refined on the simulation error) against the block-oriented models and the
-// best linear model. It prints and writes JSON and asserts nothing (DESIGN.md §7).
+// selection, each refined on the simulation error) and a polynomial nonlinear state-space model
+// (PNLSS) against the block-oriented models and the best linear model. It prints and writes JSON and asserts nothing (DESIGN.md §7).
 //
 //   build/release/benchmarks/narx_benchmark [samples = 100000] [threads = 2] [out.json]
 
@@ -20,6 +20,7 @@
 #include "derrick/identification/duffing_oscillator.h"
 #include "derrick/identification/narx_fit.h"
 #include "derrick/identification/nonlinear_fit.h"
+#include "derrick/identification/nonlinear_state_space_fit.h"
 #include "derrick/identification/oe_fit.h"
 #include "derrick/identification/validation.h"
 
@@ -90,6 +91,19 @@ int main(int argc, char** argv) {
     const double s = timed([&] { fit = id::FitNarx(ns, {est.u}, {est.y}, o); });
     report(std::string(label) + " (" + std::to_string(fit.model.terms.size()) + " terms)", s, id::Simulate(fit.model, val.u),
            id::NumParameters(fit.model), id::ToString(fit.status));
+  }
+  for (int degree : {1, 3}) {
+    id::NonlinearStateSpaceSpec ss;
+    ss.states = 2;
+    ss.state_degree = degree;
+    ss.output_degree = degree;
+    ss.sample_time = spec.sample_time;
+    id::NonlinearStateSpaceFit fit;
+    id::MimoRecord rec{{est.u}, {est.y}}, vrec{{val.u}, {val.y}};
+    const double s = timed([&] { fit = id::FitNonlinearStateSpace(ss, {rec}, o); });
+    const auto y = id::Simulate(fit.model, vrec);
+    report(degree == 1 ? "state space, 2 states, linear" : "PNLSS 2 states, degree 3 (state and output)", s,
+           y[0].empty() ? std::vector<double>(val.u.size(), NAN) : y[0], fit.model.num_parameters(), id::ToString(fit.status));
   }
   {
     id::OeFitOptions oo;

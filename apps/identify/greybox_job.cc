@@ -412,7 +412,7 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
     PlotSpec ps;
     const std::string unit = display_unit(lead);
     ps.title = sig.outputs[lead].name + " on " + e.name + " (" + e.role + "), " + best + ": fit " +
-               FormatNumber(id::FitPercent(meas, sim, skip), 4) + " %, RMS " +
+               FormatFitPercent(id::FitPercent(meas, sim, skip)) + " %, RMS " +
                FormatNumber(id::RmsError(meas, sim, skip) * display(lead), 4) + " " + unit;
     ps.x_label = "time [s]";
     ps.y_label = sig.outputs[lead].name + " [" + unit + "]";
@@ -428,7 +428,7 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
       hs.title = "Torque on bit against bit speed on " + e.name + ": measured and law " + best;
       hs.x_label = "bit speed [rpm]";
       hs.y_label = "torque on bit [N.m]";
-      hs.series.push_back({"measured", ms, records[r].outputs[bit_torque], "dots"});
+      hs.series.push_back({"measured", ms, records[r].outputs[bit_torque], "points"});  // dots have no legend marker
       hs.series.push_back({"model", ss, simulated[b][r][bit_torque], "lines"});
       plots.push_back(dir.Plot(hs, "greybox_hysteresis_" + e.name));
     }
@@ -444,7 +444,7 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
     PlotSpec sp;
     sp.title = "Spike repair of " + sr.channel + ": " + std::to_string(sr.flagged_samples) + " samples in " +
                std::to_string(sr.segments.size()) + " glitches, " + std::to_string(sr.repaired_samples) +
-               " refilled (area kept); the deepest";
+               " refilled (area kept); the deepest glitch shown";
     sp.x_label = "time [s]";
     sp.y_label = sr.channel + " [rpm]";
     std::vector<double> raw(deepest->original.size()), fixed(deepest->repaired.size());

@@ -578,7 +578,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
           rs.series.push_back(band);
           plots.push_back(dir.Plot(rs, "residuals_" + label));
           PlotSpec ps;
-          ps.title = "Model " + label + " (" + Describe(spec) + ") on " + e.name + ": fit " + FormatNumber(fitp, 4) + " %";
+          ps.title = "Model " + label + " (" + Describe(spec) + ") on " + e.name + ": fit " + FormatFitPercent(fitp) + " %";
           ps.x_label = "time [s]";
           ps.y_label = e.output + " [" + e.data.Find(e.output).unit + "]";
           ps.series.push_back({"measured", e.data.index, y});

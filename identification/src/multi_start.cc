@@ -1,4 +1,5 @@
 #include "multi_start.h"
+#include "uncertainty_at_optimum.h"
 
 #include <algorithm>
 #include <atomic>
@@ -12,7 +13,6 @@
 
 #include "derrick/identification/narx_model.h"
 #include "derrick/input_error.h"
-#include "derrick/solvers/jet_cost_function.h"
 #include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/residual_model.h"
 
@@ -106,34 +106,6 @@ double FitPercentOf(const Model& m, const std::vector<double>& u, const std::vec
     var += (y[t] - mean) * (y[t] - mean);
   }
   return 100.0 * (1.0 - std::sqrt(err / std::max(var, 1e-300)));
-}
-
-// The covariance at the optimum z: the residuals and their Jacobian block by block through the
-// engine's own Jet passes (unit scales), stacked row-major. Empty where it cannot be formed (no
-// degree of freedom left, the optimum not simulable again).
-template <class Residual>
-ParameterUncertainty UncertaintyAt(const std::vector<double>& z, const std::vector<std::unique_ptr<Residual>>& blocks,
-                                   int num_free, int nx, int threads, const std::vector<std::string>& free_names) {
-  std::vector<std::string> names;
-  for (int i = 0; i < num_free; ++i) {
-    names.push_back(static_cast<int>(free_names.size()) == num_free ? free_names[i] : "p" + std::to_string(i));
-  }
-  for (size_t i = num_free; i < z.size(); ++i) {
-    names.push_back("state " + std::to_string((i - num_free) / nx) + "." + std::to_string((i - num_free) % nx));
-  }
-  std::vector<double> jacobian, residuals;
-  for (const auto& block : blocks) {
-    const int m = block->num_residuals();
-    std::vector<double> r(m), rows(static_cast<size_t>(m) * z.size());
-    const solvers::JetCostFunction cost(*block, std::vector<double>(z.size(), 1.0), 1.0, threads);
-    const double* parameters[] = {z.data()};
-    double* jacobians[] = {rows.data()};
-    if (!cost.Evaluate(parameters, r.data(), jacobians)) return {};
-    residuals.insert(residuals.end(), r.begin(), r.end());
-    jacobian.insert(jacobian.end(), rows.begin(), rows.end());
-  }
-  if (residuals.size() <= z.size()) return {};
-  return EstimateUncertainty(names, z, jacobian, residuals);
 }
 
 // Multi-start LM from `start` (a model in the gauge `param` assumes; its parameters define the
@@ -318,7 +290,16 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
   }
   fit.final_cost = best_cost;
   if (std::isfinite(best_cost) && fit.status != SolverStatus::kFailed && starts > 0) {
-    fit.uncertainty = UncertaintyAt(best_free, residuals, param.num_free(), nx, options.threads, free_names);
+    std::vector<std::string> names;
+    for (int i = 0; i < param.num_free(); ++i) {
+      names.push_back(static_cast<int>(free_names.size()) == param.num_free() ? free_names[i] : "p" + std::to_string(i));
+    }
+    for (size_t e = 0; e < u.size(); ++e) {
+      for (int i = 0; i < nx; ++i) names.push_back("state " + std::to_string(e) + "." + std::to_string(i));
+    }
+    std::vector<const solvers::ResidualModel*> blocks;
+    for (const auto& r : residuals) blocks.push_back(r.get());
+    fit.uncertainty = UncertaintyAtOptimum(names, best_free, blocks, options.threads);
   }
   for (size_t e = 0; e < u.size(); ++e) {
     fit.fit_percent.push_back(FitPercentOf(fit.model, u[e], y[e], init, fit.initial_states[e]));

@@ -57,11 +57,15 @@ std::string ToString(const NarxTerm& term, const NarxOrders& o) {
   return s;
 }
 
-std::vector<NarxTerm> CandidateTerms(const NarxOrders& orders, int degree) {
+std::vector<NarxTerm> PolynomialTerms(int variables, int lowest_degree, int highest_degree) {
   std::vector<NarxTerm> out;
   NarxTerm current;
-  for (int d = 0; d <= degree; ++d) Monomials(orders.num_regressors(), d, 0, current, out);
+  for (int d = lowest_degree; d <= highest_degree; ++d) Monomials(variables, d, 0, current, out);
   return out;
+}
+
+std::vector<NarxTerm> CandidateTerms(const NarxOrders& orders, int degree) {
+  return PolynomialTerms(orders.num_regressors(), 0, degree);
 }
 
 void ValidateNarxModel(const NarxModel& m, const std::string& where) {

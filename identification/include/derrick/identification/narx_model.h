@@ -28,6 +28,10 @@ using NarxTerm = std::vector<int>;
 /// The term as text, "y(t-1)^2*u(t-1)" or "1".
 std::string ToString(const NarxTerm& term, const NarxOrders& orders);
 
+/// Every monomial of degree lowest … highest in `variables` variables (index lists, as NarxTerm),
+/// by degree and then lexicographically.
+std::vector<NarxTerm> PolynomialTerms(int variables, int lowest_degree, int highest_degree);
+
 /// Every monomial of degree 0 … `degree` in the orders' regressors, the constant first, then by
 /// degree and lexicographically: the candidate set of term selection (narx_fit.h).
 /// C(ny + nu + degree, degree) terms.
