@@ -5,12 +5,14 @@
 #include <cmath>
 #include <iostream>
 #include <optional>
+#include <type_traits>
 #include <variant>
 
 #include "derrick/identification/continuous_model.h"
 #include "derrick/identification/hammerstein_wiener.h"
 #include "derrick/identification/initial_state.h"
 #include "derrick/identification/narx_fit.h"
+#include "derrick/identification/nonlinear_state_space_fit.h"
 #include "derrick/identification/nonlinear_fit.h"
 #include "derrick/identification/oe_fit.h"
 #include "derrick/identification/validation.h"
@@ -50,6 +52,7 @@ struct IdentifySettings {
 // The initial-state size of the model a spec describes (oe_model.h).
 int InitialStateSize(const ModelSpec& m) {
   if (m.type == "narx") return m.narx.orders.max_lag();
+  if (m.type == "nlss") return m.nlss.states;
   return id::InitialStateSize(m.orders) + (m.type == "wh" ? id::InitialStateSize(m.second) : 0);
 }
 
@@ -80,15 +83,43 @@ IdentifySettings ReadSettings(const JobTable& root) {
 
 using FittedModel = IdentifiedModel;
 
-// The state of a record from its first `window` samples, the model fixed (initial_state.h).
-std::vector<double> WindowState(const FittedModel& m, const std::vector<double>& u, const std::vector<double>& y,
-                                int window) {
-  return std::visit([&](const auto& model) { return id::EstimateInitialState(model, u, y, window); }, m);
+// An experiment's channels as a record of every input and output.
+id::MimoRecord RecordOf(const ExperimentSpec& e) {
+  id::MimoRecord r;
+  for (const std::string& c : e.inputs) r.u.push_back(e.data.Find(c).values);
+  for (const std::string& c : e.outputs) r.y.push_back(e.data.Find(c).values);
+  return r;
 }
 
-nlohmann::json ModelJson(const ModelSpec& spec, const FittedModel& m, const IdentifySettings& s, const ModelChannel& input,
-                         const ModelChannel& output) {
-  nlohmann::json j = ModelEntryJson({spec.name, m, input, output});
+// The state of a record from its first `window` samples, the model fixed (initial_state.h).
+std::vector<double> WindowState(const FittedModel& m, const id::MimoRecord& r, int window) {
+  if (const auto* nlss = std::get_if<id::NonlinearStateSpaceModel>(&m)) return id::EstimateInitialState(*nlss, r, window);
+  return std::visit(
+      [&](const auto& model) -> std::vector<double> {
+        if constexpr (std::is_same_v<std::decay_t<decltype(model)>, id::NonlinearStateSpaceModel>) {
+          return {};
+        } else {
+          return id::EstimateInitialState(model, r.u[0], r.y[0], window);
+        }
+      },
+      m);
+}
+
+// Every output of a model's free run on an experiment (one for a single-output model); NaN from
+// where a state-space model diverges on.
+std::vector<std::vector<double>> SimulateOutputs(const FittedModel& m, const id::MimoRecord& r, const std::vector<double>& state) {
+  if (const auto* nlss = std::get_if<id::NonlinearStateSpaceModel>(&m)) {
+    return id::Simulate(*nlss, r, state);
+  }
+  return {SimulateIdentified(m, r.u[0], state)};
+}
+
+nlohmann::json ModelJson(const ModelSpec& spec, const FittedModel& m, const IdentifySettings& s, const ExperimentSpec& source) {
+  IdentifiedModelEntry entry{spec.name, m, {source.input, source.data.Find(source.input).unit},
+                             {source.output, source.data.Find(source.output).unit}, {}, {}};
+  for (const std::string& c : source.inputs) entry.inputs.push_back({c, source.data.Find(c).unit});
+  for (const std::string& c : source.outputs) entry.outputs.push_back({c, source.data.Find(c).unit});
+  nlohmann::json j = ModelEntryJson(entry);
   if (const auto* oe = std::get_if<id::OeModel>(&m); oe && s.continuous != "none") {
     const id::Method method = s.continuous == "zoh" ? id::Method::kZoh : id::Method::kTustin;
     try {
@@ -112,6 +143,11 @@ std::string Describe(const ModelSpec& m) {
     return "nb=" + std::to_string(o.nb) + " nf=" + std::to_string(o.nf) + " nk=" + std::to_string(o.nk);
   };
   if (m.type == "oe") return "OE " + orders(m.orders);
+  if (m.type == "nlss") {
+    const id::NonlinearStateSpaceSpec& s = m.nlss;
+    return "NLSS " + std::to_string(s.states) + " states, degree " + std::to_string(s.state_degree) + "/" +
+           std::to_string(s.output_degree) + (s.feedthrough ? ", feedthrough" : "");
+  }
   if (m.type == "narx") {
     const id::NarxSpec& s = m.narx;
     return "NARX ny=" + std::to_string(s.orders.ny) + " nu=" + std::to_string(s.orders.nu) + " nk=" +
@@ -219,8 +255,8 @@ Options FitOptions(const IdentifySettings& s, int threads) {
   return o;
 }
 
-FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, double ts, const IdentifySettings& s,
-               int threads) {
+FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, const std::vector<id::MimoRecord>& records,
+               double ts, const IdentifySettings& s, int threads) {
   const auto start = std::chrono::steady_clock::now();
   FitOutcome out;
   std::vector<std::vector<double>> us, ys;
@@ -246,7 +282,25 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, do
     }
   } else {
     const id::NonlinearFitOptions o = FitOptions<id::NonlinearFitOptions>(s, threads);
-    if (spec.type == "narx") {
+    if (spec.type == "nlss") {
+      id::NonlinearStateSpaceSpec ss = spec.nlss;
+      ss.sample_time = ts;
+      ss.offsets = s.offset;
+      const id::NonlinearStateSpaceFit r = id::FitNonlinearStateSpace(ss, records, o);
+      out.model = r.model;
+      out.status = id::ToString(r.status);
+      out.termination = r.termination;
+      out.iterations = r.iterations;
+      out.cost = r.final_cost;
+      out.initial_states = r.initial_states;
+      out.uncertainty = UncertaintyJson(r.uncertainty);
+      out.starts.push_back({{"start", "ARX realised in state space"}, {"status", "-"}, {"initial_cost", r.start_cost},
+                            {"final_cost", r.start_cost}});
+      out.starts.push_back({{"start", "linear stage"}, {"status", id::ToString(r.linear_status)}, {"initial_cost", r.start_cost},
+                            {"final_cost", r.linear_cost}});
+      out.starts.push_back({{"start", "nonlinear stage"}, {"status", id::ToString(r.status)}, {"initial_cost", r.linear_cost},
+                            {"final_cost", r.final_cost}});
+    } else if (spec.type == "narx") {
       id::NarxSpec ns = spec.narx;
       ns.sample_time = ts;
       const id::NarxFit r = id::FitNarx(ns, us, ys, o);
@@ -313,6 +367,10 @@ void AddFitResources(const std::vector<ExperimentSpec>& experiments, const std::
                         2.0 * (m.input.size + m.output.size + m.middle.size) + 8.0 + InitialStateSize(m);
     // NARX: term selection holds the candidates' regression twice (the values and their orthogonal
     // parts); the refinement's Jacobian has max_terms columns.
+    if (m.type == "nlss") {
+      const double z = m.nlss.states + 8.0;  // the states and up to 8 inputs
+      parameters = m.nlss.states * (m.nlss.states + 8.0) * 2.0 + (m.nlss.states + 8.0) * z * z * z / 6.0;
+    }
     if (m.type == "narx") {
       parameters = std::max<double>(2.0 * id::CandidateTerms(m.narx.orders, m.narx.degree).size(),
                                     m.narx.max_terms + InitialStateSize(m));
@@ -333,6 +391,7 @@ struct IdentifyJob {
   double sample_time = 0;                               ///< s, every experiment's
   std::vector<std::string> groups;                       ///< experiment groups, in order of appearance
   std::vector<std::vector<id::Experiment>> estimation;   ///< per group, its estimation records
+  std::vector<std::vector<id::MimoRecord>> records;      ///< the same with every input and output
 };
 
 // Reads the job and makes every check that needs no fit (the fuzz target runs exactly this).
@@ -366,10 +425,37 @@ IdentifyJob ReadIdentifyJob(const JobFile& job, const RunOptions& options) {
   }
   // Each group's estimation data, checked before anything is written.
   r.estimation.resize(groups.size());
+  r.records.resize(groups.size());
   std::vector<std::vector<id::Experiment>>& estimation = r.estimation;
+  // A single-channel model cannot map several channels: say which model and which experiment.
+  for (const ExperimentSpec& e : experiments) {
+    if (e.inputs.size() == 1 && e.outputs.size() == 1) continue;
+    for (const ModelSpec& m : models) {
+      if (m.type == "nlss") continue;
+      throw InputError("model '" + m.name + "' (type = \"" + m.type + "\") maps one input to one output, and experiment '" +
+                       e.name + "' has " + std::to_string(e.inputs.size()) + " inputs and " + std::to_string(e.outputs.size()) +
+                       " outputs: use type = \"nlss\" (a multi-input, multi-output state-space model)");
+    }
+  }
+  for (const ModelSpec& m : models) {
+    if (m.type == "nlss" && m.nlss.states % static_cast<int>(experiments[0].outputs.size()) != 0) {
+      const std::vector<JobTable> tables = root.TableArray("model");
+      const size_t i = &m - models.data();
+      tables[i].Fail("states", std::to_string(m.nlss.states) + " states for " + std::to_string(experiments[0].outputs.size()) +
+                                   " outputs: expected a multiple of the outputs (the linear start gives each output as many)");
+    }
+  }
+  for (const ExperimentSpec& e : experiments) {
+    if (e.inputs.size() != experiments[0].inputs.size() || e.outputs.size() != experiments[0].outputs.size()) {
+      throw InputError("experiment '" + e.name + "' has " + std::to_string(e.inputs.size()) + " inputs and " +
+                       std::to_string(e.outputs.size()) + " outputs, the first experiment " +
+                       std::to_string(experiments[0].inputs.size()) + " and " + std::to_string(experiments[0].outputs.size()));
+    }
+  }
   for (const ExperimentSpec& e : experiments) {
     if (e.role != "estimation") continue;
     const size_t g = std::find(groups.begin(), groups.end(), e.group) - groups.begin();
+    r.records[g].push_back(RecordOf(e));
     estimation[g].push_back({e.data.Find(e.input).values, e.data.Find(e.output).values});
     if (settings.init_samples >= static_cast<int>(e.data.rows()) - 2 || settings.fit_skip >= static_cast<int>(e.data.rows()) - 2) {
       const std::string what = "init_samples / fit_skip leave fewer than 2 of the " + std::to_string(e.data.rows()) +
@@ -438,10 +524,11 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
                         {"input", e.input + " [" + e.data.Find(e.input).unit + "]"},
                         {"output", e.output + " [" + e.data.Find(e.output).unit + "]"}});
     // The data as fitted, so that a result can be checked (and generated logs reused) elsewhere.
-    WriteCsv(dir.PathFor("data_" + e.name + ".csv"),
-             {{"time", "s", e.data.index},
-              {e.input, e.data.Find(e.input).unit, e.data.Find(e.input).values},
-              {e.output, e.data.Find(e.output).unit, e.data.Find(e.output).values}});
+    std::vector<Column> columns = {{"time", "s", e.data.index}};
+    for (const auto* names : {&e.inputs, &e.outputs}) {
+      for (const std::string& c : *names) columns.push_back({c, e.data.Find(c).unit, e.data.Find(c).values});
+    }
+    WriteCsv(dir.PathFor("data_" + e.name + ".csv"), columns);
   }
   summary["experiments"] = exp_json;
   summary["settings"] = {{"init_samples", settings.init_samples},
@@ -483,7 +570,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
       const std::string label = groups.size() > 1 ? spec.name + "_" + groups[g] : spec.name;
       progress.Fraction(static_cast<long>(g * models.size() + mi), static_cast<long>(groups.size() * models.size()),
                         "group " + groups[g] + ", model " + spec.name);
-      const FitOutcome fit = Fit(spec, estimation[g], ts, settings, options.threads);
+      const FitOutcome fit = Fit(spec, estimation[g], input.records[g], ts, settings, options.threads);
       all_ok = all_ok && fit.status != "failed";
       if (fit.status == "failed") failed_fits.push_back(label);
       nlohmann::json r = {{"name", label},
@@ -516,6 +603,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
         if (e.group != groups[g]) continue;
         const std::vector<double>& u = e.data.Find(e.input).values;
         const std::vector<double>& y = e.data.Find(e.output).values;
+        const id::MimoRecord record = RecordOf(e);
         // An estimation record starts from the state fitted with the model (what the fit's cost
         // was computed from); a validation record from one estimated on its first init_samples.
         const std::vector<double>* own = nullptr;
@@ -528,12 +616,13 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
         }
         const std::vector<double> state =
             own ? *own
-                : settings.estimate_state ? WindowState(fit.model, u, y, settings.init_samples) : std::vector<double>{};
+                : settings.estimate_state ? WindowState(fit.model, record, settings.init_samples) : std::vector<double>{};
         const std::string state_source = own ? "fitted with the model"
                                          : settings.estimate_state
                                              ? "estimated on the first " + std::to_string(settings.init_samples) + " samples"
                                              : "rest";
-        std::vector<double> yhat = SimulateIdentified(fit.model, u, state);
+        const std::vector<std::vector<double>> outputs = SimulateOutputs(fit.model, record, state);
+        std::vector<double> yhat = outputs[0];
         // A NARX model can be unstable in free run on a record it was not fitted on: that is a
         // result (it diverges), reported as such, not bad input.
         size_t diverged_at = yhat.size();
@@ -553,6 +642,41 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
         }
         if (settings.estimate_state) pe["initial_state"] = state;
         pe["initial_state_from"] = state_source;
+        // A multi-output model: every output's fit (the fields above are the first output's).
+        std::string cell = diverged ? "diverges at " + FormatNumber(e.data.index[diverged_at], 4) + " s" : FormatNumber(fitp, 4);
+        std::string rms_cell = diverged ? cell : FormatNumber(rms, 4);
+        if (outputs.size() > 1) {
+          nlohmann::json per_output = nlohmann::json::array();
+          cell.clear();
+          rms_cell.clear();
+          for (size_t j = 0; j < outputs.size(); ++j) {
+            const std::vector<double>& yj = record.y[j];
+            const bool ok = std::all_of(outputs[j].begin(), outputs[j].end(), [](double v) { return std::isfinite(v); });
+            const double fj = ok ? id::FitPercent(yj, outputs[j], settings.fit_skip) : NAN;
+            const double rj = ok ? id::RmsError(yj, outputs[j], settings.fit_skip) : NAN;
+            const std::string unit = e.data.Find(e.outputs[j]).unit;
+            per_output.push_back({{"output", e.outputs[j]}, {"fit_percent", ok ? nlohmann::json(fj) : nlohmann::json(nullptr)},
+                                  {"rms_error", ok ? nlohmann::json(rj) : nlohmann::json(nullptr)}, {"rms_error_unit", unit}});
+            cell += (j ? " / " : "") + e.outputs[j] + " " + (ok ? FormatNumber(fj, 4) : "diverges");
+            rms_cell += (j ? " / " : "") + e.outputs[j] + " " + (ok ? FormatNumber(rj, 4) : "diverges");
+            if (&e == plot_exp && ok && j > 0) {
+              PlotSpec os;
+              os.title = "Model " + label + " on " + e.name + ", output " + e.outputs[j] + ": fit " + FormatFitPercent(fj) + " %";
+              os.x_label = "time [s]";
+              os.y_label = e.outputs[j] + (unit.empty() ? "" : " [" + unit + "]");
+              os.series.push_back({"measured", e.data.index, yj});
+              os.series.push_back({"simulated (free run)", e.data.index, outputs[j]});
+              std::vector<double> res(yj.size());
+              for (size_t k = 0; k < yj.size(); ++k) res[k] = yj[k] - outputs[j][k];
+              PlotSeries err{"measured - simulated", e.data.index, res};
+              err.axis = PlotAxis::kLower;
+              os.series.push_back(err);
+              os.lower_label = "error" + (unit.empty() ? std::string() : " [" + unit + "]");
+              plots.push_back(dir.Plot(os, "compare_" + label + "_" + e.outputs[j]));
+            }
+          }
+          pe["outputs"] = per_output;
+        }
         if (&e == plot_exp && !diverged) {
           std::vector<double> res(y.size());
           for (size_t k = 0; k < y.size(); ++k) res[k] = y[k] - yhat[k];
@@ -606,9 +730,8 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
                                                 {"simulated_" + e.output, e.data.Find(e.output).unit, yhat}});
         }
         per.push_back(pe);
-        const std::string diverges = diverged ? "diverges at " + FormatNumber(e.data.index[diverged_at], 4) + " s" : "";
-        rows[mi].push_back(diverged ? diverges : FormatNumber(fitp, 4));
-        rms_cells[mi].push_back(diverged ? diverges : FormatNumber(rms, 4));
+        rows[mi].push_back(cell);
+        rms_cells[mi].push_back(rms_cell);
       }
       r["experiments"] = per;
       results.push_back(r);
@@ -616,8 +739,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
       const ExperimentSpec& source = *std::find_if(experiments.begin(), experiments.end(), [&](const ExperimentSpec& e) {
         return e.group == groups[g] && e.role == "estimation";
       });
-      nlohmann::json mj = ModelJson(spec, fit.model, settings, {source.input, source.data.Find(source.input).unit},
-                                    {source.output, source.data.Find(source.output).unit});
+      nlohmann::json mj = ModelJson(spec, fit.model, settings, source);
       mj["name"] = label;
       // The initial states fitted with the model, per estimation record: what reproduces its fit.
       if (!fitted_states.empty()) mj["initial_states"] = fitted_states;
@@ -723,15 +845,20 @@ std::string IdentifyHelp() {
          "  (samples left out of fit % and RMS), starts = 3 (multi-start), max_iterations = 100, seed = 1,\n"
          "  continuous = \"zoh\" | \"tustin\" | \"none\" (the continuous form of OE models in models.json),\n"
          "  initial_state = \"zero\" | \"estimate\" (estimated with the fit, and for every record from its first\n"
-         "  init_samples samples), offset = false (OE models fit an output offset: records need no detrending)\n" +
+         "  init_samples samples), offset = false (OE models fit an output offset, nlss models constant terms: records need no detrending)\n" +
          SolverHelp() + ExperimentHelp() +
-         "[[model]] name, type = \"oe\" | \"hw\" | \"wh\" | \"narx\"; nb = 2, nf = 2, nk = 1 (samples);\n"
+         "[[model]] name, type = \"oe\" | \"hw\" | \"wh\" | \"narx\" | \"nlss\"; nb = 2, nf = 2, nk = 1 (samples);\n"
          "  hw: input = \"pwlinear(10)\", output = \"unitgain\" (pwlinear(N), sigmoid(N), saturation, deadzone,\n"
          "  poly(N), unitgain); wh: nonlinearity = \"pwlinear(10)\", nb2 nf2 nk2 (the second linear block)\n"
          "  narx (polynomial NARX, terms chosen by FROLS one step ahead, then fitted in free run): ny = 2 past\n"
          "  outputs, nu = 2 past inputs from the delay nk = 1 [samples], degree = 2 (every monomial up to it is a\n"
          "  candidate), max_terms = min(20, candidates), criterion = \"bic\" | \"aic\" | \"err\" (how many terms to\n"
-         "  keep: the information criterion's minimum, or until 1 - sum ERR < err_tolerance = 1e-4 [1])\n" +
+         "  keep: the information criterion's minimum, or until 1 - sum ERR < err_tolerance = 1e-4 [1]),\n"
+         "  selection = \"frols\" | \"simulation\" (terms scored one step ahead, or by their free run, with pruning)\n"
+         "  nlss (polynomial nonlinear state space, PNLSS; any number of inputs and outputs: inputs = [...],\n"
+         "  outputs = [...] in the experiments): states = 2 (a multiple of the outputs), state_degree = 3,\n"
+         "  output_degree = 3 (monomials of degree 2..d of [x; u] in the state and output equations; 1 = linear),\n"
+         "  feedthrough = false; fitted from an ARX start, first linear, then with the polynomial terms\n" +
          GreyBoxHelp();
 }
 

@@ -1,6 +1,7 @@
 #include "identify/model_spec.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "derrick/input_error.h"
 
@@ -72,9 +73,21 @@ std::vector<ModelSpec> ReadModels(const JobTable& root) {
   for (const JobTable& t : root.TableArray("model")) {
     ModelSpec m;
     m.name = ReadFileSafeName(t, "name");
-    m.type = t.Choice("type", {"oe", "hw", "wh", "narx"}, "oe");
+    m.type = t.Choice("type", {"oe", "hw", "wh", "narx", "nlss"}, "oe");
     if (m.type == "narx") {
       m.narx = ReadNarx(t);
+    } else if (m.type == "nlss") {
+      auto integer = [&](const char* key, int fallback, int lowest, int highest) {
+        const int64_t v = t.Integer(key, fallback);
+        if (v < lowest || v > highest) {
+          t.Fail(key, "expected an integer in " + std::to_string(lowest) + ".." + std::to_string(highest) + ", got " + std::to_string(v));
+        }
+        return static_cast<int>(v);
+      };
+      m.nlss.states = integer("states", 2, 1, 12);
+      m.nlss.state_degree = integer("state_degree", 3, 1, 4);
+      m.nlss.output_degree = integer("output_degree", 3, 1, 4);
+      m.nlss.feedthrough = t.Bool("feedthrough", false);
     } else {
       m.orders = ReadOrders(t, "");
     }

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "derrick/identification/narx_fit.h"
+#include "derrick/identification/nonlinear_state_space_fit.h"
 #include "derrick/identification/nonlinearity.h"
 #include "derrick/identification/oe_model.h"
 #include "job/job_table.h"
@@ -13,12 +14,15 @@ namespace derrick::app {
 /// One [[model]] of an identify job.
 ///   type = "oe" (transfer function B/F, nb nf nk), "hw" (Hammerstein–Wiener: input = "pwlinear(10)",
 ///   output = "unitgain", nb nf nk), "wh" (Wiener–Hammerstein: nb nf nk, nonlinearity, nb2 nf2 nk2),
-///   "narx" (polynomial NARX: ny nu nk, degree, max_terms, criterion, err_tolerance)
+///   "narx" (polynomial NARX: ny nu nk, degree, max_terms, criterion, err_tolerance),
+///   "nlss" (polynomial nonlinear state space, any number of inputs and outputs: states,
+///   state_degree, output_degree, feedthrough)
 struct ModelSpec {
   std::string name, type;
   identification::OeOrders orders, second;
   identification::NonlinearitySpec input, output, middle;
   identification::NarxSpec narx;  ///< type "narx" (its sample_time is the job's)
+  identification::NonlinearStateSpaceSpec nlss;  ///< type "nlss"
 };
 
 std::vector<ModelSpec> ReadModels(const JobTable& root);

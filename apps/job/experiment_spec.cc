@@ -221,12 +221,21 @@ std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
     e.role = t.Choice("role", {"estimation", "validation"}, "estimation");
     e.group = ReadFileSafeName(t, "group", "data");
     io::Dataset d = LoadDataset(t);
-    e.input = t.String("input", d.channels.size() == 2 ? d.channels[0].name : "");
-    e.output = t.String("output", d.channels.size() == 2 ? d.channels[1].name : "");
-    if (e.input.empty() || e.output.empty()) t.Fail({}, "give input and output (channel names of the data)");
-    UseChannel(t, "input", e.input, d);
-    UseChannel(t, "output", e.output, d);
-    e.spikes = PrepareDataset(t, d, {e.input, e.output});
+    // One channel each (input, output), or several (inputs = [...], outputs = [...]), not both.
+    auto channels = [&](const char* one, const char* many, const std::string& fallback) {
+      if (t.Has(one) && t.Has(many)) t.Fail(many, std::string("give ") + one + " or " + many + ", not both");
+      std::vector<std::string> names = t.Has(many) ? t.Strings(many) : std::vector<std::string>{t.String(one, fallback)};
+      if (names.empty() || names[0].empty()) t.Fail({}, "give input and output (channel names of the data)");
+      for (const std::string& n : names) UseChannel(t, t.Has(many) ? many : one, n, d);
+      return names;
+    };
+    e.inputs = channels("input", "inputs", d.channels.size() == 2 ? d.channels[0].name : "");
+    e.outputs = channels("output", "outputs", d.channels.size() == 2 ? d.channels[1].name : "");
+    e.input = e.inputs[0];
+    e.output = e.outputs[0];
+    std::vector<std::string> used = e.inputs;
+    used.insert(used.end(), e.outputs.begin(), e.outputs.end());
+    e.spikes = PrepareDataset(t, d, used);
     if (d.rows() < 10) t.Fail({}, "fewer than 10 samples after preprocessing");
     e.data = std::move(d);
     out.push_back(std::move(e));
@@ -245,7 +254,8 @@ std::string ExperimentHelp() {
          "    header = [\"time [s]\", ...] (CSV without a header line: its columns, and its first line is data),\n"
          "    units = { column = \"unit\" } (every format: the unit of a column, LAS/WITSML curve or MAT variable,\n"
          "    replacing the file's; a column whose unit derrick does not know can be used only with one)\n"
-         "  input, output (channel names); segment = [from, to] (the index, SI: s, or m for a depth log; seconds from\n"
+         "  input, output (channel names), or inputs = [...], outputs = [...] (several: a MIMO model, type = \"nlss\");\n"
+         "  segment = [from, to] (the index, SI: s, or m for a depth log; seconds from\n"
          "    the first row when the file has no index column but a sample time), rows = [first, last] (row numbers); nulls = \"fail\" | \"interpolate\" |\n"
          "  \"remove\"; resample = dt (s); detrend = \"none\" | \"mean\" | \"linear\"\n"
          "  [[experiment.spikes]] channel, below, above (the physical range, SI), threshold = 0 (Hampel, robust\n"

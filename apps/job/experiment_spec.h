@@ -19,7 +19,7 @@ namespace derrick::app {
 ///   file = "log.csv"; format = "auto" | "csv" | "las" | "witsml" | "mat"; log = "GenTime" (WITSML)
 ///   index_column = "time" (CSV, MAT); sample_time = 0.02 (s, when the file has no time index)
 ///   units = {u = "V", "ROP(1 ft)" = "ft/h"} (any format: a column's unit, replacing the file's)
-///   input = "motor_torque_reference"; output = "hook_speed"
+///   input = "motor_torque_reference"; output = "hook_speed"   (or inputs = [...], outputs = [...]: MIMO)
 ///   segment = [from, to] (index units, SI); nulls = "interpolate" | "remove" | "fail";
 ///   resample = 0.02 (s); detrend = "none" | "mean" | "linear"
 ///   [[experiment.spikes]] channel = "Input Speed"; below = 0.0 (the repair: io::RepairSpikes)
@@ -28,7 +28,10 @@ struct ExperimentSpec {
   std::string role = "estimation";
   std::string group = "data";  ///< models are fitted and validated per group (e.g. the two cases of 10.4.2)
   io::Dataset data;  ///< after preprocessing: uniform, no nulls in input and output
-  std::string input, output;
+  std::string input, output;  ///< the first of inputs and outputs: what single-channel models map
+  /// Every input and output channel: `inputs = [...]` and `outputs = [...]` for a multi-channel
+  /// (MIMO) model, or the one `input` and `output`.
+  std::vector<std::string> inputs, outputs;
   std::vector<io::SpikeRepairReport> spikes;  ///< per [[experiment.spikes]]
 };
 

@@ -172,8 +172,12 @@ std::string IdentifyHeadline(const json& s) {
     std::string fits;
     if (m.contains("experiments")) {
       for (const json& e : m["experiments"]) {
-        fits += (fits.empty() ? "" : ", ") + Str(e, "experiment") + " " +
-                (e.contains("diverged_at_s") ? "diverges at " + Num(e, "diverged_at_s", 4) + " s" : Num(e, "fit_percent", 3));
+        std::string fit = e.contains("diverged_at_s") ? "diverges at " + Num(e, "diverged_at_s", 4) + " s" : Num(e, "fit_percent", 3);
+        if (e.contains("outputs")) {  // a multi-output model: each output's
+          fit.clear();
+          for (const json& o : e["outputs"]) fit += (fit.empty() ? "" : " / ") + Str(o, "output") + " " + Num(o, "fit_percent", 3);
+        }
+        fits += (fits.empty() ? "" : ", ") + Str(e, "experiment") + " " + fit;
       }
     }
     rows.push_back({Str(m, "name"), Str(m, "structure"), Str(m, "status"), fits});

@@ -67,12 +67,58 @@ class EntryReader final : public JsonFieldReader {
   }
 };
 
+// A block of θ as rows of a matrix.
+nlohmann::json Matrix(const std::vector<double>& theta, int offset, int rows, int cols) {
+  nlohmann::json m = nlohmann::json::array();
+  for (int i = 0; i < rows; ++i) {
+    m.push_back(std::vector<double>(theta.begin() + offset + i * cols, theta.begin() + offset + (i + 1) * cols));
+  }
+  return m;
+}
+
+nlohmann::json ChannelsJson(const std::vector<ModelChannel>& channels) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const ModelChannel& c : channels) a.push_back({{"name", c.name}, {"unit", c.unit}});
+  return a;
+}
+
+nlohmann::json NlssJson(const id::NonlinearStateSpaceModel& m) {
+  auto terms = [&](const std::vector<id::NarxTerm>& list) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const id::NarxTerm& term : list) a.push_back(term);
+    return a;
+  };
+  const int nz = static_cast<int>(m.state_terms.size()), nh = static_cast<int>(m.output_terms.size());
+  nlohmann::json j = {{"states", m.states},
+                      {"state_degree", m.state_degree},
+                      {"output_degree", m.output_degree},
+                      {"feedthrough", m.feedthrough},
+                      {"A", Matrix(m.theta, 0, m.states, m.states)},
+                      {"B", Matrix(m.theta, m.offset_b(), m.states, m.inputs)},
+                      {"C", Matrix(m.theta, m.offset_c(), m.outputs, m.states)},
+                      {"state_bias", std::vector<double>(m.theta.begin() + m.offset_state_bias(), m.theta.begin() + m.offset_output_bias())},
+                      {"output_bias", std::vector<double>(m.theta.begin() + m.offset_output_bias(), m.theta.begin() + m.offset_e())},
+                      {"E", Matrix(m.theta, m.offset_e(), m.states, nz)},
+                      {"F", Matrix(m.theta, m.offset_f(), m.outputs, nh)},
+                      {"state_terms", terms(m.state_terms)},
+                      {"output_terms", terms(m.output_terms)},
+                      {"normalisation", {{"u_mean", m.u_mean}, {"u_scale", m.u_scale}, {"y_mean", m.y_mean}, {"y_scale", m.y_scale}}},
+                      {"form", "x(k+1) = A x + B ub + state_bias + E zeta(x, ub), yb = C x + D ub + output_bias + F eta(x, ub); ub = (u - u_mean)/u_scale, "
+                               "y = y_mean + y_scale yb; zeta, eta: the monomials listed, indices into z = [x; ub]"}};
+  if (m.feedthrough) j["D"] = Matrix(m.theta, m.offset_d(), m.outputs, m.inputs);
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json ModelEntryJson(const IdentifiedModelEntry& e) {
   nlohmann::json j = {{"name", e.name},
                       {"input", {{"name", e.input.name}, {"unit", e.input.unit}}},
                       {"output", {{"name", e.output.name}, {"unit", e.output.unit}}}};
+  if (e.inputs.size() > 1 || e.outputs.size() > 1) {
+    j["inputs"] = ChannelsJson(e.inputs);
+    j["outputs"] = ChannelsJson(e.outputs);
+  }
   if (const auto* oe = std::get_if<id::OeModel>(&e.model)) {
     j["type"] = "oe";
     j["sample_time_s"] = oe->sample_time;
@@ -85,6 +131,10 @@ nlohmann::json ModelEntryJson(const IdentifiedModelEntry& e) {
     j["input_nonlinearity"] = NonlinearityJson(hw->input, hw->input_params);
     j["linear"] = OeJson(hw->orders, hw->oe_params);
     j["output_nonlinearity"] = NonlinearityJson(hw->output, hw->output_params);
+  } else if (const auto* nlss = std::get_if<id::NonlinearStateSpaceModel>(&e.model)) {
+    j["type"] = "nlss";
+    j["sample_time_s"] = nlss->sample_time;
+    j["state_space"] = NlssJson(*nlss);
   } else if (const auto* narx = std::get_if<id::NarxModel>(&e.model)) {
     j["type"] = "narx";
     j["sample_time_s"] = narx->sample_time;
@@ -182,6 +232,51 @@ IdentifiedModelEntry ReadIdentifiedModel(const std::filesystem::path& path, cons
     m.sample_time = ts;
     id::ValidateWienerHammersteinModel(m, where);
     e.model = m;
+  } else if (type == "nlss") {
+    const nlohmann::json& s = r.Field(j, "state_space", "the entry");
+    id::NonlinearStateSpaceModel m;
+    const int nx = r.Get<int>(s, "states", "state_space");
+    const std::vector<std::vector<double>> b = r.Get<std::vector<std::vector<double>>>(s, "B", "state_space");
+    const std::vector<std::vector<double>> c = r.Get<std::vector<std::vector<double>>>(s, "C", "state_space");
+    if (nx < 1 || nx > 12 || b.empty() || c.empty() || static_cast<int>(b.size()) != nx || b[0].empty() || b[0].size() > 8 ||
+        c.size() > 8) {
+      throw InputError(where + ": state_space.states, B and C do not agree (states x inputs, outputs x states)");
+    }
+    m.SetStructure(nx, static_cast<int>(b[0].size()), static_cast<int>(c.size()), r.Get<int>(s, "state_degree", "state_space"),
+                   r.Get<int>(s, "output_degree", "state_space"), r.Get<bool>(s, "feedthrough", "state_space"));
+    auto take = [&](const char* key, int offset, int rows, int cols) {
+      const std::vector<std::vector<double>> a = r.Get<std::vector<std::vector<double>>>(s, key, "state_space");
+      if (static_cast<int>(a.size()) != rows) throw InputError(where + ": state_space." + key + " has the wrong number of rows");
+      for (int i = 0; i < rows; ++i) {
+        if (static_cast<int>(a[i].size()) != cols) throw InputError(where + ": state_space." + key + " has the wrong number of columns");
+        for (int k = 0; k < cols; ++k) m.theta[offset + i * cols + k] = a[i][k];
+      }
+    };
+    take("A", 0, m.states, m.states);
+    take("B", m.offset_b(), m.states, m.inputs);
+    take("C", m.offset_c(), m.outputs, m.states);
+    if (m.feedthrough) take("D", m.offset_d(), m.outputs, m.inputs);
+    const std::vector<double> sb = r.Get<std::vector<double>>(s, "state_bias", "state_space");
+    const std::vector<double> ob = r.Get<std::vector<double>>(s, "output_bias", "state_space");
+    if (static_cast<int>(sb.size()) != m.states || static_cast<int>(ob.size()) != m.outputs) {
+      throw InputError(where + ": state_space.state_bias and output_bias need states and outputs values");
+    }
+    std::copy(sb.begin(), sb.end(), m.theta.begin() + m.offset_state_bias());
+    std::copy(ob.begin(), ob.end(), m.theta.begin() + m.offset_output_bias());
+    take("E", m.offset_e(), m.states, static_cast<int>(m.state_terms.size()));
+    take("F", m.offset_f(), m.outputs, static_cast<int>(m.output_terms.size()));
+    const nlohmann::json& n = r.Field(s, "normalisation", "state_space");
+    m.u_mean = r.Get<std::vector<double>>(n, "u_mean", "normalisation");
+    m.u_scale = r.Get<std::vector<double>>(n, "u_scale", "normalisation");
+    m.y_mean = r.Get<std::vector<double>>(n, "y_mean", "normalisation");
+    m.y_scale = r.Get<std::vector<double>>(n, "y_scale", "normalisation");
+    m.sample_time = ts;
+    id::ValidateNonlinearStateSpaceModel(m, where);
+    e.model = m;
+    for (auto [key, list] : {std::pair{"inputs", &e.inputs}, std::pair{"outputs", &e.outputs}}) {
+      if (!j.contains(key)) continue;
+      for (const nlohmann::json& ch : j[key]) list->push_back({r.Get<std::string>(ch, "name", key), r.Get<std::string>(ch, "unit", key)});
+    }
   } else if (type == "narx") {
     id::NarxModel m;
     const nlohmann::json& o = r.Field(j, "orders", "the entry");
@@ -197,7 +292,7 @@ IdentifiedModelEntry ReadIdentifiedModel(const std::filesystem::path& path, cons
     id::ValidateNarxModel(m, where);
     e.model = m;
   } else {
-    throw InputError(where + ": type \"" + type + "\", expected \"oe\", \"hw\", \"wh\" or \"narx\"");
+    throw InputError(where + ": type \"" + type + "\", expected \"oe\", \"hw\", \"wh\", \"narx\" or \"nlss\"");
   }
   return e;
 }
@@ -207,6 +302,13 @@ std::vector<double> SimulateIdentified(const IdentifiedModel& model, const std::
   if (const auto* oe = std::get_if<id::OeModel>(&model)) return id::SimulateModel(*oe, u, initial_state);
   if (const auto* hw = std::get_if<id::HammersteinWienerModel>(&model)) return id::Simulate(*hw, u, initial_state);
   if (const auto* narx = std::get_if<id::NarxModel>(&model)) return id::Simulate(*narx, u, initial_state);
+  if (const auto* nlss = std::get_if<id::NonlinearStateSpaceModel>(&model)) {
+    if (nlss->inputs != 1 || nlss->outputs != 1) {
+      throw InputError("this state-space model has " + std::to_string(nlss->inputs) + " inputs and " +
+                       std::to_string(nlss->outputs) + " outputs; a single-signal simulation needs one of each");
+    }
+    return id::Simulate(*nlss, id::MimoRecord{{u}, {}}, initial_state)[0];  // NaN after a divergence
+  }
   return id::Simulate(std::get<id::WienerHammersteinModel>(model), u, initial_state);
 }
 

@@ -12,7 +12,9 @@
 //                           "output_nonlinearity": {...} },
 //                         { "type": "wh", "first_linear", "nonlinearity", "second_linear" },
 //                         { "type": "narx", "orders": {"ny", "nu", "nk"},
-//                           "terms": [ {"term": "y(t-1)*u(t-1)", "regressors": [0, 2], "coefficient"} ] } ] }
+//                           "terms": [ {"term": "y(t-1)*u(t-1)", "regressors": [0, 2], "coefficient"} ] },
+//                         { "type": "nlss", "states", "inputs": [...], "outputs": [...], "A", "B", "C", "D",
+//                           "E", "F", "state_terms", "output_terms", "normalisation" } ] }
 
 #include <filesystem>
 #include <string>
@@ -22,13 +24,15 @@
 
 #include "derrick/identification/hammerstein_wiener.h"
 #include "derrick/identification/narx_model.h"
+#include "derrick/identification/nonlinear_state_space.h"
 #include "derrick/identification/oe_model.h"
 #include "derrick/identification/wiener_hammerstein.h"
 
 namespace derrick::app {
 
 using IdentifiedModel = std::variant<identification::OeModel, identification::HammersteinWienerModel,
-                                     identification::WienerHammersteinModel, identification::NarxModel>;
+                                     identification::WienerHammersteinModel, identification::NarxModel,
+                                     identification::NonlinearStateSpaceModel>;
 
 /// A channel a model maps: its name in the data and its SI unit.
 struct ModelChannel {
@@ -38,7 +42,9 @@ struct ModelChannel {
 struct IdentifiedModelEntry {
   std::string name;
   IdentifiedModel model;
-  ModelChannel input, output;
+  ModelChannel input, output;  ///< the first of inputs and outputs
+  /// Every channel of a multi-channel (nlss) model; empty or one entry for the others.
+  std::vector<ModelChannel> inputs, outputs;
 };
 
 /// The entry's JSON (without the continuous form, which the identify job adds for OE models).

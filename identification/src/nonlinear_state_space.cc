@@ -102,12 +102,10 @@ double SpectralRadiusOfA(const NonlinearStateSpaceModel& m, const double* theta)
 std::vector<std::vector<double>> Simulate(const NonlinearStateSpaceModel& m, const MimoRecord& record,
                                           const std::vector<double>& initial_state) {
   const int n = record.samples();
-  std::vector<double> flat(static_cast<size_t>(n) * m.outputs);
+  // NaN where nothing is written: after a divergence the outputs up to it stay, the rest are NaN.
+  std::vector<double> flat(static_cast<size_t>(n) * m.outputs, NAN);
   std::vector<std::vector<double>> y(m.outputs);
-  if (!SimulateNonlinearStateSpace(m, m.theta.data(), record, initial_state.empty() ? nullptr : initial_state.data(),
-                                   flat.data())) {
-    return y;
-  }
+  SimulateNonlinearStateSpace(m, m.theta.data(), record, initial_state.empty() ? nullptr : initial_state.data(), flat.data());
   for (int j = 0; j < m.outputs; ++j) {
     y[j].resize(n);
     for (int t = 0; t < n; ++t) y[j][t] = flat[static_cast<size_t>(t) * m.outputs + j];

@@ -139,6 +139,7 @@ class RecordResidual final {
 
 using Residual = solvers::ResidualModelOf<RecordResidual>;
 
+
 struct Stage {
   solvers::LeastSquaresResult result;
   std::vector<double> z;
@@ -197,12 +198,11 @@ double CostOf(const NonlinearStateSpaceModel& m, const std::vector<MimoRecord>& 
   double cost = 0.0;
   for (size_t e = 0; e < records.size(); ++e) {
     const std::vector<std::vector<double>> y = Simulate(m, records[e], with_states ? states[e] : std::vector<double>{});
-    if (y.empty() || y[0].empty()) return INFINITY;
     for (int j = 0; j < m.outputs; ++j) {
       for (int t = init; t < records[e].samples(); ++t) cost += (records[e].y[j][t] - y[j][t]) * (records[e].y[j][t] - y[j][t]);
     }
   }
-  return cost;
+  return std::isfinite(cost) ? cost : INFINITY;
 }
 
 std::vector<std::string> ParameterNames(const NonlinearStateSpaceModel& m) {
@@ -216,6 +216,8 @@ std::vector<std::string> ParameterNames(const NonlinearStateSpaceModel& m) {
   block("B", m.offset_b(), m.states, m.inputs);
   block("C", m.offset_c(), m.outputs, m.states);
   if (m.feedthrough) block("D", m.offset_d(), m.outputs, m.inputs);
+  block("a", m.offset_state_bias(), m.states, 1);
+  block("c", m.offset_output_bias(), m.outputs, 1);
   block("E", m.offset_e(), m.states, static_cast<int>(m.state_terms.size()));
   block("F", m.offset_f(), m.outputs, static_cast<int>(m.output_terms.size()));
   return names;
@@ -249,7 +251,9 @@ NonlinearStateSpaceFit FitNonlinearStateSpace(const NonlinearStateSpaceSpec& spe
   // Stage 2: the linear coefficients.
   std::vector<int> linear_index, all_index;
   std::vector<double> linear_scales, all_scales;
+  const auto is_bias = [&](int k) { return k >= m.offset_state_bias() && k < m.offset_e(); };
   for (int k = 0; k < m.offset_e(); ++k) {
+    if (is_bias(k) && !spec.offsets) continue;
     linear_index.push_back(k);
     linear_scales.push_back(std::max(std::abs(m.theta[k]), 0.1));
   }
@@ -261,6 +265,7 @@ NonlinearStateSpaceFit FitNonlinearStateSpace(const NonlinearStateSpaceSpec& spe
 
   // Stage 3: everything, the polynomial coefficients from zero (normalised signals: terms of order 1).
   for (int k = 0; k < m.num_parameters(); ++k) {
+    if (is_bias(k) && !spec.offsets) continue;
     all_index.push_back(k);
     all_scales.push_back(k < m.offset_e() ? std::max(std::abs(m.theta[k]), 0.1) : 0.1);
   }
@@ -273,15 +278,21 @@ NonlinearStateSpaceFit FitNonlinearStateSpace(const NonlinearStateSpaceSpec& spe
   for (size_t e = 0; e < records.size(); ++e) {
     const std::vector<std::vector<double>> y = Simulate(m, records[e], with_states ? states[e] : std::vector<double>{});
     std::vector<double> per;
-    for (int j = 0; j < ny; ++j) per.push_back(y[j].empty() ? NAN : FitPercent(records[e].y[j], y[j], options.init_samples));
+    for (int j = 0; j < ny; ++j) {
+      const bool finite = std::all_of(y[j].begin(), y[j].end(), [](double v) { return std::isfinite(v); });
+      per.push_back(finite ? FitPercent(records[e].y[j], y[j], options.init_samples) : NAN);
+    }
     fit.fit_percent.push_back(per);
   }
   if (nonlinear && fit.status != solvers::SolverStatus::kFailed) {
-    std::vector<std::string> names = ParameterNames(m);
+    // Over what the last stage fitted: the free entries of θ, then the states.
+    const std::vector<std::string> all_names = ParameterNames(m);
+    std::vector<std::string> names;
+    std::vector<double> z;
+    for (int k : all_index) names.push_back(all_names[k]), z.push_back(m.theta[k]);
     for (size_t e = 0; e < records.size() && with_states; ++e) {
       for (int i = 0; i < m.states; ++i) names.push_back("state " + std::to_string(e) + "." + std::to_string(i));
     }
-    std::vector<double> z = m.theta;
     for (size_t e = 0; e < records.size() && with_states; ++e) z.insert(z.end(), states[e].begin(), states[e].end());
     std::vector<const solvers::ResidualModel*> views;
     for (const auto& b : blocks) views.push_back(b.get());
@@ -289,6 +300,27 @@ NonlinearStateSpaceFit FitNonlinearStateSpace(const NonlinearStateSpaceSpec& spe
   }
   fit.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   return fit;
+}
+
+std::vector<double> EstimateInitialState(const NonlinearStateSpaceModel& model, const MimoRecord& record, int window) {
+  ValidateNonlinearStateSpaceModel(model, "initial state");
+  ValidateMimoRecords({record}, model.inputs, model.outputs, 0, "initial state");
+  if (window < model.states || window > record.samples()) {
+    throw InputError("initial state: a window of " + std::to_string(window) + " samples for " + std::to_string(model.states) +
+                     " states and a record of " + std::to_string(record.samples()) + " (use init_samples >= " +
+                     std::to_string(model.states) + ")");
+  }
+  MimoRecord head = record;
+  for (auto* channels : {&head.u, &head.y}) {
+    for (std::vector<double>& c : *channels) c.resize(window);
+  }
+  NonlinearStateSpaceModel m = model;
+  std::vector<std::vector<double>> states(1, std::vector<double>(m.states, 0.0));
+  NonlinearFitOptions o;
+  o.estimate_initial_state = true;
+  o.max_iterations = 50;
+  RunStage(m, {}, {}, {head}, states, o);
+  return states[0];
 }
 
 }  // namespace derrick::identification

@@ -326,3 +326,66 @@ max_terms = 12
 
 }  // namespace
 }  // namespace derrick::app
+
+namespace derrick::app {
+namespace {
+
+// A two-input, two-output record written as a CSV, identified by a state-space model through
+// inputs = [...] and outputs = [...]; models.json carries it whole, and a single-channel model
+// on the same experiment is refused with the reason.
+TEST_CASE("identify fits a MIMO state-space model and refuses a single-channel one on MIMO data", "[identify][app][nlss]") {
+  namespace id = identification;
+  testing::TempDir tmp;
+  const int n = 1200;
+  {
+    std::ofstream csv(tmp.path() / "mimo.csv");
+    csv << "time [s],u1 [N],u2 [N],y1 [m],y2 [m]\n";
+    csv.precision(17);
+    double x1 = 0, x2 = 0;
+    for (int t = 0; t < n; ++t) {
+      const double u1 = std::sin(0.05 * t) + 0.5 * std::sin(0.31 * t), u2 = std::cos(0.021 * t) + 0.4 * std::sin(0.17 * t + 1);
+      csv << 0.1 * t << "," << u1 << "," << u2 << "," << x1 << "," << x2 << "\n";
+      const double n1 = 0.8 * x1 + 0.3 * u1 + 0.1 * u2, n2 = 0.6 * x2 + 0.05 * x1 + 0.4 * u2;
+      x1 = n1, x2 = n2;
+    }
+  }
+  const std::string experiment = R"([[experiment]]
+name = "est"
+file = "mimo.csv"
+index_column = "time"
+inputs = ["u1", "u2"]
+outputs = ["y1", "y2"]
+)";
+  const fs::path job = tmp.path() / "mimo.toml";
+  std::ofstream(job) << "name = \"mimo\"\n" << experiment
+                     << "[[model]]\nname = \"ss\"\ntype = \"nlss\"\nstates = 2\nstate_degree = 1\noutput_degree = 1\n";
+  RunOptions o;
+  o.quiet = true;
+  o.plots = PlotFormats::kNone;
+  o.out_dir = tmp.path() / "id";
+  nlohmann::json s;
+  REQUIRE(RunIdentifyJob(JobFile::Load(job), o, &s) == kExitOk);
+  const nlohmann::json& outputs = s["models"][0]["experiments"][0]["outputs"];
+  REQUIRE(outputs.size() == 2);
+  for (const nlohmann::json& out : outputs) CHECK(out["fit_percent"].get<double>() > 99.0);  // the system is in the class
+  const IdentifiedModelEntry back = ReadIdentifiedModel(o.out_dir / "models.json", "ss");
+  REQUIRE(std::holds_alternative<id::NonlinearStateSpaceModel>(back.model));
+  const auto& m = std::get<id::NonlinearStateSpaceModel>(back.model);
+  CHECK(m.inputs == 2);
+  CHECK(m.outputs == 2);
+  REQUIRE(back.outputs.size() == 2);
+  CHECK(back.outputs[1].name == "y2");
+  CHECK(back.outputs[1].unit == "m");
+  // A single-input single-output simulation of a 2 x 2 model is refused with the reason.
+  CHECK_THROWS_WITH(SimulateIdentified(back.model, std::vector<double>(10, 0.0)), Catch::Contains("2 inputs and 2 outputs"));
+
+  std::ofstream(job) << "name = \"mimo\"\n" << experiment << "[[model]]\nname = \"oe\"\ntype = \"oe\"\n";
+  CHECK_THROWS_WITH(RunIdentifyJob(JobFile::Load(job), o),
+                    Catch::Contains("model 'oe'") && Catch::Contains("2 inputs and 2 outputs") && Catch::Contains("nlss"));
+  std::ofstream(job) << "name = \"mimo\"\n" << experiment
+                     << "[[model]]\nname = \"ss\"\ntype = \"nlss\"\nstates = 3\n";
+  CHECK_THROWS_WITH(RunIdentifyJob(JobFile::Load(job), o), Catch::Contains("states") && Catch::Contains("multiple of the outputs"));
+}
+
+}  // namespace
+}  // namespace derrick::app

@@ -23,15 +23,18 @@ void ValidateMimoRecords(const std::vector<MimoRecord>& records, int inputs, int
 /// A polynomial nonlinear state-space model (the PNLSS family of Paduart et al. 2010; MATLAB's
 /// idnlgrey/nlssest with polynomial maps), in discrete time:
 ///
-///   x(k+1) = A x(k) + B ū(k) + E ζ(x(k), ū(k)),
-///   ȳ(k)   = C x(k) + D ū(k) + F η(x(k), ū(k)),
+///   x(k+1) = A x(k) + B ū(k) + a + E ζ(x(k), ū(k)),
+///   ȳ(k)   = C x(k) + D ū(k) + c + F η(x(k), ū(k)),
 ///
 /// ζ and η every monomial of degree 2 … state_degree (output_degree) in z = [x; ū] (none for a
 /// degree below 2: the linear model), in normalised signals ū = (u − u_mean)/u_scale and
 /// y = y_mean + y_scale·ȳ, so that the polynomial terms of signals far from zero (the tanks sit
 /// at 5 V) are neither huge nor collinear with the linear ones.
 ///
-/// θ is packed as [A (row-major) | B | C | D | E | F]; D is zero and not in θ unless
+/// a and c are constant terms: normalisation removes the signals' means, but what a nonlinear
+/// system does at its mean input is not what it does at zero (and the states absorb only part of
+/// an offset), so without them a model in the class could not reproduce its own data exactly.
+/// θ is packed as [A (row-major) | B | C | D | a | c | E | F]; D is zero and not in θ unless
 /// `feedthrough`. The initial state x(0) is zero (rest) or given.
 struct NonlinearStateSpaceModel {
   int states = 2, inputs = 1, outputs = 1;
@@ -49,7 +52,9 @@ struct NonlinearStateSpaceModel {
   int offset_b() const { return states * states; }
   int offset_c() const { return offset_b() + states * inputs; }
   int offset_d() const { return offset_c() + outputs * states; }
-  int offset_e() const { return offset_d() + (feedthrough ? outputs * inputs : 0); }
+  int offset_state_bias() const { return offset_d() + (feedthrough ? outputs * inputs : 0); }
+  int offset_output_bias() const { return offset_state_bias() + states; }
+  int offset_e() const { return offset_output_bias() + outputs; }
   int offset_f() const { return offset_e() + states * static_cast<int>(state_terms.size()); }
 };
 
@@ -74,6 +79,8 @@ bool SimulateNonlinearStateSpace(const NonlinearStateSpaceModel& m, const T* the
   const T* b = theta + m.offset_b();
   const T* c = theta + m.offset_c();
   const T* d = m.feedthrough ? theta + m.offset_d() : nullptr;
+  const T* state_bias = theta + m.offset_state_bias();
+  const T* output_bias = theta + m.offset_output_bias();
   const T* e = theta + m.offset_e();
   const T* f = theta + m.offset_f();
   T x[kMax], next[kMax], z[kMax];
@@ -84,7 +91,7 @@ bool SimulateNonlinearStateSpace(const NonlinearStateSpaceModel& m, const T* the
     for (int i = 0; i < nu; ++i) z[nx + i] = T((record.u[i][t] - m.u_mean[i]) / m.u_scale[i]);
     if (t >= skip) {
       for (int j = 0; j < ny; ++j) {
-        T v(0.0);
+        T v = output_bias[j];
         for (int i = 0; i < nx; ++i) v += c[j * nx + i] * x[i];
         if (d) {
           for (int i = 0; i < nu; ++i) v += d[j * nu + i] * z[nx + i];
@@ -98,7 +105,7 @@ bool SimulateNonlinearStateSpace(const NonlinearStateSpaceModel& m, const T* the
       }
     }
     for (int i = 0; i < nx; ++i) {
-      T v(0.0);
+      T v = state_bias[i];
       for (int k = 0; k < nx; ++k) v += a[i * nx + k] * x[k];
       for (int k = 0; k < nu; ++k) v += b[i * nu + k] * z[nx + k];
       for (size_t k = 0; k < m.state_terms.size(); ++k) {
@@ -117,7 +124,7 @@ bool SimulateNonlinearStateSpace(const NonlinearStateSpaceModel& m, const T* the
   return true;
 }
 
-/// The outputs of one record for the model's own θ (y[j][t]); empty vectors when it diverges.
+/// The outputs of one record for the model's own θ (y[j][t]); NaN from where it diverges on.
 std::vector<std::vector<double>> Simulate(const NonlinearStateSpaceModel& model, const MimoRecord& record,
                                           const std::vector<double>& initial_state = {});
 

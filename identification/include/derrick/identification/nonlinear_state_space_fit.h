@@ -16,6 +16,9 @@ struct NonlinearStateSpaceSpec {
   int state_degree = 3;    ///< ≤ 1: linear state equation
   int output_degree = 3;   ///< ≤ 1: linear output equation
   bool feedthrough = false;  ///< D free (u(t) acts on y(t) at once)
+  /// The constant terms a and c free (else zero): for records far from their means' operating
+  /// point or a nonlinearity that shifts the mean; on zero-mean data they only add a DC path.
+  bool offsets = false;
   double sample_time = 1.0;  ///< s
 };
 
@@ -40,12 +43,17 @@ struct NonlinearStateSpaceFit : solvers::SolverOutcome {
 /// 1. the start: per output, a MISO ARX(n, n, 1) regression on the normalised data (n = states /
 ///    outputs), realised in observable canonical form and stacked block-diagonally; its poles scaled
 ///    into the unit circle where the regression gave unstable ones;
-/// 2. the linear model [A B C (D)] refined by the least-squares engine with exact Jacobians (Jets);
+/// 2. the affine model [A B C (D) a c] refined by the least-squares engine with exact Jacobians (Jets);
 /// 3. the polynomial terms E, F added at zero and everything refined together.
 /// Stability of the linear part is kept: a step whose A has a spectral radius ≥ 1, or whose free
 /// run diverges, is rejected. options.starts and seed are not used (one start). Throws InputError
 /// for malformed records or spec.
 NonlinearStateSpaceFit FitNonlinearStateSpace(const NonlinearStateSpaceSpec& spec, const std::vector<MimoRecord>& records,
                                               const NonlinearFitOptions& options);
+
+/// The initial state (normalised coordinates) that makes the model's free run match the first
+/// `window` samples of `record` best in least squares, the model fixed (initial_state.h's rule for
+/// the other models). Throws InputError when window < states or the record is shorter.
+std::vector<double> EstimateInitialState(const NonlinearStateSpaceModel& model, const MimoRecord& record, int window);
 
 }  // namespace derrick::identification
