@@ -15,6 +15,7 @@
 #include "derrick/identification/nonlinear_state_space_fit.h"
 #include "derrick/identification/nonlinear_fit.h"
 #include "derrick/identification/oe_fit.h"
+#include "derrick/identification/oe_uncertainty.h"
 #include "derrick/identification/validation.h"
 #include "derrick/identification/wiener_hammerstein.h"
 #include "derrick/input_error.h"
@@ -172,6 +173,8 @@ struct FitOutcome {
   nlohmann::json term_selection;
   /// The linearised parameter uncertainty at the optimum (null where none was formed).
   nlohmann::json uncertainty;
+  /// An OE model's frequency response with the standard deviations of magnitude and phase.
+  std::optional<id::FrequencyResponseBounds> bode;
 };
 
 nlohmann::json UncertaintyJson(const id::ParameterUncertainty& u) {
@@ -274,6 +277,9 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, co
     out.iterations = r.iterations;
     out.cost = r.final_cost;
     out.initial_states = r.initial_states;
+    const id::ParameterUncertainty u = id::OeParameterUncertainty(r.model, est, r.initial_states, s.init_samples, s.offset);
+    out.uncertainty = UncertaintyJson(u);
+    if (!u.names.empty() && r.stable) out.bode = id::OeFrequencyResponse(r.model, u);
     for (const id::OeFitStart& st : r.starts) {
       out.starts.push_back({{"start", st.name},
                             {"status", id::ToString(st.status)},
@@ -324,6 +330,65 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, co
   }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+// MATLAB's bode with showConfidence: the magnitude with its 95 % band (±1.96 σ, dashed) on log
+// axes, the phase with its band in the lower panel; and, since a well-determined model's band is
+// thinner than the line, a second figure with the band's half-widths against frequency. The
+// response and its σ also as a CSV.
+std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const std::string& label, const std::string& structure,
+                     const std::string& input_unit, const std::string& output_unit, OutputDirectory& dir) {
+  const size_t n = b.frequency_hz.size();
+  std::vector<double> mag_lo(n), mag_hi(n), ph_lo(n), ph_hi(n);
+  for (size_t k = 0; k < n; ++k) {
+    mag_lo[k] = b.magnitude[k] - 1.96 * b.magnitude_sigma[k];  // ≤ 0 is left out on the log axis
+    mag_hi[k] = b.magnitude[k] + 1.96 * b.magnitude_sigma[k];
+    ph_lo[k] = b.phase_deg[k] - 1.96 * b.phase_sigma_deg[k];
+    ph_hi[k] = b.phase_deg[k] + 1.96 * b.phase_sigma_deg[k];
+  }
+  PlotSpec ps;
+  ps.title = "Model " + label + " (" + structure + "): frequency response with its 95 % bounds (linearised)";
+  ps.x_label = "frequency [Hz]";
+  const std::string gain_unit = "(" + (output_unit.empty() ? std::string("1") : output_unit) + ")/(" +
+                                (input_unit.empty() ? std::string("1") : input_unit) + ")";
+  ps.y_label = "|G| [" + gain_unit + "]";
+  ps.lower_label = "phase [deg]";
+  ps.log_x = true;
+  ps.log_y = true;
+  ps.series.push_back({"|G|", b.frequency_hz, b.magnitude});
+  PlotSeries lo{"95 % bounds", b.frequency_hz, mag_lo}, hi{"", b.frequency_hz, mag_hi};
+  lo.dashed = hi.dashed = true;
+  ps.series.push_back(lo);
+  ps.series.push_back(hi);
+  PlotSeries phase{"phase", b.frequency_hz, b.phase_deg}, plo{"95 % bounds", b.frequency_hz, ph_lo}, phi{"", b.frequency_hz, ph_hi};
+  phase.axis = plo.axis = phi.axis = PlotAxis::kLower;
+  plo.dashed = phi.dashed = true;
+  ps.series.push_back(phase);
+  ps.series.push_back(plo);
+  ps.series.push_back(phi);
+  WriteCsv(dir.PathFor("bode_" + label + ".csv"), {{"frequency", "Hz", b.frequency_hz},
+                                                   {"magnitude", gain_unit, b.magnitude},
+                                                   {"magnitude_sigma", gain_unit, b.magnitude_sigma},
+                                                   {"phase", "deg", b.phase_deg},
+                                                   {"phase_sigma", "deg", b.phase_sigma_deg}});
+  std::vector<PlotFiles> files = {dir.Plot(ps, "bode_" + label)};
+  PlotSpec ws;
+  ws.title = "Model " + label + ": half-width of the 95 % bounds of its frequency response";
+  ws.x_label = "frequency [Hz]";
+  ws.y_label = "|G|: 1.96 sigma / |G| [%]";
+  ws.y2_label = "phase: 1.96 sigma [deg]";
+  ws.log_x = true;
+  std::vector<double> relative(n), phase_width(n);
+  for (size_t k = 0; k < n; ++k) {
+    relative[k] = 100.0 * 1.96 * b.magnitude_sigma[k] / b.magnitude[k];
+    phase_width[k] = 1.96 * b.phase_sigma_deg[k];
+  }
+  ws.series.push_back({"|G| (left axis)", b.frequency_hz, relative});
+  PlotSeries pw{"phase (right axis)", b.frequency_hz, phase_width};
+  pw.axis = PlotAxis::kY2;
+  ws.series.push_back(pw);
+  files.push_back(dir.Plot(ws, "bode_bounds_" + label));
+  return files;
 }
 
 nlohmann::json CorrelationJson(const id::CorrelationTest& c) {
@@ -558,6 +623,13 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
   bool all_ok = true;
   std::vector<std::string> failed_fits;
   std::vector<PlotFiles> plots;
+  // The units of a group's model channels: those of its first estimation record.
+  auto source_of = [&](const std::string& group) -> const ExperimentSpec& {
+    return *std::find_if(experiments.begin(), experiments.end(),
+                         [&](const ExperimentSpec& e) { return e.group == group && e.role == "estimation"; });
+  };
+  auto input_unit_of = [&](const std::string& group) { const ExperimentSpec& s = source_of(group); return s.data.Find(s.input).unit; };
+  auto output_unit_of = [&](const std::string& group) { const ExperimentSpec& s = source_of(group); return s.data.Find(s.output).unit; };
   for (size_t g = 0; g < groups.size(); ++g) {
     // Compare plots and residual tests on the group's first validation experiment (else its first).
     const ExperimentSpec* plot_exp = nullptr;
@@ -585,6 +657,11 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
       if (fit.stable) r["stable"] = *fit.stable;
       r["starts"] = fit.starts;
       if (!fit.term_selection.is_null()) r["term_selection"] = fit.term_selection;
+      if (fit.bode) {
+        for (PlotFiles& f : BodeFigures(*fit.bode, label, Describe(spec), input_unit_of(groups[g]), output_unit_of(groups[g]), dir)) {
+          plots.push_back(std::move(f));
+        }
+      }
       if (!fit.uncertainty.is_null()) r["uncertainty"] = fit.uncertainty;
       // The spread of the starts' final costs: several minima show as a spread, a bad one labelled
       // "converged" would otherwise pass unseen.
