@@ -1,5 +1,6 @@
 #include "observers/observers_job.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -37,6 +38,48 @@ namespace est = estimators;
 using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// One colour and marker per method in every figure, so that a method is found at a glance across
+// them; the simulated truth is black. The placement and Kalman designs often agree: the Kalman
+// curve is dashed, with open markers, and so drawn on top without hiding the other.
+PlotSeries Styled(PlotSeries s, const std::string& method) {
+  if (method == "thesis") s.colour = PlotColour::kPurple, s.marker = PlotMarker::kTriangle;
+  if (method == "placement") s.colour = PlotColour::kBlue, s.marker = PlotMarker::kDot;
+  if (method == "kalman") s.colour = PlotColour::kRed, s.marker = PlotMarker::kSquare, s.dashed = true;
+  if (method == "joint_ekf") s.colour = PlotColour::kGreen, s.marker = PlotMarker::kDiamond;
+  if (s.marker != PlotMarker::kDot) s.marker_size = 1.0;
+  return s;
+}
+
+// The eigenvalues of `series` without those far to the left of the cluster (real part below ten
+// times the median's): a single fast pole sets the scale of the whole plane and squashes the rest
+// into a line at its right edge. Sets `left_out` to how many were dropped and `below` to the bound.
+std::vector<PlotSeries> EigenvalueCluster(const std::vector<PlotSeries>& series, int& left_out, double& below) {
+  std::vector<double> real;
+  for (const PlotSeries& s : series) real.insert(real.end(), s.x.begin(), s.x.end());
+  left_out = 0;
+  below = -INFINITY;
+  if (real.empty()) return series;
+  std::nth_element(real.begin(), real.begin() + real.size() / 2, real.end());
+  const double median = real[real.size() / 2];
+  if (!(median < 0.0)) return series;
+  below = 10.0 * median;
+  std::vector<PlotSeries> cluster;
+  for (const PlotSeries& s : series) {
+    PlotSeries kept = s;
+    kept.x.clear(), kept.y.clear();
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      if (s.x[i] < below) {
+        ++left_out;
+        continue;
+      }
+      kept.x.push_back(s.x[i]);
+      kept.y.push_back(s.y[i]);
+    }
+    if (!kept.x.empty()) cluster.push_back(std::move(kept));
+  }
+  return cluster;
+}
 
 // The surface and downhole signals of one simulated case, as the estimators see them.
 struct CaseSignals {
@@ -251,7 +294,9 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
       for (size_t i = 0; i < v.size(); ++i) out[i] = v[i] / units::kRpm;
       return out;
     };
-    speeds.series.push_back({"simulated", *s.time, rpm(*s.bit_speed)});
+    PlotSeries simulated{"simulated", *s.time, rpm(*s.bit_speed)};
+    simulated.colour = PlotColour::kBlack;
+    speeds.series.push_back(std::move(simulated));
     for (const std::string& method : obs.methods) {
       progress.Update(std::to_string(c.sections) + " sections, " + method);
       const MethodRun r = method == "joint_ekf" ? RunJointEkf(m, obs, bit, s) : RunLinear(method, m, obs, bit, s);
@@ -275,7 +320,8 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
         if (method == "thesis") {
           if (order <= 8) thesis_eigen_series.push_back(es);
         } else if (&c == &cases.back()) {
-          eigen_series.push_back(es);
+          // Styled as the method is elsewhere (the thesis's figure tells its orders apart by colour).
+          eigen_series.push_back(Styled(es, method));
         }
       }
       const bool ok = r.run && !std::isfinite(r.diverged_at);
@@ -292,11 +338,11 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
         if (std::isfinite(r.diverged_at)) {
           speeds.title += "; " + method + " diverged at " + FormatNumber(r.diverged_at, 3) + " s (not shown)";
         } else {
-          speeds.series.push_back({method, *s.time, rpm(r.bit_speed)});
+          speeds.series.push_back(Styled({method, *s.time, rpm(r.bit_speed)}, method));
           // The estimates lie on the simulated speed at this scale: each one's error in the lower panel.
           std::vector<double> error = rpm(r.bit_speed), truth = rpm(*s.bit_speed);
           for (size_t k = 0; k < error.size() && k < truth.size(); ++k) error[k] -= truth[k];
-          PlotSeries es{method + " - simulated", *s.time, error};
+          PlotSeries es = Styled({method + " - simulated", *s.time, error}, method);
           es.axis = PlotAxis::kLower;
           es.dashed = true;
           speeds.series.push_back(es);
@@ -336,7 +382,7 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
     ps.log_y = true;
     ps.log_x = true;  // orders 4 ... 102: the low orders, where the methods differ, would crowd at the left
     for (const auto& [method, cv] : curves) {
-      if (!cv[0].empty()) ps.series.push_back({method, cv[0], cv[which], "linespoints"});
+      if (!cv[0].empty()) ps.series.push_back(Styled({method, cv[0], cv[which], "linespoints"}, method));
     }
     if (ps.series.empty()) return PlotFiles{};
     return dir.Plot(ps, file);
@@ -362,7 +408,7 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
         ps.y.push_back(mj["step_ns"].get<double>());
       }
     }
-    for (auto& [name, ps] : by_method) cost.series.push_back(ps);
+    for (auto& [name, ps] : by_method) cost.series.push_back(Styled(ps, name));
     if (!cost.series.empty()) {
       plots.push_back(dir.Plot(cost, "cost_per_step"));
     }
@@ -371,7 +417,21 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
     if (series.empty()) return;
     plots.push_back(dir.Plot(PlotSpec{title, "real part [1/s]", "imaginary part [rad/s]", "", series}, file));
   };
-  eigen_plot("eigenvalues", "Eigenvalues of A - L C at the largest order", eigen_series);
+  {
+    int left_out = 0;
+    double below = 0.0;
+    const std::vector<PlotSeries> cluster = EigenvalueCluster(eigen_series, left_out, below);
+    const bool zoom = left_out > 0 && !cluster.empty();
+    eigen_plot("eigenvalues",
+               "Eigenvalues of A - L C at the largest order" + std::string(zoom ? " (the cluster: eigenvalues_cluster)" : ""),
+               eigen_series);
+    if (zoom) {
+      eigen_plot("eigenvalues_cluster",
+                 "Eigenvalues of A - L C at the largest order, the cluster: " + std::to_string(left_out) +
+                     " with real part below " + FormatNumber(below, 3) + " 1/s left out",
+                 cluster);
+    }
+  }
   eigen_plot("eigenvalues_thesis", "Eigenvalues of A - L C with the thesis's gains (7.10), orders up to 8",
              thesis_eigen_series);
   if (!eig_order.empty()) {

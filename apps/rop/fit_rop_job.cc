@@ -50,6 +50,18 @@ double Median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
+// One colour and marker per model in every figure (the log is blue): Bourgoyne-Young red filled
+// dots, Bingham green open squares, Warren orange pluses. The scatters of the three lie on each
+// other; open and thin markers let the ones drawn first show through.
+void StyleModel(id::RopModelKind kind, PlotSeries& s) {
+  switch (kind) {
+    case id::RopModelKind::kBourgoyneYoung: s.colour = PlotColour::kRed, s.marker = PlotMarker::kDot; break;
+    case id::RopModelKind::kBingham: s.colour = PlotColour::kGreen, s.marker = PlotMarker::kSquare; break;
+    case id::RopModelKind::kWarren: s.colour = PlotColour::kOrange, s.marker = PlotMarker::kPlus; break;
+  }
+  s.marker_size = s.style != "points" ? 1.0 : s.marker == PlotMarker::kDot ? 0.5 : 0.8;
+}
+
 }  // namespace
 
 FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
@@ -245,8 +257,11 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
   nlohmann::json windows = nlohmann::json::array(), optimizer_windows = nlohmann::json::array();
   std::vector<std::vector<std::string>> rows;
   std::vector<double> csv_from, csv_to, csv_model, csv_r2, csv_r2_log, csv_rmse, csv_train, csv_test;
-  // Plot data: measured ROP and each model's prediction against depth; BY log residuals.
-  PlotSpec rop_plot{"ROP against depth: the log and each window's fits", "depth [ft]", "ROP [ft/h]", "", {}};
+  // Plot data: measured ROP and each model's prediction against depth; BY log residuals. ROP on a
+  // log axis: one window's extrapolating fit can predict several times the log's rates, which on a
+  // linear axis squashes the bulk of the well into the bottom tenth.
+  PlotSpec rop_plot{"ROP against depth: the log and each window's fits (log scale)", "depth [ft]", "ROP [ft/h]", "", {}};
+  rop_plot.log_y = true;
   PlotSpec residual_plot{"Log residuals ln(ROP / ROP_model) of each window's fit, training and hold-out rows",
                          "depth [ft]", "ln residual", "", {}};
   PlotSpec r2_plot{"Hold-out R^2 (ROP, linear) of each window", "window centre depth [ft]", "R^2", "", {}};
@@ -337,9 +352,11 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
       PlotSeries& ps = prediction_series[kind];
       ps.label = id::ToString(kind);
       ps.style = "points";
+      StyleModel(kind, ps);
       PlotSeries& rs = residual_series[kind];
       rs.label = id::ToString(kind);
       rs.style = "points";
+      StyleModel(kind, rs);
       for (const id::RopSample& x : w) {
         const double p = id::PredictRop(fit.model, x);
         ps.x.push_back(x.depth / units::kFoot);
@@ -350,6 +367,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
       PlotSeries& r2s = r2_series[kind];
       r2s.label = id::ToString(kind);
       r2s.style = "linespoints";
+      StyleModel(kind, r2s);
       r2s.x.push_back(0.5 * (from + to) / units::kFoot);
       r2s.y.push_back(hold.r2);
       if (kind == id::RopModelKind::kBourgoyneYoung) {

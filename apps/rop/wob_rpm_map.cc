@@ -1,6 +1,7 @@
 #include "rop/wob_rpm_map.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -10,6 +11,27 @@
 #include "support/number_format.h"
 
 namespace derrick::app {
+namespace {
+
+// Fixed styles, the same in every map: contour levels take the colours no limit or mark uses, so
+// that a dashed limit is never read as a level, nor the optimum as a limit.
+constexpr std::array<PlotColour, 7> kLevelColours = {PlotColour::kBlue,   PlotColour::kGreen, PlotColour::kOrange,
+                                                     PlotColour::kPurple, PlotColour::kPink,  PlotColour::kCyan,
+                                                     PlotColour::kOlive};
+constexpr PlotColour kBoxColour = PlotColour::kBlack, kTorqueColour = PlotColour::kRed,
+                     kPowerColour = PlotColour::kGrey, kStickSlipColour = PlotColour::kBrown;
+
+// A point of the map drawn large, in black, so it stands out from every line: the optimum a filled
+// diamond, the logged operating point an open circle.
+PlotSeries Mark(const std::string& label, double x, double y, PlotMarker marker) {
+  PlotSeries s{label, {x}, {y}, "points"};
+  s.colour = PlotColour::kBlack;
+  s.marker = marker;
+  s.marker_size = 2.5;
+  return s;
+}
+
+}  // namespace
 
 PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, double wear,
                    std::pair<double, double> optimum, std::optional<std::pair<double, double>> logged) {
@@ -25,10 +47,15 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
   const double threshold = (p.normals.threshold_klb_in + 1e-3) * d_in * units::kKiloPoundForce;
   const double v_w_lo = std::max(threshold, w_lo - 0.04 * (w_hi - w_lo)), v_w_hi = w_hi + 0.04 * (w_hi - w_lo);
   const double v_n_lo = std::max(0.01 * n_hi, n_lo - 0.04 * (n_hi - n_lo)), v_n_hi = n_hi + 0.04 * (n_hi - n_lo);
-  std::vector<double> w(kCells + 1), n(kCells + 1), w_klb(kCells + 1), n_rpm(kCells + 1);
+  // WOB in klb as drillers quote it, unless the whole box is under 1 klb (a limiter's 650 lb, the
+  // 100 N of a stick-slip study), where klb would print 0.025 ... 0.03.
+  const bool klb = v_w_hi >= units::kKiloPoundForce;
+  const double w_unit = klb ? units::kKiloPoundForce : units::kPoundForce;
+  const std::string w_label = klb ? "klb" : "lbf";
+  std::vector<double> w(kCells + 1), n(kCells + 1), w_shown(kCells + 1), n_rpm(kCells + 1);
   for (int i = 0; i <= kCells; ++i) {
     w[i] = v_w_lo + (v_w_hi - v_w_lo) * i / kCells, n[i] = v_n_lo + (v_n_hi - v_n_lo) * i / kCells;
-    w_klb[i] = w[i] / units::kKiloPoundForce, n_rpm[i] = n[i] / units::kRpm;
+    w_shown[i] = w[i] / w_unit, n_rpm[i] = n[i] / units::kRpm;
   }
   std::vector<std::vector<double>> rop(kCells + 1, std::vector<double>(kCells + 1)), torque = rop, power = rop, cost = rop;
   // A bit run at minimum cost per foot is read off cost contours (its optimum trades ROP for wear).
@@ -54,7 +81,12 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
   }
   PlotSpec ps;
   ps.title = title;
-  ps.x_label = "WOB [klb]";
+  ps.x_label = "WOB [" + w_label + "]";
+  auto add_level = [&](PlotSeries c) {
+    if (c.x.empty()) return;
+    c.colour = kLevelColours[ps.series.size() % kLevelColours.size()];
+    ps.series.push_back(std::move(c));
+  };
   ps.y_label = "rotary speed [rpm]";
   if (bit_run) {
     // Cost per foot climbs steeply towards the wear limit: levels up to three times the optimum's.
@@ -71,49 +103,53 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
       for (double& v : row) v = std::isfinite(v) ? std::min(v, 3.0 * best) : v;
     }
     for (double level : RoundLevels(clipped, 7)) {
-      PlotSeries c = ContourLine(w_klb, n_rpm, cost, level, "cost " + FormatNumber(level, 4) + " $/ft");
-      if (!c.x.empty()) ps.series.push_back(std::move(c));
+      add_level(ContourLine(w_shown, n_rpm, cost, level, "cost " + FormatNumber(level, 4) + " $/ft"));
     }
   } else {
     for (double level : RoundLevels(rop, 7)) {
-      PlotSeries c = ContourLine(w_klb, n_rpm, rop, level, "ROP " + FormatNumber(level, 4) + " ft/h");
-      if (!c.x.empty()) ps.series.push_back(std::move(c));
+      add_level(ContourLine(w_shown, n_rpm, rop, level, "ROP " + FormatNumber(level, 4) + " ft/h"));
     }
   }
-  auto limit = [&](PlotSeries s) {
+  auto limit = [&](PlotSeries s, PlotColour colour) {
     if (s.x.empty()) return;
     s.dashed = true;
+    s.colour = colour;
     ps.series.push_back(std::move(s));
   };
   {
     // The box of WOB and rotary-speed limits.
-    const double a = w_lo / units::kKiloPoundForce, b = w_hi / units::kKiloPoundForce;
+    const double a = w_lo / w_unit, b = w_hi / w_unit;
     const double c = n_lo / units::kRpm, d = n_hi / units::kRpm;
-    limit({"WOB and rotary-speed limits", {a, b, b, a, a}, {c, c, d, d, c}});
+    limit({"WOB and rotary-speed limits", {a, b, b, a, a}, {c, c, d, d, c}}, kBoxColour);
   }
   if (l.max_torque > 0.0 && iv.rock_stiffness > 0.0) {
-    limit(ContourLine(w_klb, n_rpm, torque, l.max_torque,
-                      "top-drive torque limit " + FormatNumber(l.max_torque, 4) + " N.m (feasible below-left)"));
+    limit(ContourLine(w_shown, n_rpm, torque, l.max_torque,
+                      "top-drive torque limit " + FormatNumber(l.max_torque, 4) + " N.m (feasible below-left)"),
+          kTorqueColour);
   }
   if (l.max_drawworks_power > 0.0) {
-    limit(ContourLine(w_klb, n_rpm, power, l.max_drawworks_power,
-                      "drawworks power limit " + FormatNumber(l.max_drawworks_power, 4) + " W"));
+    limit(ContourLine(w_shown, n_rpm, power, l.max_drawworks_power,
+                      "drawworks power limit " + FormatNumber(l.max_drawworks_power, 4) + " W"),
+          kPowerColour);
   }
   if (!l.stick_slip_wob.empty()) {
     // N = Nmin(W), as the optimiser reads it.
     PlotSeries s{"stick-slip boundary", {}, {}};
     for (int i = 0; i <= kCells; ++i) {
-      s.x.push_back(w_klb[i]);
+      s.x.push_back(w_shown[i]);
       s.y.push_back(solvers::StickSlipMinSpeed(l, w[i]) / units::kRpm);
     }
     // The region below it shaded: where the string stick-slips.
     PlotSeries region{"stick-slip region", s.x, s.y, "filledcurves"};
+    region.colour = kStickSlipColour;
     ps.series.insert(ps.series.begin(), std::move(region));
-    limit(std::move(s));
+    limit(std::move(s), kStickSlipColour);
   }
-  ps.series.push_back({"optimum", {optimum.first / units::kKiloPoundForce}, {optimum.second / units::kRpm}, "points"});
+  const double w_opt = optimum.first / w_unit, n_opt = optimum.second / units::kRpm;
+  ps.series.push_back(Mark("optimum " + FormatNumber(w_opt, 3) + " " + w_label + ", " + FormatNumber(n_opt, 3) + " rpm",
+                           w_opt, n_opt, PlotMarker::kFilledDiamond));
   if (logged) {
-    ps.series.push_back({"logged (median)", {logged->first / units::kKiloPoundForce}, {logged->second / units::kRpm}, "points"});
+    ps.series.push_back(Mark("logged (median)", logged->first / w_unit, logged->second / units::kRpm, PlotMarker::kCircle));
   }
   return ps;
 }

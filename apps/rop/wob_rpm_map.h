@@ -15,8 +15,10 @@
 
 namespace derrick::app {
 
-/// The map of the problem's first interval at tooth wear `wear`, WOB in klb and rotary speed in
-/// rpm; `logged` the logged (W, N) in SI, if any.
+/// The map of the problem's first interval at tooth wear `wear`, WOB in klb (in lbf if the box is
+/// under 1 klb) and rotary speed in rpm; `logged` the logged (W, N) in SI, if any. Styles are fixed
+/// across maps: each limit has its own colour, never a contour's; the optimum is a large black
+/// diamond, the logged point a large black circle.
 PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& problem, double wear,
                    std::pair<double, double> optimum, std::optional<std::pair<double, double>> logged);
 

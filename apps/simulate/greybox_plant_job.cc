@@ -8,6 +8,7 @@
 #include "derrick/identification/greybox_fit.h"
 #include "derrick/identification/limit_cycle.h"
 #include "derrick/input_error.h"
+#include "derrick/units/units.h"
 #include "job/greybox_model_json.h"
 #include "job/model_json.h"
 #include "job/resource_estimate.h"
@@ -29,6 +30,17 @@ namespace id = identification;
 std::string UnitOf(const id::GreyBoxQuantity& q) { return q.unit.empty() ? "1" : q.unit; }
 
 double Rpm(double rad_per_s) { return rad_per_s * 30.0 / M_PI; }
+
+// The unit a quantity logged in `unit` is plotted in: angular speeds in rpm, as drillers read
+// them and as the jobs give them; the CSV stays in the model's units.
+std::string PlotUnit(const std::string& unit) { return unit == "rad/s" ? "rpm" : unit; }
+
+std::vector<double> InPlotUnit(const std::vector<double>& v, const std::string& unit) {
+  if (PlotUnit(unit) == unit) return v;
+  std::vector<double> out(v.size());
+  for (size_t k = 0; k < v.size(); ++k) out[k] = units::FromSi(v[k], PlotUnit(unit));
+  return out;
+}
 
 }  // namespace
 
@@ -179,12 +191,12 @@ int RunGreyBoxPlantJob(const JobFile& job, const RunOptions& options, nlohmann::
     PlotSpec ps;
     ps.title = model_name + ": " + sig.outputs[j].name + " (free run)";
     ps.x_label = "time [s]";
-    ps.y_label = sig.outputs[j].name + " [" + unit + "]";
-    ps.series.push_back({sig.outputs[j].name, time, v});
+    ps.y_label = sig.outputs[j].name + " [" + PlotUnit(unit) + "]";
+    ps.series.push_back({sig.outputs[j].name, time, InPlotUnit(v, unit)});
     // An input in the same unit is what the output is compared with (the bit speed with the top speed).
     for (size_t i = 0; i < sig.inputs.size(); ++i) {
       if (signals[i] && UnitOf(sig.inputs[i]) == unit) {
-        PlotSeries ref{sig.inputs[i].name + " (input)", time, record.inputs[i]};
+        PlotSeries ref{sig.inputs[i].name + " (input)", time, InPlotUnit(record.inputs[i], unit)};
         ref.dashed = true;
         ps.series.push_back(ref);
       }

@@ -19,11 +19,11 @@
 #include "job/signal_spec.h"
 #include "simulate/greybox_plant_job.h"
 #include "simulate/identified_model_job.h"
+#include "simulate/simulate_figures.h"
 #include "job/simulate_spec.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"
 #include "support/output_directory.h"
-#include "derrick/supervisor/travel_stations.h"
 #include "support/plot.h"
 #include "support/progress.h"
 #include "support/report.h"
@@ -86,51 +86,6 @@ std::vector<PlotRequest> DefaultPlots(const SimulateSpec& s) {
   return plots;
 }
 
-// Series of one logged signal in a display unit.
-PlotSeries SeriesOf(const sim::SignalLog& log, const std::string& signal, const std::string& unit,
-                    const std::string& label) {
-  const std::vector<double>& y = log.Column(signal);
-  PlotSeries ps;
-  ps.label = label;
-  ps.x = log.time();
-  ps.y.reserve(y.size());
-  const std::string& si = log.unit(log.Find(signal));
-  if (!unit.empty()) units::CheckSameDimension(unit, si, "plot of '" + signal + "'");
-  for (double v : y) ps.y.push_back(unit.empty() ? v : units::FromSi(v, unit));
-  ps.dashed = signal.find("reference") != std::string::npos;
-  return ps;
-}
-
-// reference − measured in a panel under the response it explains (kLower): at the scale of the
-// response a reference and its signal cover each other.
-void AddTrackingError(const sim::SignalLog& log, const std::string& reference, const std::string& measured,
-                      const std::string& unit, const std::string& unit_label, PlotSpec& ps) {
-  PlotSeries error = SeriesOf(log, reference, unit, "error " + reference + " - " + measured);
-  const PlotSeries y = SeriesOf(log, measured, unit, "");
-  for (size_t k = 0; k < error.y.size(); ++k) error.y[k] -= y.y[k];
-  error.axis = PlotAxis::kLower;
-  error.dashed = false;
-  ps.lower_label = "error [" + unit_label + "]";
-  ps.series.insert(ps.series.begin(), std::move(error));
-}
-
-// The reference a logged speed follows: the drawworks loop's for the hook speed, the top drive's
-// for the top-drive speed (its channel is rotary_speed_reference), else <signal>_reference.
-std::string ReferenceOf(const std::string& signal) {
-  if (signal == "top_drive_speed") return "rotary_speed_reference";
-  return signal + "_reference";
-}
-
-// The measured signal a reference channel is followed by (ReferenceOf's inverse), or "".
-std::string MeasuredOf(const std::string& reference) {
-  if (reference == "rotary_speed_reference") return "top_drive_speed";
-  const std::string suffix = "_reference";
-  if (reference.size() <= suffix.size() || reference.compare(reference.size() - suffix.size(), suffix.size(), suffix) != 0) {
-    return "";
-  }
-  return reference.substr(0, reference.size() - suffix.size());
-}
-
 }  // namespace
 
 
@@ -174,74 +129,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   // CSVs are written; linked in the report further down.
   std::vector<std::pair<std::string, PlotFiles>> figures;
   for (const PlotRequest& p : plots) {
-    auto render = [&](const std::string& base, PlotSpec ps) {
-      figures.emplace_back(ps.title, dir.Plot(ps, base));
-    };
-    const sim::SignalLog& first = results.front().log;
-    const std::string unit_label = !p.unit.empty()              ? p.unit
-                                   : first.Find(p.signals[0]) >= 0 ? first.unit(first.Find(p.signals[0]))
-                                                                   : "";
-    if (p.overlay_cases) {
-      if (results.size() < 2) continue;
-      PlotSpec ps{p.title, "time [s]", p.signals[0] + " [" + unit_label + "]", "", {}};
-      // The reference every case follows, where the signal has one (the cases share it).
-      const std::string reference = ReferenceOf(p.signals[0]);
-      // Only where it is the same in every case: a supervisor's shaped reference differs per case.
-      bool shared = first.Find(reference) >= 0;
-      for (const CaseResult& r : results) {
-        shared = shared && r.log.Find(reference) >= 0 && r.log.Column(reference) == first.Column(reference);
-      }
-      if (shared) ps.series.push_back(SeriesOf(first, reference, p.unit, reference));
-      for (const CaseResult& r : results) ps.series.push_back(SeriesOf(r.log, p.signals[0], p.unit, r.label));
-      render(p.file, ps);
-      // Small multiples: one case that swings wide sets the overlay's scale and hides the others,
-      // so each case also gets its own figure with its reference and its error.
-      if (results.size() >= 3) {
-        for (const CaseResult& r : results) {
-          PlotSpec one{p.title + " (" + r.label + ")", "time [s]", "[" + unit_label + "]", "", {}};
-          if (r.log.Find(reference) >= 0) one.series.push_back(SeriesOf(r.log, reference, p.unit, reference));
-          one.series.push_back(SeriesOf(r.log, p.signals[0], p.unit, p.signals[0]));
-          if (r.log.Find(reference) >= 0) AddTrackingError(r.log, reference, p.signals[0], p.unit, unit_label, one);
-          render(p.file + r.file_suffix, one);
-        }
-      }
-      continue;
-    }
-    for (const CaseResult& r : results) {
-      PlotSpec ps{p.title + (results.size() > 1 ? " (" + r.label + ")" : ""), "time [s]",
-                  "[" + unit_label + "]", "", {}};
-      for (const std::string& sig : p.signals) {
-        if (r.log.Find(sig) < 0) continue;
-        ps.series.push_back(SeriesOf(r.log, sig, p.unit, sig));
-        // A reference is dashed, and where its measured signal is plotted too, the tracking error
-        // goes in the lower panel: at the scale of the response the two lines cover each other.
-        const std::string measured = MeasuredOf(sig);
-        if (measured.empty()) continue;
-        if (std::find(p.signals.begin(), p.signals.end(), measured) == p.signals.end() || r.log.Find(measured) < 0) continue;
-        AddTrackingError(r.log, sig, measured, p.unit, unit_label, ps);
-      }
-      // The travel stations as lines on a hook-position figure: where TTS and TTL stop the hook.
-      if (spec.supervision.enabled && spec.supervision.stations != "none" &&
-          std::find(p.signals.begin(), p.signals.end(), "hook_position") != p.signals.end() && !r.log.time().empty()) {
-        const supervisor::TravelStationsParams st = spec.supervision.stations == "prototype"
-                                                        ? supervisor::PrototypeTravelStations()
-                                                        : supervisor::FieldTravelStations();
-        const double t0 = r.log.time().front(), t1 = r.log.time().back();
-        // Only the stations near the hook's travel: a far one would squash the figure's scale.
-        const std::vector<double>& x = r.log.Column("hook_position");
-        const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
-        const double margin = std::max(0.3, 2.0 * (*hi - *lo));
-        for (const auto& [name, at] : std::vector<std::pair<std::string, double>>{
-                 {"TTL", st.ttl}, {"TTS", st.tts}, {"DTS", st.dts}, {"DTL", st.dtl}}) {
-          if (at < *lo - margin || at > *hi + margin) continue;
-          const double v = p.unit.empty() ? at : units::FromSi(at, p.unit);
-          PlotSeries line{name + " (station)", {t0, t1}, {v, v}};
-          line.dashed = true;
-          ps.series.push_back(line);
-        }
-      }
-      render(p.file + r.file_suffix, ps);
-    }
+    for (SimulateFigure& f : SimulateFigures(spec, p, results)) figures.emplace_back(f.spec.title, dir.Plot(f.spec, f.base));
   }
 
   nlohmann::json summary = NewJobSummary(spec.name, "simulate", job);

@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <signal.h>
 #include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -37,6 +36,13 @@ constexpr std::array<std::string_view, 7> kStyles = {"lines", "steps", "points",
 constexpr std::array<std::string_view, 8> kColours = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                                       "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 
+// The extra colours of PlotColour, after the cycle's eight: olive (tab10's), grey, black.
+constexpr std::array<std::string_view, 3> kExtraColours = {"#bcbd22", "#7f7f7f", "#000000"};
+
+// gnuplot point types of PlotMarker, in its order (7 filled circle, 6 open circle, 4 open square,
+// 8 open triangle, 12 open diamond, 13 filled diamond, 2 cross, 1 plus).
+constexpr std::array<int, 8> kPointTypes = {7, 6, 4, 8, 12, 13, 2, 1};
+
 bool Plottable(double x, double y, const PlotSpec& spec) {
   return std::isfinite(x) && std::isfinite(y) && (!spec.log_x || x > 0) && (!spec.log_y || y > 0);
 }
@@ -56,7 +62,14 @@ void ValidatePlotSpec(const PlotSpec& spec) {
       throw std::invalid_argument("plot '" + spec.title + "', series '" + s.label + "': unknown style '" +
                                   s.style + "'");
     }
+    if (!(s.marker_size > 0.0) || !std::isfinite(s.marker_size)) {
+      throw std::invalid_argument("plot '" + spec.title + "', series '" + s.label + "': marker size must be positive");
+    }
     for (std::size_t i = 0; i < s.x.size() && !any_point; ++i) any_point = Plottable(s.x[i], s.y[i], spec);
+  }
+  if (spec.y_range && !(std::isfinite(spec.y_range->first) && std::isfinite(spec.y_range->second) &&
+                        spec.y_range->first < spec.y_range->second && (!spec.log_y || spec.y_range->first > 0.0))) {
+    throw std::invalid_argument("plot '" + spec.title + "': y_range must be finite with min < max (and min > 0 on a log axis)");
   }
   // gnuplot would fail with "x range is invalid"; say what is actually wrong instead.
   if (!any_point) {
@@ -73,6 +86,15 @@ void AppendPlotNumber(std::string& out, double value) {
   } else {
     out += "NaN";  // gnuplot treats it as undefined and breaks the line there.
   }
+}
+
+// The line type of series `index`: its palette entry (by index, or pinned), or an extra colour on
+// linetype 1's width and dash.
+std::string LineType(const PlotSeries& s, std::size_t index) {
+  if (s.colour == PlotColour::kAuto) return "lt " + std::to_string(index % kColours.size() + 1);
+  const auto pinned = static_cast<std::size_t>(s.colour) - 1;  // kBlue is linetype 1
+  if (pinned < kColours.size()) return "lt " + std::to_string(pinned + 1);
+  return "lt 1 lc rgb '" + std::string(kExtraColours[pinned - kColours.size()]) + "'";
 }
 
 // The plot command of one panel: the series on its axes (lower: PlotAxis::kLower only; else the
@@ -97,9 +119,12 @@ std::string PlotCommand(const PlotSpec& spec, bool lower) {
     first = false;
     // A region: filled down to the bottom of the frame, translucent, so that what lies in it shows.
     const std::string drawn = style == "filledcurves" ? "filledcurves x1 fs transparent solid 0.15 noborder" : style;
-    command += "$D" + std::to_string(i) + " using 1:2 with " + drawn + " lt " + std::to_string(i % kColours.size() + 1);
+    command += "$D" + std::to_string(i) + " using 1:2 with " + drawn + " " + LineType(s, i);
     if (s.dashed) command += " dt 2";
-    if (style == "points" || style == "linespoints") command += " pt 7 ps 0.6";
+    if (style == "points" || style == "linespoints") {
+      command += " pt " + std::to_string(kPointTypes[static_cast<std::size_t>(s.marker)]) + " ps ";
+      AppendNumber(command, s.marker_size, 4);
+    }
     command += s.axis == PlotAxis::kY2 ? " axes x1y2" : " axes x1y1";  // the lower panel's own y1
     command += s.label.empty() ? " notitle" : " title " + GnuplotQuote(s.label);
   }
@@ -298,19 +323,28 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
 
   const bool uses_lower = std::any_of(spec.series.begin(), spec.series.end(),
                                       [](const PlotSeries& s) { return s.axis == PlotAxis::kLower; });
+  std::string y_range;
+  if (spec.y_range) {
+    y_range = "set yrange [";
+    AppendPlotNumber(y_range, spec.y_range->first);
+    y_range += ":";
+    AppendPlotNumber(y_range, spec.y_range->second);
+    y_range += "]\n";
+  }
   std::string plot;
   if (!uses_lower) {
-    plot = YFormat(spec, PlotAxis::kY1, "y") + (uses_y2 ? YFormat(spec, PlotAxis::kY2, "y2") : "") + PlotCommand(spec, false);
+    plot = y_range + YFormat(spec, PlotAxis::kY1, "y") + (uses_y2 ? YFormat(spec, PlotAxis::kY2, "y2") : "") +
+           PlotCommand(spec, false);
   } else {
     // Two panels with the same left and right margins, so that their x axes line up; the x label
     // and the x tick labels only under the lower one.
     plot = "set multiplot\nset lmargin at screen 0.09\nset rmargin at screen " + std::string(uses_y2 ? "0.91" : "0.97") +
            "\nset origin 0,0.34\nset size 1,0.66\nunset xlabel\nset format x ''\nset bmargin 1\n"
-           "set key outside top center horizontal\n" +
+           "set key outside top center horizontal\n" + y_range +
            YFormat(spec, PlotAxis::kY1, "y") + (uses_y2 ? YFormat(spec, PlotAxis::kY2, "y2") : "") + PlotCommand(spec, false) +
            "set origin 0,0\nset size 1,0.34\nunset title\nset tmargin 0.5\nset bmargin 5\nset format x '% h'\nset xlabel " +
            GnuplotQuote(spec.x_label) + "\nset ylabel " + GnuplotQuote(spec.lower_label) +
-           "\nunset y2label\nunset y2tics\nset ytics mirror\nunset logscale y\n" + YFormat(spec, PlotAxis::kLower, "y") +
+           "\nunset y2label\nunset y2tics\nset ytics mirror\nunset logscale y\nset autoscale y\n" + YFormat(spec, PlotAxis::kLower, "y") +
            "set key inside top right vertical opaque\n" + PlotCommand(spec, true) + "unset multiplot\n";
   }
   const std::string size = std::to_string(kPlotWidthPx) + "," + std::to_string(kPlotHeightPx);

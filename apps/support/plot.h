@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace derrick::app {
@@ -13,6 +14,16 @@ namespace derrick::app {
 /// its x axis (a third of the height): for an error or a difference trace, which on a right axis of
 /// the same panel would be drawn across the curves it explains.
 enum class PlotAxis { kY1, kY2, kLower };
+
+/// A series' colour. kAuto takes the palette colour of the series' index in the figure (the
+/// palette is Matplotlib's "tab10" order, blue first); the others pin it, so that one quantity (a
+/// model, the "before" of a tuning, a limit) keeps its colour across figures whatever else each
+/// figure draws. kOlive, kGrey and kBlack are outside the automatic cycle: for marks and limits that
+/// must not take a curve's colour.
+enum class PlotColour { kAuto, kBlue, kRed, kGreen, kOrange, kPurple, kBrown, kPink, kCyan, kOlive, kGrey, kBlack };
+
+/// The marker of a "points" or "linespoints" series. Open markers let a denser series under them show.
+enum class PlotMarker { kDot, kCircle, kSquare, kTriangle, kDiamond, kFilledDiamond, kCross, kPlus };
 
 /// One curve of a plot. `x` and `y` have the same length (std::invalid_argument otherwise).
 /// Non-finite values are gaps: the line is broken there.
@@ -26,6 +37,9 @@ struct PlotSeries {
   std::string style = "lines";
   PlotAxis axis = PlotAxis::kY1;
   bool dashed = false;           ///< E.g. for the reference a response is plotted against.
+  PlotColour colour = PlotColour::kAuto;
+  PlotMarker marker = PlotMarker::kDot;  ///< "points" and "linespoints" only.
+  double marker_size = 0.6;      ///< gnuplot's point size (1 = about 7 px); > 0.
 };
 
 /// A whole figure: one panel with up to two y axes, and optionally a lower panel (PlotAxis::kLower).
@@ -43,6 +57,10 @@ struct PlotSpec {
   /// samples (controller outputs, supervisor states), so the plot shows the hold, not a ramp.
   bool steps = false;
   std::string lower_label;       ///< The lower panel's y label, used only if a series is on PlotAxis::kLower.
+  /// A fixed range {min, max} of the main panel's left y axis instead of the padded autoscale: for a
+  /// signal of known levels (a phase 0, 1, 2), whose constant value would otherwise lie on the frame.
+  /// min < max, both finite, min > 0 under log_y (std::invalid_argument otherwise).
+  std::optional<std::pair<double, double>> y_range;
 };
 
 /// Size of every figure in pixels (the PNG; the SVG has the same size in its own units).
@@ -84,7 +102,8 @@ struct PlotFiles {
 };
 
 /// Throws std::invalid_argument if `spec` cannot be plotted: no series, a length mismatch, an
-/// unknown style, or no finite (positive, on a log axis) point at all. StartPlot calls it first;
+/// unknown style, a marker size that is not positive, a y_range that is not min < max, or no finite
+/// (positive, on a log axis) point at all. StartPlot calls it first;
 /// OutputDirectory::Plot calls it under --plots none too, so a job's figures are checked either way.
 void ValidatePlotSpec(const PlotSpec& spec);
 

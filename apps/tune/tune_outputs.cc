@@ -37,6 +37,15 @@ sim::SignalLog EnvelopeLog(const TuneSpec& spec, const TuningResponse& r) {
   return log;
 }
 
+// One colour per case in the response and the error figures, whatever else each one draws (the
+// response has its reference first): "before" red, "after" green.
+constexpr PlotColour kBeforeColour = PlotColour::kRed, kAfterColour = PlotColour::kGreen;
+
+PlotSeries Pinned(PlotSeries s, PlotColour colour) {
+  s.colour = colour;
+  return s;
+}
+
 }  // namespace
 
 TuningResponse SimulateInitialGains(const TuneSpec& spec, const TuningScenario& s) {
@@ -153,8 +162,8 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
     PlotSeries ref{r.scenario->channels.Has(solvers::kTargetChannel) ? "target" : "reference", r.after.t, scaled(r.after.reference)};
     ref.dashed = true;
     ps.series.push_back(ref);
-    ps.series.push_back({"before (initial gains)", r.before.t, scaled(r.before.measurement)});
-    ps.series.push_back({"after (tuned gains)", r.after.t, scaled(r.after.measurement)});
+    ps.series.push_back(Pinned({"before (initial gains)", r.before.t, scaled(r.before.measurement)}, kBeforeColour));
+    ps.series.push_back(Pinned({"after (tuned gains)", r.after.t, scaled(r.after.measurement)}, kAfterColour));
     // At the scale of the response the three lines merge: the change tuning made goes in a panel of its own.
     const size_t common = std::min(r.before.measurement.size(), r.after.measurement.size());
     std::vector<double> change(common);
@@ -178,8 +187,8 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
     es.x_label = "time [s]";
     es.y_label = "error " + std::string(r.scenario->channels.Has(solvers::kTargetChannel) ? "target" : "reference") + " - measurement [" +
                  display + "]";
-    es.series.push_back({"before (initial gains)", r.before.t, error(r.before)});
-    PlotSeries after_error{"after (tuned gains)", r.after.t, error(r.after)};
+    es.series.push_back(Pinned({"before (initial gains)", r.before.t, error(r.before)}, kBeforeColour));
+    PlotSeries after_error = Pinned({"after (tuned gains)", r.after.t, error(r.after)}, kAfterColour);
     after_error.dashed = true;  // drawn over "before": dashed, so that where they coincide both show
     es.series.push_back(after_error);
     const std::string ebase = "error_" + r.scenario->name;

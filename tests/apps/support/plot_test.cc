@@ -10,6 +10,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <catch2/catch.hpp>
@@ -142,6 +143,10 @@ TEST_CASE("RenderPlot rejects malformed specifications before running gnuplot", 
   SECTION("no positive point on a log axis") {
     spec.log_y = true;
     spec.series = {PlotSeries{"zero", {0.0, 1.0}, {0.0, -1.0}}};
+  }
+  SECTION("a marker size that is not positive") { spec.series[0].marker_size = 0.0; }
+  SECTION("a y range that is empty or not finite") {
+    spec.y_range = std::pair{2.0, GENERATE(2.0, 1.0, std::numeric_limits<double>::infinity())};
   }
   CHECK_THROWS_AS(RenderPlot(spec, png, ""), std::invalid_argument);
   CHECK(testing::Entries(tmp.path()).empty());
@@ -367,6 +372,38 @@ TEST_CASE("GnuplotScript: an error trace in the lower panel, references on top, 
   testing::TempDir tmp;
   RenderPlot(spec, tmp.path() / "two_panels.png", "");
   CHECK(std::filesystem::file_size(tmp.path() / "two_panels.png") > 1000);
+}
+
+TEST_CASE("GnuplotScript: pinned colours and markers, and a fixed y range that the lower panel does not inherit",
+          "[app]") {
+  PlotSpec spec;
+  spec.title = "phases";
+  spec.x_label = "time [s]";
+  spec.y_label = "phase [1]";
+  spec.lower_label = "difference [1]";
+  spec.y_range = std::pair{-0.3, 2.3};
+  PlotSeries phase{"phase", {0, 1, 2}, {2, 2, 2}};
+  phase.colour = PlotColour::kRed;  // pinned: palette entry 2 although it is series 0
+  PlotSeries mark{"optimum", {1}, {2}, "points"};
+  mark.colour = PlotColour::kBlack;
+  mark.marker = PlotMarker::kFilledDiamond;
+  mark.marker_size = 2.5;
+  PlotSeries lower{"difference", {0, 1, 2}, {0, 1, 0}};
+  lower.axis = PlotAxis::kLower;  // colour by its index: palette entry 3
+  spec.series = {phase, mark, lower};
+  const std::string script = GnuplotScript(spec, "a.png", "");
+  CHECK(script.find("$D0 using 1:2 with lines lt 2 ") != std::string::npos);
+  CHECK(script.find("$D1 using 1:2 with points lt 1 lc rgb '#000000' pt 13 ps 2.5 ") != std::string::npos);
+  CHECK(script.find("$D2 using 1:2 with lines lt 3 ") != std::string::npos);
+  const size_t range = script.find("set yrange [-0.3:2.3]\n"), lower_panel = script.find("set origin 0,0\n");
+  REQUIRE(range != std::string::npos);
+  REQUIRE(lower_panel != std::string::npos);
+  CHECK(range < script.find("$D0 using"));
+  CHECK(script.find("set autoscale y\n", lower_panel) < script.find("$D2 using"));
+  if (!IsGnuplotAvailable()) return;
+  testing::TempDir tmp;
+  RenderPlot(spec, tmp.path() / "pinned.png", "");
+  CHECK(std::filesystem::file_size(tmp.path() / "pinned.png") > 1000);
 }
 
 }  // namespace

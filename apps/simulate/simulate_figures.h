@@ -1,0 +1,43 @@
+#pragma once
+
+// The figures `derrick simulate` draws for its [[output.plot]] requests, built from the cases' logs
+// and rendered by the job (OutputDirectory::Plot). What a request does not say, they add, because
+// a reader of the figure needs it to read the curves:
+// - a reference or a command (hook_speed_reference, drawworks_command) dashed, on top of the
+//   signal that follows it, and the difference of the two in a lower panel;
+// - the levels the [supervisor] holds a signal to, as labelled dashed lines: on a WOB figure the
+//   WOB limit (wob_limiter) and the WOB set-point (autonomous WOB modes), on a hook-position figure
+//   the travel stations near the hook's travel;
+// - signals of two dimensions (WOB in N, bit torque in N.m) on two y axes, each with its unit;
+// - the friction phase on a fixed 0 ... 2 scale with the phases named, so a constant one is not
+//   drawn on the frame;
+// - where a start-up transient sets the scale (a spike 100 times the rest), a second figure
+//   "<file>_steady" from kSteadyFrom (or [analysis] from, if later), said in its title.
+
+#include <string>
+#include <vector>
+
+#include "derrick/loop/case_loop.h"
+#include "job/simulate_spec.h"
+#include "support/plot.h"
+
+namespace derrick::app {
+
+/// One figure: its file base name (without extension) and its specification.
+struct SimulateFigure {
+  std::string base;
+  PlotSpec spec;
+};
+
+/// Where the zoom on the steady part of a run starts, at the earliest: the start-up transients of
+/// the examples (a string at rest meeting its first torque) are over by then.
+inline constexpr double kSteadyFrom = 0.5;  // s
+
+/// The figures of request `p` over `results` (one per case, in order): with overlay_cases one
+/// figure across the cases (none for a single case), plus one per case when there are three or
+/// more; otherwise one per case. Each may be followed by its "_steady" zoom. Signals that a case
+/// did not log are left out of its figure. `spec` supplies the supervisor's levels and [analysis] from.
+std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const PlotRequest& p,
+                                            const std::vector<loop::CaseResult>& results);
+
+}  // namespace derrick::app

@@ -1,0 +1,147 @@
+#include "simulate/simulate_figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "derrick/units/units.h"
+
+// The figures `derrick simulate` draws for a request, from hand-made logs: what they add to the
+// signals a request names (limits, a second axis, errors, a zoom), checked on the PlotSpecs.
+
+namespace derrick::app {
+namespace {
+
+using loop::CaseResult;
+
+// One case whose log holds `names` (in `units`) over 0 ... 2 s at 1 ms, each from value(name, t).
+CaseResult CaseOf(const std::vector<std::string>& names, const std::vector<std::string>& units,
+                  const std::function<double(const std::string&, double)>& value) {
+  CaseResult r;
+  r.label = "case";
+  r.log.Reset(names, units, 2001);
+  std::vector<double> row(names.size());
+  for (int k = 0; k <= 2000; ++k) {
+    const double t = 1e-3 * k;
+    for (size_t i = 0; i < names.size(); ++i) row[i] = value(names[i], t);
+    r.log.Append(t, row.data());
+  }
+  return r;
+}
+
+const PlotSeries* Find(const PlotSpec& ps, const std::string& label_start) {
+  for (const PlotSeries& s : ps.series) {
+    if (s.label.rfind(label_start, 0) == 0) return &s;
+  }
+  return nullptr;
+}
+
+TEST_CASE("simulate figures: the WOB limiter's limit and the autonomous set-point drawn on a WOB figure, in its unit",
+          "[app][simulate]") {
+  SimulateSpec spec;
+  spec.supervision.enabled = true;
+  spec.supervision.wob_limiter = "rpm_then_rop";
+  spec.supervision.wob_max = 650 * units::kPoundForce;
+  const std::vector<CaseResult> cases = {CaseOf({"wob"}, {"N"}, [](const std::string&, double t) { return 3000 * t; })};
+  const PlotRequest p{"wob", "weight on bit (limit 650 lb)", {"wob"}, "lbf", false};
+  std::vector<SimulateFigure> f = SimulateFigures(spec, p, cases);
+  REQUIRE(f.size() == 1);
+  CHECK(f[0].base == "wob");
+  const PlotSeries* limit = Find(f[0].spec, "WOB limit");
+  REQUIRE(limit != nullptr);
+  CHECK(limit->label.find("650 lbf") != std::string::npos);
+  CHECK(limit->dashed);
+  REQUIRE(limit->y.size() == 2);
+  CHECK(limit->y[0] == Approx(650.0));
+  CHECK(limit->y[1] == Approx(650.0));
+  CHECK(limit->x == std::vector<double>{0.0, 2.0});
+  CHECK(Find(f[0].spec, "WOB set-point") == nullptr);
+
+  spec.supervision.wob_limiter = "none";
+  spec.supervision.autonomous = "wob2";
+  spec.supervision.wob_setpoint = 50 * units::kPoundForce;
+  f = SimulateFigures(spec, p, cases);
+  CHECK(Find(f[0].spec, "WOB limit") == nullptr);
+  const PlotSeries* setpoint = Find(f[0].spec, "WOB set-point");
+  REQUIRE(setpoint != nullptr);
+  CHECK(setpoint->y.front() == Approx(50.0));
+
+  spec.supervision.enabled = false;  // no supervisor: nothing it would hold the WOB to
+  f = SimulateFigures(spec, p, cases);
+  CHECK(f[0].spec.series.size() == 1);
+}
+
+TEST_CASE("simulate figures: WOB and bit torque on two axes, each labelled with its unit", "[app][simulate]") {
+  const std::vector<CaseResult> cases = {
+      CaseOf({"wob", "bit_torque"}, {"N", "N.m"}, [](const std::string& n, double t) { return n == "wob" ? 0.0 : t; })};
+  const std::vector<SimulateFigure> f =
+      SimulateFigures(SimulateSpec{}, PlotRequest{"wob_tob", "WOB and TOB", {"wob", "bit_torque"}, "", false}, cases);
+  REQUIRE(f.size() == 1);
+  const PlotSpec& ps = f[0].spec;
+  CHECK(ps.y_label == "wob [N]");
+  CHECK(ps.y2_label == "bit_torque [N.m]");
+  CHECK(Find(ps, "wob")->axis == PlotAxis::kY1);
+  CHECK(Find(ps, "bit_torque")->axis == PlotAxis::kY2);
+}
+
+TEST_CASE("simulate figures: a command dashed over the torque that follows it, their difference below",
+          "[app][simulate]") {
+  const std::vector<CaseResult> cases = {CaseOf({"motor_torque", "drawworks_command"}, {"N.m", "N.m"},
+                                                [](const std::string& n, double t) { return n == "motor_torque" ? t : t + 0.01; })};
+  const std::vector<SimulateFigure> f = SimulateFigures(
+      SimulateSpec{}, PlotRequest{"motor_torque", "torque", {"motor_torque", "drawworks_command"}, "N.m", false}, cases);
+  REQUIRE(f.size() == 1);
+  const PlotSpec& ps = f[0].spec;
+  CHECK_FALSE(Find(ps, "motor_torque")->dashed);
+  CHECK(Find(ps, "drawworks_command")->dashed);
+  const PlotSeries* error = Find(ps, "error drawworks_command - motor_torque");
+  REQUIRE(error != nullptr);
+  CHECK(error->axis == PlotAxis::kLower);
+  CHECK(error->y[1000] == Approx(0.01));
+  CHECK(ps.lower_label == "error [N.m]");
+}
+
+TEST_CASE("simulate figures: the friction phase on a fixed scale with its phases named", "[app][simulate]") {
+  const std::vector<CaseResult> cases = {CaseOf({"friction_phase"}, {"1"}, [](const std::string&, double) { return 2.0; })};
+  const std::vector<SimulateFigure> f =
+      SimulateFigures(SimulateSpec{}, PlotRequest{"friction_phase", "phases", {"friction_phase"}, "", false}, cases);
+  REQUIRE(f.size() == 1);
+  REQUIRE(f[0].spec.y_range.has_value());
+  CHECK(f[0].spec.y_range->first < 0.0);
+  CHECK(f[0].spec.y_range->second > 2.0);
+  CHECK(f[0].spec.y_label.find("stick") != std::string::npos);
+  CHECK(f[0].spec.y_label.find("slip") != std::string::npos);
+}
+
+TEST_CASE("simulate figures: a zoom from 0.5 s where a start-up spike sets the scale, none after a step",
+          "[app][simulate]") {
+  const PlotRequest p{"torques", "friction torques", {"applied_torque", "static_friction"}, "N.m", false};
+  // A 9000 N.m spike in the first 0.1 s, then about 65 N.m and 82 N.m.
+  const std::vector<CaseResult> spike = {CaseOf({"applied_torque", "static_friction"}, {"N.m", "N.m"},
+                                                [](const std::string& n, double t) {
+                                                  if (n == "static_friction") return 82.0;
+                                                  return t < 0.1 ? 9000.0 * std::sin(M_PI * t / 0.1) : 65.0 + t;
+                                                })};
+  std::vector<SimulateFigure> f = SimulateFigures(SimulateSpec{}, p, spike);
+  REQUIRE(f.size() == 2);
+  CHECK(f[1].base == "torques_steady");
+  CHECK(f[1].spec.title.find("from t = 0.5 s") != std::string::npos);
+  for (const PlotSeries& s : f[1].spec.series) {
+    CHECK(s.x.front() == Approx(0.5));
+    CHECK(*std::max_element(s.y.begin(), s.y.end()) < 100.0);
+  }
+  CHECK(Find(f[0].spec, "static_friction")->dashed);  // the limit over the dynamic friction equal to it
+
+  // A step to a level that then holds: the level sets the scale, there is nothing to zoom on.
+  const std::vector<CaseResult> step = {CaseOf({"applied_torque", "static_friction"}, {"N.m", "N.m"},
+                                               [](const std::string&, double t) { return t < 0.1 ? 0.0 : 65.0 + 0.1 * t; })};
+  f = SimulateFigures(SimulateSpec{}, p, step);
+  CHECK(f.size() == 1);
+}
+
+}  // namespace
+}  // namespace derrick::app
