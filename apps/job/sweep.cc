@@ -305,6 +305,10 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
   }
   if (x_key >= 0) {
     for (size_t m = 0; m < collect.size(); ++m) {
+      // A timing (…wall_time_s) is this machine's load, not a result of the swept keys: it stays in
+      // the table and the CSV, without a figure that would read as a trend.
+      const std::string& path = collect[m];
+      if (path.size() >= 11 && path.compare(path.size() - 11, 11, "wall_time_s") == 0) continue;
       std::map<std::string, PlotSeries> lines;  // by the other keys' values
       double lo = INFINITY, hi = 0, xlo = INFINITY, xhi = 0;
       for (const SweepCase& c : cases) {
