@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/docs/doc_text.h"
 #include "apps/support/temp_dir.h"
 #include "job/run_options.h"
 #include "derrick/input_error.h"
@@ -186,6 +188,19 @@ TEST_CASE("The cascaded-tanks example follows the benchmark protocol and beats t
   // measured); the nonlinear ones must beat it.
   CHECK(best_linear < 0.60);
   CHECK(best_nonlinear < 0.588);
+  // docs/identification.md's table quotes the NARX and PNLSS test RMS as this run gives them.
+  const std::string doc = testing::RepositoryText("docs/identification.md");
+  for (const auto& m : summary["models"]) {
+    const std::string name = m["name"];
+    if (name.rfind("narx", 0) != 0 && name.rfind("pnlss", 0) != 0) continue;
+    for (const auto& e : m["experiments"]) {
+      if (e["role"] != "validation" || !e["rms_error"].is_number()) continue;
+      char quoted[32];
+      std::snprintf(quoted, sizeof quoted, "| %.3f |", e["rms_error"].get<double>());
+      INFO(name << ": " << quoted);
+      CHECK(doc.find(quoted) != std::string::npos);
+    }
+  }
 }
 
 }  // namespace
