@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -395,11 +396,20 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
                      std::to_string(s.min_samples) + " filtered rows; lower min_samples or widen the window");
   }
   for (auto& [kind, ps] : prediction_series) rop_plot.series.push_back(ps);
-  for (auto& [kind, rs] : residual_series) residual_plot.series.push_back(rs);
   for (auto& [kind, r2s] : r2_series) r2_plot.series.push_back(r2s);
   std::vector<PlotFiles> plots;
-  for (auto [file, ps] : {std::pair{"rop_vs_depth", rop_plot}, std::pair{"residuals", residual_plot}, std::pair{"holdout_r2", r2_plot}}) {
+  for (auto [file, ps] : {std::pair{"rop_vs_depth", rop_plot}, std::pair{"holdout_r2", r2_plot}}) {
     plots.push_back(dir.Plot(ps, file));
+  }
+  // The residuals one figure per model (small multiples): in one frame the three clouds cover each
+  // other. Same axes' meaning, each model's own colour and marker.
+  for (auto& [kind, rs] : residual_series) {
+    PlotSpec one = residual_plot;
+    one.title += ": " + rs.label;
+    one.series = {rs};
+    std::string slug;
+    for (char c : rs.label) slug += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
+    plots.push_back(dir.Plot(one, "residuals_" + slug));
   }
   WriteCsv(dir.PathFor("fits.csv"), {{"window_from", "m", csv_from},
                                      {"window_to", "m", csv_to},
