@@ -143,7 +143,11 @@ std::string Describe(const ModelSpec& m) {
   auto orders = [](const id::OeOrders& o) {
     return "nb=" + std::to_string(o.nb) + " nf=" + std::to_string(o.nf) + " nk=" + std::to_string(o.nk);
   };
-  if (m.type == "oe") return "OE " + orders(m.orders);
+  if (m.type == "oe") {
+    std::string known;
+    for (double p : m.known_poles) known += (known.empty() ? ", known poles " : " ") + FormatNumber(p, 6);
+    return "OE " + orders(m.orders) + known;
+  }
   if (m.type == "nlss") {
     const id::NonlinearStateSpaceSpec& s = m.nlss;
     return "NLSS " + std::to_string(s.states) + " states, degree " + std::to_string(s.state_degree) + "/" +
@@ -267,6 +271,7 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, co
   if (spec.type == "oe") {
     id::OeFitOptions o = FitOptions<id::OeFitOptions>(s, threads);
     o.estimate_offset = s.offset;
+    o.known_poles = spec.known_poles;
     const id::OeFitResult r = id::FitOe(spec.orders, est, ts, o);
     out.model = r.model;
     // The solver's word, as for the block-oriented fits; stability is its own field (an OE fit
@@ -925,6 +930,7 @@ std::string IdentifyHelp() {
          "  init_samples samples), offset = false (OE models fit an output offset, nlss models constant terms: records need no detrending)\n" +
          SolverHelp() + ExperimentHelp() +
          "[[model]] name, type = \"oe\" | \"hw\" | \"wh\" | \"narx\" | \"nlss\"; nb = 2, nf = 2, nk = 1 (samples);\n"
+         "  oe: known_poles = [] (real poles held fixed, counted in nf: [1.0] for a plant that integrates)\n"
          "  hw: input = \"pwlinear(10)\", output = \"unitgain\" (pwlinear(N), sigmoid(N), saturation, deadzone,\n"
          "  poly(N), unitgain); wh: nonlinearity = \"pwlinear(10)\", nb2 nf2 nk2 (the second linear block)\n"
          "  narx (polynomial NARX, terms chosen by FROLS one step ahead, then fitted in free run): ny = 2 past\n"

@@ -91,6 +91,13 @@ std::vector<ModelSpec> ReadModels(const JobTable& root) {
     } else {
       m.orders = ReadOrders(t, "");
     }
+    if (m.type == "oe" && t.Has("known_poles")) {
+      m.known_poles = t.Numbers("known_poles");
+      if (static_cast<int>(m.known_poles.size()) > m.orders.nf) {
+        t.Fail("known_poles", std::to_string(m.known_poles.size()) + " known poles for nf = " + std::to_string(m.orders.nf) +
+                                  " (they are counted in nf)");
+      }
+    }
     if (m.type == "hw") {
       m.input = ReadNonlinearity(t, "input", "pwlinear(10)");
       m.output = ReadNonlinearity(t, "output", "unitgain");

@@ -23,6 +23,7 @@ struct ModelSpec {
   identification::NonlinearitySpec input, output, middle;
   identification::NarxSpec narx;  ///< type "narx" (its sample_time is the job's)
   identification::NonlinearStateSpaceSpec nlss;  ///< type "nlss"
+  std::vector<double> known_poles;  ///< type "oe": poles held fixed (counted in nf), e.g. [1.0]
 };
 
 std::vector<ModelSpec> ReadModels(const JobTable& root);

@@ -1,5 +1,8 @@
 #include "derrick/identification/oe_fit.h"
 
+#include "derrick/identification/initial_state.h"
+#include "derrick/identification/validation.h"
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -232,8 +235,81 @@ void ValidateOptions(const OeFitOptions& o, const OeOrders& orders, double sampl
 
 }  // namespace
 
+namespace {
+
+// F0 = Π (1 − p·q⁻¹) as [f0_1 … f0_n] (the leading 1 left out).
+std::vector<double> KnownDenominator(const std::vector<double>& poles) {
+  std::vector<double> f = {1.0};
+  for (double p : poles) {
+    std::vector<double> next(f.size() + 1, 0.0);
+    for (size_t i = 0; i < f.size(); ++i) next[i] += f[i], next[i + 1] -= p * f[i];
+    f = next;
+  }
+  return std::vector<double>(f.begin() + 1, f.end());
+}
+
+// The fit with known poles (OeFitOptions::known_poles): B/F̃ on the input filtered by 1/F0.
+OeFitResult FitWithKnownPoles(const OeOrders& orders, const std::vector<Experiment>& experiments, double sample_time,
+                              const OeFitOptions& options) {
+  const int n0 = static_cast<int>(options.known_poles.size());
+  for (double p : options.known_poles) {
+    if (!std::isfinite(p)) throw InputError("OE fit: known_poles must be finite");
+  }
+  if (n0 > orders.nf) {
+    throw InputError("OE fit: " + std::to_string(n0) + " known poles for nf = " + std::to_string(orders.nf) +
+                     " (the known poles are counted in nf)");
+  }
+  const std::vector<double> f0 = KnownDenominator(options.known_poles);
+  const OeOrders reduced{orders.nb, orders.nf - n0, orders.nk};
+  std::vector<Experiment> filtered = experiments;
+  for (Experiment& e : filtered) {
+    // v = u/F0 from rest: v(t) = u(t) − Σ f0_i·v(t − i).
+    for (size_t t = 0; t < e.u.size(); ++t) {
+      for (int i = 1; i <= n0 && static_cast<int>(t) >= i; ++i) e.u[t] -= f0[i - 1] * e.u[t - i];
+    }
+  }
+  OeFitOptions o = options;
+  o.known_poles.clear();
+  o.initial_model.reset();  // its denominator would include the known poles
+  OeFitResult r = FitOe(reduced, filtered, sample_time, o);
+  // The whole model: F = F0·F̃.
+  std::vector<double> full = {1.0};
+  {
+    std::vector<double> a = {1.0}, b = {1.0};
+    a.insert(a.end(), f0.begin(), f0.end());
+    b.insert(b.end(), r.model.f.begin(), r.model.f.end());
+    full.assign(a.size() + b.size() - 1, 0.0);
+    for (size_t i = 0; i < a.size(); ++i) {
+      for (size_t j = 0; j < b.size(); ++j) full[i + j] += a[i] * b[j];
+    }
+  }
+  OeModel m = r.model;
+  m.orders = orders;
+  m.f.assign(full.begin() + 1, full.end());
+  r.model = m;
+  // The reduced fit's injections belong to B/F̃ on the filtered input; the whole model's states come
+  // from each record's window, the model fixed, and the cost follows from them.
+  if (options.estimate_initial_state) {
+    double cost = 0.0;
+    for (size_t e = 0; e < experiments.size(); ++e) {
+      r.initial_states[e] = EstimateInitialState(m, experiments[e].u, experiments[e].y, options.init_samples);
+      const std::vector<double> y = SimulateModel(m, experiments[e].u, r.initial_states[e]);
+      for (size_t t = options.init_samples; t < y.size(); ++t) cost += (experiments[e].y[t] - y[t]) * (experiments[e].y[t] - y[t]);
+    }
+    r.final_cost = cost;
+    r.termination += "; initial states estimated on each record's first init_samples samples for the whole model";
+  }
+  return r;
+}
+
+}  // namespace
+
 OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experiments, double sample_time,
                   const OeFitOptions& options) {
+  if (!options.known_poles.empty()) {
+    ValidateOeOrders(orders, "OE fit");
+    return FitWithKnownPoles(orders, experiments, sample_time, options);
+  }
   ValidateOeOrders(orders, "OE fit");
   if (!(sample_time > 0.0) || !std::isfinite(sample_time)) {
     throw InputError("OE fit: sample time " + std::to_string(sample_time) + " s, expected a positive time");

@@ -92,6 +92,14 @@ struct OeFitOptions {
   /// Estimate the output offset (OeModel::offset), one for all experiments; else it stays 0 (or the
   /// initial model's).
   bool estimate_offset = false;
+  /// Real poles the plant is known to have, held fixed (an integrator: {1.0}), counted in nf:
+  /// F = F0·F̃ with F0 = Π (1 − p·q⁻¹). The fit estimates B and F̃ (nf − known poles) on the
+  /// input filtered by 1/F0 (exact from rest: linear filters commute), so a plant that integrates,
+  /// which no stable OE block holds, is fitted. F̃ is kept stable; `stable` reports F̃'s. With
+  /// estimate_initial_state each record's state is then estimated for the whole model on its
+  /// first init_samples samples, the model fixed (initial_state.h), since the filtered records do
+  /// not carry the integrator's initial value. At most nf poles, each finite.
+  std::vector<double> known_poles;
 };
 
 /// The outcome, a value (DESIGN.md §5). From solvers::SolverOutcome: the winning start's

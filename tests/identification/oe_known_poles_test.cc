@@ -1,0 +1,61 @@
+// OE with known poles (OeFitOptions::known_poles): an integrating plant, which a stable OE block
+// cannot hold, fitted with its pole at z = 1 given.
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "derrick/identification/oe_fit.h"
+#include "derrick/identification/validation.h"
+#include "derrick/input_error.h"
+
+namespace derrick::identification {
+namespace {
+
+TEST_CASE("OE with a known pole at z = 1 fits an integrating plant and keeps the pole", "[identification][oe]") {
+  // y = (0.1 + 0.05 q⁻¹) q⁻¹ / ((1 − q⁻¹)(1 − 0.5 q⁻¹)) u: F = 1 − 1.5 q⁻¹ + 0.5 q⁻².
+  OeModel truth;
+  truth.orders = {2, 2, 1};
+  truth.b = {0.1, 0.05};
+  truth.f = {-1.5, 0.5};
+  const int n = 1000;
+  std::mt19937 gen(5);
+  std::normal_distribution<double> noise(0.0, 1e-3);
+  auto record = [&](unsigned seed) {
+    std::mt19937 g(seed);
+    Experiment e;
+    e.u.resize(n);
+    for (double& v : e.u) v = 2.0 * (static_cast<double>(g()) / 4294967296.0) - 1.0;
+    e.y = SimulateModel(truth, e.u);
+    for (double& v : e.y) v += noise(gen);
+    return e;
+  };
+  const Experiment est = record(1), val = record(2);
+  OeFitOptions o;
+  o.starts = 2;
+  o.known_poles = {1.0};
+  const OeFitResult fit = FitOe({2, 2, 1}, {est}, 1.0, o);
+  REQUIRE(fit.status != solvers::SolverStatus::kFailed);
+  CHECK(fit.stable);  // F̃ = 1 − 0.5 q⁻¹
+  CHECK(fit.model.f[0] == Approx(-1.5).margin(1e-3));
+  CHECK(fit.model.f[1] == Approx(0.5).margin(1e-3));
+  CHECK(fit.model.b[0] == Approx(0.1).margin(1e-3));
+  CHECK(fit.model.b[1] == Approx(0.05).margin(1e-3));
+  // The pole stays exactly at 1: F(1) = 0.
+  CHECK(std::abs(1.0 + fit.model.f[0] + fit.model.f[1]) < 1e-12);
+  CHECK(FitPercent(val.y, SimulateModel(fit.model, val.u)) > 99.0);
+  // Without it the fit ends on the stability boundary (oe_fit.h, 2.): a pole within rounding of 1,
+  // never on it, which the continuous form and a controller design then take as a slow stable pole.
+  OeFitOptions plain = o;
+  plain.known_poles.clear();
+  const OeFitResult stable_only = FitOe({2, 2, 1}, {est}, 1.0, plain);
+  CHECK(std::abs(1.0 + stable_only.model.f[0] + stable_only.model.f[1]) > 0.0);
+
+  o.known_poles = {1.0, 1.0, 1.0};
+  CHECK_THROWS_WITH(FitOe({2, 2, 1}, {est}, 1.0, o), Catch::Contains("3 known poles for nf = 2"));
+}
+
+}  // namespace
+}  // namespace derrick::identification
