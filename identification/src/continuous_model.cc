@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 #include <complex>
 #include <string>
 
+#include <Eigen/LU>
+#include <Eigen/SVD>
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "derrick/identification/denominator.h"
@@ -85,32 +88,86 @@ lti::TransferFunction TustinToContinuous(const OeModel& m) {
   return lti::TransferFunction(num_s / den_s(0), den_s / den_s(0));
 }
 
+// A real logarithm of M whose eigenvalue −a (a > 0) is semisimple of even multiplicity 2k on the
+// subspace spanned by `negative` (the rest of M's spectrum off the non-positive real axis): on that
+// subspace M = −a·I, and ln(a)·I + π·J, J a real complex structure (J² = −I, here blocks
+// [0 1; −1 0]), is a real logarithm of it (Culver 1966: a real logarithm exists exactly when each
+// negative eigenvalue's Jordan blocks come in pairs). The complement is range(M + a·I), invariant.
+Eigen::MatrixXd RealLogarithm(const Eigen::MatrixXd& m, double a) {
+  const Eigen::Index n = m.rows();
+  const Eigen::MatrixXd shifted = m + a * Eigen::MatrixXd::Identity(n, n);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(shifted, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const double tol = 1e-9 * std::max(1.0, svd.singularValues()(0));
+  Eigen::Index rank = 0;
+  while (rank < n && svd.singularValues()(rank) > tol) ++rank;
+  const Eigen::Index k = n - rank;  // the eigenspace of −a
+  if (k % 2 != 0) throw InputError("internal: an odd eigenspace for a negative real pole");
+  Eigen::MatrixXd v(n, n);
+  v.leftCols(rank) = svd.matrixU().leftCols(rank);  // range(M + aI): invariant, without −a
+  v.rightCols(k) = svd.matrixV().rightCols(k);       // null(M + aI): the eigenspace of −a
+  const Eigen::MatrixXd block = v.inverse() * m * v;
+  Eigen::MatrixXd log_block = Eigen::MatrixXd::Zero(n, n);
+  if (rank > 0) log_block.topLeftCorner(rank, rank) = block.topLeftCorner(rank, rank).log();
+  for (Eigen::Index i = 0; i < k; i += 2) {
+    const Eigen::Index r = rank + i;
+    log_block(r, r) = log_block(r + 1, r + 1) = std::log(a);
+    log_block(r, r + 1) = M_PI;
+    log_block(r + 1, r) = -M_PI;
+  }
+  return v * log_block * v.inverse();
+}
+
 lti::TransferFunction ZohToContinuous(const OeModel& m) {
   if (m.orders.nb > m.orders.nf + 1) {
     throw InputError("d2c ZOH: nb = " + std::to_string(m.orders.nb) + " > nf + 1 = " + std::to_string(m.orders.nf + 1) +
                      " puts poles at z = 0, which have no continuous ZOH equivalent; use Tustin or a lower nb");
   }
+  // Negative real poles have no real logarithm of the same order; each (a distinct one, simple) gets
+  // an unobservable twin state, and the pair maps to the complex pair (ln a ± iπ)/Ts, which the hold
+  // samples back onto −a twice, with the twin cancelled: the exact answer, of one order more
+  // (MATLAB's d2c does the same).
   const Eigen::VectorXcd poles = OePoles(m.f);
+  std::vector<double> negative;
   for (Eigen::Index k = 0; k < poles.size(); ++k) {
     const std::complex<double> p = poles(k);
-    if (std::abs(p.imag()) <= 1e-12 * std::max(1.0, std::abs(p)) && p.real() <= 0.0) {
-      throw InputError("d2c ZOH: the model has a pole at z = " + std::to_string(p.real()) +
-                       " on the non-positive real axis, which has no real continuous ZOH equivalent; use Tustin");
+    if (std::abs(p.imag()) > 1e-12 * std::max(1.0, std::abs(p)) || p.real() > 0.0) continue;
+    if (std::abs(p.real()) <= 1e-12) {
+      throw InputError("d2c ZOH: the model has a pole at z = 0, which has no continuous ZOH equivalent (it is a pure "
+                       "delay); use Tustin, or a model without it");
     }
+    for (double q : negative) {
+      if (std::abs(q - p.real()) <= 1e-6 * std::abs(q)) {
+        throw InputError("d2c ZOH: the model has a repeated negative real pole at z = " + std::to_string(p.real()) +
+                         ", which the augmented real form does not handle; use Tustin");
+      }
+    }
+    negative.push_back(p.real());
+  }
+  if (negative.size() > 1) {
+    throw InputError("d2c ZOH: the model has " + std::to_string(negative.size()) +
+                     " negative real poles; the augmented real form is built for one; use Tustin");
   }
   Eigen::VectorXd num, den;
   PositivePowers(m, AbsorbedSamples(m, Method::kZoh), &num, &den);
   const lti::StateSpace<double> d = lti::RealizeControllable<double>(num, den, m.sample_time);
-  const Eigen::Index n = d.num_states();
-  lti::StateSpace<double> c = d;
+  const Eigen::Index n0 = d.num_states(), extra = static_cast<Eigen::Index>(negative.size()), n = n0 + extra;
+  lti::StateSpace<double> c;
   c.sample_time = 0.0;
+  c.a = Eigen::MatrixXd::Zero(n, n);
+  c.b = Eigen::MatrixXd::Zero(n, 1);
+  c.c = Eigen::MatrixXd::Zero(1, n);
+  c.c.leftCols(n0) = d.c;
+  c.d = d.d;
   if (n > 0) {
-    // The inverse of c2d's exp([A B; 0 0]·Ts) = [A_d B_d; 0 1].
+    // The inverse of c2d's exp([A B; 0 0]·Ts) = [A_d B_d; 0 1], the twins appended as unobservable,
+    // unexcited states of A_d = −a.
     Eigen::MatrixXd augmented = Eigen::MatrixXd::Zero(n + 1, n + 1);
-    augmented.topLeftCorner(n, n) = d.a;
-    augmented.topRightCorner(n, 1) = d.b;
+    augmented.topLeftCorner(n0, n0) = d.a;
+    augmented.block(0, n, n0, 1) = d.b;
+    for (Eigen::Index i = 0; i < extra; ++i) augmented(n0 + i, n0 + i) = negative[i];
     augmented(n, n) = 1.0;
-    const Eigen::MatrixXd log = augmented.log() / m.sample_time;
+    Eigen::MatrixXd log = negative.empty() ? Eigen::MatrixXd(augmented.log()) : RealLogarithm(augmented, -negative[0]);
+    log /= m.sample_time;
     if (!log.allFinite()) throw InputError("d2c ZOH: the matrix logarithm of the realisation is not finite");
     c.a = log.topLeftCorner(n, n);
     c.b = log.topRightCorner(n, 1);

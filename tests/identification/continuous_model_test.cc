@@ -12,6 +12,7 @@
 
 #include "derrick/identification/continuous_model.h"
 #include "derrick/identification/denominator.h"
+#include "derrick/identification/validation.h"
 #include "derrick/input_error.h"
 #include "derrick/lti/transfer_function.h"
 
@@ -173,10 +174,14 @@ TEST_CASE("Models without a continuous equivalent, and bad arguments, throw Inpu
   OeModel m;
   m.orders = {1, 1, 1};
   m.b = {1.0};
-  m.f = {0.5};  // pole at z = −0.5: no real logarithm
+  m.f = {0.5};  // pole at z = −0.5: the augmented real form (tested below)
   m.sample_time = 1.0;
-  CHECK_THROWS_AS(ToContinuous(m, Method::kZoh), InputError);
+  CHECK_NOTHROW(ToContinuous(m, Method::kZoh));
   CHECK_NOTHROW(ToContinuous(m, Method::kTustin));
+  OeModel two_negative = m;
+  two_negative.orders = {1, 2, 1};
+  two_negative.f = {0.9, 0.2};  // poles at −0.4 and −0.5
+  CHECK_THROWS_WITH(ToContinuous(two_negative, Method::kZoh), Catch::Contains("2 negative real poles") && Catch::Contains("Tustin"));
   m.f = {1.0};  // pole at z = −1: s = ∞ under Tustin
   CHECK_THROWS_AS(ToContinuous(m, Method::kTustin), InputError);
   OeModel fir;
@@ -195,6 +200,36 @@ TEST_CASE("Models without a continuous equivalent, and bad arguments, throw Inpu
   CHECK_THROWS_AS(ToDiscrete(lti::TransferFunction(lti::Coefficients({1.0, 0.0}), lti::Coefficients({1.0})), 1.0,
                              Method::kTustin, 0),
                   InputError);  // improper
+}
+
+
+// Issue 18, item 5: a negative real pole has no real continuous equivalent of the same order; the
+// augmented form is one order higher, with a complex pair (ln a ± iπ)/Ts, and its ZOH
+// discretisation is the model again: the same response, sample by sample.
+TEST_CASE("ZOH d2c of a model with a negative real pole: a complex pair one order higher, exact under c2d",
+          "[identification][d2c]") {
+  for (const auto& [b, f] : {std::pair{std::vector<double>{0.3}, std::vector<double>{0.5}},            // pole −0.5
+                             std::pair{std::vector<double>{0.2, 0.1}, std::vector<double>{-0.3, -0.4}}}) {  // 0.8 and −0.5
+    OeModel m;
+    m.orders = {static_cast<int>(b.size()), static_cast<int>(f.size()), 1};
+    m.b = b;
+    m.f = f;
+    m.sample_time = 0.1;
+    const lti::TransferFunction g = ToContinuous(m, Method::kZoh);
+    CHECK(g.denominator().size() == f.size() + 2);  // one order more
+    // The continuous poles: a complex pair with imaginary part ±π/Ts and real part ln(0.5)/Ts.
+    const Eigen::VectorXcd poles = OePoles(std::vector<double>(g.denominator().data() + 1, g.denominator().data() + g.denominator().size()));
+    bool pair = false;
+    for (Eigen::Index k = 0; k < poles.size(); ++k) {
+      pair = pair || (std::abs(std::abs(poles(k).imag()) - M_PI / 0.1) < 1e-6 && std::abs(poles(k).real() - std::log(0.5) / 0.1) < 1e-6);
+    }
+    CHECK(pair);
+    // Back to discrete (one order higher, with the twin cancelled): the same step response.
+    const OeModel back = ToDiscrete(g, 0.1, Method::kZoh, 1);
+    const std::vector<double> u(60, 1.0);
+    const std::vector<double> y0 = SimulateModel(m, u), y1 = SimulateModel(back, u);
+    for (size_t k = 0; k < u.size(); ++k) CHECK(y1[k] == Approx(y0[k]).margin(1e-9));
+  }
 }
 
 }  // namespace

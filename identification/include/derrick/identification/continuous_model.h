@@ -14,10 +14,12 @@
 //   continuous system whose zero-order-hold discretisation is the model. The model is realised in
 //   state space (A_d, B_d, C, D) and the augmented matrix's logarithm gives
 //   [A B; 0 0] = log([A_d B_d; 0 1])/Ts, the inverse of c2d's exponential. A pole p maps to
-//   log(p)/Ts and the DC gain is preserved. It exists only when no pole lies at z = 0 or on the
-//   negative real axis (those have no real logarithm; MATLAB's d2c refuses them too): a model
-//   with more numerator coefficients than nf + 1, or with f_nf = 0, or with an oscillation at the
-//   Nyquist frequency, throws InputError — use kTustin for those, or lower nb.
+//   log(p)/Ts and the DC gain is preserved. A negative real pole −a has no real logarithm of the
+//   same order; one such pole (simple) gets an unobservable twin state, and the pair maps to the
+//   complex pair (ln a ± iπ)/Ts, whose ZOH discretisation is −a twice with the twin cancelled: the
+//   exact answer, one order higher (MATLAB's d2c does the same). A pole at z = 0 (a pure delay, or
+//   nb > nf + 1), a repeated negative pole or several negative poles throw InputError naming the
+//   pole and pointing to kTustin.
 // - kTustin: the inverse bilinear map z = (1 + sTs/2)/(1 − sTs/2) on the polynomials (no
 //   prewarping). A pole p maps to (2/Ts)(p − 1)/(p + 1); the DC gain is preserved; frequencies are
 //   warped, ω_c = (2/Ts)·tan(ω_d·Ts/2), so the continuous model matches the discrete one exactly
