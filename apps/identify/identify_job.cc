@@ -227,15 +227,21 @@ nlohmann::json TermSelectionJson(const id::NarxFit& r) {
           {"free_run_cost_before_refinement", r.selection_free_run_cost}};
 }
 
-// The block-oriented fits report alike (NonlinearFit<Model>).
-template <class Model>
-void Take(const id::NonlinearFit<Model>& r, FitOutcome& out) {
+// What every fit reports alike: its model, the solver's outcome, the states fitted with it.
+template <class Result>
+void TakeOutcome(const Result& r, FitOutcome& out) {
   out.model = r.model;
   out.status = id::ToString(r.status);
   out.termination = r.termination;
   out.iterations = r.iterations;
   out.cost = r.final_cost;
   out.initial_states = r.initial_states;
+}
+
+// The block-oriented fits report alike (NonlinearFit<Model>).
+template <class Model>
+void Take(const id::NonlinearFit<Model>& r, FitOutcome& out) {
+  TakeOutcome(r, out);
   out.uncertainty = UncertaintyJson(r.uncertainty);
   for (size_t i = 0; i < r.starts.size(); ++i) {
     const id::NonlinearFitStart& st = r.starts[i];
@@ -273,15 +279,10 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, co
     o.estimate_offset = s.offset;
     o.known_poles = spec.known_poles;
     const id::OeFitResult r = id::FitOe(spec.orders, est, ts, o);
-    out.model = r.model;
     // The solver's word, as for the block-oriented fits; stability is its own field (an OE fit
     // ends stable or reports why not), so a failed OE fit is "failed" and fails the job.
-    out.status = id::ToString(r.status);
+    TakeOutcome(r, out);
     out.stable = r.stable;
-    out.termination = r.termination;
-    out.iterations = r.iterations;
-    out.cost = r.final_cost;
-    out.initial_states = r.initial_states;
     const id::ParameterUncertainty u = id::OeParameterUncertainty(r.model, est, r.initial_states, s.init_samples, s.offset);
     out.uncertainty = UncertaintyJson(u);
     if (!u.names.empty() && r.stable) out.bode = id::OeFrequencyResponse(r.model, u);
@@ -298,12 +299,7 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, co
       ss.sample_time = ts;
       ss.offsets = s.offset;
       const id::NonlinearStateSpaceFit r = id::FitNonlinearStateSpace(ss, records, o);
-      out.model = r.model;
-      out.status = id::ToString(r.status);
-      out.termination = r.termination;
-      out.iterations = r.iterations;
-      out.cost = r.final_cost;
-      out.initial_states = r.initial_states;
+      TakeOutcome(r, out);
       out.uncertainty = UncertaintyJson(r.uncertainty);
       out.starts.push_back({{"start", "ARX realised in state space"}, {"status", "-"}, {"initial_cost", r.start_cost},
                             {"final_cost", r.start_cost}});

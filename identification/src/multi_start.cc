@@ -1,4 +1,5 @@
 #include "multi_start.h"
+#include "fit_solver_options.h"
 #include "uncertainty_at_optimum.h"
 
 #include <algorithm>
@@ -23,11 +24,6 @@ namespace {
 // and angles): large enough to leave a local minimum's basin, small enough to stay in the region
 // the data describe.
 constexpr double kPerturbation = 0.15;
-// Above this many Jacobian entries the normal equations replace the dense QR: at 100 000 × 22 the
-// QR took 4× as long per iteration (41 ms against 10 ms), and with Ceres's Jacobi scaling the
-// normal equations are accurate enough for the few tens of parameters these models have. Below
-// it, both are cheap and QR is the more accurate.
-constexpr double kNormalEquationsAbove = 2e5;
 
 // The residual of one experiment, r = y − ŷ over t ≥ init, for double and Jet.
 
@@ -207,19 +203,8 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
     for (size_t e = 0; e < residuals.size(); ++e) {
       problem.blocks.push_back({"experiment " + std::to_string(e), residuals[e].get(), 0, 1.0});
     }
-    solvers::LeastSquaresOptions o;
-    o.threads = threads;
-    o.max_iterations = options.max_iterations;
-    o.method = options.method;
-    o.optimality_tolerance = options.optimality_tolerance;
-    // Tighter than the tuner's defaults: the cost of a fit sits on a noise floor, and the last
-    // relative decreases of 1e-6 … 1e-8 still move weakly identified parameters (offsets) visibly.
-    o.function_tolerance = 1e-8;
-    o.parameter_tolerance = 1e-8;
-    o.gradient_tolerance = 1e-12;
-    o.linear_solver = static_cast<double>(total_residuals) * param.num_free() > kNormalEquationsAbove
-                          ? solvers::LinearSolver::kDenseNormalCholesky
-                          : solvers::LinearSolver::kDenseQr;
+    const solvers::LeastSquaresOptions o =
+        FitSolverOptions(options, threads, static_cast<double>(total_residuals) * param.num_free());
     const solvers::LeastSquaresResult r = solvers::SolveLeastSquares(problem, o);
     static_cast<solvers::SolverOutcome&>(out.record) = r;  // status, termination, iterations, cost, optimality
     out.record.initial_cost = r.initial_cost;

@@ -18,6 +18,7 @@
 #include "derrick/input_error.h"
 #include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/residual_model.h"
+#include "fit_solver_options.h"
 #include "uncertainty_at_optimum.h"
 
 namespace derrick::identification {
@@ -167,18 +168,9 @@ Stage RunStage(NonlinearStateSpaceModel& m, const std::vector<int>& free_index, 
   }
   problem.parameter_sets.push_back(std::move(set));
   for (size_t e = 0; e < blocks.size(); ++e) problem.blocks.push_back({"record " + std::to_string(e), blocks[e].get(), 0, 1.0});
-  solvers::LeastSquaresOptions o;
-  o.threads = options.threads;
-  o.max_iterations = options.max_iterations;
-  o.method = options.method;
-  o.optimality_tolerance = options.optimality_tolerance;
-  o.function_tolerance = 1e-8;
-  o.parameter_tolerance = 1e-8;
-  o.gradient_tolerance = 1e-12;
   int rows = 0;
   for (const auto& b : blocks) rows += b->num_residuals();
-  o.linear_solver = static_cast<double>(rows) * unknowns > 2e5 ? solvers::LinearSolver::kDenseNormalCholesky
-                                                               : solvers::LinearSolver::kDenseQr;
+  const solvers::LeastSquaresOptions o = internal::FitSolverOptions(options, options.threads, static_cast<double>(rows) * unknowns);
   Stage s;
   s.result = solvers::SolveLeastSquares(problem, o);
   s.z = s.result.parameters[0];
