@@ -34,6 +34,8 @@ SupervisionSpec ReadSupervisionSpec(const JobTable& root, bool prototype) {
   s.wob_limiter_as_printed = t->Bool("wob_limiter_as_printed", false);
   s.autonomous = t->Choice("autonomous", {"none", "rop", "wob1", "wob2"}, "none");
   s.wob_setpoint = t->Quantity("wob_setpoint", "N", s.wob_setpoint);
+  s.wob_start_speed = t->Quantity("wob_start_speed", "m/s", 0.0);
+  if (s.wob_start_speed < 0.0) t->Fail("wob_start_speed", "expected a speed >= 0");
   if (s.autonomous != "none" && s.wob_limiter != "none") {
     t->Fail("autonomous", "choose either an autonomous mode or a WOB limiter");
   }
@@ -52,6 +54,8 @@ std::string SupervisionHelp() {
          "  wob_limiter = \"none\" | \"rop\" | \"rpm\" | \"rpm_then_rop\", wob_max = \"650 lbf\", omega_max = \"220 rpm\",\n"
          "    wob_limiter_gain = 1 (incremental form; about h/tau when W lags), wob_limiter_as_printed = false\n"
          "  autonomous = \"none\" | \"rop\" | \"wob1\" | \"wob2\", wob_setpoint = \"50 lbf\"   (8.1), (8.2)\n"
+         "  wob_start_speed = 0 (m/s: wob2 reads the hook speed as at least this below the set-point, so it\n"
+         "    starts from rest; 0 = the printed (8.2), which stays at rest from rest)\n"
          "  operator channels in [scenario]: joystick [1], dead_man [1], override [1], position_reference [m],\n"
          "  rop_reference [m/s], rpm_reference [rad/s]\n";
 }

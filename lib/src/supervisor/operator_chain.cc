@@ -117,6 +117,7 @@ struct Supervision::Impl {
                                               : control::WobApproach::kDifferenceRate;
       wp.bit_radius = bit_radius;
       wp.xi = xi;
+      wp.start_speed = spec.wob_start_speed;
       control::DrillingMeasurements<double> dm;
       dm.wob = m.wob;
       dm.hook_speed = m.hook_speed;

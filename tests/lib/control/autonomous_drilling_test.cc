@@ -344,3 +344,51 @@ TEST_CASE("8.2/10.5 autonomous laws differentiate like their central differences
 
 }  // namespace
 }  // namespace derrick::control
+
+namespace derrick::control {
+namespace {
+
+// Issue 18, item 2: (8.2) from rest. As printed v = 0 is an equilibrium; with start_speed the law
+// reads the hook speed as at least that below Wd, starts, and still settles at Wd exactly.
+TEST_CASE("8.2 WOB mode starts from rest with start_speed and settles at Wd", "[control][autonomous]") {
+  const double wd = 50.0 * units::kPoundForce, eps = 2.0e3;
+  WobModeParams<double> p{.wob = wd, .approach = WobApproach::kDifferenceRate};
+  DrillingMeasurements<double> m;
+  auto run = [&](const WobMode<double>& wob) {
+    return Settle(0.0, 5.0, [&](double vm) {
+      m.hook_speed = vm;
+      m.wob = Wob333(vm, kRpm, eps);
+      return wob.HookSpeedReference(m);
+    });
+  };
+  CHECK(run(WobMode<double>(p)) == 0.0);  // the printed law stays at rest
+  p.start_speed = 0.1 * kRopField;
+  const double v = run(WobMode<double>(p));
+  CHECK(Wob333(v, kRpm, eps) == Approx(wd).epsilon(1e-6));
+  // Above Wd the seed is not read: the printed law, unchanged.
+  m.hook_speed = 0.01;
+  m.wob = 1.5 * wd;
+  CHECK(WobMode<double>(p).HookSpeedReference(m) == Approx(0.01 * 0.5));
+  p.start_speed = -1.0;
+  CHECK_THROWS_AS(WobMode<double>(p), InputError);
+}
+
+// The settling forms of (10.15) and (10.17): the printed forms settle where the tests above show
+// (W* of the static map, Wd·KP·k/(1 + KP·k)); the corrected ones at Wd, from rest.
+TEST_CASE("10.5 WOB mode: the settling forms of (10.15) and (10.17) hold Wd exactly", "[control][autonomous]") {
+  for (PrototypeApproach approach : {PrototypeApproach::kDifferenceRateSettling, PrototypeApproach::kProportionalSettling}) {
+    PrototypeDrillingParams<double> p = PrototypeDrilling1066<double>(approach);
+    p.kp = 1e-4;  // the velocity form integrates: a small gain keeps the sampled loop stable
+    const PrototypeWobMode<double> wob(p);
+    const double v = Settle(0.0, 5.0, [&](double vm) {
+      const double w = kK * std::max(vm, 0.0);
+      return wob.HookSpeedReference(w, vm);
+    });
+    INFO(static_cast<int>(approach));
+    CHECK(kK * v == Approx(30.0).epsilon(1e-6));
+    CHECK_THROWS_AS(wob.HookSpeedReference(30.0), InputError);  // they need the hook speed
+  }
+}
+
+}  // namespace
+}  // namespace derrick::control

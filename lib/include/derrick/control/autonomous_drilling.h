@@ -20,7 +20,11 @@
 // What the thesis leaves open, and what derrick does (each law's comment repeats its part):
 //  - (8.2) writes "v" without saying which speed. derrick uses the measured hook speed; a caller that
 //    prefers the discrete iteration v_ref[k+1] = f(v_ref[k]) passes the previous reference instead.
-//    Either way (8.2) cannot start from rest: v = 0 gives v_ref = 0. Start it from ROP-mode drilling.
+//    Either way (8.2) cannot start from rest: v = 0 gives v_ref = 0 (v = 0 is an equilibrium of the
+//    logistic law). The smallest change that starts it, WobModeParams::start_speed: below Wd the law
+//    reads v as at least that speed, so from rest it asks for start_speed·(2 − W/Wd) > 0; at and
+//    above Wd it reads the measured v, so its equilibrium stays W = Wd exactly. 0 (the default)
+//    is the printed law.
 //  - 8.3 (Delta-P) and 8.4 (Torque) print no law. derrick applies the law of (8.2) to ΔP and to the
 //    top-drive torque: v_ref = v − v·(y − yd)/yd, the same "difference rate" idea the prototype
 //    uses in (10.14)–(10.15).
@@ -120,6 +124,9 @@ struct WobModeParams {
   WobApproach approach = WobApproach::kDifferenceRate;
   T bit_radius = T(0.3);  ///< Rb, m (Appendix A), first approach only
   T xi = T(0.6);          ///< ξ (printed ζ in Appendix A), first approach only
+  /// Second approach: below Wd the law reads the hook speed as at least this, m/s ≥ 0, so that it
+  /// starts from rest (see the file comment); 0 = the printed (8.2).
+  T start_speed = T(0.0);
 };
 
 /// 8.2 WOB mode: "the control system controls the drum rotational speed to maintain a preset
@@ -136,12 +143,17 @@ class WobMode final {
  public:
   explicit WobMode(const WobModeParams<T>& p) : p_(p) {
     if (!(ValueOf(p.wob) > 0.0)) throw InputError("WOB mode: wob (Wd) must be > 0 N");
+    if (!(ValueOf(p.start_speed) >= 0.0)) throw InputError("WOB mode (8.2): start_speed must be >= 0 m/s");
     if (p.approach == WobApproach::kBitModelInverse && !(ValueOf(p.bit_radius) > 0.0 && ValueOf(p.xi) > 0.0)) {
       throw InputError("WOB mode (8.1): bit_radius and xi must be > 0");
     }
   }
   T HookSpeedReference(const DrillingMeasurements<T>& m) const {
-    if (p_.approach == WobApproach::kDifferenceRate) return DifferenceRateLaw(m.hook_speed, m.wob, p_.wob);  // (8.2)
+    if (p_.approach == WobApproach::kDifferenceRate) {
+      const bool below = ValueOf(m.wob) < ValueOf(p_.wob);
+      const T v = below && ValueOf(m.hook_speed) < ValueOf(p_.start_speed) ? p_.start_speed : m.hook_speed;
+      return DifferenceRateLaw(v, m.wob, p_.wob);  // (8.2), seeded below Wd
+    }
     if (!(ValueOf(m.rock_stiffness) > 0.0)) return T(std::numeric_limits<double>::infinity());
     return p_.wob * m.rotary_speed / (T(2.0 * std::numbers::pi) * p_.bit_radius * p_.xi * m.rock_stiffness);  // (8.1)
   }
@@ -246,6 +258,13 @@ class AutonomousDriller final {
 enum class PrototypeApproach {
   kDifferenceRate,  ///< first idea: PROP scaled by the relative WOB error, (10.14) and (10.15)
   kProportional,    ///< second idea: a P controller on the WOB error, (10.16) and (10.17)
+  /// (10.15) corrected to settle at Wd: the measured hook speed scaled by the relative error, as
+  /// (8.2), seeded by PROP below Wd: v_ref = max(v, PROP)·(1 − (W − Wd)/Wd) (W < Wd),
+  /// v·(1 − (W − Wd)/Wd) (Wd ≤ W ≤ 2·Wd), 0 above. WOB mode only (ROP mode is (10.14)).
+  kDifferenceRateSettling,
+  /// (10.17) corrected to settle at Wd: the P law in velocity form, v_ref = v + KP·(Wd − W), which
+  /// integrates the error through the speed loop; off bottom (W ≤ 0) PROP. WOB mode only.
+  kProportionalSettling,
 };
 
 template <typename T>
@@ -260,7 +279,8 @@ struct PrototypeDrillingParams {
     if (!(ValueOf(rop) > 0.0)) throw InputError("prototype drilling: rop (PROP) must be > 0 m/s");
     if (!(ValueOf(wob_max) > 0.0)) throw InputError("prototype drilling: wob_max (Wmax) must be > 0 N");
     if (!(ValueOf(wob) > 0.0)) throw InputError("prototype drilling: wob (Wd) must be > 0 N");
-    if (approach == PrototypeApproach::kProportional && !(ValueOf(kp) > 0.0)) {
+    if ((approach == PrototypeApproach::kProportional || approach == PrototypeApproach::kProportionalSettling) &&
+        !(ValueOf(kp) > 0.0)) {
       throw InputError("prototype drilling: kp (KP) must be > 0 (m/s)/N");
     }
   }
@@ -292,7 +312,8 @@ class PrototypeRopMode final {
   explicit PrototypeRopMode(const PrototypeDrillingParams<T>& p) : p_(p) { p_.Validate(); }
   T HookSpeedReference(const T& wob) const {
     const double w = ValueOf(wob), w_max = ValueOf(p_.wob_max);
-    if (p_.approach == PrototypeApproach::kProportional) {
+    // The settling forms are WOB-mode corrections: ROP mode keeps its printed law of the same idea.
+    if (p_.approach == PrototypeApproach::kProportional || p_.approach == PrototypeApproach::kProportionalSettling) {
       return w < w_max ? p_.rop : T(p_.kp * (p_.wob_max - wob));  // (10.16)
     }
     if (w < w_max) return p_.rop;  // (10.14)
@@ -318,14 +339,35 @@ class PrototypeRopMode final {
 /// Warning: (10.17) as printed applies the P branch from W = 0, so off bottom (W = 0, not < 0) it
 /// asks for KP·Wd (1.2 m/s for KP = 0.04, Wd = 30 N), far above PROP; the PROP branch is reached
 /// only by a negative WOB reading. Bound the result by the speed limit of the tripping profile.
+/// The settling forms (PrototypeApproach::kDifferenceRateSettling, kProportionalSettling) read the
+/// measured hook speed too (HookSpeedReference(wob, hook_speed)) and settle at W = Wd exactly: the
+/// difference from the printed forms is their equilibrium, Wd instead of the values above.
 template <typename T>
 class PrototypeWobMode final {
  public:
   explicit PrototypeWobMode(const PrototypeDrillingParams<T>& p) : p_(p) { p_.Validate(); }
+  /// The printed laws (10.15) and (10.17); the settling forms need the hook speed (InputError).
   T HookSpeedReference(const T& wob) const {
+    if (p_.approach == PrototypeApproach::kDifferenceRateSettling || p_.approach == PrototypeApproach::kProportionalSettling) {
+      throw InputError("prototype WOB mode: the settling forms read the measured hook speed too");
+    }
+    return HookSpeedReference(wob, T(0.0));
+  }
+  /// Every form; hook_speed, m/s positive down, is read by the settling forms only.
+  T HookSpeedReference(const T& wob, const T& hook_speed) const {
     const double w = ValueOf(wob), w_d = ValueOf(p_.wob);
-    if (p_.approach == PrototypeApproach::kProportional) {
-      return w < 0.0 ? p_.rop : T(p_.kp * (p_.wob - wob));  // (10.17)
+    switch (p_.approach) {
+      case PrototypeApproach::kProportional:
+        return w < 0.0 ? p_.rop : T(p_.kp * (p_.wob - wob));  // (10.17)
+      case PrototypeApproach::kProportionalSettling:
+        return w <= 0.0 ? p_.rop : T(hook_speed + p_.kp * (p_.wob - wob));  // (10.17), velocity form
+      case PrototypeApproach::kDifferenceRateSettling: {
+        if (w > 2.0 * w_d) return T(0.0);
+        const T v = w < w_d && ValueOf(hook_speed) < ValueOf(p_.rop) ? p_.rop : hook_speed;
+        return v * (T(1.0) - (wob - p_.wob) / p_.wob);  // (10.15), seeded by PROP below Wd
+      }
+      case PrototypeApproach::kDifferenceRate:
+        break;
     }
     if (w <= 2.0 * w_d) return p_.rop * (T(1.0) - (wob - p_.wob) / p_.wob);  // (10.15)
     return T(0.0);

@@ -35,6 +35,9 @@ struct SupervisionConfig {
   bool wob_limiter_as_printed = false; ///< (5.73)–(5.75) applied to the references as printed
   std::string autonomous = "none";     ///< none | rop | wob1 | wob2 (8.1, 8.2)
   double wob_setpoint = 50 * 4.4482216152605;  ///< N, 9.4.2 holds 50 lb
+  /// m/s ≥ 0: the speed WOB mode (8.2) reads below the set-point, so that it starts from rest
+  /// (control::WobModeParams::start_speed); 0 = the printed law, which stays at rest from rest.
+  double wob_start_speed = 0.0;
 };
 
 
