@@ -131,7 +131,8 @@ nlohmann::json ModelJson(const ModelSpec& spec, const FittedModel& m, const Iden
                           std::vector<double>(c.denominator().data(), c.denominator().data() + c.denominator().size())},
                          {"dead_time_s", id::ContinuousDeadTime(*oe, method)},
                          {"offset", oe->offset},
-                         {"form", "N(s)/D(s) + offset, highest power first"}};
+                         {"input_offset", oe->input_offset},
+                         {"form", "N(s)/D(s) (u - input_offset) + offset, highest power first"}};
     } catch (const InputError& e) {
       j["continuous"] = {{"error", e.what()}};
     }

@@ -124,7 +124,8 @@ nlohmann::json ModelEntryJson(const IdentifiedModelEntry& e) {
     j["sample_time_s"] = oe->sample_time;
     j["discrete"] = OeJson(oe->orders, oe->Parameters());
     j["discrete"]["offset"] = oe->offset;
-    j["discrete"]["form"] = "y(t) = B(q)/F(q) u(t - nk) + offset, B = b1 + b2 q^-1 + ..., F = 1 + f1 q^-1 + ...";
+    if (oe->input_offset != 0.0) j["discrete"]["input_offset"] = oe->input_offset;
+    j["discrete"]["form"] = "y(t) = B(q)/F(q) (u(t - nk) - input_offset) + offset, B = b1 + b2 q^-1 + ..., F = 1 + f1 q^-1 + ...";
   } else if (const auto* hw = std::get_if<id::HammersteinWienerModel>(&e.model)) {
     j["type"] = "hw";
     j["sample_time_s"] = hw->sample_time;
@@ -207,6 +208,7 @@ IdentifiedModelEntry ReadIdentifiedModel(const std::filesystem::path& path, cons
     m.b = r.Get<std::vector<double>>(d, "b", "discrete");
     m.f = r.Get<std::vector<double>>(d, "f", "discrete");
     m.offset = d.contains("offset") ? r.Get<double>(d, "offset", "discrete") : 0.0;
+    m.input_offset = d.contains("input_offset") ? r.Get<double>(d, "input_offset", "discrete") : 0.0;
     m.sample_time = ts;
     if (static_cast<int>(m.b.size()) != m.orders.nb || static_cast<int>(m.f.size()) != m.orders.nf) {
       throw InputError(where + ": discrete.b and .f do not have nb and nf values");
@@ -321,6 +323,10 @@ ContinuousTransferFunction ReadSpeedModel(const std::filesystem::path& path, con
   const std::string where = path.string() + ", model '" + name + "'";
   if (!std::holds_alternative<id::OeModel>(entry.model)) {
     throw InputError(where + ": a controller is closed around a linear (OE) model; this one is nonlinear (HW, WH or NARX)");
+  }
+  if (std::get<id::OeModel>(entry.model).input_offset != 0.0) {
+    throw InputError(where + ": the model has an input offset (an integrating plant's operating point, from known_poles); "
+                     "the vertical loop's plant takes a model in deviations without one");
   }
   if (entry.input.unit != "N.m" || entry.output.unit != "m/s") {
     throw InputError(where + ": the vertical loop needs a model from a drawworks torque (N.m) to the hook speed (m/s); this one maps " +

@@ -14,7 +14,9 @@ namespace {
 // One simulation entry point per model type, with the state as the only unknown.
 template <typename T>
 void SimulateWithState(const OeModel& m, const T* theta, const double* u, int n, T* y, const T* d) {
-  SimulateOe<T, double>(m.orders, theta, u, n, y, d);
+  std::vector<double> shifted(u, u + n);
+  for (double& v : shifted) v -= m.input_offset;
+  SimulateOe<T, double>(m.orders, theta, shifted.data(), n, y, d);
   for (int t = 0; t < n; ++t) y[t] += T(m.offset);
 }
 template <typename T>

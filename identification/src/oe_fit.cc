@@ -261,17 +261,47 @@ OeFitResult FitWithKnownPoles(const OeOrders& orders, const std::vector<Experime
   }
   const std::vector<double> f0 = KnownDenominator(options.known_poles);
   const OeOrders reduced{orders.nb, orders.nf - n0, orders.nk};
-  std::vector<Experiment> filtered = experiments;
-  for (Experiment& e : filtered) {
-    // v = u/F0 from rest: v(t) = u(t) − Σ f0_i·v(t − i).
-    for (size_t t = 0; t < e.u.size(); ++t) {
-      for (int i = 1; i <= n0 && static_cast<int>(t) >= i; ++i) e.u[t] -= f0[i - 1] * e.u[t - i];
-    }
-  }
   OeFitOptions o = options;
   o.known_poles.clear();
   o.initial_model.reset();  // its denominator would include the known poles
-  OeFitResult r = FitOe(reduced, filtered, sample_time, o);
+  // v = (u − u0)/F0 from rest: v(t) = u(t) − u0 − Σ f0_i·v(t − i), then the reduced fit B/F̃ on v.
+  const auto fit_at = [&](double u0) {
+    std::vector<Experiment> filtered = experiments;
+    for (Experiment& e : filtered) {
+      for (double& v : e.u) v -= u0;
+      for (size_t t = 0; t < e.u.size(); ++t) {
+        for (int i = 1; i <= n0 && static_cast<int>(t) >= i; ++i) e.u[t] -= f0[i - 1] * e.u[t - i];
+      }
+    }
+    return FitOe(reduced, filtered, sample_time, o);
+  };
+  // A pole at z = 1 integrates any offset of the input: a record detrended by its own mean keeps a
+  // small constant (for a hoist, the mean acceleration over the record), which the integrator turns
+  // into a drift that no output offset absorbs. So with a known pole at 1 the input offset u0 is
+  // estimated too, by a golden-section search on the reduced fit's cost over ±10 % of the input's
+  // range (for fixed u0 the fit is an ordinary OE fit). Other known poles leave u0 = 0.
+  const bool integrates = std::any_of(options.known_poles.begin(), options.known_poles.end(),
+                                      [](double p) { return std::abs(p - 1.0) < 1e-12; });
+  double u0 = 0.0;
+  if (integrates) {
+    double range = 0.0;
+    for (const Experiment& e : experiments) {
+      for (double v : e.u) range = std::max(range, std::abs(v));
+    }
+    double lo = -0.1 * range, hi = 0.1 * range;
+    const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+    double a = hi - golden * (hi - lo), b = lo + golden * (hi - lo);
+    double fa = fit_at(a).final_cost, fb = fit_at(b).final_cost;
+    for (int k = 0; k < 40 && hi - lo > 1e-9 * range; ++k) {
+      if (fa < fb) {
+        hi = b, b = a, fb = fa, a = hi - golden * (hi - lo), fa = fit_at(a).final_cost;
+      } else {
+        lo = a, a = b, fa = fb, b = lo + golden * (hi - lo), fb = fit_at(b).final_cost;
+      }
+    }
+    u0 = fa < fb ? a : b;
+  }
+  OeFitResult r = fit_at(u0);
   // The whole model: F = F0·F̃.
   std::vector<double> full = {1.0};
   {
@@ -286,6 +316,7 @@ OeFitResult FitWithKnownPoles(const OeOrders& orders, const std::vector<Experime
   OeModel m = r.model;
   m.orders = orders;
   m.f.assign(full.begin() + 1, full.end());
+  m.input_offset = u0;
   r.model = m;
   // The reduced fit's injections belong to B/F̃ on the filtered input; the whole model's states come
   // from each record's window, the model fixed, and the cost follows from them.

@@ -15,7 +15,7 @@ namespace {
 // r = y − (B/F·u + offset) over t ≥ fit_from; the vector is [b…, f… (, offset) | this record's state].
 struct OeResidual {
   OeOrders orders;
-  const Experiment* data;
+  const Experiment* data;  ///< its input already shifted by the model's input offset
   int fit_from, state_index;  ///< state_index < 0: from rest
   bool offset;
 
@@ -51,12 +51,17 @@ ParameterUncertainty OeParameterUncertainty(const OeModel& model, const std::vec
     }
   }
   using Residual = solvers::ResidualModelOf<OeResidual>;
+  // The input offset (a known-pole model's operating point) is held at its estimate.
+  std::vector<Experiment> shifted = experiments;
+  for (Experiment& e : shifted) {
+    for (double& v : e.u) v -= model.input_offset;
+  }
   std::vector<std::unique_ptr<Residual>> blocks;
   std::vector<const solvers::ResidualModel*> views;
   for (size_t e = 0; e < experiments.size(); ++e) {
     const int m = static_cast<int>(experiments[e].u.size()) - fit_from;
     if (m <= 0) throw InputError("OE uncertainty: experiment " + std::to_string(e) + " has no fitted sample");
-    blocks.push_back(std::make_unique<Residual>(OeResidual{o, &experiments[e], fit_from, state_index[e], estimate_offset},
+    blocks.push_back(std::make_unique<Residual>(OeResidual{o, &shifted[e], fit_from, state_index[e], estimate_offset},
                                                 static_cast<int>(z.size()), m));
     views.push_back(blocks.back().get());
   }

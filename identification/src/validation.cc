@@ -81,7 +81,10 @@ std::vector<double> SimulateModel(const OeModel& model, const std::vector<double
   const double* x0 = InitialStateOrRest(initial_state, InitialStateSize(model.orders), "model simulation");
   const std::vector<double> theta = model.Parameters();
   std::vector<double> y(u.size());
-  SimulateOe<double, double>(model.orders, theta.data(), u.data(), static_cast<int>(u.size()), y.data(), x0);
+  if (!std::isfinite(model.input_offset)) throw InputError("model simulation: the input offset is not finite");
+  std::vector<double> shifted(u);
+  for (double& v : shifted) v -= model.input_offset;
+  SimulateOe<double, double>(model.orders, theta.data(), shifted.data(), static_cast<int>(u.size()), y.data(), x0);
   for (double& v : y) v += model.offset;
   return y;
 }

@@ -57,5 +57,29 @@ TEST_CASE("OE with a known pole at z = 1 fits an integrating plant and keeps the
   CHECK_THROWS_WITH(FitOe({2, 2, 1}, {est}, 1.0, o), Catch::Contains("3 known poles for nf = 2"));
 }
 
+
+// The input of an integrating plant measured with an offset (a torque about its holding value, a
+// record detrended by its own mean): the integrator would turn it into a drift; the fit estimates it.
+TEST_CASE("OE with a known pole at z = 1 estimates the input's offset", "[identification][oe]") {
+  OeModel truth;
+  truth.orders = {2, 2, 1};
+  truth.b = {0.1, 0.05};
+  truth.f = {-1.5, 0.5};
+  truth.input_offset = 0.05;  // the plant sees u − 0.05
+  const int n = 1000;
+  std::mt19937 g(7);
+  Experiment e;
+  e.u.resize(n);
+  for (double& v : e.u) v = 2.0 * (static_cast<double>(g()) / 4294967296.0) - 1.0;
+  e.y = SimulateModel(truth, e.u);
+  OeFitOptions o;
+  o.known_poles = {1.0};
+  const OeFitResult fit = FitOe({2, 2, 1}, {e}, 1.0, o);
+  CHECK(fit.model.input_offset == Approx(0.05).margin(1e-4));
+  CHECK(fit.model.f[0] == Approx(-1.5).margin(1e-3));
+  CHECK(fit.model.b[0] == Approx(0.1).margin(1e-3));
+  CHECK(FitPercent(e.y, SimulateModel(fit.model, e.u)) > 99.0);
+}
+
 }  // namespace
 }  // namespace derrick::identification

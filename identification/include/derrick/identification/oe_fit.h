@@ -98,7 +98,9 @@ struct OeFitOptions {
   /// which no stable OE block holds, is fitted. F̃ is kept stable; `stable` reports F̃'s. With
   /// estimate_initial_state each record's state is then estimated for the whole model on its
   /// first init_samples samples, the model fixed (initial_state.h), since the filtered records do
-  /// not carry the integrator's initial value. At most nf poles, each finite.
+  /// not carry the integrator's initial value. With a pole at 1 the input offset u0 is estimated
+  /// too (OeModel::input_offset; a golden-section search on the cost), since an integrator turns
+  /// any offset of the input into a drift. At most nf poles, each finite.
   std::vector<double> known_poles;
 };
 

@@ -29,6 +29,10 @@ struct OeModel {
   OeOrders orders;
   std::vector<double> b, f;  ///< sizes nb and nf
   double offset = 0.0;       ///< in y's units
+  /// u0, in u's units: the model maps u − u0 (the operating point of an integrating plant, whose
+  /// input an offset would turn into a drift; OeFitOptions::known_poles estimates it). Every
+  /// simulation of the model subtracts it; the fits without known poles leave it 0.
+  double input_offset = 0.0;
   double sample_time = 1.0;  ///< s
   /// θ in the order SimulateOe takes it (the offset is not part of it).
   std::vector<double> Parameters() const;
