@@ -669,7 +669,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
       // "converged" would otherwise pass unseen.
       double best_start = INFINITY, worst_start = 0;
       for (const nlohmann::json& st : fit.starts) {
-        const double c = st["final_cost"].get<double>();
+        const double c = st["final_cost"].is_number() ? st["final_cost"].get<double>() : NAN;  // null: diverged
         if (std::isfinite(c)) best_start = std::min(best_start, c), worst_start = std::max(worst_start, c);
       }
       if (fit.starts.size() > 1 && std::isfinite(best_start)) {
@@ -857,7 +857,8 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
     std::string spread = "-";
     if (r.contains("start_cost_spread")) spread = FormatNumber(100.0 * r["start_cost_spread"].get<double>(), 3) + " %";
     solver_rows.push_back({r["name"].get<std::string>(), r["status"].get<std::string>(), std::to_string(r["iterations"].get<int>()),
-                           FormatNumber(r["cost_sum_squared_error"].get<double>(), 5), std::to_string(r["starts"].size()), spread,
+                           r["cost_sum_squared_error"].is_number() ? FormatNumber(r["cost_sum_squared_error"].get<double>(), 5) : "-",
+                           std::to_string(r["starts"].size()), spread,
                            FormatNumber(r["wall_time_s"].get<double>(), 3)});
     for (const nlohmann::json& e : r["experiments"]) {
       if (!e.contains("residual_autocorrelation")) continue;

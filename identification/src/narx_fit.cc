@@ -305,19 +305,24 @@ TermSelection SelectNarxTerms(const NarxSpec& spec, const Experiments& u, const 
 namespace {
 
 // The multi-start on the simulation error from `fit.selection.model`-like start `start`.
+// Σ (y − ŷ)² of a model's free run over every record (from its first max_lag measured outputs
+// with estimate_initial_state, else from rest); +inf when it diverges.
+double FreeRunCost(const NarxModel& m, const Experiments& u, const Experiments& y, const NonlinearFitOptions& options) {
+  double cost = 0.0;
+  for (size_t e = 0; e < u.size(); ++e) {
+    const std::vector<double> state =
+        options.estimate_initial_state ? std::vector<double>(y[e].begin(), y[e].begin() + InitialStateSize(m))
+                                       : std::vector<double>{};
+    const std::vector<double> y_hat = Simulate(m, u[e], state);
+    for (size_t t = options.init_samples; t < y_hat.size(); ++t) cost += (y[e][t] - y_hat[t]) * (y[e][t] - y_hat[t]);
+  }
+  return std::isfinite(cost) ? cost : std::numeric_limits<double>::infinity();
+}
+
 void Refine(const NarxModel& start, const Experiments& u, const Experiments& y, const NonlinearFitOptions& options,
             NarxFit& fit) {
   // The start's own free-run cost, the reference the refinement must beat.
-  fit.selection_free_run_cost = 0.0;
-  for (size_t e = 0; e < u.size(); ++e) {
-    const std::vector<double> state =
-        options.estimate_initial_state ? std::vector<double>(y[e].begin(), y[e].begin() + InitialStateSize(start))
-                                       : std::vector<double>{};
-    const std::vector<double> y_hat = Simulate(start, u[e], state);
-    for (size_t t = options.init_samples; t < y_hat.size(); ++t) {
-      fit.selection_free_run_cost += (y[e][t] - y_hat[t]) * (y[e][t] - y_hat[t]);
-    }
-  }
+  fit.selection_free_run_cost = FreeRunCost(start, u, y, options);
   if (!std::isfinite(fit.selection_free_run_cost)) {
     throw InputError("NARX fit: the " + std::to_string(start.terms.size()) +
                      " terms of the start (the one-step-ahead fit) diverge in free run, so there is no start to "
@@ -349,7 +354,31 @@ NarxFit FitNarx(const NarxSpec& spec, const Experiments& u, const Experiments& y
   NarxFit fit;
   fit.selection_method = spec.selection;
   fit.selection = SelectNarxTerms(spec, u, y, options.init_samples, !options.estimate_initial_state);
+  // A one-step-ahead selection can keep terms that make the free run diverge. FROLS's models are
+  // nested in the order it chose, so the largest one that simulates is taken instead (each with
+  // its own least-squares coefficients); when none does, the fit fails (a result, not bad input).
+  std::string shrunk;
+  while (!std::isfinite(FreeRunCost(fit.selection.model, u, y, options)) && fit.selection.kept > 1) {
+    NarxSpec fewer = spec;
+    fewer.max_terms = fit.selection.kept - 1;
+    fewer.criterion = TermCriterion::kErr;  // keep them all: the largest simulable model is the point
+    fewer.err_tolerance = 1e-300;
+    const int before = fit.selection.kept;
+    fit.selection = SelectNarxTerms(fewer, u, y, options.init_samples, !options.estimate_initial_state);
+    shrunk = "; the " + std::to_string(before) + " selected terms diverged in free run, the first " +
+             std::to_string(fit.selection.kept) + " are kept";
+  }
+  if (!std::isfinite(FreeRunCost(fit.selection.model, u, y, options))) {
+    static_cast<NonlinearFit<NarxModel>&>(fit).model = fit.selection.model;
+    fit.status = SolverStatus::kFailed;
+    fit.termination = "every nested model of the selection diverges in free run";
+    fit.final_cost = std::numeric_limits<double>::infinity();
+    fit.selection_free_run_cost = fit.final_cost;
+    fit.fit_percent.assign(u.size(), std::numeric_limits<double>::quiet_NaN());
+    return fit;
+  }
   Refine(fit.selection.model, u, y, options, fit);
+  fit.termination += shrunk;
   return fit;
 }
 

@@ -404,3 +404,39 @@ outputs = ["y1", "y2"]
 
 }  // namespace
 }  // namespace derrick::app
+
+namespace derrick::app {
+namespace {
+
+// A FROLS selection whose one-step model diverges in free run (found on the cascaded tanks: ny = nu
+// = 1, degree 3, AIC) is shrunk to the largest nested model that simulates, and the job goes on.
+TEST_CASE("A NARX selection that diverges in free run is shrunk to its largest simulable nested model",
+          "[identify][app][narx][shared_data]") {
+  const fs::path data = fs::path(DERRICK_SOURCE_DIR) / ".." / "shared" / "data" / "cascaded_tanks" / "dataBenchmark.csv";
+  if (!fs::exists(data)) {
+    WARN("skipped: " << data << " is absent (shared data folder missing)");
+    return;
+  }
+  testing::TempDir tmp;
+  const fs::path job = tmp.path() / "tanks_narx.toml";
+  std::ofstream(job) << "name = \"tanks_narx\"\n[identify]\ninit_samples = 5\nstarts = 1\nmax_iterations = 50\n"
+                        "initial_state = \"estimate\"\n[[experiment]]\nname = \"fit\"\nfile = \""
+                     << data.string()
+                     << "\"\nsample_time = 4.0\ninput = \"uEst\"\noutput = \"yEst\"\nunits = { uEst = \"V\", yEst = \"V\" }\n"
+                        "rows = [0, 767]\n[[model]]\nname = \"narx\"\ntype = \"narx\"\nny = 1\nnu = 1\ndegree = 3\n"
+                        "max_terms = 10\ncriterion = \"aic\"\n";
+  RunOptions o;
+  o.quiet = true;
+  o.plots = PlotFormats::kNone;
+  o.out_dir = tmp.path() / "out";
+  nlohmann::json s;
+  REQUIRE(RunIdentifyJob(JobFile::Load(job), o, &s) == kExitOk);
+  const nlohmann::json& m = s["models"][0];
+  INFO(m["termination"].get<std::string>());
+  CHECK(m["termination"].get<std::string>().find("diverged in free run, the first") != std::string::npos);
+  CHECK(m["cost_sum_squared_error"].is_number());
+  CHECK(m["experiments"][0]["fit_percent"].get<double>() > 50.0);
+}
+
+}  // namespace
+}  // namespace derrick::app
