@@ -393,6 +393,31 @@ std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const s
   return files;
 }
 
+// A NARX selection as sysidentpy draws it: the information criterion against the number of terms,
+// the kept count marked (absent for the ERR threshold, which has no criterion to draw).
+std::optional<PlotSpec> TermSelectionFigure(const nlohmann::json& selection, const std::string& label) {
+  PlotSeries curve{"criterion", {}, {}, "linespoints"};
+  for (size_t k = 0; k < selection["steps"].size(); ++k) {
+    const nlohmann::json& st = selection["steps"][k];
+    if (!st.contains("criterion")) return std::nullopt;
+    curve.x.push_back(static_cast<double>(k + 1));
+    curve.y.push_back(st["criterion"].get<double>());
+  }
+  if (curve.x.size() < 2) return std::nullopt;
+  PlotSpec ps;
+  ps.title = "Model " + label + ": the information criterion against the number of terms selected";
+  ps.x_label = "terms selected [1]";
+  ps.y_label = "information criterion [1]";
+  ps.series.push_back(curve);
+  const double kept = selection["kept_terms"].get<double>();
+  double lo = curve.y.front(), hi = curve.y.front();
+  for (double v : curve.y) lo = std::min(lo, v), hi = std::max(hi, v);
+  PlotSeries mark{"kept: " + std::to_string(static_cast<int>(kept)) + " terms", {kept, kept}, {lo, hi}};
+  mark.dashed = true;
+  ps.series.push_back(mark);
+  return ps;
+}
+
 nlohmann::json CorrelationJson(const id::CorrelationTest& c) {
   return {{"max_lag_samples", c.lags.empty() ? 0.0 : c.lags.back()},
           {"bound_99_percent", c.bound},
@@ -658,7 +683,12 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
                           {"wall_time_s", fit.wall_s}};
       if (fit.stable) r["stable"] = *fit.stable;
       r["starts"] = fit.starts;
-      if (!fit.term_selection.is_null()) r["term_selection"] = fit.term_selection;
+      if (!fit.term_selection.is_null()) {
+        r["term_selection"] = fit.term_selection;
+        if (const std::optional<PlotSpec> ps = TermSelectionFigure(fit.term_selection, label)) {
+          plots.push_back(dir.Plot(*ps, "term_selection_" + label));
+        }
+      }
       if (fit.bode) {
         for (PlotFiles& f : BodeFigures(*fit.bode, label, Describe(spec), input_unit_of(groups[g]), output_unit_of(groups[g]), dir)) {
           plots.push_back(std::move(f));

@@ -188,6 +188,9 @@ TEST_CASE("The cascaded-tanks example follows the benchmark protocol and beats t
   // measured); the nonlinear ones must beat it.
   CHECK(best_linear < 0.60);
   CHECK(best_nonlinear < 0.588);
+  // Each NARX fit draws its selection: the criterion against the number of terms.
+  const std::vector<std::string> plots = summary["plots"];
+  CHECK(std::find(plots.begin(), plots.end(), "term_selection_narx_frols.png") != plots.end());
   // docs/identification.md's table quotes the NARX and PNLSS test RMS as this run gives them.
   const std::string doc = testing::RepositoryText("docs/identification.md");
   for (const auto& m : summary["models"]) {
