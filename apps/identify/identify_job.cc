@@ -94,11 +94,10 @@ id::MimoRecord RecordOf(const ExperimentSpec& e) {
 
 // The state of a record from its first `window` samples, the model fixed (initial_state.h).
 std::vector<double> WindowState(const FittedModel& m, const id::MimoRecord& r, int window) {
-  if (const auto* nlss = std::get_if<id::NonlinearStateSpaceModel>(&m)) return id::EstimateInitialState(*nlss, r, window);
   return std::visit(
       [&](const auto& model) -> std::vector<double> {
         if constexpr (std::is_same_v<std::decay_t<decltype(model)>, id::NonlinearStateSpaceModel>) {
-          return {};
+          return id::EstimateInitialState(model, r, window);  // every channel
         } else {
           return id::EstimateInitialState(model, r.u[0], r.y[0], window);
         }
@@ -223,7 +222,8 @@ nlohmann::json TermSelectionJson(const id::NarxFit& r) {
                         : "simulation error with pruning (SEMP: each candidate scored by its free run)"},
           {"candidates", s.candidates},
           {"regression_rows", s.rows},
-          {"kept_terms", s.kept},
+          {"kept_terms", s.model.terms.size()},
+          {"chosen_step", s.kept},
           {"steps", steps},
           {"free_run_cost_before_refinement", r.selection_free_run_cost}};
 }

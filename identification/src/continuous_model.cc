@@ -101,7 +101,11 @@ Eigen::MatrixXd RealLogarithm(const Eigen::MatrixXd& m, double a) {
   Eigen::Index rank = 0;
   while (rank < n && svd.singularValues()(rank) > tol) ++rank;
   const Eigen::Index k = n - rank;  // the eigenspace of −a
-  if (k % 2 != 0) throw InputError("internal: an odd eigenspace for a negative real pole");
+  if (k % 2 != 0) {
+    // The twin was added to pair the pole; an odd dimension means another pole lies within rounding of it.
+    throw InputError("d2c ZOH: the negative real pole at z = " + std::to_string(-a) +
+                     " cannot be separated from a pole next to it; use Tustin");
+  }
   Eigen::MatrixXd v(n, n);
   v.leftCols(rank) = svd.matrixU().leftCols(rank);  // range(M + aI): invariant, without −a
   v.rightCols(k) = svd.matrixV().rightCols(k);       // null(M + aI): the eigenspace of −a
@@ -135,17 +139,11 @@ lti::TransferFunction ZohToContinuous(const OeModel& m) {
       throw InputError("d2c ZOH: the model has a pole at z = 0, which has no continuous ZOH equivalent (it is a pure "
                        "delay); use Tustin, or a model without it");
     }
-    for (double q : negative) {
-      if (std::abs(q - p.real()) <= 1e-6 * std::abs(q)) {
-        throw InputError("d2c ZOH: the model has a repeated negative real pole at z = " + std::to_string(p.real()) +
-                         ", which the augmented real form does not handle; use Tustin");
-      }
-    }
     negative.push_back(p.real());
   }
   if (negative.size() > 1) {
     throw InputError("d2c ZOH: the model has " + std::to_string(negative.size()) +
-                     " negative real poles; the augmented real form is built for one; use Tustin");
+                     " negative real poles (a repeated one counts twice); the augmented real form is built for one; use Tustin");
   }
   Eigen::VectorXd num, den;
   PositivePowers(m, AbsorbedSamples(m, Method::kZoh), &num, &den);

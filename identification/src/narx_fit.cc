@@ -358,15 +358,15 @@ NarxFit FitNarx(const NarxSpec& spec, const Experiments& u, const Experiments& y
   // nested in the order it chose, so the largest one that simulates is taken instead (each with
   // its own least-squares coefficients); when none does, the fit fails (a result, not bad input).
   std::string shrunk;
-  while (!std::isfinite(FreeRunCost(fit.selection.model, u, y, options)) && fit.selection.kept > 1) {
+  while (!std::isfinite(FreeRunCost(fit.selection.model, u, y, options)) && fit.selection.model.terms.size() > 1) {
     NarxSpec fewer = spec;
-    fewer.max_terms = fit.selection.kept - 1;
+    fewer.max_terms = static_cast<int>(fit.selection.model.terms.size()) - 1;
     fewer.criterion = TermCriterion::kErr;  // keep them all: the largest simulable model is the point
     fewer.err_tolerance = 1e-300;
-    const int before = fit.selection.kept;
+    const size_t before = fit.selection.model.terms.size();
     fit.selection = SelectNarxTerms(fewer, u, y, options.init_samples, !options.estimate_initial_state);
     shrunk = "; the " + std::to_string(before) + " selected terms diverged in free run, the first " +
-             std::to_string(fit.selection.kept) + " are kept";
+             std::to_string(fit.selection.model.terms.size()) + " are kept";
   }
   if (!std::isfinite(FreeRunCost(fit.selection.model, u, y, options))) {
     static_cast<NonlinearFit<NarxModel>&>(fit).model = fit.selection.model;

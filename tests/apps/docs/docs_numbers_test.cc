@@ -13,6 +13,7 @@
 
 #include "apps/docs/doc_text.h"
 #include "apps/support/temp_dir.h"
+#include "apps/support/quiet_run.h"
 #include "job/headline.h"
 #include "job/job_table.h"
 #include "job/run_options.h"
@@ -27,10 +28,7 @@ namespace fs = std::filesystem;
 TEST_CASE("docs/controllers.md quotes the ESO-order ISEs that examples/adrc_observer_orders.toml gives (Tables 9.4-9.5)",
           "[docs][app]") {
   testing::TempDir tmp;
-  RunOptions o;
-  o.quiet = true;
-  o.plots = PlotFormats::kNone;
-  o.out_dir = tmp.path() / "out";
+  RunOptions o = testing::QuietInto(tmp.path() / "out");
   nlohmann::json s;
   const fs::path root(DERRICK_SOURCE_DIR);
   REQUIRE(RunSimulateJob(JobFile::Load(root / "examples" / "adrc_observer_orders.toml"), o, &s) == kExitOk);
@@ -62,10 +60,7 @@ namespace {
 // one with the solver's wall time must be there as the demo prints it.
 TEST_CASE("README.md's demo output is what the demo's tune job prints", "[docs][app]") {
   testing::TempDir tmp;
-  RunOptions o;
-  o.quiet = true;
-  o.plots = PlotFormats::kNone;
-  o.out_dir = tmp.path() / "demo";
+  RunOptions o = testing::QuietInto(tmp.path() / "demo");
   nlohmann::json s;
   const std::filesystem::path job = std::filesystem::path(DERRICK_SOURCE_DIR) / "examples" / "tune_vertical_cpid.toml";
   REQUIRE(RunTuneJob(JobFile::Load(job), o, &s) == kExitOk);
@@ -103,10 +98,7 @@ TEST_CASE("docs/tuning.md's per-job table quotes what the fast tune examples giv
   for (const char* job : {"tune_vertical_lsc.toml", "tune_vertical_fel1.toml", "tune_vertical_smc.toml",
                           "tune_rotational_adrc.toml"}) {
     testing::TempDir tmp;
-    RunOptions o;
-    o.quiet = true;
-    o.plots = PlotFormats::kNone;
-    o.out_dir = tmp.path() / "out";
+    RunOptions o = testing::QuietInto(tmp.path() / "out");
     nlohmann::json s;
     REQUIRE(RunTuneJob(JobFile::Load(std::filesystem::path(DERRICK_SOURCE_DIR) / "examples" / job), o, &s) ==
             kExitOk);

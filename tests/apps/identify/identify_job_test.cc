@@ -13,6 +13,7 @@
 
 #include "apps/docs/doc_text.h"
 #include "apps/support/temp_dir.h"
+#include "apps/support/quiet_run.h"
 #include "job/run_options.h"
 #include "derrick/input_error.h"
 #include "derrick/identification/duffing_oscillator.h"
@@ -241,10 +242,7 @@ nb = 2
 nf = 2
 nk = 1
 )job";
-  RunOptions o;
-  o.quiet = true;
-  o.plots = PlotFormats::kNone;
-  o.out_dir = tmp.path() / "out";
+  RunOptions o = testing::QuietInto(tmp.path() / "out");
   nlohmann::json s;
   REQUIRE(RunIdentifyJob(JobFile::Parse(job, tmp.path() / "j.toml"), o, &s) != kExitBadInput);
   const nlohmann::json& m = s["models"][0];
@@ -304,10 +302,7 @@ nk = 1
 degree = 3
 max_terms = 12
 )";
-  RunOptions o;
-  o.quiet = true;
-  o.plots = PlotFormats::kNone;
-  o.out_dir = tmp.path() / "id";
+  RunOptions o = testing::QuietInto(tmp.path() / "id");
   nlohmann::json s;
   REQUIRE(RunIdentifyJob(JobFile::Load(job), o, &s) == kExitOk);
   const nlohmann::json& m = s["models"][0];
@@ -377,10 +372,7 @@ outputs = ["y1", "y2"]
   const fs::path job = tmp.path() / "mimo.toml";
   std::ofstream(job) << "name = \"mimo\"\n" << experiment
                      << "[[model]]\nname = \"ss\"\ntype = \"nlss\"\nstates = 2\nstate_degree = 1\noutput_degree = 1\n";
-  RunOptions o;
-  o.quiet = true;
-  o.plots = PlotFormats::kNone;
-  o.out_dir = tmp.path() / "id";
+  RunOptions o = testing::QuietInto(tmp.path() / "id");
   nlohmann::json s;
   REQUIRE(RunIdentifyJob(JobFile::Load(job), o, &s) == kExitOk);
   const nlohmann::json& outputs = s["models"][0]["experiments"][0]["outputs"];
@@ -428,10 +420,7 @@ TEST_CASE("A NARX selection that diverges in free run is shrunk to its largest s
                      << "\"\nsample_time = 4.0\ninput = \"uEst\"\noutput = \"yEst\"\nunits = { uEst = \"V\", yEst = \"V\" }\n"
                         "rows = [0, 767]\n[[model]]\nname = \"narx\"\ntype = \"narx\"\nny = 1\nnu = 1\ndegree = 3\n"
                         "max_terms = 10\ncriterion = \"aic\"\n";
-  RunOptions o;
-  o.quiet = true;
-  o.plots = PlotFormats::kNone;
-  o.out_dir = tmp.path() / "out";
+  RunOptions o = testing::QuietInto(tmp.path() / "out");
   nlohmann::json s;
   REQUIRE(RunIdentifyJob(JobFile::Load(job), o, &s) == kExitOk);
   const nlohmann::json& m = s["models"][0];

@@ -12,6 +12,7 @@
 
 #include "apps/docs/doc_text.h"
 #include "apps/support/temp_dir.h"
+#include "apps/support/quiet_run.h"
 #include "derrick/input_error.h"
 #include "identify/identify_job.h"
 #include "job/job_table.h"
@@ -27,10 +28,7 @@ namespace fs = std::filesystem;
 TEST_CASE("examples/simulate_identified_prototype.toml chains to an identify run with any --out through --set",
           "[simulate][identify][app]") {
   testing::TempDir tmp;
-  RunOptions o;
-  o.quiet = true;
-  o.plots = PlotFormats::kNone;
-  o.out_dir = tmp.path() / "elsewhere" / "id";
+  RunOptions o = testing::QuietInto(tmp.path() / "elsewhere" / "id");
   const fs::path examples = fs::path(DERRICK_SOURCE_DIR) / "examples";
   REQUIRE(RunIdentifyJob(JobFile::Load(examples / "identify_prototype.toml"), o) == kExitOk);
 
@@ -52,10 +50,7 @@ TEST_CASE("examples/simulate_identified_prototype.toml chains to an identify run
 TEST_CASE("the chapter-10 chain: identify, tune on the identified model with the rig check, simulate the tuned loop on it",
           "[simulate][tune][identify][app]") {
   testing::TempDir tmp;
-  RunOptions o;
-  o.quiet = true;
-  o.plots = PlotFormats::kNone;
-  o.out_dir = tmp.path() / "id";
+  RunOptions o = testing::QuietInto(tmp.path() / "id");
   const fs::path examples = fs::path(DERRICK_SOURCE_DIR) / "examples";
   nlohmann::json is;
   REQUIRE(RunIdentifyJob(JobFile::Load(examples / "identify_prototype.toml"), o, &is) == kExitOk);

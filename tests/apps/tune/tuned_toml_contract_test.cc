@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/support/quiet_run.h"
 #include "apps/support/temp_dir.h"
 #include "job/run_options.h"
 #include "job/job_table.h"
@@ -37,14 +38,8 @@ std::string Clock(double duration) {
   return "[simulation]\ndt = 1e-5\nduration = " + std::to_string(duration) + "\nsample_time = 1e-4\n";
 }
 
-// Quiet, no plots, into `out`: the seam is in the numbers.
-RunOptions QuietInto(const fs::path& out) {
-  RunOptions o;
-  o.quiet = true;
-  o.plots = PlotFormats::kNone;
-  o.out_dir = out;
-  return o;
-}
+// Quiet, no plots: the seam is in the numbers.
+using testing::QuietInto;
 
 struct Seam {
   double tune_ise;      // summary.scenarios[0].after ISE

@@ -54,7 +54,9 @@ struct SelectedTerm {
 /// The outcome of term selection.
 struct TermSelection {
   std::vector<SelectedTerm> steps;  ///< every term tried, in the order chosen (up to max_terms)
-  int kept = 0;                     ///< the first `kept` steps make the model
+  /// The chosen step: FROLS's model is its first `kept` terms; simulation-error selection's is the
+  /// set after step `kept`'s pruning (model.terms says which, and how many).
+  int kept = 0;
   int candidates = 0;
   int rows = 0;                     ///< regression rows: Σ_e (n_e − max(max_lag, init))
   NarxModel model;                  ///< the kept terms, their coefficients by least squares (one step ahead)
