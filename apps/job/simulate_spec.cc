@@ -1,5 +1,7 @@
 #include "job/simulate_spec.h"
 
+#include "job/fault_spec.h"
+
 #include "job/model_json.h"
 #include "derrick/model/linear_speed_plant.h"
 
@@ -14,6 +16,7 @@
 #include "derrick/units/units.h"
 #include "job/signal_spec.h"
 #include "derrick/loop/plant_channels.h"
+#include "derrick/loop/stop_supervision.h"
 #include "derrick/model/linear_speed_plant.h"
 #include "job/model_json.h"
 
@@ -74,6 +77,9 @@ NamedUnits LoggedSignals(const SimulateSpec& s) {
   }
   if (s.supervision.enabled) {
     for (Channel c : kSupervisedChannels) add(std::string(kChannels[c].name), std::string(kChannels[c].unit));
+  }
+  if (s.faults.enabled) {
+    for (const auto& [name, unit] : loop::kStopLogColumns) add(name, unit);
   }
   if (s.log_states) {
     const int sections = *std::max_element(s.sections.begin(), s.sections.end());
@@ -255,6 +261,7 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
       }
     }
   }
+  s.faults = ReadFaultSchedule(root, s);
   // [controller.X] is one controller; [[compare.X]] replaces it by one case per entry.
   // [controller] from = "tuned.toml": the controllers of a file `derrick tune` wrote (its tuned
   // gains, or its gain schedule), instead of tables written here; the file stays open while read.

@@ -17,9 +17,11 @@
 #include "derrick/loop/case_loop.h"
 #include "derrick/loop/run_case.h"
 #include "job/signal_spec.h"
+#include "job/fault_spec.h"
 #include "simulate/greybox_plant_job.h"
 #include "simulate/identified_model_job.h"
 #include "simulate/simulate_figures.h"
+#include "simulate/stop_report.h"
 #include "job/simulate_spec.h"
 #include "support/csv_writer.h"
 #include "support/number_format.h"
@@ -131,6 +133,13 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   for (const PlotRequest& p : plots) {
     for (SimulateFigure& f : SimulateFigures(spec, p, results)) figures.emplace_back(f.spec.title, dir.Plot(f.spec, f.base));
   }
+  // The emergency stops' numbers and figures, per case that stopped.
+  std::vector<std::optional<loop::StopAnalysis>> stops;
+  for (const CaseResult& r : results) {
+    stops.push_back(AnalyseCaseStop(spec, r));
+    if (!stops.back()) continue;
+    for (SimulateFigure& f : StopFigures(spec, r, *stops.back())) figures.emplace_back(f.spec.title, dir.Plot(f.spec, f.base));
+  }
 
   nlohmann::json summary = NewJobSummary(spec.name, "simulate", job);
   summary["description"] = spec.description;
@@ -167,8 +176,12 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
 
   // Outside the rig's envelope: said on stderr, in the summary and at the top of the report.
   std::vector<std::string> envelope;
-  for (const CaseResult& r : results) {
+  for (size_t i = 0; i < results.size(); ++i) {
+    const CaseResult& r = results[i];
     for (std::string& w : EnvelopeWarnings(r.log, spec.rig.params, r.label)) envelope.push_back(std::move(w));
+    if (stops[i]) {
+      for (std::string& w : StopWarnings(*stops[i], r.label)) envelope.push_back(std::move(w));
+    }
   }
   summary["envelope_warnings"] = envelope;
   if (!envelope.empty()) {
@@ -182,8 +195,14 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
 
   std::vector<std::vector<std::string>> rows;
   nlohmann::json cases = nlohmann::json::array();
-  for (const CaseResult& r : results) {
+  std::vector<std::vector<std::string>> stop_rows;
+  for (size_t i = 0; i < results.size(); ++i) {
+    const CaseResult& r = results[i];
     nlohmann::json c;
+    if (spec.faults.enabled) {
+      c["emergency_stop"] = stops[i] ? StopJson(*stops[i]) : nlohmann::json();
+      if (stops[i]) stop_rows.push_back(StopRow(*stops[i], r.label));
+    }
     c["label"] = r.label;
     if (spec.plant != "hoist" && spec.plant != "identified") c["sections"] = r.sections, c["states"] = 2 * r.sections + (spec.plant == "drilling" ? 6 : 2);
     if (!r.top_drive_controller.empty()) c["top_drive_controller"] = r.top_drive_controller;
@@ -273,6 +292,17 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   loop_table("Rotational loop: top-drive speed error (5.83)-(5.87)", &CaseResult::has_rotary, &CaseResult::rotary,
              "rad/s");
 
+  if (spec.faults.enabled) {
+    report.Heading(2, "Emergency stops (6.4)");
+    if (stop_rows.empty()) {
+      report.Paragraph("No case stopped: the emergency-stop chart stayed normal.");
+    } else {
+      report.Paragraph("From the trigger to rest (|v| <= " + FormatNumber(spec.faults.stops.standstill_speed, 3) +
+                       " m/s to the end of the run); the distance to the travel limit the hook was heading for "
+                       "(TTL or DTL) is what the stop may use.");
+      report.Table(StopRowHeaders(), stop_rows);
+    }
+  }
   // The supervisor's transitions, with their causes: the stations, limits and operator actions a
   // run went through (the first 60 per case; summary.json has them all).
   for (const CaseResult& r : results) {
@@ -336,6 +366,7 @@ std::string SimulateHelp() {
         "[plant] wob_manipulation_p = 0        > 0: WOB manipulation (5.76)-(5.79) with this P sets the hook speed\n"
         "[output] states = false              also log every plant state (names as in the CSV header)\n"
      << SupervisionHelp()
+     << FaultsHelp()
      << "[[output.plot]] file, title, signals = [...], unit = \"rpm\" (display unit), overlay_cases = false\n"
         "[analysis] from = 0 (s): start of the window for the stick-slip statistics\n\n"
      << IdentifiedPlantHelp() << "\n"

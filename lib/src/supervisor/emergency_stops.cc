@@ -42,6 +42,9 @@ std::string_view ToString(EmergencyCondition c) {
     case EmergencyCondition::kLoadCellFailure: return "load cell failed";
     case EmergencyCondition::kSpeedNotFollowing: return "hook speed not following reference";
     case EmergencyCondition::kJoystickFault: return "joystick fault";
+    case EmergencyCondition::kPowerLoss: return "drive power lost";
+    case EmergencyCondition::kOverspeed: return "hook overspeed";
+    case EmergencyCondition::kStationPassed: return "travel stop passed";
   }
   return "unknown";
 }
@@ -67,6 +70,12 @@ std::string_view ThesisWording(EmergencyCondition c) {
       return "The hook measured vertical speed is not following the given reference by the joy-stick. (6.4)";
     case EmergencyCondition::kJoystickFault:
       return "Out of these states, the joy-stick will be in the fault state. (10.2.1; not in the 6.4 list)";
+    case EmergencyCondition::kPowerLoss:
+      return "The drawworks drive has lost its power. (derrick's; not in the 6.4 list)";
+    case EmergencyCondition::kOverspeed:
+      return "The hook speed exceeds the overspeed limit. (derrick's; not in the 6.4 list)";
+    case EmergencyCondition::kStationPassed:
+      return "The hook has passed a travel stop (TTS, DTS of 6.2) towards the limit. (derrick's; not in the 6.4 list)";
   }
   return "unknown";
 }
@@ -87,6 +96,11 @@ void EmergencyStopsParams::Validate() const {
   positive(standstill_speed, "standstill_speed", false);
   positive(category2_deceleration, "category2_deceleration", false);
   positive(soft_trip_deceleration, "soft_trip_deceleration", false);
+  positive(overspeed_limit, "overspeed_limit", true);
+  positive(station_pass_speed, "station_pass_speed", false);
+  if (std::isnan(top_stop) || std::isnan(bottom_stop) || !(top_stop < bottom_stop)) {
+    throw InputError("emergency stops: expected top_stop < bottom_stop (TTS above DTS, positions positive down)");
+  }
   if (!(std::isfinite(torque_transfer_time) && torque_transfer_time >= 0.0)) {
     throw InputError("emergency stops: torque_transfer_time must be finite and >= 0 s");
   }
@@ -160,6 +174,12 @@ std::uint32_t EmergencyStops::Evaluate(const EmergencyStopsInputs& in, double t)
   holds[static_cast<int>(EmergencyCondition::kSpeedNotFollowing)] =
       Persists(following_raw, t, p_.following_time, following_holding_, following_since_);
   holds[static_cast<int>(EmergencyCondition::kJoystickFault)] = in.joystick_fault;
+  holds[static_cast<int>(EmergencyCondition::kPowerLoss)] = !in.drive_power_ok;
+  holds[static_cast<int>(EmergencyCondition::kOverspeed)] = !(std::abs(in.hook_speed) <= p_.overspeed_limit);
+  // Up is negative: past TTS going up, or past DTS going down.
+  holds[static_cast<int>(EmergencyCondition::kStationPassed)] =
+      (in.hook_position < p_.top_stop && in.hook_speed < -p_.station_pass_speed) ||
+      (in.hook_position > p_.bottom_stop && in.hook_speed > p_.station_pass_speed);
 
   std::uint32_t mask = 0;
   for (int i = 0; i < kNumEmergencyConditions; ++i) {

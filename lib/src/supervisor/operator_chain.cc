@@ -140,6 +140,7 @@ struct Supervision::Impl {
     mi.position_reference = op.position_reference;
     mi.rop_reference = drill.hook_speed;
     mi.rpm_reference = drill.rotary_speed;
+    mi.emergency_stop = op.emergency_stop;
     const OperationModesOutputs mo = modes.Step(mi, t);
     double level = mo.hook_speed_request;
     if (mo.vertical == VerticalControl::kPosition) {

@@ -33,7 +33,7 @@ struct CaseResult {
   std::vector<double> switch_times;
   double wall_s = 0;
   int64_t steps = 0;
-  bool has_supervision = false;  ///< the operator chain ran
+  bool has_supervision = false;  ///< the operator chain or the emergency stops ran
   std::vector<supervisor::TransitionRecord> transitions;  ///< the operator chain's, if it ran
 };
 
@@ -87,8 +87,11 @@ void RunCase(const Plant& plant, typename Plant::State x0, const SimulationSetup
   result.has_string = Traits::kHasString;
   result.switch_times = driver.channels().player().switch_times();
   result.stick_slip = stick_slip.Result();
-  result.has_supervision = driver.supervision() != nullptr;
+  result.has_supervision = driver.supervision() != nullptr || driver.stops() != nullptr;
   if (driver.supervision()) result.transitions = driver.supervision()->Transitions();
+  if (driver.stops()) {
+    for (supervisor::TransitionRecord& r : driver.stops()->Transitions()) result.transitions.push_back(std::move(r));
+  }
 }
 
 }  // namespace derrick::loop

@@ -27,7 +27,7 @@ struct StickSlipStats {
 };
 
 /// The log of a case: the plant's signals, then the channels the scenario or the operator chain
-/// sets, then (log_states) every state not already a signal, then the controller commands.
+/// sets, then the emergency stops' columns (with [faults]), then (log_states) every state not already a signal, then the controller commands.
 template <class Plant>
 class CaseLogSink final : public NullSink {
  public:
@@ -44,6 +44,9 @@ class CaseLogSink final : public NullSink {
       names.emplace_back(kChannels[c].name);
       units.emplace_back(kChannels[c].unit);
       logged_channels_.push_back(c);
+    }
+    if (driver.stops()) {
+      for (const auto& [name, unit] : kStopLogColumns) names.emplace_back(name), units.emplace_back(unit);
     }
     if (log_states) {
       // Every state not already logged as a plant signal (e.g. section1_speed, bit_angle).
@@ -69,6 +72,10 @@ class CaseLogSink final : public NullSink {
     plant_.EvaluateSignals(x, u, row_.data());
     size_t k = Plant::kSignalNames.size();
     for (int c : logged_channels_) row_[k++] = driver_.channels().channel(c);
+    if (driver_.stops()) {
+      driver_.StopValues(t, row_.data() + k);
+      k += kStopLogColumns.size();
+    }
     for (int i : logged_states_) row_[k++] = x[i];
     if (top_closed_) row_[k++] = top_command_;
     if (draw_closed_) row_[k++] = draw_command_;

@@ -13,7 +13,8 @@
 //   1. driver.BeforeSample(t, x, u): the operator chain, latched switches, manipulated inputs;
 //   2. the top-drive loop: r, y = the top-drive speed, the measured top-drive torque, no bias;
 //   3. the drawworks loop: r, y = the hook speed, the measured drawworks torque, the bias;
-//   4. every sink's OnSample(t, x, u).
+//   4. driver.AfterLoops(t, x, u), where the driver has one (the emergency stops act on the commands);
+//   5. every sink's OnSample(t, x, u).
 // Between samples the commands are held; every plant step calls driver.Exogenous(t, u), every
 // logged row every sink's OnLog(t, x, u).
 
@@ -104,6 +105,8 @@ class ClosedLoop final {
         Notify(LoopSample<T>{LoopKind::kVertical, t, r, y, draw_->output(), draw_->command()});
       }
     }
+    // A driver may act on the commands the loops computed (an emergency stop zeroes the torque).
+    if constexpr (requires { driver_.AfterLoops(t, x, u); }) driver_.AfterLoops(t, x, u);
     std::apply([&](auto&... s) { (s.OnSample(t, x, u), ...); }, sinks_);
   }
 

@@ -120,6 +120,7 @@ struct PlantTraits<model::HoistPlant<T>> {
   }
   static T DrawTorque(const Plant& p, const State& x, const Input& u) { return p.actuator().Output(x[0], u.motor_command); }
   static T* DrawworksCommand(Input& u) { return &u.motor_command; }
+  static T& VerticalDisturbance(Input& u) { return u.disturbance; }
   static const model::HoistPlant<T>& Hoist(const Plant& p) { return p; }
   static const T& HookPosition(const State& x) { return x[2]; }
 };
@@ -152,6 +153,8 @@ struct PlantTraits<model::DrillingPlant<T, kElements>> {
     return p.hoist().actuator().Output(x[0], u.drawworks_command);
   }
   static T* DrawworksCommand(Input& u) { return &u.drawworks_command; }
+  static T& VerticalDisturbance(Input& u) { return u.vertical_disturbance; }
+  static T& RotationalDisturbance(Input& u) { return u.rotational_disturbance; }
   static const model::HoistPlant<T>& Hoist(const Plant& p) { return p.hoist(); }
   static const T& HookPosition(const State& x) { return x[2]; }
 };

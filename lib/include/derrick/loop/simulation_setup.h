@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "derrick/loop/controller_config.h"
+#include "derrick/loop/fault_schedule.h"
 #include "derrick/model/rig_config.h"
 #include "derrick/model/torsional_plant.h"
 #include "derrick/sim/scenario.h"
@@ -31,6 +32,7 @@ struct SimulationSetup {
   double state_bound = 1e12;         ///< a state above this is divergence
   sim::Scenario scenario;
   supervisor::SupervisionConfig supervision;  ///< the operator chain (disabled unless enabled)
+  FaultSchedule faults;              ///< injected faults and the emergency stops (disabled unless enabled)
   double wob_manipulation_p = 0;     ///< > 0: (5.76)–(5.79) sets the hook speed (torsional plant)
   bool log_states = false;           ///< also log every state not already a plant signal
   double analysis_from = 0;          ///< s, start of the window for the stick-slip statistics

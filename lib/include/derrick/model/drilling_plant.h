@@ -20,6 +20,8 @@ struct DrillingInput {
   T vertical_disturbance;    ///< Dv, N
   T rotational_disturbance;  ///< Dr, N·m (on the top drive)
   BitContact contact = BitContact::kOnBottom;
+  /// What the drawworks brake can carry now, N·m at the drum (0 = released; drawworks_brake.h).
+  double brake_capacity = 0.0;
 };
 
 /// The coupled drilling plant of 3.5: hoist (3.35) and torsional string (3.43) joined at the bit.
@@ -64,8 +66,11 @@ class DrillingPlant final {
     const BitEndState<T> b = bit_end_.Evaluate(string_, s, x[3], u.rock_stiffness, u.contact);
     // Hoist: actuator, drum and hook, with W from the bit.
     hoist_.actuator().CalcDerivatives(x[0], x[1], u.drawworks_command, xdot.data());
-    const T drum_torque = DrumTorque(hoist_.actuator().Output(x[0], u.drawworks_command), hoist_.gear_ratio());
+    const T motor_drum_torque = DrumTorque(hoist_.actuator().Output(x[0], u.drawworks_command), hoist_.gear_ratio());
     const HookLoad<T> load = hoist_.motion().LoadAt(x[2]);
+    const T drum_torque = motor_drum_torque + DrawworksBrakeTorque(hoist_.motion(), load, x[3], motor_drum_torque,
+                                                                   b.forces.wob, u.vertical_disturbance,
+                                                                   u.brake_capacity);
     xdot[2] = x[3];
     xdot[3] = hoist_.motion().Acceleration(load, x[3], drum_torque, b.forces.wob, u.vertical_disturbance);
     // Top drive and string.

@@ -8,6 +8,7 @@
 #include "derrick/sim/plant_concept.h"
 
 #include "derrick/model/actuator.h"
+#include "derrick/model/drawworks_brake.h"
 #include "derrick/model/gearbox.h"
 #include "derrick/model/hook.h"
 #include "derrick/model/rig_params.h"
@@ -20,6 +21,8 @@ struct HoistInput {
   T motor_command;  ///< drawworks motor torque command uA, N·m (positive hoists)
   T wob;            ///< weight on bit W, N (0 off bottom)
   T disturbance;    ///< Dv, N (positive pushes down)
+  /// What the drawworks brake can carry now, N·m at the drum (0 = released; drawworks_brake.h).
+  double brake_capacity = 0.0;
 };
 
 /// The drawworks and hook: actuator (3.1) → gearbox (3.2) → drum (3.4)–(3.9) → hook (3.19).
@@ -50,8 +53,10 @@ class HoistPlant final {
 
   void CalcDerivatives(const State& x, const Input& u, State& xdot) const {
     actuator_.CalcDerivatives(x[0], x[1], u.motor_command, xdot.data());
-    const T drum_torque = DrumTorque(actuator_.Output(x[0], u.motor_command), gear_ratio_);
+    const T motor_drum_torque = DrumTorque(actuator_.Output(x[0], u.motor_command), gear_ratio_);
     const HookLoad<T> load = motion_.LoadAt(x[2]);
+    const T drum_torque = motor_drum_torque + DrawworksBrakeTorque(motion_, load, x[3], motor_drum_torque, u.wob,
+                                                                   u.disturbance, u.brake_capacity);
     xdot[2] = x[3];
     xdot[3] = motion_.Acceleration(load, x[3], drum_torque, u.wob, u.disturbance);
   }

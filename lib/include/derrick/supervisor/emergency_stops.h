@@ -55,8 +55,17 @@ enum class EmergencyCondition : int {
   /// Not in the 6.4 list (which ends in "…"): the joystick's fault state of 10.2.1, a non-critical
   /// fault in the sense of the soft trip.
   kJoystickFault = 9,
+  /// Not in the 6.4 list: the drive reports its power gone (a supply or DC-bus fault). Cat 0 is
+  /// what has happened already; the stop sets the brake, which is spring-applied.
+  kPowerLoss = 10,
+  /// Not in the 6.4 list: |hook speed| above overspeed_limit, the hook running away (a drive that
+  /// cannot hold the load, a parted brake band).
+  kOverspeed = 11,
+  /// Not in the 6.4 list: the hook beyond a travel stop (TTS, DTS: 6.2) moving on towards the limit
+  /// faster than station_pass_speed, i.e. the travel-station chart (6.2) did not stop it there.
+  kStationPassed = 12,
 };
-inline constexpr int kNumEmergencyConditions = 10;
+inline constexpr int kNumEmergencyConditions = 13;
 
 std::string_view ToString(StopCategory c);
 std::string_view ToString(StopAction a);
@@ -75,12 +84,15 @@ struct EmergencyStopsParams {
   ///     to stop the load: no motion at travelling torque, or no speed feedback);
   ///   hook load low, top-drive torque high, load-cell failure, speed not following → Cat 2
   ///     (the speed loop still works, so stop under control);
-  ///   mud ΔP change, joystick fault → soft trip (non-critical: stop and wait for the operator).
+  ///   mud ΔP change, joystick fault → soft trip (non-critical: stop and wait for the operator);
+  ///   power loss → Cat 0 (the power is gone already); overspeed, station passed → Cat 2 brake only
+  ///     (the speed loop has already failed to hold the hook, or the stop is near the limit).
   std::array<StopCategory, kNumEmergencyConditions> category = {
       StopCategory::kCategory0,          StopCategory::kCategory2, StopCategory::kCategory2,
       StopCategory::kSoftTrip,           StopCategory::kCategory2BrakeOnly, StopCategory::kCategory0,
       StopCategory::kCategory2BrakeOnly, StopCategory::kCategory2, StopCategory::kCategory2,
-      StopCategory::kSoftTrip};
+      StopCategory::kSoftTrip,           StopCategory::kCategory0, StopCategory::kCategory2BrakeOnly,
+      StopCategory::kCategory2BrakeOnly};
 
   double min_hook_load = -std::numeric_limits<double>::infinity();  ///< MinHookLoad, N (10.2.4)
   double topdrive_torque_limit = std::numeric_limits<double>::infinity();  ///< |τ| limit, N·m
@@ -99,6 +111,12 @@ struct EmergencyStopsParams {
   double standstill_speed = 1e-3;       ///< m/s
   double category2_deceleration = 1.0;  ///< m/s², the Cat 2 ramp of the speed bound
   double soft_trip_deceleration = 0.3;  ///< m/s², the soft trip's (normal) ramp
+  double overspeed_limit = std::numeric_limits<double>::infinity();  ///< |v| limit, m/s
+  /// The travel stops TTS and DTS, m, positive down (infinite: the check is off), and the speed
+  /// beyond them, m/s, that counts as passing a stop rather than creeping past it after a reset.
+  double top_stop = -std::numeric_limits<double>::infinity();
+  double bottom_stop = std::numeric_limits<double>::infinity();
+  double station_pass_speed = 0.05;
 
   void Validate() const;  ///< throws InputError
 };
@@ -119,6 +137,8 @@ struct EmergencyStopsInputs {
   bool encoder_ok = true;
   bool load_cell_ok = true;
   bool joystick_fault = false;
+  bool drive_power_ok = true;          ///< the drawworks drive reports its power available
+  double hook_position = 0.0;          ///< measured, m, positive down
   bool reset = false;                  ///< operator acknowledges the stop
 };
 

@@ -59,6 +59,7 @@ struct OperatorInputs {
   double position_reference = 0;  ///< m (TPC)
   double rop_reference = 0;       ///< m/s (DVC)
   double rpm_reference = 0;       ///< rad/s (DVC, RVC, BRVC)
+  bool emergency_stop = false;    ///< an emergency stop is in force (6.4): the modes go to idle
 };
 
 /// One transition of one of the chain's machines, for reports: the states by name.

@@ -1,0 +1,162 @@
+#include "job/fault_spec.h"
+
+#include <array>
+#include <cmath>
+
+#include "derrick/model/hoist_plant.h"
+#include "derrick/supervisor/travel_stations.h"
+#include "derrick/units/units.h"
+
+namespace derrick::app {
+namespace {
+
+using supervisor::EmergencyCondition;
+using supervisor::StopCategory;
+
+// The job-file name of each condition (EmergencyCondition order).
+constexpr std::array<const char*, supervisor::kNumEmergencyConditions> kConditionKeys = {
+    "emergency_button",        "hook_load_low",         "topdrive_torque_high", "mud_delta_p_change",
+    "torque_transfer_failure", "lowering_while_hoisting", "encoder_failure",    "load_cell_failure",
+    "speed_not_following",     "joystick_fault",        "power_loss",           "overspeed",
+    "station_passed"};
+
+const std::vector<std::string> kCategoryNames = {"none", "soft_trip", "category_2", "category_2_brake_only",
+                                                 "category_0"};
+
+// A fault given as a time ("12 s" or 12), or as a table with its time and its size.
+loop::TimedFault ReadTimed(const JobTable& t, const char* key, const char* size_key, const char* size_unit) {
+  loop::TimedFault f;
+  if (!t.Has(key)) return f;
+  if (!size_key) {
+    f.time = t.Quantity(key, "s");
+  } else {
+    const JobTable e = t.Table(key);
+    f.time = e.Quantity("time", "s");
+    f.amount = size_unit ? e.Quantity(size_key, size_unit) : e.Number(size_key);
+    if (!(std::isfinite(f.amount) && f.amount > 0.0)) e.Fail(size_key, "expected a value > 0");
+  }
+  if (!(std::isfinite(f.time) && f.time >= 0.0)) t.Fail(key, "expected a time >= 0 s");
+  return f;
+}
+
+}  // namespace
+
+loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::SimulationSetup& s) {
+  loop::FaultSchedule f;
+  const auto faults = root.OptionalTable("faults");
+  const auto stops = root.OptionalTable("emergency_stops");
+  if (!faults && !stops) return f;
+  f.enabled = true;
+  const JobTable& where = faults ? *faults : *stops;
+  if (s.plant != "hoist" && s.plant != "drilling") {
+    where.Fail({}, "the emergency stops act on derrick's drawworks: use the hoist or drilling plant (this job has '" +
+                       s.plant + "')");
+  }
+  if (faults) {
+    const JobTable& t = *faults;
+    f.emergency_button = ReadTimed(t, "emergency_button", nullptr, nullptr);
+    f.power_loss = ReadTimed(t, "power_loss", nullptr, nullptr);
+    f.joystick_fault = ReadTimed(t, "joystick_fault", nullptr, nullptr);
+    f.station_passed = ReadTimed(t, "station_passed", nullptr, nullptr);
+    f.overload = ReadTimed(t, "overload", "torque", "N.m");
+    f.slack_cable = ReadTimed(t, "slack_cable", "force", "N");
+    f.overspeed = ReadTimed(t, "overspeed", "torque_loss", nullptr);
+    if (f.overspeed.amount > 1.0) t.Table("overspeed").Fail("torque_loss", "expected the share of the drive's torque lost, in (0, 1]");
+    if (t.Has("sensor_freeze")) {
+      const JobTable e = t.Table("sensor_freeze");
+      f.sensor_freeze.time = e.Quantity("time", "s");
+      if (!(std::isfinite(f.sensor_freeze.time) && f.sensor_freeze.time >= 0.0)) e.Fail("time", "expected a time >= 0 s");
+      const std::string sensor = e.Choice("sensor", {"hook_position", "hook_speed", "hook_load"}, "hook_speed");
+      f.frozen = sensor == "hook_position" ? loop::FrozenSensor::kHookPosition
+                 : sensor == "hook_speed"  ? loop::FrozenSensor::kHookSpeed
+                                           : loop::FrozenSensor::kHookLoad;
+    }
+    if (f.overload.Injected() && s.plant != "drilling") t.Fail("overload", "a torque on the top drive needs the drilling plant");
+    if (f.station_passed.Injected() && !s.supervision.enabled) {
+      t.Fail("station_passed", "the travel-station chart is the [supervisor]'s: add a [supervisor] table");
+    }
+  }
+
+  // Defaults from the job: a brake that holds twice the hook's load at the start; thresholds around
+  // the load and speeds of this job. The thesis gives the chart's conditions but none of these numbers.
+  const model::RigParams& p = s.rig.params;
+  const model::HoistPlant<double> hoist = model::MakeHoistPlant<double>(p, s.rig.pipes);
+  const double hook_weight = hoist.motion().LoadAt(s.initial_hook_position).submerged_weight;
+  const bool prototype = p.name == "prototype";
+  const double vsl = s.supervision.enabled ? s.supervision.vsl_max : (prototype ? 8.0 : 120.0) * units::kFeetPerMinute;
+  supervisor::EmergencyStopsParams& e = f.stops;
+  e.min_hook_load = 0.5 * hook_weight;
+  e.topdrive_torque_limit = 0.9 * p.top_drive_torque_max;
+  e.overspeed_limit = 1.25 * vsl;
+  const std::string stations = s.supervision.enabled ? s.supervision.stations : (prototype ? "prototype" : "field");
+  if (stations != "none") {
+    const supervisor::TravelStationsParams st =
+        stations == "prototype" ? supervisor::PrototypeTravelStations() : supervisor::FieldTravelStations();
+    e.top_stop = st.tts;
+    e.bottom_stop = st.dts;
+    f.top_limit = st.ttl;
+    f.bottom_limit = st.dtl;
+  }
+  f.brake_capacity = 2.0 * hoist.motion().StaticDrumTorque(s.initial_hook_position, 0.0);
+  if (stops) {
+    const JobTable& t = *stops;
+    f.brake_capacity = t.Quantity("brake_torque", "N.m", f.brake_capacity);
+    if (!(f.brake_capacity > 0.0)) t.Fail("brake_torque", "expected a torque > 0 N.m at the drum");
+    f.brake_set_time = t.Quantity("brake_set_time", "s", f.brake_set_time);
+    if (!(f.brake_set_time >= 0.0)) t.Fail("brake_set_time", "expected a time >= 0 s");
+    f.top_drive_deceleration = t.Positive("top_drive_deceleration", f.top_drive_deceleration);
+    e.min_hook_load = t.Quantity("min_hook_load", "N", e.min_hook_load);
+    e.topdrive_torque_limit = t.Positive("topdrive_torque_limit", e.topdrive_torque_limit);
+    e.overspeed_limit = t.Quantity("overspeed_limit", "m/s", e.overspeed_limit);
+    e.following_tolerance = t.Quantity("following_tolerance", "m/s", e.following_tolerance);
+    e.following_time = t.Quantity("following_time", "s", e.following_time);
+    e.category2_deceleration = t.Quantity("category2_deceleration", "m/s2", e.category2_deceleration);
+    e.soft_trip_deceleration = t.Quantity("soft_trip_deceleration", "m/s2", e.soft_trip_deceleration);
+    e.station_pass_speed = t.Quantity("station_pass_speed", "m/s", e.station_pass_speed);
+    f.encoder_tolerance = t.Quantity("encoder_tolerance", "m/s", f.encoder_tolerance);
+    f.load_cell_tolerance = t.Quantity("load_cell_tolerance", "N", f.load_cell_tolerance);
+    f.sensor_check_time = t.Quantity("sensor_check_time", "s", f.sensor_check_time);
+    if (const auto c = t.OptionalTable("categories")) {
+      for (int i = 0; i < supervisor::kNumEmergencyConditions; ++i) {
+        const std::string name = c->Choice(kConditionKeys[i], kCategoryNames, kCategoryNames[static_cast<int>(e.category[i])]);
+        for (size_t k = 0; k < kCategoryNames.size(); ++k) {
+          if (kCategoryNames[k] == name) e.category[i] = static_cast<StopCategory>(k);
+        }
+      }
+    }
+    try {
+      e.Validate();
+    } catch (const InputError& err) {
+      t.Fail({}, err.what());
+    }
+  }
+  return f;
+}
+
+std::string FaultsHelp() {
+  std::string conditions;
+  for (const char* k : kConditionKeys) conditions += std::string(conditions.empty() ? "" : ", ") + k;
+  return "[faults]   faults injected into the case (hoist and drilling plants); each starts at its time and stays\n"
+         "  emergency_button = 12 (s)    the operator presses the pushbutton            -> emergency_button\n"
+         "  power_loss = 12 (s)          the drawworks drive loses its power            -> power_loss\n"
+         "  joystick_fault = 12 (s)      the joystick reports its fault state (10.2.1)  -> joystick_fault\n"
+         "  overload = {time, torque}    N.m against the top drive: a stuck bit (drilling plant) -> topdrive_torque_high\n"
+         "  slack_cable = {time, force}  N lifting the hook's load: the string sets down -> hook_load_low\n"
+         "  overspeed = {time, torque_loss}  share (0, 1] of the drawworks torque lost unnoticed -> overspeed\n"
+         "  station_passed = 12 (s)      the travel-station chart's position input freezes -> station_passed\n"
+         "  sensor_freeze = {time, sensor = \"hook_speed\" | \"hook_position\" | \"hook_load\"} -> encoder_failure / load_cell_failure\n"
+         "[emergency_stops]   the chart of 6.4 (the thesis gives its conditions, not these numbers: derrick's defaults)\n"
+         "  brake_torque = twice the drum torque that holds the hook at the start (N.m at the drum),\n"
+         "  brake_set_time = 0.3 s (linear rise)\n"
+         "  top_drive_deceleration = 10 rad/s^2 (the top drive's reference ramps to 0 in every stop)\n"
+         "  min_hook_load = 50 % of the hook's weight at the start (N), topdrive_torque_limit = 90 % of its maximum (N.m),\n"
+         "  overspeed_limit = 1.25 * vsl_max (m/s), following_tolerance = off (m/s), following_time = 0.2 s,\n"
+         "  category2_deceleration = 1 m/s^2, soft_trip_deceleration = 0.3 m/s^2, station_pass_speed = 0.05 m/s,\n"
+         "  encoder_tolerance = 0.05 m/s, load_cell_tolerance = 10 % of the hook load (N), sensor_check_time = 0.2 s\n"
+         "  [emergency_stops.categories] <condition> = \"none\" | \"soft_trip\" | \"category_2\" | \"category_2_brake_only\" |\n"
+         "    \"category_0\"; conditions: " + conditions + "\n"
+         "  Soft trip and Cat 2 ramp the hook-speed reference to 0; Cat 2 brake only zeroes the drawworks torque and\n"
+         "  sets the brake; Cat 0 removes the power and sets the brake.\n";
+}
+
+}  // namespace derrick::app

@@ -1,0 +1,193 @@
+#include "simulate/stop_report.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "derrick/units/units.h"
+#include "support/number_format.h"
+
+namespace derrick::app {
+namespace {
+
+nlohmann::json NumberOrNull(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+// The rows of the log inside [t0, t1] of column `name`, scaled.
+PlotSeries Window(const sim::SignalLog& log, const std::string& name, double t0, double t1, double scale,
+                  double offset, const std::string& label) {
+  PlotSeries ps;
+  ps.label = label;
+  const std::vector<double>& y = log.Column(name);
+  for (size_t k = 0; k < log.rows(); ++k) {
+    if (log.time()[k] < t0 || log.time()[k] > t1) continue;
+    ps.x.push_back(log.time()[k]);
+    ps.y.push_back((y[k] - offset) * scale);
+  }
+  return ps;
+}
+
+// A dashed vertical line at time t across [lo, hi] of `axis`.
+PlotSeries Marker(const std::string& label, double t, double lo, double hi, PlotColour colour, PlotAxis axis) {
+  PlotSeries m{label, {t, t}, {lo, hi}};
+  m.dashed = true;
+  m.colour = colour;
+  m.axis = axis;
+  return m;
+}
+
+std::pair<double, double> RangeOf(const std::vector<PlotSeries>& series, PlotAxis axis) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const PlotSeries& s : series) {
+    if (s.axis != axis) continue;
+    for (double v : s.y) lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  if (!(lo < hi)) lo -= 1.0, hi += 1.0;
+  return {lo, hi};
+}
+
+// The trigger and the rest as vertical lines over each panel's data.
+void AddMarkers(const loop::StopAnalysis& s, PlotSpec& ps) {
+  std::vector<PlotSeries> markers;
+  for (PlotAxis axis : {PlotAxis::kY1, PlotAxis::kLower}) {
+    const auto [lo, hi] = RangeOf(ps.series, axis);
+    const bool first = axis == PlotAxis::kY1;
+    markers.push_back(Marker(first ? "trigger: " + s.cause + " -> " + s.final_category : "", s.trigger_time, lo, hi,
+                             PlotColour::kRed, axis));
+    if (s.came_to_rest) {
+      markers.push_back(Marker(first ? "at rest (+" + FormatNumber(s.rest_time, 3) + " s)" : "",
+                               s.trigger_time + s.rest_time, lo, hi, PlotColour::kGrey, axis));
+    }
+  }
+  for (PlotSeries& m : markers) ps.series.push_back(std::move(m));
+}
+
+}  // namespace
+
+std::optional<loop::StopAnalysis> AnalyseCaseStop(const SimulateSpec& spec, const loop::CaseResult& r) {
+  if (!spec.faults.enabled) return std::nullopt;
+  return loop::AnalyseStop(r.log, r.transitions, spec.faults.stops.standstill_speed, spec.faults.top_limit,
+                           spec.faults.bottom_limit);
+}
+
+nlohmann::json StopJson(const loop::StopAnalysis& s) {
+  return {{"trigger_time_s", s.trigger_time},
+          {"cause", s.cause},
+          {"category", s.category},
+          {"final_category", s.final_category},
+          {"hook_speed_at_trigger_m_per_s", s.speed_at_trigger},
+          {"hook_position_at_trigger_m", s.position_at_trigger},
+          {"came_to_rest", s.came_to_rest},
+          {"time_to_rest_s", NumberOrNull(s.rest_time)},
+          {"stopping_distance_m", NumberOrNull(s.stopping_distance)},
+          {"peak_deceleration_m_per_s2", s.peak_deceleration},
+          {"distance_to_travel_limit_m", NumberOrNull(s.distance_to_limit)},
+          {"travel_limits_m", {{"TTL", NumberOrNull(s.top_limit)}, {"DTL", NumberOrNull(s.bottom_limit)}}},
+          {"hook_position_range_m", {s.min_position, s.max_position}},
+          {"within_travel_limits", s.within_travel_limits},
+          {"min_line_pull_after_trigger_N", NumberOrNull(s.min_line_pull)},
+          {"lines_slacken", s.min_line_pull < 0.0}};
+}
+
+std::vector<std::string> StopWarnings(const loop::StopAnalysis& s, const std::string& label) {
+  std::vector<std::string> w;
+  if (!s.came_to_rest) {
+    w.push_back(label + ": the hook did not come to rest after the " + s.final_category + " stop at " +
+                FormatNumber(s.trigger_time, 4) + " s (it moved " + FormatNumber(s.stopping_distance, 3) +
+                " m by the end of the run)");
+  }
+  if (!s.within_travel_limits) {
+    w.push_back(label + ": the hook left the travel limits (positions " + FormatNumber(s.min_position, 5) + " ... " +
+                FormatNumber(s.max_position, 5) + " m; TTL " + FormatNumber(s.top_limit, 5) + ", DTL " +
+                FormatNumber(s.bottom_limit, 5) + " m)");
+  }
+  if (s.min_line_pull < 0.0) {
+    w.push_back(label + ": in the stop the lines' pull on the hook fell to " + FormatNumber(s.min_line_pull / 1e3, 4) +
+                " kN: the model's lines are rigid, a rig's would slacken (the drum stopped faster than gravity "
+                "stops the load)");
+  }
+  return w;
+}
+
+const std::vector<std::string>& StopRowHeaders() {
+  static const std::vector<std::string> h = {
+      "case",           "trigger [s]",           "cause",         "category",         "speed [ft/min]",
+      "to rest [s]",    "stopping distance [m]", "to limit [m]",  "peak decel. [m/s^2]", "within limits", "min line pull [kN]"};
+  return h;
+}
+
+std::vector<std::string> StopRow(const loop::StopAnalysis& s, const std::string& label) {
+  const auto num = [](double v, int digits) { return std::isfinite(v) ? FormatNumber(v, digits) : std::string("-"); };
+  return {label,
+          FormatNumber(s.trigger_time, 5),
+          s.cause,
+          s.category == s.final_category ? s.category : s.category + " -> " + s.final_category,
+          num(s.speed_at_trigger / units::kFeetPerMinute, 4),
+          s.came_to_rest ? num(s.rest_time, 4) : "not at rest",
+          num(s.stopping_distance, 4),
+          num(s.distance_to_limit, 4),
+          num(s.peak_deceleration, 4),
+          s.within_travel_limits ? "yes" : "NO",
+          num(s.min_line_pull / 1e3, 4)};
+}
+
+std::vector<SimulateFigure> StopFigures(const SimulateSpec& spec, const loop::CaseResult& r,
+                                        const loop::StopAnalysis& s) {
+  const sim::SignalLog& log = r.log;
+  if (log.rows() == 0) return {};
+  // Around the stop: before the trigger half as long as the stop took (to see the motion it
+  // stopped), after the rest as long again (to see that it stays at rest).
+  const double took = s.came_to_rest ? s.rest_time : log.time().back() - s.trigger_time;
+  const double t0 = std::max(log.time().front(), s.trigger_time - std::max(0.1, 0.5 * took));
+  const double t1 = s.came_to_rest ? std::min(log.time().back(), s.trigger_time + 2.0 * s.rest_time + 0.1) : log.time().back();
+  const std::string where = r.label.empty() ? "" : " (" + r.label + ")";
+  std::vector<SimulateFigure> figures;
+
+  PlotSpec speed{"Emergency stop" + where + ": " + s.cause + " -> " + s.final_category + ", at rest " +
+                     (s.came_to_rest ? "after " + FormatNumber(s.rest_time, 3) + " s and " +
+                                           FormatNumber(s.stopping_distance, 3) + " m"
+                                     : "never"),
+                 "time [s]", "hook speed [ft/min]", "", {}};
+  PlotSeries v = Window(log, "hook_speed", t0, t1, 1.0 / units::kFeetPerMinute, 0.0, "hook speed");
+  speed.series.push_back(v);
+  if (log.Find("hook_speed_reference") >= 0) {
+    PlotSeries ref = Window(log, "hook_speed_reference", t0, t1, 1.0 / units::kFeetPerMinute, 0.0,
+                            "hook speed reference (bounded by the stop)");
+    ref.dashed = true;
+    speed.series.push_back(ref);
+  }
+  PlotSeries travel = Window(log, "hook_position", t0, t1, 1.0, s.position_at_trigger,
+                             "hook position - position at the trigger");
+  travel.axis = PlotAxis::kLower;
+  speed.series.push_back(travel);
+  speed.lower_label = "travel [m] (+ down)";
+  // The limit the hook was heading for, when it is near enough to read the travel against it.
+  if (std::isfinite(s.distance_to_limit) && s.distance_to_limit < 5.0 * std::max(s.stopping_distance, 0.01)) {
+    const double at = s.speed_at_trigger < 0 ? -s.distance_to_limit : s.distance_to_limit;
+    PlotSeries limit{std::string(s.speed_at_trigger < 0 ? "TTL" : "DTL") + " (travel limit)", {t0, t1}, {at, at}};
+    limit.dashed = true;
+    limit.colour = PlotColour::kBlack;
+    limit.axis = PlotAxis::kLower;
+    speed.series.push_back(limit);
+  }
+  AddMarkers(s, speed);
+  figures.push_back({"emergency_stop" + r.file_suffix, std::move(speed)});
+
+  // The drum torques: the motors' (through the gearbox) and what the brake can carry.
+  const std::string motor = log.Find("motor_torque") >= 0 ? "motor_torque" : "drawworks_torque";
+  if (log.Find(motor) >= 0 && log.Find("brake_capacity") >= 0) {
+    PlotSpec torques{"Drum torques in the stop" + where + ": the motors' and the brake's capacity", "time [s]",
+                     "drum torque [kN.m]", "", {}};
+    torques.series.push_back(Window(log, motor, t0, t1, spec.rig.params.rg / 1e3, 0.0, "motors (" + motor + " x RG)"));
+    PlotSeries brake = Window(log, "brake_capacity", t0, t1, 1e-3, 0.0, "brake capacity");
+    brake.dashed = true;
+    torques.series.push_back(brake);
+    PlotSeries load = Window(log, "hook_load_reading", t0, t1, 1e-3, 0.0, "hook load (load cell)");
+    load.axis = PlotAxis::kLower;
+    torques.series.push_back(load);
+    torques.lower_label = "hook load [kN]";
+    AddMarkers(s, torques);
+    figures.push_back({"emergency_stop_torques" + r.file_suffix, std::move(torques)});
+  }
+  return figures;
+}
+
+}  // namespace derrick::app
