@@ -106,7 +106,8 @@ loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::Simulati
     if (!(f.brake_set_time >= 0.0)) t.Fail("brake_set_time", "expected a time >= 0 s");
     f.top_drive_deceleration = t.Positive("top_drive_deceleration", f.top_drive_deceleration);
     e.min_hook_load = t.Quantity("min_hook_load", "N", e.min_hook_load);
-    e.topdrive_torque_limit = t.Positive("topdrive_torque_limit", e.topdrive_torque_limit);
+    e.topdrive_torque_limit = t.Quantity("topdrive_torque_limit", "N.m", e.topdrive_torque_limit);
+    if (!(e.topdrive_torque_limit > 0.0)) t.Fail("topdrive_torque_limit", "expected a torque > 0 N.m");
     e.overspeed_limit = t.Quantity("overspeed_limit", "m/s", e.overspeed_limit);
     e.following_tolerance = t.Quantity("following_tolerance", "m/s", e.following_tolerance);
     e.following_time = t.Quantity("following_time", "s", e.following_time);

@@ -84,7 +84,8 @@ nlohmann::json StopJson(const loop::StopAnalysis& s) {
           {"hook_position_range_m", {s.min_position, s.max_position}},
           {"within_travel_limits", s.within_travel_limits},
           {"min_line_pull_after_trigger_N", NumberOrNull(s.min_line_pull)},
-          {"lines_slacken", s.min_line_pull < 0.0}};
+          {"lines_slacken", s.min_line_pull < 0.0},
+          {"top_drive_time_to_rest_s", NumberOrNull(s.top_drive_rest_time)}};
 }
 
 std::vector<std::string> StopWarnings(const loop::StopAnalysis& s, const std::string& label) {

@@ -4,6 +4,9 @@
 #include <cmath>
 
 namespace derrick::loop {
+namespace {
+constexpr double kTopDriveStandstill = 0.1;  // rad/s, about 1 rpm
+}  // namespace
 
 std::optional<StopAnalysis> AnalyseStop(const sim::SignalLog& log,
                                         const std::vector<supervisor::TransitionRecord>& transitions,
@@ -52,6 +55,15 @@ std::optional<StopAnalysis> AnalyseStop(const sim::SignalLog& log,
   if (const int li = log.Find("hook_load_reading"); li >= 0) {
     const std::vector<double>& load = log.column(li);
     s.min_line_pull = *std::min_element(load.begin() + static_cast<long>(k0), load.end());
+  }
+  if (const int wi = log.Find("top_drive_speed"); wi >= 0) {
+    const std::vector<double>& w = log.column(wi);
+    size_t still = n;
+    for (size_t k = n; k-- > k0;) {
+      if (std::abs(w[k]) > kTopDriveStandstill) break;
+      still = k;
+    }
+    if (still < n) s.top_drive_rest_time = t[still] - s.trigger_time;
   }
   const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
   s.min_position = *lo;

@@ -273,12 +273,66 @@ TEST_CASE("6.4 the mud ΔP baseline follows a slow drift without tripping", "[su
   CHECK(estop.Step(in, 100.01).active == StopCategory::kNone);
 }
 
+TEST_CASE("derrick's conditions beyond the 6.4 list: power loss, overspeed, a travel stop passed", "[supervisor][estop]") {
+  EmergencyStopsParams p = Armed();
+  p.overspeed_limit = 0.5;       // m/s
+  p.top_stop = -30.0;            // TTS, m (up is negative)
+  p.bottom_stop = -0.3;          // DTS, m
+  p.station_pass_speed = 0.05;   // m/s
+  EmergencyStops estop(p);
+  EmergencyStopsInputs in = Healthy();  // hoisting at 0.3 m/s
+  in.hook_position = -20.0;
+  CheckAction(estop.Step(in, 0.0), StopCategory::kNone);
+
+  SECTION("the drive reports its power lost -> Category 0") {
+    in.drive_power_ok = false;
+    const EmergencyStopsOutputs o = estop.Step(in, 0.01);
+    CheckAction(o, StopCategory::kCategory0);
+    CHECK(o.trigger == EmergencyCondition::kPowerLoss);
+  }
+  SECTION("|v| above the overspeed limit, either way -> Category 2 brake only; at the limit it does not trip") {
+    in.hook_speed = in.hook_speed_reference = 0.5;  // lowering exactly at the limit
+    CheckAction(estop.Step(in, 0.01), StopCategory::kNone);
+    in.hook_speed = in.hook_speed_reference = -0.51;
+    const EmergencyStopsOutputs o = estop.Step(in, 0.02);
+    CheckAction(o, StopCategory::kCategory2BrakeOnly);
+    CHECK(o.trigger == EmergencyCondition::kOverspeed);
+  }
+  SECTION("beyond TTS still hoisting faster than the pass speed -> Category 2 brake only") {
+    in.hook_position = -30.01;
+    const EmergencyStopsOutputs o = estop.Step(in, 0.01);
+    CheckAction(o, StopCategory::kCategory2BrakeOnly);
+    CHECK(o.trigger == EmergencyCondition::kStationPassed);
+  }
+  SECTION("beyond TTS creeping on (after a joystick reset, 6.2), or moving back down: no stop") {
+    in.hook_position = -30.01;
+    in.hook_speed = in.hook_speed_reference = -0.04;
+    CheckAction(estop.Step(in, 0.01), StopCategory::kNone);
+    in.hook_speed = in.hook_speed_reference = 0.3;
+    CheckAction(estop.Step(in, 0.02), StopCategory::kNone);
+  }
+  SECTION("beyond DTS lowering at speed -> Category 2 brake only") {
+    in.hook_position = -0.29;
+    in.hook_speed = in.hook_speed_reference = 0.2;
+    const EmergencyStopsOutputs o = estop.Step(in, 0.01);
+    CheckAction(o, StopCategory::kCategory2BrakeOnly);
+    CHECK(o.trigger == EmergencyCondition::kStationPassed);
+  }
+}
+
 TEST_CASE("6.4 emergency-stop parameters are validated", "[supervisor][estop]") {
   EmergencyStopsParams p;
   p.category2_deceleration = 0.0;
   CHECK_THROWS_AS(EmergencyStops(p), InputError);
   p = EmergencyStopsParams{};
   p.following_time = -1.0;
+  CHECK_THROWS_AS(EmergencyStops(p), InputError);
+  p = EmergencyStopsParams{};
+  p.top_stop = 1.0;
+  p.bottom_stop = 0.0;  // TTS below DTS
+  CHECK_THROWS_AS(EmergencyStops(p), InputError);
+  p = EmergencyStopsParams{};
+  p.overspeed_limit = -1.0;
   CHECK_THROWS_AS(EmergencyStops(p), InputError);
   CHECK(ToString(StopCategory::kCategory2BrakeOnly) == "category_2_brake_only");
   CHECK(ToString(StopAction::kTorqueOffAndBrake) == "torque_off_and_brake");

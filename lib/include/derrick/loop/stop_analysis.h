@@ -36,6 +36,9 @@ struct StopAnalysis {
   /// from hook_load_reading where it is not frozen; NaN when not logged). Below zero the model's
   /// rigid lines pushed the hook: a real rig's lines would slacken there.
   double min_line_pull = NAN;
+  /// s after the trigger until the top drive is at rest (|ω| ≤ 0.1 rad/s to the end); NaN when it
+  /// is not logged or does not come to rest.
+  double top_drive_rest_time = NAN;
 };
 
 /// The stop of a case, or nothing when its chart never left normal. `standstill` in m/s; the
