@@ -5,8 +5,11 @@
 #include <string>
 
 #include "derrick/input_error.h"
+#include "derrick/supervisor/persistence.h"
 
 namespace derrick::loop {
+
+using supervisor::Persists;
 namespace {
 
 void CheckFault(const TimedFault& f, const char* name, bool amount_positive) {
@@ -17,13 +20,6 @@ void CheckFault(const TimedFault& f, const char* name, bool amount_positive) {
   if (amount_positive && !(std::isfinite(f.amount) && f.amount > 0.0)) {
     throw InputError(std::string("[faults] ") + name + ": its size must be finite and > 0");
   }
-}
-
-// True once `raw` has held for `delay` s (the chart's own persistence rule, for the cross-checks).
-bool Persists(bool raw, double t, double delay, bool& holding, double& since) {
-  if (!raw) return holding = false;
-  if (!holding) holding = true, since = t;
-  return t - since >= delay - 1e-9;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "derrick/input_error.h"
+#include "derrick/supervisor/persistence.h"
 
 namespace derrick::supervisor {
 
@@ -112,27 +113,6 @@ void EmergencyStopsParams::Validate() const {
 EmergencyStops::EmergencyStops(const EmergencyStopsParams& p, std::size_t log_capacity) : p_(p), log_(log_capacity) {
   p_.Validate();
 }
-
-namespace {
-
-// Sample times are sums of a sample period, so a delay of n periods may come out a rounding error
-// short; this much slack keeps such a delay at n samples.
-constexpr double kTimeSlack = 1e-9;
-
-// True once `raw` has held continuously for `delay` seconds.
-bool Persists(bool raw, double t, double delay, bool& holding, double& since) {
-  if (!raw) {
-    holding = false;
-    return false;
-  }
-  if (!holding) {
-    holding = true;
-    since = t;
-  }
-  return t - since >= delay - kTimeSlack;
-}
-
-}  // namespace
 
 std::uint32_t EmergencyStops::Evaluate(const EmergencyStopsInputs& in, double t) {
   const double dt = started_ ? std::max(0.0, t - t_prev_) : 0.0;

@@ -116,3 +116,40 @@ TEST_CASE("docs/tuning.md's per-job table quotes what the fast tune examples giv
 
 }  // namespace
 }  // namespace derrick::app
+
+namespace derrick::app {
+namespace {
+
+// docs/controllers.md's emergency-stop table: each example's speed at the trigger, time to rest,
+// stopping distance, distance to the limit and peak deceleration, to three digits, as its run gives them.
+TEST_CASE("docs/controllers.md quotes the stops that the examples/estop_*.toml give", "[docs][app][estop]") {
+  const std::string doc = testing::RepositoryText("docs/controllers.md");
+  const fs::path root(DERRICK_SOURCE_DIR);
+  testing::TempDir tmp;
+  const auto g3 = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3g", x);
+    return std::string(buf);
+  };
+  for (const char* example : {"estop_cat0_button", "estop_cat0_power_loss", "estop_cat2_slack_cable",
+                              "estop_soft_trip_joystick", "estop_cat2_brake_only_encoder",
+                              "estop_overspeed_escalation", "estop_station_passed", "estop_overload_drilling"}) {
+    nlohmann::json s;
+    REQUIRE(RunSimulateJob(JobFile::Load(root / "examples" / (std::string(example) + ".toml")),
+                           testing::QuietInto(tmp.path() / example), &s) == kExitOk);
+    const nlohmann::json& e = s["cases"][0]["emergency_stop"];
+    const size_t at = doc.find("| `" + std::string(example) + "`");
+    REQUIRE(at != std::string::npos);
+    const std::string row = doc.substr(at, doc.find('\n', at) - at);
+    const std::string numbers = " | " + g3(e["hook_speed_at_trigger_m_per_s"].get<double>() / 0.00508) + " | " +
+                                g3(e["time_to_rest_s"].get<double>()) + " | " + g3(e["stopping_distance_m"].get<double>()) +
+                                " | " + g3(e["distance_to_travel_limit_m"].get<double>()) + " | " +
+                                g3(e["peak_deceleration_m_per_s2"].get<double>()) + " |";
+    INFO(row << "\nexpected to end with" << numbers);
+    CHECK(row.size() >= numbers.size());
+    CHECK(row.substr(row.size() - numbers.size()) == numbers);
+  }
+}
+
+}  // namespace
+}  // namespace derrick::app
