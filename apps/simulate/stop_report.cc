@@ -188,6 +188,31 @@ std::vector<SimulateFigure> StopFigures(const SimulateSpec& spec, const loop::Ca
     AddMarkers(s, torques);
     figures.push_back({"emergency_stop_torques" + r.file_suffix, std::move(torques)});
   }
+
+  // The top drive, which every category ramps down, over its own (longer) time to rest.
+  if (log.Find("top_drive_speed") >= 0 && log.Find("top_drive_torque") >= 0) {
+    const double took_top = std::isfinite(s.top_drive_rest_time) ? s.top_drive_rest_time : log.time().back() - s.trigger_time;
+    const double u0 = std::max(log.time().front(), s.trigger_time - std::max(0.1, 0.25 * took_top));
+    const double u1 = std::min(log.time().back(), s.trigger_time + 1.25 * took_top + 0.1);
+    PlotSpec top{"Top drive in the stop" + where + ": at rest " +
+                     (std::isfinite(s.top_drive_rest_time) ? "after " + FormatNumber(s.top_drive_rest_time, 3) + " s" : "never"),
+                 "time [s]", "speed [rpm]", "", {}};
+    top.series.push_back(Window(log, "top_drive_speed", u0, u1, 1.0 / units::kRpm, 0.0, "top-drive speed"));
+    if (log.Find("rotary_speed_reference") >= 0) {
+      PlotSeries ref = Window(log, "rotary_speed_reference", u0, u1, 1.0 / units::kRpm, 0.0, "reference (ramped by the stop)");
+      ref.dashed = true;
+      top.series.push_back(ref);
+    }
+    PlotSeries torque = Window(log, "top_drive_torque", u0, u1, 1e-3, 0.0, "top-drive motor torque");
+    torque.axis = PlotAxis::kLower;
+    top.series.push_back(torque);
+    top.lower_label = "torque [kN.m]";
+    loop::StopAnalysis top_markers = s;
+    top_markers.came_to_rest = std::isfinite(s.top_drive_rest_time);
+    top_markers.rest_time = s.top_drive_rest_time;
+    AddMarkers(top_markers, top);
+    figures.push_back({"emergency_stop_top_drive" + r.file_suffix, std::move(top)});
+  }
   return figures;
 }
 

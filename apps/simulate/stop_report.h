@@ -2,9 +2,10 @@
 
 // What `derrick simulate` says of an emergency stop ([faults], [emergency_stops]): per case the
 // stop's numbers in summary.json and the report (loop/stop_analysis.h), a warning when the hook did
-// not come to rest or left the travel limits, and two figures of the stop: the hook speed with its
-// reference and the travel since the trigger, and the drum torques (the motors', the brake's
-// capacity) with the load cell's reading, each with the trigger and the rest marked.
+// not come to rest, left the travel limits or its lines would slacken, and the figures of the stop:
+// the hook speed with its reference and the travel since the trigger; the drum torques (the
+// motors', the brake's capacity) with the load cell's reading; with a string, the top drive's
+// speed and torque. Each marks the trigger and the rest.
 
 #include <optional>
 #include <string>
