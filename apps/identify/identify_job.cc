@@ -277,14 +277,15 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, co
   for (const auto& e : est) us.push_back(e.u), ys.push_back(e.y);
   if (spec.type == "oe") {
     id::OeFitOptions o = FitOptions<id::OeFitOptions>(s, threads);
-    o.estimate_offset = s.offset;
+    o.estimate_offset = spec.offset.value_or(s.offset);
     o.known_poles = spec.known_poles;
     const id::OeFitResult r = id::FitOe(spec.orders, est, ts, o);
     // The solver's word, as for the block-oriented fits; stability is its own field (an OE fit
     // ends stable or reports why not), so a failed OE fit is "failed" and fails the job.
     TakeOutcome(r, out);
     out.stable = r.stable;
-    const id::ParameterUncertainty u = id::OeParameterUncertainty(r.model, est, r.initial_states, s.init_samples, s.offset);
+    const id::ParameterUncertainty u = id::OeParameterUncertainty(r.model, est, r.initial_states, s.init_samples,
+                                                                  spec.offset.value_or(s.offset));
     out.uncertainty = UncertaintyJson(u);
     if (!u.names.empty() && r.stable) out.bode = id::OeFrequencyResponse(r.model, u);
     for (const id::OeFitStart& st : r.starts) {
@@ -298,7 +299,7 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, co
     if (spec.type == "nlss") {
       id::NonlinearStateSpaceSpec ss = spec.nlss;
       ss.sample_time = ts;
-      ss.offsets = s.offset;
+      ss.offsets = spec.offset.value_or(s.offset);
       const id::NonlinearStateSpaceFit r = id::FitNonlinearStateSpace(ss, records, o);
       TakeOutcome(r, out);
       out.uncertainty = UncertaintyJson(r.uncertainty);
@@ -497,7 +498,11 @@ IdentifyJob ReadIdentifyJob(const JobFile& job, const RunOptions& options) {
   r.estimate = EstimateGeneratedLogs(root);
   CheckResources(r.estimate, r.limits, job.path().string());
   r.experiments = ReadExperiments(root);
-  r.models = ReadModels(root);
+  std::vector<std::string> known_groups;
+  for (const ExperimentSpec& e : r.experiments) {
+    if (std::find(known_groups.begin(), known_groups.end(), e.group) == known_groups.end()) known_groups.push_back(e.group);
+  }
+  r.models = ReadModels(root, known_groups);
   job.CheckAllKeysUsed();
   AddFitResources(r.experiments, r.models, r.settings, r.estimate);
   CheckResources(r.estimate, r.limits, job.path().string());
@@ -666,6 +671,12 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
     }
     for (size_t mi = 0; mi < models.size(); ++mi) {
       const ModelSpec& spec = models[mi];
+      if (!spec.FitsGroup(groups[g])) {  // not fitted on this group: its cells say so
+        for (const ExperimentSpec& e : experiments) {
+          if (e.group == groups[g]) rows[mi].push_back("-"), rms_cells[mi].push_back("-");
+        }
+        continue;
+      }
       const std::string label = groups.size() > 1 ? spec.name + "_" + groups[g] : spec.name;
       progress.Fraction(static_cast<long>(g * models.size() + mi), static_cast<long>(groups.size() * models.size()),
                         "group " + groups[g] + ", model " + spec.name);
@@ -876,7 +887,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
     }
   }
   headers = ordered;
-  progress.Finish(std::to_string(models.size() * groups.size()) + " fits");
+  progress.Finish(std::to_string(results.size()) + " fits");
   summary["models"] = results;
   summary["plots"] = dir.plot_files();
   report.Heading(2, "Fit % and RMS error by free-run simulation (the layout of Table 10.1)").Table(headers, rows);
@@ -959,6 +970,8 @@ std::string IdentifyHelp() {
          SolverHelp() + ExperimentHelp() +
          "[[model]] name, type = \"oe\" | \"hw\" | \"wh\" | \"narx\" | \"nlss\"; nb = 2, nf = 2, nk = 1 (samples);\n"
          "  oe: known_poles = [] (real poles held fixed, counted in nf: [1.0] for a plant that integrates)\n"
+         "  oe, nlss: offset = [identify] offset (this model's own: estimate an output offset)\n"
+         "  groups = [\"case2\"] (fit the model on these experiment groups only; default: every group)\n"
          "  hw: input = \"pwlinear(10)\", output = \"unitgain\" (pwlinear(N), sigmoid(N), saturation, deadzone,\n"
          "  poly(N), unitgain); wh: nonlinearity = \"pwlinear(10)\", nb2 nf2 nk2 (the second linear block)\n"
          "  narx (polynomial NARX, terms chosen by FROLS one step ahead, then fitted in free run): ny = 2 past\n"

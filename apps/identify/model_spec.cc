@@ -68,7 +68,7 @@ identification::NarxSpec ReadNarx(const JobTable& t) {
 
 }  // namespace
 
-std::vector<ModelSpec> ReadModels(const JobTable& root) {
+std::vector<ModelSpec> ReadModels(const JobTable& root, const std::vector<std::string>& groups) {
   std::vector<ModelSpec> out;
   for (const JobTable& t : root.TableArray("model")) {
     ModelSpec m;
@@ -97,6 +97,20 @@ std::vector<ModelSpec> ReadModels(const JobTable& root) {
         t.Fail("known_poles", std::to_string(m.known_poles.size()) + " known poles for nf = " + std::to_string(m.orders.nf) +
                                   " (they are counted in nf)");
       }
+    }
+    if (t.Has("groups")) {
+      m.groups = t.Strings("groups");
+      if (m.groups.empty()) t.Fail("groups", "name at least one experiment group (or leave the key out: every group)");
+      for (const std::string& g : m.groups) {
+        if (std::find(groups.begin(), groups.end(), g) != groups.end()) continue;
+        std::string known;
+        for (const std::string& k : groups) known += (known.empty() ? "" : ", ") + k;
+        t.Fail("groups", "no experiment is in group '" + g + "' (the groups: " + known + ")");
+      }
+    }
+    if (t.Has("offset")) {
+      if (m.type != "oe" && m.type != "nlss") t.Fail("offset", "an output offset is estimated for oe and nlss models only");
+      m.offset = t.Bool("offset", false);
     }
     if (m.type == "hw") {
       m.input = ReadNonlinearity(t, "input", "pwlinear(10)");

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <algorithm>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,8 +26,18 @@ struct ModelSpec {
   identification::NarxSpec narx;  ///< type "narx" (its sample_time is the job's)
   identification::NonlinearStateSpaceSpec nlss;  ///< type "nlss"
   std::vector<double> known_poles;  ///< type "oe": poles held fixed (counted in nf), e.g. [1.0]
+  /// The experiment groups the model is fitted on (empty: every group): a structure meant for one
+  /// experiment only, such as an integrator for an open-loop record.
+  std::vector<std::string> groups;
+  /// type "oe" and "nlss": estimate an output offset, overriding [identify] offset for this model.
+  std::optional<bool> offset;
+
+  bool FitsGroup(const std::string& group) const {
+    return groups.empty() || std::find(groups.begin(), groups.end(), group) != groups.end();
+  }
 };
 
-std::vector<ModelSpec> ReadModels(const JobTable& root);
+/// `groups`: the experiment groups of the job, which a model's `groups` must name.
+std::vector<ModelSpec> ReadModels(const JobTable& root, const std::vector<std::string>& groups);
 
 }  // namespace derrick::app

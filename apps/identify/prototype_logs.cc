@@ -33,31 +33,41 @@ constexpr double kPeriod = 20.0;
 using Plant = model::HoistPlant<double>;
 
 // The multisine: the CPID's speed reference (case 1), or the motor torque about the holding torque
-// when the loop is open (case 2), set at each controller sample and held.
+// when the loop is open (case 2), set at each controller sample and held. In case 2 the drive holds
+// the load at the hook's current position (the gravity compensation of (3.19), as the closed loop's
+// DrawworksBias does) and the excitation rides on it, so that the open loop seen from the logged
+// torque is the integrator the thesis's case-2 models describe: with the holding torque of the
+// start only, the load of the cable paid out changed with the position and the hook ran away up the
+// tower (the speed grew to 0.3 m/s within 40 s and the record was useless for a linear fit).
 struct MultisineDriver {
   sim::Multisine excitation;
   bool closed_loop;
-  double holding_torque;
+  const Plant& plant;
+  double logged_holding;  ///< N·m, the holding torque at the start: the logged torque's level
   double reference = 0.0;
+  double logged_torque = 0.0;  ///< N·m, the torque reference of the log
   void Exogenous(double, model::HoistInput<double>&) {}
-  void BeforeSample(double t, const Plant::State&, model::HoistInput<double>& u) {
+  void BeforeSample(double t, const Plant::State& x, model::HoistInput<double>& u) {
     reference = excitation(t);
-    if (!closed_loop) u.motor_command = holding_torque + reference;
+    if (!closed_loop) u.motor_command = plant.StaticMotorTorque(x[2], 0.0) + reference;
+    logged_torque = logged_holding + reference;
   }
   double Reference(LoopKind) const { return reference; }
   // The rig's reference had no rate signal: the CPID saw ṙ = 0 (10.4.2).
   std::optional<double> ReferenceRate(LoopKind) const { return 0.0; }
 };
 
-// Every log_every-th sample: the motor command and the hook speed.
+// Every log_every-th sample: the torque reference (the CPID's command in case 1, the excitation on
+// the start's holding torque in case 2) and the hook speed.
 struct PrototypeLogSink : loop::NullSink {
+  const MultisineDriver* driver;
   int64_t log_every;
   std::vector<double> t, torque, speed;
   int64_t samples = 0;
   void OnSample(double time, const Plant::State& x, const model::HoistInput<double>& u) {
     if (samples++ % log_every != 0) return;
     t.push_back(time);
-    torque.push_back(u.motor_command);
+    torque.push_back(driver->closed_loop ? u.motor_command : driver->logged_torque);
     speed.push_back(x[3]);
   }
 };
@@ -89,8 +99,9 @@ io::Dataset GeneratePrototypeLog(const PrototypeLogSpec& s) {
   if (s.experiment_case == 1) draw.emplace(MakeController(GainValues<double>(cpid), context), control_period);
   MultisineDriver driver{
       sim::SchroederMultisine(0.05, 0.5, 10, s.experiment_case == 1 ? s.speed_peak : s.torque_peak, kPeriod),
-      s.experiment_case == 1, holding};
+      s.experiment_case == 1, plant, holding};
   PrototypeLogSink log;
+  log.driver = &driver;
   log.log_every = std::max<int64_t>(1, std::llround(s.log_interval / control_period));
   loop::ClosedLoop<double, Plant, BasicLoopController<double>, BasicLoopController<double>, MultisineDriver,
                    PrototypeLogSink>

@@ -57,7 +57,7 @@ TEST_CASE("ZOH of a first-order lag is the analytic (1 - e^-aT)/(z - e^-aT), and
   CHECK(ContinuousDeadTime(d, Method::kZoh) == 0.0);
 }
 
-TEST_CASE("ZOH maps poles p to exp(p Ts) and Tustin to (alpha + p)/(alpha - p); both keep the DC gain",
+TEST_CASE("ZOH maps poles p to exp(p Ts) and Tustin to (alpha + p)/(alpha - p), both keep the DC gain",
           "[identification][d2c]") {
   for (const lti::TransferFunction& g : {Stf1C1(), Stf1C2(), Resonant()}) {
     for (double ts : {0.1, 1.0, 10.0}) {

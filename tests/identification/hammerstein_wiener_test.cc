@@ -333,7 +333,7 @@ TEST_CASE("freeze_linear keeps the given linear blocks exactly and fits the nonl
   CHECK(nothing.starts.empty());
 }
 
-TEST_CASE("multi-start is deterministic for a seed and any thread count; other seeds perturb differently", "[identification][fit]") {
+TEST_CASE("multi-start is deterministic for a seed and any thread count, other seeds perturb differently", "[identification][fit]") {
   Signals signals(404);
   const std::vector<double> u = signals.HeldUniform(1000, 1.0, 5);
   const std::vector<double> y = AddNoise(Simulate(SaturationQuadratic(), u), 0.01, 10);

@@ -133,7 +133,7 @@ TEST_CASE("OE(2,2,1) at 20 dB SNR: FitOe recovers b and f within 4 standard devi
   CHECK(FitPercent(data.y_clean, SimulateModel(fit.model, data.u)) > 99.0);
 }
 
-TEST_CASE("ARX on the same data is biased by the output noise (why OE exists); IV is not", "[identification][arx]") {
+TEST_CASE("ARX on the same data is biased by the output noise (why OE exists), IV is not", "[identification][arx]") {
   const OeModel truth = Oe221();
   const NoisyRecord data = MakeRecord(truth, 2000, 1, 20.0, 1);
   const Eigen::MatrixXd cov = AsymptoticCovariance(truth, data.u, data.sigma);

@@ -394,7 +394,7 @@ TEST_CASE("Bounded LM doubles a step whose model overstates the curvature, and c
   CHECK(r.parameters[0][0] == Approx(1.0).margin(4e-6));
 }
 
-TEST_CASE("Either method: 'converged' only with the optimality measure within its tolerance; bounded LM never ends above Ceres",
+TEST_CASE("Either method: 'converged' only with the optimality measure within its tolerance, bounded LM never ends above Ceres",
           "[solvers][lm][bounds]") {
   const ResidualModelOf<NoisyDecay> decay(NoisyDecay{}, 3, NoisyDecay::kSamples);
   const ResidualModelOf<Rosenbrock> rosenbrock(Rosenbrock{}, 2, 2);

@@ -105,7 +105,7 @@ TEST_CASE("a step at step_time is measured from it, and a negative step mirrors 
   CHECK(c.final_value == Approx(-3.0 * a.final_value).margin(1e-12));
 }
 
-TEST_CASE("responses that never rise or never settle have infinite times; one always inside settles at 0",
+TEST_CASE("responses that never rise or never settle have infinite times, one always inside settles at 0",
           "[solvers][step_info]") {
   const std::vector<double> t = {0.0, 0.1, 0.2, 0.3, 0.4};
   // Reaches 80 % only.

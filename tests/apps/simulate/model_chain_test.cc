@@ -73,9 +73,20 @@ TEST_CASE("the chapter-10 chain: identify, tune on the identified model with the
       return std::string(buf);
     };
     for (const std::string& quoted : {range("STF", "case1", "validation"), range("SHW", "case1", "validation"),
-                                      range("SHW", "case1", "estimation")}) {
+                                      range("SHW", "case1", "estimation"), range("ISTF", "case2", "validation"),
+                                      range("STF", "case2", "validation"), range("SHW", "case2", "validation")}) {
       INFO("docs/identification.md: " << quoted);
       CHECK(doc.find(quoted) != std::string::npos);
+    }
+  }
+
+  // Issue 18's target for case 2 (the open loop): the transfer functions with the integrator held
+  // fit the validation record at 90 % or better.
+  for (const nlohmann::json& m : is["models"]) {
+    if (m["group"] != "case2" || m["model"].get<std::string>().rfind("ISTF", 0) != 0) continue;
+    for (const nlohmann::json& e : m["experiments"]) {
+      INFO(m["name"].get<std::string>() << " on " << e["experiment"].get<std::string>());
+      CHECK(e["fit_percent"].get<double>() >= 90.0);
     }
   }
 

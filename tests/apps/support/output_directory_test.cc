@@ -384,7 +384,7 @@ TEST_CASE("OutputDirectory::Plot checks the name and the figure under every form
   CHECK(Entries(tmp.path() / "job") == std::vector<std::string>{kMarker});
 }
 
-TEST_CASE("OutputDirectory::Plot returns while gnuplot renders; Commit waits for it", "[app]") {
+TEST_CASE("OutputDirectory::Plot returns while gnuplot renders, Commit waits for it", "[app]") {
   TempDir tmp;
   const fs::path gate = tmp.path() / "gate";
   // The stand-in writes nothing until the test creates the gate file (at most 20 s, then it fails).

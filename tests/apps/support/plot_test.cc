@@ -294,7 +294,7 @@ TEST_CASE("PlotFormats: the --plots values round-trip, anything else is refused"
   CHECK_FALSE(WritesSvg(PlotFormats::kNone));
 }
 
-TEST_CASE("StartPlot renders several figures at once; Wait puts each in place", "[app]") {
+TEST_CASE("StartPlot renders several figures at once, Wait puts each in place", "[app]") {
   if (!IsGnuplotAvailable()) {
     WARN("gnuplot is not on PATH; skipping the rendering test");
     return;

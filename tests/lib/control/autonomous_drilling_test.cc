@@ -272,7 +272,7 @@ TEST_CASE("10.6.6 first approach (10.14)/(10.15) on W = 7025·v settles at its s
   }
 }
 
-TEST_CASE("10.6.6 second approach (10.17) holds Wd within 1/(1 + KP·k); (10.16) chatters about Wmax",
+TEST_CASE("10.6.6 second approach (10.17) holds Wd within 1/(1 + KP·k), (10.16) chatters about Wmax",
           "[control][autonomous]") {
   PrototypeDrillingParams<double> p = PrototypeDrilling1066<double>(PrototypeApproach::kProportional);
   p.kp = 0.04;  // the second test of 10.6.6

@@ -151,7 +151,7 @@ TEST_CASE("CSV columns logged twice in two units get the unit in their name", "[
   CHECK_THROWS_WITH(ParseCsvDataset("a,a\n1,2\n", "x"), Contains("columns 1 and 2"));
 }
 
-TEST_CASE("CSV column_units overrides a header's unit; to_si = false keeps the file's values", "[io][csv]") {
+TEST_CASE("CSV column_units overrides a header's unit, to_si = false keeps the file's values", "[io][csv]") {
   CsvOptions options;
   options.column_units = {{"ROP(1 ft)", "ft/h"}};
   const Dataset d = ParseCsvDataset("ROP(1 ft),x\n36,1\n", "x", options);
@@ -203,7 +203,7 @@ TEST_CASE("CSV field-export headers: a space inside the brackets, quoted cells, 
   CHECK_THROWS_WITH(d.Column("Depht"), Contains("no channel 'Depht'") && Contains("index: Depth"));
 }
 
-TEST_CASE("CSV skip_unknown_units keeps a column whose unit is unknown unconverted; never the index",
+TEST_CASE("CSV skip_unknown_units keeps a column whose unit is unknown unconverted, never the index",
           "[io][csv]") {
   const std::string text = "Depth (ft),ROP(1 ft),Total Gas (Euc),WOB (klb)\n100,36,0.5,25\n101,40,0.7,30\n";
   CsvOptions options;
@@ -375,7 +375,7 @@ TEST_CASE("CSV without null values: an empty cell is an error that does not offe
                     Contains("strict.csv:2: column 2 'y': expected a finite number, found ''"));
 }
 
-TEST_CASE("ReadCsvDataset reads a file and names it; a missing file is an InputError", "[io][csv]") {
+TEST_CASE("ReadCsvDataset reads a file and names it, a missing file is an InputError", "[io][csv]") {
   const std::filesystem::path path = std::filesystem::temp_directory_path() / "derrick_csv_dataset_test.csv";
   {
     std::ofstream out(path);

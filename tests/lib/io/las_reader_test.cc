@@ -154,7 +154,7 @@ TEST_CASE("LAS units map and unknown units: replaced, kept unconverted, or an er
                     Contains(AtPos(odd_index, "XX")) && Contains("'XX'"));
 }
 
-TEST_CASE("LAS time log: TIME in s gives kTime with its sample time; ETIM in min", "[io][las]") {
+TEST_CASE("LAS time log: TIME in s gives kTime with its sample time, ETIM in min", "[io][las]") {
   const std::string time_log = Edited(" DEPT.FT ", " TIME.S  ");
   const Dataset t = ParseLas(time_log, "t.las");
   CHECK(t.index_kind == IndexKind::kTime);
@@ -185,7 +185,7 @@ TEST_CASE("LAS with a UTF-8 byte order mark", "[io][las]") {
   CHECK(ParseLas("\xEF\xBB\xBF" + kLog, "t.las").rows() == 3);
 }
 
-TEST_CASE("LAS without WELL is named after the source; without NULL nothing is null", "[io][las]") {
+TEST_CASE("LAS without WELL is named after the source, without NULL nothing is null", "[io][las]") {
   std::string text = Edited(" WELL.   FORGE 58-32: A : WELL\n", "");
   text = Edited(" NULL.         -999.25 : NULL VALUE\n", "", text);
   const Dataset d = ParseLas(text, "/logs/well_7.las");
@@ -294,7 +294,7 @@ TEST_CASE("LAS with many curves and a short first row is a value-count error", "
   CHECK_THROWS_WITH(ParseLas(text, "wide.las"), Contains("expected 20001 values"));
 }
 
-TEST_CASE("ReadLas reads a file; a missing file is an InputError naming it", "[io][las]") {
+TEST_CASE("ReadLas reads a file, a missing file is an InputError naming it", "[io][las]") {
   const std::filesystem::path path = std::filesystem::temp_directory_path() / "derrick_las_reader_test.las";
   {
     std::ofstream out(path, std::ios::binary);

@@ -50,7 +50,7 @@ TEST_CASE("SelectSegment keeps the rows in [from, to], both ends included", "[io
 // cos(2π K (t - tc) / T) on N samples spanning K whole periods, centred on tc: its mean and its
 // least-squares slope are both exactly 0 (the sum of e^{2πiKi/N} over i vanishes, and the cosine
 // is even about tc while t - tc is odd), so removing a line from a + b t + cos leaves the cosine.
-TEST_CASE("Detrend kLinear of a + b*t + cosine leaves the cosine; kMean removes the mean", "[io][preprocessing]") {
+TEST_CASE("Detrend kLinear of a + b*t + cosine leaves the cosine, kMean removes the mean", "[io][preprocessing]") {
   constexpr size_t kN = 400;
   constexpr double kDt = 0.05;
   constexpr double kPeriods = 5.0;

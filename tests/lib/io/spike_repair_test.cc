@@ -43,7 +43,7 @@ TEST_CASE("spike repair keeps the integral to 1e-9 and the fill inside the physi
   for (int i = r.segments[0].last + 1; i < 2000; ++i) REQUIRE(x[i] == raw[i]);
 }
 
-TEST_CASE("plain interpolation across the dip would lose its area; the repair keeps it") {
+TEST_CASE("plain interpolation across the dip would lose its area, the repair keeps it") {
   // The twist of the rig's string is ∫(ω_top − ω_bit): what the README's caveat is about.
   std::vector<double> x = SpeedWithDip(2000, 700);
   const double before = Sum(x);

@@ -155,7 +155,7 @@ TEST_CASE("WITSML leap day and day boundary in date-time indices", "[io][witsml]
   CHECK(log.name == "log 1");  // no names in the file
 }
 
-TEST_CASE("WITSML log recorded upwards is reversed; namespace prefixes are accepted",
+TEST_CASE("WITSML log recorded upwards is reversed, namespace prefixes are accepted",
           "[io][witsml]") {
   const std::string xml = R"(<w:logs xmlns:w="http://www.witsml.org/schemas/1series">
 <w:log><w:name>Up</w:name><w:indexType>measured depth</w:indexType><w:direction>decreasing</w:direction>
@@ -189,7 +189,7 @@ TEST_CASE("WITSML unknown units: an error naming the curve, or kept unconverted"
   CHECK(log.Find("WOB").unit == "N");  // known units are still converted
 }
 
-TEST_CASE("WITSML units map: a curve's unit replaced or given; the index is a column by its name",
+TEST_CASE("WITSML units map: a curve's unit replaced or given, the index is a column by its name",
           "[io][witsml]") {
   std::string xml = Replace(kDepthLog, "<unit>c/s</unit>", "<unit>Euc</unit>");
   xml = Replace(xml, "m,kN,c/s,unitless", "m,kN,Euc,unitless");

@@ -54,7 +54,7 @@ TEST_CASE("stops: a frozen speed channel is invisible at a steady speed and foun
   CHECK(tripped == 2001 + 200);
 }
 
-TEST_CASE("stops: Cat 0 zeroes the drive and sets the brake over its set time; the top drive ramps down",
+TEST_CASE("stops: Cat 0 zeroes the drive and sets the brake over its set time, the top drive ramps down",
           "[loop][estop]") {
   FaultSchedule f;
   f.enabled = true;
@@ -64,7 +64,7 @@ TEST_CASE("stops: Cat 0 zeroes the drive and sets the brake over its set time; t
   f.top_drive_deceleration = 10.0;
   StopSupervision stops(f, kH);
   Hoisting hook;
-  for (double t = 0.0; t < 0.5 - kH / 2; t += kH) stops.Sample(t, hook.At(t));
+  for (int k = 0; k < 500; ++k, hook.Advance()) stops.Sample(k * kH, hook.At(k * kH));
   CHECK(stops.DrawworksTorqueFactor(0.49) == 1.0);
   CHECK(stops.BrakeCapacity(0.49) == 0.0);
   stops.Sample(0.5, hook.At(0.5));

@@ -45,7 +45,7 @@ TEST_CASE("brake: a slipping brake carries its full capacity against the motion,
   CHECK(h.Acceleration(0.3, 0.0) == Approx((h.load.submerged_weight - kf * 0.3) / h.load.equivalent_mass).epsilon(1e-12));
 }
 
-TEST_CASE("brake: within its capacity it holds the hook at rest; beyond it the load slips at the analytic rate",
+TEST_CASE("brake: within its capacity it holds the hook at rest, beyond it the load slips at the analytic rate",
           "[model][brake]") {
   const BrakedHoist h;
   // At rest with more capacity than the load needs: no acceleration.

@@ -187,7 +187,7 @@ TEST_CASE("6.4/10.2.4 each emergency-stop condition triggers its stop", "[superv
   CHECK(estop.log().back().cause == "reset by operator");
 }
 
-TEST_CASE("6.4 a Category 2 stop ramps the speed bound down with power kept; a soft trip ramps slower",
+TEST_CASE("6.4 a Category 2 stop ramps the speed bound down with power kept, a soft trip ramps slower",
           "[supervisor][estop]") {
   EmergencyStopsParams p = Armed();
   p.category2_deceleration = 1.0;
@@ -212,7 +212,7 @@ TEST_CASE("6.4 a Category 2 stop ramps the speed bound down with power kept; a s
   CHECK(estop.log().entries()[1].cause == "load cell failed");
 }
 
-TEST_CASE("6.4 the most severe condition wins; a lesser one during a stop changes nothing", "[supervisor][estop]") {
+TEST_CASE("6.4 the most severe condition wins, a lesser one during a stop changes nothing", "[supervisor][estop]") {
   EmergencyStops estop(Armed());
   EmergencyStopsInputs in = Healthy();
   in.emergency_button = true;
@@ -243,7 +243,7 @@ TEST_CASE("6.4 a reset is refused while a condition holds or the hook moves", "[
   CHECK(estop.Step(in, 0.3).active == StopCategory::kNone);
 }
 
-TEST_CASE("6.4 categories are configurable; kNone disables a check", "[supervisor][estop]") {
+TEST_CASE("6.4 categories are configurable, kNone disables a check", "[supervisor][estop]") {
   EmergencyStopsParams p = Armed();
   p.category[static_cast<int>(EmergencyCondition::kHookLoadLow)] = StopCategory::kNone;
   p.category[static_cast<int>(EmergencyCondition::kJoystickFault)] = StopCategory::kCategory0;

@@ -73,7 +73,7 @@ TEST_CASE("5.4/9.5.5 drilling initiation: the hook waits DWT with the top drive 
   CHECK(e[2].time - e[1].time == Approx(dwt).margin(1.01 * kDt));
 }
 
-TEST_CASE("6.3 modes: a mode is entered only at rest; stopping and leaving drilling are always allowed",
+TEST_CASE("6.3 modes: a mode is entered only at rest, stopping and leaving drilling are always allowed",
           "[supervisor][modes]") {
   OperationModes modes(OperationModesParams{});
   OperationModesInputs in;
@@ -200,7 +200,7 @@ TEST_CASE("6.3/6.4 modes: an emergency stop ends the mode, and drilling must be 
   CHECK(modes.Step(in, 1.0).state == OperationState::kDvc);
 }
 
-TEST_CASE("6.3 modes: bad parameters throw InputError; names", "[supervisor][modes]") {
+TEST_CASE("6.3 modes: bad parameters throw InputError, names", "[supervisor][modes]") {
   CHECK_THROWS_AS(OperationModes(OperationModesParams{.dwt = -0.1}), InputError);
   CHECK_THROWS_AS(OperationModes(OperationModesParams{.standstill_speed = 0.0}), InputError);
   CHECK(ToString(OperationMode::kBrvc) == "BRVC");
