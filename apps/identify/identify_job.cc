@@ -12,6 +12,7 @@
 #include "derrick/identification/hammerstein_wiener.h"
 #include "derrick/identification/initial_state.h"
 #include "derrick/identification/narx_fit.h"
+#include "derrick/identification/narx_order_selection.h"
 #include "derrick/identification/nonlinear_state_space_fit.h"
 #include "derrick/identification/nonlinear_fit.h"
 #include "derrick/identification/oe_fit.h"
@@ -155,8 +156,12 @@ std::string Describe(const ModelSpec& m) {
   }
   if (m.type == "narx") {
     const id::NarxSpec& s = m.narx;
-    return "NARX ny=" + std::to_string(s.orders.ny) + " nu=" + std::to_string(s.orders.nu) + " nk=" +
-           std::to_string(s.orders.nk) + " degree " + std::to_string(s.degree);
+    std::string lags;
+    for (int l : m.narx_lags) lags += (lags.empty() ? "" : " ") + std::to_string(l);
+    return "NARX " +
+           (lags.empty() ? "ny=" + std::to_string(s.orders.ny) + " nu=" + std::to_string(s.orders.nu)
+                         : "ny=nu from [" + lags + "] by BIC") +
+           " nk=" + std::to_string(s.orders.nk) + " degree " + std::to_string(s.degree);
   }
   if (m.type == "hw") return "HW " + id::ToString(m.input) + " | " + orders(m.orders) + " | " + id::ToString(m.output);
   return "WH " + orders(m.orders) + " | " + id::ToString(m.middle) + " | " + orders(m.second);
@@ -175,6 +180,8 @@ struct FitOutcome {
   nlohmann::json starts = nlohmann::json::array();
   /// A NARX fit's term selection (FROLS): each step's term, ERR and criterion, the kept count.
   nlohmann::json term_selection;
+  /// A NARX fit over candidate lags: each lag's terms, free-run cost and BIC, and the chosen lag.
+  nlohmann::json order_selection;
   /// The linearised parameter uncertainty at the optimum (null where none was formed).
   nlohmann::json uncertainty;
   /// An OE model's frequency response with the standard deviations of magnitude and phase.
@@ -197,6 +204,21 @@ nlohmann::json UncertaintyJson(const id::ParameterUncertainty& u) {
           {"rank", u.rank},
           {"condition", u.condition},
           {"warnings", u.warnings}};
+}
+
+// The lag choice as summary.json carries it (narx_order_selection.h).
+nlohmann::json OrderSelectionJson(const id::NarxOrderSelection& s) {
+  nlohmann::json candidates = nlohmann::json::array();
+  const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  for (const id::NarxOrderCandidate& c : s.candidates) {
+    candidates.push_back({{"lag", c.lag}, {"terms", c.terms}, {"parameters", c.parameters},
+                          {"free_run_cost_sum_squared_error", finite(c.cost)}, {"bic", finite(c.bic)},
+                          {"status", c.status}});
+  }
+  return {{"criterion", "BIC = N ln(SSE/N) + k ln N of the free-run error on the estimation records, "
+                        "k = terms + fitted initial states"},
+          {"candidates", candidates},
+          {"chosen_lag", s.chosen_lag}};
 }
 
 // The selection as summary.json carries it (narx_fit.h's TermSelection).
@@ -312,9 +334,16 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, co
     } else if (spec.type == "narx") {
       id::NarxSpec ns = spec.narx;
       ns.sample_time = ts;
-      const id::NarxFit r = id::FitNarx(ns, us, ys, o);
-      Take(r, out);
-      out.term_selection = TermSelectionJson(r);
+      if (spec.narx_lags.empty()) {
+        const id::NarxFit r = id::FitNarx(ns, us, ys, o);
+        Take(r, out);
+        out.term_selection = TermSelectionJson(r);
+      } else {
+        const id::NarxOrderSelection sel = id::SelectNarxOrder(ns, spec.narx_lags, us, ys, o);
+        Take(sel.fit, out);
+        out.term_selection = TermSelectionJson(sel.fit);
+        out.order_selection = OrderSelectionJson(sel);
+      }
     } else if (spec.type == "hw") {
       id::HammersteinWienerSpec hs;
       hs.input = spec.input;
@@ -694,6 +723,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
                           {"wall_time_s", fit.wall_s}};
       if (fit.stable) r["stable"] = *fit.stable;
       r["starts"] = fit.starts;
+      if (!fit.order_selection.is_null()) r["order_selection"] = fit.order_selection;
       if (!fit.term_selection.is_null()) {
         r["term_selection"] = fit.term_selection;
         if (const std::optional<PlotSpec> ps = TermSelectionFigure(fit.term_selection, label)) {
@@ -924,6 +954,24 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
       .Table({"fit", "experiment", "autocorrelation: lags outside", "white?", "input cross-correlation: lags outside",
               "independent of the input?"},
              whiteness_rows);
+  // A NARX fit over candidate lags: every lag's outcome, the chosen one marked.
+  std::vector<std::vector<std::string>> lag_rows;
+  for (const nlohmann::json& r : results) {
+    if (!r.contains("order_selection")) continue;
+    const int chosen = r["order_selection"]["chosen_lag"].get<int>();
+    for (const nlohmann::json& c : r["order_selection"]["candidates"]) {
+      const auto cell = [](const nlohmann::json& v, int digits) {
+        return v.is_number() ? FormatNumber(v.get<double>(), digits) : std::string("-");
+      };
+      lag_rows.push_back({r["name"].get<std::string>(), std::to_string(c["lag"].get<int>()) + (c["lag"] == chosen ? " (chosen)" : ""),
+                          std::to_string(c["terms"].get<int>()), cell(c["free_run_cost_sum_squared_error"], 5),
+                          cell(c["bic"], 6), c["status"].get<std::string>()});
+    }
+  }
+  if (!lag_rows.empty()) {
+    report.Heading(2, "NARX lags chosen by the BIC of the free-run error on the estimation records")
+        .Table({"fit", "ny = nu", "terms", "free-run SSE", "BIC", "status"}, lag_rows);
+  }
   // A NARX model's coefficients are its terms': each with its standard deviation and interval.
   std::vector<std::vector<std::string>> term_rows;
   for (const nlohmann::json& r : results) {
@@ -979,6 +1027,8 @@ std::string IdentifyHelp() {
          "  candidate), max_terms = min(20, candidates), criterion = \"bic\" | \"aic\" | \"err\" (how many terms to\n"
          "  keep: the information criterion's minimum, or until 1 - sum ERR < err_tolerance = 1e-4 [1]),\n"
          "  selection = \"frols\" | \"simulation\" (terms scored one step ahead, or by their free run, with pruning)\n"
+         "  lags = [1, 2, 3, 4, 5] instead of ny, nu: a NARX per lag ny = nu, the lowest BIC of the free-run error on\n"
+         "  the estimation records kept (terms and fitted initial states penalised)\n"
          "  nlss (polynomial nonlinear state space, PNLSS; any number of inputs and outputs: inputs = [...],\n"
          "  outputs = [...] in the experiments): states = 2 (a multiple of the outputs), state_degree = 3,\n"
          "  output_degree = 3 (monomials of degree 2..d of [x; u] in the state and output equations; 1 = linear),\n"

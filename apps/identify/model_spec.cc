@@ -91,6 +91,22 @@ std::vector<ModelSpec> ReadModels(const JobTable& root, const std::vector<std::s
     } else {
       m.orders = ReadOrders(t, "");
     }
+    if (m.type == "narx" && t.Has("lags")) {
+      if (t.Has("ny") || t.Has("nu")) t.Fail("lags", "sets ny = nu for each candidate: give either lags or ny and nu");
+      for (int64_t lag : t.Integers("lags")) {
+        if (lag < 1 || lag > 16) t.Fail("lags", "expected lags in 1..16, got " + std::to_string(lag));
+        m.narx_lags.push_back(static_cast<int>(lag));
+      }
+      if (m.narx_lags.empty()) t.Fail("lags", "give at least one lag");
+      identification::NarxOrders longest = m.narx.orders;
+      longest.ny = longest.nu = *std::max_element(m.narx_lags.begin(), m.narx_lags.end());
+      const size_t candidates = identification::CandidateTerms(longest, m.narx.degree).size();
+      if (candidates > 5000) {
+        t.Fail("lags", std::to_string(candidates) + " candidate terms at lag " + std::to_string(longest.ny) + " and degree " +
+                           std::to_string(m.narx.degree) + ", at most 5000: lower the lags or the degree");
+      }
+      m.narx.orders = longest;  // the resource estimate and the initial-state window take the longest
+    }
     if (m.type == "oe" && t.Has("known_poles")) {
       m.known_poles = t.Numbers("known_poles");
       if (static_cast<int>(m.known_poles.size()) > m.orders.nf) {

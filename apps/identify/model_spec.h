@@ -24,6 +24,9 @@ struct ModelSpec {
   identification::OeOrders orders, second;
   identification::NonlinearitySpec input, output, middle;
   identification::NarxSpec narx;  ///< type "narx" (its sample_time is the job's)
+  /// type "narx": candidate lags ny = nu, the one with the lowest free-run BIC on the estimation
+  /// records kept (narx_order_selection.h); empty: the spec's ny and nu.
+  std::vector<int> narx_lags;
   identification::NonlinearStateSpaceSpec nlss;  ///< type "nlss"
   std::vector<double> known_poles;  ///< type "oe": poles held fixed (counted in nf), e.g. [1.0]
   /// The experiment groups the model is fitted on (empty: every group): a structure meant for one

@@ -1,0 +1,64 @@
+#include "derrick/identification/narx_order_selection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <string>
+
+#include "derrick/input_error.h"
+#include "derrick/solvers/solver_status.h"
+
+namespace derrick::identification {
+
+NarxOrderSelection SelectNarxOrder(const NarxSpec& spec, const std::vector<int>& lags,
+                                   const std::vector<std::vector<double>>& u_experiments,
+                                   const std::vector<std::vector<double>>& y_experiments,
+                                   const NonlinearFitOptions& options) {
+  if (lags.empty()) throw InputError("NARX order selection: no lag to choose from");
+  for (int lag : lags) {
+    if (lag < 1) throw InputError("NARX order selection: every lag must be >= 1, got " + std::to_string(lag));
+  }
+  double samples = 0.0;
+  for (const std::vector<double>& y : y_experiments) samples += static_cast<double>(y.size()) - options.init_samples;
+  NarxOrderSelection out;
+  std::exception_ptr first_failure;
+  double best = std::numeric_limits<double>::infinity();
+  for (int lag : lags) {
+    NarxSpec s = spec;
+    s.orders.ny = s.orders.nu = lag;
+    // A short lag has fewer candidate terms than the spec's cap allows.
+    s.max_terms = std::min(s.max_terms, static_cast<int>(CandidateTerms(s.orders, s.degree).size()));
+    NarxOrderCandidate c;
+    c.lag = lag;
+    try {
+      NarxFit fit = FitNarx(s, u_experiments, y_experiments, options);
+      c.terms = static_cast<int>(fit.model.terms.size());
+      c.parameters = c.terms + (options.estimate_initial_state
+                                    ? static_cast<int>(y_experiments.size()) * fit.model.orders.max_lag()
+                                    : 0);
+      c.cost = fit.final_cost;
+      c.status = std::string(solvers::ToString(fit.status));
+      c.bic = samples * std::log(std::max(c.cost, 1e-300) / samples) + c.parameters * std::log(samples);
+      if (!std::isfinite(c.cost) || fit.status == solvers::SolverStatus::kFailed) {
+        c.bic = std::numeric_limits<double>::infinity();
+      }
+      // Nothing kept yet: keep even a failed fit (a result to report) until a candidate succeeds.
+      const bool better = c.bic < best, first = out.chosen_lag == 0;
+      if (better || first) {
+        if (better) best = c.bic;
+        out.fit = std::move(fit);
+        out.chosen_lag = lag;
+      }
+    } catch (const InputError& e) {
+      if (!first_failure) first_failure = std::current_exception();
+      c.cost = c.bic = std::numeric_limits<double>::infinity();
+      c.status = std::string("failed: ") + e.what();
+    }
+    out.candidates.push_back(c);
+  }
+  if (out.chosen_lag == 0) std::rethrow_exception(first_failure);  // every candidate threw
+  return out;
+}
+
+}  // namespace derrick::identification
