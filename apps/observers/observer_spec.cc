@@ -6,10 +6,11 @@ ObserverSpec ReadObserverSpec(const JobTable& root) {
   const JobTable t = root.Table("observers");
   ObserverSpec s;
   s.methods = t.Has("methods") ? t.Strings("methods") : std::vector<std::string>{"thesis", "placement", "kalman", "joint_ekf"};
-  if (s.methods.empty()) t.Fail("methods", "give at least one of \"thesis\", \"placement\", \"kalman\", \"joint_ekf\"");
+  const std::string known = "\"thesis\", \"placement\", \"kalman\", \"joint_ekf\" or \"mhe\"";
+  if (s.methods.empty()) t.Fail("methods", "give at least one of " + known);
   for (const std::string& m : s.methods) {
-    if (m != "thesis" && m != "placement" && m != "kalman" && m != "joint_ekf") {
-      t.Fail("methods", "unknown method '" + m + "': expected \"thesis\", \"placement\", \"kalman\" or \"joint_ekf\"");
+    if (m != "thesis" && m != "placement" && m != "kalman" && m != "joint_ekf" && m != "mhe") {
+      t.Fail("methods", "unknown method '" + m + "': expected " + known);
     }
   }
   s.omega1 = t.Positive("omega1", s.omega1);
@@ -26,18 +27,31 @@ ObserverSpec ReadObserverSpec(const JobTable& root) {
   s.initial_stiffness_variance = t.Positive("initial_stiffness_variance", s.initial_stiffness_variance);
   s.ekf_max_order = static_cast<int>(t.Integer("ekf_max_order", s.ekf_max_order));
   if (s.ekf_max_order < 4) t.Fail("ekf_max_order", "must be >= 4");
+  s.mhe_max_order = static_cast<int>(t.Integer("mhe_max_order", s.mhe_max_order));
+  if (s.mhe_max_order < 4) t.Fail("mhe_max_order", "must be >= 4 (the smallest observer order)");
+  s.mhe_window = static_cast<int>(t.Integer("mhe_window", s.mhe_window));
+  // Above a few hundred samples one solve costs seconds: a window that long is a typo, not a design.
+  if (s.mhe_window < 1 || s.mhe_window > 1000) t.Fail("mhe_window", "must be 1 ... 1000 samples");
+  s.mhe_arrival_prior = t.Choice("mhe_arrival_prior", {"filtered", "smoothed"}, "filtered") == "smoothed"
+                            ? estimators::ArrivalPrior::kSmoothed
+                            : estimators::ArrivalPrior::kFiltered;
   return s;
 }
 
 std::string ObserverSpecHelp() {
   return "[observers]\n"
          "  methods = [\"thesis\", \"placement\", \"kalman\", \"joint_ekf\"]   (7.10) as printed; poles at the string's\n"
-         "    modes shifted left; steady-state Kalman; joint EKF on [state, rock stiffness] (beyond the thesis)\n"
+         "    modes shifted left; steady-state Kalman; joint EKF on [state, rock stiffness] (beyond the thesis);\n"
+         "    also \"mhe\" (not in the default list: it is the dearest): moving-horizon estimation of [state, rock\n"
+         "    stiffness] with the EKF's model and noise, solved each sample by the least-squares engine\n"
          "  omega1 = 2.3, omega2 = 1 (rad/s, (7.10)); placement_shift = 2 (1/s)\n"
          "  torque_noise = 1e6 ((N.m)^2/s), angle_noise = 1e-8, angle_measurement_noise = 1e-6 (rad^2),\n"
          "  speed_measurement_noise = 1e-4 ((rad/s)^2), wob_measurement_noise = 1e6 (N^2), stiffness_noise = 1e2 (Pa^2/s)\n"
          "  gamma = 5e7 ((7.13)), initial_rock_stiffness = 0 (Pa), initial_stiffness_variance = 1e4 (Pa^2),\n"
-         "  ekf_max_order = 30 (the joint EKF is skipped above this order)\n";
+         "  ekf_max_order = 30 (the joint EKF is skipped above this order)\n"
+         "  mhe_max_order = 8 (the MHE is skipped above this order), mhe_window = 10 (samples in its window, 1 ... 1000),\n"
+         "  mhe_arrival_prior = \"filtered\" (the arrival cost an EKF one window behind) or \"smoothed\" (centred on the\n"
+         "    previous solution; estimators/include/derrick/estimators/moving_horizon_estimator.h)\n";
 }
 
 }  // namespace derrick::app

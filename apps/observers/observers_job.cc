@@ -10,6 +10,7 @@
 
 #include "derrick/estimators/joint_bit_estimator.h"
 #include "derrick/estimators/luenberger_observer.h"
+#include "derrick/estimators/moving_horizon_estimator.h"
 #include "derrick/estimators/observer_gains.h"
 #include "derrick/estimators/rock_stiffness_estimator.h"
 #include "derrick/input_error.h"
@@ -47,6 +48,7 @@ PlotSeries Styled(PlotSeries s, const std::string& method) {
   if (method == "placement") s.colour = PlotColour::kBlue, s.marker = PlotMarker::kDot;
   if (method == "kalman") s.colour = PlotColour::kRed, s.marker = PlotMarker::kSquare, s.dashed = true;
   if (method == "joint_ekf") s.colour = PlotColour::kGreen, s.marker = PlotMarker::kDiamond;
+  if (method == "mhe") s.colour = PlotColour::kOrange, s.marker = PlotMarker::kCircle;
   if (s.marker != PlotMarker::kDot) s.marker_size = 1.0;
   return s;
 }
@@ -110,6 +112,7 @@ struct MethodRun {
   int substeps = 1;
   double diverged_at = std::numeric_limits<double>::quiet_NaN();
   double ise_bit_speed = 0, ise_rock_stiffness = 0, ise_torque_on_bit = 0;
+  long unconverged_solves = -1;  // the MHE's solves that ended before the engine's optimality test held
   std::vector<double> bit_speed, rock_stiffness, torque_on_bit;
 };
 
@@ -181,23 +184,43 @@ MethodRun RunLinear(const std::string& method, const est::ObserverModel& m, cons
   return r;
 }
 
-MethodRun RunJointEkf(const est::ObserverModel& m, const ObserverSpec& o, const est::RockStiffnessParams& bit,
-                      const CaseSignals& s) {
+// A joint estimator of [state, ε] (the EKF or the MHE, which share Step and the estimates) run
+// from a zero state, unless the order is above `max_order` (the job key `max_key`).
+template <class Make>
+MethodRun RunJoint(const std::string& method, int max_order, const std::string& max_key, const est::ObserverModel& m,
+                   const CaseSignals& s, Make make) {
   MethodRun r;
-  r.method = "joint_ekf";
-  if (m.num_states() > o.ekf_max_order) {
-    r.note = "not run: order " + std::to_string(m.num_states()) + " > ekf_max_order = " + std::to_string(o.ekf_max_order);
+  r.method = method;
+  if (m.num_states() > max_order) {
+    r.note = "not run: order " + std::to_string(m.num_states()) + " > " + max_key + " = " + std::to_string(max_order);
     return r;
   }
   const auto t0 = Clock::now();
-  est::JointBitEstimator ekf(m, bit, o.noise, Eigen::VectorXd::Zero(m.num_states()), o.initial_rock_stiffness,
-                             o.initial_stiffness_variance);
+  auto estimator = make();
   r.synthesis_s = Since(t0);
   Track(s, r, [&](size_t k, double dt) {
-    ekf.Step(dt, (*s.tm)[k], (*s.rop)[k], (*s.phi)[k + 1], (*s.omega)[k + 1], (*s.wob)[k + 1]);
-    return std::tuple{ekf.bit_speed(), ekf.rock_stiffness(), ekf.TorqueOnBit((*s.wob)[k + 1], (*s.rop)[k + 1])};
+    estimator.Step(dt, (*s.tm)[k], (*s.rop)[k], (*s.phi)[k + 1], (*s.omega)[k + 1], (*s.wob)[k + 1]);
+    return std::tuple{estimator.bit_speed(), estimator.rock_stiffness(),
+                      estimator.TorqueOnBit((*s.wob)[k + 1], (*s.rop)[k + 1])};
   });
+  if constexpr (requires { estimator.unconverged_solves(); }) r.unconverged_solves = estimator.unconverged_solves();
   return r;
+}
+
+MethodRun RunJointMethod(const std::string& method, const est::ObserverModel& m, const ObserverSpec& o,
+                         const est::RockStiffnessParams& bit, const CaseSignals& s) {
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.num_states());
+  if (method == "joint_ekf") {
+    return RunJoint(method, o.ekf_max_order, "ekf_max_order", m, s, [&] {
+      return est::JointBitEstimator(m, bit, o.noise, zero, o.initial_rock_stiffness, o.initial_stiffness_variance);
+    });
+  }
+  est::MovingHorizonOptions mo;
+  mo.window = o.mhe_window;
+  mo.arrival_prior = o.mhe_arrival_prior;
+  return RunJoint(method, o.mhe_max_order, "mhe_max_order", m, s, [&] {
+    return est::MovingHorizonEstimator(m, bit, o.noise, zero, o.initial_rock_stiffness, o.initial_stiffness_variance, mo);
+  });
 }
 
 nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
@@ -220,10 +243,16 @@ ResourceEstimate EstimateObserversResources(const SimulateSpec& spec, const Obse
       // Synthesis: eigenvalues or placement, O(N³) with a constant of tens; the Kalman gain's
       // matrix-sign iteration on the 2N Hamiltonian, up to 100 iterations of an LU and an
       // inverse (≈ 21·N³ each). Then N² a sample to run the observer, N³ for the joint EKF's covariance.
-      const bool ekf = m == "joint_ekf";
-      if (ekf && n > obs.ekf_max_order) continue;  // skipped, as the job does
+      const bool ekf = m == "joint_ekf", mhe = m == "mhe";
+      if ((ekf && n > obs.ekf_max_order) || (mhe && n > obs.mhe_max_order)) continue;  // skipped, as the job does
       e.flops += (m == "kalman" ? 2200.0 : 30.0) * n * n * n;
-      e.flops += samples * (ekf ? 4.0 * n * n * n : 2.0 * n * n);
+      // The MHE: about three Levenberg–Marquardt iterations a sample, each a Jacobian of
+      // ⌈v/4⌉ Jet passes (5 flops a Jet operation) over the window and the normal equations of its
+      // v = n + 1 + window·(n/2) variables, plus the arrival cost's EKF step.
+      const double w = obs.mhe_window, v = n + 1 + w * n / 2.0;
+      const double mhe_flops = 3.0 * (std::ceil(v / 4.0) * w * 4.0 * 5.0 * 10.0 * n + (w * (3.0 + n / 2.0) + n) * v * v) +
+                               4.0 * n * n * n;
+      e.flops += samples * (ekf ? 4.0 * n * n * n : mhe ? mhe_flops : 2.0 * n * n);
       matrices = std::max(matrices, 20.0 * n * n * 8.0);
     }
     e.Add("estimates of " + std::to_string(c.sections) + " sections", samples * 4.0 * 8.0 * obs.methods.size());
@@ -280,6 +309,7 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
     const est::ObserverModel m =
         est::MakeObserverModel(model::MakeTorsionalParams<double>(coeff, spec.rig.params), c.sections - 1);
     const int order = m.num_states();
+    const double sample_time = (*s.time)[1] - (*s.time)[0];
     nlohmann::json methods = nlohmann::json::array();
     std::vector<std::string> est_names = {"bit_speed_simulated"};
     std::vector<Column> est_columns = {{"time", "s", *s.time},
@@ -299,7 +329,8 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
     speeds.series.push_back(std::move(simulated));
     for (const std::string& method : obs.methods) {
       progress.Update(std::to_string(c.sections) + " sections, " + method);
-      const MethodRun r = method == "joint_ekf" ? RunJointEkf(m, obs, bit, s) : RunLinear(method, m, obs, bit, s);
+      const MethodRun r = method == "joint_ekf" || method == "mhe" ? RunJointMethod(method, m, obs, bit, s)
+                                                                  : RunLinear(method, m, obs, bit, s);
       nlohmann::json j = {{"method", method}, {"run", r.run}, {"synthesis_s", r.synthesis_s}};
       if (!r.note.empty()) j["note"] = r.note;
       if (r.linear) {
@@ -331,6 +362,10 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
         j["ise_rock_stiffness_pa2_s"] = ok ? Number(r.ise_rock_stiffness) : nlohmann::json();  // (7.16)
         j["ise_torque_on_bit_n2m2_s"] = ok ? Number(r.ise_torque_on_bit) : nlohmann::json();  // (7.17)
         j["step_ns"] = r.step_ns;
+        // Real time: one sample's estimate (all its substeps) costs less than the sample time.
+        j["sample_ns"] = r.step_ns * r.substeps;
+        j["real_time"] = r.step_ns * r.substeps < 1e9 * sample_time;
+        if (r.unconverged_solves >= 0) j["unconverged_solves"] = r.unconverged_solves;
         est_columns.push_back({"bit_speed_" + method, "rad/s", r.bit_speed});
         est_columns.push_back({"rock_stiffness_" + method, "Pa", r.rock_stiffness});
         est_columns.push_back({"torque_on_bit_" + method, "N.m", r.torque_on_bit});
@@ -366,12 +401,13 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
                                : "-",
                       ok ? FormatNumber(r.ise_bit_speed, 4) : "-", ok ? FormatNumber(r.ise_rock_stiffness, 4) : "-",
                       ok ? FormatNumber(r.ise_torque_on_bit, 4) : "-", r.run ? FormatNumber(r.step_ns, 4) : "-",
+                      r.run ? (r.step_ns * r.substeps < 1e9 * sample_time ? "yes" : "no") : "-",
                       FormatNumber(r.synthesis_s, 3), status});
     }
     const std::string base = "bit_speed_" + std::to_string(c.sections) + "_sections";
     const PlotFiles speed_plot = dir.Plot(speeds, base);
     WriteCsv(dir.PathFor("estimates_" + std::to_string(c.sections) + "_sections.csv"), est_columns);
-    case_json.push_back({{"sections", c.sections}, {"order", order}, {"methods", methods}, {"plot", speed_plot.files.empty() ? nlohmann::json() : nlohmann::json(speed_plot.image())}});
+    case_json.push_back({{"sections", c.sections}, {"order", order}, {"sample_time_s", sample_time}, {"methods", methods}, {"plot", speed_plot.files.empty() ? nlohmann::json() : nlohmann::json(speed_plot.image())}});
     case_plots.push_back(speed_plot);
   }
   progress.Finish(std::to_string(cases.size()) + " cases");
@@ -458,7 +494,7 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
   if (!spec.description.empty()) report.Paragraph(spec.description);
   report.Heading(2, "ISE of the estimates by order and method (9.3)")
       .Table({"order", "method", "A - LC", "ISE bit speed [(rad/s)^2.s]", "ISE rock stiffness [Pa^2.s]",
-              "ISE torque on bit [(N.m)^2.s]", "step [ns]", "synthesis [s]", "status"},
+              "ISE torque on bit [(N.m)^2.s]", "step [ns]", "real time", "synthesis [s]", "status"},
              rows);
   for (const PlotFiles& p : plots) report.Image(p.image(), p);
   WriteJson(summary, dir.PathFor("summary.json"));

@@ -83,6 +83,57 @@ TEST_CASE("observers: each estimate is far better than none, and the thesis's ga
   }
 }
 
+TEST_CASE("observers: the MHE runs beside the joint EKF with finite ISEs, a cost and a real-time flag", "[observers][app][mhe]") {
+  TempDir tmp;
+  RunOptions o;
+  o.quiet = true;
+  o.out_dir = tmp.path() / "mhe";
+  std::string job = kJob;
+  job.replace(job.find("sections = [2, 3]"), 17, "sections = [2, 5]");
+  job.replace(job.find("duration = 4.0"), 14, "duration = 2.5");
+  job.replace(job.find("methods = ["), std::string::npos, "methods = [\"joint_ekf\", \"mhe\"]\nmhe_max_order = 8\nmhe_window = 5\n");
+  nlohmann::json summary;
+  REQUIRE(RunObserversJob(JobFile::Parse(job, tmp.path() / "mhe.toml"), o, &summary) == kExitOk);
+  REQUIRE(summary["cases"].size() == 2);
+  for (const nlohmann::json& c : summary["cases"]) {
+    REQUIRE(c["methods"].size() == 2);
+    const nlohmann::json& mhe = c["methods"][1];
+    REQUIRE(mhe["method"] == "mhe");
+    INFO("order " << c["order"]);
+    if (c["order"] > 8) {  // above mhe_max_order: skipped, and said why
+      CHECK(mhe["run"] == false);
+      CHECK(mhe["note"].get<std::string>().find("mhe_max_order") != std::string::npos);
+      continue;
+    }
+    REQUIRE(mhe["run"] == true);
+    for (const char* key : {"ise_bit_speed_rad2_per_s", "ise_rock_stiffness_pa2_s", "ise_torque_on_bit_n2m2_s"}) {
+      REQUIRE(mhe[key].is_number());
+      CHECK(std::isfinite(mhe[key].get<double>()));
+    }
+    // As for every estimator above: within 1 % of the no-estimate ISE ∫ωb² dt ≈ 60 (rad/s)²·s.
+    CHECK(mhe["ise_bit_speed_rad2_per_s"].get<double>() < 0.6);
+    CHECK(mhe["step_ns"].get<double>() > 0.0);
+    CHECK(mhe["real_time"].is_boolean());
+    CHECK(mhe["real_time"] == (mhe["sample_ns"].get<double>() < 1e9 * c["sample_time_s"].get<double>()));
+    CHECK(mhe["unconverged_solves"].is_number_integer());
+  }
+  CHECK(fs::exists(o.out_dir / "ise_rock_stiffness.png"));
+}
+
+TEST_CASE("observers: bad MHE keys are exit 2 naming the key", "[observers][app][mhe]") {
+  TempDir tmp;
+  RunOptions o;
+  o.quiet = true;
+  o.out_dir = tmp.path() / "bad";
+  for (const std::string& line :
+       {"mhe_window = 0", "mhe_window = 5000", "mhe_max_order = 2", "mhe_arrival_prior = \"guess\""}) {
+    const std::string job = kJob + line + "\n";
+    const std::string key = line.substr(0, line.find(' '));
+    CHECK_THROWS_WITH(RunObserversJob(JobFile::Parse(job, tmp.path() / "b.toml"), o), Catch::Contains(key));
+  }
+  CHECK_FALSE(fs::exists(o.out_dir));
+}
+
 TEST_CASE("observers: a job for another plant or an unknown method is exit 2 with nothing written", "[observers][app]") {
   TempDir tmp;
   RunOptions o;

@@ -14,7 +14,8 @@
 // h·|λ| < 2: the prediction of z by sim::Rk4 (the library's RK4) and of the transition matrix Φ
 // (the 4th-order Taylor polynomial of h·J, the same order), and P⁻ = Φ·P·Φᵀ + Q·h; then the
 // update in Joseph form. While |ω̂b| < min_bit_speed or v ≤ 0 (no cut) the bit term and the W
-// measurement are dropped: ε is then unobservable and held.
+// measurement are dropped: ε is then unobservable and held. (The model is DragBitString, the step
+// DragBitKalmanStep, which the moving-horizon estimator shares for its arrival cost.)
 // Dense O((2n + 3)³) per step: meant for the orders of the thesis (4 … ~30), not for order 200.
 //
 // Ownership: the estimator keeps its own copy of the ObserverModel, which may be destroyed or
@@ -27,20 +28,13 @@
 
 #include <Eigen/Dense>
 
+#include "derrick/estimators/drag_bit_kalman_step.h"
+#include "derrick/estimators/drag_bit_string.h"
 #include "derrick/estimators/observer_model.h"
 #include "derrick/estimators/rock_stiffness_estimator.h"
 #include "derrick/sim/rk4.h"
 
 namespace derrick::estimators {
-
-struct JointEstimatorNoise {
-  double torque_variance = 1e6;       ///< (N·m)² per s on each lump (TorqueProcessNoise's meaning)
-  double angle_variance = 1e-8;       ///< rad² per s on the angles
-  double stiffness_variance = 1e2;    ///< Pa² per s on ε (how fast the rock may change)
-  double angle_measurement = 1e-6;    ///< rad²
-  double speed_measurement = 1e-4;    ///< (rad/s)²
-  double wob_measurement = 1e6;       ///< N²
-};
 
 class JointBitEstimator final {
  public:
@@ -62,29 +56,12 @@ class JointBitEstimator final {
   const Eigen::MatrixXd& covariance() const { return p_; }
 
  private:
-  // The augmented model ż = f(z, Tm, v) as a plant of sim::Rk4 (its Plant concept); it owns the
-  // string model.
-  struct Prediction {
-    using State = Eigen::VectorXd;
-    struct Input {
-      double motor_torque, rop;
-    };
-    ObserverModel model;
-    RockStiffnessParams bit;
-
-    int num_states() const { return model.num_states() + 1; }
-    bool Cutting(double rop, double bit_speed) const;
-    void CalcDerivatives(const State& z, const Input& u, State& dz) const;
-    Eigen::MatrixXd Jacobian(const State& z, double rop) const;
-  };
-
-  Prediction f_;
-  sim::Rk4<Prediction> rk4_;
+  DragBitString<double> f_;
+  sim::Rk4<DragBitString<double>> rk4_;
+  DragBitKalmanStep kalman_;
   int ns_;
   Eigen::VectorXd z_;
-  Eigen::MatrixXd p_, q_;
-  Eigen::Matrix3d r_;
-  double fastest_;  ///< |λ| bound of the linear part, for the substeps
+  Eigen::MatrixXd p_;
 };
 
 }  // namespace derrick::estimators
