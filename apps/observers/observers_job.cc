@@ -48,7 +48,9 @@ PlotSeries Styled(PlotSeries s, const std::string& method) {
   if (method == "placement") s.colour = PlotColour::kBlue, s.marker = PlotMarker::kDot;
   if (method == "kalman") s.colour = PlotColour::kRed, s.marker = PlotMarker::kSquare, s.dashed = true;
   if (method == "joint_ekf") s.colour = PlotColour::kGreen, s.marker = PlotMarker::kDiamond;
-  if (method == "mhe") s.colour = PlotColour::kOrange, s.marker = PlotMarker::kCircle;
+  // The MHE equals the EKF where the model is nearly linear (low orders): dashed, open markers, so
+  // the EKF's curve shows through.
+  if (method == "mhe") s.colour = PlotColour::kOrange, s.marker = PlotMarker::kCircle, s.dashed = true;
   if (s.marker != PlotMarker::kDot) s.marker_size = 1.0;
   return s;
 }
@@ -446,6 +448,15 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
     }
     for (auto& [name, ps] : by_method) cost.series.push_back(Styled(ps, name));
     if (!cost.series.empty()) {
+      // The real-time limit: a method whose sample costs more than this cannot keep up on the rig.
+      std::vector<double> orders;
+      for (const nlohmann::json& cj : case_json) orders.push_back(cj["order"].get<double>());
+      const auto [lo, hi] = std::minmax_element(orders.begin(), orders.end());
+      const double limit = 1e9 * case_json.front()["sample_time_s"].get<double>();
+      PlotSeries budget{"sample time (real-time limit)", {*lo, *hi}, {limit, limit}};
+      budget.colour = PlotColour::kBlack;
+      budget.dashed = true;
+      cost.series.push_back(std::move(budget));
       plots.push_back(dir.Plot(cost, "cost_per_step"));
     }
   }
