@@ -394,9 +394,10 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
         }
       }
       methods.push_back(j);
-      const std::string status = !r.run ? r.note
-                                 : !ok   ? "diverged at " + FormatNumber(r.diverged_at, 4) + " s"
-                                         : "ok";
+      std::string status = !r.run ? r.note
+                           : !ok   ? "diverged at " + FormatNumber(r.diverged_at, 4) + " s"
+                                   : "ok";
+      if (r.unconverged_solves > 0) status += " (" + std::to_string(r.unconverged_solves) + " solves not converged)";
       rows.push_back({std::to_string(order), method,
                       r.linear ? (r.analysis.stable ? "stable" : "unstable") + std::string(" (max Re ") +
                                      FormatNumber(r.analysis.max_real_part, 3) + ")"
