@@ -15,18 +15,14 @@
 #include "derrick/model/rig_params.h"
 #include "derrick/model/torsional_string.h"
 
+#include "support/field_string.h"
+
 #include <catch2/catch.hpp>
 
 namespace derrick::estimators {
 namespace {
 
-// The field rig's string with 100 pipes in the physical convention, order 2·elements + 2.
-ObserverModel FieldString(int elements) {
-  const model::RigParams p = model::FieldRig();
-  const model::StringCoefficients s = model::ComputeStringCoefficients(p, 100.0, elements, model::StringConvention::kPhysical,
-                                                                       model::InertiaSplit::kEqual);
-  return MakeObserverModel(model::MakeTorsionalParams<double>(s, p), elements);
-}
+using testing::FieldString;
 
 RockStiffnessParams Bit() {
   RockStiffnessParams bit;
@@ -63,12 +59,7 @@ struct SimulatedString {
 };
 
 // W trusted (1 N² against W ≈ 9 N) so that ε is well observed; ε may move fast.
-JointEstimatorNoise InformativeWob() {
-  JointEstimatorNoise noise;
-  noise.stiffness_variance = 1e6;
-  noise.wob_measurement = 1.0;
-  return noise;
-}
+const JointEstimatorNoise kInformativeWob{.stiffness_variance = 1e6, .wob_measurement = 1.0};
 
 TEST_CASE("MHE: converges to the simulated rock stiffness and bit speed, from a wrong start", "[estimators][mhe]") {
   const ObserverModel m = FieldString(1);  // order 4
@@ -76,7 +67,7 @@ TEST_CASE("MHE: converges to the simulated rock stiffness and bit speed, from a 
   const RockStiffnessParams bit = Bit();
   SimulatedString truth(m, bit, 0.01, 1.0e4);
   const double eps = 1e4, dt = 1e-3;
-  MovingHorizonEstimator mhe(m, bit, InformativeWob(), Eigen::VectorXd::Constant(ns, 3.0), 5e3, 1e8);
+  MovingHorizonEstimator mhe(m, bit, kInformativeWob, Eigen::VectorXd::Constant(ns, 3.0), 5e3, 1e8);
   const double first_error = std::abs(5e3 - eps);
   for (int k = 0; k < 3000; ++k) {
     truth.Step(dt, eps);
@@ -104,7 +95,7 @@ TEST_CASE("MHE: the rock stiffness never leaves its bounds, where the EKF's does
     SimulatedString truth(m, bit, 0.01, 1.0e4);
     MovingHorizonOptions o;
     o.max_rock_stiffness = 8e3;  // the truth is 1e4
-    MovingHorizonEstimator mhe(m, bit, InformativeWob(), Eigen::VectorXd::Constant(ns, 5.0), 5e3, 1e8, o);
+    MovingHorizonEstimator mhe(m, bit, kInformativeWob, Eigen::VectorXd::Constant(ns, 5.0), 5e3, 1e8, o);
     double highest = 0.0;
     for (int k = 0; k < 1500; ++k) {
       truth.Step(dt, 1e4);
@@ -118,8 +109,8 @@ TEST_CASE("MHE: the rock stiffness never leaves its bounds, where the EKF's does
     // ε = 0 and W measured with a deterministic ±2 N error: the least-squares ε of a window is often
     // negative, as the EKF's (unbounded) estimate shows.
     SimulatedString truth(m, bit, 0.01, 1.0e4);
-    MovingHorizonEstimator mhe(m, bit, InformativeWob(), Eigen::VectorXd::Constant(ns, 5.0), 2e3, 1e8);
-    JointBitEstimator ekf(m, bit, InformativeWob(), Eigen::VectorXd::Constant(ns, 5.0), 2e3, 1e8);
+    MovingHorizonEstimator mhe(m, bit, kInformativeWob, Eigen::VectorXd::Constant(ns, 5.0), 2e3, 1e8);
+    JointBitEstimator ekf(m, bit, kInformativeWob, Eigen::VectorXd::Constant(ns, 5.0), 2e3, 1e8);
     double lowest_mhe = 1e300, lowest_ekf = 1e300;
     int on_bound = 0;
     for (int k = 0; k < 1500; ++k) {

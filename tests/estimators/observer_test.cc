@@ -23,18 +23,14 @@
 #include "derrick/model/rig_params.h"
 #include "derrick/model/torsional_string.h"
 
+#include "support/field_string.h"
+
 #include <catch2/catch.hpp>
 
 namespace derrick::estimators {
 namespace {
 
-// The field rig's string with 100 pipes in the physical convention (as the stick-slip scenarios).
-ObserverModel FieldString(int elements) {
-  const model::RigParams p = model::FieldRig();
-  const model::StringCoefficients s = model::ComputeStringCoefficients(p, 100.0, elements, model::StringConvention::kPhysical,
-                                                                       model::InertiaSplit::kEqual);
-  return MakeObserverModel(model::MakeTorsionalParams<double>(s, p), elements);
-}
+using testing::FieldString;
 
 // The distance from `wanted` to the nearest eigenvalue in `actual`.
 double Nearest(const Eigen::VectorXcd& actual, std::complex<double> wanted) {

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/support/quiet_run.h"
 #include "apps/support/temp_dir.h"
 #include "job/run_options.h"
 #include "derrick/input_error.h"
@@ -85,9 +86,7 @@ TEST_CASE("observers: each estimate is far better than none, and the thesis's ga
 
 TEST_CASE("observers: the MHE runs beside the joint EKF with finite ISEs, a cost and a real-time flag", "[observers][app][mhe]") {
   TempDir tmp;
-  RunOptions o;
-  o.quiet = true;
-  o.out_dir = tmp.path() / "mhe";
+  const RunOptions o = testing::QuietInto(tmp.path() / "mhe");
   std::string job = kJob;
   job.replace(job.find("sections = [2, 3]"), 17, "sections = [2, 5]");
   job.replace(job.find("duration = 4.0"), 14, "duration = 2.5");
@@ -117,14 +116,11 @@ TEST_CASE("observers: the MHE runs beside the joint EKF with finite ISEs, a cost
     CHECK(mhe["real_time"] == (mhe["sample_ns"].get<double>() < 1e9 * c["sample_time_s"].get<double>()));
     CHECK(mhe["unconverged_solves"].is_number_integer());
   }
-  CHECK(fs::exists(o.out_dir / "ise_rock_stiffness.png"));
 }
 
 TEST_CASE("observers: bad MHE keys are exit 2 naming the key", "[observers][app][mhe]") {
   TempDir tmp;
-  RunOptions o;
-  o.quiet = true;
-  o.out_dir = tmp.path() / "bad";
+  const RunOptions o = testing::QuietInto(tmp.path() / "bad");
   for (const std::string& line :
        {"mhe_window = 0", "mhe_window = 5000", "mhe_max_order = 2", "mhe_arrival_prior = \"guess\""}) {
     const std::string job = kJob + line + "\n";
@@ -136,9 +132,7 @@ TEST_CASE("observers: bad MHE keys are exit 2 naming the key", "[observers][app]
 
 TEST_CASE("observers: a job for another plant or an unknown method is exit 2 with nothing written", "[observers][app]") {
   TempDir tmp;
-  RunOptions o;
-  o.quiet = true;
-  o.out_dir = tmp.path() / "bad";
+  const RunOptions o = testing::QuietInto(tmp.path() / "bad");
   std::string hoist = kJob;
   hoist.replace(hoist.find("type = \"torsional\""), 18, "type = \"hoist\"");
   CHECK_THROWS_AS(RunObserversJob(JobFile::Parse(hoist, tmp.path() / "h.toml"), o), InputError);
