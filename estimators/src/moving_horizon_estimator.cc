@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -154,7 +155,8 @@ struct MovingHorizonEstimator::Impl {
     // Joseph's form keeps P symmetric positive definite up to round-off; symmetrise that away.
     const Eigen::LLT<Eigen::MatrixXd> llt(0.5 * (eps_first + eps_first.transpose()));
     if (llt.info() != Eigen::Success) {
-      throw InputError("moving-horizon estimator: the arrival-cost covariance is no longer positive definite");
+      Diverge("the arrival-cost covariance is no longer positive definite");
+      return;
     }
     root = llt.matrixL();
     low = (0.0 - prior(ns)) / root(0, 0);
@@ -177,6 +179,15 @@ struct MovingHorizonEstimator::Impl {
   }
 
   void Solve();
+
+  // From now on the estimate is NaN (what a diverged estimator reports, e.g. to the observers job).
+  void Diverge(const std::string& why) {
+    diverged = true;
+    now.setConstant(std::numeric_limits<double>::quiet_NaN());
+    solve = {false, 0, std::numeric_limits<double>::quiet_NaN(), "diverged: " + why};
+    ++unconverged;
+  }
+  bool diverged = false;
 };
 
 void MovingHorizonEstimator::Impl::Solve() {
@@ -207,7 +218,14 @@ void MovingHorizonEstimator::Impl::Solve() {
   for (int i = 0; i < n; ++i) warm(i) = params[i].initial;
   Residuals(warm.data(), r.data());
   lso.optimality_tolerance = std::min(1e300, 2.0 * options.gradient_tolerance / r.squaredNorm());
-  const solvers::LeastSquaresResult result = solvers::SolveLeastSquares(problem, lso);
+  solvers::LeastSquaresResult result;
+  try {
+    result = solvers::SolveLeastSquares(problem, lso);
+  } catch (const InputError& e) {  // the warm start cannot be simulated: the estimate has diverged
+    problem.blocks[0].model = nullptr;
+    Diverge(e.what());
+    return;
+  }
   problem.blocks[0].model = nullptr;
   const std::vector<double>& x = result.parameters[0];
   StartFrom(x.data(), start);
@@ -271,7 +289,9 @@ void MovingHorizonEstimator::Step(double dt, double tm, double rop, double phi, 
   CheckFinite(omega, "the top-drive speed");
   CheckFinite(wob, "the weight on bit");
   Impl& m = *impl_;
+  if (m.diverged) return;
   if (static_cast<int>(m.window.size()) == m.options.window) m.Slide();
+  if (m.diverged) return;
   m.window.push_back({dt, tm, rop, phi, omega, wob, m.kalman.Substeps(dt)});
   m.impulses.resize(m.impulses.size() + m.lumps, 0.0);
   m.Solve();

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include <Eigen/Dense>
 
@@ -194,6 +195,19 @@ TEST_CASE("MHE with the filtered arrival cost is the Kalman filter on a linear m
   // against a whitened QR solve over the window), each recursively over 1000 samples; the estimate
   // errors are ~1e-3 of the states' size, so a different method would differ by far more than 1e-6.
   CHECK(worst < 1e-6);
+}
+
+TEST_CASE("MHE: a window whose cost overflows is a divergence, reported as NaN, not an exception", "[estimators][mhe]") {
+  const ObserverModel m = FieldString(1);
+  MovingHorizonEstimator mhe(m, Bit(), JointEstimatorNoise{}, Eigen::VectorXd::Zero(m.num_states()), 0.0, 1e4);
+  mhe.Step(1e-3, 1e4, 0.01, 0.0, 5.0, 1.0);
+  REQUIRE(std::isfinite(mhe.bit_speed()));
+  // φr = 1e300 rad is finite, but its residual squared (1e606 over 1e-6 rad²) is not.
+  CHECK_NOTHROW(mhe.Step(1e-3, 1e4, 0.01, 1e300, 5.0, 1.0));
+  CHECK(std::isnan(mhe.bit_speed()));
+  CHECK(mhe.last_solve().message.find("diverged") != std::string::npos);
+  mhe.Step(1e-3, 1e4, 0.01, 0.0, 5.0, 1.0);  // and it stays diverged
+  CHECK(std::isnan(mhe.rock_stiffness()));
 }
 
 TEST_CASE("MHE: bad parameters and inputs are InputErrors that name them", "[estimators][mhe]") {

@@ -68,7 +68,9 @@
 // shifted and the newest one 0); until the window is full it only grows and the prior stays the
 // initial one. A solve that does not converge within max_iterations still gives its best point
 // (the engine never returns a point worse than its start): last_solve() says how it ended, and
-// unconverged_solves() counts them.
+// unconverged_solves() counts them. A window that cannot be evaluated at its warm start (a state
+// that is no longer finite) or an arrival covariance that is no longer positive definite means the
+// estimate has diverged: state() is NaN from then on, and last_solve() says why.
 //
 // Cost: ⌈(ns + 1 + N·(n + 1))/4⌉ Jet passes over the window per Jacobian, and a dense QR of that
 // many variables per LM iteration: O(N²·ns²) a sample, against the EKF's O(ns³). Meant for the
