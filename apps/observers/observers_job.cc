@@ -407,6 +407,14 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
                       r.run ? (r.step_ns * r.substeps < 1e9 * sample_time ? "yes" : "no") : "-",
                       FormatNumber(r.synthesis_s, 3), status});
     }
+    // The MHE's cost as a ratio to the EKF's, both measured in this run on this machine (DESIGN.md
+    // §7: speed is reported against a baseline of the same run).
+    const auto ekf = std::find_if(methods.begin(), methods.end(), [](const auto& j) { return j["method"] == "joint_ekf"; });
+    for (nlohmann::json& j : methods) {
+      if (j["method"] == "mhe" && j.contains("step_ns") && ekf != methods.end() && ekf->contains("step_ns")) {
+        j["step_cost_to_joint_ekf"] = j["step_ns"].get<double>() / (*ekf)["step_ns"].get<double>();
+      }
+    }
     const std::string base = "bit_speed_" + std::to_string(c.sections) + "_sections";
     const PlotFiles speed_plot = dir.Plot(speeds, base);
     WriteCsv(dir.PathFor("estimates_" + std::to_string(c.sections) + "_sections.csv"), est_columns);

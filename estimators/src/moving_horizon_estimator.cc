@@ -1,5 +1,6 @@
 #include "derrick/estimators/moving_horizon_estimator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
 #include <limits>
@@ -58,8 +59,8 @@ struct MovingHorizonEstimator::Impl {
   Eigen::MatrixXd p;            // P_s
   // The window's start is solved for as its whitened deviation from the prior, δ = L⁻¹·(z_s − z̄_s)
   // in the order [ε, x] with P_s = L·Lᵀ in that order (`root`, lower triangular): the arrival cost
-  // is then ‖δ‖², and the Jacobian stays well conditioned however correlated P is (its angles are
-  // known to 1e-4 rad and move together). ε first makes it depend on δ0 alone, ε = ε̄ + L00·δ0, so
+  // is then ‖δ‖², and the Jacobian stays well conditioned however correlated P is (the lumps'
+  // angles move together, and the measurements pin them far tighter than the prior). ε first makes it depend on δ0 alone, ε = ε̄ + L00·δ0, so
   // its bounds stay bounds on one variable: `low` ≤ δ0 ≤ `high`.
   Eigen::MatrixXd root;
   double low = 0.0, high = 0.0;

@@ -115,6 +115,8 @@ TEST_CASE("observers: the MHE runs beside the joint EKF with finite ISEs, a cost
     CHECK(mhe["real_time"].is_boolean());
     CHECK(mhe["real_time"] == (mhe["sample_ns"].get<double>() < 1e9 * c["sample_time_s"].get<double>()));
     CHECK(mhe["unconverged_solves"].is_number_integer());
+    CHECK(mhe["step_cost_to_joint_ekf"].get<double>() ==
+          Approx(mhe["step_ns"].get<double>() / c["methods"][0]["step_ns"].get<double>()));
   }
 }
 
