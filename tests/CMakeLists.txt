@@ -26,3 +26,7 @@ file(GLOB_RECURSE DERRICK_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 foreach(f ${DERRICK_TEST_CMAKE})
   include(${f})
 endforeach()
+
+# Every test case must be runnable by its ctest name (tests/support/check_test_names.cmake).
+add_test(NAME test_names_runnable_by_ctest
+         COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:derrick_tests> -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_test_names.cmake)
