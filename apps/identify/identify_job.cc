@@ -13,6 +13,7 @@
 #include "derrick/identification/initial_state.h"
 #include "derrick/identification/narx_fit.h"
 #include "derrick/identification/narx_order_selection.h"
+#include "derrick/identification/state_space_uncertainty.h"
 #include "derrick/identification/nonlinear_state_space_fit.h"
 #include "derrick/identification/nonlinear_fit.h"
 #include "derrick/identification/oe_fit.h"
@@ -185,7 +186,12 @@ struct FitOutcome {
   /// The linearised parameter uncertainty at the optimum (null where none was formed).
   nlohmann::json uncertainty;
   /// An OE model's frequency response with the standard deviations of magnitude and phase.
-  std::optional<id::FrequencyResponseBounds> bode;
+  /// Per input–output pair, when it has one. Without bounds: a nonlinear or unstable model.
+  struct Bode {
+    int input = 0, output = 0;
+    id::FrequencyResponseBounds bounds;
+  };
+  std::vector<Bode> bodes;
 };
 
 nlohmann::json UncertaintyJson(const id::ParameterUncertainty& u) {
@@ -309,7 +315,7 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, co
     const id::ParameterUncertainty u = id::OeParameterUncertainty(r.model, est, r.initial_states, s.init_samples,
                                                                   spec.offset.value_or(s.offset));
     out.uncertainty = UncertaintyJson(u);
-    if (!u.names.empty() && r.stable) out.bode = id::OeFrequencyResponse(r.model, u);
+    if (!u.names.empty() && r.stable) out.bodes.push_back({0, 0, id::OeFrequencyResponse(r.model, u)});
     for (const id::OeFitStart& st : r.starts) {
       out.starts.push_back({{"start", st.name},
                             {"status", id::ToString(st.status)},
@@ -325,6 +331,15 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, co
       const id::NonlinearStateSpaceFit r = id::FitNonlinearStateSpace(ss, records, o);
       TakeOutcome(r, out);
       out.uncertainty = UncertaintyJson(r.uncertainty);
+      // A linear, stable model has a frequency response per input-output pair, with its bounds.
+      const bool linear = r.model.state_terms.empty() && r.model.output_terms.empty();
+      if (linear && !r.uncertainty.names.empty() && id::SpectralRadiusOfA(r.model, r.model.theta.data()) < 1.0) {
+        for (int j = 0; j < r.model.outputs; ++j) {
+          for (int i = 0; i < r.model.inputs; ++i) {
+            out.bodes.push_back({i, j, id::StateSpaceFrequencyResponse(r.model, r.uncertainty, i, j)});
+          }
+        }
+      }
       out.starts.push_back({{"start", "ARX realised in state space"}, {"status", "-"}, {"initial_cost", r.start_cost},
                             {"final_cost", r.start_cost}});
       out.starts.push_back({{"start", "linear stage"}, {"status", id::ToString(r.linear_status)}, {"initial_cost", r.start_cost},
@@ -379,7 +394,7 @@ std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const s
     ph_hi[k] = b.phase_deg[k] + 1.96 * b.phase_sigma_deg[k];
   }
   PlotSpec ps;
-  ps.title = "Model " + label + " (" + structure + "): frequency response with its 95 % bounds (linearised)";
+  ps.title = "Model " + label + " (" + structure + "): response, 95 % bounds (linearised)";
   ps.x_label = "frequency [Hz]";
   const std::string gain_unit = "(" + (output_unit.empty() ? std::string("1") : output_unit) + ")/(" +
                                 (input_unit.empty() ? std::string("1") : input_unit) + ")";
@@ -387,17 +402,35 @@ std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const s
   ps.lower_label = "phase [deg]";
   ps.log_x = true;
   ps.log_y = true;
+  // A pole on or next to the unit circle (a near-Nyquist mode of an over-fitted state space) spikes
+  // by many decades and would flatten the rest: the axis is cut at 1000 times the median magnitude.
+  {
+    std::vector<double> sorted = b.magnitude;
+    std::sort(sorted.begin(), sorted.end());
+    const double median = sorted[sorted.size() / 2], low = sorted.front(), high = sorted.back();
+    if (low > 0.0 && high > 1e6 * low) {
+      ps.y_range = std::make_pair(low / 3.0, 1e3 * median);
+      ps.title += "; peak " + FormatNumber(high, 2) + " at " +
+                  FormatNumber(b.frequency_hz[std::max_element(b.magnitude.begin(), b.magnitude.end()) - b.magnitude.begin()], 3) +
+                  " Hz off the axis";
+    }
+  }
   ps.series.push_back({"|G|", b.frequency_hz, b.magnitude});
-  PlotSeries lo{"95 % bounds", b.frequency_hz, mag_lo}, hi{"", b.frequency_hz, mag_hi};
-  lo.dashed = hi.dashed = true;
-  ps.series.push_back(lo);
-  ps.series.push_back(hi);
-  PlotSeries phase{"phase", b.frequency_hz, b.phase_deg}, plo{"95 % bounds", b.frequency_hz, ph_lo}, phi{"", b.frequency_hz, ph_hi};
-  phase.axis = plo.axis = phi.axis = PlotAxis::kLower;
-  plo.dashed = phi.dashed = true;
+  // Each band's two edges as one series (a NaN breaks the line between them): one colour, one entry.
+  const auto band = [&](const std::string& name, const std::vector<double>& lo, const std::vector<double>& hi) {
+    PlotSeries s{name, b.frequency_hz, lo};
+    s.x.push_back(NAN), s.y.push_back(NAN);
+    s.x.insert(s.x.end(), b.frequency_hz.begin(), b.frequency_hz.end());
+    s.y.insert(s.y.end(), hi.begin(), hi.end());
+    s.dashed = true;
+    return s;
+  };
+  ps.series.push_back(band("95 % bounds", mag_lo, mag_hi));
+  PlotSeries phase{"phase", b.frequency_hz, b.phase_deg};
+  PlotSeries phase_band = band("95 % bounds", ph_lo, ph_hi);
+  phase.axis = phase_band.axis = PlotAxis::kLower;
   ps.series.push_back(phase);
-  ps.series.push_back(plo);
-  ps.series.push_back(phi);
+  ps.series.push_back(phase_band);
   WriteCsv(dir.PathFor("bode_" + label + ".csv"), {{"frequency", "Hz", b.frequency_hz},
                                                    {"magnitude", gain_unit, b.magnitude},
                                                    {"magnitude_sigma", gain_unit, b.magnitude_sigma},
@@ -689,8 +722,6 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
     return *std::find_if(experiments.begin(), experiments.end(),
                          [&](const ExperimentSpec& e) { return e.group == group && e.role == "estimation"; });
   };
-  auto input_unit_of = [&](const std::string& group) { const ExperimentSpec& s = source_of(group); return s.data.Find(s.input).unit; };
-  auto output_unit_of = [&](const std::string& group) { const ExperimentSpec& s = source_of(group); return s.data.Find(s.output).unit; };
   for (size_t g = 0; g < groups.size(); ++g) {
     // Compare plots and residual tests on the group's first validation experiment (else its first).
     const ExperimentSpec* plot_exp = nullptr;
@@ -730,9 +761,18 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
           plots.push_back(dir.Plot(*ps, "term_selection_" + label));
         }
       }
-      if (fit.bode) {
-        for (PlotFiles& f : BodeFigures(*fit.bode, label, Describe(spec), input_unit_of(groups[g]), output_unit_of(groups[g]), dir)) {
-          plots.push_back(std::move(f));
+      {
+        const ExperimentSpec& source = source_of(groups[g]);
+        const bool pairs = fit.bodes.size() > 1;
+        for (const FitOutcome::Bode& b : fit.bodes) {
+          // One pair keeps the model's name; several are named by their channels.
+          const std::string& in = source.inputs[b.input];
+          const std::string& outc = source.outputs[b.output];
+          const std::string pair = pairs ? "_" + outc + "_from_" + in : "";
+          for (PlotFiles& f : BodeFigures(b.bounds, label + pair, Describe(spec) + (pairs ? ", " + in + " -> " + outc : ""),
+                                          source.data.Find(in).unit, source.data.Find(outc).unit, dir)) {
+            plots.push_back(std::move(f));
+          }
         }
       }
       if (!fit.uncertainty.is_null()) r["uncertainty"] = fit.uncertainty;

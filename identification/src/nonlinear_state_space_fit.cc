@@ -197,7 +197,9 @@ double CostOf(const NonlinearStateSpaceModel& m, const std::vector<MimoRecord>& 
   return std::isfinite(cost) ? cost : INFINITY;
 }
 
-std::vector<std::string> ParameterNames(const NonlinearStateSpaceModel& m) {
+}  // namespace
+
+std::vector<std::string> StateSpaceParameterNames(const NonlinearStateSpaceModel& m) {
   std::vector<std::string> names(m.num_parameters());
   auto block = [&](const std::string& name, int offset, int rows, int cols) {
     for (int i = 0; i < rows; ++i) {
@@ -214,8 +216,6 @@ std::vector<std::string> ParameterNames(const NonlinearStateSpaceModel& m) {
   block("F", m.offset_f(), m.outputs, static_cast<int>(m.output_terms.size()));
   return names;
 }
-
-}  // namespace
 
 NonlinearStateSpaceFit FitNonlinearStateSpace(const NonlinearStateSpaceSpec& spec, const std::vector<MimoRecord>& records,
                                               const NonlinearFitOptions& options) {
@@ -249,7 +249,10 @@ NonlinearStateSpaceFit FitNonlinearStateSpace(const NonlinearStateSpaceSpec& spe
     linear_index.push_back(k);
     linear_scales.push_back(std::max(std::abs(m.theta[k]), 0.1));
   }
-  const Stage linear = RunStage(m, linear_index, linear_scales, records, states, options);
+  std::vector<std::unique_ptr<Residual>> blocks;
+  const bool nonlinear = m.num_parameters() > m.offset_e();
+  // A linear model's last stage is this one: keep its residual blocks for the covariance.
+  const Stage linear = RunStage(m, linear_index, linear_scales, records, states, options, nonlinear ? nullptr : &blocks);
   fit.linear_status = linear.result.status;
   fit.linear_iterations = linear.result.iterations;
   fit.linear = m;
@@ -261,8 +264,6 @@ NonlinearStateSpaceFit FitNonlinearStateSpace(const NonlinearStateSpaceSpec& spe
     all_index.push_back(k);
     all_scales.push_back(k < m.offset_e() ? std::max(std::abs(m.theta[k]), 0.1) : 0.1);
   }
-  std::vector<std::unique_ptr<Residual>> blocks;
-  const bool nonlinear = m.num_parameters() > m.offset_e();
   const Stage last = nonlinear ? RunStage(m, all_index, all_scales, records, states, options, &blocks) : linear;
   static_cast<solvers::SolverOutcome&>(fit) = last.result;
   fit.final_cost = CostOf(m, records, states, options.init_samples, with_states);
@@ -276,12 +277,13 @@ NonlinearStateSpaceFit FitNonlinearStateSpace(const NonlinearStateSpaceSpec& spe
     }
     fit.fit_percent.push_back(per);
   }
-  if (nonlinear && fit.status != solvers::SolverStatus::kFailed) {
+  const std::vector<int>& fitted = nonlinear ? all_index : linear_index;  // what the last stage fitted
+  if (fit.status != solvers::SolverStatus::kFailed) {
     // Over what the last stage fitted: the free entries of θ, then the states.
-    const std::vector<std::string> all_names = ParameterNames(m);
+    const std::vector<std::string> all_names = StateSpaceParameterNames(m);
     std::vector<std::string> names;
     std::vector<double> z;
-    for (int k : all_index) names.push_back(all_names[k]), z.push_back(m.theta[k]);
+    for (int k : fitted) names.push_back(all_names[k]), z.push_back(m.theta[k]);
     for (size_t e = 0; e < records.size() && with_states; ++e) {
       for (int i = 0; i < m.states; ++i) names.push_back("state " + std::to_string(e) + "." + std::to_string(i));
     }

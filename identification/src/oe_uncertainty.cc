@@ -1,5 +1,7 @@
 #include "derrick/identification/oe_uncertainty.h"
 
+#include "delta_method_response.h"
+
 #include <cmath>
 #include <complex>
 #include <memory>
@@ -72,51 +74,25 @@ FrequencyResponseBounds OeFrequencyResponse(const OeModel& model, const Paramete
   const OeOrders& o = model.orders;
   const int p = o.nb + o.nf;
   if (static_cast<int>(u.covariance.size()) < p) throw InputError("OE frequency response: no covariance for b and f");
-  FrequencyResponseBounds r;
-  const double nyquist = 0.5 / model.sample_time;
-  double previous_phase = 0.0, unwrap = 0.0;
-  for (int k = 0; k < points; ++k) {
-    const double f = nyquist * std::pow(10.0, -3.0 + 3.0 * k / (points - 1));
-    const double w = 2.0 * M_PI * f * model.sample_time;
-    const std::complex<double> q = std::exp(std::complex<double>(0.0, -w));  // q^-1 on the unit circle
-    // B(q) = Σ b_j q^{−(j)} (b1 at q^0), F(q) = 1 + Σ f_i q^{−i}; G = q^{−nk}·B/F.
-    std::complex<double> b(0.0), fq(1.0), qj(1.0);
-    std::vector<std::complex<double>> db(o.nb), df(o.nf);
-    for (int j = 0; j < o.nb; ++j, qj *= q) b += model.b[j] * qj, db[j] = qj;
-    qj = q;
-    for (int i = 0; i < o.nf; ++i, qj *= q) fq += model.f[i] * qj, df[i] = qj;
-    const std::complex<double> delay = std::pow(q, o.nk);
-    const std::complex<double> g = delay * b / fq;
-    // ∂G/∂b_j = delay·q^{−j}/F, ∂G/∂f_i = −G·q^{−i}/F.
-    std::vector<std::complex<double>> dg(p);
-    for (int j = 0; j < o.nb; ++j) dg[j] = delay * db[j] / fq;
-    for (int i = 0; i < o.nf; ++i) dg[o.nb + i] = -g * df[i] / fq;
-    // |G| and arg G: ∂|G| = Re(conj(G)·∂G)/|G|, ∂arg G = Im(conj(G)·∂G)/|G|².
-    const double mag = std::abs(g);
-    std::vector<double> gm(p), gp(p);
-    for (int i = 0; i < p; ++i) {
-      const std::complex<double> c = std::conj(g) * dg[i];
-      gm[i] = c.real() / mag;
-      gp[i] = c.imag() / (mag * mag);
-    }
-    double vm = 0.0, vp = 0.0;
-    for (int i = 0; i < p; ++i) {
-      for (int j = 0; j < p; ++j) vm += gm[i] * u.covariance[i][j] * gm[j], vp += gp[i] * u.covariance[i][j] * gp[j];
-    }
-    double phase = std::arg(g) * 180.0 / M_PI;
-    if (k > 0) {
-      while (phase + unwrap - previous_phase > 180.0) unwrap -= 360.0;
-      while (phase + unwrap - previous_phase < -180.0) unwrap += 360.0;
-    }
-    phase += unwrap;
-    previous_phase = phase;
-    r.frequency_hz.push_back(f);
-    r.magnitude.push_back(mag);
-    r.magnitude_sigma.push_back(std::sqrt(std::max(vm, 0.0)));
-    r.phase_deg.push_back(phase);
-    r.phase_sigma_deg.push_back(std::sqrt(std::max(vp, 0.0)) * 180.0 / M_PI);
-  }
-  return r;
+  // θ = [b…, f…], the covariance's leading rows and columns.
+  std::vector<std::vector<double>> sigma(p, std::vector<double>(p));
+  for (int i = 0; i < p; ++i) std::copy(u.covariance[i].begin(), u.covariance[i].begin() + p, sigma[i].begin());
+  return internal::DeltaMethodResponse(
+      model.sample_time, points, sigma,
+      [&](double w, std::complex<double>& g, std::vector<std::complex<double>>& dg) {
+        const std::complex<double> q = std::exp(std::complex<double>(0.0, -w));  // q^-1 on the unit circle
+        // B(q) = Σ b_j q^{−(j)} (b1 at q^0), F(q) = 1 + Σ f_i q^{−i}; G = q^{−nk}·B/F.
+        std::complex<double> b(0.0), fq(1.0), qj(1.0);
+        std::vector<std::complex<double>> db(o.nb), df(o.nf);
+        for (int j = 0; j < o.nb; ++j, qj *= q) b += model.b[j] * qj, db[j] = qj;
+        qj = q;
+        for (int i = 0; i < o.nf; ++i, qj *= q) fq += model.f[i] * qj, df[i] = qj;
+        const std::complex<double> delay = std::pow(q, o.nk);
+        g = delay * b / fq;
+        // ∂G/∂b_j = delay·q^{−j}/F, ∂G/∂f_i = −G·q^{−i}/F.
+        for (int j = 0; j < o.nb; ++j) dg[j] = delay * db[j] / fq;
+        for (int i = 0; i < o.nf; ++i) dg[o.nb + i] = -g * df[i] / fq;
+      });
 }
 
 }  // namespace derrick::identification

@@ -56,4 +56,8 @@ NonlinearStateSpaceFit FitNonlinearStateSpace(const NonlinearStateSpaceSpec& spe
 /// the other models). Throws InputError when window < states or the record is shorter.
 std::vector<double> EstimateInitialState(const NonlinearStateSpaceModel& model, const MimoRecord& record, int window);
 
+/// The name of every entry of θ, as the fit's uncertainty names them: "A[i,j]", "B[i,j]", "C[i,j]",
+/// "D[i,j]", "a[i,0]" (state bias), "c[i,0]" (output bias), "E[i,k]", "F[i,k]".
+std::vector<std::string> StateSpaceParameterNames(const NonlinearStateSpaceModel& model);
+
 }  // namespace derrick::identification
