@@ -8,7 +8,8 @@ file(GLOB DERRICK_APP_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/tune/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/identify/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/observers/*.cc
-  ${CMAKE_CURRENT_SOURCE_DIR}/rop/*.cc)
+  ${CMAKE_CURRENT_SOURCE_DIR}/rop/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/cluster/*.cc)
 add_library(derrick_app STATIC ${DERRICK_APP_SOURCES})
 target_include_directories(derrick_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(derrick_app PUBLIC derrick_core derrick_solvers derrick_identification derrick_estimators derrick_app_support nlohmann_json::nlohmann_json)
@@ -18,6 +19,12 @@ target_compile_definitions(derrick_app PRIVATE TOML_HEADER_ONLY=0)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/job/job_table.cc ${CMAKE_CURRENT_SOURCE_DIR}/job/toml_implementation.cc
                             PROPERTIES INCLUDE_DIRECTORIES ${DERRICK_TOMLPP_PATCHED})
 target_compile_options(derrick_app PRIVATE -Wall -Wextra)
+# MPI (optional, found at the top level): sweeps share their cases across the ranks of an
+# mpirun/srun launch (apps/cluster); without it derrick runs as one rank everywhere.
+if(MPI_CXX_FOUND)
+  target_link_libraries(derrick_app PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(derrick_app PRIVATE DERRICK_HAVE_MPI=1)
+endif()
 
 # `derrick demo` runs examples/tune_vertical_cpid.toml (the main job: tuning), embedded at build time so that the demo
 # needs no file on disk and stays identical to the example.

@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cluster/cluster.h"
 #include "job/run_options.h"
 #include "derrick/check.h"
 #include "derrick/input_error.h"
@@ -161,8 +162,14 @@ int Main(int argc, char** argv) {
       return RunTuneJob(job, options);
     }
     // A job with [sweep] runs as many cases of its subcommand (job/sweep.h).
-    auto dispatch = [&](const char* name, const JobRunner& run, const JobFile& job) {
-      return HasSweep(job) ? RunSweep(job, name, run, options) : run(job, options, nullptr);
+    auto dispatch = [&](const char* name, const JobRunner& run, const JobFile& job) -> int {
+      if (HasSweep(job)) return RunSweep(job, name, run, options);
+      // Under mpirun a job without [sweep] has nothing to share: rank 0 runs it, the others wait.
+      if (cluster::Size() > 1 && cluster::Rank() != 0) return kExitOk;
+      if (cluster::Size() > 1 && !options.quiet) {
+        std::cerr << "derrick: " << cluster::Size() << " MPI ranks, but only a [sweep] is shared out: rank 0 runs this job\n";
+      }
+      return run(job, options, nullptr);
     };
     if (simulate->parsed()) return dispatch("simulate", RunSimulateJob, LoadJob(job_path, options));
     if (tune->parsed()) return dispatch("tune", RunTuneJob, LoadJob(job_path, options));
@@ -195,6 +202,7 @@ int Main(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   derrick::app::InstallInterruptCleanup();  // first: every later thread inherits its signal mask
+  const derrick::cluster::Session cluster(argc, argv);  // MPI, when started by mpirun or srun
   derrick::solvers::QuietSolverLogging(argv[0]);
   return derrick::app::Main(argc, argv);
 }

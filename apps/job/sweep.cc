@@ -10,7 +10,12 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <chrono>
+#include <functional>
+#include <optional>
 #include <thread>
+
+#include "cluster/cluster.h"
 #include <vector>
 
 #include "derrick/input_error.h"
@@ -126,6 +131,64 @@ std::optional<double> NumberOf(const std::string& toml_text) {
 
 }  // namespace
 
+namespace {
+
+// A case's outcome as one message from the rank that ran it to rank 0. JSON numbers round-trip
+// exactly (nlohmann writes the shortest text that reads back to the same double), so a sweep's
+// numbers do not depend on which rank ran which case.
+std::string EncodeCase(size_t i, const SweepCase& c) {
+  return json{{"case", i}, {"exit_code", c.exit_code}, {"error", c.error}, {"collected", c.collected}, {"units", c.units}}
+      .dump();
+}
+
+void DecodeCase(const std::string& text, std::vector<SweepCase>& cases) {
+  const json j = json::parse(text);
+  SweepCase& c = cases.at(j.at("case").get<size_t>());
+  c.exit_code = j.at("exit_code").get<int>();
+  c.error = j.at("error").get<std::string>();
+  c.collected = j.at("collected");
+  c.units = j.at("units").get<std::map<std::string, std::string>>();
+}
+
+// The messages of a distributed sweep: a rank asks with its last outcome (empty at first), rank 0
+// answers with a case index or tells it to stop.
+constexpr int kTagReady = 1, kTagCase = 2, kTagStop = 3;
+
+// Rank 0's main thread: answers the other ranks until each has been told to stop. `take` hands
+// out the next case (shared with rank 0's own case threads), or nothing when none is left. It
+// polls every millisecond instead of blocking: a blocking receive spins a core in OpenMPI, which
+// rank 0's own case threads need (a case lasts seconds; a millisecond of latency is nothing).
+void DispatchSweepCases(int ranks, const std::function<std::optional<size_t>()>& take,
+                        const std::function<void(const std::string&)>& on_outcome) {
+  for (int stopped = 0; stopped < ranks - 1;) {
+    const std::optional<cluster::Message> m = cluster::TryReceive();
+    if (!m) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      continue;
+    }
+    if (m->tag != kTagReady) cluster::Abort(kExitJobFailed);  // a protocol error: nothing sane to write
+    if (!m->text.empty()) on_outcome(m->text);
+    if (const std::optional<size_t> i = take()) {
+      cluster::Send(m->source, kTagCase, std::to_string(*i));
+    } else {
+      cluster::Send(m->source, kTagStop, "");
+      ++stopped;
+    }
+  }
+}
+
+void ServeSweepCases(const std::function<std::string(size_t)>& run) {
+  std::string outcome;
+  for (;;) {
+    cluster::Send(0, kTagReady, outcome);
+    const cluster::Message m = cluster::Receive();
+    if (m.tag == kTagStop) return;
+    outcome = run(static_cast<size_t>(std::stoull(m.text)));
+  }
+}
+
+}  // namespace
+
 bool HasSweep(const JobFile& job) { return job.root().Has("sweep"); }
 
 int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& run, const RunOptions& options,
@@ -194,13 +257,14 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
   ProgressPrinter progress("sweep " + name, ProgressOptions{options.quiet});
   std::atomic<size_t> next{0}, done{0};
   std::mutex progress_mutex;
-  auto worker = [&] {
-    for (size_t i = next++; i < cases.size(); i = next++) {
+  // One case, start to end: run into its scratch folder, keep the collected numbers, remove it.
+  // `inner_threads`: the case's own threads (1 when cases run side by side on a rank's threads).
+  auto run_case = [&](size_t i, int inner_threads) {
       SweepCase& c = cases[i];
       RunOptions o;
       o.quiet = true;
       o.plots = PlotFormats::kNone;
-      o.threads = 1;
+      o.threads = inner_threads;
       o.max_memory_bytes = options.max_memory_bytes;
       o.max_steps = options.max_steps;
       o.out_dir = scratch / ("case_" + std::to_string(i));
@@ -225,15 +289,58 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
       }
       std::error_code ec;
       fs::remove_all(o.out_dir, ec);
-      std::lock_guard lock(progress_mutex);
-      progress.Fraction(static_cast<long>(++done), static_cast<long>(cases.size()), "cases");
-    }
   };
-  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(cases.size())));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (std::thread& t : pool) t.join();
+  const auto count_done = [&] {
+    std::lock_guard lock(progress_mutex);
+    progress.Fraction(static_cast<long>(++done), static_cast<long>(cases.size()), "cases");
+  };
+  const int ranks = cluster::Size();
+  int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(cases.size())));
+  if (ranks > 1) {
+    // Across the ranks of an MPI launch (issue 19): rank 0 hands out one case at a time to whichever
+    // rank asks (dynamic load balancing: cases differ in cost), and runs cases itself on its
+    // --threads threads from the same queue; it collects each case's outcome and alone writes the
+    // output folder below. The other ranks run one case at a time with --threads threads inside
+    // it (threads within a rank, ranks across nodes) and write nothing.
+    if (cluster::Rank() != 0) {
+      ServeSweepCases([&](size_t i) {
+        run_case(i, options.threads);
+        return EncodeCase(i, cases[i]);
+      });
+      return kExitOk;
+    }
+    std::mutex outcome_mutex;  // rank 0's case threads and its dispatcher both complete cases
+    const auto take = [&]() -> std::optional<size_t> {
+      const size_t i = next++;
+      return i < cases.size() ? std::optional<size_t>(i) : std::nullopt;
+    };
+    std::vector<std::thread> local;
+    for (int t = 0; t < options.threads; ++t) {
+      local.emplace_back([&] {
+        for (std::optional<size_t> i = take(); i; i = take()) {
+          run_case(*i, 1);
+          count_done();
+        }
+      });
+    }
+    DispatchSweepCases(ranks, take, [&](const std::string& outcome) {
+      std::lock_guard lock(outcome_mutex);
+      DecodeCase(outcome, cases);
+      count_done();
+    });
+    for (std::thread& t : local) t.join();
+  } else {
+    auto worker = [&] {
+      for (size_t i = next++; i < cases.size(); i = next++) {
+        run_case(i, 1);
+        count_done();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+    worker();
+    for (std::thread& t : pool) t.join();
+  }
   progress.Finish(std::to_string(cases.size()) + " cases");
 
   // Bad input in a case is bad input of the sweep: the first one, by case order.
@@ -352,13 +459,17 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
                       {"units", units},
                       {"cases", cases_json},
                       {"threads", threads},
+                      {"ranks", ranks},
                       {"sweep_csv", "sweep.csv"}};
   summary["plots"] = dir.plot_files();
   ReportBuilder report;
   report.Heading(1, std::string(subcommand) + " sweep: " + name);
   report.Paragraph(std::to_string(cases.size()) + " cases (" + (grid ? "every combination" : "the i-th values together") +
-                   ") of `derrick " + std::string(subcommand) + "`, " + std::to_string(threads) +
-                   " at a time. Swept values are as the job reads them (in its own units); '-' is a number the case's "
+                   ") of `derrick " + std::string(subcommand) + "`, " +
+                   (ranks > 1 ? "shared out over " + std::to_string(ranks - 1) + " MPI ranks (rank 0 hands them out), " +
+                                    std::to_string(threads) + " threads each"
+                              : std::to_string(threads) + " at a time") +
+                   ". Swept values are as the job reads them (in its own units); '-' is a number the case's "
                    "summary does not have.");
   report.Table(headers, rows);
   for (const auto& [title, files] : figures) report.Image(title, files);

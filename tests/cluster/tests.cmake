@@ -1,0 +1,28 @@
+# Issue 19: a [sweep] shared out over the ranks of an mpirun launch gives the numbers of the run
+# without MPI (every collected number but the wall time, bit for bit), for 1, 2 and 3 ranks; a rank
+# killed in the middle leaves no output folder. Only where MPI was found and mpirun is installed.
+find_program(DERRICK_MPIRUN mpirun)
+if(MPI_CXX_FOUND AND DERRICK_MPIRUN)
+  # As root (a CI container) OpenMPI refuses to start without being told; --oversubscribe lets 3
+  # ranks run on 2 cores.
+  set(mpi_flags --oversubscribe)
+  execute_process(COMMAND id -u OUTPUT_VARIABLE uid OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(uid STREQUAL "0")
+    list(APPEND mpi_flags --allow-run-as-root)
+  endif()
+  string(REPLACE ";" " " mpi_flags_text "${mpi_flags}")
+  foreach(np 1 2 3)
+    add_test(NAME cluster.sweep_matches_without_mpi_np${np}
+             COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:derrick_cli> -DMPIRUN=${DERRICK_MPIRUN}
+                     "-DMPI_FLAGS=${mpi_flags_text}" -DNP=${np} -DJOB=${PROJECT_SOURCE_DIR}/examples/sweep_prototype_pi.toml
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cluster_work/np${np}
+                     -P ${CMAKE_CURRENT_LIST_DIR}/sweep_matches.cmake
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cluster.sweep_matches_without_mpi_np${np} PROPERTIES LABELS cluster TIMEOUT 120)
+  endforeach()
+  add_test(NAME cluster.rank_killed_writes_nothing
+           COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rank_killed.sh $<TARGET_FILE:derrick_cli> ${DERRICK_MPIRUN}
+                   "${mpi_flags_text}" ${CMAKE_CURRENT_BINARY_DIR}/cluster_work/killed
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cluster.rank_killed_writes_nothing PROPERTIES LABELS cluster TIMEOUT 180)
+endif()
