@@ -178,7 +178,8 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   std::vector<std::string> envelope;
   for (size_t i = 0; i < results.size(); ++i) {
     const CaseResult& r = results[i];
-    for (std::string& w : EnvelopeWarnings(r.log, spec.rig.params, r.label)) envelope.push_back(std::move(w));
+    const double stop_at = stops[i] ? stops[i]->trigger_time : std::numeric_limits<double>::infinity();
+    for (std::string& w : EnvelopeWarnings(r.log, spec.rig.params, r.label, stop_at)) envelope.push_back(std::move(w));
     if (stops[i]) {
       for (std::string& w : StopWarnings(*stops[i], r.label)) envelope.push_back(std::move(w));
     }

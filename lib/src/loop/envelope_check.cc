@@ -7,7 +7,8 @@
 
 namespace derrick::loop {
 
-std::vector<std::string> EnvelopeWarnings(const sim::SignalLog& log, const model::RigParams& rig, const std::string& label) {
+std::vector<std::string> EnvelopeWarnings(const sim::SignalLog& log, const model::RigParams& rig, const std::string& label,
+                                          double commands_until) {
   std::vector<std::string> warnings;
   auto peak = [&](const std::string& name) {
     double m = 0;
@@ -37,11 +38,13 @@ std::vector<std::string> EnvelopeWarnings(const sim::SignalLog& log, const model
     if (log.Find(name) < 0) continue;
     const std::vector<double>& u = log.Column(name);
     const double at_limit = 0.999 * limit;  // a copy: clang 14 cannot capture a structured binding
-    const auto saturated = std::count_if(u.begin(), u.end(), [at_limit](double v) { return std::abs(v) >= at_limit; });
-    const double fraction = u.empty() ? 0.0 : static_cast<double>(saturated) / static_cast<double>(u.size());
+    size_t rows = 0, saturated = 0;
+    for (size_t k = 0; k < u.size() && log.time()[k] < commands_until; ++k, ++rows) saturated += std::abs(u[k]) >= at_limit;
+    const double fraction = rows == 0 ? 0.0 : static_cast<double>(saturated) / static_cast<double>(rows);
     if (fraction > 0.5) {
       warnings.push_back(label + ": " + name + " sat at its limit " + FormatNumber(limit, 4) + " N.m for " +
-                         FormatNumber(100.0 * fraction, 3) + " % of the run: the loop has lost control authority");
+                         FormatNumber(100.0 * fraction, 3) + " % of the run" + (std::isfinite(commands_until) ? " before the emergency stop" : "") +
+                             ": the loop has lost control authority");
     }
   }
   return warnings;

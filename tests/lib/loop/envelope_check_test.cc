@@ -38,5 +38,17 @@ TEST_CASE("EnvelopeWarnings names each way out of the rig's envelope, and nothin
   CHECK_THAT(w[3], Catch::Contains("top_drive_command sat at its limit") && Catch::Contains("90 % of the run"));
 }
 
+TEST_CASE("EnvelopeWarnings judges the commands before an emergency stop only", "[simulate][envelope][estop]") {
+  const model::RigParams rig = model::FieldRig();
+  // The command at its limit on rows 0-8 of 10 (t = 0 ... 0.8 s).
+  const sim::SignalLog log = Log(0.63, 0.2, -10.0, -1e5, 9);
+  // A stop at t = 0: no row before it, nothing to judge.
+  CHECK(EnvelopeWarnings(log, rig, "stop", 0.0).empty());
+  // A stop at 0.45 s: rows 0-4, all at the limit, and the warning says so.
+  const std::vector<std::string> w = EnvelopeWarnings(log, rig, "stop", 0.45);
+  REQUIRE(w.size() == 1);
+  CHECK_THAT(w[0], Catch::Contains("100 % of the run before the emergency stop"));
+}
+
 }  // namespace
 }  // namespace derrick::loop

@@ -6,6 +6,7 @@
 // and no word. Such a run still completes (it is what the job asked for), but says so: a warning
 // on stderr, in summary.json ("envelope_warnings") and in report.md.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,10 @@ constexpr double kRunawayFactor = 2.0;
 /// What left the envelope in `log`, one sentence each, prefixed by `label` (the case): the hook or
 /// the top drive beyond its maximum speed, the hook above the top travel limit, a motor command at
 /// its torque limit for more than half of the run. Speeds count beyond kOverspeedFactor × maximum.
-std::vector<std::string> EnvelopeWarnings(const sim::SignalLog& log, const model::RigParams& rig, const std::string& label);
+/// `commands_until` (s): the commands are judged on the rows before it only: after an emergency
+/// stop (6.4) the drive's torque is zeroed or ramped whatever the loop commands, and a loop left
+/// winding up against it has not lost control of anything.
+std::vector<std::string> EnvelopeWarnings(const sim::SignalLog& log, const model::RigParams& rig, const std::string& label,
+                                          double commands_until = std::numeric_limits<double>::infinity());
 
 }  // namespace derrick::loop
