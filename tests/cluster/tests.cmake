@@ -11,6 +11,11 @@ if(MPI_CXX_FOUND AND DERRICK_MPIRUN)
     list(APPEND mpi_flags --allow-run-as-root)
   endif()
   string(REPLACE ";" " " mpi_flags_text "${mpi_flags}")
+  # OpenMPI leaks its own buffers and those of the plugins it unloads at MPI_Finalize (LeakSanitizer
+  # lists them from libmpi and from modules already unmapped, which no suppression can name): leak
+  # detection is off for the runs under mpirun only. The same sweep code runs with it on in the
+  # tests without MPI (tests/apps/job/sweep_test.cc).
+  set(mpi_env "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   foreach(np 1 2 3)
     add_test(NAME cluster.sweep_matches_without_mpi_np${np}
              COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:derrick_cli> -DMPIRUN=${DERRICK_MPIRUN}
@@ -18,11 +23,12 @@ if(MPI_CXX_FOUND AND DERRICK_MPIRUN)
                      -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cluster_work/np${np}
                      -P ${CMAKE_CURRENT_LIST_DIR}/sweep_matches.cmake
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-    set_tests_properties(cluster.sweep_matches_without_mpi_np${np} PROPERTIES LABELS cluster TIMEOUT 120)
+    set_tests_properties(cluster.sweep_matches_without_mpi_np${np} PROPERTIES LABELS cluster TIMEOUT 120
+                         ENVIRONMENT "${mpi_env}")
   endforeach()
   add_test(NAME cluster.rank_killed_writes_nothing
            COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rank_killed.sh $<TARGET_FILE:derrick_cli> ${DERRICK_MPIRUN}
                    "${mpi_flags_text}" ${CMAKE_CURRENT_BINARY_DIR}/cluster_work/killed
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cluster.rank_killed_writes_nothing PROPERTIES LABELS cluster TIMEOUT 180)
+  set_tests_properties(cluster.rank_killed_writes_nothing PROPERTIES LABELS cluster TIMEOUT 180 ENVIRONMENT "${mpi_env}")
 endif()
