@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <optional>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -153,6 +154,7 @@ int Main(int argc, char** argv) {
 
   try {
     if (demo->parsed()) {
+      if (cluster::Size() > 1 && cluster::Rank() != 0) return kExitOk;  // one demo, on rank 0
       const JobFile job = WithOverrides(JobFile::Parse(kDemoJobText, kDemoJobName), options);
       // The tune job's own headline follows: status, gains, the scenario's metrics before and after.
       if (!options.quiet) {
@@ -163,6 +165,20 @@ int Main(int argc, char** argv) {
     }
     // A job with [sweep] runs as many cases of its subcommand (job/sweep.h).
     auto dispatch = [&](const char* name, const JobRunner& run, const JobFile& job) -> int {
+      if (HasSweep(job) && cluster::Size() > 1) {
+        // A rank that fails while the others wait for its messages would leave them waiting for
+        // ever: any failure ends the whole launch, with its code (nothing is written: rank 0
+        // writes only at the end).
+        try {
+          return RunSweep(job, name, run, options);
+        } catch (const InputError& e) {
+          std::cerr << "derrick: error (rank " << cluster::Rank() << "): " << e.what() << "\n";
+          cluster::Abort(kExitBadInput);
+        } catch (const std::exception& e) {
+          std::cerr << "derrick: job failed (rank " << cluster::Rank() << "): " << e.what() << "\n";
+          cluster::Abort(kExitJobFailed);
+        }
+      }
       if (HasSweep(job)) return RunSweep(job, name, run, options);
       // Under mpirun a job without [sweep] has nothing to share: rank 0 runs it, the others wait.
       if (cluster::Size() > 1 && cluster::Rank() != 0) return kExitOk;
@@ -202,7 +218,13 @@ int Main(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   derrick::app::InstallInterruptCleanup();  // first: every later thread inherits its signal mask
-  const derrick::cluster::Session cluster(argc, argv);  // MPI, when started by mpirun or srun
+  std::optional<derrick::cluster::Session> cluster;  // MPI, when started by mpirun or srun
+  try {
+    cluster.emplace(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "derrick: cannot start MPI: " << e.what() << "\n";
+    return derrick::app::kExitJobFailed;
+  }
   derrick::solvers::QuietSolverLogging(argv[0]);
   return derrick::app::Main(argc, argv);
 }

@@ -41,6 +41,11 @@ void Bind(void* library, const char* name, F& f) {
 }
 
 MpiApi LoadMpi() {
+#ifndef OPEN_MPI
+  // Another MPI (MPICH, ...): called as linked; the MUMPS clash above is OpenMPI's symbol order.
+  return MpiApi{&MPI_Init_thread, &MPI_Comm_rank, &MPI_Comm_size, &MPI_Send, &MPI_Probe, &MPI_Iprobe,
+                &MPI_Get_count, &MPI_Recv, &MPI_Abort, &MPI_Finalize};
+#else
   // libmpi is linked in: find the file that defines MPI_COMM_WORLD (MUMPS does not) and look the
   // functions up there, not in the process's global scope.
   Dl_info info;
@@ -64,6 +69,7 @@ MpiApi LoadMpi() {
   Bind(library, "MPI_Abort", api.abort);
   Bind(library, "MPI_Finalize", api.finalize);
   return api;
+#endif
 }
 
 MpiApi g_mpi{};

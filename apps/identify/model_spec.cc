@@ -44,8 +44,19 @@ identification::NarxSpec ReadNarx(const JobTable& t) {
     return static_cast<int>(v);
   };
   identification::NarxSpec s;
-  s.orders.ny = integer("ny", 2, 0, 16);
-  s.orders.nu = integer("nu", 2, 1, 16);
+  if (t.Has("lags")) {
+    // The candidates (and so max_terms's range) are those of the longest lag.
+    if (t.Has("ny") || t.Has("nu")) t.Fail("lags", "sets ny = nu for each candidate: give either lags or ny and nu");
+    const std::vector<int64_t> lags = t.Integers("lags");
+    if (lags.empty()) t.Fail("lags", "give at least one lag");
+    for (int64_t lag : lags) {
+      if (lag < 1 || lag > 16) t.Fail("lags", "expected lags in 1..16, got " + std::to_string(lag));
+    }
+    s.orders.ny = s.orders.nu = static_cast<int>(*std::max_element(lags.begin(), lags.end()));
+  } else {
+    s.orders.ny = integer("ny", 2, 0, 16);
+    s.orders.nu = integer("nu", 2, 1, 16);
+  }
   s.orders.nk = integer("nk", 1, 0, 16);
   s.degree = integer("degree", 2, 1, 5);
   const int candidates = static_cast<int>(identification::CandidateTerms(s.orders, s.degree).size());
@@ -92,20 +103,7 @@ std::vector<ModelSpec> ReadModels(const JobTable& root, const std::vector<std::s
       m.orders = ReadOrders(t, "");
     }
     if (m.type == "narx" && t.Has("lags")) {
-      if (t.Has("ny") || t.Has("nu")) t.Fail("lags", "sets ny = nu for each candidate: give either lags or ny and nu");
-      for (int64_t lag : t.Integers("lags")) {
-        if (lag < 1 || lag > 16) t.Fail("lags", "expected lags in 1..16, got " + std::to_string(lag));
-        m.narx_lags.push_back(static_cast<int>(lag));
-      }
-      if (m.narx_lags.empty()) t.Fail("lags", "give at least one lag");
-      identification::NarxOrders longest = m.narx.orders;
-      longest.ny = longest.nu = *std::max_element(m.narx_lags.begin(), m.narx_lags.end());
-      const size_t candidates = identification::CandidateTerms(longest, m.narx.degree).size();
-      if (candidates > 5000) {
-        t.Fail("lags", std::to_string(candidates) + " candidate terms at lag " + std::to_string(longest.ny) + " and degree " +
-                           std::to_string(m.narx.degree) + ", at most 5000: lower the lags or the degree");
-      }
-      m.narx.orders = longest;  // the resource estimate and the initial-state window take the longest
+      for (int64_t lag : t.Integers("lags")) m.narx_lags.push_back(static_cast<int>(lag));  // checked by ReadNarx
     }
     if (m.type == "oe" && t.Has("known_poles")) {
       m.known_poles = t.Numbers("known_poles");

@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 
+#include "derrick/model/drawworks_brake.h"
 #include "derrick/model/hoist_plant.h"
 #include "derrick/supervisor/travel_stations.h"
 #include "derrick/units/units.h"
@@ -51,6 +52,10 @@ loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::Simulati
   if (s.plant != "hoist" && s.plant != "drilling") {
     where.Fail({}, "the emergency stops act on derrick's drawworks: use the hoist or drilling plant (this job has '" +
                        s.plant + "')");
+  }
+  if (s.clock.dt > model::kMaxBrakeStep) {
+    root.Table("simulation").Fail("dt", "the emergency stops' brake model holds the hook only with steps up to 2.5 ms "
+                                        "(drawworks_brake.h): lower dt");
   }
   if (faults) {
     const JobTable& t = *faults;
@@ -115,8 +120,13 @@ loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::Simulati
     e.soft_trip_deceleration = t.Quantity("soft_trip_deceleration", "m/s2", e.soft_trip_deceleration);
     e.station_pass_speed = t.Quantity("station_pass_speed", "m/s", e.station_pass_speed);
     f.encoder_tolerance = t.Quantity("encoder_tolerance", "m/s", f.encoder_tolerance);
+    if (!(f.encoder_tolerance > 0.0 && std::isfinite(f.encoder_tolerance))) t.Fail("encoder_tolerance", "expected a speed > 0");
     f.load_cell_tolerance = t.Quantity("load_cell_tolerance", "N", f.load_cell_tolerance);
+    if (!(f.load_cell_tolerance >= 0.0 && std::isfinite(f.load_cell_tolerance))) {
+      t.Fail("load_cell_tolerance", "expected a force >= 0 (0: 10 % of the first line pull)");
+    }
     f.sensor_check_time = t.Quantity("sensor_check_time", "s", f.sensor_check_time);
+    if (!(f.sensor_check_time >= 0.0 && std::isfinite(f.sensor_check_time))) t.Fail("sensor_check_time", "expected a time >= 0 s");
     if (const auto c = t.OptionalTable("categories")) {
       for (int i = 0; i < supervisor::kNumEmergencyConditions; ++i) {
         const std::string name = c->Choice(kConditionKeys[i], kCategoryNames, kCategoryNames[static_cast<int>(e.category[i])]);
@@ -153,7 +163,7 @@ std::string FaultsHelp() {
          "  min_hook_load = 50 % of the hook's weight at the start (N), topdrive_torque_limit = 90 % of its maximum (N.m),\n"
          "  overspeed_limit = 1.25 * vsl_max (m/s), following_tolerance = off (m/s), following_time = 0.2 s,\n"
          "  category2_deceleration = 1 m/s^2, soft_trip_deceleration = 0.3 m/s^2, station_pass_speed = 0.05 m/s,\n"
-         "  encoder_tolerance = 0.05 m/s, load_cell_tolerance = 10 % of the hook load (N), sensor_check_time = 0.2 s\n"
+         "  encoder_tolerance = 0.05 m/s, load_cell_tolerance = 10 % of the first line pull (N), sensor_check_time = 0.2 s\n"
          "  [emergency_stops.categories] <condition> = \"none\" | \"soft_trip\" | \"category_2\" | \"category_2_brake_only\" |\n"
          "    \"category_0\"; conditions: " + conditions + "\n"
          "  Soft trip and Cat 2 ramp the hook-speed reference to 0; Cat 2 brake only zeroes the drawworks torque and\n"

@@ -137,8 +137,9 @@ namespace {
 // exactly (nlohmann writes the shortest text that reads back to the same double), so a sweep's
 // numbers do not depend on which rank ran which case.
 std::string EncodeCase(size_t i, const SweepCase& c) {
+  // An error text need not be valid UTF-8 (a path, a solver's message): replaced, not thrown on.
   return json{{"case", i}, {"exit_code", c.exit_code}, {"error", c.error}, {"collected", c.collected}, {"units", c.units}}
-      .dump();
+      .dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
 void DecodeCase(const std::string& text, std::vector<SweepCase>& cases) {
@@ -323,11 +324,17 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
         }
       });
     }
-    DispatchSweepCases(ranks, take, [&](const std::string& outcome) {
-      std::lock_guard lock(outcome_mutex);
-      DecodeCase(outcome, cases);
-      count_done();
-    });
+    try {
+      DispatchSweepCases(ranks, take, [&](const std::string& outcome) {
+        std::lock_guard lock(outcome_mutex);
+        DecodeCase(outcome, cases);
+        count_done();
+      });
+    } catch (const std::exception& e) {
+      // The case threads are still running and the other ranks wait for answers: end the launch.
+      std::cerr << "derrick: sweep dispatch failed on rank 0: " << e.what() << "\n";
+      cluster::Abort(kExitJobFailed);
+    }
     for (std::thread& t : local) t.join();
   } else {
     auto worker = [&] {
@@ -466,8 +473,9 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
   report.Heading(1, std::string(subcommand) + " sweep: " + name);
   report.Paragraph(std::to_string(cases.size()) + " cases (" + (grid ? "every combination" : "the i-th values together") +
                    ") of `derrick " + std::string(subcommand) + "`, " +
-                   (ranks > 1 ? "shared out over " + std::to_string(ranks - 1) + " MPI ranks (rank 0 hands them out), " +
-                                    std::to_string(threads) + " threads each"
+                   (ranks > 1 ? "shared out over " + std::to_string(ranks) + " MPI ranks (rank 0 hands them out and runs " +
+                                    std::to_string(options.threads) + " at a time itself; the others one at a time with " +
+                                    std::to_string(options.threads) + " threads)"
                               : std::to_string(threads) + " at a time") +
                    ". Swept values are as the job reads them (in its own units); '-' is a number the case's "
                    "summary does not have.");

@@ -178,7 +178,9 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   std::vector<std::string> envelope;
   for (size_t i = 0; i < results.size(); ++i) {
     const CaseResult& r = results[i];
-    const double stop_at = stops[i] ? stops[i]->trigger_time : std::numeric_limits<double>::infinity();
+    // The commands count until a stop takes the torque away (a soft trip or Cat 2 leaves the loop in control).
+    const double stop_at = stops[i] && std::isfinite(stops[i]->torque_off_time) ? stops[i]->torque_off_time
+                                                                                : std::numeric_limits<double>::infinity();
     for (std::string& w : EnvelopeWarnings(r.log, spec.rig.params, r.label, stop_at)) envelope.push_back(std::move(w));
     if (stops[i]) {
       for (std::string& w : StopWarnings(*stops[i], r.label)) envelope.push_back(std::move(w));

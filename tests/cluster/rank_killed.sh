@@ -1,7 +1,8 @@
 #!/bin/bash
-# A rank of a distributed sweep killed in the middle: the launch fails (mpirun's exit code is the
-# killed rank's signal, 128 + 9) and no output folder is written (rank 0 writes only at the end,
-# atomically; the others are stopped by mpirun and write nothing).
+# A rank of a distributed sweep killed in the middle (any rank: the last one the launcher started):
+# the launch fails with a non-zero code (mpirun's: here 137, the killed rank's signal 128 + 9) and
+# no output folder is written (rank 0 writes only at the end, atomically; the others are stopped
+# by mpirun and write nothing).
 set -u
 bin=$1; mpirun=$2; flags=$3; work=$4
 rm -rf "$work"; mkdir -p "$work"

@@ -21,6 +21,9 @@ std::optional<StopAnalysis> AnalyseStop(const sim::SignalLog& log,
       found->cause = r.cause;
     }
     found->final_category = r.to;  // escalations come later in the chart's own log
+    if (std::isnan(found->torque_off_time) && (r.to == "category_2_brake_only" || r.to == "category_0")) {
+      found->torque_off_time = r.time_s;
+    }
   }
   const int xi = log.Find("hook_position"), vi = log.Find("hook_speed");
   if (!found || xi < 0 || vi < 0 || log.rows() == 0) return found;

@@ -191,13 +191,16 @@ TEST_CASE("The cascaded-tanks example follows the benchmark protocol and beats t
   CHECK(best_nonlinear < 0.588);
   // Issue 17's required target: a NARX beats the published polynomial NARX (0.413 V) on the test
   // record, with its lag chosen on the estimation record alone.
+  int lag_fits = 0;
   for (const auto& m : summary["models"]) {
     if (m["name"] != "narx_lags") continue;
+    ++lag_fits;
     REQUIRE(m.contains("order_selection"));
     for (const auto& e : m["experiments"]) {
       if (e["role"] == "validation") CHECK(e["rms_error"].get<double>() < 0.413);
     }
   }
+  CHECK(lag_fits == 1);
   // Each NARX fit draws its selection: the criterion against the number of terms.
   const std::vector<std::string> plots = summary["plots"];
   CHECK(std::find(plots.begin(), plots.end(), "term_selection_narx_frols.png") != plots.end());

@@ -82,13 +82,16 @@ TEST_CASE("the chapter-10 chain: identify, tune on the identified model with the
 
   // Issue 18's target for case 2 (the open loop): the transfer functions with the integrator held
   // fit the validation record at 90 % or better.
+  int integrating_fits = 0;
   for (const nlohmann::json& m : is["models"]) {
     if (m["group"] != "case2" || m["model"].get<std::string>().rfind("ISTF", 0) != 0) continue;
+    ++integrating_fits;
     for (const nlohmann::json& e : m["experiments"]) {
       INFO(m["name"].get<std::string>() << " on " << e["experiment"].get<std::string>());
       CHECK(e["fit_percent"].get<double>() >= 90.0);
     }
   }
+  CHECK(integrating_fits == 4);  // ISTF1-ISTF4, on case 2 only
 
   JobFile tune = JobFile::Load(examples / "tune_prototype_on_identified.toml");
   tune.Override("plant.model_file=" + models);

@@ -60,12 +60,14 @@ TEST_CASE("brake: within its capacity it holds the hook at rest, beyond it the l
   CHECK(expected > 0.0);
 }
 
-TEST_CASE("brake: a hook lowering at 0.5 m/s stops within v0²/(2a) and then stays held", "[model][brake]") {
+TEST_CASE("brake: a hook lowering at 0.5 m/s slips to the band, is held to rest, and stays held", "[model][brake]") {
   const BrakedHoist h;
   const double capacity = 2.0 * h.hold, v0 = 0.5;
-  // While slipping the deceleration is constant but for the mud friction (which only helps).
+  // While slipping (down to the band's speed vb) the deceleration is constant but for the mud
+  // friction, which only helps: (v0² − vb²)/(2a). Held, the speed decays as vb·exp(−t/τ): vb·τ more.
   const double a = (h.lines / h.load.drum.radius * capacity - h.load.submerged_weight) / h.load.equivalent_mass;
-  const double bound = v0 * v0 / (2.0 * a);
+  const double vb = kBrakeStickSpeed;
+  const double bound = (v0 * v0 - vb * vb) / (2.0 * a) + vb * kBrakeStickTime;
   HoistPlant<double>::State s;
   s << 0.0, 0.0, h.x, v0;
   const HoistInput<double> u{0.0, 0.0, 0.0, capacity};
@@ -73,7 +75,7 @@ TEST_CASE("brake: a hook lowering at 0.5 m/s stops within v0²/(2a) and then sta
   constexpr double kDt = 1e-4;
   for (int k = 0; k < 20000; ++k) rk4.Step(h.plant, u, kDt, s);  // 2 s
   CHECK(s[3] == Approx(0.0).margin(1e-9));
-  CHECK(s[2] - h.x > 0.9 * bound);  // the drum's inertia is in M, so the brake cannot stop it sooner
+  CHECK(s[2] - h.x > 0.9 * bound);  // the drum's inertia is in M, so the brake cannot stop it much sooner
   CHECK(s[2] - h.x <= bound * (1 + 1e-3));
 }
 

@@ -27,8 +27,8 @@ constexpr double kRunawayFactor = 2.0;
 /// the top drive beyond its maximum speed, the hook above the top travel limit, a motor command at
 /// its torque limit for more than half of the run. Speeds count beyond kOverspeedFactor × maximum.
 /// `commands_until` (s): the commands are judged on the rows before it only: after an emergency
-/// stop (6.4) the drive's torque is zeroed or ramped whatever the loop commands, and a loop left
-/// winding up against it has not lost control of anything.
+/// stop that takes the torque away (6.4: Cat 2 brake only, Cat 0) the drive's torque is zero
+/// whatever the loop commands, and a loop winding up against it has not lost control of anything.
 std::vector<std::string> EnvelopeWarnings(const sim::SignalLog& log, const model::RigParams& rig, const std::string& label,
                                           double commands_until = std::numeric_limits<double>::infinity());
 

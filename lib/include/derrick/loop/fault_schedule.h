@@ -47,7 +47,7 @@ struct FaultSchedule {
   /// cell against the load the drive's torque implies (3.18) above load_cell_tolerance (N), for
   /// sensor_check_time (s).
   double encoder_tolerance = 0.05;
-  double load_cell_tolerance = 0.0;  ///< 0: 10 % of the hook's weight at the start
+  double load_cell_tolerance = 0.0;  ///< 0: 10 % of the first sample's line pull
   double sensor_check_time = 0.2;
 };
 

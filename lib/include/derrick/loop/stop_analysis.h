@@ -17,6 +17,9 @@ namespace derrick::loop {
 
 struct StopAnalysis {
   double trigger_time = 0;   ///< s, the chart's first transition out of normal
+  /// s, the first transition to a category that takes the torque away (Cat 2 brake only, Cat 0);
+  /// NaN when none did (a soft trip or Cat 2 keeps the loop in control).
+  double torque_off_time = NAN;
   std::string category;      ///< the category it went to (the most severe one reached is `final_category`)
   std::string final_category;
   std::string cause;         ///< the condition that tripped it
@@ -32,8 +35,8 @@ struct StopAnalysis {
   /// m from the trigger position to the limit the hook was moving towards (infinite without stations).
   double distance_to_limit = std::numeric_limits<double>::infinity();
   bool within_travel_limits = true;
-  /// N, the smallest pull of the lines on the hook after the trigger (the load cell's true value,
-  /// from hook_load_reading where it is not frozen; NaN when not logged). Below zero the model's
+  /// N, the smallest hook_load_reading after the trigger (the load cell's reading: the true line
+  /// pull unless the load cell is the frozen sensor; NaN when not logged). Below zero the model's
   /// rigid lines pushed the hook: a real rig's lines would slacken there.
   double min_line_pull = NAN;
   /// s after the trigger until the top drive is at rest (|ω| ≤ 0.1 rad/s to the end); NaN when it

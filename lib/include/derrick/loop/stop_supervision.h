@@ -11,8 +11,9 @@
 //     thesis's categories speak of the drawworks only; 10.2.4 says "the tripping or drilling
 //     processes ... should be stopped", and a string left turning under a braked hook is not stopped).
 // The brake's capacity rises linearly over brake_set_time after the chart applies it.
-// A frozen sensor feeds the chart (and, for the position, the travel-station chart) its held value;
-// the speed loops keep the drive's own motor-encoder feedback, which the fault does not touch.
+// A frozen sensor feeds the emergency-stop chart its held value (the station_passed fault, not a
+// frozen sensor, is what freezes the travel-station chart's position input); the speed loops keep
+// the drive's own motor-encoder feedback, which no fault touches.
 
 #include <array>
 #include <limits>

@@ -8,16 +8,22 @@
 //     down and lowers while it runs up (the drum torque is positive hoisting, v positive down);
 //   sticking (|v| < kBrakeStickSpeed): the torque that holds the hook, M·v̇ = 0 in (3.19), plus the
 //     torque that brings the residual speed to zero in kBrakeStickTime, both bounded by the capacity.
-// The stick term's time constant makes the held hook come to rest instead of creeping at up to the
-// stick speed; 20 ms keeps RK4 stable for any step the simulate job accepts below 50 ms.
+// The band is wide on purpose: one RK4 step changes the speed by about the braking deceleration
+// times dt (10 m/s² × 1 ms = 10 mm/s), and a band narrower than that is jumped over every step, the
+// brake slipping up and down and the hook creeping. 50 mm/s holds for steps up to kMaxBrakeStep
+// (the simulate job refuses a longer one with [faults]); inside it the stick term brings the
+// hook to rest smoothly (its 20 ms time constant is far above such steps, so RK4 is stable).
 
 #include "derrick/model/hook.h"
 #include "derrick/scalar.h"
 
 namespace derrick::model {
 
-inline constexpr double kBrakeStickSpeed = 1e-3;  ///< m/s: below it the brake holds
+inline constexpr double kBrakeStickSpeed = 0.05;  ///< m/s: below it the brake holds
 inline constexpr double kBrakeStickTime = 0.02;   ///< s: the held hook's residual speed decays in this
+/// s: the longest step the brake's band holds at a braking deceleration of up to 20 m/s²
+/// (20 m/s² × 2.5 ms = 50 mm/s).
+inline constexpr double kMaxBrakeStep = 2.5e-3;
 
 /// The brake's drum torque (N·m, positive hoists) with the drum torque of the motors `drum_torque`
 /// and everything else of (3.19) as given. `capacity` ≥ 0 is the torque the brake can carry now.
