@@ -69,7 +69,19 @@ std::string SimulateHeadline(const json& s) {
   if (rows.empty()) return "";
   const size_t total = rows.size();
   if (rows.size() > kMaxRows) rows.resize(kMaxRows);
-  return TerminalTable(headers, rows) + More(total);
+  std::string out = TerminalTable(headers, rows) + More(total);
+  // An emergency stop ([faults]) is the result such a job exists for: one line per case that stopped.
+  for (const json& c : s["cases"]) {
+    if (!c.contains("emergency_stop") || !c["emergency_stop"].is_object()) continue;
+    const json& e = c["emergency_stop"];
+    out += "  emergency stop (" + Str(c, "label") + "): " + Str(e, "cause") + " -> " + Str(e, "final_category") +
+           " at " + Num(e, "trigger_time_s", 5) + " s; " +
+           (e.value("came_to_rest", false) ? "at rest after " + Num(e, "time_to_rest_s", 3) + " s and " +
+                                                 Num(e, "stopping_distance_m", 3) + " m"
+                                           : std::string("not at rest by the end")) +
+           (e.value("within_travel_limits", false) ? ", within the travel limits" : ", OUTSIDE the travel limits") + "\n";
+  }
+  return out;
 }
 
 std::string TuneHeadline(const json& s) {

@@ -6,6 +6,16 @@
 namespace derrick::loop {
 namespace {
 constexpr double kTopDriveStandstill = 0.1;  // rad/s, about 1 rpm
+
+// The first row from `from` on after which every row is within ±standstill; `v.size()` when none.
+size_t RestRow(const std::vector<double>& v, size_t from, double standstill) {
+  size_t rest = v.size();
+  for (size_t k = v.size(); k-- > from;) {
+    if (std::abs(v[k]) > standstill) break;
+    rest = k;
+  }
+  return rest;
+}
 }  // namespace
 
 std::optional<StopAnalysis> AnalyseStop(const sim::SignalLog& log,
@@ -36,12 +46,7 @@ std::optional<StopAnalysis> AnalyseStop(const sim::SignalLog& log,
   while (k0 + 1 < n && t[k0] < s.trigger_time) ++k0;
   s.speed_at_trigger = v[k0];
   s.position_at_trigger = x[k0];
-  // Rest: the first row after which every row is at standstill.
-  size_t rest = n;
-  for (size_t k = n; k-- > k0;) {
-    if (std::abs(v[k]) > standstill) break;
-    rest = k;
-  }
+  const size_t rest = RestRow(v, k0, standstill);
   double excursion = 0.0;
   for (size_t k = k0; k < n; ++k) excursion = std::max(excursion, std::abs(x[k] - s.position_at_trigger));
   s.came_to_rest = rest < n;
@@ -60,12 +65,7 @@ std::optional<StopAnalysis> AnalyseStop(const sim::SignalLog& log,
     s.min_line_pull = *std::min_element(load.begin() + static_cast<long>(k0), load.end());
   }
   if (const int wi = log.Find("top_drive_speed"); wi >= 0) {
-    const std::vector<double>& w = log.column(wi);
-    size_t still = n;
-    for (size_t k = n; k-- > k0;) {
-      if (std::abs(w[k]) > kTopDriveStandstill) break;
-      still = k;
-    }
+    const size_t still = RestRow(log.column(wi), k0, kTopDriveStandstill);
     if (still < n) s.top_drive_rest_time = t[still] - s.trigger_time;
   }
   const auto [lo, hi] = std::minmax_element(x.begin(), x.end());

@@ -20,6 +20,7 @@
 #include "apps/support/quiet_run.h"
 #include "apps/support/temp_dir.h"
 #include "derrick/io/csv_dataset.h"
+#include "job/headline.h"
 #include "job/job_table.h"
 #include "simulate/simulate_job.h"
 
@@ -30,6 +31,7 @@ namespace fs = std::filesystem;
 
 struct StopRun {
   nlohmann::json stop;  ///< cases[0].emergency_stop
+  std::string headline;  ///< what the terminal shows
   io::Dataset log;
   const std::vector<double>& Column(const std::string& name) const { return log.Find(name).values; }
   const std::vector<double>& time() const { return log.index; }
@@ -42,6 +44,7 @@ StopRun RunExample(const std::string& example, const testing::TempDir& tmp) {
                          testing::QuietInto(out), &summary) == kExitOk);
   StopRun r;
   r.stop = summary["cases"][0]["emergency_stop"];
+  r.headline = SimulateHeadline(summary);
   REQUIRE(r.stop.is_object());
   io::CsvOptions csv;
   csv.index_column = "time";
@@ -112,6 +115,9 @@ TEST_CASE("6.4 estop examples: Cat 0 by the pushbutton and by a power loss", "[a
   CHECK(button.stop["cause"] == "emergency pushbutton pressed");
   CHECK(button.stop["trigger_time_s"].get<double>() == Approx(2.0).margin(1e-4));  // the fault's time, one sample
   CheckTorqueOffAndBrake(button);
+  // The terminal says what stopped the rig and how.
+  CHECK_THAT(button.headline, Catch::Matchers::Contains("emergency stop (hoist): emergency pushbutton pressed -> category_0") &&
+                                  Catch::Matchers::Contains("within the travel limits"));
   const StopRun power = RunExample("estop_cat0_power_loss", tmp);
   CHECK(power.stop["category"] == "category_0");
   CHECK(power.stop["cause"] == "drive power lost");

@@ -165,9 +165,9 @@ class CaseDriver final {
     channels_.Apply(u);
     ApplyFaults(t, u);
     const model::HoistPlant<double>& hoist = Traits::Hoist(plant_);
-    State xdot = x;
-    plant_.CalcDerivatives(x, u, xdot);
-    const double a = xdot[3], v = x[3];
+    stop_xdot_.resize(x.size());  // allocates once: the state's size does not change in a case
+    plant_.CalcDerivatives(x, u, stop_xdot_);
+    const double a = stop_xdot_[3], v = x[3];
     const model::HookLoad<double> load = hoist.motion().LoadAt(x[2]);
     const double wob = wob_index_ >= 0 ? signals_[wob_index_] : channels_.channel(kWob);
     StopSensorValues s;
@@ -216,6 +216,7 @@ class CaseDriver final {
   std::unique_ptr<supervisor::Supervision> supervision_;
   bool draw_open_loop_;
   std::unique_ptr<StopSupervision> stops_;
+  State stop_xdot_;  // the plant's derivatives at a stop sample (the hook's acceleration), reused
   std::vector<double> signals_;
   int position_index_ = -1, hook_speed_index_ = -1, wob_index_ = -1, rotary_index_ = -1;
   std::optional<double> top_rate_, draw_rate_;
