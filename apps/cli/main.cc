@@ -13,6 +13,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cluster/cluster.h"
+#include "cluster/every_rank.h"
+#include "cluster/solver_transport.h"
 #include "job/run_options.h"
 #include "derrick/check.h"
 #include "derrick/input_error.h"
@@ -180,7 +182,10 @@ int Main(int argc, char** argv) {
         }
       }
       if (HasSweep(job)) return RunSweep(job, name, run, options);
-      // Under mpirun a job without [sweep] has nothing to share: rank 0 runs it, the others wait.
+      // Under mpirun, tune, identify and fit-rop share their least-squares solves (scenarios,
+      // experiments, starts, windows) over the ranks: every rank runs the job, only rank 0 writes.
+      if (cluster::Size() > 1 && cluster::SharesSolves(name)) return cluster::RunOnEveryRank(job, run, options);
+      // The other jobs have nothing to share without a [sweep]: rank 0 runs them, the others wait.
       if (cluster::Size() > 1 && cluster::Rank() != 0) return kExitOk;
       if (cluster::Size() > 1 && !options.quiet) {
         std::cerr << "derrick: " << cluster::Size() << " MPI ranks, but only a [sweep] is shared out: rank 0 runs this job\n";
@@ -225,6 +230,7 @@ int main(int argc, char** argv) {
     std::cerr << "derrick: cannot start MPI: " << e.what() << "\n";
     return derrick::app::kExitJobFailed;
   }
+  derrick::cluster::InstallSolverTransport();  // the solves that tune, identify and fit-rop share
   derrick::solvers::QuietSolverLogging(argv[0]);
   return derrick::app::Main(argc, argv);
 }

@@ -1032,6 +1032,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
   for (const PlotFiles& p : plots) report.Image(p.image(), p);
 
   WriteJson({{"derrick_models", models_json}, {"job_name", name}}, dir.PathFor("models.json"));
+  AddClusterTraffic(summary);
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();

@@ -14,4 +14,9 @@ namespace derrick::app {
 
 nlohmann::json NewJobSummary(std::string_view job_name, std::string_view subcommand, const JobFile& job);
 
+/// Under an MPI launch whose solves were shared (derrick/solvers/distributed.h): summary["cluster"]
+/// with the ranks and what rank 0 sent and received (messages, bytes, distributed evaluations).
+/// Nothing otherwise, so a one-process summary is unchanged.
+void AddClusterTraffic(nlohmann::json& summary);
+
 }  // namespace derrick::app

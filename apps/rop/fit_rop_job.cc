@@ -452,6 +452,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
               "RMSE hold-out [ft/h]", "at bound", "solver"},
              rows);
   for (const PlotFiles& p : plots) report.Image(p.image(), p);
+  AddClusterTraffic(summary);
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();

@@ -1,5 +1,7 @@
 #include "tune/tune_job.h"
 
+#include "tune/recorded_responses.h"
+
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -139,6 +141,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   OutputDirectory::Check(out, job.inputs());
   solvers::LeastSquaresOptions o = spec.options;
   o.threads = options.threads;
+  o.distribute = true;  // under mpirun the scenarios are shared over the ranks (solvers/distributed.h)
   ProgressPrinter progress("tune " + spec.name, ProgressOptions{options.quiet});
   // A rejected trial step leaves the iterate where it was: say so, with the cost that stands.
   double standing = NAN;
@@ -149,6 +152,16 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
                     (r.step_accepted ? "" : "  (step rejected: trial cost " + FormatNumber(r.cost, 4) + ")"));
   };
   const solvers::LeastSquaresResult result = Solve(spec, built, o);
+  {
+    // Under mpirun the recorded simulations are on the ranks that ran them.
+    const std::vector<double> initial = solvers::InitialValues(spec.parameters);
+    std::vector<std::vector<double>> start, end;
+    for (int g : built.gain_set_of) {
+      start.push_back(initial);
+      end.push_back(result.parameters[g]);
+    }
+    GatherRecordedResponses(built.memos, start, end);
+  }
   // Taken now: the linear-solver comparison below records into the same memos.
   int reused = 0;
   const std::vector<BeforeAfter> runs = ResponsesBeforeAfter(spec, built, result, &reused);
@@ -282,6 +295,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   summary["plots"] = dir.plot_files();
 
   WriteTextFileAtomically(dir.PathFor("tuned.toml"), TunedToml(spec, names, result.parameters));
+  AddClusterTraffic(summary);
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();

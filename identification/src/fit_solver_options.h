@@ -23,6 +23,9 @@ inline solvers::LeastSquaresOptions FitSolverOptions(const NonlinearFitOptions& 
   // Above 2e5 Jacobian entries the normal equations replace the dense QR: at 100 000 × 22 the QR
   // took 4× as long per iteration (41 ms against 10 ms), and with the engine's scaling the normal
   // equations are accurate enough for the few tens of parameters these models have.
+  // Under mpirun the experiments are shared over the ranks (a fit's solves are made by every rank
+  // alike; inside a start shared out by ForEachItem a solve stays local).
+  o.distribute = true;
   o.linear_solver = jacobian_entries > 2e5 ? solvers::LinearSolver::kDenseNormalCholesky : solvers::LinearSolver::kDenseQr;
   return o;
 }

@@ -14,6 +14,7 @@
 
 #include "derrick/identification/narx_model.h"
 #include "derrick/input_error.h"
+#include "derrick/solvers/distributed.h"
 #include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/residual_model.h"
 
@@ -221,26 +222,35 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
 
   // Starts run side by side when there are threads for it: a start parallelises only its Jacobian's
   // Jet passes, while its residual evaluations and linear solves are serial, so whole starts on
-  // separate threads scale better. Leftover threads go to the passes.
+  // separate threads scale better. Leftover threads go to the passes. Under mpirun the starts are
+  // shared over the ranks as well (solvers/distributed.h); a single start shares its experiments
+  // instead (FitSolverOptions asks for that, and a solve inside a shared start stays local).
   std::vector<Outcome> outcomes(starts);
   const int concurrent = std::max(1, std::min(options.threads, starts));
   const int threads_per_start = std::max(1, options.threads / concurrent);
-  std::atomic<int> next{0};
-  std::vector<std::exception_ptr> errors(concurrent);
-  const auto worker = [&](int w) {
-    try {
-      for (int s = next++; s < starts; s = next++) outcomes[s] = run_start(s, threads_per_start);
-    } catch (...) {
-      errors[w] = std::current_exception();
-      next = starts;  // stop handing out starts
+  if (starts == 1) {
+    outcomes[0] = run_start(0, threads_per_start);
+  } else {
+    namespace dist = solvers::distributed;
+    const std::vector<std::string> done = dist::ForEachItem(starts, concurrent, [&](int s) {
+      const Outcome o = run_start(s, threads_per_start);
+      dist::ByteWriter w;
+      dist::PutSolverOutcome(w, o.record);
+      for (double v : {o.record.initial_cost, o.record.wall_s, o.record.evaluation_s, o.record.linear_solver_s}) w.Put(v);
+      w.Put(o.record.stable);
+      w.Put(o.free);
+      w.Put(o.solved);
+      return std::move(w.bytes());
+    });
+    for (int s = 0; s < starts; ++s) {
+      dist::ByteReader in(done[s]);
+      Outcome& o = outcomes[s];
+      dist::GetSolverOutcome(in, o.record);
+      for (double* v : {&o.record.initial_cost, &o.record.wall_s, &o.record.evaluation_s, &o.record.linear_solver_s}) *v = in.Get<double>();
+      o.record.stable = in.Get<bool>();
+      o.free = in.GetDoubles();
+      o.solved = in.Get<bool>();
     }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < concurrent; ++w) pool.emplace_back(worker, w);
-  worker(0);
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);
   }
 
   for (int s = 0; s < starts; ++s) {

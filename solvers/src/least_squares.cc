@@ -1,9 +1,12 @@
 #include "derrick/solvers/least_squares.h"
 
+#include <atomic>
 #include <cmath>
+#include <stdexcept>
 
 #include "bounded_levenberg_marquardt.h"
 #include "derrick/input_error.h"
+#include "distributed_protocol.h"
 
 namespace derrick::solvers {
 namespace {
@@ -45,9 +48,19 @@ LeastSquaresResult SolveLeastSquares(const LeastSquaresProblem& problem, const L
   if (options.threads < 1) throw InputError("least squares: threads must be >= 1");
   if (options.max_iterations < 1) throw InputError("least squares: max_iterations must be >= 1");
   if (!(options.optimality_tolerance > 0.0)) throw InputError("least squares: optimality_tolerance must be > 0");
-  return options.method == LeastSquaresMethod::kCeresLevenbergMarquardt
-             ? SolveWithCeresLevenbergMarquardt(problem, options)
-             : SolveWithBoundedLevenbergMarquardt(problem, options);
+  const auto solve = [&] {
+    return options.method == LeastSquaresMethod::kCeresLevenbergMarquardt ? SolveWithCeresLevenbergMarquardt(problem, options)
+                                                                           : SolveWithBoundedLevenbergMarquardt(problem, options);
+  };
+  if (!options.distribute || !distributed::Active() || distributed::InsideItems()) return solve();
+  // Every rank is here, with the same problem (distributed.h). Two distributed solves at once would
+  // mix their messages: a caller that solves on several threads must not ask for distribution.
+  static std::atomic<bool> running{false};
+  if (running.exchange(true)) throw std::logic_error("distributed least squares: two distributed solves at once");
+  struct Release {
+    ~Release() { running = false; }
+  } release;
+  return distributed::Rank() == 0 ? distributed::LeadSolve(solve) : distributed::ServeSolve(problem, options);
 }
 
 std::string ToString(LinearSolver solver) {

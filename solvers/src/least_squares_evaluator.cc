@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "derrick/solvers/jet_cost_function.h"
+#include "distributed_protocol.h"
 
 namespace derrick::solvers {
 
@@ -58,7 +59,10 @@ std::vector<std::vector<double>> ProblemLayout::ToParameters(const Eigen::Vector
 
 ProblemEvaluator::ProblemEvaluator(const LeastSquaresProblem& problem, const ProblemLayout& layout,
                                    const LeastSquaresOptions& options)
-    : problem_(problem), layout_(layout), threads_(std::max(1, options.threads)) {
+    : problem_(problem),
+      layout_(layout),
+      threads_(std::max(1, options.threads)),
+      shared_(options.distribute && distributed::Active() && distributed::Rank() == 0 && !distributed::InsideItems()) {
   const int blocks = static_cast<int>(problem.blocks.size());
   // Threads beyond one per block go to the Jet passes (or difference columns) within each block.
   const int inner = std::max(1, threads_ / blocks);
@@ -76,6 +80,20 @@ ProblemEvaluator::ProblemEvaluator(const LeastSquaresProblem& problem, const Pro
 
 ProblemEvaluator::~ProblemEvaluator() = default;
 
+bool ProblemEvaluator::EvaluateBlock(int b, const Eigen::VectorXd& z, Eigen::VectorXd& residuals,
+                                     RowMajorMatrix* jacobian) const {
+  const ResidualBlock& block = problem_.blocks[b];
+  const int g = block.parameter_set;
+  residuals.resize(block.model->num_residuals());
+  const double* parameters[] = {z.data() + layout_.offset[g]};
+  double* jacobians[] = {nullptr};
+  if (jacobian) {
+    jacobian->resize(block.model->num_residuals(), layout_.size[g]);
+    jacobians[0] = jacobian->data();
+  }
+  return costs_[b]->Evaluate(parameters, residuals.data(), jacobian ? jacobians : nullptr);
+}
+
 bool ProblemEvaluator::Evaluate(const Eigen::VectorXd& z, bool with_jacobian, Evaluation* out) {
   const auto start = std::chrono::steady_clock::now();
   const int blocks = static_cast<int>(problem_.blocks.size());
@@ -84,26 +102,23 @@ bool ProblemEvaluator::Evaluate(const Eigen::VectorXd& z, bool with_jacobian, Ev
   out->block_costs.assign(blocks, 0.0);
   if (with_jacobian) out->jacobians.resize(blocks);
   std::vector<char> ok(blocks, 1);
-  std::atomic<int> next{0};
-  auto work = [&] {
-    for (int b = next++; b < blocks; b = next++) {
-      const ResidualBlock& block = problem_.blocks[b];
-      const int g = block.parameter_set;
-      out->residuals[b].resize(block.model->num_residuals());
-      const double* parameters[] = {z.data() + layout_.offset[g]};
-      double* jacobian[] = {nullptr};
-      if (with_jacobian) {
-        out->jacobians[b].resize(block.model->num_residuals(), layout_.size[g]);
-        jacobian[0] = out->jacobians[b].data();
+  if (shared_) {
+    EvaluateShared(z, with_jacobian, out, ok);
+  } else {
+    std::atomic<int> next{0};
+    auto work = [&] {
+      for (int b = next++; b < blocks; b = next++) {
+        ok[b] = EvaluateBlock(b, z, out->residuals[b], with_jacobian ? &out->jacobians[b] : nullptr);
       }
-      ok[b] = costs_[b]->Evaluate(parameters, out->residuals[b].data(), with_jacobian ? jacobian : nullptr);
-      if (ok[b]) out->block_costs[b] = out->residuals[b].squaredNorm();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 1; w < std::min(threads_, blocks); ++w) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+    };
+    std::vector<std::thread> pool;
+    for (int w = 1; w < std::min(threads_, blocks); ++w) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+  }
+  for (int b = 0; b < blocks; ++b) {
+    if (ok[b]) out->block_costs[b] = out->residuals[b].squaredNorm();
+  }
   seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   (with_jacobian ? jacobian_evaluations_ : residual_evaluations_)++;
   failed_block_ = -1;
@@ -122,6 +137,60 @@ bool ProblemEvaluator::Evaluate(const Eigen::VectorXd& z, bool with_jacobian, Ev
   }
   out->cost = cost;
   return std::isfinite(cost);
+}
+
+void ProblemEvaluator::EvaluateShared(const Eigen::VectorXd& z, bool with_jacobian, Evaluation* out, std::vector<char>& ok) {
+  namespace dist = distributed;
+  const int blocks = static_cast<int>(problem_.blocks.size());
+  dist::CountEvaluation();
+  // Blocks go out one at a time to whichever rank is free (this rank's threads take from the same
+  // counter), so a slow scenario does not hold the others back. Each block lands where a
+  // one-process run computes it: which rank evaluated it changes nothing.
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int b = next++; b < blocks; b = next++) ok[b] = EvaluateBlock(b, z, out->residuals[b], with_jacobian ? &out->jacobians[b] : nullptr);
+  };
+  std::vector<std::thread> pool;
+  for (int w = 0; w < std::min(threads_, blocks); ++w) pool.emplace_back(work);
+  int outstanding = 0;
+  const auto hand_out = [&](int rank) {
+    const int b = next++;
+    if (b >= blocks) return;
+    dist::ByteWriter w;
+    w.Put(b);
+    w.Put(with_jacobian);
+    w.Put(z.data(), static_cast<size_t>(z.size()));
+    dist::Send(rank, dist::kTagBlock, w.bytes());
+    ++outstanding;
+  };
+  for (int r = 1; r < dist::Size(); ++r) hand_out(r);
+  std::exception_ptr error;
+  while (outstanding > 0) {
+    const dist::Transport::Message m = dist::Receive();
+    --outstanding;
+    try {
+      if (m.tag != dist::kTagBlockResult) throw std::logic_error("distributed: rank 0 received tag " + std::to_string(m.tag) + " while it expected a block's result");
+      dist::ByteReader in(m.bytes);
+      const int b = in.Get<int>();
+      if (b < 0 || b >= blocks) throw std::logic_error("distributed: a result for a block that does not exist");
+      ok[b] = in.Get<bool>();
+      if (ok[b]) {
+        const ResidualBlock& block = problem_.blocks[b];
+        const int rows = block.model->num_residuals(), cols = layout_.size[block.parameter_set];
+        out->residuals[b].resize(rows);
+        in.GetDoubles(out->residuals[b].data(), static_cast<size_t>(rows));
+        if (with_jacobian) {
+          out->jacobians[b].resize(rows, cols);
+          in.GetDoubles(out->jacobians[b].data(), static_cast<size_t>(rows) * static_cast<size_t>(cols));
+        }
+      }
+    } catch (...) {
+      if (!error) error = std::current_exception();
+    }
+    hand_out(m.source);
+  }
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
 }
 
 Eigen::VectorXd Gradient(const LeastSquaresProblem& problem, const ProblemLayout& layout, const Evaluation& e) {

@@ -50,6 +50,9 @@ class ProblemEvaluator final {
   /// Fills `out` at z. False when some block cannot be evaluated there (a simulation diverged, a
   /// parameter set the controller rejects); failed_block() then names the first such block.
   bool Evaluate(const Eigen::VectorXd& z, bool with_jacobian, Evaluation* out);
+  /// One block at z: its residuals (√w applied) and, when `jacobian` is given, its Jacobian block.
+  /// False when it cannot be evaluated there. What Evaluate computes for the block, bit for bit.
+  bool EvaluateBlock(int block, const Eigen::VectorXd& z, Eigen::VectorXd& residuals, RowMajorMatrix* jacobian) const;
   int failed_block() const { return failed_block_; }
 
   int residual_evaluations() const { return residual_evaluations_; }
@@ -57,9 +60,14 @@ class ProblemEvaluator final {
   double seconds() const { return seconds_; }
 
  private:
+  /// Under an MPI launch, on rank 0 of a distributed solve: the blocks are shared with the other
+  /// ranks (distributed.h) while this rank's threads take their share.
+  void EvaluateShared(const Eigen::VectorXd& z, bool with_jacobian, Evaluation* out, std::vector<char>& ok);
+
   const LeastSquaresProblem& problem_;
   const ProblemLayout& layout_;
   int threads_;
+  bool shared_ = false;
   std::vector<std::unique_ptr<ceres::CostFunction>> costs_;  ///< one per block
   int failed_block_ = -1;
   int residual_evaluations_ = 0, jacobian_evaluations_ = 0;

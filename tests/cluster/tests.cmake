@@ -26,6 +26,26 @@ if(MPI_CXX_FOUND AND DERRICK_MPIRUN)
     set_tests_properties(cluster.sweep_matches_without_mpi_np${np} PROPERTIES LABELS cluster TIMEOUT 120
                          ENVIRONMENT "${mpi_env}")
   endforeach()
+  # Least squares shared over the ranks (solvers/distributed.h): a robust tune (16 scenarios, the
+  # residual blocks shared) and a multi-start identification (the starts shared, and a two-record
+  # fit's experiments), shortened to seconds.
+  add_executable(compare_summaries ${CMAKE_CURRENT_LIST_DIR}/compare_summaries.cc)
+  target_link_libraries(compare_summaries PRIVATE nlohmann_json::nlohmann_json)
+  set(robust_tune tune examples/tune_robust_cpid.toml --set scenario.0.duration=0.4 --set tune.max_iterations=5)
+  set(multi_start identify tests/cluster/identify_multi_start.toml)
+  foreach(job robust_tune multi_start)
+    foreach(np 1 2 3)
+      add_test(NAME cluster.${job}_matches_without_mpi_np${np}
+               COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:derrick_cli> -DMPIRUN=${DERRICK_MPIRUN}
+                       "-DMPI_FLAGS=${mpi_flags_text}" -DNP=${np} "-DARGS=${${job}}"
+                       -DCOMPARE=$<TARGET_FILE:compare_summaries>
+                       -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cluster_work/${job}_np${np}
+                       -P ${CMAKE_CURRENT_LIST_DIR}/solve_matches.cmake
+               WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+      set_tests_properties(cluster.${job}_matches_without_mpi_np${np} PROPERTIES LABELS cluster TIMEOUT 300
+                           ENVIRONMENT "${mpi_env}")
+    endforeach()
+  endforeach()
   add_test(NAME cluster.rank_killed_writes_nothing
            COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rank_killed.sh $<TARGET_FILE:derrick_cli> ${DERRICK_MPIRUN}
                    "${mpi_flags_text}" ${CMAKE_CURRENT_BINARY_DIR}/cluster_work/killed

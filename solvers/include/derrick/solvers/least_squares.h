@@ -84,6 +84,10 @@ struct LeastSquaresOptions {
   double gradient_tolerance = 1e-10;  ///< Ceres's method only: its own gradient test, relative to the initial cost
   double parameter_tolerance = 1e-6;  ///< a step ‖Δz‖∞ below this (in scale units) is no progress
   double max_seconds = 1e6;
+  /// Under an MPI launch (distributed.h): share this solve's residual blocks over the ranks. Every
+  /// rank must then make the same call; it returns the same result everywhere. Off: the solve runs
+  /// on each rank by itself (the same answer, computed on each).
+  bool distribute = false;
   /// Called after every iteration (progress printing); may be empty.
   std::function<void(const IterationReport&)> on_iteration;
 };
