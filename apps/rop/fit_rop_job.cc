@@ -1,4 +1,5 @@
 #include "rop/fit_rop_job.h"
+#include "rop/shared_rop_fits.h"
 
 #include <algorithm>
 #include <chrono>
@@ -286,42 +287,63 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
   // first + i·window, so a window small against the depth cannot stall the loop.
   const size_t window_count = static_cast<size_t>(std::floor((last - first) / s.window)) + 1;
   ProgressPrinter progress("fit-rop " + s.name, ProgressOptions{options.quiet});
+  // Each window's training and hold-out rows first, then every (window, model) fit at once (they
+  // are independent: on the job's threads, and under mpirun on every rank), then the outputs.
+  struct WindowRows {
+    double from = 0.0, to = 0.0;
+    std::vector<id::RopSample> all, train, test;
+  };
+  std::vector<WindowRows> usable;
   for (size_t i = 0; i < window_count; ++i) {
-    progress.Fraction(static_cast<long>(i), static_cast<long>(window_count),
-                      "depth window " + std::to_string(i + 1) + "/" + std::to_string(window_count));
-    const double from = first + static_cast<double>(i) * s.window;
-    const double to = from + s.window;
-    std::vector<id::RopSample> w;
+    WindowRows wr;
+    wr.from = first + static_cast<double>(i) * s.window;
+    wr.to = wr.from + s.window;
     for (const id::RopSample& x : samples) {
-      if (x.depth >= from && x.depth < to) w.push_back(x);
+      if (x.depth >= wr.from && x.depth < wr.to) wr.all.push_back(x);
     }
+    const std::vector<id::RopSample>& w = wr.all;
     if (static_cast<int>(w.size()) < s.min_samples) continue;
     // Hold-out: the deepest fraction (extrapolation downwards, the harder test), or every k-th
     // block (interpolation between neighbouring rock).
-    std::vector<id::RopSample> train, test;
     if (s.holdout_mode == "deepest") {
       const size_t split = static_cast<size_t>(std::floor((1.0 - s.holdout) * w.size()));
-      train.assign(w.begin(), w.begin() + split);
-      test.assign(w.begin() + split, w.end());
+      wr.train.assign(w.begin(), w.begin() + split);
+      wr.test.assign(w.begin() + split, w.end());
     } else {
       const int every = std::max(2, static_cast<int>(std::lround(1.0 / s.holdout)));
       for (const id::RopSample& x : w) {
-        const int block = static_cast<int>(std::floor((x.depth - from) / s.block_length));
-        (block % every == every - 1 ? test : train).push_back(x);
+        const int block = static_cast<int>(std::floor((x.depth - wr.from) / s.block_length));
+        (block % every == every - 1 ? wr.test : wr.train).push_back(x);
       }
     }
-    if (static_cast<int>(train.size()) < s.min_samples / 2 || test.size() < 2) continue;
+    if (static_cast<int>(wr.train.size()) < s.min_samples / 2 || wr.test.size() < 2) continue;
+    usable.push_back(std::move(wr));
+  }
+  std::vector<RopFitTask> tasks;
+  for (const WindowRows& wr : usable) {
+    for (id::RopModelKind kind : s.models) {
+      RopFitTask t{kind, &wr.train, s.fit};
+      if (bounds.count(kind)) t.options.lower = bounds[kind].first, t.options.upper = bounds[kind].second;
+      tasks.push_back(std::move(t));
+    }
+  }
+  const long task_count = static_cast<long>(tasks.size());
+  const std::vector<SharedRopFit> shared_fits = FitRopTasks(tasks, options.threads, [&](int done) {
+    progress.Fraction(done, task_count, "fit " + std::to_string(done) + "/" + std::to_string(task_count) + " (depth windows x models)");
+  });
+  for (size_t k = 0; k < usable.size(); ++k) {
+    const double from = usable[k].from, to = usable[k].to;
+    const std::vector<id::RopSample>&w = usable[k].all, &train = usable[k].train, &test = usable[k].test;
     nlohmann::json wj = {{"from_m", from}, {"to_m", to}, {"from_ft", from / units::kFoot}, {"to_ft", to / units::kFoot},
                          {"train_samples", train.size()}, {"holdout_samples", test.size()},
                          {"holdout", s.holdout_mode}};
     nlohmann::json fits = nlohmann::json::array();
     nlohmann::json opt_window;
-    for (id::RopModelKind kind : s.models) {
-      const auto t0 = std::chrono::steady_clock::now();
-      id::RopFitOptions fo = s.fit;
-      if (bounds.count(kind)) fo.lower = bounds[kind].first, fo.upper = bounds[kind].second;
-      const id::RopFitResult fit = id::FitRopModel(kind, train, fo);
-      total_fit_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (size_t m = 0; m < s.models.size(); ++m) {
+      const id::RopModelKind kind = s.models[m];
+      const SharedRopFit& shared = shared_fits[k * s.models.size() + m];
+      const id::RopFitResult& fit = shared.fit;
+      total_fit_s += shared.seconds;
       const id::RopScore hold = id::ScoreRop(fit.model, test), seen = id::ScoreRop(fit.model, train);
       nlohmann::json coeffs = nlohmann::json::object();
       for (size_t i = 0; i < fit.model.names.size(); ++i) {

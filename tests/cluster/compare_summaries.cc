@@ -13,7 +13,7 @@
 namespace {
 
 const std::set<std::string> kVarying = {"created_utc", "wall_time_s", "elapsed_s", "evaluation_time_s",
-                                        "linear_solver_time_s", "cluster"};
+                                        "linear_solver_time_s", "fit_time_s", "cluster"};
 
 int Compare(const nlohmann::json& a, const nlohmann::json& b, const std::string& path) {
   if (a.type() != b.type()) {

@@ -27,13 +27,19 @@ if(MPI_CXX_FOUND AND DERRICK_MPIRUN)
                          ENVIRONMENT "${mpi_env}")
   endforeach()
   # Least squares shared over the ranks (solvers/distributed.h): a robust tune (16 scenarios, the
-  # residual blocks shared) and a multi-start identification (the starts shared, and a two-record
-  # fit's experiments), shortened to seconds.
+  # residual blocks shared), a multi-start identification (the starts shared, and a two-record
+  # fit's experiments), shortened to seconds, and the FORGE ROP fits (the windows shared).
   add_executable(compare_summaries ${CMAKE_CURRENT_LIST_DIR}/compare_summaries.cc)
   target_link_libraries(compare_summaries PRIVATE nlohmann_json::nlohmann_json)
   set(robust_tune tune examples/tune_robust_cpid.toml --set scenario.0.duration=0.4 --set tune.max_iterations=5)
   set(multi_start identify tests/cluster/identify_multi_start.toml)
-  foreach(job robust_tune multi_start)
+  set(jobs robust_tune multi_start)
+  # fit-rop's windows x models on a real log, where the shared data folder is (it is never copied).
+  if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/utah_forge_58-32/Well_58-32.csv)
+    set(rop_windows fit-rop examples/forge_rop_fit.toml)
+    list(APPEND jobs rop_windows)
+  endif()
+  foreach(job IN LISTS jobs)
     foreach(np 1 2 3)
       add_test(NAME cluster.${job}_matches_without_mpi_np${np}
                COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:derrick_cli> -DMPIRUN=${DERRICK_MPIRUN}
