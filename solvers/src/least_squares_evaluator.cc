@@ -163,7 +163,11 @@ void ProblemEvaluator::EvaluateShared(const Eigen::VectorXd& z, bool with_jacobi
     dist::Send(rank, dist::kTagBlock, w.bytes());
     ++outstanding;
   };
-  for (int r = 1; r < dist::Size(); ++r) hand_out(r);
+  // Two blocks ahead per rank: the next one waits in its queue while it returns a result, so it
+  // never idles for the round trip of asking.
+  for (int ahead = 0; ahead < 2; ++ahead) {
+    for (int r = 1; r < dist::Size(); ++r) hand_out(r);
+  }
   std::exception_ptr error;
   while (outstanding > 0) {
     const dist::Transport::Message m = dist::Receive();

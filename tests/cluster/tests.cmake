@@ -52,9 +52,12 @@ if(MPI_CXX_FOUND AND DERRICK_MPIRUN)
                            ENVIRONMENT "${mpi_env}")
     endforeach()
   endforeach()
-  add_test(NAME cluster.rank_killed_writes_nothing
-           COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rank_killed.sh $<TARGET_FILE:derrick_cli> ${DERRICK_MPIRUN}
-                   "${mpi_flags_text}" ${CMAKE_CURRENT_BINARY_DIR}/cluster_work/killed
-           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(cluster.rank_killed_writes_nothing PROPERTIES LABELS cluster TIMEOUT 180 ENVIRONMENT "${mpi_env}")
+  foreach(kind sweep tune)
+    add_test(NAME cluster.rank_killed_writes_nothing_${kind}
+             COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rank_killed.sh $<TARGET_FILE:derrick_cli> ${DERRICK_MPIRUN}
+                     "${mpi_flags_text}" ${CMAKE_CURRENT_BINARY_DIR}/cluster_work/killed_${kind} ${kind}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cluster.rank_killed_writes_nothing_${kind} PROPERTIES LABELS cluster TIMEOUT 180
+                         ENVIRONMENT "${mpi_env}")
+  endforeach()
 endif()
