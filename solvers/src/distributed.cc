@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -101,12 +103,23 @@ void Send(int destination, int tag, const std::string& bytes) {
   g_traffic.bytes_sent += static_cast<std::int64_t>(bytes.size());
 }
 
-Transport::Message Receive() {
-  Transport::Message m = Installed().Receive();
-  std::lock_guard<std::mutex> lock(g_traffic_mutex);
-  ++g_traffic.messages_received;
-  g_traffic.bytes_received += static_cast<std::int64_t>(m.bytes.size());
+std::optional<Transport::Message> TryReceive() {
+  std::optional<Transport::Message> m = Installed().TryReceive();
+  if (m) {
+    std::lock_guard<std::mutex> lock(g_traffic_mutex);
+    ++g_traffic.messages_received;
+    g_traffic.bytes_received += static_cast<std::int64_t>(m->bytes.size());
+  }
   return m;
+}
+
+Transport::Message Receive() {
+  auto pause = std::chrono::microseconds(5);
+  for (;;) {
+    if (std::optional<Transport::Message> m = TryReceive()) return std::move(*m);
+    std::this_thread::sleep_for(pause);
+    pause = std::min(pause * 2, std::chrono::microseconds(50));
+  }
 }
 
 void CountEvaluation() {
@@ -184,30 +197,99 @@ LeastSquaresResult ServeSolve(const LeastSquaresProblem& problem, const LeastSqu
   const ProblemLayout layout(problem);
   LeastSquaresOptions local = options;
   local.distribute = false;  // this rank's evaluator computes what it is sent, here
-  ProblemEvaluator evaluator(problem, layout, local);
-  const int n = layout.num_variables;
-  Eigen::VectorXd z(n);
-  Eigen::VectorXd residuals;
-  RowMajorMatrix jacobian;
-  for (;;) {
-    const Transport::Message m = Receive();
-    if (m.tag == kTagSolveEnd) return DeserializeResult(m.bytes);
-    if (m.tag == kTagSolveError) ThrowError(m.bytes);
-    if (m.tag != kTagBlock) ProtocolError(m, "a block of the solve");
-    ByteReader in(m.bytes);
-    const int b = in.Get<int>();
-    const bool with_jacobian = in.Get<bool>();
-    in.GetDoubles(z.data(), static_cast<std::size_t>(n));
-    if (b < 0 || b >= static_cast<int>(problem.blocks.size())) ProtocolError(m, "a block that exists");
-    const bool ok = evaluator.EvaluateBlock(b, z, residuals, with_jacobian ? &jacobian : nullptr);
-    ByteWriter out;
-    out.Put(b);
-    out.Put(ok);
-    if (ok) {
-      out.Put(residuals.data(), static_cast<std::size_t>(residuals.size()));
-      if (with_jacobian) out.Put(jacobian.data(), static_cast<std::size_t>(jacobian.size()));
+  const ProblemEvaluator evaluator(problem, layout, local);
+  const int n = layout.num_variables, blocks = static_cast<int>(problem.blocks.size());
+  // The blocks this rank is sent are evaluated on its --threads threads (rank 0 sends that many
+  // ahead); only this thread talks to the transport (MPI_THREAD_FUNNELED).
+  struct Request {
+    int block = 0;
+    bool with_jacobian = false;
+    Eigen::VectorXd z;
+  };
+  std::mutex mutex;
+  std::condition_variable ready;
+  std::deque<Request> pending;
+  std::vector<std::string> finished;
+  std::exception_ptr error;
+  bool stop = false;
+  const auto work = [&] {
+    Eigen::VectorXd residuals;
+    RowMajorMatrix jacobian;
+    for (;;) {
+      Request r;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        ready.wait(lock, [&] { return stop || !pending.empty(); });
+        if (pending.empty()) return;
+        r = std::move(pending.front());
+        pending.pop_front();
+      }
+      try {
+        const bool ok = evaluator.EvaluateBlock(r.block, r.z, residuals, r.with_jacobian ? &jacobian : nullptr);
+        ByteWriter out;
+        out.Put(r.block);
+        out.Put(ok);
+        if (ok) {
+          out.Put(residuals.data(), static_cast<std::size_t>(residuals.size()));
+          if (r.with_jacobian) out.Put(jacobian.data(), static_cast<std::size_t>(jacobian.size()));
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        finished.push_back(std::move(out.bytes()));
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+      }
     }
-    Send(0, kTagBlockResult, out.bytes());
+  };
+  std::vector<std::thread> pool;
+  struct Join {
+    std::mutex& mutex;
+    std::condition_variable& ready;
+    bool& stop;
+    std::vector<std::thread>& pool;
+    ~Join() {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        stop = true;
+      }
+      ready.notify_all();
+      for (std::thread& t : pool) t.join();
+    }
+  } join{mutex, ready, stop, pool};
+  for (int t = 0; t < std::max(1, options.threads); ++t) pool.emplace_back(work);
+  auto pause = std::chrono::microseconds(5);
+  for (;;) {
+    std::vector<std::string> results;
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (error) std::rethrow_exception(error);
+      results.swap(finished);
+    }
+    for (const std::string& r : results) Send(0, kTagBlockResult, r);
+    std::optional<Transport::Message> m = TryReceive();
+    if (!m) {
+      if (results.empty()) {
+        std::this_thread::sleep_for(pause);
+        pause = std::min(pause * 2, std::chrono::microseconds(50));
+      }
+      continue;
+    }
+    pause = std::chrono::microseconds(5);
+    if (m->tag == kTagSolveEnd) return DeserializeResult(m->bytes);
+    if (m->tag == kTagSolveError) ThrowError(m->bytes);
+    if (m->tag != kTagBlock) ProtocolError(*m, "a block of the solve");
+    ByteReader in(m->bytes);
+    Request r;
+    r.block = in.Get<int>();
+    r.with_jacobian = in.Get<bool>();
+    r.z.resize(n);
+    in.GetDoubles(r.z.data(), static_cast<std::size_t>(n));
+    if (r.block < 0 || r.block >= blocks) ProtocolError(*m, "a block that exists");
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      pending.push_back(std::move(r));
+    }
+    ready.notify_one();
   }
 }
 

@@ -32,11 +32,11 @@ enum Tag : int {
   kTagGather = 108,
 };
 
-/// Counted sends and receives through the installed transport. Receive waits without spinning a
-/// core (MPI's own blocking receive polls at full speed, which on a machine shared by its ranks
-/// takes the core a rank's block evaluation needs).
+/// Counted sends and receives through the installed transport. Receive waits for a message,
+/// polling with a sleep that backs off to 50 µs (nothing against a block's milliseconds).
 void Send(int destination, int tag, const std::string& bytes);
 Transport::Message Receive();
+std::optional<Transport::Message> TryReceive();
 void CountEvaluation();
 
 std::string SerializeResult(const LeastSquaresResult& result);

@@ -163,9 +163,10 @@ void ProblemEvaluator::EvaluateShared(const Eigen::VectorXd& z, bool with_jacobi
     dist::Send(rank, dist::kTagBlock, w.bytes());
     ++outstanding;
   };
-  // Two blocks ahead per rank: the next one waits in its queue while it returns a result, so it
-  // never idles for the round trip of asking.
-  for (int ahead = 0; ahead < 2; ++ahead) {
+  // Each rank evaluates on as many threads as this one (the launch gives every rank the same
+  // --threads); one block more than that is queued there, so it never idles for the round trip of
+  // asking for the next.
+  for (int ahead = 0; ahead <= threads_; ++ahead) {
     for (int r = 1; r < dist::Size(); ++r) hand_out(r);
   }
   std::exception_ptr error;

@@ -39,8 +39,10 @@ class Transport {
   virtual int rank() const = 0;
   virtual int size() const = 0;
   virtual void Send(int destination, int tag, const std::string& bytes) = 0;
-  /// Blocking, from any rank, any tag.
-  virtual Message Receive() = 0;
+  /// A waiting message from any rank, any tag, or nothing at once. (The waits of this layer poll
+  /// it with a short sleep: MPI's blocking receive spins a core at full speed, which on a machine
+  /// shared by ranks and their threads takes the core a block evaluation needs.)
+  virtual std::optional<Message> TryReceive() = 0;
 };
 
 /// Installs the launch's transport (not owned; nullptr uninstalls). In main(), before any job.
