@@ -17,6 +17,7 @@
 #include "derrick/identification/denominator.h"
 #include "derrick/input_error.h"
 #include "derrick/scalar.h"
+#include "derrick/solvers/distributed.h"
 #include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/residual_model.h"
 
@@ -194,6 +195,7 @@ Refined Refine(const Start& start, const std::vector<Experiment>& experiments, c
   lm.function_tolerance = 1e-12;
   lm.parameter_tolerance = 1e-12;
   lm.gradient_tolerance = 1e-14;
+  lm.distribute = true;  // under mpirun, outside a shared start: the experiments over the ranks
   const solvers::LeastSquaresResult r = solvers::SolveLeastSquares(problem, lm);
   Refined out;
   out.model = start.model;
@@ -394,20 +396,20 @@ OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experim
   OeFitResult best;
   bool have = false;
   std::string failures;
-  for (const Start& s : starts) {
+  // Each start's refinement, one after the other, or under mpirun shared over the ranks (each
+  // start wherever it runs as here; every rank gets every start's outcome). A single start shares
+  // its experiments instead.
+  namespace dist = solvers::distributed;
+  const auto refine = [&](int i) {
+    const Start& s = starts[i];
+    dist::ByteWriter w;
     Refined r;
-    OeFitStart record;
-    record.name = s.name;
-    record.initial_cost = s.cost;
     try {
       r = Refine(s, experiments, options);
     } catch (const InputError& e) {
-      failures += "; start '" + s.name + "' could not be refined: " + e.what();
-      record.status = solvers::SolverStatus::kFailed;
-      record.final_cost = s.cost;
-      record.termination = e.what();
-      best.starts.push_back(std::move(record));
-      continue;
+      w.Put(false);
+      w.Put(std::string(e.what()));
+      return std::move(w.bytes());
     }
     if (!IsStableDenominator(r.model.f)) {
       // Only reachable on the boundary (the residual rejects unstable steps): reflect, refit B.
@@ -417,6 +419,42 @@ OeFitResult FitOe(const OeOrders& orders, const std::vector<Experiment>& experim
       r.final_cost = Cost(r.model, experiments, skip);
       r.termination += "; unstable poles reflected after the fit and B refitted (from rest)";
     }
+    w.Put(true);
+    dist::PutSolverOutcome(w, r);
+    w.Put(r.model.b);
+    w.Put(r.model.f);
+    w.Put(r.model.offset);
+    w.Put(r.model.input_offset);
+    w.Put(static_cast<std::uint64_t>(r.states.size()));
+    for (const std::vector<double>& x : r.states) w.Put(x);
+    return std::move(w.bytes());
+  };
+  const std::vector<std::string> refined =
+      starts.size() == 1 ? std::vector<std::string>{refine(0)} : dist::ForEachItem(static_cast<int>(starts.size()), 1, refine);
+  for (size_t i = 0; i < starts.size(); ++i) {
+    const Start& s = starts[i];
+    OeFitStart record;
+    record.name = s.name;
+    record.initial_cost = s.cost;
+    dist::ByteReader in(refined[i]);
+    if (!in.Get<bool>()) {
+      const std::string what = in.GetString();
+      failures += "; start '" + s.name + "' could not be refined: " + what;
+      record.status = solvers::SolverStatus::kFailed;
+      record.final_cost = s.cost;
+      record.termination = what;
+      best.starts.push_back(std::move(record));
+      continue;
+    }
+    Refined r;
+    dist::GetSolverOutcome(in, r);
+    r.model = s.model;  // orders and sample time; the fitted values below
+    r.model.b = in.GetDoubles();
+    r.model.f = in.GetDoubles();
+    r.model.offset = in.Get<double>();
+    r.model.input_offset = in.Get<double>();
+    r.states.resize(in.Get<std::uint64_t>());
+    for (std::vector<double>& x : r.states) x = in.GetDoubles();
     static_cast<solvers::SolverOutcome&>(record) = r;
     best.starts.push_back(record);
     if (!have || r.final_cost < best.final_cost) {
