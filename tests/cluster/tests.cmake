@@ -27,13 +27,16 @@ if(MPI_CXX_FOUND AND DERRICK_MPIRUN)
                          ENVIRONMENT "${mpi_env}")
   endforeach()
   # Least squares shared over the ranks (solvers/distributed.h): a robust tune (16 scenarios, the
-  # residual blocks shared), a multi-start identification (the starts shared, and a two-record
+  # residual blocks shared), a scheduled tune (4 gain sets, sparse normal equations, and the
+  # dense cross-check's second solve), a multi-start identification (the starts shared, and a two-record
   # fit's experiments), shortened to seconds, and the FORGE ROP fits (the windows shared).
   add_executable(compare_summaries ${CMAKE_CURRENT_LIST_DIR}/compare_summaries.cc)
   target_link_libraries(compare_summaries PRIVATE nlohmann_json::nlohmann_json)
   set(robust_tune tune examples/tune_robust_cpid.toml --set scenario.0.duration=0.4 --set tune.max_iterations=5)
+  set(scheduled_tune tune examples/tune_scheduled_cpid.toml --set tune.max_iterations=3 --set scenario.0.duration=0.2
+                     "--set=schedule.pipes=[0, 100, 200, 300]")
   set(multi_start identify tests/cluster/identify_multi_start.toml)
-  set(jobs robust_tune multi_start)
+  set(jobs robust_tune scheduled_tune multi_start)
   # fit-rop's windows x models on a real log, where the shared data folder is (it is never copied).
   if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/utah_forge_58-32/Well_58-32.csv)
     set(rop_windows fit-rop examples/forge_rop_fit.toml)
