@@ -184,7 +184,7 @@ int Main(int argc, char** argv) {
       if (HasSweep(job)) return RunSweep(job, name, run, options);
       // Under mpirun, tune, identify and fit-rop share their least-squares solves (scenarios,
       // experiments, starts, windows) over the ranks: every rank runs the job, only rank 0 writes.
-      if (cluster::Size() > 1 && cluster::SharesSolves(name)) return cluster::RunOnEveryRank(job, run, options);
+      if (cluster::Size() > 1 && cluster::SharesSolves(name, job)) return cluster::RunOnEveryRank(job, run, options);
       // The other jobs have nothing to share without a [sweep]: rank 0 runs them, the others wait.
       if (cluster::Size() > 1 && cluster::Rank() != 0) return kExitOk;
       if (cluster::Size() > 1 && !options.quiet) {

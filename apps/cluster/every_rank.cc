@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <system_error>
 
 #include "cluster/cluster.h"
@@ -12,8 +13,12 @@
 
 namespace derrick::cluster {
 
-bool SharesSolves(std::string_view subcommand) {
-  return subcommand == "tune" || subcommand == "identify" || subcommand == "fit-rop";
+bool SharesSolves(std::string_view subcommand, const app::JobFile& job) {
+  if (subcommand == "tune") {
+    const std::optional<app::JobTable> tune = job.root().OptionalTable("tune");
+    return !tune || tune->String("method", "least_squares") != "requirements";
+  }
+  return subcommand == "identify" || subcommand == "fit-rop";
 }
 
 int RunOnEveryRank(const app::JobFile& job, const app::JobRunner& run, const app::RunOptions& options) {

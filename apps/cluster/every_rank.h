@@ -13,8 +13,10 @@
 
 namespace derrick::cluster {
 
-/// Whether a subcommand's job shares its solves over the ranks (else rank 0 runs it alone).
-bool SharesSolves(std::string_view subcommand);
+/// Whether a subcommand's job shares its solves over the ranks (else rank 0 runs it alone): tune
+/// by least squares (not by requirements, whose NLopt/Ipopt solve is one process's), identify and
+/// fit-rop.
+bool SharesSolves(std::string_view subcommand, const app::JobFile& job);
 
 /// Runs `job` on this rank as described above and returns rank 0's exit code. A failure on any
 /// rank (an InputError, any exception) is printed with the rank and ends the whole launch with its
