@@ -14,6 +14,10 @@ option(DERRICK_BUILD_TESTS "Build the Catch2 tests" ON)
 option(DERRICK_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(DERRICK_BUILD_APPS "Build the derrick command-line program" ON)
 option(DERRICK_BUILD_FUZZERS "Build the libFuzzer targets of the parsers (clang; the fuzz preset)" OFF)
+# The `derrick` Python module (python/, issue 20). ON by default when pybind11 and the Python 3
+# headers are found (Debian: python3-pybind11, python3-dev; ./derrick installs them), OFF with a
+# message otherwise. The asan preset turns it OFF: an ASan-built extension cannot be loaded by a
+# python3 that is not itself built with ASan unless libasan is LD_PRELOADed.
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -58,6 +62,9 @@ else()
   message(STATUS "derrick: MPI not found: built for one process")
 endif()
 find_package(PkgConfig REQUIRED)
+if(NOT DEFINED DERRICK_BUILD_PYTHON OR DERRICK_BUILD_PYTHON)
+  include(cmake/derrick_find_python.cmake)
+endif()
 
 add_subdirectory(lib)
 add_subdirectory(solvers)
@@ -77,6 +84,10 @@ if(DERRICK_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 2 REQUIRED)
   add_subdirectory(tests)
+endif()
+# After tests/: the module registers its pytest run as a ctest test.
+if(DERRICK_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # --- install and export a CMake package: find_package(derrick), then link derrick::core,

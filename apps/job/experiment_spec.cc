@@ -29,8 +29,24 @@ std::string FormatOf(const JobTable& t, const std::filesystem::path& file) {
   return "";
 }
 
+thread_local const std::map<std::filesystem::path, std::string>* in_memory_tables = nullptr;
+
+// The CSV text handed over in memory for `file`, or null.
+const std::string* InMemoryTable(const std::filesystem::path& file) {
+  if (in_memory_tables == nullptr) return nullptr;
+  const auto it = in_memory_tables->find(file.lexically_normal());
+  return it == in_memory_tables->end() ? nullptr : &it->second;
+}
+
 
 }  // namespace
+
+ScopedInMemoryTables::ScopedInMemoryTables(const std::map<std::filesystem::path, std::string>* tables)
+    : previous_(in_memory_tables) {
+  in_memory_tables = tables;
+}
+
+ScopedInMemoryTables::~ScopedInMemoryTables() { in_memory_tables = previous_; }
 
 io::Dataset LoadDataset(const JobTable& t) {
   if (t.Has("generate")) {
@@ -76,7 +92,8 @@ io::Dataset LoadDataset(const JobTable& t) {
       o.header = t.Strings("header");
       if (o.header.empty()) t.Fail("header", "name the file's columns, \"name [unit]\" each");
     }
-    d = io::ReadCsvDataset(file, o);
+    const std::string* text = InMemoryTable(file);
+    d = text != nullptr ? io::ParseCsvDataset(*text, file.string(), o) : io::ReadCsvDataset(file, o);
   } else if (format == "las") {
     d = io::ReadLas(file, {.units = units, .skip_unknown_units = true});
   } else if (format == "mat") {

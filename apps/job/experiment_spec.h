@@ -1,5 +1,7 @@
 #pragma once
 
+#include <filesystem>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -63,6 +65,22 @@ io::Dataset LoadDataset(const JobTable& t);
 /// ("kg" where "N" is expected). A column without any unit is taken to be in SI already.
 io::Channel UseChannel(const JobTable& t, std::string_view key, const std::string& name, const io::Dataset& data,
                        std::string_view expected_si = {}, bool allow_index = false);
+
+/// Tables handed over in memory instead of files (the Python module's NumPy arrays, python/): while
+/// a ScopedInMemoryTables lives on the calling thread, a CSV `file =` whose path, resolved against
+/// the job file and lexically normalised, is a key of `tables` is parsed from the CSV text it maps
+/// to (io::ParseCsvDataset: the same options, units and messages, the path naming it) instead of
+/// being read from disk. Every other file is read as usual. Only the installing thread sees them.
+class ScopedInMemoryTables final {
+ public:
+  explicit ScopedInMemoryTables(const std::map<std::filesystem::path, std::string>* tables);
+  ~ScopedInMemoryTables();
+  ScopedInMemoryTables(const ScopedInMemoryTables&) = delete;
+  ScopedInMemoryTables& operator=(const ScopedInMemoryTables&) = delete;
+
+ private:
+  const std::map<std::filesystem::path, std::string>* previous_;
+};
 
 /// The help text of [[experiment]].
 std::string ExperimentHelp();

@@ -4,6 +4,7 @@
 add_library(derrick_app_support STATIC
   contour.cc
   csv_writer.cc
+  embedding.cc
   interrupt_cleanup.cc
   output_directory.cc
   output_manifest.cc

@@ -17,6 +17,7 @@
 
 #include "derrick/input_error.h"
 #include "support/interrupt_cleanup.h"
+#include "support/embedding.h"
 #include "support/output_manifest.h"
 
 namespace derrick::app {
@@ -140,6 +141,7 @@ PlotFiles OutputDirectory::Plot(const PlotSpec& spec, std::string_view base) {
   if (WritesPng(plot_formats_)) files.files.push_back(name + ".png");
   if (WritesSvg(plot_formats_)) files.files.push_back(name + ".svg");
   if (files.files.empty()) return files;
+  ThrowIfStopRequested();  // a stop point of an embedded job (support/embedding.h)
 
   // gnuplot is single-threaded and CPU-bound: more renders than cores would only share them.
   const std::size_t max_in_flight = std::max(2u, std::thread::hardware_concurrency());
@@ -156,7 +158,10 @@ PlotFiles OutputDirectory::Plot(const PlotSpec& spec, std::string_view base) {
 
 void OutputDirectory::WaitForPlots() {
   try {
-    for (PendingPlot& plot : pending_plots_) plot.Wait();
+    for (PendingPlot& plot : pending_plots_) {
+      ThrowIfStopRequested();  // an embedded job stops between renders (the destructor kills the rest)
+      plot.Wait();
+    }
   } catch (...) {
     pending_plots_.clear();
     throw;
@@ -212,6 +217,8 @@ fs::path OutputDirectory::PathFor(std::string_view file_name) const {
 void OutputDirectory::Commit() {
   if (committed_) throw std::logic_error("OutputDirectory::Commit called twice");
   WaitForPlots();
+  // The last stop point of an embedded job (support/embedding.h): stopped, it leaves nothing.
+  ThrowIfStopRequested();
   // Again, because the directory may have appeared or changed while the job ran.
   CheckFinalDirectory(final_dir_, input_paths_);
   const std::string marker(kMarkerFileName);

@@ -105,7 +105,8 @@ class OutputDirectory final {
   const std::vector<std::string>& plot_files() const { return plot_files_; }
   PlotFormats plot_formats() const { return plot_formats_; }
 
-  /// Waits for the figures (WaitForPlots), then moves the staging directory to the final
+  /// Waits for the figures (WaitForPlots), then, unless an embedder asked the job to stop
+  /// (StopRequested, support/embedding.h: nothing is committed), moves the staging directory to the final
   /// directory, replacing an existing one (see the class comment). Throws InputError if the final directory would contain an input file or may not be
   /// replaced, std::filesystem::filesystem_error if a rename fails (the staging directory is then
   /// still removed by the destructor), std::logic_error if called twice.

@@ -11,7 +11,15 @@
 namespace derrick::app {
 
 ProgressPrinter::ProgressPrinter(std::string label, ProgressOptions options, std::FILE* stream)
-    : label_(std::move(label)), options_(options), stream_(stream) {
+    : label_(std::move(label)), options_(options), stream_(stream), hooks_(CurrentEmbeddingHooks()) {
+  if (hooks_ != nullptr && hooks_->progress) {
+    // An embedder's callback takes whole lines, at its own pace, quiet or not.
+    enabled_ = true;
+    redraw_ = false;
+    interval_s_ = hooks_->progress_interval_s;
+    return;
+  }
+  hooks_ = nullptr;
   const bool terminal = stream_ != nullptr && ::isatty(::fileno(stream_)) == 1;
   enabled_ = stream_ != nullptr && !options_.quiet;
   redraw_ = terminal;
@@ -21,6 +29,7 @@ ProgressPrinter::ProgressPrinter(std::string label, ProgressOptions options, std
 ProgressPrinter::~ProgressPrinter() { Finish(); }
 
 void ProgressPrinter::Update(std::string_view message) {
+  ThrowIfStopRequested();
   std::lock_guard<std::mutex> lock(mutex_);
   if (!enabled_ || finished_) return;
   const double now = stopwatch_.ElapsedSeconds();
@@ -30,11 +39,13 @@ void ProgressPrinter::Update(std::string_view message) {
 }
 
 void ProgressPrinter::Iteration(long iteration, double cost) {
+  ThrowIfStopRequested();
   if (!enabled_) return;  // Skip the formatting in the common non-terminal case.
   Update("iteration " + std::to_string(iteration) + "  cost " + FormatNumber(cost, 6));
 }
 
 void ProgressPrinter::Fraction(long done, long total, std::string_view message) {
+  ThrowIfStopRequested();
   if (!enabled_ || total <= 0) return;
   const double f = std::clamp(static_cast<double>(done) / static_cast<double>(total), 0.0, 1.0);
   std::string text;
@@ -56,7 +67,7 @@ void ProgressPrinter::Finish(std::string_view message) {
   finished_ = true;
   if (!message.empty()) {
     Print(message, /*final_line=*/true);
-  } else if (printed_ && redraw_) {
+  } else if (printed_ && redraw_ && hooks_ == nullptr) {
     std::fputc('\n', stream_);  // Leave the last progress line visible; later output starts below.
     std::fflush(stream_);
   }
@@ -65,6 +76,11 @@ void ProgressPrinter::Finish(std::string_view message) {
 void ProgressPrinter::Print(std::string_view message, bool final_line) {
   std::string line = label_ + ": " + std::string(message) + " [" +
                      FormatNumber(stopwatch_.ElapsedSeconds(), 3) + " s]";
+  if (hooks_ != nullptr) {
+    hooks_->progress(line);
+    printed_ = true;
+    return;
+  }
   // "\033[K" clears what a longer previous line left to the right of the cursor.
   if (redraw_) line = "\r" + line + "\033[K";
   if (!redraw_ || final_line) line += '\n';

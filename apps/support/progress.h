@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 
+#include "support/embedding.h"
 #include "support/timer.h"
 
 namespace derrick::app {
@@ -32,6 +33,11 @@ struct ProgressOptions {
 ///   progress.Finish("converged");
 ///
 /// Update() is thread-safe (solvers may report from worker threads). Nothing goes to stdout.
+///
+/// Embedded (support/embedding.h): when the constructing thread has EmbeddingHooks with a progress
+/// callback, every line goes to it instead of the stream, throttled to its interval, whether quiet
+/// or not (quiet is about the terminal). Update(), Iteration() and Fraction() are the job's stop
+/// points: they throw StopRequested on the thread whose hooks ask to stop (Finish() never throws).
 class ProgressPrinter final {
  public:
   /// `stream` defaults to stderr; tests pass a temporary file together with `force`.
@@ -62,6 +68,7 @@ class ProgressPrinter final {
 
   std::string label_;
   ProgressOptions options_;
+  const EmbeddingHooks* hooks_;  // the constructing thread's, or null; set: lines go to hooks_->progress
   std::FILE* stream_;
   bool enabled_;
   bool redraw_;  // Terminal: redraw one line with '\r'. Otherwise one line per update.

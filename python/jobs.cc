@@ -1,0 +1,229 @@
+#include "jobs.h"
+
+#include <stdlib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <pybind11/stl.h>
+
+#include "convert.h"
+#include "derrick/input_error.h"
+#include "identify/identify_job.h"
+#include "job/experiment_spec.h"
+#include "job/job_table.h"
+#include "job/run_options.h"
+#include "job/sweep.h"
+#include "model.h"
+#include "observers/observers_job.h"
+#include "rop/fit_rop_job.h"
+#include "rop/optimize_job.h"
+#include "run_control.h"
+#include "simulate/simulate_job.h"
+#include "tune/tune_job.h"
+
+namespace derrick::python {
+namespace {
+namespace fs = std::filesystem;
+
+// A private folder under the system's temporary directory, removed with everything in it when the
+// call ends, however it ends (a result read back, a ValueError, a KeyboardInterrupt).
+class TemporaryFolder final {
+ public:
+  TemporaryFolder() {
+    std::string pattern = (fs::temp_directory_path() / "derrick-python-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("cannot create a temporary folder in " + fs::temp_directory_path().string());
+    path_ = pattern;
+  }
+  ~TemporaryFolder() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+fs::path PathOf(const py::handle p) {
+  return fs::path(py::str(py::module_::import("os").attr("fspath")(p)).cast<std::string>());
+}
+
+bool IsPath(const py::handle p) { return py::isinstance(p, py::module_::import("os").attr("PathLike")); }
+
+// The job as the CLI would see it, before it is parsed: TOML text and the file it is taken to be.
+struct JobSource {
+  std::string text;    // TOML (dict or text); empty for a file
+  fs::path file;       // the job file, real or virtual: relative names in the job are relative to its folder
+  bool load = false;   // read `file` (a path was given)
+};
+
+JobSource SourceOf(const py::object& job, const fs::path& base_dir, std::vector<InMemoryTable>* tables) {
+  JobSource s;
+  if (py::isinstance<py::dict>(job)) {
+    s.text = DictToToml(job, tables);
+    s.file = base_dir / "python_job.toml";  // virtual: names a dict job in messages
+  } else if (py::isinstance<py::str>(job)) {
+    s.text = job.cast<std::string>();
+    s.file = base_dir / "python_job.toml";
+  } else if (IsPath(job)) {
+    s.file = fs::absolute(PathOf(job));
+    s.load = true;
+  } else {
+    throw py::type_error("job: expected a dict, TOML text (str) or a job file (pathlib.Path), got " +
+                         py::str(job.get_type().attr("__name__")).cast<std::string>());
+  }
+  return s;
+}
+
+app::JobRunner RunnerOf(const std::string& subcommand) {
+  if (subcommand == "simulate") return app::RunSimulateJob;
+  if (subcommand == "tune") return app::RunTuneJob;
+  if (subcommand == "identify") return app::RunIdentifyJob;
+  if (subcommand == "observers") return app::RunObserversJob;
+  if (subcommand == "fit-rop") return app::RunFitRopJob;
+  return app::RunOptimizeJob;
+}
+
+// Text outputs other than the summary and the CSVs (already returned) and the report: tuned.toml,
+// rig_override.toml, models.json, rop_models.json, by file name.
+py::dict ReadDocuments(const fs::path& folder) {
+  py::dict documents;
+  for (const auto& e : fs::directory_iterator(folder)) {
+    const fs::path& p = e.path();
+    const std::string name = p.filename().string();
+    if (!e.is_regular_file() || name == "summary.json" || name.front() == '.') continue;
+    std::ifstream in(p);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (p.extension() == ".json") {
+      documents[py::str(name)] = JsonToPython(nlohmann::json::parse(text.str()));
+    } else if (p.extension() == ".toml" || p.extension() == ".md") {
+      documents[py::str(name)] = text.str();
+    }
+  }
+  return documents;
+}
+
+py::dict RunJob(const std::string& subcommand, const py::object& job, const py::object& out,
+                const py::object& base_dir, const py::object& plots, int threads,
+                const std::vector<std::string>& overrides, const py::object& files) {
+  const fs::path base = base_dir.is_none() ? fs::current_path() : fs::absolute(PathOf(base_dir));
+  std::vector<InMemoryTable> tables;
+  const JobSource source = SourceOf(job, base, &tables);
+  if (!files.is_none()) {
+    for (py::handle item : files.attr("items")()) {
+      const py::tuple kv = py::reinterpret_borrow<py::tuple>(item);
+      const std::string name = py::str(kv[0]).cast<std::string>();
+      tables.push_back({name, TableToCsv(kv[1], "files['" + name + "']")});
+    }
+  }
+  // Keyed as JobTable::InputFile resolves a name: against the job's folder, or, for a name set by
+  // an override (set=), the working directory.
+  std::map<fs::path, std::string> memory;
+  for (const InMemoryTable& t : tables) {
+    memory[(source.file.parent_path() / t.file).lexically_normal()] = t.csv;
+    memory[fs::absolute(t.file).lexically_normal()] = t.csv;
+  }
+
+  app::RunOptions options;
+  options.threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  options.quiet = true;  // no headline on stdout; progress goes to logging (run_control.h)
+  options.overrides = overrides;
+  std::optional<TemporaryFolder> temporary;
+  fs::path folder;
+  if (out.is_none()) {
+    temporary.emplace();
+    folder = temporary->path() / "out";
+    options.plots = app::PlotFormats::kNone;  // nobody would see them
+  } else {
+    folder = fs::absolute(PathOf(out));
+    const std::string formats = plots.is_none() ? "png" : plots.cast<std::string>();
+    const std::optional<app::PlotFormats> parsed = app::ParsePlotFormats(formats);
+    if (!parsed) throw py::value_error("plots: '" + formats + "' is not one of png, svg, all, none");
+    options.plots = *parsed;
+  }
+  options.out_dir = folder;
+
+  const app::JobRunner run = RunnerOf(subcommand);
+  int code = app::kExitJobFailed;
+  nlohmann::json summary;
+  bool has_summary = false;
+  const std::string messages = RunInterruptible([&] {
+    app::ScopedInMemoryTables scope(&memory);
+    app::JobFile file = source.load ? app::JobFile::Load(source.file) : app::JobFile::Parse(source.text, source.file);
+    for (const std::string& o : overrides) file.Override(o);
+    code = app::HasSweep(file) ? app::RunSweep(file, subcommand, run, options, &summary) : run(file, options, &summary);
+    has_summary = !summary.is_null();
+  });
+
+  const bool written = fs::is_directory(folder);
+  if (code != app::kExitOk && !written) {
+    // A job that failed before writing anything (a simulation that diverged): its message is all there is.
+    throw std::runtime_error("derrick " + subcommand + ": job failed" + (messages.empty() ? std::string() : ": " + messages));
+  }
+  py::dict result;
+  result["status"] = code == app::kExitOk ? "ok" : "failed";
+  result["exit_code"] = code;
+  result["summary"] = has_summary ? JsonToPython(summary) : py::object(py::none());
+  result["series"] = written ? ReadCsvFolder(folder) : py::dict();
+  result["documents"] = written ? ReadDocuments(folder) : py::dict();
+  result["messages"] = messages;
+  result["out"] = out.is_none() ? py::object(py::none()) : py::object(py::str(folder.string()));
+  if (written && fs::exists(folder / "models.json")) result["models"] = LoadAllModels(folder / "models.json");
+  return result;
+}
+
+constexpr const char* kJobDoc = R"doc(
+
+job: a dict (as the TOML job file would hold it: {"name": ..., "simulation": {...}, "case": [{...}]}),
+     TOML text (str), or a job file (pathlib.Path; relative names in it are relative to the file).
+out: None (default): the outputs are read back and nothing stays on disk; a folder: written there as
+     `--out` writes it (with figures in `plots` = "png" | "svg" | "all" | "none").
+base_dir: what relative file names in a dict or TOML text are relative to (default: the current directory).
+threads: worker threads (default 0: the machine's cores; results do not depend on it).
+set: overrides, as the CLI's --set KEY=VALUE, e.g. ["simulation.duration=2"].
+files: {"name.csv": table} tables in memory that the job names as files (a dict of columns
+     {"time [s]": array, ...} or {"u": (array, "N.m")}, a DataFrame, or a 2-D array with header = [...]).
+
+Returns {"status": "ok" | "failed", "exit_code": 0 | 1, "summary": summary.json as a dict,
+"series": {csv stem: {"name [unit]": numpy array}}, "documents": {"models.json": dict, "tuned.toml": str, ...},
+"messages": what the job wrote on stderr, "out": the folder or None}, and for identify "models": {name: Model}.
+Bad input raises ValueError with the CLI's located message; a job that fails before writing anything
+raises RuntimeError; Ctrl-C raises KeyboardInterrupt and leaves nothing.)doc";
+
+void Define(py::module_& m, const char* python_name, const std::string& subcommand, const std::string& summary) {
+  m.def(
+      python_name,
+      [subcommand](const py::object& job, const py::object& out, const py::object& base_dir, const py::object& plots,
+                   int threads, const std::vector<std::string>& set, const py::object& files) {
+        return RunJob(subcommand, job, out, base_dir, plots, threads, set, files);
+      },
+      py::arg("job"), py::kw_only(), py::arg("out") = py::none(), py::arg("base_dir") = py::none(),
+      py::arg("plots") = py::none(), py::arg("threads") = 0, py::arg("set") = std::vector<std::string>{},
+      py::arg("files") = py::none(), (summary + kJobDoc).c_str());
+}
+
+}  // namespace
+
+void RegisterJobs(py::module_& m) {
+  Define(m, "simulate", "simulate", "`derrick simulate`: run a simulate job (closed-loop cases, sweeps).");
+  Define(m, "tune", "tune", "`derrick tune`: tune a controller offline; documents['tuned.toml'] is the result.");
+  Define(m, "identify", "identify",
+         "`derrick identify`: fit models to experiments (files, generated logs, or tables in memory: "
+         "[[experiment]] file = {column: array}); result['models'] holds them.");
+  Define(m, "observers", "observers", "`derrick observers`: the observer-order benchmark (9.3).");
+  Define(m, "fit_rop", "fit-rop", "`derrick fit-rop`: fit ROP models to a drilling log ([data] file = a table in memory too).");
+  Define(m, "optimize", "optimize", "`derrick optimize`: WOB/RPM optimisation with Ipopt.");
+}
+
+}  // namespace derrick::python

@@ -1,0 +1,110 @@
+"""Jobs as functions: the same job from a dict, from TOML text and from the command line."""
+import json
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import derrick
+from conftest import TINY_TOML
+
+
+def without_timing(cases):
+    """The cases of a summary without their wall-clock times, which differ from run to run."""
+    return [{k: v for k, v in c.items() if k not in ("wall_time_s", "steps_per_second")} for c in cases]
+
+
+def cli_summary(cli, job_text, tmp_path):
+    job = tmp_path / "tiny_hoist.toml"
+    job.write_text(job_text)
+    out = tmp_path / "cli_out"
+    subprocess.run([str(cli), "simulate", str(job), "--out", str(out), "--quiet", "--plots", "none"], check=True)
+    return json.loads((out / "summary.json").read_text()), out
+
+
+def test_dict_and_toml_give_the_cli_summary(tiny_job, cli, tmp_path):
+    from_dict = derrick.simulate(tiny_job)
+    from_text = derrick.simulate(TINY_TOML)
+    expected, _ = cli_summary(cli, TINY_TOML, tmp_path)
+    assert from_dict["status"] == "ok" and from_dict["exit_code"] == 0
+    # The metrics are the CLI's to the last bit: the same job code, the same doubles (the dict's
+    # floats are written back exactly).
+    for result in (from_dict, from_text):
+        assert without_timing(result["summary"]["cases"]) == without_timing(expected["cases"])
+        assert result["summary"]["simulation"] == expected["simulation"]
+    assert from_dict["summary"]["cases"][0]["hoist_loop"]["ise"] > 0
+
+
+def test_time_series_are_arrays_keyed_with_units(tiny_job, cli, tmp_path):
+    series = derrick.simulate(tiny_job)["series"]
+    _, out = cli_summary(cli, TINY_TOML, tmp_path)
+    # One table per CSV the CLI writes, with its header cells as keys.
+    assert sorted(series) == sorted(p.stem for p in out.glob("*.csv"))
+    table = series["timeseries"]
+    header = (out / "timeseries.csv").read_text().splitlines()[0].split(",")
+    assert list(table) == header
+    assert "time [s]" in table and "hook_speed [m/s]" in table
+    rows = 0.5 / 1e-3 + 1
+    for column in table.values():
+        assert isinstance(column, np.ndarray) and column.dtype == np.float64 and column.shape == (rows,)
+    cli_table = np.loadtxt(out / "timeseries.csv", delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(np.column_stack(list(table.values())), cli_table)
+
+
+def test_no_files_without_out(tiny_job, tmp_path, monkeypatch, leftovers):
+    monkeypatch.chdir(tmp_path)
+    derrick.simulate(tiny_job)
+    assert list(tmp_path.iterdir()) == []
+    assert leftovers() == []
+
+
+def test_out_writes_the_cli_folder(tiny_job, tmp_path):
+    out = tmp_path / "run"
+    result = derrick.simulate(tiny_job, out=out, plots="none")
+    assert result["out"] == str(out)
+    assert (out / "summary.json").exists() and (out / "timeseries.csv").exists() and (out / "report.md").exists()
+    assert json.loads((out / "summary.json").read_text())["cases"] == result["summary"]["cases"]
+    assert result["series"]["timeseries"]["time [s]"].shape == (501,)
+
+
+def test_overrides_and_job_file(tiny_job, tmp_path):
+    job = tmp_path / "tiny.toml"
+    job.write_text(TINY_TOML)
+    result = derrick.simulate(job, set=["simulation.duration=0.25"])
+    assert result["summary"]["simulation"]["duration_s"] == 0.25
+    assert result["series"]["timeseries"]["time [s]"].shape == (251,)
+    assert result["summary"]["overrides"] == ["simulation.duration=0.25"]
+
+
+def test_bad_job_raises_the_cli_message_and_leaves_nothing(cli, tmp_path, leftovers):
+    bad = TINY_TOML.replace("duration = 0.5", "duration = -0.5")
+    job = tmp_path / "bad.toml"
+    job.write_text(bad)
+    out = tmp_path / "out"
+    cli_run = subprocess.run([str(cli), "simulate", str(job), "--out", str(out), "--quiet"], capture_output=True, text=True)
+    assert cli_run.returncode == 2
+    message = cli_run.stderr.strip().removeprefix("derrick: error: ")
+    assert "[simulation.duration]" in message and str(job) in message
+    with pytest.raises(ValueError) as error:
+        derrick.simulate(job, out=out)
+    assert str(error.value) == message
+    assert not out.exists() and leftovers() == []
+
+
+def test_bad_dict_key_is_located(tiny_job, leftovers):
+    tiny_job["simulation"]["durashun"] = 1.0
+    with pytest.raises(ValueError, match=r"python_job\.toml:\d+:\d+: .*simulation\.durashun"):
+        derrick.simulate(tiny_job)
+    with pytest.raises(ValueError, match="None has no TOML value"):
+        derrick.simulate({"name": "x", "simulation": {"duration": None}})
+    assert leftovers() == []
+
+
+def test_progress_goes_to_logging(tiny_job, caplog):
+    # Three compared controllers: three cases, a progress line before each.
+    tiny_job["compare"] = {"drawworks": [{"type": "pi", "kp": -2.2 * k, "ki": -22.0} for k in (0.5, 1.0, 2.0)]}
+    with caplog.at_level("INFO", logger="derrick"):
+        derrick.simulate(tiny_job)
+    lines = [r.getMessage() for r in caplog.records if r.name == "derrick"]
+    assert any(line.startswith("simulate tiny_hoist:") for line in lines), lines

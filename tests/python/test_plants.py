@@ -1,0 +1,82 @@
+"""lib's plants and controllers stepped from Python, against analytic values."""
+import numpy as np
+import pytest
+
+import derrick
+
+
+@pytest.fixture
+def prototype():
+    return derrick.Rig("prototype", pipes=0)
+
+
+def test_hoist_holds_the_load_at_static_equilibrium(prototype):
+    plant = derrick.HoistPlant(prototype)
+    assert plant.state_names == ["drawworks_torque", "drawworks_torque_rate", "hook_position", "hook_speed"]
+    x0 = plant.resting_state(position=-1.0)
+    hold = plant.static_motor_torque(-1.0)
+    assert x0[0] == pytest.approx(hold) and hold > 0
+    # (3.19) at rest with the drum torque n/r·τD = Ws: no acceleration, and the state stays put.
+    np.testing.assert_allclose(plant.derivative(x0, motor_command=hold), np.zeros(4), atol=1e-12)
+    x = plant.step(x0, dt=1e-4, steps=1000, motor_command=hold)
+    np.testing.assert_allclose(x, x0, atol=1e-12)
+
+
+def test_hoist_free_fall_follows_3_19(prototype):
+    """Drive off, brake released, from rest: v̇ = Ws/Me (3.19) with Ws = m·g·buoyancy and
+    Me = m + n²·Id/r², so v(t) = a·t and x(t) = x0 + a·t²/2 while the mud friction (·v) is negligible."""
+    plant = derrick.HoistPlant(prototype, ideal_actuator=True)
+    x0 = np.array([0.0, 0.0, -1.0, 0.0])
+    s = plant.signals(x0)
+    a = s["submerged_weight [N]"] / s["equivalent_mass [kg]"]
+    p = prototype.params
+    assert s["submerged_weight [N]"] == pytest.approx(s["equivalent_mass [kg]"] * a)
+    assert a == pytest.approx(p["g"] * s["submerged_weight [N]"] / (p["g"] * s["equivalent_mass [kg]"]))
+    assert 0 < a < p["g"]  # the drum's inertia slows the fall
+    t = 0.05
+    x = plant.step(x0, dt=1e-4, steps=500)
+    assert x[3] == pytest.approx(a * t, rel=1e-3)
+    assert x[2] - x0[2] == pytest.approx(a * t * t / 2, rel=1e-3)
+
+
+def test_plant_rejects_a_wrong_state(prototype):
+    with pytest.raises(ValueError, match="4 entries"):
+        derrick.HoistPlant(prototype).derivative([0.0, 1.0])
+
+
+def test_rig_overrides_and_errors():
+    rig = derrick.Rig("field", pipes=100, params={"actuator_wn": 1.0e4})
+    assert rig.params["actuator_wn"] == 1.0e4 and rig.pipes == 100
+    with pytest.raises(ValueError, match="nonsense"):
+        derrick.Rig("field", params={"nonsense": 1.0})
+    with pytest.raises(ValueError, match="moon"):
+        derrick.Rig("moon")
+
+
+def test_pi_controller_integrates_as_its_discretisation(prototype):
+    """PI of control/pi_controller.h: u_n = kp·e + ki·h·n·e for a constant error e (no saturation)."""
+    kp, ki, h, e = -2.2, -22.0, 1e-3, 0.01
+    c = derrick.Controller("pi", loop="vertical", sample_time=h, rig=prototype, numbers={"kp": kp, "ki": ki})
+    u = [c.update(reference=e, measurement=0.0) for _ in range(5)]
+    np.testing.assert_allclose(u, [kp * e + ki * h * n * e for n in range(1, 6)], rtol=1e-12)
+    c.reset()
+    assert c.update(reference=e, measurement=0.0) == pytest.approx(u[0], rel=1e-12)
+
+
+def test_cpid_closes_the_prototype_loop(prototype):
+    """Table 10.3's CPID holds the prototype hook at a 8 ft/min lowering reference, stepped from Python."""
+    plant = derrick.HoistPlant(prototype)
+    c = derrick.Controller("cpid", preset="prototype", loop="vertical", sample_time=1e-3, rig=prototype)
+    x = plant.resting_state(-1.0)
+    r = 8 * 0.3048 / 60
+    for _ in range(2000):  # 2 s of 1-ms samples, 10 RK4 steps of 0.1 ms each
+        u = c.update(reference=r, measurement=x[3], actuator_torque=x[0]) + plant.static_motor_torque(x[2])
+        x = plant.step(x, dt=1e-4, steps=10, motor_command=u)
+    assert x[3] == pytest.approx(r, rel=0.02)
+
+
+def test_torsional_plant_spins_up():
+    plant = derrick.TorsionalPlant(derrick.Rig("field", pipes=100), elements=1)
+    assert plant.num_states == 6
+    x = plant.step(np.zeros(6), dt=1e-5, steps=100, motor_command=1e4, on_bottom=False)
+    assert x[3] > 0  # the top drive turns the way it is driven
