@@ -55,6 +55,19 @@ feedforward = true
 """
 
 
+TIMING_KEYS = {"wall_time_s", "steps_per_second", "solve_s", "synthesis_s", "sample_ns", "step_ns", "real_time",
+               "fit_time_s", "elapsed_s", "evaluation_time_s", "linear_solver_time_s", "created_utc"}
+
+
+def without_timing(value):
+    """A summary (or part of one) without its wall-clock measurements, which differ from run to run."""
+    if isinstance(value, dict):
+        return {k: without_timing(v) for k, v in value.items() if k not in TIMING_KEYS}
+    if isinstance(value, list):
+        return [without_timing(v) for v in value]
+    return value
+
+
 @pytest.fixture
 def tiny_job():
     return copy.deepcopy(TINY_JOB)

@@ -7,12 +7,7 @@ import numpy as np
 import pytest
 
 import derrick
-from conftest import TINY_TOML
-
-
-def without_timing(cases):
-    """The cases of a summary without their wall-clock times, which differ from run to run."""
-    return [{k: v for k, v in c.items() if k not in ("wall_time_s", "steps_per_second")} for c in cases]
+from conftest import TINY_TOML, without_timing
 
 
 def cli_summary(cli, job_text, tmp_path):
