@@ -28,10 +28,15 @@ def test_hoist_free_fall_follows_3_19(prototype):
     plant = derrick.HoistPlant(prototype, ideal_actuator=True)
     x0 = np.array([0.0, 0.0, -1.0, 0.0])
     s = plant.signals(x0)
-    a = s["submerged_weight [N]"] / s["equivalent_mass [kg]"]
+    ws, me, r = s["submerged_weight [N]"], s["equivalent_mass [kg]"], s["drum_radius [m]"]
     p = prototype.params
-    assert s["submerged_weight [N]"] == pytest.approx(s["equivalent_mass [kg]"] * a)
-    assert a == pytest.approx(p["g"] * s["submerged_weight [N]"] / (p["g"] * s["equivalent_mass [kg]"]))
+    # The load from the rig's constants: (3.5) mH = mT + mca(x), the hanging cable between none and
+    # all of it (no mud on the prototype: BF = 1); (3.18) M = mH + n²·Id/r², Id at least the disk's
+    # m·r_disk²; (3.4) r = R1 + the cable's layers.
+    assert p["m_top"] * p["g"] <= ws <= (p["m_top"] + p["m_cable0"]) * p["g"]
+    assert me - ws / p["g"] >= p["lines"] ** 2 * p["m_disk"] * p["r_disk"] ** 2 / r ** 2
+    assert p["r1"] <= r <= p["r1"] + 2 * p["r_cable"] * p["layers"]
+    a = ws / me
     assert 0 < a < p["g"]  # the drum's inertia slows the fall
     t = 0.05
     x = plant.step(x0, dt=1e-4, steps=500)
