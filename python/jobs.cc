@@ -158,13 +158,30 @@ py::dict RunJob(const std::string& subcommand, const py::object& job, const py::
   int code = app::kExitJobFailed;
   nlohmann::json summary;
   bool has_summary = false;
-  const std::string messages = RunInterruptible([&] {
-    app::ScopedInMemoryTables scope(&memory);
-    app::JobFile file = source.load ? app::JobFile::Load(source.file) : app::JobFile::Parse(source.text, source.file);
-    for (const std::string& o : overrides) file.Override(o);
-    code = app::HasSweep(file) ? app::RunSweep(file, subcommand, run, options, &summary) : run(file, options, &summary);
-    has_summary = !summary.is_null();
-  });
+  std::string messages;
+  try {
+    messages = RunInterruptible([&] {
+      app::ScopedInMemoryTables scope(&memory);
+      app::JobFile file = source.load ? app::JobFile::Load(source.file) : app::JobFile::Parse(source.text, source.file);
+      for (const std::string& o : overrides) file.Override(o);
+      code = app::HasSweep(file) ? app::RunSweep(file, subcommand, run, options, &summary) : run(file, options, &summary);
+      has_summary = !summary.is_null();
+    });
+  } catch (const InputError& e) {
+    if (source.load) throw;
+    // The message's line and column point into TOML the caller never saw (a dict's) or typed
+    // without line numbers: the text goes along as a note (Python 3.11), the message unchanged.
+    py::object error = py::module_::import("builtins").attr("ValueError")(e.what());
+    if (py::hasattr(error, "add_note")) {
+      std::string numbered;
+      std::istringstream lines(source.text);
+      int n = 0;
+      for (std::string line; std::getline(lines, line);) numbered += std::to_string(++n) + "  " + line + "\n";
+      error.attr("add_note")("the job as TOML (" + source.file.filename().string() + "):\n" + numbered);
+    }
+    PyErr_SetObject(PyExc_ValueError, error.ptr());
+    throw py::error_already_set();
+  }
 
   const bool written = fs::is_directory(folder);
   if (code != app::kExitOk && !written) {

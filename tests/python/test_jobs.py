@@ -89,8 +89,12 @@ def test_bad_job_raises_the_cli_message_and_leaves_nothing(cli, tmp_path, leftov
 
 def test_bad_dict_key_is_located(tiny_job, leftovers):
     tiny_job["simulation"]["durashun"] = 1.0
-    with pytest.raises(ValueError, match=r"python_job\.toml:\d+:\d+: .*simulation\.durashun"):
+    with pytest.raises(ValueError, match=r"python_job\.toml:\d+:\d+: .*simulation\.durashun") as error:
         derrick.simulate(tiny_job)
+    # The TOML the dict became rides along, numbered, so that the line in the message can be read.
+    (note,) = error.value.__notes__
+    line = int(str(error.value).split(":")[1])
+    assert note.splitlines()[line].startswith(f"{line}  durashun")
     with pytest.raises(ValueError, match="None has no TOML value"):
         derrick.simulate({"name": "x", "simulation": {"duration": None}})
     assert leftovers() == []
