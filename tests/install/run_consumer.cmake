@@ -1,4 +1,5 @@
 # Run with cmake -P (see tests.cmake). Inputs:
+#   PYTHON  the interpreter the Python module is built for (when it is)
 #   SRC   tests/install (holds consumer/)        BIN   the derrick build tree to install
 #   WORK  scratch directory (wiped first)        SOURCE_DIR   the derrick source tree
 #   GENERATOR, MAKE_PROGRAM, CXX_COMPILER, CXX_COMPILER_LAUNCHER, BUILD_TYPE, CXX_FLAGS,
@@ -50,6 +51,19 @@ if(EXISTS "${BIN}/apps/derrick_cli")
     message(FATAL_ERROR "install test: the program must install as ${BINDIR}/derrick")
   endif()
   step("run the installed program" "${prefix}/${BINDIR}/derrick" --help)
+endif()
+# The Python module (python/, when the tree builds it) installs where the prefix's Python looks,
+# lib/python3.X/dist-packages, and imports from there, away from the build tree.
+file(GLOB built_module "${BIN}/python/derrick*.so")
+if(built_module)
+  file(GLOB installed_module "${prefix}/lib/python3*/dist-packages/derrick*.so")
+  if(NOT installed_module)
+    message(FATAL_ERROR "install test: the Python module is not installed under ${prefix}/lib/python3*/dist-packages")
+  endif()
+  get_filename_component(site "${installed_module}" DIRECTORY)
+  step("import the installed Python module" ${CMAKE_COMMAND} -E env "PYTHONPATH=${site}" "${PYTHON}" -c
+       "import sys, derrick; assert derrick.__file__.startswith(sys.argv[1]), derrick.__file__; derrick.HoistPlant(derrick.Rig('prototype', pipes=0))"
+       "${site}")
 endif()
 expect_copies("example job files" "${SOURCE_DIR}/examples" "${prefix}/${DATADIR}/derrick/examples" "*")
 foreach(library lib solvers identification estimators)

@@ -28,5 +28,6 @@ add_test(NAME install.find_package_consumer
     "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}"
     "-DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     -DEXPECTED_VERSION=${PROJECT_VERSION}
+    -DPYTHON=${Python3_EXECUTABLE}
     -P ${CMAKE_CURRENT_LIST_DIR}/run_consumer.cmake)
 set_tests_properties(install.find_package_consumer PROPERTIES LABELS install TIMEOUT 300)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import derrick
-from conftest import TINY_TOML, without_timing
+from conftest import REPO, TINY_TOML, without_timing
 
 
 def cli_summary(cli, job_text, tmp_path):
@@ -107,3 +107,11 @@ def test_progress_goes_to_logging(tiny_job, caplog):
         derrick.simulate(tiny_job)
     lines = [r.getMessage() for r in caplog.records if r.name == "derrick"]
     assert any(line.startswith("simulate tiny_hoist:") for line in lines), lines
+
+
+def test_a_sweep_runs_its_cases():
+    result = derrick.simulate(REPO / "examples" / "sweep_prototype_pi.toml")
+    sweep = result["series"]["sweep"]
+    assert result["status"] == "ok" and sweep["case [1]"].shape == (9,)  # the 3 x 3 grid
+    ise = sweep["cases.0.hoist_loop.ise [(m/s)^2.s]"]
+    assert len(set(ise)) == 9 and min(ise) > 0  # nine different loops
