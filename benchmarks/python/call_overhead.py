@@ -6,7 +6,8 @@
 The job is the prototype hoist of 10.4.1 under its PI loop for 0.1 s (1000 RK4 steps, 101 log
 rows): small enough that the time is the call, not the simulation. Both sides run the same job the
 same way: no figures (`--plots none`), outputs into a folder that is then gone (the module's private
-temporary folder; for the CLI a fresh --out under a temporary directory), --quiet. The numbers are
+temporary folder; for the CLI a fresh --out, removed after each call, in the same place:
+derrick.temporary_directory()), --quiet, one thread. The numbers are
 medians of N calls after one warm-up each, and their ratio. Nothing is asserted (DESIGN.md §7).
 """
 import argparse
@@ -34,7 +35,7 @@ duration = 0.1
 sample_time = 1e-3
 log_interval = 1e-3
 [scenario]
-hook_speed_reference = { type = "step", time = 0.02, before = 0.0, after = -8.0, unit = "ft/min" }
+hook_speed_reference = { type = "step", time = 0.02, before = 0.0, after = -4.0, unit = "ft/min" }
 [controller.drawworks]
 type = "pi"
 kp = -2.2
@@ -58,7 +59,9 @@ def main():
     parser.add_argument("--cli", default=str(REPO / "build" / "release" / "apps" / "derrick_cli"))
     args = parser.parse_args()
 
-    with tempfile.TemporaryDirectory() as tmp:
+    # The CLI writes into the same filesystem as the module's private folders (/dev/shm where there
+    # is one): a disk's directory operations would otherwise be counted against the CLI alone.
+    with tempfile.TemporaryDirectory(dir=derrick.temporary_directory()) as tmp:
         job = pathlib.Path(tmp) / "overhead.toml"
         job.write_text(JOB_TOML)
         python_s = median_seconds(lambda: derrick.simulate(JOB_TOML, threads=1), args.repeat)

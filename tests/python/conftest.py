@@ -6,7 +6,6 @@ built beside it, so that the module and the CLI under test are the same build.
 import copy
 import os
 import pathlib
-import tempfile
 
 import pytest
 
@@ -85,6 +84,6 @@ def cli():
 def leftovers():
     """The module's private folders in the temporary directory: none may stay after a call."""
     def scan():
-        return sorted(p.name for p in pathlib.Path(tempfile.gettempdir()).glob("derrick-python-*"))
+        return sorted(p.name for p in pathlib.Path(derrick.temporary_directory()).glob("derrick-python-*"))
     before = scan()
     return lambda: [p for p in scan() if p not in before]
