@@ -64,6 +64,8 @@ endif()
 find_package(PkgConfig REQUIRED)
 if(NOT DEFINED DERRICK_BUILD_PYTHON OR DERRICK_BUILD_PYTHON)
   include(cmake/derrick_find_python.cmake)
+else()
+  message(STATUS "derrick: Python module not built (DERRICK_BUILD_PYTHON=OFF)")
 endif()
 
 add_subdirectory(lib)
@@ -85,8 +87,11 @@ if(DERRICK_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   add_subdirectory(tests)
 endif()
-# After tests/: the module registers its pytest run as a ctest test.
-if(DERRICK_BUILD_PYTHON)
+# After tests/: the module registers its pytest run as a ctest test. It runs the apps' jobs, so it
+# needs them built.
+if(DERRICK_BUILD_PYTHON AND NOT DERRICK_BUILD_APPS)
+  message(STATUS "derrick: Python module not built: it needs DERRICK_BUILD_APPS (the jobs it runs)")
+elseif(DERRICK_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 

@@ -20,6 +20,8 @@ set_target_properties(derrick_python PROPERTIES
   # build/<preset>/python/derrick.cpython-*.so: PYTHONPATH=build/release/python imports it.
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(derrick_python PRIVATE derrick_app)
+# apps/generated/demo_job.h: the embedded identify job, which identify() without a job runs as the CLI does.
+target_include_directories(derrick_python PRIVATE ${PROJECT_BINARY_DIR}/apps/generated)
 target_compile_options(derrick_python PRIVATE -Wall -Wextra)
 target_compile_definitions(derrick_python PRIVATE DERRICK_VERSION="${PROJECT_VERSION}")
 # job_table.h's JobFile is all the module needs of toml++: dicts become TOML text (convert.cc).

@@ -16,6 +16,7 @@
 #include <pybind11/stl.h>
 
 #include "convert.h"
+#include "demo_job.h"  // generated (apps/CMakeLists.txt): the CLI's embedded identify job
 #include "derrick/input_error.h"
 #include "identify/identify_job.h"
 #include "job/experiment_spec.h"
@@ -84,9 +85,15 @@ struct JobSource {
   bool load = false;   // read `file` (a path was given)
 };
 
-JobSource SourceOf(const py::object& job, const fs::path& base_dir, std::vector<InMemoryTable>* tables) {
+JobSource SourceOf(const std::string& subcommand, const py::object& job, const fs::path& base_dir,
+                   std::vector<InMemoryTable>* tables) {
   JobSource s;
-  if (py::isinstance<py::dict>(job)) {
+  if (job.is_none()) {
+    // `derrick identify` without a job file: the embedded prototype job of 10.4.2.
+    if (subcommand != "identify") throw py::type_error(subcommand + "(): a job is required (a dict, TOML text or a pathlib.Path)");
+    s.text = kIdentifyJobText;
+    s.file = kIdentifyJobName;
+  } else if (py::isinstance<py::dict>(job)) {
     s.text = DictToToml(job, tables);
     s.file = base_dir / "python_job.toml";  // virtual: names a dict job in messages
   } else if (py::isinstance<py::str>(job)) {
@@ -136,7 +143,7 @@ py::dict RunJob(const std::string& subcommand, const py::object& job, const py::
                 const std::vector<std::string>& overrides, const py::object& files) {
   const fs::path base = base_dir.is_none() ? fs::current_path() : fs::absolute(PathOf(base_dir));
   std::vector<InMemoryTable> tables;
-  const JobSource source = SourceOf(job, base, &tables);
+  const JobSource source = SourceOf(subcommand, job, base, &tables);
   if (!files.is_none()) {
     for (py::handle item : files.attr("items")()) {
       const py::tuple kv = py::reinterpret_borrow<py::tuple>(item);
@@ -185,7 +192,7 @@ py::dict RunJob(const std::string& subcommand, const py::object& job, const py::
       has_summary = !summary.is_null();
     });
   } catch (const InputError& e) {
-    if (source.load) throw;
+    if (source.load || job.is_none()) throw;  // a file the user can open, or the CLI's own job
     // The message's line and column point into TOML the caller never saw (a dict's) or typed
     // without line numbers: the text goes along as a note (Python 3.11), the message unchanged.
     py::object error = py::module_::import("builtins").attr("ValueError")(e.what());
@@ -221,6 +228,7 @@ constexpr const char* kJobDoc = R"doc(
 
 job: a dict (as the TOML job file would hold it: {"name": ..., "simulation": {...}, "case": [{...}]}),
      TOML text (str), or a job file (pathlib.Path; relative names in it are relative to the file).
+     identify() without a job runs the CLI's default, examples/identify_prototype.toml (embedded).
 out: None (default): the outputs are read back and nothing stays on disk; a folder: written there as
      `--out` writes it (with figures in `plots` = "png" | "svg" | "all" | "none").
 base_dir: what relative file names in a dict or TOML text are relative to (default: the current directory).
@@ -242,7 +250,7 @@ void Define(py::module_& m, const char* python_name, const std::string& subcomma
                    int threads, const std::vector<std::string>& set, const py::object& files) {
         return RunJob(subcommand, job, out, base_dir, plots, threads, set, files);
       },
-      py::arg("job"), py::kw_only(), py::arg("out") = py::none(), py::arg("base_dir") = py::none(),
+      py::arg("job") = py::none(), py::kw_only(), py::arg("out") = py::none(), py::arg("base_dir") = py::none(),
       py::arg("plots") = py::none(), py::arg("threads") = 0, py::arg("set") = std::vector<std::string>{},
       py::arg("files") = py::none(), (summary + kJobDoc).c_str());
 }

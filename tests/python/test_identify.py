@@ -103,3 +103,14 @@ def test_model_load_simulates_as_identify_did(from_file):
     assert not np.allclose(model.simulate(validation["u [N.m]"], x0=[1e-4, 1e-4]), y)
     with pytest.raises(ValueError, match="no model 'nope'|nope"):
         derrick.Model.load(f"{out}/models.json", "nope")
+
+
+def test_identify_without_a_job_is_the_cli_default():
+    """derrick.identify() runs `derrick identify`'s embedded job, the 10.4.2 prototype (8 s, so it is
+    stopped here by a bad override of its first experiment's generated log); the other subcommands
+    need a job."""
+    with pytest.raises(ValueError, match=r"^\(--set experiment\.0\.duration=-1\): \[experiment\[0\]\.duration\] expected a number > 0") as error:
+        derrick.identify(set=["experiment.0.duration=-1"])
+    assert not hasattr(error.value, "__notes__")  # the CLI's own job: no TOML to show
+    with pytest.raises(TypeError, match="a job is required"):
+        derrick.simulate()
