@@ -9,6 +9,7 @@
 
 #include "derrick/input_error.h"
 #include "derrick/loop/controller_config.h"
+#include "derrick/model/drilling_plant.h"
 #include "derrick/model/hoist_plant.h"
 #include "derrick/model/rig_config.h"
 #include "derrick/model/rig_params.h"
@@ -111,6 +112,7 @@ void DefinePlantMethods(py::class_<Plant>& c, const char* name, typename Plant::
 
 using Hoist = model::HoistPlant<double>;
 using Torsional = model::TorsionalPlant<double>;
+using Drilling = model::DrillingPlant<double>;
 
 }  // namespace
 
@@ -177,6 +179,35 @@ Inputs: motor_command (N.m), hook_speed (m/s, positive down), rock_stiffness (Pa
       },
       py::arg("motor_command") = 0.0, py::arg("hook_speed") = 0.0, py::arg("rock_stiffness") = 0.0,
       py::arg("disturbance") = 0.0, py::arg("on_bottom") = true);
+
+  py::class_<Drilling> drilling(m, "DrillingPlant", R"doc(The coupled drilling plant of 3.5: the hoist and the torsional string joined at the bit.
+
+    plant = derrick.DrillingPlant(derrick.Rig("field", pipes=100), elements=1)
+    # x = [τA, τ̇A, x, v, τT, τ̇T, φr, ωr, ..., φb, ωb] (plant.state_names)
+    x = plant.step(x, dt=1e-5, steps=100, drawworks_command=..., top_drive_command=..., rock_stiffness=...)
+
+Inputs: drawworks_command, top_drive_command (N.m), rock_stiffness (Pa), vertical_disturbance (N),
+rotational_disturbance (N.m), on_bottom (bool), brake_capacity (N.m at the drum).)doc");
+  drilling
+      .def(py::init([](const RigConfig& rig, int elements, bool cutting_torque, bool ideal_actuators) {
+             if (elements < 1) throw InputError("DrillingPlant(elements=...): expected at least 1 element");
+             model::BitEndOptions b;
+             b.cutting_torque = cutting_torque;
+             return model::MakeDrillingPlant<double>(rig.params, model::StringOptionsFor(rig, elements + 1), b, ideal_actuators);
+           }),
+           py::arg("rig"), py::arg("elements") = 1, py::arg("cutting_torque") = false, py::arg("ideal_actuators") = false);
+  DefinePlantMethods(
+      drilling, "DrillingPlant",
+      +[](double drawworks_command, double top_drive_command, double rock_stiffness, double vertical_disturbance,
+          double rotational_disturbance, bool on_bottom, double brake_capacity) {
+        return model::DrillingInput<double>{drawworks_command, top_drive_command, rock_stiffness, vertical_disturbance,
+                                            rotational_disturbance,
+                                            on_bottom ? model::BitContact::kOnBottom : model::BitContact::kOffBottom,
+                                            brake_capacity};
+      },
+      py::arg("drawworks_command") = 0.0, py::arg("top_drive_command") = 0.0, py::arg("rock_stiffness") = 0.0,
+      py::arg("vertical_disturbance") = 0.0, py::arg("rotational_disturbance") = 0.0, py::arg("on_bottom") = true,
+      py::arg("brake_capacity") = 0.0);
 
   py::class_<loop::AnyLoopController>(m, "Controller", R"doc(A speed-loop controller of chapter 5, built as a job's [controller] is.
 

@@ -80,13 +80,15 @@ class CapturedStderr final : public std::streambuf {
   std::string line_, all_;
 };
 
-// A handler that raises must not leave the job thread running unjoined: its error is dropped
-// (logging reports its own handler errors on stderr).
+// A handler's Exception is dropped (logging reports its own handler errors on stderr); a
+// KeyboardInterrupt (or any BaseException) that arrives while a line is logged goes to the caller,
+// which stops the job with it.
 void Flush(LineQueue& queue, const py::object& logger) {
   for (auto& [level, line] : queue.Take()) {
     try {
       logger.attr(level == Level::kInfo ? "info" : "warning")(line);
-    } catch (const py::error_already_set&) {
+    } catch (py::error_already_set& e) {
+      if (!e.matches(PyExc_Exception)) throw;
     }
   }
 }
@@ -126,6 +128,13 @@ std::string RunInterruptible(const std::function<void()>& job) {
       done = true;
       done_cv.notify_all();
     });
+    // Nothing below may leave the loop before the worker is joined: a Python error (a
+    // KeyboardInterrupt from Python's signal handlers, which PyErr_CheckSignals runs — a no-op off the
+    // main thread — or from a logging call) stops the job and is raised once it has unwound.
+    auto stop_with = [&](py::error_already_set& e) {
+      if (!interrupt) interrupt.emplace(std::move(e));
+      stop = true;
+    };
     for (;;) {
       bool finished;
       {
@@ -133,19 +142,22 @@ std::string RunInterruptible(const std::function<void()>& job) {
         std::unique_lock lock(done_mutex);
         finished = done_cv.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; });
       }
-      Flush(queue, logger);
-      if (finished) break;
-      // Runs Python's handlers of the signals that arrived (a no-op off the main thread). A
-      // KeyboardInterrupt, or whatever a user's handler raised, stops the job and is raised after.
-      if (!interrupt && PyErr_CheckSignals() != 0) {
-        interrupt.emplace();
-        stop = true;
+      try {
+        Flush(queue, logger);
+        if (!interrupt && PyErr_CheckSignals() != 0) throw py::error_already_set();
+      } catch (py::error_already_set& e) {
+        stop_with(e);
       }
+      if (finished) break;
     }
     worker.join();
     captured = stderr_capture.text();
   }
-  Flush(queue, logger);
+  try {
+    Flush(queue, logger);
+  } catch (py::error_already_set& e) {
+    if (!interrupt) interrupt.emplace(std::move(e));
+  }
   if (interrupt) throw *interrupt;
   if (error) std::rethrow_exception(error);
   return captured;

@@ -85,3 +85,20 @@ def test_torsional_plant_spins_up():
     assert plant.num_states == 6
     x = plant.step(np.zeros(6), dt=1e-5, steps=100, motor_command=1e4, on_bottom=False)
     assert x[3] > 0  # the top drive turns the way it is driven
+
+
+def test_drilling_plant_is_the_hoist_and_the_string():
+    """Off bottom, the drilling plant's hoist states move as the hoist alone does (3.5: the bit
+    couples them only through the weight on bit), and its top drive as the torsional plant's."""
+    rig = derrick.Rig("field", pipes=100)
+    drilling = derrick.DrillingPlant(rig, elements=1)
+    hoist, torsional = derrick.HoistPlant(rig), derrick.TorsionalPlant(rig, elements=1)
+    assert drilling.state_names[:4] == hoist.state_names and drilling.num_states == 4 + torsional.num_states
+    xh = hoist.resting_state(-10.0)
+    x = np.concatenate([xh, np.zeros(torsional.num_states)])
+    hold = hoist.static_motor_torque(-10.0)
+    step = dict(dt=1e-5, steps=200)
+    xd = drilling.step(x, drawworks_command=hold * 0.9, top_drive_command=1e4, on_bottom=False, **step)
+    np.testing.assert_allclose(xd[:4], hoist.step(xh, motor_command=hold * 0.9, **step), rtol=1e-12, atol=1e-15)
+    xt = torsional.step(np.zeros(torsional.num_states), motor_command=1e4, hook_speed=0.0, on_bottom=False, **step)
+    np.testing.assert_allclose(xd[4:6], xt[:2], rtol=1e-12)  # the top-drive actuator
