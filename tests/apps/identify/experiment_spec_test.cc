@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -141,6 +142,37 @@ TEST_CASE("The Volve GenTime WITSML log is read although three curves are in 'Eu
   const std::string used = ReadError(Experiment(tmp.path(), common + "output = \"TOTGAS\"\n"));
   CHECK_THAT(used, Contains("[experiment[0].output]") && Contains("F-4_GenTime_time_log_1_6_1_00022.xml") &&
                        Contains("'TOTGAS'") && Contains("'Euc'"));
+}
+
+}  // namespace
+}  // namespace derrick::app
+
+namespace derrick::app {
+namespace {
+
+TEST_CASE("An in-memory table stands in for its CSV file: the same dataset, the same messages", "[identify][app][io]") {
+  TempDir tmp;
+  std::string csv = "time [ms],u [V],y [mm/s]\n";  // 20 rows: an experiment needs 10 at least
+  for (int k = 0; k < 20; ++k) csv += std::to_string(500 * k) + "," + std::to_string(k / 5 % 2) + "," + std::to_string(2 * k) + "\n";
+  {
+    std::ofstream f(tmp.path() / "log.csv");
+    f << csv;
+  }
+  const std::string lines = "index_column = \"time\"\ninput = \"u\"\noutput = \"y\"\n";
+  const std::vector<ExperimentSpec> from_file = ReadExperiments(Experiment(tmp.path(), "file = \"log.csv\"\n" + lines).root());
+  // The same name, resolved against the job's folder, now held in memory: the file is not read.
+  const std::map<fs::path, std::string> tables = {{(tmp.path() / "memory.csv").lexically_normal(), csv}};
+  ScopedInMemoryTables scope(&tables);
+  const std::vector<ExperimentSpec> from_memory = ReadExperiments(Experiment(tmp.path(), "file = \"memory.csv\"\n" + lines).root());
+  REQUIRE(from_memory.size() == 1);
+  CHECK(from_memory[0].data.index == from_file[0].data.index);  // ms → s
+  CHECK(from_memory[0].data.Find("y").values == from_file[0].data.Find("y").values);  // mm/s → m/s
+  CHECK(from_memory[0].data.Find("y").unit == "m/s");
+  // Errors name the in-memory table by its path, as they would the file.
+  CHECK_THAT(ReadError(Experiment(tmp.path(), "file = \"memory.csv\"\nindex_column = \"time\"\ninput = \"torque\"\noutput = \"y\"\n")),
+             Contains("memory.csv") && Contains("torque"));
+  // A name that is not in the table is a file as before: here a missing one.
+  CHECK_THAT(ReadError(Experiment(tmp.path(), "file = \"elsewhere.csv\"\n" + lines)), Contains("elsewhere.csv"));
 }
 
 }  // namespace
