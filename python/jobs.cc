@@ -178,7 +178,13 @@ py::dict RunJob(const std::string& subcommand, const py::object& job, const py::
   }
   options.out_dir = folder;
 
-  const app::JobRunner run = RunnerOf(subcommand);
+  // The tables are installed wherever a job runs: on the worker thread below and, for a [sweep], on
+  // each of the sweep's own threads, which run its cases.
+  const app::JobRunner run = [&memory, inner = RunnerOf(subcommand)](const app::JobFile& j, const app::RunOptions& o,
+                                                                    nlohmann::json* s) {
+    app::ScopedInMemoryTables scope(&memory);
+    return inner(j, o, s);
+  };
   int code = app::kExitJobFailed;
   nlohmann::json summary;
   bool has_summary = false;

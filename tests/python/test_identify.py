@@ -114,3 +114,17 @@ def test_identify_without_a_job_is_the_cli_default():
     assert not hasattr(error.value, "__notes__")  # the CLI's own job: no TOML to show
     with pytest.raises(TypeError, match="a job is required"):
         derrick.simulate()
+
+
+def test_a_sweep_over_tables_in_memory(record, from_file):
+    """A [sweep]'s cases run on the sweep's threads and read the same in-memory tables."""
+    t, u, y = record
+    job = identify_job({"time [s]": t, "u [N.m]": u, "y [m/s]": y})
+    job["sweep"] = {"grid": {"model.0.nb": [1, 2]}, "collect": ["models.0.experiments.1.fit_percent"]}
+    result = derrick.identify(job, threads=2)
+    sweep = result["series"]["sweep"]
+    assert list(sweep["exit_code [1]"]) == [0, 0]
+    fit = sweep["models.0.experiments.1.fit_percent"]  # summary.json gives no unit for it: a bare header
+    # nb = 2 is the job of from_file: the same fit % (the CSV's 10 digits); nb = 1 fits worse.
+    expected = from_file["summary"]["models"][0]["experiments"][1]["fit_percent"]
+    assert fit[1] == pytest.approx(expected, rel=1e-9) and fit[0] < fit[1]
