@@ -8,6 +8,7 @@ import time
 import pytest
 
 import derrick
+from conftest import TINY_JOB
 
 
 def long_job(tiny_job, cases):
@@ -41,3 +42,11 @@ def test_sigint_raises_keyboard_interrupt_and_leaves_nothing(tiny_job, tmp_path,
     assert leftovers() == []
     # The module is usable afterwards.
     assert derrick.simulate(long_job(tiny_job, 1))["status"] == "ok"
+
+
+def test_the_module_leaves_sigint_to_python():
+    """The CLI's cleanup (interrupt_cleanup.h) blocks SIGINT in every thread and ends the process from
+    a sigwait thread; importing and running derrick must keep Python's handler, unblocked."""
+    derrick.simulate(long_job(TINY_JOB, 1))
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
+    assert signal.SIGINT not in signal.pthread_sigmask(signal.SIG_BLOCK, [])
