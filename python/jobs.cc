@@ -166,6 +166,9 @@ py::dict RunJob(const std::string& subcommand, const py::object& job, const py::
   std::optional<TemporaryFolder> temporary;
   fs::path folder;
   if (out.is_none()) {
+    if (!plots.is_none() && plots.cast<std::string>() != "none") {
+      throw py::value_error("plots='" + plots.cast<std::string>() + "': figures are files; give out= the folder to write them to");
+    }
     temporary.emplace();
     folder = temporary->path() / "out";
     options.plots = app::PlotFormats::kNone;  // nobody would see them
@@ -232,7 +235,7 @@ py::dict RunJob(const std::string& subcommand, const py::object& job, const py::
 
 constexpr const char* kJobDoc = R"doc(
 
-job: a dict (as the TOML job file would hold it: {"name": ..., "simulation": {...}, "case": [{...}]}),
+job: a dict (as the TOML job file would hold it: {"name": ..., "simulation": {...}, "experiment": [{...}, ...]}),
      TOML text (str), or a job file (pathlib.Path; relative names in it are relative to the file).
      identify() without a job runs the CLI's default, examples/identify_prototype.toml (embedded).
 out: None (default): the outputs are read back and nothing stays on disk; a folder: written there as

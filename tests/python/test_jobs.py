@@ -54,6 +54,14 @@ def test_no_files_without_out(tiny_job, tmp_path, monkeypatch, leftovers):
     assert leftovers() == []
 
 
+def test_figures_need_a_folder(tiny_job, tmp_path, leftovers):
+    with pytest.raises(ValueError, match="give out="):
+        derrick.simulate(tiny_job, plots="png")
+    with pytest.raises(ValueError, match="not one of png, svg, all, none"):
+        derrick.simulate(tiny_job, out=tmp_path / "never_written", plots="jpeg")
+    assert list(tmp_path.iterdir()) == [] and leftovers() == []
+
+
 def test_out_writes_the_cli_folder(tiny_job, tmp_path):
     out = tmp_path / "run"
     result = derrick.simulate(tiny_job, out=out, plots="none")
