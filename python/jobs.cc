@@ -216,7 +216,9 @@ py::dict RunJob(const std::string& subcommand, const py::object& job, const py::
     throw py::error_already_set();
   }
 
-  const bool written = fs::is_directory(folder);
+  // Every job hands its summary over only after it committed its folder: without one, whatever
+  // is at `folder` (a previous run's output under out=) is not this run's.
+  const bool written = has_summary && fs::is_directory(folder);
   if (code != app::kExitOk && !written) {
     // A job that failed before writing anything (a simulation that diverged): its message is all there is.
     throw std::runtime_error("derrick " + subcommand + ": job failed" + (messages.empty() ? std::string() : ": " + messages));

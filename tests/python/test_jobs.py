@@ -123,3 +123,28 @@ def test_a_sweep_runs_its_cases():
     assert result["status"] == "ok" and sweep["case [1]"].shape == (9,)  # the 3 x 3 grid
     ise = sweep["cases.0.hoist_loop.ise [(m/s)^2.s]"]
     assert len(set(ise)) == 9 and min(ise) > 0  # nine different loops
+
+
+def test_a_diverging_job_raises_and_keeps_the_previous_output(tiny_job, tmp_path, leftovers):
+    """Exit 1 before anything is written (RK4 unstable at dt = 20 ms on the 300 rad/s actuator):
+    RuntimeError with the job's message; a previous run's folder under out= is not reported as this
+    run's, and stays as it was."""
+    out = tmp_path / "run"
+    derrick.simulate(tiny_job, out=out, plots="none")
+    before = (out / "summary.json").read_text()
+    tiny_job["simulation"].update(dt=2e-2, sample_time=2e-2, log_interval=2e-2, duration=5.0)
+    with pytest.raises(RuntimeError, match=r"simulation diverged at t = [\d.]+ s: state 'drawworks_torque_rate'"):
+        derrick.simulate(tiny_job, out=out, plots="none")
+    assert (out / "summary.json").read_text() == before
+    with pytest.raises(RuntimeError, match="diverged"):
+        derrick.simulate(tiny_job)
+    assert leftovers() == []
+
+
+def test_a_job_that_fails_with_outputs_returns_them():
+    """A tune stopped by its iteration limit is the CLI's exit 1 with every output written."""
+    result = derrick.tune(REPO / "examples" / "tune_vertical_cpid.toml", set=["tune.max_iterations=1"])
+    assert (result["status"], result["exit_code"]) == ("failed", 1)
+    assert result["summary"]["solver"]["status"] == "iteration limit"
+    assert "[controller" in result["documents"]["tuned.toml"]
+    assert "not converged" in result["messages"]
