@@ -97,6 +97,13 @@ void Flush(LineQueue& queue, const py::object& logger) {
 
 std::string RunInterruptible(const std::function<void()>& job) {
   static std::mutex one_run_at_a_time;
+  // A logging handler that calls derrick while a job runs on this thread would wait for itself.
+  thread_local bool running_here = false;
+  if (running_here) throw std::runtime_error("derrick: a job cannot be started from inside another (e.g. from a logging handler of its progress)");
+  struct Running {
+    Running() { running_here = true; }
+    ~Running() { running_here = false; }
+  } running;
   const py::object logger = py::module_::import("logging").attr("getLogger")("derrick");
   std::unique_lock<std::mutex> run_lock(one_run_at_a_time, std::defer_lock);
   {

@@ -148,3 +148,27 @@ def test_a_job_that_fails_with_outputs_returns_them():
     assert result["summary"]["solver"]["status"] == "iteration limit"
     assert "[controller" in result["documents"]["tuned.toml"]
     assert "not converged" in result["messages"]
+
+
+def test_a_job_from_a_progress_handler_is_refused_not_deadlocked(tiny_job):
+    import logging
+
+    seen = []
+
+    class Nested(logging.Handler):
+        def emit(self, record):
+            try:
+                derrick.simulate(tiny_job)
+            except RuntimeError as e:
+                seen.append(str(e))
+
+    logger = logging.getLogger("derrick")
+    handler, level = Nested(), logger.level
+    logger.addHandler(handler)
+    logger.setLevel(logging.INFO)
+    try:
+        assert derrick.simulate(tiny_job)["status"] == "ok"
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(level)
+    assert seen and "cannot be started from inside another" in seen[0]
