@@ -11,9 +11,11 @@
 //   RunSimulateJob(job, options);         // throws StopRequested once stop is set (see below)
 //
 // A stop is cooperative: the job throws StopRequested at its next progress point (between
-// simulation cases, solver iterations, fitted models; ProgressPrinter) or, at the latest, when it
-// would commit its output folder (OutputDirectory::Commit), so a stopped job leaves nothing: the
-// staging folder is removed as for any other exception. Only the thread that installed the hooks
+// simulation cases, solver iterations, fitted models: ProgressPrinter; before each figure:
+// OutputDirectory::Plot and WaitForPlots) or, at the latest, when it would commit its output folder
+// (OutputDirectory::Commit), so a stopped job leaves nothing: the staging folder is removed as for
+// any other exception. A single long simulation case is not interrupted: lib's loops know nothing
+// of this. Only the thread that installed the hooks
 // throws; a job's worker threads (which have no hooks) never do.
 
 #include <atomic>
