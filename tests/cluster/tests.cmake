@@ -26,15 +26,16 @@ if(MPI_CXX_FOUND AND DERRICK_MPIRUN)
     set_tests_properties(cluster.sweep_matches_without_mpi_np${np} PROPERTIES LABELS cluster TIMEOUT 120
                          ENVIRONMENT "${mpi_env}")
   endforeach()
-  # Least squares shared over the ranks (solvers/distributed.h): a robust tune (16 scenarios, the
-  # residual blocks shared), a scheduled tune (4 gain sets, sparse normal equations, and the
+  # Least squares shared over the ranks (solvers/distributed.h): a robust tune (8 scenarios, the
+  # residual blocks shared), a scheduled tune (3 gain sets, sparse normal equations, and the
   # dense cross-check's second solve), a multi-start identification (the starts shared, and a two-record
-  # fit's experiments), shortened to seconds, and the FORGE ROP fits (the windows shared).
+  # fit's experiments), shortened to fractions of a second (the ASan preset runs them too), and the FORGE ROP fits (the windows shared).
   add_executable(compare_summaries ${CMAKE_CURRENT_LIST_DIR}/compare_summaries.cc)
   target_link_libraries(compare_summaries PRIVATE nlohmann_json::nlohmann_json)
-  set(robust_tune tune examples/tune_robust_cpid.toml --set scenario.0.duration=0.4 --set tune.max_iterations=5)
-  set(scheduled_tune tune examples/tune_scheduled_cpid.toml --set tune.max_iterations=3 --set scenario.0.duration=0.2
-                     "--set=schedule.pipes=[0, 100, 200, 300]")
+  set(robust_tune tune examples/tune_robust_cpid.toml --set scenario.0.duration=0.2 --set tune.max_iterations=3
+                  "--set=robust.pipes=[0, 300]" "--set=robust.mass_factors=[0.8, 1.2]")
+  set(scheduled_tune tune examples/tune_scheduled_cpid.toml --set tune.max_iterations=2 --set scenario.0.duration=0.1
+                     "--set=schedule.pipes=[0, 150, 300]")
   set(multi_start identify tests/cluster/identify_multi_start.toml)
   set(jobs robust_tune scheduled_tune multi_start)
   # fit-rop's windows x models on a real log, where the shared data folder is (it is never copied).
