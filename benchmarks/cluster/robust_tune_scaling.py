@@ -4,7 +4,7 @@
   python3 benchmarks/cluster/robust_tune_scaling.py build/release/apps/derrick_cli [ITERATIONS]
 
 The job is examples/tune_robust_cpid.toml over 8 pipe counts x 4 hook-mass factors x 2 disturbances
-= 64 scenarios (residual blocks), each 0.4 s of the trip, for ITERATIONS (default 6) solver
+= 64 scenarios (residual blocks), each the example's 1-s trip, for ITERATIONS (default 6) solver
 iterations. Measured in the same run: the wall time without MPI (one thread), under `mpirun -np 1`
 and `-np 2` (one thread per rank: rank 0's thread evaluates blocks beside the other rank's while
 its main thread hands them out), and from summary.json: the evaluations, the evaluation time (so
@@ -34,7 +34,6 @@ def main():
     job = open("examples/tune_robust_cpid.toml").read()
     job = re.sub(r"^pipes = \[.*\]$", "pipes = [0, 40, 80, 120, 160, 200, 250, 300]", job, flags=re.M)
     job = re.sub(r"^mass_factors = \[.*\]$", "mass_factors = [0.8, 0.9, 1.1, 1.2]", job, flags=re.M)
-    job = job.replace("duration = 1.0", "duration = 0.4")
     job = re.sub(r"^max_iterations = .*$", "max_iterations = %d" % iterations, job, flags=re.M)
     flags = ["--oversubscribe"] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
     with tempfile.TemporaryDirectory() as tmp:
@@ -84,6 +83,9 @@ def main():
             "final_cost_equal_on_2_ranks": same,
             "wall_seconds": {"without_mpi_1_thread": plain, "mpirun_np1": np1, "mpirun_np2": np2},
             "speed_up_np2_over_without_mpi": plain / np2,
+            # mpirun's own start-up (1.4-2.5 s in this container, nearly all of it waiting) is paid
+            # once per launch; without it:
+            "speed_up_np2_excluding_start_up": plain / max(np2 - startup, 1e-9),
             "efficiency_np2": plain / np2 / 2.0,
             "mpirun_start_up_seconds": startup,
             "block_seconds": t_block,
@@ -98,10 +100,13 @@ def main():
                 "bytes": (c["rank0_bytes_sent"] + c["rank0_bytes_received"]) / max(1, solver["iterations"]),
             },
             "model_seconds": {str(p): model(p) for p in (1, 2, 16, 64, 256)},
-            "model_note": "T(P) = start-up + t_serial + E (ceil(B/P) t_block + B t_comm); B = %d blocks, so it is flat "
-                          "from P = %d on at %.3g s: one block per rank, plus rank 0's serial part (t_serial = %.3g s, "
-                          "the receive of every block, B t_comm = %.3g s per evaluation)."
-                          % (blocks, blocks, floor, t_serial, blocks * t_comm),
+            "communication_bound_from_ranks": t_block / t_comm if t_comm > 0 else float("inf"),
+            "model_note": "T(P) = start-up + t_serial + E (ceil(B/P) t_block + B t_comm), B = %d blocks. Rank 0 receives "
+                          "every block serially (B t_comm = %.3g s per evaluation), which the ranks' share "
+                          "ceil(B/P) t_block falls below from P = t_block/t_comm = %.1f ranks on: beyond that it is "
+                          "communication-bound; from P = B = %d it is flat at %.3g s (one block per rank). Sending "
+                          "each block's QR factor instead of its Jacobian rows would cut rank 0's bytes by m_b/n_g."
+                          % (blocks, blocks * t_comm, t_block / t_comm if t_comm > 0 else float("inf"), blocks, floor),
         }, indent=2))
 
 
