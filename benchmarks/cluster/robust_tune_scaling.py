@@ -10,13 +10,14 @@ and `-np 2` (one thread per rank: rank 0's thread evaluates blocks beside the ot
 its main thread hands them out), and from summary.json: the evaluations, the evaluation time (so
 the cost of one block), and under 2 ranks the messages and bytes rank 0 sent and received.
 
-The model, per distributed evaluation of B blocks over P ranks:
-  T(P) = start-up + t_serial + E * (ceil(B / P) * t_block + B * t_comm)   (P > 1; T(1) = t_serial + E B t_block),
-t_block the measured cost of one block, t_serial everything that is not block evaluation (the
-solver's linear algebra, reading the job, the outputs: measured without MPI), E the evaluations,
-t_comm rank 0's cost of receiving one block's residuals and Jacobian and handing out the next
-(measured: what the 2-rank run took beyond its ideal, per block). Rank 0 receives every block
-serially, so B * t_comm per evaluation does not shrink with P.
+The model, of the solve (rank 0's solver wall time, from summary.json), per distributed evaluation of
+B blocks over P ranks:
+  T_solve(P) = t_linear + E * (ceil(B / P) * t_block + B * t_comm)   (P > 1; T(1): the solve without MPI),
+t_block the measured cost of one block, t_linear rank 0's linear algebra (serial), E the evaluations,
+t_comm rank 0's cost per block of receiving its residuals and Jacobian and handing out the next
+(measured: what the 2-rank solve took beyond its ideal, per block). Rank 0 receives every block
+serially, so B * t_comm per evaluation does not shrink with P. The process times are reported too,
+with mpirun's start-up (on a tiny job that exits 0) and its teardown after an exit 1.
 """
 import json
 import math
@@ -55,41 +56,49 @@ def main():
         plain, s_plain = run([], "plain")
         np1, _ = run(["mpirun"] + flags + ["-np", "1"], "np1")
         np2, s_np2 = run(["mpirun"] + flags + ["-np", "2"], "np2")
+        # mpirun's own cost, on a job that exits 0 (a tiny simulate): the tune above exits 1 (its
+        # iteration limit), and mpirun then spends about 2 s on its abnormal-exit teardown.
+        tiny = os.path.join(tmp, "tiny.toml")
+        open(tiny, "w").write(TINY_JOB)
+        launch = []
+        for prefix in ([], ["mpirun"] + flags + ["-np", "1"]):
+            start = time.perf_counter()
+            subprocess.run(prefix + [binary, "simulate", tiny, "--out", os.path.join(tmp, "tiny%d" % len(prefix)), "--quiet",
+                                     "--plots", "none"], check=True, stderr=subprocess.DEVNULL)
+            launch.append(time.perf_counter() - start)
+        startup = max(launch[1] - launch[0], 0.0)
         solver = s_plain["solver"]
         blocks = len(s_plain["scenarios"])
         evaluations = solver["jacobian_evaluations"] + solver["residual_evaluations"]
-        t_eval = solver["evaluation_time_s"]
-        t_block = t_eval / (evaluations * blocks)
-        t_serial = plain - t_eval
-        startup = max(np1 - plain, 0.0)
-        ideal_np2 = startup + t_serial + evaluations * math.ceil(blocks / 2) * t_block
-        t_comm = max(np2 - ideal_np2, 0.0) / (evaluations * blocks)
+        t_block = solver["evaluation_time_s"] / (evaluations * blocks)
+        t_linear = solver["linear_solver_time_s"]  # rank 0's, serial
+        solve_plain, solve_np2 = solver["wall_time_s"], s_np2["solver"]["wall_time_s"]
+        ideal_np2 = t_linear + evaluations * math.ceil(blocks / 2) * t_block
+        t_comm = max(solve_np2 - ideal_np2, 0.0) / (evaluations * blocks)
         c = s_np2["cluster"]
-        same = s_plain["solver"]["final_cost"] == s_np2["solver"]["final_cost"] and \
-            s_plain["gain_sets"] == s_np2["gain_sets"]
+        same = solver["final_cost"] == s_np2["solver"]["final_cost"] and s_plain["gain_sets"] == s_np2["gain_sets"]
 
         def model(p):
             if p == 1:
-                return t_serial + evaluations * blocks * t_block  # the run without MPI
-            return startup + t_serial + evaluations * (math.ceil(blocks / p) * t_block + blocks * t_comm)
+                return solve_plain
+            return t_linear + evaluations * (math.ceil(blocks / p) * t_block + blocks * t_comm)
 
-        # Beyond P = B every rank holds at most one block: the evaluation cannot get shorter than
-        # one block, and rank 0's serial receive (B t_comm) and t_serial remain.
-        floor = startup + t_serial + evaluations * (t_block + blocks * t_comm)
+        floor = model(blocks)
+        crossover = t_block / t_comm if t_comm > 0 else float("inf")
         print(json.dumps({
             "scenarios": blocks,
             "iterations": solver["iterations"],
             "evaluations": evaluations,
-            "final_cost_equal_on_2_ranks": same,
-            "wall_seconds": {"without_mpi_1_thread": plain, "mpirun_np1": np1, "mpirun_np2": np2},
-            "speed_up_np2_over_without_mpi": plain / np2,
-            # mpirun's own start-up (1.4-2.5 s in this container, nearly all of it waiting) is paid
-            # once per launch; without it:
-            "speed_up_np2_excluding_start_up": plain / max(np2 - startup, 1e-9),
-            "efficiency_np2": plain / np2 / 2.0,
+            "final_cost_and_gains_equal_on_2_ranks": same,
+            "solve_seconds": {"without_mpi_1_thread": solve_plain, "mpirun_np2": solve_np2},
+            "solve_speed_up_np2": solve_plain / solve_np2,
+            "solve_efficiency_np2": solve_plain / solve_np2 / 2.0,
+            "process_seconds": {"without_mpi_1_thread": plain, "mpirun_np1": np1, "mpirun_np2": np2},
+            "process_speed_up_np2": plain / np2,
             "mpirun_start_up_seconds": startup,
+            "mpirun_exit_1_teardown_seconds": max(np1 - plain - startup, 0.0),
             "block_seconds": t_block,
-            "serial_seconds": t_serial,
+            "linear_solver_seconds": t_linear,
             "rank0_seconds_per_block_received": t_comm,
             "per_evaluation": {
                 "messages": (c["rank0_messages_sent"] + c["rank0_messages_received"]) / c["distributed_evaluations"],
@@ -99,15 +108,36 @@ def main():
                 "messages": (c["rank0_messages_sent"] + c["rank0_messages_received"]) / max(1, solver["iterations"]),
                 "bytes": (c["rank0_bytes_sent"] + c["rank0_bytes_received"]) / max(1, solver["iterations"]),
             },
-            "model_seconds": {str(p): model(p) for p in (1, 2, 16, 64, 256)},
-            "communication_bound_from_ranks": t_block / t_comm if t_comm > 0 else float("inf"),
-            "model_note": "T(P) = start-up + t_serial + E (ceil(B/P) t_block + B t_comm), B = %d blocks. Rank 0 receives "
-                          "every block serially (B t_comm = %.3g s per evaluation), which the ranks' share "
-                          "ceil(B/P) t_block falls below from P = t_block/t_comm = %.1f ranks on: beyond that it is "
-                          "communication-bound; from P = B = %d it is flat at %.3g s (one block per rank). Sending "
+            "model_solve_seconds": {str(p): model(p) for p in (1, 2, 16, 64, 256)},
+            "communication_bound_from_ranks": crossover,
+            "model_note": "T_solve(P) = t_linear + E (ceil(B/P) t_block + B t_comm), B = %d blocks, E = %d evaluations. "
+                          "Rank 0 receives every block serially (B t_comm = %.3g s per evaluation), which the ranks' "
+                          "share ceil(B/P) t_block falls below from P = t_block/t_comm = %.1f ranks on: beyond that it "
+                          "is communication-bound; from P = B = %d it is flat at %.3g s (one block per rank). Sending "
                           "each block's QR factor instead of its Jacobian rows would cut rank 0's bytes by m_b/n_g."
-                          % (blocks, blocks * t_comm, t_block / t_comm if t_comm > 0 else float("inf"), blocks, floor),
+                          % (blocks, evaluations, blocks * t_comm, crossover, blocks, floor),
         }, indent=2))
+
+
+TINY_JOB = """name = "tiny"
+[rig]
+preset = "prototype"
+pipes = 0
+[plant]
+type = "hoist"
+initial_hook_position = "-3 ft"
+[simulation]
+dt = 1e-4
+duration = 0.1
+sample_time = 1e-3
+log_interval = 1e-3
+[scenario]
+hook_speed_reference = { type = "step", time = 0.05, after = -4, unit = "ft/min" }
+[controller.drawworks]
+type = "pi"
+kp = -2.2
+ki = -22.0
+"""
 
 
 if __name__ == "__main__":
