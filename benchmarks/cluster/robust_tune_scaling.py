@@ -119,25 +119,7 @@ def main():
         }, indent=2))
 
 
-TINY_JOB = """name = "tiny"
-[rig]
-preset = "prototype"
-pipes = 0
-[plant]
-type = "hoist"
-initial_hook_position = "-3 ft"
-[simulation]
-dt = 1e-4
-duration = 0.1
-sample_time = 1e-3
-log_interval = 1e-3
-[scenario]
-hook_speed_reference = { type = "step", time = 0.05, after = -4, unit = "ft/min" }
-[controller.drawworks]
-type = "pi"
-kp = -2.2
-ki = -22.0
-"""
+TINY_JOB = open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tiny_hoist_step.toml")).read()
 
 
 if __name__ == "__main__":

@@ -21,26 +21,8 @@ import derrick
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 
-JOB_TOML = """
-name = "overhead"
-[rig]
-preset = "prototype"
-pipes = 0
-[plant]
-type = "hoist"
-initial_hook_position = "-3 ft"
-[simulation]
-dt = 1e-4
-duration = 0.1
-sample_time = 1e-3
-log_interval = 1e-3
-[scenario]
-hook_speed_reference = { type = "step", time = 0.02, before = 0.0, after = -4.0, unit = "ft/min" }
-[controller.drawworks]
-type = "pi"
-kp = -2.2
-ki = -22.0
-"""
+# The tiny job both overhead benchmarks time (benchmarks/tiny_hoist_step.toml).
+JOB_TOML = (REPO / "benchmarks" / "tiny_hoist_step.toml").read_text()
 
 
 def median_seconds(call, repeat):
