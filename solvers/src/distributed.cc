@@ -118,7 +118,7 @@ Transport::Message Receive() {
   for (;;) {
     if (std::optional<Transport::Message> m = TryReceive()) return std::move(*m);
     std::this_thread::sleep_for(pause);
-    pause = std::min(pause * 2, std::chrono::microseconds(50));
+    pause = std::min(pause * 2, std::chrono::microseconds(500));
   }
 }
 
@@ -270,7 +270,7 @@ LeastSquaresResult ServeSolve(const LeastSquaresProblem& problem, const LeastSqu
     if (!m) {
       if (results.empty()) {
         std::this_thread::sleep_for(pause);
-        pause = std::min(pause * 2, std::chrono::microseconds(50));
+        pause = std::min(pause * 2, std::chrono::microseconds(500));
       }
       continue;
     }

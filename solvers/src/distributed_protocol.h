@@ -33,7 +33,9 @@ enum Tag : int {
 };
 
 /// Counted sends and receives through the installed transport. Receive waits for a message,
-/// polling with a sleep that backs off to 50 µs (nothing against a block's milliseconds).
+/// polling with a sleep that backs off from 5 µs to 500 µs. Each wake-up of a waiting thread
+/// preempts an evaluating one where the ranks share the cores: with 50 µs a 16-block solve on 2
+/// ranks of 2 cores took 1.16 s, with 500 µs or 1 ms 1.03 s, with 4 ms (the latency) 1.27 s.
 void Send(int destination, int tag, const std::string& bytes);
 Transport::Message Receive();
 std::optional<Transport::Message> TryReceive();
