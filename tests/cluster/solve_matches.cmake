@@ -1,6 +1,6 @@
 # ARGS (a subcommand and its job, ;-separated) without MPI and under `MPIRUN -np NP`: the same
-# exit code and summary.json equal in every value but the timings (COMPARE, compare_summaries.cc),
-# bit for bit; under mpirun summary.json names NP ranks (NP > 1), and the ranks other than 0 leave
+# exit code, summary.json equal in every value but the timings (COMPARE, compare_summaries.cc),
+# bit for bit, and every CSV byte for byte; under mpirun summary.json names NP ranks (NP > 1), and the ranks other than 0 leave
 # nothing in the temporary folder they write into.
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK}/tmp)
@@ -19,6 +19,14 @@ execute_process(COMMAND ${COMPARE} ${WORK}/plain/summary.json ${WORK}/mpi/summar
 if(NOT same EQUAL 0)
   message(FATAL_ERROR "the summary under ${NP} ranks differs from the run without MPI:\n${differences}")
 endif()
+# Every CSV the job wrote (time series, fitted responses, tables): the same bytes.
+file(GLOB tables RELATIVE ${WORK}/plain ${WORK}/plain/*.csv)
+foreach(table IN LISTS tables)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${WORK}/plain/${table} ${WORK}/mpi/${table} RESULT_VARIABLE differs)
+  if(differs)
+    message(FATAL_ERROR "${table} under ${NP} ranks differs from the run without MPI")
+  endif()
+endforeach()
 file(READ ${WORK}/mpi/summary.json summary)
 if(NP GREATER 1)
   string(JSON ranks GET "${summary}" cluster ranks)
@@ -27,7 +35,8 @@ if(NP GREATER 1)
   if(NOT ranks EQUAL NP OR NOT received GREATER 0)
     message(FATAL_ERROR "summary.json's cluster record: ${ranks} ranks (expected ${NP}), ${received} messages received")
   endif()
-  message(STATUS "${NP} ranks: ${evaluations} shared evaluations, ${received} messages to rank 0")
+  list(LENGTH tables compared)
+  message(STATUS "${NP} ranks: ${evaluations} shared evaluations, ${received} messages to rank 0, ${compared} CSV files equal")
 endif()
 file(GLOB left ${WORK}/tmp/*)
 if(left)
