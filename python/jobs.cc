@@ -21,6 +21,7 @@
 #include "identify/identify_job.h"
 #include "job/experiment_spec.h"
 #include "job/job_table.h"
+#include "support/csv_writer.h"
 #include "job/run_options.h"
 #include "job/sweep.h"
 #include "model.h"
@@ -164,8 +165,12 @@ py::dict RunJob(const std::string& subcommand, const py::object& job, const py::
   options.quiet = true;  // no headline on stdout; progress goes to logging (run_control.h)
   options.overrides = overrides;
   std::optional<TemporaryFolder> temporary;
+  // Without out= the CSVs are only read back: written with 17 significant digits, the arrays are
+  // the job's doubles exactly. With out= they are the CLI's files, 10 digits, and read as written.
+  std::optional<app::ScopedCsvDigits> exact;
   fs::path folder;
   if (out.is_none()) {
+    exact.emplace(17);
     if (!plots.is_none() && plots.cast<std::string>() != "none") {
       throw py::value_error("plots='" + plots.cast<std::string>() + "': figures are files; give out= the folder to write them to");
     }

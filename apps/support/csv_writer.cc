@@ -1,5 +1,7 @@
 #include "support/csv_writer.h"
 
+#include <atomic>
+
 #include <ostream>
 #include <stdexcept>
 
@@ -22,7 +24,12 @@ void Validate(const std::vector<Column>& columns) {
   }
 }
 
+std::atomic<int> g_digits{10};
+
 }  // namespace
+
+ScopedCsvDigits::ScopedCsvDigits(int significant_digits) : previous_(g_digits.exchange(significant_digits)) {}
+ScopedCsvDigits::~ScopedCsvDigits() { g_digits = previous_; }
 
 std::string CsvHeaderCell(const Column& column) {
   std::string cell = column.name;
@@ -51,10 +58,11 @@ void WriteCsv(std::ostream& out, const std::vector<Column>& columns) {
   // a fraction of a second instead of paying an ostream call per number.
   std::string block;
   block.reserve(1 << 16);
+  const int digits = g_digits.load();
   for (std::size_t r = 0; r < rows; ++r) {
     for (std::size_t c = 0; c < columns.size(); ++c) {
       if (c > 0) block += ',';
-      AppendNumber(block, columns[c].values[r], 10);
+      AppendNumber(block, columns[c].values[r], digits);
     }
     block += '\n';
     if (block.size() >= (1 << 16)) {

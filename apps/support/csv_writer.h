@@ -36,4 +36,19 @@ void WriteCsv(const std::filesystem::path& path, const std::vector<Column>& colu
 /// The header cell for one column: "name [unit]", quoted if necessary.
 std::string CsvHeaderCell(const Column& column);
 
+/// While it lives, every WriteCsv of the process writes `significant_digits` digits instead of 10.
+/// For a program that embeds the jobs and reads their CSVs back (the Python module: 17 digits, so
+/// that the arrays it returns are the simulation's doubles exactly); the command-line program
+/// never uses it. Process-wide: such a program runs one job at a time. Not nestable across threads.
+class ScopedCsvDigits final {
+ public:
+  explicit ScopedCsvDigits(int significant_digits);
+  ~ScopedCsvDigits();
+  ScopedCsvDigits(const ScopedCsvDigits&) = delete;
+  ScopedCsvDigits& operator=(const ScopedCsvDigits&) = delete;
+
+ private:
+  int previous_;
+};
+
 }  // namespace derrick::app

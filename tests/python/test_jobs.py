@@ -44,7 +44,15 @@ def test_time_series_are_arrays_keyed_with_units(tiny_job, cli, tmp_path):
     for column in table.values():
         assert isinstance(column, np.ndarray) and column.dtype == np.float64 and column.shape == (rows,)
     cli_table = np.loadtxt(out / "timeseries.csv", delimiter=",", skiprows=1)
-    np.testing.assert_array_equal(np.column_stack(list(table.values())), cli_table)
+    # Without out= the arrays are the job's doubles (written with 17 digits and read back); the
+    # CLI's CSV holds them to 10 significant digits, %.10g: rounded so, they are its values exactly.
+    exact = np.column_stack(list(table.values()))
+    rounded = np.vectorize(lambda v: float("%.10g" % v))(exact)
+    np.testing.assert_array_equal(rounded, cli_table)
+    assert np.any(rounded != exact)  # more digits than the CLI's file
+    # With out= the arrays are read from the CLI's own files.
+    with_out = derrick.simulate(tiny_job, out=tmp_path / "with_out")["series"]["timeseries"]
+    np.testing.assert_array_equal(np.column_stack(list(with_out.values())), cli_table)
 
 
 def test_no_files_without_out(tiny_job, tmp_path, monkeypatch, leftovers):
