@@ -43,25 +43,6 @@ bool IsTableList(py::handle v) {
   return true;
 }
 
-std::string TomlKey(const std::string& key) {
-  static const std::regex bare("[A-Za-z0-9_-]+");
-  if (std::regex_match(key, bare)) return key;
-  std::string s = "\"";
-  for (unsigned char c : key) {
-    if (c == '"' || c == '\\') {
-      s += '\\';
-      s += static_cast<char>(c);
-    } else if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      s += buf;
-    } else {
-      s += static_cast<char>(c);
-    }
-  }
-  return s + "\"";
-}
-
 std::string TomlString(const std::string& text) {
   std::string s = "\"";
   for (unsigned char c : text) {
@@ -82,6 +63,12 @@ std::string TomlString(const std::string& text) {
     }
   }
   return s + "\"";
+}
+
+// A quoted key is a basic string (TOML 1.0), so it is escaped as one.
+std::string TomlKey(const std::string& key) {
+  static const std::regex bare("[A-Za-z0-9_-]+");
+  return std::regex_match(key, bare) ? key : TomlString(key);
 }
 
 class TomlWriter {

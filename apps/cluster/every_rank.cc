@@ -8,7 +8,6 @@
 #include <system_error>
 
 #include "cluster/cluster.h"
-#include "derrick/check.h"
 #include "derrick/input_error.h"
 
 namespace derrick::cluster {

@@ -333,7 +333,9 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
   });
   for (size_t k = 0; k < usable.size(); ++k) {
     const double from = usable[k].from, to = usable[k].to;
-    const std::vector<id::RopSample>&w = usable[k].all, &train = usable[k].train, &test = usable[k].test;
+    const std::vector<id::RopSample>& w = usable[k].all;
+    const std::vector<id::RopSample>& train = usable[k].train;
+    const std::vector<id::RopSample>& test = usable[k].test;
     nlohmann::json wj = {{"from_m", from}, {"to_m", to}, {"from_ft", from / units::kFoot}, {"to_ft", to / units::kFoot},
                          {"train_samples", train.size()}, {"holdout_samples", test.size()},
                          {"holdout", s.holdout_mode}};
