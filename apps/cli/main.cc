@@ -14,6 +14,7 @@
 
 #include "cluster/cluster.h"
 #include "cluster/every_rank.h"
+#include "cluster/launch.h"
 #include "cluster/solver_transport.h"
 #include "job/run_options.h"
 #include "derrick/check.h"
@@ -130,6 +131,30 @@ int Main(int argc, char** argv) {
   AddCommonOptions(tune, options);
   tune->footer(TuneHelp() + "\n" + SweepHelp());
 
+  cluster::LaunchRequest launch_request;
+  CLI::App* launch = app.add_subcommand(
+      "launch", "run a subcommand on MPI ranks (mpirun, or srun in a Slurm allocation), with derrick's exit codes");
+  launch->add_option("-n,--ranks", launch_request.ranks, "number of ranks (processes)")->required()->check(CLI::Range(1, 1 << 20));
+  launch->add_option("--launcher", launch_request.launcher, "auto (srun inside a Slurm allocation, else mpirun), mpirun or srun")
+      ->check(CLI::IsMember({"auto", "mpirun", "srun"}));
+  launch->add_option("--launcher-option", launch_request.launcher_options,
+                     "an option for the launcher, repeatable, written with '=': --launcher-option=--oversubscribe "
+                     "--launcher-option=--hostfile=hosts")
+      ->allow_extra_args(false)
+      ->type_name("OPTION");
+  // Everything from the subcommand on is the job's command line, taken as it is.
+  launch->prefix_command();
+  launch->footer(
+      "Usage: derrick launch --ranks N [--launcher auto|mpirun|srun] [--launcher-option=OPT]... SUBCOMMAND ARGS...\n"
+      "Runs `mpirun -n N derrick SUBCOMMAND ARGS...` (as root with --allow-run-as-root), or srun inside a Slurm\n"
+      "allocation, and waits for it. What the ranks share is in docs/cluster.md; the answers are those of the run\n"
+      "without MPI, bit for bit. Exit codes:\n"
+      "  0  every rank finished; rank 0 wrote the output folder\n"
+      "  1  the job failed on a rank, or a rank died (killed, out of memory, a node lost): the whole run is\n"
+      "     ended and nothing is written. A plain mpirun would say 128 + the signal; derrick says what happened.\n"
+      "  2  bad input (every rank refuses the job with the same message)\n"
+      "Example: derrick launch --ranks 4 tune examples/tune_robust_cpid.toml --out out/robust");
+
   // CLI11 answers an unknown first word with "A subcommand is required": say what was wrong.
   if (argc > 1 && argv[1][0] != '-') {
     const std::string word = argv[1];
@@ -155,6 +180,10 @@ int Main(int argc, char** argv) {
   }
 
   try {
+    if (launch->parsed()) {
+      launch_request.command = launch->remaining();
+      return cluster::RunLaunch(launch_request);
+    }
     if (demo->parsed()) {
       if (cluster::Size() > 1 && cluster::Rank() != 0) return kExitOk;  // one demo, on rank 0
       const JobFile job = WithOverrides(JobFile::Parse(kDemoJobText, kDemoJobName), options);

@@ -463,6 +463,7 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
   if (!plots.empty()) report.Heading(2, "Measured against the model (law " + best + ")");
   for (const PlotFiles& p : plots) report.Image(p.image(), p);
   WriteJson({{"derrick_models", models_json}, {"job_name", g.name}}, dir.PathFor("models.json"));
+  AddClusterTraffic(summary);
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();

@@ -3,6 +3,7 @@
 # No modelling code. Code includes it as "support/<file>.h".
 add_library(derrick_app_support STATIC
   contour.cc
+  child_process.cc
   csv_writer.cc
   embedding.cc
   interrupt_cleanup.cc

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstring>
 #include <mutex>
+#include <map>
 #include <set>
 #include <string>
 #include <system_error>
@@ -20,7 +21,7 @@ namespace {
 struct Registry {
   std::mutex mutex;
   std::set<fs::path> folders;
-  std::set<pid_t> children;
+  std::map<pid_t, int> children;  // and the signal that ends each
 };
 
 Registry& TheRegistry() {
@@ -41,7 +42,7 @@ sigset_t StopSignals() {
   {
     Registry& r = TheRegistry();
     std::lock_guard lock(r.mutex);
-    for (pid_t pid : r.children) ::kill(pid, SIGKILL);
+    for (const auto& [pid, signal] : r.children) ::kill(pid, signal);
     for (const fs::path& folder : r.folders) {
       std::error_code ignored;
       fs::remove_all(folder, ignored);
@@ -85,11 +86,13 @@ void UnregisterForCleanup(const fs::path& folder) {
   r.folders.erase(folder);
 }
 
-void RegisterChildForCleanup(pid_t pid) {
+void RegisterChildForCleanup(pid_t pid, int signal) {
   Registry& r = TheRegistry();
   std::lock_guard lock(r.mutex);
-  r.children.insert(pid);
+  r.children[pid] = signal;
 }
+
+void RegisterChildForCleanup(pid_t pid) { RegisterChildForCleanup(pid, SIGKILL); }
 
 void UnregisterChildForCleanup(pid_t pid) {
   Registry& r = TheRegistry();

@@ -18,10 +18,13 @@ namespace derrick::app {
 /// Without it (the tests) nothing is caught and the registrations below only cost a lock.
 void InstallInterruptCleanup();
 
-/// A folder to remove, and a child process to kill, if the process is stopped.
+/// A folder to remove, and a child process to end with `signal`, if the process is stopped
+/// (<signal.h> is not included here: it defines macros such as si_value):
+/// SIGKILL for a renderer, SIGTERM for a launcher that must stop its own processes first (mpirun).
 void RegisterForCleanup(const std::filesystem::path& folder);
 void UnregisterForCleanup(const std::filesystem::path& folder);
-void RegisterChildForCleanup(pid_t pid);
+void RegisterChildForCleanup(pid_t pid);  // SIGKILL
+void RegisterChildForCleanup(pid_t pid, int signal);
 void UnregisterChildForCleanup(pid_t pid);
 
 /// Removes what dead derrick processes left next to `final_dir`: `<name>.partial-<pid>-<n>` and

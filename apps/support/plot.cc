@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "support/number_format.h"
+#include "support/child_process.h"
 #include "support/interrupt_cleanup.h"
 #include "support/output_directory.h"
 
@@ -189,10 +190,8 @@ std::string ReadAllFrom(int fd) {
 
 // Blocks until `pid` exits; returns its wait status.
 int WaitFor(pid_t pid) {
-  int wait_status = 0;
-  while (::waitpid(pid, &wait_status, 0) < 0) {
-    if (errno != EINTR) throw std::runtime_error(std::string("gnuplot: waitpid failed: ") + std::strerror(errno));
-  }
+  const int wait_status = WaitForChild(pid);
+  if (wait_status < 0) throw std::runtime_error(std::string("gnuplot: waitpid failed: ") + std::strerror(errno));
   return wait_status;
 }
 
@@ -396,18 +395,9 @@ PendingPlot StartPlot(const PlotSpec& spec, const fs::path& png, const fs::path&
   char arg3[] = "/dev/stdin";
   std::string png_arg = plot.png_temp_.string(), svg_arg = plot.svg_temp_.string();
   char* argv[] = {arg0, arg1, arg2, arg3, png_arg.data(), svg_arg.data(), nullptr};
-  // derrick blocks SIGINT/SIGTERM/SIGHUP for its cleanup thread (interrupt_cleanup.h); gnuplot
-  // must not inherit that mask.
-  posix_spawnattr_t attributes;
-  posix_spawnattr_init(&attributes);
-  sigset_t none;
-  sigemptyset(&none);
-  posix_spawnattr_setsigmask(&attributes, &none);
-  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = 0;
-  const int spawn_error = posix_spawnp(&pid, "gnuplot", &actions, &attributes, argv, environ);
+  const int spawn_error = SpawnWithDefaultSignals(argv, &actions, &pid);
   posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attributes);
   if (spawn_error != 0) {
     if (spawn_error == ENOENT) {
       throw std::runtime_error("gnuplot: not found on PATH (install the gnuplot-nox package, or use --plots none)");

@@ -9,6 +9,7 @@
 #include "derrick/input_error.h"
 #include "derrick/number_format.h"
 #include "derrick/scalar.h"
+#include "derrick/solvers/distributed.h"
 #include "derrick/solvers/jet_cost_function.h"
 #include "derrick/solvers/least_squares.h"
 
@@ -496,9 +497,13 @@ GreyBoxFit FitGreyBox(const GreyBoxModel& model, const std::vector<GreyBoxRecord
   lm.function_tolerance = 1e-12;
   lm.parameter_tolerance = 1e-12;
 
+  // Under mpirun a single start shares its records over the ranks (a solve inside a shared start
+  // stays local: solvers/distributed.h).
+  lm.distribute = true;
+
+  // Every start's point is drawn first, in order, so that it does not depend on where it runs.
   std::mt19937_64 rng(spec.seed);
-  solvers::LeastSquaresResult best;
-  bool have_best = false;
+  std::vector<std::vector<double>> points;
   for (int s = 0; s < spec.starts; ++s) {
     std::vector<double> z0;
     for (const auto& b : layout.bounds) z0.push_back(b.initial);
@@ -507,18 +512,66 @@ GreyBoxFit FitGreyBox(const GreyBoxModel& model, const std::vector<GreyBoxRecord
       const std::vector<double> random = RandomStart(layout.bounds, rng);
       for (size_t f = 0; f < layout.free.size(); ++f) z0[f] = random[f];
     }
-    for (size_t i = 0; i < z0.size(); ++i) problem.parameter_sets[0].parameters[i].initial = z0[i];
-    GreyBoxStart report;
-    report.start.assign(z0.begin(), z0.begin() + layout.free.size());
+    points.push_back(std::move(z0));
+  }
+  // One start: its result, or the reason it cannot be simulated (kept as text, so that a start
+  // run on another rank reports it the same way).
+  struct StartOutcome {
+    bool simulable = false;
+    std::string error;
+    solvers::LeastSquaresResult result;
+  };
+  auto run_start = [&](int s) {
+    solvers::LeastSquaresProblem here = problem;  // its own start: starts may run side by side on the ranks
+    for (size_t i = 0; i < points[s].size(); ++i) here.parameter_sets[0].parameters[i].initial = points[s][i];
+    StartOutcome o;
     try {
-      solvers::LeastSquaresResult r = solvers::SolveLeastSquares(problem, lm);
-      report.final_cost = r.final_cost;
-      report.status = ToString(r.status);
-      if (!have_best || r.final_cost < best.final_cost) best = std::move(r), have_best = true;
+      o.result = solvers::SolveLeastSquares(here, lm);
+      o.simulable = true;
     } catch (const InputError& e) {
-      if (s == 0) throw;  // the job's own start must simulate
+      o.error = e.what();
+    }
+    return o;
+  };
+  std::vector<StartOutcome> outcomes;
+  if (spec.starts == 1) {
+    outcomes.push_back(run_start(0));
+  } else {
+    // Under mpirun the starts are shared over the ranks, one at a time on each (a start's solve
+    // keeps every thread: starts side by side would evaluate one record's model on two threads).
+    namespace dist = solvers::distributed;
+    const std::vector<std::string> done = dist::ForEachItem(spec.starts, 1, [&](int s) {
+      const StartOutcome o = run_start(s);
+      dist::ByteWriter w;
+      w.Put(o.simulable);
+      w.Put(o.error);
+      if (o.simulable) w.Put(dist::SerializeResult(o.result));
+      return std::move(w.bytes());
+    });
+    for (const std::string& bytes : done) {
+      dist::ByteReader in(bytes);
+      StartOutcome o;
+      o.simulable = in.Get<bool>();
+      o.error = in.GetString();
+      if (o.simulable) o.result = dist::DeserializeResult(in.GetString());
+      outcomes.push_back(std::move(o));
+    }
+  }
+  solvers::LeastSquaresResult best;
+  bool have_best = false;
+  for (int s = 0; s < spec.starts; ++s) {
+    StartOutcome& o = outcomes[s];
+    GreyBoxStart report;
+    report.start.assign(points[s].begin(), points[s].begin() + layout.free.size());
+    if (o.simulable) {
+      report.final_cost = o.result.final_cost;
+      report.status = ToString(o.result.status);
+      // Strictly lower only: ties keep the earlier start.
+      if (!have_best || o.result.final_cost < best.final_cost) best = std::move(o.result), have_best = true;
+    } else {
+      if (s == 0) throw InputError(o.error);  // the job's own start must simulate
       report.final_cost = NAN;
-      report.status = std::string("not simulable: ") + e.what();
+      report.status = "not simulable: " + o.error;
     }
     fit.starts.push_back(std::move(report));
   }

@@ -41,9 +41,6 @@ Transport::Message Receive();
 std::optional<Transport::Message> TryReceive();
 void CountEvaluation();
 
-std::string SerializeResult(const LeastSquaresResult& result);
-LeastSquaresResult DeserializeResult(const std::string& bytes);
-
 /// A rank other than 0 in a distributed solve: evaluates the blocks rank 0 sends until the solve
 /// ends, and returns its result (or throws what rank 0's solve threw).
 LeastSquaresResult ServeSolve(const LeastSquaresProblem& problem, const LeastSquaresOptions& options);

@@ -1,11 +1,11 @@
 #!/bin/bash
 # A rank of a distributed sweep, or of a tune whose scenarios are shared (the 5th argument: sweep
-# or tune), killed in the middle (any rank: the last one the launcher started):
-# the launch fails with a non-zero code (mpirun's: here 137, the killed rank's signal 128 + 9) and
-# no output folder is written (rank 0 writes only at the end, atomically; the others are stopped
-# by mpirun and write nothing).
+# or tune), killed in the middle (the last rank the launcher started, a worker as a rule), in a
+# `derrick launch`: the launch exits 1 with a message naming the signal (a plain mpirun would exit
+# 137, 128 + 9), and no output folder is written (rank 0 writes only at the end, atomically; mpirun
+# stops the others with SIGTERM, on which each removes its staging folders).
 set -u
-bin=$1; mpirun=$2; flags=$3; work=$4; kind=${5:-sweep}
+bin=$1; flags=$2; work=$3; kind=${4:-sweep}
 rm -rf "$work"; mkdir -p "$work"
 # Runs of several seconds, so that the kill lands while they run.
 if [[ $kind == tune ]]; then
@@ -13,22 +13,28 @@ if [[ $kind == tune ]]; then
 else
   job=(simulate examples/sweep_prototype_pi.toml --set simulation.duration=3000 --set simulation.log_interval=1.0)
 fi
-# shellcheck disable=SC2086
-"$mpirun" $flags -np 3 "$bin" "${job[@]}" --out "$work/out" --quiet --plots none > "$work/log" 2>&1 &
-launcher=$!
+options=()
+for f in $flags; do options+=("--launcher-option=$f"); done
+"$bin" launch --ranks 3 --launcher mpirun "${options[@]}" "${job[@]}" --out "$work/out" --quiet --plots none \
+  > "$work/log" 2>&1 &
+launch=$!
 victim=""
 for _ in $(seq 1 100); do
-  # The ranks are the launcher's children; take the last one (a worker, not rank 0 as a rule).
-  victim=$(pgrep -P "$launcher" -f "derrick" | tail -1)
+  # derrick launch -> mpirun -> the ranks.
+  mpirun_pid=$(pgrep -P "$launch" | head -1)
+  [[ -n "$mpirun_pid" ]] && victim=$(pgrep -P "$mpirun_pid" -f "derrick" | tail -1)
   [[ -n "$victim" ]] && break
   sleep 0.1
 done
-if [[ -z "$victim" ]]; then echo "no rank found to kill"; kill "$launcher"; exit 1; fi
+if [[ -z "$victim" ]]; then echo "no rank found to kill"; kill "$launch"; cat "$work/log"; exit 1; fi
 sleep 1
 kill -9 "$victim"
-wait "$launcher"
+wait "$launch"
 code=$?
-if [[ $code -eq 0 ]]; then echo "mpirun exited 0 after a rank was killed"; cat "$work/log"; exit 1; fi
+if [[ $code -ne 1 ]]; then echo "derrick launch exited $code after a rank was killed, expected 1"; cat "$work/log"; exit 1; fi
+if ! grep -q "a rank died of signal 9" "$work/log"; then echo "no message naming the killed rank's signal"; cat "$work/log"; exit 1; fi
 if [[ -e "$work/out" ]]; then echo "an output folder was written: $work/out"; exit 1; fi
-echo "$kind: killed rank $victim: mpirun exited $code, nothing written"
+leftovers=$(find "$work" -mindepth 1 -maxdepth 1 -name 'out.*')
+if [[ -n "$leftovers" ]]; then echo "staging folders were left: $leftovers"; exit 1; fi
+echo "$kind: killed rank $victim: derrick launch exited 1 ($(grep 'a rank died' "$work/log")), nothing written"
 rm -rf "$work"

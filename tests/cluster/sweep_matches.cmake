@@ -1,10 +1,18 @@
-# The sweep of JOB without MPI and under `MPIRUN -np NP`: sweep.csv must agree in every column but
+# The sweep of JOB without MPI and under `MPIRUN -np NP` (or `derrick launch --ranks NP` with LAUNCH): sweep.csv must agree in every column but
 # the wall time (the cases' own timings), text for text (the numbers are written to 17 digits).
 file(REMOVE_RECURSE ${WORK})
 separate_arguments(flags UNIX_COMMAND "${MPI_FLAGS}")
 execute_process(COMMAND ${BIN} simulate ${JOB} --out ${WORK}/plain --quiet --plots none RESULT_VARIABLE plain_code
                 ERROR_QUIET)
-execute_process(COMMAND ${MPIRUN} ${flags} -np ${NP} ${BIN} simulate ${JOB} --out ${WORK}/mpi --quiet --plots none
+if(LAUNCH)  # through `derrick launch`, which runs mpirun itself
+  set(launcher ${BIN} launch --ranks ${NP} --launcher mpirun)
+  foreach(f IN LISTS flags)
+    list(APPEND launcher --launcher-option=${f})
+  endforeach()
+else()
+  set(launcher ${MPIRUN} ${flags} -np ${NP} ${BIN})
+endif()
+execute_process(COMMAND ${launcher} simulate ${JOB} --out ${WORK}/mpi --quiet --plots none
                 RESULT_VARIABLE mpi_code ERROR_VARIABLE mpi_err)
 if(NOT plain_code EQUAL 0 OR NOT mpi_code EQUAL 0)
   message(FATAL_ERROR "exit codes: without MPI ${plain_code}, with ${NP} ranks ${mpi_code}\n${mpi_err}")

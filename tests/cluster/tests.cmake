@@ -29,7 +29,7 @@ if(MPI_CXX_FOUND AND DERRICK_MPIRUN)
   # Least squares shared over the ranks (solvers/distributed.h): a robust tune (8 scenarios, the
   # residual blocks shared), a scheduled tune (3 gain sets, sparse normal equations, and the
   # dense cross-check's second solve), a multi-start identification (the starts shared, and a two-record
-  # fit's experiments), shortened to fractions of a second (the ASan preset runs them too), and the FORGE ROP fits (the windows shared).
+  # fit's experiments, a grey-box fit's starts), shortened to fractions of a second (the ASan preset runs them too), and the FORGE ROP fits (the windows shared).
   add_executable(compare_summaries ${CMAKE_CURRENT_LIST_DIR}/compare_summaries.cc)
   target_link_libraries(compare_summaries PRIVATE nlohmann_json::nlohmann_json)
   set(robust_tune tune examples/tune_robust_cpid.toml --set scenario.0.duration=0.2 --set tune.max_iterations=3
@@ -37,7 +37,9 @@ if(MPI_CXX_FOUND AND DERRICK_MPIRUN)
   set(scheduled_tune tune examples/tune_scheduled_cpid.toml --set tune.max_iterations=2 --set scenario.0.duration=0.1
                      "--set=schedule.pipes=[0, 150, 300]")
   set(multi_start identify tests/cluster/identify_multi_start.toml)
-  set(jobs robust_tune scheduled_tune multi_start)
+  # A grey-box fit's starts shared over the ranks (derrick's own hoist on simulated logs).
+  set(greybox_starts identify examples/identify_prototype_greybox.toml --set greybox.starts=3 --set greybox.max_iterations=4)
+  set(jobs robust_tune scheduled_tune multi_start greybox_starts)
   # fit-rop's windows x models on a real log, where the shared data folder is (it is never copied).
   if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data/utah_forge_58-32/Well_58-32.csv)
     set(rop_windows fit-rop examples/forge_rop_fit.toml)
@@ -56,9 +58,24 @@ if(MPI_CXX_FOUND AND DERRICK_MPIRUN)
                            ENVIRONMENT "${mpi_env}")
     endforeach()
   endforeach()
+  # `derrick launch` runs the same sweep (its answers are mpirun's) and passes bad input on as 2.
+  add_test(NAME cluster.launch_sweep_matches_without_mpi
+           COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:derrick_cli> -DMPIRUN=${DERRICK_MPIRUN} -DLAUNCH=1
+                   "-DMPI_FLAGS=${mpi_flags_text}" -DNP=2 -DJOB=${PROJECT_SOURCE_DIR}/examples/sweep_prototype_pi.toml
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cluster_work/launch_np2
+                   -P ${CMAKE_CURRENT_LIST_DIR}/sweep_matches.cmake
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME cluster.launch_bad_input_exits_2
+           COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:derrick_cli> -DEXPECT_EXIT=2
+                   "-DARGS=launch|--ranks|2|--launcher-option=--oversubscribe|simulate|missing_job.toml"
+                   "-DEXPECT_STDERR=missing_job.toml: cannot open the job file" -DEXPECT_NOTHING_WRITTEN=ON
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cluster_work/launch_bad_input
+                   -P ${PROJECT_SOURCE_DIR}/tests/apps/cli/expect_exit.cmake)
+  set_tests_properties(cluster.launch_sweep_matches_without_mpi cluster.launch_bad_input_exits_2 PROPERTIES
+                       LABELS cluster TIMEOUT 120 ENVIRONMENT "${mpi_env}")
   foreach(kind sweep tune)
     add_test(NAME cluster.rank_killed_writes_nothing_${kind}
-             COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rank_killed.sh $<TARGET_FILE:derrick_cli> ${DERRICK_MPIRUN}
+             COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/rank_killed.sh $<TARGET_FILE:derrick_cli>
                      "${mpi_flags_text}" ${CMAKE_CURRENT_BINARY_DIR}/cluster_work/killed_${kind} ${kind}
              WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(cluster.rank_killed_writes_nothing_${kind} PROPERTIES LABELS cluster TIMEOUT 180

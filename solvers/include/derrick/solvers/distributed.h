@@ -26,6 +26,10 @@
 
 #include "derrick/solvers/solver_status.h"
 
+namespace derrick::solvers {
+struct LeastSquaresResult;
+}
+
 namespace derrick::solvers::distributed {
 
 /// Point-to-point messages between the ranks of the launch. Implemented by the program.
@@ -147,5 +151,10 @@ class ByteReader {
 /// tolerance), for the results that derive from it.
 void PutSolverOutcome(ByteWriter& w, const SolverOutcome& outcome);
 void GetSolverOutcome(ByteReader& r, SolverOutcome& outcome);
+
+/// A whole least-squares result (history, parameters, active bounds, block costs), exactly: what
+/// rank 0's solve sends every rank at its end, and a shared start of a multi-start fit its result.
+std::string SerializeResult(const LeastSquaresResult& result);
+LeastSquaresResult DeserializeResult(const std::string& bytes);
 
 }  // namespace derrick::solvers::distributed
