@@ -3,6 +3,7 @@
 #include "job/fault_spec.h"
 
 #include "job/model_json.h"
+#include "job/sampled_speed_model.h"
 #include "derrick/model/linear_speed_plant.h"
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include "derrick/loop/stop_supervision.h"
 #include "derrick/model/linear_speed_plant.h"
 #include "job/model_json.h"
+#include "job/sampled_speed_model.h"
 
 namespace derrick::app {
 using loop::Channel;
@@ -91,6 +93,9 @@ NamedUnits LoggedSignals(const SimulateSpec& s) {
       for (int i = 0; i < plant.num_states(); ++i) add(plant.StateName(i), plant.StateUnit(i));
     } else if (s.plant == "hoist") {
       for (int i = 0; i < 4; ++i) add(model::HoistPlant<double>::StateName(i), model::HoistPlant<double>::StateUnit(i));
+    } else if (s.plant == "identified" && s.identified_sampled) {
+      using Sampled = model::SampledSpeedPlant<double>;
+      for (size_t i = 0; i < Sampled::kStateNames.size(); ++i) add(Sampled::kStateNames[i], Sampled::kStateUnits[i]);
     } else if (s.plant == "identified") {
       const model::LinearSpeedPlant<double> plant(s.identified_numerator, s.identified_denominator, s.identified_name);
       for (int i = 0; i < plant.num_states(); ++i) add(plant.StateName(i), plant.StateUnit(i));
@@ -144,10 +149,18 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     const std::filesystem::path file = plant.InputFile("model_file");
     s.identified_name = plant.String("model");
     try {
-      const ContinuousTransferFunction tf = ReadSpeedModel(file, s.identified_name);
-      s.identified_numerator = tf.numerator;
-      s.identified_denominator = tf.denominator;
-      s.identified_name = file.string() + ", model '" + s.identified_name + "'";
+      const std::string model = s.identified_name;
+      s.identified_name = file.string() + ", model '" + model + "'";
+      if (IsOeModel(file, model)) {
+        const ContinuousTransferFunction tf = ReadSpeedModel(file, model);
+        s.identified_numerator = tf.numerator;
+        s.identified_denominator = tf.denominator;
+      } else {
+        // NARX, nonlinear state space, HW, WH: at its own sample time (model::SampledSpeedPlant).
+        const SampledSpeedModel sampled = ReadSampledSpeedModel(file, model);
+        s.identified_sampled = sampled.start;
+        s.identified_sample_time = sampled.sample_time;
+      }
     } catch (const InputError& e) {
       plant.Fail("model_file", e.what());
     }
@@ -183,6 +196,9 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   sim::MultipleOfDt(sample_time, dt, "sample_time", simulation.Where("sample_time"));
   sim::MultipleOfDt(log_interval, dt, "log_interval", simulation.Where("log_interval"));
   s.clock = sim::MakeClock(dt, duration, sample_time, log_interval, simulation.Where());
+  if (s.identified_sampled) {
+    sim::MultipleOfDt(s.identified_sample_time, dt, "the identified model's sample time", simulation.Where("dt"));
+  }
   s.state_bound = simulation.Positive("state_bound", 1e12);
   if (s.plant != "hoist" && s.plant != "identified") {
     // The stiffest torsional mode of a string lumped into N sections is ω ≈ 2·N·√(G/ρ)/L (a wave

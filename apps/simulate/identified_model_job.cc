@@ -139,10 +139,12 @@ std::string IdentifiedPlantHelp() {
   return "[plant] type = \"identified\": run a model of `derrick identify` as the plant\n"
          "  model_file = \"out/<job>/models.json\" (relative to the job file), model = \"<name>\"\n"
          "  [simulation] duration (s); [scenario] input = <signal> in the model's input unit: the model open loop.\n"
-         "  With [controller.drawworks] (or [controller] from = \"tuned.toml\"), an OE model from the drawworks\n"
+         "  With [controller.drawworks] (or [controller] from = \"tuned.toml\"), a model from the drawworks\n"
          "  torque (N.m) to the hook speed (m/s) is instead the plant of the closed loop, as type = \"hoist\" is\n"
-         "  (its continuous form; [simulation] dt, duration, sample_time; [scenario] hook_speed_reference,\n"
-         "  drawworks_torque; initial_hook_position), without gravity compensation (the model is in deviations)\n"
+         "  ([simulation] dt, duration, sample_time; [scenario] hook_speed_reference, drawworks_torque;\n"
+         "  initial_hook_position), without gravity compensation (the model is in deviations): an OE model in its\n"
+         "  continuous form, a NARX, nlss (SISO), HW or WH model at its own sample time (a whole number of steps dt;\n"
+         "  the torque sampled and held, the speed held; its output must lag its input by a sample)\n"
          "[controller] from = \"out/<tune job>/tuned.toml\": the controllers (gains or gain schedule) a tune wrote,\n"
          "  instead of [controller.*] tables here (relative to this file)\n";
 }

@@ -149,7 +149,12 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
                     {"convention", ConventionName(spec.rig.convention)},
                     {"inertia_split", spec.rig.split == model::InertiaSplit::kEqual ? "equal" : "thirds"}};
   summary["plant"] = spec.plant;
-  if (spec.plant == "identified") {
+  if (spec.plant == "identified" && spec.identified_sampled) {
+    summary["identified_model"] = {{"model", spec.identified_name},
+                                   {"sample_time_s", spec.identified_sample_time},
+                                   {"form", "discrete, run at its sample time: the drawworks torque command [N.m] "
+                                            "sampled and held, the hook speed [m/s] held between the samples"}};
+  } else if (spec.plant == "identified") {
     summary["identified_model"] = {{"model", spec.identified_name},
                                    {"numerator", spec.identified_numerator},
                                    {"denominator", spec.identified_denominator},
@@ -166,7 +171,10 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   if (!spec.description.empty()) report.Paragraph(spec.description);
   if (spec.plant == "identified") {
     report.Paragraph("Plant: the identified model " + spec.identified_name +
-                     " (its continuous form), from the drawworks torque command to the hook speed, in deviations from "
+                     (spec.identified_sampled ? " (discrete, at its sample time " + FormatNumber(spec.identified_sample_time, 6) +
+                                                    " s: the torque sampled and held, the speed held between samples)"
+                                              : " (its continuous form)") +
+                     ", from the drawworks torque command to the hook speed, in deviations from "
                      "the operating point it was identified around; no gravity compensation is added.");
   }
   report.KeyValue({{"rig", spec.rig.params.name + ", " + FormatNumber(spec.rig.pipes, 6) + " pipes, " +

@@ -7,10 +7,9 @@ namespace derrick::app {
 
 void WriteRigCheck(const TuneSpec& spec, const std::vector<BeforeAfter>& runs, const std::vector<double>& tuned,
                    OutputDirectory& dir, nlohmann::json& summary, ReportBuilder& report) {
-  if (spec.setup.identified_denominator.empty() || !spec.check_on_rig) return;
+  if (!spec.setup.identified() || !spec.check_on_rig) return;
   TuningLoopSetup rig = spec.setup;
-  rig.identified_numerator.clear();
-  rig.identified_denominator.clear();
+  rig.UseRigModel();
   // The identified model works in deviations from the holding torque; on the rig that torque is
   // the gravity compensation (3.19).
   rig.controller.feedforward = true;

@@ -173,6 +173,15 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   summary["description"] = spec.description;
   summary["loop"] = spec.setup.kind == LoopKind::kVertical ? "vertical" : "rotational";
   summary["controller"] = {{"type", spec.setup.controller.type}, {"preset", spec.setup.controller.preset}};
+  if (spec.setup.identified()) {
+    summary["plant"] = {{"type", "identified"}, {"model", spec.setup.identified_name}};
+    if (spec.setup.identified_sampled) {
+      summary["plant"]["form"] = "discrete, at its sample time (torque sampled and held, speed held between samples)";
+      summary["plant"]["sample_time_s"] = spec.setup.identified_sample_time;
+    } else {
+      summary["plant"]["form"] = "continuous transfer function";
+    }
+  }
   summary["method"] = "least_squares";
   summary["objective"] = "sum over scenarios of weight * (ISE of the speed error + effort_weight * integral (u/u_max)^2 dt)";
   summary["parameter_table"] = spec.parameter_table;

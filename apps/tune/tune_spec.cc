@@ -7,6 +7,7 @@
 #include "derrick/sim/simulation_clock.h"
 #include "derrick/solvers/thesis_tuning_tables.h"
 #include "job/model_json.h"
+#include "job/sampled_speed_model.h"
 #include "job/rig_spec.h"
 #include "job/signal_spec.h"
 #include "job/solver_spec.h"
@@ -204,10 +205,19 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
       const std::filesystem::path file = plant->InputFile("model_file");
       const std::string model = plant->String("model");
       try {
-        const ContinuousTransferFunction tf = ReadSpeedModel(file, model);
-        s.setup.identified_numerator = tf.numerator;
-        s.setup.identified_denominator = tf.denominator;
         s.setup.identified_name = file.string() + ", model '" + model + "'";
+        if (IsOeModel(file, model)) {
+          const ContinuousTransferFunction tf = ReadSpeedModel(file, model);
+          s.setup.identified_numerator = tf.numerator;
+          s.setup.identified_denominator = tf.denominator;
+        } else {
+          // NARX, nonlinear state space, HW, WH: at its own sample time (model::SampledSpeedPlant).
+          const SampledSpeedModel sampled = ReadSampledSpeedModel(file, model);
+          s.setup.identified_sampled = sampled.start;
+          s.setup.identified_sampled_jet = sampled.start_jet;
+          s.setup.identified_sample_time = sampled.sample_time;
+          sim::MultipleOfDt(sampled.sample_time, dt, "the model's sample time", plant->Where("model"));
+        }
       } catch (const InputError& e) {
         plant->Fail("model_file", e.what());
       }
@@ -295,10 +305,13 @@ std::string TuneHelp() {
          "  response to track instead of the reference), disturbance (N at the hook or N.m on the top drive),\n"
          "  vertical: initial_hook_position, mass_factor = 1, friction_factor = 1 (plant-only, robust tuning);\n"
          "  rotational: on_bottom = false, hook_speed, rock_stiffness (signals)\n"
-         "[plant] type = \"rig\" (default: derrick's model of the [rig]) | \"identified\": the vertical loop's plant is an\n"
-         "  OE model of `derrick identify` (model_file = \"out/<job>/models.json\", relative to this file; model = \"<name>\"),\n"
-         "  from the drawworks torque (N.m, deviation from the operating point) to the hook speed (m/s), in its continuous\n"
-         "  form; check_on_rig = true (also simulate the tuned gains on the [rig] model, with gravity compensation)\n"
+         "[plant] type = \"rig\" (default: derrick's model of the [rig]) | \"identified\": the vertical loop's plant is a\n"
+         "  model of `derrick identify` (model_file = \"out/<job>/models.json\", relative to this file; model = \"<name>\"),\n"
+         "  from the drawworks torque (N.m, deviation from the operating point) to the hook speed (m/s): an OE model in its\n"
+         "  continuous form; a NARX, nlss, HW or WH model at its own sample time Ts (a whole number of steps dt: the\n"
+         "  torque sampled and held, the speed held between samples; its output must lag its input by a sample, and\n"
+         "  an nlss model must be SISO); check_on_rig = true (also simulate the tuned gains on the [rig] model, with\n"
+         "  gravity compensation)\n"
          "[robust] pipes = [...], mass_factors = [...], friction_factors = [...],\n"
          "  [[robust.disturbances]] signal = {...}: every scenario at every combination, one gain set\n"
          "[schedule] pipes = [...] (one gain set per pipe count), smoothness = 1 (weight of\n"

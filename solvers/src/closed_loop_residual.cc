@@ -10,6 +10,7 @@
 #include "derrick/input_error.h"
 #include "derrick/model/hoist_plant.h"
 #include "derrick/model/linear_speed_plant.h"
+#include "derrick/model/sampled_speed_plant.h"
 #include "derrick/model/torsional_plant.h"
 #include "derrick/sim/simulator.h"
 #include "derrick/loop/controller_factory.h"
@@ -222,6 +223,20 @@ sim::SimulationOutcome RunScenario(const TuningLoopSetup& setup, const TuningSce
   const GainValues<T> gains(setup.controller, setup.tuned, tuned);
   BasicLoopController<T> controller = MakeController(gains, context);
   if (!controller) throw InputError("tune: the controller type 'none' has nothing to tune");
+  if (setup.kind == LoopKind::kVertical && setup.identified_sampled) {
+    // The identified discrete model from rest, in deviations from its operating point: no gravity
+    // compensation, as for the transfer function below.
+    std::unique_ptr<model::SampledModel<T>> sampled;
+    if constexpr (std::is_same_v<T, double>) {
+      sampled = setup.identified_sampled();
+    } else {
+      sampled = setup.identified_sampled_jet();
+    }
+    const model::SampledSpeedPlant<T> plant(std::move(sampled), setup.identified_sample_time, s.dt, setup.identified_name);
+    typename model::SampledSpeedPlant<T>::Input u{T(0.0), T(0.0), T(0.0)};
+    return RunLoop<T>(plant, std::move(controller), s, setup, loop::DrawworksBias<T>{},
+                      plant.RestingState(T(s.initial_position)), u, residuals, response, write_measurement);
+  }
   if (setup.kind == LoopKind::kVertical && !setup.identified_denominator.empty()) {
     // The identified model, in deviations from its operating point: no gravity compensation.
     const model::LinearSpeedPlant<T> plant(setup.identified_numerator, setup.identified_denominator,

@@ -133,6 +133,96 @@ TEST_CASE("LM recovers known top-drive PI gains from a start 30 % off (model-ref
   CHECK(r.final_cost < 1e-12 * r.initial_cost);
 }
 
+// An identified discrete-time plant (model::SampledSpeedPlant) of 20-ms samples, y(k+1) = a·y(k) +
+// b·u(k), in any scalar: the model of a sampled hoist whose speed the loop reads every 20 ms.
+template <typename T>
+class FirstOrderSpeedModel final : public model::SampledModel<T> {
+ public:
+  T Output() const override { return y_; }
+  void Advance(const T& u) override { y_ = T(0.9) * y_ + T(-0.2) * u; }
+
+ private:
+  T y_ = T(0.0);
+};
+
+TuningLoopSetup SampledPlantSetup() {
+  TuningLoopSetup setup;
+  setup.kind = LoopKind::kVertical;
+  setup.rig.params = model::PrototypeRig();
+  setup.controller.type = "pi";
+  setup.controller.label = "PI";
+  setup.tuned = {"kp", "ki"};
+  setup.torque_max = 10.0;
+  setup.identified_name = "first-order model";
+  setup.identified_sampled = [] { return std::make_unique<FirstOrderSpeedModel<double>>(); };
+  setup.identified_sampled_jet = [] { return std::make_unique<FirstOrderSpeedModel<TuningJet>>(); };
+  setup.identified_sample_time = 0.02;
+  return setup;
+}
+
+TuningScenario SampledPlantStep() {
+  TuningScenario s;
+  s.name = "step";
+  s.duration = 2.0;
+  s.dt = 1e-3;
+  s.sample_time = 0.02;  // the controller samples with the model
+  s.channels.Set("hook_speed_reference", sim::Signal::Table({0.0, 0.1, 0.1001}, {0.0, 0.0, -0.04}));
+  return s;
+}
+
+TEST_CASE("Tuning through an identified discrete-time plant: the Jacobian agrees with central differences "
+          "and LM recovers known gains",
+          "[tune][autodiff][sampled]") {
+  TuningLoopSetup setup = SampledPlantSetup();
+  TuningScenario s = SampledPlantStep();
+  const std::vector<double> truth = {-0.8, -4.0};  // kp [N.m/(m/s)], ki [N.m/m]: the plant's gain is negative
+  const TuningResponse reference = SimulateTuningResponse(setup, s, truth);
+  REQUIRE(reference.measurement.size() == 100);
+  CHECK(reference.measurement.back() == Approx(-0.04).margin(2e-3));  // the integrator settles the step
+  s.channels.Set(kTargetChannel, sim::Signal::Table(reference.t, reference.measurement));
+  const auto model = MakeTuningModel(setup, s);
+
+  const std::vector<double> scales = {0.1, 1.0};
+  const std::vector<double> z = {1.3 * truth[0] / scales[0], 0.7 * truth[1] / scales[1]};
+  const solvers::JetCostFunction f(*model, scales, 1.0, 2);
+  const int m = model->num_residuals();
+  std::vector<double> r(m), jac(static_cast<size_t>(m) * 2);
+  const double* zp = z.data();
+  double* jp = jac.data();
+  REQUIRE(f.Evaluate(&zp, r.data(), &jp));
+  for (int j = 0; j < 2; ++j) {
+    const double h = 1e-6 * std::abs(z[j]);
+    std::vector<double> a = z, b = z, ra(m), rb(m);
+    a[j] += h;
+    b[j] -= h;
+    const double* ap = a.data();
+    const double* bp = b.data();
+    REQUIRE(f.Evaluate(&ap, ra.data(), nullptr));
+    REQUIRE(f.Evaluate(&bp, rb.data(), nullptr));
+    double diff = 0, norm = 0;
+    for (int i = 0; i < m; ++i) {
+      const double fd = (ra[i] - rb[i]) / (2 * h);
+      diff += std::pow(fd - jac[static_cast<size_t>(i) * 2 + j], 2);
+      norm += std::pow(jac[static_cast<size_t>(i) * 2 + j], 2);
+    }
+    REQUIRE(norm > 0.0);
+    CHECK(std::sqrt(diff / norm) < 1e-6);
+  }
+
+  solvers::LeastSquaresProblem problem;
+  problem.parameter_sets.push_back(
+      {"gains", {{"kp", 1.3 * truth[0], -5.0, -0.01, scales[0]}, {"ki", 0.7 * truth[1], -50.0, -0.1, scales[1]}}});
+  problem.blocks.push_back({s.name, model.get(), 0, 1.0});
+  solvers::LeastSquaresOptions o;
+  o.function_tolerance = 1e-14;
+  o.parameter_tolerance = 1e-10;
+  const solvers::LeastSquaresResult result = solvers::SolveLeastSquares(problem, o);
+  INFO(result.termination);
+  CHECK(result.status == solvers::SolverStatus::kConverged);
+  CHECK(result.parameters[0][0] == Approx(truth[0]).epsilon(1e-6));
+  CHECK(result.parameters[0][1] == Approx(truth[1]).epsilon(1e-6));
+}
+
 TEST_CASE("A tuning model's memo holds the solver's start and end responses, equal to a double simulation to round-off",
           "[tune][memo]") {
   TuningLoopSetup setup = VerticalCpidSetup();

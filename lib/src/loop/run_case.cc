@@ -3,6 +3,7 @@
 #include "derrick/model/drilling_plant.h"
 #include "derrick/model/hoist_plant.h"
 #include "derrick/model/linear_speed_plant.h"
+#include "derrick/model/sampled_speed_plant.h"
 
 namespace derrick::loop {
 namespace {
@@ -27,6 +28,10 @@ CaseResult RunOneCase(const SimulationSetup& s, const CaseConfig& c) {
     auto x = sim::ZeroState<model::TorsionalPlant<double>::State>(plant.num_states());
     SpinString(x, 2, s.initial_rotary_speed);
     RunCase(plant, x, s, c, p.top_drive_torque_max, 0.0, r);
+  } else if (s.plant == "identified" && s.identified_sampled) {
+    const model::SampledSpeedPlant<double> plant(s.identified_sampled(), s.identified_sample_time, s.clock.dt,
+                                                 s.identified_name);
+    RunCase(plant, plant.RestingState(s.initial_hook_position), s, c, 0.0, p.drawworks_torque_max, r);
   } else if (s.plant == "identified") {
     const model::LinearSpeedPlant<double> plant(s.identified_numerator, s.identified_denominator, s.identified_name);
     RunCase(plant, plant.RestingState(s.initial_hook_position), s, c, 0.0, p.drawworks_torque_max, r);

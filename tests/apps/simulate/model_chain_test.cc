@@ -129,6 +129,40 @@ TEST_CASE("the chapter-10 chain: identify, tune on the identified model with the
   CHECK(ss["cases"][0]["drawworks_controller"] == "CPID");
   // The tuned loop follows the ±8 ft/min programme: its RMS error is a small part of the speed.
   CHECK(ss["cases"][0]["hoist_loop"]["rmse"].get<double>() < 0.05 * 8.0 * 0.3048 / 60.0);
+
+  // The same two steps on the nonlinear model SHW1 (Hammerstein-Wiener, 50 Hz), which runs at its
+  // own sample time (model::SampledSpeedPlant; issue 17, item 5).
+  JobFile hw_tune = JobFile::Load(examples / "tune_prototype_on_identified_hw.toml");
+  hw_tune.Override("plant.model_file=" + models);
+  RunOptions hto = o;
+  hto.out_dir = tmp.path() / "tune_hw";
+  nlohmann::json hts;
+  REQUIRE(RunTuneJob(hw_tune, hto, &hts) == kExitOk);
+  CHECK(hts["plant"]["sample_time_s"] == 0.02);
+  const nlohmann::json& hsc = hts["scenarios"][0];
+  CHECK(hsc["after"]["ise_(m/s)^2.s"].get<double>() < hsc["before"]["ise_(m/s)^2.s"].get<double>());
+  // A step the model sees one 20-ms sample late: the ISE cannot go below 0.04064² · 0.02 per
+  // sample of delay (nk = 1), whatever the gains.
+  CHECK(hsc["after"]["ise_(m/s)^2.s"].get<double>() > 0.04064 * 0.04064 * 0.02);
+  const double hw_on_rig = hts["rig_check"]["scenarios"][0]["rig"]["ise_(m/s)^2.s"];
+  CHECK(std::isfinite(hw_on_rig));
+  CHECK(hw_on_rig < 10.0 * hsc["after"]["ise_(m/s)^2.s"].get<double>());
+
+  JobFile hw_sim = JobFile::Load(examples / "simulate_prototype_on_identified_hw.toml");
+  hw_sim.Override("plant.model_file=" + models);
+  hw_sim.Override("controller.from=" + (hto.out_dir / "tuned.toml").string());
+  RunOptions hso = o;
+  hso.out_dir = tmp.path() / "sim_hw";
+  nlohmann::json hss;
+  REQUIRE(RunSimulateJob(hw_sim, hso, &hss) == kExitOk);
+  CHECK(hss["identified_model"]["sample_time_s"] == 0.02);
+  CHECK(hss["cases"][0]["hoist_loop"]["rmse"].get<double>() < 0.05 * 8.0 * 0.3048 / 60.0);
+  // A model whose sample time is not a whole number of steps dt is refused (exit 2, located).
+  JobFile off_grid = JobFile::Load(examples / "tune_prototype_on_identified_hw.toml");
+  off_grid.Override("plant.model_file=" + models);
+  off_grid.Override("tune.dt=0.0003");
+  off_grid.Override("tune.sample_time=0.003");
+  CHECK_THROWS_WITH(RunTuneJob(off_grid, hto), Catch::Contains("the model's sample time") && Catch::Contains("[plant"));
 }
 
 }  // namespace

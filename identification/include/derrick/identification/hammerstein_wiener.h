@@ -38,13 +38,22 @@ class OeStreamFilter final {
     out_.fill(T(0.0));
   }
 
-  /// Feeds v(t) and returns x(t).
-  T Step(const U& v) {
-    in_[t_ & (kInputHistory - 1)] = v;
+  /// x(t) if v(t) were fed now, without feeding it: with nk ≥ 1, x(t) before v(t) is known.
+  T Preview(const U& v) const {
     T acc(0.0);
-    for (int j = 0; j < orders_.nb; ++j) acc += b_[j] * in_[(t_ - orders_.nk - j) & (kInputHistory - 1)];
+    for (int j = 0; j < orders_.nb; ++j) {
+      const int lag = orders_.nk + j;
+      acc += b_[j] * (lag == 0 ? v : in_[(t_ - lag) & (kInputHistory - 1)]);
+    }
     for (int i = 1; i <= orders_.nf; ++i) acc -= f_[i - 1] * out_[(t_ - i) & (kOutputHistory - 1)];
     if (t_ < initial_size_) acc += initial_state_[t_];
+    return acc;
+  }
+
+  /// Feeds v(t) and returns x(t).
+  T Step(const U& v) {
+    const T acc = Preview(v);
+    in_[t_ & (kInputHistory - 1)] = v;
     out_[t_ & (kOutputHistory - 1)] = acc;
     ++t_;
     return acc;

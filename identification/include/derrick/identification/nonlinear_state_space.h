@@ -70,10 +70,12 @@ double SpectralRadiusOfA(const NonlinearStateSpaceModel& model, const double* th
 /// initial_state (states values in the normalised coordinates; nullptr: rest). Writes the outputs
 /// in their units, y_out[t·outputs + j] for t ≥ skip (index t − skip). Returns false when a state
 /// leaves 1e6 (the model diverges): no output is then meaningful. Allocation-free.
+/// One sample of the model with coefficients theta: from z = [x(t) | u(t) normalised] (states +
+/// inputs values), the outputs ŷ(t) in their units into y_out (nullptr: not wanted) and x(t+1) into
+/// next. The one step SimulateNonlinearStateSpace repeats, and a model run sample by sample in a
+/// closed loop (model_stepper.h) takes.
 template <typename T>
-bool SimulateNonlinearStateSpace(const NonlinearStateSpaceModel& m, const T* theta, const MimoRecord& record,
-                                 const T* initial_state, T* y_out, int skip = 0) {
-  constexpr int kMax = 32;  // states + inputs ≤ 20
+void StepNonlinearStateSpace(const NonlinearStateSpaceModel& m, const T* theta, const T* z, T* y_out, T* next) {
   const int nx = m.states, nu = m.inputs, ny = m.outputs;
   const T* a = theta;
   const T* b = theta + m.offset_b();
@@ -83,42 +85,57 @@ bool SimulateNonlinearStateSpace(const NonlinearStateSpaceModel& m, const T* the
   const T* output_bias = theta + m.offset_output_bias();
   const T* e = theta + m.offset_e();
   const T* f = theta + m.offset_f();
-  T x[kMax], next[kMax], z[kMax];
-  for (int i = 0; i < nx; ++i) x[i] = initial_state ? initial_state[i] : T(0.0);
-  const int n = record.samples();
-  for (int t = 0; t < n; ++t) {
-    for (int i = 0; i < nx; ++i) z[i] = x[i];
-    for (int i = 0; i < nu; ++i) z[nx + i] = T((record.u[i][t] - m.u_mean[i]) / m.u_scale[i]);
-    if (t >= skip) {
-      for (int j = 0; j < ny; ++j) {
-        T v = output_bias[j];
-        for (int i = 0; i < nx; ++i) v += c[j * nx + i] * x[i];
-        if (d) {
-          for (int i = 0; i < nu; ++i) v += d[j * nu + i] * z[nx + i];
-        }
-        for (size_t k = 0; k < m.output_terms.size(); ++k) {
-          T p = f[j * static_cast<int>(m.output_terms.size()) + static_cast<int>(k)];
-          for (int q : m.output_terms[k]) p *= z[q];
-          v += p;
-        }
-        y_out[(t - skip) * ny + j] = T(m.y_mean[j]) + T(m.y_scale[j]) * v;
+  const T* x = z;
+  if (y_out) {
+    for (int j = 0; j < ny; ++j) {
+      T v = output_bias[j];
+      for (int i = 0; i < nx; ++i) v += c[j * nx + i] * x[i];
+      if (d) {
+        for (int i = 0; i < nu; ++i) v += d[j * nu + i] * z[nx + i];
       }
-    }
-    for (int i = 0; i < nx; ++i) {
-      T v = state_bias[i];
-      for (int k = 0; k < nx; ++k) v += a[i * nx + k] * x[k];
-      for (int k = 0; k < nu; ++k) v += b[i * nu + k] * z[nx + k];
-      for (size_t k = 0; k < m.state_terms.size(); ++k) {
-        T p = e[i * static_cast<int>(m.state_terms.size()) + static_cast<int>(k)];
-        for (int q : m.state_terms[k]) p *= z[q];
+      for (size_t k = 0; k < m.output_terms.size(); ++k) {
+        T p = f[j * static_cast<int>(m.output_terms.size()) + static_cast<int>(k)];
+        for (int q : m.output_terms[k]) p *= z[q];
         v += p;
       }
-      next[i] = v;
+      y_out[j] = T(m.y_mean[j]) + T(m.y_scale[j]) * v;
     }
+  }
+  for (int i = 0; i < nx; ++i) {
+    T v = state_bias[i];
+    for (int k = 0; k < nx; ++k) v += a[i * nx + k] * x[k];
+    for (int k = 0; k < nu; ++k) v += b[i * nu + k] * z[nx + k];
+    for (size_t k = 0; k < m.state_terms.size(); ++k) {
+      T p = e[i * static_cast<int>(m.state_terms.size()) + static_cast<int>(k)];
+      for (int q : m.state_terms[k]) p *= z[q];
+      v += p;
+    }
+    next[i] = v;
+  }
+}
+
+/// The largest |state| of a model that still counts as running: beyond it the model diverges.
+inline constexpr double kNonlinearStateSpaceStateBound = 1e6;
+
+/// Free-run simulation of one record with coefficients theta (T = double or a Jet) from x(0) =
+/// initial_state (states values in the normalised coordinates; nullptr: rest). Writes the outputs
+/// in their units, y_out[t·outputs + j] for t ≥ skip (index t − skip). Returns false when a state
+/// leaves 1e6 (the model diverges): no output is then meaningful. Allocation-free.
+template <typename T>
+bool SimulateNonlinearStateSpace(const NonlinearStateSpaceModel& m, const T* theta, const MimoRecord& record,
+                                 const T* initial_state, T* y_out, int skip = 0) {
+  constexpr int kMax = 32;  // states + inputs ≤ 20
+  const int nx = m.states, nu = m.inputs, ny = m.outputs;
+  T next[kMax], z[kMax];
+  for (int i = 0; i < nx; ++i) z[i] = initial_state ? initial_state[i] : T(0.0);
+  const int n = record.samples();
+  for (int t = 0; t < n; ++t) {
+    for (int i = 0; i < nu; ++i) z[nx + i] = T((record.u[i][t] - m.u_mean[i]) / m.u_scale[i]);
+    StepNonlinearStateSpace(m, theta, z, t >= skip ? y_out + (t - skip) * ny : nullptr, next);
     for (int i = 0; i < nx; ++i) {
-      x[i] = next[i];
-      const double value = ValueOf(x[i]);
-      if (!(value < 1e6 && value > -1e6)) return false;
+      z[i] = next[i];
+      const double value = ValueOf(z[i]);
+      if (!(value < kNonlinearStateSpaceStateBound && value > -kNonlinearStateSpaceStateBound)) return false;
     }
   }
   return true;

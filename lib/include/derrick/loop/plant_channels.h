@@ -10,6 +10,7 @@
 #include "derrick/model/drilling_plant.h"
 #include "derrick/model/hoist_plant.h"
 #include "derrick/model/linear_speed_plant.h"
+#include "derrick/model/sampled_speed_plant.h"
 #include "derrick/model/torsional_plant.h"
 
 namespace derrick::loop {
@@ -178,6 +179,27 @@ struct PlantTraits<model::LinearSpeedPlant<T>> {
   static T DrawTorque(const Plant&, const State&, const Input& u) { return u.motor_command; }
   static T* DrawworksCommand(Input& u) { return &u.motor_command; }
   static const T& HookPosition(const State& x) { return x[x.size() - 1]; }
+};
+
+// An identified discrete-time model of the hoist (sampled_speed_plant.h): as the linear one, the
+// drawworks loop only, its motor torque the command, no gravity model.
+template <typename T>
+struct PlantTraits<model::SampledSpeedPlant<T>> {
+  using Plant = model::SampledSpeedPlant<T>;
+  using Input = typename Plant::Input;
+  using State = typename Plant::State;
+  static constexpr std::string_view kName = "identified";
+  static constexpr bool kHasHoist = true, kHasString = false;
+  static constexpr std::array<Channel, 2> kAccepts = {kHookSpeedReference, kDrawworksTorque};
+  static int TopDriveSpeedIndex(const Plant&) { return -1; }
+  static int BitSpeedIndex(const Plant&) { return -1; }
+  static int HookSpeedIndex(const Plant&) { return Plant::kSpeed; }
+  static void Apply(const double* ch, bool, bool draw_open_loop, Input& u) {
+    if (draw_open_loop) u.motor_command = T(ch[kDrawworksTorque]);
+  }
+  static T DrawTorque(const Plant&, const State&, const Input& u) { return u.motor_command; }
+  static T* DrawworksCommand(Input& u) { return &u.motor_command; }
+  static const T& HookPosition(const State& x) { return x[Plant::kPosition]; }
 };
 
 }  // namespace derrick::loop

@@ -1,11 +1,14 @@
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "derrick/loop/controller_config.h"
 #include "derrick/loop/fault_schedule.h"
 #include "derrick/model/rig_config.h"
+#include "derrick/model/sampled_speed_plant.h"
 #include "derrick/model/torsional_plant.h"
 #include "derrick/sim/scenario.h"
 #include "derrick/sim/simulation_clock.h"
@@ -24,6 +27,11 @@ struct SimulationSetup {
   /// highest power first, and what it is called in messages.
   std::vector<double> identified_numerator, identified_denominator;
   std::string identified_name;
+  /// plant = "identified" with a discrete-time nonlinear model instead (model::SampledSpeedPlant:
+  /// NARX, nonlinear state space, HW, WH): each call starts the model from rest (one per case), and
+  /// its sample time in s. Empty: the transfer function above.
+  std::function<std::unique_ptr<model::SampledModel<double>>()> identified_sampled;
+  double identified_sample_time = 0;
   bool ideal_actuators = false;
   model::BitEndOptions bit;
   double initial_hook_position = 0;  ///< m

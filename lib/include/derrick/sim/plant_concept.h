@@ -22,12 +22,27 @@ concept ContinuousPlant = requires(const P& plant, const typename P::State& x, c
   plant.CalcDerivatives(x, u, xdot);
 };
 
+/// A plant that advances itself by one step of dt instead of being integrated: a sampled-data
+/// model (an identified discrete-time model between its sample instants, model/sampled_speed_plant.h).
+///   void Step(const Input& u, double dt, State& x) const;   // x(t) -> x(t + dt), u held over the step
+template <class P>
+concept SteppedPlant = requires(const P& plant, const typename P::Input& u, double dt, typename P::State& x, int i) {
+  typename P::Scalar;
+  { plant.num_states() } -> std::convertible_to<int>;
+  { plant.StateName(i) } -> std::convertible_to<std::string>;
+  plant.Step(u, dt, x);
+};
+
+/// What sim::Simulate runs: a plant it integrates, or one that steps itself.
+template <class P>
+concept SimulatedPlant = ContinuousPlant<P> || SteppedPlant<P>;
+
 /// A plant whose outputs a closed loop logs and watches (the case loop of lib/loop): named signals
 /// with units, evaluated in double whatever the scalar.
 ///   static constexpr std::array<const char*, N> kSignalNames, kSignalUnits;
 ///   void EvaluateSignals(const State& x, const Input& u, double* out) const;
 template <class P>
-concept LoggedPlant = ContinuousPlant<P> && requires(const P& plant, const typename P::State& x,
+concept LoggedPlant = SimulatedPlant<P> && requires(const P& plant, const typename P::State& x,
                                                      const typename P::Input& u, double* out) {
   { P::kSignalNames.size() } -> std::convertible_to<std::size_t>;
   { P::kSignalUnits.size() } -> std::convertible_to<std::size_t>;

@@ -45,22 +45,45 @@ bool DivergedState(const Plant& plant, const typename Plant::State& x, double t,
   return false;
 }
 
+/// How the simulation advances a plant by dt: RK4 for a continuous plant, the plant's own step for
+/// a stepped one.
+template <class Plant>
+class PlantStepper final {
+ public:
+  explicit PlantStepper(int num_states) : rk4_(num_states) {}
+  void Step(const Plant& plant, const typename Plant::Input& u, double dt, typename Plant::State& x) {
+    rk4_.Step(plant, u, dt, x);
+  }
+
+ private:
+  Rk4<Plant> rk4_;
+};
+template <SteppedPlant Plant>
+  requires(!ContinuousPlant<Plant>)
+class PlantStepper<Plant> final {
+ public:
+  explicit PlantStepper(int) {}
+  void Step(const Plant& plant, const typename Plant::Input& u, double dt, typename Plant::State& x) {
+    plant.Step(u, dt, x);
+  }
+};
+
 /// The loop that a simulation runs: controllers and supervisors at their sample time, exogenous
 /// signals and logging. Loop concept (all methods may be no-ops):
 ///   void Exogenous(int64_t k, double t, Input& u);            // every plant step, before it
 ///   void Sample(int64_t k, double t, const State& x, Input& u); // every clock.control_every steps
 ///   void Log(int64_t k, double t, const State& x, const Input& u); // every clock.log_every steps
 /// Sample() writes the controller outputs into u; they are then held (zero-order hold) until the
-/// next sample. The plant is stepped with RK4 at dt.
+/// next sample. The plant is stepped with RK4 at dt (or steps itself: SteppedPlant).
 ///
 /// Runs clock.steps steps from x (updated in place) and says how it ended: a divergence (a
 /// non-finite state, a state above `state_bound`, or a DivergenceError from the loop) is an
 /// outcome, not an exception, so a solver evaluating simulations rejects the point without an
 /// exception crossing it. The logged rows up to the divergence stay in the loop's log.
-template <ContinuousPlant Plant, class Loop>
+template <SimulatedPlant Plant, class Loop>
 SimulationOutcome TrySimulate(const Plant& plant, const SimulationClock& clock, Loop& loop, typename Plant::State& x,
                               typename Plant::Input& u, double state_bound = 1e15) {
-  Rk4<Plant> rk4(plant.num_states());
+  PlantStepper<Plant> stepper(plant.num_states());
   SimulationOutcome outcome;
   if (DivergedState(plant, x, 0.0, state_bound, outcome)) return outcome;
   try {
@@ -69,7 +92,7 @@ SimulationOutcome TrySimulate(const Plant& plant, const SimulationClock& clock, 
       loop.Exogenous(k, t, u);
       if (k % clock.control_every == 0) loop.Sample(k, t, x, u);
       if (k % clock.log_every == 0) loop.Log(k, t, x, u);
-      rk4.Step(plant, u, clock.dt, x);
+      stepper.Step(plant, u, clock.dt, x);
       if (DivergedState(plant, x, clock.TimeAt(k + 1), state_bound, outcome)) return outcome;
     }
     const double t_end = clock.TimeAt(clock.steps);
@@ -82,7 +105,7 @@ SimulationOutcome TrySimulate(const Plant& plant, const SimulationClock& clock, 
 }
 
 /// TrySimulate for jobs: throws DivergenceError naming the time and the state when it diverges.
-template <ContinuousPlant Plant, class Loop>
+template <SimulatedPlant Plant, class Loop>
 void Simulate(const Plant& plant, const SimulationClock& clock, Loop& loop, typename Plant::State& x,
               typename Plant::Input& u, double state_bound = 1e15) {
   TrySimulate(plant, clock, loop, x, u, state_bound).ThrowIfDiverged();

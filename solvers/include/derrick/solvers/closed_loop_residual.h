@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deque>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -11,6 +12,7 @@
 #include "derrick/loop/plant_channels.h"
 #include "derrick/metrics/performance.h"
 #include "derrick/model/rig_config.h"
+#include "derrick/model/sampled_speed_plant.h"
 #include "derrick/sim/scenario.h"
 #include "derrick/solvers/residual_model.h"
 
@@ -71,6 +73,22 @@ struct TuningLoopSetup {
   /// workflow. Robust factors, the actuator and gravity compensation do not apply to it.
   std::vector<double> identified_numerator, identified_denominator;
   std::string identified_name;
+  /// Set instead: the plant is this identified discrete-time model (model::SampledSpeedPlant: a
+  /// NARX, nonlinear state-space, HW or WH model), started from rest for each simulation, in double
+  /// and in the Jet of the tune's derivatives; its sample time in s, a whole number of steps dt.
+  std::function<std::unique_ptr<model::SampledModel<double>>()> identified_sampled;
+  std::function<std::unique_ptr<model::SampledModel<TuningJet>>()> identified_sampled_jet;
+  double identified_sample_time = 0;
+
+  /// Whether the plant is an identified model (either form) rather than derrick's rig model.
+  bool identified() const { return !identified_denominator.empty() || static_cast<bool>(identified_sampled); }
+  /// Back to derrick's rig model (the rig check of a tune on an identified model).
+  void UseRigModel() {
+    identified_numerator.clear();
+    identified_denominator.clear();
+    identified_sampled = nullptr;
+    identified_sampled_jet = nullptr;
+  }
 };
 
 /// A simulated response, for plots and the before/after metrics.
