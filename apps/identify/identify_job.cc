@@ -54,7 +54,7 @@ struct IdentifySettings {
 
 // The initial-state size of the model a spec describes (oe_model.h).
 int InitialStateSize(const ModelSpec& m) {
-  if (m.type == "narx") return m.narx.orders.max_lag();
+  if (m.type == "narx") return m.narx.orders.max_lag() * m.narx.orders.outputs;
   if (m.type == "nlss") return m.nlss.states;
   return id::InitialStateSize(m.orders) + (m.type == "wh" ? id::InitialStateSize(m.second) : 0);
 }
@@ -98,7 +98,8 @@ id::MimoRecord RecordOf(const ExperimentSpec& e) {
 std::vector<double> WindowState(const FittedModel& m, const id::MimoRecord& r, int window) {
   return std::visit(
       [&](const auto& model) -> std::vector<double> {
-        if constexpr (std::is_same_v<std::decay_t<decltype(model)>, id::NonlinearStateSpaceModel>) {
+        using Model = std::decay_t<decltype(model)>;
+        if constexpr (std::is_same_v<Model, id::NonlinearStateSpaceModel> || std::is_same_v<Model, id::NarxModel>) {
           return id::EstimateInitialState(model, r, window);  // every channel
         } else {
           return id::EstimateInitialState(model, r.u[0], r.y[0], window);
@@ -113,6 +114,7 @@ std::vector<std::vector<double>> SimulateOutputs(const FittedModel& m, const id:
   if (const auto* nlss = std::get_if<id::NonlinearStateSpaceModel>(&m)) {
     return id::Simulate(*nlss, r, state);
   }
+  if (const auto* narx = std::get_if<id::NarxModel>(&m)) return id::Simulate(*narx, r, state);
   return {SimulateIdentified(m, r.u[0], state)};
 }
 
@@ -159,10 +161,22 @@ std::string Describe(const ModelSpec& m) {
     const id::NarxSpec& s = m.narx;
     std::string lags;
     for (int l : m.narx_lags) lags += (lags.empty() ? "" : " ") + std::to_string(l);
+    // A lag matrix as MATLAB writes it: rows by output, [2 1; 1 2].
+    const auto matrix = [](const std::vector<std::vector<int>>& rows, int scalar) {
+      if (rows.empty()) return std::to_string(scalar);
+      std::string text = "[";
+      for (size_t j = 0; j < rows.size(); ++j) {
+        for (size_t c = 0; c < rows[j].size(); ++c) text += (c ? " " : j ? "; " : "") + std::to_string(rows[j][c]);
+      }
+      return text + "]";
+    };
+    const std::string channels = s.orders.outputs > 1 || s.orders.inputs > 1
+                                     ? ", " + std::to_string(s.orders.outputs) + " outputs x " + std::to_string(s.orders.inputs) + " inputs"
+                                     : "";
     return "NARX " +
-           (lags.empty() ? "ny=" + std::to_string(s.orders.ny) + " nu=" + std::to_string(s.orders.nu)
+           (lags.empty() ? "ny=" + matrix(s.orders.output_lags, s.orders.ny) + " nu=" + matrix(s.orders.input_lags, s.orders.nu)
                          : "ny=nu from [" + lags + "] by BIC") +
-           " nk=" + std::to_string(s.orders.nk) + " degree " + std::to_string(s.degree);
+           " nk=" + matrix(s.orders.input_delays, s.orders.nk) + " degree " + std::to_string(s.degree) + channels;
   }
   if (m.type == "hw") return "HW " + id::ToString(m.input) + " | " + orders(m.orders) + " | " + id::ToString(m.output);
   return "WH " + orders(m.orders) + " | " + id::ToString(m.middle) + " | " + orders(m.second);
@@ -227,33 +241,59 @@ nlohmann::json OrderSelectionJson(const id::NarxOrderSelection& s) {
           {"chosen_lag", s.chosen_lag}};
 }
 
-// The selection as summary.json carries it (narx_fit.h's TermSelection).
-nlohmann::json TermSelectionJson(const id::NarxFit& r) {
+// One output's selection steps as summary.json carries them.
+nlohmann::json SelectionStepsJson(const id::NarxFit& r, int output) {
   const id::TermSelection& s = r.selection;
+  const id::OutputTermSelection& sel = s.output(output);
+  const auto first = s.model.terms.begin() + s.model.FirstTerm(output);
+  const auto last = first + s.model.TermCount(output);
   nlohmann::json steps = nlohmann::json::array();
-  for (size_t k = 0; k < s.steps.size(); ++k) {
-    const id::SelectedTerm& step = s.steps[k];
-    const bool in_model = std::find(s.model.terms.begin(), s.model.terms.end(), step.term) != s.model.terms.end();
-    nlohmann::json st = {{"term", id::ToString(step.term, s.model.orders)}, {"in_model", in_model}};
+  for (size_t k = 0; k < sel.steps.size(); ++k) {
+    const id::SelectedTerm& step = sel.steps[k];
+    const bool in_model = std::find(first, last, step.term) != last;
+    nlohmann::json st = {{"term", id::ToString(step.term, s.model.orders, output)}, {"in_model", in_model}};
     if (std::isfinite(step.err)) st["error_reduction_ratio"] = step.err;
     if (std::isfinite(step.criterion)) st["criterion"] = step.criterion;
     if (r.selection_method == id::TermSelectionMethod::kSimulationError) {
       st["free_run_cost"] = step.free_run_cost;
       nlohmann::json pruned = nlohmann::json::array();
-      for (const id::NarxTerm& p : step.pruned) pruned.push_back(id::ToString(p, s.model.orders));
+      for (const id::NarxTerm& p : step.pruned) pruned.push_back(id::ToString(p, s.model.orders, output));
       st["pruned"] = pruned;
     }
     steps.push_back(st);
   }
-  return {{"method", r.selection_method == id::TermSelectionMethod::kFrols
-                        ? "FROLS (forward-regression orthogonal least squares, one step ahead)"
-                        : "simulation error with pruning (SEMP: each candidate scored by its free run)"},
-          {"candidates", s.candidates},
-          {"regression_rows", s.rows},
-          {"kept_terms", s.model.terms.size()},
-          {"chosen_step", s.kept},
-          {"steps", steps},
-          {"free_run_cost_before_refinement", r.selection_free_run_cost}};
+  return steps;
+}
+
+// The selection as summary.json carries it (narx_fit.h's TermSelection): a single-output model's
+// steps at the top level, several outputs' each under "outputs" with its channel.
+nlohmann::json TermSelectionJson(const id::NarxFit& r, const std::vector<std::string>& output_names) {
+  const id::TermSelection& s = r.selection;
+  nlohmann::json j = {{"method", r.selection_method == id::TermSelectionMethod::kFrols
+                                     ? "FROLS (forward-regression orthogonal least squares, one step ahead)"
+                                     : "simulation error with pruning (SEMP: each candidate scored by its free run)"},
+                      {"candidates", s.candidates},
+                      {"regression_rows", s.rows},
+                      {"kept_terms", s.model.terms.size()},
+                      {"chosen_step", s.kept},
+                      {"steps", SelectionStepsJson(r, 0)},
+                      {"free_run_cost_before_refinement", r.selection_free_run_cost}};
+  if (s.model.orders.outputs > 1) {
+    // Each output's FROLS on its own regression; the terms' names count channels from 1 (y1, u2).
+    nlohmann::json outputs = nlohmann::json::array();
+    for (int k = 0; k < s.model.orders.outputs; ++k) {
+      const id::OutputTermSelection& o = s.output(k);
+      outputs.push_back({{"output", k < static_cast<int>(output_names.size()) ? output_names[k] : "y" + std::to_string(k + 1)},
+                         {"candidates", o.candidates},
+                         {"regression_rows", o.rows},
+                         {"kept_terms", s.model.TermCount(k)},
+                         {"chosen_step", o.kept},
+                         {"steps", SelectionStepsJson(r, k)}});
+    }
+    j["outputs"] = outputs;
+    j["steps"] = outputs[0]["steps"];
+  }
+  return j;
 }
 
 // What every fit reports alike: its model, the solver's outcome, the states fitted with it.
@@ -298,7 +338,7 @@ Options FitOptions(const IdentifySettings& s, int threads) {
 }
 
 FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, const std::vector<id::MimoRecord>& records,
-               double ts, const IdentifySettings& s, int threads) {
+               const std::vector<std::string>& output_names, double ts, const IdentifySettings& s, int threads) {
   const auto start = std::chrono::steady_clock::now();
   FitOutcome out;
   std::vector<std::vector<double>> us, ys;
@@ -349,14 +389,15 @@ FitOutcome Fit(const ModelSpec& spec, const std::vector<id::Experiment>& est, co
     } else if (spec.type == "narx") {
       id::NarxSpec ns = spec.narx;
       ns.sample_time = ts;
+      // Every input and output of the records (a SISO record is the case of one of each).
       if (spec.narx_lags.empty()) {
-        const id::NarxFit r = id::FitNarx(ns, us, ys, o);
+        const id::NarxFit r = id::FitNarx(ns, records, o);
         Take(r, out);
-        out.term_selection = TermSelectionJson(r);
+        out.term_selection = TermSelectionJson(r, output_names);
       } else {
-        const id::NarxOrderSelection sel = id::SelectNarxOrder(ns, spec.narx_lags, us, ys, o);
+        const id::NarxOrderSelection sel = id::SelectNarxOrder(ns, spec.narx_lags, records, o);
         Take(sel.fit, out);
-        out.term_selection = TermSelectionJson(sel.fit);
+        out.term_selection = TermSelectionJson(sel.fit, output_names);
         out.order_selection = OrderSelectionJson(sel);
       }
     } else if (spec.type == "hw") {
@@ -459,25 +500,35 @@ std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const s
 // A NARX selection as sysidentpy draws it: the information criterion against the number of terms,
 // the kept count marked (absent for the ERR threshold, which has no criterion to draw).
 std::optional<PlotSpec> TermSelectionFigure(const nlohmann::json& selection, const std::string& label) {
-  PlotSeries curve{"criterion", {}, {}, "linespoints"};
-  for (size_t k = 0; k < selection["steps"].size(); ++k) {
-    const nlohmann::json& st = selection["steps"][k];
-    if (!st.contains("criterion")) return std::nullopt;
-    curve.x.push_back(static_cast<double>(k + 1));
-    curve.y.push_back(st["criterion"].get<double>());
-  }
-  if (curve.x.size() < 2) return std::nullopt;
+  // One curve per output (a single-output model's steps are at the top level).
+  const bool several = selection.contains("outputs");
+  const nlohmann::json outputs = several ? selection["outputs"] : nlohmann::json::array({selection});
   PlotSpec ps;
-  ps.title = "Model " + label + ": the information criterion against the number of terms selected";
+  ps.title = "Model " + label + ": the information criterion against the number of terms selected" +
+             (several ? std::string(", per output") : std::string());
   ps.x_label = "terms selected [1]";
   ps.y_label = "information criterion [1]";
-  ps.series.push_back(curve);
-  const double kept = selection["kept_terms"].get<double>();
-  double lo = curve.y.front(), hi = curve.y.front();
-  for (double v : curve.y) lo = std::min(lo, v), hi = std::max(hi, v);
-  PlotSeries mark{"kept: " + std::to_string(static_cast<int>(kept)) + " terms", {kept, kept}, {lo, hi}};
-  mark.dashed = true;
-  ps.series.push_back(mark);
+  double lo = INFINITY, hi = -INFINITY;
+  for (const nlohmann::json& o : outputs) {
+    const std::string kept = std::to_string(o["kept_terms"].get<int>());
+    PlotSeries curve{several ? o["output"].get<std::string>() + " (kept " + kept + ")" : std::string("criterion"), {}, {},
+                     "linespoints"};
+    for (size_t k = 0; k < o["steps"].size(); ++k) {
+      const nlohmann::json& st = o["steps"][k];
+      if (!st.contains("criterion")) return std::nullopt;
+      curve.x.push_back(static_cast<double>(k + 1));
+      curve.y.push_back(st["criterion"].get<double>());
+      lo = std::min(lo, curve.y.back()), hi = std::max(hi, curve.y.back());
+    }
+    if (curve.x.size() < 2) return std::nullopt;
+    ps.series.push_back(curve);
+  }
+  if (!several) {
+    const double kept = selection["kept_terms"].get<double>();
+    PlotSeries mark{"kept: " + std::to_string(static_cast<int>(kept)) + " terms", {kept, kept}, {lo, hi}};
+    mark.dashed = true;
+    ps.series.push_back(mark);
+  }
   return ps;
 }
 
@@ -527,8 +578,14 @@ void AddFitResources(const std::vector<ExperimentSpec>& experiments, const std::
       parameters = m.nlss.states * (m.nlss.states + 8.0) * 2.0 + (m.nlss.states + 8.0) * z * z * z / 6.0;
     }
     if (m.type == "narx") {
-      parameters = std::max<double>(2.0 * id::CandidateTerms(m.narx.orders, m.narx.degree).size(),
-                                    m.narx.max_terms + InitialStateSize(m));
+      // Term selection holds one output's regression at a time; the refinement's Jacobian has
+      // every output's terms and, per residual, every output's sample.
+      double candidates = 0;
+      for (int j = 0; j < m.narx.orders.outputs; ++j) {
+        candidates = std::max<double>(candidates, id::CandidateTerms(m.narx.orders, m.narx.degree, j).size());
+      }
+      parameters = std::max<double>(2.0 * candidates,
+                                    (m.narx.max_terms * m.narx.orders.outputs + InitialStateSize(m)) * m.narx.orders.outputs);
     }
     largest = std::max(largest, samples * parameters * 8.0);
   }
@@ -564,7 +621,9 @@ IdentifyJob ReadIdentifyJob(const JobFile& job, const RunOptions& options) {
   for (const ExperimentSpec& e : r.experiments) {
     if (std::find(known_groups.begin(), known_groups.end(), e.group) == known_groups.end()) known_groups.push_back(e.group);
   }
-  r.models = ReadModels(root, known_groups);
+  ModelChannels channels;
+  if (!r.experiments.empty()) channels = {r.experiments[0].inputs, r.experiments[0].outputs};
+  r.models = ReadModels(root, known_groups, channels);
   job.CheckAllKeysUsed();
   AddFitResources(r.experiments, r.models, r.settings, r.estimate);
   CheckResources(r.estimate, r.limits, job.path().string());
@@ -590,10 +649,10 @@ IdentifyJob ReadIdentifyJob(const JobFile& job, const RunOptions& options) {
   for (const ExperimentSpec& e : experiments) {
     if (e.inputs.size() == 1 && e.outputs.size() == 1) continue;
     for (const ModelSpec& m : models) {
-      if (m.type == "nlss") continue;
+      if (m.type == "nlss" || m.type == "narx") continue;
       throw InputError("model '" + m.name + "' (type = \"" + m.type + "\") maps one input to one output, and experiment '" +
                        e.name + "' has " + std::to_string(e.inputs.size()) + " inputs and " + std::to_string(e.outputs.size()) +
-                       " outputs: use type = \"nlss\" (a multi-input, multi-output state-space model)");
+                       " outputs: use type = \"nlss\" (a multi-input, multi-output state-space model) or \"narx\"");
     }
   }
   for (const ModelSpec& m : models) {
@@ -740,7 +799,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
       const std::string label = groups.size() > 1 ? spec.name + "_" + groups[g] : spec.name;
       progress.Fraction(static_cast<long>(g * models.size() + mi), static_cast<long>(groups.size() * models.size()),
                         "group " + groups[g] + ", model " + spec.name);
-      const FitOutcome fit = Fit(spec, estimation[g], input.records[g], ts, settings, options.threads);
+      const FitOutcome fit = Fit(spec, estimation[g], input.records[g], source_of(groups[g]).outputs, ts, settings, options.threads);
       all_ok = all_ok && fit.status != "failed";
       if (fit.status == "failed") failed_fits.push_back(label);
       nlohmann::json r = {{"name", label},
@@ -1070,6 +1129,14 @@ std::string IdentifyHelp() {
          "  selection = \"frols\" | \"simulation\" (terms scored one step ahead, or by their free run, with pruning)\n"
          "  lags = [1, 2, 3, 4, 5] instead of ny, nu: a NARX per lag ny = nu, the lowest BIC of the free-run error on\n"
          "  the estimation records kept (terms and fitted initial states penalised)\n"
+         "  narx with several inputs and outputs (inputs = [...], outputs = [...] in the experiments; MATLAB's nlarx):\n"
+         "  one equation per output whose candidates are the past values of every output and the lagged values of\n"
+         "  every input, its terms chosen by FROLS on its own, then all outputs refined together in free run.\n"
+         "  ny, nu, nk are one integer for every channel pair, or one row per output (MATLAB's [na nb nk]):\n"
+         "  ny = [[2, 1], [1, 2]] (outputs x outputs: past values of each output in each output's equation),\n"
+         "  nu = [[2, 2], [2, 2]], nk = [[1, 1], [1, 1]] (outputs x inputs), rows in the experiments' output order, or\n"
+         "  a table of rows named by output channel: ny = {y1 = [2, 1], y2 = [1, 2]}; an entry 0 leaves that channel\n"
+         "  out; max_terms is per output; selection = \"frols\" only\n"
          "  nlss (polynomial nonlinear state space, PNLSS; any number of inputs and outputs: inputs = [...],\n"
          "  outputs = [...] in the experiments): states = 2 (a multiple of the outputs), state_degree = 3,\n"
          "  output_degree = 3 (monomials of degree 2..d of [x; u] in the state and output equations; 1 = linear),\n"

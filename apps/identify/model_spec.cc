@@ -34,8 +34,65 @@ identification::NonlinearitySpec ReadNonlinearity(const JobTable& t, const std::
   return {};
 }
 
+// A lag key of a model of several channels given per output (MATLAB's [na nb nk] matrices, row j
+// for output j): an array of rows in the order of the experiments' outputs, or a table of rows
+// named by output channel ({y1 = [2, 1], y2 = [1, 2]}); each row has one entry per channel of
+// `columns`. Empty when the key is one integer (or absent): every pair takes it.
+std::vector<std::vector<int>> LagRows(const JobTable& t, const std::string& key, const ModelChannels& channels,
+                                      const std::vector<std::string>& columns, const std::string& columns_are,
+                                      int lowest) {
+  const std::string type = t.TypeOf(key);
+  if (type != "array" && type != "table") return {};
+  const std::vector<std::string>& outputs = channels.outputs;
+  std::vector<std::vector<int64_t>> rows;
+  if (type == "array") {
+    rows = t.IntegerRows(key);
+    if (rows.size() != outputs.size()) {
+      t.Fail(key, std::to_string(rows.size()) + " rows, expected one per output: " + std::to_string(outputs.size()) + " x " +
+                      std::to_string(columns.size()) + " (outputs x " + columns_are + ")");
+    }
+  } else {
+    const JobTable table = t.Table(key);
+    rows.resize(outputs.size());
+    std::vector<bool> given(outputs.size(), false);
+    for (const std::string& name : table.Keys()) {
+      const auto at = std::find(outputs.begin(), outputs.end(), name);
+      if (at == outputs.end()) {
+        std::string known;
+        for (const std::string& o : outputs) known += (known.empty() ? "" : ", ") + o;
+        table.Fail(name, "is not an output of the experiments (the outputs: " + known + ")");
+      }
+      rows[at - outputs.begin()] = table.Integers(name);
+      given[at - outputs.begin()] = true;
+    }
+    for (size_t j = 0; j < outputs.size(); ++j) {
+      if (!given[j]) t.Fail(key, "has no row for output '" + outputs[j] + "' (give every output's row)");
+    }
+  }
+  std::vector<std::vector<int>> out;
+  for (size_t j = 0; j < rows.size(); ++j) {
+    if (rows[j].size() != columns.size()) {
+      t.Fail(key, "the row of output '" + outputs[j] + "' has " + std::to_string(rows[j].size()) + " entries, expected " +
+                      std::to_string(columns.size()) + " (one per " + columns_are + ": " + [&] {
+                        std::string names;
+                        for (const std::string& c : columns) names += (names.empty() ? "" : ", ") + c;
+                        return names;
+                      }() + ")");
+    }
+    out.emplace_back();
+    for (int64_t v : rows[j]) {
+      if (v < lowest || v > 16) {
+        t.Fail(key, "the row of output '" + outputs[j] + "': expected integers in " + std::to_string(lowest) + "..16, got " +
+                        std::to_string(v));
+      }
+      out.back().push_back(static_cast<int>(v));
+    }
+  }
+  return out;
+}
+
 // A NARX model's keys, each checked at its own line.
-identification::NarxSpec ReadNarx(const JobTable& t) {
+identification::NarxSpec ReadNarx(const JobTable& t, const ModelChannels& channels) {
   auto integer = [&](const std::string& key, int fallback, int lowest, int highest) {
     const int64_t v = t.Integer(key, fallback);
     if (v < lowest || v > highest) {
@@ -44,6 +101,14 @@ identification::NarxSpec ReadNarx(const JobTable& t) {
     return static_cast<int>(v);
   };
   identification::NarxSpec s;
+  s.orders.outputs = static_cast<int>(channels.outputs.size());
+  s.orders.inputs = static_cast<int>(channels.inputs.size());
+  if (s.orders.outputs > identification::kMaxNarxChannels || s.orders.inputs > identification::kMaxNarxChannels) {
+    t.Fail("type", "a NARX model maps at most " + std::to_string(identification::kMaxNarxChannels) +
+                       " inputs and outputs; the experiments have " + std::to_string(s.orders.inputs) + " and " +
+                       std::to_string(s.orders.outputs));
+  }
+  const bool several = s.orders.outputs > 1 || s.orders.inputs > 1;
   if (t.Has("lags")) {
     // The candidates (and so max_terms's range) are those of the longest lag.
     if (t.Has("ny") || t.Has("nu")) t.Fail("lags", "sets ny = nu for each candidate: give either lags or ny and nu");
@@ -54,15 +119,33 @@ identification::NarxSpec ReadNarx(const JobTable& t) {
     }
     s.orders.ny = s.orders.nu = static_cast<int>(*std::max_element(lags.begin(), lags.end()));
   } else {
-    s.orders.ny = integer("ny", 2, 0, 16);
-    s.orders.nu = integer("nu", 2, 1, 16);
+    if (several) {
+      s.orders.output_lags = LagRows(t, "ny", channels, channels.outputs, "output", 0);
+      s.orders.input_lags = LagRows(t, "nu", channels, channels.inputs, "input", 0);
+    }
+    if (s.orders.output_lags.empty()) s.orders.ny = integer("ny", 2, 0, 16);
+    if (s.orders.input_lags.empty()) s.orders.nu = integer("nu", 2, 1, 16);
   }
-  s.orders.nk = integer("nk", 1, 0, 16);
+  if (several) s.orders.input_delays = LagRows(t, "nk", channels, channels.inputs, "input", 0);
+  if (s.orders.input_delays.empty()) s.orders.nk = integer("nk", 1, 0, 16);
+  // An equation without regressors, or with more than the simulation holds, is named at its key.
+  try {
+    identification::ValidateNarxOrders(s.orders, "NARX orders");
+  } catch (const InputError& e) {
+    t.Fail(t.Has("ny") ? "ny" : t.Has("nu") ? "nu" : "type", e.what());
+  }
   s.degree = integer("degree", 2, 1, 5);
-  const int candidates = static_cast<int>(identification::CandidateTerms(s.orders, s.degree).size());
-  if (candidates > 5000) {
-    t.Fail("degree", std::to_string(candidates) + " candidate terms for ny + nu = " + std::to_string(s.orders.num_regressors()) +
-                         " and degree " + std::to_string(s.degree) + ", at most 5000: lower the lags or the degree");
+  int candidates = 0;
+  for (int j = 0; j < s.orders.outputs; ++j) {
+    const int c = static_cast<int>(identification::CandidateTerms(s.orders, s.degree, j).size());
+    if (c > 5000) {
+      t.Fail("degree", std::to_string(c) + " candidate terms for " +
+                           (several ? "the " + std::to_string(s.orders.num_regressors(j)) + " regressors of output '" +
+                                          channels.outputs[j] + "'"
+                                    : "ny + nu = " + std::to_string(s.orders.num_regressors())) +
+                           " and degree " + std::to_string(s.degree) + ", at most 5000: lower the lags or the degree");
+    }
+    candidates = j == 0 ? c : std::min(candidates, c);
   }
   s.max_terms = integer("max_terms", std::min(20, candidates), 1, candidates);
   const std::string c = t.Choice("criterion", {"bic", "aic", "err"}, "bic");
@@ -72,6 +155,10 @@ identification::NarxSpec ReadNarx(const JobTable& t) {
   s.selection = t.Choice("selection", {"frols", "simulation"}, "frols") == "frols"
                     ? identification::TermSelectionMethod::kFrols
                     : identification::TermSelectionMethod::kSimulationError;
+  if (s.orders.outputs > 1 && s.selection == identification::TermSelectionMethod::kSimulationError) {
+    t.Fail("selection", "\"simulation\" scores one output's terms by its free run, which needs the other outputs' "
+                        "equations: with " + std::to_string(s.orders.outputs) + " outputs use \"frols\"");
+  }
   s.err_tolerance = t.Number("err_tolerance", 1e-4);
   if (!(s.err_tolerance > 0.0 && s.err_tolerance < 1.0)) t.Fail("err_tolerance", "expected a number in (0, 1)");
   return s;
@@ -79,14 +166,14 @@ identification::NarxSpec ReadNarx(const JobTable& t) {
 
 }  // namespace
 
-std::vector<ModelSpec> ReadModels(const JobTable& root, const std::vector<std::string>& groups) {
+std::vector<ModelSpec> ReadModels(const JobTable& root, const std::vector<std::string>& groups, const ModelChannels& channels) {
   std::vector<ModelSpec> out;
   for (const JobTable& t : root.TableArray("model")) {
     ModelSpec m;
     m.name = ReadFileSafeName(t, "name");
     m.type = t.Choice("type", {"oe", "hw", "wh", "narx", "nlss"}, "oe");
     if (m.type == "narx") {
-      m.narx = ReadNarx(t);
+      m.narx = ReadNarx(t, channels);
     } else if (m.type == "nlss") {
       auto integer = [&](const char* key, int fallback, int lowest, int highest) {
         const int64_t v = t.Integer(key, fallback);

@@ -16,7 +16,8 @@ namespace derrick::app {
 /// One [[model]] of an identify job.
 ///   type = "oe" (transfer function B/F, nb nf nk), "hw" (Hammerstein–Wiener: input = "pwlinear(10)",
 ///   output = "unitgain", nb nf nk), "wh" (Wiener–Hammerstein: nb nf nk, nonlinearity, nb2 nf2 nk2),
-///   "narx" (polynomial NARX: ny nu nk, degree, max_terms, criterion, err_tolerance),
+///   "narx" (polynomial NARX, any number of inputs and outputs: ny nu nk, each one integer or one row
+///   per output, degree, max_terms, criterion, err_tolerance),
 ///   "nlss" (polynomial nonlinear state space, any number of inputs and outputs: states,
 ///   state_degree, output_degree, feedthrough)
 struct ModelSpec {
@@ -40,7 +41,13 @@ struct ModelSpec {
   }
 };
 
-/// `groups`: the experiment groups of the job, which a model's `groups` must name.
-std::vector<ModelSpec> ReadModels(const JobTable& root, const std::vector<std::string>& groups);
+/// The channels the models map: the first experiment's inputs and outputs.
+struct ModelChannels {
+  std::vector<std::string> inputs, outputs;
+};
+
+/// `groups`: the experiment groups of the job, which a model's `groups` must name. `channels`: what
+/// a NARX model's per-output lag rows (ny, nu, nk as rows or as a table keyed by output) must fit.
+std::vector<ModelSpec> ReadModels(const JobTable& root, const std::vector<std::string>& groups, const ModelChannels& channels);
 
 }  // namespace derrick::app

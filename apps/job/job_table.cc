@@ -294,6 +294,24 @@ std::vector<int64_t> JobTable::Integers(std::string_view key) const {
   return out;
 }
 
+std::vector<std::vector<int64_t>> JobTable::IntegerRows(std::string_view key) const {
+  const toml::node& n = *AsNode(Require(key));
+  const toml::array* a = n.as_array();
+  if (!a) Fail(key, "expected an array of rows (arrays of integers), got a " + TypeName(n));
+  std::vector<std::vector<int64_t>> out;
+  for (size_t i = 0; i < a->size(); ++i) {
+    const toml::array* row = a->get(i)->as_array();
+    if (!row) Fail(key, "row " + std::to_string(i + 1) + " is not an array of integers");
+    out.emplace_back();
+    for (size_t k = 0; k < row->size(); ++k) {
+      auto v = row->get(k)->as_integer();
+      if (!v) Fail(key, "row " + std::to_string(i + 1) + ", element " + std::to_string(k + 1) + " is not an integer");
+      out.back().push_back(v->get());
+    }
+  }
+  return out;
+}
+
 std::vector<int64_t> JobTable::IntegerOrIntegers(std::string_view key, int64_t fallback) const {
   if (!Has(key)) return {fallback};
   if (TypeOf(key) == "array") return Integers(key);

@@ -61,6 +61,8 @@ class JobTable final {
   std::vector<double> Quantities(std::string_view key, std::string_view si_unit) const;
   std::vector<int64_t> Integers(std::string_view key) const;
   std::vector<std::string> Strings(std::string_view key) const;
+  /// An array of arrays of integers (a matrix by rows, which may differ in length).
+  std::vector<std::vector<int64_t>> IntegerRows(std::string_view key) const;
   /// Either a single integer or an array of integers.
   std::vector<int64_t> IntegerOrIntegers(std::string_view key, int64_t fallback) const;
 

@@ -139,16 +139,36 @@ nlohmann::json ModelEntryJson(const IdentifiedModelEntry& e) {
   } else if (const auto* narx = std::get_if<id::NarxModel>(&e.model)) {
     j["type"] = "narx";
     j["sample_time_s"] = narx->sample_time;
-    j["orders"] = {{"ny", narx->orders.ny}, {"nu", narx->orders.nu}, {"nk", narx->orders.nk}};
+    const id::NarxOrders& o = narx->orders;
+    j["orders"] = {{"ny", o.ny}, {"nu", o.nu}, {"nk", o.nk}};
+    const bool several = o.outputs > 1 || o.inputs > 1;
+    if (several) {
+      // The channels, in the order of "inputs" and "outputs", and MATLAB's lag matrices where given.
+      j["orders"]["outputs"] = o.outputs;
+      j["orders"]["inputs"] = o.inputs;
+      if (!o.output_lags.empty()) j["orders"]["output_lags"] = o.output_lags;
+      if (!o.input_lags.empty()) j["orders"]["input_lags"] = o.input_lags;
+      if (!o.input_delays.empty()) j["orders"]["input_delays"] = o.input_delays;
+    }
     nlohmann::json terms = nlohmann::json::array();
-    for (size_t i = 0; i < narx->terms.size(); ++i) {
-      terms.push_back({{"term", id::ToString(narx->terms[i], narx->orders)},
-                       {"regressors", narx->terms[i]},
-                       {"coefficient", narx->theta[i]}});
+    for (int out = 0, i = 0; out < o.outputs; ++out) {
+      for (int k = 0; k < narx->TermCount(out); ++k, ++i) {
+        nlohmann::json t = {{"term", id::ToString(narx->terms[i], o, out)},
+                            {"regressors", narx->terms[i]},
+                            {"coefficient", narx->theta[i]}};
+        if (several) t["output"] = out;
+        terms.push_back(t);
+      }
     }
     j["terms"] = terms;
-    j["form"] = "y(t) = sum of coefficient * product of the regressors phi = [y(t-1) ... y(t-ny), u(t-nk) ... "
-                "u(t-nk-nu+1)], indices from 0; run in free run on its own past outputs";
+    j["form"] = several
+                    ? "y_j(t) = sum over output j's terms of coefficient * product of the regressors phi_j = [y1(t-1) ... "
+                      "y1(t-na[j][1]), y2(t-1) ..., u1(t-nk[j][1]) ... u1(t-nk[j][1]-nb[j][1]+1), u2 ...], indices from 0, "
+                      "channels counted from 1 in the order of inputs and outputs, na = output_lags, nb = input_lags, "
+                      "nk = input_delays (each absent: ny, nu, nk for every pair); every output in free run on the "
+                      "simulated outputs"
+                    : "y(t) = sum of coefficient * product of the regressors phi = [y(t-1) ... y(t-ny), u(t-nk) ... "
+                      "u(t-nk-nu+1)], indices from 0; run in free run on its own past outputs";
   } else {
     const auto& wh = std::get<id::WienerHammersteinModel>(e.model);
     j["type"] = "wh";
@@ -275,26 +295,48 @@ IdentifiedModelEntry ReadIdentifiedModel(const std::filesystem::path& path, cons
     m.sample_time = ts;
     id::ValidateNonlinearStateSpaceModel(m, where);
     e.model = m;
-    for (auto [key, list] : {std::pair{"inputs", &e.inputs}, std::pair{"outputs", &e.outputs}}) {
-      if (!j.contains(key)) continue;
-      for (const nlohmann::json& ch : j[key]) list->push_back({r.Get<std::string>(ch, "name", key), r.Get<std::string>(ch, "unit", key)});
-    }
   } else if (type == "narx") {
     id::NarxModel m;
     const nlohmann::json& o = r.Field(j, "orders", "the entry");
-    m.orders = {r.Get<int>(o, "ny", "orders"), r.Get<int>(o, "nu", "orders"), r.Get<int>(o, "nk", "orders")};
+    m.orders.ny = r.Get<int>(o, "ny", "orders");
+    m.orders.nu = r.Get<int>(o, "nu", "orders");
+    m.orders.nk = r.Get<int>(o, "nk", "orders");
+    if (o.contains("outputs")) m.orders.outputs = r.Get<int>(o, "outputs", "orders");
+    if (o.contains("inputs")) m.orders.inputs = r.Get<int>(o, "inputs", "orders");
+    for (auto [key, matrix] : {std::pair{"output_lags", &m.orders.output_lags}, std::pair{"input_lags", &m.orders.input_lags},
+                               std::pair{"input_delays", &m.orders.input_delays}}) {
+      if (o.contains(key)) *matrix = r.Get<std::vector<std::vector<int>>>(o, key, "orders");
+    }
     const nlohmann::json& terms = r.Field(j, "terms", "the entry");
     if (!terms.is_array()) throw InputError(where + ": terms must be an array");
     for (size_t i = 0; i < terms.size(); ++i) {
       const std::string at = "terms[" + std::to_string(i) + "]";
       m.terms.push_back(r.Get<std::vector<int>>(terms[i], "regressors", at));
       m.theta.push_back(r.Get<double>(terms[i], "coefficient", at));
+      // Several outputs: each term names its equation, and the equations come in output order.
+      if (m.orders.outputs > 1) {
+        const int out = r.Get<int>(terms[i], "output", at);
+        if (out < 0 || out >= m.orders.outputs) {
+          throw InputError(where + ": " + at + ".output = " + std::to_string(out) + ", expected 0.." +
+                           std::to_string(m.orders.outputs - 1));
+        }
+        if (m.terms_per_output.empty()) m.terms_per_output.assign(m.orders.outputs, 0);
+        for (int later = out + 1; later < m.orders.outputs; ++later) {
+          if (m.terms_per_output[later] > 0) throw InputError(where + ": " + at + ": the terms must be grouped by output, in output order");
+        }
+        ++m.terms_per_output[out];
+      }
     }
     m.sample_time = ts;
     id::ValidateNarxModel(m, where);
     e.model = m;
   } else {
     throw InputError(where + ": type \"" + type + "\", expected \"oe\", \"hw\", \"wh\", \"narx\" or \"nlss\"");
+  }
+  // The channels of a multi-channel (nlss or narx) model, in the order its matrices use them.
+  for (auto [key, list] : {std::pair{"inputs", &e.inputs}, std::pair{"outputs", &e.outputs}}) {
+    if (!j.contains(key)) continue;
+    for (const nlohmann::json& ch : j[key]) list->push_back({r.Get<std::string>(ch, "name", key), r.Get<std::string>(ch, "unit", key)});
   }
   return e;
 }
@@ -303,7 +345,13 @@ std::vector<double> SimulateIdentified(const IdentifiedModel& model, const std::
                                        const std::vector<double>& initial_state) {
   if (const auto* oe = std::get_if<id::OeModel>(&model)) return id::SimulateModel(*oe, u, initial_state);
   if (const auto* hw = std::get_if<id::HammersteinWienerModel>(&model)) return id::Simulate(*hw, u, initial_state);
-  if (const auto* narx = std::get_if<id::NarxModel>(&model)) return id::Simulate(*narx, u, initial_state);
+  if (const auto* narx = std::get_if<id::NarxModel>(&model)) {
+    if (narx->orders.inputs != 1 || narx->orders.outputs != 1) {
+      throw InputError("this NARX model has " + std::to_string(narx->orders.inputs) + " inputs and " +
+                       std::to_string(narx->orders.outputs) + " outputs; a single-signal simulation needs one of each");
+    }
+    return id::Simulate(*narx, u, initial_state);
+  }
   if (const auto* nlss = std::get_if<id::NonlinearStateSpaceModel>(&model)) {
     if (nlss->inputs != 1 || nlss->outputs != 1) {
       throw InputError("this state-space model has " + std::to_string(nlss->inputs) + " inputs and " +

@@ -13,6 +13,9 @@
 //                         { "type": "wh", "first_linear", "nonlinearity", "second_linear" },
 //                         { "type": "narx", "orders": {"ny", "nu", "nk"},
 //                           "terms": [ {"term": "y(t-1)*u(t-1)", "regressors": [0, 2], "coefficient"} ] },
+//                         { "type": "narx", "inputs": [...], "outputs": [...],
+//                           "orders": {"ny", "nu", "nk", "outputs", "inputs", "output_lags", "input_lags", "input_delays"},
+//                           "terms": [ {"term": "y2(t-1)*u1(t-1)", "regressors", "coefficient", "output": 0} ] },
 //                         { "type": "nlss", "states", "inputs": [...], "outputs": [...], "A", "B", "C", "D",
 //                           "E", "F", "state_terms", "output_terms", "normalisation" } ] }
 
@@ -43,7 +46,7 @@ struct IdentifiedModelEntry {
   std::string name;
   IdentifiedModel model;
   ModelChannel input, output;  ///< the first of inputs and outputs
-  /// Every channel of a multi-channel (nlss) model; empty or one entry for the others.
+  /// Every channel of a multi-channel (nlss or narx) model; empty or one entry for the others.
   std::vector<ModelChannel> inputs, outputs;
 };
 

@@ -44,6 +44,13 @@ IdentifiedModelJobSpec ReadIdentifiedModelJob(const JobFile& job, const RunOptio
   } catch (const InputError& e) {
     plant.Fail("model_file", e.what());
   }
+  // The scenario gives one input signal and the figures draw one output: a model of several
+  // channels (a MIMO nlss or narx) has no single-signal run.
+  if (s.entry.inputs.size() > 1 || s.entry.outputs.size() > 1) {
+    plant.Fail("model", "model '" + s.model_name + "' maps " + std::to_string(s.entry.inputs.size()) + " inputs to " +
+                            std::to_string(s.entry.outputs.size()) +
+                            " outputs; simulate runs a single-input, single-output identified model as the plant");
+  }
   s.input_unit = s.entry.input.unit.empty() ? "1" : s.entry.input.unit;
   s.input = ReadSignal(scenario, "input", s.input_unit);
   s.limits = ReadResourceLimits(root, options);
@@ -138,7 +145,8 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
 std::string IdentifiedPlantHelp() {
   return "[plant] type = \"identified\": run a model of `derrick identify` as the plant\n"
          "  model_file = \"out/<job>/models.json\" (relative to the job file), model = \"<name>\"\n"
-         "  [simulation] duration (s); [scenario] input = <signal> in the model's input unit: the model open loop.\n"
+         "  [simulation] duration (s); [scenario] input = <signal> in the model's input unit: the model open loop\n"
+         "  (a single-input, single-output model: a multi-channel nlss or narx model is refused).\n"
          "  With [controller.drawworks] (or [controller] from = \"tuned.toml\"), an OE model from the drawworks\n"
          "  torque (N.m) to the hook speed (m/s) is instead the plant of the closed loop, as type = \"hoist\" is\n"
          "  (its continuous form; [simulation] dt, duration, sample_time; [scenario] hook_speed_reference,\n"

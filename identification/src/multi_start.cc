@@ -26,34 +26,54 @@ namespace {
 // the data describe.
 constexpr double kPerturbation = 0.15;
 
-// The residual of one experiment, r = y − ŷ over t ≥ init, for double and Jet.
+// The residual of one record, r = y − ŷ over t ≥ init and every output, for double and Jet.
 
 template <typename T>
-void SimulateBlocks(const HammersteinWienerModel& m, const T* theta, const double* u, int n, T* y, int skip,
+void SimulateBlocks(const HammersteinWienerModel& m, const T* theta, const double* const* u, int n, T* y, int skip,
                     const T* state) {
-  SimulateHammersteinWiener(m, theta, u, n, y, skip, state);
+  SimulateHammersteinWiener(m, theta, u[0], n, y, skip, state);
 }
 template <typename T>
-void SimulateBlocks(const WienerHammersteinModel& m, const T* theta, const double* u, int n, T* y, int skip,
+void SimulateBlocks(const WienerHammersteinModel& m, const T* theta, const double* const* u, int n, T* y, int skip,
                     const T* state) {
-  SimulateWienerHammerstein(m, theta, u, n, y, skip, state);
+  SimulateWienerHammerstein(m, theta, u[0], n, y, skip, state);
 }
 template <typename T>
-void SimulateBlocks(const NarxModel& m, const T* theta, const double* u, int n, T* y, int skip, const T* state) {
+void SimulateBlocks(const NarxModel& m, const T* theta, const double* const* u, int n, T* y, int skip, const T* state) {
   SimulateNarx(m, theta, u, n, y, skip, state);
+}
+
+int OutputsOf(const HammersteinWienerModel&) { return 1; }
+int OutputsOf(const WienerHammersteinModel&) { return 1; }
+int OutputsOf(const NarxModel& m) { return m.orders.outputs; }
+
+// Every output's free run of a record (y[j][t]).
+std::vector<std::vector<double>> SimulateRecord(const HammersteinWienerModel& m, const MimoRecord& r,
+                                                const std::vector<double>& state) {
+  return {Simulate(m, r.u[0], state)};
+}
+std::vector<std::vector<double>> SimulateRecord(const WienerHammersteinModel& m, const MimoRecord& r,
+                                                const std::vector<double>& state) {
+  return {Simulate(m, r.u[0], state)};
+}
+std::vector<std::vector<double>> SimulateRecord(const NarxModel& m, const MimoRecord& r, const std::vector<double>& state) {
+  return Simulate(m, r, state);
 }
 
 // Where an estimated initial state starts. A block model's state is an injection into its linear
 // blocks: zero is rest. A NARX model's state is its output over the first max_lag samples, so the
 // measured outputs there are the natural start (zero would be a jump from rest to the record).
-std::vector<double> StateStart(const HammersteinWienerModel&, const std::vector<double>&, int nx) {
+std::vector<double> StateStart(const HammersteinWienerModel&, const MimoRecord&, int nx) {
   return std::vector<double>(nx, 0.0);
 }
-std::vector<double> StateStart(const WienerHammersteinModel&, const std::vector<double>&, int nx) {
+std::vector<double> StateStart(const WienerHammersteinModel&, const MimoRecord&, int nx) {
   return std::vector<double>(nx, 0.0);
 }
-std::vector<double> StateStart(const NarxModel&, const std::vector<double>& y, int nx) {
-  return std::vector<double>(y.begin(), y.begin() + std::min<size_t>(nx, y.size()));
+std::vector<double> StateStart(const NarxModel& m, const MimoRecord& r, int nx) {
+  const int outputs = m.orders.outputs;
+  std::vector<double> state(nx, 0.0);
+  for (int k = 0; k < nx && k / outputs < r.samples(); ++k) state[k] = r.y[k % outputs][k / outputs];
+  return state;
 }
 
 // The optimiser's vector is [the free model parameters | each experiment's initial state…]; this
@@ -61,15 +81,17 @@ std::vector<double> StateStart(const NarxModel&, const std::vector<double>& y, i
 template <class Model>
 class ExperimentResidual final {
  public:
-  ExperimentResidual(const Model& structure, const Parameterization& param, const std::vector<double>& u,
-                     const std::vector<double>& y, int init, int state_index)
+  ExperimentResidual(const Model& structure, const Parameterization& param, const MimoRecord& record, int init,
+                     int state_index)
       : structure_(&structure),
         param_(&param),
-        u_(u.data()),
-        y_(y.data()),
-        n_(static_cast<int>(u.size())),
+        record_(&record),
+        n_(record.samples()),
+        outputs_(OutputsOf(structure)),
         init_(init),
-        state_index_(state_index) {}
+        state_index_(state_index) {
+    for (const std::vector<double>& c : record.u) u_.push_back(c.data());
+  }
 
   template <typename T>
   bool operator()(const T* free, T* r) const {
@@ -77,32 +99,39 @@ class ExperimentResidual final {
     if (!param_->Stable(free)) return false;
     std::vector<T> full(param_->num_full());
     param_->Expand(free, full.data());
-    SimulateBlocks(*structure_, full.data(), u_, n_, r, init_, state_index_ >= 0 ? free + state_index_ : nullptr);
-    for (int i = 0; i < n_ - init_; ++i) r[i] = y_[init_ + i] - r[i];
+    SimulateBlocks(*structure_, full.data(), u_.data(), n_, r, init_, state_index_ >= 0 ? free + state_index_ : nullptr);
+    for (int i = 0; i < n_ - init_; ++i) {
+      for (int j = 0; j < outputs_; ++j) r[i * outputs_ + j] = record_->y[j][init_ + i] - r[i * outputs_ + j];
+    }
     return true;
   }
 
  private:
   const Model* structure_;
   const Parameterization* param_;
-  const double* u_;
-  const double* y_;
-  int n_, init_, state_index_;
+  const MimoRecord* record_;
+  std::vector<const double*> u_;
+  int n_, outputs_, init_, state_index_;
 };
 
+// 100·(1 − ‖y − ŷ‖/‖y − ȳ‖) over t ≥ init, per output.
 template <class Model>
-double FitPercentOf(const Model& m, const std::vector<double>& u, const std::vector<double>& y, int init,
-                    const std::vector<double>& state) {
-  const std::vector<double> y_hat = Simulate(m, u, state);
-  double mean = 0.0;
-  for (size_t t = init; t < y.size(); ++t) mean += y[t];
-  mean /= static_cast<double>(y.size() - init);
-  double err = 0.0, var = 0.0;
-  for (size_t t = init; t < y.size(); ++t) {
-    err += (y[t] - y_hat[t]) * (y[t] - y_hat[t]);
-    var += (y[t] - mean) * (y[t] - mean);
+std::vector<double> FitPercentOf(const Model& m, const MimoRecord& r, int init, const std::vector<double>& state) {
+  const std::vector<std::vector<double>> y_hat = SimulateRecord(m, r, state);
+  std::vector<double> fits;
+  for (size_t j = 0; j < y_hat.size(); ++j) {
+    const std::vector<double>& y = r.y[j];
+    double mean = 0.0;
+    for (size_t t = init; t < y.size(); ++t) mean += y[t];
+    mean /= static_cast<double>(y.size() - init);
+    double err = 0.0, var = 0.0;
+    for (size_t t = init; t < y.size(); ++t) {
+      err += (y[t] - y_hat[j][t]) * (y[t] - y_hat[j][t]);
+      var += (y[t] - mean) * (y[t] - mean);
+    }
+    fits.push_back(100.0 * (1.0 - std::sqrt(err / std::max(var, 1e-300))));
   }
-  return 100.0 * (1.0 - std::sqrt(err / std::max(var, 1e-300)));
+  return fits;
 }
 
 // Multi-start LM from `start` (a model in the gauge `param` assumes; its parameters define the
@@ -112,20 +141,20 @@ double FitPercentOf(const Model& m, const std::vector<double>& u, const std::vec
 
 template <class Model>
 NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param, const FullLayout& layout,
-                              const Experiments& u, const Experiments& y, const NonlinearFitOptions& options,
+                              const std::vector<MimoRecord>& records, const NonlinearFitOptions& options,
                               const std::vector<std::string>& free_names) {
   const auto clock_start = std::chrono::steady_clock::now();
   const int init = options.init_samples;
   using Residual = solvers::ResidualModelOf<ExperimentResidual<Model>>;
   const int nx = options.estimate_initial_state ? InitialStateSize(start) : 0;
-  const int num_unknowns = param.num_free() + static_cast<int>(u.size()) * nx;
+  const int num_unknowns = param.num_free() + static_cast<int>(records.size()) * nx;
   std::vector<std::unique_ptr<Residual>> residuals;
   int total_residuals = 0;
-  for (size_t e = 0; e < u.size(); ++e) {
-    const int m = static_cast<int>(u[e].size()) - init;
+  for (size_t e = 0; e < records.size(); ++e) {
+    const int m = (records[e].samples() - init) * OutputsOf(start);
     const int state_index = nx > 0 ? param.num_free() + static_cast<int>(e) * nx : -1;
     residuals.push_back(std::make_unique<Residual>(
-        ExperimentResidual<Model>(start, param, u[e], y[e], init, state_index), num_unknowns, m));
+        ExperimentResidual<Model>(start, param, records[e], init, state_index), num_unknowns, m));
     total_residuals += m;
   }
   std::vector<double> free0 = param.Compress(PackParameters(start));
@@ -133,10 +162,12 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
   std::vector<double> lower = param.Compress(layout.lower), upper = param.Compress(layout.upper);
   // The states start at rest, scaled by the level of the output they explain (they enter the
   // linear blocks, whose gains the gauge keeps near the output's scale).
-  for (size_t e = 0; e < u.size(); ++e) {
+  for (size_t e = 0; e < records.size(); ++e) {
     double level = 0.0;
-    for (double v : y[e]) level = std::max(level, std::abs(v));
-    const std::vector<double> state0 = StateStart(start, y[e], nx);
+    for (const std::vector<double>& channel : records[e].y) {
+      for (double v : channel) level = std::max(level, std::abs(v));
+    }
+    const std::vector<double> state0 = StateStart(start, records[e], nx);
     for (int i = 0; i < nx; ++i) {
       free0.push_back(state0[i]);
       scales.push_back(level > 0.0 ? level : 1.0);
@@ -268,8 +299,8 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
   std::vector<double> full(param.num_full());
   param.Expand(best_free.data(), full.data());
   UnpackParameters(full, fit.model);
-  fit.initial_states.assign(u.size(), {});
-  for (size_t e = 0; e < u.size() && nx > 0; ++e) {
+  fit.initial_states.assign(records.size(), {});
+  for (size_t e = 0; e < records.size() && nx > 0; ++e) {
     const auto begin = best_free.begin() + param.num_free() + static_cast<int>(e) * nx;
     fit.initial_states[e].assign(begin, begin + nx);
   }
@@ -278,9 +309,11 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
     fit.termination = starts == 0 ? "no free parameters; the model is the start"
                                   : "every start failed or ended unstable; the model is the start";
     best_cost = 0.0;
-    for (size_t e = 0; e < u.size(); ++e) {
-      const std::vector<double> y_hat = Simulate(fit.model, u[e]);
-      for (size_t t = init; t < y_hat.size(); ++t) best_cost += (y[e][t] - y_hat[t]) * (y[e][t] - y_hat[t]);
+    for (const MimoRecord& r : records) {
+      const std::vector<std::vector<double>> y_hat = SimulateRecord(fit.model, r, {});
+      for (size_t j = 0; j < y_hat.size(); ++j) {
+        for (size_t t = init; t < y_hat[j].size(); ++t) best_cost += (r.y[j][t] - y_hat[j][t]) * (r.y[j][t] - y_hat[j][t]);
+      }
     }
   }
   fit.final_cost = best_cost;
@@ -289,28 +322,29 @@ NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param,
     for (int i = 0; i < param.num_free(); ++i) {
       names.push_back(static_cast<int>(free_names.size()) == param.num_free() ? free_names[i] : "p" + std::to_string(i));
     }
-    for (size_t e = 0; e < u.size(); ++e) {
+    for (size_t e = 0; e < records.size(); ++e) {
       for (int i = 0; i < nx; ++i) names.push_back("state " + std::to_string(e) + "." + std::to_string(i));
     }
     std::vector<const solvers::ResidualModel*> blocks;
     for (const auto& r : residuals) blocks.push_back(r.get());
     fit.uncertainty = UncertaintyAtOptimum(names, best_free, blocks, options.threads);
   }
-  for (size_t e = 0; e < u.size(); ++e) {
-    fit.fit_percent.push_back(FitPercentOf(fit.model, u[e], y[e], init, fit.initial_states[e]));
+  for (size_t e = 0; e < records.size(); ++e) {
+    fit.output_fit_percent.push_back(FitPercentOf(fit.model, records[e], init, fit.initial_states[e]));
+    fit.fit_percent.push_back(fit.output_fit_percent.back()[0]);
   }
   fit.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   return fit;
 }
 
 template HammersteinWienerFit RunStarts(const HammersteinWienerModel&, const Parameterization&, const FullLayout&,
-                                        const Experiments&, const Experiments&, const NonlinearFitOptions&,
+                                        const std::vector<MimoRecord>&, const NonlinearFitOptions&,
                                         const std::vector<std::string>&);
 template NonlinearFit<NarxModel> RunStarts(const NarxModel&, const Parameterization&, const FullLayout&,
-                                           const Experiments&, const Experiments&, const NonlinearFitOptions&,
-                                        const std::vector<std::string>&);
+                                           const std::vector<MimoRecord>&, const NonlinearFitOptions&,
+                                           const std::vector<std::string>&);
 template WienerHammersteinFit RunStarts(const WienerHammersteinModel&, const Parameterization&, const FullLayout&,
-                                        const Experiments&, const Experiments&, const NonlinearFitOptions&,
+                                        const std::vector<MimoRecord>&, const NonlinearFitOptions&,
                                         const std::vector<std::string>&);
 
 }  // namespace derrick::identification::internal

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "block_parameterization.h"
+#include "derrick/identification/mimo_record.h"
 #include "derrick/identification/nonlinear_fit.h"
 #include "nonlinear_fit_start.h"
 #include "parameter_layout.h"
@@ -22,10 +23,20 @@ namespace derrick::identification::internal {
 /// by (seed, start)), run on up to options.threads threads at once, and the lowest final cost among
 /// the stable ends wins (ties: the lower start). Throws InputError when start 0 cannot be simulated.
 /// Instantiated for HammersteinWienerModel and WienerHammersteinModel.
-template <class Model>
 /// `names`: the free parameters' names for the uncertainty (empty: "p0", "p1", …).
+///
+/// Each record is one residual block of all the model's outputs, sample by sample
+/// (r[(t − init)·outputs + j]); the block-oriented models have one output and one input, a NARX
+/// model as many as its orders say. The single-channel form takes experiments (u[e], y[e]).
+template <class Model>
+NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param, const FullLayout& layout,
+                              const std::vector<MimoRecord>& records, const NonlinearFitOptions& options,
+                              const std::vector<std::string>& names = {});
+template <class Model>
 NonlinearFit<Model> RunStarts(const Model& start, const Parameterization& param, const FullLayout& layout,
                               const Experiments& u, const Experiments& y, const NonlinearFitOptions& options,
-                              const std::vector<std::string>& names = {});
+                              const std::vector<std::string>& names = {}) {
+  return RunStarts(start, param, layout, RecordsOf(u, y), options, names);
+}
 
 }  // namespace derrick::identification::internal

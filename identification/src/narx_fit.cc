@@ -28,34 +28,35 @@ constexpr int kMaxCandidates = 5000;
 // nothing but round-off: it is collinear with them (a constant among offsets, y(t−1)·1 and y(t−1)).
 constexpr double kCollinear = 1e-10;
 
-// The regression rows of every experiment, t ≥ max(max_lag, init): the candidates' values (one
-// column each, evaluated on the measured outputs) and the target y(t).
+// The regression rows of output j's equation in every record, t ≥ max(max_lag, init): the
+// candidates' values (one column each, evaluated on the measured outputs) and the target y_j(t).
 struct Regression {
   Eigen::MatrixXd candidates;
   Eigen::VectorXd target;
 };
 
-Regression BuildRegression(const NarxOrders& o, const std::vector<NarxTerm>& terms, const Experiments& u,
-                           const Experiments& y, int init) {
+Regression BuildRegression(const NarxOrders& o, int j, const std::vector<NarxTerm>& terms,
+                           const std::vector<MimoRecord>& records, int init) {
   const int first = std::max(o.max_lag(), init);
   int rows = 0;
-  for (const auto& e : u) rows += std::max(0, static_cast<int>(e.size()) - first);
-  Regression r{Eigen::MatrixXd(rows, static_cast<int>(terms.size())), Eigen::VectorXd(rows)};
-  double phi[32];
+  for (const MimoRecord& r : records) rows += std::max(0, r.samples() - first);
+  Regression reg{Eigen::MatrixXd(rows, static_cast<int>(terms.size())), Eigen::VectorXd(rows)};
+  double phi[kMaxNarxRegressors];
   int row = 0;
-  for (size_t e = 0; e < u.size(); ++e) {
-    const std::vector<double>& ye = y[e];
-    for (int t = first; t < static_cast<int>(ye.size()); ++t, ++row) {
-      FillRegressors(o, [&](int s) { return ye[s]; }, u[e].data(), t, phi);
-      for (size_t j = 0; j < terms.size(); ++j) {
+  for (const MimoRecord& r : records) {
+    const auto y_of = [&](int c, int s) { return r.y[c][s]; };
+    const auto u_of = [&](int i, int s) { return r.u[i][s]; };
+    for (int t = first; t < r.samples(); ++t, ++row) {
+      FillRegressors(o, j, y_of, u_of, t, phi);
+      for (size_t k = 0; k < terms.size(); ++k) {
         double v = 1.0;
-        for (int k : terms[j]) v *= phi[k];
-        r.candidates(row, static_cast<int>(j)) = v;
+        for (int q : terms[k]) v *= phi[q];
+        reg.candidates(row, static_cast<int>(k)) = v;
       }
-      r.target(row) = ye[t];
+      reg.target(row) = r.y[j][t];
     }
   }
-  return r;
+  return reg;
 }
 
 double Criterion(TermCriterion c, double rss, int rows, int terms) {
@@ -76,42 +77,50 @@ double Criterion(TermCriterion c, double rss, int rows, int terms) {
 void ValidateNarxSpec(const NarxSpec& s, const std::string& where) {
   ValidateNarxOrders(s.orders, where);
   if (s.degree < 1 || s.degree > 5) throw InputError(where + ": degree = " + std::to_string(s.degree) + ", expected 1..5");
-  const size_t candidates = CandidateTerms(s.orders, s.degree).size();
-  if (candidates > static_cast<size_t>(kMaxCandidates)) {
-    throw InputError(where + ": " + std::to_string(candidates) + " candidate terms (ny + nu = " +
-                     std::to_string(s.orders.num_regressors()) + ", degree " + std::to_string(s.degree) + "), at most " +
-                     std::to_string(kMaxCandidates) + ": lower the lags or the degree");
-  }
-  if (s.max_terms < 1 || s.max_terms > static_cast<int>(candidates)) {
-    throw InputError(where + ": max_terms = " + std::to_string(s.max_terms) + ", expected 1.." + std::to_string(candidates) +
-                     " (the candidate terms)");
+  const bool several = s.orders.outputs > 1;
+  for (int j = 0; j < s.orders.outputs; ++j) {
+    const std::string of = several ? " for output " + std::to_string(j + 1) : std::string();
+    const size_t candidates = CandidateTerms(s.orders, s.degree, j).size();
+    if (candidates > static_cast<size_t>(kMaxCandidates)) {
+      throw InputError(where + ": " + std::to_string(candidates) + " candidate terms" + of + " (" +
+                       (several ? std::string("regressors ") : std::string("ny + nu = ")) +
+                       std::to_string(s.orders.num_regressors(j)) + ", degree " + std::to_string(s.degree) + "), at most " +
+                       std::to_string(kMaxCandidates) + ": lower the lags or the degree");
+    }
+    if (s.max_terms < 1 || s.max_terms > static_cast<int>(candidates)) {
+      throw InputError(where + ": max_terms = " + std::to_string(s.max_terms) + ", expected 1.." + std::to_string(candidates) +
+                       " (the candidate terms" + of + ")");
+    }
   }
   if (!(s.err_tolerance > 0.0 && s.err_tolerance < 1.0)) throw InputError(where + ": err_tolerance must be in (0, 1)");
   if (!(s.sample_time > 0.0) || !std::isfinite(s.sample_time)) throw InputError(where + ": sample_time must be > 0");
+  if (several && s.selection == TermSelectionMethod::kSimulationError) {
+    // Scoring one equation's candidates by free run needs the other equations' terms, which are
+    // being chosen at the same time: not done here.
+    throw InputError(where + ": selection by simulation error takes a single-output model; select the terms of " +
+                     std::to_string(s.orders.outputs) + " outputs by FROLS");
+  }
 }
 
 namespace {
 
-// The selection's model: the chosen terms, their coefficients by least squares on the original (not
-// orthogonalised) regressors (better conditioned than back-substituting the orthogonal ones).
-NarxModel LeastSquaresModel(const NarxSpec& spec, const std::vector<NarxTerm>& candidates, const Regression& reg,
-                            const std::vector<int>& chosen) {
+// One equation of the selection's model: the chosen terms, their coefficients by least squares on
+// the original (not orthogonalised) regressors (better conditioned than back-substituting the
+// orthogonal ones), appended to m.
+void AppendLeastSquares(const std::vector<NarxTerm>& candidates, const Regression& reg, const std::vector<int>& chosen,
+                        NarxModel& m) {
   Eigen::MatrixXd a(reg.target.size(), static_cast<int>(chosen.size()));
   for (size_t k = 0; k < chosen.size(); ++k) a.col(static_cast<int>(k)) = reg.candidates.col(chosen[k]);
   const Eigen::VectorXd theta = a.colPivHouseholderQr().solve(reg.target);
-  NarxModel m;
-  m.orders = spec.orders;
-  m.sample_time = spec.sample_time;
   for (size_t k = 0; k < chosen.size(); ++k) {
     m.terms.push_back(candidates[chosen[k]]);
     m.theta.push_back(theta(static_cast<int>(k)));
   }
-  ValidateNarxModel(m, "NARX term selection");
-  return m;
 }
 
-void Frols(const NarxSpec& spec, const std::vector<NarxTerm>& candidates, const Regression& reg, TermSelection& out,
-           std::vector<int>& kept) {
+// `max_terms`: this equation's cap (the spec's, or fewer when a selection that diverged is shrunk).
+void Frols(const NarxSpec& spec, int max_terms, const std::vector<NarxTerm>& candidates, const Regression& reg,
+           OutputTermSelection& out, std::vector<int>& kept) {
   const int rows = static_cast<int>(reg.target.size());
   const double yy = reg.target.squaredNorm();
   // Modified Gram–Schmidt, kept current: w holds each candidate's part orthogonal to the chosen ones.
@@ -122,7 +131,7 @@ void Frols(const NarxSpec& spec, const std::vector<NarxTerm>& candidates, const 
   double explained = 0.0;
   double best_criterion = std::numeric_limits<double>::infinity();
   int best_count = 0;
-  for (int k = 0; k < spec.max_terms; ++k) {
+  for (int k = 0; k < max_terms; ++k) {
     int pick = -1;
     double pick_err = -1.0;
     for (int j = 0; j < w.cols(); ++j) {
@@ -164,8 +173,8 @@ void Frols(const NarxSpec& spec, const std::vector<NarxTerm>& candidates, const 
 class FreeRunScorer final {
  public:
   FreeRunScorer(const NarxSpec& spec, const std::vector<NarxTerm>& candidates, const Regression& reg,
-                const Experiments& u, const Experiments& y, int init, bool from_rest)
-      : spec_(spec), candidates_(candidates), u_(u), y_(y), init_(init), from_rest_(from_rest) {
+                const std::vector<MimoRecord>& records, int init, bool from_rest)
+      : spec_(spec), candidates_(candidates), records_(records), init_(init), from_rest_(from_rest) {
     scale_ = reg.candidates.colwise().norm().transpose();
     for (int j = 0; j < scale_.size(); ++j) scale_(j) = scale_(j) > 0.0 ? scale_(j) : 1.0;
     const Eigen::MatrixXd scaled = reg.candidates * scale_.cwiseInverse().asDiagonal();
@@ -193,13 +202,14 @@ class FreeRunScorer final {
       m.terms.push_back(candidates_[set[i]]);
       m.theta.push_back(theta(i) / scale_(set[i]));
     }
+    // One output (ValidateNarxSpec): its state is its first max_lag measured values.
     double cost = 0.0;
-    for (size_t e = 0; e < u_.size(); ++e) {
+    for (const MimoRecord& r : records_) {
+      const std::vector<double>& y = r.y[0];
       const int lag = m.orders.max_lag();
-      const std::vector<double> state =
-          from_rest_ ? std::vector<double>{} : std::vector<double>(y_[e].begin(), y_[e].begin() + lag);
-      const std::vector<double> y_hat = Simulate(m, u_[e], state);
-      for (size_t t = init_; t < y_hat.size(); ++t) cost += (y_[e][t] - y_hat[t]) * (y_[e][t] - y_hat[t]);
+      const std::vector<double> state = from_rest_ ? std::vector<double>{} : std::vector<double>(y.begin(), y.begin() + lag);
+      const std::vector<double> y_hat = Simulate(m, r, state)[0];
+      for (size_t t = init_; t < y_hat.size(); ++t) cost += (y[t] - y_hat[t]) * (y[t] - y_hat[t]);
       if (!std::isfinite(cost)) return std::numeric_limits<double>::infinity();
     }
     return cost;
@@ -208,8 +218,7 @@ class FreeRunScorer final {
  private:
   const NarxSpec& spec_;
   const std::vector<NarxTerm>& candidates_;
-  const Experiments& u_;
-  const Experiments& y_;
+  const std::vector<MimoRecord>& records_;
   int init_;
   bool from_rest_;
   Eigen::VectorXd scale_;
@@ -219,7 +228,7 @@ class FreeRunScorer final {
 
 // Simulation-error selection with pruning (SEMP).
 void SelectBySimulation(const NarxSpec& spec, const std::vector<NarxTerm>& candidates, const FreeRunScorer& scorer,
-                        int samples, TermSelection& out, std::vector<int>& kept) {
+                        int samples, OutputTermSelection& out, std::vector<int>& kept) {
   std::vector<int> chosen;
   double cost = std::numeric_limits<double>::infinity();
   double best_criterion = std::numeric_limits<double>::infinity();
@@ -275,54 +284,104 @@ void SelectBySimulation(const NarxSpec& spec, const std::vector<NarxTerm>& candi
 
 }  // namespace
 
-TermSelection SelectNarxTerms(const NarxSpec& spec, const Experiments& u, const Experiments& y, int init,
-                              bool from_rest) {
+namespace {
+
+// Term selection with a cap per output (max_terms[j]); the spec's own cap otherwise.
+TermSelection SelectTerms(const NarxSpec& spec, const std::vector<int>& max_terms, const std::vector<MimoRecord>& records,
+                          int init, bool from_rest) {
   ValidateNarxSpec(spec, "NARX term selection");
-  internal::ValidateData(u, y, init);
-  const std::vector<NarxTerm> candidates = CandidateTerms(spec.orders, spec.degree);
-  const Regression reg = BuildRegression(spec.orders, candidates, u, y, init);
-  const int rows = static_cast<int>(reg.target.size());
-  if (rows < 2 * spec.max_terms) {
-    throw InputError("NARX term selection: " + std::to_string(rows) + " regression rows for up to " +
-                     std::to_string(spec.max_terms) + " terms, expected at least twice as many rows");
-  }
+  ValidateMimoRecords(records, spec.orders.inputs, spec.orders.outputs, init, "NARX term selection");
   TermSelection out;
-  out.candidates = static_cast<int>(candidates.size());
-  out.rows = rows;
-  if (!(reg.target.squaredNorm() > 0.0)) throw InputError("NARX term selection: the output is zero throughout");
-  std::vector<int> kept;
-  if (spec.selection == TermSelectionMethod::kFrols) {
-    Frols(spec, candidates, reg, out, kept);
-  } else {
-    int samples = 0;
-    for (const auto& e : y) samples += static_cast<int>(e.size()) - init;
-    SelectBySimulation(spec, candidates, FreeRunScorer(spec, candidates, reg, u, y, init, from_rest), samples, out, kept);
+  out.model.orders = spec.orders;
+  out.model.sample_time = spec.sample_time;
+  const int outputs = spec.orders.outputs;
+  const std::string where = "NARX term selection";
+  for (int j = 0; j < outputs; ++j) {
+    const std::string of = outputs > 1 ? " of output " + std::to_string(j + 1) : std::string();
+    const std::vector<NarxTerm> candidates = CandidateTerms(spec.orders, spec.degree, j);
+    const Regression reg = BuildRegression(spec.orders, j, candidates, records, init);
+    const int rows = static_cast<int>(reg.target.size());
+    if (rows < 2 * spec.max_terms) {
+      throw InputError(where + ": " + std::to_string(rows) + " regression rows for up to " + std::to_string(spec.max_terms) +
+                       " terms, expected at least twice as many rows");
+    }
+    OutputTermSelection sel;
+    sel.candidates = static_cast<int>(candidates.size());
+    sel.rows = rows;
+    if (!(reg.target.squaredNorm() > 0.0)) throw InputError(where + ": the output" + of + " is zero throughout");
+    std::vector<int> kept;
+    if (spec.selection == TermSelectionMethod::kFrols) {
+      Frols(spec, max_terms[j], candidates, reg, sel, kept);
+    } else {
+      int samples = 0;
+      for (const MimoRecord& r : records) samples += r.samples() - init;
+      SelectBySimulation(spec, candidates, FreeRunScorer(spec, candidates, reg, records, init, from_rest), samples, sel, kept);
+    }
+    AppendLeastSquares(candidates, reg, kept, out.model);
+    if (outputs > 1) out.model.terms_per_output.push_back(static_cast<int>(kept.size()));
+    if (j == 0) {
+      static_cast<OutputTermSelection&>(out) = sel;
+    } else {
+      out.other_outputs.push_back(sel);
+    }
   }
-  out.model = LeastSquaresModel(spec, candidates, reg, kept);
+  ValidateNarxModel(out.model, where);
   return out;
+}
+
+}  // namespace
+
+TermSelection SelectNarxTerms(const NarxSpec& spec, const std::vector<MimoRecord>& records, int init, bool from_rest) {
+  return SelectTerms(spec, std::vector<int>(std::max(1, spec.orders.outputs), spec.max_terms), records, init, from_rest);
+}
+
+TermSelection SelectNarxTerms(const NarxSpec& spec, const Experiments& u, const Experiments& y, int init, bool from_rest) {
+  internal::ValidateData(u, y, init);
+  return SelectNarxTerms(spec, RecordsOf(u, y), init, from_rest);
 }
 
 namespace {
 
-// The multi-start on the simulation error from `fit.selection.model`-like start `start`.
-// Σ (y − ŷ)² of a model's free run over every record (from its first max_lag measured outputs
-// with estimate_initial_state, else from rest); +inf when it diverges.
-double FreeRunCost(const NarxModel& m, const Experiments& u, const Experiments& y, const NonlinearFitOptions& options) {
+// A record's first max_lag measured outputs as a NARX model's initial state (t-major, as
+// SimulateNarx reads it).
+std::vector<double> MeasuredState(const NarxModel& m, const MimoRecord& r) {
+  const int outputs = m.orders.outputs;
+  std::vector<double> state(InitialStateSize(m));
+  for (size_t k = 0; k < state.size(); ++k) state[k] = r.y[k % outputs][k / outputs];
+  return state;
+}
+
+// Σ (y − ŷ)² of a model's free run over every record and output (from its first max_lag measured
+// outputs with estimate_initial_state, else from rest); +inf when it diverges.
+double FreeRunCost(const NarxModel& m, const std::vector<MimoRecord>& records, const NonlinearFitOptions& options) {
   double cost = 0.0;
-  for (size_t e = 0; e < u.size(); ++e) {
-    const std::vector<double> state =
-        options.estimate_initial_state ? std::vector<double>(y[e].begin(), y[e].begin() + InitialStateSize(m))
-                                       : std::vector<double>{};
-    const std::vector<double> y_hat = Simulate(m, u[e], state);
-    for (size_t t = options.init_samples; t < y_hat.size(); ++t) cost += (y[e][t] - y_hat[t]) * (y[e][t] - y_hat[t]);
+  for (const MimoRecord& r : records) {
+    const std::vector<std::vector<double>> y_hat =
+        Simulate(m, r, options.estimate_initial_state ? MeasuredState(m, r) : std::vector<double>{});
+    for (size_t j = 0; j < y_hat.size(); ++j) {
+      for (size_t t = options.init_samples; t < y_hat[j].size(); ++t) cost += (r.y[j][t] - y_hat[j][t]) * (r.y[j][t] - y_hat[j][t]);
+    }
   }
   return std::isfinite(cost) ? cost : std::numeric_limits<double>::infinity();
 }
 
-void Refine(const NarxModel& start, const Experiments& u, const Experiments& y, const NonlinearFitOptions& options,
+// The coefficients' names: the term, after its output's name with several outputs ("y1: y2(t-1)").
+std::vector<std::string> TermNames(const NarxModel& m) {
+  std::vector<std::string> names;
+  for (int j = 0, i = 0; j < m.orders.outputs; ++j) {
+    for (int k = 0; k < m.TermCount(j); ++k, ++i) {
+      const std::string term = ToString(m.terms[i], m.orders, j);
+      names.push_back(m.orders.outputs == 1 ? term : "y" + std::to_string(j + 1) + ": " + term);
+    }
+  }
+  return names;
+}
+
+// The multi-start on the simulation error from `start`, every output's coefficients together.
+void Refine(const NarxModel& start, const std::vector<MimoRecord>& records, const NonlinearFitOptions& options,
             NarxFit& fit) {
   // The start's own free-run cost, the reference the refinement must beat.
-  fit.selection_free_run_cost = FreeRunCost(start, u, y, options);
+  fit.selection_free_run_cost = FreeRunCost(start, records, options);
   if (!std::isfinite(fit.selection_free_run_cost)) {
     throw InputError("NARX fit: the " + std::to_string(start.terms.size()) +
                      " terms of the start (the one-step-ahead fit) diverge in free run, so there is no start to "
@@ -333,53 +392,81 @@ void Refine(const NarxModel& start, const Experiments& u, const Experiments& y, 
   internal::FullLayout layout;
   layout.AppendPlain(start.theta);
   // Every coefficient is free: named by its term.
-  std::vector<std::string> names;
-  for (const NarxTerm& term : start.terms) names.push_back(ToString(term, start.orders));
-  static_cast<NonlinearFit<NarxModel>&>(fit) = internal::RunStarts(start, param, layout, u, y, options, names);
+  static_cast<NonlinearFit<NarxModel>&>(fit) = internal::RunStarts(start, param, layout, records, options, TermNames(start));
+}
+
+void ValidateRecordsFor(const NarxOrders& o, const std::vector<MimoRecord>& records, int init) {
+  ValidateMimoRecords(records, o.inputs, o.outputs, init, "NARX fit");
 }
 
 }  // namespace
 
-NarxFit FitNarx(const NarxModel& initial, const Experiments& u, const Experiments& y, const NonlinearFitOptions& options) {
+NarxFit FitNarx(const NarxModel& initial, const std::vector<MimoRecord>& records, const NonlinearFitOptions& options) {
   ValidateNonlinearFitOptions(options);
-  internal::ValidateData(u, y, options.init_samples);
   ValidateNarxModel(initial, "NARX fit: initial model");
+  ValidateRecordsFor(initial.orders, records, options.init_samples);
   NarxFit fit;
-  Refine(initial, u, y, options, fit);
+  Refine(initial, records, options, fit);
   return fit;
 }
 
-NarxFit FitNarx(const NarxSpec& spec, const Experiments& u, const Experiments& y, const NonlinearFitOptions& options) {
+NarxFit FitNarx(const NarxSpec& spec, const std::vector<MimoRecord>& records, const NonlinearFitOptions& options) {
   ValidateNonlinearFitOptions(options);
   NarxFit fit;
   fit.selection_method = spec.selection;
-  fit.selection = SelectNarxTerms(spec, u, y, options.init_samples, !options.estimate_initial_state);
+  const bool from_rest = !options.estimate_initial_state;
+  fit.selection = SelectNarxTerms(spec, records, options.init_samples, from_rest);
   // A one-step-ahead selection can keep terms that make the free run diverge. FROLS's models are
   // nested in the order it chose, so the largest one that simulates is taken instead (each with
-  // its own least-squares coefficients); when none does, the fit fails (a result, not bad input).
+  // its own least-squares coefficients; with several outputs, the equation with the most terms
+  // loses its last one at a time); when none does, the fit fails (a result, not bad input).
   std::string shrunk;
-  while (!std::isfinite(FreeRunCost(fit.selection.model, u, y, options)) && fit.selection.model.terms.size() > 1) {
+  const auto largest = [](const NarxModel& m) {
+    int at = 0;
+    for (int j = 1; j < m.orders.outputs; ++j) at = m.TermCount(j) > m.TermCount(at) ? j : at;
+    return at;
+  };
+  while (!std::isfinite(FreeRunCost(fit.selection.model, records, options)) &&
+         fit.selection.model.TermCount(largest(fit.selection.model)) > 1) {
+    const NarxModel& m = fit.selection.model;
+    std::vector<int> caps;
+    for (int j = 0; j < m.orders.outputs; ++j) caps.push_back(m.TermCount(j));
+    --caps[largest(m)];
     NarxSpec fewer = spec;
-    fewer.max_terms = static_cast<int>(fit.selection.model.terms.size()) - 1;
+    fewer.max_terms = *std::max_element(caps.begin(), caps.end());
     fewer.criterion = TermCriterion::kErr;  // keep them all: the largest simulable model is the point
     fewer.err_tolerance = 1e-300;
-    const size_t before = fit.selection.model.terms.size();
-    fit.selection = SelectNarxTerms(fewer, u, y, options.init_samples, !options.estimate_initial_state);
+    const size_t before = m.terms.size();
+    fit.selection = SelectTerms(fewer, caps, records, options.init_samples, from_rest);
     shrunk = "; the " + std::to_string(before) + " selected terms diverged in free run, the first " +
              std::to_string(fit.selection.model.terms.size()) + " are kept";
   }
-  if (!std::isfinite(FreeRunCost(fit.selection.model, u, y, options))) {
+  if (!std::isfinite(FreeRunCost(fit.selection.model, records, options))) {
     static_cast<NonlinearFit<NarxModel>&>(fit).model = fit.selection.model;
     fit.status = SolverStatus::kFailed;
     fit.termination = "every nested model of the selection diverges in free run";
     fit.final_cost = std::numeric_limits<double>::infinity();
     fit.selection_free_run_cost = fit.final_cost;
-    fit.fit_percent.assign(u.size(), std::numeric_limits<double>::quiet_NaN());
+    fit.fit_percent.assign(records.size(), std::numeric_limits<double>::quiet_NaN());
+    fit.output_fit_percent.assign(records.size(),
+                                  std::vector<double>(spec.orders.outputs, std::numeric_limits<double>::quiet_NaN()));
     return fit;
   }
-  Refine(fit.selection.model, u, y, options, fit);
+  Refine(fit.selection.model, records, options, fit);
   fit.termination += shrunk;
   return fit;
+}
+
+NarxFit FitNarx(const NarxModel& initial, const Experiments& u, const Experiments& y, const NonlinearFitOptions& options) {
+  ValidateNonlinearFitOptions(options);
+  internal::ValidateData(u, y, options.init_samples);
+  return FitNarx(initial, RecordsOf(u, y), options);
+}
+
+NarxFit FitNarx(const NarxSpec& spec, const Experiments& u, const Experiments& y, const NonlinearFitOptions& options) {
+  ValidateNonlinearFitOptions(options);
+  internal::ValidateData(u, y, options.init_samples);
+  return FitNarx(spec, RecordsOf(u, y), options);
 }
 
 }  // namespace derrick::identification

@@ -15,27 +15,39 @@ NarxOrderSelection SelectNarxOrder(const NarxSpec& spec, const std::vector<int>&
                                    const std::vector<std::vector<double>>& u_experiments,
                                    const std::vector<std::vector<double>>& y_experiments,
                                    const NonlinearFitOptions& options) {
+  return SelectNarxOrder(spec, lags, RecordsOf(u_experiments, y_experiments), options);
+}
+
+NarxOrderSelection SelectNarxOrder(const NarxSpec& spec, const std::vector<int>& lags, const std::vector<MimoRecord>& records,
+                                   const NonlinearFitOptions& options) {
   if (lags.empty()) throw InputError("NARX order selection: no lag to choose from");
   for (int lag : lags) {
     if (lag < 1) throw InputError("NARX order selection: every lag must be >= 1, got " + std::to_string(lag));
   }
+  // N: every fitted residual, each output's samples after init_samples in every record.
   double samples = 0.0;
-  for (const std::vector<double>& y : y_experiments) samples += static_cast<double>(y.size()) - options.init_samples;
+  for (const MimoRecord& r : records) {
+    samples += (static_cast<double>(r.samples()) - options.init_samples) * static_cast<double>(r.y.size());
+  }
   NarxOrderSelection out;
   std::exception_ptr first_failure;
   double best = std::numeric_limits<double>::infinity();
   for (int lag : lags) {
     NarxSpec s = spec;
-    s.orders.ny = s.orders.nu = lag;
+    s.orders.ny = s.orders.nu = lag;  // every channel pair's (per-pair lag matrices give way; delays stay)
+    s.orders.output_lags.clear();
+    s.orders.input_lags.clear();
     // A short lag has fewer candidate terms than the spec's cap allows.
-    s.max_terms = std::min(s.max_terms, static_cast<int>(CandidateTerms(s.orders, s.degree).size()));
+    for (int j = 0; j < s.orders.outputs; ++j) {
+      s.max_terms = std::min(s.max_terms, static_cast<int>(CandidateTerms(s.orders, s.degree, j).size()));
+    }
     NarxOrderCandidate c;
     c.lag = lag;
     try {
-      NarxFit fit = FitNarx(s, u_experiments, y_experiments, options);
+      NarxFit fit = FitNarx(s, records, options);
       c.terms = static_cast<int>(fit.model.terms.size());
       c.parameters = c.terms + (options.estimate_initial_state
-                                    ? static_cast<int>(y_experiments.size()) * fit.model.orders.max_lag()
+                                    ? static_cast<int>(records.size()) * InitialStateSize(fit.model)
                                     : 0);
       c.cost = fit.final_cost;
       c.status = std::string(solvers::ToString(fit.status));

@@ -106,6 +106,23 @@ def id_csv(rows):
     return ID_HEADER + "".join("%.2f,%.6f,%.6f\n" % r for r in rows)
 
 
+def identify_mimo_csv(n=300, ts=0.02):
+    """A coupled two-input, two-output plant (a MIMO NARX's data): y1+ = 0.7 y1 + 0.1 y2 + 0.2 u1,
+    y2+ = 0.5 y2 + 0.2 y1 + 0.3 u2, under PRBS inputs; u in N.m, y in m/s."""
+    rng = random.Random(11)
+    u1 = u2 = 1.0
+    y1 = y2 = 0.0
+    out = "time [s],u1 [N.m],u2 [N.m],y1 [m/s],y2 [m/s]\n"
+    for k in range(n):
+        if k % 8 == 0:
+            u1 = 1.0 if rng.random() > 0.5 else -1.0
+        if k % 13 == 0:
+            u2 = 1.0 if rng.random() > 0.5 else -1.0
+        out += "%.2f,%.6f,%.6f,%.6f,%.6f\n" % (k * ts, u1, u2, y1 + rng.gauss(0.0, 1e-3), y2 + rng.gauss(0.0, 1e-3))
+        y1, y2 = 0.7 * y1 + 0.1 * y2 + 0.2 * u1, 0.5 * y2 + 0.2 * y1 + 0.3 * u2
+    return out
+
+
 def mat_v5(variables):
     """A MAT v5 file (little-endian) holding real double column vectors {name: [values]}."""
     header = b"MATLAB 5.0 MAT-file, written by tests/job_corpus/make_data.py".ljust(116, b" ")
@@ -182,6 +199,7 @@ def main():
 
     ident = identify_rows()
     write("identify_log.csv", id_csv(ident))
+    write("identify_mimo.csv", identify_mimo_csv())
     write("identify_one_row.csv", id_csv(ident[:1]))
     bad = id_csv(ident).splitlines(keepends=True)
     bad[51] = "%.2f,NaN,%.6f\n" % (ident[50][0], ident[50][2])          # line 52: a null torque

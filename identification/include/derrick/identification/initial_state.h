@@ -44,5 +44,8 @@ std::vector<double> EstimateInitialState(const WienerHammersteinModel& model, co
 /// from the measured outputs there, which a window of exactly max_lag() samples returns as they are.
 std::vector<double> EstimateInitialState(const NarxModel& model, const std::vector<double>& u,
                                          const std::vector<double>& y, int window);
+/// The same for a NARX model of several channels from a record of its inputs and outputs (the
+/// state: every output over the first max_lag() samples, InitialStateSize() values).
+std::vector<double> EstimateInitialState(const NarxModel& model, const MimoRecord& record, int window);
 
 }  // namespace derrick::identification

@@ -25,7 +25,9 @@ enum class TermSelectionMethod {
   kSimulationError,
 };
 
-/// What to fit: the lags, the polynomial degree of the candidate terms, and the selection rule.
+/// What to fit: the lags (and channels), the polynomial degree of the candidate terms, and the
+/// selection rule. With several outputs every output's equation is selected on its own with these
+/// settings (max_terms is per output).
 struct NarxSpec {
   NarxOrders orders;
   int degree = 2;          ///< candidates: every monomial of degree 0 … degree (CandidateTerms)
@@ -37,7 +39,8 @@ struct NarxSpec {
 };
 
 /// Throws InputError unless the orders are valid, 1 ≤ degree ≤ 5, 1 ≤ max_terms ≤ the number of
-/// candidates, the candidates number at most 5000, and 0 < err_tolerance < 1.
+/// candidates (of every output's equation), the candidates number at most 5000, 0 < err_tolerance < 1,
+/// and simulation-error selection is asked of a single-output model only.
 void ValidateNarxSpec(const NarxSpec& spec, const std::string& where);
 
 /// One step of forward-regression orthogonal least squares.
@@ -51,15 +54,24 @@ struct SelectedTerm {
   std::vector<NarxTerm> pruned;
 };
 
-/// The outcome of term selection.
-struct TermSelection {
+/// The outcome of term selection for one output's equation.
+struct OutputTermSelection {
   std::vector<SelectedTerm> steps;  ///< every term tried, in the order chosen (up to max_terms)
   /// The chosen step: FROLS's model is its first `kept` terms; simulation-error selection's is the
   /// set after step `kept`'s pruning (model.terms says which, and how many).
   int kept = 0;
   int candidates = 0;
   int rows = 0;                     ///< regression rows: Σ_e (n_e − max(max_lag, init))
+};
+
+/// The outcome of term selection: the first output's selection (a SISO model's only one) in the
+/// fields it inherits, the other outputs' in other_outputs, and the model of every output's kept
+/// terms.
+struct TermSelection : OutputTermSelection {
+  std::vector<OutputTermSelection> other_outputs;  ///< outputs 1, 2, … (empty for one output)
   NarxModel model;                  ///< the kept terms, their coefficients by least squares (one step ahead)
+
+  const OutputTermSelection& output(int j) const { return j == 0 ? *this : other_outputs[j - 1]; }
 };
 
 /// FROLS (Billings, Korenberg and Chen 1989; sysidentpy's FROLS): the candidate terms evaluated on the
@@ -74,6 +86,11 @@ struct TermSelection {
 /// Rows start at max(max_lag, init_samples) in each experiment. Throws InputError for bad data or
 /// spec, or when there are fewer rows than 2 × max_terms.
 ///
+/// Several outputs (MATLAB's nlarx, sysidentpy's MIMO models): one MISO regression per output j, its
+/// candidates every monomial of φ_j (the past values of every output, the lagged values of every
+/// input), its target y_j(t), selected by FROLS on its own. The one-step regressions are independent
+/// (they read measured outputs); the equations meet again in the free-run refinement (FitNarx).
+///
 /// With kSimulationError each candidate is scored instead by the free-run error Σ (y − ŷ)² of the
 /// chosen terms plus it, all with their one-step least-squares coefficients (from the Gram matrix
 /// of the candidates, so a score costs one small solve and one simulation), from each record's first
@@ -82,6 +99,10 @@ struct TermSelection {
 /// free-run cost falls by less than err_tolerance of itself).
 TermSelection SelectNarxTerms(const NarxSpec& spec, const std::vector<std::vector<double>>& u_experiments,
                               const std::vector<std::vector<double>>& y_experiments, int init_samples,
+                              bool from_rest = false);
+/// The same on records of spec.orders.inputs inputs and spec.orders.outputs outputs (the SISO form
+/// above is this with one of each).
+TermSelection SelectNarxTerms(const NarxSpec& spec, const std::vector<MimoRecord>& records, int init_samples,
                               bool from_rest = false);
 
 /// The NARX fit: the selection's result refined on the simulation error (free run) by the
@@ -106,5 +127,9 @@ NarxFit FitNarx(const NarxModel& initial, const std::vector<std::vector<double>>
 
 NarxFit FitNarx(const NarxSpec& spec, const std::vector<std::vector<double>>& u_experiments,
                 const std::vector<std::vector<double>>& y_experiments, const NonlinearFitOptions& options);
+
+/// The same on records of several inputs and outputs (the SISO forms above are these with one of each).
+NarxFit FitNarx(const NarxModel& initial, const std::vector<MimoRecord>& records, const NonlinearFitOptions& options);
+NarxFit FitNarx(const NarxSpec& spec, const std::vector<MimoRecord>& records, const NonlinearFitOptions& options);
 
 }  // namespace derrick::identification

@@ -39,4 +39,10 @@ NarxOrderSelection SelectNarxOrder(const NarxSpec& spec, const std::vector<int>&
                                    const std::vector<std::vector<double>>& y_experiments,
                                    const NonlinearFitOptions& options);
 
+/// The same on records of several channels: every channel pair gets the candidate lag (lag matrices
+/// na and nb are replaced by it; the delays are kept), N counts every output's samples, k the
+/// coefficients of every equation plus InitialStateSize() per record.
+NarxOrderSelection SelectNarxOrder(const NarxSpec& spec, const std::vector<int>& lags, const std::vector<MimoRecord>& records,
+                                   const NonlinearFitOptions& options);
+
 }  // namespace derrick::identification

@@ -119,7 +119,8 @@ struct NonlinearFitStart : solvers::SolverOutcome {
 template <class Model>
 struct NonlinearFit : solvers::SolverOutcome {
   Model model;                  ///< the best start's, in the gauge of its structure
-  std::vector<double> fit_percent;  ///< per experiment, 100·(1 − ‖y − ŷ‖/‖y − ȳ‖) over fitted samples
+  std::vector<double> fit_percent;  ///< per experiment, 100·(1 − ‖y − ŷ‖/‖y − ȳ‖) over fitted samples (first output)
+  std::vector<std::vector<double>> output_fit_percent;  ///< per experiment, per output (one for a single-output model)
   /// Per experiment, the estimated initial state (empty without estimate_initial_state).
   std::vector<std::vector<double>> initial_states;
   int best_start = 0;

@@ -3,22 +3,11 @@
 #include <string>
 #include <vector>
 
+#include "derrick/identification/mimo_record.h"
 #include "derrick/identification/narx_model.h"
 #include "derrick/scalar.h"
 
 namespace derrick::identification {
-
-/// One multi-input, multi-output record: u[i][t] for input i, y[j][t] for output j, all of one
-/// length, sampled together.
-struct MimoRecord {
-  std::vector<std::vector<double>> u, y;
-  int samples() const { return u.empty() ? 0 : static_cast<int>(u[0].size()); }
-};
-
-/// Throws InputError (naming `where` and the record) unless every record has `inputs` input and
-/// `outputs` output channels of one common length > min_samples, all finite.
-void ValidateMimoRecords(const std::vector<MimoRecord>& records, int inputs, int outputs, int min_samples,
-                         const std::string& where);
 
 /// A polynomial nonlinear state-space model (the PNLSS family of Paduart et al. 2010; MATLAB's
 /// idnlgrey/nlssest with polynomial maps), in discrete time:
