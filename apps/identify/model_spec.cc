@@ -49,7 +49,7 @@ std::vector<std::vector<int>> LagRows(const JobTable& t, const std::string& key,
     rows = t.IntegerRows(key);
     if (rows.size() != outputs.size()) {
       t.Fail(key, std::to_string(rows.size()) + " rows, expected one per output: " + std::to_string(outputs.size()) + " x " +
-                      std::to_string(columns.size()) + " (outputs x " + columns_are + ")");
+                      std::to_string(columns.size()) + " (outputs x " + columns_are + "s)");
     }
   } else {
     const JobTable table = t.Table(key);
