@@ -13,6 +13,7 @@
 #include "derrick/identification/narx_fit.h"
 #include "derrick/identification/validation.h"
 #include "derrick/input_error.h"
+#include "uniform_input.h"
 
 namespace derrick::identification {
 namespace {
@@ -27,12 +28,7 @@ NarxModel TrueModel() {
   return m;
 }
 
-std::vector<double> UniformInput(int n, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::vector<double> u(n);
-  for (double& v : u) v = 2.0 * (static_cast<double>(gen()) / 4294967296.0) - 1.0;
-  return u;
-}
+using testing::UniformInput;
 
 // Equation-error noise: e(t) enters the recursion, so the one-step regression is unbiased.
 std::vector<double> SimulateWithEquationNoise(const NarxModel& m, const std::vector<double>& u, double sigma,

@@ -12,6 +12,7 @@
 #include "derrick/identification/initial_state.h"
 #include "derrick/identification/narx_fit.h"
 #include "derrick/input_error.h"
+#include "uniform_input.h"
 
 namespace derrick::identification {
 namespace {
@@ -41,12 +42,7 @@ NarxModel TrueModel() {
   return m;
 }
 
-std::vector<double> UniformInput(int n, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::vector<double> u(n);
-  for (double& v : u) v = 2.0 * (static_cast<double>(gen()) / 4294967296.0) - 1.0;
-  return u;
-}
+using testing::UniformInput;
 
 // The system from rest, with equation noise (white, σ_e, entering the recursion) and output noise
 // (σ_v, added to what is measured).
@@ -61,6 +57,24 @@ MimoRecord Record(int n, unsigned seed, double equation_noise, double output_noi
     for (double& v : channel) v += output_noise * e(gen);
   }
   return r;
+}
+
+// Candidates of degree 2 in the true model's regressors.
+NarxSpec SpecFor(const NarxModel& truth, int max_terms) {
+  NarxSpec spec;
+  spec.orders = truth.orders;
+  spec.degree = 2;
+  spec.max_terms = max_terms;
+  return spec;
+}
+
+// One start, each record's state fitted from its first 2 samples (the model's max_lag).
+NonlinearFitOptions FromMeasuredState() {
+  NonlinearFitOptions o;
+  o.starts = 1;
+  o.init_samples = 2;
+  o.estimate_initial_state = true;
+  return o;
 }
 
 double CoefficientOf(const NarxModel& m, int output, const NarxTerm& term) {
@@ -101,10 +115,7 @@ TEST_CASE("FROLS selects the true terms of each output of a cross-coupled 2 x 2 
           "[identification][narx][mimo]") {
   const NarxModel truth = TrueModel();
   const MimoRecord r = Record(3000, 7, 0.01, 0.0);
-  NarxSpec spec;
-  spec.orders = truth.orders;
-  spec.degree = 2;
-  spec.max_terms = 12;
+  const NarxSpec spec = SpecFor(truth, 12);
   const TermSelection sel = SelectNarxTerms(spec, {r}, 0);
   REQUIRE(sel.other_outputs.size() == 1);
   CHECK(sel.candidates == 28);
@@ -131,11 +142,7 @@ TEST_CASE("MIMO NARX refinement on the joint free-run error recovers the coeffic
   // The true terms, every coefficient 20 % off: the coupled free run must bring them back.
   NarxModel start = truth;
   for (double& c : start.theta) c *= 0.8;
-  NonlinearFitOptions o;
-  o.starts = 1;
-  o.init_samples = 2;
-  o.estimate_initial_state = true;
-  const NarxFit fit = FitNarx(start, {r}, o);
+  const NarxFit fit = FitNarx(start, {r}, FromMeasuredState());
   REQUIRE(fit.status != SolverStatus::kFailed);
   CHECK(fit.final_cost < fit.selection_free_run_cost);
   for (size_t i = 0; i < truth.terms.size(); ++i) {
@@ -172,15 +179,7 @@ TEST_CASE("MIMO NARX refinement on the joint free-run error recovers the coeffic
 TEST_CASE("A MIMO NARX fit selects by FROLS per output, then refines every output together", "[identification][narx][mimo]") {
   const NarxModel truth = TrueModel();
   const MimoRecord est = Record(3000, 9, 0.0, 0.01);
-  NarxSpec spec;
-  spec.orders = truth.orders;
-  spec.degree = 2;
-  spec.max_terms = 10;
-  NonlinearFitOptions o;
-  o.starts = 1;
-  o.init_samples = 2;
-  o.estimate_initial_state = true;
-  const NarxFit fit = FitNarx(spec, {est}, o);
+  const NarxFit fit = FitNarx(SpecFor(truth, 10), {est}, FromMeasuredState());
   REQUIRE(fit.status != SolverStatus::kFailed);
   CHECK(fit.final_cost <= fit.selection_free_run_cost);
   for (double f : fit.output_fit_percent[0]) CHECK(f > 95.0);
