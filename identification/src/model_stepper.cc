@@ -44,9 +44,8 @@ class NarxStepper final : public model::SampledModel<T> {
   T Compute() const {
     const NarxOrders& o = m_.orders;
     if (t_ < o.max_lag()) return T(0.0);
-    T phi[32];
-    for (int i = 0; i < o.ny; ++i) phi[i] = y_[(t_ - 1 - i) & kMask];
-    for (int j = 0; j < o.nu; ++j) phi[o.ny + j] = u_[(t_ - o.nk - j) & kMask];
+    T phi[kMaxNarxRegressors];
+    FillRegressors(o, 0, [&](int, int s) { return y_[s & kMask]; }, [&](int, int s) { return u_[s & kMask]; }, t_, phi);
     return EvaluateTerms(m_.terms, theta_.data(), phi);
   }
   const NarxModel& m_;
@@ -155,7 +154,11 @@ class StateSpaceStepper final : public model::SampledModel<T> {
 }  // namespace
 
 std::string WhyNotSampledPlant(const NarxModel& model) {
-  if (model.orders.nk == 0) return "its input acts in the same sample (nk = 0): a controller around it would be an algebraic loop";
+  if (model.orders.inputs != 1 || model.orders.outputs != 1) {
+    return "it has " + std::to_string(model.orders.inputs) + " inputs and " + std::to_string(model.orders.outputs) +
+           " outputs; the loop's plant maps one torque to one speed";
+  }
+  if (model.orders.InputDelay(0, 0) == 0) return "its input acts in the same sample (nk = 0): a controller around it would be an algebraic loop";
   return "";
 }
 

@@ -145,6 +145,8 @@ TEST_CASE("models whose output reads the same sample's input are refused as samp
   CHECK_THAT(WhyNotSampledPlant(narx), Catch::Contains("nk = 0"));
   narx.orders.nk = 1;
   CHECK(WhyNotSampledPlant(narx).empty());
+  narx.orders.outputs = 2;  // a MIMO NARX: not one torque to one speed
+  CHECK_THAT(WhyNotSampledPlant(narx), Catch::Contains("2 outputs"));
 
   HammersteinWienerModel hw;
   hw.orders = {1, 1, 0};
