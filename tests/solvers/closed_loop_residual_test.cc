@@ -52,6 +52,30 @@ std::vector<double> Scales(const std::vector<solvers::BoundedParameter>& p) {
   return s;
 }
 
+// ‖central difference − column j of jac‖ / ‖column j‖ at z, with step h in scaled units; the
+// column must not vanish (a derivative that is zero everywhere would pass any check).
+double JacobianColumnError(const solvers::JetCostFunction& f, const std::vector<double>& z, int j, double h,
+                           const std::vector<double>& jac) {
+  const int n = static_cast<int>(z.size());
+  const size_t m = jac.size() / n;
+  std::vector<double> up = z, down = z, r_up(m), r_down(m);
+  up[j] += h;
+  down[j] -= h;
+  const double* a = up.data();
+  const double* b = down.data();
+  REQUIRE(f.Evaluate(&a, r_up.data(), nullptr));
+  REQUIRE(f.Evaluate(&b, r_down.data(), nullptr));
+  double diff = 0, norm = 0;
+  for (size_t i = 0; i < m; ++i) {
+    const double fd = (r_up[i] - r_down[i]) / (2 * h);
+    diff += std::pow(fd - jac[i * n + j], 2);
+    norm += std::pow(jac[i * n + j], 2);
+  }
+  INFO("|J column " << j << "| = " << std::sqrt(norm));
+  REQUIRE(norm > 0.0);
+  return std::sqrt(diff / norm);
+}
+
 TEST_CASE("The autodiff Jacobian of the closed-loop CPID residual agrees with central differences",
           "[tune][autodiff]") {
   TuningLoopSetup setup = VerticalCpidSetup();
@@ -75,23 +99,9 @@ TEST_CASE("The autodiff Jacobian of the closed-loop CPID residual agrees with ce
     // differ by eleven orders of magnitude, and a fixed step drowns the small ones in the
     // simulation's rounding. The residual is smooth there (no saturation).
     const double h = std::max(1e-3, 1e-6 * std::abs(z[j]));
-    std::vector<double> zp1 = z, zm1 = z, rp(m), rm(m);
-    zp1[j] += h;
-    zm1[j] -= h;
-    const double* a = zp1.data();
-    const double* b = zm1.data();
-    REQUIRE(f.Evaluate(&a, rp.data(), nullptr));
-    REQUIRE(f.Evaluate(&b, rm.data(), nullptr));
-    double diff = 0, norm = 0;
-    for (int i = 0; i < m; ++i) {
-      const double fd = (rp[i] - rm[i]) / (2 * h);
-      diff += std::pow(fd - jac[static_cast<size_t>(i) * n + j], 2);
-      norm += std::pow(jac[static_cast<size_t>(i) * n + j], 2);
-    }
-    INFO("parameter " << table[j].name << ": |J| = " << std::sqrt(norm));
-    REQUIRE(norm > 0.0);
+    INFO("parameter " << table[j].name);
     // Truncation error O(h²) relative to the column; 1e-4 leaves room for rounding in the difference.
-    CHECK(std::sqrt(diff / norm) < 1e-4);
+    CHECK(JacobianColumnError(f, z, j, h, jac) < 1e-4);
   }
 }
 
@@ -190,24 +200,7 @@ TEST_CASE("Tuning through an identified discrete-time plant: the Jacobian agrees
   const double* zp = z.data();
   double* jp = jac.data();
   REQUIRE(f.Evaluate(&zp, r.data(), &jp));
-  for (int j = 0; j < 2; ++j) {
-    const double h = 1e-6 * std::abs(z[j]);
-    std::vector<double> a = z, b = z, ra(m), rb(m);
-    a[j] += h;
-    b[j] -= h;
-    const double* ap = a.data();
-    const double* bp = b.data();
-    REQUIRE(f.Evaluate(&ap, ra.data(), nullptr));
-    REQUIRE(f.Evaluate(&bp, rb.data(), nullptr));
-    double diff = 0, norm = 0;
-    for (int i = 0; i < m; ++i) {
-      const double fd = (ra[i] - rb[i]) / (2 * h);
-      diff += std::pow(fd - jac[static_cast<size_t>(i) * 2 + j], 2);
-      norm += std::pow(jac[static_cast<size_t>(i) * 2 + j], 2);
-    }
-    REQUIRE(norm > 0.0);
-    CHECK(std::sqrt(diff / norm) < 1e-6);
-  }
+  for (int j = 0; j < 2; ++j) CHECK(JacobianColumnError(f, z, j, 1e-6 * std::abs(z[j]), jac) < 1e-6);
 
   solvers::LeastSquaresProblem problem;
   problem.parameter_sets.push_back(

@@ -160,11 +160,13 @@ struct PlantTraits<model::DrillingPlant<T, kElements>> {
   static const T& HookPosition(const State& x) { return x[2]; }
 };
 
-// An identified model of the hoist (linear_speed_plant.h): the drawworks loop only, its motor
-// torque the command (the identified model includes the actuator), no gravity model (no Hoist()).
-template <typename T>
-struct PlantTraits<model::LinearSpeedPlant<T>> {
-  using Plant = model::LinearSpeedPlant<T>;
+// An identified model of the hoist, continuous (linear_speed_plant.h) or sampled at its own sample
+// time (sampled_speed_plant.h): the drawworks loop only, its motor torque the command (the
+// identified model includes the actuator), no gravity model (no Hoist()).
+template <class P>
+struct IdentifiedSpeedPlantTraits {
+  using Plant = P;
+  using T = typename Plant::Scalar;
   using Input = typename Plant::Input;
   using State = typename Plant::State;
   static constexpr std::string_view kName = "identified";
@@ -172,34 +174,17 @@ struct PlantTraits<model::LinearSpeedPlant<T>> {
   static constexpr std::array<Channel, 2> kAccepts = {kHookSpeedReference, kDrawworksTorque};
   static int TopDriveSpeedIndex(const Plant&) { return -1; }
   static int BitSpeedIndex(const Plant&) { return -1; }
-  static int HookSpeedIndex(const Plant&) { return 0; }
+  static int HookSpeedIndex(const Plant&) { return Plant::kHookSpeedIndex; }
   static void Apply(const double* ch, bool, bool draw_open_loop, Input& u) {
     if (draw_open_loop) u.motor_command = T(ch[kDrawworksTorque]);
   }
   static T DrawTorque(const Plant&, const State&, const Input& u) { return u.motor_command; }
   static T* DrawworksCommand(Input& u) { return &u.motor_command; }
-  static const T& HookPosition(const State& x) { return x[x.size() - 1]; }
+  static const T& HookPosition(const State& x) { return Plant::HookPosition(x); }
 };
-
-// An identified discrete-time model of the hoist (sampled_speed_plant.h): as the linear one, the
-// drawworks loop only, its motor torque the command, no gravity model.
 template <typename T>
-struct PlantTraits<model::SampledSpeedPlant<T>> {
-  using Plant = model::SampledSpeedPlant<T>;
-  using Input = typename Plant::Input;
-  using State = typename Plant::State;
-  static constexpr std::string_view kName = "identified";
-  static constexpr bool kHasHoist = true, kHasString = false;
-  static constexpr std::array<Channel, 2> kAccepts = {kHookSpeedReference, kDrawworksTorque};
-  static int TopDriveSpeedIndex(const Plant&) { return -1; }
-  static int BitSpeedIndex(const Plant&) { return -1; }
-  static int HookSpeedIndex(const Plant&) { return Plant::kSpeed; }
-  static void Apply(const double* ch, bool, bool draw_open_loop, Input& u) {
-    if (draw_open_loop) u.motor_command = T(ch[kDrawworksTorque]);
-  }
-  static T DrawTorque(const Plant&, const State&, const Input& u) { return u.motor_command; }
-  static T* DrawworksCommand(Input& u) { return &u.motor_command; }
-  static const T& HookPosition(const State& x) { return x[Plant::kPosition]; }
-};
+struct PlantTraits<model::LinearSpeedPlant<T>> : IdentifiedSpeedPlantTraits<model::LinearSpeedPlant<T>> {};
+template <typename T>
+struct PlantTraits<model::SampledSpeedPlant<T>> : IdentifiedSpeedPlantTraits<model::SampledSpeedPlant<T>> {};
 
 }  // namespace derrick::loop

@@ -66,6 +66,10 @@ class LinearSpeedPlant final {
     for (size_t i = 0; i < numerator.size(); ++i) b_[offset + i] = numerator[i] / lead;
   }
 
+  static constexpr int kHookSpeedIndex = 0;  ///< x1 is the speed (observable canonical form)
+  /// The hook position, the last state.
+  static const T& HookPosition(const State& x) { return x[x.size() - 1]; }
+
   int order() const { return n_; }
   int num_states() const { return n_ + 1; }
   std::string StateName(int i) const { return i < n_ ? "model_state" + std::to_string(i + 1) : "hook_position"; }

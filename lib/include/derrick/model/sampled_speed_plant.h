@@ -52,6 +52,8 @@ class SampledSpeedPlant final {
   using State = Eigen::Matrix<T, Eigen::Dynamic, 1>;
   using Input = HoistInput<T>;
   static constexpr int kSpeed = 0, kPosition = 1, kPhase = 2, kHeldTorque = 3;
+  static constexpr int kHookSpeedIndex = kSpeed;
+  static const T& HookPosition(const State& x) { return x[kPosition]; }
 
   /// `model` from rest (its history zero); `sample_time` its Ts, `dt` the simulation step. InputError
   /// naming `what` unless Ts is a whole number of steps (within 1e-9 of one).
