@@ -362,6 +362,19 @@ std::vector<double> SimulateIdentified(const IdentifiedModel& model, const std::
   return id::Simulate(std::get<id::WienerHammersteinModel>(model), u, initial_state);
 }
 
+std::vector<std::vector<double>> SimulateIdentifiedChannels(const IdentifiedModel& model,
+                                                            const std::vector<std::vector<double>>& u) {
+  int inputs = 1;
+  if (const auto* narx = std::get_if<id::NarxModel>(&model)) inputs = narx->orders.inputs;
+  if (const auto* nlss = std::get_if<id::NonlinearStateSpaceModel>(&model)) inputs = nlss->inputs;
+  if (static_cast<int>(u.size()) != inputs) {
+    throw InputError("the model has " + std::to_string(inputs) + " inputs, " + std::to_string(u.size()) + " signals were given");
+  }
+  if (const auto* narx = std::get_if<id::NarxModel>(&model)) return id::Simulate(*narx, id::MimoRecord{u, {}});
+  if (const auto* nlss = std::get_if<id::NonlinearStateSpaceModel>(&model)) return id::Simulate(*nlss, id::MimoRecord{u, {}});
+  return {SimulateIdentified(model, u[0])};
+}
+
 double SampleTimeOf(const IdentifiedModel& model) {
   return std::visit([](const auto& m) { return m.sample_time; }, model);
 }

@@ -64,6 +64,12 @@ IdentifiedModelEntry ReadIdentifiedModel(const std::filesystem::path& path, cons
 std::vector<double> SimulateIdentified(const IdentifiedModel& model, const std::vector<double>& u,
                                        const std::vector<double>& initial_state = {});
 
+/// Every output of any identified model (y[j][t]) for one signal per input (u[i][t]), from rest: the
+/// multi-channel form of SimulateIdentified (a MIMO NARX or nlss; the others one of each). NaN after
+/// a nonlinear state-space model diverges. InputError when the input count is not the model's.
+std::vector<std::vector<double>> SimulateIdentifiedChannels(const IdentifiedModel& model,
+                                                            const std::vector<std::vector<double>>& u);
+
 /// The model's sample time in s.
 double SampleTimeOf(const IdentifiedModel& model);
 

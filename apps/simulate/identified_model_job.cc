@@ -44,15 +44,27 @@ IdentifiedModelJobSpec ReadIdentifiedModelJob(const JobFile& job, const RunOptio
   } catch (const InputError& e) {
     plant.Fail("model_file", e.what());
   }
-  // The scenario gives one input signal and the figures draw one output: a model of several
-  // channels (a MIMO nlss or narx) has no single-signal run.
-  if (s.entry.inputs.size() > 1 || s.entry.outputs.size() > 1) {
-    plant.Fail("model", "model '" + s.model_name + "' maps " + std::to_string(s.entry.inputs.size()) + " inputs to " +
-                            std::to_string(s.entry.outputs.size()) +
-                            " outputs; simulate runs a single-input, single-output identified model as the plant");
+  s.inputs = s.entry.inputs.size() > 1 ? s.entry.inputs : std::vector<ModelChannel>{s.entry.input};
+  s.outputs = s.entry.outputs.size() > 1 ? s.entry.outputs : std::vector<ModelChannel>{s.entry.output};
+  for (std::vector<ModelChannel>* list : {&s.inputs, &s.outputs}) {
+    for (size_t i = 0; i < list->size(); ++i) {
+      ModelChannel& c = (*list)[i];
+      if (c.unit.empty()) c.unit = "1";
+      if (c.name.empty()) c.name = (list == &s.inputs ? "input" : "output") + (list->size() > 1 ? std::to_string(i + 1) : "");
+    }
   }
-  s.input_unit = s.entry.input.unit.empty() ? "1" : s.entry.input.unit;
-  s.input = ReadSignal(scenario, "input", s.input_unit);
+  if (s.inputs.size() == 1) {
+    s.input_signals.push_back(ReadSignal(scenario, "input", s.inputs[0].unit));
+  } else {
+    // One signal per input channel, by the channel's name in the data the model was fitted to.
+    if (scenario.Has("input")) {
+      scenario.Fail("input", "model '" + s.model_name + "' has " + std::to_string(s.inputs.size()) +
+                                 " inputs: give one signal each, inputs = { " + s.inputs[0].name + " = ..., " +
+                                 s.inputs[1].name + " = ... }");
+    }
+    const JobTable inputs = scenario.Table("inputs");
+    for (const ModelChannel& c : s.inputs) s.input_signals.push_back(ReadSignal(inputs, c.name, c.unit));
+  }
   s.limits = ReadResourceLimits(root, options);
   job.CheckAllKeysUsed();
 
@@ -64,7 +76,8 @@ IdentifiedModelJobSpec ReadIdentifiedModelJob(const JobFile& job, const RunOptio
   }
   s.estimate.steps = s.samples;
   s.estimate.steps_where = simulation.Where("duration");
-  s.estimate.Add("time, input and output", s.samples * 3.0 * 8.0, simulation.Where("duration"));
+  s.estimate.Add("time, inputs and outputs", s.samples * (1.0 + s.inputs.size() + s.outputs.size()) * 8.0,
+                 simulation.Where("duration"));
   CheckResources(s.estimate, s.limits, job.path().string());
   return s;
 }
@@ -76,45 +89,59 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
   const std::filesystem::path& model_file = spec.model_file;
   const std::string& model_name = spec.model_name;
   const IdentifiedModelEntry& entry = spec.entry;
-  const std::string& in_unit = spec.input_unit;
-  const sim::Signal& input = spec.input;
   const double duration = spec.duration, ts = spec.sample_time, steps = spec.samples;
   const ResourceEstimate& estimate = spec.estimate;
   const ResourceLimits& limits = spec.limits;
   const size_t n = static_cast<size_t>(steps);
-  std::vector<double> time(n), u(n);
+  std::vector<double> time(n);
+  std::vector<std::vector<double>> u(spec.inputs.size(), std::vector<double>(n));
   for (size_t k = 0; k < n; ++k) {
     time[k] = ts * static_cast<double>(k);
-    u[k] = input(time[k]);
+    for (size_t i = 0; i < u.size(); ++i) u[i][k] = spec.input_signals[i](time[k]);
   }
-  const std::vector<double> y = SimulateIdentified(entry.model, u);
-  double y_min = std::numeric_limits<double>::infinity(), y_max = -y_min, y_sum = 0.0;
-  for (size_t k = 0; k < n; ++k) {
-    if (!std::isfinite(y[k])) {
-      throw InputError(model_file.string() + ", model '" + model_name + "': the output is not finite at t = " +
-                       FormatNumber(time[k], 6) + " s (an unstable model)");
+  const std::vector<std::vector<double>> y = SimulateIdentifiedChannels(entry.model, u);
+  struct Range {
+    double min = std::numeric_limits<double>::infinity(), max = -std::numeric_limits<double>::infinity(), sum = 0.0;
+  };
+  std::vector<Range> ranges(y.size());
+  for (size_t j = 0; j < y.size(); ++j) {
+    for (size_t k = 0; k < n; ++k) {
+      if (!std::isfinite(y[j][k])) {
+        throw InputError(model_file.string() + ", model '" + model_name + "': the output " + spec.outputs[j].name +
+                         " is not finite at t = " + FormatNumber(time[k], 6) + " s (an unstable model)");
+      }
+      ranges[j].min = std::min(ranges[j].min, y[j][k]);
+      ranges[j].max = std::max(ranges[j].max, y[j][k]);
+      ranges[j].sum += y[j][k];
     }
-    y_min = std::min(y_min, y[k]);
-    y_max = std::max(y_max, y[k]);
-    y_sum += y[k];
   }
 
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
   OutputDirectory dir(out, job.inputs(), options.plots);
-  const std::string in_name = entry.input.name.empty() ? "input" : entry.input.name;
-  const std::string out_name = entry.output.name.empty() ? "output" : entry.output.name;
-  const std::string out_unit = entry.output.unit.empty() ? "1" : entry.output.unit;
-  WriteCsv(dir.PathFor("timeseries.csv"), {{"time", "s", time}, {in_name, in_unit, u}, {out_name, out_unit, y}});
-  PlotSpec ps;
-  ps.title = "Identified model " + model_name + ": " + out_name + " for the scenario input";
-  ps.x_label = "time [s]";
-  ps.y_label = out_name + " [" + out_unit + "]";
-  ps.y2_label = in_name + " [" + in_unit + "]";
-  ps.series.push_back({out_name, time, y});
-  PlotSeries in_series{in_name, time, u};
-  in_series.axis = PlotAxis::kY2;
-  ps.series.push_back(in_series);
-  const PlotFiles response = dir.Plot(ps, "response");
+  std::vector<Column> columns{{"time", "s", time}};
+  for (size_t i = 0; i < u.size(); ++i) columns.push_back({spec.inputs[i].name, spec.inputs[i].unit, u[i]});
+  for (size_t j = 0; j < y.size(); ++j) columns.push_back({spec.outputs[j].name, spec.outputs[j].unit, y[j]});
+  WriteCsv(dir.PathFor("timeseries.csv"), columns);
+  // One figure per output, with the inputs on the second axis (one axis: the inputs share a unit
+  // in every model derrick fits from one record, or the figure names each one's).
+  std::vector<PlotFiles> responses;
+  for (size_t j = 0; j < y.size(); ++j) {
+    const ModelChannel& o = spec.outputs[j];
+    PlotSpec ps;
+    ps.title = "Identified model " + model_name + ": " + o.name + " for the scenario input" + (u.size() > 1 ? "s" : "");
+    ps.x_label = "time [s]";
+    ps.y_label = o.name + " [" + o.unit + "]";
+    std::string in_label;
+    for (const ModelChannel& c : spec.inputs) in_label += (in_label.empty() ? "" : ", ") + c.name + " [" + c.unit + "]";
+    ps.y2_label = in_label;
+    ps.series.push_back({o.name, time, y[j]});
+    for (size_t i = 0; i < u.size(); ++i) {
+      PlotSeries in_series{spec.inputs[i].name, time, u[i]};
+      in_series.axis = PlotAxis::kY2;
+      ps.series.push_back(in_series);
+    }
+    responses.push_back(dir.Plot(ps, y.size() > 1 ? "response_" + o.name : std::string("response")));
+  }
 
   nlohmann::json summary = NewJobSummary(name, "simulate", job);
   summary["resources"] = ResourceJson(estimate, limits);
@@ -122,8 +149,16 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
   summary["plant"] = {{"type", "identified"}, {"model_file", model_file.string()}, {"model", model_name},
                       {"sample_time_s", ts}};
   summary["samples"] = n;
-  summary["output"] = {{"name", out_name}, {"unit", out_unit}, {"min", y_min}, {"max", y_max},
-                       {"mean", y_sum / static_cast<double>(n)}, {"final", y.back()}};
+  nlohmann::json outputs = nlohmann::json::array();
+  std::vector<std::vector<std::string>> rows;
+  for (size_t j = 0; j < y.size(); ++j) {
+    const ModelChannel& o = spec.outputs[j];
+    outputs.push_back({{"name", o.name}, {"unit", o.unit}, {"min", ranges[j].min}, {"max", ranges[j].max},
+                       {"mean", ranges[j].sum / static_cast<double>(n)}, {"final", y[j].back()}});
+    rows.push_back({o.name, o.unit, FormatNumber(ranges[j].min, 5), FormatNumber(ranges[j].max, 5), FormatNumber(y[j].back(), 5)});
+  }
+  summary["output"] = outputs[0];  // the single output of a SISO model, as before
+  summary["outputs"] = outputs;
   summary["timeseries_csv"] = "timeseries.csv";
   summary["plots"] = dir.plot_files();
   ReportBuilder report;
@@ -131,9 +166,8 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
   if (!description.empty()) report.Paragraph(description);
   report.Paragraph("Identified model '" + model_name + "' from " + model_file.string() + ", sample time " +
                    FormatNumber(ts, 6) + " s, free run from rest over " + FormatNumber(duration, 6) + " s.");
-  report.Table({"output", "min [" + out_unit + "]", "max [" + out_unit + "]", "final [" + out_unit + "]"},
-               {{out_name, FormatNumber(y_min, 5), FormatNumber(y_max, 5), FormatNumber(y.back(), 5)}});
-  report.Image("response", response);
+  report.Table({"output", "unit", "min", "max", "final"}, rows);
+  for (size_t j = 0; j < responses.size(); ++j) report.Image("response of " + spec.outputs[j].name, responses[j]);
   WriteJson(summary, dir.PathFor("summary.json"));
   WriteTextFileAtomically(dir.PathFor("report.md"), report.str());
   dir.Commit();
@@ -145,8 +179,9 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
 std::string IdentifiedPlantHelp() {
   return "[plant] type = \"identified\": run a model of `derrick identify` as the plant\n"
          "  model_file = \"out/<job>/models.json\" (relative to the job file), model = \"<name>\"\n"
-         "  [simulation] duration (s); [scenario] input = <signal> in the model's input unit: the model open loop\n"
-         "  (a single-input, single-output model: a multi-channel nlss or narx model is refused).\n"
+         "  [simulation] duration (s); [scenario] input = <signal> in the model's input unit: the model open loop;\n"
+         "  a model of several inputs (a MIMO narx or nlss) takes inputs = { <input name> = <signal>, ... }, one\n"
+         "  per input, and gives every output (timeseries.csv, a response figure per output).\n"
          "  With [controller.drawworks] (or [controller] from = \"tuned.toml\"), a model from the drawworks\n"
          "  torque (N.m) to the hook speed (m/s) is instead the plant of the closed loop, as type = \"hoist\" is\n"
          "  ([simulation] dt, duration, sample_time; [scenario] hook_speed_reference, drawworks_torque;\n"

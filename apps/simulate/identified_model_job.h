@@ -17,10 +17,12 @@ namespace derrick::app {
 /// plant, instead of derrick's physical models.
 bool IsIdentifiedPlantJob(const JobFile& job);
 
-/// `derrick simulate` of an identified model (OE, Hammerstein–Wiener or Wiener–Hammerstein, from a
-/// models.json): the model runs free from rest at its own sample time, driven by the [scenario]
-/// input signal (sampled at the sample instants, held between them, as the logs it was fitted to
-/// were). Writes summary.json, timeseries.csv, the response figure (--plots) and report.md, all or nothing.
+/// `derrick simulate` of an identified model (OE, Hammerstein–Wiener, Wiener–Hammerstein, NARX or
+/// nonlinear state space, from a models.json): the model runs free from rest at its own sample time,
+/// driven by the [scenario] input signal (sampled at the sample instants, held between them, as the
+/// logs it was fitted to were). A model of several channels (MIMO NARX or nlss) takes one signal per
+/// input, `inputs = { <input name> = <signal>, ... }`, and gives every output. Writes summary.json,
+/// timeseries.csv, a response figure per output (--plots) and report.md, all or nothing.
 ///
 ///   name = "prototype_model"
 ///   [plant]
@@ -43,8 +45,8 @@ struct IdentifiedModelJobSpec {
   std::filesystem::path model_file;
   std::string model_name;
   IdentifiedModelEntry entry;
-  std::string input_unit;  ///< the model's input unit ("1" when it has none)
-  sim::Signal input;
+  std::vector<ModelChannel> inputs, outputs;  ///< the model's channels (units "1" where it has none)
+  std::vector<sim::Signal> input_signals;      ///< one per input
   double duration = 0, sample_time = 0, samples = 0;  ///< s, s, count
   ResourceLimits limits;
   ResourceEstimate estimate;

@@ -1,6 +1,6 @@
 // `derrick identify` with a multi-input, multi-output NARX model: per-output lag rows read from the
 // job, fit % per output, models.json naming its channels and read back to reproduce the fit, and a
-// single-signal simulation of it refused with the reason.
+// simulation of it driven by one signal per input.
 
 #include <cmath>
 #include <cstdio>
@@ -101,11 +101,34 @@ max_terms = 8
   }
   CHECK(cost == Approx(m["cost_sum_squared_error"].get<double>()).epsilon(1e-9));
   CHECK_THROWS_WITH(SimulateIdentified(back.model, std::vector<double>(10, 0.0)), Catch::Contains("2 inputs and 2 outputs"));
-  // As a plant of `derrick simulate` it is refused at its key.
+  // As a plant of `derrick simulate`: one signal per input, by name; a single `input` is refused at its key.
   const fs::path sim = tmp.path() / "sim.toml";
-  std::ofstream(sim) << "name = \"mimo_plant\"\n[plant]\ntype = \"identified\"\nmodel_file = \"id/models.json\"\nmodel = \"narx\"\n"
-                        "[simulation]\nduration = 20.0\n[scenario]\ninput = { type = \"sine\", amplitude = 1.0, frequency = 0.2, unit = \"N\" }\n";
-  CHECK_THROWS_WITH(RunSimulateJob(JobFile::Load(sim), o), Catch::Contains("[plant.model]") && Catch::Contains("2 inputs to 2 outputs"));
+  const std::string sim_head = "name = \"mimo_plant\"\n[plant]\ntype = \"identified\"\nmodel_file = \"id/models.json\"\nmodel = \"narx\"\n"
+                               "[simulation]\nduration = 20.0\n[scenario]\n";
+  std::ofstream(sim) << sim_head << "input = { type = \"sine\", amplitude = 1.0, frequency = 0.2, unit = \"N\" }\n";
+  CHECK_THROWS_WITH(RunSimulateJob(JobFile::Load(sim), o), Catch::Contains("[scenario.input]") && Catch::Contains("inputs = { f1 = ..., f2 = ... }"));
+  std::ofstream(sim) << sim_head << "inputs = { f1 = { type = \"sine\", amplitude = 1.0, frequency = 0.2, unit = \"N\" }, "
+                                    "f2 = { type = \"step\", time = 3.0, before = 0.0, after = 0.5, unit = \"N\" } }\n";
+  RunOptions so = o;
+  so.out_dir = tmp.path() / "sim";
+  nlohmann::json ss;
+  REQUIRE(RunSimulateJob(JobFile::Load(sim), so, &ss) == kExitOk);
+  REQUIRE(ss["outputs"].size() == 2);
+  CHECK(ss["outputs"][1]["name"] == "x2");
+  CHECK(ss["outputs"][1]["unit"] == "m");
+  // Both outputs' free run of the model on the two signals sampled every 0.1 s: the job's numbers exactly.
+  id::MimoRecord drive{{{}, {}}, {}};
+  for (int k = 0; k <= 200; ++k) {
+    const double t = 0.1 * k;
+    drive.u[0].push_back(std::sin(2.0 * M_PI * 0.2 * t));
+    drive.u[1].push_back(t >= 3.0 ? 0.5 : 0.0);
+  }
+  const std::vector<std::vector<double>> expected = id::Simulate(model, drive);
+  for (int j = 0; j < 2; ++j) CHECK(ss["outputs"][j]["final"].get<double>() == expected[j].back());
+  CHECK(fs::exists(so.out_dir / "timeseries.csv"));
+  // An input the model does not have is a key nobody reads.
+  std::ofstream(sim) << sim_head << "inputs = { f1 = 1.0, f2 = 0.0, f3 = 2.0 }\n";
+  CHECK_THROWS_WITH(RunSimulateJob(JobFile::Load(sim), o), Catch::Contains("f3"));
 
   // Lag rows that do not fit the channels, and a channel that does not exist, are refused at their key.
   std::ofstream(job) << head << "ny = [[1, 1]]\n";
