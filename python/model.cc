@@ -54,21 +54,25 @@ std::vector<double> Vector(const py::object& a, const std::string& what) {
 py::array_t<double> Simulate(const Model& m, const py::object& u, const py::object& x0) {
   const std::vector<double> initial = x0.is_none() ? std::vector<double>{} : Vector(x0, "x0");
   const Doubles input = py::cast<Doubles>(py::module_::import("numpy").attr("asarray")(u, "float64"));
-  if (const auto* nlss = std::get_if<id::NonlinearStateSpaceModel>(&m.entry.model); nlss && input.ndim() == 2) {
-    // Several inputs: u is samples × inputs, and so is the result (samples × outputs).
-    if (input.shape(1) != nlss->inputs) {
+  const auto* nlss = std::get_if<id::NonlinearStateSpaceModel>(&m.entry.model);
+  const auto* narx = std::get_if<id::NarxModel>(&m.entry.model);
+  if ((nlss || narx) && input.ndim() == 2) {
+    // Several inputs (a state-space or NARX model): u is samples × inputs, and so is the result
+    // (samples × outputs).
+    const int inputs = nlss ? nlss->inputs : narx->orders.inputs;
+    if (input.shape(1) != inputs) {
       throw py::value_error("u has " + std::to_string(input.shape(1)) + " columns; model '" + m.entry.name + "' has " +
-                            std::to_string(nlss->inputs) + " inputs");
+                            std::to_string(inputs) + " inputs");
     }
     id::MimoRecord record;
-    record.u.assign(static_cast<size_t>(nlss->inputs), std::vector<double>(static_cast<size_t>(input.shape(0))));
+    record.u.assign(static_cast<size_t>(inputs), std::vector<double>(static_cast<size_t>(input.shape(0))));
     for (py::ssize_t i = 0; i < input.shape(0); ++i) {
       for (py::ssize_t j = 0; j < input.shape(1); ++j) record.u[j][i] = input.at(i, j);
     }
     std::vector<std::vector<double>> y;
     {
       py::gil_scoped_release release;
-      y = id::Simulate(*nlss, record, initial);
+      y = nlss ? id::Simulate(*nlss, record, initial) : id::Simulate(*narx, record, initial);
     }
     py::array_t<double> out({input.shape(0), static_cast<py::ssize_t>(y.size())});
     auto o = out.mutable_unchecked<2>();

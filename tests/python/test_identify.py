@@ -128,3 +128,38 @@ def test_a_sweep_over_tables_in_memory(record, from_file):
     # nb = 2 is the job of from_file: the same fit % (the CSV's 10 digits); nb = 1 fits worse.
     expected = from_file["summary"]["models"][0]["experiments"][1]["fit_percent"]
     assert fit[1] == pytest.approx(expected, rel=1e-9) and fit[0] < fit[1]
+
+
+def test_a_mimo_narx_model_simulates_a_samples_by_inputs_array():
+    """A 2 x 2 NARX fitted to a known coupled system (each output reads the other's past) runs on a
+    samples x inputs array and gives samples x outputs, the channels in the model's order."""
+    n = 1500
+    t = 0.1 * np.arange(n)
+    u1 = np.sin(0.07 * np.arange(n)) + 0.5 * np.sin(0.43 * np.arange(n) + 1.0)
+    u2 = np.cos(0.031 * np.arange(n)) + 0.4 * np.sin(0.29 * np.arange(n))
+
+    def truth(a, b):
+        y = np.zeros((len(a), 2))
+        for k in range(1, len(a)):
+            y1, y2 = y[k - 1]
+            y[k] = (0.6 * y1 + 0.2 * y2 + 0.5 * a[k - 1], 0.3 * y1 + 0.5 * y2 + 0.15 * y1 * b[k - 1] + 0.4 * b[k - 1])
+        return y
+
+    y = truth(u1, u2)
+    job = {
+        "name": "mimo_narx",
+        "identify": {"starts": 1},
+        "experiment": [{"name": "est", "file": "mimo.csv", "index_column": "time",
+                        "inputs": ["f1", "f2"], "outputs": ["x1", "x2"]}],
+        "model": [{"name": "narx", "type": "narx", "degree": 2, "max_terms": 8, "ny": 1, "nu": 1, "nk": 1}],
+    }
+    table = {"time": (t, "s"), "f1": (u1, "N"), "f2": (u2, "N"), "x1": (y[:, 0], "m"), "x2": (y[:, 1], "m")}
+    result = derrick.identify(job, files={"mimo.csv": table})
+    model = result["models"]["narx"]
+    # Other inputs than the fit's, the outputs of the true system for them.
+    a, b = 0.8 * np.cos(0.05 * np.arange(400)), np.sin(0.11 * np.arange(400))
+    simulated = model.simulate(np.column_stack([a, b]))
+    assert simulated.shape == (400, 2)
+    np.testing.assert_allclose(simulated, truth(a, b), atol=1e-6)
+    with pytest.raises(ValueError, match="3 columns.*2 inputs"):
+        model.simulate(np.column_stack([a, b, b]))
