@@ -20,6 +20,7 @@
 
 #include "derrick/input_error.h"
 #include "job/job_summary.h"
+#include "support/exact_json.h"
 #include "support/interrupt_cleanup.h"
 #include "support/number_format.h"
 #include "support/output_directory.h"
@@ -134,11 +135,13 @@ std::optional<double> NumberOf(const std::string& toml_text) {
 namespace {
 
 // A case's outcome as one message from the rank that ran it to rank 0. JSON numbers round-trip
-// exactly (nlohmann writes the shortest text that reads back to the same double), so a sweep's
-// numbers do not depend on which rank ran which case.
+// exactly (nlohmann writes the shortest text that reads back to the same double), and NaN and
+// infinities travel tagged (support/exact_json.h), so a sweep's numbers do not depend on which
+// rank ran which case.
 std::string EncodeCase(size_t i, const SweepCase& c) {
   // An error text need not be valid UTF-8 (a path, a solver's message): replaced, not thrown on.
-  return json{{"case", i}, {"exit_code", c.exit_code}, {"error", c.error}, {"collected", c.collected}, {"units", c.units}}
+  return json{{"case", i}, {"exit_code", c.exit_code}, {"error", c.error}, {"collected", EncodeNonFinite(c.collected)},
+              {"units", c.units}}
       .dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
@@ -147,7 +150,7 @@ void DecodeCase(const std::string& text, std::vector<SweepCase>& cases) {
   SweepCase& c = cases.at(j.at("case").get<size_t>());
   c.exit_code = j.at("exit_code").get<int>();
   c.error = j.at("error").get<std::string>();
-  c.collected = j.at("collected");
+  c.collected = DecodeNonFinite(j.at("collected"));  // a NaN stays NaN, as in the run without MPI
   c.units = j.at("units").get<std::map<std::string, std::string>>();
 }
 

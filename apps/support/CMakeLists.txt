@@ -6,6 +6,7 @@ add_library(derrick_app_support STATIC
   child_process.cc
   csv_writer.cc
   embedding.cc
+  exact_json.cc
   interrupt_cleanup.cc
   output_directory.cc
   output_manifest.cc
