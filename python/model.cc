@@ -60,6 +60,11 @@ py::array_t<double> Simulate(const Model& m, const py::object& u, const py::obje
     // Several inputs (a state-space or NARX model): u is samples × inputs, and so is the result
     // (samples × outputs).
     const int inputs = nlss ? nlss->inputs : narx->orders.inputs;
+    const int state_size = nlss ? nlss->states : id::InitialStateSize(*narx);
+    if (!initial.empty() && static_cast<int>(initial.size()) != state_size) {
+      throw py::value_error("x0 has " + std::to_string(initial.size()) + " values; model '" + m.entry.name + "' takes " +
+                            std::to_string(state_size) + " (its initial state)");
+    }
     if (input.shape(1) != inputs) {
       throw py::value_error("u has " + std::to_string(input.shape(1)) + " columns; model '" + m.entry.name + "' has " +
                             std::to_string(inputs) + " inputs");

@@ -139,7 +139,7 @@ int Main(int argc, char** argv) {
       ->check(CLI::IsMember({"auto", "mpirun", "srun"}));
   launch->add_option("--launcher-option", launch_request.launcher_options,
                      "an option for the launcher, repeatable, written with '=': --launcher-option=--oversubscribe "
-                     "--launcher-option=--hostfile=hosts")
+                     "--launcher-option=--hostfile --launcher-option=hosts")
       ->allow_extra_args(false)
       ->type_name("OPTION");
   // Everything from the subcommand on is the job's command line, taken as it is.

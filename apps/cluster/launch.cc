@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -21,9 +22,15 @@ namespace {
 namespace fs = std::filesystem;
 
 bool OnPath(const std::string& program) {
-  const char* path = std::getenv("PATH");
-  if (!path) return false;
-  std::string dirs = path;
+  std::string dirs;
+  if (const char* path = std::getenv("PATH")) {
+    dirs = path;
+  } else {
+    // No PATH: posix_spawnp searches the system's default, and so does this.
+    dirs.resize(::confstr(_CS_PATH, nullptr, 0));
+    if (!dirs.empty()) ::confstr(_CS_PATH, dirs.data(), dirs.size());
+    while (!dirs.empty() && dirs.back() == '\0') dirs.pop_back();
+  }
   for (std::size_t start = 0; start <= dirs.size();) {
     const std::size_t end = std::min(dirs.find(':', start), dirs.size());
     const fs::path candidate = fs::path(end > start ? dirs.substr(start, end - start) : ".") / program;
@@ -105,10 +112,13 @@ LaunchOutcome InterpretLaunchStatus(int wait_status, const std::string& launcher
   // launcher passes the lowest rank's code on.
   if (code == 2) return {2, ""};
   if (code == 1) return {1, "derrick launch: the job failed on a rank, or " + launcher + " could not start it (its message is above)" + ended};
-  // OpenMPI and Slurm report a rank that died of a signal as 128 + the signal.
+  // OpenMPI and Slurm report a rank that died of a signal as 128 + the signal. OpenMPI's mpirun
+  // also exits in that range for failures of its own (132 when it cannot run the program, 135 for
+  // a working directory that does not exist), which its message above then names.
   if (code > 128 && code < 128 + NSIG) {
     const int s = code - 128;
-    return {1, "derrick launch: a rank died of signal " + std::to_string(s) + " (" + ::strsignal(s) + ")" + ended};
+    const std::string own = launcher == "mpirun" ? ", or mpirun could not start the ranks (its message is above)" : "";
+    return {1, "derrick launch: a rank died of signal " + std::to_string(s) + " (" + ::strsignal(s) + ")" + own + ended};
   }
   return {1, "derrick launch: " + launcher + " ended with code " + std::to_string(code) + ended};
 }
@@ -122,15 +132,20 @@ int RunLaunch(const LaunchRequest& request) {
   std::vector<std::string> storage = line;
   for (std::string& a : storage) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // Stopped (Ctrl-C, SIGTERM from a batch system): the launcher gets SIGTERM, which it forwards to
+  // the ranks, whose cleanup removes their staging folders (SIGKILL would leave them running), and
+  // this process waits for it before it dies.
   pid_t pid = 0;
-  if (const int error = app::SpawnWithDefaultSignals(argv.data(), nullptr, &pid); error != 0) {
+  if (const int error = app::SpawnChildForCleanup(argv.data(), nullptr, SIGTERM, &pid); error != 0) {
     throw std::runtime_error("launch: cannot start " + line.front() + ": " + std::strerror(error));
   }
-  // Stopped (Ctrl-C, SIGTERM from a batch system): the launcher gets SIGTERM, which it forwards to
-  // the ranks, whose cleanup removes their staging folders; SIGKILL would leave them running.
-  app::RegisterChildForCleanup(pid, SIGTERM);
-  const int status = app::WaitForChild(pid);
+  // Seen ended but not reaped before it is unregistered: its pid cannot be reused by another
+  // process that a stop would then signal.
+  siginfo_t info{};
+  while (::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOWAIT) < 0 && errno == EINTR) {
+  }
   app::UnregisterChildForCleanup(pid);
+  const int status = app::WaitForChild(pid);
   const LaunchOutcome outcome = InterpretLaunchStatus(status, line.front());
   if (!outcome.message.empty()) std::cerr << outcome.message << "\n";
   return outcome.exit_code;

@@ -1,6 +1,7 @@
 #include "simulate/identified_model_job.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -140,7 +141,11 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
       in_series.axis = PlotAxis::kY2;
       ps.series.push_back(in_series);
     }
-    responses.push_back(dir.Plot(ps, y.size() > 1 ? "response_" + o.name : std::string("response")));
+    // The channel's name in the file name, as far as a file name can carry it (models.json takes
+    // the names from a CSV's header, which may hold anything).
+    std::string file = "response_";
+    for (char ch : o.name) file += std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' ? ch : '_';
+    responses.push_back(dir.Plot(ps, y.size() > 1 ? file : std::string("response")));
   }
 
   nlohmann::json summary = NewJobSummary(name, "simulate", job);

@@ -165,7 +165,9 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
                            {"sample_time_s", spec.clock.dt * spec.clock.control_every},
                            {"log_interval_s", spec.clock.dt * spec.clock.log_every},
                            {"steps", spec.clock.steps},
-                           {"integrator", "RK4, fixed step"}};
+                           {"integrator", spec.identified_sampled
+                                              ? "the identified model's own recursion at its sample time, the hook position integrated exactly"
+                                              : "RK4, fixed step"}};
   ReportBuilder report;
   report.Heading(1, "simulate: " + spec.name);
   if (!spec.description.empty()) report.Paragraph(spec.description);
@@ -180,7 +182,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   report.KeyValue({{"rig", spec.rig.params.name + ", " + FormatNumber(spec.rig.pipes, 6) + " pipes, " +
                                ConventionName(spec.rig.convention) + " C/K convention"},
                    {"plant", spec.plant},
-                   {"dt", FormatNumber(spec.clock.dt, 6) + " s, " + std::to_string(spec.clock.steps) + " RK4 steps"}});
+                   {"dt", FormatNumber(spec.clock.dt, 6) + " s, " + std::to_string(spec.clock.steps) + (spec.identified_sampled ? " steps" : " RK4 steps")}});
 
   // Outside the rig's envelope: said on stderr, in the summary and at the top of the report.
   std::vector<std::string> envelope;

@@ -1,5 +1,7 @@
 #include "support/interrupt_cleanup.h"
 
+#include <sys/wait.h>
+
 #include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
@@ -13,6 +15,8 @@
 #include <string>
 #include <system_error>
 #include <thread>
+
+#include "support/child_process.h"
 
 namespace derrick::app {
 namespace fs = std::filesystem;
@@ -43,6 +47,19 @@ sigset_t StopSignals() {
     Registry& r = TheRegistry();
     std::lock_guard lock(r.mutex);
     for (const auto& [pid, signal] : r.children) ::kill(pid, signal);
+    // A launcher (mpirun) stops its ranks on SIGTERM, and they remove their own staging folders:
+    // give it the time to, so that whoever stopped this process does not go on while they run.
+    for (const auto& [pid, signal] : r.children) {
+      if (signal == SIGKILL) continue;
+      bool ended = false;
+      for (int i = 0; i < 1000 && !ended; ++i) {  // 10 s in steps of 10 ms
+        int status = 0;
+        const pid_t w = ::waitpid(pid, &status, WNOHANG);
+        ended = w == pid || (w < 0 && errno != EINTR);  // reaped here, or by the thread that waits for it
+        if (!ended) ::usleep(10000);
+      }
+      if (!ended) ::kill(pid, SIGKILL);
+    }
     for (const fs::path& folder : r.folders) {
       std::error_code ignored;
       fs::remove_all(folder, ignored);
@@ -93,6 +110,14 @@ void RegisterChildForCleanup(pid_t pid, int signal) {
 }
 
 void RegisterChildForCleanup(pid_t pid) { RegisterChildForCleanup(pid, SIGKILL); }
+
+int SpawnChildForCleanup(char* const argv[], const posix_spawn_file_actions_t* actions, int signal, pid_t* pid) {
+  Registry& r = TheRegistry();
+  std::lock_guard lock(r.mutex);  // CleanUpAndDie takes it first: the child is registered, or not yet started
+  const int error = SpawnWithDefaultSignals(argv, actions, pid);
+  if (error == 0) r.children[*pid] = signal;
+  return error;
+}
 
 void UnregisterChildForCleanup(pid_t pid) {
   Registry& r = TheRegistry();

@@ -7,6 +7,7 @@
 // item 3). SIGKILL cannot be caught: the next run into the same place removes what a dead process
 // left (RemoveStaleSiblings).
 
+#include <spawn.h>
 #include <sys/types.h>
 
 #include <filesystem>
@@ -25,6 +26,12 @@ void RegisterForCleanup(const std::filesystem::path& folder);
 void UnregisterForCleanup(const std::filesystem::path& folder);
 void RegisterChildForCleanup(pid_t pid);  // SIGKILL
 void RegisterChildForCleanup(pid_t pid, int signal);
+/// Starts argv[0] (SpawnWithDefaultSignals, support/child_process.h) and registers it with
+/// `signal` in one step, so that a stop arriving in between cannot miss the child. A child
+/// registered with another signal than SIGKILL (a launcher that stops processes of its own) is
+/// waited for, up to 10 s, before this process dies; then it is killed.
+/// Returns 0 and sets *pid, or the error number of the spawn.
+int SpawnChildForCleanup(char* const argv[], const posix_spawn_file_actions_t* actions, int signal, pid_t* pid);
 void UnregisterChildForCleanup(pid_t pid);
 
 /// Removes what dead derrick processes left next to `final_dir`: `<name>.partial-<pid>-<n>` and

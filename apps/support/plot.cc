@@ -396,7 +396,7 @@ PendingPlot StartPlot(const PlotSpec& spec, const fs::path& png, const fs::path&
   std::string png_arg = plot.png_temp_.string(), svg_arg = plot.svg_temp_.string();
   char* argv[] = {arg0, arg1, arg2, arg3, png_arg.data(), svg_arg.data(), nullptr};
   pid_t pid = 0;
-  const int spawn_error = SpawnWithDefaultSignals(argv, &actions, &pid);
+  const int spawn_error = SpawnChildForCleanup(argv, &actions, SIGKILL, &pid);
   posix_spawn_file_actions_destroy(&actions);
   if (spawn_error != 0) {
     if (spawn_error == ENOENT) {
@@ -405,7 +405,6 @@ PendingPlot StartPlot(const PlotSpec& spec, const fs::path& png, const fs::path&
     throw std::runtime_error(std::string("gnuplot: cannot start: ") + std::strerror(spawn_error));
   }
   plot.pid_ = pid;
-  RegisterChildForCleanup(pid);
   plot.stderr_fd_ = stderr_fd.release();
   return plot;
 }

@@ -515,7 +515,7 @@ GreyBoxFit FitGreyBox(const GreyBoxModel& model, const std::vector<GreyBoxRecord
     points.push_back(std::move(z0));
   }
   // One start: its result, or the reason it cannot be simulated (kept as text, so that a start
-  // run on another rank reports it the same way).
+  // run on another rank reports it the same way). Start 0's InputError is the job's: thrown.
   struct StartOutcome {
     bool simulable = false;
     std::string error;
@@ -529,6 +529,7 @@ GreyBoxFit FitGreyBox(const GreyBoxModel& model, const std::vector<GreyBoxRecord
       o.result = solvers::SolveLeastSquares(here, lm);
       o.simulable = true;
     } catch (const InputError& e) {
+      if (s == 0) throw;  // the job's own start must simulate: at once, the other starts not run
       o.error = e.what();
     }
     return o;
@@ -569,7 +570,6 @@ GreyBoxFit FitGreyBox(const GreyBoxModel& model, const std::vector<GreyBoxRecord
       // Strictly lower only: ties keep the earlier start.
       if (!have_best || o.result.final_cost < best.final_cost) best = std::move(o.result), have_best = true;
     } else {
-      if (s == 0) throw InputError(o.error);  // the job's own start must simulate
       report.final_cost = NAN;
       report.status = "not simulable: " + o.error;
     }

@@ -25,9 +25,11 @@ TEST_CASE("launch: a rank killed by a signal ends the launch with exit 1 and say
   const LaunchOutcome killed = InterpretLaunchStatus(Exited(128 + 9), "mpirun");
   CHECK(killed.exit_code == 1);
   CHECK_THAT(killed.message, Catch::Contains("a rank died of signal 9") && Catch::Contains("nothing was written"));
+  // mpirun also exits in that range for its own failures (132: it cannot run the program): said.
+  CHECK_THAT(killed.message, Catch::Contains("or mpirun could not start the ranks"));
   const LaunchOutcome segfault = InterpretLaunchStatus(Exited(128 + 11), "srun");
   CHECK(segfault.exit_code == 1);
-  CHECK_THAT(segfault.message, Catch::Contains("signal 11"));
+  CHECK_THAT(segfault.message, Catch::Contains("signal 11") && !Catch::Contains("could not start"));
 }
 
 TEST_CASE("launch: the job's own exit codes pass through, bad input stays 2", "[launch]") {
