@@ -60,9 +60,17 @@ sigset_t StopSignals() {
       }
       if (!ended) ::kill(pid, SIGKILL);
     }
+    // The job's other threads run on while this one cleans up: one may write a file into a folder
+    // between remove_all's listing and its rmdir, which then fails. Tried again until it is gone
+    // (a stop under AddressSanitizer's timing once left an entry behind; this race is the likely
+    // cause, not a proven one).
     for (const fs::path& folder : r.folders) {
-      std::error_code ignored;
-      fs::remove_all(folder, ignored);
+      for (int attempt = 0; attempt < 50; ++attempt) {
+        std::error_code ignored;
+        fs::remove_all(folder, ignored);
+        if (!fs::exists(folder, ignored)) break;
+        ::usleep(2000);
+      }
     }
   }
   std::fprintf(stderr, "derrick: stopped by %s; nothing written\n", ::strsignal(signal_number));
