@@ -18,7 +18,8 @@ namespace derrick::app {
 
 struct SampledSpeedModel {
   double sample_time = 0;  ///< s
-  /// The model from rest, one per simulation; each owns a share of the model it reads.
+  /// The model from rest, one per simulation. The functions keep the model alive; a stepper reads
+  /// it by reference, so the functions (the tune's or simulate's setup) outlive every simulation.
   std::function<std::unique_ptr<model::SampledModel<double>>()> start;
   std::function<std::unique_ptr<model::SampledModel<solvers::TuningJet>>()> start_jet;
 };

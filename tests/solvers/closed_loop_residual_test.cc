@@ -105,6 +105,23 @@ TEST_CASE("The autodiff Jacobian of the closed-loop CPID residual agrees with ce
   }
 }
 
+// The bounded LM from `start` on a model whose target is the response at `truth`: converged, at the
+// truth (the target is exact there, zero residual: 1e-6 relative is far below a 30 % start).
+void CheckRecoversGains(const ResidualModel& model, std::vector<solvers::BoundedParameter> start,
+                        const std::vector<double>& truth) {
+  solvers::LeastSquaresProblem problem;
+  problem.parameter_sets.push_back({"gains", std::move(start)});
+  problem.blocks.push_back({"target", &model, 0, 1.0});
+  solvers::LeastSquaresOptions o;
+  o.function_tolerance = 1e-14;
+  o.parameter_tolerance = 1e-10;
+  const solvers::LeastSquaresResult r = solvers::SolveLeastSquares(problem, o);
+  INFO(r.termination);
+  CHECK(r.status == solvers::SolverStatus::kConverged);
+  for (size_t i = 0; i < truth.size(); ++i) CHECK(r.parameters[0][i] == Approx(truth[i]).epsilon(1e-6));
+  CHECK(r.final_cost < 1e-12 * r.initial_cost);
+}
+
 TEST_CASE("LM recovers known top-drive PI gains from a start 30 % off (model-reference target)", "[tune][lm]") {
   TuningLoopSetup setup;
   setup.kind = LoopKind::kRotational;
@@ -128,19 +145,7 @@ TEST_CASE("LM recovers known top-drive PI gains from a start 30 % off (model-ref
   s.channels.Set(kTargetChannel, sim::Signal::Table(reference.t, reference.measurement));
   const auto model = MakeTuningModel(setup, s);
 
-  solvers::LeastSquaresProblem problem;
-  problem.parameter_sets.push_back({"gains", {{"kp", 1.3 * truth[0], 1e3, 1e5, 1e3}, {"ki", 0.7 * truth[1], 1e4, 1e6, 1e4}}});
-  problem.blocks.push_back({s.name, model.get(), 0, 1.0});
-  solvers::LeastSquaresOptions o;
-  o.function_tolerance = 1e-14;
-  o.parameter_tolerance = 1e-10;
-  const solvers::LeastSquaresResult r = solvers::SolveLeastSquares(problem, o);
-  INFO(r.termination);
-  CHECK(r.status == solvers::SolverStatus::kConverged);
-  // The target is exact at the truth (zero residual); 1e-6 relative is far below the 30 % start.
-  CHECK(r.parameters[0][0] == Approx(truth[0]).epsilon(1e-6));
-  CHECK(r.parameters[0][1] == Approx(truth[1]).epsilon(1e-6));
-  CHECK(r.final_cost < 1e-12 * r.initial_cost);
+  CheckRecoversGains(*model, {{"kp", 1.3 * truth[0], 1e3, 1e5, 1e3}, {"ki", 0.7 * truth[1], 1e4, 1e6, 1e4}}, truth);
 }
 
 // An identified discrete-time plant (model::SampledSpeedPlant) of 20-ms samples, y(k+1) = a·y(k) +
@@ -202,18 +207,8 @@ TEST_CASE("Tuning through an identified discrete-time plant: the Jacobian agrees
   REQUIRE(f.Evaluate(&zp, r.data(), &jp));
   for (int j = 0; j < 2; ++j) CHECK(JacobianColumnError(f, z, j, 1e-6 * std::abs(z[j]), jac) < 1e-6);
 
-  solvers::LeastSquaresProblem problem;
-  problem.parameter_sets.push_back(
-      {"gains", {{"kp", 1.3 * truth[0], -5.0, -0.01, scales[0]}, {"ki", 0.7 * truth[1], -50.0, -0.1, scales[1]}}});
-  problem.blocks.push_back({s.name, model.get(), 0, 1.0});
-  solvers::LeastSquaresOptions o;
-  o.function_tolerance = 1e-14;
-  o.parameter_tolerance = 1e-10;
-  const solvers::LeastSquaresResult result = solvers::SolveLeastSquares(problem, o);
-  INFO(result.termination);
-  CHECK(result.status == solvers::SolverStatus::kConverged);
-  CHECK(result.parameters[0][0] == Approx(truth[0]).epsilon(1e-6));
-  CHECK(result.parameters[0][1] == Approx(truth[1]).epsilon(1e-6));
+  CheckRecoversGains(
+      *model, {{"kp", 1.3 * truth[0], -5.0, -0.01, scales[0]}, {"ki", 0.7 * truth[1], -50.0, -0.1, scales[1]}}, truth);
 }
 
 TEST_CASE("A tuning model's memo holds the solver's start and end responses, equal to a double simulation to round-off",
