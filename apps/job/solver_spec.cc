@@ -10,6 +10,17 @@ void ReadSolverOptions(const JobTable& root, solvers::LeastSquaresOptions* optio
   options->method = method == "ceres_lm" ? solvers::LeastSquaresMethod::kCeresLevenbergMarquardt
                                          : solvers::LeastSquaresMethod::kBoundedLevenbergMarquardt;
   options->optimality_tolerance = table->Positive("optimality_tolerance", options->optimality_tolerance);
+  const std::string polish = table->Choice("polish", {"none", "bobyqa"}, "none");
+  if (polish == "bobyqa") {
+    if (options->method != solvers::LeastSquaresMethod::kBoundedLevenbergMarquardt) {
+      table->Fail("polish", "a polish follows method = \"bounded_lm\" only");
+    }
+    const int64_t evaluations = table->Integer("polish_evaluations", 200);
+    if (evaluations < 1 || evaluations > 1000000) table->Fail("polish_evaluations", "must be an integer from 1 to 1000000");
+    options->polish_evaluations = static_cast<int>(evaluations);
+  } else if (table->Has("polish_evaluations")) {
+    table->Fail("polish_evaluations", "applies with polish = \"bobyqa\" only");
+  }
 }
 
 std::string SolverHelp() {
@@ -18,7 +29,10 @@ std::string SolverHelp() {
          "    step on the free gains; reaches optima that sit on the bounds) | \"ceres_lm\" (Ceres's LM, steps\n"
          "    projected onto the bounds; for comparison and unbounded fits)\n"
          "  optimality_tolerance = 1e-8: \"converged\" only when max |projected df/dz| / f <= this, z = p/scale\n"
-         "    (the relative change of the cost for a step of one scale unit in a free direction)\n";
+         "    (the relative change of the cost for a step of one scale unit in a free direction)\n"
+         "  polish = \"none\" (default) | \"bobyqa\": when bounded_lm ends short of that tolerance, go on from its\n"
+         "    end point with BOBYQA (derivative-free, same bounds), for costs that are not smooth at the scale\n"
+         "    of a step (a learning network in the loop); polish_evaluations = 200 simulations at most\n";
 }
 
 }  // namespace derrick::app

@@ -111,7 +111,12 @@ nlohmann::json RunJson(const solvers::LeastSquaresResult& r, const solvers::Leas
                       {"multiplier_relative_per_scale", b.multiplier},
                       {"multiplier_sign_consistent", b.consistent}});
   }
+  nlohmann::json polish = nullptr;
+  if (r.polished) {
+    polish = {{"method", "bobyqa"}, {"initial_cost", r.polish_initial_cost}, {"simulations", r.polish_evaluations}};
+  }
   return {{"method", r.method},
+          {"polish", polish},
           {"status", solvers::ToString(r.status)},
           {"termination", r.termination},
           {"report", r.OneLine()},
@@ -269,6 +274,16 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
     series.x.push_back(h.iteration);
     series.y.push_back(h.cost);
   }
+  PlotSeries polish{"after the BOBYQA polish (" + std::to_string(result.polish_evaluations) + " simulations)", {}, {},
+                    "linespoints"};
+  if (result.polished && series.x.size() >= 2 && result.history.back().iteration > result.iterations) {
+    // The polish's end point, joined to the gradient method's last.
+    const size_t last = series.x.size() - 1;
+    polish.x = {series.x[last - 1], series.x[last]};
+    polish.y = {series.y[last - 1], series.y[last]};
+    series.x.pop_back();
+    series.y.pop_back();
+  }
   if (series.x.empty()) {
     // Ceres calls back only after a successful first evaluation; a run that failed there still
     // has its start.
@@ -279,6 +294,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   const auto [lo, hi] = std::minmax_element(series.y.begin(), series.y.end());
   cost.log_y = *lo > 0 && *hi / *lo > 10.0;
   cost.series.push_back(series);
+  if (!polish.x.empty()) cost.series.push_back(polish);
   const PlotFiles cost_plot = dir.Plot(cost, "cost");
   if (!cost_plot.files.empty()) report.Heading(2, "Convergence").Image(cost.title, cost_plot);
   if (!spec.schedule_pipes.empty()) {

@@ -8,6 +8,7 @@
 
 #include "derrick/input_error.h"
 #include "box_constrained_step.h"
+#include "derivative_free_polish.h"
 #include "gauss_newton_model.h"
 #include "least_squares_evaluator.h"
 
@@ -225,6 +226,29 @@ LeastSquaresResult SolveWithBoundedLevenbergMarquardt(const LeastSquaresProblem&
                            Format(optimality) + " > " + Format(options.optimality_tolerance);
       break;
     }
+  }
+
+  if (options.polish_evaluations > 0 && !failed && result.status != SolverStatus::kConverged) {
+    result.polished = true;
+    result.polish_initial_cost = current.cost;
+    const std::string before = result.termination;
+    PolishOutcome polish =
+        PolishWithBobyqa(evaluator, layout, current, options.polish_evaluations, options.max_seconds - Seconds(start));
+    result.polish_evaluations = polish.evaluations;
+    // The optimality measure at the point kept needs its gradient: one Jacobian pass.
+    if (polish.best.cost < current.cost && evaluator.Evaluate(polish.best.z, true, &polish.best)) {
+      std::swap(current, polish.best);
+      gradient = Gradient(problem, layout, current);
+      optimality = Optimality(layout, current.z, gradient, current.cost, cost_floor);
+      // One entry after the gradient method's last, so that a plot shows the polish as a step of its own.
+      report(iteration + 1, true, optimality);
+    }
+    const bool converged = optimality <= options.optimality_tolerance;
+    if (converged) result.status = SolverStatus::kConverged;
+    result.termination = before + "; then " + polish.termination + " after " + std::to_string(polish.evaluations) +
+                         " simulations, cost " + Format(result.polish_initial_cost) + " -> " + Format(current.cost) +
+                         ", optimality " + Format(optimality) + (converged ? " <= " : " > ") +
+                         Format(options.optimality_tolerance);
   }
 
   result.final_cost = current.cost;

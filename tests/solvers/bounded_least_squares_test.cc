@@ -15,6 +15,7 @@
 
 #include "derrick/input_error.h"
 #include "derrick/solvers/least_squares.h"
+#include "derrick/scalar.h"
 #include "derrick/solvers/residual_model.h"
 
 #include <catch2/catch.hpp>
@@ -419,6 +420,58 @@ TEST_CASE("Either method: 'converged' only with the optimality measure within it
     CHECK(by[0].final_cost <= by[1].final_cost * (1.0 + 1e-9));
   }
   CHECK(converged >= 4);  // the property above was exercised, not vacuous
+}
+
+// r(p) = (p − 7) − 0.8·(frac(2p) − 0.5): a trend towards p = 7 under a sawtooth whose teeth slope
+// the other way (r' = −0.6 on every tooth). The derivative is exact on each tooth but points away
+// from the minimum, so a gradient method walks to the edge of its tooth and stalls there; only
+// steps across teeth see the trend. The global minimum is Σr² = 0, near p = 7.
+struct Sawtooth {
+  template <typename T>
+  bool operator()(const T* p, T* r) const {
+    const double tooth = std::floor(2.0 * ValueOf(p[0]));
+    r[0] = (p[0] - T(7.0)) - T(0.8) * (T(2.0) * p[0] - T(tooth) - T(0.5));
+    return true;
+  }
+};
+
+TEST_CASE("Bounded LM with the BOBYQA polish: a stalled run on a cost that is not smooth goes on, never ends higher",
+          "[solvers][lm][polish]") {
+  const ResidualModelOf<Sawtooth> model(Sawtooth{}, 1, 1);
+  const LeastSquaresProblem problem = OneBlock(model, {{"p", 2.2, 0.0, 10.0, 1.0}});
+  LeastSquaresOptions plain;
+  const LeastSquaresResult stalled = SolveLeastSquares(problem, plain);
+  INFO(stalled.OneLine());
+  // The tooth of p = 2.2 ends at p = 2 with r = −4.6: the gradient method gets there and stops.
+  REQUIRE(stalled.status != SolverStatus::kConverged);
+  CHECK(stalled.final_cost == Approx(4.6 * 4.6).epsilon(1e-3));
+  CHECK_FALSE(stalled.polished);
+
+  LeastSquaresOptions polish = plain;
+  polish.polish_evaluations = 200;
+  const LeastSquaresResult r = SolveLeastSquares(problem, polish);
+  INFO(r.OneLine());
+  CheckHonestStatus(r);
+  CHECK(r.polished);
+  CHECK(r.polish_initial_cost == stalled.final_cost);
+  CHECK(r.polish_evaluations >= 1);
+  CHECK(r.polish_evaluations <= 200);
+  CHECK(r.final_cost <= r.polish_initial_cost);
+  // Across the teeth the trend wins: within a tooth of p = 7 (|r| ≤ 0.7 there, Σr² ≤ 0.49).
+  CHECK(r.final_cost < 0.5);
+  CHECK(std::abs(r.parameters[0][0] - 7.0) < 1.0);
+  CHECK_THAT(r.termination, Catch::Contains("then BOBYQA"));
+
+  SECTION("a run that converges is not polished") {
+    const ResidualModelOf<Rosenbrock> rosenbrock(Rosenbrock{}, 2, 2);
+    LeastSquaresOptions o = polish;
+    o.max_iterations = 200;
+    const LeastSquaresResult c =
+        SolveLeastSquares(OneBlock(rosenbrock, {{"p0", -1.2, -1.5, 0.5, 1.0}, {"p1", 1.0, -0.5, 2.0, 1.0}}), o);
+    CHECK(c.status == SolverStatus::kConverged);
+    CHECK_FALSE(c.polished);
+    CHECK(c.polish_evaluations == 0);
+  }
 }
 
 }  // namespace

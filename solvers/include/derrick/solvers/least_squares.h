@@ -84,6 +84,12 @@ struct LeastSquaresOptions {
   double gradient_tolerance = 1e-10;  ///< Ceres's method only: its own gradient test, relative to the initial cost
   double parameter_tolerance = 1e-6;  ///< a step ‖Δz‖∞ below this (in scale units) is no progress
   double max_seconds = 1e6;
+  /// bounded_lm only: when the run ends short of the optimality tolerance (stalled or at its
+  /// iteration limit), continue from its end point with a derivative-free method (BOBYQA) within the
+  /// same bounds, for at most this many simulations (0: no polish, the default). For costs that are
+  /// not smooth at the scale of a step (derivative_free_polish.h); the end point's optimality is
+  /// measured again and reported as for the gradient method.
+  int polish_evaluations = 0;
   /// Under an MPI launch (distributed.h): share this solve's residual blocks over the ranks. Every
   /// rank must then make the same call; it returns the same result everywhere. Off: the solve runs
   /// on each rank by itself (the same answer, computed on each).
@@ -122,11 +128,18 @@ struct LeastSquaresResult : SolverOutcome {
   double initial_cost = 0.0;
   int successful_steps = 0, unsuccessful_steps = 0;
   int extrapolations = 0;  ///< bounded_lm: accepted steps doubled along their path (model curvature too high)
+  /// The derivative-free polish (LeastSquaresOptions::polish_evaluations), when it ran: the cost it
+  /// started from (the gradient method's end) and the simulations it made.
+  bool polished = false;
+  double polish_initial_cost = 0.0;
+  int polish_evaluations = 0;
   int jacobian_evaluations = 0, residual_evaluations = 0;
   double wall_s = 0.0, linear_solver_s = 0.0, evaluation_s = 0.0;
   std::vector<std::vector<double>> parameters;  ///< per parameter set, in p units
   std::vector<ActiveBound> active_bounds;       ///< the variables that end on a bound
-  std::vector<IterationReport> history;         ///< iteration 0 is the initial point
+  /// Iteration 0 is the initial point; a polish that lowered the cost adds one entry at
+  /// iterations + 1 (its end point; `iterations` counts the gradient method's only).
+  std::vector<IterationReport> history;
   std::vector<double> block_costs_initial, block_costs_final;  ///< w·‖r‖² per residual block
 };
 
