@@ -35,6 +35,8 @@ ObserverSpec ReadObserverSpec(const JobTable& root) {
   s.mhe_arrival_prior = t.Choice("mhe_arrival_prior", {"filtered", "smoothed"}, "filtered") == "smoothed"
                             ? estimators::ArrivalPrior::kSmoothed
                             : estimators::ArrivalPrior::kFiltered;
+  s.bit_model = t.Choice("bit_model", {"cutting", "plant"}, "cutting") == "plant" ? estimators::DragBitLaw::Form::kPlantSlip
+                                                                             : estimators::DragBitLaw::Form::kCutting;
   return s;
 }
 
@@ -51,7 +53,11 @@ std::string ObserverSpecHelp() {
          "  ekf_max_order = 30 (the joint EKF is skipped above this order)\n"
          "  mhe_max_order = 8 (the MHE is skipped above this order), mhe_window = 10 (samples in its window, 1 ... 1000),\n"
          "  mhe_arrival_prior = \"filtered\" (the arrival cost an EKF one window behind) or \"smoothed\" (centred on the\n"
-         "    previous solution; estimators/include/derrick/estimators/moving_horizon_estimator.h)\n";
+         "    previous solution; estimators/include/derrick/estimators/moving_horizon_estimator.h)\n"
+         "  bit_model = \"cutting\" (the joint EKF's and the MHE's bit: the cutting terms (3.25) alone, as (7.12)-(7.15))\n"
+         "    or \"plant\" (the simulated plant's bit in its slip phase: its W with the wear-flat term where its\n"
+         "    bit_force_model has it, the dry friction Rb.W.mu_b(wb) (3.60)-(3.61), and the cutting torque where\n"
+         "    cutting_torque = true; estimators/include/derrick/estimators/drag_bit_law.h)\n";
 }
 
 }  // namespace derrick::app

@@ -23,6 +23,9 @@ struct ObserverSpec {
   int mhe_max_order = 8;              ///< the MHE costs O(window²·N²) per step: skipped above
   int mhe_window = 10;                ///< samples in the MHE's window
   estimators::ArrivalPrior mhe_arrival_prior = estimators::ArrivalPrior::kFiltered;
+  /// The joint estimators' bit law (drag_bit_law.h): the thesis's cutting terms (3.25), or the
+  /// simulated plant's slip law (its W and bit torque, (3.24)–(3.26) and (3.60)–(3.61)).
+  estimators::DragBitLaw::Form bit_model = estimators::DragBitLaw::Form::kCutting;
 };
 
 ObserverSpec ReadObserverSpec(const JobTable& root);

@@ -147,7 +147,7 @@ void Track(const CaseSignals& s, MethodRun& r, Step step) {
 }
 
 MethodRun RunLinear(const std::string& method, const est::ObserverModel& m, const ObserverSpec& o,
-                    const est::RockStiffnessParams& bit, const CaseSignals& s) {
+                    const est::DragBitLaw& bit, const CaseSignals& s) {
   MethodRun r;
   r.method = method;
   r.linear = true;
@@ -174,7 +174,7 @@ MethodRun RunLinear(const std::string& method, const est::ObserverModel& m, cons
     return r;
   }
   est::LuenbergerObserver observer(m, l, Eigen::VectorXd::Zero(m.num_states()));
-  est::RockStiffnessParams p = bit;
+  est::RockStiffnessParams p = bit.bit;  // (7.13) keeps the thesis's cutting law whatever the joint estimators use
   p.gamma = o.gamma;
   est::RockStiffnessEstimator rock(p, o.initial_rock_stiffness);
   Track(s, r, [&](size_t k, double dt) {
@@ -210,7 +210,7 @@ MethodRun RunJoint(const std::string& method, int max_order, const std::string& 
 }
 
 MethodRun RunJointMethod(const std::string& method, const est::ObserverModel& m, const ObserverSpec& o,
-                         const est::RockStiffnessParams& bit, const CaseSignals& s) {
+                         const est::DragBitLaw& bit, const CaseSignals& s) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.num_states());
   if (method == "joint_ekf") {
     return RunJoint(method, o.ekf_max_order, "ekf_max_order", m, s, [&] {
@@ -283,9 +283,12 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
   OutputDirectory dir(out, job.inputs(), options.plots);
   ProgressPrinter progress("observers " + spec.name, ProgressOptions{options.quiet});
 
-  est::RockStiffnessParams bit;
-  bit.bit_radius = spec.rig.params.bit_radius;
-  bit.xi = spec.rig.params.xi;
+  est::RockStiffnessParams rock;
+  rock.bit_radius = spec.rig.params.bit_radius;
+  rock.xi = spec.rig.params.xi;
+  // The joint estimators' bit: the thesis's cutting terms, or the simulated plant's in its slip phase.
+  const est::DragBitLaw bit =
+      obs.bit_model == est::DragBitLaw::Form::kPlantSlip ? est::PlantBitLaw(rock, spec.rig.params, spec.bit) : est::DragBitLaw(rock);
   nlohmann::json case_json = nlohmann::json::array();
   std::vector<PlotFiles> case_plots;  // one bit-speed figure per case, listed after the figures against order
   std::vector<std::vector<std::string>> rows;

@@ -43,7 +43,7 @@ void DragBitKalmanStep::Predict(const DragBitString<double>& f, sim::Rk4<DragBit
   }
 }
 
-void DragBitKalmanStep::Update(const RockStiffnessParams& bit, double rop, double phi, double omega, double wob,
+void DragBitKalmanStep::Update(const DragBitLaw& bit, double rop, double phi, double omega, double wob,
                                Eigen::VectorXd& z, Eigen::MatrixXd& p) const {
   const int n = static_cast<int>(z.size()), ns = n - 1;
   const double wb = z(ns - 1);
@@ -55,11 +55,16 @@ void DragBitKalmanStep::Update(const RockStiffnessParams& bit, double rop, doubl
   hm(1, 1) = 1.0;
   innovation(0) = phi - z(0);
   innovation(1) = omega - z(1);
-  if (cutting) {
-    const double c = 2.0 * std::numbers::pi * bit.bit_radius * bit.xi * rop;
+  if (cutting && bit.form == DragBitLaw::Form::kCutting) {
+    const double c = 2.0 * std::numbers::pi * bit.bit.bit_radius * bit.bit.xi * rop;
     hm(2, ns - 1) = -c * z(ns) / (wb * wb);
     hm(2, ns) = c / wb;
     innovation(2) = wob - c * z(ns) / wb;
+  } else if (cutting) {
+    const BitTermPartials d = DragBitWeightPartials(bit, rop, wb, z(ns));
+    hm(2, ns - 1) = d.bit_speed;
+    hm(2, ns) = d.stiffness;
+    innovation(2) = wob - DragBitWeight(bit, rop, wb, z(ns));
   }
   const Eigen::MatrixXd s = hm * p * hm.transpose() + r_.topLeftCorner(m, m);
   const Eigen::MatrixXd k = p * hm.transpose() * s.inverse();

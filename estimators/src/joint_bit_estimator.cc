@@ -7,7 +7,7 @@
 
 namespace derrick::estimators {
 
-JointBitEstimator::JointBitEstimator(const ObserverModel& model, const RockStiffnessParams& bit,
+JointBitEstimator::JointBitEstimator(const ObserverModel& model, const DragBitLaw& bit,
                                      const JointEstimatorNoise& noise, Eigen::VectorXd initial, double initial_stiffness,
                                      double initial_stiffness_variance)
     : f_(model, bit), rk4_(model.num_states() + 1), kalman_(model, noise), ns_(model.num_states()) {
@@ -16,7 +16,7 @@ JointBitEstimator::JointBitEstimator(const ObserverModel& model, const RockStiff
     throw InputError("joint estimator: the initial state must have " + std::to_string(ns_) +
                      " finite values and the stiffness variance must be positive");
   }
-  static_cast<void>(RockStiffnessEstimator{bit, initial_stiffness});  // validates Rb, ξ, min_bit_speed
+  ValidateDragBitLaw(bit, initial_stiffness);
   z_.resize(ns_ + 1);
   z_ << initial, initial_stiffness;
   p_ = Eigen::MatrixXd::Identity(ns_ + 1, ns_ + 1);

@@ -39,7 +39,7 @@ std::string Numbered(std::string prefix, int i) {
 }  // namespace
 
 struct MovingHorizonEstimator::Impl {
-  Impl(const ObserverModel& model, const RockStiffnessParams& bit, const JointEstimatorNoise& noise,
+  Impl(const ObserverModel& model, const DragBitLaw& bit, const JointEstimatorNoise& noise,
        const MovingHorizonOptions& o)
       : f(model, bit), f_jet(model, bit), rk4(model.num_states() + 1), kalman(model, noise), noise(noise), options(o),
         ns(model.num_states()), lumps(static_cast<int>(model.inertia.size())),
@@ -236,7 +236,7 @@ void MovingHorizonEstimator::Impl::Solve() {
   if (!solve.converged) ++unconverged;
 }
 
-MovingHorizonEstimator::MovingHorizonEstimator(const ObserverModel& model, const RockStiffnessParams& bit,
+MovingHorizonEstimator::MovingHorizonEstimator(const ObserverModel& model, const DragBitLaw& bit,
                                                const JointEstimatorNoise& noise, const Eigen::VectorXd& initial,
                                                double initial_stiffness, double initial_stiffness_variance,
                                                const MovingHorizonOptions& options) {
@@ -261,7 +261,7 @@ MovingHorizonEstimator::MovingHorizonEstimator(const ObserverModel& model, const
   if (!(noise.torque_variance > 0.0) || !std::isfinite(noise.torque_variance)) {
     throw InputError(where + "the torque variance must be a finite value > 0 (N.m)^2/s");
   }
-  static_cast<void>(RockStiffnessEstimator{bit, initial_stiffness});  // validates Rb, ξ, min_bit_speed
+  ValidateDragBitLaw(bit, initial_stiffness);
   impl_ = std::make_unique<Impl>(model, bit, noise, options);
   Impl& m = *impl_;
   m.start.resize(m.ns + 1);

@@ -120,11 +120,32 @@ TEST_CASE("observers: the MHE runs beside the joint EKF with finite ISEs, a cost
   }
 }
 
+TEST_CASE("observers: bit_model = plant gives the joint EKF the plant's bit law", "[observers][app][bitlaw]") {
+  TempDir tmp;
+  std::string job = kJob;
+  job.replace(job.find("sections = [2, 3]"), 17, "sections = [2]");
+  job.replace(job.find("methods = ["), std::string::npos, "methods = [\"joint_ekf\"]\n");
+  nlohmann::json by_law[2];
+  for (int law = 0; law < 2; ++law) {
+    const RunOptions o = testing::QuietInto(tmp.path() / ("law" + std::to_string(law)));
+    const std::string text = job + (law == 1 ? "bit_model = \"plant\"\n" : "");
+    REQUIRE(RunObserversJob(JobFile::Parse(text, tmp.path() / "law.toml"), o, &by_law[law]) == kExitOk);
+  }
+  const nlohmann::json& cutting = by_law[0]["cases"][0]["methods"][0];
+  const nlohmann::json& plant = by_law[1]["cases"][0]["methods"][0];
+  REQUIRE(plant["run"] == true);
+  // As every estimator: within 1 % of the no-estimate ISE ∫ωb² dt ≈ 100 (rad/s)²·s.
+  CHECK(plant["ise_bit_speed_rad2_per_s"].get<double>() < 1.0);
+  // The laws differ in the torque they put on the bit (the plant's here is the dry friction
+  // Rb·W·μb, the thesis's ½Rb²εd), so the estimates do too.
+  CHECK(plant["ise_torque_on_bit_n2m2_s"].get<double>() != cutting["ise_torque_on_bit_n2m2_s"].get<double>());
+}
+
 TEST_CASE("observers: bad MHE keys are exit 2 naming the key", "[observers][app][mhe]") {
   TempDir tmp;
   const RunOptions o = testing::QuietInto(tmp.path() / "bad");
   for (const std::string& line :
-       {"mhe_window = 0", "mhe_window = 5000", "mhe_max_order = 2", "mhe_arrival_prior = \"guess\""}) {
+       {"mhe_window = 0", "mhe_window = 5000", "mhe_max_order = 2", "mhe_arrival_prior = \"guess\"", "bit_model = \"exact\""}) {
     const std::string job = kJob + line + "\n";
     const std::string key = line.substr(0, line.find(' '));
     CHECK_THROWS_WITH(RunObserversJob(JobFile::Parse(job, tmp.path() / "b.toml"), o), Catch::Contains(key));

@@ -37,7 +37,7 @@ class DragBitKalmanStep final {
                double rop, Eigen::VectorXd& z, Eigen::MatrixXd& p) const;
 
   /// The measurement update in Joseph form with φr, ωr and, while the bit cuts at z, W.
-  void Update(const RockStiffnessParams& bit, double rop, double phi_r, double omega_r, double wob,
+  void Update(const DragBitLaw& bit, double rop, double phi_r, double omega_r, double wob,
               Eigen::VectorXd& z, Eigen::MatrixXd& p) const;
 
   const Eigen::MatrixXd& process_noise() const { return q_; }  ///< Q per s, (ns + 1)²

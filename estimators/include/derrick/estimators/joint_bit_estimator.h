@@ -41,7 +41,7 @@ class JointBitEstimator final {
   /// bit: Rb, ξ and min_bit_speed (γ is not used: the filter's gain replaces it).
   /// initial: the first estimate of x; initial_stiffness and its variance start ε. Throws
   /// InputError for a wrong size, a value that is not finite or a variance that is not positive.
-  JointBitEstimator(const ObserverModel& model, const RockStiffnessParams& bit, const JointEstimatorNoise& noise,
+  JointBitEstimator(const ObserverModel& model, const DragBitLaw& bit, const JointEstimatorNoise& noise,
                     Eigen::VectorXd initial, double initial_stiffness, double initial_stiffness_variance);
 
   /// One step of dt with Tm, v (m/s) held and the measurements φr, ωr, W at the end of it.

@@ -116,7 +116,7 @@ class MovingHorizonEstimator final {
   /// As JointBitEstimator's constructor, plus the MHE's options. Throws InputError (naming the
   /// parameter) for a wrong size, a value that is not finite, a variance or window that is not
   /// positive, or a start outside 0 ≤ ε ≤ max_rock_stiffness.
-  MovingHorizonEstimator(const ObserverModel& model, const RockStiffnessParams& bit, const JointEstimatorNoise& noise,
+  MovingHorizonEstimator(const ObserverModel& model, const DragBitLaw& bit, const JointEstimatorNoise& noise,
                          const Eigen::VectorXd& initial, double initial_stiffness, double initial_stiffness_variance,
                          const MovingHorizonOptions& options = {});
   ~MovingHorizonEstimator();
