@@ -4,12 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
 #include "derrick/input_error.h"
 #include "derrick/solvers/least_squares.h"
+#include "derrick/solvers/least_squares_starts.h"
 #include "support/number_format.h"
 #include "support/output_directory.h"
 #include "support/plot.h"
@@ -73,13 +75,37 @@ BuiltProblem BuildProblem(const TuneSpec& spec) {
 // The start must simulate: a controller the initial gains cannot build, or a loop that diverges
 // with them, is a bad job (exit 2). The solver refuses such a start before its first step; the
 // double simulation then says which scenario and why.
-solvers::LeastSquaresResult Solve(const TuneSpec& spec, const BuiltProblem& built, const solvers::LeastSquaresOptions& o) {
+// With [solver] starts = N > 1, N − 1 more solves from points spread over the bounds follow, every
+// gain set from the same point (solvers/least_squares_starts.h); the lowest end point is the result.
+solvers::MultiStartResult Solve(const TuneSpec& spec, const BuiltProblem& built, const solvers::LeastSquaresOptions& o,
+                                const std::function<void(int)>& on_start) {
   try {
-    return solvers::SolveLeastSquares(built.problem, o);
+    return solvers::SolveLeastSquaresFromStarts(built.problem, o, spec.starts, on_start);
   } catch (const InputError&) {
     for (const TuningScenario& s : built.scenarios) SimulateInitialGains(spec, s);
     throw;
   }
+}
+
+nlohmann::json StartsJson(const solvers::MultiStartResult& m) {
+  nlohmann::json out = nlohmann::json::array();
+  for (size_t k = 0; k < m.starts.size(); ++k) {
+    const solvers::StartOutcome& r = m.starts[k];
+    nlohmann::json j = {{"start", k}, {"from", k == 0 ? "the job's gains" : "spread (Halton)"}, {"initial", r.initial},
+                        {"best", static_cast<int>(k) == m.best_start}};
+    if (!r.solved) {
+      j["note"] = r.note;
+    } else {
+      j["initial_cost"] = r.result.initial_cost;
+      j["final_cost"] = r.result.final_cost;
+      j["status"] = solvers::ToString(r.result.status);
+      j["optimality_relative_per_scale"] = r.result.optimality;
+      j["iterations"] = r.result.iterations;
+      j["final"] = r.result.parameters.front();
+    }
+    out.push_back(j);
+  }
+  return out;
 }
 
 // Each scenario at the start and at the tuned values: the solver's recorded simulations where it
@@ -150,13 +176,20 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   ProgressPrinter progress("tune " + spec.name, ProgressOptions{options.quiet});
   // A rejected trial step leaves the iterate where it was: say so, with the cost that stands.
   double standing = NAN;
+  std::string start_label;
   o.on_iteration = [&](const solvers::IterationReport& r) {
     if (!progress.enabled()) return;
     if (r.step_accepted || !std::isfinite(standing)) standing = r.cost;
-    progress.Update("iteration " + std::to_string(r.iteration) + "  cost " + FormatNumber(standing, 6) +
+    progress.Update(start_label + "iteration " + std::to_string(r.iteration) + "  cost " + FormatNumber(standing, 6) +
                     (r.step_accepted ? "" : "  (step rejected: trial cost " + FormatNumber(r.cost, 4) + ")"));
   };
-  const solvers::LeastSquaresResult result = Solve(spec, built, o);
+  const solvers::MultiStartResult solved = Solve(spec, built, o, [&](int k) {
+    standing = NAN;
+    if (spec.starts > 1) start_label = "start " + std::to_string(k + 1) + " of " + std::to_string(spec.starts) + ": ";
+  });
+  const solvers::LeastSquaresResult& result = solved.best;
+  // The job's own start: what "before" means in every output, whichever start won.
+  const double initial_cost = solved.starts.front().result.initial_cost;
   {
     // Under mpirun the recorded simulations are on the ranks that ran them.
     const std::vector<double> initial = solvers::InitialValues(spec.parameters);
@@ -171,7 +204,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   int reused = 0;
   const std::vector<BeforeAfter> runs = ResponsesBeforeAfter(spec, built, result, &reused);
   OutputDirectory dir(out, job.inputs(), options.plots);
-  progress.Finish(solvers::ToString(result.status) + ", cost " + FormatNumber(result.initial_cost, 4) + " -> " +
+  progress.Finish(solvers::ToString(result.status) + ", cost " + FormatNumber(initial_cost, 4) + " -> " +
                   FormatNumber(result.final_cost, 4));
 
   nlohmann::json summary = NewJobSummary(spec.name, "tune", job);
@@ -191,6 +224,12 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   summary["objective"] = "sum over scenarios of weight * (ISE of the speed error + effort_weight * integral (u/u_max)^2 dt)";
   summary["parameter_table"] = spec.parameter_table;
   summary["solver"] = RunJson(result, o);
+  if (spec.starts > 1) {
+    // The solver's record above is the best start's run, but "before" is the job's own start.
+    summary["solver"]["initial_cost"] = initial_cost;
+    summary["solver"]["best_start"] = solved.best_start;
+    summary["solver"]["starts"] = StartsJson(solved);
+  }
   summary["resources"] = resources;
   nlohmann::json history = nlohmann::json::array();
   for (const auto& h : result.history) {
@@ -244,7 +283,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
                                   " iterations (" + result.termination + ")"},
                    {"active bounds", std::to_string(result.active_bounds.size()) + " of " +
                                          std::to_string(spec.parameters.size() * built.problem.parameter_sets.size())},
-                   {"cost", FormatNumber(result.initial_cost, 6) + " -> " + FormatNumber(result.final_cost, 6)},
+                   {"cost", FormatNumber(initial_cost, 6) + " -> " + FormatNumber(result.final_cost, 6)},
                    {"wall time", FormatNumber(result.wall_s, 4) + " s"}});
   std::vector<std::vector<std::string>> prow;
   for (size_t g = 0; g < built.problem.parameter_sets.size(); ++g) {
@@ -255,6 +294,21 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
     }
   }
   report.Heading(2, "Parameters").Table({"gain set", "name", "initial", "tuned", "lower", "upper", "scale"}, prow);
+  if (spec.starts > 1) {
+    std::vector<std::vector<std::string>> srow;
+    for (size_t k = 0; k < solved.starts.size(); ++k) {
+      const solvers::StartOutcome& r = solved.starts[k];
+      std::string from;
+      for (size_t i = 0; i < r.initial.size(); ++i) from += (i ? ", " : "") + FormatNumber(r.initial[i], 6);
+      srow.push_back({std::to_string(k) + (static_cast<int>(k) == solved.best_start ? " (best)" : ""), from,
+                      r.solved ? FormatNumber(r.result.initial_cost, 6) : "-",
+                      r.solved ? FormatNumber(r.result.final_cost, 6) : "-",
+                      r.solved ? solvers::ToString(r.result.status) + ", optimality " + FormatNumber(r.result.optimality, 3)
+                               : r.note});
+    }
+    report.Heading(2, "Starts (start 0: the job's gains; then points spread over the bounds)")
+        .Table({"start", "from", "initial cost", "final cost", "end"}, srow);
+  }
   if (!comparison_rows.empty()) {
     report.Heading(2, "The same problem with both linear solvers (the schedule's Jacobian is sparse)")
         .Table({"linear solver", "iterations", "final cost", "linear solves [s]", "wall [s]"}, comparison_rows);
@@ -266,6 +320,9 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
 
   PlotSpec cost;
   cost.title = "Cost against iteration (" + spec.name + ")";
+  if (spec.starts > 1) {
+    cost.title += ", the best of " + std::to_string(spec.starts) + " starts: start " + std::to_string(solved.best_start);
+  }
   cost.x_label = "iteration";
   cost.y_label = "cost = weighted ISE [(" + SpeedUnit(spec.setup.kind) + ")^2.s]";
   PlotSeries series{"accepted iterates", {}, {}, "linespoints"};

@@ -1,5 +1,7 @@
 #include "tune/tune_spec.h"
 
+#include "derrick/solvers/start_points.h"
+
 #include <algorithm>
 #include <sstream>
 
@@ -188,7 +190,7 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
     tune.Fail("max_iterations", "must be an integer in 1..10000");
   }
   s.options.function_tolerance = tune.Positive("function_tolerance", 1e-6);
-  ReadSolverOptions(root, &s.options);
+  ReadTuneSolverOptions(root, &s.options, &s.starts);
   const double dt = tune.Positive("dt", 1e-5);
   const double sample_time = tune.Positive("sample_time", 1e-4);
   sim::MultipleOfDt(sample_time, dt, "sample_time", tune.Where("sample_time"));
@@ -230,6 +232,13 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
                                                      : s.setup.rig.params.top_drive_torque_max;
   s.setup.torque_max = s.setup.controller.torque_max > 0 ? s.setup.controller.torque_max : rig_max;
   s.parameters = ReadParameters(root, s, tune);
+  if (s.starts > 1) {
+    try {
+      static_cast<void>(solvers::SpreadStartPoints(s.parameters, 1));
+    } catch (const InputError& e) {
+      root.Table("solver").Fail("starts", e.what());
+    }
+  }
   for (const auto& p : s.parameters) s.setup.tuned.push_back(p.name);
 
   std::vector<TuningScenario> base;
@@ -274,6 +283,10 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
     q.seed = static_cast<int>(r.Integer("seed", 1));
     if (s.scenarios.size() != 1) root.Fail("scenario", "requirement tuning takes exactly one step scenario");
     if (!s.schedule_pipes.empty()) root.Fail("schedule", "requirement tuning does not schedule gains");
+    // Its optimisers are NLopt's and Ipopt's, not the least-squares engine these keys drive.
+    const std::optional<JobTable> solver = root.OptionalTable("solver");
+    if (solver && solver->Has("starts")) solver->Fail("starts", "applies to least-squares tuning, not method = \"requirements\"");
+    if (solver && solver->Has("polish")) solver->Fail("polish", "applies to least-squares tuning, not method = \"requirements\"");
   } else if (root.OptionalTable("requirements")) {
     root.Table("requirements").Fail({}, "[requirements] needs [tune] method = \"requirements\"");
   }
@@ -295,7 +308,7 @@ std::string TuneHelp() {
              "  effort_weight = 0 (rho of rho.integral (u/u_max)^2 dt added to the ISE); ideal_actuator = false\n"
              "  (function_tolerance: 3 accepted steps in a row below it end the run as stalled, not converged)\n"
              "[controller]: as simulate's [controller.*] (type, preset, gains that are not tuned)\n") +
-         SolverHelp() +
+         SolverHelp(true) +
          ControllerHelp() +
          "[[parameter]] name (a gain key of the controller), initial (default: its value in [controller]), lower,\n"
          "  upper, scale (> 0; the optimiser"

@@ -44,6 +44,7 @@ struct TuneSpec {
   double smoothness = 0.0;                 ///< [schedule] weight of the neighbour penalty
   bool compare_linear_solvers = false;     ///< [schedule] also solve with the other solver, for the timing table
   solvers::LeastSquaresOptions options;    ///< derivatives, linear solver, iterations (threads from the CLI)
+  int starts = 1;                          ///< [solver] starts: the job's gains, then starts − 1 spread points
   RequirementSpec requirements;
   bool check_on_rig = false;               ///< [plant] identified: check the tuned gains on the [rig] (rig_check.h)
 };

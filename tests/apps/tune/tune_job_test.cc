@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/support/quiet_run.h"
 #include "apps/support/temp_dir.h"
 #include "job/run_options.h"
 #include "derrick/solvers/step_info.h"
@@ -132,6 +133,42 @@ TEST_CASE("tune writes tuned.toml that a simulate job accepts as its controller"
   nlohmann::json sim;
   CHECK(RunSimulateJob(JobFile::Parse(job, tmp.path() / "pasted.toml"), so, &sim) == kExitOk);
   CHECK(sim["cases"][0]["top_drive_controller"] == "PI");
+}
+
+TEST_CASE("tune with [solver] starts: every start reported, the lowest end is the result, before is the job's start",
+          "[tune][app][starts]") {
+  TempDir tmp;
+  const fs::path fixture = fs::path(DERRICK_SOURCE_DIR) / "tests/apps/cli/fixtures/tune_minimal.toml";
+  nlohmann::json single, multi;
+  const RunOptions o1 = testing::QuietInto(tmp.path() / "single");
+  REQUIRE(RunTuneJob(JobFile::Load(fixture), o1, &single) != kExitBadInput);
+  const RunOptions o3 = testing::QuietInto(tmp.path() / "multi");
+  const std::string text = ReadFile(fixture) + "\n[solver]\nstarts = 3\n";
+  REQUIRE(RunTuneJob(JobFile::Parse(text, tmp.path() / "multi.toml"), o3, &multi) != kExitBadInput);
+  const nlohmann::json& starts = multi["solver"]["starts"];
+  REQUIRE(starts.size() == 3);
+  CHECK(starts[0]["initial"] == nlohmann::json({2.0e4, 2.0e5}));
+  // Start 0 is the single run's solve, and "before" stays the job's gains.
+  CHECK(starts[0]["final_cost"].get<double>() == single["solver"]["final_cost"].get<double>());
+  CHECK(multi["solver"]["initial_cost"].get<double>() == single["solver"]["initial_cost"].get<double>());
+  CHECK(multi["scenarios"][0]["before"] == single["scenarios"][0]["before"]);
+  // Spread starts: Halton points inside the bounds, not the job's gains.
+  for (int k = 1; k < 3; ++k) {
+    CHECK(starts[k]["initial"][0].get<double>() >= 1.0e3);
+    CHECK(starts[k]["initial"][0].get<double>() <= 1.0e5);
+    CHECK(starts[k]["initial"] != starts[0]["initial"]);
+  }
+  double lowest = INFINITY;
+  int flagged = 0;
+  for (const nlohmann::json& st : starts) {
+    if (st.contains("final_cost")) lowest = std::min(lowest, st["final_cost"].get<double>());
+    flagged += st["best"].get<bool>();
+  }
+  CHECK(flagged == 1);
+  CHECK(multi["solver"]["final_cost"].get<double>() == lowest);
+  CHECK(starts[multi["solver"]["best_start"].get<int>()]["final_cost"].get<double>() == lowest);
+  CHECK(multi["solver"]["final_cost"].get<double>() <= single["solver"]["final_cost"].get<double>());
+  CHECK(ReadFile(o3.out_dir / "report.md").find("## Starts") != std::string::npos);
 }
 
 TEST_CASE("tune: a requirements section without method = requirements is bad input", "[tune][errors]") {
