@@ -279,16 +279,22 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
   const std::vector<CaseSpec> cases = EnumerateCases(spec);
   const ResourceEstimate estimate = EstimateObserversResources(spec, obs, cases, root);
   CheckResources(estimate, limits, job.path().string());
-  const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / spec.name : options.out_dir;
-  OutputDirectory dir(out, job.inputs(), options.plots);
-  ProgressPrinter progress("observers " + spec.name, ProgressOptions{options.quiet});
-
   est::RockStiffnessParams rock;
   rock.bit_radius = spec.rig.params.bit_radius;
   rock.xi = spec.rig.params.xi;
-  // The joint estimators' bit: the thesis's cutting terms, or the simulated plant's in its slip phase.
-  const est::DragBitLaw bit =
-      obs.bit_model == est::DragBitLaw::Form::kPlantSlip ? est::PlantBitLaw(rock, spec.rig.params, spec.bit) : est::DragBitLaw(rock);
+  // The joint estimators' bit: the thesis's cutting terms, or the simulated plant's in its slip phase
+  // (refused before anything is written where the law cannot describe the plant).
+  est::DragBitLaw bit(rock);
+  if (obs.bit_model == est::DragBitLaw::Form::kPlantSlip) {
+    try {
+      bit = est::PlantBitLaw(rock, spec.rig.params, spec.bit);
+    } catch (const InputError& e) {
+      root.Table("observers").Fail("bit_model", e.what());
+    }
+  }
+  const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / spec.name : options.out_dir;
+  OutputDirectory dir(out, job.inputs(), options.plots);
+  ProgressPrinter progress("observers " + spec.name, ProgressOptions{options.quiet});
   nlohmann::json case_json = nlohmann::json::array();
   std::vector<PlotFiles> case_plots;  // one bit-speed figure per case, listed after the figures against order
   std::vector<std::vector<std::string>> rows;

@@ -228,6 +228,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
     // The solver's record above is the best start's run, but "before" is the job's own start.
     summary["solver"]["initial_cost"] = initial_cost;
     summary["solver"]["best_start"] = solved.best_start;
+    summary["solver"]["all_starts_wall_time_s"] = solved.wall_s;
     summary["solver"]["starts"] = StartsJson(solved);
   }
   summary["resources"] = resources;
@@ -262,9 +263,11 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
                               ? solvers::LinearSolver::kDenseQr
                               : solvers::LinearSolver::kSparseNormalCholesky;
     const solvers::LeastSquaresResult r2 = solvers::SolveLeastSquares(built.problem, other);
-    summary["linear_solver_comparison"] = {RunJson(result, o), RunJson(r2, other)};
-    comparison_rows = {{solvers::ToString(o.linear_solver), std::to_string(result.iterations), FormatNumber(result.final_cost, 6),
-                        FormatNumber(result.linear_solver_s, 4), FormatNumber(result.wall_s, 4)},
+    // From the job's own start on both sides, whichever start won ([solver] starts).
+    const solvers::LeastSquaresResult& r1 = solved.starts.front().result;
+    summary["linear_solver_comparison"] = {RunJson(r1, o), RunJson(r2, other)};
+    comparison_rows = {{solvers::ToString(o.linear_solver), std::to_string(r1.iterations), FormatNumber(r1.final_cost, 6),
+                        FormatNumber(r1.linear_solver_s, 4), FormatNumber(r1.wall_s, 4)},
                        {solvers::ToString(other.linear_solver), std::to_string(r2.iterations), FormatNumber(r2.final_cost, 6),
                         FormatNumber(r2.linear_solver_s, 4), FormatNumber(r2.wall_s, 4)}};
   }
@@ -284,7 +287,10 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
                    {"active bounds", std::to_string(result.active_bounds.size()) + " of " +
                                          std::to_string(spec.parameters.size() * built.problem.parameter_sets.size())},
                    {"cost", FormatNumber(initial_cost, 6) + " -> " + FormatNumber(result.final_cost, 6)},
-                   {"wall time", FormatNumber(result.wall_s, 4) + " s"}});
+                   {"wall time", FormatNumber(result.wall_s, 4) + " s" +
+                                     (spec.starts > 1 ? " (the best start; all " + std::to_string(spec.starts) +
+                                                            " starts " + FormatNumber(solved.wall_s, 4) + " s)"
+                                                      : "")}});
   std::vector<std::vector<std::string>> prow;
   for (size_t g = 0; g < built.problem.parameter_sets.size(); ++g) {
     const auto& ps = built.problem.parameter_sets[g].parameters;

@@ -19,6 +19,15 @@ DragBitLaw PlantBitLaw(const RockStiffnessParams& rock, const model::RigParams& 
   law.mu_static = p.mu_static_bit;
   law.mu_coulomb = p.mu_coulomb_bit;
   law.stribeck_decay = p.stribeck_decay;
+  law.bit_damping = p.c_bit;
+  if (options.absorber) {
+    throw InputError("the estimators' plant bit law has no shock sub (its torque (5.80) is not in the law): use the "
+                     "cutting law or a plant without the absorber");
+  }
+  if (!(rock.min_bit_speed > p.stick_band) || !(rock.min_bit_speed >= p.omega_guard)) {
+    throw InputError("the estimators' plant bit law models the slip phase only: min_bit_speed must exceed the stick "
+                     "band Dw and the guard eps0 of (3.32)");
+  }
   return law;
 }
 
@@ -27,6 +36,7 @@ void ValidateDragBitLaw(const DragBitLaw& law, double initial_stiffness) {
   if (law.form == DragBitLaw::Form::kCutting) return;
   const auto nonnegative = [](double v) { return std::isfinite(v) && v >= 0.0; };
   if (!nonnegative(law.mu_static) || !nonnegative(law.mu_coulomb) || !nonnegative(law.stribeck_decay) ||
+      !nonnegative(law.bit_damping) ||
       !nonnegative(law.wear_flat) || !nonnegative(law.wear_flat_torque_arm) || law.mu_coulomb > law.mu_static) {
     throw InputError("the estimators' plant bit law: friction coefficients, decay and wear-flat terms must be finite and "
                      ">= 0, with mu_coulomb_bit <= mu_static_bit (3.61)");
@@ -58,7 +68,10 @@ Eigen::MatrixXd DragBitJacobian(const DragBitString<double>& f, const Eigen::Vec
   Eigen::MatrixXd j = Eigen::MatrixXd::Zero(ns + 1, ns + 1);
   j.topLeftCorner(ns, ns) = Eigen::MatrixXd(f.a);
   const double wb = z(ns - 1);
-  if (!DragBitCuts(f.bit, rop, wb)) return j;
+  if (!DragBitCuts(f.bit, rop, wb)) {
+    if (f.bit.form == DragBitLaw::Form::kPlantSlip) j.block(0, ns - 1, ns, 1) -= f.e_bit * f.bit.bit_damping;
+    return j;
+  }
   if (f.bit.form == DragBitLaw::Form::kCutting) {
     const double c = std::numbers::pi * f.bit.bit.bit_radius * f.bit.bit.bit_radius * rop;
     // −e_bit·c·ε/ωb: ∂/∂ωb = +e_bit·c·ε/ωb², ∂/∂ε = −e_bit·c/ωb.

@@ -228,27 +228,36 @@ LeastSquaresResult SolveWithBoundedLevenbergMarquardt(const LeastSquaresProblem&
     }
   }
 
-  if (options.polish_evaluations > 0 && !failed && result.status != SolverStatus::kConverged) {
+  // Not after the time limit: the polish would spend time the job no longer has.
+  if (options.polish_evaluations > 0 && !failed && result.status != SolverStatus::kConverged &&
+      result.status != SolverStatus::kTimeLimit) {
     result.polished = true;
     result.polish_initial_cost = current.cost;
     const std::string before = result.termination;
     PolishOutcome polish =
         PolishWithBobyqa(evaluator, layout, current, options.polish_evaluations, options.max_seconds - Seconds(start));
     result.polish_evaluations = polish.evaluations;
-    // The optimality measure at the point kept needs its gradient: one Jacobian pass.
-    if (polish.best.cost < current.cost && evaluator.Evaluate(polish.best.z, true, &polish.best)) {
-      std::swap(current, polish.best);
-      gradient = Gradient(problem, layout, current);
-      optimality = Optimality(layout, current.z, gradient, current.cost, cost_floor);
-      // One entry after the gradient method's last, so that a plot shows the polish as a step of its own.
-      report(iteration + 1, true, optimality);
+    // The optimality measure at the point kept needs its gradient: one Jacobian pass. A lower point
+    // whose derivatives are not finite cannot be measured, so it is not kept (and the report says so).
+    std::string dropped;
+    if (polish.best.cost < current.cost) {
+      if (evaluator.Evaluate(polish.best.z, true, &polish.best)) {
+        std::swap(current, polish.best);
+        gradient = Gradient(problem, layout, current);
+        optimality = Optimality(layout, current.z, gradient, current.cost, cost_floor);
+        // One entry after the gradient method's last, so that a plot shows the polish as a step of its own.
+        report(iteration + 1, true, optimality);
+      } else {
+        dropped = " (its lowest point, cost " + Format(polish.best.cost) +
+                  ", was not kept: the derivatives are not finite there)";
+      }
     }
     const bool converged = optimality <= options.optimality_tolerance;
     if (converged) result.status = SolverStatus::kConverged;
     result.termination = before + "; then " + polish.termination + " after " + std::to_string(polish.evaluations) +
-                         " simulations, cost " + Format(result.polish_initial_cost) + " -> " + Format(current.cost) +
-                         ", optimality " + Format(optimality) + (converged ? " <= " : " > ") +
-                         Format(options.optimality_tolerance);
+                         " simulations" + dropped + ", cost " + Format(result.polish_initial_cost) + " -> " +
+                         Format(current.cost) + ", optimality " + Format(optimality) +
+                         (converged ? " <= " : " > ") + Format(options.optimality_tolerance);
   }
 
   result.final_cost = current.cost;

@@ -1,8 +1,8 @@
 #include "derivative_free_polish.h"
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
-#include <limits>
 #include <vector>
 
 #include <nlopt.hpp>
@@ -17,16 +17,28 @@ struct PolishState {
   int n;
   Evaluation trial;
   PolishOutcome* out;
+  double largest_cost;          // of the points evaluated so far: what a point that fails is charged
+  std::exception_ptr error;     // an exception of the evaluation, rethrown after NLopt returns
 };
 
+// NLopt's C++ wrapper turns an exception thrown here into its own failure code, which would hide
+// an InputError or a broken MPI exchange; it is kept and rethrown instead, after a forced stop.
 double Cost(unsigned n, const double* z, double*, void* data) {
   auto* s = static_cast<PolishState*>(data);
-  const Eigen::VectorXd point = Eigen::Map<const Eigen::VectorXd>(z, n);
-  ++s->out->evaluations;
-  if (!s->evaluator->Evaluate(point, false, &s->trial)) return std::numeric_limits<double>::infinity();
-  const double cost = s->trial.cost;
-  if (cost < s->out->best.cost) std::swap(s->out->best, s->trial);
-  return cost;
+  try {
+    const Eigen::VectorXd point = Eigen::Map<const Eigen::VectorXd>(z, n);
+    ++s->out->evaluations;
+    // A point that cannot be simulated is charged ten times the largest cost seen: BOBYQA builds a
+    // quadratic model from the values it gets, and an infinite one would break the model.
+    if (!s->evaluator->Evaluate(point, false, &s->trial)) return 10.0 * s->largest_cost;
+    const double cost = s->trial.cost;
+    s->largest_cost = std::max(s->largest_cost, cost);
+    if (cost < s->out->best.cost) std::swap(s->out->best, s->trial);
+    return cost;
+  } catch (...) {
+    s->error = std::current_exception();
+    throw nlopt::forced_stop();
+  }
 }
 
 }  // namespace
@@ -37,7 +49,6 @@ PolishOutcome PolishWithBobyqa(ProblemEvaluator& evaluator, const ProblemLayout&
   PolishOutcome out;
   out.best = start;
   out.best.has_jacobian = false;  // what the caller needs next is the Jacobian at the point it keeps
-  // BOBYQA needs room in every variable; a variable whose box is a point stays where it is.
   std::vector<double> lower(layout.lower.data(), layout.lower.data() + n);
   std::vector<double> upper(layout.upper.data(), layout.upper.data() + n);
   std::vector<double> z(start.z.data(), start.z.data() + n), step(n);
@@ -50,7 +61,7 @@ PolishOutcome PolishWithBobyqa(ProblemEvaluator& evaluator, const ProblemLayout&
   nlopt::opt opt(nlopt::LN_BOBYQA, n);
   opt.set_lower_bounds(lower);
   opt.set_upper_bounds(upper);
-  PolishState state{&evaluator, n, {}, &out};
+  PolishState state{&evaluator, n, {}, &out, std::max(start.cost, 1e-300), nullptr};
   opt.set_min_objective(Cost, &state);
   opt.set_initial_step(step);
   opt.set_maxeval(std::max(1, max_evaluations));
@@ -66,9 +77,11 @@ PolishOutcome PolishWithBobyqa(ProblemEvaluator& evaluator, const ProblemLayout&
   } catch (const nlopt::forced_stop&) {
     result = nlopt::FORCED_STOP;
   } catch (const std::exception& e) {
+    if (state.error) std::rethrow_exception(state.error);
     out.termination = std::string("BOBYQA: ") + e.what();
     return out;
   }
+  if (state.error) std::rethrow_exception(state.error);
   out.termination = "BOBYQA: " + DescribeNloptResult(result);
   return out;
 }

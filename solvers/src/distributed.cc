@@ -132,7 +132,12 @@ std::string SerializeResult(const LeastSquaresResult& x) {
   PutSolverOutcome(w, x);
   w.Put(x.method);
   w.Put(x.initial_cost);
-  for (int v : {x.successful_steps, x.unsuccessful_steps, x.extrapolations, x.jacobian_evaluations, x.residual_evaluations}) w.Put(v);
+  for (int v : {x.successful_steps, x.unsuccessful_steps, x.extrapolations, x.jacobian_evaluations, x.residual_evaluations,
+                x.polish_evaluations}) {
+    w.Put(v);
+  }
+  w.Put(x.polished);
+  w.Put(x.polish_initial_cost);
   for (double v : {x.wall_s, x.linear_solver_s, x.evaluation_s}) w.Put(v);
   w.Put(static_cast<std::uint64_t>(x.parameters.size()));
   for (const auto& p : x.parameters) w.Put(p);
@@ -164,9 +169,12 @@ LeastSquaresResult DeserializeResult(const std::string& bytes) {
   GetSolverOutcome(r, x);
   x.method = r.GetString();
   x.initial_cost = r.Get<double>();
-  for (int* v : {&x.successful_steps, &x.unsuccessful_steps, &x.extrapolations, &x.jacobian_evaluations, &x.residual_evaluations}) {
+  for (int* v : {&x.successful_steps, &x.unsuccessful_steps, &x.extrapolations, &x.jacobian_evaluations, &x.residual_evaluations,
+                 &x.polish_evaluations}) {
     *v = r.Get<int>();
   }
+  x.polished = r.Get<bool>();
+  x.polish_initial_cost = r.Get<double>();
   for (double* v : {&x.wall_s, &x.linear_solver_s, &x.evaluation_s}) *v = r.Get<double>();
   x.parameters.resize(r.Get<std::uint64_t>());
   for (auto& p : x.parameters) p = r.GetDoubles();

@@ -1,7 +1,7 @@
 // The joint estimators' bit law (estimators/drag_bit_law.h). The thesis's form is (3.25) as the
 // joint EKF always had it; the plant's form must be what lib/model's drag bit and bit friction
 // compute in the slip phase (the simulated plant is the reference: DragBit::Forces for W,
-// BitFriction::Evaluate's dry friction (3.60) plus the load BitEnd adds), for both force models and
+// BitFriction::Evaluate's total (3.56): cb·ωb and the dry friction (3.60), plus the load BitEnd adds), for both force models and
 // with and without the cutting torque; the partials the EKF uses agree with central differences.
 
 #include <cmath>
@@ -44,7 +44,8 @@ TEST_CASE("The plant's bit law is the simulated drag bit and bit friction in the
           // Slip (|ωb| above the stick band): the dry friction does not depend on the applied torque.
           const model::BitFrictionResult<double> fr = friction.Evaluate(wb, 0.0, f.wob);
           REQUIRE(fr.phase == model::FrictionPhase::kSlip);
-          const double plant_load = fr.dry + (cutting_torque ? f.torque : 0.0);
+          // The plant's whole bit torque: cb·ωb + the dry friction (3.56), and its load.
+          const double plant_load = fr.total + (cutting_torque ? f.torque : 0.0);
           INFO("wear flat " << wear_flat << ", cutting torque " << cutting_torque << ", v " << v << ", wb " << wb);
           REQUIRE(DragBitCuts(law, v, wb));
           CHECK(DragBitWeight(law, v, wb, eps) == Approx(f.wob).epsilon(1e-14));
@@ -89,6 +90,18 @@ TEST_CASE("The bit law's partials agree with central differences, for both forms
             Approx(central([&](double e) { return DragBitWeight(law, v, wb, e); }, eps, 1e-3)).epsilon(1e-8));
     }
   }
+}
+
+TEST_CASE("The plant's bit law refuses a shock sub and a min_bit_speed inside the stick band", "[estimators][bitlaw]") {
+  const model::RigParams p;
+  RockStiffnessParams rock;
+  model::BitEndOptions absorber;
+  absorber.absorber = true;
+  CHECK_THROWS_AS(PlantBitLaw(rock, p, absorber), InputError);
+  RockStiffnessParams slow = rock;
+  slow.min_bit_speed = 0.5 * p.stick_band;
+  CHECK_THROWS_AS(PlantBitLaw(slow, p, model::BitEndOptions{}), InputError);
+  CHECK_NOTHROW(PlantBitLaw(rock, p, model::BitEndOptions{}));
 }
 
 TEST_CASE("The plant's bit law refuses friction coefficients out of order and a zero min_bit_speed", "[estimators][bitlaw]") {

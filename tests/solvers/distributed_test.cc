@@ -10,6 +10,7 @@
 
 #include "derrick/input_error.h"
 #include "derrick/solvers/distributed.h"
+#include "derrick/solvers/least_squares.h"
 
 namespace dist = derrick::solvers::distributed;
 using derrick::solvers::SolverOutcome;
@@ -56,6 +57,37 @@ TEST_CASE("distributed messages carry doubles, strings and outcomes exactly", "[
   double three[3];
   dist::ByteReader again(w.bytes());
   CHECK_THROWS_AS(again.GetDoubles(three, 3), std::runtime_error);  // the message holds 5
+}
+
+TEST_CASE("a least-squares result travels whole, the polish's record included", "[distributed]") {
+  derrick::solvers::LeastSquaresResult x;
+  x.status = SolverStatus::kStalled;
+  x.termination = "stalled; then BOBYQA";
+  x.method = "bounded_lm";
+  x.initial_cost = 1.35e-4;
+  x.final_cost = 1.127e-4;
+  x.successful_steps = 12;
+  x.extrapolations = 2;
+  x.polished = true;
+  x.polish_initial_cost = 1.1988e-4;
+  x.polish_evaluations = 33;
+  x.wall_s = 2.5;
+  x.parameters = {{-699.8, -100.99, 2825.3}};
+  x.history = {{0, 1.35e-4, 0.1, true, 0.0059}, {13, 1.127e-4, 2.4, true, 0.70}};
+  x.block_costs_final = {1.127e-4};
+  const derrick::solvers::LeastSquaresResult y = dist::DeserializeResult(dist::SerializeResult(x));
+  CHECK(y.status == x.status);
+  CHECK(y.termination == x.termination);
+  CHECK(y.final_cost == x.final_cost);
+  CHECK(y.successful_steps == 12);
+  CHECK(y.extrapolations == 2);
+  CHECK(y.polished);
+  CHECK(y.polish_initial_cost == x.polish_initial_cost);
+  CHECK(y.polish_evaluations == 33);
+  CHECK(y.parameters == x.parameters);
+  REQUIRE(y.history.size() == 2);
+  CHECK(y.history[1].iteration == 13);
+  CHECK(y.block_costs_final == x.block_costs_final);
 }
 
 TEST_CASE("ForEachItem without a launch runs every item once, in item order, on any number of threads", "[distributed]") {

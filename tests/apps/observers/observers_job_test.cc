@@ -139,6 +139,15 @@ TEST_CASE("observers: bit_model = plant gives the joint EKF the plant's bit law"
   // The laws differ in the torque they put on the bit (the plant's here is the dry friction
   // Rb·W·μb, the thesis's ½Rb²εd), so the estimates do too.
   CHECK(plant["ise_torque_on_bit_n2m2_s"].get<double>() != cutting["ise_torque_on_bit_n2m2_s"].get<double>());
+  INFO("torque-on-bit ISE, cutting law " << cutting["ise_torque_on_bit_n2m2_s"] << ", plant law " << plant["ise_torque_on_bit_n2m2_s"]);
+
+  // A shock sub's torque is not in the law: refused at the key, before anything is written.
+  std::string absorber = job + "bit_model = \"plant\"\n";
+  absorber.replace(absorber.find("sections = [2]"), 14, "sections = [2]\nabsorber = true");
+  const RunOptions bad = testing::QuietInto(tmp.path() / "absorber");
+  CHECK_THROWS_WITH(RunObserversJob(JobFile::Parse(absorber, tmp.path() / "absorber.toml"), bad),
+                    Catch::Contains("bit_model") && Catch::Contains("shock sub"));
+  CHECK_FALSE(fs::exists(bad.out_dir));
 }
 
 TEST_CASE("observers: bad MHE keys are exit 2 naming the key", "[observers][app][mhe]") {

@@ -13,9 +13,12 @@
 //   (3.26) Wf = Rb·ε·nb·ln when the plant's force model has it; Tb = the dry friction of the slip
 //   phase (3.60) Rb·W·μb(ωb)·sign(ωb), μb = μcb + (μsb − μcb)·exp(−γb·|ωb|) (3.61), plus, where the
 //   plant adds its drag-bit torque to the load (cutting_torque), ½·Rb²·ε·d (3.34) and ½·γ·μ·Rb·Wf; the
-//   depth of cut d = 2π·v/|ωb| (3.32), as the plant computes it. The bit's viscous term cb·ωb (3.56)
-//   is linear and already in the string's A (observer_model.h). The stick phase (|ωb| < Dw) is not
-//   modelled: there the bit does not cut for the estimators (min_bit_speed > Dw).
+//   depth of cut d = 2π·v/|ωb| (3.32), as the plant computes it; and the bit's viscous term cb·ωb
+//   (3.56), which the observers' string (observer_model.h) leaves out and the plant applies
+//   whether or not the bit cuts (DragBitString adds it then too). The stick phase (|ωb| < Dw) is
+//   not modelled: there the bit does not cut for the estimators (PlantBitLaw requires
+//   min_bit_speed > Dw and ≥ the guard ε0 of (3.32)). With the wear-flat term the plant's W is
+//   Rb·ε·nb·ln even at v ≤ 0; the estimators drop W there, as they do with the thesis's law.
 // While v ≤ 0 or |ωb| < min_bit_speed the bit does not cut (DragBitCuts): no bit term, no W.
 
 #include <cmath>
@@ -39,6 +42,7 @@ struct DragBitLaw {
   double wear_flat = 0.0;       ///< nb·ln (m) when the plant's W has the wear-flat term (3.26), else 0
   double wear_flat_torque_arm = 0.0;  ///< ½·γ·μ·Rb (m): Tf = this·Wf (3.26), with cutting_torque
   double mu_static = 0.0, mu_coulomb = 0.0, stribeck_decay = 0.0;  ///< μsb, μcb, γb (3.59)–(3.62)
+  double bit_damping = 0.0;  ///< cb (3.56), N·m·s/rad
 
   /// The thesis's law with these Rb, ξ, min_bit_speed (so a RockStiffnessParams is a law).
   DragBitLaw(const RockStiffnessParams& params) : bit(params) {}  // NOLINT(google-explicit-constructor)
@@ -46,7 +50,8 @@ struct DragBitLaw {
 };
 
 /// The plant's slip law of a rig with these bit options (lib/model's BitEnd), with Rb, ξ and
-/// min_bit_speed from `rock`.
+/// min_bit_speed from `rock`. Throws InputError for a shock sub (its torque is not in the law) or a
+/// min_bit_speed within the stick band Dw or below the guard ε0.
 DragBitLaw PlantBitLaw(const RockStiffnessParams& rock, const model::RigParams& p, const model::BitEndOptions& options);
 
 /// Throws InputError unless Rb, ξ > 0, min_bit_speed ≥ 0 (RockStiffnessEstimator's checks), the
@@ -78,7 +83,7 @@ T DragBitLoad(const DragBitLaw& law, double rop, const T& bit_speed, const T& st
   const T speed = Abs(bit_speed);
   const T mu = T(law.mu_coulomb) + T(law.mu_static - law.mu_coulomb) * exp(T(-law.stribeck_decay) * speed);  // (3.61)
   const T w = DragBitWeight(law, rop, bit_speed, stiffness);
-  T load = T(rb) * w * mu * T(ValueOf(bit_speed) < 0.0 ? -1.0 : 1.0);  // (3.60), slip
+  T load = T(law.bit_damping) * bit_speed + T(rb) * w * mu * T(ValueOf(bit_speed) < 0.0 ? -1.0 : 1.0);  // (3.56), slip
   if (law.cutting_torque) {  // the plant's bit load: Tc (3.34), and Tf (3.26) with the wear-flat term
     load += T(c) * stiffness / speed + T(law.wear_flat_torque_arm * rb * law.wear_flat) * stiffness;
   }

@@ -58,7 +58,11 @@ struct DragBitString {
     dz.head(ns).noalias() = a * z.head(ns);
     dz.head(ns) += b * u.motor_torque;
     const T& wb = z(ns - 1);
-    if (DragBitCuts(bit, u.rop, wb)) dz.head(ns) -= e_bit * DragBitLoad(bit, u.rop, wb, z(ns));
+    if (DragBitCuts(bit, u.rop, wb)) {
+      dz.head(ns) -= e_bit * DragBitLoad(bit, u.rop, wb, z(ns));
+    } else if (bit.form == DragBitLaw::Form::kPlantSlip) {
+      dz.head(ns) -= e_bit * (T(bit.bit_damping) * wb);  // the plant's cb·ωb (3.56), cutting or not
+    }
     dz(ns) = T(0.0);
   }
 };

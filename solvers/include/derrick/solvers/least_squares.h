@@ -85,7 +85,7 @@ struct LeastSquaresOptions {
   double parameter_tolerance = 1e-6;  ///< a step ‖Δz‖∞ below this (in scale units) is no progress
   double max_seconds = 1e6;
   /// bounded_lm only: when the run ends short of the optimality tolerance (stalled or at its
-  /// iteration limit), continue from its end point with a derivative-free method (BOBYQA) within the
+  /// iteration limit; not after the time limit), continue from its end point with a derivative-free method (BOBYQA) within the
   /// same bounds, for at most this many simulations (0: no polish, the default). For costs that are
   /// not smooth at the scale of a step (derivative_free_polish.h); the end point's optimality is
   /// measured again and reported as for the gradient method.

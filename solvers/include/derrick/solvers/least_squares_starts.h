@@ -21,9 +21,12 @@ struct StartOutcome {
 };
 
 struct MultiStartResult {
-  LeastSquaresResult best;          ///< the lowest final cost (start 0's on a tie)
+  /// The lowest final cost among the runs that did not fail (start 0's on a tie; a failed run, whose
+  /// derivatives were not finite at its start, wins only if every run failed).
+  LeastSquaresResult best;
   int best_start = 0;
   std::vector<StartOutcome> starts;  ///< start 0 is the problem's own initial values
+  double wall_s = 0.0;               ///< all the starts together
 };
 
 /// `count` ≥ 1 solves with `options`: start 0 from the problem's initial values (its InputError, a
@@ -31,7 +34,7 @@ struct MultiStartResult {
 /// SpreadStartPoints of the first parameter set's bounds, applied to every parameter set (a
 /// spread start that cannot be simulated is reported and skipped). on_start(k), if given, is
 /// called before start k. Throws InputError for count < 1 or, with count > 1, a parameter without
-/// both bounds or parameter sets of different sizes. Under an MPI launch every rank must make the
+/// both bounds or parameter sets of different sizes or bounds. Under an MPI launch every rank must make the
 /// same call (each solve is distributed as options.distribute says).
 MultiStartResult SolveLeastSquaresFromStarts(LeastSquaresProblem problem, const LeastSquaresOptions& options, int count,
                                              const std::function<void(int)>& on_start = {});
