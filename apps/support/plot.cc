@@ -258,7 +258,7 @@ std::vector<std::size_t> DecimationIndices(const std::vector<double>& y, std::si
 namespace {
 
 // The tick format of one y axis: as many significant digits as the tick step needs against the
-// values' size, at least 3. Gnuplot's "% h" without a precision prints tick labels to a precision
+// values' size, at least 3 and at least the integer part's (up to 6). Gnuplot's "% h" without a precision prints tick labels to a precision
 // of its own choosing, and on a span of a fifth of the values' size that is 2 digits: ticks 1.25e-4
 // and 1.3e-4 both printed 0.00013. A precision given (% .3h) is honoured, and %g drops the zeros a
 // round tick does not need. When the span is tiny against the size (0.648744 on every tick), %.Ng
@@ -276,7 +276,11 @@ std::string YFormat(const PlotSpec& spec, PlotAxis axis, const std::string& name
   const double size = std::max(std::abs(lo), std::abs(hi));
   // About 5 ticks over the span: a tick step of span/5 must show in the last digit printed.
   const int digits = static_cast<int>(std::ceil(std::log10(size / ((hi - lo) / 5.0)))) + 1;
-  if (digits <= 5) return "set format " + name + " '% ." + std::to_string(std::max(digits, 3)) + "h'\n";
+  // %g writes an exponent once the integer part has as many digits as the precision: at least as
+  // many as the values' integer part has (up to %g's own 6), so 98125 prints as 98100, not 9.81e4.
+  const int integer_digits = size >= 1.0 ? static_cast<int>(std::floor(std::log10(size))) + 1 : 1;
+  const int precision = std::max({digits, 3, std::min(integer_digits, 6)});
+  if (digits <= 5) return "set format " + name + " '% ." + std::to_string(precision) + "h'\n";
   return "set format " + name + " '%." + std::to_string(std::min(digits, 15)) + "g'\n";
 }
 

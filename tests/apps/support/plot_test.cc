@@ -372,6 +372,10 @@ TEST_CASE("GnuplotScript: an error trace in the lower panel, references on top, 
   PlotSpec cost;
   cost.series.push_back({"cost", {0, 1, 2}, {1.4e-4, 1.2e-4, 1.1e-4}});
   CHECK(GnuplotScript(cost, "c.png", "").find("set format y '% .3h'") != std::string::npos);
+  // Torques of 1e5 N.m: as many digits as the integer part (98100, not 9.81e4).
+  PlotSpec torque;
+  torque.series.push_back({"torque", {0, 1, 2}, {9.5e4, 9.8e4, 1.0e5}});
+  CHECK(GnuplotScript(torque, "t.png", "").find("set format y '% .6h'") != std::string::npos);
   // A render succeeds (gnuplot accepts the script).
   if (!IsGnuplotAvailable()) return;
   testing::TempDir tmp;
