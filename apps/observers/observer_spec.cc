@@ -56,8 +56,9 @@ std::string ObserverSpecHelp() {
          "    previous solution; estimators/include/derrick/estimators/moving_horizon_estimator.h)\n"
          "  bit_model = \"cutting\" (the joint EKF's and the MHE's bit: the cutting terms (3.25) alone, as (7.12)-(7.15))\n"
          "    or \"plant\" (the simulated plant's bit in its slip phase: its W with the wear-flat term where its\n"
-         "    bit_force_model has it, the dry friction Rb.W.mu_b(wb) (3.60)-(3.61), and the cutting torque where\n"
-         "    cutting_torque = true; estimators/include/derrick/estimators/drag_bit_law.h)\n";
+         "    bit_force_model has it, the viscous cb.wb and dry friction Rb.W.mu_b(wb) (3.56)-(3.61), and the\n"
+         "    cutting torque where cutting_torque = true; not with absorber = true;\n"
+         "    estimators/include/derrick/estimators/drag_bit_law.h)\n";
 }
 
 }  // namespace derrick::app
