@@ -92,6 +92,10 @@ std::string TuneHeadline(const json& s) {
            Num(solver, "wall_time_s", 3) + " s (" + Str(solver, "method") + "): " + Str(solver, "termination") + "\n";
     out += "  cost " + Num(solver, "initial_cost", 6) + " -> " + Num(solver, "final_cost", 6) + "\n";
   }
+  if (solver.contains("starts")) {
+    out += "  the best of " + std::to_string(solver["starts"].size()) + " starts: start " + Num(solver, "best_start", 6) +
+           " (0 is the job's gains; all starts " + Num(solver, "all_starts_wall_time_s", 3) + " s)\n";
+  }
   if (s.contains("gain_sets") && !s["gain_sets"].empty()) {
     const json& sets = s["gain_sets"];
     if (sets.size() == 1) {

@@ -87,6 +87,35 @@ solvers::MultiStartResult Solve(const TuneSpec& spec, const BuiltProblem& built,
   }
 }
 
+// One run's cost against iteration: its accepted iterates, and the BOBYQA polish, when it lowered
+// the cost, as a step of its own joined to the gradient method's last point.
+std::vector<PlotSeries> CostSeries(const solvers::LeastSquaresResult& result, const std::string& label) {
+  PlotSeries series{label, {}, {}, "linespoints"};
+  for (const auto& h : result.history) {
+    if (!h.step_accepted) continue;
+    series.x.push_back(h.iteration);
+    series.y.push_back(h.cost);
+  }
+  PlotSeries polish{label + ", after the BOBYQA polish (" + std::to_string(result.polish_evaluations) + " simulations)",
+                    {}, {}, "linespoints"};
+  if (result.polished && series.x.size() >= 2 && result.history.back().iteration > result.iterations) {
+    const size_t last = series.x.size() - 1;
+    polish.x = {series.x[last - 1], series.x[last]};
+    polish.y = {series.y[last - 1], series.y[last]};
+    series.x.pop_back();
+    series.y.pop_back();
+  }
+  if (series.x.empty()) {
+    // Ceres calls back only after a successful first evaluation; a run that failed there still
+    // has its start.
+    series.x.push_back(0);
+    series.y.push_back(result.initial_cost > 0 ? result.initial_cost : result.block_costs_initial.front());
+  }
+  std::vector<PlotSeries> out{std::move(series)};
+  if (!polish.x.empty()) out.push_back(std::move(polish));
+  return out;
+}
+
 nlohmann::json StartsJson(const solvers::MultiStartResult& m) {
   nlohmann::json out = nlohmann::json::array();
   for (size_t k = 0; k < m.starts.size(); ++k) {
@@ -327,37 +356,26 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   PlotSpec cost;
   cost.title = "Cost against iteration (" + spec.name + ")";
   if (spec.starts > 1) {
-    cost.title += ", the best of " + std::to_string(spec.starts) + " starts: start " + std::to_string(solved.best_start);
+    cost.title += ", " + std::to_string(spec.starts) + " starts, the best start " + std::to_string(solved.best_start);
   }
   cost.x_label = "iteration";
   cost.y_label = "cost = weighted ISE [(" + SpeedUnit(spec.setup.kind) + ")^2.s]";
-  PlotSeries series{"accepted iterates", {}, {}, "linespoints"};
-  for (const auto& h : result.history) {
-    if (!h.step_accepted) continue;
-    series.x.push_back(h.iteration);
-    series.y.push_back(h.cost);
-  }
-  PlotSeries polish{"after the BOBYQA polish (" + std::to_string(result.polish_evaluations) + " simulations)", {}, {},
-                    "linespoints"};
-  if (result.polished && series.x.size() >= 2 && result.history.back().iteration > result.iterations) {
-    // The polish's end point, joined to the gradient method's last.
-    const size_t last = series.x.size() - 1;
-    polish.x = {series.x[last - 1], series.x[last]};
-    polish.y = {series.y[last - 1], series.y[last]};
-    series.x.pop_back();
-    series.y.pop_back();
-  }
-  if (series.x.empty()) {
-    // Ceres calls back only after a successful first evaluation; a run that failed there still
-    // has its start.
-    series.x.push_back(0);
-    series.y.push_back(result.initial_cost > 0 ? result.initial_cost : result.block_costs_initial.front());
+  if (spec.starts <= 1) {
+    cost.series = CostSeries(result, "accepted iterates");
+  } else {
+    // Every start's descent on one axis: the comparison a multi-start exists for.
+    for (size_t k = 0; k < solved.starts.size(); ++k) {
+      if (!solved.starts[k].solved) continue;
+      const std::string label = "start " + std::to_string(k) + (static_cast<int>(k) == solved.best_start ? " (best)" : "");
+      for (PlotSeries& series : CostSeries(solved.starts[k].result, label)) cost.series.push_back(std::move(series));
+    }
   }
   // A log axis only when the cost falls by more than a decade; a few per cent would be a flat line.
-  const auto [lo, hi] = std::minmax_element(series.y.begin(), series.y.end());
-  cost.log_y = *lo > 0 && *hi / *lo > 10.0;
-  cost.series.push_back(series);
-  if (!polish.x.empty()) cost.series.push_back(polish);
+  double lo = INFINITY, hi = 0.0;
+  for (const PlotSeries& series : cost.series) {
+    for (double y : series.y) lo = std::min(lo, y), hi = std::max(hi, y);
+  }
+  cost.log_y = lo > 0 && hi / lo > 10.0;
   const PlotFiles cost_plot = dir.Plot(cost, "cost");
   if (!cost_plot.files.empty()) report.Heading(2, "Convergence").Image(cost.title, cost_plot);
   if (!spec.schedule_pipes.empty()) {

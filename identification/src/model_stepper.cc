@@ -190,25 +190,28 @@ std::string WhyNotSampledPlant(const NonlinearStateSpaceModel& model) {
   return "";
 }
 
-template <typename T>
-std::unique_ptr<model::SampledModel<T>> StartSampled(const NarxModel& model) {
+// Every model starts the same way: refused with its reason, or stepped from rest by its stepper.
+template <template <typename> class Stepper, typename T, class Model>
+std::unique_ptr<model::SampledModel<T>> StartStepper(const Model& model) {
   CheckSampled(WhyNotSampledPlant(model));
-  return std::make_unique<NarxStepper<T>>(model);
+  return std::make_unique<Stepper<T>>(model);
+}
+
+template <typename T>
+std::unique_ptr<model::SampledModel<T>> StartSampled(const NarxModel& m) {
+  return StartStepper<NarxStepper, T>(m);
 }
 template <typename T>
-std::unique_ptr<model::SampledModel<T>> StartSampled(const HammersteinWienerModel& model) {
-  CheckSampled(WhyNotSampledPlant(model));
-  return std::make_unique<HammersteinWienerStepper<T>>(model);
+std::unique_ptr<model::SampledModel<T>> StartSampled(const HammersteinWienerModel& m) {
+  return StartStepper<HammersteinWienerStepper, T>(m);
 }
 template <typename T>
-std::unique_ptr<model::SampledModel<T>> StartSampled(const WienerHammersteinModel& model) {
-  CheckSampled(WhyNotSampledPlant(model));
-  return std::make_unique<WienerHammersteinStepper<T>>(model);
+std::unique_ptr<model::SampledModel<T>> StartSampled(const WienerHammersteinModel& m) {
+  return StartStepper<WienerHammersteinStepper, T>(m);
 }
 template <typename T>
-std::unique_ptr<model::SampledModel<T>> StartSampled(const NonlinearStateSpaceModel& model) {
-  CheckSampled(WhyNotSampledPlant(model));
-  return std::make_unique<StateSpaceStepper<T>>(model);
+std::unique_ptr<model::SampledModel<T>> StartSampled(const NonlinearStateSpaceModel& m) {
+  return StartStepper<StateSpaceStepper, T>(m);
 }
 
 #define DERRICK_INSTANTIATE_STEPPERS(T)                                                           \

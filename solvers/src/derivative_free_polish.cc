@@ -14,7 +14,6 @@ namespace {
 
 struct PolishState {
   ProblemEvaluator* evaluator;
-  int n;
   Evaluation trial;
   PolishOutcome* out;
   double largest_cost;          // of the points evaluated so far: what a point that fails is charged
@@ -61,7 +60,7 @@ PolishOutcome PolishWithBobyqa(ProblemEvaluator& evaluator, const ProblemLayout&
   nlopt::opt opt(nlopt::LN_BOBYQA, n);
   opt.set_lower_bounds(lower);
   opt.set_upper_bounds(upper);
-  PolishState state{&evaluator, n, {}, &out, std::max(start.cost, 1e-300), nullptr};
+  PolishState state{&evaluator, {}, &out, std::max(start.cost, 1e-300), nullptr};
   opt.set_min_objective(Cost, &state);
   opt.set_initial_step(step);
   opt.set_maxeval(std::max(1, max_evaluations));

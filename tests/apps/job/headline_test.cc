@@ -33,6 +33,15 @@ TEST_CASE("the tune headline shows the gains and each metric before and after, i
   REQUIRE(rmse != std::string::npos);
   CHECK(ise < rmse);  // (5.83) before (5.86), not alphabetical
   CHECK(h.find("0.01") != std::string::npos);
+  CHECK(h.find("starts") == std::string::npos);  // one start: no multi-start line
+
+  json multi = s;
+  multi["solver"]["starts"] = json::array({json::object(), json::object(), json::object()});
+  multi["solver"]["best_start"] = 2;
+  multi["solver"]["all_starts_wall_time_s"] = 0.75;
+  const std::string m = TuneHeadline(multi);
+  CHECK(m.find("the best of 3 starts: start 2") != std::string::npos);
+  CHECK(m.find("all starts 0.75 s") != std::string::npos);
 }
 
 TEST_CASE("the observers headline marks what did not run or diverged", "[app]") {

@@ -93,12 +93,28 @@ TEST_CASE("the chapter-10 chain: identify, tune on the identified model with the
   }
   CHECK(integrating_fits == 4);  // ISTF1-ISTF4, on case 2 only
 
-  JobFile tune = JobFile::Load(examples / "tune_prototype_on_identified.toml");
-  tune.Override("plant.model_file=" + models);
-  RunOptions to = o;
-  to.out_dir = tmp.path() / "tune";
+  // Tune on a model of models.json, then close the tuned loop around it: each example job with this
+  // run's models, into its own folder.
+  const auto tune_on = [&](const char* example, const char* folder, nlohmann::json* summary) {
+    JobFile job = JobFile::Load(examples / example);
+    job.Override("plant.model_file=" + models);
+    RunOptions run = o;
+    run.out_dir = tmp.path() / folder;
+    REQUIRE(RunTuneJob(job, run, summary) == kExitOk);
+    return run;
+  };
+  const auto simulate_tuned = [&](const char* example, const RunOptions& tuned, const char* folder,
+                                  nlohmann::json* summary) {
+    JobFile job = JobFile::Load(examples / example);
+    job.Override("plant.model_file=" + models);
+    job.Override("controller.from=" + (tuned.out_dir / "tuned.toml").string());
+    RunOptions run = o;
+    run.out_dir = tmp.path() / folder;
+    REQUIRE(RunSimulateJob(job, run, summary) == kExitOk);
+  };
+
   nlohmann::json ts;
-  REQUIRE(RunTuneJob(tune, to, &ts) == kExitOk);
+  const RunOptions to = tune_on("tune_prototype_on_identified.toml", "tune", &ts);
   const nlohmann::json& sc = ts["scenarios"][0];
   CHECK(sc["after"]["ise_(m/s)^2.s"].get<double>() < sc["before"]["ise_(m/s)^2.s"].get<double>());
   // The same gains on derrick's prototype model: a different plant, so a different ISE, but the
@@ -118,13 +134,8 @@ TEST_CASE("the chapter-10 chain: identify, tune on the identified model with the
     }
   }
 
-  JobFile sim = JobFile::Load(examples / "simulate_prototype_on_identified.toml");
-  sim.Override("plant.model_file=" + models);
-  sim.Override("controller.from=" + (to.out_dir / "tuned.toml").string());
-  RunOptions so = o;
-  so.out_dir = tmp.path() / "sim";
   nlohmann::json ss;
-  REQUIRE(RunSimulateJob(sim, so, &ss) == kExitOk);
+  simulate_tuned("simulate_prototype_on_identified.toml", to, "sim", &ss);
   CHECK(ss["plant"] == "identified");
   CHECK(ss["cases"][0]["drawworks_controller"] == "CPID");
   // The tuned loop follows the ±8 ft/min programme: its RMS error is a small part of the speed.
@@ -132,12 +143,8 @@ TEST_CASE("the chapter-10 chain: identify, tune on the identified model with the
 
   // The same two steps on the nonlinear model SHW1 (Hammerstein-Wiener, 50 Hz), which runs at its
   // own sample time (model::SampledSpeedPlant; issue 17, item 5).
-  JobFile hw_tune = JobFile::Load(examples / "tune_prototype_on_identified_hw.toml");
-  hw_tune.Override("plant.model_file=" + models);
-  RunOptions hto = o;
-  hto.out_dir = tmp.path() / "tune_hw";
   nlohmann::json hts;
-  REQUIRE(RunTuneJob(hw_tune, hto, &hts) == kExitOk);
+  const RunOptions hto = tune_on("tune_prototype_on_identified_hw.toml", "tune_hw", &hts);
   CHECK(hts["plant"]["sample_time_s"] == 0.02);
   const nlohmann::json& hsc = hts["scenarios"][0];
   CHECK(hsc["after"]["ise_(m/s)^2.s"].get<double>() < hsc["before"]["ise_(m/s)^2.s"].get<double>());
@@ -148,13 +155,8 @@ TEST_CASE("the chapter-10 chain: identify, tune on the identified model with the
   CHECK(std::isfinite(hw_on_rig));
   CHECK(hw_on_rig < 10.0 * hsc["after"]["ise_(m/s)^2.s"].get<double>());
 
-  JobFile hw_sim = JobFile::Load(examples / "simulate_prototype_on_identified_hw.toml");
-  hw_sim.Override("plant.model_file=" + models);
-  hw_sim.Override("controller.from=" + (hto.out_dir / "tuned.toml").string());
-  RunOptions hso = o;
-  hso.out_dir = tmp.path() / "sim_hw";
   nlohmann::json hss;
-  REQUIRE(RunSimulateJob(hw_sim, hso, &hss) == kExitOk);
+  simulate_tuned("simulate_prototype_on_identified_hw.toml", hto, "sim_hw", &hss);
   CHECK(hss["identified_model"]["sample_time_s"] == 0.02);
   CHECK(hss["cases"][0]["hoist_loop"]["rmse"].get<double>() < 0.05 * 8.0 * 0.3048 / 60.0);
   // A model whose sample time is not a whole number of steps dt is refused (exit 2, located).
