@@ -1,5 +1,6 @@
 # One Catch2 executable holds every *_test.cc under tests/, mirroring the source folders.
-# Tests that need ../shared/data skip cleanly when the folder is absent (tests/support/shared_data.h).
+# Tests whose input is not on the machine (../shared/data, gnuplot, MPI) skip with DERRICK_SKIP
+# (tests/skip.h), which ctest reports as skipped through the SKIP_REGULAR_EXPRESSION below.
 include(Catch)
 file(GLOB_RECURSE DERRICK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 if(NOT TARGET derrick_app)
@@ -19,7 +20,11 @@ endif()
 target_compile_definitions(derrick_tests PRIVATE
   DERRICK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DERRICK_BINARY_DIR="${PROJECT_BINARY_DIR}")
-catch_discover_tests(derrick_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+if(TARGET derrick_cli)
+  add_dependencies(derrick_tests derrick_cli)  # tests/apps/support/interrupt_cleanup_test.cc runs it
+endif()
+catch_discover_tests(derrick_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                     PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 
 # CLI tests and the install/consumer test are added by their own CMake files.
 file(GLOB_RECURSE DERRICK_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests.cmake)

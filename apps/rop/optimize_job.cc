@@ -92,7 +92,8 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
       p.limits.stick_slip_wob = map.wob;
       p.limits.stick_slip_min_speed = map.min_speed;
       s.stick_slip_map = {{"wob_n", map.wob}, {"min_rotary_speed_rad_per_s", map.min_speed},
-                          {"simulations", map.simulations}, {"notes", map.notes}};
+                          {"hook_speed_m_per_s", map.hook_speed}, {"simulations", map.simulations},
+                          {"notes", map.notes}};
     } else {
       p.limits.stick_slip_wob = ss->Quantities("wob", "N");
       p.limits.stick_slip_min_speed = ss->Quantities("min_rotary_speed", "rad/s");

@@ -57,7 +57,10 @@ StickSlipMap ComputeStickSlipMap(const StickSlipMapSpec& s) {
     throw InputError("stick-slip map: needs 0 < min_speed < max_speed, a positive duration and dt, bisections >= 1");
   }
   StickSlipMap map;
-  std::vector<std::pair<double, double>> points;
+  struct Point {
+    double wob, boundary, hook_speed;
+  };
+  std::vector<Point> points;
   for (double v : s.hook_speeds) {
     if (!(v > 0.0)) throw InputError("stick-slip map: hook speeds must be positive (drilling down)");
     Probe hi = Simulate(s, s.max_speed, v), lo = Simulate(s, s.min_speed, v);
@@ -86,18 +89,23 @@ StickSlipMap ComputeStickSlipMap(const StickSlipMapSpec& s) {
       }
       boundary = b;
     }
-    points.push_back({at.mean_wob, boundary});
+    points.push_back({at.mean_wob, boundary, v});
   }
-  std::sort(points.begin(), points.end());
-  for (const auto& [w, n] : points) {
-    if (!map.wob.empty() && !(w > map.wob.back())) {
+  std::sort(points.begin(), points.end(), [](const Point& a, const Point& b) { return a.wob < b.wob; });
+  for (const Point& p : points) {
+    if (!map.wob.empty() && !(p.wob > map.wob.back())) {
       map.notes.push_back("two hook speeds gave the same WOB; the second point is dropped");
       continue;
     }
-    map.wob.push_back(w);
-    map.min_speed.push_back(n);
+    map.wob.push_back(p.wob);
+    map.min_speed.push_back(p.boundary);
+    map.hook_speed.push_back(p.hook_speed);
   }
   return map;
+}
+
+bool SticksAt(const StickSlipMapSpec& spec, double speed, double hook_speed) {
+  return Simulate(spec, speed, hook_speed).sticks;
 }
 
 }  // namespace derrick::app

@@ -24,13 +24,18 @@ struct StickSlipMapSpec {
 };
 
 struct StickSlipMap {
-  std::vector<double> wob;        ///< N, increasing
-  std::vector<double> min_speed;  ///< rad/s
+  std::vector<double> wob;         ///< N, increasing
+  std::vector<double> min_speed;   ///< rad/s
+  std::vector<double> hook_speed;  ///< m/s, the spec's hook speed of each point
   std::vector<std::string> notes;  ///< points where the bracket did not contain the boundary
   int simulations = 0;
 };
 
 /// Throws InputError for a bad spec (no hook speed, a bracket that is not increasing, …).
 StickSlipMap ComputeStickSlipMap(const StickSlipMapSpec& spec);
+
+/// The map's probe: whether the bit sticks in the analysis window (the second half of the run) at
+/// top-drive speed reference `speed` (rad/s) and hook speed `hook_speed` (m/s).
+bool SticksAt(const StickSlipMapSpec& spec, double speed, double hook_speed);
 
 }  // namespace derrick::app

@@ -32,7 +32,7 @@ void ProgressPrinter::Update(std::string_view message) {
   ThrowIfStopRequested();
   std::lock_guard<std::mutex> lock(mutex_);
   if (!enabled_ || finished_) return;
-  const double now = stopwatch_.ElapsedSeconds();
+  const double now = Now();
   if (printed_ && now - last_print_s_ < interval_s_) return;
   last_print_s_ = now;
   Print(message, /*final_line=*/false);
@@ -56,7 +56,7 @@ void ProgressPrinter::Fraction(long done, long total, std::string_view message) 
     text.append(static_cast<size_t>(filled), '#').append(static_cast<size_t>(kWidth - filled), '-').append("] ");
   }
   text += std::to_string(static_cast<int>(std::lround(100.0 * f))) + " %  " + std::string(message);
-  const double elapsed = stopwatch_.ElapsedSeconds();
+  const double elapsed = Now();
   if (done > 0 && done < total) text += "  ~" + FormatNumber(elapsed * (1.0 - f) / f, 2) + " s left";
   Update(text);
 }
@@ -75,7 +75,7 @@ void ProgressPrinter::Finish(std::string_view message) {
 
 void ProgressPrinter::Print(std::string_view message, bool final_line) {
   std::string line = label_ + ": " + std::string(message) + " [" +
-                     FormatNumber(stopwatch_.ElapsedSeconds(), 3) + " s]";
+                     FormatNumber(Now(), 3) + " s]";
   if (hooks_ != nullptr) {
     hooks_->progress(line);
     printed_ = true;

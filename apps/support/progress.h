@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdio>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <string_view>
@@ -17,6 +18,9 @@ struct ProgressOptions {
   bool force = false;           ///< Print even when the stream is not a terminal.
   double min_interval_s = 0.1;  ///< Throttle on a terminal: at most one redraw per this many seconds.
   double piped_interval_s = 5.0;  ///< Throttle elsewhere (a pipe, a log file): one line per this many seconds.
+  /// Seconds since the start, for the throttle and the times printed; empty: the steady clock. Tests
+  /// step a clock of their own, so that the throttle does not depend on how fast the machine is.
+  std::function<double()> clock_s;
 };
 
 /// The progress line of a long job on stderr (DESIGN.md §6): "tune: iteration 12  cost 3.2e-04
@@ -65,6 +69,7 @@ class ProgressPrinter final {
 
  private:
   void Print(std::string_view message, bool final_line);
+  double Now() const { return options_.clock_s ? options_.clock_s() : stopwatch_.ElapsedSeconds(); }
 
   std::string label_;
   ProgressOptions options_;

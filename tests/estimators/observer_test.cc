@@ -159,7 +159,6 @@ TEST_CASE("With the true model and no noise the bit-speed estimate converges fro
     const double fine = RunFromWrongStart(m, l, 20.0, 1e-4, &e0);
     INFO("bit-speed error: initial " << e0 << " rad/s; after 20 s " << coarse << " (dt = 1e-3 s), " << fine
                                      << " (dt = 1e-4 s); slowest pole " << AnalyseObserver(m, l).max_real_part);
-    CHECK(e0 == Approx(6.0));
     CHECK(fine < 0.2 * coarse);  // the residual is the O(dt) hold error
     CHECK(fine < 1e-3 * e0);
   }

@@ -1,5 +1,6 @@
 #include "derrick/identification/greybox_fit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -266,10 +267,16 @@ TEST_CASE("grey-box: with Karnopp's switch the fit lowers the cost but its Jacob
   // measured) and stalls there, its parameters near the truth but not on it.
   CHECK(fit.final_cost < fit.initial_cost);
   CHECK_FALSE(fit.converged());
+  // Near: no parameter ends further than twice the start's 2 %. Not on it: the smooth law's fit
+  // above recovers every one to 1e-4; here the largest error stays above 1e-3.
+  double largest = 0.0;
   for (int i : {0, 1, 4, 5, 6}) {
     INFO("parameter " << i << ": " << fit.parameters[i] << " for " << truth[i]);
-    CHECK(std::abs(fit.parameters[i] / truth[i] - 1.0) < 0.25);
+    const double error = std::abs(fit.parameters[i] / truth[i] - 1.0);
+    CHECK(error < 2.0 * 0.02);
+    largest = std::max(largest, error);
   }
+  CHECK(largest > 1e-3);
 }
 
 // k and gain enter only as their product: unidentifiable apart.

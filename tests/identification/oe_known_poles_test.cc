@@ -1,6 +1,8 @@
 // OE with known poles (OeFitOptions::known_poles): an integrating plant, which a stable OE block
 // cannot hold, fitted with its pole at z = 1 given.
 
+#include <algorithm>
+#include <complex>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -51,7 +53,14 @@ TEST_CASE("OE with a known pole at z = 1 fits an integrating plant and keeps the
   OeFitOptions plain = o;
   plain.known_poles.clear();
   const OeFitResult stable_only = FitOe({2, 2, 1}, {est}, 1.0, plain);
-  CHECK(std::abs(1.0 + stable_only.model.f[0] + stable_only.model.f[1]) > 0.0);
+  CHECK(stable_only.stable);
+  const std::complex<double> disc = std::sqrt(std::complex<double>(
+      stable_only.model.f[0] * stable_only.model.f[0] - 4.0 * stable_only.model.f[1]));
+  const double radius = std::max(std::abs((-stable_only.model.f[0] + disc) / 2.0),
+                                  std::abs((-stable_only.model.f[0] - disc) / 2.0));  // z² + f1 z + f2
+  INFO("the unconstrained fit's largest pole radius: " << radius);
+  CHECK(radius < 1.0);
+  CHECK(radius > 1.0 - 1e-3);
 
   o.known_poles = {1.0, 1.0, 1.0};
   CHECK_THROWS_WITH(FitOe({2, 2, 1}, {est}, 1.0, o), Catch::Contains("3 known poles for nf = 2"));

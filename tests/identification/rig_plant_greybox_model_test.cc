@@ -83,6 +83,10 @@ TEST_CASE("the hoist's hook mass and mud friction are recovered from its own noi
   // determined, and within its own interval.
   REQUIRE(u.names[2] == "prototype.drawworks_torque(0)");
   CHECK(std::abs(fit.initial_states[0][0] - e.holding) <= 3.0 * u.standard_deviations[2]);
+  INFO("holding torque " << e.holding << " N.m, its sigma " << u.standard_deviations[2]);
+  // Weakly, but determined: one sigma is smaller than the torque itself (0.30 of 0.65 N.m here), so
+  // the interval check above is not passed by an unbounded sigma.
+  CHECK(u.standard_deviations[2] < std::abs(e.holding));
 }
 
 // The field rig's rotary system (top drive, 100 pipes as one element, the bit off bottom: rock

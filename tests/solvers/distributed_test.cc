@@ -94,12 +94,15 @@ TEST_CASE("ForEachItem without a launch runs every item once, in item order, on 
   REQUIRE_FALSE(dist::Active());
   for (int threads : {1, 2, 5}) {
     std::atomic<int> calls{0};
+    // Recorded per item and checked here: Catch2's assertions are not thread-safe.
+    std::vector<char> inside(7, 0);
     const std::vector<std::string> out = dist::ForEachItem(7, threads, [&](int i) {
       ++calls;
-      CHECK(dist::InsideItems());
+      inside[i] = dist::InsideItems();
       return std::to_string(i * i);
     });
     CHECK(calls == 7);
+    for (int i = 0; i < 7; ++i) CHECK(inside[i] == 1);
     REQUIRE(out.size() == 7);
     for (int i = 0; i < 7; ++i) CHECK(out[i] == std::to_string(i * i));
     CHECK_FALSE(dist::InsideItems());

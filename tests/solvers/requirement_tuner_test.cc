@@ -131,7 +131,9 @@ RequirementOptions Options(RequirementMethod method) {
   RequirementOptions options;
   options.method = method;
   options.max_evaluations = 400;
-  options.max_seconds = 10.0;
+  // Stopped by the evaluation count alone: a time limit would make the results depend on the
+  // machine (a sanitizer build runs several times slower).
+  options.max_seconds = 3600.0;
   return options;
 }
 

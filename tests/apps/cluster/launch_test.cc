@@ -11,6 +11,7 @@
 #include "cluster/cluster.h"
 #include "cluster/launch.h"
 #include "derrick/input_error.h"
+#include "skip.h"
 
 namespace derrick::cluster {
 namespace {
@@ -78,7 +79,7 @@ TEST_CASE("launch: requests that cannot run are bad input", "[launch]") {
 }
 
 TEST_CASE("launch: mpirun's command line holds the ranks, the options, the program and the command in order", "[launch]") {
-  if (!Available() || std::system("command -v mpirun > /dev/null 2>&1") != 0) return;  // no MPI here: nothing to launch
+  if (!Available() || std::system("command -v mpirun > /dev/null 2>&1") != 0) DERRICK_SKIP("no MPI here: nothing to launch");
   LaunchRequest r;
   r.ranks = 3;
   r.launcher = "mpirun";

@@ -15,6 +15,7 @@
 #include "apps/support/temp_dir.h"
 #include "derrick/input_error.h"
 #include "job/job_table.h"
+#include "skip.h"
 
 #include <catch2/catch.hpp>
 
@@ -131,8 +132,7 @@ TEST_CASE("The Volve GenTime WITSML log is read although three curves are in 'Eu
   const fs::path path = fs::path(DERRICK_SOURCE_DIR) / ".." / "shared" / "data" / "volve_witsml" /
                         "F-4_GenTime_time_log_1_6_1_00022.xml";
   if (!fs::exists(path)) {
-    WARN("skipped: " << path << " is missing (the shared data folder is not installed)");
-    return;
+    DERRICK_SKIP(path << " is missing (the shared data folder is not installed)");
   }
   TempDir tmp;
   const std::string common = "file = \"" + path.string() + "\"\nnulls = \"interpolate\"\nresample = 3.0\ninput = \"SURF_RPM\"\n";

@@ -22,6 +22,7 @@
 #include "job/job_table.h"
 #include "job/controller_spec.h"
 #include "simulate/simulate_job.h"
+#include "skip.h"
 
 #include <catch2/catch.hpp>
 
@@ -162,8 +163,7 @@ TEST_CASE("The cascaded-tanks example follows the benchmark protocol and beats t
   const fs::path example = fs::path(DERRICK_SOURCE_DIR) / "examples" / "cascaded_tanks.toml";
   const fs::path data = fs::path(DERRICK_SOURCE_DIR) / ".." / "shared" / "data" / "cascaded_tanks" / "dataBenchmark.csv";
   if (!fs::exists(data)) {
-    WARN("skipped: " << data << " is absent (shared data folder missing)");
-    return;
+    DERRICK_SKIP(data << " is absent (shared data folder missing)");
   }
   TempDir tmp;
   RunOptions o;
@@ -421,8 +421,7 @@ TEST_CASE("A NARX selection that diverges in free run is shrunk to its largest s
           "[identify][app][narx][shared_data]") {
   const fs::path data = fs::path(DERRICK_SOURCE_DIR) / ".." / "shared" / "data" / "cascaded_tanks" / "dataBenchmark.csv";
   if (!fs::exists(data)) {
-    WARN("skipped: " << data << " is absent (shared data folder missing)");
-    return;
+    DERRICK_SKIP(data << " is absent (shared data folder missing)");
   }
   testing::TempDir tmp;
   const fs::path job = tmp.path() / "tanks_narx.toml";

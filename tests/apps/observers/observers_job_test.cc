@@ -11,6 +11,7 @@
 #include "apps/support/temp_dir.h"
 #include "job/run_options.h"
 #include "derrick/input_error.h"
+#include "derrick/io/csv_dataset.h"
 #include "job/job_table.h"
 #include "observers/observers_job.h"
 
@@ -47,6 +48,22 @@ ki = 2.0e5
 methods = ["thesis", "placement", "kalman", "joint_ekf"]
 )";
 
+// The baseline "no estimate" ISE, (7.11) with ω̂b = 0: ∫ωb² dt from the simulation the job wrote,
+// on the samples the estimators are scored on.
+double NoEstimateIse(const fs::path& dir, int sections) {
+  const fs::path csv = dir / ("estimates_" + std::to_string(sections) + "_sections.csv");
+  REQUIRE(fs::exists(csv));
+  io::CsvOptions read;
+  read.index_column = "time";
+  const io::Dataset estimates = io::ReadCsvDataset(csv, read);
+  const std::vector<double>& wb = estimates.Find("bit_speed_simulated").values;
+  double ise = 0.0;
+  for (size_t k = 1; k < estimates.rows(); ++k) ise += (estimates.index[k] - estimates.index[k - 1]) * wb[k] * wb[k];
+  INFO("no-estimate ISE " << ise << " (rad/s)^2.s");
+  CHECK(ise > 50.0);  // the bit turns at about 6 rad/s for seconds: a baseline worth beating
+  return ise;
+}
+
 TEST_CASE("observers: each estimate is far better than none, and the thesis's gains are reported unstable",
           "[observers][app]") {
   TempDir tmp;
@@ -60,8 +77,7 @@ TEST_CASE("observers: each estimate is far better than none, and the thesis's ga
     const int sections = c["sections"];
     CHECK(c["order"] == 2 * sections);
     // The baseline "no estimate" ISE, ω̂b = 0: ∫ωb² dt from the written simulation.
-    const fs::path csv = o.out_dir / ("estimates_" + std::to_string(sections) + "_sections.csv");
-    REQUIRE(fs::exists(csv));
+    const double no_estimate = NoEstimateIse(o.out_dir, sections);
     for (const nlohmann::json& m : c["methods"]) {
       INFO("order " << c["order"] << ", " << m["method"]);
       REQUIRE(m["run"] == true);
@@ -72,9 +88,8 @@ TEST_CASE("observers: each estimate is far better than none, and the thesis's ga
         continue;
       }
       REQUIRE(m["ise_bit_speed_rad2_per_s"].is_number());
-      // The bit turns at about 60 rpm = 6.3 rad/s for most of 4 s: ∫ωb² dt ≈ 100 (rad/s)²·s; the
-      // estimators must be within 1 % of that.
-      CHECK(m["ise_bit_speed_rad2_per_s"].get<double>() < 1.0);
+      // Every estimator's error is under 1 % of the no-estimate ISE.
+      CHECK(m["ise_bit_speed_rad2_per_s"].get<double>() < 0.01 * no_estimate);
       if (m.contains("eigenvalues")) CHECK(m["eigenvalues"]["stable"] == true);
     }
   }
@@ -109,8 +124,8 @@ TEST_CASE("observers: the MHE runs beside the joint EKF with finite ISEs, a cost
       REQUIRE(mhe[key].is_number());
       CHECK(std::isfinite(mhe[key].get<double>()));
     }
-    // As for every estimator above: within 1 % of the no-estimate ISE ∫ωb² dt ≈ 60 (rad/s)²·s.
-    CHECK(mhe["ise_bit_speed_rad2_per_s"].get<double>() < 0.6);
+    // As for every estimator above: under 1 % of the no-estimate ISE.
+    CHECK(mhe["ise_bit_speed_rad2_per_s"].get<double>() < 0.01 * NoEstimateIse(o.out_dir, c["sections"]));
     CHECK(mhe["step_ns"].get<double>() > 0.0);
     CHECK(mhe["real_time"].is_boolean());
     CHECK(mhe["real_time"] == (mhe["sample_ns"].get<double>() < 1e9 * c["sample_time_s"].get<double>()));
@@ -134,8 +149,8 @@ TEST_CASE("observers: bit_model = plant gives the joint EKF the plant's bit law"
   const nlohmann::json& cutting = by_law[0]["cases"][0]["methods"][0];
   const nlohmann::json& plant = by_law[1]["cases"][0]["methods"][0];
   REQUIRE(plant["run"] == true);
-  // As every estimator: within 1 % of the no-estimate ISE ∫ωb² dt ≈ 100 (rad/s)²·s.
-  CHECK(plant["ise_bit_speed_rad2_per_s"].get<double>() < 1.0);
+  // As every estimator: under 1 % of the no-estimate ISE.
+  CHECK(plant["ise_bit_speed_rad2_per_s"].get<double>() < 0.01 * NoEstimateIse(tmp.path() / "law1", 2));
   // The laws differ in the torque they put on the bit (the plant's here is the dry friction
   // Rb·W·μb, the thesis's ½Rb²εd), so the estimates do too.
   CHECK(plant["ise_torque_on_bit_n2m2_s"].get<double>() != cutting["ise_torque_on_bit_n2m2_s"].get<double>());

@@ -19,6 +19,7 @@
 #include "derrick/units/units.h"
 #include "job/job_table.h"
 #include "rop/fit_rop_job.h"
+#include "skip.h"
 
 #include <catch2/catch.hpp>
 
@@ -250,8 +251,7 @@ TEST_CASE("fit-rop on the LAS and WITSML forms of a log: the depth index by its 
 TEST_CASE("fit-rop on the Utah FORGE 58-32 log: every window fitted, the reduction reported", "[rop][app][shared_data]") {
   const fs::path example = fs::path(DERRICK_SOURCE_DIR) / "examples" / "forge_rop_fit.toml";
   if (!fs::exists(fs::path(DERRICK_SOURCE_DIR) / ".." / "shared" / "data" / "utah_forge_58-32" / "Well_58-32.csv")) {
-    WARN("skipped: the shared data folder is absent");
-    return;
+    DERRICK_SKIP("the shared data folder is absent");
   }
   TempDir tmp;
   RunOptions o;

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -32,13 +33,14 @@ TEST_CASE("examples/simulate_identified_prototype.toml chains to an identify run
   const fs::path examples = fs::path(DERRICK_SOURCE_DIR) / "examples";
   REQUIRE(RunIdentifyJob(JobFile::Load(examples / "identify_prototype.toml"), o) == kExitOk);
 
-  JobFile job = JobFile::Load(examples / "simulate_identified_prototype.toml");
+  // The job read as if it lay in an empty folder, so its default ../out/ holds nothing whatever
+  // this working copy's out/ holds.
+  JobFile job = JobFile::Parse(testing::RepositoryText("examples/simulate_identified_prototype.toml"),
+                               tmp.path() / "examples" / "simulate_identified_prototype.toml");
   RunOptions so = o;
   so.out_dir = tmp.path() / "sim";
   // Without the override the job looks next to itself (../out/), where nothing was written.
-  if (!fs::exists(examples / ".." / "out" / "identify_prototype" / "models.json")) {
-    CHECK_THROWS_WITH(RunSimulateJob(job, so), Catch::Contains("--set <this key>=DIR/models.json"));
-  }
+  CHECK_THROWS_WITH(RunSimulateJob(job, so), Catch::Contains("--set <this key>=DIR/models.json"));
   job.Override("plant.model_file=" + (o.out_dir / "models.json").string());
   nlohmann::json summary;
   REQUIRE(RunSimulateJob(job, so, &summary) == kExitOk);
@@ -95,12 +97,14 @@ TEST_CASE("the chapter-10 chain: identify, tune on the identified model with the
 
   // Tune on a model of models.json, then close the tuned loop around it: each example job with this
   // run's models, into its own folder.
-  const auto tune_on = [&](const char* example, const char* folder, nlohmann::json* summary) {
+  const auto tune_on = [&](const char* example, const char* folder, nlohmann::json* summary,
+                           const std::vector<std::string>& overrides = {}, int exit_code = kExitOk) {
     JobFile job = JobFile::Load(examples / example);
     job.Override("plant.model_file=" + models);
+    for (const std::string& o : overrides) job.Override(o);
     RunOptions run = o;
     run.out_dir = tmp.path() / folder;
-    REQUIRE(RunTuneJob(job, run, summary) == kExitOk);
+    REQUIRE(RunTuneJob(job, run, summary) == exit_code);
     return run;
   };
   const auto simulate_tuned = [&](const char* example, const RunOptions& tuned, const char* folder,
@@ -121,7 +125,22 @@ TEST_CASE("the chapter-10 chain: identify, tune on the identified model with the
   // loop must hold (finite, the same order of magnitude: the identified model is a fair one).
   const double on_model = ts["rig_check"]["scenarios"][0]["identified"]["ise_(m/s)^2.s"];
   const double on_rig = ts["rig_check"]["scenarios"][0]["rig"]["ise_(m/s)^2.s"];
-  CHECK(on_model == Approx(sc["after"]["ise_(m/s)^2.s"].get<double>()).epsilon(1e-12));
+  // The tuned gains given as the start of a second tune job: its "before" is an independent
+  // simulation of the tuned loop on the identified model, which the rig check's must equal.
+  std::string tuned_start = "parameter=[";
+  for (const nlohmann::json& p : ts["gain_sets"][0]["parameters"]) {
+    char value[40];
+    std::snprintf(value, sizeof value, "%.17g", p["final"].get<double>());
+    tuned_start += "{name = \"" + p["name"].get<std::string>() + "\", initial = " + value + "},";
+  }
+  tuned_start.back() = ']';
+  nlohmann::json again;
+  // (One iteration is the iteration limit: exit 1, the job's "not converged".)
+  tune_on("tune_prototype_on_identified.toml", "tune_again", &again, {tuned_start, "tune.max_iterations=1"},
+          kExitJobFailed);
+  CHECK(again["scenarios"][0]["before"]["ise_(m/s)^2.s"].get<double>() ==
+        Approx(sc["after"]["ise_(m/s)^2.s"].get<double>()).epsilon(1e-9));
+  CHECK(on_model == Approx(again["scenarios"][0]["before"]["ise_(m/s)^2.s"].get<double>()).epsilon(1e-9));
   CHECK(std::isfinite(on_rig));
   CHECK(on_rig != on_model);
   CHECK(on_rig < 10.0 * on_model);

@@ -12,8 +12,10 @@
 
 #include "apps/support/temp_dir.h"
 #include "derrick/input_error.h"
+#include "derrick/io/csv_dataset.h"
 #include "job/job_table.h"
 #include "support/plot.h"
+#include "skip.h"
 
 // `derrick simulate` end to end through RunSimulateJob: the thesis 9.1.2 stick-slip job, and the
 // bad job files of DESIGN.md §5 (InputError naming the key and the file:line, nothing written).
@@ -180,8 +182,29 @@ TEST_CASE("9.1.2 stick-slip: simulate examples/stick_slip_open_loop.toml sticks 
   CHECK(slip > 0.0);
   CHECK(ss["reference_rpm"].get<double>() == Approx(6.0).epsilon(1e-12));
   CHECK(ratio > 2.5);
-  // The phases partition the analysis window [0.3 s, 8 s] (one sample of 1 ms of slack per end).
-  CHECK(stick + transient + slip == Approx(8.0 - 0.3).margin(2e-3));
+  // The phase times against the written trace, counted here over the analysis window (from 0.3 s);
+  // in every stick sample the bit turns slower than the thesis's Dw = 0.1 rpm (9.1.2).
+  {
+    io::CsvOptions read;
+    read.index_column = "time";
+    const io::Dataset trace = io::ReadCsvDataset(out / "timeseries.csv", read);
+    const std::vector<double>& phase = trace.Find("friction_phase").values;
+    const std::vector<double>& wb = trace.Find("bit_speed").values;
+    const double h = trace.index[1] - trace.index[0];
+    double counted[3] = {0.0, 0.0, 0.0};
+    double fastest_stuck = 0.0;
+    for (size_t k = 0; k < trace.rows(); ++k) {
+      if (trace.index[k] < 0.3 - 0.5 * h) continue;
+      const int p = static_cast<int>(phase[k]);
+      REQUIRE((p >= 0 && p <= 2));
+      counted[p] += h;
+      if (p == 0) fastest_stuck = std::max(fastest_stuck, std::abs(wb[k]));
+    }
+    CHECK(stick == Approx(counted[0]).margin(1.5 * h));
+    CHECK(transient == Approx(counted[1]).margin(1.5 * h));
+    CHECK(slip == Approx(counted[2]).margin(1.5 * h));
+    CHECK(fastest_stuck < 0.1 * 2.0 * M_PI / 60.0);
+  }
 
   // The outputs of DESIGN.md §6, committed as one folder.
   for (const char* f : {"summary.json", "report.md", "timeseries.csv"}) {
@@ -233,8 +256,7 @@ TEST_CASE("simulate --plots: the images written are the ones summary.json and re
   const PlotFormats formats = GENERATE(PlotFormats::kPng, PlotFormats::kSvg, PlotFormats::kAll, PlotFormats::kNone);
   INFO("--plots " << ToString(formats));
   if (formats != PlotFormats::kNone && !IsGnuplotAvailable()) {
-    WARN("gnuplot is not on PATH; skipping");
-    return;
+    DERRICK_SKIP("gnuplot is not on PATH");
   }
   TempDir tmp;
   WriteFile(tmp.path() / "job.toml", kMinimalJob + kPlotTable);

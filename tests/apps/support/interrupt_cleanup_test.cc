@@ -33,10 +33,7 @@ bool HasStaging(const fs::path& folder) {
 
 TEST_CASE("A job stopped by a signal removes its staging folder and dies of the signal", "[app][signals]") {
   const fs::path cli = fs::path(DERRICK_BINARY_DIR) / "apps" / "derrick_cli";
-  if (!fs::exists(cli)) {
-    WARN("derrick_cli is not built; skipping");
-    return;
-  }
+  REQUIRE(fs::exists(cli));  // tests/CMakeLists.txt builds it with the tests
   const int signal_number = GENERATE(SIGINT, SIGTERM, SIGHUP);
   INFO("signal " << signal_number);
   testing::TempDir tmp;

@@ -17,6 +17,7 @@
 #include "derrick/input_error.h"
 #include "support/report.h"
 #include "temp_dir.h"
+#include "skip.h"
 
 namespace derrick::app {
 namespace {
@@ -335,8 +336,7 @@ TEST_CASE("OutputDirectory::Plot writes exactly the formats of --plots and names
   const PlotFormats formats = GENERATE(PlotFormats::kPng, PlotFormats::kSvg, PlotFormats::kAll, PlotFormats::kNone);
   INFO("--plots " << ToString(formats));
   if (formats != PlotFormats::kNone && !IsGnuplotAvailable()) {
-    WARN("gnuplot is not on PATH; skipping the rendering test");
-    return;
+    DERRICK_SKIP("gnuplot is not on PATH");
   }
   TempDir tmp;
   const fs::path final_dir = tmp.path() / "job";

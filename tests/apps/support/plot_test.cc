@@ -16,6 +16,7 @@
 #include <catch2/catch.hpp>
 
 #include "temp_dir.h"
+#include "skip.h"
 
 namespace derrick::app {
 namespace {
@@ -51,8 +52,7 @@ using testing::ScopedPath;
 
 TEST_CASE("RenderPlot writes a PNG and an SVG with the labels", "[app]") {
   if (!IsGnuplotAvailable()) {
-    WARN("gnuplot is not on PATH; skipping the rendering test");
-    return;
+    DERRICK_SKIP("gnuplot is not on PATH");
   }
   testing::TempDir tmp;
   const fs::path png = tmp.path() / "bit_speed.png";
@@ -77,8 +77,7 @@ TEST_CASE("RenderPlot writes a PNG and an SVG with the labels", "[app]") {
 
 TEST_CASE("RenderPlot plots a very long series with a spike, and log axes", "[app]") {
   if (!IsGnuplotAvailable()) {
-    WARN("gnuplot is not on PATH; skipping the rendering test");
-    return;
+    DERRICK_SKIP("gnuplot is not on PATH");
   }
   testing::TempDir tmp;
   PlotSpec spec;
@@ -104,8 +103,7 @@ TEST_CASE("RenderPlot plots a very long series with a spike, and log axes", "[ap
 
 TEST_CASE("RenderPlot reports gnuplot's failure with its status and message, and leaves no file", "[app]") {
   if (!IsGnuplotAvailable()) {
-    WARN("gnuplot is not on PATH; skipping the rendering test");
-    return;
+    DERRICK_SKIP("gnuplot is not on PATH");
   }
   testing::TempDir tmp;
   // gnuplot cannot open an output file in a directory that does not exist.
@@ -296,8 +294,7 @@ TEST_CASE("PlotFormats: the --plots values round-trip, anything else is refused"
 
 TEST_CASE("StartPlot renders several figures at once, Wait puts each in place", "[app]") {
   if (!IsGnuplotAvailable()) {
-    WARN("gnuplot is not on PATH; skipping the rendering test");
-    return;
+    DERRICK_SKIP("gnuplot is not on PATH");
   }
   testing::TempDir tmp;
   std::vector<PendingPlot> plots;
@@ -318,8 +315,7 @@ TEST_CASE("StartPlot renders several figures at once, Wait puts each in place", 
 
 TEST_CASE("A PendingPlot dropped without Wait leaves no file and no child process", "[app]") {
   if (!IsGnuplotAvailable()) {
-    WARN("gnuplot is not on PATH; skipping the rendering test");
-    return;
+    DERRICK_SKIP("gnuplot is not on PATH");
   }
   testing::TempDir tmp;
   {

@@ -62,22 +62,27 @@ TEST_CASE("ProgressPrinter: quiet wins over force", "[app]") {
 TEST_CASE("ProgressPrinter throttles updates to the minimum interval", "[app]") {
   File file(std::tmpfile(), &std::fclose);
   REQUIRE(file);
-  ProgressPrinter progress("tune", {.force = true, .min_interval_s = 0.1}, file.get());
+  double now_s = 0.0;  // the printer's clock, stepped by hand
+  ProgressPrinter progress("tune", {.force = true, .min_interval_s = 0.1, .clock_s = [&] { return now_s; }},
+                           file.get());
   REQUIRE(progress.enabled());
-  progress.Iteration(1, 0.5);                      // First update: printed.
-  for (int i = 2; i < 1000; ++i) progress.Iteration(i, 0.25);  // Within 0.1 s: all dropped.
+  progress.Iteration(1, 0.5);  // First update: printed.
+  for (int i = 2; i < 1000; ++i) {
+    now_s = 0.0999 * i / 1000.0;
+    progress.Iteration(i, 0.25);  // Within 0.1 s: all dropped.
+  }
   const std::string after_burst = Contents(file.get());
   CHECK(CountLines(after_burst) == 1);
   CHECK(after_burst.rfind("tune: iteration 1  cost 0.5 [", 0) == 0);
   CHECK(after_burst.find('\r') == std::string::npos);  // A file gets whole lines, no redrawing.
 
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  now_s = 0.15;
   progress.Update("iteration 1000");  // The interval has passed: printed.
   progress.Finish("converged");       // Never throttled.
   progress.Update("ignored after Finish");
   const std::string text = Contents(file.get());
   CHECK(CountLines(text) == 3);
-  CHECK(text.find("tune: iteration 1000 [") != std::string::npos);
+  CHECK(text.find("tune: iteration 1000 [0.15 s]") != std::string::npos);  // the time is the clock's
   CHECK(text.find("tune: converged [") != std::string::npos);
   CHECK(text.find("ignored") == std::string::npos);
 }
@@ -98,9 +103,10 @@ TEST_CASE("ProgressPrinter::Fraction gives the share done and, once an item is d
 
 TEST_CASE("Stopwatch measures elapsed steady time", "[app]") {
   Stopwatch watch;
-  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  // Long enough that the check after Reset() holds unless this thread is descheduled for 0.2 s.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const double first = watch.ElapsedSeconds();
-  CHECK(first >= 0.030);  // sleep_for sleeps at least as long as asked.
+  CHECK(first >= 0.200);  // sleep_for sleeps at least as long as asked.
   CHECK(watch.ElapsedSeconds() >= first);  // Monotonic.
   watch.Reset();
   CHECK(watch.ElapsedSeconds() < first);

@@ -12,6 +12,7 @@
 #include <catch2/catch.hpp>
 
 #include "derrick/input_error.h"
+#include "skip.h"
 
 namespace derrick::io {
 namespace {
@@ -394,8 +395,7 @@ TEST_CASE("ReadCsvDataset reads a file and names it, a missing file is an InputE
 TEST_CASE("CSV real data: Utah FORGE 58-32 rig log", "[io][csv][shared_data]") {
   const std::filesystem::path path = SharedData() + "/utah_forge_58-32/Well_58-32.csv";
   if (!std::filesystem::exists(path)) {
-    WARN("skipped: " << path << " is absent (shared data folder missing)");
-    return;
+    DERRICK_SKIP(path << " is absent (shared data folder missing)");
   }
   // "ROP(1 ft)" is ROP averaged over 1 ft, in ft/h (data README); "1 ft" is no unit.
   CsvOptions options;
@@ -428,8 +428,7 @@ TEST_CASE("CSV real data: Utah FORGE 58-32 rig log", "[io][csv][shared_data]") {
 TEST_CASE("CSV real data: cascaded tanks benchmark", "[io][csv][shared_data]") {
   const std::filesystem::path path = SharedData() + "/cascaded_tanks/dataBenchmark.csv";
   if (!std::filesystem::exists(path)) {
-    WARN("skipped: " << path << " is absent (shared data folder missing)");
-    return;
+    DERRICK_SKIP(path << " is absent (shared data folder missing)");
   }
   CsvOptions options;
   options.sample_time = 4.0;

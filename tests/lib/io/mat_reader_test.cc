@@ -21,6 +21,7 @@
 #include <matio.h>
 
 #include "derrick/input_error.h"
+#include "skip.h"
 
 namespace derrick::io {
 namespace {
@@ -244,8 +245,7 @@ TEST_CASE("MAT v7.3 (HDF5) files read the same", "[io][mat]") {
   {
     MatWriter w(path, MAT_FT_MAT73);
     if (!w.ok()) {
-      WARN("skipped: this matio is built without HDF5, so it cannot write v7.3 files");
-      return;
+      DERRICK_SKIP("this matio is built without HDF5, so it cannot write v7.3 files");
     }
     w.Write<double>("t", 3, 1, {0, 0.5, 1.0});
     w.Write<uint16_t>("n", 3, 1, {1, 2, 65535});
@@ -446,8 +446,7 @@ TEST_CASE("MAT truncated files are refused at every cut, naming the file", "[io]
   SECTION("v4") { CheckEveryCut(dir, MAT_FT_MAT4, MAT_COMPRESSION_NONE, kThreeSignals); }
   SECTION("v7.3 (HDF5)") {
     if (!MatWriter(dir / "probe.mat", MAT_FT_MAT73).ok()) {
-      WARN("skipped: this matio is built without HDF5, so it cannot write v7.3 files");
-      return;
+      DERRICK_SKIP("this matio is built without HDF5, so it cannot write v7.3 files");
     }
     CheckEveryCut(dir, MAT_FT_MAT73, MAT_COMPRESSION_NONE, kThreeSignals);
   }

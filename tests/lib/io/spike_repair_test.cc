@@ -10,6 +10,7 @@
 
 #include "derrick/input_error.h"
 #include "derrick/io/csv_dataset.h"
+#include "skip.h"
 
 namespace derrick::io {
 namespace {
@@ -106,8 +107,7 @@ TEST_CASE("spike repair rejects bad input") {
 TEST_CASE("the UFRJ rig's top speed: every glitch repaired, the angle kept") {
   const std::filesystem::path file = DERRICK_SOURCE_DIR "/../shared/data/ufrj_stick_slip_rig/Training.csv";
   if (!std::filesystem::exists(file)) {
-    WARN("../shared/data is absent: skipped");
-    return;
+    DERRICK_SKIP("../shared/data is absent");
   }
   CsvOptions csv;
   csv.column_units = {{"Time", "s"}, {"Output Speed", "rpm"}, {"Input Torque", "N.m"}, {"Input Speed", "rpm"},

@@ -12,6 +12,7 @@
 #include <catch2/catch.hpp>
 
 #include "derrick/input_error.h"
+#include "skip.h"
 
 namespace derrick::io {
 namespace {
@@ -336,8 +337,7 @@ double RawValue(const std::string& xml, const std::string& mnemonic, int row) {
 TEST_CASE("WITSML Volve ReamData depth log", "[io][witsml][data]") {
   const std::filesystem::path path = kVolve / "F-4_ReamData_depth_log_2_1_1_00001.xml";
   if (!std::filesystem::exists(path)) {
-    WARN("skipped: " << path << " is missing (the shared data folder is not installed)");
-    return;
+    DERRICK_SKIP(path << " is missing (the shared data folder is not installed)");
   }
   const std::string raw = ReadText(path);
   // By default an unknown unit is an error; TOTGAS_AVG's 'Euc' (an "engineering unit count" of the
@@ -379,8 +379,7 @@ TEST_CASE("WITSML Volve ReamData depth log", "[io][witsml][data]") {
 TEST_CASE("WITSML Volve GenTime time log", "[io][witsml][data]") {
   const std::filesystem::path path = kVolve / "F-4_GenTime_time_log_1_6_1_00022.xml";
   if (!std::filesystem::exists(path)) {
-    WARN("skipped: " << path << " is missing (the shared data folder is not installed)");
-    return;
+    DERRICK_SKIP(path << " is missing (the shared data folder is not installed)");
   }
   const std::string raw = ReadText(path);
   const std::vector<Dataset> logs = ReadWitsmlLogs(path, {.skip_unknown_units = true});
