@@ -26,37 +26,35 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TEST_CASE("examples/simulate_identified_prototype.toml chains to an identify run with any --out through --set",
-          "[simulate][identify][app]") {
-  testing::TempDir tmp;
-  RunOptions o = testing::QuietInto(tmp.path() / "elsewhere" / "id");
-  const fs::path examples = fs::path(DERRICK_SOURCE_DIR) / "examples";
-  REQUIRE(RunIdentifyJob(JobFile::Load(examples / "identify_prototype.toml"), o) == kExitOk);
-
+// examples/simulate_identified_prototype.toml chains to an identify run written anywhere (`id`, a
+// foreign --out) through --set, and without it says so.
+void CheckSimulateChainsThroughSet(const testing::TempDir& tmp, const RunOptions& id) {
   // The job read as if it lay in an empty folder, so its default ../out/ holds nothing whatever
   // this working copy's out/ holds.
   JobFile job = JobFile::Parse(testing::RepositoryText("examples/simulate_identified_prototype.toml"),
                                tmp.path() / "examples" / "simulate_identified_prototype.toml");
-  RunOptions so = o;
-  so.out_dir = tmp.path() / "sim";
+  RunOptions so = id;
+  so.out_dir = tmp.path() / "sim_identified";
   // Without the override the job looks next to itself (../out/), where nothing was written.
   CHECK_THROWS_WITH(RunSimulateJob(job, so), Catch::Contains("--set <this key>=DIR/models.json"));
-  job.Override("plant.model_file=" + (o.out_dir / "models.json").string());
+  job.Override("plant.model_file=" + (id.out_dir / "models.json").string());
   nlohmann::json summary;
   REQUIRE(RunSimulateJob(job, so, &summary) == kExitOk);
-  CHECK(summary["plant"]["model_file"] == (o.out_dir / "models.json").string());
+  CHECK(summary["plant"]["model_file"] == (id.out_dir / "models.json").string());
   CHECK(summary["overrides"].size() == 1);
   CHECK(fs::exists(so.out_dir / "timeseries.csv"));
 }
 
-TEST_CASE("the chapter-10 chain: identify, tune on the identified model with the rig check, simulate the tuned loop on it",
+// One identification serves every step (it is the costly part, minutes under a sanitizer).
+TEST_CASE("the chapter-10 chain: identify into any --out, simulate the identified model through --set, tune on it with the rig check, simulate the tuned loop on it",
           "[simulate][tune][identify][app]") {
   testing::TempDir tmp;
-  RunOptions o = testing::QuietInto(tmp.path() / "id");
+  RunOptions o = testing::QuietInto(tmp.path() / "elsewhere" / "id");
   const fs::path examples = fs::path(DERRICK_SOURCE_DIR) / "examples";
   nlohmann::json is;
   REQUIRE(RunIdentifyJob(JobFile::Load(examples / "identify_prototype.toml"), o, &is) == kExitOk);
   const std::string models = (o.out_dir / "models.json").string();
+  CheckSimulateChainsThroughSet(tmp, o);
   // docs/identification.md quotes the ranges of the validation fits, per model family and case.
   {
     const std::string doc = testing::RepositoryText("docs/identification.md");

@@ -42,25 +42,30 @@ std::string Clock(double duration) {
 using testing::QuietInto;
 
 struct Seam {
+  double start_ise;     // summary.scenarios[0].before ISE
   double tune_ise;      // summary.scenarios[0].after ISE
   double tune_cost;     // the solver's final Σr², the same quantity as the residuals see it
   double simulate_ise;  // the pasted controller's ISE in simulate
 };
 
 // Runs the tune example, then simulate with `simulate_job` + the tuned.toml it wrote.
+// `overrides` go to the tune job (--set).
 Seam RunSeam(const std::string& example, const std::string& simulate_job, const std::string& loop_key,
-             const std::string& tune_ise_key) {
+             const std::string& tune_ise_key, const std::vector<std::string>& overrides = {}) {
   TempDir tmp;
   const RunOptions o = QuietInto(tmp.path() / "tune");
   nlohmann::json tuned_summary;
+  JobFile tune_job = JobFile::Load(fs::path(DERRICK_SOURCE_DIR) / "examples" / example);
+  for (const std::string& assignment : overrides) tune_job.Override(assignment);
   // Exit 1 (stopped short of the optimality tolerance) still writes the best gains: the seam holds for them too.
-  const int tune_exit = RunTuneJob(JobFile::Load(fs::path(DERRICK_SOURCE_DIR) / "examples" / example), o, &tuned_summary);
+  const int tune_exit = RunTuneJob(tune_job, o, &tuned_summary);
   REQUIRE((tune_exit == kExitOk || tune_exit == kExitJobFailed));
   const std::string job = simulate_job + ReadFile(o.out_dir / "tuned.toml");
   const RunOptions so = QuietInto(tmp.path() / "simulate");
   nlohmann::json sim;
   REQUIRE(RunSimulateJob(JobFile::Parse(job, tmp.path() / "pasted.toml"), so, &sim) == kExitOk);
-  return {tuned_summary["scenarios"][0]["after"][tune_ise_key].get<double>(),
+  return {tuned_summary["scenarios"][0]["before"][tune_ise_key].get<double>(),
+          tuned_summary["scenarios"][0]["after"][tune_ise_key].get<double>(),
           tuned_summary["solver"]["final_cost"].get<double>(), sim["cases"][0][loop_key]["ise"].get<double>()};
 }
 
@@ -91,7 +96,10 @@ rotary_speed_reference = { type = "table", time = [0.0, 0.1, 0.4], value = [0, 0
 rotational_disturbance = { type = "sine", amplitude = 5.0e3, frequency = 2.0 }
 on_bottom = 0
 )";
-  const Seam s = RunSeam("tune_rotational_cpid.toml", job, "rotary_loop", "ise_(rad/s)^2.s");
+  // Three of the example's 15 iterations: the seam is about the gains written, whichever they are,
+  // and these are already far from the start (a sanitizer build runs the whole tune for minutes).
+  const Seam s = RunSeam("tune_rotational_cpid.toml", job, "rotary_loop", "ise_(rad/s)^2.s", {"tune.max_iterations=3"});
+  CHECK(s.tune_ise < 0.8 * s.start_ise);
   INFO("tune " << s.tune_ise << ", solver " << s.tune_cost << ", simulate " << s.simulate_ise);
   CHECK(s.simulate_ise == Approx(s.tune_ise).epsilon(1e-12).margin(0));
 }
