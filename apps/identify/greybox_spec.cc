@@ -53,7 +53,7 @@ void ReadRigLaws(const JobTable& gb, GreyBoxJob& g) {
   }
   const id::StickModel stick =
       gb.Choice("stick", {"switch", "smooth"}, "switch") == "smooth" ? id::StickModel::kSmooth : id::StickModel::kSwitch;
-  const int elements = static_cast<int>(gb.Integer("elements", 1));
+  const int elements = gb.Int("elements", 1);
   if (elements < 1 || elements > 100) gb.Fail("elements", "must be in 1 ... 100");
   std::vector<std::string> law_names = gb.Strings("laws");
   if (law_names.empty()) gb.Fail("laws", "name at least one bit law");
@@ -88,7 +88,7 @@ LawSpec ReadRigPlantModel(const JobTable& gb, id::RigPlantKind kind) {
   o.pipes = gb.Positive("pipes", 0.0, true);
   o.ideal_actuators = gb.Bool("ideal_actuator", false);
   if (kind != id::RigPlantKind::kHoist) {
-    o.elements = static_cast<int>(gb.Integer("elements", 1));
+    o.elements = gb.Int("elements", 1);
     if (o.elements < 1 || o.elements > 100) gb.Fail("elements", "must be in 1 ... 100");
   }
   LawSpec l;
@@ -167,12 +167,12 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
   const std::string model_kind =
       gb.Choice("model", {"torsional_rig", "expression", "hoist", "torsional", "drilling"}, "torsional_rig");
   const bool expression = model_kind != "torsional_rig";  // a single model, no law family
-  g.substeps = static_cast<int>(gb.Integer("substeps", 1));
-  g.skip = static_cast<int>(gb.Integer("skip", 0));
-  g.init_samples = static_cast<int>(gb.Integer("init_samples", 0));
-  g.starts = static_cast<int>(gb.Integer("starts", 1));
+  g.substeps = gb.Int("substeps", 1);
+  g.skip = gb.Int("skip", 0);
+  g.init_samples = gb.Int("init_samples", 0);
+  g.starts = gb.Int("starts", 1);
   g.seed = static_cast<std::uint64_t>(gb.Integer("seed", 1));
-  g.max_iterations = static_cast<int>(gb.Integer("max_iterations", 100));
+  g.max_iterations = gb.Int("max_iterations", 100);
   if (g.substeps < 1 || g.substeps > 1000) gb.Fail("substeps", "must be in 1 ... 1000");
   if (g.skip < 0) gb.Fail("skip", "must be >= 0");
   if (g.init_samples < 0) gb.Fail("init_samples", "must be >= 0");
@@ -180,7 +180,7 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
   if (g.max_iterations < 1) gb.Fail("max_iterations", "must be >= 1");
   g.stick_threshold = gb.PositiveQuantity("stick_threshold", "rad/s", 0.1047, true);
   g.split = gb.PositiveQuantity("split", "s", 0.0, true);
-  g.monte_carlo = static_cast<int>(gb.Integer("monte_carlo", 0));
+  g.monte_carlo = gb.Int("monte_carlo", 0);
   if (g.monte_carlo < 0 || g.monte_carlo == 1 || g.monte_carlo > 10000) {
     gb.Fail("monte_carlo", "must be 0 (off) or 2 ... 10000 refits");
   }

@@ -165,8 +165,8 @@ std::vector<io::SpikeRepairReport> PrepareDataset(const JobTable& t, io::Dataset
     o.below = sp.Number("below", o.below);
     o.above = sp.Number("above", o.above);
     o.threshold = sp.Number("threshold", 0.0);
-    o.window = static_cast<int>(sp.Integer("window", o.window));
-    o.max_spread = static_cast<int>(sp.Integer("max_spread", o.max_spread));
+    o.window = sp.Int("window", o.window);
+    o.max_spread = sp.Int("max_spread", o.max_spread);
     try {
       spikes.push_back(io::RepairSpikes(d, channel, o));
     } catch (const InputError& e) {

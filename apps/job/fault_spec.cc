@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "derrick/model/drawworks_brake.h"
+#include "derrick/number_format.h"
 #include "derrick/model/hoist_plant.h"
 #include "derrick/supervisor/travel_stations.h"
 #include "derrick/units/units.h"
@@ -25,18 +26,30 @@ const std::vector<std::string> kCategoryNames = {"none", "soft_trip", "category_
                                                  "category_0"};
 
 // A fault given as a time ("12 s" or 12), or as a table with its time and its size.
-loop::TimedFault ReadTimed(const JobTable& t, const char* key, const char* size_key, const char* size_unit) {
+// A fault's time: at or after 0, and before the run's end, where it would never act (a silent no-op).
+void CheckFaultTime(const JobTable& t, const char* key, double time, double duration) {
+  if (!(std::isfinite(time) && time >= 0.0)) t.Fail(key, "expected a time >= 0 s");
+  if (!(time < duration)) {
+    t.Fail(key, "at " + FormatNumber(time, 6) + " s, not before the run ends at " + FormatNumber(duration, 6) +
+                    " s ([simulation] duration): the fault would never act");
+  }
+}
+
+// A fault given as a time ("12 s" or 12), or as a table with its time and its size.
+loop::TimedFault ReadTimed(const JobTable& t, const char* key, const char* size_key, const char* size_unit,
+                           double duration) {
   loop::TimedFault f;
   if (!t.Has(key)) return f;
   if (!size_key) {
     f.time = t.Quantity(key, "s");
+    CheckFaultTime(t, key, f.time, duration);
   } else {
     const JobTable e = t.Table(key);
     f.time = e.Quantity("time", "s");
+    CheckFaultTime(e, "time", f.time, duration);
     f.amount = size_unit ? e.Quantity(size_key, size_unit) : e.Number(size_key);
     if (!(std::isfinite(f.amount) && f.amount > 0.0)) e.Fail(size_key, "expected a value > 0");
   }
-  if (!(std::isfinite(f.time) && f.time >= 0.0)) t.Fail(key, "expected a time >= 0 s");
   return f;
 }
 
@@ -59,18 +72,19 @@ loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::Simulati
   }
   if (faults) {
     const JobTable& t = *faults;
-    f.emergency_button = ReadTimed(t, "emergency_button", nullptr, nullptr);
-    f.power_loss = ReadTimed(t, "power_loss", nullptr, nullptr);
-    f.joystick_fault = ReadTimed(t, "joystick_fault", nullptr, nullptr);
-    f.station_passed = ReadTimed(t, "station_passed", nullptr, nullptr);
-    f.overload = ReadTimed(t, "overload", "torque", "N.m");
-    f.slack_cable = ReadTimed(t, "slack_cable", "force", "N");
-    f.overspeed = ReadTimed(t, "overspeed", "torque_loss", nullptr);
+    const double d = s.clock.duration;
+    f.emergency_button = ReadTimed(t, "emergency_button", nullptr, nullptr, d);
+    f.power_loss = ReadTimed(t, "power_loss", nullptr, nullptr, d);
+    f.joystick_fault = ReadTimed(t, "joystick_fault", nullptr, nullptr, d);
+    f.station_passed = ReadTimed(t, "station_passed", nullptr, nullptr, d);
+    f.overload = ReadTimed(t, "overload", "torque", "N.m", d);
+    f.slack_cable = ReadTimed(t, "slack_cable", "force", "N", d);
+    f.overspeed = ReadTimed(t, "overspeed", "torque_loss", nullptr, d);
     if (f.overspeed.amount > 1.0) t.Table("overspeed").Fail("torque_loss", "expected the share of the drive's torque lost, in (0, 1]");
     if (t.Has("sensor_freeze")) {
       const JobTable e = t.Table("sensor_freeze");
       f.sensor_freeze.time = e.Quantity("time", "s");
-      if (!(std::isfinite(f.sensor_freeze.time) && f.sensor_freeze.time >= 0.0)) e.Fail("time", "expected a time >= 0 s");
+      CheckFaultTime(e, "time", f.sensor_freeze.time, d);
       const std::string sensor = e.Choice("sensor", {"hook_position", "hook_speed", "hook_load"}, "hook_speed");
       f.frozen = sensor == "hook_position" ? loop::FrozenSensor::kHookPosition
                  : sensor == "hook_speed"  ? loop::FrozenSensor::kHookSpeed

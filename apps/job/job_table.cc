@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -149,6 +150,16 @@ int64_t JobTable::Integer(std::string_view key) const {
 
 int64_t JobTable::Integer(std::string_view key, int64_t fallback) const {
   return Has(key) ? Integer(key) : fallback;
+}
+
+int JobTable::Int(std::string_view key, int fallback) const {
+  if (!Has(key)) return fallback;
+  const int64_t v = Integer(key);
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+    Fail(key, "expected an integer of at most " + std::to_string(std::numeric_limits<int>::max()) + " in size, got " +
+                  std::to_string(v));
+  }
+  return static_cast<int>(v);
 }
 
 bool JobTable::Bool(std::string_view key, bool fallback) const {

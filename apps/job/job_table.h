@@ -39,6 +39,9 @@ class JobTable final {
   double Positive(std::string_view key, std::optional<double> fallback = std::nullopt, bool allow_zero = false) const;
   int64_t Integer(std::string_view key) const;
   int64_t Integer(std::string_view key, int64_t fallback) const;
+  /// An integer that fits an int (a count, an order, an iteration limit): a larger one is refused
+  /// at its key instead of wrapping around.
+  int Int(std::string_view key, int fallback) const;
   bool Bool(std::string_view key, bool fallback) const;
   std::string String(std::string_view key) const;
   std::string String(std::string_view key, std::string_view fallback) const;

@@ -50,7 +50,7 @@ sim::Signal ReadSignal(const JobTable& parent, std::string_view key, std::string
       const int64_t seed = t.Integer("seed", 1);
       if (seed <= 0 || seed > 0xffffffffLL) t.Fail("seed", "expected an integer in 1 .. 2^32-1");
       return sim::Signal::Prbs(t.Number("amplitude") * scale, si(t.Number("offset", 0.0)), t.Positive("bit_period"),
-                               static_cast<int>(t.Integer("bits", 10)), static_cast<uint32_t>(seed));
+                               t.Int("bits", 10), static_cast<uint32_t>(seed));
     }
     // csv
     const std::filesystem::path file = t.InputFile("file");

@@ -49,6 +49,7 @@ struct SweepCase {
   std::string error;
   json collected = json::object();           ///< per collect path: the case's value, or null
   std::map<std::string, std::string> units;  ///< per collect path, where the summary states it
+  std::vector<std::string> absent;           ///< the collect paths its summary.json does not have
 };
 
 // The swept keys of a grid or list table: its leaves, a nested table giving a dotted key.
@@ -141,7 +142,7 @@ namespace {
 std::string EncodeCase(size_t i, const SweepCase& c) {
   // An error text need not be valid UTF-8 (a path, a solver's message): replaced, not thrown on.
   return json{{"case", i}, {"exit_code", c.exit_code}, {"error", c.error}, {"collected", EncodeNonFinite(c.collected)},
-              {"units", c.units}}
+              {"units", c.units}, {"absent", c.absent}}
       .dump(-1, ' ', false, json::error_handler_t::replace);
 }
 
@@ -152,6 +153,7 @@ void DecodeCase(const std::string& text, std::vector<SweepCase>& cases) {
   c.error = j.at("error").get<std::string>();
   c.collected = DecodeNonFinite(j.at("collected"));  // a NaN stays NaN, as in the run without MPI
   c.units = j.at("units").get<std::map<std::string, std::string>>();
+  c.absent = j.at("absent").get<std::vector<std::string>>();
 }
 
 // The messages of a distributed sweep: a rank asks with its last outcome (empty at first), rank 0
@@ -288,6 +290,7 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
       for (const std::string& path : collect) {
         const json* v = At(s, path);
         c.collected[path] = v ? *v : json();
+        if (!v) c.absent.push_back(path);
         const std::string unit = UnitAt(s, path);
         if (!unit.empty()) c.units[path] = unit;
       }
@@ -360,6 +363,21 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
     for (size_t j = 0; j < keys.size(); ++j) label += (j ? ", " : "") + keys[j].key + "=" + Display(cases[i].values[j]);
     throw InputError(sweep.Where(grid ? "grid" : "list") + " case " + std::to_string(i) + " (" + label +
                      "): " + (cases[i].error.empty() ? "bad input" : cases[i].error));
+  }
+
+  // A collect path that no case which ran to its end has in its summary.json is a typo, not a
+  // column of nulls.
+  for (const std::string& path : collect) {
+    bool ran = false, found = false;
+    for (const SweepCase& c : cases) {
+      if (c.exit_code != kExitOk) continue;
+      ran = true;
+      found = found || std::find(c.absent.begin(), c.absent.end(), path) == c.absent.end();
+    }
+    if (ran && !found) {
+      sweep.Fail("collect", "'" + path + "' is in no case's summary.json (a dotted path into it, as "
+                            "cases.0.hoist_loop.ise; run one case and read its summary.json)");
+    }
   }
 
   std::map<std::string, std::string> units;

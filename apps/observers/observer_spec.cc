@@ -25,11 +25,11 @@ ObserverSpec ReadObserverSpec(const JobTable& root) {
   s.gamma = t.Positive("gamma", s.gamma);
   s.initial_rock_stiffness = t.Number("initial_rock_stiffness", s.initial_rock_stiffness);
   s.initial_stiffness_variance = t.Positive("initial_stiffness_variance", s.initial_stiffness_variance);
-  s.ekf_max_order = static_cast<int>(t.Integer("ekf_max_order", s.ekf_max_order));
+  s.ekf_max_order = t.Int("ekf_max_order", s.ekf_max_order);
   if (s.ekf_max_order < 4) t.Fail("ekf_max_order", "must be >= 4");
-  s.mhe_max_order = static_cast<int>(t.Integer("mhe_max_order", s.mhe_max_order));
+  s.mhe_max_order = t.Int("mhe_max_order", s.mhe_max_order);
   if (s.mhe_max_order < 4) t.Fail("mhe_max_order", "must be >= 4 (the smallest observer order)");
-  s.mhe_window = static_cast<int>(t.Integer("mhe_window", s.mhe_window));
+  s.mhe_window = t.Int("mhe_window", s.mhe_window);
   // Above a few hundred samples one solve costs seconds: a window that long is a typo, not a design.
   if (s.mhe_window < 1 || s.mhe_window > 1000) t.Fail("mhe_window", "must be 1 ... 1000 samples");
   s.mhe_arrival_prior = t.Choice("mhe_arrival_prior", {"filtered", "smoothed"}, "filtered") == "smoothed"

@@ -115,7 +115,7 @@ FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
   if (!(s.holdout > 0.0 && s.holdout < 0.9)) fit_t.Fail("holdout", "must be a fraction in (0, 0.9)");
   s.holdout_mode = fit_t.Choice("holdout_mode", {"deepest", "blocks"}, "deepest");
   s.block_length = length("block_length", 50.0 * units::kFoot);
-  s.min_samples = static_cast<int>(fit_t.Integer("min_samples", 50));
+  s.min_samples = fit_t.Int("min_samples", 50);
   if (s.min_samples < 10) fit_t.Fail("min_samples", "must be >= 10");
   s.min_samples_where = fit_t.Where("min_samples");
   s.fit.loss = fit_t.Choice("loss", {"huber", "cauchy", "none"}, "cauchy");

@@ -87,7 +87,7 @@ int RunGreyBoxPlantJob(const JobFile& job, const RunOptions& options, nlohmann::
   const JobTable simulation = root.Table("simulation");
   const double duration = simulation.PositiveQuantity("duration", "s");
   const double ts = simulation.PositiveQuantity("sample_time", "s", entry.sample_time);
-  const int substeps = static_cast<int>(simulation.Integer("substeps", entry.substeps));
+  const int substeps = simulation.Int("substeps", entry.substeps);
   if (substeps < 1 || substeps > 1000) simulation.Fail("substeps", "must be in 1 ... 1000");
   const JobTable scenario = root.Table("scenario");
   const std::optional<JobTable> inputs_table = scenario.OptionalTable("inputs");

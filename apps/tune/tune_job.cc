@@ -432,8 +432,13 @@ ResourceEstimate EstimateTuneResources(const TuneSpec& spec, int threads, const 
     samples += sets * rows;
     steps_per_evaluation += sets * steps;
   }
-  // Worst case: every iteration forms a Jacobian and tries a few steps (rejections, doublings).
-  const double evaluations = (passes + 4.0) * (spec.options.max_iterations + 1.0);
+  // Worst case: every iteration forms a Jacobian and tries a few steps (rejections, doublings),
+  // then the polish's simulations, all once per start; requirement tuning simulates once per
+  // evaluation of its optimiser.
+  const double evaluations =
+      spec.requirements.enabled
+          ? static_cast<double>(spec.requirements.max_evaluations)
+          : spec.starts * ((passes + 4.0) * (spec.options.max_iterations + 1.0) + spec.options.polish_evaluations);
   e.steps = steps_per_evaluation * evaluations * (spec.compare_linear_solvers ? 2.0 : 1.0);
   const bool dense = spec.options.linear_solver != solvers::LinearSolver::kSparseNormalCholesky || spec.compare_linear_solvers;
   e.Add("Jacobian", residuals * n * (dense ? sets : 1.0) * 8.0, where);

@@ -185,7 +185,7 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
   s.options.linear_solver = solver == "dense_qr"                ? solvers::LinearSolver::kDenseQr
                             : solver == "dense_normal_cholesky" ? solvers::LinearSolver::kDenseNormalCholesky
                                                                 : solvers::LinearSolver::kSparseNormalCholesky;
-  s.options.max_iterations = static_cast<int>(tune.Integer("max_iterations", 50));
+  s.options.max_iterations = tune.Int("max_iterations", 50);
   if (s.options.max_iterations < 1 || s.options.max_iterations > 10000) {
     tune.Fail("max_iterations", "must be an integer in 1..10000");
   }
@@ -278,9 +278,9 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
     q.band = r.Positive("settling_band", 0.02);
     q.step_time = r.Positive("step_time", 0.0, true);
     q.algorithm = r.Choice("algorithm", {"cobyla", "bobyqa", "isres", "crs2", "ipopt"}, "cobyla");
-    q.max_evaluations = static_cast<int>(r.Integer("max_evaluations", 400));
+    q.max_evaluations = r.Int("max_evaluations", 400);
     if (q.max_evaluations < 1) r.Fail("max_evaluations", "must be >= 1");
-    q.seed = static_cast<int>(r.Integer("seed", 1));
+    q.seed = r.Int("seed", 1);
     if (s.scenarios.size() != 1) root.Fail("scenario", "requirement tuning takes exactly one step scenario");
     if (!s.schedule_pipes.empty()) root.Fail("schedule", "requirement tuning does not schedule gains");
     // Its optimisers are NLopt's and Ipopt's, not the least-squares engine these keys drive.

@@ -6,7 +6,10 @@
 # stops the others with SIGTERM, on which each removes its staging folders).
 set -u
 bin=$1; flags=$2; work=$3; kind=${4:-sweep}
-rm -rf "$work"; mkdir -p "$work"
+rm -rf "$work"; mkdir -p "$work/tmp"
+# The ranks' scratch folders (a sweep's cases) go under $work: the killed rank cannot remove its own
+# (nothing runs after SIGKILL), and it must not be left in the machine's /tmp.
+export TMPDIR="$work/tmp"
 # Runs of several seconds, so that the kill lands while they run.
 if [[ $kind == tune ]]; then
   job=(tune examples/tune_robust_cpid.toml --set tune.max_iterations=100)
@@ -36,5 +39,8 @@ if ! grep -q "a rank died of signal 9" "$work/log"; then echo "no message naming
 if [[ -e "$work/out" ]]; then echo "an output folder was written: $work/out"; exit 1; fi
 leftovers=$(find "$work" -mindepth 1 -maxdepth 1 -name 'out.*')
 if [[ -n "$leftovers" ]]; then echo "staging folders were left: $leftovers"; exit 1; fi
+# The ranks stopped with SIGTERM removed their scratch; only the killed rank's may remain.
+scratch=$(find "$work/tmp" -mindepth 1 -maxdepth 1 -name 'derrick-sweep-*' | wc -l)
+if (( scratch > 1 )); then echo "$scratch scratch folders were left in TMPDIR (at most the killed rank's)"; ls "$work/tmp"; exit 1; fi
 echo "$kind: killed rank $victim: derrick launch exited 1 ($(grep 'a rank died' "$work/log")), nothing written"
 rm -rf "$work"

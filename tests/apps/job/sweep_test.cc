@@ -52,9 +52,16 @@ TEST_CASE("a sweep's cases equal plain runs with the same overrides, whatever th
   testing::TempDir tmp;
   const std::string sweep = kJob + R"([sweep]
 grid = { "controller.top_drive.kp" = [1.0e4, 3.0e4], "rig.pipes" = [50, 150] }
-collect = ["cases.0.rotary_loop.ise", "cases.0.no_such_figure"]
+collect = ["cases.0.rotary_loop.ise"]
 )";
   const JobFile job = JobFile::Parse(sweep, tmp.path() / "s.toml");
+  // A path that no case's summary.json has is a typo: refused at collect, nothing written.
+  std::string typo = sweep;
+  typo.replace(typo.find("rotary_loop.ise"), 15, "no_such_figure");
+  CHECK_THROWS_WITH(RunSweep(JobFile::Parse(typo, tmp.path() / "t.toml"), "simulate", RunSimulateJob,
+                             Quiet(tmp.path() / "typo", 1)),
+                    Catch::Contains("[sweep.collect]") && Catch::Contains("'cases.0.no_such_figure' is in no case's summary.json"));
+  CHECK_FALSE(fs::exists(tmp.path() / "typo"));
   nlohmann::json one, two;
   REQUIRE(RunSweep(job, "simulate", RunSimulateJob, Quiet(tmp.path() / "s1", 1), &one) == kExitOk);
   REQUIRE(RunSweep(job, "simulate", RunSimulateJob, Quiet(tmp.path() / "s2", 2), &two) == kExitOk);
@@ -64,7 +71,6 @@ collect = ["cases.0.rotary_loop.ise", "cases.0.no_such_figure"]
   CHECK(fs::exists(tmp.path() / "s1" / "sweep.csv"));
   // The grid's order: the last key fastest. Case 1 is kp = 1e4 with 150 pipes.
   CHECK(cases[1]["values"]["rig.pipes"] == "150");
-  CHECK(cases[1]["collected"]["cases.0.no_such_figure"].is_null());
 
   JobFile plain = JobFile::Parse(kJob, tmp.path() / "p.toml");
   plain.Override("controller.top_drive.kp=1.0e4");
