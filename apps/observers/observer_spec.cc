@@ -1,5 +1,8 @@
 #include "observers/observer_spec.h"
 
+#include <algorithm>
+#include <cstddef>
+
 namespace derrick::app {
 
 ObserverSpec ReadObserverSpec(const JobTable& root) {
@@ -8,9 +11,14 @@ ObserverSpec ReadObserverSpec(const JobTable& root) {
   s.methods = t.Has("methods") ? t.Strings("methods") : std::vector<std::string>{"thesis", "placement", "kalman", "joint_ekf"};
   const std::string known = "\"thesis\", \"placement\", \"kalman\", \"joint_ekf\" or \"mhe\"";
   if (s.methods.empty()) t.Fail("methods", "give at least one of " + known);
-  for (const std::string& m : s.methods) {
+  for (size_t i = 0; i < s.methods.size(); ++i) {
+    const std::string& m = s.methods[i];
     if (m != "thesis" && m != "placement" && m != "kalman" && m != "joint_ekf" && m != "mhe") {
       t.Fail("methods", "unknown method '" + m + "': expected " + known);
+    }
+    if (std::find(s.methods.begin(), s.methods.begin() + static_cast<std::ptrdiff_t>(i), m) !=
+        s.methods.begin() + static_cast<std::ptrdiff_t>(i)) {
+      t.Fail("methods", "'" + m + "' is given twice: each method runs once");
     }
   }
   s.omega1 = t.Positive("omega1", s.omega1);
@@ -23,7 +31,7 @@ ObserverSpec ReadObserverSpec(const JobTable& root) {
   s.noise.speed_measurement = t.Positive("speed_measurement_noise", s.noise.speed_measurement);
   s.noise.wob_measurement = t.Positive("wob_measurement_noise", s.noise.wob_measurement);
   s.gamma = t.Positive("gamma", s.gamma);
-  s.initial_rock_stiffness = t.Number("initial_rock_stiffness", s.initial_rock_stiffness);
+  s.initial_rock_stiffness = t.Positive("initial_rock_stiffness", s.initial_rock_stiffness, true);  // Pa, >= 0
   s.initial_stiffness_variance = t.Positive("initial_stiffness_variance", s.initial_stiffness_variance);
   s.ekf_max_order = t.Int("ekf_max_order", s.ekf_max_order);
   if (s.ekf_max_order < 4) t.Fail("ekf_max_order", "must be >= 4");
