@@ -503,7 +503,12 @@ void JobFile::Override(const std::string& assignment) {
     const std::string& seg = segments[i];
     if (toml::table* t = node->as_table()) {
       toml::node* next = t->get(seg);
-      if (!next) next = &t->insert_or_assign(seg, toml::table{}).first->second;
+      if (!next) {
+        // A table the assignment creates carries the assignment as its source, as the value does,
+        // so that an error in it names the --set and not the file's line 0.
+        toml::table created = toml::parse("t = {}", where);
+        next = &t->insert_or_assign(seg, std::move(*created.get("t"))).first->second;
+      }
       node = next;
     } else if (toml::array* a = node->as_array()) {
       size_t index = 0;

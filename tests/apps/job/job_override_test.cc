@@ -51,6 +51,13 @@ TEST_CASE("override (--set) errors name the assignment", "[job][app]") {
   job.Override("simulation.duration=abc");
   CHECK_THROWS_WITH(job.root().Table("simulation").Number("duration"),
                     Catch::Contains("(--set simulation.duration=abc): [simulation.duration] expected a number"));
+  // A table the assignment creates is the assignment's too: its errors do not point into the file.
+  job.Override("faults.emergency_button=0.5");
+  CHECK_THROWS_WITH(job.root().Table("faults").Fail({}, "not here"),
+                    Catch::Contains("(--set faults.emergency_button=0.5): [faults] not here"));
+  job.Override("unknown.deeper.key=1");
+  CHECK(job.root().Table("unknown").Table("deeper").Where("") ==
+        "(--set unknown.deeper.key=1): [unknown.deeper]");
 }
 
 }  // namespace
