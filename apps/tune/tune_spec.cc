@@ -283,10 +283,14 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
     q.seed = r.Int("seed", 1);
     if (s.scenarios.size() != 1) root.Fail("scenario", "requirement tuning takes exactly one step scenario");
     if (!s.schedule_pipes.empty()) root.Fail("schedule", "requirement tuning does not schedule gains");
-    // Its optimisers are NLopt's and Ipopt's, not the least-squares engine these keys drive.
-    const std::optional<JobTable> solver = root.OptionalTable("solver");
-    if (solver && solver->Has("starts")) solver->Fail("starts", "applies to least-squares tuning, not method = \"requirements\"");
-    if (solver && solver->Has("polish")) solver->Fail("polish", "applies to least-squares tuning, not method = \"requirements\"");
+    // Its optimisers are NLopt's and Ipopt's, not the least-squares engine every [solver] key drives:
+    // a key there would be ignored.
+    if (const std::optional<JobTable> solver = root.OptionalTable("solver")) {
+      for (const std::string& key : solver->Keys()) {
+        solver->Fail(key, "applies to least-squares tuning, not method = \"requirements\" (its optimiser is "
+                          "[requirements] algorithm)");
+      }
+    }
   } else if (root.OptionalTable("requirements")) {
     root.Table("requirements").Fail({}, "[requirements] needs [tune] method = \"requirements\"");
   }
