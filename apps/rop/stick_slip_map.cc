@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <tuple>
 
 #include "derrick/input_error.h"
 #include "job/job_table.h"
@@ -91,7 +92,9 @@ StickSlipMap ComputeStickSlipMap(const StickSlipMapSpec& s) {
     }
     points.push_back({at.mean_wob, boundary, v});
   }
-  std::sort(points.begin(), points.end(), [](const Point& a, const Point& b) { return a.wob < b.wob; });
+  std::sort(points.begin(), points.end(), [](const Point& a, const Point& b) {
+    return std::tie(a.wob, a.boundary) < std::tie(b.wob, b.boundary);  // ties: the lower boundary first
+  });
   for (const Point& p : points) {
     if (!map.wob.empty() && !(p.wob > map.wob.back())) {
       map.notes.push_back("two hook speeds gave the same WOB; the second point is dropped");
