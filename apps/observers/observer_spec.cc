@@ -45,15 +45,6 @@ ObserverSpec ReadObserverSpec(const JobTable& root) {
                             : estimators::ArrivalPrior::kFiltered;
   s.bit_model = t.Choice("bit_model", {"cutting", "plant"}, "cutting") == "plant" ? estimators::DragBitLaw::Form::kPlantSlip
                                                                              : estimators::DragBitLaw::Form::kCutting;
-  // Keys of estimators the job does not run would be ignored: refused, as tune refuses a polish key
-  // without its polish.
-  const auto runs = [&](const char* m) { return std::find(s.methods.begin(), s.methods.end(), m) != s.methods.end(); };
-  for (const char* key : {"mhe_window", "mhe_max_order", "mhe_arrival_prior"}) {
-    if (t.Has(key) && !runs("mhe")) t.Fail(key, "applies to the \"mhe\" method, which methods does not list");
-  }
-  if (t.Has("bit_model") && !runs("joint_ekf") && !runs("mhe")) {
-    t.Fail("bit_model", "applies to the joint estimators (\"joint_ekf\", \"mhe\"), which methods does not list");
-  }
   return s;
 }
 
