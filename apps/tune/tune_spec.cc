@@ -282,6 +282,12 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
     if (q.max_evaluations < 1) r.Fail("max_evaluations", "must be >= 1");
     q.seed = r.Int("seed", 1);
     if (s.scenarios.size() != 1) root.Fail("scenario", "requirement tuning takes exactly one step scenario");
+    const TuningScenario& step = s.scenarios.front();
+    if (q.step_time > step.duration - step.sample_time) {  // the solver's own check, located here
+      r.Fail("step_time", "at " + FormatNumber(q.step_time, 6) + " s leaves fewer than 2 samples of the response after "
+                          "the step (the scenario lasts " + FormatNumber(step.duration, 6) + " s, sampled every " +
+                          FormatNumber(step.sample_time, 6) + " s)");
+    }
     if (!s.schedule_pipes.empty()) root.Fail("schedule", "requirement tuning does not schedule gains");
     // Its optimisers are NLopt's and Ipopt's, not the least-squares engine every [solver] key drives:
     // a key there would be ignored.
