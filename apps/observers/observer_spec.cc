@@ -1,7 +1,6 @@
 #include "observers/observer_spec.h"
 
-#include <algorithm>
-#include <cstddef>
+#include <set>
 
 namespace derrick::app {
 
@@ -11,15 +10,12 @@ ObserverSpec ReadObserverSpec(const JobTable& root) {
   s.methods = t.Has("methods") ? t.Strings("methods") : std::vector<std::string>{"thesis", "placement", "kalman", "joint_ekf"};
   const std::string known = "\"thesis\", \"placement\", \"kalman\", \"joint_ekf\" or \"mhe\"";
   if (s.methods.empty()) t.Fail("methods", "give at least one of " + known);
-  for (size_t i = 0; i < s.methods.size(); ++i) {
-    const std::string& m = s.methods[i];
+  std::set<std::string> seen;
+  for (const std::string& m : s.methods) {
     if (m != "thesis" && m != "placement" && m != "kalman" && m != "joint_ekf" && m != "mhe") {
       t.Fail("methods", "unknown method '" + m + "': expected " + known);
     }
-    if (std::find(s.methods.begin(), s.methods.begin() + static_cast<std::ptrdiff_t>(i), m) !=
-        s.methods.begin() + static_cast<std::ptrdiff_t>(i)) {
-      t.Fail("methods", "'" + m + "' is given twice: each method runs once");
-    }
+    if (!seen.insert(m).second) t.Fail("methods", "'" + m + "' is given twice: each method runs once");
   }
   s.omega1 = t.Positive("omega1", s.omega1);
   s.omega2 = t.Positive("omega2", s.omega2);

@@ -64,6 +64,12 @@ TEST_CASE("A tune job's estimate is its Jacobian, residuals and responses, and [
   CHECK(e.allocations[2].bytes == Approx(rows * 4 * 8.0 * 6));
   // ⌈8/4⌉ Jet passes + 4 trials, at each of max_iterations + 1 evaluations.
   CHECK(e.steps == Approx(2e5 * (2 + 4) * (spec.options.max_iterations + 1)));
+  // Every start runs the whole solve, and a polish adds its simulations to each.
+  TuneSpec spread = spec;
+  spread.starts = 10;
+  spread.options.polish_evaluations = 200;
+  CHECK(EstimateTuneResources(spread, 1, "here").steps ==
+        Approx(10 * 2e5 * ((2 + 4) * (spec.options.max_iterations + 1) + 200)));
 
   const JobFile raised = JobFile::Parse("[resources]\nmax_memory = \"32 GiB\"\nmax_steps = 1e12\n", "r.toml");
   RunOptions options;
