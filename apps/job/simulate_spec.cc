@@ -1,26 +1,22 @@
 #include "job/simulate_spec.h"
 
-#include "job/fault_spec.h"
-
-#include "job/model_json.h"
-#include "job/sampled_speed_model.h"
-#include "derrick/model/linear_speed_plant.h"
-
 #include <algorithm>
-#include <cmath>
 #include <cctype>
+#include <cmath>
 #include <optional>
 #include <regex>
 #include <sstream>
 
 #include "derrick/input_error.h"
-#include "derrick/units/units.h"
-#include "job/signal_spec.h"
 #include "derrick/loop/plant_channels.h"
 #include "derrick/loop/stop_supervision.h"
 #include "derrick/model/linear_speed_plant.h"
+#include "derrick/number_format.h"
+#include "derrick/units/units.h"
+#include "job/fault_spec.h"
 #include "job/model_json.h"
 #include "job/sampled_speed_model.h"
+#include "job/signal_spec.h"
 
 namespace derrick::app {
 using loop::Channel;
@@ -193,6 +189,10 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   const double duration = simulation.Positive("duration");
   const double sample_time = simulation.Number("sample_time", 1e-3);
   const double log_interval = simulation.Number("log_interval", 1e-3);
+  if (dt > duration) {
+    simulation.Fail("dt", "dt = " + FormatNumber(dt, 6) + " s is longer than the run (duration = " +
+                              FormatNumber(duration, 6) + " s)");
+  }
   sim::MultipleOfDt(sample_time, dt, "sample_time", simulation.Where("sample_time"));
   sim::MultipleOfDt(log_interval, dt, "log_interval", simulation.Where("log_interval"));
   s.clock = sim::MakeClock(dt, duration, sample_time, log_interval, simulation.Where());

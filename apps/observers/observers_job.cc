@@ -225,6 +225,29 @@ MethodRun RunJointMethod(const std::string& method, const est::ObserverModel& m,
   });
 }
 
+// The [observers] keys a method's design reads, for a message when the design fails on them.
+std::string KeysOfMethod(const std::string& method) {
+  if (method == "thesis") return "omega1, omega2";
+  if (method == "placement") return "placement_shift";
+  const std::string noise = "torque_noise, angle_noise, angle_measurement_noise, speed_measurement_noise";
+  if (method == "kalman") return noise;
+  return noise + ", wob_measurement_noise, stiffness_noise, initial_stiffness_variance";
+}
+
+// One method at one order. A design that fails on the job's values (a Riccati equation without
+// a stabilising solution for a variance of 1e308, a gain overflowing for ω1 = 1e300) is the job's
+// error: exit 2 at [observers] methods, with the keys the design read.
+MethodRun RunMethod(const std::string& method, const est::ObserverModel& m, const ObserverSpec& o,
+                    const est::DragBitLaw& bit, const CaseSignals& s, const JobTable& observers) {
+  try {
+    return method == "joint_ekf" || method == "mhe" ? RunJointMethod(method, m, o, bit, s)
+                                                    : RunLinear(method, m, o, bit, s);
+  } catch (const InputError& e) {
+    observers.Fail("methods", "\"" + method + "\" at order " + std::to_string(m.num_states()) +
+                                  " cannot be designed from this job's " + KeysOfMethod(method) + ": " + e.what());
+  }
+}
+
 nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 }  // namespace
@@ -238,6 +261,7 @@ ResourceEstimate EstimateObserversResources(const SimulateSpec& spec, const Obse
   const double steps = static_cast<double>(spec.clock.steps);
   const double samples = steps / static_cast<double>(spec.clock.control_every);
   double matrices = 0;
+  double mhe_share = 0, mhe_order = 0;  // the MHE's largest share, to name its keys when it dominates
   for (const CaseSpec& c : cases) {
     const double n = 2.0 * (c.sections + 1);  // the string's states: every lump's angle and speed
     e.flops_what = "observers of order up to " + FormatNumber(n, 6);
@@ -255,11 +279,18 @@ ResourceEstimate EstimateObserversResources(const SimulateSpec& spec, const Obse
       const double mhe_flops = 3.0 * (std::ceil(v / 4.0) * w * 4.0 * 5.0 * 10.0 * n + (w * (3.0 + n / 2.0) + n) * v * v) +
                                4.0 * n * n * n;
       e.flops += samples * (ekf ? 4.0 * n * n * n : mhe ? mhe_flops : 2.0 * n * n);
+      if (mhe && samples * mhe_flops > mhe_share) mhe_share = samples * mhe_flops, mhe_order = n;
       matrices = std::max(matrices, 20.0 * n * n * 8.0);
     }
     e.Add("estimates of " + std::to_string(c.sections) + " sections", samples * 4.0 * 8.0 * obs.methods.size());
   }
   e.Add("observer matrices", matrices, sections);
+  if (mhe_share > 0.5 * e.flops) {
+    const std::optional<JobTable> observers = root.OptionalTable("observers");
+    e.flops_where = observers && observers->Has("mhe_window") ? observers->Where("mhe_window") : root.Where();
+    e.flops_what = "moving-horizon estimation over " + std::to_string(obs.mhe_window) + " samples at order " +
+                   FormatNumber(mhe_order, 6) + ", most of the total";
+  }
   return e;
 }
 
@@ -340,8 +371,7 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
     speeds.series.push_back(std::move(simulated));
     for (const std::string& method : obs.methods) {
       progress.Update(std::to_string(c.sections) + " sections, " + method);
-      const MethodRun r = method == "joint_ekf" || method == "mhe" ? RunJointMethod(method, m, obs, bit, s)
-                                                                  : RunLinear(method, m, obs, bit, s);
+      const MethodRun r = RunMethod(method, m, obs, bit, s, root.Table("observers"));
       nlohmann::json j = {{"method", method}, {"run", r.run}, {"synthesis_s", r.synthesis_s}};
       if (!r.note.empty()) j["note"] = r.note;
       if (r.linear) {

@@ -81,6 +81,12 @@ OutputDirectory::OutputDirectory(fs::path final_dir, std::vector<NamedInput> inp
   staging_dir_ = UniqueSiblingPath(final_dir_, "partial");
   RegisterForCleanup(staging_dir_);  // before it exists: a signal from here on removes it
   try {
+    // The folders about to be created for --out, deepest first: a job that fails before Commit()
+    // removes them again (if still empty), so bad input leaves no trace (DESIGN.md §6).
+    for (fs::path p = final_dir_.parent_path(); !p.empty() && !fs::exists(p); p = p.parent_path()) {
+      created_parents_.push_back(p);
+      if (p == p.parent_path()) break;
+    }
     fs::create_directories(final_dir_.parent_path());
     RemoveStaleSiblings(final_dir_, std::string(kMarkerFileName).c_str());
     // A leftover with our own pid belongs to a dead process (pids are reused), so it is garbage.
@@ -108,6 +114,7 @@ OutputDirectory::OutputDirectory(OutputDirectory&& other) noexcept
     : final_dir_(std::move(other.final_dir_)),
       staging_dir_(std::exchange(other.staging_dir_, {})),
       input_paths_(std::move(other.input_paths_)),
+      created_parents_(std::exchange(other.created_parents_, {})),
       committed_(std::exchange(other.committed_, true)),
       plot_formats_(other.plot_formats_),
       pending_plots_(std::move(other.pending_plots_)),
@@ -122,6 +129,7 @@ OutputDirectory& OutputDirectory::operator=(OutputDirectory&& other) noexcept {
     final_dir_ = std::move(other.final_dir_);
     staging_dir_ = std::exchange(other.staging_dir_, {});
     input_paths_ = std::move(other.input_paths_);
+    created_parents_ = std::exchange(other.created_parents_, {});
     committed_ = std::exchange(other.committed_, true);
     plot_formats_ = other.plot_formats_;
     pending_plots_ = std::move(other.pending_plots_);
@@ -174,6 +182,11 @@ void OutputDirectory::RemoveStaging() noexcept {
   std::error_code ignored;  // Cleanup runs during unwinding; it must not throw.
   fs::remove_all(staging_dir_, ignored);
   UnregisterForCleanup(staging_dir_);
+  for (const fs::path& p : created_parents_) {
+    if (!fs::is_empty(p, ignored) || ignored) break;  // a file of someone else's now lives there
+    fs::remove(p, ignored);
+  }
+  created_parents_.clear();
 }
 
 void OutputDirectory::CheckFinalDirectory(const fs::path& final_dir, const std::vector<NamedInput>& input_paths) {

@@ -57,7 +57,8 @@ struct NamedInput {
 /// directory equals one of `input_paths` or contains one of them (e.g. `--out examples` for
 /// `examples/job.toml`), since replacing the directory would delete the input.
 ///
-/// The parent of the final directory is created if missing (it is not removed again). The staging
+/// The parent of the final directory is created if missing; the folders created for it are removed
+/// again, when empty, by a job that ends without Commit(). The staging
 /// directory is registered for removal on SIGINT/SIGTERM/SIGHUP (interrupt_cleanup.h). A process
 /// killed with SIGKILL leaves its `*.partial-<pid>-<n>` directory behind, never a half-written final
 /// one; the next OutputDirectory for the same place removes it once that pid is dead.
@@ -131,6 +132,7 @@ class OutputDirectory final {
   std::filesystem::path final_dir_;
   std::filesystem::path staging_dir_;
   std::vector<NamedInput> input_paths_;
+  std::vector<std::filesystem::path> created_parents_;  ///< made for final_dir_, deepest first
   bool committed_ = false;
   PlotFormats plot_formats_ = PlotFormats::kPng;
   std::vector<PendingPlot> pending_plots_;  ///< Oldest first.

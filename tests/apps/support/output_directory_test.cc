@@ -71,6 +71,29 @@ TEST_CASE("OutputDirectory: destruction without Commit leaves nothing", "[app]")
   CHECK(Entries(tmp.path()).empty());
 }
 
+TEST_CASE("OutputDirectory: the folders made for --out go again with a job that ends without Commit", "[app]") {
+  TempDir tmp;
+  SECTION("every created folder is removed, the existing one kept") {
+    { OutputDirectory out(tmp.path() / "a" / "b" / "job"); }
+    CHECK(Entries(tmp.path()).empty());
+  }
+  SECTION("a folder that holds somebody's file meanwhile is kept, with the folders above it") {
+    {
+      OutputDirectory out(tmp.path() / "a" / "b" / "job");
+      WriteFile(tmp.path() / "a" / "notes.txt", "mine");
+    }
+    CHECK(Entries(tmp.path()) == std::vector<std::string>{"a"});
+    CHECK(Entries(tmp.path() / "a") == std::vector<std::string>{"notes.txt"});
+  }
+  SECTION("a committed job keeps them") {
+    {
+      OutputDirectory out(tmp.path() / "a" / "job");
+      out.Commit();
+    }
+    CHECK(Entries(tmp.path() / "a") == std::vector<std::string>{"job"});
+  }
+}
+
 TEST_CASE("OutputDirectory: Commit replaces a previous output completely", "[app]") {
   TempDir tmp;
   const fs::path final_dir = tmp.path() / "job";
@@ -419,7 +442,7 @@ TEST_CASE("OutputDirectory: a failed render makes Commit throw and the job leave
     CHECK_THAT(message, Catch::Contains("'bit speed'") && Catch::Contains("exit status 3") &&
                             Catch::Contains("fake gnuplot: no font"));
   }
-  CHECK(Entries(tmp.path() / "out").empty());  // No final directory, no staging directory.
+  CHECK_FALSE(fs::exists(tmp.path() / "out"));  // No final or staging directory, not even their parent.
   CHECK(::waitpid(-1, nullptr, WNOHANG) == -1);
   CHECK(errno == ECHILD);
 }
@@ -440,7 +463,7 @@ TEST_CASE("OutputDirectory: a job that fails while figures render kills them and
   }
   // Not a timing test: a minute would mean the children were waited for instead of killed.
   CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(30));
-  CHECK(Entries(tmp.path() / "out").empty());
+  CHECK_FALSE(fs::exists(tmp.path() / "out"));
   CHECK(::waitpid(-1, nullptr, WNOHANG) == -1);
   CHECK(errno == ECHILD);
 }
