@@ -1,9 +1,13 @@
 #include "job/rig_spec.h"
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <sstream>
 
 #include "derrick/model/hoist_plant.h"
+#include "derrick/number_format.h"
+#include "derrick/sim/rk4_stability.h"
 
 namespace derrick::app {
 
@@ -68,6 +72,49 @@ RigSpec ReadRigSpec(const JobTable& root) {
   // After the overrides: the drawworks' torque and the pipe mass set how many the rig can hold.
   ReadPipeCount(*rig, "pipes", spec.pipes, spec.params);
   return spec;
+}
+
+namespace {
+
+// The poles of (3.1), s² + 2ζωn·s + ωn²: the faster one, and the largest stable RK4 step of both.
+struct ActuatorPoles {
+  std::complex<double> fast;
+  double largest_step;
+};
+
+ActuatorPoles PolesOf(double wn, double zeta, double dt) {
+  // ζ ≥ 1: real poles −ωn·ζ·(1 ± √(1 − 1/ζ²)), written so that ζ = 1e300 does not overflow ζ²;
+  // the slower one as ωn²/fast (the product of the roots), free of the cancellation.
+  const std::complex<double> fast =
+      zeta >= 1.0 ? std::complex<double>(-wn * zeta * (1.0 + std::sqrt(1.0 - 1.0 / (zeta * zeta))), 0.0)
+                  : wn * std::complex<double>(-zeta, -std::sqrt(1.0 - zeta * zeta));
+  return {fast, std::min(sim::Rk4LargestStableStep(fast, dt), sim::Rk4LargestStableStep(wn * wn / fast, dt))};
+}
+
+}  // namespace
+
+void CheckActuatorStep(const JobTable& root, const model::RigParams& p, double dt, const JobTable& step_table,
+                       std::string_view step_key) {
+  const ActuatorPoles poles = PolesOf(p.actuator_wn, p.actuator_zeta, dt);
+  if (poles.largest_step >= dt) return;
+  const std::string message =
+      "the actuator (3.1) with actuator_wn = " + FormatNumber(p.actuator_wn, 6) + " rad/s and actuator_zeta = " +
+      FormatNumber(p.actuator_zeta, 6) + " has a pole at " + FormatNumber(poles.fast.real(), 6) +
+      (poles.fast.imag() != 0.0 ? " ± " + FormatNumber(std::abs(poles.fast.imag()), 6) + "i" : std::string()) +
+      " 1/s, which RK4 cannot integrate at dt = " + FormatNumber(dt, 6) + " s (the run would diverge): dt at most " +
+      FormatNumber(poles.largest_step, 3) + " s, a slower actuator, or an ideal actuator";
+  // Blame what the user wrote: the override of the preset, the damping when the same ωn critically
+  // damped would integrate (ζ > 1 moves a pole out by ζ + √(ζ² − 1)), else the step.
+  if (const auto rig = root.OptionalTable("rig")) {
+    if (const auto over = rig->OptionalTable("override")) {
+      const bool damping_to_blame = p.actuator_zeta > 1.0 && PolesOf(p.actuator_wn, 1.0, dt).largest_step >= dt;
+      const char* first = damping_to_blame ? "actuator_zeta" : "actuator_wn";
+      const char* second = damping_to_blame ? "actuator_wn" : "actuator_zeta";
+      if (over->Has(first)) over->Fail(first, message);
+      if (over->Has(second)) over->Fail(second, message);
+    }
+  }
+  step_table.Fail(step_key, message);
 }
 
 std::string ConventionName(model::StringConvention c) {

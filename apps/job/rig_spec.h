@@ -21,6 +21,11 @@ double MaxHoldablePipes(const model::RigParams& params);
 /// Checks a pipe count read at `key` of `t`: a whole number, 0 up to MaxHoldablePipes (issue 13,
 /// item 14: 2.5 and 100 000 pipes were accepted). Returns it.
 double ReadPipeCount(const JobTable& t, std::string_view key, double value, const model::RigParams& params);
+/// Refuses (exit 2) a rig whose actuator (3.1) RK4 cannot integrate stably at the plant step dt
+/// (ωn = 1e300 rad/s diverged at the first step, exit 1): at [rig.override] actuator_wn or
+/// actuator_zeta where the job sets them, else at `step_key` of `step_table`.
+void CheckActuatorStep(const JobTable& root, const model::RigParams& p, double dt, const JobTable& step_table,
+                       std::string_view step_key);
 std::string ConventionName(model::StringConvention c);
 std::string RigHelp();
 

@@ -200,6 +200,7 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     sim::MultipleOfDt(s.identified_sample_time, dt, "the identified model's sample time", simulation.Where("dt"));
   }
   s.state_bound = simulation.Positive("state_bound", 1e12);
+  if (s.plant != "identified" && !s.ideal_actuators) CheckActuatorStep(root, s.rig.params, dt, simulation, "dt");
   if (s.plant != "hoist" && s.plant != "identified") {
     // The stiffest torsional mode of a string lumped into N sections is ω ≈ 2·N·√(G/ρ)/L (a wave
     // crossing one section); RK4 is stable for ω·dt < 2.78. Beyond it the run diverges within

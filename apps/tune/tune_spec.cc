@@ -226,6 +226,9 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
       s.check_on_rig = plant->Bool("check_on_rig", true);
     }
   }
+  // The rig's actuator is simulated unless the plant is an identified model that is not checked on the rig.
+  const bool rig_simulated = s.setup.identified_name.empty() || s.check_on_rig;
+  if (rig_simulated && !s.setup.ideal_actuator) CheckActuatorStep(root, s.setup.rig.params, dt, tune, "dt");
   s.setup.controller = ReadControllerSpec(root.Table("controller"), kind);
   if (s.setup.controller.type == "none") root.Table("controller").Fail("type", "'none' has nothing to tune");
   const double rig_max = kind == LoopKind::kVertical ? s.setup.rig.params.drawworks_torque_max

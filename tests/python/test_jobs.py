@@ -134,13 +134,15 @@ def test_a_sweep_runs_its_cases():
 
 
 def test_a_diverging_job_raises_and_keeps_the_previous_output(tiny_job, tmp_path, leftovers):
-    """Exit 1 before anything is written (RK4 unstable at dt = 20 ms on the 300 rad/s actuator):
+    """Exit 1 before anything is written (the loop's gains of the wrong sign run away past the job's
+    state_bound; an actuator RK4 cannot integrate at dt is refused before the run, as bad input):
     RuntimeError with the job's message; a previous run's folder under out= is not reported as this
     run's, and stays as it was."""
     out = tmp_path / "run"
     derrick.simulate(tiny_job, out=out, plots="none")
     before = (out / "summary.json").read_text()
-    tiny_job["simulation"].update(dt=2e-2, sample_time=2e-2, log_interval=2e-2, duration=5.0)
+    tiny_job["controller"]["drawworks"].update(kp=2.2, ki=22.0)
+    tiny_job["simulation"].update(state_bound=100.0)
     with pytest.raises(RuntimeError, match=r"simulation diverged at t = [\d.]+ s: state 'drawworks_torque_rate'"):
         derrick.simulate(tiny_job, out=out, plots="none")
     assert (out / "summary.json").read_text() == before

@@ -1,0 +1,48 @@
+#pragma once
+
+#include <algorithm>
+#include <complex>
+
+namespace derrick::sim {
+
+/// The factor classic RK4 multiplies the mode x' = λx by in one step h, at z = λ·h:
+/// R(z) = 1 + z + z²/2 + z³/6 + z⁴/24. The mode is integrated stably where |R(z)| ≤ 1: on the
+/// negative real axis up to |z| ≈ 2.785, on the imaginary axis up to |z| = 2√2, between the two
+/// elsewhere, so a complex pole's limit is not that of a real one of the same size.
+inline double Rk4Amplification(std::complex<double> z) {
+  return std::abs(1.0 + z * (1.0 + z * (0.5 + z * (1.0 / 6.0 + z / 24.0))));
+}
+
+/// The largest step h ≤ h_max at which RK4 integrates the mode λ (Re λ < 0) stably: |R(λh)| ≤ 1
+/// for every step up to it, found by bisection on the ray of λ scaled to unit size (the region
+/// lies within |z| < 3, so the bisection works on z and the answer is exact for λ = 1e300 too);
+/// h_max when λ = 0, 0 when Re λ ≥ 0 otherwise.
+inline double Rk4LargestStableStep(std::complex<double> lambda, double h_max) {
+  if (lambda == 0.0) return h_max;
+  if (!(lambda.real() < 0.0)) return 0.0;
+  const double size = std::abs(lambda);
+  const std::complex<double> unit = lambda / size;
+  // The steps along the ray from 0 stay stable up to the first crossing of the boundary: scan
+  // in small steps to find it (the region's edge is not convex near the imaginary axis).
+  const double z_max = std::min(3.0, h_max * size);
+  const int scan = 3000;
+  double lo = 0.0, hi = z_max;
+  bool crossed = false;
+  for (int i = 1; i <= scan; ++i) {
+    const double z = z_max * i / scan;
+    if (Rk4Amplification(unit * z) > 1.0) {
+      hi = z;
+      crossed = true;
+      break;
+    }
+    lo = z;
+  }
+  if (!crossed) return h_max;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (Rk4Amplification(unit * mid) <= 1.0 ? lo : hi) = mid;
+  }
+  return lo / size;
+}
+
+}  // namespace derrick::sim

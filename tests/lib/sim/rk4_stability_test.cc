@@ -1,0 +1,66 @@
+#include "derrick/sim/rk4_stability.h"
+
+#include <cmath>
+#include <complex>
+
+#include <Eigen/Core>
+#include <catch2/catch.hpp>
+
+#include "derrick/model/actuator.h"
+#include "derrick/sim/rk4.h"
+
+namespace derrick::sim {
+namespace {
+
+using Catch::Matchers::WithinRel;
+
+// The actuator (3.1) alone, as the plants integrate it: x = [τ, τ̇], the command held at 0.
+struct ActuatorAlone {
+  using State = Eigen::Vector2d;
+  using Input = double;
+  model::Actuator<double> actuator;
+  int num_states() const { return 2; }
+  void CalcDerivatives(const State& x, const Input& u, State& xdot) const {
+    actuator.CalcDerivatives(x[0], x[1], u, xdot.data());
+  }
+};
+
+// |τ| after `steps` RK4 steps of dt from τ = 1 N·m at rest, or the first |τ| above 1e6.
+double TorqueAfter(double wn, double zeta, double dt, int steps) {
+  ActuatorAlone plant{model::Actuator<double>({wn, zeta, 1e300})};
+  Rk4<ActuatorAlone> rk4(2);
+  Eigen::Vector2d x(1.0, 0.0);
+  for (int k = 0; k < steps && std::abs(x[0]) <= 1e6; ++k) rk4.Step(plant, 0.0, dt, x);
+  return std::abs(x[0]);
+}
+
+TEST_CASE("RK4 stability: the real-axis limit, scaled to any pole size", "[rk4]") {
+  // The root of R(−x) = −1 other than none: 1 − x + x²/2 − x³/6 + x⁴/24 = −1 has the real root
+  // x = 2.785293563405… (the RK4 real stability interval [−2.7853, 0] of every textbook).
+  CHECK_THAT(Rk4LargestStableStep(-1.0, 10.0), WithinRel(2.785293563405, 1e-9));
+  CHECK(Rk4Amplification(-2.785293563405) == Approx(1.0).margin(1e-9));
+  CHECK_THAT(Rk4LargestStableStep(-1e300, 1.0), WithinRel(2.785293563405e-300, 1e-9));
+  CHECK_THAT(Rk4LargestStableStep(-1e-3, 1e6), WithinRel(2785.293563405, 1e-9));
+  // Near the imaginary axis the limit approaches 2√2 (|R(iy)|² = 1 − y⁶/72 + y⁸/576).
+  CHECK_THAT(Rk4LargestStableStep(std::polar(1.0, M_PI / 2 + 1e-6), 10.0), WithinRel(2.0 * std::sqrt(2.0), 1e-4));
+  // Within h_max, at the origin and in the right half-plane.
+  CHECK(Rk4LargestStableStep(-1.0, 0.5) == 0.5);
+  CHECK(Rk4LargestStableStep(0.0, 0.5) == 0.5);
+  CHECK(Rk4LargestStableStep(1.0, 0.5) == 0.0);
+}
+
+TEST_CASE("RK4 stability: the actuator (3.1) decays just below the largest step and grows just above it", "[rk4]") {
+  for (const double zeta : {0.05, 0.7, 1.0, 3.0}) {
+    CAPTURE(zeta);
+    const double wn = 1e4;
+    const std::complex<double> fast =
+        zeta >= 1.0 ? std::complex<double>(-wn * (zeta + std::sqrt(zeta * zeta - 1.0)), 0.0)
+                    : wn * std::complex<double>(-zeta, -std::sqrt(1.0 - zeta * zeta));
+    const double h = std::min(Rk4LargestStableStep(fast, 1.0), Rk4LargestStableStep(wn * wn / fast, 1.0));
+    CHECK(TorqueAfter(wn, zeta, 0.98 * h, 20000) < 1.0);
+    CHECK(TorqueAfter(wn, zeta, 1.02 * h, 20000) > 1e3);
+  }
+}
+
+}  // namespace
+}  // namespace derrick::sim
