@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <climits>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -225,6 +226,37 @@ MethodRun RunJointMethod(const std::string& method, const est::ObserverModel& m,
   });
 }
 
+// The observers' order at a case: MakeObserverModel of sections − 1 elements, 2n + 2 states
+// (every lump's angle and speed).
+int ObserverOrder(const CaseSpec& c) { return 2 * c.sections; }
+
+// The largest order a method runs at (the joint estimators are skipped above theirs).
+int MaxOrderOf(const std::string& method, const ObserverSpec& o) {
+  return method == "joint_ekf" ? o.ekf_max_order : method == "mhe" ? o.mhe_max_order : INT_MAX;
+}
+
+// A job in which no method runs at any order would write tables of "not run": refused before
+// anything runs (exit 2); a method that runs at no order is said on stderr.
+void CheckSomethingRuns(const ObserverSpec& o, const std::vector<CaseSpec>& cases, const JobTable& root) {
+  int smallest = INT_MAX;
+  for (const CaseSpec& c : cases) smallest = std::min(smallest, ObserverOrder(c));
+  std::vector<std::string> idle;
+  for (const std::string& method : o.methods) {
+    if (MaxOrderOf(method, o) < smallest) idle.push_back(method);
+  }
+  if (idle.empty()) return;
+  const auto why = [&](const std::string& m) {
+    return m + " (" + (m == "mhe" ? "mhe_max_order = " : "ekf_max_order = ") + std::to_string(MaxOrderOf(m, o)) + ")";
+  };
+  std::string list;
+  for (const std::string& m : idle) list += (list.empty() ? "" : ", ") + why(m);
+  const std::string orders = "the smallest order here is " + std::to_string(smallest) + " ([plant] sections)";
+  if (idle.size() == o.methods.size()) {
+    root.Table("observers").Fail("methods", "no method runs at any order: " + list + "; " + orders);
+  }
+  std::cerr << "derrick observers: warning: " << list << " runs at no order of this job: " << orders << "\n";
+}
+
 // The [observers] keys a method's design reads, for a message when the design fails on them.
 std::string KeysOfMethod(const std::string& method) {
   if (method == "thesis") return "omega1, omega2";
@@ -263,14 +295,14 @@ ResourceEstimate EstimateObserversResources(const SimulateSpec& spec, const Obse
   double matrices = 0;
   double mhe_share = 0, mhe_order = 0;  // the MHE's largest share, to name its keys when it dominates
   for (const CaseSpec& c : cases) {
-    const double n = 2.0 * (c.sections + 1);  // the string's states: every lump's angle and speed
+    const double n = ObserverOrder(c);
     e.flops_what = "observers of order up to " + FormatNumber(n, 6);
     for (const std::string& m : obs.methods) {
       // Synthesis: eigenvalues or placement, O(N³) with a constant of tens; the Kalman gain's
       // matrix-sign iteration on the 2N Hamiltonian, up to 100 iterations of an LU and an
       // inverse (≈ 21·N³ each). Then N² a sample to run the observer, N³ for the joint EKF's covariance.
       const bool ekf = m == "joint_ekf", mhe = m == "mhe";
-      if ((ekf && n > obs.ekf_max_order) || (mhe && n > obs.mhe_max_order)) continue;  // skipped, as the job does
+      if (n > MaxOrderOf(m, obs)) continue;  // skipped, as the job does
       e.flops += (m == "kalman" ? 2200.0 : 30.0) * n * n * n;
       // The MHE: about three Levenberg–Marquardt iterations a sample, each a Jacobian of
       // ⌈v/4⌉ Jet passes (5 flops a Jet operation) over the window and the normal equations of its
@@ -308,6 +340,7 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
   }
   spec.log_states = true;  // φr is a state, not a plant signal
   const std::vector<CaseSpec> cases = EnumerateCases(spec);
+  CheckSomethingRuns(obs, cases, root);
   const ResourceEstimate estimate = EstimateObserversResources(spec, obs, cases, root);
   CheckResources(estimate, limits, job.path().string());
   est::RockStiffnessParams rock;

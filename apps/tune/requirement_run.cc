@@ -3,7 +3,7 @@
 #include <cmath>
 #include <iostream>
 
-#include "derrick/input_error.h"
+#include "derrick/check.h"
 #include "derrick/solvers/requirement_tuner.h"
 #include "derrick/solvers/step_info.h"
 #include "support/number_format.h"
@@ -53,7 +53,7 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
   // The step the requirements are about: from the reference before the step to its final value.
   const sim::Signal& reference = solvers::ChannelOf(scenario, solvers::ReferenceChannel(spec.setup.kind));
   problem.target = reference(scenario.duration) - reference(0.0);
-  if (problem.target == 0.0) throw InputError("scenario '" + scenario.name + "': requirement tuning needs a step reference");
+  DERRICK_CHECK(problem.target != 0.0, "the tune spec refuses a requirement scenario whose reference does not step");
   problem.requirements = RequirementsOf(spec.requirements);
   solvers::ValidateStepRequirements(problem.requirements, "[requirements]");
   OutputDirectory dir(out, job.inputs(), options.plots);

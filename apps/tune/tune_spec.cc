@@ -286,6 +286,13 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
     q.seed = r.Int("seed", 1);
     if (s.scenarios.size() != 1) root.Fail("scenario", "requirement tuning takes exactly one step scenario");
     const TuningScenario& step = s.scenarios.front();
+    // The step the requirements are about: from the reference at 0 to its value at the end.
+    const sim::Signal& reference = solvers::ChannelOf(step, solvers::ReferenceChannel(kind));
+    if (reference(step.duration) == reference(0.0)) {
+      root.TableArray("scenario").front().Fail(
+          "reference", "requirement tuning needs a reference that steps: it is " + FormatNumber(reference(0.0), 6) +
+                           " at the start and at the end (" + FormatNumber(step.duration, 6) + " s)");
+    }
     if (q.step_time > step.duration - step.sample_time) {  // the solver's own check, located here
       r.Fail("step_time", "at " + FormatNumber(q.step_time, 6) + " s leaves fewer than 2 samples of the response after "
                           "the step (the scenario lasts " + FormatNumber(step.duration, 6) + " s, sampled every " +
