@@ -26,6 +26,12 @@ std::vector<solvers::BoundedParameter> ReadParameters(const JobTable& root, cons
     } catch (const InputError& e) {
       tune.Fail("table", e.what());
     }
+    // A gain written in [controller] is where the user wants to start (a tuned.toml's gains, to
+    // tune again): it replaces the table's initial value, the table keeping its bounds and scale.
+    for (solvers::BoundedParameter& row : rows) {
+      const auto given = spec.setup.controller.numbers.find(row.name);
+      if (given != spec.setup.controller.numbers.end()) row.initial = given->second;
+    }
   }
   const std::vector<std::string> tunable = TunableKeys(spec.setup.controller.type);
   for (const JobTable& p : root.TableArray("parameter")) {
@@ -61,6 +67,15 @@ std::vector<solvers::BoundedParameter> ReadParameters(const JobTable& root, cons
     solvers::ValidateBoundedParameters({*it}, p.Where());
   }
   if (rows.empty()) root.Fail({}, "nothing to tune: give [tune] table = \"appendix_b\" or [[parameter]] entries");
+  for (const solvers::BoundedParameter& row : rows) {
+    const auto given = spec.setup.controller.numbers.find(row.name);
+    const bool from_controller = given != spec.setup.controller.numbers.end() && given->second == row.initial;
+    if (from_controller && !(row.lower <= row.initial && row.initial <= row.upper)) {
+      root.Table("controller").Fail(row.name, "the start " + FormatNumber(row.initial, 10) + " of the tuned gain '" +
+                                                  row.name + "' lies outside its bounds [" + FormatNumber(row.lower, 10) +
+                                                  ", " + FormatNumber(row.upper, 10) + "] ([tune] table or [[parameter]])");
+    }
+  }
   solvers::ValidateBoundedParameters(rows, tune.Where());
   return rows;
 }

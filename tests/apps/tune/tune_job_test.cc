@@ -14,6 +14,7 @@
 #include "apps/support/temp_dir.h"
 #include "job/run_options.h"
 #include "derrick/solvers/step_info.h"
+#include "derrick/number_format.h"
 #include "job/job_table.h"
 #include "simulate/simulate_job.h"
 #include "tune/tune_job.h"
@@ -180,6 +181,39 @@ TEST_CASE("tune: a requirements section without method = requirements is bad inp
   o.out_dir = tmp.path() / "out";
   CHECK_THROWS_AS(RunTuneJob(JobFile::Parse(text, tmp.path() / "bad.toml"), o), InputError);
   CHECK_FALSE(fs::exists(o.out_dir));
+}
+
+TEST_CASE("tune: a gain written in [controller] is the start of its table row, the table keeping its bounds",
+          "[tune][app]") {
+  const std::string text = ReadFile(kExamples / "tune_vertical_cpid.toml");
+  const TuneSpec table_only = ReadTuneSpec(JobFile::Parse(text, "job.toml").root());
+  const auto row = [](const TuneSpec& s, const std::string& name) {
+    return *std::find_if(s.parameters.begin(), s.parameters.end(), [&](const auto& p) { return p.name == name; });
+  };
+  const solvers::BoundedParameter po = row(table_only, "po");
+  REQUIRE(po.lower < po.upper);
+  const double start = po.lower + 0.25 * (po.upper - po.lower);  // inside Appendix B's bounds, not its initial
+  REQUIRE(start != po.initial);
+  const std::string with_gain = text + "\n";
+  const size_t at = with_gain.find("preset = \"field_initial\"");
+  REQUIRE(at != std::string::npos);
+  const std::string job = with_gain.substr(0, at) + "po = " + FormatNumber(start, 17) + "\n" + with_gain.substr(at);
+  const TuneSpec spec = ReadTuneSpec(JobFile::Parse(job, "job.toml").root());
+  CHECK(row(spec, "po").initial == start);
+  CHECK(row(spec, "po").lower == po.lower);
+  CHECK(row(spec, "po").upper == po.upper);
+  CHECK(row(spec, "po").scale == po.scale);
+  CHECK(row(spec, "io").initial == row(table_only, "io").initial);  // not written: the table's start
+
+  // Outside the table's bounds: refused at the controller's key.
+  const std::string outside =
+      with_gain.substr(0, at) + "po = " + FormatNumber(po.upper + 1.0, 17) + "\n" + with_gain.substr(at);
+  try {
+    ReadTuneSpec(JobFile::Parse(outside, "job.toml").root());
+    FAIL("a start outside the bounds was accepted");
+  } catch (const InputError& e) {
+    CHECK_THAT(std::string(e.what()), Catch::Contains("[controller.po]") && Catch::Contains("outside its bounds"));
+  }
 }
 
 }  // namespace
