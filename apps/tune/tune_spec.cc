@@ -337,6 +337,7 @@ std::string TuneHelp() {
              "  loop = \"vertical\" (drawworks on the hoist) | \"rotational\" (top drive on a 2-lump string)\n"
              "  method = \"least_squares\" (Levenberg-Marquardt on the ISE, see [solver]) | \"requirements\" (step-response bounds)\n"
              "  table = \"appendix_b\" | \"appendix_c\" | \"table_10_2\": initial values, bounds and scales of the thesis\n"
+             "    (a gain written in [controller] is the start instead of the table's initial value)\n"
              "  derivatives = \"autodiff\" | \"central_differences\"; linear_solver = \"dense_qr\" |\n"
              "    \"dense_normal_cholesky\" | \"sparse_normal_cholesky\" (CHOLMOD)\n"
              "  max_iterations = 50; function_tolerance = 1e-6; dt = 1e-5; sample_time = 1e-4 (s);\n"
