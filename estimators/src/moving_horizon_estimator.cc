@@ -65,14 +65,17 @@ struct MovingHorizonEstimator::Impl {
   Eigen::MatrixXd root;
   double low = 0.0, high = 0.0;
   Eigen::VectorXd start;        // ẑ_s, the solution's window start
-  std::vector<double> impulses;  // ŵ, N·m·s, lumps per interval, oldest first
+  // Per interval, oldest first, a block of lumps + 1 values: the angular impulses ŵ (N·m·s) added
+  // at its end, then ε̂ (Pa) from its end on (the random walk's step taken there).
+  std::vector<double> increments;
   Eigen::VectorXd now;          // ẑ_k
   MovingHorizonSolve solve;
   long unconverged = 0;
   solvers::LeastSquaresProblem problem;
 
-  int num_parameters() const { return ns + 1 + lumps * static_cast<int>(window.size()); }
-  int num_residuals() const { return ns + 1 + (lumps + 3) * static_cast<int>(window.size()); }
+  int block() const { return lumps + 1; }  // an interval's variables: its impulses and its end's ε
+  int num_parameters() const { return ns + 1 + block() * static_cast<int>(window.size()); }
+  int num_residuals() const { return ns + 1 + (lumps + 4) * static_cast<int>(window.size()); }
 
   template <typename T>
   const DragBitString<T>& Model() const {
@@ -83,15 +86,17 @@ struct MovingHorizonEstimator::Impl {
     }
   }
 
-  // z advanced over interval `j` of the window, then the lumps' angular impulses w (lumps values)
-  // added to their speeds (state 2i + 1 in ObserverModel's layout [φr ωr φ1 ω1 … φb ωb]).
+  // z advanced over interval `j` of the window (ε held, as the EKF predicts), then the interval's
+  // block v applied at its end: the lumps' angular impulses v[0 … lumps) added to their speeds
+  // (state 2i + 1 in ObserverModel's layout [φr ωr φ1 ω1 … φb ωb]) and ε set to v[lumps].
   template <typename T>
-  void Advance(sim::Rk4<DragBitString<T>>& integrator, int j, const T* w, VectorX<T>& z) const {
+  void Advance(sim::Rk4<DragBitString<T>>& integrator, int j, const T* v, VectorX<T>& z) const {
     const Sample& s = window[j];
     const double h = s.dt / s.substeps;
     const typename DragBitString<T>::Input u{T(s.motor_torque), s.rop};
     for (int i = 0; i < s.substeps; ++i) integrator.Step(Model<T>(), u, h, z);
-    for (int i = 0; i < lumps; ++i) z(2 * i + 1) += w[i] * T(inverse_inertia(i));
+    for (int i = 0; i < lumps; ++i) z(2 * i + 1) += v[i] * T(inverse_inertia(i));
+    z(ns) = v[lumps];
   }
 
   // z_s from δ. On a bound of δ0 the value of ε is that bound exactly (not ε̄ + L00·δ0 rounded).
@@ -116,36 +121,72 @@ struct MovingHorizonEstimator::Impl {
     return d;
   }
 
-  // The residuals of the window's cost (moving_horizon_estimator.h) at p = [δ, w].
+  // Interval j of the window from z (advanced in place), and its four residuals: ε's random-walk
+  // step, then φr, ωr and W at its end (W only while the bit cuts there).
+  template <typename T>
+  void Interval(sim::Rk4<DragBitString<T>>& integrator, int j, const T* p, VectorX<T>& z, T* r) const {
+    const T eps_before = z(ns);
+    Advance(integrator, j, p + ns + 1 + j * block(), z);
+    const Sample& s = window[j];
+    r[0] = (z(ns) - eps_before) / std::sqrt(noise.stiffness_variance * s.dt);
+    r[1] = (s.phi_r - z(0)) / std::sqrt(noise.angle_measurement);
+    r[2] = (s.omega_r - z(1)) / std::sqrt(noise.speed_measurement);
+    const T& wb = z(ns - 1);
+    r[3] = DragBitCuts(f.bit, s.rop, wb) ? (s.wob - DragBitWeight(f.bit, s.rop, wb, z(ns))) / std::sqrt(noise.wob_measurement)
+                                         : T(0.0);
+  }
+
+  // The first interval whose variables carry a derivative in this Jet pass (0 when the window's
+  // start does): the intervals before it are the same in every direction of the pass.
+  template <typename T>
+  int FirstSeededInterval(const T* p) const {
+    const int n = num_parameters();
+    int lead = 0;
+    while (lead < n && p[lead].v.isZero()) ++lead;
+    return lead <= ns ? 0 : (lead - ns - 1) / block();
+  }
+
+  // The residuals of the window's cost (moving_horizon_estimator.h) at p = [δ, block_0 … block_N−1].
+  // A Jet pass whose directions all lie in later intervals runs the earlier ones in doubles: their
+  // derivatives are zero, and a pass seeded at interval j then costs the window's last N − j
+  // intervals (the Jacobian is block lower triangular in time).
   template <typename T>
   bool Residuals(const T* p, T* r) const {
-    int q = 0;
-    VectorX<T> z(ns + 1);
-    StartFrom(p, z);
-    for (int i = 0; i <= ns; ++i) r[q++] = p[i];
     const int n = static_cast<int>(window.size());
+    int q = 0;
+    for (int i = 0; i <= ns; ++i) r[q++] = p[i];
     for (int j = 0; j < n; ++j) {
       const double weight = 1.0 / std::sqrt(noise.torque_variance * window[j].dt);
-      for (int i = 0; i < lumps; ++i) r[q++] = p[ns + 1 + j * lumps + i] * weight;
+      for (int i = 0; i < lumps; ++i) r[q++] = p[ns + 1 + j * block() + i] * weight;
     }
+    VectorX<T> z(ns + 1);
+    int from = 0;
+    if constexpr (!std::is_same_v<T, double>) {
+      from = FirstSeededInterval(p);
+      if (from > 0) {
+        std::vector<double> values(num_parameters());
+        for (size_t i = 0; i < values.size(); ++i) values[i] = p[i].a;
+        Eigen::VectorXd zd(ns + 1);
+        StartFrom(values.data(), zd);
+        sim::Rk4<DragBitString<double>> plain(ns + 1);
+        double rd[4];
+        for (int j = 0; j < from; ++j) {
+          Interval(plain, j, values.data(), zd, rd);
+          for (const double v : rd) r[q++] = T(v);
+        }
+        z = zd.cast<T>();
+      }
+    }
+    if (from == 0) StartFrom(p, z);
     sim::Rk4<DragBitString<T>> integrator(ns + 1);
-    const double sd_phi = std::sqrt(noise.angle_measurement), sd_omega = std::sqrt(noise.speed_measurement),
-                 sd_wob = std::sqrt(noise.wob_measurement);
-    for (int j = 0; j < n; ++j) {
-      Advance(integrator, j, p + ns + 1 + j * lumps, z);
-      const Sample& s = window[j];
-      r[q++] = (s.phi_r - z(0)) / sd_phi;
-      r[q++] = (s.omega_r - z(1)) / sd_omega;
-      const T& wb = z(ns - 1);
-      r[q++] = DragBitCuts(f.bit, s.rop, wb) ? (s.wob - DragBitWeight(f.bit, s.rop, wb, z(ns))) / sd_wob : T(0.0);
-    }
+    for (int j = from; j < n; ++j, q += 4) Interval(integrator, j, p, z, r + q);
     return true;
   }
 
   // ẑ at the end of interval `upto` − 1 of the window, from the solution (upto = 0: its start).
   Eigen::VectorXd Propagated(int upto) {
     Eigen::VectorXd z = start;
-    for (int j = 0; j < upto; ++j) Advance(rk4, j, impulses.data() + j * lumps, z);
+    for (int j = 0; j < upto; ++j) Advance(rk4, j, increments.data() + j * block(), z);
     return z;
   }
 
@@ -176,7 +217,7 @@ struct MovingHorizonEstimator::Impl {
     start = Propagated(1);
     SetPrior(smoothed ? start : mean);
     window.pop_front();
-    impulses.erase(impulses.begin(), impulses.begin() + lumps);
+    increments.erase(increments.begin(), increments.begin() + block());
   }
 
   void Solve();
@@ -194,24 +235,31 @@ struct MovingHorizonEstimator::Impl {
 void MovingHorizonEstimator::Impl::Solve() {
   const int n = num_parameters();
   std::vector<solvers::BoundedParameter>& params = problem.parameter_sets[0].parameters;
-  const int named = static_cast<int>(params.size());
-  for (int i = named; i < n; ++i) {
-    params.push_back({Numbered("lump_impulse_", i - ns - 1)});
+  for (int i = static_cast<int>(params.size()); i < n; ++i) {  // the window grew by one interval
+    const int j = (i - ns - 1) / block(), within = (i - ns - 1) % block();
+    params.push_back({within < lumps ? Numbered(Numbered("impulse_", j) + "_lump_", within)
+                                     : Numbered("rock_stiffness_after_", j)});
   }
   params.resize(n);
   const Eigen::VectorXd d = Whitened(start);
   for (int i = 0; i <= ns; ++i) params[i].initial = d(i);
   params[0].lower = low;
   params[0].upper = high;
+  // Each in units of its own prior step: an impulse's √(q_T·dt), a step of ε's walk √(q_ε·dt),
+  // with ε bounded at every interval's end as at the start.
   for (int i = ns + 1; i < n; ++i) {
-    params[i].initial = impulses[i - ns - 1];
-    params[i].scale = std::sqrt(noise.torque_variance * window[(i - ns - 1) / lumps].dt);
+    const int j = (i - ns - 1) / block();
+    const bool stiffness = (i - ns - 1) % block() == lumps;
+    params[i].initial = increments[i - ns - 1];
+    params[i].scale = std::sqrt((stiffness ? noise.stiffness_variance : noise.torque_variance) * window[j].dt);
+    params[i].lower = stiffness ? 0.0 : -1e300;
+    params[i].upper = stiffness ? options.max_rock_stiffness : 1e300;
   }
   const auto residual = [this](const auto* pp, auto* r) { return Residuals(pp, r); };
   const solvers::ResidualModelOf<decltype(residual)> model(residual, n, num_residuals());
   problem.blocks[0].model = &model;
   solvers::LeastSquaresOptions lso;
-  lso.linear_solver = solvers::LinearSolver::kDenseQr;
+  lso.linear_solver = solvers::LinearSolver::kDenseNormalCholesky;
   lso.max_iterations = options.max_iterations;
   // The header's "Convergence": the engine's test is relative to the cost at the end, f, which
   // is at most the warm start's f0; a tolerance of 2τ/f0 on it therefore means max|Jᵀr| ≤ τ·f/f0 ≤ τ.
@@ -230,7 +278,7 @@ void MovingHorizonEstimator::Impl::Solve() {
   problem.blocks[0].model = nullptr;
   const std::vector<double>& x = result.parameters[0];
   StartFrom(x.data(), start);
-  impulses.assign(x.begin() + ns + 1, x.end());
+  increments.assign(x.begin() + ns + 1, x.end());
   now = Propagated(static_cast<int>(window.size()));
   solve = {result.converged(), result.iterations, result.final_cost, result.OneLine()};
   if (!solve.converged) ++unconverged;
@@ -294,7 +342,10 @@ void MovingHorizonEstimator::Step(double dt, double tm, double rop, double phi, 
   if (static_cast<int>(m.window.size()) == m.options.window) m.Slide();
   if (m.diverged) return;
   m.window.push_back({dt, tm, rop, phi, omega, wob, m.kalman.Substeps(dt)});
-  m.impulses.resize(m.impulses.size() + m.lumps, 0.0);
+  // Warm start of the new interval: no impulse, ε as it ends the previous one.
+  const double eps = m.increments.empty() ? m.start(m.ns) : m.increments.back();
+  m.increments.resize(m.increments.size() + m.block(), 0.0);
+  m.increments.back() = eps;
   m.Solve();
 }
 

@@ -87,6 +87,42 @@ TEST_CASE("MHE: converges to the simulated rock stiffness and bit speed, from a 
   CHECK(mhe.TorqueOnBit(truth.wob, truth.rop) == Approx(tob).epsilon(1e-4));
 }
 
+TEST_CASE("MHE: ε walks within the window, so a long window follows a step in the rock as a short one does",
+          "[estimators][mhe]") {
+  // ε steps 1e4 → 1.5e4 Pa at 2 s with q_ε = 1e6 Pa²/s: over a 10-sample window its random walk
+  // (σ = 100 Pa) is no longer negligible. Each estimator's ∫(ε̂ − ε)²dt over the 0.3 s after the step.
+  const ObserverModel m = FieldString(1);
+  const int ns = m.num_states();
+  const RockStiffnessParams bit = Bit();
+  const double dt = 1e-3;
+  const auto step_ise = [&](auto& estimator) {
+    SimulatedString truth(m, bit, 0.01, 1.0e4);
+    double ise = 0.0;
+    for (int k = 0; k < 2300; ++k) {
+      const double eps = k < 2000 ? 1e4 : 1.5e4;
+      truth.Step(dt, eps);
+      estimator.Step(dt, truth.tm, truth.rop, truth.x(0), truth.x(1), truth.wob);
+      if (k >= 2000) ise += dt * std::pow(estimator.rock_stiffness() - eps, 2);
+    }
+    return ise;
+  };
+  const Eigen::VectorXd start = Eigen::VectorXd::Constant(ns, 5.0);
+  JointBitEstimator ekf(m, bit, kInformativeWob, start, 1e4, 1e6);
+  MovingHorizonOptions one, ten;
+  one.window = 1;
+  ten.window = 10;
+  MovingHorizonEstimator mhe1(m, bit, kInformativeWob, start, 1e4, 1e6, one);
+  MovingHorizonEstimator mhe10(m, bit, kInformativeWob, start, 1e4, 1e6, ten);
+  const double e_ekf = step_ise(ekf), e1 = step_ise(mhe1), e10 = step_ise(mhe10);
+  INFO("ISE after the step: EKF " << e_ekf << ", MHE N = 1 " << e1 << ", N = 10 " << e10 << " Pa^2.s");
+  // The step itself, held for the 0.3 s, would give 2.5e7·0.3 = 7.5e6: each one follows it.
+  CHECK(e_ekf < 0.5 * 7.5e6);
+  CHECK(e1 < 1.001 * e_ekf);
+  // With ε held over the window (the formulation before the walk was in it) N = 10 lagged N = 1 by
+  // 0.19 %; with the walk the two agree to 0.01 %.
+  CHECK(e10 < 1.0005 * e1);
+}
+
 TEST_CASE("MHE: the rock stiffness never leaves its bounds, where the EKF's does", "[estimators][mhe]") {
   const ObserverModel m = FieldString(1);
   const int ns = m.num_states();

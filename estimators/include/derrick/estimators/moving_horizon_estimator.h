@@ -13,38 +13,44 @@
 //
 // Formulation. At sample k the window holds the last N sample intervals (fewer at the start),
 // starting at s = k − N. The decision variables are
-//   - the augmented state at the window's start, z_s = [x_s, ε] (ns + 1 values);
-//   - one angular impulse w_{j,i} (N·m·s) per lump i and interval j = s … k − 1 (N·(n + 1)
-//     values), added to the lump's speed at the end of the interval: the process noise of the EKF's
-//     Q (TorqueProcessNoise: an unknown torque of intensity q_T on every lump, integrated over the
-//     sample, so w ~ N(0, q_T·dt)). It is full MHE: the window does not pretend the model is exact.
-//     The EKF adds the same Q·dt to its covariance (DragBitKalmanStep), so with one RK4 substep a
-//     sample the two describe the same discrete-time noise.
-// ε is one value over the window (ε̇ = 0 in the window): its random walk over N samples, q_ε·N·dt
-// (1 Pa² for the defaults), is far below its uncertainty, and a per-sample ε would add N decision
-// variables to every Jet pass for a variation the data of one window cannot resolve; the random
-// walk enters through the arrival covariance instead. The states follow DragBitString (the string
-// with the drag-bit torque (3.25)) by sim::Rk4 in the EKF's substeps. The window's cost is
+//   - the augmented state at the window's start, z_s = [x_s, ε_s] (ns + 1 values);
+//   - per interval j = s … k − 1, a block of n + 2 values applied at its end:
+//     - one angular impulse w_{j,i} (N·m·s) per lump i, added to the lump's speed: the process
+//       noise of the EKF's Q (TorqueProcessNoise: an unknown torque of intensity q_T on every lump,
+//       integrated over the sample, so w ~ N(0, q_T·dt));
+//     - ε_{j+1}, the rock stiffness from the interval's end on: ε's random walk, one step
+//       ε_{j+1} − ε_j ~ N(0, q_ε·dt) per interval, the EKF's ε noise.
+//   It is full MHE: the window does not pretend the model is exact. The EKF adds the same Q·dt to
+//   its covariance (DragBitKalmanStep), so with one RK4 substep a sample the two describe the same
+//   discrete-time noise. (ε was once held over the window, its walk left to the arrival cost: right
+//   for q_ε·N·dt ≪ its uncertainty, 1 Pa² for the defaults, but with q_ε = 1e6 Pa²/s a 10-sample
+//   window then lagged the 1-sample one; docs/observers.md.)
+// Within an interval ε is held (ε̇ = 0, as the EKF predicts); the states follow DragBitString (the
+// string with the drag-bit torque (3.25)) by sim::Rk4 in the EKF's substeps. The window's cost is
 //
 //   ‖L_s⁻¹·(z_s − z̄_s)‖²                                   the arrival cost, P_s = L_s·L_sᵀ
 //   + Σ_j Σ_i w_{j,i}²/(q_T·dt_j)                          the process noise
+//   + Σ_j (ε_{j+1} − ε_j)²/(q_ε·dt_j)                      the rock's random walk
 //   + Σ_{j=s+1…k} (φr_j − φ̂r_j)²/r_φ + (ωr_j − ω̂r_j)²/r_ω + (W_j − Ŵ_j)²/r_W
 //
 // with Ŵ_j = 2π·Rb·ξ·v·ε/ω̂b,j (3.25) while the bit cuts at sample j, and no W term while it does
 // not (v ≤ 0 or |ω̂b,j| < min_bit_speed: ε is then not observable from that sample), exactly the
 // EKF's measurement model (r_φ, r_ω, r_W its measurement variances). The angle noise of Q (a
 // regularisation of P) is left out of the window and kept in the arrival covariance.
-// Subject to 0 ≤ ε ≤ max_rock_stiffness, a bound of the least-squares engine (the projected
-// Levenberg–Marquardt of solvers/least_squares.h, with Jets for exact derivatives).
+// Subject to 0 ≤ ε_j ≤ max_rock_stiffness at the start and at every interval's end, bounds of the
+// least-squares engine (the bounded Levenberg–Marquardt of solvers/least_squares.h, with Jets for
+// exact derivatives, on the normal equations: JᵀJ is well conditioned in these variables, and its
+// Cholesky factor costs half the dense QR that took 60 % of a sample at order 8).
 //
 // Variables. The engine solves for the whitened deviation δ = L_s⁻¹·(z_s − z̄_s), with z ordered
-// [ε, x] for the Cholesky factor, and for w/√(q_T·dt): every variable in units of its prior
-// standard deviation, so the arrival cost is ‖δ‖² and the Gauss–Newton matrix JᵀJ ⪰ I however
-// correlated P is. ε first makes it depend on δ0 alone (ε = ε̄ + L00·δ0): its bounds stay bounds.
+// [ε, x] for the Cholesky factor, for w/√(q_T·dt) and for ε_{j+1}/√(q_ε·dt): every variable in
+// units of its prior standard deviation (ε_{j+1} in that of its step), so the arrival cost is ‖δ‖²
+// and JᵀJ ⪰ I on the start and the impulses however correlated P is. ε first makes it depend on δ0
+// alone (ε = ε̄ + L00·δ0): its bounds stay bounds, as they are on every ε_{j+1}.
 //
-// Convergence. Because JᵀJ ⪰ I in these variables, a projected gradient of ½·cost with every
-// component at most τ (gradient_tolerance) puts the solution within √n·τ prior standard
-// deviations of the window's optimum (n variables). The engine's own test is relative to the cost,
+// Convergence. A projected gradient of ½·cost with every component at most τ (gradient_tolerance)
+// in these variables: on the start and the impulses, where JᵀJ ⪰ I, that puts the solution within
+// √n·τ prior standard deviations of the window's optimum (n variables). The engine's own test is relative to the cost,
 // which is near round-off when the data fit the model (noise-free simulations): it is given
 // 2τ/cost(warm start), which is never looser than the absolute test. Warm-started, one or two
 // iterations meet it.
@@ -64,17 +70,19 @@
 //     which the window counts again: it trusts old data too much (docs/observers.md has the
 //     numbers).
 //
-// Warm start: the previous solution shifted one sample (its estimate of z_{s+1}, the impulses
-// shifted and the newest one 0); until the window is full it only grows and the prior stays the
+// Warm start: the previous solution shifted one sample (its estimate of z_{s+1}, the blocks
+// shifted, the newest impulses 0 and the newest ε the previous newest); until the window is full it only grows and the prior stays the
 // initial one. A solve that does not converge within max_iterations still gives its best point
 // (the engine never returns a point worse than its start): last_solve() says how it ended, and
 // unconverged_solves() counts them. A window that cannot be evaluated at its warm start (a state
 // that is no longer finite) or an arrival covariance that is no longer positive definite means the
 // estimate has diverged: state() is NaN from then on, and last_solve() says why.
 //
-// Cost: ⌈(ns + 1 + N·(n + 1))/4⌉ Jet passes over the window per Jacobian, and a dense QR of that
-// many variables per LM iteration: O(N²·ns²) a sample, against the EKF's O(ns³). Meant for the
-// thesis's low orders.
+// Cost: ⌈(ns + 1 + N·(n + 2))/4⌉ Jet passes per Jacobian; a pass whose directions all lie in the
+// blocks of interval j on runs the intervals before j in doubles (their derivatives are zero: the
+// Jacobian is block lower triangular in time), so the passes cost about half the window on
+// average. Then the normal equations of that many variables per LM iteration: O(N²·ns²) a sample,
+// against the EKF's O(ns³). Meant for the thesis's low orders.
 //
 // Ownership: the estimator keeps its own copy of the ObserverModel. Scalar: double only (as the EKF).
 
