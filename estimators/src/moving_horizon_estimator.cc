@@ -24,6 +24,12 @@ using solvers::TuningJet;
 struct Sample {
   double dt, motor_torque, rop, phi_r, omega_r, wob;
   int substeps;
+  // Whether the bit cuts at the interval's end: decided once, on the MHE's prediction when the
+  // sample enters the window (as the EKF decides at its prediction), and held while it stays there.
+  // Decided on the decision variables, the switch let the solver drop a sample's W term by holding
+  // ω̂b on min_bit_speed (it sat at 0.1000 rad/s for 10 samples as the bit started to cut);
+  // decided anew at every solve, it flip-flopped between solves.
+  bool cuts = false;
 };
 
 void CheckFinite(double v, const std::string& what) {
@@ -131,9 +137,7 @@ struct MovingHorizonEstimator::Impl {
     r[0] = (z(ns) - eps_before) / std::sqrt(noise.stiffness_variance * s.dt);
     r[1] = (s.phi_r - z(0)) / std::sqrt(noise.angle_measurement);
     r[2] = (s.omega_r - z(1)) / std::sqrt(noise.speed_measurement);
-    const T& wb = z(ns - 1);
-    r[3] = DragBitCuts(f.bit, s.rop, wb) ? (s.wob - DragBitWeight(f.bit, s.rop, wb, z(ns))) / std::sqrt(noise.wob_measurement)
-                                         : T(0.0);
+    r[3] = s.cuts ? (s.wob - DragBitWeight(f.bit, s.rop, z(ns - 1), z(ns))) / std::sqrt(noise.wob_measurement) : T(0.0);
   }
 
   // The first interval whose variables carry a derivative in this Jet pass (0 when the window's
@@ -342,10 +346,15 @@ void MovingHorizonEstimator::Step(double dt, double tm, double rop, double phi, 
   if (static_cast<int>(m.window.size()) == m.options.window) m.Slide();
   if (m.diverged) return;
   m.window.push_back({dt, tm, rop, phi, omega, wob, m.kalman.Substeps(dt)});
-  // Warm start of the new interval: no impulse, ε as it ends the previous one.
+  // Warm start of the new interval: no impulse, ε as it ends the previous one; the prediction it
+  // gives decides whether the bit cuts there (Sample::cuts).
   const double eps = m.increments.empty() ? m.start(m.ns) : m.increments.back();
   m.increments.resize(m.increments.size() + m.block(), 0.0);
   m.increments.back() = eps;
+  Eigen::VectorXd predicted = m.now;
+  m.Advance(m.rk4, static_cast<int>(m.window.size()) - 1, m.increments.data() + m.increments.size() - m.block(),
+            predicted);
+  m.window.back().cuts = std::isfinite(predicted(m.ns - 1)) && DragBitCuts(m.f.bit, rop, predicted(m.ns - 1));
   m.Solve();
 }
 
