@@ -10,6 +10,7 @@
 #include "derrick/io/preprocessing.h"
 #include "derrick/io/state_segments.h"
 #include "derrick/model/rig_params.h"
+#include "derrick/text_excerpt.h"
 #include "job/experiment_spec.h"
 #include "job/greybox_model_json.h"
 
@@ -151,7 +152,7 @@ LawSpec ReadExpressionModel(const JobTable& gb) {
     const std::string& text = e.part() == Part::kOutput       ? spec.output_expressions[i]
                               : e.part() == Part::kDerivative ? spec.derivatives[i]
                                                               : spec.definitions[i].second;
-    t.Fail(key, "column " + std::to_string(e.column()) + " of \"" + text + "\": " + e.what());
+    t.Fail(key, "column " + std::to_string(e.column()) + " of \"" + ExcerptAround(text, e.column()) + "\": " + e.what());
   }
   return l;
 }

@@ -13,6 +13,7 @@
 #include <toml++/toml.h>
 
 #include "derrick/input_error.h"
+#include "derrick/text_excerpt.h"
 #include "derrick/units/units.h"
 
 namespace derrick::app {
@@ -39,7 +40,7 @@ bool FromOverride(const toml::source_region& r) {
 }
 
 std::string Location(const JobContext& c, const toml::source_region& r) {
-  if (FromOverride(r)) return "(" + *r.path + ")";
+  if (FromOverride(r)) return "(" + Excerpt(*r.path) + ")";
   std::ostringstream os;
   os << c.file.string() << ":" << r.begin.line << ":" << r.begin.column;
   return os.str();
@@ -186,6 +187,10 @@ std::filesystem::path JobTable::InputFile(std::string_view key) const {
   const toml::node* n = AsTable(table_)->get(key);
   // Relative to the job file, except for a name typed on the command line (--set).
   if (file.is_relative() && !(n && FromOverride(n->source()))) file = context_->file.parent_path() / file;
+  // A folder would be opened and fail on its first read (exit 1, "Is a directory", no place); a
+  // missing file is left to the reader, whose message says what to run first.
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) Fail(key, "'" + Excerpt(file.string()) + "' is a folder, expected a file");
   context_->inputs.push_back({file, Where(key)});
   return file;
 }
@@ -198,7 +203,7 @@ std::string JobTable::Choice(std::string_view key, const std::vector<std::string
   }
   std::string list;
   for (const auto& a : allowed) list += (list.empty() ? "\"" : ", \"") + a + "\"";
-  Fail(key, "unknown value \"" + v + "\": expected one of " + list);
+  Fail(key, "unknown value \"" + Excerpt(v) + "\": expected one of " + list);
 }
 
 double JobTable::Quantity(std::string_view key, std::string_view si_unit) const {
@@ -414,7 +419,7 @@ void CheckTable(const JobContext& c, const toml::table& t, const std::string& pa
   for (const auto& [k, v] : t) {
     const std::string key(k.str());
     if (!it->second.count(key)) {
-      throw InputError(Location(c, v.source()) + ": [" + Dotted(path, key) +
+      throw InputError(Location(c, v.source()) + ": [" + Excerpt(Dotted(path, key)) +
                        "] unknown key (see `derrick <subcommand> --help` for the keys this job accepts)");
     }
     if (const toml::table* sub = v.as_table()) CheckTable(c, *sub, Dotted(path, key));
@@ -470,7 +475,9 @@ JobFile JobFile::Load(const std::filesystem::path& path) {
 }
 
 void JobFile::Override(const std::string& assignment) {
-  const std::string where = std::string(kOverrideSource) + assignment;
+  // The values' source path is the whole assignment (Location() shortens it when it quotes it);
+  // the messages here quote it short.
+  const std::string source = std::string(kOverrideSource) + assignment, where = Excerpt(source);
   const size_t eq = assignment.find('=');
   auto trim = [](std::string t) {
     const size_t a = t.find_first_not_of(" \t"), b = t.find_last_not_of(" \t");
@@ -487,7 +494,7 @@ void JobFile::Override(const std::string& assignment) {
   }
   toml::table parsed;
   try {
-    parsed = toml::parse("v = " + value, where);
+    parsed = toml::parse("v = " + value, source);
   } catch (const toml::parse_error&) {
     parsed = toml::table{};
   }
@@ -496,7 +503,7 @@ void JobFile::Override(const std::string& assignment) {
     // Parsed again from its TOML spelling, so that the node carries the assignment as its source.
     std::ostringstream quoted;
     quoted << toml::value<std::string>(value);
-    parsed = toml::parse("v = " + quoted.str(), where);
+    parsed = toml::parse("v = " + quoted.str(), source);
   }
   toml::node* node = &context_->root;
   for (size_t i = 0; i + 1 < segments.size(); ++i) {
@@ -506,7 +513,7 @@ void JobFile::Override(const std::string& assignment) {
       if (!next) {
         // A table the assignment creates carries the assignment as its source, as the value does,
         // so that an error in it names the --set and not the file's line 0.
-        toml::table created = toml::parse("t = {}", where);
+        toml::table created = toml::parse("t = {}", source);
         next = &t->insert_or_assign(seg, std::move(*created.get("t"))).first->second;
       }
       node = next;

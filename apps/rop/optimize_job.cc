@@ -102,6 +102,13 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
                                          std::to_string(p.limits.stick_slip_wob.size()) + " WOB points (" + ss->Where("wob") +
                                          "); one each");
       }
+      if (p.limits.stick_slip_wob.size() == 1) ss->Fail("wob", "give at least 2 points of the safe region");
+      for (size_t k = 1; k < p.limits.stick_slip_wob.size(); ++k) {
+        if (!(p.limits.stick_slip_wob[k] > p.limits.stick_slip_wob[k - 1])) {
+          ss->Fail("wob", "the WOBs must increase (point " + std::to_string(k + 1) + " is not above point " +
+                              std::to_string(k) + ")");
+        }
+      }
     }
   }
   if (const auto w = root.OptionalTable("wear")) {
@@ -109,6 +116,11 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
     p.wear.h1 = w->Positive("h1", p.wear.h1);
     p.wear.h2 = w->Positive("h2", p.wear.h2, true);
     p.wear.max_wob_per_diameter = w->Positive("max_wob_per_diameter_klb_per_in", p.wear.max_wob_per_diameter);
+    // Bourgoyne–Young's tooth-wear rate divides by (W/d)max − 4 klb/in.
+    if (!(p.wear.max_wob_per_diameter > 4.0)) {
+      w->Fail("max_wob_per_diameter_klb_per_in", "must exceed 4 klb/in (the threshold of the tooth-wear law), got " +
+                                                     FormatNumber(p.wear.max_wob_per_diameter, 6));
+    }
     p.wear.final_wear = w->Positive("final_wear", p.wear.final_wear);
     if (p.wear.final_wear > 1.0) w->Fail("final_wear", "is a fraction of the tooth height: expected a number in (0, 1]");
   }
@@ -133,18 +145,35 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
   return p;
 }
 
+// The Bourgoyne–Young coefficients of one interval, from the job or a fit-rop file: finite and of a
+// size a log can give. |a| ≤ 100 is far outside any fitted set (a1 = ln of a ROP in ft/h is a few
+// units, a2 … a8 are exponents and per-foot factors below 10); a1 = 400 made the ROP e^400 ft/h,
+// and the optimiser wrote inf and NaN.
+std::string BadCoefficients(const std::vector<double>& a) {
+  for (size_t j = 0; j < a.size(); ++j) {
+    if (!std::isfinite(a[j]) || std::abs(a[j]) > 100.0) {
+      return "a" + std::to_string(j + 1) + " = " + FormatNumber(a[j], 6) +
+             " is not a Bourgoyne-Young coefficient (expected finite, |a| <= 100)";
+    }
+  }
+  return {};
+}
+
 sv::DrillingInterval ReadInterval(const JobTable& t, const OptimizeSettings& s) {
   sv::DrillingInterval iv;
   iv.footage = t.PositiveQuantity("footage", "m", iv.footage);
   iv.conditions.depth = t.PositiveQuantity("depth", "m");
   iv.conditions.bit_diameter = s.bit_diameter;
-  iv.conditions.pore_gradient = t.Quantity("pore_gradient", "kg/m3", 9.0 * kPpg);
-  iv.conditions.ecd = t.Quantity("ecd", "kg/m3", iv.conditions.pore_gradient);
-  iv.conditions.jet_force = t.Quantity("jet_force", "N", 1000.0 * units::kPoundForce);
+  // Bourgoyne–Young's terms take the pore and mud gradients and the jet force as ratios and a logarithm,
+  // so each must be > 0 (jet_force = 0 made the ROP NaN, pore_gradient = 0 the problem infeasible).
+  iv.conditions.pore_gradient = t.PositiveQuantity("pore_gradient", "kg/m3", 9.0 * kPpg);
+  iv.conditions.ecd = t.PositiveQuantity("ecd", "kg/m3", iv.conditions.pore_gradient);
+  iv.conditions.jet_force = t.PositiveQuantity("jet_force", "N", 1000.0 * units::kPoundForce);
   iv.rock_stiffness = t.PositiveQuantity("rock_stiffness", "Pa", s.rock_stiffness, true);
   if (t.Has("a")) {
     const std::vector<double> a = t.Numbers("a");
     if (a.size() != 8) t.Fail("a", "give the eight Bourgoyne-Young coefficients a1 ... a8");
+    if (const std::string bad = BadCoefficients(a); !bad.empty()) t.Fail("a", bad);
     std::copy(a.begin(), a.end(), iv.coefficients.a.begin());
   }
   return iv;
@@ -235,11 +264,21 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
         from->Fail("from_fit", file.string() + ": a window has " + std::to_string(a.size()) +
                                    " coefficients, expected the eight Bourgoyne-Young a1 ... a8");
       }
+      if (const std::string bad = BadCoefficients(a); !bad.empty()) {
+        from->Fail("from_fit", file.string() + ": window " + std::to_string(cases.size() + 1) + ": " + bad);
+      }
       std::copy(a.begin(), a.end(), iv.coefficients.a.begin());
       iv.conditions.depth = w.at("depth_m");
       iv.conditions.bit_diameter = fits.at("bit_diameter_m");
       const nlohmann::json& jf = w["logged_median"]["jet_force_n"];
       iv.conditions.jet_force = jf.is_number() ? jf.get<double>() : 1000.0 * units::kPoundForce;
+      if (!(iv.conditions.depth >= 0.0) || !(iv.conditions.bit_diameter > 0.0) || !(iv.conditions.jet_force > 0.0)) {
+        from->Fail("from_fit", file.string() + ": window " + std::to_string(cases.size() + 1) +
+                                   ": expected depth_m >= 0, bit_diameter_m > 0 and a logged jet force > 0, got " +
+                                   FormatNumber(iv.conditions.depth, 6) + " m, " +
+                                   FormatNumber(iv.conditions.bit_diameter, 6) + " m, " +
+                                   FormatNumber(iv.conditions.jet_force, 6) + " N");
+      }
       iv.rock_stiffness = settings.rock_stiffness;
       c.problem.intervals = {iv};
       c.label = FormatNumber(w["from_m"].get<double>() / units::kFoot, 5) + "-" +

@@ -52,6 +52,18 @@ class Parser {
   }
   void Emit(Op op, int index = 0, double value = 0.0) { code_.push_back({op, index, value}); }
 
+  // Parentheses, function arguments, signs and exponents nest by recursion, each level through
+  // Unary(): a limit there keeps an expression of 20 000 '(' (40 KB, within the job-file limit)
+  // from overflowing the stack.
+  static constexpr int kMaxNesting = 200;
+  struct Nested {
+    explicit Nested(Parser& p) : p(p) {
+      if (++p.depth_ > kMaxNesting) p.Fail("nested more than " + std::to_string(kMaxNesting) + " levels deep");
+    }
+    ~Nested() { --p.depth_; }
+    Parser& p;
+  };
+
   void Comparison() {
     Sum();
     static const std::pair<const char*, Op> kOps[] = {{"<=", Op::kLessEqual}, {">=", Op::kGreaterEqual},
@@ -94,6 +106,7 @@ class Parser {
     }
   }
   void Unary() {
+    const Nested nested(*this);
     if (Eat("-")) {
       Unary();
       Emit(Op::kNegate);
@@ -127,6 +140,7 @@ class Parser {
       char* end = nullptr;
       const double v = std::strtod(begin, &end);
       if (end == begin) Fail("malformed number");
+      if (!std::isfinite(v)) Fail("the number '" + s_.substr(i_, std::min<size_t>(40, end - begin)) + "' is not finite");
       i_ += static_cast<size_t>(end - begin);
       Emit(Op::kConstant, 0, v);
       return;
@@ -174,6 +188,7 @@ class Parser {
   const std::string& s_;
   const std::vector<std::pair<std::string, ExpressionSymbol>>& symbols_;
   size_t i_ = 0;
+  int depth_ = 0;
   std::vector<Instruction> code_;
 };
 

@@ -103,7 +103,14 @@ TEST_CASE("expression errors name the column") {
       {"k1 + ", 6, "expected a number"},
       {"foo(h1)", 1, "unknown function 'foo'"},
       {"max(h1)", 7, "max takes 2 arguments"},
-      {"h1 $ 2", 4, "unexpected '$'"}};
+      {"h1 $ 2", 4, "unexpected '$'"},
+      {"h1 * 1e400", 6, "the number '1e400' is not finite"},
+      {std::string(201, '(') + "h1" + std::string(201, ')'), 201, "nested more than 200 levels deep"},
+      {std::string(201, '-') + "h1", 201, "nested more than 200 levels deep"}};
+  // 20 000 levels (a 40-KB job line) overflowed the stack before the limit.
+  CHECK_THROWS_AS(Expression::Compile(std::string(20000, '(') + "h1" + std::string(20000, ')'), symbols),
+                  ExpressionError);
+  CHECK_NOTHROW(Expression::Compile(std::string(199, '(') + "h1" + std::string(199, ')'), symbols));
   for (const auto& [text, column, message] : cases) {
     INFO(text);
     try {
