@@ -11,6 +11,7 @@
 #include "derrick/io/state_segments.h"
 #include "derrick/model/rig_params.h"
 #include "derrick/text_excerpt.h"
+#include "derrick/units/units.h"
 #include "job/experiment_spec.h"
 #include "job/greybox_model_json.h"
 
@@ -114,7 +115,13 @@ LawSpec ReadExpressionModel(const JobTable& gb) {
   const JobTable out_eq = gb.Table("output_equations");
   const std::optional<JobTable> units = gb.OptionalTable("units");
   auto quantity = [&](const std::string& name, const std::string& meaning) {
-    return id::GreyBoxQuantity{name, units && units->Has(name) ? units->String(name) : "", meaning};
+    const std::string unit = units && units->Has(name) ? units->String(name) : "";
+    // The equations work on the data in SI (the readers convert it), so the label is an SI unit.
+    if (!unit.empty() && !derrick::units::IsSiUnitString(unit)) {
+      units->Fail(name, "'" + Excerpt(unit) + "' is not an SI unit derrick knows (m, m/s, N.m, rad/s, V, 1, ...): the "
+                        "equations see the data in SI");
+    }
+    return id::GreyBoxQuantity{name, unit, meaning};
   };
   const std::optional<JobTable> defs = gb.OptionalTable("definitions");
   if (defs) {
@@ -252,9 +259,10 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
     g.states.push_back(s);
   }
 
+  std::vector<std::string> names;
   for (const JobTable& t : root.TableArray("experiment")) {
     GreyBoxExperiment e;
-    e.name = ReadFileSafeName(t, "name");
+    e.name = ReadUniqueFileSafeName(t, "name", names);
     e.role = t.Choice("role", {"estimation", "validation"}, "estimation");
     e.data = LoadDataset(t);
     // channels = {u = "uVal"}: this record names a model quantity's column otherwise than the job's map.

@@ -232,9 +232,10 @@ std::vector<io::SpikeRepairReport> PrepareDataset(const JobTable& t, io::Dataset
 
 std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
   std::vector<ExperimentSpec> out;
+  std::vector<std::string> names;
   for (const JobTable& t : root.TableArray("experiment")) {
     ExperimentSpec e;
-    e.name = ReadFileSafeName(t, "name");
+    e.name = ReadUniqueFileSafeName(t, "name", names);  // data_<name>.csv: two of one name overwrote each other
     e.role = t.Choice("role", {"estimation", "validation"}, "estimation");
     e.group = ReadFileSafeName(t, "group", "data");
     io::Dataset d = LoadDataset(t);

@@ -4,6 +4,8 @@
 
 #include "derrick/identification/rig_plant_greybox_model.h"
 #include "derrick/input_error.h"
+#include "derrick/text_excerpt.h"
+#include "derrick/units/units.h"
 #include "derrick/model/rig_params.h"
 #include "job/json_field_reader.h"
 
@@ -26,6 +28,10 @@ std::vector<id::GreyBoxQuantity> QuantitiesOf(const JsonFieldReader& r, const nl
   for (const nlohmann::json& q : a) {
     out.push_back({r.Get<std::string>(q, "name", "source." + key), r.Get<std::string>(q, "unit", "source." + key),
                    q.is_object() ? q.value("meaning", "") : ""});
+    if (!units::IsSiUnitString(out.back().unit)) {
+      r.Fail("source." + key + ": '" + out.back().name + "' has the unit '" + Excerpt(out.back().unit) +
+             "', not an SI unit derrick knows");
+    }
   }
   return out;
 }

@@ -570,6 +570,20 @@ std::string ReadFileSafeName(const JobTable& table, std::string_view key, std::s
   if (!ok || name == "." || name == "..") {
     table.Fail(key, "must be letters, digits, '_', '-' or '.', as it names an output file or folder");
   }
+  // Output names are built from it ("bode_<name>.csv.tmp-<pid>-<n>"): 100 characters leave room
+  // in a file system's 255-byte name (252 failed at the write, exit 1).
+  if (name.size() > 100) {
+    table.Fail(key, "is " + std::to_string(name.size()) + " characters long; at most 100, as it names output files");
+  }
+  return name;
+}
+
+std::string ReadUniqueFileSafeName(const JobTable& table, std::string_view key, std::vector<std::string>& seen) {
+  std::string name = ReadFileSafeName(table, key);
+  if (std::find(seen.begin(), seen.end(), name) != seen.end()) {
+    table.Fail(key, "'" + name + "' is the name of an earlier table too: each needs its own (files are named after it)");
+  }
+  seen.push_back(name);
   return name;
 }
 

@@ -95,6 +95,9 @@ class JobTable final {
 /// Throws InputError at the key otherwise.
 std::string ReadFileSafeName(const JobTable& table, std::string_view key);
 std::string ReadFileSafeName(const JobTable& table, std::string_view key, std::string_view fallback);
+/// ReadFileSafeName of a required key, refused when `seen` already holds it (the names of the
+/// earlier tables of an array such as [[experiment]], whose files are named after them); adds it.
+std::string ReadUniqueFileSafeName(const JobTable& table, std::string_view key, std::vector<std::string>& seen);
 
 /// A parsed job file. Parse errors are InputErrors with the file, line and column.
 class JobFile final {

@@ -8,6 +8,8 @@
 #include "derrick/identification/validation.h"
 #include "derrick/model/linear_speed_plant.h"
 #include "derrick/input_error.h"
+#include "derrick/text_excerpt.h"
+#include "derrick/units/units.h"
 #include "job/json_field_reader.h"
 
 namespace derrick::app {
@@ -337,6 +339,16 @@ IdentifiedModelEntry ReadIdentifiedModel(const std::filesystem::path& path, cons
   for (auto [key, list] : {std::pair{"inputs", &e.inputs}, std::pair{"outputs", &e.outputs}}) {
     if (!j.contains(key)) continue;
     for (const nlohmann::json& ch : j[key]) list->push_back({r.Get<std::string>(ch, "name", key), r.Get<std::string>(ch, "unit", key)});
+  }
+  // The job's signals are checked against these units, which must therefore be SI strings.
+  std::vector<const ModelChannel*> channels = {&e.input, &e.output};
+  for (const ModelChannel& c : e.inputs) channels.push_back(&c);
+  for (const ModelChannel& c : e.outputs) channels.push_back(&c);
+  for (const ModelChannel* c : channels) {
+    if (!units::IsSiUnitString(c->unit)) {
+      throw InputError(where + ": channel '" + c->name + "' has the unit '" + Excerpt(c->unit) +
+                       "', not an SI unit derrick knows (m/s, N.m, rad/s, V, 1, ...)");
+    }
   }
   return e;
 }

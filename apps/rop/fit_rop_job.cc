@@ -102,7 +102,11 @@ FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
     } catch (const InputError& e) {
       fit_t.Fail("models", e.what());
     }
+    if (std::count(s.models.begin(), s.models.end(), s.models.back()) > 1) {
+      fit_t.Fail("models", "'" + m + "' is given twice: each model is fitted once");
+    }
   }
+  if (s.models.empty()) fit_t.Fail("models", "name at least one model (bourgoyne_young, bingham, warren)");
   // A positive, finite length; 0, a negative or an infinite window would never advance the
   // window loop (the loop is also counted, but a window must mean something first).
   const auto length = [&](const char* key, double fallback) {

@@ -88,6 +88,7 @@ int RunGreyBoxPlantJob(const JobFile& job, const RunOptions& options, nlohmann::
   const double duration = simulation.PositiveQuantity("duration", "s");
   const double ts = simulation.PositiveQuantity("sample_time", "s", entry.sample_time);
   const int substeps = simulation.Int("substeps", entry.substeps);
+  const double state_bound = simulation.Positive("state_bound", 1e12);
   if (substeps < 1 || substeps > 1000) simulation.Fail("substeps", "must be in 1 ... 1000");
   const JobTable scenario = root.Table("scenario");
   const std::optional<JobTable> inputs_table = scenario.OptionalTable("inputs");
@@ -135,8 +136,17 @@ int RunGreyBoxPlantJob(const JobFile& job, const RunOptions& options, nlohmann::
   try {
     y = id::SimulateGreyBox(model, entry.parameters, record, x0, substeps);
   } catch (const DivergenceError& d) {
-    throw InputError(model_file.string() + ", model '" + model_name + "': the free run diverges (" + d.what() +
-                     "): the inputs take the model where it was not fitted, or the sample time is too long for it");
+    plant.Fail("model_file", model_file.string() + ", model '" + model_name + "': the free run diverges (" + d.what() +
+                                 "): the inputs take the model where it was not fitted, or the sample time is too long for it");
+  }
+  for (size_t j = 0; j < y.size(); ++j) {
+    for (size_t k = 0; k < y[j].size(); ++k) {
+      if (std::isfinite(y[j][k]) && std::abs(y[j][k]) <= state_bound) continue;
+      plant.Fail("model_file", model_file.string() + ", model '" + model_name + "': the output " + sig.outputs[j].name +
+                                   " = " + FormatNumber(y[j][k], 6) + " at t = " + FormatNumber(time[k], 6) +
+                                   " s is not finite or beyond [simulation] state_bound = " + FormatNumber(state_bound, 6) +
+                                   ": the inputs take the model where it was not fitted");
+    }
   }
 
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / name : options.out_dir;
@@ -240,7 +250,8 @@ int RunGreyBoxPlantJob(const JobFile& job, const RunOptions& options, nlohmann::
 std::string GreyBoxPlantHelp() {
   return "[plant] type = \"identified\" with a grey-box model (derrick identify's [greybox] jobs): model_file, model\n"
          "  (the entry's name, e.g. \"torsional_rig/stribeck\"), initial_state = { <state> = value (SI) } (optional;\n"
-         "  default the fitted one); [simulation] duration (s), sample_time (s, default the fit data's), substeps\n"
+         "  default the fitted one); [simulation] duration (s), sample_time (s, default the fit data's), state_bound\n"
+         "  (1e12: an output beyond it is a model run outside where it was fitted, exit 2), substeps\n"
          "  (default the fit's); [scenario.inputs] <input> = <signal> in the input's unit (an input not named is zero)\n";
 }
 

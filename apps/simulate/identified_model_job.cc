@@ -39,6 +39,8 @@ IdentifiedModelJobSpec ReadIdentifiedModelJob(const JobFile& job, const RunOptio
   s.model_name = plant.String("model");
   const JobTable simulation = root.Table("simulation");
   s.duration = simulation.Positive("duration");
+  s.state_bound = simulation.Positive("state_bound", s.state_bound);
+  s.model_where = plant.Where("model_file");
   const JobTable scenario = root.Table("scenario");
   try {
     s.entry = ReadIdentifiedModel(s.model_file, s.model_name);
@@ -107,9 +109,12 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
   std::vector<Range> ranges(y.size());
   for (size_t j = 0; j < y.size(); ++j) {
     for (size_t k = 0; k < n; ++k) {
-      if (!std::isfinite(y[j][k])) {
-        throw InputError(model_file.string() + ", model '" + model_name + "': the output " + spec.outputs[j].name +
-                         " is not finite at t = " + FormatNumber(time[k], 6) + " s (an unstable model)");
+      // An unstable model is the job's input, found by running it: exit 2 at its key (nothing written).
+      if (!std::isfinite(y[j][k]) || std::abs(y[j][k]) > spec.state_bound) {
+        throw InputError(spec.model_where + " " + model_file.string() + ", model '" + model_name + "': the output " +
+                         spec.outputs[j].name + " = " + FormatNumber(y[j][k], 6) + " at t = " + FormatNumber(time[k], 6) +
+                         " s is not finite or beyond [simulation] state_bound = " + FormatNumber(spec.state_bound, 6) +
+                         " (an unstable model)");
       }
       ranges[j].min = std::min(ranges[j].min, y[j][k]);
       ranges[j].max = std::max(ranges[j].max, y[j][k]);
@@ -184,7 +189,8 @@ int RunIdentifiedModelJob(const JobFile& job, const RunOptions& options, nlohman
 std::string IdentifiedPlantHelp() {
   return "[plant] type = \"identified\": run a model of `derrick identify` as the plant\n"
          "  model_file = \"out/<job>/models.json\" (relative to the job file), model = \"<name>\"\n"
-         "  [simulation] duration (s); [scenario] input = <signal> in the model's input unit: the model open loop;\n"
+         "  [simulation] duration (s), state_bound = 1e12 (an output beyond it, or not finite, is an unstable model:\n"
+         "  exit 2 at model_file); [scenario] input = <signal> in the model's input unit: the model open loop;\n"
          "  a model of several inputs (a MIMO narx or nlss) takes inputs = { <input name> = <signal>, ... }, one\n"
          "  per input, and gives every output (timeseries.csv, a response figure per output).\n"
          "  With [controller.drawworks] (or [controller] from = \"tuned.toml\"), a model from the drawworks\n"

@@ -48,6 +48,8 @@ struct IdentifiedModelJobSpec {
   std::vector<ModelChannel> inputs, outputs;  ///< the model's channels (units "1" where it has none)
   std::vector<sim::Signal> input_signals;      ///< one per input
   double duration = 0, sample_time = 0, samples = 0;  ///< s, s, count
+  double state_bound = 1e12;  ///< [simulation] state_bound: an output beyond it is an unstable model
+  std::string model_where;    ///< the place of [plant] model_file, for a model that proves unstable
   ResourceLimits limits;
   ResourceEstimate estimate;
 };

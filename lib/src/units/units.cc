@@ -268,6 +268,12 @@ double FromSi(double si_value, std::string_view unit) {
 
 std::string_view SiUnit(std::string_view unit) { return LookupUnit(unit).si; }
 
+bool IsSiUnitString(std::string_view unit) {
+  if (unit.empty()) return true;  // no unit given: the readers take it as "1"
+  const Spelling* s = FindSpelling(unit);
+  return s != nullptr && s->text == unit && s->unit.si == unit;
+}
+
 void CheckSameDimension(std::string_view unit, std::string_view expected_si,
                         std::string_view where) {
   const Spelling* expected = FindSpelling(expected_si);

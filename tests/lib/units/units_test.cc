@@ -147,3 +147,20 @@ TEST_CASE("CheckSameDimension accepts any unit of the quantity and names the pla
 
 }  // namespace
 }  // namespace derrick::units
+
+namespace derrick::units {
+namespace {
+
+TEST_CASE("IsSiUnitString: the SI strings as listed, not other spellings or unknown text", "[units]") {
+  for (const char* si : {"m/s", "N.m", "rad/s", "V", "1", "", "kg.m2", "N.m.s/rad"}) {
+    INFO(si);
+    CHECK(IsSiUnitString(si));
+  }
+  for (const char* other : {"ft/min", "rpm", "klbf", "furlong", "M/S", "m/s "}) {
+    INFO(other);
+    CHECK_FALSE(IsSiUnitString(other));
+  }
+}
+
+}  // namespace
+}  // namespace derrick::units

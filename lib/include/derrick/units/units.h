@@ -150,6 +150,11 @@ double FromSi(double si_value, std::string_view unit);
 /// storage. Throws InputError for an unknown unit.
 std::string_view SiUnit(std::string_view unit);
 
+/// Whether `unit` is one of the SI strings listed for LookupUnit, spelled as listed ("m/s", "1",
+/// ""; not "ft/min" or "furlong"): what a models.json or a grey-box quantity must carry, since
+/// derrick's models work in SI and the readers check job units against it.
+bool IsSiUnitString(std::string_view unit);
+
 /// Throws InputError unless `unit` is a known unit whose SI unit is `expected_si`, e.g. "rpm" where
 /// "m/s" is expected. `where` names the place the unit came from (file and key, or file and column)
 /// and starts the message, so that the user can find and fix it.
