@@ -774,6 +774,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
   nlohmann::json models_json = nlohmann::json::array(), results = nlohmann::json::array();
   ProgressPrinter progress("identify " + name, ProgressOptions{options.quiet});
   bool all_ok = true;
+  std::vector<std::string> unconverged_fits;  // a model, but its optimality test did not hold: said on stderr
   std::vector<std::string> failed_fits;
   std::vector<PlotFiles> plots;
   // The units of a group's model channels: those of its first estimation record.
@@ -802,6 +803,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
       const FitOutcome fit = Fit(spec, estimation[g], input.records[g], source_of(groups[g]).outputs, ts, settings, options.threads);
       all_ok = all_ok && fit.status != "failed";
       if (fit.status == "failed") failed_fits.push_back(label);
+      if (fit.status != "failed" && fit.status != "converged") unconverged_fits.push_back(label + " (" + fit.status + ")");
       nlohmann::json r = {{"name", label},
                           {"model", spec.name},
                           {"group", groups[g]},
@@ -1097,6 +1099,13 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
   dir.Commit();
   if (!options.quiet) std::cout << "derrick identify: " << name << " -> " << dir.final_dir().string() << "\n" << IdentifyHeadline(summary);
   if (summary_out) *summary_out = summary;
+  if (!unconverged_fits.empty()) {
+    // Not a failure (each gives a model, its status in the report), but never silent (docs/errors.md).
+    std::string names;
+    for (const std::string& f : unconverged_fits) names += (names.empty() ? "" : ", ") + f;
+    std::cerr << "derrick identify: warning: " << unconverged_fits.size() << " fit(s) ended before their optimality "
+              << "test held: " << names << "\n";
+  }
   if (!all_ok) {
     // Exit 1 always says why on stderr, --quiet or not (issue 13, item 7).
     std::string names;

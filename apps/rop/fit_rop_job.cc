@@ -281,7 +281,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
   }
   std::map<id::RopModelKind, PlotSeries> prediction_series, residual_series, r2_series;
   struct Tally {
-    int fits = 0, converged = 0;
+    int fits = 0, converged = 0, failed = 0;
     std::vector<double> holdout_r2;
   };
   std::map<id::RopModelKind, Tally> tally;  // the headline printed at the end
@@ -374,6 +374,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
       Tally& t = tally[kind];
       ++t.fits;
       t.converged += fit.status == solvers::SolverStatus::kConverged;
+      t.failed += fit.status == solvers::SolverStatus::kFailed;
       t.holdout_r2.push_back(hold.r2);
       csv_from.push_back(from), csv_to.push_back(to), csv_model.push_back(static_cast<double>(kind));
       csv_r2.push_back(hold.r2), csv_r2_log.push_back(hold.r2_log), csv_rmse.push_back(hold.rmse);
@@ -495,6 +496,19 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
     }
   }
   if (summary_out) *summary_out = summary;
+  // Never silent, --quiet or not (docs/errors.md): a fit that failed gave no model (exit 1); one that
+  // stalled or ran out of iterations gave a model with that status (exit 0, said here).
+  long fits = 0, converged = 0, failed = 0;
+  for (const auto& [kind, t] : tally) fits += t.fits, converged += t.converged, failed += t.failed;
+  if (converged + failed < fits) {
+    std::cerr << "derrick fit-rop: warning: " << fits - converged - failed << " of " << fits
+              << " fits ended before their optimality test held (their status is in report.md and summary.json)\n";
+  }
+  if (failed > 0) {
+    std::cerr << "derrick fit-rop: " << name << ": " << failed << " of " << fits << " fits failed; see "
+              << (dir.final_dir() / "report.md").string() << "\n";
+    return kExitJobFailed;
+  }
   return kExitOk;
 }
 
