@@ -800,7 +800,16 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
       const std::string label = groups.size() > 1 ? spec.name + "_" + groups[g] : spec.name;
       progress.Fraction(static_cast<long>(g * models.size() + mi), static_cast<long>(groups.size() * models.size()),
                         "group " + groups[g] + ", model " + spec.name);
-      const FitOutcome fit = Fit(spec, estimation[g], input.records[g], source_of(groups[g]).outputs, ts, settings, options.threads);
+      FitOutcome fit;
+      try {
+        fit = Fit(spec, estimation[g], input.records[g], source_of(groups[g]).outputs, ts, settings, options.threads);
+      } catch (const InputError& e) {
+        // The data cannot determine this model (an input that does not excite it, a constant output):
+        // said at the model's table, with the group whose data it is.
+        const std::vector<JobTable> tables = root.TableArray("model");
+        if (tables.size() != models.size()) throw;
+        tables[mi].Fail({}, "fitted to group '" + groups[g] + "': " + e.what());
+      }
       all_ok = all_ok && fit.status != "failed";
       if (fit.status == "failed") failed_fits.push_back(label);
       if (fit.status != "failed" && fit.status != "converged") unconverged_fits.push_back(label + " (" + fit.status + ")");

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "derrick/input_error.h"
+#include "derrick/number_format.h"
 
 namespace derrick::app {
 namespace {
@@ -197,6 +198,14 @@ std::vector<ModelSpec> ReadModels(const JobTable& root, const std::vector<std::s
       if (static_cast<int>(m.known_poles.size()) > m.orders.nf) {
         t.Fail("known_poles", std::to_string(m.known_poles.size()) + " known poles for nf = " + std::to_string(m.orders.nf) +
                                   " (they are counted in nf)");
+      }
+      // A known pole is a real root of F(z) of the sampled model: an integrator (z = 1) or a stable mode.
+      // Outside the unit circle the model's free run, which OE fits, grows without bound.
+      for (const double p : m.known_poles) {
+        if (!(std::abs(p) <= 1.0)) {
+          t.Fail("known_poles", "the pole z = " + FormatNumber(p, 6) +
+                                    " lies outside the unit circle: expected -1 <= z <= 1 (z = 1: an integrator)");
+        }
       }
     }
     if (t.Has("groups")) {

@@ -10,6 +10,7 @@
 #include "derrick/io/mat_reader.h"
 #include "derrick/io/preprocessing.h"
 #include "derrick/io/spike_repair.h"
+#include "derrick/number_format.h"
 #include "derrick/io/witsml_reader.h"
 #include "derrick/units/units.h"
 #include "identify/prototype_logs.h"
@@ -249,12 +250,26 @@ std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
     };
     e.inputs = channels("input", "inputs", d.channels.size() == 2 ? d.channels[0].name : "");
     e.outputs = channels("output", "outputs", d.channels.size() == 2 ? d.channels[1].name : "");
+    for (const std::string& o : e.outputs) {
+      if (std::find(e.inputs.begin(), e.inputs.end(), o) != e.inputs.end()) {
+        t.Fail(t.Has("outputs") ? "outputs" : "output", "'" + o + "' is an input of this experiment too: a model of a "
+                                                           "channel from itself is not identification");
+      }
+    }
     e.input = e.inputs[0];
     e.output = e.outputs[0];
     std::vector<std::string> used = e.inputs;
     used.insert(used.end(), e.outputs.begin(), e.outputs.end());
     e.spikes = PrepareDataset(t, d, used);
     if (d.rows() < 10) t.Fail({}, "fewer than 10 samples after preprocessing");
+    // A constant output carries nothing to identify, and the fit percent (1 − ‖y − ŷ‖/‖y − ȳ‖) is undefined.
+    for (const std::string& o : e.outputs) {
+      const std::vector<double>& y = d.Find(o).values;
+      if (std::all_of(y.begin(), y.end(), [&](double v) { return v == y.front(); })) {
+        t.Fail(t.Has("outputs") ? "outputs" : "output", "'" + o + "' is constant (" + derrick::FormatNumber(y.front(), 6) +
+                                                           ") over the record after preprocessing: nothing to identify");
+      }
+    }
     e.data = std::move(d);
     out.push_back(std::move(e));
   }
