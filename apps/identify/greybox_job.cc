@@ -173,7 +173,13 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
     spec.seed = g.seed;
     spec.max_iterations = g.max_iterations;
     spec.threads = options.threads;
-    const id::GreyBoxFit fit = id::FitGreyBox(*l.model, estimation, spec);
+    id::GreyBoxFit fit;
+    try {
+      fit = id::FitGreyBox(*l.model, estimation, spec);
+    } catch (const InputError& e) {
+      // No free parameter, or a start the model cannot be simulated from: the [greybox] table's values.
+      job.root().Table("greybox").Fail({}, e.what());
+    }
     all_ok = all_ok && fit.status != solvers::SolverStatus::kFailed;
     std::optional<id::MonteCarloIntervals> mc;
     if (g.monte_carlo > 0) {

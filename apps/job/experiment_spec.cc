@@ -206,12 +206,24 @@ std::vector<io::SpikeRepairReport> PrepareDataset(const JobTable& t, io::Dataset
     }
   }
   const std::string nulls = t.Choice("nulls", {"interpolate", "remove", "fail"}, "fail");
-  d = io::HandleNulls(d,
-                      nulls == "interpolate" ? io::NullPolicy::kInterpolate
-                      : nulls == "remove"    ? io::NullPolicy::kRemoveRows
-                                             : io::NullPolicy::kFail,
-                      channels);
-  if (t.Has("resample")) d = io::Resample(d, t.Positive("resample"));
+  try {
+    d = io::HandleNulls(d,
+                        nulls == "interpolate" ? io::NullPolicy::kInterpolate
+                        : nulls == "remove"    ? io::NullPolicy::kRemoveRows
+                                               : io::NullPolicy::kFail,
+                        channels);
+  } catch (const InputError& e) {
+    // The data file names the row; the key says what the job can do about it.
+    t.Fail(t.Has("nulls") ? "nulls" : "file", std::string(e.what()) +
+                                               (nulls == "fail" ? " (nulls = \"interpolate\" or \"remove\" would take it)" : ""));
+  }
+  if (t.Has("resample")) {
+    try {
+      d = io::Resample(d, t.Positive("resample"));
+    } catch (const InputError& e) {
+      t.Fail("resample", e.what());
+    }
+  }
   if (d.sample_time <= 0.0) {
     const double ts = t.Positive("sample_time", 0.0, true);
     if (ts <= 0.0) t.Fail({}, "the data have no uniform time step: give sample_time (s) or resample");

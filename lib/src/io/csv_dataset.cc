@@ -537,10 +537,19 @@ Dataset ParseCsvDataset(std::string_view text, const std::string& source, const 
     }
   }
   switch (kind) {
-    case Kind::kTime:
+    case Kind::kTime: {
       data.index_kind = IndexKind::kTime;
-      data.sample_time = options.sample_time > 0.0 ? options.sample_time : UniformStep(data.index);
+      // A time column that steps uniformly fixes the sample time; a given one that contradicts it
+      // would build models at the wrong rate (0.5 s on 0.1-s data).
+      const double step = index_column >= 0 ? UniformStep(data.index) : 0.0;
+      if (options.sample_time > 0.0 && step > 0.0 && std::abs(options.sample_time - step) > 1e-6 * step) {
+        throw InputError(source + ": sample_time = " + FormatNumber(options.sample_time) +
+                         " s contradicts the step of its time column (" + FormatNumber(step) +
+                         " s): leave sample_time out, or resample");
+      }
+      data.sample_time = options.sample_time > 0.0 ? options.sample_time : step;
       break;
+    }
     case Kind::kDepth:
       data.index_kind = IndexKind::kDepth;
       break;
