@@ -3,7 +3,9 @@
 // Reading fields of a JSON file derrick wrote (models.json), with every failure an InputError that
 // names the file, the entry and the field: a hand-edited or truncated file gets a located message.
 
+#include <istream>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +13,11 @@
 #include "derrick/input_error.h"
 
 namespace derrick::app {
+
+/// Parses a whole JSON file from `in`: one value and nothing after it but white space (a value
+/// followed by text was read and the rest ignored). Throws InputError "<path>: not valid JSON: ..."
+/// with the parser's message shortened (a 500-digit number was quoted whole).
+nlohmann::json ParseJsonFile(std::istream& in, const std::string& path);
 
 class JsonFieldReader {
  public:
@@ -22,8 +29,13 @@ class JsonFieldReader {
   }
   template <class T>
   T Get(const nlohmann::json& parent, const std::string& key, const std::string& at) const {
+    const nlohmann::json& field = Field(parent, key, at);
+    // nlohmann converts 1.5 to the int 1 without a word: an integer field must hold an integer.
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      if (field.is_number_float()) throw InputError(where_ + ": " + at + "." + key + " must be a whole number");
+    }
     try {
-      return Field(parent, key, at).get<T>();
+      return field.get<T>();
     } catch (const nlohmann::json::exception&) {
       throw InputError(where_ + ": " + at + "." + key + " has the wrong type");
     }

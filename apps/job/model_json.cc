@@ -188,12 +188,7 @@ nlohmann::json FindModelJson(const std::filesystem::path& path, const std::strin
     throw InputError(path.string() + ": cannot open the models file (run `derrick identify` first; if it wrote "
                      "elsewhere, e.g. with --out or from another folder, give the file on the command line: --set <this key>=DIR/models.json)");
   }
-  nlohmann::json j;
-  try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path.string() + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json j = ParseJsonFile(in, path.string());
   if (!j.contains("derrick_models") || !j["derrick_models"].is_array()) {
     throw InputError(path.string() + ": not a models.json of derrick identify (no \"derrick_models\" array)");
   }

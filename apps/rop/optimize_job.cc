@@ -10,6 +10,7 @@
 #include "job/headline.h"
 #include "job/resource_estimate.h"
 #include "job/rig_spec.h"
+#include "job/json_field_reader.h"
 #include "rop/stick_slip_map.h"
 #include "rop/wob_rpm_map.h"
 #include "support/csv_writer.h"
@@ -245,9 +246,9 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     }
     nlohmann::json fits;
     try {
-      in >> fits;
-    } catch (const nlohmann::json::exception& e) {
-      from->Fail("from_fit", file.string() + ": not valid JSON: " + e.what());
+      fits = ParseJsonFile(in, file.string());
+    } catch (const InputError& e) {
+      from->Fail("from_fit", e.what());
     }
     if (!fits.contains("derrick_rop_models")) from->Fail("from_fit", file.string() + " is not a rop_models.json of fit-rop");
     // A hand-edited or damaged file: every field checked, and a wrong one named with the file.

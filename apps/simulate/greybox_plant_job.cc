@@ -110,6 +110,10 @@ int RunGreyBoxPlantJob(const JobFile& job, const RunOptions& options, nlohmann::
   job.CheckAllKeysUsed();
 
   const double samples = std::floor(duration / ts + 1e-9) + 1.0;
+  if (samples < 2) {
+    simulation.Fail("duration", FormatNumber(duration, 6) + " s is shorter than one sample (" + FormatNumber(ts, 6) +
+                                    " s): nothing would be simulated");
+  }
   ResourceEstimate estimate;
   estimate.steps = samples * substeps;
   estimate.steps_where = simulation.Where("duration");

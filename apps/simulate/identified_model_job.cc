@@ -73,6 +73,10 @@ IdentifiedModelJobSpec ReadIdentifiedModelJob(const JobFile& job, const RunOptio
 
   s.sample_time = SampleTimeOf(s.entry.model);
   s.samples = std::floor(s.duration / s.sample_time + 1e-9) + 1.0;
+  if (s.samples < 2) {
+    simulation.Fail("duration", FormatNumber(s.duration, 6) + " s is shorter than one sample of the model (" +
+                                    FormatNumber(s.sample_time, 6) + " s): nothing would be simulated");
+  }
   if (s.samples > 1e8) {
     simulation.Fail("duration", "is " + FormatNumber(s.samples, 4) + " samples of the model's " +
                                     FormatNumber(s.sample_time, 4) + " s: at most 1e8");

@@ -249,6 +249,13 @@ def main():
           " \"input\": {\"name\": \"torque\", \"unit\": \"N.m\"}, \"output\": {\"name\": \"speed\", \"unit\": \"m/s\"},"
           " \"discrete\": {\"nb\": 1, \"nf\": 1, \"nk\": 1, \"b\": [0.1], \"f\": [-0.9], \"offset\": 0.0}}]}\n")
     write("models_not_json.json", "derrick_models = oe22\n")
+    # Damaged copies of the good one: text after the JSON value, a delay of 1.5 samples, an unstable pole.
+    oe11 = ("{\"derrick_models\": [{\"name\": \"oe11\", \"type\": \"oe\", \"sample_time_s\": 0.02,"
+            " \"input\": {\"name\": \"torque\", \"unit\": \"N.m\"}, \"output\": {\"name\": \"speed\", \"unit\": \"m/s\"},"
+            " \"discrete\": {\"nb\": 1, \"nf\": 1, \"nk\": NK, \"b\": [0.1], \"f\": [F], \"offset\": 0.0}}]}")
+    write("models_trailing_text.json", oe11.replace("NK", "1").replace("F", "-0.9") + " and more\n")
+    write("models_nk_fraction.json", oe11.replace("NK", "1.5").replace("F", "-0.9") + "\n")
+    write("models_unstable.json", oe11.replace("NK", "1").replace("F", "-1.5") + "\n")
     # An OE(1,1,1) with its continuous form (as identify writes it), for a controller closed around it.
     write("models_oe11_continuous.json",
           "{\"derrick_models\": [{\"name\": \"oe11\", \"type\": \"oe\", \"sample_time_s\": 0.02,"
