@@ -203,10 +203,11 @@ int Main(int argc, char** argv) {
         try {
           return RunSweep(job, name, run, options);
         } catch (const InputError& e) {
-          std::cerr << "derrick: error (rank " << cluster::Rank() << "): " << e.what() << "\n";
+          // One write per message: the ranks' messages went out piece by piece and interleaved.
+          std::cerr << ("derrick: error (rank " + std::to_string(cluster::Rank()) + "): " + e.what() + "\n");
           cluster::Abort(kExitBadInput);
         } catch (const std::exception& e) {
-          std::cerr << "derrick: job failed (rank " << cluster::Rank() << "): " << e.what() << "\n";
+          std::cerr << ("derrick: job failed (rank " + std::to_string(cluster::Rank()) + "): " + e.what() + "\n");
           cluster::Abort(kExitJobFailed);
         }
       }

@@ -57,11 +57,12 @@ int RunOnEveryRank(const app::JobFile& job, const app::JobRunner& run, const app
     code = run(job, here, nullptr);
   } catch (const InputError& e) {
     remove_scratch();
-    std::cerr << "derrick: error (rank " << Rank() << "): " << e.what() << "\n";
+    // One write per message: the ranks' messages went out piece by piece and interleaved.
+    std::cerr << ("derrick: error (rank " + std::to_string(Rank()) + "): " + e.what() + "\n");
     Abort(app::kExitBadInput);
   } catch (const std::exception& e) {
     remove_scratch();
-    std::cerr << "derrick: job failed (rank " << Rank() << "): " << e.what() << "\n";
+    std::cerr << ("derrick: job failed (rank " + std::to_string(Rank()) + "): " + e.what() + "\n");
     Abort(app::kExitJobFailed);
   }
   remove_scratch();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <tuple>
 
 #include "derrick/input_error.h"
 #include "derrick/io/text.h"
@@ -274,12 +275,16 @@ std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
     used.insert(used.end(), e.outputs.begin(), e.outputs.end());
     e.spikes = PrepareDataset(t, d, used);
     if (d.rows() < 10) t.Fail({}, "fewer than 10 samples after preprocessing");
-    // A constant output carries nothing to identify, and the fit percent (1 − ‖y − ŷ‖/‖y − ȳ‖) is undefined.
-    for (const std::string& o : e.outputs) {
-      const std::vector<double>& y = d.Find(o).values;
-      if (std::all_of(y.begin(), y.end(), [&](double v) { return v == y.front(); })) {
-        t.Fail(t.Has("outputs") ? "outputs" : "output", "'" + o + "' is constant (" + derrick::FormatNumber(y.front(), 6) +
-                                                           ") over the record after preprocessing: nothing to identify");
+    // A constant output carries nothing to identify (and the fit percent, 1 − ‖y − ŷ‖/‖y − ȳ‖, is
+    // undefined); the only input constant excites no dynamics (an OE fit of u = 1 "converged" at
+    // −6 %). One of several inputs may be held in a record (a valve kept shut), so that is allowed.
+    for (const auto& [names, one, many] : {std::tuple{&e.inputs, "input", "inputs"}, std::tuple{&e.outputs, "output", "outputs"}}) {
+      if (names == &e.inputs && e.inputs.size() > 1) continue;
+      for (const std::string& c : *names) {
+        const std::vector<double>& v = d.Find(c).values;
+        if (!std::all_of(v.begin(), v.end(), [&](double x) { return x == v.front(); })) continue;
+        t.Fail(t.Has(many) ? many : one, "'" + c + "' is constant (" + derrick::FormatNumber(v.front(), 6) +
+                                             ") over the record after preprocessing: nothing to identify");
       }
     }
     e.data = std::move(d);
