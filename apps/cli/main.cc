@@ -38,7 +38,11 @@ namespace derrick::app {
 namespace {
 
 void AddCommonOptions(CLI::App* cmd, RunOptions& options) {
-  cmd->add_option("--out", options.out_dir, "output folder (default out/<job name>/)");
+  // An empty --out (--out "$UNSET") would quietly write to the default folder: refused (exit 2).
+  cmd->add_option("--out", options.out_dir, "output folder (default out/<job name>/)")
+      ->check(CLI::Validator(
+          [](std::string& value) { return value.empty() ? std::string("expected a folder, got an empty string") : std::string(); },
+          "FOLDER"));
   cmd->add_option("--threads", options.threads,
                   "worker threads (default: the machine's cores, " + std::to_string(options.threads) +
                       " here; results do not depend on it)")

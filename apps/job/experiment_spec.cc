@@ -93,6 +93,21 @@ io::Dataset LoadDataset(const JobTable& t) {
     if (t.Has("header")) {
       o.header = t.Strings("header");
       if (o.header.empty()) t.Fail("header", "name the file's columns, \"name [unit]\" each");
+      // A name twice leaves it open which column a channel is (a file's own header line is checked so).
+      const auto name_of = [](const std::string& entry) {  // "name [unit]" -> "name"
+        std::string n = entry.substr(0, entry.find('['));
+        while (!n.empty() && n.back() == ' ') n.pop_back();
+        return n;
+      };
+      for (size_t i = 0; i < o.header.size(); ++i) {
+        const std::string name = name_of(o.header[i]);
+        for (size_t j = 0; j < i; ++j) {
+          if (name_of(o.header[j]) == name) {
+            t.Fail("header", "names the column '" + name + "' twice (entries " + std::to_string(j + 1) + " and " +
+                                 std::to_string(i + 1) + ")");
+          }
+        }
+      }
     }
     const std::string* text = InMemoryTable(file);
     d = text != nullptr ? io::ParseCsvDataset(*text, file.string(), o) : io::ReadCsvDataset(file, o);
@@ -146,6 +161,13 @@ io::Channel UseChannel(const JobTable& t, std::string_view key, const std::strin
     t.Fail(key, (data.header_where.empty() ? data.source : data.header_where) + ": the column '" + name + "' has the unit '" + c.source_unit +
                     "', which derrick does not know (derrick/units/units.h), so its values cannot be used; "
                     "give its unit in the same table: units = {\"" + name + "\" = \"...\"}");
+  }
+  // No unit at all where a quantity is expected: taking the numbers as SI would read a ROP in ft/h
+  // as m/s (every row then failed a filter, and the message blamed the filter).
+  if (!expected_si.empty() && expected_si != "1" && c.unit.empty()) {
+    t.Fail(key, (data.header_where.empty() ? data.source : data.header_where) + ": the column '" + name +
+                    "' has no unit; expected a unit of " + std::string(expected_si) +
+                    " here: give it in the same table, units = {\"" + name + "\" = \"...\"}");
   }
   if (!expected_si.empty() && !c.unit.empty() && c.unit != expected_si) {
     t.Fail(key, data.source + ": the column '" + name + "' is in '" + c.source_unit + "' (SI: " + c.unit +
