@@ -135,7 +135,8 @@ io::Dataset LoadDataset(const JobTable& t) {
   }
   } catch (const InputError& e) {
     const std::string what = e.what();
-    if (what.find(t.file().string() + ":") != std::string::npos) throw;  // already at a job key
+    // Already at a job key: a line of the job file, or a value set on the command line.
+    if (what.find(t.file().string() + ":") != std::string::npos || what.rfind("(--set ", 0) == 0) throw;
     // A units-map key that names no column: the reader knows the columns, the job knows the line.
     if (t.Has("units") && what.find("the units map") != std::string::npos) t.Fail("units", what);
     t.Fail("file", what);

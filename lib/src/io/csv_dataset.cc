@@ -467,8 +467,11 @@ Dataset ParseCsvDataset(std::string_view text, const std::string& source, const 
       throw InputError(where() + "a quoted cell is not closed (expected a closing '\"')");
     }
     if (cells.size() != columns.size()) {
-      throw InputError(where() + "expected " + std::to_string(columns.size()) + " cells, as in the header (line " +
-                       std::to_string(header_line) + "), found " + std::to_string(cells.size()));
+      // header_line 0: the header is the job's (CsvOptions::header), not a line of the file.
+      const std::string header = header_line > 0 ? "the header (line " + std::to_string(header_line) + ")"
+                                                 : "the header the job gives";
+      throw InputError(where() + "expected " + std::to_string(columns.size()) + " cells, as in " + header + ", found " +
+                       std::to_string(cells.size()));
     }
     for (size_t j = 0; j < columns.size(); ++j) {
       Column& c = columns[j];

@@ -462,6 +462,14 @@ Dataset ReadMatDataset(const std::filesystem::path& path, const MatOptions& opti
                                                                 : options.units.at(s.name);
         for (double& v : channel.values) v = v * unit->scale + unit->offset;
       }
+      // NaN is a missing sample (the nulls policy handles it); ±Inf is no measurement at all, refused
+      // here with the variable and row, as the CSV reader refuses it.
+      for (size_t k = 0; k < channel.values.size(); ++k) {
+        if (std::isinf(channel.values[k])) {
+          file.Fail("variable '" + channel.name + "', row " + std::to_string(k + 1) +
+                    ": the value is infinite (expected a finite number, or NaN for a missing sample)");
+        }
+      }
       ds.channels.push_back(std::move(channel));
     }
   }
