@@ -10,6 +10,7 @@
 #include "derrick/io/preprocessing.h"
 #include "derrick/io/state_segments.h"
 #include "derrick/model/rig_params.h"
+#include "derrick/number_format.h"
 #include "derrick/text_excerpt.h"
 #include "derrick/units/units.h"
 #include "job/experiment_spec.h"
@@ -332,6 +333,17 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
   for (const auto& e : g.experiments) {
     if (std::abs(e.data.sample_time - g.experiments[0].data.sample_time) > 1e-9 * e.data.sample_time) {
       root.Fail("experiment", "experiment '" + e.name + "' has another sample time than '" + g.experiments[0].name + "'");
+    }
+  }
+  // SplitRecord keeps a record whole where its windows would be shorter than skip + 10 samples: a
+  // split that short would be ignored without a word (0.15 s on 0.1-s data).
+  if (g.split > 0) {
+    const double ts = g.experiments[0].data.sample_time;
+    const long window = std::lround(g.split / ts);
+    if (window < g.skip + 10) {
+      root.Table("greybox").Fail("split", FormatNumber(g.split, 6) + " s is " + std::to_string(window) +
+                                              " samples of " + FormatNumber(ts, 6) + " s: a window needs at least skip + 10 = " +
+                                              std::to_string(g.skip + 10));
     }
   }
   return g;
