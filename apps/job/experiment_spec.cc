@@ -138,7 +138,9 @@ io::Dataset LoadDataset(const JobTable& t) {
     // Already at a job key: a line of the job file, or a value set on the command line.
     if (what.find(t.file().string() + ":") != std::string::npos || what.rfind("(--set ", 0) == 0) throw;
     // A units-map key that names no column: the reader knows the columns, the job knows the line.
-    if (t.Has("units") && what.find("the units map") != std::string::npos) t.Fail("units", what);
+    const bool about_units = what.find("the units map") != std::string::npos ||
+                             what.find("units = {...} gives a unit") != std::string::npos;
+    if (t.Has("units") && about_units) t.Fail("units", what);
     t.Fail("file", what);
   }
   // Every use of a log (a time step, a depth interval, a fit) needs two rows; one row would

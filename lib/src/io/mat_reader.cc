@@ -479,9 +479,13 @@ Dataset ReadMatDataset(const std::filesystem::path& path, const MatOptions& opti
   }
   for (const auto& [key, unit] : options.units) {
     if (!used_units.count(key)) {
-      file.Fail("the units map (MatOptions::units; a job's units = {...}) gives a unit for '" + key +
-                "', which is not read; expected the name of a variable or channel that is read (read: " +
-                ReadNames(ds) + ")");
+      // A variable of that name that derrick cannot read says why (complex, a struct, ...).
+      const matvar_t* info = file.Info(key);
+      const std::string not_signal = info ? WhyNotSignal(info) : "";
+      const std::string why = !not_signal.empty() ? "'" + key + "' is " + not_signal + ", which derrick does not read as a channel"
+                              : info              ? "the variable '" + key + "' is not read (not among the variables asked for)"
+                                                  : "'" + key + "' is not read: no variable or channel has that name";
+      file.Fail("units = {...} gives a unit for '" + key + "': " + why + " (read: " + ReadNames(ds) + ")");
     }
   }
 
