@@ -138,6 +138,8 @@ nlohmann::json ModelJson(const ModelSpec& spec, const FittedModel& m, const Iden
                          {"form", "N(s)/D(s) (u - input_offset) + offset, highest power first"}};
     } catch (const InputError& e) {
       j["continuous"] = {{"error", e.what()}};
+      // The discrete model stands; a job that asked for the continuous one hears why it has none.
+      std::cerr << "derrick identify: warning: model '" << spec.name << "' has no continuous form (" << e.what() << ")\n";
     }
   }
   return j;
