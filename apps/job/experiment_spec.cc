@@ -303,9 +303,10 @@ std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
     // A constant output carries nothing to identify (and the fit percent, 1 − ‖y − ŷ‖/‖y − ȳ‖, is
     // undefined); the only input constant excites no dynamics (an OE fit of u = 1 "converged" at
     // −6 %). One of several inputs may be held in a record (a valve kept shut), so that is allowed.
-    for (const auto& [names, one, many] : {std::tuple{&e.inputs, "input", "inputs"}, std::tuple{&e.outputs, "output", "outputs"}}) {
-      if (names == &e.inputs && e.inputs.size() > 1) continue;
-      for (const std::string& c : *names) {
+    for (const auto& [channel_names, one, many] :
+         {std::tuple{&e.inputs, "input", "inputs"}, std::tuple{&e.outputs, "output", "outputs"}}) {
+      if (channel_names == &e.inputs && e.inputs.size() > 1) continue;
+      for (const std::string& c : *channel_names) {
         const std::vector<double>& v = d.Find(c).values;
         if (!std::all_of(v.begin(), v.end(), [&](double x) { return x == v.front(); })) continue;
         t.Fail(t.Has(many) ? many : one, "'" + c + "' is constant (" + derrick::FormatNumber(v.front(), 6) +

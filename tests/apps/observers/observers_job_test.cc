@@ -1,6 +1,7 @@
 // `derrick observers` end to end on a short 9.3-style scenario: every method's estimate is checked
 // against the simulation it ran on, and bad jobs are rejected before anything is written.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -133,6 +134,36 @@ TEST_CASE("observers: the MHE runs beside the joint EKF with finite ISEs, a cost
     CHECK(mhe["step_cost_to_joint_ekf"].get<double>() ==
           Approx(mhe["step_ns"].get<double>() / c["methods"][0]["step_ns"].get<double>()));
   }
+}
+
+TEST_CASE("observers: the MHE's bit speed does not park on min_bit_speed as the bit starts to cut", "[observers][app][mhe]") {
+  // The spin-up from rest with W trusted and ε free to move, where the W term's switch, evaluated on
+  // the decision variables, let the solver drop W terms by holding ω̂b just below min_bit_speed
+  // (0.1 rad/s) for 10 samples while the bit turned at 0.12-0.17 rad/s. The switch is now decided on
+  // each sample's prediction and held during the solve.
+  TempDir tmp;
+  std::string job = kJob;
+  job.replace(job.find("sections = [2, 3]"), 17, "sections = [2]");
+  job.replace(job.find("duration = 4.0"), 14, "duration = 0.2");
+  job.replace(job.find("methods = ["), std::string::npos,
+              "methods = [\"mhe\"]\nwob_measurement_noise = 1e-2\nstiffness_noise = 1e6\nbit_model = \"plant\"\n");
+  const RunOptions o = testing::QuietInto(tmp.path() / "out");
+  REQUIRE(RunObserversJob(JobFile::Parse(job, tmp.path() / "spin.toml"), o) == kExitOk);
+  io::CsvOptions read;
+  read.index_column = "time";
+  const io::Dataset d = io::ReadCsvDataset(tmp.path() / "out" / "estimates_2_sections.csv", read);
+  const std::vector<double>&truth = d.Find("bit_speed_simulated").values, &mhe = d.Find("bit_speed_mhe").values;
+  int run = 0, longest = 0;
+  bool crossed = false;
+  for (size_t k = 0; k < d.rows(); ++k) {
+    if (truth[k] < 0.11) continue;  // the bit cuts, clearly above the switch
+    crossed = true;
+    run = std::abs(mhe[k] - 0.1) < 1e-5 ? run + 1 : 0;
+    longest = std::max(longest, run);
+  }
+  REQUIRE(crossed);
+  INFO("samples in a row with the estimate within 1e-5 rad/s of min_bit_speed: " << longest);
+  CHECK(longest < 3);
 }
 
 TEST_CASE("observers: bit_model = plant gives the joint EKF the plant's bit law", "[observers][app][bitlaw]") {

@@ -14,16 +14,17 @@ inline double Rk4Amplification(std::complex<double> z) {
 }
 
 /// The largest step h ≤ h_max at which RK4 integrates the mode λ (Re λ < 0) stably: |R(λh)| ≤ 1
-/// for every step up to it, found by bisection on the ray of λ scaled to unit size (the region
-/// lies within |z| < 3, so the bisection works on z and the answer is exact for λ = 1e300 too);
-/// h_max when λ = 0, 0 when Re λ ≥ 0 otherwise.
+/// for every step up to it. Found on the ray of λ scaled to unit size (the region lies within
+/// |z| < 3, so the search works on z and the answer holds for λ = 1e300 too): a scan in 3000 steps
+/// for the first unstable z, then bisection between it and the last stable one. h_max when λ = 0;
+/// 0 when Re λ ≥ 0 otherwise (conservative on the imaginary axis, part of which RK4 integrates).
 inline double Rk4LargestStableStep(std::complex<double> lambda, double h_max) {
   if (lambda == 0.0) return h_max;
   if (!(lambda.real() < 0.0)) return 0.0;
   const double size = std::abs(lambda);
   const std::complex<double> unit = lambda / size;
-  // The steps along the ray from 0 stay stable up to the first crossing of the boundary: scan
-  // in small steps to find it (the region's edge is not convex near the imaginary axis).
+  // The first crossing of the boundary from 0, so that a step is never reported stable beyond an
+  // unstable one nearer the origin.
   const double z_max = std::min(3.0, h_max * size);
   const int scan = 3000;
   double lo = 0.0, hi = z_max;
