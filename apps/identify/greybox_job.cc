@@ -1,6 +1,7 @@
 #include "identify/greybox_job.h"
 
 #include "identify/greybox_spec.h"
+#include "job/greybox_model_json.h"
 
 #include <cmath>
 #include <cstdio>
@@ -320,38 +321,19 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
       mj["initial_state"].push_back({{"name", ls.states[i].name}, {"unit", ls.states[i].unit},
                                      {"value", states[li][first_estimation][i]}});
     }
+    // The readable copies come from the source, as simulate checks them (greybox_model_json.h).
+    mj.update(GreyBoxEntryCopies(l.source, ls, fit.parameters));
     if (ls.name == "hoist" || ls.name == "torsional" || ls.name == "drilling") {
-      mj["model"] = ls.name;
       // The fitted rig as a simulate or tune job reads it: paste rig_override.toml into the job.
-      nlohmann::json over = nlohmann::json::object();
       std::string toml = "# The rig derrick identify fitted (" + g.name + ", the " + ls.name + " grey-box model): paste into a\n"
                          "# simulate or tune job, whose [rig] it replaces. Values in SI, to the last digit.\n"
                          "[rig]\npreset = \"" + g.rig_preset + "\"\npipes = " + FormatNumber(g.pipes, 17) +
                          "\n\n[rig.override]\n";
       for (size_t i = 0; i < ls.parameters.size(); ++i) {
-        over[ls.parameters[i].name] = fit.parameters[i];
         toml += ls.parameters[i].name + " = " + FormatNumber(fit.parameters[i], 17) + "  # " + ls.parameters[i].unit +
                 (l.free[i] ? ", fitted" : ", as the job set it") + "\n";
       }
-      mj["rig"] = {{"preset", g.rig_preset}, {"pipes", g.pipes}, {"override", over}};
       WriteTextFileAtomically(dir.PathFor("rig_override.toml"), toml);
-    } else if (ls.name == "expression") {
-      mj["model"] = "expression";
-      const JobTable gb = job.root().Table("greybox");
-      nlohmann::json eq = nlohmann::json::object(), oeq = nlohmann::json::object();
-      for (const auto& q : ls.states) eq[q.name] = gb.Table("equations").String(q.name);
-      for (const auto& q : ls.outputs) oeq[q.name] = gb.Table("output_equations").String(q.name);
-      mj["equations"] = eq;
-      mj["output_equations"] = oeq;
-      if (const auto defs = gb.OptionalTable("definitions")) {
-        nlohmann::json dj = nlohmann::json::object();
-        for (const std::string& k : defs->Keys()) dj[k] = defs->String(k);
-        mj["definitions"] = dj;
-      }
-    } else {
-      mj["model"] = "torsional_rig";
-      mj["law"] = id::ToString(l.law);
-      mj["scaling"] = l.scaling == id::BitLawScaling::kWob ? "wob" : "constant";
     }
     models_json.push_back(mj);
   }

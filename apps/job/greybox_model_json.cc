@@ -120,6 +120,37 @@ std::unique_ptr<id::GreyBoxModel> MakeGreyBoxModel(const nlohmann::json& source,
          kind + "\"");
 }
 
+nlohmann::json GreyBoxEntryCopies(const nlohmann::json& source, const id::GreyBoxSignature& signature,
+                                  const std::vector<double>& parameters) {
+  const std::string kind = source.at("model").get<std::string>();
+  nlohmann::json copies = {{"model", kind}};
+  if (kind == "torsional_rig") {
+    copies["law"] = source.at("law");
+    copies["scaling"] = source.at("scaling");
+  } else if (kind == "expression") {
+    // Keyed by name, as the identify job's tables were written.
+    nlohmann::json equations = nlohmann::json::object(), outputs = nlohmann::json::object();
+    for (size_t i = 0; i < signature.states.size(); ++i) equations[signature.states[i].name] = source.at("derivatives").at(i);
+    for (size_t i = 0; i < signature.outputs.size(); ++i) {
+      outputs[signature.outputs[i].name] = source.at("output_expressions").at(i);
+    }
+    copies["equations"] = equations;
+    copies["output_equations"] = outputs;
+    if (!source.at("definitions").empty()) {
+      nlohmann::json definitions = nlohmann::json::object();
+      for (const nlohmann::json& d : source.at("definitions")) definitions[d.at(0).get<std::string>()] = d.at(1);
+      copies["definitions"] = definitions;
+    }
+  } else {
+    nlohmann::json override_values = nlohmann::json::object();
+    for (size_t i = 0; i < signature.parameters.size() && i < parameters.size(); ++i) {
+      override_values[signature.parameters[i].name] = parameters[i];
+    }
+    copies["rig"] = {{"preset", source.at("rig")}, {"pipes", source.at("pipes")}, {"override", override_values}};
+  }
+  return copies;
+}
+
 bool IsGreyBoxEntry(const nlohmann::json& entry) {
   return entry.is_object() && entry.contains("type") && entry["type"] == "greybox";
 }
@@ -152,12 +183,33 @@ GreyBoxEntry ReadGreyBoxEntry(const nlohmann::json& j, const std::filesystem::pa
     if (!std::isfinite(v)) r.Fail(at + ".value must be finite");
     e.parameters.push_back(v);
   }
+  const nlohmann::json copies = GreyBoxEntryCopies(e.source, sig, e.parameters);
+  for (const auto& [key, copy] : copies.items()) {
+    if (j.contains(key) && j[key] != copy) {
+      r.Fail("'" + key + "' differs from what its source says (" + Excerpt(copy.dump()) +
+             "): derrick builds the model from source and the parameters' values, so edit those, or delete '" + key + "'");
+    }
+  }
+  // The channel lists name the model's inputs and outputs; a list out of step with the source
+  // would map a record's columns to the wrong quantities.
+  for (const auto& [key, list] : {std::pair<std::string, const std::vector<id::GreyBoxQuantity>*>{"inputs", &sig.inputs},
+                                  {"outputs", &sig.outputs}, {"initial_state", &sig.states}}) {
+    if (!j.contains(key)) continue;
+    const nlohmann::json& a = j[key];
+    if (!a.is_array() || a.size() != list->size()) {
+      r.Fail(key + " must list the model's " + std::to_string(list->size()) + " " + (key == "initial_state" ? "states" : key));
+    }
+    for (size_t i = 0; i < list->size(); ++i) {
+      const std::string at = key + "[" + std::to_string(i) + "]";
+      if (r.Get<std::string>(a[i], "name", at) != (*list)[i].name) r.Fail(at + " must be '" + (*list)[i].name + "', as in source");
+      if (a[i].contains("unit") && r.Get<std::string>(a[i], "unit", at) != (*list)[i].unit) {
+        r.Fail(at + ".unit must be '" + (*list)[i].unit + "', as in source");
+      }
+    }
+  }
   e.initial_state.assign(sig.states.size(), 0.0);
   if (j.contains("initial_state")) {
     const nlohmann::json& x0 = j["initial_state"];
-    if (!x0.is_array() || x0.size() != sig.states.size()) {
-      r.Fail("initial_state must list the model's " + std::to_string(sig.states.size()) + " states");
-    }
     for (size_t i = 0; i < sig.states.size(); ++i) {
       e.initial_state[i] = r.Get<double>(x0[i], "value", "initial_state[" + std::to_string(i) + "]");
       if (!std::isfinite(e.initial_state[i])) r.Fail("initial_state[" + std::to_string(i) + "].value must be finite");

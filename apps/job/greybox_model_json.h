@@ -45,6 +45,15 @@ std::unique_ptr<identification::GreyBoxModel> MakeGreyBoxModel(const nlohmann::j
 std::unique_ptr<identification::GreyBoxModel> MakeGreyBoxModel(const nlohmann::json& source,
                                                                const JsonFieldReader& reader);
 
+/// The entry's readable copies of its source, which derrick writes beside it for a person and never
+/// builds from: "model", and per kind "law" and "scaling" (torsional_rig), "rig" {"preset", "pipes",
+/// "override": {name: the parameter's value}} (hoist, torsional, drilling), or "equations",
+/// "output_equations" and "definitions" {name: text} (expression). `parameters` are the entry's
+/// values in the source's parameter order. identify writes these; ReadGreyBoxEntry refuses an entry
+/// whose copy was edited, since the edit would not change the model.
+nlohmann::json GreyBoxEntryCopies(const nlohmann::json& source, const identification::GreyBoxSignature& signature,
+                                  const std::vector<double>& parameters);
+
 /// A grey-box entry of models.json, rebuilt.
 struct GreyBoxEntry {
   std::string name;

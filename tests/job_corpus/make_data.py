@@ -274,6 +274,14 @@ def main():
           " {\"name\": \"decay\", \"value\": 0.3}, {\"name\": \"viscous\", \"value\": 0.001}],"
           " \"initial_state\": [{\"name\": \"twist\", \"value\": 0.0}, {\"name\": \"bit_speed\", \"value\": 0.0}]}]}\n")
 
+    # The same with its readable copies: "law" edited (simulate builds from source, so refuses it),
+    # and an initial_state listed out of the model's order.
+    greybox = open(os.path.join(HERE, "models_greybox_rig.json")).read()
+    write("models_greybox_law_copy_edited.json", greybox.replace("\"substeps\": 2,", "\"substeps\": 2, \"law\": \"stribeck\","))
+    write("models_greybox_state_order.json",
+          greybox.replace("[{\"name\": \"twist\", \"value\": 0.0}, {\"name\": \"bit_speed\"",
+                          "[{\"name\": \"bit_speed\", \"value\": 0.0}, {\"name\": \"twist\""))
+
 
 if __name__ == "__main__":
     main()
