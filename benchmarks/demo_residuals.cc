@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
     }
     const derrick::app::TuningScenario& scenario = spec.scenarios.front();
     // As BuildProblem does before the optimiser runs: a start that cannot be simulated is a bad job.
-    derrick::app::SimulateInitialGains(spec, scenario);
+    derrick::app::SimulateInitialGains(spec, scenario, spec.scenario_where.front());
     const std::unique_ptr<derrick::solvers::ResidualModel> model = derrick::app::MakeTuningModel(spec.setup, scenario);
 
     std::vector<double> p;

@@ -111,6 +111,12 @@ ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind, const RigSpe
                                    s.numbers["order"] != static_cast<int>(s.numbers["order"]))) {
     t.Fail("order", "the observer order must be an integer in 2..8");
   }
+  // The network's weights and their updates are held per sample; beyond a few thousand neurons
+  // a run's memory and time grow without a better fit (the thesis's network has 8).
+  if (s.numbers.count("hidden") && (s.numbers["hidden"] < 1 || s.numbers["hidden"] > 4096 ||
+                                    s.numbers["hidden"] != static_cast<int>(s.numbers["hidden"]))) {
+    t.Fail("hidden", "the network's hidden neurons must be an integer in 1 ... 4096 (the thesis: 8)");
+  }
   return s;
 }
 

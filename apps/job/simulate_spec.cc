@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <complex>
 #include <optional>
 #include <regex>
 #include <sstream>
 
 #include "derrick/input_error.h"
 #include "derrick/loop/plant_channels.h"
+#include "derrick/loop/run_case.h"
 #include "derrick/loop/stop_supervision.h"
 #include "derrick/model/linear_speed_plant.h"
 #include "derrick/number_format.h"
@@ -131,6 +133,45 @@ void CheckUnitAt(const JobTable& t, const std::string& key, const std::string& u
 
 }  // namespace
 
+namespace {
+
+// Every decaying mode of the rig plant, linearised in motion, must be one RK4 integrates at dt
+// (loop::CasePlantStepLimit): a damping or stiffness override far beyond the rig's makes the run
+// diverge, or run to nonsense below the state bound (mud_friction = 1e12 threw the hook 5.7e7 m
+// with exit 0). Blamed on the override whose preset value would integrate, else on dt.
+void CheckPlantStep(const JobTable& root, const SimulateSpec& s) {
+  const JobTable simulation = root.Table("simulation");
+  for (const int sections : s.sections) {
+    const std::optional<sim::Rk4ModeLimit> limit = loop::CasePlantStepLimit(s, sections);
+    if (!limit || limit->largest_step >= s.clock.dt) continue;
+    const std::complex<double> mode = limit->mode;
+    const std::string message =
+        "the " + s.plant + " plant" + (s.plant == "hoist" ? "" : " of " + std::to_string(sections) + " sections") +
+        " has a mode at " + FormatNumber(mode.real(), 6) +
+        (mode.imag() != 0.0 ? " ± " + FormatNumber(std::abs(mode.imag()), 6) + "i" : std::string()) +
+        " 1/s, which RK4 cannot integrate at dt = " + FormatNumber(s.clock.dt, 6) +
+        " s (the run would diverge or give nonsense): dt at most " + FormatNumber(limit->largest_step, 3) +
+        " s, or damping and stiffness nearer the rig's";
+    if (const auto rig = root.OptionalTable("rig")) {
+      if (const auto over = rig->OptionalTable("override")) {
+        const model::RigParams preset = model::RigPreset(s.rig.params.name);
+        for (const std::string& key : over->Keys()) {
+          for (const model::RigParamEntry& e : model::RigParamTable()) {
+            if (e.key != key) continue;
+            loop::SimulationSetup reverted = s;
+            reverted.rig.params.*e.member = preset.*e.member;
+            const std::optional<sim::Rk4ModeLimit> without = loop::CasePlantStepLimit(reverted, sections);
+            if (without && without->largest_step >= s.clock.dt) over->Fail(key, message);
+          }
+        }
+      }
+    }
+    simulation.Fail("dt", message);
+  }
+}
+
+}  // namespace
+
 SimulateSpec ReadSimulateSpec(const JobTable& root) {
   SimulateSpec s;
   s.name = ReadFileSafeName(root, "name");
@@ -162,9 +203,10 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     }
   }
   for (int64_t n : plant.IntegerOrIntegers("sections", 2)) {
-    if (n < 2 || n > 100001) plant.Fail("sections", "each entry must be an integer >= 2 (top drive + BHA)");
+    if (n < 2 || n > 100001) plant.Fail("sections", "each entry must be an integer in 2 ... 100001 (top drive + BHA, and the elements between)");
     s.sections.push_back(static_cast<int>(n));
   }
+  if (s.sections.empty()) plant.Fail("sections", "give a count (e.g. 2) or a list of counts, not an empty list");
   if ((s.plant == "hoist" || s.plant == "identified") && plant.Has("sections")) {
     plant.Fail("sections", "the " + s.plant + " plant has no drill string");
   }
@@ -299,13 +341,27 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     if (!controller) at.Fail("from", from.string() + " has no [controller] table (expected a tuned.toml of derrick tune)");
   }
   const auto compare = root.OptionalTable("compare");
+  // Built once here as the cases build it, so that a gain its constructor refuses (an observer
+  // bandwidth of 0, an unstable loop-shaping design) is blamed on its table before anything runs.
+  auto read_controller = [&](const JobTable& t, LoopKind kind) {
+    ControllerSpec c = ReadControllerSpec(t, kind, &s.rig);
+    const double rig_max =
+        kind == LoopKind::kRotational ? s.rig.params.top_drive_torque_max : s.rig.params.drawworks_torque_max;
+    try {
+      (void)loop::MakeLoopController(c, LoopContext{kind, s.clock.dt * static_cast<double>(s.clock.control_every),
+                                                    c.torque_max > 0 ? c.torque_max : rig_max, &s.rig, s.sections.front()});
+    } catch (const InputError& e) {
+      t.Fail({}, e.what());
+    }
+    return c;
+  };
   auto read_loop = [&](const std::string& loop, LoopKind kind, std::vector<ControllerSpec>& out) {
     if (controller) {
-      if (const auto t = controller->OptionalTable(loop)) out.push_back(ReadControllerSpec(*t, kind, &s.rig));
+      if (const auto t = controller->OptionalTable(loop)) out.push_back(read_controller(*t, kind));
     }
     if (compare && compare->Has(loop)) {
       out.clear();
-      for (const JobTable& t : compare->TableArray(loop)) out.push_back(ReadControllerSpec(t, kind, &s.rig));
+      for (const JobTable& t : compare->TableArray(loop)) out.push_back(read_controller(t, kind));
       if (out.empty()) compare->Fail(loop, "needs at least one [[compare." + loop + "]] entry");
     }
     out.erase(std::remove_if(out.begin(), out.end(), [](const ControllerSpec& c) { return c.type == "none"; }),
@@ -369,8 +425,13 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   }
   if (const auto analysis = root.OptionalTable("analysis")) {
     s.analysis_from = analysis->Positive("from", 0.0, true);
+    if (s.analysis_from >= s.clock.duration) {
+      analysis->Fail("from", FormatNumber(s.analysis_from, 6) + " s is at or after the end of the run (duration = " +
+                                 FormatNumber(s.clock.duration, 6) + " s): the statistics would have no samples");
+    }
   }
   if (root.Has("notes")) s.reference_notes = root.Strings("notes");
+  CheckPlantStep(root, s);
   return s;
 }
 

@@ -28,22 +28,13 @@ nlohmann::json StepInfoJson(const solvers::StepInfo& s) {
           {"final_value", s.final_value}};
 }
 
-solvers::StepRequirements RequirementsOf(const RequirementSpec& r) {
-  solvers::StepRequirements q;
-  q.rise_time = r.rise_time;
-  q.settling_time = r.settling_time;
-  q.overshoot = r.overshoot;
-  q.steady_state_error = r.steady_state_error;
-  q.band = r.band;
-  return q;
-}
 
 }  // namespace
 
 int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOptions& options,
                          const std::filesystem::path& out, const nlohmann::json& resources, nlohmann::json* summary_out) {
   const TuningScenario& scenario = spec.scenarios.front();
-  TuningResponse before = SimulateInitialGains(spec, scenario);
+  TuningResponse before = SimulateInitialGains(spec, scenario, spec.scenario_where.front());
   const std::unique_ptr<solvers::ResidualModel> response = MakeResponseModel(spec.setup, scenario);
   solvers::RequirementProblem problem;
   problem.parameters = spec.parameters;
@@ -54,7 +45,7 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
   const sim::Signal& reference = solvers::ChannelOf(scenario, solvers::ReferenceChannel(spec.setup.kind));
   problem.target = reference(scenario.duration) - reference(0.0);
   DERRICK_CHECK(problem.target != 0.0, "the tune spec refuses a requirement scenario whose reference does not step");
-  problem.requirements = RequirementsOf(spec.requirements);
+  problem.requirements = spec.requirements.Bounds();
   solvers::ValidateStepRequirements(problem.requirements, "[requirements]");
   OutputDirectory dir(out, job.inputs(), options.plots);
 

@@ -41,6 +41,7 @@ std::string PipesTag(double pipes) {
 // the start and the end point (each simulated once).
 struct BuiltProblem {
   std::vector<TuningScenario> scenarios;  // one per residual block
+  std::vector<std::string> where;         // its [[scenario]]'s place in the job
   std::vector<int> gain_set_of;
   std::vector<std::shared_ptr<ResponseMemo>> memos;
   std::vector<std::unique_ptr<solvers::ResidualModel>> models;
@@ -53,8 +54,9 @@ BuiltProblem BuildProblem(const TuneSpec& spec) {
   const int sets = scheduled ? static_cast<int>(spec.schedule_pipes.size()) : 1;
   for (int g = 0; g < sets; ++g) {
     b.problem.parameter_sets.push_back({scheduled ? PipesTag(spec.schedule_pipes[g]) : std::string("gains"), spec.parameters});
-    for (const TuningScenario& base : spec.scenarios) {
-      TuningScenario s = base;
+    for (size_t i = 0; i < spec.scenarios.size(); ++i) {
+      TuningScenario s = spec.scenarios[i];
+      b.where.push_back(spec.scenario_where[i] + (scheduled ? " at [schedule] pipes = " + PipesTag(spec.schedule_pipes[g]) : ""));
       if (scheduled) {
         s.pipes = spec.schedule_pipes[g];
         s.name += "_" + PipesTag(s.pipes);
@@ -82,7 +84,7 @@ solvers::MultiStartResult Solve(const TuneSpec& spec, const BuiltProblem& built,
   try {
     return solvers::SolveLeastSquaresFromStarts(built.problem, o, spec.starts, on_start);
   } catch (const InputError&) {
-    for (const TuningScenario& s : built.scenarios) SimulateInitialGains(spec, s);
+    for (size_t i = 0; i < built.scenarios.size(); ++i) SimulateInitialGains(spec, built.scenarios[i], built.where[i]);
     throw;
   }
 }
@@ -150,7 +152,7 @@ std::vector<BeforeAfter> ResponsesBeforeAfter(const TuneSpec& spec, const BuiltP
     const std::vector<double>& tuned = result.parameters[built.gain_set_of[i]];
     std::optional<TuningResponse> before = built.memos[i]->Find(initial), after = built.memos[i]->Find(tuned);
     *reused += before.has_value() + after.has_value();
-    r.before = before ? std::move(*before) : SimulateInitialGains(spec, built.scenarios[i]);
+    r.before = before ? std::move(*before) : SimulateInitialGains(spec, built.scenarios[i], built.where[i]);
     r.after = after ? std::move(*after) : SimulateTuningResponse(spec.setup, built.scenarios[i], tuned);
     runs.push_back(std::move(r));
   }

@@ -48,13 +48,14 @@ PlotSeries Pinned(PlotSeries s, PlotColour colour) {
 
 }  // namespace
 
-TuningResponse SimulateInitialGains(const TuneSpec& spec, const TuningScenario& s) {
+TuningResponse SimulateInitialGains(const TuneSpec& spec, const TuningScenario& s, const std::string& where_text) {
+  const std::string where = where_text + ": ";
   try {
     return SimulateTuningResponse(spec.setup, s, solvers::InitialValues(spec.parameters));
   } catch (const InputError& e) {
-    throw InputError("scenario '" + s.name + "' cannot be simulated with the initial gains: " + e.what());
+    throw InputError(where + "scenario '" + s.name + "' cannot be simulated with the initial gains: " + e.what());
   } catch (const DivergenceError& e) {
-    throw InputError("scenario '" + s.name + "' cannot be simulated with the initial gains: " + e.what() +
+    throw InputError(where + "scenario '" + s.name + "' cannot be simulated with the initial gains: " + e.what() +
                      "; start from a stabilising gain set");
   }
 }

@@ -24,8 +24,9 @@ struct BeforeAfter {
 /// The scenario's response with the initial gains: the start check and "before" run of a
 /// requirement tune, and the cause of a start the least-squares solver refused. Throws InputError naming the scenario
 /// and the cause when the initial gains cannot build the controller or make the loop diverge: a
-/// bad job (exit 2), caught before any optimiser runs.
-TuningResponse SimulateInitialGains(const TuneSpec& spec, const TuningScenario& scenario);
+/// bad job (exit 2), caught before any optimiser runs. `where` is the scenario's place in the job
+/// (TuneSpec::scenario_where).
+TuningResponse SimulateInitialGains(const TuneSpec& spec, const TuningScenario& scenario, const std::string& where);
 
 /// Pairs each scenario's response at the start (`before[i]`, from SimulateInitialGains) with its
 /// simulation at the tuned gains (gain_set_of[i] picks the set of scenario i).

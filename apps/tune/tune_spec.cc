@@ -3,7 +3,10 @@
 #include "derrick/solvers/start_points.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <sstream>
+#include <utility>
 
 #include "derrick/input_error.h"
 #include "derrick/sim/simulation_clock.h"
@@ -122,10 +125,12 @@ std::string Tag(const std::string& prefix, double v) {
 }
 
 // [robust]: every scenario at every pipe count × uncertainty factor × disturbance realisation.
+// `where` is each base scenario's place on entry and each expanded one's on return.
 std::vector<TuningScenario> ExpandRobust(const JobTable& root, const std::vector<TuningScenario>& base, bool vertical,
-                                         const model::RigParams& rig) {
+                                         const model::RigParams& rig, std::vector<std::string>& where) {
   const auto robust = root.OptionalTable("robust");
   if (!robust) return base;
+  const std::vector<std::string> base_where = std::exchange(where, {});
   const std::vector<double> pipes = robust->Has("pipes") ? robust->Numbers("pipes") : std::vector<double>{};
   const std::vector<double> masses = robust->Has("mass_factors") ? robust->Numbers("mass_factors") : std::vector<double>{};
   const std::vector<double> frictions =
@@ -151,7 +156,8 @@ std::vector<TuningScenario> ExpandRobust(const JobTable& root, const std::vector
   }
   auto or_one = [](const std::vector<double>& v, double fallback) { return v.empty() ? std::vector<double>{fallback} : v; };
   std::vector<TuningScenario> out;
-  for (const TuningScenario& b : base) {
+  for (size_t bi = 0; bi < base.size(); ++bi) {
+    const TuningScenario& b = base[bi];
     for (double p : or_one(pipes, b.pipes)) {
       for (double m : or_one(masses, b.mass_factor)) {
         for (double f : or_one(frictions, b.friction_factor)) {
@@ -171,6 +177,7 @@ std::vector<TuningScenario> ExpandRobust(const JobTable& root, const std::vector
               s.name += "_" + Tag("d", d + 1);
             }
             out.push_back(s);
+            where.push_back(base_where[bi] + " with [robust] at " + robust->Where());
           }
         }
       }
@@ -263,9 +270,10 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
   for (const JobTable& t : root.TableArray("scenario")) {
     base.push_back(ReadScenario(t, s, dt, sample_time));
     base.back().effort_weight = effort_weight;
+    s.scenario_where.push_back(t.Where());
   }
   if (base.empty()) root.Fail({}, "a tune job needs at least one [[scenario]]");
-  s.scenarios = ExpandRobust(root, base, kind == LoopKind::kVertical, s.setup.rig.params);
+  s.scenarios = ExpandRobust(root, base, kind == LoopKind::kVertical, s.setup.rig.params, s.scenario_where);
   for (size_t i = 0; i < s.scenarios.size(); ++i) {
     for (size_t j = 0; j < i; ++j) {
       if (s.scenarios[i].name == s.scenarios[j].name) root.Fail("scenario", "two scenarios are named '" + s.scenarios[i].name + "'");
@@ -312,6 +320,37 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
       r.Fail("step_time", "at " + FormatNumber(q.step_time, 6) + " s leaves fewer than 2 samples of the response after "
                           "the step (the scenario lasts " + FormatNumber(step.duration, 6) + " s, sampled every " +
                           FormatNumber(step.sample_time, 6) + " s)");
+    }
+    // The requirements are measured from step_time: a reference that moves before it would have
+    // them measured on a response that has already risen (a rise time of 0, "met"). One that
+    // moves later is measured with the delay, as a dead time the user may mean.
+    // At the samples before step_time (at most a million of them, evenly spread, for a long run).
+    const auto before = static_cast<int64_t>(std::ceil(q.step_time / step.sample_time - 1e-9));
+    for (int64_t k = 0; k < before; k += std::max<int64_t>(1, before / 1000000)) {
+      const double t = static_cast<double>(k) * step.sample_time;
+      if (reference(t) != reference(0.0)) {
+        r.Fail("step_time", "the reference changes at " + FormatNumber(t, 6) + " s, before step_time = " +
+                                FormatNumber(q.step_time, 6) + " s: give the time of the reference's step");
+      }
+    }
+    // As the step-response measures check them (solvers::ValidateStepRequirements), at their keys.
+    if (!(q.band > 0.0 && q.band < 1.0)) {
+      r.Fail("settling_band", "must lie in (0, 1), a fraction of the step, got " + FormatNumber(q.band, 6));
+    }
+    for (const auto& [key, bound] : {std::pair<const char*, double>{"overshoot", q.overshoot},
+                                     {"steady_state_error", q.steady_state_error}}) {
+      if (!(bound > 0.0)) r.Fail(key, "must be > 0, a fraction of the step (leave it out for no bound)");
+    }
+    if (!std::isfinite(q.rise_time) && !std::isfinite(q.settling_time) && !std::isfinite(q.overshoot) &&
+        !std::isfinite(q.steady_state_error)) {
+      r.Fail({}, "give at least one requirement: rise_time, settling_time, overshoot or steady_state_error");
+    }
+    // Within a band of 10 % or less a response settles only after it has reached 90 %, which is
+    // after its 10-90 % rise time: such a settling time below the rise time cannot be met.
+    if (q.band <= 0.1 && q.settling_time < q.rise_time) {
+      r.Fail("settling_time", FormatNumber(q.settling_time, 6) + " s is shorter than rise_time = " +
+                                  FormatNumber(q.rise_time, 6) + " s: within a settling band of " +
+                                  FormatNumber(100 * q.band, 3) + " % a response settles only after it rises");
     }
     if (!s.schedule_pipes.empty()) root.Fail("schedule", "requirement tuning does not schedule gains");
     // Its optimisers are NLopt's and Ipopt's, not the least-squares engine every [solver] key drives:

@@ -5,6 +5,7 @@
 
 #include "derrick/solvers/least_squares.h"
 #include "derrick/solvers/closed_loop_residual.h"
+#include "derrick/solvers/step_info.h"
 #include "job/controller_spec.h"
 #include "job/job_table.h"
 #include "job/rig_spec.h"
@@ -31,6 +32,16 @@ struct RequirementSpec {
   std::string algorithm = "cobyla";  ///< cobyla | bobyqa | isres | crs2 | ipopt
   int max_evaluations = 400;
   int seed = 1;
+  /// The bounds as the step-response measures take them.
+  solvers::StepRequirements Bounds() const {
+    solvers::StepRequirements q;
+    q.rise_time = rise_time;
+    q.settling_time = settling_time;
+    q.overshoot = overshoot;
+    q.steady_state_error = steady_state_error;
+    q.band = band;
+    return q;
+  }
 };
 
 /// A `derrick tune` job, read and checked.
@@ -40,6 +51,7 @@ struct TuneSpec {
   std::vector<solvers::BoundedParameter> parameters;
   std::string parameter_table;             ///< "" or the thesis table the rows came from
   std::vector<TuningScenario> scenarios;   ///< after the [robust] expansion
+  std::vector<std::string> scenario_where; ///< per scenario, its [[scenario]] table's place (and [robust]'s)
   std::vector<double> schedule_pipes;      ///< [schedule]: one gain set per pipe count; empty: one gain set
   double smoothness = 0.0;                 ///< [schedule] weight of the neighbour penalty
   bool compare_linear_solvers = false;     ///< [schedule] also solve with the other solver, for the timing table

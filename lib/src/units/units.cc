@@ -201,6 +201,10 @@ constexpr std::array kSpellings = {
     Spelling{"s/m", {1.0, 0.0, "s/m"}},
     Spelling{"us/ft", {1e-6 / kFoot, 0.0, "s/m"}},
     Spelling{"us/m", {1e-6, 0.0, "s/m"}},
+    // Reciprocal speed: the Stribeck decay gamma_b of (3.61), exp(-gamma_b |omega|).
+    Spelling{"s/rad", {1.0, 0.0, "s/rad"}},
+    Spelling{"s/rev", {1.0 / kRevolution, 0.0, "s/rad"}},
+    Spelling{"min/rev", {kMinute / kRevolution, 0.0, "s/rad"}},
     // Gamma ray in API units: a count scale with no SI form, kept as is.
     Spelling{"gAPI", {1.0, 0.0, "gAPI"}},
     Spelling{"API", {1.0, 0.0, "gAPI"}},

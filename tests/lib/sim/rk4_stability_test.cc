@@ -4,6 +4,7 @@
 #include <complex>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <catch2/catch.hpp>
 
 #include "derrick/model/actuator.h"
@@ -60,6 +61,33 @@ TEST_CASE("RK4 stability: the actuator (3.1) decays just below the largest step 
     CHECK(TorqueAfter(wn, zeta, 0.98 * h, 20000) < 1.0);
     CHECK(TorqueAfter(wn, zeta, 1.02 * h, 20000) > 1e3);
   }
+}
+
+}  // namespace
+}  // namespace derrick::sim
+
+namespace derrick::sim {
+namespace {
+
+TEST_CASE("RK4 stability of a linearisation: its fastest decaying eigenvalue limits the step", "[rk4]") {
+  // Eigenvalues −1e6, −1 and a growing +5 (the growing mode limits nothing), in a non-diagonal
+  // basis so the solver must find them: J = V·diag·V⁻¹.
+  Eigen::Matrix3d v;
+  v << 1, 2, 0, 0, 1, 3, 1, 0, 1;
+  const Eigen::Matrix3d jacobian = v * Eigen::Vector3d(-1e6, -1.0, 5.0).asDiagonal() * v.inverse();
+  const Rk4ModeLimit limit = Rk4LimitOfJacobian(jacobian, 1.0);
+  CHECK_THAT(limit.mode.real(), WithinRel(-1e6, 1e-9));
+  CHECK_THAT(limit.largest_step, WithinRel(2.785293563405e-6, 1e-6));
+  // Nothing decays fast enough to limit a step of 1e-7 s: h_max itself.
+  CHECK(Rk4LimitOfJacobian(jacobian, 1e-7).largest_step == 1e-7);
+  // The central-difference Jacobian of a linear plant is its matrix, up to the round-off of the
+  // quotient: |ẋ|·ε/step ≈ 3e4 · 2.2e-16 / 2e-6 ≈ 3e-6 (the steps are 1e-6·max(1, |x|)).
+  ActuatorAlone plant{model::Actuator<double>({100.0, 0.5, 1e300})};
+  const Eigen::MatrixXd j = NumericJacobian(plant, Eigen::Vector2d(3.0, -2.0), 0.0);
+  CHECK(j(0, 0) == Approx(0.0).margin(1e-5));
+  CHECK(j(0, 1) == Approx(1.0).margin(1e-5));
+  CHECK(j(1, 0) == Approx(-1e4).margin(1e-5));
+  CHECK(j(1, 1) == Approx(-100.0).margin(1e-5));
 }
 
 }  // namespace

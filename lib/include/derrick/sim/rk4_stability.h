@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <complex>
 
+#include <Eigen/Core>
+
 namespace derrick::sim {
 
 /// The factor classic RK4 multiplies the mode x' = λx by in one step h, at z = λ·h:
@@ -44,6 +46,38 @@ inline double Rk4LargestStableStep(std::complex<double> lambda, double h_max) {
     (Rk4Amplification(unit * mid) <= 1.0 ? lo : hi) = mid;
   }
   return lo / size;
+}
+
+/// The mode of a linearisation x' = J·x that limits RK4's step most, and that step (≤ h_max).
+struct Rk4ModeLimit {
+  double largest_step = 0;            ///< s
+  std::complex<double> mode = 0.0;    ///< 1/s, the eigenvalue of J it belongs to
+};
+
+/// Over the eigenvalues of `jacobian` that decay (Re λ < 0): the smallest Rk4LargestStableStep.
+/// Modes that do not decay (integrators, physically unstable ones) limit nothing: RK4 follows a
+/// growing mode as the plant does. h_max when no mode limits it.
+Rk4ModeLimit Rk4LimitOfJacobian(const Eigen::MatrixXd& jacobian, double h_max);
+
+/// The central-difference Jacobian of plant.CalcDerivatives at (x, u), column by column with a
+/// step relative to each state's size.
+template <class Plant>
+Eigen::MatrixXd NumericJacobian(const Plant& plant, const typename Plant::State& x, const typename Plant::Input& u) {
+  using State = typename Plant::State;
+  const Eigen::Index n = x.size();
+  Eigen::MatrixXd jacobian(n, n);
+  State plus = x, minus = x, f_plus = x, f_minus = x;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    const double step = 1e-6 * std::max(1.0, std::abs(x[j]));
+    plus = x;
+    minus = x;
+    plus[j] += step;
+    minus[j] -= step;
+    plant.CalcDerivatives(plus, u, f_plus);
+    plant.CalcDerivatives(minus, u, f_minus);
+    for (Eigen::Index i = 0; i < n; ++i) jacobian(i, j) = (f_plus[i] - f_minus[i]) / (2.0 * step);
+  }
+  return jacobian;
 }
 
 }  // namespace derrick::sim
