@@ -135,6 +135,19 @@ void CheckUnitAt(const JobTable& t, const std::string& key, const std::string& u
 
 namespace {
 
+// A case's part of its file names: the label's letters and digits, and a dot between digits
+// ("wn 1.5" -> "wn1.5"), so that no label ("../x") can make a name that leaves the folder.
+std::string FileTag(std::string_view text) {
+  std::string tag;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const auto ch = static_cast<unsigned char>(text[i]);
+    const bool digits_around = i > 0 && i + 1 < text.size() && std::isdigit(static_cast<unsigned char>(text[i - 1])) &&
+                               std::isdigit(static_cast<unsigned char>(text[i + 1]));
+    if (std::isalnum(ch) || (ch == '.' && digits_around)) tag += static_cast<char>(ch);
+  }
+  return tag;
+}
+
 // Every decaying mode of the rig plant, linearised in motion, must be one RK4 integrates at dt
 // (loop::CasePlantStepLimit): a damping or stiffness override far beyond the rig's makes the run
 // diverge, or run to nonsense below the state bound (mud_friction = 1e12 threw the hook 5.7e7 m
@@ -361,7 +374,29 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     }
     if (compare && compare->Has(loop)) {
       out.clear();
-      for (const JobTable& t : compare->TableArray(loop)) out.push_back(read_controller(t, kind));
+      const std::vector<JobTable> entries = compare->TableArray(loop);
+      for (const JobTable& t : entries) out.push_back(read_controller(t, kind));
+      // Cases are named by their labels (with both loops compared, by the top drive's alone). A
+      // label left to its default (the type) that another entry shares gets the entry's number,
+      // "PI 2"; labels written in the job that name the same files are refused.
+      const bool names_files = loop == "top_drive" || !compare->Has("top_drive");
+      std::vector<bool> numbered(out.size(), false);
+      for (size_t i = 0; names_files && i < out.size(); ++i) {
+        for (size_t j = 0; j < out.size() && !entries[i].Has("label"); ++j) {
+          if (j != i && FileTag(out[i].label) == FileTag(out[j].label)) numbered[i] = true;
+        }
+      }
+      for (size_t i = 0; i < out.size(); ++i) {
+        if (numbered[i]) out[i].label += " " + std::to_string(i + 1);
+      }
+      for (size_t i = 1; names_files && i < out.size(); ++i) {
+        for (size_t j = 0; j < i; ++j) {
+          if (FileTag(out[i].label) != FileTag(out[j].label)) continue;
+          const JobTable& at = entries[i].Has("label") ? entries[i] : entries[j];
+          at.Fail("label", "'" + out[i].label + "' and '" + out[j].label + "' name their cases' files alike (files take a "
+                           "label's letters and digits): give labels that differ in those");
+        }
+      }
       if (out.empty()) compare->Fail(loop, "needs at least one [[compare." + loop + "]] entry");
     }
     out.erase(std::remove_if(out.begin(), out.end(), [](const ControllerSpec& c) { return c.type == "none"; }),
@@ -402,6 +437,11 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
       PlotRequest r;
       r.file = p.String("file");
       if (!std::regex_match(r.file, std::regex("[A-Za-z0-9_-]+"))) p.Fail("file", "must be a plain base name");
+      for (size_t i = 0; i < s.plots.size(); ++i) {
+        if (s.plots[i].file == r.file) {
+          p.Fail("file", "'" + r.file + "' is also the file of plot " + std::to_string(i) + ": one would overwrite the other");
+        }
+      }
       r.title = p.String("title", r.file);
       r.signals = p.Strings("signals");
       r.unit = p.String("unit", "");
@@ -476,12 +516,7 @@ std::vector<CaseSpec> EnumerateCases(const SimulateSpec& s) {
         for (const auto& p : parts) c.label += (c.label.empty() ? "" : ", ") + p;
         if (c.label.empty()) c.label = no_string ? s.plant : std::to_string(n) + " sections";
         if (count > 1) {
-          for (const auto& p : parts) {
-            c.file_suffix += '_';
-            for (char ch : p) {
-              if (std::isalnum(static_cast<unsigned char>(ch)) || ch == '.') c.file_suffix += ch;
-            }
-          }
+          for (const auto& p : parts) c.file_suffix += '_' + FileTag(p);
         }
         cases.push_back(std::move(c));
       }

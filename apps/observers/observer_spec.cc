@@ -2,6 +2,8 @@
 
 #include <set>
 
+#include "support/number_format.h"
+
 namespace derrick::app {
 
 ObserverSpec ReadObserverSpec(const JobTable& root) {
@@ -20,15 +22,24 @@ ObserverSpec ReadObserverSpec(const JobTable& root) {
   s.omega1 = t.Positive("omega1", s.omega1);
   s.omega2 = t.Positive("omega2", s.omega2);
   s.placement_shift = t.Positive("placement_shift", s.placement_shift);
-  s.noise.torque_variance = t.Positive("torque_noise", s.noise.torque_variance);
-  s.noise.angle_variance = t.Positive("angle_noise", s.noise.angle_variance, true);
-  s.noise.stiffness_variance = t.Positive("stiffness_noise", s.noise.stiffness_variance);
-  s.noise.angle_measurement = t.Positive("angle_measurement_noise", s.noise.angle_measurement);
-  s.noise.speed_measurement = t.Positive("speed_measurement_noise", s.noise.speed_measurement);
-  s.noise.wob_measurement = t.Positive("wob_measurement_noise", s.noise.wob_measurement);
+  // The filters square and invert variances (P·Hᵀ·(H·P·Hᵀ + R)⁻¹): beyond 1e±100 that overflows,
+  // and the estimates turned to NaN a few samples in (stiffness_noise = 1e300).
+  auto variance = [&](const char* key, double fallback, bool zero_allowed) {
+    const double v = t.Positive(key, fallback, zero_allowed);
+    if (v > 1e100 || (v != 0.0 && v < 1e-100)) {
+      t.Fail(key, FormatNumber(v, 6) + " is outside 1e-100 ... 1e100: the filters square and invert it");
+    }
+    return v;
+  };
+  s.noise.torque_variance = variance("torque_noise", s.noise.torque_variance, false);
+  s.noise.angle_variance = variance("angle_noise", s.noise.angle_variance, true);
+  s.noise.stiffness_variance = variance("stiffness_noise", s.noise.stiffness_variance, false);
+  s.noise.angle_measurement = variance("angle_measurement_noise", s.noise.angle_measurement, false);
+  s.noise.speed_measurement = variance("speed_measurement_noise", s.noise.speed_measurement, false);
+  s.noise.wob_measurement = variance("wob_measurement_noise", s.noise.wob_measurement, false);
   s.gamma = t.Positive("gamma", s.gamma);
   s.initial_rock_stiffness = t.Positive("initial_rock_stiffness", s.initial_rock_stiffness, true);  // Pa, >= 0
-  s.initial_stiffness_variance = t.Positive("initial_stiffness_variance", s.initial_stiffness_variance);
+  s.initial_stiffness_variance = variance("initial_stiffness_variance", s.initial_stiffness_variance, false);
   s.ekf_max_order = t.Int("ekf_max_order", s.ekf_max_order);
   if (s.ekf_max_order < 4) t.Fail("ekf_max_order", "must be >= 4");
   s.mhe_max_order = t.Int("mhe_max_order", s.mhe_max_order);

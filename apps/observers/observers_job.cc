@@ -120,13 +120,15 @@ struct MethodRun {
 };
 
 // Runs `step(k)` (which advances the estimate to sample k + 1 and returns ω̂b, ε̂, T̂ there) over the
-// record, accumulating the ISEs by the rectangle rule and stopping at the first non-finite estimate.
+// record, accumulating the ISEs by the rectangle rule and stopping at the first non-finite estimate
+// (the samples after it stay NaN: no estimate). `initial` is the estimate at sample 0, the start.
 template <class Step>
-void Track(const CaseSignals& s, MethodRun& r, Step step) {
+void Track(const CaseSignals& s, MethodRun& r, std::tuple<double, double, double> initial, Step step) {
   const size_t n = s.time->size();
   r.bit_speed.assign(n, std::numeric_limits<double>::quiet_NaN());
   r.rock_stiffness = r.bit_speed;
   r.torque_on_bit = r.bit_speed;
+  std::tie(r.bit_speed[0], r.rock_stiffness[0], r.torque_on_bit[0]) = initial;
   const auto start = Clock::now();
   size_t done = 0;
   for (size_t k = 0; k + 1 < n; ++k, ++done) {
@@ -178,7 +180,8 @@ MethodRun RunLinear(const std::string& method, const est::ObserverModel& m, cons
   est::RockStiffnessParams p = bit.bit;  // (7.13) keeps the thesis's cutting law whatever the joint estimators use
   p.gamma = o.gamma;
   est::RockStiffnessEstimator rock(p, o.initial_rock_stiffness);
-  Track(s, r, [&](size_t k, double dt) {
+  Track(s, r, {observer.bit_speed(), rock.rock_stiffness(), rock.TorqueOnBit((*s.wob)[0], (*s.rop)[0], observer.bit_speed())},
+        [&](size_t k, double dt) {
     for (int i = 0; i < r.substeps; ++i) observer.Step(dt / r.substeps, (*s.tm)[k], (*s.phi)[k], (*s.omega)[k]);
     rock.Step(dt, (*s.wob)[k], (*s.rop)[k], observer.bit_speed());
     return std::tuple{observer.bit_speed(), rock.rock_stiffness(),
@@ -201,7 +204,8 @@ MethodRun RunJoint(const std::string& method, int max_order, const std::string& 
   const auto t0 = Clock::now();
   auto estimator = make();
   r.synthesis_s = Since(t0);
-  Track(s, r, [&](size_t k, double dt) {
+  Track(s, r, {estimator.bit_speed(), estimator.rock_stiffness(), estimator.TorqueOnBit((*s.wob)[0], (*s.rop)[0])},
+        [&](size_t k, double dt) {
     estimator.Step(dt, (*s.tm)[k], (*s.rop)[k], (*s.phi)[k + 1], (*s.omega)[k + 1], (*s.wob)[k + 1]);
     return std::tuple{estimator.bit_speed(), estimator.rock_stiffness(),
                       estimator.TorqueOnBit((*s.wob)[k + 1], (*s.rop)[k + 1])};

@@ -68,6 +68,20 @@ std::vector<solvers::BoundedParameter> ReadParameters(const JobTable& root, cons
       it->upper = std::max(a, b);
     }
     solvers::ValidateBoundedParameters({*it}, p.Where());
+    // The solver steps and measures optimality in z = p/scale: a scale a millionth of the box
+    // makes every gradient tiny, so the run "converges" where it started (1e-12 did on a box of
+    // 50); one a thousand times the box is no step size at all (1e300 made the derivatives
+    // overflow). The thesis's tables use 0.25 % to 50 % of the box.
+    if (p.Has("scale")) {
+      const double width = it->upper - it->lower;
+      const double size = std::isfinite(width) && width > 0.0 ? width : std::max(1.0, std::abs(it->initial));
+      const std::string what = std::isfinite(width) && width > 0.0 ? "the box [lower, upper]" : "the start's size";
+      if (it->scale < 1e-6 * size || it->scale > 1e3 * size) {
+        p.Fail("scale", FormatNumber(it->scale, 6) + " is out of proportion to " + what + " (" + FormatNumber(size, 6) +
+                            "): give a step the gain may take, between 1e-6 and 1e3 times it (the thesis's tables use "
+                            "0.25 % to 50 % of the box)");
+      }
+    }
   }
   if (rows.empty()) root.Fail({}, "nothing to tune: give [tune] table = \"appendix_b\" or [[parameter]] entries");
   for (const solvers::BoundedParameter& row : rows) {

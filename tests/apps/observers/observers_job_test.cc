@@ -89,6 +89,18 @@ TEST_CASE("observers: each estimate is far better than none, and the thesis's ga
         continue;
       }
       REQUIRE(m["ise_bit_speed_rad2_per_s"].is_number());
+      // An estimator that did not diverge has an estimate at every sample, the start (t = 0)
+      // included: its columns hold no NaN (the first row was NaN for every method).
+      {
+        io::CsvOptions read;
+        read.index_column = "time";
+        const io::Dataset d =
+            io::ReadCsvDataset(o.out_dir / ("estimates_" + std::to_string(sections) + "_sections.csv"), read);
+        for (const char* q : {"bit_speed_", "rock_stiffness_", "torque_on_bit_"}) {
+          const std::vector<double>& v = d.Find(q + m["method"].get<std::string>()).values;
+          CHECK(std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); }));
+        }
+      }
       // Every estimator's error is under 1 % of the no-estimate ISE.
       CHECK(m["ise_bit_speed_rad2_per_s"].get<double>() < 0.01 * no_estimate);
       if (m.contains("eigenvalues")) CHECK(m["eigenvalues"]["stable"] == true);
