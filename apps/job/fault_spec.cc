@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <tuple>
 
 #include "derrick/model/drawworks_brake.h"
 #include "derrick/number_format.h"
@@ -94,6 +95,9 @@ loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::Simulati
     if (f.station_passed.Injected() && !s.supervision.enabled) {
       t.Fail("station_passed", "the travel-station chart is the [supervisor]'s: add a [supervisor] table");
     }
+    if (f.station_passed.Injected() && s.supervision.stations == "none") {
+      t.Fail("station_passed", "the [supervisor] has no travel stations (stations = \"none\"): the fault would act on nothing");
+    }
   }
 
   // Defaults from the job: a brake that holds twice the hook's load at the start; thresholds around
@@ -115,6 +119,11 @@ loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::Simulati
     e.bottom_stop = st.dts;
     f.top_limit = st.ttl;
     f.bottom_limit = st.dtl;
+  }
+  // A set-down takes at most the hook's whole load off the cable; more would push the hook up.
+  if (f.slack_cable.Injected() && f.slack_cable.amount > hook_weight) {
+    faults->Table("slack_cable").Fail("force", FormatNumber(f.slack_cable.amount, 6) + " N is more than the hook's load at the start (" +
+                                                   FormatNumber(hook_weight, 6) + " N), all a string setting down can take off the cable");
   }
   f.brake_capacity = 2.0 * hoist.motion().StaticDrumTorque(s.initial_hook_position, 0.0);
   if (stops) {
@@ -149,6 +158,20 @@ loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::Simulati
         }
       }
     }
+    // EmergencyStopsParams::Validate's rules, at their keys.
+    if (!(std::isfinite(e.min_hook_load) && e.min_hook_load >= 0.0)) t.Fail("min_hook_load", "expected a force >= 0 N");
+    for (const auto& [key, value, infinite_allowed] :
+         {std::tuple<const char*, double, bool>{"overspeed_limit", e.overspeed_limit, true},
+          {"following_tolerance", e.following_tolerance, true},
+          {"category2_deceleration", e.category2_deceleration, false},
+          {"soft_trip_deceleration", e.soft_trip_deceleration, false},
+          {"station_pass_speed", e.station_pass_speed, false}}) {
+      if (!(value > 0.0) || (!infinite_allowed && !std::isfinite(value))) {
+        t.Fail(key, std::string("expected a value > 0") + (infinite_allowed ? " (inf: off)" : "") + ", got " +
+                        FormatNumber(value, 6));
+      }
+    }
+    if (!(std::isfinite(e.following_time) && e.following_time >= 0.0)) t.Fail("following_time", "expected a time >= 0 s");
     try {
       e.Validate();
     } catch (const InputError& err) {

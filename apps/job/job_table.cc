@@ -52,6 +52,14 @@ std::string Dotted(const std::string& path, std::string_view key) {
   return path + "." + std::string(key);
 }
 
+std::string TypeName(const toml::node& n);
+
+// "an array", "a table", ...: a type as a message says it.
+std::string AType(const toml::node& n) {
+  const std::string name = TypeName(n);
+  return (name == "array" ? "an " : "a ") + name;
+}
+
 std::string TypeName(const toml::node& n) {
   switch (n.type()) {
     case toml::node_type::table: return "table";
@@ -120,7 +128,7 @@ const void* JobTable::Require(std::string_view key) const {
 double JobTable::Number(std::string_view key) const {
   const toml::node& n = *AsNode(Require(key));
   const auto v = NumberOf(n);
-  if (!v) Fail(key, "expected a number, got a " + TypeName(n));
+  if (!v) Fail(key, "expected a number, got " + AType(n));
   if (!std::isfinite(*v)) Fail(key, "expected a finite number");
   return *v;
 }
@@ -146,7 +154,7 @@ double JobTable::Positive(std::string_view key, std::optional<double> fallback, 
 int64_t JobTable::Integer(std::string_view key) const {
   const toml::node& n = *AsNode(Require(key));
   if (auto i = n.as_integer()) return i->get();
-  Fail(key, "expected an integer, got a " + TypeName(n));
+  Fail(key, "expected an integer, got " + AType(n));
 }
 
 int64_t JobTable::Integer(std::string_view key, int64_t fallback) const {
@@ -167,13 +175,13 @@ bool JobTable::Bool(std::string_view key, bool fallback) const {
   if (!Has(key)) return fallback;
   const toml::node& n = *AsNode(Require(key));
   if (auto b = n.as_boolean()) return b->get();
-  Fail(key, "expected true or false, got a " + TypeName(n));
+  Fail(key, "expected true or false, got " + AType(n));
 }
 
 std::string JobTable::String(std::string_view key) const {
   const toml::node& n = *AsNode(Require(key));
   if (auto s = n.as_string()) return s->get();
-  Fail(key, "expected a string, got a " + TypeName(n));
+  Fail(key, "expected a string, got " + AType(n));
 }
 
 std::string JobTable::String(std::string_view key, std::string_view fallback) const {
@@ -226,7 +234,7 @@ double JobTable::Quantity(std::string_view key, std::string_view si_unit) const 
     value = sub.Number("value");
     unit = sub.String("unit", si_unit);
   } else {
-    Fail(key, "expected a number (SI), a string \"value unit\" or {value, unit}, got a " + TypeName(n));
+    Fail(key, "expected a number (SI), a string \"value unit\" or {value, unit}, got " + AType(n));
   }
   if (!std::isfinite(value)) Fail(key, "expected a finite value");
   try {
@@ -287,7 +295,7 @@ std::vector<double> JobTable::Quantities(std::string_view key, std::string_view 
 std::vector<double> JobTable::Numbers(std::string_view key) const {
   const toml::node& n = *AsNode(Require(key));
   const toml::array* a = n.as_array();
-  if (!a) Fail(key, "expected an array of numbers, got a " + TypeName(n));
+  if (!a) Fail(key, "expected an array of numbers, got " + AType(n));
   std::vector<double> out;
   for (size_t i = 0; i < a->size(); ++i) {
     const auto v = NumberOf(*a->get(i));
@@ -300,7 +308,7 @@ std::vector<double> JobTable::Numbers(std::string_view key) const {
 std::vector<int64_t> JobTable::Integers(std::string_view key) const {
   const toml::node& n = *AsNode(Require(key));
   const toml::array* a = n.as_array();
-  if (!a) Fail(key, "expected an array of integers, got a " + TypeName(n));
+  if (!a) Fail(key, "expected an array of integers, got " + AType(n));
   std::vector<int64_t> out;
   for (size_t i = 0; i < a->size(); ++i) {
     auto v = a->get(i)->as_integer();
@@ -313,7 +321,7 @@ std::vector<int64_t> JobTable::Integers(std::string_view key) const {
 std::vector<std::vector<int64_t>> JobTable::IntegerRows(std::string_view key) const {
   const toml::node& n = *AsNode(Require(key));
   const toml::array* a = n.as_array();
-  if (!a) Fail(key, "expected an array of rows (arrays of integers), got a " + TypeName(n));
+  if (!a) Fail(key, "expected an array of rows (arrays of integers), got " + AType(n));
   std::vector<std::vector<int64_t>> out;
   for (size_t i = 0; i < a->size(); ++i) {
     const toml::array* row = a->get(i)->as_array();
@@ -337,7 +345,7 @@ std::vector<int64_t> JobTable::IntegerOrIntegers(std::string_view key, int64_t f
 std::vector<std::string> JobTable::Strings(std::string_view key) const {
   const toml::node& n = *AsNode(Require(key));
   const toml::array* a = n.as_array();
-  if (!a) Fail(key, "expected an array of strings, got a " + TypeName(n));
+  if (!a) Fail(key, "expected an array of strings, got " + AType(n));
   std::vector<std::string> out;
   for (size_t i = 0; i < a->size(); ++i) {
     auto v = a->get(i)->as_string();
@@ -350,7 +358,7 @@ std::vector<std::string> JobTable::Strings(std::string_view key) const {
 JobTable JobTable::Table(std::string_view key) const {
   const toml::node& n = *AsNode(Require(key));
   const toml::table* t = n.as_table();
-  if (!t) Fail(key, "expected a table, got a " + TypeName(n));
+  if (!t) Fail(key, "expected a table, got " + AType(n));
   return JobTable(t, Dotted(path_, key), context_);
 }
 
@@ -364,7 +372,7 @@ std::vector<JobTable> JobTable::TableArray(std::string_view key) const {
   if (!Has(key)) return out;
   const toml::node& n = *AsNode(Require(key));
   const toml::array* a = n.as_array();
-  if (!a) Fail(key, "expected an array of tables ([[" + Dotted(path_, key) + "]]), got a " + TypeName(n));
+  if (!a) Fail(key, "expected an array of tables ([[" + Dotted(path_, key) + "]]), got " + AType(n));
   for (size_t i = 0; i < a->size(); ++i) {
     const toml::table* t = a->get(i)->as_table();
     if (!t) Fail(key, "element " + std::to_string(i) + " is not a table");
@@ -376,7 +384,7 @@ std::vector<JobTable> JobTable::TableArray(std::string_view key) const {
 std::vector<std::string> JobTable::ValuesAsToml(std::string_view key) const {
   const toml::node& n = *AsNode(Require(key));
   const toml::array* a = n.as_array();
-  if (!a) Fail(key, "expected an array of values, got a " + TypeName(n));
+  if (!a) Fail(key, "expected an array of values, got " + AType(n));
   std::vector<std::string> out;
   for (size_t i = 0; i < a->size(); ++i) {
     const toml::node& e = *a->get(i);
@@ -567,9 +575,8 @@ std::string ReadFileSafeName(const JobTable& table, std::string_view key, std::s
   const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
     return std::isalnum(c) || c == '_' || c == '-' || c == '.';
   });
-  if (!ok || name == "." || name == "..") {
-    table.Fail(key, "must be letters, digits, '_', '-' or '.', as it names an output file or folder");
-  }
+  if (!ok) table.Fail(key, "must be letters, digits, '_', '-' or '.', as it names an output file or folder");
+  if (name == "." || name == "..") table.Fail(key, "'" + name + "' names a folder, not an output file or folder of its own");
   // Output names are built from it ("bode_<name>.csv.tmp-<pid>-<n>"): 100 characters leave room
   // in a file system's 255-byte name (252 failed at the write, exit 1).
   if (name.size() > 100) {

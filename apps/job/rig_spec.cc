@@ -34,6 +34,12 @@ double ReadPipeCount(const JobTable& t, std::string_view key, double value, cons
     t.Fail(key, os.str());
   }
   const double most = MaxHoldablePipes(params);
+  if (most < 0.0) {
+    std::ostringstream os;
+    os << "the " << params.name << " rig's drawworks cannot hold even the empty hook at rest (drawworks_torque_max = "
+       << params.drawworks_torque_max << " N.m)";
+    t.Fail(key, os.str());
+  }
   if (value > most) {
     std::ostringstream os;
     os << value << " pipes are more than the " << params.name << " rig's drawworks can hold at rest (at most " << most
@@ -68,7 +74,28 @@ RigSpec ReadRigSpec(const JobTable& root) {
       model::SetRigParam(spec.params, key, over->Quantity(key, entry->unit), over->Where(key));
     }
   }
-  model::ValidateRigParams(spec.params, rig->Where());
+  try {
+    model::ValidateRigParams(spec.params, rig->Where());
+  } catch (const InputError&) {
+    // A rule between parameters (r_pipe_in < r_pipe_out, mu_coulomb_bit < mu_static_bit, ...):
+    // blamed on the override whose preset value would satisfy it, with the rule alone.
+    const auto valid = [](const model::RigParams& p) {
+      try {
+        model::ValidateRigParams(p, "");
+        return true;
+      } catch (const InputError&) {
+        return false;
+      }
+    };
+    if (const auto blame = OverrideToBlame(root, spec.params, valid)) {
+      try {
+        model::ValidateRigParams(spec.params, "");
+      } catch (const InputError& rule) {
+        blame->first.Fail(blame->second, rule.what());
+      }
+    }
+    throw;
+  }
   // After the overrides: the drawworks' torque and the pipe mass set how many the rig can hold.
   ReadPipeCount(*rig, "pipes", spec.pipes, spec.params);
   return spec;
@@ -92,6 +119,23 @@ ActuatorPoles PolesOf(double wn, double zeta, double dt) {
 }
 
 }  // namespace
+
+std::optional<std::pair<JobTable, std::string>> OverrideToBlame(const JobTable& root, const model::RigParams& params,
+                                                                const std::function<bool(const model::RigParams&)>& holds) {
+  const auto rig = root.OptionalTable("rig");
+  const auto over = rig ? rig->OptionalTable("override") : std::nullopt;
+  if (!over) return std::nullopt;
+  const model::RigParams preset = model::RigPreset(params.name);
+  for (const std::string& key : over->Keys()) {
+    for (const model::RigParamEntry& entry : model::RigParamTable()) {
+      if (entry.key != key) continue;
+      model::RigParams reverted = params;
+      reverted.*entry.member = preset.*entry.member;
+      if (holds(reverted)) return std::pair{*over, key};
+    }
+  }
+  return std::nullopt;
+}
 
 void CheckActuatorStep(const JobTable& root, const model::RigParams& p, double dt, const JobTable& step_table,
                        std::string_view step_key) {

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <functional>
+#include <optional>
 #include <string>
 
 #include "derrick/model/rig_config.h"
@@ -24,6 +26,11 @@ double ReadPipeCount(const JobTable& t, std::string_view key, double value, cons
 /// Refuses (exit 2) a rig whose actuator (3.1) RK4 cannot integrate stably at the plant step dt
 /// (ωn = 1e300 rad/s diverged at the first step, exit 1): at [rig.override] actuator_wn or
 /// actuator_zeta where the job sets them, else at `step_key` of `step_table`.
+/// The [rig.override] table and the key in it whose preset value alone would make `holds` true of
+/// the job's rig (`params`, after the overrides): what a rule the rig breaks is blamed on. nullopt
+/// when there are no overrides or no one override is to blame.
+std::optional<std::pair<JobTable, std::string>> OverrideToBlame(const JobTable& root, const model::RigParams& params,
+                                                                const std::function<bool(const model::RigParams&)>& holds);
 void CheckActuatorStep(const JobTable& root, const model::RigParams& p, double dt, const JobTable& step_table,
                        std::string_view step_key);
 std::string ConventionName(model::StringConvention c);

@@ -165,20 +165,13 @@ void CheckPlantStep(const JobTable& root, const SimulateSpec& s) {
         " 1/s, which RK4 cannot integrate at dt = " + FormatNumber(s.clock.dt, 6) +
         " s (the run would diverge or give nonsense): dt at most " + FormatNumber(limit->largest_step, 3) +
         " s, or damping and stiffness nearer the rig's";
-    if (const auto rig = root.OptionalTable("rig")) {
-      if (const auto over = rig->OptionalTable("override")) {
-        const model::RigParams preset = model::RigPreset(s.rig.params.name);
-        for (const std::string& key : over->Keys()) {
-          for (const model::RigParamEntry& e : model::RigParamTable()) {
-            if (e.key != key) continue;
-            loop::SimulationSetup reverted = s;
-            reverted.rig.params.*e.member = preset.*e.member;
-            const std::optional<sim::Rk4ModeLimit> without = loop::CasePlantStepLimit(reverted, sections);
-            if (without && without->largest_step >= s.clock.dt) over->Fail(key, message);
-          }
-        }
-      }
-    }
+    const auto integrates = [&](const model::RigParams& params) {
+      loop::SimulationSetup reverted = s;
+      reverted.rig.params = params;
+      const std::optional<sim::Rk4ModeLimit> without = loop::CasePlantStepLimit(reverted, sections);
+      return without && without->largest_step >= s.clock.dt;
+    };
+    if (const auto blame = OverrideToBlame(root, s.rig.params, integrates)) blame->first.Fail(blame->second, message);
     simulation.Fail("dt", message);
   }
 }
@@ -282,6 +275,19 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
         scenario->Fail(name, "is not an input of the " + s.plant + " plant");
       }
       s.scenario.Set(name, ReadSignal(*scenario, name, kChannels[c].unit));
+      if (static_cast<Channel>(c) == Channel::kRockStiffness) {
+        // The intrinsic specific energy (3.22) of a rock is positive; a negative one drills with a
+        // negative weight on bit. Checked at the control samples (at most a million, spread).
+        const sim::Signal& eps = s.scenario.signals()[static_cast<size_t>(s.scenario.Index(name))];
+        const int64_t samples = s.clock.steps / s.clock.control_every + 1;
+        for (int64_t k = 0; k < samples; k += std::max<int64_t>(1, samples / 1000000)) {
+          const double t = s.clock.TimeAt(k * s.clock.control_every);
+          if (eps(t) < 0.0) {
+            scenario->Fail(name, "is " + FormatNumber(eps(t), 6) + " Pa at t = " + FormatNumber(t, 6) +
+                                     " s: a rock's intrinsic specific energy (3.22) is >= 0");
+          }
+        }
+      }
     }
     for (const JobTable& sw : scenario->TableArray("switch")) {
       sim::LatchedSwitch l;

@@ -211,7 +211,7 @@ void SelectColumns(std::vector<Column>* columns, const CsvOptions& options, cons
   for (const std::string& key : options.columns) {
     const long j = FindColumn(*columns, key);
     if (j < 0) {
-      throw InputError(where + "no column '" + key + "' to read (CsvOptions::columns; columns: " +
+      throw InputError(where + "no column '" + key + "' to read (the file's columns: " +
                        ColumnList(*columns) + ")");
     }
     (*columns)[j].read = true;

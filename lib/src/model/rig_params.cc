@@ -125,7 +125,7 @@ void SetRigParam(RigParams& params, std::string_view key, double value, std::str
 }
 
 void ValidateRigParams(const RigParams& p, std::string_view where) {
-  auto fail = [&](const std::string& what) { throw InputError(std::string(where) + ": " + what); };
+  auto fail = [&](const std::string& what) { throw InputError(where.empty() ? what : std::string(where) + ": " + what); };
   if (p.r_pipe_in >= p.r_pipe_out) fail("r_pipe_in must be smaller than r_pipe_out");
   if (p.r_bha_in >= p.r_bha_out) fail("r_bha_in must be smaller than r_bha_out");
   if (p.mu_coulomb_bit > p.mu_static_bit) fail("mu_coulomb_bit must not exceed mu_static_bit (3.61)");

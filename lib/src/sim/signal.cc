@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "derrick/input_error.h"
+#include "derrick/io/text.h"
 #include "derrick/io/csv_dataset.h"
 #include "derrick/io/dataset.h"
 #include "derrick/units/units.h"
@@ -27,7 +28,7 @@ std::string Num(double x) {
 
 void RequireFinite(const char* factory, const char* name, double value) {
   if (!std::isfinite(value)) {
-    throw InputError(std::string("Signal::") + factory + ": " + name + " is " + Num(value) +
+    throw InputError(io::ToLower(factory) + " signal: " + name + " is " + Num(value) +
                      ", expected a finite number");
   }
 }
@@ -144,7 +145,7 @@ Signal Signal::Ramp(double start_time, double slope, double initial, double end_
   RequireFinite("Ramp", "slope", slope);
   RequireFinite("Ramp", "initial", initial);
   if (std::isnan(end_time) || !(end_time > start_time)) {
-    throw InputError("Signal::Ramp: end_time is " + Num(end_time) +
+    throw InputError("ramp signal: end_time is " + Num(end_time) +
                      ", expected greater than start_time (" + Num(start_time) + ")");
   }
   if (std::isfinite(end_time)) {
@@ -156,19 +157,19 @@ Signal Signal::Ramp(double start_time, double slope, double initial, double end_
 
 Signal Signal::Table(std::vector<double> times, std::vector<double> values) {
   if (times.empty()) {
-    throw InputError("Signal::Table: no points, expected at least one (time, value) pair");
+    throw InputError("table signal: no points, expected at least one (time, value) pair");
   }
   if (times.size() != values.size()) {
-    throw InputError("Signal::Table: " + std::to_string(times.size()) + " times but " +
+    throw InputError("table signal: " + std::to_string(times.size()) + " times but " +
                      std::to_string(values.size()) + " values, expected equal lengths");
   }
   for (std::size_t i = 0; i < times.size(); ++i) {
     if (!std::isfinite(times[i]) || !std::isfinite(values[i])) {
-      throw InputError("Signal::Table: point " + std::to_string(i) + " is (" + Num(times[i]) +
+      throw InputError("table signal: point " + std::to_string(i) + " is (" + Num(times[i]) +
                        ", " + Num(values[i]) + "), expected finite numbers");
     }
     if (i > 0 && !(times[i] > times[i - 1])) {
-      throw InputError("Signal::Table: times[" + std::to_string(i) + "] = " + Num(times[i]) +
+      throw InputError("table signal: times[" + std::to_string(i) + "] = " + Num(times[i]) +
                        " is not greater than times[" + std::to_string(i - 1) +
                        "] = " + Num(times[i - 1]) + ", expected strictly increasing times");
     }
@@ -182,7 +183,7 @@ Signal Signal::Sine(double amplitude, double frequency_hz, double phase_rad, dou
   RequireFinite("Sine", "phase_rad", phase_rad);
   RequireFinite("Sine", "offset", offset);
   if (frequency_hz < 0.0) {
-    throw InputError("Signal::Sine: frequency_hz is " + Num(frequency_hz) + ", expected >= 0");
+    throw InputError("sine signal: frequency_hz is " + Num(frequency_hz) + ", expected >= 0");
   }
   return Signal(SineData{amplitude, kTwoPi * frequency_hz, phase_rad, offset});
 }
@@ -196,11 +197,11 @@ Signal Signal::Chirp(double amplitude, double f0_hz, double f1_hz, double start_
   RequireFinite("Chirp", "end_time", end_time);
   RequireFinite("Chirp", "offset", offset);
   if (f0_hz < 0.0 || f1_hz < 0.0) {
-    throw InputError("Signal::Chirp: frequencies are f0_hz = " + Num(f0_hz) +
+    throw InputError("chirp signal: frequencies are f0_hz = " + Num(f0_hz) +
                      " and f1_hz = " + Num(f1_hz) + ", expected both >= 0");
   }
   if (!(end_time > start_time)) {
-    throw InputError("Signal::Chirp: end_time is " + Num(end_time) +
+    throw InputError("chirp signal: end_time is " + Num(end_time) +
                      ", expected greater than start_time (" + Num(start_time) + ")");
   }
   return Signal(ChirpData{amplitude, f0_hz, f1_hz, start_time, end_time - start_time, offset});
@@ -212,16 +213,16 @@ Signal Signal::Prbs(double amplitude, double offset, double bit_period, int regi
   RequireFinite("Prbs", "offset", offset);
   RequireFinite("Prbs", "bit_period", bit_period);
   if (!(bit_period > 0.0)) {
-    throw InputError("Signal::Prbs: bit_period is " + Num(bit_period) + " s, expected > 0");
+    throw InputError("prbs signal: bit_period is " + Num(bit_period) + " s, expected > 0");
   }
   if (register_bits < 2 || register_bits > 31) {
-    throw InputError("Signal::Prbs: register_bits is " + std::to_string(register_bits) +
+    throw InputError("prbs signal: bits (the shift register's length) is " + std::to_string(register_bits) +
                      ", expected 2 to 31");
   }
   const int n = register_bits;
   const std::uint64_t period = (std::uint64_t{1} << n) - 1;
   if ((seed & period) == 0) {
-    throw InputError("Signal::Prbs: seed " + std::to_string(seed) +
+    throw InputError("prbs signal: seed " + std::to_string(seed) +
                      " has no bit set among its low " + std::to_string(n) +
                      " bits, expected a nonzero initial register");
   }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "derrick/input_error.h"
+#include "derrick/number_format.h"
 #include "derrick/supervisor/persistence.h"
 
 namespace derrick::supervisor {
@@ -85,7 +86,7 @@ void EmergencyStopsParams::Validate() const {
   const auto positive = [](double v, const char* name, bool allow_inf) {
     if (!(v > 0.0) || (!allow_inf && !std::isfinite(v))) {
       throw InputError(std::string("emergency stops: ") + name + " must be > 0" + (allow_inf ? "" : " and finite") +
-                       ", got " + std::to_string(v));
+                       ", got " + FormatNumber(v, 6));
     }
   };
   if (std::isnan(min_hook_load)) throw InputError("emergency stops: min_hook_load must not be NaN");

@@ -37,7 +37,7 @@ TEST_CASE("A default Signal is zero, Constant is constant", "[signal]") {
     CHECK(c(t) == 3.5);
   }
   REQUIRE_THROWS_AS(Signal::Constant(kNaN), InputError);
-  REQUIRE_THROWS_WITH(Signal::Constant(kInf), Contains("Constant") && Contains("value"));
+  REQUIRE_THROWS_WITH(Signal::Constant(kInf), Contains("constant signal") && Contains("value"));
 }
 
 TEST_CASE("Step switches at its time, right-continuously", "[signal]") {
@@ -265,8 +265,8 @@ TEST_CASE("Long PRBS registers (jump-ahead) match bit-by-bit stepping", "[signal
 TEST_CASE("PRBS rejects nonsensical parameters", "[signal][prbs]") {
   REQUIRE_THROWS_WITH(Signal::Prbs(1.0, 0.0, 0.0, 7, 1), Contains("bit_period"));
   REQUIRE_THROWS_WITH(Signal::Prbs(1.0, 0.0, -0.1, 7, 1), Contains("bit_period"));
-  REQUIRE_THROWS_WITH(Signal::Prbs(1.0, 0.0, 0.1, 1, 1), Contains("register_bits"));
-  REQUIRE_THROWS_WITH(Signal::Prbs(1.0, 0.0, 0.1, 32, 1), Contains("register_bits"));
+  REQUIRE_THROWS_WITH(Signal::Prbs(1.0, 0.0, 0.1, 1, 1), Contains("bits (the shift register"));
+  REQUIRE_THROWS_WITH(Signal::Prbs(1.0, 0.0, 0.1, 32, 1), Contains("bits (the shift register"));
   REQUIRE_THROWS_WITH(Signal::Prbs(1.0, 0.0, 0.1, 7, 0), Contains("seed"));
   REQUIRE_THROWS_WITH(Signal::Prbs(1.0, 0.0, 0.1, 7, 1u << 20), Contains("low 7 bits"));
   REQUIRE_THROWS_AS(Signal::Prbs(kNaN, 0.0, 0.1, 7, 1), InputError);

@@ -211,7 +211,8 @@ const std::vector<RigParamEntry>& RigParamTable();
 /// Sets `key` to `value` (SI), or throws InputError naming the key (unknown key, non-finite value,
 /// or a non-positive value where the physics requires a positive one).
 void SetRigParam(RigParams& params, std::string_view key, double value, std::string_view where);
-/// Throws InputError if the set is not physically usable (e.g. rpi ≥ rpo, μcb ≥ μsb).
+/// Throws InputError if the set is not physically usable (e.g. rpi ≥ rpo, μcb ≥ μsb), its message
+/// prefixed with `where` (none when empty).
 void ValidateRigParams(const RigParams& params, std::string_view where);
 
 }  // namespace derrick::model
