@@ -180,8 +180,19 @@ bool JobTable::Bool(std::string_view key, bool fallback) const {
 
 std::string JobTable::String(std::string_view key) const {
   const toml::node& n = *AsNode(Require(key));
-  if (auto s = n.as_string()) return s->get();
-  Fail(key, "expected a string, got " + AType(n));
+  const auto s = n.as_string();
+  if (!s) Fail(key, "expected a string, got " + AType(n));
+  // Control characters (a "\u0000" escape) would be written raw into report.md and file names;
+  // tabs and line breaks are text.
+  const std::string& text = s->get();
+  for (size_t i = 0; i < text.size(); ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) {
+      Fail(key, "holds the control character U+00" + std::string(1, "0123456789ABCDEF"[c >> 4]) +
+                    "0123456789ABCDEF"[c & 15] + " at byte " + std::to_string(i) + ": a string here is text");
+    }
+  }
+  return text;
 }
 
 std::string JobTable::String(std::string_view key, std::string_view fallback) const {

@@ -213,6 +213,12 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     s.sections.push_back(static_cast<int>(n));
   }
   if (s.sections.empty()) plant.Fail("sections", "give a count (e.g. 2) or a list of counts, not an empty list");
+  for (size_t i = 1; i < s.sections.size(); ++i) {
+    if (std::find(s.sections.begin(), s.sections.begin() + static_cast<std::ptrdiff_t>(i), s.sections[i]) !=
+        s.sections.begin() + static_cast<std::ptrdiff_t>(i)) {
+      plant.Fail("sections", std::to_string(s.sections[i]) + " is listed twice: each count is one case");
+    }
+  }
   if ((s.plant == "hoist" || s.plant == "identified") && plant.Has("sections")) {
     plant.Fail("sections", "the " + s.plant + " plant has no drill string");
   }
@@ -416,6 +422,7 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   if (compare && compare->Has("shaping_wn")) {
     if (!s.supervision.enabled) compare->Fail("shaping_wn", "the shaping sweep needs a [supervisor]");
     s.shaping_sweep = compare->Numbers("shaping_wn");
+    if (s.shaping_sweep.empty()) compare->Fail("shaping_wn", "give at least one wn to sweep");
     for (double w : s.shaping_sweep) {
       if (!(w > 0)) compare->Fail("shaping_wn", "every wn must be > 0");
     }

@@ -37,8 +37,12 @@ std::vector<solvers::BoundedParameter> ReadParameters(const JobTable& root, cons
     }
   }
   const std::vector<std::string> tunable = TunableKeys(spec.setup.controller.type);
+  std::vector<std::string> named;
   for (const JobTable& p : root.TableArray("parameter")) {
     const std::string name = p.String("name");
+    // A second entry for a gain replaced the first without a word.
+    if (std::find(named.begin(), named.end(), name) != named.end()) p.Fail("name", "'" + name + "' has a [[parameter]] entry already");
+    named.push_back(name);
     if (std::find(tunable.begin(), tunable.end(), name) == tunable.end()) {
       std::string list;
       for (const std::string& k : tunable) list += (list.empty() ? "" : ", ") + k;
@@ -308,6 +312,10 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
   }
 
   if (method == "requirements") {
+    if (!root.OptionalTable("requirements")) {
+      tune.Fail("method", "method = \"requirements\" tunes to a [requirements] table (rise_time, settling_time, "
+                          "overshoot, ...): add one");
+    }
     const JobTable r = root.Table("requirements");
     RequirementSpec& q = s.requirements;
     q.enabled = true;
