@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cmath>
-#include <tuple>
 
 #include "derrick/model/drawworks_brake.h"
 #include "derrick/number_format.h"
@@ -158,25 +157,13 @@ loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::Simulati
         }
       }
     }
-    // EmergencyStopsParams::Validate's rules, at their keys.
-    if (!(std::isfinite(e.min_hook_load) && e.min_hook_load >= 0.0)) t.Fail("min_hook_load", "expected a force >= 0 N");
-    for (const auto& [key, value, infinite_allowed] :
-         {std::tuple<const char*, double, bool>{"overspeed_limit", e.overspeed_limit, true},
-          {"following_tolerance", e.following_tolerance, true},
-          {"category2_deceleration", e.category2_deceleration, false},
-          {"soft_trip_deceleration", e.soft_trip_deceleration, false},
-          {"station_pass_speed", e.station_pass_speed, false}}) {
-      if (!(value > 0.0) || (!infinite_allowed && !std::isfinite(value))) {
-        t.Fail(key, std::string("expected a value > 0") + (infinite_allowed ? " (inf: off)" : "") + ", got " +
-                        FormatNumber(value, 6));
-      }
-    }
-    if (!(std::isfinite(e.following_time) && e.following_time >= 0.0)) t.Fail("following_time", "expected a time >= 0 s");
-    try {
-      e.Validate();
-    } catch (const InputError& err) {
-      t.Fail({}, err.what());
-    }
+    // A hook load is >= 0; the library's -inf (the check off) is no job's value.
+    if (!(e.min_hook_load >= 0.0)) t.Fail("min_hook_load", "expected a force >= 0 N, got " + FormatNumber(e.min_hook_load, 6));
+    // EmergencyStopsParams::Validate's rules, at the job's key where it has the field, else at
+    // the table.
+    e.Validate([&t](const char* field, const std::string& expectation) {
+      t.Fail(t.Has(field) ? std::string_view(field) : std::string_view(), std::string(field) + " " + expectation);
+    });
   }
   return f;
 }

@@ -185,8 +185,14 @@ GreyBoxEntry ReadGreyBoxEntry(const nlohmann::json& j, const std::filesystem::pa
   }
   const nlohmann::json copies = GreyBoxEntryCopies(e.source, sig, e.parameters);
   for (const auto& [key, copy] : copies.items()) {
-    if (j.contains(key) && j[key] != copy) {
-      r.Fail("'" + key + "' differs from what its source says (" + Excerpt(copy.dump()) +
+    // rig.override repeats the parameters' values, which are what is read (and what a user edits):
+    // of "rig" only the rig it names is checked.
+    const auto checked = [&key](const nlohmann::json& v) {
+      if (key != "rig" || !v.is_object()) return v;
+      return nlohmann::json{{"preset", v.value("preset", nlohmann::json())}, {"pipes", v.value("pipes", nlohmann::json())}};
+    };
+    if (j.contains(key) && checked(j[key]) != checked(copy)) {
+      r.Fail("'" + key + "' differs from what its source says (" + Excerpt(checked(copy).dump()) +
              "): derrick builds the model from source and the parameters' values, so edit those, or delete '" + key + "'");
     }
   }

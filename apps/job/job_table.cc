@@ -182,17 +182,20 @@ std::string JobTable::String(std::string_view key) const {
   const toml::node& n = *AsNode(Require(key));
   const auto s = n.as_string();
   if (!s) Fail(key, "expected a string, got " + AType(n));
+  CheckText(key, s->get(), "");
+  return s->get();
+}
+
+void JobTable::CheckText(std::string_view key, const std::string& text, const std::string& element) const {
   // Control characters (a "\u0000" escape) would be written raw into report.md and file names;
   // tabs and line breaks are text.
-  const std::string& text = s->get();
   for (size_t i = 0; i < text.size(); ++i) {
     const auto c = static_cast<unsigned char>(text[i]);
     if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f) {
-      Fail(key, "holds the control character U+00" + std::string(1, "0123456789ABCDEF"[c >> 4]) +
+      Fail(key, element + "holds the control character U+00" + std::string(1, "0123456789ABCDEF"[c >> 4]) +
                     "0123456789ABCDEF"[c & 15] + " at byte " + std::to_string(i) + ": a string here is text");
     }
   }
-  return text;
 }
 
 std::string JobTable::String(std::string_view key, std::string_view fallback) const {
@@ -361,6 +364,7 @@ std::vector<std::string> JobTable::Strings(std::string_view key) const {
   for (size_t i = 0; i < a->size(); ++i) {
     auto v = a->get(i)->as_string();
     if (!v) Fail(key, "element " + std::to_string(i) + " is not a string");
+    CheckText(key, v->get(), "element " + std::to_string(i) + " ");
     out.push_back(v->get());
   }
   return out;

@@ -84,6 +84,9 @@ class JobTable final {
   [[noreturn]] void Fail(std::string_view key, const std::string& message) const;
 
  private:
+  /// Fails at `key` when `text` holds a control character other than a tab or a line break;
+  /// `element` ("element 2 ") says which of an array's strings.
+  void CheckText(std::string_view key, const std::string& text, const std::string& element) const;
   const void* Get(std::string_view key) const;      // toml::node*
   const void* Require(std::string_view key) const;  // toml::node*, or Fail
   const void* table_;                                // toml::table*

@@ -146,7 +146,7 @@ void CheckActuatorStep(const JobTable& root, const model::RigParams& p, double d
       FormatNumber(p.actuator_zeta, 6) + " has a pole at " + FormatNumber(poles.fast.real(), 6) +
       (poles.fast.imag() != 0.0 ? " ± " + FormatNumber(std::abs(poles.fast.imag()), 6) + "i" : std::string()) +
       " 1/s, which RK4 cannot integrate at dt = " + FormatNumber(dt, 6) + " s (the run would diverge): dt at most " +
-      FormatNumber(poles.largest_step, 3) + " s, a slower actuator, or an ideal actuator";
+      FormatNumber(sim::ShownStepBelow(poles.largest_step), 3) + " s, a slower actuator, or an ideal actuator";
   // Blame what the user wrote: the override of the preset, the damping when the same ωn critically
   // damped would integrate (ζ > 1 moves a pole out by ζ + √(ζ² − 1)), else the step.
   if (const auto rig = root.OptionalTable("rig")) {

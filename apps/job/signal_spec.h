@@ -1,5 +1,9 @@
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <optional>
 #include <string_view>
 
 #include "derrick/sim/signal.h"
@@ -22,6 +26,22 @@ namespace derrick::app {
 ///   { type = "csv", file, time_column, value_column }                      file relative to the job file
 /// `si_unit` is the dimension the consumer expects; a unit of another dimension is an error.
 sim::Signal ReadSignal(const JobTable& parent, std::string_view key, std::string_view si_unit);
+
+/// The first sample t = k·sample_time with t < end at which `signal(t)` breaks `holds`, or nullopt:
+/// a job's check that a signal stays in its range (a rock stiffness >= 0) or does not move early (a
+/// requirement's reference before its step_time). Over a million samples, a million are looked at,
+/// evenly spread.
+template <class Holds>
+std::optional<double> FirstSampleBreaking(const sim::Signal& signal, double sample_time, double end, Holds holds) {
+  const auto samples = static_cast<int64_t>(std::ceil(end / sample_time)) + 1;
+  const int64_t stride = std::max<int64_t>(1, (samples + 999999) / 1000000);
+  for (int64_t k = 0; k < samples; k += stride) {
+    const double t = static_cast<double>(k) * sample_time;
+    if (!(t < end)) break;
+    if (!holds(signal(t))) return t;
+  }
+  return std::nullopt;
+}
 
 /// The help text for the signal syntax, shared by every subcommand's --help.
 std::string_view SignalHelp();

@@ -135,6 +135,10 @@ void CheckUnitAt(const JobTable& t, const std::string& key, const std::string& u
 
 namespace {
 
+// With both loops compared their entries pair up by index, and the cases are named by the top
+// drive's labels alone.
+bool BothLoopsCompared(const SimulateSpec& s) { return s.top_drive.size() > 1 && s.drawworks.size() > 1; }
+
 // A case's part of its file names: the label's letters and digits, and a dot between digits
 // ("wn 1.5" -> "wn1.5"), so that no label ("../x") can make a name that leaves the folder.
 std::string FileTag(std::string_view text) {
@@ -163,7 +167,7 @@ void CheckPlantStep(const JobTable& root, const SimulateSpec& s) {
         " has a mode at " + FormatNumber(mode.real(), 6) +
         (mode.imag() != 0.0 ? " ± " + FormatNumber(std::abs(mode.imag()), 6) + "i" : std::string()) +
         " 1/s, which RK4 cannot integrate at dt = " + FormatNumber(s.clock.dt, 6) +
-        " s (the run would diverge or give nonsense): dt at most " + FormatNumber(limit->largest_step, 3) +
+        " s (the run would diverge or give nonsense): dt at most " + FormatNumber(sim::ShownStepBelow(limit->largest_step), 3) +
         " s, or damping and stiffness nearer the rig's";
     const auto integrates = [&](const model::RigParams& params) {
       loop::SimulationSetup reverted = s;
@@ -285,13 +289,11 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
         // The intrinsic specific energy (3.22) of a rock is positive; a negative one drills with a
         // negative weight on bit. Checked at the control samples (at most a million, spread).
         const sim::Signal& eps = s.scenario.signals()[static_cast<size_t>(s.scenario.Index(name))];
-        const int64_t samples = s.clock.steps / s.clock.control_every + 1;
-        for (int64_t k = 0; k < samples; k += std::max<int64_t>(1, samples / 1000000)) {
-          const double t = s.clock.TimeAt(k * s.clock.control_every);
-          if (eps(t) < 0.0) {
-            scenario->Fail(name, "is " + FormatNumber(eps(t), 6) + " Pa at t = " + FormatNumber(t, 6) +
-                                     " s: a rock's intrinsic specific energy (3.22) is >= 0");
-          }
+        const double sample_time = s.clock.dt * static_cast<double>(s.clock.control_every);
+        if (const auto t = FirstSampleBreaking(eps, sample_time, s.clock.duration + 0.5 * sample_time,
+                                               [](double v) { return v >= 0.0; })) {
+          scenario->Fail(name, "is " + FormatNumber(eps(*t), 6) + " Pa at t = " + FormatNumber(*t, 6) +
+                                   " s: a rock's intrinsic specific energy (3.22) is >= 0");
         }
       }
     }
@@ -372,50 +374,63 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     ControllerSpec c = ReadControllerSpec(t, kind, &s.rig);
     const double rig_max =
         kind == LoopKind::kRotational ? s.rig.params.top_drive_torque_max : s.rig.params.drawworks_torque_max;
-    try {
-      (void)loop::MakeLoopController(c, LoopContext{kind, s.clock.dt * static_cast<double>(s.clock.control_every),
-                                                    c.torque_max > 0 ? c.torque_max : rig_max, &s.rig, s.sections.front()});
-    } catch (const InputError& e) {
-      t.Fail({}, e.what());
+    for (const int sections : s.sections) {  // a string design quantity depends on the count
+      try {
+        (void)loop::MakeLoopController(c, LoopContext{kind, s.clock.dt * static_cast<double>(s.clock.control_every),
+                                                      c.torque_max > 0 ? c.torque_max : rig_max, &s.rig, sections});
+      } catch (const InputError& e) {
+        t.Fail({}, e.what() + (s.sections.size() > 1 ? " (at " + std::to_string(sections) + " sections)" : std::string()));
+      }
     }
     return c;
   };
-  auto read_loop = [&](const std::string& loop, LoopKind kind, std::vector<ControllerSpec>& out) {
+  // Each loop's controllers and, for a compared list, the table of each (for its label's place).
+  std::vector<JobTable> top_tables, draw_tables;
+  auto read_loop = [&](const std::string& loop, LoopKind kind, std::vector<ControllerSpec>& out,
+                       std::vector<JobTable>& tables) {
     if (controller) {
-      if (const auto t = controller->OptionalTable(loop)) out.push_back(read_controller(*t, kind));
+      if (const auto t = controller->OptionalTable(loop)) out.push_back(read_controller(*t, kind)), tables.push_back(*t);
     }
     if (compare && compare->Has(loop)) {
       out.clear();
-      const std::vector<JobTable> entries = compare->TableArray(loop);
-      for (const JobTable& t : entries) out.push_back(read_controller(t, kind));
-      // Cases are named by their labels (with both loops compared, by the top drive's alone). A
-      // label left to its default (the type) that another entry shares gets the entry's number,
-      // "PI 2"; labels written in the job that name the same files are refused.
-      const bool names_files = loop == "top_drive" || !compare->Has("top_drive");
-      std::vector<bool> numbered(out.size(), false);
-      for (size_t i = 0; names_files && i < out.size(); ++i) {
-        for (size_t j = 0; j < out.size() && !entries[i].Has("label"); ++j) {
-          if (j != i && FileTag(out[i].label) == FileTag(out[j].label)) numbered[i] = true;
-        }
-      }
-      for (size_t i = 0; i < out.size(); ++i) {
-        if (numbered[i]) out[i].label += " " + std::to_string(i + 1);
-      }
-      for (size_t i = 1; names_files && i < out.size(); ++i) {
-        for (size_t j = 0; j < i; ++j) {
-          if (FileTag(out[i].label) != FileTag(out[j].label)) continue;
-          const JobTable& at = entries[i].Has("label") ? entries[i] : entries[j];
-          at.Fail("label", "'" + out[i].label + "' and '" + out[j].label + "' name their cases' files alike (files take a "
-                           "label's letters and digits): give labels that differ in those");
-        }
-      }
+      tables = compare->TableArray(loop);
+      for (const JobTable& t : tables) out.push_back(read_controller(t, kind));
       if (out.empty()) compare->Fail(loop, "needs at least one [[compare." + loop + "]] entry");
     }
-    out.erase(std::remove_if(out.begin(), out.end(), [](const ControllerSpec& c) { return c.type == "none"; }),
-              out.end());
+    for (size_t i = out.size(); i-- > 0;) {
+      if (out[i].type != "none") continue;
+      out.erase(out.begin() + static_cast<std::ptrdiff_t>(i));
+      tables.erase(tables.begin() + static_cast<std::ptrdiff_t>(i));
+    }
   };
-  read_loop("top_drive", LoopKind::kRotational, s.top_drive);
-  read_loop("drawworks", LoopKind::kVertical, s.drawworks);
+  read_loop("top_drive", LoopKind::kRotational, s.top_drive, top_tables);
+  read_loop("drawworks", LoopKind::kVertical, s.drawworks, draw_tables);
+  // Cases are named by the labels of the loops that vary, as EnumerateCases names them (with both
+  // loops compared, by the top drive's alone). A label left to its default (the type) that another
+  // entry shares gets the entry's number, "PI 2"; labels written in the job that name the same
+  // files are refused.
+  const bool both = BothLoopsCompared(s);
+  auto name_cases = [&](std::vector<ControllerSpec>& out, const std::vector<JobTable>& tables) {
+    std::vector<bool> numbered(out.size(), false);
+    for (size_t i = 0; i < out.size(); ++i) {
+      for (size_t j = 0; j < out.size() && !tables[i].Has("label"); ++j) {
+        if (j != i && FileTag(out[i].label) == FileTag(out[j].label)) numbered[i] = true;
+      }
+    }
+    for (size_t i = 0; i < out.size(); ++i) {
+      if (numbered[i]) out[i].label += " " + std::to_string(i + 1);
+    }
+    for (size_t i = 1; i < out.size(); ++i) {
+      for (size_t j = 0; j < i; ++j) {
+        if (FileTag(out[i].label) != FileTag(out[j].label)) continue;
+        const JobTable& at = tables[i].Has("label") ? tables[i] : tables[j];
+        at.Fail("label", "'" + out[i].label + "' and '" + out[j].label + "' name their cases' files alike (files take a "
+                         "label's letters and digits): give labels that differ in those");
+      }
+    }
+  };
+  if (s.top_drive.size() > 1) name_cases(s.top_drive, top_tables);
+  if (s.drawworks.size() > 1 && !both) name_cases(s.drawworks, draw_tables);
   if (compare && compare->Has("top_drive") && compare->Has("drawworks") && s.top_drive.size() != s.drawworks.size()) {
     compare->Fail("top_drive", "when both loops are compared, their entries pair up by index: give as many of each");
   }
@@ -423,8 +438,13 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     if (!s.supervision.enabled) compare->Fail("shaping_wn", "the shaping sweep needs a [supervisor]");
     s.shaping_sweep = compare->Numbers("shaping_wn");
     if (s.shaping_sweep.empty()) compare->Fail("shaping_wn", "give at least one wn to sweep");
-    for (double w : s.shaping_sweep) {
-      if (!(w > 0)) compare->Fail("shaping_wn", "every wn must be > 0");
+    for (size_t i = 0; i < s.shaping_sweep.size(); ++i) {
+      if (!(s.shaping_sweep[i] > 0)) compare->Fail("shaping_wn", "every wn must be > 0");
+      for (size_t j = 0; j < i; ++j) {
+        if (s.shaping_sweep[j] == s.shaping_sweep[i]) {
+          compare->Fail("shaping_wn", FormatNumber(s.shaping_sweep[i], 6) + " is listed twice: each wn is one case");
+        }
+      }
     }
   }
   if (!s.top_drive.empty() && (s.plant == "hoist" || s.plant == "identified")) {
@@ -452,7 +472,8 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
       if (!std::regex_match(r.file, std::regex("[A-Za-z0-9_-]+"))) p.Fail("file", "must be a plain base name");
       for (size_t i = 0; i < s.plots.size(); ++i) {
         if (s.plots[i].file == r.file) {
-          p.Fail("file", "'" + r.file + "' is also the file of plot " + std::to_string(i) + ": one would overwrite the other");
+          p.Fail("file", "'" + r.file + "' is also the file of the plot at " + plot_tables[i].Where("file") +
+                             ": one would overwrite the other");
         }
       }
       r.title = p.String("title", r.file);
@@ -495,7 +516,7 @@ std::vector<CaseSpec> EnumerateCases(const SimulateSpec& s) {
   // Compared controllers: both loops compared pair up by index (Tables 9.2-9.3 put one controller
   // type on both loops); one loop compared varies alone.
   std::vector<std::pair<const ControllerSpec*, const ControllerSpec*>> pairs;
-  const bool both = s.top_drive.size() > 1 && s.drawworks.size() > 1;
+  const bool both = BothLoopsCompared(s);
   const size_t nt = std::max<size_t>(1, s.top_drive.size()), nd = std::max<size_t>(1, s.drawworks.size());
   for (size_t i = 0; i < nt; ++i) {
     for (size_t j = 0; j < nd; ++j) {

@@ -78,7 +78,7 @@ std::vector<solvers::BoundedParameter> ReadParameters(const JobTable& root, cons
     // overflow). The thesis's tables use 0.25 % to 50 % of the box.
     if (p.Has("scale")) {
       const double width = it->upper - it->lower;
-      const double size = std::isfinite(width) && width > 0.0 ? width : std::max(1.0, std::abs(it->initial));
+      const double size = std::isfinite(width) && width > 0.0 ? width : it->initial != 0.0 ? std::abs(it->initial) : 1.0;
       const std::string what = std::isfinite(width) && width > 0.0 ? "the box [lower, upper]" : "the start's size";
       if (it->scale < 1e-6 * size || it->scale > 1e3 * size) {
         p.Fail("scale", FormatNumber(it->scale, 6) + " is out of proportion to " + what + " (" + FormatNumber(size, 6) +
@@ -346,14 +346,10 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
     // The requirements are measured from step_time: a reference that moves before it would have
     // them measured on a response that has already risen (a rise time of 0, "met"). One that
     // moves later is measured with the delay, as a dead time the user may mean.
-    // At the samples before step_time (at most a million of them, evenly spread, for a long run).
-    const auto before = static_cast<int64_t>(std::ceil(q.step_time / step.sample_time - 1e-9));
-    for (int64_t k = 0; k < before; k += std::max<int64_t>(1, before / 1000000)) {
-      const double t = static_cast<double>(k) * step.sample_time;
-      if (reference(t) != reference(0.0)) {
-        r.Fail("step_time", "the reference changes at " + FormatNumber(t, 6) + " s, before step_time = " +
-                                FormatNumber(q.step_time, 6) + " s: give the time of the reference's step");
-      }
+    const double start = reference(0.0);
+    if (const auto t = FirstSampleBreaking(reference, step.sample_time, q.step_time, [&](double v) { return v == start; })) {
+      r.Fail("step_time", "the reference changes at " + FormatNumber(*t, 6) + " s, before step_time = " +
+                              FormatNumber(q.step_time, 6) + " s: give the time of the reference's step");
     }
     // As the step-response measures check them (solvers::ValidateStepRequirements), at their keys.
     if (!(q.band > 0.0 && q.band < 1.0)) {
@@ -366,13 +362,6 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
     if (!std::isfinite(q.rise_time) && !std::isfinite(q.settling_time) && !std::isfinite(q.overshoot) &&
         !std::isfinite(q.steady_state_error)) {
       r.Fail({}, "give at least one requirement: rise_time, settling_time, overshoot or steady_state_error");
-    }
-    // Within a band of 10 % or less a response settles only after it has reached 90 %, which is
-    // after its 10-90 % rise time: such a settling time below the rise time cannot be met.
-    if (q.band <= 0.1 && q.settling_time < q.rise_time) {
-      r.Fail("settling_time", FormatNumber(q.settling_time, 6) + " s is shorter than rise_time = " +
-                                  FormatNumber(q.rise_time, 6) + " s: within a settling band of " +
-                                  FormatNumber(100 * q.band, 3) + " % a response settles only after it rises");
     }
     if (!s.schedule_pipes.empty()) root.Fail("schedule", "requirement tuning does not schedule gains");
     // Its optimisers are NLopt's and Ipopt's, not the least-squares engine every [solver] key drives:

@@ -71,13 +71,15 @@ std::optional<sim::Rk4ModeLimit> CasePlantStepLimit(const SimulationSetup& s, in
       if (x.size() > kMostStatesChecked) return;
       // In motion: the friction laws switch at zero speed (the stick band, the hoisting
       // efficiency's direction), where a difference quotient across the switch is no mode of the
-      // plant. Every lump turning at a few stick bands and the hook moving at 0.1 m/s, all laws
-      // are smooth.
+      // plant. Every lump turning at a few stick bands and the hook hoisting at 0.1 m/s (off the
+      // rock: no rock stiffness, no hook speed into the bit), all laws are smooth. The bit's
+      // cutting law (3.22)-(3.32) is left out: its stiffness depends on the depth of cut, so on
+      // the operating point, which a job's run sets and this point does not know.
       const double spin = std::max({1.0, 10.0 * s.rig.params.stick_band, std::abs(s.initial_rotary_speed)});
       if (s.plant == "torsional") SpinString(x, 2, spin);
       if (s.plant == "drilling") SpinString(x, 6, spin);
       if (s.plant != "torsional") x[3] = -0.1;
-      const typename Plant::Input u{};  // no commands; the bit on bottom (the default contact)
+      const typename Plant::Input u{};  // no commands, no rock (ε = 0)
       limit = sim::Rk4LimitOfJacobian(sim::NumericJacobian(plant, x, u), s.clock.dt);
     }
   });

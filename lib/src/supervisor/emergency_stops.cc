@@ -83,13 +83,18 @@ std::string_view ThesisWording(EmergencyCondition c) {
 }
 
 void EmergencyStopsParams::Validate() const {
-  const auto positive = [](double v, const char* name, bool allow_inf) {
+  Validate([](const char* field, const std::string& expectation) {
+    throw InputError(std::string("emergency stops: ") + field + " " + expectation);
+  });
+}
+
+void EmergencyStopsParams::Validate(const std::function<void(const char*, const std::string&)>& fail) const {
+  const auto positive = [&](double v, const char* name, bool allow_inf) {
     if (!(v > 0.0) || (!allow_inf && !std::isfinite(v))) {
-      throw InputError(std::string("emergency stops: ") + name + " must be > 0" + (allow_inf ? "" : " and finite") +
-                       ", got " + FormatNumber(v, 6));
+      fail(name, std::string("must be > 0") + (allow_inf ? "" : " and finite") + ", got " + FormatNumber(v, 6));
     }
   };
-  if (std::isnan(min_hook_load)) throw InputError("emergency stops: min_hook_load must not be NaN");
+  if (std::isnan(min_hook_load)) fail("min_hook_load", "must not be NaN (-inf: off)");
   positive(topdrive_torque_limit, "topdrive_torque_limit", true);
   positive(delta_p_max_change, "delta_p_max_change", true);
   positive(delta_p_baseline_time, "delta_p_baseline_time", false);
@@ -101,14 +106,12 @@ void EmergencyStopsParams::Validate() const {
   positive(overspeed_limit, "overspeed_limit", true);
   positive(station_pass_speed, "station_pass_speed", false);
   if (std::isnan(top_stop) || std::isnan(bottom_stop) || !(top_stop < bottom_stop)) {
-    throw InputError("emergency stops: expected top_stop < bottom_stop (TTS above DTS, positions positive down)");
+    fail("top_stop", "must lie above bottom_stop (TTS above DTS, positions positive down)");
   }
   if (!(std::isfinite(torque_transfer_time) && torque_transfer_time >= 0.0)) {
-    throw InputError("emergency stops: torque_transfer_time must be finite and >= 0 s");
+    fail("torque_transfer_time", "must be finite and >= 0 s");
   }
-  if (!(std::isfinite(following_time) && following_time >= 0.0)) {
-    throw InputError("emergency stops: following_time must be finite and >= 0 s");
-  }
+  if (!(std::isfinite(following_time) && following_time >= 0.0)) fail("following_time", "must be finite and >= 0 s");
 }
 
 EmergencyStops::EmergencyStops(const EmergencyStopsParams& p, std::size_t log_capacity) : p_(p), log_(log_capacity) {

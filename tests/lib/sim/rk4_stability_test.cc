@@ -80,6 +80,14 @@ TEST_CASE("RK4 stability of a linearisation: its fastest decaying eigenvalue lim
   CHECK_THAT(limit.largest_step, WithinRel(2.785293563405e-6, 1e-6));
   // Nothing decays fast enough to limit a step of 1e-7 s: h_max itself.
   CHECK(Rk4LimitOfJacobian(jacobian, 1e-7).largest_step == 1e-7);
+  // An undamped oscillation at ω (λ = ±iω), exactly or with a real part of round-off's size:
+  // RK4 keeps it up to ω·h = 2√2, and a real part of either sign that small changes nothing.
+  for (const double real : {0.0, -1e-12 * 1e4, 1e-12 * 1e4}) {
+    Eigen::Matrix2d oscillator;
+    oscillator << real, 1e4, -1e4, real;
+    CAPTURE(real);
+    CHECK_THAT(Rk4LimitOfJacobian(oscillator, 1.0).largest_step, WithinRel(2.0 * std::sqrt(2.0) / 1e4, 1e-9));
+  }
   // The central-difference Jacobian of a linear plant is its matrix, up to the round-off of the
   // quotient: |ẋ|·ε/step ≈ 3e4 · 2.2e-16 / 2e-6 ≈ 3e-6 (the steps are 1e-6·max(1, |x|)).
   ActuatorAlone plant{model::Actuator<double>({100.0, 0.5, 1e300})};

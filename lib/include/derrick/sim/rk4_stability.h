@@ -1,6 +1,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <complex>
 
 #include <Eigen/Core>
@@ -48,15 +49,24 @@ inline double Rk4LargestStableStep(std::complex<double> lambda, double h_max) {
   return lo / size;
 }
 
+/// `step` shown with 3 significant digits, rounded down, so that a step a message suggests is one
+/// that integrates (rounding to nearest can round up past the limit).
+inline double ShownStepBelow(double step) {
+  if (!(step > 0.0) || !std::isfinite(step)) return step;
+  const double unit = std::pow(10.0, std::floor(std::log10(step)) - 2.0);
+  return std::floor(step / unit) * unit;
+}
+
 /// The mode of a linearisation x' = J·x that limits RK4's step most, and that step (≤ h_max).
 struct Rk4ModeLimit {
   double largest_step = 0;            ///< s
   std::complex<double> mode = 0.0;    ///< 1/s, the eigenvalue of J it belongs to
 };
 
-/// Over the eigenvalues of `jacobian` that decay (Re λ < 0): the smallest Rk4LargestStableStep.
-/// Modes that do not decay (integrators, physically unstable ones) limit nothing: RK4 follows a
-/// growing mode as the plant does. h_max when no mode limits it.
+/// Over the eigenvalues of `jacobian` that decay (Re λ < 0): the smallest Rk4LargestStableStep;
+/// an undamped oscillation (|Re λ| ≤ 1e-9·|λ|) limits the step to 2√2/|λ|. Modes that grow
+/// (integrators, physically unstable ones) limit nothing: RK4 follows a growing mode as the plant
+/// does. h_max when no mode limits it.
 Rk4ModeLimit Rk4LimitOfJacobian(const Eigen::MatrixXd& jacobian, double h_max);
 
 /// The central-difference Jacobian of plant.CalcDerivatives at (x, u), column by column with a

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <functional>
+
 #include <array>
 #include <cstdint>
 #include <limits>
@@ -119,6 +121,9 @@ struct EmergencyStopsParams {
   double station_pass_speed = 0.05;
 
   void Validate() const;  ///< throws InputError
+  /// The same checks; the first broken one calls fail(field, expectation) (the field as named
+  /// here, e.g. "overspeed_limit"), which must not return, so that a job names its own key.
+  void Validate(const std::function<void(const char* field, const std::string& expectation)>& fail) const;
 };
 
 /// One sample of everything the conditions look at. Defaults are the healthy values, so a test or
