@@ -375,7 +375,8 @@ std::string SimulateHelp() {
      << ControllerHelp()
      << "[[compare.top_drive]] / [[compare.drawworks]]   the same keys; one case per entry, compared in one table;\n"
         "                          with both, entries pair up by index (one controller type on both loops);\n"
-        "                          a compared list replaces that loop's [controller.*] table\n"
+        "                          a compared list replaces that loop's [controller.*] table; cases and their\n"
+        "                          files are named by the labels (unlabelled entries of one type: \"PI 1\", \"PI 2\")\n"
         "[compare] shaping_wn = [1, 2, 5]      one case per [supervisor] shaping wn (10.6.3)\n"
         "[plant] wob_manipulation_p = 0        > 0: WOB manipulation (5.76)-(5.79) with this P sets the hook speed\n"
         "[output] states = false              also log every plant state (names as in the CSV header)\n"
