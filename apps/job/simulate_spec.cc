@@ -334,6 +334,15 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
 
   s.supervision = ReadSupervisionSpec(root, s.rig.params.name == "prototype");
   if (s.supervision.enabled) {
+    const std::vector<JobTable> modes = root.Table("supervisor").TableArray("mode");
+    for (size_t i = 0; i < modes.size(); ++i) {
+      if (s.supervision.modes[i].time >= s.clock.duration) {
+        modes[i].Fail("time", FormatNumber(s.supervision.modes[i].time, 6) + " s is not before the run ends at " +
+                                  FormatNumber(s.clock.duration, 6) + " s ([simulation] duration): the mode would never run");
+      }
+    }
+  }
+  if (s.supervision.enabled) {
     if (s.plant == "torsional") root.Fail("supervisor", "the supervisor drives the drawworks: use the hoist or drilling plant");
     for (Channel c : kSupervisedChannels) {
       if (s.scenario.Has(std::string(kChannels[c].name))) {

@@ -39,6 +39,17 @@ SupervisionSpec ReadSupervisionSpec(const JobTable& root, bool prototype) {
   if (s.autonomous != "none" && s.wob_limiter != "none") {
     t->Fail("autonomous", "choose either an autonomous mode or a WOB limiter");
   }
+  // Keys of a mode the job does not run would be read and ignored.
+  if (s.autonomous != "wob1" && s.autonomous != "wob2") {
+    for (const char* key : {"wob_setpoint", "wob_start_speed"}) {
+      if (t->Has(key)) t->Fail(key, "is the WOB mode's (8.2): it needs autonomous = \"wob1\" or \"wob2\"");
+    }
+  }
+  if (s.wob_limiter == "none") {
+    for (const char* key : {"wob_max", "omega_max", "wob_limiter_gain", "wob_limiter_as_printed"}) {
+      if (t->Has(key)) t->Fail(key, "is the WOB limiter's (10.15)-(10.17): it needs a wob_limiter (rop, rpm, rpm_then_rop)");
+    }
+  }
   return s;
 }
 
