@@ -80,6 +80,7 @@ class TomlWriter {
   // [[a]] ... [a.b] means the last element of a), `path` the same with array indices, which
   // names the table in messages and in-memory files (experiment.0.file).
   void Table(const py::handle table, const std::vector<std::string>& header, const std::vector<std::string>& path) {
+    CheckDepth(path);
     std::vector<std::pair<std::string, py::object>> deferred;
     for (const auto& [k, v] : Items(table, path)) {
       std::vector<std::string> key_path = path;
@@ -135,6 +136,17 @@ class TomlWriter {
     return items;
   }
 
+  // A job nests a few levels; a dict or list that contains itself would recurse until the stack
+  // overflows, and one nested 1e5 deep took minutes (every level copies its path).
+  static void CheckDepth(const std::vector<std::string>& path) {
+    constexpr size_t kMaxDepth = 64;
+    if (path.size() > kMaxDepth) {
+      std::vector<std::string> start(path.begin(), path.begin() + 8);
+      throw py::value_error(Join(start) + "...: nested deeper than " + std::to_string(kMaxDepth) +
+                            " levels (does a dict or list contain itself?)");
+    }
+  }
+
   static bool Contains(py::handle table, const char* key) { return table.attr("__contains__")(key).cast<bool>(); }
 
   // NumPy scalars and 0-d arrays as Python scalars, paths as strings, other arrays as lists
@@ -147,6 +159,7 @@ class TomlWriter {
   }
 
   std::string Value(py::handle raw, const std::vector<std::string>& path) {
+    CheckDepth(path);
     const py::object v = Plain(raw);
     if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
     if (py::isinstance<py::int_>(v)) return py::str(v).cast<std::string>();

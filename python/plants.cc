@@ -9,6 +9,7 @@
 
 #include "derrick/input_error.h"
 #include "derrick/loop/controller_config.h"
+#include "job/controller_spec.h"
 #include "derrick/model/drilling_plant.h"
 #include "derrick/model/hoist_plant.h"
 #include "derrick/model/rig_config.h"
@@ -235,7 +236,14 @@ job's feedforward) is not part of the controller: add plant.static_motor_torque(
              const double limit = torque_max > 0 ? torque_max
                                   : config.kind == loop::LoopKind::kVertical ? rig.params.drawworks_torque_max
                                                                              : rig.params.top_drive_torque_max;
-             return loop::MakeLoopController(config, loop::LoopContext{config.kind, sample_time, limit, &rig, 2});
+             app::CheckControllerValues(config, [&](const std::string& key, const std::string& message) {
+               throw InputError("Controller(" + key + "): " + message);
+             });
+             loop::AnyLoopController controller =
+                 loop::MakeLoopController(config, loop::LoopContext{config.kind, sample_time, limit, &rig, 2});
+             // type "none" builds no controller: nothing to update.
+             if (!controller) throw InputError("Controller(type=\"none\"): no controller to run");
+             return controller;
            }),
            py::arg("type"), py::arg("preset") = "", py::arg("loop") = "vertical", py::arg("sample_time") = 1e-3,
            py::arg("rig") = MakeRig("field", 100.0, {}), py::arg("torque_max") = 0.0, py::arg("numbers") = std::map<std::string, double>{},

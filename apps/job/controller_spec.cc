@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "derrick/input_error.h"
+#include "derrick/text_excerpt.h"
 #include "derrick/io/text.h"
 #include "derrick/number_format.h"
 #include "job/model_json.h"
@@ -107,17 +108,36 @@ ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind, const RigSpe
     // Load it now, so that a missing file or model fails when the job is read.
     s.design_plant = ContinuousModelFromFile(s.strings["plant_file"], s.strings["plant_model"]);
   }
-  if (s.numbers.count("order") && (s.numbers["order"] < 2 || s.numbers["order"] > 8 ||
-                                   s.numbers["order"] != static_cast<int>(s.numbers["order"]))) {
-    t.Fail("order", "the observer order must be an integer in 2..8");
+  CheckControllerValues(s, [&t](const std::string& key, const std::string& message) { t.Fail(key, message); });
+  return s;
+}
+
+void CheckControllerValues(const ControllerSpec& s,
+                           const std::function<void(const std::string& key, const std::string& message)>& fail) {
+  static const std::vector<std::string> kTypes = {"none", "pi", "cpid", "adrc", "lsc", "fel1", "fel2", "smc", "soft_torque"};
+  if (std::find(kTypes.begin(), kTypes.end(), s.type) == kTypes.end()) {
+    fail("type", "'" + Excerpt(s.type) + "' is not a controller type (pi, cpid, adrc, lsc, fel1, fel2, smc, soft_torque, none)");
   }
+  const TypeKeys keys = KeysOf(s.type);
+  auto known = [](const std::vector<std::string>& list, const std::string& k) {
+    return std::find(list.begin(), list.end(), k) != list.end();
+  };
+  if (!s.preset.empty() && !known(keys.presets, s.preset)) fail("preset", "'" + Excerpt(s.preset) + "' is not a preset of a " + s.type);
+  for (const auto& [k, v] : s.numbers) {
+    if (!known(keys.numbers, k)) fail(k, "is not a number of a " + s.type + " controller");
+    if (!std::isfinite(v)) fail(k, "must be finite");
+  }
+  for (const auto& [k, v] : s.strings) {
+    if (!known(keys.strings, k)) fail(k, "is not a string option of a " + s.type + " controller");
+  }
+  auto whole_in = [&](const char* k, double lo, double hi, const std::string& what) {
+    const auto it = s.numbers.find(k);
+    if (it != s.numbers.end() && (it->second < lo || it->second > hi || it->second != std::floor(it->second))) fail(k, what);
+  };
+  whole_in("order", 2, 8, "the observer order must be an integer in 2..8");
   // The network's weights and their updates are held per sample; beyond a few thousand neurons
   // a run's memory and time grow without a better fit (the thesis's network has 8).
-  if (s.numbers.count("hidden") && (s.numbers["hidden"] < 1 || s.numbers["hidden"] > 4096 ||
-                                    s.numbers["hidden"] != static_cast<int>(s.numbers["hidden"]))) {
-    t.Fail("hidden", "the network's hidden neurons must be an integer in 1 ... 4096 (the thesis: 8)");
-  }
-  return s;
+  whole_in("hidden", 1, 4096, "the network's hidden neurons must be an integer in 1 ... 4096 (the thesis: 8)");
 }
 
 lti::TransferFunction ContinuousModelFromFile(const std::string& path, const std::string& model) {

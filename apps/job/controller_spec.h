@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -23,6 +24,11 @@ using ControllerSpec = loop::ControllerConfig;
 /// Reads one controller table. With `scheduled_on` (simulate), a [<table>.schedule] of gains per
 /// pipe count (what a scheduled tune writes) is resolved at that rig's pipe count.
 ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind, const RigSpec* scheduled_on = nullptr);
+/// The rules of a controller's values beyond their TOML types: a known type, preset and keys for
+/// it, finite numbers, the ESO order and the network size in range. `fail(key, message)` must not
+/// return. ReadControllerSpec applies them at the table's keys; the Python module to its arguments.
+void CheckControllerValues(const ControllerSpec& spec,
+                           const std::function<void(const std::string& key, const std::string& message)>& fail);
 /// What the design of a controller says about its loop, for summary.json: for LSC the gain and
 /// phase margins and crossovers of the continuous loop K·G and of the sampled loop (5.1.3); null
 /// for controllers without a linear design model.

@@ -116,6 +116,20 @@ def test_bad_dict_key_is_located(tiny_job, leftovers):
     assert leftovers() == []
 
 
+def test_a_job_that_contains_itself_is_refused(tiny_job, leftovers):
+    # A list or dict inside itself crashed the interpreter (the conversion recursed without end).
+    looped = []
+    looped.append(looped)
+    tiny_job["notes"] = looped
+    with pytest.raises(ValueError, match=r"notes\.0\.0.*nested deeper than 64 levels"):
+        derrick.simulate(tiny_job)
+    tiny_job.pop("notes")
+    tiny_job["rig"]["itself"] = tiny_job
+    with pytest.raises(ValueError, match=r"rig\.itself\.rig.*nested deeper"):
+        derrick.simulate(tiny_job)
+    assert leftovers() == []
+
+
 def test_progress_goes_to_logging(tiny_job, caplog):
     # Three compared controllers: three cases, a progress line before each.
     tiny_job["compare"] = {"drawworks": [{"type": "pi", "kp": -2.2 * k, "ki": -22.0} for k in (0.5, 1.0, 2.0)]}

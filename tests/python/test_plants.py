@@ -102,3 +102,16 @@ def test_drilling_plant_is_the_hoist_and_the_string():
     np.testing.assert_allclose(xd[:4], hoist.step(xh, motor_command=hold * 0.9, **step), rtol=1e-12, atol=1e-15)
     xt = torsional.step(np.zeros(torsional.num_states), motor_command=1e4, hook_speed=0.0, on_bottom=False, **step)
     np.testing.assert_allclose(xd[4:6], xt[:2], rtol=1e-12)  # the top-drive actuator
+
+
+def test_controller_arguments_are_checked_as_a_job_table_is():
+    rig = derrick.Rig("prototype", pipes=0)
+    # An unknown type built an empty controller whose update() crashed the interpreter.
+    with pytest.raises(ValueError, match=r"Controller\(type\): 'zzz' is not a controller type"):
+        derrick.Controller("zzz", loop="vertical", sample_time=1e-3, rig=rig)
+    with pytest.raises(ValueError, match=r"no controller to run"):
+        derrick.Controller("none", loop="vertical", sample_time=1e-3, rig=rig)
+    with pytest.raises(ValueError, match=r"Controller\(kp\): must be finite"):
+        derrick.Controller("pi", numbers={"kp": float("nan"), "ki": 1.0}, rig=rig)
+    with pytest.raises(ValueError, match=r"Controller\(zz\): is not a number of a pi controller"):
+        derrick.Controller("pi", numbers={"kp": 1.0, "zz": 1.0}, rig=rig)
