@@ -233,6 +233,15 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
     g.outputs.push_back(m);
   }
   if (!any_output) out.Fail({}, "map at least one model output to a measured channel");
+  // A channel both driving the model and measuring it fits the model to its own input.
+  for (size_t j = 0; j < sig.outputs.size(); ++j) {
+    for (size_t i = 0; i < sig.inputs.size(); ++i) {
+      if (!g.outputs[j].channel.empty() && g.outputs[j].channel == g.inputs[i]) {
+        out.Fail(sig.outputs[j].name, "the channel '" + g.inputs[i] + "' is also the input '" + sig.inputs[i].name +
+                                          "': an output must be measured, not fed in");
+      }
+    }
+  }
 
   const JobTable states = gb.Table("initial_state");
   const std::optional<JobTable> bounds = gb.OptionalTable("initial_state_bounds");

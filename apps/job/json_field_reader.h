@@ -1,5 +1,8 @@
 #pragma once
 
+#include <cstdint>
+#include <limits>
+
 // Reading fields of a JSON file derrick wrote (models.json), with every failure an InputError that
 // names the file, the entry and the field: a hand-edited or truncated file gets a located message.
 
@@ -33,6 +36,13 @@ class JsonFieldReader {
     // nlohmann converts 1.5 to the int 1 without a word: an integer field must hold an integer.
     if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
       if (field.is_number_float()) throw InputError(where_ + ": " + at + "." + key + " must be a whole number");
+      // ... and one T holds: 1e12 read as an int wrapped to -727379968 before any range check.
+      const bool fits = field.is_number_unsigned()
+                            ? field.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<T>::max())
+                            : !field.is_number_integer() ||
+                                  (field.get<std::int64_t>() >= static_cast<std::int64_t>(std::numeric_limits<T>::min()) &&
+                                   field.get<std::int64_t>() <= static_cast<std::int64_t>(std::numeric_limits<T>::max()));
+      if (!fits) throw InputError(where_ + ": " + at + "." + key + " = " + field.dump() + " is out of range");
     }
     try {
       return field.get<T>();

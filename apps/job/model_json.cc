@@ -193,11 +193,17 @@ nlohmann::json FindModelJson(const std::filesystem::path& path, const std::strin
     throw InputError(path.string() + ": not a models.json of derrick identify (no \"derrick_models\" array)");
   }
   std::string names;
+  const nlohmann::json* found = nullptr;
   for (const nlohmann::json& m : j["derrick_models"]) {
-    const std::string n = m.is_object() ? m.value("name", "") : "";
-    if (n == name) return m;
+    const std::string n = m.is_object() && m.contains("name") && m["name"].is_string() ? m["name"].get<std::string>() : "";
+    if (n == name) {
+      // identify names its models apart; a second entry of the name would be ignored unseen.
+      if (found) throw InputError(path.string() + ": two models are named '" + Excerpt(name) + "': which one is meant?");
+      found = &m;
+    }
     names += (names.empty() ? "" : ", ") + n;
   }
+  if (found) return *found;
   throw InputError(path.string() + ": no model named '" + name + "' (models: " + names + ")");
 }
 

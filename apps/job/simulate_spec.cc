@@ -362,7 +362,9 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   // gains, or its gain schedule), instead of tables written here; the file stays open while read.
   std::optional<JobTable> controller = root.OptionalTable("controller");
   std::optional<JobFile> gains_file;
+  std::optional<JobTable> from_table;  // the job's [controller], which names the gains file
   if (controller && controller->Has("from")) {
+    from_table = controller;
     if (controller->Keys().size() > 1) {
       controller->Fail("from", "takes the controllers from a file: give either it or [controller.*] tables, not both");
     }
@@ -375,6 +377,10 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     const JobTable at = *controller;
     controller = gains_file->root().OptionalTable("controller");
     if (!controller) at.Fail("from", from.string() + " has no [controller] table (expected a tuned.toml of derrick tune)");
+    if (controller->Has("from")) controller->Fail("from", "a tuned.toml gives its controllers, it does not take them from another file");
+    if (!controller->OptionalTable("top_drive") && !controller->OptionalTable("drawworks")) {
+      at.Fail("from", from.string() + " has no [controller.top_drive] or [controller.drawworks] table: no controller to run");
+    }
   }
   const auto compare = root.OptionalTable("compare");
   // Built once here as the cases build it, so that a gain its constructor refuses (an observer
@@ -414,6 +420,12 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   };
   read_loop("top_drive", LoopKind::kRotational, s.top_drive, top_tables);
   read_loop("drawworks", LoopKind::kVertical, s.drawworks, draw_tables);
+  // A key of the gains file that was not read (another type's gains, a table of its own) would be
+  // ignored as the job's own unknown keys are not.
+  if (gains_file) gains_file->CheckAllKeysUsed();
+  if (gains_file && s.top_drive.empty() && s.drawworks.empty()) {
+    from_table->Fail("from", "the file's controllers are all type = \"none\": no controller to run");
+  }
   // Cases are named by the labels of the loops that vary, as EnumerateCases names them (with both
   // loops compared, by the top drive's alone). A label left to its default (the type) that another
   // entry shares gets the entry's number, "PI 2"; labels written in the job that name the same

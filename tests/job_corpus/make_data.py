@@ -282,6 +282,15 @@ def main():
           greybox.replace("[{\"name\": \"twist\", \"value\": 0.0}, {\"name\": \"bit_speed\"",
                           "[{\"name\": \"bit_speed\", \"value\": 0.0}, {\"name\": \"twist\""))
 
+    # tuned.toml files as `derrick tune` would not write them, for simulate's [controller] from.
+    write("tuned_other_type.toml", "[controller.drawworks]\ntype = \"adrc\"\npreset = \"prototype\"\npo = -3730.0\n")
+    write("tuned_no_loop.toml", "[controller]\n")
+
+    # Two models of one name (the first was used unseen), and an nk beyond an int (it wrapped).
+    oe = oe11.replace("NK", "1").replace("F", "-0.9")
+    write("models_name_twice.json", oe.replace("]}", ", " + oe[oe.index("[") + 1:oe.rindex("]")] + "]}", 1) + "\n")
+    write("models_nk_huge.json", oe11.replace("NK", "1000000000000").replace("F", "-0.9") + "\n")
+
 
 if __name__ == "__main__":
     main()
