@@ -378,6 +378,15 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
       sweep.Fail("collect", "'" + path + "' is in no case's summary.json (a dotted path into it, as "
                             "cases.0.hoist_loop.ise; run one case and read its summary.json)");
     }
+    // A column holds one value per case: a table or a list there would be escaped JSON in a cell.
+    for (const SweepCase& c : cases) {
+      if (c.exit_code != kExitOk || !c.collected.contains(path)) continue;
+      const json& v = c.collected.at(path);
+      if (v.is_object() || v.is_array()) {
+        sweep.Fail("collect", "'" + path + "' is " + (v.is_object() ? "a table" : "a list") +
+                              " in summary.json, not one value: collect one of its numbers (" + path + ".<key>)");
+      }
+    }
   }
 
   std::map<std::string, std::string> units;
