@@ -1,5 +1,6 @@
 #include "jobs.h"
 
+#include <algorithm>
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -160,8 +161,12 @@ py::dict RunJob(const std::string& subcommand, const py::object& job, const py::
     memory[fs::absolute(t.file).lexically_normal()] = t.csv;
   }
 
+  // As the CLI's --threads: 1 ... 256 (0, the default, the machine's cores).
+  if (threads < 0 || threads > 256) {
+    throw InputError("threads=" + std::to_string(threads) + ": expected 1 ... 256, or 0 for the machine's cores");
+  }
   app::RunOptions options;
-  options.threads = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  options.threads = threads > 0 ? threads : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 256u));
   options.quiet = true;  // no headline on stdout; progress goes to logging (run_control.h)
   options.overrides = overrides;
   std::optional<TemporaryFolder> temporary;

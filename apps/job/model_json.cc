@@ -8,6 +8,7 @@
 #include "derrick/identification/validation.h"
 #include "derrick/model/linear_speed_plant.h"
 #include "derrick/input_error.h"
+#include "derrick/number_format.h"
 #include "derrick/text_excerpt.h"
 #include "derrick/units/units.h"
 #include "job/json_field_reader.h"
@@ -421,7 +422,8 @@ ContinuousTransferFunction ReadSpeedModel(const std::filesystem::path& path, con
     r.Fail("has an output offset; the loop's model is in deviations from the operating point (fit it with offset = false)");
   }
   if (c.contains("dead_time_s") && r.Get<double>(c, "dead_time_s", "continuous") != 0.0) {
-    r.Fail("has a dead time (nk > 1); the loop's model takes none");
+    r.Fail("continuous.dead_time_s = " + FormatNumber(r.Get<double>(c, "dead_time_s", "continuous"), 6) +
+           " s: the loop's model takes no dead time (identify writes one for nk > 1)");
   }
   tf.input = entry.input;
   tf.output = entry.output;

@@ -196,3 +196,11 @@ def test_a_job_from_a_progress_handler_is_refused_not_deadlocked(tiny_job):
         logger.removeHandler(handler)
         logger.setLevel(level)
     assert seen and "cannot be started from inside another" in seen[0]
+
+
+def test_threads_are_bounded_as_the_cli_bounds_them(tiny_job, leftovers):
+    # threads=10**6 was accepted (the CLI's --threads allows 1 ... 256).
+    for bad in (-1, 257, 10**6):
+        with pytest.raises(ValueError, match=r"threads=.*expected 1 \.\.\. 256"):
+            derrick.simulate(tiny_job, threads=bad)
+    assert leftovers() == []
