@@ -1,5 +1,6 @@
 #include "plants.h"
 
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -8,8 +9,10 @@
 #include <pybind11/stl.h>
 
 #include "derrick/input_error.h"
+#include "derrick/number_format.h"
 #include "derrick/loop/controller_config.h"
 #include "job/controller_spec.h"
+#include "job/rig_spec.h"
 #include "derrick/model/drilling_plant.h"
 #include "derrick/model/hoist_plant.h"
 #include "derrick/model/rig_config.h"
@@ -29,6 +32,13 @@ RigConfig MakeRig(const std::string& preset, double pipes, const std::map<std::s
   for (const auto& [key, value] : params) model::SetRigParam(rig.params, key, value, "Rig(" + key + "=...)");
   model::ValidateRigParams(rig.params, "Rig(preset=\"" + preset + "\")");
   if (!(pipes >= 0)) throw InputError("Rig(pipes=...): expected a number of pipes >= 0");
+  // As a job's [rig] pipes: whole, and no more than the drawworks can hold at rest (1e9 was taken).
+  if (pipes != std::floor(pipes)) throw InputError("Rig(pipes=...): expected a whole number of drill pipes");
+  const double most = app::MaxHoldablePipes(rig.params);
+  if (pipes > most) {
+    throw InputError("Rig(pipes=...): " + FormatNumber(pipes, 6) + " pipes are more than the " + rig.params.name +
+                     " rig's drawworks can hold at rest (at most " + FormatNumber(most, 6) + ")");
+  }
   return rig;
 }
 

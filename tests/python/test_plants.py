@@ -115,3 +115,12 @@ def test_controller_arguments_are_checked_as_a_job_table_is():
         derrick.Controller("pi", numbers={"kp": float("nan"), "ki": 1.0}, rig=rig)
     with pytest.raises(ValueError, match=r"Controller\(zz\): is not a number of a pi controller"):
         derrick.Controller("pi", numbers={"kp": 1.0, "zz": 1.0}, rig=rig)
+
+
+def test_rig_pipes_are_checked_as_a_job_checks_them():
+    # 1e9 pipes were accepted (a job's [rig] pipes allows what the drawworks can hold at rest).
+    with pytest.raises(ValueError, match=r"Rig\(pipes=\.\.\.\): 1e\+09 pipes are more than the field rig's drawworks"):
+        derrick.Rig("field", pipes=10**9)
+    with pytest.raises(ValueError, match=r"whole number of drill pipes"):
+        derrick.Rig("field", pipes=10.5)
+    assert derrick.Rig("field", pipes=100) is not None
