@@ -175,7 +175,8 @@ Inputs: motor_command (N.m, positive hoists), wob (N), disturbance (N, positive 
 Inputs: motor_command (N.m), hook_speed (m/s, positive down), rock_stiffness (Pa), disturbance (N.m), on_bottom (bool).)doc");
   torsional
       .def(py::init([](const RigConfig& rig, int elements, bool cutting_torque, bool ideal_actuator) {
-             if (elements < 1) throw InputError("TorsionalPlant(elements=...): expected at least 1 element");
+             // As a job's [plant] sections (2 ... 100001 lumps): 1e7 elements were taken.
+             if (elements < 1 || elements > 100000) throw InputError("TorsionalPlant(elements=...): expected 1 ... 100000 elements");
              model::StringOptions o = model::StringOptionsFor(rig, elements + 1);
              model::BitEndOptions b;
              b.cutting_torque = cutting_torque;
@@ -201,7 +202,8 @@ Inputs: drawworks_command, top_drive_command (N.m), rock_stiffness (Pa), vertica
 rotational_disturbance (N.m), on_bottom (bool), brake_capacity (N.m at the drum).)doc");
   drilling
       .def(py::init([](const RigConfig& rig, int elements, bool cutting_torque, bool ideal_actuators) {
-             if (elements < 1) throw InputError("DrillingPlant(elements=...): expected at least 1 element");
+             // As a job's [plant] sections (2 ... 100001 lumps): 1e7 elements were taken.
+             if (elements < 1 || elements > 100000) throw InputError("DrillingPlant(elements=...): expected 1 ... 100000 elements");
              model::BitEndOptions b;
              b.cutting_torque = cutting_torque;
              return model::MakeDrillingPlant<double>(rig.params, model::StringOptionsFor(rig, elements + 1), b, ideal_actuators);

@@ -124,3 +124,10 @@ def test_rig_pipes_are_checked_as_a_job_checks_them():
     with pytest.raises(ValueError, match=r"whole number of drill pipes"):
         derrick.Rig("field", pipes=10.5)
     assert derrick.Rig("field", pipes=100) is not None
+
+
+def test_string_elements_are_bounded_as_a_job_bounds_sections():
+    rig = derrick.Rig("field", pipes=100)
+    for make in (derrick.TorsionalPlant, derrick.DrillingPlant):
+        with pytest.raises(ValueError, match=r"expected 1 \.\.\. 100000 elements"):
+            make(rig, elements=10**7)
