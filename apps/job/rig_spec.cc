@@ -74,27 +74,20 @@ RigSpec ReadRigSpec(const JobTable& root) {
       model::SetRigParam(spec.params, key, over->Quantity(key, entry->unit), over->Where(key));
     }
   }
-  try {
-    model::ValidateRigParams(spec.params, rig->Where());
-  } catch (const InputError&) {
-    // A rule between parameters (r_pipe_in < r_pipe_out, mu_coulomb_bit < mu_static_bit, ...):
-    // blamed on the override whose preset value would satisfy it, with the rule alone.
-    const auto valid = [](const model::RigParams& p) {
-      try {
-        model::ValidateRigParams(p, "");
-        return true;
-      } catch (const InputError&) {
-        return false;
-      }
-    };
-    if (const auto blame = OverrideToBlame(root, spec.params, valid)) {
-      try {
-        model::ValidateRigParams(spec.params, "");
-      } catch (const InputError& rule) {
-        blame->first.Fail(blame->second, rule.what());
-      }
+  // A rule between parameters (r_pipe_in < r_pipe_out, mu_coulomb_bit < mu_static_bit, ...) is
+  // blamed on the override whose preset value would satisfy it, else on [rig].
+  const auto broken_rule = [](const model::RigParams& p) -> std::optional<std::string> {
+    try {
+      model::ValidateRigParams(p, "");
+      return std::nullopt;
+    } catch (const InputError& e) {
+      return e.what();
     }
-    throw;
+  };
+  if (const auto rule = broken_rule(spec.params)) {
+    const auto blame = OverrideToBlame(root, spec.params, [&](const model::RigParams& p) { return !broken_rule(p); });
+    if (blame) blame->first.Fail(blame->second, *rule);
+    rig->Fail({}, *rule);
   }
   // After the overrides: the drawworks' torque and the pipe mass set how many the rig can hold.
   ReadPipeCount(*rig, "pipes", spec.pipes, spec.params);

@@ -131,13 +131,21 @@ void CheckUnitAt(const JobTable& t, const std::string& key, const std::string& u
   }
 }
 
-}  // namespace
-
-namespace {
-
 // With both loops compared their entries pair up by index, and the cases are named by the top
 // drive's labels alone.
 bool BothLoopsCompared(const SimulateSpec& s) { return s.top_drive.size() > 1 && s.drawworks.size() > 1; }
+
+// The first value of `values` that an earlier one repeats, if any.
+template <class T>
+std::optional<T> FirstRepeat(const std::vector<T>& values) {
+  for (size_t i = 1; i < values.size(); ++i) {
+    if (std::find(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(i), values[i]) !=
+        values.begin() + static_cast<std::ptrdiff_t>(i)) {
+      return values[i];
+    }
+  }
+  return std::nullopt;
+}
 
 // A case's part of its file names: the label's letters and digits, and a dot between digits
 // ("wn 1.5" -> "wn1.5"), so that no label ("../x") can make a name that leaves the folder.
@@ -217,11 +225,8 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     s.sections.push_back(static_cast<int>(n));
   }
   if (s.sections.empty()) plant.Fail("sections", "give a count (e.g. 2) or a list of counts, not an empty list");
-  for (size_t i = 1; i < s.sections.size(); ++i) {
-    if (std::find(s.sections.begin(), s.sections.begin() + static_cast<std::ptrdiff_t>(i), s.sections[i]) !=
-        s.sections.begin() + static_cast<std::ptrdiff_t>(i)) {
-      plant.Fail("sections", std::to_string(s.sections[i]) + " is listed twice: each count is one case");
-    }
+  if (const auto twice = FirstRepeat(s.sections)) {
+    plant.Fail("sections", std::to_string(*twice) + " is listed twice: each count is one case");
   }
   if ((s.plant == "hoist" || s.plant == "identified") && plant.Has("sections")) {
     plant.Fail("sections", "the " + s.plant + " plant has no drill string");
@@ -341,8 +346,6 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
                                   FormatNumber(s.clock.duration, 6) + " s ([simulation] duration): the mode would never run");
       }
     }
-  }
-  if (s.supervision.enabled) {
     if (s.plant == "torsional") root.Fail("supervisor", "the supervisor drives the drawworks: use the hoist or drilling plant");
     for (Channel c : kSupervisedChannels) {
       if (s.scenario.Has(std::string(kChannels[c].name))) {
@@ -459,13 +462,11 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     if (!s.supervision.enabled) compare->Fail("shaping_wn", "the shaping sweep needs a [supervisor]");
     s.shaping_sweep = compare->Numbers("shaping_wn");
     if (s.shaping_sweep.empty()) compare->Fail("shaping_wn", "give at least one wn to sweep");
-    for (size_t i = 0; i < s.shaping_sweep.size(); ++i) {
-      if (!(s.shaping_sweep[i] > 0)) compare->Fail("shaping_wn", "every wn must be > 0");
-      for (size_t j = 0; j < i; ++j) {
-        if (s.shaping_sweep[j] == s.shaping_sweep[i]) {
-          compare->Fail("shaping_wn", FormatNumber(s.shaping_sweep[i], 6) + " is listed twice: each wn is one case");
-        }
-      }
+    for (double w : s.shaping_sweep) {
+      if (!(w > 0)) compare->Fail("shaping_wn", "every wn must be > 0");
+    }
+    if (const auto twice = FirstRepeat(s.shaping_sweep)) {
+      compare->Fail("shaping_wn", FormatNumber(*twice, 6) + " is listed twice: each wn is one case");
     }
   }
   if (!s.top_drive.empty() && (s.plant == "hoist" || s.plant == "identified")) {

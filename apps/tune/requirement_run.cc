@@ -28,7 +28,6 @@ nlohmann::json StepInfoJson(const solvers::StepInfo& s) {
           {"final_value", s.final_value}};
 }
 
-
 }  // namespace
 
 int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOptions& options,

@@ -351,14 +351,10 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
       r.Fail("step_time", "the reference changes at " + FormatNumber(*t, 6) + " s, before step_time = " +
                               FormatNumber(q.step_time, 6) + " s: give the time of the reference's step");
     }
-    // As the step-response measures check them (solvers::ValidateStepRequirements), at their keys.
-    if (!(q.band > 0.0 && q.band < 1.0)) {
-      r.Fail("settling_band", "must lie in (0, 1), a fraction of the step, got " + FormatNumber(q.band, 6));
-    }
-    for (const auto& [key, bound] : {std::pair<const char*, double>{"overshoot", q.overshoot},
-                                     {"steady_state_error", q.steady_state_error}}) {
-      if (!(bound > 0.0)) r.Fail(key, "must be > 0, a fraction of the step (leave it out for no bound)");
-    }
+    // As the step-response measures check them, at their keys.
+    solvers::ValidateStepRequirements(q.Bounds(), [&r](const char* key, const std::string& expectation) {
+      r.Fail(key, expectation);
+    });
     if (!std::isfinite(q.rise_time) && !std::isfinite(q.settling_time) && !std::isfinite(q.overshoot) &&
         !std::isfinite(q.steady_state_error)) {
       r.Fail({}, "give at least one requirement: rise_time, settling_time, overshoot or steady_state_error");

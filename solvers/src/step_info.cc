@@ -113,24 +113,31 @@ StepInfo ComputeStepInfo(const std::vector<double>& t, const std::vector<double>
 }
 
 void ValidateStepRequirements(const StepRequirements& r, const std::string& where) {
+  ValidateStepRequirements(r, [&](const char* field, const std::string& expectation) {
+    throw InputError(where + ": " + field + " " + expectation);
+  });
+}
+
+void ValidateStepRequirements(const StepRequirements& r,
+                              const std::function<void(const char* field, const std::string& expectation)>& fail) {
   const struct {
     const char* name;
     double bound;
-  } bounds[] = {{"rise time", r.rise_time},
-                {"settling time", r.settling_time},
+  } bounds[] = {{"rise_time", r.rise_time},
+                {"settling_time", r.settling_time},
                 {"overshoot", r.overshoot},
-                {"steady-state error", r.steady_state_error}};
+                {"steady_state_error", r.steady_state_error}};
   for (const auto& b : bounds) {
     if (!(b.bound > 0.0)) {
       std::ostringstream os;
-      os << where << ": the " << b.name << " requirement must be > 0 (or +inf for none), got " << b.bound;
-      throw InputError(os.str());
+      os << "must be > 0 (leave it out, or +inf, for no bound), got " << b.bound;
+      fail(b.name, os.str());
     }
   }
   if (!(r.band > 0.0 && r.band < 1.0)) {
     std::ostringstream os;
-    os << where << ": the settling band must lie in (0, 1), got " << r.band;
-    throw InputError(os.str());
+    os << "must lie in (0, 1), a fraction of the step, got " << r.band;
+    fail("settling_band", os.str());
   }
 }
 

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <functional>
+
 #include <cmath>
 #include <string>
 #include <vector>
@@ -59,6 +61,11 @@ struct StepRequirements {
 /// in (0, 1). A bound of exactly 0 is refused because no sampled response meets it robustly, and
 /// because the tuners normalise each requirement by its bound.
 void ValidateStepRequirements(const StepRequirements& requirements, const std::string& where);
+/// The same checks; the first broken one calls fail(field, expectation), which must not return.
+/// The fields are named as a job's [requirements] keys: rise_time, settling_time, overshoot,
+/// steady_state_error, settling_band.
+void ValidateStepRequirements(const StepRequirements& requirements,
+                              const std::function<void(const char* field, const std::string& expectation)>& fail);
 
 /// One requirement compared with its bound: met when value ≤ bound.
 struct RequirementCheck {
