@@ -71,6 +71,49 @@ nlohmann::json LimitCycleJson(const id::LimitCycleStats& s) {
           {"mean_bit_speed_rad_per_s", s.mean}};
 }
 
+// A law whose right-hand side or output is not finite where the fit starts (the first sample of an
+// estimation record, the initial parameters and states): which equation, and the values it saw.
+// Without it the fit reports only that the start cannot be simulated, and names no equation.
+void CheckFiniteAtStart(const JobFile& job, const LawSpec& l, const GreyBoxJob& g,
+                        const std::vector<id::GreyBoxRecord>& estimation) {
+  const id::GreyBoxSignature& s = l.model->signature();
+  std::vector<double> p(l.parameters.size()), xdot(s.states.size()), y(s.outputs.size());
+  for (size_t i = 0; i < p.size(); ++i) p[i] = l.parameters[i].initial;
+  for (const id::GreyBoxRecord& r : estimation) {
+    std::vector<double> x = r.initial_state, u(s.inputs.size());
+    for (size_t i = 0; i < x.size(); ++i) {
+      if (std::isnan(x[i])) x[i] = g.states[i].bounds.initial;
+    }
+    for (size_t i = 0; i < u.size(); ++i) u[i] = r.inputs[i].front();
+    l.model->Derivatives(x.data(), u.data(), p.data(), xdot.data());
+    l.model->Outputs(x.data(), u.data(), p.data(), y.data());
+    auto values = [&] {
+      std::string v;
+      auto add = [&](const std::vector<id::GreyBoxQuantity>& q, const std::vector<double>& a) {
+        for (size_t i = 0; i < q.size(); ++i) v += (v.empty() ? "" : ", ") + q[i].name + " = " + FormatNumber(a[i], 6);
+      };
+      add(s.states, x);
+      add(s.inputs, u);
+      add(s.parameters, p);
+      return v;
+    };
+    auto fail = [&](const std::string& table, const std::string& name, const char* what, double v) {
+      const std::string message = std::string(what) + " of '" + name + "' is " + FormatNumber(v, 6) +
+                                  " at the start of '" + r.name + "' (" + values() +
+                                  "): the fit cannot start there; change the expression, the initial values or bounds";
+      const JobTable gb = job.root().Table("greybox");
+      if (l.label == "expression") gb.Table(table).Fail(name, message);
+      gb.Fail("parameters", message);
+    };
+    for (size_t i = 0; i < xdot.size(); ++i) {
+      if (!std::isfinite(xdot[i])) fail("equations", s.states[i].name, "the derivative", xdot[i]);
+    }
+    for (size_t i = 0; i < y.size(); ++i) {
+      if (!std::isfinite(y[i])) fail("output_equations", s.outputs[i].name, "the output", y[i]);
+    }
+  }
+}
+
 std::string Rpm(double rad_per_s) { return FormatNumber(rad_per_s * 30.0 / M_PI, 4); }
 
 }  // namespace
@@ -174,6 +217,7 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
     spec.seed = g.seed;
     spec.max_iterations = g.max_iterations;
     spec.threads = options.threads;
+    CheckFiniteAtStart(job, l, g, estimation);
     id::GreyBoxFit fit;
     try {
       fit = id::FitGreyBox(*l.model, estimation, spec);

@@ -148,14 +148,17 @@ std::optional<T> FirstRepeat(const std::vector<T>& values) {
 }
 
 // A case's part of its file names: the label's letters and digits, and a dot between digits
-// ("wn 1.5" -> "wn1.5"), so that no label ("../x") can make a name that leaves the folder.
+// ("wn 1.5" -> "wn1.5") and a sign before a digit ("wn 1e-05" -> "wn1e-05", which must not be
+// "wn 1e+05"'s tag), so that no label ("../x") can make a name that leaves the folder.
 std::string FileTag(std::string_view text) {
   std::string tag;
   for (size_t i = 0; i < text.size(); ++i) {
     const auto ch = static_cast<unsigned char>(text[i]);
-    const bool digits_around = i > 0 && i + 1 < text.size() && std::isdigit(static_cast<unsigned char>(text[i - 1])) &&
-                               std::isdigit(static_cast<unsigned char>(text[i + 1]));
-    if (std::isalnum(ch) || (ch == '.' && digits_around)) tag += static_cast<char>(ch);
+    const bool digit_after = i + 1 < text.size() && std::isdigit(static_cast<unsigned char>(text[i + 1]));
+    const bool digit_before = i > 0 && std::isdigit(static_cast<unsigned char>(text[i - 1]));
+    if (std::isalnum(ch) || (ch == '.' && digit_before && digit_after) || ((ch == '-' || ch == '+') && digit_after)) {
+      tag += static_cast<char>(ch);
+    }
   }
   return tag;
 }
