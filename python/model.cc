@@ -1,5 +1,6 @@
 #include "model.h"
 
+#include <cmath>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -10,6 +11,7 @@
 
 #include "convert.h"
 #include "derrick/input_error.h"
+#include "derrick/number_format.h"
 #include "job/model_json.h"
 
 namespace derrick::python {
@@ -51,9 +53,21 @@ std::vector<double> Vector(const py::object& a, const std::string& what) {
   return std::vector<double>(v.data(), v.data() + v.size());
 }
 
+// NaN or infinity in u or x0, refused by where it is: a model run on it returns NaN from that sample
+// on (or a nonlinearity's saturation of inf, which looks like data).
+void CheckFinite(const double* v, py::ssize_t n, py::ssize_t columns, const std::string& what) {
+  for (py::ssize_t i = 0; i < n; ++i) {
+    if (std::isfinite(v[i])) continue;
+    const std::string at = columns > 1 ? std::to_string(i / columns) + ", " + std::to_string(i % columns) : std::to_string(i);
+    throw py::value_error(what + "[" + at + "] is " + FormatNumber(v[i], 6) + "; expected finite values");
+  }
+}
+
 py::array_t<double> Simulate(const Model& m, const py::object& u, const py::object& x0) {
   const std::vector<double> initial = x0.is_none() ? std::vector<double>{} : Vector(x0, "x0");
   const Doubles input = py::cast<Doubles>(py::module_::import("numpy").attr("asarray")(u, "float64"));
+  CheckFinite(initial.data(), static_cast<py::ssize_t>(initial.size()), 1, "x0");
+  CheckFinite(input.data(), input.size(), input.ndim() == 2 ? input.shape(1) : 1, "u");
   const auto* nlss = std::get_if<id::NonlinearStateSpaceModel>(&m.entry.model);
   const auto* narx = std::get_if<id::NarxModel>(&m.entry.model);
   if ((nlss || narx) && input.ndim() == 2) {

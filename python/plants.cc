@@ -1,6 +1,8 @@
 #include "plants.h"
 
+#include <array>
 #include <cmath>
+#include <type_traits>
 #include <map>
 #include <string>
 #include <vector>
@@ -19,6 +21,7 @@
 #include "derrick/model/rig_params.h"
 #include "derrick/model/torsional_plant.h"
 #include "derrick/sim/rk4.h"
+#include "derrick/sim/rk4_stability.h"
 
 namespace derrick::python {
 namespace {
@@ -65,10 +68,35 @@ py::array_t<double> ToArray(const State& s) {
   return py::array_t<double>(static_cast<py::ssize_t>(s.size()), s.data());
 }
 
+// A state entry or an input that is NaN or infinite, refused by name: the plant's laws would turn
+// it into a NaN state without saying where it came from.
+template <class Plant, class... In>
+void CheckFinite(const Plant& p, const typename Plant::State& x, const char* plant, const char* method,
+                 const std::array<const char*, sizeof...(In)>& input_names, In... in) {
+  for (int i = 0; i < p.num_states(); ++i) {
+    if (!std::isfinite(x[i])) {
+      throw py::value_error(std::string(plant) + "." + method + ": x[" + std::to_string(i) + "] (" + p.StateName(i) +
+                            ") is " + FormatNumber(x[i], 6) + "; expected a finite state");
+    }
+  }
+  size_t k = 0;
+  auto check = [&](auto v) {
+    if constexpr (std::is_floating_point_v<decltype(v)>) {
+      if (!std::isfinite(v)) {
+        throw py::value_error(std::string(plant) + "." + method + ": " + input_names[k] + " is " + FormatNumber(v, 6) +
+                              "; expected a finite input");
+      }
+    }
+    ++k;
+  };
+  (check(in), ...);
+}
+
 // The methods every plant shares, on its own Input type: derivative, step (RK4, input held), signals.
 template <class Plant, class... In, class... InputArgs>
 void DefinePlantMethods(py::class_<Plant>& c, const char* name, typename Plant::Input (*make)(In...),
                         InputArgs... input_args) {
+  const std::array<const char*, sizeof...(In)> input_names{input_args.name...};
   c.def_property_readonly("num_states", &Plant::num_states)
       .def_property_readonly("state_names",
                              [](const Plant& p) {
@@ -84,8 +112,9 @@ void DefinePlantMethods(py::class_<Plant>& c, const char* name, typename Plant::
                              })
       .def(
           "derivative",
-          [make, name](const Plant& p, const py::object& x, In... in) {
+          [make, name, input_names](const Plant& p, const py::object& x, In... in) {
             const auto s = StateFrom<typename Plant::State>(x, p.num_states(), name);
+            CheckFinite(p, s, name, "derivative", input_names, in...);
             typename Plant::State xdot = s;
             p.CalcDerivatives(s, make(in...), xdot);
             return ToArray(xdot);
@@ -93,14 +122,36 @@ void DefinePlantMethods(py::class_<Plant>& c, const char* name, typename Plant::
           py::arg("x"), input_args..., "ẋ at state x with the inputs held")
       .def(
           "step",
-          [make, name](const Plant& p, const py::object& x, double dt, int steps, In... in) {
-            if (!(dt > 0) || steps < 1) throw py::value_error(std::string(name) + ".step: expected dt > 0 and steps >= 1");
+          [make, name, input_names](const Plant& p, const py::object& x, double dt, int steps, In... in) {
+            if (!(dt > 0) || !std::isfinite(dt) || steps < 1) {
+              throw py::value_error(std::string(name) + ".step: expected a finite dt > 0 and steps >= 1");
+            }
             auto s = StateFrom<typename Plant::State>(x, p.num_states(), name);
+            CheckFinite(p, s, name, "step", input_names, in...);
+            const typename Plant::State start = s;
             const typename Plant::Input u = make(in...);
             sim::Rk4<Plant> rk4(p.num_states());
+            int diverged = -1;
             {
               py::gil_scoped_release release;
-              for (int k = 0; k < steps; ++k) rk4.Step(p, u, dt, s);
+              for (int k = 0; k < steps && diverged < 0; ++k) {
+                rk4.Step(p, u, dt, s);
+                if (!s.allFinite()) diverged = k;
+              }
+            }
+            if (diverged >= 0) {
+              // A state RK4 threw to NaN or infinity: name the step, and what the plant's fastest
+              // decaying mode at the start allows, where that is the cause.
+              const sim::Rk4ModeLimit limit = sim::Rk4LimitOfJacobian(sim::NumericJacobian(p, start, u), dt);
+              std::string why = "the inputs drive the plant out of its range";
+              if (limit.largest_step < dt) {
+                why = "dt is longer than RK4 integrates this plant at x (its fastest mode, " +
+                      FormatNumber(limit.mode.real(), 6) + " 1/s, allows at most " +
+                      FormatNumber(sim::ShownStepBelow(limit.largest_step), 3) + " s)";
+              }
+              throw py::value_error(std::string(name) + ".step: the state is not finite after step " +
+                                    std::to_string(diverged + 1) + " of " + std::to_string(steps) + " (dt = " +
+                                    FormatNumber(dt, 6) + " s): " + why);
             }
             return ToArray(s);
           },
@@ -108,8 +159,9 @@ void DefinePlantMethods(py::class_<Plant>& c, const char* name, typename Plant::
           "the state after `steps` RK4 steps of dt seconds with the inputs held (as derrick's simulations step)")
       .def(
           "signals",
-          [make, name](const Plant& p, const py::object& x, In... in) {
+          [make, name, input_names](const Plant& p, const py::object& x, In... in) {
             const auto s = StateFrom<typename Plant::State>(x, p.num_states(), name);
+            CheckFinite(p, s, name, "signals", input_names, in...);
             std::vector<double> values(Plant::kSignalNames.size());
             p.EvaluateSignals(s, make(in...), values.data());
             py::dict d;

@@ -103,6 +103,12 @@ def test_model_load_simulates_as_identify_did(from_file):
     assert not np.allclose(model.simulate(validation["u [N.m]"], x0=[1e-4, 1e-4]), y)
     with pytest.raises(ValueError, match="no model 'nope'|nope"):
         derrick.Model.load(f"{out}/models.json", "nope")
+    u = np.array(validation["u [N.m]"], dtype=float)
+    u[7] = np.inf
+    with pytest.raises(ValueError, match=r"u\[7\] is inf; expected finite values"):
+        model.simulate(u)
+    with pytest.raises(ValueError, match=r"x0\[1\] is nan"):
+        model.simulate(validation["u [N.m]"], x0=[0.0, np.nan])
 
 
 def test_identify_without_a_job_is_the_cli_default():

@@ -49,6 +49,25 @@ def test_plant_rejects_a_wrong_state(prototype):
         derrick.HoistPlant(prototype).derivative([0.0, 1.0])
 
 
+def test_plant_refuses_non_finite_states_inputs_and_a_diverging_step(prototype):
+    plant = derrick.HoistPlant(prototype)
+    x0 = plant.resting_state(position=-1.0)
+    with pytest.raises(ValueError, match=r"x\[2\] \(hook_position\) is nan"):
+        plant.step([0.0, 0.0, float("nan"), 0.0], dt=1e-4)
+    with pytest.raises(ValueError, match="motor_command is inf"):
+        plant.step(x0, dt=1e-4, motor_command=float("inf"))
+    with pytest.raises(ValueError, match="wob is nan"):
+        plant.derivative(x0, wob=float("nan"))
+    with pytest.raises(ValueError, match="finite dt"):
+        plant.step(x0, dt=float("inf"))
+    # dt = 1 s against the actuator's poles near -wn = -300 1/s (critically damped): RK4's real-axis
+    # limit is 2.785/|λ| ≈ 9.3 ms, so the state blows up and the message says which step it allows.
+    with pytest.raises(ValueError, match="not finite after step") as e:
+        plant.step(x0, dt=1.0, steps=100, motor_command=5.0)
+    limit = float(str(e.value).split("allows at most ")[1].split(" s")[0])
+    assert 2.7 / 300 < limit < 2.8 / 300
+
+
 def test_rig_overrides_and_errors():
     rig = derrick.Rig("field", pipes=100, params={"actuator_wn": 1.0e4})
     assert rig.params["actuator_wn"] == 1.0e4 and rig.pipes == 100
