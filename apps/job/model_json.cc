@@ -1,10 +1,12 @@
 #include "job/model_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <tuple>
 #include <variant>
 
+#include "derrick/identification/continuous_model.h"
 #include "derrick/identification/validation.h"
 #include "derrick/model/linear_speed_plant.h"
 #include "derrick/input_error.h"
@@ -208,6 +210,62 @@ nlohmann::json FindModelJson(const std::filesystem::path& path, const std::strin
   throw InputError(path.string() + ": no model named '" + name + "' (models: " + names + ")");
 }
 
+namespace {
+
+// An OE entry's continuous form is a copy: identify converts the discrete model it fitted. The
+// vertical loop's identified plant and the LSC's model read the copy, simulate's sampled plant and
+// Model.simulate read the discrete model, so an edit to one of them alone would make two jobs on
+// the same entry run different plants. The copy must be the discrete model's conversion by its
+// method, to 1e-8 of each polynomial's largest coefficient (a conversion recomputed by another
+// build differs in the last digits; an edit that matters does not).
+void CheckContinuousCopy(const nlohmann::json& c, const id::OeModel& m, const JsonFieldReader& r) {
+  const std::string method = r.Get<std::string>(c, "method", "continuous");
+  if (method != "zoh" && method != "tustin") r.Fail("continuous.method is '" + Excerpt(method) + "'; expected zoh or tustin");
+  const id::Method how = method == "zoh" ? id::Method::kZoh : id::Method::kTustin;
+  const lti::TransferFunction converted = [&] {
+    try {
+      return id::ToContinuous(m, how);
+    } catch (const InputError& e) {
+      r.Fail("has a continuous form, but its discrete model has none (" + std::string(e.what()) +
+             "): derrick reads both, so edit the discrete model and delete 'continuous'");
+    }
+  }();
+  const auto differs = [](const std::vector<double>& a, const Eigen::VectorXd& b) {
+    if (static_cast<Eigen::Index>(a.size()) != b.size()) return true;
+    const double size = std::max(b.cwiseAbs().maxCoeff(), 1e-300);
+    for (Eigen::Index i = 0; i < b.size(); ++i) {
+      if (!(std::abs(a[static_cast<size_t>(i)] - b[i]) <= 1e-8 * size)) return true;
+    }
+    return false;
+  };
+  const auto shown = [](const Eigen::VectorXd& v) {
+    std::string t;
+    for (Eigen::Index i = 0; i < v.size(); ++i) t += (i ? ", " : "") + FormatNumber(v[i], 10);
+    return "[" + t + "]";
+  };
+  const auto fail = [&](const std::string& key, const std::string& expected) {
+    r.Fail("continuous." + key + " is not the " + method + " conversion of the discrete model (" + expected +
+           "): derrick reads both, so edit the discrete model and delete 'continuous' (or identify again)");
+  };
+  if (differs(r.Get<std::vector<double>>(c, "numerator", "continuous"), converted.numerator())) {
+    fail("numerator", shown(converted.numerator()));
+  }
+  if (differs(r.Get<std::vector<double>>(c, "denominator", "continuous"), converted.denominator())) {
+    fail("denominator", shown(converted.denominator()));
+  }
+  const double dead = id::ContinuousDeadTime(m, how);
+  if (c.contains("dead_time_s") && !(std::abs(r.Get<double>(c, "dead_time_s", "continuous") - dead) <= 1e-9 * m.sample_time)) {
+    fail("dead_time_s", FormatNumber(dead, 10) + " s");
+  }
+  for (const auto& [key, value] : {std::pair{"offset", m.offset}, std::pair{"input_offset", m.input_offset}}) {
+    if (c.contains(key) && !(std::abs(r.Get<double>(c, key, "continuous") - value) <= 1e-12 * std::max(1.0, std::abs(value)))) {
+      fail(key, FormatNumber(value, 10) + ", the discrete model's");
+    }
+  }
+}
+
+}  // namespace
+
 IdentifiedModelEntry ReadIdentifiedModel(const std::filesystem::path& path, const std::string& name) {
   const nlohmann::json j = FindModelJson(path, name);
   const EntryReader r(path.string() + ", model '" + name + "'");
@@ -236,6 +294,9 @@ IdentifiedModelEntry ReadIdentifiedModel(const std::filesystem::path& path, cons
     m.sample_time = ts;
     if (static_cast<int>(m.b.size()) != m.orders.nb || static_cast<int>(m.f.size()) != m.orders.nf) {
       throw InputError(where + ": discrete.b and .f do not have nb and nf values");
+    }
+    if (j.contains("continuous") && j["continuous"].is_object() && !j["continuous"].contains("error")) {
+      CheckContinuousCopy(j["continuous"], m, r);
     }
     e.model = m;
   } else if (type == "hw") {

@@ -256,13 +256,18 @@ def main():
     write("models_trailing_text.json", oe11.replace("NK", "1").replace("F", "-0.9") + " and more\n")
     write("models_nk_fraction.json", oe11.replace("NK", "1.5").replace("F", "-0.9") + "\n")
     write("models_unstable.json", oe11.replace("NK", "1").replace("F", "-1.5") + "\n")
-    # An OE(1,1,1) with its continuous form (as identify writes it), for a controller closed around it.
-    write("models_oe11_continuous.json",
-          "{\"derrick_models\": [{\"name\": \"oe11\", \"type\": \"oe\", \"sample_time_s\": 0.02,"
+    # An OE(1,1,1) with its continuous form (as identify writes it), for a controller closed around it:
+    # 0.1 q^-1/(1 - 0.9 q^-1) at Ts = 0.02 s is, by ZOH, a/(s + a) with a = -ln(0.9)/Ts (the DC gain
+    # 0.1/(1 - 0.9) = 1), written to 17 digits as identify writes it (simulate checks the copy).
+    pole = -math.log(0.9) / 0.02
+    oe11_continuous = ("{\"derrick_models\": [{\"name\": \"oe11\", \"type\": \"oe\", \"sample_time_s\": 0.02,"
           " \"input\": {\"name\": \"torque\", \"unit\": \"N.m\"}, \"output\": {\"name\": \"speed\", \"unit\": \"m/s\"},"
           " \"discrete\": {\"nb\": 1, \"nf\": 1, \"nk\": 1, \"b\": [0.1], \"f\": [-0.9], \"offset\": 0.0},"
-          " \"continuous\": {\"method\": \"zoh\", \"numerator\": [5.268], \"denominator\": [1.0, 5.268],"
+          " \"continuous\": {\"method\": \"zoh\", \"numerator\": [POLE], \"denominator\": [1.0, POLE],"
           " \"dead_time_s\": 0.0, \"offset\": 0.0}}]}\n")
+    write("models_oe11_continuous.json", oe11_continuous.replace("POLE", repr(pole)))
+    # The same with its continuous copy edited (a pole at 5.268 instead of the discrete model's).
+    write("models_oe11_continuous_edited.json", oe11_continuous.replace("POLE", "5.268"))
     # A fitted grey-box model (the torsional rig, Karnopp law) for simulate's grey-box plant.
     write("models_greybox_rig.json",
           "{\"derrick_models\": [{\"name\": \"rig\", \"type\": \"greybox\", \"sample_time_s\": 0.001, \"substeps\": 2,"
