@@ -85,11 +85,11 @@ class DrillingNlp final : public Ipopt::TNLP {
     e_.Hessian(x, sigma, lambda, values);
     return true;
   }
-  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* xs, const Ipopt::Number*,
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* xs, const Ipopt::Number*,
                          const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities* ip_cq) override {
     x.assign(xs, xs + n);
-    if (ip_cq) kkt_error = ip_cq->curr_nlp_error();
+    kkt_error = FinalNlpError(status, ip_cq);
   }
   bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,

@@ -1,5 +1,6 @@
 #include "ipopt_application.h"
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -34,6 +35,27 @@ std::string DescribeIpoptStatus(Ipopt::ApplicationReturnStatus status) {
     case Ipopt::Invalid_Number_Detected: return "invalid number detected";
     default: return "internal error";
   }
+}
+
+double FinalNlpError(Ipopt::SolverReturn status, Ipopt::IpoptCalculatedQuantities* cq) {
+  switch (status) {
+    case Ipopt::SUCCESS:
+    case Ipopt::MAXITER_EXCEEDED:
+    case Ipopt::CPUTIME_EXCEEDED:
+    case Ipopt::STOP_AT_TINY_STEP:
+    case Ipopt::STOP_AT_ACCEPTABLE_POINT:
+    case Ipopt::LOCAL_INFEASIBILITY:
+    case Ipopt::USER_REQUESTED_STOP:
+    case Ipopt::FEASIBLE_POINT_FOUND:
+    case Ipopt::DIVERGING_ITERATES:
+    case Ipopt::RESTORATION_FAILURE:
+      break;
+    default:
+      return -1.0;
+  }
+  if (!cq) return -1.0;
+  const double error = cq->curr_nlp_error();
+  return std::isfinite(error) ? error : -1.0;
 }
 
 std::string DescribeKktError(double error, double tol) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include <IpIpoptApplication.hpp>
+#include <IpIpoptCalculatedQuantities.hpp>
 
 namespace derrick::solvers {
 
@@ -14,6 +15,12 @@ namespace derrick::solvers {
 /// options file. Callers set their own options on it afterwards. Throws std::runtime_error if Ipopt
 /// cannot initialise.
 Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeIpoptApplication();
+
+/// Ipopt's overall NLP error at its final iterate, or −1 where Ipopt ended before it had one to
+/// measure (an invalid number at the start, an internal error, an option it refused): its
+/// calculated quantities are not set up then, and asking for the error crashes inside Ipopt
+/// (seen as a segfault in dasum for a rate of penetration that overflows at the start).
+double FinalNlpError(Ipopt::SolverReturn status, Ipopt::IpoptCalculatedQuantities* cq);
 
 /// Ipopt's return status in words ("solved", "iteration limit reached", ...).
 std::string DescribeIpoptStatus(Ipopt::ApplicationReturnStatus status);

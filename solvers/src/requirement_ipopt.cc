@@ -144,11 +144,11 @@ class EnvelopeNlp final : public Ipopt::TNLP {
     return evaluator_.remaining_evaluations() > 0 && evaluator_.remaining_seconds() > 0.0;
   }
 
-  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
+  void finalize_solution(Ipopt::SolverReturn status, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
                          const Ipopt::Number*, Ipopt::Index, const Ipopt::Number*, const Ipopt::Number*,
                          Ipopt::Number, const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities* ip_cq) override {
     solution_.assign(x, x + n);
-    if (ip_cq) kkt_error_ = ip_cq->curr_nlp_error();
+    kkt_error_ = FinalNlpError(status, ip_cq);
   }
 
  private:
