@@ -266,6 +266,9 @@ def main():
           " \"continuous\": {\"method\": \"zoh\", \"numerator\": [POLE], \"denominator\": [1.0, POLE],"
           " \"dead_time_s\": 0.0, \"offset\": 0.0}}]}\n")
     write("models_oe11_continuous.json", oe11_continuous.replace("POLE", repr(pole)))
+    # A key given twice in one entry (an edit whose old value stayed further down): refused.
+    write("models_duplicate_key.json", oe11_continuous.replace("POLE", repr(pole)).replace(
+        "\"sample_time_s\": 0.02,", "\"sample_time_s\": 0.02, \"sample_time_s\": 1.0,"))
     # The same with its continuous copy edited (a pole at 5.268 instead of the discrete model's).
     write("models_oe11_continuous_edited.json", oe11_continuous.replace("POLE", "5.268"))
     # A fitted grey-box model (the torsional rig, Karnopp law) for simulate's grey-box plant.
