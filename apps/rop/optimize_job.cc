@@ -1,5 +1,6 @@
 #include "rop/optimize_job.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -35,6 +36,7 @@ struct OptimizeSettings {
   bool cross_check = true;
   double bit_diameter = 8.5 * units::kInch;
   double rock_stiffness = 0.0;
+  std::string torque_limit_where;  ///< [limits] max_torque's place, when the job gives one
   ResourceLimits limits;
   ResourceEstimate estimate;  ///< the stick-slip map's simulations; the NLPs are small
   std::string job_path;
@@ -103,7 +105,16 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
                                          std::to_string(p.limits.stick_slip_wob.size()) + " WOB points (" + ss->Where("wob") +
                                          "); one each");
       }
-      if (p.limits.stick_slip_wob.size() == 1) ss->Fail("wob", "give at least 2 points of the safe region");
+      if (p.limits.stick_slip_wob.size() < 2) ss->Fail("wob", "give at least 2 points of the safe region");
+      // N >= Nmin(W) with every Nmin above the rotary-speed limit leaves no speed to drill at, at
+      // any WOB: the two inputs contradict each other, which no solve needs to find out.
+      const double lowest = *std::min_element(p.limits.stick_slip_min_speed.begin(), p.limits.stick_slip_min_speed.end());
+      if (lowest > p.limits.max_rotary_speed) {
+        ss->Fail("min_rotary_speed", "every point of the safe region needs more than " + l.Where("max_rotary_speed") +
+                                         " allows (the lowest, " + FormatNumber(lowest / units::kRpm, 6) + " rpm, against " +
+                                         FormatNumber(p.limits.max_rotary_speed / units::kRpm, 6) +
+                                         " rpm): no rotary speed is both safe and within the limit");
+      }
       for (size_t k = 1; k < p.limits.stick_slip_wob.size(); ++k) {
         if (!(p.limits.stick_slip_wob[k] > p.limits.stick_slip_wob[k - 1])) {
           ss->Fail("wob", "the WOBs must increase (point " + std::to_string(k + 1) + " is not above point " +
@@ -114,8 +125,12 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
   }
   if (const auto w = root.OptionalTable("wear")) {
     p.wear.abrasiveness_h = w->PositiveQuantity("abrasiveness", "s", p.wear.abrasiveness_h * units::kHour) / units::kHour;
+    // The tooth-wear law's rotary-speed exponent and wear-flat factor: Bourgoyne-Young's tables give
+    // H1 1.5 ... 2.5 and H2 2 ... 7; (N/60)^H1 overflows long before H1 = 1e6 (a run of inf).
     p.wear.h1 = w->Positive("h1", p.wear.h1);
+    if (p.wear.h1 > 5.0) w->Fail("h1", "is the tooth-wear law's rotary-speed exponent: expected 0 < h1 <= 5 (tables: 1.5 ... 2.5), got " + FormatNumber(p.wear.h1, 6));
     p.wear.h2 = w->Positive("h2", p.wear.h2, true);
+    if (p.wear.h2 > 50.0) w->Fail("h2", "is the tooth-wear law's wear-flat factor: expected 0 <= h2 <= 50 (tables: 2 ... 7), got " + FormatNumber(p.wear.h2, 6));
     p.wear.max_wob_per_diameter = w->Positive("max_wob_per_diameter_klb_per_in", p.wear.max_wob_per_diameter);
     // Bourgoyne–Young's tooth-wear rate divides by (W/d)max − 4 klb/in.
     if (!(p.wear.max_wob_per_diameter > 4.0)) {
@@ -135,6 +150,12 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
     p.costs.rig_rate = c->Positive("rig_rate_per_h", p.costs.rig_rate, true);
     p.costs.trip_time_h = c->PositiveQuantity("trip_time", "s", p.costs.trip_time_h * units::kHour, true) / units::kHour;
   }
+  if (p.objective == sv::DrillingObjective::kMinCostPerFoot && !(p.costs.rig_rate > 0.0)) {
+    // With the rig free, the cost per foot is the bit's cost alone and the slowest run wears it
+    // least: the optimum drills at the lowest speed for centuries (7e11 s was reported).
+    root.Table("costs").Fail("rig_rate_per_h", "must be > 0 with objective = \"min_cost_per_foot\": a rig that costs "
+                                               "nothing makes the slowest bit run the cheapest");
+  }
   if (const auto n = root.OptionalTable("normals")) {
     p.normals.threshold_klb_in = n->Positive("threshold_klb_per_in", p.normals.threshold_klb_in, true);
     p.normals.normal_depth_ft = n->Positive("normal_depth_ft", p.normals.normal_depth_ft);
@@ -143,6 +164,7 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
     s.bit_diameter = b->PositiveQuantity("diameter", "m", s.bit_diameter);
     s.rock_stiffness = b->PositiveQuantity("rock_stiffness", "Pa", 0.0, true);
   }
+  s.torque_limit_where = l.Has("max_torque") ? l.Where("max_torque") : std::string();
   return p;
 }
 
@@ -160,15 +182,68 @@ std::string BadCoefficients(const std::vector<double>& a) {
   return {};
 }
 
+// A true vertical depth the model can be asked about: the deepest well drilled is 12.3 km, and the
+// compaction term a2·(10000 − TVD) of a depth of 1e9 ft underflowed the ROP to 0.
+constexpr double kMostDepth = 20000.0;  // m
+constexpr double kMostGradient = 30.0 * kPpg;
+
+std::string BadDepth(double depth) {
+  if (depth <= kMostDepth) return {};
+  return "is " + FormatNumber(depth, 6) + " m (" + FormatNumber(depth / units::kFoot, 6) +
+         " ft); expected at most 20 km (the deepest well drilled is 12.3 km)";
+}
+
+// The Bourgoyne–Young ROP over the limits' box (a 5 x 5 grid of WOB and rotary speed, unworn
+// teeth): finite everywhere, and at least 1e-3 ft/h somewhere (1 ft in 40 days), or the
+// coefficients and the interval's conditions are outside what the model describes and the
+// optimiser has nothing to move (a1 = -50 gave 2e-22 ft/h, and Ipopt failed on it). "" when it is
+// usable.
+std::string RopOutOfRange(const sv::DrillingInterval& iv, const sv::DrillingProblem& p) {
+  constexpr int kGrid = 5;
+  constexpr double kLeastUsefulRop = 1e-3 * units::kFeetPerHour;
+  double best = 0.0, best_w = 0.0, best_n = 0.0;
+  for (int i = 0; i < kGrid; ++i) {
+    for (int j = 0; j < kGrid; ++j) {
+      model::BitConditions<double> x = iv.conditions;
+      x.wob = p.limits.min_wob + (p.limits.max_wob - p.limits.min_wob) * i / (kGrid - 1);
+      x.rotary_speed = p.limits.min_rotary_speed + (p.limits.max_rotary_speed - p.limits.min_rotary_speed) * j / (kGrid - 1);
+      x.tooth_wear = 0.0;
+      const double rop = model::BourgoyneYoungRop(iv.coefficients, p.normals, x);
+      if (!std::isfinite(rop)) {
+        return "the Bourgoyne-Young ROP is not finite at " + FormatNumber(x.wob / units::kKiloPoundForce, 4) + " klb, " +
+               FormatNumber(x.rotary_speed / units::kRpm, 4) + " rpm (an exponent overflows)";
+      }
+      if (rop > best) best = rop, best_w = x.wob, best_n = x.rotary_speed;
+    }
+  }
+  if (best >= kLeastUsefulRop) return {};
+  return "the Bourgoyne-Young ROP is at most " + FormatNumber(best / units::kFeetPerHour, 4) +
+         " ft/h within the limits" +
+         (best > 0.0 ? " (at " + FormatNumber(best_w / units::kKiloPoundForce, 4) + " klb, " +
+                           FormatNumber(best_n / units::kRpm, 4) + " rpm)"
+                     : "") +
+         ", below 1e-3 ft/h (1 ft in 40 days): check the coefficients and the interval's depth (" +
+         FormatNumber(iv.conditions.depth / units::kFoot, 6) + " ft), pore gradient and ECD (" +
+         FormatNumber(iv.conditions.pore_gradient / kPpg, 4) + " and " + FormatNumber(iv.conditions.ecd / kPpg, 4) +
+         " ppg)";
+}
+
 sv::DrillingInterval ReadInterval(const JobTable& t, const OptimizeSettings& s) {
   sv::DrillingInterval iv;
   iv.footage = t.PositiveQuantity("footage", "m", iv.footage);
   iv.conditions.depth = t.PositiveQuantity("depth", "m");
+  if (const std::string bad = BadDepth(iv.conditions.depth); !bad.empty()) t.Fail("depth", bad);
   iv.conditions.bit_diameter = s.bit_diameter;
   // Bourgoyne–Young's terms take the pore and mud gradients and the jet force as ratios and a logarithm,
   // so each must be > 0 (jet_force = 0 made the ROP NaN, pore_gradient = 0 the problem infeasible).
   iv.conditions.pore_gradient = t.PositiveQuantity("pore_gradient", "kg/m3", 9.0 * kPpg);
   iv.conditions.ecd = t.PositiveQuantity("ecd", "kg/m3", iv.conditions.pore_gradient);
+  for (const auto& [key, value] : {std::pair{"pore_gradient", iv.conditions.pore_gradient}, std::pair{"ecd", iv.conditions.ecd}}) {
+    if (value > kMostGradient) {
+      t.Fail(key, "is " + FormatNumber(value / kPpg, 6) + " ppg; a mud or pore gradient is at most 30 ppg (" +
+                      FormatNumber(kMostGradient, 6) + " kg/m3; drilling muds reach about 20)");
+    }
+  }
   iv.conditions.jet_force = t.PositiveQuantity("jet_force", "N", 1000.0 * units::kPoundForce);
   iv.rock_stiffness = t.PositiveQuantity("rock_stiffness", "Pa", s.rock_stiffness, true);
   if (t.Has("a")) {
@@ -258,6 +333,14 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       c.problem = base;
       c.problem.normals.threshold_klb_in = fits["normals"]["threshold_klb_in"];
       c.problem.normals.normal_depth_ft = fits["normals"]["normal_depth_ft"];
+      // As a job's [normals]: a threshold >= 0 and a normal depth > 0 (0 made the ROP 3e-8 m/s).
+      if (!(c.problem.normals.threshold_klb_in >= 0.0) || !std::isfinite(c.problem.normals.threshold_klb_in) ||
+          !(c.problem.normals.normal_depth_ft > 0.0) || c.problem.normals.normal_depth_ft > kMostDepth / units::kFoot) {
+        from->Fail("from_fit", file.string() + ": normals: expected threshold_klb_in >= 0 and 0 < normal_depth_ft <= " +
+                                   FormatNumber(kMostDepth / units::kFoot, 6) + ", got " +
+                                   FormatNumber(c.problem.normals.threshold_klb_in, 6) + " and " +
+                                   FormatNumber(c.problem.normals.normal_depth_ft, 6));
+      }
       sv::DrillingInterval iv;
       iv.footage = footage;
       const std::vector<double> a = w.at("coefficients");
@@ -280,7 +363,10 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
                                    FormatNumber(iv.conditions.bit_diameter, 6) + " m, " +
                                    FormatNumber(iv.conditions.jet_force, 6) + " N");
       }
+      const std::string window = file.string() + ": window " + std::to_string(cases.size() + 1) + ": ";
+      if (const std::string bad = BadDepth(iv.conditions.depth); !bad.empty()) from->Fail("from_fit", window + "depth_m " + bad);
       iv.rock_stiffness = settings.rock_stiffness;
+      if (const std::string bad = RopOutOfRange(iv, c.problem); !bad.empty()) from->Fail("from_fit", window + bad);
       c.problem.intervals = {iv};
       c.label = FormatNumber(w["from_m"].get<double>() / units::kFoot, 5) + "-" +
                 FormatNumber(w["to_m"].get<double>() / units::kFoot, 5) + " ft";
@@ -288,6 +374,15 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       c.logged_wob = w["logged_median"]["wob_n"];
       c.logged_speed = w["logged_median"]["rotary_speed_rad_per_s"];
       c.logged_rop = w["logged_median"]["rop_m_per_s"];
+      // The logged medians are what the optimum is compared with (ROP gain, cost saving): a
+      // fit-rop window drilled, so each is > 0 (wob_n = -1 put inf in the report).
+      for (const auto& [key, value] : {std::pair{"wob_n", c.logged_wob}, std::pair{"rotary_speed_rad_per_s", c.logged_speed},
+                                       std::pair{"rop_m_per_s", c.logged_rop}}) {
+        if (!(value > 0.0) || !std::isfinite(value)) {
+          from->Fail("from_fit", window + "logged_median." + key + " = " + FormatNumber(value, 6) +
+                                     ": expected a finite value > 0 (the window's median while drilling)");
+        }
+      }
       cases.push_back(c);
     }
     } catch (const nlohmann::json::exception& e) {
@@ -298,11 +393,30 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     Case c;
     c.problem = base;
     c.label = "run";
-    for (const JobTable& t : root.TableArray("interval")) c.problem.intervals.push_back(ReadInterval(t, settings));
+    for (const JobTable& t : root.TableArray("interval")) {
+      c.problem.intervals.push_back(ReadInterval(t, settings));
+      if (const std::string bad = RopOutOfRange(c.problem.intervals.back(), c.problem); !bad.empty()) {
+        t.Fail(t.Has("a") ? "a" : "depth", bad);
+      }
+    }
     if (c.problem.intervals.empty()) root.Fail({}, "give [[interval]] tables, or [intervals] from_fit = \"rop_models.json\"");
     cases.push_back(c);
   }
   job.CheckAllKeysUsed();
+  // The torque limit bounds the drag-bit cutting torque (3.34), π·Rb²·ε·ROP/N, plus the string's
+  // viscous drag: with neither a rock stiffness nor a string damping there is no torque to bound,
+  // and a limit of 1 N.m was met by a torque of 0.
+  if (!settings.torque_limit_where.empty() && base.limits.max_torque > 0.0 && !(base.limits.string_damping > 0.0)) {
+    bool any_rock = false;
+    for (const Case& c : cases) {
+      for (const sv::DrillingInterval& iv : c.problem.intervals) any_rock = any_rock || iv.rock_stiffness > 0.0;
+    }
+    if (!any_rock) {
+      root.Table("limits").Fail("max_torque", "bounds the top-drive torque, which needs [bit] rock_stiffness (or an "
+                                              "interval's) for the cutting torque or [limits] string_damping for the "
+                                              "string's drag; with neither the torque is 0 and the limit binds nothing");
+    }
+  }
 
   // Solve everything before writing anything.
   std::vector<sv::DrillingSolution> solutions, checks;
@@ -327,6 +441,11 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     const Case& c = cases[k];
     const sv::DrillingSolution& s = solutions[k];
     all_optimal = all_optimal && s.status == sv::SolverStatus::kConverged;
+    // A cross-check that does not converge where the optimum did leaves the optimum unconfirmed:
+    // not a result to act on with exit 0 (abrasiveness = 1e-9 h: Ipopt "converged", SLSQP failed).
+    const bool unconfirmed = settings.cross_check && s.status == sv::SolverStatus::kConverged &&
+                             checks[k].status != sv::SolverStatus::kConverged;
+    all_optimal = all_optimal && !unconfirmed;
     nlohmann::json r = {{"label", c.label}, {"solution", SolutionJson(s)}};
     double difference = NAN;
     if (settings.cross_check) {
@@ -391,17 +510,22 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       rows.back().push_back("-");
     }
   }
-  WriteCsv(dir.PathFor("schedule.csv"), {{"depth", "m", c_depth},
-                                         {"footage", "m", c_footage},
-                                         {"wob", "N", c_wob},
-                                         {"rotary_speed", "rad/s", c_speed},
-                                         {"rop", "m/s", c_rop},
-                                         {"top_drive_torque", "N.m", c_torque},
-                                         {"wear_start", "1", c_wear0},
-                                         {"wear_end", "1", c_wear1},
-                                         {"time", "s", c_time},
-                                         {"logged_wob", "N", c_logged_wob},
-                                         {"logged_rotary_speed", "rad/s", c_logged_speed}});
+  std::vector<Column> schedule = {{"depth", "m", c_depth},
+                                  {"footage", "m", c_footage},
+                                  {"wob", "N", c_wob},
+                                  {"rotary_speed", "rad/s", c_speed},
+                                  {"rop", "m/s", c_rop},
+                                  {"top_drive_torque", "N.m", c_torque},
+                                  {"wear_start", "1", c_wear0},
+                                  {"wear_end", "1", c_wear1},
+                                  {"time", "s", c_time}};
+  // The logged medians exist for the windows of a fit-rop file only: [[interval]] jobs wrote two
+  // columns of nan.
+  if (cases.front().logged) {
+    schedule.push_back({"logged_wob", "N", c_logged_wob});
+    schedule.push_back({"logged_rotary_speed", "rad/s", c_logged_speed});
+  }
+  WriteCsv(dir.PathFor("schedule.csv"), schedule);
   PlotFiles schedule_plot, schedule_speed_plot;
   // Against depth only where there are depths to join (one interval drew two dots).
   if (c_depth.size() > 1) {
@@ -517,6 +641,9 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     for (size_t k = 0; k < cases.size(); ++k) {
       if (solutions[k].status != sv::SolverStatus::kConverged) {
         labels += (labels.empty() ? "" : ", ") + cases[k].label + " (" + sv::ToString(solutions[k].status) + ")";
+      } else if (settings.cross_check && checks[k].status != sv::SolverStatus::kConverged) {
+        labels += (labels.empty() ? "" : ", ") + cases[k].label + " (converged, but its cross-check " +
+                  sv::ToString(checks[k].status) + ")";
       }
     }
     std::cerr << "derrick optimize: " << name << ": not optimal: " << labels << "; see "

@@ -243,6 +243,10 @@ def main():
           " \"logged_median\": {\"jet_force_n\": null, \"wob_n\": 88964.4, \"rotary_speed_rad_per_s\": 9.42,"
           " \"rop_m_per_s\": 0.00211}}],"
           " \"normals\": {\"threshold_klb_in\": 0.0, \"normal_depth_ft\": 10000.0}, \"bit_diameter_m\": 0.22225}\n")
+    # The good file with one value a fit-rop run cannot give: a negative logged WOB, a normal depth of 0.
+    good = open(os.path.join(HERE, "rop_models.json")).read()
+    write("rop_models_logged_wob_negative.json", good.replace("\"wob_n\": 88964.4", "\"wob_n\": -1.0"))
+    write("rop_models_normal_depth_zero.json", good.replace("\"normal_depth_ft\": 10000.0", "\"normal_depth_ft\": 0.0"))
     # Identified models for simulate's [plant] type = "identified": a good OE(1,1,1), and one that is not JSON.
     write("models_oe11.json",
           "{\"derrick_models\": [{\"name\": \"oe11\", \"type\": \"oe\", \"sample_time_s\": 0.02,"

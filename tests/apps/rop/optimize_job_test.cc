@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <vector>
 #include <string>
 
@@ -87,17 +88,36 @@ TEST_CASE("optimize: oilfield units and SI give the same optimum, at (3.38), con
   c.a = {1.2, 1e-4, 2e-4, 5e-5, 1.1, 0.6, 0.5, 0.4};
   CHECK(ia["wob_klb"].get<double>() / 8.5 == Approx(model::OptimumWobPerDiameter(c, 1.84, 7.0, 0.5)).epsilon(1e-7));
   CHECK(a["problems"][0]["cross_check_relative_objective_difference"].get<double>() < 1e-8);
+  // [[interval]] jobs have no logged medians: schedule.csv has no logged columns (they were nan).
+  std::ifstream csv(tmp.path() / "a" / "schedule.csv");
+  std::string header;
+  std::getline(csv, header);
+  CHECK(header.find("wob [N]") != std::string::npos);
+  CHECK(header.find("logged") == std::string::npos);
 }
 
-TEST_CASE("optimize: a stick-slip safe region above the RPM limit is infeasible, exit 1", "[optimize][app]") {
+TEST_CASE("optimize: a stick-slip safe region above the RPM limit within the WOB limits is infeasible, exit 1", "[optimize][app]") {
   TempDir tmp;
+  // Safe only beyond 80 klb (Nmin falls to 100 rpm at 100 klb), and max_wob is 80 klb: no point is
+  // both safe and within the limits, which only the solve can tell.
   std::string job = kOilfield;
   job.replace(job.find("[wear]"), 6,
-              "[limits.stick_slip]\nwob = {values = [0, 100], unit = \"klb\"}\n"
-              "min_rotary_speed = {values = [450, 450], unit = \"rpm\"}\n[wear]");
+              "[limits.stick_slip]\nwob = {values = [0, 80, 100], unit = \"klb\"}\n"
+              "min_rotary_speed = {values = [450, 450, 100], unit = \"rpm\"}\n[wear]");
   const nlohmann::json s = Run(job, tmp.path() / "inf", kExitJobFailed);
   CHECK(s["problems"][0]["solution"]["status"] == "infeasible");
   CHECK(s["problems"][0]["cross_check"]["status"] == "infeasible");
+  // Every point of the region above the limit: the inputs contradict each other, exit 2.
+  std::string above = kOilfield;
+  above.replace(above.find("[wear]"), 6,
+                "[limits.stick_slip]\nwob = {values = [0, 100], unit = \"klb\"}\n"
+                "min_rotary_speed = {values = [450, 450], unit = \"rpm\"}\n[wear]");
+  RunOptions ao;
+  ao.quiet = true;
+  ao.out_dir = tmp.path() / "above";
+  CHECK_THROWS_WITH(RunOptimizeJob(JobFile::Parse(above, tmp.path() / "a.toml"), ao),
+                    Catch::Contains("[limits.stick_slip.min_rotary_speed] every point of the safe region"));
+  CHECK_FALSE(fs::exists(ao.out_dir));
   // A missing fit-rop result is a bad input: exit 2, nothing written.
   RunOptions o;
   o.quiet = true;
