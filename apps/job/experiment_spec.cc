@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "derrick/input_error.h"
+#include "derrick/number_format.h"
 #include "derrick/io/text.h"
 #include "derrick/io/csv_dataset.h"
 #include "derrick/io/las_reader.h"
@@ -40,6 +41,24 @@ const std::string* InMemoryTable(const std::filesystem::path& file) {
   return it == in_memory_tables->end() ? nullptr : &it->second;
 }
 
+
+// A record's sample time: from 1 ns (faster than any drilling or laboratory logger) to 1e6 s (11.6
+// days a sample). Outside it the times overflowed or underflowed (1e307 s: "the index is not
+// finite" at row 19; 1e-308 s: NaN Bode points with exit 0).
+constexpr double kLeastSampleTime = 1e-9, kMostSampleTime = 1e6;
+
+bool SampleTimeInRange(double ts) { return ts >= kLeastSampleTime && ts <= kMostSampleTime; }
+
+std::string SampleTimeRange() { return "expected 1e-09 s ... 1e+06 s"; }
+
+// [experiment] sample_time, when given (0 when not).
+double ReadSampleTime(const JobTable& t) {
+  const double ts = t.Positive("sample_time", 0.0, true);
+  if (t.Has("sample_time") && !SampleTimeInRange(ts)) {
+    t.Fail("sample_time", FormatNumber(ts, 6) + " s is not a sample time a log has: " + SampleTimeRange());
+  }
+  return ts;
+}
 
 }  // namespace
 
@@ -87,7 +106,7 @@ io::Dataset LoadDataset(const JobTable& t) {
   if (format == "csv") {
     io::CsvOptions o;
     o.index_column = t.String("index_column", "");
-    o.sample_time = t.Positive("sample_time", 0.0, true);
+    o.sample_time = ReadSampleTime(t);
     o.column_units = units;
     o.skip_unknown_units = true;
     if (t.Has("header")) {
@@ -116,7 +135,7 @@ io::Dataset LoadDataset(const JobTable& t) {
   } else if (format == "mat") {
     io::MatOptions o;
     o.index_variable = t.String("index_column", "");
-    o.sample_time = t.Positive("sample_time", 0.0, true);
+    o.sample_time = ReadSampleTime(t);
     o.sample_time_variable = t.String("sample_time_variable", "");
     o.sample_rate_variable = t.String("sample_rate_variable", "");
     o.units = units;
@@ -204,7 +223,7 @@ std::vector<io::SpikeRepairReport> PrepareDataset(const JobTable& t, io::Dataset
   // selects from them: `segment` is then in seconds, and a record keeps its original times in the
   // outputs (it restarted at 0). Without a sample time the index stays the row number.
   if (d.index_kind == io::IndexKind::kSample) {
-    const double ts = d.sample_time > 0.0 ? d.sample_time : t.Positive("sample_time", 0.0, true);
+    const double ts = d.sample_time > 0.0 ? d.sample_time : ReadSampleTime(t);
     if (ts > 0.0) {
       for (double& i : d.index) i *= ts;  // the row's number in the file (a piece keeps its own)
       d.sample_time = ts;
@@ -251,9 +270,15 @@ std::vector<io::SpikeRepairReport> PrepareDataset(const JobTable& t, io::Dataset
     }
   }
   if (d.sample_time <= 0.0) {
-    const double ts = t.Positive("sample_time", 0.0, true);
+    const double ts = ReadSampleTime(t);
     if (ts <= 0.0) t.Fail({}, "the data have no uniform time step: give sample_time (s) or resample");
     d.sample_time = ts;
+  }
+  if (!SampleTimeInRange(d.sample_time)) {
+    // The file's own time step (its time column, or a .mat file's rate).
+    t.Fail(t.Has("sample_time") ? "sample_time" : "file", "the data's time step is " + FormatNumber(d.sample_time, 6) +
+                                                             " s, not one a log has (" + SampleTimeRange() +
+                                                             "): check the time column's unit");
   }
   if (d.index_kind == io::IndexKind::kSample) {
     // Row numbers with a sample time: time from the first row, for plots and the CSV outputs.

@@ -125,8 +125,12 @@ FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
   s.fit.loss = fit_t.Choice("loss", {"huber", "cauchy", "none"}, "cauchy");
   s.fit.loss_scale = fit_t.Positive("loss_scale", s.fit.loss_scale);
   s.fit.bit_diameter = fit_t.Quantity("bit_diameter", "m", s.fit.bit_diameter);
-  if (!(s.fit.bit_diameter > 0.0) || !std::isfinite(s.fit.bit_diameter)) {
-    fit_t.Fail("bit_diameter", "must be a positive, finite length (e.g. \"8.75 in\"): the models take WOB per bit diameter");
+  // From a slim-hole 2.5 in to a 36 in conductor hole, with room either side; 1e-9 in made the
+  // WOB per diameter 1e13 klb/in and the fit "converged" at R^2 = -1e8.
+  if (!(s.fit.bit_diameter >= 1.0 * units::kInch && s.fit.bit_diameter <= 60.0 * units::kInch)) {
+    fit_t.Fail("bit_diameter", "is " + FormatNumber(s.fit.bit_diameter / units::kInch, 6) +
+                                   " in; expected a bit diameter of 1 ... 60 in (e.g. \"8.75 in\"): the models take WOB "
+                                   "per bit diameter");
   }
   s.mud_weight = fit_t.Quantity("mud_weight", "kg/m3", 9.0 * kPoundPerGallon);
   if (!(s.mud_weight > 0.0) || !std::isfinite(s.mud_weight)) {
@@ -252,9 +256,26 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
     samples.push_back(x);
   }
   if (static_cast<int>(samples.size()) < s.min_samples) {
+    // Why the rows went: a column of nulls (a pump pressure never logged) reads differently from a
+    // filter set too tight.
+    std::string reasons;
+    for (const auto& [why, count] : removed) reasons += (reasons.empty() ? "" : ", ") + why + ": " + std::to_string(count);
     throw InputError(s.min_samples_where + " " + data.source + ": " + std::to_string(samples.size()) + " of its " +
                      std::to_string(data.rows()) + " rows pass the off-bottom filter ([filter]), fewer than min_samples = " +
-                     std::to_string(s.min_samples));
+                     std::to_string(s.min_samples) + (reasons.empty() ? "" : " (removed: " + reasons + ")"));
+  }
+  // A ROP that never changes (a constant or placeholder column) leaves nothing to explain: every
+  // window's R^2 divided round-off by round-off (-1e28, reported "converged").
+  {
+    const auto [lo, hi] = std::minmax_element(samples.begin(), samples.end(),
+                                              [](const id::RopSample& a, const id::RopSample& b) { return a.rop < b.rop; });
+    if (!(hi->rop - lo->rop > 1e-9 * hi->rop)) {
+      throw InputError(job.root().Table("data").Where("rop") + " " + data.source + ": the ROP is " +
+                       FormatNumber(hi->rop / units::kFeetPerHour, 6) + " ft/h in every one of the " +
+                       std::to_string(samples.size()) +
+                       " rows that pass the filter: a model of how the ROP depends on WOB and rotary speed needs a ROP "
+                       "that varies (a constant column is a placeholder, not a log)");
+    }
   }
   std::sort(samples.begin(), samples.end(), [](const id::RopSample& a, const id::RopSample& b) { return a.depth < b.depth; });
 

@@ -170,6 +170,7 @@ def main():
     os.makedirs(HERE, exist_ok=True)
     rows = rop_rows()
     write("rop_log.csv", rop_csv(rows))
+    write("rop_constant_rop.csv", rop_csv([(d, w, n, 20.0) for d, w, n, _ in rows]))  # a placeholder ROP column
     write("rop_one_row.csv", rop_csv(rows[:1]))
     write("rop_header_only.csv", ROP_HEADER)
     write("empty.csv", "")
@@ -200,6 +201,10 @@ def main():
     ident = identify_rows()
     write("identify_log.csv", id_csv(ident))
     write("identify_mimo.csv", identify_mimo_csv())
+    # Times in a unit 1e-300 of a second's: a step of 2e-302 s, which no logger has.
+    lines = id_csv(ident).splitlines()
+    write("identify_tiny_time_step.csv", lines[0] + "\n" + "".join(
+        "%.3e,%s\n" % (float(time) * 1e-300, rest) for time, rest in (line.split(",", 1) for line in lines[1:])))
     write("identify_one_row.csv", id_csv(ident[:1]))
     bad = id_csv(ident).splitlines(keepends=True)
     bad[51] = "%.2f,NaN,%.6f\n" % (ident[50][0], ident[50][2])          # line 52: a null torque

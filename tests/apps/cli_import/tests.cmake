@@ -28,7 +28,7 @@ if(TARGET derrick_cli AND COMMAND derrick_cli_test)
   # Item 10: messages that name the key or the file.
   derrick_cli_test(import_fit_rop_bit_diameter_zero_exit2 EXIT 2 NOTHING_WRITTEN
     ARGS fit-rop ${IMPORT_FIXTURES}/fit_rop_bit_diameter_zero.toml
-    STDERR "fit_rop_bit_diameter_zero.toml:12:" "[fit.bit_diameter]" "positive")
+    STDERR "fit_rop_bit_diameter_zero.toml:12:" "[fit.bit_diameter]" "expected a bit diameter of 1 ... 60 in")
   derrick_cli_test(import_fit_rop_one_row_exit2 EXIT 2 NOTHING_WRITTEN
     ARGS fit-rop ${IMPORT_FIXTURES}/fit_rop_one_row.toml
     STDERR "fit_rop_one_row.toml:4:" "[data.file]" "one_row.csv" "at least 2 rows")

@@ -202,7 +202,7 @@ TEST_CASE("fit-rop: a zero bit diameter, a one-row log and a column in the wrong
   WriteKnownLog(tmp.path());
   const std::string zero = JobWith("log.csv", "Depth", "bit_diameter = \"0 in\"");
   CHECK_THAT(ReadError(zero, tmp.path()), Catch::Contains("rop.toml" + LineOf(zero, "bit_diameter")) &&
-                                              Catch::Contains("[fit.bit_diameter]") && Catch::Contains("positive"));
+                                              Catch::Contains("[fit.bit_diameter]") && Catch::Contains("expected a bit diameter of 1 ... 60 in"));
   std::ofstream(tmp.path() / "one.csv") << "Depth (ft),WOB (klb),RPM (rpm),ROP (ft/h)\n5000,10,60,20\n";
   CHECK_THAT(ReadError(JobWith("one.csv", "Depth"), tmp.path()),
              Catch::Contains("[data.file]") && Catch::Contains("one.csv") && Catch::Contains("at least 2 rows"));
