@@ -191,10 +191,16 @@ Dataset HandleNulls(const Dataset& data, NullPolicy policy, const std::vector<st
       }
       if (!any) {
         throw InputError(data.source + ": every row has a null in at least one of the channels, so removing them "
-                                       "leaves no data (expected some complete rows; try kInterpolate)");
+                                       "leaves no data (expected some complete rows; nulls = \"interpolate\" fills them)");
       }
+      // Rows removed only before the first and after the last complete row leave one run of rows
+      // at the file's step; a gap inside it does not (a null in the first row was refused as "no
+      // uniform time step").
+      const auto first = std::find(keep.begin(), keep.end(), true);
+      const auto last = std::find(keep.rbegin(), keep.rend(), true).base();
+      const bool one_run = std::find(first, last, false) == last;
       Dataset out = KeepRows(data, keep);
-      if (removed) out.sample_time = 0.0;
+      if (removed && !one_run) out.sample_time = 0.0;
       return out;
     }
     case NullPolicy::kInterpolate: {

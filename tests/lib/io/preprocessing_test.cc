@@ -148,11 +148,16 @@ TEST_CASE("HandleNulls: remove rows, or fail on the first null", "[io][preproces
   CHECK(std::isnan(kept.Find("b").values[2]));
   CHECK(kept.sample_time == 0.0);  // no longer uniform
   CHECK(HandleNulls(d, NullPolicy::kRemoveRows).rows() == 2);
+  // Nulls only in the first and last rows: the rest is one run at the file's step, still uniform.
+  const Dataset edges = Make(IndexKind::kTime, {0, 1, 2, 3, 4}, {{"a", "", "", {kNaN, 2, 3, 4, kNaN}}}, 1.0);
+  const Dataset trimmed = HandleNulls(edges, NullPolicy::kRemoveRows);
+  CHECK(trimmed.index == std::vector<double>{1, 2, 3});
+  CHECK(trimmed.sample_time == 1.0);
 
   CHECK_THROWS_WITH(HandleNulls(d, NullPolicy::kFail), Contains("row 2") && Contains("'a'"));
   CHECK_THROWS_WITH(HandleNulls(d, NullPolicy::kFail, {"b"}), Contains("row 4") && Contains("'b'"));
   const Dataset none = Make(IndexKind::kTime, {0}, {{"a", "", "", {kNaN}}});
-  CHECK_THROWS_WITH(HandleNulls(none, NullPolicy::kRemoveRows), Contains("no data"));
+  CHECK_THROWS_WITH(HandleNulls(none, NullPolicy::kRemoveRows), Contains("no data") && Contains("nulls = \"interpolate\""));
 }
 
 TEST_CASE("Merge concatenates experiments and records where each starts", "[io][preprocessing]") {
