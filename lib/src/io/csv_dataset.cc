@@ -187,6 +187,12 @@ std::vector<Column> ParseHeader(const std::vector<std::string_view>& cells, cons
     if (columns[j].unnamed) continue;
     for (size_t k = 0; k < j; ++k) {
       if (columns[k].unnamed || columns[k].name != columns[j].name) continue;
+      // The same name in the same unit: two columns that claim to be the same quantity, and which
+      // one a job reads would be the file's order, not the user's choice.
+      if (columns[k].unit_text == columns[j].unit_text) {
+        throw InputError(where + "columns " + std::to_string(k + 1) + " and " + std::to_string(j + 1) + " are both '" +
+                         columns[j].header + "' (expected unique column names, or the same name in different units)");
+      }
       if (!columns[j].unit_text.empty()) {
         columns[j].name += " [" + columns[j].unit_text + "]";
       }

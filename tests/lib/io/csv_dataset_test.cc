@@ -150,6 +150,8 @@ TEST_CASE("CSV columns logged twice in two units get the unit in their name", "[
   // Both columns measure the same depth: equal in SI to the file's rounding.
   CHECK(d.channels[0].values[0] == Approx(d.channels[1].values[0]).epsilon(kRel));
   CHECK_THROWS_WITH(ParseCsvDataset("a,a\n1,2\n", "x"), Contains("columns 1 and 2"));
+  // The same name in the same unit twice is two claims to one quantity: refused, not renamed.
+  CHECK_THROWS_WITH(ParseCsvDataset("t [s],y [m/s],y [m/s]\n0,1,2\n", "x"), Contains("columns 2 and 3 are both 'y [m/s]'"));
 }
 
 TEST_CASE("CSV column_units overrides a header's unit, to_si = false keeps the file's values", "[io][csv]") {
