@@ -1145,7 +1145,7 @@ std::string IdentifyHelp() {
          "  narx (polynomial NARX, terms chosen by FROLS one step ahead, then fitted in free run): ny = 2 past\n"
          "  outputs, nu = 2 past inputs from the delay nk = 1 [samples], degree = 2 (every monomial up to it is a\n"
          "  candidate), max_terms = min(20, candidates), criterion = \"bic\" | \"aic\" | \"err\" (how many terms to\n"
-         "  keep: the information criterion's minimum, or until 1 - sum ERR < err_tolerance = 1e-4 [1]),\n"
+         "  keep: the information criterion's minimum, or until 1 - sum ERR < err_tolerance = 1e-4 [1], at most 0.5),\n"
          "  selection = \"frols\" | \"simulation\" (terms scored one step ahead, or by their free run, with pruning)\n"
          "  lags = [1, 2, 3, 4, 5] instead of ny, nu: a NARX per lag ny = nu, the lowest BIC of the free-run error on\n"
          "  the estimation records kept (terms and fitted initial states penalised)\n"

@@ -80,9 +80,12 @@ ParameterUncertainty EstimateUncertainty(const std::vector<std::string>& names, 
       for (int j = 0; j < p; ++j) {
         if (std::abs(V(j, k)) > 0.2) who += (who.empty() ? "'" : ", '") + names[j] + "'";
       }
+      // smax = 0: no parameter moves the residuals at all (a model whose output is 0 whatever
+      // its parameters); s[k]/smax was 0/0, printed as nan.
+      const std::string size = smax > 0.0 ? "relative singular value " + FormatNumber(s[k] / smax, 3)
+                                          : "every singular value 0: no parameter changes the residuals";
       u.warnings.push_back("the Jacobian is rank-deficient (rank " + std::to_string(u.rank) + " of " +
-                           std::to_string(p) + ", relative singular value " + FormatNumber(s[k] / smax, 3) +
-                           "): the data do not determine a combination of " + who +
+                           std::to_string(p) + ", " + size + "): the data do not determine a combination of " + who +
                            "; fix one of them or add data that separates them");
     }
   }

@@ -58,6 +58,20 @@ TEST_CASE("a parameter pair the residuals see only as a product is reported rank
   CHECK_FALSE(u.trustworthy());
 }
 
+TEST_CASE("a parameter the residuals do not see at all is reported without a 0/0") {
+  // A model whose output is 0 whatever its one parameter (a NARX y(t-1) term alone, run from rest):
+  // the Jacobian is zero, so is its largest singular value, and the message must not print nan.
+  const std::vector<double> jac(10, 0.0), r(10, 0.1);
+  const ParameterUncertainty u = EstimateUncertainty({"y(t-1)"}, {0.9}, jac, r);
+  CHECK(u.rank == 0);
+  bool said = false;
+  for (const std::string& w : u.warnings) {
+    CHECK(w.find("nan") == std::string::npos);
+    said = said || w.find("no parameter changes the residuals") != std::string::npos;
+  }
+  CHECK(said);
+}
+
 TEST_CASE("nearly collinear parameters are warned about") {
   std::vector<double> jac, r;
   for (int k = 0; k < 30; ++k) {
