@@ -635,11 +635,20 @@ IdentifyJob ReadIdentifyJob(const JobFile& job, const RunOptions& options) {
   double& ts = r.sample_time;
   std::vector<std::string>& groups = r.groups;
 
-  for (const ExperimentSpec& e : experiments) {
+  const std::vector<JobTable> experiment_tables = job.root().TableArray("experiment");
+  for (size_t i = 0; i < experiments.size(); ++i) {
+    const ExperimentSpec& e = experiments[i];
     if (ts == 0) ts = e.data.sample_time;
     if (std::abs(e.data.sample_time - ts) > 1e-9 * ts) {
-      throw InputError("experiment '" + e.name + "': sample time " + FormatNumber(e.data.sample_time, 6) +
-                       " s differs from the first experiment's " + FormatNumber(ts, 6) + " s (resample one of them)");
+      // To 12 digits: 0.1 against 0.1000001 read "0.1 s differs from 0.1 s" at 6.
+      const std::string message = "experiment '" + e.name + "': sample time " + FormatNumber(e.data.sample_time, 12) +
+                                  " s differs from the first experiment's " + FormatNumber(ts, 12) +
+                                  " s (resample one of them)";
+      if (experiment_tables.size() == experiments.size()) {
+        const JobTable& t = experiment_tables[i];
+        t.Fail(t.Has("sample_time") ? "sample_time" : "file", message);
+      }
+      throw InputError(message);
     }
     if (std::find(groups.begin(), groups.end(), e.group) == groups.end()) groups.push_back(e.group);
   }

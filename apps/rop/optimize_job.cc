@@ -90,7 +90,37 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
       s.estimate.steps += static_cast<double>(m.hook_speeds.size()) * (2.0 + m.bisections) * (m.duration / m.dt);
       s.estimate.steps_where = sim->Where(sim->Has("dt") ? "dt" : sim->Has("duration") ? "duration" : "hook_speeds");
       CheckResources(s.estimate, s.limits, s.job_path);
-      const StickSlipMap map = ComputeStickSlipMap(m);
+      if (m.hook_speeds.empty()) sim->Fail("hook_speeds", "give at least one hook speed (drilling down, > 0)");
+      for (size_t k = 0; k < m.hook_speeds.size(); ++k) {
+        if (!(m.hook_speeds[k] > 0.0)) {
+          sim->Fail("hook_speeds", "entry " + std::to_string(k + 1) + " is " + FormatNumber(m.hook_speeds[k], 6) +
+                                       " m/s; expected hook speeds > 0 (drilling down)");
+        }
+      }
+      if (m.rock_stiffness < 0.0) sim->Fail("rock_stiffness", "must be >= 0 Pa");
+      // The map runs simulate jobs that derrick writes (stick_slip_map.toml); what they refuse is
+      // this table's value, named here: the inner job's file and keys mean nothing to the user.
+      StickSlipMap map;
+      try {
+        map = ComputeStickSlipMap(m);
+      } catch (const InputError& e) {
+        std::string inner = e.what();
+        const std::string file = "stick_slip_map.toml:";
+        std::string key = "hook_speeds";
+        for (const auto& [inner_key, outer] : {std::pair{"[simulation.dt]", "dt"}, std::pair{"[simulation.duration]", "duration"},
+                                               std::pair{"[simulation.sample_time]", "dt"}, std::pair{"[rig", "rig_preset"},
+                                               std::pair{"[controller", "kp"}, std::pair{"[scenario.rock", "rock_stiffness"}}) {
+          if (inner.find(inner_key) != std::string::npos) {
+            key = outer;
+            break;
+          }
+        }
+        if (inner.rfind(file, 0) == 0) {
+          const size_t end = inner.find("] ");
+          if (end != std::string::npos) inner = inner.substr(end + 2);
+        }
+        sim->Fail(key, "the map's torsional simulation cannot run with it: " + inner);
+      }
       if (map.wob.size() < 2) sim->Fail("hook_speeds", "the map needs at least two distinct WOB points");
       p.limits.stick_slip_wob = map.wob;
       p.limits.stick_slip_min_speed = map.min_speed;
