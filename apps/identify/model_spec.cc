@@ -209,7 +209,8 @@ std::vector<ModelSpec> ReadModels(const JobTable& root, const std::vector<std::s
       // Outside the unit circle the model's free run, which OE fits, grows without bound.
       for (const double p : m.known_poles) {
         if (!(std::abs(p) <= 1.0)) {
-          t.Fail("known_poles", "the pole z = " + FormatNumber(p, 6) +
+          // 17 digits: 1.0000000001 shown at 6 read "z = 1 lies outside the unit circle".
+          t.Fail("known_poles", "the pole z = " + FormatNumber(p, 17) +
                                     " lies outside the unit circle: expected -1 <= z <= 1 (z = 1: an integrator)");
         }
       }

@@ -1,6 +1,7 @@
 #include "job/experiment_spec.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <tuple>
 
@@ -58,6 +59,32 @@ double ReadSampleTime(const JobTable& t) {
     t.Fail("sample_time", FormatNumber(ts, 6) + " s is not a sample time a log has: " + SampleTimeRange());
   }
   return ts;
+}
+
+// A sample 1e12 times the channel's 99th-percentile magnitude is a corrupt cell, not a
+// measurement: no sensor has that range, and the fit works around it (one 1e308 in y was reported
+// as "the input does not excite the model"). The percentile, not the median, so that a channel at
+// rest most of the record is not taken for corrupt where it moves; before any detrend, which
+// spreads one such cell over every sample.
+void CheckNoCorruptCell(const JobTable& t, const io::Dataset& d, const std::vector<std::string>& channels) {
+  for (const std::string& c : channels) {
+    const std::vector<double>& v = d.Find(c).values;
+    if (v.empty()) continue;
+    std::vector<double> size(v.size());
+    for (size_t k = 0; k < v.size(); ++k) size[k] = std::abs(v[k]);
+    const size_t p99 = std::min(size.size() - 1, size.size() * 99 / 100);
+    std::nth_element(size.begin(), size.begin() + static_cast<std::ptrdiff_t>(p99), size.end());
+    const double typical = size[p99];
+    const auto far = std::max_element(v.begin(), v.end(), [](double a, double b) { return std::abs(a) < std::abs(b); });
+    if (typical > 0.0 && std::abs(*far) > 1e12 * typical) {
+      const double ratio = std::abs(*far) / typical;
+      t.Fail("file", "'" + c + "' has " + FormatNumber(*far, 6) + " at " + d.index_name + " = " +
+                         FormatNumber(d.index[static_cast<size_t>(far - v.begin())], 6) + ", " +
+                         (std::isfinite(ratio) ? FormatNumber(ratio, 3) : std::string("over 1e+300")) +
+                         " times the size of 99 % of its samples (" + FormatNumber(typical, 6) +
+                         "): a corrupt cell, not a sample (repair or remove it; spike_repair takes spikes)");
+    }
+  }
 }
 
 }  // namespace
@@ -287,6 +314,7 @@ std::vector<io::SpikeRepairReport> PrepareDataset(const JobTable& t, io::Dataset
     d.index_name = "time";
     d.index_unit = "s";
   }
+  CheckNoCorruptCell(t, d, channels);
   const std::string detrend = t.Choice("detrend", {"none", "mean", "linear"}, "none");
   if (detrend != "none") {
     d = io::Detrend(d, channels, detrend == "mean" ? io::DetrendMode::kMean : io::DetrendMode::kLinear);

@@ -87,10 +87,18 @@ NonlinearitySpec ParseNonlinearity(std::string_view text, const std::string& whe
     return spec;
   }
   if (!kind->sized) throw InputError(where + ": " + kind->name + " takes no size, got '" + std::string(text) + "'");
-  if (s.back() != ')') throw InputError(where + ": '" + std::string(text) + "' lacks the closing parenthesis");
-  const std::string digits = s.substr(open + 1, s.size() - open - 2);
+  const size_t close = s.find(')', open);
+  if (close == std::string::npos) throw InputError(where + ": '" + std::string(text) + "' lacks the closing parenthesis");
+  if (close + 1 != s.size()) {
+    throw InputError(where + ": '" + std::string(text) + "' has text after its closing parenthesis, e.g. " + kind->name +
+                     "(10)");
+  }
+  const std::string digits = s.substr(open + 1, close - open - 1);
   int n = 0;
   const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
+  if (ec == std::errc::result_out_of_range) {
+    throw InputError(where + ": the size in '" + std::string(text) + "' is too large (expected a whole number of a few tens)");
+  }
   if (digits.empty() || ec != std::errc() || end != digits.data() + digits.size()) {
     throw InputError(where + ": the size in '" + std::string(text) + "' must be a whole number");
   }

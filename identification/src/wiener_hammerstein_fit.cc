@@ -87,6 +87,14 @@ WienerHammersteinFit FitWienerHammerstein(const WienerHammersteinSpec& spec, con
     // The whole linear behaviour, with both delays, in the first block; the second a pure delay.
     OeOrders arx = o1;
     arx.nk = o1.nk + o2.nk;
+    if (arx.nk > 50) {
+      // Each block's delay is valid alone; their sum, which the start fits as one ARX delay, is
+      // not (the message was "ARX fit: nk must be 0..50, got 51" for nk2 = 50).
+      throw InputError("nonlinear fit: the blocks' delays nk1 + nk2 = " + std::to_string(o1.nk) + " + " +
+                       std::to_string(o2.nk) + " = " + std::to_string(arx.nk) +
+                       " samples exceed 50, which the ARX start fits as one delay; give smaller delays or both "
+                       "initial linear blocks");
+    }
     m.first_params = ArxStart(u, y, arx, init);
     m.second_params.assign(o2.num_parameters(), 0.0);
     m.second_params[0] = 1.0;

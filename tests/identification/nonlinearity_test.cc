@@ -66,6 +66,11 @@ TEST_CASE("nonlinearity text form: round trip, aliases, and InputError for unkno
     CHECK_THROWS_AS(ParseNonlinearity(bad, "job.toml: output_nonlinearity"), InputError);
     CHECK_THROWS_WITH(ParseNonlinearity(bad, "job.toml: output_nonlinearity"), Contains("job.toml: output_nonlinearity"));
   }
+  // Each says what is wrong: text after the parenthesis is not a missing one, and a size beyond
+  // int is too large, not "not a whole number".
+  CHECK_THROWS_WITH(ParseNonlinearity("pwlinear(5)x"), Contains("text after its closing parenthesis"));
+  CHECK_THROWS_WITH(ParseNonlinearity("pwlinear(4294967297)"), Contains("is too large"));
+  CHECK_THROWS_WITH(ParseNonlinearity("pwlinear(10"), Contains("lacks the closing parenthesis"));
   CHECK(NumParameters({NonlinearityKind::kSigmoidNetwork, 8}) == 26);
   CHECK(NumParameters({NonlinearityKind::kPolynomial, 3}) == 4);
   CHECK(NumParameters({NonlinearityKind::kSaturation, 0}) == 2);

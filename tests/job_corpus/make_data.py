@@ -202,6 +202,9 @@ def main():
     write("identify_log.csv", id_csv(ident))
     write("identify_mimo.csv", identify_mimo_csv())
     # Times in a unit 1e-300 of a second's: a step of 2e-302 s, which no logger has.
+    corrupt = id_csv(ident).splitlines(keepends=True)
+    corrupt[31] = "%.2f,%.6f,1e308\n" % (ident[30][0], ident[30][1])    # line 32: a corrupt output cell
+    write("identify_corrupt_cell.csv", "".join(corrupt))
     lines = id_csv(ident).splitlines()
     write("identify_tiny_time_step.csv", lines[0] + "\n" + "".join(
         "%.3e,%s\n" % (float(time) * 1e-300, rest) for time, rest in (line.split(",", 1) for line in lines[1:])))

@@ -346,7 +346,7 @@ max_terms = 12
 
   // A NARX key out of range names its line.
   std::ofstream(job, std::ios::app) << "err_tolerance = 2.0\n";
-  CHECK_THROWS_WITH(RunIdentifyJob(JobFile::Load(job), o), Catch::Contains("err_tolerance") && Catch::Contains("(0, 1)"));
+  CHECK_THROWS_WITH(RunIdentifyJob(JobFile::Load(job), o), Catch::Contains("err_tolerance") && Catch::Contains("(0, 0.5]"));
 }
 
 }  // namespace
