@@ -416,7 +416,14 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       cases.push_back(c);
     }
     } catch (const nlohmann::json::exception& e) {
-      from->Fail("from_fit", file.string() + ": not a rop_models.json of fit-rop (" + e.what() + ")");
+      // The library's text after its "[json.exception.type_error.305] " tag.
+      std::string what = e.what();
+      if (const size_t tag = what.find("] "); what.rfind("[json.exception", 0) == 0 && tag != std::string::npos) {
+        what = what.substr(tag + 2);
+      }
+      from->Fail("from_fit", file.string() + ": window " + std::to_string(cases.size() + 1) +
+                                 ": a field is missing or of the wrong type (" + what +
+                                 "); not a rop_models.json as fit-rop writes it");
     }
     if (cases.empty()) from->Fail("from_fit", file.string() + " has no window");
   } else {
