@@ -50,8 +50,13 @@ void AddMarkers(const loop::StopAnalysis& s, PlotSpec& ps) {
   for (PlotAxis axis : {PlotAxis::kY1, PlotAxis::kLower}) {
     const auto [lo, hi] = RangeOf(ps.series, axis);
     const bool first = axis == PlotAxis::kY1;
-    markers.push_back(Marker(first ? "trigger: " + s.cause + " -> " + s.final_category : "", s.trigger_time, lo, hi,
-                             PlotColour::kRed, axis));
+    // Purple, not red: the reference the stop bounds is red dashed and jumps at the same instant.
+    markers.push_back(Marker(first ? "trigger: " + s.cause + " -> " + s.category : "", s.trigger_time, lo, hi,
+                             PlotColour::kPurple, axis));
+    for (const supervisor::TransitionRecord& e : s.escalations) {
+      markers.push_back(Marker(first ? "then " + FormatNumber(e.time_s, 4) + " s: " + e.cause + " -> " + e.to : "",
+                               e.time_s, lo, hi, PlotColour::kOrange, axis));
+    }
     if (s.came_to_rest) {
       markers.push_back(Marker(first ? "at rest (+" + FormatNumber(s.rest_time, 3) + " s)" : "",
                                s.trigger_time + s.rest_time, lo, hi, PlotColour::kGrey, axis));
@@ -78,6 +83,7 @@ nlohmann::json StopJson(const loop::StopAnalysis& s) {
           {"came_to_rest", s.came_to_rest},
           {"time_to_rest_s", NumberOrNull(s.rest_time)},
           {"stopping_distance_m", NumberOrNull(s.stopping_distance)},
+          {"peak_excursion_m", s.peak_excursion},
           {"peak_deceleration_m_per_s2", s.peak_deceleration},
           {"distance_to_travel_limit_m", NumberOrNull(s.distance_to_limit)},
           {"travel_limits_m", {{"TTL", NumberOrNull(s.top_limit)}, {"DTL", NumberOrNull(s.bottom_limit)}}},
@@ -111,7 +117,8 @@ std::vector<std::string> StopWarnings(const loop::StopAnalysis& s, const std::st
 const std::vector<std::string>& StopRowHeaders() {
   static const std::vector<std::string> h = {
       "case",           "trigger [s]",           "cause",         "category",         "speed [ft/min]",
-      "to rest [s]",    "stopping distance [m]", "to limit [m]",  "peak decel. [m/s^2]", "within limits", "min line pull [kN]"};
+      "to rest [s]",    "stopping distance [m]", "peak excursion [m]", "to limit [m]",  "peak decel. [m/s^2]",
+      "within limits",  "min line pull [kN]"};
   return h;
 }
 
@@ -124,6 +131,7 @@ std::vector<std::string> StopRow(const loop::StopAnalysis& s, const std::string&
           num(s.speed_at_trigger / units::kFeetPerMinute, 4),
           s.came_to_rest ? num(s.rest_time, 4) : "not at rest",
           num(s.stopping_distance, 4),
+          num(s.peak_excursion, 4),
           num(s.distance_to_limit, 4),
           num(s.peak_deceleration, 4),
           s.within_travel_limits ? "yes" : "NO",
@@ -144,7 +152,11 @@ std::vector<SimulateFigure> StopFigures(const SimulateSpec& spec, const loop::Ca
 
   PlotSpec speed{"Emergency stop" + where + ": " + s.cause + " -> " + s.final_category + ", at rest " +
                      (s.came_to_rest ? "after " + FormatNumber(s.rest_time, 3) + " s and " +
-                                           FormatNumber(s.stopping_distance, 3) + " m"
+                                           FormatNumber(s.stopping_distance, 3) + " m" +
+                                           // An overshoot that settles back: how far it went, too.
+                                           (s.peak_excursion > 1.1 * s.stopping_distance + 1e-6
+                                                ? " (" + FormatNumber(s.peak_excursion, 3) + " m at most)"
+                                                : "")
                                      : "never"),
                  "time [s]", "hook speed [ft/min]", "", {}};
   PlotSeries v = Window(log, "hook_speed", t0, t1, 1.0 / units::kFeetPerMinute, 0.0, "hook speed");

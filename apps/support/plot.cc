@@ -351,7 +351,10 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
            "set origin 0,0\nset size 1,0.34\nunset title\nset tmargin 0.5\nset bmargin 5\nset format x '% h'\nset xlabel " +
            GnuplotQuote(spec.x_label) + "\nset ylabel " + GnuplotQuote(spec.lower_label) +
            "\nunset y2label\nunset y2tics\nset ytics mirror\nunset logscale y\nset autoscale y\n" + YFormat(spec, PlotAxis::kLower, "y") +
-           "set key inside top right vertical opaque\n" + PlotCommand(spec, true) + "unset multiplot\n";
+           // The lower panel's key under its x label: inside, even opaque, it hid the curves where
+           // they settle (top right), which is what an error panel is read for.
+           "set key outside below center horizontal samplen 2 height 0.5\n" + PlotCommand(spec, true) +
+           "unset multiplot\n";
   }
   const std::string size = std::to_string(kPlotWidthPx) + "," + std::to_string(kPlotHeightPx);
   if (!png.empty()) {

@@ -29,6 +29,8 @@ std::optional<StopAnalysis> AnalyseStop(const sim::SignalLog& log,
       found->trigger_time = r.time_s;
       found->category = r.to;
       found->cause = r.cause;
+    } else {
+      found->escalations.push_back(r);
     }
     found->final_category = r.to;  // escalations come later in the chart's own log
     if (std::isnan(found->torque_off_time) && (r.to == "category_2_brake_only" || r.to == "category_0")) {
@@ -50,6 +52,10 @@ std::optional<StopAnalysis> AnalyseStop(const sim::SignalLog& log,
   double excursion = 0.0;
   for (size_t k = k0; k < n; ++k) excursion = std::max(excursion, std::abs(x[k] - s.position_at_trigger));
   s.came_to_rest = rest < n;
+  s.peak_excursion = 0.0;
+  for (size_t k = k0; k < std::min(rest + 1, n); ++k) {
+    s.peak_excursion = std::max(s.peak_excursion, std::abs(x[k] - s.position_at_trigger));
+  }
   if (s.came_to_rest) {
     s.rest_time = t[rest] - s.trigger_time;
     s.stopping_distance = std::abs(x[rest] - s.position_at_trigger);

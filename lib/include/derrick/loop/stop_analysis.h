@@ -28,6 +28,11 @@ struct StopAnalysis {
   bool came_to_rest = false;       ///< |v| ≤ standstill from some time to the end of the run
   double rest_time = NAN;          ///< s after the trigger; NaN unless came_to_rest
   double stopping_distance = NAN;  ///< m travelled from the trigger to rest (the largest excursion when no rest)
+  /// m, the largest |x − x_trigger| from the trigger to rest (to the end when no rest): a hook that
+  /// overshoots and settles back has a stopping distance below how far it went.
+  double peak_excursion = 0;
+  /// The chart's later transitions (escalations, e.g. Cat 2 -> Cat 2 brake only), in order.
+  std::vector<supervisor::TransitionRecord> escalations;
   double peak_deceleration = 0;    ///< m/s², the largest |dv/dt| after the trigger, from the logged rows
   double min_position = 0, max_position = 0;  ///< m over the whole run
   double top_limit = -std::numeric_limits<double>::infinity();   ///< TTL, m
