@@ -276,9 +276,20 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
     shared = shared && r.log.Find(reference) >= 0 && r.log.Column(reference) == first.Column(reference);
   }
   if (shared) ps.series.push_back(SeriesOf(first, reference, p.unit, reference));
+  // The widest-swinging case drawn first and the tightest last, on top: drawn in case order, a
+  // chattering FEL1 band covered the three controllers that track within it.
+  std::vector<std::pair<double, PlotSeries>> cases;
   for (const CaseResult& r : results) {
-    if (r.log.Find(signal) >= 0) ps.series.push_back(SeriesOf(r.log, signal, p.unit, r.label));
+    if (r.log.Find(signal) < 0) continue;
+    PlotSeries series = SeriesOf(r.log, signal, p.unit, r.label);
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t k = 0; k < series.y.size(); ++k) {
+      if (series.x[k] >= steady_from && std::isfinite(series.y[k])) lo = std::min(lo, series.y[k]), hi = std::max(hi, series.y[k]);
+    }
+    cases.emplace_back(hi > lo ? hi - lo : 0.0, std::move(series));
   }
+  std::stable_sort(cases.begin(), cases.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (auto& [spread, series] : cases) ps.series.push_back(std::move(series));
   PhaseAxis(p.signals, ps);
   AddFigure(p.file, "", std::move(ps), steady_from, figures);
   // Small multiples: one case that swings wide sets the overlay's scale and hides the others,
