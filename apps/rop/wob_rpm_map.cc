@@ -81,6 +81,8 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
   }
   PlotSpec ps;
   ps.title = title;
+  // The view is the grid's: padded autoscale ran the rpm axis to -50 and past the contours' end.
+  ps.y_range = std::pair{v_n_lo / units::kRpm, v_n_hi / units::kRpm};
   ps.x_label = "WOB [" + w_label + "]";
   auto add_level = [&](PlotSeries c) {
     if (c.x.empty()) return;
@@ -98,12 +100,25 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
         }
       }
     }
-    std::vector<std::vector<double>> clipped = cost;
-    for (auto& row : clipped) {
-      for (double& v : row) v = std::isfinite(v) ? std::min(v, 3.0 * best) : v;
-    }
-    for (double level : RoundLevels(clipped, 7)) {
-      add_level(ContourLine(w_shown, n_rpm, cost, level, "cost " + FormatNumber(level, 4) + " $/ft"));
+    // Levels a fixed fraction from the marked optimum's cost, from 2 % to three times: how flat the
+    // optimum is is what the map is read for (round levels between the grid's extremes left the
+    // optimum, 153.5 $/ft, below the lowest drawn, 200). Where the box holds cheaper points than
+    // the optimum (another limit, a stick-slip region, keeps it off them), levels below it too.
+    model::BitConditions<double> at = iv.conditions;
+    at.wob = optimum.first, at.rotary_speed = optimum.second, at.tooth_wear = wear;
+    const double per_metre = model::CostPerMetre(p.costs, model::BitRunAt(iv.coefficients, p.normals, p.wear, at));
+    const double base = std::isfinite(per_metre) && per_metre > 0 ? per_metre * units::kFoot : best;
+    if (std::isfinite(base)) {
+      // At most as many levels as level colours, so that no two share one.
+      size_t drawn = 0;
+      for (double change : {-0.1, -0.05, 0.02, 0.05, 0.1, 0.25, 0.5, 1.0, 2.0}) {
+        const double level = base * (1.0 + change);
+        if ((change < 0.0 && !(best < level)) || drawn == kLevelColours.size()) continue;
+        ++drawn;
+        add_level(ContourLine(w_shown, n_rpm, cost, level,
+                              "cost " + FormatNumber(level, 4) + " $/ft (optimum " + (change > 0 ? "+" : "") +
+                                  FormatNumber(100.0 * change, 3) + " %)"));
+      }
     }
   } else {
     for (double level : RoundLevels(rop, 7)) {
