@@ -456,6 +456,11 @@ std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const s
       ps.title += "; peak " + FormatNumber(high, 2) + " at " +
                   FormatNumber(b.frequency_hz[std::max_element(b.magnitude.begin(), b.magnitude.end()) - b.magnitude.begin()], 3) +
                   " Hz off the axis";
+    } else if (low > 0.0) {
+      // A lower bound that heads for 0 (the response within 1.96 sigma of it) ran the log axis
+      // down five decades below the response: it leaves the axis a decade below instead.
+      const double top = std::max(high, *std::max_element(mag_hi.begin(), mag_hi.end()));
+      ps.y_range = std::make_pair(low / 10.0, 2.0 * top);
     }
   }
   ps.series.push_back({"|G|", b.frequency_hz, b.magnitude});

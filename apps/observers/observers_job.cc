@@ -499,11 +499,18 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
   }
   progress.Finish(std::to_string(cases.size()) + " cases");
 
-  // Plots against order, one series per method.
+  // Plots against order, one series per method, ticked at the orders run.
+  std::vector<double> orders;
+  for (const nlohmann::json& cj : case_json) {
+    const double o = cj["order"].get<double>();
+    if (std::find(orders.begin(), orders.end(), o) == orders.end()) orders.push_back(o);
+  }
+  std::sort(orders.begin(), orders.end());
   const auto against_order = [&](int which, const std::string& file, const std::string& title, const std::string& y) {
     PlotSpec ps{title, "observer order 2n+2", y, "", {}};
     ps.log_y = true;
     ps.log_x = true;  // orders 4 ... 102: the low orders, where the methods differ, would crowd at the left
+    ps.x_ticks = orders;
     for (const auto& [method, cv] : curves) {
       if (!cv[0].empty()) ps.series.push_back(Styled({method, cv[0], cv[which], "linespoints"}, method));
     }
@@ -520,6 +527,7 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
     PlotSpec cost{"Cost of one observer step against order", "observer order 2n+2", "ns per step", "", {}};
     cost.log_y = true;
     cost.log_x = true;
+    cost.x_ticks = orders;
     std::map<std::string, PlotSeries> by_method;
     for (const nlohmann::json& cj : case_json) {
       for (const nlohmann::json& mj : cj["methods"]) {
@@ -547,7 +555,20 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
   }
   const auto eigen_plot = [&](const std::string& file, const std::string& title, const std::vector<PlotSeries>& series) {
     if (series.empty()) return;
-    plots.push_back(dir.Plot(PlotSpec{title, "real part [1/s]", "imaginary part [rad/s]", "", series}, file));
+    PlotSpec ps{title, "real part [1/s]", "imaginary part [rad/s]", "", series};
+    // The stability boundary Re = 0, over the points' imaginary span: how far each mode sits from
+    // it is what the figure is read for.
+    double lo = INFINITY, hi = -INFINITY;
+    for (const PlotSeries& s : series) {
+      for (double y : s.y) lo = std::min(lo, y), hi = std::max(hi, y);
+    }
+    if (hi > lo) {
+      PlotSeries axis{"Re = 0 (stability boundary)", {0.0, 0.0}, {lo, hi}};
+      axis.colour = PlotColour::kBlack;
+      axis.dashed = true;
+      ps.series.push_back(std::move(axis));
+    }
+    plots.push_back(dir.Plot(ps, file));
   };
   {
     int left_out = 0;

@@ -264,7 +264,9 @@ namespace {
 // round tick does not need. When the span is tiny against the size (0.648744 on every tick), %.Ng
 // with as many digits as the span needs. Linear axes only.
 std::string YFormat(const PlotSpec& spec, PlotAxis axis, const std::string& name) {
-  if (spec.log_y && axis != PlotAxis::kLower) return "";
+  // Decades as %g writes them (100, 1, 0.001, 1e-05): gnuplot's own "% h" printed them with a
+  // common count of decimals, "100.0000000" down to "0.0000001".
+  if (spec.log_y && axis != PlotAxis::kLower) return "set format " + name + " '%g'\n";
   double lo = INFINITY, hi = -INFINITY;
   for (const PlotSeries& s : spec.series) {
     if (s.axis != axis) continue;
@@ -317,13 +319,42 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
     if (spec.log_y) script += "set logscale y2\n";
   }
   if (spec.log_x) script += "set logscale x\n";
+  if (!spec.x_ticks.empty()) {
+    std::string ticks;
+    for (double t : spec.x_ticks) {
+      ticks += ticks.empty() ? "" : ", ";
+      AppendPlotNumber(ticks, t);
+    }
+    script += "set xtics (" + ticks + ")\nunset mxtics\n";
+    // The range a little beyond the outer ticks: a tick on the frame's edge went unlabelled.
+    const auto [first, last] = std::minmax_element(spec.x_ticks.begin(), spec.x_ticks.end());
+    std::string range = "set xrange [";
+    const double pad = spec.log_x ? 0.0 : 0.03 * (*last - *first);
+    AppendPlotNumber(range, spec.log_x ? *first / 1.08 : *first - pad);
+    range += ":";
+    AppendPlotNumber(range, spec.log_x ? *last * 1.08 : *last + pad);
+    script += range + "]\n";
+  } else if (spec.x_integer) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const PlotSeries& s : spec.series) {
+      for (double x : s.x) {
+        if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+      }
+    }
+    const double step = hi > lo ? std::max(1.0, std::ceil((hi - lo) / 10.0)) : 1.0;
+    script += "set xtics " + std::to_string(static_cast<long long>(step)) + "\nset format x '%.0f'\n";
+  }
   if (spec.log_y) script += "set logscale y\n";
-  script += "set mxtics\nset mytics\n";
+  script += std::string(spec.x_ticks.empty() && !spec.x_integer ? "set mxtics\n" : "") + "set mytics\n";
   script += "set grid xtics ytics mxtics mytics lt 1 lc rgb '#c8c8c8' lw 1, lt 1 lc rgb '#ececec' lw 1\n";
   // Time series start and end at the data; y keeps gnuplot's margin to the next tic.
-  script += "set autoscale xfix\n";
+  if (spec.x_ticks.empty()) script += "set autoscale xfix\n";
   // y padded by 5 % of the span each way: a curve or a limit at the data's extreme stays off the frame.
-  script += "set offsets 0, 0, graph 0.05, graph 0.05\n";
+  // A scatter (every series points), x too: its extreme points sat half outside the frame.
+  const bool scatter = std::all_of(spec.series.begin(), spec.series.end(), [](const PlotSeries& s) {
+    return s.style == "points" || s.style == "dots" || s.x.size() <= 2;
+  }) && std::any_of(spec.series.begin(), spec.series.end(), [](const PlotSeries& s) { return s.style == "points" || s.style == "dots"; });
+  script += scatter ? "set offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\n" : "set offsets 0, 0, graph 0.05, graph 0.05\n";
   script += "set key outside below center horizontal Left reverse samplen 3 width 2 height 1.5\n";
   script += "set border lw 1\n";
 

@@ -61,6 +61,12 @@ struct PlotSpec {
   /// signal of known levels (a phase 0, 1, 2), whose constant value would otherwise lie on the frame.
   /// min < max, both finite, min > 0 under log_y (std::invalid_argument otherwise).
   std::optional<std::pair<double, double>> y_range;
+  /// The x axis counts whole things (iterations): ticks at whole numbers only (gnuplot put them at
+  /// 0.5, 1.5, ... on a short axis).
+  bool x_integer = false;
+  /// Ticks at exactly these x values (the observer orders 4, 6, 8, 22, 102 on a log axis, where
+  /// gnuplot labelled only 10 and 100). Empty: gnuplot's own.
+  std::vector<double> x_ticks;
 };
 
 /// Size of every figure in pixels (the PNG; the SVG has the same size in its own units).

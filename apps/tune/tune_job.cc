@@ -361,6 +361,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
     cost.title += ", " + std::to_string(spec.starts) + " starts, the best start " + std::to_string(solved.best_start);
   }
   cost.x_label = "iteration";
+  cost.x_integer = true;
   cost.y_label = "cost = weighted ISE [(" + SpeedUnit(spec.setup.kind) + ")^2.s]";
   if (spec.starts <= 1) {
     cost.series = CostSeries(result, "accepted iterates");

@@ -167,6 +167,34 @@ TEST_CASE("GnuplotScript: escaping, second axis, log scale and step style", "[ap
   CHECK(script.find("a.png") == std::string::npos);
 }
 
+TEST_CASE("GnuplotScript: decades as %g, whole-number and given x ticks, a scatter padded, the lower key outside", "[app]") {
+  PlotSpec spec = ResponseSpec();
+  spec.log_y = true;
+  // "100.0000000" was gnuplot's own label of a decade.
+  CHECK(GnuplotScript(spec, "a.png", "").find("set format y '%g'") != std::string::npos);
+  PlotSpec cost{"cost", "iteration", "cost", "", {{"cost", {0, 1, 2, 3}, {4, 3, 2, 1}}}};
+  cost.x_integer = true;
+  const std::string whole = GnuplotScript(cost, "a.png", "");
+  CHECK(whole.find("set xtics 1\nset format x '%.0f'") != std::string::npos);
+  CHECK(whole.find("set mxtics") == std::string::npos);
+  PlotSpec orders{"ise", "order", "ise", "", {{"m", {4, 6, 102}, {1, 2, 3}, "linespoints"}}};
+  orders.log_x = true;
+  orders.x_ticks = {4, 6, 102};
+  const std::string ticked = GnuplotScript(orders, "a.png", "");
+  CHECK(ticked.find("set xtics (4, 6, 102)") != std::string::npos);
+  CHECK(ticked.find("set autoscale xfix") == std::string::npos);  // the padded range stands
+  CHECK(ticked.find("set xrange [") != std::string::npos);
+  PlotSpec scatter{"eig", "re", "im", "", {{"e", {-1, -2}, {1, -1}, "points"}}};
+  CHECK(GnuplotScript(scatter, "a.png", "").find("set offsets graph 0.03, graph 0.03") != std::string::npos);
+  PlotSpec two = ResponseSpec();
+  two.series.push_back({"error", {0, 1}, {0, 1}});
+  two.series.back().axis = PlotAxis::kLower;
+  two.lower_label = "error";
+  const std::string panels = GnuplotScript(two, "a.png", "");
+  CHECK(panels.find("set key inside") == std::string::npos);  // an opaque key hid the error trace
+  CHECK(panels.find("set key outside below center horizontal samplen 2") != std::string::npos);
+}
+
 TEST_CASE("DecimationIndices keeps the envelope, the spikes and the end points", "[app]") {
   const std::size_t budget = MaxLinePoints(kPlotWidthPx);
   CHECK(budget == 2402);  // 1200 px: a minimum and a maximum per pixel column, and the two ends.
