@@ -124,6 +124,30 @@ void AddLevels(const std::vector<Level>& levels, const sim::SignalLog& log, cons
   }
 }
 
+// The emergency-stop chart's transitions as vertical lines across the main panel (the first
+// purple, later ones orange, as on the stop's own figures): a full-run figure of a stop job showed
+// the hook slowing with nothing to say why or when.
+void AddStopMarkers(const CaseResult& r, PlotSpec& ps) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const PlotSeries& s : ps.series) {
+    if (s.axis != PlotAxis::kY1) continue;
+    for (double y : s.y) {
+      if (std::isfinite(y)) lo = std::min(lo, y), hi = std::max(hi, y);
+    }
+  }
+  if (!(hi > lo)) return;
+  bool first = true;
+  for (const supervisor::TransitionRecord& t : r.transitions) {
+    if (t.machine != "emergency_stops") continue;
+    PlotSeries m{"stop at " + FormatNumber(t.time_s, 4) + " s: " + (t.to == "normal" ? "reset" : t.cause + " -> " + t.to),
+                 {t.time_s, t.time_s}, {lo, hi}};
+    m.dashed = true;
+    m.colour = first ? PlotColour::kPurple : PlotColour::kOrange;
+    first = false;
+    ps.series.push_back(std::move(m));
+  }
+}
+
 // The friction phase is a state, 0 stick, 1 stick-slip transient, 2 slip: on a fixed scale with
 // room around its levels (a run that stays in one phase would otherwise lie on the frame), named,
 // and held between samples.
@@ -224,10 +248,17 @@ PlotSpec CaseFigure(const SimulateSpec& spec, const PlotRequest& p, const CaseRe
   if (two_axes) {
     ps.y_label = label_of(dims[0]);
     ps.y2_label = label_of(dims[1]);
+  } else if (dims.size() == 1 && shown.size() <= 3) {
+    // What is plotted, not only its unit ("[ft/min]" said neither).
+    ps.y_label = label_of(dims[0]);
   } else {
     std::string all;
     for (const std::string& u : dims) all += (all.empty() ? "" : ", ") + u;
     ps.y_label = "[" + all + "]";
+  }
+  // The hook's sign convention, which a hoist shown as a falling curve needs (x and v positive down).
+  if (std::any_of(shown.begin(), shown.end(), [](const std::string& s) { return s.rfind("hook_speed", 0) == 0 || s.rfind("hook_position", 0) == 0; })) {
+    ps.y_label += " (+ down)";
   }
   for (const std::string& sig : shown) {
     PlotSeries s = SeriesOf(r.log, sig, p.unit, sig);
@@ -243,6 +274,7 @@ PlotSpec CaseFigure(const SimulateSpec& spec, const PlotRequest& p, const CaseRe
     AddLevels(SupervisorLevels(spec.supervision, sig, r.log), r.log, p.unit, axis_of(sig), ps);
   }
   PhaseAxis(shown, ps);
+  AddStopMarkers(r, ps);
   return ps;
 }
 
