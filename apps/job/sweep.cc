@@ -483,6 +483,16 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
       }
       ps.log_y = positive && lo > 0 && hi / lo > 100.0;
       ps.log_x = x_positive && xhi / xlo > 100.0;
+      // A spread of a millionth drawn across the whole frame reads as a trend: the title says how
+      // small it is.
+      double ylo = INFINITY, yhi = -INFINITY;
+      for (const PlotSeries& s : ps.series) {
+        for (double y : s.y) ylo = std::min(ylo, y), yhi = std::max(yhi, y);
+      }
+      const double size = std::max(std::abs(ylo), std::abs(yhi));
+      if (size > 0 && yhi > ylo && (yhi - ylo) < 1e-3 * size) {
+        ps.title += " (every value within " + FormatNumber((yhi - ylo) / size, 2) + " of the largest: a flat result)";
+      }
       figures.emplace_back(ps.title, dir.Plot(ps, "sweep_" + std::to_string(m)));
     }
   }

@@ -283,6 +283,11 @@ std::string YFormat(const PlotSpec& spec, PlotAxis axis, const std::string& name
   const int integer_digits = size >= 1.0 ? static_cast<int>(std::floor(std::log10(size))) + 1 : 1;
   const int precision = std::max({digits, 3, std::min(integer_digits, 6)});
   if (digits <= 5) return "set format " + name + " '% ." + std::to_string(precision) + "h'\n";
+  // A tiny span against the size: fixed decimals down to the tick step's, the same on every tick
+  // (%g dropped a round tick's zeros: 0.6487446 beside 0.648744).
+  const double step = (hi - lo) / 5.0;
+  const int decimals = static_cast<int>(std::ceil(-std::log10(step)));
+  if (size < 1e6 && decimals >= 0 && decimals <= 15) return "set format " + name + " '%." + std::to_string(decimals) + "f'\n";
   return "set format " + name + " '%." + std::to_string(std::min(digits, 15)) + "g'\n";
 }
 

@@ -389,8 +389,9 @@ TEST_CASE("GnuplotScript: an error trace in the lower panel, references on top, 
   CHECK(script.find("$D2 using") > lower);
   // The reference ($D0, dashed) is drawn after the measured signal ($D1), on top of it.
   CHECK(script.find("$D0 using") > script.find("$D1 using"));
-  // Span 2e-6 at 0.65: default ticks would all print 0.648744; enough digits are asked for.
-  CHECK(script.find("set format y '%.8g'") != std::string::npos);
+  // Span 2e-6 at 0.65: default ticks would all print 0.648744; fixed decimals to the tick step's
+  // (4e-7: 7 decimals), the same on every tick (%g dropped a round tick's zeros).
+  CHECK(script.find("set format y '%.7f'") != std::string::npos);
   // Span 3e-5 at 1.4e-4 (a cost that falls by a fifth): ticks 5e-6 apart need 3 digits, which
   // gnuplot's "% h" without a precision does not give (1.25e-4 and 1.3e-4 both print 0.00013).
   PlotSpec cost;
