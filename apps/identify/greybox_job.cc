@@ -1,6 +1,7 @@
 #include "identify/greybox_job.h"
 
 #include "identify/greybox_spec.h"
+#include "job/experiment_spec.h"
 #include "job/greybox_model_json.h"
 
 #include <cmath>
@@ -449,7 +450,7 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
     ps.x_label = "time [s]";
     ps.y_label = sig.outputs[lead].name + " [" + unit + "]";
     ps.lower_label = "measured - model [" + unit + "]";
-    ps.series.push_back({"measured", tm, ms});
+    ps.series.push_back({DataLabel(e.data), tm, ms});
     ps.series.push_back({"model (free run)", tm, ss});
     PlotSeries es{"error", tm, err};
     es.axis = PlotAxis::kLower;
@@ -460,7 +461,7 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
       hs.title = "Torque on bit against bit speed on " + e.name + ": measured and law " + best;
       hs.x_label = "bit speed [rpm]";
       hs.y_label = "torque on bit [N.m]";
-      hs.series.push_back({"measured", ms, records[r].outputs[bit_torque], "points"});  // dots have no legend marker
+      hs.series.push_back({DataLabel(e.data), ms, records[r].outputs[bit_torque], "points"});  // dots have no legend marker
       hs.series.push_back({"model", ss, simulated[b][r][bit_torque], "lines"});
       plots.push_back(dir.Plot(hs, "greybox_hysteresis_" + e.name));
     }

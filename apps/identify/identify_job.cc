@@ -940,7 +940,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
               os.title = "Model " + label + " on " + e.name + ", output " + e.outputs[j] + ": fit " + FormatFitPercent(fj) + " %";
               os.x_label = "time [s]";
               os.y_label = e.outputs[j] + (unit.empty() ? "" : " [" + unit + "]");
-              os.series.push_back({"measured", e.data.index, yj});
+              os.series.push_back({DataLabel(e.data), e.data.index, yj});
               os.series.push_back({"simulated (free run)", e.data.index, outputs[j]});
               std::vector<double> res(yj.size());
               for (size_t k = 0; k < yj.size(); ++k) res[k] = yj[k] - outputs[j][k];
@@ -981,7 +981,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
           ps.title = "Model " + label + " (" + Describe(spec) + ") on " + e.name + ": fit " + FormatFitPercent(fitp) + " %";
           ps.x_label = "time [s]";
           ps.y_label = e.output + " [" + e.data.Find(e.output).unit + "]";
-          ps.series.push_back({"measured", e.data.index, y});
+          ps.series.push_back({DataLabel(e.data), e.data.index, y});
           ps.series.push_back({"simulated (free run)", e.data.index, yhat});
           // The two lines cover each other where the model is good: the error in a panel of its own.
           PlotSeries err{"measured - simulated", e.data.index, res};

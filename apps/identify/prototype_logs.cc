@@ -62,12 +62,13 @@ struct MultisineDriver {
 struct PrototypeLogSink : loop::NullSink {
   const MultisineDriver* driver;
   int64_t log_every;
-  std::vector<double> t, torque, speed;
+  std::vector<double> t, torque, command, speed;
   int64_t samples = 0;
   void OnSample(double time, const Plant::State& x, const model::HoistInput<double>& u) {
     if (samples++ % log_every != 0) return;
     t.push_back(time);
     torque.push_back(driver->closed_loop ? u.motor_command : driver->logged_torque);
+    command.push_back(u.motor_command);
     speed.push_back(x[3]);
   }
 };
@@ -124,6 +125,11 @@ io::Dataset GeneratePrototypeLog(const PrototypeLogSpec& s) {
   d.sample_time = control_period * static_cast<double>(log.log_every);
   d.channels.push_back({"motor_torque_reference", "N.m", "N.m",
                         sim::Measure(log.torque, {0.0, s.torque_resolution, s.seed})});
+  // The command the drive was given (case 2: the holding torque at the hook's position plus the
+  // excitation): the input of a physical model of the hoist, which sees the cable's changing load
+  // itself. The reference above, on the start's holding torque, is the linear models' input; a
+  // grey-box hoist fed it ran away from the log (validation fit -147 %).
+  d.channels.push_back({"motor_torque_command", "N.m", "N.m", sim::Measure(log.command, {0.0, s.torque_resolution, s.seed})});
   d.channels.push_back({"hook_speed", "m/s", "m/s", sim::Measure(log.speed, {s.speed_noise, s.speed_resolution, s.seed + 1})});
   d.Validate();
   return d;

@@ -339,8 +339,11 @@ std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
       for (const std::string& n : names) UseChannel(t, t.Has(many) ? many : one, n, d);
       return names;
     };
-    e.inputs = channels("input", "inputs", d.channels.size() == 2 ? d.channels[0].name : "");
-    e.outputs = channels("output", "outputs", d.channels.size() == 2 ? d.channels[1].name : "");
+    // Two channels: input then output. A generated prototype log has three (the torque reference,
+    // the drive's command, the hook speed): the thesis's models are fitted from the reference.
+    const bool generated = t.Has("generate");
+    e.inputs = channels("input", "inputs", generated ? "motor_torque_reference" : d.channels.size() == 2 ? d.channels[0].name : "");
+    e.outputs = channels("output", "outputs", generated ? "hook_speed" : d.channels.size() == 2 ? d.channels[1].name : "");
     for (const std::string& o : e.outputs) {
       if (std::find(e.inputs.begin(), e.inputs.end(), o) != e.inputs.end()) {
         t.Fail(t.Has("outputs") ? "outputs" : "output", "'" + o + "' is an input of this experiment too: a model of a "
@@ -377,7 +380,9 @@ std::string ExperimentHelp() {
   return "[[experiment]] name, role = \"estimation\" | \"validation\", group = \"data\" (every model is fitted on the\n"
          "  estimation experiments of each group and validated on that group's experiments)\n"
          "  generate = \"prototype_case1\" | \"prototype_case2\" (derrick's prototype model, 10.4.2; duration = 100,\n"
-         "    log_interval = 0.02, load_mass = 100, seed = 1), or file = \"...\" (relative to the job file) with\n"
+         "    log_interval = 0.02, load_mass = 100, seed = 1; channels motor_torque_reference, the default input,\n"
+         "    motor_torque_command, the drive's command, and hook_speed, the default output), or file = \"...\"\n"
+         "    (relative to the job file) with\n"
          "    format = \"auto\" | \"csv\" | \"las\" | \"witsml\" | \"mat\", log = \"name\" (WITSML), index_column, sample_time (s),\n"
          "    sample_time_variable | sample_rate_variable (MAT: a 1x1 variable of the file that holds it, s or Hz),\n"
          "    header = [\"time [s]\", ...] (CSV without a header line: its columns, and its first line is data),\n"

@@ -47,6 +47,12 @@ std::vector<io::SpikeRepairReport> PrepareDataset(const JobTable& t, io::Dataset
 /// Throws InputError naming the key or the file and row.
 std::vector<ExperimentSpec> ReadExperiments(const JobTable& root);
 
+/// What a record's data are called on a figure: "measured", or "simulated log" for a dataset derrick
+/// generated (generate = "prototype_case2"), which a figure must not present as a measurement.
+inline std::string DataLabel(const io::Dataset& d) {
+  return d.source.rfind("simulated", 0) == 0 ? "simulated log (derrick's model)" : "measured";
+}
+
 /// The dataset a job table names, without preprocessing: generate = "prototype_case1" | …, or file =
 /// (relative to the job file) with format, units = {column = "unit"} (every format: a CSV column, a
 /// LAS or WITSML curve mnemonic or a MAT variable, and the unit replaces the file's), index_column
