@@ -17,6 +17,7 @@
 #include "job/headline.h"
 #include "job/job_table.h"
 #include "job/run_options.h"
+#include "identify/identify_job.h"
 #include "simulate/simulate_job.h"
 #include "tune/tune_job.h"
 
@@ -148,6 +149,34 @@ TEST_CASE("docs/controllers.md quotes the stops that the examples/estop_*.toml g
     INFO(row << "\nexpected to end with" << numbers);
     CHECK(row.size() >= numbers.size());
     CHECK(row.substr(row.size() - numbers.size()) == numbers);
+  }
+}
+
+}  // namespace
+}  // namespace derrick::app
+
+namespace derrick::app {
+namespace {
+
+// The grey-box hoist's numbers in the README: the example's data changed under it once (the
+// case-2 generator) and the README kept quoting a validation fit of 93.2 % that had become -147 %.
+TEST_CASE("README.md quotes what examples/identify_prototype_greybox.toml gives", "[docs][app][greybox]") {
+  const std::string readme = testing::RepositoryText("README.md");
+  const fs::path root(DERRICK_SOURCE_DIR);
+  testing::TempDir tmp;
+  nlohmann::json s;
+  RunOptions o = testing::QuietInto(tmp.path() / "out");
+  o.plots = PlotFormats::kNone;
+  REQUIRE(RunIdentifyJob(JobFile::Load(root / "examples" / "identify_prototype_greybox.toml"), o, &s) == kExitOk);
+  const nlohmann::json& law = s["laws"][0];
+  char mass[32];
+  std::snprintf(mass, sizeof mass, "m_top = %.3f kg", law["parameters"][0]["value"].get<double>());
+  CHECK(readme.find(mass) != std::string::npos);
+  for (const nlohmann::json& e : law["experiments"]) {
+    char fit[32];
+    std::snprintf(fit, sizeof fit, "%.1f %%", e["outputs"]["hook_speed"]["fit_percent"].get<double>());
+    INFO(e["experiment"].get<std::string>() << ": " << fit);
+    CHECK(readme.find(fit) != std::string::npos);
   }
 }
 
