@@ -300,7 +300,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
     }
     rop_plot.series.push_back(measured);
   }
-  std::map<id::RopModelKind, PlotSeries> prediction_series, residual_series, r2_series;
+  std::map<id::RopModelKind, PlotSeries> prediction_series, residual_series, holdout_residual_series, r2_series;
   struct Tally {
     int fits = 0, converged = 0, failed = 0;
     std::vector<double> holdout_r2;
@@ -412,8 +412,21 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
         const double p = id::PredictRop(fit.model, x);
         ps.x.push_back(x.depth / units::kFoot);
         ps.y.push_back(p / units::kFeetPerHour);
-        rs.x.push_back(x.depth / units::kFoot);
-        rs.y.push_back(std::log(x.rop / p));
+      }
+      // The residuals of the rows the fit saw and of those it did not, apart: the title promised
+      // both, and one colour could not tell them apart.
+      PlotSeries& hs = holdout_residual_series[kind];
+      hs.label = id::ToString(kind) + ", hold-out rows";
+      hs.style = "points";
+      hs.colour = PlotColour::kBlack;
+      hs.marker = PlotMarker::kCircle;
+      hs.marker_size = 0.8;
+      rs.label = id::ToString(kind) + ", training rows";
+      for (const auto& [rows, series] : {std::pair{&train, &rs}, std::pair{&test, &hs}}) {
+        for (const id::RopSample& x : *rows) {
+          series->x.push_back(x.depth / units::kFoot);
+          series->y.push_back(std::log(x.rop / id::PredictRop(fit.model, x)));
+        }
       }
       PlotSeries& r2s = r2_series[kind];
       r2s.label = id::ToString(kind);
@@ -445,20 +458,43 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
     throw InputError(s.min_samples_where + " " + data.source + ": no depth window has min_samples = " +
                      std::to_string(s.min_samples) + " filtered rows; lower min_samples or widen the window");
   }
+  // The view from the data: on a log axis autoscale ran to whole decades (0.1 ... 1e4 ft/h for ROPs
+  // of 2 ... 400).
+  {
+    double lo = INFINITY, hi = 0.0;
+    for (double r : rop_plot.series.front().y) {
+      if (r > 0.0 && std::isfinite(r)) lo = std::min(lo, r), hi = std::max(hi, r);
+    }
+    if (hi > lo) rop_plot.y_range = std::pair{lo / 1.5, hi * 1.5};
+  }
+  const PlotSpec log_only = rop_plot;
   for (auto& [kind, ps] : prediction_series) rop_plot.series.push_back(ps);
   for (auto& [kind, r2s] : r2_series) r2_plot.series.push_back(r2s);
   std::vector<PlotFiles> plots;
   for (auto [file, ps] : {std::pair{"rop_vs_depth", rop_plot}, std::pair{"holdout_r2", r2_plot}}) {
     plots.push_back(dir.Plot(ps, file));
   }
+  // With more than one model their clouds cover each other (Bourgoyne-Young's under Bingham's and
+  // Warren's): each model also against the log alone.
+  if (prediction_series.size() > 1) {
+    for (auto& [kind, ps] : prediction_series) {
+      PlotSpec one = log_only;
+      one.title = "ROP against depth: the log and each window's " + ps.label + " fit (log scale)";
+      one.series.push_back(ps);
+      std::string slug;
+      for (char c : ps.label) slug += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
+      plots.push_back(dir.Plot(one, "rop_vs_depth_" + slug));
+    }
+  }
   // The residuals one figure per model (small multiples): in one frame the three clouds cover each
   // other. Same axes' meaning, each model's own colour and marker.
   for (auto& [kind, rs] : residual_series) {
     PlotSpec one = residual_plot;
-    one.title += ": " + rs.label;
-    one.series = {rs};
+    const std::string model = id::ToString(kind);
+    one.title += ": " + model;
+    one.series = {rs, holdout_residual_series[kind]};
     std::string slug;
-    for (char c : rs.label) slug += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
+    for (char c : model) slug += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
     plots.push_back(dir.Plot(one, "residuals_" + slug));
   }
   WriteCsv(dir.PathFor("fits.csv"), {{"window_from", "m", csv_from},
