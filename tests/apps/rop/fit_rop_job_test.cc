@@ -84,7 +84,8 @@ TEST_CASE("fit-rop recovers a known Bourgoyne-Young model from a log, and filter
   CHECK(fs::exists(o.out_dir / "rop_models.json"));
   CHECK(fs::exists(o.out_dir / "rop_vs_depth.png"));
   // --plots png (the default): every figure once, as PNG (the residuals one per model), and the summary names them.
-  CHECK(summary["plots"] == nlohmann::json({"rop_vs_depth.png", "holdout_r2.png", "residuals_bourgoyne_young.png",
+  CHECK(summary["plots"] == nlohmann::json({"rop_vs_depth.png", "holdout_r2.png", "rop_vs_depth_bourgoyne_young.png",
+                                            "rop_vs_depth_bingham.png", "residuals_bourgoyne_young.png",
                                             "residuals_bingham.png"}));  // the job's two models
   CHECK_FALSE(fs::exists(o.out_dir / "rop_vs_depth.svg"));
   // A channel the log does not have: exit 2, nothing written.
