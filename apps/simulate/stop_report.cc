@@ -145,7 +145,15 @@ std::vector<SimulateFigure> StopFigures(const SimulateSpec& spec, const loop::Ca
   // Around the stop: before the trigger half as long as the stop took (to see the motion it
   // stopped), after the rest as long again (to see that it stays at rest).
   const double took = s.came_to_rest ? s.rest_time : log.time().back() - s.trigger_time;
-  const double t0 = std::max(log.time().front(), s.trigger_time - std::max(0.1, 0.5 * took));
+  // The earliest injected fault within 5 s of the trigger is in the window too: a frozen encoder
+  // that trips the chart only when the driller slows shows its cause 0.8 s before the stop.
+  double first_fault = s.trigger_time;
+  const loop::FaultSchedule& f = spec.faults;
+  for (const loop::TimedFault* fault : {&f.emergency_button, &f.power_loss, &f.joystick_fault, &f.overload, &f.slack_cable,
+                                        &f.overspeed, &f.station_passed, &f.sensor_freeze}) {
+    if (fault->Injected() && fault->time < first_fault && fault->time > s.trigger_time - 5.0) first_fault = fault->time;
+  }
+  const double t0 = std::max(log.time().front(), std::min(s.trigger_time - std::max(0.1, 0.5 * took), first_fault - 0.1));
   const double t1 = s.came_to_rest ? std::min(log.time().back(), s.trigger_time + 2.0 * s.rest_time + 0.1) : log.time().back();
   const std::string where = r.label.empty() ? "" : " (" + r.label + ")";
   std::vector<SimulateFigure> figures;
@@ -167,9 +175,24 @@ std::vector<SimulateFigure> StopFigures(const SimulateSpec& spec, const loop::Ca
     ref.dashed = true;
     speed.series.push_back(ref);
   }
+  // A frozen speed sensor: what the chart and the loop read beside the true speed, the parting of
+  // the two being what the job is about.
+  if (f.frozen == loop::FrozenSensor::kHookSpeed && log.Find("hook_speed_reading") >= 0) {
+    PlotSeries reading = Window(log, "hook_speed_reading", t0, t1, 1.0 / units::kFeetPerMinute, 0.0,
+                                "hook speed as the frozen encoder reads it");
+    reading.dashed = true;
+    reading.colour = PlotColour::kGrey;
+    speed.series.push_back(reading);
+  }
+  if (f.sensor_freeze.Injected() && f.sensor_freeze.time >= t0) {
+    const auto [lo, hi] = RangeOf(speed.series, PlotAxis::kY1);
+    speed.series.push_back(Marker("sensor frozen at " + FormatNumber(f.sensor_freeze.time, 4) + " s", f.sensor_freeze.time,
+                                  lo, hi, PlotColour::kCyan, PlotAxis::kY1));
+  }
   PlotSeries travel = Window(log, "hook_position", t0, t1, 1.0, s.position_at_trigger,
                              "hook position - position at the trigger");
   travel.axis = PlotAxis::kLower;
+  travel.colour = PlotColour::kGreen;  // pinned: an automatic colour moved with the series above it
   speed.series.push_back(travel);
   speed.lower_label = "travel [m] (+ down)";
   // The limit the hook was heading for, when it is near enough to read the travel against it.
