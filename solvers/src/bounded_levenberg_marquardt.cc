@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "derrick/input_error.h"
+#include "derrick/number_format.h"
 #include "box_constrained_step.h"
 #include "derivative_free_polish.h"
 #include "gauss_newton_model.h"
@@ -71,6 +72,12 @@ LeastSquaresResult SolveWithBoundedLevenbergMarquardt(const LeastSquaresProblem&
   if (!evaluator.Evaluate(layout.initial, true, &current)) {
     const int failed = evaluator.failed_block();
     if (!evaluator.Evaluate(layout.initial, false, &current)) {
+      if (evaluator.failed_block() < 0) {
+        // Every block simulated, and their weighted sum overflowed (a weight of 1e308): indexing
+        // the blocks by -1 here ended in std::bad_alloc.
+        throw InputError("the cost at the start is not finite (" + FormatNumber(current.cost, 6) +
+                         "): the weighted squared errors overflow; lower the weights or the targets");
+      }
       const ResidualBlock& b = problem.blocks[evaluator.failed_block()];
       throw InputError("scenario '" + b.name + "' cannot be simulated with the initial values of '" +
                        problem.parameter_sets[b.parameter_set].name + "' (it diverges); start from a stabilising set");

@@ -166,6 +166,25 @@ TEST_CASE("Bounded LM refuses a start outside the box, for either method", "[sol
   }
 }
 
+// Two finite residual blocks whose weighted sum overflows: each block simulates, the cost does not.
+struct Huge {
+  template <typename T>
+  bool operator()(const T* p, T* r) const {
+    r[0] = 1e154 * (p[0] + 0.2);  // r² = 1.44e308 at p0 = 1: finite; two of them are not
+    return true;
+  }
+};
+
+TEST_CASE("Bounded LM: a cost that overflows at the start is refused by what it is, not by a block", "[solvers][lm]") {
+  const ResidualModelOf<Huge> model(Huge{}, 1, 1);
+  LeastSquaresProblem p = OneBlock(model, {{"p0", 1.0, 0.0, 2.0, 1.0}});
+  p.blocks.push_back({"second", &model, 0, 1.0});
+  CHECK(std::isfinite(1.44e308));
+  CHECK_FALSE(std::isfinite(1.44e308 + 1.44e308));
+  // Indexing the blocks by "none failed" (-1) here ended in std::bad_alloc.
+  CHECK_THROWS_WITH(SolveLeastSquares(p, LeastSquaresOptions{}), Catch::Contains("the cost at the start is not finite"));
+}
+
 // Rosenbrock as least squares, r = (10·(p1 − p0²), 1 − p0), in p0 ∈ [−1.5, 0.5], p1 ∈ [−0.5, 2].
 // The unconstrained minimum (1, 1) is outside; along p0 = 0.5 the cost is 100·(p1 − 0.25)² + 0.25,
 // and ∂f/∂p0 = −400·p0·(p1 − p0²) − 2·(1 − p0) = −1 < 0 at (0.5, 0.25): the upper bound of p0
