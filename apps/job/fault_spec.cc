@@ -91,6 +91,13 @@ loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::Simulati
                                            : loop::FrozenSensor::kHookLoad;
     }
     if (f.overload.Injected() && s.plant != "drilling") t.Fail("overload", "a torque on the top drive needs the drilling plant");
+    // A stuck bit holds the string back with at most what it can twist off; 100 times the top
+    // drive's torque is far beyond that (1e12 N.m spun the top drive at -5.6e9 rad/s, exit 0).
+    const double most_overload = 100.0 * s.rig.params.top_drive_torque_max;
+    if (f.overload.Injected() && std::abs(f.overload.amount) > most_overload) {
+      t.Table("overload").Fail("torque", FormatNumber(f.overload.amount, 6) + " N.m is beyond 100 times the top drive's torque (" +
+                                             FormatNumber(most_overload, 6) + " N.m): no stuck bit holds the string back that hard");
+    }
     if (f.station_passed.Injected() && !s.supervision.enabled) {
       t.Fail("station_passed", "the travel-station chart is the [supervisor]'s: add a [supervisor] table");
     }
@@ -127,8 +134,15 @@ loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::Simulati
   f.brake_capacity = 2.0 * hoist.motion().StaticDrumTorque(s.initial_hook_position, 0.0);
   if (stops) {
     const JobTable& t = *stops;
+    const double holding = 0.5 * f.brake_capacity;
     f.brake_capacity = t.Quantity("brake_torque", "N.m", f.brake_capacity);
     if (!(f.brake_capacity > 0.0)) t.Fail("brake_torque", "expected a torque > 0 N.m at the drum");
+    // Brakes are sized at two to three times the holding torque; 100 times bounds the stiffness of
+    // the brake's dry friction that RK4 meets (1e12 N.m threw the hook 2e6 m with exit 0).
+    if (f.brake_capacity > 100.0 * holding) {
+      t.Fail("brake_torque", FormatNumber(f.brake_capacity, 6) + " N.m is beyond 100 times the drum torque that holds the hook (" +
+                                 FormatNumber(holding, 6) + " N.m): a brake is sized at 2 ... 3 times it");
+    }
     f.brake_set_time = t.Quantity("brake_set_time", "s", f.brake_set_time);
     if (!(f.brake_set_time >= 0.0)) t.Fail("brake_set_time", "expected a time >= 0 s");
     f.top_drive_deceleration = t.Positive("top_drive_deceleration", f.top_drive_deceleration);

@@ -1,6 +1,7 @@
 #include "job/supervision_spec.h"
 
 #include "derrick/supervisor/operation_modes.h"
+#include "derrick/number_format.h"
 #include "derrick/units/units.h"
 
 namespace derrick::app {
@@ -12,6 +13,11 @@ SupervisionSpec ReadSupervisionSpec(const JobTable& root, bool prototype) {
   s.enabled = true;
   s.stations = t->Choice("stations", {"field", "prototype", "none"}, prototype ? "prototype" : "field");
   s.vsl_max = t->Quantity("vsl_max", "m/s", (prototype ? 8.0 : 120.0) * units::kFeetPerMinute);
+  // A speed limit a drawworks can have: > 0 and at most 10 m/s (2000 ft/min; field drawworks hoist
+  // at 1 ... 3 m/s). 0 was refused by the joystick with no place named, 1e300 gave references of 1e189.
+  if (!(s.vsl_max > 0.0 && s.vsl_max <= 10.0)) {
+    t->Fail("vsl_max", "expected a hook speed limit in (0, 10] m/s (2000 ft/min), got " + FormatNumber(s.vsl_max, 6) + " m/s");
+  }
   s.shaper_wn = t->Positive("shaping_wn", 100.0);
   s.shaper_zeta = t->Positive("shaping_zeta", 1.0);
   s.rotary_shaper_wn = t->Positive("rotary_shaping_wn", 20.0, true);
@@ -29,6 +35,14 @@ SupervisionSpec ReadSupervisionSpec(const JobTable& root, bool prototype) {
   s.wob_limiter = t->Choice("wob_limiter", {"none", "rop", "rpm", "rpm_then_rop"}, "none");
   s.wob_max = t->Quantity("wob_max", "N", s.wob_max);
   s.omega_max = t->Quantity("omega_max", "rad/s", s.omega_max);
+  // The limiter's set-points, as a rig has them: a WOB up to 1e7 N (1000 t) and a rotary speed up to
+  // 100 rad/s (955 rpm). 0 was refused by the limiter without a place; 1e300 ran.
+  if (!(s.wob_max > 0.0 && s.wob_max <= 1e7)) {
+    t->Fail("wob_max", "expected a WOB in (0, 1e7] N, got " + FormatNumber(s.wob_max, 6) + " N");
+  }
+  if (!(s.omega_max > 0.0 && s.omega_max <= 100.0)) {
+    t->Fail("omega_max", "expected a rotary speed in (0, 100] rad/s (955 rpm), got " + FormatNumber(s.omega_max, 6) + " rad/s");
+  }
   s.wob_limiter_gain = t->Positive("wob_limiter_gain", 1.0);
   if (s.wob_limiter_gain >= 2.0) t->Fail("wob_limiter_gain", "must be in (0, 2)");
   s.wob_limiter_as_printed = t->Bool("wob_limiter_as_printed", false);
