@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <map>
 #include <complex>
 #include <optional>
 #include <regex>
@@ -528,6 +529,42 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
       analysis->Fail("from", FormatNumber(s.analysis_from, 6) + " s is at or after the end of the run (duration = " +
                                  FormatNumber(s.clock.duration, 6) + " s): the statistics would have no samples");
     }
+    // The statistics read the logged rows: at least two after `from` (one log_interval before the
+    // end left none, and mean, max and severity came out 0 with exit 0).
+    const double last_row = s.clock.TimeAt((s.clock.LoggedRows() - 1) * s.clock.log_every);
+    const double log_interval = s.clock.TimeAt(s.clock.log_every);
+    if (s.analysis_from > last_row - log_interval) {
+      analysis->Fail("from", FormatNumber(s.analysis_from, 6) + " s leaves fewer than two logged rows before the end (the last at " +
+                                 FormatNumber(last_row, 6) + " s, every " + FormatNumber(log_interval, 6) +
+                                 " s): the statistics would have nothing to average");
+    }
+  }
+  // Every figure's file, as SimulateFigures names them (the plot's file, the case's suffix, a
+  // _steady zoom), once: a per-case plot "a" of a case "CPID" and an overlay plot "a_CPID" both
+  // wrote a_CPID.png, and one figure was lost.
+  if (!s.plots.empty()) {
+    const std::vector<CaseSpec> cases = EnumerateCases(s);
+    std::map<std::string, size_t> owner;
+    for (size_t i = 0; i < s.plots.size(); ++i) {
+      const PlotRequest& r = s.plots[i];
+      std::vector<std::string> names;
+      const bool overlaid = r.overlay_cases && cases.size() >= 2;
+      if (overlaid) names = {r.file, r.file + "_steady"};
+      if (!overlaid || cases.size() >= 3) {
+        for (const CaseSpec& c : cases) {
+          names.push_back(r.file + c.file_suffix);
+          names.push_back(r.file + "_steady" + c.file_suffix);
+        }
+      }
+      for (const std::string& n : names) {
+        const auto [it, fresh] = owner.emplace(n, i);
+        if (!fresh && it->second != i) {
+          plot_tables[i].Fail("file", "'" + r.file + "' makes the figure " + n + ".png, which the plot at " +
+                                          plot_tables[it->second].Where("file") +
+                                          " makes too (a case's label is added to the file): one would overwrite the other");
+        }
+      }
+    }
   }
   if (root.Has("notes")) s.reference_notes = root.Strings("notes");
   CheckPlantStep(root, s);
@@ -569,6 +606,7 @@ std::vector<CaseSpec> EnumerateCases(const SimulateSpec& s) {
         }
         if (wn > 0) {
           std::ostringstream os;
+          os.precision(12);  // 1.0 and 1.0000001 were both "wn 1", and shared one file
           os << "wn " << wn;
           parts.push_back(os.str());
         }

@@ -285,7 +285,8 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
   std::vector<SimulateFigure> figures;
   if (results.empty()) return figures;
   const double steady_from = std::max(kSteadyFrom, spec.analysis_from);
-  if (!p.overlay_cases) {
+  // An overlay of one case is that case's figure (it was dropped without a word).
+  if (!p.overlay_cases || results.size() < 2) {
     for (const CaseResult& r : results) {
       if (r.log.rows() == 0) continue;
       const std::string title = p.title + (results.size() > 1 ? " (" + r.label + ")" : "");
@@ -293,7 +294,6 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
     }
     return figures;
   }
-  if (results.size() < 2) return figures;
   const sim::SignalLog& first = results.front().log;
   const std::string& signal = p.signals[0];
   const std::string unit_label = !p.unit.empty()               ? p.unit

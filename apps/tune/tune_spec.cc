@@ -110,6 +110,15 @@ TuningScenario ReadScenario(const JobTable& t, const TuneSpec& spec, double dt, 
   s.duration = t.Positive("duration");
   s.analysis_from = t.Positive("analysis_from", 0.0, true);
   if (s.analysis_from >= s.duration) t.Fail("analysis_from", "must be before the end of the scenario");
+  // The cost integrates the controller's samples from analysis_from on: fewer than 10 is no
+  // response to tune (a sample time of 100 s in a 2-s scenario "converged" on an ISE of 0, and
+  // analysis_from 5e-5 s before the end was refused later with no place named).
+  const double window = s.duration - s.analysis_from;
+  if (window < 10.0 * sample_time) {
+    t.Fail(t.Has("analysis_from") ? "analysis_from" : "duration",
+           "leaves " + FormatNumber(window, 6) + " s from analysis_from to the end of the scenario, fewer than 10 of the "
+           "controller's samples (sample_time = " + FormatNumber(sample_time, 6) + " s): nothing to tune on");
+  }
   s.pipes = ReadPipeCount(t, "pipes", t.Positive("pipes", spec.setup.rig.pipes, true), spec.setup.rig.params);
   s.mass_factor = t.Positive("mass_factor", 1.0);
   s.friction_factor = t.Positive("friction_factor", 1.0, true);
