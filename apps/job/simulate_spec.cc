@@ -299,10 +299,12 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
         // negative weight on bit. Checked at the control samples (at most a million, spread).
         const sim::Signal& eps = s.scenario.signals()[static_cast<size_t>(s.scenario.Index(name))];
         const double sample_time = s.clock.dt * static_cast<double>(s.clock.control_every);
+        // At most 1e12 Pa: the hardest rocks' specific energies are of order 1e9 Pa, and 1e30 drilled
+        // the hook to -2.7e6 m with exit 0.
         if (const auto t = FirstSampleBreaking(eps, sample_time, s.clock.duration + 0.5 * sample_time,
-                                               [](double v) { return v >= 0.0; })) {
+                                               [](double v) { return v >= 0.0 && v <= 1e12; })) {
           scenario->Fail(name, "is " + FormatNumber(eps(*t), 6) + " Pa at t = " + FormatNumber(*t, 6) +
-                                   " s: a rock's intrinsic specific energy (3.22) is >= 0");
+                                   " s: a rock's intrinsic specific energy (3.22) is >= 0 and at most 1e12 Pa");
         }
       }
     }

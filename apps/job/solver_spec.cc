@@ -1,5 +1,7 @@
 #include "job/solver_spec.h"
 
+#include "derrick/number_format.h"
+
 namespace derrick::app {
 
 void ReadSolverOptions(const JobTable& root, solvers::LeastSquaresOptions* options) {
@@ -10,6 +12,12 @@ void ReadSolverOptions(const JobTable& root, solvers::LeastSquaresOptions* optio
   options->method = method == "ceres_lm" ? solvers::LeastSquaresMethod::kCeresLevenbergMarquardt
                                          : solvers::LeastSquaresMethod::kBoundedLevenbergMarquardt;
   options->optimality_tolerance = table->Positive("optimality_tolerance", options->optimality_tolerance);
+  // The measure is relative to the cost: at 0.1 a gradient a tenth of the cost per scale passes, and
+  // beyond it "converged" says nothing (1e300 made every start converged).
+  if (options->optimality_tolerance > 0.1) {
+    table->Fail("optimality_tolerance", "is relative to the cost: expected at most 0.1 (default 1e-8), got " +
+                                            FormatNumber(options->optimality_tolerance, 6));
+  }
 }
 
 void ReadTuneSolverOptions(const JobTable& root, solvers::LeastSquaresOptions* options, int* starts) {
