@@ -171,6 +171,22 @@ std::vector<TuningScenario> ExpandRobust(const JobTable& root, const std::vector
     const JobTable d = robust->TableArray("disturbances")[i];
     disturbances.push_back(ReadSignal(d, "signal", vertical ? "N" : "N.m"));
   }
+  // Each list, when given, non-empty and without repeats: [] read as "not varied" said nothing,
+  // and a value twice made two scenarios of one name, blamed on [scenario].
+  for (const auto& [key, values] : {std::pair{"pipes", &pipes}, std::pair{"mass_factors", &masses},
+                                    std::pair{"friction_factors", &frictions}}) {
+    if (robust->Has(key) && values->empty()) robust->Fail(key, "is empty: give the values to vary, or leave the key out");
+    for (size_t i = 0; i < values->size(); ++i) {
+      for (size_t j = 0; j < i; ++j) {
+        if (Tag("", (*values)[i]) == Tag("", (*values)[j])) {
+          robust->Fail(key, "gives " + Tag("", (*values)[i]) + " twice (entries " + std::to_string(j + 1) + " and " +
+                                std::to_string(i + 1) + "): each value is one set of scenarios");
+        }
+      }
+    }
+  }
+  if (robust->Has("disturbances") && n_dist == 0) robust->Fail("disturbances", "is empty: give the realisations, or leave the key out");
+  if (robust->Keys().empty()) robust->Fail({}, "is empty: give pipes, mass_factors, friction_factors or disturbances to vary");
   for (double p : pipes) {
     if (p < 0) robust->Fail("pipes", "pipe counts must be >= 0");
     ReadPipeCount(*robust, "pipes", p, rig);
