@@ -47,8 +47,8 @@ std::string SolverHelp(bool tune_keys) {
       "  method = \"bounded_lm\" (default: projected Levenberg-Marquardt with active bounds held, a Newton\n"
       "    step on the free gains; reaches optima that sit on the bounds) | \"ceres_lm\" (Ceres's LM, steps\n"
       "    projected onto the bounds; for comparison and unbounded fits)\n"
-      "  optimality_tolerance = 1e-8: \"converged\" only when max |projected df/dz| / f <= this, z = p/scale\n"
-      "    (the relative change of the cost for a step of one scale unit in a free direction)\n";
+      "  optimality_tolerance = 1e-8 (at most 0.1): \"converged\" only when max |projected df/dz| / f <= this,\n"
+      "    z = p/scale (the relative change of the cost for a step of one scale unit in a free direction)\n";
   if (!tune_keys) return help;
   return help +
          "  polish = \"none\" (default) | \"bobyqa\": when bounded_lm ends short of that tolerance, go on from its\n"
@@ -56,7 +56,8 @@ std::string SolverHelp(bool tune_keys) {
          "    of a step (a learning network in the loop); polish_evaluations = 200 simulations at most\n"
          "  starts = 1: solve from this many start points, the job's gains and starts - 1 points spread over\n"
          "    the bounds (a Halton sequence, the same every run); the lowest end point is the result, every\n"
-         "    start is reported (summary.json solver.starts, report.md). For costs with many local minima\n";
+         "    start is reported (summary.json solver.starts, report.md); meant for costs with many local\n"
+         "    minima (a saturating loop, a learning network); at most 1000\n";
 }
 
 }  // namespace derrick::app

@@ -207,6 +207,12 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
   std::vector<SweptKey> keys;
   Leaves(sweep.Table(grid ? "grid" : "list"), "", keys);
   if (keys.empty()) sweep.Fail(grid ? "grid" : "list", "name at least one key and its values");
+  for (const SweptKey& k : keys) {
+    // Each case is the job without its [sweep]: a swept sweep key was "[sweep] unknown key".
+    if (k.key == "sweep" || k.key.rfind("sweep.", 0) == 0) {
+      sweep.Fail(grid ? "grid" : "list", "'" + k.key + "' is the sweep's own key: a sweep cannot sweep itself");
+    }
+  }
   const std::vector<std::string> collect = sweep.Strings("collect");
   if (collect.empty()) sweep.Fail("collect", "name the summary.json numbers to collect, e.g. [\"cases.0.hoist_loop.ise\"]");
   // The sweep's own keys; each case checks the rest of the job.

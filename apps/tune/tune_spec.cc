@@ -438,9 +438,8 @@ std::string TuneHelp() {
              "  max_iterations = 50; function_tolerance = 1e-6; dt = 1e-5; sample_time = 1e-4 (s);\n"
              "  effort_weight = 0 (rho of rho.integral (u/u_max)^2 dt added to the ISE); ideal_actuator = false\n"
              "  (function_tolerance: 3 accepted steps in a row below it end the run as stalled, not converged)\n"
-             "[controller]: as simulate's [controller.*] (type, preset, gains that are not tuned)\n") +
-         SolverHelp(true) +
-         ControllerHelp() +
+             "[controller]: as simulate's [controller.*] (type, preset, gains that are not tuned):\n") +
+         ControllerHelp() + SolverHelp(true) +
          "[[parameter]] name (a gain key of the controller), initial (default: its value in [controller]), lower,\n"
          "  upper, scale (> 0; the optimiser"
          " works on p/scale), or relative_range = 0.5 for bounds initial.(1 -/+ 0.5). Overrides a table row.\n"
