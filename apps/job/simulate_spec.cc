@@ -476,7 +476,12 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     }
   }
   if (!s.top_drive.empty() && (s.plant == "hoist" || s.plant == "identified")) {
-    root.Fail("controller", "the " + s.plant + " plant has no top drive");
+    // Blamed where the top-drive controllers were given: [compare] top_drive or [controller.top_drive].
+    const std::string message = "the " + s.plant + " plant has no top drive";
+    if (compare && compare->Has("top_drive")) compare->Fail("top_drive", message);
+    const auto controller = root.OptionalTable("controller");
+    if (controller && controller->Has("top_drive")) controller->Fail("top_drive", message);
+    root.Fail("controller", message);
   }
   if (s.plant == "identified" && s.supervision.enabled) {
     root.Fail("supervisor", "the operator chain drives derrick's hoist; an identified model has no stations or travel limits");
