@@ -518,7 +518,13 @@ void JobFile::Override(const std::string& assignment) {
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value, source);
-  } catch (const toml::parse_error&) {
+  } catch (const toml::parse_error& e) {
+    // A value written as a TOML table, array or quoted string that does not parse is a mistake in
+    // it, not a bare word: taken as a string, it was reported as the wrong type ("expected a table,
+    // got a string") for an inline table with a key twice.
+    if (!value.empty() && std::string_view("{[\"'").find(value.front()) != std::string_view::npos) {
+      throw InputError(where + ": the value is not valid TOML (" + std::string(e.description()) + ")");
+    }
     parsed = toml::table{};
   }
   if (!parsed.contains("v") || parsed.size() != 1) {

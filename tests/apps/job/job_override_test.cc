@@ -48,6 +48,9 @@ TEST_CASE("override (--set) errors name the assignment", "[job][app]") {
   CHECK_THROWS_WITH(job.Override("experiment.2.file=x"), Catch::Contains("the array has 2 entries"));
   CHECK_THROWS_WITH(job.Override("simulation.duration.x=1"), Catch::Contains("is a number, not a table"));
   CHECK_THROWS_WITH(job.Override("a..b=1"), Catch::Contains("has an empty part"));
+  // A table, array or quoted value that does not parse is a mistake in it, not a bare word.
+  CHECK_THROWS_WITH(job.Override("scenario={a=1,a=2}"), Catch::Contains("the value is not valid TOML"));
+  CHECK_THROWS_WITH(job.Override("scenario.x=[1, 2"), Catch::Contains("the value is not valid TOML"));
   job.Override("simulation.duration=abc");
   CHECK_THROWS_WITH(job.root().Table("simulation").Number("duration"),
                     Catch::Contains("(--set simulation.duration=abc): [simulation.duration] expected a number"));
