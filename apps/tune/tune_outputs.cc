@@ -165,6 +165,30 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
     ps.series.push_back(ref);
     ps.series.push_back(Pinned({"before (initial gains)", r.before.t, scaled(r.before.measurement)}, kBeforeColour));
     ps.series.push_back(Pinned({"after (tuned gains)", r.after.t, scaled(r.after.measurement)}, kAfterColour));
+    if (spec.requirements.enabled && !r.after.t.empty()) {
+      // The envelope the requirements tuner held the response to (10.4.3, Simulink Design
+      // Optimization's step bounds): the overshoot bound from the step, 90 % of the step from the
+      // rise time, the settling band from the settling time. The figure showed the response alone.
+      const RequirementSpec& q = spec.requirements;
+      const double r0 = r.after.reference.front() * to_display, r1 = r.after.reference.back() * to_display;
+      const double t_end = r.after.t.back(), step = r1 - r0;
+      const auto bound = [&](const std::string& label, double from, double level, PlotColour colour) {
+        if (!(from < t_end)) return;
+        PlotSeries b{label, {from, t_end}, {r0 + level * step, r0 + level * step}};
+        b.dashed = true;
+        b.colour = colour;
+        ps.series.push_back(std::move(b));
+      };
+      if (std::isfinite(q.overshoot)) {
+        bound("overshoot bound (+" + FormatNumber(100.0 * q.overshoot, 3) + " %)", q.step_time, 1.0 + q.overshoot, PlotColour::kBlack);
+      }
+      if (std::isfinite(q.rise_time)) bound("90 % of the step by the rise time", q.step_time + q.rise_time, 0.9, PlotColour::kGrey);
+      if (std::isfinite(q.settling_time)) {
+        const std::string band = " (settling, +/-" + FormatNumber(100.0 * q.band, 3) + " %)";
+        bound("band" + band, q.step_time + q.settling_time, 1.0 + q.band, PlotColour::kPurple);
+        bound("", q.step_time + q.settling_time, 1.0 - q.band, PlotColour::kPurple);
+      }
+    }
     // At the scale of the response the three lines merge: the change tuning made goes in a panel of its own.
     const size_t common = std::min(r.before.measurement.size(), r.after.measurement.size());
     std::vector<double> change(common);
