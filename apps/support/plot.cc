@@ -282,6 +282,10 @@ std::string YFormat(const PlotSpec& spec, PlotAxis axis, const std::string& name
   // many as the values' integer part has (up to %g's own 6), so 98125 prints as 98100, not 9.81e4.
   const int integer_digits = size >= 1.0 ? static_cast<int>(std::floor(std::log10(size))) + 1 : 1;
   const int precision = std::max({digits, 3, std::min(integer_digits, 6)});
+  // Millions and beyond in one notation: "% .6h" wrote 2e+06 beside 800000 on one axis.
+  if (size >= 1e6 && digits <= 5) {
+    return "set format " + name + " '%." + std::to_string(std::max(1, digits - 1)) + "e'\n";
+  }
   if (digits <= 5) return "set format " + name + " '% ." + std::to_string(precision) + "h'\n";
   // A tiny span against the size: fixed decimals down to the tick step's, the same on every tick
   // (%g dropped a round tick's zeros: 0.6487446 beside 0.648744).

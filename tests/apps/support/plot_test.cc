@@ -184,6 +184,9 @@ TEST_CASE("GnuplotScript: decades as %g, whole-number and given x ticks, a scatt
   CHECK(ticked.find("set xtics (4, 6, 102)") != std::string::npos);
   CHECK(ticked.find("set autoscale xfix") == std::string::npos);  // the padded range stands
   CHECK(ticked.find("set xrange [") != std::string::npos);
+  // Millions in one notation (2e+06 beside 800000 on one axis before).
+  PlotSpec millions{"rock", "t", "Pa", "", {{"eps", {0, 1, 2}, {1e6, 2e6, 5e5}}}};
+  CHECK(GnuplotScript(millions, "a.png", "").find("set format y '%.1e'") != std::string::npos);
   PlotSpec scatter{"eig", "re", "im", "", {{"e", {-1, -2}, {1, -1}, "points"}}};
   CHECK(GnuplotScript(scatter, "a.png", "").find("set offsets graph 0.03, graph 0.03") != std::string::npos);
   PlotSpec two = ResponseSpec();
