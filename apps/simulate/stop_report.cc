@@ -189,6 +189,17 @@ std::vector<SimulateFigure> StopFigures(const SimulateSpec& spec, const loop::Ca
     speed.series.push_back(Marker("sensor frozen at " + FormatNumber(f.sensor_freeze.time, 4) + " s", f.sensor_freeze.time,
                                   lo, hi, PlotColour::kCyan, PlotAxis::kY1));
   }
+  // The threshold a stop tripped on, where it is a speed: the overspeed limit, either sign.
+  bool overspeed = s.cause.find("overspeed") != std::string::npos;
+  for (const supervisor::TransitionRecord& e : s.escalations) overspeed = overspeed || e.cause.find("overspeed") != std::string::npos;
+  if (overspeed && std::isfinite(f.stops.overspeed_limit)) {
+    // On the side the hook was moving (the other would only stretch the axis).
+    const double v = (s.speed_at_trigger < 0 ? -1.0 : 1.0) * f.stops.overspeed_limit / units::kFeetPerMinute;
+    PlotSeries limit{"overspeed limit (" + FormatNumber(v, 4) + " ft/min)", {t0, t1}, {v, v}};
+    limit.dashed = true;
+    limit.colour = PlotColour::kOrange;
+    speed.series.push_back(std::move(limit));
+  }
   PlotSeries travel = Window(log, "hook_position", t0, t1, 1.0, s.position_at_trigger,
                              "hook position - position at the trigger");
   travel.axis = PlotAxis::kLower;
