@@ -123,14 +123,14 @@ io::Dataset GeneratePrototypeLog(const PrototypeLogSpec& s) {
   d.index_unit = "s";
   d.index = log.t;
   d.sample_time = control_period * static_cast<double>(log.log_every);
-  d.channels.push_back({"motor_torque_reference", "N.m", "N.m",
+  d.channels.push_back({kPrototypeLogInput, "N.m", "N.m",
                         sim::Measure(log.torque, {0.0, s.torque_resolution, s.seed})});
   // The command the drive was given (case 2: the holding torque at the hook's position plus the
   // excitation): the input of a physical model of the hoist, which sees the cable's changing load
   // itself. The reference above, on the start's holding torque, is the linear models' input; a
   // grey-box hoist fed it ran away from the log (validation fit -147 %).
-  d.channels.push_back({"motor_torque_command", "N.m", "N.m", sim::Measure(log.command, {0.0, s.torque_resolution, s.seed})});
-  d.channels.push_back({"hook_speed", "m/s", "m/s", sim::Measure(log.speed, {s.speed_noise, s.speed_resolution, s.seed + 1})});
+  d.channels.push_back({kPrototypeLogCommand, "N.m", "N.m", sim::Measure(log.command, {0.0, s.torque_resolution, s.seed})});
+  d.channels.push_back({kPrototypeLogOutput, "m/s", "m/s", sim::Measure(log.speed, {s.speed_noise, s.speed_resolution, s.seed + 1})});
   d.Validate();
   return d;
 }

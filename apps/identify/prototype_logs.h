@@ -12,7 +12,13 @@ namespace derrick::app {
 ///   case 1: closed loop: the Table 10.3 CPID follows a multisine hook-speed reference over
 ///           0.05–0.5 Hz (Schroeder phases);
 ///   case 2: open loop: the motor torque is the holding torque plus a multisine over the same band.
-/// Logged channels: motor_torque_reference [N.m] (the input of (10.5)–(10.6)) and hook_speed [m/s].
+/// Logged channels: motor_torque_reference [N.m] (the input of (10.5)–(10.6)), motor_torque_command
+/// [N.m] (the command the drive got: in case 2 the holding torque at the hook's position plus the
+/// multisine, the input of a physical model of the hoist) and hook_speed [m/s].
+inline constexpr const char* kPrototypeLogInput = "motor_torque_reference";
+inline constexpr const char* kPrototypeLogCommand = "motor_torque_command";
+inline constexpr const char* kPrototypeLogOutput = "hook_speed";
+
 struct PrototypeLogSpec {
   int experiment_case = 1;      ///< 1 or 2
   double duration = 100.0;      ///< s, five periods of the multisine

@@ -342,8 +342,8 @@ std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
     // Two channels: input then output. A generated prototype log has three (the torque reference,
     // the drive's command, the hook speed): the thesis's models are fitted from the reference.
     const bool generated = t.Has("generate");
-    e.inputs = channels("input", "inputs", generated ? "motor_torque_reference" : d.channels.size() == 2 ? d.channels[0].name : "");
-    e.outputs = channels("output", "outputs", generated ? "hook_speed" : d.channels.size() == 2 ? d.channels[1].name : "");
+    e.inputs = channels("input", "inputs", generated ? kPrototypeLogInput : d.channels.size() == 2 ? d.channels[0].name : "");
+    e.outputs = channels("output", "outputs", generated ? kPrototypeLogOutput : d.channels.size() == 2 ? d.channels[1].name : "");
     for (const std::string& o : e.outputs) {
       if (std::find(e.inputs.begin(), e.inputs.end(), o) != e.inputs.end()) {
         t.Fail(t.Has("outputs") ? "outputs" : "output", "'" + o + "' is an input of this experiment too: a model of a "

@@ -131,10 +131,10 @@ loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::Simulati
     faults->Table("slack_cable").Fail("force", FormatNumber(f.slack_cable.amount, 6) + " N is more than the hook's load at the start (" +
                                                    FormatNumber(hook_weight, 6) + " N), all a string setting down can take off the cable");
   }
-  f.brake_capacity = 2.0 * hoist.motion().StaticDrumTorque(s.initial_hook_position, 0.0);
+  const double holding = hoist.motion().StaticDrumTorque(s.initial_hook_position, 0.0);
+  f.brake_capacity = 2.0 * holding;
   if (stops) {
     const JobTable& t = *stops;
-    const double holding = 0.5 * f.brake_capacity;
     f.brake_capacity = t.Quantity("brake_torque", "N.m", f.brake_capacity);
     if (!(f.brake_capacity > 0.0)) t.Fail("brake_torque", "expected a torque > 0 N.m at the drum");
     // Brakes are sized at two to three times the holding torque; 100 times bounds the stiffness of

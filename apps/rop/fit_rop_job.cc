@@ -40,6 +40,13 @@ double JetForceProxy(double flow, double pump_pressure, double mud_weight) {
   return 0.01823 * 0.95 * q_gpm * std::sqrt(rho_ppg * dp_psi) * units::kPoundForce;
 }
 
+// A model's name as part of a file name: lower case, anything but letters and digits '_'.
+std::string FileSlug(const std::string& name) {
+  std::string slug;
+  for (char c : name) slug += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
+  return slug;
+}
+
 std::string Join(const std::vector<std::string>& v) {
   std::string out;
   for (const std::string& x : v) out += (out.empty() ? "" : " ") + x;
@@ -481,9 +488,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
       PlotSpec one = log_only;
       one.title = "ROP against depth: the log and each window's " + ps.label + " fit (log scale)";
       one.series.push_back(ps);
-      std::string slug;
-      for (char c : ps.label) slug += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
-      plots.push_back(dir.Plot(one, "rop_vs_depth_" + slug));
+      plots.push_back(dir.Plot(one, "rop_vs_depth_" + FileSlug(ps.label)));
     }
   }
   // The residuals one figure per model (small multiples): in one frame the three clouds cover each
@@ -493,9 +498,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
     const std::string model = id::ToString(kind);
     one.title += ": " + model;
     one.series = {rs, holdout_residual_series[kind]};
-    std::string slug;
-    for (char c : model) slug += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
-    plots.push_back(dir.Plot(one, "residuals_" + slug));
+    plots.push_back(dir.Plot(one, "residuals_" + FileSlug(model)));
   }
   WriteCsv(dir.PathFor("fits.csv"), {{"window_from", "m", csv_from},
                                      {"window_to", "m", csv_to},

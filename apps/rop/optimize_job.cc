@@ -36,7 +36,6 @@ struct OptimizeSettings {
   bool cross_check = true;
   double bit_diameter = 8.5 * units::kInch;
   double rock_stiffness = 0.0;
-  std::string torque_limit_where;  ///< [limits] max_torque's place, when the job gives one
   ResourceLimits limits;
   ResourceEstimate estimate;  ///< the stick-slip map's simulations; the NLPs are small
   std::string job_path;
@@ -194,7 +193,6 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
     s.bit_diameter = b->PositiveQuantity("diameter", "m", s.bit_diameter);
     s.rock_stiffness = b->PositiveQuantity("rock_stiffness", "Pa", 0.0, true);
   }
-  s.torque_limit_where = l.Has("max_torque") ? l.Where("max_torque") : std::string();
   return p;
 }
 
@@ -443,7 +441,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   // The torque limit bounds the drag-bit cutting torque (3.34), π·Rb²·ε·ROP/N, plus the string's
   // viscous drag: with neither a rock stiffness nor a string damping there is no torque to bound,
   // and a limit of 1 N.m was met by a torque of 0.
-  if (!settings.torque_limit_where.empty() && base.limits.max_torque > 0.0 && !(base.limits.string_damping > 0.0)) {
+  if (base.limits.max_torque > 0.0 && !(base.limits.string_damping > 0.0)) {
     bool any_rock = false;
     for (const Case& c : cases) {
       for (const sv::DrillingInterval& iv : c.problem.intervals) any_rock = any_rock || iv.rock_stiffness > 0.0;

@@ -383,24 +383,14 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
     solvers::ValidateStepRequirements(q.Bounds(), [&r](const char* key, const std::string& expectation) {
       r.Fail(key, expectation);
     });
-    // Requirements the run can check and a response can meet: a rise and a settling within the
-    // response after the step, the settling not before the rise (a 10-90 % rise lies inside the
-    // 2 % settling), an overshoot and a steady-state error below the step itself (as fractions of
-    // it). Otherwise the solve ran to "requirements not met" (exit 1) on what the job asked.
+    // Requirements the run can check: a rise and a settling within the response after the step
+    // (the rules of the bounds themselves are ValidateStepRequirements', above). Otherwise the
+    // solve ran to "requirements not met" (exit 1) on what the job asked.
     const double after_step = step.duration - q.step_time;
     for (const auto& [key, value] : {std::pair{"rise_time", q.rise_time}, std::pair{"settling_time", q.settling_time}}) {
       if (std::isfinite(value) && value > after_step) {
         r.Fail(key, FormatNumber(value, 6) + " s is longer than the response the scenario holds after the step (" +
                         FormatNumber(after_step, 6) + " s): it could never be checked");
-      }
-    }
-    if (std::isfinite(q.rise_time) && std::isfinite(q.settling_time) && q.settling_time < q.rise_time) {
-      r.Fail("settling_time", FormatNumber(q.settling_time, 6) + " s is before rise_time = " + FormatNumber(q.rise_time, 6) +
-                                  " s: a response settles after it rises, so no response meets both");
-    }
-    for (const auto& [key, value] : {std::pair{"overshoot", q.overshoot}, std::pair{"steady_state_error", q.steady_state_error}}) {
-      if (std::isfinite(value) && value >= 1.0) {
-        r.Fail(key, "is a fraction of the step: expected a value below 1 (0.1 = 10 %), got " + FormatNumber(value, 6));
       }
     }
     if (q.seed < 0) r.Fail("seed", "expected an integer >= 0");

@@ -139,6 +139,22 @@ void ValidateStepRequirements(const StepRequirements& r,
     os << "must lie in (0, 1), a fraction of the step, got " << r.band;
     fail("settling_band", os.str());
   }
+  // Fractions of the step: a whole step or more is a percentage read as a fraction (5 for 5 %).
+  for (const auto& [name, bound] : {std::pair{"overshoot", r.overshoot}, std::pair{"steady_state_error", r.steady_state_error}}) {
+    if (std::isfinite(bound) && bound >= 1.0) {
+      std::ostringstream os;
+      os << "is a fraction of the step: expected a value below 1 (0.1 = 10 %), got " << bound;
+      fail(name, os.str());
+    }
+  }
+  // A 10-90 % rise lies inside the settling into a band of a few per cent: a response settles
+  // after it rises, so a settling bound below the rise bound is met by no response.
+  if (std::isfinite(r.rise_time) && std::isfinite(r.settling_time) && r.settling_time < r.rise_time) {
+    std::ostringstream os;
+    os << r.settling_time << " s is before rise_time = " << r.rise_time
+       << " s: a response settles after it rises, so no response meets both";
+    fail("settling_time", os.str());
+  }
 }
 
 std::vector<RequirementCheck> CheckRequirements(const StepInfo& info, const StepRequirements& r) {

@@ -57,9 +57,11 @@ struct StepRequirements {
   double band = 0.02;                    ///< in (0, 1)
 };
 
-/// Throws InputError, prefixed by `where`, when a bound is not > 0 (NaN included) or the band is not
-/// in (0, 1). A bound of exactly 0 is refused because no sampled response meets it robustly, and
-/// because the tuners normalise each requirement by its bound.
+/// Throws InputError, prefixed by `where`, when a bound is not > 0 (NaN included), the band is not
+/// in (0, 1), the overshoot or steady-state error bound is a whole step or more (a percentage read
+/// as a fraction), or the settling bound is below the rise bound (no response meets both). A bound
+/// of exactly 0 is refused because no sampled response meets it robustly, and because the tuners
+/// normalise each requirement by its bound.
 void ValidateStepRequirements(const StepRequirements& requirements, const std::string& where);
 /// The same checks; the first broken one calls fail(field, expectation), which must not return.
 /// The fields are named as a job's [requirements] keys: rise_time, settling_time, overshoot,
