@@ -68,6 +68,10 @@ void ValidatePlotSpec(const PlotSpec& spec) {
     }
     for (std::size_t i = 0; i < s.x.size() && !any_point; ++i) any_point = Plottable(s.x[i], s.y[i], spec);
   }
+  if (!spec.x_tick_labels.empty() && spec.x_tick_labels.size() != spec.x_ticks.size()) {
+    throw std::invalid_argument("plot '" + spec.title + "': " + std::to_string(spec.x_tick_labels.size()) +
+                                " x tick labels for " + std::to_string(spec.x_ticks.size()) + " x ticks");
+  }
   if (spec.y_range && !(std::isfinite(spec.y_range->first) && std::isfinite(spec.y_range->second) &&
                         spec.y_range->first < spec.y_range->second && (!spec.log_y || spec.y_range->first > 0.0))) {
     throw std::invalid_argument("plot '" + spec.title + "': y_range must be finite with min < max (and min > 0 on a log axis)");
@@ -330,11 +334,13 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
   if (spec.log_x) script += "set logscale x\n";
   if (!spec.x_ticks.empty()) {
     std::string ticks;
-    for (double t : spec.x_ticks) {
+    for (std::size_t i = 0; i < spec.x_ticks.size(); ++i) {
       ticks += ticks.empty() ? "" : ", ";
-      AppendPlotNumber(ticks, t);
+      if (!spec.x_tick_labels.empty()) ticks += GnuplotQuote(spec.x_tick_labels[i]) + " ";
+      AppendPlotNumber(ticks, spec.x_ticks[i]);
     }
-    script += "set xtics (" + ticks + ")\nunset mxtics\n";
+    // Named ticks (scenario names) slanted, each ending at its tick: upright they ran into each other.
+    script += "set xtics (" + ticks + ")" + (spec.x_tick_labels.empty() ? "" : " rotate by 30 right") + "\nunset mxtics\n";
     // The range a little beyond the outer ticks: a tick on the frame's edge went unlabelled.
     const auto [first, last] = std::minmax_element(spec.x_ticks.begin(), spec.x_ticks.end());
     std::string range = "set xrange [";

@@ -67,6 +67,10 @@ struct PlotSpec {
   /// Ticks at exactly these x values (the observer orders 4, 6, 8, 22, 102 on a log axis, where
   /// gnuplot labelled only 10 and 100). Empty: gnuplot's own.
   std::vector<double> x_ticks;
+  /// Text for each of x_ticks, in the same order (the scenarios of a robust tune, one per tick),
+  /// written slanted so long names do not overlap. Empty: the tick values themselves. A size other
+  /// than x_ticks' is std::invalid_argument.
+  std::vector<std::string> x_tick_labels;
 };
 
 /// Size of every figure in pixels (the PNG; the SVG has the same size in its own units).

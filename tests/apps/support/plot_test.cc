@@ -184,6 +184,14 @@ TEST_CASE("GnuplotScript: decades as %g, whole-number and given x ticks, a scatt
   CHECK(ticked.find("set xtics (4, 6, 102)") != std::string::npos);
   CHECK(ticked.find("set autoscale xfix") == std::string::npos);  // the padded range stands
   CHECK(ticked.find("set xrange [") != std::string::npos);
+  // Named ticks (the scenarios of a robust tune), slanted; a label count other than the ticks' is refused.
+  PlotSpec named{"ise", "scenario", "ise", "", {{"m", {1, 2}, {1, 2}, "points"}}};
+  named.x_ticks = {1, 2};
+  named.x_tick_labels = {"trip_p0", "trip \"300\""};
+  CHECK(GnuplotScript(named, "a.png", "").find("set xtics (\"trip_p0\" 1, \"trip \\\"300\\\"\" 2) rotate by 30 right") !=
+        std::string::npos);
+  named.x_tick_labels.pop_back();
+  CHECK_THROWS_AS(GnuplotScript(named, "a.png", ""), std::invalid_argument);
   // Millions in one notation (2e+06 beside 800000 on one axis before).
   PlotSpec millions{"rock", "t", "Pa", "", {{"eps", {0, 1, 2}, {1e6, 2e6, 5e5}}}};
   CHECK(GnuplotScript(millions, "a.png", "").find("set format y '%.1e'") != std::string::npos);

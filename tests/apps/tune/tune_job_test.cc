@@ -136,6 +136,30 @@ TEST_CASE("tune writes tuned.toml that a simulate job accepts as its controller"
   CHECK(sim["cases"][0]["top_drive_controller"] == "PI");
 }
 
+TEST_CASE("tune over several scenarios: one figure of every scenario's ISE before and after, named on its axis",
+          "[tune][app]") {
+  TempDir tmp;
+  const fs::path fixture = fs::path(DERRICK_SOURCE_DIR) / "tests/apps/cli/fixtures/tune_minimal.toml";
+  const std::string text = ReadFile(fixture) +
+                           "\n[[scenario]]\nname = \"spin_up_far\"\nduration = 0.3\n"
+                           "reference = { type = \"ramp\", start = 0.02, slope = 400, initial = 0, end = 0.1, unit = \"rpm\" }\n";
+  RunOptions o = testing::QuietInto(tmp.path() / "two");
+  o.plots = PlotFormats::kPng;
+  nlohmann::json summary;
+  REQUIRE(RunTuneJob(JobFile::Parse(text, tmp.path() / "two.toml"), o, &summary) != kExitBadInput);
+  const nlohmann::json& plots = summary["plots"];
+  CHECK(std::find(plots.begin(), plots.end(), "ise_by_scenario.png") != plots.end());
+  CHECK(fs::exists(o.out_dir / "ise_by_scenario.png"));
+  CHECK(ReadFile(o.out_dir / "report.md").find("(ise_by_scenario.png)") != std::string::npos);
+  // One scenario: the table and its response figures say it all, no overview.
+  nlohmann::json one;
+  RunOptions o1 = testing::QuietInto(tmp.path() / "one");
+  o1.plots = PlotFormats::kPng;
+  REQUIRE(RunTuneJob(JobFile::Load(fixture), o1, &one) != kExitBadInput);
+  CHECK_FALSE(one["plots"].empty());
+  CHECK(std::find(one["plots"].begin(), one["plots"].end(), "ise_by_scenario.png") == one["plots"].end());
+}
+
 TEST_CASE("tune with [solver] starts: every start reported, the lowest end is the result, before is the job's start",
           "[tune][app][starts]") {
   TempDir tmp;
