@@ -552,6 +552,8 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   if (!s.plots.empty()) {
     const std::vector<CaseSpec> cases = EnumerateCases(s);
     std::map<std::string, size_t> owner;
+    constexpr size_t kMeasureFigure = static_cast<size_t>(-1);
+    if (cases.size() >= 2) owner = {{kHookIseByCaseFile, kMeasureFigure}, {kTopDriveIseByCaseFile, kMeasureFigure}};
     for (size_t i = 0; i < s.plots.size(); ++i) {
       const PlotRequest& r = s.plots[i];
       std::vector<std::string> names;
@@ -565,6 +567,10 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
       }
       for (const std::string& n : names) {
         const auto [it, fresh] = owner.emplace(n, i);
+        if (!fresh && it->second == kMeasureFigure) {
+          plot_tables[i].Fail("file", "'" + r.file + "' makes the figure " + n +
+                                          ".png, the name of the job's own figure of every case's ISE: choose another name");
+        }
         if (!fresh && it->second != i) {
           plot_tables[i].Fail("file", "'" + r.file + "' makes the figure " + n + ".png, which the plot at " +
                                           plot_tables[it->second].Where("file") +

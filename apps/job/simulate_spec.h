@@ -15,6 +15,12 @@
 namespace derrick::app {
 
 
+/// The figures of every case's ISE that a job of two or more cases draws beside its [[output.plot]]
+/// requests (simulate_figures.h, CaseMeasureFigures); ReadSimulateSpec refuses a request that would
+/// make the same file.
+inline constexpr const char* kHookIseByCaseFile = "ise_by_case_hook";
+inline constexpr const char* kTopDriveIseByCaseFile = "ise_by_case_top_drive";
+
 /// One plot of the job: signals against time, in a display unit.
 struct PlotRequest {
   std::string file;    ///< base name: writes <file>.png and/or <file>.svg (--plots)

@@ -340,4 +340,22 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
   return figures;
 }
 
+std::vector<SimulateFigure> CaseMeasureFigures(const std::vector<CaseResult>& results) {
+  std::vector<SimulateFigure> figures;
+  if (results.size() < 2) return figures;
+  std::vector<std::string> names;
+  for (const CaseResult& r : results) names.push_back(r.label);
+  const auto loop_figure = [&](bool CaseResult::*has, metrics::Performance CaseResult::*m, const char* file,
+                               const std::string& what, const std::string& unit) {
+    if (!(results.front().*has)) return;
+    std::vector<double> ise;
+    for (const CaseResult& r : results) ise.push_back((r.*m).ise);
+    figures.push_back({file, CategoryFigure("ISE (5.83) of the " + what + " error, every case", "case",
+                                            "ISE [(" + unit + ")^2.s]", names, {{"ISE", ise, PlotColour::kBlue}})});
+  };
+  loop_figure(&CaseResult::has_hoist, &CaseResult::hoist, kHookIseByCaseFile, "hook speed", "m/s");
+  loop_figure(&CaseResult::has_rotary, &CaseResult::rotary, kTopDriveIseByCaseFile, "top-drive speed", "rad/s");
+  return figures;
+}
+
 }  // namespace derrick::app

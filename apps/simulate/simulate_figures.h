@@ -40,4 +40,10 @@ inline constexpr double kSteadyFrom = 0.5;  // s
 std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const PlotRequest& p,
                                             const std::vector<loop::CaseResult>& results);
 
+/// With two or more cases (compared controllers, section counts, pipe counts): per closed loop, the
+/// ISE (5.83) of every case on one axis, the cases named under it, logarithmic when all are
+/// positive: Table 9.1's ranking at a glance, where the response overlay has six curves on one
+/// another. None for a single case. Files kHookIseByCaseFile and kTopDriveIseByCaseFile (simulate_spec.h).
+std::vector<SimulateFigure> CaseMeasureFigures(const std::vector<loop::CaseResult>& results);
+
 }  // namespace derrick::app

@@ -133,6 +133,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   for (const PlotRequest& p : plots) {
     for (SimulateFigure& f : SimulateFigures(spec, p, results)) figures.emplace_back(f.spec.title, dir.Plot(f.spec, f.base));
   }
+  for (SimulateFigure& f : CaseMeasureFigures(results)) figures.emplace_back(f.spec.title, dir.Plot(f.spec, f.base));
   // The emergency stops' numbers and figures, per case that stopped.
   std::vector<std::optional<loop::StopAnalysis>> stops;
   for (const CaseResult& r : results) {
@@ -383,6 +384,8 @@ std::string SimulateHelp() {
      << SupervisionHelp()
      << FaultsHelp()
      << "[[output.plot]] file, title, signals = [...], unit = \"rpm\" (display unit), overlay_cases = false\n"
+     << "  with two or more cases the job also draws ise_by_case_hook.png / ise_by_case_top_drive.png: every\n"
+     << "  case's ISE (5.83) on one axis per closed loop (no plot may use those names)\n"
         "[analysis] from = 0 (s): start of the window for the stick-slip statistics\n\n"
      << IdentifiedPlantHelp() << "\n"
      << GreyBoxPlantHelp() << "\n"

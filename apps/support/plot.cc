@@ -544,6 +544,31 @@ void PendingPlot::Wait() {
 
 void RenderPlot(const PlotSpec& spec, const fs::path& png, const fs::path& svg) { StartPlot(spec, png, svg).Wait(); }
 
+PlotSpec CategoryFigure(std::string title, std::string x_label, std::string y_label, const std::vector<std::string>& names,
+                        const std::vector<CategorySeries>& series) {
+  PlotSpec spec;
+  spec.title = std::move(title);
+  spec.x_label = std::move(x_label);
+  spec.y_label = std::move(y_label);
+  for (std::size_t i = 0; i < names.size(); ++i) spec.x_ticks.push_back(static_cast<double>(i + 1));
+  spec.x_tick_labels = names;
+  bool positive = true;
+  for (const CategorySeries& c : series) {
+    if (c.values.size() != names.size()) {
+      throw std::invalid_argument("plot '" + spec.title + "', series '" + c.label + "': " + std::to_string(c.values.size()) +
+                                  " values for " + std::to_string(names.size()) + " names");
+    }
+    PlotSeries s{c.label, spec.x_ticks, c.values, "points"};
+    s.colour = c.colour;
+    s.marker = c.marker;
+    s.marker_size = 1.5;
+    spec.series.push_back(std::move(s));
+    for (double v : c.values) positive = positive && v > 0.0;
+  }
+  spec.log_y = positive;
+  return spec;
+}
+
 std::size_t PlotPointBudget(const PlotSeries& s, int width_px) {
   if (s.style == "points" || s.style == "dots") return kMaxScatterPoints;
   return MaxLinePoints(width_px);

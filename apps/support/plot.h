@@ -73,6 +73,22 @@ struct PlotSpec {
   std::vector<std::string> x_tick_labels;
 };
 
+/// One value per named thing (a scenario, a compared case) for CategoryFigure, drawn as markers.
+struct CategorySeries {
+  std::string label;
+  std::vector<double> values;  ///< one per name, in the names' order
+  PlotColour colour = PlotColour::kAuto;
+  PlotMarker marker = PlotMarker::kFilledDiamond;
+};
+
+/// A figure of values per named thing, the names slanted under their ticks (x = 1 … n): every
+/// scenario's or every case's measure side by side, where a table shows digits. The y axis is
+/// logarithmic when every value is positive (measures that span decades: ISE from an empty hook to
+/// 300 pipes, or from the best controller to the worst). std::invalid_argument if a series has
+/// not one value per name.
+PlotSpec CategoryFigure(std::string title, std::string x_label, std::string y_label, const std::vector<std::string>& names,
+                        const std::vector<CategorySeries>& series);
+
 /// Size of every figure in pixels (the PNG; the SVG has the same size in its own units).
 inline constexpr int kPlotWidthPx = 1200;
 inline constexpr int kPlotHeightPx = 700;

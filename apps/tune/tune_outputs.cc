@@ -140,25 +140,17 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
     // The whole envelope at a glance: the response figures below show a few scenarios, the table
     // every one as digits; here every scenario's ISE before and after, on a log axis when all are
     // positive (a robust tune's ISEs span decades between an empty hook and 300 pipes).
-    PlotSpec overview;
-    overview.title = "ISE of every scenario before and after tuning (" + spec.setup.controller.label + ")";
-    overview.x_label = "scenario";
-    overview.y_label = "ISE [(" + unit + ")^2.s]";
-    PlotSeries before = Pinned({"before (initial gains)", {}, {}, "points"}, kBeforeColour);
-    PlotSeries after = Pinned({"after (tuned gains)", {}, {}, "points"}, kAfterColour);
-    before.marker = PlotMarker::kCircle, after.marker = PlotMarker::kFilledDiamond;
-    before.marker_size = after.marker_size = 1.5;
-    bool positive = true;
-    for (size_t i = 0; i < runs.size(); ++i) {
-      const double x = static_cast<double>(i + 1);
-      before.x.push_back(x), before.y.push_back(runs[i].before.performance.ise);
-      after.x.push_back(x), after.y.push_back(runs[i].after.performance.ise);
-      positive = positive && runs[i].before.performance.ise > 0.0 && runs[i].after.performance.ise > 0.0;
-      overview.x_ticks.push_back(x);
-      overview.x_tick_labels.push_back(runs[i].scenario->name);
+    std::vector<std::string> names;
+    std::vector<double> before, after;
+    for (const BeforeAfter& r : runs) {
+      names.push_back(r.scenario->name);
+      before.push_back(r.before.performance.ise);
+      after.push_back(r.after.performance.ise);
     }
-    overview.log_y = positive;
-    overview.series = {before, after};
+    const PlotSpec overview = CategoryFigure(
+        "ISE of every scenario before and after tuning (" + spec.setup.controller.label + ")", "scenario",
+        "ISE [(" + unit + ")^2.s]", names,
+        {{"before (initial gains)", before, kBeforeColour, PlotMarker::kCircle}, {"after (tuned gains)", after, kAfterColour}});
     report.Image(overview.title, dir.Plot(overview, "ise_by_scenario"));
   }
 

@@ -145,3 +145,27 @@ TEST_CASE("simulate figures: a zoom from 0.5 s where a start-up spike sets the s
 
 }  // namespace
 }  // namespace derrick::app
+
+namespace derrick::app {
+namespace {
+
+TEST_CASE("simulate figures: every case's ISE on one axis per closed loop, none for a single case", "[app][simulate]") {
+  const auto zero = [](const std::string&, double) { return 0.0; };
+  std::vector<CaseResult> cases = {CaseOf({"hook_speed"}, {"m/s"}, zero), CaseOf({"hook_speed"}, {"m/s"}, zero)};
+  cases[0].label = "CPID", cases[1].label = "SMC";
+  for (CaseResult& r : cases) r.has_hoist = true;
+  cases[0].hoist.ise = 4e-9, cases[1].hoist.ise = 2e-7;
+  CHECK(CaseMeasureFigures({cases[0]}).empty());
+  const std::vector<SimulateFigure> f = CaseMeasureFigures(cases);
+  REQUIRE(f.size() == 1);  // no top-drive loop in these cases
+  CHECK(f[0].base == kHookIseByCaseFile);
+  CHECK(f[0].spec.x_tick_labels == std::vector<std::string>{"CPID", "SMC"});
+  REQUIRE(f[0].spec.series.size() == 1);
+  CHECK(f[0].spec.series[0].y == std::vector<double>{4e-9, 2e-7});
+  CHECK(f[0].spec.log_y);  // five decades between the best controller and the worst in Table 9.1
+  cases[0].hoist.ise = 0.0;  // a zero ISE cannot go on a log axis
+  CHECK_FALSE(CaseMeasureFigures(cases)[0].spec.log_y);
+}
+
+}  // namespace
+}  // namespace derrick::app
