@@ -15,21 +15,27 @@ nlohmann::json ParseJsonFile(std::istream& in, const std::string& path) {
   // A key given twice in one object: JSON leaves it open and nlohmann keeps the last, so an edited
   // file whose old value stayed further down ran with the old value and no word. Each open
   // object's keys so far, and the key each was opened under (for the message).
-  std::vector<std::set<std::string>> seen;
-  std::vector<std::string> opened_under;
+  // Each open container: an object's keys so far, and the key it stands under, which for a
+  // container inside an array is the array's (every entry of "derrick_models" is under it, not
+  // under the previous entry's last key).
+  struct Open {
+    bool object = false;
+    std::set<std::string> keys;
+    std::string under;
+  };
+  std::vector<Open> open;
   std::string last_key;
   const nlohmann::json::parser_callback_t check = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
     using Event = nlohmann::json::parse_event_t;
-    if (event == Event::object_start) {
-      seen.emplace_back();
-      opened_under.push_back(last_key);
-    } else if (event == Event::object_end && !seen.empty()) {
-      seen.pop_back();
-      opened_under.pop_back();
-    } else if (event == Event::key && !seen.empty()) {
+    if (event == Event::object_start || event == Event::array_start) {
+      const std::string under = open.empty() ? std::string() : open.back().object ? last_key : open.back().under;
+      open.push_back({event == Event::object_start, {}, under});
+    } else if ((event == Event::object_end || event == Event::array_end) && !open.empty()) {
+      open.pop_back();
+    } else if (event == Event::key && !open.empty()) {
       last_key = parsed.get<std::string>();
-      if (!seen.back().insert(last_key).second) {
-        const std::string& parent = opened_under.back();
+      if (!open.back().keys.insert(last_key).second) {
+        const std::string& parent = open.back().under;
         throw InputError(path + ": the key '" + Excerpt(last_key) + "' appears twice in one object" +
                          (parent.empty() ? std::string() : " (under '" + Excerpt(parent) + "')") +
                          ": give each key once");

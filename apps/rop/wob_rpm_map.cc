@@ -43,10 +43,19 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
   const double w_hi = l.max_wob, n_lo = std::max(l.min_rotary_speed, 0.02 * l.max_rotary_speed), n_hi = l.max_rotary_speed;
   constexpr int kCells = 80;
   // The view reaches 4 % beyond the box, so that an optimum on its edge shows (W stays above the
-  // threshold, N above zero).
+  // threshold, N above zero); a limit fixed to one value (a motor's one rotary speed) 10 % of it
+  // either side, where a box of no height made an empty view; and the logged operating point is in
+  // view wherever the limits put it.
   const double threshold = (p.normals.threshold_klb_in + 1e-3) * d_in * units::kKiloPoundForce;
-  const double v_w_lo = std::max(threshold, w_lo - 0.04 * (w_hi - w_lo)), v_w_hi = w_hi + 0.04 * (w_hi - w_lo);
-  const double v_n_lo = std::max(0.01 * n_hi, n_lo - 0.04 * (n_hi - n_lo)), v_n_hi = n_hi + 0.04 * (n_hi - n_lo);
+  const auto margin = [](double lo, double hi) { return hi > lo ? 0.04 * (hi - lo) : 0.1 * std::abs(hi); };
+  double v_w_lo = std::max(threshold, w_lo - margin(w_lo, w_hi)), v_w_hi = w_hi + margin(w_lo, w_hi);
+  double v_n_lo = std::max(0.01 * n_hi, n_lo - margin(n_lo, n_hi)), v_n_hi = n_hi + margin(n_lo, n_hi);
+  if (logged) {
+    v_w_lo = std::max(threshold, std::min(v_w_lo, logged->first - margin(w_lo, w_hi)));
+    v_w_hi = std::max(v_w_hi, logged->first + margin(w_lo, w_hi));
+    v_n_lo = std::max(0.01 * n_hi, std::min(v_n_lo, logged->second - margin(n_lo, n_hi)));
+    v_n_hi = std::max(v_n_hi, logged->second + margin(n_lo, n_hi));
+  }
   // WOB in klb as drillers quote it, unless the whole box is under 1 klb (a limiter's 650 lb, the
   // 100 N of a stick-slip study), where klb would print 0.025 ... 0.03.
   const bool klb = v_w_hi >= units::kKiloPoundForce;

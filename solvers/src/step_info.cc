@@ -147,14 +147,8 @@ void ValidateStepRequirements(const StepRequirements& r,
       fail(name, os.str());
     }
   }
-  // A 10-90 % rise lies inside the settling into a band of a few per cent: a response settles
-  // after it rises, so a settling bound below the rise bound is met by no response.
-  if (std::isfinite(r.rise_time) && std::isfinite(r.settling_time) && r.settling_time < r.rise_time) {
-    std::ostringstream os;
-    os << r.settling_time << " s is before rise_time = " << r.rise_time
-       << " s: a response settles after it rises, so no response meets both";
-    fail("settling_time", os.str());
-  }
+  // No rule between the rise and the settling bound: both are upper bounds, so a fast enough
+  // response meets any pair (a settling bound below the rise bound makes the rise bound redundant).
 }
 
 std::vector<RequirementCheck> CheckRequirements(const StepInfo& info, const StepRequirements& r) {

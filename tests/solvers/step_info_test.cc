@@ -181,19 +181,19 @@ TEST_CASE("CheckRequirements checks the finite bounds only, by name", "[solvers]
   bad = StepRequirements{};
   bad.band = 0.0;
   CHECK_THROWS_AS(CheckRequirements(info, bad), InputError);
-  // A percentage read as a fraction, and a settling before the rise: no response meets them.
+  // A percentage read as a fraction: no response meets it.
   bad = StepRequirements{};
   bad.overshoot = 5.0;
   CHECK_THROWS_WITH(CheckRequirements(info, bad), Catch::Contains("overshoot is a fraction of the step"));
   bad = StepRequirements{};
   bad.steady_state_error = 1.0;
   CHECK_THROWS_WITH(CheckRequirements(info, bad), Catch::Contains("steady_state_error is a fraction of the step"));
-  bad = StepRequirements{};
-  bad.rise_time = 0.15;
-  bad.settling_time = 0.05;
-  CHECK_THROWS_WITH(CheckRequirements(info, bad), Catch::Contains("settling_time 0.05 s is before rise_time = 0.15 s"));
-  bad.settling_time = 0.15;  // equal: a response that settles as it rises meets both
-  CHECK_NOTHROW(CheckRequirements(info, bad));
+  // Both are upper bounds: a settling bound below the rise bound is met by any response fast
+  // enough (settled into 2 % by 0.05 s, it has risen 10-90 % within 0.05 s too), so it is no error.
+  StepRequirements fast;
+  fast.rise_time = 0.15;
+  fast.settling_time = 0.05;
+  CHECK_NOTHROW(CheckRequirements(info, fast));
 }
 
 }  // namespace

@@ -59,7 +59,8 @@ struct StepRequirements {
 
 /// Throws InputError, prefixed by `where`, when a bound is not > 0 (NaN included), the band is not
 /// in (0, 1), the overshoot or steady-state error bound is a whole step or more (a percentage read
-/// as a fraction), or the settling bound is below the rise bound (no response meets both). A bound
+/// as a fraction). A settling bound below the rise bound is accepted: both are upper bounds, and a
+/// response that settles into a band under 10 % has risen by then. A bound
 /// of exactly 0 is refused because no sampled response meets it robustly, and because the tuners
 /// normalise each requirement by its bound.
 void ValidateStepRequirements(const StepRequirements& requirements, const std::string& where);
