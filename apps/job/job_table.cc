@@ -110,7 +110,7 @@ void JobTable::Fail(std::string_view key, const std::string& message) const {
       break;
     }
   }
-  throw InputError(where + " " + text);
+  throw InputError(where + " " + text, Dotted(path_, key));
 }
 
 const void* JobTable::Get(std::string_view key) const {
@@ -212,7 +212,12 @@ std::filesystem::path JobTable::InputFile(std::string_view key) const {
   // A folder would be opened and fail on its first read (exit 1, "Is a directory", no place); a
   // missing file is left to the reader, whose message says what to run first.
   std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) Fail(key, "'" + Excerpt(file.string()) + "' is a folder, expected a file");
+  const auto status = std::filesystem::status(file, ec);
+  if (std::filesystem::is_directory(status)) Fail(key, "'" + Excerpt(file.string()) + "' is a folder, expected a file");
+  // A device or a FIFO (/dev/zero, a named pipe) was read for ever, the memory growing without end.
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    Fail(key, "'" + Excerpt(file.string()) + "' is not a regular file (a device or a pipe), expected a data file");
+  }
   context_->inputs.push_back({file, Where(key)});
   return file;
 }

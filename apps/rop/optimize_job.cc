@@ -1,6 +1,7 @@
 #include "rop/optimize_job.h"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -103,22 +104,27 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
       try {
         map = ComputeStickSlipMap(m);
       } catch (const InputError& e) {
+        // Which of this table's keys wrote the inner job's key (stick_slip_map.cc, Simulate): the
+        // log interval is 100 dt and the analysis window starts at half the duration. An error
+        // about no one key (or a key this table does not set) is blamed on the table itself.
+        static const std::map<std::string, std::string> kOuterKey = {
+            {"simulation.dt", "dt"}, {"simulation.sample_time", "dt"}, {"simulation.log_interval", "dt"},
+            {"simulation.duration", "duration"}, {"analysis.from", "duration"}, {"rig.preset", "rig_preset"},
+            {"rig.pipes", "pipes"}, {"rig.convention", "convention"}, {"controller.top_drive.kp", "kp"},
+            {"controller.top_drive.ki", "ki"}, {"scenario.rock_stiffness", "rock_stiffness"},
+            {"scenario.hook_speed", "hook_speeds"}, {"scenario.rotary_speed_reference", "max_rotary_speed"}};
+        const auto outer = kOuterKey.find(e.key());
         std::string inner = e.what();
         const std::string file = "stick_slip_map.toml:";
-        std::string key = "hook_speeds";
-        for (const auto& [inner_key, outer] : {std::pair{"[simulation.dt]", "dt"}, std::pair{"[simulation.duration]", "duration"},
-                                               std::pair{"[simulation.sample_time]", "dt"}, std::pair{"[rig", "rig_preset"},
-                                               std::pair{"[controller", "kp"}, std::pair{"[scenario.rock", "rock_stiffness"}}) {
-          if (inner.find(inner_key) != std::string::npos) {
-            key = outer;
-            break;
-          }
-        }
         if (inner.rfind(file, 0) == 0) {
           const size_t end = inner.find("] ");
           if (end != std::string::npos) inner = inner.substr(end + 2);
         }
-        sim->Fail(key, "the map's torsional simulation cannot run with it: " + inner);
+        const std::string how = e.key() == "analysis.from" || e.key() == "simulation.log_interval"
+                                    ? " (each map run is logged every 100 dt and its second half analysed)"
+                                    : "";
+        sim->Fail(outer == kOuterKey.end() ? std::string_view() : std::string_view(outer->second),
+                  "the map's torsional simulation cannot run with it" + how + ": " + inner);
       }
       if (map.wob.size() < 2) sim->Fail("hook_speeds", "the map needs at least two distinct WOB points");
       p.limits.stick_slip_wob = map.wob;

@@ -107,6 +107,7 @@ class DrillingNlp final : public Ipopt::TNLP {
 }  // namespace
 
 SolverOutcome RunIpopt(const Formulation& f, const Evaluator& e, const DrillingOptions& o, std::vector<double>& x) {
+  const auto ipopt_lock = LockIpopt();  // first: released after the application below
   SolverOutcome out;
   Ipopt::SmartPtr<DrillingNlp> nlp = new DrillingNlp(f, e);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;

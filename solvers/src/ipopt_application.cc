@@ -6,6 +6,11 @@
 
 namespace derrick::solvers {
 
+std::unique_lock<std::mutex> LockIpopt() {
+  static std::mutex mutex;
+  return std::unique_lock<std::mutex>(mutex);
+}
+
 Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeIpoptApplication() {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetStringValue("sb", "yes");  // no banner on stdout

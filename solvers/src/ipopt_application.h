@@ -4,12 +4,20 @@
 // Two setups had drifted apart: one called Initialize(), which reads an ipopt.opt from the working
 // directory, so a stray file there changed the drilling optimum (issue 14).
 
+#include <mutex>
 #include <string>
 
 #include <IpIpoptApplication.hpp>
 #include <IpIpoptCalculatedQuantities.hpp>
 
 namespace derrick::solvers {
+
+/// Held for the whole life of an IpoptApplication, from before MakeIpoptApplication to after the
+/// application is released: Debian's Ipopt solves its linear systems with the sequential MUMPS,
+/// whose Fortran state is global, so two solves on two threads (a sweep's cases side by side)
+/// crashed in it ("DEALLOCATE unallocated", segfaults, MPI_ABORT) about two runs in three. Solves
+/// therefore run one at a time in a process; the simulations inside one solve still use its threads.
+[[nodiscard]] std::unique_lock<std::mutex> LockIpopt();
 
 /// An initialised IpoptApplication that prints nothing (no banner, print_level 0) and reads no
 /// options file. Callers set their own options on it afterwards. Throws std::runtime_error if Ipopt

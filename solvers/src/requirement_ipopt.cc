@@ -244,6 +244,7 @@ class EnvelopeNlp final : public Ipopt::TNLP {
 SolverOutcome RunRequirementIpopt(RequirementEvaluator& evaluator, const RequirementOptions& options) {
   // Ipopt's tol: the KKT error at which it stops; kConverged stands for it.
   constexpr double kTolerance = 1e-6;
+  const auto ipopt_lock = LockIpopt();  // before the application, released after it
   SolverOutcome out;
   Ipopt::SmartPtr<EnvelopeNlp> nlp = new EnvelopeNlp(evaluator, options.threads);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 // Ceres's headers bring glog, whose CHECK macro Catch's must replace: include Ceres first.
@@ -83,6 +84,26 @@ TEST_CASE("A stray ipopt.opt in the working directory does not change an optimis
   CHECK(stray.status == SolverStatus::kConverged);
   CHECK(stray.cost_per_metre == clean.cost_per_metre);
   CHECK(stray.iterations == clean.iterations);
+}
+
+TEST_CASE("Ipopt solves on several threads at once (a sweep's cases side by side) each give the one-thread answer",
+          "[solvers][drilling]") {
+  // Debian's Ipopt uses the sequential MUMPS, whose state is global: unserialised, concurrent
+  // solves crashed in it about two runs in three (segfaults, "DEALLOCATE unallocated").
+  const DrillingProblem p = BitRunProblem();
+  const DrillingSolution alone = OptimizeDrilling(p);
+  REQUIRE(alone.status == SolverStatus::kConverged);
+  std::vector<DrillingSolution> side_by_side(8);
+  {
+    std::vector<std::thread> threads;
+    for (DrillingSolution& s : side_by_side) threads.emplace_back([&] { s = OptimizeDrilling(p); });
+    for (std::thread& t : threads) t.join();
+  }
+  for (const DrillingSolution& s : side_by_side) {
+    CHECK(s.status == SolverStatus::kConverged);
+    CHECK(s.cost_per_metre == alone.cost_per_metre);
+    CHECK(s.iterations == alone.iterations);
+  }
 }
 
 TEST_CASE("Ipopt's minimum cost per foot puts W/d at (3.38), and SLSQP agrees", "[solvers][drilling]") {

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace derrick {
 
@@ -12,6 +13,14 @@ namespace derrick {
 class InputError final : public std::runtime_error {
  public:
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
+  /// `key`: the job key it is about, dotted ("simulation.dt"), for a caller that ran a job it wrote
+  /// itself and must blame the user's key the value came from (the optimizer's stick-slip map).
+  InputError(const std::string& message, std::string key) : std::runtime_error(message), key_(std::move(key)) {}
+  /// The dotted job key, or empty where the error is not about one key.
+  const std::string& key() const { return key_; }
+
+ private:
+  std::string key_;
 };
 
 /// Thrown when a simulation diverges: a non-finite state or a state above its documented bound.
