@@ -228,7 +228,9 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
   for (const id::GreyBoxQuantity& q : sig.outputs) {
     OutputMap m;
     m.channel = out.String(q.name, "");
-    if (noise && noise->Has(q.name)) m.noise = noise->PositiveQuantity(q.name, q.unit);
+    // An output written without a unit (an expression model without `units`) has its noise in
+    // the output's own numbers.
+    if (noise && noise->Has(q.name)) m.noise = q.unit.empty() ? noise->Positive(q.name) : noise->PositiveQuantity(q.name, q.unit);
     any_output = any_output || !m.channel.empty();
     g.outputs.push_back(m);
   }
@@ -286,17 +288,30 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
       }
     }
     std::vector<std::string> used;
+    std::vector<std::pair<std::string, std::string>> fed;  // (input, channel) of this record
     for (size_t i = 0; i < g.inputs.size(); ++i) {
       const std::string& c = e.channels.count(sig.inputs[i].name) ? e.channels[sig.inputs[i].name] : g.inputs[i];
       if (c.empty()) continue;
       UseChannel(own && e.channels.count(sig.inputs[i].name) ? *own : in, sig.inputs[i].name, c, e.data, sig.inputs[i].unit);
       used.push_back(c);
+      fed.emplace_back(sig.inputs[i].name, c);
     }
     for (size_t j = 0; j < g.outputs.size(); ++j) {
       if (g.outputs[j].channel.empty()) continue;
-      const std::string& c = e.channels.count(sig.outputs[j].name) ? e.channels[sig.outputs[j].name] : g.outputs[j].channel;
-      UseChannel(own && e.channels.count(sig.outputs[j].name) ? *own : out, sig.outputs[j].name, c, e.data,
-                 sig.outputs[j].unit);
+      const bool renamed = e.channels.count(sig.outputs[j].name) > 0;
+      const std::string& c = renamed ? e.channels[sig.outputs[j].name] : g.outputs[j].channel;
+      const JobTable& where = own && renamed ? *own : out;
+      UseChannel(where, sig.outputs[j].name, c, e.data, sig.outputs[j].unit);
+      // The same rule as the job's own map above, for this record's channels: u = "y" fitted the
+      // model to its own input, exit 0.
+      for (const auto& [input, channel] : fed) {
+        if (channel != c) continue;
+        const bool input_renamed = own && e.channels.count(input);
+        (input_renamed ? *own : where)
+            .Fail(input_renamed ? input : sig.outputs[j].name,
+                  "the channel '" + c + "' drives the input '" + input + "' and measures the output '" +
+                      sig.outputs[j].name + "' of this record: an output must be measured, not fed in");
+      }
       used.push_back(c);
     }
     // states = {file, codes, min_samples}: every run of rows in one of those rig states is a record.
