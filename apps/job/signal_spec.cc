@@ -54,7 +54,9 @@ sim::Signal ReadSignal(const JobTable& parent, std::string_view key, std::string
     }
     // csv
     const std::filesystem::path file = t.InputFile("file");
-    return sim::Signal::FromCsvColumn(file.string(), t.String("time_column"), t.String("value_column"), scale, offset);
+    // The column's header unit converts it where it has one ("v [ft/min]" was read as m/s).
+    return sim::Signal::FromCsvColumnIn(file.string(), t.String("time_column"), t.String("value_column"), si_unit,
+                                        t.Has("unit") ? std::string_view(unit) : std::string_view());
   } catch (const InputError& e) {
     const std::string what = e.what();
     if (what.find(t.Where()) == 0 || what.rfind(t.file().string() + ":", 0) == 0) throw;  // already placed
@@ -71,7 +73,9 @@ std::string_view SignalHelp() {
     constant: value | step: time, before = 0, after | ramp: start = 0, slope (unit/s), initial = 0, end = inf
     table: time = [...], value = [...] (piecewise linear) | sine: amplitude, frequency, phase = 0, offset = 0
     chirp: amplitude, f0, f1, start, end, offset = 0 | prbs: amplitude, offset = 0, bit_period, bits = 10, seed = 1
-    csv: file (relative to the job file), time_column, value_column)";
+    csv: file (relative to the job file), time_column, value_column; the values are in the value
+      column's header unit ("v [ft/min]") where it has one, else in `unit` (a `unit` that differs
+      from the header's is an error))";
 }
 
 }  // namespace derrick::app

@@ -242,11 +242,11 @@ Signal Signal::Prbs(double amplitude, double offset, double bit_period, int regi
   return Signal(std::move(d));
 }
 
-Signal Signal::FromCsvColumn(const std::string& path, const std::string& time_column,
-                             const std::string& value_column, double value_scale,
-                             double value_offset) {
-  RequireFinite("FromCsvColumn", "value_scale", value_scale);
-  RequireFinite("FromCsvColumn", "value_offset", value_offset);
+namespace {
+
+// The two columns of a signal CSV, values as written (the callers convert them), the time column's
+// header unit still to be checked.
+io::Dataset ReadSignalColumns(const std::string& path, const std::string& time_column, const std::string& value_column) {
   // The project's one CSV reader, so that this file means what it means to an identify or fit-rop
   // job, and fails with the same located messages (derrick/io/csv_dataset.h).
   io::CsvOptions options;
@@ -263,6 +263,43 @@ Signal Signal::FromCsvColumn(const std::string& path, const std::string& time_co
                      value_column + "' are the same column '" + data.index_name +
                      "', expected two different columns");
   }
+  return data;
+}
+
+}  // namespace
+
+Signal Signal::FromCsvColumn(const std::string& path, const std::string& time_column,
+                             const std::string& value_column, double value_scale,
+                             double value_offset) {
+  RequireFinite("FromCsvColumn", "value_scale", value_scale);
+  RequireFinite("FromCsvColumn", "value_offset", value_offset);
+  const io::Dataset data = ReadSignalColumns(path, time_column, value_column);
+  return FromCsvData(path, data, value_scale, value_offset);
+}
+
+Signal Signal::FromCsvColumnIn(const std::string& path, const std::string& time_column,
+                               const std::string& value_column, std::string_view si_unit,
+                               std::string_view declared_unit) {
+  const io::Dataset data = ReadSignalColumns(path, time_column, value_column);
+  const io::Channel& column = data.channels.front();
+  const std::string where = data.header_where + ": the value column '" + column.name + "'";
+  std::string unit = declared_unit.empty() ? std::string(si_unit) : std::string(declared_unit);
+  if (!column.source_unit.empty()) {
+    units::CheckSameDimension(column.source_unit, si_unit, where);
+    if (!declared_unit.empty()) {
+      const auto same = [&](double v) { return units::ToSi(v, declared_unit) == units::ToSi(v, column.source_unit); };
+      if (!same(0.0) || !same(1.0)) {
+        throw InputError(where + " is in " + column.source_unit + " by its header, but the signal's unit is " +
+                         std::string(declared_unit) + ": give the header's unit or none");
+      }
+    }
+    unit = column.source_unit;
+  }
+  const double offset = units::ToSi(0.0, unit);
+  return FromCsvData(path, data, units::ToSi(1.0, unit) - offset, offset);
+}
+
+Signal Signal::FromCsvData(const std::string& path, const io::Dataset& data, double value_scale, double value_offset) {
   const io::Channel& column = data.channels.front();
 
   // The reader has refused a known unit that is not one of time; one it does not know is refused

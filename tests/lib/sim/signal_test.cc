@@ -352,6 +352,23 @@ TEST_CASE("FromCsvColumn converts a time column given in another time unit", "[s
                           Contains("expected a unit of s"));
 }
 
+TEST_CASE("FromCsvColumnIn converts the values by their header unit, else by the declared unit, and refuses a clash",
+          "[signal][csv]") {
+  const TempDir dir;
+  const std::string ft = dir.Write("speed.csv", "t [s],v [ft/min]\n0,0\n1,1\n");
+  CHECK(Signal::FromCsvColumnIn(ft, "t", "v", "m/s")(1.0) == Near(0.00508));          // 1 ft/min, not 1 m/s
+  CHECK(Signal::FromCsvColumnIn(ft, "t", "v", "m/s", "ft/min")(1.0) == Near(0.00508));  // the same unit twice
+  REQUIRE_THROWS_WITH(Signal::FromCsvColumnIn(ft, "t", "v", "m/s", "m/s"),
+                      Contains(ft + ":1: the value column 'v' is in ft/min by its header, but the signal's unit is m/s"));
+  REQUIRE_THROWS_WITH(Signal::FromCsvColumnIn(ft, "t", "v", "rad/s"), Contains(ft + ":1: the value column 'v'"));
+  const std::string odd = dir.Write("odd.csv", "t,v [furlong]\n0,1\n");
+  REQUIRE_THROWS_WITH(Signal::FromCsvColumnIn(odd, "t", "v", "m/s"), Contains("furlong"));
+  // No unit in the header: the declared unit, else SI.
+  const std::string bare = dir.Write("bare.csv", "t,v\n0,6\n1,6\n");
+  CHECK(Signal::FromCsvColumnIn(bare, "t", "v", "rad/s", "rpm")(0.5) == Near(6.0 * units::kRpm));
+  CHECK(Signal::FromCsvColumnIn(bare, "t", "v", "rad/s")(0.5) == Near(6.0));
+}
+
 TEST_CASE("FromCsvColumn errors name the file, line and column", "[signal][csv]") {
   const TempDir dir;
   const std::string good_header = "time [s],speed [rpm]\n";

@@ -34,8 +34,13 @@
 #include <cstdint>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
+
+namespace derrick::io {
+struct Dataset;
+}
 
 namespace derrick::sim {
 
@@ -131,6 +136,15 @@ class Signal final {
                               const std::string& value_column, double value_scale = 1.0,
                               double value_offset = 0.0);
 
+  /// As FromCsvColumn, the values converted to `si_unit` by the unit they are in: the value
+  /// column's header unit ("v [ft/min]") where it has one, which must measure what si_unit
+  /// measures (a known unit, else InputError), otherwise `declared_unit`, otherwise si_unit. A
+  /// declared unit that converts otherwise than the header's is an InputError: which one is meant
+  /// cannot be told (a "v [ft/min]" column was read as m/s, 197 times too fast).
+  static Signal FromCsvColumnIn(const std::string& path, const std::string& time_column,
+                                const std::string& value_column, std::string_view si_unit,
+                                std::string_view declared_unit = {});
+
   /// The signal factor * s(t) + offset, e.g. to convert a signal given in rig units to SI.
   /// Both arguments must be finite.
   Signal Scaled(double factor, double offset = 0.0) const;
@@ -139,6 +153,10 @@ class Signal final {
   double operator()(double t) const;
 
  private:
+  // The two columns ReadSignalColumns read, as a Table: times converted by their header unit,
+  // values by value_scale and value_offset.
+  static Signal FromCsvData(const std::string& path, const io::Dataset& data, double value_scale, double value_offset);
+
   struct ConstantData {
     double value;
   };
