@@ -25,6 +25,7 @@ struct JobContext {
   std::map<const toml::table*, std::set<std::string, std::less<>>> used;
   std::vector<NamedInput> inputs;
   std::vector<std::string> overrides;
+  std::vector<OverrideOrigin> override_origins;  // one per override
 };
 
 namespace {
@@ -32,15 +33,17 @@ namespace {
 const toml::table* AsTable(const void* p) { return static_cast<const toml::table*>(p); }
 const toml::node* AsNode(const void* p) { return static_cast<const toml::node*>(p); }
 
-// The prefix of the source path of a value set on the command line (JobFile::Override).
-constexpr std::string_view kOverrideSource = "--set ";
+// The prefixes of the source path of a value set by JobFile::Override: on the command line, or by
+// a [sweep] case (a value of the job file, but not at a line of it).
+constexpr std::string_view kOverrideSource = "--set ", kSweepSource = "[sweep] case: ";
 
-bool FromOverride(const toml::source_region& r) {
-  return r.path && std::string_view(*r.path).substr(0, kOverrideSource.size()) == kOverrideSource;
+bool SourceStarts(const toml::source_region& r, std::string_view prefix) {
+  return r.path && std::string_view(*r.path).substr(0, prefix.size()) == prefix;
 }
+bool FromOverride(const toml::source_region& r) { return SourceStarts(r, kOverrideSource); }
 
 std::string Location(const JobContext& c, const toml::source_region& r) {
-  if (FromOverride(r)) return "(" + Excerpt(*r.path) + ")";
+  if (FromOverride(r) || SourceStarts(r, kSweepSource)) return "(" + Excerpt(*r.path) + ")";
   std::ostringstream os;
   os << c.file.string() << ":" << r.begin.line << ":" << r.begin.column;
   return os.str();
@@ -502,10 +505,12 @@ JobFile JobFile::Load(const std::filesystem::path& path) {
   return Parse(ss.str(), path);
 }
 
-void JobFile::Override(const std::string& assignment) {
+void JobFile::Override(const std::string& assignment, OverrideOrigin origin) {
   // The values' source path is the whole assignment (Location() shortens it when it quotes it);
   // the messages here quote it short.
-  const std::string source = std::string(kOverrideSource) + assignment, where = Excerpt(source);
+  const std::string source =
+      std::string(origin == OverrideOrigin::kSweep ? kSweepSource : kOverrideSource) + assignment;
+  const std::string where = Excerpt(source);
   const size_t eq = assignment.find('=');
   auto trim = [](std::string t) {
     const size_t a = t.find_first_not_of(" \t"), b = t.find_last_not_of(" \t");
@@ -572,6 +577,7 @@ void JobFile::Override(const std::string& assignment) {
   if (!last) throw InputError(where + ": '" + segments[segments.size() - 2] + "' is a " + TypeName(*node) + ", not a table");
   last->insert_or_assign(segments.back(), std::move(*parsed.get("v")));
   context_->overrides.push_back(assignment);
+  context_->override_origins.push_back(origin);
 }
 
 JobTable JobFile::root() const { return JobTable(&context_->root, "", context_); }
@@ -581,7 +587,7 @@ const std::string& JobFile::text() const { return context_->text; }
 const std::vector<std::string>& JobFile::overrides() const { return context_->overrides; }
 JobFile JobFile::Fresh() const {
   JobFile f = Parse(context_->text, context_->file);
-  for (const std::string& o : context_->overrides) f.Override(o);
+  for (size_t i = 0; i < context_->overrides.size(); ++i) f.Override(context_->overrides[i], context_->override_origins[i]);
   return f;
 }
 void JobFile::Erase(std::string_view key) { context_->root.erase(key); }

@@ -102,6 +102,9 @@ std::string ReadFileSafeName(const JobTable& table, std::string_view key, std::s
 /// earlier tables of an array such as [[experiment]], whose files are named after them); adds it.
 std::string ReadUniqueFileSafeName(const JobTable& table, std::string_view key, std::vector<std::string>& seen);
 
+/// Where a JobFile::Override comes from: `--set` on the command line, or a [sweep] case.
+enum class OverrideOrigin { kCommandLine, kSweep };
+
 /// A parsed job file. Parse errors are InputErrors with the file, line and column.
 class JobFile final {
  public:
@@ -117,7 +120,9 @@ class JobFile final {
   /// InputError names the assignment. The assignment's own errors later name it instead of a line
   /// of the file, and a file name it sets is relative to the working directory, where it was typed.
   /// overrides() lists them, in order, for summary.json (NewJobSummary).
-  void Override(const std::string& assignment);
+  /// OverrideOrigin::kSweep: a [sweep] case's value, written in the job file, so a file name it
+  /// sets is relative to the job file as every other (it resolved against the working directory).
+  void Override(const std::string& assignment, OverrideOrigin origin = OverrideOrigin::kCommandLine);
   const std::vector<std::string>& overrides() const;
   /// A new, independent parse of the same text with the same overrides: what a sweep case starts
   /// from (nothing read so far counts as used there).

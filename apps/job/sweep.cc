@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -59,6 +60,20 @@ void Leaves(const JobTable& t, const std::string& prefix, std::vector<SweptKey>&
     if (t.TypeOf(k) == "table") {
       Leaves(t.Table(k), key, out);
       continue;
+    }
+    // A case's value is set as "key=value", whose key parts are trimmed: "kp " and "kp" set the
+    // same key, and sweep.csv showed the one while the cases ran with the other.
+    for (size_t at = 0; at <= key.size();) {
+      const size_t dot = std::min(key.find('.', at), key.size());
+      const std::string part = key.substr(at, dot - at);
+      if (part.empty() || std::isspace(static_cast<unsigned char>(part.front())) ||
+          std::isspace(static_cast<unsigned char>(part.back()))) {
+        t.Fail(k, "the swept key '" + key + "' has a part that is empty or starts or ends with a space");
+      }
+      at = dot + 1;
+    }
+    for (const SweptKey& other : out) {
+      if (other.key == key) t.Fail(k, "'" + key + "' is swept twice (written once as a dotted key, once as a table)");
     }
     SweptKey s{key, t.ValuesAsToml(k)};
     if (s.values.empty()) t.Fail(k, "give at least one value");
@@ -284,7 +299,7 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
       try {
         JobFile cj = job.Fresh();
         cj.Erase("sweep");
-        for (size_t j = 0; j < keys.size(); ++j) cj.Override(keys[j].key + "=" + c.values[j]);
+        for (size_t j = 0; j < keys.size(); ++j) cj.Override(keys[j].key + "=" + c.values[j], OverrideOrigin::kSweep);
         c.exit_code = run(cj, o, &s);
       } catch (const InputError& e) {
         c.exit_code = kExitBadInput;

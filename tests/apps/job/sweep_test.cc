@@ -5,6 +5,7 @@
 #include "job/sweep.h"
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -99,6 +100,48 @@ collect = ["cases.0.rotary_loop.ise"]
   CHECK_THROWS_WITH(RunSweep(JobFile::Parse(uneven, tmp.path() / "u.toml"), "simulate", RunSimulateJob,
                              Quiet(tmp.path() / "out", 1)),
                     Catch::Contains("a list takes as many of each"));
+}
+
+TEST_CASE("a swept key with a space at a part's end, or swept twice, is refused (the cases ran the other value)",
+          "[app][sweep]") {
+  testing::TempDir tmp;
+  const std::string spaced = kJob + R"([sweep]
+list = { "controller.top_drive.kp" = [1.0e4, 2.0e4], "controller.top_drive.kp " = [5.0e4, 6.0e4] }
+collect = ["cases.0.rotary_loop.ise"]
+)";
+  CHECK_THROWS_WITH(RunSweep(JobFile::Parse(spaced, tmp.path() / "s.toml"), "simulate", RunSimulateJob,
+                             Quiet(tmp.path() / "out", 1)),
+                    Catch::Contains("the swept key 'controller.top_drive.kp ' has a part that is empty or starts or ends with a space"));
+  const std::string twice = kJob + R"([sweep]
+collect = ["cases.0.rotary_loop.ise"]
+[sweep.list]
+"controller.top_drive.kp" = [1.0e4, 2.0e4]
+controller.top_drive.kp = [5.0e4, 6.0e4]
+)";
+  // toml++ itself may refuse the second definition; either way the job is bad input.
+  CHECK_THROWS_AS(RunSweep(JobFile::Parse(twice, tmp.path() / "t.toml"), "simulate", RunSimulateJob,
+                           Quiet(tmp.path() / "out", 1)),
+                  InputError);
+  CHECK_FALSE(fs::exists(tmp.path() / "out"));
+}
+
+TEST_CASE("a file a sweep case sets is relative to the job file, as the job's own files are", "[app][sweep]") {
+  testing::TempDir tmp;
+  fs::create_directories(tmp.path() / "jobs" / "data");
+  {
+    std::ofstream(tmp.path() / "jobs" / "data" / "rpm.csv") << "time [s],rpm [rpm]\n0,6\n1,6\n";
+  }
+  std::string sweep = kJob + R"([sweep]
+list = { "scenario.rotary_speed_reference.file" = ["data/rpm.csv"] }
+collect = ["cases.0.rotary_loop.ise"]
+)";
+  const std::string constant = "rotary_speed_reference = \"6 rpm\"";
+  sweep.replace(sweep.find(constant), constant.size(),
+                "rotary_speed_reference = { type = \"csv\", file = \"none.csv\", time_column = \"time\", value_column = \"rpm\" }");
+  // Run from elsewhere: the working directory has no data/rpm.csv.
+  nlohmann::json summary;
+  CHECK(RunSweep(JobFile::Parse(sweep, tmp.path() / "jobs" / "s.toml"), "simulate", RunSimulateJob,
+                 Quiet(tmp.path() / "out", 1), &summary) == kExitOk);
 }
 
 }  // namespace
