@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "derrick/input_error.h"
+#include "derrick/number_format.h"
 #include "derrick/units/units.h"
 
 namespace derrick::app {
@@ -61,6 +62,14 @@ sim::Signal ReadSignal(const JobTable& parent, std::string_view key, std::string
     const std::string what = e.what();
     if (what.find(t.Where()) == 0 || what.rfind(t.file().string() + ":", 0) == 0) throw;  // already placed
     t.Fail({}, what);
+  }
+}
+
+void CheckRockStiffness(const JobTable& parent, std::string_view key, const sim::Signal& eps, double sample_time,
+                        double end) {
+  if (const auto t = FirstSampleBreaking(eps, sample_time, end, [](double v) { return v >= 0.0 && v <= 1e12; })) {
+    parent.Fail(key, "is " + FormatNumber(eps(*t), 6) + " Pa at t = " + FormatNumber(*t, 6) +
+                         " s: a rock's intrinsic specific energy (3.22) is >= 0 and at most 1e12 Pa");
   }
 }
 

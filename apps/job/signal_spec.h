@@ -43,6 +43,14 @@ std::optional<double> FirstSampleBreaking(const sim::Signal& signal, double samp
   return std::nullopt;
 }
 
+/// Throws InputError at parent's `key` unless the rock stiffness `eps` stays in [0, 1e12] Pa at every
+/// sample before `end` (FirstSampleBreaking): the intrinsic specific energy (3.22) of a rock is
+/// positive (a negative one drills with a negative weight on bit), and the hardest rocks' are of
+/// order 1e9 Pa (1e30 drilled the hook to -2.7e6 m with exit 0). For every place a job sets one: a
+/// simulate scenario, a scenario switch's value, a tune scenario.
+void CheckRockStiffness(const JobTable& parent, std::string_view key, const sim::Signal& eps, double sample_time,
+                        double end);
+
 /// The help text for the signal syntax, shared by every subcommand's --help.
 std::string_view SignalHelp();
 

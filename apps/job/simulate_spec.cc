@@ -287,6 +287,8 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   }
 
   if (const auto scenario = root.OptionalTable("scenario")) {
+    // Signals that must stay in a range are checked at the control samples (at most a million, spread).
+    const double sample_time = s.clock.dt * static_cast<double>(s.clock.control_every);
     for (int c = 0; c < kChannelCount; ++c) {
       const std::string name(kChannels[c].name);
       if (!scenario->Has(name)) continue;
@@ -295,17 +297,8 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
       }
       s.scenario.Set(name, ReadSignal(*scenario, name, kChannels[c].unit));
       if (static_cast<Channel>(c) == Channel::kRockStiffness) {
-        // The intrinsic specific energy (3.22) of a rock is positive; a negative one drills with a
-        // negative weight on bit. Checked at the control samples (at most a million, spread).
-        const sim::Signal& eps = s.scenario.signals()[static_cast<size_t>(s.scenario.Index(name))];
-        const double sample_time = s.clock.dt * static_cast<double>(s.clock.control_every);
-        // At most 1e12 Pa: the hardest rocks' specific energies are of order 1e9 Pa, and 1e30 drilled
-        // the hook to -2.7e6 m with exit 0.
-        if (const auto t = FirstSampleBreaking(eps, sample_time, s.clock.duration + 0.5 * sample_time,
-                                               [](double v) { return v >= 0.0 && v <= 1e12; })) {
-          scenario->Fail(name, "is " + FormatNumber(eps(*t), 6) + " Pa at t = " + FormatNumber(*t, 6) +
-                                   " s: a rock's intrinsic specific energy (3.22) is >= 0 and at most 1e12 Pa");
-        }
+        CheckRockStiffness(*scenario, name, s.scenario.signals()[static_cast<size_t>(s.scenario.Index(name))],
+                           sample_time, s.clock.duration + 0.5 * sample_time);
       }
     }
     for (const JobTable& sw : scenario->TableArray("switch")) {
@@ -339,6 +332,10 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
         }
       }
       l.then = ReadSignal(sw, "then", kChannels[c].unit);
+      // What a switch sets is held to what the channel itself is (a rock of 1e20 Pa was switched in).
+      if (static_cast<Channel>(c) == Channel::kRockStiffness) {
+        CheckRockStiffness(sw, "then", l.then, sample_time, s.clock.duration + 0.5 * sample_time);
+      }
       s.scenario.AddSwitch(std::move(l));
     }
   }

@@ -139,7 +139,13 @@ TuningScenario ReadScenario(const JobTable& t, const TuneSpec& spec, double dt, 
   } else {
     s.on_bottom = t.Bool("on_bottom", false);
     if (t.Has("hook_speed")) set(loop::kHookSpeed, "hook_speed", "m/s");
-    if (t.Has("rock_stiffness")) set(loop::kRockStiffness, "rock_stiffness", "Pa");
+    if (t.Has("rock_stiffness")) {
+      // Off bottom the bit cuts nothing: a rock there was ignored without a word.
+      if (!s.on_bottom) t.Fail("rock_stiffness", "acts only on bottom: set on_bottom = true, or remove it");
+      set(loop::kRockStiffness, "rock_stiffness", "Pa");
+      CheckRockStiffness(t, "rock_stiffness", s.channels.signals()[static_cast<size_t>(s.channels.Index("rock_stiffness"))],
+                         sample_time, s.duration);
+    }
     if (s.on_bottom && !t.Has("rock_stiffness")) t.Fail("on_bottom", "a bit on bottom needs rock_stiffness");
   }
   if (s.mass_factor != 1.0 || s.friction_factor != 1.0) {
