@@ -1,4 +1,5 @@
 #include "rop/fit_rop_job.h"
+#include "rop/drilling_bounds.h"
 #include "rop/shared_rop_fits.h"
 
 #include <algorithm>
@@ -132,13 +133,7 @@ FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
   s.fit.loss = fit_t.Choice("loss", {"huber", "cauchy", "none"}, "cauchy");
   s.fit.loss_scale = fit_t.Positive("loss_scale", s.fit.loss_scale);
   s.fit.bit_diameter = fit_t.Quantity("bit_diameter", "m", s.fit.bit_diameter);
-  // From a slim-hole 2.5 in to a 36 in conductor hole, with room either side; 1e-9 in made the
-  // WOB per diameter 1e13 klb/in and the fit "converged" at R^2 = -1e8.
-  if (!(s.fit.bit_diameter >= 1.0 * units::kInch && s.fit.bit_diameter <= 60.0 * units::kInch)) {
-    fit_t.Fail("bit_diameter", "is " + FormatNumber(s.fit.bit_diameter / units::kInch, 6) +
-                                   " in; expected a bit diameter of 1 ... 60 in (e.g. \"8.75 in\"): the models take WOB "
-                                   "per bit diameter");
-  }
+  if (const auto bad = BitDiameterProblem(s.fit.bit_diameter)) fit_t.Fail("bit_diameter", *bad);
   s.mud_weight = fit_t.Quantity("mud_weight", "kg/m3", 9.0 * kPoundPerGallon);
   if (!(s.mud_weight > 0.0) || !std::isfinite(s.mud_weight)) {
     fit_t.Fail("mud_weight", "must be a positive, finite density (e.g. \"9 ppg\")");

@@ -13,6 +13,7 @@
 #include "job/resource_estimate.h"
 #include "job/rig_spec.h"
 #include "job/json_field_reader.h"
+#include "rop/drilling_bounds.h"
 #include "rop/stick_slip_map.h"
 #include "rop/wob_rpm_map.h"
 #include "support/csv_writer.h"
@@ -58,9 +59,15 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
   // Crossed or negative limits are bad input (exit 2, nothing written), not an infeasible problem.
   p.limits.min_wob = l.PositiveQuantity("min_wob", "N", 0.0, true);
   p.limits.max_wob = l.PositiveQuantity("max_wob", "N");
+  // Beyond any rig (the heaviest bits run below 100 klb; simulate's wob_max stops at 1e7 N) and any
+  // motor (turbodrills turn below 2000 rpm): 1e30 N and 1e9 rpm were optimised without a word.
+  if (p.limits.max_wob > 1e7) l.Fail("max_wob", "is " + FormatNumber(p.limits.max_wob, 6) + " N; expected at most 1e7 N (2250 klb)");
   l.RequireOrdered("min_wob", p.limits.min_wob, "max_wob", p.limits.max_wob, "N");
   p.limits.min_rotary_speed = l.PositiveQuantity("min_rotary_speed", "rad/s", 0.0, true);
   p.limits.max_rotary_speed = l.PositiveQuantity("max_rotary_speed", "rad/s");
+  if (p.limits.max_rotary_speed > 3000.0 * units::kRpm) {
+    l.Fail("max_rotary_speed", "is " + FormatNumber(p.limits.max_rotary_speed / units::kRpm, 6) + " rpm; expected at most 3000 rpm");
+  }
   l.RequireOrdered("min_rotary_speed", p.limits.min_rotary_speed, "max_rotary_speed", p.limits.max_rotary_speed, "rad/s");
   p.limits.max_torque = l.PositiveQuantity("max_torque", "N.m", 0.0, true);
   p.limits.string_damping = l.PositiveQuantity("string_damping", "N.m.s/rad", 0.0, true);
@@ -141,6 +148,13 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
                                          "); one each");
       }
       if (p.limits.stick_slip_wob.size() < 2) ss->Fail("wob", "give at least 2 points of the safe region");
+      // A WOB and a rotary speed are >= 0 (a negative WOB point was read as part of the region).
+      for (size_t k = 0; k < p.limits.stick_slip_wob.size(); ++k) {
+        if (!(p.limits.stick_slip_wob[k] >= 0.0)) ss->Fail("wob", "point " + std::to_string(k + 1) + " is negative: expected WOBs >= 0");
+        if (!(p.limits.stick_slip_min_speed[k] >= 0.0)) {
+          ss->Fail("min_rotary_speed", "point " + std::to_string(k + 1) + " is negative: expected rotary speeds >= 0");
+        }
+      }
       // N >= Nmin(W) with every Nmin above the rotary-speed limit leaves no speed to drill at, at
       // any WOB: the two inputs contradict each other, which no solve needs to find out.
       const double lowest = *std::min_element(p.limits.stick_slip_min_speed.begin(), p.limits.stick_slip_min_speed.end());
@@ -160,6 +174,11 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
   }
   if (const auto w = root.OptionalTable("wear")) {
     p.wear.abrasiveness_h = w->PositiveQuantity("abrasiveness", "s", p.wear.abrasiveness_h * units::kHour) / units::kHour;
+    // The formation abrasiveness tau_H is the hours a bit's teeth last at the reference conditions
+    // (tens of hours in Bourgoyne-Young's tables); 1e300 h ended Ipopt in "error in step computation".
+    if (p.wear.abrasiveness_h > 1e6) {
+      w->Fail("abrasiveness", "is " + FormatNumber(p.wear.abrasiveness_h, 6) + " h; expected at most 1e6 h (tables: 10 ... 100 h)");
+    }
     // The tooth-wear law's rotary-speed exponent and wear-flat factor: Bourgoyne-Young's tables give
     // H1 1.5 ... 2.5 and H2 2 ... 7; (N/60)^H1 overflows long before H1 = 1e6 (a run of inf).
     p.wear.h1 = w->Positive("h1", p.wear.h1);
@@ -184,6 +203,11 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
     p.costs.bit_cost = c->Positive("bit_cost", p.costs.bit_cost, true);
     p.costs.rig_rate = c->Positive("rig_rate_per_h", p.costs.rig_rate, true);
     p.costs.trip_time_h = c->PositiveQuantity("trip_time", "s", p.costs.trip_time_h * units::kHour, true) / units::kHour;
+    // A bit costs thousands to a few hundred thousand, a rig tens of thousands an hour, a trip hours:
+    // 1e300 ran the optimiser to its iteration limit on a cost of no meaning.
+    if (p.costs.bit_cost > 1e9) c->Fail("bit_cost", "is " + FormatNumber(p.costs.bit_cost, 6) + "; expected at most 1e9 (the bit's price)");
+    if (p.costs.rig_rate > 1e8) c->Fail("rig_rate_per_h", "is " + FormatNumber(p.costs.rig_rate, 6) + " per hour; expected at most 1e8");
+    if (p.costs.trip_time_h > 1e4) c->Fail("trip_time", "is " + FormatNumber(p.costs.trip_time_h, 6) + " h; expected at most 1e4 h");
   }
   if (p.objective == sv::DrillingObjective::kMinCostPerFoot && !(p.costs.rig_rate > 0.0)) {
     // With the rig free, the cost per foot is the bit's cost alone and the slowest run wears it
@@ -197,6 +221,7 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
   }
   if (const auto b = root.OptionalTable("bit")) {
     s.bit_diameter = b->PositiveQuantity("diameter", "m", s.bit_diameter);
+    if (const auto bad = BitDiameterProblem(s.bit_diameter)) b->Fail("diameter", *bad);
     s.rock_stiffness = b->PositiveQuantity("rock_stiffness", "Pa", 0.0, true);
   }
   return p;
@@ -390,7 +415,8 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       iv.conditions.bit_diameter = fits.at("bit_diameter_m");
       const nlohmann::json& jf = w["logged_median"]["jet_force_n"];
       iv.conditions.jet_force = jf.is_number() ? jf.get<double>() : 1000.0 * units::kPoundForce;
-      if (!(iv.conditions.depth >= 0.0) || !(iv.conditions.bit_diameter > 0.0) || !(iv.conditions.jet_force > 0.0)) {
+      if (const auto bad = BitDiameterProblem(iv.conditions.bit_diameter)) from->Fail("from_fit", file.string() + ": bit_diameter_m " + *bad);
+      if (!(iv.conditions.depth >= 0.0) || !(iv.conditions.jet_force > 0.0)) {
         from->Fail("from_fit", file.string() + ": window " + std::to_string(cases.size() + 1) +
                                    ": expected depth_m >= 0, bit_diameter_m > 0 and a logged jet force > 0, got " +
                                    FormatNumber(iv.conditions.depth, 6) + " m, " +
