@@ -426,6 +426,14 @@ std::vector<std::string> JobTable::ValuesAsToml(std::string_view key) const {
   return out;
 }
 
+std::string JobTable::ValueAsToml(std::string_view key) const {
+  toml::table wrapper;
+  wrapper.insert("v", *AsNode(Require(key)));
+  std::ostringstream os;
+  os << toml::toml_formatter(wrapper);
+  return os.str();
+}
+
 std::vector<std::string> JobTable::Keys() const {
   // toml++ keeps a table's keys sorted; a job means them in the order it writes them (an expression
   // model's definitions depend on the ones above), so sort back by where each key stands.

@@ -77,6 +77,9 @@ class JobTable final {
   /// The elements of the array at `key`, each as TOML text (what `--set key=...` takes): numbers,
   /// strings, booleans and arrays; an InputError for a table element.
   std::vector<std::string> ValuesAsToml(std::string_view key) const;
+  /// The value at `key`, of any type, as canonical TOML text: two values written alike (whatever
+  /// their spacing and key order) give the same text, for telling repeats apart.
+  std::string ValueAsToml(std::string_view key) const;
   /// The TOML type of the value at `key`: "number", "string", "table", "array", "bool", or "" if absent.
   std::string TypeOf(std::string_view key) const;
 

@@ -192,6 +192,16 @@ std::vector<TuningScenario> ExpandRobust(const JobTable& root, const std::vector
     }
   }
   if (robust->Has("disturbances") && n_dist == 0) robust->Fail("disturbances", "is empty: give the realisations, or leave the key out");
+  // Two identical realisations are one scenario counted twice (mass factors given twice are refused).
+  const std::vector<JobTable> realisations = robust->TableArray("disturbances");
+  for (int i = 0; i < n_dist; ++i) {
+    for (int j = 0; j < i; ++j) {
+      if (realisations[i].ValueAsToml("signal") == realisations[j].ValueAsToml("signal")) {
+        realisations[i].Fail("signal", "is the signal of disturbance " + std::to_string(j + 1) +
+                                           " again: each realisation is one set of scenarios");
+      }
+    }
+  }
   if (robust->Keys().empty()) robust->Fail({}, "is empty: give pipes, mass_factors, friction_factors or disturbances to vary");
   for (double p : pipes) {
     if (p < 0) robust->Fail("pipes", "pipe counts must be >= 0");
@@ -319,7 +329,23 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
   for (const auto& p : s.parameters) s.setup.tuned.push_back(p.name);
 
   std::vector<TuningScenario> base;
+  // What [robust] varies, or [schedule] sets, a scenario cannot also fix: its value was replaced
+  // without a word (the cost the same with it or without it).
+  const auto robust = root.OptionalTable("robust");
+  const auto schedule = root.OptionalTable("schedule");
   for (const JobTable& t : root.TableArray("scenario")) {
+    for (const auto& [own, varied] : {std::pair{"pipes", "pipes"}, std::pair{"mass_factor", "mass_factors"},
+                                      std::pair{"friction_factor", "friction_factors"},
+                                      std::pair{"disturbance", "disturbances"}}) {
+      if (robust && robust->Has(varied) && t.Has(own)) {
+        t.Fail(own, "is varied by [robust] " + std::string(varied) + " (" + robust->Where(varied) +
+                        "), which replaces it in every scenario: remove one of them");
+      }
+    }
+    if (schedule && schedule->Has("pipes") && t.Has("pipes")) {
+      t.Fail("pipes", "is set by [schedule] pipes (" + schedule->Where("pipes") +
+                          "), one operating point each: remove it from the scenario");
+    }
     base.push_back(ReadScenario(t, s, dt, sample_time));
     base.back().effort_weight = effort_weight;
     s.scenario_where.push_back(t.Where());
