@@ -105,8 +105,20 @@ ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind, const RigSpe
     if (!s.strings.count("plant_file") || !s.strings.count("plant_model")) {
       t.Fail("plant", "plant = \"file\" needs plant_file (a models.json of derrick identify) and plant_model");
     }
-    // Load it now, so that a missing file or model fails when the job is read.
-    s.design_plant = ContinuousModelFromFile(s.strings["plant_file"], s.strings["plant_model"]);
+    // Load it now, so that a missing file or model fails when the job is read, at the key that
+    // names it (the file's own message alone named no place in the job).
+    try {
+      s.design_plant = ContinuousModelFromFile(s.strings["plant_file"], s.strings["plant_model"]);
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      t.Fail(e.key() == "model" ? "plant_model" : "plant_file", what);
+    }
+  } else {
+    // The design plant is derrick's own (or a thesis STF): a models.json given too was ignored.
+    for (const char* k : {"plant_file", "plant_model"}) {
+      if (s.strings.count(k)) t.Fail(k, "is read only with plant = \"file\"; the design plant here is " +
+                                         (s.strings.count("plant") ? "'" + s.strings["plant"] + "'" : std::string("the default 'design'")));
+    }
   }
   CheckControllerValues(s, [&t](const std::string& key, const std::string& message) { t.Fail(key, message); });
   return s;
@@ -135,6 +147,11 @@ void CheckControllerValues(const ControllerSpec& s,
     if (it != s.numbers.end() && (it->second < lo || it->second > hi || it->second != std::floor(it->second))) fail(k, what);
   };
   whole_in("order", 2, 8, "the observer order must be an integer in 2..8");
+  if (s.type == "lsc") {
+    // The loop shape's orders (5.33): 1.5 was truncated to 1 without a word.
+    whole_in("m", 0, 4, "the loop shape's order m must be an integer in 0 ... 4 (5.33)");
+    whole_in("n", 0, 4, "the loop shape's order n must be an integer in 0 ... 4 (5.33)");
+  }
   // The network's weights and their updates are held per sample; beyond a few thousand neurons
   // a run's memory and time grow without a better fit (the thesis's network has 8).
   whole_in("hidden", 1, 4096, "the network's hidden neurons must be an integer in 1 ... 4096 (the thesis: 8)");
@@ -144,7 +161,8 @@ lti::TransferFunction ContinuousModelFromFile(const std::string& path, const std
   const nlohmann::json m = FindModelJson(path, model);
   if (!m.contains("continuous") || !m["continuous"].contains("numerator")) {
     throw InputError(path + ": model '" + model +
-                     "' has no continuous transfer function (only OE models do, and only when its conversion succeeded)");
+                         "' has no continuous transfer function (only OE models do, and only when its conversion succeeded)",
+                     "model");
   }
   const std::vector<double> num = m["continuous"]["numerator"].get<std::vector<double>>();
   const std::vector<double> den = m["continuous"]["denominator"].get<std::vector<double>>();

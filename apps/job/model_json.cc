@@ -201,13 +201,13 @@ nlohmann::json FindModelJson(const std::filesystem::path& path, const std::strin
     const std::string n = m.is_object() && m.contains("name") && m["name"].is_string() ? m["name"].get<std::string>() : "";
     if (n == name) {
       // identify names its models apart; a second entry of the name would be ignored unseen.
-      if (found) throw InputError(path.string() + ": two models are named '" + Excerpt(name) + "': which one is meant?");
+      if (found) throw InputError(path.string() + ": two models are named '" + Excerpt(name) + "': which one is meant?", "model");
       found = &m;
     }
     names += (names.empty() ? "" : ", ") + n;
   }
   if (found) return *found;
-  throw InputError(path.string() + ": no model named '" + name + "' (models: " + names + ")");
+  throw InputError(path.string() + ": no model named '" + name + "' (models: " + names + ")", "model");
 }
 
 namespace {

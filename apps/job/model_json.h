@@ -55,6 +55,8 @@ nlohmann::json ModelEntryJson(const IdentifiedModelEntry& entry);
 
 /// The JSON object of model `name` in the models.json at `path`. InputError naming the file when it
 /// cannot be read, is not a derrick models file, or has no such model (the message lists them).
+/// An InputError about the model rather than the file (no model of the name, two of it) has key()
+/// "model", so a caller can blame its model key instead of its file key.
 nlohmann::json FindModelJson(const std::filesystem::path& path, const std::string& name);
 
 /// Model `name` of the file, rebuilt and validated; InputError for a malformed entry.

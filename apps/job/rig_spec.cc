@@ -89,7 +89,20 @@ RigSpec ReadRigSpec(const JobTable& root) {
     if (blame) blame->first.Fail(blame->second, *rule);
     rig->Fail({}, *rule);
   }
-  // After the overrides: the drawworks' torque and the pipe mass set how many the rig can hold.
+  // After the overrides: the drawworks' torque and the pipe mass set how many the rig can hold. An
+  // override that makes the rig unable to hold them (m_top = 1e30) is blamed, not [rig.pipes].
+  if (spec.pipes == std::floor(spec.pipes) && !(spec.pipes <= MaxHoldablePipes(spec.params))) {
+    const auto blame = OverrideToBlame(root, spec.params, [&](const model::RigParams& p) { return spec.pipes <= MaxHoldablePipes(p); });
+    if (blame) {
+      const double most = MaxHoldablePipes(spec.params);
+      blame->first.Fail(blame->second, "leaves the " + spec.params.name + " rig's drawworks unable to hold " +
+                                           (most < 0.0 ? std::string("even the empty hook")
+                                                       : FormatNumber(spec.pipes, 6) + " pipes (at most " + FormatNumber(most, 6) + ")") +
+                                           " at rest with drawworks_torque_max = " +
+                                           FormatNumber(spec.params.drawworks_torque_max, 6) +
+                                           " N.m; the preset's value holds them");
+    }
+  }
   ReadPipeCount(*rig, "pipes", spec.pipes, spec.params);
   return spec;
 }

@@ -50,7 +50,7 @@ const std::vector<RigParamEntry>& RigParamTable() {
   static const std::vector<RigParamEntry> table = {
       {"g", "m/s2", "gravity", &P::g, true},
       {"rg", "1", "gearbox ratio RG (3.2)", &P::rg, true},
-      {"lines", "1", "cable lines n through the sheaves", &P::lines, true},
+      {"lines", "1", "cable lines n through the sheaves", &P::lines, true, true},
       {"sheave_efficiency", "1", "K of (3.10)", &P::sheave_efficiency, true},
       {"r1", "m", "drum cylinder radius R1 (3.4)", &P::r1, true},
       {"r2", "m", "cylinder radius R2 in the drum inertia (3.8)", &P::r2, true},
@@ -61,8 +61,8 @@ const std::vector<RigParamEntry>& RigParamTable() {
       {"r_cable", "m", "cable radius rc (3.4)", &P::r_cable, true},
       {"m_cable_per_m", "kg/m", "cable mass per metre mca1 (3.6)", &P::m_cable_per_m, false},
       {"m_top", "kg", "top-drive / hook mass mT (3.5)", &P::m_top, true},
-      {"rows", "1", "turns of cable per drum layer i (3.4)", &P::rows, true},
-      {"layers", "1", "cable layers on the drum at x = 0, j (3.4)", &P::layers, false},
+      {"rows", "1", "turns of cable per drum layer i (3.4)", &P::rows, true, true},
+      {"layers", "1", "cable layers on the drum at x = 0, j (3.4)", &P::layers, false, true},
       {"hook_density", "kg/m3", "hook-load density HD (3.13)", &P::hook_density, true},
       {"pipe_mass", "kg", "mass of one drill pipe MP", &P::pipe_mass, false},
       {"mud_density", "kg/m3", "mud density MD (3.13)", &P::mud_density, false},
@@ -86,7 +86,7 @@ const std::vector<RigParamEntry>& RigParamTable() {
       {"mu_static_bit", "1", "static bit friction mu_sb (3.59)", &P::mu_static_bit, false},
       {"mu_coulomb_bit", "1", "Coulomb bit friction mu_cb (3.62)", &P::mu_coulomb_bit, false},
       {"bit_radius", "m", "bit radius Rb (3.25)", &P::bit_radius, true},
-      {"blades", "1", "number of blades nb (3.26)", &P::blades, true},
+      {"blades", "1", "number of blades nb (3.26)", &P::blades, true, true},
       {"wear_flat", "m", "wear-flat width ln (3.26)", &P::wear_flat, false},
       {"xi", "1", "vertical/horizontal force ratio xi (3.25)", &P::xi, true},
       {"mu_rock", "1", "rate-independent friction mu (3.22)", &P::mu_rock, false},
@@ -114,6 +114,11 @@ void SetRigParam(RigParams& params, std::string_view key, double value, std::str
       std::ostringstream os;
       os << where << ": rig parameter '" << key << "' = " << value << " " << e.unit << " is not physical: expected "
          << (e.must_be_positive ? "> 0" : ">= 0") << " (" << e.meaning << ")";
+      throw InputError(os.str());
+    }
+    if (e.whole_number && value != std::floor(value)) {
+      std::ostringstream os;
+      os << where << ": rig parameter '" << key << "' = " << value << " is a count: expected a whole number (" << e.meaning << ")";
       throw InputError(os.str());
     }
     params.*(e.member) = value;

@@ -205,6 +205,7 @@ struct RigParamEntry {
   std::string_view meaning;
   double RigParams::*member;
   bool must_be_positive;
+  bool whole_number = false;  ///< a count (cable lines, blades, layers): 1.5 lines was accepted
 };
 /// Every key a job file may override under [rig.override], with its unit.
 const std::vector<RigParamEntry>& RigParamTable();
