@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "derrick/estimators/moving_horizon_estimator.h"
 #include "support/number_format.h"
 
 namespace derrick::app {
@@ -39,6 +40,12 @@ ObserverSpec ReadObserverSpec(const JobTable& root) {
   s.noise.wob_measurement = variance("wob_measurement_noise", s.noise.wob_measurement, false);
   s.gamma = t.Positive("gamma", s.gamma);
   s.initial_rock_stiffness = t.Positive("initial_rock_stiffness", s.initial_rock_stiffness, true);  // Pa, >= 0
+  // Within the MHE's bound on the stiffness (and far above any rock's 1e9 Pa); beyond it the
+  // estimator's own check was blamed on [observers.methods] with the noise keys listed.
+  if (s.initial_rock_stiffness > estimators::MovingHorizonOptions{}.max_rock_stiffness) {
+    t.Fail("initial_rock_stiffness", "is " + FormatNumber(s.initial_rock_stiffness, 6) + " Pa; expected at most " +
+                                         FormatNumber(estimators::MovingHorizonOptions{}.max_rock_stiffness, 6) + " Pa (hard rock: below 1e9 Pa)");
+  }
   s.initial_stiffness_variance = variance("initial_stiffness_variance", s.initial_stiffness_variance, false);
   s.ekf_max_order = t.Int("ekf_max_order", s.ekf_max_order);
   if (s.ekf_max_order < 4) t.Fail("ekf_max_order", "must be >= 4");
