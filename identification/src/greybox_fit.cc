@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <stdexcept>
 
 #include "derrick/input_error.h"
 #include "derrick/number_format.h"
@@ -595,7 +596,10 @@ GreyBoxFit FitGreyBox(const GreyBoxModel& model, const std::vector<GreyBoxRecord
     const int m = block->num_residuals();
     std::vector<double> r(m), rows(static_cast<size_t>(m) * nz);
     if (!JacobianOf(*block, z, spec.threads, r.data(), rows.data())) {
-      throw InputError("grey-box fit: the optimum of '" + sig.name + "' cannot be simulated again");
+      // A failed fit (exit 1), not bad input: the job was read and the fit ran; its end point's
+      // derivatives overflow (an expression such as k4^u^u^u).
+      throw std::runtime_error("grey-box fit: the derivatives of '" + sig.name +
+                               "' are not finite at the fit's end point, so its uncertainty cannot be estimated");
     }
     residuals.insert(residuals.end(), r.begin(), r.end());
     jacobian.insert(jacobian.end(), rows.begin(), rows.end());

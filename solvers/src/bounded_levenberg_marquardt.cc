@@ -76,7 +76,8 @@ LeastSquaresResult SolveWithBoundedLevenbergMarquardt(const LeastSquaresProblem&
         // Every block simulated, and their weighted sum overflowed (a weight of 1e308): indexing
         // the blocks by -1 here ended in std::bad_alloc.
         throw InputError("the cost at the start is not finite (" + FormatNumber(current.cost, 6) +
-                         "): the weighted squared errors overflow; lower the weights or the targets");
+                         "): the weighted squared errors overflow at the start; check the starting values (a huge initial state or "
+                         "gain) and the weights (a tune scenario's weight, an identification's noise levels: a tiny noise is a huge weight)");
       }
       const ResidualBlock& b = problem.blocks[evaluator.failed_block()];
       throw InputError("scenario '" + b.name + "' cannot be simulated with the initial values of '" +
