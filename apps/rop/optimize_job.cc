@@ -224,6 +224,18 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
     if (const auto bad = BitDiameterProblem(s.bit_diameter)) b->Fail("diameter", *bad);
     s.rock_stiffness = b->PositiveQuantity("rock_stiffness", "Pa", 0.0, true);
   }
+  // (3.37)'s f5 drills only above the threshold WOB (W/d)t·d: with it beyond max_wob no WOB in the
+  // limits drills, which was blamed on the intervals' coefficients.
+  const double threshold_wob = p.normals.threshold_klb_in * (s.bit_diameter / units::kInch) * units::kKiloPoundForce;
+  if (threshold_wob >= p.limits.max_wob) {
+    const auto n = root.OptionalTable("normals");
+    const std::string message = "puts the threshold WOB at " + FormatNumber(threshold_wob / units::kKiloPoundForce, 6) +
+                                " klb for the " + FormatNumber(s.bit_diameter / units::kInch, 4) + " in bit, at or above " +
+                                l.Where("max_wob") + " (" + FormatNumber(p.limits.max_wob / units::kKiloPoundForce, 6) +
+                                " klb): no WOB within the limits drills (tables: 0.5 ... 1 klb/in)";
+    if (n && n->Has("threshold_klb_per_in")) n->Fail("threshold_klb_per_in", message);
+    l.Fail("max_wob", message);
+  }
   return p;
 }
 
