@@ -1135,7 +1135,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
     // Exit 1 always says why on stderr, --quiet or not (issue 13, item 7).
     std::string names;
     for (const std::string& f : failed_fits) names += (names.empty() ? "" : ", ") + f;
-    std::cerr << "derrick identify: " << name << ": " << failed_fits.size() << " fit(s) failed (" << names
+    if (!options.sweep_case) std::cerr << "derrick identify: " << name << ": " << failed_fits.size() << " fit(s) failed (" << names
               << "); every model's status is in " << (dir.final_dir() / "summary.json").string() << "\n";
   }
   return all_ok ? kExitOk : kExitJobFailed;

@@ -21,6 +21,10 @@ struct RunOptions {
   double max_steps = 0;
   /// --set key=value, in order (JobFile::Override).
   std::vector<std::string> overrides;
+  /// A [sweep] case: its output folder is scratch, removed once its numbers are collected, and
+  /// sweep.csv has its exit code. Its "not converged; see <folder>/report.md" lines are not printed:
+  /// they named files that no longer exist, once per case.
+  bool sweep_case = false;
 };
 
 /// Exit codes of the CLI: 0 ok, 1 job failed, 2 bad input.

@@ -290,6 +290,7 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
       SweepCase& c = cases[i];
       RunOptions o;
       o.quiet = true;
+      o.sweep_case = true;
       o.plots = PlotFormats::kNone;
       o.threads = inner_threads;
       o.max_memory_bytes = options.max_memory_bytes;

@@ -560,7 +560,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
               << " fits ended before their optimality test held (their status is in report.md and summary.json)\n";
   }
   if (failed > 0) {
-    std::cerr << "derrick fit-rop: " << name << ": " << failed << " of " << fits << " fits failed; see "
+    if (!options.sweep_case) std::cerr << "derrick fit-rop: " << name << ": " << failed << " of " << fits << " fits failed; see "
               << (dir.final_dir() / "report.md").string() << "\n";
     return kExitJobFailed;
   }

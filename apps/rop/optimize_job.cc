@@ -725,7 +725,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
                   sv::ToString(checks[k].status) + ")";
       }
     }
-    std::cerr << "derrick optimize: " << name << ": not optimal: " << labels << "; see "
+    if (!options.sweep_case) std::cerr << "derrick optimize: " << name << ": not optimal: " << labels << "; see "
               << (dir.final_dir() / "report.md").string() << "\n";
   }
   return all_optimal ? kExitOk : kExitJobFailed;

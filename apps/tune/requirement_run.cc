@@ -125,7 +125,7 @@ int RunRequirementTuning(const TuneSpec& spec, const JobFile& job, const RunOpti
   }
   if (summary_out) *summary_out = summary;
   if (!result.met) {
-    std::cerr << "derrick tune: " << spec.name << ": requirements not met (" << solvers::ToString(result.status) << ": " << result.termination
+    if (!options.sweep_case) std::cerr << "derrick tune: " << spec.name << ": requirements not met (" << solvers::ToString(result.status) << ": " << result.termination
               << "); see " << (dir.final_dir() / "report.md").string() << "\n";
   }
   return result.met ? kExitOk : kExitJobFailed;

@@ -414,7 +414,7 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   if (summary_out) *summary_out = summary;
   if (result.status != solvers::SolverStatus::kConverged) {
     // Exit 1 always says why on stderr, --quiet or not (issue 13, item 7).
-    std::cerr << "derrick tune: " << spec.name << ": " << solvers::ToString(result.status) << " (" << result.termination
+    if (!options.sweep_case) std::cerr << "derrick tune: " << spec.name << ": " << solvers::ToString(result.status) << " (" << result.termination
               << "), not converged; the best gains found are in " << (dir.final_dir() / "tuned.toml").string() << "\n";
   }
   return result.status == solvers::SolverStatus::kConverged ? kExitOk : kExitJobFailed;
