@@ -27,6 +27,15 @@ double MaxHoldablePipes(const model::RigParams& params) {
   return lo;
 }
 
+double ReadHookPosition(const JobTable& t, std::string_view key) {
+  const double x = t.Quantity(key, "m", 0.0);
+  if (!(std::abs(x) <= 300.0)) {
+    t.Fail(key, "is " + FormatNumber(x, 6) + " m; expected a hook position within 300 m (1000 ft) of the reference: "
+                "the hook travels inside the derrick");
+  }
+  return x;
+}
+
 double ReadPipeCount(const JobTable& t, std::string_view key, double value, const model::RigParams& params) {
   if (value != std::floor(value)) {
     std::ostringstream os;

@@ -23,6 +23,10 @@ double MaxHoldablePipes(const model::RigParams& params);
 /// Checks a pipe count read at `key` of `t`: a whole number, 0 up to MaxHoldablePipes (issue 13,
 /// item 14: 2.5 and 100 000 pipes were accepted). Returns it.
 double ReadPipeCount(const JobTable& t, std::string_view key, double value, const model::RigParams& params);
+
+/// A hook position (m, default 0) within 300 m of the reference: the hook travels inside a derrick
+/// of at most about 60 m, and -1e9 ft ran the drum's cable layers (3.4) to nonsense with exit 0.
+double ReadHookPosition(const JobTable& t, std::string_view key);
 /// Refuses (exit 2) a rig whose actuator (3.1) RK4 cannot integrate stably at the plant step dt
 /// (ωn = 1e300 rad/s diverged at the first step, exit 1): at [rig.override] actuator_wn or
 /// actuator_zeta where the job sets them, else at `step_key` of `step_table`.

@@ -242,7 +242,7 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   s.bit.force_model = plant.Choice("bit_force_model", {"cutting", "cutting_and_friction"}, "cutting") == "cutting"
                           ? model::BitForceModel::kCutting
                           : model::BitForceModel::kCuttingAndFriction;
-  s.initial_hook_position = plant.Quantity("initial_hook_position", "m", 0.0);
+  s.initial_hook_position = ReadHookPosition(plant, "initial_hook_position");
   s.initial_rotary_speed = plant.Quantity("initial_rotary_speed", "rad/s", 0.0);
   s.wob_manipulation_p = plant.Positive("wob_manipulation_p", 0.0, true);
   if (s.wob_manipulation_p > 0 && s.plant != "torsional") {
@@ -262,6 +262,11 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   }
   sim::MultipleOfDt(sample_time, dt, "sample_time", simulation.Where("sample_time"));
   sim::MultipleOfDt(log_interval, dt, "log_interval", simulation.Where("log_interval"));
+  // A log interval beyond the run logs its first row alone: timeseries.csv held t = 0 and nothing else.
+  if (log_interval > duration) {
+    simulation.Fail("log_interval", FormatNumber(log_interval, 6) + " s is longer than the run (duration = " +
+                                        FormatNumber(duration, 6) + " s): only the first row would be logged");
+  }
   s.clock = sim::MakeClock(dt, duration, sample_time, log_interval, simulation.Where());
   if (s.identified_sampled) {
     sim::MultipleOfDt(s.identified_sample_time, dt, "the identified model's sample time", simulation.Where("dt"));

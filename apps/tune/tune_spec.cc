@@ -135,7 +135,7 @@ TuningScenario ReadScenario(const JobTable& t, const TuneSpec& spec, double dt, 
   if (t.Has("target")) s.channels.Set(solvers::kTargetChannel, ReadSignal(t, "target", speed));
   if (t.Has("disturbance")) set(solvers::DisturbanceChannel(spec.setup.kind), "disturbance", vertical ? "N" : "N.m");
   if (vertical) {
-    s.initial_position = t.Quantity("initial_hook_position", "m", 0.0);
+    s.initial_position = ReadHookPosition(t, "initial_hook_position");
   } else {
     s.on_bottom = t.Bool("on_bottom", false);
     if (t.Has("hook_speed")) set(loop::kHookSpeed, "hook_speed", "m/s");
