@@ -460,17 +460,21 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
     throw InputError(s.min_samples_where + " " + data.source + ": no depth window has min_samples = " +
                      std::to_string(s.min_samples) + " filtered rows; lower min_samples or widen the window");
   }
-  // The view from the data: on a log axis autoscale ran to whole decades (0.1 ... 1e4 ft/h for ROPs
-  // of 2 ... 400).
-  {
+  // The view from what a figure draws, with a margin: on a log axis autoscale ran to whole decades
+  // (0.1 ... 1e4 ft/h for ROPs of 2 ... 400); from the log alone, an extrapolating window's
+  // predictions above it were cut off.
+  const auto view = [](PlotSpec& ps) {
     double lo = INFINITY, hi = 0.0;
-    for (double r : rop_plot.series.front().y) {
-      if (r > 0.0 && std::isfinite(r)) lo = std::min(lo, r), hi = std::max(hi, r);
+    for (const PlotSeries& series : ps.series) {
+      for (double r : series.y) {
+        if (r > 0.0 && std::isfinite(r)) lo = std::min(lo, r), hi = std::max(hi, r);
+      }
     }
-    if (hi > lo) rop_plot.y_range = std::pair{lo / 1.5, hi * 1.5};
-  }
+    if (hi > lo) ps.y_range = std::pair{lo / 1.5, hi * 1.5};
+  };
   const PlotSpec log_only = rop_plot;
   for (auto& [kind, ps] : prediction_series) rop_plot.series.push_back(ps);
+  view(rop_plot);
   for (auto& [kind, r2s] : r2_series) r2_plot.series.push_back(r2s);
   std::vector<PlotFiles> plots;
   for (auto [file, ps] : {std::pair{"rop_vs_depth", rop_plot}, std::pair{"holdout_r2", r2_plot}}) {
@@ -483,6 +487,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
       PlotSpec one = log_only;
       one.title = "ROP against depth: the log and each window's " + ps.label + " fit (log scale)";
       one.series.push_back(ps);
+      view(one);
       plots.push_back(dir.Plot(one, "rop_vs_depth_" + FileSlug(ps.label)));
     }
   }
