@@ -181,9 +181,11 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
     ps.series.push_back(Pinned({"before (initial gains)", r.before.t, scaled(r.before.measurement)}, kBeforeColour));
     ps.series.push_back(Pinned({"after (tuned gains)", r.after.t, scaled(r.after.measurement)}, kAfterColour));
     if (spec.requirements.enabled && !r.after.t.empty()) {
-      // The envelope the requirements tuner held the response to (10.4.3, Simulink Design
-      // Optimization's step bounds): the overshoot bound from the step, 90 % of the step from the
-      // rise time, the settling band from the settling time. The figure showed the response alone.
+      // The requirements (10.4.3) as bounds on the tuned response, as Simulink Design Optimization
+      // draws step bounds: the overshoot bound from the step, the settling band from the settling
+      // time, and 90 % of the step reached within rise_time of the response's own 10 % crossing
+      // (the rise is t90 - t10, so a bound from the step time would misdraw a response with a dead
+      // time). The figure showed the response alone.
       const RequirementSpec& q = spec.requirements;
       const double r0 = r.after.reference.front() * to_display, r1 = r.after.reference.back() * to_display;
       const double t_end = r.after.t.back(), step = r1 - r0;
@@ -197,7 +199,15 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
       if (std::isfinite(q.overshoot)) {
         bound("overshoot bound (+" + FormatNumber(100.0 * q.overshoot, 3) + " %)", q.step_time, 1.0 + q.overshoot, PlotColour::kBlack);
       }
-      if (std::isfinite(q.rise_time)) bound("90 % of the step by the rise time", q.step_time + q.rise_time, 0.9, PlotColour::kGrey);
+      if (std::isfinite(q.rise_time) && step != 0.0) {
+        for (size_t k = 0; k < r.after.t.size(); ++k) {
+          if (r.after.t[k] >= q.step_time && (r.after.measurement[k] * to_display - r0) / step >= 0.1) {
+            bound("90 % of the step within the rise time of its 10 % (tuned)", r.after.t[k] + q.rise_time, 0.9,
+                  PlotColour::kGrey);
+            break;
+          }
+        }
+      }
       if (std::isfinite(q.settling_time)) {
         const std::string band = " (settling, +/-" + FormatNumber(100.0 * q.band, 3) + " %)";
         bound("band" + band, q.step_time + q.settling_time, 1.0 + q.band, PlotColour::kPurple);
