@@ -113,6 +113,7 @@ io::Dataset GeneratePrototypeLog(const PrototypeLogSpec& s) {
 
   io::Dataset d;
   d.name = "prototype_case" + std::to_string(s.experiment_case);
+  d.generated = true;
   d.source = "simulated: derrick's prototype model (10.2-10.3), " + std::to_string(static_cast<int>(s.load_mass)) +
              " kg load, thesis 10.4.2 case " + std::to_string(s.experiment_case) +
              (s.experiment_case == 1 ? " (closed loop, Table 10.3 CPID, multisine speed reference 0.05-0.5 Hz)"

@@ -49,9 +49,7 @@ std::vector<ExperimentSpec> ReadExperiments(const JobTable& root);
 
 /// What a record's data are called on a figure: "measured", or "simulated log" for a dataset derrick
 /// generated (generate = "prototype_case2"), which a figure must not present as a measurement.
-inline std::string DataLabel(const io::Dataset& d) {
-  return d.source.rfind("simulated", 0) == 0 ? "simulated log (derrick's model)" : "measured";
-}
+inline std::string DataLabel(const io::Dataset& d) { return d.generated ? "simulated log (derrick's model)" : "measured"; }
 
 /// The dataset a job table names, without preprocessing: generate = "prototype_case1" | …, or file =
 /// (relative to the job file) with format, units = {column = "unit"} (every format: a CSV column, a

@@ -265,6 +265,7 @@ MergedDataset Merge(const std::vector<Dataset>& experiments) {
   Dataset& m = out.data;
   m.name = head.name;
   m.source = experiments.size() == 1 ? head.source : "merge of " + sources;
+  m.generated = std::all_of(experiments.begin(), experiments.end(), [](const Dataset& e) { return e.generated; });
   m.index_kind = head.index_kind;
   m.index_name = head.index_name;
   m.index_unit = head.index_unit;

@@ -42,6 +42,7 @@ enum class IndexKind {
 struct Dataset {
   std::string name;    ///< e.g. the file's base name, or the log's name in a WITSML file
   std::string source;  ///< where it came from (path, "path:log name", "simulated: ..."), for messages
+  bool generated = false;  ///< derrick simulated it (a prototype log), rather than reading a record
   std::string header_where;  ///< "path:line" of the line that names the columns and units (CSV), if one does
   IndexKind index_kind = IndexKind::kSample;
   std::string index_name = "sample";
