@@ -651,7 +651,7 @@ IdentifyJob ReadIdentifyJob(const JobFile& job, const RunOptions& options) {
                                   " s (resample one of them)";
       if (experiment_tables.size() == experiments.size()) {
         const JobTable& t = experiment_tables[i];
-        t.Fail(t.Has("sample_time") ? "sample_time" : "file", message);
+        t.Fail(TimeStepKey(t), message);
       }
       throw InputError(message);
     }

@@ -303,7 +303,7 @@ std::vector<io::SpikeRepairReport> PrepareDataset(const JobTable& t, io::Dataset
   }
   if (!SampleTimeInRange(d.sample_time)) {
     // The file's own time step (its time column, or a .mat file's rate).
-    t.Fail(t.Has("sample_time") ? "sample_time" : "file", "the data's time step is " + FormatNumber(d.sample_time, 6) +
+    t.Fail(TimeStepKey(t), "the data's time step is " + FormatNumber(d.sample_time, 6) +
                                                              " s, not one a log has (" + SampleTimeRange() +
                                                              "): check the time column's unit");
   }

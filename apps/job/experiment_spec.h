@@ -47,6 +47,12 @@ std::vector<io::SpikeRepairReport> PrepareDataset(const JobTable& t, io::Dataset
 /// Throws InputError naming the key or the file and row.
 std::vector<ExperimentSpec> ReadExperiments(const JobTable& root);
 
+/// The key that sets an experiment's time step, to blame for it: sample_time where given, else a
+/// generated log's log_interval, else the file (its time column or rate).
+inline const char* TimeStepKey(const JobTable& t) {
+  return t.Has("sample_time") ? "sample_time" : t.Has("generate") ? (t.Has("log_interval") ? "log_interval" : "generate") : "file";
+}
+
 /// What a record's data are called on a figure: "measured", or "simulated log" for a dataset derrick
 /// generated (generate = "prototype_case2"), which a figure must not present as a measurement.
 inline std::string DataLabel(const io::Dataset& d) { return d.generated ? "simulated log (derrick's model)" : "measured"; }

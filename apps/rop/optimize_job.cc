@@ -155,21 +155,27 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
           ss->Fail("min_rotary_speed", "point " + std::to_string(k + 1) + " is negative: expected rotary speeds >= 0");
         }
       }
-      // N >= Nmin(W) with every Nmin above the rotary-speed limit leaves no speed to drill at, at
-      // any WOB: the two inputs contradict each other, which no solve needs to find out.
-      const double lowest = *std::min_element(p.limits.stick_slip_min_speed.begin(), p.limits.stick_slip_min_speed.end());
-      if (lowest > p.limits.max_rotary_speed) {
-        ss->Fail("min_rotary_speed", "every point of the safe region needs more than " + l.Where("max_rotary_speed") +
-                                         " allows (the lowest, " + FormatNumber(lowest / units::kRpm, 6) + " rpm, against " +
-                                         FormatNumber(p.limits.max_rotary_speed / units::kRpm, 6) +
-                                         " rpm): no rotary speed is both safe and within the limit");
-      }
       for (size_t k = 1; k < p.limits.stick_slip_wob.size(); ++k) {
         if (!(p.limits.stick_slip_wob[k] > p.limits.stick_slip_wob[k - 1])) {
           ss->Fail("wob", "the WOBs must increase (point " + std::to_string(k + 1) + " is not above point " +
                               std::to_string(k) + ")");
         }
       }
+    }
+    // N >= Nmin(W) with every Nmin above the rotary-speed limit leaves no speed to drill at, at any
+    // WOB: the inputs contradict each other, which no solve needs to find out. For a table, its
+    // speeds are blamed; for a simulated map (a speed that sticks even at its bracket's top), the limit.
+    const std::vector<double>& nmin = p.limits.stick_slip_min_speed;
+    const double lowest = *std::min_element(nmin.begin(), nmin.end());
+    if (lowest > p.limits.max_rotary_speed) {
+      const bool simulated = ss->OptionalTable("simulate").has_value();
+      const std::string message = std::string(simulated ? "the simulated safe region" : "every point of the safe region") +
+                                  " needs more than " + l.Where("max_rotary_speed") + " allows (the lowest, " +
+                                  FormatNumber(lowest / units::kRpm, 6) + " rpm, against " +
+                                  FormatNumber(p.limits.max_rotary_speed / units::kRpm, 6) +
+                                  " rpm): no rotary speed is both safe and within the limit";
+      if (simulated) l.Fail("max_rotary_speed", message);
+      ss->Fail("min_rotary_speed", message);
     }
   }
   if (const auto w = root.OptionalTable("wear")) {
