@@ -162,8 +162,8 @@ identification::NarxSpec ReadNarx(const JobTable& t, const ModelChannels& channe
   }
   s.err_tolerance = t.Number("err_tolerance", 1e-4);
   // The unexplained fraction at which selection stops (1 - sum ERR < err_tolerance). Above one
-  // half it stops after the first term whatever the data (0.9999, read as "99.99 % explained",
-  // kept y(t-1) alone: a model whose free run never responds to the input).
+  // half it stops after any first term that explains half the output (0.9999, read as "99.99 %
+  // explained", kept y(t-1) alone: a model whose free run never responds to the input).
   if (!(s.err_tolerance > 0.0 && s.err_tolerance <= 0.5)) {
     t.Fail("err_tolerance", "is the fraction of the output's variance left unexplained at which term selection stops "
                             "(1 - sum ERR < err_tolerance): expected a number in (0, 0.5], e.g. 1e-4 for 99.99 % explained");

@@ -13,10 +13,10 @@ SupervisionSpec ReadSupervisionSpec(const JobTable& root, bool prototype) {
   s.enabled = true;
   s.stations = t->Choice("stations", {"field", "prototype", "none"}, prototype ? "prototype" : "field");
   s.vsl_max = t->Quantity("vsl_max", "m/s", (prototype ? 8.0 : 120.0) * units::kFeetPerMinute);
-  // A speed limit a drawworks can have: > 0 and at most 10 m/s (2000 ft/min; field drawworks hoist
+  // A speed limit a drawworks can have: > 0 and at most 10 m/s (1968.5 ft/min; field drawworks hoist
   // at 1 ... 3 m/s). 0 was refused by the joystick with no place named, 1e300 gave references of 1e189.
   if (!(s.vsl_max > 0.0 && s.vsl_max <= 10.0)) {
-    t->Fail("vsl_max", "expected a hook speed limit in (0, 10] m/s (2000 ft/min), got " + FormatNumber(s.vsl_max, 6) + " m/s");
+    t->Fail("vsl_max", "expected a hook speed limit in (0, 10] m/s (1968.5 ft/min), got " + FormatNumber(s.vsl_max, 6) + " m/s");
   }
   s.shaper_wn = t->Positive("shaping_wn", 100.0);
   s.shaper_zeta = t->Positive("shaping_zeta", 1.0);

@@ -100,7 +100,7 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
   };
   ps.y_label = "rotary speed [rpm]";
   if (bit_run) {
-    // Cost per foot climbs steeply towards the wear limit: levels up to three times the optimum's.
+    // Cost per foot climbs steeply towards the wear limit: levels from 10 % below to three times the optimum's.
     double best = INFINITY;  // inside the box
     for (int i = 0; i <= kCells; ++i) {
       for (int j = 0; j <= kCells; ++j) {
@@ -109,7 +109,7 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
         }
       }
     }
-    // Levels a fixed fraction from the marked optimum's cost, from 2 % to three times: how flat the
+    // Levels a fixed fraction from the marked optimum's cost, from 2 % above to three times: how flat the
     // optimum is is what the map is read for (round levels between the grid's extremes left the
     // optimum, 153.5 $/ft, below the lowest drawn, 200). Where the box holds cheaper points than
     // the optimum (another limit, a stick-slip region, keeps it off them), levels below it too.

@@ -265,8 +265,8 @@ namespace {
 // values' size, at least 3 and at least the integer part's (up to 6). Gnuplot's "% h" without a precision prints tick labels to a precision
 // of its own choosing, and on a span of a fifth of the values' size that is 2 digits: ticks 1.25e-4
 // and 1.3e-4 both printed 0.00013. A precision given (% .3h) is honoured, and %g drops the zeros a
-// round tick does not need. When the span is tiny against the size (0.648744 on every tick), %.Ng
-// with as many digits as the span needs. Linear axes only.
+// round tick does not need. When the span is tiny against the size (0.648744 on every tick), a fixed
+// number of decimals (%.Nf), as many as the span needs. Linear axes only.
 std::string YFormat(const PlotSpec& spec, PlotAxis axis, const std::string& name) {
   // Decades as %g writes them (100, 1, 0.001, 1e-05): gnuplot's own "% h" printed them with a
   // common count of decimals, "100.0000000" down to "0.0000001".
@@ -344,7 +344,8 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
     // The range a little beyond the outer ticks: a tick on the frame's edge went unlabelled.
     const auto [first, last] = std::minmax_element(spec.x_ticks.begin(), spec.x_ticks.end());
     std::string range = "set xrange [";
-    const double pad = spec.log_x ? 0.0 : 0.03 * (*last - *first);
+    // One tick alone on a linear axis: half a unit either side (a range of no width is refused).
+    const double pad = spec.log_x ? 0.0 : *last > *first ? 0.03 * (*last - *first) : 0.5 * std::max(1.0, std::abs(*first));
     AppendPlotNumber(range, spec.log_x ? *first / 1.08 : *first - pad);
     range += ":";
     AppendPlotNumber(range, spec.log_x ? *last * 1.08 : *last + pad);

@@ -123,8 +123,8 @@ TuningScenario ReadScenario(const JobTable& t, const TuneSpec& spec, double dt, 
   s.mass_factor = t.Positive("mass_factor", 1.0);
   s.friction_factor = t.Positive("friction_factor", 1.0, true);
   s.weight = t.Positive("weight", 1.0);
-  // Relative weights between scenarios: a ratio beyond 1e12 leaves the lighter ones below the
-  // cost's round-off, and 1e308 overflowed the cost to inf (the run ended in std::bad_alloc).
+  // Each weight within 1e-12 ... 1e12 of the default 1: far beyond it a scenario's cost is at the
+  // others' round-off, and 1e308 overflowed the cost to inf (the run ended in std::bad_alloc).
   if (s.weight > 1e12 || s.weight < 1e-12) t.Fail("weight", "expected a relative weight in 1e-12 ... 1e12, got " + FormatNumber(s.weight, 6));
   const char* speed = vertical ? "m/s" : "rad/s";
   // The job's keys become the channels a simulate job would carry (closed_loop_residual.h).

@@ -179,8 +179,12 @@ TEST_CASE("Bounded LM: a cost that overflows at the start is refused by what it 
   const ResidualModelOf<Huge> model(Huge{}, 1, 1);
   LeastSquaresProblem p = OneBlock(model, {{"p0", 1.0, 0.0, 2.0, 1.0}});
   p.blocks.push_back({"second", &model, 0, 1.0});
-  CHECK(std::isfinite(1.44e308));
-  CHECK_FALSE(std::isfinite(1.44e308 + 1.44e308));
+  // The fixture's premise: each block's cost is finite at the start, their sum is not.
+  const double p0 = 1.0;
+  double r = 0.0;
+  Huge{}(&p0, &r);
+  REQUIRE(std::isfinite(r * r));
+  REQUIRE_FALSE(std::isfinite(r * r + r * r));
   // Indexing the blocks by "none failed" (-1) here ended in std::bad_alloc.
   CHECK_THROWS_WITH(SolveLeastSquares(p, LeastSquaresOptions{}), Catch::Contains("the cost at the start is not finite"));
 }

@@ -161,7 +161,11 @@ namespace {
 // The grey-box hoist's numbers in the README: the example's data changed under it once (the
 // case-2 generator) and the README kept quoting a validation fit of 93.2 % that had become -147 %.
 TEST_CASE("README.md quotes what examples/identify_prototype_greybox.toml gives", "[docs][app][greybox]") {
-  const std::string readme = testing::RepositoryText("README.md");
+  // The paragraph that quotes the example, not anywhere in the README (96.2 % could stand elsewhere).
+  const std::string whole = testing::RepositoryText("README.md");
+  const size_t at = whole.find("derrick's prototype hoist on its own simulated open-loop logs");
+  REQUIRE(at != std::string::npos);
+  const std::string readme = whole.substr(at, whole.find("\n\n", at) - at);
   const fs::path root(DERRICK_SOURCE_DIR);
   testing::TempDir tmp;
   nlohmann::json s;
