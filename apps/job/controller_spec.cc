@@ -147,6 +147,18 @@ void CheckControllerValues(const ControllerSpec& s,
     if (it != s.numbers.end() && (it->second < lo || it->second > hi || it->second != std::floor(it->second))) fail(k, what);
   };
   whole_in("order", 2, 8, "the observer order must be an integer in 2..8");
+  // A derivative filter of no bandwidth with a derivative gain: the controller's own check named
+  // its class (FilteredPid) at the table, not the key.
+  const bool pid_based = s.type == "cpid" || s.type == "fel1", adrc_based = s.type == "adrc" || s.type == "fel2";
+  for (const auto& [d, n] : pid_based ? std::vector<std::pair<const char*, const char*>>{{"do", "no"}, {"di", "ni"}}
+                            : adrc_based ? std::vector<std::pair<const char*, const char*>>{{"d", "n"}}
+                                         : std::vector<std::pair<const char*, const char*>>{}) {
+    const auto filter = s.numbers.find(n), gain = s.numbers.find(d);
+    if (filter != s.numbers.end() && !(filter->second > 0.0) && !(gain != s.numbers.end() && gain->second == 0.0)) {
+      fail(n, "is the derivative filter's bandwidth N (rad/s): expected > 0 while the derivative gain " + std::string(d) +
+                  " is not 0");
+    }
+  }
   if (s.type == "lsc") {
     // The loop shape's orders (5.33): 1.5 was truncated to 1 without a word.
     whole_in("m", 0, 4, "the loop shape's order m must be an integer in 0 ... 4 (5.33)");
