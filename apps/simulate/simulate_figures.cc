@@ -340,7 +340,8 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
   return figures;
 }
 
-std::vector<SimulateFigure> CaseMeasureFigures(const std::vector<CaseResult>& results) {
+std::vector<SimulateFigure> CaseMeasureFigures(const std::vector<CaseResult>& results,
+                                               const std::vector<bool>& outside_envelope) {
   std::vector<SimulateFigure> figures;
   if (results.size() < 2) return figures;
   std::vector<std::string> names;
@@ -348,10 +349,20 @@ std::vector<SimulateFigure> CaseMeasureFigures(const std::vector<CaseResult>& re
   const auto loop_figure = [&](bool CaseResult::*has, metrics::Performance CaseResult::*m, const char* file,
                                const std::string& what, const std::string& unit) {
     if (!(results.front().*has)) return;
-    std::vector<double> ise;
-    for (const CaseResult& r : results) ise.push_back((r.*m).ise);
+    std::vector<double> within, outside;
+    for (size_t i = 0; i < results.size(); ++i) {
+      const bool out = i < outside_envelope.size() && outside_envelope[i];
+      (out ? outside : within).push_back((results[i].*m).ise);
+      (out ? within : outside).push_back(NAN);
+    }
+    std::vector<CategorySeries> series = {{"ISE", within, PlotColour::kBlue}};
+    if (std::any_of(outside_envelope.begin(), outside_envelope.end(), [](bool b) { return b; })) {
+      series[0].label = "ISE, within the rig's envelope";
+      series.push_back({"ISE, outside the rig's envelope (saturated or overspeed: report.md)", outside, PlotColour::kRed,
+                        PlotMarker::kCircle});
+    }
     figures.push_back({file, CategoryFigure("ISE (5.83) of the " + what + " error, every case", "case",
-                                            "ISE [(" + unit + ")^2.s]", names, {{"ISE", ise, PlotColour::kBlue}})});
+                                            "ISE [(" + unit + ")^2.s]", names, series)});
   };
   loop_figure(&CaseResult::has_hoist, &CaseResult::hoist, kHookIseByCaseFile, "hook speed", "m/s");
   loop_figure(&CaseResult::has_rotary, &CaseResult::rotary, kTopDriveIseByCaseFile, "top-drive speed", "rad/s");

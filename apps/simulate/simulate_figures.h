@@ -44,6 +44,10 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
 /// ISE (5.83) of every case on one axis, the cases named under it, logarithmic when all are
 /// positive: Table 9.1's ranking at a glance, where the response overlay has six curves on one
 /// another. None for a single case. Files kHookIseByCaseFile and kTopDriveIseByCaseFile (simulate_spec.h).
-std::vector<SimulateFigure> CaseMeasureFigures(const std::vector<loop::CaseResult>& results);
+/// `outside_envelope[i]`: case i left the rig's envelope (a command pinned at its limit, an
+/// overspeed: the job's envelope warnings), drawn apart, so that a saturated loop's ISE does not
+/// read as a good one.
+std::vector<SimulateFigure> CaseMeasureFigures(const std::vector<loop::CaseResult>& results,
+                                               const std::vector<bool>& outside_envelope);
 
 }  // namespace derrick::app

@@ -133,7 +133,6 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   for (const PlotRequest& p : plots) {
     for (SimulateFigure& f : SimulateFigures(spec, p, results)) figures.emplace_back(f.spec.title, dir.Plot(f.spec, f.base));
   }
-  for (SimulateFigure& f : CaseMeasureFigures(results)) figures.emplace_back(f.spec.title, dir.Plot(f.spec, f.base));
   // The emergency stops' numbers and figures, per case that stopped.
   std::vector<std::optional<loop::StopAnalysis>> stops;
   for (const CaseResult& r : results) {
@@ -187,17 +186,21 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
 
   // Outside the rig's envelope: said on stderr, in the summary and at the top of the report.
   std::vector<std::string> envelope;
+  std::vector<bool> outside_envelope;
   for (size_t i = 0; i < results.size(); ++i) {
     const CaseResult& r = results[i];
     // The commands count until a stop takes the torque away (a soft trip or Cat 2 leaves the loop in control).
     const double stop_at = stops[i] && std::isfinite(stops[i]->torque_off_time) ? stops[i]->torque_off_time
                                                                                 : std::numeric_limits<double>::infinity();
-    for (std::string& w : EnvelopeWarnings(r.log, spec.rig.params, r.label, stop_at)) envelope.push_back(std::move(w));
+    std::vector<std::string> own = EnvelopeWarnings(r.log, spec.rig.params, r.label, stop_at);
+    outside_envelope.push_back(!own.empty());
+    for (std::string& w : own) envelope.push_back(std::move(w));
     if (stops[i]) {
       for (std::string& w : StopWarnings(*stops[i], r.label)) envelope.push_back(std::move(w));
     }
   }
   summary["envelope_warnings"] = envelope;
+  for (SimulateFigure& f : CaseMeasureFigures(results, outside_envelope)) figures.emplace_back(f.spec.title, dir.Plot(f.spec, f.base));
   if (!envelope.empty()) {
     std::string text = "The run left the rig's physical envelope:";
     for (const std::string& w : envelope) {

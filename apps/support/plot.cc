@@ -339,13 +339,19 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
       if (!spec.x_tick_labels.empty()) ticks += GnuplotQuote(spec.x_tick_labels[i]) + " ";
       AppendPlotNumber(ticks, spec.x_ticks[i]);
     }
-    // Named ticks (scenario names) slanted, each ending at its tick: upright they ran into each other.
-    script += "set xtics (" + ticks + ")" + (spec.x_tick_labels.empty() ? "" : " rotate by 30 right") + "\nunset mxtics\n";
+    // Long names (scenario names) slanted, each ending at its tick: upright they ran into each other.
+    const bool slanted = std::any_of(spec.x_tick_labels.begin(), spec.x_tick_labels.end(),
+                                     [](const std::string& l) { return l.size() > 6; });
+    script += "set xtics (" + ticks + ")" + (slanted ? " rotate by 30 right" : "") + "\nunset mxtics\n";
     // The range a little beyond the outer ticks: a tick on the frame's edge went unlabelled.
     const auto [first, last] = std::minmax_element(spec.x_ticks.begin(), spec.x_ticks.end());
     std::string range = "set xrange [";
     // One tick alone on a linear axis: half a unit either side (a range of no width is refused).
-    const double pad = spec.log_x ? 0.0 : *last > *first ? 0.03 * (*last - *first) : 0.5 * std::max(1.0, std::abs(*first));
+    // Named ticks are categories: half a step beyond the outer ones, off the frame.
+    const double pad = spec.log_x                     ? 0.0
+                       : !spec.x_tick_labels.empty() ? 0.5
+                       : *last > *first              ? 0.03 * (*last - *first)
+                                                     : 0.5 * std::max(1.0, std::abs(*first));
     AppendPlotNumber(range, spec.log_x ? *first / 1.08 : *first - pad);
     range += ":";
     AppendPlotNumber(range, spec.log_x ? *last * 1.08 : *last + pad);
@@ -554,6 +560,7 @@ PlotSpec CategoryFigure(std::string title, std::string x_label, std::string y_la
   for (std::size_t i = 0; i < names.size(); ++i) spec.x_ticks.push_back(static_cast<double>(i + 1));
   spec.x_tick_labels = names;
   bool positive = true;
+  double lo = INFINITY, hi = -INFINITY;
   for (const CategorySeries& c : series) {
     if (c.values.size() != names.size()) {
       throw std::invalid_argument("plot '" + spec.title + "', series '" + c.label + "': " + std::to_string(c.values.size()) +
@@ -564,9 +571,16 @@ PlotSpec CategoryFigure(std::string title, std::string x_label, std::string y_la
     s.marker = c.marker;
     s.marker_size = 1.5;
     spec.series.push_back(std::move(s));
-    for (double v : c.values) positive = positive && v > 0.0;
+    for (double v : c.values) {
+      if (!std::isfinite(v)) continue;  // a name without this value: no marker
+      positive = positive && v > 0.0;
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
   }
-  spec.log_y = positive;
+  // Logarithmic where the values span a decade or more, a quarter of a decade beyond them; within a
+  // decade the log axis showed a flat row of markers on three empty decades, so linear there.
+  spec.log_y = positive && hi >= 10.0 * lo;
+  if (spec.log_y) spec.y_range = std::pair{lo / std::pow(10.0, 0.25), hi * std::pow(10.0, 0.25)};
   return spec;
 }
 

@@ -81,11 +81,12 @@ struct CategorySeries {
   PlotMarker marker = PlotMarker::kFilledDiamond;
 };
 
-/// A figure of values per named thing, the names slanted under their ticks (x = 1 … n): every
-/// scenario's or every case's measure side by side, where a table shows digits. The y axis is
-/// logarithmic when every value is positive (measures that span decades: ISE from an empty hook to
-/// 300 pipes, or from the best controller to the worst). std::invalid_argument if a series has
-/// not one value per name.
+/// A figure of values per named thing, the names under their ticks (x = 1 … n, slanted when long):
+/// every scenario's or every case's measure side by side, where a table shows digits. The y axis
+/// is logarithmic, a quarter decade beyond the values, when every value is positive and they span
+/// a decade or more (ISE from an empty hook to 300 pipes, or from the best controller to the
+/// worst); linear otherwise. A non-finite value is no marker (a name the series does not hold).
+/// std::invalid_argument if a series has not one value per name.
 PlotSpec CategoryFigure(std::string title, std::string x_label, std::string y_label, const std::vector<std::string>& names,
                         const std::vector<CategorySeries>& series);
 

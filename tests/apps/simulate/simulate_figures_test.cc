@@ -155,8 +155,8 @@ TEST_CASE("simulate figures: every case's ISE on one axis per closed loop, none 
   cases[0].label = "CPID", cases[1].label = "SMC";
   for (CaseResult& r : cases) r.has_hoist = true;
   cases[0].hoist.ise = 4e-9, cases[1].hoist.ise = 2e-7;
-  CHECK(CaseMeasureFigures({cases[0]}).empty());
-  const std::vector<SimulateFigure> f = CaseMeasureFigures(cases);
+  CHECK(CaseMeasureFigures({cases[0]}, {false}).empty());
+  const std::vector<SimulateFigure> f = CaseMeasureFigures(cases, {false, false});
   REQUIRE(f.size() == 1);  // no top-drive loop in these cases
   CHECK(f[0].base == kHookIseByCaseFile);
   CHECK(f[0].spec.x_tick_labels == std::vector<std::string>{"CPID", "SMC"});
@@ -164,7 +164,17 @@ TEST_CASE("simulate figures: every case's ISE on one axis per closed loop, none 
   CHECK(f[0].spec.series[0].y == std::vector<double>{4e-9, 2e-7});
   CHECK(f[0].spec.log_y);  // five decades between the best controller and the worst in Table 9.1
   cases[0].hoist.ise = 0.0;  // a zero ISE cannot go on a log axis
-  CHECK_FALSE(CaseMeasureFigures(cases)[0].spec.log_y);
+  CHECK_FALSE(CaseMeasureFigures(cases, {false, false})[0].spec.log_y);
+  // A case that left the rig's envelope is drawn apart: its ISE is no good ISE.
+  cases[0].hoist.ise = 4e-9;
+  const PlotSpec marked = CaseMeasureFigures(cases, {false, true})[0].spec;
+  REQUIRE(marked.series.size() == 2);
+  CHECK(marked.series[0].y[0] == 4e-9);
+  CHECK(std::isnan(marked.series[0].y[1]));
+  CHECK(std::isnan(marked.series[1].y[0]));
+  CHECK(marked.series[1].y[1] == 2e-7);
+  CHECK(marked.series[1].label.find("outside the rig's envelope") != std::string::npos);
+  CHECK(marked.log_y);
 }
 
 }  // namespace
