@@ -1,6 +1,7 @@
 #include "simulate/simulate_figures.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <utility>
@@ -307,13 +308,23 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
   for (const CaseResult& r : results) {
     shared = shared && r.log.Find(reference) >= 0 && r.log.Column(reference) == first.Column(reference);
   }
-  if (shared) ps.series.push_back(SeriesOf(first, reference, p.unit, reference));
+  if (shared) {
+    ps.series.push_back(SeriesOf(first, reference, p.unit, reference));
+    ps.series.back().colour = PlotColour::kBlack;  // the case colours below are the cases'
+  }
   // The widest-swinging case drawn first and the tightest last, on top: drawn in case order, a
   // chattering FEL1 band covered the three controllers that track within it.
+  // Each case keeps its colour by its place in the job whatever the drawing order, so one
+  // controller has one colour in every overlay of the job (FEL1 was red in one, blue in the next).
+  static constexpr std::array kCaseColours = {PlotColour::kBlue,   PlotColour::kRed,  PlotColour::kGreen,
+                                              PlotColour::kOrange, PlotColour::kPurple, PlotColour::kBrown,
+                                              PlotColour::kPink,   PlotColour::kCyan, PlotColour::kOlive};
   std::vector<std::pair<double, PlotSeries>> cases;
-  for (const CaseResult& r : results) {
+  for (size_t i = 0; i < results.size(); ++i) {
+    const CaseResult& r = results[i];
     if (r.log.Find(signal) < 0) continue;
     PlotSeries series = SeriesOf(r.log, signal, p.unit, r.label);
+    series.colour = kCaseColours[i % kCaseColours.size()];
     double lo = INFINITY, hi = -INFINITY;
     for (size_t k = 0; k < series.y.size(); ++k) {
       if (series.x[k] >= steady_from && std::isfinite(series.y[k])) lo = std::min(lo, series.y[k]), hi = std::max(hi, series.y[k]);
@@ -329,7 +340,7 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
   if (results.size() >= 3) {
     for (const CaseResult& r : results) {
       if (r.log.Find(signal) < 0) continue;
-      PlotSpec one = TimeFigure(p.title + " (" + r.label + ")", "[" + unit_label + "]");
+      PlotSpec one = TimeFigure(p.title + " (" + r.label + ")", signal + " [" + unit_label + "]");
       if (r.log.Find(reference) >= 0) one.series.push_back(SeriesOf(r.log, reference, p.unit, reference));
       one.series.push_back(SeriesOf(r.log, signal, p.unit, signal));
       if (r.log.Find(reference) >= 0) AddTrackingError(r.log, reference, signal, p.unit, unit_label, one);
