@@ -92,6 +92,7 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
   ps.title = title;
   // The view is the grid's: padded autoscale ran the rpm axis to -50 and past the contours' end.
   ps.y_range = std::pair{v_n_lo / units::kRpm, v_n_hi / units::kRpm};
+  ps.x_range = std::pair{v_w_lo / w_unit, v_w_hi / w_unit};  // the box's right edge was the frame
   ps.x_label = "WOB [" + w_label + "]";
   auto add_level = [&](PlotSeries c) {
     if (c.x.empty()) return;
@@ -145,6 +146,16 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
     const double a = w_lo / w_unit, b = w_hi / w_unit;
     const double c = n_lo / units::kRpm, d = n_hi / units::kRpm;
     limit({"WOB and rotary-speed limits", {a, b, b, a, a}, {c, c, d, d, c}}, kBoxColour);
+  }
+  if (bit_run) {
+    // The tooth-wear law's pole (W/d)max·d: the bit run, and the cost contours, end there.
+    const double pole = p.wear.max_wob_per_diameter * d_in * units::kKiloPoundForce;
+    if (pole > v_w_lo && pole < v_w_hi) {
+      const double c = v_n_lo / units::kRpm, d = v_n_hi / units::kRpm;
+      limit({"tooth-wear limit (W/d)max = " + FormatNumber(p.wear.max_wob_per_diameter, 3) + " klb/in: no bit run beyond",
+             {pole / w_unit, pole / w_unit}, {c, d}},
+            kPowerColour);
+    }
   }
   if (l.max_torque > 0.0 && iv.rock_stiffness > 0.0) {
     limit(ContourLine(w_shown, n_rpm, torque, l.max_torque,

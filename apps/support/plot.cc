@@ -72,6 +72,10 @@ void ValidatePlotSpec(const PlotSpec& spec) {
     throw std::invalid_argument("plot '" + spec.title + "': " + std::to_string(spec.x_tick_labels.size()) +
                                 " x tick labels for " + std::to_string(spec.x_ticks.size()) + " x ticks");
   }
+  if (spec.x_range && !(std::isfinite(spec.x_range->first) && std::isfinite(spec.x_range->second) &&
+                        spec.x_range->first < spec.x_range->second && (!spec.log_x || spec.x_range->first > 0.0))) {
+    throw std::invalid_argument("plot '" + spec.title + "': x_range must be finite with min < max (and min > 0 on a log axis)");
+  }
   if (spec.y_range && !(std::isfinite(spec.y_range->first) && std::isfinite(spec.y_range->second) &&
                         spec.y_range->first < spec.y_range->second && (!spec.log_y || spec.y_range->first > 0.0))) {
     throw std::invalid_argument("plot '" + spec.title + "': y_range must be finite with min < max (and min > 0 on a log axis)");
@@ -370,7 +374,15 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
   script += std::string(spec.x_ticks.empty() && !spec.x_integer ? "set mxtics\n" : "") + "set mytics\n";
   script += "set grid xtics ytics mxtics mytics lt 1 lc rgb '#c8c8c8' lw 1, lt 1 lc rgb '#ececec' lw 1\n";
   // Time series start and end at the data; y keeps gnuplot's margin to the next tic.
-  if (spec.x_ticks.empty()) script += "set autoscale xfix\n";
+  if (spec.x_range) {
+    std::string range = "set xrange [";
+    AppendPlotNumber(range, spec.x_range->first);
+    range += ":";
+    AppendPlotNumber(range, spec.x_range->second);
+    script += range + "]\n";
+  } else if (spec.x_ticks.empty()) {
+    script += "set autoscale xfix\n";
+  }
   // y padded by 5 % of the span each way: a curve or a limit at the data's extreme stays off the frame.
   // A scatter (every series points), x too: its extreme points sat half outside the frame.
   const bool scatter = std::all_of(spec.series.begin(), spec.series.end(), [](const PlotSeries& s) {

@@ -61,6 +61,9 @@ struct PlotSpec {
   /// signal of known levels (a phase 0, 1, 2), whose constant value would otherwise lie on the frame.
   /// min < max, both finite, min > 0 under log_y (std::invalid_argument otherwise).
   std::optional<std::pair<double, double>> y_range;
+  /// A fixed x range {min, max} instead of the data's (a map whose view reaches beyond its limits'
+  /// box, so the box's edge is not the frame). Same rules as y_range; it wins over x_ticks' range.
+  std::optional<std::pair<double, double>> x_range;
   /// The x axis counts whole things (iterations): ticks at whole numbers only (gnuplot put them at
   /// 0.5, 1.5, ... on a short axis).
   bool x_integer = false;

@@ -192,6 +192,14 @@ TEST_CASE("GnuplotScript: decades as %g, whole-number and given x ticks, a scatt
         std::string::npos);
   named.x_tick_labels.pop_back();
   CHECK_THROWS_AS(GnuplotScript(named, "a.png", ""), std::invalid_argument);
+  // A fixed x range (a map's view beyond its limits' box) replaces the data's.
+  PlotSpec map{"map", "WOB", "rpm", "", {{"box", {5, 80}, {10, 400}}}};
+  map.x_range = std::pair{4.0, 83.0};
+  const std::string mapped = GnuplotScript(map, "a.png", "");
+  CHECK(mapped.find("set xrange [4:83]") != std::string::npos);
+  CHECK(mapped.find("set autoscale xfix") == std::string::npos);
+  map.x_range = std::pair{83.0, 4.0};
+  CHECK_THROWS_AS(GnuplotScript(map, "a.png", ""), std::invalid_argument);
   // Millions in one notation (2e+06 beside 800000 on one axis before).
   PlotSpec millions{"rock", "t", "Pa", "", {{"eps", {0, 1, 2}, {1e6, 2e6, 5e5}}}};
   CHECK(GnuplotScript(millions, "a.png", "").find("set format y '%.1e'") != std::string::npos);
