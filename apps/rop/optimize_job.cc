@@ -697,8 +697,15 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   }
   report.Image(schedule_plot.image(), schedule_plot);
   report.Image(schedule_speed_plot.image(), schedule_speed_plot);
-  // The WOB-RPM map of the first problems: the optimum among its limits.
-  for (size_t k = 0; k < cases.size() && k < 4; ++k) {
+  // The WOB-RPM map of each problem, the optimum among its limits: up to kMaxMaps, and said when
+  // there are more (the first four of a log's eight windows were drawn without a word, the one that
+  // changed most among those left out).
+  constexpr size_t kMaxMaps = 12;
+  if (cases.size() > kMaxMaps) {
+    report.Paragraph("WOB-RPM maps of the first " + std::to_string(kMaxMaps) + " of the " + std::to_string(cases.size()) +
+                     " problems (each problem's optimum is in the table and schedule.csv).");
+  }
+  for (size_t k = 0; k < cases.size() && k < kMaxMaps; ++k) {
     const sv::DrillingSolution& sol = solutions[k];
     if (sol.intervals.empty()) continue;
     std::optional<std::pair<double, double>> logged;
