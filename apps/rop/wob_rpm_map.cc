@@ -42,6 +42,8 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
   const double w_lo = std::max(l.min_wob, (p.normals.threshold_klb_in + 1e-3) * d_in * units::kKiloPoundForce);
   const double w_hi = l.max_wob, n_lo = std::max(l.min_rotary_speed, 0.02 * l.max_rotary_speed), n_hi = l.max_rotary_speed;
   constexpr int kCells = 80;
+  // The tooth-wear rate's pole (W/d)max·d: a bit run is defined below it only.
+  const double wear_pole = p.wear.max_wob_per_diameter * d_in * units::kKiloPoundForce;
   // The view reaches 4 % beyond the box, so that an optimum on its edge shows (W stays above the
   // threshold, N above zero); a limit fixed to one value (a motor's one rotary speed) 10 % of it
   // either side, where a box of no height made an empty view; and the logged operating point is in
@@ -78,9 +80,7 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
       // The optimiser's own limit functions.
       torque[i][j] = solvers::TopDriveTorque(iv, l, r, n[j]);
       power[i][j] = solvers::DrawworksPower(l, w[i], r);
-      // The wear rate has a pole at (W/d)max: the bit run is defined below it only.
-      const double w_pole = 0.999 * p.wear.max_wob_per_diameter * d_in * units::kKiloPoundForce;
-      if (bit_run && w[i] < w_pole) {
+      if (bit_run && w[i] < 0.999 * wear_pole) {  // just short of the pole, where the rate is finite
         const double per_metre = model::CostPerMetre(p.costs, model::BitRunAt(iv.coefficients, p.normals, p.wear, x));
         cost[i][j] = std::isfinite(per_metre) && per_metre > 0 ? per_metre * units::kFoot : NAN;
       } else {
@@ -149,11 +149,10 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
   }
   if (bit_run) {
     // The tooth-wear law's pole (W/d)max·d: the bit run, and the cost contours, end there.
-    const double pole = p.wear.max_wob_per_diameter * d_in * units::kKiloPoundForce;
-    if (pole > v_w_lo && pole < v_w_hi) {
+    if (wear_pole > v_w_lo && wear_pole < v_w_hi) {
       const double c = v_n_lo / units::kRpm, d = v_n_hi / units::kRpm;
       limit({"tooth-wear limit (W/d)max = " + FormatNumber(p.wear.max_wob_per_diameter, 3) + " klb/in: no bit run beyond",
-             {pole / w_unit, pole / w_unit}, {c, d}},
+             {wear_pole / w_unit, wear_pole / w_unit}, {c, d}},
             kPowerColour);
     }
   }

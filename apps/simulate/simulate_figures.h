@@ -41,8 +41,8 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
                                             const std::vector<loop::CaseResult>& results);
 
 /// With two or more cases (compared controllers, section counts, pipe counts): per closed loop, the
-/// ISE (5.83) of every case on one axis, the cases named under it, logarithmic when all are
-/// positive: Table 9.1's ranking at a glance, where the response overlay has six curves on one
+/// ISE (5.83) of every case on one axis, the cases named under it (CategoryFigure: logarithmic
+/// when they span a decade): Table 9.1's ranking at a glance, where the response overlay has six curves on one
 /// another. None for a single case. Files kHookIseByCaseFile and kTopDriveIseByCaseFile (simulate_spec.h).
 /// `outside_envelope[i]`: case i left the rig's envelope (a command pinned at its limit, an
 /// overspeed: the job's envelope warnings), drawn apart, so that a saturated loop's ISE does not

@@ -138,8 +138,8 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
                      ")^2.s, in scenario " + runs[worst].scenario->name + "; before tuning the largest was " +
                      FormatNumber(worst_before, 4) + " (" + unit + ")^2.s.");
     // The whole envelope at a glance: the response figures below show a few scenarios, the table
-    // every one as digits; here every scenario's ISE before and after, on a log axis when all are
-    // positive (a robust tune's ISEs span decades between an empty hook and 300 pipes).
+    // every one as digits; here every scenario's ISE before and after (CategoryFigure: a log axis
+    // where they span a decade, as a robust tune's do between an empty hook and 300 pipes).
     std::vector<std::string> names;
     std::vector<double> before, after;
     for (const BeforeAfter& r : runs) {
