@@ -336,8 +336,26 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
   PhaseAxis(p.signals, ps);
   AddFigure(p.file, "", std::move(ps), steady_from, figures);
   // Small multiples: one case that swings wide sets the overlay's scale and hides the others,
-  // so each case also gets its own figure with its reference and its error.
+  // so the cases' tracking errors are drawn one panel each at one scale (the comparison the
+  // overlay is for: six controllers' responses lay on one another), and each case also gets its
+  // own figure with its reference and its error.
   if (results.size() >= 3) {
+    PlotSpec errors = TimeFigure(p.title + ": each case's error (reference - " + signal + ")",
+                                 "error [" + unit_label + "]");
+    for (size_t i = 0; i < results.size(); ++i) {
+      const CaseResult& r = results[i];
+      if (r.log.Find(signal) < 0 || r.log.Find(reference) < 0) continue;
+      PlotSpec one;
+      AddTrackingError(r.log, reference, signal, p.unit, unit_label, one);
+      PlotSeries error = std::move(one.series.front());
+      error.label.clear();  // the panel's label names the case
+      error.axis = PlotAxis::kY1;
+      error.colour = kCaseColours[i % kCaseColours.size()];
+      error.panel = errors.panel_labels.size();
+      errors.panel_labels.push_back(r.label);
+      errors.series.push_back(std::move(error));
+    }
+    if (errors.panel_labels.size() >= 3) AddFigure(p.file + "_error_by_case", "", std::move(errors), steady_from, figures);
     for (const CaseResult& r : results) {
       if (r.log.Find(signal) < 0) continue;
       PlotSpec one = TimeFigure(p.title + " (" + r.label + ")", signal + " [" + unit_label + "]");

@@ -13,9 +13,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
+#include <tuple>
 #include <utility>
 
 #include "support/number_format.h"
@@ -80,6 +82,15 @@ void ValidatePlotSpec(const PlotSpec& spec) {
                         spec.y_range->first < spec.y_range->second && (!spec.log_y || spec.y_range->first > 0.0))) {
     throw std::invalid_argument("plot '" + spec.title + "': y_range must be finite with min < max (and min > 0 on a log axis)");
   }
+  if (!spec.panel_labels.empty()) {
+    if (spec.log_y) throw std::invalid_argument("plot '" + spec.title + "': small multiples take a linear y axis");
+    for (const PlotSeries& s : spec.series) {
+      if (s.axis != PlotAxis::kY1 || s.panel >= spec.panel_labels.size()) {
+        throw std::invalid_argument("plot '" + spec.title + "', series '" + s.label + "': in small multiples a series is on the left axis of one of the " +
+                                    std::to_string(spec.panel_labels.size()) + " panels");
+      }
+    }
+  }
   // gnuplot would fail with "x range is invalid"; say what is actually wrong instead.
   if (!any_point) {
     throw std::invalid_argument("plot '" + spec.title + "': no series has a finite" +
@@ -106,10 +117,12 @@ std::string LineType(const PlotSeries& s, std::size_t index) {
   return "lt 1 lc rgb '" + std::string(kExtraColours[pinned - kColours.size()]) + "'";
 }
 
-// The plot command of one panel: the series on its axes (lower: PlotAxis::kLower only; else the
-// others). Each series keeps its linetype by its index in the whole figure, so its colour is the
-// same in both panels.
-std::string PlotCommand(const PlotSpec& spec, bool lower) {
+// The plot command of one panel: the series `in_panel` selects. Each series keeps its linetype by
+// its index in the whole figure, so its colour is the same in every panel.
+bool InMainPanel(const PlotSeries& s) { return s.axis != PlotAxis::kLower; }
+bool InLowerPanel(const PlotSeries& s) { return s.axis == PlotAxis::kLower; }
+
+std::string PlotCommand(const PlotSpec& spec, const std::function<bool(const PlotSeries&)>& in_panel) {
   std::string command = "plot ";
   bool first = true;
   // Dashed series (references, bounds, limits) are drawn last, on top: a response that follows its
@@ -122,7 +135,7 @@ std::string PlotCommand(const PlotSpec& spec, bool lower) {
   }
   for (std::size_t i : order) {
     const PlotSeries& s = spec.series[i];
-    if ((s.axis == PlotAxis::kLower) != lower) continue;
+    if (!in_panel(s)) continue;
     const std::string style = (spec.steps && s.style == "lines") ? "steps" : s.style;
     if (!first) command += ", \\\n     ";
     first = false;
@@ -303,6 +316,82 @@ std::string YFormat(const PlotSpec& spec, PlotAxis axis, const std::string& name
   return "set format " + name + " '%." + std::to_string(std::min(digits, 15)) + "g'\n";
 }
 
+// A tick step of about span/3 on the 1-2-5 sequence: a small-multiples panel is a sixth of the
+// figure or less, and gnuplot's own five or more ticks there printed labels on top of each other.
+double PanelTickStep(double span) {
+  const double raw = span / 3.0;
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0}) {
+    if (m * decade >= raw) return m * decade;
+  }
+  return 10.0 * decade;
+}
+
+// The panels of a small-multiples figure (PlotSpec::panel_labels), top to bottom between the
+// title and the x label, one y range over all (so that their sizes compare), the panel's label in
+// its top left corner, the x tick labels and the x label under the last panel only, the y label
+// beside the middle one.
+std::string SmallMultiplesCommands(const PlotSpec& spec) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const PlotSeries& s : spec.series) {
+    for (std::size_t k = 0; k < s.y.size(); ++k) {
+      if (Plottable(s.x[k], s.y[k], spec)) lo = std::min(lo, s.y[k]), hi = std::max(hi, s.y[k]);
+    }
+  }
+  if (spec.y_range) std::tie(lo, hi) = *spec.y_range;
+  if (!(hi > lo)) lo -= std::max(1.0, std::abs(lo)) * 0.5, hi = lo + std::max(1.0, std::abs(lo));
+  const double pad = 0.08 * (hi - lo);
+  std::string range = "set yrange [";
+  AppendPlotNumber(range, lo - (spec.y_range ? 0.0 : pad));
+  range += ":";
+  AppendPlotNumber(range, hi + (spec.y_range ? 0.0 : pad));
+  range += "]\n";
+  std::string ticks = "set ytics ";
+  AppendPlotNumber(ticks, PanelTickStep(hi - lo));
+  ticks += " mirror\nunset mytics\n";
+  // The x range fixed from the data, so that a panel whose series has no finite point (drawn
+  // empty) does not leave gnuplot without an x range.
+  if (!spec.x_range) {
+    double x0 = INFINITY, x1 = -INFINITY;
+    for (const PlotSeries& s : spec.series) {
+      for (std::size_t k = 0; k < s.x.size(); ++k) {
+        if (Plottable(s.x[k], s.y[k], spec)) x0 = std::min(x0, s.x[k]), x1 = std::max(x1, s.x[k]);
+      }
+    }
+    if (x1 > x0) {
+      range += "set xrange [";
+      AppendPlotNumber(range, x0);
+      range += ":";
+      AppendPlotNumber(range, x1);
+      range += "]\n";
+    }
+  }
+  const std::size_t n = spec.panel_labels.size();
+  const double top = 0.93, bottom = 0.11, gap = 0.012;
+  const double height = (top - bottom) / static_cast<double>(n);
+  std::string out = "set style textbox opaque margins 2,2 border lc rgb '#7f7f7f'\nset multiplot\nset lmargin at screen 0.09\nset rmargin at screen 0.97\nunset ylabel\n" + range + ticks +
+                    YFormat(spec, PlotAxis::kY1, "y");
+  for (std::size_t p = 0; p < n; ++p) {
+    const double panel_top = top - static_cast<double>(p) * height;
+    std::string margins = "set tmargin at screen ";
+    AppendNumber(margins, panel_top, 6);
+    margins += "\nset bmargin at screen ";
+    AppendNumber(margins, panel_top - height + gap, 6);
+    out += margins + "\n";
+    out += p == 0 ? "" : "unset title\n";
+    out += p + 1 == n ? "set format x '% h'\nset xlabel " + GnuplotQuote(spec.x_label) + "\n" : "set format x ''\nunset xlabel\n";
+    out += p == n / 2 ? "set ylabel " + GnuplotQuote(spec.y_label) + "\n" : "unset ylabel\n";
+    // The panel's name inside its frame, on a white box so a curve passing under it stays readable.
+    out += "set label 1 " + GnuplotQuote(spec.panel_labels[p]) + " at graph 0.012, graph 0.82 left front boxed\n";
+    const bool labelled = std::any_of(spec.series.begin(), spec.series.end(),
+                                      [&](const PlotSeries& s) { return s.panel == p && !s.label.empty(); });
+    out += labelled ? "set key inside top right horizontal samplen 2 opaque\n" : "unset key\n";
+    const bool drawn = std::any_of(spec.series.begin(), spec.series.end(), [&](const PlotSeries& s) { return s.panel == p; });
+    out += !drawn ? "plot NaN notitle\n" : PlotCommand(spec, [p](const PlotSeries& s) { return s.panel == p; });
+  }
+  return out + "unset label 1\nunset multiplot\n";
+}
+
 }  // namespace
 
 std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::path& svg) {
@@ -405,22 +494,23 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
   std::string plot;
   if (!uses_lower) {
     plot = y_range + YFormat(spec, PlotAxis::kY1, "y") + (uses_y2 ? YFormat(spec, PlotAxis::kY2, "y2") : "") +
-           PlotCommand(spec, false);
+           PlotCommand(spec, InMainPanel);
   } else {
     // Two panels with the same left and right margins, so that their x axes line up; the x label
     // and the x tick labels only under the lower one.
     plot = "set multiplot\nset lmargin at screen 0.09\nset rmargin at screen " + std::string(uses_y2 ? "0.91" : "0.97") +
            "\nset origin 0,0.34\nset size 1,0.66\nunset xlabel\nset format x ''\nset bmargin 1\n"
            "set key outside top center horizontal\n" + y_range +
-           YFormat(spec, PlotAxis::kY1, "y") + (uses_y2 ? YFormat(spec, PlotAxis::kY2, "y2") : "") + PlotCommand(spec, false) +
+           YFormat(spec, PlotAxis::kY1, "y") + (uses_y2 ? YFormat(spec, PlotAxis::kY2, "y2") : "") + PlotCommand(spec, InMainPanel) +
            "set origin 0,0\nset size 1,0.34\nunset title\nset tmargin 0.5\nset bmargin 5\nset format x '% h'\nset xlabel " +
            GnuplotQuote(spec.x_label) + "\nset ylabel " + GnuplotQuote(spec.lower_label) +
            "\nunset y2label\nunset y2tics\nset ytics mirror\nunset logscale y\nset autoscale y\n" + YFormat(spec, PlotAxis::kLower, "y") +
            // The lower panel's key under its x label: inside, even opaque, it hid the curves where
            // they settle (top right), which is what an error panel is read for.
-           "set key outside below center horizontal samplen 2 height 0.5\n" + PlotCommand(spec, true) +
+           "set key outside below center horizontal samplen 2 height 0.5\n" + PlotCommand(spec, InLowerPanel) +
            "unset multiplot\n";
   }
+  if (!spec.panel_labels.empty()) plot = SmallMultiplesCommands(spec);
   const std::string size = std::to_string(kPlotWidthPx) + "," + std::to_string(kPlotHeightPx);
   if (!png.empty()) {
     script += "set terminal pngcairo size " + size + " font 'Sans,10' noenhanced background '#ffffff'\n";

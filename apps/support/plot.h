@@ -40,6 +40,8 @@ struct PlotSeries {
   PlotColour colour = PlotColour::kAuto;
   PlotMarker marker = PlotMarker::kDot;  ///< "points" and "linespoints" only.
   double marker_size = 0.6;      ///< gnuplot's point size (1 = about 7 px); > 0.
+  /// Small multiples only (PlotSpec::panel_labels): the panel the series is drawn in, 0 the top one.
+  std::size_t panel = 0;
 };
 
 /// A whole figure: one panel with up to two y axes, and optionally a lower panel (PlotAxis::kLower).
@@ -74,6 +76,13 @@ struct PlotSpec {
   /// written slanted so long names do not overlap. Empty: the tick values themselves. A size other
   /// than x_ticks' is std::invalid_argument.
   std::vector<std::string> x_tick_labels;
+  /// Small multiples: one panel per label, stacked top to bottom, sharing the x axis and one y
+  /// range over all of them (y_range if given, else the data's, padded), each series drawn in the
+  /// panel its `panel` names, the label written in the panel's corner. For N cases whose curves
+  /// would cover each other on one axis (six controllers' tracking errors): compared at one scale,
+  /// each visible. Empty: one panel (and the lower one). With panels, every series must be on
+  /// PlotAxis::kY1 with panel < the label count, and log_y is refused (std::invalid_argument).
+  std::vector<std::string> panel_labels;
 };
 
 /// One value per named thing (a scenario, a compared case) for CategoryFigure, drawn as markers.

@@ -179,3 +179,40 @@ TEST_CASE("simulate figures: every case's ISE on one axis per closed loop, none 
 
 }  // namespace
 }  // namespace derrick::app
+
+namespace derrick::app {
+namespace {
+
+TEST_CASE("simulate figures: three or more overlaid cases get their tracking errors in one panel each at one scale",
+          "[app][simulate]") {
+  const PlotRequest p{"hook_speed", "hook speed", {"hook_speed"}, "", true};
+  std::vector<CaseResult> cases;
+  for (double offset : {0.0, 0.1, -0.3}) {
+    cases.push_back(CaseOf({"hook_speed", "hook_speed_reference"}, {"m/s", "m/s"}, [offset](const std::string& n, double t) {
+      return n == "hook_speed_reference" ? 1.0 : 1.0 - offset * t;  // error = offset * t
+    }));
+  }
+  cases[0].label = "CPID", cases[1].label = "ADRC", cases[2].label = "FEL1";
+  const std::vector<SimulateFigure> f = SimulateFigures(SimulateSpec{}, p, cases);
+  const auto panels = std::find_if(f.begin(), f.end(), [](const SimulateFigure& s) { return s.base == "hook_speed_error_by_case"; });
+  REQUIRE(panels != f.end());
+  CHECK(panels->spec.panel_labels == std::vector<std::string>{"CPID", "ADRC", "FEL1"});
+  REQUIRE(panels->spec.series.size() == 3);
+  for (size_t i = 0; i < 3; ++i) {
+    const PlotSeries& s = panels->spec.series[i];
+    CHECK(s.panel == i);
+    CHECK(s.axis == PlotAxis::kY1);
+    CHECK(s.y.back() == Approx(std::vector<double>{0.0, 0.1, -0.3}[i] * 2.0));  // reference - signal at 2 s
+  }
+  // The colours are the overlay's, case by case.
+  const auto overlay = std::find_if(f.begin(), f.end(), [](const SimulateFigure& s) { return s.base == "hook_speed"; });
+  REQUIRE(overlay != f.end());
+  for (size_t i = 0; i < 3; ++i) CHECK(Find(overlay->spec, cases[i].label)->colour == panels->spec.series[i].colour);
+  // Two cases: the overlay alone shows them; no panels.
+  cases.pop_back();
+  const std::vector<SimulateFigure> two = SimulateFigures(SimulateSpec{}, p, cases);
+  CHECK(std::none_of(two.begin(), two.end(), [](const SimulateFigure& s) { return s.base == "hook_speed_error_by_case"; }));
+}
+
+}  // namespace
+}  // namespace derrick::app

@@ -459,5 +459,55 @@ TEST_CASE("GnuplotScript: pinned colours and markers, and a fixed y range that t
   CHECK(std::filesystem::file_size(tmp.path() / "pinned.png") > 1000);
 }
 
+TEST_CASE("GnuplotScript: small multiples share one y range, each series in its panel, x labels under the last only", "[app]") {
+  PlotSpec spec;
+  spec.title = "errors";
+  spec.x_label = "time [s]";
+  spec.y_label = "error [m/s]";
+  spec.panel_labels = {"CPID", "ADRC", "FEL1"};
+  PlotSeries a{"", {0, 1, 2}, {0, 1, 0}}, b{"", {0, 1, 2}, {0, -3, 0}}, c{"", {0, 1, 2}, {0, 0.5, 0}};
+  b.panel = 1;
+  c.panel = 2;
+  spec.series = {a, b, c};
+  const std::string script = GnuplotScript(spec, "a.png", "");
+  // One range over every panel: [-3, 1] padded by 8 % of the span of 4.
+  CHECK(script.find("set yrange [-3.32:1.32]\n") != std::string::npos);
+  CHECK(script.find("set ytics 2 mirror") != std::string::npos);  // span 4 / 3 rounded up on 1-2-5
+  // The panels top to bottom, each from its margins on.
+  const size_t p0 = script.find("set tmargin at screen"), p1 = script.find("set tmargin at screen", p0 + 1),
+               p2 = script.find("set tmargin at screen", p1 + 1);
+  REQUIRE(p2 != std::string::npos);
+  CHECK(script.find("set tmargin at screen", p2 + 1) == std::string::npos);
+  const std::string first = script.substr(p0, p1 - p0), second = script.substr(p1, p2 - p1), last = script.substr(p2);
+  CHECK(first.find("\"CPID\"") != std::string::npos);
+  CHECK(second.find("\"ADRC\"") != std::string::npos);
+  CHECK(last.find("\"FEL1\"") != std::string::npos);
+  // Each panel's plot command draws its own series and no other.
+  CHECK(first.find("$D0 using") != std::string::npos);
+  CHECK(first.find("$D1 using") == std::string::npos);
+  CHECK(second.find("$D1 using") != std::string::npos);
+  CHECK(second.find("$D2 using") == std::string::npos);
+  CHECK(last.find("$D2 using") != std::string::npos);
+  // The x label and tick labels under the last panel; the y label beside the middle one.
+  CHECK(first.find("set format x ''") != std::string::npos);
+  CHECK(last.find("set xlabel \"time [s]\"") != std::string::npos);
+  CHECK(second.find("set ylabel \"error [m/s]\"") != std::string::npos);
+  CHECK(first.find("set ylabel \"error [m/s]\"") == std::string::npos);
+  // A series outside the panels, on another axis, or a log y axis is refused.
+  PlotSpec bad = spec;
+  bad.series[2].panel = 3;
+  CHECK_THROWS_AS(GnuplotScript(bad, "a.png", ""), std::invalid_argument);
+  bad = spec;
+  bad.series[0].axis = PlotAxis::kLower;
+  CHECK_THROWS_AS(GnuplotScript(bad, "a.png", ""), std::invalid_argument);
+  bad = spec;
+  bad.log_y = true;
+  CHECK_THROWS_AS(GnuplotScript(bad, "a.png", ""), std::invalid_argument);
+  if (!IsGnuplotAvailable()) return;
+  testing::TempDir tmp;
+  RenderPlot(spec, tmp.path() / "panels.png", "");
+  CHECK(std::filesystem::file_size(tmp.path() / "panels.png") > 1000);
+}
+
 }  // namespace
 }  // namespace derrick::app
