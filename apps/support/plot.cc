@@ -328,8 +328,8 @@ double PanelTickStep(double span) {
 }
 
 // The panels of a small-multiples figure (PlotSpec::panel_labels), top to bottom between the
-// title and the x label, one y range over all (so that their sizes compare), the panel's label in
-// its top left corner, the x tick labels and the x label under the last panel only, the y label
+// title and the x label, one y range over all (so that their sizes compare), the panel's label
+// right of it, the x tick labels and the x label under the last panel only, the y label
 // beside the middle one.
 std::string SmallMultiplesCommands(const PlotSpec& spec) {
   double lo = INFINITY, hi = -INFINITY;
@@ -369,7 +369,7 @@ std::string SmallMultiplesCommands(const PlotSpec& spec) {
   const std::size_t n = spec.panel_labels.size();
   const double top = 0.93, bottom = 0.11, gap = 0.012;
   const double height = (top - bottom) / static_cast<double>(n);
-  std::string out = "set style textbox opaque margins 2,2 border lc rgb '#7f7f7f'\nset multiplot\nset lmargin at screen 0.09\nset rmargin at screen 0.97\nunset ylabel\n" + range + ticks +
+  std::string out = "set multiplot\nset lmargin at screen 0.09\nset rmargin at screen 0.87\nunset ylabel\n" + range + ticks +
                     YFormat(spec, PlotAxis::kY1, "y");
   for (std::size_t p = 0; p < n; ++p) {
     const double panel_top = top - static_cast<double>(p) * height;
@@ -381,8 +381,9 @@ std::string SmallMultiplesCommands(const PlotSpec& spec) {
     out += p == 0 ? "" : "unset title\n";
     out += p + 1 == n ? "set format x '% h'\nset xlabel " + GnuplotQuote(spec.x_label) + "\n" : "set format x ''\nunset xlabel\n";
     out += p == n / 2 ? "set ylabel " + GnuplotQuote(spec.y_label) + "\n" : "unset ylabel\n";
-    // The panel's name inside its frame, on a white box so a curve passing under it stays readable.
-    out += "set label 1 " + GnuplotQuote(spec.panel_labels[p]) + " at graph 0.012, graph 0.82 left front boxed\n";
+    // The panel's name beside its frame on the right, where no curve runs (inside the frame it
+    // covered the first points).
+    out += "set label 1 " + GnuplotQuote(spec.panel_labels[p]) + " at graph 1.01, graph 0.5 left front\n";
     const bool labelled = std::any_of(spec.series.begin(), spec.series.end(),
                                       [&](const PlotSeries& s) { return s.panel == p && !s.label.empty(); });
     out += labelled ? "set key inside top right horizontal samplen 2 opaque\n" : "unset key\n";

@@ -78,7 +78,7 @@ struct PlotSpec {
   std::vector<std::string> x_tick_labels;
   /// Small multiples: one panel per label, stacked top to bottom, sharing the x axis and one y
   /// range over all of them (y_range if given, else the data's, padded), each series drawn in the
-  /// panel its `panel` names, the label written in the panel's corner. For N cases whose curves
+  /// panel its `panel` names, the label written right of the panel. For N cases whose curves
   /// would cover each other on one axis (six controllers' tracking errors): compared at one scale,
   /// each visible. Empty: one panel (and the lower one). With panels, every series must be on
   /// PlotAxis::kY1 with panel < the label count, and log_y is refused (std::invalid_argument).

@@ -383,14 +383,17 @@ int RunLeastSquares(const TuneSpec& spec, const JobFile& job, const RunOptions& 
   if (!cost_plot.files.empty()) report.Heading(2, "Convergence").Image(cost.title, cost_plot);
   if (!spec.schedule_pipes.empty()) {
     // The schedule itself: each tuned gain against the pipe count, as a ratio to its start so that
-    // gains of different units and magnitudes share one frame.
+    // gains of different units and magnitudes share one scale, one panel per gain (on one frame
+    // the four gains that stayed at their start lay on one another).
     PlotSpec gs;
     gs.title = "The gain schedule: each tuned gain over its initial value, against the pipe count";
     gs.x_label = "pipes";
     gs.y_label = "tuned / initial [1]";
     const std::vector<solvers::BoundedParameter>& ps0 = built.problem.parameter_sets.front().parameters;
     for (size_t i = 0; i < ps0.size(); ++i) {
-      PlotSeries line{ps0[i].name, {}, {}, "linespoints"};
+      PlotSeries line{"", {}, {}, "linespoints"};
+      line.panel = i;
+      gs.panel_labels.push_back(ps0[i].name);
       for (size_t g = 0; g < result.parameters.size(); ++g) {
         const double initial = built.problem.parameter_sets[g].parameters[i].initial;
         line.x.push_back(spec.schedule_pipes[g]);
