@@ -336,6 +336,9 @@ sv::DrillingInterval ReadInterval(const JobTable& t, const OptimizeSettings& s) 
 struct Case {
   std::string label;
   sv::DrillingProblem problem;
+  /// The depths a fit-rop window spans [m], over which its optimum holds; NaN for [[interval]]
+  /// tables, each of which spans its depth + footage.
+  double from_depth = NAN, to_depth = NAN;
   bool logged = false;
   double logged_wob = 0, logged_speed = 0, logged_rop = 0;
 };
@@ -446,8 +449,12 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       iv.rock_stiffness = settings.rock_stiffness;
       if (const std::string bad = RopOutOfRange(iv, c.problem); !bad.empty()) from->Fail("from_fit", window + bad);
       c.problem.intervals = {iv};
-      c.label = FormatNumber(w["from_m"].get<double>() / units::kFoot, 5) + "-" +
-                FormatNumber(w["to_m"].get<double>() / units::kFoot, 5) + " ft";
+      c.from_depth = w.at("from_m"), c.to_depth = w.at("to_m");
+      if (!(c.from_depth >= 0.0) || !(c.to_depth > c.from_depth) || !std::isfinite(c.to_depth)) {
+        from->Fail("from_fit", window + "expected 0 <= from_m < to_m, finite, got " + FormatNumber(c.from_depth, 6) + " and " +
+                                   FormatNumber(c.to_depth, 6) + " m");
+      }
+      c.label = FormatNumber(c.from_depth / units::kFoot, 5) + "-" + FormatNumber(c.to_depth / units::kFoot, 5) + " ft";
       c.logged = true;
       c.logged_wob = w["logged_median"]["wob_n"];
       c.logged_speed = w["logged_median"]["rotary_speed_rad_per_s"];
@@ -519,6 +526,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   OutputDirectory dir(out, job.inputs(), options.plots);
   nlohmann::json results = nlohmann::json::array();
   std::vector<std::vector<std::string>> rows;
+  std::vector<double> c_from, c_to;  // the depths each row's optimum holds over
   std::vector<double> c_depth, c_footage, c_wob, c_speed, c_rop, c_torque, c_wear0, c_wear1, c_time, c_logged_wob,
       c_logged_speed;
   bool all_optimal = true;
@@ -585,6 +593,8 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       row.push_back(std::isfinite(difference) ? FormatNumber(difference, 2) : "-");
       rows.push_back(row);
       c_depth.push_back(iv.conditions.depth), c_footage.push_back(iv.footage), c_wob.push_back(x.wob);
+      c_from.push_back(std::isfinite(c.from_depth) ? c.from_depth : iv.conditions.depth);
+      c_to.push_back(std::isfinite(c.to_depth) ? c.to_depth : iv.conditions.depth + iv.footage);
       c_speed.push_back(x.rotary_speed), c_rop.push_back(x.rop), c_torque.push_back(x.torque);
       c_wear0.push_back(x.wear_start), c_wear1.push_back(x.wear_end), c_time.push_back(x.time);
       c_logged_wob.push_back(c.logged ? c.logged_wob : NAN), c_logged_speed.push_back(c.logged ? c.logged_speed : NAN);
@@ -621,20 +631,34 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     };
     // WOB and rotary speed in two frames (they shared two axes with no cue, and an optimum on a
     // bound sat on the frame), each with its limits drawn and the logged medians beside it.
-    const std::vector<double> depth_ft = scaled(c_depth, units::kFoot);
+    // Each window's (each interval's) value held over the depths it spans, a break where windows
+    // do not meet: a schedule of set-points, which lines joining the windows' points drew as
+    // ramps no driller would follow.
+    const auto held = [&](const std::string& label, const std::vector<double>& v, double unit) {
+      PlotSeries line{label, {}, {}};
+      for (size_t i = 0; i < v.size(); ++i) {
+        if (i > 0 && c_from[i] > c_to[i - 1] * (1.0 + 1e-9) + 1e-6) line.x.push_back(NAN), line.y.push_back(NAN);
+        line.x.push_back(c_from[i] / units::kFoot), line.y.push_back(v[i] / unit);
+        line.x.push_back(c_to[i] / units::kFoot), line.y.push_back(v[i] / unit);
+      }
+      return line;
+    };
+    const double shallowest = *std::min_element(c_from.begin(), c_from.end()) / units::kFoot;
+    const double deepest = *std::max_element(c_to.begin(), c_to.end()) / units::kFoot;
     const sv::DrillingLimits& lim = cases.front().problem.limits;
     auto frame = [&](const std::string& what, const std::string& unit_label, const std::vector<double>& optimum,
                      const std::vector<double>& logged, double lo, double hi, double unit, const std::string& file) {
-      PlotSpec ps{"Optimum " + what + " against depth, within the limits", "depth [ft]", what + " [" + unit_label + "]", "", {}};
-      ps.series.push_back({"optimum " + what, depth_ft, scaled(optimum, unit), "linespoints"});
+      PlotSpec ps{"Optimum " + what + " against depth, held over each window, within the limits", "depth [ft]",
+                  what + " [" + unit_label + "]", "", {}};
+      ps.series.push_back(held("optimum " + what, optimum, unit));
       if (cases.front().logged) {
-        PlotSeries lg{"logged " + what + " (median)", depth_ft, scaled(logged, unit), "linespoints"};
+        PlotSeries lg = held("logged " + what + " (median)", logged, unit);
         lg.dashed = true;
         ps.series.push_back(lg);
       }
       for (const auto& [label, v] : {std::pair{"lower limit", lo}, std::pair{"upper limit", hi}}) {
         if (!(v > 0.0) || !std::isfinite(v)) continue;
-        PlotSeries bound{std::string(label), {depth_ft.front(), depth_ft.back()}, {v / unit, v / unit}};
+        PlotSeries bound{std::string(label), {shallowest, deepest}, {v / unit, v / unit}};
         bound.dashed = true;
         ps.series.push_back(bound);
       }
