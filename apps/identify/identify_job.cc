@@ -489,16 +489,25 @@ std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const s
   ws.title = "Model " + label + ": half-width of the 95 % bounds of its frequency response";
   ws.x_label = "frequency [Hz]";
   ws.y_label = "|G|: 1.96 sigma / |G| [%]";
-  ws.y2_label = "phase: 1.96 sigma [deg]";
+  ws.lower_label = "phase: 1.96 sigma [deg]";
   ws.log_x = true;
   std::vector<double> relative(n), phase_width(n);
   for (size_t k = 0; k < n; ++k) {
     relative[k] = 100.0 * 1.96 * b.magnitude_sigma[k] / b.magnitude[k];
     phase_width[k] = 1.96 * b.phase_sigma_deg[k];
   }
-  ws.series.push_back({"|G| (left axis)", b.frequency_hz, relative});
-  PlotSeries pw{"phase (right axis)", b.frequency_hz, phase_width};
-  pw.axis = PlotAxis::kY2;
+  // The magnitude's width on a log axis where it spans a decade: it grows towards the Nyquist
+  // frequency (tens of per cent) and on a linear axis flattened the excitation band's tenths of a
+  // per cent to the zero line. The phase's width in a panel of its own: on a right axis its zero
+  // and the left one's were at different heights.
+  const auto [lo, hi] = std::minmax_element(relative.begin(), relative.end());
+  ws.log_y = *lo > 0.0 && std::isfinite(*hi) && *hi > 10.0 * *lo;
+  // From the decade below the values (labelled) to a little above them: gnuplot's whole decades
+  // left the top one empty.
+  if (ws.log_y) ws.y_range = std::make_pair(std::pow(10.0, std::floor(std::log10(*lo))), *hi * 1.5);
+  ws.series.push_back({"|G|", b.frequency_hz, relative});
+  PlotSeries pw{"phase", b.frequency_hz, phase_width};
+  pw.axis = PlotAxis::kLower;
   ws.series.push_back(pw);
   files.push_back(dir.Plot(ws, "bode_bounds_" + label));
   return files;
