@@ -44,6 +44,23 @@ std::pair<double, double> RangeOf(const std::vector<PlotSeries>& series, PlotAxi
   return {lo, hi};
 }
 
+// Whether the stop's trigger or one of its escalations has `cause` in its text (the chart's
+// names: "overspeed", "topdrive torque above limit", "hook load below minimum").
+bool TrippedOn(const loop::StopAnalysis& s, const std::string& cause) {
+  bool tripped = s.cause.find(cause) != std::string::npos;
+  for (const supervisor::TransitionRecord& e : s.escalations) tripped = tripped || e.cause.find(cause) != std::string::npos;
+  return tripped;
+}
+
+// The threshold a stop tripped on as a dashed level across [t0, t1] of `axis`, orange like an escalation.
+PlotSeries LimitLine(const std::string& label, double value, double t0, double t1, PlotAxis axis) {
+  PlotSeries limit{label, {t0, t1}, {value, value}};
+  limit.dashed = true;
+  limit.colour = PlotColour::kOrange;
+  limit.axis = axis;
+  return limit;
+}
+
 // The trigger and the rest as vertical lines over each panel's data.
 void AddMarkers(const loop::StopAnalysis& s, PlotSpec& ps) {
   std::vector<PlotSeries> markers;
@@ -190,15 +207,10 @@ std::vector<SimulateFigure> StopFigures(const SimulateSpec& spec, const loop::Ca
                                   lo, hi, PlotColour::kCyan, PlotAxis::kY1));
   }
   // The threshold a stop tripped on, where it is a speed: the overspeed limit, either sign.
-  bool overspeed = s.cause.find("overspeed") != std::string::npos;
-  for (const supervisor::TransitionRecord& e : s.escalations) overspeed = overspeed || e.cause.find("overspeed") != std::string::npos;
-  if (overspeed && std::isfinite(f.stops.overspeed_limit)) {
+  if (TrippedOn(s, "overspeed") && std::isfinite(f.stops.overspeed_limit)) {
     // On the side the hook was moving (the other would only stretch the axis).
     const double v = (s.speed_at_trigger < 0 ? -1.0 : 1.0) * f.stops.overspeed_limit / units::kFeetPerMinute;
-    PlotSeries limit{"overspeed limit (" + FormatNumber(v, 4) + " ft/min)", {t0, t1}, {v, v}};
-    limit.dashed = true;
-    limit.colour = PlotColour::kOrange;
-    speed.series.push_back(std::move(limit));
+    speed.series.push_back(LimitLine("overspeed limit (" + FormatNumber(v, 4) + " ft/min)", v, t0, t1, PlotAxis::kY1));
   }
   PlotSeries travel = Window(log, "hook_position", t0, t1, 1.0, s.position_at_trigger,
                              "hook position - position at the trigger");
@@ -231,6 +243,11 @@ std::vector<SimulateFigure> StopFigures(const SimulateSpec& spec, const loop::Ca
     load.axis = PlotAxis::kLower;
     torques.series.push_back(load);
     torques.lower_label = "hook load [kN]";
+    // A slack cable stops on the hook load falling below the minimum: the level it crossed.
+    if (TrippedOn(s, "hook load below minimum") && std::isfinite(f.stops.min_hook_load)) {
+      const double at = f.stops.min_hook_load / 1e3;
+      torques.series.push_back(LimitLine("minimum hook load (" + FormatNumber(at, 4) + " kN)", at, t0, t1, PlotAxis::kLower));
+    }
     AddMarkers(s, torques);
     figures.push_back({"emergency_stop_torques" + r.file_suffix, std::move(torques)});
   }
@@ -251,8 +268,16 @@ std::vector<SimulateFigure> StopFigures(const SimulateSpec& spec, const loop::Ca
     }
     PlotSeries torque = Window(log, "top_drive_torque", u0, u1, 1e-3, 0.0, "top-drive motor torque");
     torque.axis = PlotAxis::kLower;
-    top.series.push_back(torque);
+    // The operator's torque limit the stop tripped on, on the side the torque ran to.
+    const bool over_torque = TrippedOn(s, "topdrive torque above limit") && std::isfinite(f.stops.topdrive_torque_limit);
+    const auto [low_torque, high_torque] = RangeOf({torque}, PlotAxis::kLower);
+    const double side = std::abs(low_torque) > std::abs(high_torque) ? -1.0 : 1.0;
+    top.series.push_back(std::move(torque));
     top.lower_label = "torque [kN.m]";
+    if (over_torque) {
+      const double at = side * f.stops.topdrive_torque_limit / 1e3;
+      top.series.push_back(LimitLine("top-drive torque limit (" + FormatNumber(at, 4) + " kN.m)", at, u0, u1, PlotAxis::kLower));
+    }
     loop::StopAnalysis top_markers = s;
     top_markers.came_to_rest = std::isfinite(s.top_drive_rest_time);
     top_markers.rest_time = s.top_drive_rest_time;

@@ -1,0 +1,69 @@
+#include "simulate/stop_report.h"
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+// The stop figures draw the threshold a stop tripped on beside the signal that crossed it (the
+// overload stop's torque panel showed the torque jump with no limit to read it against), and only
+// then: from a hand-made log and stop, checked on the PlotSpecs.
+
+namespace derrick::app {
+namespace {
+
+// A top drive that stops 1 s after a trigger at 1 s, its torque 75 kN.m after it.
+loop::CaseResult TopDriveStop() {
+  loop::CaseResult r;
+  r.log.Reset({"hook_speed", "hook_position", "top_drive_speed", "top_drive_torque"}, {"m/s", "m", "rad/s", "N.m"}, 3001);
+  for (int k = 0; k <= 3000; ++k) {
+    const double t = 1e-3 * k;
+    const double row[] = {0.0, 0.0, t < 1.0 ? 10.0 : std::max(0.0, 10.0 * (2.0 - t)), t < 1.0 ? 5e3 : 7.5e4};
+    r.log.Append(t, row);
+  }
+  return r;
+}
+
+loop::StopAnalysis StopOn(const std::string& cause) {
+  loop::StopAnalysis s;
+  s.trigger_time = 1.0;
+  s.cause = cause;
+  s.category = s.final_category = "category_2";
+  s.came_to_rest = true;
+  s.rest_time = 0.01;
+  s.stopping_distance = 0.0;
+  s.top_drive_rest_time = 1.0;
+  return s;
+}
+
+const PlotSeries* Labelled(const std::vector<SimulateFigure>& figures, const std::string& base, const std::string& start) {
+  for (const SimulateFigure& f : figures) {
+    if (f.base != base) continue;
+    for (const PlotSeries& s : f.spec.series) {
+      if (s.label.rfind(start, 0) == 0) return &s;
+    }
+  }
+  return nullptr;
+}
+
+TEST_CASE("stop figures: the top-drive torque limit drawn in the torque panel of a stop that tripped on it, not otherwise",
+          "[app][simulate][estop]") {
+  SimulateSpec spec;
+  spec.faults.stops.topdrive_torque_limit = 6e4;  // N.m
+  const loop::CaseResult r = TopDriveStop();
+  const std::vector<SimulateFigure> tripped = StopFigures(spec, r, StopOn("topdrive torque above limit"));
+  const PlotSeries* limit = Labelled(tripped, "emergency_stop_top_drive", "top-drive torque limit");
+  REQUIRE(limit != nullptr);
+  CHECK(limit->label == "top-drive torque limit (60 kN.m)");
+  CHECK(limit->axis == PlotAxis::kLower);  // with the torque, in kN.m
+  CHECK(limit->y == std::vector<double>{60.0, 60.0});
+  CHECK(limit->dashed);
+  // A stop by the pushbutton: the torque limit is not what it is about.
+  const std::vector<SimulateFigure> button = StopFigures(spec, r, StopOn("emergency pushbutton"));
+  CHECK(Labelled(button, "emergency_stop_top_drive", "top-drive torque limit") == nullptr);
+  CHECK(Labelled(button, "emergency_stop_top_drive", "top-drive motor torque") != nullptr);
+}
+
+}  // namespace
+}  // namespace derrick::app
