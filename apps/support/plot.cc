@@ -316,6 +316,47 @@ std::string YFormat(const PlotSpec& spec, PlotAxis axis, const std::string& name
   return "set format " + name + " '%." + std::to_string(std::min(digits, 15)) + "g'\n";
 }
 
+// With two y axes whose values both reach zero (a WOB of 0 off bottom beside a torque from 0),
+// "set yrange ...\nset y2range ...\n" that puts both zeros at one height, each axis padded by 5 %
+// of its span: autoscaled, one axis's zero sat mid-frame level with the other's -1.5, and a curve
+// rising from 0 read as rising from below it. Empty when either axis's values stay off zero (a
+// zero that would squash them) or the left range is fixed.
+std::string ZeroAlignedRanges(const PlotSpec& spec) {
+  if (spec.y_range || spec.log_y) return "";
+  std::array<double, 2> lo = {INFINITY, INFINITY}, hi = {-INFINITY, -INFINITY};
+  for (const PlotSeries& s : spec.series) {
+    if (s.axis == PlotAxis::kLower) continue;
+    const std::size_t a = s.axis == PlotAxis::kY2 ? 1 : 0;
+    for (std::size_t k = 0; k < s.y.size(); ++k) {
+      if (Plottable(s.x[k], s.y[k], spec)) lo[a] = std::min(lo[a], s.y[k]), hi[a] = std::max(hi[a], s.y[k]);
+    }
+  }
+  double zero = 0.0;  // the height of zero, as a fraction of the frame from the bottom
+  for (std::size_t a = 0; a < 2; ++a) {
+    if (!(lo[a] <= 0.0 && hi[a] >= 0.0)) return "";
+    if (!(hi[a] > lo[a])) continue;  // a constant zero fits wherever the other axis puts zero
+    const double span = hi[a] - lo[a];
+    lo[a] -= 0.05 * span, hi[a] += 0.05 * span;
+    zero = std::max(zero, -lo[a] / (hi[a] - lo[a]));
+  }
+  // A constant zero on both: nothing to align.
+  if (!(hi[0] > lo[0]) && !(hi[1] > lo[1])) return "";
+  for (std::size_t a = 0; a < 2; ++a) {
+    if (!(hi[a] > lo[a])) lo[a] = -zero, hi[a] = 1.0 - zero;  // a unit frame around the constant
+  }
+  std::string out;
+  for (std::size_t a = 0; a < 2; ++a) {
+    // The smallest frame height that holds [lo, hi] with zero at `zero`.
+    const double height = std::max(zero > 0.0 ? -lo[a] / zero : 0.0, zero < 1.0 ? hi[a] / (1.0 - zero) : 0.0);
+    out += a == 0 ? "set yrange [" : "set y2range [";
+    AppendPlotNumber(out, -zero * height);
+    out += ":";
+    AppendPlotNumber(out, (1.0 - zero) * height);
+    out += "]\n";
+  }
+  return out;
+}
+
 // A tick step of about span/3 on the 1-2-5 sequence: a small-multiples panel is a sixth of the
 // figure or less, and gnuplot's own five or more ticks there printed labels on top of each other.
 double PanelTickStep(double span) {
@@ -491,6 +532,8 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
     y_range += ":";
     AppendPlotNumber(y_range, spec.y_range->second);
     y_range += "]\n";
+  } else if (uses_y2) {
+    y_range = ZeroAlignedRanges(spec);
   }
   std::string plot;
   if (!uses_lower) {

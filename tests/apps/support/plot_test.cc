@@ -15,6 +15,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "support/number_format.h"
 #include "temp_dir.h"
 #include "skip.h"
 
@@ -507,6 +508,31 @@ TEST_CASE("GnuplotScript: small multiples share one y range, each series in its 
   testing::TempDir tmp;
   RenderPlot(spec, tmp.path() / "panels.png", "");
   CHECK(std::filesystem::file_size(tmp.path() / "panels.png") > 1000);
+}
+
+TEST_CASE("GnuplotScript: two y axes whose values reach zero draw both zeros at one height, others autoscale", "[app]") {
+  PlotSpec spec{"wob and torque", "time [s]", "wob [N]", "torque [N.m]", {}};
+  PlotSeries left{"wob", {0, 1, 2}, {0, 10, 5}}, right{"torque", {0, 1, 2}, {-1, 1, 0}};
+  right.axis = PlotAxis::kY2;
+  spec.series = {left, right};
+  // Padded by 5 %: wob [-0.5, 10.5] (zero at 4.8 % of the height), torque [-1.1, 1.1] (at 50 %):
+  // both at 50 %, the wob's frame the smallest that holds it.
+  const std::string aligned = GnuplotScript(spec, "a.png", "");
+  CHECK(aligned.find("set yrange [-10.5:10.5]\nset y2range [-1.1:1.1]\n") != std::string::npos);
+  // A constant zero (the WOB off bottom) takes the other axis's zero: torque [0, 1] padded to [-0.05, 1.05].
+  spec.series[0].y = {0, 0, 0};
+  spec.series[1].y = {0, 1, 0.5};
+  const std::string constant = GnuplotScript(spec, "a.png", "");
+  const double zero = 0.05 / 1.1;
+  std::string expected = "set yrange [";
+  AppendNumber(expected, -zero, 10);
+  expected += ":";
+  AppendNumber(expected, 1.0 - zero, 10);
+  expected += "]\nset y2range [-0.05:1.05]\n";
+  CHECK(constant.find(expected) != std::string::npos);
+  // Values that stay off zero on one axis: both autoscale, as before.
+  spec.series[0].y = {5, 10, 7};
+  CHECK(GnuplotScript(spec, "a.png", "").find("set y2range") == std::string::npos);
 }
 
 }  // namespace
