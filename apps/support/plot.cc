@@ -357,15 +357,27 @@ std::string ZeroAlignedRanges(const PlotSpec& spec) {
   return out;
 }
 
-// A tick step of about span/3 on the 1-2-5 sequence: a small-multiples panel is a sixth of the
-// figure or less, and gnuplot's own five or more ticks there printed labels on top of each other.
-double PanelTickStep(double span) {
-  const double raw = span / 3.0;
-  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0}) {
-    if (m * decade >= raw) return m * decade;
+// The y ticks of small multiples: "set ytics <first>, <step>, <last>" with two to four ticks on
+// the 1-2-4-5 sequence, all within the values [lo, hi] (not at the padded range's edges, where a
+// panel's top label ran into the label at the bottom of the panel above); gnuplot's own five or
+// more ticks in a panel a sixth of the figure high printed on top of each other.
+std::string PanelTicks(double lo, double hi) {
+  const int top = static_cast<int>(std::floor(std::log10(hi - lo)));
+  for (int d = top; d >= top - 3; --d) {
+    for (double m : {5.0, 4.0, 2.0, 1.0}) {
+      const double step = m * std::pow(10.0, d);
+      const double first = std::ceil(lo / step - 1e-9), last = std::floor(hi / step + 1e-9);
+      if (last - first + 1.0 < 2.0 || last - first + 1.0 > 4.0) continue;
+      std::string ticks = "set ytics ";
+      AppendPlotNumber(ticks, first * step);
+      ticks += ", ";
+      AppendPlotNumber(ticks, step);
+      ticks += ", ";
+      AppendPlotNumber(ticks, last * step);
+      return ticks + " mirror\nunset mytics\n";
+    }
   }
-  return 10.0 * decade;
+  return "set ytics mirror\nunset mytics\n";
 }
 
 // The panels of a small-multiples figure (PlotSpec::panel_labels), top to bottom between the
@@ -387,9 +399,7 @@ std::string SmallMultiplesCommands(const PlotSpec& spec) {
   range += ":";
   AppendPlotNumber(range, hi + (spec.y_range ? 0.0 : pad));
   range += "]\n";
-  std::string ticks = "set ytics ";
-  AppendPlotNumber(ticks, PanelTickStep(hi - lo));
-  ticks += " mirror\nunset mytics\n";
+  const std::string ticks = PanelTicks(lo, hi);
   // The x range fixed from the data, so that a panel whose series has no finite point (drawn
   // empty) does not leave gnuplot without an x range.
   if (!spec.x_range) {

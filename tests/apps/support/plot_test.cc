@@ -473,7 +473,8 @@ TEST_CASE("GnuplotScript: small multiples share one y range, each series in its 
   const std::string script = GnuplotScript(spec, "a.png", "");
   // One range over every panel: [-3, 1] padded by 8 % of the span of 4.
   CHECK(script.find("set yrange [-3.32:1.32]\n") != std::string::npos);
-  CHECK(script.find("set ytics 2 mirror") != std::string::npos);  // span 4 / 3 rounded up on 1-2-5
+  // Two to four ticks within the values, none at the padded edges: -2 and 0 (5 and 4 give one, 2 gives two).
+  CHECK(script.find("set ytics -2, 2, 0 mirror") != std::string::npos);
   // The panels top to bottom, each from its margins on.
   const size_t p0 = script.find("set tmargin at screen"), p1 = script.find("set tmargin at screen", p0 + 1),
                p2 = script.find("set tmargin at screen", p1 + 1);
