@@ -227,6 +227,16 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
     if (k.key == "sweep" || k.key.rfind("sweep.", 0) == 0) {
       sweep.Fail(grid ? "grid" : "list", "'" + k.key + "' is the sweep's own key: a sweep cannot sweep itself");
     }
+    // A --set of a swept key: every case would set it again, and the --set be dropped without a word.
+    for (const std::string& assignment : job.overrides()) {
+      std::string set_key = assignment.substr(0, assignment.find('='));
+      set_key.erase(0, set_key.find_first_not_of(' '));
+      set_key.erase(set_key.find_last_not_of(' ') + 1);
+      if (set_key == k.key) {
+        sweep.Fail(grid ? "grid" : "list", "'" + k.key + "' is swept, and --set " + assignment +
+                                               " sets it too, which every case would override: drop the --set or change the sweep's values");
+      }
+    }
   }
   const std::vector<std::string> collect = sweep.Strings("collect");
   if (collect.empty()) sweep.Fail("collect", "name the summary.json numbers to collect, e.g. [\"cases.0.hoist_loop.ise\"]");
@@ -378,7 +388,13 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
   }
   progress.Finish(std::to_string(cases.size()) + " cases");
 
-  // Bad input in a case is bad input of the sweep: the first one, by case order.
+  // Bad input in a case is bad input of the sweep: the first one, by case order. The same error
+  // in every case is the job's own (a --set, a key outside the sweep), not one of the swept values':
+  // it was blamed on "[sweep.grid] case 0 (kp=-1.1, ...)", the place of the sweep in the file.
+  const bool same_everywhere = std::all_of(cases.begin(), cases.end(), [&](const SweepCase& c) {
+    return c.exit_code == kExitBadInput && c.error == cases.front().error;
+  });
+  if (same_everywhere && !cases.front().error.empty()) throw InputError(cases.front().error);
   for (size_t i = 0; i < cases.size(); ++i) {
     if (cases[i].exit_code != kExitBadInput) continue;
     std::string label;
