@@ -1,6 +1,7 @@
 #include "job/controller_spec.h"
 
 #include <algorithm>
+#include <optional>
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -164,6 +165,20 @@ void CheckControllerValues(const ControllerSpec& s,
     whole_in("m", 0, 4, "the loop shape's order m must be an integer in 0 ... 4 (5.33)");
     whole_in("n", 0, 4, "the loop shape's order n must be an integer in 0 ... 4 (5.33)");
   }
+  // The network's learning law and the ESO's input gain: the controllers' own checks named their
+  // classes (MLP, Adrc) and were blamed on the first scenario, not on the key.
+  const auto number = [&](const char* k) {
+    const auto it = s.numbers.find(k);
+    return it == s.numbers.end() ? std::optional<double>() : std::optional<double>(it->second);
+  };
+  if (const auto rate = number("learning_rate"); rate && !(*rate >= 0.0)) {
+    fail("learning_rate", "the network's learning rate must be >= 0 (0: it does not learn)");
+  }
+  if (const auto m = number("momentum"); m && !(*m >= 0.0 && *m < 1.0)) {
+    fail("momentum", "the network's momentum must be in 0 <= momentum < 1");
+  }
+  if (const auto scale = number("output_scale"); scale && !(*scale > 0.0)) fail("output_scale", "the network's output scale must be > 0");
+  if (const auto b0 = number("b0"); b0 && *b0 == 0.0) fail("b0", "the ESO's input gain b0 must be nonzero (its sign is the plant's)");
   // The network's weights and their updates are held per sample; beyond a few thousand neurons
   // a run's memory and time grow without a better fit (the thesis's network has 8).
   whole_in("hidden", 1, 4096, "the network's hidden neurons must be an integer in 1 ... 4096 (the thesis: 8)");
