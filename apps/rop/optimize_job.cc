@@ -1,6 +1,7 @@
 #include "rop/optimize_job.h"
 
 #include <algorithm>
+#include <optional>
 #include <map>
 #include <cmath>
 #include <fstream>
@@ -42,6 +43,17 @@ struct OptimizeSettings {
   ResourceEstimate estimate;  ///< the stick-slip map's simulations; the NLPs are small
   std::string job_path;
 };
+
+// (3.37)'s f5 drills only above the threshold WOB (W/d)t·d: with it at or beyond max_wob no WOB in
+// the limits drills, which was blamed on the intervals' coefficients. What to say, or nothing.
+std::optional<std::string> ThresholdAboveLimit(double threshold_klb_in, double bit_diameter, double max_wob,
+                                               const std::string& max_wob_place) {
+  const double threshold_wob = threshold_klb_in * (bit_diameter / units::kInch) * units::kKiloPoundForce;
+  if (threshold_wob < max_wob) return std::nullopt;
+  return "puts the threshold WOB at " + FormatNumber(threshold_wob / units::kKiloPoundForce, 6) + " klb for the " +
+         FormatNumber(bit_diameter / units::kInch, 4) + " in bit, at or above " + max_wob_place + " (" +
+         FormatNumber(max_wob / units::kKiloPoundForce, 6) + " klb): no WOB within the limits drills (tables: 0.5 ... 1 klb/in)";
+}
 
 // Everything but the intervals: objective, limits, wear, costs, normalisations.
 sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
@@ -230,17 +242,10 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
     if (const auto bad = BitDiameterProblem(s.bit_diameter)) b->Fail("diameter", *bad);
     s.rock_stiffness = b->PositiveQuantity("rock_stiffness", "Pa", 0.0, true);
   }
-  // (3.37)'s f5 drills only above the threshold WOB (W/d)t·d: with it beyond max_wob no WOB in the
-  // limits drills, which was blamed on the intervals' coefficients.
-  const double threshold_wob = p.normals.threshold_klb_in * (s.bit_diameter / units::kInch) * units::kKiloPoundForce;
-  if (threshold_wob >= p.limits.max_wob) {
+  if (const auto message = ThresholdAboveLimit(p.normals.threshold_klb_in, s.bit_diameter, p.limits.max_wob, l.Where("max_wob"))) {
     const auto n = root.OptionalTable("normals");
-    const std::string message = "puts the threshold WOB at " + FormatNumber(threshold_wob / units::kKiloPoundForce, 6) +
-                                " klb for the " + FormatNumber(s.bit_diameter / units::kInch, 4) + " in bit, at or above " +
-                                l.Where("max_wob") + " (" + FormatNumber(p.limits.max_wob / units::kKiloPoundForce, 6) +
-                                " klb): no WOB within the limits drills (tables: 0.5 ... 1 klb/in)";
-    if (n && n->Has("threshold_klb_per_in")) n->Fail("threshold_klb_per_in", message);
-    l.Fail("max_wob", message);
+    if (n && n->Has("threshold_klb_per_in")) n->Fail("threshold_klb_per_in", *message);
+    l.Fail("max_wob", *message);
   }
   return p;
 }
@@ -390,7 +395,16 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   const sv::DrillingProblem base = ReadProblem(root, settings);
   std::vector<Case> cases;
   if (const auto from = root.OptionalTable("intervals")) {
-    // One problem per window of a `derrick fit-rop` result.
+    // One problem per window of a `derrick fit-rop` result. Its coefficients were fitted with the
+    // fit's normalisations and bit: a job's own were dropped without a word.
+    if (root.Has("normals")) {
+      root.Fail("normals", "is taken from the fit with [intervals] from_fit (its coefficients were fitted with the fit's "
+                           "threshold and normal depth); remove [normals]");
+    }
+    if (const auto b = root.OptionalTable("bit"); b && b->Has("diameter")) {
+      b->Fail("diameter", "is taken from the fit with [intervals] from_fit (the log's bit, which its coefficients were "
+                          "fitted for); remove it");
+    }
     const std::filesystem::path file = from->InputFile("from_fit");
     const double footage = from->Quantity("footage", "m", 100.0 * units::kFoot);
     std::ifstream in(file);
@@ -437,6 +451,10 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       const nlohmann::json& jf = w["logged_median"]["jet_force_n"];
       iv.conditions.jet_force = jf.is_number() ? jf.get<double>() : 1000.0 * units::kPoundForce;
       if (const auto bad = BitDiameterProblem(iv.conditions.bit_diameter)) from->Fail("from_fit", file.string() + ": bit_diameter_m " + *bad);
+      if (const auto message = ThresholdAboveLimit(c.problem.normals.threshold_klb_in, iv.conditions.bit_diameter,
+                                                   c.problem.limits.max_wob, root.Table("limits").Where("max_wob"))) {
+        from->Fail("from_fit", file.string() + ": its normals' threshold_klb_in " + *message);
+      }
       if (!(iv.conditions.depth >= 0.0) || !(iv.conditions.jet_force > 0.0)) {
         from->Fail("from_fit", file.string() + ": window " + std::to_string(cases.size() + 1) +
                                    ": expected depth_m >= 0, bit_diameter_m > 0 and a logged jet force > 0, got " +
@@ -788,7 +806,8 @@ std::string OptimizeHelp() {
          "  (3.37), oilfield units as the thesis: a1 formation strength, a2 compaction, a3 pore pressure, a4 differential\n"
          "  pressure, a5 WOB exponent, a6 rotary-speed exponent, a7 tooth wear, a8 jet impact; default Appendix A's),\n"
          "  pore_gradient = \"9 ppg\", ecd (default the pore gradient), jet_force = \"1000 lbf\",\n"
-         "  rock_stiffness; or [intervals] from_fit = \"out/<fit-rop job>/rop_models.json\", footage = \"100 ft\"\n";
+         "  rock_stiffness; or [intervals] from_fit = \"out/<fit-rop job>/rop_models.json\", footage = \"100 ft\"\n"
+         "  (one problem per window, with the fit's normals and bit: no [normals] or [bit] diameter beside it)\n";
 }
 
 }  // namespace derrick::app

@@ -255,6 +255,7 @@ def main():
     good = open(os.path.join(HERE, "rop_models.json")).read()
     write("rop_models_logged_wob_negative.json", good.replace("\"wob_n\": 88964.4", "\"wob_n\": -1.0"))
     write("rop_models_normal_depth_zero.json", good.replace("\"normal_depth_ft\": 10000.0", "\"normal_depth_ft\": 0.0"))
+    write("rop_models_threshold_above_max_wob.json", good.replace("\"threshold_klb_in\": 0.0", "\"threshold_klb_in\": 20.0"))
     write("rop_models_window_inside_out.json", good.replace("\"to_m\": 1554.48", "\"to_m\": 1500.0"))
     # Identified models for simulate's [plant] type = "identified": a good OE(1,1,1), and one that is not JSON.
     write("models_oe11.json",

@@ -122,8 +122,16 @@ TEST_CASE("optimize: a stick-slip safe region above the RPM limit within the WOB
   RunOptions o;
   o.quiet = true;
   o.out_dir = tmp.path() / "missing";
-  std::string from = kOilfield.substr(0, kOilfield.find("[[interval]]")) + "[intervals]\nfrom_fit = \"nope.json\"\n";
-  CHECK_THROWS_AS(RunOptimizeJob(JobFile::Parse(from, tmp.path() / "f.toml"), o), InputError);
+  const std::string from = kOilfield.substr(0, kOilfield.find("[normals]")) + "[intervals]\nfrom_fit = \"nope.json\"\n";
+  CHECK_THROWS_WITH(RunOptimizeJob(JobFile::Parse(from, tmp.path() / "f.toml"), o), Catch::Contains("[intervals.from_fit]"));
+  CHECK_FALSE(fs::exists(o.out_dir));
+  // The fit's normalisations and bit are its coefficients': a job's own beside from_fit are refused.
+  const std::string with_normals = kOilfield.substr(0, kOilfield.find("[bit]")) + "[intervals]\nfrom_fit = \"nope.json\"\n";
+  CHECK_THROWS_WITH(RunOptimizeJob(JobFile::Parse(with_normals, tmp.path() / "f.toml"), o),
+                    Catch::Contains("[normals] is taken from the fit"));
+  const std::string with_bit = kOilfield.substr(0, kOilfield.find("[normals]")) + "[bit]\ndiameter = \"8.5 in\"\n" +
+                               "[intervals]\nfrom_fit = \"nope.json\"\n";
+  CHECK_THROWS_WITH(RunOptimizeJob(JobFile::Parse(with_bit, tmp.path() / "f.toml"), o), Catch::Contains("[bit.diameter] is taken from the fit"));
   CHECK_FALSE(fs::exists(o.out_dir));
 }
 
