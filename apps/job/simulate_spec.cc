@@ -561,6 +561,8 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
       std::vector<std::string> names;
       const bool overlaid = r.overlay_cases && cases.size() >= 2;
       if (overlaid) names = {r.file, r.file + "_steady"};
+      // Three or more overlaid cases: their tracking errors in small multiples too (SimulateFigures).
+      if (overlaid && cases.size() >= 3) names.insert(names.end(), {r.file + "_error_by_case", r.file + "_error_by_case_steady"});
       if (!overlaid || cases.size() >= 3) {
         for (const CaseSpec& c : cases) {
           names.push_back(r.file + c.file_suffix);
