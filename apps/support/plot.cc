@@ -316,11 +316,28 @@ std::string YFormat(const PlotSpec& spec, PlotAxis axis, const std::string& name
   return "set format " + name + " '%." + std::to_string(std::min(digits, 15)) + "g'\n";
 }
 
+// The title as a gnuplot string expression, broken at spaces into lines of at most kTitleLine
+// characters: in 12 pt a 1200 px figure holds about 130, and a longer title (a zoom's "from t = 0.5 s:
+// the start-up transient left out" after a figure's own) was cut off at both ends.
+std::string TitleText(const std::string& title) {
+  constexpr std::size_t kTitleLine = 110;
+  std::string out;
+  std::size_t start = 0;
+  while (title.size() - start > kTitleLine) {
+    std::size_t cut = title.rfind(' ', start + kTitleLine);
+    if (cut == std::string::npos || cut <= start) cut = start + kTitleLine;  // one long word: cut it
+    out += GnuplotQuote(title.substr(start, cut - start)) + ".\"\\n\".";
+    start = title[cut] == ' ' ? cut + 1 : cut;
+  }
+  return out + GnuplotQuote(title.substr(start));
+}
+
 // With two y axes whose values both reach zero (a WOB of 0 off bottom beside a torque from 0),
 // "set yrange ...\nset y2range ...\n" that puts both zeros at one height, each axis padded by 5 %
 // of its span: autoscaled, one axis's zero sat mid-frame level with the other's -1.5, and a curve
 // rising from 0 read as rising from below it. Empty when either axis's values stay off zero (a
-// zero that would squash them) or the left range is fixed.
+// zero that would squash them), either would fill under a third of the frame, or the left range is
+// fixed.
 std::string ZeroAlignedRanges(const PlotSpec& spec) {
   if (spec.y_range || spec.log_y) return "";
   std::array<double, 2> lo = {INFINITY, INFINITY}, hi = {-INFINITY, -INFINITY};
@@ -344,14 +361,20 @@ std::string ZeroAlignedRanges(const PlotSpec& spec) {
   for (std::size_t a = 0; a < 2; ++a) {
     if (!(hi[a] > lo[a])) lo[a] = -zero, hi[a] = 1.0 - zero;  // a unit frame around the constant
   }
-  std::string out;
+  std::array<double, 2> height{};
   for (std::size_t a = 0; a < 2; ++a) {
     // The smallest frame height that holds [lo, hi] with zero at `zero`.
-    const double height = std::max(zero > 0.0 ? -lo[a] / zero : 0.0, zero < 1.0 ? hi[a] / (1.0 - zero) : 0.0);
+    height[a] = std::max(zero > 0.0 ? -lo[a] / zero : 0.0, zero < 1.0 ? hi[a] / (1.0 - zero) : 0.0);
+    // An axis squashed into under a third of the frame by the other's zero (a small input sine
+    // beside a negative output: it ran along the top frame): the zeros apart, each axis filled.
+    if ((hi[a] - lo[a]) < height[a] / 3.0) return "";
+  }
+  std::string out;
+  for (std::size_t a = 0; a < 2; ++a) {
     out += a == 0 ? "set yrange [" : "set y2range [";
-    AppendPlotNumber(out, -zero * height);
+    AppendPlotNumber(out, -zero * height[a]);
     out += ":";
-    AppendPlotNumber(out, (1.0 - zero) * height);
+    AppendPlotNumber(out, (1.0 - zero) * height[a]);
     out += "]\n";
   }
   return out;
@@ -418,7 +441,8 @@ std::string SmallMultiplesCommands(const PlotSpec& spec) {
     }
   }
   const std::size_t n = spec.panel_labels.size();
-  const double top = 0.93, bottom = 0.11, gap = 0.012;
+  // Under a title of two lines (TitleText), the panels start lower.
+  const double top = spec.title.size() > 110 ? 0.89 : 0.93, bottom = 0.11, gap = 0.012;
   const double height = (top - bottom) / static_cast<double>(n);
   std::string out = "set multiplot\nset lmargin at screen 0.09\nset rmargin at screen 0.87\nunset ylabel\n" + range + ticks +
                     YFormat(spec, PlotAxis::kY1, "y");
@@ -466,7 +490,7 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
     script += "set linetype " + std::to_string(i + 1) + " lc rgb '" + std::string(kColours[i]) + "' lw 1.5 dt solid\n";
   }
   script += "set linetype cycle " + std::to_string(kColours.size()) + "\n";
-  script += "set title " + GnuplotQuote(spec.title) + " font ',12'\n";
+  script += "set title " + TitleText(spec.title) + " font ',12'\n";
   script += "set xlabel " + GnuplotQuote(spec.x_label) + "\n";
   script += "set ylabel " + GnuplotQuote(spec.y_label) + "\n";
   const bool uses_y2 = std::any_of(spec.series.begin(), spec.series.end(),

@@ -166,6 +166,10 @@ TEST_CASE("GnuplotScript: escaping, second axis, log scale and step style", "[ap
   CHECK(script.find("set output ARG1") != std::string::npos);  // The paths are arguments, not script text.
   CHECK(script.find("set output ARG2") != std::string::npos);
   CHECK(script.find("a.png") == std::string::npos);
+  // A title too long for one line is broken at a space into lines of at most 110 characters.
+  spec.title = std::string(100, 'a') + " " + std::string(30, 'b');
+  CHECK(GnuplotScript(spec, "a.png", "").find("set title \"" + std::string(100, 'a') + "\".\"\\n\".\"" + std::string(30, 'b') + "\" font") !=
+        std::string::npos);
 }
 
 TEST_CASE("GnuplotScript: decades as %g, whole-number and given x ticks, a scatter padded, the lower key outside", "[app]") {
@@ -533,6 +537,11 @@ TEST_CASE("GnuplotScript: two y axes whose values reach zero draw both zeros at 
   CHECK(constant.find(expected) != std::string::npos);
   // Values that stay off zero on one axis: both autoscale, as before.
   spec.series[0].y = {5, 10, 7};
+  CHECK(GnuplotScript(spec, "a.png", "").find("set y2range") == std::string::npos);
+  // A small input sine beside a negative output: aligned, the sine would fill a tenth of the frame
+  // at its top; both autoscale instead.
+  spec.series[0].y = {-0.1, -0.05, 0.0};
+  spec.series[1].y = {-0.005, 0.005, 0.0};
   CHECK(GnuplotScript(spec, "a.png", "").find("set y2range") == std::string::npos);
 }
 
