@@ -279,6 +279,35 @@ PlotSpec CaseFigure(const SimulateSpec& spec, const PlotRequest& p, const CaseRe
   return ps;
 }
 
+// Each case's colour in the overlays and the small multiples: a controller of the thesis's by its
+// name, the same in every job (FEL1 was orange in one job and green in the next, by its place in
+// each), the other cases by their place among the colours no named one took.
+std::vector<PlotColour> CaseColours(const std::vector<CaseResult>& results) {
+  static const std::vector<std::pair<std::string, PlotColour>> kNamed = {
+      {"CPID", PlotColour::kBlue},  {"ADRC", PlotColour::kRed},    {"LSC", PlotColour::kGreen}, {"FEL1", PlotColour::kOrange},
+      {"FEL2", PlotColour::kPurple}, {"SMC", PlotColour::kBrown}, {"PI", PlotColour::kPink}};
+  static constexpr std::array kCycle = {PlotColour::kBlue,   PlotColour::kRed,    PlotColour::kGreen,
+                                        PlotColour::kOrange, PlotColour::kPurple, PlotColour::kBrown,
+                                        PlotColour::kPink,   PlotColour::kCyan,   PlotColour::kOlive};
+  std::vector<PlotColour> colours(results.size(), PlotColour::kAuto);
+  std::vector<PlotColour> taken;
+  for (size_t i = 0; i < results.size(); ++i) {
+    for (const auto& [name, colour] : kNamed) {
+      if (results[i].label == name) colours[i] = colour, taken.push_back(colour);
+    }
+  }
+  size_t next = 0;
+  for (PlotColour& c : colours) {
+    if (c != PlotColour::kAuto) continue;
+    // The first colour of the cycle no named case holds (all taken: round again).
+    for (size_t tries = 0; tries < kCycle.size(); ++tries, ++next) {
+      if (std::find(taken.begin(), taken.end(), kCycle[next % kCycle.size()]) == taken.end()) break;
+    }
+    c = kCycle[next++ % kCycle.size()];
+  }
+  return colours;
+}
+
 }  // namespace
 
 std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const PlotRequest& p,
@@ -314,17 +343,13 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
   }
   // The widest-swinging case drawn first and the tightest last, on top: drawn in case order, a
   // chattering FEL1 band covered the three controllers that track within it.
-  // Each case keeps its colour by its place in the job whatever the drawing order, so one
-  // controller has one colour in every overlay of the job (FEL1 was red in one, blue in the next).
-  static constexpr std::array kCaseColours = {PlotColour::kBlue,   PlotColour::kRed,  PlotColour::kGreen,
-                                              PlotColour::kOrange, PlotColour::kPurple, PlotColour::kBrown,
-                                              PlotColour::kPink,   PlotColour::kCyan, PlotColour::kOlive};
+  const std::vector<PlotColour> colours = CaseColours(results);
   std::vector<std::pair<double, PlotSeries>> cases;
   for (size_t i = 0; i < results.size(); ++i) {
     const CaseResult& r = results[i];
     if (r.log.Find(signal) < 0) continue;
     PlotSeries series = SeriesOf(r.log, signal, p.unit, r.label);
-    series.colour = kCaseColours[i % kCaseColours.size()];
+    series.colour = colours[i];
     double lo = INFINITY, hi = -INFINITY;
     for (size_t k = 0; k < series.y.size(); ++k) {
       if (series.x[k] >= steady_from && std::isfinite(series.y[k])) lo = std::min(lo, series.y[k]), hi = std::max(hi, series.y[k]);
@@ -336,12 +361,14 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
   PhaseAxis(p.signals, ps);
   AddFigure(p.file, "", std::move(ps), steady_from, figures);
   // Small multiples: one case that swings wide sets the overlay's scale and hides the others,
-  // so the cases' tracking errors are drawn one panel each at one scale (the comparison the
-  // overlay is for: six controllers' responses lay on one another), and each case also gets its
-  // own figure with its reference and its error.
+  // so the cases' tracking errors are drawn one panel each (the overlay's six controllers' responses
+  // lay on one another), each on its own scale with its RMS beside it (on one scale FEL1's
+  // chatter flattened the three controllers that track within it to zero lines; the ranking is
+  // the ISE figure's), and each case also gets its own figure with its reference and its error.
   if (results.size() >= 3) {
-    PlotSpec errors = TimeFigure(p.title + ": each case's error (reference - " + signal + ")",
+    PlotSpec errors = TimeFigure(p.title + ": each case's error (reference - " + signal + "), each on its own scale",
                                  "error [" + unit_label + "]");
+    errors.panel_own_y_range = true;
     for (size_t i = 0; i < results.size(); ++i) {
       const CaseResult& r = results[i];
       if (r.log.Find(signal) < 0 || r.log.Find(reference) < 0) continue;
@@ -350,18 +377,32 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
       PlotSeries error = std::move(one.series.front());
       error.label.clear();  // the panel's label names the case
       error.axis = PlotAxis::kY1;
-      error.colour = kCaseColours[i % kCaseColours.size()];
+      error.colour = colours[i];
       error.panel = errors.panel_labels.size();
-      errors.panel_labels.push_back(r.label);
+      double sum = 0.0;
+      size_t n = 0;
+      for (double e : error.y) {
+        if (std::isfinite(e)) sum += e * e, ++n;
+      }
+      errors.panel_labels.push_back(r.label + "\nRMS " + FormatNumber(n > 0 ? std::sqrt(sum / static_cast<double>(n)) : NAN, 3));
       errors.series.push_back(std::move(error));
     }
     if (errors.panel_labels.size() >= 3) AddFigure(p.file + "_error_by_case", "", std::move(errors), steady_from, figures);
-    for (const CaseResult& r : results) {
+    for (size_t i = 0; i < results.size(); ++i) {
+      const CaseResult& r = results[i];
       if (r.log.Find(signal) < 0) continue;
       PlotSpec one = TimeFigure(p.title + " (" + r.label + ")", signal + " [" + unit_label + "]");
-      if (r.log.Find(reference) >= 0) one.series.push_back(SeriesOf(r.log, reference, p.unit, reference));
+      // The case's colour, as in the overlay; the reference black, as there.
+      if (r.log.Find(reference) >= 0) {
+        one.series.push_back(SeriesOf(r.log, reference, p.unit, reference));
+        one.series.back().colour = PlotColour::kBlack;
+      }
       one.series.push_back(SeriesOf(r.log, signal, p.unit, signal));
-      if (r.log.Find(reference) >= 0) AddTrackingError(r.log, reference, signal, p.unit, unit_label, one);
+      one.series.back().colour = colours[i];
+      if (r.log.Find(reference) >= 0) {
+        AddTrackingError(r.log, reference, signal, p.unit, unit_label, one);
+        one.series.front().colour = colours[i];
+      }
       PhaseAxis(p.signals, one);
       AddFigure(p.file, r.file_suffix, std::move(one), steady_from, figures);
     }

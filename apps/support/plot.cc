@@ -319,17 +319,28 @@ std::string YFormat(const PlotSpec& spec, PlotAxis axis, const std::string& name
 // The title as a gnuplot string expression, broken at spaces into lines of at most kTitleLine
 // characters: in 12 pt a 1200 px figure holds about 130, and a longer title (a zoom's "from t = 0.5 s:
 // the start-up transient left out" after a figure's own) was cut off at both ends.
+// `text` as a gnuplot string expression whose lines are its '\n'-separated parts (GnuplotQuote
+// alone turns a line break into a space).
+std::string QuotedLines(const std::string& text) {
+  std::string out;
+  std::size_t start = 0;
+  for (std::size_t end = text.find('\n'); end != std::string::npos; start = end + 1, end = text.find('\n', start)) {
+    out += GnuplotQuote(text.substr(start, end - start)) + ".\"\\n\".";
+  }
+  return out + GnuplotQuote(text.substr(start));
+}
+
 std::string TitleText(const std::string& title) {
   constexpr std::size_t kTitleLine = 110;
-  std::string out;
+  std::string lines;
   std::size_t start = 0;
   while (title.size() - start > kTitleLine) {
     std::size_t cut = title.rfind(' ', start + kTitleLine);
     if (cut == std::string::npos || cut <= start) cut = start + kTitleLine;  // one long word: cut it
-    out += GnuplotQuote(title.substr(start, cut - start)) + ".\"\\n\".";
+    lines += title.substr(start, cut - start) + "\n";
     start = title[cut] == ' ' ? cut + 1 : cut;
   }
-  return out + GnuplotQuote(title.substr(start));
+  return QuotedLines(lines + title.substr(start));
 }
 
 // With two y axes whose values both reach zero (a WOB of 0 off bottom beside a torque from 0),
@@ -407,22 +418,32 @@ std::string PanelTicks(double lo, double hi) {
 // title and the x label, one y range over all (so that their sizes compare), the panel's label
 // right of it, the x tick labels and the x label under the last panel only, the y label
 // beside the middle one.
-std::string SmallMultiplesCommands(const PlotSpec& spec) {
+// The y range, ticks and tick format of the panels of `spec` that `in_panel` selects (one panel,
+// or all of them): the values' range padded by 8 % (y_range as given, unpadded).
+std::string PanelYAxis(const PlotSpec& spec, const std::function<bool(const PlotSeries&)>& in_panel) {
   double lo = INFINITY, hi = -INFINITY;
+  PlotSpec selected = spec;
+  selected.series.clear();
   for (const PlotSeries& s : spec.series) {
+    if (!in_panel(s)) continue;
+    selected.series.push_back(s);
     for (std::size_t k = 0; k < s.y.size(); ++k) {
       if (Plottable(s.x[k], s.y[k], spec)) lo = std::min(lo, s.y[k]), hi = std::max(hi, s.y[k]);
     }
   }
   if (spec.y_range) std::tie(lo, hi) = *spec.y_range;
-  if (!(hi > lo)) lo -= std::max(1.0, std::abs(lo)) * 0.5, hi = lo + std::max(1.0, std::abs(lo));
-  const double pad = 0.08 * (hi - lo);
+  if (!(lo <= hi)) lo = -1.0, hi = 1.0;  // no finite value: a panel drawn empty
+  if (!(hi > lo)) lo -= std::max(1.0, std::abs(lo)) * 0.5, hi = lo + 2.0 * std::max(1.0, std::abs(lo));
+  const double pad = spec.y_range ? 0.0 : 0.08 * (hi - lo);
   std::string range = "set yrange [";
-  AppendPlotNumber(range, lo - (spec.y_range ? 0.0 : pad));
+  AppendPlotNumber(range, lo - pad);
   range += ":";
-  AppendPlotNumber(range, hi + (spec.y_range ? 0.0 : pad));
-  range += "]\n";
-  const std::string ticks = PanelTicks(lo, hi);
+  AppendPlotNumber(range, hi + pad);
+  return range + "]\n" + PanelTicks(lo, hi) + YFormat(selected, PlotAxis::kY1, "y");
+}
+
+std::string SmallMultiplesCommands(const PlotSpec& spec) {
+  std::string range;
   // The x range fixed from the data, so that a panel whose series has no finite point (drawn
   // empty) does not leave gnuplot without an x range.
   if (!spec.x_range) {
@@ -444,8 +465,8 @@ std::string SmallMultiplesCommands(const PlotSpec& spec) {
   // Under a title of two lines (TitleText), the panels start lower.
   const double top = spec.title.size() > 110 ? 0.89 : 0.93, bottom = 0.11, gap = 0.012;
   const double height = (top - bottom) / static_cast<double>(n);
-  std::string out = "set multiplot\nset lmargin at screen 0.09\nset rmargin at screen 0.87\nunset ylabel\n" + range + ticks +
-                    YFormat(spec, PlotAxis::kY1, "y");
+  std::string out = "set multiplot\nset lmargin at screen 0.09\nset rmargin at screen 0.87\nunset ylabel\n" + range;
+  if (!spec.panel_own_y_range) out += PanelYAxis(spec, [](const PlotSeries&) { return true; });
   for (std::size_t p = 0; p < n; ++p) {
     const double panel_top = top - static_cast<double>(p) * height;
     std::string margins = "set tmargin at screen ";
@@ -458,7 +479,8 @@ std::string SmallMultiplesCommands(const PlotSpec& spec) {
     out += p == n / 2 ? "set ylabel " + GnuplotQuote(spec.y_label) + "\n" : "unset ylabel\n";
     // The panel's name beside its frame on the right, where no curve runs (inside the frame it
     // covered the first points).
-    out += "set label 1 " + GnuplotQuote(spec.panel_labels[p]) + " at graph 1.01, graph 0.5 left front\n";
+    out += "set label 1 " + QuotedLines(spec.panel_labels[p]) + " at graph 1.01, graph 0.5 left front\n";
+    if (spec.panel_own_y_range) out += PanelYAxis(spec, [p](const PlotSeries& s) { return s.panel == p; });
     const bool labelled = std::any_of(spec.series.begin(), spec.series.end(),
                                       [&](const PlotSeries& s) { return s.panel == p && !s.label.empty(); });
     out += labelled ? "set key inside top right horizontal samplen 2 opaque\n" : "unset key\n";

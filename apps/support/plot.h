@@ -83,6 +83,10 @@ struct PlotSpec {
   /// each visible. Empty: one panel (and the lower one). With panels, every series must be on
   /// PlotAxis::kY1 with panel < the label count, and log_y is refused (std::invalid_argument).
   std::vector<std::string> panel_labels;
+  /// Small multiples with a y range (and ticks) of each panel's own instead of one over all: for
+  /// shapes whose sizes differ by decades (six controllers' tracking errors), the sizes then said in
+  /// the labels (a '\n' in a label starts a second line).
+  bool panel_own_y_range = false;
 };
 
 /// One value per named thing (a scenario, a compared case) for CategoryFigure, drawn as markers.

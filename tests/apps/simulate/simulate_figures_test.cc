@@ -196,7 +196,19 @@ TEST_CASE("simulate figures: three or more overlaid cases get their tracking err
   const std::vector<SimulateFigure> f = SimulateFigures(SimulateSpec{}, p, cases);
   const auto panels = std::find_if(f.begin(), f.end(), [](const SimulateFigure& s) { return s.base == "hook_speed_error_by_case"; });
   REQUIRE(panels != f.end());
-  CHECK(panels->spec.panel_labels == std::vector<std::string>{"CPID", "ADRC", "FEL1"});
+  // Each panel on its own scale, its RMS beside its name: |offset| times the RMS of t over 0 ... 2 s.
+  CHECK(panels->spec.panel_own_y_range);
+  REQUIRE(panels->spec.panel_labels.size() == 3);
+  double mean_t2 = 0.0;
+  for (int k = 0; k <= 2000; ++k) mean_t2 += 1e-6 * k * k / 2001.0;
+  const std::vector<std::string> names = {"CPID", "ADRC", "FEL1"};
+  const std::vector<double> offsets = {0.0, 0.1, 0.3};
+  for (size_t i = 0; i < 3; ++i) {
+    const std::string& label = panels->spec.panel_labels[i];
+    const std::string head = names[i] + "\nRMS ";
+    REQUIRE(label.rfind(head, 0) == 0);
+    CHECK(std::stod(label.substr(head.size())) == Approx(offsets[i] * std::sqrt(mean_t2)).margin(1e-12).epsilon(5e-3));
+  }
   REQUIRE(panels->spec.series.size() == 3);
   for (size_t i = 0; i < 3; ++i) {
     const PlotSeries& s = panels->spec.series[i];

@@ -499,6 +499,16 @@ TEST_CASE("GnuplotScript: small multiples share one y range, each series in its 
   CHECK(last.find("set xlabel \"time [s]\"") != std::string::npos);
   CHECK(second.find("set ylabel \"error [m/s]\"") != std::string::npos);
   CHECK(first.find("set ylabel \"error [m/s]\"") == std::string::npos);
+  // Each panel on its own range (panel_own_y_range), in its own part of the script.
+  PlotSpec own = spec;
+  own.panel_own_y_range = true;
+  const std::string owned = GnuplotScript(own, "a.png", "");
+  const size_t o1 = owned.find("set yrange [-0.08:1.08]"), o2 = owned.find("set yrange [-3.24:0.24]"),
+               o3 = owned.find("set yrange [-0.04:0.54]");
+  REQUIRE(o3 != std::string::npos);
+  CHECK(o1 < o2);
+  CHECK(o2 < o3);
+  CHECK(owned.find("set yrange [-3.32:1.32]") == std::string::npos);
   // A series outside the panels, on another axis, or a log y axis is refused.
   PlotSpec bad = spec;
   bad.series[2].panel = 3;
