@@ -15,6 +15,7 @@
 #include "derrick/units/units.h"
 #include "job/experiment_spec.h"
 #include "job/greybox_model_json.h"
+#include "job/rig_spec.h"
 
 namespace derrick::app {
 namespace {
@@ -23,20 +24,39 @@ namespace id = identification;
 using solvers::BoundedParameter;
 
 // A parameter as the job gives it: a number or {value} (fixed), or {initial, lower, upper, scale}.
+// A parameter of the rig's physics fixed, started or bounded outside what it can physically be
+// (a negative mass, a bound letting a damping go negative): the same values in [rig.override]
+// were refused, and here they fitted with exit 0.
+std::string Unphysical(const id::GreyBoxQuantity& q, double value) {
+  return FormatNumber(value, 6) + " " + q.unit + " is not physical: expected " + id::PhysicalRangeText(q.range) + " (" +
+         q.meaning + ")";
+}
+
 std::pair<BoundedParameter, bool> ReadParameter(const JobTable& params, const id::GreyBoxQuantity& q) {
   BoundedParameter b;
   b.name = q.name;
   if (params.TypeOf(q.name) == "number") {
     b.initial = params.Number(q.name);
+    if (!id::InPhysicalRange(q.range, b.initial)) params.Fail(q.name, Unphysical(q, b.initial));
     return {b, false};
   }
   const JobTable t = params.Table(q.name);
   if (t.Has("value")) {
     b.initial = t.Number("value");
+    if (!id::InPhysicalRange(q.range, b.initial)) t.Fail("value", Unphysical(q, b.initial));
     return {b, false};
   }
   b.initial = t.Number("initial");
-  b.lower = t.Number("lower", -1e300);
+  if (!id::InPhysicalRange(q.range, b.initial)) t.Fail("initial", Unphysical(q, b.initial));
+  // Unbounded below by the job, a physical parameter is bounded by its range: at 0 for a damping,
+  // a millionth of its start for a mass (the fit must not reach a massless hook).
+  const double physical_floor = q.range == id::PhysicalRange::kNonNegative ? 0.0
+                                : q.range == id::PhysicalRange::kPositive  ? 1e-6 * b.initial
+                                                                           : -1e300;
+  b.lower = t.Number("lower", physical_floor);
+  if (!id::InPhysicalRange(q.range, b.lower)) {
+    t.Fail("lower", Unphysical(q, b.lower) + ": the fit could take it there");
+  }
   b.upper = t.Number("upper", 1e300);
   t.RequireOrdered("lower", b.lower, "upper", b.upper, q.unit);
   if (b.initial < b.lower || b.initial > b.upper) t.Fail("initial", "must lie within [lower, upper]");
@@ -88,7 +108,8 @@ LawSpec ReadRigPlantModel(const JobTable& gb, id::RigPlantKind kind) {
     gb.Fail("rig", e.what());
   }
   id::RigPlantOptions o;
-  o.pipes = gb.Positive("pipes", 0.0, true);
+  // As [rig] pipes: a whole number the drawworks can hold (1.5 and 2000 fitted with exit 0).
+  o.pipes = ReadPipeCount(gb, "pipes", gb.Positive("pipes", 0.0, true), rig);
   o.ideal_actuators = gb.Bool("ideal_actuator", false);
   if (kind != id::RigPlantKind::kHoist) {
     o.elements = gb.Int("elements", 1);

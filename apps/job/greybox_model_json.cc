@@ -4,6 +4,7 @@
 
 #include "derrick/identification/rig_plant_greybox_model.h"
 #include "derrick/input_error.h"
+#include "derrick/number_format.h"
 #include "derrick/text_excerpt.h"
 #include "derrick/units/units.h"
 #include "derrick/model/rig_params.h"
@@ -85,7 +86,9 @@ std::unique_ptr<id::GreyBoxModel> MakeGreyBoxModel(const nlohmann::json& source,
     if (kind == "hoist" || kind == "torsional" || kind == "drilling") {
       id::RigPlantOptions o;
       o.pipes = r.Get<double>(source, "pipes", "source");
-      if (!(o.pipes >= 0.0) || !std::isfinite(o.pipes)) r.Fail("source.pipes must be a count >= 0");
+      if (!(o.pipes >= 0.0) || !std::isfinite(o.pipes) || o.pipes != std::floor(o.pipes)) {
+        r.Fail("source.pipes must be a whole count >= 0");
+      }
       o.elements = source.contains("elements") ? r.Get<int>(source, "elements", "source") : 1;
       o.ideal_actuators = r.Get<bool>(source, "ideal_actuator", "source");
       return id::MakeRigPlantGreyBoxModel(id::ParseRigPlantKind(kind), model::RigPreset(r.Get<std::string>(source, "rig", "source")),
@@ -181,6 +184,11 @@ GreyBoxEntry ReadGreyBoxEntry(const nlohmann::json& j, const std::filesystem::pa
     }
     const double v = r.Get<double>(params[i], "value", at);
     if (!std::isfinite(v)) r.Fail(at + ".value must be finite");
+    // A hand-edited value outside the parameter's physics (a negative mass) ran with exit 0.
+    if (!id::InPhysicalRange(sig.parameters[i].range, v)) {
+      r.Fail(at + ".value = " + FormatNumber(v, 6) + " " + sig.parameters[i].unit + " is not physical: expected " +
+             id::PhysicalRangeText(sig.parameters[i].range) + " (" + sig.parameters[i].meaning + ")");
+    }
     e.parameters.push_back(v);
   }
   const nlohmann::json copies = GreyBoxEntryCopies(e.source, sig, e.parameters);

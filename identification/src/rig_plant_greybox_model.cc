@@ -152,7 +152,8 @@ std::vector<double> AddKeys(RigFields& m, const std::string& what, const std::ve
       if (q.name == key) throw InputError(what + " grey-box model: '" + key + "' is named twice");
     }
     m.fields.push_back(found);
-    m.sig.parameters.push_back({key, std::string(entry->unit), std::string(entry->meaning)});
+    m.sig.parameters.push_back({key, std::string(entry->unit), std::string(entry->meaning),
+                                entry->must_be_positive ? PhysicalRange::kPositive : PhysicalRange::kNonNegative});
     values.push_back(probe.*(entry->member));
   }
   return values;

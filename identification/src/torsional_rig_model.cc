@@ -53,24 +53,28 @@ struct TorsionalRig {
     // With "wob" the levels are torques per newton of weight on bit, μ·R_b (3.59)–(3.60), in m.
     const std::string level = wob ? "m" : "N.m";
     const std::string per = wob ? "_per_wob" : "";
-    s.parameters = {{"inertia", "kg.m2", "J, the bit-end inertia"},
-                    {"stiffness", "N.m/rad", "k, the string's torsional stiffness"},
-                    {"damping", "N.m.s/rad", "c, the string's internal damping"},
+    s.parameters = {{"inertia", "kg.m2", "J, the bit-end inertia", PhysicalRange::kPositive},
+                    {"stiffness", "N.m/rad", "k, the string's torsional stiffness", PhysicalRange::kPositive},
+                    {"damping", "N.m.s/rad", "c, the string's internal damping", PhysicalRange::kNonNegative},
                     {"stick_band", "rad/s",
                      stick == StickModel::kSmooth ? "ε of the tanh(ω/ε) that replaces the stick"
-                                                  : "D_w, the stick band of (3.57)"}};
+                                                  : "D_w, the stick band of (3.57)",
+                     PhysicalRange::kPositive}};
     if (law != BitLaw::kCoulombViscous) {
       s.parameters.push_back({"static_excess" + per, level,
                               wob ? "(μ_s − μ_c)·R_b: the static level's excess per newton of weight on bit"
-                                  : "T_s − T_c, the static level's excess over the Coulomb level"});
+                                  : "T_s − T_c, the static level's excess over the Coulomb level",
+                              PhysicalRange::kNonNegative});
     }
     s.parameters.push_back({"coulomb" + per, level,
-                            wob ? "μ_c·R_b: the Coulomb level per newton of weight on bit" : "T_c, the Coulomb level"});
-    if (law == BitLaw::kKarnopp) s.parameters.push_back({"decay", "s/rad", "γ_b of (3.61)"});
-    if (law == BitLaw::kStribeck) s.parameters.push_back({"stribeck_speed", "rad/s", "v_s, the Stribeck speed"});
-    s.parameters.push_back({"viscous", "N.m.s/rad", "c_b, the bit's viscous friction (3.56)"});
+                            wob ? "μ_c·R_b: the Coulomb level per newton of weight on bit" : "T_c, the Coulomb level",
+                            PhysicalRange::kNonNegative});
+    if (law == BitLaw::kKarnopp) s.parameters.push_back({"decay", "s/rad", "γ_b of (3.61)", PhysicalRange::kNonNegative});
+    if (law == BitLaw::kStribeck) s.parameters.push_back({"stribeck_speed", "rad/s", "v_s, the Stribeck speed", PhysicalRange::kPositive});
+    s.parameters.push_back({"viscous", "N.m.s/rad", "c_b, the bit's viscous friction (3.56)", PhysicalRange::kNonNegative});
     if (elements > 1) {
-      s.parameters.push_back({"string_inertia", "kg.m2", "the string's inertia, lumped equally on its inner nodes"});
+      s.parameters.push_back({"string_inertia", "kg.m2", "the string's inertia, lumped equally on its inner nodes",
+                              PhysicalRange::kPositive});
     }
     s.outputs = {{"bit_speed", "rad/s", "ω_b"}, {"bit_torque", "N.m", "T_b, the torque on bit (3.56)"}};
     return s;

@@ -300,6 +300,8 @@ def main():
     # and an initial_state listed out of the model's order.
     greybox = open(os.path.join(HERE, "models_greybox_rig.json")).read()
     write("models_greybox_law_copy_edited.json", greybox.replace("\"substeps\": 2,", "\"substeps\": 2, \"law\": \"stribeck\","))
+    # A hand-edited negative inertia (it simulated with exit 0).
+    write("models_greybox_negative_inertia.json", greybox.replace("\"value\": 0.003}", "\"value\": -0.003}"))
     write("models_greybox_state_order.json",
           greybox.replace("[{\"name\": \"twist\", \"value\": 0.0}, {\"name\": \"bit_speed\"",
                           "[{\"name\": \"bit_speed\", \"value\": 0.0}, {\"name\": \"twist\""))

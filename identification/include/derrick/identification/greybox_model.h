@@ -26,12 +26,25 @@
 
 namespace derrick::identification {
 
+/// The values a parameter can physically take: a mass, an inertia or a stiffness is > 0, a
+/// damping or a friction level >= 0; an expression model's own parameters are unrestricted.
+enum class PhysicalRange { kAny, kNonNegative, kPositive };
+
 /// A named quantity of a model, with its SI unit and what it is.
 struct GreyBoxQuantity {
   std::string name;
   std::string unit;
   std::string meaning;
+  PhysicalRange range = PhysicalRange::kAny;  ///< parameters only: what a job may fix or bound it to
 };
+
+/// Whether `value` is in `range`; the expectation ("> 0", ">= 0") for a message otherwise.
+inline bool InPhysicalRange(PhysicalRange range, double value) {
+  return range == PhysicalRange::kAny || (range == PhysicalRange::kPositive ? value > 0.0 : value >= 0.0);
+}
+inline const char* PhysicalRangeText(PhysicalRange range) {
+  return range == PhysicalRange::kPositive ? "> 0" : range == PhysicalRange::kNonNegative ? ">= 0" : "any value";
+}
 
 struct GreyBoxSignature {
   std::string name;  ///< the model's, e.g. "torsional_rig/stribeck"
