@@ -1,6 +1,7 @@
 #include "identify/greybox_job.h"
 
 #include "identify/greybox_spec.h"
+#include "identify/identify_job.h"
 #include "job/experiment_spec.h"
 #include "job/greybox_model_json.h"
 
@@ -203,6 +204,7 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
   std::vector<std::vector<std::vector<std::vector<double>>>> simulated(g.laws.size());  // [law][record][output][k]
   std::vector<std::vector<std::vector<double>>> states(g.laws.size());
   bool all_ok = true;
+  std::vector<std::string> unconverged_fits;  // a model, but its optimality test did not hold: said on stderr
   for (size_t li = 0; li < g.laws.size(); ++li) {
     const LawSpec& l = g.laws[li];
     const id::GreyBoxSignature& ls = l.model->signature();
@@ -227,6 +229,9 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
       job.root().Table("greybox").Fail({}, e.what());
     }
     all_ok = all_ok && fit.status != solvers::SolverStatus::kFailed;
+    if (fit.status != solvers::SolverStatus::kFailed && fit.status != solvers::SolverStatus::kConverged) {
+      unconverged_fits.push_back(l.label + " (" + ToString(fit.status) + ")");
+    }
     std::optional<id::MonteCarloIntervals> mc;
     if (g.monte_carlo > 0) {
       progress.Update("Monte Carlo intervals of " + l.label);
@@ -511,6 +516,7 @@ int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json*
     std::cout << "  best by validation fit: " << g.laws[best_law].label << " (report.md)\n";
   }
   if (summary_out) *summary_out = summary;
+  WarnUnconvergedFits(unconverged_fits);
   if (!all_ok) std::cerr << "derrick identify: " << g.name << ": a grey-box fit failed; see summary.json\n";
   return all_ok ? kExitOk : kExitJobFailed;
 }

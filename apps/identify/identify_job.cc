@@ -1133,13 +1133,7 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
   dir.Commit();
   if (!options.quiet) std::cout << "derrick identify: " << name << " -> " << dir.final_dir().string() << "\n" << IdentifyHeadline(summary);
   if (summary_out) *summary_out = summary;
-  if (!unconverged_fits.empty()) {
-    // Not a failure (each gives a model, its status in the report), but never silent (docs/errors.md).
-    std::string names;
-    for (const std::string& f : unconverged_fits) names += (names.empty() ? "" : ", ") + f;
-    std::cerr << "derrick identify: warning: " << unconverged_fits.size() << " fit(s) ended before their optimality "
-              << "test held: " << names << "\n";
-  }
+  WarnUnconvergedFits(unconverged_fits);
   if (!all_ok) {
     // Exit 1 always says why on stderr, --quiet or not (issue 13, item 7).
     std::string names;
@@ -1148,6 +1142,13 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
               << "); every model's status is in " << (dir.final_dir() / "summary.json").string() << "\n";
   }
   return all_ok ? kExitOk : kExitJobFailed;
+}
+
+void WarnUnconvergedFits(const std::vector<std::string>& fits) {
+  if (fits.empty()) return;
+  std::string names;
+  for (const std::string& f : fits) names += (names.empty() ? "" : ", ") + f;
+  std::cerr << "derrick identify: warning: " << fits.size() << " fit(s) ended before their optimality test held: " << names << "\n";
 }
 
 std::string IdentifyHelp() {

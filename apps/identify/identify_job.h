@@ -1,5 +1,8 @@
 #pragma once
 
+#include <string>
+#include <vector>
+
 #include <nlohmann/json.hpp>
 
 #include "job/run_options.h"
@@ -16,5 +19,10 @@ namespace derrick::app {
 int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary = nullptr);
 
 std::string IdentifyHelp();
+
+/// The stderr warning of an identify job whose fits gave models but ended before their optimality
+/// test held (`fits`: "label (status)" each): not a failure, but never silent, --quiet or not
+/// (docs/errors.md). Nothing when `fits` is empty.
+void WarnUnconvergedFits(const std::vector<std::string>& fits);
 
 }  // namespace derrick::app
