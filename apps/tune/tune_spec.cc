@@ -398,18 +398,26 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
           "reference", "requirement tuning needs a reference that steps: it is " + FormatNumber(reference(0.0), 6) +
                            " at the start and at the end (" + FormatNumber(step.duration, 6) + " s)");
     }
+    // The requirements are measured from step_time: a reference that moves before it would have
+    // them measured on a response that has already risen (a rise time of 0, "met"), and one that
+    // moves later would have the wait before the step counted in the rise and settling times (the
+    // default 0 with a step at 0.1 s reported a settling of 0.134 s for 0.034 s). Left out, it is
+    // the sample at which the reference first moves.
+    const double start = reference(0.0);
+    const auto moves = FirstSampleBreaking(reference, step.sample_time, step.duration, [&](double v) { return v == start; });
+    if (!r.Has("step_time") && moves) q.step_time = *moves;
     if (q.step_time > step.duration - step.sample_time) {  // the solver's own check, located here
       r.Fail("step_time", "at " + FormatNumber(q.step_time, 6) + " s leaves fewer than 2 samples of the response after "
                           "the step (the scenario lasts " + FormatNumber(step.duration, 6) + " s, sampled every " +
                           FormatNumber(step.sample_time, 6) + " s)");
     }
-    // The requirements are measured from step_time: a reference that moves before it would have
-    // them measured on a response that has already risen (a rise time of 0, "met"). One that
-    // moves later is measured with the delay, as a dead time the user may mean.
-    const double start = reference(0.0);
     if (const auto t = FirstSampleBreaking(reference, step.sample_time, q.step_time, [&](double v) { return v == start; })) {
       r.Fail("step_time", "the reference changes at " + FormatNumber(*t, 6) + " s, before step_time = " +
-                              FormatNumber(q.step_time, 6) + " s: give the time of the reference's step");
+                              FormatNumber(q.step_time, 6) + " s: give the time of the reference's step, or leave it out");
+    }
+    if (moves && q.step_time < *moves - 0.5 * step.sample_time) {
+      r.Fail("step_time", "is " + FormatNumber(q.step_time, 6) + " s, but the reference steps at " + FormatNumber(*moves, 6) +
+                              " s: the rise and settling times would count the wait before it; give the step's time, or leave it out");
     }
     // As the step-response measures check them, at their keys.
     solvers::ValidateStepRequirements(q.Bounds(), [&r](const char* key, const std::string& expectation) {
@@ -481,7 +489,7 @@ std::string TuneHelp() {
          "  [[robust.disturbances]] signal = {...}: every scenario at every combination, one gain set\n"
          "[schedule] pipes = [...] (one gain set per pipe count), smoothness = 1 (weight of\n"
          "  sum ((z_i - z_i+1))^2 on the scaled gains), compare_linear_solvers = false\n"
-         "[requirements] (method = \"requirements\", one step scenario): step_time = 0, rise_time, settling_time (s),\n"
+         "[requirements] (method = \"requirements\", one step scenario): step_time = the reference's step, rise_time, settling_time (s),\n"
          "  overshoot, steady_state_error (fractions), settling_band = 0.02, algorithm = \"cobyla\" | \"bobyqa\" |\n"
          "  \"isres\" | \"crs2\" | \"ipopt\" (smooth envelope), max_evaluations = 400, seed = 1\n"
          "Signals:\n" +
