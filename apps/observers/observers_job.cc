@@ -156,10 +156,12 @@ MethodRun RunLinear(const std::string& method, const est::ObserverModel& m, cons
   r.linear = true;
   const auto t0 = Clock::now();
   Eigen::MatrixXd l;
+  Eigen::VectorXcd poles;  // placement's targets
   if (method == "thesis") {
     l = est::ThesisBinomialGain(m.num_states(), o.omega1, o.omega2);
   } else if (method == "placement") {
-    const est::PolePlacement p = est::PlaceObserverPoles(m, est::ShiftedPoles(m, o.placement_shift));
+    poles = est::ShiftedPoles(m, o.placement_shift);
+    const est::PolePlacement p = est::PlaceObserverPoles(m, poles);
     l = p.gain;
     r.condition = p.condition;
   } else {
@@ -169,6 +171,7 @@ MethodRun RunLinear(const std::string& method, const est::ObserverModel& m, cons
   }
   r.synthesis_s = Since(t0);
   r.analysis = est::AnalyseObserver(m, l);
+  if (method == "placement") est::CheckPolesPlaced(poles, r.analysis, r.condition);
   const double h = (*s.time)[1] - (*s.time)[0];
   // RK4 is stable for h·|λ| < 2.78: substeps keep the integration from deciding stability.
   r.substeps = std::max(1, static_cast<int>(std::ceil(h * r.analysis.max_magnitude / 2.0)));

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <sstream>
 #include <random>
 #include <vector>
 
@@ -122,6 +124,31 @@ PolePlacement PlaceObserverPoles(const ObserverModel& m, const Eigen::VectorXcd&
   const Eigen::MatrixXcd lc = x.transpose().fullPivLu().solve(g.transpose());
   out.gain = lc.real();
   return out;
+}
+
+void CheckPolesPlaced(const Eigen::VectorXcd& poles, const ObserverAnalysis& analysis, double condition) {
+  // Each target takes the nearest eigenvalue no other target took (one eigenvalue near two
+  // targets met both, and a pole left behind went unseen).
+  double worst = 0.0;
+  int worst_pole = 0;
+  std::vector<bool> taken(static_cast<size_t>(analysis.eigenvalues.size()), false);
+  for (int j = 0; j < poles.size(); ++j) {
+    double nearest = std::numeric_limits<double>::infinity();
+    int at = -1;
+    for (int i = 0; i < analysis.eigenvalues.size(); ++i) {
+      const double d = std::abs(analysis.eigenvalues(i) - poles(j));
+      if (!taken[static_cast<size_t>(i)] && d < nearest) nearest = d, at = i;
+    }
+    if (at >= 0) taken[static_cast<size_t>(at)] = true;
+    const double miss = nearest / std::max(1.0, std::abs(poles(j)));
+    if (!(miss <= worst)) worst = miss, worst_pole = j;
+  }
+  if (worst <= 1e-3) return;
+  std::ostringstream os;
+  os << "pole placement: the pole " << poles(worst_pole).real() << (poles(worst_pole).imag() >= 0 ? "+" : "")
+     << poles(worst_pole).imag() << "i was missed by " << 100.0 * worst << " % of its size (the eigenvector matrix's condition "
+     << condition << "): poles this far from the string's cannot be placed in double precision; ask for slower ones";
+  throw InputError(os.str());
 }
 
 Eigen::MatrixXd TorqueProcessNoise(const ObserverModel& m, double torque_variance, double angle_variance) {

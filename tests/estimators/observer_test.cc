@@ -80,6 +80,25 @@ TEST_CASE("Pole placement puts the string observer's poles where requested, orde
   }
 }
 
+TEST_CASE("CheckPolesPlaced passes a placement that met its targets and refuses one round-off left behind",
+          "[estimators][placement]") {
+  const ObserverModel m = FieldString(2);
+  const Eigen::VectorXcd wanted = ShiftedPoles(m, 3.0);
+  const PolePlacement placed = PlaceObserverPoles(m, wanted);
+  CHECK_NOTHROW(CheckPolesPlaced(wanted, AnalyseObserver(m, placed.gain), placed.condition));
+  // One eigenvalue near two targets meets only one of them: the other is reported.
+  ObserverAnalysis twice;
+  twice.eigenvalues = Eigen::VectorXcd::Constant(2, std::complex<double>(-5.0, 0.0));
+  Eigen::VectorXcd two(2);
+  two << std::complex<double>(-5.0, 0.0), std::complex<double>(-7.0, 0.0);
+  CHECK_THROWS_WITH(CheckPolesPlaced(two, twice, 1.0), Catch::Contains("the pole -7+0i was missed by"));
+  // Targets 1e4/s to the left of a string whose modes are at a few rad/s: X is singular to
+  // round-off and the placement leaves a pole behind; refused, not reported as placed.
+  const Eigen::VectorXcd far = ShiftedPoles(m, 1e4);
+  const PolePlacement failed = PlaceObserverPoles(m, far);
+  CHECK_THROWS_AS(CheckPolesPlaced(far, AnalyseObserver(m, failed.gain), failed.condition), InputError);
+}
+
 TEST_CASE("The thesis's parameterisation (7.10): coefficients as printed, and where its poles really are",
           "[estimators][thesis]") {
   const Eigen::MatrixXd l4 = ThesisBinomialGain(4, 2.3, 1.0);

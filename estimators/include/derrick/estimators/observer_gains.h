@@ -85,4 +85,12 @@ struct ObserverAnalysis {
 
 ObserverAnalysis AnalyseObserver(const ObserverModel& m, const Eigen::MatrixXd& l);
 
+/// PlaceObserverPoles' promise checked on the placed gain's `analysis`: every target of `poles`
+/// met to 1e-3 of its size (at least 1/s). With the eigenvector matrix near singular (targets far
+/// from the string's modes, 1e4/s against a few rad/s) round-off leaves a pole where it was, and
+/// the design would be reported as placed. Throws InputError naming the worst pole, its miss and
+/// `condition` (PolePlacement::condition). Apart from the placement, so that its timing is the
+/// design's alone.
+void CheckPolesPlaced(const Eigen::VectorXcd& poles, const ObserverAnalysis& analysis, double condition);
+
 }  // namespace derrick::estimators
