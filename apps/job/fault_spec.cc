@@ -26,27 +26,38 @@ const std::vector<std::string> kCategoryNames = {"none", "soft_trip", "category_
                                                  "category_0"};
 
 // A fault given as a time ("12 s" or 12), or as a table with its time and its size.
-// A fault's time: at or after 0, and before the run's end, where it would never act (a silent no-op).
-void CheckFaultTime(const JobTable& t, const char* key, double time, double duration) {
+// The time of the run's last controller sample, where the stop chart looks at the faults for the
+// last time: a fault after it (inside the last step, 3.99995 s in a 4 s run) never acts.
+double LastSample(const sim::SimulationClock& c) {
+  return c.TimeAt(((c.steps - 1) / c.control_every) * c.control_every);
+}
+
+// A fault's time: at or after 0, and at or before the last controller sample, after which it would
+// never act (a silent no-op).
+void CheckFaultTime(const JobTable& t, const char* key, double time, const sim::SimulationClock& clock) {
   if (!(std::isfinite(time) && time >= 0.0)) t.Fail(key, "expected a time >= 0 s");
-  if (!(time < duration)) {
-    t.Fail(key, "at " + FormatNumber(time, 6) + " s, not before the run ends at " + FormatNumber(duration, 6) +
+  if (!(time < clock.duration)) {
+    t.Fail(key, "at " + FormatNumber(time, 6) + " s, not before the run ends at " + FormatNumber(clock.duration, 6) +
                     " s ([simulation] duration): the fault would never act");
+  }
+  if (time > LastSample(clock) * (1.0 + 1e-12)) {
+    t.Fail(key, "at " + FormatNumber(time, 9) + " s, after the run's last controller sample at " +
+                    FormatNumber(LastSample(clock), 9) + " s ([simulation] duration, sample_time): the fault would never act");
   }
 }
 
 // A fault given as a time ("12 s" or 12), or as a table with its time and its size.
 loop::TimedFault ReadTimed(const JobTable& t, const char* key, const char* size_key, const char* size_unit,
-                           double duration) {
+                           const sim::SimulationClock& clock) {
   loop::TimedFault f;
   if (!t.Has(key)) return f;
   if (!size_key) {
     f.time = t.Quantity(key, "s");
-    CheckFaultTime(t, key, f.time, duration);
+    CheckFaultTime(t, key, f.time, clock);
   } else {
     const JobTable e = t.Table(key);
     f.time = e.Quantity("time", "s");
-    CheckFaultTime(e, "time", f.time, duration);
+    CheckFaultTime(e, "time", f.time, clock);
     f.amount = size_unit ? e.Quantity(size_key, size_unit) : e.Number(size_key);
     if (!(std::isfinite(f.amount) && f.amount > 0.0)) e.Fail(size_key, "expected a value > 0");
   }
@@ -72,7 +83,7 @@ loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::Simulati
   }
   if (faults) {
     const JobTable& t = *faults;
-    const double d = s.clock.duration;
+    const sim::SimulationClock& d = s.clock;
     f.emergency_button = ReadTimed(t, "emergency_button", nullptr, nullptr, d);
     f.power_loss = ReadTimed(t, "power_loss", nullptr, nullptr, d);
     f.joystick_fault = ReadTimed(t, "joystick_fault", nullptr, nullptr, d);
