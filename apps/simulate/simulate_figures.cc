@@ -426,10 +426,14 @@ std::vector<SimulateFigure> CaseMeasureFigures(const std::vector<CaseResult>& re
       (out ? within : outside).push_back(NAN);
     }
     std::vector<CategorySeries> series = {{"ISE", within, PlotColour::kBlue}};
-    if (std::any_of(outside_envelope.begin(), outside_envelope.end(), [](bool b) { return b; })) {
+    const bool any_outside = std::any_of(outside.begin(), outside.end(), [](double v) { return !std::isnan(v); });
+    const bool any_within = std::any_of(within.begin(), within.end(), [](double v) { return !std::isnan(v); });
+    if (any_outside) {
+      // A legend entry only for what is drawn (every case outside listed "within" with no marker).
       series[0].label = "ISE, within the rig's envelope";
       series.push_back({"ISE, outside the rig's envelope (saturated or overspeed: report.md)", outside, PlotColour::kRed,
                         PlotMarker::kCircle});
+      if (!any_within) series.erase(series.begin());
     }
     figures.push_back({file, CategoryFigure("ISE (5.83) of the " + what + " error, every case", "case",
                                             "ISE [(" + unit + ")^2.s]", names, series)});

@@ -52,11 +52,12 @@ bool TrippedOn(const loop::StopAnalysis& s, const std::string& cause) {
   return tripped;
 }
 
-// The threshold a stop tripped on as a dashed level across [t0, t1] of `axis`, orange like an escalation.
+// The threshold a stop tripped on as a dashed level across [t0, t1] of `axis`, black like the
+// travel limit (orange and grey are the chart's transitions: an orange limit read as an escalation).
 PlotSeries LimitLine(const std::string& label, double value, double t0, double t1, PlotAxis axis) {
   PlotSeries limit{label, {t0, t1}, {value, value}};
   limit.dashed = true;
-  limit.colour = PlotColour::kOrange;
+  limit.colour = PlotColour::kBlack;
   limit.axis = axis;
   return limit;
 }
@@ -198,7 +199,7 @@ std::vector<SimulateFigure> StopFigures(const SimulateSpec& spec, const loop::Ca
     PlotSeries reading = Window(log, "hook_speed_reading", t0, t1, 1.0 / units::kFeetPerMinute, 0.0,
                                 "hook speed as the frozen encoder reads it");
     reading.dashed = true;
-    reading.colour = PlotColour::kGrey;
+    reading.colour = PlotColour::kBrown;  // not the grey of "at rest"
     speed.series.push_back(reading);
   }
   if (f.sensor_freeze.Injected() && f.sensor_freeze.time >= t0) {

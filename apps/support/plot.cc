@@ -783,6 +783,9 @@ PlotSpec CategoryFigure(std::string title, std::string x_label, std::string y_la
   // decade the log axis showed a flat row of markers on three empty decades, so linear there.
   spec.log_y = positive && hi >= 10.0 * lo;
   if (spec.log_y) spec.y_range = std::pair{lo / std::pow(10.0, 0.25), hi * std::pow(10.0, 0.25)};
+  // Linear, values >= 0 (an ISE, a cost) from zero: autoscaled, three ISEs 0.8 % apart filled the
+  // whole height and read as a ranking.
+  if (!spec.log_y && lo >= 0.0 && hi > 0.0) spec.y_range = std::pair{0.0, 1.08 * hi};
   return spec;
 }
 

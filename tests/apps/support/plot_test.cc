@@ -557,3 +557,27 @@ TEST_CASE("GnuplotScript: two y axes whose values reach zero draw both zeros at 
 
 }  // namespace
 }  // namespace derrick::app
+
+namespace derrick::app {
+namespace {
+
+TEST_CASE("CategoryFigure: a log axis across a decade, a linear one from zero within it, names on the ticks", "[app]") {
+  // Three ISEs 0.8 % apart (the ADRC's observer orders): from zero, not filling the height as a ranking.
+  const PlotSpec near = CategoryFigure("ise", "case", "ISE", {"a", "b", "c"}, {{"ISE", {1.6249e-5, 1.6381e-5, 1.63e-5}}});
+  CHECK_FALSE(near.log_y);
+  REQUIRE(near.y_range);
+  CHECK(near.y_range->first == 0.0);
+  CHECK(near.y_range->second == Approx(1.08 * 1.6381e-5));
+  CHECK(near.x_tick_labels == std::vector<std::string>{"a", "b", "c"});
+  // Five decades (Table 9.1's best and worst controllers): logarithmic, a quarter decade beyond.
+  const PlotSpec wide = CategoryFigure("ise", "case", "ISE", {"a", "b"}, {{"ISE", {4e-9, 4e-4}}});
+  CHECK(wide.log_y);
+  REQUIRE(wide.y_range);
+  CHECK(wide.y_range->first == Approx(4e-9 / std::pow(10.0, 0.25)));
+  // A negative value: linear, autoscaled.
+  CHECK_FALSE(CategoryFigure("d", "case", "change", {"a", "b"}, {{"d", {-1.0, 2.0}}}).y_range);
+  CHECK_THROWS_AS(CategoryFigure("ise", "case", "ISE", {"a", "b"}, {{"ISE", {1.0}}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace derrick::app
