@@ -433,8 +433,11 @@ std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const s
   for (size_t k = 0; k < n; ++k) {
     mag_lo[k] = b.magnitude[k] - 1.96 * b.magnitude_sigma[k];  // ≤ 0 is left out on the log axis
     mag_hi[k] = b.magnitude[k] + 1.96 * b.magnitude_sigma[k];
-    ph_lo[k] = b.phase_deg[k] - 1.96 * b.phase_sigma_deg[k];
-    ph_hi[k] = b.phase_deg[k] + 1.96 * b.phase_sigma_deg[k];
+    // Beyond ±180° the phase is undetermined (near a zero of G the linearised σ blows up, and the
+    // band jumped from −200° to +230° around a phase of 90°): the band stops at ±180° about it.
+    const double half = std::min(180.0, 1.96 * b.phase_sigma_deg[k]);
+    ph_lo[k] = b.phase_deg[k] - half;
+    ph_hi[k] = b.phase_deg[k] + half;
   }
   PlotSpec ps;
   ps.title = "Model " + label + " (" + structure + "): response, 95 % bounds (linearised)";
