@@ -395,23 +395,39 @@ std::string ZeroAlignedRanges(const PlotSpec& spec) {
 // the 1-2-4-5 sequence, all within the values [lo, hi] (not at the padded range's edges, where a
 // panel's top label ran into the label at the bottom of the panel above); gnuplot's own five or
 // more ticks in a panel a sixth of the figure high printed on top of each other.
-std::string PanelTicks(double lo, double hi) {
+std::string PanelTicks(double lo, double hi, int most = 4) {
   const int top = static_cast<int>(std::floor(std::log10(hi - lo)));
-  for (int d = top; d >= top - 3; --d) {
-    for (double m : {5.0, 4.0, 2.0, 1.0}) {
-      const double step = m * std::pow(10.0, d);
-      const double first = std::ceil(lo / step - 1e-9), last = std::floor(hi / step + 1e-9);
-      if (last - first + 1.0 < 2.0 || last - first + 1.0 > 4.0) continue;
-      std::string ticks = "set ytics ";
-      AppendPlotNumber(ticks, first * step);
-      ticks += ", ";
-      AppendPlotNumber(ticks, step);
-      ticks += ", ";
-      AppendPlotNumber(ticks, last * step);
-      return ticks + " mirror\nunset mytics\n";
+  // The largest step that gives three ticks or more (up to `most`), else two.
+  for (double fewest : {3.0, 2.0}) {
+    for (int d = top; d >= top - 3; --d) {
+      for (double m : {5.0, 4.0, 2.0, 1.0}) {
+        const double step = m * std::pow(10.0, d);
+        const double first = std::ceil(lo / step - 1e-9), last = std::floor(hi / step + 1e-9);
+        if (last - first + 1.0 < fewest || last - first + 1.0 > static_cast<double>(most)) continue;
+        std::string ticks = "set ytics ";
+        AppendPlotNumber(ticks, first * step);
+        ticks += ", ";
+        AppendPlotNumber(ticks, step);
+        ticks += ", ";
+        AppendPlotNumber(ticks, last * step);
+        return ticks + " mirror\nunset mytics\n";
+      }
     }
   }
   return "set ytics mirror\nunset mytics\n";
+}
+
+// The lower panel's y ticks: two to five within its values (a third of the figure high, gnuplot's
+// own put eleven labels, every 100 kN from 100 to 1200, nearly touching).
+std::string LowerTicks(const PlotSpec& spec) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const PlotSeries& s : spec.series) {
+    if (s.axis != PlotAxis::kLower) continue;
+    for (std::size_t k = 0; k < s.y.size(); ++k) {
+      if (std::isfinite(s.x[k]) && std::isfinite(s.y[k])) lo = std::min(lo, s.y[k]), hi = std::max(hi, s.y[k]);
+    }
+  }
+  return hi > lo ? PanelTicks(lo, hi, 5) : "set ytics mirror\n";
 }
 
 // The panels of a small-multiples figure (PlotSpec::panel_labels), top to bottom between the
@@ -604,7 +620,7 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
            YFormat(spec, PlotAxis::kY1, "y") + (uses_y2 ? YFormat(spec, PlotAxis::kY2, "y2") : "") + PlotCommand(spec, InMainPanel) +
            "set origin 0,0\nset size 1,0.34\nunset title\nset tmargin 0.5\nset bmargin 5\nset format x '% h'\nset xlabel " +
            GnuplotQuote(spec.x_label) + "\nset ylabel " + GnuplotQuote(spec.lower_label) +
-           "\nunset y2label\nunset y2tics\nset ytics mirror\nunset logscale y\nset autoscale y\n" + YFormat(spec, PlotAxis::kLower, "y") +
+           "\nunset y2label\nunset y2tics\nunset logscale y\nset autoscale y\n" + LowerTicks(spec) + YFormat(spec, PlotAxis::kLower, "y") +
            // The lower panel's key under its x label: inside, even opaque, it hid the curves where
            // they settle (top right), which is what an error panel is read for.
            "set key outside below center horizontal samplen 2 height 0.5\n" + PlotCommand(spec, InLowerPanel) +
