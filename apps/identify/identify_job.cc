@@ -727,10 +727,14 @@ IdentifyJob ReadIdentifyJob(const JobFile& job, const RunOptions& options) {
   if (settings.estimate_state) {
     for (const ModelSpec& m : models) {
       if (settings.init_samples < InitialStateSize(m)) {
-        throw InputError("[identify]: initial_state = \"estimate\" takes each record's state from its first init_samples = " +
-                         std::to_string(settings.init_samples) + " samples, fewer than the " +
-                         std::to_string(InitialStateSize(m)) + " values of model '" + m.name +
-                         "' (set init_samples >= " + std::to_string(InitialStateSize(m)) + ")");
+        // At the key that sets the count, or where the estimate is asked for (the file and line
+        // were missing).
+        const JobTable identify = root.Table("identify");
+        identify.Fail(identify.Has("init_samples") ? "init_samples" : "initial_state",
+                      "initial_state = \"estimate\" takes each record's state from its first init_samples = " +
+                          std::to_string(settings.init_samples) + " samples, fewer than the " +
+                          std::to_string(InitialStateSize(m)) + " values of model '" + m.name + "' (set init_samples >= " +
+                          std::to_string(InitialStateSize(m)) + ")");
       }
     }
   }
