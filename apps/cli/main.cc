@@ -93,6 +93,10 @@ JobFile LoadJob(const std::string& path, const RunOptions& options) { return Wit
 
 int Main(int argc, char** argv) {
   CLI::App app{"derrick: models, tuning, identification, estimation and optimisation for drilling rigs"};
+  // An option's error in the form of every other error (CLI11's own had no "derrick: error:").
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return "derrick: error: " + std::string(e.what()) + "\nRun with --help for more information.\n";
+  });
   app.require_subcommand(1);
   RunOptions options;
   // Every core by default: a user who asks for nothing gets the machine's speed (the library's
