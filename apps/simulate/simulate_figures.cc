@@ -85,6 +85,7 @@ std::vector<std::string> FollowersOf(const std::string& leader) {
 struct Level {
   std::string label;
   double value;
+  PlotColour colour = PlotColour::kAuto;
 };
 
 // The levels the [supervisor] holds `signal` to in this run: the WOB limiter's limit and the
@@ -112,6 +113,29 @@ std::vector<Level> SupervisorLevels(const supervisor::SupervisionConfig& s, cons
   return levels;
 }
 
+// The rig's speed limit a run went past (the drawworks' max_hook_speed, the top drive's
+// max_rotary_speed), on the side it went past: the envelope warning said so, the figure did not.
+std::vector<Level> EnvelopeLevels(const SimulateSpec& spec, const std::string& signal,
+                                  const std::vector<const sim::SignalLog*>& logs) {
+  const double limit = signal == "hook_speed"        ? spec.rig.params.max_hook_speed
+                       : signal == "top_drive_speed" ? spec.rig.params.max_rotary_speed
+                                                     : NAN;
+  std::vector<Level> levels;
+  if (!(limit > 0.0)) return levels;
+  double lo = 0.0, hi = 0.0;
+  for (const sim::SignalLog* log : logs) {
+    if (log->Find(signal) < 0) continue;
+    for (double v : log->Column(signal)) {
+      if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+  }
+  const std::string name = signal == "hook_speed" ? "the drawworks' maximum (max_hook_speed)" : "the top drive's maximum (max_rotary_speed)";
+  // Black: in an overlay an automatic colour was a case's (SMC's brown).
+  if (hi > limit) levels.push_back({name, limit, PlotColour::kBlack});
+  if (lo < -limit) levels.push_back({name, -limit, PlotColour::kBlack});
+  return levels;
+}
+
 // The levels of `signal` as dashed lines across the run, labelled with their value, on `axis`.
 void AddLevels(const std::vector<Level>& levels, const sim::SignalLog& log, const std::string& unit,
                PlotAxis axis, PlotSpec& ps) {
@@ -121,6 +145,7 @@ void AddLevels(const std::vector<Level>& levels, const sim::SignalLog& log, cons
     PlotSeries line{l.label + " " + FormatNumber(v, 4) + (unit.empty() ? "" : " " + unit), {t0, t1}, {v, v}};
     line.dashed = true;
     line.axis = axis;
+    line.colour = l.colour;
     ps.series.push_back(std::move(line));
   }
 }
@@ -273,6 +298,7 @@ PlotSpec CaseFigure(const SimulateSpec& spec, const PlotRequest& p, const CaseRe
       break;
     }
     AddLevels(SupervisorLevels(spec.supervision, sig, r.log), r.log, p.unit, axis_of(sig), ps);
+    AddLevels(EnvelopeLevels(spec, sig, {&r.log}), r.log, p.unit, axis_of(sig), ps);
   }
   PhaseAxis(shown, ps);
   AddStopMarkers(r, ps);
@@ -358,6 +384,9 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
   }
   std::stable_sort(cases.begin(), cases.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   for (auto& [spread, series] : cases) ps.series.push_back(std::move(series));
+  std::vector<const sim::SignalLog*> logs;
+  for (const CaseResult& r : results) logs.push_back(&r.log);
+  AddLevels(EnvelopeLevels(spec, signal, logs), first, p.unit, PlotAxis::kY1, ps);
   PhaseAxis(p.signals, ps);
   AddFigure(p.file, "", std::move(ps), steady_from, figures);
   // Small multiples: one case that swings wide sets the overlay's scale and hides the others,

@@ -228,3 +228,31 @@ TEST_CASE("simulate figures: three or more overlaid cases get their tracking err
 
 }  // namespace
 }  // namespace derrick::app
+
+namespace derrick::app {
+namespace {
+
+TEST_CASE("simulate figures: the drawworks' maximum hook speed drawn where a run went past it, on that side only",
+          "[app][simulate]") {
+  SimulateSpec spec;
+  const double limit = spec.rig.params.max_hook_speed;  // m/s
+  REQUIRE(limit > 0.0);
+  const PlotRequest p{"hook_speed", "hook speed", {"hook_speed"}, "", false};
+  const auto past = std::vector<CaseResult>{
+      CaseOf({"hook_speed"}, {"m/s"}, [limit](const std::string&, double t) { return 1.5 * limit * std::sin(t); })};
+  const std::vector<SimulateFigure> f = SimulateFigures(spec, p, past);
+  REQUIRE(!f.empty());
+  const PlotSeries* level = Find(f[0].spec, "the drawworks' maximum (max_hook_speed)");
+  REQUIRE(level != nullptr);
+  CHECK(level->y == std::vector<double>{limit, limit});
+  CHECK(level->colour == PlotColour::kBlack);
+  int count = 0;
+  for (const PlotSeries& s : f[0].spec.series) count += s.label.rfind("the drawworks' maximum", 0) == 0;
+  CHECK(count == 1);  // sin(t) >= 0 on 0 ... 2 s: the lower side was not passed
+  const auto within = std::vector<CaseResult>{
+      CaseOf({"hook_speed"}, {"m/s"}, [limit](const std::string&, double t) { return 0.5 * limit * std::sin(t); })};
+  CHECK(Find(SimulateFigures(spec, p, within)[0].spec, "the drawworks' maximum") == nullptr);
+}
+
+}  // namespace
+}  // namespace derrick::app
