@@ -585,6 +585,25 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
     script += range + "]\n";
   } else if (spec.x_ticks.empty()) {
     script += "set autoscale xfix\n";
+    // With a lower panel, one x range over both: autoscaled each on its own series, a lower series
+    // that starts later (a deviation from a 90 % crossing on) was drawn shifted against the panel above.
+    if (std::any_of(spec.series.begin(), spec.series.end(), [](const PlotSeries& s) { return s.axis == PlotAxis::kLower; })) {
+      double x0 = INFINITY, x1 = -INFINITY;
+      for (const PlotSeries& s : spec.series) {
+        for (std::size_t k = 0; k < s.x.size(); ++k) {
+          if (Plottable(s.x[k], s.y[k], spec) || (s.axis == PlotAxis::kLower && std::isfinite(s.x[k]) && std::isfinite(s.y[k]))) {
+            x0 = std::min(x0, s.x[k]), x1 = std::max(x1, s.x[k]);
+          }
+        }
+      }
+      if (x1 > x0) {
+        std::string range = "set xrange [";
+        AppendPlotNumber(range, x0);
+        range += ":";
+        AppendPlotNumber(range, x1);
+        script += range + "]\n";
+      }
+    }
   }
   // y padded by 5 % of the span each way: a curve or a limit at the data's extreme stays off the frame.
   // A scatter (every series points), x too: its extreme points sat half outside the frame.

@@ -214,15 +214,53 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
         bound("", q.step_time + q.settling_time, 1.0 - q.band, PlotColour::kPurple);
       }
     }
-    // At the scale of the response the three lines merge: the change tuning made goes in a panel of its own.
-    const size_t common = std::min(r.before.measurement.size(), r.after.measurement.size());
-    std::vector<double> change(common);
-    for (size_t k = 0; k < common; ++k) change[k] = (r.after.measurement[k] - r.before.measurement[k]) * to_display;
-    PlotSeries change_series{"after - before", std::vector<double>(r.after.t.begin(), r.after.t.begin() + common),
-                             change};
-    change_series.axis = PlotAxis::kLower;
-    ps.series.push_back(change_series);
-    ps.lower_label = "after - before [" + display + "]";
+    const double r0 = r.after.reference.empty() ? 0.0 : r.after.reference.front() * to_display;
+    const double r1 = r.after.reference.empty() ? 0.0 : r.after.reference.back() * to_display;
+    if (spec.requirements.enabled && r1 != r0) {
+      // Whether the requirements hold is read within a few per cent of the final value, which at
+      // the response's scale is a line's width (the 1 % overshoot bound, the 2 % band and the curve
+      // lay within 0.16 ft/min of -8 on a 16 ft/min axis): the tuned response's distance from its
+      // final value in per cent of the step, from its 90 % crossing on, with the bounds there.
+      const RequirementSpec& q = spec.requirements;
+      const double step = r1 - r0;
+      PlotSeries deviation{"tuned - final value, from its 90 % crossing", {}, {}};
+      deviation.colour = kAfterColour;
+      for (size_t k = 0; k < r.after.t.size(); ++k) {
+        const double y = r.after.measurement[k] * to_display;
+        if (deviation.x.empty() && !(r.after.t[k] >= q.step_time && (y - r0) / step >= 0.9)) continue;
+        deviation.x.push_back(r.after.t[k]);
+        deviation.y.push_back(100.0 * (y - r1) / step);
+      }
+      if (!deviation.x.empty()) {
+        const double t_end = r.after.t.back();
+        deviation.axis = PlotAxis::kLower;
+        ps.series.push_back(std::move(deviation));
+        const auto lower_bound = [&](const std::string& label, double from, double level, PlotColour colour) {
+          if (!(from < t_end)) return;
+          PlotSeries b{label, {from, t_end}, {level, level}};
+          b.dashed = true;
+          b.colour = colour;
+          b.axis = PlotAxis::kLower;
+          ps.series.push_back(std::move(b));
+        };
+        if (std::isfinite(q.overshoot)) lower_bound("", q.step_time, 100.0 * q.overshoot, PlotColour::kBlack);
+        if (std::isfinite(q.settling_time)) {
+          lower_bound("", q.step_time + q.settling_time, 100.0 * q.band, PlotColour::kPurple);
+          lower_bound("", q.step_time + q.settling_time, -100.0 * q.band, PlotColour::kPurple);
+        }
+        ps.lower_label = "tuned - final [% of the step]";
+      }
+    } else {
+      // At the scale of the response the three lines merge: the change tuning made goes in a panel of its own.
+      const size_t common = std::min(r.before.measurement.size(), r.after.measurement.size());
+      std::vector<double> change(common);
+      for (size_t k = 0; k < common; ++k) change[k] = (r.after.measurement[k] - r.before.measurement[k]) * to_display;
+      PlotSeries change_series{"after - before", std::vector<double>(r.after.t.begin(), r.after.t.begin() + common),
+                               change};
+      change_series.axis = PlotAxis::kLower;
+      ps.series.push_back(change_series);
+      ps.lower_label = "after - before [" + display + "]";
+    }
     const std::string base = "response_" + r.scenario->name;
     report.Image(ps.title, dir.Plot(ps, base));
     // A well-tuned loop lies on its reference at the scale of the response: the error shows the change.
