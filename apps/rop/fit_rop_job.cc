@@ -130,6 +130,7 @@ FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
   s.min_samples = fit_t.Int("min_samples", 50);
   if (s.min_samples < 10) fit_t.Fail("min_samples", "must be >= 10");
   s.min_samples_where = fit_t.Where("min_samples");
+  s.block_length_where = fit_t.Where("block_length");
   s.fit.loss = fit_t.Choice("loss", {"huber", "cauchy", "none"}, "cauchy");
   s.fit.loss_scale = fit_t.Positive("loss_scale", s.fit.loss_scale);
   s.fit.bit_diameter = fit_t.Quantity("bit_diameter", "m", s.fit.bit_diameter);
@@ -321,6 +322,7 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
     std::vector<id::RopSample> all, train, test;
   };
   std::vector<WindowRows> usable;
+  size_t lost_to_blocks = 0;  // windows with their min_samples rows whose held-out blocks held fewer than 2
   for (size_t i = 0; i < window_count; ++i) {
     WindowRows wr;
     wr.from = first + static_cast<double>(i) * s.window;
@@ -343,7 +345,10 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
         (block % every == every - 1 ? wr.test : wr.train).push_back(x);
       }
     }
-    if (static_cast<int>(wr.train.size()) < s.min_samples / 2 || wr.test.size() < 2) continue;
+    if (static_cast<int>(wr.train.size()) < s.min_samples / 2 || wr.test.size() < 2) {
+      lost_to_blocks += s.holdout_mode == "blocks";
+      continue;
+    }
     usable.push_back(std::move(wr));
   }
   std::vector<RopFitTask> tasks;
@@ -455,6 +460,14 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
     wj["fits"] = fits;
     windows.push_back(wj);
     if (!opt_window.is_null()) optimizer_windows.push_back(opt_window);
+  }
+  if (windows.empty() && lost_to_blocks > 0) {
+    // The windows held their rows, but the blocks split them so that the held-out ones held none
+    // (blocks of half the log's depth step fall between its rows): blamed on min_samples before.
+    throw InputError(s.block_length_where + " is " + FormatNumber(s.block_length / units::kFoot, 4) + " ft: in each of the " +
+                     std::to_string(lost_to_blocks) + " windows with min_samples = " + std::to_string(s.min_samples) +
+                     " rows of " + data.source + " the held-out blocks hold fewer than 2 rows (or the others fewer than "
+                     "min_samples / 2); expected blocks of several of the log's depth steps");
   }
   if (windows.empty()) {
     throw InputError(s.min_samples_where + " " + data.source + ": no depth window has min_samples = " +

@@ -61,6 +61,7 @@ struct FitRopSpec {
   std::map<identification::RopModelKind, std::pair<std::vector<double>, std::vector<double>>> bounds;
   /// "file:line:column: [fit.min_samples]", for the errors that only the filtered log can reveal.
   std::string min_samples_where;
+  std::string block_length_where;  ///< the same for [fit.block_length] (blocks that split the rows badly)
   ResourceLimits limits;      ///< [resources] and the command line
   ResourceEstimate estimate;  ///< the log held in memory and the fits' Jacobians (checked when read)
 };
