@@ -6,6 +6,7 @@
 
 #include "derrick/identification/expression_model.h"
 #include "derrick/identification/rig_plant_greybox_model.h"
+#include "derrick/identification/torsional_rig_model.h"
 #include "derrick/input_error.h"
 #include "derrick/io/preprocessing.h"
 #include "derrick/io/state_segments.h"
@@ -234,6 +235,31 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
       const auto [b, free] = ReadParameter(params, q);
       l.parameters.push_back(b);
       l.free.push_back(free);
+    }
+  }
+
+  if (!expression && g.laws.front().model->signature().name.rfind("torsional_rig", 0) == 0) {
+    // A parameter of another law or scaling than the job fits was "unknown key", though the key is
+    // right: say whose it is.
+    for (const std::string& key : params.Keys()) {
+      bool used = false;
+      for (const LawSpec& l : g.laws) {
+        for (const id::GreyBoxQuantity& q : l.model->signature().parameters) used = used || q.name == key;
+      }
+      if (used) continue;
+      for (const char* law : {"karnopp", "coulomb", "coulomb_viscous", "stribeck"}) {
+        for (const auto& [scaling, name] : {std::pair{id::BitLawScaling::kConstant, "constant"}, std::pair{id::BitLawScaling::kWob, "wob"}}) {
+          for (int elements : {1, 2}) {
+            const auto other = id::MakeTorsionalRigModel(id::ParseBitLaw(law), scaling, id::StickModel::kSwitch, elements);
+            for (const id::GreyBoxQuantity& q : other->signature().parameters) {
+              if (q.name != key) continue;
+              params.Fail(key, "is a parameter of the law \"" + std::string(law) + "\" with scaling \"" + name + "\"" +
+                                   (elements > 1 ? " and elements > 1" : "") +
+                                   ", which this job does not fit: remove it, or add that law to laws (and the scaling to scalings)");
+            }
+          }
+        }
+      }
     }
   }
 
