@@ -497,7 +497,7 @@ std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const s
   std::vector<double> relative(n), phase_width(n);
   for (size_t k = 0; k < n; ++k) {
     relative[k] = 100.0 * 1.96 * b.magnitude_sigma[k] / b.magnitude[k];
-    phase_width[k] = 1.96 * b.phase_sigma_deg[k];
+    phase_width[k] = std::min(180.0, 1.96 * b.phase_sigma_deg[k]);  // beyond, the phase is undetermined (as the Bode band)
   }
   // The magnitude's width on a log axis where it spans a decade: it grows towards the Nyquist
   // frequency (tens of per cent) and on a linear axis flattened the excitation band's tenths of a

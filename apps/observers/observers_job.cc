@@ -459,7 +459,8 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
           std::vector<double> error = rpm(r.bit_speed), truth = rpm(*s.bit_speed);
           for (size_t k = 0; k < error.size() && k < truth.size(); ++k) error[k] -= truth[k];
           PlotSeries es = Styled({method + " - simulated", *s.time, error}, method);
-          es.axis = PlotAxis::kLower;  // dashed only where Styled makes it (a method that equals another)
+          es.axis = PlotAxis::kLower;
+          es.dashed = false;  // solid: dashed, the start-up spikes the errors are read for broke into dashes
           speeds.series.push_back(es);
           speeds.lower_label = "estimate - simulated [rpm]";
         }

@@ -413,7 +413,8 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
       for (double e : error.y) {
         if (std::isfinite(e)) sum += e * e, ++n;
       }
-      errors.panel_labels.push_back(r.label + "\nRMS " + FormatNumber(n > 0 ? std::sqrt(sum / static_cast<double>(n)) : NAN, 3));
+      // Over the whole run, as the zoom that copies this figure says too.
+      errors.panel_labels.push_back(r.label + "\nRMS (whole run)\n" + FormatNumber(n > 0 ? std::sqrt(sum / static_cast<double>(n)) : NAN, 3));
       errors.series.push_back(std::move(error));
     }
     if (errors.panel_labels.size() >= 3) AddFigure(p.file + "_error_by_case", "", std::move(errors), steady_from, figures);
@@ -428,6 +429,7 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
       }
       one.series.push_back(SeriesOf(r.log, signal, p.unit, signal));
       one.series.back().colour = colours[i];
+      AddLevels(EnvelopeLevels(spec, signal, {&r.log}), r.log, p.unit, PlotAxis::kY1, one);
       if (r.log.Find(reference) >= 0) {
         AddTrackingError(r.log, reference, signal, p.unit, unit_label, one);
         one.series.front().colour = colours[i];

@@ -35,8 +35,8 @@ inline constexpr double kSteadyFrom = 0.5;  // s
 
 /// The figures of request `p` over `results` (one per case, in order): with overlay_cases one
 /// figure across the cases (none for a single case), plus, when there are three or more, one per
-/// case and "<file>_error_by_case": each case's tracking error in a panel of its own at one scale
-/// (where the signal has a reference); otherwise one per case. Each may be followed by its "_steady" zoom. Signals that a case
+/// case and "<file>_error_by_case": each case's tracking error in a panel of its own, each on its
+/// own scale with its RMS beside it (where the signal has a reference); otherwise one per case. Each may be followed by its "_steady" zoom. Signals that a case
 /// did not log are left out of its figure. `spec` supplies the supervisor's levels and [analysis] from.
 std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const PlotRequest& p,
                                             const std::vector<loop::CaseResult>& results);

@@ -316,9 +316,6 @@ std::string YFormat(const PlotSpec& spec, PlotAxis axis, const std::string& name
   return "set format " + name + " '%." + std::to_string(std::min(digits, 15)) + "g'\n";
 }
 
-// The title as a gnuplot string expression, broken at spaces into lines of at most kTitleLine
-// characters: in 12 pt a 1200 px figure holds about 130, and a longer title (a zoom's "from t = 0.5 s:
-// the start-up transient left out" after a figure's own) was cut off at both ends.
 // `text` as a gnuplot string expression whose lines are its '\n'-separated parts (GnuplotQuote
 // alone turns a line break into a space).
 std::string QuotedLines(const std::string& text) {
@@ -330,8 +327,13 @@ std::string QuotedLines(const std::string& text) {
   return out + GnuplotQuote(text.substr(start));
 }
 
+// The longest line of a title: in 12 pt a 1200 px figure holds about 130 characters.
+constexpr std::size_t kTitleLine = 110;
+
+// The title as a gnuplot string expression, broken at spaces into lines of at most kTitleLine
+// characters (a longer title, a zoom's "from t = 0.5 s: the start-up transient left out" after a
+// figure's own, was cut off at both ends).
 std::string TitleText(const std::string& title) {
-  constexpr std::size_t kTitleLine = 110;
   std::string lines;
   std::size_t start = 0;
   while (title.size() - start > kTitleLine) {
@@ -430,10 +432,29 @@ std::string LowerTicks(const PlotSpec& spec) {
   return hi > lo ? PanelTicks(lo, hi, 5) : "set ytics mirror\n";
 }
 
-// The panels of a small-multiples figure (PlotSpec::panel_labels), top to bottom between the
-// title and the x label, one y range over all (so that their sizes compare), the panel's label
-// right of it, the x tick labels and the x label under the last panel only, the y label
-// beside the middle one.
+// Whether point k of `s` is drawn: finite, and positive on a log axis (the lower panel's y is linear).
+bool Drawn(const PlotSeries& s, std::size_t k, const PlotSpec& spec) {
+  if (s.axis != PlotAxis::kLower) return Plottable(s.x[k], s.y[k], spec);
+  return std::isfinite(s.x[k]) && std::isfinite(s.y[k]) && (!spec.log_x || s.x[k] > 0.0);
+}
+
+// "set xrange [first:last]\n" over every drawn point of every panel, or "" when there are not two
+// distinct x values.
+std::string DataXRange(const PlotSpec& spec) {
+  double x0 = INFINITY, x1 = -INFINITY;
+  for (const PlotSeries& s : spec.series) {
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      if (Drawn(s, k, spec)) x0 = std::min(x0, s.x[k]), x1 = std::max(x1, s.x[k]);
+    }
+  }
+  if (!(x1 > x0)) return "";
+  std::string range = "set xrange [";
+  AppendPlotNumber(range, x0);
+  range += ":";
+  AppendPlotNumber(range, x1);
+  return range + "]\n";
+}
+
 // The y range, ticks and tick format of the panels of `spec` that `in_panel` selects (one panel,
 // or all of them): the values' range padded by 8 % (y_range as given, unpadded).
 std::string PanelYAxis(const PlotSpec& spec, const std::function<bool(const PlotSeries&)>& in_panel) {
@@ -449,7 +470,11 @@ std::string PanelYAxis(const PlotSpec& spec, const std::function<bool(const Plot
   }
   if (spec.y_range) std::tie(lo, hi) = *spec.y_range;
   if (!(lo <= hi)) lo = -1.0, hi = 1.0;  // no finite value: a panel drawn empty
-  if (!(hi > lo)) lo -= std::max(1.0, std::abs(lo)) * 0.5, hi = lo + 2.0 * std::max(1.0, std::abs(lo));
+  if (!(hi > lo)) {
+    // A constant (a zero error, a gain that stayed at its start) in the middle of its panel.
+    const double v = lo, half = 0.5 * std::max(1.0, std::abs(v));
+    lo = v - half, hi = v + half;
+  }
   const double pad = spec.y_range ? 0.0 : 0.08 * (hi - lo);
   std::string range = "set yrange [";
   AppendPlotNumber(range, lo - pad);
@@ -458,28 +483,17 @@ std::string PanelYAxis(const PlotSpec& spec, const std::function<bool(const Plot
   return range + "]\n" + PanelTicks(lo, hi) + YFormat(selected, PlotAxis::kY1, "y");
 }
 
+// The panels of a small-multiples figure (PlotSpec::panel_labels), top to bottom between the
+// title and the x label, one y range over all (so that their sizes compare) unless
+// panel_own_y_range, the panel's label right of it, the x tick labels and the x label under the
+// last panel only, the y label beside the middle one.
 std::string SmallMultiplesCommands(const PlotSpec& spec) {
-  std::string range;
   // The x range fixed from the data, so that a panel whose series has no finite point (drawn
   // empty) does not leave gnuplot without an x range.
-  if (!spec.x_range) {
-    double x0 = INFINITY, x1 = -INFINITY;
-    for (const PlotSeries& s : spec.series) {
-      for (std::size_t k = 0; k < s.x.size(); ++k) {
-        if (Plottable(s.x[k], s.y[k], spec)) x0 = std::min(x0, s.x[k]), x1 = std::max(x1, s.x[k]);
-      }
-    }
-    if (x1 > x0) {
-      range += "set xrange [";
-      AppendPlotNumber(range, x0);
-      range += ":";
-      AppendPlotNumber(range, x1);
-      range += "]\n";
-    }
-  }
+  const std::string range = spec.x_range ? "" : DataXRange(spec);
   const std::size_t n = spec.panel_labels.size();
   // Under a title of two lines (TitleText), the panels start lower.
-  const double top = spec.title.size() > 110 ? 0.89 : 0.93, bottom = 0.11, gap = 0.012;
+  const double top = spec.title.size() > kTitleLine ? 0.89 : 0.93, bottom = 0.11, gap = 0.012;
   const double height = (top - bottom) / static_cast<double>(n);
   std::string out = "set multiplot\nset lmargin at screen 0.09\nset rmargin at screen 0.87\nunset ylabel\n" + range;
   if (!spec.panel_own_y_range) out += PanelYAxis(spec, [](const PlotSeries&) { return true; });
@@ -588,21 +602,7 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
     // With a lower panel, one x range over both: autoscaled each on its own series, a lower series
     // that starts later (a deviation from a 90 % crossing on) was drawn shifted against the panel above.
     if (std::any_of(spec.series.begin(), spec.series.end(), [](const PlotSeries& s) { return s.axis == PlotAxis::kLower; })) {
-      double x0 = INFINITY, x1 = -INFINITY;
-      for (const PlotSeries& s : spec.series) {
-        for (std::size_t k = 0; k < s.x.size(); ++k) {
-          if (Plottable(s.x[k], s.y[k], spec) || (s.axis == PlotAxis::kLower && std::isfinite(s.x[k]) && std::isfinite(s.y[k]))) {
-            x0 = std::min(x0, s.x[k]), x1 = std::max(x1, s.x[k]);
-          }
-        }
-      }
-      if (x1 > x0) {
-        std::string range = "set xrange [";
-        AppendPlotNumber(range, x0);
-        range += ":";
-        AppendPlotNumber(range, x1);
-        script += range + "]\n";
-      }
+      script += DataXRange(spec);
     }
   }
   // y padded by 5 % of the span each way: a curve or a limit at the data's extreme stays off the frame.

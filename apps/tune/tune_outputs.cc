@@ -219,11 +219,11 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
     if (spec.requirements.enabled && r1 != r0) {
       // Whether the requirements hold is read within a few per cent of the final value, which at
       // the response's scale is a line's width (the 1 % overshoot bound, the 2 % band and the curve
-      // lay within 0.16 ft/min of -8 on a 16 ft/min axis): the tuned response's distance from its
-      // final value in per cent of the step, from its 90 % crossing on, with the bounds there.
+      // lay within 0.16 ft/min of -8 on a 16 ft/min axis): the tuned response's distance from the
+      // reference's final value in per cent of the step, from its 90 % crossing on, with the bounds.
       const RequirementSpec& q = spec.requirements;
       const double step = r1 - r0;
-      PlotSeries deviation{"tuned - final value, from its 90 % crossing", {}, {}};
+      PlotSeries deviation{"tuned - the reference's final value, from its 90 % crossing", {}, {}};
       deviation.colour = kAfterColour;
       for (size_t k = 0; k < r.after.t.size(); ++k) {
         const double y = r.after.measurement[k] * to_display;
@@ -248,7 +248,7 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
           lower_bound("", q.step_time + q.settling_time, 100.0 * q.band, PlotColour::kPurple);
           lower_bound("", q.step_time + q.settling_time, -100.0 * q.band, PlotColour::kPurple);
         }
-        ps.lower_label = "tuned - final [% of the step]";
+        ps.lower_label = "tuned - target [% of the step]";
       }
     } else {
       // At the scale of the response the three lines merge: the change tuning made goes in a panel of its own.

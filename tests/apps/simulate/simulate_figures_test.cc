@@ -183,7 +183,7 @@ TEST_CASE("simulate figures: every case's ISE on one axis per closed loop, none 
 namespace derrick::app {
 namespace {
 
-TEST_CASE("simulate figures: three or more overlaid cases get their tracking errors in one panel each at one scale",
+TEST_CASE("simulate figures: three or more overlaid cases get their tracking errors in one panel each, with their RMS",
           "[app][simulate]") {
   const PlotRequest p{"hook_speed", "hook speed", {"hook_speed"}, "", true};
   std::vector<CaseResult> cases;
@@ -205,7 +205,7 @@ TEST_CASE("simulate figures: three or more overlaid cases get their tracking err
   const std::vector<double> offsets = {0.0, 0.1, 0.3};
   for (size_t i = 0; i < 3; ++i) {
     const std::string& label = panels->spec.panel_labels[i];
-    const std::string head = names[i] + "\nRMS ";
+    const std::string head = names[i] + "\nRMS (whole run)\n";
     REQUIRE(label.rfind(head, 0) == 0);
     CHECK(std::stod(label.substr(head.size())) == Approx(offsets[i] * std::sqrt(mean_t2)).margin(1e-12).epsilon(5e-3));
   }
