@@ -626,6 +626,24 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
   } else if (uses_y2) {
     y_range = ZeroAlignedRanges(spec);
   }
+  // The right axis padded as the left one (gnuplot's offsets pad only y1: an input sine's peaks
+  // lay on the top and bottom frames).
+  if (uses_y2 && !spec.log_y && y_range.find("y2range") == std::string::npos) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const PlotSeries& s : spec.series) {
+      if (s.axis != PlotAxis::kY2) continue;
+      for (std::size_t k = 0; k < s.y.size(); ++k) {
+        if (Drawn(s, k, spec)) lo = std::min(lo, s.y[k]), hi = std::max(hi, s.y[k]);
+      }
+    }
+    if (hi > lo) {
+      y_range += "set y2range [";
+      AppendPlotNumber(y_range, lo - 0.05 * (hi - lo));
+      y_range += ":";
+      AppendPlotNumber(y_range, hi + 0.05 * (hi - lo));
+      y_range += "]\n";
+    }
+  }
   std::string plot;
   if (!uses_lower) {
     plot = y_range + YFormat(spec, PlotAxis::kY1, "y") + (uses_y2 ? YFormat(spec, PlotAxis::kY2, "y2") : "") +

@@ -545,14 +545,19 @@ TEST_CASE("GnuplotScript: two y axes whose values reach zero draw both zeros at 
   AppendNumber(expected, 1.0 - zero, 10);
   expected += "]\nset y2range [-0.05:1.05]\n";
   CHECK(constant.find(expected) != std::string::npos);
-  // Values that stay off zero on one axis: both autoscale, as before.
+  // Values that stay off zero on one axis: no alignment; the left axis autoscales, the right one
+  // is padded by 5 % as gnuplot pads the left (its offsets leave y2 on the data).
   spec.series[0].y = {5, 10, 7};
-  CHECK(GnuplotScript(spec, "a.png", "").find("set y2range") == std::string::npos);
+  const std::string apart = GnuplotScript(spec, "a.png", "");
+  CHECK(apart.find("set yrange") == std::string::npos);
+  CHECK(apart.find("set y2range [-0.05:1.05]\n") != std::string::npos);
   // A small input sine beside a negative output: aligned, the sine would fill a tenth of the frame
-  // at its top; both autoscale instead.
+  // at its top; not aligned, the sine padded off the frames.
   spec.series[0].y = {-0.1, -0.05, 0.0};
   spec.series[1].y = {-0.005, 0.005, 0.0};
-  CHECK(GnuplotScript(spec, "a.png", "").find("set y2range") == std::string::npos);
+  const std::string sine = GnuplotScript(spec, "a.png", "");
+  CHECK(sine.find("set yrange") == std::string::npos);
+  CHECK(sine.find("set y2range [-0.0055:0.0055]\n") != std::string::npos);
 }
 
 }  // namespace
