@@ -247,16 +247,23 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
         for (const id::GreyBoxQuantity& q : l.model->signature().parameters) used = used || q.name == key;
       }
       if (used) continue;
-      for (const char* law : {"karnopp", "coulomb", "coulomb_viscous", "stribeck"}) {
+      // The job's own laws first, so that what differs is named (the scaling, the elements), then
+      // the others: "decay" is Karnopp's whatever the scaling.
+      std::vector<std::string> laws;
+      for (const LawSpec& l : g.laws) laws.push_back(id::ToString(l.law));
+      for (const char* law : {"karnopp", "coulomb", "coulomb_viscous", "stribeck"}) laws.push_back(law);
+      for (const std::string& law : laws) {
+        const bool own = std::any_of(g.laws.begin(), g.laws.end(), [&](const LawSpec& l) { return id::ToString(l.law) == law; });
         for (const auto& [scaling, name] : {std::pair{id::BitLawScaling::kConstant, "constant"}, std::pair{id::BitLawScaling::kWob, "wob"}}) {
           for (int elements : {1, 2}) {
             const auto other = id::MakeTorsionalRigModel(id::ParseBitLaw(law), scaling, id::StickModel::kSwitch, elements);
-            for (const id::GreyBoxQuantity& q : other->signature().parameters) {
-              if (q.name != key) continue;
-              params.Fail(key, "is a parameter of the law \"" + std::string(law) + "\" with scaling \"" + name + "\"" +
-                                   (elements > 1 ? " and elements > 1" : "") +
-                                   ", which this job does not fit: remove it, or add that law to laws (and the scaling to scalings)");
-            }
+            const auto& qs = other->signature().parameters;
+            if (std::none_of(qs.begin(), qs.end(), [&](const id::GreyBoxQuantity& q) { return q.name == key; })) continue;
+            const std::string fix = !own ? "add the law \"" + law + "\" to laws"
+                                    : elements > 1 ? "set elements > 1"
+                                                   : std::string("add \"") + name + "\" to scalings";
+            params.Fail(key, "is a parameter of the law \"" + law + "\" with scaling \"" + name + "\"" +
+                                 (elements > 1 ? " and elements > 1" : "") + ", which this job does not fit: remove it, or " + fix);
           }
         }
       }
