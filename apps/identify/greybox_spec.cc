@@ -24,7 +24,6 @@ namespace {
 namespace id = identification;
 using solvers::BoundedParameter;
 
-// A parameter as the job gives it: a number or {value} (fixed), or {initial, lower, upper, scale}.
 // A parameter of the rig's physics fixed, started or bounded outside what it can physically be
 // (a negative mass, a bound letting a damping go negative): the same values in [rig.override]
 // were refused, and here they fitted with exit 0.
@@ -33,6 +32,7 @@ std::string Unphysical(const id::GreyBoxQuantity& q, double value) {
          q.meaning + ")";
 }
 
+// A parameter as the job gives it: a number or {value} (fixed), or {initial, lower, upper, scale}.
 std::pair<BoundedParameter, bool> ReadParameter(const JobTable& params, const id::GreyBoxQuantity& q) {
   BoundedParameter b;
   b.name = q.name;

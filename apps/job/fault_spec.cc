@@ -25,22 +25,22 @@ constexpr std::array<const char*, supervisor::kNumEmergencyConditions> kConditio
 const std::vector<std::string> kCategoryNames = {"none", "soft_trip", "category_2", "category_2_brake_only",
                                                  "category_0"};
 
-// A fault given as a time ("12 s" or 12), or as a table with its time and its size.
 // The time of the run's last controller sample, where the stop chart looks at the faults for the
 // last time: a fault after it (inside the last step, 3.99995 s in a 4 s run) never acts.
 double LastSample(const sim::SimulationClock& c) {
   return c.TimeAt(((c.steps - 1) / c.control_every) * c.control_every);
 }
 
-// A fault's time: at or after 0, and at or before the last controller sample, after which it would
-// never act (a silent no-op).
-void CheckFaultTime(const JobTable& t, const char* key, double time, const sim::SimulationClock& clock) {
+// A fault's time: at or after 0, and before the run's end, where it would never act (a silent
+// no-op); one the stop chart alone reads (`chart_only`: a button, a power loss, a sensor), at or
+// before the last controller sample too. A force or a torque acts on the plant at every step.
+void CheckFaultTime(const JobTable& t, const char* key, double time, const sim::SimulationClock& clock, bool chart_only) {
   if (!(std::isfinite(time) && time >= 0.0)) t.Fail(key, "expected a time >= 0 s");
   if (!(time < clock.duration)) {
     t.Fail(key, "at " + FormatNumber(time, 6) + " s, not before the run ends at " + FormatNumber(clock.duration, 6) +
                     " s ([simulation] duration): the fault would never act");
   }
-  if (time > LastSample(clock) * (1.0 + 1e-12)) {
+  if (chart_only && time > LastSample(clock) * (1.0 + 1e-12)) {
     t.Fail(key, "at " + FormatNumber(time, 9) + " s, after the run's last controller sample at " +
                     FormatNumber(LastSample(clock), 9) + " s ([simulation] duration, sample_time): the fault would never act");
   }
@@ -53,11 +53,11 @@ loop::TimedFault ReadTimed(const JobTable& t, const char* key, const char* size_
   if (!t.Has(key)) return f;
   if (!size_key) {
     f.time = t.Quantity(key, "s");
-    CheckFaultTime(t, key, f.time, clock);
+    CheckFaultTime(t, key, f.time, clock, true);
   } else {
     const JobTable e = t.Table(key);
     f.time = e.Quantity("time", "s");
-    CheckFaultTime(e, "time", f.time, clock);
+    CheckFaultTime(e, "time", f.time, clock, false);
     f.amount = size_unit ? e.Quantity(size_key, size_unit) : e.Number(size_key);
     if (!(std::isfinite(f.amount) && f.amount > 0.0)) e.Fail(size_key, "expected a value > 0");
   }
@@ -95,7 +95,7 @@ loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::Simulati
     if (t.Has("sensor_freeze")) {
       const JobTable e = t.Table("sensor_freeze");
       f.sensor_freeze.time = e.Quantity("time", "s");
-      CheckFaultTime(e, "time", f.sensor_freeze.time, d);
+      CheckFaultTime(e, "time", f.sensor_freeze.time, d, true);
       const std::string sensor = e.Choice("sensor", {"hook_position", "hook_speed", "hook_load"}, "hook_speed");
       f.frozen = sensor == "hook_position" ? loop::FrozenSensor::kHookPosition
                  : sensor == "hook_speed"  ? loop::FrozenSensor::kHookSpeed

@@ -640,13 +640,8 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   }
   WriteCsv(dir.PathFor("schedule.csv"), schedule);
   PlotFiles schedule_plot, schedule_speed_plot;
-  // Against depth only where there are depths to join (one interval drew two dots).
+  // Against depth where there are two windows or intervals (one alone is the report's row).
   if (c_depth.size() > 1) {
-    const auto scaled = [](const std::vector<double>& v, double unit) {
-      std::vector<double> out(v.size());
-      for (size_t i = 0; i < v.size(); ++i) out[i] = v[i] / unit;
-      return out;
-    };
     // WOB and rotary speed in two frames (they shared two axes with no cue, and an optimum on a
     // bound sat on the frame), each with its limits drawn and the logged medians beside it.
     // Each window's (each interval's) value held over the depths it spans, a break where windows
