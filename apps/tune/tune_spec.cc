@@ -404,7 +404,12 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
     // default 0 with a step at 0.1 s reported a settling of 0.134 s for 0.034 s). Left out, it is
     // the sample at which the reference first moves.
     const double start = reference(0.0);
-    const auto moves = FirstSampleBreaking(reference, step.sample_time, step.duration, [&](double v) { return v == start; });
+    // Every sample to the first change (FirstSampleBreaking strides over long scenarios and could
+    // land a stride late, refusing the step's own time).
+    std::optional<double> moves;
+    for (int64_t k = 0; !moves && static_cast<double>(k) * step.sample_time < step.duration; ++k) {
+      if (reference(static_cast<double>(k) * step.sample_time) != start) moves = static_cast<double>(k) * step.sample_time;
+    }
     if (!r.Has("step_time") && moves) q.step_time = *moves;
     if (q.step_time > step.duration - step.sample_time) {  // the solver's own check, located here
       r.Fail("step_time", "at " + FormatNumber(q.step_time, 6) + " s leaves fewer than 2 samples of the response after "

@@ -216,10 +216,19 @@ TEST_CASE("simulate figures: three or more overlaid cases get their tracking err
     CHECK(s.axis == PlotAxis::kY1);
     CHECK(s.y.back() == Approx(std::vector<double>{0.0, 0.1, -0.3}[i] * 2.0));  // reference - signal at 2 s
   }
-  // The colours are the overlay's, case by case.
+  // The colours are the overlay's, case by case, and a thesis controller's by its name wherever it
+  // stands in the job: FEL1 orange at index 2 and at index 0.
   const auto overlay = std::find_if(f.begin(), f.end(), [](const SimulateFigure& s) { return s.base == "hook_speed"; });
   REQUIRE(overlay != f.end());
   for (size_t i = 0; i < 3; ++i) CHECK(Find(overlay->spec, cases[i].label)->colour == panels->spec.series[i].colour);
+  CHECK(Find(overlay->spec, "FEL1")->colour == PlotColour::kOrange);
+  CHECK(Find(overlay->spec, "CPID")->colour == PlotColour::kBlue);
+  std::vector<CaseResult> reordered = {cases[2], cases[0], cases[1]};
+  const std::vector<SimulateFigure> r = SimulateFigures(SimulateSpec{}, p, reordered);
+  const auto again = std::find_if(r.begin(), r.end(), [](const SimulateFigure& s) { return s.base == "hook_speed"; });
+  REQUIRE(again != r.end());
+  CHECK(Find(again->spec, "FEL1")->colour == PlotColour::kOrange);
+  CHECK(Find(again->spec, "ADRC")->colour == PlotColour::kRed);
   // Two cases: the overlay alone shows them; no panels.
   cases.pop_back();
   const std::vector<SimulateFigure> two = SimulateFigures(SimulateSpec{}, p, cases);
