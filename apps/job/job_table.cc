@@ -513,6 +513,23 @@ JobFile JobFile::Load(const std::filesystem::path& path) {
   return Parse(ss.str(), path);
 }
 
+std::string JobFile::OverrideKey(const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos) return "";
+  const auto trim = [](const std::string& t) {
+    const size_t a = t.find_first_not_of(" \t"), b = t.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : t.substr(a, b - a + 1);
+  };
+  const std::string key = assignment.substr(0, eq);
+  std::string dotted;
+  for (size_t at = 0; at <= key.size();) {
+    const size_t dot = std::min(key.find('.', at), key.size());
+    dotted += (at == 0 ? "" : ".") + trim(key.substr(at, dot - at));
+    at = dot + 1;
+  }
+  return dotted;
+}
+
 void JobFile::Override(const std::string& assignment, OverrideOrigin origin) {
   // The values' source path is the whole assignment (Location() shortens it when it quotes it);
   // the messages here quote it short.

@@ -127,6 +127,9 @@ class JobFile final {
   /// sets is relative to the job file as every other (it resolved against the working directory).
   void Override(const std::string& assignment, OverrideOrigin origin = OverrideOrigin::kCommandLine);
   const std::vector<std::string>& overrides() const;
+  /// The dotted key an assignment "key = value" sets, as Override reads it: each part trimmed of
+  /// spaces and tabs ("a . b=1" sets a.b). Empty without '='.
+  static std::string OverrideKey(const std::string& assignment);
   /// A new, independent parse of the same text with the same overrides: what a sweep case starts
   /// from (nothing read so far counts as used there).
   JobFile Fresh() const;

@@ -229,10 +229,7 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
     }
     // A --set of a swept key: every case would set it again, and the --set be dropped without a word.
     for (const std::string& assignment : job.overrides()) {
-      std::string set_key = assignment.substr(0, assignment.find('='));
-      set_key.erase(0, set_key.find_first_not_of(' '));
-      set_key.erase(set_key.find_last_not_of(' ') + 1);
-      if (set_key == k.key) {
+      if (JobFile::OverrideKey(assignment) == k.key) {
         sweep.Fail(grid ? "grid" : "list", "'" + k.key + "' is swept, and --set " + assignment +
                                                " sets it too, which every case would override: drop the --set or change the sweep's values");
       }
