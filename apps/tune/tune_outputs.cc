@@ -24,6 +24,17 @@ nlohmann::json MetricsJson(const metrics::Performance& p, const std::string& uni
 
 namespace {
 
+// A requirement's bound as a dashed level at `value` from `from` to `to` on `axis` (none when it
+// would start after the end).
+void AddBound(PlotSpec& ps, const std::string& label, double from, double to, double value, PlotColour colour, PlotAxis axis) {
+  if (!(from < to)) return;
+  PlotSeries b{label, {from, to}, {value, value}};
+  b.dashed = true;
+  b.colour = colour;
+  b.axis = axis;
+  ps.series.push_back(std::move(b));
+}
+
 // The tuned response as the signals EnvelopeWarnings reads: the loop's speed and its motor command.
 sim::SignalLog EnvelopeLog(const TuneSpec& spec, const TuningResponse& r) {
   const bool vertical = spec.setup.kind == LoopKind::kVertical;
@@ -190,11 +201,7 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
       const double r0 = r.after.reference.front() * to_display, r1 = r.after.reference.back() * to_display;
       const double t_end = r.after.t.back(), step = r1 - r0;
       const auto bound = [&](const std::string& label, double from, double level, PlotColour colour) {
-        if (!(from < t_end)) return;
-        PlotSeries b{label, {from, t_end}, {r0 + level * step, r0 + level * step}};
-        b.dashed = true;
-        b.colour = colour;
-        ps.series.push_back(std::move(b));
+        AddBound(ps, label, from, t_end, r0 + level * step, colour, PlotAxis::kY1);
       };
       if (std::isfinite(q.overshoot)) {
         bound("overshoot bound (+" + FormatNumber(100.0 * q.overshoot, 3) + " %)", q.step_time, 1.0 + q.overshoot, PlotColour::kBlack);
@@ -236,12 +243,7 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
         deviation.axis = PlotAxis::kLower;
         ps.series.push_back(std::move(deviation));
         const auto lower_bound = [&](const std::string& label, double from, double level, PlotColour colour) {
-          if (!(from < t_end)) return;
-          PlotSeries b{label, {from, t_end}, {level, level}};
-          b.dashed = true;
-          b.colour = colour;
-          b.axis = PlotAxis::kLower;
-          ps.series.push_back(std::move(b));
+          AddBound(ps, label, from, t_end, level, colour, PlotAxis::kLower);
         };
         if (std::isfinite(q.overshoot)) lower_bound("", q.step_time, 100.0 * q.overshoot, PlotColour::kBlack);
         if (std::isfinite(q.settling_time)) {
