@@ -345,6 +345,41 @@ std::string TitleText(const std::string& title) {
   return QuotedLines(lines + title.substr(start));
 }
 
+// Whether point k of `s` is drawn: finite, and positive on a log axis (the lower panel's y is linear).
+bool Drawn(const PlotSeries& s, std::size_t k, const PlotSpec& spec) {
+  if (s.axis != PlotAxis::kLower) return Plottable(s.x[k], s.y[k], spec);
+  return std::isfinite(s.x[k]) && std::isfinite(s.y[k]) && (!spec.log_x || s.x[k] > 0.0);
+}
+
+// "set xrange [first:last]\n" over every drawn point of every panel, or "" when there are not two
+// distinct x values.
+std::string DataXRange(const PlotSpec& spec) {
+  double x0 = INFINITY, x1 = -INFINITY;
+  for (const PlotSeries& s : spec.series) {
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      if (Drawn(s, k, spec)) x0 = std::min(x0, s.x[k]), x1 = std::max(x1, s.x[k]);
+    }
+  }
+  if (!(x1 > x0)) return "";
+  std::string range = "set xrange [";
+  AppendPlotNumber(range, x0);
+  range += ":";
+  AppendPlotNumber(range, x1);
+  return range + "]\n";
+}
+
+// The {min, max} of the drawn y values of the series `in` selects ({inf, -inf} if none).
+std::pair<double, double> YDataRange(const PlotSpec& spec, const std::function<bool(const PlotSeries&)>& in) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const PlotSeries& s : spec.series) {
+    if (!in(s)) continue;
+    for (std::size_t k = 0; k < s.y.size(); ++k) {
+      if (Drawn(s, k, spec)) lo = std::min(lo, s.y[k]), hi = std::max(hi, s.y[k]);
+    }
+  }
+  return {lo, hi};
+}
+
 // With two y axes whose values both reach zero (a WOB of 0 off bottom beside a torque from 0),
 // "set yrange ...\nset y2range ...\n" that puts both zeros at one height, each axis padded by 5 %
 // of its span: autoscaled, one axis's zero sat mid-frame level with the other's -1.5, and a curve
@@ -353,14 +388,9 @@ std::string TitleText(const std::string& title) {
 // fixed.
 std::string ZeroAlignedRanges(const PlotSpec& spec) {
   if (spec.y_range || spec.log_y) return "";
-  std::array<double, 2> lo = {INFINITY, INFINITY}, hi = {-INFINITY, -INFINITY};
-  for (const PlotSeries& s : spec.series) {
-    if (s.axis == PlotAxis::kLower) continue;
-    const std::size_t a = s.axis == PlotAxis::kY2 ? 1 : 0;
-    for (std::size_t k = 0; k < s.y.size(); ++k) {
-      if (Plottable(s.x[k], s.y[k], spec)) lo[a] = std::min(lo[a], s.y[k]), hi[a] = std::max(hi[a], s.y[k]);
-    }
-  }
+  std::array<double, 2> lo{}, hi{};
+  std::tie(lo[0], hi[0]) = YDataRange(spec, [](const PlotSeries& s) { return s.axis == PlotAxis::kY1; });
+  std::tie(lo[1], hi[1]) = YDataRange(spec, [](const PlotSeries& s) { return s.axis == PlotAxis::kY2; });
   double zero = 0.0;  // the height of zero, as a fraction of the frame from the bottom
   for (std::size_t a = 0; a < 2; ++a) {
     if (!(lo[a] <= 0.0 && hi[a] >= 0.0)) return "";
@@ -422,51 +452,18 @@ std::string PanelTicks(double lo, double hi, int most = 4) {
 // The lower panel's y ticks: two to five within its values (a third of the figure high, gnuplot's
 // own put eleven labels, every 100 kN from 100 to 1200, nearly touching).
 std::string LowerTicks(const PlotSpec& spec) {
-  double lo = INFINITY, hi = -INFINITY;
-  for (const PlotSeries& s : spec.series) {
-    if (s.axis != PlotAxis::kLower) continue;
-    for (std::size_t k = 0; k < s.y.size(); ++k) {
-      if (std::isfinite(s.x[k]) && std::isfinite(s.y[k])) lo = std::min(lo, s.y[k]), hi = std::max(hi, s.y[k]);
-    }
-  }
+  const auto [lo, hi] = YDataRange(spec, [](const PlotSeries& s) { return s.axis == PlotAxis::kLower; });
   return hi > lo ? PanelTicks(lo, hi, 5) : "set ytics mirror\n";
-}
-
-// Whether point k of `s` is drawn: finite, and positive on a log axis (the lower panel's y is linear).
-bool Drawn(const PlotSeries& s, std::size_t k, const PlotSpec& spec) {
-  if (s.axis != PlotAxis::kLower) return Plottable(s.x[k], s.y[k], spec);
-  return std::isfinite(s.x[k]) && std::isfinite(s.y[k]) && (!spec.log_x || s.x[k] > 0.0);
-}
-
-// "set xrange [first:last]\n" over every drawn point of every panel, or "" when there are not two
-// distinct x values.
-std::string DataXRange(const PlotSpec& spec) {
-  double x0 = INFINITY, x1 = -INFINITY;
-  for (const PlotSeries& s : spec.series) {
-    for (std::size_t k = 0; k < s.x.size(); ++k) {
-      if (Drawn(s, k, spec)) x0 = std::min(x0, s.x[k]), x1 = std::max(x1, s.x[k]);
-    }
-  }
-  if (!(x1 > x0)) return "";
-  std::string range = "set xrange [";
-  AppendPlotNumber(range, x0);
-  range += ":";
-  AppendPlotNumber(range, x1);
-  return range + "]\n";
 }
 
 // The y range, ticks and tick format of the panels of `spec` that `in_panel` selects (one panel,
 // or all of them): the values' range padded by 8 % (y_range as given, unpadded).
 std::string PanelYAxis(const PlotSpec& spec, const std::function<bool(const PlotSeries&)>& in_panel) {
-  double lo = INFINITY, hi = -INFINITY;
+  auto [lo, hi] = YDataRange(spec, in_panel);
   PlotSpec selected = spec;
   selected.series.clear();
   for (const PlotSeries& s : spec.series) {
-    if (!in_panel(s)) continue;
-    selected.series.push_back(s);
-    for (std::size_t k = 0; k < s.y.size(); ++k) {
-      if (Plottable(s.x[k], s.y[k], spec)) lo = std::min(lo, s.y[k]), hi = std::max(hi, s.y[k]);
-    }
+    if (in_panel(s)) selected.series.push_back(s);
   }
   if (spec.y_range) std::tie(lo, hi) = *spec.y_range;
   if (!(lo <= hi)) lo = -1.0, hi = 1.0;  // no finite value: a panel drawn empty
@@ -629,13 +626,7 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
   // The right axis padded as the left one (gnuplot's offsets pad only y1: an input sine's peaks
   // lay on the top and bottom frames).
   if (uses_y2 && !spec.log_y && y_range.find("y2range") == std::string::npos) {
-    double lo = INFINITY, hi = -INFINITY;
-    for (const PlotSeries& s : spec.series) {
-      if (s.axis != PlotAxis::kY2) continue;
-      for (std::size_t k = 0; k < s.y.size(); ++k) {
-        if (Drawn(s, k, spec)) lo = std::min(lo, s.y[k]), hi = std::max(hi, s.y[k]);
-      }
-    }
+    const auto [lo, hi] = YDataRange(spec, [](const PlotSeries& s) { return s.axis == PlotAxis::kY2; });
     if (hi > lo) {
       y_range += "set y2range [";
       AppendPlotNumber(y_range, lo - 0.05 * (hi - lo));
