@@ -6,6 +6,7 @@
 #include <optional>
 #include <utility>
 
+#include "derrick/loop/envelope_check.h"
 #include "derrick/supervisor/travel_stations.h"
 #include "derrick/units/units.h"
 #include "support/number_format.h"
@@ -129,7 +130,11 @@ std::vector<Level> EnvelopeLevels(const SimulateSpec& spec, const std::string& s
       if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
     }
   }
-  const std::string name = signal == "hook_speed" ? "the drawworks' maximum (max_hook_speed)" : "the top drive's maximum (max_rotary_speed)";
+  // The envelope warning (and the ISE figure's "outside the envelope") counts a speed beyond
+  // kOverspeedFactor times it: said, so that a case past the line but not flagged reads right.
+  const std::string tolerance = "; flagged beyond " + FormatNumber(loop::kOverspeedFactor, 3) + "x";
+  const std::string name = signal == "hook_speed" ? "the drawworks' maximum (max_hook_speed" + tolerance + ")"
+                                                  : "the top drive's maximum (max_rotary_speed" + tolerance + ")";
   // Black: in an overlay an automatic colour was a case's (SMC's brown).
   if (hi > limit) levels.push_back({name, limit, PlotColour::kBlack});
   if (lo < -limit) levels.push_back({name, -limit, PlotColour::kBlack});

@@ -251,7 +251,7 @@ TEST_CASE("simulate figures: the drawworks' maximum hook speed drawn where a run
       CaseOf({"hook_speed"}, {"m/s"}, [limit](const std::string&, double t) { return 1.5 * limit * std::sin(t); })};
   const std::vector<SimulateFigure> f = SimulateFigures(spec, p, past);
   REQUIRE(!f.empty());
-  const PlotSeries* level = Find(f[0].spec, "the drawworks' maximum (max_hook_speed)");
+  const PlotSeries* level = Find(f[0].spec, "the drawworks' maximum (max_hook_speed; flagged beyond 1.1x)");
   REQUIRE(level != nullptr);
   CHECK(level->y == std::vector<double>{limit, limit});
   CHECK(level->colour == PlotColour::kBlack);
