@@ -135,9 +135,9 @@ std::vector<Level> EnvelopeLevels(const SimulateSpec& spec, const std::string& s
   const std::string tolerance = "; flagged beyond " + FormatNumber(loop::kOverspeedFactor, 3) + "x";
   const std::string name = signal == "hook_speed" ? "the drawworks' maximum (max_hook_speed" + tolerance + ")"
                                                   : "the top drive's maximum (max_rotary_speed" + tolerance + ")";
-  // Black: in an overlay an automatic colour was a case's (SMC's brown).
-  if (hi > limit) levels.push_back({name, limit, PlotColour::kBlack});
-  if (lo < -limit) levels.push_back({name, -limit, PlotColour::kBlack});
+  // Grey: in an overlay an automatic colour was a case's (SMC's brown), and black is the reference's.
+  if (hi > limit) levels.push_back({name, limit, PlotColour::kGrey});
+  if (lo < -limit) levels.push_back({name, -limit, PlotColour::kGrey});
   return levels;
 }
 

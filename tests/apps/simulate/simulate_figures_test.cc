@@ -254,7 +254,7 @@ TEST_CASE("simulate figures: the drawworks' maximum hook speed drawn where a run
   const PlotSeries* level = Find(f[0].spec, "the drawworks' maximum (max_hook_speed; flagged beyond 1.1x)");
   REQUIRE(level != nullptr);
   CHECK(level->y == std::vector<double>{limit, limit});
-  CHECK(level->colour == PlotColour::kBlack);
+  CHECK(level->colour == PlotColour::kGrey);
   int count = 0;
   for (const PlotSeries& s : f[0].spec.series) count += s.label.rfind("the drawworks' maximum", 0) == 0;
   CHECK(count == 1);  // sin(t) >= 0 on 0 ... 2 s: the lower side was not passed
