@@ -380,6 +380,24 @@ std::pair<double, double> YDataRange(const PlotSpec& spec, const std::function<b
   return {lo, hi};
 }
 
+// On a log y axis spanning under three decades, ticks labelled at 2 and 5 of each decade too
+// ("set ytics add (...)"): gnuplot labelled only the decades, two labels for data from 0.02 to 8.
+std::string LogMinorLabels(const PlotSpec& spec) {
+  auto [lo, hi] = YDataRange(spec, [](const PlotSeries& s) { return s.axis == PlotAxis::kY1; });
+  if (spec.y_range) std::tie(lo, hi) = *spec.y_range;
+  if (!(lo > 0.0 && hi > lo) || hi / lo >= 1e3) return "";
+  std::string ticks;
+  for (int d = static_cast<int>(std::floor(std::log10(lo))); d <= static_cast<int>(std::ceil(std::log10(hi))); ++d) {
+    for (double m : {2.0, 5.0}) {
+      const double v = m * std::pow(10.0, d);
+      if (v < lo || v > hi) continue;
+      ticks += ticks.empty() ? "" : ", ";
+      AppendPlotNumber(ticks, v);
+    }
+  }
+  return ticks.empty() ? "" : "set ytics add (" + ticks + ")\n";
+}
+
 // With two y axes whose values both reach zero (a WOB of 0 off bottom beside a torque from 0),
 // "set yrange ...\nset y2range ...\n" that puts both zeros at one height, each axis padded by 5 %
 // of its span: autoscaled, one axis's zero sat mid-frame level with the other's -1.5, and a curve
@@ -584,7 +602,7 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
     const double step = hi > lo ? std::max(1.0, std::ceil((hi - lo) / 10.0)) : 1.0;
     script += "set xtics " + std::to_string(static_cast<long long>(step)) + "\nset format x '%.0f'\n";
   }
-  if (spec.log_y) script += "set logscale y\n";
+  if (spec.log_y) script += "set logscale y\n" + LogMinorLabels(spec);
   script += std::string(spec.x_ticks.empty() && !spec.x_integer ? "set mxtics\n" : "") + "set mytics\n";
   script += "set grid xtics ytics mxtics mytics lt 1 lc rgb '#c8c8c8' lw 1, lt 1 lc rgb '#ececec' lw 1\n";
   // Time series start and end at the data; y keeps gnuplot's margin to the next tic.

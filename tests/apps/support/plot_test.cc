@@ -177,6 +177,13 @@ TEST_CASE("GnuplotScript: decades as %g, whole-number and given x ticks, a scatt
   spec.log_y = true;
   // "100.0000000" was gnuplot's own label of a decade.
   CHECK(GnuplotScript(spec, "a.png", "").find("set format y '%g'") != std::string::npos);
+  // Under three decades, 2 and 5 of each decade labelled too (only 0.1 and 1 for 0.02 ... 8);
+  // across more, the decades alone.
+  PlotSpec ise{"ise", "case", "ISE", "", {{"ISE", {1, 2, 3}, {0.02, 8.0, 0.3}, "points"}}};
+  ise.log_y = true;
+  CHECK(GnuplotScript(ise, "a.png", "").find("set ytics add (0.02, 0.05, 0.2, 0.5, 2, 5)\n") != std::string::npos);
+  ise.series[0].y = {1e-6, 8.0, 0.3};
+  CHECK(GnuplotScript(ise, "a.png", "").find("set ytics add") == std::string::npos);
   PlotSpec cost{"cost", "iteration", "cost", "", {{"cost", {0, 1, 2, 3}, {4, 3, 2, 1}}}};
   cost.x_integer = true;
   const std::string whole = GnuplotScript(cost, "a.png", "");
