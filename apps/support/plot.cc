@@ -351,9 +351,9 @@ bool Drawn(const PlotSeries& s, std::size_t k, const PlotSpec& spec) {
   return std::isfinite(s.x[k]) && std::isfinite(s.y[k]) && (!spec.log_x || s.x[k] > 0.0);
 }
 
-// "set xrange [first:last]\n" over every drawn point of every panel, or "" when there are not two
-// distinct x values.
-std::string DataXRange(const PlotSpec& spec) {
+// "set xrange [first:last]\n" over every drawn point of every panel, widened by `pad` of the span
+// each way, or "" when there are not two distinct x values.
+std::string DataXRange(const PlotSpec& spec, double pad = 0.0) {
   double x0 = INFINITY, x1 = -INFINITY;
   for (const PlotSeries& s : spec.series) {
     for (std::size_t k = 0; k < s.x.size(); ++k) {
@@ -361,10 +361,11 @@ std::string DataXRange(const PlotSpec& spec) {
     }
   }
   if (!(x1 > x0)) return "";
+  const double widen = pad * (x1 - x0);
   std::string range = "set xrange [";
-  AppendPlotNumber(range, x0);
+  AppendPlotNumber(range, x0 - widen);
   range += ":";
-  AppendPlotNumber(range, x1);
+  AppendPlotNumber(range, x1 + widen);
   return range + "]\n";
 }
 
@@ -476,7 +477,7 @@ std::string LowerTicks(const PlotSpec& spec) {
 
 // The y range, ticks and tick format of the panels of `spec` that `in_panel` selects (one panel,
 // or all of them): the values' range padded by 8 % (y_range as given, unpadded).
-std::string PanelYAxis(const PlotSpec& spec, const std::function<bool(const PlotSeries&)>& in_panel) {
+std::string PanelYAxis(const PlotSpec& spec, const std::function<bool(const PlotSeries&)>& in_panel, int most_ticks) {
   auto [lo, hi] = YDataRange(spec, in_panel);
   PlotSpec selected = spec;
   selected.series.clear();
@@ -495,7 +496,7 @@ std::string PanelYAxis(const PlotSpec& spec, const std::function<bool(const Plot
   AppendPlotNumber(range, lo - pad);
   range += ":";
   AppendPlotNumber(range, hi + pad);
-  return range + "]\n" + PanelTicks(lo, hi) + YFormat(selected, PlotAxis::kY1, "y");
+  return range + "]\n" + PanelTicks(lo, hi, most_ticks) + YFormat(selected, PlotAxis::kY1, "y");
 }
 
 // The panels of a small-multiples figure (PlotSpec::panel_labels), top to bottom between the
@@ -505,13 +506,19 @@ std::string PanelYAxis(const PlotSpec& spec, const std::function<bool(const Plot
 std::string SmallMultiplesCommands(const PlotSpec& spec) {
   // The x range fixed from the data, so that a panel whose series has no finite point (drawn
   // empty) does not leave gnuplot without an x range.
-  const std::string range = spec.x_range ? "" : DataXRange(spec);
+  // Markers at the ends (a gain schedule's first and last pipe counts) off the frames.
+  const bool marked = std::any_of(spec.series.begin(), spec.series.end(), [](const PlotSeries& s) {
+    return s.style == "linespoints" || s.style == "points";
+  });
+  const std::string range = spec.x_range ? "" : DataXRange(spec, marked ? 0.02 : 0.0);
   const std::size_t n = spec.panel_labels.size();
   // Under a title of two lines (TitleText), the panels start lower.
   const double top = spec.title.size() > kTitleLine ? 0.89 : 0.93, bottom = 0.11, gap = 0.012;
   const double height = (top - bottom) / static_cast<double>(n);
   std::string out = "set multiplot\nset lmargin at screen 0.09\nset rmargin at screen 0.87\nunset ylabel\n" + range;
-  if (!spec.panel_own_y_range) out += PanelYAxis(spec, [](const PlotSeries&) { return true; });
+  // Six panels or more are under 100 px each: three tick labels at most (four nearly touched).
+  const int most_ticks = n >= 6 ? 3 : 4;
+  if (!spec.panel_own_y_range) out += PanelYAxis(spec, [](const PlotSeries&) { return true; }, most_ticks);
   for (std::size_t p = 0; p < n; ++p) {
     const double panel_top = top - static_cast<double>(p) * height;
     std::string margins = "set tmargin at screen ";
@@ -525,7 +532,7 @@ std::string SmallMultiplesCommands(const PlotSpec& spec) {
     // The panel's name beside its frame on the right, where no curve runs (inside the frame it
     // covered the first points).
     out += "set label 1 " + QuotedLines(spec.panel_labels[p]) + " at graph 1.01, graph 0.5 left front\n";
-    if (spec.panel_own_y_range) out += PanelYAxis(spec, [p](const PlotSeries& s) { return s.panel == p; });
+    if (spec.panel_own_y_range) out += PanelYAxis(spec, [p](const PlotSeries& s) { return s.panel == p; }, most_ticks);
     const bool labelled = std::any_of(spec.series.begin(), spec.series.end(),
                                       [&](const PlotSeries& s) { return s.panel == p && !s.label.empty(); });
     out += labelled ? "set key inside top right horizontal samplen 2 opaque\n" : "unset key\n";
@@ -625,7 +632,13 @@ std::string GnuplotScript(const PlotSpec& spec, const fs::path& png, const fs::p
   const bool scatter = std::all_of(spec.series.begin(), spec.series.end(), [](const PlotSeries& s) {
     return s.style == "points" || s.style == "dots" || s.x.size() <= 2;
   }) && std::any_of(spec.series.begin(), spec.series.end(), [](const PlotSeries& s) { return s.style == "points" || s.style == "dots"; });
-  script += scatter ? "set offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\n" : "set offsets 0, 0, graph 0.05, graph 0.05\n";
+  // Markers at the ends of a line (a cost per iteration, a sweep's points) were cut in half by the
+  // frame: a line with markers is padded in x as a scatter is.
+  const bool marked_ends = std::any_of(spec.series.begin(), spec.series.end(), [](const PlotSeries& s) {
+    return s.style == "linespoints" || (s.style == "points" && s.x.size() > 2);
+  });
+  script += scatter || marked_ends ? "set offsets graph 0.03, graph 0.03, graph 0.05, graph 0.05\n"
+                                   : "set offsets 0, 0, graph 0.05, graph 0.05\n";
   script += "set key outside below center horizontal Left reverse samplen 3 width 2 height 1.5\n";
   script += "set border lw 1\n";
 
