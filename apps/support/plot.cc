@@ -472,15 +472,16 @@ std::string PanelTicks(double lo, double hi, int most = 4) {
 // own put eleven labels, every 100 kN from 100 to 1200, nearly touching).
 std::string LowerTicks(const PlotSpec& spec) {
   const auto [lo, hi] = YDataRange(spec, [](const PlotSeries& s) { return s.axis == PlotAxis::kLower; });
-  return hi > lo ? PanelTicks(lo, hi, 5) : "set ytics mirror\n";
+  // autofreq: a log main panel's added 2-and-5 labels (LogMinorLabels) are not this panel's.
+  return hi > lo ? PanelTicks(lo, hi, 5) : "set ytics autofreq mirror\n";
 }
 
 // The y range, ticks and tick format of the panels of `spec` that `in_panel` selects (one panel,
 // or all of them): the values' range padded by 8 % (y_range as given, unpadded).
 std::string PanelYAxis(const PlotSpec& spec, const std::function<bool(const PlotSeries&)>& in_panel, int most_ticks) {
   auto [lo, hi] = YDataRange(spec, in_panel);
-  PlotSpec selected = spec;
-  selected.series.clear();
+  // YFormat reads the axis's values: the panel's series alone (not a copy of the whole figure's).
+  PlotSpec selected;
   for (const PlotSeries& s : spec.series) {
     if (in_panel(s)) selected.series.push_back(s);
   }
