@@ -175,7 +175,7 @@ identification::NarxSpec ReadNarx(const JobTable& t, const ModelChannels& channe
 
 std::vector<ModelSpec> ReadModels(const JobTable& root, const std::vector<std::string>& groups, const ModelChannels& channels) {
   std::vector<ModelSpec> out;
-  for (const JobTable& t : root.TableArray("model")) {
+  for (const JobTable& t : root.NonEmptyTableArray("model", "an identify job needs at least one [[model]]")) {
     ModelSpec m;
     m.name = ReadFileSafeName(t, "name");
     m.type = t.Choice("type", {"oe", "hw", "wh", "narx", "nlss"}, "oe");
@@ -241,7 +241,6 @@ std::vector<ModelSpec> ReadModels(const JobTable& root, const std::vector<std::s
     }
     out.push_back(m);
   }
-  if (out.empty()) root.Fail({}, "an identify job needs at least one [[model]]");
   return out;
 }
 

@@ -325,7 +325,7 @@ std::vector<io::SpikeRepairReport> PrepareDataset(const JobTable& t, io::Dataset
 std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
   std::vector<ExperimentSpec> out;
   std::vector<std::string> names;
-  for (const JobTable& t : root.TableArray("experiment")) {
+  for (const JobTable& t : root.NonEmptyTableArray("experiment", "an identify job needs at least one [[experiment]]")) {
     ExperimentSpec e;
     e.name = ReadUniqueFileSafeName(t, "name", names);  // data_<name>.csv: two of one name overwrote each other
     e.role = t.Choice("role", {"estimation", "validation"}, "estimation");
@@ -372,7 +372,6 @@ std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
     e.data = std::move(d);
     out.push_back(std::move(e));
   }
-  if (out.empty()) root.Fail({}, "an identify job needs at least one [[experiment]]");
   return out;
 }
 

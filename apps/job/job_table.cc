@@ -100,7 +100,9 @@ std::string JobTable::TypeOf(std::string_view key) const {
 std::string JobTable::Where(std::string_view key) const {
   const toml::node* n = key.empty() ? nullptr : AsTable(table_)->get(key);
   const toml::source_region& r = n ? n->source() : AsTable(table_)->source();
-  return Location(*context_, r) + ": [" + Dotted(path_, key) + "]";
+  const std::string dotted = Dotted(path_, key);
+  // The file's root has no name of its own: "job.toml:1:1: a tune job needs ...", not "[] a tune ...".
+  return Location(*context_, r) + (dotted.empty() ? ":" : ": [" + dotted + "]");
 }
 
 void JobTable::Fail(std::string_view key, const std::string& message) const {
@@ -401,6 +403,12 @@ std::vector<JobTable> JobTable::TableArray(std::string_view key) const {
     if (!t) Fail(key, "element " + std::to_string(i) + " is not a table");
     out.emplace_back(t, Dotted(path_, key) + "[" + std::to_string(i) + "]", context_);
   }
+  return out;
+}
+
+std::vector<JobTable> JobTable::NonEmptyTableArray(std::string_view key, const std::string& message) const {
+  std::vector<JobTable> out = TableArray(key);
+  if (out.empty()) Fail(Has(key) ? key : std::string_view{}, message);
   return out;
 }
 

@@ -72,6 +72,9 @@ class JobTable final {
   JobTable Table(std::string_view key) const;
   std::optional<JobTable> OptionalTable(std::string_view key) const;
   std::vector<JobTable> TableArray(std::string_view key) const;
+  /// TableArray with at least one element: fails with `message` at `key` when it is given empty
+  /// (`--set model=[]`), at this table when it is absent.
+  std::vector<JobTable> NonEmptyTableArray(std::string_view key, const std::string& message) const;
   /// The keys of this table, in file order (for tables whose keys are names, like [rig.override]).
   std::vector<std::string> Keys() const;
   /// The elements of the array at `key`, each as TOML text (what `--set key=...` takes): numbers,

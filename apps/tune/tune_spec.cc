@@ -333,7 +333,7 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
   // without a word (the cost the same with it or without it).
   const auto robust = root.OptionalTable("robust");
   const auto schedule = root.OptionalTable("schedule");
-  for (const JobTable& t : root.TableArray("scenario")) {
+  for (const JobTable& t : root.NonEmptyTableArray("scenario", "a tune job needs at least one [[scenario]]")) {
     for (const auto& [own, varied] : {std::pair{"pipes", "pipes"}, std::pair{"mass_factor", "mass_factors"},
                                       std::pair{"friction_factor", "friction_factors"},
                                       std::pair{"disturbance", "disturbances"}}) {
@@ -350,7 +350,6 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
     base.back().effort_weight = effort_weight;
     s.scenario_where.push_back(t.Where());
   }
-  if (base.empty()) root.Fail({}, "a tune job needs at least one [[scenario]]");
   s.scenarios = ExpandRobust(root, base, kind == LoopKind::kVertical, s.setup.rig.params, s.scenario_where);
   for (size_t i = 0; i < s.scenarios.size(); ++i) {
     for (size_t j = 0; j < i; ++j) {
