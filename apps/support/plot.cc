@@ -304,7 +304,11 @@ std::string YFormat(const PlotSpec& spec, PlotAxis axis, const std::string& name
   const int integer_digits = size >= 1.0 ? static_cast<int>(std::floor(std::log10(size))) + 1 : 1;
   const int precision = std::max({digits, 3, std::min(integer_digits, 6)});
   // Millions and beyond in one notation: "% .6h" wrote 2e+06 beside 800000 on one axis.
-  if (size >= 1e6 && digits <= 5) {
+  // The same where the ticks straddle 1e-4, below which %g writes an exponent ("5e-05" beside
+  // "0.00015"); the smallest tick but 0 is about a fifth of the span when the range holds 0.
+  const double smallest = lo <= 0.0 && hi >= 0.0 ? (hi - lo) / 5.0 : std::min(std::abs(lo), std::abs(hi));
+  const bool straddles_1e4 = size >= 1e-4 && size < 1e-3 && smallest < 1e-4;
+  if ((size >= 1e6 || straddles_1e4) && digits <= 5) {
     return "set format " + name + " '%." + std::to_string(std::max(1, digits - 1)) + "e'\n";
   }
   if (digits <= 5) return "set format " + name + " '% ." + std::to_string(precision) + "h'\n";

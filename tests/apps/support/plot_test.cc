@@ -215,6 +215,12 @@ TEST_CASE("GnuplotScript: decades as %g, whole-number and given x ticks, a scatt
   // Millions in one notation (2e+06 beside 800000 on one axis before).
   PlotSpec millions{"rock", "t", "Pa", "", {{"eps", {0, 1, 2}, {1e6, 2e6, 5e5}}}};
   CHECK(GnuplotScript(millions, "a.png", "").find("set format y '%.1e'") != std::string::npos);
+  // Ticks from 5e-5 to 1.5e-4, across the 1e-4 where %g starts an exponent: one notation (5e-05
+  // beside 0.00015 before), as from 0 to 1.5e-4; from 1.1e-4 to 1.4e-4 %g writes every tick alike.
+  PlotSpec straddle{"cost", "t", "J", "", {{"J", {0, 1, 2}, {5e-5, 1e-4, 1.5e-4}}}};
+  CHECK(GnuplotScript(straddle, "a.png", "").find("set format y '%.1e'") != std::string::npos);
+  straddle.series[0].y = {0.0, 1e-4, 1.5e-4};
+  CHECK(GnuplotScript(straddle, "a.png", "").find("set format y '%.1e'") != std::string::npos);
   PlotSpec scatter{"eig", "re", "im", "", {{"e", {-1, -2}, {1, -1}, "points"}}};
   CHECK(GnuplotScript(scatter, "a.png", "").find("set offsets graph 0.03, graph 0.03") != std::string::npos);
   PlotSpec two = ResponseSpec();
