@@ -431,7 +431,7 @@ std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const s
   const size_t n = b.frequency_hz.size();
   std::vector<double> mag_lo(n), mag_hi(n), ph_lo(n), ph_hi(n);
   for (size_t k = 0; k < n; ++k) {
-    mag_lo[k] = b.magnitude[k] - 1.96 * b.magnitude_sigma[k];  // ≤ 0 is left out on the log axis
+    mag_lo[k] = b.magnitude[k] - 1.96 * b.magnitude_sigma[k];
     mag_hi[k] = b.magnitude[k] + 1.96 * b.magnitude_sigma[k];
     // Beyond ±180° the phase is undetermined (near a zero of G the linearised σ blows up, and the
     // band jumped from −200° to +230° around a phase of 90°): the band stops at ±180° about it.
@@ -466,6 +466,25 @@ std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const s
       ps.y_range = std::make_pair(low / 10.0, 2.0 * top);
     }
   }
+  // A lower bound at or below 0 (the response within 1.96 sigma of 0) has no place on a log axis
+  // and its edge vanished there, which read as a band closing: it is drawn along the frame's
+  // bottom, and the legend says so.
+  bool lower_edge_clipped = false;
+  {
+    double floor = ps.y_range ? ps.y_range->first : INFINITY;
+    if (!ps.y_range) {
+      for (size_t k = 0; k < n; ++k) {
+        if (mag_lo[k] > 0.0) floor = std::min(floor, mag_lo[k]);
+        if (b.magnitude[k] > 0.0) floor = std::min(floor, b.magnitude[k] / 10.0);
+      }
+    }
+    for (size_t k = 0; k < n && std::isfinite(floor); ++k) {
+      if (!(mag_lo[k] > 0.0) && std::isfinite(mag_lo[k])) mag_lo[k] = floor, lower_edge_clipped = true;
+    }
+    if (lower_edge_clipped && !ps.y_range) {
+      ps.y_range = std::make_pair(floor, 2.0 * *std::max_element(mag_hi.begin(), mag_hi.end()));
+    }
+  }
   ps.series.push_back({"|G|", b.frequency_hz, b.magnitude});
   // Each band's two edges as one series (a NaN breaks the line between them): one colour, one entry.
   const auto band = [&](const std::string& name, const std::vector<double>& lo, const std::vector<double>& hi) {
@@ -476,7 +495,9 @@ std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const s
     s.dashed = true;
     return s;
   };
-  ps.series.push_back(band("95 % bounds", mag_lo, mag_hi));
+  ps.series.push_back(band(lower_edge_clipped ? "95 % bounds (lower: at the frame's bottom where |G| - 1.96 sigma <= 0)"
+                                              : "95 % bounds",
+                           mag_lo, mag_hi));
   PlotSeries phase{"phase", b.frequency_hz, b.phase_deg};
   PlotSeries phase_band = band("95 % bounds", ph_lo, ph_hi);
   phase.axis = phase_band.axis = PlotAxis::kLower;
