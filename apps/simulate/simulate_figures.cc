@@ -141,18 +141,36 @@ std::vector<Level> EnvelopeLevels(const SimulateSpec& spec, const std::string& s
   return levels;
 }
 
+// The overspeed threshold the emergency-stop chart tripped on, on the side the hook was moving when
+// it did (black, as on the stop's own figure): beside the grey envelope line alone, a stop at
+// 150 ft/min under a 120 ft/min line read as a late trip.
+std::vector<Level> TripLevels(const SimulateSpec& spec, const std::string& signal, const loop::CaseResult& r) {
+  std::vector<Level> levels;
+  const double limit = spec.faults.stops.overspeed_limit;
+  if (signal != "hook_speed" || !std::isfinite(limit) || r.log.Find("hook_speed") < 0 || r.log.rows() == 0) return levels;
+  for (const supervisor::TransitionRecord& t : r.transitions) {
+    if (t.machine != "emergency_stops" || t.cause.find("overspeed") == std::string::npos) continue;
+    const std::vector<double>& time = r.log.time();
+    const size_t at = std::min<size_t>(std::lower_bound(time.begin(), time.end(), t.time_s) - time.begin(), time.size() - 1);
+    levels.push_back({"overspeed trip limit", r.log.Column("hook_speed")[at] < 0.0 ? -limit : limit, PlotColour::kBlack});
+    break;
+  }
+  return levels;
+}
+
 // The levels of `signal` as dashed lines across the run, labelled with their value, on `axis`.
+PlotSeries LevelLine(const Level& l, const std::string& unit, double t0, double t1, PlotAxis axis) {
+  const double v = unit.empty() ? l.value : units::FromSi(l.value, unit);
+  PlotSeries line{l.label + " " + FormatNumber(v, 4) + (unit.empty() ? "" : " " + unit), {t0, t1}, {v, v}};
+  line.dashed = true;
+  line.axis = axis;
+  line.colour = l.colour;
+  return line;
+}
+
 void AddLevels(const std::vector<Level>& levels, const sim::SignalLog& log, const std::string& unit,
                PlotAxis axis, PlotSpec& ps) {
-  const double t0 = log.time().front(), t1 = log.time().back();
-  for (const Level& l : levels) {
-    const double v = unit.empty() ? l.value : units::FromSi(l.value, unit);
-    PlotSeries line{l.label + " " + FormatNumber(v, 4) + (unit.empty() ? "" : " " + unit), {t0, t1}, {v, v}};
-    line.dashed = true;
-    line.axis = axis;
-    line.colour = l.colour;
-    ps.series.push_back(std::move(line));
-  }
+  for (const Level& l : levels) ps.series.push_back(LevelLine(l, unit, log.time().front(), log.time().back(), axis));
 }
 
 // The emergency-stop chart's transitions as vertical lines across the main panel (the first
@@ -304,6 +322,7 @@ PlotSpec CaseFigure(const SimulateSpec& spec, const PlotRequest& p, const CaseRe
     }
     AddLevels(SupervisorLevels(spec.supervision, sig, r.log), r.log, p.unit, axis_of(sig), ps);
     AddLevels(EnvelopeLevels(spec, sig, {&r.log}), r.log, p.unit, axis_of(sig), ps);
+    AddLevels(TripLevels(spec, sig, r), r.log, p.unit, axis_of(sig), ps);
   }
   PhaseAxis(shown, ps);
   AddStopMarkers(r, ps);
@@ -340,6 +359,13 @@ std::vector<PlotColour> CaseColours(const std::vector<CaseResult>& results) {
 }
 
 }  // namespace
+
+std::vector<PlotSeries> EnvelopeLines(const SimulateSpec& spec, const std::string& signal, const sim::SignalLog& log,
+                                      const std::string& unit, double t0, double t1, PlotAxis axis) {
+  std::vector<PlotSeries> lines;
+  for (const Level& l : EnvelopeLevels(spec, signal, {&log})) lines.push_back(LevelLine(l, unit, t0, t1, axis));
+  return lines;
+}
 
 std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const PlotRequest& p,
                                             const std::vector<CaseResult>& results) {

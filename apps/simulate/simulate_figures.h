@@ -51,4 +51,10 @@ std::vector<SimulateFigure> SimulateFigures(const SimulateSpec& spec, const Plot
 std::vector<SimulateFigure> CaseMeasureFigures(const std::vector<loop::CaseResult>& results,
                                                const std::vector<bool>& outside_envelope);
 
+/// The rig's speed limit `log` went past (the drawworks' max_hook_speed for hook_speed, the top
+/// drive's max_rotary_speed for top_drive_speed; nothing otherwise), as the grey dashed lines the
+/// full-run figures draw, across [t0, t1] in `unit`: for a figure of a window of the run.
+std::vector<PlotSeries> EnvelopeLines(const SimulateSpec& spec, const std::string& signal, const sim::SignalLog& log,
+                                      const std::string& unit, double t0, double t1, PlotAxis axis);
+
 }  // namespace derrick::app

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "derrick/units/units.h"
+#include "simulate/simulate_figures.h"
 #include "support/number_format.h"
 
 namespace derrick::app {
@@ -211,7 +212,12 @@ std::vector<SimulateFigure> StopFigures(const SimulateSpec& spec, const loop::Ca
   if (TrippedOn(s, "overspeed") && std::isfinite(f.stops.overspeed_limit)) {
     // On the side the hook was moving (the other would only stretch the axis).
     const double v = (s.speed_at_trigger < 0 ? -1.0 : 1.0) * f.stops.overspeed_limit / units::kFeetPerMinute;
-    speed.series.push_back(LimitLine("overspeed limit (" + FormatNumber(v, 4) + " ft/min)", v, t0, t1, PlotAxis::kY1));
+    speed.series.push_back(LimitLine("overspeed trip limit (" + FormatNumber(v, 4) + " ft/min)", v, t0, t1, PlotAxis::kY1));
+  }
+  // The drawworks' maximum speed where the hook went past it, as on the full-run figure: the run's
+  // envelope warning names it, and without it the figure showed one of the two lines.
+  for (PlotSeries& line : EnvelopeLines(spec, "hook_speed", log, "ft/min", t0, t1, PlotAxis::kY1)) {
+    speed.series.push_back(std::move(line));
   }
   PlotSeries travel = Window(log, "hook_position", t0, t1, 1.0, s.position_at_trigger,
                              "hook position - position at the trigger");

@@ -263,5 +263,23 @@ TEST_CASE("simulate figures: the drawworks' maximum hook speed drawn where a run
   CHECK(Find(SimulateFigures(spec, p, within)[0].spec, "the drawworks' maximum") == nullptr);
 }
 
+TEST_CASE("simulate figures: the overspeed limit an emergency stop tripped on drawn beside the envelope, on the hook's side",
+          "[app][simulate][estop]") {
+  SimulateSpec spec;
+  spec.faults.stops.overspeed_limit = 2.0;  // m/s
+  const PlotRequest p{"hook_speed", "hook speed", {"hook_speed"}, "", false};
+  // Hoisting (v < 0, + down) past -2 m/s at t = 1 s, where the chart trips on the overspeed.
+  std::vector<CaseResult> tripped{CaseOf({"hook_speed"}, {"m/s"}, [](const std::string&, double t) { return -2.5 * t; })};
+  tripped[0].transitions.push_back({"emergency_stops", 1.0, "normal", "category_2", "hook overspeed"});
+  const std::vector<SimulateFigure> f = SimulateFigures(spec, p, tripped);
+  const PlotSeries* level = Find(f[0].spec, "overspeed trip limit");
+  REQUIRE(level != nullptr);
+  CHECK(level->y == std::vector<double>{-2.0, -2.0});
+  CHECK(level->colour == PlotColour::kBlack);
+  // A stop for another cause: the overspeed threshold is not what it is about.
+  tripped[0].transitions.back().cause = "emergency pushbutton";
+  CHECK(Find(SimulateFigures(spec, p, tripped)[0].spec, "overspeed trip limit") == nullptr);
+}
+
 }  // namespace
 }  // namespace derrick::app

@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "derrick/units/units.h"
+
 // The stop figures draw the threshold a stop tripped on beside the signal that crossed it (the
 // overload stop's torque panel showed the torque jump with no limit to read it against), and only
 // then: from a hand-made log and stop, checked on the PlotSpecs.
@@ -63,6 +65,29 @@ TEST_CASE("stop figures: the top-drive torque limit drawn in the torque panel of
   const std::vector<SimulateFigure> button = StopFigures(spec, r, StopOn("emergency pushbutton"));
   CHECK(Labelled(button, "emergency_stop_top_drive", "top-drive torque limit") == nullptr);
   CHECK(Labelled(button, "emergency_stop_top_drive", "top-drive motor torque") != nullptr);
+}
+
+TEST_CASE("stop figures: the drawworks' maximum speed drawn in the hook-speed panel where the hook went past it",
+          "[app][simulate][estop]") {
+  SimulateSpec spec;
+  const double max_speed = spec.rig.params.max_hook_speed;  // m/s
+  REQUIRE(max_speed > 0.0);
+  loop::CaseResult r = TopDriveStop();
+  const std::vector<SimulateFigure> within = StopFigures(spec, r, StopOn("emergency pushbutton"));
+  CHECK(Labelled(within, "emergency_stop", "the drawworks' maximum") == nullptr);
+  // The hook lowered at twice the maximum after the trigger (+ down).
+  loop::CaseResult past;
+  past.log.Reset({"hook_speed", "hook_position", "top_drive_speed", "top_drive_torque"}, {"m/s", "m", "rad/s", "N.m"}, 3001);
+  for (size_t k = 0; k < r.log.rows(); ++k) {
+    const double row[] = {k > 1000 ? 2.0 * max_speed : 0.0, 0.0, r.log.Column("top_drive_speed")[k],
+                          r.log.Column("top_drive_torque")[k]};
+    past.log.Append(r.log.time()[k], row);
+  }
+  const std::vector<SimulateFigure> figures = StopFigures(spec, past, StopOn("emergency pushbutton"));
+  const PlotSeries* line = Labelled(figures, "emergency_stop", "the drawworks' maximum");
+  REQUIRE(line != nullptr);
+  CHECK(line->y[0] == Approx(max_speed / units::kFeetPerMinute).epsilon(1e-12));  // in the panel's ft/min
+  CHECK(line->colour == PlotColour::kGrey);
 }
 
 }  // namespace
