@@ -655,7 +655,7 @@ IdentifyJob ReadIdentifyJob(const JobFile& job, const RunOptions& options) {
   r.settings = ReadSettings(root);
   r.limits = ReadResourceLimits(root, options);
   r.estimate = EstimateGeneratedLogs(root);
-  CheckResources(r.estimate, r.limits, job.path().string());
+  CheckResources(r.estimate, r.limits, job.path().string(), /*complete=*/false);  // before the logs are generated
   r.experiments = ReadExperiments(root);
   std::vector<std::string> known_groups;
   for (const ExperimentSpec& e : r.experiments) {

@@ -55,10 +55,11 @@ ResourceLimits ReadResourceLimits(const JobTable& root, const RunOptions& option
   }
   if (options.max_memory_bytes > 0) limits.max_memory_bytes = options.max_memory_bytes;
   if (options.max_steps > 0) limits.max_steps = options.max_steps;
+  limits.estimate_only = options.estimate_only;
   return limits;
 }
 
-void CheckResources(const ResourceEstimate& e, const ResourceLimits& limits, const std::string& job) {
+void CheckResources(const ResourceEstimate& e, const ResourceLimits& limits, const std::string& job, bool complete) {
   std::vector<std::string> problems;
   std::string where;
   const double memory = e.memory_bytes();
@@ -84,7 +85,13 @@ void CheckResources(const ResourceEstimate& e, const ResourceLimits& limits, con
                        (e.flops_what.empty() ? std::string() : " (" + e.flops_what + ")") + ", above the limit of " +
                        FormatNumber(limits.max_flops, 3) + " (raise it with [resources] max_flops)");
   }
-  if (problems.empty()) return;
+  if (problems.empty()) {
+    if (limits.estimate_only && complete) {
+      *limits.estimate_only = e;
+      throw ResourcesEstimated{};
+    }
+    return;
+  }
   std::string text = (where.empty() ? job : where) + ": the job would need ";
   for (size_t i = 0; i < problems.size(); ++i) text += (i ? "; and " : "") + problems[i];
   throw InputError(text + ". Nothing was run.");

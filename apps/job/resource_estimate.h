@@ -41,7 +41,12 @@ struct ResourceLimits {
   double max_memory_bytes = kDefaultMemory;
   double max_steps = kDefaultSteps;
   double max_flops = kDefaultFlops;
+  ResourceEstimate* estimate_only = nullptr;  ///< RunOptions::estimate_only
 };
+
+/// Thrown by CheckResources in a run with RunOptions::estimate_only, once the estimate is stored:
+/// not an error (no std::exception), the end of a look ahead.
+struct ResourcesEstimated {};
 
 /// The limits of a run: the job's optional `[resources]` (max_memory = "16 GiB" or bytes, max_steps,
 /// max_flops), overridden by the command line's values when they are > 0.
@@ -52,7 +57,10 @@ double ParseMemorySize(const std::string& text, const std::string& where);
 
 /// Throws InputError (exit 2) naming the key that sets the largest excess (else the job file
 /// `job`), what exceeds which limit, what it would need, its largest parts, and how to raise it.
-void CheckResources(const ResourceEstimate& estimate, const ResourceLimits& limits, const std::string& job);
+/// Within the limits, in a run with estimate_only, the job's `complete` estimate (the last check
+/// of its reading, not an early one on part of it) is stored and ResourcesEstimated thrown.
+void CheckResources(const ResourceEstimate& estimate, const ResourceLimits& limits, const std::string& job,
+                    bool complete = true);
 
 /// summary.json's "resources": the estimate, its parts and the limits.
 nlohmann::json ResourceJson(const ResourceEstimate& estimate, const ResourceLimits& limits);

@@ -8,6 +8,8 @@
 
 namespace derrick::app {
 
+struct ResourceEstimate;
+
 /// The options every subcommand takes (DESIGN.md §6).
 struct RunOptions {
   std::filesystem::path out_dir;  ///< empty: out/<job name>/
@@ -25,6 +27,10 @@ struct RunOptions {
   /// sweep.csv has its exit code. Its "not converged; see <folder>/report.md" lines are not printed:
   /// they named files that no longer exist, once per case.
   bool sweep_case = false;
+  /// A [sweep]'s look ahead at a case: the job reads and checks its input, stores what it would
+  /// need here at its resource check (job/resource_estimate.h) and stops there with
+  /// ResourcesEstimated, having run and written nothing.
+  ResourceEstimate* estimate_only = nullptr;
 };
 
 /// Exit codes of the CLI: 0 ok, 1 job failed, 2 bad input.

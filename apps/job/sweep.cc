@@ -21,6 +21,7 @@
 
 #include "derrick/input_error.h"
 #include "job/job_summary.h"
+#include "job/resource_estimate.h"
 #include "support/exact_json.h"
 #include "support/interrupt_cleanup.h"
 #include "support/number_format.h"
@@ -52,6 +53,18 @@ struct SweepCase {
   std::map<std::string, std::string> units;  ///< per collect path, where the summary states it
   std::vector<std::string> absent;           ///< the collect paths its summary.json does not have
 };
+
+// fn(i) for every i < n, `threads` at a time, each i once, in any order.
+void OnThreads(size_t n, int threads, const std::function<void(size_t)>& fn) {
+  std::atomic<size_t> next{0};
+  const auto worker = [&] {
+    for (size_t i = next++; i < n; i = next++) fn(i);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+}
 
 // The swept keys of a grid or list table: its leaves, a nested table giving a dotted key.
 void Leaves(const JobTable& t, const std::string& prefix, std::vector<SweptKey>& out) {
@@ -208,6 +221,62 @@ void ServeSweepCases(const std::function<std::string(size_t)>& run) {
   }
 }
 
+// Each case is within the limits on its own (its run checks that), but the sweep as a whole
+// must be too: 10000 cases of an hour each were run without a word. Every case reads and checks
+// its input and stops at its resource check (RunOptions::estimate_only), `threads` at a time;
+// the steps add up, and the memory of the `threads` largest cases is held at once. A case whose
+// input is bad is left to its run, which reports it.
+void CheckSweepResources(size_t count, int threads, const std::function<JobFile(size_t)>& case_job, const JobRunner& run,
+                         const RunOptions& options, const fs::path& scratch, const JobFile& job, const std::string& where) {
+  std::vector<ResourceEstimate> estimates(count);
+  OnThreads(count, threads, [&](size_t i) {
+    RunOptions o;
+    o.quiet = true;
+    o.sweep_case = true;
+    o.plots = PlotFormats::kNone;
+    o.threads = 1;
+    o.max_memory_bytes = options.max_memory_bytes;
+    o.max_steps = options.max_steps;
+    o.out_dir = scratch / ("estimate_" + std::to_string(i));
+    o.estimate_only = &estimates[i];
+    try {
+      run(case_job(i), o, nullptr);
+    } catch (const ResourcesEstimated&) {
+    } catch (const std::exception&) {
+    }
+    std::error_code ec;
+    fs::remove_all(o.out_dir, ec);
+  });
+  double steps = 0, largest_steps = 0;
+  size_t largest = 0;
+  std::vector<double> memory;
+  for (size_t i = 0; i < count; ++i) {
+    steps += estimates[i].steps;
+    if (estimates[i].steps > largest_steps) largest_steps = estimates[i].steps, largest = i;
+    memory.push_back(estimates[i].memory_bytes());
+  }
+  std::sort(memory.rbegin(), memory.rend());
+  double at_once = 0;
+  for (size_t i = 0; i < std::min<size_t>(memory.size(), static_cast<size_t>(threads)); ++i) at_once += memory[i];
+  const ResourceLimits limits = ReadResourceLimits(job.root(), options);
+  std::vector<std::string> problems;
+  if (steps > limits.max_steps) {
+    problems.push_back(FormatNumber(steps, 3) + " integration steps over its " + std::to_string(count) +
+                       " cases (the largest, case " + std::to_string(largest) + ", " + FormatNumber(largest_steps, 3) +
+                       "), above the limit of " + FormatNumber(limits.max_steps, 3) +
+                       " (raise it with --max-steps or [resources] max_steps)");
+  }
+  if (at_once > limits.max_memory_bytes) {
+    problems.push_back("about " + FormatBytes(at_once) + " of memory with " + std::to_string(threads) +
+                       " cases at a time, above the limit of " + FormatBytes(limits.max_memory_bytes) +
+                       " (run fewer at a time with --threads, or raise it with --max-memory or [resources] max_memory)");
+  }
+  if (problems.empty()) return;
+  std::string text = where + " the sweep would need ";
+  for (size_t i = 0; i < problems.size(); ++i) text += (i ? "; and " : "") + problems[i];
+  throw InputError(text + ". Nothing was run.");
+}
+
 }  // namespace
 
 bool HasSweep(const JobFile& job) { return job.root().Has("sweep"); }
@@ -288,6 +357,15 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
     }
   } guard{scratch};
 
+  const auto case_job = [&](size_t i) {
+    JobFile cj = job.Fresh();
+    cj.Erase("sweep");
+    for (size_t j = 0; j < keys.size(); ++j) cj.Override(keys[j].key + "=" + cases[i].values[j], OverrideOrigin::kSweep);
+    return cj;
+  };
+  const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(cases.size())));
+  CheckSweepResources(cases.size(), threads, case_job, run, options, scratch, job, sweep.Where(grid ? "grid" : "list"));
+
   ProgressPrinter progress("sweep " + name, ProgressOptions{options.quiet});
   std::atomic<size_t> next{0}, done{0};
   std::mutex progress_mutex;
@@ -305,10 +383,7 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
       o.out_dir = scratch / ("case_" + std::to_string(i));
       json s;
       try {
-        JobFile cj = job.Fresh();
-        cj.Erase("sweep");
-        for (size_t j = 0; j < keys.size(); ++j) cj.Override(keys[j].key + "=" + c.values[j], OverrideOrigin::kSweep);
-        c.exit_code = run(cj, o, &s);
+        c.exit_code = run(case_job(i), o, &s);
       } catch (const InputError& e) {
         c.exit_code = kExitBadInput;
         c.error = e.what();
@@ -331,7 +406,6 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
     progress.Fraction(static_cast<long>(++done), static_cast<long>(cases.size()), "cases");
   };
   const int ranks = cluster::Size();
-  int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(cases.size())));
   if (ranks > 1) {
     // Across the ranks of an MPI launch (issue 19): rank 0 hands out one case at a time to whichever
     // rank asks (dynamic load balancing: cases differ in cost), and runs cases itself on its
@@ -372,16 +446,10 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
     }
     for (std::thread& t : local) t.join();
   } else {
-    auto worker = [&] {
-      for (size_t i = next++; i < cases.size(); i = next++) {
-        run_case(i, 1);
-        count_done();
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-    worker();
-    for (std::thread& t : pool) t.join();
+    OnThreads(cases.size(), threads, [&](size_t i) {
+      run_case(i, 1);
+      count_done();
+    });
   }
   progress.Finish(std::to_string(cases.size()) + " cases");
 
