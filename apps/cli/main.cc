@@ -49,7 +49,7 @@ void AddCommonOptions(CLI::App* cmd, RunOptions& options) {
       ->check(CLI::Range(1, 256));
   cmd->add_flag("--quiet", options.quiet, "no progress or summary on the terminal");
   cmd->add_option("--set", options.overrides,
-                  "override a job key: --set simulation.duration=20 --set 'scenario.input={type=\"step\", after=1}'; "
+                  "override a job key: --set simulation.duration=20 --set 'scenario.hook_speed_reference={type=\"step\", time=1, after=8, unit=\"ft/min\"}'; "
                   "a value that is no TOML value is a string (a path, relative to where you type it); repeatable")
       ->type_name("KEY=VALUE");
   cmd->add_option_function<std::string>(
