@@ -518,6 +518,14 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
       if (!cv[0].empty()) ps.series.push_back(Styled({method, cv[0], cv[which], "linespoints"}, method));
     }
     if (ps.series.empty()) return PlotFiles{};
+    // Every ISE exactly 0 (a string at rest, whose estimates start at the truth and stay there):
+    // a linear axis, since a log one has nothing to draw (the valid job exited 1 on it).
+    bool any_positive = false;
+    for (const PlotSeries& s : ps.series) {
+      for (double v : s.y) any_positive = any_positive || (std::isfinite(v) && v > 0.0);
+    }
+    ps.log_y = any_positive;
+    if (!any_positive) ps.title += ": 0 for every method";
     return dir.Plot(ps, file);
   };
   std::vector<PlotFiles> plots;

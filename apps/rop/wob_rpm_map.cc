@@ -38,8 +38,12 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
   const solvers::DrillingInterval& iv = p.intervals.front();
   const solvers::DrillingLimits& l = p.limits;
   const double d_in = iv.conditions.bit_diameter / units::kInch;
-  // The box the optimiser searches, W above the bit's threshold (where f5 of (3.37) is defined).
-  const double w_lo = std::max(l.min_wob, (p.normals.threshold_klb_in + 1e-3) * d_in * units::kKiloPoundForce);
+  // The box the optimiser searches, W above the bit's threshold (where f5 of (3.37) is defined), by
+  // a thousandth of the way to max_wob (the job checked that max_wob is above it): a fixed 1e-3
+  // klb/in put it above a max_wob of 20 N and left the map an empty box.
+  const double threshold_wob = p.normals.threshold_klb_in * d_in * units::kKiloPoundForce;
+  const double threshold = threshold_wob + 1e-3 * std::max(0.0, l.max_wob - threshold_wob);
+  const double w_lo = std::max(l.min_wob, threshold);
   const double w_hi = l.max_wob, n_lo = std::max(l.min_rotary_speed, 0.02 * l.max_rotary_speed), n_hi = l.max_rotary_speed;
   constexpr int kCells = 80;
   // The tooth-wear rate's pole (W/d)max·d: a bit run is defined below it only.
@@ -48,7 +52,6 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
   // threshold, N above zero); a limit fixed to one value (a motor's one rotary speed) 10 % of it
   // either side, where a box of no height made an empty view; and the logged operating point is in
   // view wherever the limits put it.
-  const double threshold = (p.normals.threshold_klb_in + 1e-3) * d_in * units::kKiloPoundForce;
   const auto margin = [](double lo, double hi) { return hi > lo ? 0.04 * (hi - lo) : 0.1 * std::abs(hi); };
   double v_w_lo = std::max(threshold, w_lo - margin(w_lo, w_hi)), v_w_hi = w_hi + margin(w_lo, w_hi);
   double v_n_lo = std::max(0.01 * n_hi, n_lo - margin(n_lo, n_hi)), v_n_hi = n_hi + margin(n_lo, n_hi);
