@@ -63,6 +63,18 @@ fs::path OutputDirectory::Normalised(const fs::path& final_dir) {
   fs::path normal = fs::absolute(final_dir).lexically_normal();
   // "out/job/" has an empty file name; its staging sibling must be "out/job.partial-...".
   if (!normal.has_filename()) normal = normal.parent_path();
+  // A symbolic link as --out: the folder it points to is the output (the link stays a link; the
+  // commit's rename replaced it by a folder and left the target empty), and a link to nothing is
+  // refused before the job runs (it failed after the run, exit 1).
+  std::error_code ec;
+  if (fs::is_symlink(fs::symlink_status(normal, ec))) {
+    const fs::file_status target = fs::status(normal, ec);
+    if (!fs::exists(target)) {
+      throw InputError("output directory '" + final_dir.string() + "' is a symbolic link to '" +
+                       fs::read_symlink(normal, ec).string() + "', which does not exist: create that folder or choose another --out");
+    }
+    if (fs::is_directory(target)) normal = fs::canonical(normal);
+  }
   if (normal == normal.root_path()) {
     throw InputError("output directory '" + final_dir.string() + "': refusing to use a filesystem root");
   }

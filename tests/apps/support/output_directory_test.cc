@@ -275,6 +275,24 @@ TEST_CASE("OutputDirectory: refuses a final path that is a file", "[app]") {
   CHECK_THROWS_AS(OutputDirectory(""), InputError);
 }
 
+TEST_CASE("OutputDirectory: an --out that is a symbolic link writes into its folder, one to nothing is refused", "[app]") {
+  TempDir tmp;
+  fs::create_directory(tmp.path() / "target");
+  fs::create_directory_symlink(tmp.path() / "target", tmp.path() / "link");
+  {
+    OutputDirectory out(tmp.path() / "link");
+    WriteFile(out.PathFor("a.txt"), "A");
+    out.Commit();
+  }
+  CHECK(fs::is_symlink(tmp.path() / "link"));  // replaced by a folder before, the target left empty
+  CHECK(ReadFile(tmp.path() / "target" / "a.txt") == "A");
+  fs::create_directory_symlink(tmp.path() / "nowhere", tmp.path() / "dangling");
+  CHECK_THROWS_WITH(OutputDirectory::Check(tmp.path() / "dangling", {}),
+                    Catch::Contains("is a symbolic link to '" + (tmp.path() / "nowhere").string() + "', which does not exist"));
+  CHECK_THROWS_AS(OutputDirectory(tmp.path() / "dangling"), InputError);
+  CHECK(Entries(tmp.path()) == std::vector<std::string>{"dangling", "link", "target"});
+}
+
 TEST_CASE("OutputDirectory: PathFor accepts only plain file names", "[app]") {
   TempDir tmp;
   OutputDirectory out(tmp.path() / "job");
