@@ -6,6 +6,7 @@
 #include <exception>
 #include <optional>
 #include <iostream>
+#include <new>
 #include <string>
 #include <thread>
 #include <algorithm>
@@ -248,6 +249,13 @@ int Main(int argc, char** argv) {
     // exit 2, which tells the user to fix the input.
     std::cerr << "derrick: " << e.what()
               << "\nThis is a bug in derrick, not in the job; please report it with the job file.\n";
+    return kExitJobFailed;
+  } catch (const std::bad_alloc&) {
+    // Past the resource estimate (a raised --max-memory, or an estimate short of the truth): the
+    // machine's memory, said as such rather than as "std::bad_alloc".
+    std::cerr << "derrick: job failed: out of memory: the machine could not give the job the memory it asked for "
+                 "(the job's estimate is held to --max-memory, default 8 GiB: the limit was raised, or the "
+                 "estimate fell short). Nothing was written.\n";
     return kExitJobFailed;
   } catch (const std::exception& e) {
     std::cerr << "derrick: job failed: " << e.what() << "\n";
