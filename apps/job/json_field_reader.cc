@@ -47,7 +47,12 @@ nlohmann::json ParseJsonFile(std::istream& in, const std::string& path) {
     // strict parsing: the whole text must be one JSON value (trailing text is an error).
     return nlohmann::json::parse(text, check, true, false);
   } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": not valid JSON: " + Excerpt(e.what(), 200));
+    // The parser's text without its "[json.exception.out_of_range.406] " tag.
+    std::string what = e.what();
+    if (const size_t tag = what.find("] "); what.rfind("[json.exception", 0) == 0 && tag != std::string::npos) {
+      what = what.substr(tag + 2);
+    }
+    throw InputError(path + ": not valid JSON: " + Excerpt(what, 200));
   }
 }
 

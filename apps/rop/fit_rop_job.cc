@@ -195,6 +195,13 @@ FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
         if (it == d.names.end()) mt.Fail(c, "not a coefficient of " + model_name);
         const std::vector<double> v = mt.Numbers(c);
         if (v.size() != 2 || !(v[0] < v[1])) mt.Fail(c, "must be [lower, upper] with lower < upper");
+        // The WOB and rotary-speed exponents: below 0 the ROP grows without bound as the WOB falls
+        // to the threshold or the speed to 0, and `derrick optimize` has no optimum to find.
+        if ((c == "a5" || c == "a6") && v[0] < 0.0) {
+          mt.Fail(c, "lower = " + FormatNumber(v[0], 6) + ": the " + (c == "a5" ? "WOB" : "rotary-speed") +
+                         " exponent must stay >= 0 (a negative one makes the ROP grow without bound as the " +
+                         (c == "a5" ? "WOB falls to the threshold" : "speed falls to 0") + ")");
+        }
         lo[static_cast<size_t>(it - d.names.begin())] = v[0];
         hi[static_cast<size_t>(it - d.names.begin())] = v[1];
       }

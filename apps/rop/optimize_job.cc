@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <tuple>
 
 #include "derrick/input_error.h"
 #include "derrick/solvers/drilling_optimizer.h"
@@ -261,6 +262,16 @@ std::string BadCoefficients(const std::vector<double>& a) {
              " is not a Bourgoyne-Young coefficient (expected finite, |a| <= 100)";
     }
   }
+  // The WOB (a5) and rotary-speed (a6) exponents of (3.37): below 0 the ROP grows without bound as
+  // the WOB falls to the threshold or the speed to 0, and a5 = -0.37 was "converged" at 3.4e6 ft/h.
+  for (const auto& [j, what, towards] : {std::tuple{4, "WOB", "the WOB falls to the threshold"},
+                                         std::tuple{5, "rotary-speed", "the speed falls to 0"}}) {
+    if (a.size() > static_cast<size_t>(j) && a[j] < 0.0) {
+      return "a" + std::to_string(j + 1) + " = " + FormatNumber(a[j], 6) + " is the " + what +
+             " exponent: expected >= 0 (a negative one makes the ROP grow without bound as " + towards +
+             "; tables: a5 0.5 ... 2, a6 0.4 ... 1)";
+    }
+  }
   return {};
 }
 
@@ -419,64 +430,70 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     } catch (const InputError& e) {
       from->Fail("from_fit", e.what());
     }
-    if (!fits.contains("derrick_rop_models")) from->Fail("from_fit", file.string() + " is not a rop_models.json of fit-rop");
-    // A hand-edited or damaged file: every field checked, and a wrong one named with the file.
+    if (!fits.is_object() || !fits.contains("derrick_rop_models")) {
+      from->Fail("from_fit", file.string() + " is not a rop_models.json of fit-rop");
+    }
+    // A hand-edited or damaged file: every field checked, and a wrong or missing one named with
+    // the file and the part of it that holds it.
     try {
-    for (const nlohmann::json& w : fits.at("derrick_rop_models")) {
+    const JsonFieldReader r(file.string());
+    const nlohmann::json& normals = r.Field(fits, "normals", "the file");
+    const double threshold_klb_in = r.Get<double>(normals, "threshold_klb_in", "normals");
+    const double normal_depth_ft = r.Get<double>(normals, "normal_depth_ft", "normals");
+    // As a job's [normals]: a threshold >= 0 and a normal depth > 0 (0 made the ROP 3e-8 m/s).
+    if (!(threshold_klb_in >= 0.0) || !std::isfinite(threshold_klb_in) || !(normal_depth_ft > 0.0) ||
+        normal_depth_ft > kMostDepth / units::kFoot) {
+      r.Fail("normals: expected threshold_klb_in >= 0 and 0 < normal_depth_ft <= " + FormatNumber(kMostDepth / units::kFoot, 6) +
+             ", got " + FormatNumber(threshold_klb_in, 6) + " and " + FormatNumber(normal_depth_ft, 6));
+    }
+    const double bit_diameter = r.Get<double>(fits, "bit_diameter_m", "the file");
+    if (const auto bad = BitDiameterProblem(bit_diameter)) r.Fail("bit_diameter_m " + *bad);
+    if (const auto message = ThresholdAboveLimit(threshold_klb_in, bit_diameter, base.limits.max_wob,
+                                                 root.Table("limits").Where("max_wob"))) {
+      r.Fail("its normals' threshold_klb_in " + *message);
+    }
+    const nlohmann::json& windows = r.Field(fits, "derrick_rop_models", "the file");
+    if (!windows.is_array()) r.Fail("derrick_rop_models must be an array of windows");
+    for (const nlohmann::json& w : windows) {
+      const std::string at = "window " + std::to_string(cases.size() + 1);
+      const std::string window = file.string() + ": " + at + ": ";
       Case c;
       c.problem = base;
-      c.problem.normals.threshold_klb_in = fits["normals"]["threshold_klb_in"];
-      c.problem.normals.normal_depth_ft = fits["normals"]["normal_depth_ft"];
-      // As a job's [normals]: a threshold >= 0 and a normal depth > 0 (0 made the ROP 3e-8 m/s).
-      if (!(c.problem.normals.threshold_klb_in >= 0.0) || !std::isfinite(c.problem.normals.threshold_klb_in) ||
-          !(c.problem.normals.normal_depth_ft > 0.0) || c.problem.normals.normal_depth_ft > kMostDepth / units::kFoot) {
-        from->Fail("from_fit", file.string() + ": normals: expected threshold_klb_in >= 0 and 0 < normal_depth_ft <= " +
-                                   FormatNumber(kMostDepth / units::kFoot, 6) + ", got " +
-                                   FormatNumber(c.problem.normals.threshold_klb_in, 6) + " and " +
-                                   FormatNumber(c.problem.normals.normal_depth_ft, 6));
-      }
+      c.problem.normals.threshold_klb_in = threshold_klb_in;
+      c.problem.normals.normal_depth_ft = normal_depth_ft;
       sv::DrillingInterval iv;
       iv.footage = footage;
-      const std::vector<double> a = w.at("coefficients");
+      const std::vector<double> a = r.Get<std::vector<double>>(w, "coefficients", at);
       if (a.size() != iv.coefficients.a.size()) {
-        from->Fail("from_fit", file.string() + ": a window has " + std::to_string(a.size()) +
-                                   " coefficients, expected the eight Bourgoyne-Young a1 ... a8");
+        r.Fail(at + " has " + std::to_string(a.size()) + " coefficients, expected the eight Bourgoyne-Young a1 ... a8");
       }
-      if (const std::string bad = BadCoefficients(a); !bad.empty()) {
-        from->Fail("from_fit", file.string() + ": window " + std::to_string(cases.size() + 1) + ": " + bad);
-      }
+      if (const std::string bad = BadCoefficients(a); !bad.empty()) r.Fail(at + ": " + bad);
       std::copy(a.begin(), a.end(), iv.coefficients.a.begin());
-      iv.conditions.depth = w.at("depth_m");
-      iv.conditions.bit_diameter = fits.at("bit_diameter_m");
-      const nlohmann::json& jf = w["logged_median"]["jet_force_n"];
-      iv.conditions.jet_force = jf.is_number() ? jf.get<double>() : 1000.0 * units::kPoundForce;
-      if (const auto bad = BitDiameterProblem(iv.conditions.bit_diameter)) from->Fail("from_fit", file.string() + ": bit_diameter_m " + *bad);
-      if (const auto message = ThresholdAboveLimit(c.problem.normals.threshold_klb_in, iv.conditions.bit_diameter,
-                                                   c.problem.limits.max_wob, root.Table("limits").Where("max_wob"))) {
-        from->Fail("from_fit", file.string() + ": its normals' threshold_klb_in " + *message);
+      iv.conditions.depth = r.Get<double>(w, "depth_m", at);
+      iv.conditions.bit_diameter = bit_diameter;
+      const nlohmann::json& logged = r.Field(w, "logged_median", at);
+      // The jet force is logged where the mud pumps' pressure is; else Appendix A's 1000 lbf.
+      const bool jet_logged = logged.is_object() && logged.contains("jet_force_n") && !logged["jet_force_n"].is_null();
+      iv.conditions.jet_force = jet_logged ? r.Get<double>(logged, "jet_force_n", at + ".logged_median")
+                                           : 1000.0 * units::kPoundForce;
+      if (!(iv.conditions.jet_force > 0.0) || !std::isfinite(iv.conditions.jet_force)) {
+        r.Fail(at + ": logged_median.jet_force_n = " + FormatNumber(iv.conditions.jet_force, 6) + ": expected a finite force > 0");
       }
-      if (!(iv.conditions.depth >= 0.0) || !(iv.conditions.jet_force > 0.0)) {
-        from->Fail("from_fit", file.string() + ": window " + std::to_string(cases.size() + 1) +
-                                   ": expected depth_m >= 0, bit_diameter_m > 0 and a logged jet force > 0, got " +
-                                   FormatNumber(iv.conditions.depth, 6) + " m, " +
-                                   FormatNumber(iv.conditions.bit_diameter, 6) + " m, " +
-                                   FormatNumber(iv.conditions.jet_force, 6) + " N");
-      }
-      const std::string window = file.string() + ": window " + std::to_string(cases.size() + 1) + ": ";
+      if (!(iv.conditions.depth >= 0.0)) r.Fail(at + ": expected depth_m >= 0, got " + FormatNumber(iv.conditions.depth, 6));
       if (const std::string bad = BadDepth(iv.conditions.depth); !bad.empty()) from->Fail("from_fit", window + "depth_m " + bad);
       iv.rock_stiffness = settings.rock_stiffness;
       if (const std::string bad = RopOutOfRange(iv, c.problem); !bad.empty()) from->Fail("from_fit", window + bad);
       c.problem.intervals = {iv};
-      c.from_depth = w.at("from_m"), c.to_depth = w.at("to_m");
+      c.from_depth = r.Get<double>(w, "from_m", at), c.to_depth = r.Get<double>(w, "to_m", at);
       if (!(c.from_depth >= 0.0) || !(c.to_depth > c.from_depth) || !std::isfinite(c.to_depth)) {
         from->Fail("from_fit", window + "expected 0 <= from_m < to_m, finite, got " + FormatNumber(c.from_depth, 6) + " and " +
                                    FormatNumber(c.to_depth, 6) + " m");
       }
       c.label = FormatNumber(c.from_depth / units::kFoot, 5) + "-" + FormatNumber(c.to_depth / units::kFoot, 5) + " ft";
       c.logged = true;
-      c.logged_wob = w["logged_median"]["wob_n"];
-      c.logged_speed = w["logged_median"]["rotary_speed_rad_per_s"];
-      c.logged_rop = w["logged_median"]["rop_m_per_s"];
+      c.logged_wob = r.Get<double>(logged, "wob_n", at + ".logged_median");
+      c.logged_speed = r.Get<double>(logged, "rotary_speed_rad_per_s", at + ".logged_median");
+      c.logged_rop = r.Get<double>(logged, "rop_m_per_s", at + ".logged_median");
       // The logged medians are what the optimum is compared with (ROP gain, cost saving): a
       // fit-rop window drilled, so each is > 0 (wob_n = -1 put inf in the report).
       for (const auto& [key, value] : {std::pair{"wob_n", c.logged_wob}, std::pair{"rotary_speed_rad_per_s", c.logged_speed},
@@ -488,15 +505,9 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       }
       cases.push_back(c);
     }
-    } catch (const nlohmann::json::exception& e) {
-      // The library's text after its "[json.exception.type_error.305] " tag.
-      std::string what = e.what();
-      if (const size_t tag = what.find("] "); what.rfind("[json.exception", 0) == 0 && tag != std::string::npos) {
-        what = what.substr(tag + 2);
-      }
-      from->Fail("from_fit", file.string() + ": window " + std::to_string(cases.size() + 1) +
-                                 ": a field is missing or of the wrong type (" + what +
-                                 "); not a rop_models.json as fit-rop writes it");
+    } catch (const InputError& e) {
+      // The reader's "<file>: window 2.depth_m has the wrong type", at the from_fit key.
+      from->Fail("from_fit", e.what());
     }
     if (cases.empty()) from->Fail("from_fit", file.string() + " has no window");
   } else {

@@ -257,6 +257,13 @@ def main():
     write("rop_models_normal_depth_zero.json", good.replace("\"normal_depth_ft\": 10000.0", "\"normal_depth_ft\": 0.0"))
     write("rop_models_threshold_above_max_wob.json", good.replace("\"threshold_klb_in\": 0.0", "\"threshold_klb_in\": 20.0"))
     write("rop_models_window_inside_out.json", good.replace("\"to_m\": 1554.48", "\"to_m\": 1500.0"))
+    # ... a negative WOB exponent, a number past a double, no normals, a window without its medians.
+    write("rop_models_wob_exponent_negative.json", good.replace("0.0, 0.82, 0.58", "0.0, -0.37, 0.58"))
+    write("rop_models_overflow.json", good.replace("\"depth_m\": 1539.24", "\"depth_m\": 1e400"))
+    write("rop_models_no_normals.json", good.replace(", \"normals\": {\"threshold_klb_in\": 0.0, \"normal_depth_ft\": 10000.0}", ""))
+    write("rop_models_no_medians.json",
+          good.replace(", \"logged_median\": {\"jet_force_n\": null, \"wob_n\": 88964.4, \"rotary_speed_rad_per_s\": 9.42,"
+                       " \"rop_m_per_s\": 0.00211}", ""))
     # Identified models for simulate's [plant] type = "identified": a good OE(1,1,1), and one that is not JSON.
     write("models_oe11.json",
           "{\"derrick_models\": [{\"name\": \"oe11\", \"type\": \"oe\", \"sample_time_s\": 0.02,"
