@@ -93,6 +93,14 @@ FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
   s.rop = column("rop", "m/s", true);
   s.flow = column("flow", "m3/s", false);
   s.pump_pressure = column("pump_pressure", "Pa", false);
+  // A depth is measured down from the rig floor: a negated column was fitted as windows from
+  // -1584 m, which optimize's from_fit then refused.
+  for (size_t k = 0; k < s.depth.size(); ++k) {
+    if (s.depth[k] < 0.0) {
+      data_t.Fail("depth", s.data.source + ": the column '" + data_t.String("depth") + "' is " + FormatNumber(s.depth[k], 6) +
+                               " m at data row " + std::to_string(k + 1) + ": expected depths >= 0 (measured down from the rig floor)");
+    }
+  }
   s.rule = {2.0 * units::kKiloPoundForce, 20.0 * units::kRpm, 2.0 * units::kFeetPerHour, 400.0 * units::kFeetPerHour,
             100.0 * kGallonPerMinute};
   if (const auto f = root.OptionalTable("filter")) {
@@ -101,6 +109,10 @@ FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
     s.rule.min_rop = f->Quantity("min_rop", "m/s", s.rule.min_rop);
     s.rule.max_rop = f->Quantity("max_rop", "m/s", s.rule.max_rop);
     s.rule.min_flow = f->Quantity("min_flow", "m3/s", s.rule.min_flow);
+    // The flow filter acts only on a logged flow: without one it was dropped without a word.
+    if (f->Has("min_flow") && s.flow.empty()) {
+      f->Fail("min_flow", "filters on the mud flow, but [data] names no flow column: give data.flow = \"<column>\" or remove min_flow");
+    }
     if (!(s.rule.max_rop > s.rule.min_rop)) f->Fail("max_rop", "must be above min_rop");
   }
   const JobTable fit_t = root.Table("fit");

@@ -170,6 +170,7 @@ def main():
     os.makedirs(HERE, exist_ok=True)
     rows = rop_rows()
     write("rop_log.csv", rop_csv(rows))
+    write("rop_log_negative_depth.csv", rop_csv([(-d, w, n, r) for d, w, n, r in rows]))  # a negated depth column
     write("rop_constant_rop.csv", rop_csv([(d, w, n, 20.0) for d, w, n, _ in rows]))  # a placeholder ROP column
     write("rop_one_row.csv", rop_csv(rows[:1]))
     write("rop_header_only.csv", ROP_HEADER)
