@@ -514,10 +514,29 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     Case c;
     c.problem = base;
     c.label = "run";
-    for (const JobTable& t : root.TableArray("interval")) {
+    const std::vector<JobTable> tables = root.TableArray("interval");
+    for (size_t i = 0; i < tables.size(); ++i) {
+      const JobTable& t = tables[i];
       c.problem.intervals.push_back(ReadInterval(t, settings));
-      if (const std::string bad = RopOutOfRange(c.problem.intervals.back(), c.problem); !bad.empty()) {
+      const sv::DrillingInterval& iv = c.problem.intervals.back();
+      if (const std::string bad = RopOutOfRange(iv, c.problem); !bad.empty()) {
         t.Fail(t.Has("a") ? "a" : "depth", bad);
+      }
+      // One bit run drills the intervals in turn, each from its depth over its footage: one that
+      // ends past 20 km, or starts above where the one before it ended, is no such run (an
+      // interval inside the one before, or above it, was optimised without a word).
+      if (const std::string bad = BadDepth(iv.conditions.depth + iv.footage); !bad.empty()) {
+        t.Fail(t.Has("footage") ? "footage" : "depth", "ends the interval at a depth that " + bad);
+      }
+      if (i > 0) {
+        const sv::DrillingInterval& before = c.problem.intervals[i - 1];
+        const double ends = before.conditions.depth + before.footage;
+        if (iv.conditions.depth < ends * (1.0 - 1e-12)) {
+          t.Fail("depth", "is " + FormatNumber(iv.conditions.depth / units::kFoot, 6) + " ft, above the end of interval " +
+                              std::to_string(i) + " (" + tables[i - 1].Where("depth") + ": " +
+                              FormatNumber(ends / units::kFoot, 6) +
+                              " ft, its depth plus its footage): the intervals of a bit run follow one another downwards");
+        }
       }
     }
     if (c.problem.intervals.empty()) root.Fail({}, "give [[interval]] tables, or [intervals] from_fit = \"rop_models.json\"");
