@@ -86,6 +86,18 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
   p.limits.string_damping = l.PositiveQuantity("string_damping", "N.m.s/rad", 0.0, true);
   p.limits.max_drawworks_power = l.PositiveQuantity("max_drawworks_power", "W", 0.0, true);
   p.limits.hook_load = l.PositiveQuantity("hook_load", "N", 0.0, true);
+  // The power is the drawworks' as it lowers the string, (hook_load - W)·ROP: without the string's
+  // weight it is negative and a limit binds nothing (1000 W was "met" by -692 W), and a WOB above
+  // the weight is more than the string can put on the bit.
+  if (p.limits.max_drawworks_power > 0.0 && !(p.limits.hook_load > 0.0)) {
+    l.Fail("max_drawworks_power", "bounds the drawworks power (hook_load - WOB)·ROP, which needs [limits] hook_load (the "
+                                  "string's weight on the hook, N); with none the power is negative and the limit binds nothing");
+  }
+  if (p.limits.hook_load > 0.0 && !(p.limits.hook_load > p.limits.max_wob)) {
+    l.Fail("hook_load", "is " + FormatNumber(p.limits.hook_load / units::kKiloPoundForce, 6) + " klb, not above max_wob (" +
+                            FormatNumber(p.limits.max_wob / units::kKiloPoundForce, 6) +
+                            " klb): the WOB is the part of the string's weight taken off the hook");
+  }
   if (const auto ss = l.OptionalTable("stick_slip")) {
     if (const auto sim = ss->OptionalTable("simulate")) {
       // The safe region from torsional simulations (rop/stick_slip_map.h) instead of a table.
