@@ -8,6 +8,7 @@
 #include <optional>
 #include <regex>
 #include <sstream>
+#include <tuple>
 
 #include "derrick/input_error.h"
 #include "derrick/loop/plant_channels.h"
@@ -496,6 +497,14 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
   }
   if (!s.drawworks.empty() && !s.scenario.Has("hook_speed_reference") && !s.supervision.enabled) {
     root.Fail("controller", "a drawworks controller needs [scenario] hook_speed_reference");
+  }
+  // The open-loop commands drive a loop that has no controller; with one they were ignored, and
+  // the run was the same as without them.
+  for (const auto& [channel, controllers, loop] : {std::tuple{"top_drive_torque", &s.top_drive, "top-drive"},
+                                                   std::tuple{"drawworks_torque", &s.drawworks, "drawworks"}}) {
+    if (controllers->empty() || !s.scenario.Has(channel)) continue;
+    root.Table("scenario").Fail(channel, std::string("is the open-loop ") + loop + " command, which the " + loop +
+                                             " controller replaces (it would be ignored): remove it, or the controller");
   }
 
   std::vector<JobTable> plot_tables;
