@@ -37,6 +37,7 @@ constexpr double kPpg = 119.826427316897;  // kg/m³ per lb/gal
 struct OptimizeSettings {
   sv::DrillingOptions options;
   nlohmann::json stick_slip_map;  ///< the simulated safe region, when the job asked for one
+  std::vector<std::string> map_warnings;  ///< what the map's runs found that a reader must see
   bool cross_check = true;
   double bit_diameter = 8.5 * units::kInch;
   double rock_stiffness = 0.0;
@@ -159,6 +160,14 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
                   "the map's torsional simulation cannot run with it" + how + ": " + inner);
       }
       if (map.wob.size() < 2) sim->Fail("hook_speeds", "the map needs at least two distinct WOB points");
+      // A WOB whose string sticks even at the map's highest speed has no safe speed the map knows
+      // of. Above max_rotary_speed nothing was simulated, so none is assumed: the boundary goes
+      // past the optimiser's own limit, which makes that WOB infeasible (at the bracket's top it
+      // let an optimum at 79.9 rpm pass as safe, where no map run had been).
+      for (double& boundary : map.min_speed) {
+        if (boundary > m.max_speed) boundary = std::max(boundary, 1.001 * p.limits.max_rotary_speed);
+      }
+      for (const std::string& note : map.notes) s.map_warnings.push_back("stick-slip map: " + note);
       p.limits.stick_slip_wob = map.wob;
       p.limits.stick_slip_min_speed = map.min_speed;
       s.stick_slip_map = {{"wob_n", map.wob}, {"min_rotary_speed_rad_per_s", map.min_speed},
@@ -193,14 +202,20 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
     const std::vector<double>& nmin = p.limits.stick_slip_min_speed;
     const double lowest = *std::min_element(nmin.begin(), nmin.end());
     if (lowest > p.limits.max_rotary_speed) {
-      const bool simulated = ss->OptionalTable("simulate").has_value();
-      const std::string message = std::string(simulated ? "the simulated safe region" : "every point of the safe region") +
-                                  " needs more than " + l.Where("max_rotary_speed") + " allows (the lowest, " +
-                                  FormatNumber(lowest / units::kRpm, 6) + " rpm, against " +
-                                  FormatNumber(p.limits.max_rotary_speed / units::kRpm, 6) +
-                                  " rpm): no rotary speed is both safe and within the limit";
-      if (simulated) l.Fail("max_rotary_speed", message);
-      ss->Fail("min_rotary_speed", message);
+      const auto sim = ss->OptionalTable("simulate");
+      const std::string needs = "needs at least " + FormatNumber(lowest / units::kRpm, 6) + " rpm at every WOB, above max_rotary_speed (" +
+                                FormatNumber(p.limits.max_rotary_speed / units::kRpm, 6) +
+                                " rpm): no rotary speed is both safe and within the limit";
+      if (!sim) ss->Fail("min_rotary_speed", "every point of the safe region " + needs);
+      // Every map point stuck even at the top of its simulated speeds: the map found no safe speed
+      // at all, which its max_rotary_speed, not the rig's, decides.
+      if (sim->Has("max_rotary_speed") && std::all_of(nmin.begin(), nmin.end(), [&](double n) { return n > p.limits.max_rotary_speed; }) &&
+          sim->Quantity("max_rotary_speed", "rad/s", 0.0) < p.limits.max_rotary_speed) {
+        sim->Fail("max_rotary_speed", "is the top of the map's simulated speeds, and the string sticks even there at every "
+                                      "hook speed: the map found no safe rotary speed (raise it towards the limit's " +
+                                          FormatNumber(p.limits.max_rotary_speed / units::kRpm, 6) + " rpm)");
+      }
+      l.Fail("max_rotary_speed", "the simulated safe region " + needs);
     }
   }
   if (const auto w = root.OptionalTable("wear")) {
@@ -735,6 +750,10 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
                             " ft/h is beyond any drilled in practice (1000 ft/h); check the ROP model's coefficients");
       std::cerr << "derrick optimize: warning: " << implausible.back() << "\n";
     }
+  }
+  for (const std::string& w : settings.map_warnings) {
+    implausible.push_back(w);
+    std::cerr << "derrick optimize: warning: " << w << "\n";
   }
   summary["envelope_warnings"] = implausible;
   summary["description"] = description;

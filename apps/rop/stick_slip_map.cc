@@ -6,9 +6,11 @@
 #include <tuple>
 
 #include "derrick/input_error.h"
+#include "derrick/units/units.h"
 #include "job/job_table.h"
 #include "derrick/loop/run_case.h"
 #include "job/simulate_spec.h"
+#include "support/number_format.h"
 
 namespace derrick::app {
 using loop::CaseResult;
@@ -69,8 +71,10 @@ StickSlipMap ComputeStickSlipMap(const StickSlipMapSpec& s) {
     double a = s.min_speed, b = s.max_speed, boundary;
     Probe at;
     if (hi.sticks) {
-      map.notes.push_back("hook speed " + std::to_string(v) + " m/s sticks even at max_speed: no safe speed in the bracket");
-      boundary = s.max_speed * 1.001;  // above the bracket: the optimiser's RPM limit makes this WOB infeasible
+      map.notes.push_back("at the hook speed " + FormatNumber(v, 4) + " m/s (" + FormatNumber(v / units::kFeetPerMinute, 4) +
+                          " ft/min; a WOB of " + FormatNumber(hi.mean_wob, 4) + " N) the string sticks even at max_rotary_speed (" +
+                          FormatNumber(s.max_speed / units::kRpm, 4) + " rpm): no safe rotary speed up to it");
+      boundary = s.max_speed * 1.001;  // above the bracket, which the job then treats as unknown
       at = hi;
     } else if (!lo.sticks) {
       boundary = s.min_speed;
