@@ -226,9 +226,13 @@ void ServeSweepCases(const std::function<std::string(size_t)>& run) {
 // its input and stops at its resource check (RunOptions::estimate_only), `threads` at a time;
 // the steps add up, and the memory of the `threads` largest cases is held at once. A case whose
 // input is bad is left to its run, which reports it.
-void CheckSweepResources(size_t count, int threads, const std::function<JobFile(size_t)>& case_job, const JobRunner& run,
-                         const RunOptions& options, const fs::path& scratch, const JobFile& job, const std::string& where) {
+// Returns each case's bad input found on the way (empty where none): refused before any case runs,
+// as the run would refuse it after the cases before it had run (38 s for a -1 s duration in case 6).
+std::vector<std::string> CheckSweepResources(size_t count, int threads, const std::function<JobFile(size_t)>& case_job,
+                                             const JobRunner& run, const RunOptions& options, const fs::path& scratch,
+                                             const JobFile& job, const std::string& where) {
   std::vector<ResourceEstimate> estimates(count);
+  std::vector<std::string> bad_input(count);
   OnThreads(count, threads, [&](size_t i) {
     RunOptions o;
     o.quiet = true;
@@ -242,7 +246,10 @@ void CheckSweepResources(size_t count, int threads, const std::function<JobFile(
     try {
       run(case_job(i), o, nullptr);
     } catch (const ResourcesEstimated&) {
+    } catch (const InputError& e) {
+      bad_input[i] = e.what();
     } catch (const std::exception&) {
+      // A failure is the run's to record, with its exit code.
     }
     std::error_code ec;
     fs::remove_all(o.out_dir, ec);
@@ -271,7 +278,7 @@ void CheckSweepResources(size_t count, int threads, const std::function<JobFile(
                        " cases at a time, above the limit of " + FormatBytes(limits.max_memory_bytes) +
                        " (run fewer at a time with --threads, or raise it with --max-memory or [resources] max_memory)");
   }
-  if (problems.empty()) return;
+  if (problems.empty()) return bad_input;
   std::string text = where + " the sweep would need ";
   for (size_t i = 0; i < problems.size(); ++i) text += (i ? "; and " : "") + problems[i];
   throw InputError(text + ". Nothing was run.");
@@ -364,7 +371,28 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
     return cj;
   };
   const int threads = std::max(1, std::min<int>(options.threads, static_cast<int>(cases.size())));
-  CheckSweepResources(cases.size(), threads, case_job, run, options, scratch, job, sweep.Where(grid ? "grid" : "list"));
+  const std::vector<std::string> bad_input =
+      CheckSweepResources(cases.size(), threads, case_job, run, options, scratch, job, sweep.Where(grid ? "grid" : "list"));
+  // Bad input in a case is bad input of the sweep: the first one, by case order. The same error
+  // in every case is the job's own (a --set, a key outside the sweep), not one of the swept values':
+  // it was blamed on "[sweep.grid] case 0 (kp=-1.1, ...)", the place of the sweep in the file.
+  const auto refuse_bad_cases = [&] {
+    const bool same_everywhere = std::all_of(cases.begin(), cases.end(), [&](const SweepCase& c) {
+      return c.exit_code == kExitBadInput && c.error == cases.front().error;
+    });
+    if (same_everywhere && !cases.front().error.empty()) throw InputError(cases.front().error);
+    for (size_t i = 0; i < cases.size(); ++i) {
+      if (cases[i].exit_code != kExitBadInput) continue;
+      std::string label;
+      for (size_t j = 0; j < keys.size(); ++j) label += (j ? ", " : "") + keys[j].key + "=" + Display(cases[i].values[j]);
+      throw InputError(sweep.Where(grid ? "grid" : "list") + " case " + std::to_string(i) + " (" + label +
+                       "): " + (cases[i].error.empty() ? "bad input" : cases[i].error));
+    }
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    if (!bad_input[i].empty()) cases[i].exit_code = kExitBadInput, cases[i].error = bad_input[i];
+  }
+  refuse_bad_cases();
 
   ProgressPrinter progress("sweep " + name, ProgressOptions{options.quiet});
   std::atomic<size_t> next{0}, done{0};
@@ -453,20 +481,8 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
   }
   progress.Finish(std::to_string(cases.size()) + " cases");
 
-  // Bad input in a case is bad input of the sweep: the first one, by case order. The same error
-  // in every case is the job's own (a --set, a key outside the sweep), not one of the swept values':
-  // it was blamed on "[sweep.grid] case 0 (kp=-1.1, ...)", the place of the sweep in the file.
-  const bool same_everywhere = std::all_of(cases.begin(), cases.end(), [&](const SweepCase& c) {
-    return c.exit_code == kExitBadInput && c.error == cases.front().error;
-  });
-  if (same_everywhere && !cases.front().error.empty()) throw InputError(cases.front().error);
-  for (size_t i = 0; i < cases.size(); ++i) {
-    if (cases[i].exit_code != kExitBadInput) continue;
-    std::string label;
-    for (size_t j = 0; j < keys.size(); ++j) label += (j ? ", " : "") + keys[j].key + "=" + Display(cases[i].values[j]);
-    throw InputError(sweep.Where(grid ? "grid" : "list") + " case " + std::to_string(i) + " (" + label +
-                     "): " + (cases[i].error.empty() ? "bad input" : cases[i].error));
-  }
+  // Bad input that a case's run found past its reading (a configuration found unstable as it runs).
+  refuse_bad_cases();
 
   // A collect path that no case which ran to its end has in its summary.json is a typo, not a
   // column of nulls.
