@@ -6,6 +6,7 @@
 #include <exception>
 #include <optional>
 #include <iostream>
+#include <map>
 #include <new>
 #include <string>
 #include <thread>
@@ -181,6 +182,22 @@ int Main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
+    // CLI11's "At Most 1 required but received 2" does not say which option: the repeated one
+    // of the options that take one value (all but --set and --launcher-option) is named instead.
+    if (dynamic_cast<const CLI::ArgumentMismatch*>(&e)) {
+      std::map<std::string, int> seen;
+      for (int i = 1; i < argc; ++i) {
+        std::string arg = argv[i];
+        if (arg == "--") break;
+        if (arg.rfind("--", 0) != 0) continue;
+        arg = arg.substr(0, arg.find('='));
+        if (arg == "--set" || arg == "--launcher-option") continue;
+        if (++seen[arg] == 2) {
+          std::cerr << "derrick: error: " << arg << " is given twice; it takes one value: give it once\n";
+          return kExitBadInput;
+        }
+      }
+    }
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
   } catch (const InputError& e) {  // an option's own parser (--max-memory)
