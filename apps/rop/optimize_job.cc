@@ -566,7 +566,9 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
         }
       }
     }
-    if (c.problem.intervals.empty()) root.Fail({}, "give [[interval]] tables, or [intervals] from_fit = \"rop_models.json\"");
+    if (c.problem.intervals.empty()) {
+      root.Fail(root.Has("interval") ? "interval" : "", "give [[interval]] tables, or [intervals] from_fit = \"rop_models.json\"");
+    }
     cases.push_back(c);
   }
   job.CheckAllKeysUsed();
