@@ -39,6 +39,10 @@
 namespace derrick::app {
 namespace {
 
+// Under MPI every rank reads the same command line and job: bad input is said by rank 0 alone
+// (each rank's copy interleaved with the others'); the other ranks exit with the same code.
+bool SpeaksForTheRanks() { return cluster::Size() <= 1 || cluster::Rank() == 0; }
+
 void AddCommonOptions(CLI::App* cmd, RunOptions& options) {
   // An empty --out (--out "$UNSET") would quietly write to the default folder: refused (exit 2).
   cmd->add_option("--out", options.out_dir, "output folder (default out/<job name>/)")
@@ -162,7 +166,7 @@ int Main(int argc, char** argv) {
       "  0  every rank finished; rank 0 wrote the output folder\n"
       "  1  the job failed on a rank, or a rank died (killed, out of memory, a node lost): the whole run is\n"
       "     ended and nothing is written. A plain mpirun would say 128 + the signal; derrick says what happened.\n"
-      "  2  bad input (every rank refuses the job with the same message)\n"
+      "  2  bad input (every rank refuses the job; rank 0 says why, once)\n"
       "Example: derrick launch --ranks 4 tune examples/tune_robust_cpid.toml --out out/robust");
 
   // CLI11 answers an unknown first word with "A subcommand is required": say what was wrong.
@@ -175,7 +179,9 @@ int Main(int argc, char** argv) {
       names += (names.empty() ? "" : ", ") + sub->get_name();
     }
     if (!known) {
-      std::cerr << "derrick: error: unknown subcommand '" << word << "'; expected one of " << names << "\n";
+      if (SpeaksForTheRanks()) {
+        std::cerr << "derrick: error: unknown subcommand '" << word << "'; expected one of " << names << "\n";
+      }
       return kExitBadInput;
     }
   }
@@ -193,15 +199,18 @@ int Main(int argc, char** argv) {
         arg = arg.substr(0, arg.find('='));
         if (arg == "--set" || arg == "--launcher-option") continue;
         if (++seen[arg] == 2) {
-          std::cerr << "derrick: error: " << arg << " is given twice; it takes one value: give it once\n";
+          if (SpeaksForTheRanks()) {
+            std::cerr << "derrick: error: " << arg << " is given twice; it takes one value: give it once\n";
+          }
           return kExitBadInput;
         }
       }
     }
+    if (!SpeaksForTheRanks()) return e.get_exit_code() == 0 ? kExitOk : kExitBadInput;
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
   } catch (const InputError& e) {  // an option's own parser (--max-memory)
-    std::cerr << "derrick: error: " << e.what() << "\n";
+    if (SpeaksForTheRanks()) std::cerr << "derrick: error: " << e.what() << "\n";
     return kExitBadInput;
   }
 
@@ -259,7 +268,7 @@ int Main(int argc, char** argv) {
                                        : LoadJob(job_path, options));
     }
   } catch (const InputError& e) {
-    std::cerr << "derrick: error: " << e.what() << "\n";
+    if (SpeaksForTheRanks()) std::cerr << "derrick: error: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const InternalError& e) {
     // A broken contract between derrick's own parts (derrick/check.h): not the job's fault, so not
