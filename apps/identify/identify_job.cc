@@ -37,6 +37,7 @@
 #include "support/report.h"
 #include "job/job_summary.h"
 #include "support/summary.h"
+#include "support/warning.h"
 
 namespace derrick::app {
 namespace {
@@ -139,7 +140,7 @@ nlohmann::json ModelJson(const ModelSpec& spec, const FittedModel& m, const Iden
     } catch (const InputError& e) {
       j["continuous"] = {{"error", e.what()}};
       // The discrete model stands; a job that asked for the continuous one hears why it has none.
-      std::cerr << "derrick identify: warning: model '" << spec.name << "' has no continuous form (" << e.what() << ")\n";
+      PrintWarning("identify", "model '" + spec.name + "' has no continuous form (" + e.what() + ")");
     }
   }
   return j;
@@ -1176,7 +1177,7 @@ void WarnUnconvergedFits(const std::vector<std::string>& fits) {
   if (fits.empty()) return;
   std::string names;
   for (const std::string& f : fits) names += (names.empty() ? "" : ", ") + f;
-  std::cerr << "derrick identify: warning: " << fits.size() << " fit(s) ended before their optimality test held: " << names << "\n";
+  PrintWarning("identify", std::to_string(fits.size()) + " fit(s) ended before their optimality test held: " + names);
 }
 
 std::string IdentifyHelp() {

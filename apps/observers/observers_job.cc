@@ -29,6 +29,7 @@
 #include "support/report.h"
 #include "job/job_summary.h"
 #include "support/summary.h"
+#include "support/warning.h"
 
 namespace derrick::app {
 using loop::CaseResult;
@@ -261,7 +262,7 @@ void CheckSomethingRuns(const ObserverSpec& o, const std::vector<CaseSpec>& case
   if (idle.size() == o.methods.size()) {
     root.Table("observers").Fail("methods", "no method runs at any order: " + list + "; " + orders);
   }
-  std::cerr << "derrick observers: warning: " << list << " runs at no order of this job: " << orders << "\n";
+  PrintWarning("observers", list + " runs at no order of this job: " + orders);
 }
 
 // The [observers] keys a method's design reads, for a message when the design fails on them.

@@ -22,6 +22,7 @@
 #include "support/report.h"
 #include "job/job_summary.h"
 #include "support/summary.h"
+#include "support/warning.h"
 
 namespace derrick::app {
 namespace {
@@ -109,8 +110,9 @@ FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
     s.rule.min_rop = f->Quantity("min_rop", "m/s", s.rule.min_rop);
     s.rule.max_rop = f->Quantity("max_rop", "m/s", s.rule.max_rop);
     s.rule.min_flow = f->Quantity("min_flow", "m3/s", s.rule.min_flow);
-    // The flow filter acts only on a logged flow: without one it was dropped without a word.
-    if (f->Has("min_flow") && s.flow.empty()) {
+    // The flow filter acts only on a logged flow: without one it was dropped without a word (0,
+    // which filters nothing, is the filter turned off).
+    if (f->Has("min_flow") && s.rule.min_flow > 0.0 && s.flow.empty()) {
       f->Fail("min_flow", "filters on the mud flow, but [data] names no flow column: give data.flow = \"<column>\" or remove min_flow");
     }
     if (!(s.rule.max_rop > s.rule.min_rop)) f->Fail("max_rop", "must be above min_rop");
@@ -593,8 +595,8 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
   long fits = 0, converged = 0, failed = 0;
   for (const auto& [kind, t] : tally) fits += t.fits, converged += t.converged, failed += t.failed;
   if (converged + failed < fits) {
-    std::cerr << "derrick fit-rop: warning: " << fits - converged - failed << " of " << fits
-              << " fits ended before their optimality test held (their status is in report.md and summary.json)\n";
+    PrintWarning("fit-rop", std::to_string(fits - converged - failed) + " of " + std::to_string(fits) +
+                                " fits ended before their optimality test held (their status is in report.md and summary.json)");
   }
   if (failed > 0) {
     if (!options.sweep_case) std::cerr << "derrick fit-rop: " << name << ": " << failed << " of " << fits << " fits failed; see "

@@ -26,6 +26,7 @@
 #include "support/report.h"
 #include "job/job_summary.h"
 #include "support/summary.h"
+#include "support/warning.h"
 
 namespace derrick::app {
 namespace {
@@ -750,12 +751,12 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       implausible.push_back(cases[k].label + ": the optimal rate of penetration " +
                             FormatNumber(solutions[k].mean_rop / (units::kFoot / units::kHour), 4) +
                             " ft/h is beyond any drilled in practice (1000 ft/h); check the ROP model's coefficients");
-      std::cerr << "derrick optimize: warning: " << implausible.back() << "\n";
+      PrintWarning("optimize", implausible.back());
     }
   }
   for (const std::string& w : settings.map_warnings) {
     implausible.push_back(w);
-    std::cerr << "derrick optimize: warning: " << w << "\n";
+    PrintWarning("optimize", w);
   }
   summary["envelope_warnings"] = implausible;
   summary["description"] = description;

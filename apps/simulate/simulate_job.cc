@@ -31,6 +31,7 @@
 #include "support/report.h"
 #include "job/job_summary.h"
 #include "support/summary.h"
+#include "support/warning.h"
 
 namespace derrick::app {
 using loop::CaseResult;
@@ -204,7 +205,7 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
   if (!envelope.empty()) {
     std::string text = "The run left the rig's physical envelope:";
     for (const std::string& w : envelope) {
-      std::cerr << "derrick simulate: warning: " << w << "\n";
+      PrintWarning("simulate", w);
       text += "\n- " + w;
     }
     report.Heading(2, "Warning: outside the rig's envelope").Paragraph(text);

@@ -12,6 +12,7 @@
 #include "support/plot.h"
 #include "support/summary.h"
 #include "derrick/loop/envelope_check.h"
+#include "support/warning.h"
 
 namespace derrick::app {
 nlohmann::json MetricsJson(const metrics::Performance& p, const std::string& unit) {
@@ -121,7 +122,7 @@ void WriteBeforeAfter(const TuneSpec& spec, const std::vector<BeforeAfter>& runs
   for (const BeforeAfter& r : runs) {
     for (const auto& [response, which] : {std::pair{&r.before, " (initial gains)"}, std::pair{&r.after, " (tuned)"}}) {
       for (std::string& w : loop::EnvelopeWarnings(EnvelopeLog(spec, *response), rig, r.scenario->name + which)) {
-        std::cerr << "derrick tune: warning: " << w << "\n";
+        PrintWarning("tune", w);
         envelope.push_back(std::move(w));
       }
     }
