@@ -276,6 +276,13 @@ void OutputDirectory::Commit() {
     RemoveStaging();  // Now holds the previous output.
     return;
   }
+  if (errno == EPERM || errno == EACCES || errno == EROFS || errno == EBUSY) {
+    // The folder (or the one above it) may not be changed (chattr +i, a read-only mount): the
+    // user's --out, bad input like an unwritable one, not a failed job.
+    throw InputError("output directory '" + final_dir_.string() + "' cannot be replaced (" +
+                     std::error_code(errno, std::generic_category()).message() +
+                     "); choose a writable --out. Nothing was written.");
+  }
   if (errno != EINVAL && errno != ENOSYS && errno != ENOTSUP) {
     throw fs::filesystem_error("cannot replace output directory", staging_dir_, final_dir_,
                                std::error_code(errno, std::generic_category()));
