@@ -7,7 +7,9 @@
 #include <optional>
 #include <iostream>
 #include <map>
+#include <chrono>
 #include <new>
+#include <set>
 #include <string>
 #include <thread>
 #include <algorithm>
@@ -42,6 +44,21 @@ namespace {
 // Under MPI every rank reads the same command line and job: bad input is said by rank 0 alone
 // (each rank's copy interleaved with the others'); the other ranks exit with the same code.
 bool SpeaksForTheRanks() { return cluster::Size() <= 1 || cluster::Rank() == 0; }
+
+// A sweep's bad input under MPI, before the rank aborts the launch: rank 0 says it at once;
+// another rank says it, with its rank, only if it is still running 2 s later. Where every rank
+// read the same input, rank 0's abort has ended the launch by then, and the message is said once;
+// where only this rank failed (a file missing on its node), it is not lost. (Outside a sweep the
+// ranks end by MPI_Finalize, which waits for all of them, so a wait there would only delay the
+// message: rank 0 alone says it.)
+void SayBadInput(const std::string& message) {
+  if (SpeaksForTheRanks()) {
+    std::cerr << ("derrick: error: " + message + "\n");
+    return;
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  std::cerr << ("derrick: error (rank " + std::to_string(cluster::Rank()) + "): " + message + "\n");
+}
 
 void AddCommonOptions(CLI::App* cmd, RunOptions& options) {
   // An empty --out (--out "$UNSET") would quietly write to the default folder: refused (exit 2).
@@ -189,21 +206,25 @@ int Main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // CLI11's "At Most 1 required but received 2" does not say which option: the repeated one
-    // of the options that take one value (all but --set and --launcher-option) is named instead.
-    if (dynamic_cast<const CLI::ArgumentMismatch*>(&e)) {
+    // of the options that take one value (not a flag, not --set or --launcher-option) is named.
+    if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) && std::string(e.what()).find("At Most") != std::string::npos) {
+      std::set<std::string> one_value;
+      std::vector<const CLI::App*> apps{&app};
+      for (const CLI::App* sub : app.get_subcommands({})) apps.push_back(sub);
+      for (const CLI::App* a : apps) {
+        for (const CLI::Option* opt : a->get_options()) {
+          if (opt->get_type_size() == 0 || opt->get_items_expected_max() != 1) continue;
+          for (const std::string& name : opt->get_lnames()) one_value.insert("--" + name);
+        }
+      }
       std::map<std::string, int> seen;
       for (int i = 1; i < argc; ++i) {
         std::string arg = argv[i];
         if (arg == "--") break;
-        if (arg.rfind("--", 0) != 0) continue;
         arg = arg.substr(0, arg.find('='));
-        if (arg == "--set" || arg == "--launcher-option") continue;
-        if (++seen[arg] == 2) {
-          if (SpeaksForTheRanks()) {
-            std::cerr << "derrick: error: " << arg << " is given twice; it takes one value: give it once\n";
-          }
-          return kExitBadInput;
-        }
+        if (!one_value.count(arg) || ++seen[arg] != 2) continue;
+        if (SpeaksForTheRanks()) std::cerr << "derrick: error: " << arg << " is given twice; it takes one value: give it once\n";
+        return kExitBadInput;
       }
     }
     if (!SpeaksForTheRanks()) return e.get_exit_code() == 0 ? kExitOk : kExitBadInput;
@@ -239,7 +260,7 @@ int Main(int argc, char** argv) {
           return RunSweep(job, name, run, options);
         } catch (const InputError& e) {
           // One write per message: the ranks' messages went out piece by piece and interleaved.
-          std::cerr << ("derrick: error (rank " + std::to_string(cluster::Rank()) + "): " + e.what() + "\n");
+          SayBadInput(e.what());
           cluster::Abort(kExitBadInput);
         } catch (const std::exception& e) {
           std::cerr << ("derrick: job failed (rank " + std::to_string(cluster::Rank()) + "): " + e.what() + "\n");
@@ -268,7 +289,7 @@ int Main(int argc, char** argv) {
                                        : LoadJob(job_path, options));
     }
   } catch (const InputError& e) {
-    if (SpeaksForTheRanks()) std::cerr << "derrick: error: " << e.what() << "\n";
+    if (SpeaksForTheRanks()) std::cerr << ("derrick: error: " + std::string(e.what()) + "\n");
     return kExitBadInput;
   } catch (const InternalError& e) {
     // A broken contract between derrick's own parts (derrick/check.h): not the job's fault, so not
@@ -302,6 +323,7 @@ int main(int argc, char** argv) {
     std::cerr << "derrick: cannot start MPI: " << e.what() << "\n";
     return derrick::app::kExitJobFailed;
   }
+  derrick::app::SayStops(derrick::cluster::Rank() == 0);  // under MPI, rank 0 says a stop once
   derrick::cluster::InstallSolverTransport();  // the solves that tune, identify and fit-rop share
   derrick::solvers::QuietSolverLogging(argv[0]);
   return derrick::app::Main(argc, argv);

@@ -27,6 +27,7 @@
 #include "job/job_summary.h"
 #include "support/summary.h"
 #include "support/terminal_table.h"
+#include "job/resource_estimate.h"
 
 namespace derrick::app {
 namespace {
@@ -125,9 +126,36 @@ void CheckGreyBoxJob(const JobFile& job) {
   job.CheckAllKeysUsed();
 }
 
+// What the fits will need at worst: per law, every start runs its iteration limit, each iteration
+// one Jacobian pass (the model integrated over every record at its substeps, with a Jet of the
+// free parameters) and a trial; the Monte Carlo refits as many again. The Jacobian of the
+// longest law is held at once.
+ResourceEstimate EstimateGreyBoxResources(const GreyBoxJob& g, const JobFile& job) {
+  ResourceEstimate e;
+  double samples = 0, columns = 0;
+  for (const GreyBoxExperiment& x : g.experiments) {
+    samples += static_cast<double>(x.data.rows());
+    columns += static_cast<double>(x.data.rows() * (x.data.channels.size() + 1));
+  }
+  double steps = 0, jacobian = 0;
+  for (const LawSpec& l : g.laws) {
+    const double free = static_cast<double>(std::count(l.free.begin(), l.free.end(), true));
+    steps += samples * g.substeps * 2.0 * g.max_iterations * g.starts * (1.0 + g.monte_carlo);
+    jacobian = std::max(jacobian, samples * static_cast<double>(g.outputs.size()) * free * 8.0);
+  }
+  const JobTable gb = job.root().Table("greybox");
+  const std::string where = gb.Where(gb.Has("max_iterations") ? "max_iterations" : "");
+  e.steps = steps;
+  e.steps_where = where;
+  e.Add("the records", columns * 8.0);
+  e.Add("Jacobian", jacobian, where);
+  return e;
+}
+
 int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
   GreyBoxJob g = ReadGreyBoxJob(job);
   job.CheckAllKeysUsed();
+  CheckResources(EstimateGreyBoxResources(g, job), ReadResourceLimits(job.root(), options), job.path().string());
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / g.name : options.out_dir;
   OutputDirectory dir(out, job.inputs(), options.plots);
   ProgressPrinter progress("identify " + g.name, ProgressOptions{options.quiet});

@@ -468,8 +468,8 @@ std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const s
     }
   }
   // A lower bound at or below 0 (the response within 1.96 sigma of 0) has no place on a log axis
-  // and its edge vanished there, which read as a band closing: it is drawn along the frame's
-  // bottom, and the legend says so.
+  // and its edge vanished there, which read as a band closing; one below the axis's cut left the
+  // frame the same way: each is drawn along the frame's bottom, and the legend says so.
   bool lower_edge_clipped = false;
   {
     double floor = ps.y_range ? ps.y_range->first : INFINITY;
@@ -480,7 +480,8 @@ std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const s
       }
     }
     for (size_t k = 0; k < n && std::isfinite(floor); ++k) {
-      if (!(mag_lo[k] > 0.0) && std::isfinite(mag_lo[k])) mag_lo[k] = floor, lower_edge_clipped = true;
+      // Below the frame (at or under 0, or under the cut the axis makes): along its bottom.
+      if (!(mag_lo[k] >= floor) && std::isfinite(mag_lo[k])) mag_lo[k] = floor, lower_edge_clipped = true;
     }
     if (lower_edge_clipped && !ps.y_range) {
       ps.y_range = std::make_pair(floor, 2.0 * *std::max_element(mag_hi.begin(), mag_hi.end()));
@@ -496,7 +497,7 @@ std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const s
     s.dashed = true;
     return s;
   };
-  ps.series.push_back(band(lower_edge_clipped ? "95 % bounds (lower: at the frame's bottom where |G| - 1.96 sigma <= 0)"
+  ps.series.push_back(band(lower_edge_clipped ? "95 % bounds (lower: along the frame's bottom where it is below it, or |G| - 1.96 sigma <= 0)"
                                               : "95 % bounds",
                            mag_lo, mag_hi));
   PlotSeries phase{"phase", b.frequency_hz, b.phase_deg};

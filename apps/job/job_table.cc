@@ -101,8 +101,8 @@ std::string JobTable::Where(std::string_view key) const {
   const toml::node* n = key.empty() ? nullptr : AsTable(table_)->get(key);
   const toml::source_region& r = n ? n->source() : AsTable(table_)->source();
   const std::string dotted = Dotted(path_, key);
-  // The file's root has no name of its own: "job.toml:1:1: a tune job needs ...", not "[] a tune ...".
-  return Location(*context_, r) + (dotted.empty() ? ":" : ": [" + dotted + "]");
+  // The file's root has no name of its own: "job.toml:1:1", not "job.toml:1:1: []".
+  return Location(*context_, r) + (dotted.empty() ? "" : ": [" + dotted + "]");
 }
 
 void JobTable::Fail(std::string_view key, const std::string& message) const {
@@ -115,7 +115,8 @@ void JobTable::Fail(std::string_view key, const std::string& message) const {
       break;
     }
   }
-  throw InputError(where + " " + text, Dotted(path_, key));
+  // "job.toml:1:1: a tune job needs ..." at the root, "job.toml:3:1: [tune] ..." at a table.
+  throw InputError(where + (Dotted(path_, key).empty() ? ": " : " ") + text, Dotted(path_, key));
 }
 
 const void* JobTable::Get(std::string_view key) const {

@@ -6,6 +6,7 @@
 #include <cctype>
 #include <atomic>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -20,6 +21,8 @@
 #include <vector>
 
 #include "derrick/input_error.h"
+#include "support/embedding.h"
+#include "derrick/check.h"
 #include "job/job_summary.h"
 #include "job/resource_estimate.h"
 #include "support/exact_json.h"
@@ -54,16 +57,29 @@ struct SweepCase {
   std::vector<std::string> absent;           ///< the collect paths its summary.json does not have
 };
 
-// fn(i) for every i < n, `threads` at a time, each i once, in any order.
+// fn(i) for every i < n, `threads` at a time, each i once, in any order. The first exception
+// any fn throws (an embedded job's stop, from the calling thread) ends the handing out, and is
+// rethrown once every thread has been joined (a joinable thread left behind ended the process).
 void OnThreads(size_t n, int threads, const std::function<void(size_t)>& fn) {
   std::atomic<size_t> next{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
   const auto worker = [&] {
-    for (size_t i = next++; i < n; i = next++) fn(i);
+    for (size_t i = next++; i < n; i = next++) {
+      try {
+        fn(i);
+      } catch (...) {
+        std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = n;
+      }
+    }
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
   worker();
   for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 // The swept keys of a grid or list table: its leaves, a nested table giving a dotted key.
@@ -224,8 +240,7 @@ void ServeSweepCases(const std::function<std::string(size_t)>& run) {
 // Each case is within the limits on its own (its run checks that), but the sweep as a whole
 // must be too: 10000 cases of an hour each were run without a word. Every case reads and checks
 // its input and stops at its resource check (RunOptions::estimate_only), `threads` at a time;
-// the steps add up, and the memory of the `threads` largest cases is held at once. A case whose
-// input is bad is left to its run, which reports it.
+// the steps add up, and the memory of the `threads` largest cases is held at once.
 // Returns each case's bad input found on the way (empty where none): refused before any case runs,
 // as the run would refuse it after the cases before it had run (38 s for a -1 s duration in case 6).
 std::vector<std::string> CheckSweepResources(size_t count, int threads, const std::function<JobFile(size_t)>& case_job,
@@ -233,6 +248,7 @@ std::vector<std::string> CheckSweepResources(size_t count, int threads, const st
                                              const JobFile& job, const std::string& where) {
   std::vector<ResourceEstimate> estimates(count);
   std::vector<std::string> bad_input(count);
+  std::vector<char> ran_whole(count, 0);  // not vector<bool>: its elements are written from several threads
   OnThreads(count, threads, [&](size_t i) {
     RunOptions o;
     o.quiet = true;
@@ -245,15 +261,26 @@ std::vector<std::string> CheckSweepResources(size_t count, int threads, const st
     o.estimate_only = &estimates[i];
     try {
       run(case_job(i), o, nullptr);
+      ran_whole[i] = 1;
     } catch (const ResourcesEstimated&) {
     } catch (const InputError& e) {
       bad_input[i] = e.what();
+    } catch (const StopRequested&) {
+      throw;  // an embedded job stopped: the whole sweep ends
     } catch (const std::exception&) {
       // A failure is the run's to record, with its exit code.
     }
     std::error_code ec;
     fs::remove_all(o.out_dir, ec);
   });
+  // Every job checks its resources once it has read its input (job/resource_estimate.h); one
+  // that does not ran the whole case here, twice in all, and outside the sweep's limits.
+  for (size_t i = 0; i < count; ++i) {
+    if (ran_whole[i]) {
+      throw InternalError("the sweep's look ahead ran case " + std::to_string(i) +
+                          " to its end: its job reached no resource check (CheckResources)");
+    }
+  }
   double steps = 0, largest_steps = 0;
   size_t largest = 0;
   std::vector<double> memory;

@@ -244,8 +244,9 @@ int MaxOrderOf(const std::string& method, const ObserverSpec& o) {
 }
 
 // A job in which no method runs at any order would write tables of "not run": refused before
-// anything runs (exit 2); a method that runs at no order is said on stderr.
-void CheckSomethingRuns(const ObserverSpec& o, const std::vector<CaseSpec>& cases, const JobTable& root) {
+// anything runs (exit 2); a method that runs at no order is said on stderr, with `warn` (not in a
+// sweep's look ahead at the case, which would say it twice).
+void CheckSomethingRuns(const ObserverSpec& o, const std::vector<CaseSpec>& cases, const JobTable& root, bool warn) {
   int smallest = INT_MAX;
   for (const CaseSpec& c : cases) smallest = std::min(smallest, ObserverOrder(c));
   std::vector<std::string> idle;
@@ -262,7 +263,7 @@ void CheckSomethingRuns(const ObserverSpec& o, const std::vector<CaseSpec>& case
   if (idle.size() == o.methods.size()) {
     root.Table("observers").Fail("methods", "no method runs at any order: " + list + "; " + orders);
   }
-  PrintWarning("observers", list + " runs at no order of this job: " + orders);
+  if (warn) PrintWarning("observers", list + " runs at no order of this job: " + orders);
 }
 
 // The [observers] keys a method's design reads, for a message when the design fails on them.
@@ -348,7 +349,7 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
   }
   spec.log_states = true;  // φr is a state, not a plant signal
   const std::vector<CaseSpec> cases = EnumerateCases(spec);
-  CheckSomethingRuns(obs, cases, root);
+  CheckSomethingRuns(obs, cases, root, /*warn=*/options.estimate_only == nullptr);
   const ResourceEstimate estimate = EstimateObserversResources(spec, obs, cases, root);
   CheckResources(estimate, limits, job.path().string());
   est::RockStiffnessParams rock;
@@ -382,7 +383,7 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
     try {
       sim = RunOneCase(spec, c);
     } catch (const DivergenceError& e) {
-      std::cerr << "derrick observers: the simulation of " << c.label << " diverged: " << e.what() << "\n";
+      std::cerr << ("derrick observers: the simulation of " + c.label + " diverged: " + e.what() + "\n");  // one write
       return kExitJobFailed;
     }
     const CaseSignals s = SignalsOf(sim.log);

@@ -39,6 +39,7 @@ struct OptimizeSettings {
   sv::DrillingOptions options;
   nlohmann::json stick_slip_map;  ///< the simulated safe region, when the job asked for one
   std::vector<std::string> map_warnings;  ///< what the map's runs found that a reader must see
+  double map_top_speed = 0;               ///< rad/s, the highest speed the map simulated
   bool cross_check = true;
   double bit_diameter = 8.5 * units::kInch;
   double rock_stiffness = 0.0;
@@ -123,7 +124,7 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
       // Checked before the map is simulated: (2 + bisections) runs per hook speed.
       s.estimate.steps += static_cast<double>(m.hook_speeds.size()) * (2.0 + m.bisections) * (m.duration / m.dt);
       s.estimate.steps_where = sim->Where(sim->Has("dt") ? "dt" : sim->Has("duration") ? "duration" : "hook_speeds");
-      CheckResources(s.estimate, s.limits, s.job_path);
+      CheckResources(s.estimate, s.limits, s.job_path, /*complete=*/false);  // before the map is simulated
       if (m.hook_speeds.empty()) sim->Fail("hook_speeds", "give at least one hook speed (drilling down, > 0)");
       for (size_t k = 0; k < m.hook_speeds.size(); ++k) {
         if (!(m.hook_speeds[k] > 0.0)) {
@@ -165,13 +166,17 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
       // of. Above max_rotary_speed nothing was simulated, so none is assumed: the boundary goes
       // past the optimiser's own limit, which makes that WOB infeasible (at the bracket's top it
       // let an optimum at 79.9 rpm pass as safe, where no map run had been).
+      // summary.json says "none" there (null), not the artefact speed.
+      nlohmann::json safe_speeds = nlohmann::json::array();
       for (double& boundary : map.min_speed) {
+        safe_speeds.push_back(boundary > m.max_speed ? nlohmann::json() : nlohmann::json(boundary));
         if (boundary > m.max_speed) boundary = std::max(boundary, 1.001 * p.limits.max_rotary_speed);
       }
+      s.map_top_speed = m.max_speed;
       for (const std::string& note : map.notes) s.map_warnings.push_back("stick-slip map: " + note);
       p.limits.stick_slip_wob = map.wob;
       p.limits.stick_slip_min_speed = map.min_speed;
-      s.stick_slip_map = {{"wob_n", map.wob}, {"min_rotary_speed_rad_per_s", map.min_speed},
+      s.stick_slip_map = {{"wob_n", map.wob}, {"min_rotary_speed_rad_per_s", safe_speeds},
                           {"hook_speed_m_per_s", map.hook_speed}, {"simulations", map.simulations},
                           {"notes", map.notes}};
     } else {
@@ -210,8 +215,8 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
       if (!sim) ss->Fail("min_rotary_speed", "every point of the safe region " + needs);
       // Every map point stuck even at the top of its simulated speeds: the map found no safe speed
       // at all, which its max_rotary_speed, not the rig's, decides.
-      if (sim->Has("max_rotary_speed") && std::all_of(nmin.begin(), nmin.end(), [&](double n) { return n > p.limits.max_rotary_speed; }) &&
-          sim->Quantity("max_rotary_speed", "rad/s", 0.0) < p.limits.max_rotary_speed) {
+      if (std::all_of(nmin.begin(), nmin.end(), [&](double n) { return n > p.limits.max_rotary_speed; }) &&
+          s.map_top_speed < p.limits.max_rotary_speed) {
         sim->Fail("max_rotary_speed", "is the top of the map's simulated speeds, and the string sticks even there at every "
                                       "hook speed: the map found no safe rotary speed (raise it towards the limit's " +
                                           FormatNumber(p.limits.max_rotary_speed / units::kRpm, 6) + " rpm)");
@@ -542,7 +547,8 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     Case c;
     c.problem = base;
     c.label = "run";
-    const std::vector<JobTable> tables = root.TableArray("interval");
+    const std::vector<JobTable> tables =
+        root.NonEmptyTableArray("interval", "give [[interval]] tables, or [intervals] from_fit = \"rop_models.json\"");
     for (size_t i = 0; i < tables.size(); ++i) {
       const JobTable& t = tables[i];
       c.problem.intervals.push_back(ReadInterval(t, settings));
@@ -567,12 +573,10 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
         }
       }
     }
-    if (c.problem.intervals.empty()) {
-      root.Fail(root.Has("interval") ? "interval" : "", "give [[interval]] tables, or [intervals] from_fit = \"rop_models.json\"");
-    }
     cases.push_back(c);
   }
   job.CheckAllKeysUsed();
+  CheckResources(settings.estimate, settings.limits, settings.job_path);
   // The torque limit bounds the drag-bit cutting torque (3.34), π·Rb²·ε·ROP/N, plus the string's
   // viscous drag: with neither a rock stiffness nor a string damping there is no torque to bound,
   // and a limit of 1 N.m was met by a torque of 0.
@@ -754,11 +758,9 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
       PrintWarning("optimize", implausible.back());
     }
   }
-  for (const std::string& w : settings.map_warnings) {
-    implausible.push_back(w);
-    PrintWarning("optimize", w);
-  }
+  for (const std::string& w : settings.map_warnings) PrintWarning("optimize", w);
   summary["envelope_warnings"] = implausible;
+  if (!settings.map_warnings.empty()) summary["stick_slip_map_warnings"] = settings.map_warnings;
   summary["description"] = description;
   summary["objective"] = base.objective == sv::DrillingObjective::kMaxRop ? "max_rop" : "min_cost_per_foot";
   summary["method"] = settings.options.method == sv::DrillingMethod::kIpopt ? "ipopt" : "slsqp";
@@ -772,6 +774,11 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     std::string text;
     for (const std::string& w : implausible) text += (text.empty() ? "- " : "\n- ") + w;
     report.Heading(2, "Warning: an optimum beyond reason").Paragraph(text);
+  }
+  if (!settings.map_warnings.empty()) {
+    std::string text;
+    for (const std::string& w : settings.map_warnings) text += (text.empty() ? "- " : "\n- ") + w;
+    report.Heading(2, "Warning: the stick-slip map").Paragraph(text);
   }
   std::vector<std::string> headers = {"problem", "status", "depth [ft]", "WOB [klb]", "rotary speed [rpm]", "ROP [ft/h]",
                                       "top-drive torque [N.m]", "wear at end", "active limits"};

@@ -72,7 +72,7 @@ StickSlipMap ComputeStickSlipMap(const StickSlipMapSpec& s) {
     Probe at;
     if (hi.sticks) {
       map.notes.push_back("at the hook speed " + FormatNumber(v, 4) + " m/s (" + FormatNumber(v / units::kFeetPerMinute, 4) +
-                          " ft/min; a WOB of " + FormatNumber(hi.mean_wob, 4) + " N) the string sticks even at max_rotary_speed (" +
+                          " ft/min; a WOB of " + FormatNumber(hi.mean_wob, 4) + " N) the string sticks even at the map's max_rotary_speed (" +
                           FormatNumber(s.max_speed / units::kRpm, 4) + " rpm): no safe rotary speed up to it");
       boundary = s.max_speed * 1.001;  // above the bracket, which the job then treats as unknown
       at = hi;

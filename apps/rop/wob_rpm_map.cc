@@ -38,7 +38,7 @@ PlotSpec WobRpmMap(const std::string& title, const solvers::DrillingProblem& p, 
   const solvers::DrillingInterval& iv = p.intervals.front();
   const solvers::DrillingLimits& l = p.limits;
   const double d_in = iv.conditions.bit_diameter / units::kInch;
-  // The box the optimiser searches, W above the bit's threshold (where f5 of (3.37) is defined), by
+  // The map's box: the limits, with W above the bit's threshold (where f5 of (3.37) is defined) by
   // a thousandth of the way to max_wob (the job checked that max_wob is above it): a fixed 1e-3
   // klb/in put it above a max_wob of 20 N and left the map an empty box.
   const double threshold_wob = p.normals.threshold_klb_in * d_in * units::kKiloPoundForce;

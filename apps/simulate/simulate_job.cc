@@ -114,7 +114,8 @@ int RunSimulateJob(const JobFile& job, const RunOptions& options, nlohmann::json
     try {
       results.push_back(RunOneCase(spec, c));
     } catch (const DivergenceError& e) {
-      std::cerr << "derrick simulate: job '" << spec.name << "' failed (" << c.label << "): " << e.what() << "\n";
+      // One write: a sweep's cases fail side by side on threads.
+      std::cerr << ("derrick simulate: job '" + spec.name + "' failed (" + c.label + "): " + e.what() + "\n");
       return kExitJobFailed;
     }
   }

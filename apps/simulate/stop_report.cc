@@ -214,8 +214,9 @@ std::vector<SimulateFigure> StopFigures(const SimulateSpec& spec, const loop::Ca
     const double v = (s.speed_at_trigger < 0 ? -1.0 : 1.0) * f.stops.overspeed_limit / units::kFeetPerMinute;
     speed.series.push_back(LimitLine("overspeed trip limit (" + FormatNumber(v, 4) + " ft/min)", v, t0, t1, PlotAxis::kY1));
   }
-  // The drawworks' maximum speed where the hook went past it, as on the full-run figure: the run's
-  // envelope warning names it, and without it the figure showed one of the two lines.
+  // The drawworks' maximum speed where the hook went past it in the run (the whole log, as the
+  // full-run figure decides), as there: the run's envelope warning names it, and without it the
+  // figure showed one of the two lines.
   for (PlotSeries& line : EnvelopeLines(spec, "hook_speed", log, "ft/min", t0, t1, PlotAxis::kY1)) {
     speed.series.push_back(std::move(line));
   }

@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -21,6 +22,9 @@
 namespace derrick::app {
 namespace fs = std::filesystem;
 namespace {
+
+std::atomic<bool> say_stops{true};
+
 
 struct Registry {
   std::mutex mutex;
@@ -73,8 +77,10 @@ sigset_t StopSignals() {
       }
     }
   }
-  std::fprintf(stderr, "derrick: stopped by %s; nothing written\n", ::strsignal(signal_number));
-  std::fflush(stderr);
+  if (say_stops.load()) {
+    std::fprintf(stderr, "derrick: stopped by %s; nothing written\n", ::strsignal(signal_number));
+    std::fflush(stderr);
+  }
   // Die of the signal itself, as a process without the handler would.
   ::signal(signal_number, SIG_DFL);
   sigset_t set = StopSignals();
@@ -84,6 +90,8 @@ sigset_t StopSignals() {
 }
 
 }  // namespace
+
+void SayStops(bool say) { say_stops = say; }
 
 void InstallInterruptCleanup() {
   static std::once_flag once;

@@ -19,6 +19,10 @@ namespace derrick::app {
 /// Without it (the tests) nothing is caught and the registrations below only cost a lock.
 void InstallInterruptCleanup();
 
+/// Whether a stop says "derrick: stopped by <signal>; nothing written" (default yes). An MPI
+/// rank other than 0 does not: the launcher passes one stop to every rank, and rank 0 says it.
+void SayStops(bool say);
+
 /// A folder to remove, and a child process to end with `signal`, if the process is stopped
 /// (<signal.h> is not included here: it defines macros such as si_value):
 /// SIGKILL for a renderer, SIGTERM for a launcher that must stop its own processes first (mpirun).

@@ -221,6 +221,8 @@ TEST_CASE("GnuplotScript: decades as %g, whole-number and given x ticks, a scatt
   CHECK(GnuplotScript(straddle, "a.png", "").find("set format y '%.1e'") != std::string::npos);
   straddle.series[0].y = {0.0, 1e-4, 1.5e-4};
   CHECK(GnuplotScript(straddle, "a.png", "").find("set format y '%.1e'") != std::string::npos);
+  straddle.series[0].y = {1.1e-4, 1.25e-4, 1.4e-4};
+  CHECK(GnuplotScript(straddle, "a.png", "").find("set format y '% .3h'") != std::string::npos);
   PlotSpec scatter{"eig", "re", "im", "", {{"e", {-1, -2}, {1, -1}, "points"}}};
   CHECK(GnuplotScript(scatter, "a.png", "").find("set offsets graph 0.03, graph 0.03") != std::string::npos);
   PlotSpec two = ResponseSpec();
