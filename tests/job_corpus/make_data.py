@@ -123,8 +123,9 @@ def identify_mimo_csv(n=300, ts=0.02):
     return out
 
 
-def mat_v5(variables):
-    """A MAT v5 file (little-endian) holding real double column vectors {name: [values]}."""
+def mat_v5(variables, declared_rows=None):
+    """A MAT v5 file (little-endian) holding real double column vectors {name: [values]}; with
+    declared_rows {name: rows}, that variable's header declares those rows whatever it holds."""
     header = b"MATLAB 5.0 MAT-file, written by tests/job_corpus/make_data.py".ljust(116, b" ")
     out = header + b"\0" * 8 + struct.pack("<H", 0x0100) + b"IM"
     for name, values in variables.items():
@@ -132,7 +133,8 @@ def mat_v5(variables):
             pad = (-len(payload)) % 8
             return struct.pack("<II", kind, len(payload)) + payload + b"\0" * pad
         body = element(6, struct.pack("<II", 6, 0))                    # array flags: mxDOUBLE_CLASS
-        body += element(5, struct.pack("<ii", len(values), 1))          # dimensions N x 1
+        rows = (declared_rows or {}).get(name, len(values))
+        body += element(5, struct.pack("<ii", rows, 1))                 # dimensions N x 1
         body += element(1, name.encode())                               # name
         body += element(9, struct.pack("<%dd" % len(values), *values))  # real part
         out += struct.pack("<II", 14, len(body)) + body                 # miMATRIX
@@ -218,6 +220,9 @@ def main():
     mat = mat_v5({"t": [r[0] for r in ident], "u": [r[1] for r in ident], "y": [r[2] for r in ident]})
     write("identify_log.mat", mat, "wb")
     write("identify_truncated.mat", mat[: len(mat) // 3], "wb")
+    # A header that declares more rows than its data hold (matio read the next variable's bytes).
+    write("identify_rows_overstated.mat", mat_v5({"t": [r[0] for r in ident], "u": [r[1] for r in ident],
+                                                  "y": [r[2] for r in ident]}, {"u": 2 * len(ident)}), "wb")
     # No time vector, but the logger's sample rate beside the signals (1x1, Hz), as fs.
     ts_log = ident[1][0] - ident[0][0]
     write("identify_rate.mat", mat_v5({"u": [r[1] for r in ident], "y": [r[2] for r in ident], "fs": [1.0 / ts_log]}), "wb")

@@ -164,11 +164,67 @@ class ContainerCheck final {
       }
       uintmax_t end = at + 8 + bytes;
       if (end > size_) return Cut(element, at, 8 + bytes, size_ - at);
-      constexpr uint32_t kMiCompressed = 15;
+      constexpr uint32_t kMiCompressed = 15, kMiMatrix = 14;
+      if (type == kMiMatrix) {
+        if (const std::string problem = MatrixProblem(element, at + 8, end, swap); !problem.empty()) return problem;
+      }
       if (type != kMiCompressed) end = std::min<uintmax_t>((end + 7) / 8 * 8, size_);
       at = end;
     }
     return "";
+  }
+
+  // An uncompressed v5 numeric array (miMATRIX) whose real part holds as many values as its
+  // dimensions declare: matio reads the declared count, so a header of 2e9 x 1 over 300 values
+  // took all the memory there was, and 600 x 1 over 300 read the next variable's bytes as the
+  // missing rows (or zeros at the end of the file). Subelements: array flags, dimensions, name,
+  // real part; each an 8-byte tag and its data padded to 8, or a 4-byte-data small element.
+  // "" when it holds what it declares (or is not a numeric array: cells, structs, sparse, text).
+  std::string MatrixProblem(int element, uintmax_t at, uintmax_t end, bool swap) {
+    struct Sub {
+      uint32_t type = 0;
+      uint64_t bytes = 0;
+      uintmax_t data = 0;
+    };
+    const auto next = [&](Sub& sub) {
+      if (end - at < 8 || at > end) return false;
+      const std::optional<std::array<uint32_t, 2>> tag = Words<2>(at, swap);
+      if (!tag) return false;
+      sub.type = (*tag)[0], sub.bytes = (*tag)[1];
+      if ((sub.type >> 16) != 0) {  // small element: the byte count in the tag's upper half, data in its second word
+        sub.bytes = sub.type >> 16, sub.type &= 0xffff, sub.data = at + 4;
+        at += 8;
+      } else {
+        sub.data = at + 8;
+        at = sub.data + (sub.bytes + 7) / 8 * 8;
+      }
+      return sub.data + sub.bytes <= end;
+    };
+    Sub flags, dims, name, real;
+    if (!next(flags) || flags.bytes < 8 || !next(dims) || !next(name)) return "";
+    const std::optional<std::array<uint32_t, 1>> flag_word = Words<1>(flags.data, swap);
+    if (!flag_word) return "";
+    const uint32_t array_class = (*flag_word)[0] & 0xff;
+    constexpr uint32_t kFirstNumericClass = 6, kLastNumericClass = 15;  // mxDOUBLE_CLASS ... mxUINT64_CLASS
+    if (array_class < kFirstNumericClass || array_class > kLastNumericClass) return "";
+    uint64_t count = 1;
+    std::string shape;
+    for (uint64_t k = 0; k < dims.bytes / 4; ++k) {
+      const std::optional<std::array<uint32_t, 1>> d = Words<1>(dims.data + 4 * k, swap);
+      if (!d) return "";
+      count *= (*d)[0];
+      shape += (k ? "x" : "") + std::to_string((*d)[0]);
+    }
+    if (!next(real)) {
+      return "variable " + std::to_string(element) + " declares " + shape + " values but its data do not fit in it";
+    }
+    // miINT8 ... miUINT64: the size of one value as stored (MATLAB stores doubles in smaller types).
+    static constexpr std::array<uint64_t, 14> kSize = {0, 1, 1, 2, 2, 4, 4, 4, 0, 8, 0, 0, 8, 8};
+    if (real.type >= kSize.size() || kSize[real.type] == 0) return "";
+    if (real.bytes == count * kSize[real.type]) return "";
+    return "variable " + std::to_string(element) + " declares " + shape + " (" + std::to_string(count) +
+           " values) but holds " + std::to_string(real.bytes / kSize[real.type]) +
+           ": its header does not match its data";
   }
 
   // v7.3: a 512-byte MAT header (the HDF5 user block), then the HDF5 superblock: its signature,
