@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iostream>
 #include <optional>
+#include <tuple>
 #include <type_traits>
 #include <variant>
 
@@ -714,11 +715,32 @@ IdentifyJob ReadIdentifyJob(const JobFile& job, const RunOptions& options) {
                                    " outputs: expected a multiple of the outputs (the linear start gives each output as many)");
     }
   }
-  for (const ExperimentSpec& e : experiments) {
+  for (size_t i = 0; i < experiments.size(); ++i) {
+    const ExperimentSpec& e = experiments[i];
+    // Blamed at the experiment's channel keys where the job has one table per experiment.
+    const auto fail = [&](const char* many, const char* one, const std::string& message) {
+      if (experiment_tables.size() == experiments.size()) {
+        const JobTable& t = experiment_tables[i];
+        t.Fail(t.Has(many) ? many : t.Has(one) ? one : "", message);
+      }
+      throw InputError(message);
+    };
     if (e.inputs.size() != experiments[0].inputs.size() || e.outputs.size() != experiments[0].outputs.size()) {
-      throw InputError("experiment '" + e.name + "' has " + std::to_string(e.inputs.size()) + " inputs and " +
-                       std::to_string(e.outputs.size()) + " outputs, the first experiment " +
-                       std::to_string(experiments[0].inputs.size()) + " and " + std::to_string(experiments[0].outputs.size()));
+      fail("inputs", "input", "experiment '" + e.name + "' has " + std::to_string(e.inputs.size()) + " inputs and " +
+                                  std::to_string(e.outputs.size()) + " outputs, the first experiment " +
+                                  std::to_string(experiments[0].inputs.size()) + " and " +
+                                  std::to_string(experiments[0].outputs.size()));
+    }
+    // Channels pair up by position: the first experiment's channels in another order fitted one
+    // record's u1 against the other's u2 (validation 77 % where it was 99.8 %).
+    for (const auto& [names, first, many, one] :
+         {std::tuple{&e.inputs, &experiments[0].inputs, "inputs", "input"},
+          std::tuple{&e.outputs, &experiments[0].outputs, "outputs", "output"}}) {
+      if (*names == *first || !std::is_permutation(names->begin(), names->end(), first->begin(), first->end())) continue;
+      std::string order;
+      for (const std::string& c : *first) order += (order.empty() ? "" : ", ") + c;
+      fail(many, one, "experiment '" + e.name + "' lists the first experiment's " + many + " in another order: channels pair up "
+                      "by position, so give them as it does (" + order + ")");
     }
   }
   for (const ExperimentSpec& e : experiments) {

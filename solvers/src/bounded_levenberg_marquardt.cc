@@ -188,6 +188,7 @@ LeastSquaresResult SolveWithBoundedLevenbergMarquardt(const LeastSquaresProblem&
       }
       accepted = true;
       ++result.successful_steps;
+      const double mu_tried = mu, nu_tried = nu;  // the region this step was taken in
       if (rho > kExtrapolateAbove) {
         Evaluation longer;
         double t = 1.0;
@@ -209,6 +210,20 @@ LeastSquaresResult SolveWithBoundedLevenbergMarquardt(const LeastSquaresProblem&
         result.termination = "the derivatives are not finite at an accepted point";
         failed = true;
         break;
+      }
+      // The derivative pass computes the cost again, compiled apart from the value-only pass; on
+      // a cost that is not smooth at round-off (a sliding-mode controller's sign switching, a
+      // saturated actuator) the two can differ by far more than round-off, and a step accepted on
+      // the one was a rise on the other: the tune "stalled" 0.6 % above its start at the same
+      // gain. Such a step is no descent, and is refused like any other.
+      if (trial.cost > current.cost + round_off) {
+        accepted = false;
+        mu = mu_tried * nu_tried, nu = nu_tried * 2.0;  // shrunk from where it was tried, not where acceptance moved it
+        speculate = false;
+        --result.successful_steps;
+        ++result.unsuccessful_steps;
+        result.history.push_back({iteration, trial.cost, Seconds(start), false, -1.0});
+        continue;
       }
       std::swap(current, trial);
       speculate = true;
