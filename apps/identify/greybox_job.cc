@@ -155,12 +155,15 @@ ResourceEstimate EstimateGreyBoxResources(const GreyBoxJob& g, const JobFile& jo
 int RunGreyBoxJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
   GreyBoxJob g = ReadGreyBoxJob(job);
   job.CheckAllKeysUsed();
-  CheckResources(EstimateGreyBoxResources(g, job), ReadResourceLimits(job.root(), options), job.path().string());
+  const ResourceEstimate estimate = EstimateGreyBoxResources(g, job);
+  const ResourceLimits limits = ReadResourceLimits(job.root(), options);
+  CheckResources(estimate, limits, job.path().string());
   const std::filesystem::path out = options.out_dir.empty() ? std::filesystem::path("out") / g.name : options.out_dir;
   OutputDirectory dir(out, job.inputs(), options.plots);
   ProgressPrinter progress("identify " + g.name, ProgressOptions{options.quiet});
   nlohmann::json summary = NewJobSummary(g.name, "identify", job);
   summary["description"] = g.description;
+  summary["resources"] = ResourceJson(estimate, limits);
   const id::GreyBoxSignature& sig = g.laws.front().model->signature();
   const int bit_speed = id::GreyBoxSignature::IndexOf(sig.outputs, "bit_speed");
   const int bit_torque = id::GreyBoxSignature::IndexOf(sig.outputs, "bit_torque");

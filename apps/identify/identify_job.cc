@@ -599,6 +599,20 @@ ResourceEstimate EstimateGeneratedLogs(const JobTable& root) {
   return e;
 }
 
+// A polynomial state-space model's coefficients: each state equation and each output equation has
+// one per monomial of degree at most its degree in the states and inputs, C(n + d, d) of them.
+double NlssParameters(const ModelSpec& m, const std::vector<ExperimentSpec>& experiments) {
+  const double inputs = experiments.empty() ? 1.0 : static_cast<double>(experiments.front().inputs.size());
+  const double outputs = experiments.empty() ? 1.0 : static_cast<double>(experiments.front().outputs.size());
+  const auto monomials = [](double n, int degree) {
+    double c = 1.0;
+    for (int k = 1; k <= std::max(degree, 1); ++k) c = c * (n + k) / k;
+    return c;
+  };
+  const double n = m.nlss.states + inputs;
+  return m.nlss.states * monomials(n, m.nlss.state_degree) + outputs * monomials(n, m.nlss.output_degree);
+}
+
 // The fits: each model's Jacobian over every estimation sample (dense, as the OE and block-oriented
 // fits form it), for its parameters and the initial state, times the parallel starts.
 void AddFitResources(const std::vector<ExperimentSpec>& experiments, const std::vector<ModelSpec>& models,
@@ -617,8 +631,22 @@ void AddFitResources(const std::vector<ExperimentSpec>& experiments, const std::
     // NARX: term selection holds the candidates' regression twice (the values and their orthogonal
     // parts); the refinement's Jacobian has max_terms columns.
     if (m.type == "nlss") {
-      const double z = m.nlss.states + 8.0;  // the states and up to 8 inputs
-      parameters = m.nlss.states * (m.nlss.states + 8.0) * 2.0 + (m.nlss.states + 8.0) * z * z * z / 6.0;
+      // Each state equation and each output equation has a coefficient per monomial of degree at
+      // most its degree in the states and inputs: C(n + d, d) of them (n variables).
+      const double outputs = experiments.empty() ? 1.0 : static_cast<double>(experiments.front().outputs.size());
+      parameters = NlssParameters(m, experiments);
+      // Every iteration of every start forms the Jacobian (every monomial's derivative in every
+      // parameter's direction, at every sample) and factors it (samples x outputs rows, a column
+      // per parameter): about 2·rows·P² each. 12 states of degree 4 on 300 samples asked for
+      // 1e13 operations in 20 iterations, for hours.
+      const double rows = samples * outputs;
+      const double flops = settings.max_iterations * std::max(settings.starts, 1) * 2.0 * rows * parameters * parameters;
+      if (flops > e.flops) {
+        e.flops = flops;
+        e.flops_what = "the Jacobian factorisations of model '" + m.name + "' (" + FormatNumber(parameters, 6) +
+                       " parameters over " + FormatNumber(rows, 6) + " residuals, " + std::to_string(settings.max_iterations) +
+                       " iterations)";
+      }
     }
     if (m.type == "narx") {
       // Term selection holds one output's regression at a time; the refinement's Jacobian has
@@ -708,6 +736,21 @@ IdentifyJob ReadIdentifyJob(const JobFile& job, const RunOptions& options) {
     }
   }
   for (const ModelSpec& m : models) {
+    // More coefficients than residuals leave the fit undetermined (it ran for hours on a 300-sample
+    // record at 12 states of degree 4, 30940 coefficients).
+    if (m.type == "nlss") {
+      double residuals = 0;
+      for (const ExperimentSpec& e : experiments) {
+        if (e.role == "estimation") residuals += static_cast<double>(e.data.rows() * e.outputs.size());
+      }
+      const double parameters = NlssParameters(m, experiments);
+      if (parameters > residuals) {
+        const std::vector<JobTable> tables = root.TableArray("model");
+        tables[&m - models.data()].Fail("states", "with its degrees gives " + FormatNumber(parameters, 6) +
+                                                      " coefficients for " + FormatNumber(residuals, 6) +
+                                                      " residuals of the estimation records: fewer states or lower degrees");
+      }
+    }
     if (m.type == "nlss" && m.nlss.states % static_cast<int>(experiments[0].outputs.size()) != 0) {
       const std::vector<JobTable> tables = root.TableArray("model");
       const size_t i = &m - models.data();
