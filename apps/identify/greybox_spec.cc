@@ -17,6 +17,7 @@
 #include "job/experiment_spec.h"
 #include "job/greybox_model_json.h"
 #include "job/rig_spec.h"
+#include "job/first_repeat.h"
 
 namespace derrick::app {
 namespace {
@@ -72,6 +73,7 @@ void ReadRigLaws(const JobTable& gb, GreyBoxJob& g) {
   const std::vector<std::string> scalings =
       gb.Has("scalings") ? gb.Strings("scalings") : std::vector<std::string>{"constant"};
   if (scalings.empty()) gb.Fail("scalings", "name at least one: \"constant\", \"wob\"");
+  if (const auto twice = FirstRepeat(scalings)) gb.Fail("scalings", "'" + *twice + "' is listed twice: each scaling is fitted once");
   for (const std::string& sc : scalings) {
     if (sc != "constant" && sc != "wob") gb.Fail("scalings", "expected \"constant\" or \"wob\", got \"" + sc + "\"");
   }
@@ -81,6 +83,9 @@ void ReadRigLaws(const JobTable& gb, GreyBoxJob& g) {
   if (elements < 1 || elements > 100) gb.Fail("elements", "must be in 1 ... 100");
   std::vector<std::string> law_names = gb.Strings("laws");
   if (law_names.empty()) gb.Fail("laws", "name at least one bit law");
+  // Each law is one model of models.json, which simulate reads by name: two of one name were
+  // fitted and written, and the file then refused.
+  if (const auto twice = FirstRepeat(law_names)) gb.Fail("laws", "'" + *twice + "' is listed twice: each law is fitted once");
   for (const std::string& sc : scalings) {
     for (const std::string& n : law_names) {
       LawSpec l;
@@ -370,8 +375,17 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
     }
     // states = {file, codes, min_samples}: every run of rows in one of those rig states is a record.
     std::vector<io::Dataset> pieces;
+    // A physical model's states and inputs are the rig's own quantities (a WOB of 0 is no WOB, a
+    // speed is about 0, not about its mean): a detrended record was fitted to deviations, exit 0.
+    if (g.laws.front().label != "expression" && t.Has("detrend") && t.String("detrend") != "none") {
+      t.Fail("detrend", "a physical model is fitted to the rig's own quantities, not to their deviations from a trend: "
+                        "remove detrend (an expression model written in deviations may take it)");
+    }
     if (const std::optional<JobTable> st = t.OptionalTable("states")) {
       if (t.Has("segment")) t.Fail("segment", "give either segment or states, not both");
+      // rows counted the rows of each state run, not the file's (rows = [300, 400] fitted the
+      // file's rows 500 to 600): the two cuts do not combine.
+      if (t.Has("rows")) t.Fail("rows", "give either rows or states, not both");
       std::vector<long> codes;
       try {
         codes = io::ReadStateCodes(st->InputFile("file"));

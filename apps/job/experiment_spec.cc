@@ -17,6 +17,7 @@
 #include "derrick/io/witsml_reader.h"
 #include "derrick/units/units.h"
 #include "identify/prototype_logs.h"
+#include "job/first_repeat.h"
 
 namespace derrick::app {
 namespace {
@@ -337,6 +338,8 @@ std::vector<ExperimentSpec> ReadExperiments(const JobTable& root) {
       std::vector<std::string> names = t.Has(many) ? t.Strings(many) : std::vector<std::string>{t.String(one, fallback)};
       if (names.empty() || names[0].empty()) t.Fail({}, "give input and output (channel names of the data)");
       for (const std::string& n : names) UseChannel(t, t.Has(many) ? many : one, n, d);
+      // One column as two channels: a model of u1 and u1 has two inputs that cannot be told apart.
+      if (const auto twice = FirstRepeat(names)) t.Fail(many, "'" + *twice + "' is listed twice: give each channel once");
       return names;
     };
     // Two channels: input then output. A generated prototype log has three (the torque reference,

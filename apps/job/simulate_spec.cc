@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "derrick/input_error.h"
+#include "job/first_repeat.h"
 #include "derrick/loop/plant_channels.h"
 #include "derrick/loop/run_case.h"
 #include "derrick/loop/stop_supervision.h"
@@ -137,17 +138,6 @@ void CheckUnitAt(const JobTable& t, const std::string& key, const std::string& u
 // drive's labels alone.
 bool BothLoopsCompared(const SimulateSpec& s) { return s.top_drive.size() > 1 && s.drawworks.size() > 1; }
 
-// The first value of `values` that an earlier one repeats, if any.
-template <class T>
-std::optional<T> FirstRepeat(const std::vector<T>& values) {
-  for (size_t i = 1; i < values.size(); ++i) {
-    if (std::find(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(i), values[i]) !=
-        values.begin() + static_cast<std::ptrdiff_t>(i)) {
-      return values[i];
-    }
-  }
-  return std::nullopt;
-}
 
 // A case's part of its file names: the label's letters and digits, and a dot between digits
 // ("wn 1.5" -> "wn1.5") and a sign before a digit ("wn 1e-05" -> "wn1e-05", which must not be
@@ -421,7 +411,14 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
     if (compare && compare->Has(loop)) {
       out.clear();
       tables = compare->TableArray(loop);
-      for (const JobTable& t : tables) out.push_back(read_controller(t, kind));
+      for (const JobTable& t : tables) {
+        out.push_back(read_controller(t, kind));
+        // A compared entry is a case: "none" was dropped from the list without a word (and with
+        // both loops compared, the lists then no longer paired up).
+        if (out.back().type == "none") {
+          t.Fail("type", "\"none\" is no controller to compare: the open loop is a job of its own (its [scenario] torques)");
+        }
+      }
       if (out.empty()) compare->Fail(loop, "needs at least one [[compare." + loop + "]] entry");
     }
     for (size_t i = out.size(); i-- > 0;) {
