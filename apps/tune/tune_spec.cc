@@ -334,6 +334,13 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
   const auto robust = root.OptionalTable("robust");
   const auto schedule = root.OptionalTable("schedule");
   for (const JobTable& t : root.NonEmptyTableArray("scenario", "a tune job needs at least one [[scenario]]")) {
+    // As [robust]: the factors scale derrick's rig, which an identified plant does not have (they
+    // were ignored, or failed after the whole tune with no place named).
+    for (const char* factor : {"mass_factor", "friction_factor"}) {
+      if (!s.setup.identified_name.empty() && t.Has(factor)) {
+        t.Fail(factor, "scales derrick's rig; an identified model has no rig parameters (remove it, or tune on [plant] type = \"rig\")");
+      }
+    }
     for (const auto& [own, varied] : {std::pair{"pipes", "pipes"}, std::pair{"mass_factor", "mass_factors"},
                                       std::pair{"friction_factor", "friction_factors"},
                                       std::pair{"disturbance", "disturbances"}}) {
