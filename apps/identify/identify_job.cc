@@ -1062,8 +1062,11 @@ int RunIdentifyJob(const JobFile& job, const RunOptions& options, nlohmann::json
           for (size_t k = 0; k < y.size(); ++k) res[k] = y[k] - yhat[k];
           const std::vector<double> tail_res(res.begin() + settings.fit_skip, res.end());
           const std::vector<double> tail_u(u.begin() + settings.fit_skip, u.end());
-          const id::CorrelationTest auto_test = id::ResidualAutocorrelation(tail_res);
-          const id::CorrelationTest cross_test = id::InputResidualCrossCorrelation(tail_u, tail_res);
+          // MATLAB resid's 25 lags, fewer on a record too short for them (a validation record of 8
+          // samples after resampling failed the job with the test's own range message).
+          const int lags = std::min<int>(25, static_cast<int>(tail_res.size()) - 1);
+          const id::CorrelationTest auto_test = id::ResidualAutocorrelation(tail_res, std::max(lags, 1));
+          const id::CorrelationTest cross_test = id::InputResidualCrossCorrelation(tail_u, tail_res, std::max(lags, 1));
           pe["residual_autocorrelation"] = CorrelationJson(auto_test);
           pe["input_residual_cross_correlation"] = CorrelationJson(cross_test);
           // MATLAB resid's two panels as two series against lag, with the 99 % band drawn.

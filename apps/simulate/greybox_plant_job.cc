@@ -223,7 +223,9 @@ int RunGreyBoxPlantJob(const JobFile& job, const RunOptions& options, nlohmann::
 
   std::string cycle_line;
   const int bit = id::GreyBoxSignature::IndexOf(sig.outputs, "bit_speed");
-  if (bit >= 0) {
+  // A run of fewer than 3 samples (a sample time near the duration) has no cycle to measure: the
+  // statistics are left out rather than failing the run with their own range message.
+  if (bit >= 0 && y[bit].size() >= 3) {
     const double stick_threshold = 1.0 * M_PI / 30.0;  // 1 rpm, as identify's default
     const id::LimitCycleStats c = id::MeasureLimitCycle(y[bit], ts, stick_threshold);
     summary["limit_cycle"] = {{"cycles", c.cycles}, {"period_s", c.period_s}, {"stick_fraction", c.stick_fraction},
