@@ -127,6 +127,15 @@ identification::NarxSpec ReadNarx(const JobTable& t, const ModelChannels& channe
     if (s.orders.output_lags.empty()) s.orders.ny = integer("ny", 2, 0, 16);
     if (s.orders.input_lags.empty()) s.orders.nu = integer("nu", 2, 1, 16);
   }
+  // Every input lag 0: the outputs depend on their own past alone, an autonomous model, not a
+  // model of the inputs' effect (fitted as "converged" with fit -0.7 %).
+  if (!s.orders.input_lags.empty()) {
+    bool any_input = false;
+    for (const std::vector<int>& row : s.orders.input_lags) {
+      for (int lag : row) any_input = any_input || lag > 0;
+    }
+    if (!any_input) t.Fail("nu", "gives every input lag 0: no output depends on any input (give some input a lag of at least 1)");
+  }
   if (several) s.orders.input_delays = LagRows(t, "nk", channels, channels.inputs, "input", 0);
   if (s.orders.input_delays.empty()) s.orders.nk = integer("nk", 1, 0, 16);
   // An equation without regressors, or with more than the simulation holds, is named at its key.
