@@ -1,6 +1,7 @@
 #include "tune/tune_outputs.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -65,7 +66,18 @@ TuningResponse SimulateInitialGains(const TuneSpec& spec, const TuningScenario& 
   try {
     return SimulateTuningResponse(spec.setup, s, solvers::InitialValues(spec.parameters));
   } catch (const InputError& e) {
-    throw InputError(where + "scenario '" + s.name + "' cannot be simulated with the initial gains: " + e.what());
+    // The controller refusing a gain is about the start, not the scenario: say which tuned gain.
+    std::string start;
+    const std::string what = e.what();
+    for (const solvers::BoundedParameter& p : spec.parameters) {
+      const size_t at = what.find(p.name);
+      const auto letter = [&](size_t i) { return i < what.size() && (std::isalnum(static_cast<unsigned char>(what[i])) || what[i] == '_'); };
+      if (at == std::string::npos || letter(at + p.name.size()) || (at > 0 && letter(at - 1))) continue;
+      start = " (the start of the tuned gain '" + p.name + "' is " + FormatNumber(p.initial, 6) +
+              ": its [[parameter]] initial, or [controller] " + p.name + ")";
+      break;
+    }
+    throw InputError(where + "scenario '" + s.name + "' cannot be simulated with the initial gains: " + what + start);
   } catch (const DivergenceError& e) {
     throw InputError(where + "scenario '" + s.name + "' cannot be simulated with the initial gains: " + e.what() +
                      "; start from a stabilising gain set");

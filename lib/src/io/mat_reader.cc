@@ -437,7 +437,7 @@ Dataset ReadMatDataset(const std::filesystem::path& path, const MatOptions& opti
   if (!options.variables.empty()) {
     for (const std::string& name : options.variables) {
       if (name == options.index_variable) continue;
-      signals.push_back(require(name, "requested in MatOptions::variables"));
+      signals.push_back(require(name, "a channel the job names"));
     }
   } else {
     for (const VarPtr& info : file.infos()) {
@@ -475,7 +475,7 @@ Dataset ReadMatDataset(const std::filesystem::path& path, const MatOptions& opti
   std::string reference;  // the variable whose row count every other must match
   size_t rows = 0;
   if (!options.index_variable.empty()) {
-    const Signal index = require(options.index_variable, "MatOptions::index_variable");
+    const Signal index = require(options.index_variable, "the index: a job's index_column");
     if (!IsVector(index.var)) {
       file.Fail("the index variable '" + index.name + "' is " + Shape(index.var) +
                 "; expected a vector");
