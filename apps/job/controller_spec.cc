@@ -102,6 +102,10 @@ ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind, const RigSpe
     if (k == "plant_model") s.strings[k] = t.String(k);
     if (k == "plant_file") s.strings[k] = t.InputFile(k).string();
   }
+  // Table 10.1's STF models are the prototype hoist's, from a torque to the hook speed.
+  if (kind == LoopKind::kRotational && s.strings.count("plant") && s.strings["plant"].rfind("stf", 0) == 0) {
+    t.Fail("plant", "'" + s.strings["plant"] + "' is a model of the prototype's hoist (Table 10.1), not of a top drive");
+  }
   if (s.strings.count("plant") && s.strings["plant"] == "file") {
     if (!s.strings.count("plant_file") || !s.strings.count("plant_model")) {
       t.Fail("plant", "plant = \"file\" needs plant_file (a models.json of derrick identify) and plant_model");
@@ -109,7 +113,7 @@ ControllerSpec ReadControllerSpec(const JobTable& t, LoopKind kind, const RigSpe
     // Load it now, so that a missing file or model fails when the job is read, at the key that
     // names it (the file's own message alone named no place in the job).
     try {
-      s.design_plant = ContinuousModelFromFile(s.strings["plant_file"], s.strings["plant_model"]);
+      s.design_plant = ContinuousModelFromFile(s.strings["plant_file"], s.strings["plant_model"], kind);
     } catch (const InputError& e) {
       const std::string what = e.what();
       t.Fail(e.key() == "model" ? "plant_model" : "plant_file", what);
@@ -184,17 +188,14 @@ void CheckControllerValues(const ControllerSpec& s,
   whole_in("hidden", 1, 4096, "the network's hidden neurons must be an integer in 1 ... 4096 (the thesis: 8)");
 }
 
-lti::TransferFunction ContinuousModelFromFile(const std::string& path, const std::string& model) {
-  const nlohmann::json m = FindModelJson(path, model);
-  if (!m.contains("continuous") || !m["continuous"].contains("numerator")) {
-    throw InputError(path + ": model '" + model +
-                         "' has no continuous transfer function (only OE models do, and only when its conversion succeeded)",
-                     "model");
-  }
-  const std::vector<double> num = m["continuous"]["numerator"].get<std::vector<double>>();
-  const std::vector<double> den = m["continuous"]["denominator"].get<std::vector<double>>();
-  return lti::TransferFunction(Eigen::Map<const Eigen::VectorXd>(num.data(), static_cast<Eigen::Index>(num.size())),
-                               Eigen::Map<const Eigen::VectorXd>(den.data(), static_cast<Eigen::Index>(den.size())));
+lti::TransferFunction ContinuousModelFromFile(const std::string& path, const std::string& model, LoopKind kind) {
+  // The checks of a [plant] type = "identified" (ReadSpeedModel): the entry validated as a whole,
+  // its continuous copy the conversion of its discrete model, the loop's units (a dead time is
+  // left to the design, which shapes the rational part, as before). The design plant read the copy alone: a V -> V model, a hook-speed model for the top drive and an
+  // edited copy were all taken.
+  const ContinuousTransferFunction tf = ReadSpeedModel(path, model, kind == LoopKind::kRotational, /*design_only=*/true);
+  return lti::TransferFunction(Eigen::Map<const Eigen::VectorXd>(tf.numerator.data(), static_cast<Eigen::Index>(tf.numerator.size())),
+                               Eigen::Map<const Eigen::VectorXd>(tf.denominator.data(), static_cast<Eigen::Index>(tf.denominator.size())));
 }
 
 std::vector<std::string> TunableKeys(const std::string& type) {

@@ -38,7 +38,8 @@ nlohmann::json DesignReport(const ControllerSpec& spec, const LoopContext& conte
 std::vector<std::string> TunableKeys(const std::string& type);
 std::string ControllerHelp();
 /// The continuous transfer function of model `model` in a models.json written by `derrick
-/// identify` (the design plant of plant = "file"). Throws InputError naming the file and the model.
-lti::TransferFunction ContinuousModelFromFile(const std::string& path, const std::string& model);
+/// identify` (the design plant of plant = "file"), held to the checks of an identified plant of
+/// the loop `kind` (ReadSpeedModel). Throws InputError naming the file and the model.
+lti::TransferFunction ContinuousModelFromFile(const std::string& path, const std::string& model, LoopKind kind);
 
 }  // namespace derrick::app

@@ -454,7 +454,8 @@ double SampleTimeOf(const IdentifiedModel& model) {
   return std::visit([](const auto& m) { return m.sample_time; }, model);
 }
 
-ContinuousTransferFunction ReadSpeedModel(const std::filesystem::path& path, const std::string& name) {
+ContinuousTransferFunction ReadSpeedModel(const std::filesystem::path& path, const std::string& name, bool rotational,
+                                          bool design_only) {
   const IdentifiedModelEntry entry = ReadIdentifiedModel(path, name);  // validates the entry as a whole
   const std::string where = path.string() + ", model '" + name + "'";
   if (!std::holds_alternative<id::OeModel>(entry.model)) {
@@ -462,11 +463,13 @@ ContinuousTransferFunction ReadSpeedModel(const std::filesystem::path& path, con
   }
   if (std::get<id::OeModel>(entry.model).input_offset != 0.0) {
     throw InputError(where + ": the model has an input offset (an integrating plant's operating point, from known_poles); "
-                     "the vertical loop's plant takes a model in deviations without one");
+                     "the loop's plant takes a model in deviations without one");
   }
-  if (entry.input.unit != "N.m" || entry.output.unit != "m/s") {
-    throw InputError(where + ": the vertical loop needs a model from a drawworks torque (N.m) to the hook speed (m/s); this one maps " +
-                     entry.input.name + " [" + entry.input.unit + "] to " + entry.output.name + " [" + entry.output.unit + "]");
+  if (entry.input.unit != "N.m" || entry.output.unit != (rotational ? "rad/s" : "m/s")) {
+    throw InputError(where + (rotational ? ": the rotational loop needs a model from a top-drive torque (N.m) to the rotary speed (rad/s)"
+                                         : ": the vertical loop needs a model from a drawworks torque (N.m) to the hook speed (m/s)") +
+                     "; this one maps " + entry.input.name + " [" + entry.input.unit + "] to " + entry.output.name + " [" +
+                     entry.output.unit + "]");
   }
   const nlohmann::json j = FindModelJson(path, name);
   const JsonFieldReader r(where);
@@ -482,13 +485,14 @@ ContinuousTransferFunction ReadSpeedModel(const std::filesystem::path& path, con
   if (c.contains("offset") && r.Get<double>(c, "offset", "continuous") != 0.0) {
     r.Fail("has an output offset; the loop's model is in deviations from the operating point (fit it with offset = false)");
   }
-  if (c.contains("dead_time_s") && r.Get<double>(c, "dead_time_s", "continuous") != 0.0) {
+  if (!design_only && c.contains("dead_time_s") && r.Get<double>(c, "dead_time_s", "continuous") != 0.0) {
     r.Fail("continuous.dead_time_s = " + FormatNumber(r.Get<double>(c, "dead_time_s", "continuous"), 6) +
            " s: the loop's model takes no dead time (identify writes one for nk > 1)");
   }
   tf.input = entry.input;
   tf.output = entry.output;
-  model::LinearSpeedPlant<double>(tf.numerator, tf.denominator, where);  // the loop's plant takes it (strictly proper, finite)
+  // The simulated loop's plant takes it (strictly proper, finite); a design plant need not be.
+  if (!design_only) model::LinearSpeedPlant<double>(tf.numerator, tf.denominator, where);
   return tf;
 }
 

@@ -85,7 +85,11 @@ struct ContinuousTransferFunction {
 
 /// Model `name` of the file as the plant of the vertical loop: an OE model from a torque (N.m) to a
 /// speed (m/s), with a continuous form that model::LinearSpeedPlant takes (strictly proper) and no dead time. InputError naming the file and the model
-/// otherwise (a HW or WH model, another unit, a conversion identify could not make).
-ContinuousTransferFunction ReadSpeedModel(const std::filesystem::path& path, const std::string& name);
+/// otherwise (a HW or WH model, another unit, a conversion identify could not make). With
+/// `rotational`, the top drive's: from a torque (N.m) to a rotary speed (rad/s). With
+/// `design_only` (a loop-shaping controller's design plant, not a simulated one) a dead time and a
+/// biproper model are allowed: the design shapes the rational part, as it did before.
+ContinuousTransferFunction ReadSpeedModel(const std::filesystem::path& path, const std::string& name, bool rotational = false,
+                                          bool design_only = false);
 
 }  // namespace derrick::app

@@ -64,9 +64,9 @@ nk = 1
   CHECK(summary["experiments"][0]["source"].get<std::string>().rfind("simulated:", 0) == 0);
 
   const fs::path models = o.out_dir / "models.json";
-  const lti::TransferFunction g = ContinuousModelFromFile(models.string(), "oe22");
+  const lti::TransferFunction g = ContinuousModelFromFile(models.string(), "oe22", LoopKind::kVertical);
   CHECK(g.denominator().size() == 3);
-  CHECK_THROWS_AS(ContinuousModelFromFile(models.string(), "no_such_model"), InputError);
+  CHECK_THROWS_AS(ContinuousModelFromFile(models.string(), "no_such_model", LoopKind::kVertical), InputError);
 
   const std::string sim = "name = \"lsc_on_identified\"\n[rig]\npreset = \"prototype\"\npipes = 0\n"
                           "[plant]\ntype = \"hoist\"\nideal_actuators = true\n"
