@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -403,6 +404,38 @@ struct CurvatureOverstated {
     return true;
   }
 };
+
+// A cost whose value-only pass and derivative pass disagree, as a loop switching at round-off
+// makes them (a sliding mode at its torque limit): the derivative pass (Jets) sees
+// r = 1 − s + 100·s² for s = 5 − p, lowest near p = 4.995; the value-only pass (double) sees
+// 0.5 everywhere, lower than the start's cost of 1 wherever a trial lands.
+struct PassesDisagree {
+  template <typename T>
+  bool operator()(const T* p, T* r) const {
+    if constexpr (std::is_same_v<T, double>) {
+      r[0] = 0.5 + 0.0 * p[0];
+    } else {
+      const T s = 5.0 - p[0];
+      r[0] = 1.0 - s + 100.0 * s * s;
+    }
+    return true;
+  }
+};
+
+TEST_CASE("Bounded LM: a step the value pass accepts but the derivative pass finds higher is refused", "[solvers][lm]") {
+  const ResidualModelOf<PassesDisagree> model(PassesDisagree{}, 1, 1);
+  LeastSquaresOptions o;
+  o.max_iterations = 30;
+  const LeastSquaresResult r = SolveLeastSquares(OneBlock(model, {{"p", 5.0, 0.0, 10.0, 1.0}}), o);
+  INFO(r.OneLine());
+  CheckHonestStatus(r);
+  // The start, by the derivative pass, costs 1. An end above it was a step accepted on the value
+  // pass's 0.25 and kept at the derivative pass's cost (a tune "stalled" 0.6 % above its start).
+  CHECK(r.initial_cost == Approx(1.0));
+  CHECK(r.final_cost <= r.initial_cost);
+  // Where the derivative pass's cost is above its start (s > 0.01), no end point may lie.
+  CHECK(5.0 - r.parameters[0][0] <= 0.01);
+}
 
 TEST_CASE("Bounded LM doubles a step whose model overstates the curvature, and converges fast", "[solvers][lm]") {
   const ResidualModelOf<CurvatureOverstated> model(CurvatureOverstated{}, 1, 3);
