@@ -377,7 +377,7 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
     std::vector<io::Dataset> pieces;
     // A physical model's states and inputs are the rig's own quantities (a WOB of 0 is no WOB, a
     // speed is about 0, not about its mean): a detrended record was fitted to deviations, exit 0.
-    if (g.laws.front().label != "expression" && t.Has("detrend") && t.String("detrend") != "none") {
+    if (model_kind != "expression" && t.Has("detrend") && t.String("detrend") != "none") {
       t.Fail("detrend", "a physical model is fitted to the rig's own quantities, not to their deviations from a trend: "
                         "remove detrend (an expression model written in deviations may take it)");
     }

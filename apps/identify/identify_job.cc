@@ -631,8 +631,6 @@ void AddFitResources(const std::vector<ExperimentSpec>& experiments, const std::
     // NARX: term selection holds the candidates' regression twice (the values and their orthogonal
     // parts); the refinement's Jacobian has max_terms columns.
     if (m.type == "nlss") {
-      // Each state equation and each output equation has a coefficient per monomial of degree at
-      // most its degree in the states and inputs: C(n + d, d) of them (n variables).
       const double outputs = experiments.empty() ? 1.0 : static_cast<double>(experiments.front().outputs.size());
       parameters = NlssParameters(m, experiments);
       // Every iteration of every start forms the Jacobian (every monomial's derivative in every

@@ -124,7 +124,10 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
       // Checked before the map is simulated: (2 + bisections) runs per hook speed.
       s.estimate.steps += static_cast<double>(m.hook_speeds.size()) * (2.0 + m.bisections) * (m.duration / m.dt);
       s.estimate.steps_where = sim->Where(sim->Has("dt") ? "dt" : sim->Has("duration") ? "duration" : "hook_speeds");
-      CheckResources(s.estimate, s.limits, s.job_path, /*complete=*/false);  // before the map is simulated
+      // Before the map is simulated: the estimate is whole here (only the map adds steps), so a
+      // sweep's look ahead stops here rather than simulate the map twice; the rest of the file is
+      // checked when the case runs.
+      CheckResources(s.estimate, s.limits, s.job_path);
       if (m.hook_speeds.empty()) sim->Fail("hook_speeds", "give at least one hook speed (drilling down, > 0)");
       for (size_t k = 0; k < m.hook_speeds.size(); ++k) {
         if (!(m.hook_speeds[k] > 0.0)) {
@@ -576,7 +579,7 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
     cases.push_back(c);
   }
   job.CheckAllKeysUsed();
-  CheckResources(settings.estimate, settings.limits, settings.job_path);
+  CheckResources(settings.estimate, settings.limits, settings.job_path);  // a job without a stick-slip map: its only check
   // The torque limit bounds the drag-bit cutting torque (3.34), π·Rb²·ε·ROP/N, plus the string's
   // viscous drag: with neither a rock stiffness nor a string damping there is no torque to bound,
   // and a limit of 1 N.m was met by a torque of 0.
@@ -770,15 +773,12 @@ int RunOptimizeJob(const JobFile& job, const RunOptions& options, nlohmann::json
   ReportBuilder report;
   report.Heading(1, "optimize: " + name);
   if (!description.empty()) report.Paragraph(description);
-  if (!implausible.empty()) {
+  for (const auto& [heading, warnings] : {std::pair{"Warning: an optimum beyond reason", &implausible},
+                                          std::pair{"Warning: the stick-slip map", &settings.map_warnings}}) {
+    if (warnings->empty()) continue;
     std::string text;
-    for (const std::string& w : implausible) text += (text.empty() ? "- " : "\n- ") + w;
-    report.Heading(2, "Warning: an optimum beyond reason").Paragraph(text);
-  }
-  if (!settings.map_warnings.empty()) {
-    std::string text;
-    for (const std::string& w : settings.map_warnings) text += (text.empty() ? "- " : "\n- ") + w;
-    report.Heading(2, "Warning: the stick-slip map").Paragraph(text);
+    for (const std::string& w : *warnings) text += (text.empty() ? "- " : "\n- ") + w;
+    report.Heading(2, heading).Paragraph(text);
   }
   std::vector<std::string> headers = {"problem", "status", "depth [ft]", "WOB [klb]", "rotary speed [rpm]", "ROP [ft/h]",
                                       "top-drive torque [N.m]", "wear at end", "active limits"};

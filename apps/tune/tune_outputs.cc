@@ -69,10 +69,16 @@ TuningResponse SimulateInitialGains(const TuneSpec& spec, const TuningScenario& 
     // The controller refusing a gain is about the start, not the scenario: say which tuned gain.
     std::string start;
     const std::string what = e.what();
+    const auto letter = [&](size_t i) { return i < what.size() && (std::isalnum(static_cast<unsigned char>(what[i])) || what[i] == '_'); };
+    // The gain's name as a word of the message (a "p" inside "placement" is not the gain p).
+    const auto named = [&](const std::string& name) {
+      for (size_t at = what.find(name); at != std::string::npos; at = what.find(name, at + 1)) {
+        if (!letter(at + name.size()) && !(at > 0 && letter(at - 1))) return true;
+      }
+      return false;
+    };
     for (const solvers::BoundedParameter& p : spec.parameters) {
-      const size_t at = what.find(p.name);
-      const auto letter = [&](size_t i) { return i < what.size() && (std::isalnum(static_cast<unsigned char>(what[i])) || what[i] == '_'); };
-      if (at == std::string::npos || letter(at + p.name.size()) || (at > 0 && letter(at - 1))) continue;
+      if (!named(p.name)) continue;
       start = " (the start of the tuned gain '" + p.name + "' is " + FormatNumber(p.initial, 6) +
               ": its [[parameter]] initial, or [controller] " + p.name + ")";
       break;
