@@ -139,11 +139,14 @@ int main(int argc, char** argv) {
     const auto t0 = Clock::now();
     const id::HammersteinWienerFit fit = id::FitHammersteinWiener(spec, {u}, {y}, o);
     const double s = Seconds(t0);
-    std::printf("  %d thread(s): %.3f s, %d iterations, fit %.2f %%, %s\n", threads, s, fit.iterations,
-                fit.fit_percent.empty() ? 0.0 : fit.fit_percent.front(), id::ToString(fit.status).c_str());
+    // The solver's own wall time beside the whole call: after the solve the fit computes its
+    // parameter covariance (one more Jacobian and an SVD) and its fit percentage.
+    const double solver_s = fit.starts.empty() ? 0.0 : fit.starts[fit.best_start].wall_s;
+    std::printf("  %d thread(s): %.3f s (solver %.3f s), %d iterations, fit %.2f %%, %s\n", threads, s, solver_s,
+                fit.iterations, fit.fit_percent.empty() ? 0.0 : fit.fit_percent.front(), id::ToString(fit.status).c_str());
     out["hammerstein_wiener_fit"].push_back(
-        {{"threads", threads}, {"wall_time_s", s}, {"iterations", fit.iterations}, {"starts", 1},
-         {"fit_percent", fit.fit_percent.empty() ? 0.0 : fit.fit_percent.front()}});
+        {{"threads", threads}, {"wall_time_s", s}, {"solver_wall_time_s", solver_s}, {"iterations", fit.iterations},
+         {"starts", 1}, {"fit_percent", fit.fit_percent.empty() ? 0.0 : fit.fit_percent.front()}});
   }
   std::printf("\nparsing throughput (best of 3, text in memory)\n");
   const std::vector<Throughput> results = {

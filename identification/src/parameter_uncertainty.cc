@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/QR>
 #include <Eigen/SVD>
 
 #include "derrick/input_error.h"
@@ -34,8 +35,7 @@ ParameterUncertainty EstimateUncertainty(const std::vector<std::string>& names, 
   for (double r : residuals) ssr += r * r;
   u.residual_variance = ssr / (m - p);
 
-  Eigen::MatrixXd J = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
-      jacobian.data(), m, p);
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> J(jacobian.data(), m, p);
   Eigen::VectorXd norms = J.colwise().norm().transpose();
   for (int j = 0; j < p; ++j) {
     if (!(norms[j] > 0)) {
@@ -43,8 +43,13 @@ ParameterUncertainty EstimateUncertainty(const std::vector<std::string>& names, 
       norms[j] = 1.0;
     }
   }
-  const Eigen::MatrixXd scaled = J * norms.cwiseInverse().asDiagonal();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(scaled, Eigen::ComputeThinV);
+  // The singular values and right vectors of the scaled Jacobian are those of R in its QR
+  // factorisation: a blocked Householder QR of the m x p matrix, then the SVD of the p x p R.
+  // JacobiSVD of the tall matrix itself took 0.3 s of a 1.6-s fit of 100 000 samples.
+  Eigen::MatrixXd scaled = J * norms.cwiseInverse().asDiagonal();
+  Eigen::HouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(scaled);
+  const Eigen::MatrixXd r = qr.matrixQR().topRows(p).triangularView<Eigen::Upper>();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(r, Eigen::ComputeFullV);
   const Eigen::VectorXd s = svd.singularValues();
   u.singular_values.assign(s.data(), s.data() + s.size());
   const double smax = s.size() > 0 ? s[0] : 0.0;

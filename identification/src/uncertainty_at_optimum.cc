@@ -6,18 +6,20 @@ namespace derrick::identification::internal {
 
 ParameterUncertainty UncertaintyAtOptimum(const std::vector<std::string>& names, const std::vector<double>& z,
                                           const std::vector<const solvers::ResidualModel*>& blocks, int threads) {
-  std::vector<double> jacobian, residuals;
+  size_t total = 0;
+  for (const solvers::ResidualModel* block : blocks) total += static_cast<size_t>(block->num_residuals());
+  if (total <= z.size()) return {};
+  // Every block's rows written in place: the residuals and the row-major Jacobian stacked block
+  // after block (copying a 100 000-sample Jacobian block by block cost more than evaluating it).
+  std::vector<double> residuals(total), jacobian(total * z.size());
+  size_t row = 0;
   for (const solvers::ResidualModel* block : blocks) {
-    const int m = block->num_residuals();
-    std::vector<double> r(m), rows(static_cast<size_t>(m) * z.size());
     const solvers::JetCostFunction cost(*block, std::vector<double>(z.size(), 1.0), 1.0, threads);
     const double* parameters[] = {z.data()};
-    double* jacobians[] = {rows.data()};
-    if (!cost.Evaluate(parameters, r.data(), jacobians)) return {};
-    residuals.insert(residuals.end(), r.begin(), r.end());
-    jacobian.insert(jacobian.end(), rows.begin(), rows.end());
+    double* jacobians[] = {jacobian.data() + row * z.size()};
+    if (!cost.Evaluate(parameters, residuals.data() + row, jacobians)) return {};
+    row += static_cast<size_t>(block->num_residuals());
   }
-  if (residuals.size() <= z.size()) return {};
   return EstimateUncertainty(names, z, jacobian, residuals);
 }
 

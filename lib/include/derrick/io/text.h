@@ -33,7 +33,11 @@ namespace derrick::io {
 /// The white space Trim removes: what the C locale's isspace() accepts.
 inline constexpr std::string_view kWhiteSpace = " \t\n\r\v\f";
 
-constexpr bool IsWhiteSpace(char c) { return kWhiteSpace.find(c) != std::string_view::npos; }
+/// Written as comparisons, not kWhiteSpace.find(c): the LAS reader tests every byte of its data with
+/// it, and the search through the six characters made that parse 1.7 times slower (433 -> 255 MB/s).
+constexpr bool IsWhiteSpace(char c) {
+  return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f';
+}
 
 /// `text` without leading and trailing white space (kWhiteSpace); empty when it is all space.
 constexpr std::string_view Trim(std::string_view text) {
