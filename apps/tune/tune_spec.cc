@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <sstream>
+#include <tuple>
 #include <utility>
 
 #include "derrick/input_error.h"
@@ -21,7 +22,13 @@
 namespace derrick::app {
 namespace {
 
-std::vector<solvers::BoundedParameter> ReadParameters(const JobTable& root, const TuneSpec& spec, const JobTable& tune) {
+// Where a tuned gain's lower and upper bounds were written: its [[parameter]] keys, or [tune] table.
+struct BoundPlaces {
+  std::string lower, upper;
+};
+
+std::vector<solvers::BoundedParameter> ReadParameters(const JobTable& root, const TuneSpec& spec, const JobTable& tune,
+                                                      std::vector<BoundPlaces>& places) {
   std::vector<solvers::BoundedParameter> rows;
   if (!spec.parameter_table.empty()) {
     try {
@@ -36,6 +43,7 @@ std::vector<solvers::BoundedParameter> ReadParameters(const JobTable& root, cons
       if (given != spec.setup.controller.numbers.end()) row.initial = given->second;
     }
   }
+  places.assign(rows.size(), BoundPlaces{tune.Where("table"), tune.Where("table")});
   const std::vector<std::string> tunable = TunableKeys(spec.setup.controller.type);
   std::vector<std::string> named;
   for (const JobTable& p : root.TableArray("parameter")) {
@@ -57,8 +65,13 @@ std::vector<solvers::BoundedParameter> ReadParameters(const JobTable& root, cons
         p.Fail({}, "parameter '" + name + "' needs an initial value (here or in [controller]; it is in no [tune] table)");
       }
       rows.push_back({name, given != spec.setup.controller.numbers.end() ? given->second : 0.0, -1e300, 1e300, 1.0});
+      places.push_back({p.Where(), p.Where()});
       it = rows.end() - 1;
     }
+    BoundPlaces& place = places[static_cast<size_t>(it - rows.begin())];
+    if (p.Has("lower")) place.lower = p.Where("lower");
+    if (p.Has("upper")) place.upper = p.Where("upper");
+    if (p.Has("relative_range")) place.lower = place.upper = p.Where("relative_range");
     it->initial = p.Number("initial", it->initial);
     it->lower = p.Number("lower", it->lower);
     it->upper = p.Number("upper", it->upper);
@@ -99,6 +112,39 @@ std::vector<solvers::BoundedParameter> ReadParameters(const JobTable& root, cons
   }
   solvers::ValidateBoundedParameters(rows, tune.Where());
   return rows;
+}
+
+// A bound the controller refuses (an observer bandwidth <= 0, a derivative filter N <= 0 with D
+// nonzero) lets the solver's steps and the spread starts of [solver] starts reach gains no loop can
+// be built with: those starts were reported as "diverges", and the bound's place was never named.
+// Each finite bound is tried with the other gains at their starts (the controllers' checks are on
+// one gain each), and 0 where the box crosses it (the singular value of an ADRC's b0, of a filter's
+// N); a gain left unbounded is not tried.
+void CheckBoundsBuildTheController(const TuneSpec& s, const std::vector<BoundPlaces>& places) {
+  std::vector<double> values = solvers::InitialValues(s.parameters);
+  try {
+    solvers::CheckTuningController(s.setup, s.scenarios.front(), values);
+  } catch (const InputError&) {
+    return;  // the start itself is refused: the start's own check names the gain (SimulateInitialGains)
+  }
+  for (size_t i = 0; i < s.parameters.size(); ++i) {
+    const solvers::BoundedParameter& p = s.parameters[i];
+    const bool crosses_zero = p.lower < 0.0 && p.upper > 0.0;
+    for (const auto& [value, place, which] : {std::tuple{p.lower, places[i].lower, "the lower bound"},
+                                              std::tuple{p.upper, places[i].upper, "the upper bound"},
+                                              std::tuple{0.0, places[i].lower, "0, inside the bounds,"}}) {
+      if (!(std::abs(value) < 1e300) || (value == 0.0 && !crosses_zero)) continue;
+      values[i] = value;
+      try {
+        solvers::CheckTuningController(s.setup, s.scenarios.front(), values);
+      } catch (const InputError& e) {
+        throw InputError(place + ": " + std::string(which) + " " + (value == 0.0 ? "" : FormatNumber(value, 10) + " ") +
+                         "of the tuned gain '" + p.name + "' is a value the " + s.setup.controller.type +
+                         " controller refuses (" + e.what() + "): bound the gain inside what the controller accepts");
+      }
+    }
+    values[i] = p.initial;
+  }
 }
 
 TuningScenario ReadScenario(const JobTable& t, const TuneSpec& spec, double dt, double sample_time) {
@@ -318,7 +364,8 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
   const double rig_max = kind == LoopKind::kVertical ? s.setup.rig.params.drawworks_torque_max
                                                      : s.setup.rig.params.top_drive_torque_max;
   s.setup.torque_max = s.setup.controller.torque_max > 0 ? s.setup.controller.torque_max : rig_max;
-  s.parameters = ReadParameters(root, s, tune);
+  std::vector<BoundPlaces> bound_places;
+  s.parameters = ReadParameters(root, s, tune, bound_places);
   if (s.starts > 1) {
     try {
       static_cast<void>(solvers::SpreadStartPoints(s.parameters, 1));
@@ -358,6 +405,7 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
     s.scenario_where.push_back(t.Where());
   }
   s.scenarios = ExpandRobust(root, base, kind == LoopKind::kVertical, s.setup.rig.params, s.scenario_where);
+  CheckBoundsBuildTheController(s, bound_places);
   for (size_t i = 0; i < s.scenarios.size(); ++i) {
     for (size_t j = 0; j < i; ++j) {
       if (s.scenarios[i].name == s.scenarios[j].name) root.Fail("scenario", "two scenarios are named '" + s.scenarios[i].name + "'");

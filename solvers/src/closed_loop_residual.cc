@@ -212,17 +212,24 @@ sim::SimulationOutcome RunLoop(const Plant& plant, BasicLoopController<T> contro
   return run(recorder);
 }
 
-// Runs the scenario's closed loop; a divergence (or a step out of the rig's envelope) is its outcome.
+// The scenario's controller with these tuned values, designed on the nominal rig at the scenario's
+// pipe count; the controller's InputError for a gain it refuses.
 template <typename T>
-sim::SimulationOutcome RunScenario(const TuningLoopSetup& setup, const TuningScenario& s, const T* tuned, T* residuals,
-                                   TuningResponse* response, bool write_measurement = false) {
-  // The controller is designed on the nominal rig at this scenario's pipe count.
+BasicLoopController<T> MakeScenarioController(const TuningLoopSetup& setup, const TuningScenario& s, const T* tuned) {
   model::RigConfig design_rig = setup.rig;
   design_rig.pipes = s.pipes;
   const LoopContext context = ContextOf(setup, s, design_rig);
   const GainValues<T> gains(setup.controller, setup.tuned, tuned);
   BasicLoopController<T> controller = MakeController(gains, context);
   if (!controller) throw InputError("tune: the controller type 'none' has nothing to tune");
+  return controller;
+}
+
+// Runs the scenario's closed loop; a divergence (or a step out of the rig's envelope) is its outcome.
+template <typename T>
+sim::SimulationOutcome RunScenario(const TuningLoopSetup& setup, const TuningScenario& s, const T* tuned, T* residuals,
+                                   TuningResponse* response, bool write_measurement = false) {
+  BasicLoopController<T> controller = MakeScenarioController(setup, s, tuned);
   if (setup.kind == LoopKind::kVertical && setup.identified_sampled) {
     // The identified discrete model from rest, in deviations from its operating point: no gravity
     // compensation, as for the transfer function below.
@@ -366,6 +373,11 @@ std::unique_ptr<ResidualModel> MakeResponseModel(const TuningLoopSetup& setup, c
   return std::make_unique<ResidualModelOf<ScenarioResiduals>>(ScenarioResiduals{setup, s, true, nullptr},
                                                                       static_cast<int>(setup.tuned.size()),
                                                                       ErrorResiduals(s));
+}
+
+void CheckTuningController(const TuningLoopSetup& setup, const TuningScenario& scenario,
+                           const std::vector<double>& tuned_values) {
+  static_cast<void>(MakeScenarioController<double>(setup, scenario, tuned_values.data()));
 }
 
 TuningResponse SimulateTuningResponse(const TuningLoopSetup& setup, const TuningScenario& scenario,

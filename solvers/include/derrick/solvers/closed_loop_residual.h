@@ -134,6 +134,11 @@ std::unique_ptr<ResidualModel> MakeTuningModel(const TuningLoopSetup& setup, con
 /// step-response requirement tuners, which take the response, not residuals).
 std::unique_ptr<ResidualModel> MakeResponseModel(const TuningLoopSetup& setup, const TuningScenario& scenario);
 
+/// Builds the scenario's controller with the given tuned values, simulating nothing: throws the
+/// controller's InputError for a gain it refuses (an observer bandwidth <= 0, a filter N <= 0).
+void CheckTuningController(const TuningLoopSetup& setup, const TuningScenario& scenario,
+                           const std::vector<double>& tuned_values);
+
 /// Simulates the scenario in double with the given tuned values and records the response.
 /// Throws DivergenceError if it diverges.
 TuningResponse SimulateTuningResponse(const TuningLoopSetup& setup, const TuningScenario& scenario,
