@@ -532,6 +532,8 @@ std::string TuneHelp() {
          "[[parameter]] name (a gain key of the controller), initial (default: its value in [controller]), lower,\n"
          "  upper, scale (> 0; the optimiser"
          " works on p/scale), or relative_range = 0.5 for bounds initial.(1 -/+ 0.5). Overrides a table row.\n"
+         "  Each bound, and 0 when the box crosses it, must be a value the controller accepts (an ESO's\n"
+         "  omega0 > 0, an ADRC's b0 != 0): a box beyond them is refused at its place.\n"
          "[[scenario]] name, duration, analysis_from = 0, pipes (= rig.pipes), weight = 1,\n"
          "  reference (signal: hook speed m/s positive down, or top-drive speed rad/s), target (signal: the\n"
          "  response to track instead of the reference), disturbance (N at the hook or N.m on the top drive),\n"
