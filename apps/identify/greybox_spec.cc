@@ -207,7 +207,7 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
   g.skip = gb.Int("skip", 0);
   g.init_samples = gb.Int("init_samples", 0);
   g.starts = gb.Int("starts", 1);
-  g.seed = static_cast<std::uint64_t>(gb.Integer("seed", 1));
+  g.seed = gb.Seed("seed", 1);
   g.max_iterations = gb.Int("max_iterations", 100);
   if (g.substeps < 1 || g.substeps > 1000) gb.Fail("substeps", "must be in 1 ... 1000");
   if (g.skip < 0) gb.Fail("skip", "must be >= 0");
@@ -436,6 +436,18 @@ GreyBoxJob ReadGreyBoxJob(const JobFile& job) {
       root.Table("greybox").Fail("split", FormatNumber(g.split, 6) + " s is " + std::to_string(window) +
                                               " samples of " + FormatNumber(ts, 6) + " s: a window needs at least skip + 10 = " +
                                               std::to_string(g.skip + 10));
+    }
+    // A window as long as every estimation record splits none of them: the key did nothing, and
+    // the fit ran as one free run without a word.
+    size_t longest = 0;
+    for (const auto& e : g.experiments) {
+      if (e.role == "estimation") longest = std::max(longest, e.data.rows());
+    }
+    if (window >= static_cast<long>(longest)) {
+      root.Table("greybox").Fail("split", FormatNumber(g.split, 6) + " s is " + std::to_string(window) +
+                                              " samples, not shorter than the longest estimation record (" +
+                                              std::to_string(longest) + " samples of " + FormatNumber(ts, 6) +
+                                              " s): no record would be split; give a shorter window, or 0 to fit each record whole");
     }
   }
   return g;

@@ -77,7 +77,7 @@ IdentifySettings ReadSettings(const JobTable& root) {
     s.fit_skip = count("fit_skip", s.init_samples, 0, 1'000'000'000);
     s.starts = count("starts", 3, 1, 100);
     s.max_iterations = count("max_iterations", 100, 1, 1'000'000);
-    s.seed = static_cast<unsigned>(count("seed", 1, 0, 0xffffffffLL));
+    s.seed = t->Seed("seed", 1);
     s.continuous = t->Choice("continuous", {"zoh", "tustin", "none"}, "zoh");
     s.estimate_state = t->Choice("initial_state", {"zero", "estimate"}, "zero") == "estimate";
     s.offset = t->Bool("offset", false);

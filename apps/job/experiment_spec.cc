@@ -106,7 +106,7 @@ io::Dataset LoadDataset(const JobTable& t) {
     s.duration = t.Positive("duration", s.duration);
     s.log_interval = t.Positive("log_interval", s.log_interval);
     s.load_mass = t.Positive("load_mass", s.load_mass);
-    s.seed = static_cast<uint32_t>(t.Integer("seed", s.seed));
+    s.seed = t.Seed("seed", s.seed);
     return GeneratePrototypeLog(s);
   }
   const std::filesystem::path file = t.InputFile("file");

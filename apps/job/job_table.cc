@@ -177,6 +177,15 @@ int JobTable::Int(std::string_view key, int fallback) const {
   return static_cast<int>(v);
 }
 
+uint32_t JobTable::Seed(std::string_view key, uint32_t fallback) const {
+  if (!Has(key)) return fallback;
+  const int64_t v = Integer(key);
+  if (v < 0 || v > static_cast<int64_t>(std::numeric_limits<uint32_t>::max())) {
+    Fail(key, "expected a seed, an integer in 0 .. 4294967295, got " + std::to_string(v));
+  }
+  return static_cast<uint32_t>(v);
+}
+
 bool JobTable::Bool(std::string_view key, bool fallback) const {
   if (!Has(key)) return fallback;
   const toml::node& n = *AsNode(Require(key));

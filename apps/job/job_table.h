@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -42,6 +43,9 @@ class JobTable final {
   /// An integer that fits an int (a count, an order, an iteration limit): a larger one is refused
   /// at its key instead of wrapping around.
   int Int(std::string_view key, int fallback) const;
+  /// A random generator's seed: an integer in 0 .. 2^32 - 1 (a negative one wrapped around to a
+  /// huge seed without a word, and two different texts gave the same run).
+  uint32_t Seed(std::string_view key, uint32_t fallback) const;
   bool Bool(std::string_view key, bool fallback) const;
   std::string String(std::string_view key) const;
   std::string String(std::string_view key, std::string_view fallback) const;
