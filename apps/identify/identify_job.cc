@@ -733,20 +733,35 @@ IdentifyJob ReadIdentifyJob(const JobFile& job, const RunOptions& options) {
                        " outputs: use type = \"nlss\" (a multi-input, multi-output state-space model) or \"narx\"");
     }
   }
+  double estimation_residuals = 0;
+  for (const ExperimentSpec& e : experiments) {
+    if (e.role == "estimation") estimation_residuals += static_cast<double>(e.data.rows() * e.outputs.size());
+  }
   for (const ModelSpec& m : models) {
     // More coefficients than residuals leave the fit undetermined (it ran for hours on a 300-sample
     // record at 12 states of degree 4, 30940 coefficients).
     if (m.type == "nlss") {
-      double residuals = 0;
-      for (const ExperimentSpec& e : experiments) {
-        if (e.role == "estimation") residuals += static_cast<double>(e.data.rows() * e.outputs.size());
-      }
       const double parameters = NlssParameters(m, experiments);
-      if (parameters > residuals) {
+      if (parameters > estimation_residuals) {
         const std::vector<JobTable> tables = root.TableArray("model");
         tables[&m - models.data()].Fail("states", "with its degrees gives " + FormatNumber(parameters, 6) +
-                                                      " coefficients for " + FormatNumber(residuals, 6) +
+                                                      " coefficients for " + FormatNumber(estimation_residuals, 6) +
                                                       " residuals of the estimation records: fewer states or lower degrees");
+      }
+    }
+    // The same for the block-structured models: pwlinear(1000) at both ends of an OE block on a
+    // 300-sample record "fitted 100 %", an interpolation of the record, at 2 s per iteration.
+    if (m.type == "hw" || m.type == "wh") {
+      const bool hw = m.type == "hw";
+      const double parameters = hw ? id::NumParameters(m.input) + m.orders.num_parameters() + id::NumParameters(m.output)
+                                   : m.orders.num_parameters() + id::NumParameters(m.middle) + m.second.num_parameters();
+      if (parameters >= estimation_residuals) {
+        const std::vector<JobTable> tables = root.TableArray("model");
+        const JobTable& t = tables[&m - models.data()];
+        const char* key = hw ? (t.Has("input") ? "input" : "output") : "nonlinearity";
+        t.Fail(t.Has(key) ? key : "", "the model has " + FormatNumber(parameters, 6) + " coefficients for " +
+                                          FormatNumber(estimation_residuals, 6) +
+                                          " residuals of the estimation records: fewer breakpoints or units in its nonlinearities, or more data");
       }
     }
     if (m.type == "nlss" && m.nlss.states % static_cast<int>(experiments[0].outputs.size()) != 0) {

@@ -170,14 +170,34 @@ io::Dataset LoadDataset(const JobTable& t) {
     d = io::ReadMatDataset(file, o);
   } else {
     std::vector<io::Dataset> logs = io::ReadWitsmlLogs(file, {.skip_unknown_units = true, .units = units});
-    if (!t.Has("log")) {
-      if (logs.size() != 1) t.Fail("file", "holds " + std::to_string(logs.size()) + " logs: choose one with log = \"name\"");
+    const size_t count = logs.size();
+    if (t.Has("log_number")) {
+      // Logs that share a name (two runs of one wellbore) can only be told apart by their place.
+      if (t.Has("log")) t.Fail("log_number", "give either log or log_number");
+      const int64_t k = t.Integer("log_number");
+      if (k < 1 || k > static_cast<int64_t>(count)) {
+        t.Fail("log_number", "expected 1 .. " + std::to_string(count) + " (the file holds " + std::to_string(count) +
+                                 " logs), got " + std::to_string(k));
+      }
+      d = std::move(logs[static_cast<size_t>(k - 1)]);
+    } else if (!t.Has("log")) {
+      if (count != 1) t.Fail("file", "holds " + std::to_string(count) + " logs: choose one with log = \"name\"");
       d = std::move(logs.front());
     } else {
       const std::string name = t.String("log");
-      const auto it = std::find_if(logs.begin(), logs.end(), [&](const io::Dataset& l) { return l.name == name; });
-      if (it == logs.end()) t.Fail("log", "no log named '" + name + "' in the file");
-      d = std::move(*it);
+      std::vector<size_t> named;
+      for (size_t k = 0; k < count; ++k) {
+        if (logs[k].name == name) named.push_back(k + 1);
+      }
+      if (named.empty()) t.Fail("log", "no log named '" + name + "' in the file");
+      // The first of them was read without a word.
+      if (named.size() > 1) {
+        std::string which;
+        for (size_t k : named) which += (which.empty() ? "" : ", ") + std::to_string(k);
+        t.Fail("log", std::to_string(named.size()) + " logs of the file are named '" + name + "' (logs " + which + " of " +
+                          std::to_string(count) + "): choose one with log_number = ...");
+      }
+      d = std::move(logs[named.front() - 1]);
     }
   }
   } catch (const InputError& e) {
@@ -385,7 +405,7 @@ std::string ExperimentHelp() {
          "    log_interval = 0.02, load_mass = 100, seed = 1; channels motor_torque_reference, the default input,\n"
          "    motor_torque_command, the drive's command, and hook_speed, the default output), or file = \"...\"\n"
          "    (relative to the job file) with\n"
-         "    format = \"auto\" | \"csv\" | \"las\" | \"witsml\" | \"mat\", log = \"name\" (WITSML), index_column, sample_time (s),\n"
+         "    format = \"auto\" | \"csv\" | \"las\" | \"witsml\" | \"mat\", log = \"name\" or log_number = 1.. (WITSML), index_column, sample_time (s),\n"
          "    sample_time_variable | sample_rate_variable (MAT: a 1x1 variable of the file that holds it, s or Hz),\n"
          "    header = [\"time [s]\", ...] (CSV without a header line: its columns, and its first line is data),\n"
          "    units = { column = \"unit\" } (every format: the unit of a column, LAS/WITSML curve or MAT variable,\n"

@@ -18,7 +18,7 @@ namespace derrick::app {
 ///   [[experiment]]
 ///   name = "case1"; role = "estimation" | "validation"; group = "case1" (models are fitted per group)
 ///   generate = "prototype_case1" | "prototype_case2"    # derrick's prototype model (10.4.2), or
-///   file = "log.csv"; format = "auto" | "csv" | "las" | "witsml" | "mat"; log = "GenTime" (WITSML)
+///   file = "log.csv"; format = "auto" | "csv" | "las" | "witsml" | "mat"; log = "GenTime" or log_number = 2 (WITSML)
 ///   index_column = "time" (CSV, MAT); sample_time = 0.02 (s, when the file has no time index)
 ///   units = {u = "V", "ROP(1 ft)" = "ft/h"} (any format: a column's unit, replacing the file's)
 ///   input = "motor_torque_reference"; output = "hook_speed"   (or inputs = [...], outputs = [...]: MIMO)
@@ -60,7 +60,7 @@ inline std::string DataLabel(const io::Dataset& d) { return d.generated ? "simul
 /// The dataset a job table names, without preprocessing: generate = "prototype_case1" | …, or file =
 /// (relative to the job file) with format, units = {column = "unit"} (every format: a CSV column, a
 /// LAS or WITSML curve mnemonic or a MAT variable, and the unit replaces the file's), index_column
-/// and sample_time (CSV, MAT), log (WITSML). Shared by the identify and fit-rop jobs.
+/// and sample_time (CSV, MAT), log or log_number (WITSML). Shared by the identify and fit-rop jobs.
 ///
 /// A column whose unit derrick does not know (WITSML "Euc", a CSV "ROP(1 ft)") does not stop the
 /// file from being read: it is kept unconverted (io::Channel::unit_unknown), and only a job that

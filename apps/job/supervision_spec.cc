@@ -26,6 +26,8 @@ SupervisionSpec ReadSupervisionSpec(const JobTable& root, bool prototype) {
   if (s.dwt < 0) t->Fail("dwt", "must be >= 0");
   s.forward_hoists = t->Bool("forward_hoists", false);
   for (const JobTable& m : t->TableArray("mode")) {
+    // A mode change is its mode: one left out ran as TVC without a word.
+    if (!m.Has("mode")) m.Fail({}, "a [[supervisor.mode]] change needs its mode: \"idle\", \"TPC\", \"TVC\", \"DVC\", \"RVC\" or \"BRVC\"");
     SupervisionSpec::ModeChange c{m.Positive("time", std::nullopt, true),
                                   m.Choice("mode", {"idle", "TPC", "TVC", "DVC", "RVC", "BRVC"}, "TVC")};
     if (!s.modes.empty() && c.time < s.modes.back().time) m.Fail("time", "mode changes must be in time order");

@@ -320,6 +320,12 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
     tune.Fail("max_iterations", "must be an integer in 1..10000");
   }
   s.options.function_tolerance = tune.Positive("function_tolerance", 1e-6);
+  // A relative change of the cost: at 0.1 a step that lowers the cost by a tenth counts as small,
+  // and beyond it every step does (1e300 stopped every run after its first steps as "stalled").
+  if (s.options.function_tolerance > 0.1) {
+    tune.Fail("function_tolerance", "is a relative change of the cost: expected at most 0.1 (default 1e-6), got " +
+                                        FormatNumber(s.options.function_tolerance, 6));
+  }
   ReadTuneSolverOptions(root, &s.options, &s.starts);
   const double dt = tune.Positive("dt", 1e-5);
   const double sample_time = tune.Positive("sample_time", 1e-4);

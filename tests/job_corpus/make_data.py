@@ -200,6 +200,11 @@ def main():
     write("rop_used_unknown_unit.xml", witsml(rows, rop_unit="Euc"))    # ROP itself in 'Euc'
     full = witsml(rows[:30])
     write("rop_truncated.xml", full[: len(full) // 2])
+    # Two runs of one wellbore logged under one name: the second log's depths follow the first's.
+    first = witsml(rows[:40])
+    second = witsml([(d + 100.0, w, n, r) for d, w, n, r in rows[:40]])
+    log = lambda text: text[text.index("<log "):text.index("</log>") + len("</log>")] + "\n"
+    write("rop_two_logs_one_name.xml", first[:first.index("<log ")] + log(first) + log(second) + "</logs>\n")
 
     ident = identify_rows()
     write("identify_log.csv", id_csv(ident))
