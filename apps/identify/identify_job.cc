@@ -31,6 +31,7 @@
 #include "job/resource_estimate.h"
 #include "job/solver_spec.h"
 #include "support/csv_writer.h"
+#include "support/log_band_axis.h"
 #include "support/number_format.h"
 #include "support/output_directory.h"
 #include "support/plot.h"
@@ -450,44 +451,14 @@ std::vector<PlotFiles> BodeFigures(const id::FrequencyResponseBounds& b, const s
   ps.lower_label = "phase [deg]";
   ps.log_x = true;
   ps.log_y = true;
-  // A pole on or next to the unit circle (a near-Nyquist mode of an over-fitted state space) spikes
-  // by many decades and would flatten the rest: the axis is cut at 1000 times the median magnitude.
-  {
-    std::vector<double> sorted = b.magnitude;
-    std::sort(sorted.begin(), sorted.end());
-    const double median = sorted[sorted.size() / 2], low = sorted.front(), high = sorted.back();
-    if (low > 0.0 && high > 1e6 * low) {
-      ps.y_range = std::make_pair(low / 3.0, 1e3 * median);
-      ps.title += "; peak " + FormatNumber(high, 2) + " at " +
-                  FormatNumber(b.frequency_hz[std::max_element(b.magnitude.begin(), b.magnitude.end()) - b.magnitude.begin()], 3) +
-                  " Hz off the axis";
-    } else if (low > 0.0) {
-      // A lower bound that heads for 0 (the response within 1.96 sigma of it) ran the log axis
-      // down five decades below the response: it leaves the axis a decade below instead.
-      const double top = std::max(high, *std::max_element(mag_hi.begin(), mag_hi.end()));
-      ps.y_range = std::make_pair(low / 10.0, 2.0 * top);
-    }
+  const LogBandAxis axis = FitLogBandAxis(b.magnitude, mag_lo, mag_hi);
+  ps.y_range = axis.range;
+  if (axis.peak_cut) {
+    const auto peak = std::max_element(b.magnitude.begin(), b.magnitude.end());
+    ps.title += "; peak " + FormatNumber(*peak, 2) + " at " + FormatNumber(b.frequency_hz[peak - b.magnitude.begin()], 3) +
+                " Hz off the axis";
   }
-  // A lower bound at or below 0 (the response within 1.96 sigma of 0) has no place on a log axis
-  // and its edge vanished there, which read as a band closing; one below the axis's cut left the
-  // frame the same way: each is drawn along the frame's bottom, and the legend says so.
-  bool lower_edge_clipped = false;
-  {
-    double floor = ps.y_range ? ps.y_range->first : INFINITY;
-    if (!ps.y_range) {
-      for (size_t k = 0; k < n; ++k) {
-        if (mag_lo[k] > 0.0) floor = std::min(floor, mag_lo[k]);
-        if (b.magnitude[k] > 0.0) floor = std::min(floor, b.magnitude[k] / 10.0);
-      }
-    }
-    for (size_t k = 0; k < n && std::isfinite(floor); ++k) {
-      // Below the frame (at or under 0, or under the cut the axis makes): along its bottom.
-      if (!(mag_lo[k] >= floor) && std::isfinite(mag_lo[k])) mag_lo[k] = floor, lower_edge_clipped = true;
-    }
-    if (lower_edge_clipped && !ps.y_range) {
-      ps.y_range = std::make_pair(floor, 2.0 * *std::max_element(mag_hi.begin(), mag_hi.end()));
-    }
-  }
+  const bool lower_edge_clipped = axis.lower_clipped;
   ps.series.push_back({"|G|", b.frequency_hz, b.magnitude});
   // Each band's two edges as one series (a NaN breaks the line between them): one colour, one entry.
   const auto band = [&](const std::string& name, const std::vector<double>& lo, const std::vector<double>& hi) {

@@ -8,6 +8,7 @@ add_library(derrick_app_support STATIC
   embedding.cc
   exact_json.cc
   interrupt_cleanup.cc
+  log_band_axis.cc
   output_directory.cc
   output_manifest.cc
   plot.cc
