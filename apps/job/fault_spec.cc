@@ -184,6 +184,26 @@ loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::Simulati
     }
     // A hook load is >= 0; the library's -inf (the check off) is no job's value.
     if (!(e.min_hook_load >= 0.0)) t.Fail("min_hook_load", "expected a force >= 0 N, got " + FormatNumber(e.min_hook_load, 6));
+    // At or above the hook's load at the start the chart trips at t = 0, before any fault acts.
+    if (e.min_hook_load >= hook_weight) {
+      t.Fail("min_hook_load", FormatNumber(e.min_hook_load, 6) + " N is not below the hook's load at the start (" +
+                                  FormatNumber(hook_weight, 6) + " N): the stop would trip at t = 0 s, before any fault");
+    }
+    // The top drive's torque limit and speed keys act only where there is a top drive.
+    if (s.plant != "drilling") {
+      for (const char* key : {"topdrive_torque_limit", "top_drive_deceleration"}) {
+        if (t.Has(key)) t.Fail(key, "is the top drive's: it needs the drilling plant ([plant] type = \"drilling\")");
+      }
+    }
+    // Above what the top drive can deliver the check never trips: an overload fault could not act.
+    if (e.topdrive_torque_limit >= p.top_drive_torque_max) {
+      t.Fail("topdrive_torque_limit", FormatNumber(e.topdrive_torque_limit, 6) + " N.m is not below the top drive's maximum (" +
+                                          FormatNumber(p.top_drive_torque_max, 6) + " N.m): the check would never trip");
+    }
+    // The same for the hook speed: a limit beyond what any drawworks hoists at (10 m/s) never trips.
+    if (!(e.overspeed_limit > 0.0 && e.overspeed_limit <= 10.0)) {
+      t.Fail("overspeed_limit", "expected a hook speed in (0, 10] m/s (1968.5 ft/min), got " + FormatNumber(e.overspeed_limit, 6) + " m/s");
+    }
     // EmergencyStopsParams::Validate's rules, at the job's key where it has the field, else at
     // the table.
     e.Validate([&t](const char* field, const std::string& expectation) {

@@ -74,8 +74,11 @@ std::string SimulateHeadline(const json& s) {
   for (const json& c : s["cases"]) {
     if (!c.contains("emergency_stop") || !c["emergency_stop"].is_object()) continue;
     const json& e = c["emergency_stop"];
-    out += "  emergency stop (" + Str(c, "label") + "): " + Str(e, "cause") + " -> " + Str(e, "final_category") +
-           " at " + Num(e, "trigger_time_s", 5) + " s; " +
+    // The first cause set the first category; a later one may escalate it (an overspeed during a
+    // Cat 2 stop to brake only): "cause -> final" named the first cause for the escalation.
+    const std::string first = Str(e, "category"), final_category = Str(e, "final_category");
+    out += "  emergency stop (" + Str(c, "label") + "): " + Str(e, "cause") + " -> " + first + " at " +
+           Num(e, "trigger_time_s", 5) + " s" + (final_category != first ? ", escalated to " + final_category : "") + "; " +
            (e.value("came_to_rest", false) ? "at rest after " + Num(e, "time_to_rest_s", 3) + " s and " +
                                                  Num(e, "stopping_distance_m", 3) + " m"
                                            : std::string("not at rest by the end")) +

@@ -333,7 +333,8 @@ std::vector<double> JobTable::Numbers(std::string_view key) const {
   std::vector<double> out;
   for (size_t i = 0; i < a->size(); ++i) {
     const auto v = NumberOf(*a->get(i));
-    if (!v || !std::isfinite(*v)) Fail(key, "element " + std::to_string(i) + " is not a finite number");
+    // Counted from 1, as the rows and the points of every other list message are.
+    if (!v || !std::isfinite(*v)) Fail(key, "element " + std::to_string(i + 1) + " is not a finite number");
     out.push_back(*v);
   }
   return out;
@@ -346,7 +347,7 @@ std::vector<int64_t> JobTable::Integers(std::string_view key) const {
   std::vector<int64_t> out;
   for (size_t i = 0; i < a->size(); ++i) {
     auto v = a->get(i)->as_integer();
-    if (!v) Fail(key, "element " + std::to_string(i) + " is not an integer");
+    if (!v) Fail(key, "element " + std::to_string(i + 1) + " is not an integer");
     out.push_back(v->get());
   }
   return out;
@@ -383,8 +384,8 @@ std::vector<std::string> JobTable::Strings(std::string_view key) const {
   std::vector<std::string> out;
   for (size_t i = 0; i < a->size(); ++i) {
     auto v = a->get(i)->as_string();
-    if (!v) Fail(key, "element " + std::to_string(i) + " is not a string");
-    CheckText(key, v->get(), "element " + std::to_string(i) + " ");
+    if (!v) Fail(key, "element " + std::to_string(i + 1) + " is not a string");
+    CheckText(key, v->get(), "element " + std::to_string(i + 1) + " ");
     out.push_back(v->get());
   }
   return out;
@@ -410,7 +411,7 @@ std::vector<JobTable> JobTable::TableArray(std::string_view key) const {
   if (!a) Fail(key, "expected an array of tables ([[" + Dotted(path_, key) + "]]), got " + AType(n));
   for (size_t i = 0; i < a->size(); ++i) {
     const toml::table* t = a->get(i)->as_table();
-    if (!t) Fail(key, "element " + std::to_string(i) + " is not a table");
+    if (!t) Fail(key, "element " + std::to_string(i + 1) + " is not a table");
     out.emplace_back(t, Dotted(path_, key) + "[" + std::to_string(i) + "]", context_);
   }
   return out;

@@ -25,7 +25,11 @@ SupervisionSpec ReadSupervisionSpec(const JobTable& root, bool prototype) {
                                             : supervisor::kFieldDrawworksWaitTime);
   if (s.dwt < 0) t->Fail("dwt", "must be >= 0");
   s.forward_hoists = t->Bool("forward_hoists", false);
-  for (const JobTable& m : t->TableArray("mode")) {
+  // An empty list of mode changes ran as the default TVC at 0 s without a word.
+  const std::vector<JobTable> mode_changes =
+      t->Has("mode") ? t->NonEmptyTableArray("mode", "[[supervisor.mode]] lists the mode changes: give at least one, or leave it out for TVC from 0 s")
+                     : std::vector<JobTable>{};
+  for (const JobTable& m : mode_changes) {
     // A mode change is its mode: one left out ran as TVC without a word.
     if (!m.Has("mode")) m.Fail({}, "a [[supervisor.mode]] change needs its mode: \"idle\", \"TPC\", \"TVC\", \"DVC\", \"RVC\" or \"BRVC\"");
     SupervisionSpec::ModeChange c{m.Positive("time", std::nullopt, true),

@@ -247,6 +247,21 @@ int MaxOrderOf(const std::string& method, const ObserverSpec& o) {
 // anything runs (exit 2); a method that runs at no order is said on stderr, with `warn` (not in a
 // sweep's look ahead at the case, which would say it twice).
 void CheckSomethingRuns(const ObserverSpec& o, const std::vector<CaseSpec>& cases, const JobTable& root, bool warn) {
+  // A method's own keys with the method not run are read and ignored (mhe_window = 999 ran without
+  // a word). Said, not refused: `--set observers.methods=[...]` on a job that sets them is a
+  // subset of its methods, not a mistake.
+  const JobTable t = root.Table("observers");
+  std::map<std::string, std::string> unused;  // method -> its keys
+  for (const auto& [key, method] : {std::pair{"mhe_window", "mhe"}, std::pair{"mhe_max_order", "mhe"},
+                                    std::pair{"mhe_arrival_prior", "mhe"}, std::pair{"ekf_max_order", "joint_ekf"}}) {
+    if (t.Has(key) && std::find(o.methods.begin(), o.methods.end(), method) == o.methods.end()) {
+      std::string& keys = unused[method];
+      keys += (keys.empty() ? "" : ", ") + std::string(key);
+    }
+  }
+  for (const auto& [method, keys] : unused) {
+    if (warn) PrintWarning("observers", keys + " (" + t.Where() + ") set the " + method + " method, which methods does not run: not used");
+  }
   int smallest = INT_MAX;
   for (const CaseSpec& c : cases) smallest = std::min(smallest, ObserverOrder(c));
   std::vector<std::string> idle;
@@ -348,6 +363,16 @@ int RunObserversJob(const JobFile& job, const RunOptions& options, nlohmann::jso
     root.Fail({}, "the observers job compares observers, not controllers: give one [controller.top_drive] at most");
   }
   spec.log_states = true;  // φr is a state, not a plant signal
+  // The MHE's window is in the estimators' samples, the logged rows: a window longer than the run
+  // never fills, and the job ran and reported the MHE without a word.
+  const bool runs_mhe = std::find(obs.methods.begin(), obs.methods.end(), "mhe") != obs.methods.end();
+  const int64_t logged_rows = spec.clock.LoggedRows();
+  if (runs_mhe && obs.mhe_window >= logged_rows) {
+    const JobTable t = root.Table("observers");
+    t.Fail(t.Has("mhe_window") ? "mhe_window" : "methods",
+           std::to_string(obs.mhe_window) + " samples of the MHE's window are not fewer than the " + std::to_string(logged_rows) +
+               " samples the estimators see (the logged rows of [simulation]): a shorter window or a longer run");
+  }
   const std::vector<CaseSpec> cases = EnumerateCases(spec);
   CheckSomethingRuns(obs, cases, root, /*warn=*/options.estimate_only == nullptr);
   const ResourceEstimate estimate = EstimateObserversResources(spec, obs, cases, root);

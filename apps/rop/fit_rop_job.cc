@@ -141,6 +141,10 @@ FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
   if (!(s.holdout > 0.0 && s.holdout < 0.9)) fit_t.Fail("holdout", "must be a fraction in (0, 0.9)");
   s.holdout_mode = fit_t.Choice("holdout_mode", {"deepest", "blocks"}, "deepest");
   s.block_length = length("block_length", 50.0 * units::kFoot);
+  // The blocks are the "blocks" mode's: in the default "deepest" mode the key was read and ignored.
+  if (fit_t.Has("block_length") && s.holdout_mode != "blocks") {
+    fit_t.Fail("block_length", "is the holdout blocks' length: it needs holdout_mode = \"blocks\" (the holdout is now the deepest part of each window)");
+  }
   s.min_samples = fit_t.Int("min_samples", 50);
   if (s.min_samples < 10) fit_t.Fail("min_samples", "must be >= 10");
   s.min_samples_where = fit_t.Where("min_samples");
@@ -150,8 +154,17 @@ FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
   s.fit.bit_diameter = fit_t.Quantity("bit_diameter", "m", s.fit.bit_diameter);
   if (const auto bad = BitDiameterProblem(s.fit.bit_diameter)) fit_t.Fail("bit_diameter", *bad);
   s.mud_weight = fit_t.Quantity("mud_weight", "kg/m3", 9.0 * kPoundPerGallon);
-  if (!(s.mud_weight > 0.0) || !std::isfinite(s.mud_weight)) {
-    fit_t.Fail("mud_weight", "must be a positive, finite density (e.g. \"9 ppg\")");
+  // Drilling muds weigh 7 to 20 ppg (840 to 2400 kg/m3); 1e9 ppg ran.
+  if (!(s.mud_weight >= 500.0 && s.mud_weight <= 3000.0)) {
+    fit_t.Fail("mud_weight", "expected a drilling fluid's density, 500 ... 3000 kg/m3 (4.2 ... 25 ppg; e.g. \"9 ppg\"), got " +
+                                 FormatNumber(s.mud_weight, 6) + " kg/m3");
+  }
+  // It enters only the jet-impact term, which needs the flow and the pump pressure: without them
+  // the value was read and ignored.
+  if (fit_t.Has("mud_weight") && (s.flow.empty() || s.pump_pressure.empty())) {
+    fit_t.Fail("mud_weight", "enters only the jet-impact term, which needs the flow and pump_pressure columns ([data] maps " +
+                                 std::string(s.flow.empty() && s.pump_pressure.empty() ? "neither" : s.flow.empty() ? "no flow" : "no pump_pressure") +
+                                 "): remove it, or map both");
   }
 
   // The windows the log can fill. The windows tile the depth span of the log, so a window below
@@ -234,6 +247,19 @@ FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
 
 int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
   FitRopSpec s = ReadFitRopSpec(job, options);
+  {
+    // A window longer than the log is one window over all of it: allowed (the default 1000 ft on a
+    // short log), but said, since the fit then reports no change of the coefficients with depth.
+    double shallowest = INFINITY, deepest = -INFINITY;
+    for (const double d : s.depth) {
+      if (std::isfinite(d)) shallowest = std::min(shallowest, d), deepest = std::max(deepest, d);
+    }
+    if (deepest > shallowest && s.window > deepest - shallowest) {
+      PrintWarning("fit-rop", "the window (" + FormatNumber(s.window / units::kFoot, 6) + " ft) is longer than the log's depth span (" +
+                                  FormatNumber((deepest - shallowest) / units::kFoot, 6) +
+                                  " ft): one window over the whole log, no coefficients against depth");
+    }
+  }
   const std::string& name = s.name;
   const std::string& description = s.description;
   const io::Dataset& data = s.data;
@@ -282,9 +308,24 @@ int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* 
   if (static_cast<int>(samples.size()) < s.min_samples) {
     // Why the rows went: a column of nulls (a pump pressure never logged) reads differently from a
     // filter set too tight.
-    std::string reasons;
-    for (const auto& [why, count] : removed) reasons += (reasons.empty() ? "" : ", ") + why + ": " + std::to_string(count);
-    throw InputError(s.min_samples_where + " " + data.source + ": " + std::to_string(samples.size()) + " of its " +
+    std::string reasons, most;
+    int most_removed = 0;
+    for (const auto& [why, count] : removed) {
+      reasons += (reasons.empty() ? "" : ", ") + why + ": " + std::to_string(count);
+      if (count > most_removed) most = why, most_removed = count;
+    }
+    // Blamed on the [filter] key that removed the most rows where the job sets it (a min_wob above
+    // every row's WOB was blamed on [fit.min_samples]).
+    std::string where = s.min_samples_where;
+    if (const auto filter = job.root().OptionalTable("filter")) {
+      for (const char* key : {"min_wob", "min_rotary_speed", "min_rop", "max_rop", "min_flow"}) {
+        if (filter->Has(key) && most.find(key) != std::string::npos) {
+          where = filter->Where(key);
+          break;
+        }
+      }
+    }
+    throw InputError(where + " " + data.source + ": " + std::to_string(samples.size()) + " of its " +
                      std::to_string(data.rows()) + " rows pass the off-bottom filter ([filter]), fewer than min_samples = " +
                      std::to_string(s.min_samples) + (reasons.empty() ? "" : " (removed: " + reasons + ")"));
   }

@@ -204,6 +204,16 @@ sv::DrillingProblem ReadProblem(const JobTable& root, OptimizeSettings& s) {
                               std::to_string(k) + ")");
         }
       }
+      // A table wholly outside [min_wob, max_wob] is extrapolated flat from its nearest point
+      // over the whole box: the region it describes is not where the bit can drill.
+      const double first = p.limits.stick_slip_wob.front(), last = p.limits.stick_slip_wob.back();
+      if (first > p.limits.max_wob || last < p.limits.min_wob) {
+        ss->Fail("wob", "the table covers " + FormatNumber(first / units::kKiloPoundForce, 6) + " ... " +
+                            FormatNumber(last / units::kKiloPoundForce, 6) + " klb, outside the WOB limits (" +
+                            FormatNumber(p.limits.min_wob / units::kKiloPoundForce, 6) + " ... " +
+                            FormatNumber(p.limits.max_wob / units::kKiloPoundForce, 6) +
+                            " klb): it would be extrapolated flat over all of them; give points within the limits");
+      }
     }
     // N >= Nmin(W) with every Nmin above the rotary-speed limit leaves no speed to drill at, at any
     // WOB: the inputs contradict each other, which no solve needs to find out. For a table, its
@@ -308,6 +318,12 @@ std::string BadCoefficients(const std::vector<double>& a) {
              "; tables: a5 0.5 ... 2, a6 0.4 ... 1)";
     }
   }
+  // The tooth-wear term exp(-a7 h): below 0 worn teeth drill faster, and the optimiser ran the bit
+  // to full wear (the cost per foot halved with a7 = -0.5).
+  if (a.size() > 6 && a[6] < 0.0) {
+    return "a7 = " + FormatNumber(a[6], 6) + " is the tooth-wear exponent: expected >= 0 (a negative one makes worn teeth drill "
+           "faster than sharp ones; tables: a7 0.3 ... 1.5)";
+  }
   return {};
 }
 
@@ -344,6 +360,15 @@ std::string RopOutOfRange(const sv::DrillingInterval& iv, const sv::DrillingProb
       }
       if (rop > best) best = rop, best_w = x.wob, best_n = x.rotary_speed;
     }
+  }
+  // The other side: a ROP above 1e6 ft/h (300 m/s) is no rock (a1 = 100 gave 1.7e100 ft/h, and
+  // the optimiser wrote a cost of 6e-97 $/ft); an optimum above 1000 ft/h is a warning after the run.
+  constexpr double kMostRop = 1e6 * units::kFeetPerHour;
+  if (best > kMostRop) {
+    return "the Bourgoyne-Young ROP reaches " + FormatNumber(best / units::kFeetPerHour, 4) + " ft/h within the limits (at " +
+           FormatNumber(best_w / units::kKiloPoundForce, 4) + " klb, " + FormatNumber(best_n / units::kRpm, 4) +
+           " rpm), above 1e6 ft/h: check the coefficients (a1 is ln of a ROP in ft/h, a few units) and the interval's depth (" +
+           FormatNumber(iv.conditions.depth / units::kFoot, 6) + " ft)";
   }
   if (best >= kLeastUsefulRop) return {};
   return "the Bourgoyne-Young ROP is at most " + FormatNumber(best / units::kFeetPerHour, 4) +

@@ -177,7 +177,8 @@ std::vector<SimulateFigure> StopFigures(const SimulateSpec& spec, const loop::Ca
   const std::string where = r.label.empty() ? "" : " (" + r.label + ")";
   std::vector<SimulateFigure> figures;
 
-  PlotSpec speed{"Emergency stop" + where + ": " + s.cause + " -> " + s.final_category + ", at rest " +
+  PlotSpec speed{"Emergency stop" + where + ": " + s.cause + " -> " + s.category +
+                     (s.final_category != s.category ? ", escalated to " + s.final_category : "") + ", at rest " +
                      (s.came_to_rest ? "after " + FormatNumber(s.rest_time, 3) + " s and " +
                                            FormatNumber(s.stopping_distance, 3) + " m" +
                                            // An overshoot that settles back: how far it went, too.

@@ -153,6 +153,10 @@ TEST_CASE("6.4 estop examples: Cat 2 brake only by a frozen encoder, by overspee
   CHECK(overspeed.stop["final_category"] == "category_2_brake_only");
   // Escalated when |v| passed 1.25 VSL (0.762 m/s).
   CHECK(MaxAbs(overspeed, "hook_speed", 2.0, 4.0) > 1.25 * 0.6096);
+  // The headline names the first cause with the category it set, then the escalation (it read
+  // "hook load below minimum -> category_2_brake_only", the first cause for the later category).
+  CHECK_THAT(overspeed.headline, Catch::Matchers::Contains("-> " + overspeed.stop["category"].get<std::string>() + " at ") &&
+                                     Catch::Matchers::Contains(", escalated to category_2_brake_only;"));
 
   const StopRun station = RunExample("estop_station_passed", tmp);
   CHECK(station.stop["category"] == "category_2_brake_only");
