@@ -292,6 +292,18 @@ std::vector<io::SpikeRepairReport> PrepareDataset(const JobTable& t, io::Dataset
   if (t.Has("segment")) {
     const std::vector<double> seg = t.Numbers("segment");
     if (seg.size() != 2 || !(seg[1] > seg[0])) t.Fail("segment", "must be [from, to] with to > from");
+    // A segment reaching past the data was cut to it without a word (as rows past the last row
+    // are refused; [3, 100] s ran on a log that ends at 5.98 s). Up to a step and a half past
+    // either end is that end: [60, 100] s of a log sampled at 0.02 s up to 99.98 s means its end.
+    if (d.rows() >= 2) {
+      const auto [lo, hi] = std::minmax_element(d.index.begin(), d.index.end());
+      const double slack = 1.5 * (*hi - *lo) / static_cast<double>(d.rows() - 1);
+      if (seg[0] < *lo - slack || seg[1] > *hi + slack) {
+        t.Fail("segment", "[" + FormatNumber(seg[0], 6) + ", " + FormatNumber(seg[1], 6) + "] " + d.index_unit +
+                              " reaches past the data, which run from " + FormatNumber(*lo, 6) + " to " + FormatNumber(*hi, 6) +
+                              " " + d.index_unit + ": give a segment within them");
+      }
+    }
     try {
       d = io::SelectSegment(d, seg[0], seg[1]);
     } catch (const InputError& e) {

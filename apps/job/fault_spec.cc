@@ -201,7 +201,7 @@ loop::FaultSchedule ReadFaultSchedule(const JobTable& root, const loop::Simulati
                                           FormatNumber(p.top_drive_torque_max, 6) + " N.m): the check would never trip");
     }
     // The same for the hook speed: a limit beyond what any drawworks hoists at (10 m/s) never trips.
-    if (!(e.overspeed_limit > 0.0 && e.overspeed_limit <= 10.0)) {
+    if (t.Has("overspeed_limit") && !(e.overspeed_limit > 0.0 && e.overspeed_limit <= 10.0)) {
       t.Fail("overspeed_limit", "expected a hook speed in (0, 10] m/s (1968.5 ft/min), got " + FormatNumber(e.overspeed_limit, 6) + " m/s");
     }
     // EmergencyStopsParams::Validate's rules, at the job's key where it has the field, else at

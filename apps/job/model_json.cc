@@ -201,7 +201,8 @@ nlohmann::json FindModelJson(const std::filesystem::path& path, const std::strin
     const std::string n = m.is_object() && m.contains("name") && m["name"].is_string() ? m["name"].get<std::string>() : "";
     if (n == name) {
       // identify names its models apart; a second entry of the name would be ignored unseen.
-      if (found) throw InputError(path.string() + ": two models are named '" + Excerpt(name) + "': which one is meant?", "model");
+      // The file's defect (no model key can tell the two apart), so blamed on the file.
+      if (found) throw InputError(path.string() + ": two models are named '" + Excerpt(name) + "': which one is meant?");
       found = &m;
     }
     names += (names.empty() ? "" : ", ") + n;

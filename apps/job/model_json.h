@@ -30,6 +30,7 @@
 #include "derrick/identification/nonlinear_state_space.h"
 #include "derrick/identification/oe_model.h"
 #include "derrick/identification/wiener_hammerstein.h"
+#include "derrick/input_error.h"
 
 namespace derrick::app {
 
@@ -55,9 +56,13 @@ nlohmann::json ModelEntryJson(const IdentifiedModelEntry& entry);
 
 /// The JSON object of model `name` in the models.json at `path`. InputError naming the file when it
 /// cannot be read, is not a derrick models file, or has no such model (the message lists them).
-/// An InputError about the model rather than the file (no model of the name, two of it) has key()
-/// "model", so a caller can blame its model key instead of its file key.
+/// An InputError about the model rather than the file (no model of the name) has key() "model", so
+/// a caller can blame its model key instead of its file key (ModelKeyOf); two models of the name
+/// are the file's defect.
 nlohmann::json FindModelJson(const std::filesystem::path& path, const std::string& name);
+/// The [plant] key a model-reading error is about: "model" for a name the file does not hold
+/// (FindModelJson's InputError carries that key), else "model_file".
+inline const char* ModelKeyOf(const InputError& e) { return e.key() == "model" ? "model" : "model_file"; }
 
 /// Model `name` of the file, rebuilt and validated; InputError for a malformed entry.
 IdentifiedModelEntry ReadIdentifiedModel(const std::filesystem::path& path, const std::string& name);

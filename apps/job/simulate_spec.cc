@@ -212,7 +212,7 @@ SimulateSpec ReadSimulateSpec(const JobTable& root) {
         s.identified_sample_time = sampled.sample_time;
       }
     } catch (const InputError& e) {
-      plant.Fail("model_file", e.what());
+      plant.Fail(ModelKeyOf(e), e.what());
     }
   }
   for (int64_t n : plant.IntegerOrIntegers("sections", 2)) {

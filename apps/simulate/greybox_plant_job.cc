@@ -67,7 +67,7 @@ int RunGreyBoxPlantJob(const JobFile& job, const RunOptions& options, nlohmann::
   try {
     entry = ReadGreyBoxEntry(FindModelJson(model_file, model_name), model_file);
   } catch (const InputError& e) {
-    plant.Fail("model_file", e.what());
+    plant.Fail(ModelKeyOf(e), e.what());
   }
   const id::GreyBoxModel& model = *entry.model;
   const id::GreyBoxSignature& sig = model.signature();

@@ -45,7 +45,7 @@ IdentifiedModelJobSpec ReadIdentifiedModelJob(const JobFile& job, const RunOptio
   try {
     s.entry = ReadIdentifiedModel(s.model_file, s.model_name);
   } catch (const InputError& e) {
-    plant.Fail("model_file", e.what());
+    plant.Fail(ModelKeyOf(e), e.what());
   }
   s.inputs = s.entry.inputs.size() > 1 ? s.entry.inputs : std::vector<ModelChannel>{s.entry.input};
   s.outputs = s.entry.outputs.size() > 1 ? s.entry.outputs : std::vector<ModelChannel>{s.entry.output};

@@ -1,7 +1,9 @@
 #include "tune/rig_check.h"
 
+#include "derrick/input_error.h"
 #include "support/number_format.h"
 #include "support/plot.h"
+#include "support/warning.h"
 
 namespace derrick::app {
 
@@ -19,7 +21,22 @@ void WriteRigCheck(const TuneSpec& spec, const std::vector<BeforeAfter>& runs, c
   std::vector<std::vector<std::string>> rows;
   std::vector<std::pair<std::string, PlotFiles>> figures;
   for (const BeforeAfter& r : runs) {
-    const TuningResponse on_rig = SimulateTuningResponse(rig, *r.scenario, tuned);
+    // The gains are the identified model's optimum; on the rig they may leave its envelope. That
+    // is the check's finding, reported with the rest (it ended the whole job with exit 1, no place
+    // and the tuned gains lost).
+    TuningResponse on_rig;
+    try {
+      on_rig = SimulateTuningResponse(rig, *r.scenario, tuned);
+    } catch (const DivergenceError& e) {
+      const std::string what = std::string("the tuned gains on the rig model: ") + e.what();
+      PrintWarning("tune", "check_on_rig, scenario '" + r.scenario->name + "': " + what);
+      rows_json.push_back({{"scenario", r.scenario->name},
+                           {"identified", MetricsJson(r.after.performance, unit)},
+                           {"rig", {{"diverged", what}, {"time_s", e.time()}, {"signal", e.signal()}}}});
+      rows.push_back({r.scenario->name, FormatNumber(r.after.performance.ise, 5), "diverged at " + FormatNumber(e.time(), 4) + " s",
+                      FormatNumber(r.after.performance.iae, 5), "-", FormatNumber(r.after.performance.rms_effort, 5), "-"});
+      continue;
+    }
     rows_json.push_back({{"scenario", r.scenario->name},
                          {"identified", MetricsJson(r.after.performance, unit)},
                          {"rig", MetricsJson(on_rig.performance, unit)}});

@@ -147,6 +147,24 @@ void CheckBoundsBuildTheController(const TuneSpec& s, const std::vector<BoundPla
   }
 }
 
+// A scenario's signal that cannot act within it: a step at or after the end (the reference stayed
+// flat, the cost 0 -> 0 "converged" and tuned.toml was written), or a sine above the Nyquist
+// frequency of the samples that see it (1e9 Hz aliased to almost nothing and ran).
+void CheckSignalActs(const JobTable& t, const char* key, double duration, double sampled_every, const char* sampled_by) {
+  if (!t.Has(key) || t.TypeOf(key) != "table") return;
+  const JobTable sig = t.Table(key);
+  const std::string type = sig.Has("type") ? sig.String("type") : "constant";
+  if (type == "step" && sig.Has("time") && sig.Number("time") >= duration) {
+    sig.Fail("time", "the step at " + FormatNumber(sig.Number("time"), 6) + " s is not before the scenario ends (duration = " +
+                         FormatNumber(duration, 6) + " s): the signal never steps");
+  }
+  if (type == "sine" && sig.Has("frequency") && sig.Number("frequency") > 0.5 / sampled_every) {
+    sig.Fail("frequency", FormatNumber(sig.Number("frequency"), 6) + " Hz is above the Nyquist frequency " +
+                              FormatNumber(0.5 / sampled_every, 6) + " Hz of " + sampled_by + " (every " +
+                              FormatNumber(sampled_every, 6) + " s): it would alias to another frequency");
+  }
+}
+
 TuningScenario ReadScenario(const JobTable& t, const TuneSpec& spec, double dt, double sample_time) {
   const bool vertical = spec.setup.kind == LoopKind::kVertical;
   TuningScenario s;
@@ -177,6 +195,9 @@ TuningScenario ReadScenario(const JobTable& t, const TuneSpec& spec, double dt, 
   auto set = [&](loop::Channel c, const std::string& key, const char* unit) {
     s.channels.Set(std::string(loop::kChannels[c].name), ReadSignal(t, key, unit));
   };
+  CheckSignalActs(t, "reference", s.duration, sample_time, "the controller's samples");
+  CheckSignalActs(t, "target", s.duration, sample_time, "the controller's samples");
+  CheckSignalActs(t, "disturbance", s.duration, dt, "the plant's steps");
   set(solvers::ReferenceChannel(spec.setup.kind), "reference", speed);
   if (t.Has("target")) s.channels.Set(solvers::kTargetChannel, ReadSignal(t, "target", speed));
   if (t.Has("disturbance")) set(solvers::DisturbanceChannel(spec.setup.kind), "disturbance", vertical ? "N" : "N.m");
@@ -193,9 +214,12 @@ TuningScenario ReadScenario(const JobTable& t, const TuneSpec& spec, double dt, 
                          sample_time, s.duration);
     }
     if (s.on_bottom && !t.Has("rock_stiffness")) t.Fail("on_bottom", "a bit on bottom needs rock_stiffness");
+    // The hook speed feeds the bit's depth of cut: off bottom it moved nothing (1e6 m/s tuned the
+    // same gains bit for bit).
+    if (t.Has("hook_speed") && !s.on_bottom) t.Fail("hook_speed", "acts only on bottom (the depth of cut): set on_bottom = true, or remove it");
   }
   if (s.mass_factor != 1.0 || s.friction_factor != 1.0) {
-    if (!vertical) t.Fail("mass_factor", "uncertainty factors apply to the vertical loop only");
+    if (!vertical) t.Fail(s.mass_factor != 1.0 ? "mass_factor" : "friction_factor", "uncertainty factors apply to the vertical loop only");
   }
   return s;
 }
@@ -259,8 +283,9 @@ std::vector<TuningScenario> ExpandRobust(const JobTable& root, const std::vector
   for (double f : frictions) {
     if (!(f >= 0)) robust->Fail("friction_factors", "factors must be >= 0");
   }
+  // At the key given (a friction_factors alone was blamed on mass_factors, at the table's header).
   if (!vertical && (!masses.empty() || !frictions.empty())) {
-    robust->Fail("mass_factors", "uncertainty factors apply to the vertical loop only");
+    robust->Fail(!masses.empty() ? "mass_factors" : "friction_factors", "uncertainty factors apply to the vertical loop only");
   }
   auto or_one = [](const std::vector<double>& v, double fallback) { return v.empty() ? std::vector<double>{fallback} : v; };
   std::vector<TuningScenario> out;
@@ -357,7 +382,7 @@ TuneSpec ReadTuneSpec(const JobTable& root) {
           sim::MultipleOfDt(sampled.sample_time, dt, "the model's sample time", plant->Where("model"));
         }
       } catch (const InputError& e) {
-        plant->Fail("model_file", e.what());
+        plant->Fail(ModelKeyOf(e), e.what());
       }
       s.check_on_rig = plant->Bool("check_on_rig", true);
     }
