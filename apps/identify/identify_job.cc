@@ -704,6 +704,21 @@ IdentifyJob ReadIdentifyJob(const JobFile& job, const RunOptions& options) {
                        " outputs: use type = \"nlss\" (a multi-input, multi-output state-space model) or \"narx\"");
     }
   }
+  // [identify] keys of model types the job does not fit were read and ignored (offset = true on a
+  // NARX-only job was even written into summary.json's settings).
+  if (const auto identify = root.OptionalTable("identify")) {
+    const auto fits = [&](std::initializer_list<const char*> types) {
+      return std::any_of(models.begin(), models.end(), [&](const ModelSpec& m) {
+        return std::any_of(types.begin(), types.end(), [&](const char* type) { return m.type == type; });
+      });
+    };
+    if (identify->Has("offset") && !fits({"oe", "nlss"})) {
+      identify->Fail("offset", "estimates the output offset of oe and nlss models, and the job fits none: remove it");
+    }
+    if (identify->Has("continuous") && !fits({"oe"})) {
+      identify->Fail("continuous", "converts oe models to continuous time, and the job fits none: remove it");
+    }
+  }
   double estimation_residuals = 0;
   for (const ExperimentSpec& e : experiments) {
     if (e.role == "estimation") estimation_residuals += static_cast<double>(e.data.rows() * e.outputs.size());

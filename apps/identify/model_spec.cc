@@ -177,6 +177,13 @@ identification::NarxSpec ReadNarx(const JobTable& t, const ModelChannels& channe
     t.Fail("err_tolerance", "is the fraction of the output's variance left unexplained at which term selection stops "
                             "(1 - sum ERR < err_tolerance): expected a number in (0, 0.5], e.g. 1e-4 for 99.99 % explained");
   }
+  // FROLS under an information criterion stops at the criterion's minimum: the tolerance is read
+  // only by criterion = "err" and by selection = "simulation" (0.5 kept the same terms as 1e-4).
+  if (t.Has("err_tolerance") && s.criterion != identification::TermCriterion::kErr &&
+      s.selection != identification::TermSelectionMethod::kSimulationError) {
+    t.Fail("err_tolerance", "stops the term selection of criterion = \"err\" or selection = \"simulation\"; with criterion = \"" + c +
+                                "\" and FROLS it is not used: remove it, or choose one of them");
+  }
   return s;
 }
 
