@@ -374,6 +374,19 @@ int RunSweep(const JobFile& job, std::string_view subcommand, const JobRunner& r
     }
   }
   if (cases.size() > kMaxCases) sweep.Fail("list", "has " + std::to_string(cases.size()) + " cases: at most 10000");
+  // A value given twice runs the same case twice (grid = {x = [1, 1]}): the table of results then
+  // shows two rows that can only agree.
+  {
+    std::map<std::vector<std::string>, size_t> first;
+    for (size_t i = 0; i < cases.size(); ++i) {
+      const auto [at, fresh] = first.emplace(cases[i].values, i);
+      if (fresh) continue;
+      std::string which;
+      for (size_t j = 0; j < keys.size(); ++j) which += (which.empty() ? "" : ", ") + keys[j].key + " = " + cases[i].values[j];
+      sweep.Fail(grid ? "grid" : "list", "cases " + std::to_string(at->second) + " and " + std::to_string(i) +
+                                             " are the same (" + which + "): give each value once");
+    }
+  }
 
   const fs::path out = options.out_dir.empty() ? fs::path("out") / name : options.out_dir;
   OutputDirectory::Check(out, job.inputs());
