@@ -115,8 +115,12 @@ identification::NarxSpec ReadNarx(const JobTable& t, const ModelChannels& channe
     if (t.Has("ny") || t.Has("nu")) t.Fail("lags", "sets ny = nu for each candidate: give either lags or ny and nu");
     const std::vector<int64_t> lags = t.Integers("lags");
     if (lags.empty()) t.Fail("lags", "give at least one lag");
-    for (int64_t lag : lags) {
-      if (lag < 1 || lag > 16) t.Fail("lags", "expected lags in 1..16, got " + std::to_string(lag));
+    for (size_t i = 0; i < lags.size(); ++i) {
+      if (lags[i] < 1 || lags[i] > 16) t.Fail("lags", "expected lags in 1..16, got " + std::to_string(lags[i]));
+      // A candidate given twice is fitted and scored twice, and the table of candidates shows it twice.
+      if (std::find(lags.begin(), lags.begin() + static_cast<std::ptrdiff_t>(i), lags[i]) != lags.begin() + static_cast<std::ptrdiff_t>(i)) {
+        t.Fail("lags", "the lag " + std::to_string(lags[i]) + " is given twice: each candidate once");
+      }
     }
     s.orders.ny = s.orders.nu = static_cast<int>(*std::max_element(lags.begin(), lags.end()));
   } else {
@@ -234,7 +238,11 @@ std::vector<ModelSpec> ReadModels(const JobTable& root, const std::vector<std::s
     if (t.Has("groups")) {
       m.groups = t.Strings("groups");
       if (m.groups.empty()) t.Fail("groups", "name at least one experiment group (or leave the key out: every group)");
-      for (const std::string& g : m.groups) {
+      for (size_t i = 0; i < m.groups.size(); ++i) {
+        const std::string& g = m.groups[i];
+        if (std::find(m.groups.begin(), m.groups.begin() + static_cast<std::ptrdiff_t>(i), g) != m.groups.begin() + static_cast<std::ptrdiff_t>(i)) {
+          t.Fail("groups", "the group '" + g + "' is named twice: each once");
+        }
         if (std::find(groups.begin(), groups.end(), g) != groups.end()) continue;
         std::string known;
         for (const std::string& k : groups) known += (known.empty() ? "" : ", ") + k;
