@@ -175,6 +175,7 @@ FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
     if (std::isfinite(d)) shallowest = std::min(shallowest, d), deepest = std::max(deepest, d);
   }
   const double span = deepest > shallowest ? deepest - shallowest : 0.0;
+  s.depth_span = span;
   const double rows = static_cast<double>(s.data.rows());
   if (!(span / s.window <= rows)) {
     fit_t.Fail("window", "is " + FormatNumber(s.window / units::kFoot, 4) + " ft, smaller than the log's mean depth spacing (" +
@@ -247,18 +248,11 @@ FitRopSpec ReadFitRopSpec(const JobFile& job, const RunOptions& options) {
 
 int RunFitRopJob(const JobFile& job, const RunOptions& options, nlohmann::json* summary_out) {
   FitRopSpec s = ReadFitRopSpec(job, options);
-  {
-    // A window longer than the log is one window over all of it: allowed (the default 1000 ft on a
-    // short log), but said, since the fit then reports no change of the coefficients with depth.
-    double shallowest = INFINITY, deepest = -INFINITY;
-    for (const double d : s.depth) {
-      if (std::isfinite(d)) shallowest = std::min(shallowest, d), deepest = std::max(deepest, d);
-    }
-    if (deepest > shallowest && s.window > deepest - shallowest) {
-      PrintWarning("fit-rop", "the window (" + FormatNumber(s.window / units::kFoot, 6) + " ft) is longer than the log's depth span (" +
-                                  FormatNumber((deepest - shallowest) / units::kFoot, 6) +
-                                  " ft): one window over the whole log, no coefficients against depth");
-    }
+  // A window longer than the log is one window over all of it: allowed (the default 1000 ft on a
+  // short log), but said, since the fit then reports no change of the coefficients with depth.
+  if (s.depth_span > 0.0 && s.window > s.depth_span) {
+    PrintWarning("fit-rop", "the window (" + FormatNumber(s.window / units::kFoot, 6) + " ft) is longer than the log's depth span (" +
+                                FormatNumber(s.depth_span / units::kFoot, 6) + " ft): one window over the whole log, no coefficients against depth");
   }
   const std::string& name = s.name;
   const std::string& description = s.description;

@@ -51,6 +51,7 @@ struct FitRopSpec {
   OffBottomRule rule;
   std::vector<identification::RopModelKind> models;
   double window;                  ///< m, > 0, and at most one window per row of the log
+  double depth_span = 0;          ///< m, deepest minus shallowest finite depth of the log
   double holdout;                 ///< fraction held out, in (0, 0.9)
   std::string holdout_mode;       ///< "deepest", or "blocks": every k-th block of block_length, k = 1/holdout
   double block_length;            ///< m
